@@ -1,0 +1,223 @@
+"""The element library, as data, defined once.
+
+Each element type declares its ports, its parameters (with units and defaults) and its causality
+rule. The engine reads this table; the API serves it (``GET /api/elements``) and the editor builds
+its palette and parameter forms from it, so nothing here is written a second time.
+
+Port names: one-port elements have the single port ``p``; two-ports (TF, GY, MTF, MGY, NCTF) have
+``p1`` and ``p2``; junctions take any number of bonds and name no ports.
+
+Laws of two-ports, written for bonds taking power in at ``p1`` and giving it out at ``p2``
+(a bond drawn the other way flips the sign of its flow in the law):
+
+- TF, MTF: ``e1 = m e2``, ``f2 = m f1`` (power conserving)
+- GY, MGY: ``e1 = r f2``, ``e2 = r f1`` (power conserving)
+- NCTF: ``f2 = m f1``, ``e1 = alpha m e2`` (non-conservative: only the fraction ``alpha`` of the
+  effort is fed back; with ``alpha = 1`` it is a TF)
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+from typing import Any, Literal
+
+Category = Literal["source", "storage", "resistor", "two-port", "junction"]
+CausalityRule = Literal[
+    "fixed-effort",  # Se: imposes effort
+    "fixed-flow",  # Sf: imposes flow
+    "preferred-integral",  # I, C: integral causality preferred, derivative when forced
+    "indifferent",  # R: either
+    "transformer",  # TF, MTF, NCTF: effort in on one port, out on the other
+    "gyrator",  # GY, MGY: both ports alike
+    "common-effort",  # 0-junction: exactly one bond brings the effort
+    "common-flow",  # 1-junction: exactly one bond brings the flow
+]
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """A parameter or law of an element type."""
+
+    name: str
+    description: str
+    unit: str
+    default: float | str | None = None
+    kind: Literal["value", "law"] = "value"
+    #: Names of the element's own variables that a law may use, besides model names.
+    variables: tuple[str, ...] = ()
+    #: Parameters sharing a ``choice`` are alternatives: exactly one of them is given.
+    choice: str | None = None
+
+
+@dataclass(frozen=True)
+class ElementType:
+    type: str
+    name: str
+    category: Category
+    causality: CausalityRule
+    causality_description: str
+    description: str
+    ports: tuple[str, ...] = ("p",)
+    parameters: tuple[ParameterSpec, ...] = ()
+    #: The state a storage element integrates: ``p`` (momentum) for I, ``q`` (displacement) for C.
+    state: str | None = None
+    #: Whether the modulus of a two-port may depend on states and time (MTF, MGY).
+    modulated: bool = False
+    min_bonds: int = 1
+    max_bonds: int | None = 1
+
+    @property
+    def is_junction(self) -> bool:
+        return self.category == "junction"
+
+    @property
+    def is_two_port(self) -> bool:
+        return self.category == "two-port"
+
+    def parameter(self, name: str) -> ParameterSpec | None:
+        return next((p for p in self.parameters if p.name == name), None)
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["ports"] = list(self.ports)
+        d["parameters"] = [
+            {**asdict(p), "variables": list(p.variables)} for p in self.parameters
+        ]
+        return d
+
+
+_SOURCE_NOTE = "An expression of t and of any model variable, e.g. 0.0005*sin(pi*t)."
+_MODULUS_PORTS = ("p1", "p2")
+
+ELEMENT_TYPES: dict[str, ElementType] = {
+    t.type: t
+    for t in [
+        ElementType(
+            "Se", "Effort source", "source", "fixed-effort",
+            "Imposes effort on its bond: the causal stroke is at the far end.",
+            "A force, torque, voltage or pressure given as a function of time.",
+            parameters=(ParameterSpec("effort", _SOURCE_NOTE, "effort", 0.0, kind="law"),),
+        ),
+        ElementType(
+            "Sf", "Flow source", "source", "fixed-flow",
+            "Imposes flow on its bond: the causal stroke is at the source.",
+            "A velocity, angular velocity, current or volume flow given as a function of time.",
+            parameters=(ParameterSpec("flow", _SOURCE_NOTE, "flow", 0.0, kind="law"),),
+        ),
+        ElementType(
+            "I", "Inertia", "storage", "preferred-integral",
+            "Integral causality preferred: receives effort, returns flow f = p/I (stroke at the I).",
+            "Mass, moment of inertia, inductance. State: momentum p, dp/dt = e.",
+            parameters=(
+                ParameterSpec("inertance", "Linear law f = p / I.", "effort*time/flow", 1.0, choice="law"),
+                ParameterSpec(
+                    "flow_law", "Nonlinear law: flow as an expression of the momentum p.", "flow",
+                    kind="law", variables=("p",), choice="law",
+                ),
+            ),
+            state="p",
+        ),
+        ElementType(
+            "C", "Capacitor / spring", "storage", "preferred-integral",
+            "Integral causality preferred: receives flow, returns effort (stroke at the far end).",
+            "Spring, capacitor, tank. State: displacement q, dq/dt = f.",
+            parameters=(
+                ParameterSpec("compliance", "Linear law e = q / C.", "flow*time/effort", 1.0, choice="law"),
+                ParameterSpec("stiffness", "Linear law e = K q.", "effort/(flow*time)", choice="law"),
+                ParameterSpec(
+                    "effort_law",
+                    "Nonlinear law: effort as an expression of the displacement q and the flow f.",
+                    "effort", kind="law", variables=("q", "f"), choice="law",
+                ),
+            ),
+            state="q",
+        ),
+        ElementType(
+            "R", "Resistor / damper", "resistor", "indifferent",
+            "Either causality: given flow returns effort, or given effort returns flow.",
+            "Damper, bearing friction, electrical resistance. Dissipates power e*f.",
+            parameters=(
+                ParameterSpec("resistance", "Linear law e = R f.", "effort/flow", 1.0, choice="law"),
+                ParameterSpec(
+                    "effort_law",
+                    "Nonlinear law: effort as an expression of the flow f (and other model variables).",
+                    "effort", kind="law", variables=("f",), choice="law",
+                ),
+                ParameterSpec(
+                    "flow_law",
+                    "Nonlinear law: flow as an expression of the effort e (and other model variables).",
+                    "flow", kind="law", variables=("e",), choice="law",
+                ),
+            ),
+        ),
+        ElementType(
+            "TF", "Transformer", "two-port", "transformer",
+            "One port receives effort, the other imposes it.",
+            "Lever, pulley, gear, electrical transformer: e1 = m e2, f2 = m f1.",
+            ports=_MODULUS_PORTS,
+            parameters=(ParameterSpec("modulus", "Constant modulus m (an expression of parameters).", "-", 1.0),),
+            min_bonds=2, max_bonds=2,
+        ),
+        ElementType(
+            "MTF", "Modulated transformer", "two-port", "transformer",
+            "One port receives effort, the other imposes it.",
+            "A transformer whose modulus depends on states or time: e1 = m e2, f2 = m f1.",
+            ports=_MODULUS_PORTS,
+            parameters=(ParameterSpec("modulus", "Modulus m: an expression of any model variable.", "-", 1.0, kind="law"),),
+            modulated=True, min_bonds=2, max_bonds=2,
+        ),
+        ElementType(
+            "GY", "Gyrator", "two-port", "gyrator",
+            "Both ports receive effort, or both impose it.",
+            "DC motor, gyroscope coupling: e1 = r f2, e2 = r f1.",
+            ports=_MODULUS_PORTS,
+            parameters=(ParameterSpec("modulus", "Constant modulus r (an expression of parameters).", "effort/flow", 1.0),),
+            min_bonds=2, max_bonds=2,
+        ),
+        ElementType(
+            "MGY", "Modulated gyrator", "two-port", "gyrator",
+            "Both ports receive effort, or both impose it.",
+            "A gyrator whose modulus depends on states or time: e1 = r f2, e2 = r f1.",
+            ports=_MODULUS_PORTS,
+            parameters=(ParameterSpec("modulus", "Modulus r: an expression of any model variable.", "effort/flow", 1.0, kind="law"),),
+            modulated=True, min_bonds=2, max_bonds=2,
+        ),
+        ElementType(
+            "NCTF", "Non-conservative transformer", "two-port", "transformer",
+            "As a transformer: one port receives effort, the other imposes it.",
+            "Passes the motion on (f2 = m f1) but feeds back only a fraction of the effort "
+            "(e1 = alpha m e2); an external source supplies the difference in power (paper Fig. 13).",
+            ports=_MODULUS_PORTS,
+            parameters=(
+                ParameterSpec("modulus", "Flow ratio m.", "-", 1.0),
+                ParameterSpec("alpha", "Fraction of the effort fed back to port p1.", "-", 1.0),
+            ),
+            min_bonds=2, max_bonds=2,
+        ),
+        ElementType(
+            "0", "0-junction", "junction", "common-effort",
+            "Exactly one bond brings the common effort; the flows sum to zero.",
+            "Common effort (parallel connection): every bond has the same effort.",
+            ports=(), min_bonds=1, max_bonds=None,
+        ),
+        ElementType(
+            "1", "1-junction", "junction", "common-flow",
+            "Exactly one bond brings the common flow; the efforts sum to zero.",
+            "Common flow (series connection): every bond has the same flow.",
+            ports=(), min_bonds=1, max_bonds=None,
+        ),
+    ]
+}
+
+
+def element_type(name: str) -> ElementType | None:
+    """The element type of that name, or None."""
+    return ELEMENT_TYPES.get(name)
+
+
+def library() -> list[dict[str, Any]]:
+    """The whole library as JSON data, in palette order."""
+    return [t.to_dict() for t in ELEMENT_TYPES.values()]
+
+
+__all__ = ["ELEMENT_TYPES", "ElementType", "ParameterSpec", "element_type", "library"]
