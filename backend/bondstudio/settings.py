@@ -1,0 +1,118 @@
+"""Settings of the web service: paths and limits, read from environment variables.
+
+Every setting has a default that works from a checkout of the repository; each can be changed
+with an environment variable (``BONDSTUDIO_<NAME>``), so the same code runs in a checkout, in a
+container and in tests.
+
+==============================  =============================================================
+variable                        meaning (default)
+==============================  =============================================================
+``BONDSTUDIO_DATA``             folder of the saved-models database (``<repo>/data``)
+``BONDSTUDIO_DATABASE_URL``     store URL (``sqlite:///<data>/bondstudio.sqlite``)
+``BONDSTUDIO_MODELS``           folder of the model library (``<repo>/models``)
+``BONDSTUDIO_FRONTEND``         built editor served at ``/`` (``<repo>/frontend/dist``)
+``BONDSTUDIO_HOST``/``_PORT``   address ``bondstudio serve`` binds (``127.0.0.1``, ``8000``)
+``BONDSTUDIO_MAX_ELEMENTS``     elements in one model (500)
+``BONDSTUDIO_MAX_BONDS``        bonds in one model (1000)
+``BONDSTUDIO_MAX_DOCUMENT_BYTES``  bytes of one request body or saved document (2 MB)
+``BONDSTUDIO_MAX_POINTS``       output points of one simulation (20001)
+``BONDSTUDIO_MAX_T_END``        simulated time span in seconds (1e6)
+``BONDSTUDIO_TIME_BUDGET``      wall-clock seconds one simulation may take (10)
+``BONDSTUDIO_MAX_SIMULATIONS``  simulations that run at once; more wait (number of CPUs)
+``BONDSTUDIO_TRASH_DAYS``       days a deleted model can be restored (30)
+``BONDSTUDIO_TEST_SAVE_PAUSE``  crash tests only: seconds a save holds its transaction (0)
+==============================  =============================================================
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Mapping
+
+#: The checkout this module lives in (``backend/bondstudio/settings.py`` -> repository root).
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+PREFIX = "BONDSTUDIO_"
+
+
+def _default_root() -> Path:
+    # An installed (non-editable) package has no checkout around it: fall back to the cwd.
+    return REPO_ROOT if (REPO_ROOT / "backend").is_dir() else Path.cwd()
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Paths and limits of one running service. Build with :meth:`from_env`."""
+
+    data_dir: Path = field(default_factory=lambda: _default_root() / "data")
+    models_dir: Path = field(default_factory=lambda: _default_root() / "models")
+    frontend_dir: Path = field(default_factory=lambda: _default_root() / "frontend" / "dist")
+    database_url: str | None = None
+    host: str = "127.0.0.1"
+    port: int = 8000
+
+    max_elements: int = 500
+    max_bonds: int = 1000
+    max_document_bytes: int = 2_000_000
+    max_points: int = 20_001
+    max_t_end: float = 1e6
+    time_budget: float = 10.0
+    max_simulations: int = field(default_factory=lambda: max(1, os.cpu_count() or 1))
+    trash_days: float = 30.0
+    #: Crash tests only: seconds each save holds its transaction open (see ``SQLiteStore``).
+    save_pause: float = 0.0
+
+    @property
+    def store_url(self) -> str:
+        """The URL of the store: ``database_url`` if given, else a SQLite file in ``data_dir``."""
+        if self.database_url:
+            return self.database_url
+        return f"sqlite:///{(Path(self.data_dir) / 'bondstudio.sqlite').resolve()}"
+
+    def with_(self, **changes: Any) -> "Settings":
+        """A copy with some settings changed (``None`` values are ignored)."""
+        return replace(self, **{k: v for k, v in changes.items() if v is not None})
+
+    @classmethod
+    def from_env(cls, environ: Mapping[str, str] | None = None, **overrides: Any) -> "Settings":
+        """Settings from ``BONDSTUDIO_*`` environment variables, then ``overrides`` on top.
+
+        Raises ``ValueError`` naming the variable when a value cannot be read.
+        """
+        env = os.environ if environ is None else environ
+        values: dict[str, Any] = {}
+        names = {
+            "DATA": ("data_dir", Path),
+            "MODELS": ("models_dir", Path),
+            "FRONTEND": ("frontend_dir", Path),
+            "DATABASE_URL": ("database_url", str),
+            "HOST": ("host", str),
+            "PORT": ("port", int),
+            "MAX_ELEMENTS": ("max_elements", int),
+            "MAX_BONDS": ("max_bonds", int),
+            "MAX_DOCUMENT_BYTES": ("max_document_bytes", int),
+            "MAX_POINTS": ("max_points", int),
+            "MAX_T_END": ("max_t_end", float),
+            "TIME_BUDGET": ("time_budget", float),
+            "MAX_SIMULATIONS": ("max_simulations", int),
+            "TRASH_DAYS": ("trash_days", float),
+            "TEST_SAVE_PAUSE": ("save_pause", float),
+        }
+        for suffix, (attr, kind) in names.items():
+            raw = env.get(PREFIX + suffix)
+            if raw is None or raw == "":
+                continue
+            try:
+                value = kind(raw)
+            except ValueError:
+                raise ValueError(f"{PREFIX}{suffix}={raw!r} is not a valid {kind.__name__}") from None
+            if kind in (int, float) and (value < 0 or (value == 0 and attr != "save_pause")):
+                raise ValueError(f"{PREFIX}{suffix}={raw!r} must be positive")
+            values[attr] = value
+        settings = cls(**values)
+        return settings.with_(**overrides)
+
+
+__all__ = ["REPO_ROOT", "Settings"]

@@ -1,0 +1,31 @@
+"""Saved models: a small repository layer, SQLite now, other databases by URL later."""
+
+from __future__ import annotations
+
+from bondstudio.store.base import (
+    Conflict,
+    Deleted,
+    ModelStore,
+    NotFound,
+    Revision,
+    SavedModel,
+    StoreError,
+)
+from bondstudio.store.sqlite import SQLiteStore, path_from_url
+
+
+def open_store(url: str, **options: float) -> ModelStore:
+    """Open the store named by ``url``: ``sqlite:///path/file.sqlite`` (PostgreSQL later)."""
+    if url.startswith("sqlite:///"):
+        return SQLiteStore(path_from_url(url), **options)
+    scheme = url.split(":", 1)[0]
+    raise StoreError(
+        f"no store for {scheme!r} URLs yet", field="database_url",
+        hint="use sqlite:///path/to/file.sqlite (PostgreSQL is planned)",
+    )
+
+
+__all__ = [
+    "Conflict", "Deleted", "ModelStore", "NotFound", "Revision", "SQLiteStore", "SavedModel",
+    "StoreError", "open_store", "path_from_url",
+]

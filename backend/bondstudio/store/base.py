@@ -1,0 +1,93 @@
+"""The repository layer of saved models: records, errors and the interface every store keeps.
+
+A saved model is a name and a list of revisions. Every save adds a revision; none is ever
+changed or removed by a later save. Deleting a model is soft: it goes to the trash, can be
+restored, and only a purge of the trash (older than a set age) removes it for good.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+
+class StoreError(Exception):
+    """A store problem that is the caller's to fix (unknown model, stale revision...)."""
+
+    code = "store-error"
+
+    def __init__(self, message: str, *, field: str | None = None, hint: str | None = None):
+        super().__init__(message)
+        self.message = message
+        self.field = field
+        self.hint = hint
+
+
+class NotFound(StoreError):
+    code = "not-found"
+
+
+class Deleted(StoreError):
+    """The model is in the trash: it can be restored."""
+
+    code = "model-deleted"
+
+
+class Conflict(StoreError):
+    """A save based on a revision that is no longer the latest."""
+
+    code = "revision-conflict"
+
+
+@dataclass(frozen=True)
+class SavedModel:
+    """A saved model as listed: no document, just what names it and how far it has come."""
+
+    id: str
+    name: str
+    created_at: str
+    updated_at: str
+    revision: int  # number of the latest revision (the first is 1)
+    deleted_at: str | None = None
+
+
+@dataclass(frozen=True)
+class Revision:
+    """One saved state of a model. ``document`` is the model document as JSON data."""
+
+    model_id: str
+    number: int
+    created_at: str
+    message: str
+    size: int
+    sha256: str
+    document: dict[str, Any] | None = None  # None in listings
+
+
+class ModelStore(Protocol):
+    """What the API needs of a store; SQLite now, PostgreSQL by URL later."""
+
+    def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]: ...
+
+    def save(
+        self, model_id: str, document: dict[str, Any], message: str = "", *,
+        name: str | None = None, base_revision: int | None = None,
+    ) -> tuple[SavedModel, Revision]: ...
+
+    def get(self, model_id: str, *, include_deleted: bool = False) -> SavedModel: ...
+
+    def list(self, *, deleted: bool = False) -> list[SavedModel]: ...
+
+    def revisions(self, model_id: str) -> list[Revision]: ...
+
+    def revision(self, model_id: str, number: int | None = None) -> Revision: ...
+
+    def delete(self, model_id: str) -> SavedModel: ...
+
+    def restore(self, model_id: str) -> SavedModel: ...
+
+    def purge_trash(self, older_than_days: float) -> int: ...
+
+    def check(self) -> str: ...
+
+    def close(self) -> None: ...

@@ -1,0 +1,283 @@
+"""The SQLite store: one file, WAL mode, each save one transaction.
+
+Crash safety rests on SQLite itself: a save writes its revision and moves the model's head in
+one ``BEGIN IMMEDIATE`` ... ``COMMIT``; with ``journal_mode=WAL`` and ``synchronous=FULL`` a
+process killed at any point leaves every committed revision in place and the file readable
+(an uncommitted save is simply not there). Revisions are only ever inserted, never updated.
+
+One connection per thread (FastAPI runs plain ``def`` endpoints in a thread pool).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import secrets
+import sqlite3
+import threading
+import time
+from datetime import datetime, timedelta, timezone
+from pathlib import Path
+from contextlib import contextmanager
+from typing import Any, Iterator
+
+from bondstudio.store.base import Conflict, Deleted, NotFound, Revision, SavedModel, StoreError
+
+SCHEMA_VERSION = 1
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS models (
+    id          TEXT PRIMARY KEY,
+    name        TEXT NOT NULL,
+    created_at  TEXT NOT NULL,
+    updated_at  TEXT NOT NULL,
+    head        INTEGER NOT NULL,
+    deleted_at  TEXT
+);
+CREATE TABLE IF NOT EXISTS revisions (
+    model_id    TEXT NOT NULL REFERENCES models(id) ON DELETE CASCADE,
+    number      INTEGER NOT NULL,
+    created_at  TEXT NOT NULL,
+    message     TEXT NOT NULL DEFAULT '',
+    size        INTEGER NOT NULL,
+    sha256      TEXT NOT NULL,
+    document    TEXT NOT NULL,
+    PRIMARY KEY (model_id, number)
+) WITHOUT ROWID;
+CREATE INDEX IF NOT EXISTS models_updated ON models(updated_at);
+"""
+
+
+def _now() -> str:
+    return datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
+
+
+def _encode(document: dict[str, Any]) -> tuple[str, int, str]:
+    text = json.dumps(document, ensure_ascii=False, separators=(",", ":"), allow_nan=False)
+    raw = text.encode()
+    return text, len(raw), hashlib.sha256(raw).hexdigest()
+
+
+def path_from_url(url: str) -> Path:
+    """The file of a ``sqlite:///path`` URL (``sqlite:////abs/path`` or ``sqlite:///rel/path``)."""
+    if not url.startswith("sqlite:///"):
+        raise StoreError(f"not a SQLite URL: {url!r}", field="database_url",
+                         hint="write sqlite:///path/to/file.sqlite")
+    rest = url[len("sqlite:///"):]
+    if not rest:
+        raise StoreError("the SQLite URL names no file", field="database_url")
+    return Path(rest if rest.startswith("/") else rest)
+
+
+class SQLiteStore:
+    """Saved models in one SQLite file (see the module docstring for the guarantees)."""
+
+    def __init__(self, path: str | Path, *, save_pause: float = 0.0):
+        """Open (and create if needed) the store at ``path``.
+
+        ``save_pause`` is for crash tests only: seconds each save holds its transaction open
+        after writing, so a test can kill the process in the middle of a save.
+        """
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.save_pause = save_pause
+        self._local = threading.local()
+        self._all: list[sqlite3.Connection] = []
+        self._lock = threading.Lock()
+        conn = self._conn()
+        version = conn.execute("PRAGMA user_version").fetchone()[0]
+        if version > SCHEMA_VERSION:
+            raise StoreError(
+                f"{self.path}: database schema {version} is newer than this program ({SCHEMA_VERSION})",
+                hint="upgrade BondStudio, or point BONDSTUDIO_DATA at another folder",
+            )
+        conn.executescript(_SCHEMA)
+        conn.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+
+    # -- connections ---------------------------------------------------------------------
+
+    def _conn(self) -> sqlite3.Connection:
+        conn = getattr(self._local, "conn", None)
+        if conn is None:
+            conn = sqlite3.connect(self.path, isolation_level=None, check_same_thread=False, timeout=30)
+            conn.row_factory = sqlite3.Row
+            conn.execute("PRAGMA journal_mode=WAL")
+            conn.execute("PRAGMA synchronous=FULL")
+            conn.execute("PRAGMA foreign_keys=ON")
+            conn.execute("PRAGMA busy_timeout=30000")
+            self._local.conn = conn
+            with self._lock:
+                self._all.append(conn)
+        return conn
+
+    @contextmanager
+    def _write(self) -> Iterator[sqlite3.Connection]:
+        conn = self._conn()
+        conn.execute("BEGIN IMMEDIATE")
+        try:
+            yield conn
+        except BaseException:
+            conn.execute("ROLLBACK")
+            raise
+        else:
+            conn.execute("COMMIT")
+
+    def close(self) -> None:
+        """Close every connection this store opened."""
+        with self._lock:
+            for conn in self._all:
+                try:
+                    conn.close()
+                except sqlite3.Error:
+                    pass
+            self._all.clear()
+        self._local = threading.local()
+
+    # -- reading -------------------------------------------------------------------------
+
+    @staticmethod
+    def _model(row: sqlite3.Row) -> SavedModel:
+        return SavedModel(
+            id=row["id"], name=row["name"], created_at=row["created_at"],
+            updated_at=row["updated_at"], revision=row["head"], deleted_at=row["deleted_at"],
+        )
+
+    @staticmethod
+    def _revision(row: sqlite3.Row, with_document: bool) -> Revision:
+        return Revision(
+            model_id=row["model_id"], number=row["number"], created_at=row["created_at"],
+            message=row["message"], size=row["size"], sha256=row["sha256"],
+            document=json.loads(row["document"]) if with_document else None,
+        )
+
+    def _get(self, conn: sqlite3.Connection, model_id: str, include_deleted: bool) -> SavedModel:
+        row = conn.execute("SELECT * FROM models WHERE id = ?", (model_id,)).fetchone()
+        if row is None:
+            raise NotFound(f"no saved model {model_id!r}", field="model_id",
+                           hint="list the saved models with GET /api/models")
+        model = self._model(row)
+        if model.deleted_at and not include_deleted:
+            raise Deleted(f"model {model_id!r} is in the trash", field="model_id",
+                          hint=f"restore it with POST /api/models/{model_id}/restore")
+        return model
+
+    def get(self, model_id: str, *, include_deleted: bool = False) -> SavedModel:
+        """The saved model ``model_id``; raises NotFound, or Deleted when it is in the trash."""
+        return self._get(self._conn(), model_id, include_deleted)
+
+    def list(self, *, deleted: bool = False) -> list[SavedModel]:
+        """Saved models, latest change first: those not deleted, or (``deleted``) the trash."""
+        where = "deleted_at IS NOT NULL" if deleted else "deleted_at IS NULL"
+        rows = self._conn().execute(f"SELECT * FROM models WHERE {where} ORDER BY updated_at DESC, id")
+        return [self._model(r) for r in rows]
+
+    def revisions(self, model_id: str) -> list[Revision]:
+        """Every revision of a model, oldest first, without documents."""
+        conn = self._conn()
+        self._get(conn, model_id, include_deleted=True)
+        rows = conn.execute(
+            "SELECT model_id, number, created_at, message, size, sha256, '' AS document"
+            " FROM revisions WHERE model_id = ? ORDER BY number",
+            (model_id,),
+        )
+        return [self._revision(r, False) for r in rows]
+
+    def revision(self, model_id: str, number: int | None = None) -> Revision:
+        """One revision with its document (the latest when ``number`` is None)."""
+        conn = self._conn()
+        model = self._get(conn, model_id, include_deleted=True)
+        n = model.revision if number is None else number
+        row = conn.execute(
+            "SELECT * FROM revisions WHERE model_id = ? AND number = ?", (model_id, n)
+        ).fetchone()
+        if row is None:
+            raise NotFound(
+                f"model {model_id!r} has no revision {n}", field="revision",
+                hint=f"its revisions are 1 to {model.revision}",
+            )
+        return self._revision(row, True)
+
+    def check(self) -> str:
+        """SQLite's own integrity check: ``"ok"`` when the file is sound."""
+        return self._conn().execute("PRAGMA integrity_check").fetchone()[0]
+
+    # -- writing -------------------------------------------------------------------------
+
+    def _insert_revision(self, db: sqlite3.Connection, model_id: str, number: int,
+                         document: dict[str, Any], message: str, at: str) -> Revision:
+        text, size, digest = _encode(document)
+        db.execute(
+            "INSERT INTO revisions (model_id, number, created_at, message, size, sha256, document)"
+            " VALUES (?, ?, ?, ?, ?, ?, ?)",
+            (model_id, number, at, message, size, digest, text),
+        )
+        if self.save_pause:
+            time.sleep(self.save_pause)
+        return Revision(model_id, number, at, message, size, digest, document)
+
+    def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]:
+        """Save a new model; its first revision is 1."""
+        at = _now()
+        with self._write() as db:
+            for _ in range(5):
+                model_id = secrets.token_hex(8)
+                if db.execute("SELECT 1 FROM models WHERE id = ?", (model_id,)).fetchone() is None:
+                    break
+            db.execute(
+                "INSERT INTO models (id, name, created_at, updated_at, head) VALUES (?, ?, ?, ?, 1)",
+                (model_id, name, at, at),
+            )
+            rev = self._insert_revision(db, model_id, 1, document, message, at)
+        return SavedModel(model_id, name, at, at, 1), rev
+
+    def save(
+        self, model_id: str, document: dict[str, Any], message: str = "", *,
+        name: str | None = None, base_revision: int | None = None,
+    ) -> tuple[SavedModel, Revision]:
+        """Save a new revision of ``model_id`` (and rename it when ``name`` is given).
+
+        With ``base_revision``, refuse (Conflict) when someone saved after that revision.
+        """
+        at = _now()
+        with self._write() as db:
+            model = self._get(db, model_id, include_deleted=False)
+            if base_revision is not None and base_revision != model.revision:
+                raise Conflict(
+                    f"model {model_id!r} is at revision {model.revision}, not {base_revision}",
+                    field="base_revision",
+                    hint="open the latest revision, merge your changes and save again",
+                )
+            number = model.revision + 1
+            rev = self._insert_revision(db, model_id, number, document, message, at)
+            new_name = model.name if name is None else name
+            db.execute(
+                "UPDATE models SET head = ?, updated_at = ?, name = ? WHERE id = ?",
+                (number, at, new_name, model_id),
+            )
+        return SavedModel(model_id, new_name, model.created_at, at, number), rev
+
+    def delete(self, model_id: str) -> SavedModel:
+        """Move a model to the trash (its revisions stay until the trash is purged)."""
+        at = _now()
+        with self._write() as db:
+            model = self._get(db, model_id, include_deleted=False)
+            db.execute("UPDATE models SET deleted_at = ? WHERE id = ?", (at, model_id))
+        return SavedModel(model.id, model.name, model.created_at, model.updated_at, model.revision, at)
+
+    def restore(self, model_id: str) -> SavedModel:
+        """Take a model out of the trash."""
+        with self._write() as db:
+            model = self._get(db, model_id, include_deleted=True)
+            db.execute("UPDATE models SET deleted_at = NULL WHERE id = ?", (model_id,))
+        return SavedModel(model.id, model.name, model.created_at, model.updated_at, model.revision)
+
+    def purge_trash(self, older_than_days: float) -> int:
+        """Remove for good the models deleted more than ``older_than_days`` ago; how many."""
+        cutoff = (datetime.now(timezone.utc) - timedelta(days=older_than_days)).strftime(
+            "%Y-%m-%dT%H:%M:%S.%fZ"
+        )
+        with self._write() as db:
+            cur = db.execute(
+                "DELETE FROM models WHERE deleted_at IS NOT NULL AND deleted_at < ?", (cutoff,)
+            )
+            return cur.rowcount

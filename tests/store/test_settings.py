@@ -1,0 +1,37 @@
+"""Settings from environment variables."""
+
+from pathlib import Path
+
+import pytest
+
+from bondstudio.settings import REPO_ROOT, Settings
+
+
+def test_defaults_point_into_the_checkout():
+    s = Settings.from_env({})
+    assert s.models_dir == REPO_ROOT / "models"
+    assert s.data_dir == REPO_ROOT / "data"
+    assert s.host == "127.0.0.1"
+    assert s.store_url == f"sqlite:///{REPO_ROOT / 'data' / 'bondstudio.sqlite'}"
+
+
+def test_environment_overrides(tmp_path):
+    s = Settings.from_env({
+        "BONDSTUDIO_DATA": str(tmp_path), "BONDSTUDIO_MODELS": "/m", "BONDSTUDIO_MAX_POINTS": "7",
+        "BONDSTUDIO_TIME_BUDGET": "0.5", "BONDSTUDIO_PORT": "9000",
+    })
+    assert s.data_dir == tmp_path and s.models_dir == Path("/m")
+    assert (s.max_points, s.time_budget, s.port) == (7, 0.5, 9000)
+    assert s.store_url == f"sqlite:///{tmp_path / 'bondstudio.sqlite'}"
+    assert Settings.from_env({"BONDSTUDIO_DATABASE_URL": "sqlite:////x.db"}).store_url == "sqlite:////x.db"
+
+
+def test_overrides_win_and_none_is_ignored(tmp_path):
+    s = Settings.from_env({"BONDSTUDIO_DATA": "/a"}, data_dir=tmp_path, port=None)
+    assert s.data_dir == tmp_path and s.port == 8000
+
+
+@pytest.mark.parametrize("var,value", [("BONDSTUDIO_MAX_POINTS", "many"), ("BONDSTUDIO_TIME_BUDGET", "-1")])
+def test_bad_values_name_the_variable(var, value):
+    with pytest.raises(ValueError, match=var):
+        Settings.from_env({var: value})
