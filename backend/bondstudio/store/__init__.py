@@ -1,4 +1,7 @@
-"""Saved models: a small repository layer, SQLite now, other databases by URL later."""
+"""Saved models: a small repository layer, SQLite now, other databases by URL later.
+
+Also the read-only model library (``ModelLibrary``: JSON documents in a folder).
+"""
 
 from __future__ import annotations
 

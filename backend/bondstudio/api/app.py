@@ -1,0 +1,121 @@
+"""The FastAPI application: ``create_app(settings)`` builds one, with its store and library.
+
+Routers, one per resource, live in ``bondstudio.api.routers``. ``/`` serves the built editor
+(``frontend/dist``) when there is one, else a plain page listing the library and linking the
+API documentation (``/docs``).
+"""
+
+from __future__ import annotations
+
+import html
+import logging
+from contextlib import asynccontextmanager
+from pathlib import Path
+from typing import AsyncIterator
+
+from fastapi import FastAPI
+from fastapi.responses import HTMLResponse
+from fastapi.staticfiles import StaticFiles
+
+import bondstudio
+from bondstudio.api import errors
+from bondstudio.api.deps import Services, ServicesDep
+from bondstudio.api.http import BodyLimit, StrictJSONRoute
+from bondstudio.api.schemas import Health
+from bondstudio.settings import Settings
+from bondstudio.store import open_store
+from bondstudio.store.library import ModelLibrary
+
+log = logging.getLogger("bondstudio.api")
+
+DESCRIPTION = """BondStudio's REST API: the element library, the model library, analysis
+(causality, state equations, diagnostics), simulation and saved models.
+
+Every error answer is `{"detail": [{"code", "message", "field", "elements", "bonds", "hint"}]}`,
+naming the request field, element or bond at fault. A live channel for slider dragging is the
+WebSocket `/api/live` (see `bondstudio.api.routers.live`)."""
+
+
+def _routers() -> list:
+    from bondstudio.api.routers import elements, library, models
+
+    routers = [elements.router, library.router, models.router]
+    try:  # the engine's routers need the engine (bondstudio.engine, bondstudio.simulation)
+        from bondstudio.api.routers import analyze, live, simulate
+    except ImportError as exc:  # pragma: no cover - only while the engine is being written
+        log.warning("analysis and simulation routes are off: %s", exc)
+    else:
+        routers += [analyze.router, simulate.router, live.router]
+    return routers
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """A new app serving ``settings`` (default: from the environment)."""
+    settings = settings or Settings.from_env()
+    store = open_store(settings.store_url, save_pause=settings.save_pause)
+    services = Services(settings=settings, store=store, library=ModelLibrary(settings.models_dir))
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        try:
+            purged = store.purge_trash(settings.trash_days)
+            if purged:
+                log.info("purged %d model(s) deleted more than %g days ago", purged, settings.trash_days)
+        except Exception:  # a purge that fails must not keep the service from starting
+            log.exception("could not purge the trash")
+        yield
+        store.close()
+
+    app = FastAPI(
+        title="BondStudio", version=bondstudio_version(), description=DESCRIPTION,
+        lifespan=lifespan, separate_input_output_schemas=False,
+        responses={k: errors.ERROR_RESPONSES[k] for k in (400, 413, 422)},
+    )
+    app.router.route_class = StrictJSONRoute
+    app.state.services = services
+    app.state.settings = settings
+    errors.install(app)
+    app.add_middleware(BodyLimit, max_bytes=settings.max_document_bytes)
+
+    @app.get("/api/health", response_model=Health, tags=["service"], summary="Is the service up?")
+    def health(services: ServicesDep) -> Health:
+        return Health(ok=True, version=bondstudio_version(), store=services.store.check(),
+                      library=len(services.library.list()))
+
+    for router in _routers():
+        app.include_router(router)
+
+    frontend = Path(settings.frontend_dir)
+    if (frontend / "index.html").is_file():
+        app.mount("/", StaticFiles(directory=frontend, html=True), name="frontend")
+    else:
+        @app.get("/", response_class=HTMLResponse, include_in_schema=False)
+        def index(services: ServicesDep) -> str:
+            return _plain_index(services)
+
+    return app
+
+
+def bondstudio_version() -> str:
+    return getattr(bondstudio, "__version__", None) or "0.1.0"
+
+
+def _plain_index(services: Services) -> str:
+    items = "\n".join(
+        f'<li><a href="/api/library/{html.escape(m.name)}"><code>{html.escape(m.name)}</code></a>'
+        f" &mdash; {html.escape(m.title)}: {m.elements} elements, {m.bonds} bonds"
+        f"<br><small>{html.escape(m.description)}</small></li>"
+        for m in services.library.list()
+    ) or "<li>(the model library is empty)</li>"
+    return f"""<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>BondStudio</title>
+<style>body{{font-family:system-ui,sans-serif;max-width:50rem;margin:2rem auto;padding:0 1rem;line-height:1.5}}</style>
+</head><body>
+<h1>BondStudio</h1>
+<p>The editor is not built yet (<code>make run</code> builds it when <code>frontend/</code> exists).
+The API is up: see the <a href="/docs">API documentation</a> and the <a href="/openapi.json">OpenAPI schema</a>.</p>
+<h2>Model library</h2>
+<ul data-testid="library">
+{items}
+</ul>
+</body></html>"""

@@ -1,0 +1,50 @@
+"""What the routers depend on, as ``Annotated`` aliases: settings, store, library, limits."""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass, field
+from typing import Annotated
+
+from fastapi import Depends
+from starlette.requests import HTTPConnection
+
+from bondstudio.settings import Settings
+from bondstudio.store import ModelStore
+from bondstudio.store.library import ModelLibrary
+
+
+@dataclass
+class Services:
+    """Everything one running app holds: made in ``create_app``, kept on ``app.state.services``."""
+
+    settings: Settings
+    store: ModelStore
+    library: ModelLibrary
+    #: Simulations that may run at once (HTTP and live channel alike); the rest wait their turn.
+    simulation_slots: threading.BoundedSemaphore = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.simulation_slots = threading.BoundedSemaphore(self.settings.max_simulations)
+
+
+def get_services(conn: HTTPConnection) -> Services:
+    return conn.app.state.services
+
+
+def get_settings(conn: HTTPConnection) -> Settings:
+    return conn.app.state.services.settings
+
+
+def get_store(conn: HTTPConnection) -> ModelStore:
+    return conn.app.state.services.store
+
+
+def get_library(conn: HTTPConnection) -> ModelLibrary:
+    return conn.app.state.services.library
+
+
+ServicesDep = Annotated[Services, Depends(get_services)]
+SettingsDep = Annotated[Settings, Depends(get_settings)]
+StoreDep = Annotated[ModelStore, Depends(get_store)]
+LibraryDep = Annotated[ModelLibrary, Depends(get_library)]

@@ -1,0 +1,34 @@
+"""Reading the model document of a request: validate, migrate, check the size limits."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from bondstudio.api.errors import ApiError, Problem, model_error
+from bondstudio.diagnostics import ModelError
+from bondstudio.model import ModelDocument, parse_document
+from bondstudio.settings import Settings
+
+
+def read_model(data: dict[str, Any], settings: Settings, field: str = "model") -> ModelDocument:
+    """The request's document as a ModelDocument, or a 422 naming each field at fault."""
+    try:
+        doc = parse_document(data)
+    except ModelError as exc:
+        raise model_error(exc, prefix=field) from None
+    problems = []
+    if len(doc.elements) > settings.max_elements:
+        problems.append(Problem(
+            code="too-many-elements", field=f"{field}.elements",
+            message=f"the model has {len(doc.elements)} elements, more than the limit of {settings.max_elements}",
+            hint="split the model, or raise BONDSTUDIO_MAX_ELEMENTS",
+        ))
+    if len(doc.bonds) > settings.max_bonds:
+        problems.append(Problem(
+            code="too-many-bonds", field=f"{field}.bonds",
+            message=f"the model has {len(doc.bonds)} bonds, more than the limit of {settings.max_bonds}",
+            hint="split the model, or raise BONDSTUDIO_MAX_BONDS",
+        ))
+    if problems:
+        raise ApiError(422, problems)
+    return doc

@@ -1,0 +1,227 @@
+"""One error shape for every 4xx and 5xx answer of the API.
+
+Every error body is ``{"detail": [Problem, ...]}``, where each problem names what is at fault
+(the request field as a dotted path like ``model.elements[2].type``, the element and bond ids)
+and, where it can, says what to do. Model diagnostics (:class:`bondstudio.diagnostics.ModelError`),
+request validation errors (pydantic), store errors and HTTP errors all come out in this shape;
+an unexpected exception is logged and answered with a bare ``internal-error`` (never a trace).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+from typing import Any, Iterable
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from pydantic import BaseModel, Field
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.store import Conflict, Deleted, NotFound, StoreError
+
+log = logging.getLogger("bondstudio.api")
+
+
+class Problem(BaseModel):
+    """One thing wrong with a request: what, where, and what to do about it."""
+
+    code: str = Field(description="Stable machine-readable code, e.g. 'invalid-field', 'causal-conflict'.")
+    message: str = Field(description="One sentence for people.")
+    field: str | None = Field(None, description="Request field at fault, e.g. 'model.bonds[3].to'.")
+    elements: list[str] = Field(default_factory=list, description="Ids of the elements at fault.")
+    bonds: list[str] = Field(default_factory=list, description="Ids of the bonds at fault.")
+    hint: str | None = Field(None, description="What to do about it.")
+    severity: str = "error"
+
+
+class ErrorBody(BaseModel):
+    """The body of every error answer."""
+
+    detail: list[Problem]
+
+
+#: For ``responses=`` of routes: the error shape documented in the OpenAPI schema.
+ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
+    code: {"model": ErrorBody, "description": text}
+    for code, text in [
+        (400, "Bad request"),
+        (404, "Not found"),
+        (409, "Conflict"),
+        (413, "Request too large"),
+        (422, "The request or its model is invalid; each problem names the field or element at fault"),
+    ]
+}
+
+
+class ApiError(Exception):
+    """An error the API answers with ``status`` and the given problems."""
+
+    def __init__(self, status: int, problems: Iterable[Problem | dict[str, Any]], headers: dict[str, str] | None = None):
+        self.status = status
+        self.problems = [p if isinstance(p, Problem) else Problem(**p) for p in problems]
+        self.headers = headers
+        super().__init__("; ".join(p.message for p in self.problems))
+
+    @classmethod
+    def one(cls, status: int, code: str, message: str, **where: Any) -> "ApiError":
+        return cls(status, [Problem(code=code, message=message, **where)])
+
+
+def problems_from_diagnostics(diagnostics: Iterable[Diagnostic], prefix: str = "") -> list[Problem]:
+    """Engine diagnostics as problems; ``prefix`` places a document's fields in the request."""
+    out = []
+    for d in diagnostics:
+        data = d.to_dict()
+        field = data.get("field")
+        if prefix and field is not None:
+            field = f"{prefix}.{field}" if not field.startswith("[") else f"{prefix}{field}"
+        elif prefix and field is None and not data.get("elements") and not data.get("bonds"):
+            field = prefix
+        out.append(Problem(
+            code=data.get("code") or "model-error", message=data.get("message") or str(d),
+            field=field, elements=list(data.get("elements") or []), bonds=list(data.get("bonds") or []),
+            hint=data.get("hint"), severity=data.get("severity") or "error",
+        ))
+    return out
+
+
+def model_error(exc: ModelError, prefix: str = "model", status: int = 422) -> ApiError:
+    """A ModelError as an API error (only its errors; warnings do not make a request fail)."""
+    problems = problems_from_diagnostics(
+        [d for d in exc.diagnostics if d.severity == "error"] or exc.diagnostics, prefix
+    )
+    if not problems:
+        problems = [Problem(code="model-error", message=str(exc) or "invalid model", field=prefix or None)]
+    return ApiError(status, problems)
+
+
+def _dotted(loc: Iterable[Any]) -> str:
+    out = ""
+    for key in loc:
+        if isinstance(key, int):
+            out += f"[{key}]"
+        else:
+            out += f".{key}" if out else str(key)
+    return out
+
+
+def _ids_on_path(body: Any, loc: tuple[Any, ...]) -> tuple[list[str], list[str]]:
+    """The element and bond ids a request location goes through (``model.elements[3]`` -> id)."""
+    elements: list[str] = []
+    bonds: list[str] = []
+    node = body
+    for i, key in enumerate(loc):
+        try:
+            node = node[key]
+        except (KeyError, IndexError, TypeError):
+            break
+        if isinstance(key, int) and i > 0 and isinstance(node, dict) and isinstance(node.get("id"), str):
+            if loc[i - 1] == "elements":
+                elements.append(node["id"])
+            elif loc[i - 1] == "bonds":
+                bonds.append(node["id"])
+    return elements, bonds
+
+
+def problems_from_validation(errors: Iterable[dict[str, Any]], body: Any = None) -> list[Problem]:
+    """pydantic/FastAPI request errors as problems naming the field (and element, bond) at fault."""
+    out = []
+    for err in errors:
+        loc = tuple(err.get("loc") or ())
+        kind = err.get("type", "invalid")
+        if kind == "json_invalid":
+            reason = (err.get("ctx") or {}).get("error", "")
+            out.append(Problem(
+                code="invalid-json", field="body",
+                message=f"the request body is not valid JSON: {reason} (at character {loc[-1] if loc else 0})",
+                hint="send a JSON object with Content-Type: application/json",
+            ))
+            continue
+        where = loc[1:] if loc and loc[0] in ("body", "query", "path", "header", "cookie") else loc
+        elements, bonds = _ids_on_path(body, where) if loc and loc[0] == "body" else ([], [])
+        field = _dotted(where) or (loc[0] if loc else None)
+        msg = err.get("msg", "invalid value")
+        who = f"element {elements[-1]}: " if elements else f"bond {bonds[-1]}: " if bonds else ""
+        out.append(Problem(
+            code="missing-field" if kind == "missing" else "invalid-field",
+            message=f"{who}{field or 'request'}: {msg}", field=field, elements=elements, bonds=bonds,
+        ))
+    return out or [Problem(code="invalid-request", message="the request is invalid")]
+
+
+def _response(status: int, problems: list[Problem], headers: dict[str, str] | None = None) -> JSONResponse:
+    return JSONResponse(
+        {"detail": [p.model_dump() for p in problems]}, status_code=status, headers=headers
+    )
+
+
+_HTTP_CODES = {400: "bad-request", 404: "not-found", 405: "method-not-allowed", 413: "too-large",
+               415: "unsupported-media-type", 422: "invalid-request", 429: "too-many-requests",
+               503: "busy"}
+
+
+def install(app: FastAPI) -> None:
+    """Register the handlers that give every error the one shape."""
+
+    @app.exception_handler(ApiError)
+    async def _api_error(request: Request, exc: ApiError) -> JSONResponse:
+        return _response(exc.status, exc.problems, exc.headers)
+
+    @app.exception_handler(ModelError)
+    async def _model_error(request: Request, exc: ModelError) -> JSONResponse:
+        err = model_error(exc)
+        return _response(err.status, err.problems)
+
+    @app.exception_handler(RequestValidationError)
+    async def _validation(request: Request, exc: RequestValidationError) -> JSONResponse:
+        return _response(422, problems_from_validation(exc.errors(), getattr(exc, "body", None)))
+
+    @app.exception_handler(StoreError)
+    async def _store(request: Request, exc: StoreError) -> JSONResponse:
+        status = 404 if isinstance(exc, (NotFound, Deleted)) else 409 if isinstance(exc, Conflict) else 400
+        return _response(status, [Problem(code=exc.code, message=exc.message, field=exc.field, hint=exc.hint)])
+
+    @app.exception_handler(StarletteHTTPException)
+    async def _http(request: Request, exc: StarletteHTTPException) -> JSONResponse:
+        detail = exc.detail
+        if isinstance(detail, list) and all(isinstance(p, Problem) for p in detail):
+            problems = detail
+        else:
+            code = _HTTP_CODES.get(exc.status_code, f"http-{exc.status_code}")
+            text = detail if isinstance(detail, str) else "request failed"
+            if exc.status_code == 404 and text == "Not Found":
+                text = f"no such address: {request.url.path}"
+                problems = [Problem(code=code, message=text, field="path", hint="see /docs for the API")]
+            else:
+                problems = [Problem(code=code, message=text, field="body" if exc.status_code == 400 else None)]
+        return _response(exc.status_code, problems, getattr(exc, "headers", None))
+
+    @app.exception_handler(Exception)
+    async def _unexpected(request: Request, exc: Exception) -> JSONResponse:
+        log.exception("unexpected error on %s %s", request.method, request.url.path)
+        return _response(500, [Problem(
+            code="internal-error", message="the server failed on this request; it has been logged",
+            hint="please report it with the request that caused it",
+        )])
+
+
+# -- strict JSON -------------------------------------------------------------------------------
+
+def _no_constant(name: str) -> float:
+    raise json.JSONDecodeError(f"{name} is not a JSON number", name, 0)
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise json.JSONDecodeError(f"{text} is out of range for a number", text, 0)
+    return value
+
+
+def loads_strict(data: bytes | str) -> Any:
+    """JSON as the standard says: no NaN, Infinity or numbers that overflow to infinity."""
+    return json.loads(data, parse_constant=_no_constant, parse_float=_finite_float)

@@ -1,0 +1,39 @@
+"""Fixtures of the API tests: an app on a real SQLite file in a temporary data folder."""
+
+from __future__ import annotations
+
+import copy
+import shutil
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+
+from bondstudio.api import create_app
+from bondstudio.settings import REPO_ROOT, Settings
+
+from api_helpers import FIXTURES, fixture_model
+
+
+@pytest.fixture
+def oscillator() -> dict:
+    return copy.deepcopy(fixture_model())
+
+
+@pytest.fixture
+def models_dir(tmp_path) -> Path:
+    folder = tmp_path / "models"
+    folder.mkdir()
+    shutil.copy(FIXTURES / "oscillator.json", folder / "oscillator.json")
+    return folder
+
+
+@pytest.fixture
+def settings(tmp_path, models_dir) -> Settings:
+    return Settings(data_dir=tmp_path / "data", models_dir=models_dir, frontend_dir=tmp_path / "no-frontend")
+
+
+@pytest.fixture
+def client(settings):
+    with TestClient(create_app(settings)) as c:
+        yield c
