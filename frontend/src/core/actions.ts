@@ -1,0 +1,205 @@
+/**
+ * Editor commands as data: each with its label, the keys that run it and what it does. The
+ * toolbar, the keyboard handler and the help overlay all read this one list.
+ */
+
+import { copyItems, deleteItems, pasteItems, reverseBonds, type Clipboard } from "./commands";
+import type { EditorStore } from "./store";
+
+/** What an action may reach besides the store: the canvas view and the document operations. */
+export interface ActionContext {
+  store: EditorStore;
+  /** Fit the whole graph in view. */
+  fitView?: () => void;
+  zoomIn?: () => void;
+  zoomOut?: () => void;
+  toggleHelp?: () => void;
+  save?: () => void;
+  newDocument?: () => void;
+  clipboard: { current: Clipboard | null };
+}
+
+/** A key binding: `key` is KeyboardEvent.key (case-insensitive for letters). */
+export interface KeyBinding {
+  key: string;
+  mod?: boolean; // Ctrl, or Cmd on macOS
+  shift?: boolean;
+}
+
+export interface Action {
+  id: string;
+  label: string;
+  keys: KeyBinding[];
+  /** Whether the action can run now. */
+  enabled?: (ctx: ActionContext) => boolean;
+  run: (ctx: ActionContext) => void;
+}
+
+/** The minimal keyboard event that matching needs (so tests need no DOM). */
+export interface KeyLike {
+  key: string;
+  ctrlKey?: boolean;
+  metaKey?: boolean;
+  shiftKey?: boolean;
+  altKey?: boolean;
+}
+
+/** Whether a key event matches a binding. Letters match either case; Shift must agree when given. */
+export function matches(e: KeyLike, b: KeyBinding): boolean {
+  const mod = !!(e.ctrlKey || e.metaKey);
+  if (mod !== !!b.mod || e.altKey) return false;
+  if (b.shift !== undefined && !!e.shiftKey !== b.shift) return false;
+  return e.key.toLowerCase() === b.key.toLowerCase();
+}
+
+/** A binding as people read it: `Ctrl+Shift+Z`. */
+export function describeKey(b: KeyBinding): string {
+  const parts: string[] = [];
+  if (b.mod) parts.push("Ctrl");
+  if (b.shift) parts.push("Shift");
+  const names: Record<string, string> = { " ": "Space", Delete: "Del", Backspace: "Backspace", Escape: "Esc" };
+  parts.push(names[b.key] ?? (b.key.length === 1 ? b.key.toUpperCase() : b.key));
+  return parts.join("+");
+}
+
+const hasSelection = ({ store }: ActionContext) => {
+  const s = store.getState().selection;
+  return s.elements.length > 0 || s.bonds.length > 0;
+};
+
+export const ACTIONS: Action[] = [
+  {
+    id: "undo",
+    label: "Undo",
+    keys: [{ key: "z", mod: true, shift: false }],
+    enabled: ({ store }) => store.getState().canUndo,
+    run: ({ store }) => store.undo(),
+  },
+  {
+    id: "redo",
+    label: "Redo",
+    keys: [
+      { key: "z", mod: true, shift: true },
+      { key: "y", mod: true },
+    ],
+    enabled: ({ store }) => store.getState().canRedo,
+    run: ({ store }) => store.redo(),
+  },
+  {
+    id: "delete",
+    label: "Delete selection",
+    keys: [{ key: "Delete" }, { key: "Backspace" }],
+    enabled: hasSelection,
+    run: ({ store }) => {
+      const { elements, bonds } = store.getState().selection;
+      store.apply("Delete", (d) => deleteItems(d, elements, bonds));
+    },
+  },
+  {
+    id: "reverse",
+    label: "Reverse bond direction",
+    keys: [{ key: "x" }],
+    enabled: ({ store }) => store.getState().selection.bonds.length > 0,
+    run: ({ store }) => {
+      const { bonds } = store.getState().selection;
+      store.apply("Reverse bond", (d) => reverseBonds(d, bonds));
+    },
+  },
+  {
+    id: "copy",
+    label: "Copy",
+    keys: [{ key: "c", mod: true }],
+    enabled: ({ store }) => store.getState().selection.elements.length > 0,
+    run: (ctx) => {
+      const { doc, selection } = ctx.store.getState();
+      ctx.clipboard.current = copyItems(doc, selection.elements);
+    },
+  },
+  {
+    id: "cut",
+    label: "Cut",
+    keys: [{ key: "x", mod: true }],
+    enabled: ({ store }) => store.getState().selection.elements.length > 0,
+    run: (ctx) => {
+      const { doc, selection } = ctx.store.getState();
+      ctx.clipboard.current = copyItems(doc, selection.elements);
+      ctx.store.apply("Cut", (d) => deleteItems(d, selection.elements, selection.bonds));
+    },
+  },
+  {
+    id: "paste",
+    label: "Paste",
+    keys: [{ key: "v", mod: true }],
+    enabled: (ctx) => ctx.clipboard.current !== null,
+    run: (ctx) => {
+      const clip = ctx.clipboard.current;
+      if (!clip) return;
+      const pasted = ctx.store.apply("Paste", (d) => {
+        const r = pasteItems(d, clip);
+        return { doc: r.doc, result: r };
+      });
+      if (pasted) {
+        ctx.store.select({ elements: pasted.elements, bonds: pasted.bonds });
+        // A second paste lands further on, not on top of the first.
+        ctx.clipboard.current = copyItems(pasted.doc, pasted.elements);
+      }
+    },
+  },
+  {
+    id: "select-all",
+    label: "Select all",
+    keys: [{ key: "a", mod: true }],
+    run: ({ store }) => store.selectAll(),
+  },
+  {
+    id: "deselect",
+    label: "Clear selection / cancel",
+    keys: [{ key: "Escape" }],
+    run: ({ store }) => {
+      store.set({ armedType: null });
+      store.select({});
+    },
+  },
+  {
+    id: "fit-view",
+    label: "Fit view",
+    keys: [{ key: "!", shift: true }, { key: "." }],
+    run: (ctx) => ctx.fitView?.(),
+  },
+  {
+    id: "zoom-in",
+    label: "Zoom in",
+    keys: [{ key: "+" }, { key: "=" }],
+    run: (ctx) => ctx.zoomIn?.(),
+  },
+  {
+    id: "zoom-out",
+    label: "Zoom out",
+    keys: [{ key: "-" }],
+    run: (ctx) => ctx.zoomOut?.(),
+  },
+  {
+    id: "save",
+    label: "Save to server",
+    keys: [{ key: "s", mod: true }],
+    run: (ctx) => ctx.save?.(),
+  },
+  {
+    id: "help",
+    label: "Keyboard shortcuts",
+    keys: [{ key: "?" }],
+    run: (ctx) => ctx.toggleHelp?.(),
+  },
+];
+
+/** The action a key event runs, if any. */
+export function actionForKey(e: KeyLike, actions: Action[] = ACTIONS): Action | undefined {
+  return actions.find((a) => a.keys.some((b) => matches(e, b)));
+}
+
+/** Run an action if it is enabled; returns whether it ran. */
+export function runAction(action: Action, ctx: ActionContext): boolean {
+  if (action.enabled && !action.enabled(ctx)) return false;
+  action.run(ctx);
+  return true;
+}

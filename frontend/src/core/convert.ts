@@ -1,0 +1,158 @@
+/**
+ * Document conversion: reading a document that came from a file, the library or the server into
+ * the editor's form (defaults filled in, missing positions laid out), and writing it back out.
+ */
+
+import {
+  DEFAULT_SIMULATION,
+  FORMAT,
+  VERSION,
+  type Element,
+  type ModelDocument,
+  type Point,
+} from "./document";
+import { GRID } from "./commands";
+
+export class DocumentError extends Error {}
+
+const isObject = (v: unknown): v is Record<string, unknown> => typeof v === "object" && v !== null && !Array.isArray(v);
+
+/**
+ * Migrations from older document versions, in order: `MIGRATIONS[n]` takes version n to n + 1.
+ * Version 1 is the first, so there are none yet; the reader refuses versions it does not know.
+ */
+export const MIGRATIONS: Record<number, (doc: Record<string, unknown>) => Record<string, unknown>> = {};
+
+/**
+ * Read a document from parsed JSON. Checks the envelope and the shape of its lists (the server
+ * checks the rest), fills in defaults, and lays out elements that have no position.
+ */
+export function readDocument(raw: unknown): ModelDocument {
+  if (!isObject(raw)) throw new DocumentError("not a model document: expected a JSON object");
+  if (raw.format !== FORMAT) {
+    throw new DocumentError(`not a model document: "format" must be "${FORMAT}", found ${JSON.stringify(raw.format)}`);
+  }
+  let data: Record<string, unknown> = raw;
+  let version = typeof data.version === "number" ? data.version : NaN;
+  if (!Number.isInteger(version) || version < 1) {
+    throw new DocumentError(`"version" must be a whole number from 1, found ${JSON.stringify(raw.version)}`);
+  }
+  while (version < VERSION) {
+    const m = MIGRATIONS[version];
+    if (!m) throw new DocumentError(`no migration from document version ${version}`);
+    data = m(data);
+    version += 1;
+  }
+  if (version > VERSION) {
+    throw new DocumentError(`document version ${version} is newer than this editor (${VERSION}); update BondStudio`);
+  }
+  for (const key of ["elements", "bonds", "observers", "plots"] as const) {
+    if (data[key] !== undefined && !Array.isArray(data[key])) throw new DocumentError(`"${key}" must be a list`);
+  }
+  for (const key of ["parameters", "outputs", "layout", "simulation"] as const) {
+    if (data[key] !== undefined && !isObject(data[key])) throw new DocumentError(`"${key}" must be an object`);
+  }
+  const elements = (data.elements as unknown[] | undefined) ?? [];
+  elements.forEach((e, i) => {
+    if (!isObject(e) || typeof e.id !== "string" || typeof e.type !== "string") {
+      throw new DocumentError(`elements[${i}] needs an "id" and a "type"`);
+    }
+  });
+  const bonds = (data.bonds as unknown[] | undefined) ?? [];
+  bonds.forEach((b, i) => {
+    if (!isObject(b) || typeof b.id !== "string" || typeof b.from !== "string" || typeof b.to !== "string") {
+      throw new DocumentError(`bonds[${i}] needs an "id", a "from" and a "to"`);
+    }
+  });
+  const layout = { ...((data.layout as Record<string, unknown> | undefined) ?? {}) };
+  if (layout.elements !== undefined && !isObject(layout.elements)) {
+    throw new DocumentError(`"layout.elements" must map element ids to positions`);
+  }
+  const doc: ModelDocument = {
+    format: FORMAT,
+    version: VERSION,
+    name: typeof data.name === "string" && data.name !== "" ? data.name : "Untitled model",
+    description: typeof data.description === "string" ? data.description : "",
+    parameters: (data.parameters as ModelDocument["parameters"]) ?? {},
+    elements: elements as Element[],
+    bonds: bonds as ModelDocument["bonds"],
+    observers: (data.observers as ModelDocument["observers"]) ?? [],
+    outputs: (data.outputs as ModelDocument["outputs"]) ?? {},
+    simulation: { ...DEFAULT_SIMULATION, ...((data.simulation as object | undefined) ?? {}) },
+    plots: (data.plots as ModelDocument["plots"]) ?? [],
+    layout: { ...layout, elements: { ...((layout.elements as Record<string, Point> | undefined) ?? {}) } },
+  };
+  return layOutMissing(doc);
+}
+
+/** Parse a document from JSON text (an uploaded file). */
+export function parseDocument(text: string): ModelDocument {
+  let raw: unknown;
+  try {
+    raw = JSON.parse(text);
+  } catch (e) {
+    throw new DocumentError(`the file is not valid JSON: ${(e as Error).message}`);
+  }
+  return readDocument(raw);
+}
+
+/** The document as JSON text for download: the wire format, two-space indented. */
+export function serializeDocument(doc: ModelDocument): string {
+  return JSON.stringify(doc, null, 2) + "\n";
+}
+
+/**
+ * The part of a document that the engine reads, as a string: equal keys mean the same analysis,
+ * so moving an element on the canvas does not ask the server again.
+ */
+export function analysisKey(doc: ModelDocument): string {
+  const { layout: _layout, plots: _plots, name: _name, description: _d, ...engine } = doc;
+  return JSON.stringify(engine);
+}
+
+/**
+ * Give every element without a position one: elements are placed in columns by their distance
+ * (in bonds) from the first source, or from the first element when there is no source.
+ * Elements that already have positions keep them.
+ */
+export function layOutMissing(doc: ModelDocument): ModelDocument {
+  const positions = doc.layout.elements ?? {};
+  const missing = doc.elements.filter((e) => !positions[e.id]);
+  if (missing.length === 0) return doc;
+  const neighbours = new Map<string, string[]>();
+  for (const e of doc.elements) neighbours.set(e.id, []);
+  for (const b of doc.bonds) {
+    neighbours.get(b.from)?.push(b.to);
+    neighbours.get(b.to)?.push(b.from);
+  }
+  const depth = new Map<string, number>();
+  const roots = [
+    ...doc.elements.filter((e) => e.type === "Se" || e.type === "Sf"),
+    ...doc.elements,
+  ];
+  for (const root of roots) {
+    if (depth.has(root.id)) continue;
+    depth.set(root.id, 0);
+    const queue = [root.id];
+    while (queue.length) {
+      const id = queue.shift()!;
+      for (const n of neighbours.get(id) ?? []) {
+        if (!depth.has(n)) {
+          depth.set(n, depth.get(id)! + 1);
+          queue.push(n);
+        }
+      }
+    }
+  }
+  const placed = Object.values(positions);
+  const originY = placed.length ? Math.max(...placed.map((p) => p.y)) + 6 * GRID : 0;
+  const rows = new Map<number, number>();
+  const next: Record<string, Point> = { ...positions };
+  for (const e of missing) {
+    const col = depth.get(e.id) ?? 0;
+    const row = rows.get(col) ?? 0;
+    rows.set(col, row + 1);
+    next[e.id] = { x: col * 8 * GRID, y: originY + row * 5 * GRID };
+  }
+  return { ...doc, layout: { ...doc.layout, elements: next } };
+}

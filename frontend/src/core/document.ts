@@ -1,0 +1,154 @@
+/**
+ * The model document (format `bondstudio-model`, version 1), as the editor holds it.
+ *
+ * The source of truth is the backend's pydantic model (backend/bondstudio/model/document.py);
+ * `src/api/types.test.ts` checks at compile time that these types stay assignable to the ones
+ * generated from the OpenAPI schema. No React here: this folder is the framework-free core.
+ */
+
+/** A number, or an expression in the safe expression language. */
+export type Value = number | string;
+
+export interface Parameter {
+  value: Value;
+  unit?: string;
+  description?: string;
+  min?: number | null;
+  max?: number | null;
+}
+
+export interface Element {
+  id: string;
+  type: string;
+  label?: string | null;
+  parameters?: Record<string, Value>;
+  initial?: Value | null;
+  description?: string;
+}
+
+/** A power bond: `from` gives power, `to` takes it (half-arrow at `to`). */
+export interface Bond {
+  id: string;
+  from: string;
+  to: string;
+  from_port?: string | null;
+  to_port?: string | null;
+}
+
+export interface Observer {
+  name: string;
+  integrand: string;
+  initial?: Value;
+  unit?: string;
+  description?: string;
+}
+
+export interface Output {
+  expression: string;
+  unit?: string;
+  description?: string;
+}
+
+export interface Simulation {
+  t_end: number;
+  points: number;
+  method: string;
+  rtol: number;
+  atol: number;
+  max_step?: number | null;
+}
+
+export interface Plot {
+  title: string;
+  signals: string[];
+  figure?: string | null;
+}
+
+export interface Point {
+  x: number;
+  y: number;
+}
+
+/** Editor-only data; the engine never reads it. `elements` holds canvas positions by element id. */
+export interface Layout {
+  elements?: Record<string, Point>;
+  [key: string]: unknown;
+}
+
+export interface ModelDocument {
+  format: "bondstudio-model";
+  version: 1;
+  name: string;
+  description?: string;
+  parameters: Record<string, Parameter>;
+  elements: Element[];
+  bonds: Bond[];
+  observers: Observer[];
+  outputs: Record<string, Output>;
+  simulation: Simulation;
+  plots: Plot[];
+  layout: Layout;
+}
+
+export const FORMAT = "bondstudio-model";
+export const VERSION = 1;
+
+export const DEFAULT_SIMULATION: Simulation = {
+  t_end: 1.0,
+  points: 501,
+  method: "LSODA",
+  rtol: 1e-8,
+  atol: 1e-10,
+};
+
+const IDENTIFIER = /^[A-Za-z_][A-Za-z0-9_]*$/;
+
+/** Whether a name can be used in expressions (element ids, bond ids, parameter names). */
+export function isIdentifier(name: string): boolean {
+  return IDENTIFIER.test(name) && name.length <= 64;
+}
+
+/** A new, empty document. */
+export function emptyDocument(name = "Untitled model"): ModelDocument {
+  return {
+    format: FORMAT,
+    version: VERSION,
+    name,
+    description: "",
+    parameters: {},
+    elements: [],
+    bonds: [],
+    observers: [],
+    outputs: {},
+    simulation: { ...DEFAULT_SIMULATION },
+    plots: [],
+    layout: { elements: {} },
+  };
+}
+
+/** The element of that id, or undefined. */
+export function findElement(doc: ModelDocument, id: string): Element | undefined {
+  return doc.elements.find((e) => e.id === id);
+}
+
+/** The bond of that id, or undefined. */
+export function findBond(doc: ModelDocument, id: string): Bond | undefined {
+  return doc.bonds.find((b) => b.id === id);
+}
+
+/** The bonds attached to an element, either end. */
+export function bondsOf(doc: ModelDocument, elementId: string): Bond[] {
+  return doc.bonds.filter((b) => b.from === elementId || b.to === elementId);
+}
+
+/** Position of an element on the canvas (layout), or undefined when it has none yet. */
+export function positionOf(doc: ModelDocument, id: string): Point | undefined {
+  return doc.layout.elements?.[id];
+}
+
+/** The text an element shows on the canvas, in bond-graph notation: `I: JA`, `TF: r1A`, `0`, `1`. */
+export function elementLabel(element: Pick<Element, "id" | "type" | "label">): string {
+  if (element.type === "0" || element.type === "1") return element.type;
+  const name = element.label && element.label.trim() !== "" ? element.label : element.id;
+  return `${element.type}: ${name}`;
+}

@@ -1,0 +1,96 @@
+import { describe, expect, it } from "vitest";
+import { bondGlyph, boxExit, causalKind, causalStrokePath, halfArrowPath, DEFAULT_GLYPH } from "./geometry";
+
+const box = (cx: number, cy: number, width = 40, height = 20) => ({ cx, cy, width, height });
+
+/** Parse "M x y L x y" into numbers. */
+function seg(path: string): number[] {
+  const m = path.match(/^M (-?[\d.]+) (-?[\d.]+) L (-?[\d.]+) (-?[\d.]+)$/);
+  expect(m).not.toBeNull();
+  return m!.slice(1).map(Number);
+}
+
+describe("boxExit", () => {
+  it("leaves through the side the ray hits", () => {
+    expect(boxExit(box(0, 0), { x: 1, y: 0 })).toEqual({ x: 20, y: 0 });
+    expect(boxExit(box(0, 0), { x: 0, y: -1 })).toEqual({ x: 0, y: -10 });
+    const d = { x: Math.SQRT1_2, y: Math.SQRT1_2 };
+    const p = boxExit(box(0, 0), d);
+    expect(p.y).toBeCloseTo(10); // the short side is hit first
+    expect(p.x).toBeCloseTo(10);
+  });
+  it("adds the gap along the ray", () => {
+    expect(boxExit(box(0, 0), { x: -1, y: 0 }, 5)).toEqual({ x: -25, y: 0 });
+  });
+});
+
+describe("bondGlyph", () => {
+  it("runs between the two boxes' edges with the gap", () => {
+    const g = bondGlyph(box(0, 0), box(200, 0), null)!;
+    expect(seg(g.line)).toEqual([20 + DEFAULT_GLYPH.gap, 0, 180 - DEFAULT_GLYPH.gap, 0]);
+    expect(g.stroke).toBeNull();
+  });
+
+  it("puts the half-arrow at the `to` end, barb above a bond drawn to the right", () => {
+    const g = bondGlyph(box(0, 0), box(200, 0), null)!;
+    const [x1, y1, x2, y2] = seg(g.halfArrow);
+    expect([x1, y1]).toEqual([g.end.x, g.end.y]);
+    expect(x2).toBeCloseTo(g.end.x - DEFAULT_GLYPH.arrowLength);
+    expect(y2).toBeCloseTo(-DEFAULT_GLYPH.arrowWidth); // y down: negative is above
+  });
+
+  it("turns the barb with the bond: a bond drawn downwards has it on the right of the screen", () => {
+    const g = bondGlyph(box(0, 0), box(0, 200), null)!;
+    const [, , x2] = seg(g.halfArrow);
+    expect(x2).toBeGreaterThan(0);
+  });
+
+  it("draws the causal stroke across the bond at the end it is given", () => {
+    const g = bondGlyph(box(0, 0), box(200, 0), "to")!;
+    const [x1, y1, x2, y2] = seg(g.stroke!);
+    expect(x1).toBeCloseTo(g.end.x);
+    expect(x2).toBeCloseTo(g.end.x);
+    expect(Math.abs(y1 - y2)).toBeCloseTo(2 * DEFAULT_GLYPH.strokeHalf);
+    const h = bondGlyph(box(0, 0), box(200, 0), "from")!;
+    const [fx1, , fx2] = seg(h.stroke!);
+    expect(fx1).toBeCloseTo(h.start.x);
+    expect(fx2).toBeCloseTo(h.start.x);
+  });
+
+  it("keeps the stroke perpendicular on a diagonal bond", () => {
+    const g = bondGlyph(box(0, 0), box(100, 100), "to")!;
+    const [x1, y1, x2, y2] = seg(g.stroke!);
+    const dot = (x2 - x1) * g.direction.x + (y2 - y1) * g.direction.y;
+    expect(Math.abs(dot)).toBeLessThan(0.05);
+  });
+
+  it("is null for boxes on the same spot", () => {
+    expect(bondGlyph(box(5, 5), box(5, 5), "to")).toBeNull();
+  });
+
+  it("puts the label on the side away from the barb", () => {
+    const g = bondGlyph(box(0, 0), box(200, 0), null)!;
+    expect(g.labelAt.y).toBeGreaterThan(0);
+  });
+});
+
+describe("path helpers", () => {
+  it("halfArrowPath and causalStrokePath are plain SVG segments", () => {
+    expect(halfArrowPath({ x: 10, y: 0 }, { x: 1, y: 0 }, { x: 0, y: -1 })).toBe("M 10 0 L -6 -9");
+    expect(causalStrokePath({ x: 10, y: 0 }, { x: 0, y: -1 })).toBe("M 10 -10 L 10 10");
+  });
+});
+
+describe("causalKind", () => {
+  const diags = [
+    { code: "causal-conflict", bonds: ["b1"], severity: "error" },
+    { code: "derivative-causality", bonds: ["b2"], severity: "warning" },
+  ];
+  it("tells conflicts, derivative causality, integral and unknown apart", () => {
+    const causality = { b1: "to", b2: "from", b3: "to" };
+    expect(causalKind("b1", causality, diags)).toBe("conflict");
+    expect(causalKind("b2", causality, diags)).toBe("derivative");
+    expect(causalKind("b3", causality, diags)).toBe("integral");
+    expect(causalKind("b4", causality, diags)).toBe("unknown");
+  });
+});

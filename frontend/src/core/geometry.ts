@@ -1,0 +1,139 @@
+/**
+ * Bond glyphs as pure functions: the bond's line, its half-arrow (power direction, at `to`) and
+ * its causal stroke (perpendicular bar at the end the server names), as SVG path strings.
+ * The canvas only draws what these return.
+ *
+ * Screen coordinates: x to the right, y down.
+ */
+
+import type { Point } from "./document";
+
+/** A node's box on the canvas: its centre and size. */
+export interface Box {
+  cx: number;
+  cy: number;
+  width: number;
+  height: number;
+}
+
+export interface GlyphOptions {
+  /** Space left between a node's box and the bond's end. */
+  gap: number;
+  /** Length of the half-arrow's barb along the bond. */
+  arrowLength: number;
+  /** How far the barb stands off the line. */
+  arrowWidth: number;
+  /** Half the length of the causal stroke. */
+  strokeHalf: number;
+}
+
+export const DEFAULT_GLYPH: GlyphOptions = { gap: 6, arrowLength: 16, arrowWidth: 9, strokeHalf: 10 };
+
+export interface BondGlyph {
+  start: Point;
+  end: Point;
+  /** Unit vector from start to end. */
+  direction: Point;
+  /** Unit normal on the side of the half-arrow's barb. */
+  normal: Point;
+  line: string;
+  halfArrow: string;
+  /** Causal stroke, or null when no end was given. */
+  stroke: string | null;
+  /** Where to put the bond's id: the midpoint, set off on the side away from the barb. */
+  labelAt: Point;
+}
+
+const fmt = (v: number) => {
+  const r = Math.round(v * 100) / 100;
+  return Object.is(r, -0) ? "0" : String(r);
+};
+const pt = (p: Point) => `${fmt(p.x)} ${fmt(p.y)}`;
+
+/**
+ * Where the ray from a box's centre in direction `d` (a unit vector) leaves the box, pushed out
+ * by `gap`.
+ */
+export function boxExit(box: Box, d: Point, gap = 0): Point {
+  const hw = box.width / 2;
+  const hh = box.height / 2;
+  const tx = Math.abs(d.x) > 1e-12 ? hw / Math.abs(d.x) : Infinity;
+  const ty = Math.abs(d.y) > 1e-12 ? hh / Math.abs(d.y) : Infinity;
+  const t = Math.min(tx, ty) + gap;
+  return { x: box.cx + d.x * t, y: box.cy + d.y * t };
+}
+
+/** The straight-line path from a to b. */
+export function linePath(a: Point, b: Point): string {
+  return `M ${pt(a)} L ${pt(b)}`;
+}
+
+/**
+ * The half-arrow at `end` of a bond running in unit direction `u`: one barb, on the side of the
+ * normal `n` (the left of the direction of travel as seen on screen).
+ */
+export function halfArrowPath(end: Point, u: Point, n: Point, o: GlyphOptions = DEFAULT_GLYPH): string {
+  const barb = { x: end.x - u.x * o.arrowLength + n.x * o.arrowWidth, y: end.y - u.y * o.arrowLength + n.y * o.arrowWidth };
+  return `M ${pt(end)} L ${pt(barb)}`;
+}
+
+/** The causal stroke: a bar across the bond at point `at`, perpendicular to it. */
+export function causalStrokePath(at: Point, n: Point, o: GlyphOptions = DEFAULT_GLYPH): string {
+  const a = { x: at.x + n.x * o.strokeHalf, y: at.y + n.y * o.strokeHalf };
+  const b = { x: at.x - n.x * o.strokeHalf, y: at.y - n.y * o.strokeHalf };
+  return `M ${pt(a)} L ${pt(b)}`;
+}
+
+/**
+ * The whole glyph of a bond between two boxes. `strokeAt` is the end bearing the causal stroke
+ * (as the analysis reports it), or null when causality is unknown. Returns null when the boxes
+ * share a centre (no direction to draw).
+ */
+export function bondGlyph(
+  from: Box,
+  to: Box,
+  strokeAt: "from" | "to" | null,
+  o: GlyphOptions = DEFAULT_GLYPH,
+): BondGlyph | null {
+  const dx = to.cx - from.cx;
+  const dy = to.cy - from.cy;
+  const len = Math.hypot(dx, dy);
+  if (len < 1e-9) return null;
+  const u = { x: dx / len, y: dy / len };
+  // Left of the direction of travel on screen (y down): for a bond to the right, the barb is above.
+  const n = { x: u.y, y: -u.x };
+  const start = boxExit(from, u, o.gap);
+  const end = boxExit(to, { x: -u.x, y: -u.y }, o.gap);
+  const mid = { x: (start.x + end.x) / 2, y: (start.y + end.y) / 2 };
+  return {
+    start,
+    end,
+    direction: u,
+    normal: n,
+    line: linePath(start, end),
+    halfArrow: halfArrowPath(end, u, n, o),
+    stroke: strokeAt === null ? null : causalStrokePath(strokeAt === "to" ? end : start, n, o),
+    labelAt: { x: mid.x - n.x * 14, y: mid.y - n.y * 14 },
+  };
+}
+
+/** Kinds of causality a bond can show; the canvas and the legend colour them alike. */
+export type CausalKind = "integral" | "derivative" | "conflict" | "unknown";
+
+/**
+ * How a bond's causality should be shown, from the analysis: `conflict` when a diagnostic of a
+ * causal conflict names it, `derivative` when a derivative-causality diagnostic names it, else
+ * `integral` when it has a stroke, else `unknown`.
+ */
+export function causalKind(
+  bondId: string,
+  causality: Record<string, string> | undefined,
+  diagnostics: { code: string; bonds?: string[]; severity?: string }[] | undefined,
+): CausalKind {
+  const named = (diagnostics ?? []).filter((d) => d.bonds?.includes(bondId));
+  if (named.some((d) => /conflict/.test(d.code))) return "conflict";
+  if (named.some((d) => /derivative/.test(d.code))) return "derivative";
+  if (causality && (causality[bondId] === "from" || causality[bondId] === "to")) return "integral";
+  if (named.some((d) => d.severity === "error")) return "conflict";
+  return "unknown";
+}

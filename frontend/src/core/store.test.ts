@@ -1,0 +1,81 @@
+import { describe, expect, it, vi } from "vitest";
+import { EditorStore } from "./store";
+import { addBond, addElement, moveElements } from "./commands";
+import { library } from "../test/fixtures";
+import { readDocument } from "./convert";
+
+function storeWithTwo() {
+  const s = new EditorStore();
+  s.apply("add", (d) => addElement(d, library, "Se", { x: 0, y: 0 }).doc);
+  s.apply("add", (d) => addElement(d, library, "1", { x: 200, y: 0 }).doc);
+  return s;
+}
+
+describe("EditorStore", () => {
+  it("notifies subscribers and records each command", () => {
+    const s = new EditorStore();
+    const listener = vi.fn();
+    s.subscribe(listener);
+    s.apply("Add element", (d) => addElement(d, library, "I", { x: 0, y: 0 }).doc);
+    expect(listener).toHaveBeenCalled();
+    expect(s.getState().canUndo).toBe(true);
+    expect(s.getState().undoLabel).toBe("Add element");
+  });
+
+  it("a drag gesture is one undo step", () => {
+    const s = storeWithTwo();
+    const steps = s.history.size;
+    s.beginGesture("Move");
+    for (let x = 10; x <= 100; x += 10) s.apply("move", (d) => moveElements(d, { Se1: { x, y: 0 } }, 0));
+    s.endGesture();
+    expect(s.history.size).toBe(steps + 1);
+    s.undo();
+    expect(s.getState().doc.layout.elements?.Se1).toEqual({ x: 0, y: 0 });
+    s.redo();
+    expect(s.getState().doc.layout.elements?.Se1).toEqual({ x: 100, y: 0 });
+  });
+
+  it("derived state and selection are never in history", () => {
+    const s = storeWithTwo();
+    const steps = s.history.size;
+    s.select({ elements: ["Se1"] });
+    s.set({ analysis: { ok: true, causality: {}, diagnostics: [] }, analysisStatus: "ok" });
+    expect(s.history.size).toBe(steps);
+    s.undo();
+    // Undoing the last add drops j1_1; the analysis stays what it was until asked again.
+    expect(s.getState().doc.elements.map((e) => e.id)).toEqual(["Se1"]);
+    expect(s.getState().analysisStatus).toBe("ok");
+  });
+
+  it("prunes the selection of deleted things on undo", () => {
+    const s = storeWithTwo();
+    s.apply("bond", (d) => addBond(d, library, "Se1", "j1_1").doc);
+    s.select({ bonds: ["b1"] });
+    s.undo();
+    expect(s.getState().selection.bonds).toEqual([]);
+  });
+
+  it("returns a command's result and leaves the document unchanged when it throws", () => {
+    const s = storeWithTwo();
+    const id = s.apply("add", (d) => {
+      const r = addElement(d, library, "C", { x: 0, y: 0 });
+      return { doc: r.doc, result: r.id };
+    });
+    expect(id).toBe("C1");
+    const before = s.getState().doc;
+    expect(() => s.apply("bond", (d) => addBond(d, library, "C1", "C1").doc)).toThrow();
+    expect(s.getState().doc).toBe(before);
+  });
+
+  it("is dirty after an edit and clean after load or save", () => {
+    const s = new EditorStore();
+    expect(s.dirty).toBe(false);
+    s.apply("add", (d) => addElement(d, library, "R", { x: 0, y: 0 }).doc);
+    expect(s.dirty).toBe(true);
+    s.markSaved({ id: "m1", revision: 1 });
+    expect(s.dirty).toBe(false);
+    s.load(readDocument({ format: "bondstudio-model", version: 1, name: "x" }));
+    expect(s.dirty).toBe(false);
+    expect(s.getState().canUndo).toBe(false);
+  });
+});

@@ -1,0 +1,253 @@
+/**
+ * The editor store: the one source of truth for the document, the selection and the derived
+ * state (library, analysis, simulation results). Framework-free: React reads it through
+ * `useSyncExternalStore` (see ui/hooks.ts); the canvas sends its gestures back as commands.
+ *
+ * Only the document is in the undo history. A gesture (a drag, a slider pull) is opened with
+ * `beginGesture` and every `apply` until `endGesture` folds into one undo step.
+ */
+
+import { emptyDocument, type ModelDocument } from "./document";
+import { diffDocuments, History } from "./history";
+import type { Library } from "./library";
+import { serializeDocument } from "./convert";
+
+export interface Selection {
+  elements: string[];
+  bonds: string[];
+}
+
+export interface Diagnostic {
+  code: string;
+  message: string;
+  severity: "error" | "warning" | "info" | string;
+  elements?: string[];
+  bonds?: string[];
+  field?: string | null;
+  hint?: string | null;
+}
+
+export interface Analysis {
+  ok: boolean;
+  causality: Record<string, "from" | "to" | string>;
+  steps?: { index: number; rule: string; element: string; bonds: { bond: string; stroke: string }[]; reason: string }[];
+  states?: string[];
+  equations?: { state: string; latex: string }[];
+  definitions?: { name: string; latex: string }[];
+  diagnostics: Diagnostic[];
+}
+
+export interface SimulationResult {
+  t: number[];
+  series: Record<string, number[]>;
+}
+
+export interface Message {
+  text: string;
+  kind: "info" | "error";
+}
+
+export type Status = "idle" | "pending" | "ok" | "error";
+
+/** Where the open document lives on the server, when it was saved or opened from there. */
+export interface SavedRef {
+  id: string;
+  revision?: number;
+}
+
+export interface EditorState {
+  doc: ModelDocument;
+  selection: Selection;
+  library: Library;
+  libraryOrder: string[];
+  analysis: Analysis | null;
+  analysisStatus: Status;
+  result: SimulationResult | null;
+  simulationStatus: Status;
+  simulationError: string | null;
+  /** Milliseconds from the last parameter change to the plot of its result. */
+  lastLatencyMs: number | null;
+  message: Message | null;
+  /** The document as last opened or saved: the editor is dirty while the document differs. */
+  baseline: string;
+  saved: SavedRef | null;
+  /** Palette type armed by a key press: the next click on the canvas places it. */
+  armedType: string | null;
+  /** Time of the plots' cursor, shared by every plot. */
+  cursorTime: number | null;
+  /** History flags, copied here so that views re-render when they change. */
+  canUndo: boolean;
+  canRedo: boolean;
+  undoLabel?: string;
+  redoLabel?: string;
+}
+
+type Listener = () => void;
+
+const EMPTY_SELECTION: Selection = { elements: [], bonds: [] };
+
+export class EditorStore {
+  private state: EditorState;
+  private listeners = new Set<Listener>();
+  readonly history = new History();
+  private gesture: string | null = null;
+
+  constructor(doc: ModelDocument = emptyDocument()) {
+    this.state = {
+      doc,
+      selection: EMPTY_SELECTION,
+      library: {},
+      libraryOrder: [],
+      analysis: null,
+      analysisStatus: "idle",
+      result: null,
+      simulationStatus: "idle",
+      simulationError: null,
+      lastLatencyMs: null,
+      message: null,
+      baseline: serializeDocument(doc),
+      saved: null,
+      armedType: null,
+      cursorTime: null,
+      canUndo: false,
+      canRedo: false,
+    };
+  }
+
+  getState = (): EditorState => this.state;
+
+  subscribe = (listener: Listener): (() => void) => {
+    this.listeners.add(listener);
+    return () => this.listeners.delete(listener);
+  };
+
+  private emit(): void {
+    for (const l of [...this.listeners]) l();
+  }
+
+  private historyFlags() {
+    return {
+      canUndo: this.history.canUndo,
+      canRedo: this.history.canRedo,
+      undoLabel: this.history.undoLabel,
+      redoLabel: this.history.redoLabel,
+    };
+  }
+
+  /** Change derived (unrecorded) state. */
+  set(patch: Partial<Omit<EditorState, "doc">>): void {
+    this.state = { ...this.state, ...patch };
+    this.emit();
+  }
+
+  /**
+   * Run a command on the document and record it. Throws what the command throws (the document
+   * is then unchanged). Returns the command's extra result, if any.
+   */
+  apply<R = void>(label: string, command: (doc: ModelDocument) => ModelDocument | { doc: ModelDocument; result: R }): R | undefined {
+    const before = this.state.doc;
+    const out = command(before);
+    const [after, result] = "format" in out ? [out as ModelDocument, undefined] : [out.doc, out.result];
+    if (after === before) return result;
+    const diff = diffDocuments(before, after);
+    this.history.record(this.gesture ?? label, diff, this.gesture !== null);
+    this.state = { ...this.state, doc: after, selection: this.prune(after, this.state.selection), ...this.historyFlags() };
+    this.emit();
+    return result;
+  }
+
+  /** Open a gesture: every change until `endGesture` is one undo step. */
+  beginGesture(label: string): void {
+    this.gesture = label;
+    this.history.close();
+  }
+
+  endGesture(): void {
+    this.gesture = null;
+    this.history.close();
+    this.set(this.historyFlags());
+  }
+
+  get inGesture(): boolean {
+    return this.gesture !== null;
+  }
+
+  undo(): void {
+    this.gesture = null;
+    if (!this.history.canUndo) return;
+    const doc = this.history.undo(this.state.doc);
+    this.state = { ...this.state, doc, selection: this.prune(doc, this.state.selection), ...this.historyFlags() };
+    this.emit();
+  }
+
+  redo(): void {
+    this.gesture = null;
+    if (!this.history.canRedo) return;
+    const doc = this.history.redo(this.state.doc);
+    this.state = { ...this.state, doc, selection: this.prune(doc, this.state.selection), ...this.historyFlags() };
+    this.emit();
+  }
+
+  /**
+   * Replace the document (open, new, upload): history starts afresh, derived state is dropped.
+   * `baseline` is what counts as unchanged (the saved or opened form); by default the document.
+   */
+  load(doc: ModelDocument, options: { saved?: SavedRef | null; baseline?: string } = {}): void {
+    this.history.clear();
+    this.gesture = null;
+    this.state = {
+      ...this.state,
+      doc,
+      selection: EMPTY_SELECTION,
+      analysis: null,
+      analysisStatus: "idle",
+      result: null,
+      simulationStatus: "idle",
+      simulationError: null,
+      baseline: options.baseline ?? serializeDocument(doc),
+      saved: options.saved ?? null,
+      armedType: null,
+      cursorTime: null,
+      ...this.historyFlags(),
+    };
+    this.emit();
+  }
+
+  /** Mark the current document as saved (no longer dirty). */
+  markSaved(saved: SavedRef): void {
+    this.set({ saved, baseline: serializeDocument(this.state.doc) });
+  }
+
+  get dirty(): boolean {
+    return serializeDocument(this.state.doc) !== this.state.baseline;
+  }
+
+  select(selection: Partial<Selection>): void {
+    const next = { elements: selection.elements ?? [], bonds: selection.bonds ?? [] };
+    const cur = this.state.selection;
+    if (same(cur.elements, next.elements) && same(cur.bonds, next.bonds)) return;
+    this.set({ selection: next });
+  }
+
+  selectAll(): void {
+    const { doc } = this.state;
+    this.select({ elements: doc.elements.map((e) => e.id), bonds: doc.bonds.map((b) => b.id) });
+  }
+
+  /** Drop selected ids that no longer exist. */
+  private prune(doc: ModelDocument, sel: Selection): Selection {
+    const els = new Set(doc.elements.map((e) => e.id));
+    const bonds = new Set(doc.bonds.map((b) => b.id));
+    const elements = sel.elements.filter((id) => els.has(id));
+    const bs = sel.bonds.filter((id) => bonds.has(id));
+    return elements.length === sel.elements.length && bs.length === sel.bonds.length ? sel : { elements, bonds: bs };
+  }
+
+  notify(text: string, kind: Message["kind"] = "info"): void {
+    this.set({ message: { text, kind } });
+  }
+}
+
+function same(a: string[], b: string[]): boolean {
+  return a.length === b.length && a.every((x, i) => x === b[i]);
+}
