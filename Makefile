@@ -1,0 +1,82 @@
+# BondStudio: the two commands.
+#   make run    set up (venv, backend, editor build) and serve at http://127.0.0.1:8000
+#   make test   set up what the tests need and run every test (backend, API, editor, browser)
+# Setup steps leave stamp files, so a second run skips what is already installed.
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+HOST ?= 127.0.0.1
+PORT ?= 8000
+PYTHON ?= $(shell command -v python3.11 || command -v python3 || echo python3)
+VENV := .venv
+BIN := $(abspath $(VENV))/bin
+BACKEND_STAMP := $(VENV)/.bondstudio-backend
+HAVE_FRONTEND := $(wildcard frontend/package.json)
+FRONTEND_DEPS_STAMP := frontend/node_modules/.bondstudio-deps
+FRONTEND_SRC := $(shell find frontend/src frontend/public frontend/index.html frontend/vite.config.ts \
+                  frontend/tsconfig.json frontend/scripts -type f 2>/dev/null)
+CHROMIUM := /usr/bin/chromium
+
+.PHONY: help run test setup backend frontend chromium bench clean
+
+help:
+	@echo "make run    - install and start BondStudio at http://$(HOST):$(PORT)"
+	@echo "make test   - install what the tests need and run them all"
+	@echo "make bench  - API latency benchmark (server on loopback)"
+
+$(BIN)/python:
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "BondStudio needs Python 3.11 or later (set PYTHON=...)")'
+	$(PYTHON) -m venv $(VENV)
+
+$(BACKEND_STAMP): backend/pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --disable-pip-version-check -q -e 'backend[test]'
+	@touch $@
+
+backend: $(BACKEND_STAMP)
+
+ifneq ($(HAVE_FRONTEND),)
+$(FRONTEND_DEPS_STAMP): frontend/package.json $(wildcard frontend/package-lock.json)
+	cd frontend && if [ -f package-lock.json ]; then npm ci --no-audit --no-fund; else npm install --no-audit --no-fund; fi
+	@touch $@
+
+frontend/dist/index.html: $(FRONTEND_DEPS_STAMP) $(FRONTEND_SRC) | $(BACKEND_STAMP)
+	cd frontend && PATH="$(BIN):$$PATH" npm run build
+	@touch $@
+
+frontend: frontend/dist/index.html
+else
+frontend:
+	@true
+endif
+
+# Playwright drives Debian's Chromium (browsers cannot be downloaded any other way here).
+chromium:
+	@if [ ! -x $(CHROMIUM) ]; then \
+	  echo "installing Debian's chromium for the browser tests"; \
+	  SUDO=$$( [ "$$(id -u)" = 0 ] && echo "" || echo sudo ); \
+	  $$SUDO apt-get update -qq; \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq chromium; \
+	fi
+
+setup: backend frontend
+
+run: setup
+	@echo ""
+	@echo "  BondStudio: http://$(HOST):$(PORT)"
+	@echo ""
+	$(BIN)/bondstudio serve --host $(HOST) --port $(PORT)
+
+test: setup $(if $(HAVE_FRONTEND),chromium)
+	$(BIN)/python -m pytest tests -q
+ifneq ($(HAVE_FRONTEND),)
+	cd frontend && PATH="$(BIN):$$PATH" npm test
+	cd frontend && PATH="$(BIN):$$PATH" npm run e2e
+endif
+
+bench: backend
+	$(BIN)/python bench/api_latency.py
+
+clean:
+	rm -rf $(VENV) frontend/node_modules frontend/dist

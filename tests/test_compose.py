@@ -1,0 +1,68 @@
+"""docker-compose.yml and the Dockerfile: one service, built in two stages, data on a volume."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def compose() -> dict:
+    return yaml.safe_load((ROOT / "docker-compose.yml").read_text())
+
+
+def test_one_service_built_from_the_dockerfile(compose):
+    assert list(compose["services"]) == ["bondstudio"]
+    build = compose["services"]["bondstudio"]["build"]
+    assert build["context"] == "."
+    assert (ROOT / build["context"] / build["dockerfile"]).is_file()
+
+
+def test_port_is_published_on_loopback(compose):
+    ports = compose["services"]["bondstudio"]["ports"]
+    assert ports == ["127.0.0.1:8000:8000"]
+
+
+def test_data_folder_is_a_named_volume(compose):
+    service = compose["services"]["bondstudio"]
+    volumes = service["volumes"]
+    assert "bondstudio-data:/data" in volumes
+    assert "bondstudio-data" in compose["volumes"]
+    assert service["environment"]["BONDSTUDIO_DATA"] == "/data"
+
+
+def test_dockerfile_builds_the_editor_with_node_and_serves_with_python():
+    text = (ROOT / "Dockerfile").read_text()
+    stages = re.findall(r"^FROM\s+(\S+)(?:\s+AS\s+(\S+))?", text, flags=re.M | re.I)
+    assert [s[1] for s in stages] == ["frontend", "server"]
+    assert stages[0][0].startswith("node:20") and stages[1][0].startswith("python:3.11")
+    assert "COPY --from=frontend /src/frontend/dist/" in text
+    assert "BONDSTUDIO_DATA=/data" in text and 'VOLUME ["/data"]' in text
+    assert "EXPOSE 8000" in text
+    cmd = re.search(r"^CMD (.+)$", text, flags=re.M).group(1)
+    assert '"bondstudio", "serve"' in cmd and '"--data", "/data"' in cmd
+    # everything the image copies is in the build context and not ignored
+    ignored = (ROOT / ".dockerignore").read_text().split()
+    for src in re.findall(r"^COPY (?!--from)(\S+)", text, flags=re.M):
+        assert (ROOT / src).exists() or src.rstrip("/") == "frontend", src
+        assert src.rstrip("/") not in ignored
+
+
+def _compose_plugin() -> bool:
+    if shutil.which("docker") is None:
+        return False
+    return subprocess.run(["docker", "compose", "version"], capture_output=True).returncode == 0
+
+
+@pytest.mark.skipif(not _compose_plugin(), reason="the docker compose plugin is not installed here")
+def test_docker_compose_config_accepts_the_file():
+    out = subprocess.run(["docker", "compose", "-f", str(ROOT / "docker-compose.yml"), "config", "--quiet"],
+                         capture_output=True, text=True, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
