@@ -1,0 +1,287 @@
+"""Causality: the sequential causality assignment procedure (SCAP) on a validated graph.
+
+Order: fixed causality of sources first, then integral causality on storage elements (derivative
+where integral is impossible), then resistors whose causality is still open (each one marks an
+algebraic loop), then any bond still open. After every choice the consequences are propagated
+through junctions and two-ports. Each choice is recorded as a step with the bonds it forced and why,
+so the editor can replay the procedure.
+
+Causality is reported per bond as the end that bears the causal stroke: the element at that end
+receives the effort and returns the flow.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from bondstudio.diagnostics import Diagnostic
+from bondstudio.graph import Attachment, End, Graph, GraphElement
+
+Rule = Literal["source", "storage-integral", "storage-derivative", "resistor", "arbitrary"]
+
+
+@dataclass(frozen=True)
+class Forced:
+    """One bond whose stroke a step fixed, and the element through whose rule it followed."""
+
+    bond: str
+    stroke: End
+    via: str
+
+
+@dataclass
+class CausalStep:
+    index: int
+    rule: Rule
+    element: str | None
+    reason: str
+    bonds: list[Forced] = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return {
+            "index": self.index,
+            "rule": self.rule,
+            "element": self.element,
+            "reason": self.reason,
+            "bonds": [{"bond": f.bond, "stroke": f.stroke, "via": f.via} for f in self.bonds],
+        }
+
+
+@dataclass
+class CausalGraph:
+    """The graph with a causal stroke on every bond (where one could be placed)."""
+
+    graph: Graph
+    strokes: dict[str, End | None]
+    steps: list[CausalStep]
+    diagnostics: list[Diagnostic]
+    #: Storage element id -> "integral" or "derivative".
+    storage: dict[str, str]
+    #: Resistor id -> "resistance" (given flow, returns effort) or "conductance".
+    resistors: dict[str, str]
+    #: Resistors whose causality was chosen freely: they sit on algebraic loops.
+    loop_resistors: list[str]
+
+    @property
+    def ok(self) -> bool:
+        return not any(d.severity == "error" for d in self.diagnostics)
+
+    def receives_effort(self, element: str, a: Attachment) -> bool:
+        return self.strokes[a.bond] == a.end
+
+
+class _Conflict(Exception):
+    def __init__(self, diagnostic: Diagnostic):
+        self.diagnostic = diagnostic
+
+
+def _other(end: End) -> End:
+    return "to" if end == "from" else "from"
+
+
+def _kind(el: GraphElement) -> str:
+    return f"{el.type.type} {el.id}" if not el.type.is_junction else f"{el.type.type}-junction {el.id}"
+
+
+class _Assigner:
+    def __init__(self, graph: Graph):
+        self.g = graph
+        self.strokes: dict[str, End | None] = {b: None for b in graph.bonds}
+        self.origin: dict[str, str] = {}  # bond -> element whose step set it
+        self.trail: list[str] = []
+        self.steps: list[CausalStep] = []
+        self.diagnostics: list[Diagnostic] = []
+
+    # -- primitive assignment --------------------------------------------------------------
+    def receives(self, a: Attachment) -> bool | None:
+        s = self.strokes[a.bond]
+        return None if s is None else s == a.end
+
+    def set_receives(self, a: Attachment, value: bool, step: CausalStep, via: str, queue: list[str]) -> None:
+        stroke: End = a.end if value else _other(a.end)
+        current = self.strokes[a.bond]
+        if current is not None:
+            if current != stroke:
+                raise _Conflict(self._conflict_at(via, a.bond))
+            return
+        self.strokes[a.bond] = stroke
+        self.origin[a.bond] = step.element or via
+        self.trail.append(a.bond)
+        step.bonds.append(Forced(a.bond, stroke, via))
+        queue.append(a.bond)
+
+    def _conflict_at(self, element_id: str, bond_id: str) -> Diagnostic:
+        el = self.g.elements[element_id]
+        origins = sorted({self.origin[a.bond] for a in el.attachments if a.bond in self.origin})
+        if el.type.causality == "common-effort":
+            msg = f"bond {bond_id}: two efforts imposed on 0-junction {el.id}"
+            hint = "make one of the storage elements there a derivative storage, or add a resistor"
+        elif el.type.causality == "common-flow":
+            msg = f"bond {bond_id}: two flows imposed on 1-junction {el.id}"
+            hint = "add a compliance (C) or a resistor (R) between the flow sources"
+        elif el.type.category == "source":
+            msg = f"bond {bond_id}: source {el.id} cannot impose its {'effort' if el.type.type == 'Se' else 'flow'}"
+            hint = "another source already fixes it; put a resistor or storage between them"
+        else:
+            msg = f"bond {bond_id}: the causality of {_kind(el)} cannot be satisfied"
+            hint = "check the sources and storage elements around it"
+        if origins:
+            msg += f" (from {', '.join(origins)})"
+        return Diagnostic("causal-conflict", msg, elements=tuple([el.id, *[o for o in origins if o != el.id]]),
+                          bonds=(bond_id,), hint=hint)
+
+    # -- propagation ------------------------------------------------------------------------
+    def propagate(self, queue: list[str], step: CausalStep) -> None:
+        while queue:
+            bond_id = queue.pop()
+            bond = self.g.bonds[bond_id]
+            for el_id in (bond.from_, bond.to):
+                self.apply_rule(self.g.elements[el_id], step, queue)
+
+    def apply_rule(self, el: GraphElement, step: CausalStep, queue: list[str]) -> None:
+        rule = el.type.causality
+        atts = el.attachments
+        vals = [self.receives(a) for a in atts]
+        if rule in ("common-effort", "common-flow"):
+            strong = rule == "common-effort"  # value the single strong bond has
+            hits = [a for a, v in zip(atts, vals) if v is strong]
+            open_ = [a for a, v in zip(atts, vals) if v is None]
+            if len(hits) > 1:
+                raise _Conflict(self._conflict_at(el.id, hits[-1].bond))
+            if len(hits) == 1:
+                for a in open_:
+                    self.set_receives(a, not strong, step, el.id, queue)
+            elif len(open_) == 1:
+                self.set_receives(open_[0], strong, step, el.id, queue)
+            elif not open_ and atts:
+                kind = "effort" if strong else "flow"
+                raise _Conflict(Diagnostic(
+                    "causal-conflict",
+                    f"{_kind(el)}: no bond brings the common {kind}; the elements around it all impose "
+                    f"{'flow' if strong else 'effort'} (redundant constraint)",
+                    elements=(el.id,), bonds=tuple(a.bond for a in atts),
+                    hint="add a compliance or a resistor to one of its bonds",
+                ))
+        elif rule in ("transformer", "gyrator"):
+            p1, p2 = el.port("p1"), el.port("p2")
+            v1, v2 = self.receives(p1), self.receives(p2)
+            same = rule == "gyrator"
+            if v1 is not None and v2 is None:
+                self.set_receives(p2, v1 if same else not v1, step, el.id, queue)
+            elif v2 is not None and v1 is None:
+                self.set_receives(p1, v2 if same else not v2, step, el.id, queue)
+            elif v1 is not None and v2 is not None and (v1 == v2) != same:
+                raise _Conflict(self._conflict_at(el.id, p2.bond))
+        elif rule in ("fixed-effort", "fixed-flow") and vals[0] is not None:
+            wanted = rule == "fixed-flow"
+            if vals[0] != wanted:
+                raise _Conflict(self._conflict_at(el.id, atts[0].bond))
+
+    # -- one choice = one step --------------------------------------------------------------
+    def choose(self, rule: Rule, el: GraphElement | None, a: Attachment, receives: bool, reason: str) -> bool:
+        """Try one choice with its propagation; on conflict undo it and return False."""
+        step = CausalStep(len(self.steps), rule, el.id if el else None, reason)
+        mark = len(self.trail)
+        try:
+            queue: list[str] = []
+            self.set_receives(a, receives, step, el.id if el else self.g.bonds[a.bond].from_, queue)
+            self.propagate(queue, step)
+        except _Conflict as c:
+            self._undo(mark)
+            self.last_conflict = c.diagnostic
+            return False
+        self.steps.append(step)
+        return True
+
+    def _undo(self, mark: int) -> None:
+        while len(self.trail) > mark:
+            b = self.trail.pop()
+            self.strokes[b] = None
+            self.origin.pop(b, None)
+
+
+def assign_causality(graph: Graph) -> CausalGraph:
+    """Run SCAP on a validated graph."""
+    s = _Assigner(graph)
+    elements = list(graph.elements.values())
+
+    for el in elements:
+        if el.type.category != "source":
+            continue
+        a = el.bond
+        if s.receives(a) is not None:
+            continue
+        is_se = el.type.type == "Se"
+        what = "effort" if is_se else "flow"
+        reason = f"{el.type.type} {el.id} imposes {what} on bond {a.bond}: fixed causality"
+        if not s.choose("source", el, a, not is_se, reason):
+            s.diagnostics.append(s.last_conflict)
+
+    for el in elements:
+        if el.type.category != "storage" or s.receives(el.bond) is not None:
+            continue
+        integral_receives = el.type.type == "I"
+        reason = (
+            f"{el.type.type} {el.id} takes integral causality (preferred): it "
+            + ("receives effort and returns flow" if integral_receives else "receives flow and returns effort")
+        )
+        if s.choose("storage-integral", el, el.bond, integral_receives, reason):
+            continue
+        conflict = s.last_conflict
+        reason = f"{el.type.type} {el.id} cannot take integral causality ({conflict.message}): derivative causality"
+        if not s.choose("storage-derivative", el, el.bond, not integral_receives, reason):
+            s.diagnostics.append(s.last_conflict)
+
+    loop_resistors: list[str] = []
+    for el in elements:
+        if el.type.category != "resistor" or s.receives(el.bond) is not None:
+            continue
+        reason = f"R {el.id} is still open after sources and storage: {{}}; it lies on an algebraic loop"
+        resistance = reason.format("resistance causality chosen (given flow, returns effort)")
+        conductance = reason.format("conductance causality chosen (given effort, returns flow)")
+        if s.choose("resistor", el, el.bond, False, resistance) or s.choose("resistor", el, el.bond, True, conductance):
+            loop_resistors.append(el.id)
+        else:
+            s.diagnostics.append(s.last_conflict)
+
+    for bond_id, stroke in list(s.strokes.items()):
+        if stroke is not None:
+            continue
+        bond = graph.bonds[bond_id]
+        att = next(a for a in graph.elements[bond.to].attachments if a.bond == bond_id)
+        reason = f"bond {bond_id} is still open: stroke placed at {bond.to} (a free choice: the graph has a zero-order loop)"
+        if not (s.choose("arbitrary", None, att, True, reason) or s.choose("arbitrary", None, att, False, reason)):
+            s.diagnostics.append(s.last_conflict)
+
+    storage: dict[str, str] = {}
+    resistors: dict[str, str] = {}
+    for el in elements:
+        if el.type.category == "storage" and s.strokes[el.bond.bond] is not None:
+            receives = s.receives(el.bond)
+            integral = receives == (el.type.type == "I")
+            storage[el.id] = "integral" if integral else "derivative"
+            if not integral:
+                forced_by = next((st.element for st in s.steps for f in st.bonds if f.bond == el.bond.bond), None)
+                s.diagnostics.append(Diagnostic(
+                    "derivative-causality",
+                    f"element {el.id}: {el.type.name} in derivative causality"
+                    + (f" (its {'flow' if el.type.type == 'I' else 'effort'} is fixed by {forced_by})" if forced_by and forced_by != el.id else "")
+                    + "; it has no state of its own",
+                    severity="warning", elements=(el.id,) + ((forced_by,) if forced_by and forced_by != el.id else ()),
+                    bonds=(el.bond.bond,),
+                    hint="a linear one is eliminated so the model still runs; add a compliance (C) or a resistor (R) "
+                    "between it and the storage that fixes it to give it a state",
+                ))
+        elif el.type.category == "resistor" and s.strokes[el.bond.bond] is not None:
+            resistors[el.id] = "conductance" if s.receives(el.bond) else "resistance"
+    if loop_resistors:
+        s.diagnostics.append(Diagnostic(
+            "algebraic-loop",
+            f"algebraic loop: the causality of {', '.join(loop_resistors)} is not fixed by sources or storage "
+            "(a zero-order causal path between resistors); it is solved at every step",
+            severity="warning", elements=tuple(loop_resistors),
+            bonds=tuple(graph.elements[r].bond.bond for r in loop_resistors),
+            hint="add a storage element (C or I) between the resistors to remove the loop",
+        ))
+    return CausalGraph(graph, s.strokes, s.steps, s.diagnostics, storage, resistors, loop_resistors)

@@ -1,0 +1,233 @@
+"""Equation system -> compiled right-hand side.
+
+The ordered assignments are emitted as the source of one Python function (``rhs(t, x)`` for the
+integrator) and compiled once per topology. Parameters are not constants of that code: they are
+unpacked from a tuple when a simulation starts, so a slider pull only calls ``make`` again.
+
+The source is printed from the checked expression trees by ``expressions.to_python``; the only
+names it can reach are the whitelisted helpers of ``expressions.namespace`` (no builtins), so no
+user text is ever evaluated.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from bondstudio import expressions as ex
+from bondstudio.equations import EquationSystem, Loop
+
+
+class TimeBudgetExceeded(Exception):
+    """Raised inside the right-hand side when a simulation runs past its wall-clock budget."""
+
+
+class LoopSolveError(ArithmeticError):
+    """An algebraic loop could not be solved at some instant (singular or not converging)."""
+
+
+def _solve_linear(block: Callable, n: int):
+    """Solve an affine loop block exactly from n + 1 evaluations of its residual, then evaluate it."""
+    zero = [0.0] * n
+    r0, _ = block(*zero)
+    if n == 1:
+        r1, _ = block(1.0)
+        slope = r1[0] - r0[0]
+        if slope == 0.0:
+            raise LoopSolveError("singular algebraic loop")
+        return block(-r0[0] / slope)[1]
+    a = np.empty((n, n))
+    for j in range(n):
+        z = list(zero)
+        z[j] = 1.0
+        rj, _ = block(*z)
+        a[:, j] = np.subtract(rj, r0)
+    try:
+        z = np.linalg.solve(a, -np.asarray(r0, dtype=float))
+    except np.linalg.LinAlgError:
+        raise LoopSolveError("singular algebraic loop") from None
+    return block(*z.tolist())[1]
+
+
+def _solve_newton(block: Callable, n: int, guess: list[float]):
+    """Newton's method with a finite-difference Jacobian, warm-started from the last solution."""
+    z = np.array(guess, dtype=float)
+    for _ in range(60):
+        r = np.asarray(block(*z.tolist())[0], dtype=float)
+        if not np.all(np.isfinite(r)):
+            break
+        jac = np.empty((n, n))
+        for j in range(n):
+            h = 1e-7 * (1.0 + abs(z[j]))
+            zj = z.copy()
+            zj[j] += h
+            jac[:, j] = (np.asarray(block(*zj.tolist())[0]) - r) / h
+        try:
+            dz = np.linalg.solve(jac, -r)
+        except np.linalg.LinAlgError:
+            break
+        z = z + dz
+        if np.max(np.abs(dz)) <= 1e-12 * (1.0 + np.max(np.abs(z))):
+            guess[:] = z.tolist()
+            return block(*z.tolist())[1]
+    raise LoopSolveError("nonlinear algebraic loop did not converge")
+
+
+@dataclass
+class CompiledSystem:
+    system: EquationSystem
+    source: str
+    #: Keys whose values ``point`` returns, in order.
+    value_keys: list[str]
+    _make: Callable = field(repr=False)
+    _vector: Callable | None = field(default=None, repr=False)
+    _vector_source: str | None = field(default=None, repr=False)
+
+    @property
+    def n_states(self) -> int:
+        return len(self.system.states)
+
+    def make(self, parameters: tuple[float, ...], deadline: float = math.inf):
+        """Bind parameter values: returns ``(rhs, point)`` callables for the integrator."""
+        return self._make(parameters, time.perf_counter, deadline)
+
+    def evaluate(self, parameters: tuple[float, ...], t: np.ndarray, x: np.ndarray) -> dict[str, np.ndarray]:
+        """Every variable at every output time: ``x`` has one row per state, one column per time."""
+        if not self.system.loops:
+            if self._vector is None:
+                self._vector = _compile_vector(self)
+            values = self._vector(parameters)(t, x)
+            return {k: np.broadcast_to(np.asarray(v, dtype=float), t.shape) for k, v in zip(self.value_keys, values)}
+        _, point = self.make(parameters)
+        rows = np.array([point(float(ti), x[:, i]) for i, ti in enumerate(t)], dtype=float).reshape(len(t), -1)
+        return {k: rows[:, j] for j, k in enumerate(self.value_keys)}
+
+
+class _Slots:
+    def __init__(self, system: EquationSystem):
+        self.map: dict[str, str] = {"t": "t"}
+        for i, st in enumerate(system.states):
+            self.map[st.key] = f"x{i}"
+        for i, name in enumerate(system.parameters):
+            self.map["par:" + name] = f"p{i}"
+        for j, key in enumerate(system.assignments):
+            self.map[key] = f"v{j}"
+
+    def __call__(self, key: str) -> str:
+        return self.map[key]
+
+
+def _needed(system: EquationSystem, roots: list[str]) -> set[str]:
+    needed: set[str] = set()
+    stack = [r for r in roots if r in system.assignments]
+    while stack:
+        k = stack.pop()
+        if k in needed:
+            continue
+        needed.add(k)
+        stack.extend(v for v in ex.variables(system.assignments[k]) if v in system.assignments)
+    # a loop is evaluated whole
+    for loop in system.loops:
+        members = set(loop.tears) | set(loop.order)
+        if members & needed:
+            needed |= members
+            for k in members:
+                stack.extend(v for v in ex.variables(system.assignments[k]) if v in system.assignments)
+    while stack:
+        k = stack.pop()
+        if k not in needed:
+            needed.add(k)
+            stack.extend(v for v in ex.variables(system.assignments[k]) if v in system.assignments)
+    return needed
+
+
+def _body(system: EquationSystem, slot: _Slots, keys: set[str] | None, indent: str, array: bool = False) -> list[str]:
+    lines: list[str] = []
+    for block in system.order:
+        if isinstance(block, str):
+            if keys is None or block in keys:
+                lines.append(f"{indent}{slot(block)} = {ex.to_python(system.assignments[block], slot, array)}")
+            continue
+        if keys is not None and not (set(block.tears) & keys or set(block.order) & keys):
+            continue
+        lines.extend(_loop_lines(system, block, slot, indent))
+    return lines
+
+
+def _loop_lines(system: EquationSystem, loop: Loop, slot: _Slots, indent: str) -> list[str]:
+    z = [f"z{i}" for i in range(len(loop.tears))]
+    inner = indent + "    "
+    out = [f"{indent}def _loop{loop.index}({', '.join(z)}):"]
+    out += [f"{inner}{slot(k)} = {zi}" for k, zi in zip(loop.tears, z)]
+    out += [f"{inner}{slot(k)} = {ex.to_python(system.assignments[k], slot)}" for k in loop.order]
+    residuals = ", ".join(f"({ex.to_python(system.assignments[k], slot)}) - {zi}" for k, zi in zip(loop.tears, z))
+    values = [slot(k) for k in loop.order + loop.tears]
+    out.append(f"{inner}return ({residuals},), ({', '.join(values)},)")
+    n = len(z)
+    if loop.linear:
+        call = f"_solve_linear(_loop{loop.index}, {n})"
+    else:
+        call = f"_solve_newton(_loop{loop.index}, {n}, _guess{loop.index})"
+    out.append(f"{indent}({', '.join(values)},) = {call}")
+    return out
+
+
+def _unpack(names: list[str], source: str, indent: str) -> list[str]:
+    if not names:
+        return []
+    return [f"{indent}{', '.join(names)}, = {source}"]
+
+
+def compile_system(system: EquationSystem) -> CompiledSystem:
+    """Emit and compile the right-hand side of an equation system."""
+    slot = _Slots(system)
+    rates = [system.key_of(st.rate) for st in system.states]
+    needed = _needed(system, rates)
+    par_names = [slot("par:" + n) for n in system.parameters]
+    state_names = [slot(st.key) for st in system.states]
+    value_keys = [k for block in system.order for k in ([block] if isinstance(block, str) else block.order + block.tears)]
+
+    lines = ["def _make(_p, _clock, _deadline):"]
+    lines += _unpack(par_names, "_p", "    ")
+    lines += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
+    lines += ["    def rhs(t, _x):", "        if _clock() > _deadline:", "            raise _TimeBudgetExceeded()"]
+    lines += _unpack(state_names, "_x.tolist()", "        ")
+    lines += _body(system, slot, needed, "        ")
+    lines.append(f"        return [{', '.join(slot(r) for r in rates)}]")
+    lines += ["    def point(t, _x):"]
+    lines += _unpack(state_names, "_x.tolist()", "        ")
+    lines += _body(system, slot, None, "        ")
+    lines.append(f"        return [{', '.join(slot(k) for k in value_keys)}]")
+    lines.append("    return rhs, point")
+    source = "\n".join(lines) + "\n"
+
+    namespace = ex.namespace(array=False)
+    namespace.update(
+        _TimeBudgetExceeded=TimeBudgetExceeded, _solve_linear=_solve_linear, _solve_newton=_solve_newton
+    )
+    exec(compile(source, "<bondstudio rhs>", "exec"), namespace)  # source printed from checked trees
+    return CompiledSystem(system, source, value_keys, namespace["_make"])
+
+
+def _compile_vector(compiled: CompiledSystem):
+    """The array version of ``point`` (for systems without loops), compiled on first use."""
+    system = compiled.system
+    slot = _Slots(system)
+    par_names = [slot("par:" + n) for n in system.parameters]
+    state_names = [slot(st.key) for st in system.states]
+    lines = ["def _make(_p):"]
+    lines += _unpack(par_names, "_p", "    ")
+    lines += ["    def evaluate(t, _x):"]
+    lines += _unpack(state_names, "_x", "        ")
+    lines += _body(system, slot, None, "        ", array=True)
+    lines.append(f"        return [{', '.join(slot(k) for k in compiled.value_keys)}]")
+    lines.append("    return evaluate")
+    source = "\n".join(lines) + "\n"
+    compiled._vector_source = source
+    namespace = ex.namespace(array=True)
+    exec(compile(source, "<bondstudio outputs>", "exec"), namespace)  # source printed from checked trees
+    return namespace["_make"]

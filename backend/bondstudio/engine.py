@@ -1,0 +1,133 @@
+"""Analysis: document -> graph -> causality -> equations -> compiled system, cached by topology.
+
+``analyze`` never raises for a faulty model: it returns what it could derive (the strokes that
+could be placed, the diagnostics) so that the editor can show causality while a graph is still
+being drawn. Two documents that differ only in parameter values, names, descriptions, layout or
+plots share one analysis, which is what makes re-simulating after a slider pull cheap.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import threading
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from typing import Any
+
+from bondstudio.causality import CausalGraph, assign_causality
+from bondstudio.compiler import CompiledSystem, compile_system
+from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.equations import EquationSystem, derive_equations
+from bondstudio.graph import Graph, build_graph
+from bondstudio.model.document import ModelDocument
+
+
+@dataclass
+class Analysis:
+    """Everything derived from a model's topology."""
+
+    topology: str
+    graph: Graph | None = None
+    causal: CausalGraph | None = None
+    system: EquationSystem | None = None
+    compiled: CompiledSystem | None = None
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        """True when the model can be simulated."""
+        return self.compiled is not None and not self.errors
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.diagnostics if d.severity == "error"]
+
+    def raise_for_errors(self) -> None:
+        if not self.ok:
+            raise ModelError(self.errors or [Diagnostic("not-analysable", "the model could not be analysed")])
+
+    @property
+    def causality(self) -> dict[str, str]:
+        """Bond id -> the end bearing the causal stroke (``from`` or ``to``), where one is placed."""
+        if self.causal is None:
+            return {}
+        return {b: s for b, s in self.causal.strokes.items() if s is not None}
+
+    def to_dict(self, latex: bool = True) -> dict[str, Any]:
+        """JSON data for the API and the CLI."""
+        out: dict[str, Any] = {
+            "ok": self.ok,
+            "causality": self.causality,
+            "storage": dict(self.causal.storage) if self.causal else {},
+            "steps": [s.to_dict() for s in self.causal.steps] if self.causal else [],
+            "states": [s.to_dict() for s in self.system.states] if self.system else [],
+            "equations": [],
+            "definitions": [],
+            "diagnostics": [d.to_dict() for d in self.diagnostics],
+        }
+        if self.system is not None and latex:
+            out["equations"], out["definitions"] = self.system.latex
+        return out
+
+
+_CACHE: OrderedDict[str, Analysis] = OrderedDict()
+_CACHE_SIZE = 128
+_LOCK = threading.Lock()
+
+
+def topology_key(doc: ModelDocument) -> str:
+    """A hash of everything the equations depend on: not parameter values, layout or text."""
+    data = doc.to_json_dict()
+    for key in ("name", "description", "layout", "plots", "simulation"):
+        data.pop(key, None)
+    data["parameters"] = sorted(data.get("parameters", {}))
+    for el in data.get("elements", []):
+        el.pop("description", None)  # labels stay: they name junction symbols in the equations
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def analyze(doc: ModelDocument, use_cache: bool = True) -> Analysis:
+    """Validate the graph, assign causality, derive and compile the equations (cached)."""
+    key = topology_key(doc)
+    if use_cache:
+        with _LOCK:
+            hit = _CACHE.get(key)
+            if hit is not None:
+                _CACHE.move_to_end(key)
+                return hit
+    analysis = _analyze(doc, key)
+    if use_cache:
+        with _LOCK:
+            _CACHE[key] = analysis
+            while len(_CACHE) > _CACHE_SIZE:
+                _CACHE.popitem(last=False)
+    return analysis
+
+
+def _analyze(doc: ModelDocument, key: str) -> Analysis:
+    result = Analysis(key)
+    try:
+        result.graph = build_graph(doc)
+    except ModelError as exc:
+        result.diagnostics = exc.diagnostics
+        return result
+    result.diagnostics = list(result.graph.warnings)
+    result.causal = assign_causality(result.graph)
+    result.diagnostics += result.causal.diagnostics
+    if not result.causal.ok:
+        return result
+    try:
+        result.system = derive_equations(result.causal)
+    except ModelError as exc:
+        result.diagnostics += [d for d in exc.diagnostics if d not in result.diagnostics]
+        return result
+    result.diagnostics = list(result.graph.warnings) + result.system.diagnostics
+    result.compiled = compile_system(result.system)
+    return result
+
+
+def clear_cache() -> None:
+    with _LOCK:
+        _CACHE.clear()

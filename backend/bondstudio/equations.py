@@ -1,0 +1,681 @@
+"""Causal graph -> equation system: states and an ordered list of assignments.
+
+Every bond has two variables, its effort ``e:BOND`` and its flow ``f:BOND``; causality says which
+end computes each one. Each element contributes the assignments of the variables it outputs
+(its constitutive law, a junction's sum, a two-port's relation), written as expression trees over
+other variables, states (``x:ID``, ``obs:NAME``), parameters (``par:NAME``) and time ``t``.
+
+The assignments are put in dependency order. What cannot be ordered -- an algebraic loop through
+resistors, or a storage element in derivative causality whose effort depends on the rates of the
+independent states -- forms a strongly connected block that is torn: a few variables are taken
+as unknowns and solved at every evaluation (exactly when the block is linear in them, by Newton
+otherwise). Derivative causality is handled by differentiating the storage element's input
+along the assignments (forward mode), so a rigid transmission reflects the dependent inertia onto
+the independent one without any state of its own.
+
+Nothing here depends on parameter values: they stay symbols (``par:NAME``), so one system serves
+every parameter change.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
+
+from bondstudio import expressions as ex
+from bondstudio.causality import CausalGraph
+from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.expressions import Node, Var, add, div, mul, neg, num
+from bondstudio.graph import GraphElement
+
+INPUT_PREFIXES = ("x:", "obs:", "par:")
+
+
+@dataclass(frozen=True)
+class State:
+    key: str  # x:ID or obs:NAME
+    name: str  # JA.p, Ks1.q, thetaA
+    kind: str  # p, q or observer
+    element: str | None
+    initial: Node  # over par: keys
+    rate: str  # key of the assignment that is its time derivative
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "kind": self.kind, "element": self.element}
+
+
+@dataclass
+class Loop:
+    """A block of assignments that depend on each other, solved for its tear variables."""
+
+    index: int
+    tears: list[str]
+    order: list[str]  # the other members, in order, given the tears
+    linear: bool
+
+
+@dataclass
+class EquationSystem:
+    causal: CausalGraph
+    states: list[State]
+    parameters: list[str]
+    parameter_trees: dict[str, Node]
+    assignments: dict[str, Node]
+    #: Evaluation order: assignment keys and Loops.
+    order: list[str | Loop]
+    alias: dict[str, str]
+    outputs: dict[str, str]  # output name -> key
+    energies: dict[str, str | None]  # storage element -> key of its energy (None: integrate e*f)
+    display: dict[str, str]  # key -> symbol of the junction variables shown in the equations
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+
+    def key_of(self, key: str) -> str:
+        """The key that holds a variable's value after aliases are followed."""
+        return self.alias.get(key, key)
+
+    @property
+    def loops(self) -> list[Loop]:
+        return [b for b in self.order if isinstance(b, Loop)]
+
+    @cached_property
+    def latex(self) -> tuple[list[dict], list[dict]]:
+        """The state equations and the definitions of the junction variables they use, as LaTeX."""
+        return _latex(self)
+
+
+def _E(bond: str) -> Var:
+    return Var("e:" + bond)
+
+
+def _F(bond: str) -> Var:
+    return Var("f:" + bond)
+
+
+class _Builder:
+    def __init__(self, causal: CausalGraph):
+        self.c = causal
+        self.g = causal.graph
+        self.assignments: dict[str, Node] = {}
+        self.origin: dict[str, str] = {}
+        self.states: list[State] = []
+        self.problems: list[Diagnostic] = []
+        self.state_keys: set[str] = set()
+        self.rates: dict[str, str] = {}  # state key -> rate key
+
+    def assign(self, key: str, tree: Node, origin: str) -> None:
+        if key in self.assignments:
+            raise AssertionError(f"{key} assigned twice ({self.origin[key]}, {origin})")
+        self.assignments[key] = tree
+        self.origin[key] = origin
+
+    # -- names -------------------------------------------------------------------------------
+    def resolve(self, node: Node, field_name: str, element: GraphElement | None = None,
+                allow: frozenset[str] = frozenset({"all"})) -> Node:
+        """Resolve the Names and Refs of a parsed tree to variables, or report what is unknown."""
+        g = self.g
+        locals_ = set()
+        if element is not None and field_name.rsplit(".", 1)[-1] in {p.name for p in element.type.parameters}:
+            spec = element.type.parameter(field_name.rsplit(".", 1)[-1])
+            locals_ = set(spec.variables) if spec else set()
+
+        def fail(msg: str, pos: int) -> None:
+            who = f"element {element.id}, " if element else ""
+            self.problems.append(Diagnostic(
+                "unknown-name", f"{who}{field_name}: {msg} at position {pos}",
+                elements=(element.id,) if element else (), field=field_name,
+            ))
+
+        def replace(n: Node) -> Node | None:
+            if isinstance(n, ex.Name):
+                name = n.name
+                if name in locals_ and element is not None:
+                    return self.element_variable(element, name)
+                if name == "t" and "all" in allow:
+                    return Var("t")
+                if name in g.parameters:
+                    return Var("par:" + name)
+                if "all" in allow:
+                    if name in g.observers:
+                        return Var("obs:" + name)
+                    if name in g.outputs:
+                        return Var("out:" + name)
+                    fail(f"unknown name {name!r}", n.position)
+                else:
+                    fail(f"{name!r} is not a parameter (only parameters may be used here)", n.position)
+                return ex.ZERO
+            if isinstance(n, ex.Ref):
+                if "all" not in allow:
+                    fail(f"{n.owner}.{n.attr} cannot be used here (only parameters)", n.position)
+                    return ex.ZERO
+                resolved = self.reference(n.owner, n.attr)
+                if isinstance(resolved, str):
+                    fail(resolved, n.position)
+                    return ex.ZERO
+                return resolved
+            return None
+
+        return ex.substitute(node, replace)
+
+    def element_variable(self, el: GraphElement, name: str) -> Node:
+        a = el.bond
+        s = 1.0 if a.inward else -1.0
+        if name == "e":
+            return _E(a.bond)
+        if name == "f":
+            return mul(num(s), _F(a.bond))
+        return Var("x:" + el.id)  # p or q
+
+    def reference(self, owner: str, attr: str) -> Node | str:
+        g = self.g
+        if owner in g.bonds:
+            if attr in ("e", "f"):
+                return _E(owner) if attr == "e" else _F(owner)
+            return f"bond {owner} has no {attr!r}: use {owner}.e or {owner}.f"
+        el = g.elements.get(owner)
+        if el is None:
+            return f"{owner!r} is not an element or bond"
+        t = el.type
+        if t.is_junction:
+            want = "e" if t.type == "0" else "f"
+            if attr != want:
+                return f"{owner}.{attr} is not defined for a {t.name} (use {owner}.{want}, or a bond id)"
+            strong = next(a for a in el.attachments if self.c.receives_effort(el.id, a) == (t.type == "0"))
+            return _E(strong.bond) if attr == "e" else _F(strong.bond)
+        if t.is_two_port:
+            return f"{owner}.{attr} is ambiguous for a two-port: use the id of one of its bonds"
+        if attr in ("e", "f"):  # a one-port's ID.e, ID.f are those of its bond, as drawn
+            return _E(el.bond.bond) if attr == "e" else _F(el.bond.bond)
+        if attr != t.state:
+            return f"{owner}.{attr} is not defined: a {t.name} has {'no state' if t.state is None else 'state ' + t.state}"
+        return Var("x:" + el.id)
+
+    def law(self, el: GraphElement, name: str) -> Node:
+        i = next(k for k, d in enumerate(self.g.doc.elements) if d.id == el.id)
+        allow = frozenset({"all"}) if (el.type.modulated or el.type.parameter(name).kind == "law") else frozenset({"par"})
+        return self.resolve(el.laws[name], f"elements[{i}].parameters.{name}", el, allow)
+
+    # -- elements ----------------------------------------------------------------------------
+    def build(self) -> None:
+        for el in self.g.elements.values():
+            getattr(self, "_" + {"0": "zero", "1": "one"}.get(el.type.type, el.type.type))(el)
+        for name, (integrand, initial) in self.g.observers.items():
+            i = next(k for k, o in enumerate(self.g.doc.observers) if o.name == name)
+            key = "obs:" + name
+            self.add_state(State(key, name, "observer", None,
+                                 self.resolve(initial, f"observers[{i}].initial", allow=frozenset({"par"})), "dobs:" + name))
+            self.assign("dobs:" + name, self.resolve(integrand, f"observers[{i}].integrand"), name)
+        for name, tree in self.g.outputs.items():
+            self.assign("out:" + name, self.resolve(tree, f"outputs.{name}.expression"), name)
+
+    def add_state(self, state: State) -> None:
+        self.states.append(state)
+        self.state_keys.add(state.key)
+        self.rates[state.key] = state.rate
+
+    def initial(self, el: GraphElement) -> Node:
+        if el.initial is None:
+            return ex.ZERO
+        i = next(k for k, d in enumerate(self.g.doc.elements) if d.id == el.id)
+        return self.resolve(el.initial, f"elements[{i}].initial", el, frozenset({"par"}))
+
+    def _Se(self, el: GraphElement) -> None:
+        self.assign("e:" + el.bond.bond, self.law(el, "effort"), el.id)
+
+    def _Sf(self, el: GraphElement) -> None:
+        self.assign("f:" + el.bond.bond, self.law(el, "flow"), el.id)
+
+    def _I(self, el: GraphElement) -> None:
+        b = el.bond.bond
+        s = num(1.0 if el.bond.inward else -1.0)
+        x = Var("x:" + el.id)
+        derivative = self.c.storage.get(el.id) == "derivative"
+        if not derivative:
+            if "flow_law" in el.laws:
+                flow = self.law(el, "flow_law")
+            else:
+                flow = div(x, self.law(el, "inertance"))
+            self.add_state(State("x:" + el.id, f"{el.id}.p", "p", el.id, self.initial(el), "dx:" + el.id))
+            self.assign("f:" + b, mul(s, flow), el.id)
+            self.assign("dx:" + el.id, _E(b), el.id)
+        else:
+            if "flow_law" in el.laws:
+                self.refuse_nonlinear_derivative(el)
+                return
+            inertance = self.law(el, "inertance")
+            self.assign("x:" + el.id, mul(inertance, mul(s, _F(b))), el.id)  # momentum, for references
+            self.assign("e:" + b, Var("d:x:" + el.id), el.id)
+
+    def _C(self, el: GraphElement) -> None:
+        b = el.bond.bond
+        s = num(1.0 if el.bond.inward else -1.0)
+        x = Var("x:" + el.id)
+        derivative = self.c.storage.get(el.id) == "derivative"
+        if not derivative:
+            if "effort_law" in el.laws:
+                effort = self.law(el, "effort_law")
+            elif "stiffness" in el.laws:
+                effort = mul(self.law(el, "stiffness"), x)
+            else:
+                effort = div(x, self.law(el, "compliance"))
+            self.add_state(State("x:" + el.id, f"{el.id}.q", "q", el.id, self.initial(el), "dx:" + el.id))
+            self.assign("e:" + b, effort, el.id)
+            self.assign("dx:" + el.id, mul(s, _F(b)), el.id)
+        else:
+            if "effort_law" in el.laws:
+                self.refuse_nonlinear_derivative(el)
+                return
+            q = div(_E(b), self.law(el, "stiffness")) if "stiffness" in el.laws else mul(self.law(el, "compliance"), _E(b))
+            self.assign("x:" + el.id, q, el.id)
+            self.assign("f:" + b, mul(s, Var("d:x:" + el.id)), el.id)
+
+    def refuse_nonlinear_derivative(self, el: GraphElement) -> None:
+        self.problems.append(Diagnostic(
+            "nonlinear-derivative-storage",
+            f"element {el.id}: a nonlinear {el.type.name} in derivative causality cannot be eliminated",
+            elements=(el.id,), bonds=(el.bond.bond,),
+            hint="add a compliance (C) or a resistor (R) between it and the storage that fixes it",
+        ))
+
+    def _R(self, el: GraphElement) -> None:
+        b = el.bond.bond
+        s = num(1.0 if el.bond.inward else -1.0)
+        i = next(k for k, d in enumerate(self.g.doc.elements) if d.id == el.id)
+        if self.c.resistors.get(el.id) == "resistance":  # given flow, returns effort
+            if "flow_law" in el.laws:
+                tree = self.invert(el, self.law(el, "flow_law"), "e", _E(b), mul(s, _F(b)), f"elements[{i}].parameters.flow_law")
+                if tree is not None:
+                    self.assign("e:" + b, tree, el.id)
+                return
+            if "effort_law" in el.laws:
+                self.assign("e:" + b, self.law(el, "effort_law"), el.id)
+            else:
+                self.assign("e:" + b, mul(self.law(el, "resistance"), mul(s, _F(b))), el.id)
+        else:  # given effort, returns flow
+            if "effort_law" in el.laws:
+                tree = self.invert(el, self.law(el, "effort_law"), "f", mul(s, _F(b)), _E(b), f"elements[{i}].parameters.effort_law")
+                if tree is not None:
+                    self.assign("f:" + b, mul(s, tree), el.id)
+                return
+            if "flow_law" in el.laws:
+                self.assign("f:" + b, mul(s, self.law(el, "flow_law")), el.id)
+            else:
+                self.assign("f:" + b, mul(s, div(_E(b), self.law(el, "resistance"))), el.id)
+
+    def invert(self, el: GraphElement, law: Node, var: str, own: Node, given: Node, field_name: str) -> Node | None:
+        """Solve ``given = law(own)`` for ``own`` when the law is affine in it; else report."""
+        own_keys = ex.variables(own)
+        if ex.is_affine(law, own_keys):
+            (key,) = own_keys
+            slope = ex.diff(law, key)
+            if not ex.variables(slope) & own_keys:
+                offset = ex.substitute(law, lambda n: ex.ZERO if isinstance(n, Var) and n.key == key else None)
+                # law = offset + slope * key_value ; own = sign * key_value
+                sign = 1.0 if own == Var(key) else -1.0
+                return mul(num(sign), div(ex.sub(given, offset), slope))
+        other = "effort" if var == "e" else "flow"
+        self.problems.append(Diagnostic(
+            "law-not-invertible",
+            f"element {el.id}: its causality needs the {other} from the {'flow' if var == 'e' else 'effort'}, "
+            f"but the nonlinear law cannot be solved for it",
+            elements=(el.id,), bonds=(el.bond.bond,), field=field_name,
+            hint=f"give the law as {'effort_law' if var == 'e' else 'flow_law'} instead, or add a storage element next to it",
+        ))
+        return None
+
+    def _two_port(self, el: GraphElement, kind: str) -> None:
+        a1, a2 = el.port("p1"), el.port("p2")
+        b1, b2 = a1.bond, a2.bond
+        s1 = num(1.0 if a1.inward else -1.0)
+        s2 = num(-1.0 if a2.inward else 1.0)
+        m = self.law(el, "modulus")
+        p2_receives = self.c.receives_effort(el.id, a2)
+        p1_receives = self.c.receives_effort(el.id, a1)
+        if kind == "GY":
+            if not p1_receives:  # both ports impose effort
+                self.assign("e:" + b1, mul(m, mul(s2, _F(b2))), el.id)
+                self.assign("e:" + b2, mul(m, mul(s1, _F(b1))), el.id)
+            else:
+                self.assign("f:" + b1, mul(s1, div(_E(b2), m)), el.id)
+                self.assign("f:" + b2, mul(s2, div(_E(b1), m)), el.id)
+            return
+        gain = mul(self.law(el, "alpha"), m) if kind == "NCTF" else m
+        if p2_receives:
+            self.assign("e:" + b1, mul(gain, _E(b2)), el.id)
+            self.assign("f:" + b2, mul(mul(s2, s1), mul(m, _F(b1))), el.id)
+        else:
+            self.assign("e:" + b2, div(_E(b1), gain), el.id)
+            self.assign("f:" + b1, mul(mul(s1, s2), div(_F(b2), m)), el.id)
+
+    def _TF(self, el):
+        self._two_port(el, "TF")
+
+    _MTF = _TF
+
+    def _GY(self, el):
+        self._two_port(el, "GY")
+
+    _MGY = _GY
+
+    def _NCTF(self, el):
+        self._two_port(el, "NCTF")
+
+    def _zero(self, el: GraphElement) -> None:
+        atts = el.attachments
+        strong = next(a for a in atts if self.c.receives_effort(el.id, a))
+        for a in atts:
+            if a is not strong:
+                self.assign("e:" + a.bond, _E(strong.bond), el.id)
+        sk = 1.0 if strong.inward else -1.0
+        terms = [mul(num(-sk * (1.0 if a.inward else -1.0)), _F(a.bond)) for a in atts if a is not strong]
+        self.assign("f:" + strong.bond, add(*terms), el.id)
+
+    def _one(self, el: GraphElement) -> None:
+        atts = el.attachments
+        strong = next(a for a in atts if not self.c.receives_effort(el.id, a))
+        for a in atts:
+            if a is not strong:
+                self.assign("f:" + a.bond, _F(strong.bond), el.id)
+        sk = 1.0 if strong.inward else -1.0
+        terms = [mul(num(-sk * (1.0 if a.inward else -1.0)), _E(a.bond)) for a in atts if a is not strong]
+        self.assign("e:" + strong.bond, add(*terms), el.id)
+
+    # -- time derivatives for derivative causality ------------------------------------------
+    def derivatives(self) -> None:
+        """Define every ``d:KEY`` that an assignment reads, by forward-mode differentiation."""
+        pending = [k for tree in list(self.assignments.values()) for k in ex.variables(tree) if k.startswith("d:")]
+        while pending:
+            dkey = pending.pop()
+            if dkey in self.assignments:
+                continue
+            key = dkey[2:]
+            if key in self.state_keys:
+                self.assign(dkey, Var(self.rates[key]), "d/dt")
+                continue
+            tree = self.assignments.get(key)
+            if tree is None:
+                raise AssertionError(f"no assignment for {key}")
+            terms = []
+            for u in sorted(ex.variables(tree)):
+                if u.startswith("par:"):
+                    continue
+                partial = ex.diff(tree, u)
+                if partial == ex.ZERO:
+                    continue
+                if u == "t":
+                    terms.append(partial)
+                    continue
+                terms.append(mul(partial, Var("d:" + u)))
+                pending.append("d:" + u)
+            self.assign(dkey, add(*terms), "d/dt")
+
+
+def _aliases(assignments: dict[str, Node]) -> dict[str, str]:
+    alias: dict[str, str] = {}
+    for key, tree in assignments.items():
+        if isinstance(tree, Var):
+            alias[key] = tree.key
+    # follow chains
+    for key in list(alias):
+        seen = {key}
+        target = alias[key]
+        while target in alias and target not in seen:
+            seen.add(target)
+            target = alias[target]
+        alias[key] = target
+    return alias
+
+
+def _order(assignments: dict[str, Node], deps: dict[str, set[str]]) -> list[str | Loop]:
+    """Assignments in dependency order; strongly connected blocks become Loops."""
+    keys = list(assignments)
+    index = {k: i for i, k in enumerate(keys)}
+    rows, cols = [], []
+    for k in keys:
+        for d in deps[k]:
+            if d in index:
+                rows.append(index[d])
+                cols.append(index[k])
+    n = len(keys)
+    graph = csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
+    ncomp, labels = connected_components(graph, directed=True, connection="strong")
+    members: dict[int, list[str]] = defaultdict(list)
+    for k in keys:
+        members[int(labels[index[k]])].append(k)
+    # Kahn's algorithm on the condensed graph
+    indeg = [0] * ncomp
+    succ: dict[int, set[int]] = defaultdict(set)
+    for r, c in zip(rows, cols):
+        lr, lc = int(labels[r]), int(labels[c])
+        if lr != lc and lc not in succ[lr]:
+            succ[lr].add(lc)
+            indeg[lc] += 1
+    ready = [c for c in range(ncomp) if indeg[c] == 0]
+    ready.sort(key=lambda c: -index[members[c][0]])
+    out: list[str | Loop] = []
+    loops = 0
+    while ready:
+        comp = ready.pop()
+        ks = members[comp]
+        if len(ks) == 1 and ks[0] not in deps[ks[0]]:
+            out.append(ks[0])
+        else:
+            out.append(_tear(ks, deps, assignments, loops))
+            loops += 1
+        for nxt in sorted(succ[comp], key=lambda c: -index[members[c][0]]):
+            indeg[nxt] -= 1
+            if indeg[nxt] == 0:
+                ready.append(nxt)
+    return out
+
+
+def _tear(keys: list[str], deps: dict[str, set[str]], assignments: dict[str, Node], index: int) -> Loop:
+    """Choose tear variables that make the block acyclic, and the order of the rest."""
+    inside = set(keys)
+    tears: list[str] = []
+    remaining = set(keys)
+    while True:
+        sub = {k: deps[k] & remaining for k in remaining}
+        order = _acyclic_order(sub)
+        if order is not None:
+            break
+        # pick the member read by most others in the block and reading most of it
+        readers = defaultdict(int)
+        for k, ds in sub.items():
+            for d in ds:
+                readers[d] += 1
+        best = max(sorted(remaining), key=lambda k: (readers[k] * max(1, len(sub[k])), k.startswith("e:")))
+        tears.append(best)
+        remaining.discard(best)
+    linear = all(ex.is_affine(assignments[k], inside) for k in keys)
+    return Loop(index, tears, order, linear)
+
+
+def _acyclic_order(sub: dict[str, set[str]]) -> list[str] | None:
+    indeg = {k: len(ds) for k, ds in sub.items()}
+    users = defaultdict(list)
+    for k, ds in sub.items():
+        for d in ds:
+            users[d].append(k)
+    ready = sorted(k for k, n in indeg.items() if n == 0)
+    out = []
+    while ready:
+        k = ready.pop()
+        out.append(k)
+        for u in users[k]:
+            indeg[u] -= 1
+            if indeg[u] == 0:
+                ready.append(u)
+    return out if len(out) == len(sub) else None
+
+
+def derive_equations(causal: CausalGraph) -> EquationSystem:
+    """Build the equation system of a causal graph; raise ModelError if it cannot be built."""
+    if not causal.ok:
+        raise ModelError(causal.diagnostics)
+    b = _Builder(causal)
+    b.build()
+    if not b.problems:
+        b.derivatives()
+    g = causal.graph
+    parameter_trees = {}
+    for name, tree in g.parameters.items():
+        parameter_trees[name] = b.resolve(tree, f"parameters.{name}.value", allow=frozenset({"par"}))
+    if b.problems:
+        raise ModelError(b.problems)
+    _check_parameter_cycles(parameter_trees)
+
+    energies: dict[str, str | None] = {}
+    for el in g.elements.values():
+        if el.type.category != "storage":
+            continue
+        x = Var("x:" + el.id)
+        laws = el.laws
+        if "inertance" in laws:
+            tree = div(mul(x, x), mul(num(2.0), b.law(el, "inertance")))
+        elif "compliance" in laws:
+            tree = div(mul(x, x), mul(num(2.0), b.law(el, "compliance")))
+        elif "stiffness" in laws:
+            tree = mul(mul(num(0.5), b.law(el, "stiffness")), mul(x, x))
+        else:
+            energies[el.id] = None  # nonlinear law: energy integrated from e*f on the result
+            continue
+        b.assign("E:" + el.id, tree, el.id)
+        energies[el.id] = "E:" + el.id
+
+    alias = _aliases(b.assignments)
+    assignments = {}
+    for key, tree in b.assignments.items():
+        if key in alias:
+            continue
+        assignments[key] = ex.substitute(tree, lambda n: Var(alias[n.key]) if isinstance(n, Var) and n.key in alias else None)
+    deps = {k: {v for v in ex.variables(t) if v in assignments} for k, t in assignments.items()}
+    order = _order(assignments, deps)
+
+    diagnostics = list(causal.diagnostics)
+    for block in order:
+        if isinstance(block, Loop) and not block.linear:
+            origins = sorted({b.origin[k] for k in block.tears + block.order if b.origin.get(k) not in (None, "d/dt")})
+            diagnostics.append(Diagnostic(
+                "nonlinear-algebraic-loop",
+                f"nonlinear algebraic loop through {', '.join(origins)}: solved by Newton iteration at every step",
+                severity="info", elements=tuple(o for o in origins if o in g.elements),
+            ))
+
+    display = {}
+    for el in g.elements.values():
+        if el.type.is_junction and len(el.attachments) >= 3:
+            key = b.reference(el.id, "e" if el.type.type == "0" else "f")
+            key = alias.get(key.key, key.key)
+            if key in assignments:
+                label = el.doc.label or el.id
+                display[key] = ex.latex_name(label) if el.doc.label else (
+                    f"{'e' if el.type.type == '0' else 'f'}_{{{el.id}}}")
+
+    return EquationSystem(
+        causal=causal,
+        states=b.states,
+        parameters=list(g.parameters),
+        parameter_trees=parameter_trees,
+        assignments=assignments,
+        order=order,
+        alias=alias,
+        outputs={name: alias.get("out:" + name, "out:" + name) for name in g.outputs},
+        energies=energies,
+        display=display,
+        diagnostics=diagnostics,
+    )
+
+
+def _check_parameter_cycles(trees: dict[str, Node]) -> None:
+    deps = {k: {v[4:] for v in ex.variables(t)} for k, t in trees.items()}
+    if _acyclic_order({k: d & set(trees) for k, d in deps.items()}) is None:
+        cyclic = sorted(k for k, d in deps.items() if d)
+        raise ModelError([Diagnostic(
+            "parameter-cycle", f"parameters {', '.join(cyclic)} are defined in terms of each other in a circle",
+            field="parameters", hint="give one of them a number",
+        )])
+
+
+def parameter_order(system: EquationSystem) -> list[str]:
+    """Parameter names in an order where each comes after the ones its expression uses."""
+    deps = {k: {v[4:] for v in ex.variables(t)} & set(system.parameter_trees) for k, t in system.parameter_trees.items()}
+    order = _acyclic_order(deps)
+    assert order is not None
+    return order
+
+
+# --------------------------------------------------------------------------------------------
+# LaTeX
+
+
+def _symbol_factory(system: EquationSystem):
+    states = {s.key: s for s in system.states}
+
+    def symbol(key: str) -> str:
+        if key in system.display:
+            return system.display[key]
+        if key == "t":
+            return "t"
+        kind, _, name = key.partition(":")
+        if kind == "x":
+            st = states.get(key)
+            letter = st.kind if st else "x"
+            return f"{letter}_{{{name}}}"
+        if kind == "dx":
+            st = states.get("x:" + name)
+            return rf"\dot{{{st.kind if st else 'x'}}}_{{{name}}}"
+        if kind == "dobs":
+            return r"\dot{" + ex.latex_name(name) + "}"
+        if kind == "d":
+            return r"\dot{" + symbol(name) + "}"
+        if kind in ("par", "obs", "out"):
+            return ex.latex_name(name)
+        return f"{kind}_{{{name}}}"
+
+    return symbol
+
+
+def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
+    symbol = _symbol_factory(system)
+    keep = set(system.display)
+    for loop in system.loops:
+        keep.update(loop.tears)
+    memo: dict[str, Node] = {}
+
+    def inline(key: str, depth: int = 0) -> Node:
+        if key in memo:
+            return memo[key]
+        tree = system.assignments[key]
+        if depth > 200:
+            return tree
+
+        def rep(n: Node) -> Node | None:
+            if isinstance(n, Var) and n.key in system.assignments and n.key not in keep and not n.key.startswith("out:"):
+                return inline(n.key, depth + 1)
+            return None
+
+        memo[key] = ex.substitute(tree, rep)
+        return memo[key]
+
+    equations = []
+    for st in system.states:
+        rate = system.key_of(st.rate)
+        rhs = inline(rate) if rate in system.assignments else Var(rate)
+        lhs = symbol("dx:" + st.key[2:]) if st.key.startswith("x:") else r"\dot{" + ex.latex_name(st.name) + "}"
+        equations.append({"state": st.name, "latex": f"{lhs} = {ex.to_latex(rhs, symbol)}"})
+    definitions = []
+    for block in system.order:
+        keys = [block] if isinstance(block, str) else block.tears
+        for key in keys:
+            if key in keep:
+                implicit = r" \quad\text{(solved with its loop)}" if not isinstance(block, str) else ""
+                definitions.append({
+                    "name": symbol(key),
+                    "latex": f"{symbol(key)} = {ex.to_latex(inline(key), symbol)}{implicit}",
+                })
+    return equations, definitions

@@ -1,0 +1,718 @@
+"""The safe expression language of model documents.
+
+Inputs (``0.0005*sin(pi*t)``), nonlinear laws (``max(-Ks1.e, Rs1*f)``) and derived parameters are
+written in a small language: numbers, names, ``ID.e`` / ``ID.f`` / ``ID.p`` / ``ID.q`` references,
+arithmetic (``+ - * / ** %``), comparisons, ``and or not``, ``a if c else b`` and a whitelist of
+functions. Text is parsed with Python's parser into a syntax tree (nothing is executed), every
+node is checked against the whitelist and turned into this module's own tree.
+
+That tree is what the engine works with: it is rewritten (names resolved to variables,
+differentiated, simplified), printed as LaTeX, and emitted as Python source for the compiled
+right-hand side. The emitted source is built only from this tree -- numbers re-printed with
+``repr(float)``, variable slots and helper names chosen by the engine, whitelisted operators -- so
+no character of a user's text ever reaches ``eval`` or ``exec``.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Attributes an expression may read of an element or bond: effort, flow, momentum, displacement.
+ATTRIBUTES = frozenset({"e", "f", "p", "q"})
+CONSTANTS = {"pi": math.pi}
+
+
+class ExpressionError(ValueError):
+    """A refused expression: what is wrong and where (1-based column in the text)."""
+
+    def __init__(self, message: str, text: str, position: int | None = None):
+        self.reason = message
+        self.text = text
+        self.position = position
+        where = f" at position {position}" if position is not None else ""
+        super().__init__(f"{message}{where} in {text!r}")
+
+
+# --------------------------------------------------------------------------------------------
+# The tree. Nodes are small immutable objects; equality is structural.
+
+
+class Node:
+    __slots__ = ()
+
+    def children(self) -> tuple[Node, ...]:
+        return ()
+
+
+@dataclass(frozen=True, slots=True)
+class Num(Node):
+    value: float
+
+
+@dataclass(frozen=True, slots=True)
+class Name(Node):
+    """A bare name as written: a parameter, observer, output, ``t`` or an element's own variable."""
+
+    name: str
+    position: int = 0
+
+
+@dataclass(frozen=True, slots=True)
+class Ref(Node):
+    """``owner.attr`` as written, e.g. ``JA.f`` or ``b3.e``."""
+
+    owner: str
+    attr: str
+    position: int = 0
+
+
+@dataclass(frozen=True, slots=True)
+class Var(Node):
+    """A resolved variable, named by a key the engine chose (e.g. ``e:b3``, ``x:JA``, ``par:JA``)."""
+
+    key: str
+
+
+@dataclass(frozen=True, slots=True)
+class Op(Node):
+    """An operator or function applied to arguments. ``op`` is one of OPERATORS or FUNCTIONS."""
+
+    op: str
+    args: tuple[Node, ...]
+
+    def children(self) -> tuple[Node, ...]:
+        return self.args
+
+
+@dataclass(frozen=True)
+class Function:
+    """A whitelisted function: its arity, scalar and array implementations and LaTeX form."""
+
+    name: str
+    arity: tuple[int, int | None]  # min, max (None: any)
+    scalar: Callable[..., float]
+    array: Callable[..., np.ndarray]
+    latex: str | None = None  # e.g. r"\sin" ; None: \operatorname{name}
+
+
+def _step(x):
+    return 1.0 if x >= 0 else 0.0
+
+
+def _pulse(x, width):
+    return 1.0 if 0 <= x < width else 0.0
+
+
+def _sign(x):
+    return (x > 0) - (x < 0) + 0.0
+
+
+def _where(c, a, b):
+    return a if c else b
+
+
+def _clip(x, lo, hi):
+    return lo if x < lo else hi if x > hi else x
+
+
+FUNCTIONS: dict[str, Function] = {
+    f.name: f
+    for f in [
+        Function("sin", (1, 1), math.sin, np.sin, r"\sin"),
+        Function("cos", (1, 1), math.cos, np.cos, r"\cos"),
+        Function("tan", (1, 1), math.tan, np.tan, r"\tan"),
+        Function("asin", (1, 1), math.asin, np.arcsin, r"\arcsin"),
+        Function("acos", (1, 1), math.acos, np.arccos, r"\arccos"),
+        Function("atan", (1, 1), math.atan, np.arctan, r"\arctan"),
+        Function("atan2", (2, 2), math.atan2, np.arctan2),
+        Function("sinh", (1, 1), math.sinh, np.sinh, r"\sinh"),
+        Function("cosh", (1, 1), math.cosh, np.cosh, r"\cosh"),
+        Function("tanh", (1, 1), math.tanh, np.tanh, r"\tanh"),
+        Function("exp", (1, 1), math.exp, np.exp, r"\exp"),
+        Function("log", (1, 1), math.log, np.log, r"\ln"),
+        Function("log10", (1, 1), math.log10, np.log10, r"\log_{10}"),
+        Function("sqrt", (1, 1), math.sqrt, np.sqrt),
+        Function("abs", (1, 1), abs, np.abs),
+        Function("sign", (1, 1), _sign, np.sign, r"\operatorname{sgn}"),
+        Function("min", (2, None), min, lambda *a: np.minimum.reduce(np.broadcast_arrays(*a)), r"\min"),
+        Function("max", (2, None), max, lambda *a: np.maximum.reduce(np.broadcast_arrays(*a)), r"\max"),
+        Function("step", (1, 1), _step, lambda x: np.where(x >= 0, 1.0, 0.0)),
+        Function("ramp", (1, 1), lambda x: x if x > 0 else 0.0, lambda x: np.maximum(x, 0.0)),
+        Function("pulse", (2, 2), _pulse, lambda x, w: np.where((x >= 0) & (x < w), 1.0, 0.0)),
+        Function("clip", (3, 3), _clip, np.clip),
+        Function("where", (3, 3), _where, lambda c, a, b: np.where(c, a, b)),
+    ]
+}
+
+#: Operators of the tree (besides functions) and their Python spelling.
+BINARY = {"+": "+", "-": "-", "*": "*", "/": "/", "**": "**", "%": "%"}
+COMPARE = {"<": "<", "<=": "<=", ">": ">", ">=": ">=", "==": "==", "!=": "!="}
+LOGIC = {"and", "or", "not"}
+
+_AST_BINARY = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**", ast.Mod: "%"}
+_AST_COMPARE = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: "==", ast.NotEq: "!="}
+
+MAX_LENGTH = 2000
+MAX_DEPTH = 60
+
+
+# --------------------------------------------------------------------------------------------
+# Parsing
+
+
+def parse(text: str | float | int) -> Node:
+    """Parse and check an expression; numbers pass straight through.
+
+    Raises ExpressionError naming the fault and its position for anything outside the language:
+    unknown functions, attribute access other than ``ID.e/.f/.p/.q``, strings, subscripts,
+    lambdas, keyword arguments, ``__dunder__`` names, ...
+    """
+    if isinstance(text, bool):
+        raise ExpressionError("a truth value is not a number", str(text))
+    if isinstance(text, (int, float)):
+        return Num(float(text))
+    if not isinstance(text, str):
+        raise ExpressionError("an expression must be a number or text", repr(text))
+    if not text.strip():
+        raise ExpressionError("the expression is empty", text)
+    if len(text) > MAX_LENGTH:
+        raise ExpressionError(f"the expression is longer than {MAX_LENGTH} characters", text[:40] + "...")
+    try:
+        tree = ast.parse(text.strip(), mode="eval")
+    except SyntaxError as exc:
+        raise ExpressionError(f"syntax error: {exc.msg}", text, max(1, exc.offset or 1)) from None
+    return _convert(tree.body, text, 0)
+
+
+def _convert(node: ast.AST, text: str, depth: int) -> Node:
+    pos = getattr(node, "col_offset", 0) + 1
+    if depth > MAX_DEPTH:
+        raise ExpressionError("the expression is nested too deeply", text, pos)
+
+    def sub(n: ast.AST) -> Node:
+        return _convert(n, text, depth + 1)
+
+    if isinstance(node, ast.Constant):
+        if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
+            raise ExpressionError(f"only numbers are allowed, not {type(node.value).__name__}", text, pos)
+        return Num(float(node.value))
+    if isinstance(node, ast.Name):
+        if node.id.startswith("__"):
+            raise ExpressionError(f"name {node.id!r} is not allowed", text, pos)
+        if node.id in CONSTANTS:
+            return Num(CONSTANTS[node.id])
+        if node.id in FUNCTIONS:
+            raise ExpressionError(f"{node.id} is a function: call it, e.g. {node.id}(x)", text, pos)
+        return Name(node.id, pos)
+    if isinstance(node, ast.Attribute):
+        if not isinstance(node.value, ast.Name) or node.attr not in ATTRIBUTES or node.value.id.startswith("__"):
+            raise ExpressionError(
+                "attribute access is not allowed, except ID.e, ID.f, ID.p, ID.q of an element or bond",
+                text, pos,
+            )
+        return Ref(node.value.id, node.attr, pos)
+    if isinstance(node, ast.BinOp):
+        if isinstance(node.op, ast.BitXor):
+            raise ExpressionError("'^' is not a power here: write a**b", text, pos)
+        op = _AST_BINARY.get(type(node.op))
+        if op is None:
+            raise ExpressionError(f"operator {type(node.op).__name__} is not allowed", text, pos)
+        return Op(op, (sub(node.left), sub(node.right)))
+    if isinstance(node, ast.UnaryOp):
+        if isinstance(node.op, ast.USub):
+            a = sub(node.operand)
+            return Num(-a.value) if isinstance(a, Num) else Op("neg", (a,))
+        if isinstance(node.op, ast.UAdd):
+            return sub(node.operand)
+        if isinstance(node.op, ast.Not):
+            return Op("not", (sub(node.operand),))
+        raise ExpressionError(f"operator {type(node.op).__name__} is not allowed", text, pos)
+    if isinstance(node, ast.Compare):
+        parts = []
+        left = node.left
+        for op_node, right in zip(node.ops, node.comparators, strict=True):
+            op = _AST_COMPARE.get(type(op_node))
+            if op is None:
+                raise ExpressionError(f"comparison {type(op_node).__name__} is not allowed", text, pos)
+            parts.append(Op(op, (sub(left), sub(right))))
+            left = right
+        return parts[0] if len(parts) == 1 else Op("and", tuple(parts))
+    if isinstance(node, ast.BoolOp):
+        return Op("and" if isinstance(node.op, ast.And) else "or", tuple(sub(v) for v in node.values))
+    if isinstance(node, ast.IfExp):
+        return Op("where", (sub(node.test), sub(node.body), sub(node.orelse)))
+    if isinstance(node, ast.Call):
+        if not isinstance(node.func, ast.Name) or node.func.id not in FUNCTIONS:
+            name = node.func.id if isinstance(node.func, ast.Name) else ast.unparse(node.func)
+            allowed = ", ".join(sorted(FUNCTIONS))
+            raise ExpressionError(f"unknown function {name!r} (allowed: {allowed})", text, pos)
+        if node.keywords or any(isinstance(a, ast.Starred) for a in node.args):
+            raise ExpressionError(f"{node.func.id}() takes plain positional arguments only", text, pos)
+        fn = FUNCTIONS[node.func.id]
+        lo, hi = fn.arity
+        n = len(node.args)
+        if n < lo or (hi is not None and n > hi):
+            want = f"{lo}" if lo == hi else f"at least {lo}" if hi is None else f"{lo} to {hi}"
+            raise ExpressionError(f"{fn.name}() takes {want} argument(s), got {n}", text, pos)
+        return Op(fn.name, tuple(sub(a) for a in node.args))
+    kind = type(node).__name__
+    raise ExpressionError(f"{kind} is not allowed in an expression", text, pos)
+
+
+# --------------------------------------------------------------------------------------------
+# Walking and rewriting
+
+
+def walk(node: Node) -> Iterator[Node]:
+    """Every node of the tree, parents first."""
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        yield n
+        stack.extend(n.children())
+
+
+def names(node: Node) -> list[Name | Ref]:
+    """The Names and Refs of an unresolved tree, in order of appearance."""
+    out = [n for n in walk(node) if isinstance(n, (Name, Ref))]
+    out.sort(key=lambda n: n.position)
+    return out
+
+
+def variables(node: Node) -> set[str]:
+    """Keys of the resolved variables a tree reads."""
+    return {n.key for n in walk(node) if isinstance(n, Var)}
+
+
+def substitute(node: Node, replace: Callable[[Node], Node | None]) -> Node:
+    """Rebuild the tree bottom-up, with ``replace(leaf)`` standing for each leaf it maps (not None).
+
+    Operators are rebuilt through the simplifying constructors, so substituted constants fold.
+    """
+    if isinstance(node, Op):
+        args = tuple(substitute(a, replace) for a in node.args)
+        if args == node.args:
+            return node
+        return make(node.op, *args)
+    new = replace(node)
+    return node if new is None else new
+
+
+# --------------------------------------------------------------------------------------------
+# Simplifying constructors (what the equation generator builds trees with)
+
+ZERO = Num(0.0)
+ONE = Num(1.0)
+
+
+def num(value: float) -> Num:
+    return Num(float(value))
+
+
+def add(*terms: Node) -> Node:
+    """A sum with numbers folded, zeros dropped and nested sums flattened."""
+    flat: list[Node] = []
+    const = 0.0
+    for t in terms:
+        for u in t.args if isinstance(t, Op) and t.op == "sum" else (t,):
+            if isinstance(u, Num):
+                const += u.value
+            else:
+                flat.append(u)
+    if const != 0.0 or not flat:
+        flat.append(Num(const))
+    return flat[0] if len(flat) == 1 else Op("sum", tuple(flat))
+
+
+def neg(a: Node) -> Node:
+    if isinstance(a, Num):
+        return Num(-a.value)
+    if isinstance(a, Op) and a.op == "neg":
+        return a.args[0]
+    if isinstance(a, Op) and a.op == "sum":
+        return add(*(neg(t) for t in a.args))
+    if isinstance(a, Op) and a.op == "*" and isinstance(a.args[0], Num):
+        return mul(Num(-a.args[0].value), a.args[1])
+    return Op("neg", (a,))
+
+
+def sub(a: Node, b: Node) -> Node:
+    return add(a, neg(b))
+
+
+def mul(a: Node, b: Node) -> Node:
+    if isinstance(a, Num) and isinstance(b, Num):
+        return Num(a.value * b.value)
+    if isinstance(b, Num):
+        a, b = b, a
+    if isinstance(a, Num):
+        if a.value == 0.0:
+            return ZERO
+        if a.value == 1.0:
+            return b
+        if a.value == -1.0:
+            return neg(b)
+    if isinstance(b, Op) and b.op == "neg":
+        return neg(mul(a, b.args[0]))
+    if isinstance(a, Op) and a.op == "neg":
+        return neg(mul(a.args[0], b))
+    return Op("*", (a, b))
+
+
+def div(a: Node, b: Node) -> Node:
+    if isinstance(b, Num):
+        if b.value == 1.0:
+            return a
+        if isinstance(a, Num) and b.value != 0.0:
+            return Num(a.value / b.value)
+    if isinstance(a, Num) and a.value == 0.0:
+        return ZERO
+    if isinstance(a, Op) and a.op == "neg":
+        return neg(div(a.args[0], b))
+    return Op("/", (a, b))
+
+
+def make(op: str, *args: Node) -> Node:
+    """Build an operator node, folding constants where that is exact."""
+    if op == "sum":
+        return add(*args)
+    if op == "+":
+        return add(*args)
+    if op == "-":
+        return sub(*args)
+    if op == "neg":
+        return neg(*args)
+    if op == "*":
+        return mul(*args)
+    if op == "/":
+        return div(*args)
+    if all(isinstance(a, Num) for a in args) and op in FUNCTIONS:
+        try:
+            return Num(float(FUNCTIONS[op].scalar(*(a.value for a in args))))
+        except (ValueError, OverflowError, ZeroDivisionError):
+            pass
+    if op == "**" and isinstance(args[1], Num) and args[1].value == 1.0:
+        return args[0]
+    return Op(op, tuple(args))
+
+
+# --------------------------------------------------------------------------------------------
+# Analysis of trees
+
+
+def is_affine(node: Node, unknowns: set[str]) -> bool:
+    """True if the tree is affine (linear plus a constant) in the variables ``unknowns``."""
+
+    def depends(n: Node) -> bool:
+        return any(isinstance(m, Var) and m.key in unknowns for m in walk(n))
+
+    def affine(n: Node) -> bool:
+        if not depends(n):
+            return True
+        if isinstance(n, Var):
+            return True
+        if isinstance(n, Op):
+            if n.op in ("sum", "neg", "+", "-"):
+                return all(affine(a) for a in n.args)
+            if n.op == "*":
+                a, b = n.args
+                return (not depends(a) and affine(b)) or (not depends(b) and affine(a))
+            if n.op == "/":
+                return not depends(n.args[1]) and affine(n.args[0])
+        return False
+
+    return affine(node)
+
+
+def diff(node: Node, key: str) -> Node:
+    """The partial derivative of a resolved tree with respect to variable ``key``.
+
+    Piecewise functions (min, max, abs, sign, step, clip, where) are differentiated piecewise;
+    comparisons and pulses have zero derivative almost everywhere.
+    """
+    if isinstance(node, Num):
+        return ZERO
+    if isinstance(node, Var):
+        return ONE if node.key == key else ZERO
+    if not isinstance(node, Op):
+        raise TypeError(f"cannot differentiate unresolved {node!r}")
+    if key not in variables(node):
+        return ZERO
+    a = node.args
+    d = [diff(x, key) for x in a]
+    op = node.op
+    if op == "sum":
+        return add(*d)
+    if op == "neg":
+        return neg(d[0])
+    if op == "*":
+        return add(mul(d[0], a[1]), mul(a[0], d[1]))
+    if op == "/":
+        return sub(div(d[0], a[1]), div(mul(a[0], d[1]), make("**", a[1], Num(2.0))))
+    if op == "**":
+        base, expo = a
+        if isinstance(expo, Num):
+            return mul(mul(expo, make("**", base, Num(expo.value - 1.0))), d[0])
+        return mul(node, add(mul(d[1], make("log", base)), div(mul(expo, d[0]), base)))
+    chain = {
+        "sin": lambda x: make("cos", x),
+        "cos": lambda x: neg(make("sin", x)),
+        "tan": lambda x: div(ONE, make("**", make("cos", x), Num(2.0))),
+        "exp": lambda x: make("exp", x),
+        "log": lambda x: div(ONE, x),
+        "log10": lambda x: div(ONE, mul(Num(math.log(10.0)), x)),
+        "sqrt": lambda x: div(Num(0.5), make("sqrt", x)),
+        "sinh": lambda x: make("cosh", x),
+        "cosh": lambda x: make("sinh", x),
+        "tanh": lambda x: sub(ONE, make("**", make("tanh", x), Num(2.0))),
+        "asin": lambda x: div(ONE, make("sqrt", sub(ONE, make("**", x, Num(2.0))))),
+        "acos": lambda x: neg(div(ONE, make("sqrt", sub(ONE, make("**", x, Num(2.0)))))),
+        "atan": lambda x: div(ONE, add(ONE, make("**", x, Num(2.0)))),
+        "abs": lambda x: make("sign", x),
+        "ramp": lambda x: make("step", x),
+    }
+    if op in chain:
+        return mul(chain[op](a[0]), d[0])
+    if op in ("sign", "step", "pulse") or op in COMPARE or op in LOGIC:
+        return ZERO
+    if op == "%":
+        return d[0]
+    if op == "atan2":
+        y, x = a
+        r2 = add(make("**", x, Num(2.0)), make("**", y, Num(2.0)))
+        return div(sub(mul(x, d[0]), mul(y, d[1])), r2)
+    if op in ("min", "max"):
+        best, dbest = a[0], d[0]
+        cmp = "<" if op == "min" else ">"
+        for x, dx in zip(a[1:], d[1:], strict=True):
+            dbest = make("where", make(cmp, x, best), dx, dbest)
+            best = make(op, best, x)
+        return dbest
+    if op == "where":
+        return make("where", a[0], d[1], d[2])
+    if op == "clip":
+        x, lo, hi = a
+        return make("where", make("<", x, lo), d[1], make("where", make(">", x, hi), d[2], d[0]))
+    raise ValueError(f"no derivative known for {op}")
+
+
+# --------------------------------------------------------------------------------------------
+# Emitting Python source (for the compiled right-hand side) and LaTeX (for display)
+
+_PRECEDENCE = {"or": 1, "and": 2, "not": 3, "cmp": 4, "sum": 5, "*": 6, "/": 6, "%": 6, "neg": 7, "**": 8}
+
+
+def _prec(node: Node) -> int:
+    if isinstance(node, Op):
+        if node.op in COMPARE:
+            return _PRECEDENCE["cmp"]
+        return _PRECEDENCE.get(node.op, 10)
+    if isinstance(node, Num) and node.value < 0:
+        return _PRECEDENCE["neg"]
+    return 10
+
+
+def to_python(node: Node, slot: Callable[[str], str], array: bool = False) -> str:
+    """Python source for a resolved tree.
+
+    ``slot(key)`` gives the source for a variable (chosen by the engine, e.g. ``x[3]``); functions
+    are called as ``_fn_<name>`` helpers from ``namespace(array)``. With ``array`` the code works
+    on numpy arrays element-wise (comparisons and logic through numpy).
+    """
+
+    def emit(n: Node, parent: int = 0) -> str:
+        if isinstance(n, Num):
+            text = repr(float(n.value))
+            if text in ("inf", "-inf", "nan"):
+                text = f"_float({text!r})"
+            return f"({text})" if n.value < 0 and parent >= _PRECEDENCE["neg"] else text
+        if isinstance(n, Var):
+            return slot(n.key)
+        if not isinstance(n, Op):
+            raise TypeError(f"unresolved name in tree: {n!r}")
+        op, args = n.op, n.args
+        p = _prec(n)
+        if op == "sum":
+            parts = [emit(args[0], p)]
+            for a in args[1:]:
+                if isinstance(a, Op) and a.op == "neg":
+                    parts.append(" - " + emit(a.args[0], p + 1))
+                elif isinstance(a, Num) and a.value < 0:
+                    parts.append(" - " + repr(-a.value))
+                else:
+                    parts.append(" + " + emit(a, p))
+            text = "".join(parts)
+        elif op == "neg":  # -a*b reads as -(a*b): the same value, no parentheses needed
+            text = "-" + emit(args[0], _PRECEDENCE["*"])
+        elif op in BINARY:
+            right_p = p if op == "**" else p + 1
+            left_p = p + 1 if op == "**" else p
+            text = f"{emit(args[0], left_p)} {BINARY[op]} {emit(args[1], right_p)}"
+        elif op in COMPARE:
+            text = f"{emit(args[0], p + 1)} {op} {emit(args[1], p + 1)}"
+            if array:
+                return f"({text})"
+        elif op in ("and", "or"):
+            if array:
+                fn = "_np_and" if op == "and" else "_np_or"
+                return f"{fn}({', '.join(emit(a) for a in args)})"
+            return f"(1.0 if {f' {op} '.join(emit(a, p + 1) for a in args)} else 0.0)"
+        elif op == "not":
+            return f"_np_not({emit(args[0])})" if array else f"(0.0 if {emit(args[0])} else 1.0)"
+        elif op == "where" and not array:
+            return f"({emit(args[1], 1)} if {emit(args[0], 1)} else {emit(args[2], 1)})"
+        else:
+            return f"_fn_{op}({', '.join(emit(a) for a in args)})"
+        return f"({text})" if p < parent else text
+
+    return emit(node)
+
+
+def namespace(array: bool = False) -> dict[str, object]:
+    """The only names compiled code can see: the whitelisted functions and nothing else."""
+    ns: dict[str, object] = {"__builtins__": {}, "_float": float}
+    for f in FUNCTIONS.values():
+        ns[f"_fn_{f.name}"] = f.array if array else f.scalar
+    ns["_np_and"] = lambda *a: np.logical_and.reduce(a).astype(float)
+    ns["_np_or"] = lambda *a: np.logical_or.reduce(a).astype(float)
+    ns["_np_not"] = lambda a: np.logical_not(a).astype(float)
+    return ns
+
+
+GREEK = (
+    "alpha beta gamma delta epsilon zeta eta theta iota kappa lambda mu nu xi pi rho sigma tau "
+    "upsilon phi chi psi omega"
+).split()
+_GREEK_UPPER = {"Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Phi", "Psi", "Omega"}
+
+
+def latex_name(name: str) -> str:
+    """A name as a LaTeX symbol: ``r1A`` -> ``r_{1A}``, ``thetaA`` -> ``\\theta_{A}``."""
+    for g in sorted(GREEK + list(_GREEK_UPPER), key=len, reverse=True):
+        if name.startswith(g) and (len(name) == len(g) or not name[len(g)].islower()):
+            rest = name[len(g):].lstrip("_")
+            base = "\\" + g
+            return f"{base}_{{{_latex_escape(rest)}}}" if rest else base
+    if len(name) == 1:
+        return name
+    base, rest = name[0], name[1:].lstrip("_")
+    if "_" in name[1:]:
+        base, rest = name.split("_", 1)
+        base = latex_name(base) if len(base) > 1 else base
+        if len(base) > 1 and not base.startswith("\\"):
+            base = rf"\mathrm{{{base}}}"
+    return f"{base}_{{{_latex_escape(rest)}}}" if rest else base
+
+
+def _latex_escape(s: str) -> str:
+    return s.replace("_", r"\_")
+
+
+def to_latex(node: Node, symbol: Callable[[str], str]) -> str:
+    """LaTeX for a resolved tree; ``symbol(key)`` gives each variable's symbol."""
+
+    def emit(n: Node, parent: int = 0) -> str:
+        if isinstance(n, Num):
+            text = _latex_number(n.value)
+            return f"\\left({text}\\right)" if n.value < 0 and parent >= _PRECEDENCE["neg"] else text
+        if isinstance(n, Var):
+            return symbol(n.key)
+        assert isinstance(n, Op)
+        op, args = n.op, n.args
+        p = _prec(n)
+        if op == "sum":
+            parts = [emit(args[0], p)]
+            for a in args[1:]:
+                if isinstance(a, Op) and a.op == "neg":
+                    parts.append(" - " + emit(a.args[0], p + 1))
+                elif isinstance(a, Num) and a.value < 0:
+                    parts.append(" - " + _latex_number(-a.value))
+                else:
+                    parts.append(" + " + emit(a, p))
+            text = "".join(parts)
+        elif op == "neg":
+            text = "-" + emit(args[0], _PRECEDENCE["*"])
+        elif op == "*":
+            left, right = emit(args[0], p), emit(args[1], p)
+            sep = r" \cdot " if isinstance(args[1], Num) or (isinstance(args[0], Num) and right[:1].isdigit()) else " "
+            text = f"{left}{sep}{right}"
+        elif op == "/":
+            return rf"\frac{{{emit(args[0])}}}{{{emit(args[1])}}}"
+        elif op == "**":
+            text = f"{emit(args[0], p + 1)}^{{{emit(args[1])}}}"
+        elif op == "%":
+            text = rf"{emit(args[0], p + 1)} \bmod {emit(args[1], p + 1)}"
+        elif op in COMPARE:
+            sym = {"<": "<", "<=": r"\le", ">": ">", ">=": r"\ge", "==": "=", "!=": r"\ne"}[op]
+            text = f"{emit(args[0], p + 1)} {sym} {emit(args[1], p + 1)}"
+        elif op in ("and", "or"):
+            text = (r" \land " if op == "and" else r" \lor ").join(emit(a, p + 1) for a in args)
+        elif op == "not":
+            text = r"\lnot " + emit(args[0], p)
+        elif op == "abs":
+            return rf"\left|{emit(args[0])}\right|"
+        elif op == "sqrt":
+            return rf"\sqrt{{{emit(args[0])}}}"
+        elif op == "where":
+            return (
+                rf"\begin{{cases}} {emit(args[1])} & {emit(args[0])} \\ "
+                rf"{emit(args[2])} & \text{{otherwise}} \end{{cases}}"
+            )
+        else:
+            fn = FUNCTIONS[op]
+            head = fn.latex or rf"\operatorname{{{op}}}"
+            return rf"{head}\left({', '.join(emit(a) for a in args)}\right)"
+        return rf"\left({text}\right)" if p < parent else text
+
+    return emit(node)
+
+
+def _latex_number(v: float) -> str:
+    if v == int(v) and abs(v) < 1e6:
+        return str(int(v))
+    if v == math.pi:
+        return r"\pi"
+    text = f"{v:.6g}"
+    if "e" in text:
+        mant, exp = text.split("e")
+        return rf"{mant} \times 10^{{{int(exp)}}}"
+    return text
+
+
+def evaluate(node: Node, values: Callable[[str], float]) -> float:
+    """Evaluate a resolved tree with Python floats (for parameters and initial values, not hot paths)."""
+    if isinstance(node, Num):
+        return node.value
+    if isinstance(node, Var):
+        return values(node.key)
+    if not isinstance(node, Op):
+        raise TypeError(f"unresolved name in tree: {node!r}")
+    op = node.op
+    if op == "where":
+        c = evaluate(node.args[0], values)
+        return evaluate(node.args[1] if c else node.args[2], values)
+    args = [evaluate(a, values) for a in node.args]
+    if op == "sum":
+        return math.fsum(args)
+    if op == "neg":
+        return -args[0]
+    if op in BINARY:
+        a, b = args
+        return {"+": a + b, "-": a - b, "*": a * b}.get(op) if op in "+-*" else (
+            a / b if op == "/" else a**b if op == "**" else a % b
+        )
+    if op in COMPARE:
+        a, b = args
+        return float({"<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b, "==": a == b, "!=": a != b}[op])
+    if op == "and":
+        return float(all(args))
+    if op == "or":
+        return float(any(args))
+    if op == "not":
+        return float(not args[0])
+    return float(FUNCTIONS[op].scalar(*args))

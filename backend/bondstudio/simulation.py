@@ -1,0 +1,317 @@
+"""Simulation: compiled system + parameter values + settings -> time series.
+
+Integrators sit behind a small registry. The contract of every entry: integrate ``dx/dt =
+rhs(t, x)`` from ``x0`` over ``[0, t_end]``, return the states at exactly the requested output
+times, honour ``rtol``/``atol``/``max_step``, and report failure rather than return a partial
+result. All current entries are scipy's ``solve_ivp`` methods; LSODA (stiffness-switching) is the
+default because the string-tube models are stiff (natural frequencies near 1000 rad/s).
+
+The result holds every state and observer, every bond's effort, flow and power, each storage
+element's energy and the model's named outputs.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.integrate import cumulative_trapezoid, solve_ivp
+
+from bondstudio import expressions as ex
+from bondstudio.compiler import LoopSolveError, TimeBudgetExceeded
+from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.engine import Analysis, analyze
+from bondstudio.model.document import ModelDocument
+
+
+@dataclass(frozen=True)
+class Integrator:
+    name: str
+    description: str
+    stiff: bool
+
+
+INTEGRATORS: dict[str, Integrator] = {
+    i.name: i
+    for i in [
+        Integrator("LSODA", "Adams/BDF with automatic stiffness detection (default)", True),
+        Integrator("Radau", "implicit Runge-Kutta of order 5, for stiff models", True),
+        Integrator("BDF", "backward differentiation formulas, for stiff models", True),
+        Integrator("RK45", "explicit Runge-Kutta 5(4), for non-stiff models", False),
+        Integrator("DOP853", "explicit Runge-Kutta of order 8, for smooth non-stiff models", False),
+    ]
+}
+
+MAX_POINTS = 1_000_000
+
+
+class SimulationError(ModelError):
+    """The integration itself failed (the model is valid)."""
+
+
+class SimulationTimeout(SimulationError):
+    """The simulation ran past its wall-clock budget and was stopped."""
+
+
+@dataclass
+class Result:
+    """Time series of one simulation, by name."""
+
+    t: np.ndarray
+    series: dict[str, np.ndarray]
+    #: Column order of the CSV: states, observers, outputs, then each bond's e and f.
+    columns: list[str]
+    stats: dict[str, Any]
+    #: For the power balance: element id -> (category, [(bond, inward)]).
+    ports: dict[str, tuple[str, list[tuple[str, bool]]]] = field(repr=False, default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.series[name]
+        except KeyError:
+            raise KeyError(f"no series {name!r}; there are: {', '.join(self.series)}") from None
+
+    @property
+    def names(self) -> list[str]:
+        return list(self.series)
+
+    def to_dict(self, names: list[str] | None = None) -> dict[str, Any]:
+        chosen = self.series if names is None else {n: self[n] for n in names}
+        return {
+            "t": self.t.tolist(),
+            "series": {k: _json_floats(v) for k, v in chosen.items()},
+            "stats": self.stats,
+        }
+
+    def to_csv(self) -> str:
+        buf = io.StringIO()
+        writer = csv.writer(buf, lineterminator="\n")
+        writer.writerow(["t", *self.columns])
+        cols = [self.t] + [self.series[c] for c in self.columns]
+        for row in np.column_stack(cols):
+            writer.writerow([repr(float(v)) for v in row])
+        return buf.getvalue()
+
+    def power_balance(self) -> dict[str, np.ndarray]:
+        """Power transactions at each output time (Fig. 11 of the paper).
+
+        ``input``: power delivered by sources; ``external``: power supplied by non-conservative
+        transformers; ``stored``: rate of change of stored energy; ``dissipated``: power taken by
+        resistors; ``residual``: input + external - stored - dissipated (zero up to rounding).
+        """
+        totals = {c: np.zeros_like(self.t) for c in ("source", "two-port", "storage", "resistor")}
+        for category, bonds in self.ports.values():
+            if category not in totals:
+                continue
+            for bond, inward in bonds:
+                p = self.series[f"{bond}.P"]
+                totals[category] = totals[category] + (p if inward else -p)
+        out = {
+            "input": -totals["source"],
+            "external": -totals["two-port"],
+            "stored": totals["storage"],
+            "dissipated": totals["resistor"],
+        }
+        out["residual"] = out["input"] + out["external"] - out["stored"] - out["dissipated"]
+        return out
+
+    def energy_balance(self) -> dict[str, np.ndarray]:
+        """Energies since t = 0: supplied (sources and external), stored (change), dissipated."""
+        pb = self.power_balance()
+        supplied = cumulative_trapezoid(pb["input"] + pb["external"], self.t, initial=0.0)
+        dissipated = cumulative_trapezoid(pb["dissipated"], self.t, initial=0.0)
+        stored = sum(
+            (self.series[f"{el}.E"] - self.series[f"{el}.E"][0] for el, (cat, _) in self.ports.items() if cat == "storage"),
+            np.zeros_like(self.t),
+        )
+        return {"supplied": supplied, "stored": stored, "dissipated": dissipated,
+                "error": supplied - stored - dissipated}
+
+
+def _json_floats(a: np.ndarray) -> list[float | None]:
+    if np.all(np.isfinite(a)):
+        return a.tolist()
+    return [float(v) if math.isfinite(v) else None for v in a.tolist()]
+
+
+def parameter_values(doc: ModelDocument, names: list[str], overrides: dict[str, float] | None = None) -> dict[str, float]:
+    """The value of every parameter: overrides first, then numbers, then expressions of others."""
+    overrides = dict(overrides or {})
+    problems = []
+    for name, value in overrides.items():
+        if name not in doc.parameters:
+            known = ", ".join(doc.parameters) or "none"
+            problems.append(Diagnostic("unknown-parameter", f"parameters.{name}: the model has no parameter {name!r} (it has: {known})", field=f"parameters.{name}"))
+        elif isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            problems.append(Diagnostic("bad-value", f"parameters.{name}: {value!r} is not a finite number", field=f"parameters.{name}"))
+    if problems:
+        raise ModelError(problems)
+    values: dict[str, float] = {}
+    visiting: set[str] = set()
+
+    def value_of(name: str) -> float:
+        if name in values:
+            return values[name]
+        if name in overrides:
+            values[name] = float(overrides[name])
+            return values[name]
+        raw = doc.parameters[name].value
+        if isinstance(raw, (int, float)):
+            values[name] = float(raw)
+            return values[name]
+        if name in visiting:
+            raise ModelError([Diagnostic("parameter-cycle", f"parameters.{name}: defined in terms of itself", field=f"parameters.{name}.value")])
+        visiting.add(name)
+        tree = ex.parse(raw)
+
+        def rep(n):
+            if isinstance(n, ex.Name):
+                if n.name not in doc.parameters:
+                    raise ModelError([Diagnostic("unknown-name", f"parameters.{name}.value: {n.name!r} is not a parameter", field=f"parameters.{name}.value")])
+                return ex.Var(n.name)
+            return None
+
+        try:
+            v = ex.evaluate(ex.substitute(tree, rep), value_of)
+        except (ArithmeticError, ValueError) as exc:
+            raise ModelError([Diagnostic("bad-value", f"parameters.{name}.value: {exc}", field=f"parameters.{name}.value")]) from None
+        visiting.discard(name)
+        values[name] = float(v)
+        return values[name]
+
+    return {n: value_of(n) for n in names}
+
+
+def _settings_error(field_name: str, message: str) -> ModelError:
+    return ModelError([Diagnostic("bad-setting", f"{field_name}: {message}", field=field_name)])
+
+
+def simulate(
+    doc: ModelDocument,
+    parameters: dict[str, float] | None = None,
+    t_end: float | None = None,
+    points: int | None = None,
+    method: str | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
+    max_step: float | None = None,
+    time_budget: float | None = None,
+    analysis: Analysis | None = None,
+) -> Result:
+    """Simulate a model with optional parameter overrides; settings default to the document's.
+
+    Raises ModelError for an invalid model or bad settings, SimulationError when the integrator
+    fails, SimulationTimeout past ``time_budget`` seconds of wall-clock time.
+    """
+    sim = doc.simulation
+    t_end = sim.t_end if t_end is None else t_end
+    points = sim.points if points is None else points
+    method = sim.method if method is None else method
+    rtol = sim.rtol if rtol is None else rtol
+    atol = sim.atol if atol is None else atol
+    max_step = sim.max_step if max_step is None else max_step
+    if not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
+        raise _settings_error("t_end", f"must be a positive number, got {t_end!r}")
+    if not (isinstance(points, int) and 2 <= points <= MAX_POINTS):
+        raise _settings_error("points", f"must be a whole number from 2 to {MAX_POINTS}, got {points!r}")
+    if method not in INTEGRATORS:
+        raise _settings_error("method", f"unknown integrator {method!r}; use one of {', '.join(INTEGRATORS)}")
+    for name, v in (("rtol", rtol), ("atol", atol)):
+        if not (math.isfinite(v) and v > 0):
+            raise _settings_error(name, f"must be a positive number, got {v!r}")
+    if max_step is not None and not (max_step > 0):
+        raise _settings_error("max_step", f"must be positive, got {max_step!r}")
+
+    analysis = analysis or analyze(doc)
+    analysis.raise_for_errors()
+    system, compiled = analysis.system, analysis.compiled
+    values = parameter_values(doc, system.parameters, parameters)
+    p = tuple(values[n] for n in system.parameters)
+
+    def lookup(key: str) -> float:
+        return values[key[4:]]
+
+    try:
+        x0 = np.array([ex.evaluate(st.initial, lookup) for st in system.states], dtype=float)
+    except (ArithmeticError, ValueError) as exc:
+        raise ModelError([Diagnostic("bad-initial", f"initial value: {exc}")]) from None
+    start = time.perf_counter()
+    deadline = start + time_budget if time_budget else math.inf
+    rhs, _ = compiled.make(p, deadline)
+    t_eval = np.linspace(0.0, float(t_end), points)
+    try:
+        if system.states:
+            sol = solve_ivp(
+                rhs, (0.0, float(t_end)), x0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+                max_step=max_step if max_step is not None else np.inf,
+            )
+            if not sol.success:
+                raise SimulationError([Diagnostic("integration-failed", f"the integrator {method} stopped at t = {sol.t[-1] if len(sol.t) else 0:.6g}: {sol.message}",
+                                                  hint="try another method, a smaller max_step or looser tolerances")])
+            y, nfev = sol.y, int(sol.nfev)
+        else:
+            y, nfev = np.zeros((0, points)), 0
+    except TimeBudgetExceeded:
+        raise SimulationTimeout([Diagnostic("time-budget", f"the simulation ran past its budget of {time_budget:g} s and was stopped",
+                                            hint="shorten t_end, loosen the tolerances or choose a stiff method (LSODA, Radau, BDF)")]) from None
+    except LoopSolveError as exc:
+        raise SimulationError([Diagnostic("loop-failed", f"algebraic loop: {exc}", hint="add a storage element to break the loop")]) from None
+    except (OverflowError, ZeroDivisionError, ValueError) as exc:
+        raise SimulationError([Diagnostic("arithmetic", f"arithmetic error while integrating: {exc}",
+                                          hint="check the laws and parameters for divisions by zero or domains (log, sqrt)")]) from None
+    integrate_seconds = time.perf_counter() - start
+    with np.errstate(all="ignore"):
+        values_at = compiled.evaluate(p, t_eval, y)
+    return _result(analysis, t_eval, y, values_at, {
+        "method": method, "nfev": nfev, "seconds": integrate_seconds, "points": points, "t_end": float(t_end),
+    })
+
+
+def _result(analysis: Analysis, t: np.ndarray, y: np.ndarray, values: dict[str, np.ndarray], stats: dict) -> Result:
+    system = analysis.system
+    graph = analysis.graph
+
+    def get(key: str) -> np.ndarray:
+        key = system.key_of(key)
+        if key in values:
+            return values[key]
+        if key == "t":
+            return t
+        for i, st in enumerate(system.states):
+            if st.key == key:
+                return y[i]
+        raise KeyError(key)
+
+    series: dict[str, np.ndarray] = {}
+    columns: list[str] = []
+    for i, st in enumerate(system.states):
+        series[st.name] = y[i]
+        columns.append(st.name)
+    for name, key in system.outputs.items():
+        series[name] = get(key)
+        columns.append(name)
+    for bond in graph.bonds:
+        e, f = get("e:" + bond), get("f:" + bond)
+        series[f"{bond}.e"] = e
+        series[f"{bond}.f"] = f
+        series[f"{bond}.P"] = e * f
+        columns += [f"{bond}.e", f"{bond}.f"]
+    ports: dict[str, tuple[str, list[tuple[str, bool]]]] = {}
+    for el in graph.elements.values():
+        if el.type.is_junction:
+            continue
+        ports[el.id] = (el.type.category, [(a.bond, a.inward) for a in el.attachments])
+        if el.type.category == "storage":
+            key = system.energies.get(el.id)
+            if key is not None:
+                series[f"{el.id}.E"] = get(key)
+            else:
+                a = el.bond
+                power_in = series[f"{a.bond}.P"] * (1.0 if a.inward else -1.0)
+                series[f"{el.id}.E"] = cumulative_trapezoid(power_in, t, initial=0.0)
+    return Result(t, series, columns, stats, ports)

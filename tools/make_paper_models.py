@@ -1,0 +1,231 @@
+"""Writes the string-tube models of the paper (Vaz & Hirai) into models/.
+
+The three compliant variants share one graph (Fig. 3) and differ in the signs of the passive-side
+transformer moduli (like / unlike) and in the pretension; the rigid variant drops the string
+compliance to exercise derivative causality. Generating them keeps the four documents consistent;
+the JSON files are what the library serves. Run: python tools/make_paper_models.py
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
+
+PAPER = "A. Vaz, S. Hirai, 'Bond Graph Based Design of Prosthesis for Partially Impaired Hands'"
+
+
+def parameters(theta_a0: float, theta_p0: float, pretension: float) -> dict:
+    def par(value, unit, description, lo=None, hi=None):
+        d = {"value": value, "unit": unit, "description": description}
+        if lo is not None:
+            d["min"], d["max"] = lo, hi
+        return d
+
+    return {
+        "tau0": par(0.0005, "N m", "amplitude of the finger torque tauA = tau0 sin(pi t)", 0.0, 0.002),
+        "JA": par(1e-5, "kg m^2", "inertia of the active (index) link about I3", 2e-6, 5e-5),
+        "JP": par(1.2e-5, "kg m^2", "inertia of the passive (thumb) link about T3", 2e-6, 5e-5),
+        "RjointA": par(1e-4, "N m s", "bearing resistance of the active joint", 1e-5, 1e-3),
+        "RjointP": par(1e-4, "N m s", "bearing resistance of the passive joint", 1e-5, 1e-3),
+        "Ks1": par(1e5, "N/m", "stiffness of string-tube 1", 1e3, 1e6),
+        "Ks2": par(1e5, "N/m", "stiffness of string-tube 2", 1e3, 1e6),
+        "Rs1": par(100.0, "N s/m", "damping of string-tube 1", 0.0, 1000.0),
+        "Rs2": par(100.0, "N s/m", "damping of string-tube 2", 0.0, 1000.0),
+        "r1A": par(0.01, "m", "radius of string 1 on the active pulley", 0.002, 0.03),
+        "r2A": par(0.01, "m", "radius of string 2 on the active pulley", 0.002, 0.03),
+        "r1P": par(0.01, "m", "radius of string 1 on the passive pulley", 0.002, 0.03),
+        "r2P": par(0.01, "m", "radius of string 2 on the passive pulley", 0.002, 0.03),
+        "F0": par(pretension, "N", "pretension of both strings at t = 0", 0.0, 20.0),
+        "thetaA0": par(theta_a0, "rad", f"initial angle of the active joint ({math.degrees(theta_a0):.0f} degrees)"),
+        "thetaP0": par(theta_p0, "rad", f"initial angle of the passive joint ({math.degrees(theta_p0):.0f} degrees)"),
+    }
+
+
+def joint_elements() -> list[dict]:
+    return [
+        {"id": "tauA", "type": "Se", "label": "tauA", "parameters": {"effort": "tau0*sin(pi*t)"},
+         "description": "torque of the natural index finger at I3"},
+        {"id": "wA", "type": "1", "label": "omegaA", "description": "active joint: common angular velocity"},
+        {"id": "JA", "type": "I", "parameters": {"inertance": "JA"}, "initial": 0.0},
+        {"id": "RjA", "type": "R", "label": "RjointA", "parameters": {"resistance": "RjointA"}},
+        {"id": "wP", "type": "1", "label": "omegaP", "description": "passive joint: common angular velocity"},
+        {"id": "JP", "type": "I", "parameters": {"inertance": "JP"}, "initial": 0.0},
+        {"id": "RjP", "type": "R", "label": "RjointP", "parameters": {"resistance": "RjointP"}},
+    ]
+
+
+def string_elements(n: int, active_modulus: str, passive_modulus: str) -> list[dict]:
+    k, r = f"Ks{n}", f"Rs{n}"
+    return [
+        {"id": f"TF{n}A", "type": "TF", "parameters": {"modulus": active_modulus},
+         "description": f"pulley of string {n} on the active joint"},
+        {"id": f"F{n}", "type": "0", "label": f"F{n}", "description": f"string {n}: common tension"},
+        {"id": f"ds{n}", "type": "1", "description": f"string {n}: rate of stretch"},
+        {"id": k, "type": "C", "parameters": {"stiffness": k}, "initial": f"F0/{k}",
+         "description": f"string-tube {n} compliance; initial stretch F0/{k} gives the pretension"},
+        {"id": r, "type": "R", "parameters": {"effort_law": f"max(-{k}.e, {r}*f)"},
+         "description": f"string-tube {n} damping; the law clips the tension {k}.e + {r}.e at zero: "
+                        "strings pull only (eq. 13)"},
+        {"id": f"TF{n}P", "type": "TF", "parameters": {"modulus": passive_modulus},
+         "description": f"pulley of string {n} on the passive joint"},
+    ]
+
+
+def joint_bonds() -> list[dict]:
+    return [
+        {"id": "b1", "from": "tauA", "to": "wA"},
+        {"id": "b2", "from": "wA", "to": "JA"},
+        {"id": "b3", "from": "wA", "to": "RjA"},
+        {"id": "b18", "from": "wP", "to": "JP"},
+        {"id": "b19", "from": "wP", "to": "RjP"},
+    ]
+
+
+def string_bonds(n: int, first: int) -> list[dict]:
+    i = iter(range(first, first + 7))
+    return [
+        {"id": f"b{next(i)}", "from": "wA", "to": f"TF{n}A", "to_port": "p1"},
+        {"id": f"b{next(i)}", "from": f"TF{n}A", "from_port": "p2", "to": f"F{n}"},
+        {"id": f"b{next(i)}", "from": f"F{n}", "to": f"ds{n}"},
+        {"id": f"b{next(i)}", "from": f"ds{n}", "to": f"Ks{n}"},
+        {"id": f"b{next(i)}", "from": f"ds{n}", "to": f"Rs{n}"},
+        {"id": f"b{next(i)}", "from": f"F{n}", "to": f"TF{n}P", "to_port": "p2"},
+        {"id": f"b{next(i)}", "from": f"TF{n}P", "from_port": "p1", "to": "wP"},
+    ]
+
+
+LAYOUT = {
+    "elements": {
+        "tauA": {"x": 0, "y": 240}, "wA": {"x": 160, "y": 240}, "JA": {"x": 160, "y": 380},
+        "RjA": {"x": 60, "y": 380},
+        "TF1A": {"x": 320, "y": 120}, "F1": {"x": 480, "y": 120}, "ds1": {"x": 480, "y": 0},
+        "Ks1": {"x": 400, "y": -100}, "Rs1": {"x": 560, "y": -100}, "TF1P": {"x": 640, "y": 120},
+        "TF2A": {"x": 320, "y": 360}, "F2": {"x": 480, "y": 360}, "ds2": {"x": 480, "y": 480},
+        "Ks2": {"x": 400, "y": 580}, "Rs2": {"x": 560, "y": 580}, "TF2P": {"x": 640, "y": 360},
+        "wP": {"x": 800, "y": 240}, "JP": {"x": 800, "y": 380}, "RjP": {"x": 900, "y": 380},
+        "TF": {"x": 320, "y": 240}, "F": {"x": 480, "y": 240}, "TFP": {"x": 640, "y": 240},
+    }
+}
+
+COMMON_OUTPUTS = {
+    "omegaA": {"expression": "wA.f", "unit": "rad/s", "description": "active joint angular velocity"},
+    "omegaP": {"expression": "wP.f", "unit": "rad/s", "description": "passive joint angular velocity"},
+    "P_in": {"expression": "tauA.e*tauA.f", "unit": "W", "description": "input power of the finger torque"},
+    "P_JA": {"expression": "JA.e*JA.f", "unit": "W", "description": "power accelerating the active link"},
+    "P_JP": {"expression": "JP.e*JP.f", "unit": "W", "description": "power accelerating the passive link"},
+    "P_RjA": {"expression": "RjA.e*RjA.f", "unit": "W", "description": "bearing loss of the active joint"},
+    "P_RjP": {"expression": "RjP.e*RjP.f", "unit": "W", "description": "bearing loss of the passive joint"},
+}
+
+OBSERVERS = [
+    {"name": "thetaA", "integrand": "wA.f", "initial": "thetaA0", "unit": "rad",
+     "description": "active joint angle (q8 in the paper)"},
+    {"name": "thetaP", "integrand": "wP.f", "initial": "thetaP0", "unit": "rad",
+     "description": "passive joint angle (q9 in the paper)"},
+]
+
+PLOTS = [
+    {"title": "Joint angles", "signals": ["thetaA", "thetaP"], "figure": "Fig. 8"},
+    {"title": "Joint angular velocities", "signals": ["omegaA", "omegaP"], "figure": "Fig. 8"},
+    {"title": "String tensions", "signals": ["F1", "F2"], "figure": "Fig. 9"},
+    {"title": "Power transactions", "signals": ["P_in", "P_JA", "P_JP", "P_RjA", "P_RjP"], "figure": "Fig. 11"},
+]
+
+SIM = {"t_end": 2.0, "points": 401, "method": "LSODA", "rtol": 1e-8, "atol": 1e-12}
+
+
+def compliant(name: str, title: str, description: str, like: bool, pretension: float, theta_p0: float) -> dict:
+    p1 = "r1P" if like else "-r1P"
+    p2 = "-r2P" if like else "r2P"
+    plots = [dict(p) for p in PLOTS]
+    if pretension:
+        plots[2] = {"title": "String tensions (pretensioned)", "signals": ["F1", "F2"], "figure": "Fig. 10"}
+    return {
+        "format": "bondstudio-model",
+        "version": 1,
+        "name": title,
+        "description": description,
+        "parameters": parameters(math.radians(60), theta_p0, pretension),
+        "elements": joint_elements() + string_elements(1, "r1A", p1) + string_elements(2, "-r2A", p2),
+        "bonds": joint_bonds() + string_bonds(1, 4) + string_bonds(2, 11),
+        "observers": OBSERVERS,
+        "outputs": {
+            **COMMON_OUTPUTS,
+            "F1": {"expression": "F1.e", "unit": "N", "description": "tension of string 1"},
+            "F2": {"expression": "F2.e", "unit": "N", "description": "tension of string 2"},
+        },
+        "simulation": SIM,
+        "plots": plots,
+        "layout": LAYOUT,
+    }, name
+
+
+def rigid() -> tuple[dict, str]:
+    pars = parameters(math.radians(60), math.radians(120), 0.0)
+    for k in ("Ks1", "Ks2", "Rs1", "Rs2", "r2A", "r2P", "F0"):
+        del pars[k]
+    return {
+        "format": "bondstudio-model",
+        "version": 1,
+        "name": "String-tube transmission, rigid string (unlike)",
+        "description": (
+            f"{PAPER}, Section II: with an inextensible string kept taut the passive inertia JP gets "
+            "derivative causality (no state of its own); BondStudio eliminates it, so the passive "
+            "inertia is reflected onto the active joint: (JA + JP (r1A/r1P)^2) dwA/dt = tauA - ... "
+            "Compare with string_tube_unlike.json as the string stiffness grows."
+        ),
+        "parameters": pars,
+        "elements": joint_elements() + [
+            {"id": "TF", "type": "TF", "parameters": {"modulus": "r1A"}, "description": "active pulley"},
+            {"id": "F", "type": "0", "label": "F", "description": "string tension"},
+            {"id": "TFP", "type": "TF", "parameters": {"modulus": "-r1P"}, "description": "passive pulley (unlike)"},
+        ],
+        "bonds": joint_bonds() + [
+            {"id": "b4", "from": "wA", "to": "TF", "to_port": "p1"},
+            {"id": "b5", "from": "TF", "from_port": "p2", "to": "F"},
+            {"id": "b9", "from": "F", "to": "TFP", "to_port": "p2"},
+            {"id": "b10", "from": "TFP", "from_port": "p1", "to": "wP"},
+        ],
+        "observers": OBSERVERS,
+        "outputs": {**COMMON_OUTPUTS, "F": {"expression": "F.e", "unit": "N", "description": "string tension"}},
+        "simulation": SIM,
+        "plots": [PLOTS[0], PLOTS[1], {"title": "String tension", "signals": ["F"]}, PLOTS[3]],
+        "layout": LAYOUT,
+    }, "string_tube_unlike_rigid"
+
+
+def main() -> None:
+    docs = [
+        compliant(
+            "string_tube_unlike", "String-tube transmission I3 -> T3 (unlike)",
+            f"{PAPER}, Fig. 3 and Section IV.C: the natural index finger joint I3 drives the passive "
+            "thumb joint T3 through two string-tube pairs in the unlike configuration (the joints "
+            "turn in opposite senses). Strings carry tension only (eq. 13). Reproduces Figs. 8, 9 and 11.",
+            like=False, pretension=0.0, theta_p0=math.radians(120),
+        ),
+        compliant(
+            "string_tube_unlike_pretensioned", "String-tube transmission I3 -> T3 (unlike, 10 N pretension)",
+            f"{PAPER}, Section IV.C with 10 N pretension in both strings: the tensions stay within "
+            "about 10 +/- 0.013 N (Fig. 10) and the motion and powers are unchanged.",
+            like=False, pretension=10.0, theta_p0=math.radians(120),
+        ),
+        compliant(
+            "string_tube_like", "String-tube transmission (like configuration)",
+            f"{PAPER}, Section II: the like configuration, strings wound the same way on both pulleys, "
+            "so the passive joint turns in the same sense as the active one "
+            "(dthetaA/dthetaP = +r1P/r1A). Same parameters as Section IV.C.",
+            like=True, pretension=0.0, theta_p0=math.radians(60),
+        ),
+        rigid(),
+    ]
+    for doc, name in docs:
+        path = MODELS / f"{name}.json"
+        path.write_text(json.dumps(doc, indent=2) + "\n")
+        print("wrote", path)
+
+
+if __name__ == "__main__":
+    main()
