@@ -1,0 +1,154 @@
+"""The ``bondstudio`` command: serve the app, check a model, simulate a model."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from bondstudio.diagnostics import ModelError
+
+
+def _load(path: str):
+    from bondstudio.model import load_document
+
+    return load_document(path)
+
+
+def _print_diagnostics(diagnostics, out) -> None:
+    for d in diagnostics:
+        where = []
+        if d.elements:
+            where.append("elements " + ", ".join(d.elements))
+        if d.bonds:
+            where.append("bonds " + ", ".join(d.bonds))
+        if d.field:
+            where.append("field " + d.field)
+        print(f"  {d.severity}: [{d.code}] {d.message}", file=out)
+        if where:
+            print(f"      at: {'; '.join(where)}", file=out)
+        if d.hint:
+            print(f"      hint: {d.hint}", file=out)
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    """Print causality, state equations and diagnostics; exit 1 on an invalid model."""
+    from bondstudio.engine import analyze
+
+    try:
+        doc = _load(args.model)
+    except ModelError as exc:
+        print(f"{args.model}: invalid model document", file=sys.stderr)
+        _print_diagnostics(exc.diagnostics, sys.stderr)
+        return 1
+    analysis = analyze(doc)
+    print(f"model: {doc.name}")
+    if analysis.causal is not None:
+        print("causality (end bearing the causal stroke):")
+        for bond in doc.bonds:
+            stroke = analysis.causal.strokes.get(bond.id)
+            at = {"from": bond.from_, "to": bond.to}.get(stroke, "?") if stroke else "unassigned"
+            print(f"  {bond.id}: {bond.from_} -> {bond.to}  stroke at {stroke or '-'} ({at})")
+        for el, kind in analysis.causal.storage.items():
+            print(f"  {el}: {kind} causality")
+    if analysis.system is not None:
+        equations, definitions = analysis.system.latex
+        print("states: " + ", ".join(s.name for s in analysis.system.states))
+        print("state equations:")
+        for eq in equations:
+            print(f"  {eq['latex']}")
+        if definitions:
+            print("where:")
+            for d in definitions:
+                print(f"  {d['latex']}")
+    if analysis.diagnostics:
+        print("diagnostics:")
+        _print_diagnostics(analysis.diagnostics, sys.stdout)
+    else:
+        print("diagnostics: none")
+    return 0 if analysis.ok else 1
+
+
+def _parse_set(items: list[str]) -> dict[str, float]:
+    out = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise SystemExit(f"--set {item!r}: write NAME=VALUE")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise SystemExit(f"--set {item!r}: {value!r} is not a number") from None
+    return out
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from bondstudio.simulation import simulate
+
+    try:
+        doc = _load(args.model)
+        result = simulate(
+            doc, parameters=_parse_set(args.set), t_end=args.t_end, points=args.points, method=args.method,
+            rtol=args.rtol, atol=args.atol, max_step=args.max_step,
+        )
+    except ModelError as exc:
+        print(f"{args.model}: cannot simulate", file=sys.stderr)
+        _print_diagnostics(exc.diagnostics, sys.stderr)
+        return 1
+    text = result.to_csv() if args.format == "csv" else json.dumps(result.to_dict(result.columns))
+    if args.out:
+        Path(args.out).write_text(text)
+    else:
+        sys.stdout.write(text)
+    if args.plot:
+        from bondstudio.plotting import plot_result
+
+        plot_result(doc, result, args.plot)
+    return 0
+
+
+def cmd_serve(args: argparse.Namespace) -> int:
+    from bondstudio.api.server import serve
+
+    serve(host=args.host, port=args.port, data_dir=args.data)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="bondstudio", description="Bond-graph editor and simulator")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    serve = sub.add_parser("serve", help="start the web app (API, editor, 3D view)")
+    serve.add_argument("--host", default="127.0.0.1")
+    serve.add_argument("--port", type=int, default=8000)
+    serve.add_argument("--data", default=None, help="folder for the database (default: BONDSTUDIO_DATA or ./data)")
+    serve.set_defaults(func=cmd_serve)
+
+    check = sub.add_parser("check", help="print causality, state equations and diagnostics of a model")
+    check.add_argument("model")
+    check.set_defaults(func=cmd_check)
+
+    sim = sub.add_parser("simulate", help="simulate a model; CSV or JSON out, optional PNG plot")
+    sim.add_argument("model")
+    sim.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="override a parameter")
+    sim.add_argument("--t-end", type=float, default=None)
+    sim.add_argument("--points", type=int, default=None)
+    sim.add_argument("--method", default=None, help="LSODA (default), Radau, BDF, RK45, DOP853")
+    sim.add_argument("--rtol", type=float, default=None)
+    sim.add_argument("--atol", type=float, default=None)
+    sim.add_argument("--max-step", type=float, default=None)
+    sim.add_argument("--format", choices=["csv", "json"], default="csv")
+    sim.add_argument("--out", default=None, help="file to write (default: standard output)")
+    sim.add_argument("--plot", default=None, metavar="FILE.png", help="also draw the model's plots to a PNG")
+    sim.set_defaults(func=cmd_simulate)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
