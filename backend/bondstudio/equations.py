@@ -195,7 +195,7 @@ class _Builder:
         return Var("x:" + el.id)
 
     def law(self, el: GraphElement, name: str) -> Node:
-        i = next(k for k, d in enumerate(self.g.doc.elements) if d.id == el.id)
+        i = el.index
         allow = frozenset({"all"}) if (el.type.modulated or el.type.parameter(name).kind == "law") else frozenset({"par"})
         return self.resolve(el.laws[name], f"elements[{i}].parameters.{name}", el, allow)
 
@@ -203,8 +203,7 @@ class _Builder:
     def build(self) -> None:
         for el in self.g.elements.values():
             getattr(self, "_" + {"0": "zero", "1": "one"}.get(el.type.type, el.type.type))(el)
-        for name, (integrand, initial) in self.g.observers.items():
-            i = next(k for k, o in enumerate(self.g.doc.observers) if o.name == name)
+        for i, (name, (integrand, initial)) in enumerate(self.g.observers.items()):
             key = "obs:" + name
             self.add_state(State(key, name, "observer", None,
                                  self.resolve(initial, f"observers[{i}].initial", allow=frozenset({"par"})), "dobs:" + name))
@@ -220,7 +219,7 @@ class _Builder:
     def initial(self, el: GraphElement) -> Node:
         if el.initial is None:
             return ex.ZERO
-        i = next(k for k, d in enumerate(self.g.doc.elements) if d.id == el.id)
+        i = el.index
         return self.resolve(el.initial, f"elements[{i}].initial", el, frozenset({"par"}))
 
     def _Se(self, el: GraphElement) -> None:
@@ -284,7 +283,7 @@ class _Builder:
     def _R(self, el: GraphElement) -> None:
         b = el.bond.bond
         s = num(1.0 if el.bond.inward else -1.0)
-        i = next(k for k, d in enumerate(self.g.doc.elements) if d.id == el.id)
+        i = el.index
         if self.c.resistors.get(el.id) == "resistance":  # given flow, returns effort
             if "flow_law" in el.laws:
                 tree = self.invert(el, self.law(el, "flow_law"), "e", _E(b), mul(s, _F(b)), f"elements[{i}].parameters.flow_law")

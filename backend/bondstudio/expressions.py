@@ -19,6 +19,7 @@ import ast
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -168,6 +169,8 @@ MAX_DEPTH = 60
 def parse(text: str | float | int) -> Node:
     """Parse and check an expression; numbers pass straight through.
 
+    Trees are immutable, so the parse of each distinct text is cached.
+
     Raises ExpressionError naming the fault and its position for anything outside the language:
     unknown functions, attribute access other than ``ID.e/.f/.p/.q``, strings, subscripts,
     lambdas, keyword arguments, ``__dunder__`` names, ...
@@ -178,6 +181,11 @@ def parse(text: str | float | int) -> Node:
         return Num(float(text))
     if not isinstance(text, str):
         raise ExpressionError("an expression must be a number or text", repr(text))
+    return _parse_text(text)
+
+
+@lru_cache(maxsize=4096)
+def _parse_text(text: str) -> Node:
     if not text.strip():
         raise ExpressionError("the expression is empty", text)
     if len(text) > MAX_LENGTH:

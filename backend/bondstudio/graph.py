@@ -38,6 +38,8 @@ class GraphElement:
     id: str
     type: ElementType
     doc: Element
+    #: Position in the document's element list (for field paths such as ``elements[3]``).
+    index: int
     attachments: list[Attachment] = field(default_factory=list)
     #: Parsed laws and values, by parameter name (only those given or defaulted).
     laws: dict[str, ex.Node] = field(default_factory=dict)
@@ -60,7 +62,7 @@ class Graph:
     elements: dict[str, GraphElement]
     bonds: dict[str, Bond]
     parameters: dict[str, ex.Node]
-    observers: dict[str, tuple[ex.Node, ex.Node]]  # name -> (integrand, initial)
+    observers: dict[str, tuple[ex.Node, ex.Node]]  # name -> (integrand, initial), document order
     outputs: dict[str, ex.Node]
     warnings: list[Diagnostic]
 
@@ -100,7 +102,7 @@ def build_graph(doc: ModelDocument) -> Graph:
                 field=f"{where}.type", hint=f"use one of {known}",
             ))
             continue
-        elements[el.id] = GraphElement(el.id, etype, el)
+        elements[el.id] = GraphElement(el.id, etype, el, i)
 
     for i, bond in enumerate(doc.bonds):
         where = f"bonds[{i}]"

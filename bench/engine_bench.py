@@ -1,0 +1,143 @@
+"""Engine benchmark: prints, measured side by side in one run (this machine is shared and noisy,
+so compare the ratios, not the absolute figures).
+
+1. The string-tube model (models/string_tube_unlike.json, 2 s, LSODA): the generic engine's
+   integration against a hand-written scipy right-hand side of the paper's eqs. 4-19, same solver,
+   tolerances and output times (target: ratio at most 1.2), and the full ``simulate`` call.
+2. Analysis (graph + causality + equations + compile) of a chain of N mass-spring-damper cells
+   (targets: 80 states under 50 ms; 10,000 bonds under 2 s).
+3. Re-simulation after a parameter change (cached analysis, no re-derivation).
+
+Run: .venv/bin/python bench/engine_bench.py
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from chain import chain_document  # noqa: E402
+
+import bondstudio as bs  # noqa: E402
+from bondstudio.engine import analyze  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def hand_written_rhs(p):
+    """The paper's eqs. 4-19 (unlike configuration, tension-only strings), written by hand."""
+    JA, JP, RA, RP, Ks1, Ks2, Rs1, Rs2, r1A, r2A, r1P, r2P, tau0 = p
+    sin, pi = math.sin, math.pi
+
+    def rhs(t, x):
+        p1, p2, q4, q6, q8, q9 = x.tolist()
+        wA = p1 / JA
+        wP = p2 / JP
+        ds1 = r1A * wA + r1P * wP
+        ds2 = -r2A * wA - r2P * wP
+        F1 = max(0.0, Ks1 * q4 + Rs1 * ds1)
+        F2 = max(0.0, Ks2 * q6 + Rs2 * ds2)
+        return [
+            tau0 * sin(pi * t) - RA * wA - r1A * F1 + r2A * F2,
+            -RP * wP - r1P * F1 + r2P * F2,
+            ds1,
+            ds2,
+            wA,
+            wP,
+        ]
+
+    return rhs
+
+
+def best_of(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def median_of(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def string_tube(repeat: int = 30) -> None:
+    doc = bs.load_document(ROOT / "models" / "string_tube_unlike.json")
+    analysis = analyze(doc)
+    sim = doc.simulation
+    values = {k: float(v.value) for k, v in doc.parameters.items()}
+    names = ["JA", "JP", "RjointA", "RjointP", "Ks1", "Ks2", "Rs1", "Rs2", "r1A", "r2A", "r1P", "r2P", "tau0"]
+    hand = hand_written_rhs([values[n] for n in names])
+    # engine state order: JA.p, JP.p, Ks1.q, Ks2.q, thetaA, thetaP
+    assert [s.name for s in analysis.system.states] == ["JA.p", "JP.p", "Ks1.q", "Ks2.q", "thetaA", "thetaP"]
+    x0 = np.array([0, 0, 0, 0, values["thetaA0"], values["thetaP0"]], dtype=float)
+    p = tuple(values[n] for n in analysis.system.parameters)
+    engine_rhs, _ = analysis.compiled.make(p)
+    t_eval = np.linspace(0, sim.t_end, sim.points)
+    opts = dict(method=sim.method, t_eval=t_eval, rtol=sim.rtol, atol=sim.atol)
+
+    def run(f):
+        return solve_ivp(f, (0, sim.t_end), x0, **opts)
+
+    a, b = run(hand), run(engine_rhs)
+    assert np.allclose(a.y, b.y, rtol=1e-9, atol=1e-12), "engine and hand-written RHS disagree"
+    # interleave the two so that machine noise hits both alike
+    hand_t, engine_t = [], []
+    for _ in range(repeat):
+        hand_t.append(best_of(lambda: run(hand), 1))
+        engine_t.append(best_of(lambda: run(engine_rhs), 1))
+    h, e = statistics.median(hand_t), statistics.median(engine_t)
+    full = median_of(lambda: bs.simulate(doc), repeat)
+    x = np.zeros(6)
+    rhs_h = median_of(lambda: [hand(0.3, x) for _ in range(1000)], 9) / 1000
+    rhs_e = median_of(lambda: [engine_rhs(0.3, x) for _ in range(1000)], 9) / 1000
+    print("1. string-tube model, 2 s, LSODA (median of", repeat, "runs each, interleaved)")
+    print(f"   hand-written scipy RHS   {h * 1e3:7.2f} ms   ({a.nfev} RHS calls, {rhs_h * 1e6:.2f} us/call)")
+    print(f"   generic engine RHS       {e * 1e3:7.2f} ms   ({b.nfev} RHS calls, {rhs_e * 1e6:.2f} us/call)")
+    print(f"   ratio engine / hand      {e / h:7.2f}      (target <= 1.2)")
+    print(f"   full simulate() call     {full * 1e3:7.2f} ms   (integration + every bond's e, f, P, energies, outputs)")
+
+
+def chains() -> None:
+    print("2. analysis (graph + causality + equations + compile) of a chain of N mass-spring-damper cells")
+    for n in (10, 40, 100, 1000, 2000):
+        doc = bs.parse_document(chain_document(n))
+        reps = 5 if n <= 100 else 2
+        t = best_of(lambda: analyze(doc, use_cache=False), reps)
+        a = analyze(doc, use_cache=False)
+        note = ""
+        if len(a.system.states) == 80:
+            note = "  (target: 80 states < 50 ms)"
+        if len(doc.bonds) == 10000:
+            note = "  (target: 10,000 bonds < 2 s)"
+        print(f"   N = {n:5d}: {len(doc.bonds):6d} bonds, {len(a.system.states):5d} states  {t * 1e3:8.1f} ms{note}")
+
+
+def resimulate(repeat: int = 30) -> None:
+    doc = bs.load_document(ROOT / "models" / "string_tube_unlike.json")
+    bs.simulate(doc)
+    first = median_of(lambda: (bs.engine.clear_cache(), bs.simulate(doc)), 10)
+    values = iter(np.linspace(5e4, 2e5, repeat * 10))
+    again = median_of(lambda: bs.simulate(doc, parameters={"Ks1": float(next(values))}), repeat)
+    print("3. re-simulation of the string-tube model after a parameter change (Ks1)")
+    print(f"   cold: derive + compile + simulate  {first * 1e3:7.2f} ms")
+    print(f"   warm: parameter change, simulate   {again * 1e3:7.2f} ms   (analysis reused from the cache)")
+
+
+if __name__ == "__main__":
+    string_tube()
+    chains()
+    resimulate()
