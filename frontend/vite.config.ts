@@ -7,7 +7,7 @@ const api = process.env.BONDSTUDIO_API ?? "http://127.0.0.1:8765";
 
 export default defineConfig({
   plugins: [react()],
-  build: { outDir: "dist", emptyOutDir: true, sourcemap: true },
+  build: { outDir: "dist", emptyOutDir: true, sourcemap: true, chunkSizeWarningLimit: 1200 },
   server: { proxy: { "/api": { target: api, ws: true } } },
   test: {
     include: ["src/**/*.test.ts", "src/**/*.test.tsx"],

@@ -158,3 +158,17 @@ describe("ids and labels", () => {
     expect(elementLabel({ id: "j0_1", type: "0", label: "F1" })).toBe("0");
   });
 });
+
+import { parseValue, formatValue } from "./document";
+describe("parseValue", () => {
+  it("reads numbers as numbers and the rest as expressions", () => {
+    expect(parseValue(" 1e-5 ")).toBe(1e-5);
+    expect(parseValue("-3")).toBe(-3);
+    expect(parseValue(".5")).toBe(0.5);
+    expect(parseValue("0.0005*sin(pi*t)")).toBe("0.0005*sin(pi*t)");
+    expect(parseValue("Ks1")).toBe("Ks1");
+    expect(parseValue("  ")).toBe("");
+    expect(formatValue(2.5)).toBe("2.5");
+    expect(formatValue(undefined)).toBe("");
+  });
+});

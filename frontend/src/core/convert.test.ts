@@ -64,6 +64,11 @@ describe("analysisKey", () => {
     const doc = readDocument(minimal);
     const moved = moveElements(doc, { U: { x: 1000, y: 1000 } });
     expect(analysisKey(moved)).toBe(analysisKey(doc));
+    const tuned = { ...doc, parameters: { K: { value: 2, min: 0, max: 5 } } };
+    const retuned = { ...doc, parameters: { K: { value: 3, min: 0, max: 5 } } };
+    expect(analysisKey(tuned)).toBe(analysisKey(retuned));
+    const expr = { ...doc, parameters: { K: { value: "2*" } } };
+    expect(analysisKey(expr)).not.toBe(analysisKey(tuned));
     const changed = { ...doc, bonds: doc.bonds.slice(1) };
     expect(analysisKey(changed)).not.toBe(analysisKey(doc));
   });

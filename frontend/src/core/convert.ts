@@ -106,8 +106,13 @@ export function serializeDocument(doc: ModelDocument): string {
  * so moving an element on the canvas does not ask the server again.
  */
 export function analysisKey(doc: ModelDocument): string {
-  const { layout: _layout, plots: _plots, name: _name, description: _d, ...engine } = doc;
-  return JSON.stringify(engine);
+  const { layout: _layout, plots: _plots, name: _name, description: _d, simulation: _s, ...engine } = doc;
+  // Numeric parameter values (what sliders change) do not change causality or the symbolic
+  // equations; expressions might be wrong, so they count.
+  const parameters = Object.fromEntries(
+    Object.entries(engine.parameters).map(([k, p]) => [k, typeof p.value === "number" ? { ...p, value: 0, min: 0, max: 0 } : p]),
+  );
+  return JSON.stringify({ ...engine, parameters });
 }
 
 /**

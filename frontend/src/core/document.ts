@@ -152,3 +152,18 @@ export function elementLabel(element: Pick<Element, "id" | "type" | "label">): s
   const name = element.label && element.label.trim() !== "" ? element.label : element.id;
   return `${element.type}: ${name}`;
 }
+
+const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+
+/** A field's text as a document value: a plain number becomes a number, anything else an expression. */
+export function parseValue(text: string): Value | "" {
+  const t = text.trim();
+  if (t === "") return "";
+  return NUMBER.test(t) ? Number(t) : t;
+}
+
+/** A value as a field shows it. */
+export function formatValue(v: Value | null | undefined): string {
+  if (v === null || v === undefined) return "";
+  return typeof v === "number" ? String(v) : v;
+}

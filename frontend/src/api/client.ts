@@ -1,0 +1,114 @@
+/**
+ * The REST client of the editor. Every call goes to the same origin (`/api/...`); errors come
+ * back as `ApiError`, carrying the server's problems (each naming its field, elements and bonds).
+ */
+
+import type { ModelDocument } from "../core/document";
+import type { ElementType } from "../core/library";
+import type { Analysis, Diagnostic, SimulationResult } from "../core/store";
+
+export interface Problem extends Diagnostic {
+  field?: string | null;
+}
+
+export class ApiError extends Error {
+  constructor(
+    readonly status: number,
+    readonly problems: Problem[],
+  ) {
+    super(problems.map((p) => p.message + (p.hint ? ` (${p.hint})` : "")).join("; ") || `HTTP ${status}`);
+  }
+}
+
+export interface LibraryEntry {
+  name: string;
+  title: string;
+  description: string;
+  elements: number;
+  bonds: number;
+  parameters: number;
+}
+
+export interface SavedModelInfo {
+  id: string;
+  name: string;
+  created_at: string;
+  updated_at: string;
+  revision: number;
+  deleted_at?: string | null;
+}
+
+export interface SavedModel extends SavedModelInfo {
+  opened_revision: number;
+  message: string;
+  document: ModelDocument;
+}
+
+export interface RevisionInfo {
+  number: number;
+  created_at: string;
+  message: string;
+  size: number;
+  sha256: string;
+}
+
+export interface SimulateOptions {
+  parameters?: Record<string, number>;
+  t_end?: number;
+  points?: number;
+  method?: string;
+}
+
+async function request<T>(method: string, path: string, body?: unknown, signal?: AbortSignal): Promise<T> {
+  const res = await fetch(path, {
+    method,
+    headers: body === undefined ? undefined : { "Content-Type": "application/json" },
+    body: body === undefined ? undefined : JSON.stringify(body),
+    signal,
+  });
+  const text = await res.text();
+  let data: unknown = undefined;
+  try {
+    data = text ? JSON.parse(text) : undefined;
+  } catch {
+    data = undefined;
+  }
+  if (!res.ok) throw new ApiError(res.status, problemsOf(data, res.status, text));
+  return data as T;
+}
+
+/** The problems of an error body: `{detail: [...]}`, `{detail: "text"}` or anything else. */
+export function problemsOf(data: unknown, status: number, text = ""): Problem[] {
+  const detail = (data as { detail?: unknown } | undefined)?.detail;
+  if (Array.isArray(detail)) {
+    return detail.map((d) =>
+      typeof d === "object" && d !== null
+        ? { code: "error", severity: "error", ...(d as Partial<Problem>), message: String((d as Problem).message ?? (d as { msg?: string }).msg ?? d) } as Problem
+        : { code: "error", severity: "error", message: String(d) },
+    );
+  }
+  if (typeof detail === "string") return [{ code: "error", severity: "error", message: detail }];
+  return [{ code: `http-${status}`, severity: "error", message: text.slice(0, 300) || `the server answered ${status}` }];
+}
+
+export const api = {
+  elements: () => request<ElementType[]>("GET", "/api/elements"),
+  library: () => request<LibraryEntry[]>("GET", "/api/library"),
+  libraryModel: (name: string) => request<ModelDocument>("GET", `/api/library/${encodeURIComponent(name)}`),
+  analyze: (model: ModelDocument, signal?: AbortSignal) => request<Analysis>("POST", "/api/analyze", { model }, signal),
+  simulate: (model: ModelDocument, options: SimulateOptions = {}, signal?: AbortSignal) =>
+    request<SimulationResult>("POST", "/api/simulate", { model, ...options }, signal),
+  models: () => request<SavedModelInfo[]>("GET", "/api/models"),
+  openModel: (id: string) => request<SavedModel>("GET", `/api/models/${encodeURIComponent(id)}`),
+  createModel: (model: ModelDocument, name?: string, message = "") =>
+    request<SavedModel>("POST", "/api/models", { model, name, message }),
+  saveModel: (id: string, model: ModelDocument, baseRevision?: number, message = "") =>
+    request<SavedModel>("PUT", `/api/models/${encodeURIComponent(id)}`, {
+      model,
+      message,
+      base_revision: baseRevision,
+    }),
+  revisions: (id: string) => request<RevisionInfo[]>("GET", `/api/models/${encodeURIComponent(id)}/revisions`),
+  openRevision: (id: string, n: number) =>
+    request<SavedModel>("GET", `/api/models/${encodeURIComponent(id)}/revisions/${n}`),
+};

@@ -1,0 +1,76 @@
+import { describe, expect, it, vi } from "vitest";
+import { EditorStore } from "../core/store";
+import { EngineSync, type EngineClient } from "./sync";
+import { addElement, moveElements, setModelParameter } from "../core/commands";
+import { library, order } from "../test/fixtures";
+import { ApiError } from "./client";
+
+function setup(client: Partial<EngineClient>) {
+  const store = new EditorStore();
+  store.set({ library, libraryOrder: order });
+  const full: EngineClient = {
+    analyze: vi.fn(async () => ({ ok: true, causality: {}, diagnostics: [] })),
+    simulate: vi.fn(async () => ({ t: [0, 1], series: { x: [1, 2] } })),
+    ...client,
+  };
+  const sync = new EngineSync(store, full, 10);
+  const stop = sync.start();
+  return { store, sync, client: full, stop };
+}
+
+const wait = (ms: number) => new Promise((r) => setTimeout(r, ms));
+
+describe("EngineSync", () => {
+  it("analyses once after a burst of edits, not on moves", async () => {
+    const { store, client, stop } = setup({});
+    store.apply("add", (d) => addElement(d, library, "Se", { x: 0, y: 0 }).doc);
+    store.apply("add", (d) => addElement(d, library, "1", { x: 100, y: 0 }).doc);
+    await wait(40);
+    expect(client.analyze).toHaveBeenCalledTimes(1);
+    store.apply("move", (d) => moveElements(d, { Se1: { x: 300, y: 300 } }));
+    store.apply("slider", (d) => setModelParameter(d, "K", { value: 1, min: 0, max: 2 }));
+    await wait(40);
+    // Adding a parameter changes the key once; moving it does not.
+    expect(client.analyze).toHaveBeenCalledTimes(2);
+    store.apply("slider", (d) => setModelParameter(d, "K", { value: 1.5 }));
+    await wait(40);
+    expect(client.analyze).toHaveBeenCalledTimes(2);
+    expect(store.getState().analysisStatus).toBe("ok");
+    stop();
+  });
+
+  it("shows a refused model's problems as diagnostics", async () => {
+    const { store, stop } = setup({
+      analyze: vi.fn(async () => {
+        throw new ApiError(422, [{ code: "unknown-element-type", message: "element X: no type Q", severity: "error", elements: ["X"] }]);
+      }),
+    });
+    store.apply("add", (d) => addElement(d, library, "Se", { x: 0, y: 0 }).doc);
+    await wait(40);
+    expect(store.getState().analysis?.diagnostics[0].elements).toEqual(["X"]);
+    stop();
+  });
+
+  it("collapses simulation requests made while one runs into one more run", async () => {
+    let resolve: (() => void) | null = null;
+    const simulate = vi.fn(
+      () =>
+        new Promise<{ t: number[]; series: Record<string, number[]> }>((r) => {
+          resolve = () => r({ t: [0], series: {} });
+        }),
+    );
+    const { sync, stop } = setup({ simulate });
+    const first = sync.simulate();
+    void sync.simulate();
+    void sync.simulate();
+    void sync.simulate();
+    expect(simulate).toHaveBeenCalledTimes(1);
+    resolve!();
+    await wait(5);
+    expect(simulate).toHaveBeenCalledTimes(2);
+    resolve!();
+    await first;
+    expect(simulate).toHaveBeenCalledTimes(2);
+    stop();
+  });
+});

@@ -1,0 +1,126 @@
+/**
+ * Keeps derived state in step with the document: after every edit (debounced) it asks the server
+ * for the analysis (causality, equations, diagnostics); on request it simulates. Stale answers
+ * are dropped: only the answer to the latest document is shown. Nothing here enters history.
+ */
+
+import { analysisKey } from "../core/convert";
+import type { ModelDocument } from "../core/document";
+import type { Analysis, EditorStore, SimulationResult } from "../core/store";
+import { api, ApiError, type SimulateOptions } from "./client";
+
+export interface EngineClient {
+  analyze(model: ModelDocument, signal?: AbortSignal): Promise<Analysis>;
+  simulate(model: ModelDocument, options?: SimulateOptions, signal?: AbortSignal): Promise<SimulationResult>;
+}
+
+/** Something that answers simulation requests faster than REST, e.g. the WebSocket live channel. */
+export interface LiveChannel {
+  simulate(model: ModelDocument, options: SimulateOptions): Promise<SimulationResult>;
+}
+
+export class EngineSync {
+  private lastKey: string | null = null;
+  private timer: ReturnType<typeof setTimeout> | null = null;
+  private analyzeSeq = 0;
+  private simSeq = 0;
+  private simBusy = false;
+  private simQueued: { since: number } | null = null;
+  live: LiveChannel | null = null;
+  /** Whether a finished analysis without errors should start a simulation by itself. */
+  autoSimulate = false;
+
+  constructor(
+    private readonly store: EditorStore,
+    private readonly client: EngineClient = api,
+    private readonly debounceMs = 250,
+  ) {}
+
+  /** Watch the store; returns a function that stops watching. */
+  start(): () => void {
+    const unsubscribe = this.store.subscribe(() => this.onChange());
+    this.onChange();
+    return () => {
+      unsubscribe();
+      if (this.timer) clearTimeout(this.timer);
+    };
+  }
+
+  private onChange(): void {
+    const { doc, library } = this.store.getState();
+    if (Object.keys(library).length === 0) return; // not connected yet
+    const key = analysisKey(doc);
+    if (key === this.lastKey) return;
+    this.lastKey = key;
+    if (this.timer) clearTimeout(this.timer);
+    this.store.set({ analysisStatus: "pending" });
+    this.timer = setTimeout(() => void this.analyze(), this.debounceMs);
+  }
+
+  /** Ask for the analysis of the current document now. */
+  async analyze(): Promise<void> {
+    this.timer = null;
+    const seq = ++this.analyzeSeq;
+    const doc = this.store.getState().doc;
+    if (doc.elements.length === 0) {
+      this.store.set({ analysis: null, analysisStatus: "idle" });
+      return;
+    }
+    try {
+      const analysis = await this.client.analyze(doc);
+      if (seq !== this.analyzeSeq) return;
+      this.store.set({ analysis, analysisStatus: "ok" });
+      if (this.autoSimulate && analysis.ok) void this.simulate();
+    } catch (e) {
+      if (seq !== this.analyzeSeq) return;
+      // A refused model (422) comes with diagnostics naming what is wrong: show them as analysis.
+      if (e instanceof ApiError && e.status < 500) {
+        this.store.set({
+          analysis: { ok: false, causality: {}, diagnostics: e.problems.map((p) => ({ ...p, severity: p.severity ?? "error" })) },
+          analysisStatus: "ok",
+        });
+      } else {
+        this.store.set({ analysisStatus: "error", message: { kind: "error", text: `analysis failed: ${(e as Error).message}` } });
+      }
+    }
+  }
+
+  /**
+   * Simulate the current document. While one simulation runs, further requests collapse into one
+   * that runs when it ends, with the document as it is then (a fast slider drag never queues up).
+   */
+  async simulate(): Promise<void> {
+    const since = performance.now();
+    if (this.simBusy) {
+      this.simQueued = { since: this.simQueued?.since ?? since };
+      return;
+    }
+    this.simBusy = true;
+    let start = since;
+    try {
+      for (;;) {
+        const seq = ++this.simSeq;
+        const doc = this.store.getState().doc;
+        this.store.set({ simulationStatus: "pending" });
+        try {
+          const result = this.live ? await this.live.simulate(doc, {}) : await this.client.simulate(doc);
+          if (seq === this.simSeq) {
+            this.store.set({
+              result,
+              simulationStatus: "ok",
+              simulationError: null,
+              lastLatencyMs: performance.now() - start,
+            });
+          }
+        } catch (e) {
+          this.store.set({ simulationStatus: "error", simulationError: (e as Error).message });
+        }
+        if (!this.simQueued) break;
+        start = this.simQueued.since;
+        this.simQueued = null;
+      }
+    } finally {
+      this.simBusy = false;
+    }
+  }
+}

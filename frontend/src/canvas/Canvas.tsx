@@ -1,0 +1,252 @@
+/**
+ * The bond-graph canvas. Every call to @xyflow/react lives in this folder. Our store is the
+ * source of truth: the canvas draws the document and sends the user's gestures back as commands
+ * (move, select, bond, drop from the palette); xyflow only keeps what it measures.
+ */
+
+import {
+  Background,
+  BackgroundVariant,
+  Controls,
+  ReactFlow,
+  ReactFlowProvider,
+  useReactFlow,
+  type EdgeChange,
+  type NodeChange,
+} from "@xyflow/react";
+import "@xyflow/react/dist/style.css";
+import { useCallback, useEffect, useMemo, useRef, useState, useSyncExternalStore } from "react";
+import { addBond, addElement, CommandError, GRID, moveElements } from "../core/commands";
+import type { Point } from "../core/document";
+import type { EditorStore } from "../core/store";
+import { BondEdgeView } from "./BondEdgeView";
+import { ElementNodeView } from "./ElementNodeView";
+import { toEdges, toNodes, type ElementNode, type BondEdge } from "./flowModel";
+
+/** What the rest of the editor may ask of the canvas. */
+export interface CanvasController {
+  fitView(): void;
+  zoomIn(): void;
+  zoomOut(): void;
+  /** The flow position at the centre of the visible canvas (where a key-picked element goes). */
+  centre(): Point;
+}
+
+export const PALETTE_MIME = "application/x-bondstudio-type";
+
+const nodeTypes = { element: ElementNodeView };
+const edgeTypes = { bond: BondEdgeView };
+
+/** Offset from the drop point to a new node's top-left corner, so it lands centred. */
+const DROP_OFFSET = { x: 2 * GRID, y: GRID };
+
+interface Connecting {
+  from: string;
+  start: Point;
+  at: Point;
+}
+
+function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: CanvasController) => void }) {
+  const state = useSyncExternalStore(store.subscribe, store.getState);
+  const { doc, selection, analysis, library, armedType } = state;
+  const flow = useReactFlow();
+  const [measured, setMeasured] = useState<Record<string, { width: number; height: number }>>({});
+  const [connecting, setConnecting] = useState<Connecting | null>(null);
+  const wrapper = useRef<HTMLDivElement>(null);
+
+  const nodes = useMemo(() => toNodes(doc, selection, analysis, measured), [doc, selection, analysis, measured]);
+  const edges = useMemo(() => toEdges(doc, selection, analysis), [doc, selection, analysis]);
+
+  useEffect(() => {
+    onReady?.({
+      fitView: () => void flow.fitView({ padding: 0.2, duration: 200 }),
+      zoomIn: () => void flow.zoomIn({ duration: 150 }),
+      zoomOut: () => void flow.zoomOut({ duration: 150 }),
+      centre: () => {
+        const r = wrapper.current?.getBoundingClientRect();
+        if (!r) return { x: 0, y: 0 };
+        return flow.screenToFlowPosition({ x: r.left + r.width / 2, y: r.top + r.height / 2 });
+      },
+    });
+  }, [flow, onReady]);
+
+  const fail = (e: unknown) => {
+    if (e instanceof CommandError) store.notify(e.message, "error");
+    else throw e;
+  };
+
+  const onNodesChange = useCallback(
+    (changes: NodeChange<ElementNode>[]) => {
+      const sizes: Record<string, { width: number; height: number }> = {};
+      const moves: Record<string, Point> = {};
+      let dragging = false;
+      let dragEnded = false;
+      let sel: { id: string; selected: boolean }[] = [];
+      for (const c of changes) {
+        if (c.type === "dimensions" && c.dimensions) sizes[c.id] = c.dimensions;
+        else if (c.type === "position" && c.position) {
+          moves[c.id] = c.position;
+          if (c.dragging) dragging = true;
+          else dragEnded = true;
+        } else if (c.type === "position" && c.dragging === false) dragEnded = true;
+        else if (c.type === "select") sel.push({ id: c.id, selected: c.selected });
+      }
+      if (Object.keys(sizes).length) setMeasured((m) => ({ ...m, ...sizes }));
+      if (Object.keys(moves).length) {
+        if (dragging && !store.inGesture) store.beginGesture("Move");
+        store.apply("Move", (d) => moveElements(d, moves, 0));
+      }
+      if (dragEnded && store.inGesture) store.endGesture();
+      if (sel.length) {
+        const cur = new Set(store.getState().selection.elements);
+        for (const s of sel) (s.selected ? cur.add(s.id) : cur.delete(s.id));
+        store.select({ elements: [...cur], bonds: store.getState().selection.bonds });
+        sel = [];
+      }
+    },
+    [store],
+  );
+
+  const onEdgesChange = useCallback(
+    (changes: EdgeChange<BondEdge>[]) => {
+      const cur = new Set(store.getState().selection.bonds);
+      let changed = false;
+      for (const c of changes) {
+        if (c.type === "select") {
+          changed = true;
+          if (c.selected) cur.add(c.id);
+          else cur.delete(c.id);
+        }
+      }
+      if (changed) store.select({ elements: store.getState().selection.elements, bonds: [...cur] });
+    },
+    [store],
+  );
+
+  // Drawing a bond: press on an element's knob, release over another element.
+  useEffect(() => {
+    const onDown = (e: PointerEvent) => {
+      const knob = (e.target as HTMLElement | null)?.closest?.("[data-connect-from]") as HTMLElement | null;
+      if (!knob || e.button !== 0) return;
+      e.preventDefault();
+      e.stopPropagation();
+      const r = knob.getBoundingClientRect();
+      const start = { x: r.left + r.width / 2, y: r.top + r.height / 2 };
+      setConnecting({ from: knob.dataset.connectFrom!, start, at: { x: e.clientX, y: e.clientY } });
+    };
+    const el = wrapper.current;
+    el?.addEventListener("pointerdown", onDown, true);
+    return () => el?.removeEventListener("pointerdown", onDown, true);
+  }, []);
+
+  useEffect(() => {
+    if (!connecting) return;
+    const onMove = (e: PointerEvent) => setConnecting((c) => (c ? { ...c, at: { x: e.clientX, y: e.clientY } } : c));
+    const onUp = (e: PointerEvent) => {
+      const from = connecting.from;
+      setConnecting(null);
+      const hit = document.elementFromPoint(e.clientX, e.clientY) as HTMLElement | null;
+      const target = hit?.closest?.("[data-element-id]") as HTMLElement | null;
+      const to = target?.dataset.elementId;
+      if (!to || to === from) return;
+      try {
+        const id = store.apply("Add bond", (d) => {
+          const r = addBond(d, store.getState().library, from, to);
+          return { doc: r.doc, result: r.id };
+        });
+        if (id) store.select({ bonds: [id] });
+      } catch (err) {
+        fail(err);
+      }
+    };
+    window.addEventListener("pointermove", onMove);
+    window.addEventListener("pointerup", onUp, { once: true });
+    return () => {
+      window.removeEventListener("pointermove", onMove);
+      window.removeEventListener("pointerup", onUp);
+    };
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [connecting?.from]);
+
+  const place = (type: string, at: Point) => {
+    try {
+      const id = store.apply(`Add ${type}`, (d) => {
+        const r = addElement(d, library, type, { x: at.x - DROP_OFFSET.x, y: at.y - DROP_OFFSET.y });
+        return { doc: r.doc, result: r.id };
+      });
+      if (id) store.select({ elements: [id] });
+    } catch (err) {
+      fail(err);
+    }
+  };
+
+  const onDrop = (e: React.DragEvent) => {
+    const type = e.dataTransfer.getData(PALETTE_MIME);
+    if (!type) return;
+    e.preventDefault();
+    place(type, flow.screenToFlowPosition({ x: e.clientX, y: e.clientY }));
+  };
+
+  const onPaneClick = (e: React.MouseEvent) => {
+    if (armedType) {
+      place(armedType, flow.screenToFlowPosition({ x: e.clientX, y: e.clientY }));
+      store.set({ armedType: null });
+    } else {
+      store.select({});
+    }
+  };
+
+  return (
+    <div
+      ref={wrapper}
+      className={`bs-canvas${armedType ? " armed" : ""}`}
+      data-testid="canvas"
+      onDragOver={(e) => {
+        if (e.dataTransfer.types.includes(PALETTE_MIME)) {
+          e.preventDefault();
+          e.dataTransfer.dropEffect = "copy";
+        }
+      }}
+      onDrop={onDrop}
+    >
+      <ReactFlow<ElementNode, BondEdge>
+        nodes={nodes}
+        edges={edges}
+        nodeTypes={nodeTypes}
+        edgeTypes={edgeTypes}
+        onNodesChange={onNodesChange}
+        onEdgesChange={onEdgesChange}
+        onPaneClick={onPaneClick}
+        nodesConnectable={false}
+        snapToGrid
+        snapGrid={[GRID, GRID]}
+        deleteKeyCode={null}
+        selectionKeyCode="Shift"
+        multiSelectionKeyCode={["Control", "Meta", "Shift"]}
+        minZoom={0.2}
+        maxZoom={4}
+        fitView
+        fitViewOptions={{ padding: 0.2 }}
+        proOptions={{ hideAttribution: true }}
+        elevateEdgesOnSelect
+      >
+        <Background variant={BackgroundVariant.Dots} gap={GRID} size={1.5} />
+        <Controls showInteractive={false} />
+      </ReactFlow>
+      {connecting && (
+        <svg className="bs-connecting" data-testid="connecting-line">
+          <line x1={connecting.start.x} y1={connecting.start.y} x2={connecting.at.x} y2={connecting.at.y} />
+        </svg>
+      )}
+    </div>
+  );
+}
+
+/** The canvas with its own xyflow provider. */
+export function Canvas(props: { store: EditorStore; onReady?: (c: CanvasController) => void }) {
+  return (
+    <ReactFlowProvider>
+      <CanvasInner {...props} />
+    </ReactFlowProvider>
+  );
+}

@@ -1,0 +1,23 @@
+import { Handle, Position, type NodeProps } from "@xyflow/react";
+import { memo } from "react";
+import type { ElementNode } from "./flowModel";
+
+/**
+ * One element on the canvas: its label in bond-graph notation and a knob to drag a bond from.
+ * The two handles sit hidden at the centre: bonds are drawn centre to centre, clipped at the box.
+ */
+function ElementNodeViewImpl({ id, data, selected }: NodeProps<ElementNode>) {
+  const cls = ["bs-node", data.junction ? "bs-junction" : "bs-element", selected ? "selected" : "", data.problem ? `problem-${data.problem}` : ""]
+    .filter(Boolean)
+    .join(" ");
+  return (
+    <div className={cls} data-testid={`element-${id}`} data-element-id={id} data-type={data.type} title={id}>
+      <Handle type="target" position={Position.Top} className="bs-hidden-handle" isConnectable={false} />
+      <span className="bs-node-label">{data.label}</span>
+      <Handle type="source" position={Position.Bottom} className="bs-hidden-handle" isConnectable={false} />
+      <div className="bs-knob nodrag nopan" data-testid={`connect-${id}`} data-connect-from={id} title="Drag to another element to draw a bond" />
+    </div>
+  );
+}
+
+export const ElementNodeView = memo(ElementNodeViewImpl);

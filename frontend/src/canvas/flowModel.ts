@@ -1,0 +1,98 @@
+/**
+ * Document -> diagram-library shapes. The only place that knows how the document becomes the
+ * nodes and edges of @xyflow/react; pure so that it is unit-tested.
+ */
+
+import type { Edge, Node } from "@xyflow/react";
+import { elementLabel, type ModelDocument } from "../core/document";
+import { causalKind, type CausalKind } from "../core/geometry";
+import type { Analysis, Selection } from "../core/store";
+
+export interface ElementNodeData extends Record<string, unknown> {
+  label: string;
+  type: string;
+  junction: boolean;
+  /** Most severe diagnostic naming this element, if any. */
+  problem: "error" | "warning" | null;
+}
+
+export interface BondEdgeData extends Record<string, unknown> {
+  /** End bearing the causal stroke, as the analysis says. */
+  stroke: "from" | "to" | null;
+  kind: CausalKind;
+  fromPort: string | null;
+  toPort: string | null;
+}
+
+export type ElementNode = Node<ElementNodeData, "element">;
+export type BondEdge = Edge<BondEdgeData, "bond">;
+
+export function toNodes(
+  doc: ModelDocument,
+  selection: Selection,
+  analysis: Analysis | null,
+  measured: Record<string, { width: number; height: number }>,
+): ElementNode[] {
+  const selected = new Set(selection.elements);
+  const problems = new Map<string, "error" | "warning">();
+  for (const d of analysis?.diagnostics ?? []) {
+    for (const id of d.elements ?? []) {
+      if (d.severity === "error") problems.set(id, "error");
+      else if (d.severity === "warning" && !problems.has(id)) problems.set(id, "warning");
+    }
+  }
+  return doc.elements.map((e) => {
+    const node: ElementNode = {
+      id: e.id,
+      type: "element",
+      position: doc.layout.elements?.[e.id] ?? { x: 0, y: 0 },
+      selected: selected.has(e.id),
+      data: {
+        label: elementLabel(e),
+        type: e.type,
+        junction: e.type === "0" || e.type === "1",
+        problem: problems.get(e.id) ?? null,
+      },
+    };
+    if (measured[e.id]) node.measured = measured[e.id];
+    return node;
+  });
+}
+
+export function toEdges(doc: ModelDocument, selection: Selection, analysis: Analysis | null): BondEdge[] {
+  const selected = new Set(selection.bonds);
+  const elements = new Set(doc.elements.map((e) => e.id));
+  return doc.bonds
+    .filter((b) => elements.has(b.from) && elements.has(b.to))
+    .map((b) => {
+      const end = analysis?.causality?.[b.id];
+      return {
+        id: b.id,
+        type: "bond",
+        source: b.from,
+        target: b.to,
+        selected: selected.has(b.id),
+        data: {
+          stroke: end === "from" || end === "to" ? end : null,
+          kind: causalKind(b.id, analysis?.causality, analysis?.diagnostics),
+          fromPort: b.from_port ?? null,
+          toPort: b.to_port ?? null,
+        },
+      };
+    });
+}
+
+/** Colours of the causal kinds, shared by the bonds and the legend. */
+export const KIND_COLOURS: Record<CausalKind, string> = {
+  integral: "#1f4e9c",
+  derivative: "#c25e00",
+  conflict: "#d0021b",
+  unknown: "#6b7280",
+};
+
+export const KIND_LABELS: Record<CausalKind, string> = {
+  integral: "causal (integral / assigned)",
+  derivative: "derivative causality",
+  conflict: "causal conflict",
+  unknown: "not yet analysed",
+};

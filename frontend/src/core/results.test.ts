@@ -1,0 +1,26 @@
+import { describe, expect, it } from "vitest";
+import { defaultPlots, resultToCsv, signalGroups } from "./results";
+
+const result = { t: [0, 0.5, 1], series: { "JA.p": [0, 1, 2], thetaA: [1, 1.5, 2], "b1.e": [3, 3, 3], "b1.f": [0, 0, 1], "b1.P": [0, 0, 3] } };
+
+describe("results", () => {
+  it("writes CSV with t first and one row per time", () => {
+    const csv = resultToCsv(result).trim().split("\n");
+    expect(csv[0]).toBe("t,JA.p,thetaA,b1.e,b1.f,b1.P");
+    expect(csv).toHaveLength(4);
+    expect(csv[2]).toBe("0.5,1,1.5,3,0,0");
+  });
+  it("groups signals by kind", () => {
+    expect(signalGroups(Object.keys(result.series))).toEqual([
+      ["observers and outputs", ["thetaA"]],
+      ["states", ["JA.p"]],
+      ["efforts", ["b1.e"]],
+      ["flows", ["b1.f"]],
+      ["powers", ["b1.P"]],
+    ]);
+  });
+  it("plots named signals by default, else states", () => {
+    expect(defaultPlots(result)).toEqual([{ title: "Signals", signals: ["thetaA"] }]);
+    expect(defaultPlots({ t: [0], series: { "C1.q": [0] } })).toEqual([{ title: "States", signals: ["C1.q"] }]);
+  });
+});

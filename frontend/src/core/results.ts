@@ -1,0 +1,43 @@
+/** Simulation results: CSV export, default plots, grouping of signal names for the picker. */
+
+import type { Plot } from "./document";
+import type { SimulationResult } from "./store";
+
+/** The result as CSV: `t` then every series, one row per output time (as the CLI writes it). */
+export function resultToCsv(result: SimulationResult): string {
+  const names = Object.keys(result.series);
+  const lines = [["t", ...names].join(",")];
+  for (let i = 0; i < result.t.length; i++) {
+    lines.push([result.t[i], ...names.map((n) => result.series[n][i])].map((v) => (v === undefined || v === null ? "" : String(v))).join(","));
+  }
+  return lines.join("\n") + "\n";
+}
+
+const GROUPS: [string, RegExp][] = [
+  ["states", /\.(p|q)$/],
+  ["efforts", /\.e$/],
+  ["flows", /\.f$/],
+  ["powers", /\.P$/],
+  ["energies", /\.E$/],
+];
+
+/** Signal names grouped for the picker: states, efforts, flows, powers, energies, named signals. */
+export function signalGroups(names: string[]): [string, string[]][] {
+  const out = new Map<string, string[]>();
+  for (const n of names) {
+    const g = GROUPS.find(([, re]) => re.test(n))?.[0] ?? "observers and outputs";
+    if (!out.has(g)) out.set(g, []);
+    out.get(g)!.push(n);
+  }
+  const order = ["observers and outputs", ...GROUPS.map(([g]) => g)];
+  return order.filter((g) => out.has(g)).map((g) => [g, out.get(g)!]);
+}
+
+/** Plots for a model that names none: its named signals (observers and outputs), else its states. */
+export function defaultPlots(result: SimulationResult): Plot[] {
+  const groups = new Map(signalGroups(Object.keys(result.series)));
+  const named = groups.get("observers and outputs") ?? [];
+  const states = groups.get("states") ?? [];
+  const signals = (named.length ? named : states).slice(0, 6);
+  return signals.length ? [{ title: named.length ? "Signals" : "States", signals }] : [];
+}

@@ -1,0 +1,252 @@
+import { useCallback, useEffect, useMemo, useRef, useState } from "react";
+import { api } from "../api/client";
+import { EngineSync } from "../api/sync";
+import { Canvas, type CanvasController } from "../canvas/Canvas";
+import { ACTIONS, actionForKey, describeKey, runAction, type ActionContext } from "../core/actions";
+import type { Clipboard } from "../core/commands";
+import { indexLibrary, paletteKeys } from "../core/library";
+import { readDraft, writeDraft } from "../core/persist";
+import type { EditorStore } from "../core/store";
+import { Diagnostics } from "./Diagnostics";
+import { downloadDocument, newDocument, OpenDialog, RevisionsDialog, saveToServer, uploadDocument } from "./Documents";
+import { Equations } from "./Equations";
+import { useEditor } from "./hooks";
+import { Inspector } from "./Inspector";
+import { Palette } from "./Palette";
+import { Parameters } from "./Parameters";
+import { Plots } from "./Plots";
+
+function isTyping(target: EventTarget | null): boolean {
+  const el = target as HTMLElement | null;
+  if (!el) return false;
+  const tag = el.tagName;
+  return tag === "INPUT" || tag === "TEXTAREA" || tag === "SELECT" || el.isContentEditable;
+}
+
+function HelpOverlay({ onClose, paletteKeyList }: { onClose: () => void; paletteKeyList: [string, string][] }) {
+  return (
+    <div className="bs-modal-back" onClick={onClose}>
+      <div className="bs-modal bs-help" role="dialog" aria-label="Keyboard shortcuts" data-testid="help" onClick={(e) => e.stopPropagation()}>
+        <header>
+          <h2>Keyboard shortcuts</h2>
+          <button type="button" onClick={onClose} aria-label="Close">
+            ✕
+          </button>
+        </header>
+        <table>
+          <tbody>
+            {ACTIONS.map((a) => (
+              <tr key={a.id}>
+                <td>{a.keys.map(describeKey).join(" or ")}</td>
+                <td>{a.label}</td>
+              </tr>
+            ))}
+            {paletteKeyList.map(([type, key]) => (
+              <tr key={type}>
+                <td>{key.toUpperCase()}</td>
+                <td>Place {type} (then click the canvas)</td>
+              </tr>
+            ))}
+            <tr>
+              <td>Drag from an element's dot</td>
+              <td>Draw a bond (power flows the way you drag)</td>
+            </tr>
+            <tr>
+              <td>Shift+drag on the canvas</td>
+              <td>Select an area; Ctrl/Shift+click adds to the selection</td>
+            </tr>
+            <tr>
+              <td>Wheel, drag on empty canvas</td>
+              <td>Zoom, pan</td>
+            </tr>
+          </tbody>
+        </table>
+      </div>
+    </div>
+  );
+}
+
+export function App({ store }: { store: EditorStore }) {
+  const state = useEditor(store);
+  const { doc, message, canUndo, canRedo, undoLabel, redoLabel, saved, libraryOrder } = state;
+  const canvas = useRef<CanvasController | null>(null);
+  const clipboard = useRef<Clipboard | null>(null);
+  const [help, setHelp] = useState(false);
+  const [dialog, setDialog] = useState<"open" | "revisions" | null>(null);
+  const [connected, setConnected] = useState<boolean | null>(null);
+  const upload = useRef<HTMLInputElement>(null);
+  const sync = useMemo(() => new EngineSync(store), [store]);
+
+  // Load the element library; restore a kept draft.
+  useEffect(() => {
+    const draft = readDraft(window.localStorage);
+    if (draft) store.load(draft.doc, { saved: draft.saved, baseline: draft.baseline });
+    api.elements().then(
+      (types) => {
+        const { library, order } = indexLibrary(types);
+        store.set({ library, libraryOrder: order });
+        setConnected(true);
+      },
+      (e) => {
+        setConnected(false);
+        store.notify(`cannot reach the server: ${(e as Error).message}`, "error");
+      },
+    );
+    return sync.start();
+  }, [store, sync]);
+
+  // Keep the draft after every change of the document; warn before closing with unsaved changes.
+  useEffect(() => {
+    const s = store.getState();
+    writeDraft(window.localStorage, { doc: s.doc, baseline: s.baseline, saved: s.saved });
+  }, [store, doc, state.baseline, saved]);
+  useEffect(() => {
+    const onBeforeUnload = (e: BeforeUnloadEvent) => {
+      if (store.dirty) {
+        e.preventDefault();
+        e.returnValue = "";
+      }
+    };
+    window.addEventListener("beforeunload", onBeforeUnload);
+    return () => window.removeEventListener("beforeunload", onBeforeUnload);
+  }, [store]);
+
+  // Fit the view when a different document is loaded.
+  const loadedName = `${doc.name}|${saved?.id ?? ""}`;
+  useEffect(() => {
+    const t = setTimeout(() => canvas.current?.fitView(), 80);
+    return () => clearTimeout(t);
+  }, [loadedName]);
+
+  const ctx: ActionContext = useMemo(
+    () => ({
+      store,
+      clipboard,
+      fitView: () => canvas.current?.fitView(),
+      zoomIn: () => canvas.current?.zoomIn(),
+      zoomOut: () => canvas.current?.zoomOut(),
+      toggleHelp: () => setHelp((h) => !h),
+      save: () => void saveToServer(store),
+      newDocument: () => newDocument(store),
+    }),
+    [store],
+  );
+
+  const keys = useMemo(() => paletteKeys(libraryOrder), [libraryOrder]);
+
+  useEffect(() => {
+    const onKey = (e: KeyboardEvent) => {
+      if (isTyping(e.target)) return;
+      const action = actionForKey(e);
+      if (action) {
+        e.preventDefault();
+        runAction(action, ctx);
+        return;
+      }
+      if (!e.ctrlKey && !e.metaKey && !e.altKey) {
+        const type = Object.entries(keys).find(([, k]) => k === e.key.toLowerCase())?.[0];
+        if (type) {
+          e.preventDefault();
+          store.set({ armedType: type });
+        }
+      }
+    };
+    window.addEventListener("keydown", onKey);
+    return () => window.removeEventListener("keydown", onKey);
+  }, [ctx, keys, store]);
+
+  const onRun = useCallback(() => void sync.simulate(), [sync]);
+  const onTune = useCallback(() => {
+    if (store.getState().result || store.getState().simulationStatus !== "idle") void sync.simulate();
+  }, [store, sync]);
+
+
+  const button = (id: string, text: string, title?: string, disabled?: boolean) => {
+    const a = ACTIONS.find((x) => x.id === id)!;
+    return (
+      <button
+        type="button"
+        data-testid={`action-${id}`}
+        disabled={disabled}
+        title={`${title ?? a.label} (${a.keys.map(describeKey).join(", ")})`}
+        onClick={() => runAction(a, ctx)}
+      >
+        {text}
+      </button>
+    );
+  };
+
+  return (
+    <div className="bs-app">
+      <header className="bs-toolbar" data-testid="toolbar">
+        <span className="bs-brand">BondStudio</span>
+        <span className="bs-doc-name" data-testid="doc-name">
+          {doc.name}
+          {store.dirty && (
+            <span className="bs-dirty" data-testid="dirty" title="Unsaved changes (kept in this browser)">
+              ●
+            </span>
+          )}
+        </span>
+        <button type="button" data-testid="new" onClick={() => newDocument(store)}>
+          New
+        </button>
+        <button type="button" data-testid="open" onClick={() => setDialog("open")}>
+          Open…
+        </button>
+        {button("save", "Save", "Save to the server")}
+        <button type="button" data-testid="revisions" disabled={!saved} onClick={() => setDialog("revisions")}>
+          Revisions
+        </button>
+        <button type="button" data-testid="download" onClick={() => downloadDocument(store)}>
+          Download
+        </button>
+        <button type="button" data-testid="upload" onClick={() => upload.current?.click()}>
+          Upload
+        </button>
+        <input
+          ref={upload}
+          type="file"
+          accept="application/json,.json"
+          hidden
+          data-testid="upload-input"
+          onChange={(e) => {
+            const f = e.target.files?.[0];
+            if (f) void uploadDocument(store, f);
+            e.target.value = "";
+          }}
+        />
+        <span className="bs-sep" />
+        {button("undo", "↶ Undo", undoLabel ? `Undo ${undoLabel}` : "Undo", !canUndo)}
+        {button("redo", "↷ Redo", redoLabel ? `Redo ${redoLabel}` : "Redo", !canRedo)}
+        {button("reverse", "⇄ Reverse", undefined, state.selection.bonds.length === 0)}
+        {button("delete", "Delete", undefined, state.selection.elements.length + state.selection.bonds.length === 0)}
+        {button("fit-view", "Fit")}
+        {button("help", "?")}
+        <span className="bs-spacer" />
+        {connected === false && <span className="bs-error">offline</span>}
+        {message && (
+          <span className={`bs-message ${message.kind}`} data-testid="message" onClick={() => store.set({ message: null })}>
+            {message.text}
+          </span>
+        )}
+      </header>
+      <main className="bs-main">
+        <Palette store={store} />
+        <div className="bs-centre">
+          <Canvas store={store} onReady={(c) => (canvas.current = c)} />
+          <Plots store={store} onRun={onRun} />
+        </div>
+        <aside className="bs-side" data-testid="side-panel">
+          <Inspector store={store} />
+          <Diagnostics store={store} />
+          <Parameters store={store} onTune={onTune} />
+          <Equations store={store} />
+        </aside>
+      </main>
+      {help && <HelpOverlay onClose={() => setHelp(false)} paletteKeyList={Object.entries(keys)} />}
+      {dialog === "open" && <OpenDialog store={store} onClose={() => setDialog(null)} />}
+      {dialog === "revisions" && <RevisionsDialog store={store} onClose={() => setDialog(null)} />}
+    </div>
+  );
+}

@@ -1,0 +1,175 @@
+import { useEffect, useState } from "react";
+import { api, ApiError, type LibraryEntry, type RevisionInfo, type SavedModelInfo } from "../api/client";
+import { DocumentError, parseDocument, readDocument, serializeDocument } from "../core/convert";
+import { emptyDocument } from "../core/document";
+import type { EditorStore } from "../core/store";
+import { useEditor } from "./hooks";
+
+/** Ask before throwing away unsaved changes. */
+function mayDiscard(store: EditorStore): boolean {
+  return !store.dirty || window.confirm("The model has unsaved changes. Discard them?");
+}
+
+export async function openLibraryModel(store: EditorStore, name: string): Promise<void> {
+  try {
+    const doc = readDocument(await api.libraryModel(name));
+    store.load(doc);
+    store.notify(`Opened library model ${name}`);
+  } catch (e) {
+    store.notify(`could not open ${name}: ${(e as Error).message}`, "error");
+  }
+}
+
+export async function openSaved(store: EditorStore, id: string, revision?: number): Promise<void> {
+  try {
+    const m = revision ? await api.openRevision(id, revision) : await api.openModel(id);
+    const doc = readDocument(m.document);
+    // An old revision opened is a draft on top of the latest: saving makes it the next revision.
+    store.load(doc, { saved: { id: m.id, revision: m.revision } });
+    store.notify(`Opened ${m.name}, revision ${m.opened_revision}`);
+  } catch (e) {
+    store.notify(`could not open the saved model: ${(e as Error).message}`, "error");
+  }
+}
+
+/** Save the document to the server: a new model, or the next revision of the one it came from. */
+export async function saveToServer(store: EditorStore): Promise<void> {
+  const { doc, saved } = store.getState();
+  try {
+    const m = saved ? await api.saveModel(saved.id, doc, saved.revision) : await api.createModel(doc);
+    store.markSaved({ id: m.id, revision: m.revision });
+    store.notify(`Saved ${m.name}, revision ${m.revision}`);
+  } catch (e) {
+    if (e instanceof ApiError && e.status === 409) {
+      store.notify("someone saved this model since you opened it; open the latest revision, or download yours first", "error");
+    } else {
+      store.notify(`could not save: ${(e as Error).message}`, "error");
+    }
+  }
+}
+
+export function newDocument(store: EditorStore): void {
+  if (!mayDiscard(store)) return;
+  store.load(emptyDocument());
+}
+
+/** The Open dialog: the model library and the saved models. */
+export function OpenDialog({ store, onClose }: { store: EditorStore; onClose: () => void }) {
+  const [library, setLibrary] = useState<LibraryEntry[] | null>(null);
+  const [saved, setSaved] = useState<SavedModelInfo[] | null>(null);
+  const [error, setError] = useState<string | null>(null);
+  useEffect(() => {
+    api.library().then(setLibrary, (e) => setError((e as Error).message));
+    api.models().then(setSaved, (e) => setError((e as Error).message));
+  }, []);
+  const pick = async (f: () => Promise<void>) => {
+    if (!mayDiscard(store)) return;
+    onClose();
+    await f();
+  };
+  return (
+    <div className="bs-modal-back" onClick={onClose}>
+      <div className="bs-modal" role="dialog" aria-label="Open a model" data-testid="open-dialog" onClick={(e) => e.stopPropagation()}>
+        <header>
+          <h2>Open a model</h2>
+          <button type="button" onClick={onClose} aria-label="Close">
+            ✕
+          </button>
+        </header>
+        {error && <p className="bs-error">{error}</p>}
+        <h3>Library</h3>
+        <ul className="bs-list">
+          {library === null && <li className="bs-muted">Loading…</li>}
+          {library?.length === 0 && <li className="bs-muted">The library is empty.</li>}
+          {library?.map((m) => (
+            <li key={m.name}>
+              <button type="button" data-testid={`library-${m.name}`} onClick={() => pick(() => openLibraryModel(store, m.name))}>
+                <b>{m.title}</b> <code>{m.name}</code>
+                <span className="bs-muted">
+                  {" "}
+                  — {m.elements} elements, {m.bonds} bonds. {m.description}
+                </span>
+              </button>
+            </li>
+          ))}
+        </ul>
+        <h3>Saved models</h3>
+        <ul className="bs-list">
+          {saved === null && <li className="bs-muted">Loading…</li>}
+          {saved?.length === 0 && <li className="bs-muted">Nothing saved yet.</li>}
+          {saved?.map((m) => (
+            <li key={m.id}>
+              <button type="button" data-testid={`saved-${m.id}`} onClick={() => pick(() => openSaved(store, m.id))}>
+                <b>{m.name}</b> <span className="bs-muted">revision {m.revision}, {new Date(m.updated_at).toLocaleString()}</span>
+              </button>
+            </li>
+          ))}
+        </ul>
+      </div>
+    </div>
+  );
+}
+
+/** The revisions of the saved model the document came from. */
+export function RevisionsDialog({ store, onClose }: { store: EditorStore; onClose: () => void }) {
+  const { saved } = useEditor(store);
+  const [revs, setRevs] = useState<RevisionInfo[] | null>(null);
+  useEffect(() => {
+    if (saved) api.revisions(saved.id).then(setRevs, (e) => store.notify((e as Error).message, "error"));
+  }, [saved, store]);
+  return (
+    <div className="bs-modal-back" onClick={onClose}>
+      <div className="bs-modal" role="dialog" aria-label="Revisions" data-testid="revisions-dialog" onClick={(e) => e.stopPropagation()}>
+        <header>
+          <h2>Revisions</h2>
+          <button type="button" onClick={onClose} aria-label="Close">
+            ✕
+          </button>
+        </header>
+        {!saved && <p>This model is not saved on the server yet.</p>}
+        <ul className="bs-list">
+          {revs?.map((r) => (
+            <li key={r.number}>
+              <button
+                type="button"
+                data-testid={`revision-${r.number}`}
+                onClick={() => {
+                  if (!saved || !mayDiscard(store)) return;
+                  onClose();
+                  void openSaved(store, saved.id, r.number);
+                }}
+              >
+                <b>revision {r.number}</b> <span className="bs-muted">{new Date(r.created_at).toLocaleString()} · {r.size} bytes {r.message}</span>
+              </button>
+            </li>
+          ))}
+        </ul>
+      </div>
+    </div>
+  );
+}
+
+/** Download the document as a JSON file. */
+export function downloadDocument(store: EditorStore): void {
+  const { doc } = store.getState();
+  const url = URL.createObjectURL(new Blob([serializeDocument(doc)], { type: "application/json" }));
+  const a = document.createElement("a");
+  a.href = url;
+  a.download = `${doc.name.replace(/[^\w.-]+/g, "_") || "model"}.json`;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+/** Read an uploaded JSON document into the editor. */
+export async function uploadDocument(store: EditorStore, file: File): Promise<void> {
+  if (!mayDiscard(store)) return;
+  try {
+    const doc = parseDocument(await file.text());
+    store.load(doc, { baseline: "" });
+    store.notify(`Opened ${file.name}`);
+  } catch (e) {
+    store.notify(e instanceof DocumentError ? `${file.name}: ${e.message}` : `could not read ${file.name}`, "error");
+  }
+}

@@ -1,0 +1,254 @@
+import { useEffect, useState } from "react";
+import {
+  CommandError,
+  renameElement,
+  reverseBonds,
+  setElementInitial,
+  setElementLabel,
+  setElementParameter,
+  setName,
+} from "../core/commands";
+import { findBond, findElement, formatValue, parseValue, type ModelDocument } from "../core/document";
+import { parameterGroups, type ElementType } from "../core/library";
+import type { Diagnostic, EditorStore } from "../core/store";
+import { useEditor } from "./hooks";
+
+/** Diagnostics that name an element and one of its fields (by the `field` path's last part). */
+export function fieldProblems(diagnostics: Diagnostic[] | undefined, elementId: string, name: string): Diagnostic[] {
+  return (diagnostics ?? []).filter((d) => {
+    if (!d.field) return false;
+    const f = d.field;
+    const namesField = f === name || f.endsWith(`.${name}`) || f.endsWith(`[${JSON.stringify(name)}]`);
+    return namesField && ((d.elements ?? []).includes(elementId) || f.includes(`${elementId}.`));
+  });
+}
+
+interface FieldProps {
+  label: string;
+  value: string;
+  unit?: string;
+  testid: string;
+  placeholder?: string;
+  problems?: Diagnostic[];
+  onCommit: (text: string) => void;
+  description?: string;
+}
+
+/** A text field that commits on Enter or when it loses focus (one edit, one undo step). */
+export function Field({ label, value, unit, testid, placeholder, problems, onCommit, description }: FieldProps) {
+  const [text, setText] = useState(value);
+  useEffect(() => setText(value), [value]);
+  const commit = () => {
+    if (text !== value) onCommit(text);
+  };
+  const bad = problems && problems.length > 0;
+  return (
+    <label className={`bs-field${bad ? " invalid" : ""}`} title={description}>
+      <span className="bs-field-label">{label}</span>
+      <span className="bs-field-input">
+        <input
+          data-testid={testid}
+          value={text}
+          placeholder={placeholder}
+          spellCheck={false}
+          onChange={(e) => setText(e.target.value)}
+          onBlur={commit}
+          onKeyDown={(e) => {
+            if (e.key === "Enter") {
+              commit();
+              (e.target as HTMLInputElement).blur();
+            } else if (e.key === "Escape") {
+              setText(value);
+            }
+          }}
+        />
+        {unit && unit !== "-" && <span className="bs-unit">{unit}</span>}
+      </span>
+      {bad &&
+        problems!.map((p, i) => (
+          <span key={i} className="bs-field-error" data-testid={`${testid}-error`}>
+            {p.message}
+            {p.hint ? ` — ${p.hint}` : ""}
+          </span>
+        ))}
+    </label>
+  );
+}
+
+function run(store: EditorStore, label: string, f: (d: ModelDocument) => ModelDocument): void {
+  try {
+    store.apply(label, f);
+  } catch (e) {
+    if (e instanceof CommandError) store.notify(e.message, "error");
+    else throw e;
+  }
+}
+
+function ElementForm({ store, id }: { store: EditorStore; id: string }) {
+  const { doc, library, analysis } = useEditor(store);
+  const element = findElement(doc, id);
+  if (!element) return null;
+  const spec: ElementType | undefined = library[element.type];
+  const diags = analysis?.diagnostics;
+  const params = element.parameters ?? {};
+  return (
+    <div className="bs-inspector" data-testid="inspector" data-element={id}>
+      <h3>
+        {spec?.name ?? element.type} <code>{element.type}</code>
+      </h3>
+      {spec?.description && <p className="bs-muted">{spec.description}</p>}
+      <Field
+        label="id"
+        testid="field-id"
+        value={element.id}
+        description="Name used in expressions (e.g. JA.f) and on the canvas when there is no label"
+        onCommit={(t) => {
+          run(store, "Rename element", (d) => renameElement(d, id, t.trim()));
+          const nowId = t.trim();
+          if (findElement(store.getState().doc, nowId)) store.select({ elements: [nowId] });
+        }}
+      />
+      {element.type !== "0" && element.type !== "1" && (
+        <Field
+          label="label"
+          testid="field-label"
+          value={element.label ?? ""}
+          placeholder={element.id}
+          onCommit={(t) => run(store, "Set label", (d) => setElementLabel(d, id, t))}
+        />
+      )}
+      {spec &&
+        parameterGroups(spec).map((group) => {
+          const active = group.find((p) => params[p.name] !== undefined) ?? group[0];
+          return (
+            <div key={group.map((g) => g.name).join("|")} className="bs-param-group">
+              {group.length > 1 && (
+                <select
+                  data-testid={`choice-${group[0].choice}`}
+                  value={active.name}
+                  onChange={(e) => {
+                    const next = group.find((g) => g.name === e.target.value)!;
+                    const v = next.default ?? (next.kind === "law" ? "0" : 1);
+                    run(store, "Choose law", (d) => setElementParameter(d, library, id, next.name, v as number | string));
+                  }}
+                >
+                  {group.map((g) => (
+                    <option key={g.name} value={g.name}>
+                      {g.name.replace(/_/g, " ")}
+                    </option>
+                  ))}
+                </select>
+              )}
+              <Field
+                label={active.name.replace(/_/g, " ")}
+                testid={`param-${active.name}`}
+                value={formatValue(params[active.name])}
+                unit={active.unit}
+                description={active.description + (active.variables.length ? ` Variables: ${active.variables.join(", ")}.` : "")}
+                placeholder={active.default !== undefined && active.default !== null ? String(active.default) : ""}
+                problems={fieldProblems(diags, id, active.name)}
+                onCommit={(t) => run(store, `Set ${active.name}`, (d) => setElementParameter(d, library, id, active.name, parseValue(t)))}
+              />
+            </div>
+          );
+        })}
+      {spec?.state && (
+        <Field
+          label={`initial ${spec.state}`}
+          testid="field-initial"
+          value={formatValue(element.initial)}
+          placeholder="0"
+          problems={fieldProblems(diags, id, "initial")}
+          description={`Initial ${spec.state === "p" ? "momentum" : "displacement"} of the state`}
+          onCommit={(t) => run(store, "Set initial state", (d) => setElementInitial(d, id, parseValue(t)))}
+        />
+      )}
+      {spec?.causality_description && <p className="bs-muted">Causality: {spec.causality_description}</p>}
+    </div>
+  );
+}
+
+function BondForm({ store, id }: { store: EditorStore; id: string }) {
+  const { doc, analysis } = useEditor(store);
+  const bond = findBond(doc, id);
+  if (!bond) return null;
+  const stroke = analysis?.causality?.[id];
+  return (
+    <div className="bs-inspector" data-testid="inspector" data-bond={id}>
+      <h3>
+        Bond <code>{id}</code>
+      </h3>
+      <p>
+        Power from <b>{bond.from}</b>
+        {bond.from_port ? ` (${bond.from_port})` : ""} to <b>{bond.to}</b>
+        {bond.to_port ? ` (${bond.to_port})` : ""}.
+      </p>
+      <p data-testid="bond-causality">
+        {stroke ? `Causal stroke at the ${stroke === "to" ? bond.to : bond.from} end (${stroke}).` : "Causality not assigned."}
+      </p>
+      <p className="bs-muted">
+        Variables: <code>{id}.e</code>, <code>{id}.f</code>, <code>{id}.P</code>
+      </p>
+      <button type="button" data-testid="reverse-bond" onClick={() => store.apply("Reverse bond", (d) => reverseBonds(d, [id]))}>
+        Reverse direction (X)
+      </button>
+    </div>
+  );
+}
+
+function ModelForm({ store }: { store: EditorStore }) {
+  const { doc } = useEditor(store);
+  return (
+    <div className="bs-inspector" data-testid="inspector" data-model>
+      <h3>Model</h3>
+      <Field label="name" testid="field-model-name" value={doc.name} onCommit={(t) => t.trim() && run(store, "Rename model", (d) => setName(d, t.trim()))} />
+      <Field
+        label="end time"
+        unit="s"
+        testid="field-t_end"
+        value={String(doc.simulation.t_end)}
+        onCommit={(t) => {
+          const v = Number(t);
+          if (v > 0) run(store, "Set end time", (d) => ({ ...d, simulation: { ...d.simulation, t_end: v } }));
+          else store.notify("end time must be a number above 0", "error");
+        }}
+      />
+      <Field
+        label="points"
+        testid="field-points"
+        value={String(doc.simulation.points)}
+        onCommit={(t) => {
+          const v = Number(t);
+          if (Number.isInteger(v) && v >= 2) run(store, "Set points", (d) => ({ ...d, simulation: { ...d.simulation, points: v } }));
+          else store.notify("points must be a whole number from 2", "error");
+        }}
+      />
+      <Field
+        label="method"
+        testid="field-method"
+        value={doc.simulation.method}
+        description="Integrator: LSODA, BDF, Radau, RK45"
+        onCommit={(t) => run(store, "Set method", (d) => ({ ...d, simulation: { ...d.simulation, method: t.trim() } }))}
+      />
+      <p className="bs-muted">Select an element or a bond to edit it. {doc.description}</p>
+    </div>
+  );
+}
+
+/** The side panel's editor for what is selected: an element, a bond, or else the model. */
+export function Inspector({ store }: { store: EditorStore }) {
+  const { selection } = useEditor(store);
+  if (selection.elements.length === 1 && selection.bonds.length === 0) return <ElementForm store={store} id={selection.elements[0]} />;
+  if (selection.bonds.length === 1 && selection.elements.length === 0) return <BondForm store={store} id={selection.bonds[0]} />;
+  if (selection.elements.length + selection.bonds.length > 1) {
+    return (
+      <div className="bs-inspector" data-testid="inspector">
+        <h3>Selection</h3>
+        <p>
+          {selection.elements.length} elements, {selection.bonds.length} bonds selected.
+        </p>
+      </div>
+    );
+  }
+  return <ModelForm store={store} />;
+}

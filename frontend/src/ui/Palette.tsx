@@ -1,0 +1,38 @@
+import { PALETTE_MIME } from "../canvas/Canvas";
+import { paletteKeys } from "../core/library";
+import type { EditorStore } from "../core/store";
+import { useEditor } from "./hooks";
+
+/** The element palette, built from the server's element library (GET /api/elements). */
+export function Palette({ store }: { store: EditorStore }) {
+  const { library, libraryOrder, armedType } = useEditor(store);
+  const keys = paletteKeys(libraryOrder);
+  if (libraryOrder.length === 0) return <nav className="bs-palette" data-testid="palette">Loading elements…</nav>;
+  return (
+    <nav className="bs-palette" data-testid="palette" aria-label="Element palette">
+      {libraryOrder.map((type) => {
+        const t = library[type];
+        return (
+          <button
+            key={type}
+            type="button"
+            className={`bs-palette-item cat-${t.category}${armedType === type ? " armed" : ""}`}
+            data-testid={`palette-${type}`}
+            draggable
+            title={`${t.name}: ${t.description ?? ""}${keys[type] ? ` (key ${keys[type].toUpperCase()})` : ""}`}
+            onDragStart={(e) => {
+              e.dataTransfer.setData(PALETTE_MIME, type);
+              e.dataTransfer.effectAllowed = "copy";
+            }}
+            onClick={() => store.set({ armedType: armedType === type ? null : type })}
+          >
+            <span className="bs-palette-type">{type}</span>
+            <span className="bs-palette-name">{t.name}</span>
+            {keys[type] && <kbd>{keys[type].toUpperCase()}</kbd>}
+          </button>
+        );
+      })}
+      <p className="bs-palette-hint">Drag onto the canvas, or press its key and click where it goes.</p>
+    </nav>
+  );
+}

@@ -1,0 +1,113 @@
+import { useState } from "react";
+import { CommandError, deleteModelParameter, setModelParameter } from "../core/commands";
+import { formatValue, isIdentifier, parseValue } from "../core/document";
+import type { EditorStore } from "../core/store";
+import { Field, fieldProblems } from "./Inspector";
+import { useEditor } from "./hooks";
+
+const STEPS = 1000;
+
+/** A number as a slider's readout: 4 significant digits. */
+export function readout(v: number): string {
+  if (v === 0) return "0";
+  const a = Math.abs(v);
+  return a >= 1e-3 && a < 1e5 ? String(Number(v.toPrecision(4))) : v.toExponential(3);
+}
+
+/**
+ * The model's parameters. Those with a min and max get a slider: pulling it changes the document
+ * (one pull, one undo step) and re-simulates while it moves.
+ */
+export function Parameters({ store, onTune }: { store: EditorStore; onTune: () => void }) {
+  const { doc, analysis } = useEditor(store);
+  const [newName, setNewName] = useState("");
+  const entries = Object.entries(doc.parameters);
+  const end = () => {
+    if (store.inGesture) store.endGesture();
+  };
+  return (
+    <section className="bs-parameters" data-testid="parameters">
+      <h3>Parameters</h3>
+      {entries.length === 0 && <p className="bs-muted">No model parameters. Elements may name parameters in their values.</p>}
+      {entries.map(([name, p]) => {
+        const numeric = typeof p.value === "number";
+        const slider = numeric && typeof p.min === "number" && typeof p.max === "number" && p.max > p.min;
+        return (
+          <div key={name} className="bs-parameter" data-testid={`parameter-${name}`}>
+            <Field
+              label={name}
+              testid={`parameter-value-${name}`}
+              value={formatValue(p.value)}
+              unit={p.unit}
+              description={p.description}
+              problems={fieldProblems(analysis?.diagnostics, name, name)}
+              onCommit={(t) => {
+                const v = parseValue(t);
+                if (v === "") return;
+                store.apply(`Set ${name}`, (d) => setModelParameter(d, name, { value: v }));
+                onTune();
+              }}
+            />
+            {slider && (
+              <div className="bs-slider">
+                <input
+                  type="range"
+                  data-testid={`slider-${name}`}
+                  aria-label={`${name} slider`}
+                  min={p.min!}
+                  max={p.max!}
+                  step={(p.max! - p.min!) / STEPS}
+                  value={p.value as number}
+                  onPointerDown={() => store.beginGesture(`Set ${name}`)}
+                  onPointerUp={end}
+                  onKeyUp={end}
+                  onBlur={end}
+                  onChange={(e) => {
+                    const v = Number(e.target.value);
+                    store.apply(`Set ${name}`, (d) => setModelParameter(d, name, { value: v }));
+                    onTune();
+                  }}
+                />
+                <span className="bs-slider-range">
+                  {readout(p.min!)} … {readout(p.max!)}
+                </span>
+              </div>
+            )}
+            <button
+              type="button"
+              className="bs-link"
+              title={`Remove parameter ${name}`}
+              onClick={() => store.apply(`Remove ${name}`, (d) => deleteModelParameter(d, name))}
+            >
+              remove
+            </button>
+          </div>
+        );
+      })}
+      <form
+        className="bs-add-parameter"
+        onSubmit={(e) => {
+          e.preventDefault();
+          const name = newName.trim();
+          if (!isIdentifier(name)) {
+            store.notify(`"${name}" is not a usable parameter name: a letter or _, then letters, digits or _`, "error");
+            return;
+          }
+          if (name in doc.parameters) {
+            store.notify(`parameter ${name} exists already`, "error");
+            return;
+          }
+          try {
+            store.apply(`Add ${name}`, (d) => setModelParameter(d, name, { value: 1 }));
+            setNewName("");
+          } catch (err) {
+            if (err instanceof CommandError) store.notify(err.message, "error");
+          }
+        }}
+      >
+        <input data-testid="new-parameter-name" placeholder="new parameter name" value={newName} onChange={(e) => setNewName(e.target.value)} />
+        <button type="submit">Add</button>
+      </form>
+    </section>
+  );
+}

@@ -1,0 +1,191 @@
+import { useEffect, useMemo, useRef, useState } from "react";
+import uPlot from "uplot";
+import "uplot/dist/uPlot.min.css";
+import { setPlots } from "../core/commands";
+import type { Plot } from "../core/document";
+import { resultToCsv, defaultPlots, signalGroups } from "../core/results";
+import type { EditorStore, SimulationResult } from "../core/store";
+import { useEditor } from "./hooks";
+
+const COLOURS = ["#1f4e9c", "#d0021b", "#2a9d3a", "#c25e00", "#7b2cbf", "#0096c7", "#6b4226", "#e0218a"];
+const SYNC_KEY = "bondstudio-time";
+
+function download(name: string, href: string): void {
+  const a = document.createElement("a");
+  a.href = href;
+  a.download = name;
+  document.body.appendChild(a);
+  a.click();
+  a.remove();
+}
+
+function ChartView({ plot, result, index, seq, onCursor }: { plot: Plot; result: SimulationResult; index: number; seq: number; onCursor: (t: number | null) => void }) {
+  const host = useRef<HTMLDivElement>(null);
+  const chart = useRef<uPlot | null>(null);
+  const signals = plot.signals.filter((s) => result.series[s]);
+  const key = signals.join("|");
+  const checksum = useMemo(() => {
+    let s = 0;
+    for (const name of signals) for (const v of result.series[name]) s += Math.abs(v);
+    return s.toPrecision(8);
+  }, [result, key]); // eslint-disable-line react-hooks/exhaustive-deps
+
+  useEffect(() => {
+    const el = host.current;
+    if (!el) return;
+    const opts: uPlot.Options = {
+      width: Math.max(300, el.clientWidth),
+      height: 200,
+      cursor: { sync: { key: SYNC_KEY, setSeries: false }, drag: { x: true, y: false } },
+      legend: { show: true },
+      scales: { x: { time: false } },
+      axes: [
+        { label: "t (s)", size: 42, font: "14px system-ui", labelFont: "bold 14px system-ui" },
+        { size: 70, font: "14px system-ui" },
+      ],
+      series: [{ label: "t" }, ...signals.map((s, i) => ({ label: s, stroke: COLOURS[i % COLOURS.length], width: 2 }))],
+      hooks: {
+        setCursor: [
+          (u: uPlot) => {
+            const i = u.cursor.idx;
+            onCursor(i === null || i === undefined ? null : (u.data[0][i] as number));
+          },
+        ],
+      },
+    };
+    const data: uPlot.AlignedData = [result.t, ...signals.map((s) => result.series[s])];
+    chart.current?.destroy();
+    chart.current = new uPlot(opts, data, el);
+    const ro = new ResizeObserver(() => {
+      if (chart.current && el.clientWidth > 0) chart.current.setSize({ width: el.clientWidth, height: 200 });
+    });
+    ro.observe(el);
+    return () => {
+      ro.disconnect();
+      chart.current?.destroy();
+      chart.current = null;
+    };
+  }, [key]); // eslint-disable-line react-hooks/exhaustive-deps
+
+  useEffect(() => {
+    chart.current?.setData([result.t, ...signals.map((s) => result.series[s])]);
+  }, [result]); // eslint-disable-line react-hooks/exhaustive-deps
+
+  const missing = plot.signals.filter((s) => !result.series[s]);
+  return (
+    <div className="bs-chart" data-testid={`chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum}>
+      <div ref={host} className="bs-chart-host" />
+      {missing.length > 0 && <p className="bs-muted">Not in the result: {missing.join(", ")}</p>}
+    </div>
+  );
+}
+
+function SignalPicker({ plot, result, onChange, index }: { plot: Plot; result: SimulationResult | null; onChange: (p: Plot) => void; index: number }) {
+  const names = result ? Object.keys(result.series) : plot.signals;
+  const groups = signalGroups(names);
+  const chosen = new Set(plot.signals);
+  return (
+    <details className="bs-signal-picker" data-testid={`signals-${index}`}>
+      <summary>Signals ({plot.signals.length})</summary>
+      <div className="bs-signal-groups">
+        {groups.map(([group, list]) => (
+          <fieldset key={group}>
+            <legend>{group}</legend>
+            {list.map((s) => (
+              <label key={s}>
+                <input
+                  type="checkbox"
+                  data-testid={`signal-${index}-${s}`}
+                  checked={chosen.has(s)}
+                  onChange={(e) => {
+                    const next = e.target.checked ? [...plot.signals, s] : plot.signals.filter((x) => x !== s);
+                    onChange({ ...plot, signals: next });
+                  }}
+                />
+                {s}
+              </label>
+            ))}
+          </fieldset>
+        ))}
+      </div>
+    </details>
+  );
+}
+
+/**
+ * Stacked plots over one time axis, with a shared time cursor. The plots are the document's
+ * (`plots`: a paper model opens with its figures); with none, the states are shown.
+ */
+export function Plots({ store, onRun }: { store: EditorStore; onRun: () => void }) {
+  const { doc, result, simulationStatus, simulationError, cursorTime, lastLatencyMs } = useEditor(store);
+  const [seq, setSeq] = useState(0);
+  useEffect(() => setSeq((s) => s + 1), [result]);
+  const plots = doc.plots.length > 0 ? doc.plots : result ? defaultPlots(result) : [];
+  const editPlots = (next: Plot[]) => store.apply("Change plots", (d) => setPlots(d, next));
+  const setPlot = (i: number, p: Plot) => editPlots(plots.map((q, j) => (j === i ? p : q)));
+  const hostRef = useRef<HTMLDivElement>(null);
+
+  const exportPng = () => {
+    const canvases = [...(hostRef.current?.querySelectorAll("canvas") ?? [])];
+    if (canvases.length === 0) return;
+    const w = Math.max(...canvases.map((c) => c.width));
+    const h = canvases.reduce((s, c) => s + c.height, 0);
+    const out = document.createElement("canvas");
+    out.width = w;
+    out.height = h;
+    const ctx = out.getContext("2d")!;
+    ctx.fillStyle = "#fff";
+    ctx.fillRect(0, 0, w, h);
+    let y = 0;
+    for (const c of canvases) {
+      ctx.drawImage(c, 0, y);
+      y += c.height;
+    }
+    download(`${doc.name}.png`, out.toDataURL("image/png"));
+  };
+
+  return (
+    <section className="bs-plots" data-testid="plots" data-status={simulationStatus}>
+      <header className="bs-plots-bar">
+        <button type="button" className="bs-primary" data-testid="run" onClick={onRun} disabled={doc.elements.length === 0}>
+          ▶ Run
+        </button>
+        <span className="bs-muted" data-testid="simulation-status">
+          {simulationStatus === "pending" ? "Simulating…" : simulationStatus === "error" ? "" : result ? `${result.t.length} points, t = 0…${result.t[result.t.length - 1]} s` : "Not run yet."}
+          {lastLatencyMs !== null && simulationStatus === "ok" ? ` · ${Math.round(lastLatencyMs)} ms` : ""}
+        </span>
+        {cursorTime !== null && <span data-testid="time-cursor">t = {cursorTime.toPrecision(4)} s</span>}
+        <span className="bs-spacer" />
+        <button type="button" onClick={() => editPlots([...plots, { title: `Plot ${plots.length + 1}`, signals: [] }])} data-testid="add-plot">
+          + Plot
+        </button>
+        <button type="button" disabled={!result} data-testid="export-csv" onClick={() => result && download(`${doc.name}.csv`, "data:text/csv;charset=utf-8," + encodeURIComponent(resultToCsv(result)))}>
+          CSV
+        </button>
+        <button type="button" disabled={!result} data-testid="export-png" onClick={exportPng}>
+          PNG
+        </button>
+      </header>
+      {simulationStatus === "error" && (
+        <p className="bs-error" data-testid="simulation-error">
+          {simulationError}
+        </p>
+      )}
+      <div ref={hostRef} className="bs-plot-stack">
+        {plots.map((p, i) => (
+          <div key={i} className="bs-plot" data-testid={`plot-${i}`}>
+            <div className="bs-plot-head">
+              <strong>{p.title}</strong>
+              {p.figure && <span className="bs-muted"> ({p.figure})</span>}
+              <SignalPicker plot={p} result={result} index={i} onChange={(q) => setPlot(i, q)} />
+              <button type="button" className="bs-link" onClick={() => editPlots(plots.filter((_, j) => j !== i))}>
+                remove
+              </button>
+            </div>
+            {result && <ChartView plot={p} result={result} index={i} seq={seq} onCursor={(t) => store.set({ cursorTime: t })} />}
+          </div>
+        ))}
+      </div>
+    </section>
+  );
+}
