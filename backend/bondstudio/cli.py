@@ -108,6 +108,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_schema(args: argparse.Namespace) -> int:
+    from bondstudio.model import json_schema
+
+    print(json.dumps(json_schema(), indent=2))
+    return 0
+
+
 def cmd_serve(args: argparse.Namespace) -> int:
     from bondstudio.api.server import serve
 
@@ -124,6 +131,9 @@ def build_parser() -> argparse.ArgumentParser:
     serve.add_argument("--port", type=int, default=8000)
     serve.add_argument("--data", default=None, help="folder for the database (default: BONDSTUDIO_DATA or ./data)")
     serve.set_defaults(func=cmd_serve)
+
+    schema = sub.add_parser("schema", help="print the JSON Schema of the model document")
+    schema.set_defaults(func=cmd_schema)
 
     check = sub.add_parser("check", help="print causality, state equations and diagnostics of a model")
     check.add_argument("model")
