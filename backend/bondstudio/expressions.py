@@ -515,6 +515,11 @@ def diff(node: Node, key: str) -> Node:
 _PRECEDENCE = {"or": 1, "and": 2, "not": 3, "cmp": 4, "sum": 5, "*": 6, "/": 6, "%": 6, "neg": 7, "**": 8}
 
 
+def _negative_product(node: Node) -> bool:
+    """A product with a negative number in front, printed as a subtraction inside sums."""
+    return isinstance(node, Op) and node.op == "*" and isinstance(node.args[0], Num) and node.args[0].value < 0
+
+
 def _prec(node: Node) -> int:
     if isinstance(node, Op):
         if node.op in COMPARE:
@@ -552,6 +557,8 @@ def to_python(node: Node, slot: Callable[[str], str], array: bool = False) -> st
                     parts.append(" - " + emit(a.args[0], p + 1))
                 elif isinstance(a, Num) and a.value < 0:
                     parts.append(" - " + repr(-a.value))
+                elif _negative_product(a):
+                    parts.append(" - " + emit(mul(Num(-a.args[0].value), a.args[1]), p + 1))
                 else:
                     parts.append(" + " + emit(a, p))
             text = "".join(parts)
@@ -640,6 +647,8 @@ def to_latex(node: Node, symbol: Callable[[str], str]) -> str:
                     parts.append(" - " + emit(a.args[0], p + 1))
                 elif isinstance(a, Num) and a.value < 0:
                     parts.append(" - " + _latex_number(-a.value))
+                elif _negative_product(a):
+                    parts.append(" - " + emit(mul(Num(-a.args[0].value), a.args[1]), p + 1))
                 else:
                     parts.append(" + " + emit(a, p))
             text = "".join(parts)
