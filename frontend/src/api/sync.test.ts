@@ -74,3 +74,21 @@ describe("EngineSync", () => {
     stop();
   });
 });
+
+describe("EngineSync with a live channel", () => {
+  it("uses the live channel, and falls back to REST when it cannot connect", async () => {
+    const { sync, client, store, stop } = setup({});
+    const live = { simulate: vi.fn(async () => ({ t: [0, 1], series: { live: [1, 1] } })) };
+    sync.live = live;
+    await sync.simulate();
+    expect(live.simulate).toHaveBeenCalledTimes(1);
+    expect(client.simulate).not.toHaveBeenCalled();
+    expect(Object.keys(store.getState().result!.series)).toEqual(["live"]);
+    sync.live = { simulate: vi.fn(async () => { throw new Error("the live channel could not connect"); }) };
+    await sync.simulate();
+    expect(client.simulate).toHaveBeenCalledTimes(1);
+    expect(sync.live).toBeNull();
+    expect(store.getState().simulationStatus).toBe("ok");
+    stop();
+  });
+});

@@ -85,6 +85,19 @@ export class EngineSync {
     }
   }
 
+  /** One simulation: over the live channel when there is one, else REST (also when it fails to connect). */
+  private async run(doc: ModelDocument): Promise<SimulationResult> {
+    if (this.live) {
+      try {
+        return await this.live.simulate(doc, {});
+      } catch (e) {
+        if (e instanceof ApiError || (e as Error).name === "SkippedError") throw e;
+        this.live = null; // no live channel here: REST from now on
+      }
+    }
+    return this.client.simulate(doc);
+  }
+
   /**
    * Simulate the current document. While one simulation runs, further requests collapse into one
    * that runs when it ends, with the document as it is then (a fast slider drag never queues up).
@@ -103,7 +116,7 @@ export class EngineSync {
         const doc = this.store.getState().doc;
         this.store.set({ simulationStatus: "pending" });
         try {
-          const result = this.live ? await this.live.simulate(doc, {}) : await this.client.simulate(doc);
+          const result = await this.run(doc);
           if (seq === this.simSeq) {
             this.store.set({
               result,
@@ -113,7 +126,9 @@ export class EngineSync {
             });
           }
         } catch (e) {
-          this.store.set({ simulationStatus: "error", simulationError: (e as Error).message });
+          if ((e as Error).name !== "SkippedError") {
+            this.store.set({ simulationStatus: "error", simulationError: (e as Error).message });
+          }
         }
         if (!this.simQueued) break;
         start = this.simQueued.since;

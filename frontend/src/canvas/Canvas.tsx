@@ -59,7 +59,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
 
   useEffect(() => {
     onReady?.({
-      fitView: () => void flow.fitView({ padding: 0.2, duration: 200 }),
+      fitView: () => void flow.fitView({ padding: 0.15, maxZoom: 1.5, duration: 200 }),
       zoomIn: () => void flow.zoomIn({ duration: 150 }),
       zoomOut: () => void flow.zoomOut({ duration: 150 }),
       centre: () => {
@@ -225,8 +225,6 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
         multiSelectionKeyCode={["Control", "Meta", "Shift"]}
         minZoom={0.2}
         maxZoom={4}
-        fitView
-        fitViewOptions={{ padding: 0.2 }}
         proOptions={{ hideAttribution: true }}
         elevateEdgesOnSelect
       >

@@ -36,9 +36,11 @@ export function toNodes(
   const selected = new Set(selection.elements);
   const problems = new Map<string, "error" | "warning">();
   for (const d of analysis?.diagnostics ?? []) {
+    // An element not yet bonded is work in progress while drawing, not an error to shout about.
+    const severity = d.code === "dangling-port" ? "warning" : d.severity;
     for (const id of d.elements ?? []) {
-      if (d.severity === "error") problems.set(id, "error");
-      else if (d.severity === "warning" && !problems.has(id)) problems.set(id, "warning");
+      if (severity === "error") problems.set(id, "error");
+      else if (severity === "warning" && !problems.has(id)) problems.set(id, "warning");
     }
   }
   return doc.elements.map((e) => {

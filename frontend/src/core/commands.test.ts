@@ -14,6 +14,7 @@ import {
   reverseBonds,
   setElementParameter,
   snap,
+  swapPorts,
 } from "./commands";
 import { library } from "../test/fixtures";
 
@@ -82,6 +83,20 @@ describe("reverseBonds", () => {
     doc = addBond(doc, library, "j1_1", "TF1").doc;
     doc = reverseBonds(doc, ["b1"]);
     expect(doc.bonds[0]).toEqual({ id: "b1", from: "TF1", to: "j1_1", from_port: "p1" });
+  });
+});
+
+describe("swapPorts", () => {
+  it("swaps p1 and p2 on a two-port's bonds only", () => {
+    let doc = chain();
+    doc = addBond(doc, library, "j1_1", "TF1").doc;
+    doc = addBond(doc, library, "TF1", "j0_1").doc;
+    doc = addBond(doc, library, "j1_1", "j0_1").doc;
+    const swapped = swapPorts(doc, "TF1");
+    expect(swapped.bonds[0]).toMatchObject({ to: "TF1", to_port: "p2" });
+    expect(swapped.bonds[1]).toMatchObject({ from: "TF1", from_port: "p1" });
+    expect(swapped.bonds[2]).toBe(doc.bonds[2]);
+    expect(swapPorts(swapped, "TF1").bonds).toEqual(doc.bonds);
   });
 });
 

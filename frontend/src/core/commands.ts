@@ -139,6 +139,24 @@ export function reverseBonds(doc: ModelDocument, ids: string[]): ModelDocument {
   };
 }
 
+/**
+ * Swap the ports `p1` and `p2` of a two-port on every bond attached to it (the law's sense:
+ * `p1` is where the modulus divides the effort, see the element library).
+ */
+export function swapPorts(doc: ModelDocument, elementId: string): ModelDocument {
+  const other = (p: string | null | undefined) => (p === "p1" ? "p2" : p === "p2" ? "p1" : p);
+  let changed = false;
+  const bonds = doc.bonds.map((b) => {
+    if (b.from !== elementId && b.to !== elementId) return b;
+    changed = true;
+    const r: Bond = { ...b };
+    if (b.from === elementId && b.from_port) r.from_port = other(b.from_port);
+    if (b.to === elementId && b.to_port) r.to_port = other(b.to_port);
+    return r;
+  });
+  return changed ? { ...doc, bonds } : doc;
+}
+
 /** Delete elements (with their bonds and positions) and bonds. */
 export function deleteItems(doc: ModelDocument, elementIds: string[], bondIds: string[]): ModelDocument {
   const els = new Set(elementIds);

@@ -1,5 +1,6 @@
 import { useCallback, useEffect, useMemo, useRef, useState } from "react";
 import { api } from "../api/client";
+import { LiveSocket } from "../api/live";
 import { EngineSync } from "../api/sync";
 import { Canvas, type CanvasController } from "../canvas/Canvas";
 import { ACTIONS, actionForKey, describeKey, runAction, type ActionContext } from "../core/actions";
@@ -75,7 +76,11 @@ export function App({ store }: { store: EditorStore }) {
   const [dialog, setDialog] = useState<"open" | "revisions" | null>(null);
   const [connected, setConnected] = useState<boolean | null>(null);
   const upload = useRef<HTMLInputElement>(null);
-  const sync = useMemo(() => new EngineSync(store), [store]);
+  const sync = useMemo(() => {
+    const s = new EngineSync(store);
+    if (typeof WebSocket !== "undefined") s.live = new LiveSocket();
+    return s;
+  }, [store]);
 
   // Load the element library; restore a kept draft.
   useEffect(() => {
@@ -114,9 +119,11 @@ export function App({ store }: { store: EditorStore }) {
   // Fit the view when a different document is loaded.
   const loadedName = `${doc.name}|${saved?.id ?? ""}`;
   useEffect(() => {
-    const t = setTimeout(() => canvas.current?.fitView(), 80);
+    const t = setTimeout(() => {
+      if (store.getState().doc.elements.length > 0) canvas.current?.fitView();
+    }, 120);
     return () => clearTimeout(t);
-  }, [loadedName]);
+  }, [loadedName, store]);
 
   const ctx: ActionContext = useMemo(
     () => ({

@@ -7,6 +7,7 @@ import {
   setElementLabel,
   setElementParameter,
   setName,
+  swapPorts,
 } from "../core/commands";
 import { findBond, findElement, formatValue, parseValue, type ModelDocument } from "../core/document";
 import { parameterGroups, type ElementType } from "../core/library";
@@ -162,6 +163,18 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
           description={`Initial ${spec.state === "p" ? "momentum" : "displacement"} of the state`}
           onCommit={(t) => run(store, "Set initial state", (d) => setElementInitial(d, id, parseValue(t)))}
         />
+      )}
+      {spec && spec.ports.length >= 2 && (
+        <p className="bs-ports" data-testid="ports">
+          Ports:{" "}
+          {doc.bonds
+            .filter((b) => b.from === id || b.to === id)
+            .map((b) => `${b.from === id ? b.from_port : b.to_port} on ${b.id} (${b.from === id ? "out to " + b.to : "in from " + b.from})`)
+            .join("; ") || "no bonds yet"}{" "}
+          <button type="button" data-testid="swap-ports" onClick={() => store.apply("Swap ports", (d) => swapPorts(d, id))}>
+            Swap p1 ↔ p2
+          </button>
+        </p>
       )}
       {spec?.causality_description && <p className="bs-muted">Causality: {spec.causality_description}</p>}
     </div>

@@ -10,6 +10,14 @@ import { useEditor } from "./hooks";
 const COLOURS = ["#1f4e9c", "#d0021b", "#2a9d3a", "#c25e00", "#7b2cbf", "#0096c7", "#6b4226", "#e0218a"];
 const SYNC_KEY = "bondstudio-time";
 
+/** An axis tick: short, and exponent form for very small or large values (uPlot rounds 1e-5 to 0). */
+export function tick(v: number): string {
+  if (v === 0) return "0";
+  const a = Math.abs(v);
+  if (a >= 1e-2 && a < 1e5) return String(Number(v.toPrecision(3)));
+  return v.toExponential(1).replace("e", "e");
+}
+
 function download(name: string, href: string): void {
   const a = document.createElement("a");
   a.href = href;
@@ -41,7 +49,7 @@ function ChartView({ plot, result, index, seq, onCursor }: { plot: Plot; result:
       scales: { x: { time: false } },
       axes: [
         { label: "t (s)", size: 42, font: "14px system-ui", labelFont: "bold 14px system-ui" },
-        { size: 70, font: "14px system-ui" },
+        { size: 78, font: "14px system-ui", values: (_u: uPlot, splits: number[]) => splits.map(tick) },
       ],
       series: [{ label: "t" }, ...signals.map((s, i) => ({ label: s, stroke: COLOURS[i % COLOURS.length], width: 2 }))],
       hooks: {
