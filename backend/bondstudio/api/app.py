@@ -37,16 +37,9 @@ WebSocket `/api/live` (see `bondstudio.api.routers.live`)."""
 
 
 def _routers() -> list:
-    from bondstudio.api.routers import elements, library, models
+    from bondstudio.api.routers import analyze, elements, library, live, models, simulate
 
-    routers = [elements.router, library.router, models.router]
-    try:  # the engine's routers need the engine (bondstudio.engine, bondstudio.simulation)
-        from bondstudio.api.routers import analyze, live, simulate
-    except ImportError as exc:  # pragma: no cover - only while the engine is being written
-        log.warning("analysis and simulation routes are off: %s", exc)
-    else:
-        routers += [analyze.router, simulate.router, live.router]
-    return routers
+    return [elements.router, library.router, analyze.router, simulate.router, models.router, live.router]
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:

@@ -104,12 +104,34 @@ class SaveModel(_Request):
 
 # -- analysis and simulation ------------------------------------------------------------------
 
+#: A small model for the examples of the OpenAPI page: a driven mass-spring-damper.
+EXAMPLE_MODEL: dict[str, Any] = {
+    "format": "bondstudio-model", "version": 1, "name": "Driven mass-spring-damper",
+    "parameters": {"m": {"value": 1.0, "unit": "kg"}, "k": {"value": 100.0, "unit": "N/m"},
+                   "b": {"value": 2.0, "unit": "N s/m"}},
+    "elements": [
+        {"id": "F", "type": "Se", "parameters": {"effort": "sin(10*t)"}},
+        {"id": "J", "type": "1"},
+        {"id": "M", "type": "I", "parameters": {"inertance": "m"}},
+        {"id": "K", "type": "C", "parameters": {"stiffness": "k"}},
+        {"id": "D", "type": "R", "parameters": {"resistance": "b"}},
+    ],
+    "bonds": [{"id": "b1", "from": "F", "to": "J"}, {"id": "b2", "from": "J", "to": "M"},
+              {"id": "b3", "from": "J", "to": "K"}, {"id": "b4", "from": "J", "to": "D"}],
+}
+
+
 class AnalyzeRequest(_Request):
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [{"model": EXAMPLE_MODEL}]})
+
     model: ModelIn
 
 
 class SimulateRequest(_Request):
     """A simulation: the model, parameter overrides, time span and solver options."""
+
+    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
+        {"model": EXAMPLE_MODEL, "parameters": {"k": 400.0}, "t_end": 2.0, "points": 201}]})
 
     model: ModelIn
     parameters: dict[str, Number] = Field(
@@ -121,6 +143,8 @@ class SimulateRequest(_Request):
     rtol: Number | None = Field(None, gt=0, lt=1)
     atol: Number | None = Field(None, gt=0)
     max_step: Number | None = Field(None, gt=0)
+    series: list[str] | None = Field(
+        None, max_length=10_000, description="Answer only these series (default: all), e.g. [\"thetaA\", \"b3.e\"].")
 
 
 Stroke = Literal["from", "to"]
@@ -131,3 +155,80 @@ class Health(BaseModel):
     version: str
     store: str
     library: int = Field(description="Number of library models.")
+
+
+# -- analysis -----------------------------------------------------------------------------------
+
+class _Open(BaseModel):
+    # Engine results may grow new keys; the schema lists the ones clients rely on.
+    model_config = ConfigDict(extra="allow")
+
+
+class StepBond(_Open):
+    bond: str
+    stroke: Stroke = Field(description="The end of the bond that bears the causal stroke.")
+    via: str | None = Field(None, description="The element that propagated this stroke.")
+
+
+class CausalStep(_Open):
+    """One step of the sequential causality assignment procedure (SCAP), in order."""
+
+    index: int
+    rule: str = Field(description="e.g. 'source', 'storage-integral', 'storage-derivative', 'resistor'.")
+    element: str | None = None
+    reason: str
+    bonds: list[StepBond] = Field(default_factory=list)
+
+
+class StateInfo(_Open):
+    name: str = Field(description="Series name of the state, e.g. 'JA.p', or an observer's name.")
+    kind: str = Field(description="'p' (momentum of an I), 'q' (displacement of a C) or 'observer'.")
+    element: str | None = None
+
+
+class Equation(_Open):
+    state: str
+    latex: str
+
+
+class Definition(_Open):
+    name: str
+    latex: str
+
+
+class Diagnostic(_Open):
+    """A problem or remark about the model; fields are paths in the document (``elements[2].type``)."""
+
+    code: str
+    message: str
+    severity: Literal["error", "warning", "info"] = "error"
+    elements: list[str] = Field(default_factory=list)
+    bonds: list[str] = Field(default_factory=list)
+    field: str | None = None
+    hint: str | None = None
+
+
+class AnalyzeResponse(_Open):
+    """Causality, the SCAP steps, the state equations and the diagnostics of a model."""
+
+    ok: bool = Field(description="True when the model can be simulated.")
+    causality: dict[str, Stroke] = Field(description="Bond id -> the end bearing the causal stroke.")
+    storage: dict[str, Literal["integral", "derivative"]] = Field(
+        default_factory=dict, description="Storage element id -> its causality.")
+    steps: list[CausalStep]
+    states: list[StateInfo]
+    equations: list[Equation] = Field(description="State equations in LaTeX, one per state.")
+    definitions: list[Definition] = Field(description="Auxiliary variables the equations use, in LaTeX.")
+    diagnostics: list[Diagnostic]
+
+
+# -- simulation ---------------------------------------------------------------------------------
+
+class SimulateResponse(BaseModel):
+    """Time series by name: states, observers, outputs, each bond's e, f and P, storage energies."""
+
+    t: list[float]
+    series: dict[str, list[float | None]] = Field(
+        description="Series by name (the CLI's CSV columns, plus each bond's P and storage E); null where not finite.")
+    columns: list[str] = Field(description="The CSV column order (after t).")
+    stats: dict[str, Any] = Field(description="method, nfev, seconds, points, t_end.")

@@ -1,0 +1,29 @@
+"""``/api/analyze`` and ``/api/validate``: causality, SCAP steps, state equations, diagnostics."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter
+
+from bondstudio.api.deps import SettingsDep
+from bondstudio.api.documents import read_model
+from bondstudio.api.errors import ERROR_RESPONSES
+from bondstudio.api.http import StrictJSONRoute
+from bondstudio.api.running import analysis_of
+from bondstudio.api.schemas import AnalyzeRequest, AnalyzeResponse
+
+router = APIRouter(prefix="/api", tags=["analysis"], route_class=StrictJSONRoute,
+                   responses={k: ERROR_RESPONSES[k] for k in (413, 422)})
+
+
+@router.post("/analyze", response_model=AnalyzeResponse, summary="Analyse a model")
+def analyze_model(body: AnalyzeRequest, settings: SettingsDep) -> dict:
+    """Causality per bond (the end bearing the stroke), the ordered SCAP steps with reasons, the
+    states, the state equations in LaTeX and the diagnostics.
+
+    A well-formed graph always answers 200, with ``ok: false`` and diagnostics when causality
+    cannot be completed (a causal conflict): the strokes that could be placed are still given.
+    A malformed model (unknown element type, broken bond, bad expression) answers 422 naming the
+    element, bond and field. The analysis is cached by the model's topology.
+    """
+    doc = read_model(body.model, settings)
+    return analysis_of(doc).to_dict()

@@ -1,0 +1,166 @@
+"""``/api/live``: the live channel (WebSocket) for slider dragging.
+
+The client sends JSON text messages::
+
+    {"type": "simulate", "id": 7, "model": DOC, "parameters": {"Ks1": 2000}, "t_end": 2, "points": 401}
+
+``model`` is needed on the first message only; later ones may leave it out to reuse the last
+model sent (a slider pull then sends just ``parameters``). ``t_end``, ``points``, ``method``,
+``rtol``, ``atol``, ``max_step`` and ``series`` are as for ``POST /api/simulate``; ``id`` is any
+number or string and is echoed back. The server answers each request it runs with::
+
+    {"type": "result", "id": 7, "t": [...], "series": {...}, "columns": [...], "stats": {...}, "skipped": [5, 6]}
+    {"type": "error",  "id": 7, "detail": [{"code", "message", "field", ...}], "skipped": []}
+
+One simulation runs at a time per connection. Requests that arrive while one runs are not
+queued: only the newest waits, and those it replaced are listed in the next answer's
+``skipped``. So a fast drag never piles up work and the last position is always answered.
+``{"type": "ping"}`` is answered with ``{"type": "pong"}``.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+from typing import Annotated, Any, Literal
+
+from fastapi import APIRouter, WebSocket, WebSocketDisconnect
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from starlette.concurrency import run_in_threadpool
+
+from bondstudio.api.deps import Services, ServicesDep
+from bondstudio.api.documents import read_model
+from bondstudio.api.errors import ApiError, Problem, loads_strict, problems_from_validation
+from bondstudio.api.running import SimulationOptions, dumps, result_data, run_simulation
+from bondstudio.api.schemas import ModelIn, Number
+from bondstudio.model import ModelDocument
+
+log = logging.getLogger("bondstudio.api.live")
+
+router = APIRouter(tags=["live"])
+
+RequestId = int | str | None
+
+
+class LiveSimulate(BaseModel):
+    """A simulate message of the live channel."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    type: Literal["simulate"] = "simulate"
+    id: Annotated[int | str | None, Field(union_mode="left_to_right")] = None
+    model: ModelIn | None = None
+    parameters: dict[str, Number] = Field(default_factory=dict)
+    t_end: Number | None = Field(None, gt=0)
+    points: int | None = Field(None, ge=2)
+    method: str | None = Field(None, max_length=32)
+    rtol: Number | None = Field(None, gt=0, lt=1)
+    atol: Number | None = Field(None, gt=0)
+    max_step: Number | None = Field(None, gt=0)
+    series: list[str] | None = Field(None, max_length=10_000)
+
+
+class _Session:
+    """The state of one connection: the last model sent and the newest waiting request."""
+
+    def __init__(self, services: Services):
+        self.services = services
+        self.model_raw: dict[str, Any] | None = None
+        self.model_version = 0
+        self.doc: ModelDocument | None = None
+        self.doc_version = -1
+        self.pending: LiveSimulate | None = None
+        self.skipped: list[RequestId] = []
+        self.wake = asyncio.Event()
+
+    def compute(self, req: LiveSimulate, model_version: int, model_raw: dict | None) -> dict[str, Any]:
+        """Run one request (in a worker thread) and return the answer."""
+        try:
+            if model_version != self.doc_version:
+                self.doc = None
+                self.doc_version = model_version
+                if model_raw is not None:
+                    self.doc = read_model(model_raw, self.services.settings)
+            if self.doc is None:
+                raise ApiError.one(422, "missing-field", "send a model first: this connection has none",
+                                   field="model")
+            result = run_simulation(self.services, self.doc, SimulationOptions.of(req))
+            return {"type": "result", "id": req.id, **result_data(result, req.series)}
+        except ApiError as exc:
+            return {"type": "error", "id": req.id, "detail": [p.model_dump() for p in exc.problems]}
+
+
+def _error(request_id: RequestId, problems: list[Problem]) -> bytes:
+    return dumps({"type": "error", "id": request_id, "detail": [p.model_dump() for p in problems], "skipped": []})
+
+
+@router.websocket("/api/live")
+async def live(ws: WebSocket, services: ServicesDep) -> None:
+    await ws.accept()
+    session = _Session(services)
+    limit = services.settings.max_document_bytes
+
+    async def send(data: bytes) -> None:
+        await ws.send_text(data.decode())
+
+    async def worker() -> None:
+        while True:
+            await session.wake.wait()
+            session.wake.clear()
+            req, session.pending = session.pending, None
+            if req is None:
+                continue
+            skipped, session.skipped = session.skipped, []
+            # the model is read here, not at receipt, so a newer model always wins
+            answer = await run_in_threadpool(session.compute, req, session.model_version, session.model_raw)
+            answer["skipped"] = skipped
+            await send(dumps(answer))
+
+    task = asyncio.create_task(worker())
+    try:
+        while True:
+            message = await ws.receive()
+            if message["type"] == "websocket.disconnect":
+                break
+            raw = message.get("text")
+            if raw is None and message.get("bytes") is not None:
+                raw = message["bytes"].decode("utf-8", errors="replace")
+            if raw is None:
+                continue
+            if len(raw) > limit:
+                await send(_error(None, [Problem(code="too-large", field="body",
+                                                 message=f"the message is larger than the limit of {limit} bytes")]))
+                continue
+            try:
+                data = loads_strict(raw)
+            except ValueError as exc:
+                await send(_error(None, [Problem(code="invalid-json", field="body",
+                                                 message=f"the message is not valid JSON: {exc}")]))
+                continue
+            request_id = data.get("id") if isinstance(data, dict) else None
+            if not isinstance(request_id, (int, str)) or isinstance(request_id, bool):
+                request_id = None
+            if isinstance(data, dict) and data.get("type") == "ping":
+                await send(dumps({"type": "pong", "id": request_id}))
+                continue
+            try:
+                req = LiveSimulate.model_validate(data)
+            except ValidationError as exc:
+                await send(_error(request_id, problems_from_validation(
+                    [{**e, "loc": ("body", *e["loc"])} for e in exc.errors()], data)))
+                continue
+            if req.model is not None:
+                session.model_raw = req.model
+                session.model_version += 1
+            if session.pending is not None:
+                session.skipped.append(session.pending.id)
+            session.pending = req
+            session.wake.set()
+    except WebSocketDisconnect:
+        pass
+    finally:
+        task.cancel()
+        try:
+            await task
+        except (asyncio.CancelledError, Exception):
+            pass

@@ -1,0 +1,40 @@
+"""``/api/simulate``: a model, parameter overrides, time span and solver options -> time series."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from fastapi import APIRouter, Query
+from fastapi.responses import Response
+
+from bondstudio.api.deps import ServicesDep
+from bondstudio.api.documents import read_model
+from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
+from bondstudio.api.http import StrictJSONRoute
+from bondstudio.api.running import SimulationOptions, dumps, result_data, run_simulation
+from bondstudio.api.schemas import SimulateRequest, SimulateResponse
+
+router = APIRouter(prefix="/api", tags=["simulation"], route_class=StrictJSONRoute,
+                   responses={**{k: ERROR_RESPONSES[k] for k in (413, 422)},
+                              503: {"model": ErrorBody, "description": "Every simulation slot is busy"}})
+
+
+@router.post(
+    "/simulate", response_model=SimulateResponse, summary="Simulate a model",
+    responses={200: {"content": {"text/csv": {"schema": {"type": "string"}}}}},
+)
+def simulate_model(
+    body: SimulateRequest,
+    services: ServicesDep,
+    format: Literal["json", "csv"] = Query("json", description="csv: the CLI's CSV (t, then the columns)."),
+) -> Response:
+    """Integrate the model with the given parameter overrides and settings (defaults: the
+    model's own). The analysis is cached by topology, so a request that only changes
+    parameters re-integrates without re-deriving. A simulation that runs past the wall-clock
+    budget (``BONDSTUDIO_TIME_BUDGET``) is stopped and reported (422, code ``time-budget``)."""
+    doc = read_model(body.model, services.settings)
+    result = run_simulation(services, doc, SimulationOptions.of(body))
+    if format == "csv":
+        return Response(result.to_csv(), media_type="text/csv")
+    # Serialised here with orjson: a result is tens of thousands of floats.
+    return Response(dumps(result_data(result, body.series)), media_type="application/json")
