@@ -88,16 +88,20 @@ def topology_key(doc: ModelDocument) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def analyze(doc: ModelDocument, use_cache: bool = True) -> Analysis:
-    """Validate the graph, assign causality, derive and compile the equations (cached)."""
-    key = topology_key(doc)
+def analyze(doc: ModelDocument, use_cache: bool = True, energy: bool = False) -> Analysis:
+    """Validate the graph, assign causality, derive and compile the equations (cached).
+
+    With ``energy``, the energies through sources, resistors and NCTFs are integrated as states
+    (see ``derive_equations``): a separate, cached system.
+    """
+    key = topology_key(doc) + ("+energy" if energy else "")
     if use_cache:
         with _LOCK:
             hit = _CACHE.get(key)
             if hit is not None:
                 _CACHE.move_to_end(key)
                 return hit
-    analysis = _analyze(doc, key)
+    analysis = _analyze(doc, key, energy)
     if use_cache:
         with _LOCK:
             _CACHE[key] = analysis
@@ -106,7 +110,7 @@ def analyze(doc: ModelDocument, use_cache: bool = True) -> Analysis:
     return analysis
 
 
-def _analyze(doc: ModelDocument, key: str) -> Analysis:
+def _analyze(doc: ModelDocument, key: str, energy: bool = False) -> Analysis:
     result = Analysis(key)
     try:
         result.graph = build_graph(doc)
@@ -119,7 +123,7 @@ def _analyze(doc: ModelDocument, key: str) -> Analysis:
     if not result.causal.ok:
         return result
     try:
-        result.system = derive_equations(result.causal)
+        result.system = derive_equations(result.causal, work=energy)
     except ModelError as exc:
         result.diagnostics += [d for d in exc.diagnostics if d not in result.diagnostics]
         return result

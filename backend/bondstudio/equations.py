@@ -33,9 +33,6 @@ from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.expressions import Node, Var, add, div, mul, neg, num
 from bondstudio.graph import GraphElement
 
-INPUT_PREFIXES = ("x:", "obs:", "par:")
-
-
 @dataclass(frozen=True)
 class State:
     key: str  # x:ID or obs:NAME
@@ -383,6 +380,15 @@ class _Builder:
         terms = [mul(num(-sk * (1.0 if a.inward else -1.0)), _E(a.bond)) for a in atts if a is not strong]
         self.assign("e:" + strong.bond, add(*terms), el.id)
 
+    def work_states(self) -> None:
+        for el in self.g.elements.values():
+            category = el.type.category
+            if category not in ("source", "resistor") and el.type.type != "NCTF":
+                continue
+            power_in = add(*[mul(num(1.0 if a.inward else -1.0), mul(_E(a.bond), _F(a.bond))) for a in el.attachments])
+            self.add_state(State("w:" + el.id, f"{el.id}.W", "work", el.id, ex.ZERO, "dw:" + el.id))
+            self.assign("dw:" + el.id, power_in if category == "resistor" else neg(power_in), el.id)
+
     # -- time derivatives for derivative causality ------------------------------------------
     def derivatives(self) -> None:
         """Define every ``d:KEY`` that an assignment reads, by forward-mode differentiation."""
@@ -512,12 +518,18 @@ def _acyclic_order(sub: dict[str, set[str]]) -> list[str] | None:
     return out if len(out) == len(sub) else None
 
 
-def derive_equations(causal: CausalGraph) -> EquationSystem:
-    """Build the equation system of a causal graph; raise ModelError if it cannot be built."""
+def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
+    """Build the equation system of a causal graph; raise ModelError if it cannot be built.
+
+    With ``work``, the energy delivered by each source and NCTF and dissipated by each resistor
+    since t = 0 is integrated as a state of its own (``ID.W``), for an exact energy balance.
+    """
     if not causal.ok:
         raise ModelError(causal.diagnostics)
     b = _Builder(causal)
     b.build()
+    if work:
+        b.work_states()
     if not b.problems:
         b.derivatives()
     g = causal.graph
@@ -665,7 +677,12 @@ def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
     for st in system.states:
         rate = system.key_of(st.rate)
         rhs = inline(rate) if rate in system.assignments else Var(rate)
-        lhs = symbol("dx:" + st.key[2:]) if st.key.startswith("x:") else r"\dot{" + ex.latex_name(st.name) + "}"
+        if st.key.startswith("x:"):
+            lhs = symbol("dx:" + st.key[2:])
+        elif st.kind == "work":
+            lhs = rf"\dot{{W}}_{{{st.element}}}"
+        else:
+            lhs = r"\dot{" + ex.latex_name(st.name) + "}"
         equations.append({"state": st.name, "latex": f"{lhs} = {ex.to_latex(rhs, symbol)}"})
     definitions = []
     for block in system.order:

@@ -121,14 +121,24 @@ class Result:
         return out
 
     def energy_balance(self) -> dict[str, np.ndarray]:
-        """Energies since t = 0: supplied (sources and external), stored (change), dissipated."""
-        pb = self.power_balance()
-        supplied = cumulative_trapezoid(pb["input"] + pb["external"], self.t, initial=0.0)
-        dissipated = cumulative_trapezoid(pb["dissipated"], self.t, initial=0.0)
-        stored = sum(
-            (self.series[f"{el}.E"] - self.series[f"{el}.E"][0] for el, (cat, _) in self.ports.items() if cat == "storage"),
-            np.zeros_like(self.t),
-        )
+        """Energies since t = 0: supplied (sources and external), stored (change), dissipated.
+
+        Exact to the solver's tolerance for a result of ``simulate(..., energy=True)``; otherwise
+        the supplied and dissipated energies are trapezoidal integrals over the output times.
+        """
+        from bondstudio.power import element_power, element_work
+
+        zero = np.zeros_like(self.t)
+        supplied, stored, dissipated = zero.copy(), zero.copy(), zero.copy()
+        for element, p in element_power(self).items():
+            category = self.ports[element][0]
+            if category == "storage":
+                energy = self.series[f"{element}.E"]
+                stored = stored + (energy - energy[0])
+            elif category == "resistor":
+                dissipated = dissipated + element_work(self, element, p)
+            else:
+                supplied = supplied + element_work(self, element, p)
         return {"supplied": supplied, "stored": stored, "dissipated": dissipated,
                 "error": supplied - stored - dissipated}
 
@@ -202,8 +212,12 @@ def simulate(
     max_step: float | None = None,
     time_budget: float | None = None,
     analysis: Analysis | None = None,
+    energy: bool = False,
 ) -> Result:
     """Simulate a model with optional parameter overrides; settings default to the document's.
+
+    With ``energy`` the solver also integrates the energy through every source, resistor and
+    NCTF (series ``ID.W``), which makes ``energy_balance`` exact to the solver's tolerance.
 
     Raises ModelError for an invalid model or bad settings, SimulationError when the integrator
     fails, SimulationTimeout past ``time_budget`` seconds of wall-clock time.
@@ -227,7 +241,7 @@ def simulate(
     if max_step is not None and not (max_step > 0):
         raise _settings_error("max_step", f"must be positive, got {max_step!r}")
 
-    analysis = analysis or analyze(doc)
+    analysis = analysis or analyze(doc, energy=energy)
     analysis.raise_for_errors()
     system, compiled = analysis.system, analysis.compiled
     values = parameter_values(doc, system.parameters, parameters)
@@ -267,6 +281,8 @@ def simulate(
     integrate_seconds = time.perf_counter() - start
     with np.errstate(all="ignore"):
         values_at = compiled.evaluate(p, t_eval, y)
+    # a variable that is just a parameter (an Se of effort "V") is aliased to it: give it a series
+    values_at.update({"par:" + n: np.full_like(t_eval, v) for n, v in values.items()})
     return _result(analysis, t_eval, y, values_at, {
         "method": method, "nfev": nfev, "seconds": integrate_seconds, "points": points, "t_end": float(t_end),
     })

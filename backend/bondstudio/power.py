@@ -1,0 +1,75 @@
+"""The power view of a result (Fig. 11 of the paper, for any model).
+
+Power transactions per element and in total: what the sources deliver, what non-conservative
+transformers draw from outside, the rate of change of each storage element's energy and each
+resistor's loss; and a table of energies over the run with the balance error. Works on any
+Result; with ``simulate(..., energy=True)`` the delivered and dissipated energies are integrated
+by the solver itself (states ``ID.W``), which keeps the balance error at the solver's tolerance.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from scipy.integrate import cumulative_trapezoid
+
+from bondstudio.simulation import Result
+
+#: How each category of element takes part in the balance, and the sign of its power in it.
+ROLES = {"source": "input", "two-port": "external", "storage": "stored", "resistor": "dissipated"}
+
+
+def element_power(result: Result) -> dict[str, np.ndarray]:
+    """Power of each element in the sense of its role: delivered by a source, drawn from outside
+    by a two-port, taken into storage, dissipated by a resistor."""
+    out = {}
+    for element, (category, bonds) in result.ports.items():
+        if category not in ROLES:
+            continue
+        into = sum((result.series[f"{b}.P"] if inward else -result.series[f"{b}.P"] for b, inward in bonds),
+                   np.zeros_like(result.t))
+        out[element] = -into if category in ("source", "two-port") else into
+    return out
+
+
+def element_work(result: Result, element: str, power: np.ndarray) -> np.ndarray:
+    """Energy through an element since t = 0: the solver's own integral when it was asked for
+    (``ID.W``), else the trapezoidal integral of its power over the output times."""
+    if f"{element}.W" in result.series:
+        return result.series[f"{element}.W"]
+    return cumulative_trapezoid(power, result.t, initial=0.0)
+
+
+def power_view(result: Result) -> dict[str, Any]:
+    """Power and energy transactions of a result, as JSON-ready data."""
+    powers = element_power(result)
+    rows = []
+    totals = {"input": 0.0, "external": 0.0, "stored": 0.0, "dissipated": 0.0}
+    series = {role: np.zeros_like(result.t) for role in totals}
+    for element, p in powers.items():
+        category = result.ports[element][0]
+        role = ROLES[category]
+        series[role] = series[role] + p
+        if category == "storage":
+            energy = result.series[f"{element}.E"]
+            change = float(energy[-1] - energy[0])
+            row = {"element": element, "role": role, "energy_start": float(energy[0]), "energy_end": float(energy[-1]),
+                   "energy": change}
+        else:
+            change = float(element_work(result, element, p)[-1])
+            row = {"element": element, "role": role, "energy": change}
+        row["peak_power"] = float(np.max(np.abs(p))) if len(p) else 0.0
+        totals[role] += change
+        rows.append(row)
+    supplied = totals["input"] + totals["external"]
+    error = supplied - totals["stored"] - totals["dissipated"]
+    scale = max(abs(totals["input"]), abs(supplied), 1e-300)
+    series["residual"] = series["input"] + series["external"] - series["stored"] - series["dissipated"]
+    return {
+        "t": result.t.tolist(),
+        "series": {k: v.tolist() for k, v in series.items()},
+        "elements": {k: v.tolist() for k, v in powers.items()},
+        "table": rows,
+        "totals": {**totals, "supplied": supplied, "balance_error": error, "relative_error": abs(error) / scale},
+    }

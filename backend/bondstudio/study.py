@@ -1,0 +1,208 @@
+"""Parameter studies: a design aid that runs a model over a grid of one or two parameters.
+
+A study names the parameters and their values (the axes), a measure of each run (peak tension,
+tracking error, energy lost, ...) and the simulation settings. Runs are independent, so they go
+to an executor: a process pool over this machine's cores by default, or a Dask cluster when one
+machine is not enough. Every executor has the same contract: call ``run_point`` for each point of
+the grid, report each value as it arrives (for a progress bar), and return them all.
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+from collections.abc import Callable, Iterable
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.model.document import ModelDocument
+
+MeasureKind = Literal["peak", "min", "peak_abs", "final", "mean", "max_abs_difference", "rms_difference",
+                      "energy_dissipated", "energy_supplied"]
+MEASURES: dict[str, str] = {
+    "peak": "largest value of the signal over the run",
+    "min": "smallest value of the signal over the run",
+    "peak_abs": "largest magnitude of the signal over the run",
+    "final": "value of the signal at t_end",
+    "mean": "time average of the signal",
+    "max_abs_difference": "largest |signal - other| over the run (e.g. tracking error thetaA - thetaP)",
+    "rms_difference": "root mean square of signal - other",
+    "energy_dissipated": "energy taken by all resistors over the run",
+    "energy_supplied": "energy delivered by the sources and external supplies over the run",
+}
+MAX_POINTS = 2500
+
+
+@dataclass(frozen=True)
+class Axis:
+    parameter: str
+    values: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Measure:
+    kind: str
+    signal: str | None = None
+    other: str | None = None
+
+
+@dataclass
+class Study:
+    document: ModelDocument
+    axes: list[Axis]
+    measure: Measure
+    settings: dict[str, Any] = field(default_factory=dict)  # t_end, points, method, rtol, atol
+
+    def points(self) -> list[dict[str, float]]:
+        grids = [[(a.parameter, v) for v in a.values] for a in self.axes]
+        return [dict(combo) for combo in itertools.product(*grids)]
+
+
+@dataclass
+class StudyResult:
+    axes: list[Axis]
+    measure: Measure
+    #: Values on the grid: shape (len(axis 1),) or (len(axis 1), len(axis 2)); NaN where a run failed.
+    values: np.ndarray
+    failures: list[dict[str, Any]]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "axes": [{"parameter": a.parameter, "values": list(a.values)} for a in self.axes],
+            "measure": {"kind": self.measure.kind, "signal": self.measure.signal, "other": self.measure.other},
+            "values": [None if not np.isfinite(v) else float(v) for v in self.values.ravel()],
+            "shape": list(self.values.shape),
+            "failures": self.failures,
+        }
+
+
+def validate(study: Study) -> None:
+    """Refuse a study that cannot run, naming the field at fault."""
+    problems = []
+    if not 1 <= len(study.axes) <= 2:
+        problems.append(Diagnostic("bad-study", "a study has one or two axes", field="axes"))
+    n = 1
+    for i, axis in enumerate(study.axes):
+        if axis.parameter not in study.document.parameters:
+            problems.append(Diagnostic("unknown-parameter", f"axes[{i}].parameter: the model has no parameter {axis.parameter!r}",
+                                       field=f"axes[{i}].parameter"))
+        if not axis.values or not all(np.isfinite(axis.values)):
+            problems.append(Diagnostic("bad-study", f"axes[{i}].values: give one or more finite numbers", field=f"axes[{i}].values"))
+        n *= max(1, len(axis.values))
+    if n > MAX_POINTS:
+        problems.append(Diagnostic("bad-study", f"the grid has {n} points; at most {MAX_POINTS}", field="axes"))
+    m = study.measure
+    if m.kind not in MEASURES:
+        problems.append(Diagnostic("bad-study", f"measure.kind: unknown measure {m.kind!r}; use one of {', '.join(MEASURES)}",
+                                   field="measure.kind"))
+    elif not m.kind.startswith("energy") and not m.signal:
+        problems.append(Diagnostic("bad-study", f"measure.signal: the measure {m.kind} needs a signal", field="measure.signal"))
+    elif m.kind.endswith("difference") and not m.other:
+        problems.append(Diagnostic("bad-study", f"measure.other: the measure {m.kind} needs a second signal", field="measure.other"))
+    if problems:
+        raise ModelError(problems)
+
+
+def measure_result(result, measure: Measure) -> float:
+    """The measure of one simulated result."""
+    from bondstudio.power import power_view
+
+    kind = measure.kind
+    if kind.startswith("energy"):
+        totals = power_view(result)["totals"]
+        return float(totals["dissipated"] if kind == "energy_dissipated" else totals["supplied"])
+    x = result[measure.signal]
+    if kind == "peak":
+        return float(np.max(x))
+    if kind == "min":
+        return float(np.min(x))
+    if kind == "peak_abs":
+        return float(np.max(np.abs(x)))
+    if kind == "final":
+        return float(x[-1])
+    if kind == "mean":
+        return float(np.trapezoid(x, result.t) / (result.t[-1] - result.t[0]))
+    d = x - result[measure.other]
+    if kind == "max_abs_difference":
+        return float(np.max(np.abs(d)))
+    return float(np.sqrt(np.trapezoid(d * d, result.t) / (result.t[-1] - result.t[0])))
+
+
+def run_point(doc_json: dict[str, Any], parameters: dict[str, float], measure: Measure, settings: dict[str, Any]) -> float:
+    """One run of a study (top-level, so that process pools and Dask workers can call it).
+
+    The worker's analysis cache makes every run after its first one a re-integration only.
+    """
+    from bondstudio.model import parse_document
+    from bondstudio.simulation import simulate
+
+    doc = parse_document(doc_json)
+    energy = measure.kind.startswith("energy")
+    result = simulate(doc, parameters=parameters, energy=energy, **settings)
+    return measure_result(result, measure)
+
+
+class SerialExecutor(Executor):
+    """Runs each task at once in this process (for small studies and tests)."""
+
+    def submit(self, fn, /, *args, **kwargs):
+        from concurrent.futures import Future
+
+        future: Future = Future()
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except BaseException as exc:  # the failure belongs to the run, reported by run_study
+            future.set_exception(exc)
+        return future
+
+
+def default_executor(workers: int | None = None) -> Executor:
+    """A process pool over this machine's cores."""
+    return ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1)
+
+
+def dask_executor(address: str | None = None) -> Executor:
+    """The executor of a Dask cluster (``dask[distributed]`` extra); a local cluster without address."""
+    from distributed import Client, LocalCluster
+
+    client = Client(address) if address else Client(LocalCluster(n_workers=2, threads_per_worker=1, processes=True))
+    return client.get_executor()
+
+
+def run_study(study: Study, executor: Executor | None = None,
+              progress: Callable[[int, int], None] | None = None) -> StudyResult:
+    """Run every point of the grid on the executor; ``progress(done, total)`` after each run."""
+    validate(study)
+    own = executor is None
+    executor = executor or default_executor()
+    points = study.points()
+    doc_json = study.document.to_json_dict()
+    shape = tuple(len(a.values) for a in study.axes)
+    values = np.full(len(points), np.nan)
+    failures = []
+    try:
+        futures = {executor.submit(run_point, doc_json, p, study.measure, study.settings): i for i, p in enumerate(points)}
+        done = 0
+        for future in _completed(futures):
+            i = futures[future]
+            try:
+                values[i] = future.result()
+            except ModelError as exc:
+                failures.append({"parameters": points[i], "diagnostics": [d.to_dict() for d in exc.diagnostics]})
+            except Exception as exc:  # a run that failed in another way is reported, not fatal
+                failures.append({"parameters": points[i], "diagnostics": [{"code": "run-failed", "message": str(exc)}]})
+            done += 1
+            if progress:
+                progress(done, len(points))
+    finally:
+        if own:
+            executor.shutdown(wait=True)
+    return StudyResult(study.axes, study.measure, values.reshape(shape), failures)
+
+
+def _completed(futures: Iterable):
+    return as_completed(list(futures))
