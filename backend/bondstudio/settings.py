@@ -12,9 +12,9 @@ variable                        meaning (default)
 ``BONDSTUDIO_MODELS``           folder of the model library (``<repo>/models``)
 ``BONDSTUDIO_FRONTEND``         built editor served at ``/`` (``<repo>/frontend/dist``)
 ``BONDSTUDIO_HOST``/``_PORT``   address ``bondstudio serve`` binds (``127.0.0.1``, ``8000``)
-``BONDSTUDIO_MAX_ELEMENTS``     elements in one model (500)
-``BONDSTUDIO_MAX_BONDS``        bonds in one model (1000)
-``BONDSTUDIO_MAX_DOCUMENT_BYTES``  bytes of one request body or saved document (2 MB)
+``BONDSTUDIO_MAX_ELEMENTS``     elements in one model (5000)
+``BONDSTUDIO_MAX_BONDS``        bonds in one model (10000)
+``BONDSTUDIO_MAX_DOCUMENT_BYTES``  bytes of one request body or saved document (5 MB)
 ``BONDSTUDIO_MAX_POINTS``       output points of one simulation (20001)
 ``BONDSTUDIO_MAX_T_END``        simulated time span in seconds (1e6)
 ``BONDSTUDIO_TIME_BUDGET``      wall-clock seconds one simulation may take (10)
@@ -53,9 +53,9 @@ class Settings:
     host: str = "127.0.0.1"
     port: int = 8000
 
-    max_elements: int = 500
-    max_bonds: int = 1000
-    max_document_bytes: int = 2_000_000
+    max_elements: int = 5_000
+    max_bonds: int = 10_000
+    max_document_bytes: int = 5_000_000
     max_points: int = 20_001
     max_t_end: float = 1e6
     time_budget: float = 10.0

@@ -1,0 +1,100 @@
+"""The real server process: loopback by default, `bondstudio serve`, a runaway simulation does
+not stop it serving others, and the latency benchmark runs."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import httpx
+
+from api_helpers import ServerProcess, fixture_model, free_port
+from bondstudio.settings import REPO_ROOT
+
+
+def listening(port: int) -> set[str]:
+    """Local addresses (hex, as in /proc/net/tcp) with a listening socket on ``port``."""
+    out = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            lines = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        for line in lines:
+            local, state = line.split()[1], line.split()[3]
+            addr, p = local.rsplit(":", 1)
+            if state == "0A" and int(p, 16) == port:
+                out.add(addr)
+    return out
+
+
+def test_binds_loopback_only_by_default(tmp_path):
+    with ServerProcess(tmp_path / "data") as server:
+        addrs = listening(server.port)
+        assert addrs == {"0100007F"}, addrs  # 127.0.0.1, and not 0.0.0.0 or ::
+        assert httpx.get(server.url + "/api/health").json()["ok"] is True
+
+
+def test_bondstudio_serve_starts_the_whole_app(tmp_path):
+    port = free_port()
+    exe = Path(sys.executable).with_name("bondstudio")
+    data = tmp_path / "data"
+    proc = subprocess.Popen([str(exe), "serve", "--port", str(port), "--data", str(data)],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            env={"PATH": "/usr/bin:/bin", "BONDSTUDIO_LOG_LEVEL": "warning",
+                                 "BONDSTUDIO_FRONTEND": str(tmp_path / "none")})
+    try:
+        url = f"http://127.0.0.1:{port}"
+        for _ in range(300):
+            try:
+                if httpx.get(url + "/api/health", timeout=1).status_code == 200:
+                    break
+            except httpx.HTTPError:
+                time.sleep(0.05)
+        health = httpx.get(url + "/api/health").json()
+        assert health["ok"] and health["library"] >= 1  # the repository's models/ by default
+        assert "string_tube_unlike" in httpx.get(url + "/").text
+        assert (data / "bondstudio.sqlite").exists()
+    finally:
+        proc.terminate()
+        out, _ = proc.communicate(timeout=10)
+    assert f"http://127.0.0.1:{port}" in out  # the address is printed
+
+
+def test_runaway_simulation_is_stopped_while_others_are_served(tmp_path):
+    runaway = {"model": fixture_model(), "parameters": {"k": 1e9, "b": 0}, "method": "RK45",
+               "rtol": 1e-12, "atol": 1e-14, "t_end": 1000, "points": 11}
+    with ServerProcess(tmp_path / "data", env={"BONDSTUDIO_TIME_BUDGET": "3",
+                                               "BONDSTUDIO_MAX_SIMULATIONS": "2"}) as server:
+        outcome = {}
+
+        def run():
+            t0 = time.monotonic()
+            outcome["response"] = httpx.post(server.url + "/api/simulate", json=runaway, timeout=30)
+            outcome["seconds"] = time.monotonic() - t0
+
+        t = threading.Thread(target=run)
+        t.start()
+        time.sleep(0.5)
+        assert t.is_alive()  # the runaway is running now
+        t0 = time.monotonic()
+        ok = httpx.post(server.url + "/api/simulate", json={"model": fixture_model(), "points": 101}, timeout=30)
+        assert ok.status_code == 200
+        assert httpx.get(server.url + "/api/elements").status_code == 200
+        assert time.monotonic() - t0 < 2.0  # served while the runaway runs
+        t.join(30)
+        r = outcome["response"]
+        assert r.status_code == 422 and r.json()["detail"][0]["code"] == "time-budget"
+        assert outcome["seconds"] < 10
+
+
+def test_latency_benchmark_runs(tmp_path):
+    out = subprocess.run(
+        [sys.executable, str(REPO_ROOT / "bench" / "api_latency.py"), "--requests", "5", "--clients", "2",
+         "--seconds", "0.5"], capture_output=True, text=True, timeout=120,
+    )
+    assert out.returncode == 0, out.stderr
+    assert "median" in out.stdout and "simulations/s" in out.stdout and "0 errors" in out.stdout
