@@ -92,6 +92,9 @@ class _Assigner:
         self.trail: list[str] = []
         self.steps: list[CausalStep] = []
         self.diagnostics: list[Diagnostic] = []
+        #: Sources whose fixed causality has had its turn; only theirs is enforced in propagation,
+        #: so a source reached first through another source's propagation is reported once, at its turn.
+        self.placed: set[str] = set()
 
     # -- primitive assignment --------------------------------------------------------------
     def receives(self, a: Attachment) -> bool | None:
@@ -130,6 +133,25 @@ class _Assigner:
             msg += f" (from {', '.join(origins)})"
         return Diagnostic("causal-conflict", msg, elements=tuple([el.id, *[o for o in origins if o != el.id]]),
                           bonds=(bond_id,), hint=hint)
+
+    def source_conflict(self, el: GraphElement, bond_id: str) -> Diagnostic:
+        """A source whose bond another source's propagation already fixed the other way."""
+        other = self.g.elements[self.g.other_end(bond_id, el.id)]
+        if {"Se": "common-effort", "Sf": "common-flow"}[el.type.type] != other.type.causality:
+            d = self._conflict_at(el.id, bond_id)
+            return Diagnostic(d.code, d.message, elements=tuple(dict.fromkeys((*d.elements, other.id))),
+                              bonds=d.bonds, hint=d.hint)
+        rivals = [a.bond for a in other.attachments if a.bond != bond_id and a.bond in self.origin
+                  and self.g.elements[self.g.other_end(a.bond, other.id)].type.category == "source"]
+        by = sorted({self.origin[b] for b in rivals} - {el.id})
+        what = "effort" if el.type.type == "Se" else "flow"
+        return Diagnostic(
+            "causal-conflict",
+            f"bond {bond_id}: two {what}s imposed on {_kind(other)}, by {' and '.join([*by, el.id])}",
+            elements=(other.id, *by, el.id), bonds=(bond_id, *rivals),
+            hint=f"only one source may fix the {what} of a {other.type.name}; put a resistor or a storage "
+            "element between them",
+        )
 
     # -- propagation ------------------------------------------------------------------------
     def propagate(self, queue: list[str], step: CausalStep) -> None:
@@ -173,7 +195,7 @@ class _Assigner:
                 self.set_receives(p1, v2 if same else not v2, step, el.id, queue)
             elif v1 is not None and v2 is not None and (v1 == v2) != same:
                 raise _Conflict(self._conflict_at(el.id, p2.bond))
-        elif rule in ("fixed-effort", "fixed-flow") and vals[0] is not None:
+        elif rule in ("fixed-effort", "fixed-flow") and vals[0] is not None and el.id in self.placed:
             wanted = rule == "fixed-flow"
             if vals[0] != wanted:
                 raise _Conflict(self._conflict_at(el.id, atts[0].bond))
@@ -210,9 +232,12 @@ def assign_causality(graph: Graph) -> CausalGraph:
         if el.type.category != "source":
             continue
         a = el.bond
-        if s.receives(a) is not None:
-            continue
         is_se = el.type.type == "Se"
+        s.placed.add(el.id)
+        if s.receives(a) is not None:
+            if s.receives(a) != (not is_se):  # another source's propagation fixed it the other way
+                s.diagnostics.append(s.source_conflict(el, a.bond))
+            continue
         what = "effort" if is_se else "flow"
         reason = f"{el.type.type} {el.id} imposes {what} on bond {a.bond}: fixed causality"
         if not s.choose("source", el, a, not is_se, reason):

@@ -190,10 +190,14 @@ def _parse_text(text: str) -> Node:
         raise ExpressionError("the expression is empty", text)
     if len(text) > MAX_LENGTH:
         raise ExpressionError(f"the expression is longer than {MAX_LENGTH} characters", text[:40] + "...")
+    stripped = text.strip()
+    lead = len(text) - len(text.lstrip())
     try:
-        tree = ast.parse(text.strip(), mode="eval")
+        tree = ast.parse(stripped, mode="eval")
     except SyntaxError as exc:
-        raise ExpressionError(f"syntax error: {exc.msg}", text, max(1, exc.offset or 1)) from None
+        # Python reports offset 0 when the text ends too early: the fault is at its end
+        offset = exc.offset if exc.offset and exc.lineno == 1 else len(stripped) + 1
+        raise ExpressionError(f"syntax error: {exc.msg}", text, lead + max(1, offset)) from None
     return _convert(tree.body, text, 0)
 
 
@@ -570,8 +574,8 @@ def to_python(node: Node, slot: Callable[[str], str], array: bool = False) -> st
             text = f"{emit(args[0], left_p)} {BINARY[op]} {emit(args[1], right_p)}"
         elif op in COMPARE:
             text = f"{emit(args[0], p + 1)} {op} {emit(args[1], p + 1)}"
-            if array:
-                return f"({text})"
+            if array:  # a float array, as in scalar code (numpy bools add as 'or' and cannot subtract)
+                return f"(({text}) + 0.0)"
         elif op in ("and", "or"):
             if array:
                 fn = "_np_and" if op == "and" else "_np_or"

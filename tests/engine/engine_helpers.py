@@ -1,0 +1,148 @@
+"""Small builders for model documents used by the engine tests.
+
+A test writes the graph it means, e.g.::
+
+    doc = model(
+        [el("E", "Se", effort="V"), el("J", "1"), el("R", "R", resistance="R"), el("C", "C", compliance="C", initial="q0")],
+        [bond("b1", "E", "J"), bond("b2", "J", "R"), bond("b3", "J", "C")],
+        parameters={"V": 1.0, "R": 2.0, "C": 0.5, "q0": 0.0},
+    )
+
+and gets a validated ``ModelDocument`` (or the raw dict with ``raw=True``).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+from typing import Any
+
+import bondstudio as bs
+
+REPO = Path(__file__).resolve().parents[2]
+MODELS = REPO / "models"
+FIXTURES = REPO / "tests" / "fixtures"
+
+
+def el(id: str, type: str, initial: Any = None, label: str | None = None, **parameters: Any) -> dict:
+    d: dict[str, Any] = {"id": id, "type": type}
+    if parameters:
+        d["parameters"] = parameters
+    if initial is not None:
+        d["initial"] = initial
+    if label is not None:
+        d["label"] = label
+    return d
+
+
+def bond(id: str, frm: str, to: str, from_port: str | None = None, to_port: str | None = None) -> dict:
+    d: dict[str, Any] = {"id": id, "from": frm, "to": to}
+    if from_port:
+        d["from_port"] = from_port
+    if to_port:
+        d["to_port"] = to_port
+    return d
+
+
+def model(
+    elements: list[dict],
+    bonds: list[dict],
+    parameters: dict[str, Any] | None = None,
+    observers: list[dict] | None = None,
+    outputs: dict[str, str] | None = None,
+    simulation: dict[str, Any] | None = None,
+    name: str = "test model",
+    raw: bool = False,
+):
+    data: dict[str, Any] = {
+        "format": "bondstudio-model",
+        "version": 1,
+        "name": name,
+        "parameters": {k: {"value": v} for k, v in (parameters or {}).items()},
+        "elements": copy.deepcopy(elements),
+        "bonds": copy.deepcopy(bonds),
+        "observers": copy.deepcopy(observers or []),
+        "outputs": {k: {"expression": v} for k, v in (outputs or {}).items()},
+    }
+    if simulation:
+        data["simulation"] = simulation
+    return data if raw else bs.parse_document(data)
+
+
+def paper_data(name: str) -> dict:
+    """The raw JSON data of a library model, e.g. ``paper_data("string_tube_unlike")``."""
+    return json.loads((MODELS / f"{name}.json").read_text())
+
+
+def paper(name: str):
+    return bs.load_document(MODELS / f"{name}.json")
+
+
+def strokes(doc) -> dict[str, str]:
+    """Bond id -> end bearing the causal stroke."""
+    return bs.analyze(doc).causality
+
+
+def diagnostics(doc, code: str | None = None):
+    a = bs.analyze(doc)
+    return [d for d in a.diagnostics if code is None or d.code == code]
+
+
+# ---- textbook models -------------------------------------------------------------------------
+
+
+def rc(R: float = 2.0, C: float = 0.5, q0: float = 1.0, V: float | str = 0.0, **sim):
+    """Se(V) -> 1 -> R, C: series RC; with V = 0 the capacitor discharges through R."""
+    return model(
+        [el("E", "Se", effort="V"), el("J", "1"), el("R1", "R", resistance="R"), el("C1", "C", compliance="C", initial="q0")],
+        [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
+        parameters={"V": V, "R": R, "C": C, "q0": q0},
+        simulation=sim or None,
+    )
+
+
+def rlc(R: float = 0.5, L: float = 1.0, C: float = 0.25, q0: float = 1.0, p0: float = 0.0, V: float | str = 0.0, **sim):
+    """Series RLC: Se -> 1 -> R, I, C."""
+    return model(
+        [
+            el("E", "Se", effort="V"), el("J", "1"), el("R1", "R", resistance="R"),
+            el("L1", "I", inertance="L", initial="p0"), el("C1", "C", compliance="C", initial="q0"),
+        ],
+        [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "L1"), bond("b4", "J", "C1")],
+        parameters={"V": V, "R": R, "L": L, "C": C, "q0": q0, "p0": p0},
+        outputs={"i": "J.f", "vC": "C1.e"},
+        simulation=sim or None,
+    )
+
+
+def oscillator(m: float = 1.0, k: float = 4.0, b: float = 0.0, x0: float = 0.1, v0: float = 0.0, **sim):
+    """Mass-spring-damper on one 1-junction (free vibration): I, C, R."""
+    return model(
+        [
+            el("J", "1"), el("M", "I", inertance="m", initial="m*v0"),
+            el("K", "C", stiffness="k", initial="x0"), el("B", "R", resistance="b"),
+        ],
+        [bond("b1", "J", "M"), bond("b2", "J", "K"), bond("b3", "J", "B")],
+        parameters={"m": m, "k": k, "b": b, "x0": x0, "v0": v0},
+        outputs={"x": "K.q", "v": "J.f"},
+        simulation=sim or None,
+    )
+
+
+def dc_motor(V: float = 12.0, Ra: float = 1.0, La: float = 0.5, K: float = 0.1, J: float = 0.01, B: float = 0.001, **sim):
+    """Voltage source -> armature (Ra, La) -> GY (motor constant K) -> rotor (J, bearing B)."""
+    return model(
+        [
+            el("V", "Se", effort="V"), el("je", "1"), el("Ra", "R", resistance="Ra"), el("La", "I", inertance="La"),
+            el("GY1", "GY", modulus="K"), el("jm", "1"), el("J", "I", inertance="J"), el("B", "R", resistance="B"),
+        ],
+        [
+            bond("b1", "V", "je"), bond("b2", "je", "Ra"), bond("b3", "je", "La"),
+            bond("b4", "je", "GY1", to_port="p1"), bond("b5", "GY1", "jm", from_port="p2"),
+            bond("b6", "jm", "J"), bond("b7", "jm", "B"),
+        ],
+        parameters={"V": V, "Ra": Ra, "La": La, "K": K, "J": J, "B": B},
+        outputs={"current": "je.f", "speed": "jm.f", "torque": "b5.e"},
+        simulation=sim or None,
+    )

@@ -1,0 +1,276 @@
+"""Causality (SCAP) on textbook bond graphs whose causal strokes are known, the recorded steps,
+derivative causality, algebraic loops and conflicts named with their elements and bonds.
+
+Convention: the stroke of a bond is at the end whose element receives the effort. So a bond from
+an Se has its stroke at ``to``, an I in integral causality has it at its own end, a C in integral
+causality at the far end, an R in resistance causality (given flow) at the far end.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import bondstudio as bs
+from bondstudio.causality import assign_causality
+from bondstudio.graph import build_graph
+
+from engine_helpers import bond, dc_motor, el, model, oscillator, paper, rc, rlc
+
+RULE_ORDER = ["source", "storage-integral", "storage-derivative", "resistor", "arbitrary"]
+
+
+def analysis(doc) -> bs.Analysis:
+    return bs.analyze(doc, use_cache=False)
+
+
+def check_steps(a: bs.Analysis) -> None:
+    """Steps come in SCAP order, each bond is fixed by exactly one step, each step gives a reason."""
+    steps = a.causal.steps
+    ranks = [RULE_ORDER.index(s.rule) if s.rule != "storage-derivative" else 1 for s in steps]
+    assert ranks == sorted(ranks), [s.rule for s in steps]
+    forced = [f.bond for s in steps for f in s.bonds]
+    assert len(forced) == len(set(forced))
+    assert set(forced) == {b for b, s in a.causal.strokes.items() if s is not None}
+    for i, s in enumerate(steps):
+        assert s.index == i and s.reason
+        if s.element is not None:
+            assert s.element in s.reason
+            own = a.graph.elements[s.element].attachments
+            assert s.bonds[0].bond in {x.bond for x in own}, "a step starts at its own element's bond"
+        d = s.to_dict()
+        assert d["bonds"][0]["stroke"] in ("from", "to")
+
+
+def test_rc_series():
+    a = analysis(rc())
+    assert a.ok and a.diagnostics == []
+    # Se imposes effort (stroke at J); C integral gives effort to J (stroke at J); the 1-junction's
+    # flow must come from the one bond left: R receives the effort (conductance, stroke at R).
+    assert a.causality == {"b1": "to", "b3": "from", "b2": "to"}
+    assert a.causal.storage == {"C1": "integral"}
+    assert a.causal.resistors == {"R1": "conductance"}
+    assert [(s.rule, s.element) for s in a.causal.steps] == [("source", "E"), ("storage-integral", "C1")]
+    check_steps(a)
+
+
+def test_series_rlc():
+    a = analysis(rlc())
+    assert a.ok and a.diagnostics == []
+    # The inertia sets the common flow (stroke at L1); R and C receive it (strokes at J).
+    assert a.causality == {"b1": "to", "b3": "to", "b2": "from", "b4": "from"}
+    assert a.causal.storage == {"L1": "integral", "C1": "integral"}
+    assert a.causal.resistors == {"R1": "resistance"}
+    check_steps(a)
+
+
+def test_dc_motor_through_a_gyrator():
+    a = analysis(dc_motor())
+    assert a.ok and a.diagnostics == []
+    # The armature inductance sets the current; the GY, given it at p1, imposes effort (torque)
+    # on the rotor junction, whose speed the rotor inertia sets.
+    assert a.causality == {
+        "b1": "to", "b2": "from", "b3": "to", "b4": "from", "b5": "to", "b6": "to", "b7": "from",
+    }
+    assert a.causal.storage == {"La": "integral", "J": "integral"}
+    assert a.causal.resistors == {"Ra": "resistance", "B": "resistance"}
+    assert [s.name for s in a.system.states] == ["La.p", "J.p"]
+    check_steps(a)
+
+
+def test_mass_spring_damper():
+    a = analysis(oscillator(b=0.3))
+    assert a.causality == {"b1": "to", "b2": "from", "b3": "from"}
+    assert [s.element for s in a.causal.steps] == ["M"], "K and B follow from M's step"
+    check_steps(a)
+
+
+def chain(n: int):
+    """Se -> mass 1 -> spring -> mass 2 -> ... -> mass n, each mass with a damper to ground."""
+    elements = [el("F", "Se", effort="F0")]
+    bonds = [bond("bF", "F", "v1")]
+    for i in range(1, n + 1):
+        elements += [el(f"v{i}", "1"), el(f"m{i}", "I", inertance="m"), el(f"d{i}", "R", resistance="c")]
+        bonds += [bond(f"bm{i}", f"v{i}", f"m{i}"), bond(f"bd{i}", f"v{i}", f"d{i}")]
+        if i < n:
+            elements += [el(f"s{i}", "0"), el(f"k{i}", "C", stiffness="k")]
+            bonds += [bond(f"ba{i}", f"v{i}", f"s{i}"), bond(f"bk{i}", f"s{i}", f"k{i}"), bond(f"bb{i}", f"s{i}", f"v{i + 1}")]
+    return model(elements, bonds, parameters={"F0": 1.0, "m": 1.0, "c": 0.1, "k": 10.0})
+
+
+@pytest.mark.parametrize("n", [1, 3, 25])
+def test_chain_of_masses_and_springs(n):
+    a = analysis(chain(n))
+    assert a.ok and a.diagnostics == []
+    expected = {"bF": "to"}
+    for i in range(1, n + 1):
+        expected[f"bm{i}"] = "to"  # each mass sets its junction's velocity
+        expected[f"bd{i}"] = "from"  # each damper is given that velocity
+        if i < n:
+            expected[f"bk{i}"] = "from"  # each spring sets its junction's force
+            expected[f"ba{i}"] = "from"  # ... which acts back on mass i
+            expected[f"bb{i}"] = "to"  # ... and forward on mass i + 1
+    assert a.causality == expected
+    assert set(a.causal.storage.values()) == {"integral"}
+    assert len(a.system.states) == 2 * n - 1
+    check_steps(a)
+
+
+def two_capacitors():
+    return model(
+        [el("E", "Se", effort="V"), el("J1", "1"), el("R1", "R", resistance="R"), el("J0", "0"),
+         el("C1", "C", compliance="C1", initial="q1"), el("C2", "C", compliance="C2", initial="q2")],
+        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "C1"), bond("b5", "J0", "C2")],
+        parameters={"V": 1.0, "R": 2.0, "C1": 0.5, "C2": 1.5, "q1": 0.0, "q2": 0.0},
+        outputs={"u": "J0.e"},
+    )
+
+
+def test_two_capacitors_on_one_0_junction_give_derivative_causality():
+    a = analysis(two_capacitors())
+    assert a.ok, "a linear dependent storage is eliminated, so the model still runs"
+    assert a.causal.storage == {"C1": "integral", "C2": "derivative"}
+    # C1 imposes the junction's effort; C2 is given it: stroke at C2 (the end receiving effort).
+    assert a.causality["b4"] == "from" and a.causality["b5"] == "to"
+    (d,) = [d for d in a.diagnostics if d.code == "derivative-causality"]
+    assert d.severity == "warning"
+    assert d.elements == ("C2", "C1") and d.bonds == ("b5",)
+    assert "C2" in d.message and "C1" in d.message and "derivative" in d.message
+    assert [s.name for s in a.system.states] == ["C1.q"]
+    check_steps(a)
+
+
+def test_rigid_strings_put_the_passive_inertia_in_derivative_causality():
+    a = analysis(paper("string_tube_unlike_rigid"))
+    assert a.ok
+    assert a.causal.storage == {"JA": "integral", "JP": "derivative"}
+    (d,) = [d for d in a.diagnostics if d.code == "derivative-causality"]
+    assert set(d.elements) == {"JP", "JA"} and d.bonds == ("b18",)
+    assert [s.name for s in a.system.states] == ["JA.p", "thetaA", "thetaP"]
+
+
+def resistor_loop():
+    """Se -> 1 (R1) -> 0 (R2) -> 1 (R3, C): no storage between R1 and R2 -> algebraic loop."""
+    return model(
+        [el("E", "Se", effort="V"), el("J1", "1"), el("R1", "R", resistance="R1"), el("J0", "0"), el("R2", "R", resistance="R2"),
+         el("J2", "1"), el("R3", "R", resistance="R3"), el("C1", "C", compliance="C", initial=0.0)],
+        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"),
+         bond("b5", "J0", "J2"), bond("b6", "J2", "R3"), bond("b7", "J2", "C1")],
+        parameters={"V": 1.0, "R1": 1.0, "R2": 2.0, "R3": 3.0, "C": 0.5},
+        outputs={"i": "J1.f", "u": "J0.e"},
+    )
+
+
+def test_two_resistors_without_storage_between_them_form_an_algebraic_loop():
+    a = analysis(resistor_loop())
+    assert a.ok
+    (d,) = [d for d in a.diagnostics if d.code == "algebraic-loop"]
+    assert d.severity == "warning"
+    assert d.elements == ("R1",) and d.bonds == ("b2",) and "R1" in d.message
+    assert a.causal.loop_resistors == ["R1"]
+    assert [s.rule for s in a.causal.steps] == ["source", "storage-integral", "resistor"]
+    assert all(s is not None for s in a.causal.strokes.values())
+    (loop,) = a.system.loops
+    assert loop.linear and len(loop.tears) == 1
+    check_steps(a)
+
+
+def test_purely_resistive_network_is_one_algebraic_loop():
+    doc = model(
+        [el("E", "Se", effort=1.0), el("J1", "1"), el("R1", "R"), el("J0", "0"), el("R2", "R"), el("R3", "R")],
+        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"), bond("b5", "J0", "R3")],
+    )
+    a = analysis(doc)
+    assert a.ok and a.system.states == []
+    assert [d.code for d in a.diagnostics] == ["algebraic-loop"]
+
+
+def test_two_effort_sources_on_one_0_junction_conflict():
+    doc = model(
+        [el("E1", "Se", effort=1.0), el("E2", "Se", effort=2.0), el("J0", "0"), el("R1", "R")],
+        [bond("b1", "E1", "J0"), bond("b2", "E2", "J0"), bond("b3", "J0", "R1")],
+    )
+    a = analysis(doc)
+    assert not a.ok and a.system is None
+    conflicts = [d for d in a.diagnostics if d.code == "causal-conflict"]
+    assert len(conflicts) == 1, [d.message for d in a.diagnostics]
+    (d,) = conflicts
+    assert d.severity == "error"
+    assert set(d.elements) == {"J0", "E1", "E2"} and set(d.bonds) == {"b1", "b2"}
+    assert "0-junction J0" in d.message and "E1" in d.message and "E2" in d.message and "effort" in d.message
+    assert d.hint
+    assert not [d for d in a.diagnostics if d.code == "algebraic-loop"], "no loop reported for a conflict"
+    with pytest.raises(bs.ModelError, match="J0"):
+        bs.simulate(doc)
+
+
+def test_two_flow_sources_on_one_1_junction_conflict():
+    doc = model(
+        [el("F1", "Sf", flow=1.0), el("F2", "Sf", flow=2.0), el("J", "1"), el("C1", "C")],
+        [bond("b1", "F1", "J"), bond("b2", "F2", "J"), bond("b3", "J", "C1")],
+    )
+    a = analysis(doc)
+    assert not a.ok
+    (d,) = [d for d in a.diagnostics if d.code == "causal-conflict"]
+    assert set(d.elements) == {"J", "F1", "F2"} and set(d.bonds) == {"b1", "b2"}
+    assert "1-junction J" in d.message and "flow" in d.message
+
+
+def test_conflict_through_a_transformer_names_the_source_and_the_transformer():
+    doc = model(
+        [el("E1", "Se", effort=1.0), el("E2", "Se", effort=2.0), el("T", "TF", modulus=2.0), el("J0", "0"), el("R1", "R")],
+        [bond("b1", "E1", "J0"), bond("b2", "E2", "T", to_port="p1"), bond("b3", "T", "J0", from_port="p2"),
+         bond("b4", "J0", "R1")],
+    )
+    a = analysis(doc)
+    (d,) = [d for d in a.diagnostics if d.code == "causal-conflict"]
+    assert "E2" in d.message and "E2" in d.elements and "T" in d.elements and d.bonds == ("b2",)
+
+
+def test_flow_source_into_an_inertia_forces_derivative_causality():
+    doc = model([el("F", "Sf", flow="sin(t)"), el("M", "I", inertance=2.0)], [bond("b1", "F", "M")])
+    a = analysis(doc)
+    assert a.causal.storage == {"M": "derivative"} and a.causality == {"b1": "from"}
+    assert a.ok and a.system.states == []
+
+
+@pytest.mark.parametrize("reverse", [False, True])
+def test_strokes_are_reported_relative_to_the_bond_as_drawn(reverse):
+    """Drawing a bond the other way (power direction) moves the stroke's end name, not its place."""
+    b3 = bond("b3", "C1", "J") if reverse else bond("b3", "J", "C1")
+    b1 = bond("b1", "J", "E") if reverse else bond("b1", "E", "J")
+    doc = model(
+        [el("E", "Se", effort=1.0), el("J", "1"), el("R1", "R"), el("C1", "C")],
+        [b1, bond("b2", "J", "R1"), b3],
+    )
+    s = analysis(doc).causality
+    at_junction = "from" if not reverse else "to"
+    assert s["b1"] == ("to" if not reverse else "from")  # at J either way
+    assert s["b3"] == at_junction  # C integral: J receives the effort either way
+
+
+def test_paper_model_strokes_follow_fig_3():
+    a = analysis(paper("string_tube_unlike"))
+    assert a.ok and a.diagnostics == []
+    assert set(a.causal.storage.values()) == {"integral"} and len(a.causal.storage) == 4
+    s = a.causality
+    assert s["b1"] == "to"  # tauA -> wA
+    assert s["b2"] == "to" and s["b18"] == "to"  # JA, JP integral: strokes at the inertias
+    assert s["b7"] == "from" and s["b14"] == "from"  # Ks1, Ks2 integral: strokes at ds1, ds2
+    assert s["b6"] == "from" and s["b13"] == "from"  # the string junction sets the tension (e12 = F1)
+    assert s["b8"] == "from" and s["b15"] == "from"  # Rs given the stretch rate
+    assert s["b4"] == "from" and s["b10"] == "to"  # the pulleys impose torques on the joints
+    assert [x.name for x in a.system.states] == ["JA.p", "JP.p", "Ks1.q", "Ks2.q", "thetaA", "thetaP"]
+
+
+def test_assign_causality_is_a_pure_function_of_the_graph():
+    graph = build_graph(rlc())
+    one, two = assign_causality(graph), assign_causality(graph)
+    assert one.strokes == two.strokes
+    assert [s.to_dict() for s in one.steps] == [s.to_dict() for s in two.steps]
+
+
+def test_an_unfinished_graph_still_reports_the_strokes_that_could_be_placed():
+    doc = model([el("E", "Se", effort=1.0), el("J", "1"), el("C9", "C")], [bond("b1", "E", "J")], raw=True)
+    a = bs.analyze(bs.parse_document(doc), use_cache=False)
+    assert not a.ok and any(d.code == "dangling-port" and d.elements == ("C9",) for d in a.diagnostics)
+    assert a.to_dict()["ok"] is False
