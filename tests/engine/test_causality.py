@@ -14,7 +14,7 @@ import bondstudio as bs
 from bondstudio.causality import assign_causality
 from bondstudio.graph import build_graph
 
-from engine_helpers import bond, dc_motor, el, model, oscillator, paper, rc, rlc
+from engine_helpers import bond, chain, dc_motor, el, model, oscillator, paper, rc, resistor_loop, rlc, two_capacitors
 
 RULE_ORDER = ["source", "storage-integral", "storage-derivative", "resistor", "arbitrary"]
 
@@ -84,19 +84,6 @@ def test_mass_spring_damper():
     check_steps(a)
 
 
-def chain(n: int):
-    """Se -> mass 1 -> spring -> mass 2 -> ... -> mass n, each mass with a damper to ground."""
-    elements = [el("F", "Se", effort="F0")]
-    bonds = [bond("bF", "F", "v1")]
-    for i in range(1, n + 1):
-        elements += [el(f"v{i}", "1"), el(f"m{i}", "I", inertance="m"), el(f"d{i}", "R", resistance="c")]
-        bonds += [bond(f"bm{i}", f"v{i}", f"m{i}"), bond(f"bd{i}", f"v{i}", f"d{i}")]
-        if i < n:
-            elements += [el(f"s{i}", "0"), el(f"k{i}", "C", stiffness="k")]
-            bonds += [bond(f"ba{i}", f"v{i}", f"s{i}"), bond(f"bk{i}", f"s{i}", f"k{i}"), bond(f"bb{i}", f"s{i}", f"v{i + 1}")]
-    return model(elements, bonds, parameters={"F0": 1.0, "m": 1.0, "c": 0.1, "k": 10.0})
-
-
 @pytest.mark.parametrize("n", [1, 3, 25])
 def test_chain_of_masses_and_springs(n):
     a = analysis(chain(n))
@@ -113,16 +100,6 @@ def test_chain_of_masses_and_springs(n):
     assert set(a.causal.storage.values()) == {"integral"}
     assert len(a.system.states) == 2 * n - 1
     check_steps(a)
-
-
-def two_capacitors():
-    return model(
-        [el("E", "Se", effort="V"), el("J1", "1"), el("R1", "R", resistance="R"), el("J0", "0"),
-         el("C1", "C", compliance="C1", initial="q1"), el("C2", "C", compliance="C2", initial="q2")],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "C1"), bond("b5", "J0", "C2")],
-        parameters={"V": 1.0, "R": 2.0, "C1": 0.5, "C2": 1.5, "q1": 0.0, "q2": 0.0},
-        outputs={"u": "J0.e"},
-    )
 
 
 def test_two_capacitors_on_one_0_junction_give_derivative_causality():
@@ -146,18 +123,6 @@ def test_rigid_strings_put_the_passive_inertia_in_derivative_causality():
     (d,) = [d for d in a.diagnostics if d.code == "derivative-causality"]
     assert set(d.elements) == {"JP", "JA"} and d.bonds == ("b18",)
     assert [s.name for s in a.system.states] == ["JA.p", "thetaA", "thetaP"]
-
-
-def resistor_loop():
-    """Se -> 1 (R1) -> 0 (R2) -> 1 (R3, C): no storage between R1 and R2 -> algebraic loop."""
-    return model(
-        [el("E", "Se", effort="V"), el("J1", "1"), el("R1", "R", resistance="R1"), el("J0", "0"), el("R2", "R", resistance="R2"),
-         el("J2", "1"), el("R3", "R", resistance="R3"), el("C1", "C", compliance="C", initial=0.0)],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"),
-         bond("b5", "J0", "J2"), bond("b6", "J2", "R3"), bond("b7", "J2", "C1")],
-        parameters={"V": 1.0, "R1": 1.0, "R2": 2.0, "R3": 3.0, "C": 0.5},
-        outputs={"i": "J1.f", "u": "J0.e"},
-    )
 
 
 def test_two_resistors_without_storage_between_them_form_an_algebraic_loop():

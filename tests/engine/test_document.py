@@ -27,25 +27,39 @@ def codes(exc: bs.ModelError) -> list[str]:
 
 
 def test_one_migration_per_version_step():
-    assert len(MIGRATIONS) == VERSION == 1
+    assert VERSION >= 1 and len(MIGRATIONS) == VERSION
 
 
-def test_v0_fixture_migrates_to_v1():
+def test_v0_to_v1_step_on_the_v0_fixture():
     old = json.loads(V0.read_text())
     assert "version" not in old and "format" not in old
-    new = migrate(old)
+    new = MIGRATIONS[0](json.loads(V0.read_text()))
     assert new["format"] == FORMAT and new["version"] == 1
     assert new["parameters"]["R"] == {"value": 2.0}
     assert new["parameters"]["C"] == {"value": 0.5, "unit": "F"}  # already a dict: kept
     assert [(b["id"], b["from"], b["to"]) for b in new["bonds"]] == [("b1", "E", "J"), ("b2", "J", "R1"), ("b3", "J", "C1")]
     assert all("source" not in b and "target" not in b for b in new["bonds"])
     assert new["layout"] == old["layout"] and new["elements"] == old["elements"]
+
+
+def test_v0_fixture_migrates_through_every_step_to_the_current_version():
+    old = json.loads(V0.read_text())
+    new = migrate(old)
+    assert new["format"] == FORMAT and new["version"] == VERSION
+    assert [(b["id"], b["from"], b["to"]) for b in new["bonds"]] == [("b1", "E", "J"), ("b2", "J", "R1"), ("b3", "J", "C1")]
     assert old == json.loads(V0.read_text()), "the input is not changed"
+    data = json.loads(V0.read_text())
+    for n, step in enumerate(MIGRATIONS):  # each step takes version n to n + 1
+        assert data.get("version", 0) == n
+        data = step(data)
+        assert data["version"] == n + 1
+        assert step.__doc__, f"migration {n} -> {n + 1} says what it changes"
+    assert data == new
 
 
 def test_v0_fixture_loads_and_simulates_like_its_v1_equivalent():
     doc = bs.load_document(V0)
-    assert doc.version == 1 and doc.parameters["R"].value == 2.0
+    assert doc.version == VERSION and doc.parameters["R"].value == 2.0
     assert doc.bonds[0].from_ == "E" and doc.bonds[0].to == "J"
     r_old = bs.simulate(doc, t_end=2.0, points=21, rtol=1e-10, atol=1e-12)
     r_new = bs.simulate(rc(R=2.0, C=0.5, q0=1.0), t_end=2.0, points=21, rtol=1e-10, atol=1e-12)
@@ -54,13 +68,14 @@ def test_v0_fixture_loads_and_simulates_like_its_v1_equivalent():
 
 
 def test_current_documents_pass_through_migration_unchanged():
-    data = paper_data("string_tube_unlike")
+    data = bs.parse_document(paper_data("string_tube_unlike")).to_json_dict()
+    assert data["version"] == VERSION
     assert migrate(data) == data
 
 
 def test_newer_and_malformed_versions_and_foreign_formats_are_refused():
     data = paper_data("string_tube_unlike")
-    for version, code in ((2, "newer-version"), (-1, "bad-version"), ("1", "bad-version"), (True, "bad-version")):
+    for version, code in ((VERSION + 1, "newer-version"), (-1, "bad-version"), ("1", "bad-version"), (True, "bad-version")):
         with pytest.raises(bs.ModelError) as info:
             bs.parse_document({**data, "version": version})
         assert codes(info.value) == [code]
@@ -79,7 +94,8 @@ def test_round_trip_keeps_from_spelled_as_in_the_file():
     data = paper_data("string_tube_unlike")
     doc = bs.parse_document(data)
     out = doc.to_json_dict()
-    assert out["bonds"][0] == {"id": "b1", "from": "tauA", "to": "wA"}
+    assert {k: out["bonds"][0][k] for k in ("id", "from", "to")} == {"id": "b1", "from": "tauA", "to": "wA"}
+    assert "from_" not in out["bonds"][0]
     assert bs.parse_document(out) == doc
     assert bs.parse_document(json.dumps(data)) == doc
 
@@ -173,16 +189,17 @@ def test_json_schema_is_plain_json_and_describes_the_envelope():
 
 def test_library_models_validate_against_the_exported_schema(validator):
     for path in sorted(MODELS.glob("*.json")):
-        errors = list(validator.iter_errors(json.loads(path.read_text())))
+        errors = list(validator.iter_errors(migrate(json.loads(path.read_text()))))
         assert not errors, (path.name, [str(e) for e in errors][:3])
 
 
 def test_the_exported_schema_refuses_what_pydantic_refuses(validator):
-    good = paper_data("string_tube_unlike")
+    good = bs.parse_document(paper_data("string_tube_unlike")).to_json_dict()
+    assert validator.is_valid(good)
     bad_cases = []
     d = json.loads(json.dumps(good)); d["elements"][0]["typo"] = 1; bad_cases.append(d)  # noqa: E702
     d = json.loads(json.dumps(good)); d["bonds"][0]["from"] = "1abc"; bad_cases.append(d)  # noqa: E702
-    d = json.loads(json.dumps(good)); d["version"] = 7; bad_cases.append(d)  # noqa: E702
+    d = json.loads(json.dumps(good)); d["version"] = VERSION + 5; bad_cases.append(d)  # noqa: E702
     d = json.loads(json.dumps(good)); del d["name"]; bad_cases.append(d)  # noqa: E702
     for case in bad_cases:
         assert not validator.is_valid(case)
