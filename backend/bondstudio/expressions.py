@@ -198,6 +198,9 @@ def _parse_text(text: str) -> Node:
         # Python reports offset 0 when the text ends too early: the fault is at its end
         offset = exc.offset if exc.offset and exc.lineno == 1 else len(stripped) + 1
         raise ExpressionError(f"syntax error: {exc.msg}", text, lead + max(1, offset)) from None
+    for node in ast.walk(tree):  # positions count from the start of the text as written
+        if lead and hasattr(node, "col_offset") and getattr(node, "lineno", 1) == 1:
+            node.col_offset += lead
     return _convert(tree.body, text, 0)
 
 

@@ -201,6 +201,14 @@ def test_syntax_errors_report_a_position_at_or_near_the_fault(text, position):
     assert abs(info.value.position - position) <= 1, (text, info.value.position)
 
 
+def test_positions_count_from_the_start_of_the_text_as_written():
+    for text, position in (("  x.__class__", 3), ("\t 1 + a[0]", 7), ("   2 +* 3", 7)):
+        with pytest.raises(ExpressionError) as info:
+            ex.parse(text)
+        assert info.value.position == position, text
+    assert ex.names(ex.parse("  a + b"))[1].position == 7
+
+
 def test_empty_overlong_overdeep_and_non_text_expressions_are_refused():
     for bad in ("", "   "):
         with pytest.raises(ExpressionError, match="empty"):

@@ -213,6 +213,52 @@ def test_modulated_transformer_and_gyrator_with_time_varying_moduli():
     np.testing.assert_allclose(r["b3.P"], r["b4.P"], rtol=1e-12, atol=1e-14)
 
 
+@pytest.mark.parametrize("reverse", [False, True])
+def test_transformer_given_effort_at_p1_drives_an_inertia(reverse):
+    """Se -> TF -> I: e2 = e1/m drives the mass; drawing the mass's bond into the TF changes no physics."""
+    b2 = bond("b2", "M", "T", to_port="p2") if reverse else bond("b2", "T", "M", from_port="p2")
+    doc = model(
+        [el("E", "Se", effort=3.0), el("T", "TF", modulus="m"), el("M", "I", inertance=2.0)],
+        [bond("b1", "E", "T", to_port="p1"), b2],
+        parameters={"m": 1.5},
+    )
+    a = bs.analyze(doc, use_cache=False)
+    assert a.causal.storage == {"M": "integral"}
+    r = tight(doc, t_end=1.0, points=11, energy=True)
+    np.testing.assert_allclose(r["M.p"], 3.0 / 1.5 * r.t, atol=TOL)
+    np.testing.assert_allclose(r["b1.f"], (r["M.p"] / 2.0) / 1.5, atol=TOL)  # f1 = f2 / m
+    np.testing.assert_allclose(r["b1.P"], (3.0 / 1.5) ** 2 * r.t / 2.0, atol=TOL)  # = d/dt p^2/(2M)
+    assert np.max(np.abs(r.power_balance()["residual"])) < 1e-12
+
+
+def test_state_modulated_transformer_onto_a_dependent_inertia_matches_lagrange():
+    """A lever whose ratio m(theta) = 1 + 0.1 theta moves a second mass rigidly: its inertia is in
+    derivative causality and the engine must reproduce (m1 + m2 m^2) w' + m2 m m' w^2 = tau."""
+    from scipy.integrate import solve_ivp
+
+    doc = model(
+        [el("E", "Se", effort="sin(t)"), el("J1", "1"), el("M1", "I", inertance=1.0), el("T", "MTF", modulus="1 + 0.1*theta"),
+         el("J2", "1"), el("M2", "I", inertance=2.0)],
+        [bond("b1", "E", "J1"), bond("b2", "J1", "M1"), bond("b3", "J1", "T", to_port="p1"),
+         bond("b4", "T", "J2", from_port="p2"), bond("b5", "J2", "M2")],
+        observers=[{"name": "theta", "integrand": "J1.f"}],
+    )
+    a = bs.analyze(doc, use_cache=False)
+    assert a.causal.storage == {"M1": "integral", "M2": "derivative"}
+    r = tight(doc, t_end=3.0, points=61, energy=True)
+
+    def lagrange(t, y):
+        theta, w = y
+        m, dm = 1 + 0.1 * theta, 0.1
+        return [w, (np.sin(t) - 2.0 * m * dm * w * w) / (1.0 + 2.0 * m * m)]
+
+    ref = solve_ivp(lagrange, (0, 3), [0.0, 0.0], t_eval=r.t, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(r["M1.p"], ref.y[1], atol=TOL)
+    np.testing.assert_allclose(r["theta"], ref.y[0], atol=TOL)
+    np.testing.assert_allclose(r["b5.f"], (1 + 0.1 * ref.y[0]) * ref.y[1], atol=TOL)
+    assert np.max(np.abs(r.energy_balance()["error"])) < 1e-8
+
+
 @pytest.mark.parametrize("alpha", [1.0, 0.25])
 def test_nctf_feeds_back_a_fraction_of_the_effort_and_the_rest_is_external_power(alpha):
     doc = model(
