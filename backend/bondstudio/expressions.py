@@ -237,7 +237,7 @@ def _convert(node: ast.AST, text: str, depth: int) -> Node:
         op = _AST_BINARY.get(type(node.op))
         if op is None:
             raise ExpressionError(f"operator {type(node.op).__name__} is not allowed", text, pos)
-        return Op(op, (sub(node.left), sub(node.right)))
+        return make(op, sub(node.left), sub(node.right))  # + and - become sums, numbers fold
     if isinstance(node, ast.UnaryOp):
         if isinstance(node.op, ast.USub):
             a = sub(node.operand)
@@ -519,7 +519,7 @@ def diff(node: Node, key: str) -> Node:
 # --------------------------------------------------------------------------------------------
 # Emitting Python source (for the compiled right-hand side) and LaTeX (for display)
 
-_PRECEDENCE = {"or": 1, "and": 2, "not": 3, "cmp": 4, "sum": 5, "*": 6, "/": 6, "%": 6, "neg": 7, "**": 8}
+_PRECEDENCE = {"or": 1, "and": 2, "not": 3, "cmp": 4, "sum": 5, "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "neg": 7, "**": 8}
 
 
 def _negative_product(node: Node) -> bool:
@@ -531,13 +531,15 @@ def _prec(node: Node) -> int:
     if isinstance(node, Op):
         if node.op in COMPARE:
             return _PRECEDENCE["cmp"]
+        if node.op == "neg" and isinstance(node.args[0], Op) and node.args[0].op in ("*", "/", "%"):
+            return _PRECEDENCE["*"]  # printed -a*b: binds like a product
         return _PRECEDENCE.get(node.op, 10)
     if isinstance(node, Num) and node.value < 0:
         return _PRECEDENCE["neg"]
     return 10
 
 
-def to_python(node: Node, slot: Callable[[str], str], array: bool = False) -> str:
+def to_python(node: Node, slot: Callable[[str], str], array: bool = False, functions: str = "_fn_") -> str:
     """Python source for a resolved tree.
 
     ``slot(key)`` gives the source for a variable (chosen by the engine, e.g. ``x[3]``); functions
@@ -589,10 +591,21 @@ def to_python(node: Node, slot: Callable[[str], str], array: bool = False) -> st
         elif op == "where" and not array:
             return f"({emit(args[1], 1)} if {emit(args[0], 1)} else {emit(args[2], 1)})"
         else:
-            return f"_fn_{op}({', '.join(emit(a) for a in args)})"
+            return f"{functions}{op}({', '.join(emit(a) for a in args)})"
         return f"({text})" if p < parent else text
 
     return emit(node)
+
+
+def unparse(node: Node, rename: Callable[[Name | Ref], str] | None = None) -> str:
+    """Expression text (in this language) for an unresolved tree, with names optionally renamed.
+
+    ``parse(unparse(tree))`` gives back an equivalent tree; modules use it to give the names
+    inside an instance the instance's prefix.
+    """
+    rename = rename or (lambda n: n.name if isinstance(n, Name) else f"{n.owner}.{n.attr}")
+    marked = substitute(node, lambda n: Var(rename(n)) if isinstance(n, (Name, Ref)) else None)
+    return to_python(marked, lambda key: key, functions="")
 
 
 def namespace(array: bool = False) -> dict[str, object]:
