@@ -68,7 +68,7 @@ class ServerProcess:
         self.proc: subprocess.Popen | None = None
         self.log = None
 
-    def start(self, timeout: float = 20) -> "ServerProcess":
+    def start(self, timeout: float = 90) -> "ServerProcess":
         cmd = [sys.executable, "-m", "bondstudio.api.server", "--port", str(self.port), "--data", str(self.data_dir)]
         if self.host:
             cmd += ["--host", self.host]

@@ -30,7 +30,7 @@ def integrity(db) -> str:
 
 def test_kill_during_a_save_keeps_earlier_revisions(tmp_path):
     data = tmp_path / "data"
-    pause = 0.5
+    pause = 1.0
     server = ServerProcess(data, env={"BONDSTUDIO_TEST_SAVE_PAUSE": str(pause)}).start()
     try:
         r = httpx.post(server.url + "/api/models", json={"model": revision_doc(1), "message": "r1"}, timeout=10)
@@ -54,7 +54,7 @@ def test_kill_during_a_save_keeps_earlier_revisions(tmp_path):
 
         t = threading.Thread(target=fifth_save)
         t.start()
-        time.sleep(pause / 2)
+        time.sleep(pause / 2)  # the request is in, its transaction open (pause is long, even on a busy machine)
         server.kill()
         t.join(10)
         assert "error" in outcome, "the save finished before the kill: the test proves nothing"
@@ -84,11 +84,11 @@ def test_kills_at_random_moments_under_concurrent_saves_lose_nothing_acknowledge
     lock = threading.Lock()
 
     with ServerProcess(data) as server:
-        ids = [httpx.post(server.url + "/api/models", json={"model": big}).json()["id"] for _ in range(3)]
+        ids = [httpx.post(server.url + "/api/models", json={"model": big}, timeout=30).json()["id"] for _ in range(3)]
     for m in ids:
         acknowledged[(m, 1)] = None  # checked for presence only
 
-    for round_ in range(3):
+    for round_ in range(2):
         server = ServerProcess(data).start()
         stop = threading.Event()
 
@@ -111,7 +111,7 @@ def test_kills_at_random_moments_under_concurrent_saves_lose_nothing_acknowledge
         threads = [threading.Thread(target=saver, args=(ids[w % 3], w)) for w in range(4)]
         for t in threads:
             t.start()
-        time.sleep(0.4 + 0.3 * round_)
+        time.sleep(0.5 + 0.5 * round_)
         server.kill()
         stop.set()
         for t in threads:

@@ -82,3 +82,12 @@ def test_every_error_body_is_json_with_the_one_shape(client):
         assert r.headers["content-type"] == "application/json"
         assert_problem(r, r.status_code)
         assert "Traceback" not in r.text
+
+
+def test_union_branches_are_reported_as_one_problem_at_the_field(client, oscillator):
+    oscillator["elements"][2]["initial"] = [1, 2]
+    r = client.post("/api/models", json={"model": oscillator})
+    assert r.status_code == 422
+    (p,) = r.json()["detail"]
+    assert p["field"] == "model.elements[2].initial" and p["elements"] == ["M"]
+    assert "number" in p["message"] and "string" in p["message"]

@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+import re
 from typing import Any, Iterable
 
 from fastapi import FastAPI, Request
@@ -89,6 +90,37 @@ def problems_from_diagnostics(diagnostics: Iterable[Diagnostic], prefix: str = "
     return out
 
 
+_UNION_TAG = re.compile(r"\.(float|int|str|bool|none|[a-z][a-z-]*\[[^\]]*\])$")
+
+
+def merge_union_branches(problems: list[Problem]) -> list[Problem]:
+    """One problem per field where pydantic reported each branch of a union apart.
+
+    ``elements[0].initial.float`` and ``elements[0].initial.str`` ("should be a valid number",
+    "should be a valid string") become one problem at ``elements[0].initial``.
+    """
+    stripped = [(_UNION_TAG.sub("", p.field) if p.field else p.field) for p in problems]
+    counts: dict[str | None, int] = {}
+    for f, p in zip(stripped, problems):
+        if f != p.field:
+            counts[f] = counts.get(f, 0) + 1
+    out: list[Problem] = []
+    merged: dict[str, Problem] = {}
+    for f, p in zip(stripped, problems):
+        if f == p.field or counts.get(f, 0) < 2:
+            out.append(p)
+            continue
+        reason = p.message.rsplit(": ", 1)[-1]
+        if f in merged:
+            first = merged[f]
+            first.message = f"{first.message}, or {reason[0].lower() + reason[1:]}"
+            continue
+        who = f"element {p.elements[-1]}: " if p.elements else f"bond {p.bonds[-1]}: " if p.bonds else ""
+        merged[f] = p.model_copy(update={"field": f, "message": f"{who}{f}: {reason}"})
+        out.append(merged[f])
+    return out
+
+
 def model_error(exc: ModelError, prefix: str = "model", status: int = 422) -> ApiError:
     """A ModelError as an API error (only its errors; warnings do not make a request fail)."""
     problems = problems_from_diagnostics(
@@ -96,7 +128,7 @@ def model_error(exc: ModelError, prefix: str = "model", status: int = 422) -> Ap
     )
     if not problems:
         problems = [Problem(code="model-error", message=str(exc) or "invalid model", field=prefix or None)]
-    return ApiError(status, problems)
+    return ApiError(status, merge_union_branches(problems))
 
 
 def _dotted(loc: Iterable[Any]) -> str:
@@ -150,7 +182,7 @@ def problems_from_validation(errors: Iterable[dict[str, Any]], body: Any = None)
             code="missing-field" if kind == "missing" else "invalid-field",
             message=f"{who}{field or 'request'}: {msg}", field=field, elements=elements, bonds=bonds,
         ))
-    return out or [Problem(code="invalid-request", message="the request is invalid")]
+    return merge_union_branches(out) or [Problem(code="invalid-request", message="the request is invalid")]
 
 
 def _response(status: int, problems: list[Problem], headers: dict[str, str] | None = None) -> JSONResponse:
