@@ -57,6 +57,8 @@ export interface SimulateOptions {
   t_end?: number;
   points?: number;
   method?: string;
+  /** Answer only these series (default: all). */
+  series?: string[];
 }
 
 async function request<T>(method: string, path: string, body?: unknown, signal?: AbortSignal): Promise<T> {

@@ -11,7 +11,7 @@ import type { LiveChannel } from "./sync";
 
 /** The document without its numeric parameter values: equal keys mean "send parameters only". */
 export function liveModelKey(doc: ModelDocument): string {
-  const { layout: _l, plots: _p, ...rest } = doc;
+  const { layout: _l, plots: _p, scene: _s, ...rest } = doc;
   const parameters = Object.fromEntries(
     Object.entries(doc.parameters).map(([k, p]) => [k, typeof p.value === "number" ? { ...p, value: 0 } : p]),
   );
@@ -93,8 +93,9 @@ export class LiveSocket implements LiveChannel {
     }
   }
 
+  /** Simulate; when the socket is open the request is sent at once, before anything else runs. */
   async simulate(model: ModelDocument, options: SimulateOptions = {}): Promise<SimulationResult> {
-    const ws = await this.connect();
+    const ws = this.ws && this.ws.readyState === WebSocket.OPEN ? this.ws : await this.connect();
     const id = this.nextId++;
     const key = liveModelKey(model);
     const message: Record<string, unknown> = { type: "simulate", id, ...options };

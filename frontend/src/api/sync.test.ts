@@ -92,3 +92,22 @@ describe("EngineSync with a live channel", () => {
     stop();
   });
 });
+
+describe("EngineSync partial results", () => {
+  it("a slider pull asks only for the plotted signals; a full run learns every name", async () => {
+    const simulate = vi.fn(async (_m: unknown, o?: { series?: string[] }) => ({
+      t: [0],
+      series: o?.series ? Object.fromEntries(o.series.map((s) => [s, [1]])) : { F1: [0], F2: [0], x: [0] },
+    }));
+    const { sync, store, stop } = setup({ simulate });
+    store.apply("plots", (d) => ({ ...d, plots: [{ title: "T", signals: ["F1"] }] }));
+    await sync.simulate({ onlyPlotted: true }); // nothing known yet: full
+    expect(simulate.mock.calls[0][1]).toEqual({});
+    expect(store.getState().signalNames).toEqual(["F1", "F2", "x"]);
+    await sync.simulate({ onlyPlotted: true });
+    expect(simulate.mock.calls[1][1]).toEqual({ series: ["F1"] });
+    expect(store.getState().result?.partial).toBe(true);
+    expect(store.getState().signalNames).toEqual(["F1", "F2", "x"]);
+    stop();
+  });
+});

@@ -7,6 +7,7 @@
 import { analysisKey } from "../core/convert";
 import type { ModelDocument } from "../core/document";
 import type { Analysis, EditorStore, SimulationResult } from "../core/store";
+import { plottedSignals } from "../core/results";
 import { api, ApiError, type SimulateOptions } from "./client";
 
 export interface EngineClient {
@@ -25,7 +26,7 @@ export class EngineSync {
   private analyzeSeq = 0;
   private simSeq = 0;
   private simBusy = false;
-  private simQueued: { since: number } | null = null;
+  private simQueued: { since: number; onlyPlotted: boolean } | null = null;
   live: LiveChannel | null = null;
   /** Whether a finished analysis without errors should start a simulation by itself. */
   autoSimulate = false;
@@ -86,43 +87,51 @@ export class EngineSync {
   }
 
   /** One simulation: over the live channel when there is one, else REST (also when it fails to connect). */
-  private async run(doc: ModelDocument): Promise<SimulationResult> {
+  private async run(doc: ModelDocument, series: string[] | null): Promise<SimulationResult> {
+    const options: SimulateOptions = series ? { series } : {};
     if (this.live) {
       try {
-        return await this.live.simulate(doc, {});
+        return await this.live.simulate(doc, options);
       } catch (e) {
         if (e instanceof ApiError || (e as Error).name === "SkippedError") throw e;
         this.live = null; // no live channel here: REST from now on
       }
     }
-    return this.client.simulate(doc);
+    return this.client.simulate(doc, options);
   }
 
   /**
    * Simulate the current document. While one simulation runs, further requests collapse into one
    * that runs when it ends, with the document as it is then (a fast slider drag never queues up).
    */
-  async simulate(): Promise<void> {
+  async simulate(options: { onlyPlotted?: boolean } = {}): Promise<void> {
     const since = performance.now();
     if (this.simBusy) {
-      this.simQueued = { since: this.simQueued?.since ?? since };
+      // A full run asked for while a partial one runs stays full.
+      const onlyPlotted = (this.simQueued?.onlyPlotted ?? true) && !!options.onlyPlotted;
+      this.simQueued = { since: this.simQueued?.since ?? since, onlyPlotted };
       return;
     }
     this.simBusy = true;
     let start = since;
+    let onlyPlotted = !!options.onlyPlotted;
     try {
       for (;;) {
         const seq = ++this.simSeq;
-        const doc = this.store.getState().doc;
+        const { doc, signalNames } = this.store.getState();
+        const series = onlyPlotted ? plottedSignals(doc.plots, signalNames) : null;
+        const running = this.run(doc, series); // sent before the view re-renders
         this.store.set({ simulationStatus: "pending" });
         try {
-          const result = await this.run(doc);
+          const result = await running;
           if (seq === this.simSeq) {
+            if (series) result.partial = true;
             this.store.set({
               result,
               simulationStatus: "ok",
               simulationError: null,
               lastLatencyMs: performance.now() - start,
+              ...(series ? {} : { signalNames: Object.keys(result.series) }),
             });
           }
         } catch (e) {
@@ -132,6 +141,7 @@ export class EngineSync {
         }
         if (!this.simQueued) break;
         start = this.simQueued.since;
+        onlyPlotted = this.simQueued.onlyPlotted;
         this.simQueued = null;
       }
     } finally {

@@ -15,10 +15,11 @@ import {
   type NodeChange,
 } from "@xyflow/react";
 import "@xyflow/react/dist/style.css";
-import { useCallback, useEffect, useMemo, useRef, useState, useSyncExternalStore } from "react";
+import { memo, useCallback, useEffect, useMemo, useRef, useState } from "react";
 import { addBond, addElement, CommandError, GRID, moveElements } from "../core/commands";
 import type { Point } from "../core/document";
 import type { EditorStore } from "../core/store";
+import { useEditorSelector } from "../ui/hooks";
 import { BondEdgeView } from "./BondEdgeView";
 import { ElementNodeView } from "./ElementNodeView";
 import { toEdges, toNodes, type ElementNode, type BondEdge } from "./flowModel";
@@ -47,15 +48,24 @@ interface Connecting {
 }
 
 function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: CanvasController) => void }) {
-  const state = useSyncExternalStore(store.subscribe, store.getState);
-  const { doc, selection, analysis, library, armedType } = state;
+  const { elements, bonds, layout, selection, analysis, library, armedType } = useEditorSelector(store, (s) => ({
+    elements: s.doc.elements,
+    bonds: s.doc.bonds,
+    layout: s.doc.layout,
+    selection: s.selection,
+    analysis: s.analysis,
+    library: s.library,
+    armedType: s.armedType,
+  }));
   const flow = useReactFlow();
   const [measured, setMeasured] = useState<Record<string, { width: number; height: number }>>({});
   const [connecting, setConnecting] = useState<Connecting | null>(null);
   const wrapper = useRef<HTMLDivElement>(null);
 
-  const nodes = useMemo(() => toNodes(doc, selection, analysis, measured), [doc, selection, analysis, measured]);
-  const edges = useMemo(() => toEdges(doc, selection, analysis), [doc, selection, analysis]);
+  // Only the graph and its layout matter here: a parameter change does not redraw the canvas.
+  const graph = useMemo(() => ({ ...store.getState().doc, elements, bonds, layout }), [store, elements, bonds, layout]);
+  const nodes = useMemo(() => toNodes(graph, selection, analysis, measured), [graph, selection, analysis, measured]);
+  const edges = useMemo(() => toEdges(graph, selection, analysis), [graph, selection, analysis]);
 
   useEffect(() => {
     onReady?.({
@@ -241,10 +251,10 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
 }
 
 /** The canvas with its own xyflow provider. */
-export function Canvas(props: { store: EditorStore; onReady?: (c: CanvasController) => void }) {
+export const Canvas = memo(function Canvas(props: { store: EditorStore; onReady?: (c: CanvasController) => void }) {
   return (
     <ReactFlowProvider>
       <CanvasInner {...props} />
     </ReactFlowProvider>
   );
-}
+});

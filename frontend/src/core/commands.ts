@@ -15,6 +15,7 @@ import {
   type Element,
   type ModelDocument,
   type Parameter,
+  type ParameterValue,
   type Point,
   type Value,
 } from "./document";
@@ -200,7 +201,7 @@ export function setElementParameter(
   library: Library,
   id: string,
   name: string,
-  value: Value | "",
+  value: ParameterValue | "",
 ): ModelDocument {
   return updateElement(doc, id, (e) => {
     const spec = library[e.type]?.parameters.find((p) => p.name === name);
@@ -231,7 +232,7 @@ export function setElementLabel(doc: ModelDocument, id: string, label: string): 
 }
 
 /** Set a storage element's initial state; empty removes it. */
-export function setElementInitial(doc: ModelDocument, id: string, initial: Value | ""): ModelDocument {
+export function setElementInitial(doc: ModelDocument, id: string, initial: Value | Value[] | ""): ModelDocument {
   return updateElement(doc, id, (e) => {
     const out: Element = { ...e };
     if (initial === "") delete out.initial;

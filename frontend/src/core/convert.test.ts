@@ -80,3 +80,16 @@ describe("layOutMissing", () => {
     expect(layOutMissing(doc)).toBe(doc);
   });
 });
+
+describe("migrations and unknown fields", () => {
+  it("reads a version 1 document as version 2", () => {
+    expect(readDocument(minimal).version).toBe(2);
+  });
+  it("keeps fields the editor does not edit (modules, scene)", () => {
+    const scene = { links: [{ name: "index" }] };
+    const doc = readDocument({ ...minimal, version: 2, modules: { m: { elements: [] } }, scene });
+    expect(doc.scene).toEqual(scene);
+    expect(doc.modules).toEqual({ m: { elements: [] } });
+    expect(parseDocument(serializeDocument(doc)).scene).toEqual(scene);
+  });
+});

@@ -19,9 +19,13 @@ const isObject = (v: unknown): v is Record<string, unknown> => typeof v === "obj
 
 /**
  * Migrations from older document versions, in order: `MIGRATIONS[n]` takes version n to n + 1.
- * Version 1 is the first, so there are none yet; the reader refuses versions it does not know.
+ * The backend keeps the same list (backend/bondstudio/model/migrations.py); the reader refuses
+ * versions newer than it knows.
  */
-export const MIGRATIONS: Record<number, (doc: Record<string, unknown>) => Record<string, unknown>> = {};
+export const MIGRATIONS: Record<number, (doc: Record<string, unknown>) => Record<string, unknown>> = {
+  // Version 2 adds vector bonds, matrix parameters and modules; a version 1 document means the same.
+  1: (doc) => ({ ...doc, version: 2 }),
+};
 
 /**
  * Read a document from parsed JSON. Checks the envelope and the shape of its lists (the server
@@ -69,6 +73,8 @@ export function readDocument(raw: unknown): ModelDocument {
     throw new DocumentError(`"layout.elements" must map element ids to positions`);
   }
   const doc: ModelDocument = {
+    // Fields this editor does not edit (modules, scene, later additions) are kept as they came.
+    ...(data as Partial<ModelDocument>),
     format: FORMAT,
     version: VERSION,
     name: typeof data.name === "string" && data.name !== "" ? data.name : "Untitled model",
@@ -106,7 +112,7 @@ export function serializeDocument(doc: ModelDocument): string {
  * so moving an element on the canvas does not ask the server again.
  */
 export function analysisKey(doc: ModelDocument): string {
-  const { layout: _layout, plots: _plots, name: _name, description: _d, simulation: _s, ...engine } = doc;
+  const { layout: _layout, plots: _plots, name: _name, description: _d, simulation: _s, scene: _scene, ...engine } = doc;
   // Numeric parameter values (what sliders change) do not change causality or the symbolic
   // equations; expressions might be wrong, so they count.
   const parameters = Object.fromEntries(

@@ -9,6 +9,9 @@
 /** A number, or an expression in the safe expression language. */
 export type Value = number | string;
 
+/** An element parameter: a value, or on a vector bond a vector or a matrix (list of rows). */
+export type ParameterValue = Value | Value[] | Value[][];
+
 export interface Parameter {
   value: Value;
   unit?: string;
@@ -21,8 +24,12 @@ export interface Element {
   id: string;
   type: string;
   label?: string | null;
-  parameters?: Record<string, Value>;
-  initial?: Value | null;
+  parameters?: Record<string, ParameterValue>;
+  initial?: Value | Value[] | null;
+  /** For type `module`: the submodel in `modules`. */
+  module?: string | null;
+  /** For a RigidBody: points where forces act. */
+  points?: Record<string, Value[]> | null;
   description?: string;
 }
 
@@ -33,6 +40,8 @@ export interface Bond {
   to: string;
   from_port?: string | null;
   to_port?: string | null;
+  /** 1 for a scalar bond, n for a vector bond of n scalar bonds. */
+  dimension?: number;
 }
 
 export interface Observer {
@@ -77,7 +86,7 @@ export interface Layout {
 
 export interface ModelDocument {
   format: "bondstudio-model";
-  version: 1;
+  version: 2;
   name: string;
   description?: string;
   parameters: Record<string, Parameter>;
@@ -88,10 +97,14 @@ export interface ModelDocument {
   simulation: Simulation;
   plots: Plot[];
   layout: Layout;
+  /** Submodels used by elements of type `module` (kept as they are; the editor does not edit them). */
+  modules?: Record<string, Record<string, unknown>>;
+  /** What the 3D view shows; never read by the engine. */
+  scene?: Record<string, unknown> | null;
 }
 
 export const FORMAT = "bondstudio-model";
-export const VERSION = 1;
+export const VERSION = 2;
 
 export const DEFAULT_SIMULATION: Simulation = {
   t_end: 1.0,
@@ -156,14 +169,22 @@ export function elementLabel(element: Pick<Element, "id" | "type" | "label">): s
 const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
 
 /** A field's text as a document value: a plain number becomes a number, anything else an expression. */
-export function parseValue(text: string): Value | "" {
+export function parseValue(text: string): ParameterValue | "" {
   const t = text.trim();
   if (t === "") return "";
+  if (t.startsWith("[")) {
+    try {
+      return JSON.parse(t) as ParameterValue; // a vector or a matrix
+    } catch {
+      return t;
+    }
+  }
   return NUMBER.test(t) ? Number(t) : t;
 }
 
 /** A value as a field shows it. */
-export function formatValue(v: Value | null | undefined): string {
+export function formatValue(v: ParameterValue | Value[] | null | undefined): string {
   if (v === null || v === undefined) return "";
+  if (Array.isArray(v)) return JSON.stringify(v);
   return typeof v === "number" ? String(v) : v;
 }

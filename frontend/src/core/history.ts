@@ -30,7 +30,7 @@ export interface HistoryEntry {
 
 type Entries = [string, unknown][];
 
-const FIELDS = ["name", "description", "simulation", "observers", "plots"] as const;
+const FIELDS = ["name", "description", "simulation", "observers", "plots", "modules", "scene"] as const;
 
 interface Collection {
   prefix: string;
@@ -135,7 +135,11 @@ export function applyDiff(doc: ModelDocument, diff: Diff, direction: "redo" | "u
   let out = doc;
   for (const f of FIELDS) {
     const ch = diff.get(`field:${f}`);
-    if (ch) out = { ...out, [f]: forward ? ch.after : ch.before };
+    if (ch) {
+      const v = forward ? ch.after : ch.before;
+      out = { ...out, [f]: v };
+      if (v === undefined) delete (out as unknown as Record<string, unknown>)[f];
+    }
   }
   for (const c of COLLECTIONS) {
     const changes: [string, RecordChange][] = [];

@@ -24,3 +24,13 @@ describe("results", () => {
     expect(defaultPlots({ t: [0], series: { "C1.q": [0] } })).toEqual([{ title: "States", signals: ["C1.q"] }]);
   });
 });
+
+import { plottedSignals } from "./results";
+describe("plottedSignals", () => {
+  it("asks for the plotted signals that exist, once each; null when it cannot tell", () => {
+    const plots = [{ title: "a", signals: ["F1", "F2"] }, { title: "b", signals: ["F1", "gone"] }];
+    expect(plottedSignals(plots, ["F1", "F2", "x"])).toEqual(["F1", "F2"]);
+    expect(plottedSignals([], ["F1"])).toBeNull();
+    expect(plottedSignals(plots, [])).toBeNull();
+  });
+});

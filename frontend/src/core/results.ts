@@ -41,3 +41,14 @@ export function defaultPlots(result: SimulationResult): Plot[] {
   const signals = (named.length ? named : states).slice(0, 6);
   return signals.length ? [{ title: named.length ? "Signals" : "States", signals }] : [];
 }
+
+/**
+ * The signals a slider pull needs: those of the document's plots that the last full result had.
+ * Null means "everything" (no plots of its own, or nothing known yet).
+ */
+export function plottedSignals(plots: Plot[], known: string[]): string[] | null {
+  if (plots.length === 0 || known.length === 0) return null;
+  const have = new Set(known);
+  const out = [...new Set(plots.flatMap((p) => p.signals))].filter((s) => have.has(s));
+  return out.length ? out : null;
+}

@@ -30,8 +30,10 @@ export interface Diagnostic {
 export interface Analysis {
   ok: boolean;
   causality: Record<string, "from" | "to" | string>;
-  steps?: { index: number; rule: string; element: string; bonds: { bond: string; stroke: string }[]; reason: string }[];
-  states?: string[];
+  steps?: { index: number; rule: string; element?: string | null; bonds?: { bond: string; stroke: string; via?: string | null }[]; reason: string }[];
+  states?: { name: string; [key: string]: unknown }[];
+  /** Storage element id -> its causality ("integral" or "derivative"). */
+  storage?: Record<string, string>;
   equations?: { state: string; latex: string }[];
   definitions?: { name: string; latex: string }[];
   diagnostics: Diagnostic[];
@@ -39,7 +41,10 @@ export interface Analysis {
 
 export interface SimulationResult {
   t: number[];
-  series: Record<string, number[]>;
+  /** Values by signal name; null where the value is not a finite number. */
+  series: Record<string, (number | null)[]>;
+  /** True when only some series were asked for (a slider pull answers only what is plotted). */
+  partial?: boolean;
 }
 
 export interface Message {
@@ -63,6 +68,8 @@ export interface EditorState {
   analysis: Analysis | null;
   analysisStatus: Status;
   result: SimulationResult | null;
+  /** Every signal name the last full result had: what the plots can pick from. */
+  signalNames: string[];
   simulationStatus: Status;
   simulationError: string | null;
   /** Milliseconds from the last parameter change to the plot of its result. */
@@ -101,6 +108,7 @@ export class EditorStore {
       analysis: null,
       analysisStatus: "idle",
       result: null,
+      signalNames: [],
       simulationStatus: "idle",
       simulationError: null,
       lastLatencyMs: null,
@@ -202,6 +210,7 @@ export class EditorStore {
       analysis: null,
       analysisStatus: "idle",
       result: null,
+      signalNames: [],
       simulationStatus: "idle",
       simulationError: null,
       baseline: options.baseline ?? serializeDocument(doc),

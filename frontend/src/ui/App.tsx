@@ -11,7 +11,7 @@ import type { EditorStore } from "../core/store";
 import { Diagnostics } from "./Diagnostics";
 import { downloadDocument, newDocument, OpenDialog, RevisionsDialog, saveToServer, uploadDocument } from "./Documents";
 import { Equations } from "./Equations";
-import { useEditor } from "./hooks";
+import { useEditorSelector } from "./hooks";
 import { Inspector } from "./Inspector";
 import { Palette } from "./Palette";
 import { Parameters } from "./Parameters";
@@ -68,7 +68,18 @@ function HelpOverlay({ onClose, paletteKeyList }: { onClose: () => void; palette
 }
 
 export function App({ store }: { store: EditorStore }) {
-  const state = useEditor(store);
+  const state = useEditorSelector(store, (s) => ({
+    doc: s.doc,
+    message: s.message,
+    canUndo: s.canUndo,
+    canRedo: s.canRedo,
+    undoLabel: s.undoLabel,
+    redoLabel: s.redoLabel,
+    saved: s.saved,
+    libraryOrder: s.libraryOrder,
+    selection: s.selection,
+    baseline: s.baseline,
+  }));
   const { doc, message, canUndo, canRedo, undoLabel, redoLabel, saved, libraryOrder } = state;
   const canvas = useRef<CanvasController | null>(null);
   const clipboard = useRef<Clipboard | null>(null);
@@ -79,6 +90,8 @@ export function App({ store }: { store: EditorStore }) {
   const sync = useMemo(() => {
     const s = new EngineSync(store);
     if (typeof WebSocket !== "undefined") s.live = new LiveSocket();
+    const w = window as unknown as { bondstudio?: Record<string, unknown> };
+    if (w.bondstudio) w.bondstudio.sync = s; // for end-to-end tests and the console
     return s;
   }, [store]);
 
@@ -101,10 +114,22 @@ export function App({ store }: { store: EditorStore }) {
   }, [store, sync]);
 
   // Keep the draft after every change of the document; warn before closing with unsaved changes.
+  // (Written a moment after the last change, so that a slider pull does not write on every step.)
   useEffect(() => {
-    const s = store.getState();
-    writeDraft(window.localStorage, { doc: s.doc, baseline: s.baseline, saved: s.saved });
+    const t = setTimeout(() => {
+      const s = store.getState();
+      writeDraft(window.localStorage, { doc: s.doc, baseline: s.baseline, saved: s.saved });
+    }, 200);
+    return () => clearTimeout(t);
   }, [store, doc, state.baseline, saved]);
+  useEffect(() => {
+    const flush = () => {
+      const s = store.getState();
+      writeDraft(window.localStorage, { doc: s.doc, baseline: s.baseline, saved: s.saved });
+    };
+    window.addEventListener("pagehide", flush);
+    return () => window.removeEventListener("pagehide", flush);
+  }, [store]);
   useEffect(() => {
     const onBeforeUnload = (e: BeforeUnloadEvent) => {
       if (store.dirty) {
@@ -162,9 +187,12 @@ export function App({ store }: { store: EditorStore }) {
     return () => window.removeEventListener("keydown", onKey);
   }, [ctx, keys, store]);
 
-  const onRun = useCallback(() => void sync.simulate(), [sync]);
+  const onRun = useCallback(() => sync.simulate(), [sync]);
+  const onCanvasReady = useCallback((c: CanvasController) => {
+    canvas.current = c;
+  }, []);
   const onTune = useCallback(() => {
-    if (store.getState().result || store.getState().simulationStatus !== "idle") void sync.simulate();
+    if (store.getState().result || store.getState().simulationStatus !== "idle") void sync.simulate({ onlyPlotted: true });
   }, [store, sync]);
 
 
@@ -241,7 +269,7 @@ export function App({ store }: { store: EditorStore }) {
       <main className="bs-main">
         <Palette store={store} />
         <div className="bs-centre">
-          <Canvas store={store} onReady={(c) => (canvas.current = c)} />
+          <Canvas store={store} onReady={onCanvasReady} />
           <Plots store={store} onRun={onRun} />
         </div>
         <aside className="bs-side" data-testid="side-panel">

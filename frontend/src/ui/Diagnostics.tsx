@@ -1,7 +1,8 @@
 import { KIND_COLOURS, KIND_LABELS } from "../canvas/flowModel";
 import type { CausalKind } from "../core/geometry";
 import type { EditorStore } from "../core/store";
-import { useEditor } from "./hooks";
+import { memo } from "react";
+import { useEditorSelector } from "./hooks";
 
 /** The legend of bond colours. */
 export function Legend() {
@@ -22,11 +23,11 @@ export function Legend() {
 }
 
 /** Problems the analysis found; clicking one selects the elements and bonds at fault. */
-export function Diagnostics({ store }: { store: EditorStore }) {
-  const { analysis, analysisStatus, doc } = useEditor(store);
+export const Diagnostics = memo(function Diagnostics({ store }: { store: EditorStore }) {
+  const { analysis, analysisStatus, empty } = useEditorSelector(store, (s) => ({ analysis: s.analysis, analysisStatus: s.analysisStatus, empty: s.doc.elements.length === 0 }));
   const diags = analysis?.diagnostics ?? [];
   let status = "";
-  if (doc.elements.length === 0) status = "Draw a bond graph: drag elements from the palette.";
+  if (empty) status = "Draw a bond graph: drag elements from the palette.";
   else if (analysisStatus === "pending") status = "Analysing…";
   else if (analysisStatus === "error") status = "The server could not analyse the model.";
   else if (analysis && diags.length === 0) status = "Causality assigned: no problems.";
@@ -55,4 +56,4 @@ export function Diagnostics({ store }: { store: EditorStore }) {
       </ul>
     </section>
   );
-}
+});

@@ -1,16 +1,16 @@
 import katex from "katex";
 import "katex/dist/katex.min.css";
-import { useMemo } from "react";
+import { memo, useMemo } from "react";
 import type { EditorStore } from "../core/store";
-import { useEditor } from "./hooks";
+import { useEditorSelector } from "./hooks";
 
 function tex(latex: string): string {
   return katex.renderToString(latex, { throwOnError: false, displayMode: true, output: "html" });
 }
 
 /** The state equations (and the definitions they use) from the analysis, typeset with KaTeX. */
-export function Equations({ store }: { store: EditorStore }) {
-  const { analysis } = useEditor(store);
+export const Equations = memo(function Equations({ store }: { store: EditorStore }) {
+  const analysis = useEditorSelector(store, (s) => s.analysis);
   const eqs = analysis?.equations ?? [];
   const defs = analysis?.definitions ?? [];
   const html = useMemo(() => ({ eqs: eqs.map((e) => tex(e.latex)), defs: defs.map((d) => tex(d.latex)) }), [eqs, defs]);
@@ -31,4 +31,4 @@ export function Equations({ store }: { store: EditorStore }) {
       )}
     </section>
   );
-}
+});

@@ -1,4 +1,4 @@
-import { useEffect, useState } from "react";
+import { memo, useEffect, useState } from "react";
 import {
   CommandError,
   renameElement,
@@ -9,10 +9,10 @@ import {
   setName,
   swapPorts,
 } from "../core/commands";
-import { findBond, findElement, formatValue, parseValue, type ModelDocument } from "../core/document";
+import { findBond, findElement, formatValue, parseValue, type ModelDocument, type Value } from "../core/document";
 import { parameterGroups, type ElementType } from "../core/library";
 import type { Diagnostic, EditorStore } from "../core/store";
-import { useEditor } from "./hooks";
+import { useEditorSelector } from "./hooks";
 
 /** Diagnostics that name an element and one of its fields (by the `field` path's last part). */
 export function fieldProblems(diagnostics: Diagnostic[] | undefined, elementId: string, name: string): Diagnostic[] {
@@ -86,7 +86,7 @@ function run(store: EditorStore, label: string, f: (d: ModelDocument) => ModelDo
 }
 
 function ElementForm({ store, id }: { store: EditorStore; id: string }) {
-  const { doc, library, analysis } = useEditor(store);
+  const { doc, library, analysis } = useEditorSelector(store, (s) => ({ doc: s.doc, library: s.library, analysis: s.analysis }));
   const element = findElement(doc, id);
   if (!element) return null;
   const spec: ElementType | undefined = library[element.type];
@@ -161,7 +161,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
           placeholder="0"
           problems={fieldProblems(diags, id, "initial")}
           description={`Initial ${spec.state === "p" ? "momentum" : "displacement"} of the state`}
-          onCommit={(t) => run(store, "Set initial state", (d) => setElementInitial(d, id, parseValue(t)))}
+          onCommit={(t) => run(store, "Set initial state", (d) => setElementInitial(d, id, parseValue(t) as Value | Value[] | ""))}
         />
       )}
       {spec && spec.ports.length >= 2 && (
@@ -182,7 +182,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
 }
 
 function BondForm({ store, id }: { store: EditorStore; id: string }) {
-  const { doc, analysis } = useEditor(store);
+  const { doc, analysis } = useEditorSelector(store, (s) => ({ doc: s.doc, analysis: s.analysis }));
   const bond = findBond(doc, id);
   if (!bond) return null;
   const stroke = analysis?.causality?.[id];
@@ -210,7 +210,7 @@ function BondForm({ store, id }: { store: EditorStore; id: string }) {
 }
 
 function ModelForm({ store }: { store: EditorStore }) {
-  const { doc } = useEditor(store);
+  const doc = useEditorSelector(store, (s) => s.doc);
   return (
     <div className="bs-inspector" data-testid="inspector" data-model>
       <h3>Model</h3>
@@ -249,8 +249,8 @@ function ModelForm({ store }: { store: EditorStore }) {
 }
 
 /** The side panel's editor for what is selected: an element, a bond, or else the model. */
-export function Inspector({ store }: { store: EditorStore }) {
-  const { selection } = useEditor(store);
+export const Inspector = memo(function Inspector({ store }: { store: EditorStore }) {
+  const selection = useEditorSelector(store, (s) => s.selection);
   if (selection.elements.length === 1 && selection.bonds.length === 0) return <ElementForm store={store} id={selection.elements[0]} />;
   if (selection.bonds.length === 1 && selection.elements.length === 0) return <BondForm store={store} id={selection.bonds[0]} />;
   if (selection.elements.length + selection.bonds.length > 1) {
@@ -264,4 +264,4 @@ export function Inspector({ store }: { store: EditorStore }) {
     );
   }
   return <ModelForm store={store} />;
-}
+});

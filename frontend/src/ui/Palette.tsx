@@ -1,11 +1,12 @@
 import { PALETTE_MIME } from "../canvas/Canvas";
 import { paletteKeys } from "../core/library";
 import type { EditorStore } from "../core/store";
-import { useEditor } from "./hooks";
+import { memo } from "react";
+import { useEditorSelector } from "./hooks";
 
 /** The element palette, built from the server's element library (GET /api/elements). */
-export function Palette({ store }: { store: EditorStore }) {
-  const { library, libraryOrder, armedType } = useEditor(store);
+export const Palette = memo(function Palette({ store }: { store: EditorStore }) {
+  const { library, libraryOrder, armedType } = useEditorSelector(store, (s) => ({ library: s.library, libraryOrder: s.libraryOrder, armedType: s.armedType }));
   const keys = paletteKeys(libraryOrder);
   if (libraryOrder.length === 0) return <nav className="bs-palette" data-testid="palette">Loading elements…</nav>;
   return (
@@ -35,4 +36,4 @@ export function Palette({ store }: { store: EditorStore }) {
       <p className="bs-palette-hint">Drag onto the canvas, or press its key and click where it goes.</p>
     </nav>
   );
-}
+});

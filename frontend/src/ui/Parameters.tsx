@@ -1,9 +1,9 @@
-import { useState } from "react";
+import { memo, useState } from "react";
 import { CommandError, deleteModelParameter, setModelParameter } from "../core/commands";
 import { formatValue, isIdentifier, parseValue } from "../core/document";
 import type { EditorStore } from "../core/store";
 import { Field, fieldProblems } from "./Inspector";
-import { useEditor } from "./hooks";
+import { useEditorSelector } from "./hooks";
 
 const STEPS = 1000;
 
@@ -18,8 +18,9 @@ export function readout(v: number): string {
  * The model's parameters. Those with a min and max get a slider: pulling it changes the document
  * (one pull, one undo step) and re-simulates while it moves.
  */
-export function Parameters({ store, onTune }: { store: EditorStore; onTune: () => void }) {
-  const { doc, analysis } = useEditor(store);
+export const Parameters = memo(function Parameters({ store, onTune }: { store: EditorStore; onTune: () => void }) {
+  const { parameters, analysis } = useEditorSelector(store, (s) => ({ parameters: s.doc.parameters, analysis: s.analysis }));
+  const doc = { parameters };
   const [newName, setNewName] = useState("");
   const entries = Object.entries(doc.parameters);
   const end = () => {
@@ -43,7 +44,10 @@ export function Parameters({ store, onTune }: { store: EditorStore; onTune: () =
               problems={fieldProblems(analysis?.diagnostics, name, name)}
               onCommit={(t) => {
                 const v = parseValue(t);
-                if (v === "") return;
+                if (v === "" || Array.isArray(v)) {
+                  if (Array.isArray(v)) store.notify(`parameter ${name}: a model parameter is a number or an expression`, "error");
+                  return;
+                }
                 store.apply(`Set ${name}`, (d) => setModelParameter(d, name, { value: v }));
                 onTune();
               }}
@@ -110,4 +114,4 @@ export function Parameters({ store, onTune }: { store: EditorStore; onTune: () =
       </form>
     </section>
   );
-}
+});

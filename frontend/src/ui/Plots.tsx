@@ -1,11 +1,11 @@
-import { useEffect, useMemo, useRef, useState } from "react";
+import { memo, useEffect, useMemo, useRef, useState } from "react";
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { setPlots } from "../core/commands";
 import type { Plot } from "../core/document";
 import { resultToCsv, defaultPlots, signalGroups } from "../core/results";
 import type { EditorStore, SimulationResult } from "../core/store";
-import { useEditor } from "./hooks";
+import { useEditorSelector } from "./hooks";
 
 const COLOURS = ["#1f4e9c", "#d0021b", "#2a9d3a", "#c25e00", "#7b2cbf", "#0096c7", "#6b4226", "#e0218a"];
 const SYNC_KEY = "bondstudio-time";
@@ -15,7 +15,7 @@ export function tick(v: number): string {
   if (v === 0) return "0";
   const a = Math.abs(v);
   if (a >= 1e-2 && a < 1e5) return String(Number(v.toPrecision(3)));
-  return v.toExponential(1).replace("e", "e");
+  return v.toExponential(1);
 }
 
 function download(name: string, href: string): void {
@@ -34,7 +34,7 @@ function ChartView({ plot, result, index, seq, onCursor }: { plot: Plot; result:
   const key = signals.join("|");
   const checksum = useMemo(() => {
     let s = 0;
-    for (const name of signals) for (const v of result.series[name]) s += Math.abs(v);
+    for (const name of signals) for (const v of result.series[name]) s += Math.abs(v ?? 0);
     return s.toPrecision(8);
   }, [result, key]); // eslint-disable-line react-hooks/exhaustive-deps
 
@@ -88,8 +88,7 @@ function ChartView({ plot, result, index, seq, onCursor }: { plot: Plot; result:
   );
 }
 
-function SignalPicker({ plot, result, onChange, index }: { plot: Plot; result: SimulationResult | null; onChange: (p: Plot) => void; index: number }) {
-  const names = result ? Object.keys(result.series) : plot.signals;
+function SignalPicker({ plot, names, onChange, index }: { plot: Plot; names: string[]; onChange: (p: Plot) => void; index: number }) {
   const groups = signalGroups(names);
   const chosen = new Set(plot.signals);
   return (
@@ -124,13 +123,29 @@ function SignalPicker({ plot, result, onChange, index }: { plot: Plot; result: S
  * Stacked plots over one time axis, with a shared time cursor. The plots are the document's
  * (`plots`: a paper model opens with its figures); with none, the states are shown.
  */
-export function Plots({ store, onRun }: { store: EditorStore; onRun: () => void }) {
-  const { doc, result, simulationStatus, simulationError, cursorTime, lastLatencyMs } = useEditor(store);
+export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore; onRun: () => Promise<void> }) {
+  const { plotsOfDoc, name, empty, result, simulationStatus, simulationError, cursorTime, lastLatencyMs, signalNames } = useEditorSelector(store, (s) => ({
+    plotsOfDoc: s.doc.plots,
+    name: s.doc.name,
+    empty: s.doc.elements.length === 0,
+    result: s.result,
+    simulationStatus: s.simulationStatus,
+    simulationError: s.simulationError,
+    cursorTime: s.cursorTime,
+    lastLatencyMs: s.lastLatencyMs,
+    signalNames: s.signalNames,
+  }));
+  const doc = { plots: plotsOfDoc, name };
+  const names = signalNames.length ? signalNames : result ? Object.keys(result.series) : [];
   const [seq, setSeq] = useState(0);
   useEffect(() => setSeq((s) => s + 1), [result]);
   const plots = doc.plots.length > 0 ? doc.plots : result ? defaultPlots(result) : [];
   const editPlots = (next: Plot[]) => store.apply("Change plots", (d) => setPlots(d, next));
-  const setPlot = (i: number, p: Plot) => editPlots(plots.map((q, j) => (j === i ? p : q)));
+  const setPlot = (i: number, p: Plot) => {
+    editPlots(plots.map((q, j) => (j === i ? p : q)));
+    // A signal that the last (partial) result lacks needs a full run.
+    if (result && p.signals.some((s) => !result.series[s])) void onRun();
+  };
   const hostRef = useRef<HTMLDivElement>(null);
 
   const exportPng = () => {
@@ -155,7 +170,7 @@ export function Plots({ store, onRun }: { store: EditorStore; onRun: () => void 
   return (
     <section className="bs-plots" data-testid="plots" data-status={simulationStatus}>
       <header className="bs-plots-bar">
-        <button type="button" className="bs-primary" data-testid="run" onClick={onRun} disabled={doc.elements.length === 0}>
+        <button type="button" className="bs-primary" data-testid="run" onClick={onRun} disabled={empty}>
           ▶ Run
         </button>
         <span className="bs-muted" data-testid="simulation-status">
@@ -167,7 +182,11 @@ export function Plots({ store, onRun }: { store: EditorStore; onRun: () => void 
         <button type="button" onClick={() => editPlots([...plots, { title: `Plot ${plots.length + 1}`, signals: [] }])} data-testid="add-plot">
           + Plot
         </button>
-        <button type="button" disabled={!result} data-testid="export-csv" onClick={() => result && download(`${doc.name}.csv`, "data:text/csv;charset=utf-8," + encodeURIComponent(resultToCsv(result)))}>
+        <button type="button" disabled={!result} data-testid="export-csv" onClick={async () => {
+            if (store.getState().result?.partial) await onRun(); // export every signal, not only the plotted ones
+            const r = store.getState().result;
+            if (r) download(`${doc.name}.csv`, "data:text/csv;charset=utf-8," + encodeURIComponent(resultToCsv(r)));
+          }}>
           CSV
         </button>
         <button type="button" disabled={!result} data-testid="export-png" onClick={exportPng}>
@@ -185,7 +204,7 @@ export function Plots({ store, onRun }: { store: EditorStore; onRun: () => void 
             <div className="bs-plot-head">
               <strong>{p.title}</strong>
               {p.figure && <span className="bs-muted"> ({p.figure})</span>}
-              <SignalPicker plot={p} result={result} index={i} onChange={(q) => setPlot(i, q)} />
+              <SignalPicker plot={p} names={names.length ? names : p.signals} index={i} onChange={(q) => setPlot(i, q)} />
               <button type="button" className="bs-link" onClick={() => editPlots(plots.filter((_, j) => j !== i))}>
                 remove
               </button>
@@ -196,4 +215,4 @@ export function Plots({ store, onRun }: { store: EditorStore; onRun: () => void 
       </div>
     </section>
   );
-}
+});

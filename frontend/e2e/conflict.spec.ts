@@ -1,0 +1,36 @@
+import { expect, test } from "@playwright/test";
+import { drawBond, dropElement, openFresh, waitForAnalysis } from "./helpers";
+
+test("two efforts on one 0-junction: the conflict is named, coloured, and clicking it selects the culprits", async ({ page }) => {
+  await openFresh(page);
+  await dropElement(page, "Se", 100, 100);
+  await dropElement(page, "Se", 100, 300);
+  await dropElement(page, "0", 350, 200);
+  await dropElement(page, "C", 600, 200);
+  await drawBond(page, "Se1", "j0_1");
+  await drawBond(page, "Se2", "j0_1");
+  await drawBond(page, "j0_1", "C1");
+  await waitForAnalysis(page);
+
+  const conflict = page.locator('[data-testid="diagnostic"][data-code="causal-conflict"]').first();
+  await expect(conflict).toBeVisible();
+  await expect(conflict).toContainText(/Se1|Se2/);
+  await expect(page.getByTestId("bond-b2")).toHaveAttribute("data-kind", "conflict");
+  await expect(page.getByTestId("legend")).toContainText("causal conflict");
+
+  // Clicking the diagnostic selects the elements and bonds it names.
+  await page.getByTestId("canvas").click({ position: { x: 900, y: 400 } });
+  await conflict.click();
+  await expect(page.locator('[data-testid="element-Se2"]')).toHaveClass(/selected/);
+  await expect(page.locator('[data-testid="element-Se1"]')).toHaveClass(/selected/);
+  await page.screenshot({ path: "../docs/screenshots/conflict.png" });
+
+  // Mending it (Delete the second source) clears the conflict.
+  await page.getByTestId("canvas").click({ position: { x: 900, y: 400 } });
+  await page.getByTestId("element-Se2").click();
+  await expect(page.getByTestId("inspector")).toHaveAttribute("data-element", "Se2");
+  await page.keyboard.press("Delete");
+  await waitForAnalysis(page);
+  await expect(page.locator('[data-testid="diagnostic"][data-code="causal-conflict"]')).toHaveCount(0);
+  await expect(page.getByTestId("bond-b1")).toHaveAttribute("data-kind", "integral");
+});

@@ -1,0 +1,85 @@
+import { expect, test } from "@playwright/test";
+import os from "node:os";
+import { editorState, openFresh, openLibrary } from "./helpers";
+
+test("open the library model: its figure plots by default, a slider pull re-plots live and is one undo step", async ({ page }) => {
+  await openFresh(page);
+  await openLibrary(page, "string_tube_unlike");
+  await expect(page.getByTestId("doc-name")).toContainText("String-tube");
+  await page.getByTestId("run").click();
+  await expect(page.getByTestId("plots")).toHaveAttribute("data-status", "ok");
+
+  // The paper's figures: angles and rates (Fig. 8), tensions (Fig. 9), power (Fig. 11).
+  const titles = await page.locator(".bs-plot-head strong").allTextContents();
+  expect(titles).toEqual(expect.arrayContaining(["Joint angles", "String tensions", "Power transactions"]));
+  const tensions = page.getByTestId(`chart-${titles.indexOf("String tensions")}`);
+  await expect(tensions).toHaveAttribute("data-signals", "F1,F2");
+  const before = await tensions.getAttribute("data-checksum");
+  const tau0 = await editorState<number>(page, "(s) => s.doc.parameters.tau0.value");
+
+  // Drag the finger-torque slider to the right.
+  const slider = page.getByTestId("slider-tau0");
+  const box = (await slider.boundingBox())!;
+  await page.mouse.move(box.x + box.width * 0.25, box.y + box.height / 2);
+  await page.mouse.down();
+  for (let i = 1; i <= 8; i++) {
+    await page.mouse.move(box.x + box.width * (0.25 + i * 0.05), box.y + box.height / 2);
+    await page.waitForTimeout(30);
+  }
+  await page.mouse.up();
+  await expect(tensions).not.toHaveAttribute("data-checksum", before!);
+  const pulled = await editorState<number>(page, "(s) => s.doc.parameters.tau0.value");
+  expect(pulled).toBeGreaterThan(tau0);
+  // A bigger torque pulls harder on the string.
+  await expect
+    .poll(() => editorState<number>(page, "(s) => Math.max(...s.result.series.F1)"))
+    .toBeGreaterThan(0.03);
+
+  // The whole pull is one step of history.
+  await page.getByTestId("action-undo").click();
+  expect(await editorState<number>(page, "(s) => s.doc.parameters.tau0.value")).toBe(tau0);
+  await expect(page.getByTestId("action-undo")).toBeDisabled();
+});
+
+test("slider to new plot latency, measured in the page", async ({ page }) => {
+  await openFresh(page);
+  await openLibrary(page, "string_tube_unlike");
+  await page.getByTestId("run").click();
+  await expect(page.getByTestId("plots")).toHaveAttribute("data-status", "ok");
+  const titles = await page.locator(".bs-plot-head strong").allTextContents();
+  const chart = `chart-${titles.indexOf("String tensions")}`;
+
+  // Time from the slider's input event to the plot showing the new result (after the next frame).
+  await page.evaluate((chartId) => {
+    const w = window as unknown as { __lat: number[]; __t0: number };
+    w.__lat = [];
+    document.querySelector('[data-testid="slider-Ks1"]')!.addEventListener("input", () => (w.__t0 = performance.now()), true);
+    const el = document.querySelector(`[data-testid="${chartId}"]`)!;
+    new MutationObserver(() => requestAnimationFrame(() => w.__lat.push(performance.now() - w.__t0))).observe(el, {
+      attributes: true,
+      attributeFilter: ["data-checksum"],
+    });
+  }, chart);
+  const slider = page.getByTestId("slider-Ks1");
+  await slider.focus();
+  const runs = 15;
+  for (let i = 0; i < runs; i++) {
+    const n = await page.evaluate(() => (window as unknown as { __lat: number[] }).__lat.length);
+    await page.keyboard.press(i % 2 ? "ArrowLeft" : "ArrowRight");
+    await expect.poll(() => page.evaluate(() => (window as unknown as { __lat: number[] }).__lat.length)).toBeGreaterThan(n);
+  }
+  const lat = (await page.evaluate(() => (window as unknown as { __lat: number[] }).__lat)).sort((a, b) => a - b);
+  const median = lat[Math.floor(lat.length / 2)];
+  const p90 = lat[Math.floor(lat.length * 0.9)];
+  console.log(`slider -> plot latency (string-tube model, ${lat.length} pulls): median ${median.toFixed(1)} ms, p90 ${p90.toFixed(1)} ms, max ${lat[lat.length - 1].toFixed(1)} ms`);
+  const live = await page.evaluate(() => {
+    const w = window as unknown as { bondstudio: { sync?: { live: { counts: { model: number; parameters: number } } | null } } };
+    return w.bondstudio.sync?.live?.counts ?? null;
+  });
+  console.log(`live channel messages: ${JSON.stringify(live)}`);
+  // Target (issue 4): under 100 ms on this machine. Other work on a shared machine (load above the
+  // cores) slows every step; then only a loose bound is asserted and the figure is reported as such.
+  const load = os.loadavg()[0] / os.cpus().length;
+  if (load > 1.5) console.log(`machine busy (load ${load.toFixed(1)} per core): checking a loose bound only`);
+  expect(median).toBeLessThan(load > 1.5 ? 400 : 100);
+});

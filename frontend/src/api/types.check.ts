@@ -1,0 +1,32 @@
+/**
+ * Compile-time contract between the editor's own types and the generated API types
+ * (schema.gen.ts): `npm run build` type-checks this file, so a change of the wire schema that
+ * the editor does not follow fails the build. Nothing here runs.
+ */
+import type { ModelDocument } from "../core/document";
+import type { ElementType } from "../core/library";
+import type { Analysis, SimulationResult } from "../core/store";
+import type { LibraryEntry, RevisionInfo, SavedModel, SavedModelInfo } from "./client";
+import type { components } from "./schema.gen";
+
+type S = components["schemas"];
+
+/**
+ * The schema is generated as the server answers (a field with a default is always there); in a
+ * request such fields may be left out, so what the editor sends is checked against this.
+ */
+type Sendable<T> = T extends (infer U)[] ? Sendable<U>[] : T extends object ? { [K in keyof T]?: Sendable<T[K]> } : T;
+
+// What the editor sends is what the server takes.
+export const sendsDocument = (d: ModelDocument): Sendable<S["ModelDocument"]> => d;
+// What the server answers can be read as what the editor expects.
+export const readsDocument = (d: S["ModelDocument"]): Omit<ModelDocument, never> => d as ModelDocument;
+export const readsAnalysis = (a: S["AnalyzeResponse"]): Analysis => a;
+export const readsElementType = (e: S["ElementType"]): ElementType => e;
+export const readsResult = (r: S["SimulateResponse"]): SimulationResult => r;
+export const readsLibraryEntry = (e: S["LibraryEntry"]): LibraryEntry => e;
+export const readsSavedInfo = (m: S["SavedModelInfo"]): SavedModelInfo => m;
+export const readsSaved = (m: S["SavedModelOut"]): SavedModel => m as unknown as SavedModel;
+export const readsRevision = (r: S["RevisionInfo"]): RevisionInfo => r;
+// The document the server returns has the version this editor writes.
+export const sameVersion: S["ModelDocument"]["version"] extends ModelDocument["version"] ? true : false = true;
