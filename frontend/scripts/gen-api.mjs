@@ -44,9 +44,26 @@ const HEADER = `/**
  */
 `;
 
+/**
+ * The schema without its prose (descriptions, summaries, titles): the generated file holds the
+ * types only, so that rewording a docstring in the backend is not a drift. A field *named*
+ * `description` or `title` has a schema object as its value, not a string, and stays.
+ */
+export function typesOnly(node) {
+  if (Array.isArray(node)) return node.map(typesOnly);
+  if (node === null || typeof node !== "object") return node;
+  const out = {};
+  for (const [k, v] of Object.entries(node)) {
+    if ((k === "description" || k === "summary" || k === "title") && typeof v === "string") continue;
+    if (k === "examples" || k === "example") continue;
+    out[k] = typesOnly(v);
+  }
+  return out;
+}
+
 /** The text of schema.gen.ts for a schema. */
 export async function generate(schema = readOpenApi()) {
-  const ast = await openapiTS(schema, { alphabetize: true });
+  const ast = await openapiTS(typesOnly(schema), { alphabetize: true });
   return HEADER + "\n" + astToString(ast);
 }
 

@@ -11,18 +11,9 @@ import {
 } from "../core/commands";
 import { findBond, findElement, formatValue, parseValue, type ModelDocument, type Value } from "../core/document";
 import { parameterGroups, type ElementType } from "../core/library";
+import { fieldProblems } from "../core/problems";
 import type { Diagnostic, EditorStore } from "../core/store";
 import { useEditorSelector } from "./hooks";
-
-/** Diagnostics that name an element and one of its fields (by the `field` path's last part). */
-export function fieldProblems(diagnostics: Diagnostic[] | undefined, elementId: string, name: string): Diagnostic[] {
-  return (diagnostics ?? []).filter((d) => {
-    if (!d.field) return false;
-    const f = d.field;
-    const namesField = f === name || f.endsWith(`.${name}`) || f.endsWith(`[${JSON.stringify(name)}]`);
-    return namesField && ((d.elements ?? []).includes(elementId) || f.includes(`${elementId}.`));
-  });
-}
 
 interface FieldProps {
   label: string;

@@ -2,7 +2,8 @@ import { memo, useState } from "react";
 import { CommandError, deleteModelParameter, setModelParameter } from "../core/commands";
 import { formatValue, isIdentifier, parseValue } from "../core/document";
 import type { EditorStore } from "../core/store";
-import { Field, fieldProblems } from "./Inspector";
+import { parameterProblems } from "../core/problems";
+import { Field } from "./Inspector";
 import { useEditorSelector } from "./hooks";
 
 const STEPS = 1000;
@@ -41,7 +42,7 @@ export const Parameters = memo(function Parameters({ store, onTune }: { store: E
               value={formatValue(p.value)}
               unit={p.unit}
               description={p.description}
-              problems={fieldProblems(analysis?.diagnostics, name, name)}
+              problems={parameterProblems(analysis?.diagnostics, name)}
               onCommit={(t) => {
                 const v = parseValue(t);
                 if (v === "" || Array.isArray(v)) {
