@@ -122,6 +122,8 @@ class _Slots:
 
 
 def _needed(system: EquationSystem, roots: list[str]) -> set[str]:
+    """The assignments that the roots depend on; a loop that any of them needs is needed whole."""
+    members = {k: loop for loop in system.loops for k in loop.tears + loop.order}
     needed: set[str] = set()
     stack = [r for r in roots if r in system.assignments]
     while stack:
@@ -130,18 +132,8 @@ def _needed(system: EquationSystem, roots: list[str]) -> set[str]:
             continue
         needed.add(k)
         stack.extend(v for v in ex.variables(system.assignments[k]) if v in system.assignments)
-    # a loop is evaluated whole
-    for loop in system.loops:
-        members = set(loop.tears) | set(loop.order)
-        if members & needed:
-            needed |= members
-            for k in members:
-                stack.extend(v for v in ex.variables(system.assignments[k]) if v in system.assignments)
-    while stack:
-        k = stack.pop()
-        if k not in needed:
-            needed.add(k)
-            stack.extend(v for v in ex.variables(system.assignments[k]) if v in system.assignments)
+        if k in members:
+            stack.extend(members[k].tears + members[k].order)
     return needed
 
 
