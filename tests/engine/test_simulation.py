@@ -168,6 +168,60 @@ def test_algebraic_loop_simulates_like_the_hand_solved_circuit():
     assert np.max(np.abs(r.power_balance()["residual"])) < 1e-12
 
 
+def test_wheatstone_bridge_is_a_loop_with_two_tears_solved_like_nodal_analysis():
+    """Se at node A; R1 A-C, R2 A-D, R3 C-ground, R4 D-ground, R5 C-D: no storage at all."""
+    doc = model(
+        [el("E", "Se", effort="V*(1 + 0.5*sin(t))"), el("A", "0"), el("j1", "1"), el("R1", "R", resistance=1.0),
+         el("Cn", "0"), el("j2", "1"), el("R2", "R", resistance=2.0), el("Dn", "0"), el("R3", "R", resistance=3.0),
+         el("R4", "R", resistance=4.0), el("j5", "1"), el("R5", "R", resistance=5.0)],
+        [bond("b0", "E", "A"), bond("a1", "A", "j1"), bond("a2", "j1", "Cn"), bond("a3", "j1", "R1"),
+         bond("c1", "A", "j2"), bond("c2", "j2", "Dn"), bond("c3", "j2", "R2"),
+         bond("d1", "Cn", "R3"), bond("d2", "Dn", "R4"), bond("e1", "Cn", "j5"), bond("e2", "j5", "Dn"), bond("e3", "j5", "R5")],
+        parameters={"V": 1.0},
+        outputs={"uC": "Cn.e", "uD": "Dn.e", "i5": "j5.f"},
+    )
+    a = bs.analyze(doc, use_cache=False)
+    assert a.ok and [d.code for d in a.diagnostics] == ["algebraic-loop"]
+    assert [(len(loop.tears), loop.linear) for loop in a.system.loops] == [(2, True)]
+    r = bs.simulate(doc, t_end=2.0, points=9)
+    G = np.array([[1 / 1 + 1 / 3 + 1 / 5, -1 / 5], [-1 / 5, 1 / 2 + 1 / 4 + 1 / 5]])  # nodal conductances
+    for i, t in enumerate(r.t):
+        v = 1 + 0.5 * math.sin(t)
+        uc, ud = np.linalg.solve(G, [v / 1, v / 2])
+        assert r["uC"][i] == pytest.approx(uc, rel=1e-12)
+        assert r["uD"][i] == pytest.approx(ud, rel=1e-12)
+        assert r["i5"][i] == pytest.approx((uc - ud) / 5, rel=1e-10)
+    assert np.max(np.abs(r.power_balance()["residual"])) < 1e-14
+
+
+@pytest.mark.parametrize("flips", range(8))
+def test_drawing_bonds_the_other_way_changes_no_physics(flips):
+    """Every orientation of the three bonds of a mass-spring-damper released from a stretch. States
+    are in each element's own power-in orientation, so the spring's stretch and every energy are the
+    same; the mass's momentum changes sign when its bond and the spring's point differently at J.
+    As drawn, every bond on the 1-junction has its flow and the efforts sum to zero with the sign of
+    their direction."""
+    names = [("b1", "M"), ("b2", "K"), ("b3", "B")]
+    elements = [el("J", "1"), el("M", "I", inertance=1.0), el("K", "C", stiffness=4.0, initial=0.1),
+                el("B", "R", effort_law="0.3*f + 0.1*f**3")]
+    bonds = [bond(b, e, "J") if flips >> i & 1 else bond(b, "J", e) for i, (b, e) in enumerate(names)]
+    r = tight(model(elements, bonds), t_end=4.0, points=41)
+    ref = tight(model(elements, [bond(b, "J", e) for b, e in names]), t_end=4.0, points=41)
+    inward = {b["id"]: b["from"] == "J" for b in bonds}  # power into the element
+    relative = 1.0 if inward["b1"] == inward["b2"] else -1.0
+    np.testing.assert_allclose(r["K.q"], ref["K.q"], atol=TOL)
+    np.testing.assert_allclose(r["M.p"], relative * ref["M.p"], atol=TOL)
+    for name in ("M.E", "K.E"):
+        np.testing.assert_allclose(r[name], ref[name], atol=TOL)
+    np.testing.assert_allclose(r.power_balance()["dissipated"], ref.power_balance()["dissipated"], atol=TOL)
+    np.testing.assert_allclose(r["b1.f"], r["b2.f"], rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(r["b1.f"], r["b3.f"], rtol=1e-14, atol=1e-15)
+    total = sum((1.0 if b["to"] == "J" else -1.0) * r[f"{b['id']}.e"] for b in bonds)
+    assert np.max(np.abs(total)) < 1e-14
+    assert np.all(r.power_balance()["dissipated"] >= 0)
+    assert abs(ref["M.p"]).max() > 0.05
+
+
 def test_purely_resistive_network_without_states():
     doc = model(
         [el("E", "Se", effort="V*sin(t)"), el("J1", "1"), el("R1", "R", resistance="R1"), el("J0", "0"),
