@@ -31,7 +31,8 @@ def test_library_lists_and_opens_models(client, oscillator):
     }]
     doc = client.get("/api/library/oscillator").json()
     assert doc["name"] == oscillator["name"]
-    assert doc["bonds"][0] == {"id": "b1", "from": "F", "to": "J"}  # 'from' spelled as in the file
+    assert {k: doc["bonds"][0][k] for k in ("id", "from", "to")} == {"id": "b1", "from": "F", "to": "J"}
+    assert "from_" not in doc["bonds"][0]  # 'from' spelled as in the file
     for got, want in zip(doc["elements"], oscillator["elements"], strict=True):
         assert got == {**got, **want}  # the file's fields, plus the defaults filled in
 

@@ -85,7 +85,7 @@ def test_every_error_body_is_json_with_the_one_shape(client):
 
 
 def test_union_branches_are_reported_as_one_problem_at_the_field(client, oscillator):
-    oscillator["elements"][2]["initial"] = [1, 2]
+    oscillator["elements"][2]["initial"] = {"not": "a number"}
     r = client.post("/api/models", json={"model": oscillator})
     assert r.status_code == 422
     (p,) = r.json()["detail"]

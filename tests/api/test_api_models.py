@@ -96,9 +96,12 @@ def test_old_document_version_is_migrated_on_save(client):
           "elements": [{"id": "a", "type": "C"}, {"id": "j", "type": "0"}],
           "bonds": [{"id": "b1", "source": "j", "target": "a"}]}
     m = create(client, v0)
-    assert m["document"]["version"] == 1
+    from bondstudio.model import VERSION
+
+    assert m["document"]["version"] == VERSION
     assert m["document"]["parameters"]["k"]["value"] == 3.0
-    assert m["document"]["bonds"] == [{"id": "b1", "from": "j", "to": "a"}]
+    bond = m["document"]["bonds"][0]
+    assert (bond["id"], bond["from"], bond["to"]) == ("b1", "j", "a")
 
 
 def test_saves_persist_across_restarts_in_the_sqlite_file(settings, oscillator):

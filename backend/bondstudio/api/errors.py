@@ -90,7 +90,7 @@ def problems_from_diagnostics(diagnostics: Iterable[Diagnostic], prefix: str = "
     return out
 
 
-_UNION_TAG = re.compile(r"\.(float|int|str|bool|none|[a-z][a-z-]*\[[^\]]*\])$")
+_UNION_TAG = re.compile(r"\.(float|int|str|bool|none|[a-z][a-z-]*\[[^.]*\])$")
 
 
 def merge_union_branches(problems: list[Problem]) -> list[Problem]:
