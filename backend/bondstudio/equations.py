@@ -528,6 +528,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
         raise ModelError(causal.diagnostics)
     b = _Builder(causal)
     b.build()
+    _check_output_cycles(b)
     if work:
         b.work_states()
     if not b.problems:
@@ -600,6 +601,23 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
         display=display,
         diagnostics=diagnostics,
     )
+
+
+def _check_output_cycles(b: _Builder) -> None:
+    """Outputs defined in terms of each other (or themselves) have no value: report them."""
+    deps = {k: {v for v in ex.variables(t) if v.startswith("out:")} for k, t in b.assignments.items() if k.startswith("out:")}
+    while True:
+        free = [k for k, d in deps.items() if not d & deps.keys()]
+        if not free:
+            break
+        for k in free:
+            del deps[k]
+    if deps:
+        names = sorted(k[4:] for k in deps)
+        b.problems.append(Diagnostic(
+            "output-cycle", f"outputs {', '.join(names)} are defined in terms of each other (or themselves)",
+            field=f"outputs.{names[0]}.expression", hint="define one of them from model variables",
+        ))
 
 
 def _check_parameter_cycles(trees: dict[str, Node]) -> None:

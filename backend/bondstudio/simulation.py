@@ -279,8 +279,14 @@ def simulate(
         raise SimulationError([Diagnostic("arithmetic", f"arithmetic error while integrating: {exc}",
                                           hint="check the laws and parameters for divisions by zero or domains (log, sqrt)")]) from None
     integrate_seconds = time.perf_counter() - start
-    with np.errstate(all="ignore"):
-        values_at = compiled.evaluate(p, t_eval, y)
+    try:  # (models whose loops are not on the states' path meet them only here)
+        with np.errstate(all="ignore"):
+            values_at = compiled.evaluate(p, t_eval, y)
+    except LoopSolveError as exc:
+        raise SimulationError([Diagnostic("loop-failed", f"algebraic loop: {exc}", hint="add a storage element to break the loop")]) from None
+    except (OverflowError, ZeroDivisionError, ValueError) as exc:
+        raise SimulationError([Diagnostic("arithmetic", f"arithmetic error while evaluating the outputs: {exc}",
+                                          hint="check the laws and parameters for divisions by zero or domains (log, sqrt)")]) from None
     # a variable that is just a parameter (an Se of effort "V") is aliased to it: give it a series
     values_at.update({"par:" + n: np.full_like(t_eval, v) for n, v in values.items()})
     return _result(analysis, t_eval, y, values_at, {

@@ -256,6 +256,19 @@ def test_parameters_defined_in_a_circle():
     assert "R" in d.message and "C" in d.message
 
 
+@pytest.mark.parametrize(
+    "outputs, named",
+    [({"y": "y + 1"}, ["y"]), ({"y": "y"}, ["y"]), ({"y": "z", "z": "y"}, ["y", "z"]),
+     ({"y": "2*z", "z": "y/2 + 1", "ok": "C1.e"}, ["y", "z"])],
+)
+def test_outputs_defined_in_terms_of_each_other_are_refused(outputs, named):
+    data = rc_data()
+    data["outputs"] = {k: {"expression": v} for k, v in outputs.items()}
+    (d,) = refused(data, "output-cycle")
+    assert all(n in d.message for n in named) and "ok" not in d.message
+    assert d.field == f"outputs.{named[0]}.expression"
+
+
 def test_every_problem_is_reported_at_once():
     data = rc_data()
     data["elements"][2]["type"] = "Resistor"

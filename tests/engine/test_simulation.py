@@ -235,6 +235,23 @@ def test_purely_resistive_network_without_states():
     np.testing.assert_allclose(r["b4.f"] + r["b5.f"], r["i"], rtol=1e-12, atol=1e-15)
 
 
+@pytest.mark.parametrize("overrides", [{"R2": 0.0}, {"R2": 0.0, "R3": 0.0}])
+def test_a_singular_resistor_network_is_a_simulation_error_not_a_crash(overrides):
+    doc = model(
+        [el("E", "Se", effort="V*sin(t)"), el("J1", "1"), el("R1", "R", resistance="R1"), el("J0", "0"),
+         el("R2", "R", resistance="R2"), el("R3", "R", resistance="R3")],
+        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"), bond("b5", "J0", "R3")],
+        parameters={"V": 2.0, "R1": 1.0, "R2": 2.0, "R3": 6.0},
+        outputs={"i": "J1.f"},
+    )
+    with pytest.raises(bs.SimulationError) as info:
+        bs.simulate(doc, parameters=overrides, t_end=1.0, points=3)
+    assert info.value.diagnostics[0].code in ("arithmetic", "loop-failed")
+    # ... while a short-circuited R1 is fine: i = V sin(t) / (R2 || R3)
+    r = bs.simulate(doc, parameters={"R1": 0.0}, t_end=1.0, points=3)
+    np.testing.assert_allclose(r["i"], 2.0 * np.sin(r.t) / 1.5, rtol=1e-12)
+
+
 def test_nonlinear_algebraic_loop_reaches_the_dc_operating_point():
     from scipy.optimize import brentq
 
