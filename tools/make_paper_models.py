@@ -134,6 +134,100 @@ PLOTS = [
     {"title": "Power transactions", "signals": ["P_in", "P_JA", "P_JP", "P_RjA", "P_RjP"], "figure": "Fig. 11"},
 ]
 
+SKIN, NAIL, STEEL = "#e8c4a8", "#f2dcd0", "#8a95a5"
+THUMB_Z = -0.07  # the thumb lies below the index finger, set off sideways
+THUMB_Y = -0.028
+
+
+def scene(like: bool, rigid: bool = False) -> dict:
+    """The 3D view: the index finger turning about I3, the thumb about T3, the pulleys on both
+    joints and the two string-tubes between them.
+
+    Joint angles follow the paper's convention (thetaA = 180 degrees is a straight index
+    finger, so its flexion is pi - thetaA). In the unlike configuration the thumb's joint is the
+    index's turned half a turn about the vertical: its axis points the other way, so the two
+    joints turn in opposite senses. Each string is wound on its pulleys so that the drawn string
+    lengthens exactly as the string stretch of the bond graph (r1A wA +- r1P wP) grows; the
+    viewer's tests check that against the simulated Ks1.q and Ks2.q.
+    """
+    finger_r, thumb_r = 0.0085, 0.0095
+    index_len, thumb_len = 0.048, 0.034
+    # Index finger: proximal phalanx fixed (part of the hand), middle+distal phalanges turn about I3.
+    links = [
+        {"id": "index_proximal", "label": "index, proximal phalanx", "shapes": [
+            {"kind": "cylinder", "start": [-0.045, 0, 0], "end": [0, 0, 0], "radius": finger_r, "color": SKIN},
+            {"kind": "sphere", "center": [-0.045, 0, 0], "radius": finger_r * 1.15, "color": SKIN},
+        ]},
+        {"id": "index", "label": "index finger beyond I3 (active)", "parent": "index_proximal",
+         "joint": {"origin": [0, 0, 0], "axis": [0, 1, 0], "angle": "pi - thetaA", "label": "I3"},
+         "shapes": [
+             {"kind": "sphere", "center": [0, 0, 0], "radius": finger_r * 1.05, "color": SKIN},
+             {"kind": "cylinder", "start": [0, 0, 0], "end": [index_len, 0, 0], "radius": finger_r * 0.9, "color": SKIN},
+             {"kind": "sphere", "center": [index_len, 0, 0], "radius": finger_r * 0.9, "color": SKIN},
+             {"kind": "box", "center": [index_len - 0.006, 0, finger_r * 0.8], "size": [0.011, 0.011, 0.002], "color": NAIL},
+         ]},
+    ]
+    # Thumb: unlike, pointing +x with its joint axis -y; like, turned half a turn about the vertical.
+    sx = 1.0 if not like else -1.0
+    t_axis = [0, -1, 0] if not like else [0, 1, 0]
+    t_angle = "thetaP - pi/6" if not like else "pi - thetaP"
+    links += [
+        {"id": "thumb_proximal", "label": "thumb, proximal phalanx", "offset": [0, THUMB_Y, THUMB_Z], "shapes": [
+            {"kind": "cylinder", "start": [-sx * 0.04, 0, 0], "end": [0, 0, 0], "radius": thumb_r, "color": SKIN},
+            {"kind": "sphere", "center": [-sx * 0.04, 0, 0], "radius": thumb_r * 1.15, "color": SKIN},
+        ]},
+        {"id": "thumb", "label": "thumb beyond T3 (passive)", "parent": "thumb_proximal",
+         "joint": {"origin": [0, 0, 0], "axis": t_axis, "angle": t_angle, "label": "T3"},
+         "shapes": [
+             {"kind": "sphere", "center": [0, 0, 0], "radius": thumb_r * 1.05, "color": SKIN},
+             {"kind": "cylinder", "start": [0, 0, 0], "end": [sx * thumb_len, 0, 0], "radius": thumb_r * 0.95, "color": SKIN},
+             {"kind": "sphere", "center": [sx * thumb_len, 0, 0], "radius": thumb_r * 0.95, "color": SKIN},
+             {"kind": "box", "center": [sx * (thumb_len - 0.007), 0, thumb_r * 0.85], "size": [0.012, 0.013, 0.002], "color": NAIL},
+         ]},
+    ]
+    g = 0.0045  # the two grooves sit either side of the finger's mid-plane
+    pulleys = [
+        {"id": "pA1", "label": "active pulley, string 1 (r1A)", "link": "index", "center": [0, g + 0.006, 0],
+         "axis": [0, 1, 0], "radius": "r1A", "color": STEEL},
+        {"id": "pA2", "label": "active pulley, string 2 (r2A)", "link": "index", "center": [0, -g - 0.006, 0],
+         "axis": [0, 1, 0], "radius": "r2A", "color": STEEL},
+        {"id": "pP1", "label": "passive pulley, string 1 (r1P)", "link": "thumb", "center": [0, -(g + 0.007), 0],
+         "axis": t_axis, "radius": "r1P", "color": STEEL},
+        {"id": "pP2", "label": "passive pulley, string 2 (r2P)", "link": "thumb", "center": [0, g + 0.007, 0],
+         "axis": t_axis, "radius": "r2P", "color": STEEL},
+    ]
+    yA1, yA2 = g + 0.006, -g - 0.006
+    yP1, yP2 = THUMB_Y - (g + 0.007) * (1 if not like else -1), THUMB_Y + (g + 0.007) * (1 if not like else -1)
+    zt = THUMB_Z
+    # Tube 1 along the back of the finger, round behind the hand and along the back of the thumb;
+    # tube 2 along the palm side of both.
+    bx = -sx * 0.024  # where the tubes end beside the thumb's pulleys
+    route1 = [[-0.024, yA1, 0.013], [-0.05, yA1, 0.016], [-0.075, yA1, -0.01],
+              [-0.075, yP1, zt - 0.03]] + (
+        [[-0.05, yP1, zt - 0.02], [bx, yP1, zt - 0.013]] if not like else
+        [[-0.02, yP1, zt - 0.04], [0.05, yP1, zt - 0.03], [bx, yP1, zt - 0.013]])
+    route2 = [[-0.024, yA2, -0.013], [-0.045, yA2, -0.022], [-0.055, yP2, zt + 0.03]] + (
+        [[-0.045, yP2, zt + 0.02], [bx, yP2, zt + 0.013]] if not like else
+        [[-0.03, yP2, zt + 0.035], [0.04, yP2, zt + 0.03], [bx, yP2, zt + 0.013]])
+    # Fastening angles chosen so that about 2.3 rad of string stays wound on every pulley in the
+    # middle of the paper's motion (never unwound to zero, never a full turn).
+    a1, a2 = (-1.178, 0.054) if not like else (-1.178, 2.672)
+    b1, b2 = (-1.463, -1.647) if not like else (-1.463, 0.971)
+    strings = [
+        {"id": "s1", "label": "string-tube 1", "tension": "F1", "route": route1,
+         "start": {"pulley": "pA1", "attach": a1, "wind": -1},
+         "end": {"pulley": "pP1", "attach": a2, "wind": 1}},
+        {"id": "s2", "label": "string-tube 2", "tension": "F2", "route": route2,
+         "start": {"pulley": "pA2", "attach": b1, "wind": 1},
+         "end": {"pulley": "pP2", "attach": b2, "wind": -1}},
+    ]
+    if rigid:  # one inextensible string, kept taut: string 1 and its pulleys only
+        pulleys = [p for p in pulleys if p["id"] in ("pA1", "pP1")]
+        strings = [{**strings[0], "label": "string-tube", "tension": "F"}]
+    return {"links": links, "pulleys": pulleys, "strings": strings,
+            "camera": {"position": [0.07, -0.1, 0.035], "look_at": [-0.02, -0.014, -0.035], "up": [0, 0, 1]}}
+
+
 SIM = {"t_end": 2.0, "points": 401, "method": "LSODA", "rtol": 1e-8, "atol": 1e-12}
 
 
@@ -160,6 +254,7 @@ def compliant(name: str, title: str, description: str, like: bool, pretension: f
         "simulation": SIM,
         "plots": plots,
         "layout": LAYOUT,
+        "scene": scene(like),
     }, name
 
 
@@ -194,6 +289,7 @@ def rigid() -> tuple[dict, str]:
         "simulation": SIM,
         "plots": [PLOTS[0], PLOTS[1], {"title": "String tension", "signals": ["F"]}, PLOTS[3]],
         "layout": LAYOUT,
+        "scene": scene(like=False, rigid=True),
     }, "string_tube_unlike_rigid"
 
 

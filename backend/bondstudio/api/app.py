@@ -25,6 +25,7 @@ from bondstudio.api.schemas import Health
 from bondstudio.settings import Settings
 from bondstudio.store import open_store
 from bondstudio.store.library import ModelLibrary
+from bondstudio.viewer.service import start_viewer
 
 log = logging.getLogger("bondstudio.api")
 
@@ -37,9 +38,10 @@ WebSocket `/api/live` (see `bondstudio.api.routers.live`)."""
 
 
 def _routers() -> list:
-    from bondstudio.api.routers import analyze, elements, library, live, models, simulate
+    from bondstudio.api.routers import analyze, elements, library, live, models, simulate, viewer
 
-    return [elements.router, library.router, analyze.router, simulate.router, models.router, live.router]
+    return [elements.router, library.router, analyze.router, simulate.router, models.router, live.router,
+            viewer.router]
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -56,7 +58,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                 log.info("purged %d model(s) deleted more than %g days ago", purged, settings.trash_days)
         except Exception:  # a purge that fails must not keep the service from starting
             log.exception("could not purge the trash")
+        app.state.viewer = start_viewer()  # the 3D view (viser); None with BONDSTUDIO_VIEWER=0
         yield
+        if app.state.viewer is not None:
+            app.state.viewer.stop()
+            app.state.viewer = None
         store.close()
 
     app = FastAPI(
@@ -67,6 +73,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.router.route_class = StrictJSONRoute
     app.state.services = services
     app.state.settings = settings
+    app.state.viewer = None
     errors.install(app)
     app.add_middleware(BodyLimit, max_bytes=settings.max_document_bytes)
 

@@ -15,6 +15,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+from bondstudio.model.scene import Scene
+
 FORMAT = "bondstudio-model"
 VERSION = 1
 
@@ -128,6 +130,10 @@ class ModelDocument(_Strict):
     plots: list[Plot] = Field(default_factory=list)
     layout: dict[str, Any] = Field(
         default_factory=dict, description="Editor-only data (positions); never read by the engine."
+    )
+    scene: Scene | None = Field(
+        None, description="What the 3D view shows (links, joints, pulleys, string-tubes) and which "
+        "result variables move it; never read by the engine (see bondstudio.model.scene).",
     )
 
     @field_validator("parameters")

@@ -1,0 +1,360 @@
+"""The 3D view: viser's page and WebSocket under ``/viser/``, and ``/api/viewer/{session}``.
+
+viser runs its own server on 127.0.0.1 (see ``bondstudio.viewer.service``); this router makes it
+reachable through the app's one origin and port:
+
+- ``GET /viser/`` (and any file below it) is viser's page, fetched from viser's server, with a
+  small script put in front of it: ``/viser/?session=ID`` answers viser's localStorage item
+  ``viser-user:bondstudio-session`` with ``ID`` from the page's own URL, so each editor tab's
+  iframe names its own session even though localStorage is shared by all tabs of an origin.
+  Bodies are passed uncompressed (no ``Content-Encoding`` is forwarded).
+- ``WS /viser`` (the page opens its socket at its path without the trailing slash) is relayed
+  both ways to viser's socket, passing the ``viser-v<version>`` subprotocol, without which viser
+  closes the connection as a version mismatch (1002).
+
+The editor's API (``session`` is an id of up to 64 letters, digits, ``-`` or ``_`` the editor
+makes up per tab):
+
+- ``POST /api/viewer/{session}/result``: the model and either the result it already has
+  (``result: {t, series}``) or the simulation to run (``parameters``, ``t_end``, ``points``).
+- ``POST /api/viewer/{session}/time``: scrub (and pause, or play) at a time.
+- ``POST /api/viewer/{session}/playback``: play, pause, speed, loop.
+- ``GET /api/viewer/{session}``: the playback state (time, playing, ...), to move the plot cursor;
+  ``GET /api/viewer/{session}/events``: the same as a server-sent event stream.
+- ``GET /api/viewer/{session}/export?format=viser|html``: a self-contained recording.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import logging
+import math
+import urllib.error
+import urllib.request
+from typing import Annotated, Literal
+
+import numpy as np
+from fastapi import APIRouter, Path, Query, Request, WebSocket
+from fastapi.responses import RedirectResponse, Response, StreamingResponse
+from pydantic import BaseModel, ConfigDict, Field
+from starlette.concurrency import run_in_threadpool
+from starlette.websockets import WebSocketDisconnect
+
+from bondstudio.api.deps import ServicesDep
+from bondstudio.api.documents import read_model
+from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
+from bondstudio.api.http import StrictJSONRoute
+from bondstudio.api.schemas import ModelIn
+from bondstudio.diagnostics import ModelError
+from bondstudio.viewer.kinematics import SceneError
+from bondstudio.viewer.service import SESSION_KEY, Viewer
+
+log = logging.getLogger("bondstudio.viewer")
+
+router = APIRouter(tags=["3D view"], route_class=StrictJSONRoute,
+                   responses={**{k: ERROR_RESPONSES[k] for k in (404, 422)},
+                              503: {"model": ErrorBody, "description": "The 3D view is off"}})
+
+SessionId = Annotated[str, Path(pattern=r"^[A-Za-z0-9_-]{1,64}$", description="The editor tab's session id.")]
+
+#: Put at the top of viser's page: the session comes from the page's URL, not from shared storage.
+SESSION_SCRIPT = (
+    "<script>(function(){try{"
+    "var s=new URLSearchParams(location.search).get('session');"
+    "if(!s||!/^[A-Za-z0-9_-]{1,64}$/.test(s))return;"
+    f"var k='viser-user:{SESSION_KEY}',g=Storage.prototype.getItem;"
+    "Storage.prototype.getItem=function(n){return(this===window.localStorage&&n===k)?s:g.call(this,n)};"
+    "try{localStorage.setItem(k,s)}catch(e){}"
+    "}catch(e){}})();</script>"
+)
+
+_HOP_HEADERS = {"connection", "keep-alive", "transfer-encoding", "content-encoding", "content-length",
+                "upgrade", "proxy-authenticate", "proxy-authorization", "te", "trailer"}
+
+
+def get_viewer(conn: Request | WebSocket) -> Viewer:
+    viewer = getattr(conn.app.state, "viewer", None)
+    if viewer is None or viewer.server is None:
+        raise ApiError.one(503, "viewer-off", "the 3D view is not running in this server",
+                           hint="start the server without BONDSTUDIO_VIEWER=0")
+    return viewer
+
+
+# -- viser's page and socket, same origin -------------------------------------------------------
+
+
+@router.get("/viser", include_in_schema=False)
+def viser_page_redirect(request: Request) -> RedirectResponse:
+    query = request.url.query
+    return RedirectResponse("/viser/" + (f"?{query}" if query else ""), status_code=307)
+
+
+@router.get("/viser/{path:path}", include_in_schema=False)
+def viser_page(path: str, request: Request) -> Response:
+    """viser's page (and any other file of its client), fetched from viser's own server."""
+    viewer = get_viewer(request)
+    url = f"http://127.0.0.1:{viewer.port}/{path}"
+    try:
+        # No Accept-Encoding: viser answers uncompressed, so no Content-Encoding to pass on.
+        with urllib.request.urlopen(urllib.request.Request(url, method="GET"), timeout=10) as up:
+            body, status, headers = up.read(), up.status, up.headers
+    except urllib.error.HTTPError as exc:
+        return Response(exc.read(), status_code=exc.code, media_type=exc.headers.get("Content-Type"))
+    except (urllib.error.URLError, OSError) as exc:
+        raise ApiError.one(503, "viewer-unreachable", f"the 3D view's server did not answer: {exc}") from None
+    kind = headers.get("Content-Type", "application/octet-stream")
+    if path in ("", "index.html") and kind.startswith("text/html"):
+        text = body.decode("utf-8")
+        i = text.find("<head>")
+        body = (text[: i + 6] + SESSION_SCRIPT + text[i + 6:] if i >= 0 else SESSION_SCRIPT + text).encode("utf-8")
+    out = {k: v for k, v in headers.items() if k.lower() not in _HOP_HEADERS and k.lower() != "content-type"}
+    out["Cache-Control"] = "no-cache"
+    return Response(body, status_code=status, media_type=kind, headers=out)
+
+
+@router.websocket("/viser")
+async def viser_socket(websocket: WebSocket) -> None:
+    """Relay the page's socket to viser's, message for message, both ways."""
+    import websockets
+
+    viewer = getattr(websocket.app.state, "viewer", None)
+    if viewer is None or viewer.server is None:
+        await websocket.close(code=1013, reason="the 3D view is not running")
+        return
+    offered = list(websocket.scope.get("subprotocols") or [])
+    try:
+        upstream = await websockets.connect(
+            f"ws://127.0.0.1:{viewer.port}/", subprotocols=offered or None, max_size=None,
+            compression=None, open_timeout=10, ping_interval=None,
+        )
+    except Exception as exc:
+        log.warning("3D view: cannot reach viser: %s", exc)
+        await websocket.close(code=1011, reason="the 3D view's server did not answer")
+        return
+    await websocket.accept(subprotocol=upstream.subprotocol)
+
+    async def browser_to_viser() -> None:
+        while True:
+            message = await websocket.receive()
+            if message["type"] == "websocket.disconnect":
+                return
+            data = message.get("bytes")
+            await upstream.send(data if data is not None else message.get("text", ""))
+
+    async def viser_to_browser() -> None:
+        async for data in upstream:
+            if isinstance(data, bytes):
+                await websocket.send_bytes(data)
+            else:
+                await websocket.send_text(data)
+
+    tasks = [asyncio.create_task(browser_to_viser()), asyncio.create_task(viser_to_browser())]
+    try:
+        done, pending = await asyncio.wait(tasks, return_when=asyncio.FIRST_COMPLETED)
+        for task in pending:
+            task.cancel()
+        for task in done:
+            exc = task.exception()
+            if exc is not None and not isinstance(exc, (WebSocketDisconnect, websockets.ConnectionClosed)):
+                log.debug("3D view relay ended: %r", exc)
+    finally:
+        code, reason = upstream.close_code, upstream.close_reason
+        await upstream.close()
+        try:
+            await websocket.close(code=code if code and code not in (1005, 1006) else 1000, reason=reason or "")
+        except (RuntimeError, WebSocketDisconnect):
+            pass  # the browser already closed
+
+
+# -- the editor's API -----------------------------------------------------------------------
+
+
+class _Body(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class ResultIn(_Body):
+    """A result the editor already has: times and the series the scene reads (or all of them)."""
+
+    t: list[float] = Field(min_length=2)
+    series: dict[str, list[float | None]]
+
+
+class ShowRequest(_Body):
+    """What a session shows: a model (with a ``scene``) and its result, given or to be simulated."""
+
+    model: ModelIn
+    parameters: dict[str, float] = Field(default_factory=dict, description="Parameter overrides (sliders).")
+    result: ResultIn | None = Field(None, description="The result to show; omitted: simulate here.")
+    t_end: float | None = Field(None, gt=0)
+    points: int | None = Field(None, ge=2)
+
+
+class TimeRequest(_Body):
+    time: float = Field(ge=0, description="Simulated time (s) to show; clamped to the result's span.")
+    playing: bool | None = Field(False, description="Play on from there (default: pause).")
+
+
+class PlaybackRequest(_Body):
+    playing: bool | None = None
+    speed: float | None = Field(None, gt=0, le=100, description="Simulated seconds per second of playback.")
+    loop: bool | None = None
+
+
+class ViewerState(BaseModel):
+    session: str
+    revision: int = Field(description="Bumped by every new result.")
+    name: str
+    time: float
+    t_end: float
+    playing: bool
+    speed: float
+    loop: bool
+    frames: int
+    version: int = Field(description="Bumped by every change of time or playback.")
+    clients: int = Field(0, description="Browsers showing this session.")
+    series: list[str] = Field(default_factory=list, description="Series the scene reads.")
+
+
+def _state(viewer: Viewer, session: str) -> ViewerState:
+    state = viewer.state(session)
+    if state is None:
+        raise ApiError.one(404, "no-session", f"no 3D view session {session!r}",
+                           hint="POST a result to /api/viewer/{session}/result first")
+    s = viewer.session(session, create=False)
+    state["series"] = list(s.motion.values) if s is not None and s.motion is not None else []
+    return ViewerState(**state)
+
+
+def _series_of(body: ResultIn, max_points: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    n = len(body.t)
+    if n > max_points:
+        raise ApiError.one(422, "out-of-range", f"{n} points are more than the limit of {max_points}", field="result.t")
+    t = np.asarray(body.t, dtype=float)
+    if not np.all(np.diff(t) >= 0):
+        raise ApiError.one(422, "invalid-field", "result times must not decrease", field="result.t")
+    series = {}
+    for name, values in body.series.items():
+        if len(values) != n:
+            raise ApiError.one(422, "invalid-field", f"series {name!r} has {len(values)} values for {n} times",
+                               field=f"result.series.{name}")
+        series[name] = np.asarray([math.nan if v is None else v for v in values], dtype=float)
+    return t, series
+
+
+@router.post("/api/viewer/{session}/result", response_model=ViewerState, summary="Show a result in the 3D view")
+def show_result(session: SessionId, body: ShowRequest, services: ServicesDep, request: Request) -> ViewerState:
+    """Give the session's 3D view a new result: every browser showing the session redraws at once
+    and keeps its playback time. Without ``result`` the model is simulated here first (with
+    ``parameters``, ``t_end``, ``points``); a scene expression that names no series of the
+    result, or a model without a ``scene``, is a 422 naming the field."""
+    from bondstudio.simulation import parameter_values
+
+    viewer = get_viewer(request)
+    doc = read_model(body.model, services.settings)
+    if doc.scene is None:
+        raise ApiError.one(422, "no-scene", "the model has no scene section, so the 3D view has nothing to draw",
+                           field="model.scene", hint="add a scene (links, joints, pulleys, strings) to the model")
+    try:
+        pars = parameter_values(doc, list(doc.parameters), body.parameters)
+    except ModelError as exc:
+        raise ApiError(422, problems_from_diagnostics(exc.diagnostics)) from None
+    if body.result is not None:
+        t, series = _series_of(body.result, services.settings.max_points)
+    else:
+        t, series = _simulate(services, doc, body)
+    try:
+        viewer.show(session, doc.scene, t, series, pars, name=doc.name)
+    except SceneError as exc:
+        raise ApiError(422, [Problem(code="scene-error", message=exc.message, field=f"model.{exc.field}",
+                                     hint=exc.hint)]) from None
+    return _state(viewer, session)
+
+
+def _simulate(services, doc, body: ShowRequest):
+    from bondstudio.simulation import SimulationTimeout, simulate
+
+    s = services.settings
+    t_end = body.t_end if body.t_end is not None else doc.simulation.t_end
+    points = body.points if body.points is not None else doc.simulation.points
+    if t_end > s.max_t_end or points > s.max_points:
+        raise ApiError.one(422, "out-of-range", f"t_end {t_end:g} s or {points} points is past the limits "
+                           f"({s.max_t_end:g} s, {s.max_points} points)", field="t_end")
+    if not services.simulation_slots.acquire(timeout=s.time_budget):
+        raise ApiError(503, [Problem(code="busy", message="the server is busy with other simulations",
+                                     hint="try again in a moment")], headers={"Retry-After": "1"})
+    try:
+        result = simulate(doc, parameters=body.parameters, t_end=body.t_end, points=body.points,
+                          time_budget=s.time_budget)
+    except (ModelError, SimulationTimeout) as exc:
+        raise ApiError(422, problems_from_diagnostics(exc.diagnostics, "model")) from None
+    finally:
+        services.simulation_slots.release()
+    return result.t, result.series
+
+
+@router.post("/api/viewer/{session}/time", response_model=ViewerState, summary="Scrub the 3D view")
+def set_time(session: SessionId, body: TimeRequest, request: Request) -> ViewerState:
+    """Show the session at ``time`` (the plot's cursor moved); pauses unless ``playing``."""
+    viewer = get_viewer(request)
+    _state(viewer, session)
+    viewer.set_time(session, body.time, playing=body.playing)
+    return _state(viewer, session)
+
+
+@router.post("/api/viewer/{session}/playback", response_model=ViewerState, summary="Play or pause the 3D view")
+def set_playback(session: SessionId, body: PlaybackRequest, request: Request) -> ViewerState:
+    viewer = get_viewer(request)
+    _state(viewer, session)
+    viewer.set_playback(session, playing=body.playing, speed=body.speed, loop=body.loop)
+    return _state(viewer, session)
+
+
+@router.get("/api/viewer/{session}", response_model=ViewerState, summary="The 3D view's playback state")
+def get_state(session: SessionId, request: Request) -> ViewerState:
+    """Where the session's playback is: poll it (or read ``/events``) to move the plot cursor."""
+    return _state(get_viewer(request), session)
+
+
+@router.get("/api/viewer/{session}/events", summary="The playback state as server-sent events",
+            response_class=StreamingResponse,
+            responses={200: {"content": {"text/event-stream": {"schema": {"type": "string"}}}}})
+async def state_events(session: SessionId, request: Request) -> StreamingResponse:
+    """One ``data:`` line of the state (as ``GET /api/viewer/{session}``) whenever it changes, at
+    most ten a second: the editor moves its plot cursor while the 3D view plays."""
+    viewer = get_viewer(request)
+    _state(viewer, session)
+
+    async def stream():
+        last = None
+        while not await request.is_disconnected():
+            state = viewer.state(session)
+            if state is None:
+                break
+            key = (state["version"], state["revision"], state["clients"])
+            if key != last:
+                last = key
+                yield f"data: {json.dumps(state)}\n\n"
+            await asyncio.sleep(0.1)
+
+    return StreamingResponse(stream(), media_type="text/event-stream", headers={"Cache-Control": "no-cache"})
+
+
+@router.get("/api/viewer/{session}/export", summary="Export the animation",
+            responses={200: {"content": {"application/octet-stream": {}, "text/html": {}}}})
+async def export(session: SessionId, request: Request,
+                 format: Literal["viser", "html"] = Query("viser", description="viser: a .viser recording; "
+                                                          "html: a page that plays it with no server."),
+                 speed: float | None = Query(None, gt=0, le=100, description="Default: the session's speed.")) -> Response:
+    """The session's animation baked into a file viser plays back on its own: a ``.viser``
+    recording (for viser's player) or a self-contained HTML page for a course web site."""
+    viewer = get_viewer(request)
+    state = _state(viewer, session)
+    if state.frames == 0:
+        raise ApiError.one(404, "no-result", f"session {session!r} has no result to export")
+    data = await run_in_threadpool(viewer.export, session, format, 30.0, speed)
+    name = "".join(c if c.isalnum() else "-" for c in state.name).strip("-").lower()[:60] or "bondstudio"
+    kind = "text/html; charset=utf-8" if format == "html" else "application/octet-stream"
+    return Response(data, media_type=kind,
+                    headers={"Content-Disposition": f'attachment; filename="{name}.{format}"'})

@@ -1,0 +1,507 @@
+"""The viser server of the app: editor sessions, their playback state and each browser's scene.
+
+One :class:`Viewer` runs per process (start it in the app's lifespan). It owns a
+``viser.ViserServer`` bound to 127.0.0.1 on a port of its own (the app proxies it under
+``/viser/``), a table of editor *sessions* and an animation thread.
+
+- A session is one editor tab, named by an id the editor makes up. The editor pushes the latest
+  result into it (:meth:`Viewer.show`), scrubs it (:meth:`Viewer.set_time`) and plays it
+  (:meth:`Viewer.set_playback`); it reads the playback time back (:meth:`Viewer.state`) to move
+  its plot cursor.
+- A browser's viser client is tied to a session by the localStorage item
+  ``viser-user:bondstudio-session`` of its page, read when the client connects (the page that
+  the app serves at ``/viser/?session=ID`` answers that item from its own URL, so two tabs of
+  one browser never mix their sessions). Every client gets its own scene (``client.scene``) and
+  its own controls (``client.gui``); all clients of one session show the same time.
+- The animation thread ticks ``fps`` times a second and sleeps between ticks (a busy loop would
+  starve viser's network thread); each tick advances the playing sessions and sends each client
+  whose frame changed one atomic batch of poses.
+- :meth:`Viewer.export` bakes a session into a self-contained ``.viser`` recording or HTML page
+  (viser's own player; no server needed to watch it).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import logging
+import math
+import re
+import threading
+from time import monotonic
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from typing import Any, Literal, Mapping
+
+import numpy as np
+
+from bondstudio.model.scene import Scene
+from bondstudio.viewer.kinematics import Motion, SceneError, motion
+
+log = logging.getLogger("bondstudio.viewer")
+
+#: The localStorage key (without viser's ``viser-user:`` prefix) naming the editor session.
+SESSION_KEY = "bondstudio-session"
+SESSION_ID = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
+SPEEDS = ("0.05", "0.1", "0.25", "0.5", "1", "2")
+#: Seconds a browser has to answer which session it belongs to.
+HANDSHAKE_TIMEOUT = 5.0
+#: At most this many sessions are kept; the one unused longest goes first.
+MAX_SESSIONS = 256
+#: Read-outs and the time slider are refreshed at most this often (Hz) while playing.
+GUI_RATE = 10.0
+
+
+def valid_session(session: str) -> bool:
+    return bool(SESSION_ID.match(session or ""))
+
+
+@dataclass
+class Session:
+    """One editor tab's view: the latest result's motion and the playback state."""
+
+    id: str
+    name: str = ""
+    scene: Scene | None = None
+    motion: Motion | None = None
+    revision: int = 0
+    time: float = 0.0
+    playing: bool = False
+    speed: float = 1.0
+    loop: bool = True
+    used: float = field(default_factory=monotonic)
+    #: bumped on every change of time or playback, for the editor's change stream
+    version: int = 0
+
+    @property
+    def t_end(self) -> float:
+        return float(self.motion.t[-1]) if self.motion is not None else 0.0
+
+    def frame(self) -> int:
+        return self.motion.index(self.time) if self.motion is not None else 0
+
+    def state(self) -> dict[str, Any]:
+        return {
+            "session": self.id, "revision": self.revision, "name": self.name,
+            "time": self.time, "t_end": self.t_end, "playing": self.playing, "speed": self.speed,
+            "loop": self.loop, "frames": len(self.motion) if self.motion is not None else 0,
+            "version": self.version,
+        }
+
+
+class _ClientView:
+    """What one connected browser shows: its drawing and its controls."""
+
+    def __init__(self, client, session: Session | None):
+        self.client = client
+        self.session = session
+        self.drawing = None
+        self.revision = -1
+        self.gui: dict[str, Any] = {}
+        self.gui_time = 0.0
+        self.lock = threading.Lock()
+
+
+class Viewer:
+    """The app's viser server, its sessions and its animation loop."""
+
+    def __init__(self, host: str = "127.0.0.1", port: int = 0, fps: float = 30.0):
+        self.host = host
+        self.requested_port = port
+        self.fps = fps
+        self.server = None
+        self.sessions: OrderedDict[str, Session] = OrderedDict()
+        self.views: dict[int, _ClientView] = {}
+        self._lock = threading.RLock()
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+
+    # -- lifecycle -----------------------------------------------------------------------------
+
+    def start(self) -> "Viewer":
+        import viser
+
+        self.server = viser.ViserServer(host=self.host, port=self.requested_port, verbose=False)
+        self.server.gui.configure_theme(show_share_button=False, show_logo=False, control_width="medium")
+        self.server.on_client_connect(self._connect)
+        self.server.on_client_disconnect(self._disconnect)
+        self._stop.clear()
+        self._thread = threading.Thread(target=self._animate, name="bondstudio-viewer", daemon=True)
+        self._thread.start()
+        log.info("3D viewer (viser) on %s:%d", self.host, self.port)
+        return self
+
+    def stop(self) -> None:
+        self._stop.set()
+        if self._thread is not None:
+            self._thread.join(timeout=2)
+            self._thread = None
+        if self.server is not None:
+            self.server.stop()
+            self.server = None
+
+    @property
+    def port(self) -> int:
+        """The port viser really bound (it takes the next free one if the asked one is busy)."""
+        assert self.server is not None, "the viewer is not running"
+        return self.server.get_port()
+
+    # -- sessions (called by the API) -----------------------------------------------------------
+
+    def session(self, session_id: str, create: bool = True) -> Session | None:
+        with self._lock:
+            s = self.sessions.get(session_id)
+            if s is None and create:
+                s = self.sessions[session_id] = Session(session_id)
+                while len(self.sessions) > MAX_SESSIONS:
+                    old, _ = self.sessions.popitem(last=False)
+                    log.info("3D view: dropped session %s (unused longest)", old)
+            if s is not None:
+                s.used = monotonic()
+                self.sessions.move_to_end(session_id)
+            return s
+
+    def show(self, session_id: str, scene: Scene, t, series: Mapping[str, np.ndarray],
+             parameters: Mapping[str, float], name: str = "") -> Session:
+        """Give a session a new result to show; every client of the session redraws at once.
+
+        Raises :class:`SceneError` naming the scene field at fault (e.g. an angle expression that
+        names no series of the result)."""
+        m = motion(scene, t, series, parameters)  # outside the lock: it may take a few ms
+        s = self.session(session_id)
+        with self._lock:
+            s.scene, s.motion, s.name = scene, m, name
+            s.revision += 1
+            s.time = min(s.time, s.t_end)
+            s.version += 1
+        self._redraw(s)
+        return s
+
+    def set_time(self, session_id: str, t: float, playing: bool | None = None) -> Session:
+        s = self.session(session_id)
+        with self._lock:
+            s.time = min(max(float(t), 0.0), s.t_end) if s.motion is not None else 0.0
+            if playing is not None:
+                s.playing = playing
+            s.version += 1
+        self._refresh(s)
+        return s
+
+    def set_playback(self, session_id: str, playing: bool | None = None, speed: float | None = None,
+                     loop: bool | None = None) -> Session:
+        s = self.session(session_id)
+        with self._lock:
+            if playing is not None:
+                if playing and s.motion is not None and s.time >= s.t_end:
+                    s.time = 0.0  # play again from the start
+                s.playing = playing
+            if speed is not None:
+                s.speed = float(speed)
+            if loop is not None:
+                s.loop = loop
+            s.version += 1
+        self._refresh(s)
+        return s
+
+    def state(self, session_id: str) -> dict[str, Any] | None:
+        s = self.session(session_id, create=False)
+        if s is None:
+            return None
+        state = s.state()
+        state["clients"] = sum(1 for v in list(self.views.values()) if v.session is s)
+        return state
+
+    # -- export --------------------------------------------------------------------------------
+
+    def export(self, session_id: str, kind: Literal["viser", "html"] = "viser", fps: float = 30.0,
+               speed: float | None = None) -> bytes:
+        """The session's animation as a ``.viser`` recording or a self-contained HTML page."""
+        s = self.session(session_id, create=False)
+        if s is None or s.motion is None or s.scene is None:
+            raise LookupError(f"session {session_id!r} has no result to export")
+        return export_recording(s.scene, s.motion, kind=kind, fps=fps, speed=speed or s.speed)
+
+    # -- viser clients -------------------------------------------------------------------------
+
+    def _connect(self, client) -> None:
+        try:
+            key = client.local_storage.get_item(SESSION_KEY, timeout=HANDSHAKE_TIMEOUT)
+        except (TimeoutError, RuntimeError) as exc:
+            log.info("3D view: client %d did not say its session (%s)", client.client_id, exc)
+            key = None
+        session = self.session(key) if key and valid_session(key) else None
+        view = _ClientView(client, session)
+        with self._lock:
+            self.views[client.client_id] = view
+        self._build_gui(view)
+        self._draw(view)
+
+    def _disconnect(self, client) -> None:
+        with self._lock:
+            self.views.pop(client.client_id, None)
+
+    def _views_of(self, s: Session) -> list[_ClientView]:
+        with self._lock:
+            return [v for v in self.views.values() if v.session is s]
+
+    def _redraw(self, s: Session) -> None:
+        for view in self._views_of(s):
+            self._draw(view)
+
+    def _refresh(self, s: Session) -> None:
+        for view in self._views_of(s):
+            self._tick_view(view, gui=True)
+
+    def _draw(self, view: _ClientView) -> None:
+        """(Re)build a client's drawing for its session's latest result."""
+        from bondstudio.viewer.drawing import Drawing
+
+        s = view.session
+        client = view.client
+        with view.lock:
+            try:
+                with client.atomic():
+                    if view.drawing is not None:
+                        view.drawing.remove()
+                        view.drawing = None
+                    if s is None or s.motion is None or s.scene is None:
+                        self._message(view)
+                        return
+                    view.drawing = Drawing(client.scene, s.scene, s.motion, frame=s.frame())
+                    view.revision = s.revision
+                    cam = s.scene.camera
+                    if cam is not None and not view.gui.get("_camera_set"):
+                        client.camera.position = cam.position
+                        client.camera.look_at = cam.look_at
+                        client.camera.up_direction = cam.up
+                        view.gui["_camera_set"] = True
+                    self._message(view)
+                    self._update_gui(view, force=True)
+            except Exception:  # a client that left while being drawn
+                log.debug("3D view: could not draw for client %d", client.client_id, exc_info=True)
+
+    # -- controls (client.gui) ------------------------------------------------------------------
+
+    def _build_gui(self, view: _ClientView) -> None:
+        gui = view.client.gui
+        g = view.gui
+        g["message"] = gui.add_markdown("")
+        g["play"] = gui.add_button("Play", icon=None)
+        g["time"] = gui.add_slider("time (s)", min=0.0, max=1.0, step=0.001, initial_value=0.0)
+        g["speed"] = gui.add_dropdown("speed", options=SPEEDS, initial_value="1")
+        g["loop"] = gui.add_checkbox("loop", initial_value=True)
+        g["readout"] = gui.add_markdown("")
+        with gui.add_folder("Export", expand_by_default=False):
+            g["export_viser"] = gui.add_button("Download .viser recording")
+            g["export_html"] = gui.add_button("Download HTML page")
+
+        def session() -> Session | None:
+            return view.session
+
+        @g["play"].on_click
+        def _(event) -> None:
+            s = session()
+            if s is not None and event.client is not None:
+                self.set_playback(s.id, playing=not s.playing)
+
+        @g["time"].on_update
+        def _(event) -> None:
+            s = session()
+            if s is not None and event.client is not None:  # None: set from here, not by a person
+                self.set_time(s.id, float(g["time"].value), playing=False)
+
+        @g["speed"].on_update
+        def _(event) -> None:
+            s = session()
+            if s is not None and event.client is not None:
+                self.set_playback(s.id, speed=float(g["speed"].value))
+
+        @g["loop"].on_update
+        def _(event) -> None:
+            s = session()
+            if s is not None and event.client is not None:
+                self.set_playback(s.id, loop=bool(g["loop"].value))
+
+        def download(kind: Literal["viser", "html"]):
+            def handler(event) -> None:
+                s = session()
+                if s is None or s.motion is None or event.client is None:
+                    return
+                data = self.export(s.id, kind)
+                ext = "viser" if kind == "viser" else "html"
+                event.client.send_file_download(f"{_slug(s.name) or 'bondstudio'}.{ext}", data)
+            return handler
+
+        g["export_viser"].on_click(download("viser"))
+        g["export_html"].on_click(download("html"))
+
+    def _message(self, view: _ClientView) -> None:
+        s = view.session
+        if s is None:
+            text = ("**No editor session.** Open the 3D view from the BondStudio editor "
+                    "(it loads `/viser/?session=...`).")
+        elif s.motion is None:
+            text = "Waiting for a simulation result from the editor..."
+        elif s.scene is None:
+            text = "This model has no `scene` section, so there is nothing to draw."
+        else:
+            text = f"**{s.name or 'model'}**"
+        view.gui["message"].content = text
+
+    def _update_gui(self, view: _ClientView, force: bool = False) -> None:
+        s, g = view.session, view.gui
+        if s is None or s.motion is None:
+            return
+        now = monotonic()
+        if not force and now - view.gui_time < 1.0 / GUI_RATE:
+            return
+        view.gui_time = now
+        slider = g["time"]
+        t_end = s.t_end
+        if force or slider.max != t_end:
+            slider.max = t_end
+            slider.step = float(max(t_end / 2000, 1e-6))
+        slider.value = float(round(s.time, 6))
+        label = "Pause" if s.playing else "Play"
+        if g["play"].label != label:
+            g["play"].label = label
+        speed = _speed_option(s.speed)
+        if g["speed"].value != speed:
+            g["speed"].value = speed
+        if g["loop"].value != s.loop:
+            g["loop"].value = s.loop
+        g["readout"].content = _readout(s)
+
+    # -- animation -------------------------------------------------------------------------------
+
+    def _animate(self) -> None:
+        period = 1.0 / self.fps
+        last = monotonic()
+        while not self._stop.is_set():
+            now = monotonic()
+            dt = now - last
+            last = now
+            with self._lock:
+                playing = [s for s in self.sessions.values() if s.playing and s.motion is not None]
+                for s in playing:
+                    s.time += dt * s.speed
+                    if s.time >= s.t_end:
+                        if s.loop:
+                            s.time = s.time % s.t_end if s.t_end > 0 else 0.0
+                        else:
+                            s.time, s.playing = s.t_end, False
+                    s.version += 1
+                views = list(self.views.values())
+            for view in views:
+                if view.session is not None and view.session.playing or (
+                        view.session is not None and view.drawing is not None
+                        and view.drawing.frame != view.session.frame()):
+                    self._tick_view(view, gui=False)
+                elif view.session is not None and view.drawing is not None and not view.session.playing:
+                    self._settle_gui(view)
+            self._stop.wait(max(0.0, period - (monotonic() - now)))
+
+    def _tick_view(self, view: _ClientView, gui: bool) -> None:
+        s = view.session
+        if s is None:
+            return
+        if view.revision != s.revision:
+            self._draw(view)
+            return
+        if view.drawing is None or not view.lock.acquire(blocking=False):
+            return
+        try:
+            with view.client.atomic():
+                view.drawing.show(s.frame())
+                self._update_gui(view, force=gui)
+        except Exception:
+            log.debug("3D view: client %d gone while animating", view.client.client_id, exc_info=True)
+        finally:
+            view.lock.release()
+
+    def _settle_gui(self, view: _ClientView) -> None:
+        """After playback stops, show the final time and the Play label once."""
+        s = view.session
+        if s is not None and view.gui.get("play") is not None and view.gui["play"].label != "Play":
+            with view.lock:
+                self._update_gui(view, force=True)
+
+
+def _speed_option(speed: float) -> str:
+    return min(SPEEDS, key=lambda o: abs(float(o) - speed))
+
+
+def _readout(s: Session) -> str:
+    m, scene = s.motion, s.scene
+    if m is None or scene is None:
+        return ""
+    i = m.index(s.time)
+    rows = [f"t = {m.t[i]:.3f} s of {s.t_end:g} s"]
+    for name, values in m.values.items():
+        rows.append(f"{name} = {float(values[i]):.4g}")
+    for st in scene.strings:
+        if m.strings[st.id].tension[i] <= m.strings[st.id].slack_below:
+            rows.append(f"{st.label or st.id}: slack")
+    return "  \n".join(rows)
+
+
+def _slug(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9]+", "-", name).strip("-").lower()[:60]
+
+
+def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "viser", fps: float = 30.0,
+                     speed: float = 1.0) -> bytes:
+    """Bake a motion into a recording viser plays back with no server.
+
+    The scene is drawn once into a throw-away viser server bound to 127.0.0.1 (nobody connects
+    to it), then posed frame by frame with a pause of ``1/fps`` between frames, so the
+    recording lasts ``t_end / speed`` seconds."""
+    import viser
+
+    from bondstudio.viewer.drawing import Drawing, frame_times
+
+    if not (speed > 0 and math.isfinite(speed)):
+        raise ValueError("speed must be a positive number")
+    with contextlib.redirect_stdout(io.StringIO()):  # viser prints a banner for every server
+        server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        server.gui.configure_theme(show_share_button=False)
+        serializer = server.get_scene_serializer()
+        drawing = Drawing(server.scene, scene, m, frame=0)
+        if scene.camera is not None:
+            server.initial_camera.position = scene.camera.position
+            server.initial_camera.look_at = scene.camera.look_at
+            server.initial_camera.up = scene.camera.up
+        for t in frame_times(float(m.t[-1]), speed, fps):
+            drawing.show(m.index(float(t)))
+            serializer.insert_sleep(float(1.0 / fps))
+        if kind == "html":
+            return serializer.as_html().encode("utf-8")
+        return serializer.serialize()
+    finally:
+        with contextlib.redirect_stdout(io.StringIO()):
+            server.stop()
+
+
+__all__ = [
+    "HANDSHAKE_TIMEOUT", "SESSION_KEY", "SceneError", "Session", "Viewer", "export_recording", "start_viewer",
+    "valid_session",
+]
+
+
+def start_viewer(environ: Mapping[str, str] | None = None) -> Viewer | None:
+    """The app's viewer, started; None when ``BONDSTUDIO_VIEWER`` is 0, off, false or no.
+
+    ``BONDSTUDIO_VIEWER_PORT`` picks viser's port on 127.0.0.1 (default 0: any free port; the
+    browser never needs it, it goes through the app's ``/viser/`` proxy)."""
+    import os
+
+    env = os.environ if environ is None else environ
+    if env.get("BONDSTUDIO_VIEWER", "1").strip().lower() in ("0", "off", "false", "no"):
+        return None
+    raw = env.get("BONDSTUDIO_VIEWER_PORT", "0") or "0"
+    try:
+        port = int(raw)
+    except ValueError:
+        raise ValueError(f"BONDSTUDIO_VIEWER_PORT={raw!r} is not a valid int") from None
+    return Viewer(host="127.0.0.1", port=port).start()
