@@ -27,7 +27,13 @@ export function readOpenApi() {
   try {
     const code = "import json; from bondstudio.api.app import create_app; print(json.dumps(create_app().openapi(), sort_keys=True))";
     const out = execFileSync(backendPython(), ["-c", code], {
-      env: { ...process.env, BONDSTUDIO_DATA: data, BONDSTUDIO_LOG_LEVEL: "error" },
+      // BONDSTUDIO_BACKEND_SRC: read the schema of another copy of backend/ (e.g. a `git archive HEAD`).
+      env: {
+        ...process.env,
+        BONDSTUDIO_DATA: data,
+        BONDSTUDIO_LOG_LEVEL: "error",
+        ...(process.env.BONDSTUDIO_BACKEND_SRC ? { PYTHONPATH: process.env.BONDSTUDIO_BACKEND_SRC } : {}),
+      },
       encoding: "utf8",
       maxBuffer: 64 * 1024 * 1024,
     });

@@ -863,9 +863,7 @@ export interface components {
             tension_max?: number | string | null;
         };
         ShowRequest: {
-            model: {
-                [key: string]: unknown;
-            };
+            model: components["schemas"]["ModelDocument"];
             parameters?: {
                 [key: string]: number;
             };

@@ -3,7 +3,7 @@
  * (schema.gen.ts): `npm run build` type-checks this file, so a change of the wire schema that
  * the editor does not follow fails the build. Nothing here runs.
  */
-import type { ModelDocument } from "../core/document";
+import type { KnownVersion, ModelDocument } from "../core/document";
 import type { ElementType } from "../core/library";
 import type { Analysis, SimulationResult } from "../core/store";
 import type { LibraryEntry, RevisionInfo, SavedModel, SavedModelInfo } from "./client";
@@ -17,10 +17,12 @@ type S = components["schemas"];
  */
 type Sendable<T> = T extends (infer U)[] ? Sendable<U>[] : T extends object ? { [K in keyof T]?: Sendable<T[K]> } : T;
 
-// What the editor sends is what the server takes.
-export const sendsDocument = (d: ModelDocument): Sendable<S["ModelDocument"]> => d;
+// What the editor sends is what the server takes (the version is checked below: the server
+// migrates older ones).
+export const sendsDocument = (d: Omit<ModelDocument, "version">): Sendable<Omit<S["ModelDocument"], "version">> => d;
 // What the server answers can be read as what the editor expects.
-export const readsDocument = (d: S["ModelDocument"]): Omit<ModelDocument, never> => d as ModelDocument;
+// (readDocument fills in the lists a server may leave out, so they may be missing here.)
+export const readsDocument = (d: S["ModelDocument"]): Partial<ModelDocument> => d;
 export const readsAnalysis = (a: S["AnalyzeResponse"]): Analysis => a;
 export const readsElementType = (e: S["ElementType"]): ElementType => e;
 export const readsResult = (r: S["SimulateResponse"]): SimulationResult => r;
@@ -28,5 +30,5 @@ export const readsLibraryEntry = (e: S["LibraryEntry"]): LibraryEntry => e;
 export const readsSavedInfo = (m: S["SavedModelInfo"]): SavedModelInfo => m;
 export const readsSaved = (m: S["SavedModelOut"]): SavedModel => m as unknown as SavedModel;
 export const readsRevision = (r: S["RevisionInfo"]): RevisionInfo => r;
-// The document the server returns has the version this editor writes.
-export const sameVersion: S["ModelDocument"]["version"] extends ModelDocument["version"] ? true : false = true;
+// The server's document version is one this editor reads.
+export const knownVersion: S["ModelDocument"]["version"] extends KnownVersion ? true : false = true;

@@ -187,3 +187,25 @@ describe("parseValue", () => {
     expect(formatValue(undefined)).toBe("");
   });
 });
+
+import { deleteObserver, deleteOutput, setObserver, setOutput } from "./commands";
+describe("outputs and observers", () => {
+  it("adds, renames in place and deletes outputs", () => {
+    let doc = emptyDocument();
+    doc = setOutput(doc, "F1", { expression: "b6.e", unit: "N" });
+    doc = setOutput(doc, "P", { expression: "b1.P" });
+    doc = setOutput(doc, "F_1", { expression: "b6.e", unit: "N" }, "F1");
+    expect(Object.keys(doc.outputs)).toEqual(["F_1", "P"]);
+    expect(() => setOutput(doc, "P", { expression: "1" })).toThrow(/taken/);
+    expect(() => setOutput(doc, "2x", { expression: "1" })).toThrow(/usable/);
+    expect(Object.keys(deleteOutput(doc, "P").outputs)).toEqual(["F_1"]);
+  });
+  it("adds, changes and deletes observers; names are unique across outputs", () => {
+    let doc = setOutput(emptyDocument(), "F1", { expression: "x" });
+    doc = setObserver(doc, { name: "thetaA", integrand: "wA.f", initial: 1.05 });
+    doc = setObserver(doc, { name: "thetaA", integrand: "wA.f", initial: 0 }, 0);
+    expect(doc.observers).toEqual([{ name: "thetaA", integrand: "wA.f", initial: 0 }]);
+    expect(() => setObserver(doc, { name: "F1", integrand: "1" })).toThrow(/taken/);
+    expect(deleteObserver(doc, 0).observers).toEqual([]);
+  });
+});

@@ -14,6 +14,8 @@ import {
   type Bond,
   type Element,
   type ModelDocument,
+  type Observer,
+  type Output,
   type Parameter,
   type ParameterValue,
   type Point,
@@ -343,4 +345,40 @@ export function setName(doc: ModelDocument, name: string): ModelDocument {
 /** Replace the default plots. */
 export function setPlots(doc: ModelDocument, plots: ModelDocument["plots"]): ModelDocument {
   return { ...doc, plots };
+}
+
+/** Add or change a named output (an expression evaluated on the result); renaming moves it. */
+export function setOutput(doc: ModelDocument, name: string, output: Output, oldName?: string): ModelDocument {
+  if (!isIdentifier(name)) throw new CommandError(`${JSON.stringify(name)} is not a usable output name`);
+  if (name !== oldName && (name in doc.outputs || doc.observers.some((o) => o.name === name))) {
+    throw new CommandError(`the name ${name} is taken by another output or observer`);
+  }
+  const entries = Object.entries(doc.outputs);
+  const at = oldName !== undefined ? entries.findIndex(([k]) => k === oldName) : -1;
+  if (at >= 0) entries[at] = [name, output];
+  else entries.push([name, output]);
+  return { ...doc, outputs: Object.fromEntries(entries) };
+}
+
+export function deleteOutput(doc: ModelDocument, name: string): ModelDocument {
+  if (!(name in doc.outputs)) return doc;
+  const outputs = { ...doc.outputs };
+  delete outputs[name];
+  return { ...doc, outputs };
+}
+
+/** Add or change an observer (a named integral); `index` says which one to change. */
+export function setObserver(doc: ModelDocument, observer: Observer, index?: number): ModelDocument {
+  if (!isIdentifier(observer.name)) throw new CommandError(`${JSON.stringify(observer.name)} is not a usable observer name`);
+  const clash = doc.observers.some((o, i) => o.name === observer.name && i !== index) || observer.name in doc.outputs;
+  if (clash) throw new CommandError(`the name ${observer.name} is taken by another output or observer`);
+  const observers = [...doc.observers];
+  if (index !== undefined && index >= 0 && index < observers.length) observers[index] = observer;
+  else observers.push(observer);
+  return { ...doc, observers };
+}
+
+export function deleteObserver(doc: ModelDocument, index: number): ModelDocument {
+  if (index < 0 || index >= doc.observers.length) return doc;
+  return { ...doc, observers: doc.observers.filter((_, i) => i !== index) };
 }

@@ -82,8 +82,11 @@ describe("layOutMissing", () => {
 });
 
 describe("migrations and unknown fields", () => {
-  it("reads a version 1 document as version 2", () => {
-    expect(readDocument(minimal).version).toBe(2);
+  it("keeps the version a document came with, and refuses versions it does not know", () => {
+    expect(readDocument(minimal).version).toBe(1);
+    expect(readDocument({ ...minimal, version: 2 }).version).toBe(2);
+    expect(() => readDocument({ ...minimal, version: 3 })).toThrow(/version 3 is newer/);
+    expect(() => readDocument({ ...minimal, version: 0 })).toThrow(/whole number from 1/);
   });
   it("keeps fields the editor does not edit (modules, scene)", () => {
     const scene = { links: [{ name: "index" }] };

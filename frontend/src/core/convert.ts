@@ -6,7 +6,7 @@
 import {
   DEFAULT_SIMULATION,
   FORMAT,
-  VERSION,
+  LATEST_VERSION,
   type Element,
   type ModelDocument,
   type Point,
@@ -18,14 +18,14 @@ export class DocumentError extends Error {}
 const isObject = (v: unknown): v is Record<string, unknown> => typeof v === "object" && v !== null && !Array.isArray(v);
 
 /**
- * Migrations from older document versions, in order: `MIGRATIONS[n]` takes version n to n + 1.
- * The backend keeps the same list (backend/bondstudio/model/migrations.py); the reader refuses
- * versions newer than it knows.
+ * Migrations of documents older than the editor can show, in order: `MIGRATIONS[n]` takes
+ * version n to n + 1, as the backend's list does (backend/bondstudio/model/migrations.py).
+ * Versions 1 and 2 are both shown as they are (2 only adds what the editor does not draw: vector
+ * bonds, matrix parameters, modules), so a document keeps its version and the server, which
+ * migrates, always reads what the editor sends. Versions newer than the editor knows are refused.
  */
-export const MIGRATIONS: Record<number, (doc: Record<string, unknown>) => Record<string, unknown>> = {
-  // Version 2 adds vector bonds, matrix parameters and modules; a version 1 document means the same.
-  1: (doc) => ({ ...doc, version: 2 }),
-};
+export const MIGRATIONS: Record<number, (doc: Record<string, unknown>) => Record<string, unknown>> = {};
+const OLDEST_SHOWN = 1;
 
 /**
  * Read a document from parsed JSON. Checks the envelope and the shape of its lists (the server
@@ -41,14 +41,14 @@ export function readDocument(raw: unknown): ModelDocument {
   if (!Number.isInteger(version) || version < 1) {
     throw new DocumentError(`"version" must be a whole number from 1, found ${JSON.stringify(raw.version)}`);
   }
-  while (version < VERSION) {
+  while (version < OLDEST_SHOWN) {
     const m = MIGRATIONS[version];
     if (!m) throw new DocumentError(`no migration from document version ${version}`);
     data = m(data);
     version += 1;
   }
-  if (version > VERSION) {
-    throw new DocumentError(`document version ${version} is newer than this editor (${VERSION}); update BondStudio`);
+  if (version > LATEST_VERSION) {
+    throw new DocumentError(`document version ${version} is newer than this editor (${LATEST_VERSION}); update BondStudio`);
   }
   for (const key of ["elements", "bonds", "observers", "plots"] as const) {
     if (data[key] !== undefined && !Array.isArray(data[key])) throw new DocumentError(`"${key}" must be a list`);
@@ -76,7 +76,7 @@ export function readDocument(raw: unknown): ModelDocument {
     // Fields this editor does not edit (modules, scene, later additions) are kept as they came.
     ...(data as Partial<ModelDocument>),
     format: FORMAT,
-    version: VERSION,
+    version: version as ModelDocument["version"],
     name: typeof data.name === "string" && data.name !== "" ? data.name : "Untitled model",
     description: typeof data.description === "string" ? data.description : "",
     parameters: (data.parameters as ModelDocument["parameters"]) ?? {},

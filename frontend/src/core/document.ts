@@ -84,9 +84,16 @@ export interface Layout {
   [key: string]: unknown;
 }
 
+/**
+ * Document versions this editor reads. Version 2 (vector bonds, modules) means the same as 1 for
+ * everything the editor draws, so a document keeps the version it came with and a new one is
+ * written as version 1, which every server that reads 2 migrates.
+ */
+export type KnownVersion = 1 | 2;
+
 export interface ModelDocument {
   format: "bondstudio-model";
-  version: 2;
+  version: KnownVersion;
   name: string;
   description?: string;
   parameters: Record<string, Parameter>;
@@ -104,7 +111,10 @@ export interface ModelDocument {
 }
 
 export const FORMAT = "bondstudio-model";
-export const VERSION = 2;
+/** The newest document version this editor reads. */
+export const LATEST_VERSION: KnownVersion = 2;
+/** The version of new documents. */
+export const NEW_VERSION: KnownVersion = 1;
 
 export const DEFAULT_SIMULATION: Simulation = {
   t_end: 1.0,
@@ -125,7 +135,7 @@ export function isIdentifier(name: string): boolean {
 export function emptyDocument(name = "Untitled model"): ModelDocument {
   return {
     format: FORMAT,
-    version: VERSION,
+    version: NEW_VERSION,
     name,
     description: "",
     parameters: {},

@@ -16,6 +16,7 @@ import { Inspector } from "./Inspector";
 import { Palette } from "./Palette";
 import { Parameters } from "./Parameters";
 import { Plots } from "./Plots";
+import { Signals } from "./Signals";
 
 function isTyping(target: EventTarget | null): boolean {
   const el = target as HTMLElement | null;
@@ -276,6 +277,7 @@ export function App({ store }: { store: EditorStore }) {
           <Inspector store={store} />
           <Diagnostics store={store} />
           <Parameters store={store} onTune={onTune} />
+          <Signals store={store} />
           <Equations store={store} />
         </aside>
       </main>
