@@ -92,3 +92,16 @@ def test_oversized_message_is_refused(settings):
         with c.websocket_connect("/api/live") as ws:
             ws.send_text(json.dumps({"type": "simulate", "id": 1, "model": fixture_model()}))
             assert ws.receive_json()["detail"][0]["code"] == "too-large"
+
+
+def test_pages_of_other_sites_cannot_open_the_channel(client):
+    import pytest
+    from starlette.websockets import WebSocketDisconnect
+
+    with pytest.raises(WebSocketDisconnect) as err:
+        with client.websocket_connect("/api/live", headers={"origin": "http://evil.example"}) as ws:
+            ws.receive_json()
+    assert err.value.code == 1008
+    with client.websocket_connect("/api/live", headers={"origin": "http://testserver"}) as ws:
+        ws.send_json({"type": "ping"})
+        assert ws.receive_json()["type"] == "pong"

@@ -15,7 +15,8 @@ number or string and is echoed back. The server answers each request it runs wit
 One simulation runs at a time per connection. Requests that arrive while one runs are not
 queued: only the newest waits, and those it replaced are listed in the next answer's
 ``skipped``. So a fast drag never piles up work and the last position is always answered.
-``{"type": "ping"}`` is answered with ``{"type": "pong"}``.
+``{"type": "ping"}`` is answered with ``{"type": "pong"}``. A browser page of another origin
+is refused (close code 1008).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from __future__ import annotations
 import asyncio
 import logging
 from typing import Annotated, Any, Literal
+from urllib.parse import urlsplit
 
 from fastapi import APIRouter, WebSocket, WebSocketDisconnect
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
@@ -94,8 +96,22 @@ def _error(request_id: RequestId, problems: list[Problem]) -> bytes:
     return dumps({"type": "error", "id": request_id, "detail": [p.model_dump() for p in problems], "skipped": []})
 
 
+def same_origin(ws: WebSocket) -> bool:
+    """Whether a browser opened the socket from a page of this server (scripts send no Origin).
+
+    Browsers let any page open a WebSocket to 127.0.0.1; this keeps other sites' pages out.
+    """
+    origin = ws.headers.get("origin")
+    if origin is None:
+        return True
+    return urlsplit(origin).netloc.lower() == ws.headers.get("host", "").lower()
+
+
 @router.websocket("/api/live")
 async def live(ws: WebSocket, services: ServicesDep) -> None:
+    if not same_origin(ws):
+        await ws.close(code=1008, reason="cross-origin WebSocket refused")
+        return
     await ws.accept()
     session = _Session(services)
     limit = services.settings.max_document_bytes
