@@ -573,6 +573,9 @@ def to_python(node: Node, slot: Callable[[str], str], array: bool = False, funct
             text = "".join(parts)
         elif op == "neg":  # -a*b reads as -(a*b): the same value, no parentheses needed
             text = "-" + emit(args[0], _PRECEDENCE["*"])
+        elif op == "**" and functions:  # real powers: a negative base to a fractional power is a
+            # domain error (math.pow raises, numpy gives nan), never a complex number
+            return f"{functions}pow({emit(args[0])}, {emit(args[1])})"
         elif op in BINARY:
             right_p = p if op == "**" else p + 1
             left_p = p + 1 if op == "**" else p
@@ -613,6 +616,7 @@ def namespace(array: bool = False) -> dict[str, object]:
     ns: dict[str, object] = {"__builtins__": {}, "_float": float}
     for f in FUNCTIONS.values():
         ns[f"_fn_{f.name}"] = f.array if array else f.scalar
+    ns["_fn_pow"] = np.power if array else math.pow
     ns["_np_and"] = lambda *a: np.logical_and.reduce(a).astype(float)
     ns["_np_or"] = lambda *a: np.logical_or.reduce(a).astype(float)
     ns["_np_not"] = lambda a: np.logical_not(a).astype(float)
@@ -741,7 +745,7 @@ def evaluate(node: Node, values: Callable[[str], float]) -> float:
     if op in BINARY:
         a, b = args
         return {"+": a + b, "-": a - b, "*": a * b}.get(op) if op in "+-*" else (
-            a / b if op == "/" else a**b if op == "**" else a % b
+            a / b if op == "/" else math.pow(a, b) if op == "**" else a % b
         )
     if op in COMPARE:
         a, b = args

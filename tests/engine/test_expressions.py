@@ -118,6 +118,19 @@ def test_the_python_source_of_a_tree_computes_what_evaluate_computes():
         np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12, err_msg=text)
 
 
+def test_powers_are_real_a_negative_base_to_a_fractional_power_is_a_domain_error():
+    tree = resolve("x**1.5")
+    with pytest.raises(ValueError):
+        ex.evaluate(tree, {"x": -4.0}.__getitem__)
+    with pytest.raises(ValueError):
+        compiled(tree)({"x": -4.0})
+    with np.errstate(invalid="ignore"):
+        assert np.isnan(compiled(tree, array=True)({"x": np.array([-4.0])})[0])
+    assert value("x**3", x=-2.0) == -8.0 and compiled(resolve("x**2"))({"x": -3.0}) == 9.0
+    text = "a**2**b - (-a)**0.5"
+    assert resolve(ex.unparse(ex.parse(text))) == resolve(text), "unparse still writes powers in the language"
+
+
 def test_emitted_python_names_only_engine_slots_and_helpers():
     """No character of the user's names reaches the compiled source: slots are chosen by the engine."""
     tree = resolve("evil_name * sin(other) + 1e-3")

@@ -447,6 +447,19 @@ def test_arithmetic_errors_in_a_law_are_reported_not_raised_raw():
     assert info.value.diagnostics[0].code == "arithmetic"
 
 
+@pytest.mark.parametrize("where", ["law", "parameter", "initial"])
+def test_a_negative_base_to_a_fractional_power_is_reported_not_a_crash(where):
+    law = "(t - 2)**0.5" if where == "law" else "1.0"
+    doc = model(
+        [el("E", "Se", effort=law), el("J", "1"), el("R1", "R", resistance="R"), el("C1", "C", initial="q0")],
+        [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
+        parameters={"R": "(-8)**(1/3)" if where == "parameter" else 1.0, "q0": "(-1)**0.5" if where == "initial" else 0.0},
+    )
+    with pytest.raises(bs.ModelError) as info:
+        bs.simulate(doc, t_end=1.0, points=3)
+    assert "domain" in str(info.value)
+
+
 # --------------------------------------------------------------------------------------------
 # The result
 
