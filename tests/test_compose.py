@@ -69,3 +69,53 @@ def test_docker_compose_config_accepts_the_file():
     out = subprocess.run([*_compose_command(), "-f", str(ROOT / "docker-compose.yml"), "config", "--quiet"],
                          capture_output=True, text=True, cwd=ROOT)
     assert out.returncode == 0, out.stderr
+
+
+def test_the_images_install_step_gives_a_package_that_serves_the_app(tmp_path):
+    """What the Python stage does, without Docker (no engine runs here): build and install the
+    package (not editable), then serve from another folder with the image's environment."""
+    import os
+    import socket
+    import sys
+    import time
+
+    import httpx
+
+    wheels, target = tmp_path / "wheels", tmp_path / "site"
+    out = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(ROOT / "backend")],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    (wheel,) = wheels.glob("bondstudio-*.whl")
+    out = subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = {**os.environ, "PYTHONPATH": str(target), "BONDSTUDIO_DATA": str(tmp_path / "data"),
+           "BONDSTUDIO_MODELS": str(ROOT / "models"), "BONDSTUDIO_FRONTEND": str(tmp_path / "dist"),
+           "BONDSTUDIO_LOG_LEVEL": "warning", "BONDSTUDIO_VIEWER": "0"}
+    code = ("import sys, bondstudio; assert bondstudio.__file__.startswith(sys.argv[1]), bondstudio.__file__; "
+            "from bondstudio.cli import main; sys.argv = ['bondstudio', 'serve', '--port', sys.argv[2]]; main()")
+    proc = subprocess.Popen([sys.executable, "-c", code, str(target), str(port)], cwd=tmp_path, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        url = f"http://127.0.0.1:{port}"
+        for _ in range(600):
+            if proc.poll() is not None:
+                break
+            try:
+                if httpx.get(url + "/api/health", timeout=1).status_code == 200:
+                    break
+            except httpx.HTTPError:
+                time.sleep(0.05)
+        assert proc.poll() is None, proc.communicate()[0]
+        health = httpx.get(url + "/api/health").json()
+        assert health["ok"] and health["library"] >= 1
+        r = httpx.post(url + "/api/simulate", json={"model": httpx.get(url + "/api/library/string_tube_unlike").json(),
+                                                    "points": 11}, timeout=60)
+        assert r.status_code == 200, r.text
+        assert (tmp_path / "data" / "bondstudio.sqlite").exists()
+    finally:
+        proc.terminate()
+        proc.communicate(timeout=10)
