@@ -77,11 +77,13 @@ _LOCK = threading.Lock()
 
 
 def topology_key(doc: ModelDocument) -> str:
-    """A hash of everything the equations depend on: not parameter values, layout or text."""
+    """A hash of everything the equations depend on: not parameter numbers, layout or text."""
     data = doc.to_json_dict()
     for key in ("name", "description", "layout", "plots", "simulation"):
         data.pop(key, None)
-    data["parameters"] = sorted(data.get("parameters", {}))
+    # a parameter's number stays out (a slider pull re-uses the analysis), its expression does
+    # not: expressions are checked when the graph is built
+    data["parameters"] = {n: p["value"] if isinstance(p["value"], str) else None for n, p in data.get("parameters", {}).items()}
     for el in data.get("elements", []):
         el.pop("description", None)  # labels stay: they name junction symbols in the equations
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))

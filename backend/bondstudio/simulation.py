@@ -177,7 +177,10 @@ def parameter_values(doc: ModelDocument, names: list[str], overrides: dict[str, 
         if name in visiting:
             raise ModelError([Diagnostic("parameter-cycle", f"parameters.{name}: defined in terms of itself", field=f"parameters.{name}.value")])
         visiting.add(name)
-        tree = ex.parse(raw)
+        try:
+            tree = ex.parse(raw)
+        except ex.ExpressionError as exc:
+            raise ModelError([Diagnostic("bad-expression", f"parameters.{name}.value: {exc}", field=f"parameters.{name}.value")]) from None
 
         def rep(n):
             if isinstance(n, ex.Name):

@@ -566,6 +566,33 @@ def test_documents_differing_only_in_values_share_one_analysis(spy):
     assert a3 is not a1 and spy["analyze"] == 2 and spy["equations"] == 2
 
 
+@pytest.mark.parametrize("bad", ["0.5*(", "__import__('os')", "C", "Zq*2"])
+def test_a_bad_parameter_expression_is_never_hidden_by_the_cache(spy, bad):
+    """Numbers stay out of the topology, expressions do not: a document whose only change is a
+    broken parameter expression is analysed afresh and refused, not served a cached 'ok'."""
+    data = model(
+        [el("E", "Se", effort=0.0), el("J", "1"), el("R1", "R", resistance="R"), el("C1", "C", compliance="C", initial=1.0)],
+        [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
+        parameters={"R": 2.0, "C": "0.5"}, raw=True,
+    )
+    good = bs.analyze(bs.parse_document(data))
+    assert good.ok
+    data["parameters"]["C"]["value"] = bad
+    doc = bs.parse_document(data)
+    a = bs.analyze(doc)
+    assert a is not good and not a.ok
+    assert any((d.field or "").startswith("parameters") and "C" in d.message for d in a.errors)
+    with pytest.raises(bs.ModelError):
+        bs.simulate(doc)
+    with pytest.raises(bs.ModelError, match="parameters.C"):  # even when handed the good analysis
+        bs.simulate(doc, analysis=good)
+    data["parameters"]["C"]["value"] = 0.25  # numbers again: one analysis for every value
+    numeric = bs.analyze(bs.parse_document(data))
+    data["parameters"]["C"]["value"] = 0.75
+    data["parameters"]["R"]["value"] = 7.0
+    assert numeric.ok and bs.analyze(bs.parse_document(data)) is numeric
+
+
 def test_use_cache_false_always_derives(spy):
     doc = rc()
     bs.analyze(doc, use_cache=False)
