@@ -93,7 +93,28 @@ export function problemsOf(data: unknown, status: number, text = ""): Problem[] 
   return [{ code: `http-${status}`, severity: "error", message: text.slice(0, 300) || `the server answered ${status}` }];
 }
 
+export interface ViewerState {
+  session: string;
+  revision: number;
+  name: string;
+  time: number;
+  t_end: number;
+  playing: boolean;
+  speed: number;
+  loop: boolean;
+  frames: number;
+  version: number;
+  clients: number;
+  series: string[];
+}
+
 export const api = {
+  showInViewer: (session: string, model: ModelDocument, result: SimulationResult) =>
+    request<ViewerState>("POST", `/api/viewer/${encodeURIComponent(session)}/result`, { model, result: { t: result.t, series: result.series } }),
+  viewerTime: (session: string, time: number) =>
+    request<ViewerState>("POST", `/api/viewer/${encodeURIComponent(session)}/time`, { time, playing: false }),
+  viewerPlayback: (session: string, playing: boolean, speed?: number) =>
+    request<ViewerState>("POST", `/api/viewer/${encodeURIComponent(session)}/playback`, { playing, speed }),
   elements: () => request<ElementType[]>("GET", "/api/elements"),
   library: () => request<LibraryEntry[]>("GET", "/api/library"),
   libraryModel: (name: string) => request<ModelDocument>("GET", `/api/library/${encodeURIComponent(name)}`),

@@ -118,8 +118,10 @@ export class EngineSync {
     try {
       for (;;) {
         const seq = ++this.simSeq;
-        const { doc, signalNames } = this.store.getState();
-        const series = onlyPlotted ? plottedSignals(doc.plots, signalNames) : null;
+        const { doc, signalNames, viewerSeries } = this.store.getState();
+        const plotted = onlyPlotted ? plottedSignals(doc.plots, signalNames) : null;
+        // The 3D view moves with the plots: what its scene reads comes along.
+        const series = plotted ? [...new Set([...plotted, ...viewerSeries.filter((s) => signalNames.includes(s))])] : null;
         const running = this.run(doc, series); // sent before the view re-renders
         this.store.set({ simulationStatus: "pending" });
         try {

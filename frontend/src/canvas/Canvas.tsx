@@ -69,7 +69,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
 
   useEffect(() => {
     onReady?.({
-      fitView: () => void flow.fitView({ padding: 0.15, maxZoom: 1.5, duration: 200 }),
+      fitView: () => void flow.fitView({ padding: 0.06, maxZoom: 1.5, duration: 200 }),
       zoomIn: () => void flow.zoomIn({ duration: 150 }),
       zoomOut: () => void flow.zoomOut({ duration: 150 }),
       centre: () => {

@@ -76,8 +76,8 @@ describe("bondGlyph", () => {
 
 describe("path helpers", () => {
   it("halfArrowPath and causalStrokePath are plain SVG segments", () => {
-    expect(halfArrowPath({ x: 10, y: 0 }, { x: 1, y: 0 }, { x: 0, y: -1 })).toBe("M 10 0 L -6 -9");
-    expect(causalStrokePath({ x: 10, y: 0 }, { x: 0, y: -1 })).toBe("M 10 -10 L 10 10");
+    expect(halfArrowPath({ x: 10, y: 0 }, { x: 1, y: 0 }, { x: 0, y: -1 })).toBe("M 10 0 L -8 -10");
+    expect(causalStrokePath({ x: 10, y: 0 }, { x: 0, y: -1 })).toBe("M 10 -12 L 10 12");
   });
 });
 

@@ -27,7 +27,7 @@ export interface GlyphOptions {
   strokeHalf: number;
 }
 
-export const DEFAULT_GLYPH: GlyphOptions = { gap: 6, arrowLength: 16, arrowWidth: 9, strokeHalf: 10 };
+export const DEFAULT_GLYPH: GlyphOptions = { gap: 6, arrowLength: 18, arrowWidth: 10, strokeHalf: 12 };
 
 export interface BondGlyph {
   start: Point;

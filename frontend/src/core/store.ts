@@ -80,8 +80,12 @@ export interface EditorState {
   saved: SavedRef | null;
   /** Palette type armed by a key press: the next click on the canvas places it. */
   armedType: string | null;
-  /** Time of the plots' cursor, shared by every plot. */
+  /** Time of the plots' cursor, shared by every plot (and the 3D view). */
   cursorTime: number | null;
+  /** Who moved the cursor last: the plots (a hover) or the 3D view (playing). */
+  cursorSource: "plot" | "viewer";
+  /** Series the 3D view's scene reads: a slider pull asks for them too. */
+  viewerSeries: string[];
   /** History flags, copied here so that views re-render when they change. */
   canUndo: boolean;
   canRedo: boolean;
@@ -117,6 +121,8 @@ export class EditorStore {
       saved: null,
       armedType: null,
       cursorTime: null,
+      cursorSource: "plot",
+      viewerSeries: [],
       canUndo: false,
       canRedo: false,
     };

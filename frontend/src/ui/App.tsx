@@ -17,6 +17,7 @@ import { Palette } from "./Palette";
 import { Parameters } from "./Parameters";
 import { Plots } from "./Plots";
 import { Signals } from "./Signals";
+import { View3D } from "./View3D";
 
 function isTyping(target: EventTarget | null): boolean {
   const el = target as HTMLElement | null;
@@ -271,7 +272,10 @@ export function App({ store }: { store: EditorStore }) {
         <Palette store={store} />
         <div className="bs-centre">
           <Canvas store={store} onReady={onCanvasReady} />
-          <Plots store={store} onRun={onRun} />
+          <div className="bs-bottom">
+            <Plots store={store} onRun={onRun} />
+            <View3D store={store} />
+          </div>
         </div>
         <aside className="bs-side" data-testid="side-panel">
           <Inspector store={store} />

@@ -27,9 +27,10 @@ function download(name: string, href: string): void {
   a.remove();
 }
 
-function ChartView({ plot, result, index, seq, onCursor }: { plot: Plot; result: SimulationResult; index: number; seq: number; onCursor: (t: number | null) => void }) {
+function ChartView({ plot, result, index, seq, onCursor, viewerTime }: { plot: Plot; result: SimulationResult; index: number; seq: number; onCursor: (t: number | null) => void; viewerTime: number | null }) {
   const host = useRef<HTMLDivElement>(null);
   const chart = useRef<uPlot | null>(null);
+  const moving = useRef(false); // the cursor is being moved from outside (the 3D view playing)
   const signals = plot.signals.filter((s) => result.series[s]);
   const key = signals.join("|");
   const checksum = useMemo(() => {
@@ -55,6 +56,7 @@ function ChartView({ plot, result, index, seq, onCursor }: { plot: Plot; result:
       hooks: {
         setCursor: [
           (u: uPlot) => {
+            if (moving.current) return;
             const i = u.cursor.idx;
             onCursor(i === null || i === undefined ? null : (u.data[0][i] as number));
           },
@@ -78,6 +80,15 @@ function ChartView({ plot, result, index, seq, onCursor }: { plot: Plot; result:
   useEffect(() => {
     chart.current?.setData([result.t, ...signals.map((s) => result.series[s])]);
   }, [result]); // eslint-disable-line react-hooks/exhaustive-deps
+
+  // The 3D view plays: its time moves the cursor.
+  useEffect(() => {
+    const u = chart.current;
+    if (!u || viewerTime === null) return;
+    moving.current = true;
+    u.setCursor({ left: u.valToPos(viewerTime, "x"), top: u.bbox.height / devicePixelRatio / 2 });
+    moving.current = false;
+  }, [viewerTime]);
 
   const missing = plot.signals.filter((s) => !result.series[s]);
   return (
@@ -124,7 +135,7 @@ function SignalPicker({ plot, names, onChange, index }: { plot: Plot; names: str
  * (`plots`: a paper model opens with its figures); with none, the states are shown.
  */
 export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore; onRun: () => Promise<void> }) {
-  const { plotsOfDoc, name, empty, result, simulationStatus, simulationError, cursorTime, lastLatencyMs, signalNames } = useEditorSelector(store, (s) => ({
+  const { plotsOfDoc, name, empty, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, signalNames } = useEditorSelector(store, (s) => ({
     plotsOfDoc: s.doc.plots,
     name: s.doc.name,
     empty: s.doc.elements.length === 0,
@@ -132,6 +143,7 @@ export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore;
     simulationStatus: s.simulationStatus,
     simulationError: s.simulationError,
     cursorTime: s.cursorTime,
+    cursorSource: s.cursorSource,
     lastLatencyMs: s.lastLatencyMs,
     signalNames: s.signalNames,
   }));
@@ -209,7 +221,9 @@ export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore;
                 remove
               </button>
             </div>
-            {result && <ChartView plot={p} result={result} index={i} seq={seq} onCursor={(t) => store.set({ cursorTime: t })} />}
+            {result && <ChartView plot={p} result={result} index={i} seq={seq} viewerTime={cursorSource === "viewer" ? cursorTime : null} onCursor={(t) => {
+                  if (t !== null && t !== store.getState().cursorTime) store.set({ cursorTime: t, cursorSource: "plot" });
+                }} />}
           </div>
         ))}
       </div>

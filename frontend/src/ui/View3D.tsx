@@ -1,0 +1,105 @@
+import { memo, useEffect, useRef, useState } from "react";
+import { api, type ViewerState } from "../api/client";
+import type { EditorStore } from "../core/store";
+import { useEditorSelector } from "./hooks";
+
+/** This tab's 3D-view session: one per tab, kept across a reload of the tab. */
+export function viewerSession(storage: Pick<Storage, "getItem" | "setItem"> = window.sessionStorage): string {
+  const key = "bondstudio:viewer-session";
+  let id = storage.getItem(key);
+  if (!id || !/^[A-Za-z0-9_-]{1,64}$/.test(id)) {
+    id = "tab-" + Math.random().toString(36).slice(2, 12);
+    storage.setItem(key, id);
+  }
+  return id;
+}
+
+/**
+ * The 3D view (viser, served by the same server under /viser/) of a model that has a `scene`:
+ * every new result is shown there; the plots' cursor scrubs it, and while it plays its time moves
+ * the plots' cursor.
+ */
+export const View3D = memo(function View3D({ store }: { store: EditorStore }) {
+  const { hasScene, result, cursorTime, cursorSource } = useEditorSelector(store, (s) => ({
+    hasScene: !!s.doc.scene,
+    result: s.result,
+    cursorTime: s.cursorTime,
+    cursorSource: s.cursorSource,
+  }));
+  const [session] = useState(() => viewerSession());
+  const [open, setOpen] = useState(true);
+  const [state, setState] = useState<ViewerState | null>(null);
+  const [error, setError] = useState<string | null>(null);
+
+  // Show every new result.
+  useEffect(() => {
+    if (!hasScene || !result || !open) return;
+    let stale = false;
+    api.showInViewer(session, store.getState().doc, result).then(
+      (s) => {
+        if (stale) return;
+        setState(s);
+        setError(null);
+        store.set({ viewerSeries: s.series });
+      },
+      (e) => !stale && setError((e as Error).message),
+    );
+    return () => {
+      stale = true;
+    };
+  }, [hasScene, result, open, session, store]);
+
+  // The plots' cursor scrubs the 3D view (at most ten times a second).
+  const lastSent = useRef(0);
+  useEffect(() => {
+    if (!state || cursorTime === null || cursorSource !== "plot") return;
+    const now = performance.now();
+    if (now - lastSent.current < 100) return;
+    lastSent.current = now;
+    api.viewerTime(session, cursorTime).then(setState, () => undefined);
+  }, [cursorTime, cursorSource, state, session]);
+
+  // While it plays, its time moves the plots' cursor.
+  useEffect(() => {
+    if (!state?.playing || typeof EventSource === "undefined") return;
+    const events = new EventSource(`/api/viewer/${encodeURIComponent(session)}/events`);
+    events.onmessage = (ev) => {
+      const s = JSON.parse(ev.data) as ViewerState;
+      store.set({ cursorTime: s.time, cursorSource: "viewer" });
+      if (!s.playing) {
+        setState((old) => (old ? { ...old, playing: false } : old));
+        events.close();
+      }
+    };
+    return () => events.close();
+  }, [state?.playing, session, store]);
+
+  if (!hasScene) return null;
+  return (
+    <section className={`bs-view3d${open ? "" : " closed"}`} data-testid="view3d">
+      <header>
+        <strong>3D view</strong>
+        {open && state && (
+          <>
+            <button type="button" data-testid="view3d-play" onClick={() => api.viewerPlayback(session, !state.playing).then(setState)}>
+              {state.playing ? "❚❚ Pause" : "▶ Play"}
+            </button>
+            <a href={`/api/viewer/${session}/export?format=html`} download>
+              HTML
+            </a>
+            <a href={`/api/viewer/${session}/export?format=viser`} download>
+              .viser
+            </a>
+          </>
+        )}
+        <span className="bs-spacer" />
+        <button type="button" className="bs-link" onClick={() => setOpen(!open)}>
+          {open ? "hide" : "show"}
+        </button>
+      </header>
+      {open && error && <p className="bs-error">{error}</p>}
+      {open && !result && <p className="bs-muted">Run the model to see its links move.</p>}
+      {open && <iframe title="3D view" data-testid="view3d-frame" src={`/viser/?session=${encodeURIComponent(session)}`} />}
+    </section>
+  );
+});
