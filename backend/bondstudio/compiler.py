@@ -68,8 +68,9 @@ def _solve_newton(block: Callable, n: int, guess: list[float]):
             jac[:, j] = (np.asarray(block(*zj.tolist())[0]) - r) / h
         try:
             dz = np.linalg.solve(jac, -r)
-        except np.linalg.LinAlgError:
-            break
+        except np.linalg.LinAlgError:  # a flat point (a clipped or saturating law): step off it
+            z = z + 1e-3 * (1.0 + np.abs(z))
+            continue
         z = z + dz
         if np.max(np.abs(dz)) <= 1e-12 * (1.0 + np.max(np.abs(z))):
             guess[:] = z.tolist()

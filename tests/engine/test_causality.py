@@ -239,3 +239,25 @@ def test_an_unfinished_graph_still_reports_the_strokes_that_could_be_placed():
     a = bs.analyze(bs.parse_document(doc), use_cache=False)
     assert not a.ok and any(d.code == "dangling-port" and d.elements == ("C9",) for d in a.diagnostics)
     assert a.to_dict()["ok"] is False
+
+
+def test_analysis_is_plain_json_for_the_editor():
+    """Causality, steps, states, equations and diagnostics as JSON, for good and faulty models."""
+    import json
+
+    conflict = model(
+        [el("E1", "Se", effort=1.0), el("E2", "Se", effort=2.0), el("J0", "0"), el("R1", "R")],
+        [bond("b1", "E1", "J0"), bond("b2", "E2", "J0"), bond("b3", "J0", "R1")],
+    )
+    for doc in (rc(), two_capacitors(), resistor_loop(), paper("string_tube_unlike_rigid"), conflict):
+        a = analysis(doc)
+        d = json.loads(json.dumps(a.to_dict()))
+        assert d["ok"] is a.ok
+        assert d["causality"] == a.causality and set(d["causality"].values()) <= {"from", "to"}
+        assert [s["index"] for s in d["steps"]] == list(range(len(d["steps"])))
+        assert all(s["reason"] and s["rule"] in RULE_ORDER for s in d["steps"])
+        assert all({"code", "message", "severity", "elements", "bonds"} <= set(x) for x in d["diagnostics"])
+        if a.ok:
+            assert [e["state"] for e in d["equations"]] == [s["name"] for s in d["states"]]
+        else:
+            assert d["equations"] == [] and d["diagnostics"]

@@ -270,6 +270,19 @@ def test_nonlinear_algebraic_loop_reaches_the_dc_operating_point():
     assert np.all(np.diff(r["C1.q"]) > 0)
 
 
+def test_a_nonlinear_loop_whose_newton_start_is_flat_still_converges():
+    """e = tanh(e) + 1 has zero slope at the start guess e = 0: Newton must step off it."""
+    from scipy.optimize import brentq
+
+    doc = model([el("E", "Se", effort="tanh(E.e) + 1 + 0*t"), el("R1", "R", resistance=2.0)], [bond("b1", "E", "R1")])
+    a = bs.analyze(doc, use_cache=False)
+    assert [d.code for d in a.diagnostics] == ["nonlinear-algebraic-loop"]
+    r = bs.simulate(doc, t_end=1.0, points=3)
+    root = brentq(lambda e: math.tanh(e) + 1 - e, 0, 5)
+    np.testing.assert_allclose(r["b1.e"], root, rtol=1e-10)
+    np.testing.assert_allclose(r["b1.f"], root / 2.0, rtol=1e-10)
+
+
 def test_modulated_transformer_and_gyrator_with_time_varying_moduli():
     doc = model(
         [el("F", "Sf", flow=1.0), el("T", "MTF", modulus="t"), el("C1", "C", compliance=1.0),
