@@ -53,6 +53,11 @@ class ModelError(Exception):
     def __str__(self) -> str:
         return self.summary()
 
+    def __reduce__(self):
+        # Pickled with its diagnostics (not Exception's args, the summary), so that a failed run
+        # comes back from a worker process of a study as the error it was.
+        return (self.__class__, (self.diagnostics,))
+
 
 def error(code: str, message: str, **where: Any) -> ModelError:
     """Shorthand: a ModelError holding one error diagnostic."""

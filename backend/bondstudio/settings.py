@@ -20,6 +20,9 @@ variable                        meaning (default)
 ``BONDSTUDIO_TIME_BUDGET``      wall-clock seconds one simulation may take (10)
 ``BONDSTUDIO_MAX_SIMULATIONS``  simulations that run at once; more wait (number of CPUs)
 ``BONDSTUDIO_TRASH_DAYS``       days a deleted model can be restored (30)
+``BONDSTUDIO_MAX_STUDIES``      parameter studies that run at once; as many more may wait (2)
+``BONDSTUDIO_MAX_STUDY_RUNS``   points of one study's grid (1000)
+``BONDSTUDIO_STUDY_WORKERS``    processes of the study pool (number of CPUs)
 ``BONDSTUDIO_TEST_SAVE_PAUSE``  crash tests only: seconds a save holds its transaction (0)
 ==============================  =============================================================
 """
@@ -61,6 +64,9 @@ class Settings:
     time_budget: float = 10.0
     max_simulations: int = field(default_factory=lambda: max(1, os.cpu_count() or 1))
     trash_days: float = 30.0
+    max_studies: int = 2
+    max_study_runs: int = 1_000
+    study_workers: int = field(default_factory=lambda: max(1, os.cpu_count() or 1))
     #: Crash tests only: seconds each save holds its transaction open (see ``SQLiteStore``).
     save_pause: float = 0.0
 
@@ -98,6 +104,9 @@ class Settings:
             "TIME_BUDGET": ("time_budget", float),
             "MAX_SIMULATIONS": ("max_simulations", int),
             "TRASH_DAYS": ("trash_days", float),
+            "MAX_STUDIES": ("max_studies", int),
+            "MAX_STUDY_RUNS": ("max_study_runs", int),
+            "STUDY_WORKERS": ("study_workers", int),
             "TEST_SAVE_PAUSE": ("save_pause", float),
         }
         for suffix, (attr, kind) in names.items():

@@ -32,9 +32,9 @@ CAUSAL_CODES = frozenset({
 _REQUEST_FIELDS = ("t_end", "points", "method", "rtol", "atol", "max_step")
 
 
-def analysis_of(doc: ModelDocument) -> Analysis:
+def analysis_of(doc: ModelDocument, energy: bool = False) -> Analysis:
     """The (cached) analysis; 422 when the graph is malformed rather than causally at fault."""
-    analysis = analyze(doc)
+    analysis = analyze(doc, energy=energy)
     malformed = [d for d in analysis.errors if d.code not in CAUSAL_CODES] if analysis.graph else analysis.errors
     if malformed or (analysis.graph is None and not analysis.errors):
         raise ApiError(422, problems_from_diagnostics(malformed or analysis.diagnostics, "model"))
@@ -51,10 +51,13 @@ class SimulationOptions:
     atol: float | None = None
     max_step: float | None = None
     series: list[str] | None = None
+    #: Also integrate the energy through sources, resistors and NCTFs (the power view).
+    energy: bool = False
 
     @classmethod
-    def of(cls, request: Any) -> "SimulationOptions":
-        return cls(**{k: getattr(request, k) for k in cls.__dataclass_fields__})
+    def of(cls, request: Any, **changes: Any) -> "SimulationOptions":
+        fields = {k: getattr(request, k) for k in cls.__dataclass_fields__ if hasattr(request, k)}
+        return cls(**{**fields, **changes})
 
 
 def _place(diagnostics: list[Diagnostic], overrides: dict[str, float]) -> list[Problem]:
@@ -95,7 +98,7 @@ def run_simulation(services: Services, doc: ModelDocument, opts: SimulationOptio
     time budget, then answers 503 so that a burst of requests cannot pile up without end.
     """
     _check_limits(doc, opts, services)
-    analysis = analysis_of(doc)
+    analysis = analysis_of(doc, energy=opts.energy)
     if not analysis.ok:
         raise ApiError(422, problems_from_diagnostics(analysis.errors, "model"))
     budget = services.settings.time_budget
@@ -106,6 +109,7 @@ def run_simulation(services: Services, doc: ModelDocument, opts: SimulationOptio
         return simulate(
             doc, parameters=opts.parameters, t_end=opts.t_end, points=opts.points, method=opts.method,
             rtol=opts.rtol, atol=opts.atol, max_step=opts.max_step, time_budget=budget, analysis=analysis,
+            energy=opts.energy,
         )
     except SimulationTimeout as exc:
         raise ApiError(422, _place(exc.diagnostics, opts.parameters)) from None

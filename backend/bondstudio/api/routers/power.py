@@ -1,0 +1,35 @@
+"""``/api/power``: the power view of a simulation (Fig. 11 of the paper, for any model)."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter
+from fastapi.responses import Response
+
+from bondstudio.api.deps import ServicesDep
+from bondstudio.api.documents import read_model
+from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
+from bondstudio.api.http import StrictJSONRoute
+from bondstudio.api.running import SimulationOptions, dumps, run_simulation
+from bondstudio.api.schemas_power import PowerRequest, PowerResponse
+from bondstudio.power import power_view
+
+router = APIRouter(prefix="/api", tags=["simulation"], route_class=StrictJSONRoute,
+                   responses={**{k: ERROR_RESPONSES[k] for k in (413, 422)},
+                              503: {"model": ErrorBody, "description": "Every simulation slot is busy"}})
+
+
+@router.post("/power", response_model=PowerResponse, summary="Power and energy transactions of a simulation")
+def power(body: PowerRequest, services: ServicesDep) -> Response:
+    """Simulate as ``POST /api/simulate`` does (same body, limits and budget) and answer the power
+    view: what the sources put in, what non-conservative two-ports (an NCTF's external supply)
+    draw from outside, the rate of change of each storage element's energy and each resistor's
+    loss, over time and as a table of energies over the run, with the balance error.
+
+    The solver integrates the energy through every source, resistor and NCTF alongside the
+    states, so the balance closes to the solver's tolerance (``totals.relative_error``).
+    """
+    doc = read_model(body.model, services.settings)
+    result = run_simulation(services, doc, SimulationOptions.of(body, energy=True))
+    view = power_view(result)
+    view["stats"] = result.stats
+    return Response(dumps(view), media_type="application/json")

@@ -1,0 +1,320 @@
+"""Parameter studies of the API: checked up front, then run in the background on a process pool.
+
+A :class:`StudyManager` (one per app, made by the study router's lifespan) owns the process pool
+(``BONDSTUDIO_STUDY_WORKERS`` processes, started on the first study, kept warm so that each
+worker's analysis cache makes later runs re-integrations only) and the studies, each a
+:class:`StudyJob` run by :func:`bondstudio.study.run_study` in a thread of its own.
+
+Limits: ``BONDSTUDIO_MAX_STUDIES`` studies run at once, as many more wait (``queued``), and a
+study beyond that is refused (429, with ``Retry-After``); a grid may have at most ``BONDSTUDIO_MAX_STUDY_RUNS``
+points; each run has the simulation time budget. Finished studies are kept in memory (the last
+:data:`KEPT`), not in the store: a study is a computation, not a document.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import multiprocessing
+import threading
+import time
+import uuid
+from collections import OrderedDict
+from collections.abc import AsyncIterator
+from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from datetime import datetime, timezone
+from typing import Any
+
+from bondstudio.api.errors import ApiError, Problem
+from bondstudio.settings import Settings
+from bondstudio.study import Study, run_study
+
+log = logging.getLogger("bondstudio.api.studies")
+
+#: Finished studies kept for ``GET /api/studies/{id}``; older ones are forgotten.
+KEPT = 64
+
+FINISHED = frozenset({"done", "failed", "cancelled"})
+
+#: A study whose first this many runs all fail is stopped (every run would fail the same way).
+FAIL_FAST = 4
+
+
+def _now() -> str:
+    return datetime.now(timezone.utc).isoformat(timespec="milliseconds").replace("+00:00", "Z")
+
+
+class _Tracked(Executor):
+    """The shared pool as one study sees it: keeps the study's futures so it can cancel them."""
+
+    def __init__(self, pool: Executor):
+        self.pool = pool
+        self.futures: list[Future] = []
+        self.cancelled = False
+        self.gave_up = False
+        self._lock = threading.Lock()
+
+    def submit(self, fn, /, *args, **kwargs) -> Future:
+        future = self.pool.submit(fn, *args, **kwargs)
+        with self._lock:
+            self.futures.append(future)
+            if self.cancelled:
+                future.cancel()
+        return future
+
+    def cancel(self) -> None:
+        """Cancel the runs that have not started; the running ones finish (each within its budget)."""
+        with self._lock:
+            self.cancelled = True
+            for f in self.futures:
+                f.cancel()
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:  # the pool is shared
+        pass
+
+    def all_failing(self) -> bool:
+        """The first :data:`FAIL_FAST` runs to finish have all failed (and none has succeeded)."""
+        if self.cancelled:
+            return False
+        finished = [f for f in self.futures if f.done() and not f.cancelled()]
+        return len(finished) >= FAIL_FAST and all(f.exception() is not None for f in finished)
+
+    def broken(self) -> bool:
+        return any(f.done() and not f.cancelled() and isinstance(f.exception(), BrokenProcessPool)
+                   for f in self.futures)
+
+
+class StudyJob:
+    """One study: its state, and the watchers of its progress."""
+
+    def __init__(self, study: Study, progress_url: str):
+        self.id = uuid.uuid4().hex[:16]
+        self.study = study
+        self.status = "queued"
+        self.done = 0
+        self.total = len(study.points())
+        self.result: dict[str, Any] | None = None
+        self.problems: list[Problem] | None = None
+        self.created_at = _now()
+        self.started_at: str | None = None
+        self.finished_at: str | None = None
+        self._t0: float | None = None
+        self._t1: float | None = None
+        self.progress_url = progress_url.format(id=self.id)
+        self.executor: _Tracked | None = None
+        self.cancel_requested = False
+        self._lock = threading.Lock()
+        self._watchers: set[tuple[asyncio.AbstractEventLoop, asyncio.Event]] = set()
+
+    @property
+    def finished(self) -> bool:
+        return self.status in FINISHED
+
+    def snapshot(self, result: bool = True) -> dict[str, Any]:
+        """The study as JSON data (``StudyStatus``); the result only with ``result``."""
+        with self._lock:
+            seconds = None if self._t0 is None else (self._t1 or time.perf_counter()) - self._t0
+            return {
+                "id": self.id, "status": self.status, "done": self.done, "total": self.total,
+                "created_at": self.created_at, "started_at": self.started_at, "finished_at": self.finished_at,
+                "seconds": seconds, "progress": self.progress_url,
+                "result": self.result if result else None,
+                "detail": [p.model_dump() for p in self.problems] if self.problems else None,
+            }
+
+    def update(self, **changes: Any) -> None:
+        """Change the state (from any thread) and wake every watcher."""
+        with self._lock:
+            for k, v in changes.items():
+                setattr(self, k, v)
+            if changes.get("status") == "running":
+                self._t0 = time.perf_counter()
+                self.started_at = _now()
+            if changes.get("status") in FINISHED:
+                self._t1 = time.perf_counter()
+                self.finished_at = _now()
+            watchers = list(self._watchers)
+        for loop, event in watchers:
+            try:
+                loop.call_soon_threadsafe(event.set)
+            except RuntimeError:  # that watcher's loop has closed
+                pass
+
+    async def changes(self, min_interval: float = 0.05) -> AsyncIterator[dict[str, Any]]:
+        """Snapshots as the study progresses, at most one per ``min_interval`` seconds (later ones
+        replace earlier ones), ending with the finished study, result included."""
+        loop = asyncio.get_running_loop()
+        event = asyncio.Event()
+        watcher = (loop, event)
+        with self._lock:
+            self._watchers.add(watcher)
+        try:
+            while True:
+                event.clear()
+                snap = self.snapshot(result=False)
+                if snap["status"] in FINISHED:
+                    yield self.snapshot()
+                    return
+                yield snap
+                await asyncio.sleep(min_interval)
+                await event.wait()
+        finally:
+            with self._lock:
+                self._watchers.discard(watcher)
+
+
+class StudyManager:
+    """The studies of one app and the process pool they run on."""
+
+    def __init__(self, settings: Settings, progress_url: str = "/api/studies/{id}/progress"):
+        self.settings = settings
+        self.progress_url = progress_url
+        self.jobs: OrderedDict[str, StudyJob] = OrderedDict()
+        self._lock = threading.Lock()
+        self._slots = threading.BoundedSemaphore(settings.max_studies)
+        self._pool: ProcessPoolExecutor | None = None
+        self._closed = False
+
+    # -- the pool --------------------------------------------------------------------------
+
+    def pool(self) -> ProcessPoolExecutor:
+        with self._lock:
+            if self._pool is None:
+                # forkserver: workers start from a clean process, not a fork of this threaded
+                # server, and with the engine already imported.
+                ctx = multiprocessing.get_context("forkserver")
+                ctx.set_forkserver_preload(["bondstudio.study"])
+                self._pool = ProcessPoolExecutor(max_workers=self.settings.study_workers, mp_context=ctx)
+            return self._pool
+
+    def _reset_pool(self, broken: ProcessPoolExecutor) -> None:
+        with self._lock:
+            if self._pool is broken:
+                self._pool = None
+        broken.shutdown(wait=False, cancel_futures=True)
+
+    # -- studies ---------------------------------------------------------------------------
+
+    def submit(self, study: Study) -> StudyJob:
+        """Start a study in the background (429 when as many as may wait are waiting)."""
+        with self._lock:
+            if self._closed:
+                raise ApiError.one(503, "busy", "the server is shutting down", hint="try again in a moment")
+            unfinished = sum(not j.finished for j in self.jobs.values())
+            if unfinished >= 2 * self.settings.max_studies:
+                raise ApiError(429, [Problem(
+                    code="busy", message=f"{unfinished} studies are running or waiting, the most this server takes",
+                    hint="wait for one to finish (or cancel one), or raise BONDSTUDIO_MAX_STUDIES")],
+                    headers={"Retry-After": "5"})
+            job = StudyJob(study, self.progress_url)
+            self.jobs[job.id] = job
+            self._forget_old()
+        threading.Thread(target=self._run, args=(job,), name=f"study-{job.id}", daemon=True).start()
+        return job
+
+    def get(self, study_id: str) -> StudyJob:
+        job = self.jobs.get(study_id)
+        if job is None:
+            raise ApiError.one(404, "not-found", f"no study {study_id!r} (finished studies are kept for a while only)",
+                               field="path.id", hint="start it again with POST /api/studies")
+        return job
+
+    def cancel(self, study_id: str) -> StudyJob:
+        job = self.get(study_id)
+        with job._lock:
+            job.cancel_requested = True
+            executor = job.executor
+        if executor is not None:
+            executor.cancel()
+        if job.status == "queued":
+            job.update(status="cancelled")
+        return job
+
+    def close(self) -> None:
+        """Cancel every study and stop the pool (the app is shutting down)."""
+        with self._lock:
+            self._closed = True
+            jobs = list(self.jobs.values())
+            pool, self._pool = self._pool, None
+        for job in jobs:
+            if not job.finished:
+                self.cancel(job.id)
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+    def _forget_old(self) -> None:
+        finished = [k for k, j in self.jobs.items() if j.finished]
+        for key in finished[:max(0, len(finished) - KEPT)]:
+            del self.jobs[key]
+
+    def _run(self, job: StudyJob) -> None:
+        while not self._slots.acquire(timeout=0.5):
+            if job.cancel_requested or self._closed:
+                if not job.finished:
+                    job.update(status="cancelled")
+                return
+        try:
+            if job.cancel_requested or job.finished:
+                if not job.finished:
+                    job.update(status="cancelled")
+                return
+            pool = self.pool()
+            executor = _Tracked(pool)
+            with job._lock:
+                job.executor = executor
+                executor.cancelled = job.cancel_requested  # a cancel that came just now
+            job.update(status="running")
+
+            def progress(done: int, total: int) -> None:
+                job.update(done=done)
+                if executor.all_failing():
+                    executor.gave_up = True
+                    executor.cancel()
+
+            try:
+                result = run_study(job.study, executor, progress=progress)
+            except BrokenProcessPool:
+                self._reset_pool(pool)
+                job.update(status="failed", problems=[_lost()])
+                return
+            if executor.broken():
+                self._reset_pool(pool)
+                job.update(status="failed", problems=[_lost()])
+                return
+            data = result.to_dict()
+            if executor.gave_up:
+                first = data["failures"][0]["diagnostics"][0] if data["failures"] else {}
+                job.update(status="failed", result=_without(data, executor, job), problems=[Problem(
+                    code="runs-failing", message=f"the first {FAIL_FAST} runs all failed, so the study was stopped: "
+                                                 f"{first.get('message', 'see result.failures')}",
+                    hint=first.get("hint") or "try one run with POST /api/simulate at those parameters")])
+            elif executor.cancelled:
+                job.update(status="cancelled", result=_without(data, executor, job))
+            else:
+                job.update(status="done", result=data)
+        except Exception as exc:  # reported in the study's status, never lost in a thread
+            log.exception("study %s failed", job.id)
+            job.update(status="failed", problems=[Problem(
+                code="study-failed", message=f"the study failed: {exc}", hint="please report it with the request")])
+        finally:
+            self._slots.release()
+
+
+def _without(data: dict[str, Any], executor: _Tracked, job: StudyJob) -> dict[str, Any]:
+    """The result without the runs that were cancelled before they started (they did not fail)."""
+    points = job.study.points()
+    skipped = [points[i] for i, f in enumerate(executor.futures) if f.cancelled()]
+
+    def was_skipped(failure: dict[str, Any]) -> bool:
+        # run_study reports a cancelled run as a failure with CancelledError's empty message
+        diagnostics = failure["diagnostics"]
+        return (failure["parameters"] in skipped and len(diagnostics) == 1
+                and diagnostics[0].get("code") == "run-failed" and not diagnostics[0].get("message"))
+
+    return {**data, "failures": [f for f in data["failures"] if not was_skipped(f)]}
+
+
+def _lost() -> Problem:
+    return Problem(code="workers-lost", message="a worker process of the study pool died (out of memory?)",
+                   hint="run a smaller study, or fewer points per run; the pool has been restarted")
