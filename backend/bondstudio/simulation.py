@@ -157,7 +157,7 @@ def parameter_values(doc: ModelDocument, names: list[str], overrides: dict[str, 
         if name not in doc.parameters:
             known = ", ".join(doc.parameters) or "none"
             problems.append(Diagnostic("unknown-parameter", f"parameters.{name}: the model has no parameter {name!r} (it has: {known})", field=f"parameters.{name}"))
-        elif isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        elif isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or not math.isfinite(value):
             problems.append(Diagnostic("bad-value", f"parameters.{name}: {value!r} is not a finite number", field=f"parameters.{name}"))
     if problems:
         raise ModelError(problems)
@@ -232,10 +232,11 @@ def simulate(
     rtol = sim.rtol if rtol is None else rtol
     atol = sim.atol if atol is None else atol
     max_step = sim.max_step if max_step is None else max_step
-    if not (isinstance(t_end, (int, float)) and math.isfinite(t_end) and t_end > 0):
+    if not (isinstance(t_end, (int, float, np.integer, np.floating)) and math.isfinite(t_end) and t_end > 0):
         raise _settings_error("t_end", f"must be a positive number, got {t_end!r}")
-    if not (isinstance(points, int) and 2 <= points <= MAX_POINTS):
+    if not (isinstance(points, (int, np.integer)) and 2 <= points <= MAX_POINTS):
         raise _settings_error("points", f"must be a whole number from 2 to {MAX_POINTS}, got {points!r}")
+    points = int(points)  # (numpy integers from a script's loop are whole numbers too)
     if method not in INTEGRATORS:
         raise _settings_error("method", f"unknown integrator {method!r}; use one of {', '.join(INTEGRATORS)}")
     for name, v in (("rtol", rtol), ("atol", atol)):

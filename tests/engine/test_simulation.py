@@ -630,3 +630,12 @@ def test_python_api_for_scripts():
         assert isinstance(result[name], np.ndarray) and result[name].shape == (51,)
     assert result.t[-1] == 0.5
     assert set(bondstudio.__all__) >= {"load_document", "parse_document", "analyze", "simulate", "Result", "ModelError"}
+
+
+def test_numpy_scalars_from_a_script_are_accepted_as_settings_and_overrides():
+    for n in np.arange(3, 5):  # a script's loop hands numpy integers
+        r = bs.simulate(rc(), points=n, t_end=np.float32(1.0), parameters={"R": np.int64(3), "C": np.float64(0.5)})
+        assert len(r.t) == n and r.t[-1] == 1.0
+        np.testing.assert_allclose(r["C1.q"], np.exp(-r.t / 1.5), rtol=1e-5)
+    with pytest.raises(bs.ModelError, match="not a finite number"):
+        bs.simulate(rc(), parameters={"R": np.bool_(True)})
