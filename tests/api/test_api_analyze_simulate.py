@@ -175,7 +175,7 @@ def test_runaway_simulation_is_stopped_at_the_time_budget(settings, oscillator):
         r = c.post("/api/simulate", json={"model": oscillator, "parameters": {"k": 1e9, "b": 0},
                                           "method": "RK45", "rtol": 1e-12, "atol": 1e-14, "t_end": 1000, "points": 11})
         assert time.monotonic() - start < 5
-        p = assert_problem(r, 422, code="time-budget")
+        p = assert_problem(r, 422, code="time-budget", field="model")
         assert p["hint"]
         assert c.post("/api/simulate", json={"model": oscillator}).status_code == 200  # the next one runs
 

@@ -53,7 +53,8 @@ def test_wrong_format_and_newer_version(client, oscillator):
 
 def test_unknown_route_and_method(client):
     assert_problem(client.get("/api/nothing"), 404, field="path")
-    assert_problem(client.delete("/api/elements"), 405)
+    p = assert_problem(client.delete("/api/elements"), 405, field="path")
+    assert "GET" in p["hint"]
 
 
 def test_body_size_limit(settings, oscillator):

@@ -228,6 +228,10 @@ def install(app: FastAPI) -> None:
             if exc.status_code == 404 and text == "Not Found":
                 text = f"no such address: {request.url.path}"
                 problems = [Problem(code=code, message=text, field="path", hint="see /docs for the API")]
+            elif exc.status_code == 405:
+                allowed = (getattr(exc, "headers", None) or {}).get("Allow", "")
+                problems = [Problem(code=code, message=f"{request.method} is not allowed on {request.url.path}",
+                                    field="path", hint=f"allowed: {allowed}" if allowed else None)]
             else:
                 problems = [Problem(code=code, message=text, field="body" if exc.status_code == 400 else None)]
         return _response(exc.status_code, problems, getattr(exc, "headers", None))

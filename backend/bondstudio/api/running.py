@@ -65,7 +65,10 @@ def _place(diagnostics: list[Diagnostic], overrides: dict[str, float]) -> list[P
     out = []
     for d in diagnostics:
         field = d.field
-        request_level = field is None or field in _REQUEST_FIELDS or d.code == "unknown-parameter" or (
+        if field is None:  # about the model as a whole (time budget, integrator failure)
+            out += problems_from_diagnostics([d], "model")
+            continue
+        request_level = field in _REQUEST_FIELDS or d.code == "unknown-parameter" or (
             field.startswith("parameters.") and field.split(".", 1)[1] in overrides
         )
         out += problems_from_diagnostics([d], "" if request_level else "model")
