@@ -274,6 +274,8 @@ def assign_causality(graph: Graph) -> CausalGraph:
         if stroke is not None:
             continue
         bond = graph.bonds[bond_id]
+        if any(graph.elements[e].type.category == "source" for e in (bond.from_, bond.to)):
+            continue  # a source whose causality conflicted: forcing its bond only repeats that conflict
         att = next(a for a in graph.elements[bond.to].attachments if a.bond == bond_id)
         reason = f"bond {bond_id} is still open: stroke placed at {bond.to} (a free choice: the graph has a zero-order loop)"
         if not (s.choose("arbitrary", None, att, True, reason) or s.choose("arbitrary", None, att, False, reason)):
@@ -300,7 +302,8 @@ def assign_causality(graph: Graph) -> CausalGraph:
                 ))
         elif el.type.category == "resistor" and s.strokes[el.bond.bond] is not None:
             resistors[el.id] = "conductance" if s.receives(el.bond) else "resistance"
-    if loop_resistors:
+    conflicted = any(d.code == "causal-conflict" for d in s.diagnostics)
+    if loop_resistors and not conflicted:  # (with a conflict the strokes are not a causality to speak of)
         s.diagnostics.append(Diagnostic(
             "algebraic-loop",
             f"algebraic loop: the causality of {', '.join(loop_resistors)} is not fixed by sources or storage "
@@ -309,4 +312,5 @@ def assign_causality(graph: Graph) -> CausalGraph:
             bonds=tuple(graph.elements[r].bond.bond for r in loop_resistors),
             hint="add a storage element (C or I) between the resistors to remove the loop",
         ))
-    return CausalGraph(graph, s.strokes, s.steps, s.diagnostics, storage, resistors, loop_resistors)
+    diagnostics = list(dict.fromkeys(s.diagnostics))  # one conflict met by several steps is one problem
+    return CausalGraph(graph, s.strokes, s.steps, diagnostics, storage, resistors, loop_resistors)

@@ -560,6 +560,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
         energies[el.id] = "E:" + el.id
 
     alias = _aliases(b.assignments)
+    _check_alias_cycles(b, alias)
     assignments = {}
     for key, tree in b.assignments.items():
         if key in alias:
@@ -601,6 +602,35 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
         display=display,
         diagnostics=diagnostics,
     )
+
+
+def _check_alias_cycles(b: _Builder, alias: dict[str, str]) -> None:
+    """Variables defined only as equal to each other in a circle (bonds closing a loop of like
+    junctions, or a source equal to itself) have no value: report them rather than fail later."""
+    if not any(target in alias for target in alias.values()):
+        return
+    direct = {k: t.key for k, t in b.assignments.items() if isinstance(t, Var)}
+    cyclic = []
+    for k in direct:
+        seen, node = set(), direct[k]
+        while node in direct and node not in seen and node != k:
+            seen.add(node)
+            node = direct[node]
+        if node == k:
+            cyclic.append(k)
+    g = b.g
+    bonds = sorted({k.split(":", 1)[1] for k in cyclic if k[:2] in ("e:", "f:")})
+    origins = sorted({b.origin[k] for k in cyclic if b.origin.get(k) in g.elements})
+    junctions = [o for o in origins if g.elements[o].type.is_junction]
+    where = f"close a loop of junctions {', '.join(junctions)}" if junctions else f"at {', '.join(origins)}"
+    b.problems.append(Diagnostic(
+        "undetermined-loop",
+        f"bonds {', '.join(bonds)} {where} in which a variable is only equal to itself; nothing fixes its value",
+        elements=tuple(origins), bonds=tuple(bonds),
+        hint="merge the junctions of the loop into one, or remove one of its bonds" if junctions
+        else "give the expression a value that does not refer to itself",
+    ))
+    raise ModelError(b.problems)
 
 
 def _check_output_cycles(b: _Builder) -> None:

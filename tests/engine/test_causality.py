@@ -8,6 +8,7 @@ causality at the far end, an R in resistance causality (given flow) at the far e
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 import bondstudio as bs
@@ -261,3 +262,111 @@ def test_analysis_is_plain_json_for_the_editor():
             assert [e["state"] for e in d["equations"]] == [s["name"] for s in d["states"]]
         else:
             assert d["equations"] == [] and d["diagnostics"]
+
+
+@pytest.mark.parametrize("extra", [[], [el("J3", "1")]])
+def test_bonds_closing_a_loop_of_1_junctions_are_refused_not_a_crash(extra):
+    """Two bonds between the same two 1-junctions (or a ring of three) carry one flow and leave an
+    effort around the loop that nothing fixes: refused with the junctions and bonds named."""
+    ring = [el("J1", "1"), el("J2", "1")] + extra
+    bonds = [bond("r1", "J1", "J2")]
+    bonds += [bond("r2", "J2", "J3"), bond("r3", "J3", "J1")] if extra else [bond("r2", "J2", "J1")]
+    doc = model(
+        [el("E", "Se", effort="sin(t)"), el("R1", "R", effort_law="2*f + f**3"), el("C1", "C", stiffness=4.0), *ring],
+        bonds + [bond("b1", "E", "J1"), bond("b2", "J2", "R1"), bond("b3", "J1", "C1")],
+    )
+    a = analysis(doc)  # never raises
+    assert not a.ok
+    (d,) = [d for d in a.errors if d.code == "undetermined-loop"]
+    assert set(d.bonds) == {b["id"] for b in bonds}
+    assert set(d.elements) == {e["id"] for e in ring} and "J1" in d.message and "r1" in d.message and d.hint
+    with pytest.raises(bs.ModelError):
+        bs.simulate(doc)
+
+
+def test_two_bonds_between_two_0_junctions_under_one_effort_conflict():
+    doc = model(
+        [el("E", "Se", effort="sin(t)"), el("J1", "0"), el("J2", "0"), el("R1", "R"), el("C1", "C")],
+        [bond("b1", "E", "J1"), bond("r1", "J1", "J2"), bond("r2", "J2", "J1"), bond("b2", "J2", "R1"), bond("b3", "J1", "C1")],
+    )
+    a = analysis(doc)
+    conflicts = [d for d in a.errors if d.code == "causal-conflict"]
+    assert conflicts and "J2" in conflicts[0].elements and set(conflicts[0].bonds) & {"r1", "r2"}
+    assert "0-junction J2" in conflicts[0].message
+    assert len(conflicts) == len(set(conflicts)), "no conflict is reported twice"
+    assert not [d for d in a.diagnostics if d.code == "algebraic-loop"]
+
+
+def test_a_source_equal_to_itself_is_refused():
+    doc = model([el("E", "Se", effort="E.e"), el("R1", "R")], [bond("b1", "E", "R1")])
+    a = analysis(doc)
+    (d,) = [d for d in a.errors if d.code == "undetermined-loop"]
+    assert d.bonds == ("b1",) and "E" in d.elements
+
+
+def random_graph(rng):
+    """A random bond graph: a tree (sometimes a ring) of junctions, some joined through two-ports,
+    with random sources, storage and resistors (linear and nonlinear laws) on the junctions."""
+    junctions = [f"J{i}" for i in range(rng.randint(1, 5))]
+    elements = [el(j, rng.choice(["0", "1"])) for j in junctions]
+    bonds: list[dict] = []
+
+    def join(a, b, a_port=None, b_port=None):
+        n = f"b{len(bonds) + 1}"
+        if rng.random() < 0.5:
+            bonds.append(bond(n, a, b, from_port=a_port, to_port=b_port))
+        else:
+            bonds.append(bond(n, b, a, from_port=b_port, to_port=a_port))
+
+    for i in range(1, len(junctions)):
+        j = junctions[rng.randrange(i)]
+        if rng.random() < 0.4:
+            kind = rng.choice(["TF", "GY", "MTF", "MGY", "NCTF"])
+            params = {"modulus": "1 + 0.1*sin(t)" if kind.startswith("M") else rng.choice([2.0, 0.5, -1.5])}
+            if kind == "NCTF":
+                params["alpha"] = 0.5
+            elements.append(el(f"T{i}", kind, **params))
+            join(j, f"T{i}", b_port="p1")
+            join(f"T{i}", junctions[i], a_port="p2")
+        else:
+            join(j, junctions[i])
+    if len(junctions) > 2 and rng.random() < 0.3:
+        join(junctions[0], junctions[-1])
+    laws = {
+        "Se": [{"effort": "1.0"}, {"effort": "sin(t)"}], "Sf": [{"flow": "cos(t)"}],
+        "I": [{"inertance": 1.0}, {"inertance": 0.5}],
+        "C": [{"compliance": 1.0}, {"stiffness": 4.0}, {"effort_law": "q + q**3"}],
+        "R": [{"resistance": 1.0}, {"effort_law": "2*f + f**3"}, {"flow_law": "0.5*e"}],
+    }
+    for k in range(rng.randint(1, 6)):
+        kind = rng.choice(["Se", "Sf", "I", "C", "R", "R", "C", "I"])
+        elements.append(el(f"{kind}{k}", kind, initial=0.3 if kind in ("I", "C") else None, **rng.choice(laws[kind])))
+        join(rng.choice(junctions), f"{kind}{k}")
+    return model(elements, bonds)
+
+
+def test_random_graphs_are_analysed_without_crashing_and_conserve_power():
+    """Whatever is drawn, analyze returns diagnostics (it never raises), and a model it accepts
+    either simulates with a zero power balance residual or is refused with a diagnostic."""
+    import random
+
+    rng = random.Random(20261213)
+    outcomes = {"ok": 0, "refused": 0, "failed": 0}
+    for _ in range(150):
+        doc = random_graph(rng)
+        a = bs.analyze(doc, use_cache=False)
+        if not a.ok:
+            assert a.errors and all(d.message for d in a.errors)
+            outcomes["refused"] += 1
+            continue
+        try:
+            r = bs.simulate(doc, analysis=a, t_end=1.0, points=11, time_budget=5.0)
+        except bs.ModelError as exc:
+            assert exc.diagnostics and exc.diagnostics[0].code in ("loop-failed", "arithmetic", "integration-failed")
+            outcomes["failed"] += 1
+            continue
+        pb = r.power_balance()
+        scale = max(1.0, max(float(np.max(np.abs(v))) for v in pb.values()))
+        assert np.max(np.abs(pb["residual"])) < 1e-8 * scale
+        outcomes["ok"] += 1
+    assert outcomes["ok"] > 50 and outcomes["refused"] > 20, outcomes
