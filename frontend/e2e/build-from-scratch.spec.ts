@@ -4,8 +4,8 @@ import { drawBond, dropElement, editorState, openFresh, selectElement, setField,
 // The unlike string-tube graph of the paper's Fig. 3, drawn with the mouse. Ids are those the
 // editor gives (type + number), in the order the elements are dropped; the comment is the paper's name.
 const ELEMENTS: [string, string, number, number][] = [
-  ["Se", "Se1", 70, 320], // tauA
-  ["1", "j1_1", 210, 320], // wA: active joint
+  ["Se", "Se1", 50, 320], // tauA
+  ["1", "j1_1", 230, 320], // wA: active joint
   ["I", "I1", 120, 440], // JA
   ["R", "R1", 220, 560], // RjointA
   ["TF", "TF1", 350, 220], // r1A

@@ -9,6 +9,10 @@ test("open the library model: its figure plots by default, a slider pull re-plot
   await page.getByTestId("run").click();
   await expect(page.getByTestId("plots")).toHaveAttribute("data-status", "ok");
 
+  // The model has a scene: the 3D view shows it, fed with the result.
+  await expect(page.getByTestId("view3d-frame")).toBeVisible();
+  await expect(page.getByTestId("view3d-play")).toBeVisible();
+
   // The paper's figures: angles and rates (Fig. 8), tensions (Fig. 9), power (Fig. 11).
   const titles = await page.locator(".bs-plot-head strong").allTextContents();
   expect(titles).toEqual(expect.arrayContaining(["Joint angles", "String tensions", "Power transactions"]));

@@ -34,9 +34,9 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
       {g.stroke && (
         <path d={g.stroke} stroke={colour} strokeWidth={5} fill="none" strokeLinecap="round" data-testid={`stroke-${id}`} />
       )}
-      <text x={g.labelAt.x} y={g.labelAt.y} className="bs-bond-label" textAnchor="middle" dominantBaseline="middle" fill={colour}>
+      {Math.hypot(g.end.x - g.start.x, g.end.y - g.start.y) > 56 && <text x={g.labelAt.x} y={g.labelAt.y} className="bs-bond-label" textAnchor="middle" dominantBaseline="middle" fill={colour}>
         {id}
-      </text>
+      </text>}
     </g>
   );
 }

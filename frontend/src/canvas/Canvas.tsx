@@ -22,7 +22,7 @@ import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../ui/hooks";
 import { BondEdgeView } from "./BondEdgeView";
 import { ElementNodeView } from "./ElementNodeView";
-import { toEdges, toNodes, type ElementNode, type BondEdge } from "./flowModel";
+import { fromFlow, LAYOUT_SCALE, toEdges, toNodes, type ElementNode, type BondEdge } from "./flowModel";
 
 /** What the rest of the editor may ask of the canvas. */
 export interface CanvasController {
@@ -75,7 +75,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
       centre: () => {
         const r = wrapper.current?.getBoundingClientRect();
         if (!r) return { x: 0, y: 0 };
-        return flow.screenToFlowPosition({ x: r.left + r.width / 2, y: r.top + r.height / 2 });
+        return fromFlow(flow.screenToFlowPosition({ x: r.left + r.width / 2, y: r.top + r.height / 2 }));
       },
     });
   }, [flow, onReady]);
@@ -95,7 +95,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
       for (const c of changes) {
         if (c.type === "dimensions" && c.dimensions) sizes[c.id] = c.dimensions;
         else if (c.type === "position" && c.position) {
-          moves[c.id] = c.position;
+          moves[c.id] = fromFlow(c.position);
           if (c.dragging) dragging = true;
           else dragEnded = true;
         } else if (c.type === "position" && c.dragging === false) dragEnded = true;
@@ -104,7 +104,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
       if (Object.keys(sizes).length) setMeasured((m) => ({ ...m, ...sizes }));
       if (Object.keys(moves).length) {
         if (dragging && !store.inGesture) store.beginGesture("Move");
-        store.apply("Move", (d) => moveElements(d, moves, 0));
+        store.apply("Move", (d) => moveElements(d, moves));
       }
       if (dragEnded && store.inGesture) store.endGesture();
       if (sel.length) {
@@ -181,7 +181,8 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
   const place = (type: string, at: Point) => {
     try {
       const id = store.apply(`Add ${type}`, (d) => {
-        const r = addElement(d, library, type, { x: at.x - DROP_OFFSET.x, y: at.y - DROP_OFFSET.y });
+        const p = fromFlow(at);
+        const r = addElement(d, library, type, { x: p.x - DROP_OFFSET.x, y: p.y - DROP_OFFSET.y });
         return { doc: r.doc, result: r.id };
       });
       if (id) store.select({ elements: [id] });
@@ -229,7 +230,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
         onPaneClick={onPaneClick}
         nodesConnectable={false}
         snapToGrid
-        snapGrid={[GRID, GRID]}
+        snapGrid={[GRID * LAYOUT_SCALE, GRID * LAYOUT_SCALE]}
         deleteKeyCode={null}
         selectionKeyCode="Shift"
         multiSelectionKeyCode={["Control", "Meta", "Shift"]}
@@ -238,7 +239,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
         proOptions={{ hideAttribution: true }}
         elevateEdgesOnSelect
       >
-        <Background variant={BackgroundVariant.Dots} gap={GRID} size={1.5} />
+        <Background variant={BackgroundVariant.Dots} gap={GRID * LAYOUT_SCALE} size={1.5} />
         <Controls showInteractive={false} />
       </ReactFlow>
       {connecting && (

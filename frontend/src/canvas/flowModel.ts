@@ -25,6 +25,20 @@ export interface BondEdgeData extends Record<string, unknown> {
 }
 
 export type ElementNode = Node<ElementNodeData, "element">;
+
+/**
+ * Canvas units per document unit. Document layouts space elements about 100 units apart; the
+ * canvas spreads them so that labels large enough for a projector do not overlap.
+ */
+export const LAYOUT_SCALE = 1.5;
+
+export function toFlow(p: { x: number; y: number }): { x: number; y: number } {
+  return { x: p.x * LAYOUT_SCALE, y: p.y * LAYOUT_SCALE };
+}
+
+export function fromFlow(p: { x: number; y: number }): { x: number; y: number } {
+  return { x: p.x / LAYOUT_SCALE, y: p.y / LAYOUT_SCALE };
+}
 export type BondEdge = Edge<BondEdgeData, "bond">;
 
 export function toNodes(
@@ -47,7 +61,7 @@ export function toNodes(
     const node: ElementNode = {
       id: e.id,
       type: "element",
-      position: doc.layout.elements?.[e.id] ?? { x: 0, y: 0 },
+      position: toFlow(doc.layout.elements?.[e.id] ?? { x: 0, y: 0 }),
       selected: selected.has(e.id),
       data: {
         label: elementLabel(e),

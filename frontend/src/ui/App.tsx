@@ -168,6 +168,13 @@ export function App({ store }: { store: EditorStore }) {
 
   const keys = useMemo(() => paletteKeys(libraryOrder), [libraryOrder]);
 
+  // Information fades after a while; errors stay until clicked away.
+  useEffect(() => {
+    if (!message || message.kind !== "info") return;
+    const t = setTimeout(() => store.getState().message === message && store.set({ message: null }), 6000);
+    return () => clearTimeout(t);
+  }, [message, store]);
+
   useEffect(() => {
     const onKey = (e: KeyboardEvent) => {
       if (isTyping(e.target)) return;
@@ -262,12 +269,12 @@ export function App({ store }: { store: EditorStore }) {
         {button("help", "?")}
         <span className="bs-spacer" />
         {connected === false && <span className="bs-error">offline</span>}
-        {message && (
-          <span className={`bs-message ${message.kind}`} data-testid="message" onClick={() => store.set({ message: null })}>
-            {message.text}
-          </span>
-        )}
       </header>
+      {message && (
+        <div className={`bs-message ${message.kind}`} data-testid="message" role="status" title="Click to close" onClick={() => store.set({ message: null })}>
+          {message.text}
+        </div>
+      )}
       <main className="bs-main">
         <Palette store={store} />
         <div className="bs-centre">
