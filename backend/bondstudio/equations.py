@@ -383,11 +383,13 @@ class _Builder:
     def work_states(self) -> None:
         for el in self.g.elements.values():
             category = el.type.category
-            if category not in ("source", "resistor") and el.type.type != "NCTF":
+            # a storage element with a nonlinear law has no closed-form energy: integrate it too
+            nonlinear_storage = category == "storage" and not {"inertance", "compliance", "stiffness"} & el.laws.keys()
+            if category not in ("source", "resistor") and el.type.type != "NCTF" and not nonlinear_storage:
                 continue
             power_in = add(*[mul(num(1.0 if a.inward else -1.0), mul(_E(a.bond), _F(a.bond))) for a in el.attachments])
             self.add_state(State("w:" + el.id, f"{el.id}.W", "work", el.id, ex.ZERO, "dw:" + el.id))
-            self.assign("dw:" + el.id, power_in if category == "resistor" else neg(power_in), el.id)
+            self.assign("dw:" + el.id, power_in if category in ("resistor", "storage") else neg(power_in), el.id)
 
     # -- time derivatives for derivative causality ------------------------------------------
     def derivatives(self) -> None:

@@ -336,6 +336,8 @@ def _result(analysis: Analysis, t: np.ndarray, y: np.ndarray, values: dict[str, 
             key = system.energies.get(el.id)
             if key is not None:
                 series[f"{el.id}.E"] = get(key)
+            elif f"{el.id}.W" in series:  # integrated by the solver (energy=True)
+                series[f"{el.id}.E"] = series[f"{el.id}.W"]
             else:
                 a = el.bond
                 power_in = series[f"{a.bond}.P"] * (1.0 if a.inward else -1.0)

@@ -374,6 +374,12 @@ def test_nonlinear_spring_energy_is_the_integral_of_its_power():
     np.testing.assert_allclose(r["K.E"], potential - potential[0], atol=1e-5 * potential[0])
     total = r["M.E"] + potential
     assert np.max(np.abs(total - potential[0])) < 1e-7 * potential[0]
+    # with energy=True the solver integrates it: exact to its tolerance, and the balance closes
+    exact = tight(doc, t_end=3.0, points=31, energy=True)
+    q = exact["K.q"]
+    potential = k * q**2 / 2 + k3 * q**4 / 4
+    np.testing.assert_allclose(exact["K.E"], potential - potential[0], atol=TOL * potential[0])
+    assert np.max(np.abs(exact.energy_balance()["error"])) < TOL * potential[0]
 
 
 # --------------------------------------------------------------------------------------------
