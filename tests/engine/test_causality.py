@@ -348,11 +348,12 @@ def random_graph(rng):
 def test_random_graphs_are_analysed_without_crashing_and_conserve_power():
     """Whatever is drawn, analyze returns diagnostics (it never raises), and a model it accepts
     either simulates with a zero power balance residual or is refused with a diagnostic."""
+    import json
     import random
 
     rng = random.Random(20261213)
     outcomes = {"ok": 0, "refused": 0, "failed": 0}
-    for _ in range(150):
+    for _ in range(400):
         doc = random_graph(rng)
         a = bs.analyze(doc, use_cache=False)
         if not a.ok:
@@ -360,7 +361,7 @@ def test_random_graphs_are_analysed_without_crashing_and_conserve_power():
             outcomes["refused"] += 1
             continue
         try:
-            r = bs.simulate(doc, analysis=a, t_end=1.0, points=11, time_budget=5.0)
+            r = bs.simulate(doc, t_end=1.0, points=11, time_budget=5.0, energy=True)
         except bs.ModelError as exc:
             assert exc.diagnostics and exc.diagnostics[0].code in ("loop-failed", "arithmetic", "integration-failed")
             outcomes["failed"] += 1
@@ -368,5 +369,8 @@ def test_random_graphs_are_analysed_without_crashing_and_conserve_power():
         pb = r.power_balance()
         scale = max(1.0, max(float(np.max(np.abs(v))) for v in pb.values()))
         assert np.max(np.abs(pb["residual"])) < 1e-8 * scale
+        eb = r.energy_balance()  # integrated by the solver: closes to its tolerance
+        assert np.max(np.abs(eb["error"])) < 1e-6 * max(1.0, float(np.max(np.abs(eb["supplied"]))))
+        json.dumps(a.to_dict())  # the editor's view of it, LaTeX included
         outcomes["ok"] += 1
-    assert outcomes["ok"] > 50 and outcomes["refused"] > 20, outcomes
+    assert outcomes["ok"] > 150 and outcomes["refused"] > 50, outcomes
