@@ -53,4 +53,22 @@ test("keyboard: place by key, reverse, copy/paste, delete, undo/redo, help", asy
   await page.keyboard.press("?");
   await expect(page.getByTestId("help")).toContainText("Reverse bond direction");
   await expect(page.getByTestId("help")).toContainText("Ctrl+Z");
+  await page.keyboard.press("Escape");
+  await expect(page.getByTestId("help")).toHaveCount(0);
+
+  // Ctrl+click adds to the selection; Delete then removes both elements and their bonds.
+  await page.getByTestId("canvas").click({ position: { x: 700, y: 400 } });
+  await page.getByTestId("element-Se2").click();
+  await page.getByTestId("element-j1_2").click({ modifiers: ["Control"] });
+  expect(await editorState<string[]>(page, "(s) => s.selection.elements.slice().sort()")).toEqual(["Se2", "j1_2"]);
+  await page.keyboard.press("Delete");
+  await expect(page.getByTestId("element-Se2")).toHaveCount(0);
+  await expect(page.getByTestId("element-j1_2")).toHaveCount(0);
+  await expect(page.getByTestId("bond-b2")).toHaveCount(0);
+
+  // Shift+P gives the canvas the whole height (for a class), and back.
+  await page.keyboard.press("Shift+P");
+  await expect(page.getByTestId("bottom-panel")).toBeHidden();
+  await page.keyboard.press("Shift+P");
+  await expect(page.getByTestId("bottom-panel")).toBeVisible();
 });

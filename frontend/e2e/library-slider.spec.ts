@@ -39,6 +39,13 @@ test("open the library model: its figure plots by default, a slider pull re-plot
     .poll(() => editorState<number>(page, "(s) => Math.max(...s.result.series.F1)"))
     .toBeGreaterThan(0.03);
 
+  // CSV export has every signal (a slider pull only fetched the plotted ones: export runs in full).
+  const downloading = page.waitForEvent("download");
+  await page.getByTestId("export-csv").click();
+  const csv = (await import("node:fs")).readFileSync(await (await downloading).path(), "utf8").split("\n");
+  expect(csv[0].split(",")).toEqual(expect.arrayContaining(["t", "thetaA", "F1", "b6.e", "JA.p"]));
+  expect(csv.filter((l) => l.trim() !== "")).toHaveLength(1 + 401);
+
   // The whole pull is one step of history.
   await page.getByTestId("action-undo").click();
   expect(await editorState<number>(page, "(s) => s.doc.parameters.tau0.value")).toBe(tau0);

@@ -30,7 +30,7 @@ export type ElementNode = Node<ElementNodeData, "element">;
  * Canvas units per document unit. Document layouts space elements about 100 units apart; the
  * canvas spreads them so that labels large enough for a projector do not overlap.
  */
-export const LAYOUT_SCALE = 1.5;
+export const LAYOUT_SCALE = 1.25;
 
 export function toFlow(p: { x: number; y: number }): { x: number; y: number } {
   return { x: p.x * LAYOUT_SCALE, y: p.y * LAYOUT_SCALE };

@@ -14,6 +14,8 @@ export interface ActionContext {
   zoomIn?: () => void;
   zoomOut?: () => void;
   toggleHelp?: () => void;
+  /** Show or hide the plots and the 3D view (the canvas then takes the whole height). */
+  togglePlots?: () => void;
   save?: () => void;
   newDocument?: () => void;
   clipboard: { current: Clipboard | null };
@@ -177,6 +179,12 @@ export const ACTIONS: Action[] = [
     label: "Zoom out",
     keys: [{ key: "-" }],
     run: (ctx) => ctx.zoomOut?.(),
+  },
+  {
+    id: "toggle-plots",
+    label: "Show / hide plots (canvas full height)",
+    keys: [{ key: "p", shift: true }],
+    run: (ctx) => ctx.togglePlots?.(),
   },
   {
     id: "save",

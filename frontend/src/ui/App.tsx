@@ -27,6 +27,11 @@ function isTyping(target: EventTarget | null): boolean {
 }
 
 function HelpOverlay({ onClose, paletteKeyList }: { onClose: () => void; paletteKeyList: [string, string][] }) {
+  useEffect(() => {
+    const onKey = (e: KeyboardEvent) => e.key === "Escape" && onClose();
+    window.addEventListener("keydown", onKey);
+    return () => window.removeEventListener("keydown", onKey);
+  }, [onClose]);
   return (
     <div className="bs-modal-back" onClick={onClose}>
       <div className="bs-modal bs-help" role="dialog" aria-label="Keyboard shortcuts" data-testid="help" onClick={(e) => e.stopPropagation()}>
@@ -86,6 +91,7 @@ export function App({ store }: { store: EditorStore }) {
   const canvas = useRef<CanvasController | null>(null);
   const clipboard = useRef<Clipboard | null>(null);
   const [help, setHelp] = useState(false);
+  const [plotsShown, setPlotsShown] = useState(true);
   const [dialog, setDialog] = useState<"open" | "revisions" | null>(null);
   const [connected, setConnected] = useState<boolean | null>(null);
   const upload = useRef<HTMLInputElement>(null);
@@ -160,6 +166,10 @@ export function App({ store }: { store: EditorStore }) {
       zoomIn: () => canvas.current?.zoomIn(),
       zoomOut: () => canvas.current?.zoomOut(),
       toggleHelp: () => setHelp((h) => !h),
+      togglePlots: () => {
+        setPlotsShown((v) => !v);
+        setTimeout(() => canvas.current?.fitView(), 60);
+      },
       save: () => void saveToServer(store),
       newDocument: () => newDocument(store),
     }),
@@ -197,6 +207,7 @@ export function App({ store }: { store: EditorStore }) {
   }, [ctx, keys, store]);
 
   const onRun = useCallback(() => sync.simulate(), [sync]);
+  const closeHelp = useCallback(() => setHelp(false), []);
   const onCanvasReady = useCallback((c: CanvasController) => {
     canvas.current = c;
   }, []);
@@ -266,6 +277,7 @@ export function App({ store }: { store: EditorStore }) {
         {button("reverse", "⇄ Reverse", undefined, state.selection.bonds.length === 0)}
         {button("delete", "Delete", undefined, state.selection.elements.length + state.selection.bonds.length === 0)}
         {button("fit-view", "Fit")}
+        {button("toggle-plots", plotsShown ? "Hide plots" : "Show plots")}
         {button("help", "?")}
         <span className="bs-spacer" />
         {connected === false && <span className="bs-error">offline</span>}
@@ -279,7 +291,7 @@ export function App({ store }: { store: EditorStore }) {
         <Palette store={store} />
         <div className="bs-centre">
           <Canvas store={store} onReady={onCanvasReady} />
-          <div className="bs-bottom">
+          <div className="bs-bottom" hidden={!plotsShown} data-testid="bottom-panel">
             <Plots store={store} onRun={onRun} />
             <View3D store={store} />
           </div>
@@ -292,7 +304,7 @@ export function App({ store }: { store: EditorStore }) {
           <Equations store={store} />
         </aside>
       </main>
-      {help && <HelpOverlay onClose={() => setHelp(false)} paletteKeyList={Object.entries(keys)} />}
+      {help && <HelpOverlay onClose={closeHelp} paletteKeyList={Object.entries(keys)} />}
       {dialog === "open" && <OpenDialog store={store} onClose={() => setDialog(null)} />}
       {dialog === "revisions" && <RevisionsDialog store={store} onClose={() => setDialog(null)} />}
     </div>
