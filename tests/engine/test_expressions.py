@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from bondstudio import expressions as ex
-from bondstudio.expressions import ExpressionError, Name, Num, Op, Ref, Var
+from bondstudio.expressions import ExpressionError, Name, Num, Ref, Var
 
 
 def resolve(text: str) -> ex.Node:

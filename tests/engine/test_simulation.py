@@ -14,7 +14,7 @@ import bondstudio as bs
 from bondstudio import engine
 
 from engine_helpers import (
-    bond, chain, dc_motor, el, model, oscillator, paper, rc, resistor_loop, rlc, two_capacitors,
+    MODELS, bond, chain, dc_motor, el, model, oscillator, paper, rc, resistor_loop, rlc, two_capacitors,
 )
 
 RTOL, ATOL = 1e-10, 1e-12
@@ -455,8 +455,6 @@ def test_a_time_budget_stops_a_runaway_simulation():
 
 
 def test_arithmetic_errors_in_a_law_are_reported_not_raised_raw():
-    doc = model([el("E", "Se", effort="log(t - 0.5)"), el("C1", "C")], [bond("b1", "E", "C1")])
-    # Se onto C gives the C derivative causality, so add a resistor to keep a state
     doc = model(
         [el("E", "Se", effort="sqrt(0.5 - t)"), el("J", "1"), el("R1", "R"), el("C1", "C")],
         [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
@@ -626,7 +624,7 @@ def test_use_cache_false_always_derives(spy):
 def test_python_api_for_scripts():
     import bondstudio
 
-    doc = bondstudio.load_document(paper.__globals__["MODELS"] / "string_tube_unlike.json")
+    doc = bondstudio.load_document(MODELS / "string_tube_unlike.json")
     analysis = bondstudio.analyze(doc)
     assert isinstance(analysis, bondstudio.Analysis) and analysis.ok
     assert [s.name for s in analysis.system.states][:4] == ["JA.p", "JP.p", "Ks1.q", "Ks2.q"]
