@@ -97,6 +97,13 @@ def test_check_exits_1_on_an_invalid_document_naming_the_field(capsys, tmp_path)
     assert code == 1 and "invalid model document" in err and "b1" in err and "colour" in err
 
 
+def test_check_reads_an_old_document_version(capsys):
+    from engine_helpers import FIXTURES
+
+    code, out, _ = run(capsys, "check", str(FIXTURES / "model_v0_rc.json"))
+    assert code == 0 and "states: C1.q" in out and "C1: integral causality" in out
+
+
 def test_check_exits_1_on_a_missing_file(capsys, tmp_path):
     code, _, err = run(capsys, "check", str(tmp_path / "missing.json"))
     assert code == 1 and "missing.json" in err

@@ -98,6 +98,7 @@ def test_round_trip_keeps_from_spelled_as_in_the_file():
     assert "from_" not in out["bonds"][0]
     assert bs.parse_document(out) == doc
     assert bs.parse_document(json.dumps(data)) == doc
+    assert bs.parse_document(json.dumps(data).encode()) == doc
 
 
 def test_every_library_model_is_a_valid_v1_document():
