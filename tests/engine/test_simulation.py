@@ -297,6 +297,22 @@ def test_modulated_transformer_and_gyrator_with_time_varying_moduli():
     np.testing.assert_allclose(r["b3.P"], r["b4.P"], rtol=1e-12, atol=1e-14)
 
 
+def test_dependent_inertia_behind_a_time_varying_transformer_feels_dm_dt():
+    """Sf(1) -> MTF(m = t) -> I(2): the mass is driven at v = t, so p = 2 t and the force is 2;
+    the source feels e1 = m e2 = 2 t. Only the time derivative of the modulus produces it."""
+    doc = model(
+        [el("F", "Sf", flow=1.0), el("T", "MTF", modulus="t"), el("M", "I", inertance=2.0)],
+        [bond("b1", "F", "T", to_port="p1"), bond("b2", "T", "M", from_port="p2")],
+    )
+    a = bs.analyze(doc, use_cache=False)
+    assert a.causal.storage == {"M": "derivative"} and a.system.states == []
+    r = bs.simulate(doc, t_end=1.0, points=5)
+    np.testing.assert_allclose(r["b2.e"], 2.0, rtol=1e-14)
+    np.testing.assert_allclose(r["b2.f"], r.t, rtol=1e-14)
+    np.testing.assert_allclose(r["b1.e"], 2.0 * r.t, rtol=1e-14)
+    np.testing.assert_allclose(r["M.E"], (2.0 * r.t) ** 2 / 4.0, rtol=1e-14)
+
+
 @pytest.mark.parametrize("reverse", [False, True])
 def test_transformer_given_effort_at_p1_drives_an_inertia(reverse):
     """Se -> TF -> I: e2 = e1/m drives the mass; drawing the mass's bond into the TF changes no physics."""
