@@ -110,6 +110,11 @@ test("build the unlike string-tube graph with the mouse, see the strokes, run it
   await expect(page.getByTestId("bond-b2")).toHaveAttribute("data-causality", "to"); // I1 integral: stroke at the I
   await expect(page.getByTestId("bond-b7")).toHaveAttribute("data-causality", "from"); // C1 integral: stroke at the junction
   await expect(page.getByTestId("equations").locator(".katex").first()).toBeVisible();
+  // The SCAP steps in order: the source's fixed causality comes first; a step selects what it stroked.
+  await page.getByTestId("causality-steps").locator("summary").click();
+  await expect(page.getByTestId("step-0")).toContainText("Se1");
+  await page.getByTestId("step-0").click();
+  expect(await editorState(page, "(s) => s.selection")).toEqual({ elements: ["Se1"], bonds: ["b1"] });
 
   // Run, then plot the tensions (efforts of the bonds into the strings' 1-junctions).
   await page.getByTestId("run").click();

@@ -1,7 +1,16 @@
 import { KIND_COLOURS, KIND_LABELS } from "../canvas/flowModel";
 import type { CausalKind } from "../core/geometry";
 import type { EditorStore } from "../core/store";
-import { memo } from "react";
+import { memo, useState } from "react";
+import type { Diagnostic } from "../core/store";
+
+const LIMIT = 6;
+
+/** Order of diagnostics in the list: conflicts and other errors, then warnings, unbonded elements last. */
+function rank(d: Diagnostic): number {
+  if (d.code === "dangling-port") return 3;
+  return d.severity === "error" ? 0 : d.severity === "warning" ? 1 : 2;
+}
 import { useEditorSelector } from "./hooks";
 
 /** The legend of bond colours. */
@@ -26,6 +35,12 @@ export function Legend() {
 export const Diagnostics = memo(function Diagnostics({ store }: { store: EditorStore }) {
   const { analysis, analysisStatus, empty } = useEditorSelector(store, (s) => ({ analysis: s.analysis, analysisStatus: s.analysisStatus, empty: s.doc.elements.length === 0 }));
   const diags = analysis?.diagnostics ?? [];
+  const steps = analysis?.steps ?? [];
+  const [all, setAll] = useState(false);
+  // Errors first; while drawing, a long list of not-yet-bonded elements should not hide the rest.
+  const ordered = [...diags].sort((a, b) => rank(a) - rank(b));
+  const shown = all ? ordered : ordered.slice(0, LIMIT);
+  const hidden = ordered.length - shown.length;
   let status = "";
   if (empty) status = "Draw a bond graph: drag elements from the palette.";
   else if (analysisStatus === "pending") status = "Analysing…";
@@ -39,7 +54,7 @@ export const Diagnostics = memo(function Diagnostics({ store }: { store: EditorS
       <Legend />
       {status && <p className="bs-muted" data-testid="analysis-status">{status}</p>}
       <ul className="bs-diagnostic-list">
-        {diags.map((d, i) => (
+        {shown.map((d, i) => (
           <li key={i}>
             <button
               type="button"
@@ -54,6 +69,30 @@ export const Diagnostics = memo(function Diagnostics({ store }: { store: EditorS
           </li>
         ))}
       </ul>
+      {hidden > 0 && (
+        <button type="button" className="bs-link" data-testid="diagnostics-more" onClick={() => setAll(true)}>
+          … and {hidden} more
+        </button>
+      )}
+      {steps.length > 0 && (
+        <details className="bs-steps" data-testid="causality-steps">
+          <summary>Causality, step by step ({steps.length})</summary>
+          <ol>
+            {steps.map((st) => (
+              <li key={st.index}>
+                <button
+                  type="button"
+                  className="bs-step"
+                  data-testid={`step-${st.index}`}
+                  onClick={() => store.select({ elements: st.element ? [st.element] : [], bonds: (st.bonds ?? []).map((b) => b.bond) })}
+                >
+                  <span className="bs-diagnostic-code">{st.rule}</span> {st.reason}
+                </button>
+              </li>
+            ))}
+          </ol>
+        </details>
+      )}
     </section>
   );
 });
