@@ -1,5 +1,5 @@
 import { expect, test } from "@playwright/test";
-import { drawBond, dropElement, openFresh, waitForAnalysis } from "./helpers";
+import { drawBond, dropElement, openFresh, selectElement, setField, waitForAnalysis } from "./helpers";
 
 test("two efforts on one 0-junction: the conflict is named, coloured, and clicking it selects the culprits", async ({ page }) => {
   await openFresh(page);
@@ -33,4 +33,21 @@ test("two efforts on one 0-junction: the conflict is named, coloured, and clicki
   await waitForAnalysis(page);
   await expect(page.locator('[data-testid="diagnostic"][data-code="causal-conflict"]')).toHaveCount(0);
   await expect(page.getByTestId("bond-b1")).toHaveAttribute("data-kind", "integral");
+});
+
+test("a bad expression is refused by the server and shown next to its field", async ({ page }) => {
+  await openFresh(page);
+  await dropElement(page, "Se", 100, 100);
+  await dropElement(page, "1", 350, 100);
+  await dropElement(page, "I", 600, 100);
+  await drawBond(page, "Se1", "j1_1");
+  await drawBond(page, "j1_1", "I1");
+  await selectElement(page, "Se1");
+  await setField(page, "param-effort", "0.5*sin(pi*t");
+  await expect(page.getByTestId("param-effort-error")).toContainText("never closed");
+  await expect(page.locator('[data-testid="diagnostic"][data-code="bad-expression"]')).toContainText("Se1");
+  await setField(page, "param-effort", "0.5*sin(pi*t)");
+  await expect(page.getByTestId("param-effort-error")).toHaveCount(0);
+  await waitForAnalysis(page);
+  await expect(page.getByTestId("bond-b2")).toHaveAttribute("data-kind", "integral");
 });
