@@ -81,8 +81,11 @@ def test_the_images_install_step_gives_a_package_that_serves_the_app(tmp_path):
 
     import httpx
 
-    wheels, target = tmp_path / "wheels", tmp_path / "site"
-    out = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(ROOT / "backend")],
+    wheels, target, source = tmp_path / "wheels", tmp_path / "site", tmp_path / "backend"
+    # a copy, as the image has it: building in place would leave build/ in the checkout
+    shutil.copytree(ROOT / "backend", source,
+                    ignore=shutil.ignore_patterns("build", "*.egg-info", "__pycache__"))
+    out = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(source)],
                          capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     (wheel,) = wheels.glob("bondstudio-*.whl")

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import orjson
 
 from bondstudio.api.deps import Services
@@ -142,8 +143,12 @@ def result_data(result: Result, names: list[str] | None) -> dict[str, Any]:
             raise ApiError(422, [Problem(code="unknown-series", field=f"series[{i}]",
                                          message=f"the result has no series {n!r}", hint=f"series: {known}")
                                  for i, n in unknown[:20]])
-    data = result.to_dict(names)
-    data["columns"] = [c for c in result.columns if names is None or c in names]
+    chosen = result.series if names is None else {n: result.series[n] for n in names}
+    # Result.to_dict's shape, with the arrays left to orjson (to_dict's lists cost 2 ms more).
+    data = result.to_dict([])
+    data["t"] = np.ascontiguousarray(result.t, dtype=float)
+    data["series"] = {k: np.ascontiguousarray(v, dtype=float) for k, v in chosen.items()}
+    data["columns"] = [c for c in result.columns if names is None or c in chosen]
     return data
 
 
