@@ -1,5 +1,5 @@
 import { expect, test } from "@playwright/test";
-import { drawBond, dropElement, editorState, openFresh, selectElement, setField, waitForAnalysis } from "./helpers";
+import { drawBond, dropElement, editorState, openFresh, selectElement, setField, waitForAnalysis, keepScreenshot } from "./helpers";
 
 // The unlike string-tube graph of the paper's Fig. 3, drawn with the mouse. Ids are those the
 // editor gives (type + number), in the order the elements are dropped; the comment is the paper's name.
@@ -141,5 +141,5 @@ test("build the unlike string-tube graph with the mouse, see the strokes, run it
   expect(t.f1min).toBeGreaterThan(-1e-6);
   expect(t.f1peakT).toBeLessThan(1);
   expect(t.f2peakT).toBeGreaterThan(1);
-  await page.screenshot({ path: "../docs/screenshots/built-from-scratch.png" });
+  await keepScreenshot(page, "built-from-scratch.png");
 });

@@ -1,5 +1,5 @@
 import { expect, test } from "@playwright/test";
-import { drawBond, dropElement, openFresh, selectElement, setField, waitForAnalysis } from "./helpers";
+import { drawBond, dropElement, openFresh, selectElement, setField, waitForAnalysis, keepScreenshot } from "./helpers";
 
 test("two efforts on one 0-junction: the conflict is named, coloured, and clicking it selects the culprits", async ({ page }) => {
   await openFresh(page);
@@ -23,7 +23,7 @@ test("two efforts on one 0-junction: the conflict is named, coloured, and clicki
   await conflict.click();
   await expect(page.locator('[data-testid="element-Se2"]')).toHaveClass(/selected/);
   await expect(page.locator('[data-testid="element-Se1"]')).toHaveClass(/selected/);
-  await page.screenshot({ path: "../docs/screenshots/conflict.png" });
+  await keepScreenshot(page, "conflict.png");
 
   // Mending it (Delete the second source) clears the conflict.
   await page.getByTestId("canvas").click({ position: { x: 900, y: 400 } });

@@ -59,3 +59,12 @@ export async function openLibrary(page: Page, name: string): Promise<void> {
   await expect(page.getByTestId("open-dialog")).toHaveCount(0);
   await waitForAnalysis(page);
 }
+
+/**
+ * Keep a screenshot of a main screen: in docs/screenshots with BONDSTUDIO_SCREENSHOTS=1
+ * (`npm run screenshots`), else under test-results (so a test run leaves the repository as it was).
+ */
+export async function keepScreenshot(page: Page, name: string): Promise<void> {
+  const dir = process.env.BONDSTUDIO_SCREENSHOTS === "1" ? "../docs/screenshots" : "test-results/screens";
+  await page.screenshot({ path: `${dir}/${name}` });
+}

@@ -1,6 +1,6 @@
 import { expect, test } from "@playwright/test";
 import os from "node:os";
-import { editorState, openFresh, openLibrary } from "./helpers";
+import { editorState, keepScreenshot, openFresh, openLibrary } from "./helpers";
 
 test("open the library model: its figure plots by default, a slider pull re-plots live and is one undo step", async ({ page }) => {
   await openFresh(page);
@@ -18,6 +18,8 @@ test("open the library model: its figure plots by default, a slider pull re-plot
   expect(titles).toEqual(expect.arrayContaining(["Joint angles", "String tensions", "Power transactions"]));
   const tensions = page.getByTestId(`chart-${titles.indexOf("String tensions")}`);
   await expect(tensions).toHaveAttribute("data-signals", "F1,F2");
+  await page.waitForTimeout(1500); // let the 3D view draw
+  await keepScreenshot(page, "editor-string-tube.png");
   const before = await tensions.getAttribute("data-checksum");
   const tau0 = await editorState<number>(page, "(s) => s.doc.parameters.tau0.value");
 
