@@ -29,13 +29,20 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
     >
       <path d={g.line} className="react-flow__edge-interaction" stroke="transparent" strokeWidth={22} fill="none" />
       {selected && <path d={g.line} stroke="#f5b700" strokeWidth={9} strokeLinecap="round" fill="none" opacity={0.55} />}
-      <path d={g.line} stroke={colour} strokeWidth={3} fill="none" />
+      {data.dimension > 1 ? (
+        <>
+          <path d={g.line} stroke={colour} strokeWidth={7} fill="none" />
+          <path d={g.line} stroke="#fcfcfd" strokeWidth={2.5} fill="none" />
+        </>
+      ) : (
+        <path d={g.line} stroke={colour} strokeWidth={3} fill="none" />
+      )}
       <path d={g.halfArrow} stroke={colour} strokeWidth={3} fill="none" strokeLinecap="round" data-testid={`arrow-${id}`} />
       {g.stroke && (
         <path d={g.stroke} stroke={colour} strokeWidth={5} fill="none" strokeLinecap="round" data-testid={`stroke-${id}`} />
       )}
       {Math.hypot(g.end.x - g.start.x, g.end.y - g.start.y) > 56 && <text x={g.labelAt.x} y={g.labelAt.y} className="bs-bond-label" textAnchor="middle" dominantBaseline="middle" fill={colour}>
-        {id}
+        {data.dimension > 1 ? `${id} [${data.dimension}]` : id}
       </text>}
     </g>
   );

@@ -43,6 +43,6 @@ describe("flow model", () => {
     // A bond to a missing element is not drawn.
     expect(edges.map((e) => e.id)).toEqual(["b1", "b2"]);
     expect(edges[0]).toMatchObject({ source: "S", target: "j", selected: true, data: { stroke: "to", kind: "integral" } });
-    expect(edges[1].data).toMatchObject({ stroke: null, kind: "conflict" });
+    expect(edges[1].data).toMatchObject({ stroke: null, kind: "conflict", dimension: 1 });
   });
 });

@@ -22,6 +22,8 @@ export interface BondEdgeData extends Record<string, unknown> {
   kind: CausalKind;
   fromPort: string | null;
   toPort: string | null;
+  /** 1 for a scalar bond; n for a vector bond (drawn as a double line, with its size). */
+  dimension: number;
 }
 
 export type ElementNode = Node<ElementNodeData, "element">;
@@ -93,6 +95,7 @@ export function toEdges(doc: ModelDocument, selection: Selection, analysis: Anal
           kind: causalKind(b.id, analysis?.causality, analysis?.diagnostics),
           fromPort: b.from_port ?? null,
           toPort: b.to_port ?? null,
+          dimension: b.dimension ?? 1,
         },
       };
     });
