@@ -1,0 +1,73 @@
+// @vitest-environment jsdom
+import { act, cleanup, fireEvent, render, screen } from "@testing-library/react";
+import { afterEach, describe, expect, it } from "vitest";
+import { addElement } from "../core/commands";
+import { EditorStore } from "../core/store";
+import { library, order } from "../test/fixtures";
+import { Diagnostics } from "./Diagnostics";
+import { Inspector } from "./Inspector";
+import { Palette } from "./Palette";
+
+afterEach(cleanup);
+
+function store() {
+  const s = new EditorStore();
+  s.set({ library, libraryOrder: order });
+  return s;
+}
+
+describe("Palette", () => {
+  it("lists the server's element types in its order, with their keys; a click arms one", () => {
+    const s = store();
+    render(<Palette store={s} />);
+    const items = screen.getAllByRole("button").filter((b) => b.dataset.testid?.startsWith("palette-"));
+    expect(items.map((b) => b.dataset.testid)).toEqual(order.map((t) => `palette-${t}`));
+    expect(screen.getByTestId("palette-C").textContent).toContain("Capacitor");
+    fireEvent.click(screen.getByTestId("palette-TF"));
+    expect(s.getState().armedType).toBe("TF");
+  });
+});
+
+describe("Inspector", () => {
+  it("shows the selected element's parameters with units, commits on Enter as one undo step, shows errors inline", () => {
+    const s = store();
+    s.apply("add", (d) => addElement(d, library, "C", { x: 0, y: 0 }).doc);
+    s.select({ elements: ["C1"] });
+    render(<Inspector store={s} />);
+    const field = screen.getByTestId("param-compliance") as HTMLInputElement;
+    expect(field.value).toBe("1");
+    expect(field.parentElement?.textContent).toContain("flow*time/effort");
+    const steps = s.history.size;
+    fireEvent.change(field, { target: { value: "2e-3" } });
+    fireEvent.keyDown(field, { key: "Enter" });
+    expect(s.getState().doc.elements[0].parameters).toEqual({ compliance: 0.002 });
+    expect(s.history.size).toBe(steps + 1);
+    // The server's answer about that field appears next to it.
+    act(() => s.set({
+      analysis: {
+        ok: false,
+        causality: {},
+        diagnostics: [{ code: "bad-expression", message: "bad compliance", severity: "error", elements: ["C1"], field: "model.elements[0].parameters.compliance" }],
+      },
+    }));
+    expect(screen.getByTestId("param-compliance-error").textContent).toContain("bad compliance");
+  });
+});
+
+describe("Diagnostics", () => {
+  it("clicking a problem selects the elements and bonds it names", () => {
+    const s = store();
+    s.apply("add", (d) => addElement(d, library, "Se", { x: 0, y: 0 }).doc);
+    s.set({
+      analysisStatus: "ok",
+      analysis: {
+        ok: false,
+        causality: {},
+        diagnostics: [{ code: "causal-conflict", message: "bond b2: two efforts", severity: "error", elements: ["Se1", "Se2"], bonds: ["b2"] }],
+      },
+    });
+    render(<Diagnostics store={s} />);
+    fireEvent.click(screen.getByTestId("diagnostic"));
+    expect(s.getState().selection).toEqual({ elements: ["Se1", "Se2"], bonds: ["b2"] });
+  });
+});
