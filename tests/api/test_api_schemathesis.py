@@ -26,6 +26,21 @@ app = create_app(Settings(
 schema = schemathesis.openapi.from_asgi("/openapi.json", app)
 
 
+@schemathesis.check
+def errors_name_the_fault(ctx, response, case):
+    """Every 4xx body is {"detail": [problem, ...]}, each problem naming a field, element or bond
+    (429, too many at once, is about the server's load, not the request)."""
+    if not 400 <= response.status_code < 500 or response.status_code == 429:
+        return None
+    body = response.json()
+    assert isinstance(body, dict) and isinstance(body.get("detail"), list) and body["detail"], body
+    for problem in body["detail"]:
+        assert problem.get("message"), problem
+        assert problem.get("field") or problem.get("elements") or problem.get("bonds"), (
+            f"{case.method} {case.formatted_path}: {response.status_code} names nothing at fault: {problem}")
+    return None
+
+
 @schema.parametrize()
 @settings(
     max_examples=10, derandomize=True, deadline=None, database=None,
@@ -35,4 +50,5 @@ schema = schemathesis.openapi.from_asgi("/openapi.json", app)
 def test_no_server_error_for_any_input(case):
     case.call_and_validate(checks=[
         not_a_server_error, status_code_conformance, content_type_conformance, response_schema_conformance,
+        errors_name_the_fault,
     ])

@@ -220,7 +220,7 @@ class ViewerState(BaseModel):
 def _state(viewer: Viewer, session: str) -> ViewerState:
     state = viewer.state(session)
     if state is None:
-        raise ApiError.one(404, "no-session", f"no 3D view session {session!r}",
+        raise ApiError.one(404, "no-session", f"no 3D view session {session!r}", field="session",
                            hint="POST a result to /api/viewer/{session}/result first")
     s = viewer.session(session, create=False)
     state["series"] = list(s.motion.values) if s is not None and s.motion is not None else []
@@ -352,7 +352,7 @@ async def export(session: SessionId, request: Request,
     viewer = get_viewer(request)
     state = _state(viewer, session)
     if state.frames == 0:
-        raise ApiError.one(404, "no-result", f"session {session!r} has no result to export")
+        raise ApiError.one(404, "no-result", f"session {session!r} has no result to export", field="session")
     data = await run_in_threadpool(viewer.export, session, format, 30.0, speed)
     name = "".join(c if c.isalnum() else "-" for c in state.name).strip("-").lower()[:60] or "bondstudio"
     kind = "text/html; charset=utf-8" if format == "html" else "application/octet-stream"
