@@ -265,3 +265,23 @@ def test_ten_playing_viewers_leave_the_api_responsive(live, http):
             http.post(f"/api/viewer/{s}/playback", json={"playing": False})
         for c in clients:
             c.__exit__(None, None, None)
+
+
+def test_the_panel_controls_drive_the_session(live, http):
+    """Play in the 3D panel moves the session's time (so the editor's cursor follows), the
+    panel's slider scrubs, and its Export button sends the browser a file."""
+    session = _session()
+    with _socket(live, session) as c:
+        c.wait_for(lambda c: c.storage_requests, what="the session question")
+        http.post(f"/api/viewer/{session}/result", json={"model": model()})
+        c.wait_for(lambda c: c.gui_by_label("Play") is not None, what="the Play button")
+        c.set_gui("Play", True)
+        c.wait_for(lambda c: http.get(f"/api/viewer/{session}").json()["playing"], what="playing")
+        time.sleep(0.3)
+        assert http.get(f"/api/viewer/{session}").json()["time"] > 0.1
+        c.wait_for(lambda c: c.gui_by_label("Pause") is not None, what="the button to say Pause")
+        c.set_gui("time (s)", 1.25)
+        c.wait_for(lambda c: http.get(f"/api/viewer/{session}").json()["time"] == 1.25, what="the scrub")
+        assert not http.get(f"/api/viewer/{session}").json()["playing"]
+        c.set_gui("Download HTML page", True)
+        c.wait_for(lambda c: "FileTransferStartDownload" in c.types, timeout=20, what="a download")

@@ -64,7 +64,7 @@ class ViserTestClient:
         self.close_code: int | None = None
         self.accepted_subprotocol: str | None = None
         self.storage_requests = 0
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()
         self._ready = threading.Event()
         self._stop = threading.Event()
         self._loop: asyncio.AbstractEventLoop | None = None
@@ -87,6 +87,7 @@ class ViserTestClient:
         protocols = [self.subprotocol] if self.subprotocol else None
         try:
             async with websockets.connect(self.url, subprotocols=protocols, max_size=None) as ws:
+                self._loop, self._ws = asyncio.get_running_loop(), ws
                 self.accepted_subprotocol = ws.subprotocol
                 # viser counts a client as connected at its first camera message (as a page sends)
                 await ws.send(msgspec.msgpack.encode({
@@ -146,6 +147,16 @@ class ViserTestClient:
                 return value
             time.sleep(0.02)
         raise AssertionError(f"timed out waiting for {what}; saw nodes {sorted(self.nodes)[:30]}")
+
+    def send(self, message: dict[str, Any]) -> None:
+        """Send one client->server message (msgpack, as the page does)."""
+        asyncio.run_coroutine_threadsafe(self._ws.send(msgspec.msgpack.encode(message)), self._loop).result(5)
+
+    def set_gui(self, label: str, value: Any) -> None:
+        """Act on a control as a person would: press a button (True) or set a value."""
+        with self._lock:
+            uuid = next(u for u, p in self.gui.items() if p.get("label") == label)
+        self.send({"type": "GuiUpdateMessage", "uuid": uuid, "updates": {"value": value}})
 
     def gui_by_label(self, label: str) -> dict[str, Any] | None:
         with self._lock:

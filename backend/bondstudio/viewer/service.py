@@ -122,7 +122,7 @@ class Viewer:
         import viser
 
         self.server = viser.ViserServer(host=self.host, port=self.requested_port, verbose=False)
-        self.server.gui.configure_theme(show_share_button=False, show_logo=False, control_width="medium")
+        self.server.gui.configure_theme(show_share_button=False, show_logo=False, control_width="small")
         self.server.on_client_connect(self._connect)
         self.server.on_client_disconnect(self._disconnect)
         self._stop.clear()
