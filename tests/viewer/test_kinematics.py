@@ -161,3 +161,28 @@ def test_the_rigid_string_keeps_its_length():
     doc, r, m = _motion("string_tube_unlike_rigid")
     assert list(m.strings) == ["s1"] and np.ptp(r["thetaA"]) > 1.0
     assert np.ptp(m.strings["s1"].length) < 1e-12
+
+
+def test_a_vector_bond_graph_body_is_drawn_where_the_engine_puts_it():
+    """The two-link finger of the vector bond graph (rigid bodies with compliant joints): links
+    posed from their centre of mass position and rotation columns land the fingertip where the
+    model's own tip_x, tip_y outputs say."""
+    path = MODELS / "two_link_finger.json"
+    if not path.is_file():
+        pytest.skip("no two-link finger model yet")
+    doc = bs.load_document(path)
+    r = bs.simulate(doc, t_end=0.3, points=61)
+
+    def body(n: str, length: float) -> dict:
+        return {"id": n, "pose": {
+            "position": [f"{n}__x", f"{n}__y", f"{n}__z"],
+            "rotation": {"u1": [f"{n}__R11", f"{n}__R21", f"{n}__R31"], "u2": [f"{n}__R12", f"{n}__R22", f"{n}__R32"]}},
+            "shapes": [{"kind": "cylinder", "start": [-length / 2, 0, 0], "end": [length / 2, 0, 0], "radius": 0.008}]}
+
+    pars = parameter_values(doc, list(doc.parameters))
+    scene = Scene.model_validate({"links": [body("link1", pars["L1"]), body("link2", pars["L2"])]})
+    m = motion(scene, r.t, r.series, pars)
+    rot, pos = m.links["link2"]
+    tip = pos + rot[:, :, 0] * pars["L2"] / 2
+    np.testing.assert_allclose(tip[:, 0], r["tip_x"], atol=1e-9)
+    np.testing.assert_allclose(tip[:, 1], r["tip_y"], atol=1e-9)

@@ -70,6 +70,8 @@ class Session:
     speed: float = 1.0
     loop: bool = True
     used: float = field(default_factory=monotonic)
+    #: units of the series, for the read-outs (e.g. thetaA: rad)
+    units: dict[str, str] = field(default_factory=dict)
     #: bumped on every change of time or playback, for the editor's change stream
     version: int = 0
 
@@ -162,7 +164,7 @@ class Viewer:
             return s
 
     def show(self, session_id: str, scene: Scene, t, series: Mapping[str, np.ndarray],
-             parameters: Mapping[str, float], name: str = "") -> Session:
+             parameters: Mapping[str, float], name: str = "", units: Mapping[str, str] | None = None) -> Session:
         """Give a session a new result to show; every client of the session redraws at once.
 
         Raises :class:`SceneError` naming the scene field at fault (e.g. an angle expression that
@@ -170,7 +172,7 @@ class Viewer:
         m = motion(scene, t, series, parameters)  # outside the lock: it may take a few ms
         s = self.session(session_id)
         with self._lock:
-            s.scene, s.motion, s.name = scene, m, name
+            s.scene, s.motion, s.name, s.units = scene, m, name, dict(units or {})
             s.revision += 1
             s.time = min(s.time, s.t_end)
             s.version += 1
@@ -438,7 +440,8 @@ def _readout(s: Session) -> str:
     i = m.index(s.time)
     rows = [f"t = {m.t[i]:.3f} s of {s.t_end:g} s"]
     for name, values in m.values.items():
-        rows.append(f"{name} = {float(values[i]):.4g}")
+        unit = s.units.get(name, "")
+        rows.append(f"{name} = {float(values[i]):.4g}" + (f" {unit}" if unit else ""))
     for st in scene.strings:
         if m.strings[st.id].tension[i] <= m.strings[st.id].slack_below:
             rows.append(f"{st.label or st.id}: slack")

@@ -265,7 +265,8 @@ def show_result(session: SessionId, body: ShowRequest, services: ServicesDep, re
     else:
         t, series = _simulate(services, doc, body)
     try:
-        viewer.show(session, doc.scene, t, series, pars, name=doc.name)
+        units = {o.name: o.unit for o in doc.observers} | {k: o.unit for k, o in doc.outputs.items()}
+        viewer.show(session, doc.scene, t, series, pars, name=doc.name, units=units)
     except SceneError as exc:
         raise ApiError(422, [Problem(code="scene-error", message=exc.message, field=f"model.{exc.field}",
                                      hint=exc.hint)]) from None
