@@ -142,4 +142,15 @@ test("build the unlike string-tube graph with the mouse, see the strokes, run it
   expect(t.f1peakT).toBeLessThan(1);
   expect(t.f2peakT).toBeGreaterThan(1);
   await keepScreenshot(page, "built-from-scratch.png");
+
+  // Name the tension as an output (the 0-junction's common effort) and run again: same values.
+  await page.getByTestId("signals").locator("summary").click();
+  await page.getByTestId("new-signal-name").fill("F1");
+  await page.getByTestId("new-signal-expression").fill("j0_1.e");
+  await page.getByTestId("add-signal").click();
+  await expect(page.getByTestId("output-F1")).toBeVisible();
+  await page.getByTestId("run").click();
+  await expect
+    .poll(() => editorState<number>(page, `(s) => s.result.series.F1 ? Math.max(...s.result.series.F1.map((v, i) => Math.abs(v - s.result.series["b6.e"][i]))) : -1`))
+    .toBe(0);
 });

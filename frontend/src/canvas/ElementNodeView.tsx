@@ -11,9 +11,10 @@ function ElementNodeViewImpl({ id, data, selected }: NodeProps<ElementNode>) {
     .filter(Boolean)
     .join(" ");
   return (
-    <div className={cls} data-testid={`element-${id}`} data-element-id={id} data-type={data.type} title={id}>
+    <div className={cls} data-testid={`element-${id}`} data-element-id={id} data-type={data.type} title={data.description ? `${id}: ${data.description}` : id}>
       <Handle type="target" position={Position.Top} className="bs-hidden-handle" isConnectable={false} />
       <span className="bs-node-label">{data.label}</span>
+      {data.caption && <span className="bs-node-caption">{data.caption}</span>}
       <Handle type="source" position={Position.Bottom} className="bs-hidden-handle" isConnectable={false} />
       <div className="bs-knob nodrag nopan" data-testid={`connect-${id}`} data-connect-from={id} title="Drag to another element to draw a bond" />
     </div>

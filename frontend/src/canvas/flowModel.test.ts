@@ -25,6 +25,8 @@ describe("flow model", () => {
     expect(nodes.map((n) => n.data.label)).toEqual(["Se: S", "0", "C: Ks"]);
     expect(nodes[2].position).toEqual({ x: 200 * LAYOUT_SCALE, y: 40 * LAYOUT_SCALE });
     expect(nodes.map((n) => n.selected)).toEqual([false, true, false]);
+    // A junction shows its label as a caption under its 0 or 1.
+    expect(nodes.map((n) => n.data.caption)).toEqual([null, "F1", null]);
     expect(fromFlow(toFlow({ x: 20, y: 40 }))).toEqual({ x: 20, y: 40 });
   });
 

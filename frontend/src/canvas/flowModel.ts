@@ -12,6 +12,9 @@ export interface ElementNodeData extends Record<string, unknown> {
   label: string;
   type: string;
   junction: boolean;
+  /** A junction's label (e.g. "omegaA"), shown small under its 0 or 1. */
+  caption: string | null;
+  description: string | null;
   /** Most severe diagnostic naming this element, if any. */
   problem: "error" | "warning" | null;
 }
@@ -69,6 +72,8 @@ export function toNodes(
         label: elementLabel(e),
         type: e.type,
         junction: e.type === "0" || e.type === "1",
+        caption: (e.type === "0" || e.type === "1") && e.label ? e.label : null,
+        description: e.description || null,
         problem: problems.get(e.id) ?? null,
       },
     };

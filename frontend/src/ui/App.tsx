@@ -299,9 +299,9 @@ export function App({ store }: { store: EditorStore }) {
         <aside className="bs-side" data-testid="side-panel">
           <Inspector store={store} />
           <Diagnostics store={store} />
+          <Equations store={store} />
           <Parameters store={store} onTune={onTune} />
           <Signals store={store} />
-          <Equations store={store} />
         </aside>
       </main>
       {help && <HelpOverlay onClose={closeHelp} paletteKeyList={Object.entries(keys)} />}

@@ -30,8 +30,12 @@ export const Signals = memo(function Signals({ store }: { store: EditorStore }) 
   const [expr, setExpr] = useState("");
   const diags = analysis?.diagnostics;
   return (
-    <section className="bs-signals" data-testid="signals">
-      <h3>Observers and outputs</h3>
+    <details className="bs-signals" data-testid="signals">
+      <summary>
+        <h3>
+          Observers and outputs ({observers.length + Object.keys(outputs).length})
+        </h3>
+      </summary>
       {observers.map((o, i) => (
         <div key={`obs-${i}`} className="bs-signal" data-testid={`observer-${o.name}`}>
           <b>∫ {o.name}</b>
@@ -102,6 +106,6 @@ export const Signals = memo(function Signals({ store }: { store: EditorStore }) 
           Add
         </button>
       </form>
-    </section>
+    </details>
   );
 });
