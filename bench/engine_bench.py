@@ -7,6 +7,8 @@ so compare the ratios, not the absolute figures).
 2. Analysis (graph + causality + equations + compile) of a chain of N mass-spring-damper cells
    (targets: 80 states under 50 ms; 10,000 bonds under 2 s).
 3. Re-simulation after a parameter change (cached analysis, no re-derivation).
+4. The two-link finger of Figs. 6-7 (vector bond graphs, stiff compliant joints), 2 s: analysis,
+   simulation time and right-hand-side evaluations per integrator.
 
 Run: .venv/bin/python bench/engine_bench.py
 """
@@ -137,7 +139,21 @@ def resimulate(repeat: int = 30) -> None:
     print(f"   warm: parameter change, simulate   {again * 1e3:7.2f} ms   (analysis reused from the cache)")
 
 
+def finger(repeat: int = 3) -> None:
+    doc = bs.load_document(ROOT / "models" / "two_link_finger.json")
+    cold = best_of(lambda: (bs.engine.clear_cache(), analyze(doc)), 3)
+    a = analyze(doc)
+    print("4. two-link finger (Figs. 6-7), 2 s, joint stiffness 2e4 N/m (about 1400 rad/s)")
+    print(f"   analysis (modules + vector bonds expanded to {len(a.graph.bonds)} scalar bonds, "
+          f"{len(a.system.states)} states)  {cold * 1e3:7.1f} ms")
+    for method in ("Radau", "LSODA", "BDF"):
+        result = bs.simulate(doc, method=method)
+        t = best_of(lambda: bs.simulate(doc, method=method), repeat)
+        print(f"   {method:6s} {t * 1e3:8.1f} ms  {result.stats['nfev']:6d} RHS evaluations")
+
+
 if __name__ == "__main__":
     string_tube()
     chains()
     resimulate()
+    finger()

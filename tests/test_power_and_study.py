@@ -17,7 +17,15 @@ LIBRARY = sorted(p.stem for p in MODELS.glob("*.json"))
 @pytest.mark.parametrize("name", LIBRARY)
 def test_energy_balance_of_every_library_model_is_within_1e_6_of_the_input(name):
     doc = bs.load_document(MODELS / f"{name}.json")
-    view = power_view(bs.simulate(doc, energy=True))
+    result = bs.simulate(doc, energy=True)
+    view = power_view(result)
+    if not any(category == "source" for category, _ in result.ports.values()):
+        # nothing drives it (a free body): what it stores stays what it had
+        stored = [row for row in view["table"] if row["role"] == "stored"]
+        scale = sum(abs(row["energy_start"]) for row in stored)
+        assert scale > 0
+        assert abs(view["totals"]["stored"]) < 1e-6 * scale
+        return
     assert view["totals"]["supplied"] > 0
     assert view["totals"]["relative_error"] < 1e-6
     residual = np.abs(view["series"]["residual"])

@@ -21,6 +21,7 @@ from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.equations import EquationSystem, derive_equations
 from bondstudio.graph import Graph, build_graph
 from bondstudio.model.document import ModelDocument
+from bondstudio.model.flatten import Flattening, flatten, needs_flattening
 
 
 @dataclass
@@ -33,6 +34,8 @@ class Analysis:
     system: EquationSystem | None = None
     compiled: CompiledSystem | None = None
     diagnostics: list[Diagnostic] = field(default_factory=list)
+    #: How modules and vector bonds were expanded into the scalar graph the other stages read.
+    flattening: Flattening | None = None
 
     @property
     def ok(self) -> bool:
@@ -52,7 +55,13 @@ class Analysis:
         """Bond id -> the end bearing the causal stroke (``from`` or ``to``), where one is placed."""
         if self.causal is None:
             return {}
-        return {b: s for b, s in self.causal.strokes.items() if s is not None}
+        out = {b: s for b, s in self.causal.strokes.items() if s is not None}
+        if self.flattening is not None:
+            for vector, parts in self.flattening.vector_bonds.items():
+                strokes = {out.get(p) for p in parts}
+                if len(strokes) == 1 and None not in strokes:
+                    out[vector] = strokes.pop()
+        return out
 
     def to_dict(self, latex: bool = True) -> dict[str, Any]:
         """JSON data for the API and the CLI."""
@@ -115,7 +124,8 @@ def analyze(doc: ModelDocument, use_cache: bool = True, energy: bool = False) ->
 def _analyze(doc: ModelDocument, key: str, energy: bool = False) -> Analysis:
     result = Analysis(key)
     try:
-        result.graph = build_graph(doc)
+        result.flattening = flattened(doc)
+        result.graph = build_graph(result.flattening.document)
     except ModelError as exc:
         result.diagnostics = exc.diagnostics
         return result
@@ -134,6 +144,29 @@ def _analyze(doc: ModelDocument, key: str, energy: bool = False) -> Analysis:
     return result
 
 
+_FLAT: OrderedDict[str, Flattening] = OrderedDict()
+
+
+def flattened(doc: ModelDocument) -> Flattening:
+    """``flatten(doc)``, cached on the whole document (values included): modules are expanded
+    once, not at every simulation. A document without modules or vector bonds is its own."""
+    if not needs_flattening(doc):
+        return Flattening(doc)
+    text = json.dumps(doc.to_json_dict(), sort_keys=True)
+    with _LOCK:
+        hit = _FLAT.get(text)
+        if hit is not None:
+            _FLAT.move_to_end(text)
+            return hit
+    flat = flatten(doc)
+    with _LOCK:
+        _FLAT[text] = flat
+        while len(_FLAT) > _CACHE_SIZE:
+            _FLAT.popitem(last=False)
+    return flat
+
+
 def clear_cache() -> None:
     with _LOCK:
         _CACHE.clear()
+        _FLAT.clear()

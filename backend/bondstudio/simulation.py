@@ -25,7 +25,7 @@ from scipy.integrate import cumulative_trapezoid, solve_ivp
 from bondstudio import expressions as ex
 from bondstudio.compiler import LoopSolveError, TimeBudgetExceeded
 from bondstudio.diagnostics import Diagnostic, ModelError
-from bondstudio.engine import Analysis, analyze
+from bondstudio.engine import Analysis, analyze, flattened
 from bondstudio.model.document import ModelDocument
 
 
@@ -248,7 +248,7 @@ def simulate(
     analysis = analysis or analyze(doc, energy=energy)
     analysis.raise_for_errors()
     system, compiled = analysis.system, analysis.compiled
-    values = parameter_values(doc, system.parameters, parameters)
+    values = parameter_values(flattened(doc).document, system.parameters, parameters)
     p = tuple(values[n] for n in system.parameters)
 
     def lookup(key: str) -> float:

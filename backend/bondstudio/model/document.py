@@ -1,8 +1,8 @@
-"""The model document, version 1: the one input of every stage.
+"""The model document, version 2: the one input of every stage.
 
 A document is JSON with a versioned envelope (``format``, ``version``). Everything that the
 engine reads (parameters, elements, bonds, observers, outputs) is kept apart from what only the
-editor reads (``layout``, ``plots``), so causality, equations and simulation never see positions.
+editor and the 3D view read (``layout``, ``plots``, ``scene``), so causality, equations and simulation never see positions.
 
 Element ids, bond ids, parameter, observer and output names are identifiers, because expressions
 refer to them (``JA.f``, ``b3.e``, ``Ks1``, ``thetaA``).
@@ -18,7 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 from bondstudio.model.scene import Scene
 
 FORMAT = "bondstudio-model"
-VERSION = 1
+VERSION = 2
 
 IDENTIFIER = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 #: Names that expressions reserve: time, the constant pi and an element's own variables in its law.
@@ -35,6 +35,9 @@ Identifier = Annotated[
 ]
 #: A number, or an expression in the safe expression language (see ``docs/model-format.md``).
 Value = float | str
+#: A parameter of an element: a value, or for an element on a vector bond a vector (the diagonal)
+#: or a matrix (a list of rows), e.g. the inertia tensor of I: [I_C] or the modulus of MTF: [r x].
+ParameterValue = Value | list[Value] | list[list[Value]]
 
 
 class _Strict(BaseModel):
@@ -57,12 +60,19 @@ class Element(_Strict):
     id: Identifier
     type: str = Field(description="An element type of the library: Se, Sf, I, C, R, TF, GY, MTF, MGY, NCTF, 0, 1.")
     label: str | None = Field(None, description="Text shown after the type on the canvas, e.g. 'JA' in 'I: JA'.")
-    parameters: dict[str, Value] = Field(
+    parameters: dict[str, ParameterValue] = Field(
         default_factory=dict,
-        description="Values of the element type's parameters and laws, each a number or an expression.",
+        description="Values of the element type's parameters and laws, each a number or an expression "
+        "(on a vector bond also a vector or a matrix, as a list of rows).",
     )
-    initial: Value | None = Field(
-        None, description="Initial state of a storage element: momentum p of an I, displacement q of a C."
+    initial: Value | list[Value] | None = Field(
+        None, description="Initial state of a storage element: momentum p of an I, displacement q of a C "
+        "(a vector on a vector bond).",
+    )
+    module: Identifier | None = Field(None, description="For type 'module': the name of a submodel in 'modules'.")
+    points: dict[Identifier, list[Value]] | None = Field(
+        None, description="For a RigidBody: the points (body frame, from the centre of mass) where forces act; "
+        "each becomes a port of dimension 3.",
     )
     description: str = ""
 
@@ -73,8 +83,10 @@ class Bond(_Strict):
     id: Identifier
     from_: Identifier = Field(alias="from", description="Element that gives power (tail of the half-arrow).")
     to: Identifier = Field(description="Element that takes power (head of the half-arrow).")
-    from_port: str | None = Field(None, description="Port of a two-port element at the tail: 'p1' or 'p2'.")
-    to_port: str | None = Field(None, description="Port of a two-port element at the head: 'p1' or 'p2'.")
+    from_port: str | None = Field(None, description="Port of a two-port element or module at the tail, e.g. 'p1'.")
+    to_port: str | None = Field(None, description="Port of a two-port element or module at the head, e.g. 'p2'.")
+    dimension: int = Field(1, ge=1, le=12, description="1 for a scalar bond; n for a vector bond (multibond) of n "
+                           "scalar bonds, power e^T f.")
 
 
 class Observer(_Strict):
@@ -114,11 +126,32 @@ class Plot(_Strict):
     figure: str | None = Field(None, description="The paper figure the plot reproduces, e.g. 'Fig. 9'.")
 
 
+class Port(_Strict):
+    """A port of a submodel: the inner element (and its port) that an outer bond attaches to."""
+
+    element: Identifier
+    port: str | None = None
+    dimension: int = Field(1, ge=1, le=12)
+
+
+class Submodel(_Strict):
+    """A bond graph in its own right, used by reference (element type 'module') with its own
+    parameters; its names are prefixed with the instance id (``link1__m``) when it is used."""
+
+    description: str = ""
+    parameters: dict[Identifier, Parameter] = Field(default_factory=dict)
+    elements: list[Element] = Field(default_factory=list)
+    bonds: list[Bond] = Field(default_factory=list)
+    observers: list[Observer] = Field(default_factory=list)
+    outputs: dict[Identifier, Output] = Field(default_factory=dict)
+    ports: dict[Identifier, Port] = Field(default_factory=dict)
+
+
 class ModelDocument(_Strict):
-    """A whole model document (format ``bondstudio-model``, version 1)."""
+    """A whole model document (format ``bondstudio-model``, version 2)."""
 
     format: Literal["bondstudio-model"] = FORMAT
-    version: Literal[1] = VERSION
+    version: Literal[2] = VERSION
     name: str = Field(min_length=1, max_length=200)
     description: str = ""
     parameters: dict[Identifier, Parameter] = Field(default_factory=dict)
@@ -126,6 +159,9 @@ class ModelDocument(_Strict):
     bonds: list[Bond] = Field(default_factory=list)
     observers: list[Observer] = Field(default_factory=list)
     outputs: dict[Identifier, Output] = Field(default_factory=dict)
+    modules: dict[Identifier, Submodel] = Field(
+        default_factory=dict, description="Submodels used by elements of type 'module'."
+    )
     simulation: Simulation = Field(default_factory=Simulation)
     plots: list[Plot] = Field(default_factory=list)
     layout: dict[str, Any] = Field(

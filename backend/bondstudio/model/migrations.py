@@ -40,8 +40,15 @@ def _v0_to_v1(doc: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _v1_to_v2(doc: dict[str, Any]) -> dict[str, Any]:
+    """Version 2 adds vector bonds (``dimension``), matrix parameters, module elements
+    (RigidBody, CompliantJoint, user submodels in ``modules``); a version 1 document means the
+    same in version 2."""
+    return {**doc, "version": 2}
+
+
 #: MIGRATIONS[n] turns version n into version n + 1.
-MIGRATIONS: list[Migration] = [_v0_to_v1]
+MIGRATIONS: list[Migration] = [_v0_to_v1, _v1_to_v2]
 assert len(MIGRATIONS) == VERSION, "one migration per version step"
 
 
