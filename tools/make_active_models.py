@@ -91,7 +91,7 @@ def active_prosthesis() -> dict:
     ea, ba = active_joint("A", "tau0*sin(pi*t)")
     ep, bp = passive_joint()
     return {
-        "format": "bondstudio-model", "version": 1,
+        "format": "bondstudio-model", "version": 2,
         "name": "Active prosthesis (Fig. 13)",
         "description": (
             f"{PAPER}, Section VI and Fig. 13. The active subsystem (tauA, JA, RjointA) drives the passive "
@@ -153,7 +153,7 @@ def multi_active() -> dict:
     pars["KD"]["value"] = 0.01
     pars["tau0"]["value"] = 0.0002  # three fingers together: keep the thumb within its range
     return {
-        "format": "bondstudio-model", "version": 1,
+        "format": "bondstudio-model", "version": 2,
         "name": "Three active joints (I3, M3, R3) driving T1",
         "description": (
             f"{PAPER}, end of Section VI: several active natural joints drive one passive joint. Each active "

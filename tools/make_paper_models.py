@@ -239,7 +239,7 @@ def compliant(name: str, title: str, description: str, like: bool, pretension: f
         plots[2] = {"title": "String tensions (pretensioned)", "signals": ["F1", "F2"], "figure": "Fig. 10"}
     return {
         "format": "bondstudio-model",
-        "version": 1,
+        "version": 2,
         "name": title,
         "description": description,
         "parameters": parameters(math.radians(60), theta_p0, pretension),
@@ -264,7 +264,7 @@ def rigid() -> tuple[dict, str]:
         del pars[k]
     return {
         "format": "bondstudio-model",
-        "version": 1,
+        "version": 2,
         "name": "String-tube transmission, rigid string (unlike)",
         "description": (
             f"{PAPER}, Section II: with an inextensible string kept taut the passive inertia JP gets "
