@@ -419,6 +419,14 @@ def test_output_times_are_evenly_spaced_from_zero_to_t_end_inclusive():
     assert all(len(v) == 11 for v in r.series.values())
 
 
+@pytest.mark.parametrize("method", ["RK45", "LSODA"])
+def test_max_step_is_honoured(method):
+    free = bs.simulate(rc(), method=method, t_end=2.0, points=3, rtol=1e-4, atol=1e-6)
+    capped = bs.simulate(rc(), method=method, t_end=2.0, points=3, rtol=1e-4, atol=1e-6, max_step=0.01)
+    assert capped.stats["nfev"] >= 2.0 / 0.01 > free.stats["nfev"]
+    np.testing.assert_allclose(capped["C1.q"], np.exp(-capped.t), rtol=1e-4)
+
+
 def test_document_simulation_settings_are_the_defaults():
     doc = rc(t_end=1.5, points=7, method="RK45")
     r = bs.simulate(doc)
