@@ -58,22 +58,21 @@ def hand_written_rhs(p):
     return rhs
 
 
-def best_of(fn, repeat: int) -> float:
-    times = []
+def timings(fn, repeat: int) -> list[float]:
+    out = []
     for _ in range(repeat):
         t0 = time.perf_counter()
         fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+        out.append(time.perf_counter() - t0)
+    return out
+
+
+def best_of(fn, repeat: int) -> float:
+    return min(timings(fn, repeat))
 
 
 def median_of(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return statistics.median(timings(fn, repeat))
 
 
 def string_tube(repeat: int = 30) -> None:

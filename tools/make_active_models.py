@@ -18,16 +18,11 @@ import json
 import math
 from pathlib import Path
 
+import make_paper_models as paper
+from modelkit import PAPER, par
+
 MODELS = Path(__file__).resolve().parent.parent / "models"
-PAPER = "A. Vaz, S. Hirai, 'Bond Graph Based Design of Prosthesis for Partially Impaired Hands'"
 SIM = {"t_end": 2.0, "points": 401, "method": "LSODA", "rtol": 1e-8, "atol": 1e-12}
-
-
-def par(value, unit, description, lo=None, hi=None):
-    d = {"value": value, "unit": unit, "description": description}
-    if lo is not None:
-        d["min"], d["max"] = lo, hi
-    return d
 
 
 def active_joint(name: str, torque: str) -> tuple[list[dict], list[dict]]:
@@ -177,11 +172,6 @@ def multi_active() -> dict:
 
 def grasp_like() -> dict:
     """The like string-tube transmission I2 -> T1 with r1P/r1A = r2P/r2A = 1.5."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("paper", Path(__file__).with_name("make_paper_models.py"))
-    paper = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(paper)
     doc, _ = paper.compliant(
         "grasp_like_I2_T1", "Grasping: I2 -> T1 string-tube transmission (like, ratio 1.5)",
         f"{PAPER}, Section II and Table I (grasping: I2 drives T1, like configuration). The passive pulleys "
@@ -205,11 +195,6 @@ def grasp_like() -> dict:
 
 
 def coulomb() -> dict:
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("paper", Path(__file__).with_name("make_paper_models.py"))
-    paper = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(paper)
     doc, _ = paper.compliant(
         "string_tube_unlike_coulomb", "String-tube transmission I3 -> T3 with Coulomb bearing friction",
         f"{PAPER}, eq. 14 in its nonlinear form: each bearing has viscous plus Coulomb friction, "

@@ -18,15 +18,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from modelkit import PAPER, par
+
 MODELS = Path(__file__).resolve().parent.parent / "models"
-PAPER = "A. Vaz, S. Hirai, 'Bond Graph Based Design of Prosthesis for Partially Impaired Hands'"
-
-
-def par(value, unit, description, lo=None, hi=None):
-    d = {"value": value, "unit": unit, "description": description}
-    if lo is not None:
-        d["min"], d["max"] = lo, hi
-    return d
 
 
 def cylinder(m: str, r: str, length: str) -> list[str]:

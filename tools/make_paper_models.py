@@ -14,16 +14,10 @@ from pathlib import Path
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 
-PAPER = "A. Vaz, S. Hirai, 'Bond Graph Based Design of Prosthesis for Partially Impaired Hands'"
+from modelkit import PAPER, par  # run as a script from tools/
 
 
 def parameters(theta_a0: float, theta_p0: float, pretension: float) -> dict:
-    def par(value, unit, description, lo=None, hi=None):
-        d = {"value": value, "unit": unit, "description": description}
-        if lo is not None:
-            d["min"], d["max"] = lo, hi
-        return d
-
     return {
         "tau0": par(0.0005, "N m", "amplitude of the finger torque tauA = tau0 sin(pi t)", 0.0, 0.002),
         "JA": par(1e-5, "kg m^2", "inertia of the active (index) link about I3", 2e-6, 5e-5),

@@ -522,6 +522,22 @@ def diff(node: Node, key: str) -> Node:
 _PRECEDENCE = {"or": 1, "and": 2, "not": 3, "cmp": 4, "sum": 5, "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "neg": 7, "**": 8}
 
 
+def _sum_text(args: tuple[Node, ...], emit: Callable[[Node, int], str], p: int, number: Callable[[float], str]) -> str:
+    """A sum printed with subtractions for negated terms, negative numbers and negative products
+    (shared by the code and the LaTeX printers; ``number`` prints a positive number)."""
+    parts = [emit(args[0], p)]
+    for a in args[1:]:
+        if isinstance(a, Op) and a.op == "neg":
+            parts.append(" - " + emit(a.args[0], p + 1))
+        elif isinstance(a, Num) and a.value < 0:
+            parts.append(" - " + number(-a.value))
+        elif _negative_product(a):
+            parts.append(" - " + emit(mul(Num(-a.args[0].value), a.args[1]), p + 1))
+        else:
+            parts.append(" + " + emit(a, p))
+    return "".join(parts)
+
+
 def _negative_product(node: Node) -> bool:
     """A product with a negative number in front, printed as a subtraction inside sums."""
     return isinstance(node, Op) and node.op == "*" and isinstance(node.args[0], Num) and node.args[0].value < 0
@@ -560,17 +576,7 @@ def to_python(node: Node, slot: Callable[[str], str], array: bool = False, funct
         op, args = n.op, n.args
         p = _prec(n)
         if op == "sum":
-            parts = [emit(args[0], p)]
-            for a in args[1:]:
-                if isinstance(a, Op) and a.op == "neg":
-                    parts.append(" - " + emit(a.args[0], p + 1))
-                elif isinstance(a, Num) and a.value < 0:
-                    parts.append(" - " + repr(-a.value))
-                elif _negative_product(a):
-                    parts.append(" - " + emit(mul(Num(-a.args[0].value), a.args[1]), p + 1))
-                else:
-                    parts.append(" + " + emit(a, p))
-            text = "".join(parts)
+            text = _sum_text(args, emit, p, repr)
         elif op == "neg":  # -a*b reads as -(a*b): the same value, no parentheses needed
             text = "-" + emit(args[0], _PRECEDENCE["*"])
         elif op == "**" and functions:  # real powers: a negative base to a fractional power is a
@@ -665,17 +671,7 @@ def to_latex(node: Node, symbol: Callable[[str], str]) -> str:
         op, args = n.op, n.args
         p = _prec(n)
         if op == "sum":
-            parts = [emit(args[0], p)]
-            for a in args[1:]:
-                if isinstance(a, Op) and a.op == "neg":
-                    parts.append(" - " + emit(a.args[0], p + 1))
-                elif isinstance(a, Num) and a.value < 0:
-                    parts.append(" - " + _latex_number(-a.value))
-                elif _negative_product(a):
-                    parts.append(" - " + emit(mul(Num(-a.args[0].value), a.args[1]), p + 1))
-                else:
-                    parts.append(" + " + emit(a, p))
-            text = "".join(parts)
+            text = _sum_text(args, emit, p, _latex_number)
         elif op == "neg":
             text = "-" + emit(args[0], _PRECEDENCE["*"])
         elif op == "*":
