@@ -12,9 +12,9 @@ import json
 import math
 from pathlib import Path
 
-MODELS = Path(__file__).resolve().parent.parent / "models"
-
 from modelkit import PAPER, par  # run as a script from tools/
+
+MODELS = Path(__file__).resolve().parent.parent / "models"
 
 
 def parameters(theta_a0: float, theta_p0: float, pretension: float) -> dict:
