@@ -195,3 +195,29 @@ def test_only_parameters_changed_reuses_the_analysis(client, oscillator):
     finally:
         engine._analyze = original
     assert calls == []
+
+
+# -- validate -------------------------------------------------------------------------------
+
+def test_validate_reports_every_problem_with_200(client, oscillator):
+    r = client.post("/api/validate", json={"model": oscillator})
+    assert r.status_code == 200 and r.json() == {"ok": True, "diagnostics": []}
+
+    oscillator["elements"][0]["type"] = "Foo"
+    oscillator["bonds"][1]["to"] = "nowhere"
+    r = client.post("/api/validate", json={"model": oscillator})
+    assert r.status_code == 200 and r.json()["ok"] is False
+    by_code = {d["code"]: d for d in r.json()["diagnostics"]}
+    assert by_code["unknown-element-type"]["field"] == "elements[0].type"
+    assert by_code["missing-element"]["bonds"] == ["b2"]
+
+    del oscillator["name"]
+    r = client.post("/api/validate", json={"model": oscillator})
+    assert r.status_code == 200 and r.json()["ok"] is False
+    assert any(d["field"] == "name" for d in r.json()["diagnostics"])
+
+
+def test_validate_still_refuses_a_malformed_request(client):
+    assert_problem(client.post("/api/validate", json={"model": "text"}), 422, field="model")
+    assert_problem(client.post("/api/validate", content=b"{", headers={"content-type": "application/json"}),
+                   422, code="invalid-json")

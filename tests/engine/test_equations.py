@@ -143,6 +143,12 @@ def test_latex_state_equations_read_like_the_paper():
     assert "r_{1P}" in by_state["JP.p"] and "R_{jointP}" in by_state["JP.p"]
     assert "r_{1A}" in by_state["Ks1.q"] and "r_{1P}" in by_state["Ks1.q"]
     assert "r_{2A}" in by_state["Ks2.q"] and "r_{2P}" in by_state["Ks2.q"]
+    # the signs of eqs. 15-18 (unlike configuration)
+    assert r"- R_{jointA} \omega_{A}" in ja and "- r_{1A} F_{1}" in ja and "+ r_{2A} F_{2}" in ja  # (15)
+    jp = by_state["JP.p"]
+    assert jp.split(" = ")[1].startswith(r"-R_{jointP} \omega_{P}") and "- r_{1P} F_{1}" in jp and "+ r_{2P} F_{2}" in jp  # (16)
+    assert by_state["Ks1.q"].split(" = ")[1] == r"r_{1A} \omega_{A} + r_{1P} \omega_{P}"  # (17)
+    assert by_state["Ks2.q"].split(" = ")[1] == r"-r_{2A} \omega_{A} - r_{2P} \omega_{P}"  # (18)
     assert by_state["thetaA"].startswith(r"\dot{\theta_{A}} = ")
     names = {d["name"] for d in definitions}
     assert {"F_{1}", "F_{2}"} <= names, "the string tensions are defined once and used by name"

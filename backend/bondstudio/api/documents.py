@@ -16,6 +16,12 @@ def read_model(data: dict[str, Any], settings: Settings, field: str = "model") -
         doc = parse_document(data)
     except ModelError as exc:
         raise model_error(exc, prefix=field) from None
+    check_size(doc, settings, field)
+    return doc
+
+
+def check_size(doc: ModelDocument, settings: Settings, field: str = "model") -> None:
+    """A 422 when the model has more elements or bonds than the limits allow."""
     problems = []
     if len(doc.elements) > settings.max_elements:
         problems.append(Problem(
@@ -31,4 +37,3 @@ def read_model(data: dict[str, Any], settings: Settings, field: str = "model") -
         ))
     if problems:
         raise ApiError(422, problems)
-    return doc

@@ -222,6 +222,13 @@ class AnalyzeResponse(_Open):
     diagnostics: list[Diagnostic]
 
 
+class ValidateResponse(BaseModel):
+    """Whether a document is a model that can be simulated, and every problem found."""
+
+    ok: bool = Field(description="True when the model has no errors (warnings allowed).")
+    diagnostics: list[Diagnostic] = Field(description="Errors and warnings; fields are paths in the document.")
+
+
 # -- simulation ---------------------------------------------------------------------------------
 
 class SimulateResponse(BaseModel):

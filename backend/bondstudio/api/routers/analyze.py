@@ -5,11 +5,14 @@ from __future__ import annotations
 from fastapi import APIRouter
 
 from bondstudio.api.deps import SettingsDep
-from bondstudio.api.documents import read_model
+from bondstudio.api.documents import check_size, read_model
 from bondstudio.api.errors import ERROR_RESPONSES
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.running import analysis_of
-from bondstudio.api.schemas import AnalyzeRequest, AnalyzeResponse
+from bondstudio.api.schemas import AnalyzeRequest, AnalyzeResponse, ValidateResponse
+from bondstudio.diagnostics import ModelError
+from bondstudio.engine import analyze
+from bondstudio.model import parse_document
 
 router = APIRouter(prefix="/api", tags=["analysis"], route_class=StrictJSONRoute,
                    responses={k: ERROR_RESPONSES[k] for k in (413, 422)})
@@ -27,3 +30,18 @@ def analyze_model(body: AnalyzeRequest, settings: SettingsDep) -> dict:
     """
     doc = read_model(body.model, settings)
     return analysis_of(doc).to_dict()
+
+
+@router.post("/validate", response_model=ValidateResponse, summary="Validate a model")
+def validate_model(body: AnalyzeRequest, settings: SettingsDep) -> dict:
+    """Check a document: its shape (the schema, after migrating an older version), its graph
+    (element types, bonds, ports, expressions) and its causality. Answers 200 with every
+    problem found, each naming the element, bond and document field at fault; a request that
+    is not JSON or carries no model object is still a 422."""
+    try:
+        doc = parse_document(body.model)
+    except ModelError as exc:
+        return {"ok": False, "diagnostics": [d.to_dict() for d in exc.diagnostics]}
+    check_size(doc, settings)  # the size limits still answer 422
+    analysis = analyze(doc)
+    return {"ok": analysis.ok, "diagnostics": [d.to_dict() for d in analysis.diagnostics]}
