@@ -370,7 +370,7 @@ def _string_frames(s: StringTube, pulleys, radius, links, tension: np.ndarray, n
     # The polyline's chords fall short of the arcs; use the exact arc lengths for the length.
     chord = lambda arc: np.sum(np.linalg.norm(np.diff(arc, axis=1), axis=-1), axis=1)  # noqa: E731
     length = length - chord(arc_s) - chord(arc_e) + radius[ps.id] * wound_s + radius[pe.id] * wound_e
-    return StringFrames(points=pts, tension=tension, length=length,
+    return StringFrames(points=pts.astype(np.float32), tension=tension, length=length,
                         wound=np.stack([wound_s, wound_e], -1), slack_below=s.slack_below,
                         free_mid=free_mid)
 

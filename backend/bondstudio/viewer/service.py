@@ -46,8 +46,12 @@ SESSION_ID = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 SPEEDS = ("0.05", "0.1", "0.25", "0.5", "1", "2")
 #: Seconds a browser has to answer which session it belongs to.
 HANDSHAKE_TIMEOUT = 5.0
-#: At most this many sessions are kept; the one unused longest goes first.
-MAX_SESSIONS = 256
+#: At most this many sessions are kept; the one unused longest goes first. A session without
+#: browsers is dropped after IDLE_SECONDS unused.
+MAX_SESSIONS = 128
+IDLE_SECONDS = 4 * 3600.0
+#: A result with more output points is shown with this many frames, evenly spread.
+MAX_FRAMES = 1000
 #: Read-outs and the time slider are refreshed at most this often (Hz) while playing.
 GUI_RATE = 10.0
 
@@ -152,6 +156,11 @@ class Viewer:
 
     def session(self, session_id: str, create: bool = True) -> Session | None:
         with self._lock:
+            now = monotonic()
+            watched = {id(v.session) for v in self.views.values()}
+            for old_id, old in list(self.sessions.items()):
+                if now - old.used > IDLE_SECONDS and id(old) not in watched:
+                    del self.sessions[old_id]
             s = self.sessions.get(session_id)
             if s is None and create:
                 s = self.sessions[session_id] = Session(session_id)
@@ -169,6 +178,10 @@ class Viewer:
 
         Raises :class:`SceneError` naming the scene field at fault (e.g. an angle expression that
         names no series of the result)."""
+        t = np.asarray(t, dtype=float)
+        if len(t) > MAX_FRAMES:  # an animation needs no more frames; keeps a session's memory small
+            keep = np.unique(np.linspace(0, len(t) - 1, MAX_FRAMES).round().astype(int))
+            t, series = t[keep], {k: np.asarray(v)[keep] for k, v in series.items()}
         m = motion(scene, t, series, parameters)  # outside the lock: it may take a few ms
         s = self.session(session_id)
         with self._lock:
