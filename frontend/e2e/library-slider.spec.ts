@@ -23,6 +23,11 @@ test("open the library model: its figure plots by default, a slider pull re-plot
   const before = await tensions.getAttribute("data-checksum");
   const tau0 = await editorState<number>(page, "(s) => s.doc.parameters.tau0.value");
 
+  // Hovering a plot moves the time cursor shared by all plots.
+  const angles = (await page.getByTestId("chart-0").locator(".u-over").boundingBox())!;
+  await page.mouse.move(angles.x + angles.width / 2, angles.y + angles.height / 2);
+  await expect(page.getByTestId("time-cursor")).toContainText(/t = 0\.9|t = 1\.0/);
+
   // Drag the finger-torque slider to the right.
   const slider = page.getByTestId("slider-tau0");
   const box = (await slider.boundingBox())!;

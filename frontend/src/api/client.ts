@@ -128,6 +128,7 @@ export const api = {
   saveModel: (id: string, model: ModelDocument, baseRevision?: number, message = "") =>
     request<SavedModel>("PUT", `/api/models/${encodeURIComponent(id)}`, {
       model,
+      name: model.name, // the saved model takes the document's (possibly new) name
       message,
       base_revision: baseRevision,
     }),

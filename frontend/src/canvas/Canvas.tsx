@@ -101,7 +101,13 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
         } else if (c.type === "position" && c.dragging === false) dragEnded = true;
         else if (c.type === "select") sel.push({ id: c.id, selected: c.selected });
       }
-      if (Object.keys(sizes).length) setMeasured((m) => ({ ...m, ...sizes }));
+      // Only a real change of size makes new nodes (else a re-measure could feed itself).
+      if (Object.keys(sizes).length) {
+        setMeasured((m) => {
+          const changed = Object.entries(sizes).some(([id, d]) => !m[id] || Math.abs(m[id].width - d.width) > 0.5 || Math.abs(m[id].height - d.height) > 0.5);
+          return changed ? { ...m, ...sizes } : m;
+        });
+      }
       if (Object.keys(moves).length) {
         if (dragging && !store.inGesture) store.beginGesture("Move");
         store.apply("Move", (d) => moveElements(d, moves));
