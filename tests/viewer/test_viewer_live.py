@@ -40,7 +40,8 @@ def test_proxy_serves_viser_page_with_the_session_script(http):
     assert r.status_code == 200
     assert r.headers["content-type"].startswith("text/html")
     assert "content-encoding" not in r.headers  # the body is passed uncompressed
-    assert "viser-user:bondstudio-session" in r.text[:3000]  # our script, at the top
+    assert "viser-user:bondstudio-session" in r.text[:3000]  # our script, at the top,
+    assert r.text.index("viser-user:bondstudio-session") < r.text.index("<script data-")  # before viser's
     assert len(r.content) > 100_000  # viser's whole bundled client
     r = http.get("/viser?session=abc", follow_redirects=False)
     assert r.status_code == 307 and r.headers["location"] == "/viser/?session=abc"
