@@ -23,6 +23,7 @@ variable                        meaning (default)
 ``BONDSTUDIO_MAX_STUDIES``      parameter studies that run at once; as many more may wait (2)
 ``BONDSTUDIO_MAX_STUDY_RUNS``   points of one study's grid (1000)
 ``BONDSTUDIO_STUDY_WORKERS``    processes of the study pool (number of CPUs)
+``BONDSTUDIO_DASK_SCHEDULER``   run studies on this Dask cluster (``tcp://host:8786``), not the pool
 ``BONDSTUDIO_TEST_SAVE_PAUSE``  crash tests only: seconds a save holds its transaction (0)
 ==============================  =============================================================
 """
@@ -67,6 +68,8 @@ class Settings:
     max_studies: int = 2
     max_study_runs: int = 1_000
     study_workers: int = field(default_factory=lambda: max(1, os.cpu_count() or 1))
+    #: Address of a Dask scheduler to run studies on (``dask[distributed]`` extra); None: the pool.
+    dask_scheduler: str | None = None
     #: Crash tests only: seconds each save holds its transaction open (see ``SQLiteStore``).
     save_pause: float = 0.0
 
@@ -107,6 +110,7 @@ class Settings:
             "MAX_STUDIES": ("max_studies", int),
             "MAX_STUDY_RUNS": ("max_study_runs", int),
             "STUDY_WORKERS": ("study_workers", int),
+            "DASK_SCHEDULER": ("dask_scheduler", str),
             "TEST_SAVE_PAUSE": ("save_pause", float),
         }
         for suffix, (attr, kind) in names.items():

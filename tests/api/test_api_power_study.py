@@ -235,3 +235,23 @@ def test_progress_over_the_real_server(tmp_path):
     assert last["type"] == "finished" and last["status"] == "done" and last["done"] == last["total"] == 6
     values = np.array(last["result"]["values"]).reshape(3, 2)
     assert np.all(values[:, 0] > values[:, 1])  # alpha 0.2: the outside supply adds energy
+
+
+def test_studies_run_on_a_dask_cluster_when_one_is_set(tmp_path, client):
+    distributed = pytest.importorskip("distributed")
+    axes = [{"parameter": "KP", "values": [2.0, 8.0]}]
+    on_pool = wait_for(client, client.post("/api/studies", json=study_body(axes)).json()["id"])
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        settings = app_settings(tmp_path, dask_scheduler=cluster.scheduler_address)
+        with TestClient(create_app(settings)) as dask_client:
+            on_dask = wait_for(dask_client, dask_client.post("/api/studies", json=study_body(axes)).json()["id"])
+    assert on_dask["status"] == "done", on_dask
+    np.testing.assert_allclose(on_dask["result"]["values"], on_pool["result"]["values"], rtol=1e-12)
+
+
+def test_study_limits_are_read_from_the_environment():
+    s = Settings.from_env({"BONDSTUDIO_MAX_STUDY_RUNS": "50", "BONDSTUDIO_MAX_STUDIES": "3",
+                           "BONDSTUDIO_STUDY_WORKERS": "4", "BONDSTUDIO_DASK_SCHEDULER": "tcp://10.0.0.5:8786"})
+    assert (s.max_study_runs, s.max_studies, s.study_workers, s.dask_scheduler) == (50, 3, 4, "tcp://10.0.0.5:8786")
+    with pytest.raises(ValueError, match="BONDSTUDIO_MAX_STUDY_RUNS"):
+        Settings.from_env({"BONDSTUDIO_MAX_STUDY_RUNS": "0"})

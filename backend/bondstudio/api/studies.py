@@ -5,6 +5,8 @@ A :class:`StudyManager` (one per app, made by the study router's lifespan) owns 
 worker's analysis cache makes later runs re-integrations only) and the studies, each a
 :class:`StudyJob` run by :func:`bondstudio.study.run_study` in a thread of its own.
 
+With ``BONDSTUDIO_DASK_SCHEDULER`` the runs go to that Dask cluster instead (same contract).
+
 Limits: ``BONDSTUDIO_MAX_STUDIES`` studies run at once, as many more wait (``queued``), and a
 study beyond that is refused (429, with ``Retry-After``); a grid may have at most ``BONDSTUDIO_MAX_STUDY_RUNS``
 points; each run has the simulation time budget. Finished studies are kept in memory (the last
@@ -28,7 +30,7 @@ from typing import Any
 
 from bondstudio.api.errors import ApiError, Problem
 from bondstudio.settings import Settings
-from bondstudio.study import Study, run_study
+from bondstudio.study import Study, dask_executor, run_study
 
 log = logging.getLogger("bondstudio.api.studies")
 
@@ -173,14 +175,20 @@ class StudyManager:
         self.jobs: OrderedDict[str, StudyJob] = OrderedDict()
         self._lock = threading.Lock()
         self._slots = threading.BoundedSemaphore(settings.max_studies)
-        self._pool: ProcessPoolExecutor | None = None
+        self._pool: Executor | None = None
         self._closed = False
 
     # -- the pool --------------------------------------------------------------------------
 
-    def pool(self) -> ProcessPoolExecutor:
+    def pool(self) -> Executor:
+        """The executor of every study: the process pool, or the Dask cluster when one is set."""
         with self._lock:
-            if self._pool is None:
+            if self._pool is None and self.settings.dask_scheduler:
+                try:
+                    self._pool = dask_executor(self.settings.dask_scheduler)
+                except ImportError:
+                    raise RuntimeError("BONDSTUDIO_DASK_SCHEDULER is set but dask[distributed] is not installed") from None
+            elif self._pool is None:
                 # forkserver: workers start from a clean process, not a fork of this threaded
                 # server, and with the engine already imported.
                 ctx = multiprocessing.get_context("forkserver")
@@ -188,7 +196,7 @@ class StudyManager:
                 self._pool = ProcessPoolExecutor(max_workers=self.settings.study_workers, mp_context=ctx)
             return self._pool
 
-    def _reset_pool(self, broken: ProcessPoolExecutor) -> None:
+    def _reset_pool(self, broken: Executor) -> None:
         with self._lock:
             if self._pool is broken:
                 self._pool = None
@@ -240,8 +248,11 @@ class StudyManager:
         for job in jobs:
             if not job.finished:
                 self.cancel(job.id)
-        if pool is not None:
+        if isinstance(pool, ProcessPoolExecutor):
             pool.shutdown(wait=True, cancel_futures=True)
+        elif pool is not None:  # a Dask cluster's executor: drop our runs, leave the cluster
+            pool.shutdown(wait=False)
+            pool._client.close()
 
     def _forget_old(self) -> None:
         finished = [k for k, j in self.jobs.items() if j.finished]
