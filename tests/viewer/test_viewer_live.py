@@ -286,3 +286,20 @@ def test_the_panel_controls_drive_the_session(live, http):
         assert not http.get(f"/api/viewer/{session}").json()["playing"]
         c.set_gui("Download HTML page", True)
         c.wait_for(lambda c: "FileTransferStartDownload" in c.types, timeout=20, what="a download")
+
+
+def test_a_library_model_can_be_shown_without_the_editor(live, http):
+    """/viser/?model=NAME (a teacher's link, a preview): the library model is simulated with its
+    own settings into the page's session, or into one of the page's own."""
+    with _socket(live, None, model="string_tube_like") as c:
+        c.wait_for(lambda c: "/bs/links/thumb" in c.nodes, what="the like model's links")
+        c.wait_for(lambda c: c.gui_by_label("Play") is not None, what="the controls")
+    session = _session()
+    with _socket(live, session, model="string_tube_unlike") as c:
+        c.wait_for(lambda c: "/bs/strings/s2" in c.nodes, what="the strings")
+        state = http.get(f"/api/viewer/{session}").json()
+        assert state["frames"] == 401 and state["name"].startswith("String-tube transmission I3")
+    with _socket(live, _session(), model="no_such_model") as c:
+        c.wait_for(lambda c: c.storage_requests >= 2, what="both questions")
+        time.sleep(0.3)
+        assert not [n for n in c.nodes if n.startswith("/bs/")]

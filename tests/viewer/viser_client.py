@@ -51,9 +51,11 @@ def decode_batch(raw: bytes) -> list[dict[str, Any]]:
 class ViserTestClient:
     """One viser client in a background thread; read its scene with :attr:`nodes` and friends."""
 
-    def __init__(self, url: str, session: str | None, subprotocol: str | None = SUBPROTOCOL):
+    def __init__(self, url: str, session: str | None, subprotocol: str | None = SUBPROTOCOL,
+                 model: str | None = None):
         self.url = url
         self.session = session
+        self.model = model
         self.subprotocol = subprotocol
         self.nodes: dict[str, str] = {}  # name -> message type that created it
         self.props: dict[str, dict[str, Any]] = {}
@@ -114,7 +116,7 @@ class ViserTestClient:
             name = m.get("name")
             if kind == "LocalStorageGetItemRequestMessage":
                 self.storage_requests += 1
-                value = self.session if m["key"] == "bondstudio-session" else None
+                value = {"bondstudio-session": self.session, "bondstudio-model": self.model}.get(m["key"])
                 await ws.send(msgspec.msgpack.encode({
                     "type": "LocalStorageGetItemResponseMessage", "value": value, "error": None,
                     "request_uuid": m["request_uuid"]}))

@@ -31,7 +31,7 @@ import threading
 from time import monotonic
 from collections import OrderedDict
 from dataclasses import dataclass, field
-from typing import Any, Literal, Mapping
+from typing import Any, Callable, Literal, Mapping
 
 import numpy as np
 
@@ -42,6 +42,8 @@ log = logging.getLogger("bondstudio.viewer")
 
 #: The localStorage key (without viser's ``viser-user:`` prefix) naming the editor session.
 SESSION_KEY = "bondstudio-session"
+#: The key naming a library model to show when the session has no result yet (``/viser/?model=``).
+MODEL_KEY = "bondstudio-model"
 SESSION_ID = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 SPEEDS = ("0.05", "0.1", "0.25", "0.5", "1", "2")
 #: Seconds a browser has to answer which session it belongs to.
@@ -121,6 +123,9 @@ class Viewer:
         self._lock = threading.RLock()
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
+        #: name -> keyword arguments of :meth:`show` for a library model (set by the app's router);
+        #: lets ``/viser/?model=NAME`` show a library model with no editor at all.
+        self.loader: Callable[[str], dict[str, Any]] | None = None
 
     # -- lifecycle -----------------------------------------------------------------------------
 
@@ -245,11 +250,32 @@ class Viewer:
             log.info("3D view: client %d did not say its session (%s)", client.client_id, exc)
             key = None
         session = self.session(key) if key and valid_session(key) else None
+        if session is None or session.motion is None:
+            session = self._preview(client, session) or session
         view = _ClientView(client, session)
         with self._lock:
             self.views[client.client_id] = view
         self._build_gui(view)
         self._draw(view)
+
+    def _preview(self, client, session: Session | None) -> Session | None:
+        """For ``/viser/?model=NAME``: simulate a library model into the client's session (or a
+        session of its own when the page names none), so the view works without the editor."""
+        if self.loader is None:
+            return None
+        try:
+            name = client.local_storage.get_item(MODEL_KEY, timeout=HANDSHAKE_TIMEOUT)
+        except (TimeoutError, RuntimeError):
+            return None
+        if not name or not valid_session(name):
+            return None
+        try:
+            shown = self.loader(name)
+        except Exception as exc:  # an unknown or broken model: say so in the panel, draw nothing
+            log.info("3D view: cannot show library model %r: %s", name, exc)
+            return None
+        sid = session.id if session is not None else f"preview-{client.client_id}-{name}"[:64]
+        return self.show(sid, **shown)
 
     def _disconnect(self, client) -> None:
         with self._lock:
@@ -500,7 +526,7 @@ def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "
 
 
 __all__ = [
-    "HANDSHAKE_TIMEOUT", "SESSION_KEY", "SceneError", "Session", "Viewer", "export_recording", "start_viewer",
+    "HANDSHAKE_TIMEOUT", "MODEL_KEY", "SESSION_KEY", "SceneError", "Session", "Viewer", "export_recording", "start_viewer",
     "valid_session",
 ]
 

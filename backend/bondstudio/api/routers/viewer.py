@@ -48,7 +48,7 @@ from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.schemas import ModelIn
 from bondstudio.diagnostics import ModelError
 from bondstudio.viewer.kinematics import SceneError
-from bondstudio.viewer.service import SESSION_KEY, Viewer
+from bondstudio.viewer.service import MODEL_KEY, SESSION_KEY, Viewer
 
 log = logging.getLogger("bondstudio.viewer")
 
@@ -61,11 +61,11 @@ SessionId = Annotated[str, Path(pattern=r"^[A-Za-z0-9_-]{1,64}$", description="T
 #: Put at the top of viser's page: the session comes from the page's URL, not from shared storage.
 SESSION_SCRIPT = (
     "<script>(function(){try{"
-    "var s=new URLSearchParams(location.search).get('session');"
-    "if(!s||!/^[A-Za-z0-9_-]{1,64}$/.test(s))return;"
-    f"var k='viser-user:{SESSION_KEY}',g=Storage.prototype.getItem;"
-    "Storage.prototype.getItem=function(n){return(this===window.localStorage&&n===k)?s:g.call(this,n)};"
-    "try{localStorage.setItem(k,s)}catch(e){}"
+    "var q=new URLSearchParams(location.search),ok=/^[A-Za-z0-9_-]{1,64}$/,a={};"
+    f"[['session','viser-user:{SESSION_KEY}'],['model','viser-user:{MODEL_KEY}']].forEach(function(p){{"
+    "var v=q.get(p[0]);if(v&&ok.test(v)){a[p[1]]=v;try{localStorage.setItem(p[1],v)}catch(e){}}});"
+    "var g=Storage.prototype.getItem;"
+    "Storage.prototype.getItem=function(n){return(this===window.localStorage&&a.hasOwnProperty(n))?a[n]:g.call(this,n)};"
     "}catch(e){}})();</script>"
 )
 
@@ -122,6 +122,8 @@ async def viser_socket(websocket: WebSocket) -> None:
     if viewer is None or viewer.server is None:
         await websocket.close(code=1013, reason="the 3D view is not running")
         return
+    if viewer.loader is None:
+        viewer.loader = _library_loader(websocket.app.state.services)
     offered = list(websocket.scope.get("subprotocols") or [])
     try:
         upstream = await websockets.connect(
@@ -165,6 +167,28 @@ async def viser_socket(websocket: WebSocket) -> None:
             await websocket.close(code=code if code and code not in (1005, 1006) else 1000, reason=reason or "")
         except (RuntimeError, WebSocketDisconnect):
             pass  # the browser already closed
+
+
+def _library_loader(services):
+    """What ``/viser/?model=NAME`` shows: the library model, simulated with its own settings."""
+
+    def load(name: str) -> dict:
+        from bondstudio.simulation import parameter_values, simulate
+
+        doc = services.library.get(name)
+        if doc.scene is None:
+            raise LookupError(f"library model {name!r} has no scene")
+        if not services.simulation_slots.acquire(timeout=services.settings.time_budget):
+            raise TimeoutError("the server is busy with other simulations")
+        try:
+            r = simulate(doc, time_budget=services.settings.time_budget)
+        finally:
+            services.simulation_slots.release()
+        units = {o.name: o.unit for o in doc.observers} | {k: o.unit for k, o in doc.outputs.items()}
+        return {"scene": doc.scene, "t": r.t, "series": r.series, "name": doc.name, "units": units,
+                "parameters": parameter_values(doc, list(doc.parameters))}
+
+    return load
 
 
 # -- the editor's API -----------------------------------------------------------------------
