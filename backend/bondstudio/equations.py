@@ -70,6 +70,10 @@ class EquationSystem:
     energies: dict[str, str | None]  # storage element -> key of its energy (None: integrate e*f)
     display: dict[str, str]  # key -> symbol of the junction variables shown in the equations
     diagnostics: list[Diagnostic] = field(default_factory=list)
+    #: The element whose law or junction gave each assignment (for tracing equations back).
+    origins: dict[str, str] = field(default_factory=dict)
+    #: The junction whose common variable each display key is.
+    display_junctions: dict[str, str] = field(default_factory=dict)
 
     def key_of(self, key: str) -> str:
         """The key that holds a variable's value after aliases are followed."""
@@ -582,11 +586,13 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
             ))
 
     display = {}
+    display_junctions = {}
     for el in g.elements.values():
         if el.type.is_junction and len(el.attachments) >= 3:
             key = b.reference(el.id, "e" if el.type.type == "0" else "f")
             key = alias.get(key.key, key.key)
             if key in assignments:
+                display_junctions[key] = el.id
                 label = el.doc.label or el.id
                 display[key] = ex.latex_name(label) if el.doc.label else (
                     f"{'e' if el.type.type == '0' else 'f'}_{{{el.id}}}")
@@ -603,6 +609,8 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
         energies=energies,
         display=display,
         diagnostics=diagnostics,
+        origins={k: o for k, o in b.origin.items() if o in g.elements},
+        display_junctions=display_junctions,
     )
 
 
@@ -702,11 +710,20 @@ def _symbol_factory(system: EquationSystem):
 
 
 def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
+    """State equations and definitions as LaTeX, each traced to the bonds and elements it uses.
+
+    Every equation and definition carries ``bonds`` and ``elements``; an equation whose right
+    side is a sum also has ``terms``, each term with its own LaTeX, bonds and elements (so that a
+    click on a term can highlight where it came from)."""
     symbol = _symbol_factory(system)
     keep = set(system.display)
     for loop in system.loops:
         keep.update(loop.tears)
     memo: dict[str, Node] = {}
+    cones: dict[str, frozenset[str]] = {}
+    aliases: dict[str, list[str]] = defaultdict(list)
+    for k, target in system.alias.items():
+        aliases[target].append(k)
 
     def inline(key: str, depth: int = 0) -> Node:
         if key in memo:
@@ -714,34 +731,72 @@ def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
         tree = system.assignments[key]
         if depth > 200:
             return tree
+        used = {key}
 
         def rep(n: Node) -> Node | None:
             if isinstance(n, Var) and n.key in system.assignments and n.key not in keep and not n.key.startswith("out:"):
-                return inline(n.key, depth + 1)
+                sub = inline(n.key, depth + 1)
+                used.update(cones[n.key])
+                return sub
+            if isinstance(n, Var):
+                used.add(n.key)
             return None
 
         memo[key] = ex.substitute(tree, rep)
+        cones[key] = frozenset(used)
         return memo[key]
+
+    def trace(keys) -> dict[str, list[str]]:
+        """Bonds and elements behind a set of keys. A junction variable shown by its symbol
+        stands for its junction, not for every bond that shares it."""
+        bonds, elements = set(), set()
+        for k in keys:
+            if k in system.display_junctions:
+                elements.add(system.display_junctions[k])
+                continue
+            for a in (k, *aliases.get(k, ())):
+                if a[:2] in ("e:", "f:"):
+                    bonds.add(a[2:])
+                if a in system.origins:
+                    elements.add(system.origins[a])
+        return {"bonds": sorted(bonds), "elements": sorted(elements)}
+
+    def term_keys(term: Node, rate_cone: frozenset[str]) -> set[str]:
+        """The keys whose (inlined) trees make up one term of a sum, by structural match."""
+        found = {n.key for n in ex.walk(term) if isinstance(n, Var)}
+        nodes = set(ex.walk(term))
+        for k in rate_cone:
+            tree = memo.get(k)
+            if tree is not None and not isinstance(tree, Var) and (tree in nodes or ex.neg(tree) in nodes):
+                found.add(k)
+                found.update(c for c in cones[k] if c not in system.display_junctions or c in found)
+        return found
 
     equations = []
     for st in system.states:
         rate = system.key_of(st.rate)
         rhs = inline(rate) if rate in system.assignments else Var(rate)
+        cone = cones.get(rate, frozenset({rate}))
         if st.key.startswith("x:"):
             lhs = symbol("dx:" + st.key[2:])
         elif st.kind == "work":
             lhs = rf"\dot{{W}}_{{{st.element}}}"
         else:
             lhs = r"\dot{" + ex.latex_name(st.name) + "}"
-        equations.append({"state": st.name, "latex": f"{lhs} = {ex.to_latex(rhs, symbol)}"})
+        entry = {"state": st.name, "latex": f"{lhs} = {ex.to_latex(rhs, symbol)}", **trace(cone | {st.key})}
+        if isinstance(rhs, ex.Op) and rhs.op == "sum" and len(system.assignments) <= 5000:
+            entry["terms"] = [{"latex": ex.to_latex(term, symbol), **trace(term_keys(term, cone))} for term in rhs.args]
+        equations.append(entry)
     definitions = []
     for block in system.order:
         keys = [block] if isinstance(block, str) else block.tears
         for key in keys:
             if key in keep:
                 implicit = r" \quad\text{(solved with its loop)}" if not isinstance(block, str) else ""
+                tree = inline(key)
                 definitions.append({
                     "name": symbol(key),
-                    "latex": f"{symbol(key)} = {ex.to_latex(inline(key), symbol)}{implicit}",
+                    "latex": f"{symbol(key)} = {ex.to_latex(tree, symbol)}{implicit}",
+                    **trace(cones.get(key, frozenset({key}))),
                 })
     return equations, definitions
