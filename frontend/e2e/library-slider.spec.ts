@@ -91,10 +91,16 @@ test("slider to new plot latency, measured in the page", async ({ page }) => {
   const p90 = lat[Math.floor(lat.length * 0.9)];
   console.log(`slider -> plot latency (string-tube model, ${lat.length} pulls): median ${median.toFixed(1)} ms, p90 ${p90.toFixed(1)} ms, max ${lat[lat.length - 1].toFixed(1)} ms`);
   const live = await page.evaluate(() => {
-    const w = window as unknown as { bondstudio: { sync?: { live: { counts: { model: number; parameters: number } } | null } } };
-    return w.bondstudio.sync?.live?.counts ?? null;
+    const w = window as unknown as { bondstudio: { sync?: { live: { counts: { model: number; parameters: number }; roundTrips: number[] } | null } } };
+    return w.bondstudio.sync?.live ? { counts: w.bondstudio.sync.live.counts, roundTrips: w.bondstudio.sync.live.roundTrips } : null;
   });
-  console.log(`live channel messages: ${JSON.stringify(live)}`);
+  const trips = (live?.roundTrips ?? []).slice(-runs).sort((a, b) => a - b);
+  console.log(
+    `live channel: ${JSON.stringify(live?.counts)} messages; server round trip median ${trips[Math.floor(trips.length / 2)]?.toFixed(1)} ms ` +
+      `(the rest of the figure is the page drawing)`,
+  );
+  // Pulls after the first send only the parameters, not the model.
+  expect(live?.counts.parameters).toBeGreaterThanOrEqual(runs);
   // Target (issue 4): under 100 ms on this machine. Other work on a shared machine (load above the
   // cores) slows every step; then only a loose bound is asserted and the figure is reported as such.
   const load = os.loadavg()[0] / os.cpus().length;

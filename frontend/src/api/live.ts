@@ -32,6 +32,7 @@ export class SkippedError extends Error {
 interface Pending {
   resolve: (r: SimulationResult) => void;
   reject: (e: Error) => void;
+  sentAt: number;
 }
 
 export class LiveSocket implements LiveChannel {
@@ -42,6 +43,8 @@ export class LiveSocket implements LiveChannel {
   private sentKey: string | null = null;
   /** Messages sent with a whole model, and with parameters only (for tests and the curious). */
   readonly counts = { model: 0, parameters: 0 };
+  /** Milliseconds from sending each request to its answer arriving, latest last (at most 200). */
+  readonly roundTrips: number[] = [];
 
   constructor(private readonly url: string = LiveSocket.defaultUrl()) {}
 
@@ -86,6 +89,8 @@ export class LiveSocket implements LiveChannel {
     const p = this.pending.get(msg.id);
     if (!p) return;
     this.pending.delete(msg.id);
+    this.roundTrips.push(performance.now() - p.sentAt);
+    if (this.roundTrips.length > 200) this.roundTrips.shift();
     if (msg.type === "result") p.resolve({ t: msg.t ?? [], series: msg.series ?? {} });
     else if (msg.type === "error") {
       this.sentKey = null; // the server may not hold a usable model: send it again next time
@@ -108,7 +113,7 @@ export class LiveSocket implements LiveChannel {
     }
     this.sentKey = key;
     return new Promise((resolve, reject) => {
-      this.pending.set(id, { resolve, reject });
+      this.pending.set(id, { resolve, reject, sentAt: performance.now() });
       ws.send(JSON.stringify(message));
     });
   }

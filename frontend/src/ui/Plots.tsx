@@ -100,12 +100,13 @@ function ChartView({ plot, result, index, seq, onCursor, viewerTime }: { plot: P
 }
 
 function SignalPicker({ plot, names, onChange, index }: { plot: Plot; names: string[]; onChange: (p: Plot) => void; index: number }) {
-  const groups = signalGroups(names);
+  const [open, setOpen] = useState(false);
+  const groups = open ? signalGroups(names) : [];
   const chosen = new Set(plot.signals);
   return (
-    <details className="bs-signal-picker" data-testid={`signals-${index}`}>
+    <details className="bs-signal-picker" data-testid={`signals-${index}`} onToggle={(e) => setOpen((e.target as HTMLDetailsElement).open)}>
       <summary>Signals ({plot.signals.length})</summary>
-      <div className="bs-signal-groups">
+      {open && <div className="bs-signal-groups">
         {groups.map(([group, list]) => (
           <fieldset key={group}>
             <legend>{group}</legend>
@@ -125,7 +126,7 @@ function SignalPicker({ plot, names, onChange, index }: { plot: Plot; names: str
             ))}
           </fieldset>
         ))}
-      </div>
+      </div>}
     </details>
   );
 }
