@@ -782,7 +782,8 @@ def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
         elif st.kind == "work":
             lhs = rf"\dot{{W}}_{{{st.element}}}"
         else:
-            lhs = r"\dot{" + ex.latex_name(st.name) + "}"
+            base, sep, sub = ex.latex_name(st.name).partition("_")
+            lhs = rf"\dot{{{base}}}{sep}{sub}"
         entry = {"state": st.name, "latex": f"{lhs} = {ex.to_latex(rhs, symbol)}", **trace(cone | {st.key})}
         if isinstance(rhs, ex.Op) and rhs.op == "sum" and len(system.assignments) <= 5000:
             entry["terms"] = [{"latex": ex.to_latex(term, symbol), **trace(term_keys(term, cone))} for term in rhs.args]

@@ -376,6 +376,10 @@ def mul(a: Node, b: Node) -> Node:
         return neg(mul(a, b.args[0]))
     if isinstance(a, Op) and a.op == "neg":
         return neg(mul(a.args[0], b))
+    if isinstance(b, Op) and b.op == "/" and b.args[0] == ONE:  # a * (1/c) -> a/c
+        return div(a, b.args[1])
+    if isinstance(a, Op) and a.op == "/" and a.args[0] == ONE:
+        return div(b, a.args[1])
     return Op("*", (a, b))
 
 
@@ -389,6 +393,8 @@ def div(a: Node, b: Node) -> Node:
         return ZERO
     if isinstance(a, Op) and a.op == "neg":
         return neg(div(a.args[0], b))
+    if isinstance(b, Op) and b.op == "neg":
+        return neg(div(a, b.args[0]))
     return Op("/", (a, b))
 
 
