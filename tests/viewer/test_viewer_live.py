@@ -46,6 +46,9 @@ def test_proxy_serves_viser_page_with_the_session_script(http):
     r = http.get("/viser?session=abc", follow_redirects=False)
     assert r.status_code == 307 and r.headers["location"] == "/viser/?session=abc"
     assert http.get("/viser/no-such-file.js").status_code == 404
+    # a HEAD (some health checks use it) is answered here; viser itself would drop the connection
+    r = http.head("/viser/")
+    assert r.status_code == 200 and r.headers["content-type"].startswith("text/html")
 
 
 def test_socket_through_the_proxy_needs_the_viser_subprotocol(live):

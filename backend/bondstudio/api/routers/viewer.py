@@ -90,7 +90,7 @@ def viser_page_redirect(request: Request) -> RedirectResponse:
     return RedirectResponse("/viser/" + (f"?{query}" if query else ""), status_code=307)
 
 
-@router.get("/viser/{path:path}", include_in_schema=False)
+@router.api_route("/viser/{path:path}", methods=["GET", "HEAD"], include_in_schema=False)
 def viser_page(path: str, request: Request) -> Response:
     """viser's page (and any other file of its client), fetched from viser's own server."""
     viewer = get_viewer(request)
