@@ -125,7 +125,6 @@ def test_static_spring_deflection_is_right(client, oscillator):
     assert r.json()["series"]["K.q"][-1] == pytest.approx(0.05, rel=1e-4)
 
 
-@pytest.mark.xfail(reason="engine: a source law that is a bare parameter name fails in simulation._result (KeyError 'par:F0')")
 def test_source_law_that_is_a_bare_parameter(client, oscillator):
     oscillator["elements"][0]["parameters"]["effort"] = "F0"
     assert client.post("/api/simulate", json={"model": oscillator, "points": 3}).status_code == 200
