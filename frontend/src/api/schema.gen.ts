@@ -21,6 +21,38 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/classroom/check": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["check_api_classroom_check_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/classroom/fixes": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["fixes_api_classroom_fixes_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/elements": {
         parameters: {
             query?: never;
@@ -245,6 +277,22 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/validate": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["validate_model_api_validate_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/viewer/{session}": {
         parameters: {
             query?: never;
@@ -452,6 +500,17 @@ export interface components {
         } & {
             [key: string]: unknown;
         };
+        CheckRequest: {
+            model: components["schemas"]["ModelDocument"];
+            strokes?: {
+                [key: string]: ("from" | "to") | null;
+            };
+        };
+        CheckResponse: {
+            checks: components["schemas"]["StrokeCheck"][];
+            correct: number;
+            total: number;
+        };
         CreateModel: {
             /** @default  */
             message: string;
@@ -548,6 +607,23 @@ export interface components {
         };
         ErrorBody: {
             detail: components["schemas"]["Problem"][];
+        };
+        Fix: {
+            description: string;
+            diagnostic: {
+                [key: string]: unknown;
+            };
+            label: string;
+            model: {
+                [key: string]: unknown;
+            };
+            resolves: boolean;
+        };
+        FixesRequest: {
+            model: components["schemas"]["ModelDocument"];
+        };
+        FixesResponse: {
+            fixes: components["schemas"]["Fix"][];
         };
         Health: {
             library: number;
@@ -973,6 +1049,13 @@ export interface components {
             /** @default 0.0015 */
             tube_radius: number;
         };
+        StrokeCheck: {
+            bond: string;
+            correct: boolean;
+            expected: ("from" | "to") | null;
+            given: ("from" | "to") | null;
+            reason: string;
+        };
         StudyAxisOut: {
             parameter: string;
             values: number[];
@@ -1051,6 +1134,10 @@ export interface components {
             playing: boolean | null;
             time: number;
         };
+        ValidateResponse: {
+            diagnostics: components["schemas"]["Diagnostic"][];
+            ok: boolean;
+        };
         ViewerState: {
             /** @default 0 */
             clients: number;
@@ -1094,6 +1181,100 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["AnalyzeResponse"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    check_api_classroom_check_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["CheckRequest"];
+            };
+        };
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["CheckResponse"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    fixes_api_classroom_fixes_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["FixesRequest"];
+            };
+        };
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["FixesResponse"];
                 };
             };
             400: {
@@ -2096,6 +2277,53 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["MeasureInfo"][];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    validate_model_api_validate_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["AnalyzeRequest"];
+            };
+        };
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ValidateResponse"];
                 };
             };
             400: {

@@ -111,3 +111,18 @@ describe("EngineSync partial results", () => {
     stop();
   });
 });
+
+describe("EngineSync keeps a shown result up to date", () => {
+  it("re-simulates after an edit that analyses fine, once a result is shown", async () => {
+    const { sync, store, client, stop } = setup({});
+    store.apply("add", (d) => addElement(d, library, "Se", { x: 0, y: 0 }).doc);
+    await wait(40);
+    expect(client.simulate).not.toHaveBeenCalled(); // nothing shown yet: no run by itself
+    await sync.simulate();
+    expect(client.simulate).toHaveBeenCalledTimes(1);
+    store.apply("edit", (d) => addElement(d, library, "1", { x: 100, y: 0 }).doc);
+    await wait(40);
+    expect(client.simulate).toHaveBeenCalledTimes(2);
+    stop();
+  });
+});

@@ -7,7 +7,7 @@
 import { analysisKey } from "../core/convert";
 import type { ModelDocument } from "../core/document";
 import type { Analysis, EditorStore, SimulationResult } from "../core/store";
-import { plottedSignals } from "../core/results";
+import { plottedSignals, resultKey } from "../core/results";
 import { api, ApiError, type SimulateOptions } from "./client";
 
 export interface EngineClient {
@@ -71,7 +71,8 @@ export class EngineSync {
       const analysis = await this.client.analyze(doc);
       if (seq !== this.analyzeSeq) return;
       this.store.set({ analysis, analysisStatus: "ok" });
-      if (this.autoSimulate && analysis.ok) void this.simulate();
+      // Once a result is shown, an edit that still analyses fine updates it by itself.
+      if (analysis.ok && (this.autoSimulate || this.store.getState().result)) void this.simulate();
     } catch (e) {
       if (seq !== this.analyzeSeq) return;
       // A refused model (422) comes with diagnostics naming what is wrong: show them as analysis.
@@ -130,6 +131,7 @@ export class EngineSync {
             if (series) result.partial = true;
             this.store.set({
               result,
+              resultKey: resultKey(doc),
               simulationStatus: "ok",
               simulationError: null,
               lastLatencyMs: performance.now() - start,

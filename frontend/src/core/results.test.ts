@@ -34,3 +34,14 @@ describe("plottedSignals", () => {
     expect(plottedSignals(plots, [])).toBeNull();
   });
 });
+
+import { resultKey } from "./results";
+import { emptyDocument } from "./document";
+describe("resultKey", () => {
+  it("changes with the model, not with the layout or the plots", () => {
+    const doc = emptyDocument();
+    expect(resultKey({ ...doc, layout: { elements: { a: { x: 1, y: 2 } } }, plots: [{ title: "x", signals: [] }] })).toBe(resultKey(doc));
+    expect(resultKey({ ...doc, parameters: { K: { value: 2 } } })).not.toBe(resultKey(doc));
+    expect(resultKey({ ...doc, simulation: { ...doc.simulation, t_end: 3 } })).not.toBe(resultKey(doc));
+  });
+});

@@ -1,6 +1,12 @@
 /** Simulation results: CSV export, default plots, grouping of signal names for the picker. */
 
-import type { Plot } from "./document";
+import type { ModelDocument, Plot } from "./document";
+
+/** What a result depends on: the document without its layout, plots and name. */
+export function resultKey(doc: ModelDocument): string {
+  const { layout: _l, plots: _p, name: _n, description: _d, scene: _s, ...engine } = doc;
+  return JSON.stringify(engine);
+}
 import type { SimulationResult } from "./store";
 
 /** The result as CSV: `t` then every series, one row per output time (as the CLI writes it). */

@@ -68,6 +68,8 @@ export interface EditorState {
   analysis: Analysis | null;
   analysisStatus: Status;
   result: SimulationResult | null;
+  /** `resultKey` of the document the shown result was computed for (see core/results.ts). */
+  resultKey: string | null;
   /** Every signal name the last full result had: what the plots can pick from. */
   signalNames: string[];
   simulationStatus: Status;
@@ -112,6 +114,7 @@ export class EditorStore {
       analysis: null,
       analysisStatus: "idle",
       result: null,
+      resultKey: null,
       signalNames: [],
       simulationStatus: "idle",
       simulationError: null,
@@ -216,6 +219,7 @@ export class EditorStore {
       analysis: null,
       analysisStatus: "idle",
       result: null,
+      resultKey: null,
       signalNames: [],
       simulationStatus: "idle",
       simulationError: null,

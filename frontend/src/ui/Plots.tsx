@@ -3,7 +3,7 @@ import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { setPlots } from "../core/commands";
 import type { Plot } from "../core/document";
-import { resultToCsv, defaultPlots, signalGroups } from "../core/results";
+import { resultToCsv, defaultPlots, resultKey, signalGroups } from "../core/results";
 import type { EditorStore, SimulationResult } from "../core/store";
 import { useEditorSelector } from "./hooks";
 
@@ -136,7 +136,7 @@ function SignalPicker({ plot, names, onChange, index }: { plot: Plot; names: str
  * (`plots`: a paper model opens with its figures); with none, the states are shown.
  */
 export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore; onRun: () => Promise<void> }) {
-  const { plotsOfDoc, name, empty, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, signalNames } = useEditorSelector(store, (s) => ({
+  const { plotsOfDoc, name, empty, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, signalNames, stale } = useEditorSelector(store, (s) => ({
     plotsOfDoc: s.doc.plots,
     name: s.doc.name,
     empty: s.doc.elements.length === 0,
@@ -147,6 +147,7 @@ export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore;
     cursorSource: s.cursorSource,
     lastLatencyMs: s.lastLatencyMs,
     signalNames: s.signalNames,
+    stale: s.result !== null && s.resultKey !== null && s.resultKey !== resultKey(s.doc),
   }));
   const doc = { plots: plotsOfDoc, name };
   const names = signalNames.length ? signalNames : result ? Object.keys(result.series) : [];
@@ -190,6 +191,11 @@ export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore;
           {simulationStatus === "pending" ? "Simulating…" : simulationStatus === "error" ? "" : result ? `${result.t.length} points, t = 0…${result.t[result.t.length - 1]} s` : "Not run yet."}
           {lastLatencyMs !== null && simulationStatus === "ok" ? ` · ${Math.round(lastLatencyMs)} ms` : ""}
         </span>
+        {stale && simulationStatus !== "pending" && (
+          <span className="bs-stale" data-testid="stale" title="The model changed since this result: Run again">
+            out of date
+          </span>
+        )}
         {cursorTime !== null && <span data-testid="time-cursor">t = {cursorTime.toPrecision(4)} s</span>}
         <span className="bs-spacer" />
         <button type="button" onClick={() => editPlots([...plots, { title: `Plot ${plots.length + 1}`, signals: [] }])} data-testid="add-plot">
