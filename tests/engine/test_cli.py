@@ -63,7 +63,7 @@ def test_check_prints_causality_equations_and_diagnostics(capsys):
     assert "b1: tauA -> wA  stroke at to (wA)" in out  # an Se's stroke is at the far end
     for st in ("JA", "JP", "Ks1", "Ks2"):
         assert f"  {st}: integral causality" in out
-    assert r"\dot{p}_{JA} = " in out and r"\dot{q}_{Ks1} = " in out and r"\dot{\theta_{A}} = " in out
+    assert r"\dot{p}_{JA} = " in out and r"\dot{q}_{Ks1} = " in out and r"\dot{\theta}_{A} = " in out
     assert "states: JA.p, JP.p, Ks1.q, Ks2.q, thetaA, thetaP" in out
     assert "diagnostics: none" in out
 

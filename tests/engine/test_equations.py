@@ -149,7 +149,7 @@ def test_latex_state_equations_read_like_the_paper():
     assert jp.split(" = ")[1].startswith(r"-R_{jointP} \omega_{P}") and "- r_{1P} F_{1}" in jp and "+ r_{2P} F_{2}" in jp  # (16)
     assert by_state["Ks1.q"].split(" = ")[1] == r"r_{1A} \omega_{A} + r_{1P} \omega_{P}"  # (17)
     assert by_state["Ks2.q"].split(" = ")[1] == r"-r_{2A} \omega_{A} - r_{2P} \omega_{P}"  # (18)
-    assert by_state["thetaA"].startswith(r"\dot{\theta_{A}} = ")
+    assert by_state["thetaA"].startswith(r"\dot{\theta}_{A} = ")
     names = {d["name"] for d in definitions}
     assert {"F_{1}", "F_{2}"} <= names, "the string tensions are defined once and used by name"
     f1 = next(d["latex"] for d in definitions if d["name"] == "F_{1}")
