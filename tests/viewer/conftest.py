@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import socket
 import sys
 import threading
@@ -16,9 +15,9 @@ import uvicorn
 sys.path.insert(0, str(Path(__file__).parent))
 
 from bondstudio.api import create_app  # noqa: E402
-from bondstudio.settings import REPO_ROOT, Settings  # noqa: E402
+from bondstudio.settings import Settings  # noqa: E402
 
-MODELS = REPO_ROOT / "models"
+from viewer_helpers import MODELS  # noqa: E402
 
 
 def free_port() -> int:
@@ -77,7 +76,3 @@ def monkeypatch_module():
 def http(live):
     with httpx.Client(base_url=live.url, timeout=30) as client:
         yield client
-
-
-def model(name: str = "string_tube_unlike") -> dict:
-    return json.loads((MODELS / f"{name}.json").read_text())

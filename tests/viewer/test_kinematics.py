@@ -15,7 +15,7 @@ from bondstudio.viewer.kinematics import (
     SceneError, axis_angle, motion, quaternion_wxyz, rotation_between, tension_color,
 )
 
-from conftest import MODELS
+from viewer_helpers import MODELS
 
 
 def _motion(name: str, **overrides):

@@ -9,7 +9,7 @@ from bondstudio.simulation import parameter_values
 from bondstudio.viewer import service
 from bondstudio.viewer.service import Viewer, start_viewer, valid_session
 
-from conftest import MODELS
+from viewer_helpers import MODELS
 
 
 def _show(viewer: Viewer, session: str, points: int = 401):

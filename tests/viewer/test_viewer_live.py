@@ -15,7 +15,7 @@ import zstandard
 import bondstudio as bs
 from bondstudio.viewer.kinematics import axis_angle, quaternion_wxyz
 
-from conftest import MODELS, model
+from viewer_helpers import MODELS, model
 from viser_client import SUBPROTOCOL, ViserTestClient
 
 
