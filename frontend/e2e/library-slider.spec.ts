@@ -23,6 +23,12 @@ test("open the library model: its figure plots by default, a slider pull re-plot
   const before = await tensions.getAttribute("data-checksum");
   const tau0 = await editorState<number>(page, "(s) => s.doc.parameters.tau0.value");
 
+  // Clicking a bond shows its effort, flow and power over time.
+  await page.getByTestId("bond-b6").locator(".react-flow__edge-interaction").click({ force: true });
+  await expect(page.getByTestId("inspector")).toHaveAttribute("data-bond", "b6");
+  for (const sig of ["b6.e", "b6.f", "b6.P"]) await expect(page.getByTestId(`bond-chart-${sig}`).locator("canvas")).toBeVisible();
+  await page.keyboard.press("Escape");
+
   // Hovering a plot moves the time cursor shared by all plots.
   const angles = (await page.getByTestId("chart-0").locator(".u-over").boundingBox())!;
   await page.mouse.move(angles.x + angles.width / 2, angles.y + angles.height / 2);
@@ -30,6 +36,7 @@ test("open the library model: its figure plots by default, a slider pull re-plot
 
   // Drag the finger-torque slider to the right.
   const slider = page.getByTestId("slider-tau0");
+  await slider.scrollIntoViewIfNeeded();
   const box = (await slider.boundingBox())!;
   await page.mouse.move(box.x + box.width * 0.25, box.y + box.height / 2);
   await page.mouse.down();

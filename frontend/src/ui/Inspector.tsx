@@ -14,6 +14,7 @@ import { parameterGroups, type ElementType } from "../core/library";
 import { fieldProblems } from "../core/problems";
 import type { Diagnostic, EditorStore } from "../core/store";
 import { useEditorSelector } from "./hooks";
+import { ChartView } from "./Plots";
 
 interface FieldProps {
   label: string;
@@ -173,7 +174,9 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
 }
 
 function BondForm({ store, id }: { store: EditorStore; id: string }) {
-  const { doc, analysis } = useEditorSelector(store, (s) => ({ doc: s.doc, analysis: s.analysis }));
+  const { doc, analysis, result } = useEditorSelector(store, (s) => ({ doc: s.doc, analysis: s.analysis, result: s.result }));
+  const signals = [`${id}.e`, `${id}.f`, `${id}.P`];
+  const has = result && signals.every((sig) => result.series[sig]);
   const bond = findBond(doc, id);
   if (!bond) return null;
   const stroke = analysis?.causality?.[id];
@@ -196,6 +199,25 @@ function BondForm({ store, id }: { store: EditorStore; id: string }) {
       <button type="button" data-testid="reverse-bond" onClick={() => store.apply("Reverse bond", (d) => reverseBonds(d, [id]))}>
         Reverse direction (X)
       </button>
+      {has ? (
+        <div className="bs-bond-charts">
+          {signals.map((sig, i) => (
+            <ChartView
+              key={sig}
+              plot={{ title: sig, signals: [sig] }}
+              result={result!}
+              index={i}
+              seq={0}
+              height={120}
+              testid={`bond-chart-${sig}`}
+              viewerTime={null}
+              onCursor={(t) => t !== null && store.set({ cursorTime: t, cursorSource: "plot" })}
+            />
+          ))}
+        </div>
+      ) : (
+        <p className="bs-muted">Run the model to see this bond's effort, flow and power over time.</p>
+      )}
     </div>
   );
 }

@@ -27,7 +27,26 @@ function download(name: string, href: string): void {
   a.remove();
 }
 
-function ChartView({ plot, result, index, seq, onCursor, viewerTime }: { plot: Plot; result: SimulationResult; index: number; seq: number; onCursor: (t: number | null) => void; viewerTime: number | null }) {
+/** One uPlot chart of some signals of a result, on the shared time cursor. */
+export function ChartView({
+  plot,
+  result,
+  index,
+  seq,
+  onCursor,
+  viewerTime,
+  height = 200,
+  testid,
+}: {
+  plot: Plot;
+  result: SimulationResult;
+  index: number;
+  seq: number;
+  onCursor: (t: number | null) => void;
+  viewerTime: number | null;
+  height?: number;
+  testid?: string;
+}) {
   const host = useRef<HTMLDivElement>(null);
   const chart = useRef<uPlot | null>(null);
   const moving = useRef(false); // the cursor is being moved from outside (the 3D view playing)
@@ -43,8 +62,8 @@ function ChartView({ plot, result, index, seq, onCursor, viewerTime }: { plot: P
     const el = host.current;
     if (!el) return;
     const opts: uPlot.Options = {
-      width: Math.max(300, el.clientWidth),
-      height: 200,
+      width: Math.max(200, el.clientWidth),
+      height,
       cursor: { sync: { key: SYNC_KEY, setSeries: false }, drag: { x: true, y: false } },
       legend: { show: true },
       scales: { x: { time: false } },
@@ -67,7 +86,7 @@ function ChartView({ plot, result, index, seq, onCursor, viewerTime }: { plot: P
     chart.current?.destroy();
     chart.current = new uPlot(opts, data, el);
     const ro = new ResizeObserver(() => {
-      if (chart.current && el.clientWidth > 0) chart.current.setSize({ width: el.clientWidth, height: 200 });
+      if (chart.current && el.clientWidth > 0) chart.current.setSize({ width: el.clientWidth, height });
     });
     ro.observe(el);
     return () => {
@@ -92,7 +111,7 @@ function ChartView({ plot, result, index, seq, onCursor, viewerTime }: { plot: P
 
   const missing = plot.signals.filter((s) => !result.series[s]);
   return (
-    <div className="bs-chart" data-testid={`chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum}>
+    <div className="bs-chart" data-testid={testid ?? `chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum}>
       <div ref={host} className="bs-chart-host" />
       {missing.length > 0 && <p className="bs-muted">Not in the result: {missing.join(", ")}</p>}
     </div>
