@@ -208,7 +208,7 @@ function BondForm({ store, id }: { store: EditorStore; id: string }) {
               result={result!}
               index={i}
               seq={0}
-              height={120}
+              height={150}
               testid={`bond-chart-${sig}`}
               viewerTime={null}
               onCursor={(t) => t !== null && store.set({ cursorTime: t, cursorSource: "plot" })}
