@@ -29,6 +29,21 @@ def cylinder(m: str, r: str, length: str) -> list[str]:
     return [f"{m}*{r}**2/2", transverse, transverse]
 
 
+def free_link(name: str, length: float, radius: float, tip: bool = False) -> dict:
+    """A scene link moved by a RigidBody's position and orientation (its R columns)."""
+    shapes = [
+        {"kind": "cylinder", "start": [-length / 2, 0, 0], "end": [length / 2, 0, 0], "radius": radius},
+        {"kind": "sphere", "center": [-length / 2, 0, 0], "radius": radius * 1.15, "color": "#d9b090"},
+    ]
+    if tip:
+        shapes.append({"kind": "sphere", "center": [length / 2, 0, 0], "radius": radius, "color": "#e8c8b0"})
+    return {"id": name, "label": name, "pose": {
+        "position": [f"{name}__x", f"{name}__y", f"{name}__z"],
+        "rotation": {"u1": [f"{name}__R11", f"{name}__R21", f"{name}__R31"],
+                     "u2": [f"{name}__R12", f"{name}__R22", f"{name}__R32"]}},
+        "shapes": shapes}
+
+
 def rigid_body() -> dict:
     return {
         "format": "bondstudio-model", "version": 2,
@@ -64,6 +79,8 @@ def rigid_body() -> dict:
             {"title": "Orthonormality of R", "signals": ["R_error"]},
         ],
         "layout": {"elements": {"link": {"x": 200, "y": 120}}},
+        "scene": {"links": [free_link("link", 0.045, 0.009)],
+                  "camera": {"position": [0.12, -0.25, 0.1], "look_at": [0.05, -0.03, 0.01], "up": [0, 0, 1]}},
     }
 
 
@@ -149,6 +166,15 @@ def two_link_finger() -> dict:
             "link1": {"x": 360, "y": 80}, "j2": {"x": 540, "y": 80}, "link2": {"x": 720, "y": 80},
             "tip": {"x": 900, "y": 80},
         }},
+        "scene": {
+            "links": [
+                {"id": "palm", "label": "ground", "shapes": [
+                    {"kind": "box", "center": [-0.03, -0.004, 0], "size": [0.05, 0.02, 0.03], "color": "#c9a88a"}]},
+                free_link("link1", 0.045, 0.009),
+                free_link("link2", 0.045, 0.008, tip=True),
+            ],
+            "camera": {"position": [0.03, 0.03, 0.22], "look_at": [0.03, 0.03, 0.0], "up": [0, 1, 0]},
+        },
     }
 
 
