@@ -64,6 +64,9 @@ test("open the library model: its figure plots by default, a slider pull re-plot
   await page.getByTestId("action-undo").click();
   expect(await editorState<number>(page, "(s) => s.doc.parameters.tau0.value")).toBe(tau0);
   await expect(page.getByTestId("action-undo")).toBeDisabled();
+  // ... and the plots follow the undone value by themselves.
+  await expect.poll(() => editorState<number>(page, "(s) => Math.max(...s.result.series.F1)")).toBeLessThan(0.03);
+  await expect(page.getByTestId("stale")).toHaveCount(0);
 });
 
 test("slider to new plot latency, measured in the page", async ({ page }) => {

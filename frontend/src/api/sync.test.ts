@@ -126,3 +126,23 @@ describe("EngineSync keeps a shown result up to date", () => {
     stop();
   });
 });
+
+describe("EngineSync refreshes a stale result", () => {
+  it("re-simulates after a parameter value changes without a slider (e.g. undo), not after a move", async () => {
+    const { sync, store, client, stop } = setup({});
+    store.apply("p", (d) => setModelParameter(d, "K", { value: 1, min: 0, max: 2 }));
+    store.apply("add", (d) => addElement(d, library, "Se", { x: 0, y: 0 }).doc);
+    await wait(40);
+    await sync.simulate();
+    const runs = (client.simulate as ReturnType<typeof vi.fn>).mock.calls.length;
+    store.apply("move", (d) => moveElements(d, { Se1: { x: 200, y: 200 } }));
+    await wait(60);
+    expect(client.simulate).toHaveBeenCalledTimes(runs);
+    store.apply("p", (d) => setModelParameter(d, "K", { value: 1.5 }));
+    await wait(80);
+    expect(client.simulate).toHaveBeenCalledTimes(runs + 1);
+    await wait(80);
+    expect(client.simulate).toHaveBeenCalledTimes(runs + 1); // up to date now: no more runs
+    stop();
+  });
+});

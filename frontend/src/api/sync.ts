@@ -23,6 +23,7 @@ export interface LiveChannel {
 export class EngineSync {
   private lastKey: string | null = null;
   private timer: ReturnType<typeof setTimeout> | null = null;
+  private refreshTimer: ReturnType<typeof setTimeout> | null = null;
   private analyzeSeq = 0;
   private simSeq = 0;
   private simBusy = false;
@@ -44,6 +45,7 @@ export class EngineSync {
     return () => {
       unsubscribe();
       if (this.timer) clearTimeout(this.timer);
+      if (this.refreshTimer) clearTimeout(this.refreshTimer);
     };
   }
 
@@ -51,11 +53,29 @@ export class EngineSync {
     const { doc, library } = this.store.getState();
     if (Object.keys(library).length === 0) return; // not connected yet
     const key = analysisKey(doc);
-    if (key === this.lastKey) return;
+    if (key === this.lastKey) {
+      this.refreshSoon();
+      return;
+    }
     this.lastKey = key;
     if (this.timer) clearTimeout(this.timer);
     this.store.set({ analysisStatus: "pending" });
     this.timer = setTimeout(() => void this.analyze(), this.debounceMs);
+  }
+
+  /**
+   * A shown result whose document changed in a way that needs no new analysis (a parameter value,
+   * an undone slider pull, the end time) is simulated again after a short pause.
+   */
+  private refreshSoon(): void {
+    const s = this.store.getState();
+    if (!s.result || !s.analysis?.ok || s.resultKey === null || s.resultKey === resultKey(s.doc)) return;
+    if (this.refreshTimer) clearTimeout(this.refreshTimer);
+    this.refreshTimer = setTimeout(() => {
+      this.refreshTimer = null;
+      const now = this.store.getState();
+      if (now.result && now.resultKey !== resultKey(now.doc)) void this.simulate({ onlyPlotted: true });
+    }, 3 * this.debounceMs);
   }
 
   /** Ask for the analysis of the current document now. */

@@ -1,6 +1,13 @@
 // @vitest-environment jsdom
 import { act, cleanup, fireEvent, render, screen } from "@testing-library/react";
-import { afterEach, describe, expect, it } from "vitest";
+import { afterEach, describe, expect, it, vi } from "vitest";
+
+// uPlot (imported with the bond charts) asks for matchMedia when it loads; jsdom has none.
+vi.hoisted(() => {
+  if (!window.matchMedia) {
+    window.matchMedia = ((q: string) => ({ matches: false, media: q, addListener() {}, removeListener() {}, addEventListener() {}, removeEventListener() {}, onchange: null, dispatchEvent: () => false })) as unknown as typeof window.matchMedia;
+  }
+});
 import { addElement } from "../core/commands";
 import { EditorStore } from "../core/store";
 import { library, order } from "../test/fixtures";
