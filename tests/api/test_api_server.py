@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import httpx
+import pytest
 
 from api_helpers import ServerProcess, fixture_model, free_port
 from bondstudio.settings import REPO_ROOT
@@ -97,3 +98,24 @@ def test_latency_benchmark_runs(tmp_path):
     )
     assert out.returncode == 0, out.stderr
     assert "median" in out.stdout and "simulations/s" in out.stdout and "0 errors" in out.stdout
+
+
+def test_live_channel_over_a_real_socket(tmp_path):
+    import json
+
+    from websockets.exceptions import InvalidStatus
+    from websockets.sync.client import connect
+
+    with ServerProcess(tmp_path / "data") as server:
+        ws_url = server.url.replace("http://", "ws://") + "/api/live"
+        with connect(ws_url, origin=server.url, open_timeout=30) as ws:  # as the editor's page does
+            ws.send(json.dumps({"type": "simulate", "id": 1, "model": fixture_model(), "points": 11,
+                                "series": ["K.q"]}))
+            answer = json.loads(ws.recv(timeout=30))
+            assert answer["type"] == "result" and answer["id"] == 1 and len(answer["series"]["K.q"]) == 11
+            ws.send(json.dumps({"type": "simulate", "id": 2, "parameters": {"k": 500}, "points": 11}))
+            assert json.loads(ws.recv(timeout=30))["id"] == 2
+        with pytest.raises(InvalidStatus) as refused:  # another site's page
+            with connect(ws_url, origin="http://evil.example", open_timeout=30):
+                pass
+        assert refused.value.response.status_code == 403
