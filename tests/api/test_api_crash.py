@@ -134,3 +134,29 @@ def test_kills_at_random_moments_under_concurrent_saves_lose_nothing_acknowledge
         if digest is not None:
             got = hashlib.sha256(json.dumps(json.loads(stored[key]), sort_keys=True).encode()).hexdigest()
             assert got == digest, key
+
+
+def test_two_server_processes_on_one_file_number_revisions_without_gaps(tmp_path):
+    data = tmp_path / "data"
+    with ServerProcess(data) as a, ServerProcess(data) as b:
+        mid = httpx.post(a.url + "/api/models", json={"model": revision_doc(0)}, timeout=30).json()["id"]
+        acked: list[int] = []
+        lock = threading.Lock()
+
+        def saver(url: str, k: int):
+            with httpx.Client(timeout=30) as c:
+                for i in range(15):
+                    r = c.put(f"{url}/api/models/{mid}", json={"model": revision_doc(k * 100 + i)})
+                    assert r.status_code == 200, r.text
+                    with lock:
+                        acked.append(r.json()["revision"])
+
+        threads = [threading.Thread(target=saver, args=(s.url, k)) for k, s in enumerate([a, b, a, b])]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(120)
+        assert sorted(acked) == list(range(2, 62))  # every save got its own number
+        revs = httpx.get(f"{b.url}/api/models/{mid}/revisions", timeout=30).json()
+        assert [r["number"] for r in revs] == list(range(1, 62))
+    assert integrity(data / "bondstudio.sqlite") == "ok"
