@@ -1,6 +1,6 @@
 import { memo, useEffect, useRef, useState } from "react";
 import { api, type ViewerState } from "../api/client";
-import type { EditorStore } from "../core/store";
+import type { EditorStore, SimulationResult } from "../core/store";
 import { useEditorSelector } from "./hooks";
 
 /** This tab's 3D-view session: one per tab, kept across a reload of the tab. */
@@ -31,22 +31,33 @@ export const View3D = memo(function View3D({ store }: { store: EditorStore }) {
   const [state, setState] = useState<ViewerState | null>(null);
   const [error, setError] = useState<string | null>(null);
 
-  // Show every new result.
+  // Show every new result: one request at a time, the newest result next (a slider drag makes many).
+  const sending = useRef(false);
+  const next = useRef<SimulationResult | null>(null);
   useEffect(() => {
     if (!hasScene || !result || !open) return;
-    let stale = false;
-    api.showInViewer(session, store.getState().doc, result).then(
-      (s) => {
-        if (stale) return;
-        setState(s);
-        setError(null);
-        store.set({ viewerSeries: s.series });
-      },
-      (e) => !stale && setError((e as Error).message),
-    );
-    return () => {
-      stale = true;
+    next.current = result;
+    const pump = () => {
+      const r = next.current;
+      if (sending.current || !r) return;
+      next.current = null;
+      sending.current = true;
+      api
+        .showInViewer(session, store.getState().doc, r)
+        .then(
+          (s) => {
+            setState(s);
+            setError(null);
+            store.set({ viewerSeries: s.series });
+          },
+          (e) => setError((e as Error).message),
+        )
+        .finally(() => {
+          sending.current = false;
+          pump();
+        });
     };
+    pump();
   }, [hasScene, result, open, session, store]);
 
   // The plots' cursor scrubs the 3D view (at most ten times a second).
