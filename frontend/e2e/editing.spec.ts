@@ -48,6 +48,11 @@ test("keyboard: place by key, reverse, copy/paste, delete, undo/redo, help", asy
   expect(after.x % 20).toBe(0); // snapped to the grid
   await page.keyboard.press("Control+z");
   expect(await editorState(page, "(s) => s.doc.layout.elements.Se1")).toEqual(before);
+  // Arrow keys nudge the selection one grid step (once, not also by the diagram library).
+  await page.getByTestId("element-Se1").click();
+  const b0 = await editorState<{ x: number; y: number }>(page, "(s) => s.doc.layout.elements.Se1");
+  await page.keyboard.press("ArrowDown");
+  expect(await editorState(page, "(s) => s.doc.layout.elements.Se1")).toEqual({ x: b0.x, y: b0.y + 20 });
 
   // Help lists the shortcuts.
   await page.keyboard.press("?");

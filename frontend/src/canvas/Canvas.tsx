@@ -244,6 +244,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
         maxZoom={4}
         proOptions={{ hideAttribution: true }}
         elevateEdgesOnSelect
+        disableKeyboardA11y // keys are ours (core/actions.ts): arrows move the selection once
       >
         <Background variant={BackgroundVariant.Dots} gap={GRID * LAYOUT_SCALE} size={1.5} />
         <Controls showInteractive={false} />

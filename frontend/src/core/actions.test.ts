@@ -47,6 +47,15 @@ describe("actions", () => {
     expect(c.store.getState().doc.bonds.length).toBe(1);
   });
 
+  it("arrow keys move the selected elements one grid step", () => {
+    const c = ctx();
+    expect(runAction(actionForKey({ key: "ArrowRight" })!, c)).toBe(false); // nothing selected
+    c.store.select({ elements: ["Se1", "j1_1"] });
+    runAction(actionForKey({ key: "ArrowRight" })!, c);
+    runAction(actionForKey({ key: "ArrowUp" })!, c);
+    expect(c.store.getState().doc.layout.elements).toEqual({ Se1: { x: 20, y: -20 }, j1_1: { x: 220, y: -20 } });
+  });
+
   it("reverse flips the selected bond in one undo step", () => {
     const c = ctx();
     c.store.select({ bonds: ["b1"] });

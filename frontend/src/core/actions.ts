@@ -3,7 +3,7 @@
  * toolbar, the keyboard handler and the help overlay all read this one list.
  */
 
-import { copyItems, deleteItems, pasteItems, reverseBonds, type Clipboard } from "./commands";
+import { copyItems, deleteItems, GRID, moveElements, pasteItems, reverseBonds, type Clipboard } from "./commands";
 import type { EditorStore } from "./store";
 
 /** What an action may reach besides the store: the canvas view and the document operations. */
@@ -68,6 +68,21 @@ const hasSelection = ({ store }: ActionContext) => {
   const s = store.getState().selection;
   return s.elements.length > 0 || s.bonds.length > 0;
 };
+
+/** Move the selected elements one grid step. */
+function nudge(dx: number, dy: number) {
+  return ({ store }: ActionContext) => {
+    const { doc, selection } = store.getState();
+    const positions: Record<string, { x: number; y: number }> = {};
+    for (const id of selection.elements) {
+      const p = doc.layout.elements?.[id];
+      if (p) positions[id] = { x: p.x + dx * GRID, y: p.y + dy * GRID };
+    }
+    store.apply("Move", (d) => moveElements(d, positions));
+  };
+}
+
+const hasElements = ({ store }: ActionContext) => store.getState().selection.elements.length > 0;
 
 export const ACTIONS: Action[] = [
   {
@@ -162,6 +177,10 @@ export const ACTIONS: Action[] = [
       store.select({});
     },
   },
+  { id: "nudge-left", label: "Move selection left", keys: [{ key: "ArrowLeft" }], enabled: hasElements, run: nudge(-1, 0) },
+  { id: "nudge-right", label: "Move selection right", keys: [{ key: "ArrowRight" }], enabled: hasElements, run: nudge(1, 0) },
+  { id: "nudge-up", label: "Move selection up", keys: [{ key: "ArrowUp" }], enabled: hasElements, run: nudge(0, -1) },
+  { id: "nudge-down", label: "Move selection down", keys: [{ key: "ArrowDown" }], enabled: hasElements, run: nudge(0, 1) },
   {
     id: "fit-view",
     label: "Fit view",
