@@ -1,5 +1,5 @@
 import { expect, test } from "@playwright/test";
-import { drawBond, dropElement, openFresh, selectElement, setField, waitForAnalysis, keepScreenshot } from "./helpers";
+import { drawBond, dropElement, keepScreenshot, openFresh, openLibrary, selectElement, setField, waitForAnalysis } from "./helpers";
 
 test("two efforts on one 0-junction: the conflict is named, coloured, and clicking it selects the culprits", async ({ page }) => {
   await openFresh(page);
@@ -50,4 +50,20 @@ test("a bad expression is refused by the server and shown next to its field", as
   await expect(page.getByTestId("param-effort-error")).toHaveCount(0);
   await waitForAnalysis(page);
   await expect(page.getByTestId("bond-b2")).toHaveAttribute("data-kind", "integral");
+});
+
+test("rigid strings: the passive inertia's derivative causality is coloured and named", async ({ page }) => {
+  await openFresh(page);
+  await openLibrary(page, "string_tube_unlike_rigid");
+  const derivative = page.locator('[data-testid="diagnostic"][data-code="derivative-causality"]');
+  await expect(derivative).toContainText("JP");
+  const bonds = await derivative.evaluate(() => {
+    const s = (window as unknown as { bondstudio: { store: { getState(): { analysis: { diagnostics: { code: string; bonds: string[] }[] } } } } }).bondstudio.store.getState();
+    return s.analysis.diagnostics.find((d) => d.code === "derivative-causality")!.bonds;
+  });
+  expect(bonds.length).toBeGreaterThan(0);
+  for (const b of bonds) await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-kind", "derivative");
+  // It still runs: the linear dependent inertia is eliminated by the engine.
+  await page.getByTestId("run").click();
+  await expect(page.getByTestId("plots")).toHaveAttribute("data-status", "ok");
 });
