@@ -60,6 +60,15 @@ test("open the library model: its figure plots by default, a slider pull re-plot
   expect(csv[0].split(",")).toEqual(expect.arrayContaining(["t", "thetaA", "F1", "b6.e", "JA.p"]));
   expect(csv.filter((l) => l.trim() !== "")).toHaveLength(1 + 401);
 
+  // PNG export: the stacked plots as one picture.
+  const pngDownload = page.waitForEvent("download");
+  await page.getByTestId("export-png").click();
+  const png = await pngDownload;
+  expect(png.suggestedFilename()).toMatch(/\.png$/);
+  const bytes = (await import("node:fs")).readFileSync(await png.path());
+  expect(bytes.subarray(1, 4).toString()).toBe("PNG");
+  expect(bytes.length).toBeGreaterThan(5000);
+
   // The whole pull is one step of history.
   await page.getByTestId("action-undo").click();
   expect(await editorState<number>(page, "(s) => s.doc.parameters.tau0.value")).toBe(tau0);
