@@ -79,7 +79,7 @@ def rigid_body() -> dict:
             {"title": "Orthonormality of R", "signals": ["R_error"]},
         ],
         "layout": {"elements": {"link": {"x": 200, "y": 120}}},
-        "scene": {"links": [free_link("link", 0.045, 0.009)],
+        "scene": {"links": [free_link("link", 0.045, 0.009)], "readouts": ["KE", "R_error"],
                   "camera": {"position": [0.12, -0.25, 0.1], "look_at": [0.05, -0.03, 0.01], "up": [0, 0, 1]}},
     }
 
@@ -174,6 +174,7 @@ def two_link_finger() -> dict:
                 free_link("link2", 0.045, 0.008, tip=True),
             ],
             "camera": {"position": [0.03, 0.03, 0.22], "look_at": [0.03, 0.03, 0.0], "up": [0, 1, 0]},
+            "readouts": ["q1", "q2", "tip_x", "tip_y"],
         },
     }
 

@@ -186,3 +186,16 @@ def test_a_vector_bond_graph_body_is_drawn_where_the_engine_puts_it():
     tip = pos + rot[:, :, 0] * pars["L2"] / 2
     np.testing.assert_allclose(tip[:, 0], r["tip_x"], atol=1e-9)
     np.testing.assert_allclose(tip[:, 1], r["tip_y"], atol=1e-9)
+
+
+def test_the_finger_scene_reads_out_the_joint_angles_it_names():
+    doc = bs.load_document(MODELS / "two_link_finger.json")
+    assert doc.scene.readouts == ["q1", "q2", "tip_x", "tip_y"]
+    r = bs.simulate(doc, t_end=0.1, points=11)
+    m = motion(doc.scene, r.t, r.series, parameter_values(doc, list(doc.parameters)))
+    for name in doc.scene.readouts:
+        np.testing.assert_array_equal(m.values[name], r[name])
+    bad = Scene.model_validate({"links": [], "readouts": ["no_such_series"]})
+    with pytest.raises(Exception) as info:
+        motion(bad, r.t, r.series, {})
+    assert "readouts[0]" in str(info.value)

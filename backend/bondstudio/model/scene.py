@@ -204,6 +204,8 @@ class Scene(_Strict):
     tension_max: Scalar | None = Field(
         None, description="Tension (N) drawn fully red; default: the largest tension of the result.")
     camera: Camera | None = None
+    readouts: list[Expression] | None = Field(
+        None, description="Series shown as numbers beside the view, e.g. ['q1', 'q2']; default: every series the scene reads.")
 
     @model_validator(mode="after")
     def _references(self) -> "Scene":

@@ -264,6 +264,8 @@ def motion(scene: Scene, t: np.ndarray, series: Mapping[str, np.ndarray], parame
         tension = values.array(s.tension, f"scene.strings[{i}].tension")
         strings[s.id] = _string_frames(s, pulleys, radius, links, tension, n)
 
+    for i, name in enumerate(scene.readouts or ()):
+        values.array(name, f"scene.readouts[{i}]")  # checks the name and marks it read
     if scene.tension_max is not None:
         tmax = values.constant(scene.tension_max, "scene.tension_max")
     else:

@@ -478,7 +478,11 @@ def _readout(s: Session) -> str:
         return ""
     i = m.index(s.time)
     rows = [f"t = {m.t[i]:.3f} s of {s.t_end:g} s"]
-    for name, values in m.values.items():
+    shown = scene.readouts if scene.readouts is not None else list(m.values)
+    for name in shown:
+        values = m.values.get(name)
+        if values is None:
+            continue
         unit = s.units.get(name, "")
         rows.append(f"{name} = {float(values[i]):.4g}" + (f" {unit}" if unit else ""))
     for st in scene.strings:
