@@ -935,6 +935,7 @@ export interface components {
             camera?: components["schemas"]["Camera"] | null;
             links?: components["schemas"]["Link"][];
             pulleys?: components["schemas"]["Pulley"][];
+            readouts?: string[] | null;
             strings?: components["schemas"]["StringTube"][];
             tension_max?: number | string | null;
         };
