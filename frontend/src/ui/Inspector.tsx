@@ -68,6 +68,8 @@ export function Field({ label, value, unit, testid, placeholder, problems, onCom
   );
 }
 
+const plural = (n: number, word: string) => `${n} ${word}${n === 1 ? "" : "s"}`;
+
 function run(store: EditorStore, label: string, f: (d: ModelDocument) => ModelDocument): void {
   try {
     store.apply(label, f);
@@ -271,7 +273,7 @@ export const Inspector = memo(function Inspector({ store }: { store: EditorStore
       <div className="bs-inspector" data-testid="inspector">
         <h3>Selection</h3>
         <p>
-          {selection.elements.length} elements, {selection.bonds.length} bonds selected.
+          {plural(selection.elements.length, "element")}, {plural(selection.bonds.length, "bond")} selected.
         </p>
       </div>
     );
