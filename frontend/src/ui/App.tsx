@@ -8,6 +8,7 @@ import type { Clipboard } from "../core/commands";
 import { indexLibrary, paletteKeys } from "../core/library";
 import { readDraft, writeDraft } from "../core/persist";
 import type { EditorStore } from "../core/store";
+import { BottomTabs } from "./BottomTabs";
 import { Diagnostics } from "./Diagnostics";
 import { downloadDocument, newDocument, OpenDialog, RevisionsDialog, saveToServer, uploadDocument } from "./Documents";
 import { Equations } from "./Equations";
@@ -292,7 +293,7 @@ export function App({ store }: { store: EditorStore }) {
         <div className="bs-centre">
           <Canvas store={store} onReady={onCanvasReady} />
           <div className="bs-bottom" hidden={!plotsShown} data-testid="bottom-panel">
-            <Plots store={store} onRun={onRun} />
+            <BottomTabs store={store} plots={<Plots store={store} onRun={onRun} />} />
             <View3D store={store} />
           </div>
         </div>

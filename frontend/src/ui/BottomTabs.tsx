@@ -1,0 +1,51 @@
+import { memo, useState, type ReactNode } from "react";
+import type { EditorStore } from "../core/store";
+import { PowerView } from "./PowerView";
+import { StudyPanel } from "./StudyPanel";
+import "./power-study.css";
+
+export type BottomTab = "plots" | "power" | "study";
+
+const TABS: [BottomTab, string, string][] = [
+  ["plots", "Plots", "The result's signals over time"],
+  ["power", "Power", "Power transactions and the energy balance of a run"],
+  ["study", "Study", "A parameter study: one or two parameters over a grid, one measure"],
+];
+
+/**
+ * The bottom panel's tabs: the plots (given, as the editor builds them), the power view and the
+ * parameter study. The plots stay mounted (their charts and picker keep their state); the power
+ * view is computed only while shown; a study keeps running while another tab is shown.
+ */
+export const BottomTabs = memo(function BottomTabs({ store, plots }: { store: EditorStore; plots: ReactNode }) {
+  const [tab, setTab] = useState<BottomTab>("plots");
+  const [studyOpened, setStudyOpened] = useState(false);
+  const choose = (t: BottomTab) => {
+    setTab(t);
+    if (t === "study") setStudyOpened(true);
+  };
+  return (
+    <div className="bs-bottom-tabs" data-testid="bottom-tabs" data-tab={tab}>
+      <nav className="bs-tab-bar" role="tablist">
+        {TABS.map(([id, text, title]) => (
+          <button key={id} type="button" role="tab" aria-selected={tab === id} className={tab === id ? "active" : ""} data-testid={`tab-${id}`} title={title} onClick={() => choose(id)}>
+            {text}
+          </button>
+        ))}
+      </nav>
+      <div className="bs-tab-page" hidden={tab !== "plots"}>
+        {plots}
+      </div>
+      {tab === "power" && (
+        <div className="bs-tab-page">
+          <PowerView store={store} />
+        </div>
+      )}
+      {studyOpened && (
+        <div className="bs-tab-page" hidden={tab !== "study"}>
+          <StudyPanel store={store} />
+        </div>
+      )}
+    </div>
+  );
+});
