@@ -162,9 +162,9 @@ def two_link_finger() -> dict:
             {"title": "Tip position", "signals": ["tip_x", "tip_y"]},
         ],
         "layout": {"elements": {
-            "ground_v": {"x": 0, "y": 0}, "ground_w": {"x": 0, "y": 160}, "j1": {"x": 180, "y": 80},
-            "link1": {"x": 360, "y": 80}, "j2": {"x": 540, "y": 80}, "link2": {"x": 720, "y": 80},
-            "tip": {"x": 900, "y": 80},
+            "ground_v": {"x": 0, "y": 0}, "ground_w": {"x": 0, "y": 200}, "j1": {"x": 300, "y": 100},
+            "link1": {"x": 620, "y": -20}, "j2": {"x": 940, "y": 100}, "link2": {"x": 1260, "y": -20},
+            "tip": {"x": 1560, "y": 100},
         }},
         "scene": {
             "links": [

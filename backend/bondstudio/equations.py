@@ -593,9 +593,8 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
             key = alias.get(key.key, key.key)
             if key in assignments:
                 display_junctions[key] = el.id
-                label = el.doc.label or el.id
-                display[key] = ex.latex_name(label) if el.doc.label else (
-                    f"{'e' if el.type.type == '0' else 'f'}_{{{el.id}}}")
+                display[key] = ex.latex_name(el.doc.label) if el.doc.label else (
+                    ex.latex_subscripted("e" if el.type.type == "0" else "f", el.id))
 
     return EquationSystem(
         causal=causal,
@@ -693,18 +692,17 @@ def _symbol_factory(system: EquationSystem):
         kind, _, name = key.partition(":")
         if kind == "x":
             st = states.get(key)
-            letter = st.kind if st else "x"
-            return f"{letter}_{{{name}}}"
+            return ex.latex_subscripted(st.kind if st else "x", name)
         if kind == "dx":
             st = states.get("x:" + name)
-            return rf"\dot{{{st.kind if st else 'x'}}}_{{{name}}}"
-        if kind == "dobs":
-            return r"\dot{" + ex.latex_name(name) + "}"
-        if kind == "d":
-            return r"\dot{" + symbol(name) + "}"
+            return ex.latex_subscripted(rf"\dot{{{st.kind if st else 'x'}}}", name)
+        if kind in ("dobs", "d"):
+            base = ex.latex_name(name) if kind == "dobs" else symbol(name)
+            head, sep, tail = base.partition("_")
+            return rf"\dot{{{head}}}{sep}{tail}"
         if kind in ("par", "obs", "out"):
             return ex.latex_name(name)
-        return f"{kind}_{{{name}}}"
+        return ex.latex_subscripted(kind, name)
 
     return symbol
 

@@ -643,21 +643,28 @@ _GREEK_UPPER = {"Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Phi",
 
 
 def latex_name(name: str) -> str:
-    """A name as a LaTeX symbol: ``r1A`` -> ``r_{1A}``, ``thetaA`` -> ``\\theta_{A}``."""
+    """A name as a LaTeX symbol: ``r1A`` -> ``r_{1A}``, ``thetaA`` -> ``\\theta_{A}``,
+    ``tau1_0`` -> ``\\tau_{1,0}``; a module's prefix goes up: ``link1__R31`` ->
+    ``R_{31}^{\\mathrm{link1}}``. Always valid LaTeX, whatever the identifier."""
+    if "__" in name.strip("_"):
+        inst, rest = name.strip("_").split("__", 1)
+        return f"{latex_name(rest)}^{{\\mathrm{{{_latex_escape(inst)}}}}}"
+    name = name.strip("_") or "_"
+    base, rest = name[0], name[1:]
     for g in sorted(GREEK + list(_GREEK_UPPER), key=len, reverse=True):
         if name.startswith(g) and (len(name) == len(g) or not name[len(g)].islower()):
-            rest = name[len(g):].lstrip("_")
-            base = "\\" + g
-            return f"{base}_{{{_latex_escape(rest)}}}" if rest else base
-    if len(name) == 1:
-        return name
-    base, rest = name[0], name[1:].lstrip("_")
-    if "_" in name[1:]:
-        base, rest = name.split("_", 1)
-        base = latex_name(base) if len(base) > 1 else base
-        if len(base) > 1 and not base.startswith("\\"):
-            base = rf"\mathrm{{{base}}}"
+            base, rest = "\\" + g, name[len(g):]
+            break
+    rest = ",".join(part for part in rest.split("_") if part)
     return f"{base}_{{{_latex_escape(rest)}}}" if rest else base
+
+
+def latex_subscripted(letter: str, name: str) -> str:
+    """``letter`` with an element or bond id as its subscript (``p_{JA}``); a module's prefix
+    goes up as a superscript: ``p``, ``link1__Jx`` -> ``p_{Jx}^{\\mathrm{link1}}``."""
+    inst, sep, inner = name.rpartition("__")
+    text = f"{letter}_{{{_latex_escape(inner)}}}"
+    return f"{text}^{{\\mathrm{{{_latex_escape(inst)}}}}}" if sep and inst else text
 
 
 def _latex_escape(s: str) -> str:

@@ -184,6 +184,8 @@ def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel) -> l
     for e in sub.elements:
         d = e.model_dump(mode="json", by_alias=True, exclude_none=True)
         d["id"] = prefix + e.id
+        if e.label:
+            d["label"] = prefix + e.label  # symbols in the equations name the instance
         d["parameters"] = {k: _rename_text(v, name, owner, f"{d['id']}.parameters.{k}") for k, v in e.parameters.items()}
         if e.initial is not None:
             d["initial"] = _rename_text(e.initial, name, owner, f"{d['id']}.initial")
