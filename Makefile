@@ -24,7 +24,7 @@ CHROMIUM := /usr/bin/chromium
 help:
 	@echo "make run    - install and start BondStudio at http://$(HOST):$(PORT)"
 	@echo "make test   - install what the tests need and run them all"
-	@echo "make bench  - API latency benchmark (server on loopback)"
+	@echo "make bench  - engine and API latency benchmarks (server on loopback)"
 
 $(BIN)/python:
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "BondStudio needs Python 3.11 or later (set PYTHON=...)")'
@@ -76,6 +76,7 @@ ifneq ($(HAVE_FRONTEND),)
 endif
 
 bench: backend
+	$(BIN)/python bench/engine_bench.py
 	$(BIN)/python bench/api_latency.py
 
 clean:
