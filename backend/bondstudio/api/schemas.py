@@ -127,8 +127,9 @@ class AnalyzeRequest(_Request):
     model: ModelIn
 
 
-class SimulateRequest(_Request):
-    """A simulation: the model, parameter overrides, time span and solver options."""
+class RunRequest(_Request):
+    """What every simulation request carries: the model, parameter overrides, time span and
+    solver options (``/api/simulate``, ``/api/power``)."""
 
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
         {"model": EXAMPLE_MODEL, "parameters": {"k": 400.0}, "t_end": 2.0, "points": 201}]})
@@ -143,6 +144,11 @@ class SimulateRequest(_Request):
     rtol: Number | None = Field(None, gt=0, lt=1)
     atol: Number | None = Field(None, gt=0)
     max_step: Number | None = Field(None, gt=0)
+
+
+class SimulateRequest(RunRequest):
+    """A simulation: the model, parameter overrides, time span and solver options."""
+
     series: list[str] | None = Field(
         None, max_length=10_000, description="Answer only these series (default: all), e.g. [\"thetaA\", \"b3.e\"].")
 

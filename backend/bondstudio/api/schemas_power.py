@@ -13,7 +13,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
 
 from bondstudio.api.errors import Problem
-from bondstudio.api.schemas import EXAMPLE_MODEL, ModelIn, Number, _Request
+from bondstudio.api.schemas import EXAMPLE_MODEL, ModelIn, Number, RunRequest, _Request
 from bondstudio.study import MeasureKind
 
 # -- the power view ------------------------------------------------------------------------------
@@ -21,22 +21,8 @@ from bondstudio.study import MeasureKind
 Role = Literal["input", "external", "stored", "dissipated"]
 
 
-class PowerRequest(_Request):
+class PowerRequest(RunRequest):
     """A simulation whose power transactions are wanted: the body of ``/api/simulate`` without ``series``."""
-
-    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
-        {"model": EXAMPLE_MODEL, "parameters": {"k": 400.0}, "t_end": 2.0, "points": 201}]})
-
-    model: ModelIn
-    parameters: dict[str, Number] = Field(
-        default_factory=dict, description="Model parameters to override, by name: {\"alpha\": 0.2}."
-    )
-    t_end: Number | None = Field(None, gt=0, description="End time in seconds (default: the model's).")
-    points: int | None = Field(None, ge=2, description="Output points, evenly spaced from 0 to t_end.")
-    method: str | None = Field(None, max_length=32, description="Integrator, e.g. LSODA, BDF, Radau, RK45.")
-    rtol: Number | None = Field(None, gt=0, lt=1)
-    atol: Number | None = Field(None, gt=0)
-    max_step: Number | None = Field(None, gt=0)
 
 
 class PowerRow(BaseModel):
