@@ -2,6 +2,7 @@ import { expect, test } from "@playwright/test";
 import { keepScreenshot, openFresh, openLibrary } from "./helpers";
 
 test("power view of the active prosthesis: four power series, energies by role, the balance closes", async ({ page }) => {
+  await page.setViewportSize({ width: 1600, height: 1200 });
   await openFresh(page);
   await openLibrary(page, "active_prosthesis");
   await page.getByTestId("tab-power").click();
@@ -35,6 +36,7 @@ test("power view of the active prosthesis: four power series, energies by role, 
 });
 
 test("a 3-point study of KP: tracking error thetaA - thetaP, progress to the end, a line plot", async ({ page }) => {
+  await page.setViewportSize({ width: 1600, height: 1200 });
   await openFresh(page);
   await openLibrary(page, "active_prosthesis");
   await page.getByTestId("tab-study").click();
@@ -71,26 +73,52 @@ test("a 3-point study of KP: tracking error thetaA - thetaP, progress to the end
 });
 
 test("a 2-parameter study is drawn as a heat map with its colour scale", async ({ page }) => {
+  await page.setViewportSize({ width: 1600, height: 1300 }); // a taller bottom panel: form and map in one view
   await openFresh(page);
   await openLibrary(page, "active_prosthesis");
   await page.getByTestId("tab-study").click();
   await page.getByTestId("study-parameter-0").selectOption("KP");
-  await page.getByTestId("study-count-0").fill("4");
+  await page.getByTestId("study-count-0").fill("5");
   await page.getByTestId("study-add-axis").click();
-  await page.getByTestId("study-parameter-1").selectOption("alpha");
-  await page.getByTestId("study-count-1").fill("3");
-  await page.getByTestId("study-measure-kind").selectOption("energy_supplied");
+  await page.getByTestId("study-parameter-1").selectOption("KD");
+  await page.getByTestId("study-count-1").fill("4");
+  await page.getByTestId("study-measure-kind").selectOption("energy_dissipated");
   await expect(page.getByTestId("study-signal")).toHaveCount(0); // an energy measure needs no signal
+  await page.getByTestId("study-measure-kind").selectOption("max_abs_difference");
+  await page.getByTestId("study-signal").selectOption("thetaA");
+  await page.getByTestId("study-other").selectOption("thetaP");
   await page.getByTestId("study-run").click();
   await expect(page.getByTestId("study-progress")).toHaveAttribute("data-status", "done", { timeout: 60_000 });
+  await expect(page.getByTestId("study-progress")).toHaveAttribute("data-done", "20");
   const map = page.getByTestId("study-heatmap");
-  await expect(map).toHaveAttribute("data-shape", "4x3");
+  await expect(map).toHaveAttribute("data-shape", "5x4");
   const canvas = map.locator("canvas");
   await canvas.scrollIntoViewIfNeeded();
   await expect(canvas).toBeVisible();
   const box = (await canvas.boundingBox())!;
-  await page.mouse.move(box.x + 100, box.y + 40);
-  await expect(page.getByTestId("study-heatmap-tip")).toContainText(/KP = .*alpha = .*: /);
+  await page.mouse.move(box.x + 120, box.y + 40);
+  await expect(page.getByTestId("study-heatmap-tip")).toContainText(/KP = .*KD = .*: /);
   await page.waitForTimeout(200);
   await keepScreenshot(page, "study-heatmap.png");
+});
+
+test("a long study can be cancelled: the bar stops short and what ran is kept", async ({ page }) => {
+  await openFresh(page);
+  await openLibrary(page, "active_prosthesis");
+  await page.getByTestId("tab-study").click();
+  await page.getByTestId("study-parameter-0").selectOption("KP");
+  await page.getByTestId("study-count-0").fill("40");
+  await page.getByTestId("study-add-axis").click();
+  await page.getByTestId("study-parameter-1").selectOption("KD");
+  await page.getByTestId("study-count-1").fill("25");
+  await page.getByTestId("study-measure-kind").selectOption("energy_dissipated");
+  await page.getByTestId("study-run").click();
+  const bar = page.getByTestId("study-progress");
+  await expect(bar).toHaveAttribute("data-total", "1000");
+  await expect(page.getByTestId("study-cancel")).toBeEnabled();
+  await page.getByTestId("study-cancel").click();
+  await expect(bar).toHaveAttribute("data-status", "cancelled", { timeout: 30_000 });
+  expect(Number(await bar.getAttribute("data-done"))).toBeLessThan(1000);
+  await expect(page.getByTestId("study-heatmap")).toHaveAttribute("data-shape", "40x25");
+  await expect(page.getByTestId("study-run")).toBeEnabled();
 });

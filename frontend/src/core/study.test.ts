@@ -12,6 +12,7 @@ import {
   looksLog,
   progressFraction,
   reduceProgress,
+  runsThatRan,
   scaleColour,
   shortNumber,
   sortPowerRows,
@@ -85,6 +86,13 @@ describe("study progress", () => {
     const done = reduceProgress(p, { id: "s1", status: "cancelled", done: 2, total: 3, result: { values: [1] } });
     expect(reduceProgress(done, { id: "s1", status: "running", done: 3 })).toBe(done);
     expect(progressFraction(done)).toBeCloseTo(2 / 3);
+  });
+
+  it("counts a cancelled study's runs from its result (dropped runs are not runs)", () => {
+    expect(runsThatRan({ status: "cancelled", done: 10 }, { values: [1, null, 2, null, null], failures: [{}] })).toBe(3);
+    expect(runsThatRan({ status: "cancelled", done: 2 }, { values: [1, 2, 3] })).toBe(2);
+    expect(runsThatRan({ status: "running", done: 4 }, { values: [null] })).toBe(4);
+    expect(runsThatRan({ status: "cancelled", done: 4 }, null)).toBe(4);
   });
 
   it("keeps why a study failed", () => {

@@ -130,6 +130,16 @@ export function progressFraction(p: Pick<StudyProgress, "done" | "total" | "stat
   return p.total > 0 ? Math.min(1, Math.max(0, p.done / p.total)) : 0;
 }
 
+/**
+ * Runs that actually ran. The server counts a run it dropped on cancel as done (its future is
+ * finished), so a cancelled study's count is taken from its result: the values it has (and its
+ * failures, which did run).
+ */
+export function runsThatRan(p: Pick<StudyProgress, "status" | "done">, result?: { values: (number | null)[]; failures?: unknown[] } | null): number {
+  if (p.status !== "cancelled" || !result) return p.done;
+  return Math.min(p.done, result.values.filter((v) => v !== null).length + (result.failures?.length ?? 0));
+}
+
 // -- results -------------------------------------------------------------------------------------
 
 /** The finite range of some values, or null when none is finite (a flat range is widened a little). */

@@ -9,7 +9,7 @@ import "./power-study.css";
 
 /** Energies in J and powers in W, as the table shows them. */
 function joules(v: number | null | undefined): string {
-  return v === null || v === undefined ? "–" : shortNumber(v, 4);
+  return v === null || v === undefined ? "–" : shortNumber(v, 3);
 }
 
 /**

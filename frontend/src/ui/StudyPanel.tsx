@@ -16,6 +16,7 @@ import {
   looksLog,
   progressFraction,
   reduceProgress,
+  runsThatRan,
   scaleColour,
   shortNumber,
   studyParameters,
@@ -304,7 +305,8 @@ export const StudyPanel = memo(function StudyPanel({ store }: { store: EditorSto
   if (axes.length === 2 && axes[0].parameter === axes[1].parameter) problems.push("the two axes vary the same parameter: choose another for one of them");
   const size = gridSize(axes);
   const running = progress.status === "starting" || progress.status === "queued" || progress.status === "running";
-  const fraction = progressFraction(progress);
+  const ran = runsThatRan(progress, progress.result);
+  const fraction = progressFraction({ ...progress, done: ran });
   const unitOf = (name: string) => params.find((p) => p.name === name)?.unit ?? "";
 
   const run = async () => {
@@ -402,15 +404,15 @@ export const StudyPanel = memo(function StudyPanel({ store }: { store: EditorSto
           role="progressbar"
           aria-valuemin={0}
           aria-valuemax={progress.total}
-          aria-valuenow={progress.done}
+          aria-valuenow={ran}
           data-testid="study-progress"
-          data-done={progress.done}
+          data-done={ran}
           data-total={progress.total}
           data-status={progress.status}
         >
           <div className={`bs-progress-bar ${progress.status}`} style={{ width: `${(fraction * 100).toFixed(1)}%` }} />
           <span className="bs-progress-text">
-            {progress.status === "idle" ? `${size} runs on the server's process pool` : `${progress.status}: ${progress.done} of ${progress.total} runs`}
+            {progress.status === "idle" ? `${size} runs on the server's process pool` : `${progress.status}: ${ran} of ${progress.total} runs${progress.status === "cancelled" ? " ran" : ""}`}
           </span>
         </div>
       </div>
