@@ -1,5 +1,5 @@
 import { expect, test } from "@playwright/test";
-import { keepScreenshot, openFresh, openLibrary } from "./helpers";
+import { keepScreenshot, openFresh, openLibrary, setField } from "./helpers";
 
 test("power view of the active prosthesis: four power series, energies by role, the balance closes", async ({ page }) => {
   await page.setViewportSize({ width: 1600, height: 1200 });
@@ -29,6 +29,12 @@ test("power view of the active prosthesis: four power series, energies by role, 
   await expect(balance).toHaveClass(/ok/);
   await page.waitForTimeout(300);
   await keepScreenshot(page, "power-view.png");
+
+  // alpha = 1: the device is passive, no outside supply; the view follows the change by itself.
+  await setField(page, "parameter-value-alpha", "1");
+  await expect(page.getByTestId("power-total-external").locator("td.num")).toHaveText(/^(0|-?\d(\.\d+)?e-(9|[1-9]\d))$/, { timeout: 30_000 });
+  await expect(page.getByTestId("power-view")).toHaveAttribute("data-status", "ok");
+  expect(Math.abs(Number(await balance.getAttribute("data-relative-error")))).toBeLessThan(1e-6);
 
   // Back to the plots: they are still there.
   await page.getByTestId("tab-plots").click();
@@ -70,6 +76,11 @@ test("a 3-point study of KP: tracking error thetaA - thetaP, progress to the end
   await page.getByTestId("study-result").scrollIntoViewIfNeeded();
   await page.waitForTimeout(300);
   await keepScreenshot(page, "study.png");
+
+  // The model changes (another KD): the study's result is marked out of date.
+  await expect(page.getByTestId("study-stale")).toHaveCount(0);
+  await setField(page, "parameter-value-KD", "0.05");
+  await expect(page.getByTestId("study-stale")).toBeVisible();
 });
 
 test("a 2-parameter study is drawn as a heat map with its colour scale", async ({ page }) => {

@@ -2,6 +2,7 @@ import { memo, useEffect, useMemo, useRef, useState } from "react";
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { followStudy, studiesApi, type MeasureInfo, type MeasureKind, type StudyResult } from "../api/studies";
+import { resultKey } from "../core/results";
 import type { EditorStore } from "../core/store";
 import {
   axesForRequest,
@@ -280,11 +281,18 @@ export const StudyPanel = memo(function StudyPanel({ store }: { store: EditorSto
   const [progress, setProgress] = useState<StudyProgress<StudyResult>>(IDLE_PROGRESS);
   const [startError, setStartError] = useState<string | null>(null);
   const stop = useRef<(() => void) | null>(null);
+  const [ranFor, setRanFor] = useState<string | null>(null); // resultKey of the document the study ran on
+  const key = resultKey(doc);
+  const paramNames = params.map((p) => p.name).join(",");
 
   useEffect(() => {
     studiesApi.measures().then(setMeasures, (e) => setStartError(`cannot list the measures: ${(e as Error).message}`));
     return () => stop.current?.();
   }, []);
+  // Another model (other parameters): a finished study's result is no longer about it.
+  useEffect(() => {
+    setProgress((p) => (FINISHED.has(p.status) ? IDLE_PROGRESS : p));
+  }, [paramNames]);
   // Keep the axes on parameters the model has (a new model, a removed range).
   useEffect(() => {
     setAxes((cur) => {
@@ -315,7 +323,9 @@ export const StudyPanel = memo(function StudyPanel({ store }: { store: EditorSto
     setProgress({ ...IDLE_PROGRESS, status: "starting", total: size });
     const measure = { kind, ...(needs.includes("signal") ? { signal } : {}), ...(needs.includes("other") ? { other } : {}) };
     try {
-      const started = await studiesApi.start({ model: store.getState().doc, axes: axesForRequest(axes), measure });
+      const model = store.getState().doc;
+      setRanFor(resultKey(model));
+      const started = await studiesApi.start({ model, axes: axesForRequest(axes), measure });
       let state: StudyProgress<StudyResult> = { ...IDLE_PROGRESS, id: started.id, status: started.status, done: started.done, total: started.total };
       setProgress(state);
       stop.current = followStudy(started, (m) => {
@@ -435,6 +445,11 @@ export const StudyPanel = memo(function StudyPanel({ store }: { store: EditorSto
               over {result.axes.map((a) => `${a.parameter} (${a.values.length})`).join(" × ")}
               {result.failures.length > 0 && ` · ${result.failures.length} runs failed (grey)`}
             </span>
+            {ranFor !== null && ranFor !== key && (
+              <span className="bs-stale" data-testid="study-stale" title="The model changed since this study ran: run it again">
+                out of date
+              </span>
+            )}
           </div>
           {result.axes.length === 1 ? (
             <StudyLine result={result} unit={unitOf(result.axes[0].parameter)} />
