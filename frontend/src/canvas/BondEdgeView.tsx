@@ -2,6 +2,7 @@ import { useInternalNode, type EdgeProps } from "@xyflow/react";
 import { memo } from "react";
 import { bondGlyph, type Box } from "../core/geometry";
 import { KIND_COLOURS, type BondEdge } from "./flowModel";
+import type { OverlayEdgeData } from "./overlay";
 
 function boxOf(node: ReturnType<typeof useInternalNode>): Box | null {
   if (!node) return null;
@@ -20,14 +21,22 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
   const g = bondGlyph(from, to, data.stroke);
   if (!g) return null;
   const colour = KIND_COLOURS[data.kind];
+  const o = data as OverlayEdgeData;
+  const lit = o.highlight !== undefined;
+  // A highlighted bond's stroke is drawn after the ones the procedure reached before it.
+  const strokeStyle = lit ? { animationDelay: `${o.highlight! * 220}ms` } : undefined;
+  const mid = { x: (g.start.x + g.end.x) / 2, y: (g.start.y + g.end.y) / 2 };
   return (
     <g
-      className={`bs-bond kind-${data.kind}${selected ? " selected" : ""}`}
+      className={`bs-bond kind-${data.kind}${selected ? " selected" : ""}${lit ? " lit" : ""}${o.dim ? " dimmed" : ""}`}
       data-testid={`bond-${id}`}
       data-causality={data.stroke ?? "none"}
       data-kind={data.kind}
+      data-highlight={lit ? "true" : undefined}
+      data-mark={o.mark}
     >
       <path d={g.line} className="react-flow__edge-interaction" stroke="transparent" strokeWidth={22} fill="none" />
+      {lit && <path d={g.line} className="bs-bond-glow" stroke="#7c3aed" strokeWidth={12} strokeLinecap="round" fill="none" opacity={0.35} />}
       {selected && <path d={g.line} stroke="#f5b700" strokeWidth={9} strokeLinecap="round" fill="none" opacity={0.55} />}
       {data.dimension > 1 ? (
         <>
@@ -39,7 +48,32 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
       )}
       <path d={g.halfArrow} stroke={colour} strokeWidth={3} fill="none" strokeLinecap="round" data-testid={`arrow-${id}`} />
       {g.stroke && (
-        <path d={g.stroke} stroke={colour} strokeWidth={5} fill="none" strokeLinecap="round" data-testid={`stroke-${id}`} />
+        <path d={g.stroke} stroke={colour} strokeWidth={5} fill="none" strokeLinecap="round" data-testid={`stroke-${id}`} className={lit ? "bs-stroke-new" : undefined} style={strokeStyle} />
+      )}
+      {o.editable &&
+        (["from", "to"] as const).map((end) => {
+          const p = end === "from" ? g.start : g.end;
+          return (
+            <circle
+              key={end}
+              cx={p.x}
+              cy={p.y}
+              r={11}
+              className={`bs-bond-end nodrag nopan${data.stroke === end ? " stroked" : ""}`}
+              data-testid={`bond-end-${id}-${end}`}
+              data-bond-end={end}
+              data-bond-id={id}
+            >
+              <title>{`Place or remove the causal stroke at this end of ${id}`}</title>
+            </circle>
+          );
+        })}
+      {o.mark === "wrong" && (
+        <g className="bs-bond-mark" data-testid={`mark-${id}`} transform={`translate(${mid.x} ${mid.y})`}>
+          <circle r={10} fill="#d0021b" />
+          <path d="M -4 -4 L 4 4 M 4 -4 L -4 4" stroke="#fff" strokeWidth={2.5} />
+          <title>{o.reason}</title>
+        </g>
       )}
       {Math.hypot(g.end.x - g.start.x, g.end.y - g.start.y) > 56 && <text x={g.labelAt.x} y={g.labelAt.y} className="bs-bond-label" textAnchor="middle" dominantBaseline="middle" fill={colour}>
         {data.dimension > 1 ? `${id} [${data.dimension}]` : id}

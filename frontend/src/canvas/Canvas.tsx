@@ -23,6 +23,7 @@ import { useEditorSelector } from "../ui/hooks";
 import { BondEdgeView } from "./BondEdgeView";
 import { ElementNodeView } from "./ElementNodeView";
 import { fromFlow, LAYOUT_SCALE, toEdges, toNodes, type ElementNode, type BondEdge } from "./flowModel";
+import { overlayEdges, overlayNodes } from "./overlay";
 
 /** What the rest of the editor may ask of the canvas. */
 export interface CanvasController {
@@ -48,7 +49,7 @@ interface Connecting {
 }
 
 function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: CanvasController) => void }) {
-  const { elements, bonds, layout, selection, analysis, library, armedType } = useEditorSelector(store, (s) => ({
+  const { elements, bonds, layout, selection, analysis, library, armedType, overlay } = useEditorSelector(store, (s) => ({
     elements: s.doc.elements,
     bonds: s.doc.bonds,
     layout: s.doc.layout,
@@ -56,6 +57,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
     analysis: s.analysis,
     library: s.library,
     armedType: s.armedType,
+    overlay: s.overlay,
   }));
   const flow = useReactFlow();
   const [measured, setMeasured] = useState<Record<string, { width: number; height: number }>>({});
@@ -64,8 +66,8 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
 
   // Only the graph and its layout matter here: a parameter change does not redraw the canvas.
   const graph = useMemo(() => ({ ...store.getState().doc, elements, bonds, layout }), [store, elements, bonds, layout]);
-  const nodes = useMemo(() => toNodes(graph, selection, analysis, measured), [graph, selection, analysis, measured]);
-  const edges = useMemo(() => toEdges(graph, selection, analysis), [graph, selection, analysis]);
+  const nodes = useMemo(() => overlayNodes(toNodes(graph, selection, analysis, measured), overlay), [graph, selection, analysis, measured, overlay]);
+  const edges = useMemo(() => overlayEdges(toEdges(graph, selection, analysis), overlay), [graph, selection, analysis, overlay]);
 
   useEffect(() => {
     onReady?.({

@@ -7,11 +7,12 @@ import type { ElementNode } from "./flowModel";
  * The two handles sit hidden at the centre: bonds are drawn centre to centre, clipped at the box.
  */
 function ElementNodeViewImpl({ id, data, selected }: NodeProps<ElementNode>) {
-  const cls = ["bs-node", data.junction ? "bs-junction" : "bs-element", selected ? "selected" : "", data.problem ? `problem-${data.problem}` : ""]
+  const lit = (data as { highlight?: boolean }).highlight;
+  const cls = ["bs-node", data.junction ? "bs-junction" : "bs-element", selected ? "selected" : "", data.problem ? `problem-${data.problem}` : "", lit ? "lit" : ""]
     .filter(Boolean)
     .join(" ");
   return (
-    <div className={cls} data-testid={`element-${id}`} data-element-id={id} data-type={data.type} title={data.description ? `${id}: ${data.description}` : id}>
+    <div className={cls} data-testid={`element-${id}`} data-element-id={id} data-type={data.type} data-highlight={lit ? "true" : undefined} title={data.description ? `${id}: ${data.description}` : id}>
       <Handle type="target" position={Position.Top} className="bs-hidden-handle" isConnectable={false} />
       <span className="bs-node-label">{data.label}</span>
       {data.caption && <span className="bs-node-caption">{data.caption}</span>}

@@ -11,6 +11,7 @@ import { emptyDocument, type ModelDocument } from "./document";
 import { diffDocuments, History } from "./history";
 import type { Library } from "./library";
 import { serializeDocument } from "./convert";
+import type { CanvasOverlay } from "./classroom";
 
 export interface Selection {
   elements: string[];
@@ -91,6 +92,8 @@ export interface EditorState {
   /** History flags, copied here so that views re-render when they change. */
   canUndo: boolean;
   canRedo: boolean;
+  /** What a classroom view (step player, traced equation, exercise) draws over the canvas. */
+  overlay?: CanvasOverlay | null;
   undoLabel?: string;
   redoLabel?: string;
 }
@@ -227,6 +230,7 @@ export class EditorStore {
       saved: options.saved ?? null,
       armedType: null,
       cursorTime: null,
+      overlay: null,
       ...this.historyFlags(),
     };
     this.emit();

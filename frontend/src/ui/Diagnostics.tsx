@@ -12,6 +12,7 @@ function rank(d: Diagnostic): number {
   return d.severity === "error" ? 0 : d.severity === "warning" ? 1 : 2;
 }
 import { useEditorSelector } from "./hooks";
+import { StepPlayer } from "./StepPlayer";
 
 /** The legend of bond colours. */
 export function Legend() {
@@ -35,7 +36,6 @@ export function Legend() {
 export const Diagnostics = memo(function Diagnostics({ store }: { store: EditorStore }) {
   const { analysis, analysisStatus, empty } = useEditorSelector(store, (s) => ({ analysis: s.analysis, analysisStatus: s.analysisStatus, empty: s.doc.elements.length === 0 }));
   const diags = analysis?.diagnostics ?? [];
-  const steps = analysis?.steps ?? [];
   const [all, setAll] = useState(false);
   // Errors first; while drawing, a long list of not-yet-bonded elements should not hide the rest.
   const ordered = [...diags].sort((a, b) => rank(a) - rank(b));
@@ -74,25 +74,7 @@ export const Diagnostics = memo(function Diagnostics({ store }: { store: EditorS
           … and {hidden} more
         </button>
       )}
-      {steps.length > 0 && (
-        <details className="bs-steps" data-testid="causality-steps">
-          <summary>Causality, step by step ({steps.length})</summary>
-          <ol>
-            {steps.map((st) => (
-              <li key={st.index}>
-                <button
-                  type="button"
-                  className="bs-step"
-                  data-testid={`step-${st.index}`}
-                  onClick={() => store.select({ elements: st.element ? [st.element] : [], bonds: (st.bonds ?? []).map((b) => b.bond) })}
-                >
-                  <span className="bs-diagnostic-code">{st.rule}</span> {st.reason}
-                </button>
-              </li>
-            ))}
-          </ol>
-        </details>
-      )}
+      <StepPlayer store={store} />
     </section>
   );
 });

@@ -1,0 +1,84 @@
+import { expect, test, type Page } from "@playwright/test";
+import { editorState, keepScreenshot, openFresh, openLibrary, waitForAnalysis } from "./helpers";
+
+interface Step {
+  index: number;
+  rule: string;
+  element?: string | null;
+  reason: string;
+  bonds: { bond: string; stroke: string; via?: string | null }[];
+}
+
+/** The ids of the bonds (or elements) the canvas shows highlighted / with a stroke. */
+async function ids(page: Page, selector: string, prefix: string): Promise<string[]> {
+  const found = await page.locator(selector).evaluateAll((els) => els.map((e) => e.getAttribute("data-testid") ?? ""));
+  return found.map((t) => t.slice(prefix.length)).sort();
+}
+
+test("the step player replays SCAP on the string-tube model: each step's bonds are the API's", async ({ page, request }) => {
+  await openFresh(page);
+  await openLibrary(page, "string_tube_unlike");
+  const model = await (await request.get("/api/library/string_tube_unlike")).json();
+  const analysis = await (await request.post("/api/analyze", { data: { model } })).json();
+  const steps = analysis.steps as Step[];
+  expect(steps.length).toBeGreaterThan(1);
+
+  await page.getByTestId("causality-steps").locator("summary").click();
+  await expect(page.getByTestId("step-counter")).toHaveText(`${steps.length} steps`);
+  const placed = new Map<string, string>();
+  for (const step of steps) {
+    await page.getByTestId("step-next").click();
+    await expect(page.getByTestId("step-player")).toHaveAttribute("data-step", String(step.index));
+    await expect(page.getByTestId("step-counter")).toHaveText(`step ${step.index + 1} of ${steps.length}`);
+    await expect(page.getByTestId("step-sentence")).toContainText(step.reason);
+    for (const f of step.bonds) if (!placed.has(f.bond)) placed.set(f.bond, f.stroke);
+    // The bonds this step forced are highlighted, and only they.
+    expect(await ids(page, '[data-testid^="bond-"][data-highlight="true"]', "bond-")).toEqual(step.bonds.map((f) => f.bond).sort());
+    // The step's element is highlighted.
+    if (step.element) await expect(page.getByTestId(`element-${step.element}`)).toHaveAttribute("data-highlight", "true");
+    // The strokes so far are drawn, at the ends SCAP put them; later ones are not drawn yet.
+    for (const [bond, end] of placed) await expect(page.getByTestId(`bond-${bond}`)).toHaveAttribute("data-causality", end);
+    const stroked = await ids(page, '[data-testid^="bond-"]:not([data-causality="none"])', "bond-");
+    expect(stroked).toEqual([...placed.keys()].sort());
+    if (step.index === 1) await keepScreenshot(page, "step-player.png");
+  }
+  await expect(page.getByTestId("step-next")).toBeDisabled();
+  // Back one step: the last step's own strokes disappear again.
+  await page.getByTestId("step-prev").click();
+  await expect(page.getByTestId("step-player")).toHaveAttribute("data-step", String(steps.length - 2));
+  const lastOnly = steps[steps.length - 1].bonds.map((f) => f.bond).filter((b) => !steps.slice(0, -1).some((s) => s.bonds.some((f) => f.bond === b)));
+  for (const b of lastOnly) await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-causality", "none");
+  // Play runs to the end by itself.
+  await page.getByTestId("step-first").click();
+  await expect(page.getByTestId("step-player")).toHaveAttribute("data-step", "-1");
+  await page.getByTestId("step-play").click();
+  await expect(page.getByTestId("step-player")).toHaveAttribute("data-step", String(steps.length - 1), { timeout: 20_000 });
+  // Closing the player shows the whole analysis again.
+  await page.getByTestId("causality-steps").locator("summary").click();
+  for (const [bond, end] of Object.entries(analysis.causality as Record<string, string>)) {
+    await expect(page.getByTestId(`bond-${bond}`)).toHaveAttribute("data-causality", end);
+  }
+  expect(await page.locator('[data-highlight="true"]').count()).toBe(0);
+});
+
+test("derivative causality: the player offers the server's fix, applied and undone as one edit", async ({ page }) => {
+  await openFresh(page);
+  await openLibrary(page, "string_tube_unlike_rigid");
+  await expect(page.locator('[data-testid="diagnostic"][data-code="derivative-causality"]')).toContainText("JP");
+  const before = await editorState<number>(page, "(s) => s.doc.elements.length");
+  await page.getByTestId("causality-steps").locator("summary").click();
+  const fix = page.getByTestId("fix-0");
+  await expect(fix).toContainText("Add a compliance before JP");
+  await expect(fix).toContainText("resolves");
+  await fix.click();
+  await waitForAnalysis(page);
+  await expect(page.locator('[data-testid="diagnostic"][data-code="derivative-causality"]')).toHaveCount(0);
+  expect(await editorState<number>(page, "(s) => s.doc.elements.length")).toBe(before + 2);
+  await expect(page.getByTestId("element-C1")).toBeVisible();
+  expect(await editorState<string>(page, "(s) => s.undoLabel")).toBe("Fix: Add a compliance before JP");
+  await keepScreenshot(page, "fix-applied.png");
+  await page.getByTestId("action-undo").click();
+  await waitForAnalysis(page);
+  expect(await editorState<number>(page, "(s) => s.doc.elements.length")).toBe(before);
+  await expect(page.locator('[data-testid="diagnostic"][data-code="derivative-causality"]')).toContainText("JP");
+});

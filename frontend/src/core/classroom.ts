@@ -1,0 +1,187 @@
+/**
+ * Classroom helpers, framework-free: replaying the SCAP steps of an analysis one at a time, what
+ * the canvas draws over the document while a step is shown (the overlay), and applying a fix that
+ * the server suggests as one edit of the document.
+ */
+
+import type { Bond, Element, ModelDocument, Parameter, Point } from "./document";
+import { layOutMissing } from "./convert";
+import { deepEqual } from "./history";
+import type { Analysis } from "./store";
+
+export type End = "from" | "to";
+
+/** One SCAP step as `/api/analyze` answers it. */
+export interface CausalStep {
+  index: number;
+  rule: string;
+  element?: string | null;
+  reason: string;
+  bonds?: { bond: string; stroke: string; via?: string | null }[];
+}
+
+/**
+ * What the canvas draws over the document while a classroom view is active: strokes instead of
+ * the analysis's (a bond not named has none), elements and bonds to highlight (in order: the
+ * canvas draws their strokes one after the other), per-bond marks, and whether bond ends take
+ * clicks (an exercise).
+ */
+export interface CanvasOverlay {
+  mode: "steps" | "trace" | "exercise";
+  /** When given, the strokes drawn instead of the analysis's. */
+  strokes?: Record<string, End | null>;
+  elements?: string[];
+  bonds?: string[];
+  /** Wrong (false) or right (true) strokes, with the reason. */
+  marks?: Record<string, { correct: boolean; reason: string }>;
+  /** Bond ends take clicks (`[data-bond-end]`). */
+  editable?: boolean;
+}
+
+/** The state of the step player at step `index` (-1: before the first step). */
+export interface StepView {
+  index: number;
+  total: number;
+  step: CausalStep | null;
+  /** Strokes placed by the steps up to and including this one. */
+  strokes: Record<string, End>;
+  /** Bonds this step forced, in the order the procedure reached them. */
+  bonds: string[];
+  /** Elements to highlight: the step's element, then those the strokes went through. */
+  elements: string[];
+  /** A step that chose a derivative causality or could only be forced (not preferred). */
+  problem: boolean;
+}
+
+const isEnd = (s: string): s is End => s === "from" || s === "to";
+
+/** Clamp a step index to -1 .. total - 1. */
+export function clampStep(index: number, total: number): number {
+  if (total <= 0) return -1;
+  return Math.max(-1, Math.min(total - 1, Math.trunc(index)));
+}
+
+/** Replay the steps up to `index`: the strokes placed so far and what the step itself forced. */
+export function stepView(steps: CausalStep[], index: number): StepView {
+  const at = clampStep(index, steps.length);
+  const strokes: Record<string, End> = {};
+  for (let i = 0; i <= at; i++) {
+    for (const f of steps[i].bonds ?? []) {
+      if (!(f.bond in strokes) && isEnd(f.stroke)) strokes[f.bond] = f.stroke;
+    }
+  }
+  const step = at >= 0 ? steps[at] : null;
+  const bonds = (step?.bonds ?? []).map((f) => f.bond);
+  const elements: string[] = [];
+  const add = (id: string | null | undefined) => id && !elements.includes(id) && elements.push(id);
+  add(step?.element);
+  for (const f of step?.bonds ?? []) add(f.via);
+  return {
+    index: at,
+    total: steps.length,
+    step,
+    strokes,
+    bonds,
+    elements,
+    problem: !!step && (step.rule === "storage-derivative" || step.rule === "arbitrary"),
+  };
+}
+
+/** The overlay that shows one step on the canvas. */
+export function stepOverlay(view: StepView): CanvasOverlay {
+  return { mode: "steps", strokes: view.strokes, elements: view.elements, bonds: view.bonds };
+}
+
+/** Diagnostics for which `/api/classroom/fixes` offers a remedy. */
+export function hasFixableProblem(analysis: Analysis | null | undefined): boolean {
+  return (analysis?.diagnostics ?? []).some((d) => d.code === "causal-conflict" || d.code === "derivative-causality");
+}
+
+/** A fix as `/api/classroom/fixes` answers it. */
+export interface Fix {
+  label: string;
+  description: string;
+  resolves: boolean;
+  diagnostic: { code?: string; elements?: string[]; bonds?: string[]; [key: string]: unknown };
+  model: Record<string, unknown>;
+}
+
+/** Fields the server fills in with defaults; a record equal but for these is unchanged. */
+function same(a: unknown, b: unknown): boolean {
+  const clean = (v: unknown): unknown => {
+    if (Array.isArray(v)) return v.map(clean);
+    if (v && typeof v === "object") {
+      const out: Record<string, unknown> = {};
+      for (const [k, x] of Object.entries(v as Record<string, unknown>)) {
+        if (x === null || x === undefined || x === "") continue;
+        if (k === "dimension" && x === 1) continue;
+        out[k] = clean(x);
+      }
+      return out;
+    }
+    return v;
+  };
+  return deepEqual(clean(a), clean(b));
+}
+
+/** Records by id of `next`, keeping the editor's object wherever the server's one means the same. */
+function merge<T extends { id: string }>(old: T[], next: T[]): T[] {
+  const byId = new Map(old.map((r) => [r.id, r]));
+  return next.map((r) => {
+    const o = byId.get(r.id);
+    return o && same(o, r) ? o : r;
+  });
+}
+
+/**
+ * The document with a fix applied: the fix's elements, bonds and parameters, every record the
+ * fix did not change kept as it was (so the undo step holds only the change), everything else of
+ * the editor's document (layout, plots, the exercise flag) untouched. New elements are placed
+ * next to the bond they were inserted on: the new junction at its middle, the new C or R beside.
+ */
+export function applyFix(doc: ModelDocument, fix: Pick<Fix, "model">): ModelDocument {
+  const m = fix.model as Partial<ModelDocument>;
+  const elements = merge(doc.elements, (m.elements ?? []) as Element[]);
+  const bonds = merge(doc.bonds, (m.bonds ?? []) as Bond[]);
+  const parameters: Record<string, Parameter> = {};
+  for (const [k, p] of Object.entries((m.parameters ?? {}) as Record<string, Parameter>)) {
+    parameters[k] = doc.parameters[k] && same(doc.parameters[k], p) ? doc.parameters[k] : p;
+  }
+  const positions: Record<string, Point> = { ...(doc.layout.elements ?? {}) };
+  const known = new Set(doc.elements.map((e) => e.id));
+  const fresh = elements.filter((e) => !known.has(e.id));
+  const pos = (id: string) => positions[id];
+  for (const e of fresh.filter((x) => x.type === "0" || x.type === "1")) {
+    // The junction splits an old bond: it sits between the old bond's two ends.
+    const ends = bonds.filter((b) => b.from === e.id || b.to === e.id).map((b) => (b.from === e.id ? b.to : b.from));
+    const old = ends.filter((id) => known.has(id) && pos(id));
+    if (old.length >= 2) {
+      const [a, b] = [pos(old[0]), pos(old[1])];
+      positions[e.id] = { x: Math.round((a.x + b.x) / 40) * 20, y: Math.round((a.y + b.y) / 40) * 20 };
+    }
+  }
+  for (const e of fresh.filter((x) => x.type !== "0" && x.type !== "1")) {
+    const j = bonds.find((b) => b.to === e.id || b.from === e.id);
+    const jid = j ? (j.to === e.id ? j.from : j.to) : null;
+    const at = jid ? positions[jid] : undefined;
+    if (!jid || !at) continue;
+    // Beside the junction, across the bond it split, on the side with more room.
+    const ends = bonds.filter((b) => (b.from === jid || b.to === jid) && b !== j).map((b) => positions[b.from === jid ? b.to : b.from]).filter(Boolean);
+    let n = { x: 0, y: 1 };
+    if (ends.length >= 2) {
+      const dx = ends[1].x - ends[0].x;
+      const dy = ends[1].y - ends[0].y;
+      const len = Math.hypot(dx, dy) || 1;
+      n = { x: -dy / len, y: dx / len };
+    }
+    const others = Object.entries(positions).filter(([id]) => id !== jid && id !== e.id).map(([, p]) => p);
+    const room = (sx: number) => {
+      const q = { x: at.x + sx * n.x * 80, y: at.y + sx * n.y * 80 };
+      return Math.min(Infinity, ...others.map((p) => Math.hypot(p.x - q.x, p.y - q.y)));
+    };
+    const side = room(1) >= room(-1) ? 1 : -1;
+    positions[e.id] = { x: Math.round((at.x + side * n.x * 80) / 20) * 20, y: Math.round((at.y + side * n.y * 80) / 20) * 20 };
+  }
+  for (const id of Object.keys(positions)) if (!elements.some((e) => e.id === id)) delete positions[id];
+  return layOutMissing({ ...doc, elements, bonds, parameters, layout: { ...doc.layout, elements: positions } });
+}
