@@ -82,3 +82,33 @@ test("derivative causality: the player offers the server's fix, applied and undo
   expect(await editorState<number>(page, "(s) => s.doc.elements.length")).toBe(before);
   await expect(page.locator('[data-testid="diagnostic"][data-code="derivative-causality"]')).toContainText("JP");
 });
+
+test("equations traced: a term lights up its bonds and elements; a bond lists the equations that use it", async ({ page, request }) => {
+  await openFresh(page);
+  await openLibrary(page, "string_tube_unlike");
+  const model = await (await request.get("/api/library/string_tube_unlike")).json();
+  const analysis = await (await request.post("/api/analyze", { data: { model } })).json();
+  const eq = (analysis.equations as { state: string; terms: { bonds: string[]; elements: string[] }[] }[]).find((e) => e.state === "JA.p")!;
+  expect(eq.terms.length).toBeGreaterThan(1);
+  for (const [i, term] of eq.terms.entries()) {
+    await page.getByTestId(`term-JA.p-${i}`).click();
+    expect(await ids(page, '[data-testid^="bond-"][data-highlight="true"]', "bond-")).toEqual([...term.bonds].sort());
+    expect(await ids(page, '[data-testid^="element-"][data-highlight="true"]', "element-")).toEqual([...term.elements].sort());
+    if (i === 1) await keepScreenshot(page, "equation-term.png");
+  }
+  // Clicking the active term again clears the highlight.
+  await page.getByTestId(`term-JA.p-${eq.terms.length - 1}`).click();
+  expect(await page.locator('[data-highlight="true"]').count()).toBe(0);
+
+  // A bond under the pointer lists the equations using it, and marks them.
+  const bond = eq.terms[1].bonds[0];
+  const using = (analysis.equations as { state: string; bonds: string[] }[]).filter((e) => e.bonds.includes(bond)).map((e) => e.state);
+  await page.getByTestId(`bond-${bond}`).locator("path").first().hover({ force: true });
+  await expect(page.getByTestId("bond-uses")).toHaveAttribute("data-bond", bond);
+  await expect(page.getByTestId("bond-uses")).toHaveAttribute("data-states", using.join(","));
+  // Selecting it marks them in the list.
+  await page.getByTestId(`bond-${bond}`).locator("path").first().click({ force: true });
+  await expect.poll(() => editorState<string[]>(page, "(s) => s.selection.bonds")).toEqual([bond]);
+  for (const s of using) await expect(page.getByTestId(`traced-${s}`)).toHaveAttribute("data-uses-bond", "true");
+  await expect(page.locator('[data-uses-bond="true"]')).toHaveCount(using.length);
+});

@@ -1,7 +1,7 @@
 import { describe, expect, it } from "vitest";
 import { overlayEdges, overlayNodes } from "../canvas/overlay";
 import { toEdges, toNodes } from "../canvas/flowModel";
-import { applyFix, clampStep, hasFixableProblem, stepOverlay, stepView, type CausalStep } from "./classroom";
+import { applyFix, clampStep, equationsUsing, hasFixableProblem, stepOverlay, stepView, traceOverlay, type CausalStep } from "./classroom";
 import { emptyDocument, type ModelDocument } from "./document";
 import { diffDocuments } from "./history";
 
@@ -102,5 +102,27 @@ describe("fixes", () => {
     expect(after.layout.elements!.R1).toEqual({ x: 20, y: 60 });
     const keys = [...diffDocuments(before, after).keys()].sort();
     expect(keys).toEqual(["bond:b3", "bond:b4", "bond:b5", "element:J1", "element:R1", "parameter:Rfix1", "position:J1", "position:R1"]);
+  });
+});
+
+describe("equations traced", () => {
+  const analysis = {
+    ok: true,
+    causality: {},
+    diagnostics: [],
+    equations: [
+      { state: "JA.p", latex: "\\dot p = a - b", bonds: ["b1", "b3"], elements: ["JA"], terms: [{ latex: "a", bonds: ["b1"], elements: ["tauA"] }, { latex: "-b", bonds: ["b3"], elements: ["RjA", "wA"] }] },
+      { state: "q", latex: "\\dot q = c", bonds: ["b5"], elements: ["C1"], terms: [] },
+    ],
+  };
+  it("lists the equations that use a bond", () => {
+    expect(equationsUsing(analysis, "b3").map((e) => e.state)).toEqual(["JA.p"]);
+    expect(equationsUsing(analysis, "b5").map((e) => e.state)).toEqual(["q"]);
+    expect(equationsUsing(analysis, "b9")).toEqual([]);
+    expect(equationsUsing(null, "b1")).toEqual([]);
+  });
+  it("traces a term to its bonds and elements", () => {
+    const o = traceOverlay(analysis.equations[0].terms[1]);
+    expect(o).toEqual({ mode: "trace", bonds: ["b3"], elements: ["RjA", "wA"] });
   });
 });

@@ -185,3 +185,31 @@ export function applyFix(doc: ModelDocument, fix: Pick<Fix, "model">): ModelDocu
   for (const id of Object.keys(positions)) if (!elements.some((e) => e.id === id)) delete positions[id];
   return layOutMissing({ ...doc, elements, bonds, parameters, layout: { ...doc.layout, elements: positions } });
 }
+
+/** One term of a state equation's sum, and what it comes from. */
+export interface EquationTerm {
+  latex: string;
+  bonds?: string[];
+  elements?: string[];
+}
+
+/** A state equation or a definition as `/api/analyze` answers it, with where it comes from. */
+export interface TracedEquation {
+  state?: string;
+  name?: string;
+  latex: string;
+  bonds?: string[];
+  elements?: string[];
+  terms?: EquationTerm[] | null;
+}
+
+/** The overlay that traces a term (or a whole equation) to its bonds and elements. */
+export function traceOverlay(t: { bonds?: string[]; elements?: string[] }): CanvasOverlay {
+  return { mode: "trace", bonds: [...(t.bonds ?? [])], elements: [...(t.elements ?? [])] };
+}
+
+/** The state equations that use a bond (in one of their terms, or anywhere in them). */
+export function equationsUsing(analysis: Analysis | null | undefined, bond: string): TracedEquation[] {
+  const eqs = (analysis?.equations ?? []) as TracedEquation[];
+  return eqs.filter((e) => (e.bonds ?? []).includes(bond) || (e.terms ?? []).some((t) => (t.bonds ?? []).includes(bond)));
+}

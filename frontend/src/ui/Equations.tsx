@@ -2,6 +2,7 @@ import katex from "katex";
 import "katex/dist/katex.min.css";
 import { memo, useMemo } from "react";
 import type { EditorStore } from "../core/store";
+import { BondUses, TracedEquationView } from "./EquationTrace";
 import { useEditorSelector } from "./hooks";
 
 function tex(latex: string): string {
@@ -18,8 +19,9 @@ export const Equations = memo(function Equations({ store }: { store: EditorStore
     <section className="bs-equations" data-testid="equations">
       <h3>State equations</h3>
       {eqs.length === 0 && <p className="bs-muted">No state equations yet.</p>}
+      <BondUses store={store} />
       {eqs.map((e, i) => (
-        <div key={e.state} className="bs-equation" data-testid={`equation-${e.state}`} dangerouslySetInnerHTML={{ __html: html.eqs[i] }} />
+        <TracedEquationView key={e.state} store={store} equation={e} html={html.eqs[i]} />
       ))}
       {defs.length > 0 && (
         <details>
