@@ -188,6 +188,8 @@ def run_study(study: Study, executor: Executor | None = None,
         futures = {executor.submit(run_point, doc_json, p, study.measure, study.settings): i for i, p in enumerate(points)}
         done = 0
         for future in _completed(futures):
+            if future.cancelled():  # a cancelled study: runs that never ran are neither done nor failed
+                continue
             i = futures[future]
             try:
                 values[i] = future.result()

@@ -211,6 +211,7 @@ def test_a_study_can_be_cancelled_and_a_full_server_refuses_more(tmp_path):
         assert a["status"] == b["status"] == "cancelled"
         assert a["result"] is not None and a["result"]["failures"] == []
         assert sum(v is None for v in a["result"]["values"]) > 100  # most runs never started
+        assert a["done"] < a["total"]  # and they are not counted as done
         assert client.post("/api/studies", json=study_body()).status_code == 202  # room again
 
 
