@@ -112,3 +112,63 @@ test("equations traced: a term lights up its bonds and elements; a bond lists th
   for (const s of using) await expect(page.getByTestId(`traced-${s}`)).toHaveAttribute("data-uses-bond", "true");
   await expect(page.locator('[data-uses-bond="true"]')).toHaveCount(using.length);
 });
+
+test("exercise: a teacher marks the model, a student places the strokes by hand, one wrong stroke is marked with the server's reason", async ({ page, request }) => {
+  await openFresh(page);
+  await openLibrary(page, "string_tube_unlike");
+  // The teacher marks it as an exercise and saves it.
+  await page.getByTestId("exercise-flag").check();
+  expect(await editorState<boolean>(page, "(s) => s.doc.layout.exercise")).toBe(true);
+  await page.getByTestId("action-save").click();
+  await expect(page.getByTestId("message")).toContainText("Saved");
+  const id = await editorState<string>(page, "(s) => s.saved.id");
+
+  // A student opens it: no strokes shown, none to give the answer away.
+  await page.getByTestId("new").click();
+  await page.getByTestId("open").click();
+  await page.getByTestId(`saved-${id}`).click();
+  await waitForAnalysis(page);
+  await expect(page.getByTestId("exercise")).toHaveAttribute("data-solving", "true");
+  const model = await (await request.get(`/api/models/${id}`)).json();
+  const answer = (await (await request.post("/api/analyze", { data: { model: model.document } })).json()).causality as Record<string, "from" | "to">;
+  const bonds = Object.keys(answer);
+  for (const b of bonds) await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-causality", "none");
+  await expect(page.getByTestId("causality-steps")).toHaveCount(0);
+
+  // Every stroke placed right but one, by clicking bond ends; a second click takes one away again.
+  const wrongBond = "b5";
+  const strokes: Record<string, "from" | "to"> = {};
+  for (const b of bonds) {
+    const end = b === wrongBond ? (answer[b] === "to" ? "from" : "to") : answer[b];
+    strokes[b] = end;
+    await page.getByTestId(`bond-end-${b}-${end}`).click();
+    await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-causality", end);
+  }
+  await page.getByTestId(`bond-end-b1-${answer.b1}`).click();
+  await expect(page.getByTestId("bond-b1")).toHaveAttribute("data-causality", "none");
+  await page.getByTestId(`bond-end-b1-${answer.b1}`).click();
+  await expect(page.getByTestId("bond-b1")).toHaveAttribute("data-causality", answer.b1);
+  // The inspector of the clicked bond does not give the answer away either.
+  await expect(page.getByTestId("bond-causality")).toContainText("Exercise");
+
+  await page.getByTestId("exercise-check").click();
+  await expect(page.getByTestId("exercise-score")).toHaveAttribute("data-correct", String(bonds.length - 1));
+  const server = await (await request.post("/api/classroom/check", { data: { model: model.document, strokes } })).json();
+  const reason = server.checks.find((c: { bond: string }) => c.bond === wrongBond).reason as string;
+  expect(reason).toMatch(/^not at /);
+  await expect(page.getByTestId(`check-${wrongBond}`)).toContainText(reason);
+  await expect(page.locator('[data-testid^="check-"]')).toHaveCount(1);
+  await expect(page.getByTestId(`bond-${wrongBond}`)).toHaveAttribute("data-mark", "wrong");
+  await expect(page.getByTestId(`mark-${wrongBond}`)).toBeVisible();
+  await keepScreenshot(page, "exercise.png");
+
+  // Mending it: the mark goes; checked again, all right.
+  await page.getByTestId(`bond-end-${wrongBond}-${answer[wrongBond]}`).click();
+  await expect(page.getByTestId(`mark-${wrongBond}`)).toHaveCount(0);
+  await page.getByTestId("exercise-check").click();
+  await expect(page.getByTestId("exercise-score")).toHaveText("All strokes right.");
+  // The answer: SCAP's strokes again.
+  await page.getByTestId("exercise-answer").click();
+  await expect(page.getByTestId("exercise")).toHaveAttribute("data-solving", "false");
+  await expect(page.getByTestId("causality-steps")).toBeVisible();
+});

@@ -52,7 +52,10 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
       )}
       {o.editable &&
         (["from", "to"] as const).map((end) => {
-          const p = end === "from" ? g.start : g.end;
+          // Set in from the end a little, clear of the element's box.
+          const sign = end === "from" ? 1 : -1;
+          const q = end === "from" ? g.start : g.end;
+          const p = { x: q.x + sign * g.direction.x * 8, y: q.y + sign * g.direction.y * 8 };
           return (
             <circle
               key={end}

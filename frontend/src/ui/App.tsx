@@ -12,6 +12,7 @@ import { BottomTabs } from "./BottomTabs";
 import { Diagnostics } from "./Diagnostics";
 import { downloadDocument, newDocument, OpenDialog, RevisionsDialog, saveToServer, uploadDocument } from "./Documents";
 import { Equations } from "./Equations";
+import { Exercise } from "./Exercise";
 import { useEditorSelector } from "./hooks";
 import { Inspector } from "./Inspector";
 import { Palette } from "./Palette";
@@ -300,6 +301,7 @@ export function App({ store }: { store: EditorStore }) {
         <aside className="bs-side" data-testid="side-panel">
           <Inspector store={store} />
           <Diagnostics store={store} />
+          <Exercise store={store} />
           <Equations store={store} />
           <Parameters store={store} onTune={onTune} />
           <Signals store={store} />

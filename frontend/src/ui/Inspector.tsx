@@ -176,7 +176,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
 }
 
 function BondForm({ store, id }: { store: EditorStore; id: string }) {
-  const { doc, analysis, result } = useEditorSelector(store, (s) => ({ doc: s.doc, analysis: s.analysis, result: s.result }));
+  const { doc, analysis, result, exercise } = useEditorSelector(store, (s) => ({ doc: s.doc, analysis: s.analysis, result: s.result, exercise: s.overlay?.mode === "exercise" }));
   const signals = [`${id}.e`, `${id}.f`, `${id}.P`];
   const has = result && signals.every((sig) => result.series[sig]);
   const bond = findBond(doc, id);
@@ -193,7 +193,7 @@ function BondForm({ store, id }: { store: EditorStore; id: string }) {
         {bond.to_port ? ` (${bond.to_port})` : ""}.
       </p>
       <p data-testid="bond-causality">
-        {stroke ? `Causal stroke at the ${stroke === "to" ? bond.to : bond.from} end (${stroke}).` : "Causality not assigned."}
+        {exercise ? "Exercise: place its causal stroke yourself." : stroke ? `Causal stroke at the ${stroke === "to" ? bond.to : bond.from} end (${stroke}).` : "Causality not assigned."}
       </p>
       <p className="bs-muted">
         Variables: <code>{id}.e</code>, <code>{id}.f</code>, <code>{id}.P</code>

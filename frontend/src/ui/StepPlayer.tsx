@@ -22,7 +22,7 @@ const RULE_NAMES: Record<string, string> = {
  * it offers the server's fixes, each applied as one undoable edit.
  */
 export const StepPlayer = memo(function StepPlayer({ store }: { store: EditorStore }) {
-  const analysis = useEditorSelector(store, (s) => s.analysis);
+  const { analysis, exercise } = useEditorSelector(store, (s) => ({ analysis: s.analysis, exercise: s.overlay?.mode === "exercise" }));
   const steps = useMemo<CausalStep[]>(() => analysis?.steps ?? [], [analysis]);
   const [open, setOpen] = useState(false);
   const [index, setIndex] = useState(-1);
@@ -53,7 +53,8 @@ export const StepPlayer = memo(function StepPlayer({ store }: { store: EditorSto
     return () => clearTimeout(t);
   }, [playing, index, steps.length]);
 
-  if (steps.length === 0) return null;
+  // A student solving an exercise places the strokes; the procedure would give them away.
+  if (steps.length === 0 || exercise) return null;
   const go = (i: number) => {
     setPlaying(false);
     setIndex(Math.max(-1, Math.min(steps.length - 1, i)));

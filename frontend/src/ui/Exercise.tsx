@@ -1,0 +1,129 @@
+import { memo, useEffect, useState } from "react";
+import { classroomApi } from "../api/classroom";
+import { currentChecks, exerciseOverlay, isExercise, setExercise, strokesToCheck, toggleStroke, type StrokeCheck, type Strokes } from "../core/exercise";
+import type { EditorStore } from "../core/store";
+import { useEditorSelector } from "./hooks";
+import "./classroom.css";
+
+/**
+ * Exercises. A teacher ticks "Exercise" (an undoable edit of the document's layout); whoever opens
+ * the model then sees the graph without strokes, places them by clicking bond ends (again to take
+ * one away), and Check marks each wrong stroke on the canvas with the server's reason.
+ * "Show the answer" leaves the exercise for this session without changing the document.
+ */
+export const Exercise = memo(function Exercise({ store }: { store: EditorStore }) {
+  const { doc, overlay, analysisOk } = useEditorSelector(store, (s) => ({ doc: s.doc, overlay: s.overlay, analysisOk: !!s.analysis }));
+  const flagged = isExercise(doc);
+  const [solving, setSolving] = useState(flagged);
+  const [strokes, setStrokes] = useState<Strokes>({});
+  const [checks, setChecks] = useState<StrokeCheck[] | null>(null);
+  const [busy, setBusy] = useState(false);
+  const [error, setError] = useState<string | null>(null);
+
+  // A document opened (or marked) as an exercise starts afresh; unmarking ends it.
+  const docKey = `${doc.name}|${store.getState().saved?.id ?? ""}|${flagged}`;
+  useEffect(() => {
+    setSolving(isExercise(store.getState().doc));
+    setStrokes({});
+    setChecks(null);
+    setError(null);
+  }, [docKey, store]);
+
+  // While solving, the canvas shows the student's strokes (and keeps showing them).
+  useEffect(() => {
+    if (solving && flagged) store.set({ overlay: exerciseOverlay(strokes, checks) });
+    else if (store.getState().overlay?.mode === "exercise") store.set({ overlay: null });
+  }, [solving, flagged, strokes, checks, store, overlay?.mode]);
+
+  // Clicks on bond ends (drawn by the canvas while the overlay is editable).
+  useEffect(() => {
+    if (!solving || !flagged) return;
+    const onClick = (e: MouseEvent) => {
+      const end = (e.target as Element | null)?.closest?.("[data-bond-end]");
+      if (!end) return;
+      const bond = end.getAttribute("data-bond-id")!;
+      const which = end.getAttribute("data-bond-end") as "from" | "to";
+      setStrokes((s) => toggleStroke(s, bond, which));
+    };
+    document.addEventListener("click", onClick);
+    return () => document.removeEventListener("click", onClick);
+  }, [solving, flagged]);
+
+  const check = async () => {
+    setBusy(true);
+    setError(null);
+    try {
+      const d = store.getState().doc;
+      const r = await classroomApi.check(d, strokesToCheck(d, strokes));
+      setChecks(r.checks);
+    } catch (e) {
+      setError((e as Error).message);
+    } finally {
+      setBusy(false);
+    }
+  };
+
+  const shown = currentChecks(checks, strokes);
+  const wrong = (shown ?? []).filter((c) => !c.correct);
+  const right = (shown ?? []).filter((c) => c.correct).length;
+  const placed = Object.keys(strokes).length;
+  return (
+    <section className="bs-exercise" data-testid="exercise" data-solving={solving && flagged ? "true" : "false"}>
+      <h3>
+        Exercise{" "}
+        <label className="bs-muted bs-exercise-flag" title="Whoever opens this model places the causal strokes by hand (saved with the model)">
+          <input
+            type="checkbox"
+            data-testid="exercise-flag"
+            checked={flagged}
+            onChange={(e) => {
+              const on = e.target.checked;
+              store.apply(on ? "Mark as exercise" : "Unmark exercise", (d) => setExercise(d, on));
+            }}
+          />{" "}
+          students place the strokes
+        </label>
+      </h3>
+      {flagged && solving && (
+        <>
+          <p className="bs-muted">
+            Click the end of a bond where its causal stroke belongs (click again to take it away). {placed} of {doc.bonds.length} placed.
+          </p>
+          <div className="bs-exercise-actions">
+            <button type="button" className="bs-primary" data-testid="exercise-check" disabled={busy || !analysisOk} onClick={() => void check()}>
+              Check
+            </button>
+            <button type="button" data-testid="exercise-clear" disabled={placed === 0} onClick={() => (setStrokes({}), setChecks(null))}>
+              Clear
+            </button>
+            <button type="button" data-testid="exercise-answer" title="Show SCAP's strokes (the document is not changed)" onClick={() => setSolving(false)}>
+              Show the answer
+            </button>
+          </div>
+          {error && <p className="bs-error">{error}</p>}
+          {shown && (
+            <p className={`bs-exercise-score ${wrong.length ? "bad" : "ok"}`} data-testid="exercise-score" data-correct={right} data-total={doc.bonds.length}>
+              {wrong.length === 0 && right === doc.bonds.length ? "All strokes right." : `${right} of ${doc.bonds.length} right.`}
+            </p>
+          )}
+          {wrong.length > 0 && (
+            <ul className="bs-exercise-wrong">
+              {wrong.map((c) => (
+                <li key={c.bond}>
+                  <button type="button" data-testid={`check-${c.bond}`} data-correct="false" onClick={() => store.select({ bonds: [c.bond] })}>
+                    <b>{c.bond}</b> {c.reason}
+                  </button>
+                </li>
+              ))}
+            </ul>
+          )}
+        </>
+      )}
+      {flagged && !solving && (
+        <button type="button" data-testid="exercise-restart" onClick={() => (setSolving(true), setStrokes({}), setChecks(null))}>
+          Try the exercise
+        </button>
+      )}
+    </section>
+  );
+});
