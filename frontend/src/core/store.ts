@@ -94,6 +94,8 @@ export interface EditorState {
   canRedo: boolean;
   /** What a classroom view (step player, traced equation, exercise) draws over the canvas. */
   overlay?: CanvasOverlay | null;
+  /** Opened from a share link: no edits until "Make a copy" (see ui/Share.tsx). */
+  readOnly?: boolean;
   undoLabel?: string;
   redoLabel?: string;
 }
@@ -165,6 +167,10 @@ export class EditorStore {
    * is then unchanged). Returns the command's extra result, if any.
    */
   apply<R = void>(label: string, command: (doc: ModelDocument) => ModelDocument | { doc: ModelDocument; result: R }): R | undefined {
+    if (this.state.readOnly) {
+      this.notify("This shared model is read-only: Make a copy to edit it.");
+      return undefined;
+    }
     const before = this.state.doc;
     const out = command(before);
     const [after, result] = "format" in out ? [out as ModelDocument, undefined] : [out.doc, out.result];
@@ -231,6 +237,7 @@ export class EditorStore {
       armedType: null,
       cursorTime: null,
       overlay: null,
+      readOnly: false,
       ...this.historyFlags(),
     };
     this.emit();

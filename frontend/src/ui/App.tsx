@@ -18,6 +18,7 @@ import { Inspector } from "./Inspector";
 import { Palette } from "./Palette";
 import { Parameters } from "./Parameters";
 import { Plots } from "./Plots";
+import { openedFromShareLink, Share } from "./Share";
 import { Signals } from "./Signals";
 import { View3D } from "./View3D";
 
@@ -107,7 +108,7 @@ export function App({ store }: { store: EditorStore }) {
 
   // Load the element library; restore a kept draft.
   useEffect(() => {
-    const draft = readDraft(window.localStorage);
+    const draft = openedFromShareLink() ? null : readDraft(window.localStorage);
     if (draft) store.load(draft.doc, { saved: draft.saved, baseline: draft.baseline });
     api.elements().then(
       (types) => {
@@ -128,6 +129,7 @@ export function App({ store }: { store: EditorStore }) {
   useEffect(() => {
     const t = setTimeout(() => {
       const s = store.getState();
+      if (s.readOnly) return; // a shared model looked at is not the draft of one's own work
       writeDraft(window.localStorage, { doc: s.doc, baseline: s.baseline, saved: s.saved });
     }, 200);
     return () => clearTimeout(t);
@@ -135,6 +137,7 @@ export function App({ store }: { store: EditorStore }) {
   useEffect(() => {
     const flush = () => {
       const s = store.getState();
+      if (s.readOnly) return;
       writeDraft(window.localStorage, { doc: s.doc, baseline: s.baseline, saved: s.saved });
     };
     window.addEventListener("pagehide", flush);
@@ -273,6 +276,7 @@ export function App({ store }: { store: EditorStore }) {
             e.target.value = "";
           }}
         />
+        <Share store={store} sync={sync} />
         <span className="bs-sep" />
         {button("undo", "↶ Undo", undoLabel ? `Undo ${undoLabel}` : "Undo", !canUndo)}
         {button("redo", "↷ Redo", redoLabel ? `Redo ${redoLabel}` : "Redo", !canRedo)}
