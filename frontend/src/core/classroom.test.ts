@@ -1,7 +1,7 @@
 import { describe, expect, it } from "vitest";
 import { overlayEdges, overlayNodes } from "../canvas/overlay";
 import { toEdges, toNodes } from "../canvas/flowModel";
-import { applyFix, clampStep, equationsUsing, hasFixableProblem, stepOverlay, stepView, traceOverlay, type CausalStep } from "./classroom";
+import { applyFix, clampStep, equationsUsing, figuresOf, hasFixableProblem, stepOverlay, stepView, traceOverlay, type CausalStep } from "./classroom";
 import { emptyDocument, type ModelDocument } from "./document";
 import { diffDocuments } from "./history";
 
@@ -124,5 +124,21 @@ describe("equations traced", () => {
   it("traces a term to its bonds and elements", () => {
     const o = traceOverlay(analysis.equations[0].terms[1]);
     expect(o).toEqual({ mode: "trace", bonds: ["b3"], elements: ["RjA", "wA"] });
+  });
+});
+
+describe("library tour", () => {
+  it("lists the paper's figures a model's plots reproduce, each once, with its plots", () => {
+    const plots = [
+      { title: "Angles", signals: [], figure: "Fig. 8" },
+      { title: "Velocities", signals: [], figure: "Fig. 8" },
+      { title: "Mine", signals: [] },
+      { title: "Tensions", signals: [], figure: "Fig. 9" },
+    ];
+    expect(figuresOf({ plots })).toEqual([
+      { figure: "Fig. 8", plots: ["Angles", "Velocities"] },
+      { figure: "Fig. 9", plots: ["Tensions"] },
+    ]);
+    expect(figuresOf({ plots: [] })).toEqual([]);
   });
 });

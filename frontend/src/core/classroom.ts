@@ -213,3 +213,15 @@ export function equationsUsing(analysis: Analysis | null | undefined, bond: stri
   const eqs = (analysis?.equations ?? []) as TracedEquation[];
   return eqs.filter((e) => (e.bonds ?? []).includes(bond) || (e.terms ?? []).some((t) => (t.bonds ?? []).includes(bond)));
 }
+
+/** The figures of the paper a model's plots reproduce, with the plots that show each one. */
+export function figuresOf(doc: Pick<ModelDocument, "plots">): { figure: string; plots: string[] }[] {
+  const out: { figure: string; plots: string[] }[] = [];
+  for (const p of doc.plots ?? []) {
+    if (!p.figure) continue;
+    const f = out.find((x) => x.figure === p.figure);
+    if (f) f.plots.push(p.title);
+    else out.push({ figure: p.figure, plots: [p.title] });
+  }
+  return out;
+}

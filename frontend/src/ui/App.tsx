@@ -18,7 +18,9 @@ import { Inspector } from "./Inspector";
 import { Palette } from "./Palette";
 import { Parameters } from "./Parameters";
 import { Plots } from "./Plots";
+import { PresenterToggle } from "./Presenter";
 import { openedFromShareLink, Share } from "./Share";
+import { TourButton } from "./Tour";
 import { Signals } from "./Signals";
 import { View3D } from "./View3D";
 
@@ -277,6 +279,8 @@ export function App({ store }: { store: EditorStore }) {
           }}
         />
         <Share store={store} sync={sync} />
+        <TourButton store={store} sync={sync} />
+        <PresenterToggle />
         <span className="bs-sep" />
         {button("undo", "↶ Undo", undoLabel ? `Undo ${undoLabel}` : "Undo", !canUndo)}
         {button("redo", "↷ Redo", redoLabel ? `Redo ${redoLabel}` : "Redo", !canRedo)}
