@@ -1,5 +1,5 @@
 import { expect, test, type Page } from "@playwright/test";
-import { editorState, keepScreenshot, openFresh, openLibrary, waitForAnalysis } from "./helpers";
+import { drawBond, dropElement, editorState, keepScreenshot, openFresh, openLibrary, waitForAnalysis } from "./helpers";
 
 interface Step {
   index: number;
@@ -171,4 +171,39 @@ test("exercise: a teacher marks the model, a student places the strokes by hand,
   await page.getByTestId("exercise-answer").click();
   await expect(page.getByTestId("exercise")).toHaveAttribute("data-solving", "false");
   await expect(page.getByTestId("causality-steps")).toBeVisible();
+});
+
+test("a causal conflict is the player's last step, its culprits lit; the resistor fix mends it as one undo step", async ({ page }) => {
+  await openFresh(page);
+  await dropElement(page, "Se", 100, 100);
+  await dropElement(page, "Se", 100, 300);
+  await dropElement(page, "0", 350, 200);
+  await dropElement(page, "C", 600, 200);
+  await drawBond(page, "Se1", "j0_1");
+  await drawBond(page, "Se2", "j0_1");
+  await drawBond(page, "j0_1", "C1");
+  await waitForAnalysis(page);
+  const conflict = await editorState<{ bonds: string[]; elements: string[] }>(page, '(s) => s.analysis.diagnostics.find((d) => d.code === "causal-conflict")');
+  await page.getByTestId("causality-steps").locator("summary").click();
+  // Step to the conflict.
+  // After the procedure's own steps, the conflict (the first diagnostic the player shows).
+  const k = await editorState<number>(page, "(s) => s.analysis.steps.length");
+  for (let i = 0; i <= k; i++) await page.getByTestId("step-next").click();
+  await expect(page.getByTestId("step-sentence")).toHaveAttribute("data-rule", "conflict");
+  await expect(page.getByTestId("step-sentence")).toContainText("two efforts");
+  expect(await ids(page, '[data-testid^="bond-"][data-highlight="true"]', "bond-")).toEqual([...conflict.bonds].sort());
+  for (const e of conflict.elements) await expect(page.getByTestId(`element-${e}`)).toHaveAttribute("data-highlight", "true");
+  await keepScreenshot(page, "step-conflict.png");
+
+  const fix = page.locator('[data-testid^="fix-"]', { hasText: "Insert R" }).first();
+  await expect(fix).toContainText("resolves");
+  const before = await editorState<number>(page, "(s) => s.doc.elements.length");
+  await fix.click();
+  await waitForAnalysis(page);
+  await expect(page.locator('[data-testid="diagnostic"][data-code="causal-conflict"]')).toHaveCount(0);
+  expect(await editorState<number>(page, "(s) => s.doc.elements.length")).toBe(before + 2);
+  await page.getByTestId("action-undo").click();
+  await waitForAnalysis(page);
+  expect(await editorState<number>(page, "(s) => s.doc.elements.length")).toBe(before);
+  await expect(page.locator('[data-testid="diagnostic"][data-code="causal-conflict"]').first()).toBeVisible();
 });

@@ -1,7 +1,7 @@
 import { describe, expect, it } from "vitest";
 import { overlayEdges, overlayNodes } from "../canvas/overlay";
 import { toEdges, toNodes } from "../canvas/flowModel";
-import { applyFix, clampStep, equationsUsing, figuresOf, hasFixableProblem, stepOverlay, stepView, traceOverlay, type CausalStep } from "./classroom";
+import { applyFix, clampStep, equationsUsing, figuresOf, playerSteps, hasFixableProblem, stepOverlay, stepView, traceOverlay, type CausalStep } from "./classroom";
 import { emptyDocument, type ModelDocument } from "./document";
 import { diffDocuments } from "./history";
 
@@ -140,5 +140,29 @@ describe("library tour", () => {
       { figure: "Fig. 9", plots: ["Tensions"] },
     ]);
     expect(figuresOf({ plots: [] })).toEqual([]);
+  });
+});
+
+describe("player steps", () => {
+  it("end with one step per conflict or derivative causality, naming its culprits", () => {
+    const analysis = {
+      ok: false,
+      causality: { b1: "to" },
+      steps: STEPS.slice(0, 1),
+      diagnostics: [
+        { code: "causal-conflict", message: "bond b2: two efforts imposed on 0-junction j0_1, by Se1 and Se2", severity: "error", elements: ["j0_1", "Se1", "Se2"], bonds: ["b2", "b1"], hint: "put a resistor between them" },
+        { code: "dangling-port", message: "x", severity: "warning", elements: ["R1"] },
+      ],
+    };
+    const steps = playerSteps(analysis);
+    expect(steps).toHaveLength(2);
+    expect(steps[1]).toMatchObject({ index: 1, rule: "conflict", element: "j0_1" });
+    expect(steps[1].reason).toBe("Conflict: bond b2: two efforts imposed on 0-junction j0_1, by Se1 and Se2. Put a resistor between them");
+    const v = stepView(steps, 1);
+    expect(v.problem).toBe(true);
+    expect(v.bonds).toEqual(["b2", "b1"]);
+    expect(v.elements).toEqual(["j0_1", "Se1", "Se2"]);
+    expect(v.strokes).toEqual({ b1: "to" });
+    expect(playerSteps(null)).toEqual([]);
   });
 });

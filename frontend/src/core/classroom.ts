@@ -18,6 +18,8 @@ export interface CausalStep {
   element?: string | null;
   reason: string;
   bonds?: { bond: string; stroke: string; via?: string | null }[];
+  /** Further elements to highlight (a problem's culprits); the editor's own, not the server's. */
+  elements?: string[];
 }
 
 /**
@@ -76,6 +78,7 @@ export function stepView(steps: CausalStep[], index: number): StepView {
   const add = (id: string | null | undefined) => id && !elements.includes(id) && elements.push(id);
   add(step?.element);
   for (const f of step?.bonds ?? []) add(f.via);
+  for (const id of step?.elements ?? []) add(id);
   return {
     index: at,
     total: steps.length,
@@ -83,8 +86,31 @@ export function stepView(steps: CausalStep[], index: number): StepView {
     strokes,
     bonds,
     elements,
-    problem: !!step && (step.rule === "storage-derivative" || step.rule === "arbitrary"),
+    problem: !!step && PROBLEM_RULES.has(step.rule),
   };
+}
+
+const PROBLEM_RULES = new Set(["storage-derivative", "arbitrary", "conflict", "derivative"]);
+
+/**
+ * The steps the player shows: the procedure's, then one for each causal conflict and each
+ * derivative causality it ended with (highlighting the elements and bonds at fault, saying why).
+ */
+export function playerSteps(analysis: Analysis | null | undefined): CausalStep[] {
+  const steps = [...((analysis?.steps ?? []) as CausalStep[])];
+  for (const d of analysis?.diagnostics ?? []) {
+    const rule = d.code === "causal-conflict" ? "conflict" : d.code === "derivative-causality" ? "derivative" : null;
+    if (!rule) continue;
+    steps.push({
+      index: steps.length,
+      rule,
+      element: d.elements?.[0] ?? null,
+      elements: d.elements ?? [],
+      reason: `${rule === "conflict" ? "Conflict" : "Derivative causality"}: ${d.message}${d.hint ? `. ${d.hint[0].toUpperCase()}${d.hint.slice(1)}` : ""}`,
+      bonds: (d.bonds ?? []).map((b) => ({ bond: b, stroke: analysis?.causality?.[b] ?? "", via: null })),
+    });
+  }
+  return steps;
 }
 
 /** The overlay that shows one step on the canvas. */

@@ -1,6 +1,6 @@
 import { memo, useEffect, useMemo, useState } from "react";
 import { classroomApi } from "../api/classroom";
-import { applyFix, hasFixableProblem, stepOverlay, stepView, type CausalStep, type Fix } from "../core/classroom";
+import { applyFix, hasFixableProblem, playerSteps, stepOverlay, stepView, type CausalStep, type Fix } from "../core/classroom";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "./hooks";
 import "./classroom.css";
@@ -13,6 +13,8 @@ const RULE_NAMES: Record<string, string> = {
   "storage-derivative": "derivative causality",
   resistor: "resistor (algebraic loop)",
   arbitrary: "free choice",
+  conflict: "causal conflict",
+  derivative: "derivative causality",
 };
 
 /**
@@ -23,7 +25,7 @@ const RULE_NAMES: Record<string, string> = {
  */
 export const StepPlayer = memo(function StepPlayer({ store }: { store: EditorStore }) {
   const { analysis, exercise } = useEditorSelector(store, (s) => ({ analysis: s.analysis, exercise: s.overlay?.mode === "exercise" }));
-  const steps = useMemo<CausalStep[]>(() => analysis?.steps ?? [], [analysis]);
+  const steps = useMemo<CausalStep[]>(() => playerSteps(analysis), [analysis]);
   const [open, setOpen] = useState(false);
   const [index, setIndex] = useState(-1);
   const [playing, setPlaying] = useState(false);
@@ -95,7 +97,7 @@ export const StepPlayer = memo(function StepPlayer({ store }: { store: EditorSto
         <p className={`bs-step-sentence${view.problem ? " problem" : ""}`} data-testid="step-sentence" data-rule={view.step.rule}>
           <span className="bs-diagnostic-code">{RULE_NAMES[view.step.rule] ?? view.step.rule}</span>
           {view.step.reason}
-          {view.bonds.length > 1 && <span className="bs-muted"> Strokes forced: {view.bonds.join(", ")}.</span>}
+          {(view.bonds.length > 1 || view.problem) && <span className="bs-muted"> {view.step.rule === "conflict" || view.step.rule === "derivative" ? "At fault" : "Strokes forced"}: {view.bonds.join(", ")}.</span>}
         </p>
       )}
       <ol>
