@@ -34,8 +34,9 @@ export function Legend() {
 
 /** Problems the analysis found; clicking one selects the elements and bonds at fault. */
 export const Diagnostics = memo(function Diagnostics({ store }: { store: EditorStore }) {
-  const { analysis, analysisStatus, empty } = useEditorSelector(store, (s) => ({ analysis: s.analysis, analysisStatus: s.analysisStatus, empty: s.doc.elements.length === 0 }));
-  const diags = analysis?.diagnostics ?? [];
+  const { analysis, analysisStatus, empty, exercise } = useEditorSelector(store, (s) => ({ analysis: s.analysis, analysisStatus: s.analysisStatus, empty: s.doc.elements.length === 0, exercise: s.overlay?.mode === "exercise" }));
+  // While a student solves an exercise, causal problems would give the answer away.
+  const diags = (analysis?.diagnostics ?? []).filter((d) => !exercise || !/causal|causality/.test(d.code));
   const [all, setAll] = useState(false);
   // Errors first; while drawing, a long list of not-yet-bonded elements should not hide the rest.
   const ordered = [...diags].sort((a, b) => rank(a) - rank(b));
@@ -49,7 +50,7 @@ export const Diagnostics = memo(function Diagnostics({ store }: { store: EditorS
   return (
     <section className="bs-diagnostics" data-testid="diagnostics" data-status={analysisStatus}>
       <h3>
-        Causality <span className={`bs-badge ${analysis?.ok ? "ok" : diags.length ? "bad" : ""}`}>{analysis ? (analysis.ok ? "ok" : "problems") : "—"}</span>
+        Causality {exercise ? <span className="bs-badge">exercise</span> : <span className={`bs-badge ${analysis?.ok ? "ok" : diags.length ? "bad" : ""}`}>{analysis ? (analysis.ok ? "ok" : "problems") : "—"}</span>}
       </h3>
       <Legend />
       {status && <p className="bs-muted" data-testid="analysis-status">{status}</p>}
