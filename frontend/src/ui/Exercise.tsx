@@ -12,8 +12,15 @@ import "./classroom.css";
  * "Show the answer" leaves the exercise for this session without changing the document.
  */
 export const Exercise = memo(function Exercise({ store }: { store: EditorStore }) {
-  const { doc, overlay, analysisOk } = useEditorSelector(store, (s) => ({ doc: s.doc, overlay: s.overlay, analysisOk: !!s.analysis }));
-  const flagged = isExercise(doc);
+  // Only what the panel shows: a slider pull (a parameter change) does not redraw it.
+  const { bondCount, flagged, name, savedId, overlay, analysisOk } = useEditorSelector(store, (s) => ({
+    bondCount: s.doc.bonds.length,
+    flagged: isExercise(s.doc),
+    name: s.doc.name,
+    savedId: s.saved?.id ?? "",
+    overlay: s.overlay,
+    analysisOk: !!s.analysis,
+  }));
   const [solving, setSolving] = useState(flagged);
   const [strokes, setStrokes] = useState<Strokes>({});
   const [checks, setChecks] = useState<StrokeCheck[] | null>(null);
@@ -21,7 +28,7 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
   const [error, setError] = useState<string | null>(null);
 
   // A document opened (or marked) as an exercise starts afresh; unmarking ends it.
-  const docKey = `${doc.name}|${store.getState().saved?.id ?? ""}|${flagged}`;
+  const docKey = `${name}|${savedId}|${flagged}`;
   useEffect(() => {
     setSolving(isExercise(store.getState().doc));
     setStrokes({});
@@ -87,7 +94,7 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
       {flagged && solving && (
         <>
           <p className="bs-muted">
-            Click the end of a bond where its causal stroke belongs (click again to take it away). {placed} of {doc.bonds.length} placed.
+            Click the end of a bond where its causal stroke belongs (click again to take it away). {placed} of {bondCount} placed.
           </p>
           <div className="bs-exercise-actions">
             <button type="button" className="bs-primary" data-testid="exercise-check" disabled={busy || !analysisOk} onClick={() => void check()}>
@@ -102,8 +109,8 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
           </div>
           {error && <p className="bs-error">{error}</p>}
           {shown && (
-            <p className={`bs-exercise-score ${wrong.length ? "bad" : "ok"}`} data-testid="exercise-score" data-correct={right} data-total={doc.bonds.length}>
-              {wrong.length === 0 && right === doc.bonds.length ? "All strokes right." : `${right} of ${doc.bonds.length} right.`}
+            <p className={`bs-exercise-score ${wrong.length ? "bad" : "ok"}`} data-testid="exercise-score" data-correct={right} data-total={bondCount}>
+              {wrong.length === 0 && right === bondCount ? "All strokes right." : `${right} of ${bondCount} right.`}
             </p>
           )}
           {wrong.length > 0 && (
