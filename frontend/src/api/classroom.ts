@@ -2,7 +2,7 @@
 
 import type { Fix } from "../core/classroom";
 import type { ModelDocument } from "../core/document";
-import { ApiError, problemsOf } from "./client";
+import { request } from "./client";
 
 export interface StrokeCheck {
   bond: string;
@@ -18,18 +18,7 @@ export interface CheckResult {
   total: number;
 }
 
-async function post<T>(path: string, body: unknown): Promise<T> {
-  const res = await fetch(path, { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) });
-  const text = await res.text();
-  let data: unknown;
-  try {
-    data = text ? JSON.parse(text) : undefined;
-  } catch {
-    data = undefined;
-  }
-  if (!res.ok) throw new ApiError(res.status, problemsOf(data, res.status, text));
-  return data as T;
-}
+const post = <T>(path: string, body: unknown): Promise<T> => request<T>("POST", path, body);
 
 export const classroomApi = {
   fixes: (model: ModelDocument) => post<{ fixes: Fix[] }>("/api/classroom/fixes", { model }).then((r) => r.fixes),

@@ -6,7 +6,7 @@
 
 import type { ModelDocument } from "../core/document";
 import type { ProgressMessage } from "../core/study";
-import { ApiError, problemsOf } from "./client";
+import { request as call } from "./client";
 import type { components } from "./schema.gen";
 
 type S = components["schemas"];
@@ -18,24 +18,6 @@ export type MeasureKind = MeasureInfo["kind"];
 export type StudyStatus = S["StudyStatus"];
 export type StudyResult = S["StudyResultOut"];
 export type StudyRequest = Omit<S["StudyRequest"], "model"> & { model: ModelDocument };
-
-async function call<T>(method: string, path: string, body?: unknown, signal?: AbortSignal): Promise<T> {
-  const res = await fetch(path, {
-    method,
-    headers: body === undefined ? undefined : { "Content-Type": "application/json" },
-    body: body === undefined ? undefined : JSON.stringify(body),
-    signal,
-  });
-  const text = await res.text();
-  let data: unknown;
-  try {
-    data = text ? JSON.parse(text) : undefined;
-  } catch {
-    data = undefined;
-  }
-  if (!res.ok) throw new ApiError(res.status, problemsOf(data, res.status, text));
-  return data as T;
-}
 
 export const studiesApi = {
   power: (model: ModelDocument, options: { parameters?: Record<string, number>; t_end?: number; points?: number } = {}, signal?: AbortSignal) =>
