@@ -104,6 +104,15 @@ type Listener = () => void;
 
 const EMPTY_SELECTION: Selection = { elements: [], bonds: [] };
 
+/** What a newly opened document starts with: no selection, no analysis, no result. */
+function derivedCleared(): Pick<EditorState, "selection" | "analysis" | "analysisStatus" | "result" | "resultKey"
+  | "signalNames" | "simulationStatus" | "simulationError"> {
+  return {
+    selection: EMPTY_SELECTION, analysis: null, analysisStatus: "idle", result: null, resultKey: null,
+    signalNames: [], simulationStatus: "idle", simulationError: null,
+  };
+}
+
 export class EditorStore {
   private state: EditorState;
   private listeners = new Set<Listener>();
@@ -113,16 +122,9 @@ export class EditorStore {
   constructor(doc: ModelDocument = emptyDocument()) {
     this.state = {
       doc,
-      selection: EMPTY_SELECTION,
       library: {},
       libraryOrder: [],
-      analysis: null,
-      analysisStatus: "idle",
-      result: null,
-      resultKey: null,
-      signalNames: [],
-      simulationStatus: "idle",
-      simulationError: null,
+      ...derivedCleared(),
       lastLatencyMs: null,
       message: null,
       baseline: serializeDocument(doc),
@@ -224,14 +226,7 @@ export class EditorStore {
     this.state = {
       ...this.state,
       doc,
-      selection: EMPTY_SELECTION,
-      analysis: null,
-      analysisStatus: "idle",
-      result: null,
-      resultKey: null,
-      signalNames: [],
-      simulationStatus: "idle",
-      simulationError: null,
+      ...derivedCleared(),
       baseline: options.baseline ?? serializeDocument(doc),
       saved: options.saved ?? null,
       armedType: null,
