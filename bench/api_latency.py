@@ -9,6 +9,11 @@ parameter changed (so the analysis is reused and only the integration runs, as f
 the model's default time span and points, and reads the whole answer (every series).
 Prints the median and p95 latency over ``--requests`` sequential requests, then the throughput
 with ``--clients`` concurrent clients.
+
+Then the live channel (``/api/live``, what a slider drag uses): the model sent once, then one
+parameter per message, answered with the plotted series and with every series. Without ``--url``
+it also starts a second server with WebSocket compression on (``BONDSTUDIO_WS_COMPRESSION=1``)
+and measures both in alternating rounds, so the ratio holds on a busy machine.
 """
 
 from __future__ import annotations
@@ -36,10 +41,10 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def start_server() -> tuple[subprocess.Popen, str]:
+def start_server(**env_vars: str) -> tuple[subprocess.Popen, str]:
     port = free_port()
     data = tempfile.mkdtemp(prefix="bondstudio-bench-")
-    env = {**os.environ, "BONDSTUDIO_LOG_LEVEL": "warning", "BONDSTUDIO_MODELS": str(ROOT / "models")}
+    env = {**os.environ, "BONDSTUDIO_LOG_LEVEL": "warning", "BONDSTUDIO_MODELS": str(ROOT / "models"), **env_vars}
     proc = subprocess.Popen([sys.executable, "-m", "bondstudio.api.server", "--port", str(port), "--data", data],
                             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{port}"
@@ -58,6 +63,47 @@ def percentile(values: list[float], q: float) -> float:
     return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
 
 
+def live_round_trips(url: str, doc: dict, parameter: str, requests: int, series: list[str] | None) -> list[float]:
+    """Milliseconds from sending a parameter-only live message to having read its answer."""
+    from websockets.sync.client import connect  # offers permessage-deflate, as browsers do
+
+    base = doc["parameters"][parameter]["value"]
+    out = []
+    with connect(url.replace("http://", "ws://") + "/api/live", max_size=None, open_timeout=30) as ws:
+        ws.send(json.dumps({"type": "simulate", "id": 0, "model": doc, "series": series}))
+        json.loads(ws.recv(timeout=60))
+        for i in range(1, requests + 1):
+            message = json.dumps({"type": "simulate", "id": i, "series": series,
+                                  "parameters": {parameter: base * (1 + 0.001 * (i % 100))}})
+            t0 = time.perf_counter()
+            ws.send(message)
+            answer = json.loads(ws.recv(timeout=60))
+            out.append((time.perf_counter() - t0) * 1e3)
+            if answer["type"] != "result":
+                raise SystemExit(f"live channel answered {answer}")
+    return out
+
+
+def live_channel(urls: dict[str, str], doc: dict, parameter: str, requests: int, rounds: int = 4) -> None:
+    plotted = [s for p in doc.get("plots", []) for s in p["signals"]] or None
+    print(f"live channel /api/live, {args_model(doc)}: a slider pull ({parameter}) per message, sequential")
+    for what, series in (("plotted series", plotted), ("every series", None)):
+        times: dict[str, list[float]] = {k: [] for k in urls}
+        for _ in range(rounds):  # alternate, so both see the same machine load
+            for name, url in urls.items():
+                times[name] += live_round_trips(url, doc, parameter, max(2, requests // rounds), series)
+        medians = {k: statistics.median(v) for k, v in times.items()}
+        line = ", ".join(f"{k} median {medians[k]:.1f} ms (p90 {percentile(times[k], 0.9):.1f})" for k in urls)
+        if len(urls) == 2:
+            a, b = medians.values()
+            line += f"; ratio {b / a:.2f}"
+        print(f"  {what}: {line}")
+
+
+def args_model(doc: dict) -> str:
+    return f"{doc['name']!r} ({len(doc['elements'])} elements, {len(doc['bonds'])} bonds)"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--url")
@@ -68,10 +114,14 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=5.0, help="duration of the throughput run")
     args = ap.parse_args()
 
-    proc = None
+    procs: list[subprocess.Popen] = []
     url = args.url
+    live_urls = {"as served": url}
     if url is None:
         proc, url = start_server()
+        compressed, compressed_url = start_server(BONDSTUDIO_WS_COMPRESSION="1")
+        procs += [proc, compressed]
+        live_urls = {"uncompressed (default)": url, "permessage-deflate": compressed_url}
     try:
         doc = httpx.get(f"{url}/api/library/{args.model}").raise_for_status().json()
         base = doc["parameters"][args.parameter]["value"]
@@ -135,9 +185,10 @@ def main() -> None:
         print(f"  throughput with {args.clients} concurrent clients: {sum(done) / elapsed:.0f} simulations/s "
               f"({sum(done)} in {elapsed:.1f} s, {sum(errors)} errors), latency median {statistics.median(all_lat):.1f} ms, "
               f"p95 {percentile(all_lat, 0.95):.1f} ms")
+        live_channel(live_urls, doc, args.parameter, args.requests)
         print(f"  machine: {os.cpu_count()} CPUs, Python {sys.version.split()[0]}")
     finally:
-        if proc is not None:
+        for proc in procs:
             proc.terminate()
             proc.wait(10)
 

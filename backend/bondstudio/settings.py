@@ -24,6 +24,9 @@ variable                        meaning (default)
 ``BONDSTUDIO_MAX_STUDY_RUNS``   points of one study's grid (1000)
 ``BONDSTUDIO_STUDY_WORKERS``    processes of the study pool (number of CPUs)
 ``BONDSTUDIO_DASK_SCHEDULER``   run studies on this Dask cluster (``tcp://host:8786``), not the pool
+``BONDSTUDIO_WS_COMPRESSION``   compress WebSocket messages (permessage-deflate): ``1`` for
+                                a slow network; off by default, since on loopback and a LAN
+                                compressing a slider's answer costs more than sending it (0)
 ``BONDSTUDIO_TEST_SAVE_PAUSE``  crash tests only: seconds a save holds its transaction (0)
 ==============================  =============================================================
 """
@@ -44,6 +47,16 @@ PREFIX = "BONDSTUDIO_"
 def _default_root() -> Path:
     # An installed (non-editable) package has no checkout around it: fall back to the cwd.
     return REPO_ROOT if (REPO_ROOT / "backend").is_dir() else Path.cwd()
+
+
+def _flag(raw: str) -> bool:
+    """An on/off variable: 1, true, yes, on or 0, false, no, off (any case)."""
+    value = raw.strip().lower()
+    if value in ("1", "true", "yes", "on"):
+        return True
+    if value in ("0", "false", "no", "off"):
+        return False
+    raise ValueError(raw)
 
 
 @dataclass(frozen=True)
@@ -70,6 +83,10 @@ class Settings:
     study_workers: int = field(default_factory=lambda: max(1, os.cpu_count() or 1))
     #: Address of a Dask scheduler to run studies on (``dask[distributed]`` extra); None: the pool.
     dask_scheduler: str | None = None
+    #: Compress WebSocket messages (live channel, 3D view). Off: deflating a slider's 90 kB answer
+    #: took 6 ms of a 16 ms round trip on loopback, 32 ms of 42 ms for every series
+    #: (``bench/api_latency.py`` prints both).
+    ws_compression: bool = False
     #: Crash tests only: seconds each save holds its transaction open (see ``SQLiteStore``).
     save_pause: float = 0.0
 
@@ -111,6 +128,7 @@ class Settings:
             "MAX_STUDY_RUNS": ("max_study_runs", int),
             "STUDY_WORKERS": ("study_workers", int),
             "DASK_SCHEDULER": ("dask_scheduler", str),
+            "WS_COMPRESSION": ("ws_compression", _flag),
             "TEST_SAVE_PAUSE": ("save_pause", float),
         }
         for suffix, (attr, kind) in names.items():
@@ -120,7 +138,8 @@ class Settings:
             try:
                 value = kind(raw)
             except ValueError:
-                raise ValueError(f"{PREFIX}{suffix}={raw!r} is not a valid {kind.__name__}") from None
+                what = "flag (0 or 1)" if kind is _flag else kind.__name__
+                raise ValueError(f"{PREFIX}{suffix}={raw!r} is not a valid {what}") from None
             if kind in (int, float) and (value < 0 or (value == 0 and attr != "save_pause")):
                 raise ValueError(f"{PREFIX}{suffix}={raw!r} must be positive")
             values[attr] = value

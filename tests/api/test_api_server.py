@@ -98,6 +98,7 @@ def test_latency_benchmark_runs(tmp_path):
     )
     assert out.returncode == 0, out.stderr
     assert "median" in out.stdout and "simulations/s" in out.stdout and "0 errors" in out.stdout
+    assert "live channel" in out.stdout and "ratio" in out.stdout
 
 
 def test_live_channel_over_a_real_socket(tmp_path):
@@ -109,6 +110,8 @@ def test_live_channel_over_a_real_socket(tmp_path):
     with ServerProcess(tmp_path / "data") as server:
         ws_url = server.url.replace("http://", "ws://") + "/api/live"
         with connect(ws_url, origin=server.url, open_timeout=30) as ws:  # as the editor's page does
+            # the client offers permessage-deflate, as browsers do; the server declines by default
+            assert ws.protocol.extensions == []
             ws.send(json.dumps({"type": "simulate", "id": 1, "model": fixture_model(), "points": 11,
                                 "series": ["K.q"]}))
             answer = json.loads(ws.recv(timeout=30))
@@ -119,3 +122,11 @@ def test_live_channel_over_a_real_socket(tmp_path):
             with connect(ws_url, origin="http://evil.example", open_timeout=30):
                 pass
         assert refused.value.response.status_code == 403
+
+
+def test_websocket_compression_is_a_setting(tmp_path):
+    from websockets.sync.client import connect
+
+    with ServerProcess(tmp_path / "data", env={"BONDSTUDIO_WS_COMPRESSION": "1"}) as server:
+        with connect(server.url.replace("http://", "ws://") + "/api/live", open_timeout=30) as ws:
+            assert [e.name for e in ws.protocol.extensions] == ["permessage-deflate"]

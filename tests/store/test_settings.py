@@ -31,7 +31,14 @@ def test_overrides_win_and_none_is_ignored(tmp_path):
     assert s.data_dir == tmp_path and s.port == 8000
 
 
-@pytest.mark.parametrize("var,value", [("BONDSTUDIO_MAX_POINTS", "many"), ("BONDSTUDIO_TIME_BUDGET", "-1")])
+@pytest.mark.parametrize("raw,expected", [("1", True), ("On", True), ("yes", True), ("0", False), ("false", False)])
+def test_flags_read_the_usual_spellings(raw, expected):
+    assert Settings.from_env({"BONDSTUDIO_WS_COMPRESSION": raw}).ws_compression is expected
+    assert Settings.from_env({}).ws_compression is False
+
+
+@pytest.mark.parametrize("var,value", [("BONDSTUDIO_MAX_POINTS", "many"), ("BONDSTUDIO_TIME_BUDGET", "-1"),
+                                       ("BONDSTUDIO_WS_COMPRESSION", "maybe")])
 def test_bad_values_name_the_variable(var, value):
     with pytest.raises(ValueError, match=var):
         Settings.from_env({var: value})

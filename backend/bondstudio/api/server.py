@@ -22,7 +22,7 @@ def serve(host: str = "127.0.0.1", port: int = 8000, data_dir: str | Path | None
     app = create_app(settings)
     print(f"BondStudio at http://{_shown(host)}:{port}  (data: {Path(settings.data_dir).resolve()})", flush=True)
     uvicorn.run(app, host=host, port=port, workers=1, log_level=os.environ.get("BONDSTUDIO_LOG_LEVEL", "info"),
-                timeout_graceful_shutdown=5)
+                ws_per_message_deflate=settings.ws_compression, timeout_graceful_shutdown=5)
 
 
 def _shown(host: str) -> str:
