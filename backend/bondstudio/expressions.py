@@ -29,7 +29,8 @@ CONSTANTS = {"pi": math.pi}
 
 
 class ExpressionError(ValueError):
-    """A refused expression: what is wrong and where (1-based column in the text)."""
+    """A refused expression: what is wrong and where (1-based character position in the whole
+    text, counting every line and the line breaks)."""
 
     def __init__(self, message: str, text: str, position: int | None = None):
         self.reason = message
@@ -191,26 +192,51 @@ def _parse_text(text: str) -> Node:
     if len(text) > MAX_LENGTH:
         raise ExpressionError(f"the expression is longer than {MAX_LENGTH} characters", text[:40] + "...")
     stripped = text.strip()
-    lead = len(text) - len(text.lstrip())
+    source = _Source(stripped, lead=len(text) - len(text.lstrip()))
     try:
         tree = ast.parse(stripped, mode="eval")
     except SyntaxError as exc:
-        # Python reports offset 0 when the text ends too early: the fault is at its end
-        offset = exc.offset if exc.offset and exc.lineno == 1 else len(stripped) + 1
-        raise ExpressionError(f"syntax error: {exc.msg}", text, lead + max(1, offset)) from None
-    for node in ast.walk(tree):  # positions count from the start of the text as written
-        if lead and hasattr(node, "col_offset") and getattr(node, "lineno", 1) == 1:
-            node.col_offset += lead
-    return _convert(tree.body, text, 0)
+        # Python reports no offset when the text ends too early: the fault is at its end
+        if exc.offset and exc.lineno:
+            position = source.position(exc.lineno, exc.offset - 1)
+        else:
+            position = source.lead + len(stripped) + 1
+        raise ExpressionError(f"syntax error: {exc.msg}", text, position) from None
+    return _convert(tree.body, text, 0, source)
 
 
-def _convert(node: ast.AST, text: str, depth: int) -> Node:
-    pos = getattr(node, "col_offset", 0) + 1
+class _Source:
+    """Positions in an expression's text as its user wrote it: 1-based character counts from the
+    start of the whole text, across lines, whatever the characters (Python's parser gives a
+    line and, in its tree, a UTF-8 byte column)."""
+
+    def __init__(self, stripped: str, lead: int):
+        self.lead = lead
+        self.lines = stripped.split("\n")
+        self.starts = [0]
+        for line in self.lines[:-1]:
+            self.starts.append(self.starts[-1] + len(line) + 1)
+
+    def position(self, lineno: int, column: int) -> int:
+        """The position of a (1-based line, 0-based character column) of the stripped text."""
+        line = min(max(lineno, 1), len(self.lines)) - 1
+        return self.lead + self.starts[line] + column + 1
+
+    def of(self, node: ast.AST) -> int:
+        """The position where a parsed node starts."""
+        lineno = getattr(node, "lineno", 1)
+        line = self.lines[min(max(lineno, 1), len(self.lines)) - 1]
+        column = len(line.encode("utf-8")[: getattr(node, "col_offset", 0)].decode("utf-8", errors="ignore"))
+        return self.position(lineno, column)
+
+
+def _convert(node: ast.AST, text: str, depth: int, source: _Source) -> Node:
+    pos = source.of(node)
     if depth > MAX_DEPTH:
         raise ExpressionError("the expression is nested too deeply", text, pos)
 
     def sub(n: ast.AST) -> Node:
-        return _convert(n, text, depth + 1)
+        return _convert(n, text, depth + 1, source)
 
     if isinstance(node, ast.Constant):
         if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):

@@ -222,6 +222,35 @@ def test_positions_count_from_the_start_of_the_text_as_written():
     assert ex.names(ex.parse("  a + b"))[1].position == 7
 
 
+@pytest.mark.parametrize(
+    "text, fault",
+    [
+        ("(a +\n __b)", "__b"),  # a second line
+        ("(a +\n  b +\n    x.__class__)", "x.__class__"),
+        ("µ0 * 2 + __x", "__x"),  # a two-byte character before the fault
+        ("(π +\n é[0])", "é[0]"),
+        ("  (1 +\n 'abc')", "'abc'"),
+    ],
+)
+def test_positions_count_characters_over_every_line(text, fault):
+    with pytest.raises(ExpressionError) as info:
+        ex.parse(text)
+    position = info.value.position
+    assert text[position - 1:].startswith(fault), (text, position)
+
+
+@pytest.mark.parametrize("text, at", [("(a +\n * b)", "* b"), ("(µ + é +* 2)", "* 2"), ("(1 +\n 2", "(1")])
+def test_syntax_error_positions_count_characters_over_every_line(text, at):
+    with pytest.raises(ExpressionError) as info:
+        ex.parse(text)
+    position = info.value.position
+    assert text[position - 1:].startswith(at), (text, position)  # the unclosed '(' for the last
+
+
+def test_names_on_later_lines_keep_their_position():
+    assert ex.names(ex.parse("(a +\n b)"))[1].position == 7
+
+
 def test_empty_overlong_overdeep_and_non_text_expressions_are_refused():
     for bad in ("", "   "):
         with pytest.raises(ExpressionError, match="empty"):
