@@ -74,6 +74,9 @@ class EquationSystem:
     origins: dict[str, str] = field(default_factory=dict)
     #: The junction whose common variable each display key is.
     display_junctions: dict[str, str] = field(default_factory=dict)
+    #: A nonlinear storage element's law as a function of its own state ``x:ID`` and parameters
+    #: only (its effort for a C, its flow for an I): the energy at the start is its integral from 0.
+    energy_laws: dict[str, Node] = field(default_factory=dict)
 
     def key_of(self, key: str) -> str:
         """The key that holds a variable's value after aliases are followed."""
@@ -548,6 +551,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     _check_parameter_cycles(parameter_trees)
 
     energies: dict[str, str | None] = {}
+    energy_laws: dict[str, Node] = {}
     for el in g.elements.values():
         if el.type.category != "storage":
             continue
@@ -561,6 +565,11 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
             tree = mul(mul(num(0.5), b.law(el, "stiffness")), mul(x, x))
         else:
             energies[el.id] = None  # nonlinear law: energy integrated from e*f on the result
+            name = next((n for n in ("effort_law", "flow_law") if n in laws), None)
+            if name is not None and b.c.storage.get(el.id) != "derivative":
+                tree = b.law(el, name)
+                if all(v == x.key or v.startswith("par:") for v in ex.variables(tree)):
+                    energy_laws[el.id] = tree
             continue
         b.assign("E:" + el.id, tree, el.id)
         energies[el.id] = "E:" + el.id
@@ -606,6 +615,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
         alias=alias,
         outputs={name: alias.get("out:" + name, "out:" + name) for name in g.outputs},
         energies=energies,
+        energy_laws=energy_laws,
         display=display,
         diagnostics=diagnostics,
         origins={k: o for k, o in b.origin.items() if o in g.elements},

@@ -16,16 +16,19 @@ import csv
 import io
 import math
 import time
+import warnings
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid, solve_ivp
+from scipy.integrate import IntegrationWarning, cumulative_trapezoid, quad, solve_ivp
 
 from bondstudio import expressions as ex
 from bondstudio.compiler import LoopSolveError, TimeBudgetExceeded
 from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.engine import Analysis, analyze, flattened
+from bondstudio.equations import EquationSystem
 from bondstudio.model.document import ModelDocument
 
 
@@ -298,6 +301,31 @@ def simulate(
     })
 
 
+def _initial_energy(system: EquationSystem, element: str, get: Callable[[str], np.ndarray]) -> float:
+    """A nonlinear storage element's energy at t = 0: its law integrated over its state from 0
+    (``E(q0) = integral of e(q) dq`` for a C, of ``f(p) dp`` for an I), so that ``ID.E`` is
+    absolute, like a linear element's. 0 when the law involves more than its state and the
+    parameters (time, other elements) or cannot be integrated from 0 (a singular law)."""
+    law = system.energy_laws.get(element)
+    if law is None:
+        return 0.0
+    x = "x:" + element
+    x0 = float(get(x)[0])
+    if x0 == 0.0:
+        return 0.0
+
+    def integrand(s: float) -> float:
+        return ex.evaluate(law, lambda key: s if key == x else float(get(key)[0]))
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", IntegrationWarning)
+            value, _ = quad(integrand, 0.0, x0, limit=200, epsabs=0.0, epsrel=1e-12)
+    except (IntegrationWarning, ArithmeticError, ValueError):
+        return 0.0
+    return float(value) if math.isfinite(value) else 0.0
+
+
 def _result(analysis: Analysis, t: np.ndarray, y: np.ndarray, values: dict[str, np.ndarray], stats: dict) -> Result:
     system = analysis.system
     graph = analysis.graph
@@ -336,10 +364,13 @@ def _result(analysis: Analysis, t: np.ndarray, y: np.ndarray, values: dict[str, 
             key = system.energies.get(el.id)
             if key is not None:
                 series[f"{el.id}.E"] = get(key)
-            elif f"{el.id}.W" in series:  # integrated by the solver (energy=True)
-                series[f"{el.id}.E"] = series[f"{el.id}.W"]
+                continue
+            # a nonlinear law: the energy at the start, then what its bond brought in since
+            start = _initial_energy(system, el.id, get)
+            if f"{el.id}.W" in series:  # integrated by the solver (energy=True)
+                series[f"{el.id}.E"] = start + series[f"{el.id}.W"]
             else:
                 a = el.bond
                 power_in = series[f"{a.bond}.P"] * (1.0 if a.inward else -1.0)
-                series[f"{el.id}.E"] = cumulative_trapezoid(power_in, t, initial=0.0)
+                series[f"{el.id}.E"] = start + cumulative_trapezoid(power_in, t, initial=0.0)
     return Result(t, series, columns, stats, ports)

@@ -385,16 +385,18 @@ def test_nonlinear_spring_energy_is_the_integral_of_its_power():
     r = tight(doc, t_end=3.0, points=3001)
     q = r["K.q"]
     potential = k * q**2 / 2 + k3 * q**4 / 4
-    # a nonlinear law has no closed-form energy in the engine: it is integrated from e*f from 0
-    # (a trapezoid over the output times, dt = 1e-3: second order in dt)
-    np.testing.assert_allclose(r["K.E"], potential - potential[0], atol=1e-5 * potential[0])
+    # a nonlinear law has no closed-form energy in the engine: its value at t = 0 is the law
+    # integrated over q from 0, then what came in through its bond is added (a trapezoid over the
+    # output times, dt = 1e-3: second order in dt)
+    np.testing.assert_allclose(r["K.E"][0], potential[0], rtol=1e-12)
+    np.testing.assert_allclose(r["K.E"], potential, atol=1e-5 * potential[0])
     total = r["M.E"] + potential
     assert np.max(np.abs(total - potential[0])) < 1e-7 * potential[0]
     # with energy=True the solver integrates it: exact to its tolerance, and the balance closes
     exact = tight(doc, t_end=3.0, points=31, energy=True)
     q = exact["K.q"]
     potential = k * q**2 / 2 + k3 * q**4 / 4
-    np.testing.assert_allclose(exact["K.E"], potential - potential[0], atol=TOL * potential[0])
+    np.testing.assert_allclose(exact["K.E"], potential, atol=TOL * potential[0])
     assert np.max(np.abs(exact.energy_balance()["error"])) < TOL * potential[0]
 
 
@@ -667,3 +669,28 @@ def test_numpy_scalars_from_a_script_are_accepted_as_settings_and_overrides():
         np.testing.assert_allclose(r["C1.q"], np.exp(-r.t / 1.5), rtol=1e-5)
     with pytest.raises(bs.ModelError, match="not a finite number"):
         bs.simulate(rc(), parameters={"R": np.bool_(True)})
+
+
+def test_nonlinear_inertia_and_kinked_spring_energies_are_absolute():
+    # I with flow p + p**3 (energy p**2/2 + p**4/4); a tension-only string starting stretched
+    K, p0 = 50.0, 0.4
+    doc = model(
+        [el("J", "1"), el("M", "I", flow_law="p + p**3", initial=p0),
+         el("S", "C", effort_law="K*max(q, 0)", initial=0.02)],
+        [bond("b1", "J", "M"), bond("b2", "J", "S")],
+        parameters={"K": K},
+    )
+    r = tight(doc, t_end=0.5, points=11)
+    np.testing.assert_allclose(r["M.E"][0], p0**2 / 2 + p0**4 / 4, rtol=1e-12)
+    np.testing.assert_allclose(r["S.E"][0], K * 0.02**2 / 2, rtol=1e-10)  # the kink at q = 0 is an end
+    stored = r["M.E"] + r["S.E"]
+    assert np.max(np.abs(stored - stored[0])) < 1e-6 * stored[0]  # no damping: conserved
+
+
+def test_a_time_varying_law_keeps_its_energy_measured_from_the_start():
+    doc = model(
+        [el("J", "1"), el("M", "I", inertance=1.0), el("K", "C", effort_law="q*(1 + 0.1*sin(t))", initial=0.3)],
+        [bond("b1", "J", "M"), bond("b2", "J", "K")],
+    )
+    r = tight(doc, t_end=0.2, points=5)
+    assert r["K.E"][0] == 0.0  # a law of t is not a function of the state alone
