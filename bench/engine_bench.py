@@ -9,6 +9,8 @@ so compare the ratios, not the absolute figures).
 3. Re-simulation after a parameter change (cached analysis, no re-derivation).
 4. The two-link finger of Figs. 6-7 (vector bond graphs, stiff compliant joints), 2 s: analysis,
    simulation time and right-hand-side evaluations per integrator.
+5. Radau and BDF on chains of 50 and 200 cells, with the Jacobian dense or with its sparsity
+   pattern (what ``simulate`` passes on for large, sparse systems).
 
 Run: .venv/bin/python bench/engine_bench.py
 """
@@ -151,8 +153,35 @@ def finger(repeat: int = 3) -> None:
         print(f"   {method:6s} {t * 1e3:8.1f} ms  {result.stats['nfev']:6d} RHS evaluations")
 
 
+def sparse_jacobian(repeat: int = 3) -> None:
+    """Implicit integrators with and without the Jacobian's sparsity pattern, interleaved."""
+    import bondstudio.simulation as simulation
+
+    print("5. implicit integrators on a chain of N cells, 2 s: the Jacobian estimated column by column "
+          "and factored dense, or with its sparsity pattern (groups of columns, sparse LU)")
+    for n in (50, 200):
+        doc = bs.parse_document(chain_document(n))
+        a = analyze(doc)
+        fill = a.system.jacobian_sparsity.nnz / len(a.system.states) ** 2
+        for method in ("Radau", "BDF"):
+            best = {"dense": math.inf, "sparse": math.inf}
+            for _ in range(repeat):
+                for mode in best:
+                    saved = simulation.SPARSE_JACOBIAN_MAX_FILL
+                    simulation.SPARSE_JACOBIAN_MAX_FILL = 1.0 if mode == "sparse" else -1.0
+                    try:
+                        t0 = time.perf_counter()
+                        bs.simulate(doc, method=method, t_end=2.0)
+                        best[mode] = min(best[mode], time.perf_counter() - t0)
+                    finally:
+                        simulation.SPARSE_JACOBIAN_MAX_FILL = saved
+            print(f"   N = {n:3d} ({len(a.system.states)} states, {fill:.1%} filled) {method:5s}  dense {best['dense'] * 1e3:7.1f} ms"
+                  f"   sparse {best['sparse'] * 1e3:7.1f} ms   ratio {best['dense'] / best['sparse']:5.1f}")
+
+
 if __name__ == "__main__":
     string_tube()
     chains()
     resimulate()
     finger()
+    sparse_jacobian()

@@ -87,6 +87,46 @@ class EquationSystem:
         return [b for b in self.order if isinstance(b, Loop)]
 
     @cached_property
+    def jacobian_sparsity(self) -> csr_matrix:
+        """Which states each state's rate can depend on: the pattern of the Jacobian d(rate_i)/dx_j.
+
+        Read off the assignments in evaluation order (a torn loop depends, as a whole, on what any
+        of its members reads), so it is a superset of the true pattern at every state and time.
+        Implicit integrators group the columns that share no row and estimate the Jacobian with one
+        right-hand-side evaluation per group instead of one per state.
+        """
+        index = {st.key: i for i, st in enumerate(self.states)}
+        depends: dict[str, frozenset[int]] = {}
+
+        def of(variables) -> set[int]:
+            out: set[int] = set()
+            for v in variables:
+                v = self.key_of(v)
+                if v in index:
+                    out.add(index[v])
+                else:
+                    out |= depends.get(v, frozenset())
+            return out
+
+        for block in self.order:
+            if isinstance(block, str):
+                depends[block] = frozenset(of(ex.variables(self.assignments[block])))
+                continue
+            members = block.tears + block.order
+            outside = {v for k in members for v in ex.variables(self.assignments[k])} - set(members)
+            shared = frozenset(of(outside))
+            for k in members:
+                depends[k] = shared
+        rows, cols = [], []
+        for i, st in enumerate(self.states):
+            rate = self.key_of(st.rate)
+            for j in (of([rate]) if rate not in depends else depends[rate]):
+                rows.append(i)
+                cols.append(j)
+        n = len(self.states)
+        return csr_matrix((np.ones(len(rows), dtype=bool), (rows, cols)), shape=(n, n))
+
+    @cached_property
     def latex(self) -> tuple[list[dict], list[dict]]:
         """The state equations and the definitions of the junction variables they use, as LaTeX."""
         return _latex(self)

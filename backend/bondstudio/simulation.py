@@ -269,7 +269,7 @@ def simulate(
         if system.states:
             sol = solve_ivp(
                 rhs, (0.0, float(t_end)), x0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                max_step=max_step if max_step is not None else np.inf,
+                max_step=max_step if max_step is not None else np.inf, **_jacobian_options(system, method),
             )
             if not sol.success:
                 raise SimulationError([Diagnostic("integration-failed", f"the integrator {method} stopped at t = {sol.t[-1] if len(sol.t) else 0:.6g}: {sol.message}",
@@ -299,6 +299,28 @@ def simulate(
     return _result(analysis, t_eval, y, values_at, {
         "method": method, "nfev": nfev, "seconds": integrate_seconds, "points": points, "t_end": float(t_end),
     })
+
+
+#: Integrators that estimate their Jacobian by finite differences column by column and accept
+#: its sparsity pattern (LSODA takes only a band; the explicit ones need no Jacobian).
+_SPARSE_JACOBIAN = frozenset({"Radau", "BDF"})
+
+
+#: With a sparsity pattern the integrators also factor the Jacobian as a sparse matrix, which
+#: only pays on large, sparse systems: on chains of mass-spring cells (non-stiff, 2 s) Radau and
+#: BDF ran 1.1-1.3x faster at 100 states, 2.6x at 400 and 12-21x at 800; the two-link finger
+#: (44 states, 37% filled) ran 1.6x slower with it (``bench/engine_bench.py`` prints the ratios).
+SPARSE_JACOBIAN_MIN_STATES = 40
+SPARSE_JACOBIAN_MAX_FILL = 0.1
+
+
+def _jacobian_options(system: EquationSystem, method: str) -> dict[str, Any]:
+    """``jac_sparsity`` for the integrators that use it, on systems large and sparse enough."""
+    n = len(system.states)
+    if method not in _SPARSE_JACOBIAN or n < SPARSE_JACOBIAN_MIN_STATES:
+        return {}
+    pattern = system.jacobian_sparsity
+    return {"jac_sparsity": pattern} if pattern.nnz <= SPARSE_JACOBIAN_MAX_FILL * n * n else {}
 
 
 def _initial_energy(system: EquationSystem, element: str, get: Callable[[str], np.ndarray]) -> float:

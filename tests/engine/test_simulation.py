@@ -694,3 +694,94 @@ def test_a_time_varying_law_keeps_its_energy_measured_from_the_start():
     )
     r = tight(doc, t_end=0.2, points=5)
     assert r["K.E"][0] == 0.0  # a law of t is not a function of the state alone
+
+
+# --------------------------------------------------------------------------------------------
+# The Jacobian's sparsity pattern (passed to Radau and BDF on large, sparse systems)
+
+
+def _numeric_jacobian(analysis, doc, x, t=0.3):
+    from bondstudio.engine import flattened
+    from bondstudio.simulation import parameter_values
+
+    system = analysis.system
+    values = parameter_values(flattened(doc).document, system.parameters, {})
+    rhs, _ = analysis.compiled.make(tuple(values[n] for n in system.parameters))
+    f0 = np.asarray(rhs(t, x), dtype=float)
+    jac = np.zeros((len(x), len(x)))
+    for j in range(len(x)):
+        h = 1e-6 * max(1.0, abs(x[j]))
+        xp = x.copy()
+        xp[j] += h
+        jac[:, j] = (np.asarray(rhs(t, xp), dtype=float) - f0) / h
+    return jac
+
+
+@pytest.mark.parametrize("name", ["string_tube_unlike", "string_tube_like", "string_tube_unlike_rigid",
+                                  "active_prosthesis", "rigid_body", "two_link_finger", "grasp_like_I2_T1"])
+def test_the_jacobian_pattern_covers_every_dependence_of_the_library_models(name):
+    from bondstudio.engine import analyze
+    from bondstudio.model.load import load_document
+
+    doc = load_document(MODELS / f"{name}.json")
+    analysis = analyze(doc)
+    pattern = analysis.system.jacobian_sparsity.toarray()
+    rng = np.random.default_rng(7)
+    n = len(analysis.system.states)
+    for _ in range(3):  # states where every law is off its kinks and zeros
+        x = rng.uniform(-1.0, 1.0, n) * 0.01 + 0.002
+        jac = _numeric_jacobian(analysis, doc, x)
+        outside = (np.abs(jac) > 1e-9 * (1 + np.abs(jac).max())) & ~pattern
+        assert not outside.any(), [(analysis.system.states[i].name, analysis.system.states[j].name)
+                                   for i, j in zip(*np.nonzero(outside))][:5]
+    assert pattern.sum() < n * n or n <= 2  # and it is a pattern, not everything
+
+
+def test_the_jacobian_pattern_of_a_chain_is_local():
+    from bondstudio.engine import analyze
+
+    doc = chain(31)
+    system = analyze(doc).system
+    pattern = system.jacobian_sparsity
+    names = [s.name for s in system.states]
+    row = pattern.getrow(names.index("m10.p")).indices
+    assert {names[j] for j in row} == {"m10.p", "k9.q", "k10.q"}  # the mass between two springs
+    assert pattern.nnz < 5 * len(names)
+
+
+@pytest.mark.parametrize("method", ["Radau", "BDF"])
+def test_a_large_sparse_model_integrates_the_same_with_its_jacobian_pattern(method, monkeypatch):
+    import bondstudio.simulation as simulation
+
+    doc = chain(31)  # 61 states, 4% filled: the pattern is used
+    assert simulation._jacobian_options(bs.analyze(doc).system, method)
+    sparse = bs.simulate(doc, method=method, t_end=2.0, rtol=1e-9, atol=1e-12)
+    monkeypatch.setattr(simulation, "SPARSE_JACOBIAN_MAX_FILL", -1.0)
+    assert not simulation._jacobian_options(bs.analyze(doc).system, method)
+    dense = bs.simulate(doc, method=method, t_end=2.0, rtol=1e-9, atol=1e-12)
+    for name in ("m1.p", "m31.p", "k15.q"):
+        np.testing.assert_allclose(sparse[name], dense[name], rtol=1e-6, atol=1e-9)
+
+
+def test_small_or_dense_models_keep_the_dense_jacobian():
+    import bondstudio.simulation as simulation
+    from bondstudio.model.load import load_document
+
+    finger = bs.analyze(load_document(MODELS / "two_link_finger.json")).system
+    assert simulation._jacobian_options(finger, "Radau") == {}  # 44 states, 37% filled
+    long_chain = bs.analyze(chain(31)).system
+    assert simulation._jacobian_options(long_chain, "Radau")
+    assert simulation._jacobian_options(long_chain, "LSODA") == {}  # LSODA takes no pattern
+
+
+def test_the_jacobian_pattern_follows_dependences_through_an_algebraic_loop():
+    doc = resistor_loop()
+    data = doc.to_json_dict()
+    data["elements"].append({"id": "C2", "type": "C", "parameters": {"compliance": 0.25}, "initial": 0.1})
+    data["bonds"].append({"id": "b8", "from": "J2", "to": "C2"})
+    doc = bs.parse_document(data)
+    analysis = bs.analyze(doc)
+    assert analysis.system.loops  # R1 and R2 meet without a storage between them
+    pattern = analysis.system.jacobian_sparsity.toarray()
+    jac = _numeric_jacobian(analysis, doc, np.array([0.3, -0.2]))
+    assert (np.abs(jac) > 1e-9).all() and pattern.all()  # each charge moves the loop's current
