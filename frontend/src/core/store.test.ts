@@ -1,6 +1,6 @@
 import { describe, expect, it, vi } from "vitest";
 import { EditorStore } from "./store";
-import { addBond, addElement, moveElements } from "./commands";
+import { addBond, addElement, deleteItems, moveElements, setModelParameter } from "./commands";
 import { library } from "../test/fixtures";
 import { readDocument } from "./convert";
 
@@ -77,5 +77,44 @@ describe("EditorStore", () => {
     s.load(readDocument({ format: "bondstudio-model", version: 1, name: "x" }));
     expect(s.dirty).toBe(false);
     expect(s.getState().canUndo).toBe(false);
+  });
+
+  it("a read-only shared model takes tuning only: not dirty, tuned parameters listed, reset in one undo step", () => {
+    const s = new EditorStore();
+    let doc = readDocument({ format: "bondstudio-model", version: 1, name: "shared" });
+    doc = addElement(doc, library, "C", { x: 0, y: 0 }).doc;
+    doc = setModelParameter(doc, "k", { value: 10, min: 1, max: 100 });
+    s.load(doc, { readOnly: true });
+    expect(s.getState().readOnly).toBe(true);
+
+    // A structural edit is refused, with a message saying what may be done.
+    s.apply("Delete", (d) => deleteItems(d, ["C1"], []));
+    expect(s.getState().doc).toBe(doc);
+    expect(s.getState().message?.text).toMatch(/read-only.*tuned.*Make a copy/);
+    expect(s.getState().canUndo).toBe(false);
+
+    // A slider pull is one gesture, one undo step; tuning is not unsaved work.
+    s.beginGesture("Set k");
+    for (const v of [20, 30, 40]) s.apply("Set k", (d) => setModelParameter(d, "k", { value: v }));
+    s.endGesture();
+    expect(s.getState().doc.parameters.k.value).toBe(40);
+    expect(s.dirty).toBe(false);
+    expect(s.tuned).toEqual(["k"]);
+    s.apply("Range", (d) => setModelParameter(d, "k", { max: 1000 }));
+    expect(s.getState().doc.parameters.k.max).toBe(100);
+
+    s.resetTuning();
+    expect(s.getState().doc).toEqual(doc);
+    expect(s.tuned).toEqual([]);
+    s.undo();
+    expect(s.getState().doc.parameters.k.value).toBe(40);
+
+    // Opened for editing, the same document is dirty once changed and lists nothing as tuned.
+    s.load(doc);
+    s.apply("Set k", (d) => setModelParameter(d, "k", { value: 50 }));
+    expect(s.dirty).toBe(true);
+    expect(s.tuned).toEqual([]);
+    s.resetTuning();
+    expect(s.getState().doc.parameters.k.value).toBe(50);
   });
 });

@@ -12,6 +12,7 @@ import { diffDocuments, History } from "./history";
 import type { Library } from "./library";
 import { serializeDocument } from "./convert";
 import type { CanvasOverlay } from "./classroom";
+import { isTuning, resetTuning, tunedParameters } from "./tuning";
 
 export interface Selection {
   elements: string[];
@@ -94,7 +95,10 @@ export interface EditorState {
   canRedo: boolean;
   /** What a classroom view (step player, traced equation, exercise) draws over the canvas. */
   overlay?: CanvasOverlay | null;
-  /** Opened from a share link: no edits until "Make a copy" (see ui/Share.tsx). */
+  /**
+   * Opened from a share link: only tuning (parameter values, see core/tuning.ts) until "Make a
+   * copy" (see ui/Share.tsx); nothing of it is dirty, drafted or saved.
+   */
   readOnly?: boolean;
   undoLabel?: string;
   redoLabel?: string;
@@ -118,6 +122,8 @@ export class EditorStore {
   private listeners = new Set<Listener>();
   readonly history = new History();
   private gesture: string | null = null;
+  /** The document as shared, while it is open read-only: what "reset" goes back to. */
+  private shared: ModelDocument | null = null;
 
   constructor(doc: ModelDocument = emptyDocument()) {
     this.state = {
@@ -169,14 +175,14 @@ export class EditorStore {
    * is then unchanged). Returns the command's extra result, if any.
    */
   apply<R = void>(label: string, command: (doc: ModelDocument) => ModelDocument | { doc: ModelDocument; result: R }): R | undefined {
-    if (this.state.readOnly) {
-      this.notify("This shared model is read-only: Make a copy to edit it.");
-      return undefined;
-    }
     const before = this.state.doc;
     const out = command(before);
     const [after, result] = "format" in out ? [out as ModelDocument, undefined] : [out.doc, out.result];
     if (after === before) return result;
+    if (this.state.readOnly && !isTuning(before, after)) {
+      this.notify("This shared model is read-only: only its parameters can be tuned. Make a copy to edit it.");
+      return undefined;
+    }
     const diff = diffDocuments(before, after);
     this.history.record(this.gesture ?? label, diff, this.gesture !== null);
     this.state = { ...this.state, doc: after, selection: this.prune(after, this.state.selection), ...this.historyFlags() };
@@ -219,10 +225,12 @@ export class EditorStore {
   /**
    * Replace the document (open, new, upload): history starts afresh, derived state is dropped.
    * `baseline` is what counts as unchanged (the saved or opened form); by default the document.
+   * `readOnly` opens a shared model: it can then only be tuned (see core/tuning.ts).
    */
-  load(doc: ModelDocument, options: { saved?: SavedRef | null; baseline?: string } = {}): void {
+  load(doc: ModelDocument, options: { saved?: SavedRef | null; baseline?: string; readOnly?: boolean } = {}): void {
     this.history.clear();
     this.gesture = null;
+    this.shared = options.readOnly ? doc : null;
     this.state = {
       ...this.state,
       doc,
@@ -232,7 +240,7 @@ export class EditorStore {
       armedType: null,
       cursorTime: null,
       overlay: null,
-      readOnly: false,
+      readOnly: !!options.readOnly,
       ...this.historyFlags(),
     };
     this.emit();
@@ -243,8 +251,22 @@ export class EditorStore {
     this.set({ saved, baseline: serializeDocument(this.state.doc) });
   }
 
+  /** Whether there is unsaved work: never for a shared model looked at read-only (tuning it is not work to keep). */
   get dirty(): boolean {
-    return serializeDocument(this.state.doc) !== this.state.baseline;
+    return !this.state.readOnly && serializeDocument(this.state.doc) !== this.state.baseline;
+  }
+
+  /** The parameters of a read-only shared model tuned away from their shared values. */
+  get tuned(): string[] {
+    return this.state.readOnly && this.shared ? tunedParameters(this.state.doc, this.shared) : [];
+  }
+
+  /** Put every tuned parameter of a read-only shared model back to its shared value (one undo step). */
+  resetTuning(): void {
+    const shared = this.shared;
+    if (!this.state.readOnly || !shared) return;
+    this.gesture = null;
+    this.apply("Reset to the shared values", (d) => resetTuning(d, shared));
   }
 
   select(selection: Partial<Selection>): void {

@@ -34,7 +34,11 @@ export async function openSaved(store: EditorStore, id: string, revision?: numbe
 
 /** Save the document to the server: a new model, or the next revision of the one it came from. */
 export async function saveToServer(store: EditorStore): Promise<void> {
-  const { doc, saved } = store.getState();
+  const { doc, saved, readOnly } = store.getState();
+  if (readOnly) {
+    store.notify("This shared model is read-only: nothing of it is saved. Make a copy to save your own.");
+    return;
+  }
   try {
     const m = saved ? await api.saveModel(saved.id, doc, saved.revision) : await api.createModel(doc);
     store.markSaved({ id: m.id, revision: m.revision });

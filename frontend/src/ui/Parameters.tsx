@@ -1,6 +1,6 @@
 import { memo, useState } from "react";
 import { CommandError, deleteModelParameter, setModelParameter } from "../core/commands";
-import { formatValue, isIdentifier, parseValue } from "../core/document";
+import { formatValue, isIdentifier, parseValue, type Parameter } from "../core/document";
 import type { EditorStore } from "../core/store";
 import { parameterProblems } from "../core/problems";
 import { Field } from "./Inspector";
@@ -15,69 +15,80 @@ export function readout(v: number): string {
   return a >= 1e-3 && a < 1e5 ? String(Number(v.toPrecision(4))) : v.toExponential(3);
 }
 
+/** Whether a parameter gets a slider: a number with a range (`min` < `max`). */
+export function hasSlider(p: Parameter): p is Parameter & { value: number; min: number; max: number } {
+  return typeof p.value === "number" && typeof p.min === "number" && typeof p.max === "number" && p.max > p.min;
+}
+
 /**
- * The model's parameters. Those with a min and max get a slider: pulling it changes the document
- * (one pull, one undo step) and re-simulates while it moves.
+ * A parameter's slider: pulling it changes the document (one pull, one undo step; tuning, so a
+ * read-only shared model takes it too) and re-simulates while it moves (`onTune`).
  */
-export const Parameters = memo(function Parameters({ store, onTune }: { store: EditorStore; onTune: () => void }) {
-  const { parameters, analysis } = useEditorSelector(store, (s) => ({ parameters: s.doc.parameters, analysis: s.analysis }));
-  const doc = { parameters };
-  const [newName, setNewName] = useState("");
-  const entries = Object.entries(doc.parameters);
+export function ParameterSlider({ store, name, parameter: p, onTune }: { store: EditorStore; name: string; parameter: Parameter & { value: number; min: number; max: number }; onTune: () => void }) {
   const end = () => {
     if (store.inGesture) store.endGesture();
   };
   return (
+    <div className="bs-slider">
+      <input
+        type="range"
+        data-testid={`slider-${name}`}
+        aria-label={`${name} slider`}
+        min={p.min}
+        max={p.max}
+        step={(p.max - p.min) / STEPS}
+        value={p.value}
+        onPointerDown={() => store.beginGesture(`Set ${name}`)}
+        onPointerUp={end}
+        onKeyUp={end}
+        onBlur={end}
+        onChange={(e) => {
+          const v = Number(e.target.value);
+          store.apply(`Set ${name}`, (d) => setModelParameter(d, name, { value: v }));
+          onTune();
+        }}
+      />
+      <span className="bs-slider-range">
+        {readout(p.min)} … {readout(p.max)}
+      </span>
+    </div>
+  );
+}
+
+/**
+ * The model's parameters, each with its value field and, with a min and max, its slider. A
+ * read-only shared model shows no way to add or remove one (only tuning is allowed).
+ */
+export const Parameters = memo(function Parameters({ store, onTune }: { store: EditorStore; onTune: () => void }) {
+  const { parameters, analysis, readOnly } = useEditorSelector(store, (s) => ({ parameters: s.doc.parameters, analysis: s.analysis, readOnly: !!s.readOnly }));
+  const doc = { parameters };
+  const [newName, setNewName] = useState("");
+  const entries = Object.entries(doc.parameters);
+  return (
     <section className="bs-parameters" data-testid="parameters">
       <h3>Parameters</h3>
       {entries.length === 0 && <p className="bs-muted">No model parameters. Elements may name parameters in their values.</p>}
-      {entries.map(([name, p]) => {
-        const numeric = typeof p.value === "number";
-        const slider = numeric && typeof p.min === "number" && typeof p.max === "number" && p.max > p.min;
-        return (
-          <div key={name} className="bs-parameter" data-testid={`parameter-${name}`}>
-            <Field
-              label={name}
-              testid={`parameter-value-${name}`}
-              value={formatValue(p.value)}
-              unit={p.unit}
-              description={p.description}
-              problems={parameterProblems(analysis?.diagnostics, name)}
-              onCommit={(t) => {
-                const v = parseValue(t);
-                if (v === "" || Array.isArray(v)) {
-                  if (Array.isArray(v)) store.notify(`parameter ${name}: a model parameter is a number or an expression`, "error");
-                  return;
-                }
-                store.apply(`Set ${name}`, (d) => setModelParameter(d, name, { value: v }));
-                onTune();
-              }}
-            />
-            {slider && (
-              <div className="bs-slider">
-                <input
-                  type="range"
-                  data-testid={`slider-${name}`}
-                  aria-label={`${name} slider`}
-                  min={p.min!}
-                  max={p.max!}
-                  step={(p.max! - p.min!) / STEPS}
-                  value={p.value as number}
-                  onPointerDown={() => store.beginGesture(`Set ${name}`)}
-                  onPointerUp={end}
-                  onKeyUp={end}
-                  onBlur={end}
-                  onChange={(e) => {
-                    const v = Number(e.target.value);
-                    store.apply(`Set ${name}`, (d) => setModelParameter(d, name, { value: v }));
-                    onTune();
-                  }}
-                />
-                <span className="bs-slider-range">
-                  {readout(p.min!)} … {readout(p.max!)}
-                </span>
-              </div>
-            )}
+      {entries.map(([name, p]) => (
+        <div key={name} className="bs-parameter" data-testid={`parameter-${name}`}>
+          <Field
+            label={name}
+            testid={`parameter-value-${name}`}
+            value={formatValue(p.value)}
+            unit={p.unit}
+            description={p.description}
+            problems={parameterProblems(analysis?.diagnostics, name)}
+            onCommit={(t) => {
+              const v = parseValue(t);
+              if (v === "" || Array.isArray(v)) {
+                if (Array.isArray(v)) store.notify(`parameter ${name}: a model parameter is a number or an expression`, "error");
+                return;
+              }
+              store.apply(`Set ${name}`, (d) => setModelParameter(d, name, { value: v }));
+              onTune();
+            }}
+          />
+          {hasSlider(p) && <ParameterSlider store={store} name={name} parameter={p} onTune={onTune} />}
+          {!readOnly && (
             <button
               type="button"
               className="bs-link"
@@ -86,33 +97,35 @@ export const Parameters = memo(function Parameters({ store, onTune }: { store: E
             >
               remove
             </button>
-          </div>
-        );
-      })}
-      <form
-        className="bs-add-parameter"
-        onSubmit={(e) => {
-          e.preventDefault();
-          const name = newName.trim();
-          if (!isIdentifier(name)) {
-            store.notify(`"${name}" is not a usable parameter name: a letter or _, then letters, digits or _`, "error");
-            return;
-          }
-          if (name in doc.parameters) {
-            store.notify(`parameter ${name} exists already`, "error");
-            return;
-          }
-          try {
-            store.apply(`Add ${name}`, (d) => setModelParameter(d, name, { value: 1 }));
-            setNewName("");
-          } catch (err) {
-            if (err instanceof CommandError) store.notify(err.message, "error");
-          }
-        }}
-      >
-        <input data-testid="new-parameter-name" placeholder="new parameter name" value={newName} onChange={(e) => setNewName(e.target.value)} />
-        <button type="submit">Add</button>
-      </form>
+          )}
+        </div>
+      ))}
+      {!readOnly && (
+        <form
+          className="bs-add-parameter"
+          onSubmit={(e) => {
+            e.preventDefault();
+            const name = newName.trim();
+            if (!isIdentifier(name)) {
+              store.notify(`"${name}" is not a usable parameter name: a letter or _, then letters, digits or _`, "error");
+              return;
+            }
+            if (name in doc.parameters) {
+              store.notify(`parameter ${name} exists already`, "error");
+              return;
+            }
+            try {
+              store.apply(`Add ${name}`, (d) => setModelParameter(d, name, { value: 1 }));
+              setNewName("");
+            } catch (err) {
+              if (err instanceof CommandError) store.notify(err.message, "error");
+            }
+          }}
+        >
+          <input data-testid="new-parameter-name" placeholder="new parameter name" value={newName} onChange={(e) => setNewName(e.target.value)} />
+          <button type="submit">Add</button>
+        </form>
+      )}
     </section>
   );
 });

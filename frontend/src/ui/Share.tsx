@@ -20,8 +20,7 @@ async function openTarget(store: EditorStore, sync: EngineSync, target: ShareTar
       const m = target.revision ? await api.openRevision(target.id, target.revision) : await api.openModel(target.id);
       doc = readDocument(m.document);
     }
-    store.load(doc);
-    store.set({ readOnly: true });
+    store.load(doc, { readOnly: true });
     // Ready to run: the first analysis without errors simulates by itself.
     sync.autoSimulate = true;
     store.notify(`Opened the shared model ${doc.name} (read-only)`);
@@ -36,7 +35,9 @@ async function openTarget(store: EditorStore, sync: EngineSync, target: ShareTar
  * such a link, the read-only banner with "Make a copy".
  */
 export const Share = memo(function Share({ store, sync }: { store: EditorStore; sync: EngineSync }) {
-  const { readOnly, name } = useEditorSelector(store, (s) => ({ readOnly: !!s.readOnly, name: s.doc.name }));
+  // `parameters` only so that the tuned count follows a slider pull.
+  const { readOnly, name } = useEditorSelector(store, (s) => ({ readOnly: !!s.readOnly, name: s.doc.name, parameters: s.doc.parameters }));
+  const tuned = store.tuned;
   const [link, setLink] = useState<{ url: string; kind: string } | null>(null);
   const [copied, setCopied] = useState(false);
 
@@ -69,11 +70,27 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
     store.notify(`Your copy of ${name}: edit it, then Save`);
   };
 
+  const reset = () => {
+    store.resetTuning();
+    store.notify(`Back to the shared values of ${name}`);
+    if (store.getState().result) void sync.simulate({ onlyPlotted: true });
+  };
+
   return (
     <>
       {readOnly && (
-        <span className="bs-readonly" data-testid="read-only">
+        <span className="bs-readonly" data-testid="read-only" title="A shared model: its parameters can be tuned (nothing is saved); Make a copy to edit it">
           Read-only
+          {tuned.length > 0 && (
+            <>
+              <span className="bs-tuned" data-testid="tuned" title={`Tuned: ${tuned.join(", ")}`}>
+                {tuned.length === 1 ? `${tuned[0]} tuned` : `${tuned.length} parameters tuned`}
+              </span>
+              <button type="button" data-testid="reset-tuning" title="Put every parameter back to its shared value" onClick={reset}>
+                Reset
+              </button>
+            </>
+          )}
           <button type="button" className="bs-primary" data-testid="make-copy" onClick={makeCopy}>
             Make a copy
           </button>

@@ -1,0 +1,54 @@
+/**
+ * The read-only rule of a shared model (opened from a share link): a student may *tune* it, and
+ * nothing else.
+ *
+ * Tuning is changing the value of one of the model's parameters (`doc.parameters`) from a number
+ * to another number: what a parameter's slider or its value field does. Not tuning, so refused:
+ * - structure: elements, bonds, their ports and dimensions, modules;
+ * - names: element ids and labels, parameter names (adding or removing a parameter), the model's
+ *   name and description;
+ * - laws: element parameters, initial values, observers, outputs, and a parameter whose value is
+ *   or would become an expression;
+ * - settings: the simulation, the plots, the 3D scene, a parameter's unit, range and description,
+ *   and the layout on the canvas.
+ */
+
+import type { ModelDocument, Parameter } from "./document";
+import { deepEqual } from "./history";
+
+const isNumber = (v: unknown): v is number => typeof v === "number" && Number.isFinite(v);
+
+function sameExceptValue(a: Parameter, b: Parameter): boolean {
+  const { value: _a, ...restA } = a;
+  const { value: _b, ...restB } = b;
+  return deepEqual(restA, restB);
+}
+
+/** Whether going from `before` to `after` is only tuning (see above). Equal documents are. */
+export function isTuning(before: ModelDocument, after: ModelDocument): boolean {
+  const { parameters: pa, ...restA } = before;
+  const { parameters: pb, ...restB } = after;
+  if (!deepEqual(restA, restB)) return false;
+  const names = Object.keys(pa);
+  if (names.length !== Object.keys(pb).length) return false;
+  return names.every((name) => {
+    const a = pa[name];
+    const b = pb[name];
+    if (!b || !sameExceptValue(a, b)) return false;
+    return a.value === b.value || (isNumber(a.value) && isNumber(b.value));
+  });
+}
+
+/** Names of the parameters whose value differs from the shared document's, in the model's order. */
+export function tunedParameters(doc: ModelDocument, shared: ModelDocument): string[] {
+  return Object.keys(doc.parameters).filter((name) => shared.parameters[name] && doc.parameters[name].value !== shared.parameters[name].value);
+}
+
+/** The document with every parameter value back to the shared document's (itself a tuning). */
+export function resetTuning(doc: ModelDocument, shared: ModelDocument): ModelDocument {
+  const tuned = tunedParameters(doc, shared);
+  if (tuned.length === 0) return doc;
+  const parameters = { ...doc.parameters };
+  for (const name of tuned) parameters[name] = { ...parameters[name], value: shared.parameters[name].value };
+  return { ...doc, parameters };
+}
