@@ -41,6 +41,7 @@ def test_proxy_serves_viser_page_with_the_session_script(http):
     assert r.headers["content-type"].startswith("text/html")
     assert "content-encoding" not in r.headers  # the body is passed uncompressed
     assert "viser-user:bondstudio-session" in r.text[:3000]  # our script, at the top,
+    assert "viser-user:bondstudio-panel" in r.text[:3000]
     assert r.text.index("viser-user:bondstudio-session") < r.text.index("<script data-")  # before viser's
     assert len(r.content) > 100_000  # viser's whole bundled client
     r = http.get("/viser?session=abc", follow_redirects=False)
@@ -306,3 +307,18 @@ def test_a_library_model_can_be_shown_without_the_editor(live, http):
         c.wait_for(lambda c: c.storage_requests >= 2, what="both questions")
         time.sleep(0.3)
         assert not [n for n in c.nodes if n.startswith("/bs/")]
+
+
+def test_the_presenter_asks_for_the_control_panel_folded(live, http):
+    """/viser/?session=ID&panel=minimized (the editor's presenter mode) folds the control panel to
+    its title bar, so it covers none of the links; without it the panel stays open."""
+    session = _session()
+    http.post(f"/api/viewer/{session}/result", json={"model": model()})
+    with _socket(live, session, panel="minimized") as c:
+        c.wait_for(lambda c: c.panel_collapsed is True, what="the panel folded")
+        c.wait_for(lambda c: c.gui_by_label("Play") is not None, what="the controls, still there")
+    with _socket(live, session) as c:
+        c.wait_for(lambda c: c.gui_by_label("Play") is not None, what="the controls")
+        c.wait_for(lambda c: c.storage_requests >= 2, what="the panel question")
+        time.sleep(0.3)
+        assert c.panel_collapsed is not True

@@ -52,10 +52,11 @@ class ViserTestClient:
     """One viser client in a background thread; read its scene with :attr:`nodes` and friends."""
 
     def __init__(self, url: str, session: str | None, subprotocol: str | None = SUBPROTOCOL,
-                 model: str | None = None):
+                 model: str | None = None, panel: str | None = None):
         self.url = url
         self.session = session
         self.model = model
+        self.panel = panel
         self.subprotocol = subprotocol
         self.nodes: dict[str, str] = {}  # name -> message type that created it
         self.props: dict[str, dict[str, Any]] = {}
@@ -66,6 +67,7 @@ class ViserTestClient:
         self.close_code: int | None = None
         self.accepted_subprotocol: str | None = None
         self.storage_requests = 0
+        self.panel_collapsed: bool | None = None  # the last fold the server asked of a panel
         self._lock = threading.RLock()
         self._ready = threading.Event()
         self._stop = threading.Event()
@@ -116,7 +118,8 @@ class ViserTestClient:
             name = m.get("name")
             if kind == "LocalStorageGetItemRequestMessage":
                 self.storage_requests += 1
-                value = {"bondstudio-session": self.session, "bondstudio-model": self.model}.get(m["key"])
+                value = {"bondstudio-session": self.session, "bondstudio-model": self.model,
+                         "bondstudio-panel": self.panel}.get(m["key"])
                 await ws.send(msgspec.msgpack.encode({
                     "type": "LocalStorageGetItemResponseMessage", "value": value, "error": None,
                     "request_uuid": m["request_uuid"]}))
@@ -131,6 +134,8 @@ class ViserTestClient:
                 self.props.setdefault(name, {}).update(m["updates"])
             elif kind == "GuiUpdateMessage":
                 self.gui.setdefault(m["uuid"], {}).update(m["updates"])
+            elif kind == "GuiSetPanelCollapsedMessage":
+                self.panel_collapsed = bool(m["collapsed"])
             elif kind.endswith("Message") and name is not None and "props" in m:
                 self.nodes[name] = kind
                 self.props[name] = dict(m["props"])

@@ -44,6 +44,9 @@ log = logging.getLogger("bondstudio.viewer")
 SESSION_KEY = "bondstudio-session"
 #: The key naming a library model to show when the session has no result yet (``/viser/?model=``).
 MODEL_KEY = "bondstudio-model"
+#: The key asking for the control panel folded to its title bar (``/viser/?panel=minimized``: the
+#: editor's presenter mode, whose own Play button is beside the view, so nothing covers the links).
+PANEL_KEY = "bondstudio-panel"
 SESSION_ID = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 SPEEDS = ("0.05", "0.1", "0.25", "0.5", "1", "2")
 #: Seconds a browser has to answer which session it belongs to.
@@ -256,6 +259,11 @@ class Viewer:
         with self._lock:
             self.views[client.client_id] = view
         self._build_gui(view)
+        try:
+            if client.local_storage.get_item(PANEL_KEY, timeout=HANDSHAKE_TIMEOUT) == "minimized":
+                client.gui.main_panel.minimize()
+        except (TimeoutError, RuntimeError):
+            pass
         self._draw(view)
 
     def _preview(self, client, session: Session | None) -> Session | None:
@@ -530,7 +538,7 @@ def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "
 
 
 __all__ = [
-    "HANDSHAKE_TIMEOUT", "MODEL_KEY", "SESSION_KEY", "SceneError", "Session", "Viewer", "export_recording", "start_viewer",
+    "HANDSHAKE_TIMEOUT", "MODEL_KEY", "PANEL_KEY", "SESSION_KEY", "SceneError", "Session", "Viewer", "export_recording", "start_viewer",
     "valid_session",
 ]
 

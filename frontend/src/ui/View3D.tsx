@@ -17,9 +17,10 @@ export function viewerSession(storage: Pick<Storage, "getItem" | "setItem"> = wi
 /**
  * The 3D view (viser, served by the same server under /viser/) of a model that has a `scene`:
  * every new result is shown there; the plots' cursor scrubs it, and while it plays its time moves
- * the plots' cursor.
+ * the plots' cursor. `panel="minimized"` folds viser's own control panel to its title bar (presenter
+ * mode: the Play button here is enough, and nothing covers the links).
  */
-export const View3D = memo(function View3D({ store }: { store: EditorStore }) {
+export const View3D = memo(function View3D({ store, panel = "open" }: { store: EditorStore; panel?: "open" | "minimized" }) {
   const { hasScene, result, cursorTime, cursorSource } = useEditorSelector(store, (s) => ({
     hasScene: !!s.doc.scene,
     result: s.result,
@@ -110,7 +111,7 @@ export const View3D = memo(function View3D({ store }: { store: EditorStore }) {
       </header>
       {open && error && <p className="bs-error">{error}</p>}
       {open && !result && <p className="bs-muted">Run the model to see its links move.</p>}
-      {open && <iframe title="3D view" data-testid="view3d-frame" src={`/viser/?session=${encodeURIComponent(session)}`} />}
+      {open && <iframe title="3D view" data-testid="view3d-frame" src={`/viser/?session=${encodeURIComponent(session)}${panel === "minimized" ? "&panel=minimized" : ""}`} />}
     </section>
   );
 });

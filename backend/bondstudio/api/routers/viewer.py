@@ -6,7 +6,9 @@ reachable through the app's one origin and port:
 - ``GET /viser/`` (and any file below it) is viser's page, fetched from viser's server, with a
   small script put in front of it: ``/viser/?session=ID`` answers viser's localStorage item
   ``viser-user:bondstudio-session`` with ``ID`` from the page's own URL, so each editor tab's
-  iframe names its own session even though localStorage is shared by all tabs of an origin.
+  iframe names its own session even though localStorage is shared by all tabs of an origin
+  (likewise ``model=NAME``, a library model to show, and ``panel=minimized``, the control panel
+  folded to its title bar).
   Bodies are passed uncompressed (no ``Content-Encoding`` is forwarded).
 - ``WS /viser`` (the page opens its socket at its path without the trailing slash) is relayed
   both ways to viser's socket, passing the ``viser-v<version>`` subprotocol, without which viser
@@ -48,7 +50,7 @@ from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.schemas import ModelIn
 from bondstudio.diagnostics import ModelError
 from bondstudio.viewer.kinematics import SceneError
-from bondstudio.viewer.service import MODEL_KEY, SESSION_KEY, Viewer
+from bondstudio.viewer.service import MODEL_KEY, PANEL_KEY, SESSION_KEY, Viewer
 
 log = logging.getLogger("bondstudio.viewer")
 
@@ -58,12 +60,15 @@ router = APIRouter(tags=["3D view"], route_class=StrictJSONRoute,
 
 SessionId = Annotated[str, Path(pattern=r"^[A-Za-z0-9_-]{1,64}$", description="The editor tab's session id.")]
 
-#: Put at the top of viser's page: the session comes from the page's URL, not from shared storage.
+#: Put at the top of viser's page: the session (and the panel's fold) come from the page's URL, not
+#: from shared storage.
 SESSION_SCRIPT = (
     "<script>(function(){try{"
     "var q=new URLSearchParams(location.search),ok=/^[A-Za-z0-9_-]{1,64}$/,a={};"
-    f"[['session','viser-user:{SESSION_KEY}'],['model','viser-user:{MODEL_KEY}']].forEach(function(p){{"
-    "var v=q.get(p[0]);if(v&&ok.test(v)){a[p[1]]=v;try{localStorage.setItem(p[1],v)}catch(e){}}});"
+    # [query parameter, item, kept in localStorage]; the panel's fold is this page's alone
+    f"[['session','viser-user:{SESSION_KEY}',1],['model','viser-user:{MODEL_KEY}',1],['panel','viser-user:{PANEL_KEY}',0]]"
+    ".forEach(function(p){var v=q.get(p[0]);"
+    "if(v&&ok.test(v)){a[p[1]]=v;if(p[2]){try{localStorage.setItem(p[1],v)}catch(e){}}}else if(!p[2]){a[p[1]]=null}});"
     "var g=Storage.prototype.getItem;"
     "Storage.prototype.getItem=function(n){return(this===window.localStorage&&a.hasOwnProperty(n))?a[n]:g.call(this,n)};"
     "}catch(e){}})();</script>"
