@@ -1,6 +1,7 @@
 import { useInternalNode, type EdgeProps } from "@xyflow/react";
 import { memo } from "react";
-import { bondGlyph, type Box } from "../core/geometry";
+import { BOND_WIDTHS, bondGlyph, glyphOptions, vectorBondLines, type Box } from "../core/geometry";
+import { usePresenter } from "../ui/presenterMode";
 import { KIND_COLOURS, type BondEdge } from "./flowModel";
 import type { OverlayEdgeData } from "./overlay";
 
@@ -17,8 +18,10 @@ function boxOf(node: ReturnType<typeof useInternalNode>): Box | null {
 function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<BondEdge>) {
   const from = boxOf(useInternalNode(source));
   const to = boxOf(useInternalNode(target));
+  const w = BOND_WIDTHS[usePresenter() ? "presenter" : "editor"];
   if (!from || !to || !data) return null;
-  const g = bondGlyph(from, to, data.stroke);
+  const vector = data.dimension > 1;
+  const g = bondGlyph(from, to, data.stroke, glyphOptions(w, vector));
   if (!g) return null;
   const colour = KIND_COLOURS[data.kind];
   const o = data as OverlayEdgeData;
@@ -26,6 +29,8 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
   // A highlighted bond's stroke is drawn after the ones the procedure reached before it.
   const strokeStyle = lit ? { animationDelay: `${o.highlight! * 220}ms` } : undefined;
   const mid = { x: (g.start.x + g.end.x) / 2, y: (g.start.y + g.end.y) / 2 };
+  // The glow and the selection's halo stand out around the line (both lines of a vector bond).
+  const across = vector ? 3 * w.line : w.line;
   return (
     <g
       className={`bs-bond kind-${data.kind}${selected ? " selected" : ""}${lit ? " lit" : ""}${o.dim ? " dimmed" : ""}`}
@@ -36,19 +41,16 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
       data-mark={o.mark}
     >
       <path d={g.line} className="react-flow__edge-interaction" stroke="transparent" strokeWidth={22} fill="none" />
-      {lit && <path d={g.line} className="bs-bond-glow" stroke="#7c3aed" strokeWidth={12} strokeLinecap="round" fill="none" opacity={0.35} />}
-      {selected && <path d={g.line} stroke="#f5b700" strokeWidth={9} strokeLinecap="round" fill="none" opacity={0.55} />}
-      {data.dimension > 1 ? (
-        <>
-          <path d={g.line} stroke={colour} strokeWidth={7} fill="none" />
-          <path d={g.line} stroke="#fcfcfd" strokeWidth={2.5} fill="none" />
-        </>
+      {lit && <path d={g.line} className="bs-bond-glow" stroke="#7c3aed" strokeWidth={across + 9} strokeLinecap="round" fill="none" opacity={0.35} />}
+      {selected && <path d={g.line} stroke="#f5b700" strokeWidth={across + 6} strokeLinecap="round" fill="none" opacity={0.55} />}
+      {vector ? (
+        vectorBondLines(g.start, g.end, g.normal, w.line).map((d, i) => <path key={i} d={d} stroke={colour} strokeWidth={w.line} fill="none" className="bs-bond-line" />)
       ) : (
-        <path d={g.line} stroke={colour} strokeWidth={3} fill="none" />
+        <path d={g.line} stroke={colour} strokeWidth={w.line} fill="none" className="bs-bond-line" />
       )}
-      <path d={g.halfArrow} stroke={colour} strokeWidth={3} fill="none" strokeLinecap="round" data-testid={`arrow-${id}`} />
+      <path d={g.halfArrow} stroke={colour} strokeWidth={w.line} fill="none" strokeLinecap="round" data-testid={`arrow-${id}`} />
       {g.stroke && (
-        <path d={g.stroke} stroke={colour} strokeWidth={5} fill="none" strokeLinecap="round" data-testid={`stroke-${id}`} className={lit ? "bs-stroke-new" : undefined} style={strokeStyle} />
+        <path d={g.stroke} stroke={colour} strokeWidth={w.stroke} fill="none" strokeLinecap="round" data-testid={`stroke-${id}`} className={lit ? "bs-stroke-new" : undefined} style={strokeStyle} />
       )}
       {o.editable &&
         (["from", "to"] as const).map((end) => {
@@ -79,7 +81,7 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
         </g>
       )}
       {Math.hypot(g.end.x - g.start.x, g.end.y - g.start.y) > 56 && <text x={g.labelAt.x} y={g.labelAt.y} className="bs-bond-label" textAnchor="middle" dominantBaseline="middle" fill={colour}>
-        {data.dimension > 1 ? `${id} [${data.dimension}]` : id}
+        {vector ? `${id} [${data.dimension}]` : id}
       </text>}
     </g>
   );

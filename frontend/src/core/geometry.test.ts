@@ -1,5 +1,5 @@
 import { describe, expect, it } from "vitest";
-import { bondGlyph, boxExit, causalKind, causalStrokePath, halfArrowPath, DEFAULT_GLYPH } from "./geometry";
+import { BOND_WIDTHS, bondGlyph, boxExit, causalKind, causalStrokePath, glyphOptions, halfArrowPath, DEFAULT_GLYPH, vectorBondLines } from "./geometry";
 
 const box = (cx: number, cy: number, width = 40, height = 20) => ({ cx, cy, width, height });
 
@@ -92,5 +92,53 @@ describe("causalKind", () => {
     expect(causalKind("b2", causality, diags)).toBe("derivative");
     expect(causalKind("b3", causality, diags)).toBe("integral");
     expect(causalKind("b4", causality, diags)).toBe("unknown");
+  });
+});
+
+describe("vectorBondLines", () => {
+  /** Distance between two parallel segments (from the first's start to the second's line). */
+  function apart(a: number[], b: number[]): number {
+    const [x1, y1, x2, y2] = a;
+    const [u1, v1] = b;
+    const len = Math.hypot(x2 - x1, y2 - y1);
+    return Math.abs((x2 - x1) * (v1 - y1) - (y2 - y1) * (u1 - x1)) / len;
+  }
+
+  it("draws two lines parallel to the bond, either side of its centre line", () => {
+    const g = bondGlyph(box(0, 0), box(200, 100), null)!;
+    const [a, b] = vectorBondLines(g.start, g.end, g.normal, 3).map(seg);
+    // parallel to the bond, and as long
+    const dir = (s: number[]) => Math.atan2(s[3] - s[1], s[2] - s[0]);
+    expect(dir(a)).toBeCloseTo(Math.atan2(g.end.y - g.start.y, g.end.x - g.start.x));
+    expect(dir(b)).toBeCloseTo(dir(a));
+    // centred on the bond's line
+    expect((a[0] + b[0]) / 2).toBeCloseTo(g.start.x, 1);
+    expect((a[1] + b[1]) / 2).toBeCloseTo(g.start.y, 1);
+    expect((a[2] + b[2]) / 2).toBeCloseTo(g.end.x, 1);
+  });
+
+  it("keeps a gap of at least one line width between the lines, growing with the width", () => {
+    const g = bondGlyph(box(0, 0), box(300, 0), null)!;
+    const gap = (w: number) => {
+      const [a, b] = vectorBondLines(g.start, g.end, g.normal, w).map(seg);
+      return apart(a, b) - w; // centre-to-centre distance less a half width each side
+    };
+    for (const w of [BOND_WIDTHS.editor.line, BOND_WIDTHS.presenter.line, 12]) expect(gap(w)).toBeGreaterThanOrEqual(w - 0.02);
+    expect(gap(BOND_WIDTHS.presenter.line)).toBeGreaterThan(gap(BOND_WIDTHS.editor.line));
+    // and the causal stroke still spans both lines
+    expect(DEFAULT_GLYPH.strokeHalf).toBeGreaterThan(1.5 * BOND_WIDTHS.presenter.line);
+  });
+
+  it("sets a vector bond's id off clear of both lines, further in presenter mode", () => {
+    const label = (w: (typeof BOND_WIDTHS)["editor"], vector: boolean) => {
+      const g = bondGlyph(box(0, 0), box(300, 0), null, glyphOptions(w, vector))!;
+      return Math.abs(g.labelAt.y - g.start.y); // a horizontal bond: the offset is vertical
+    };
+    for (const w of [BOND_WIDTHS.editor, BOND_WIDTHS.presenter]) {
+      expect(label(w, false)).toBe(w.label);
+      // the outer edge of the farther line is 1.5 widths off the centre line
+      expect(label(w, true) - 1.5 * w.line).toBeGreaterThanOrEqual(w.label);
+    }
+    expect(label(BOND_WIDTHS.presenter, true)).toBeGreaterThan(label(BOND_WIDTHS.editor, true));
   });
 });

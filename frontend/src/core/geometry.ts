@@ -25,9 +25,11 @@ export interface GlyphOptions {
   arrowWidth: number;
   /** Half the length of the causal stroke. */
   strokeHalf: number;
+  /** How far the bond's id stands off its line, on the side away from the barb. */
+  labelOffset: number;
 }
 
-export const DEFAULT_GLYPH: GlyphOptions = { gap: 6, arrowLength: 18, arrowWidth: 10, strokeHalf: 12 };
+export const DEFAULT_GLYPH: GlyphOptions = { gap: 6, arrowLength: 18, arrowWidth: 10, strokeHalf: 12, labelOffset: 14 };
 
 export interface BondGlyph {
   start: Point;
@@ -113,7 +115,7 @@ export function bondGlyph(
     line: linePath(start, end),
     halfArrow: halfArrowPath(end, u, n, o),
     stroke: strokeAt === null ? null : causalStrokePath(strokeAt === "to" ? end : start, n, o),
-    labelAt: { x: mid.x - n.x * 14, y: mid.y - n.y * 14 },
+    labelAt: { x: mid.x - n.x * o.labelOffset, y: mid.y - n.y * o.labelOffset },
   };
 }
 
@@ -136,4 +138,36 @@ export function causalKind(
   if (causality && (causality[bondId] === "from" || causality[bondId] === "to")) return "integral";
   if (named.some((d) => d.severity === "error")) return "conflict";
   return "unknown";
+}
+
+/** Line widths of a bond's glyph (px on the canvas at zoom 1). */
+export interface BondWidths {
+  /** The bond's line, each of the two lines of a vector bond, and the half-arrow. */
+  line: number;
+  /** The causal stroke. */
+  stroke: number;
+  /** The bond id's distance from a scalar bond's line (its type is larger in presenter mode). */
+  label: number;
+}
+
+/** The editor's widths, and presenter mode's (a projector, read from the back of the room). */
+export const BOND_WIDTHS: Record<"editor" | "presenter", BondWidths> = {
+  editor: { line: 3, stroke: 5, label: 14 },
+  presenter: { line: 5, stroke: 8, label: 18 },
+};
+
+/** Glyph options for a bond drawn with these widths: a vector bond's id clears both its lines. */
+export function glyphOptions(w: BondWidths, vector: boolean): GlyphOptions {
+  return { ...DEFAULT_GLYPH, labelOffset: w.label + (vector ? 1.5 * w.line : 0) };
+}
+
+/**
+ * The two lines of a vector bond (dimension > 1) from `start` to `end`, set off either side of
+ * the centre line along the unit normal `n`. The gap between the lines grows with their width
+ * (it is one line width), so thick lines stay two lines.
+ */
+export function vectorBondLines(start: Point, end: Point, n: Point, lineWidth: number): [string, string] {
+  const off = lineWidth; // centre to centre: two widths; gap between the edges: one width
+  const shift = (p: Point, s: number) => ({ x: p.x + n.x * off * s, y: p.y + n.y * off * s });
+  return [linePath(shift(start, 1), shift(end, 1)), linePath(shift(start, -1), shift(end, -1))];
 }

@@ -1,22 +1,26 @@
-import { memo, useEffect, useState } from "react";
+import { memo, useEffect } from "react";
+import { presenterMode, usePresenter } from "./presenterMode";
 import "./classroom.css";
 
-const KEY = "bondstudio:presenter";
-
 /**
- * Presenter mode for a projector: larger fonts everywhere, thicker bonds and strokes, the
- * palette folded away. A class on the root element (so every panel follows); kept per browser.
+ * The toolbar's Present button: presenter mode for a projector (large fonts, thick bonds and
+ * strokes, the graph, equations, plots and 3D view side by side; see PresenterLayout.tsx).
  */
 export const PresenterToggle = memo(function PresenterToggle() {
-  const [on, setOn] = useState(() => typeof window !== "undefined" && window.localStorage.getItem(KEY) === "1");
+  const on = usePresenter();
   useEffect(() => {
-    document.documentElement.classList.toggle("bs-presenter", on);
-    window.localStorage.setItem(KEY, on ? "1" : "0");
     // The canvas measures its nodes again after the fonts change size.
     window.dispatchEvent(new Event("resize"));
   }, [on]);
   return (
-    <button type="button" data-testid="presenter" aria-pressed={on} className={on ? "active" : ""} title="Large fonts and thick lines for a projector" onClick={() => setOn((v) => !v)}>
+    <button
+      type="button"
+      data-testid="presenter"
+      aria-pressed={on}
+      className={on ? "active" : ""}
+      title={on ? "Back to the editor" : "For a projector: large fonts, thick lines, graph, equations, plots and 3D view side by side"}
+      onClick={() => presenterMode.set(!on)}
+    >
       {on ? "Presenting" : "Present"}
     </button>
   );
