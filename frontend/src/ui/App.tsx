@@ -19,6 +19,8 @@ import { Palette } from "./Palette";
 import { Parameters } from "./Parameters";
 import { Plots } from "./Plots";
 import { PresenterToggle } from "./Presenter";
+import { PresenterLayout } from "./PresenterLayout";
+import { usePresenter } from "./presenterMode";
 import { openedFromShareLink, Share } from "./Share";
 import { TourButton } from "./Tour";
 import { Signals } from "./Signals";
@@ -93,6 +95,7 @@ export function App({ store }: { store: EditorStore }) {
     baseline: s.baseline,
   }));
   const { doc, message, canUndo, canRedo, undoLabel, redoLabel, saved, libraryOrder } = state;
+  const presenting = usePresenter();
   const canvas = useRef<CanvasController | null>(null);
   const clipboard = useRef<Clipboard | null>(null);
   const [help, setHelp] = useState(false);
@@ -156,14 +159,14 @@ export function App({ store }: { store: EditorStore }) {
     return () => window.removeEventListener("beforeunload", onBeforeUnload);
   }, [store]);
 
-  // Fit the view when a different document is loaded.
+  // Fit the view when a different document is loaded, and in its new panel on entering or leaving presenter mode.
   const loadedName = `${doc.name}|${saved?.id ?? ""}`;
   useEffect(() => {
     const t = setTimeout(() => {
       if (store.getState().doc.elements.length > 0) canvas.current?.fitView();
     }, 120);
     return () => clearTimeout(t);
-  }, [loadedName, store]);
+  }, [loadedName, presenting, store]);
 
   const ctx: ActionContext = useMemo(
     () => ({
@@ -297,7 +300,8 @@ export function App({ store }: { store: EditorStore }) {
           {message.text}
         </div>
       )}
-      <main className="bs-main">
+      {presenting && <PresenterLayout store={store} graph={<Canvas store={store} onReady={onCanvasReady} />} fitGraph={ctx.fitView} onRun={onRun} onTune={onTune} />}
+      {!presenting && <main className="bs-main">
         <Palette store={store} />
         <div className="bs-centre">
           <Canvas store={store} onReady={onCanvasReady} />
@@ -314,7 +318,7 @@ export function App({ store }: { store: EditorStore }) {
           <Parameters store={store} onTune={onTune} />
           <Signals store={store} />
         </aside>
-      </main>
+      </main>}
       {help && <HelpOverlay onClose={closeHelp} paletteKeyList={Object.entries(keys)} />}
       {dialog === "open" && <OpenDialog store={store} onClose={() => setDialog(null)} />}
       {dialog === "revisions" && <RevisionsDialog store={store} onClose={() => setDialog(null)} />}

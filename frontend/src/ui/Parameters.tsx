@@ -129,3 +129,27 @@ export const Parameters = memo(function Parameters({ store, onTune }: { store: E
     </section>
   );
 });
+
+/**
+ * The sliders alone, compact: presenter mode's strip under the plots, where a teacher tunes the
+ * model live. Each with its name, value and unit; only the parameters that have a range.
+ */
+export const ParameterSliders = memo(function ParameterSliders({ store, onTune }: { store: EditorStore; onTune: () => void }) {
+  const parameters = useEditorSelector(store, (s) => s.doc.parameters);
+  const sliders = Object.entries(parameters).filter((e): e is [string, Parameter & { value: number; min: number; max: number }] => hasSlider(e[1]));
+  if (sliders.length === 0) return null;
+  return (
+    <div className="bs-parameter-sliders" data-testid="parameter-sliders" role="group" aria-label="Parameter sliders">
+      {sliders.map(([name, p]) => (
+        <div key={name} className="bs-parameter-slider" data-testid={`parameter-slider-${name}`} title={p.description}>
+          <span className="bs-parameter-slider-name">{name}</span>
+          <ParameterSlider store={store} name={name} parameter={p} onTune={onTune} />
+          <output className="bs-parameter-slider-value" data-testid={`slider-value-${name}`}>
+            {readout(p.value)}
+            {p.unit && p.unit !== "-" ? <span className="bs-unit"> {p.unit}</span> : null}
+          </output>
+        </div>
+      ))}
+    </div>
+  );
+});

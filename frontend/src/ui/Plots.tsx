@@ -9,6 +9,8 @@ import { useEditorSelector } from "./hooks";
 
 const COLOURS = ["#1f4e9c", "#d0021b", "#2a9d3a", "#c25e00", "#7b2cbf", "#0096c7", "#6b4226", "#e0218a"];
 const SYNC_KEY = "bondstudio-time";
+/** The smallest plot area a filling chart keeps (below it, its panel scrolls). */
+const MIN_FILL_HEIGHT = 80;
 
 /** An axis tick: short, and exponent form for very small or large values (uPlot rounds 1e-5 to 0). */
 export function tick(v: number): string {
@@ -44,7 +46,8 @@ export function ChartView({
   seq: number;
   onCursor: (t: number | null) => void;
   viewerTime: number | null;
-  height?: number;
+  /** The chart's height in px, or "fill": as tall as its host (a presenter's panel) leaves room for. */
+  height?: number | "fill";
   testid?: string;
 }) {
   const host = useRef<HTMLDivElement>(null);
@@ -61,15 +64,25 @@ export function ChartView({
   useEffect(() => {
     const el = host.current;
     if (!el) return;
+    // Filling: the host's height less the legend's (known once the chart is there).
+    const sizeNow = (u: uPlot | null) => {
+      if (height !== "fill") return height;
+      const legend = (u?.root.querySelector(".u-legend") as HTMLElement | null)?.offsetHeight ?? 0;
+      return Math.max(MIN_FILL_HEIGHT, el.clientHeight - legend - 4);
+    };
+    // A filling chart's axes follow the page's type size (presenter mode: the screen's height).
+    const axisPx = height === "fill" ? Math.max(11, Math.round(0.8 * parseFloat(getComputedStyle(document.documentElement).fontSize))) : 14;
+    const font = `${axisPx}px system-ui`;
     const opts: uPlot.Options = {
       width: Math.max(200, el.clientWidth),
-      height,
+      height: sizeNow(null),
       cursor: { sync: { key: SYNC_KEY, setSeries: false }, drag: { x: true, y: false } },
       legend: { show: true },
       scales: { x: { time: false } },
       axes: [
-        { label: "t (s)", size: 42, font: "14px system-ui", labelFont: "bold 14px system-ui" },
-        { size: 78, font: "14px system-ui", values: (_u: uPlot, splits: number[]) => splits.map(tick) },
+        // A filling chart is short: its time axis has no title (the plots' bar says "t = 0…T s").
+        height === "fill" ? { size: Math.round(2.7 * axisPx), font } : { label: "t (s)", size: 3 * axisPx, font, labelFont: `bold ${font}` },
+        { size: Math.round(5.6 * axisPx), font, values: (_u: uPlot, splits: number[]) => splits.map(tick) },
       ],
       series: [{ label: "t" }, ...signals.map((s, i) => ({ label: s, stroke: COLOURS[i % COLOURS.length], width: 2 }))],
       hooks: {
@@ -85,8 +98,9 @@ export function ChartView({
     const data: uPlot.AlignedData = [result.t, ...signals.map((s) => result.series[s])];
     chart.current?.destroy();
     chart.current = new uPlot(opts, data, el);
+    if (height === "fill") chart.current.setSize({ width: Math.max(200, el.clientWidth), height: sizeNow(chart.current) });
     const ro = new ResizeObserver(() => {
-      if (chart.current && el.clientWidth > 0) chart.current.setSize({ width: el.clientWidth, height });
+      if (chart.current && el.clientWidth > 0) chart.current.setSize({ width: el.clientWidth, height: sizeNow(chart.current) });
     });
     ro.observe(el);
     return () => {
@@ -111,7 +125,7 @@ export function ChartView({
 
   const missing = plot.signals.filter((s) => !result.series[s]);
   return (
-    <div className="bs-chart" data-testid={testid ?? `chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum}>
+    <div className={`bs-chart${height === "fill" ? " fill" : ""}`} data-testid={testid ?? `chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum}>
       <div ref={host} className="bs-chart-host" />
       {missing.length > 0 && <p className="bs-muted">Not in the result: {missing.join(", ")}</p>}
     </div>
@@ -152,9 +166,10 @@ function SignalPicker({ plot, names, onChange, index }: { plot: Plot; names: str
 
 /**
  * Stacked plots over one time axis, with a shared time cursor. The plots are the document's
- * (`plots`: a paper model opens with its figures); with none, the states are shown.
+ * (`plots`: a paper model opens with its figures); with none, the states are shown. With `fill`
+ * (presenter mode) they share out the height of their panel, in columns when it is wide.
  */
-export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore; onRun: () => Promise<void> }) {
+export const Plots = memo(function Plots({ store, onRun, fill = false }: { store: EditorStore; onRun: () => Promise<void>; fill?: boolean }) {
   const { plotsOfDoc, name, empty, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, signalNames, stale } = useEditorSelector(store, (s) => ({
     plotsOfDoc: s.doc.plots,
     name: s.doc.name,
@@ -201,7 +216,7 @@ export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore;
   };
 
   return (
-    <section className="bs-plots" data-testid="plots" data-status={simulationStatus}>
+    <section className={`bs-plots${fill ? " fill" : ""}`} data-testid="plots" data-status={simulationStatus}>
       <header className="bs-plots-bar">
         <button type="button" className="bs-primary" data-testid="run" onClick={onRun} disabled={empty}>
           ▶ Run
@@ -247,7 +262,7 @@ export const Plots = memo(function Plots({ store, onRun }: { store: EditorStore;
                 remove
               </button>
             </div>
-            {result && <ChartView plot={p} result={result} index={i} seq={seq} viewerTime={cursorSource === "viewer" ? cursorTime : null} onCursor={(t) => {
+            {result && <ChartView plot={p} result={result} index={i} seq={seq} height={fill ? "fill" : undefined} viewerTime={cursorSource === "viewer" ? cursorTime : null} onCursor={(t) => {
                   if (t !== null && t !== store.getState().cursorTime) store.set({ cursorTime: t, cursorSource: "plot" });
                 }} />}
           </div>
