@@ -85,3 +85,65 @@ test("a saved model is shared by its id", async ({ page, browser }) => {
   expect(theirs.thetaP).toEqual(mine.thetaP);
   await other.context().close();
 });
+
+test("a shared model is tuned without a copy: a slider re-plots over the live channel, nothing else changes, nothing is kept, Reset goes back", async ({ page, browser, request }) => {
+  await openFresh(page);
+  await openLibrary(page, "string_tube_unlike");
+  const { url } = await shareLink(page);
+  const other = await openInFreshContext(browser, url);
+  await expect(other.getByTestId("read-only")).toBeVisible();
+  await expect(other.getByTestId("tuned")).toHaveCount(0);
+  const shared = await editorState<{ doc: unknown; F1: (number | null)[] }>(other, "(s) => ({ doc: s.doc, F1: s.result.series.F1 })");
+  const tensions = other.locator('[data-testid^="chart-"][data-signals="F1,F2"]');
+  const before = await tensions.getAttribute("data-checksum");
+  const models = (await (await request.get("/api/models")).json()).length;
+
+  // The student pulls the finger-torque slider: the plot follows, over the live channel.
+  expect(await other.evaluate(() => (window as unknown as { bondstudio: { sync: { live: unknown } } }).bondstudio.sync.live !== null)).toBe(true);
+  const slider = other.getByTestId("slider-tau0");
+  await slider.scrollIntoViewIfNeeded();
+  const b = (await slider.boundingBox())!;
+  await other.mouse.move(b.x + b.width * 0.25, b.y + b.height / 2);
+  await other.mouse.down();
+  for (let i = 1; i <= 6; i++) await other.mouse.move(b.x + b.width * (0.25 + i * 0.08), b.y + b.height / 2);
+  await other.mouse.up();
+  await expect(tensions).not.toHaveAttribute("data-checksum", before!);
+  const tau0 = await editorState<number>(other, "(s) => s.doc.parameters.tau0.value");
+  expect(tau0).toBeGreaterThan(0.0005);
+  await expect.poll(() => editorState<number>(other, "(s) => Math.max(...s.result.series.F1)")).toBeGreaterThan(Math.max(...(shared.F1 as number[])) * 1.3);
+  await expect(other.getByTestId("tuned")).toHaveText("tau0 tuned");
+  expect(await other.evaluate(() => (window as unknown as { bondstudio: { sync: { live: unknown } } }).bondstudio.sync.live !== null)).toBe(true);
+  await expect(other.getByTestId("dirty")).toHaveCount(0); // tuning is not unsaved work
+
+  // Still read-only: no delete, no removing a parameter, no save.
+  for (const id of ["action-delete", "action-save", "action-reverse"]) await expect(other.getByTestId(id)).toBeHidden();
+  await expect(other.getByTestId("action-undo")).toBeVisible(); // undoes a pull
+  const count = await editorState<number>(other, "(s) => s.doc.elements.length");
+  await other.getByTestId("element-RjA").click();
+  await other.keyboard.press("Delete");
+  await expect(other.getByTestId("message")).toContainText("only its parameters can be tuned");
+  expect(await editorState<number>(other, "(s) => s.doc.elements.length")).toBe(count);
+  await expect(other.getByTestId("parameter-tau0").getByText("remove")).toHaveCount(0);
+  await expect(other.getByTestId("new-parameter-name")).toHaveCount(0);
+  await other.keyboard.press("Control+s");
+  await expect(other.getByTestId("message")).toContainText("nothing of it is saved");
+  // Only tau0 moved: the document is the shared one but for that value.
+  const now = await editorState<{ parameters: Record<string, { value: unknown }> }>(other, "(s) => s.doc");
+  const expected = structuredClone(shared.doc) as { parameters: Record<string, { value: unknown }> };
+  expected.parameters.tau0.value = tau0;
+  expect(now).toEqual(expected);
+  // Nothing written: no draft in this browser, no model on the server.
+  await other.waitForTimeout(500); // longer than the draft's delay
+  expect(await other.evaluate(() => Object.keys(window.localStorage).filter((k) => k.startsWith("bondstudio:draft")))).toEqual([]);
+  expect((await (await request.get("/api/models")).json()).length).toBe(models);
+
+  // Reset: the shared values, and the shared result again.
+  await other.getByTestId("reset-tuning").click();
+  await expect(other.getByTestId("tuned")).toHaveCount(0);
+  expect(await editorState<unknown>(other, "(s) => s.doc")).toEqual(shared.doc);
+  await expect.poll(() => editorState<(number | null)[]>(other, "(s) => s.result.series.F1")).toEqual(shared.F1);
+  await expect(tensions).toHaveAttribute("data-checksum", before!);
+  await expect(other.getByTestId("read-only")).toBeVisible();
+  await keepScreenshot(other, "shared-tuned.png");
+  await other.context().close();
+});
