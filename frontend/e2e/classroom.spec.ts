@@ -134,6 +134,20 @@ test("exercise: a teacher marks the model, a student places the strokes by hand,
   const bonds = Object.keys(answer);
   for (const b of bonds) await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-causality", "none");
   await expect(page.getByTestId("causality-steps")).toHaveCount(0);
+  // The state equations follow from the strokes: hidden too.
+  await expect(page.getByTestId("equations")).toHaveAttribute("data-hidden", "exercise");
+  await expect(page.locator('[data-testid="equations"] .katex')).toHaveCount(0);
+
+  // Projected in presenter mode, the exercise stays an exercise: its panel is there, no strokes,
+  // no equations; back in the editor, it goes on.
+  await page.getByTestId("presenter").click();
+  await expect(page.getByTestId("presenter-layout")).toBeVisible();
+  await expect(page.locator('[data-testid="panel-equations"] [data-testid="exercise"]')).toHaveAttribute("data-solving", "true");
+  for (const b of bonds) await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-causality", "none");
+  await expect(page.getByTestId("equations")).toHaveAttribute("data-hidden", "exercise");
+  await page.getByTestId("presenter").click();
+  await expect(page.getByTestId("presenter-layout")).toHaveCount(0);
+  await expect(page.getByTestId("exercise")).toHaveAttribute("data-solving", "true");
 
   // Every stroke placed right but one, by clicking bond ends; a second click takes one away again.
   const wrongBond = "b5";
@@ -171,6 +185,8 @@ test("exercise: a teacher marks the model, a student places the strokes by hand,
   await page.getByTestId("exercise-answer").click();
   await expect(page.getByTestId("exercise")).toHaveAttribute("data-solving", "false");
   await expect(page.getByTestId("causality-steps")).toBeVisible();
+  await expect(page.getByTestId("equations")).not.toHaveAttribute("data-hidden", "exercise");
+  await expect(page.locator('[data-testid="equations"] .katex').first()).toBeVisible();
 });
 
 test("a causal conflict is the player's last step, its culprits lit; the resistor fix mends it as one undo step", async ({ page }) => {
@@ -182,8 +198,10 @@ test("a causal conflict is the player's last step, its culprits lit; the resisto
   await drawBond(page, "Se1", "j0_1");
   await drawBond(page, "Se2", "j0_1");
   await drawBond(page, "j0_1", "C1");
-  await waitForAnalysis(page);
-  const conflict = await editorState<{ bonds: string[]; elements: string[] }>(page, '(s) => s.analysis.diagnostics.find((d) => d.code === "causal-conflict")');
+  // The analysis of the last bond (an earlier one, already "ok", may still be the one shown).
+  const find = '(s) => s.analysis?.diagnostics.find((d) => d.code === "causal-conflict") ?? null';
+  await expect.poll(() => editorState(page, find)).not.toBeNull();
+  const conflict = await editorState<{ bonds: string[]; elements: string[] }>(page, find);
   await page.getByTestId("causality-steps").locator("summary").click();
   // Step to the conflict.
   // After the procedure's own steps, the conflict (the first diagnostic the player shows).

@@ -1,7 +1,9 @@
 import { memo, useEffect, useRef, type ReactNode } from "react";
+import { isExercise } from "../core/exercise";
 import type { EditorStore } from "../core/store";
 import { Diagnostics } from "./Diagnostics";
 import { Equations } from "./Equations";
+import { Exercise } from "./Exercise";
 import { useEditorSelector } from "./hooks";
 import { ParameterSliders } from "./Parameters";
 import { Plots } from "./Plots";
@@ -13,7 +15,8 @@ import "./presenter.css";
  * screen without scrolling the page: the bond graph, its causality and state equations, the
  * plots, the 3D view, and under them a strip of the parameter sliders. The palette and the editing
  * panels are not there (leaving presenter mode brings them back); a model without a 3D scene
- * gives that space to the plots.
+ * gives that space to the plots. An exercise keeps its panel (the strokes stay hidden and the
+ * class places them on the projected graph).
  *
  * `graph` is the editor's canvas (given, as the editor builds it); `fitGraph` fits the graph to
  * its panel, which is done whenever the panel changes size (on entering presenter mode, when the
@@ -26,7 +29,7 @@ export const PresenterLayout = memo(function PresenterLayout({ store, graph, fit
   onRun: () => Promise<void>;
   onTune: () => void;
 }) {
-  const hasScene = useEditorSelector(store, (s) => !!s.doc.scene);
+  const { hasScene, exercise } = useEditorSelector(store, (s) => ({ hasScene: !!s.doc.scene, exercise: isExercise(s.doc) }));
   const graphPanel = useRef<HTMLElement>(null);
   useEffect(() => {
     const el = graphPanel.current;
@@ -48,6 +51,7 @@ export const PresenterLayout = memo(function PresenterLayout({ store, graph, fit
         {graph}
       </section>
       <section className="bs-panel bs-panel-equations" data-testid="panel-equations" aria-label="Causality and state equations">
+        {exercise && <Exercise store={store} />}
         <Diagnostics store={store} />
         <Equations store={store} />
       </section>
