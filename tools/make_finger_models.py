@@ -173,7 +173,7 @@ def two_link_finger() -> dict:
                 free_link("link1", 0.045, 0.009),
                 free_link("link2", 0.045, 0.008, tip=True),
             ],
-            "camera": {"position": [0.03, 0.03, 0.22], "look_at": [0.03, 0.03, 0.0], "up": [0, 1, 0]},
+            "camera": {"position": [0.02, 0.012, 0.11], "look_at": [0.02, 0.012, 0.0], "up": [0, 1, 0]},
             "readouts": ["q1", "q2", "tip_x", "tip_y"],
         },
     }
