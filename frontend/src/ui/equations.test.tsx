@@ -10,7 +10,8 @@ afterEach(cleanup);
 function storeWith(states: string[]) {
   const s = new EditorStore();
   const doc = { ...emptyDocument(), elements: [{ id: "tip", type: "Se" }, { id: "link1", type: "RigidBody" }, { id: "j1", type: "CompliantJoint" }] };
-  s.set({ doc, analysis: { ok: true, causality: {}, diagnostics: [], equations: states.map((state) => ({ state, latex: `\\dot{x} = ${state.length}` })) } });
+  s.load(doc); // the document goes in through load (set takes derived state only)
+  s.set({ analysis: { ok: true, causality: {}, diagnostics: [], equations: states.map((state) => ({ state, latex: `\\dot{x} = ${state.length}` })) } });
   return s;
 }
 
