@@ -7,6 +7,12 @@ its palette and parameter forms from it, so nothing here is written a second tim
 Port names: one-port elements have the single port ``p``; two-ports (TF, GY, MTF, MGY, NCTF) have
 ``p1`` and ``p2``; junctions take any number of bonds and name no ports.
 
+Module types (category ``module``: ``RigidBody``, ``CompliantJoint``) are described with the same
+``ElementType``, plus their ports' dimensions (``module_ports``) and, for a RigidBody, the
+``points`` that each become a port. Their table lives beside the functions that build their inner
+graphs (``bondstudio.mechanics``); ``ELEMENT_TYPES`` and ``element_type`` hold only the primitive
+elements that a flattened graph is made of.
+
 Laws of two-ports, written for bonds taking power in at ``p1`` and giving it out at ``p2``
 (a bond drawn the other way flips the sign of its flow in the law):
 
@@ -21,7 +27,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Any, Literal
 
-Category = Literal["source", "storage", "resistor", "two-port", "junction"]
+Category = Literal["source", "storage", "resistor", "two-port", "junction", "module"]
 CausalityRule = Literal[
     "fixed-effort",  # Se: imposes effort
     "fixed-flow",  # Sf: imposes flow
@@ -31,6 +37,7 @@ CausalityRule = Literal[
     "gyrator",  # GY, MGY: both ports alike
     "common-effort",  # 0-junction: exactly one bond brings the effort
     "common-flow",  # 1-junction: exactly one bond brings the flow
+    "module",  # a module type: the elements of its inner graph take causality as in any graph
 ]
 
 
@@ -41,12 +48,37 @@ class ParameterSpec:
     name: str
     description: str
     unit: str
-    default: float | str | None = None
+    #: A number or an expression; a vector (one entry per component) for ``dimension`` > 1.
+    default: float | str | list[float | str] | None = None
     kind: Literal["value", "law"] = "value"
     #: Names of the element's own variables that a law may use, besides model names.
     variables: tuple[str, ...] = ()
     #: Parameters sharing a ``choice`` are alternatives: exactly one of them is given.
     choice: str | None = None
+    #: 1 for a scalar; n for a vector of n values (one value stands for all n).
+    dimension: int = 1
+    #: The element must give it (a new element starts with the default).
+    required: bool = False
+
+
+@dataclass(frozen=True)
+class PortSpec:
+    """A named port of a module type and the dimension of the bonds it takes."""
+
+    name: str
+    dimension: int
+    description: str
+
+
+@dataclass(frozen=True)
+class PointsSpec:
+    """Ports that come from an element's ``points``: one port per point, named as the point."""
+
+    dimension: int
+    unit: str
+    description: str
+    #: The points a new element starts with: name -> coordinates.
+    default: dict[str, list[float]]
 
 
 @dataclass(frozen=True)
@@ -65,6 +97,10 @@ class ElementType:
     modulated: bool = False
     min_bonds: int = 1
     max_bonds: int | None = 1
+    #: For a module type: its fixed ports with their dimensions (in ``ports`` order).
+    module_ports: tuple[PortSpec, ...] = ()
+    #: For a module type whose points make ports (RigidBody): what they are; they come first.
+    points: PointsSpec | None = None
 
     @property
     def is_junction(self) -> bool:
@@ -73,6 +109,10 @@ class ElementType:
     @property
     def is_two_port(self) -> bool:
         return self.category == "two-port"
+
+    @property
+    def is_module(self) -> bool:
+        return self.category == "module"
 
     def parameter(self, name: str) -> ParameterSpec | None:
         return next((p for p in self.parameters if p.name == name), None)
@@ -83,6 +123,7 @@ class ElementType:
         d["parameters"] = [
             {**asdict(p), "variables": list(p.variables)} for p in self.parameters
         ]
+        d["module_ports"] = [asdict(p) for p in self.module_ports]
         return d
 
 
@@ -211,13 +252,15 @@ ELEMENT_TYPES: dict[str, ElementType] = {
 
 
 def element_type(name: str) -> ElementType | None:
-    """The element type of that name, or None."""
+    """The primitive element type of that name, or None (also for a module type: see
+    ``bondstudio.mechanics.module_type``)."""
     return ELEMENT_TYPES.get(name)
 
 
 def library() -> list[dict[str, Any]]:
-    """The whole library as JSON data, in palette order."""
+    """The primitive elements as JSON data, in palette order (``GET /api/elements`` adds the
+    module types after them)."""
     return [t.to_dict() for t in ELEMENT_TYPES.values()]
 
 
-__all__ = ["ELEMENT_TYPES", "ElementType", "ParameterSpec", "element_type", "library"]
+__all__ = ["ELEMENT_TYPES", "ElementType", "ParameterSpec", "PointsSpec", "PortSpec", "element_type", "library"]

@@ -15,6 +15,7 @@ from bondstudio import expressions as ex
 from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.elements import ELEMENT_TYPES, ElementType
 from bondstudio.model.document import Bond, Element, ModelDocument
+from bondstudio.model.flatten import module_types
 
 End = Literal["from", "to"]
 
@@ -96,7 +97,7 @@ def build_graph(doc: ModelDocument) -> Graph:
             problems.append(Diagnostic("duplicate-id", f"element id {el.id!r} is used twice", elements=(el.id,), field=f"{where}.id"))
             continue
         if etype is None:
-            known = ", ".join(ELEMENT_TYPES)
+            known = ", ".join([*ELEMENT_TYPES, *module_types()])
             problems.append(Diagnostic(
                 "unknown-element-type", f"element {el.id}: unknown type {el.type!r}", elements=(el.id,),
                 field=f"{where}.type", hint=f"use one of {known}",

@@ -19,20 +19,121 @@ CompliantJoint (Figs. 6, 7): between two coincident points a and b, a stiffness 
 finger, and no derivative causality), and a torque source about the joint axis, frame 0's z,
 acting on body b and, reacted, on body a through the projections [0 0 1] of their angular
 velocities. The joint angle is the integral of the relative angular velocity about the axis.
+
+The types' ports, parameters (units, defaults, meanings) and default points are data
+(``RIGID_BODY``, ``COMPLIANT_JOINT`` in ``MODULE_TYPES``): the builders check an instance against
+them and ``GET /api/elements`` serves them, so the palette and the inspector read the same table.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.elements import ElementType, ParameterSpec, PointsSpec, PortSpec
 from bondstudio.model.document import Submodel
 
 AXES = ("x", "y", "z")
 
+_MODULE_CAUSALITY = ("Decided inside: the elements of its inner bond graph take causality as in any graph "
+                     "(all integral when every body is held by compliant joints).")
+
+RIGID_BODY = ElementType(
+    "RigidBody", "Rigid body", "module", "module", _MODULE_CAUSALITY,
+    "A rigid body in space (paper Fig. 5) as a vector bond graph: translational inertia [m] on the velocity "
+    "of its centre of mass, the inertia tensor on its angular velocity, its orientation integrated; each "
+    "point where a force acts is a port. All ports are vector bonds of dimension 3.",
+    ports=("omega", "com"),
+    parameters=(
+        ParameterSpec("mass", "Mass of the body.", "kg", 1.0, required=True),
+        ParameterSpec("inertia", "Principal moments of inertia about the body axes x, y, z, at the centre of mass.",
+                      "kg m^2", [0.001, 0.001, 0.001], dimension=3, required=True),
+        ParameterSpec("position", "Initial position of the centre of mass (frame 0).", "m", [0.0, 0.0, 0.0], dimension=3),
+        ParameterSpec("angle", "Initial rotation of the body about the z axis.", "rad", 0.0),
+        ParameterSpec("velocity", "Initial velocity of the centre of mass (frame 0).", "m/s", [0.0, 0.0, 0.0], dimension=3),
+        ParameterSpec("angular_velocity", "Initial angular velocity (frame 0).", "rad/s", [0.0, 0.0, 0.0], dimension=3),
+        ParameterSpec("gravity", "Acceleration of gravity, e.g. [0, -9.81, 0]; leave it out for none "
+                      "(the weight m g acts at the centre of mass).", "m/s^2", dimension=3),
+    ),
+    min_bonds=0, max_bonds=None,
+    module_ports=(
+        PortSpec("omega", 3, "Angular velocity w of the body (frame 0); the torques on it add here."),
+        PortSpec("com", 3, "Velocity of the centre of mass v_C; a force applied at the centre of mass."),
+    ),
+    points=PointsSpec(
+        3, "m", "Points of the body (body frame, from the centre of mass) where forces act: each is a port of "
+        "dimension 3 named as the point, with the point's velocity v_P = v_C + w x r and the forces on it.",
+        {"P1": [-0.05, 0.0, 0.0], "P2": [0.05, 0.0, 0.0]},
+    ),
+)
+
+COMPLIANT_JOINT = ElementType(
+    "CompliantJoint", "Compliant joint", "module", "module", _MODULE_CAUSALITY,
+    "A revolute joint about frame 0's z axis between two coincident points a and b of two bodies (paper "
+    "Figs. 6, 7): a stiffness and a damping on their relative velocity instead of a rigid constraint, and a "
+    "torque about the axis on body b, reacted on body a. All ports are vector bonds of dimension 3.",
+    ports=("a", "b", "wa", "wb"),
+    parameters=(
+        ParameterSpec("stiffness", "Stiffness between the coincident points (one value for x, y, z, or a vector).",
+                      "N/m", 1e4, dimension=3),
+        ParameterSpec("damping", "Damping between the coincident points (one value for x, y, z, or a vector).",
+                      "N s/m", 0.0, dimension=3),
+        ParameterSpec("rotational_damping", "Viscous damping about the joint axis.", "N m s/rad", 0.0),
+        ParameterSpec("torque", "Torque about the joint axis on body b (reacted on a): an expression of t and of "
+                      "any model variable, e.g. 0.002*sin(pi*t).", "N m", 0.0, kind="law"),
+        ParameterSpec("angle", "Initial joint angle.", "rad", 0.0),
+    ),
+    min_bonds=0, max_bonds=None,
+    module_ports=(
+        PortSpec("a", 3, "The point on body a: its velocity, and the joint force on it."),
+        PortSpec("b", 3, "The point on body b, coincident with a: the joint force passes on to it."),
+        PortSpec("wa", 3, "Angular velocity of body a: the reaction of the joint torque acts on it."),
+        PortSpec("wb", 3, "Angular velocity of body b: the joint torque acts on it."),
+    ),
+)
+
+
+@dataclass(frozen=True)
+class ModuleType:
+    """A module type of the library: its description and the function building an instance's
+    submodel."""
+
+    spec: ElementType
+    build: Callable[[dict[str, Any]], Submodel]
+
+
+def _check_parameters(el: dict[str, Any], spec: ElementType) -> dict[str, Any]:
+    """The instance's parameters, refused when one is unknown or a required one is missing."""
+    eid = el["id"]
+    p = el.get("parameters", {})
+    names = [s.name for s in spec.parameters]
+    unknown = sorted(set(p) - set(names))
+    if unknown:
+        raise ModelError([Diagnostic("unknown-parameter", f"element {eid}: {spec.type} has no parameter {unknown[0]!r} "
+                                     f"(it has: {', '.join(names)})", elements=(eid,), field=f"parameters.{unknown[0]}",
+                                     hint=f"remove {unknown[0]}, or use one of {', '.join(names)}")])
+    missing = [s.name for s in spec.parameters if s.required and s.name not in p]
+    if missing:
+        raise ModelError([Diagnostic("missing-parameter", f"element {eid}: a {spec.type} needs {' and '.join(missing)}",
+                                     elements=(eid,), field="parameters",
+                                     hint=f"give {', '.join(missing)} (units: "
+                                     + ", ".join(spec.parameter(m).unit for m in missing) + ")")])
+    return p
+
+
+def _scalar(params: dict[str, Any], spec: ElementType, name: str, element: str) -> Any:
+    """One value of the instance (the table's default when it is not given)."""
+    value = params.get(name, spec.parameter(name).default)
+    if isinstance(value, list):
+        raise ModelError([Diagnostic("bad-dimension", f"element {element}: {name} must be one value, not a vector",
+                                     elements=(element,), field=f"parameters.{name}")])
+    return value
+
 
 def _vector(params: dict[str, Any], name: str, element: str, default: Any = 0.0) -> list[Any]:
-    value = params.get(name, [default] * 3)
+    value = params.get(name, default)
     if not isinstance(value, list):
         value = [value] * 3
     if len(value) != 3 or any(isinstance(v, list) for v in value):
@@ -45,26 +146,27 @@ def _par(value: Any, unit: str, description: str) -> dict[str, Any]:
     return {"value": value, "unit": unit, "description": description}
 
 
+def _default(spec: ElementType, name: str) -> Any:
+    return spec.parameter(name).default
+
+
 def rigid_body(el: dict[str, Any]) -> Submodel:
     """The submodel of a RigidBody element (see the module docstring)."""
     eid = el["id"]
-    p = el.get("parameters", {})
-    unknown = set(p) - {"mass", "inertia", "position", "angle", "velocity", "angular_velocity", "gravity"}
-    if unknown:
-        raise ModelError([Diagnostic("unknown-parameter", f"element {eid}: RigidBody has no parameter {sorted(unknown)[0]!r} "
-                                     "(it has: mass, inertia, position, angle, velocity, angular_velocity, gravity)",
-                                     elements=(eid,), field=f"parameters.{sorted(unknown)[0]}")])
-    if "mass" not in p or "inertia" not in p:
-        raise ModelError([Diagnostic("missing-parameter", f"element {eid}: a RigidBody needs mass and inertia",
-                                     elements=(eid,), field="parameters")])
+    spec = RIGID_BODY
+    p = _check_parameters(el, spec)
     inertia = _vector(p, "inertia", eid)
+
+    def vec(name: str) -> list[Any]:
+        return _vector(p, name, eid, _default(spec, name))
+
     parameters = {
         "m": _par(p["mass"], "kg", "mass"),
         **{f"I{a}": _par(v, "kg m^2", f"principal moment of inertia about body axis {a}") for a, v in zip(AXES, inertia)},
-        **{f"{a}0": _par(v, "m", f"initial position of the centre of mass, {a}") for a, v in zip(AXES, _vector(p, "position", eid))},
-        "angle0": _par(p.get("angle", 0.0), "rad", "initial rotation about z"),
-        **{f"v{a}0": _par(v, "m/s", f"initial velocity, {a}") for a, v in zip(AXES, _vector(p, "velocity", eid))},
-        **{f"w{a}0": _par(v, "rad/s", f"initial angular velocity, {a}") for a, v in zip(AXES, _vector(p, "angular_velocity", eid))},
+        **{f"{a}0": _par(v, "m", f"initial position of the centre of mass, {a}") for a, v in zip(AXES, vec("position"))},
+        "angle0": _par(_scalar(p, spec, "angle", eid), "rad", "initial rotation about z"),
+        **{f"v{a}0": _par(v, "m/s", f"initial velocity, {a}") for a, v in zip(AXES, vec("velocity"))},
+        **{f"w{a}0": _par(v, "rad/s", f"initial angular velocity, {a}") for a, v in zip(AXES, vec("angular_velocity"))},
     }
     # R0 = Rz(angle0)
     c, s = "cos(angle0)", "sin(angle0)"
@@ -103,7 +205,7 @@ def rigid_body(el: dict[str, Any]) -> Submodel:
     for a in AXES:
         observers.append({"name": a, "integrand": f"vC_{a}.f", "initial": f"{a}0", "unit": "m",
                           "description": f"position of the centre of mass, {a}"})
-    ports = {"omega": {"element": "w", "dimension": 3}, "com": {"element": "vC", "dimension": 3}}
+    ports: dict[str, Any] = {}  # the points' ports first, then omega and com (the order the editor shows)
     parameters_points = {}
     for name, r in (el.get("points") or {}).items():
         if len(r) != 3:
@@ -127,6 +229,11 @@ def rigid_body(el: dict[str, Any]) -> Submodel:
             {"id": f"bp_{name}", "from": f"S_{name}", "to": f"P_{name}", "dimension": 3},
         ]
         ports[name] = {"element": f"P_{name}", "dimension": 3}
+    for name in ("omega", "com"):
+        if name in ports:
+            raise ModelError([Diagnostic("bad-port", f"element {eid}: a point cannot be named {name!r}, "
+                                         "the name of a port of every RigidBody", elements=(eid,), field=f"points.{name}")])
+    ports.update({"omega": {"element": "w", "dimension": 3}, "com": {"element": "vC", "dimension": 3}})
     parameters.update(parameters_points)
     if "gravity" in p:
         g = _vector(p, "gravity", eid)
@@ -156,19 +263,15 @@ def rigid_body(el: dict[str, Any]) -> Submodel:
 def compliant_joint(el: dict[str, Any]) -> Submodel:
     """The submodel of a CompliantJoint element (see the module docstring)."""
     eid = el["id"]
-    p = el.get("parameters", {})
-    unknown = set(p) - {"stiffness", "damping", "torque", "angle", "rotational_damping"}
-    if unknown:
-        raise ModelError([Diagnostic("unknown-parameter", f"element {eid}: CompliantJoint has no parameter {sorted(unknown)[0]!r} "
-                                     "(it has: stiffness, damping, torque, angle, rotational_damping)", elements=(eid,),
-                                     field=f"parameters.{sorted(unknown)[0]}")])
-    k = _vector(p, "stiffness", eid, 1e4)
-    d = _vector(p, "damping", eid, 0.0)
+    spec = COMPLIANT_JOINT
+    p = _check_parameters(el, spec)
+    k = _vector(p, "stiffness", eid, _default(spec, "stiffness"))
+    d = _vector(p, "damping", eid, _default(spec, "damping"))
     parameters = {
         **{f"K{a}": _par(v, "N/m", f"joint stiffness between the coincident points, {a}") for a, v in zip(AXES, k)},
         **{f"D{a}": _par(v, "N s/m", f"joint damping between the coincident points, {a}") for a, v in zip(AXES, d)},
-        "angle0": _par(p.get("angle", 0.0), "rad", "initial joint angle"),
-        "b": _par(p.get("rotational_damping", 0.0), "N m s/rad", "viscous damping about the joint axis"),
+        "angle0": _par(_scalar(p, spec, "angle", eid), "rad", "initial joint angle"),
+        "b": _par(_scalar(p, spec, "rotational_damping", eid), "N m s/rad", "viscous damping about the joint axis"),
     }
     return Submodel.model_validate({
         "description": f"compliant revolute joint {eid}",
@@ -182,7 +285,7 @@ def compliant_joint(el: dict[str, Any]) -> Submodel:
             {"id": "projB", "type": "MTF", "parameters": {"modulus": [[0, 0, 1]]}, "description": "[0 0 1]: w_b about the axis"},
             {"id": "T", "type": "0", "label": "tau", "description": "joint torque (on b, reacted on a)"},
             {"id": "U", "type": "1", "label": "w_rel", "description": "relative angular velocity about the axis"},
-            {"id": "tau", "type": "Se", "parameters": {"effort": p.get("torque", 0.0)}},
+            {"id": "tau", "type": "Se", "parameters": {"effort": _scalar(p, spec, "torque", eid)}},
             {"id": "Rrot", "type": "R", "parameters": {"resistance": "b"}},
         ],
         "bonds": [
@@ -208,3 +311,19 @@ def compliant_joint(el: dict[str, Any]) -> Submodel:
             "wb": {"element": "projB", "port": "p1", "dimension": 3},
         },
     })
+
+
+MODULE_TYPES: dict[str, ModuleType] = {
+    m.spec.type: m for m in (ModuleType(RIGID_BODY, rigid_body), ModuleType(COMPLIANT_JOINT, compliant_joint))
+}
+
+
+def module_type(name: str) -> ElementType | None:
+    """The library module type of that name (RigidBody, CompliantJoint), or None."""
+    m = MODULE_TYPES.get(name)
+    return m.spec if m else None
+
+
+def library() -> list[dict[str, Any]]:
+    """The module types as JSON data, in palette order (after the primitive elements)."""
+    return [m.spec.to_dict() for m in MODULE_TYPES.values()]

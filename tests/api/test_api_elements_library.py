@@ -7,6 +7,7 @@ import json
 from fastapi.testclient import TestClient
 
 from api_helpers import assert_problem
+from bondstudio import mechanics
 from bondstudio.api import create_app
 from bondstudio.elements import library
 
@@ -14,7 +15,7 @@ from bondstudio.elements import library
 def test_elements_are_the_backend_library(client):
     r = client.get("/api/elements")
     assert r.status_code == 200
-    assert r.json() == library()
+    assert r.json() == library() + mechanics.library()  # the primitives, then the module types
     types = [e["type"] for e in r.json()]
     assert types[:2] == ["Se", "Sf"] and {"I", "C", "R", "TF", "GY", "0", "1"} <= set(types)
     i = next(e for e in r.json() if e["type"] == "I")

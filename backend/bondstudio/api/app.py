@@ -39,10 +39,10 @@ WebSocket `/api/live` (see `bondstudio.api.routers.live`)."""
 
 def _routers() -> list:
     from bondstudio.api.routers import analyze, elements, library, live, models, simulate, viewer
-    from bondstudio.api.routers import classroom, power, study
+    from bondstudio.api.routers import classroom, modules, power, study
 
     return [elements.router, library.router, analyze.router, simulate.router, models.router, live.router,
-            viewer.router] + [power.router, study.router, classroom.router]
+            viewer.router] + [power.router, study.router, classroom.router, modules.router]
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:

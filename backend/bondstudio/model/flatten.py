@@ -59,7 +59,7 @@ def module_types() -> dict[str, Callable[[dict[str, Any]], Submodel]]:
     """The library's module types: name -> function building the submodel of an instance."""
     from bondstudio import mechanics
 
-    return {"RigidBody": mechanics.rigid_body, "CompliantJoint": mechanics.compliant_joint}
+    return {name: m.build for name, m in mechanics.MODULE_TYPES.items()}
 
 
 def needs_flattening(doc: ModelDocument) -> bool:
@@ -141,6 +141,50 @@ def _submodel_of(el: dict[str, Any], doc: ModelDocument, types) -> Submodel:
         raise ModelError([Diagnostic("unknown-module", f"element {el['id']}: module {name!r} is not in the document's modules (it has: {known})",
                                      elements=(el["id"],), field="module")])
     return doc.modules[name]
+
+
+@dataclass
+class ModuleInstance:
+    """A module element and its submodel, as ``flatten`` expands it (see ``instance_submodel``)."""
+
+    path: list[str]
+    element: dict[str, Any]
+    submodel: Submodel
+    #: The bonds of the graph the instance sits in (the document's, or its parent module's).
+    outer_bonds: list[dict[str, Any]]
+
+    @property
+    def prefix(self) -> str:
+        """What ``flatten`` puts before the instance's inner names: ``link1__``."""
+        return "".join(f"{p}__" for p in self.path)
+
+
+def instance_submodel(doc: ModelDocument, path: list[str]) -> ModuleInstance:
+    """The module instance at ``path`` (an element id of the document, then the ids of instances
+    nested inside it, outermost first) and its submodel. Raises ModelError naming the element
+    when there is no element of that id or it is not a module (``field`` is ``path[i]``)."""
+    types = module_types()
+    data = doc.to_json_dict()
+    elements, bonds = data["elements"], data["bonds"]
+    where = "the model"
+    found: ModuleInstance | None = None
+    for i, eid in enumerate(path):
+        el = next((e for e in elements if e["id"] == eid), None)
+        if el is None:
+            raise ModelError([Diagnostic("unknown-element", f"element {eid}: there is no element {eid} in {where}",
+                                         elements=(eid,), field=f"path[{i}]", hint="name a module element of the graph")])
+        if el["type"] != "module" and el["type"] not in types:
+            known = ", ".join([*types, "module"])
+            raise ModelError([Diagnostic("not-a-module", f"element {eid}: a {el['type']} is not a module and has no inner graph",
+                                         elements=(eid,), field=f"path[{i}]", hint=f"open an element of a module type ({known})")])
+        sub = _submodel_of(el, doc, types)
+        found = ModuleInstance(list(path[: i + 1]), el, sub, bonds)
+        inner = sub.model_dump(mode="json", by_alias=True, exclude_none=True)
+        elements, bonds = inner["elements"], inner["bonds"]
+        where = f"module {eid}"
+    if found is None:
+        raise ModelError([Diagnostic("unknown-element", "name the module element to open", field="path")])
+    return found
 
 
 def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel) -> list[str]:

@@ -197,6 +197,22 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/modules/inner": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["module_inner_api_modules_inner_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/power": {
         parameters: {
             query?: never;
@@ -576,9 +592,9 @@ export interface components {
         };
         ElementType: {
             /** @enum {string} */
-            category: "source" | "storage" | "resistor" | "two-port" | "junction";
+            category: "source" | "storage" | "resistor" | "two-port" | "junction" | "module";
             /** @enum {string} */
-            causality: "fixed-effort" | "fixed-flow" | "preferred-integral" | "indifferent" | "transformer" | "gyrator" | "common-effort" | "common-flow";
+            causality: "fixed-effort" | "fixed-flow" | "preferred-integral" | "indifferent" | "transformer" | "gyrator" | "common-effort" | "common-flow" | "module";
             causality_description: string;
             description: string;
             /** @default 1 */
@@ -587,9 +603,12 @@ export interface components {
             min_bonds: number;
             /** @default false */
             modulated: boolean;
+            /** @default [] */
+            module_ports: components["schemas"]["PortSpec"][];
             name: string;
             /** @default [] */
             parameters: components["schemas"]["ParameterSpec"][];
+            points?: components["schemas"]["PointsSpec"] | null;
             /**
              * @default [
              *       "p"
@@ -630,6 +649,45 @@ export interface components {
             ok: boolean;
             store: string;
             version: string;
+        };
+        InnerPort: {
+            bonds: string[];
+            dimension: number;
+            element: string;
+            name: string;
+            port?: string | null;
+        };
+        InnerRequest: {
+            element: string;
+            model: components["schemas"]["ModelDocument"];
+            path?: string[];
+        };
+        InnerResponse: {
+            analysed: boolean;
+            bonds: components["schemas"]["Bond"][];
+            causality: {
+                [key: string]: "from" | "to";
+            };
+            /** @default  */
+            description: string;
+            diagnostics: components["schemas"]["Diagnostic"][];
+            element: string;
+            elements: components["schemas"]["Element"][];
+            module?: string | null;
+            observers?: components["schemas"]["Observer"][];
+            outputs?: {
+                [key: string]: components["schemas"]["Output"];
+            };
+            parameters: {
+                [key: string]: components["schemas"]["Parameter"];
+            };
+            path: string[];
+            ports: components["schemas"]["InnerPort"][];
+            prefix: string;
+            storage?: {
+                [key: string]: "integral" | "derivative";
+            };
+            type: string;
         };
         Joint: {
             angle: string;
@@ -753,14 +811,18 @@ export interface components {
         };
         ParameterSpec: {
             choice?: string | null;
-            default?: number | string | null;
+            default?: number | string | (number | string)[] | null;
             description: string;
+            /** @default 1 */
+            dimension: number;
             /**
              * @default value
              * @enum {string}
              */
             kind: "value" | "law";
             name: string;
+            /** @default false */
+            required: boolean;
             unit: string;
             /** @default [] */
             variables: string[];
@@ -775,11 +837,24 @@ export interface components {
             signals: string[];
             title: string;
         };
+        PointsSpec: {
+            default: {
+                [key: string]: number[];
+            };
+            description: string;
+            dimension: number;
+            unit: string;
+        };
         Port: {
             /** @default 1 */
             dimension: number;
             element: string;
             port?: string | null;
+        };
+        PortSpec: {
+            description: string;
+            dimension: number;
+            name: string;
         };
         Pose: {
             position: [
@@ -1964,6 +2039,53 @@ export interface operations {
                 };
             };
             409: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    module_inner_api_modules_inner_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["InnerRequest"];
+            };
+        };
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["InnerResponse"];
+                };
+            };
+            400: {
                 headers: {
                     [name: string]: unknown;
                 };

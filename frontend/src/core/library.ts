@@ -9,10 +9,31 @@ export interface ParameterSpec {
   name: string;
   description: string;
   unit: string;
-  default?: number | string | null;
+  /** A number or an expression; a vector for a parameter of `dimension` > 1. */
+  default?: number | string | (number | string)[] | null;
   kind: "value" | "law";
   variables: string[];
   choice?: string | null;
+  /** 1 for a scalar; n for a vector of n values (one value stands for all n). */
+  dimension?: number;
+  /** The element must give it (a new element starts with the default). */
+  required?: boolean;
+}
+
+/** A named port of a module type and the dimension of the bonds it takes. */
+export interface PortSpec {
+  name: string;
+  dimension: number;
+  description: string;
+}
+
+/** Ports that come from an element's `points` (a RigidBody): one per point, named as the point. */
+export interface PointsSpec {
+  dimension: number;
+  unit: string;
+  description: string;
+  /** The points a new element starts with. */
+  default: Record<string, number[]>;
 }
 
 export interface ElementType {
@@ -28,6 +49,10 @@ export interface ElementType {
   modulated?: boolean;
   min_bonds?: number;
   max_bonds?: number | null;
+  /** For a module type: its fixed ports with their dimensions. */
+  module_ports?: PortSpec[];
+  /** For a module type whose points make ports (RigidBody); those ports come first. */
+  points?: PointsSpec | null;
 }
 
 export type Library = Record<string, ElementType>;
@@ -45,7 +70,12 @@ export function isJunction(t: ElementType | undefined): boolean {
 
 /** Two-ports name their ports in bonds (`p1`, `p2`); one-ports and junctions do not. */
 export function isTwoPort(t: ElementType | undefined): boolean {
-  return !!t && t.ports.length >= 2;
+  return !!t && t.category !== "module" && t.ports.length >= 2;
+}
+
+/** A module type of the library (RigidBody, CompliantJoint): drawn as a block with its ports. */
+export function isModuleType(t: ElementType | undefined): boolean {
+  return t?.category === "module";
 }
 
 /** Parameters of a type grouped: plain ones alone, alternatives (same `choice`) together. */
@@ -72,11 +102,11 @@ export function parameterGroups(t: ElementType): ParameterSpec[][] {
  * The default parameters of a new element: each plain parameter's default, and for each group of
  * alternatives the first one that has a default.
  */
-export function defaultParameters(t: ElementType): Record<string, number | string> {
-  const out: Record<string, number | string> = {};
+export function defaultParameters(t: ElementType): Record<string, number | string | (number | string)[]> {
+  const out: Record<string, number | string | (number | string)[]> = {};
   for (const group of parameterGroups(t)) {
     const p = group.find((g) => g.default !== undefined && g.default !== null);
-    if (p) out[p.name] = p.default as number | string;
+    if (p) out[p.name] = Array.isArray(p.default) ? [...p.default] : (p.default as number | string);
   }
   return out;
 }

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
+from bondstudio import mechanics
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.elements import ElementType, library
 
@@ -13,5 +14,8 @@ router = APIRouter(prefix="/api/elements", tags=["elements"], route_class=Strict
 @router.get("", response_model=list[ElementType], summary="List the element types")
 def list_elements() -> list[dict]:
     """Every element type, in palette order: its ports, its parameters with units and defaults,
-    and its causality rule. The editor builds its palette and parameter forms from this."""
-    return library()
+    and its causality rule; then the module types (category ``module``: RigidBody,
+    CompliantJoint), with their ports' dimensions and, for a RigidBody, the points that make
+    ports and the ones a new body starts with. The editor builds its palette and parameter forms
+    from this."""
+    return library() + mechanics.library()
