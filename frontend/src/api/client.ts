@@ -4,6 +4,7 @@
  */
 
 import type { ModelDocument } from "../core/document";
+import type { InnerGraph } from "../core/innerView";
 import type { ElementType } from "../core/library";
 import type { Analysis, Diagnostic, SimulationResult } from "../core/store";
 
@@ -122,6 +123,9 @@ export const api = {
   analyze: (model: ModelDocument, signal?: AbortSignal) => request<Analysis>("POST", "/api/analyze", { model }, signal),
   simulate: (model: ModelDocument, options: SimulateOptions = {}, signal?: AbortSignal) =>
     request<SimulationResult>("POST", "/api/simulate", { model, ...options }, signal),
+  /** The inner graph of a module element (`path`: instances nested inside it, outermost first). */
+  moduleInner: (model: ModelDocument, element: string, path: string[] = [], signal?: AbortSignal) =>
+    request<InnerGraph>("POST", "/api/modules/inner", { model, element, path }, signal),
   models: () => request<SavedModelInfo[]>("GET", "/api/models"),
   openModel: (id: string) => request<SavedModel>("GET", `/api/models/${encodeURIComponent(id)}`),
   createModel: (model: ModelDocument, name?: string, message = "") =>

@@ -4,6 +4,7 @@
  * the editor does not follow fails the build. Nothing here runs.
  */
 import type { KnownVersion, ModelDocument } from "../core/document";
+import type { InnerGraph } from "../core/innerView";
 import type { ElementType } from "../core/library";
 import type { Analysis, SimulationResult } from "../core/store";
 import type { LibraryEntry, RevisionInfo, SavedModel, SavedModelInfo } from "./client";
@@ -30,5 +31,6 @@ export const readsLibraryEntry = (e: S["LibraryEntry"]): LibraryEntry => e;
 export const readsSavedInfo = (m: S["SavedModelInfo"]): SavedModelInfo => m;
 export const readsSaved = (m: S["SavedModelOut"]): SavedModel => m as unknown as SavedModel;
 export const readsRevision = (r: S["RevisionInfo"]): RevisionInfo => r;
+export const readsInnerGraph = (g: S["InnerResponse"]): InnerGraph => g;
 // The server's document version is one this editor reads.
 export const knownVersion: S["ModelDocument"]["version"] extends KnownVersion ? true : false = true;

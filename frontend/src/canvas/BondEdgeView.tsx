@@ -1,27 +1,46 @@
 import { useInternalNode, type EdgeProps } from "@xyflow/react";
 import { memo } from "react";
-import { BOND_WIDTHS, bondGlyph, glyphOptions, vectorBondLines, type Box } from "../core/geometry";
+import { BOND_WIDTHS, glyphOptions, routedBondGlyph, vectorBondLines, vectorPolylineLines, type Box } from "../core/geometry";
+import { portAnchor } from "../core/portLayout";
 import { usePresenter } from "../ui/presenterMode";
-import { KIND_COLOURS, type BondEdge } from "./flowModel";
+import { KIND_COLOURS, type BondEdge, type ElementNode } from "./flowModel";
 import type { OverlayEdgeData } from "./overlay";
 
-function boxOf(node: ReturnType<typeof useInternalNode>): Box | null {
+/**
+ * Where a bond ends at a node: its box (the bond is clipped at the border), or at a module's
+ * port, the port's point on the block's border.
+ */
+function anchorOf(node: ReturnType<typeof useInternalNode<ElementNode>>, port: string | null): Box | null {
   if (!node) return null;
   const w = node.measured?.width ?? 0;
   const h = node.measured?.height ?? 0;
   if (!w || !h) return null;
   const p = node.internals.positionAbsolute;
-  return { cx: p.x + w / 2, cy: p.y + h / 2, width: w, height: h };
+  const box = { cx: p.x + w / 2, cy: p.y + h / 2, width: w, height: h };
+  const placed = port ? node.data.module?.ports.find((q) => q.name === port) : undefined;
+  return placed ? portAnchor(box, placed) : box;
+}
+
+/** Extra edge data of the inner view of a module (canvas/InnerCanvas.tsx). */
+export interface InnerEdgeData {
+  /** Put before the data-testid of every part, so the inner view's ids differ from the model's. */
+  testPrefix?: string;
+  /** Text after the bond's id: the component of a vector junction an inner bond attaches to. */
+  note?: string;
+  /** Points the bond bends at, around the nodes between its ends (from a layout). */
+  via?: { x: number; y: number }[];
 }
 
 /** A bond: line, half-arrow at `to`, causal stroke at the end the analysis names. */
 function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<BondEdge>) {
-  const from = boxOf(useInternalNode(source));
-  const to = boxOf(useInternalNode(target));
+  const from = anchorOf(useInternalNode<ElementNode>(source), data?.fromPort ?? null);
+  const to = anchorOf(useInternalNode<ElementNode>(target), data?.toPort ?? null);
   const w = BOND_WIDTHS[usePresenter() ? "presenter" : "editor"];
   if (!from || !to || !data) return null;
   const vector = data.dimension > 1;
-  const g = bondGlyph(from, to, data.stroke, glyphOptions(w, vector));
+  const inner = data as InnerEdgeData;
+  const tp = inner.testPrefix ?? "";
+  const g = routedBondGlyph(from, to, data.stroke, inner.via ?? [], glyphOptions(w, vector));
   if (!g) return null;
   const colour = KIND_COLOURS[data.kind];
   const o = data as OverlayEdgeData;
@@ -34,7 +53,7 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
   return (
     <g
       className={`bs-bond kind-${data.kind}${selected ? " selected" : ""}${lit ? " lit" : ""}${o.dim ? " dimmed" : ""}`}
-      data-testid={`bond-${id}`}
+      data-testid={`${tp}bond-${id}`}
       data-causality={data.stroke ?? "none"}
       data-kind={data.kind}
       data-highlight={lit ? "true" : undefined}
@@ -44,13 +63,15 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
       {lit && <path d={g.line} className="bs-bond-glow" stroke="#7c3aed" strokeWidth={across + 9} strokeLinecap="round" fill="none" opacity={0.35} />}
       {selected && <path d={g.line} stroke="#f5b700" strokeWidth={across + 6} strokeLinecap="round" fill="none" opacity={0.55} />}
       {vector ? (
-        vectorBondLines(g.start, g.end, g.normal, w.line).map((d, i) => <path key={i} d={d} stroke={colour} strokeWidth={w.line} fill="none" className="bs-bond-line" />)
+        (g.points ? vectorPolylineLines(g.points, w.line) : vectorBondLines(g.start, g.end, g.normal, w.line)).map((d, i) => (
+          <path key={i} d={d} stroke={colour} strokeWidth={w.line} fill="none" className="bs-bond-line" />
+        ))
       ) : (
         <path d={g.line} stroke={colour} strokeWidth={w.line} fill="none" className="bs-bond-line" />
       )}
-      <path d={g.halfArrow} stroke={colour} strokeWidth={w.line} fill="none" strokeLinecap="round" data-testid={`arrow-${id}`} />
+      <path d={g.halfArrow} stroke={colour} strokeWidth={w.line} fill="none" strokeLinecap="round" data-testid={`${tp}arrow-${id}`} />
       {g.stroke && (
-        <path d={g.stroke} stroke={colour} strokeWidth={w.stroke} fill="none" strokeLinecap="round" data-testid={`stroke-${id}`} className={lit ? "bs-stroke-new" : undefined} style={strokeStyle} />
+        <path d={g.stroke} stroke={colour} strokeWidth={w.stroke} fill="none" strokeLinecap="round" data-testid={`${tp}stroke-${id}`} className={lit ? "bs-stroke-new" : undefined} style={strokeStyle} />
       )}
       {o.editable &&
         (["from", "to"] as const).map((end) => {
@@ -82,6 +103,7 @@ function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<Bond
       )}
       {Math.hypot(g.end.x - g.start.x, g.end.y - g.start.y) > 56 && <text x={g.labelAt.x} y={g.labelAt.y} className="bs-bond-label" textAnchor="middle" dominantBaseline="middle" fill={colour}>
         {vector ? `${id} [${data.dimension}]` : id}
+        {inner.note ? ` ${inner.note}` : ""}
       </text>}
     </g>
   );

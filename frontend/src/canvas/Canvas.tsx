@@ -15,13 +15,14 @@ import {
   type NodeChange,
 } from "@xyflow/react";
 import "@xyflow/react/dist/style.css";
-import { memo, useCallback, useEffect, useMemo, useRef, useState } from "react";
+import { memo, useCallback, useEffect, useMemo, useRef, useState, type ComponentType } from "react";
 import { addBond, addElement, CommandError, GRID, moveElements } from "../core/commands";
 import type { Point } from "../core/document";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../ui/hooks";
 import { BondEdgeView } from "./BondEdgeView";
 import { ElementNodeView } from "./ElementNodeView";
+import { ModuleNodeView } from "./ModuleNodeView";
 import { fromFlow, LAYOUT_SCALE, toEdges, toNodes, type ElementNode, type BondEdge } from "./flowModel";
 import { overlayEdges, overlayNodes } from "./overlay";
 
@@ -36,7 +37,7 @@ export interface CanvasController {
 
 export const PALETTE_MIME = "application/x-bondstudio-type";
 
-const nodeTypes = { element: ElementNodeView };
+const nodeTypes = { element: ElementNodeView, module: ModuleNodeView };
 const edgeTypes = { bond: BondEdgeView };
 
 /** Offset from the drop point to a new node's top-left corner, so it lands centred. */
@@ -44,11 +45,20 @@ const DROP_OFFSET = { x: 2 * GRID, y: GRID };
 
 interface Connecting {
   from: string;
+  /** The module port the bond is drawn from, when the gesture started on a port marker. */
+  fromPort: string | null;
   start: Point;
   at: Point;
 }
 
-function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: CanvasController) => void }) {
+interface CanvasProps {
+  store: EditorStore;
+  onReady?: (c: CanvasController) => void;
+  /** Laid over the canvas (inside its frame): the inner view of an opened module. */
+  overlay?: ComponentType<{ store: EditorStore }>;
+}
+
+function CanvasInner({ store, onReady, overlay: Overlay }: CanvasProps) {
   const { elements, bonds, layout, selection, analysis, library, armedType, overlay } = useEditorSelector(store, (s) => ({
     elements: s.doc.elements,
     bonds: s.doc.bonds,
@@ -66,7 +76,10 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
 
   // Only the graph and its layout matter here: a parameter change does not redraw the canvas.
   const graph = useMemo(() => ({ ...store.getState().doc, elements, bonds, layout }), [store, elements, bonds, layout]);
-  const nodes = useMemo(() => overlayNodes(toNodes(graph, selection, analysis, measured), overlay), [graph, selection, analysis, measured, overlay]);
+  const nodes = useMemo(
+    () => overlayNodes(toNodes(graph, selection, analysis, measured, library), overlay),
+    [graph, selection, analysis, measured, overlay, library],
+  );
   const edges = useMemo(() => overlayEdges(toEdges(graph, selection, analysis), overlay), [graph, selection, analysis, overlay]);
 
   useEffect(() => {
@@ -150,7 +163,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
       e.stopPropagation();
       const r = knob.getBoundingClientRect();
       const start = { x: r.left + r.width / 2, y: r.top + r.height / 2 };
-      setConnecting({ from: knob.dataset.connectFrom!, start, at: { x: e.clientX, y: e.clientY } });
+      setConnecting({ from: knob.dataset.connectFrom!, fromPort: knob.dataset.connectPort ?? null, start, at: { x: e.clientX, y: e.clientY } });
     };
     const el = wrapper.current;
     el?.addEventListener("pointerdown", onDown, true);
@@ -161,15 +174,17 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
     if (!connecting) return;
     const onMove = (e: PointerEvent) => setConnecting((c) => (c ? { ...c, at: { x: e.clientX, y: e.clientY } } : c));
     const onUp = (e: PointerEvent) => {
-      const from = connecting.from;
+      const { from, fromPort } = connecting;
       setConnecting(null);
       const hit = document.elementFromPoint(e.clientX, e.clientY) as HTMLElement | null;
       const target = hit?.closest?.("[data-element-id]") as HTMLElement | null;
       const to = target?.dataset.elementId;
       if (!to || to === from) return;
+      // Released over a module's port: the bond ends at that port.
+      const toPort = (hit?.closest?.("[data-port]") as HTMLElement | null)?.dataset.port ?? null;
       try {
         const id = store.apply("Add bond", (d) => {
-          const r = addBond(d, store.getState().library, from, to);
+          const r = addBond(d, store.getState().library, from, to, undefined, { fromPort, toPort });
           return { doc: r.doc, result: r.id };
         });
         if (id) store.select({ bonds: [id] });
@@ -236,6 +251,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
         onNodesChange={onNodesChange}
         onEdgesChange={onEdgesChange}
         onPaneClick={onPaneClick}
+        onNodeDoubleClick={(_, node) => node.type === "module" && store.openModuleView([node.id])}
         nodesConnectable={false}
         snapToGrid
         snapGrid={[GRID * LAYOUT_SCALE, GRID * LAYOUT_SCALE]}
@@ -251,6 +267,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
         <Background variant={BackgroundVariant.Dots} gap={GRID * LAYOUT_SCALE} size={1.5} />
         <Controls showInteractive={false} />
       </ReactFlow>
+      {Overlay && <Overlay store={store} />}
       {connecting && (
         <svg className="bs-connecting" data-testid="connecting-line">
           <line x1={connecting.start.x} y1={connecting.start.y} x2={connecting.at.x} y2={connecting.at.y} />
@@ -261,7 +278,7 @@ function CanvasInner({ store, onReady }: { store: EditorStore; onReady?: (c: Can
 }
 
 /** The canvas with its own xyflow provider. */
-export const Canvas = memo(function Canvas(props: { store: EditorStore; onReady?: (c: CanvasController) => void }) {
+export const Canvas = memo(function Canvas(props: CanvasProps) {
   return (
     <ReactFlowProvider>
       <CanvasInner {...props} />

@@ -4,9 +4,30 @@
  */
 
 import type { Edge, Node } from "@xyflow/react";
-import { elementLabel, type ModelDocument } from "../core/document";
-import { causalKind, type CausalKind } from "../core/geometry";
+import { elementLabel, type ModelDocument, type Point } from "../core/document";
+import { causalKind, LAYOUT_SCALE, type CausalKind } from "../core/geometry";
+import type { Library } from "../core/library";
+import { bondsAtPort, isModule, modulePorts, moduleTypeLabel } from "../core/modules";
+import { placePorts, type PortPlacement } from "../core/portLayout";
 import type { Analysis, Selection } from "../core/store";
+
+/** A port of a module block as the canvas draws it. */
+export interface BlockPort extends PortPlacement {
+  dimension: number;
+  description: string;
+  /** Bonds attached at the port. */
+  bonds: number;
+}
+
+/** What a module block shows besides its id: its type and its ports on its border. */
+export interface ModuleBlock {
+  typeLabel: string;
+  ports: BlockPort[];
+  /** Ports on the busiest of the left and right sides (the block is tall enough for them). */
+  rows: number;
+  /** Ports on the busiest of the top and bottom sides (the block is wide enough for them). */
+  columns: number;
+}
 
 export interface ElementNodeData extends Record<string, unknown> {
   label: string;
@@ -17,6 +38,12 @@ export interface ElementNodeData extends Record<string, unknown> {
   description: string | null;
   /** Most severe diagnostic naming this element, if any. */
   problem: "error" | "warning" | null;
+  /** For a module: drawn as a block with its ports (node type "module"). */
+  module?: ModuleBlock;
+  /** Put before every data-testid (the inner view of a module: `inner-`). */
+  testPrefix?: string;
+  /** Drawn in a view that edits nothing: no knob to draw a bond from. */
+  readOnly?: boolean;
 }
 
 export interface BondEdgeData extends Record<string, unknown> {
@@ -29,13 +56,13 @@ export interface BondEdgeData extends Record<string, unknown> {
   dimension: number;
 }
 
-export type ElementNode = Node<ElementNodeData, "element">;
+export type ElementNode = Node<ElementNodeData, "element" | "module">;
 
-/**
- * Canvas units per document unit. Document layouts space elements about 100 units apart; the
- * canvas spreads them so that labels large enough for a projector do not overlap.
- */
-export const LAYOUT_SCALE = 1.25;
+/** Size assumed for a node the canvas has not measured yet. */
+const UNMEASURED = { width: 60, height: 44 };
+
+
+export { LAYOUT_SCALE };
 
 export function toFlow(p: { x: number; y: number }): { x: number; y: number } {
   return { x: p.x * LAYOUT_SCALE, y: p.y * LAYOUT_SCALE };
@@ -46,11 +73,45 @@ export function fromFlow(p: { x: number; y: number }): { x: number; y: number } 
 }
 export type BondEdge = Edge<BondEdgeData, "bond">;
 
+/** The centre of an element on the canvas (flow coordinates), from its layout and measured size. */
+function centreOf(doc: ModelDocument, id: string, measured: Record<string, { width: number; height: number }>): Point {
+  const p = toFlow(doc.layout.elements?.[id] ?? { x: 0, y: 0 });
+  const size = measured[id] ?? UNMEASURED;
+  return { x: p.x + size.width / 2, y: p.y + size.height / 2 };
+}
+
+/** A module's block: its ports placed on the sides that face the elements they are bonded to. */
+export function moduleBlock(
+  doc: ModelDocument,
+  library: Library,
+  id: string,
+  measured: Record<string, { width: number; height: number }>,
+): ModuleBlock | undefined {
+  const element = doc.elements.find((e) => e.id === id);
+  if (!element || !isModule(element, library)) return undefined;
+  const ports = modulePorts(doc, library, element);
+  const towards: Record<string, Point[]> = {};
+  const bonded: Record<string, number> = {};
+  for (const p of ports) {
+    const bonds = bondsAtPort(doc, id, p.name);
+    bonded[p.name] = bonds.length;
+    towards[p.name] = bonds.map((b) => centreOf(doc, b.from === id ? b.to : b.from, measured));
+  }
+  const layout = placePorts(ports.map((p) => p.name), centreOf(doc, id, measured), towards);
+  return {
+    typeLabel: moduleTypeLabel(element),
+    ports: layout.ports.map((pl, i) => ({ ...pl, dimension: ports[i].dimension, description: ports[i].description, bonds: bonded[pl.name] })),
+    rows: layout.rows,
+    columns: layout.columns,
+  };
+}
+
 export function toNodes(
   doc: ModelDocument,
   selection: Selection,
   analysis: Analysis | null,
   measured: Record<string, { width: number; height: number }>,
+  library: Library = {},
 ): ElementNode[] {
   const selected = new Set(selection.elements);
   const problems = new Map<string, "error" | "warning">();
@@ -63,9 +124,10 @@ export function toNodes(
     }
   }
   return doc.elements.map((e) => {
+    const block = moduleBlock(doc, library, e.id, measured);
     const node: ElementNode = {
       id: e.id,
-      type: "element",
+      type: block ? "module" : "element",
       position: toFlow(doc.layout.elements?.[e.id] ?? { x: 0, y: 0 }),
       selected: selected.has(e.id),
       data: {
@@ -77,6 +139,10 @@ export function toNodes(
         problem: problems.get(e.id) ?? null,
       },
     };
+    if (block) {
+      node.data.label = e.label && e.label.trim() !== "" ? e.label : e.id;
+      node.data.module = block;
+    }
     if (measured[e.id]) node.measured = measured[e.id];
     return node;
   });

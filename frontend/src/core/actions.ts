@@ -4,6 +4,8 @@
  */
 
 import { copyItems, deleteItems, GRID, moveElements, pasteItems, reverseBonds, type Clipboard } from "./commands";
+import { findElement } from "./document";
+import { isModule } from "./modules";
 import type { EditorStore } from "./store";
 
 /** What an action may reach besides the store: the canvas view and the document operations. */
@@ -83,6 +85,14 @@ function nudge(dx: number, dy: number) {
 }
 
 const hasElements = ({ store }: ActionContext) => store.getState().selection.elements.length > 0;
+
+/** The one selected element when it is a module (and no module is open), else null. */
+function selectedModule(store: EditorStore): string | null {
+  const { doc, selection, library, openModule } = store.getState();
+  if (openModule || selection.elements.length !== 1 || selection.bonds.length > 0) return null;
+  const el = findElement(doc, selection.elements[0]);
+  return el && isModule(el, library) ? el.id : null;
+}
 
 export const ACTIONS: Action[] = [
   {
@@ -170,11 +180,26 @@ export const ACTIONS: Action[] = [
   },
   {
     id: "deselect",
-    label: "Clear selection / cancel",
+    label: "Clear selection / cancel / back out of an opened module",
     keys: [{ key: "Escape" }],
     run: ({ store }) => {
+      if (store.getState().openModule) {
+        store.closeModuleView();
+        return;
+      }
       store.set({ armedType: null });
       store.select({});
+    },
+  },
+  {
+    id: "open-module",
+    label: "Open the selected module (show its inner graph)",
+    // Not Enter: the key handler takes its keys from every focused button.
+    keys: [{ key: "o" }],
+    enabled: ({ store }) => selectedModule(store) !== null,
+    run: ({ store }) => {
+      const id = selectedModule(store);
+      if (id) store.openModuleView([id]);
     },
   },
   { id: "nudge-left", label: "Move selection left", keys: [{ key: "ArrowLeft" }], enabled: hasElements, run: nudge(-1, 0) },

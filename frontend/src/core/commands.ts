@@ -20,10 +20,13 @@ import {
   type ParameterValue,
   type Point,
   type Value,
+  LATEST_VERSION,
 } from "./document";
-import { defaultParameters, isTwoPort, type Library } from "./library";
+import { CommandError } from "./errors";
+import { defaultParameters, isModuleType, isTwoPort, type Library } from "./library";
+import { isModule, pickModulePort } from "./modules";
 
-export class CommandError extends Error {}
+export { CommandError };
 
 export const GRID = 20;
 
@@ -57,7 +60,15 @@ function withPositions(doc: ModelDocument, positions: Record<string, Point>): Mo
   return { ...doc, layout: { ...doc.layout, elements: { ...(doc.layout.elements ?? {}), ...positions } } };
 }
 
-/** Add an element of a library type at a canvas position; returns the document and the new id. */
+/** The document as version 2 when it uses what version 2 adds (modules, vector bonds). */
+function asVersion2(doc: ModelDocument): ModelDocument {
+  return doc.version >= LATEST_VERSION ? doc : { ...doc, version: LATEST_VERSION };
+}
+
+/**
+ * Add an element of a library type at a canvas position; returns the document and the new id.
+ * It starts with the type's default parameters and, for a RigidBody, its default points.
+ */
 export function addElement(
   doc: ModelDocument,
   library: Library,
@@ -72,15 +83,17 @@ export function addElement(
   const element: Element = { id: newId, type };
   const params = defaultParameters(spec);
   if (Object.keys(params).length > 0) element.parameters = params;
-  const next = { ...doc, elements: [...doc.elements, element] };
+  if (spec.points) element.points = Object.fromEntries(Object.entries(spec.points.default).map(([k, v]) => [k, [...v]]));
+  let next: ModelDocument = { ...doc, elements: [...doc.elements, element] };
+  if (isModuleType(spec)) next = asVersion2(next);
   return { doc: withPositions(next, { [newId]: snap(at) }), id: newId };
 }
 
-/** Number of bonds a type allows (junctions: any). */
+/** Number of bonds a type allows (junctions and modules: any). */
 function maxBonds(library: Library, type: string): number {
   const spec = library[type];
   if (!spec) return Infinity;
-  if (spec.max_bonds === null || spec.max_bonds === undefined) return spec.category === "junction" ? Infinity : 1;
+  if (spec.max_bonds === null || spec.max_bonds === undefined) return spec.category === "junction" || spec.category === "module" ? Infinity : 1;
   return spec.max_bonds;
 }
 
@@ -98,13 +111,24 @@ export function pickPort(doc: ModelDocument, elementId: string, end: "from" | "t
   return preferred.find((p) => !used.has(p));
 }
 
-/** Add a bond from one element to another (power direction `from` -> `to`). */
+/** The ports a drawing gesture named at each end (a module's port marker), if any. */
+export interface BondEnds {
+  fromPort?: string | null;
+  toPort?: string | null;
+}
+
+/**
+ * Add a bond from one element to another (power direction `from` -> `to`). At a module it takes
+ * the port the gesture named, else the module's first free port (of the dimension of the port
+ * at the other end, when that is a module too), and the bond takes that port's dimension.
+ */
 export function addBond(
   doc: ModelDocument,
   library: Library,
   from: string,
   to: string,
   id?: string,
+  ends: BondEnds = {},
 ): { doc: ModelDocument; id: string } {
   if (from === to) throw new CommandError(`a bond needs two elements; ${from} cannot be bonded to itself`);
   const a = findElement(doc, from);
@@ -121,9 +145,24 @@ export function addBond(
     }
   }
   const bond: Bond = { id: id ?? freshId(doc, "b"), from, to };
-  if (isTwoPort(library[a.type])) bond.from_port = pickPort(doc, from, "from");
-  if (isTwoPort(library[b.type])) bond.to_port = pickPort(doc, to, "to");
-  return { doc: { ...doc, bonds: [...doc.bonds, bond] }, id: bond.id };
+  const aModule = isModule(a, library);
+  const bModule = isModule(b, library);
+  let dimension: number | undefined;
+  // A named port decides the dimension; the other module end then takes a port of that dimension.
+  const order: ("from" | "to")[] = !ends.fromPort && ends.toPort ? ["to", "from"] : ["from", "to"];
+  for (const end of order) {
+    const [el, isMod, port] = end === "from" ? [a, aModule, ends.fromPort] : [b, bModule, ends.toPort];
+    if (!isMod) continue;
+    const picked = pickModulePort(doc, library, el.id, { port, dimension });
+    dimension = picked.dimension;
+    if (end === "from") bond.from_port = picked.name;
+    else bond.to_port = picked.name;
+  }
+  if (!aModule && isTwoPort(library[a.type])) bond.from_port = pickPort(doc, from, "from");
+  if (!bModule && isTwoPort(library[b.type])) bond.to_port = pickPort(doc, to, "to");
+  if (dimension !== undefined && dimension > 1) bond.dimension = dimension;
+  const next = { ...doc, bonds: [...doc.bonds, bond] };
+  return { doc: dimension !== undefined && dimension > 1 ? asVersion2(next) : next, id: bond.id };
 }
 
 /** Reverse the power direction of bonds: swap their ends and ports. */
@@ -137,6 +176,7 @@ export function reverseBonds(doc: ModelDocument, ids: string[]): ModelDocument {
       const r: Bond = { id: b.id, from: b.to, to: b.from };
       if (b.to_port) r.from_port = b.to_port;
       if (b.from_port) r.to_port = b.from_port;
+      if (b.dimension !== undefined) r.dimension = b.dimension; // a vector bond stays one
       return r;
     }),
   };

@@ -78,6 +78,28 @@ export interface Point {
   y: number;
 }
 
+/** A port of a submodel: the inner element (and its port) an outer bond attaches to. */
+export interface SubmodelPort {
+  element: string;
+  port?: string | null;
+  /** 1 (the default) for scalar bonds, 3 for vector bonds of dimension 3, ... */
+  dimension?: number;
+}
+
+/**
+ * A bond graph used by reference: an element of type `module` names one of the document's
+ * `modules`. The editor reads its ports and parameters; it does not edit it.
+ */
+export interface Submodel {
+  description?: string;
+  parameters?: Record<string, Parameter>;
+  elements?: Element[];
+  bonds?: Bond[];
+  observers?: Observer[];
+  outputs?: Record<string, Output>;
+  ports?: Record<string, SubmodelPort>;
+}
+
 /** Editor-only data; the engine never reads it. `elements` holds canvas positions by element id. */
 export interface Layout {
   elements?: Record<string, Point>;
@@ -105,7 +127,7 @@ export interface ModelDocument {
   plots: Plot[];
   layout: Layout;
   /** Submodels used by elements of type `module` (kept as they are; the editor does not edit them). */
-  modules?: Record<string, Record<string, unknown>>;
+  modules?: Record<string, Submodel>;
   /** What the 3D view shows; never read by the engine. */
   scene?: Record<string, unknown> | null;
 }

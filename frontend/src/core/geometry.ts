@@ -8,6 +8,12 @@
 
 import type { Point } from "./document";
 
+/**
+ * Canvas units per document unit. Document layouts space elements about 100 units apart; the
+ * canvas spreads them so that labels large enough for a projector do not overlap.
+ */
+export const LAYOUT_SCALE = 1.25;
+
 /** A node's box on the canvas: its centre and size. */
 export interface Box {
   cx: number;
@@ -44,6 +50,8 @@ export interface BondGlyph {
   stroke: string | null;
   /** Where to put the bond's id: the midpoint, set off on the side away from the barb. */
   labelAt: Point;
+  /** For a bond routed through bends: every point of its line, from start to end. */
+  points?: Point[];
 }
 
 const fmt = (v: number) => {
@@ -119,6 +127,59 @@ export function bondGlyph(
   };
 }
 
+/** The path through points: `M a L b L c ...`. */
+export function polylinePath(points: Point[]): string {
+  return points.map((p, i) => `${i === 0 ? "M" : "L"} ${pt(p)}`).join(" ");
+}
+
+const unit = (a: Point, b: Point): Point | null => {
+  const dx = b.x - a.x;
+  const dy = b.y - a.y;
+  const len = Math.hypot(dx, dy);
+  return len < 1e-9 ? null : { x: dx / len, y: dy / len };
+};
+
+/**
+ * The glyph of a bond routed through points `via` (a laid-out graph's bends around other
+ * nodes): the line leaves `from` towards the first point and comes into `to` from the last;
+ * the half-arrow lies along the last leg and a stroke across the leg at its end. Without points
+ * it is `bondGlyph`.
+ */
+export function routedBondGlyph(
+  from: Box,
+  to: Box,
+  strokeAt: "from" | "to" | null,
+  via: Point[],
+  o: GlyphOptions = DEFAULT_GLYPH,
+): BondGlyph | null {
+  if (via.length === 0) return bondGlyph(from, to, strokeAt, o);
+  const first = unit({ x: from.cx, y: from.cy }, via[0]);
+  const lastLeg = unit(via[via.length - 1], { x: to.cx, y: to.cy });
+  if (!first || !lastLeg) return bondGlyph(from, to, strokeAt, o);
+  const start = boxExit(from, first, o.gap);
+  const end = boxExit(to, { x: -lastLeg.x, y: -lastLeg.y }, o.gap);
+  const n = { x: lastLeg.y, y: -lastLeg.x };
+  const n0 = { x: first.y, y: -first.x };
+  const points = [start, ...via, end];
+  // The label at the middle of the middle leg, set off on the side away from the barb.
+  const k = Math.floor((points.length - 1) / 2);
+  const a = points[k];
+  const b = points[k + 1];
+  const legN = unit(a, b) ?? lastLeg;
+  const mid = { x: (a.x + b.x) / 2, y: (a.y + b.y) / 2 };
+  return {
+    start,
+    end,
+    direction: lastLeg,
+    normal: n,
+    line: polylinePath(points),
+    halfArrow: halfArrowPath(end, lastLeg, n, o),
+    stroke: strokeAt === null ? null : strokeAt === "to" ? causalStrokePath(end, n, o) : causalStrokePath(start, n0, o),
+    labelAt: { x: mid.x - legN.y * o.labelOffset, y: mid.y + legN.x * o.labelOffset },
+    points,
+  };
+}
+
 /** Kinds of causality a bond can show; the canvas and the legend colour them alike. */
 export type CausalKind = "integral" | "derivative" | "conflict" | "unknown";
 
@@ -170,4 +231,31 @@ export function vectorBondLines(start: Point, end: Point, n: Point, lineWidth: n
   const off = lineWidth; // centre to centre: two widths; gap between the edges: one width
   const shift = (p: Point, s: number) => ({ x: p.x + n.x * off * s, y: p.y + n.y * off * s });
   return [linePath(shift(start, 1), shift(end, 1)), linePath(shift(start, -1), shift(end, -1))];
+}
+
+/**
+ * The two lines of a vector bond routed through bends: the polyline offset to either side by
+ * one line width (as `vectorBondLines`), each bend mitred so the lines stay parallel.
+ */
+export function vectorPolylineLines(points: Point[], lineWidth: number): [string, string] {
+  const normals = points.slice(1).map((p, i) => {
+    const u = unit(points[i], p) ?? { x: 1, y: 0 };
+    return { x: u.y, y: -u.x };
+  });
+  const offsetAt = (i: number): Point => {
+    const a = normals[Math.max(0, i - 1)];
+    const b = normals[Math.min(normals.length - 1, i)];
+    const m = { x: a.x + b.x, y: a.y + b.y };
+    const len = Math.hypot(m.x, m.y);
+    if (len < 1e-9) return a;
+    const mitre = { x: m.x / len, y: m.y / len };
+    const cos = mitre.x * a.x + mitre.y * a.y; // 1 on a straight run, smaller at a sharp bend
+    const k = 1 / Math.max(cos, 0.3);
+    return { x: mitre.x * k, y: mitre.y * k };
+  };
+  const side = (s: number) => polylinePath(points.map((p, i) => {
+    const n = offsetAt(i);
+    return { x: p.x + n.x * lineWidth * s, y: p.y + n.y * lineWidth * s };
+  }));
+  return [side(1), side(-1)];
 }

@@ -141,4 +141,4 @@ export function paletteKeys(order: string[]): Record<string, string> {
 }
 
 /** Plain keys (no modifier) that editor commands use, so the palette never takes them. */
-export const RESERVED_KEYS = new Set(["x", "?"]);
+export const RESERVED_KEYS = new Set(["x", "o", "?"]);

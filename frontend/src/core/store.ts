@@ -100,6 +100,12 @@ export interface EditorState {
    * copy" (see ui/Share.tsx); nothing of it is dirty, drafted or saved.
    */
   readOnly?: boolean;
+  /**
+   * The module whose inner graph is shown instead of the model's (ui/ModuleView.tsx): the
+   * module element, then the instances nested inside it, outermost first. A view only: while it
+   * is open the document is not edited.
+   */
+  openModule?: { path: string[] } | null;
   undoLabel?: string;
   redoLabel?: string;
 }
@@ -175,6 +181,7 @@ export class EditorStore {
    * is then unchanged). Returns the command's extra result, if any.
    */
   apply<R = void>(label: string, command: (doc: ModelDocument) => ModelDocument | { doc: ModelDocument; result: R }): R | undefined {
+    if (this.refusedInsideModule()) return undefined;
     const before = this.state.doc;
     const out = command(before);
     const [after, result] = "format" in out ? [out as ModelDocument, undefined] : [out.doc, out.result];
@@ -208,7 +215,7 @@ export class EditorStore {
 
   undo(): void {
     this.gesture = null;
-    if (!this.history.canUndo) return;
+    if (!this.history.canUndo || this.refusedInsideModule()) return;
     const doc = this.history.undo(this.state.doc);
     this.state = { ...this.state, doc, selection: this.prune(doc, this.state.selection), ...this.historyFlags() };
     this.emit();
@@ -216,7 +223,7 @@ export class EditorStore {
 
   redo(): void {
     this.gesture = null;
-    if (!this.history.canRedo) return;
+    if (!this.history.canRedo || this.refusedInsideModule()) return;
     const doc = this.history.redo(this.state.doc);
     this.state = { ...this.state, doc, selection: this.prune(doc, this.state.selection), ...this.historyFlags() };
     this.emit();
@@ -241,9 +248,37 @@ export class EditorStore {
       cursorTime: null,
       overlay: null,
       readOnly: !!options.readOnly,
+      openModule: null,
       ...this.historyFlags(),
     };
     this.emit();
+  }
+
+  /** Whether the inner graph of a module is shown; then edits are refused, with a message. */
+  private refusedInsideModule(): boolean {
+    const open = this.state.openModule;
+    if (!open) return false;
+    this.notify(`Inside ${open.path.join(" › ")} nothing is edited: press Esc to go back to the model.`);
+    return true;
+  }
+
+  /**
+   * Show the inner graph of a module: `path` is the module element, then the instances nested
+   * inside it. The model's selection is cleared (so no key acts on what cannot be seen).
+   */
+  openModuleView(path: string[]): void {
+    if (path.length === 0) return;
+    this.gesture = null;
+    this.set({ openModule: { path: [...path] }, selection: EMPTY_SELECTION, armedType: null });
+  }
+
+  /** Go back out of the opened module: `levels` levels up (all the way with Infinity). */
+  closeModuleView(levels = 1): void {
+    const open = this.state.openModule;
+    if (!open) return;
+    const path = open.path.slice(0, Math.max(0, open.path.length - levels));
+    if (path.length) this.set({ openModule: { path } });
+    else this.set({ openModule: null, selection: { elements: [open.path[0]], bonds: [] } }); // O opens it again
   }
 
   /** Mark the current document as saved (no longer dirty). */

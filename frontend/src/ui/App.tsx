@@ -15,6 +15,7 @@ import { Equations } from "./Equations";
 import { Exercise } from "./Exercise";
 import { useEditorSelector } from "./hooks";
 import { Inspector } from "./Inspector";
+import { ModuleView } from "./ModuleView";
 import { Palette } from "./Palette";
 import { Parameters } from "./Parameters";
 import { Plots } from "./Plots";
@@ -304,7 +305,7 @@ export function App({ store }: { store: EditorStore }) {
       {!presenting && <main className="bs-main">
         <Palette store={store} />
         <div className="bs-centre">
-          <Canvas store={store} onReady={onCanvasReady} />
+          <Canvas store={store} onReady={onCanvasReady} overlay={ModuleView} />
           <div className="bs-bottom" hidden={!plotsShown} data-testid="bottom-panel">
             <BottomTabs store={store} plots={<Plots store={store} onRun={onRun} />} />
             <View3D store={store} />

@@ -11,9 +11,11 @@ import {
 } from "../core/commands";
 import { findBond, findElement, formatValue, parseValue, type ModelDocument, type Value } from "../core/document";
 import { parameterGroups, type ElementType } from "../core/library";
+import { isModule } from "../core/modules";
 import { fieldProblems } from "../core/problems";
 import type { Diagnostic, EditorStore } from "../core/store";
 import { useEditorSelector } from "./hooks";
+import { ModuleForm } from "./ModuleInspector";
 import { ChartView } from "./Plots";
 
 interface FieldProps {
@@ -83,6 +85,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
   const { doc, library, analysis } = useEditorSelector(store, (s) => ({ doc: s.doc, library: s.library, analysis: s.analysis }));
   const element = findElement(doc, id);
   if (!element) return null;
+  if (isModule(element, library)) return <ModuleForm store={store} id={id} />;
   const spec: ElementType | undefined = library[element.type];
   const diags = analysis?.diagnostics;
   const params = element.parameters ?? {};
