@@ -76,4 +76,38 @@ describe("actions", () => {
     expect(pos.Se3.x).toBeGreaterThan(pos.Se2.x);
     expect(c.store.getState().doc.bonds.length).toBe(3);
   });
+
+  it("O opens the selected module, Esc goes back out and selects it; edits are refused inside", () => {
+    const c = ctx();
+    c.store.set({ library });
+    c.store.apply("body", (d) => addElement(d, library, "RigidBody", { x: 400, y: 0 }).doc);
+    c.store.select({ elements: ["Se1"] });
+    const open = actionForKey({ key: "o" })!;
+    expect(open.id).toBe("open-module");
+    expect(runAction(open, c)).toBe(false); // an Se is not a module
+    c.store.select({ elements: ["RigidBody1"] });
+    expect(runAction(open, c)).toBe(true);
+    expect(c.store.getState().openModule).toEqual({ path: ["RigidBody1"] });
+    expect(c.store.getState().selection.elements).toEqual([]);
+    // inside, nothing changes the document
+    const before = c.store.getState().doc;
+    c.store.apply("Add", (d) => addElement(d, library, "C", { x: 0, y: 200 }).doc);
+    c.store.undo();
+    expect(c.store.getState().doc).toBe(before);
+    expect(c.store.getState().message?.text).toMatch(/Inside RigidBody1 nothing is edited/);
+    runAction(actionForKey({ key: "Escape" })!, c);
+    expect(c.store.getState().openModule).toBeNull();
+    expect(c.store.getState().selection.elements).toEqual(["RigidBody1"]);
+    c.store.undo(); // editing again once out
+    expect(c.store.getState().doc.elements.map((e) => e.id)).toEqual(["Se1", "j1_1"]);
+  });
+
+  it("Esc goes out one level of nested modules at a time", () => {
+    const c = ctx();
+    c.store.openModuleView(["P", "inner"]);
+    runAction(actionForKey({ key: "Escape" })!, c);
+    expect(c.store.getState().openModule).toEqual({ path: ["P"] });
+    c.store.closeModuleView(Infinity);
+    expect(c.store.getState().openModule).toBeNull();
+  });
 });

@@ -1,5 +1,5 @@
 import { describe, expect, it } from "vitest";
-import { BOND_WIDTHS, bondGlyph, boxExit, causalKind, causalStrokePath, glyphOptions, halfArrowPath, DEFAULT_GLYPH, vectorBondLines } from "./geometry";
+import { BOND_WIDTHS, bondGlyph, boxExit, causalKind, causalStrokePath, glyphOptions, halfArrowPath, routedBondGlyph, DEFAULT_GLYPH, vectorBondLines, vectorPolylineLines } from "./geometry";
 
 const box = (cx: number, cy: number, width = 40, height = 20) => ({ cx, cy, width, height });
 
@@ -71,6 +71,46 @@ describe("bondGlyph", () => {
   it("puts the label on the side away from the barb", () => {
     const g = bondGlyph(box(0, 0), box(200, 0), null)!;
     expect(g.labelAt.y).toBeGreaterThan(0);
+  });
+});
+
+describe("routedBondGlyph", () => {
+  it("runs through its bends, leaving towards the first and arriving from the last", () => {
+    const g = routedBondGlyph(box(0, 0), box(200, 0), "to", [{ x: 100, y: 100 }])!;
+    expect(g.line.split(" L ")).toHaveLength(3);
+    expect(g.line).toContain("L 100 100 L");
+    // it leaves the first box downwards-right, through its bottom side
+    expect(g.start.y).toBeCloseTo(10 + DEFAULT_GLYPH.gap * Math.SQRT1_2);
+    // the last leg runs up-right: the half-arrow and the stroke lie along it, at the end
+    expect(g.direction.x).toBeCloseTo(Math.SQRT1_2);
+    expect(g.direction.y).toBeCloseTo(-Math.SQRT1_2);
+    const [x1, y1] = seg(g.halfArrow);
+    expect([x1, y1]).toEqual([Math.round(g.end.x * 100) / 100, Math.round(g.end.y * 100) / 100]);
+    expect(g.stroke).not.toBeNull();
+  });
+
+  it("is the straight glyph without bends", () => {
+    expect(routedBondGlyph(box(0, 0), box(200, 0), "from", [])).toEqual(bondGlyph(box(0, 0), box(200, 0), "from"));
+  });
+
+  it("draws a vector bond's two lines parallel through its bends, one line width either side", () => {
+    const g = routedBondGlyph(box(0, 0), box(200, 0), null, [{ x: 100, y: 100 }])!;
+    const [a, b] = vectorPolylineLines(g.points!, 3);
+    const pts = (d: string) => d.replace(/[ML]/g, " ").trim().split(/\s+/).map(Number);
+    const pa = pts(a);
+    const pb = pts(b);
+    expect(pa).toHaveLength(6);
+    // at the start the two lines are 2 x 3 apart, across the first leg (down-right)
+    expect(Math.hypot(pa[0] - pb[0], pa[1] - pb[1])).toBeCloseTo(6, 1);
+    // at the bend they are further apart (mitred), on either side of the bend point
+    expect((pa[2] + pb[2]) / 2).toBeCloseTo(100, 1);
+    expect((pa[3] + pb[3]) / 2).toBeCloseTo(100, 1);
+    expect(Math.hypot(pa[2] - pb[2], pa[3] - pb[3])).toBeGreaterThan(6);
+  });
+
+  it("ends right at a box of no size (a module's port)", () => {
+    const g = routedBondGlyph(box(0, 0), { cx: 200, cy: 0, width: 0, height: 0 }, null, [])!;
+    expect(g.end).toEqual({ x: 200 - DEFAULT_GLYPH.gap, y: 0 });
   });
 });
 
