@@ -78,3 +78,35 @@ describe("Diagnostics", () => {
     expect(s.getState().selection).toEqual({ elements: ["Se1", "Se2"], bonds: ["b2"] });
   });
 });
+
+describe("Inspector of a module", () => {
+  it("shows a RigidBody's parameters from the library, edits a point as a vector and adds a point", () => {
+    const s = store();
+    s.apply("add", (d) => addElement(d, library, "RigidBody", { x: 0, y: 0 }).doc);
+    s.select({ elements: ["RigidBody1"] });
+    render(<Inspector store={s} />);
+    expect(screen.getByTestId("inspector").dataset.module).toBe("true");
+    expect((screen.getByTestId("param-mass") as HTMLInputElement).value).toBe("1");
+    expect(screen.getByTestId("param-mass").parentElement?.textContent).toContain("kg");
+    // a vector parameter as three fields
+    expect((screen.getByTestId("param-inertia-y") as HTMLInputElement).value).toBe("0.001");
+    const x = screen.getByTestId("point-P2-x") as HTMLInputElement;
+    fireEvent.change(x, { target: { value: "L/2" } });
+    fireEvent.keyDown(x, { key: "Enter" });
+    expect(s.getState().doc.elements[0].points!.P2).toEqual(["L/2", 0, 0]);
+    fireEvent.click(screen.getByTestId("add-point"));
+    expect(Object.keys(s.getState().doc.elements[0].points!)).toEqual(["P1", "P2", "P3"]);
+    expect(screen.getByTestId("module-port-P3").textContent).toContain("free");
+    fireEvent.click(screen.getByTestId("open-module"));
+    expect(s.getState().openModule).toEqual({ path: ["RigidBody1"] });
+  });
+});
+
+describe("Palette of modules", () => {
+  it("groups the module types after the primitives", () => {
+    render(<Palette store={store()} />);
+    const group = screen.getByTestId("palette-modules");
+    expect(group.textContent).toContain("Modules");
+    expect([...group.querySelectorAll("[data-testid^=palette-]")].map((b) => (b as HTMLElement).dataset.testid)).toEqual(["palette-RigidBody", "palette-CompliantJoint"]);
+  });
+});
