@@ -153,3 +153,26 @@ test("a RigidBody dropped from the palette gets its points as ports; an Se bonde
   await expect(page.getByTestId("bond-b2")).toBeVisible();
   expect(await editorState(page, "(s) => s.doc.bonds[1]")).toMatchObject({ from: "Sf1", to: "RigidBody1", to_port: names[1], dimension: 3 });
 });
+
+test("in presenter mode a module opens inside the graph's panel, and Esc comes back", async ({ page }) => {
+  await page.goto("/");
+  await page.evaluate(() => {
+    window.localStorage.clear();
+    window.localStorage.setItem("bondstudio:presenter", "1");
+  });
+  await page.goto("/");
+  await expect(page.getByTestId("presenter-layout")).toBeVisible();
+  await openLibrary(page, "two_link_finger");
+  await page.getByTestId("element-link1").dblclick();
+  const panel = page.getByTestId("panel-graph");
+  await expect(panel.getByTestId("module-view")).toHaveAttribute("data-status", "ok");
+  await expect(panel.getByTestId("inner-port-O2")).toBeVisible();
+  // the view stays inside the graph's panel
+  const p = (await panel.boundingBox())!;
+  const v = (await panel.getByTestId("module-view").boundingBox())!;
+  expect(v.x).toBeGreaterThanOrEqual(p.x - 1);
+  expect(v.x + v.width).toBeLessThanOrEqual(p.x + p.width + 1);
+  await page.keyboard.press("Escape");
+  await expect(page.getByTestId("module-view")).toHaveCount(0);
+  await expect(page.getByTestId("element-link1")).toBeVisible();
+});

@@ -301,7 +301,7 @@ export function App({ store }: { store: EditorStore }) {
           {message.text}
         </div>
       )}
-      {presenting && <PresenterLayout store={store} graph={<Canvas store={store} onReady={onCanvasReady} />} fitGraph={ctx.fitView} onRun={onRun} onTune={onTune} />}
+      {presenting && <PresenterLayout store={store} graph={<Canvas store={store} onReady={onCanvasReady} overlay={ModuleView} />} fitGraph={ctx.fitView} onRun={onRun} onTune={onTune} />}
       {!presenting && <main className="bs-main">
         <Palette store={store} />
         <div className="bs-centre">

@@ -96,7 +96,7 @@ export const ModuleView = memo(function ModuleView({ store }: { store: EditorSto
             onOpen={(id) => store.openModuleView([...path, id])}
           />
           </div>
-          <aside className="bs-module-info" data-testid="module-info">
+          <aside className={`bs-module-info${picked || pickedPort ? " picked" : ""}`} data-testid="module-info">
             {picked ? (
               <>
                 <h4>
