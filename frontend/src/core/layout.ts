@@ -5,10 +5,12 @@
  * room. Pure and deterministic: the same graph is always laid out the same way.
  *
  * The steps are those of Sugiyama's method, kept small: cycles broken by reversing the edges
- * that close them (depth-first, in input order), columns by longest path from the sources,
- * order in a column by the median of the neighbours' positions (a few sweeps both ways), then
- * coordinates: columns as wide as their widest node, nodes stacked with a gap and pulled level
- * with their neighbours in the column before.
+ * that close them (depth-first, in input order); columns by longest path from the sources (or
+ * as the caller gives them); an edge across several columns carried by a placeholder in each
+ * column between, so that it bends around the nodes there (`bends`); the order in a column by
+ * the median of the neighbours' places (a few sweeps both ways, the order with the fewest
+ * crossings kept); then coordinates: columns as wide as their widest node, each column stacked
+ * with gaps and shifted, a few times over, to bring its nodes level with their neighbours.
  */
 
 export interface LayoutNode {
