@@ -39,6 +39,27 @@ describe("EngineSync", () => {
     stop();
   });
 
+  it("drops an analysis that comes back after the document changed again", async () => {
+    const answers: ((a: { ok: boolean; causality: Record<string, string>; diagnostics: never[] }) => void)[] = [];
+    const analyze = vi.fn(() => new Promise<{ ok: boolean; causality: Record<string, string>; diagnostics: never[] }>((r) => answers.push(r)));
+    const { store, stop } = setup({ analyze });
+    store.apply("add", (d) => addElement(d, library, "Se", { x: 0, y: 0 }).doc);
+    await wait(30); // the first document's analysis is asked for ...
+    expect(analyze).toHaveBeenCalledTimes(1);
+    store.apply("add", (d) => addElement(d, library, "1", { x: 100, y: 0 }).doc); // ... then it changes
+    answers[0]({ ok: true, causality: { old: "to" }, diagnostics: [] }); // the old answer lands in the pause
+    await wait(1);
+    expect(store.getState().analysis).toBeNull();
+    expect(store.getState().analysisStatus).toBe("pending");
+    await wait(30);
+    expect(analyze).toHaveBeenCalledTimes(2);
+    answers[1]({ ok: true, causality: { b1: "to" }, diagnostics: [] });
+    await wait(1);
+    expect(store.getState().analysis?.causality).toEqual({ b1: "to" });
+    expect(store.getState().analysisStatus).toBe("ok");
+    stop();
+  });
+
   it("shows a refused model's problems as diagnostics", async () => {
     const { store, stop } = setup({
       analyze: vi.fn(async () => {

@@ -59,6 +59,7 @@ export class EngineSync {
     }
     this.lastKey = key;
     if (this.timer) clearTimeout(this.timer);
+    this.analyzeSeq++; // an analysis still on its way is of an older document: it is not shown
     this.store.set({ analysisStatus: "pending" });
     this.timer = setTimeout(() => void this.analyze(), this.debounceMs);
   }
