@@ -32,20 +32,24 @@ test("the two-link finger: link1 is a block with its ports, c3 meets it at O2, a
   for (const port of ["O1", "O2", "omega", "com"]) await expect(page.getByTestId(`port-link1-${port}`)).toContainText(port);
   await expect(page.getByTestId("port-j1-wb")).toBeVisible();
 
-  // c3 leaves link1 from its O2 port: the line starts at the port marker on the block's border,
-  // not at the block's centre; c1 ends at O1.
+  // c3 leaves link1 from its O2 port: the line starts just outside the port marker on the block's
+  // border (where its causal stroke shows), not at the block's centre; c1 ends at O1. It stops at
+  // a square around the port point, BOND_WIDTHS.editor.port = 26 across for a 17-wide marker.
   await page.waitForTimeout(300); // let the canvas settle after fitting the view
   const o2 = await centreOf(page, "port-marker-link1-O2");
   const block = await centreOf(page, "element-link1");
   const c3 = await bondEnds(page, "c3");
   const near = (p: { x: number; y: number }, q: { x: number; y: number }) => Math.hypot(p.x - q.x, p.y - q.y);
-  expect(near(c3.start, o2)).toBeLessThan(o2.box.width / 2 + 6);
+  const clear = ((o2.box.width * 26) / 17 / 2) * Math.SQRT2 + 6; // the clearance square's corner on screen, and a vector line's offset
+  expect(near(c3.start, o2)).toBeLessThan(clear);
+  expect(near(c3.start, o2)).toBeGreaterThan(o2.box.width / 2); // outside the marker
   expect(near(c3.start, block)).toBeGreaterThan(Math.min(block.box.width, block.box.height) / 2 - 4);
   const edge = Math.min(Math.abs(c3.start.x - block.box.x), Math.abs(c3.start.x - (block.box.x + block.box.width)),
     Math.abs(c3.start.y - block.box.y), Math.abs(c3.start.y - (block.box.y + block.box.height)));
-  expect(edge).toBeLessThan(8); // on the block's border
+  expect(edge).toBeLessThan(clear); // at the block's border
   const o1 = await centreOf(page, "port-marker-link1-O1");
-  expect(near((await bondEnds(page, "c1")).end, o1)).toBeLessThan(o1.box.width / 2 + 6);
+  expect(near((await bondEnds(page, "c1")).end, o1)).toBeLessThan(clear);
+  expect(near((await bondEnds(page, "c1")).end, o1)).toBeGreaterThan(o1.box.width / 2);
   await keepScreenshot(page, "modules-finger.png");
 
   // The inspector shows the body's parameters from the library and its points.

@@ -8,9 +8,9 @@ import type { OverlayEdgeData } from "./overlay";
 
 /**
  * Where a bond ends at a node: its box (the bond is clipped at the border), or at a module's
- * port, the port's point on the block's border.
+ * port, a small square around the port's point on the block's border (clear of its marker).
  */
-function anchorOf(node: ReturnType<typeof useInternalNode<ElementNode>>, port: string | null): Box | null {
+function anchorOf(node: ReturnType<typeof useInternalNode<ElementNode>>, port: string | null, clearance: number): Box | null {
   if (!node) return null;
   const w = node.measured?.width ?? 0;
   const h = node.measured?.height ?? 0;
@@ -18,7 +18,7 @@ function anchorOf(node: ReturnType<typeof useInternalNode<ElementNode>>, port: s
   const p = node.internals.positionAbsolute;
   const box = { cx: p.x + w / 2, cy: p.y + h / 2, width: w, height: h };
   const placed = port ? node.data.module?.ports.find((q) => q.name === port) : undefined;
-  return placed ? portAnchor(box, placed) : box;
+  return placed ? portAnchor(box, placed, clearance) : box;
 }
 
 /** Extra edge data of the inner view of a module (canvas/InnerCanvas.tsx). */
@@ -33,9 +33,9 @@ export interface InnerEdgeData {
 
 /** A bond: line, half-arrow at `to`, causal stroke at the end the analysis names. */
 function BondEdgeViewImpl({ id, source, target, data, selected }: EdgeProps<BondEdge>) {
-  const from = anchorOf(useInternalNode<ElementNode>(source), data?.fromPort ?? null);
-  const to = anchorOf(useInternalNode<ElementNode>(target), data?.toPort ?? null);
   const w = BOND_WIDTHS[usePresenter() ? "presenter" : "editor"];
+  const from = anchorOf(useInternalNode<ElementNode>(source), data?.fromPort ?? null, w.port);
+  const to = anchorOf(useInternalNode<ElementNode>(target), data?.toPort ?? null, w.port);
   if (!from || !to || !data) return null;
   const vector = data.dimension > 1;
   const inner = data as InnerEdgeData;

@@ -209,12 +209,18 @@ export interface BondWidths {
   stroke: number;
   /** The bond id's distance from a scalar bond's line (its type is larger in presenter mode). */
   label: number;
+  /**
+   * The side of the square around a module's port point where a bond stops, so that its causal
+   * stroke and half-arrow stand clear of the port's marker (canvas/modules.css: 0.9em of the
+   * block's type, plus the vector ring).
+   */
+  port: number;
 }
 
 /** The editor's widths, and presenter mode's (a projector, read from the back of the room). */
 export const BOND_WIDTHS: Record<"editor" | "presenter", BondWidths> = {
-  editor: { line: 3, stroke: 5, label: 14 },
-  presenter: { line: 5, stroke: 8, label: 18 },
+  editor: { line: 3, stroke: 5, label: 14, port: 26 },
+  presenter: { line: 5, stroke: 8, label: 18, port: 31 },
 };
 
 /** Glyph options for a bond drawn with these widths: a vector bond's id clears both its lines. */

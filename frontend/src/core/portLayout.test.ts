@@ -46,5 +46,7 @@ describe("port layout", () => {
     expect(portPoint(box, { side: "top", at: 0.5 })).toEqual({ x: 100, y: 30 });
     expect(portPoint(box, { side: "bottom", at: 0.75 })).toEqual({ x: 120, y: 70 });
     expect(portAnchor(box, { side: "right", at: 0.5 })).toEqual({ cx: 140, cy: 50, width: 0, height: 0 });
+    // with a clearance, a square around the port point: a bond stops at its edge, clear of the marker
+    expect(portAnchor(box, { side: "right", at: 0.5 }, 26)).toEqual({ cx: 140, cy: 50, width: 26, height: 26 });
   });
 });

@@ -87,7 +87,7 @@ export function portPoint(box: Box, port: Pick<PortPlacement, "side" | "at">): P
 }
 
 /** A port as the anchor of a bond: a box of no size at the port, so the bond ends right at it. */
-export function portAnchor(box: Box, port: Pick<PortPlacement, "side" | "at">): Box {
+export function portAnchor(box: Box, port: Pick<PortPlacement, "side" | "at">, clearance = 0): Box {
   const p = portPoint(box, port);
-  return { cx: p.x, cy: p.y, width: 0, height: 0 };
+  return { cx: p.x, cy: p.y, width: clearance, height: clearance };
 }
