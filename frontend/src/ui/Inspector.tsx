@@ -1,4 +1,4 @@
-import { memo, useEffect, useState } from "react";
+import { memo, useEffect, useState, type ReactNode } from "react";
 import {
   CommandError,
   renameElement,
@@ -81,6 +81,19 @@ function run(store: EditorStore, label: string, f: (d: ModelDocument) => ModelDo
   }
 }
 
+/**
+ * A form's fields, all disabled while the model is read-only (opened from a share link: its
+ * sliders tune it, "Make a copy" edits it), so that they do not look editable.
+ */
+export function Locked({ store, children }: { store: EditorStore; children: ReactNode }) {
+  const readOnly = useEditorSelector(store, (s) => !!s.readOnly);
+  return (
+    <fieldset className="bs-fields" disabled={readOnly} data-locked={readOnly ? "true" : undefined} title={readOnly ? "Read-only: make a copy to edit" : undefined}>
+      {children}
+    </fieldset>
+  );
+}
+
 function ElementForm({ store, id }: { store: EditorStore; id: string }) {
   const { doc, library, analysis } = useEditorSelector(store, (s) => ({ doc: s.doc, library: s.library, analysis: s.analysis }));
   const element = findElement(doc, id);
@@ -95,84 +108,86 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
         {spec?.name ?? element.type} <code>{element.type}</code>
       </h3>
       {spec?.description && <p className="bs-muted">{spec.description}</p>}
-      <Field
-        label="id"
-        testid="field-id"
-        value={element.id}
-        description="Name used in expressions (e.g. JA.f) and on the canvas when there is no label"
-        onCommit={(t) => {
-          run(store, "Rename element", (d) => renameElement(d, id, t.trim()));
-          const nowId = t.trim();
-          if (findElement(store.getState().doc, nowId)) store.select({ elements: [nowId] });
-        }}
-      />
-      {element.type !== "0" && element.type !== "1" && (
+      <Locked store={store}>
         <Field
-          label="label"
-          testid="field-label"
-          value={element.label ?? ""}
-          placeholder={element.id}
-          onCommit={(t) => run(store, "Set label", (d) => setElementLabel(d, id, t))}
+          label="id"
+          testid="field-id"
+          value={element.id}
+          description="Name used in expressions (e.g. JA.f) and on the canvas when there is no label"
+          onCommit={(t) => {
+            run(store, "Rename element", (d) => renameElement(d, id, t.trim()));
+            const nowId = t.trim();
+            if (findElement(store.getState().doc, nowId)) store.select({ elements: [nowId] });
+          }}
         />
-      )}
-      {spec &&
-        parameterGroups(spec).map((group) => {
-          const active = group.find((p) => params[p.name] !== undefined) ?? group[0];
-          return (
-            <div key={group.map((g) => g.name).join("|")} className="bs-param-group">
-              {group.length > 1 && (
-                <select
-                  data-testid={`choice-${group[0].choice}`}
-                  value={active.name}
-                  onChange={(e) => {
-                    const next = group.find((g) => g.name === e.target.value)!;
-                    const v = next.default ?? (next.kind === "law" ? "0" : 1);
-                    run(store, "Choose law", (d) => setElementParameter(d, library, id, next.name, v as number | string));
-                  }}
-                >
-                  {group.map((g) => (
-                    <option key={g.name} value={g.name}>
-                      {g.name.replace(/_/g, " ")}
-                    </option>
-                  ))}
-                </select>
-              )}
-              <Field
-                label={active.name.replace(/_/g, " ")}
-                testid={`param-${active.name}`}
-                value={formatValue(params[active.name])}
-                unit={active.unit}
-                description={active.description + (active.variables.length ? ` Variables: ${active.variables.join(", ")}.` : "")}
-                placeholder={active.default !== undefined && active.default !== null ? String(active.default) : ""}
-                problems={fieldProblems(diags, id, active.name)}
-                onCommit={(t) => run(store, `Set ${active.name}`, (d) => setElementParameter(d, library, id, active.name, parseValue(t)))}
-              />
-            </div>
-          );
-        })}
-      {spec?.state && (
-        <Field
-          label={`initial ${spec.state}`}
-          testid="field-initial"
-          value={formatValue(element.initial)}
-          placeholder="0"
-          problems={fieldProblems(diags, id, "initial")}
-          description={`Initial ${spec.state === "p" ? "momentum" : "displacement"} of the state`}
-          onCommit={(t) => run(store, "Set initial state", (d) => setElementInitial(d, id, parseValue(t) as Value | Value[] | ""))}
-        />
-      )}
-      {spec && spec.ports.length >= 2 && (
-        <p className="bs-ports" data-testid="ports">
-          Ports:{" "}
-          {doc.bonds
-            .filter((b) => b.from === id || b.to === id)
-            .map((b) => `${b.from === id ? b.from_port : b.to_port} on ${b.id} (${b.from === id ? "out to " + b.to : "in from " + b.from})`)
-            .join("; ") || "no bonds yet"}{" "}
-          <button type="button" data-testid="swap-ports" onClick={() => store.apply("Swap ports", (d) => swapPorts(d, id))}>
-            Swap p1 ↔ p2
-          </button>
-        </p>
-      )}
+        {element.type !== "0" && element.type !== "1" && (
+          <Field
+            label="label"
+            testid="field-label"
+            value={element.label ?? ""}
+            placeholder={element.id}
+            onCommit={(t) => run(store, "Set label", (d) => setElementLabel(d, id, t))}
+          />
+        )}
+        {spec &&
+          parameterGroups(spec).map((group) => {
+            const active = group.find((p) => params[p.name] !== undefined) ?? group[0];
+            return (
+              <div key={group.map((g) => g.name).join("|")} className="bs-param-group">
+                {group.length > 1 && (
+                  <select
+                    data-testid={`choice-${group[0].choice}`}
+                    value={active.name}
+                    onChange={(e) => {
+                      const next = group.find((g) => g.name === e.target.value)!;
+                      const v = next.default ?? (next.kind === "law" ? "0" : 1);
+                      run(store, "Choose law", (d) => setElementParameter(d, library, id, next.name, v as number | string));
+                    }}
+                  >
+                    {group.map((g) => (
+                      <option key={g.name} value={g.name}>
+                        {g.name.replace(/_/g, " ")}
+                      </option>
+                    ))}
+                  </select>
+                )}
+                <Field
+                  label={active.name.replace(/_/g, " ")}
+                  testid={`param-${active.name}`}
+                  value={formatValue(params[active.name])}
+                  unit={active.unit}
+                  description={active.description + (active.variables.length ? ` Variables: ${active.variables.join(", ")}.` : "")}
+                  placeholder={active.default !== undefined && active.default !== null ? String(active.default) : ""}
+                  problems={fieldProblems(diags, id, active.name)}
+                  onCommit={(t) => run(store, `Set ${active.name}`, (d) => setElementParameter(d, library, id, active.name, parseValue(t)))}
+                />
+              </div>
+            );
+          })}
+        {spec?.state && (
+          <Field
+            label={`initial ${spec.state}`}
+            testid="field-initial"
+            value={formatValue(element.initial)}
+            placeholder="0"
+            problems={fieldProblems(diags, id, "initial")}
+            description={`Initial ${spec.state === "p" ? "momentum" : "displacement"} of the state`}
+            onCommit={(t) => run(store, "Set initial state", (d) => setElementInitial(d, id, parseValue(t) as Value | Value[] | ""))}
+          />
+        )}
+        {spec && spec.ports.length >= 2 && (
+          <p className="bs-ports" data-testid="ports">
+            Ports:{" "}
+            {doc.bonds
+              .filter((b) => b.from === id || b.to === id)
+              .map((b) => `${b.from === id ? b.from_port : b.to_port} on ${b.id} (${b.from === id ? "out to " + b.to : "in from " + b.from})`)
+              .join("; ") || "no bonds yet"}{" "}
+            <button type="button" data-testid="swap-ports" onClick={() => store.apply("Swap ports", (d) => swapPorts(d, id))}>
+              Swap p1 ↔ p2
+            </button>
+          </p>
+        )}
+      </Locked>
       {spec?.causality_description && <p className="bs-muted">Causality: {spec.causality_description}</p>}
     </div>
   );
@@ -201,9 +216,11 @@ function BondForm({ store, id }: { store: EditorStore; id: string }) {
       <p className="bs-muted">
         Variables: <code>{id}.e</code>, <code>{id}.f</code>, <code>{id}.P</code>
       </p>
-      <button type="button" data-testid="reverse-bond" onClick={() => store.apply("Reverse bond", (d) => reverseBonds(d, [id]))}>
-        Reverse direction (X)
-      </button>
+      <Locked store={store}>
+          <button type="button" data-testid="reverse-bond" onClick={() => store.apply("Reverse bond", (d) => reverseBonds(d, [id]))}>
+            Reverse direction (X)
+          </button>
+      </Locked>
       {has ? (
         <div className="bs-bond-charts">
           {signals.map((sig, i) => (
@@ -232,35 +249,37 @@ function ModelForm({ store }: { store: EditorStore }) {
   return (
     <div className="bs-inspector" data-testid="inspector" data-model>
       <h3>Model</h3>
-      <Field label="name" testid="field-model-name" value={doc.name} onCommit={(t) => t.trim() && run(store, "Rename model", (d) => setName(d, t.trim()))} />
-      <Field
-        label="end time"
-        unit="s"
-        testid="field-t_end"
-        value={String(doc.simulation.t_end)}
-        onCommit={(t) => {
-          const v = Number(t);
-          if (v > 0) run(store, "Set end time", (d) => ({ ...d, simulation: { ...d.simulation, t_end: v } }));
-          else store.notify("end time must be a number above 0", "error");
-        }}
-      />
-      <Field
-        label="points"
-        testid="field-points"
-        value={String(doc.simulation.points)}
-        onCommit={(t) => {
-          const v = Number(t);
-          if (Number.isInteger(v) && v >= 2) run(store, "Set points", (d) => ({ ...d, simulation: { ...d.simulation, points: v } }));
-          else store.notify("points must be a whole number from 2", "error");
-        }}
-      />
-      <Field
-        label="method"
-        testid="field-method"
-        value={doc.simulation.method}
-        description="Integrator: LSODA, BDF, Radau, RK45"
-        onCommit={(t) => run(store, "Set method", (d) => ({ ...d, simulation: { ...d.simulation, method: t.trim() } }))}
-      />
+      <Locked store={store}>
+        <Field label="name" testid="field-model-name" value={doc.name} onCommit={(t) => t.trim() && run(store, "Rename model", (d) => setName(d, t.trim()))} />
+        <Field
+          label="end time"
+          unit="s"
+          testid="field-t_end"
+          value={String(doc.simulation.t_end)}
+          onCommit={(t) => {
+            const v = Number(t);
+            if (v > 0) run(store, "Set end time", (d) => ({ ...d, simulation: { ...d.simulation, t_end: v } }));
+            else store.notify("end time must be a number above 0", "error");
+          }}
+        />
+        <Field
+          label="points"
+          testid="field-points"
+          value={String(doc.simulation.points)}
+          onCommit={(t) => {
+            const v = Number(t);
+            if (Number.isInteger(v) && v >= 2) run(store, "Set points", (d) => ({ ...d, simulation: { ...d.simulation, points: v } }));
+            else store.notify("points must be a whole number from 2", "error");
+          }}
+        />
+        <Field
+          label="method"
+          testid="field-method"
+          value={doc.simulation.method}
+          description="Integrator: LSODA, BDF, Radau, RK45"
+          onCommit={(t) => run(store, "Set method", (d) => ({ ...d, simulation: { ...d.simulation, method: t.trim() } }))}
+        />
+      </Locked>
       <p className="bs-muted">Select an element or a bond to edit it. {doc.description}</p>
     </div>
   );

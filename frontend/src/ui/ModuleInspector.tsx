@@ -5,7 +5,7 @@ import { addPoint, bondsAtPort, modulePorts, moduleTypeLabel, removePoint, renam
 import { fieldProblems } from "../core/problems";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "./hooks";
-import { Field } from "./Inspector";
+import { Field, Locked } from "./Inspector";
 import "./modules.css";
 
 const AXES = ["x", "y", "z"] as const;
@@ -116,95 +116,97 @@ export const ModuleForm = memo(function ModuleForm({ store, id }: { store: Edito
       <button type="button" className="bs-primary" data-testid="open-module" title="Show its inner graph (double-click the block, or O)" onClick={() => store.openModuleView([id])}>
         Open inner graph
       </button>
-      <Field
-        label="id"
-        testid="field-id"
-        value={element.id}
-        description="Name of the instance: its inner names, parameters and series start with it (link1__m)"
-        onCommit={(t) => {
-          if (run(store, "Rename element", (d) => renameElement(d, id, t.trim())) && findElement(store.getState().doc, t.trim())) {
-            store.select({ elements: [t.trim()] });
+      <Locked store={store}>
+        <Field
+          label="id"
+          testid="field-id"
+          value={element.id}
+          description="Name of the instance: its inner names, parameters and series start with it (link1__m)"
+          onCommit={(t) => {
+            if (run(store, "Rename element", (d) => renameElement(d, id, t.trim())) && findElement(store.getState().doc, t.trim())) {
+              store.select({ elements: [t.trim()] });
+            }
+          }}
+        />
+        <Field label="label" testid="field-label" value={element.label ?? ""} placeholder={element.id} onCommit={(t) => run(store, "Set label", (d) => setElementLabel(d, id, t))} />
+        <h4>Parameters</h4>
+        {spec?.parameters.map((p) => {
+          const value = params[p.name];
+          const description = `${p.description}${(p.dimension ?? 1) > 1 ? ` A vector [x, y, z], or one value for all ${p.dimension}.` : ""}${p.required ? " Required." : ""}`;
+          const label = `${p.name.replace(/_/g, " ")}${p.required ? " *" : ""}`;
+          // A vector parameter given as a vector (or not given, with a vector default): x, y, z.
+          if ((p.dimension ?? 1) > 1 && (Array.isArray(value) || (value === undefined && Array.isArray(p.default)))) {
+            const vec = Array.isArray(value) ? (value as Value[]) : [];
+            return (
+              <VectorField
+                key={p.name}
+                label={label}
+                value={vec.length === 3 ? vec : ["", "", ""]}
+                unit={p.unit}
+                testid={`param-${p.name}`}
+                description={description}
+                placeholder={Array.isArray(p.default) ? p.default.map((v) => formatValue(v)) : undefined}
+                onCommit={(v) => run(store, `Set ${p.name}`, (d) => setElementParameter(d, library, id, p.name, v.length ? v : ""))}
+              />
+            );
           }
-        }}
-      />
-      <Field label="label" testid="field-label" value={element.label ?? ""} placeholder={element.id} onCommit={(t) => run(store, "Set label", (d) => setElementLabel(d, id, t))} />
-      <h4>Parameters</h4>
-      {spec?.parameters.map((p) => {
-        const value = params[p.name];
-        const description = `${p.description}${(p.dimension ?? 1) > 1 ? ` A vector [x, y, z], or one value for all ${p.dimension}.` : ""}${p.required ? " Required." : ""}`;
-        const label = `${p.name.replace(/_/g, " ")}${p.required ? " *" : ""}`;
-        // A vector parameter given as a vector (or not given, with a vector default): x, y, z.
-        if ((p.dimension ?? 1) > 1 && (Array.isArray(value) || (value === undefined && Array.isArray(p.default)))) {
-          const vec = Array.isArray(value) ? (value as Value[]) : [];
           return (
-            <VectorField
+            <Field
               key={p.name}
               label={label}
-              value={vec.length === 3 ? vec : ["", "", ""]}
-              unit={p.unit}
               testid={`param-${p.name}`}
+              value={formatValue(value)}
+              unit={p.unit}
               description={description}
-              placeholder={Array.isArray(p.default) ? p.default.map((v) => formatValue(v)) : undefined}
-              onCommit={(v) => run(store, `Set ${p.name}`, (d) => setElementParameter(d, library, id, p.name, v.length ? v : ""))}
+              placeholder={p.default !== undefined && p.default !== null ? formatValue(p.default) : "none"}
+              problems={fieldProblems(diags, id, p.name)}
+              onCommit={(t) => run(store, `Set ${p.name}`, (d) => setElementParameter(d, library, id, p.name, parseValue(t)))}
             />
           );
-        }
-        return (
-          <Field
-            key={p.name}
-            label={label}
-            testid={`param-${p.name}`}
-            value={formatValue(value)}
-            unit={p.unit}
-            description={description}
-            placeholder={p.default !== undefined && p.default !== null ? formatValue(p.default) : "none"}
-            problems={fieldProblems(diags, id, p.name)}
-            onCommit={(t) => run(store, `Set ${p.name}`, (d) => setElementParameter(d, library, id, p.name, parseValue(t)))}
-          />
-        );
-      })}
-      {sub &&
-        Object.entries(sub.parameters ?? {}).map(([name, p]) => (
-          <Field
-            key={name}
-            label={name}
-            testid={`param-${name}`}
-            value={formatValue(params[name])}
-            unit={p.unit}
-            description={`${p.description ?? ""} Leave empty for the module's own value.`}
-            placeholder={formatValue(p.value)}
-            problems={fieldProblems(diags, id, name)}
-            onCommit={(t) => run(store, `Set ${name}`, (d) => setElementParameter(d, library, id, name, parseValue(t)))}
-          />
-        ))}
-      {spec?.points && (
-        <>
-          <h4>
-            Points <span className="bs-muted">(body frame, from the centre of mass; each is a port)</span>
-          </h4>
-          {Object.entries(points).map(([name, at]) => (
-            <VectorField
+        })}
+        {sub &&
+          Object.entries(sub.parameters ?? {}).map(([name, p]) => (
+            <Field
               key={name}
               label={name}
-              value={at}
-              unit={spec.points!.unit}
-              testid={`point-${name}`}
-              onCommit={(v) => run(store, `Move point ${name}`, (d) => setPoint(d, library, id, name, v))}
-              onRename={(n) => run(store, `Rename point ${name}`, (d) => renamePoint(d, library, id, name, n))}
-              onRemove={() => run(store, `Remove point ${name}`, (d) => removePoint(d, library, id, name))}
+              testid={`param-${name}`}
+              value={formatValue(params[name])}
+              unit={p.unit}
+              description={`${p.description ?? ""} Leave empty for the module's own value.`}
+              placeholder={formatValue(p.value)}
+              problems={fieldProblems(diags, id, name)}
+              onCommit={(t) => run(store, `Set ${name}`, (d) => setElementParameter(d, library, id, name, parseValue(t)))}
             />
           ))}
-          <button
-            type="button"
-            data-testid="add-point"
-            onClick={() => {
-              run(store, "Add point", (d) => addPoint(d, library, id).doc);
-            }}
-          >
-            + Add point
-          </button>
-        </>
-      )}
+        {spec?.points && (
+          <>
+            <h4>
+              Points <span className="bs-muted">(body frame, from the centre of mass; each is a port)</span>
+            </h4>
+            {Object.entries(points).map(([name, at]) => (
+              <VectorField
+                key={name}
+                label={name}
+                value={at}
+                unit={spec.points!.unit}
+                testid={`point-${name}`}
+                onCommit={(v) => run(store, `Move point ${name}`, (d) => setPoint(d, library, id, name, v))}
+                onRename={(n) => run(store, `Rename point ${name}`, (d) => renamePoint(d, library, id, name, n))}
+                onRemove={() => run(store, `Remove point ${name}`, (d) => removePoint(d, library, id, name))}
+              />
+            ))}
+            <button
+              type="button"
+              data-testid="add-point"
+              onClick={() => {
+                run(store, "Add point", (d) => addPoint(d, library, id).doc);
+              }}
+            >
+              + Add point
+            </button>
+          </>
+        )}
+      </Locked>
       <h4>Ports</h4>
       <ul className="bs-port-list" data-testid="module-ports">
         {ports.map((p) => {

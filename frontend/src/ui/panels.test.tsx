@@ -61,6 +61,27 @@ describe("Inspector", () => {
   });
 });
 
+describe("Inspector of a read-only model", () => {
+  it("disables every field and button that would edit, but keeps opening a module", () => {
+    const s = store();
+    s.apply("add", (d) => addElement(d, library, "C", { x: 0, y: 0 }).doc);
+    s.apply("add", (d) => addElement(d, library, "RigidBody", { x: 200, y: 0 }).doc);
+    s.set({ readOnly: true });
+    s.select({ elements: ["C1"] });
+    const { unmount } = render(<Inspector store={s} />);
+    expect(screen.getByTestId("param-compliance").matches(":disabled")).toBe(true);
+    expect(screen.getByTestId("field-id").matches(":disabled")).toBe(true);
+    expect(screen.getByTestId("inspector").querySelector("fieldset")?.getAttribute("title")).toContain("make a copy");
+    unmount();
+    s.select({ elements: ["RigidBody1"] });
+    render(<Inspector store={s} />);
+    expect(screen.getByTestId("add-point").matches(":disabled")).toBe(true);
+    expect(screen.getByTestId("open-module").matches(":disabled")).toBe(false);
+    act(() => s.set({ readOnly: false }));
+    expect(screen.getByTestId("add-point").matches(":disabled")).toBe(false);
+  });
+});
+
 describe("Diagnostics", () => {
   it("clicking a problem selects the elements and bonds it names", () => {
     const s = store();
