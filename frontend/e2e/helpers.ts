@@ -68,3 +68,14 @@ export async function keepScreenshot(page: Page, name: string): Promise<void> {
   const dir = process.env.BONDSTUDIO_SCREENSHOTS === "1" ? "../docs/screenshots" : "test-results/screens";
   await page.screenshot({ path: `${dir}/${name}` });
 }
+
+/** Turn presenter mode on before the page starts (as a teacher's browser keeps it). */
+export async function presenting(page: Page): Promise<void> {
+  await page.goto("/");
+  await page.evaluate(() => {
+    window.localStorage.clear();
+    window.localStorage.setItem("bondstudio:presenter", "1");
+  });
+  await page.goto("/");
+  await expect(page.getByTestId("presenter-layout")).toBeVisible();
+}

@@ -1,5 +1,5 @@
 import { expect, test, type Page } from "@playwright/test";
-import { dropElement, editorState, keepScreenshot, openFresh, openLibrary, waitForAnalysis } from "./helpers";
+import { dropElement, editorState, keepScreenshot, openFresh, openLibrary, presenting, waitForAnalysis } from "./helpers";
 
 /** Where the line of a bond starts and ends on the screen (its path's ends, through the SVG transform). */
 async function bondEnds(page: Page, bond: string): Promise<{ start: { x: number; y: number }; end: { x: number; y: number } }> {
@@ -159,13 +159,7 @@ test("a RigidBody dropped from the palette gets its points as ports; an Se bonde
 });
 
 test("in presenter mode a module opens inside the graph's panel, and Esc comes back", async ({ page }) => {
-  await page.goto("/");
-  await page.evaluate(() => {
-    window.localStorage.clear();
-    window.localStorage.setItem("bondstudio:presenter", "1");
-  });
-  await page.goto("/");
-  await expect(page.getByTestId("presenter-layout")).toBeVisible();
+  await presenting(page);
   await openLibrary(page, "two_link_finger");
   await page.getByTestId("element-link1").dblclick();
   const panel = page.getByTestId("panel-graph");

@@ -1,5 +1,5 @@
 import { expect, test, type Locator, type Page } from "@playwright/test";
-import { editorState, keepScreenshot, openFresh, openLibrary } from "./helpers";
+import { editorState, keepScreenshot, openFresh, openLibrary, presenting } from "./helpers";
 
 type Box = { x: number; y: number; width: number; height: number };
 
@@ -19,16 +19,6 @@ async function graphInside(page: Page, area: Locator): Promise<void> {
   for (const id of ids) expect(inside(await box(page.getByTestId(`element-${id}`)), outer), `element ${id} inside the graph's panel`).toBe(true);
 }
 
-/** Turn presenter mode on before the page starts (as a teacher's browser keeps it). */
-async function presenting(page: Page): Promise<void> {
-  await page.goto("/");
-  await page.evaluate(() => {
-    window.localStorage.clear();
-    window.localStorage.setItem("bondstudio:presenter", "1");
-  });
-  await page.goto("/");
-  await expect(page.getByTestId("presenter-layout")).toBeVisible();
-}
 
 // WebGL in headless Chromium (the 3D view): software rendering through SwiftShader.
 test.use({
