@@ -138,16 +138,6 @@ test("exercise: a teacher marks the model, a student places the strokes by hand,
   await expect(page.getByTestId("equations")).toHaveAttribute("data-hidden", "exercise");
   await expect(page.locator('[data-testid="equations"] .katex')).toHaveCount(0);
 
-  // Projected in presenter mode, the exercise stays an exercise: its panel is there, no strokes,
-  // no equations; back in the editor, it goes on.
-  await page.getByTestId("presenter").click();
-  await expect(page.getByTestId("presenter-layout")).toBeVisible();
-  await expect(page.locator('[data-testid="panel-equations"] [data-testid="exercise"]')).toHaveAttribute("data-solving", "true");
-  for (const b of bonds) await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-causality", "none");
-  await expect(page.getByTestId("equations")).toHaveAttribute("data-hidden", "exercise");
-  await page.getByTestId("presenter").click();
-  await expect(page.getByTestId("presenter-layout")).toHaveCount(0);
-  await expect(page.getByTestId("exercise")).toHaveAttribute("data-solving", "true");
 
   // Every stroke placed right but one, by clicking bond ends; a second click takes one away again.
   const wrongBond = "b5";
@@ -162,6 +152,18 @@ test("exercise: a teacher marks the model, a student places the strokes by hand,
   await expect(page.getByTestId("bond-b1")).toHaveAttribute("data-causality", "none");
   await page.getByTestId(`bond-end-b1-${answer.b1}`).click();
   await expect(page.getByTestId("bond-b1")).toHaveAttribute("data-causality", answer.b1);
+
+  // Projected in presenter mode, the exercise stays an exercise: its panel is there with the
+  // strokes placed so far, SCAP's own and the equations stay hidden; back in the editor, it goes on.
+  await page.getByTestId("presenter").click();
+  await expect(page.getByTestId("presenter-layout")).toBeVisible();
+  await expect(page.locator('[data-testid="panel-equations"] [data-testid="exercise"]')).toHaveAttribute("data-solving", "true");
+  for (const b of bonds) await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-causality", strokes[b]);
+  await expect(page.getByTestId("equations")).toHaveAttribute("data-hidden", "exercise");
+  await page.getByTestId("presenter").click();
+  await expect(page.getByTestId("presenter-layout")).toHaveCount(0);
+  await expect(page.getByTestId("exercise")).toHaveAttribute("data-solving", "true");
+  for (const b of bonds) await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-causality", strokes[b]);
   // The inspector of the clicked bond does not give the answer away either.
   await expect(page.getByTestId("bond-causality")).toContainText("Exercise");
 

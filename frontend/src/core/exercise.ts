@@ -17,6 +17,18 @@ export interface StrokeCheck {
   reason: string;
 }
 
+/**
+ * A student's work on an exercise, kept in the editor's store (not in the panel), so that it
+ * survives the panel being shown elsewhere (presenter mode) and back. `key` names the document
+ * it is for; work for another document is not used.
+ */
+export interface ExerciseWork {
+  key: string;
+  solving: boolean;
+  strokes: Strokes;
+  checks: StrokeCheck[] | null;
+}
+
 export function isExercise(doc: ModelDocument): boolean {
   return doc.layout.exercise === true;
 }

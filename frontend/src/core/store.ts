@@ -12,6 +12,7 @@ import { diffDocuments, History } from "./history";
 import type { Library } from "./library";
 import { serializeDocument } from "./convert";
 import type { CanvasOverlay } from "./classroom";
+import type { ExerciseWork } from "./exercise";
 import { isTuning, resetTuning, tunedParameters } from "./tuning";
 
 export interface Selection {
@@ -95,6 +96,8 @@ export interface EditorState {
   canRedo: boolean;
   /** What a classroom view (step player, traced equation, exercise) draws over the canvas. */
   overlay?: CanvasOverlay | null;
+  /** A student's strokes and checks on the open exercise (ui/Exercise.tsx). */
+  exercise?: ExerciseWork | null;
   /**
    * Opened from a share link: only tuning (parameter values, see core/tuning.ts) until "Make a
    * copy" (see ui/Share.tsx); nothing of it is dirty, drafted or saved.

@@ -1,6 +1,6 @@
-import { memo, useEffect, useState } from "react";
+import { memo, useCallback, useEffect, useMemo, useState } from "react";
 import { classroomApi } from "../api/classroom";
-import { currentChecks, exerciseOverlay, isExercise, setExercise, strokesToCheck, toggleStroke, type StrokeCheck, type Strokes } from "../core/exercise";
+import { currentChecks, exerciseOverlay, isExercise, setExercise, strokesToCheck, toggleStroke, type ExerciseWork } from "../core/exercise";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "./hooks";
 import "./classroom.css";
@@ -21,20 +21,27 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
     overlay: s.overlay,
     analysisOk: !!s.analysis,
   }));
-  const [solving, setSolving] = useState(flagged);
-  const [strokes, setStrokes] = useState<Strokes>({});
-  const [checks, setChecks] = useState<StrokeCheck[] | null>(null);
   const [busy, setBusy] = useState(false);
   const [error, setError] = useState<string | null>(null);
 
-  // A document opened (or marked) as an exercise starts afresh; unmarking ends it.
+  // A document opened (or marked) as an exercise starts afresh; unmarking ends it. The work is
+  // kept in the store, so it outlives this panel (presenter mode shows another one).
   const docKey = `${name}|${savedId}|${flagged}`;
-  useEffect(() => {
-    setSolving(isExercise(store.getState().doc));
-    setStrokes({});
-    setChecks(null);
-    setError(null);
-  }, [docKey, store]);
+  const kept = useEditorSelector(store, (s) => s.exercise);
+  const work: ExerciseWork = useMemo(
+    () => (kept?.key === docKey ? kept : { key: docKey, solving: flagged, strokes: {}, checks: null }),
+    [kept, docKey, flagged],
+  );
+  const { solving, strokes, checks } = work;
+  const update = useCallback(
+    (change: (w: ExerciseWork) => Partial<ExerciseWork>) => {
+      const k = store.getState().exercise;
+      const w = k?.key === docKey ? k : { key: docKey, solving: isExercise(store.getState().doc), strokes: {}, checks: null };
+      store.set({ exercise: { ...w, ...change(w) } });
+    },
+    [store, docKey],
+  );
+  useEffect(() => setError(null), [docKey]);
 
   // While solving, the canvas shows the student's strokes (and keeps showing them).
   useEffect(() => {
@@ -50,11 +57,11 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
       if (!end) return;
       const bond = end.getAttribute("data-bond-id")!;
       const which = end.getAttribute("data-bond-end") as "from" | "to";
-      setStrokes((s) => toggleStroke(s, bond, which));
+      update((w) => ({ strokes: toggleStroke(w.strokes, bond, which) }));
     };
     document.addEventListener("click", onClick);
     return () => document.removeEventListener("click", onClick);
-  }, [solving, flagged]);
+  }, [solving, flagged, update]);
 
   const check = async () => {
     setBusy(true);
@@ -62,7 +69,7 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
     try {
       const d = store.getState().doc;
       const r = await classroomApi.check(d, strokesToCheck(d, strokes));
-      setChecks(r.checks);
+      update(() => ({ checks: r.checks }));
     } catch (e) {
       setError((e as Error).message);
     } finally {
@@ -100,10 +107,10 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
             <button type="button" className="bs-primary" data-testid="exercise-check" disabled={busy || !analysisOk} onClick={() => void check()}>
               Check
             </button>
-            <button type="button" data-testid="exercise-clear" disabled={placed === 0} onClick={() => (setStrokes({}), setChecks(null))}>
+            <button type="button" data-testid="exercise-clear" disabled={placed === 0} onClick={() => update(() => ({ strokes: {}, checks: null }))}>
               Clear
             </button>
-            <button type="button" data-testid="exercise-answer" title="Show SCAP's strokes (the document is not changed)" onClick={() => setSolving(false)}>
+            <button type="button" data-testid="exercise-answer" title="Show SCAP's strokes (the document is not changed)" onClick={() => update(() => ({ solving: false }))}>
               Show the answer
             </button>
           </div>
@@ -127,7 +134,7 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
         </>
       )}
       {flagged && !solving && (
-        <button type="button" data-testid="exercise-restart" onClick={() => (setSolving(true), setStrokes({}), setChecks(null))}>
+        <button type="button" data-testid="exercise-restart" onClick={() => update(() => ({ solving: true, strokes: {}, checks: null }))}>
           Try the exercise
         </button>
       )}
