@@ -1,6 +1,6 @@
 import { describe, expect, it, vi } from "vitest";
 import { EditorStore } from "./store";
-import { addBond, addElement, deleteItems, moveElements, setModelParameter } from "./commands";
+import { addBond, addElement, CommandError, deleteItems, moveElements, setModelParameter } from "./commands";
 import { library } from "../test/fixtures";
 import { readDocument } from "./convert";
 
@@ -116,5 +116,19 @@ describe("EditorStore", () => {
     expect(s.tuned).toEqual([]);
     s.resetTuning();
     expect(s.getState().doc.parameters.k.value).toBe(50);
+  });
+});
+
+describe("EditorStore.edit", () => {
+  it("records an edit, tells the user a command's refusal instead of throwing, rethrows anything else", () => {
+    const s = storeWithTwo();
+    const steps = s.history.size;
+    expect(s.edit("move", (d) => moveElements(d, { Se1: { x: 40, y: 40 } }))).toBe(true);
+    expect(s.history.size).toBe(steps + 1);
+    const before = s.getState().doc;
+    expect(s.edit("rename", () => { throw new CommandError("element id 1 is taken"); })).toBe(false);
+    expect(s.getState().doc).toBe(before);
+    expect(s.getState().message).toMatchObject({ kind: "error", text: "element id 1 is taken" });
+    expect(() => s.edit("broken", () => { throw new TypeError("a bug"); })).toThrow(TypeError);
   });
 });

@@ -10,6 +10,7 @@
 import { emptyDocument, type ModelDocument } from "./document";
 import { diffDocuments, History } from "./history";
 import type { Library } from "./library";
+import { CommandError } from "./commands";
 import { serializeDocument } from "./convert";
 import type { CanvasOverlay } from "./classroom";
 import type { ExerciseWork } from "./exercise";
@@ -198,6 +199,21 @@ export class EditorStore {
     this.state = { ...this.state, doc: after, selection: this.prune(after, this.state.selection), ...this.historyFlags() };
     this.emit();
     return result;
+  }
+
+  /**
+   * A user's edit from a form: `apply`, with a command's refusal (a CommandError: a name taken,
+   * a bond still at a point) told to the user instead of thrown. False when it was refused so.
+   */
+  edit(label: string, command: (doc: ModelDocument) => ModelDocument): boolean {
+    try {
+      this.apply(label, command);
+      return true;
+    } catch (e) {
+      if (!(e instanceof CommandError)) throw e;
+      this.notify(e.message, "error");
+      return false;
+    }
   }
 
   /** Open a gesture: every change until `endGesture` is one undo step. */

@@ -1,6 +1,5 @@
 import { memo, useEffect, useState, type ReactNode } from "react";
 import {
-  CommandError,
   renameElement,
   reverseBonds,
   setElementInitial,
@@ -9,7 +8,7 @@ import {
   setName,
   swapPorts,
 } from "../core/commands";
-import { findBond, findElement, formatValue, parseValue, type ModelDocument, type Value } from "../core/document";
+import { findBond, findElement, formatValue, parseValue, type Value } from "../core/document";
 import { parameterGroups, type ElementType } from "../core/library";
 import { isModule } from "../core/modules";
 import { fieldProblems } from "../core/problems";
@@ -72,14 +71,6 @@ export function Field({ label, value, unit, testid, placeholder, problems, onCom
 
 const plural = (n: number, word: string) => `${n} ${word}${n === 1 ? "" : "s"}`;
 
-function run(store: EditorStore, label: string, f: (d: ModelDocument) => ModelDocument): void {
-  try {
-    store.apply(label, f);
-  } catch (e) {
-    if (e instanceof CommandError) store.notify(e.message, "error");
-    else throw e;
-  }
-}
 
 /**
  * A form's fields, all disabled while the model is read-only (opened from a share link: its
@@ -115,7 +106,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
           value={element.id}
           description="Name used in expressions (e.g. JA.f) and on the canvas when there is no label"
           onCommit={(t) => {
-            run(store, "Rename element", (d) => renameElement(d, id, t.trim()));
+            store.edit("Rename element", (d) => renameElement(d, id, t.trim()));
             const nowId = t.trim();
             if (findElement(store.getState().doc, nowId)) store.select({ elements: [nowId] });
           }}
@@ -126,7 +117,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
             testid="field-label"
             value={element.label ?? ""}
             placeholder={element.id}
-            onCommit={(t) => run(store, "Set label", (d) => setElementLabel(d, id, t))}
+            onCommit={(t) => store.edit("Set label", (d) => setElementLabel(d, id, t))}
           />
         )}
         {spec &&
@@ -141,7 +132,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
                     onChange={(e) => {
                       const next = group.find((g) => g.name === e.target.value)!;
                       const v = next.default ?? (next.kind === "law" ? "0" : 1);
-                      run(store, "Choose law", (d) => setElementParameter(d, library, id, next.name, v as number | string));
+                      store.edit("Choose law", (d) => setElementParameter(d, library, id, next.name, v as number | string));
                     }}
                   >
                     {group.map((g) => (
@@ -159,7 +150,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
                   description={active.description + (active.variables.length ? ` Variables: ${active.variables.join(", ")}.` : "")}
                   placeholder={active.default !== undefined && active.default !== null ? String(active.default) : ""}
                   problems={fieldProblems(diags, id, active.name)}
-                  onCommit={(t) => run(store, `Set ${active.name}`, (d) => setElementParameter(d, library, id, active.name, parseValue(t)))}
+                  onCommit={(t) => store.edit(`Set ${active.name}`, (d) => setElementParameter(d, library, id, active.name, parseValue(t)))}
                 />
               </div>
             );
@@ -172,7 +163,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
             placeholder="0"
             problems={fieldProblems(diags, id, "initial")}
             description={`Initial ${spec.state === "p" ? "momentum" : "displacement"} of the state`}
-            onCommit={(t) => run(store, "Set initial state", (d) => setElementInitial(d, id, parseValue(t) as Value | Value[] | ""))}
+            onCommit={(t) => store.edit("Set initial state", (d) => setElementInitial(d, id, parseValue(t) as Value | Value[] | ""))}
           />
         )}
         {spec && spec.ports.length >= 2 && (
@@ -250,7 +241,7 @@ function ModelForm({ store }: { store: EditorStore }) {
     <div className="bs-inspector" data-testid="inspector" data-model>
       <h3>Model</h3>
       <Locked store={store}>
-        <Field label="name" testid="field-model-name" value={doc.name} onCommit={(t) => t.trim() && run(store, "Rename model", (d) => setName(d, t.trim()))} />
+        <Field label="name" testid="field-model-name" value={doc.name} onCommit={(t) => t.trim() && store.edit("Rename model", (d) => setName(d, t.trim()))} />
         <Field
           label="end time"
           unit="s"
@@ -258,7 +249,7 @@ function ModelForm({ store }: { store: EditorStore }) {
           value={String(doc.simulation.t_end)}
           onCommit={(t) => {
             const v = Number(t);
-            if (v > 0) run(store, "Set end time", (d) => ({ ...d, simulation: { ...d.simulation, t_end: v } }));
+            if (v > 0) store.edit("Set end time", (d) => ({ ...d, simulation: { ...d.simulation, t_end: v } }));
             else store.notify("end time must be a number above 0", "error");
           }}
         />
@@ -268,7 +259,7 @@ function ModelForm({ store }: { store: EditorStore }) {
           value={String(doc.simulation.points)}
           onCommit={(t) => {
             const v = Number(t);
-            if (Number.isInteger(v) && v >= 2) run(store, "Set points", (d) => ({ ...d, simulation: { ...d.simulation, points: v } }));
+            if (Number.isInteger(v) && v >= 2) store.edit("Set points", (d) => ({ ...d, simulation: { ...d.simulation, points: v } }));
             else store.notify("points must be a whole number from 2", "error");
           }}
         />
@@ -277,7 +268,7 @@ function ModelForm({ store }: { store: EditorStore }) {
           testid="field-method"
           value={doc.simulation.method}
           description="Integrator: LSODA, BDF, Radau, RK45"
-          onCommit={(t) => run(store, "Set method", (d) => ({ ...d, simulation: { ...d.simulation, method: t.trim() } }))}
+          onCommit={(t) => store.edit("Set method", (d) => ({ ...d, simulation: { ...d.simulation, method: t.trim() } }))}
         />
       </Locked>
       <p className="bs-muted">Select an element or a bond to edit it. {doc.description}</p>

@@ -1,6 +1,6 @@
 import { memo, useEffect, useState } from "react";
-import { CommandError, renameElement, setElementLabel, setElementParameter } from "../core/commands";
-import { findElement, formatValue, parseValue, type ModelDocument, type Value } from "../core/document";
+import { renameElement, setElementLabel, setElementParameter } from "../core/commands";
+import { findElement, formatValue, parseValue, type Value } from "../core/document";
 import { addPoint, bondsAtPort, modulePorts, moduleTypeLabel, removePoint, renamePoint, setPoint } from "../core/modules";
 import { fieldProblems } from "../core/problems";
 import type { EditorStore } from "../core/store";
@@ -10,16 +10,6 @@ import "./modules.css";
 
 const AXES = ["x", "y", "z"] as const;
 
-function run(store: EditorStore, label: string, f: (d: ModelDocument) => ModelDocument): boolean {
-  try {
-    store.apply(label, f);
-    return true;
-  } catch (e) {
-    if (e instanceof CommandError) store.notify(e.message, "error");
-    else throw e;
-    return false;
-  }
-}
 
 /** A vector as three fields (x, y, z), each a number or an expression; commits on Enter or blur. */
 function VectorField({ label, value, unit, testid, onCommit, onRename, onRemove, placeholder, description }: {
@@ -123,12 +113,12 @@ export const ModuleForm = memo(function ModuleForm({ store, id }: { store: Edito
           value={element.id}
           description="Name of the instance: its inner names, parameters and series start with it (link1__m)"
           onCommit={(t) => {
-            if (run(store, "Rename element", (d) => renameElement(d, id, t.trim())) && findElement(store.getState().doc, t.trim())) {
+            if (store.edit("Rename element", (d) => renameElement(d, id, t.trim())) && findElement(store.getState().doc, t.trim())) {
               store.select({ elements: [t.trim()] });
             }
           }}
         />
-        <Field label="label" testid="field-label" value={element.label ?? ""} placeholder={element.id} onCommit={(t) => run(store, "Set label", (d) => setElementLabel(d, id, t))} />
+        <Field label="label" testid="field-label" value={element.label ?? ""} placeholder={element.id} onCommit={(t) => store.edit("Set label", (d) => setElementLabel(d, id, t))} />
         <h4>Parameters</h4>
         {spec?.parameters.map((p) => {
           const value = params[p.name];
@@ -146,7 +136,7 @@ export const ModuleForm = memo(function ModuleForm({ store, id }: { store: Edito
                 testid={`param-${p.name}`}
                 description={description}
                 placeholder={Array.isArray(p.default) ? p.default.map((v) => formatValue(v)) : undefined}
-                onCommit={(v) => run(store, `Set ${p.name}`, (d) => setElementParameter(d, library, id, p.name, v.length ? v : ""))}
+                onCommit={(v) => store.edit(`Set ${p.name}`, (d) => setElementParameter(d, library, id, p.name, v.length ? v : ""))}
               />
             );
           }
@@ -160,7 +150,7 @@ export const ModuleForm = memo(function ModuleForm({ store, id }: { store: Edito
               description={description}
               placeholder={p.default !== undefined && p.default !== null ? formatValue(p.default) : "none"}
               problems={fieldProblems(diags, id, p.name)}
-              onCommit={(t) => run(store, `Set ${p.name}`, (d) => setElementParameter(d, library, id, p.name, parseValue(t)))}
+              onCommit={(t) => store.edit(`Set ${p.name}`, (d) => setElementParameter(d, library, id, p.name, parseValue(t)))}
             />
           );
         })}
@@ -175,7 +165,7 @@ export const ModuleForm = memo(function ModuleForm({ store, id }: { store: Edito
               description={`${p.description ?? ""} Leave empty for the module's own value.`}
               placeholder={formatValue(p.value)}
               problems={fieldProblems(diags, id, name)}
-              onCommit={(t) => run(store, `Set ${name}`, (d) => setElementParameter(d, library, id, name, parseValue(t)))}
+              onCommit={(t) => store.edit(`Set ${name}`, (d) => setElementParameter(d, library, id, name, parseValue(t)))}
             />
           ))}
         {spec?.points && (
@@ -190,16 +180,16 @@ export const ModuleForm = memo(function ModuleForm({ store, id }: { store: Edito
                 value={at}
                 unit={spec.points!.unit}
                 testid={`point-${name}`}
-                onCommit={(v) => run(store, `Move point ${name}`, (d) => setPoint(d, library, id, name, v))}
-                onRename={(n) => run(store, `Rename point ${name}`, (d) => renamePoint(d, library, id, name, n))}
-                onRemove={() => run(store, `Remove point ${name}`, (d) => removePoint(d, library, id, name))}
+                onCommit={(v) => store.edit(`Move point ${name}`, (d) => setPoint(d, library, id, name, v))}
+                onRename={(n) => store.edit(`Rename point ${name}`, (d) => renamePoint(d, library, id, name, n))}
+                onRemove={() => store.edit(`Remove point ${name}`, (d) => removePoint(d, library, id, name))}
               />
             ))}
             <button
               type="button"
               data-testid="add-point"
               onClick={() => {
-                run(store, "Add point", (d) => addPoint(d, library, id).doc);
+                store.edit("Add point", (d) => addPoint(d, library, id).doc);
               }}
             >
               + Add point

@@ -1,18 +1,10 @@
 import { memo, useState } from "react";
-import { CommandError, deleteObserver, deleteOutput, setObserver, setOutput } from "../core/commands";
-import { formatValue, parseValue, type ModelDocument, type Value } from "../core/document";
+import { deleteObserver, deleteOutput, setObserver, setOutput } from "../core/commands";
+import { formatValue, parseValue, type Value } from "../core/document";
 import type { Diagnostic, EditorStore } from "../core/store";
 import { Field } from "./Inspector";
 import { useEditorSelector } from "./hooks";
 
-function run(store: EditorStore, label: string, f: (d: ModelDocument) => ModelDocument): void {
-  try {
-    store.apply(label, f);
-  } catch (e) {
-    if (e instanceof CommandError) store.notify(e.message, "error");
-    else throw e;
-  }
-}
 
 /** Problems whose field path names an output or an observer. */
 function problemsAt(diags: Diagnostic[] | undefined, prefix: string): Diagnostic[] {
@@ -45,7 +37,7 @@ export const Signals = memo(function Signals({ store }: { store: EditorStore }) 
             value={o.integrand}
             unit={o.unit}
             problems={problemsAt(diags, `observers[${i}].integrand`)}
-            onCommit={(t) => run(store, "Set observer", (d) => setObserver(d, { ...o, integrand: t.trim() }, i))}
+            onCommit={(t) => store.edit("Set observer", (d) => setObserver(d, { ...o, integrand: t.trim() }, i))}
           />
           <Field
             label="initial"
@@ -54,10 +46,10 @@ export const Signals = memo(function Signals({ store }: { store: EditorStore }) 
             problems={problemsAt(diags, `observers[${i}].initial`)}
             onCommit={(t) => {
               const v = parseValue(t);
-              run(store, "Set observer", (d) => setObserver(d, { ...o, initial: (v === "" || Array.isArray(v) ? 0 : v) as Value }, i));
+              store.edit("Set observer", (d) => setObserver(d, { ...o, initial: (v === "" || Array.isArray(v) ? 0 : v) as Value }, i));
             }}
           />
-          <button type="button" className="bs-link" onClick={() => run(store, "Remove observer", (d) => deleteObserver(d, i))}>
+          <button type="button" className="bs-link" onClick={() => store.edit("Remove observer", (d) => deleteObserver(d, i))}>
             remove
           </button>
         </div>
@@ -71,9 +63,9 @@ export const Signals = memo(function Signals({ store }: { store: EditorStore }) 
             unit={o.unit}
             description={o.description}
             problems={problemsAt(diags, `outputs.${n}`)}
-            onCommit={(t) => run(store, "Set output", (d) => setOutput(d, n, { ...o, expression: t.trim() }, n))}
+            onCommit={(t) => store.edit("Set output", (d) => setOutput(d, n, { ...o, expression: t.trim() }, n))}
           />
-          <button type="button" className="bs-link" onClick={() => run(store, "Remove output", (d) => deleteOutput(d, n))}>
+          <button type="button" className="bs-link" onClick={() => store.edit("Remove output", (d) => deleteOutput(d, n))}>
             remove
           </button>
         </div>
@@ -89,7 +81,7 @@ export const Signals = memo(function Signals({ store }: { store: EditorStore }) 
             return;
           }
           const before = store.getState().doc;
-          run(store, `Add ${kind}`, (d) => (kind === "output" ? setOutput(d, n, { expression: x }) : setObserver(d, { name: n, integrand: x, initial: 0 })));
+          store.edit(`Add ${kind}`, (d) => (kind === "output" ? setOutput(d, n, { expression: x }) : setObserver(d, { name: n, integrand: x, initial: 0 })));
           if (store.getState().doc !== before) {
             setName("");
             setExpr("");
