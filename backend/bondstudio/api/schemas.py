@@ -127,7 +127,19 @@ class AnalyzeRequest(_Request):
     model: ModelIn
 
 
-class RunRequest(_Request):
+class SimulationSettings(_Request):
+    """Time span and solver options of a run, each defaulting to the model's own (simulation
+    requests, the live channel's messages and a study's runs all take these)."""
+
+    t_end: Number | None = Field(None, gt=0, description="End time in seconds (default: the model's).")
+    points: int | None = Field(None, ge=2, description="Output points, evenly spaced from 0 to t_end.")
+    method: str | None = Field(None, max_length=32, description="Integrator, e.g. LSODA, BDF, Radau, RK45.")
+    rtol: Number | None = Field(None, gt=0, lt=1)
+    atol: Number | None = Field(None, gt=0)
+    max_step: Number | None = Field(None, gt=0)
+
+
+class RunRequest(SimulationSettings):
     """What every simulation request carries: the model, parameter overrides, time span and
     solver options (``/api/simulate``, ``/api/power``)."""
 
@@ -138,12 +150,6 @@ class RunRequest(_Request):
     parameters: dict[str, Number] = Field(
         default_factory=dict, description="Model parameters to override, by name: {\"Ks1\": 2000}."
     )
-    t_end: Number | None = Field(None, gt=0, description="End time in seconds (default: the model's).")
-    points: int | None = Field(None, ge=2, description="Output points, evenly spaced from 0 to t_end.")
-    method: str | None = Field(None, max_length=32, description="Integrator, e.g. LSODA, BDF, Radau, RK45.")
-    rtol: Number | None = Field(None, gt=0, lt=1)
-    atol: Number | None = Field(None, gt=0)
-    max_step: Number | None = Field(None, gt=0)
 
 
 class SimulateRequest(RunRequest):

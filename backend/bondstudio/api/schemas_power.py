@@ -13,7 +13,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
 
 from bondstudio.api.errors import Problem
-from bondstudio.api.schemas import EXAMPLE_MODEL, ModelIn, Number, RunRequest, _Request
+from bondstudio.api.schemas import EXAMPLE_MODEL, ModelIn, Number, RunRequest, SimulationSettings, _Request
 from bondstudio.study import MeasureKind
 
 # -- the power view ------------------------------------------------------------------------------
@@ -119,15 +119,8 @@ class MeasureIn(_Request):
     other: str | None = Field(None, max_length=200, description="Second series of a *_difference measure.")
 
 
-class StudySettingsIn(_Request):
+class StudySettingsIn(SimulationSettings):
     """Simulation settings of every run (default: the model's own)."""
-
-    t_end: Number | None = Field(None, gt=0)
-    points: int | None = Field(None, ge=2)
-    method: str | None = Field(None, max_length=32)
-    rtol: Number | None = Field(None, gt=0, lt=1)
-    atol: Number | None = Field(None, gt=0)
-    max_step: Number | None = Field(None, gt=0)
 
 
 class StudyRequest(_Request):

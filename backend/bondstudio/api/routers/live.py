@@ -27,14 +27,14 @@ from typing import Annotated, Any, Literal
 from urllib.parse import urlsplit
 
 from fastapi import APIRouter, WebSocket, WebSocketDisconnect
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import Field, ValidationError
 from starlette.concurrency import run_in_threadpool
 
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ApiError, Problem, loads_strict, problems_from_validation
 from bondstudio.api.running import SimulationOptions, dumps, result_data, run_simulation
-from bondstudio.api.schemas import ModelIn, Number
+from bondstudio.api.schemas import ModelIn, Number, SimulationSettings
 from bondstudio.model import ModelDocument
 
 log = logging.getLogger("bondstudio.api.live")
@@ -44,21 +44,13 @@ router = APIRouter(tags=["live"])
 RequestId = int | str | None
 
 
-class LiveSimulate(BaseModel):
+class LiveSimulate(SimulationSettings):
     """A simulate message of the live channel."""
-
-    model_config = ConfigDict(extra="forbid")
 
     type: Literal["simulate"] = "simulate"
     id: Annotated[int | str | None, Field(union_mode="left_to_right")] = None
     model: ModelIn | None = None
     parameters: dict[str, Number] = Field(default_factory=dict)
-    t_end: Number | None = Field(None, gt=0)
-    points: int | None = Field(None, ge=2)
-    method: str | None = Field(None, max_length=32)
-    rtol: Number | None = Field(None, gt=0, lt=1)
-    atol: Number | None = Field(None, gt=0)
-    max_step: Number | None = Field(None, gt=0)
     series: list[str] | None = Field(None, max_length=10_000)
 
 
