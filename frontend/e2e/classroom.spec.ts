@@ -1,5 +1,5 @@
 import { expect, test, type Page } from "@playwright/test";
-import { drawBond, dropElement, editorState, keepScreenshot, openFresh, openLibrary, waitForAnalysis } from "./helpers";
+import { drawTwoEffortsOnAJunction, editorState, keepScreenshot, openFresh, openLibrary, waitForAnalysis } from "./helpers";
 
 interface Step {
   index: number;
@@ -193,13 +193,7 @@ test("exercise: a teacher marks the model, a student places the strokes by hand,
 
 test("a causal conflict is the player's last step, its culprits lit; the resistor fix mends it as one undo step", async ({ page }) => {
   await openFresh(page);
-  await dropElement(page, "Se", 100, 100);
-  await dropElement(page, "Se", 100, 300);
-  await dropElement(page, "0", 350, 200);
-  await dropElement(page, "C", 600, 200);
-  await drawBond(page, "Se1", "j0_1");
-  await drawBond(page, "Se2", "j0_1");
-  await drawBond(page, "j0_1", "C1");
+  await drawTwoEffortsOnAJunction(page);
   // The analysis of the last bond (an earlier one, already "ok", may still be the one shown).
   const find = '(s) => s.analysis?.diagnostics.find((d) => d.code === "causal-conflict") ?? null';
   await expect.poll(() => editorState(page, find)).not.toBeNull();

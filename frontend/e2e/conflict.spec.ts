@@ -1,15 +1,9 @@
 import { expect, test } from "@playwright/test";
-import { drawBond, dropElement, keepScreenshot, openFresh, openLibrary, selectElement, setField, waitForAnalysis } from "./helpers";
+import { drawBond, drawTwoEffortsOnAJunction, dropElement, keepScreenshot, openFresh, openLibrary, selectElement, setField, waitForAnalysis } from "./helpers";
 
 test("two efforts on one 0-junction: the conflict is named, coloured, and clicking it selects the culprits", async ({ page }) => {
   await openFresh(page);
-  await dropElement(page, "Se", 100, 100);
-  await dropElement(page, "Se", 100, 300);
-  await dropElement(page, "0", 350, 200);
-  await dropElement(page, "C", 600, 200);
-  await drawBond(page, "Se1", "j0_1");
-  await drawBond(page, "Se2", "j0_1");
-  await drawBond(page, "j0_1", "C1");
+  await drawTwoEffortsOnAJunction(page);
   await waitForAnalysis(page);
 
   const conflict = page.locator('[data-testid="diagnostic"][data-code="causal-conflict"]').first();

@@ -79,3 +79,14 @@ export async function presenting(page: Page): Promise<void> {
   await page.goto("/");
   await expect(page.getByTestId("presenter-layout")).toBeVisible();
 }
+
+/** Se1 and Se2 both bonded to one 0-junction, which also carries C1: a causal conflict (two efforts). */
+export async function drawTwoEffortsOnAJunction(page: Page): Promise<void> {
+  await dropElement(page, "Se", 100, 100);
+  await dropElement(page, "Se", 100, 300);
+  await dropElement(page, "0", 350, 200);
+  await dropElement(page, "C", 600, 200);
+  await drawBond(page, "Se1", "j0_1");
+  await drawBond(page, "Se2", "j0_1");
+  await drawBond(page, "j0_1", "C1");
+}
