@@ -194,10 +194,8 @@ test("exercise: a teacher marks the model, a student places the strokes by hand,
 test("a causal conflict is the player's last step, its culprits lit; the resistor fix mends it as one undo step", async ({ page }) => {
   await openFresh(page);
   await drawTwoEffortsOnAJunction(page);
-  // The analysis of the last bond (an earlier one, already "ok", may still be the one shown).
-  const find = '(s) => s.analysis?.diagnostics.find((d) => d.code === "causal-conflict") ?? null';
-  await expect.poll(() => editorState(page, find)).not.toBeNull();
-  const conflict = await editorState<{ bonds: string[]; elements: string[] }>(page, find);
+  await waitForAnalysis(page);
+  const conflict = await editorState<{ bonds: string[]; elements: string[] }>(page, '(s) => s.analysis.diagnostics.find((d) => d.code === "causal-conflict")');
   await page.getByTestId("causality-steps").locator("summary").click();
   // Step to the conflict.
   // After the procedure's own steps, the conflict (the first diagnostic the player shows).
