@@ -12,6 +12,8 @@ variable                        meaning (default)
 ``BONDSTUDIO_MODELS``           folder of the model library (``<repo>/models``)
 ``BONDSTUDIO_FRONTEND``         built editor served at ``/`` (``<repo>/frontend/dist``)
 ``BONDSTUDIO_HOST``/``_PORT``   address ``bondstudio serve`` binds (``127.0.0.1``, ``8000``)
+``BONDSTUDIO_ALLOWED_HOSTS``    host names the service answers to, comma separated; ``*`` for any
+                                (``127.0.0.1,localhost,::1``; see ``bondstudio.api.origins``)
 ``BONDSTUDIO_MAX_ELEMENTS``     elements in one model (5000)
 ``BONDSTUDIO_MAX_BONDS``        bonds in one model (10000)
 ``BONDSTUDIO_MAX_DOCUMENT_BYTES``  bytes of one request body or saved document (5 MB)
@@ -59,6 +61,14 @@ def _flag(raw: str) -> bool:
     raise ValueError(raw)
 
 
+def _names(raw: str) -> tuple[str, ...]:
+    """A comma-separated list of names, e.g. ``bondstudio.lan,192.168.1.20``."""
+    names = tuple(n.strip().lower() for n in raw.split(",") if n.strip())
+    if not names:
+        raise ValueError(raw)
+    return names
+
+
 @dataclass(frozen=True)
 class Settings:
     """Paths and limits of one running service. Build with :meth:`from_env`."""
@@ -69,6 +79,8 @@ class Settings:
     database_url: str | None = None
     host: str = "127.0.0.1"
     port: int = 8000
+    #: Host names a request's Host header may name (DNS rebinding guard); "*" allows any.
+    allowed_hosts: tuple[str, ...] = ("127.0.0.1", "localhost", "::1")
 
     max_elements: int = 5_000
     max_bonds: int = 10_000
@@ -115,6 +127,7 @@ class Settings:
             "FRONTEND": ("frontend_dir", Path),
             "DATABASE_URL": ("database_url", str),
             "HOST": ("host", str),
+            "ALLOWED_HOSTS": ("allowed_hosts", _names),
             "PORT": ("port", int),
             "MAX_ELEMENTS": ("max_elements", int),
             "MAX_BONDS": ("max_bonds", int),
@@ -138,7 +151,7 @@ class Settings:
             try:
                 value = kind(raw)
             except ValueError:
-                what = "flag (0 or 1)" if kind is _flag else kind.__name__
+                what = {_flag: "flag (0 or 1)", _names: "list of host names"}.get(kind, getattr(kind, "__name__", "value"))
                 raise ValueError(f"{PREFIX}{suffix}={raw!r} is not a valid {what}") from None
             if kind in (int, float) and (value < 0 or (value == 0 and attr != "save_pause")):
                 raise ValueError(f"{PREFIX}{suffix}={raw!r} must be positive")
