@@ -6,7 +6,7 @@
 import type { ModelDocument } from "../core/document";
 import type { InnerGraph } from "../core/innerView";
 import type { ElementType } from "../core/library";
-import type { Analysis, Diagnostic, SimulationResult } from "../core/store";
+import type { Analysis, Diagnostic, SimulationResult } from "./wire";
 
 export interface Problem extends Diagnostic {
   field?: string | null;

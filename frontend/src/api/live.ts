@@ -5,7 +5,7 @@
  */
 
 import type { ModelDocument } from "../core/document";
-import type { SimulationResult } from "../core/store";
+import type { SimulationResult } from "./wire";
 import { problemsOf, ApiError, type SimulateOptions } from "./client";
 import type { LiveChannel } from "./sync";
 

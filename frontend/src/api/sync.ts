@@ -6,7 +6,8 @@
 
 import { analysisKey } from "../core/convert";
 import type { ModelDocument } from "../core/document";
-import type { Analysis, EditorStore, SimulationResult } from "../core/store";
+import type { Analysis, SimulationResult } from "./wire";
+import type { EditorStore } from "../core/store";
 import { plottedSignals, resultKey } from "../core/results";
 import { api, ApiError, type SimulateOptions } from "./client";
 

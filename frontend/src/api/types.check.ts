@@ -6,7 +6,7 @@
 import type { KnownVersion, ModelDocument } from "../core/document";
 import type { InnerGraph } from "../core/innerView";
 import type { ElementType } from "../core/library";
-import type { Analysis, SimulationResult } from "../core/store";
+import type { Analysis, SimulationResult } from "./wire";
 import type { LibraryEntry, RevisionInfo, SavedModel, SavedModelInfo } from "./client";
 import type { components } from "./schema.gen";
 

@@ -2,7 +2,7 @@ import { useInternalNode, type EdgeProps } from "@xyflow/react";
 import { memo } from "react";
 import { BOND_WIDTHS, glyphOptions, routedBondGlyph, vectorBondLines, vectorPolylineLines, type Box } from "../core/geometry";
 import { portAnchor } from "../core/portLayout";
-import { usePresenter } from "../ui/presenterMode";
+import { usePresenter } from "../hooks/usePresenter";
 import { KIND_COLOURS, type BondEdge, type ElementNode } from "./flowModel";
 import type { OverlayEdgeData } from "./overlay";
 

@@ -19,7 +19,7 @@ import { memo, useCallback, useEffect, useMemo, useRef, useState, type Component
 import { addBond, addElement, CommandError, GRID, moveElements } from "../core/commands";
 import type { Point } from "../core/document";
 import type { EditorStore } from "../core/store";
-import { useEditorSelector } from "../ui/hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 import { BondEdgeView } from "./BondEdgeView";
 import { ElementNodeView } from "./ElementNodeView";
 import { ModuleNodeView } from "./ModuleNodeView";

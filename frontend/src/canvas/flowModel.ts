@@ -9,7 +9,8 @@ import { causalKind, LAYOUT_SCALE, type CausalKind } from "../core/geometry";
 import type { Library } from "../core/library";
 import { bondsAtPort, isModule, modulePorts, moduleTypeLabel } from "../core/modules";
 import { placePorts, type PortPlacement } from "../core/portLayout";
-import type { Analysis, Selection } from "../core/store";
+import type { Analysis } from "../api/wire";
+import type { Selection } from "../core/store";
 
 /** A port of a module block as the canvas draws it. */
 export interface BlockPort extends PortPlacement {

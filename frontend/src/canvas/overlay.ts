@@ -1,9 +1,9 @@
 /**
- * A classroom overlay (core/classroom.ts) laid over the canvas's nodes and edges: strokes replaced,
+ * A classroom overlay (core/overlay.ts) laid over the canvas's nodes and edges: strokes replaced,
  * elements and bonds highlighted, wrong strokes marked, bond ends made clickable. Pure.
  */
 
-import type { CanvasOverlay } from "../core/classroom";
+import type { CanvasOverlay } from "../core/overlay";
 import type { BondEdge, ElementNode } from "./flowModel";
 
 /** Extra edge data an overlay sets (read by BondEdgeView). */

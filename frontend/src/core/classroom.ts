@@ -4,12 +4,11 @@
  * the server suggests as one edit of the document.
  */
 
+import type { Analysis } from "../api/wire";
 import type { Bond, Element, ModelDocument, Parameter, Point } from "./document";
 import { layOutMissing } from "./convert";
 import { deepEqual } from "./history";
-import type { Analysis } from "./store";
-
-export type End = "from" | "to";
+import type { CanvasOverlay, End } from "./overlay";
 
 /** One SCAP step as `/api/analyze` answers it. */
 export interface CausalStep {
@@ -20,24 +19,6 @@ export interface CausalStep {
   bonds?: { bond: string; stroke: string; via?: string | null }[];
   /** Further elements to highlight (a problem's culprits); the editor's own, not the server's. */
   elements?: string[];
-}
-
-/**
- * What the canvas draws over the document while a classroom view is active: strokes instead of
- * the analysis's (a bond not named has none), elements and bonds to highlight (in order: the
- * canvas draws their strokes one after the other), per-bond marks, and whether bond ends take
- * clicks (an exercise).
- */
-export interface CanvasOverlay {
-  mode: "steps" | "trace" | "exercise";
-  /** When given, the strokes drawn instead of the analysis's. */
-  strokes?: Record<string, End | null>;
-  elements?: string[];
-  bonds?: string[];
-  /** Wrong (false) or right (true) strokes, with the reason. */
-  marks?: Record<string, { correct: boolean; reason: string }>;
-  /** Bond ends take clicks (`[data-bond-end]`). */
-  editable?: boolean;
 }
 
 /** The state of the step player at step `index` (-1: before the first step). */

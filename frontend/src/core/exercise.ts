@@ -4,8 +4,8 @@
  * has them checked against SCAP by the server. Pure helpers; the view is ui/Exercise.tsx.
  */
 
-import type { CanvasOverlay, End } from "./classroom";
 import type { ModelDocument } from "./document";
+import type { CanvasOverlay, End } from "./overlay";
 
 export type Strokes = Record<string, End | null>;
 

@@ -8,7 +8,7 @@
 import { elementLabel, emptyDocument, type Bond, type Element, type ModelDocument, type Observer, type Output, type Parameter, type Point } from "./document";
 import { LAYOUT_SCALE } from "./geometry";
 import { acyclic, columnsOf, layeredLayout, type LayoutEdge, type LayoutNode } from "./layout";
-import type { Diagnostic } from "./store";
+import type { Diagnostic } from "../api/wire";
 
 /** A port of the instance: the inner element (and its port) an outer bond attaches to. */
 export interface InnerPort {

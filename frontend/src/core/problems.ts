@@ -1,6 +1,6 @@
 /** Which diagnostics belong next to which field of the side panel. */
 
-import type { Diagnostic } from "./store";
+import type { Diagnostic } from "../api/wire";
 
 /**
  * Diagnostics about one field of an element (`elements[3].parameters.effort`, `...initial`): the

@@ -7,7 +7,7 @@ export function resultKey(doc: ModelDocument): string {
   const { layout: _l, plots: _p, name: _n, description: _d, scene: _s, ...engine } = doc;
   return JSON.stringify(engine);
 }
-import type { SimulationResult } from "./store";
+import type { SimulationResult } from "../api/wire";
 
 /** The result as CSV: `t` then every series, one row per output time (as the CLI writes it). */
 export function resultToCsv(result: SimulationResult): string {

@@ -1,54 +1,25 @@
 /**
  * The editor store: the one source of truth for the document, the selection and the derived
  * state (library, analysis, simulation results). Framework-free: React reads it through
- * `useSyncExternalStore` (see ui/hooks.ts); the canvas sends its gestures back as commands.
+ * `useSyncExternalStore` (see hooks/useEditor.ts); the canvas sends its gestures back as commands.
  *
  * Only the document is in the undo history. A gesture (a drag, a slider pull) is opened with
  * `beginGesture` and every `apply` until `endGesture` folds into one undo step.
  */
 
+import type { Analysis, SimulationResult } from "../api/wire";
 import { emptyDocument, type ModelDocument } from "./document";
 import { diffDocuments, History } from "./history";
 import type { Library } from "./library";
 import { CommandError } from "./commands";
 import { serializeDocument } from "./convert";
-import type { CanvasOverlay } from "./classroom";
+import type { CanvasOverlay } from "./overlay";
 import type { ExerciseWork } from "./exercise";
 import { isTuning, resetTuning, tunedParameters } from "./tuning";
 
 export interface Selection {
   elements: string[];
   bonds: string[];
-}
-
-export interface Diagnostic {
-  code: string;
-  message: string;
-  severity: "error" | "warning" | "info" | string;
-  elements?: string[];
-  bonds?: string[];
-  field?: string | null;
-  hint?: string | null;
-}
-
-export interface Analysis {
-  ok: boolean;
-  causality: Record<string, "from" | "to" | string>;
-  steps?: { index: number; rule: string; element?: string | null; bonds?: { bond: string; stroke: string; via?: string | null }[]; reason: string }[];
-  states?: { name: string; [key: string]: unknown }[];
-  /** Storage element id -> its causality ("integral" or "derivative"). */
-  storage?: Record<string, string>;
-  equations?: { state: string; latex: string }[];
-  definitions?: { name: string; latex: string }[];
-  diagnostics: Diagnostic[];
-}
-
-export interface SimulationResult {
-  t: number[];
-  /** Values by signal name; null where the value is not a finite number. */
-  series: Record<string, (number | null)[]>;
-  /** True when only some series were asked for (a slider pull answers only what is plotted). */
-  partial?: boolean;
 }
 
 export interface Message {

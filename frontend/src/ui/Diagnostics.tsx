@@ -2,7 +2,7 @@ import { KIND_COLOURS, KIND_LABELS } from "../canvas/flowModel";
 import type { CausalKind } from "../core/geometry";
 import type { EditorStore } from "../core/store";
 import { memo, useState } from "react";
-import type { Diagnostic } from "../core/store";
+import type { Diagnostic } from "../api/wire";
 
 const LIMIT = 6;
 
@@ -11,7 +11,7 @@ function rank(d: Diagnostic): number {
   if (d.code === "dangling-port") return 3;
   return d.severity === "error" ? 0 : d.severity === "warning" ? 1 : 2;
 }
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 import { StepPlayer } from "./StepPlayer";
 
 /** The legend of bond colours. */

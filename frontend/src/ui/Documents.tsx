@@ -3,7 +3,7 @@ import { api, ApiError, type LibraryEntry, type RevisionInfo, type SavedModelInf
 import { DocumentError, parseDocument, readDocument, serializeDocument } from "../core/convert";
 import { emptyDocument } from "../core/document";
 import type { EditorStore } from "../core/store";
-import { useEditor } from "./hooks";
+import { useEditor } from "../hooks/useEditor";
 
 /** Ask before throwing away unsaved changes. */
 function mayDiscard(store: EditorStore): boolean {

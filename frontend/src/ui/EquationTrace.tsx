@@ -2,7 +2,7 @@ import katex from "katex";
 import { memo, useEffect, useMemo, useState } from "react";
 import { equationsUsing, traceOverlay, type TracedEquation } from "../core/classroom";
 import type { EditorStore } from "../core/store";
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 import "./classroom.css";
 
 function inline(latex: string): string {

@@ -4,7 +4,7 @@ import { memo, useMemo } from "react";
 import { groupEquations, OPEN_GROUPS_UP_TO } from "../core/equationGroups";
 import type { EditorStore } from "../core/store";
 import { BondUses, TracedEquationView } from "./EquationTrace";
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 
 const NONE: never[] = [];
 

@@ -2,7 +2,7 @@ import { memo, useCallback, useEffect, useMemo, useState } from "react";
 import { classroomApi } from "../api/classroom";
 import { currentChecks, exerciseOverlay, isExercise, setExercise, strokesToCheck, toggleStroke, type ExerciseWork } from "../core/exercise";
 import type { EditorStore } from "../core/store";
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 import "./classroom.css";
 
 /**

@@ -1,4 +1,4 @@
-import { memo, useEffect, useState, type ReactNode } from "react";
+import { memo } from "react";
 import {
   renameElement,
   reverseBonds,
@@ -12,78 +12,13 @@ import { findBond, findElement, formatValue, parseValue, type Value } from "../c
 import { parameterGroups, type ElementType } from "../core/library";
 import { isModule } from "../core/modules";
 import { fieldProblems } from "../core/problems";
-import type { Diagnostic, EditorStore } from "../core/store";
-import { useEditorSelector } from "./hooks";
+import type { EditorStore } from "../core/store";
+import { useEditorSelector } from "../hooks/useEditor";
+import { Field, Locked } from "./Fields";
 import { ModuleForm } from "./ModuleInspector";
 import { ChartView } from "./Plots";
 
-interface FieldProps {
-  label: string;
-  value: string;
-  unit?: string;
-  testid: string;
-  placeholder?: string;
-  problems?: Diagnostic[];
-  onCommit: (text: string) => void;
-  description?: string;
-}
-
-/** A text field that commits on Enter or when it loses focus (one edit, one undo step). */
-export function Field({ label, value, unit, testid, placeholder, problems, onCommit, description }: FieldProps) {
-  const [text, setText] = useState(value);
-  useEffect(() => setText(value), [value]);
-  const commit = () => {
-    if (text !== value) onCommit(text);
-  };
-  const bad = problems && problems.length > 0;
-  return (
-    <label className={`bs-field${bad ? " invalid" : ""}`} title={description}>
-      <span className="bs-field-label">{label}</span>
-      <span className="bs-field-input">
-        <input
-          data-testid={testid}
-          value={text}
-          placeholder={placeholder}
-          spellCheck={false}
-          onChange={(e) => setText(e.target.value)}
-          onBlur={commit}
-          onKeyDown={(e) => {
-            if (e.key === "Enter") {
-              commit();
-              (e.target as HTMLInputElement).blur();
-            } else if (e.key === "Escape") {
-              setText(value);
-            }
-          }}
-        />
-        {unit && unit !== "-" && <span className="bs-unit">{unit}</span>}
-      </span>
-      {bad &&
-        problems!.map((p, i) => (
-          <span key={i} className="bs-field-error" data-testid={`${testid}-error`}>
-            {p.message}
-            {p.hint ? ` — ${p.hint}` : ""}
-          </span>
-        ))}
-    </label>
-  );
-}
-
 const plural = (n: number, word: string) => `${n} ${word}${n === 1 ? "" : "s"}`;
-
-
-/**
- * A form's fields, all disabled while the model is read-only (opened from a share link: its
- * sliders tune it, "Make a copy" edits it), so that they do not look editable.
- */
-export function Locked({ store, children }: { store: EditorStore; children: ReactNode }) {
-  const readOnly = useEditorSelector(store, (s) => !!s.readOnly);
-  return (
-    <fieldset className="bs-fields" disabled={readOnly} data-locked={readOnly ? "true" : undefined} title={readOnly ? "Read-only: make a copy to edit" : undefined}>
-      {children}
-    </fieldset>
-  );
-}
 
 function ElementForm({ store, id }: { store: EditorStore; id: string }) {
   const { doc, library, analysis } = useEditorSelector(store, (s) => ({ doc: s.doc, library: s.library, analysis: s.analysis }));

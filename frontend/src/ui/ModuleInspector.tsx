@@ -4,8 +4,8 @@ import { findElement, formatValue, parseValue, type Value } from "../core/docume
 import { addPoint, bondsAtPort, modulePorts, moduleTypeLabel, removePoint, renamePoint, setPoint } from "../core/modules";
 import { fieldProblems } from "../core/problems";
 import type { EditorStore } from "../core/store";
-import { useEditorSelector } from "./hooks";
-import { Field, Locked } from "./Inspector";
+import { useEditorSelector } from "../hooks/useEditor";
+import { Field, Locked } from "./Fields";
 import "./modules.css";
 
 const AXES = ["x", "y", "z"] as const;

@@ -4,7 +4,7 @@ import { InnerCanvas } from "../canvas/InnerCanvas";
 import { elementLabel, formatValue, type Bond } from "../core/document";
 import { breadcrumb, innerView, portMarkerId, type InnerGraph } from "../core/innerView";
 import type { EditorStore } from "../core/store";
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 import "./modules.css";
 
 type Loaded = { key: string; inner: InnerGraph } | { key: string; error: string } | null;

@@ -2,7 +2,7 @@ import { PALETTE_MIME } from "../canvas/Canvas";
 import { isModuleType, paletteKeys } from "../core/library";
 import type { EditorStore } from "../core/store";
 import { memo } from "react";
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 
 /** The element palette, built from the server's element library (GET /api/elements). */
 export const Palette = memo(function Palette({ store }: { store: EditorStore }) {

@@ -3,8 +3,8 @@ import { CommandError, deleteModelParameter, setModelParameter } from "../core/c
 import { formatValue, isIdentifier, parseValue, type Parameter } from "../core/document";
 import type { EditorStore } from "../core/store";
 import { parameterProblems } from "../core/problems";
-import { Field } from "./Inspector";
-import { useEditorSelector } from "./hooks";
+import { Field } from "./Fields";
+import { useEditorSelector } from "../hooks/useEditor";
 
 const STEPS = 1000;
 

@@ -4,8 +4,9 @@ import "uplot/dist/uPlot.min.css";
 import { setPlots } from "../core/commands";
 import type { Plot } from "../core/document";
 import { resultToCsv, defaultPlots, resultKey, signalGroups } from "../core/results";
-import type { EditorStore, SimulationResult } from "../core/store";
-import { useEditorSelector } from "./hooks";
+import type { SimulationResult } from "../api/wire";
+import type { EditorStore } from "../core/store";
+import { useEditorSelector } from "../hooks/useEditor";
 
 const COLOURS = ["#1f4e9c", "#d0021b", "#2a9d3a", "#c25e00", "#7b2cbf", "#0096c7", "#6b4226", "#e0218a"];
 const SYNC_KEY = "bondstudio-time";

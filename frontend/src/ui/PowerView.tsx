@@ -1,9 +1,10 @@
 import { memo, useCallback, useEffect, useRef, useState } from "react";
 import { studiesApi, type PowerView as PowerViewData } from "../api/studies";
 import { resultKey } from "../core/results";
-import type { EditorStore, SimulationResult } from "../core/store";
+import type { SimulationResult } from "../api/wire";
+import type { EditorStore } from "../core/store";
 import { balanceOk, balanceText, POWER_ROLES, ROLE_LABELS, shortNumber, sortPowerRows } from "../core/study";
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 import { ChartView } from "./Plots";
 import "./power-study.css";
 

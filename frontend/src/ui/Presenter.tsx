@@ -1,5 +1,6 @@
 import { memo, useEffect } from "react";
-import { presenterMode, usePresenter } from "./presenterMode";
+import { presenterMode } from "../core/presenterMode";
+import { usePresenter } from "../hooks/usePresenter";
 import "./classroom.css";
 
 /**

@@ -4,7 +4,7 @@ import type { EditorStore } from "../core/store";
 import { Diagnostics } from "./Diagnostics";
 import { Equations } from "./Equations";
 import { Exercise } from "./Exercise";
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 import { ParameterSliders } from "./Parameters";
 import { Plots } from "./Plots";
 import { View3D } from "./View3D";

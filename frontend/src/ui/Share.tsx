@@ -4,7 +4,7 @@ import type { EngineSync } from "../api/sync";
 import { readDocument } from "../core/convert";
 import { decodeDocument, parseShareFragment, shareFragment, shareTargetFor, type ShareTarget } from "../core/share";
 import type { EditorStore } from "../core/store";
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 import "./classroom.css";
 
 /** Whether the page was opened from a share link (then no kept draft is restored over it). */

@@ -1,9 +1,10 @@
 import { memo, useState } from "react";
 import { deleteObserver, deleteOutput, setObserver, setOutput } from "../core/commands";
 import { formatValue, parseValue, type Value } from "../core/document";
-import type { Diagnostic, EditorStore } from "../core/store";
-import { Field } from "./Inspector";
-import { useEditorSelector } from "./hooks";
+import type { Diagnostic } from "../api/wire";
+import type { EditorStore } from "../core/store";
+import { Field } from "./Fields";
+import { useEditorSelector } from "../hooks/useEditor";
 
 
 /** Problems whose field path names an output or an observer. */

@@ -27,7 +27,7 @@ import {
   type StudyParameter,
   type StudyProgress,
 } from "../core/study";
-import { useEditorSelector } from "./hooks";
+import { useEditorSelector } from "../hooks/useEditor";
 import { tick } from "./Plots";
 import "./power-study.css";
 

@@ -1,7 +1,8 @@
 import { memo, useEffect, useRef, useState } from "react";
 import { api, type ViewerState } from "../api/client";
-import type { EditorStore, SimulationResult } from "../core/store";
-import { useEditorSelector } from "./hooks";
+import type { SimulationResult } from "../api/wire";
+import type { EditorStore } from "../core/store";
+import { useEditorSelector } from "../hooks/useEditor";
 
 /** This tab's 3D-view session: one per tab, kept across a reload of the tab. */
 export function viewerSession(storage: Pick<Storage, "getItem" | "setItem"> = window.sessionStorage): string {

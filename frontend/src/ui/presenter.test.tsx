@@ -15,7 +15,7 @@ import { EditorStore } from "../core/store";
 import { library, order } from "../test/fixtures";
 import { ParameterSliders } from "./Parameters";
 import { PresenterLayout } from "./PresenterLayout";
-import { PRESENTER_KEY, PresenterMode } from "./presenterMode";
+import { PRESENTER_KEY, PresenterMode } from "../core/presenterMode";
 
 afterEach(cleanup);
 

@@ -1,4 +1,7 @@
-import { useSyncExternalStore } from "react";
+/**
+ * Presenter mode as a small store, framework-free: React reads it with `usePresenter`
+ * (hooks/usePresenter.ts).
+ */
 
 export const PRESENTER_KEY = "bondstudio:presenter";
 
@@ -40,8 +43,3 @@ export const presenterMode = new PresenterMode(
   typeof window !== "undefined" ? window.localStorage : null,
   typeof document !== "undefined" ? document.documentElement : null,
 );
-
-/** Whether presenter mode is on; re-renders when it changes. */
-export function usePresenter(mode: PresenterMode = presenterMode): boolean {
-  return useSyncExternalStore(mode.subscribe, mode.get);
-}

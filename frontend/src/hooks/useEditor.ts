@@ -1,3 +1,8 @@
+/**
+ * React's view of the editor store (core/store.ts): the whole state, or a slice of it, read with
+ * `useSyncExternalStore`.
+ */
+
 import { useRef, useSyncExternalStore } from "react";
 import type { EditorState, EditorStore } from "../core/store";
 
