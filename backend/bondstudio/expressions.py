@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import ast
 import math
+import sys
+import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from functools import lru_cache
@@ -161,6 +163,9 @@ _AST_COMPARE = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">=", ast.Eq: 
 
 MAX_LENGTH = 2000
 MAX_DEPTH = 60
+#: The largest magnitude a number may have: a float's (about 1.8e308). A literal beyond it (an
+#: integer of 309 digits, ``1e400``) is refused when parsed, not met as infinity mid-integration.
+LARGEST = sys.float_info.max
 
 
 # --------------------------------------------------------------------------------------------
@@ -179,7 +184,7 @@ def parse(text: str | float | int) -> Node:
     if isinstance(text, bool):
         raise ExpressionError("a truth value is not a number", str(text))
     if isinstance(text, (int, float)):
-        return Num(float(text))
+        return Num(_literal(text, _number_text(text), None))
     if not isinstance(text, str):
         raise ExpressionError("an expression must be a number or text", repr(text))
     return _parse_text(text)
@@ -195,6 +200,10 @@ def _parse_text(text: str) -> Node:
     source = _Source(stripped, lead=len(text) - len(text.lstrip()))
     try:
         tree = ast.parse(stripped, mode="eval")
+    except (RecursionError, MemoryError):  # (Python's parser has a stack of its own)
+        raise ExpressionError("the expression is nested too deeply", text) from None
+    except UnicodeError:
+        raise ExpressionError("the expression holds a character that is not valid text (a lone surrogate)", text) from None
     except SyntaxError as exc:
         # Python reports no offset when the text ends too early: the fault is at its end
         if exc.offset and exc.lineno:
@@ -230,18 +239,59 @@ class _Source:
         return self.position(lineno, column)
 
 
+def _literal(value: int | float, text: str, position: int | None) -> float:
+    """A number as written, as a float; refused when it is not finite or past a float's range."""
+    if isinstance(value, int) and abs(value) > LARGEST or isinstance(value, float) and math.isinf(value):
+        raise ExpressionError("the number is too large (beyond 1.8e308, a float's range)", text, position)
+    if isinstance(value, float) and math.isnan(value):
+        raise ExpressionError("the number is not a number (NaN)", text, position)
+    return float(value)
+
+
+def _number_text(value: int | float) -> str:
+    """A number for a message (an integer past a float's range is not printed whole)."""
+    if isinstance(value, int) and abs(value) > LARGEST:
+        return f"an integer of {len(format(value, 'x')) * 1.2:.0f} digits or so"
+    return repr(value)
+
+
+def _constant(node: Node, text: str, position: int) -> Node:
+    """A part of an expression without variables must have a finite value: ``0/0``,
+    ``10**10000``, ``log(0)`` or ``1e308*10`` are refused where they are written (they would
+    fail, or give infinity, at every instant of a simulation)."""
+    if isinstance(node, Num):
+        value = node.value
+    elif isinstance(node, Op) and node.args and all(isinstance(a, Num) for a in node.args):
+        try:
+            value = evaluate(node, lambda key: math.nan)
+        except ZeroDivisionError:
+            raise ExpressionError("division by zero", text, position) from None
+        except OverflowError:
+            value = math.inf
+        except (ArithmeticError, ValueError) as exc:
+            raise ExpressionError(f"{node.op}() of these numbers is undefined ({exc})", text, position) from None
+    else:
+        return node
+    if not math.isfinite(value):
+        raise ExpressionError("this constant overflows: its value is beyond 1.8e308, a float's range", text, position)
+    return node
+
+
 def _convert(node: ast.AST, text: str, depth: int, source: _Source) -> Node:
     pos = source.of(node)
     if depth > MAX_DEPTH:
         raise ExpressionError("the expression is nested too deeply", text, pos)
+    return _constant(_convert_node(node, text, depth, source, pos), text, pos)
 
+
+def _convert_node(node: ast.AST, text: str, depth: int, source: _Source, pos: int) -> Node:
     def sub(n: ast.AST) -> Node:
         return _convert(n, text, depth + 1, source)
 
     if isinstance(node, ast.Constant):
         if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
             raise ExpressionError(f"only numbers are allowed, not {type(node.value).__name__}", text, pos)
-        return Num(float(node.value))
+        return Num(_literal(node.value, text, pos))
     if isinstance(node, ast.Name):
         if node.id.startswith("__"):
             raise ExpressionError(f"name {node.id!r} is not allowed", text, pos)
@@ -263,7 +313,10 @@ def _convert(node: ast.AST, text: str, depth: int, source: _Source) -> Node:
         op = _AST_BINARY.get(type(node.op))
         if op is None:
             raise ExpressionError(f"operator {type(node.op).__name__} is not allowed", text, pos)
-        return make(op, sub(node.left), sub(node.right))  # + and - become sums, numbers fold
+        left, right = sub(node.left), sub(node.right)
+        if op in ("/", "%") and right == ZERO:
+            raise ExpressionError("division by zero", text, pos)
+        return make(op, left, right)  # + and - become sums, numbers fold
     if isinstance(node, ast.UnaryOp):
         if isinstance(node.op, ast.USub):
             a = sub(node.operand)
@@ -410,13 +463,14 @@ def mul(a: Node, b: Node) -> Node:
 
 
 def div(a: Node, b: Node) -> Node:
+    """A quotient with numbers folded. ``0/b`` folds to 0 only when ``b`` is a non-zero number:
+    where ``b`` may vanish, the quotient stays, so that 0/0 fails where it happens instead of
+    silently reading 0."""
     if isinstance(b, Num):
         if b.value == 1.0:
             return a
         if isinstance(a, Num) and b.value != 0.0:
             return Num(a.value / b.value)
-    if isinstance(a, Num) and a.value == 0.0:
-        return ZERO
     if isinstance(a, Op) and a.op == "neg":
         return neg(div(a.args[0], b))
     if isinstance(b, Op) and b.op == "neg":
@@ -476,6 +530,12 @@ def is_affine(node: Node, unknowns: set[str]) -> bool:
     return affine(node)
 
 
+def _quotient(derivative: Node, b: Node) -> Node:
+    """A term of a derivative: zero when its numerator is a derivative that vanishes
+    identically (the term is absent, not a 0/b that could be read at b = 0)."""
+    return ZERO if derivative == ZERO else div(derivative, b)
+
+
 def diff(node: Node, key: str) -> Node:
     """The partial derivative of a resolved tree with respect to variable ``key``.
 
@@ -500,12 +560,12 @@ def diff(node: Node, key: str) -> Node:
     if op == "*":
         return add(mul(d[0], a[1]), mul(a[0], d[1]))
     if op == "/":
-        return sub(div(d[0], a[1]), div(mul(a[0], d[1]), make("**", a[1], Num(2.0))))
+        return sub(_quotient(d[0], a[1]), _quotient(mul(a[0], d[1]), make("**", a[1], Num(2.0))))
     if op == "**":
         base, expo = a
         if isinstance(expo, Num):
             return mul(mul(expo, make("**", base, Num(expo.value - 1.0))), d[0])
-        return mul(node, add(mul(d[1], make("log", base)), div(mul(expo, d[0]), base)))
+        return mul(node, add(mul(d[1], make("log", base)), _quotient(mul(expo, d[0]), base)))
     chain = {
         "sin": lambda x: make("cos", x),
         "cos": lambda x: neg(make("sin", x)),
@@ -532,7 +592,7 @@ def diff(node: Node, key: str) -> Node:
     if op == "atan2":
         y, x = a
         r2 = add(make("**", x, Num(2.0)), make("**", y, Num(2.0)))
-        return div(sub(mul(x, d[0]), mul(y, d[1])), r2)
+        return _quotient(sub(mul(x, d[0]), mul(y, d[1])), r2)
     if op in ("min", "max"):
         best, dbest = a[0], d[0]
         cmp = "<" if op == "min" else ">"
@@ -671,7 +731,10 @@ _GREEK_UPPER = {"Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Phi",
 def latex_name(name: str) -> str:
     """A name as a LaTeX symbol: ``r1A`` -> ``r_{1A}``, ``thetaA`` -> ``\\theta_{A}``,
     ``tau1_0`` -> ``\\tau_{1,0}``; a module's prefix goes up: ``link1__R31`` ->
-    ``R_{31}^{\\mathrm{link1}}``. Always valid LaTeX, whatever the identifier."""
+    ``R_{31}^{\\mathrm{link1}}``. Always valid LaTeX, whatever the identifier; any other text
+    (a junction's label) is set upright as plain text, see :func:`latex_text`."""
+    if not _IDENTIFIER.fullmatch(name):
+        return latex_text(name)
     if "__" in name.strip("_"):
         inst, rest = name.strip("_").split("__", 1)
         return f"{latex_name(rest)}^{{\\mathrm{{{_latex_escape(inst)}}}}}"
@@ -695,6 +758,24 @@ def latex_subscripted(letter: str, name: str) -> str:
 
 def _latex_escape(s: str) -> str:
     return s.replace("_", r"\_")
+
+
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+#: Text-mode spellings of the characters that LaTeX reads as commands or groups.
+_TEXT_ESCAPES = {
+    "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "#": r"\#",
+    "%": r"\%", "_": r"\_", "^": r"\textasciicircum{}", "~": r"\textasciitilde{}",
+}
+#: Longest user text set in an equation; a label is a short name (``JA``, ``junction A``).
+MAX_LATEX_TEXT = 64
+
+
+def latex_text(text: str) -> str:
+    """User text (a label) as LaTeX that only prints it: ``\\text{...}`` with every character
+    LaTeX would act on escaped, control characters dropped and the length capped, so a label such
+    as ``\\href{javascript:...}{x}`` or ``\\def\\a{\\a\\a}`` shows as those characters."""
+    shown = "".join(ch for ch in text[:MAX_LATEX_TEXT] if ch.isprintable())
+    return r"\text{" + "".join(_TEXT_ESCAPES.get(ch, ch) for ch in shown) + "}"
 
 
 def to_latex(node: Node, symbol: Callable[[str], str]) -> str:
@@ -749,6 +830,8 @@ def to_latex(node: Node, symbol: Callable[[str], str]) -> str:
 
 
 def _latex_number(v: float) -> str:
+    if not math.isfinite(v):
+        return r"\infty" if v > 0 else r"-\infty" if v < 0 else r"\mathrm{NaN}"
     if v == int(v) and abs(v) < 1e6:
         return str(int(v))
     if v == math.pi:
