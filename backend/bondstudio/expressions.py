@@ -242,7 +242,7 @@ class _Source:
 def _literal(value: int | float, text: str, position: int | None) -> float:
     """A number as written, as a float; refused when it is not finite or past a float's range."""
     if isinstance(value, int) and abs(value) > LARGEST or isinstance(value, float) and math.isinf(value):
-        raise ExpressionError("the number is too large (beyond 1.8e308, a float's range)", text, position)
+        raise ExpressionError("the number is too large (beyond 1.8e308, a float's range): write a smaller one", text, position)
     if isinstance(value, float) and math.isnan(value):
         raise ExpressionError("the number is not a number (NaN)", text, position)
     return float(value)
@@ -269,11 +269,11 @@ def _constant(node: Node, text: str, position: int) -> Node:
         except OverflowError:
             value = math.inf
         except (ArithmeticError, ValueError) as exc:
-            raise ExpressionError(f"{node.op}() of these numbers is undefined ({exc})", text, position) from None
+            raise ExpressionError(f"this constant is undefined ({node.op} of these numbers: {exc})", text, position) from None
     else:
         return node
     if not math.isfinite(value):
-        raise ExpressionError("this constant overflows: its value is beyond 1.8e308, a float's range", text, position)
+        raise ExpressionError("this constant overflows (its value is beyond 1.8e308, a float's range): make it smaller", text, position)
     return node
 
 

@@ -197,6 +197,9 @@ def parameter_values(doc: ModelDocument, names: list[str], overrides: dict[str, 
         except (ArithmeticError, ValueError) as exc:
             raise ModelError([Diagnostic("bad-value", f"parameters.{name}.value: {exc}", field=f"parameters.{name}.value")]) from None
         visiting.discard(name)
+        if not math.isfinite(v):
+            raise ModelError([Diagnostic("bad-value", f"parameters.{name}.value: its value is {v!r}, not a finite number",
+                                         field=f"parameters.{name}.value", hint="check the parameters it is computed from")])
         values[name] = float(v)
         return values[name]
 
