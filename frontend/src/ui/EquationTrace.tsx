@@ -1,12 +1,12 @@
-import katex from "katex";
 import { memo, useEffect, useMemo, useState } from "react";
 import { equationsUsing, traceOverlay, type TracedEquation } from "../core/classroom";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
+import { renderTex } from "./tex";
 import "./classroom.css";
 
 function inline(latex: string): string {
-  return katex.renderToString(latex, { throwOnError: false, displayMode: false, output: "html" });
+  return renderTex(latex, false);
 }
 
 /** Ids of equations as test ids and keys: `JA.p` -> `JA.p`. */

@@ -1,15 +1,15 @@
-import katex from "katex";
 import "katex/dist/katex.min.css";
 import { memo, useMemo } from "react";
 import { groupEquations, OPEN_GROUPS_UP_TO } from "../core/equationGroups";
 import type { EditorStore } from "../core/store";
 import { BondUses, TracedEquationView } from "./EquationTrace";
 import { useEditorSelector } from "../hooks/useEditor";
+import { renderTex } from "./tex";
 
 const NONE: never[] = [];
 
 function tex(latex: string): string {
-  return katex.renderToString(latex, { throwOnError: false, displayMode: true, output: "html" });
+  return renderTex(latex, true);
 }
 
 /**
