@@ -3,7 +3,8 @@
  * and the folders keep their layers. `core/` is framework-free (no React, no diagram library, no
  * ui/, canvas/ or hooks/); `hooks/` holds the React hooks over core's stores and imports neither
  * ui/ nor canvas/; `canvas/` draws and imports no ui/; `api/` talks to the server and imports no
- * ui/, canvas/ or hooks/. Imports are read with a regular expression over each file of src/
+ * ui/, canvas/ or hooks/; core/ reads the wire types of api/wire.ts and nothing else of api/.
+ * Imports are read with a regular expression over each file of src/
  * (static, type-only and dynamic imports, and re-exports alike).
  */
 
@@ -75,10 +76,15 @@ export function cyclesOf(graph: Map<string, string[]>): string[][] {
 
 /** A folder of src/ and what it must not import (folders of src/, or packages). */
 const FORBIDDEN: Record<string, string[]> = {
-  "core/": ["react", "react-dom", "@xyflow/react", "ui/", "canvas/", "hooks/"],
+  "core/": ["react", "react-dom", "@xyflow/react", "ui/", "canvas/", "hooks/", "api/"],
   "hooks/": ["ui/", "canvas/", "@xyflow/react"],
   "canvas/": ["ui/"],
   "api/": ["react", "react-dom", "ui/", "canvas/", "hooks/"],
+};
+
+/** What a folder may import although a rule above forbids it: core/ reads the wire types (types only). */
+const ALLOWED: Record<string, string[]> = {
+  "core/": ["api/wire.ts", "api/schema.gen.ts"],
 };
 
 function matches(target: string, rule: string): boolean {
@@ -92,7 +98,10 @@ export function forbiddenImports(graph: Map<string, string[]>): string[] {
     if (/\.test\.tsx?$/.test(file)) continue; // a test may reach across (a component test renders a store)
     for (const [folder, rules] of Object.entries(FORBIDDEN)) {
       if (!file.startsWith(folder)) continue;
-      for (const target of imports) if (rules.some((r) => matches(target, r))) out.push(`${file} -> ${target}`);
+      const allowed = ALLOWED[folder] ?? [];
+      for (const target of imports) {
+        if (rules.some((r) => matches(target, r)) && !allowed.includes(target)) out.push(`${file} -> ${target}`);
+      }
     }
   }
   return out;
@@ -126,8 +135,8 @@ describe("the checks themselves", () => {
   });
 
   it("find a cycle and a forbidden direction", () => {
-    const g = new Map([["core/a.ts", ["core/b.ts"]], ["core/b.ts", ["core/a.ts", "ui/c.tsx"]], ["ui/c.tsx", []]]);
+    const g = new Map([["core/a.ts", ["core/b.ts", "api/wire.ts"]], ["core/b.ts", ["core/a.ts", "ui/c.tsx", "api/client.ts"]], ["ui/c.tsx", []]]);
     expect(cyclesOf(g)).toEqual([["core/a.ts", "core/b.ts", "core/a.ts"]]);
-    expect(forbiddenImports(g)).toEqual(["core/b.ts -> ui/c.tsx"]);
+    expect(forbiddenImports(g)).toEqual(["core/b.ts -> ui/c.tsx", "core/b.ts -> api/client.ts"]);
   });
 });

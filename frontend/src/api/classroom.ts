@@ -1,22 +1,8 @@
 /** The classroom endpoints: fixes for causal problems, and checking strokes placed by hand. */
 
-import type { Fix } from "../core/classroom";
 import type { ModelDocument } from "../core/document";
 import { request } from "./client";
-
-export interface StrokeCheck {
-  bond: string;
-  given: "from" | "to" | null;
-  expected: "from" | "to" | null;
-  correct: boolean;
-  reason: string;
-}
-
-export interface CheckResult {
-  checks: StrokeCheck[];
-  correct: number;
-  total: number;
-}
+import type { CheckResult, Fix } from "./wire";
 
 const post = <T>(path: string, body: unknown): Promise<T> => request<T>("POST", path, body);
 

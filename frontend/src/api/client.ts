@@ -6,11 +6,7 @@
 import type { ModelDocument } from "../core/document";
 import type { InnerGraph } from "../core/innerView";
 import type { ElementType } from "../core/library";
-import type { Analysis, Diagnostic, SimulationResult } from "./wire";
-
-export interface Problem extends Diagnostic {
-  field?: string | null;
-}
+import type { Analysis, LibraryEntry, Problem, RevisionInfo, SavedModel, SavedModelInfo, SimulateOptions, SimulationResult, ViewerState } from "./wire";
 
 export class ApiError extends Error {
   constructor(
@@ -19,47 +15,6 @@ export class ApiError extends Error {
   ) {
     super(problems.map((p) => p.message + (p.hint ? ` (${p.hint})` : "")).join("; ") || `HTTP ${status}`);
   }
-}
-
-export interface LibraryEntry {
-  name: string;
-  title: string;
-  description: string;
-  elements: number;
-  bonds: number;
-  parameters: number;
-}
-
-export interface SavedModelInfo {
-  id: string;
-  name: string;
-  created_at: string;
-  updated_at: string;
-  revision: number;
-  deleted_at?: string | null;
-}
-
-export interface SavedModel extends SavedModelInfo {
-  opened_revision: number;
-  message: string;
-  document: ModelDocument;
-}
-
-export interface RevisionInfo {
-  number: number;
-  created_at: string;
-  message: string;
-  size: number;
-  sha256: string;
-}
-
-export interface SimulateOptions {
-  parameters?: Record<string, number>;
-  t_end?: number;
-  points?: number;
-  method?: string;
-  /** Answer only these series (default: all). */
-  series?: string[];
 }
 
 /** One JSON request; a failure throws an ApiError carrying the server's problems. */
@@ -93,21 +48,6 @@ export function problemsOf(data: unknown, status: number, text = ""): Problem[] 
   }
   if (typeof detail === "string") return [{ code: "error", severity: "error", message: detail }];
   return [{ code: `http-${status}`, severity: "error", message: text.slice(0, 300) || `the server answered ${status}` }];
-}
-
-export interface ViewerState {
-  session: string;
-  revision: number;
-  name: string;
-  time: number;
-  t_end: number;
-  playing: boolean;
-  speed: number;
-  loop: boolean;
-  frames: number;
-  version: number;
-  clients: number;
-  series: string[];
 }
 
 export const api = {

@@ -5,8 +5,8 @@
  */
 
 import type { ModelDocument } from "../core/document";
-import type { SimulationResult } from "./wire";
-import { problemsOf, ApiError, type SimulateOptions } from "./client";
+import type { SimulateOptions, SimulationResult } from "./wire";
+import { problemsOf, ApiError } from "./client";
 import type { LiveChannel } from "./sync";
 
 /** The document without its numeric parameter values: equal keys mean "send parameters only". */

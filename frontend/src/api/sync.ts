@@ -6,10 +6,10 @@
 
 import { analysisKey } from "../core/convert";
 import type { ModelDocument } from "../core/document";
-import type { Analysis, SimulationResult } from "./wire";
+import type { Analysis, SimulateOptions, SimulationResult } from "./wire";
 import type { EditorStore } from "../core/store";
 import { plottedSignals, resultKey } from "../core/results";
-import { api, ApiError, type SimulateOptions } from "./client";
+import { api, ApiError } from "./client";
 
 export interface EngineClient {
   analyze(model: ModelDocument, signal?: AbortSignal): Promise<Analysis>;

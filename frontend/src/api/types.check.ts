@@ -1,13 +1,14 @@
 /**
  * Compile-time contract between the editor's own types and the generated API types
  * (schema.gen.ts): `npm run build` type-checks this file, so a change of the wire schema that
- * the editor does not follow fails the build. Nothing here runs.
+ * the editor does not follow fails the build. Nothing here runs. The aliases of wire.ts need no
+ * check (they are the generated types); what is checked is the editor's own document, element
+ * types and inner graph, and the wire types the editor reads more loosely (analysis, result).
  */
 import type { KnownVersion, ModelDocument } from "../core/document";
 import type { InnerGraph } from "../core/innerView";
 import type { ElementType } from "../core/library";
 import type { Analysis, SimulationResult } from "./wire";
-import type { LibraryEntry, RevisionInfo, SavedModel, SavedModelInfo } from "./client";
 import type { components } from "./schema.gen";
 
 type S = components["schemas"];
@@ -27,10 +28,6 @@ export const readsDocument = (d: S["ModelDocument"]): Partial<ModelDocument> => 
 export const readsAnalysis = (a: S["AnalyzeResponse"]): Analysis => a;
 export const readsElementType = (e: S["ElementType"]): ElementType => e;
 export const readsResult = (r: S["SimulateResponse"]): SimulationResult => r;
-export const readsLibraryEntry = (e: S["LibraryEntry"]): LibraryEntry => e;
-export const readsSavedInfo = (m: S["SavedModelInfo"]): SavedModelInfo => m;
-export const readsSaved = (m: S["SavedModelOut"]): SavedModel => m as unknown as SavedModel;
-export const readsRevision = (r: S["RevisionInfo"]): RevisionInfo => r;
 export const readsInnerGraph = (g: S["InnerResponse"]): InnerGraph => g;
 // The server's document version is one this editor reads.
 export const knownVersion: S["ModelDocument"]["version"] extends KnownVersion ? true : false = true;

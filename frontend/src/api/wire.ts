@@ -1,35 +1,81 @@
 /**
- * The editor's names for what goes over the wire: the answers of `/api/analyze` and
- * `/api/simulate` and the diagnostics in them. One module, types only, so that core/, api/ and
- * the views all read the same definitions without importing the store.
+ * The editor's names for what goes over the wire, each an alias of the type generated from the
+ * server's OpenAPI schema (schema.gen.ts, `npm run gen:api`): one module, types only, so that
+ * core/, api/ and the views read one definition and a change of the schema shows up at once in
+ * `tsc`. Where the editor reads less than the server sends (or makes up an answer itself, as a
+ * module's inner view does), the alias picks the fields it needs; nothing here is written out by
+ * hand. The model document is the exception: the editor's own `ModelDocument` (core/document.ts)
+ * has every list filled in, and types.check.ts checks it against the wire's.
  */
 
-export interface Diagnostic {
-  code: string;
-  message: string;
-  severity: "error" | "warning" | "info" | string;
-  elements?: string[];
-  bonds?: string[];
-  field?: string | null;
-  hint?: string | null;
-}
+import type { components } from "./schema.gen";
 
-export interface Analysis {
-  ok: boolean;
-  causality: Record<string, "from" | "to" | string>;
-  steps?: { index: number; rule: string; element?: string | null; bonds?: { bond: string; stroke: string; via?: string | null }[]; reason: string }[];
-  states?: { name: string; [key: string]: unknown }[];
+type S = components["schemas"];
+
+/**
+ * The named fields of a generated type, without the `[key: string]: unknown` of a server model
+ * that allows extra fields (the editor reads only the named ones).
+ */
+type Named<T> = { [K in keyof T as string extends K ? never : K]: T[K] };
+
+/**
+ * A problem the engine found, naming its elements, bonds or field (`/api/analyze`). Its severity
+ * is read as any string, so that an error answer's problems (Problem) show as diagnostics too.
+ */
+export type Diagnostic = Omit<Named<S["Diagnostic"]>, "severity"> & { severity: string };
+
+/** One entry of an error answer's `detail` (backend/bondstudio/api/errors.py). */
+export type Problem = S["Problem"];
+
+/** One SCAP step as `/api/analyze` answers it (its strokes read as strings, like the analysis's). */
+export type CausalStep = Omit<Named<S["CausalStep"]>, "bonds"> & {
+  bonds?: (Omit<Named<S["StepBond"]>, "stroke"> & { stroke: string })[];
+};
+
+/**
+ * The answer of `POST /api/analyze`: causal strokes by bond, SCAP steps, states, equations.
+ * Only `ok`, `causality` and `diagnostics` are always there (an inner view's analysis has no
+ * steps or equations), and strokes are read as strings (the editor makes some up itself).
+ */
+export type Analysis = Pick<Named<S["AnalyzeResponse"]>, "ok"> & {
+  /** Bond id -> the end its causal stroke is at ("from" or "to"). */
+  causality: Record<string, string>;
+  diagnostics: Diagnostic[];
   /** Storage element id -> its causality ("integral" or "derivative"). */
   storage?: Record<string, string>;
-  equations?: { state: string; latex: string }[];
-  definitions?: { name: string; latex: string }[];
-  diagnostics: Diagnostic[];
-}
+  steps?: CausalStep[];
+} & Partial<Pick<Named<S["AnalyzeResponse"]>, "states" | "equations" | "definitions">>;
 
-export interface SimulationResult {
-  t: number[];
-  /** Values by signal name; null where the value is not a finite number. */
-  series: Record<string, (number | null)[]>;
-  /** True when only some series were asked for (a slider pull answers only what is plotted). */
-  partial?: boolean;
-}
+/**
+ * The time series of `POST /api/simulate` (and of the live channel): values by series name, null
+ * where the value is not a finite number. `partial` is the editor's own: true when only some
+ * series were asked for (a slider pull answers only what is plotted).
+ */
+export type SimulationResult = Pick<S["SimulateResponse"], "t" | "series"> & { partial?: boolean };
+
+/** What a simulation may be asked for beyond the model (`POST /api/simulate`, the live channel). */
+export type SimulateOptions = { [K in "parameters" | "t_end" | "points" | "method" | "series"]?: NonNullable<S["SimulateRequest"][K]> };
+
+/** A model of the server's library (`GET /api/library`). */
+export type LibraryEntry = S["LibraryEntry"];
+
+/** A saved model as listed (`GET /api/models`). */
+export type SavedModelInfo = S["SavedModelInfo"];
+
+/** A saved model opened or saved, with its document as the server sends it (read with readDocument). */
+export type SavedModel = S["SavedModelOut"];
+
+/** One revision of a saved model. */
+export type RevisionInfo = S["RevisionInfo"];
+
+/** The 3D view's playback state (`/api/viewer/{session}`). */
+export type ViewerState = S["ViewerState"];
+
+/** A fix the server suggests for a causal problem (`POST /api/classroom/fixes`). */
+export type Fix = S["Fix"];
+
+/** The verdict on one stroke placed by hand (`POST /api/classroom/check`). */
+export type StrokeCheck = S["StrokeCheck"];
+
+/** The answer of `POST /api/classroom/check`. */
+export type CheckResult = S["CheckResponse"];

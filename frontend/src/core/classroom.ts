@@ -4,19 +4,14 @@
  * the server suggests as one edit of the document.
  */
 
-import type { Analysis } from "../api/wire";
+import type { Analysis, CausalStep as WireStep, Fix } from "../api/wire";
 import type { Bond, Element, ModelDocument, Parameter, Point } from "./document";
 import { layOutMissing } from "./convert";
 import { deepEqual } from "./history";
 import type { CanvasOverlay, End } from "./overlay";
 
-/** One SCAP step as `/api/analyze` answers it. */
-export interface CausalStep {
-  index: number;
-  rule: string;
-  element?: string | null;
-  reason: string;
-  bonds?: { bond: string; stroke: string; via?: string | null }[];
+/** One SCAP step as `/api/analyze` answers it, or one the player adds for a problem. */
+export interface CausalStep extends WireStep {
   /** Further elements to highlight (a problem's culprits); the editor's own, not the server's. */
   elements?: string[];
 }
@@ -102,15 +97,6 @@ export function stepOverlay(view: StepView): CanvasOverlay {
 /** Diagnostics for which `/api/classroom/fixes` offers a remedy. */
 export function hasFixableProblem(analysis: Analysis | null | undefined): boolean {
   return (analysis?.diagnostics ?? []).some((d) => d.code === "causal-conflict" || d.code === "derivative-causality");
-}
-
-/** A fix as `/api/classroom/fixes` answers it. */
-export interface Fix {
-  label: string;
-  description: string;
-  resolves: boolean;
-  diagnostic: { code?: string; elements?: string[]; bonds?: string[]; [key: string]: unknown };
-  model: Record<string, unknown>;
 }
 
 /** Fields the server fills in with defaults; a record equal but for these is unchanged. */

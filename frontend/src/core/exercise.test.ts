@@ -1,6 +1,7 @@
 import { describe, expect, it } from "vitest";
 import { emptyDocument } from "./document";
-import { currentChecks, exerciseOverlay, isExercise, setExercise, strokesToCheck, toggleStroke, type StrokeCheck } from "./exercise";
+import type { StrokeCheck } from "../api/wire";
+import { currentChecks, exerciseOverlay, isExercise, setExercise, strokesToCheck, toggleStroke } from "./exercise";
 import { diffDocuments } from "./history";
 
 describe("exercise", () => {

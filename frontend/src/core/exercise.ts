@@ -4,18 +4,11 @@
  * has them checked against SCAP by the server. Pure helpers; the view is ui/Exercise.tsx.
  */
 
+import type { StrokeCheck } from "../api/wire";
 import type { ModelDocument } from "./document";
 import type { CanvasOverlay, End } from "./overlay";
 
 export type Strokes = Record<string, End | null>;
-
-export interface StrokeCheck {
-  bond: string;
-  given: End | null;
-  expected: End | null;
-  correct: boolean;
-  reason: string;
-}
 
 /**
  * A student's work on an exercise, kept in the editor's store (not in the panel), so that it

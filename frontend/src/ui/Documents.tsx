@@ -1,5 +1,6 @@
 import { useEffect, useState } from "react";
-import { api, ApiError, type LibraryEntry, type RevisionInfo, type SavedModelInfo } from "../api/client";
+import { api, ApiError } from "../api/client";
+import type { LibraryEntry, RevisionInfo, SavedModelInfo } from "../api/wire";
 import { DocumentError, parseDocument, readDocument, serializeDocument } from "../core/convert";
 import { emptyDocument } from "../core/document";
 import type { EditorStore } from "../core/store";

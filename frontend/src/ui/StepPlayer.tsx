@@ -1,6 +1,7 @@
 import { memo, useEffect, useMemo, useState } from "react";
 import { classroomApi } from "../api/classroom";
-import { applyFix, hasFixableProblem, playerSteps, stepOverlay, stepView, type CausalStep, type Fix } from "../core/classroom";
+import type { Fix } from "../api/wire";
+import { applyFix, hasFixableProblem, playerSteps, stepOverlay, stepView, type CausalStep } from "../core/classroom";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 import "./classroom.css";

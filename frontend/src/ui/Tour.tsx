@@ -1,5 +1,6 @@
 import { memo, useEffect, useState } from "react";
-import { api, type LibraryEntry } from "../api/client";
+import { api } from "../api/client";
+import type { LibraryEntry } from "../api/wire";
 import type { EngineSync } from "../api/sync";
 import { figuresOf } from "../core/classroom";
 import type { ModelDocument } from "../core/document";

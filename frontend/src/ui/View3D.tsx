@@ -1,6 +1,6 @@
 import { memo, useEffect, useRef, useState } from "react";
-import { api, type ViewerState } from "../api/client";
-import type { SimulationResult } from "../api/wire";
+import { api } from "../api/client";
+import type { SimulationResult, ViewerState } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 
