@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
+from bondstudio.budget import checkpoint
 from bondstudio.diagnostics import Diagnostic
 from bondstudio.graph import Attachment, End, Graph, GraphElement
 
@@ -156,6 +157,7 @@ class _Assigner:
     # -- propagation ------------------------------------------------------------------------
     def propagate(self, queue: list[str], step: CausalStep) -> None:
         while queue:
+            checkpoint()  # (a deadline of the analysis budget, see bondstudio.budget)
             bond_id = queue.pop()
             bond = self.g.bonds[bond_id]
             for el_id in (bond.from_, bond.to):

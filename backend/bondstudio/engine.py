@@ -4,6 +4,10 @@
 could be placed, the diagnostics) so that the editor can show causality while a graph is still
 being drawn. Two documents that differ only in parameter values, names, descriptions, layout or
 plots share one analysis, which is what makes re-simulating after a slider pull cheap.
+
+Every stage checks the deadline of the work in progress (``bondstudio.budget``): an analysis
+stopped past its budget, or because its client has gone, raises ``WorkStopped`` and is not
+cached (it says nothing about the model).
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any
 
+from bondstudio.budget import checkpoint
 from bondstudio.causality import CausalGraph, assign_causality
 from bondstudio.compiler import CompiledSystem, compile_system
 from bondstudio.diagnostics import Diagnostic, ModelError
@@ -130,6 +135,7 @@ def _analyze(doc: ModelDocument, key: str, energy: bool = False) -> Analysis:
         result.diagnostics = exc.diagnostics
         return result
     result.diagnostics = list(result.graph.warnings)
+    checkpoint()
     result.causal = assign_causality(result.graph)
     result.diagnostics += result.causal.diagnostics
     if not result.causal.ok:
@@ -140,7 +146,9 @@ def _analyze(doc: ModelDocument, key: str, energy: bool = False) -> Analysis:
         result.diagnostics += [d for d in exc.diagnostics if d not in result.diagnostics]
         return result
     result.diagnostics = list(result.graph.warnings) + result.system.diagnostics
+    checkpoint()
     result.compiled = compile_system(result.system)
+    checkpoint()
     return result
 
 

@@ -28,6 +28,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
 from bondstudio import expressions as ex
+from bondstudio.budget import checkpoint
 from bondstudio.causality import CausalGraph
 from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.expressions import Node, Var, add, div, mul, neg, num
@@ -443,6 +444,7 @@ class _Builder:
         """Define every ``d:KEY`` that an assignment reads, by forward-mode differentiation."""
         pending = [k for tree in list(self.assignments.values()) for k in ex.variables(tree) if k.startswith("d:")]
         while pending:
+            checkpoint()  # (a deadline of the analysis budget, see bondstudio.budget)
             dkey = pending.pop()
             if dkey in self.assignments:
                 continue
@@ -513,6 +515,7 @@ def _order(assignments: dict[str, Node], deps: dict[str, set[str]]) -> list[str 
     out: list[str | Loop] = []
     loops = 0
     while ready:
+        checkpoint()
         comp = ready.pop()
         ks = members[comp]
         if len(ks) == 1 and ks[0] not in deps[ks[0]]:
@@ -593,6 +596,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     energies: dict[str, str | None] = {}
     energy_laws: dict[str, Node] = {}
     for el in g.elements.values():
+        checkpoint()
         if el.type.category != "storage":
             continue
         x = Var("x:" + el.id)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from bondstudio import expressions as ex
+from bondstudio.budget import checkpoint
 from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.elements import ELEMENT_TYPES, ElementType
 from bondstudio.model.document import Bond, Element, ModelDocument
@@ -91,6 +92,7 @@ def build_graph(doc: ModelDocument) -> Graph:
     bonds: dict[str, Bond] = {}
 
     for i, el in enumerate(doc.elements):
+        checkpoint()  # (a deadline of the analysis budget, see bondstudio.budget)
         where = f"elements[{i}]"
         etype = ELEMENT_TYPES.get(el.type)
         if el.id in elements:
@@ -106,6 +108,7 @@ def build_graph(doc: ModelDocument) -> Graph:
         elements[el.id] = GraphElement(el.id, etype, el, i)
 
     for i, bond in enumerate(doc.bonds):
+        checkpoint()
         where = f"bonds[{i}]"
         if bond.id in bonds or bond.id in elements:
             problems.append(Diagnostic("duplicate-id", f"bond id {bond.id!r} is already used", bonds=(bond.id,), field=f"{where}.id"))

@@ -21,10 +21,16 @@ variable                        meaning (default)
 ``BONDSTUDIO_MAX_T_END``        simulated time span in seconds (1e6)
 ``BONDSTUDIO_TIME_BUDGET``      wall-clock seconds one simulation may take (10)
 ``BONDSTUDIO_MAX_SIMULATIONS``  simulations that run at once; more wait (number of CPUs)
+``BONDSTUDIO_ANALYSIS_BUDGET``  wall-clock seconds one analysis (flatten, causality, equations,
+                                compile) may take (10)
+``BONDSTUDIO_MAX_QUEUE``        heavy requests (analysis, simulation, power, classroom, modules)
+                                that may wait for one of the MAX_SIMULATIONS workers; more: 503 (16)
 ``BONDSTUDIO_TRASH_DAYS``       days a deleted model can be restored (30)
 ``BONDSTUDIO_MAX_STUDIES``      parameter studies that run at once; as many more may wait (2)
 ``BONDSTUDIO_MAX_STUDY_RUNS``   points of one study's grid (1000)
 ``BONDSTUDIO_STUDY_WORKERS``    processes of the study pool (number of CPUs)
+``BONDSTUDIO_STUDY_BUDGET``     wall-clock seconds one study's runs may take in all (600)
+``BONDSTUDIO_CLIENT_STUDIES``   studies one client address may have running or waiting (2)
 ``BONDSTUDIO_DASK_SCHEDULER``   run studies on this Dask cluster (``tcp://host:8786``), not the pool
 ``BONDSTUDIO_WS_COMPRESSION``   compress WebSocket messages (permessage-deflate): ``1`` for
                                 a slow network; off by default, since on loopback and a LAN
@@ -89,10 +95,18 @@ class Settings:
     max_t_end: float = 1e6
     time_budget: float = 10.0
     max_simulations: int = field(default_factory=lambda: max(1, os.cpu_count() or 1))
+    #: Seconds one analysis may take: 4,127 expanded elements took about 2 s to analyse here.
+    analysis_budget: float = 10.0
+    #: Heavy requests waiting for a worker, beyond the MAX_SIMULATIONS running.
+    max_queue: int = 16
     trash_days: float = 30.0
     max_studies: int = 2
     max_study_runs: int = 1_000
     study_workers: int = field(default_factory=lambda: max(1, os.cpu_count() or 1))
+    #: Seconds of runs one study may take in all (the sum of its runs' times, over every worker).
+    study_budget: float = 600.0
+    #: Studies one client address may have running or waiting at once.
+    client_studies: int = 2
     #: Address of a Dask scheduler to run studies on (``dask[distributed]`` extra); None: the pool.
     dask_scheduler: str | None = None
     #: Compress WebSocket messages (live channel, 3D view). Off: deflating a slider's 90 kB answer
@@ -136,10 +150,14 @@ class Settings:
             "MAX_T_END": ("max_t_end", float),
             "TIME_BUDGET": ("time_budget", float),
             "MAX_SIMULATIONS": ("max_simulations", int),
+            "ANALYSIS_BUDGET": ("analysis_budget", float),
+            "MAX_QUEUE": ("max_queue", int),
             "TRASH_DAYS": ("trash_days", float),
             "MAX_STUDIES": ("max_studies", int),
             "MAX_STUDY_RUNS": ("max_study_runs", int),
             "STUDY_WORKERS": ("study_workers", int),
+            "STUDY_BUDGET": ("study_budget", float),
+            "CLIENT_STUDIES": ("client_studies", int),
             "DASK_SCHEDULER": ("dask_scheduler", str),
             "WS_COMPRESSION": ("ws_compression", _flag),
             "TEST_SAVE_PAUSE": ("save_pause", float),

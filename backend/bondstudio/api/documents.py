@@ -7,6 +7,7 @@ from typing import Any
 from bondstudio.api.errors import ApiError, Problem, model_error
 from bondstudio.diagnostics import ModelError
 from bondstudio.model import ModelDocument, parse_document
+from bondstudio.model.flatten import expansion, needs_flattening
 from bondstudio.settings import Settings
 
 
@@ -21,7 +22,8 @@ def read_model(data: dict[str, Any], settings: Settings, field: str = "model") -
 
 
 def check_size(doc: ModelDocument, settings: Settings, field: str = "model") -> None:
-    """A 422 when the model has more elements or bonds than the limits allow."""
+    """A 422 when the model has, or its modules and vector bonds expand to, more elements or
+    bonds than the limits allow (naming the module and instance that blow up)."""
     problems = []
     if len(doc.elements) > settings.max_elements:
         problems.append(Problem(
@@ -37,3 +39,8 @@ def check_size(doc: ModelDocument, settings: Settings, field: str = "model") -> 
         ))
     if problems:
         raise ApiError(422, problems)
+    if doc.modules or needs_flattening(doc):  # what nested modules expand to, counted, not expanded
+        try:
+            expansion(doc).check(settings.max_elements, settings.max_bonds)
+        except ModelError as exc:
+            raise model_error(exc, prefix=field) from None

@@ -1,21 +1,41 @@
 """Running analyses and simulations for the API (HTTP and the live channel alike).
 
-This is where limits are applied (points, time span, wall-clock budget, simulations at once)
+This is where limits are applied (points, time span, wall-clock budgets, simulations at once)
 and where engine diagnostics are placed in the request: a diagnostic about the document gets the
 ``model.`` prefix (``model.elements[2].parameters.inertance``), one about the request's own
 fields does not (``parameters.Ks1``, ``t_end``).
+
+Heavy work (analysis, simulation, the power view, classroom checks, a module's inside) runs on a
+pool of its own, :class:`HeavyWork` (``BONDSTUDIO_MAX_SIMULATIONS`` threads, at most
+``BONDSTUDIO_MAX_QUEUE`` requests waiting; more answer 503 with ``Retry-After``), through
+:func:`run_heavy`. The default thread pool of the sync routes then stays free for the health
+check and cheap reads: with runaway simulations and a queue on the default pool,
+``/api/health`` had taken 8 s. ``run_heavy`` also watches the client: when it disconnects, the
+work's cancel flag is set, and the analysis checkpoints and the compiled right-hand side (see
+``bondstudio.budget``) stop it within one right-hand-side call.
 """
 
 from __future__ import annotations
 
+import asyncio
+import contextvars
+import dataclasses
+import math
+import threading
+from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 import orjson
+from starlette.requests import Request
 
+from bondstudio import budget
 from bondstudio.api.deps import Services
 from bondstudio.api.errors import ApiError, Problem, problems_from_diagnostics
+from bondstudio.budget import Deadline, WorkStopped
 from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.engine import Analysis, analyze
 from bondstudio.expressions import ExpressionError
@@ -33,9 +53,47 @@ CAUSAL_CODES = frozenset({
 _REQUEST_FIELDS = ("t_end", "points", "method", "rtol", "atol", "max_step")
 
 
-def analysis_of(doc: ModelDocument, energy: bool = False) -> Analysis:
-    """The (cached) analysis; 422 when the graph is malformed rather than causally at fault."""
-    analysis = analyze(doc, energy=energy)
+#: Seconds of analysis when the caller gives no settings (``Settings.analysis_budget``).
+DEFAULT_ANALYSIS_BUDGET = 10.0
+
+T = TypeVar("T")
+
+
+@contextmanager
+def analysis_budget(seconds: float | None = None) -> Iterator[Deadline]:
+    """A block of analysis work within ``seconds`` (default 10 s) and the cancel flag of the work
+    in progress: stopped past it at the next checkpoint, as a 422 ``analysis-budget``."""
+    seconds = DEFAULT_ANALYSIS_BUDGET if seconds is None else seconds
+    outer = budget.current()
+    deadline = outer.within(seconds) if outer is not None else Deadline(seconds)
+    try:
+        with budget.working_within(deadline):
+            yield deadline
+    except WorkStopped as exc:
+        raise _stopped(exc, seconds) from None
+
+
+def analyzed(doc: ModelDocument, energy: bool = False, seconds: float | None = None) -> Analysis:
+    """``engine.analyze`` within the analysis budget: past it, 422 ``analysis-budget`` (the
+    analysis is then not cached: it says nothing about the model)."""
+    with analysis_budget(seconds):
+        return analyze(doc, energy=energy)
+
+
+def _stopped(exc: WorkStopped, seconds: float) -> ApiError:
+    if exc.code == budget.CLIENT_GONE:  # nobody reads this answer; it ends the request
+        return ApiError(422, [Problem(code=budget.CLIENT_GONE, field="model", message="the client has gone; the work was stopped",
+                                      hint="send the request again")])
+    return ApiError(422, [Problem(
+        code=budget.ANALYSIS_BUDGET, field="model",
+        message=f"analysing the model took longer than the budget of {seconds:g} s and was stopped",
+        hint="make the model smaller (fewer module instances, fewer elements), or raise BONDSTUDIO_ANALYSIS_BUDGET")])
+
+
+def analysis_of(doc: ModelDocument, energy: bool = False, seconds: float | None = None) -> Analysis:
+    """The (cached) analysis within the analysis budget (``seconds``, default 10 s; 422
+    ``analysis-budget`` past it); 422 when the graph is malformed rather than causally at fault."""
+    analysis = analyzed(doc, energy=energy, seconds=seconds)
     malformed = [d for d in analysis.errors if d.code not in CAUSAL_CODES] if analysis.graph else analysis.errors
     if malformed or (analysis.graph is None and not analysis.errors):
         raise ApiError(422, problems_from_diagnostics(malformed or analysis.diagnostics, "model"))
@@ -102,18 +160,16 @@ def run_simulation(services: Services, doc: ModelDocument, opts: SimulationOptio
     time budget, then answers 503 so that a burst of requests cannot pile up without end.
     """
     _check_limits(doc, opts, services)
-    analysis = analysis_of(doc, energy=opts.energy)
+    analysis = analysis_of(doc, energy=opts.energy, seconds=services.settings.analysis_budget)
     if not analysis.ok:
         raise ApiError(422, problems_from_diagnostics(analysis.errors, "model"))
-    budget = services.settings.time_budget
-    if not services.simulation_slots.acquire(timeout=budget):
-        raise ApiError(503, [Problem(code="busy", message="the server is busy with other simulations",
-                                     hint="try again in a moment")], headers={"Retry-After": "1"})
+    time_budget = services.settings.time_budget
+    _take_slot(services, time_budget)
     try:
         return simulate(
             doc, parameters=opts.parameters, t_end=opts.t_end, points=opts.points, method=opts.method,
-            rtol=opts.rtol, atol=opts.atol, max_step=opts.max_step, time_budget=budget, analysis=analysis,
-            energy=opts.energy,
+            rtol=opts.rtol, atol=opts.atol, max_step=opts.max_step, time_budget=time_budget,
+            analysis=cancellable(analysis), energy=opts.energy,
         )
     except SimulationTimeout as exc:
         raise ApiError(422, _place(exc.diagnostics, opts.parameters)) from None
@@ -124,6 +180,124 @@ def run_simulation(services: Services, doc: ModelDocument, opts: SimulationOptio
         raise ApiError(422, [_expression_problem(doc, exc)]) from None
     finally:
         services.simulation_slots.release()
+
+
+def _take_slot(services: Services, seconds: float) -> None:
+    """Wait (at most ``seconds``) for a simulation slot; 503 when none frees, nothing when the
+    client has gone meanwhile (the simulation then stops at its first step)."""
+    deadline = budget.current()
+    waited = 0.0
+    while not services.simulation_slots.acquire(timeout=min(0.25, seconds)):
+        waited += 0.25
+        if waited >= seconds or (deadline is not None and deadline.cancelled):
+            raise ApiError(503, [Problem(code="busy", message="the server is busy with other simulations",
+                                         hint="try again in a moment")], headers={"Retry-After": "1"})
+
+
+class _CancellableSystem:
+    """A compiled system whose ``make(p, deadline)`` also stops when the work is cancelled: the
+    deadline simulate() gives becomes a ``budget.Deadline`` sharing the work's cancel flag (it
+    compares as that moment in the right-hand side's ``clock() > deadline`` check)."""
+
+    def __init__(self, compiled: Any, cancel: threading.Event):
+        self._compiled = compiled
+        self._cancel = cancel
+
+    def make(self, parameters: tuple[float, ...], deadline: float = math.inf):
+        return self._compiled.make(parameters, Deadline.until(float(deadline), self._cancel))
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._compiled, name)
+
+
+def cancellable(analysis: Analysis) -> Analysis:
+    """The analysis as simulate() should see it in this work: its right-hand side stops when the
+    work's cancel flag is set (the client has gone). Unchanged outside :func:`run_heavy`."""
+    deadline = budget.current()
+    if deadline is None or analysis.compiled is None:
+        return analysis
+    return dataclasses.replace(analysis, compiled=_CancellableSystem(analysis.compiled, deadline.cancel))
+
+
+# -- the pool of heavy work --------------------------------------------------------------------
+
+#: How often a waiting request checks that its client is still there (seconds).
+DISCONNECT_POLL = 0.2
+
+
+class HeavyWork:
+    """The threads that run heavy requests, apart from the default pool: ``max_simulations``
+    run at once and at most ``max_queue`` wait; beyond that a request is refused (503)."""
+
+    def __init__(self, workers: int, max_queue: int):
+        self.workers = workers
+        self.max_queue = max_queue
+        self.pool = ThreadPoolExecutor(max_workers=workers, thread_name_prefix="bondstudio-heavy")
+        self.pending = 0  # running and waiting
+        self._lock = threading.Lock()
+
+    def submit(self, cancel: threading.Event, fn: Callable[..., T], *args: Any):
+        """Queue ``fn(*args)`` with ``cancel`` as its work's flag (503 when the queue is full)."""
+        with self._lock:
+            if self.pending >= self.workers + self.max_queue:
+                raise ApiError(503, [Problem(
+                    code="busy", message=f"{self.pending} heavy requests are running or waiting, the most this server queues",
+                    hint="try again in a moment, or raise BONDSTUDIO_MAX_QUEUE")], headers={"Retry-After": "2"})
+            self.pending += 1
+        context = contextvars.copy_context()
+        try:
+            future = self.pool.submit(context.run, _within, cancel, fn, args)
+        except BaseException:
+            self._done()
+            raise
+        future.add_done_callback(lambda _: self._done())
+        return future
+
+    def _done(self) -> None:
+        with self._lock:
+            self.pending -= 1
+
+
+def _within(cancel: threading.Event, fn: Callable[..., T], args: tuple) -> T:
+    if cancel.is_set():  # the client left while this waited its turn
+        raise ApiError(422, [Problem(code=budget.CLIENT_GONE, message="the client has gone; the work was not started")])
+    with budget.working_within(Deadline(math.inf, cancel)):
+        return fn(*args)
+
+
+_HEAVY_LOCK = threading.Lock()
+
+
+def heavy_work(services: Services) -> HeavyWork:
+    """The app's pool of heavy work (made on first use)."""
+    with _HEAVY_LOCK:
+        heavy = services.__dict__.get("heavy")
+        if heavy is None:
+            s = services.settings
+            heavy = services.__dict__["heavy"] = HeavyWork(s.max_simulations, s.max_queue)
+        return heavy
+
+
+async def run_heavy(request: Request, services: Services, fn: Callable[..., T], *args: Any) -> T:
+    """``fn(*args)`` on the heavy pool; its work is cancelled when the client disconnects (or
+    this request is cancelled), so a runaway whose client has left stops at once."""
+    cancel = threading.Event()
+    future = heavy_work(services).submit(cancel, fn, *args)
+    watcher = asyncio.ensure_future(_watch(request, cancel))
+    try:
+        return await asyncio.wrap_future(future)
+    finally:
+        if not future.done():
+            cancel.set()
+        watcher.cancel()
+
+
+async def _watch(request: Request, cancel: threading.Event) -> None:
+    while not cancel.is_set():
+        if await request.is_disconnected():
+            cancel.set()
+            return
+        await asyncio.sleep(DISCONNECT_POLL)
 
 
 def _expression_problem(doc: ModelDocument, exc: ExpressionError) -> Problem:

@@ -18,6 +18,10 @@ Two expansions, in this order:
 
 The expansion works on the document's JSON data and never evaluates anything: expressions are
 re-printed from their checked trees with renamed names (``expressions.unparse``).
+
+Its size is counted first (:func:`expansion`: each module once, times its instances), so that a
+few kB of nested modules that would expand to millions of elements are refused at once, naming
+the module; the expansion loops call ``budget.checkpoint`` (the analysis time budget).
 """
 
 from __future__ import annotations
@@ -27,10 +31,15 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from bondstudio import expressions as ex
+from bondstudio.budget import checkpoint
 from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument, Submodel
 
 MAX_DEPTH = 8
+#: Elements or bonds any expansion may reach, whatever the service's limits: a guard for the CLI
+#: and scripts (the API refuses far earlier, at BONDSTUDIO_MAX_ELEMENTS / _MAX_BONDS). Expanding
+#: is quadratic in the instances: 1,610 elements took 0.6 s, 8,192 took 9 s.
+MAX_EXPANDED = 50_000
 ONE_PORTS = ("Se", "Sf", "I", "C", "R")
 TWO_PORTS = ("TF", "MTF", "GY", "MGY", "NCTF")
 JUNCTIONS = ("0", "1")
@@ -71,9 +80,14 @@ def needs_flattening(doc: ModelDocument) -> bool:
 
 
 def flatten(doc: ModelDocument) -> Flattening:
-    """Expand modules and vector bonds; a document with neither is returned as it is."""
+    """Expand modules and vector bonds; a document with neither is returned as it is.
+
+    Refuses (ModelError ``too-large-expansion``) a document that would expand past
+    :data:`MAX_EXPANDED` elements or bonds, before expanding anything (see :func:`expansion`).
+    """
     if not needs_flattening(doc):
         return Flattening(doc)
+    expansion(doc).check(MAX_EXPANDED, MAX_EXPANDED)
     data = doc.to_json_dict()
     modules: dict[str, list[str]] = {}
     _expand_modules(data, doc, modules)
@@ -110,7 +124,14 @@ def _rename_text(value: Any, rename_name: Callable[[str], str], rename_owner: Ca
 
 
 def _expand_modules(data: dict[str, Any], doc: ModelDocument, record: dict[str, list[str]]) -> None:
+    """Replace module instances by their inner graphs, one nesting level per round.
+
+    Each round indexes the bonds by the instance they attach to and rebuilds the element and
+    bond lists once, so a round costs time in proportion to the model (rebuilding them per
+    instance made 4,127 elements take 4.6 s).
+    """
     types = module_types()
+    parent_of: dict[str, str] = {}  # inner element id -> the instance it came from
     for depth in range(MAX_DEPTH + 1):
         instances = [el for el in data["elements"] if el["type"] == "module" or el["type"] in types]
         if not instances:
@@ -118,13 +139,28 @@ def _expand_modules(data: dict[str, Any], doc: ModelDocument, record: dict[str, 
         if depth == MAX_DEPTH:
             raise ModelError([Diagnostic("module-depth", f"modules nest more than {MAX_DEPTH} deep",
                                          elements=tuple(el["id"] for el in instances))])
+        ends: dict[str, list[tuple[dict[str, Any], str]]] = {}
+        for bond in data["bonds"]:
+            for end in ("from", "to"):
+                ends.setdefault(bond[end], []).append((bond, end))
+        new_elements: list[dict[str, Any]] = []
+        new_bonds: list[dict[str, Any]] = []
         for el in instances:
+            checkpoint()
             sub = _submodel_of(el, doc, types)
-            inner = _instantiate(data, el, sub)
+            elements, bonds = _instantiate(data, el, sub, ends.get(el["id"], []))
+            new_elements += elements
+            new_bonds += bonds
+            inner = [e["id"] for e in elements]
             record[el["id"]] = inner
-            for parent, ids in record.items():
-                if el["id"] in ids:
-                    ids.extend(inner)
+            parent = parent_of.get(el["id"])
+            while parent is not None:
+                record[parent].extend(inner)
+                parent = parent_of.get(parent)
+            parent_of.update((i, el["id"]) for i in inner)
+        expanded = {el["id"] for el in instances}
+        data["elements"] = [e for e in data["elements"] if e["id"] not in expanded] + new_elements
+        data["bonds"] = data["bonds"] + new_bonds
 
 
 def _submodel_of(el: dict[str, Any], doc: ModelDocument, types) -> Submodel:
@@ -141,6 +177,119 @@ def _submodel_of(el: dict[str, Any], doc: ModelDocument, types) -> Submodel:
         raise ModelError([Diagnostic("unknown-module", f"element {el['id']}: module {name!r} is not in the document's modules (it has: {known})",
                                      elements=(el["id"],), field="module")])
     return doc.modules[name]
+
+
+# --------------------------------------------------------------------------------------------
+# The size of an expansion, counted before expanding
+
+
+@dataclass(frozen=True)
+class Expansion:
+    """How many scalar elements and bonds a graph (a document or a module) expands to, and the
+    instance inside it that contributes most (its path of element ids and its module's name)."""
+
+    elements: int
+    bonds: int
+    #: (instance path, module name, that instance's own Expansion) of the largest instance.
+    largest: tuple[tuple[str, ...], str, "Expansion"] | None = None
+
+    def culprit(self, max_elements: int, max_bonds: int) -> tuple[tuple[str, ...], str, "Expansion"] | None:
+        """The innermost instance that alone is past a limit, following the largest instances
+        down; else the largest instance at the top (many instances that only add up)."""
+        found, node = None, self
+        while node.largest is not None:
+            path, name, sub = node.largest
+            if sub.elements <= max_elements and sub.bonds <= max_bonds:
+                break
+            prefix = found[0] if found else ()
+            found, node = (prefix + path, name, sub), sub
+        return found or self.largest
+
+    def check(self, max_elements: int, max_bonds: int, field: str = "modules") -> None:
+        """ModelError ``too-large-expansion`` naming the module and instance past the limits."""
+        if self.elements <= max_elements and self.bonds <= max_bonds:
+            return
+        what = "elements" if self.elements > max_elements else "bonds"
+        total, limit = (self.elements, max_elements) if what == "elements" else (self.bonds, max_bonds)
+        culprit = self.culprit(max_elements, max_bonds)
+        if culprit is None:  # only vector bonds: no module to name
+            raise ModelError([Diagnostic("too-large-expansion", f"the model's vector bonds expand to {total} scalar {what}, "
+                                         f"more than the limit of {limit}", hint="use fewer or smaller vector bonds")])
+        path, name, sub = culprit
+        raise ModelError([Diagnostic(
+            "too-large-expansion",
+            f"module {name} (instance {'/'.join(path)}) expands to {sub.elements} elements and {sub.bonds} bonds; "
+            f"the whole model to {self.elements} elements and {self.bonds} bonds, more {what} than the limit of {limit}",
+            elements=(path[0],), field=None if name in module_types() else f"{field}.{name}",
+            hint="nest fewer instances of the module (each level multiplies them), or raise BONDSTUDIO_MAX_ELEMENTS / _MAX_BONDS",
+        )])
+
+
+def expansion(doc: ModelDocument) -> Expansion:
+    """Count what ``flatten`` would make of the document, without expanding: each module is
+    counted once (memoised by name) and its count multiplied by its instances, so 8 levels of 8
+    instances are counted in microseconds, not expanded for hours. Vector bonds count n scalar
+    bonds and make n copies of the elements on them (an MTF field of a matrix modulus: one MTF
+    per entry). A module that contains itself is a ModelError (``module-cycle``)."""
+    types = module_types()
+    memo: dict[str, Expansion] = {}
+
+    def of_module(name: str, trail: tuple[str, ...]) -> Expansion:
+        if name in trail:
+            loop = " > ".join((*trail[trail.index(name):], name))
+            raise ModelError([Diagnostic("module-cycle", f"module {name} contains itself ({loop})",
+                                         field=f"modules.{name}", hint="a module may not use itself, directly or through others")])
+        if name not in memo:
+            sub = doc.modules[name]
+            memo[name] = of_graph(sub.elements, sub.bonds, (*trail, name))
+        return memo[name]
+
+    def of_graph(elements, bonds, trail: tuple[str, ...]) -> Expansion:
+        n_el, n_bonds = _vector_size(elements, bonds)
+        largest = None
+        for el in elements:
+            if el.type == "module" and el.module in doc.modules:
+                sub, name = of_module(el.module, trail), el.module
+            elif el.type in types:
+                try:
+                    built = types[el.type](el.model_dump(mode="json", by_alias=True, exclude_none=True))
+                except (ModelError, KeyError, TypeError, ValueError):
+                    continue  # flatten reports the bad instance
+                sub, name = of_graph(built.elements, built.bonds, trail), el.type
+            else:
+                continue
+            n_el += sub.elements
+            n_bonds += sub.bonds
+            if largest is None or sub.elements + sub.bonds > largest[2].elements + largest[2].bonds:
+                largest = ((el.id,), name, sub)
+        return Expansion(n_el, n_bonds, largest)
+
+    return of_graph(doc.elements, doc.bonds, ())
+
+
+def _vector_size(elements, bonds) -> tuple[int, int]:
+    """Scalar elements and bonds of one graph's own (non-module) elements and its bonds."""
+    dims: dict[str, int] = {}
+    n_bonds = 0
+    for b in bonds:
+        n_bonds += b.dimension
+        for end, port in ((b.from_, b.from_port), (b.to, b.to_port)):
+            key = f"{end}:{port}" if port else end
+            dims[key] = max(dims.get(key, 1), b.dimension)
+            dims[end] = max(dims.get(end, 1), b.dimension)
+    types = module_types()
+    n_el = 0
+    for el in elements:
+        if el.type == "module" or el.type in types:
+            continue
+        n = dims.get(el.id, 1)
+        if el.type in TWO_PORTS and isinstance(el.parameters.get("modulus"), list):
+            n1, n2 = dims.get(f"{el.id}:p1", 1), dims.get(f"{el.id}:p2", 1)
+            n_el += n1 * n2 + n1 + n2
+            n_bonds += 2 * n1 * n2
+        else:
+            n_el += n
+    return n_el, n_bonds
 
 
 @dataclass
@@ -187,8 +336,11 @@ def instance_submodel(doc: ModelDocument, path: list[str]) -> ModuleInstance:
     return found
 
 
-def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel) -> list[str]:
-    """Replace one module element by its prefixed inner graph; returns the inner element ids."""
+def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel,
+                 ends: list[tuple[dict[str, Any], str]]) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """One module element's prefixed inner graph: its parameters, observers and outputs go into
+    ``data``, the outer bonds at ``ends`` (bond, which end) are moved to the inner elements the
+    ports name; returns the inner elements and bonds (the caller puts them in the graph)."""
     iid = inst["id"]
     prefix = f"{iid}__"
     inner_ids = {e.id for e in sub.elements} | {b.id for b in sub.bonds}
@@ -254,28 +406,23 @@ def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel) -> l
         }
 
     # outer bonds to the instance's ports
-    for bond in data["bonds"]:
-        for end in ("from", "to"):
-            if bond[end] != iid:
-                continue
-            port_name = bond.get(f"{end}_port")
-            port = sub.ports.get(port_name) if port_name else None
-            if port is None:
-                known = ", ".join(sub.ports) or "none"
-                raise ModelError([Diagnostic("bad-port", f"bond {bond['id']}: {inst['type']} {iid} has no port {port_name!r} (its ports: {known})",
-                                             bonds=(bond["id"],), elements=(iid,), field=f"bonds.{bond['id']}.{end}_port")])
-            dim = bond.get("dimension", 1)
-            if dim != port.dimension:
-                raise ModelError([Diagnostic("bad-dimension", f"bond {bond['id']}: port {port_name} of {iid} has dimension {port.dimension}, the bond {dim}",
-                                             bonds=(bond["id"],), elements=(iid,), field=f"bonds.{bond['id']}.dimension")])
-            bond[end] = prefix + port.element
-            if port.port:
-                bond[f"{end}_port"] = port.port
-            else:
-                bond.pop(f"{end}_port", None)
-    data["elements"] = [e for e in data["elements"] if e["id"] != iid] + new_elements
-    data["bonds"] = data["bonds"] + new_bonds
-    return [e["id"] for e in new_elements]
+    for bond, end in ends:
+        port_name = bond.get(f"{end}_port")
+        port = sub.ports.get(port_name) if port_name else None
+        if port is None:
+            known = ", ".join(sub.ports) or "none"
+            raise ModelError([Diagnostic("bad-port", f"bond {bond['id']}: {inst['type']} {iid} has no port {port_name!r} (its ports: {known})",
+                                         bonds=(bond["id"],), elements=(iid,), field=f"bonds.{bond['id']}.{end}_port")])
+        dim = bond.get("dimension", 1)
+        if dim != port.dimension:
+            raise ModelError([Diagnostic("bad-dimension", f"bond {bond['id']}: port {port_name} of {iid} has dimension {port.dimension}, the bond {dim}",
+                                         bonds=(bond["id"],), elements=(iid,), field=f"bonds.{bond['id']}.dimension")])
+        bond[end] = prefix + port.element
+        if port.port:
+            bond[f"{end}_port"] = port.port
+        else:
+            bond.pop(f"{end}_port", None)
+    return new_elements, new_bonds
 
 
 # --------------------------------------------------------------------------------------------
@@ -373,6 +520,7 @@ def _expand_vectors(data: dict[str, Any], vector_bonds: dict[str, list[str]], ve
     attach: dict[str, Callable[[str | None, int], tuple[str, str | None]]] = {}
 
     for el in data["elements"]:
+        checkpoint()
         eid, etype = el["id"], el["type"]
         if etype in JUNCTIONS and eid in dim_of:
             n = dim_of[eid]

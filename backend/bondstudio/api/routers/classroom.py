@@ -5,16 +5,17 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from pydantic import BaseModel, ConfigDict, Field
 
-from bondstudio.api.deps import SettingsDep
+from bondstudio.api.deps import ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.running import analysis_of
+from bondstudio.api.running import analysis_budget, analysis_of, run_heavy
 from bondstudio.api.schemas import ModelIn
 from bondstudio.classroom import check_strokes, suggest_fixes
+from bondstudio.settings import Settings
 
 router = APIRouter(prefix="/api/classroom", tags=["classroom"], route_class=StrictJSONRoute,
                    responses={k: ERROR_RESPONSES[k] for k in (413, 422)})
@@ -61,20 +62,30 @@ class FixesResponse(BaseModel):
 
 
 @router.post("/check", response_model=CheckResponse, summary="Check causal strokes placed by hand")
-def check(body: CheckRequest, settings: SettingsDep) -> dict:
+async def check(body: CheckRequest, request: Request, services: ServicesDep) -> dict:
     """Compare each bond's stroke with the one SCAP places; a wrong or missing one comes with the
     reason: the step that forced the stroke and the junction or two-port rule it went through. A
     stroke that SCAP chose freely (an algebraic loop) is right either way."""
+    return await run_heavy(request, services, _check, body, services.settings)
+
+
+def _check(body: CheckRequest, settings: Settings) -> dict:
     doc = read_model(body.model, settings)
-    analysis_of(doc)  # a malformed graph answers 422 naming the culprit
-    checks = [c.to_dict() for c in check_strokes(doc, body.strokes)]
+    with analysis_budget(settings.analysis_budget):
+        analysis_of(doc)  # a malformed graph answers 422 naming the culprit
+        checks = [c.to_dict() for c in check_strokes(doc, body.strokes)]
     return {"checks": checks, "correct": sum(c["correct"] for c in checks), "total": len(checks)}
 
 
 @router.post("/fixes", response_model=FixesResponse, summary="Usual fixes for causal problems")
-def fixes(body: FixesRequest, settings: SettingsDep) -> dict:
+async def fixes(body: FixesRequest, request: Request, services: ServicesDep) -> dict:
     """For each causal conflict and each storage element in derivative causality: a textbook fix
     (a compliance or a resistor inserted on the bond at fault) as a whole new document."""
+    return await run_heavy(request, services, _fixes, body, services.settings)
+
+
+def _fixes(body: FixesRequest, settings: Settings) -> dict:
     doc = read_model(body.model, settings)
-    analysis_of(doc)
-    return {"fixes": suggest_fixes(doc)}
+    with analysis_budget(settings.analysis_budget):  # (each fix is analysed too)
+        analysis_of(doc)
+        return {"fixes": suggest_fixes(doc)}

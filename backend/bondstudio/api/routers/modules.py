@@ -11,19 +11,21 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from pydantic import BaseModel, ConfigDict, Field
 
-from bondstudio.api.deps import SettingsDep
+from bondstudio.api.deps import ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
+from bondstudio.api.running import analyzed, run_heavy
 from bondstudio.api.schemas import Diagnostic, ModelIn, Stroke
 from bondstudio.diagnostics import ModelError
-from bondstudio.engine import Analysis, analyze
+from bondstudio.engine import Analysis
 from bondstudio.model import ModelDocument
 from bondstudio.model.document import Bond, Element, Identifier, Observer, Output, Parameter
 from bondstudio.model.flatten import ModuleInstance, instance_submodel
+from bondstudio.settings import Settings
 
 router = APIRouter(prefix="/api/modules", tags=["modules"], route_class=StrictJSONRoute,
                    responses={k: ERROR_RESPONSES[k] for k in (413, 422)})
@@ -144,7 +146,7 @@ def _request_field(field: str | None, path: list[str], doc: ModelDocument) -> st
 
 
 @router.post("/inner", response_model=InnerResponse, summary="Open a module instance")
-def module_inner(body: InnerRequest, settings: SettingsDep) -> dict:
+async def module_inner(body: InnerRequest, request: Request, services: ServicesDep) -> dict:
     """The inner graph of a module element of the model: the submodel the instance expands to
     (elements, bonds with their dimensions, ports and the inner elements they are, parameters
     with the instance's values, observers, outputs), with the causal strokes, storage causality
@@ -154,6 +156,10 @@ def module_inner(body: InnerRequest, settings: SettingsDep) -> dict:
     is not a module, or whose module cannot be built (a missing mass, an unknown submodel)
     answers 422 naming it.
     """
+    return await run_heavy(request, services, _module_inner, body, services.settings)
+
+
+def _module_inner(body: InnerRequest, settings: Settings) -> dict:
     doc = read_model(body.model, settings)
     path = [body.element, *body.path]
     try:
@@ -165,5 +171,5 @@ def module_inner(body: InnerRequest, settings: SettingsDep) -> dict:
             if not p.elements:
                 p.elements = [path[-1]]
         raise ApiError(422, problems) from None
-    return _inner(instance, analyze(doc))
+    return _inner(instance, analyzed(doc, seconds=settings.analysis_budget))
 

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from fastapi.responses import Response
 
-from bondstudio.api.deps import ServicesDep
+from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.running import SimulationOptions, dumps, run_simulation
+from bondstudio.api.running import SimulationOptions, dumps, run_heavy, run_simulation
 from bondstudio.api.schemas_power import PowerRequest, PowerResponse
 from bondstudio.power import power_view
 
@@ -19,7 +19,7 @@ router = APIRouter(prefix="/api", tags=["simulation"], route_class=StrictJSONRou
 
 
 @router.post("/power", response_model=PowerResponse, summary="Power and energy transactions of a simulation")
-def power(body: PowerRequest, services: ServicesDep) -> Response:
+async def power(body: PowerRequest, request: Request, services: ServicesDep) -> Response:
     """Simulate as ``POST /api/simulate`` does (same body, limits and budget) and answer the power
     view: what the sources put in, what non-conservative two-ports (an NCTF's external supply)
     draw from outside, the rate of change of each storage element's energy and each resistor's
@@ -28,6 +28,10 @@ def power(body: PowerRequest, services: ServicesDep) -> Response:
     The solver integrates the energy through every source, resistor and NCTF alongside the
     states, so the balance closes to the solver's tolerance (``totals.relative_error``).
     """
+    return await run_heavy(request, services, _power, body, services)
+
+
+def _power(body: PowerRequest, services: Services) -> Response:
     doc = read_model(body.model, services.settings)
     result = run_simulation(services, doc, SimulationOptions.of(body, energy=True))
     view = power_view(result)

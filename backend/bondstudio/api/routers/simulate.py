@@ -4,14 +4,15 @@ from __future__ import annotations
 
 from typing import Literal
 
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response
 
 from bondstudio.api.deps import ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.running import SimulationOptions, dumps, result_data, run_simulation
+from bondstudio.api.deps import Services
+from bondstudio.api.running import SimulationOptions, dumps, result_data, run_heavy, run_simulation
 from bondstudio.api.schemas import SimulateRequest, SimulateResponse
 
 router = APIRouter(prefix="/api", tags=["simulation"], route_class=StrictJSONRoute,
@@ -23,15 +24,21 @@ router = APIRouter(prefix="/api", tags=["simulation"], route_class=StrictJSONRou
     "/simulate", response_model=SimulateResponse, summary="Simulate a model",
     responses={200: {"content": {"text/csv": {"schema": {"type": "string"}}}}},
 )
-def simulate_model(
+async def simulate_model(
     body: SimulateRequest,
+    request: Request,
     services: ServicesDep,
     format: Literal["json", "csv"] = Query("json", description="csv: the CLI's CSV (t, then the columns)."),
 ) -> Response:
     """Integrate the model with the given parameter overrides and settings (defaults: the
     model's own). The analysis is cached by topology, so a request that only changes
     parameters re-integrates without re-deriving. A simulation that runs past the wall-clock
-    budget (``BONDSTUDIO_TIME_BUDGET``) is stopped and reported (422, code ``time-budget``)."""
+    budget (``BONDSTUDIO_TIME_BUDGET``) is stopped and reported (422, code ``time-budget``), and
+    so is one whose client disconnects. Runs on the heavy-work pool (503 when its queue is full)."""
+    return await run_heavy(request, services, _simulate, body, services, format)
+
+
+def _simulate(body: SimulateRequest, services: Services, format: str) -> Response:
     doc = read_model(body.model, services.settings)
     result = run_simulation(services, doc, SimulationOptions.of(body))
     if format == "csv":
