@@ -127,8 +127,10 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     serve = sub.add_parser("serve", help="start the web app (API, editor, 3D view)")
-    serve.add_argument("--host", default="127.0.0.1")
-    serve.add_argument("--port", type=int, default=8000)
+    serve.add_argument("--host", default=None,
+                       help="address to bind (default: BONDSTUDIO_HOST or 127.0.0.1); one address is also "
+                            "added to the allowed host names, 0.0.0.0 needs BONDSTUDIO_ALLOWED_HOSTS")
+    serve.add_argument("--port", type=int, default=None, help="port (default: BONDSTUDIO_PORT or 8000)")
     serve.add_argument("--data", default=None, help="folder for the database (default: BONDSTUDIO_DATA or ./data)")
     serve.set_defaults(func=cmd_serve)
 

@@ -7,6 +7,9 @@ from pathlib import Path
 
 FIXTURES = Path(__file__).parent / "fixtures"
 
+#: The host names test apps answer: the loopback names and Starlette's TestClient ("testserver").
+TEST_HOSTS = ("127.0.0.1", "localhost", "::1", "testserver")
+
 
 def fixture_model(name: str = "oscillator") -> dict:
     return json.loads((FIXTURES / f"{name}.json").read_text())

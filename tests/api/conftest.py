@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from bondstudio.api import create_app
 from bondstudio.settings import REPO_ROOT, Settings
 
-from api_helpers import FIXTURES, fixture_model
+from api_helpers import FIXTURES, TEST_HOSTS, fixture_model
 
 
 @pytest.fixture
@@ -30,7 +30,8 @@ def models_dir(tmp_path) -> Path:
 
 @pytest.fixture
 def settings(tmp_path, models_dir) -> Settings:
-    return Settings(data_dir=tmp_path / "data", models_dir=models_dir, frontend_dir=tmp_path / "no-frontend")
+    return Settings(data_dir=tmp_path / "data", models_dir=models_dir, frontend_dir=tmp_path / "no-frontend",
+                    allowed_hosts=TEST_HOSTS)
 
 
 @pytest.fixture

@@ -15,7 +15,7 @@ from fastapi.testclient import TestClient
 from bondstudio.api import create_app
 from bondstudio.settings import REPO_ROOT, Settings
 
-from api_helpers import ServerProcess, assert_problem
+from api_helpers import TEST_HOSTS, ServerProcess, assert_problem
 
 ACTIVE = json.loads((REPO_ROOT / "models" / "active_prosthesis.json").read_text())
 TRACKING = {"kind": "max_abs_difference", "signal": "thetaA", "other": "thetaP"}
@@ -32,7 +32,7 @@ def study_body(axes=None, measure=None, points=51, **more) -> dict:
 
 def app_settings(tmp_path, **limits) -> Settings:
     return Settings(data_dir=tmp_path / "data", models_dir=REPO_ROOT / "models",
-                    frontend_dir=tmp_path / "no-frontend", **{"study_workers": 2, "max_study_runs": 16, **limits})
+                    frontend_dir=tmp_path / "no-frontend", allowed_hosts=TEST_HOSTS, **{"study_workers": 2, "max_study_runs": 16, **limits})
 
 
 @pytest.fixture(scope="module")

@@ -21,7 +21,7 @@ from bondstudio.settings import REPO_ROOT, Settings
 _DATA = Path(tempfile.mkdtemp(prefix="bondstudio-schemathesis-"))
 app = create_app(Settings(
     data_dir=_DATA, models_dir=REPO_ROOT / "models", frontend_dir=_DATA / "no-frontend",
-    time_budget=2.0, max_points=2001, max_t_end=100.0,
+    time_budget=2.0, max_points=2001, max_t_end=100.0, allowed_hosts=("testserver", "localhost"),
 ))
 schema = schemathesis.openapi.from_asgi("/openapi.json", app)
 

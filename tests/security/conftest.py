@@ -23,7 +23,7 @@ API_TESTS = Path(__file__).resolve().parents[1] / "api"
 if str(API_TESTS) not in sys.path:  # the API tests' helpers (assert_problem, fixture models)
     sys.path.insert(0, str(API_TESTS))
 
-from api_helpers import FIXTURES, fixture_model  # noqa: E402
+from api_helpers import FIXTURES, TEST_HOSTS, fixture_model  # noqa: E402
 
 
 @pytest.fixture
@@ -41,7 +41,8 @@ def models_dir(tmp_path) -> Path:
 
 @pytest.fixture
 def settings(tmp_path, models_dir) -> Settings:
-    return Settings(data_dir=tmp_path / "data", models_dir=models_dir, frontend_dir=tmp_path / "no-frontend")
+    return Settings(data_dir=tmp_path / "data", models_dir=models_dir, frontend_dir=tmp_path / "no-frontend",
+                    allowed_hosts=TEST_HOSTS)
 
 
 @pytest.fixture

@@ -20,7 +20,7 @@ from fastapi.staticfiles import StaticFiles
 import bondstudio
 from bondstudio.api import errors
 from bondstudio.api.deps import Services, ServicesDep
-from bondstudio.api.http import BodyLimit, StrictJSONRoute
+from bondstudio.api.http import BodyLimit, HostGuard, SecurityHeaders, StrictJSONRoute
 from bondstudio.api.schemas import Health
 from bondstudio.settings import Settings
 from bondstudio.store import open_store
@@ -77,6 +77,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.viewer = None
     errors.install(app)
     app.add_middleware(BodyLimit, max_bytes=settings.max_document_bytes)
+    app.add_middleware(HostGuard, allowed_hosts=settings.allowed_hosts)
+    app.add_middleware(SecurityHeaders)  # outermost: the guards' refusals carry the headers too
 
     @app.get("/api/health", response_model=Health, tags=["service"], summary="Is the service up?")
     def health(services: ServicesDep) -> Health:

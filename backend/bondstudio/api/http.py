@@ -1,4 +1,5 @@
-"""Request plumbing shared by the routers: strict JSON bodies and a limit on their size."""
+"""Request plumbing shared by the routers: strict JSON bodies and a limit on their size, the
+security headers of every answer and the allowed host names."""
 
 from __future__ import annotations
 
@@ -87,4 +88,130 @@ async def _send_error(send: Send, status: int, max_bytes: int) -> None:
     await send({"type": "http.response.start", "status": status,
                 "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode()),
                             (b"connection", b"close")]})
+    await send({"type": "http.response.body", "body": body})
+
+
+# -- headers on every answer -------------------------------------------------------------------
+
+#: The policy of the editor and the API. The built editor (``frontend/dist``) loads one module
+#: script and one style sheet from ``/assets``, opens its sockets to its own origin and frames
+#: the 3D view (``/viser/``) from it. No inline script anywhere: a user's text that slips into
+#: HTML cannot run. Inline style *attributes* are allowed (``style-src-attr``): KaTeX writes its
+#: layout as ``style=""`` in the HTML it renders (``height``, ``vertical-align`` of each row);
+#: with ``style-src 'self'`` alone Chromium blocked 633 of them on the string-tube model and the
+#: equations lost their layout; with this policy it reports no violation (editor, plots, 3D
+#: view). ``<style>`` elements stay limited to the app's own sheets (``style-src-elem``); a
+#: browser without the two CSP3 directives falls back to ``style-src``.
+EDITOR_POLICY = "; ".join([
+    "default-src 'self'",
+    "script-src 'self'",
+    "style-src 'self' 'unsafe-inline'",
+    "style-src-elem 'self'",
+    "style-src-attr 'unsafe-inline'",
+    "img-src 'self' data: blob:",
+    "font-src 'self' data:",
+    "connect-src 'self'",
+    "frame-src 'self'",
+    "worker-src 'self' blob:",
+    "object-src 'none'",
+    "base-uri 'none'",
+    "form-action 'self'",
+    "frame-ancestors 'self'",
+])
+
+#: ``/docs`` (Swagger UI) and ``/redoc`` are FastAPI's pages: an inline script that starts the
+#: viewer and its bundle and styles from jsDelivr (Redoc: its fonts from Google, a blob worker).
+#: They show only the generated OpenAPI schema, never a user's text, so inline script there
+#: cannot carry a user's payload; every other path keeps :data:`EDITOR_POLICY`.
+DOCS_POLICY = "; ".join([
+    "default-src 'self'",
+    "script-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net",
+    "style-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net https://fonts.googleapis.com",
+    "img-src 'self' data: https://fastapi.tiangolo.com https://cdn.redoc.ly",
+    "font-src 'self' data: https://fonts.gstatic.com",
+    "connect-src 'self'",
+    "worker-src 'self' blob:",
+    "object-src 'none'",
+    "base-uri 'none'",
+    "frame-ancestors 'self'",
+])
+
+DOCS_PATHS = ("/docs", "/docs/oauth2-redirect", "/redoc")
+
+#: Headers set on every answer that does not set them itself (the ``/viser`` proxy sends its own
+#: Content-Security-Policy: it is kept).
+COMMON_HEADERS: tuple[tuple[bytes, bytes], ...] = (
+    (b"x-content-type-options", b"nosniff"),
+    (b"x-frame-options", b"SAMEORIGIN"),
+    (b"referrer-policy", b"same-origin"),
+)
+
+
+def policy_for(path: str) -> str:
+    """The Content-Security-Policy of an answer at ``path``."""
+    return DOCS_POLICY if path in DOCS_PATHS else EDITOR_POLICY
+
+
+class SecurityHeaders:
+    """ASGI middleware: Content-Security-Policy, nosniff, a frame policy and a referrer policy on
+    every HTTP answer, each only when the route did not set it (a header set costs ~2 µs)."""
+
+    def __init__(self, app: ASGIApp):
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        extra = COMMON_HEADERS + ((b"content-security-policy", policy_for(scope.get("path", "")).encode()),)
+
+        async def send_with_headers(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                headers = list(message.get("headers", ()))
+                present = {name.lower() for name, _ in headers}
+                headers += [(k, v) for k, v in extra if k not in present]
+                message = {**message, "headers": headers}
+            await send(message)
+
+        await self.app(scope, receive, send_with_headers)
+
+
+# -- which host names are answered ---------------------------------------------------------------
+
+class HostGuard:
+    """ASGI middleware: refuse a request or socket whose ``Host`` is not an allowed name.
+
+    The guard against DNS rebinding (see ``bondstudio.api.origins``): an HTTP request gets a 400
+    in the error shape, a WebSocket is closed before it opens (the handshake answers 403).
+    """
+
+    def __init__(self, app: ASGIApp, allowed_hosts: tuple[str, ...]):
+        self.app = app
+        self.allowed_hosts = allowed_hosts
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] not in ("http", "websocket"):
+            await self.app(scope, receive, send)
+            return
+        from bondstudio.api.origins import host_allowed
+
+        host = next((v.decode("latin-1") for k, v in scope.get("headers", ()) if k == b"host"), None)
+        if host_allowed(host, self.allowed_hosts):
+            await self.app(scope, receive, send)
+        elif scope["type"] == "websocket":
+            await send({"type": "websocket.close", "code": 1008, "reason": "host name not allowed"})
+        else:
+            await _send_problem(send, 400, {
+                "code": "host-not-allowed", "field": "host",
+                "message": f"this server does not answer to the host name {(host or '')[:100]!r}",
+                "hint": "open it by an allowed name, or add this name to BONDSTUDIO_ALLOWED_HOSTS",
+            })
+
+
+async def _send_problem(send: Send, status: int, problem: dict[str, Any]) -> None:
+    import json
+
+    body = json.dumps({"detail": [{"elements": [], "bonds": [], "severity": "error", **problem}]}).encode()
+    await send({"type": "http.response.start", "status": status,
+                "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]})
     await send({"type": "http.response.body", "body": body})

@@ -24,7 +24,6 @@ from __future__ import annotations
 import asyncio
 import logging
 from typing import Annotated, Any, Literal
-from urllib.parse import urlsplit
 
 from fastapi import APIRouter, WebSocket, WebSocketDisconnect
 from pydantic import Field, ValidationError
@@ -33,6 +32,7 @@ from starlette.concurrency import run_in_threadpool
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ApiError, Problem, loads_strict, problems_from_validation
+from bondstudio.api.origins import origin_allowed
 from bondstudio.api.running import SimulationOptions, dumps, result_data, run_simulation
 from bondstudio.api.schemas import ModelIn, Number, SimulationSettings
 from bondstudio.model import ModelDocument
@@ -84,19 +84,37 @@ class _Session:
             return {"type": "error", "id": req.id, "detail": [p.model_dump() for p in exc.problems]}
 
 
+async def _answer(session: _Session, req: LiveSimulate, skipped: list[RequestId]) -> bytes:
+    """The answer to one request, as sent: its result, or an error in the channel's shape.
+
+    An unexpected failure of the engine is logged (once, with its trace) and answered as an
+    ``internal-error``; the connection keeps serving the requests after it.
+    """
+    try:
+        answer = await run_in_threadpool(session.compute, req, session.model_version, session.model_raw)
+        return dumps({**answer, "skipped": skipped})
+    except Exception:
+        log.exception("live channel: request %r failed unexpectedly", req.id)
+        problem = Problem(code="internal-error", field="model",
+                          message="the server failed on this request; it has been logged",
+                          hint="change the model or its settings and try again; please report it")
+        return dumps({"type": "error", "id": req.id, "detail": [problem.model_dump()], "skipped": skipped})
+
+
 def _error(request_id: RequestId, problems: list[Problem]) -> bytes:
     return dumps({"type": "error", "id": request_id, "detail": [p.model_dump() for p in problems], "skipped": []})
 
 
 def same_origin(ws: WebSocket) -> bool:
-    """Whether a browser opened the socket from a page of this server (scripts send no Origin).
+    """Whether the socket was sent to an allowed host name and, when a browser opened it, from a
+    page of that host (scripts send no Origin).
 
-    Browsers let any page open a WebSocket to 127.0.0.1; this keeps other sites' pages out.
+    Browsers let any page open a WebSocket to 127.0.0.1; this keeps other sites' pages out, and
+    the allowed names (``BONDSTUDIO_ALLOWED_HOSTS``) keep out a page whose name was rebound to
+    this server's address (see ``bondstudio.api.origins``).
     """
-    origin = ws.headers.get("origin")
-    if origin is None:
-        return True
-    return urlsplit(origin).netloc.lower() == ws.headers.get("host", "").lower()
+    allowed = ws.app.state.settings.allowed_hosts
+    return origin_allowed(ws.headers.get("origin"), ws.headers.get("host"), allowed)
 
 
 @router.websocket("/api/live")
@@ -120,9 +138,11 @@ async def live(ws: WebSocket, services: ServicesDep) -> None:
                 continue
             skipped, session.skipped = session.skipped, []
             # the model is read here, not at receipt, so a newer model always wins
-            answer = await run_in_threadpool(session.compute, req, session.model_version, session.model_raw)
-            answer["skipped"] = skipped
-            await send(dumps(answer))
+            answer = await _answer(session, req, skipped)
+            try:
+                await send(answer)
+            except Exception:  # the client has gone: nothing more to answer
+                return
 
     task = asyncio.create_task(worker())
     try:
