@@ -8,8 +8,12 @@ worker's analysis cache makes later runs re-integrations only) and the studies, 
 With ``BONDSTUDIO_DASK_SCHEDULER`` the runs go to that Dask cluster instead (same contract).
 
 Limits: ``BONDSTUDIO_MAX_STUDIES`` studies run at once, as many more wait (``queued``), and a
-study beyond that is refused (429, with ``Retry-After``); a grid may have at most ``BONDSTUDIO_MAX_STUDY_RUNS``
-points; each run has the simulation time budget. Finished studies are kept in memory (the last
+study beyond that is refused (429, with ``Retry-After``), as is one more from a client address
+that has ``BONDSTUDIO_CLIENT_STUDIES`` running or waiting; a grid may have at most
+``BONDSTUDIO_MAX_STUDY_RUNS`` points; each run has the simulation time budget and the study
+``BONDSTUDIO_STUDY_BUDGET`` seconds in all. A study is stopped (``failed``, the reason in
+``detail``) when its first runs all fail, when its first runs all run past the time budget,
+when it has used its budget, or when its pace says it would. Finished studies are kept in memory (the last
 :data:`KEPT`), not in the store: a study is a computation, not a document.
 """
 
@@ -29,6 +33,7 @@ from datetime import datetime, timezone
 from typing import Any
 
 from bondstudio.api.errors import ApiError, Problem
+from bondstudio.diagnostics import ModelError
 from bondstudio.settings import Settings
 from bondstudio.study import Study, dask_executor, run_study
 
@@ -42,6 +47,11 @@ FINISHED = frozenset({"done", "failed", "cancelled"})
 #: A study whose first this many runs all fail is stopped (every run would fail the same way).
 FAIL_FAST = 4
 
+#: A study whose first this many runs all ran past the time budget is stopped: each such run
+#: holds a worker for the whole budget (16 runaways held both workers for 89 s; 1,000 would
+#: have held them for over an hour).
+TIMEOUT_FAIL_FAST = 2
+
 
 def _now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="milliseconds").replace("+00:00", "Z")
@@ -54,7 +64,8 @@ class _Tracked(Executor):
         self.pool = pool
         self.futures: list[Future] = []
         self.cancelled = False
-        self.gave_up = False
+        #: Why the study was given up (it then ends ``failed`` with this problem).
+        self.gave_up: Problem | None = None
         self._lock = threading.Lock()
 
     def submit(self, fn, /, *args, **kwargs) -> Future:
@@ -82,17 +93,37 @@ class _Tracked(Executor):
         finished = [f for f in self.futures if f.done() and not f.cancelled()]
         return len(finished) >= FAIL_FAST and all(f.exception() is not None for f in finished)
 
+    def finished(self) -> list[Future]:
+        return [f for f in self.futures if f.done() and not f.cancelled()]
+
+    def all_timing_out(self) -> bool:
+        """The first :data:`TIMEOUT_FAIL_FAST` runs to finish all ran past the time budget."""
+        finished = self.finished()
+        return len(finished) >= TIMEOUT_FAIL_FAST and all(_timed_out(f) for f in finished)
+
+    def give_up(self, problem: Problem) -> None:
+        if self.gave_up is None:
+            self.gave_up = problem
+        self.cancel()
+
     def broken(self) -> bool:
         return any(f.done() and not f.cancelled() and isinstance(f.exception(), BrokenProcessPool)
                    for f in self.futures)
 
 
+def _timed_out(future: Future) -> bool:
+    exc = future.exception()
+    return isinstance(exc, ModelError) and any(d.code == "time-budget" for d in exc.diagnostics)
+
+
 class StudyJob:
     """One study: its state, and the watchers of its progress."""
 
-    def __init__(self, study: Study, progress_url: str):
+    def __init__(self, study: Study, progress_url: str, client: str | None = None):
         self.id = uuid.uuid4().hex[:16]
         self.study = study
+        #: The client address that started it (for the per-client limit).
+        self.client = client
         self.status = "queued"
         self.done = 0
         self.total = len(study.points())
@@ -204,8 +235,9 @@ class StudyManager:
 
     # -- studies ---------------------------------------------------------------------------
 
-    def submit(self, study: Study) -> StudyJob:
-        """Start a study in the background (429 when as many as may wait are waiting)."""
+    def submit(self, study: Study, client: str | None = None) -> StudyJob:
+        """Start a study in the background (429 when as many as may wait are waiting, or when the
+        client address has as many running or waiting as one client may)."""
         with self._lock:
             if self._closed:
                 raise ApiError.one(503, "busy", "the server is shutting down", hint="try again in a moment")
@@ -215,7 +247,13 @@ class StudyManager:
                     code="busy", message=f"{unfinished} studies are running or waiting, the most this server takes",
                     hint="wait for one to finish (or cancel one), or raise BONDSTUDIO_MAX_STUDIES")],
                     headers={"Retry-After": "5"})
-            job = StudyJob(study, self.progress_url)
+            mine = sum(not j.finished and j.client == client for j in self.jobs.values())
+            if client is not None and mine >= self.settings.client_studies:
+                raise ApiError(429, [Problem(
+                    code="client-limit", message=f"you have {mine} studies running or waiting, the most one client may",
+                    hint="wait for one to finish (or cancel one with DELETE /api/studies/{id}), "
+                         "or raise BONDSTUDIO_CLIENT_STUDIES")], headers={"Retry-After": "5"})
+            job = StudyJob(study, self.progress_url, client)
             self.jobs[job.id] = job
             self._forget_old()
         threading.Thread(target=self._run, args=(job,), name=f"study-{job.id}", daemon=True).start()
@@ -277,11 +315,20 @@ class StudyManager:
                 executor.cancelled = job.cancel_requested  # a cancel that came just now
             job.update(status="running")
 
+            pace = _Pace(self.settings.study_budget, self.settings.study_workers)
+
             def progress(done: int, total: int) -> None:
                 job.update(done=done)
-                if executor.all_failing():
-                    executor.gave_up = True
-                    executor.cancel()
+                if executor.cancelled:
+                    return
+                if executor.all_timing_out():
+                    executor.give_up(_timing_out(self.settings.time_budget))
+                elif executor.all_failing():
+                    executor.give_up(_failing(executor))
+                else:
+                    over = pace.verdict(done, total)
+                    if over is not None:
+                        executor.give_up(over)
 
             try:
                 result = run_study(job.study, executor, progress=progress)
@@ -294,12 +341,8 @@ class StudyManager:
                 job.update(status="failed", problems=[_lost()])
                 return
             data = result.to_dict()
-            if executor.gave_up:
-                first = data["failures"][0]["diagnostics"][0] if data["failures"] else {}
-                job.update(status="failed", result=_without(data, executor, job), problems=[Problem(
-                    code="runs-failing", message=f"the first {FAIL_FAST} runs all failed, so the study was stopped: "
-                                                 f"{first.get('message', 'see result.failures')}",
-                    hint=first.get("hint") or "try one run with POST /api/simulate at those parameters")])
+            if executor.gave_up is not None:
+                job.update(status="failed", result=_without(data, executor, job), problems=[executor.gave_up])
             elif executor.cancelled:
                 job.update(status="cancelled", result=_without(data, executor, job))
             else:
@@ -310,6 +353,54 @@ class StudyManager:
                 code="study-failed", message=f"the study failed: {exc}", hint="please report it with the request")])
         finally:
             self._slots.release()
+
+
+class _Pace:
+    """Whether a running study is within its budget, or on a pace to go past it."""
+
+    def __init__(self, budget: float, workers: int):
+        self.budget = budget
+        self.workers = max(1, workers)
+        self.start = time.perf_counter()
+        self.first: float | None = None  # when the first run finished (the pool is warm)
+
+    def verdict(self, done: int, total: int) -> Problem | None:
+        """A ``study-budget`` problem when the study has used its budget, or when (a round of
+        runs after the pool warmed up) its pace projects it past the budget; else None."""
+        now = time.perf_counter()
+        elapsed = now - self.start
+        self.first = self.first or now
+        if elapsed > self.budget:
+            return _over(f"the study used its budget of {self.budget:g} s after {done} of {total} runs")
+        if done > self.workers and done < total:
+            per_run = (now - self.first) / (done - 1)
+            projected = elapsed + per_run * (total - done)
+            if projected > self.budget:
+                return _over(f"at its pace ({done} of {total} runs in {elapsed:.1f} s) the study would take "
+                             f"about {projected:.0f} s, more than its budget of {self.budget:g} s")
+        return None
+
+
+def _over(message: str) -> Problem:
+    return Problem(code="study-budget", message=f"{message}, so it was stopped",
+                   hint="use fewer points, a shorter t_end or fewer output points, or raise BONDSTUDIO_STUDY_BUDGET")
+
+
+def _timing_out(time_budget: float) -> Problem:
+    return Problem(code="runs-over-budget",
+                   message=f"the first {TIMEOUT_FAIL_FAST} runs each ran past the time budget of {time_budget:g} s, "
+                           "so the study was stopped (every run would hold a worker as long)",
+                   hint="try one run with POST /api/simulate: shorten t_end, loosen the tolerances or choose a "
+                        "stiff method (LSODA, Radau, BDF)")
+
+
+def _failing(executor: _Tracked) -> Problem:
+    first = next((f.exception() for f in executor.finished() if f.exception() is not None), None)
+    diagnostics = getattr(first, "diagnostics", None)
+    message = diagnostics[0].message if diagnostics else (str(first) or "see result.failures")
+    hint = diagnostics[0].hint if diagnostics else None
+    return Problem(code="runs-failing", message=f"the first {FAIL_FAST} runs all failed, so the study was stopped: {message}",
+                   hint=hint or "try one run with POST /api/simulate at those parameters")
 
 
 def _without(data: dict[str, Any], executor: _Tracked, job: StudyJob) -> dict[str, Any]:

@@ -21,16 +21,16 @@ from __future__ import annotations
 from contextlib import asynccontextmanager
 from typing import Annotated, AsyncIterator
 
-from fastapi import APIRouter, Depends, FastAPI, Path, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, Depends, FastAPI, Path, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import JSONResponse
 from starlette.requests import HTTPConnection
 
-from bondstudio.api.deps import ServicesDep
+from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.routers.live import same_origin
-from bondstudio.api.running import SimulationOptions, _check_limits, analysis_of, dumps
+from bondstudio.api.running import SimulationOptions, _check_limits, analysis_of, dumps, run_heavy
 from bondstudio.api.schemas_power import MeasureInfo, StudyRequest, StudyStatus
 from bondstudio.api.studies import FINISHED, StudyManager
 from bondstudio.diagnostics import ModelError
@@ -78,9 +78,9 @@ def list_measures() -> list[MeasureInfo]:
 
 @router.post(
     "", status_code=202, response_model=StudyStatus, summary="Start a parameter study",
-    responses={429: {"model": ErrorBody, "description": "As many studies as the server takes are running or waiting"}},
+    responses={429: {"model": ErrorBody, "description": "As many studies as the server (or one client) takes are running or waiting"}},
 )
-def start_study(body: StudyRequest, services: ServicesDep, studies: StudiesDep) -> JSONResponse:
+async def start_study(body: StudyRequest, request: Request, services: ServicesDep, studies: StudiesDep) -> JSONResponse:
     """Run the model over a grid of one or two parameters (axes given as ``values`` or as
     ``start``, ``stop``, ``count``), taking one measure of each run (see ``GET
     /api/studies/measures``). The study is checked at once; the runs then go to a process pool
@@ -89,9 +89,16 @@ def start_study(body: StudyRequest, services: ServicesDep, studies: StudiesDep) 
 
     Limits: at most ``BONDSTUDIO_MAX_STUDY_RUNS`` points in the grid, each run within the
     simulation limits and time budget; ``BONDSTUDIO_MAX_STUDIES`` studies run at once and as
-    many more may wait (beyond that: 429). A study whose first runs all fail is stopped
-    (status ``failed``, the reason in ``detail``).
+    many more may wait (beyond that: 429), and one client address may have
+    ``BONDSTUDIO_CLIENT_STUDIES`` running or waiting (429 ``client-limit``). A study whose first
+    runs all fail or all run past the time budget, or that uses (or is on a pace to use) its
+    ``BONDSTUDIO_STUDY_BUDGET`` seconds, is stopped (status ``failed``, the reason in ``detail``).
     """
+    client = request.client.host if request.client else None
+    return await run_heavy(request, services, _start, body, services, studies, client)
+
+
+def _start(body: StudyRequest, services: Services, studies: StudyManager, client: str | None) -> JSONResponse:
     settings = services.settings
     size = 1
     for axis in body.axes:
@@ -119,11 +126,11 @@ def start_study(body: StudyRequest, services: ServicesDep, studies: StudiesDep) 
         validate(study)
     except ModelError as exc:
         raise ApiError(422, problems_from_diagnostics(exc.diagnostics)) from None
-    analysis = analysis_of(doc)
+    analysis = analysis_of(doc, seconds=settings.analysis_budget)
     if not analysis.ok:
         raise ApiError(422, problems_from_diagnostics(analysis.errors, "model"))
     _check_signals(study.measure, analysis)
-    job = studies.submit(study)
+    job = studies.submit(study, client)
     return JSONResponse(job.snapshot(), status_code=202, headers={"Location": f"/api/studies/{job.id}"})
 
 
