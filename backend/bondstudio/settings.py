@@ -17,6 +17,10 @@ variable                        meaning (default)
 ``BONDSTUDIO_MAX_ELEMENTS``     elements in one model (5000)
 ``BONDSTUDIO_MAX_BONDS``        bonds in one model (10000)
 ``BONDSTUDIO_MAX_DOCUMENT_BYTES``  bytes of one request body or saved document (5 MB)
+``BONDSTUDIO_MAX_STORE_BYTES``  bytes of every saved revision together, trash included; a save
+                                past it is refused with 507 (1 GB)
+``BONDSTUDIO_SAVES_PER_MINUTE`` saves (new models and revisions) one client address may make
+                                per minute, in bursts of as many; more get 429 (60)
 ``BONDSTUDIO_MAX_POINTS``       output points of one simulation (20001)
 ``BONDSTUDIO_MAX_T_END``        simulated time span in seconds (1e6)
 ``BONDSTUDIO_TIME_BUDGET``      wall-clock seconds one simulation may take (10)
@@ -35,6 +39,12 @@ variable                        meaning (default)
 ``BONDSTUDIO_WS_COMPRESSION``   compress WebSocket messages (permessage-deflate): ``1`` for
                                 a slow network; off by default, since on loopback and a LAN
                                 compressing a slider's answer costs more than sending it (0)
+``BONDSTUDIO_MAX_VIEWER_SOCKETS_PER_CLIENT``  ``/viser`` sockets one client address may hold
+                                open; each holds 3 file descriptors (16)
+``BONDSTUDIO_MAX_VIEWER_SOCKETS_TOTAL``  ``/viser`` sockets open in all (150: 450 descriptors
+                                of the usual 1024)
+``BONDSTUDIO_MAX_VIEWER_SESSIONS_PER_CLIENT``  3D view sessions one client address keeps; its
+                                oldest unwatched goes first (16)
 ``BONDSTUDIO_TEST_SAVE_PAUSE``  crash tests only: seconds a save holds its transaction (0)
 ==============================  =============================================================
 """
@@ -91,6 +101,10 @@ class Settings:
     max_elements: int = 5_000
     max_bonds: int = 10_000
     max_document_bytes: int = 5_000_000
+    #: Bytes of all saved revisions (the storage quota) and saves per client address per minute:
+    #: unbounded, one client saved 8,000 models (800 MB) in a minute.
+    max_store_bytes: int = 1_000_000_000
+    saves_per_minute: int = 60
     max_points: int = 20_001
     max_t_end: float = 1e6
     time_budget: float = 10.0
@@ -113,6 +127,11 @@ class Settings:
     #: took 6 ms of a 16 ms round trip on loopback, 32 ms of 42 ms for every series
     #: (``bench/api_latency.py`` prints both).
     ws_compression: bool = False
+    #: ``/viser`` sockets per client address and in all (see ``bondstudio.viewer.limits``), and
+    #: 3D view sessions per client address (see ``bondstudio.viewer.service``).
+    max_viewer_sockets_per_client: int = 16
+    max_viewer_sockets_total: int = 150
+    max_viewer_sessions_per_client: int = 16
     #: Crash tests only: seconds each save holds its transaction open (see ``SQLiteStore``).
     save_pause: float = 0.0
 
@@ -146,6 +165,8 @@ class Settings:
             "MAX_ELEMENTS": ("max_elements", int),
             "MAX_BONDS": ("max_bonds", int),
             "MAX_DOCUMENT_BYTES": ("max_document_bytes", int),
+            "MAX_STORE_BYTES": ("max_store_bytes", int),
+            "SAVES_PER_MINUTE": ("saves_per_minute", int),
             "MAX_POINTS": ("max_points", int),
             "MAX_T_END": ("max_t_end", float),
             "TIME_BUDGET": ("time_budget", float),
@@ -160,6 +181,9 @@ class Settings:
             "CLIENT_STUDIES": ("client_studies", int),
             "DASK_SCHEDULER": ("dask_scheduler", str),
             "WS_COMPRESSION": ("ws_compression", _flag),
+            "MAX_VIEWER_SOCKETS_PER_CLIENT": ("max_viewer_sockets_per_client", int),
+            "MAX_VIEWER_SOCKETS_TOTAL": ("max_viewer_sockets_total", int),
+            "MAX_VIEWER_SESSIONS_PER_CLIENT": ("max_viewer_sessions_per_client", int),
             "TEST_SAVE_PAUSE": ("save_pause", float),
         }
         for suffix, (attr, kind) in names.items():

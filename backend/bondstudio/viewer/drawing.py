@@ -169,7 +169,12 @@ class Drawing:
         return True
 
 
+def frame_count(t_end: float, speed: float, fps: float) -> int:
+    """Frames of a playback of ``t_end`` simulated seconds at ``speed`` and ``fps`` (at least 2)."""
+    n = t_end / speed * fps
+    return max(2, int(math.ceil(n)) + 1) if math.isfinite(n) else 2**62
+
+
 def frame_times(t_end: float, speed: float, fps: float) -> np.ndarray:
     """Simulated times of the frames of a playback at ``speed`` and ``fps`` frames per second."""
-    n = max(2, int(math.ceil(t_end / speed * fps)) + 1)
-    return np.linspace(0.0, t_end, n)
+    return np.linspace(0.0, t_end, frame_count(t_end, speed, fps))

@@ -4,7 +4,8 @@ One :class:`Viewer` runs per process (start it in the app's lifespan). It owns a
 ``viser.ViserServer`` bound to 127.0.0.1 on a port of its own (the app proxies it under
 ``/viser/``), a table of editor *sessions* and an animation thread.
 
-- A session is one editor tab, named by an id the editor makes up. The editor pushes the latest
+- A session is one editor tab, named by an id the editor makes up (at random: 128 bits, so no
+  one guesses another tab's id). The editor pushes the latest
   result into it (:meth:`Viewer.show`), scrubs it (:meth:`Viewer.set_time`) and plays it
   (:meth:`Viewer.set_playback`); it reads the playback time back (:meth:`Viewer.state`) to move
   its plot cursor.
@@ -12,7 +13,16 @@ One :class:`Viewer` runs per process (start it in the app's lifespan). It owns a
   ``viser-user:bondstudio-session`` of its page, read when the client connects (the page that
   the app serves at ``/viser/?session=ID`` answers that item from its own URL, so two tabs of
   one browser never mix their sessions). Every client gets its own scene (``client.scene``) and
-  its own controls (``client.gui``); all clients of one session show the same time.
+  its own controls (``client.gui``); all clients of one session show the same time. A browser
+  never creates a session: it waits for the editor's first result (a library preview of
+  ``/viser/?model=`` without ``session`` gets a session of its own, under a random id, dropped
+  when the browser leaves).
+- Sessions are kept per *owner* (the client address that posted the first result): one owner
+  keeps at most :attr:`Viewer.sessions_per_client`, its own unused-longest going first, so one
+  client cannot push out the others' sessions; past :data:`MAX_SESSIONS` in all, the owner with
+  the most sessions loses its oldest. A session a browser shows is never dropped.
+- Every piece of user text put into viser's markdown (the model's name, series names, units,
+  string labels) goes through :func:`bondstudio.viewer.text.markdown_text`.
 - The animation thread ticks ``fps`` times a second and sleeps between ticks (a busy loop would
   starve viser's network thread); each tick advances the playing sessions and sends each client
   whose frame changed one atomic batch of poses.
@@ -27,6 +37,7 @@ import io
 import logging
 import math
 import re
+import secrets
 import threading
 from time import monotonic
 from collections import OrderedDict
@@ -37,6 +48,7 @@ import numpy as np
 
 from bondstudio.model.scene import Scene
 from bondstudio.viewer.kinematics import Motion, SceneError, motion
+from bondstudio.viewer.text import markdown_text
 
 log = logging.getLogger("bondstudio.viewer")
 
@@ -51,10 +63,20 @@ SESSION_ID = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 SPEEDS = ("0.05", "0.1", "0.25", "0.5", "1", "2")
 #: Seconds a browser has to answer which session it belongs to.
 HANDSHAKE_TIMEOUT = 5.0
-#: At most this many sessions are kept; the one unused longest goes first. A session without
-#: browsers is dropped after IDLE_SECONDS unused.
+#: At most this many sessions are kept (a session holds up to MAX_FRAMES poses: ~1 MB for the
+#: string-tube scenes); a session without browsers is dropped after IDLE_SECONDS unused.
 MAX_SESSIONS = 128
 IDLE_SECONDS = 4 * 3600.0
+#: Sessions one client address keeps (its own unused-longest goes first); the app sets
+#: :attr:`Viewer.sessions_per_client` from ``BONDSTUDIO_MAX_VIEWER_SESSIONS_PER_CLIENT``.
+MAX_SESSIONS_PER_CLIENT = 16
+#: Frames of one exported recording: 3000 is 100 s of playback at 30 fps. Each frame is one
+#: ``drawing.show`` and a pause in viser's serializer (measured on the string-tube scene with a
+#: 1000-frame result: 6000 frames took 4.1 s of CPU and made 0.7 MB); ``speed=1e-5`` asked for
+#: 6 million frames (13 s of CPU), ``speed=1e-9`` for 6e10 (a 500: no memory for the times).
+MAX_EXPORT_FRAMES = 3000
+#: Frames per second of an exported recording.
+EXPORT_FPS = 30.0
 #: A result with more output points is shown with this many frames, evenly spread.
 MAX_FRAMES = 1000
 #: Read-outs and the time slider are refreshed at most this often (Hz) while playing.
@@ -79,6 +101,8 @@ class Session:
     speed: float = 1.0
     loop: bool = True
     used: float = field(default_factory=monotonic)
+    #: the client address that made the session ("" for one made by a browser's library preview)
+    owner: str = ""
     #: units of the series, for the read-outs (e.g. thetaA: rad)
     units: dict[str, str] = field(default_factory=dict)
     #: bumped on every change of time or playback, for the editor's change stream
@@ -103,9 +127,13 @@ class Session:
 class _ClientView:
     """What one connected browser shows: its drawing and its controls."""
 
-    def __init__(self, client, session: Session | None):
+    def __init__(self, client, session: Session | None, key: str | None = None):
         self.client = client
         self.session = session
+        #: the session id the page named (its ``?session=``), shown once the editor posts to it
+        self.key = key
+        #: the id of a library preview's session made for this browser alone (dropped with it)
+        self.own_session: str | None = None
         self.drawing = None
         self.revision = -1
         self.gui: dict[str, Any] = {}
@@ -129,12 +157,17 @@ class Viewer:
         #: name -> keyword arguments of :meth:`show` for a library model (set by the app's router);
         #: lets ``/viser/?model=NAME`` show a library model with no editor at all.
         self.loader: Callable[[str], dict[str, Any]] | None = None
+        #: sessions one owner (client address) keeps; see MAX_SESSIONS_PER_CLIENT
+        self.sessions_per_client = MAX_SESSIONS_PER_CLIENT
 
     # -- lifecycle -----------------------------------------------------------------------------
 
     def start(self) -> "Viewer":
         import viser
 
+        from bondstudio.viewer.limits import quiet_repeats
+
+        quiet_repeats()  # no log line repeats in a tight loop, whatever floods the sockets
         self.server = viser.ViserServer(host=self.host, port=self.requested_port, verbose=False)
         self.server.gui.configure_theme(show_share_button=False, show_logo=False, control_width="small")
         self.server.on_client_connect(self._connect)
@@ -162,27 +195,63 @@ class Viewer:
 
     # -- sessions (called by the API) -----------------------------------------------------------
 
-    def session(self, session_id: str, create: bool = True) -> Session | None:
+    def session(self, session_id: str, create: bool = True, owner: str = "") -> Session | None:
+        """The session named ``session_id``; made for ``owner`` (a client address) when missing
+        and ``create``. Making one may drop the owner's own oldest unwatched session."""
         with self._lock:
             now = monotonic()
-            watched = {id(v.session) for v in self.views.values()}
+            watched = self._watched()
             for old_id, old in list(self.sessions.items()):
                 if now - old.used > IDLE_SECONDS and id(old) not in watched:
                     del self.sessions[old_id]
             s = self.sessions.get(session_id)
             if s is None and create:
-                s = self.sessions[session_id] = Session(session_id)
-                while len(self.sessions) > MAX_SESSIONS:
-                    old, _ = self.sessions.popitem(last=False)
-                    log.info("3D view: dropped session %s (unused longest)", old)
+                s = self.sessions[session_id] = Session(session_id, owner=owner)
+                for view in self.views.values():  # browsers waiting for this session
+                    if view.session is None and view.key == session_id:
+                        view.session = s
+                self._evict(s)
             if s is not None:
                 s.used = monotonic()
                 self.sessions.move_to_end(session_id)
             return s
 
+    def _watched(self) -> set[int]:
+        return {id(v.session) for v in self.views.values() if v.session is not None}
+
+    def _evict(self, new: Session) -> None:
+        """Past the caps, drop unwatched sessions: first the new session's owner's own oldest,
+        then (past MAX_SESSIONS in all) the oldest of whichever owner has the most."""
+        watched = self._watched()
+
+        def droppable(owner: str | None = None) -> list[Session]:  # least recently used first
+            return [s for s in self.sessions.values() if s is not new and id(s) not in watched
+                    and (owner is None or s.owner == owner)]
+
+        def drop(s: Session, why: str) -> None:
+            del self.sessions[s.id]
+            log.info("3D view: dropped session %s of %s (%s)", s.id, s.owner or "a browser", why)
+
+        own = droppable(new.owner)
+        count = sum(1 for s in self.sessions.values() if s.owner == new.owner)
+        while count > self.sessions_per_client and own:
+            drop(own.pop(0), "its owner's oldest")
+            count -= 1
+        while len(self.sessions) > MAX_SESSIONS:
+            candidates = droppable()
+            if not candidates:
+                return
+            counts: dict[str, int] = {}
+            for s in self.sessions.values():
+                counts[s.owner] = counts.get(s.owner, 0) + 1
+            top = max(counts[s.owner] for s in candidates)  # of the heaviest owners, the LRU session
+            drop(next(s for s in candidates if counts[s.owner] == top), "the most sessions")
+
     def show(self, session_id: str, scene: Scene, t, series: Mapping[str, np.ndarray],
-             parameters: Mapping[str, float], name: str = "", units: Mapping[str, str] | None = None) -> Session:
+             parameters: Mapping[str, float], name: str = "", units: Mapping[str, str] | None = None,
+             owner: str = "") -> Session:
         """Give a session a new result to show; every client of the session redraws at once.
+        A new session belongs to ``owner`` (the client address that posted it).
 
         Raises :class:`SceneError` naming the scene field at fault (e.g. an angle expression that
         names no series of the result)."""
@@ -191,7 +260,7 @@ class Viewer:
             keep = np.unique(np.linspace(0, len(t) - 1, MAX_FRAMES).round().astype(int))
             t, series = t[keep], {k: np.asarray(v)[keep] for k, v in series.items()}
         m = motion(scene, t, series, parameters)  # outside the lock: it may take a few ms
-        s = self.session(session_id)
+        s = self.session(session_id, owner=owner)
         with self._lock:
             s.scene, s.motion, s.name, s.units = scene, m, name, dict(units or {})
             s.revision += 1
@@ -200,8 +269,11 @@ class Viewer:
         self._redraw(s)
         return s
 
-    def set_time(self, session_id: str, t: float, playing: bool | None = None) -> Session:
-        s = self.session(session_id)
+    def set_time(self, session_id: str, t: float, playing: bool | None = None) -> Session | None:
+        """Show the session at time ``t`` (clamped to its result); None: no such session."""
+        s = self.session(session_id, create=False)
+        if s is None:
+            return None
         with self._lock:
             s.time = min(max(float(t), 0.0), s.t_end) if s.motion is not None else 0.0
             if playing is not None:
@@ -211,8 +283,11 @@ class Viewer:
         return s
 
     def set_playback(self, session_id: str, playing: bool | None = None, speed: float | None = None,
-                     loop: bool | None = None) -> Session:
-        s = self.session(session_id)
+                     loop: bool | None = None) -> Session | None:
+        """Play, pause, set the speed or the loop of a session; None: no such session."""
+        s = self.session(session_id, create=False)
+        if s is None:
+            return None
         with self._lock:
             if playing is not None:
                 if playing and s.motion is not None and s.time >= s.t_end:
@@ -236,9 +311,11 @@ class Viewer:
 
     # -- export --------------------------------------------------------------------------------
 
-    def export(self, session_id: str, kind: Literal["viser", "html"] = "viser", fps: float = 30.0,
+    def export(self, session_id: str, kind: Literal["viser", "html"] = "viser", fps: float = EXPORT_FPS,
                speed: float | None = None) -> bytes:
-        """The session's animation as a ``.viser`` recording or a self-contained HTML page."""
+        """The session's animation as a ``.viser`` recording or a self-contained HTML page.
+
+        Raises ``ValueError`` when ``speed`` makes more than MAX_EXPORT_FRAMES frames."""
         s = self.session(session_id, create=False)
         if s is None or s.motion is None or s.scene is None:
             raise LookupError(f"session {session_id!r} has no result to export")
@@ -247,18 +324,25 @@ class Viewer:
     # -- viser clients -------------------------------------------------------------------------
 
     def _connect(self, client) -> None:
+        """A browser came: build its controls, tie it to the session its page names (which the
+        editor may post to later: a browser never makes a session) and draw."""
         try:
             key = client.local_storage.get_item(SESSION_KEY, timeout=HANDSHAKE_TIMEOUT)
         except (TimeoutError, RuntimeError) as exc:
             log.info("3D view: client %d did not say its session (%s)", client.client_id, exc)
             key = None
-        session = self.session(key) if key and valid_session(key) else None
-        if session is None or session.motion is None:
-            session = self._preview(client, session) or session
-        view = _ClientView(client, session)
+        view = _ClientView(client, None, key if key and valid_session(key) else None)
+        self._build_gui(view)
         with self._lock:
             self.views[client.client_id] = view
-        self._build_gui(view)
+            if view.key is not None and view.session is None:
+                view.session = self.sessions.get(view.key)
+        if view.session is None or view.session.motion is None:
+            shown = self._preview(client, view.key)
+            if shown is not None:
+                with self._lock:
+                    view.session = shown
+                    view.own_session = None if view.key else shown.id
         try:
             if client.local_storage.get_item(PANEL_KEY, timeout=HANDSHAKE_TIMEOUT) == "minimized":
                 client.gui.main_panel.minimize()
@@ -266,9 +350,10 @@ class Viewer:
             pass
         self._draw(view)
 
-    def _preview(self, client, session: Session | None) -> Session | None:
-        """For ``/viser/?model=NAME``: simulate a library model into the client's session (or a
-        session of its own when the page names none), so the view works without the editor."""
+    def _preview(self, client, key: str | None) -> Session | None:
+        """For ``/viser/?model=NAME``: simulate a library model into the client's session ``key``
+        (or a session of its own, under a random id, when the page names none), so the view
+        works without the editor."""
         if self.loader is None:
             return None
         try:
@@ -282,12 +367,14 @@ class Viewer:
         except Exception as exc:  # an unknown or broken model: say so in the panel, draw nothing
             log.info("3D view: cannot show library model %r: %s", name, exc)
             return None
-        sid = session.id if session is not None else f"preview-{client.client_id}-{name}"[:64]
+        sid = key if key is not None else "preview-" + secrets.token_urlsafe(16)
         return self.show(sid, **shown)
 
     def _disconnect(self, client) -> None:
         with self._lock:
-            self.views.pop(client.client_id, None)
+            view = self.views.pop(client.client_id, None)
+            if view is not None and view.own_session is not None:
+                self.sessions.pop(view.own_session, None)
 
     def _views_of(self, s: Session) -> list[_ClientView]:
         with self._lock:
@@ -376,7 +463,8 @@ class Viewer:
                 s = session()
                 if s is None or s.motion is None or event.client is None:
                     return
-                data = self.export(s.id, kind)
+                # the panel's export never asks for more frames than a recording may have
+                data = self.export(s.id, kind, speed=max(s.speed, min_export_speed(s.t_end)))
                 ext = "viser" if kind == "viser" else "html"
                 event.client.send_file_download(f"{_slug(s.name) or 'bondstudio'}.{ext}", data)
             return handler
@@ -394,7 +482,7 @@ class Viewer:
         elif s.scene is None:
             text = "This model has no `scene` section, so there is nothing to draw."
         else:
-            text = f"**{s.name or 'model'}**"
+            text = f"**{markdown_text(s.name or 'model')}**"
         view.gui["message"].content = text
 
     def _update_gui(self, view: _ClientView, force: bool = False) -> None:
@@ -485,17 +573,17 @@ def _readout(s: Session) -> str:
     if m is None or scene is None:
         return ""
     i = m.index(s.time)
-    rows = [f"t = {m.t[i]:.3f} s of {s.t_end:g} s"]
+    rows = [f"t = {m.t[i]:.3f} s of {s.t_end:g} s"]  # user text below: markdown_text
     shown = scene.readouts if scene.readouts is not None else list(m.values)
     for name in shown:
         values = m.values.get(name)
         if values is None:
             continue
         unit = s.units.get(name, "")
-        rows.append(f"{name} = {float(values[i]):.4g}" + (f" {unit}" if unit else ""))
+        rows.append(f"{markdown_text(name)} = {float(values[i]):.4g}" + (f" {markdown_text(unit)}" if unit else ""))
     for st in scene.strings:
         if m.strings[st.id].tension[i] <= m.strings[st.id].slack_below:
-            rows.append(f"{st.label or st.id}: slack")
+            rows.append(f"{markdown_text(st.label or st.id)}: slack")
     return "  \n".join(rows)
 
 
@@ -503,7 +591,19 @@ def _slug(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "-", name).strip("-").lower()[:60]
 
 
-def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "viser", fps: float = 30.0,
+def export_frames(t_end: float, speed: float, fps: float = EXPORT_FPS) -> int:
+    """Frames of a recording of ``t_end`` simulated seconds played at ``speed``."""
+    from bondstudio.viewer.drawing import frame_count
+
+    return frame_count(t_end, speed, fps)
+
+
+def min_export_speed(t_end: float, fps: float = EXPORT_FPS) -> float:
+    """The smallest speed whose recording has at most MAX_EXPORT_FRAMES frames."""
+    return max(t_end, 0.0) * fps / (MAX_EXPORT_FRAMES - 1) * (1 + 1e-9)
+
+
+def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "viser", fps: float = EXPORT_FPS,
                      speed: float = 1.0) -> bytes:
     """Bake a motion into a recording viser plays back with no server.
 
@@ -516,6 +616,9 @@ def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "
 
     if not (speed > 0 and math.isfinite(speed)):
         raise ValueError("speed must be a positive number")
+    if export_frames(float(m.t[-1]), speed, fps) > MAX_EXPORT_FRAMES:
+        raise ValueError(f"speed {speed:g} makes more than {MAX_EXPORT_FRAMES} frames; "
+                         f"use at least {min_export_speed(float(m.t[-1]), fps):.3g}")
     with contextlib.redirect_stdout(io.StringIO()):  # viser prints a banner for every server
         server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     try:
@@ -538,8 +641,8 @@ def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "
 
 
 __all__ = [
-    "HANDSHAKE_TIMEOUT", "MODEL_KEY", "PANEL_KEY", "SESSION_KEY", "SceneError", "Session", "Viewer", "export_recording", "start_viewer",
-    "valid_session",
+    "HANDSHAKE_TIMEOUT", "MAX_EXPORT_FRAMES", "MODEL_KEY", "PANEL_KEY", "SESSION_KEY", "SceneError", "Session",
+    "Viewer", "export_frames", "export_recording", "min_export_speed", "start_viewer", "valid_session",
 ]
 
 

@@ -3,37 +3,49 @@
 viser runs its own server on 127.0.0.1 (see ``bondstudio.viewer.service``); this router makes it
 reachable through the app's one origin and port:
 
-- ``GET /viser/`` (and any file below it) is viser's page, fetched from viser's server, with a
-  small script put in front of it: ``/viser/?session=ID`` answers viser's localStorage item
-  ``viser-user:bondstudio-session`` with ``ID`` from the page's own URL, so each editor tab's
-  iframe names its own session even though localStorage is shared by all tabs of an origin
-  (likewise ``model=NAME``, a library model to show, and ``panel=minimized``, the control panel
-  folded to its title bar).
-  Bodies are passed uncompressed (no ``Content-Encoding`` is forwarded).
+- ``GET /viser/`` is viser's page with no inline script: its self-extracting bundle is unpacked
+  once into files under ``/viser/_bs/`` (``bondstudio.viewer.page``, whose docstring lists
+  what viser's client needs: WebAssembly, blob: workers, inline styles, data: images and fonts,
+  its WebSocket to this origin). Every ``/viser`` answer carries that Content-Security-Policy
+  (``script-src 'self' 'wasm-unsafe-eval'``, ``frame-ancestors 'self'``), ``X-Content-Type-Options:
+  nosniff`` and ``X-Frame-Options: SAMEORIGIN``; any other path below ``/viser/`` is a 404 in
+  the error shape. ``_bs/session.js`` answers viser's localStorage item
+  ``viser-user:bondstudio-session`` with ``ID`` from the page's own ``?session=ID``, so each
+  editor tab's iframe names its own session even though localStorage is shared by all tabs of
+  an origin (likewise ``model=NAME``, a library model to show, and ``panel=minimized``, the
+  control panel folded to its title bar). The page is sent uncompressed, the large files gzipped
+  when the browser accepts it.
 - ``WS /viser`` (the page opens its socket at its path without the trailing slash) is relayed
-  both ways to viser's socket, passing the ``viser-v<version>`` subprotocol, without which viser
-  closes the connection as a version mismatch (1002).
+  both ways to viser's socket, passing the ``viser-v<version>`` subprotocol (any other version is
+  closed here with 1002, as viser would). A browser page of another origin, or a Host that is not
+  in ``BONDSTUDIO_ALLOWED_HOSTS``, is refused before the socket opens (the handshake answers
+  403). Past ``BONDSTUDIO_MAX_VIEWER_SOCKETS_PER_CLIENT`` sockets of one client address, or
+  ``BONDSTUDIO_MAX_VIEWER_SOCKETS_TOTAL`` in all, a socket is accepted and closed at once with
+  1013 (try again later): each holds three file descriptors (``bondstudio.viewer.limits``).
 
 The editor's API (``session`` is an id of up to 64 letters, digits, ``-`` or ``_`` the editor
-makes up per tab):
+makes up per tab, at random: the editor's ``tab-`` and 32 hex digits):
 
 - ``POST /api/viewer/{session}/result``: the model and either the result it already has
-  (``result: {t, series}``) or the simulation to run (``parameters``, ``t_end``, ``points``).
+  (``result: {t, series}``: at most ``BONDSTUDIO_MAX_POINTS`` finite times from 0 to
+  ``BONDSTUDIO_MAX_T_END`` that never decrease, each series as long, finite or null) or the
+  simulation to run (``parameters``, ``t_end``, ``points``). A new session belongs to the
+  client address that posted it (see ``bondstudio.viewer.service`` for the caps).
 - ``POST /api/viewer/{session}/time``: scrub (and pause, or play) at a time.
 - ``POST /api/viewer/{session}/playback``: play, pause, speed, loop.
 - ``GET /api/viewer/{session}``: the playback state (time, playing, ...), to move the plot cursor;
   ``GET /api/viewer/{session}/events``: the same as a server-sent event stream.
-- ``GET /api/viewer/{session}/export?format=viser|html``: a self-contained recording.
+- ``GET /api/viewer/{session}/export?format=viser|html``: a self-contained recording of at most
+  ``MAX_EXPORT_FRAMES`` frames (a smaller ``speed`` is a 422 naming ``speed``).
 """
 
 from __future__ import annotations
 
 import asyncio
+import importlib.metadata
 import json
 import logging
 import math
-import urllib.error
-import urllib.request
 from typing import Annotated, Literal
 
 import numpy as np
@@ -47,10 +59,13 @@ from bondstudio.api.deps import ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
+from bondstudio.api.origins import origin_allowed
 from bondstudio.api.schemas import ModelIn
 from bondstudio.diagnostics import ModelError
+from bondstudio.viewer import page
 from bondstudio.viewer.kinematics import SceneError
-from bondstudio.viewer.service import MODEL_KEY, PANEL_KEY, SESSION_KEY, Viewer
+from bondstudio.viewer.limits import SocketCap
+from bondstudio.viewer.service import MAX_EXPORT_FRAMES, Viewer, export_frames, min_export_speed
 
 log = logging.getLogger("bondstudio.viewer")
 
@@ -60,30 +75,29 @@ router = APIRouter(tags=["3D view"], route_class=StrictJSONRoute,
 
 SessionId = Annotated[str, Path(pattern=r"^[A-Za-z0-9_-]{1,64}$", description="The editor tab's session id.")]
 
-#: Put at the top of viser's page: the session (and the panel's fold) come from the page's URL, not
-#: from shared storage.
-SESSION_SCRIPT = (
-    "<script>(function(){try{"
-    "var q=new URLSearchParams(location.search),ok=/^[A-Za-z0-9_-]{1,64}$/,a={};"
-    # [query parameter, item, kept in localStorage]; the panel's fold is this page's alone
-    f"[['session','viser-user:{SESSION_KEY}',1],['model','viser-user:{MODEL_KEY}',1],['panel','viser-user:{PANEL_KEY}',0]]"
-    ".forEach(function(p){var v=q.get(p[0]);"
-    "if(v&&ok.test(v)){a[p[1]]=v;if(p[2]){try{localStorage.setItem(p[1],v)}catch(e){}}}else if(!p[2]){a[p[1]]=null}});"
-    "var g=Storage.prototype.getItem;"
-    "Storage.prototype.getItem=function(n){return(this===window.localStorage&&a.hasOwnProperty(n))?a[n]:g.call(this,n)};"
-    "}catch(e){}})();</script>"
-)
-
-_HOP_HEADERS = {"connection", "keep-alive", "transfer-encoding", "content-encoding", "content-length",
-                "upgrade", "proxy-authenticate", "proxy-authorization", "te", "trailer"}
+#: The subprotocol viser's page offers (viser closes any other version with 1002).
+SUBPROTOCOL = "viser-v" + importlib.metadata.version("viser")
 
 
-def get_viewer(conn: Request | WebSocket) -> Viewer:
+def get_viewer(conn: Request | WebSocket, headers: dict[str, str] | None = None) -> Viewer:
+    """The app's running viewer (503 when off), with this app's per-client session cap."""
     viewer = getattr(conn.app.state, "viewer", None)
     if viewer is None or viewer.server is None:
-        raise ApiError.one(503, "viewer-off", "the 3D view is not running in this server",
-                           hint="start the server without BONDSTUDIO_VIEWER=0")
+        raise ApiError(503, [Problem(code="viewer-off", message="the 3D view is not running in this server",
+                                     hint="start the server without BONDSTUDIO_VIEWER=0")], headers=headers)
+    viewer.sessions_per_client = conn.app.state.services.settings.max_viewer_sessions_per_client
     return viewer
+
+
+def _client(conn: Request | WebSocket) -> str:
+    """The client address a request or socket came from (its sessions and sockets are counted)."""
+    return conn.client.host if conn.client is not None else "unknown"
+
+
+def _page_headers(request: Request) -> dict[str, str]:
+    """The headers of every ``/viser`` answer (see ``bondstudio.viewer.page``)."""
+    return {"Content-Security-Policy": page.policy(request.headers.get("host")),
+            "X-Content-Type-Options": "nosniff", "X-Frame-Options": "SAMEORIGIN"}
 
 
 # -- viser's page and socket, same origin -------------------------------------------------------
@@ -92,47 +106,79 @@ def get_viewer(conn: Request | WebSocket) -> Viewer:
 @router.get("/viser", include_in_schema=False)
 def viser_page_redirect(request: Request) -> RedirectResponse:
     query = request.url.query
-    return RedirectResponse("/viser/" + (f"?{query}" if query else ""), status_code=307)
+    return RedirectResponse("/viser/" + (f"?{query}" if query else ""), status_code=307,
+                            headers=_page_headers(request))
 
 
 @router.api_route("/viser/{path:path}", methods=["GET", "HEAD"], include_in_schema=False)
 def viser_page(path: str, request: Request) -> Response:
-    """viser's page (and any other file of its client), fetched from viser's own server."""
-    viewer = get_viewer(request)
-    url = f"http://127.0.0.1:{viewer.port}/{path}"
-    try:
-        # No Accept-Encoding: viser answers uncompressed, so no Content-Encoding to pass on.
-        with urllib.request.urlopen(urllib.request.Request(url, method="GET"), timeout=10) as up:
-            body, status, headers = up.read(), up.status, up.headers
-    except urllib.error.HTTPError as exc:
-        return Response(exc.read(), status_code=exc.code, media_type=exc.headers.get("Content-Type"))
-    except (urllib.error.URLError, OSError) as exc:
-        raise ApiError.one(503, "viewer-unreachable", f"the 3D view's server did not answer: {exc}") from None
-    kind = headers.get("Content-Type", "application/octet-stream")
-    if path in ("", "index.html") and kind.startswith("text/html"):
-        text = body.decode("utf-8")
-        i = text.find("<head>")
-        body = (text[: i + 6] + SESSION_SCRIPT + text[i + 6:] if i >= 0 else SESSION_SCRIPT + text).encode("utf-8")
-    out = {k: v for k, v in headers.items() if k.lower() not in _HOP_HEADERS and k.lower() != "content-type"}
-    out["Cache-Control"] = "no-cache"
-    return Response(body, status_code=status, media_type=kind, headers=out)
+    """viser's page and the files unpacked from it (``bondstudio.viewer.page``); else a 404."""
+    headers = _page_headers(request)
+    get_viewer(request, headers)
+    asset = page.assets().get(path)
+    if asset is None:
+        raise ApiError(404, [Problem(code="not-found", message=f"the 3D view has no file {path[:100]!r}",
+                                     field="path", hint="open /viser/ (the 3D view's page)")], headers=headers)
+    body = asset.body
+    if asset.gzipped is not None and "gzip" in request.headers.get("accept-encoding", ""):
+        body = asset.gzipped
+        headers |= {"Content-Encoding": "gzip"}
+    if asset.gzipped is not None:
+        headers["Vary"] = "Accept-Encoding"
+    tagged = path.startswith(page.ASSET_DIR + "/") and request.query_params.get("v") == page.version()
+    headers["Cache-Control"] = "public, max-age=31536000, immutable" if tagged else "no-cache"
+    return Response(body, media_type=asset.media_type, headers=headers)
+
+
+def _socket_cap(websocket: WebSocket) -> SocketCap:
+    state = websocket.app.state
+    cap = getattr(state, "viewer_sockets", None)
+    if cap is None:
+        s = state.services.settings
+        cap = state.viewer_sockets = SocketCap(s.max_viewer_sockets_per_client, s.max_viewer_sockets_total)
+    return cap
 
 
 @router.websocket("/viser")
 async def viser_socket(websocket: WebSocket) -> None:
-    """Relay the page's socket to viser's, message for message, both ways."""
-    import websockets
-
+    """Relay the page's socket to viser's, message for message, both ways (once its Origin,
+    Host, version and the socket caps allow it)."""
+    settings = websocket.app.state.services.settings
+    if not origin_allowed(websocket.headers.get("origin"), websocket.headers.get("host"), settings.allowed_hosts):
+        await websocket.close(code=1008, reason="cross-origin or unknown host: 3D view socket refused")
+        return
     viewer = getattr(websocket.app.state, "viewer", None)
     if viewer is None or viewer.server is None:
         await websocket.close(code=1013, reason="the 3D view is not running")
         return
-    if viewer.loader is None:
-        viewer.loader = _library_loader(websocket.app.state.services)
     offered = list(websocket.scope.get("subprotocols") or [])
+    if SUBPROTOCOL not in offered:  # viser would close it the same way, and print a line for each
+        await websocket.accept(subprotocol=next((p for p in offered if p.startswith("viser-v")), None))
+        theirs = next((p[7:] for p in offered if p.startswith("viser-v")), "unknown")
+        await websocket.close(code=1002, reason=f"Version mismatch. Client: {theirs[:40]}, Server: {SUBPROTOCOL[7:]}")
+        return
+    cap, client = _socket_cap(websocket), _client(websocket)
+    refused = cap.acquire(client)
+    if refused is not None:
+        log.warning("3D view: refused a socket of %s: %s", client, refused)
+        await websocket.accept(subprotocol=SUBPROTOCOL)
+        await websocket.close(code=1013, reason=refused[:120])
+        return
+    try:
+        if viewer.loader is None:
+            viewer.loader = _library_loader(websocket.app.state.services)
+        await _relay(websocket, viewer)
+    finally:
+        cap.release(client)
+
+
+async def _relay(websocket: WebSocket, viewer: Viewer) -> None:
+    """Open viser's socket, accept the browser's, and pass every message on until one closes."""
+    import websockets
+
     try:
         upstream = await websockets.connect(
-            f"ws://127.0.0.1:{viewer.port}/", subprotocols=offered or None, max_size=None,
+            f"ws://127.0.0.1:{viewer.port}/", subprotocols=[SUBPROTOCOL], max_size=None,
             compression=None, open_timeout=10, ping_interval=None,
         )
     except Exception as exc:
@@ -256,19 +302,33 @@ def _state(viewer: Viewer, session: str) -> ViewerState:
     return ViewerState(**state)
 
 
-def _series_of(body: ResultIn, max_points: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def _series_of(body: ResultIn, max_points: int, max_t_end: float) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """A posted result's times and series, checked: at most ``max_points`` finite times in
+    ``[0, max_t_end]`` that never decrease and span some time, each series as long, its values
+    finite or null (drawn as a gap). Anything else is a 422 naming the field."""
     n = len(body.t)
     if n > max_points:
-        raise ApiError.one(422, "out-of-range", f"{n} points are more than the limit of {max_points}", field="result.t")
+        raise ApiError.one(422, "out-of-range", f"{n} points are more than the limit of {max_points}", field="result.t",
+                           hint="send at most that many output times (the 3D view shows at most 1000 frames)")
     t = np.asarray(body.t, dtype=float)
-    if not np.all(np.diff(t) >= 0):
-        raise ApiError.one(422, "invalid-field", "result times must not decrease", field="result.t")
+    if not np.all(np.isfinite(t)):
+        raise ApiError.one(422, "invalid-field", "result times must be finite numbers", field="result.t")
+    if t[0] < 0 or t[-1] > max_t_end:
+        raise ApiError.one(422, "out-of-range", f"result times must lie from 0 to {max_t_end:g} s", field="result.t")
+    if np.any(np.diff(t) < 0) or not t[-1] > t[0]:
+        raise ApiError.one(422, "invalid-field", "result times must not decrease, and must span some time",
+                           field="result.t")
     series = {}
     for name, values in body.series.items():
+        where = f"result.series.{name[:64]}"
         if len(values) != n:
-            raise ApiError.one(422, "invalid-field", f"series {name!r} has {len(values)} values for {n} times",
-                               field=f"result.series.{name}")
-        series[name] = np.asarray([math.nan if v is None else v for v in values], dtype=float)
+            raise ApiError.one(422, "invalid-field", f"series {name[:64]!r} has {len(values)} values for {n} times",
+                               field=where, hint="send one value (or null) per time")
+        v = np.asarray([math.nan if x is None else x for x in values], dtype=float)
+        if np.any(np.isinf(v)):
+            raise ApiError.one(422, "invalid-field", f"series {name[:64]!r} has an infinite value", field=where,
+                               hint="send finite numbers, or null for a gap")
+        series[name] = v
     return t, series
 
 
@@ -290,12 +350,12 @@ def show_result(session: SessionId, body: ShowRequest, services: ServicesDep, re
     except ModelError as exc:
         raise ApiError(422, problems_from_diagnostics(exc.diagnostics)) from None
     if body.result is not None:
-        t, series = _series_of(body.result, services.settings.max_points)
+        t, series = _series_of(body.result, services.settings.max_points, services.settings.max_t_end)
     else:
         t, series = _simulate(services, doc, body)
     try:
         units = {o.name: o.unit for o in doc.observers} | {k: o.unit for k, o in doc.outputs.items()}
-        viewer.show(session, doc.scene, t, series, pars, name=doc.name, units=units)
+        viewer.show(session, doc.scene, t, series, pars, name=doc.name, units=units, owner=_client(request))
     except SceneError as exc:
         raise ApiError(422, [Problem(code="scene-error", message=exc.message, field=f"model.{exc.field}",
                                      hint=exc.hint)]) from None
@@ -308,9 +368,12 @@ def _simulate(services, doc, body: ShowRequest):
     s = services.settings
     t_end = body.t_end if body.t_end is not None else doc.simulation.t_end
     points = body.points if body.points is not None else doc.simulation.points
-    if t_end > s.max_t_end or points > s.max_points:
-        raise ApiError.one(422, "out-of-range", f"t_end {t_end:g} s or {points} points is past the limits "
-                           f"({s.max_t_end:g} s, {s.max_points} points)", field="t_end")
+    if t_end > s.max_t_end:
+        raise ApiError.one(422, "out-of-range", f"t_end {t_end:g} s is past the limit of {s.max_t_end:g} s",
+                           field="t_end")
+    if points > s.max_points:
+        raise ApiError.one(422, "out-of-range", f"{points} points are past the limit of {s.max_points}",
+                           field="points")
     if not services.simulation_slots.acquire(timeout=s.time_budget):
         raise ApiError(503, [Problem(code="busy", message="the server is busy with other simulations",
                                      hint="try again in a moment")], headers={"Retry-After": "1"})
@@ -330,7 +393,7 @@ def set_time(session: SessionId, body: TimeRequest, request: Request) -> ViewerS
     viewer = get_viewer(request)
     _state(viewer, session)
     viewer.set_time(session, body.time, playing=body.playing)
-    return _state(viewer, session)
+    return _state(viewer, session)  # a 404 if the session went meanwhile
 
 
 @router.post("/api/viewer/{session}/playback", response_model=ViewerState, summary="Play or pause the 3D view")
@@ -383,7 +446,15 @@ async def export(session: SessionId, request: Request,
     state = _state(viewer, session)
     if state.frames == 0:
         raise ApiError.one(404, "no-result", f"session {session!r} has no result to export", field="session")
-    data = await run_in_threadpool(viewer.export, session, format, 30.0, speed)
+    frames = export_frames(state.t_end, speed or state.speed)
+    if frames > MAX_EXPORT_FRAMES:
+        raise ApiError.one(422, "out-of-range", f"speed {speed or state.speed:g} makes {frames:.3g} frames of "
+                           f"{state.t_end:g} s, more than the limit of {MAX_EXPORT_FRAMES}", field="speed",
+                           hint=f"ask for a speed of at least {min_export_speed(state.t_end):.3g}")
+    try:
+        data = await run_in_threadpool(viewer.export, session, format, speed=speed)
+    except (LookupError, ValueError) as exc:  # the session went, or its speed changed meanwhile
+        raise ApiError.one(422, "invalid-field", str(exc), field="speed") from None
     name = "".join(c if c.isalnum() else "-" for c in state.name).strip("-").lower()[:60] or "bondstudio"
     kind = "text/html; charset=utf-8" if format == "html" else "application/octet-stream"
     return Response(data, media_type=kind,
