@@ -20,9 +20,8 @@ export function liveModelKey(doc: ModelDocument): string {
 
 /** The numeric parameter values of a document, as overrides. */
 export function numericParameters(doc: ModelDocument): Record<string, number> {
-  const out: Record<string, number> = {};
-  for (const [k, p] of Object.entries(doc.parameters)) if (typeof p.value === "number") out[k] = p.value;
-  return out;
+  // Built from entries: a parameter named `__proto__` is a key like any other.
+  return Object.fromEntries(Object.entries(doc.parameters).flatMap(([k, p]) => (typeof p.value === "number" ? [[k, p.value]] : [])));
 }
 
 export class SkippedError extends Error {

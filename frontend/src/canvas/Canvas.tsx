@@ -25,6 +25,7 @@ import { ElementNodeView } from "./ElementNodeView";
 import { ModuleNodeView } from "./ModuleNodeView";
 import { fromFlow, LAYOUT_SCALE, toEdges, toNodes, type ElementNode, type BondEdge } from "./flowModel";
 import { overlayEdges, overlayNodes } from "./overlay";
+import { dict, own } from "../core/keys";
 
 /** What the rest of the editor may ask of the canvas. */
 export interface CanvasController {
@@ -102,8 +103,8 @@ function CanvasInner({ store, onReady, overlay: Overlay }: CanvasProps) {
 
   const onNodesChange = useCallback(
     (changes: NodeChange<ElementNode>[]) => {
-      const sizes: Record<string, { width: number; height: number }> = {};
-      const moves: Record<string, Point> = {};
+      const sizes = dict<{ width: number; height: number }>();
+      const moves = dict<Point>();
       let dragging = false;
       let dragEnded = false;
       let sel: { id: string; selected: boolean }[] = [];
@@ -119,8 +120,11 @@ function CanvasInner({ store, onReady, overlay: Overlay }: CanvasProps) {
       // Only a real change of size makes new nodes (else a re-measure could feed itself).
       if (Object.keys(sizes).length) {
         setMeasured((m) => {
-          const changed = Object.entries(sizes).some(([id, d]) => !m[id] || Math.abs(m[id].width - d.width) > 0.5 || Math.abs(m[id].height - d.height) > 0.5);
-          return changed ? { ...m, ...sizes } : m;
+          const changed = Object.entries(sizes).some(([id, d]) => {
+            const was = own(m, id);
+            return !was || Math.abs(was.width - d.width) > 0.5 || Math.abs(was.height - d.height) > 0.5;
+          });
+          return changed ? dict([...Object.entries(m), ...Object.entries(sizes)]) : m;
         });
       }
       if (Object.keys(moves).length) {

@@ -29,6 +29,7 @@ import { BondEdgeView, type InnerEdgeData } from "./BondEdgeView";
 import { ElementNodeView } from "./ElementNodeView";
 import { KIND_COLOURS, toEdges, toNodes, type BondEdge, type ElementNode } from "./flowModel";
 import { ModuleNodeView } from "./ModuleNodeView";
+import { dict, own } from "../core/keys";
 
 export const INNER_PREFIX = "inner-";
 
@@ -135,7 +136,7 @@ function InnerFlow({ inner, view, library, modules, selected, onSelect, onOpen }
       draggable: false,
       selected: selected === p.id,
       data: { name: p.name, dimension: p.dimension, inward: p.inward, bonds: p.bonds },
-      ...(measured[p.id] ? { measured: measured[p.id] } : {}),
+      ...(own(measured, p.id) ? { measured: own(measured, p.id) } : {}),
     }));
     return [...elements, ...ports];
   }, [graph, selection, analysis, measured, library, view, selected]);
@@ -144,7 +145,7 @@ function InnerFlow({ inner, view, library, modules, selected, onSelect, onOpen }
     const bonds = toEdges(graph, { elements: [], bonds: [] }, analysis).map((e) => ({
       ...e,
       selectable: false,
-      data: { ...e.data!, testPrefix: INNER_PREFIX, note: view.notes[e.id], via: view.bends[e.id] } as BondEdge["data"] & InnerEdgeData,
+      data: { ...e.data!, testPrefix: INNER_PREFIX, note: own(view.notes, e.id), via: own(view.bends, e.id) } as BondEdge["data"] & InnerEdgeData,
     }));
     const known = new Set(view.doc.elements.map((e) => e.id));
     const wires: WireEdge[] = view.ports
@@ -161,12 +162,15 @@ function InnerFlow({ inner, view, library, modules, selected, onSelect, onOpen }
   }, [graph, analysis, view]);
 
   const onNodesChange = useCallback((changes: NodeChange<InnerNode>[]) => {
-    const sizes: Record<string, { width: number; height: number }> = {};
+    const sizes = dict<{ width: number; height: number }>();
     for (const c of changes) if (c.type === "dimensions" && c.dimensions) sizes[c.id] = c.dimensions;
     if (!Object.keys(sizes).length) return;
     setMeasured((m) => {
-      const changed = Object.entries(sizes).some(([id, d]) => !m[id] || Math.abs(m[id].width - d.width) > 0.5 || Math.abs(m[id].height - d.height) > 0.5);
-      return changed ? { ...m, ...sizes } : m;
+      const changed = Object.entries(sizes).some(([id, d]) => {
+        const was = own(m, id);
+        return !was || Math.abs(was.width - d.width) > 0.5 || Math.abs(was.height - d.height) > 0.5;
+      });
+      return changed ? dict([...Object.entries(m), ...Object.entries(sizes)]) : m;
     });
   }, []);
 

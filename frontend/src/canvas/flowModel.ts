@@ -4,7 +4,8 @@
  */
 
 import type { Edge, Node } from "@xyflow/react";
-import { elementLabel, type ModelDocument, type Point } from "../core/document";
+import { elementLabel, positionOf, type ModelDocument, type Point } from "../core/document";
+import { dict, own } from "../core/keys";
 import { causalKind, LAYOUT_SCALE, type CausalKind } from "../core/geometry";
 import type { Library } from "../core/library";
 import { bondsAtPort, isModule, modulePorts, moduleTypeLabel } from "../core/modules";
@@ -76,8 +77,8 @@ export type BondEdge = Edge<BondEdgeData, "bond">;
 
 /** The centre of an element on the canvas (flow coordinates), from its layout and measured size. */
 function centreOf(doc: ModelDocument, id: string, measured: Record<string, { width: number; height: number }>): Point {
-  const p = toFlow(doc.layout.elements?.[id] ?? { x: 0, y: 0 });
-  const size = measured[id] ?? UNMEASURED;
+  const p = toFlow(positionOf(doc, id) ?? { x: 0, y: 0 });
+  const size = own(measured, id) ?? UNMEASURED;
   return { x: p.x + size.width / 2, y: p.y + size.height / 2 };
 }
 
@@ -91,8 +92,8 @@ export function moduleBlock(
   const element = doc.elements.find((e) => e.id === id);
   if (!element || !isModule(element, library)) return undefined;
   const ports = modulePorts(doc, library, element);
-  const towards: Record<string, Point[]> = {};
-  const bonded: Record<string, number> = {};
+  const towards = dict<Point[]>();
+  const bonded = dict<number>();
   for (const p of ports) {
     const bonds = bondsAtPort(doc, id, p.name);
     bonded[p.name] = bonds.length;
@@ -112,7 +113,7 @@ export function toNodes(
   selection: Selection,
   analysis: Analysis | null,
   measured: Record<string, { width: number; height: number }>,
-  library: Library = {},
+  library: Library = dict(),
 ): ElementNode[] {
   const selected = new Set(selection.elements);
   const problems = new Map<string, "error" | "warning">();
@@ -129,7 +130,7 @@ export function toNodes(
     const node: ElementNode = {
       id: e.id,
       type: block ? "module" : "element",
-      position: toFlow(doc.layout.elements?.[e.id] ?? { x: 0, y: 0 }),
+      position: toFlow(positionOf(doc, e.id) ?? { x: 0, y: 0 }),
       selected: selected.has(e.id),
       data: {
         label: elementLabel(e),
@@ -144,7 +145,8 @@ export function toNodes(
       node.data.label = e.label && e.label.trim() !== "" ? e.label : e.id;
       node.data.module = block;
     }
-    if (measured[e.id]) node.measured = measured[e.id];
+    const size = own(measured, e.id);
+    if (size) node.measured = size;
     return node;
   });
 }
@@ -155,7 +157,7 @@ export function toEdges(doc: ModelDocument, selection: Selection, analysis: Anal
   return doc.bonds
     .filter((b) => elements.has(b.from) && elements.has(b.to))
     .map((b) => {
-      const end = analysis?.causality?.[b.id];
+      const end = own(analysis?.causality, b.id);
       return {
         id: b.id,
         type: "bond",

@@ -9,6 +9,7 @@
 import {
   bondsOf,
   findBond,
+  positionOf,
   findElement,
   isIdentifier,
   type Bond,
@@ -23,6 +24,7 @@ import {
   LATEST_VERSION,
 } from "./document";
 import { CommandError } from "./errors";
+import { dict, dictOf, hasOwn, own } from "./keys";
 import { defaultParameters, isModuleType, isTwoPort, type Library } from "./library";
 import { isModule, pickModulePort } from "./modules";
 
@@ -76,7 +78,7 @@ export function addElement(
   at: Point,
   id?: string,
 ): { doc: ModelDocument; id: string } {
-  const spec = library[type];
+  const spec = own(library, type);
   if (!spec) throw new CommandError(`unknown element type ${JSON.stringify(type)}; pick one from the palette`);
   const newId = id ?? freshId(doc, idPrefix(type));
   if (findElement(doc, newId)) throw new CommandError(`element ${newId} exists already; choose another id`);
@@ -91,7 +93,7 @@ export function addElement(
 
 /** Number of bonds a type allows (junctions and modules: any). */
 function maxBonds(library: Library, type: string): number {
-  const spec = library[type];
+  const spec = own(library, type);
   if (!spec) return Infinity;
   if (spec.max_bonds === null || spec.max_bonds === undefined) return spec.category === "junction" || spec.category === "module" ? Infinity : 1;
   return spec.max_bonds;
@@ -158,8 +160,8 @@ export function addBond(
     if (end === "from") bond.from_port = picked.name;
     else bond.to_port = picked.name;
   }
-  if (!aModule && isTwoPort(library[a.type])) bond.from_port = pickPort(doc, from, "from");
-  if (!bModule && isTwoPort(library[b.type])) bond.to_port = pickPort(doc, to, "to");
+  if (!aModule && isTwoPort(own(library, a.type))) bond.from_port = pickPort(doc, from, "from");
+  if (!bModule && isTwoPort(own(library, b.type))) bond.to_port = pickPort(doc, to, "to");
   if (dimension !== undefined && dimension > 1) bond.dimension = dimension;
   const next = { ...doc, bonds: [...doc.bonds, bond] };
   return { doc: dimension !== undefined && dimension > 1 ? asVersion2(next) : next, id: bond.id };
@@ -217,12 +219,11 @@ export function deleteItems(doc: ModelDocument, elementIds: string[], bondIds: s
 
 /** Move elements to new canvas positions (snapped to the grid unless `grid` is 0). */
 export function moveElements(doc: ModelDocument, positions: Record<string, Point>, grid = GRID): ModelDocument {
-  const current = doc.layout.elements ?? {};
-  const changed: Record<string, Point> = {};
+  const changed = dict<Point>();
   for (const [id, p] of Object.entries(positions)) {
     if (!findElement(doc, id)) continue;
     const q = grid > 0 ? snap(p, grid) : p;
-    const old = current[id];
+    const old = positionOf(doc, id);
     if (!old || old.x !== q.x || old.y !== q.y) changed[id] = q;
   }
   return Object.keys(changed).length ? withPositions(doc, changed) : doc;
@@ -246,12 +247,12 @@ export function setElementParameter(
   value: ParameterValue | "",
 ): ModelDocument {
   return updateElement(doc, id, (e) => {
-    const spec = library[e.type]?.parameters.find((p) => p.name === name);
+    const spec = own(library, e.type)?.parameters.find((p) => p.name === name);
     const params = { ...(e.parameters ?? {}) };
     if (value === "") delete params[name];
     else {
       if (spec?.choice) {
-        for (const other of library[e.type].parameters) {
+        for (const other of own(library, e.type)!.parameters) {
           if (other.choice === spec.choice && other.name !== name) delete params[other.name];
         }
       }
@@ -289,13 +290,14 @@ export function renameElement(doc: ModelDocument, id: string, newId: string): Mo
   if (!isIdentifier(newId)) {
     throw new CommandError(`${JSON.stringify(newId)} is not a usable id: start with a letter or _, then letters, digits or _`);
   }
-  if (findElement(doc, newId) || findBond(doc, newId) || newId in doc.parameters) {
+  if (findElement(doc, newId) || findBond(doc, newId) || hasOwn(doc.parameters, newId)) {
     throw new CommandError(`the name ${newId} is taken; choose another`);
   }
   const next = updateElement(doc, id, (e) => ({ ...e, id: newId }));
-  const positions = { ...(doc.layout.elements ?? {}) };
-  if (positions[id]) {
-    positions[newId] = positions[id];
+  const positions = dictOf(doc.layout.elements);
+  const at = own(positions, id);
+  if (at) {
+    positions[newId] = at;
     delete positions[id];
   }
   return {
@@ -310,13 +312,13 @@ export function renameElement(doc: ModelDocument, id: string, newId: string): Mo
 /** Set a model parameter (merge of the given fields); creates it when missing. */
 export function setModelParameter(doc: ModelDocument, name: string, patch: Partial<Parameter>): ModelDocument {
   if (!isIdentifier(name)) throw new CommandError(`${JSON.stringify(name)} is not a usable parameter name`);
-  const old = doc.parameters[name] ?? { value: 0 };
+  const old = own(doc.parameters, name) ?? { value: 0 };
   return { ...doc, parameters: { ...doc.parameters, [name]: { ...old, ...patch } } };
 }
 
 /** Remove a model parameter. */
 export function deleteModelParameter(doc: ModelDocument, name: string): ModelDocument {
-  if (!(name in doc.parameters)) return doc;
+  if (!hasOwn(doc.parameters, name)) return doc;
   const parameters = { ...doc.parameters };
   delete parameters[name];
   return { ...doc, parameters };
@@ -333,9 +335,9 @@ export interface Clipboard {
 /** The selected elements and the bonds that join two of them, ready to paste. */
 export function copyItems(doc: ModelDocument, elementIds: string[]): Clipboard {
   const set = new Set(elementIds);
-  const positions: Record<string, Point> = {};
+  const positions = dict<Point>();
   for (const id of set) {
-    const p = doc.layout.elements?.[id];
+    const p = positionOf(doc, id);
     if (p) positions[id] = p;
   }
   return {
@@ -370,7 +372,7 @@ export function pasteItems(
   });
   const positions: Record<string, Point> = {};
   clip.elements.forEach((e, i) => {
-    const p = clip.positions[e.id] ?? { x: i * 3 * GRID, y: 0 };
+    const p = own(clip.positions, e.id) ?? { x: i * 3 * GRID, y: 0 };
     positions[rename.get(e.id)!] = snap({ x: p.x + offset.x, y: p.y + offset.y });
   });
   const next = withPositions({ ...doc, elements: [...doc.elements, ...elements], bonds: [...doc.bonds, ...bonds] }, positions);
@@ -390,7 +392,7 @@ export function setPlots(doc: ModelDocument, plots: ModelDocument["plots"]): Mod
 /** Add or change a named output (an expression evaluated on the result); renaming moves it. */
 export function setOutput(doc: ModelDocument, name: string, output: Output, oldName?: string): ModelDocument {
   if (!isIdentifier(name)) throw new CommandError(`${JSON.stringify(name)} is not a usable output name`);
-  if (name !== oldName && (name in doc.outputs || doc.observers.some((o) => o.name === name))) {
+  if (name !== oldName && (hasOwn(doc.outputs, name) || doc.observers.some((o) => o.name === name))) {
     throw new CommandError(`the name ${name} is taken by another output or observer`);
   }
   const entries = Object.entries(doc.outputs);
@@ -401,7 +403,7 @@ export function setOutput(doc: ModelDocument, name: string, output: Output, oldN
 }
 
 export function deleteOutput(doc: ModelDocument, name: string): ModelDocument {
-  if (!(name in doc.outputs)) return doc;
+  if (!hasOwn(doc.outputs, name)) return doc;
   const outputs = { ...doc.outputs };
   delete outputs[name];
   return { ...doc, outputs };
@@ -410,7 +412,7 @@ export function deleteOutput(doc: ModelDocument, name: string): ModelDocument {
 /** Add or change an observer (a named integral); `index` says which one to change. */
 export function setObserver(doc: ModelDocument, observer: Observer, index?: number): ModelDocument {
   if (!isIdentifier(observer.name)) throw new CommandError(`${JSON.stringify(observer.name)} is not a usable observer name`);
-  const clash = doc.observers.some((o, i) => o.name === observer.name && i !== index) || observer.name in doc.outputs;
+  const clash = doc.observers.some((o, i) => o.name === observer.name && i !== index) || hasOwn(doc.outputs, observer.name);
   if (clash) throw new CommandError(`the name ${observer.name} is taken by another output or observer`);
   const observers = [...doc.observers];
   if (index !== undefined && index >= 0 && index < observers.length) observers[index] = observer;

@@ -9,9 +9,11 @@ import {
   LATEST_VERSION,
   type Element,
   type ModelDocument,
+  positionOf,
   type Point,
 } from "./document";
 import { GRID } from "./commands";
+import { dictOf } from "./keys";
 
 export class DocumentError extends Error {}
 
@@ -66,6 +68,13 @@ export function readDocument(raw: unknown): ModelDocument {
   bonds.forEach((b, i) => {
     if (!isObject(b) || typeof b.id !== "string" || typeof b.from !== "string" || typeof b.to !== "string") {
       throw new DocumentError(`bonds[${i}] needs an "id", a "from" and a "to"`);
+    }
+  });
+  const plots = (data.plots as unknown[] | undefined) ?? [];
+  if (!Array.isArray(plots)) throw new DocumentError(`"plots" must be a list`);
+  plots.forEach((p, i) => {
+    if (!isObject(p) || typeof p.title !== "string" || !Array.isArray(p.signals) || !p.signals.every((s) => typeof s === "string")) {
+      throw new DocumentError(`plots[${i}] needs a "title" and a list of signal names`);
     }
   });
   const layout = { ...((data.layout as Record<string, unknown> | undefined) ?? {}) };
@@ -128,7 +137,7 @@ export function analysisKey(doc: ModelDocument): string {
  */
 export function layOutMissing(doc: ModelDocument): ModelDocument {
   const positions = doc.layout.elements ?? {};
-  const missing = doc.elements.filter((e) => !positions[e.id]);
+  const missing = doc.elements.filter((e) => !positionOf(doc, e.id));
   if (missing.length === 0) return doc;
   const neighbours = new Map<string, string[]>();
   for (const e of doc.elements) neighbours.set(e.id, []);
@@ -158,7 +167,7 @@ export function layOutMissing(doc: ModelDocument): ModelDocument {
   const placed = Object.values(positions);
   const originY = placed.length ? Math.max(...placed.map((p) => p.y)) + 6 * GRID : 0;
   const rows = new Map<number, number>();
-  const next: Record<string, Point> = { ...positions };
+  const next = dictOf(positions);
   for (const e of missing) {
     const col = depth.get(e.id) ?? 0;
     const row = rows.get(col) ?? 0;

@@ -6,6 +6,8 @@
  * generated from the OpenAPI schema. No React here: this folder is the framework-free core.
  */
 
+import { own } from "./keys";
+
 /** A number, or an expression in the safe expression language. */
 export type Value = number | string;
 
@@ -188,7 +190,8 @@ export function bondsOf(doc: ModelDocument, elementId: string): Bond[] {
 
 /** Position of an element on the canvas (layout), or undefined when it has none yet. */
 export function positionOf(doc: ModelDocument, id: string): Point | undefined {
-  return doc.layout.elements?.[id];
+  const p = own(doc.layout.elements, id);
+  return p && typeof p === "object" ? p : undefined;
 }
 
 /** The text an element shows on the canvas, in bond-graph notation: `I: JA`, `TF: r1A`, `0`, `1`. */

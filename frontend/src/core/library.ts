@@ -5,6 +5,8 @@
  * server's answer. These helpers only read that answer.
  */
 
+import { dict } from "./keys";
+
 export interface ParameterSpec {
   name: string;
   description: string;
@@ -59,8 +61,8 @@ export type Library = Record<string, ElementType>;
 
 /** Index a list from the server by type name, keeping its order in `order`. */
 export function indexLibrary(types: ElementType[]): { library: Library; order: string[] } {
-  const library: Library = {};
-  for (const t of types) library[t.type] = t;
+  // No prototype: an element's type is user text, and `library["constructor"]` must be undefined.
+  const library: Library = dict(types.map((t) => [t.type, t]));
   return { library, order: types.map((t) => t.type) };
 }
 

@@ -10,6 +10,7 @@
 
 import { bondsOf, findElement, isIdentifier, type Bond, type Element, type ModelDocument, type Value } from "./document";
 import { CommandError } from "./errors";
+import { hasOwn, own } from "./keys";
 import { isModuleType, type Library } from "./library";
 
 export interface ModulePort {
@@ -23,7 +24,7 @@ export interface ModulePort {
 
 /** Whether an element is a module (drawn as a block with ports, opened to show its inner graph). */
 export function isModule(element: Pick<Element, "type">, library: Library): boolean {
-  return element.type === "module" || isModuleType(library[element.type]);
+  return element.type === "module" || isModuleType(own(library, element.type));
 }
 
 /** The type a module block shows: `RigidBody`, or for a user submodel its name (`module cell`). */
@@ -38,7 +39,7 @@ export function moduleTypeLabel(element: Pick<Element, "type" | "module">): stri
  */
 export function modulePorts(doc: ModelDocument, library: Library, element: Element): ModulePort[] {
   if (element.type === "module") {
-    const sub = element.module ? doc.modules?.[element.module] : undefined;
+    const sub = element.module ? own(doc.modules, element.module) : undefined;
     return Object.entries(sub?.ports ?? {}).map(([name, p]) => ({
       name,
       dimension: p.dimension ?? 1,
@@ -46,8 +47,8 @@ export function modulePorts(doc: ModelDocument, library: Library, element: Eleme
       point: false,
     }));
   }
-  const spec = library[element.type];
-  if (!isModuleType(spec)) return [];
+  const spec = own(library, element.type);
+  if (!spec || !isModuleType(spec)) return [];
   const out: ModulePort[] = [];
   if (spec.points) {
     for (const name of Object.keys(element.points ?? {})) {
@@ -110,7 +111,7 @@ function withPoints(doc: ModelDocument, id: string, points: Record<string, Value
 function bodyOf(doc: ModelDocument, library: Library, id: string): Element {
   const element = findElement(doc, id);
   if (!element) throw new CommandError(`no element ${id}`);
-  if (!library[element.type]?.points) throw new CommandError(`${id} (${element.type}) has no points; only a RigidBody has`);
+  if (!own(library, element.type)?.points) throw new CommandError(`${id} (${element.type}) has no points; only a RigidBody has`);
   return element;
 }
 
@@ -130,9 +131,9 @@ export function addPoint(doc: ModelDocument, library: Library, id: string, at: V
 /** Set a point's coordinates (body frame, from the centre of mass; each a number or an expression). */
 export function setPoint(doc: ModelDocument, library: Library, id: string, name: string, at: Value[]): ModelDocument {
   const body = bodyOf(doc, library, id);
-  if (!body.points || !(name in body.points)) throw new CommandError(`${id} has no point ${name}`);
+  if (!body.points || !hasOwn(body.points, name)) throw new CommandError(`${id} has no point ${name}`);
   if (at.length !== 3) throw new CommandError(`point ${name} of ${id} needs 3 coordinates (x, y, z)`);
-  const old = body.points[name];
+  const old = own(body.points, name)!;
   if (old.length === at.length && old.every((v, i) => v === at[i])) return doc;
   return withPoints(doc, id, { ...body.points, [name]: [...at] });
 }
@@ -141,9 +142,9 @@ export function setPoint(doc: ModelDocument, library: Library, id: string, name:
 export function renamePoint(doc: ModelDocument, library: Library, id: string, name: string, newName: string): ModelDocument {
   const body = bodyOf(doc, library, id);
   if (name === newName) return doc;
-  if (!body.points || !(name in body.points)) throw new CommandError(`${id} has no point ${name}`);
+  if (!body.points || !hasOwn(body.points, name)) throw new CommandError(`${id} has no point ${name}`);
   if (!isIdentifier(newName)) throw new CommandError(`${JSON.stringify(newName)} is not a usable point name: start with a letter or _, then letters, digits or _`);
-  if (newName in body.points || FIXED_PORT_NAMES(doc, library, body).has(newName)) {
+  if (hasOwn(body.points, newName) || FIXED_PORT_NAMES(doc, library, body).has(newName)) {
     throw new CommandError(`${id} has a port ${newName} already; choose another name`);
   }
   // Keep the points' order (it is the order of the ports on the block).
@@ -161,7 +162,7 @@ export function renamePoint(doc: ModelDocument, library: Library, id: string, na
 /** Remove a point (and its port); refused while a bond is attached there. */
 export function removePoint(doc: ModelDocument, library: Library, id: string, name: string): ModelDocument {
   const body = bodyOf(doc, library, id);
-  if (!body.points || !(name in body.points)) throw new CommandError(`${id} has no point ${name}`);
+  if (!body.points || !hasOwn(body.points, name)) throw new CommandError(`${id} has no point ${name}`);
   const attached = bondsAtPort(doc, id, name);
   if (attached.length) {
     throw new CommandError(`point ${name} of ${id} has bond${attached.length > 1 ? "s" : ""} ${attached.map((b) => b.id).join(", ")}; delete ${attached.length > 1 ? "them" : "it"} first`);

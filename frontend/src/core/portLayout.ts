@@ -12,6 +12,7 @@
 
 import type { Box } from "./geometry";
 import type { Point } from "./document";
+import { own } from "./keys";
 
 export type Side = "left" | "right" | "top" | "bottom";
 
@@ -45,7 +46,7 @@ export function sideFacing(d: Point): Side {
 export function placePorts(names: string[], centre: Point, towards: Record<string, Point[]> = {}): PortsLayout {
   const sides = new Map<Side, { name: string; key: number; index: number }[]>();
   names.forEach((name, index) => {
-    const near = towards[name] ?? [];
+    const near = own(towards, name) ?? [];
     let side: Side;
     let key: number;
     if (near.length > 0) {

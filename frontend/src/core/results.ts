@@ -8,13 +8,32 @@ export function resultKey(doc: ModelDocument): string {
   return JSON.stringify(engine);
 }
 import type { SimulationResult } from "../api/wire";
+import { own } from "./keys";
+
+/** The values of one series, or undefined when the result has none of that name (`constructor` included). */
+export function seriesOf(result: SimulationResult | null | undefined, name: string): (number | null)[] | undefined {
+  const values = own(result?.series, name);
+  return Array.isArray(values) ? values : undefined;
+}
+
+/** Longest export file name, before its extension. */
+const MAX_FILE_NAME = 80;
+
+/**
+ * A model's name as a download's file name: letters, digits, `_`, `.` and `-` only (no path, no
+ * markup, no leading dot), at most 80 characters, `model` when nothing is left.
+ */
+export function fileNameFor(name: string, extension: string): string {
+  const base = name.replace(/[^\w.-]+/g, "_").replace(/^[._]+/, "").slice(0, MAX_FILE_NAME);
+  return `${base || "model"}.${extension}`;
+}
 
 /** The result as CSV: `t` then every series, one row per output time (as the CLI writes it). */
 export function resultToCsv(result: SimulationResult): string {
   const names = Object.keys(result.series);
   const lines = [["t", ...names].join(",")];
   for (let i = 0; i < result.t.length; i++) {
-    lines.push([result.t[i], ...names.map((n) => result.series[n][i])].map((v) => (v === undefined || v === null ? "" : String(v))).join(","));
+    lines.push([result.t[i], ...names.map((n) => seriesOf(result, n)?.[i])].map((v) => (v === undefined || v === null ? "" : String(v))).join(","));
   }
   return lines.join("\n") + "\n";
 }

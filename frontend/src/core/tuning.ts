@@ -15,6 +15,7 @@
 
 import type { ModelDocument, Parameter } from "./document";
 import { deepEqual } from "./history";
+import { own } from "./keys";
 
 const isNumber = (v: unknown): v is number => typeof v === "number" && Number.isFinite(v);
 
@@ -33,7 +34,7 @@ export function isTuning(before: ModelDocument, after: ModelDocument): boolean {
   if (names.length !== Object.keys(pb).length) return false;
   return names.every((name) => {
     const a = pa[name];
-    const b = pb[name];
+    const b = own(pb, name);
     if (!b || !sameExceptValue(a, b)) return false;
     return a.value === b.value || (isNumber(a.value) && isNumber(b.value));
   });
@@ -41,7 +42,10 @@ export function isTuning(before: ModelDocument, after: ModelDocument): boolean {
 
 /** Names of the parameters whose value differs from the shared document's, in the model's order. */
 export function tunedParameters(doc: ModelDocument, shared: ModelDocument): string[] {
-  return Object.keys(doc.parameters).filter((name) => shared.parameters[name] && doc.parameters[name].value !== shared.parameters[name].value);
+  return Object.keys(doc.parameters).filter((name) => {
+    const was = own(shared.parameters, name);
+    return was !== undefined && doc.parameters[name].value !== was.value;
+  });
 }
 
 /** The document with every parameter value back to the shared document's (itself a tuning). */
@@ -49,6 +53,6 @@ export function resetTuning(doc: ModelDocument, shared: ModelDocument): ModelDoc
   const tuned = tunedParameters(doc, shared);
   if (tuned.length === 0) return doc;
   const parameters = { ...doc.parameters };
-  for (const name of tuned) parameters[name] = { ...parameters[name], value: shared.parameters[name].value };
+  for (const name of tuned) parameters[name] = { ...parameters[name], value: own(shared.parameters, name)!.value };
   return { ...doc, parameters };
 }

@@ -10,8 +10,10 @@ import {
 } from "../core/commands";
 import { findBond, findElement, formatValue, parseValue, type Value } from "../core/document";
 import { parameterGroups, type ElementType } from "../core/library";
+import { own } from "../core/keys";
 import { isModule } from "../core/modules";
 import { fieldProblems } from "../core/problems";
+import { seriesOf } from "../core/results";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 import { Field, Locked } from "./Fields";
@@ -25,7 +27,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
   const element = findElement(doc, id);
   if (!element) return null;
   if (isModule(element, library)) return <ModuleForm store={store} id={id} />;
-  const spec: ElementType | undefined = library[element.type];
+  const spec: ElementType | undefined = own(library, element.type);
   const diags = analysis?.diagnostics;
   const params = element.parameters ?? {};
   return (
@@ -122,10 +124,10 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
 function BondForm({ store, id }: { store: EditorStore; id: string }) {
   const { doc, analysis, result, exercise } = useEditorSelector(store, (s) => ({ doc: s.doc, analysis: s.analysis, result: s.result, exercise: s.overlay?.mode === "exercise" }));
   const signals = [`${id}.e`, `${id}.f`, `${id}.P`];
-  const has = result && signals.every((sig) => result.series[sig]);
+  const has = result && signals.every((sig) => seriesOf(result, sig));
   const bond = findBond(doc, id);
   if (!bond) return null;
-  const stroke = analysis?.causality?.[id];
+  const stroke = own(analysis?.causality, id);
   return (
     <div className="bs-inspector" data-testid="inspector" data-bond={id}>
       <h3>

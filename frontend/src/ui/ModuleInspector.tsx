@@ -2,6 +2,7 @@ import { memo, useEffect, useState } from "react";
 import { renameElement, setElementLabel, setElementParameter } from "../core/commands";
 import { findElement, formatValue, parseValue, type Value } from "../core/document";
 import { addPoint, bondsAtPort, modulePorts, moduleTypeLabel, removePoint, renamePoint, setPoint } from "../core/modules";
+import { own } from "../core/keys";
 import { fieldProblems } from "../core/problems";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -91,8 +92,8 @@ export const ModuleForm = memo(function ModuleForm({ store, id }: { store: Edito
   const { doc, library, analysis } = useEditorSelector(store, (s) => ({ doc: s.doc, library: s.library, analysis: s.analysis }));
   const element = findElement(doc, id);
   if (!element) return null;
-  const spec = library[element.type];
-  const sub = element.type === "module" && element.module ? doc.modules?.[element.module] : undefined;
+  const spec = own(library, element.type);
+  const sub = element.type === "module" && element.module ? own(doc.modules, element.module) : undefined;
   const params = element.parameters ?? {};
   const diags = analysis?.diagnostics;
   const ports = modulePorts(doc, library, element);

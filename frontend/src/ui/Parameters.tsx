@@ -1,6 +1,7 @@
 import { memo, useState } from "react";
 import { CommandError, deleteModelParameter, setModelParameter } from "../core/commands";
 import { formatValue, isIdentifier, parseValue, type Parameter } from "../core/document";
+import { hasOwn } from "../core/keys";
 import type { EditorStore } from "../core/store";
 import { parameterProblems } from "../core/problems";
 import { Field } from "./Fields";
@@ -110,7 +111,7 @@ export const Parameters = memo(function Parameters({ store, onTune }: { store: E
               store.notify(`"${name}" is not a usable parameter name: a letter or _, then letters, digits or _`, "error");
               return;
             }
-            if (name in doc.parameters) {
+            if (hasOwn(doc.parameters, name)) {
               store.notify(`parameter ${name} exists already`, "error");
               return;
             }

@@ -3,7 +3,7 @@ import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { setPlots } from "../core/commands";
 import type { Plot } from "../core/document";
-import { resultToCsv, defaultPlots, resultKey, signalGroups } from "../core/results";
+import { resultToCsv, defaultPlots, fileNameFor, resultKey, seriesOf, signalGroups } from "../core/results";
 import type { SimulationResult } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -54,11 +54,11 @@ export function ChartView({
   const host = useRef<HTMLDivElement>(null);
   const chart = useRef<uPlot | null>(null);
   const moving = useRef(false); // the cursor is being moved from outside (the 3D view playing)
-  const signals = plot.signals.filter((s) => result.series[s]);
+  const signals = plot.signals.filter((s) => seriesOf(result, s));
   const key = signals.join("|");
   const checksum = useMemo(() => {
     let s = 0;
-    for (const name of signals) for (const v of result.series[name]) s += Math.abs(v ?? 0);
+    for (const name of signals) for (const v of seriesOf(result, name) ?? []) s += Math.abs(v ?? 0);
     return s.toPrecision(8);
   }, [result, key]); // eslint-disable-line react-hooks/exhaustive-deps
 
@@ -96,7 +96,7 @@ export function ChartView({
         ],
       },
     };
-    const data: uPlot.AlignedData = [result.t, ...signals.map((s) => result.series[s])];
+    const data: uPlot.AlignedData = [result.t, ...signals.map((s) => seriesOf(result, s) ?? [])];
     chart.current?.destroy();
     chart.current = new uPlot(opts, data, el);
     if (height === "fill") chart.current.setSize({ width: Math.max(200, el.clientWidth), height: sizeNow(chart.current) });
@@ -112,7 +112,7 @@ export function ChartView({
   }, [key]); // eslint-disable-line react-hooks/exhaustive-deps
 
   useEffect(() => {
-    chart.current?.setData([result.t, ...signals.map((s) => result.series[s])]);
+    chart.current?.setData([result.t, ...signals.map((s) => seriesOf(result, s) ?? [])]);
   }, [result]); // eslint-disable-line react-hooks/exhaustive-deps
 
   // The 3D view plays: its time moves the cursor.
@@ -124,7 +124,7 @@ export function ChartView({
     moving.current = false;
   }, [viewerTime]);
 
-  const missing = plot.signals.filter((s) => !result.series[s]);
+  const missing = plot.signals.filter((s) => !seriesOf(result, s));
   return (
     <div className={`bs-chart${height === "fill" ? " fill" : ""}`} data-testid={testid ?? `chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum}>
       <div ref={host} className="bs-chart-host" />
@@ -193,7 +193,7 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
   const setPlot = (i: number, p: Plot) => {
     editPlots(plots.map((q, j) => (j === i ? p : q)));
     // A signal that the last (partial) result lacks needs a full run.
-    if (result && p.signals.some((s) => !result.series[s])) void onRun();
+    if (result && p.signals.some((s) => !seriesOf(result, s))) void onRun();
   };
   const hostRef = useRef<HTMLDivElement>(null);
 
@@ -213,7 +213,7 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
       ctx.drawImage(c, 0, y);
       y += c.height;
     }
-    download(`${doc.name}.png`, out.toDataURL("image/png"));
+    download(fileNameFor(doc.name, "png"), out.toDataURL("image/png"));
   };
 
   return (
@@ -239,7 +239,7 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
         <button type="button" disabled={!result} data-testid="export-csv" onClick={async () => {
             if (store.getState().result?.partial) await onRun(); // export every signal, not only the plotted ones
             const r = store.getState().result;
-            if (r) download(`${doc.name}.csv`, "data:text/csv;charset=utf-8," + encodeURIComponent(resultToCsv(r)));
+            if (r) download(fileNameFor(doc.name, "csv"), "data:text/csv;charset=utf-8," + encodeURIComponent(resultToCsv(r)));
           }}>
           CSV
         </button>
