@@ -1,12 +1,14 @@
 /**
- * Editor commands as data: each with its label, the keys that run it and what it does. The
- * toolbar, the keyboard handler and the help overlay all read this one list.
+ * Editor commands as objects: each with its label, the keys that run it, when it is enabled (a
+ * function of the editor state), what it does, and how the toolbar shows it. The toolbar, the
+ * keyboard handler and the help overlay all read this one list (excalidraw's pattern): none of
+ * them works out on its own whether an action can run.
  */
 
 import { copyItems, deleteItems, GRID, moveElements, pasteItems, reverseBonds, type Clipboard } from "./commands";
 import { findElement } from "./document";
 import { isModule } from "./modules";
-import type { EditorStore } from "./store";
+import type { EditorState, EditorStore } from "./store";
 
 /** What an action may reach besides the store: the canvas view and the document operations. */
 export interface ActionContext {
@@ -16,10 +18,15 @@ export interface ActionContext {
   zoomIn?: () => void;
   zoomOut?: () => void;
   toggleHelp?: () => void;
-  /** Show or hide the plots and the 3D view (the canvas then takes the whole height). */
-  togglePlots?: () => void;
   save?: () => void;
   newDocument?: () => void;
+  /** Show the dialog that opens a saved or library model. */
+  open?: () => void;
+  /** Show the saved model's revisions. */
+  revisions?: () => void;
+  download?: () => void;
+  /** Ask for a file to read a model from. */
+  upload?: () => void;
   clipboard: { current: Clipboard | null };
 }
 
@@ -30,13 +37,25 @@ export interface KeyBinding {
   shift?: boolean;
 }
 
+/** How the toolbar shows an action: its button's text and tooltip, from the editor state. */
+export interface ActionButton {
+  text: string | ((state: EditorState) => string);
+  /** The tooltip before the keys (default: the action's label). */
+  title?: (state: EditorState) => string;
+  /** The button's `data-testid` (default: `action-<id>`). */
+  testid?: string;
+}
+
 export interface Action {
   id: string;
   label: string;
+  /** The keys that run it (none: only its button does). */
   keys: KeyBinding[];
-  /** Whether the action can run now. */
-  enabled?: (ctx: ActionContext) => boolean;
+  /** Whether the action can run now (default: always). */
+  enabled?: (state: EditorState, ctx: ActionContext) => boolean;
   run: (ctx: ActionContext) => void;
+  /** Shown on the toolbar (see ui/ActionButton.tsx). */
+  button?: ActionButton;
 }
 
 /** The minimal keyboard event that matching needs (so tests need no DOM). */
@@ -66,10 +85,7 @@ export function describeKey(b: KeyBinding): string {
   return parts.join("+");
 }
 
-const hasSelection = ({ store }: ActionContext) => {
-  const s = store.getState().selection;
-  return s.elements.length > 0 || s.bonds.length > 0;
-};
+const hasSelection = ({ selection }: EditorState) => selection.elements.length > 0 || selection.bonds.length > 0;
 
 /** Move the selected elements one grid step. */
 function nudge(dx: number, dy: number) {
@@ -84,23 +100,42 @@ function nudge(dx: number, dy: number) {
   };
 }
 
-const hasElements = ({ store }: ActionContext) => store.getState().selection.elements.length > 0;
+const hasElements = ({ selection }: EditorState) => selection.elements.length > 0;
 
 /** The one selected element when it is a module (and no module is open), else null. */
-function selectedModule(store: EditorStore): string | null {
-  const { doc, selection, library, openModule } = store.getState();
+function selectedModule({ doc, selection, library, openModule }: EditorState): string | null {
   if (openModule || selection.elements.length !== 1 || selection.bonds.length > 0) return null;
   const el = findElement(doc, selection.elements[0]);
   return el && isModule(el, library) ? el.id : null;
 }
 
 export const ACTIONS: Action[] = [
+  { id: "new", label: "New model", keys: [], run: (ctx) => ctx.newDocument?.(), button: { text: "New", testid: "new" } },
+  { id: "open", label: "Open a saved or library model", keys: [], run: (ctx) => ctx.open?.(), button: { text: "Open…", testid: "open" } },
+  {
+    id: "save",
+    label: "Save to server",
+    keys: [{ key: "s", mod: true }],
+    run: (ctx) => ctx.save?.(),
+    button: { text: "Save", title: () => "Save to the server" },
+  },
+  {
+    id: "revisions",
+    label: "Revisions of the saved model",
+    keys: [],
+    enabled: (s) => !!s.saved,
+    run: (ctx) => ctx.revisions?.(),
+    button: { text: "Revisions", testid: "revisions" },
+  },
+  { id: "download", label: "Download the model as a file", keys: [], run: (ctx) => ctx.download?.(), button: { text: "Download", testid: "download" } },
+  { id: "upload", label: "Open a model file", keys: [], run: (ctx) => ctx.upload?.(), button: { text: "Upload", testid: "upload" } },
   {
     id: "undo",
     label: "Undo",
     keys: [{ key: "z", mod: true, shift: false }],
-    enabled: ({ store }) => store.getState().canUndo,
+    enabled: (s) => s.canUndo,
     run: ({ store }) => store.undo(),
+    button: { text: "↶ Undo", title: (s) => (s.undoLabel ? `Undo ${s.undoLabel}` : "Undo") },
   },
   {
     id: "redo",
@@ -109,8 +144,9 @@ export const ACTIONS: Action[] = [
       { key: "z", mod: true, shift: true },
       { key: "y", mod: true },
     ],
-    enabled: ({ store }) => store.getState().canRedo,
+    enabled: (s) => s.canRedo,
     run: ({ store }) => store.redo(),
+    button: { text: "↷ Redo", title: (s) => (s.redoLabel ? `Redo ${s.redoLabel}` : "Redo") },
   },
   {
     id: "delete",
@@ -121,22 +157,24 @@ export const ACTIONS: Action[] = [
       const { elements, bonds } = store.getState().selection;
       store.apply("Delete", (d) => deleteItems(d, elements, bonds));
     },
+    button: { text: "Delete" },
   },
   {
     id: "reverse",
     label: "Reverse bond direction",
     keys: [{ key: "x" }],
-    enabled: ({ store }) => store.getState().selection.bonds.length > 0,
+    enabled: (s) => s.selection.bonds.length > 0,
     run: ({ store }) => {
       const { bonds } = store.getState().selection;
       store.apply("Reverse bond", (d) => reverseBonds(d, bonds));
     },
+    button: { text: "⇄ Reverse" },
   },
   {
     id: "copy",
     label: "Copy",
     keys: [{ key: "c", mod: true }],
-    enabled: ({ store }) => store.getState().selection.elements.length > 0,
+    enabled: hasElements,
     run: (ctx) => {
       const { doc, selection } = ctx.store.getState();
       ctx.clipboard.current = copyItems(doc, selection.elements);
@@ -146,7 +184,7 @@ export const ACTIONS: Action[] = [
     id: "cut",
     label: "Cut",
     keys: [{ key: "x", mod: true }],
-    enabled: ({ store }) => store.getState().selection.elements.length > 0,
+    enabled: hasElements,
     run: (ctx) => {
       const { doc, selection } = ctx.store.getState();
       ctx.clipboard.current = copyItems(doc, selection.elements);
@@ -157,7 +195,7 @@ export const ACTIONS: Action[] = [
     id: "paste",
     label: "Paste",
     keys: [{ key: "v", mod: true }],
-    enabled: (ctx) => ctx.clipboard.current !== null,
+    enabled: (_s, ctx) => ctx.clipboard.current !== null,
     run: (ctx) => {
       const clip = ctx.clipboard.current;
       if (!clip) return;
@@ -196,9 +234,9 @@ export const ACTIONS: Action[] = [
     label: "Open the selected module (show its inner graph)",
     // Not Enter: the key handler takes its keys from every focused button.
     keys: [{ key: "o" }],
-    enabled: ({ store }) => selectedModule(store) !== null,
+    enabled: (s) => selectedModule(s) !== null,
     run: ({ store }) => {
-      const id = selectedModule(store);
+      const id = selectedModule(store.getState());
       if (id) store.openModuleView([id]);
     },
   },
@@ -211,6 +249,7 @@ export const ACTIONS: Action[] = [
     label: "Fit view",
     keys: [{ key: "!", shift: true }, { key: "." }],
     run: (ctx) => ctx.fitView?.(),
+    button: { text: "Fit" },
   },
   {
     id: "zoom-in",
@@ -228,21 +267,32 @@ export const ACTIONS: Action[] = [
     id: "toggle-plots",
     label: "Show / hide plots (canvas full height)",
     keys: [{ key: "p", shift: true }],
-    run: (ctx) => ctx.togglePlots?.(),
-  },
-  {
-    id: "save",
-    label: "Save to server",
-    keys: [{ key: "s", mod: true }],
-    run: (ctx) => ctx.save?.(),
+    run: ({ store, fitView }) => {
+      store.set({ plotsHidden: !store.getState().plotsHidden });
+      setTimeout(() => fitView?.(), 60); // once the canvas has its new height
+    },
+    button: { text: (s) => (s.plotsHidden ? "Show plots" : "Hide plots") },
   },
   {
     id: "help",
     label: "Keyboard shortcuts",
     keys: [{ key: "?" }],
     run: (ctx) => ctx.toggleHelp?.(),
+    button: { text: "?" },
   },
 ];
+
+/** The action of an id (one of ACTIONS). */
+export function actionById(id: string, actions: Action[] = ACTIONS): Action {
+  const a = actions.find((x) => x.id === id);
+  if (!a) throw new Error(`no action ${id}`);
+  return a;
+}
+
+/** Whether an action can run in this state. */
+export function isEnabled(action: Action, state: EditorState, ctx: ActionContext): boolean {
+  return !action.enabled || action.enabled(state, ctx);
+}
 
 /** The action a key event runs, if any. */
 export function actionForKey(e: KeyLike, actions: Action[] = ACTIONS): Action | undefined {
@@ -251,7 +301,7 @@ export function actionForKey(e: KeyLike, actions: Action[] = ACTIONS): Action | 
 
 /** Run an action if it is enabled; returns whether it ran. */
 export function runAction(action: Action, ctx: ActionContext): boolean {
-  if (action.enabled && !action.enabled(ctx)) return false;
+  if (!isEnabled(action, ctx.store.getState(), ctx)) return false;
   action.run(ctx);
   return true;
 }

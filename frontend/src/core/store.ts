@@ -63,6 +63,8 @@ export interface EditorState {
   cursorSource: "plot" | "viewer";
   /** Series the 3D view's scene reads: a slider pull asks for them too. */
   viewerSeries: string[];
+  /** The plots and the 3D view are folded away (the canvas takes the whole height). */
+  plotsHidden?: boolean;
   /** History flags, copied here so that views re-render when they change. */
   canUndo: boolean;
   canRedo: boolean;

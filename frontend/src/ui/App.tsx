@@ -3,11 +3,12 @@ import { api } from "../api/client";
 import { LiveSocket } from "../api/live";
 import { EngineSync } from "../api/sync";
 import { Canvas, type CanvasController } from "../canvas/Canvas";
-import { ACTIONS, actionForKey, describeKey, runAction, type ActionContext } from "../core/actions";
+import { ACTIONS, actionById, actionForKey, describeKey, runAction, type ActionContext } from "../core/actions";
 import type { Clipboard } from "../core/commands";
 import { indexLibrary, paletteKeys } from "../core/library";
 import { readDraft, writeDraft } from "../core/persist";
 import type { EditorStore } from "../core/store";
+import { ActionButton } from "./ActionButton";
 import { BottomTabs } from "./BottomTabs";
 import { Diagnostics } from "./Diagnostics";
 import { downloadDocument, newDocument, OpenDialog, RevisionsDialog, saveToServer, uploadDocument } from "./Documents";
@@ -51,7 +52,7 @@ function HelpOverlay({ onClose, paletteKeyList }: { onClose: () => void; palette
         </header>
         <table>
           <tbody>
-            {ACTIONS.map((a) => (
+            {ACTIONS.filter((a) => a.keys.length > 0).map((a) => (
               <tr key={a.id}>
                 <td>{a.keys.map(describeKey).join(" or ")}</td>
                 <td>{a.label}</td>
@@ -82,25 +83,24 @@ function HelpOverlay({ onClose, paletteKeyList }: { onClose: () => void; palette
   );
 }
 
+/** The toolbar's actions (core/actions.ts), in order: the document's, then the edits and the view's. */
+const DOCUMENT_ACTIONS = ["new", "open", "save", "revisions", "download", "upload"];
+const EDIT_ACTIONS = ["undo", "redo", "reverse", "delete", "fit-view", "toggle-plots", "help"];
+
 export function App({ store }: { store: EditorStore }) {
   const state = useEditorSelector(store, (s) => ({
     doc: s.doc,
     message: s.message,
-    canUndo: s.canUndo,
-    canRedo: s.canRedo,
-    undoLabel: s.undoLabel,
-    redoLabel: s.redoLabel,
     saved: s.saved,
     libraryOrder: s.libraryOrder,
-    selection: s.selection,
     baseline: s.baseline,
+    plotsShown: !s.plotsHidden,
   }));
-  const { doc, message, canUndo, canRedo, undoLabel, redoLabel, saved, libraryOrder } = state;
+  const { doc, message, saved, libraryOrder, plotsShown } = state;
   const presenting = usePresenter();
   const canvas = useRef<CanvasController | null>(null);
   const clipboard = useRef<Clipboard | null>(null);
   const [help, setHelp] = useState(false);
-  const [plotsShown, setPlotsShown] = useState(true);
   const [dialog, setDialog] = useState<"open" | "revisions" | null>(null);
   const [connected, setConnected] = useState<boolean | null>(null);
   const upload = useRef<HTMLInputElement>(null);
@@ -177,12 +177,12 @@ export function App({ store }: { store: EditorStore }) {
       zoomIn: () => canvas.current?.zoomIn(),
       zoomOut: () => canvas.current?.zoomOut(),
       toggleHelp: () => setHelp((h) => !h),
-      togglePlots: () => {
-        setPlotsShown((v) => !v);
-        setTimeout(() => canvas.current?.fitView(), 60);
-      },
       save: () => void saveToServer(store),
       newDocument: () => newDocument(store),
+      open: () => setDialog("open"),
+      revisions: () => setDialog("revisions"),
+      download: () => downloadDocument(store),
+      upload: () => upload.current?.click(),
     }),
     [store],
   );
@@ -226,21 +226,7 @@ export function App({ store }: { store: EditorStore }) {
     if (store.getState().result || store.getState().simulationStatus !== "idle") void sync.simulate({ onlyPlotted: true });
   }, [store, sync]);
 
-
-  const button = (id: string, text: string, title?: string, disabled?: boolean) => {
-    const a = ACTIONS.find((x) => x.id === id)!;
-    return (
-      <button
-        type="button"
-        data-testid={`action-${id}`}
-        disabled={disabled}
-        title={`${title ?? a.label} (${a.keys.map(describeKey).join(", ")})`}
-        onClick={() => runAction(a, ctx)}
-      >
-        {text}
-      </button>
-    );
-  };
+  const button = (id: string) => <ActionButton key={id} action={actionById(id)} ctx={ctx} />;
 
   return (
     <div className="bs-app">
@@ -254,22 +240,7 @@ export function App({ store }: { store: EditorStore }) {
             </span>
           )}
         </span>
-        <button type="button" data-testid="new" onClick={() => newDocument(store)}>
-          New
-        </button>
-        <button type="button" data-testid="open" onClick={() => setDialog("open")}>
-          Open…
-        </button>
-        {button("save", "Save", "Save to the server")}
-        <button type="button" data-testid="revisions" disabled={!saved} onClick={() => setDialog("revisions")}>
-          Revisions
-        </button>
-        <button type="button" data-testid="download" onClick={() => downloadDocument(store)}>
-          Download
-        </button>
-        <button type="button" data-testid="upload" onClick={() => upload.current?.click()}>
-          Upload
-        </button>
+        {DOCUMENT_ACTIONS.map(button)}
         <input
           ref={upload}
           type="file"
@@ -286,13 +257,7 @@ export function App({ store }: { store: EditorStore }) {
         <TourButton store={store} sync={sync} />
         <PresenterToggle />
         <span className="bs-sep" />
-        {button("undo", "↶ Undo", undoLabel ? `Undo ${undoLabel}` : "Undo", !canUndo)}
-        {button("redo", "↷ Redo", redoLabel ? `Redo ${redoLabel}` : "Redo", !canRedo)}
-        {button("reverse", "⇄ Reverse", undefined, state.selection.bonds.length === 0)}
-        {button("delete", "Delete", undefined, state.selection.elements.length + state.selection.bonds.length === 0)}
-        {button("fit-view", "Fit")}
-        {button("toggle-plots", plotsShown ? "Hide plots" : "Show plots")}
-        {button("help", "?")}
+        {EDIT_ACTIONS.map(button)}
         <span className="bs-spacer" />
         {connected === false && <span className="bs-error">offline</span>}
       </header>
