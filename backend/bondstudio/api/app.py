@@ -13,9 +13,10 @@ from contextlib import asynccontextmanager
 from pathlib import Path
 from typing import AsyncIterator
 
-from fastapi import FastAPI
+from fastapi import FastAPI, Query, Request
 from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
+from starlette.concurrency import run_in_threadpool
 
 import bondstudio
 from bondstudio.api import errors
@@ -48,7 +49,7 @@ def _routers() -> list:
 def create_app(settings: Settings | None = None) -> FastAPI:
     """A new app serving ``settings`` (default: from the environment)."""
     settings = settings or Settings.from_env()
-    store = open_store(settings.store_url, save_pause=settings.save_pause)
+    store = open_store(settings.store_url, save_pause=settings.save_pause, max_bytes=settings.max_store_bytes)
     services = Services(settings=settings, store=store, library=ModelLibrary(settings.models_dir))
 
     @asynccontextmanager
@@ -59,6 +60,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                 log.info("purged %d model(s) deleted more than %g days ago", purged, settings.trash_days)
         except Exception:  # a purge that fails must not keep the service from starting
             log.exception("could not purge the trash")
+        app.state.store_integrity = _check_integrity(store)
+        services.library.list()  # read and validate the library once, so /api/health stays cheap
         app.state.viewer = start_viewer()  # the 3D view (viser); None with BONDSTUDIO_VIEWER=0
         yield
         if app.state.viewer is not None:
@@ -81,8 +84,20 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(SecurityHeaders)  # outermost: the guards' refusals carry the headers too
 
     @app.get("/api/health", response_model=Health, tags=["service"], summary="Is the service up?")
-    def health(services: ServicesDep) -> Health:
-        return Health(ok=True, version=bondstudio_version(), store=services.store.check(),
+    async def health(
+        request: Request,
+        deep: bool = Query(False, description="Also run SQLite's integrity check (reads the whole file)."),
+    ) -> Health:
+        """Cheap on purpose (a container's health check polls it): one page read of the store, on
+        the event loop, off the thread pool the simulations use. The full integrity check runs
+        once at start, and with ``deep=1``."""
+        services: Services = request.app.state.services
+        if deep:
+            store_state = await run_in_threadpool(services.store.check, True)
+        else:
+            started = getattr(request.app.state, "store_integrity", "ok")
+            store_state = services.store.check() if started == "ok" else started
+        return Health(ok=True, version=bondstudio_version(), store=store_state,
                       library=len(services.library.list()))
 
     for router in _routers():
@@ -97,6 +112,17 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             return _plain_index(services)
 
     return app
+
+
+def _check_integrity(store) -> str:
+    """SQLite's integrity check, once at start (0.5 s on an 800 MB file); logged when not ok."""
+    try:
+        result = store.check(deep=True)
+    except Exception as exc:  # a damaged file must not keep the service from starting
+        result = f"the store could not be checked: {exc}"
+    if result != "ok":
+        log.error("the store failed its integrity check: %s", result)
+    return result
 
 
 def bondstudio_version() -> str:

@@ -9,6 +9,7 @@ from typing import Annotated
 from fastapi import Depends
 from starlette.requests import HTTPConnection
 
+from bondstudio.api.limits import ClientRate
 from bondstudio.settings import Settings
 from bondstudio.store import ModelStore
 from bondstudio.store.library import ModelLibrary
@@ -23,9 +24,12 @@ class Services:
     library: ModelLibrary
     #: Simulations that may run at once (HTTP and live channel alike); the rest wait their turn.
     simulation_slots: threading.BoundedSemaphore = field(init=False)
+    #: Saves per client address (``BONDSTUDIO_SAVES_PER_MINUTE``).
+    save_rate: ClientRate = field(init=False)
 
     def __post_init__(self) -> None:
         self.simulation_slots = threading.BoundedSemaphore(self.settings.max_simulations)
+        self.save_rate = ClientRate(self.settings.saves_per_minute, "saves", "BONDSTUDIO_SAVES_PER_MINUTE")
 
 
 def get_services(conn: HTTPConnection) -> Services:
@@ -42,6 +46,16 @@ def get_store(conn: HTTPConnection) -> ModelStore:
 
 def get_library(conn: HTTPConnection) -> ModelLibrary:
     return conn.app.state.services.library
+
+
+def client_address(conn: HTTPConnection) -> str:
+    """The address a request came from (a proxy in front makes every client one address)."""
+    return conn.client.host if conn.client else "unknown"
+
+
+def allow_save(conn: HTTPConnection) -> None:
+    """Dependency of the routes that save: one token of the client's save bucket, or 429."""
+    conn.app.state.services.save_rate.take(client_address(conn))
 
 
 ServicesDep = Annotated[Services, Depends(get_services)]

@@ -213,7 +213,7 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(StoreError)
     async def _store(request: Request, exc: StoreError) -> JSONResponse:
-        status = 404 if isinstance(exc, (NotFound, Deleted)) else 409 if isinstance(exc, Conflict) else 400
+        status = 404 if isinstance(exc, (NotFound, Deleted)) else 409 if isinstance(exc, Conflict) else exc.status
         return _response(status, [Problem(code=exc.code, message=exc.message, field=exc.field, hint=exc.hint)])
 
     @app.exception_handler(StarletteHTTPException)

@@ -13,6 +13,7 @@ from bondstudio.store.base import (
     Revision,
     SavedModel,
     StoreError,
+    StoreFull,
 )
 from bondstudio.store.sqlite import SQLiteStore, path_from_url
 
@@ -30,5 +31,5 @@ def open_store(url: str, **options: float) -> ModelStore:
 
 __all__ = [
     "Conflict", "Deleted", "ModelStore", "NotFound", "Revision", "SQLiteStore", "SavedModel",
-    "StoreError", "open_store", "path_from_url",
+    "StoreError", "StoreFull", "open_store", "path_from_url",
 ]

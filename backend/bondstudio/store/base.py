@@ -12,9 +12,13 @@ from typing import Any, Protocol
 
 
 class StoreError(Exception):
-    """A store problem that is the caller's to fix (unknown model, stale revision...)."""
+    """A store problem that is the caller's to fix (unknown model, stale revision...).
+
+    ``status`` is the HTTP status the API answers it with.
+    """
 
     code = "store-error"
+    status = 400
 
     def __init__(self, message: str, *, field: str | None = None, hint: str | None = None):
         super().__init__(message)
@@ -25,18 +29,28 @@ class StoreError(Exception):
 
 class NotFound(StoreError):
     code = "not-found"
+    status = 404
 
 
 class Deleted(StoreError):
     """The model is in the trash: it can be restored."""
 
     code = "model-deleted"
+    status = 404
 
 
 class Conflict(StoreError):
     """A save based on a revision that is no longer the latest."""
 
     code = "revision-conflict"
+    status = 409
+
+
+class StoreFull(StoreError):
+    """The save does not fit: the disk is full, or the store is at its quota. Nothing was saved."""
+
+    code = "store-full"
+    status = 507
 
 
 @dataclass(frozen=True)
@@ -76,7 +90,9 @@ class ModelStore(Protocol):
 
     def get(self, model_id: str, *, include_deleted: bool = False) -> SavedModel: ...
 
-    def list(self, *, deleted: bool = False) -> list[SavedModel]: ...
+    def list(self, *, deleted: bool = False, limit: int | None = None, offset: int = 0) -> list[SavedModel]: ...
+
+    def count(self, *, deleted: bool = False) -> int: ...
 
     def revisions(self, model_id: str) -> list[Revision]: ...
 
@@ -88,6 +104,8 @@ class ModelStore(Protocol):
 
     def purge_trash(self, older_than_days: float) -> int: ...
 
-    def check(self) -> str: ...
+    def check(self, deep: bool = False) -> str: ...
+
+    def used_bytes(self) -> int: ...
 
     def close(self) -> None: ...

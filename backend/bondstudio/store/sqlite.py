@@ -5,6 +5,10 @@ one ``BEGIN IMMEDIATE`` ... ``COMMIT``; with ``journal_mode=WAL`` and ``synchron
 process killed at any point leaves every committed revision in place and the file readable
 (an uncommitted save is simply not there). Revisions are only ever inserted, never updated.
 
+A full disk (SQLite's "database or disk is full") and a save past the quota (``max_bytes``, the
+bytes of every stored revision) are :class:`StoreFull`: the transaction is rolled back, nothing
+is saved, the API answers 507.
+
 One connection per thread (FastAPI runs plain ``def`` endpoints in a thread pool).
 """
 
@@ -21,7 +25,7 @@ from pathlib import Path
 from contextlib import contextmanager
 from typing import Any, Iterator
 
-from bondstudio.store.base import Conflict, Deleted, NotFound, Revision, SavedModel, StoreError
+from bondstudio.store.base import Conflict, Deleted, NotFound, Revision, SavedModel, StoreError, StoreFull
 
 SCHEMA_VERSION = 1
 
@@ -45,7 +49,11 @@ CREATE TABLE IF NOT EXISTS revisions (
     PRIMARY KEY (model_id, number)
 ) WITHOUT ROWID;
 CREATE INDEX IF NOT EXISTS models_updated ON models(updated_at);
+CREATE INDEX IF NOT EXISTS revisions_size ON revisions(size);
 """
+
+#: The largest revision number SQLite can hold (a bigger one cannot name a stored revision).
+MAX_REVISION = 2**63 - 1
 
 
 def _now() -> str:
@@ -72,15 +80,17 @@ def path_from_url(url: str) -> Path:
 class SQLiteStore:
     """Saved models in one SQLite file (see the module docstring for the guarantees)."""
 
-    def __init__(self, path: str | Path, *, save_pause: float = 0.0):
+    def __init__(self, path: str | Path, *, save_pause: float = 0.0, max_bytes: int | None = None):
         """Open (and create if needed) the store at ``path``.
 
+        ``max_bytes``: the quota, bytes of all stored revisions (trash included); None: none.
         ``save_pause`` is for crash tests only: seconds each save holds its transaction open
         after writing, so a test can kill the process in the middle of a save.
         """
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.save_pause = save_pause
+        self.max_bytes = max_bytes
         self._local = threading.local()
         self._all: list[sqlite3.Connection] = []
         self._lock = threading.Lock()
@@ -112,15 +122,23 @@ class SQLiteStore:
 
     @contextmanager
     def _write(self) -> Iterator[sqlite3.Connection]:
+        """One write transaction; a full disk rolls it back and raises :class:`StoreFull`."""
         conn = self._conn()
-        conn.execute("BEGIN IMMEDIATE")
         try:
-            yield conn
-        except BaseException:
-            conn.execute("ROLLBACK")
+            conn.execute("BEGIN IMMEDIATE")
+            try:
+                yield conn
+                conn.execute("COMMIT")
+            except BaseException:
+                _rollback(conn)
+                raise
+        except sqlite3.OperationalError as exc:
+            if _disk_full(exc):
+                raise StoreFull(
+                    "the disk of the store is full: nothing was saved", field="model",
+                    hint="ask whoever runs the server to free disk space, then save again",
+                ) from None
             raise
-        else:
-            conn.execute("COMMIT")
 
     def close(self) -> None:
         """Close every connection this store opened."""
@@ -165,11 +183,20 @@ class SQLiteStore:
         """The saved model ``model_id``; raises NotFound, or Deleted when it is in the trash."""
         return self._get(self._conn(), model_id, include_deleted)
 
-    def list(self, *, deleted: bool = False) -> list[SavedModel]:
-        """Saved models, latest change first: those not deleted, or (``deleted``) the trash."""
+    def list(self, *, deleted: bool = False, limit: int | None = None, offset: int = 0) -> list[SavedModel]:
+        """Saved models, latest change first: those not deleted, or (``deleted``) the trash;
+        ``limit`` of them (None: all) after skipping ``offset``."""
         where = "deleted_at IS NOT NULL" if deleted else "deleted_at IS NULL"
-        rows = self._conn().execute(f"SELECT * FROM models WHERE {where} ORDER BY updated_at DESC, id")
+        rows = self._conn().execute(
+            f"SELECT * FROM models WHERE {where} ORDER BY updated_at DESC, id LIMIT ? OFFSET ?",
+            (-1 if limit is None else limit, offset),
+        )
         return [self._model(r) for r in rows]
+
+    def count(self, *, deleted: bool = False) -> int:
+        """How many models :meth:`list` lists in all."""
+        where = "deleted_at IS NOT NULL" if deleted else "deleted_at IS NULL"
+        return self._conn().execute(f"SELECT count(*) FROM models WHERE {where}").fetchone()[0]
 
     def revisions(self, model_id: str) -> list[Revision]:
         """Every revision of a model, oldest first, without documents."""
@@ -187,7 +214,7 @@ class SQLiteStore:
         conn = self._conn()
         model = self._get(conn, model_id, include_deleted=True)
         n = model.revision if number is None else number
-        row = conn.execute(
+        row = None if not 1 <= n <= MAX_REVISION else conn.execute(
             "SELECT * FROM revisions WHERE model_id = ? AND number = ?", (model_id, n)
         ).fetchone()
         if row is None:
@@ -197,15 +224,25 @@ class SQLiteStore:
             )
         return self._revision(row, True)
 
-    def check(self) -> str:
-        """SQLite's own integrity check: ``"ok"`` when the file is sound."""
-        return self._conn().execute("PRAGMA integrity_check").fetchone()[0]
+    def check(self, deep: bool = False) -> str:
+        """``"ok"`` when the store answers: one page read (``deep``: SQLite's integrity check,
+        which reads every page: 0.5 s on an 800 MB file)."""
+        conn = self._conn()
+        if deep:
+            return conn.execute("PRAGMA integrity_check").fetchone()[0]
+        conn.execute("SELECT 1 FROM models LIMIT 1").fetchall()
+        return "ok"
+
+    def used_bytes(self, conn: sqlite3.Connection | None = None) -> int:
+        """Bytes of all stored revisions (the quota's measure); read from the size index."""
+        return int((conn or self._conn()).execute("SELECT total(size) FROM revisions").fetchone()[0])
 
     # -- writing -------------------------------------------------------------------------
 
     def _insert_revision(self, db: sqlite3.Connection, model_id: str, number: int,
                          document: dict[str, Any], message: str, at: str) -> Revision:
         text, size, digest = _encode(document)
+        self._check_quota(db, size)
         db.execute(
             "INSERT INTO revisions (model_id, number, created_at, message, size, sha256, document)"
             " VALUES (?, ?, ?, ?, ?, ?, ?)",
@@ -214,6 +251,18 @@ class SQLiteStore:
         if self.save_pause:
             time.sleep(self.save_pause)
         return Revision(model_id, number, at, message, size, digest, document)
+
+    def _check_quota(self, db: sqlite3.Connection, size: int) -> None:
+        if self.max_bytes is None:
+            return
+        used = self.used_bytes(db)
+        if used + size > self.max_bytes:
+            raise StoreFull(
+                f"the store is at its quota: {used} of {self.max_bytes} bytes are used and this "
+                f"revision needs {size} more (BONDSTUDIO_MAX_STORE_BYTES)", field="model",
+                hint="delete models you no longer need (the trash is emptied after "
+                     "BONDSTUDIO_TRASH_DAYS), or ask whoever runs the server to raise the quota",
+            )
 
     def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]:
         """Save a new model; its first revision is 1."""
@@ -281,3 +330,15 @@ class SQLiteStore:
                 "DELETE FROM models WHERE deleted_at IS NOT NULL AND deleted_at < ?", (cutoff,)
             )
             return cur.rowcount
+
+
+def _rollback(conn: sqlite3.Connection) -> None:
+    try:
+        conn.execute("ROLLBACK")
+    except sqlite3.Error:  # SQLite may have rolled back already (e.g. after SQLITE_FULL)
+        pass
+
+
+def _disk_full(exc: sqlite3.Error) -> bool:
+    """Is this SQLite's "database or disk is full" (SQLITE_FULL, also when the WAL cannot grow)?"""
+    return getattr(exc, "sqlite_errorcode", None) == sqlite3.SQLITE_FULL or "disk is full" in str(exc)

@@ -1,25 +1,46 @@
-"""``/api/models``: saved models. Every save is a new revision; deleting moves to the trash."""
+"""``/api/models``: saved models. Every save is a new revision; deleting moves to the trash.
+
+Limits: saves per client address (``BONDSTUDIO_SAVES_PER_MINUTE``, 429 with ``Retry-After``), the
+bytes of the whole store (``BONDSTUDIO_MAX_STORE_BYTES``, 507; a full disk is 507 too) and pages
+of at most :data:`MAX_PAGE` models in a listing (the total is in ``X-Total-Count``).
+"""
 
 from __future__ import annotations
 
 import json
 from dataclasses import asdict
 
-from fastapi import APIRouter, Query, status
+from typing import Annotated
 
-from bondstudio.api.deps import SettingsDep, StoreDep
+from fastapi import APIRouter, Depends, Path, Query, Response, status
+
+from bondstudio.api.deps import SettingsDep, StoreDep, allow_save
 from bondstudio.api.documents import read_model
-from bondstudio.api.errors import ERROR_RESPONSES, ApiError
+from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.schemas import CreateModel, RevisionInfo, SavedModelInfo, SavedModelOut, SaveModel
 from bondstudio.model import parse_document
 from bondstudio.settings import Settings
 from bondstudio.store import Revision, SavedModel
+from bondstudio.store.sqlite import MAX_REVISION
 
 router = APIRouter(
     prefix="/api/models", tags=["models"], route_class=StrictJSONRoute,
     responses={k: ERROR_RESPONSES[k] for k in (404, 409, 413, 422)},
 )
+
+#: A listing's page: 100 models unless asked, at most 500 (a page of 500 is about 100 kB).
+PAGE = 100
+MAX_PAGE = 500
+
+#: The answers of a route that saves, besides the router's.
+SAVE_RESPONSES: dict[int | str, dict] = {
+    429: {"model": ErrorBody, "description": "Too many saves from this address (see Retry-After)"},
+    507: {"model": ErrorBody, "description": "The store is full: its disk, or its quota"},
+}
+
+SaveAllowed = Depends(allow_save)
+RevisionNumber = Annotated[int, Path(ge=1, le=MAX_REVISION, description="A revision number (the first is 1).")]
 
 def _out(model: SavedModel, rev: Revision) -> dict:
     # Stored documents are migrated on the way out, so an old revision opens as the current version.
@@ -43,14 +64,19 @@ def _check_size(doc_json: dict, settings: Settings) -> None:
 @router.get("", response_model=list[SavedModelInfo], summary="List saved models")
 def list_models(
     store: StoreDep,
+    response: Response,
     deleted: bool = Query(False, description="List the trash instead."),
+    limit: int = Query(PAGE, ge=1, le=MAX_PAGE, description="Models in this page."),
+    offset: int = Query(0, ge=0, le=MAX_REVISION, description="Models to skip (the page starts after them)."),
 ) -> list[dict]:
-    """Saved models, latest change first (or the models in the trash)."""
-    return [asdict(m) for m in store.list(deleted=deleted)]
+    """Saved models, latest change first (or the models in the trash), a page at a time; the
+    ``X-Total-Count`` header says how many there are in all."""
+    response.headers["X-Total-Count"] = str(store.count(deleted=deleted))
+    return [asdict(m) for m in store.list(deleted=deleted, limit=limit, offset=offset)]
 
 
-@router.post("", response_model=SavedModelOut, status_code=status.HTTP_201_CREATED,
-             response_model_exclude_none=True, summary="Save a new model")
+@router.post("", response_model=SavedModelOut, status_code=status.HTTP_201_CREATED, responses=SAVE_RESPONSES,
+             response_model_exclude_none=True, summary="Save a new model", dependencies=[SaveAllowed])
 def create_model(body: CreateModel, store: StoreDep, settings: SettingsDep) -> dict:
     """Validate the document and save it as revision 1 of a new model."""
     doc = read_model(body.model, settings).to_json_dict()
@@ -68,7 +94,7 @@ def open_model(model_id: str, store: StoreDep) -> dict:
 
 
 @router.put("/{model_id}", response_model=SavedModelOut, response_model_exclude_none=True,
-            summary="Save a new revision")
+            summary="Save a new revision", responses=SAVE_RESPONSES, dependencies=[SaveAllowed])
 def save_model(model_id: str, body: SaveModel, store: StoreDep, settings: SettingsDep) -> dict:
     """Save the document as the next revision; earlier revisions stay as they were."""
     doc = read_model(body.model, settings).to_json_dict()
@@ -98,7 +124,7 @@ def list_revisions(model_id: str, store: StoreDep) -> list[dict]:
 
 @router.get("/{model_id}/revisions/{number}", response_model=SavedModelOut,
             response_model_exclude_none=True, summary="Open one revision")
-def open_revision(model_id: str, number: int, store: StoreDep) -> dict:
+def open_revision(model_id: str, number: RevisionNumber, store: StoreDep) -> dict:
     """Any revision of a saved model, by number (also of a model in the trash)."""
     model = store.get(model_id, include_deleted=True)
     return _out(model, store.revision(model_id, number))

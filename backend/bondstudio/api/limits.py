@@ -1,0 +1,63 @@
+"""Per-client limits: a token bucket per client address, for saves (``BONDSTUDIO_SAVES_PER_MINUTE``).
+
+Unlimited, one client saved 8,000 models (800 MB) in a minute. Each client address has a bucket
+of ``per_minute`` tokens that refills at ``per_minute`` a minute; a save takes one, and a save
+that finds the bucket empty is refused with 429 and ``Retry-After`` (the seconds until a token
+is back). A class behind one NAT shares one address: 60 a minute is one save a second between
+them, far more than people clicking Save.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from collections import OrderedDict
+from typing import Callable
+
+from bondstudio.api.errors import ApiError
+
+#: Buckets kept at most; the longest unused goes first (a full bucket is the same as none).
+MAX_CLIENTS = 10_000
+
+
+class ClientRate:
+    """Token buckets per client address: ``take(client)`` or 429."""
+
+    def __init__(self, per_minute: int, what: str, setting: str, clock: Callable[[], float] = time.monotonic):
+        self.capacity = float(per_minute)
+        self.rate = per_minute / 60.0  # tokens a second
+        self.what = what
+        self.setting = setting
+        self.clock = clock
+        self._buckets: OrderedDict[str, tuple[float, float]] = OrderedDict()  # client -> (tokens, at)
+        self._lock = threading.Lock()
+
+    def take(self, client: str) -> None:
+        """Spend one token of ``client``'s bucket; raise a 429 ApiError when it is empty."""
+        with self._lock:
+            now = self.clock()
+            tokens, at = self._buckets.pop(client, (self.capacity, now))
+            tokens = min(self.capacity, tokens + (now - at) * self.rate)
+            if tokens >= 1:
+                self._buckets[client] = (tokens - 1, now)
+                self._forget_oldest()
+                return
+            self._buckets[client] = (tokens, now)
+        wait = max(1, math.ceil((1 - tokens) / self.rate))
+        raise ApiError(429, [_problem(self, wait)], headers={"Retry-After": str(wait)})
+
+    def _forget_oldest(self) -> None:
+        while len(self._buckets) > MAX_CLIENTS:
+            self._buckets.popitem(last=False)
+
+
+def _problem(rate: ClientRate, wait: int) -> dict:
+    return {
+        "code": "too-many-requests", "field": "body",
+        "message": f"too many {rate.what} from this address: at most {int(rate.capacity)} a minute",
+        "hint": f"wait {wait} s and try again (whoever runs the server can raise {rate.setting})",
+    }
+
+
+__all__ = ["ClientRate"]
