@@ -11,6 +11,10 @@ so compare the ratios, not the absolute figures).
    simulation time and right-hand-side evaluations per integrator.
 5. Radau and BDF on chains of 50 and 200 cells, with the Jacobian dense or with its sparsity
    pattern (what ``simulate`` passes on for large, sparse systems).
+6. The default maximum step (the output interval) against none, on every library model with
+   its own settings and method, and on the finger with each stiff method: time and RHS calls.
+
+``python bench/engine_bench.py 6`` runs only section 6 (any list of section numbers).
 
 Run: .venv/bin/python bench/engine_bench.py
 """
@@ -150,7 +154,8 @@ def finger(repeat: int = 3) -> None:
     for method in ("Radau", "LSODA", "BDF"):
         result = bs.simulate(doc, method=method)
         t = best_of(lambda: bs.simulate(doc, method=method), repeat)
-        print(f"   {method:6s} {t * 1e3:8.1f} ms  {result.stats['nfev']:6d} RHS evaluations")
+        print(f"   {method:6s} {t * 1e3:8.1f} ms  {result.stats['nfev']:6d} RHS evaluations "
+          f"({result.stats['nfev_scipy']} by scipy's count, which leaves out the Jacobian's)")
 
 
 def sparse_jacobian(repeat: int = 3) -> None:
@@ -179,9 +184,30 @@ def sparse_jacobian(repeat: int = 3) -> None:
                   f"   sparse {best['sparse'] * 1e3:7.1f} ms   ratio {best['dense'] / best['sparse']:5.1f}")
 
 
+def max_step_cost(repeat: int = 3) -> None:
+    """Each run with ``max_step`` = the output interval (the default) and with no limit, interleaved."""
+    print("6. default max_step (the output interval) against no limit: time and RHS calls")
+    runs = [(path.stem, bs.load_document(path), None) for path in sorted((ROOT / "models").glob("*.json"))]
+    finger_doc = bs.load_document(ROOT / "models" / "two_link_finger.json")
+    runs += [("two_link_finger", finger_doc, m) for m in ("Radau", "BDF")]
+    ratios = []
+    for name, doc, method in runs:
+        best = {"default": math.inf, "none": math.inf}
+        calls = {}
+        for _ in range(repeat):
+            for mode in best:
+                t0 = time.perf_counter()
+                r = bs.simulate(doc, method=method, max_step=None if mode == "default" else math.inf)
+                best[mode] = min(best[mode], time.perf_counter() - t0)
+                calls[mode] = r.stats["nfev"]
+        ratios.append(best["default"] / best["none"])
+        print(f"   {name:32s} {r.stats['method']:6s} default {best['default'] * 1e3:8.1f} ms ({calls['default']:6d} calls)"
+              f"   none {best['none'] * 1e3:8.1f} ms ({calls['none']:6d} calls)   ratio {ratios[-1]:5.2f}")
+    print(f"   ratio: median {statistics.median(ratios):.2f}, largest {max(ratios):.2f}")
+
+
+SECTIONS = {1: string_tube, 2: chains, 3: resimulate, 4: finger, 5: sparse_jacobian, 6: max_step_cost}
+
 if __name__ == "__main__":
-    string_tube()
-    chains()
-    resimulate()
-    finger()
-    sparse_jacobian()
+    for number in [int(a) for a in sys.argv[1:]] or sorted(SECTIONS):
+        SECTIONS[number]()

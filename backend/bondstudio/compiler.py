@@ -175,6 +175,13 @@ def _unpack(names: list[str], source: str, indent: str) -> list[str]:
     return [f"{indent}{', '.join(names)}, = {source}"]
 
 
+def rhs_calls(rhs: Callable) -> int:
+    """How many times a right-hand side from ``CompiledSystem.make`` has been called: every call,
+    the integrator's steps and its finite-difference Jacobians alike (scipy's ``nfev`` leaves
+    out the Jacobian's calls of Radau and BDF: 2,699 of the two-link finger's 6,659)."""
+    return rhs.calls[0]
+
+
 def compile_system(system: EquationSystem) -> CompiledSystem:
     """Emit and compile the right-hand side of an equation system."""
     slot = _Slots(system)
@@ -187,7 +194,9 @@ def compile_system(system: EquationSystem) -> CompiledSystem:
     lines = ["def _make(_p, _clock, _deadline):"]
     lines += _unpack(par_names, "_p", "    ")
     lines += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
-    lines += ["    def rhs(t, _x):", "        if _clock() > _deadline:", "            raise _TimeBudgetExceeded()"]
+    lines += ["    _calls = [0]"]  # the true count of right-hand-side calls (see rhs_calls)
+    lines += ["    def rhs(t, _x):", "        _calls[0] += 1", "        if _clock() > _deadline:",
+              "            raise _TimeBudgetExceeded()"]
     lines += _unpack(state_names, "_x.tolist()", "        ")
     lines += _body(system, slot, needed, "        ")
     lines.append(f"        return [{', '.join(slot(r) for r in rates)}]")
@@ -195,6 +204,7 @@ def compile_system(system: EquationSystem) -> CompiledSystem:
     lines += _unpack(state_names, "_x.tolist()", "        ")
     lines += _body(system, slot, None, "        ")
     lines.append(f"        return [{', '.join(slot(k) for k in value_keys)}]")
+    lines.append("    rhs.calls = _calls")
     lines.append("    return rhs, point")
     source = "\n".join(lines) + "\n"
 

@@ -25,7 +25,7 @@ import numpy as np
 from scipy.integrate import IntegrationWarning, cumulative_trapezoid, quad, solve_ivp
 
 from bondstudio import expressions as ex
-from bondstudio.compiler import LoopSolveError, TimeBudgetExceeded
+from bondstudio.compiler import LoopSolveError, TimeBudgetExceeded, rhs_calls
 from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.engine import Analysis, analyze, flattened
 from bondstudio.equations import EquationSystem
@@ -51,6 +51,11 @@ INTEGRATORS: dict[str, Integrator] = {
 }
 
 MAX_POINTS = 1_000_000
+#: The shortest output interval (``t_end / (points - 1)``) a run may ask for, in seconds: a
+#: femtosecond, far below any mechanism's or circuit's time scale. Below it the output times
+#: stop being distinct (``t_end = 5e-324``: "t_eval not properly sorted") and LSODA, given a
+#: span of 1e-200 s, spun until the time budget.
+MIN_INTERVAL = 1e-15
 
 
 class SimulationError(ModelError):
@@ -206,8 +211,60 @@ def parameter_values(doc: ModelDocument, names: list[str], overrides: dict[str, 
     return {n: value_of(n) for n in names}
 
 
-def _settings_error(field_name: str, message: str) -> ModelError:
-    return ModelError([Diagnostic("bad-setting", f"{field_name}: {message}", field=field_name)])
+def _settings_error(field_name: str, message: str, hint: str | None = None) -> ModelError:
+    return ModelError([Diagnostic("bad-setting", f"{field_name}: {message}", field=field_name, hint=hint)])
+
+
+def _output_times(t_end: float, points: int) -> np.ndarray:
+    """The output times, evenly spaced from 0 to ``t_end``; a span too short for them to be
+    distinct and increasing is refused, naming ``t_end``."""
+    interval = float(t_end) / (points - 1)
+    t_eval = np.linspace(0.0, float(t_end), points)
+    if not interval >= MIN_INTERVAL or not np.all(np.diff(t_eval) > 0):
+        raise _settings_error(
+            "t_end", f"{t_end!r} s is too short for {points} output points: they would be less than "
+            f"{MIN_INTERVAL:g} s apart", hint=f"simulate at least {MIN_INTERVAL * (points - 1):g} s, or ask for fewer points",
+        )
+    return t_eval
+
+
+def default_max_step(t_end: float, points: int) -> float:
+    """The largest step an integrator takes when the run does not set ``max_step``: the output
+    interval. Without it a switching law can go unseen: a diode (``e/R if e > 0 else 0``) that
+    is off at t = 0 gives a zero right-hand side there, and LSODA stepped over the whole span,
+    returning the initial charge at every output time.
+
+    Its cost, measured by ``bench/engine_bench.py 6`` (best of 3, against no limit): on the
+    library models with their own settings (LSODA) 1.0-3.1x the time, median 1.7x (the
+    string-tube models 30-100 ms -> 90-150 ms, 1.0-1.6x the calls); the two-link finger 1.2-1.3x
+    with Radau (fewer calls: 4,971 against 6,659) and 0.84x with BDF."""
+    return float(t_end) / (points - 1)
+
+
+def _few_steps_warning(calls: int, points: int, max_step: float) -> Diagnostic | None:
+    """A warning when the integrator called the model fewer times than there are output
+    intervals: it took fewer steps still, and may have stepped over a change of the inputs or a
+    switching law (the output times between its steps are interpolated)."""
+    if calls >= points - 1:
+        return None
+    return Diagnostic(
+        "few-steps", f"the integrator evaluated the model only {calls} times for {points} output times "
+        f"(max_step {max_step:g} s): it may have stepped over a switch or a short input", severity="warning",
+        field="max_step", hint="set max_step to the output interval or less (the default when none is given)",
+    )
+
+
+def _check_finite(system: EquationSystem, t: np.ndarray, y: np.ndarray) -> None:
+    """A state that became infinite or NaN is a failed run, named, never a result of nulls."""
+    bad = ~np.isfinite(y)
+    if not bad.any():
+        return
+    row, col = np.argwhere(bad)[np.argmin(np.argwhere(bad)[:, 1])]
+    name = system.states[row].name
+    raise SimulationError([Diagnostic(
+        "not-finite", f"the state {name} became {y[row, col]!r} at t = {t[col]:.6g}",
+        hint="check the laws and parameters for a value that grows without bound, or divides by zero",
+    )])
 
 
 def simulate(
@@ -250,6 +307,8 @@ def simulate(
             raise _settings_error(name, f"must be a positive number, got {v!r}")
     if max_step is not None and not (max_step > 0):
         raise _settings_error("max_step", f"must be positive, got {max_step!r}")
+    t_eval = _output_times(t_end, points)
+    step = default_max_step(t_end, points) if max_step is None else float(max_step)
 
     analysis = analysis or analyze(doc, energy=energy)
     analysis.raise_for_errors()
@@ -267,17 +326,12 @@ def simulate(
     start = time.perf_counter()
     deadline = start + time_budget if time_budget else math.inf
     rhs, _ = compiled.make(p, deadline)
-    t_eval = np.linspace(0.0, float(t_end), points)
+    counts: dict[str, Any] = {"nfev_scipy": 0, "njev": 0, "nlu": 0}
+    notes: list[Diagnostic] = []
     try:
         if system.states:
-            sol = solve_ivp(
-                rhs, (0.0, float(t_end)), x0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                max_step=max_step if max_step is not None else np.inf, **_jacobian_options(system, method),
-            )
-            if not sol.success:
-                raise SimulationError([Diagnostic("integration-failed", f"the integrator {method} stopped at t = {sol.t[-1] if len(sol.t) else 0:.6g}: {sol.message}",
-                                                  hint="try another method, a smaller max_step or looser tolerances")])
-            y, nfev = sol.y, int(sol.nfev)
+            y, counts, notes = _integrate(rhs, system, method, t_eval, x0, rtol, atol, step)
+            nfev = rhs_calls(rhs) if hasattr(rhs, "calls") else counts["nfev_scipy"]
         else:
             y, nfev = np.zeros((0, points)), 0
     except TimeBudgetExceeded:
@@ -299,9 +353,47 @@ def simulate(
                                           hint="check the laws and parameters for divisions by zero or domains (log, sqrt)")]) from None
     # a variable that is just a parameter (an Se of effort "V") is aliased to it: give it a series
     values_at.update({"par:" + n: np.full_like(t_eval, v) for n, v in values.items()})
+    few = _few_steps_warning(nfev, points, step) if system.states else None
+    notes += [few] if few else []
     return _result(analysis, t_eval, y, values_at, {
-        "method": method, "nfev": nfev, "seconds": integrate_seconds, "points": points, "t_end": float(t_end),
+        "method": method, "nfev": nfev, **counts, "seconds": integrate_seconds, "points": points, "t_end": float(t_end),
+        "max_step": step if math.isfinite(step) else None, "warnings": [d.to_dict() for d in notes],
     })
+
+
+def _solve(rhs, system: EquationSystem, method: str, t_eval: np.ndarray, x0: np.ndarray,
+           rtol: float, atol: float, step: float):
+    sol = solve_ivp(
+        rhs, (0.0, float(t_eval[-1])), x0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+        max_step=step, **_jacobian_options(system, method),
+    )
+    if not sol.success:
+        raise SimulationError([Diagnostic("integration-failed", f"the integrator {method} stopped at t = {sol.t[-1] if len(sol.t) else 0:.6g}: {sol.message}",
+                                          hint="try another method, a smaller max_step or looser tolerances")])
+    return sol
+
+
+def _integrate(rhs, system: EquationSystem, method: str, t_eval: np.ndarray, x0: np.ndarray,
+               rtol: float, atol: float, step: float) -> tuple[np.ndarray, dict[str, Any], list[Diagnostic]]:
+    """The states at the output times, scipy's counts and any warning.
+
+    LSODA turns a state that decays through the smallest floats (below 1e-308) into NaN while
+    reporting success (a joint stopped by tanh friction, with the step capped at the output
+    interval: scipy 1.x's Fortran code divides 0 by 0). Such a run is repeated with BDF, the
+    same family of stiff formulas, and says so; a model that itself goes to infinity fails on
+    both and is reported (``not-finite``)."""
+    sol = _solve(rhs, system, method, t_eval, x0, rtol, atol, step)
+    notes: list[Diagnostic] = []
+    if method == "LSODA" and not np.all(np.isfinite(sol.y)):
+        notes.append(Diagnostic(
+            "integrator-fallback", "LSODA lost the solution (NaN) as a state decayed below the smallest float; "
+            "the run was repeated with BDF", severity="warning", field="method",
+            hint="choose BDF or Radau for this model"))
+        sol = _solve(rhs, system, "BDF", t_eval, x0, rtol, atol, step)
+    _check_finite(system, t_eval, sol.y)
+    counts = {"nfev_scipy": int(sol.nfev), "njev": int(sol.njev), "nlu": int(sol.nlu),
+              "solved_by": "BDF" if notes else method}
+    return sol.y, counts, notes
 
 
 #: Integrators that estimate their Jacobian by finite differences column by column and accept

@@ -407,8 +407,8 @@ def test_nonlinear_spring_energy_is_the_integral_of_its_power():
 @pytest.mark.parametrize("method", sorted(bs.INTEGRATORS))
 def test_every_integrator_meets_its_tolerance_on_the_rc_decay(method):
     errors = []
-    for rtol in (1e-5, 1e-9):
-        r = bs.simulate(rc(), method=method, rtol=rtol, atol=rtol * 1e-3, t_end=3.0, points=31)
+    for rtol in (1e-5, 1e-9):  # (steps not capped, so the tolerance is what bounds the error)
+        r = bs.simulate(rc(), method=method, rtol=rtol, atol=rtol * 1e-3, t_end=3.0, points=31, max_step=np.inf)
         errors.append(np.max(np.abs(r["C1.q"] - np.exp(-r.t))))
         assert errors[-1] < 500 * rtol, (method, rtol, errors[-1])
         assert r.stats["method"] == method and r.stats["nfev"] > 0

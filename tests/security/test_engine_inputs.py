@@ -13,7 +13,7 @@ import pytest
 
 from api_helpers import assert_problem
 from bondstudio import expressions as ex
-from bondstudio import parse_document, simulate
+from bondstudio import analyze, parse_document, simulate
 from bondstudio.diagnostics import ModelError
 
 HUGE_INTEGER = "1" + "0" * 400  # 1e400: past a float's range (1.8e308)
@@ -73,15 +73,19 @@ def test_deep_expressions_are_refused_not_a_recursion_error(client, oscillator, 
 
 
 def test_number_values_of_a_cli_document_must_be_finite():
-    """The CLI reads JSON with Python's parser, which takes Infinity, NaN and 400-digit integers."""
-    for raw in ["Infinity", "NaN", HUGE_INTEGER]:
-        text = json.dumps({"format": "bondstudio-model", "version": 2, "name": "x",
+    """The CLI reads JSON with Python's parser, which would take Infinity, NaN and 400-digit
+    integers: the first two are not JSON, the third is past a float's range."""
+    def document(raw: str) -> str:
+        return json.dumps({"format": "bondstudio-model", "version": 2, "name": "x",
                            "parameters": {"k": {"value": 1}}}).replace('{"value": 1}', '{"value": %s}' % raw)
+
+    for raw in ["Infinity", "-Infinity", "NaN"]:
         with pytest.raises(ModelError) as info:
-            doc = parse_document(text)
-            from bondstudio import analyze
-            analyze(doc).raise_for_errors()
-        assert any(d.field and "parameters.k" in d.field for d in info.value.diagnostics), info.value.diagnostics
+            parse_document(document(raw))
+        assert info.value.diagnostics[0].code == "invalid-json" and raw in info.value.diagnostics[0].message
+    with pytest.raises(ModelError) as info:
+        analyze(parse_document(document(HUGE_INTEGER))).raise_for_errors()
+    assert info.value.diagnostics and all(d.field.startswith("parameters.k.value") for d in info.value.diagnostics)
 
 
 # -- 2. division by zero is never a silent 0 ----------------------------------------------------
@@ -116,3 +120,63 @@ def test_simplifier_folds_zero_over_nonzero_constants_only():
     tree = ex.div(ex.Var("a"), ex.Var("b"))
     assert ex.diff(tree, "c") == ex.ZERO
     assert ex.diff(tree, "a") == ex.div(ex.ONE, ex.Var("b"))
+
+
+# -- 3. documents nested without end -----------------------------------------------------------
+
+def _nested(depth: int) -> str:
+    return '{"a":' * depth + "1" + "}" * depth
+
+
+@pytest.mark.parametrize("depth", [65, 300, 1000])
+@pytest.mark.parametrize("route", ["/api/simulate", "/api/analyze", "/api/models"])
+def test_layout_nested_too_deep_is_a_422_naming_it(client, oscillator, route, depth):
+    text = json.dumps(oscillator).replace('"format"', f'"layout": {_nested(depth)}, "format"', 1)
+    r = client.post(route, content='{"model": %s}' % text, headers={"content-type": "application/json"})
+    p = assert_problem(r, 422, field="model.layout", code="too-deep")
+    assert "64" in p["message"]
+
+
+def test_nesting_within_the_limit_is_kept(client, oscillator):
+    oscillator["layout"] = json.loads(_nested(60))
+    assert client.post("/api/analyze", json={"model": oscillator}).status_code == 200
+
+
+def test_validate_lists_the_nesting_problem(client, oscillator):
+    oscillator["plots"] = [{"title": "x", "signals": json.loads("[" * 100 + "]" * 100)}]
+    body = client.post("/api/validate", json={"model": oscillator}).json()
+    assert body["ok"] is False
+    assert [d["field"] for d in body["diagnostics"] if d["code"] == "too-deep"] == ["plots[0]"]
+
+
+def test_body_nested_past_the_json_parser_limit_is_a_422(client, oscillator):
+    text = json.dumps(oscillator).replace('"format"', f'"layout": {_nested(5000)}, "format"', 1)
+    r = client.post("/api/validate", content='{"model": %s}' % text, headers={"content-type": "application/json"})
+    assert_problem(r, 422, field="body", code="invalid-json")
+
+
+def test_cli_document_nested_too_deep_is_a_model_error(oscillator):
+    """The CLI and the store read documents with Python's JSON parser, which recurses per level."""
+    for depth in (100, 5000):
+        text = json.dumps(oscillator).replace('"format"', f'"layout": {_nested(depth)}, "format"', 1)
+        with pytest.raises(ModelError) as info:
+            parse_document(text)
+        assert info.value.diagnostics[0].code == "too-deep"
+
+
+# -- 4. time spans too short for their output points --------------------------------------------
+
+@pytest.mark.parametrize("t_end", [5e-324, 1e-300, 1e-200, 1e-17])
+def test_tiny_t_end_is_a_422_naming_t_end_at_once(client, oscillator, t_end):
+    r = _sim(client, oscillator, t_end=t_end)
+    p = assert_problem(r, 422, field="t_end", code="bad-setting")
+    assert "too short" in p["message"]
+
+
+def test_shortest_span_allowed_still_integrates(oscillator):
+    doc = parse_document(oscillator)
+    r = simulate(doc, t_end=1e-15 * 10, points=11)
+    assert list(r.t) == sorted(set(r.t)) and len(r.t) == 11
+    with pytest.raises(ModelError) as info:
+        simulate(doc, t_end=1e-15 * 10, points=12)
+    assert info.value.diagnostics[0].field == "t_end"

@@ -10,7 +10,7 @@ from pydantic import ValidationError
 
 from bondstudio.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
-from bondstudio.model.migrations import migrate
+from bondstudio.model.migrations import MAX_NESTING, migrate
 
 
 def _field_path(loc: tuple[Any, ...], data: dict[str, Any]) -> tuple[str, list[str], list[str]]:
@@ -54,6 +54,26 @@ def diagnostics_from_validation(exc: ValidationError, data: dict[str, Any]) -> l
     return out
 
 
+def _not_a_number(name: str) -> float:
+    raise ValueError(f"{name} is not a JSON number")
+
+
+def _loads(text: str | bytes) -> Any:
+    """JSON as the standard says (no NaN or Infinity, as the API reads it), nested at most
+    ``MAX_NESTING`` deep (Python's parser recurses once per level)."""
+    try:
+        return json.loads(text, parse_constant=_not_a_number)
+    except json.JSONDecodeError as exc:
+        raise ModelError(
+            [Diagnostic("invalid-json", f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}")]
+        ) from None
+    except ValueError as exc:  # NaN, Infinity
+        raise ModelError([Diagnostic("invalid-json", f"not valid JSON: {exc}", hint="write a finite number")]) from None
+    except RecursionError:
+        raise ModelError([Diagnostic("too-deep", f"not readable: the JSON nests more than {MAX_NESTING} deep",
+                                     hint=f"a document nests at most {MAX_NESTING} objects or lists within one another")]) from None
+
+
 def parse_document(data: dict[str, Any] | str | bytes) -> ModelDocument:
     """Validate a document (JSON text or parsed data), migrating older versions first.
 
@@ -62,12 +82,7 @@ def parse_document(data: dict[str, Any] | str | bytes) -> ModelDocument:
     expressions) is checked by ``bondstudio.engine.analyze``.
     """
     if isinstance(data, (str, bytes)):
-        try:
-            data = json.loads(data)
-        except json.JSONDecodeError as exc:
-            raise ModelError(
-                [Diagnostic("invalid-json", f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}")]
-            ) from None
+        data = _loads(data)
     if not isinstance(data, dict):
         raise ModelError([Diagnostic("invalid-json", "a model document must be a JSON object")])
     data = migrate(data)

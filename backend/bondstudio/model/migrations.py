@@ -16,6 +16,35 @@ from bondstudio.model.document import FORMAT, VERSION
 
 Migration = Callable[[dict[str, Any]], dict[str, Any]]
 
+#: How deep a document's JSON may nest (objects and lists within one another). The library's
+#: models nest 7 deep (a scene's points); copying, validating and serialising a document recurse
+#: once per level, and a ``layout`` nested 300 deep overflowed pydantic's serialiser (1,000:
+#: Python's stack). Checked without recursion before anything else reads the document.
+MAX_NESTING = 64
+
+
+def _path(parts: tuple[Any, ...]) -> str:
+    out = ""
+    for key in parts:
+        name = str(key)[:40]
+        out += f"[{key}]" if isinstance(key, int) else (f".{name}" if out else name)
+    return out
+
+
+def check_nesting(data: Any, limit: int = MAX_NESTING) -> None:
+    """Refuse JSON data nested deeper than ``limit``, naming the top field where it is too deep."""
+    stack: list[tuple[Any, tuple[Any, ...]]] = [(data, ())]
+    while stack:
+        node, where = stack.pop()
+        if len(where) >= limit and isinstance(node, (dict, list)):
+            field = _path(where[:2])
+            raise error("too-deep", f"{field}: nested more than {limit} deep (at {_path(where[:6])}...)",
+                        field=field, hint=f"a document nests at most {limit} objects or lists within one another")
+        if isinstance(node, dict):
+            stack.extend((v, (*where, k)) for k, v in node.items())
+        elif isinstance(node, list):
+            stack.extend((v, (*where, i)) for i, v in enumerate(node))
+
 
 def _v0_to_v1(doc: dict[str, Any]) -> dict[str, Any]:
     """Version 0 (the first sketches, no envelope): parameters were bare numbers and bonds
@@ -53,7 +82,10 @@ assert len(MIGRATIONS) == VERSION, "one migration per version step"
 
 
 def migrate(data: dict[str, Any]) -> dict[str, Any]:
-    """Bring document data of any known version to the current one (the input is not changed)."""
+    """Bring document data of any known version to the current one (the input is not changed).
+
+    Raises ModelError for data nested deeper than ``MAX_NESTING``, before copying it."""
+    check_nesting(data)
     version = data.get("version", 0)
     if "format" in data and data["format"] != FORMAT:
         raise error("bad-format", f"format is {data['format']!r}, expected {FORMAT!r}", field="format")
