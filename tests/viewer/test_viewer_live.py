@@ -14,6 +14,7 @@ import pytest
 import zstandard
 
 import bondstudio as bs
+from bondstudio.viewer import page
 from bondstudio.viewer.kinematics import axis_angle, quaternion_wxyz
 
 from viewer_helpers import MODELS, model
@@ -62,6 +63,9 @@ def test_proxy_serves_viser_page_with_no_inline_script(http):
     assert files["_bs/client.js"].headers["content-type"].startswith("text/javascript")
     assert len(files["_bs/client.js"].content) > 1_000_000  # viser's whole bundled client
     assert files["_bs/zstd.wasm"].content[:4] == b"\0asm"
+    # the splat sorter (embind: Function(), refused by the policy) starts on first use, not at load
+    assert not page._EAGER_SORTER.search(files["_bs/client.js"].text)
+    assert ".then(e=>e.arrayBuffer()).then(e=>" in files["_bs/client.js"].text
     assert "immutable" in files["_bs/client.css"].headers["cache-control"]  # tagged ?v=: cached
     r = http.get("/viser?session=abc", follow_redirects=False)
     assert r.status_code == 307 and r.headers["location"] == "/viser/?session=abc"

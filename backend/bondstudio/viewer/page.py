@@ -13,14 +13,18 @@ hidden in user text would run. So the app unpacks the page once, here, and serve
 - ``_bs/boot.js`` (:data:`BOOT_JS`): compiles ``_bs/zstd.wasm`` and publishes it as
   ``globalThis.__viserZstdWasm`` (viser's ``src/zstd.ts`` takes its WebSocket decoders from
   there, as from its own loader), then adds the module script ``_bs/client.js``;
-- ``_bs/client.js``, ``_bs/client.css``, ``_bs/zstd.wasm``: the unpacked bundle, byte for byte.
+- ``_bs/client.js``, ``_bs/client.css``, ``_bs/zstd.wasm``: the unpacked bundle, byte for byte
+  but for one change (:func:`lazy_splat_sorter`): the Gaussian-splat sorter, an embind
+  WebAssembly module that viser starts when its bundle loads, is started when a splat is first
+  drawn instead (never, here). embind builds its glue with ``Function(...)``, which the policy
+  refuses (no ``'unsafe-eval'``): started eagerly, it was the page's one CSP violation.
 
 What the bundled client needs (read from its code and checked in headless Chromium with
 :data:`POLICY`: the view draws and the console shows no violation), and so the policy allows:
 
 - ``script-src 'self' 'wasm-unsafe-eval'``: the zstd decoder is WebAssembly. No ``'unsafe-eval'``:
-  the bundle's only ``Function(...)`` calls are in an embind module (Gaussian splats, unused
-  here) and viser's ``RunJavascriptMessage``, which the app never sends;
+  the bundle's only ``Function(...)`` calls are in the splat sorter (see above; splats are
+  never drawn here) and viser's ``RunJavascriptMessage``, which the app never sends;
 - ``worker-src 'self' blob:``: the WebSocket client and the splat sorter are module workers made
   from ``Blob`` URLs (with a ``data:`` fallback that the policy refuses and the browser never
   needs);
@@ -40,6 +44,7 @@ import functools
 import gzip
 import hashlib
 import json
+import logging
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -47,6 +52,8 @@ from pathlib import Path
 import numpy as np
 
 from bondstudio.viewer.service import MODEL_KEY, PANEL_KEY, SESSION_KEY
+
+log = logging.getLogger("bondstudio.viewer")
 
 #: viser's base-88 alphabet: printable ASCII except ``" & < > ' `` and the backquote.
 B88_ALPHABET = "".join(chr(c) for c in range(0x21, 0x7F) if chr(c) not in "\"&<>'`")
@@ -96,6 +103,23 @@ BOOT_JS = (
 )
 
 
+#: viser 1.1.1 starts its splat sorter at load: ``X=fetch(W).then(e=>e.arrayBuffer()).then(e=>F({wasmBinary:e}));``
+_EAGER_SORTER = re.compile(r"(\w+)=fetch\((\w+)\)\.then\(e=>e\.arrayBuffer\(\)\)\.then\(e=>(\w+)\(\{wasmBinary:e\}\)\);")
+
+
+def lazy_splat_sorter(js: str) -> str:
+    """The bundle with its splat sorter started on first use (its only user does ``await X``):
+    ``X`` becomes a thenable that fetches and instantiates the module the first time it is
+    awaited. Unchanged (with a warning) if the bundle has no such line: a different viser."""
+    found = _EAGER_SORTER.findall(js)
+    if len(found) != 1:
+        log.warning("3D view: viser's splat sorter not found in its bundle; the page may log a CSP violation")
+        return js
+    return _EAGER_SORTER.sub(
+        lambda m: f"{m[1]}={{then(a,b){{return(this.p??=fetch({m[2]}).then(e=>e.arrayBuffer())"
+                  f".then(e=>{m[3]}({{wasmBinary:e}}))).then(a,b)}}}};", js)
+
+
 @dataclass(frozen=True)
 class Asset:
     body: bytes
@@ -143,7 +167,7 @@ def assets() -> dict[str, Asset]:
     wasm = gzip.decompress(_b88_decode(json.loads(wasm_text.group(1))))
     files = {
         "client.css": Asset(both[:css_len], "text/css; charset=utf-8"),
-        "client.js": Asset(both[css_len:], "text/javascript; charset=utf-8"),
+        "client.js": Asset(lazy_splat_sorter(both[css_len:].decode("utf-8")).encode("utf-8"), "text/javascript; charset=utf-8"),
         "zstd.wasm": Asset(wasm, "application/wasm"),
         "session.js": Asset(SESSION_JS.encode(), "text/javascript; charset=utf-8"),
         "boot.js": Asset(BOOT_JS.encode(), "text/javascript; charset=utf-8"),
