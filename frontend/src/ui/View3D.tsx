@@ -4,12 +4,24 @@ import type { SimulationResult, ViewerState } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 
-/** This tab's 3D-view session: one per tab, kept across a reload of the tab. */
+/** A session id as the editor makes them: `tab-` and 128 random bits in hex, so nobody guesses another tab's. */
+export const SESSION_ID = /^tab-[0-9a-f]{32}$/;
+
+/**
+ * A new unguessable session id. `crypto.getRandomValues`, not `randomUUID`: the latter exists only
+ * in a secure context, and a classroom server on a LAN is plain http.
+ */
+export function newViewerSession(random: Pick<Crypto, "getRandomValues"> = globalThis.crypto): string {
+  const bytes = random.getRandomValues(new Uint8Array(16));
+  return "tab-" + Array.from(bytes, (b) => b.toString(16).padStart(2, "0")).join("");
+}
+
+/** This tab's 3D-view session: one per tab, kept across a reload of the tab (an older, guessable id is replaced). */
 export function viewerSession(storage: Pick<Storage, "getItem" | "setItem"> = window.sessionStorage): string {
   const key = "bondstudio:viewer-session";
   let id = storage.getItem(key);
-  if (!id || !/^[A-Za-z0-9_-]{1,64}$/.test(id)) {
-    id = "tab-" + Math.random().toString(36).slice(2, 12);
+  if (!id || !SESSION_ID.test(id)) {
+    id = newViewerSession();
     storage.setItem(key, id);
   }
   return id;
