@@ -134,7 +134,10 @@ function CanvasInner({ store, onReady, overlay: Overlay }: CanvasProps) {
       if (dragEnded && store.inGesture) store.endGesture();
       if (sel.length) {
         const cur = new Set(store.getState().selection.elements);
-        for (const s of sel) (s.selected ? cur.add(s.id) : cur.delete(s.id));
+        for (const s of sel) {
+          if (s.selected) cur.add(s.id);
+          else cur.delete(s.id);
+        }
         store.select({ elements: [...cur], bonds: store.getState().selection.bonds });
         sel = [];
       }

@@ -19,7 +19,7 @@ const key = (e: TracedEquation) => e.state ?? e.name ?? e.latex;
 export const TracedEquationView = memo(function TracedEquationView({ store, equation, html }: { store: EditorStore; equation: TracedEquation; html: string }) {
   const { overlay, bond } = useEditorSelector(store, (s) => ({ overlay: s.overlay, bond: s.selection.bonds.length === 1 ? s.selection.bonds[0] : null }));
   const terms = equation.terms ?? [];
-  const termHtml = useMemo(() => terms.map((t) => inline(t.latex)), [terms]);
+  const termHtml = useMemo(() => (equation.terms ?? []).map((t) => inline(t.latex)), [equation.terms]);
   const used = bond !== null && ((equation.bonds ?? []).includes(bond) || terms.some((t) => (t.bonds ?? []).includes(bond)));
   const traced = (t: { bonds?: string[]; elements?: string[] }) =>
     overlay?.mode === "trace" && same(overlay.bonds, t.bonds) && same(overlay.elements, t.elements);
