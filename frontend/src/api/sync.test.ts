@@ -124,11 +124,11 @@ describe("EngineSync partial results", () => {
     store.apply("plots", (d) => ({ ...d, plots: [{ title: "T", signals: ["F1"] }] }));
     await sync.simulate({ onlyPlotted: true }); // nothing known yet: full
     expect(simulate.mock.calls[0][1]).toEqual({});
-    expect(store.getState().signalNames).toEqual(["F1", "F2", "x"]);
+    expect(store.getState().seriesNames).toEqual(["F1", "F2", "x"]);
     await sync.simulate({ onlyPlotted: true });
     expect(simulate.mock.calls[1][1]).toEqual({ series: ["F1"] });
     expect(store.getState().result?.partial).toBe(true);
-    expect(store.getState().signalNames).toEqual(["F1", "F2", "x"]);
+    expect(store.getState().seriesNames).toEqual(["F1", "F2", "x"]);
     stop();
   });
 });

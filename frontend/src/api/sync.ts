@@ -8,7 +8,7 @@ import { analysisKey } from "../core/convert";
 import type { ModelDocument } from "../core/document";
 import type { Analysis, SimulateOptions, SimulationResult } from "./wire";
 import type { EditorStore } from "../core/store";
-import { plottedSignals, resultKey } from "../core/results";
+import { plottedSeries, resultKey } from "../core/results";
 import { api, ApiError } from "./client";
 
 export interface EngineClient {
@@ -141,10 +141,10 @@ export class EngineSync {
     try {
       for (;;) {
         const seq = ++this.simSeq;
-        const { doc, signalNames, viewerSeries } = this.store.getState();
-        const plotted = onlyPlotted ? plottedSignals(doc.plots, signalNames) : null;
+        const { doc, seriesNames, viewerSeries } = this.store.getState();
+        const plotted = onlyPlotted ? plottedSeries(doc.plots, seriesNames) : null;
         // The 3D view moves with the plots: what its scene reads comes along.
-        const series = plotted ? [...new Set([...plotted, ...viewerSeries.filter((s) => signalNames.includes(s))])] : null;
+        const series = plotted ? [...new Set([...plotted, ...viewerSeries.filter((s) => seriesNames.includes(s))])] : null;
         const running = this.run(doc, series); // sent before the view re-renders
         this.store.set({ simulationStatus: "pending" });
         try {
@@ -157,7 +157,7 @@ export class EngineSync {
               simulationStatus: "ok",
               simulationError: null,
               lastLatencyMs: performance.now() - start,
-              ...(series ? {} : { signalNames: Object.keys(result.series) }),
+              ...(series ? {} : { seriesNames: Object.keys(result.series) }),
             });
           }
         } catch (e) {

@@ -1,5 +1,5 @@
 import { describe, expect, it } from "vitest";
-import { defaultPlots, resultToCsv, signalGroups } from "./results";
+import { defaultPlots, resultToCsv, seriesGroups } from "./results";
 
 const result = { t: [0, 0.5, 1], series: { "JA.p": [0, 1, 2], thetaA: [1, 1.5, 2], "b1.e": [3, 3, 3], "b1.f": [0, 0, 1], "b1.P": [0, 0, 3] } };
 
@@ -11,7 +11,7 @@ describe("results", () => {
     expect(csv[2]).toBe("0.5,1,1.5,3,0,0");
   });
   it("groups signals by kind", () => {
-    expect(signalGroups(Object.keys(result.series))).toEqual([
+    expect(seriesGroups(Object.keys(result.series))).toEqual([
       ["observers and outputs", ["thetaA"]],
       ["states", ["JA.p"]],
       ["efforts", ["b1.e"]],
@@ -25,13 +25,13 @@ describe("results", () => {
   });
 });
 
-import { plottedSignals } from "./results";
-describe("plottedSignals", () => {
+import { plottedSeries } from "./results";
+describe("plottedSeries", () => {
   it("asks for the plotted signals that exist, once each; null when it cannot tell", () => {
     const plots = [{ title: "a", signals: ["F1", "F2"] }, { title: "b", signals: ["F1", "gone"] }];
-    expect(plottedSignals(plots, ["F1", "F2", "x"])).toEqual(["F1", "F2"]);
-    expect(plottedSignals([], ["F1"])).toBeNull();
-    expect(plottedSignals(plots, [])).toBeNull();
+    expect(plottedSeries(plots, ["F1", "F2", "x"])).toEqual(["F1", "F2"]);
+    expect(plottedSeries([], ["F1"])).toBeNull();
+    expect(plottedSeries(plots, [])).toBeNull();
   });
 });
 

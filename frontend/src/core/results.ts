@@ -46,8 +46,8 @@ const GROUPS: [string, RegExp][] = [
   ["energies", /\.E$/],
 ];
 
-/** Signal names grouped for the picker: states, efforts, flows, powers, energies, named signals. */
-export function signalGroups(names: string[]): [string, string[]][] {
+/** Series names grouped for the picker: states, efforts, flows, powers, energies, named series. */
+export function seriesGroups(names: string[]): [string, string[]][] {
   const out = new Map<string, string[]>();
   for (const n of names) {
     const g = GROUPS.find(([, re]) => re.test(n))?.[0] ?? "observers and outputs";
@@ -60,7 +60,7 @@ export function signalGroups(names: string[]): [string, string[]][] {
 
 /** Plots for a model that names none: its named signals (observers and outputs), else its states. */
 export function defaultPlots(result: SimulationResult): Plot[] {
-  const groups = new Map(signalGroups(Object.keys(result.series)));
+  const groups = new Map(seriesGroups(Object.keys(result.series)));
   const named = groups.get("observers and outputs") ?? [];
   const states = groups.get("states") ?? [];
   const signals = (named.length ? named : states).slice(0, 6);
@@ -68,10 +68,10 @@ export function defaultPlots(result: SimulationResult): Plot[] {
 }
 
 /**
- * The signals a slider pull needs: those of the document's plots that the last full result had.
+ * The series a slider pull needs: those of the document's plots that the last full result had.
  * Null means "everything" (no plots of its own, or nothing known yet).
  */
-export function plottedSignals(plots: Plot[], known: string[]): string[] | null {
+export function plottedSeries(plots: Plot[], known: string[]): string[] | null {
   if (plots.length === 0 || known.length === 0) return null;
   const have = new Set(known);
   const out = [...new Set(plots.flatMap((p) => p.signals))].filter((s) => have.has(s));

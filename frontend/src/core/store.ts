@@ -45,8 +45,8 @@ export interface EditorState {
   result: SimulationResult | null;
   /** `resultKey` of the document the shown result was computed for (see core/results.ts). */
   resultKey: string | null;
-  /** Every signal name the last full result had: what the plots can pick from. */
-  signalNames: string[];
+  /** Every series name the last full result had: what the plots can pick from. */
+  seriesNames: string[];
   simulationStatus: Status;
   simulationError: string | null;
   /** Milliseconds from the last parameter change to the plot of its result. */
@@ -93,10 +93,10 @@ const EMPTY_SELECTION: Selection = { elements: [], bonds: [] };
 
 /** What a newly opened document starts with: no selection, no analysis, no result. */
 function derivedCleared(): Pick<EditorState, "selection" | "analysis" | "analysisStatus" | "result" | "resultKey"
-  | "signalNames" | "simulationStatus" | "simulationError"> {
+  | "seriesNames" | "simulationStatus" | "simulationError"> {
   return {
     selection: EMPTY_SELECTION, analysis: null, analysisStatus: "idle", result: null, resultKey: null,
-    signalNames: [], simulationStatus: "idle", simulationError: null,
+    seriesNames: [], simulationStatus: "idle", simulationError: null,
   };
 }
 

@@ -3,7 +3,7 @@ import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { setPlots } from "../core/commands";
 import type { Plot } from "../core/document";
-import { resultToCsv, defaultPlots, fileNameFor, resultKey, seriesOf, signalGroups } from "../core/results";
+import { resultToCsv, defaultPlots, fileNameFor, resultKey, seriesOf, seriesGroups } from "../core/results";
 import type { SimulationResult } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -133,9 +133,9 @@ export function ChartView({
   );
 }
 
-function SignalPicker({ plot, names, onChange, index }: { plot: Plot; names: string[]; onChange: (p: Plot) => void; index: number }) {
+function SeriesPicker({ plot, names, onChange, index }: { plot: Plot; names: string[]; onChange: (p: Plot) => void; index: number }) {
   const [open, setOpen] = useState(false);
-  const groups = open ? signalGroups(names) : [];
+  const groups = open ? seriesGroups(names) : [];
   const chosen = new Set(plot.signals);
   return (
     <details className="bs-signal-picker" data-testid={`signals-${index}`} onToggle={(e) => setOpen((e.target as HTMLDetailsElement).open)}>
@@ -171,7 +171,7 @@ function SignalPicker({ plot, names, onChange, index }: { plot: Plot; names: str
  * (presenter mode) they share out the height of their panel, in columns when it is wide.
  */
 export const Plots = memo(function Plots({ store, onRun, fill = false }: { store: EditorStore; onRun: () => Promise<void>; fill?: boolean }) {
-  const { plotsOfDoc, name, empty, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, signalNames, stale } = useEditorSelector(store, (s) => ({
+  const { plotsOfDoc, name, empty, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, seriesNames, stale } = useEditorSelector(store, (s) => ({
     plotsOfDoc: s.doc.plots,
     name: s.doc.name,
     empty: s.doc.elements.length === 0,
@@ -181,11 +181,11 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
     cursorTime: s.cursorTime,
     cursorSource: s.cursorSource,
     lastLatencyMs: s.lastLatencyMs,
-    signalNames: s.signalNames,
+    seriesNames: s.seriesNames,
     stale: s.result !== null && s.resultKey !== null && s.resultKey !== resultKey(s.doc),
   }));
   const doc = { plots: plotsOfDoc, name };
-  const names = signalNames.length ? signalNames : result ? Object.keys(result.series) : [];
+  const names = seriesNames.length ? seriesNames : result ? Object.keys(result.series) : [];
   const [seq, setSeq] = useState(0);
   useEffect(() => setSeq((s) => s + 1), [result]);
   const plots = doc.plots.length > 0 ? doc.plots : result ? defaultPlots(result) : [];
@@ -258,7 +258,7 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
             <div className="bs-plot-head">
               <strong>{p.title}</strong>
               {p.figure && <span className="bs-muted"> ({p.figure})</span>}
-              <SignalPicker plot={p} names={names.length ? names : p.signals} index={i} onChange={(q) => setPlot(i, q)} />
+              <SeriesPicker plot={p} names={names.length ? names : p.signals} index={i} onChange={(q) => setPlot(i, q)} />
               <button type="button" className="bs-link" onClick={() => editPlots(plots.filter((_, j) => j !== i))}>
                 remove
               </button>

@@ -267,12 +267,12 @@ function StudyHeatMap({ result, units }: { result: StudyResult; units: [string, 
  * progress comes back over a WebSocket, the result is a line (one parameter) or a heat map (two).
  */
 export const StudyPanel = memo(function StudyPanel({ store }: { store: EditorStore }) {
-  const { doc, signalNames } = useEditorSelector(store, (s) => ({ doc: s.doc, signalNames: s.signalNames }));
+  const { doc, seriesNames } = useEditorSelector(store, (s) => ({ doc: s.doc, seriesNames: s.seriesNames }));
   const params = useMemo(() => studyParameters(doc), [doc]);
   const names = useMemo(() => {
     const own = [...doc.observers.map((o) => o.name), ...Object.keys(doc.outputs)];
-    return signalNames.length ? signalNames : own;
-  }, [doc.observers, doc.outputs, signalNames]);
+    return seriesNames.length ? seriesNames : own;
+  }, [doc.observers, doc.outputs, seriesNames]);
   const [measures, setMeasures] = useState<MeasureInfo[]>([]);
   const [axes, setAxes] = useState<AxisSpec[]>([]);
   const [kind, setKind] = useState<MeasureKind>("peak");
