@@ -19,11 +19,12 @@ FRONTEND_SRC := $(shell find frontend/src frontend/public frontend/index.html fr
                   frontend/tsconfig.json frontend/scripts -type f 2>/dev/null)
 CHROMIUM := /usr/bin/chromium
 
-.PHONY: help run test setup backend frontend chromium bench clean
+.PHONY: help run test lint setup backend frontend chromium bench clean
 
 help:
 	@echo "make run    - install and start BondStudio at http://$(HOST):$(PORT)"
-	@echo "make test   - install what the tests need and run them all"
+	@echo "make test   - install what the tests need and run them all (lint first)"
+	@echo "make lint   - ruff, pyright and ESLint only"
 	@echo "make bench  - engine and API latency benchmarks (server on loopback)"
 
 $(BIN)/python:
@@ -68,7 +69,17 @@ run: setup
 	@echo ""
 	$(BIN)/bondstudio serve --host $(HOST) --port $(PORT)
 
-test: setup $(if $(HAVE_FRONTEND),chromium)
+# The checkers: ruff (lint and format) over the Python, pyright's basic mode over the package,
+# ESLint (typescript-eslint, React's rules of hooks) over the editor. About a minute of CPU.
+lint: setup
+	$(BIN)/ruff check backend tests bench tools
+	$(BIN)/ruff format --check backend tests bench tools
+	$(BIN)/basedpyright --pythonpath $(BIN)/python -p backend/pyproject.toml
+ifneq ($(HAVE_FRONTEND),)
+	cd frontend && npm run lint
+endif
+
+test: setup lint $(if $(HAVE_FRONTEND),chromium)
 	$(BIN)/python -m pytest tests -q
 ifneq ($(HAVE_FRONTEND),)
 	cd frontend && PATH="$(BIN):$$PATH" npm test

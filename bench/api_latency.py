@@ -45,8 +45,12 @@ def start_server(**env_vars: str) -> tuple[subprocess.Popen, str]:
     port = free_port()
     data = tempfile.mkdtemp(prefix="bondstudio-bench-")
     env = {**os.environ, "BONDSTUDIO_LOG_LEVEL": "warning", "BONDSTUDIO_MODELS": str(ROOT / "models"), **env_vars}
-    proc = subprocess.Popen([sys.executable, "-m", "bondstudio.api.server", "--port", str(port), "--data", data],
-                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bondstudio.api.server", "--port", str(port), "--data", data],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.STDOUT,
+    )
     url = f"http://127.0.0.1:{port}"
     for _ in range(400):
         try:
@@ -73,8 +77,14 @@ def live_round_trips(url: str, doc: dict, parameter: str, requests: int, series:
         ws.send(json.dumps({"type": "simulate", "id": 0, "model": doc, "series": series}))
         json.loads(ws.recv(timeout=60))
         for i in range(1, requests + 1):
-            message = json.dumps({"type": "simulate", "id": i, "series": series,
-                                  "parameters": {parameter: base * (1 + 0.001 * (i % 100))}})
+            message = json.dumps(
+                {
+                    "type": "simulate",
+                    "id": i,
+                    "series": series,
+                    "parameters": {parameter: base * (1 + 0.001 * (i % 100))},
+                }
+            )
             t0 = time.perf_counter()
             ws.send(message)
             answer = json.loads(ws.recv(timeout=60))
@@ -148,10 +158,14 @@ def main() -> None:
                 size = len(data)
         points = len(json.loads(data)["t"])
         series = len(json.loads(data)["series"])
-        print(f"POST /api/simulate, {args.model} ({len(doc['elements'])} elements, {len(doc['bonds'])} bonds), "
-              f"{args.parameter} changed each request, {points} points x {series} series, {size / 1e3:.0f} kB answers")
-        print(f"  latency over {args.requests} sequential requests: median {statistics.median(latencies):.1f} ms, "
-              f"p95 {percentile(latencies, 0.95):.1f} ms, min {min(latencies):.1f} ms")
+        print(
+            f"POST /api/simulate, {args.model} ({len(doc['elements'])} elements, {len(doc['bonds'])} bonds), "
+            f"{args.parameter} changed each request, {points} points x {series} series, {size / 1e3:.0f} kB answers"
+        )
+        print(
+            f"  latency over {args.requests} sequential requests: median {statistics.median(latencies):.1f} ms, "
+            f"p95 {percentile(latencies, 0.95):.1f} ms, min {min(latencies):.1f} ms"
+        )
 
         done = [0] * args.clients
         errors = [0] * args.clients
@@ -182,9 +196,11 @@ def main() -> None:
             t.join()
         elapsed = time.perf_counter() - t0
         all_lat = [x for xs in lat for x in xs]
-        print(f"  throughput with {args.clients} concurrent clients: {sum(done) / elapsed:.0f} simulations/s "
-              f"({sum(done)} in {elapsed:.1f} s, {sum(errors)} errors), latency median {statistics.median(all_lat):.1f} ms, "
-              f"p95 {percentile(all_lat, 0.95):.1f} ms")
+        print(
+            f"  throughput with {args.clients} concurrent clients: {sum(done) / elapsed:.0f} simulations/s "
+            f"({sum(done)} in {elapsed:.1f} s, {sum(errors)} errors), latency median {statistics.median(all_lat):.1f} ms, "
+            f"p95 {percentile(all_lat, 0.95):.1f} ms"
+        )
         live_channel(live_urls, doc, args.parameter, args.requests)
         print(f"  machine: {os.cpu_count()} CPUs, Python {sys.version.split()[0]}")
     finally:

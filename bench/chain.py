@@ -30,9 +30,16 @@ def chain_document(n: int) -> dict:
         ]
         prev = s
     return {
-        "format": "bondstudio-model", "version": 1, "name": f"chain of {n} mass-spring-damper cells",
-        "parameters": {"m": {"value": 1.0, "unit": "kg"}, "b": {"value": 0.5, "unit": "N s/m"},
-                       "k": {"value": 100.0, "unit": "N/m"}, "F0": {"value": 1.0, "unit": "N"}},
-        "elements": elements, "bonds": bonds,
+        "format": "bondstudio-model",
+        "version": 1,
+        "name": f"chain of {n} mass-spring-damper cells",
+        "parameters": {
+            "m": {"value": 1.0, "unit": "kg"},
+            "b": {"value": 0.5, "unit": "N s/m"},
+            "k": {"value": 100.0, "unit": "N/m"},
+            "F0": {"value": 1.0, "unit": "N"},
+        },
+        "elements": elements,
+        "bonds": bonds,
         "simulation": {"t_end": 5.0, "points": 201, "rtol": 1e-6, "atol": 1e-9},
     }

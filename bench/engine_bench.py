@@ -34,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from chain import chain_document  # noqa: E402
 
 import bondstudio as bs  # noqa: E402
-from bondstudio.engine import analyze  # noqa: E402
+from bondstudio.pipeline.analysis import analyze  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -149,21 +149,27 @@ def finger(repeat: int = 3) -> None:
     cold = best_of(lambda: (bs.engine.clear_cache(), analyze(doc)), 3)
     a = analyze(doc)
     print("4. two-link finger (Figs. 6-7), 2 s, joint stiffness 2e4 N/m (about 1400 rad/s)")
-    print(f"   analysis (modules + vector bonds expanded to {len(a.graph.bonds)} scalar bonds, "
-          f"{len(a.system.states)} states)  {cold * 1e3:7.1f} ms")
+    print(
+        f"   analysis (modules + vector bonds expanded to {len(a.graph.bonds)} scalar bonds, "
+        f"{len(a.system.states)} states)  {cold * 1e3:7.1f} ms"
+    )
     for method in ("Radau", "LSODA", "BDF"):
         result = bs.simulate(doc, method=method)
         t = best_of(lambda: bs.simulate(doc, method=method), repeat)
-        print(f"   {method:6s} {t * 1e3:8.1f} ms  {result.stats['nfev']:6d} RHS evaluations "
-          f"({result.stats['nfev_scipy']} by scipy's count, which leaves out the Jacobian's)")
+        print(
+            f"   {method:6s} {t * 1e3:8.1f} ms  {result.stats['nfev']:6d} RHS evaluations "
+            f"({result.stats['nfev_scipy']} by scipy's count, which leaves out the Jacobian's)"
+        )
 
 
 def sparse_jacobian(repeat: int = 3) -> None:
     """Implicit integrators with and without the Jacobian's sparsity pattern, interleaved."""
-    import bondstudio.simulation as simulation
+    import bondstudio.solving.simulate as simulation
 
-    print("5. implicit integrators on a chain of N cells, 2 s: the Jacobian estimated column by column "
-          "and factored dense, or with its sparsity pattern (groups of columns, sparse LU)")
+    print(
+        "5. implicit integrators on a chain of N cells, 2 s: the Jacobian estimated column by column "
+        "and factored dense, or with its sparsity pattern (groups of columns, sparse LU)"
+    )
     for n in (50, 200):
         doc = bs.parse_document(chain_document(n))
         a = analyze(doc)
@@ -180,8 +186,10 @@ def sparse_jacobian(repeat: int = 3) -> None:
                         best[mode] = min(best[mode], time.perf_counter() - t0)
                     finally:
                         simulation.SPARSE_JACOBIAN_MAX_FILL = saved
-            print(f"   N = {n:3d} ({len(a.system.states)} states, {fill:.1%} filled) {method:5s}  dense {best['dense'] * 1e3:7.1f} ms"
-                  f"   sparse {best['sparse'] * 1e3:7.1f} ms   ratio {best['dense'] / best['sparse']:5.1f}")
+            print(
+                f"   N = {n:3d} ({len(a.system.states)} states, {fill:.1%} filled) {method:5s}  dense {best['dense'] * 1e3:7.1f} ms"
+                f"   sparse {best['sparse'] * 1e3:7.1f} ms   ratio {best['dense'] / best['sparse']:5.1f}"
+            )
 
 
 def max_step_cost(repeat: int = 3) -> None:
@@ -201,8 +209,10 @@ def max_step_cost(repeat: int = 3) -> None:
                 best[mode] = min(best[mode], time.perf_counter() - t0)
                 calls[mode] = r.stats["nfev"]
         ratios.append(best["default"] / best["none"])
-        print(f"   {name:32s} {r.stats['method']:6s} default {best['default'] * 1e3:8.1f} ms ({calls['default']:6d} calls)"
-              f"   none {best['none'] * 1e3:8.1f} ms ({calls['none']:6d} calls)   ratio {ratios[-1]:5.2f}")
+        print(
+            f"   {name:32s} {r.stats['method']:6s} default {best['default'] * 1e3:8.1f} ms ({calls['default']:6d} calls)"
+            f"   none {best['none'] * 1e3:8.1f} ms ({calls['none']:6d} calls)   ratio {ratios[-1]:5.2f}"
+        )
     print(f"   ratio: median {statistics.median(ratios):.2f}, largest {max(ratios):.2f}")
 
 

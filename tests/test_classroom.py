@@ -3,7 +3,7 @@
 from pathlib import Path
 
 import bondstudio as bs
-from bondstudio.classroom import check_strokes, suggest_fixes
+from bondstudio.analyses.classroom import check_strokes, suggest_fixes
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 
@@ -32,12 +32,22 @@ def test_missing_strokes_are_reported():
 
 
 def two_capacitors():
-    return bs.parse_document({
-        "name": "two capacitors", "elements": [
-            {"id": "S", "type": "Sf", "parameters": {"flow": "sin(t)"}}, {"id": "J", "type": "0"},
-            {"id": "C1", "type": "C"}, {"id": "C2", "type": "C"}],
-        "bonds": [{"id": "b1", "from": "S", "to": "J"}, {"id": "b2", "from": "J", "to": "C1"},
-                  {"id": "b3", "from": "J", "to": "C2"}]})
+    return bs.parse_document(
+        {
+            "name": "two capacitors",
+            "elements": [
+                {"id": "S", "type": "Sf", "parameters": {"flow": "sin(t)"}},
+                {"id": "J", "type": "0"},
+                {"id": "C1", "type": "C"},
+                {"id": "C2", "type": "C"},
+            ],
+            "bonds": [
+                {"id": "b1", "from": "S", "to": "J"},
+                {"id": "b2", "from": "J", "to": "C1"},
+                {"id": "b3", "from": "J", "to": "C2"},
+            ],
+        }
+    )
 
 
 def test_derivative_causality_fix_gives_the_storage_a_state_and_the_model_runs():
@@ -52,12 +62,22 @@ def test_derivative_causality_fix_gives_the_storage_a_state_and_the_model_runs()
 
 
 def test_two_sources_conflict_fix_inserts_a_resistor():
-    doc = bs.parse_document({
-        "name": "two sources", "elements": [
-            {"id": "E1", "type": "Se", "parameters": {"effort": 1}}, {"id": "E2", "type": "Se", "parameters": {"effort": 2}},
-            {"id": "J", "type": "0"}, {"id": "C", "type": "C"}],
-        "bonds": [{"id": "b1", "from": "E1", "to": "J"}, {"id": "b2", "from": "E2", "to": "J"},
-                  {"id": "b3", "from": "J", "to": "C"}]})
+    doc = bs.parse_document(
+        {
+            "name": "two sources",
+            "elements": [
+                {"id": "E1", "type": "Se", "parameters": {"effort": 1}},
+                {"id": "E2", "type": "Se", "parameters": {"effort": 2}},
+                {"id": "J", "type": "0"},
+                {"id": "C", "type": "C"},
+            ],
+            "bonds": [
+                {"id": "b1", "from": "E1", "to": "J"},
+                {"id": "b2", "from": "E2", "to": "J"},
+                {"id": "b3", "from": "J", "to": "C"},
+            ],
+        }
+    )
     assert not bs.analyze(doc).ok
     conflicts = [f for f in suggest_fixes(doc) if f["diagnostic"]["code"] == "causal-conflict"]
     assert conflicts and all(f["resolves"] for f in conflicts)

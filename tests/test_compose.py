@@ -66,8 +66,12 @@ def _compose_command() -> list[str] | None:
 
 @pytest.mark.skipif(_compose_command() is None, reason="neither docker compose nor docker-compose is installed")
 def test_docker_compose_config_accepts_the_file():
-    out = subprocess.run([*_compose_command(), "-f", str(ROOT / "docker-compose.yml"), "config", "--quiet"],
-                         capture_output=True, text=True, cwd=ROOT)
+    out = subprocess.run(
+        [*_compose_command(), "-f", str(ROOT / "docker-compose.yml"), "config", "--quiet"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     assert out.returncode == 0, out.stderr
 
 
@@ -83,25 +87,46 @@ def test_the_images_install_step_gives_a_package_that_serves_the_app(tmp_path):
 
     wheels, target, source = tmp_path / "wheels", tmp_path / "site", tmp_path / "backend"
     # a copy, as the image has it: building in place would leave build/ in the checkout
-    shutil.copytree(ROOT / "backend", source,
-                    ignore=shutil.ignore_patterns("build", "*.egg-info", "__pycache__"))
-    out = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(source)],
-                         capture_output=True, text=True, timeout=300)
+    shutil.copytree(ROOT / "backend", source, ignore=shutil.ignore_patterns("build", "*.egg-info", "__pycache__"))
+    out = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(wheels), str(source)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert out.returncode == 0, out.stderr
     (wheel,) = wheels.glob("bondstudio-*.whl")
-    out = subprocess.run([sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
-                         capture_output=True, text=True, timeout=300)
+    out = subprocess.run(
+        [sys.executable, "-m", "pip", "install", "--no-deps", "-q", "--target", str(target), str(wheel)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert out.returncode == 0, out.stderr
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    env = {**os.environ, "PYTHONPATH": str(target), "BONDSTUDIO_DATA": str(tmp_path / "data"),
-           "BONDSTUDIO_MODELS": str(ROOT / "models"), "BONDSTUDIO_FRONTEND": str(tmp_path / "dist"),
-           "BONDSTUDIO_LOG_LEVEL": "warning", "BONDSTUDIO_VIEWER": "0"}
-    code = ("import sys, bondstudio; assert bondstudio.__file__.startswith(sys.argv[1]), bondstudio.__file__; "
-            "from bondstudio.cli import main; sys.argv = ['bondstudio', 'serve', '--port', sys.argv[2]]; main()")
-    proc = subprocess.Popen([sys.executable, "-c", code, str(target), str(port)], cwd=tmp_path, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    env = {
+        **os.environ,
+        "PYTHONPATH": str(target),
+        "BONDSTUDIO_DATA": str(tmp_path / "data"),
+        "BONDSTUDIO_MODELS": str(ROOT / "models"),
+        "BONDSTUDIO_FRONTEND": str(tmp_path / "dist"),
+        "BONDSTUDIO_LOG_LEVEL": "warning",
+        "BONDSTUDIO_VIEWER": "0",
+    }
+    code = (
+        "import sys, bondstudio; assert bondstudio.__file__.startswith(sys.argv[1]), bondstudio.__file__; "
+        "from bondstudio.cli.main import main; sys.argv = ['bondstudio', 'serve', '--port', sys.argv[2]]; main()"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code, str(target), str(port)],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
     try:
         url = f"http://127.0.0.1:{port}"
         for _ in range(600):
@@ -115,8 +140,11 @@ def test_the_images_install_step_gives_a_package_that_serves_the_app(tmp_path):
         assert proc.poll() is None, proc.communicate()[0]
         health = httpx.get(url + "/api/health").json()
         assert health["ok"] and health["library"] >= 1
-        r = httpx.post(url + "/api/simulate", json={"model": httpx.get(url + "/api/library/string_tube_unlike").json(),
-                                                    "points": 11}, timeout=60)
+        r = httpx.post(
+            url + "/api/simulate",
+            json={"model": httpx.get(url + "/api/library/string_tube_unlike").json(), "points": 11},
+            timeout=60,
+        )
         assert r.status_code == 200, r.text
         assert (tmp_path / "data" / "bondstudio.sqlite").exists()
     finally:

@@ -33,6 +33,12 @@ def test_every_library_equation_renders_in_katex():
             items.append([f"{path.stem}: {e.get('state') or e.get('name')}", e["latex"]])
             items += [[f"{path.stem}: term", t["latex"]] for t in e.get("terms", [])]
     assert len(items) > 300
-    out = subprocess.run(["node", "-e", RENDER, str(KATEX)], input=json.dumps(items), capture_output=True,
-                         text=True, check=True, timeout=120)
+    out = subprocess.run(
+        ["node", "-e", RENDER, str(KATEX)],
+        input=json.dumps(items),
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=120,
+    )
     assert json.loads(out.stdout) == []

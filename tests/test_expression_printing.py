@@ -6,7 +6,7 @@ import random
 
 import pytest
 
-from bondstudio import expressions as ex
+from bondstudio.core import expressions as ex
 
 NAMES = {"a": 1.5, "b": 0.7, "c": -2.3, "d": 0.4}
 
@@ -17,7 +17,11 @@ def random_expression(rng: random.Random, depth: int) -> str:
     kind = rng.random()
     a, b = random_expression(rng, depth - 1), random_expression(rng, depth - 1)
     if kind < 0.55:
-        return f"({a} {rng.choice(['+', '-', '*', '/'])} {b})" if rng.random() < 0.5 else f"{a} {rng.choice(['+', '-', '*'])} {b}"
+        return (
+            f"({a} {rng.choice(['+', '-', '*', '/'])} {b})"
+            if rng.random() < 0.5
+            else f"{a} {rng.choice(['+', '-', '*'])} {b}"
+        )
     if kind < 0.65:
         return f"-{a}" if not a.startswith("-") else f"-({a})"
     if kind < 0.8:
@@ -56,12 +60,22 @@ def test_compiled_code_and_interpreter_agree(seed):
     assert math.isclose(again, expected, rel_tol=1e-12, abs_tol=1e-12)
 
 
-@pytest.mark.parametrize("text, value", [
-    ("(2 - 1)/3", 1 / 3), ("(a - 1)/(b + 2)", 0.5 / 2.7), ("a - (b - c)", 1.5 - (0.7 + 2.3)),
-    ("2**3**2", 512.0), ("-2**2", -4.0), ("(-2)**2", 4.0), ("a/(b*c)", 1.5 / (0.7 * -2.3)),
-    ("-(a - b)*c", -(0.8) * -2.3), ("(1.0*0.5 - 0.1*0.1)/(2*(1*0.5))", 0.49), ("a / -(b*c) * d", 1.5 / -(0.7 * -2.3) * 0.4),
-    ("a / (-b * c)", 1.5 / (-0.7 * -2.3)),
-])
+@pytest.mark.parametrize(
+    "text, value",
+    [
+        ("(2 - 1)/3", 1 / 3),
+        ("(a - 1)/(b + 2)", 0.5 / 2.7),
+        ("a - (b - c)", 1.5 - (0.7 + 2.3)),
+        ("2**3**2", 512.0),
+        ("-2**2", -4.0),
+        ("(-2)**2", 4.0),
+        ("a/(b*c)", 1.5 / (0.7 * -2.3)),
+        ("-(a - b)*c", -(0.8) * -2.3),
+        ("(1.0*0.5 - 0.1*0.1)/(2*(1*0.5))", 0.49),
+        ("a / -(b*c) * d", 1.5 / -(0.7 * -2.3) * 0.4),
+        ("a / (-b * c)", 1.5 / (-0.7 * -2.3)),
+    ],
+)
 def test_precedence_is_kept_when_printing(text, value):
     tree = resolved(text)
     assert compiled_value(tree) == pytest.approx(value, rel=1e-12)

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import bondstudio as bs
-from bondstudio.diagnostics import ModelError
-from bondstudio.power import power_view
-from bondstudio.study import Axis, Measure, SerialExecutor, Study, dask_executor, run_study
+from bondstudio.analyses.power import power_view
+from bondstudio.analyses.study import Axis, Measure, SerialExecutor, Study, dask_executor, run_study
+from bondstudio.core.diagnostics import ModelError
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
 LIBRARY = sorted(p.stem for p in MODELS.glob("*.json"))
@@ -63,8 +63,12 @@ def test_study_on_the_process_pool_matches_single_runs():
 
 def test_two_parameter_study_gives_a_grid_and_tracking_error_falls_with_KP():
     doc = bs.load_document(MODELS / "active_prosthesis.json")
-    study = Study(doc, [Axis("KP", (2.0, 8.0, 32.0)), Axis("KD", (0.005, 0.02))],
-                  Measure("max_abs_difference", "thetaA", "thetaP"), {"points": 101})
+    study = Study(
+        doc,
+        [Axis("KP", (2.0, 8.0, 32.0)), Axis("KD", (0.005, 0.02))],
+        Measure("max_abs_difference", "thetaA", "thetaP"),
+        {"points": 101},
+    )
     result = run_study(study, SerialExecutor())
     assert result.values.shape == (3, 2)
     assert np.all(np.diff(result.values, axis=0) < 0)

@@ -29,18 +29,41 @@ def active_joint(name: str, torque: str) -> tuple[list[dict], list[dict]]:
     """Se: tau -> 1-junction (I, R) of one active natural joint, and its NCTF to the intermediate 0-junction."""
     j = f"w{name}"
     elements = [
-        {"id": f"tau{name}", "type": "Se", "parameters": {"effort": torque}, "description": f"natural finger torque at {name}"},
+        {
+            "id": f"tau{name}",
+            "type": "Se",
+            "parameters": {"effort": torque},
+            "description": f"natural finger torque at {name}",
+        },
         {"id": j, "type": "1", "label": f"omega{name}", "description": f"active joint {name}: angular velocity"},
         {"id": f"J{name}", "type": "I", "parameters": {"inertance": "JA"}, "initial": 0.0},
         {"id": f"Rj{name}", "type": "R", "label": "RjointA", "parameters": {"resistance": "RjointA"}},
-        {"id": f"NC{name}", "type": "NCTF", "parameters": {"modulus": 1.0, "alpha": "alpha"},
-         "description": f"passes the motion of {name} on, feeds back alpha of the passive effort"},
-        {"id": f"tauP{name}", "type": "0", "label": f"tauP{name}", "description": f"effort of the PD coupling of {name}"},
+        {
+            "id": f"NC{name}",
+            "type": "NCTF",
+            "parameters": {"modulus": 1.0, "alpha": "alpha"},
+            "description": f"passes the motion of {name} on, feeds back alpha of the passive effort",
+        },
+        {
+            "id": f"tauP{name}",
+            "type": "0",
+            "label": f"tauP{name}",
+            "description": f"effort of the PD coupling of {name}",
+        },
         {"id": f"e{name}", "type": "1", "label": f"epsilon{name}", "description": f"rate of the angle error of {name}"},
-        {"id": f"KP{name}", "type": "C", "parameters": {"stiffness": "KP"}, "initial": 0.0,
-         "description": "proportional part: effort KP epsilon"},
-        {"id": f"KD{name}", "type": "R", "parameters": {"resistance": "KD"},
-         "description": "derivative part: effort KD depsilon/dt"},
+        {
+            "id": f"KP{name}",
+            "type": "C",
+            "parameters": {"stiffness": "KP"},
+            "initial": 0.0,
+            "description": "proportional part: effort KP epsilon",
+        },
+        {
+            "id": f"KD{name}",
+            "type": "R",
+            "parameters": {"resistance": "KD"},
+            "description": "derivative part: effort KD depsilon/dt",
+        },
     ]
     bonds = [
         {"id": f"{name}_b1", "from": f"tau{name}", "to": j},
@@ -86,7 +109,8 @@ def active_prosthesis() -> dict:
     ea, ba = active_joint("A", "tau0*sin(pi*t)")
     ep, bp = passive_joint()
     return {
-        "format": "bondstudio-model", "version": 2,
+        "format": "bondstudio-model",
+        "version": 2,
         "name": "Active prosthesis (Fig. 13)",
         "description": (
             f"{PAPER}, Section VI and Fig. 13. The active subsystem (tauA, JA, RjointA) drives the passive "
@@ -100,18 +124,45 @@ def active_prosthesis() -> dict:
         "elements": ea + ep,
         "bonds": ba + bp,
         "observers": [
-            {"name": "thetaA", "integrand": "wA.f", "initial": "thetaA0", "unit": "rad", "description": "active joint angle"},
-            {"name": "thetaP", "integrand": "wP.f", "initial": "thetaP0", "unit": "rad", "description": "passive joint angle"},
+            {
+                "name": "thetaA",
+                "integrand": "wA.f",
+                "initial": "thetaA0",
+                "unit": "rad",
+                "description": "active joint angle",
+            },
+            {
+                "name": "thetaP",
+                "integrand": "wP.f",
+                "initial": "thetaP0",
+                "unit": "rad",
+                "description": "passive joint angle",
+            },
         ],
         "outputs": {
-            "tauP": {"expression": "tauPA.e", "unit": "N m", "description": "effort on the passive joint (KP eps + KD deps/dt)"},
-            "tau_ref": {"expression": "A_b4.e", "unit": "N m", "description": "effort felt by the active joint (alpha tauP)"},
-            "eps": {"expression": "KPA.q", "unit": "rad", "description": "angle error thetaA - thetaP (from its start)"},
+            "tauP": {
+                "expression": "tauPA.e",
+                "unit": "N m",
+                "description": "effort on the passive joint (KP eps + KD deps/dt)",
+            },
+            "tau_ref": {
+                "expression": "A_b4.e",
+                "unit": "N m",
+                "description": "effort felt by the active joint (alpha tauP)",
+            },
+            "eps": {
+                "expression": "KPA.q",
+                "unit": "rad",
+                "description": "angle error thetaA - thetaP (from its start)",
+            },
             "omegaA": {"expression": "wA.f", "unit": "rad/s", "description": "active joint angular velocity"},
             "omegaP": {"expression": "wP.f", "unit": "rad/s", "description": "passive joint angular velocity"},
             "P_in": {"expression": "tauA.e*tauA.f", "unit": "W", "description": "power of the natural finger"},
-            "P_ext": {"expression": "A_b5.e*A_b5.f - A_b4.e*A_b4.f", "unit": "W",
-                      "description": "power supplied by the external source through the NCTF"},
+            "P_ext": {
+                "expression": "A_b5.e*A_b5.f - A_b4.e*A_b4.f",
+                "unit": "W",
+                "description": "power supplied by the external source through the NCTF",
+            },
         },
         "simulation": SIM,
         "plots": [
@@ -119,12 +170,22 @@ def active_prosthesis() -> dict:
             {"title": "Efforts: passive effort and what the finger feels", "signals": ["tauP", "tau_ref"]},
             {"title": "Power: finger and external source", "signals": ["P_in", "P_ext"]},
         ],
-        "layout": {"elements": {
-            "tauA": {"x": 0, "y": 200}, "wA": {"x": 150, "y": 200}, "JA": {"x": 230, "y": 340},
-            "RjA": {"x": 40, "y": 340}, "NCA": {"x": 300, "y": 200}, "tauPA": {"x": 450, "y": 200},
-            "eA": {"x": 450, "y": 60}, "KPA": {"x": 380, "y": -60}, "KDA": {"x": 520, "y": -60},
-            "wP": {"x": 620, "y": 200}, "JP": {"x": 540, "y": 340}, "RjP": {"x": 720, "y": 340},
-        }},
+        "layout": {
+            "elements": {
+                "tauA": {"x": 0, "y": 200},
+                "wA": {"x": 150, "y": 200},
+                "JA": {"x": 230, "y": 340},
+                "RjA": {"x": 40, "y": 340},
+                "NCA": {"x": 300, "y": 200},
+                "tauPA": {"x": 450, "y": 200},
+                "eA": {"x": 450, "y": 60},
+                "KPA": {"x": 380, "y": -60},
+                "KDA": {"x": 520, "y": -60},
+                "wP": {"x": 620, "y": 200},
+                "JP": {"x": 540, "y": 340},
+                "RjP": {"x": 720, "y": 340},
+            }
+        },
     }
 
 
@@ -137,18 +198,39 @@ def multi_active() -> dict:
         bonds += b
     ep, bp = passive_joint()
     observers = [
-        {"name": f"theta{n}", "integrand": f"w{n}.f", "initial": "thetaA0", "unit": "rad", "description": f"angle of {n}"}
+        {
+            "name": f"theta{n}",
+            "integrand": f"w{n}.f",
+            "initial": "thetaA0",
+            "unit": "rad",
+            "description": f"angle of {n}",
+        }
         for n, _ in joints
-    ] + [{"name": "thetaT1", "integrand": "wP.f", "initial": "thetaP0", "unit": "rad", "description": "angle of the passive T1"}]
-    outputs = {f"tauP{n}": {"expression": f"tauP{n}.e", "unit": "N m", "description": f"effort of {n} on T1"} for n, _ in joints}
-    outputs["tauP"] = {"expression": " + ".join(f"tauP{n}.e" for n, _ in joints), "unit": "N m",
-                       "description": "resultant effort on T1 (the passive 1-junction sums them)"}
+    ] + [
+        {
+            "name": "thetaT1",
+            "integrand": "wP.f",
+            "initial": "thetaP0",
+            "unit": "rad",
+            "description": "angle of the passive T1",
+        }
+    ]
+    outputs = {
+        f"tauP{n}": {"expression": f"tauP{n}.e", "unit": "N m", "description": f"effort of {n} on T1"}
+        for n, _ in joints
+    }
+    outputs["tauP"] = {
+        "expression": " + ".join(f"tauP{n}.e" for n, _ in joints),
+        "unit": "N m",
+        "description": "resultant effort on T1 (the passive 1-junction sums them)",
+    }
     pars = common_parameters()
     pars["KP"]["value"] = 10.0
     pars["KD"]["value"] = 0.01
     pars["tau0"]["value"] = 0.0002  # three fingers together: keep the thumb within its range
     return {
-        "format": "bondstudio-model", "version": 2,
+        "format": "bondstudio-model",
+        "version": 2,
         "name": "Three active joints (I3, M3, R3) driving T1",
         "description": (
             f"{PAPER}, end of Section VI: several active natural joints drive one passive joint. Each active "
@@ -173,12 +255,15 @@ def multi_active() -> dict:
 def grasp_like() -> dict:
     """The like string-tube transmission I2 -> T1 with r1P/r1A = r2P/r2A = 1.5."""
     doc, _ = paper.compliant(
-        "grasp_like_I2_T1", "Grasping: I2 -> T1 string-tube transmission (like, ratio 1.5)",
+        "grasp_like_I2_T1",
+        "Grasping: I2 -> T1 string-tube transmission (like, ratio 1.5)",
         f"{PAPER}, Section II and Table I (grasping: I2 drives T1, like configuration). The passive pulleys "
         "are 1.5 times the active ones, so by eq. 3 dthetaA/dthetaP = r1P/r1A = 1.5: the thumb turns "
         "two thirds as far as the index MCP joint and with 1.5 times the torque. 5 N pretension keeps "
         "both strings taut.",
-        like=True, pretension=5.0, theta_p0=math.radians(30),
+        like=True,
+        pretension=5.0,
+        theta_p0=math.radians(30),
     )
     for k in ("r1P", "r2P"):
         doc["parameters"][k]["value"] = 0.015
@@ -188,7 +273,8 @@ def grasp_like() -> dict:
     doc["parameters"]["JP"] = par(4e-5, "kg m^2", "inertia of the thumb metacarpal about T1", 5e-6, 1e-4)
     doc["outputs"]["ratio"] = {
         "expression": "(thetaA - thetaA0)/(thetaP - thetaP0) if abs(thetaP - thetaP0) > 1e-6 else r1P/r1A",
-        "unit": "-", "description": "motion ratio (thetaA - thetaA0)/(thetaP - thetaP0); eq. 3 says r1P/r1A",
+        "unit": "-",
+        "description": "motion ratio (thetaA - thetaA0)/(thetaP - thetaP0); eq. 3 says r1P/r1A",
     }
     doc["plots"].append({"title": "Motion ratio", "signals": ["ratio"], "figure": "eq. 3"})
     return doc
@@ -196,11 +282,14 @@ def grasp_like() -> dict:
 
 def coulomb() -> dict:
     doc, _ = paper.compliant(
-        "string_tube_unlike_coulomb", "String-tube transmission I3 -> T3 with Coulomb bearing friction",
+        "string_tube_unlike_coulomb",
+        "String-tube transmission I3 -> T3 with Coulomb bearing friction",
         f"{PAPER}, eq. 14 in its nonlinear form: each bearing has viscous plus Coulomb friction, "
         "e = Rjoint w + Tc tanh(w / w_s); the tanh smooths the sign function over w_s so that the "
         "integrator stays efficient. The joints stick while the torque is below the friction level.",
-        like=False, pretension=0.0, theta_p0=math.radians(120),
+        like=False,
+        pretension=0.0,
+        theta_p0=math.radians(120),
     )
     doc["parameters"]["Tc"] = par(1e-4, "N m", "Coulomb friction torque of each bearing", 0.0, 5e-4)
     doc["parameters"]["w_s"] = par(1e-3, "rad/s", "smoothing speed of the Coulomb law")

@@ -37,16 +37,24 @@ def free_link(name: str, length: float, radius: float, tip: bool = False) -> dic
     ]
     if tip:
         shapes.append({"kind": "sphere", "center": [length / 2, 0, 0], "radius": radius, "color": "#e8c8b0"})
-    return {"id": name, "label": name, "pose": {
-        "position": [f"{name}__x", f"{name}__y", f"{name}__z"],
-        "rotation": {"u1": [f"{name}__R11", f"{name}__R21", f"{name}__R31"],
-                     "u2": [f"{name}__R12", f"{name}__R22", f"{name}__R32"]}},
-        "shapes": shapes}
+    return {
+        "id": name,
+        "label": name,
+        "pose": {
+            "position": [f"{name}__x", f"{name}__y", f"{name}__z"],
+            "rotation": {
+                "u1": [f"{name}__R11", f"{name}__R21", f"{name}__R31"],
+                "u2": [f"{name}__R12", f"{name}__R22", f"{name}__R32"],
+            },
+        },
+        "shapes": shapes,
+    }
 
 
 def rigid_body() -> dict:
     return {
-        "format": "bondstudio-model", "version": 2,
+        "format": "bondstudio-model",
+        "version": 2,
         "name": "A free rigid body (Fig. 5)",
         "description": (
             f"{PAPER}, Section IV.B, Fig. 5 and eqs. 20-23: one rigid body as a vector bond graph, a "
@@ -60,9 +68,17 @@ def rigid_body() -> dict:
             "r": par(0.009, "m", "radius of the link"),
         },
         "elements": [
-            {"id": "link", "type": "RigidBody", "parameters": {
-                "mass": "m", "inertia": cylinder("m", "r", "L"), "angle": 0.3,
-                "velocity": [0.1, -0.05, 0.02], "angular_velocity": [3.0, 1.0, -2.0]}},
+            {
+                "id": "link",
+                "type": "RigidBody",
+                "parameters": {
+                    "mass": "m",
+                    "inertia": cylinder("m", "r", "L"),
+                    "angle": 0.3,
+                    "velocity": [0.1, -0.05, 0.02],
+                    "angular_velocity": [3.0, 1.0, -2.0],
+                },
+            },
         ],
         "bonds": [],
         "outputs": {
@@ -79,14 +95,18 @@ def rigid_body() -> dict:
             {"title": "Orthonormality of R", "signals": ["R_error"]},
         ],
         "layout": {"elements": {"link": {"x": 200, "y": 120}}},
-        "scene": {"links": [free_link("link", 0.045, 0.009)], "readouts": ["KE", "R_error"],
-                  "camera": {"position": [0.12, -0.25, 0.1], "look_at": [0.05, -0.03, 0.01], "up": [0, 0, 1]}},
+        "scene": {
+            "links": [free_link("link", 0.045, 0.009)],
+            "readouts": ["KE", "R_error"],
+            "camera": {"position": [0.12, -0.25, 0.1], "look_at": [0.05, -0.03, 0.01], "up": [0, 0, 1]},
+        },
     }
 
 
 def two_link_finger() -> dict:
     return {
-        "format": "bondstudio-model", "version": 2,
+        "format": "bondstudio-model",
+        "version": 2,
         "name": "Two-link finger with compliant joints (Figs. 6, 7)",
         "description": (
             f"{PAPER}, Section IV.B, Figs. 6-7: link 1 (proximal phalanx) from joint O1, fixed to the ground "
@@ -115,19 +135,68 @@ def two_link_finger() -> dict:
             "Fy": par(0.0, "N", "tip force, y"),
         },
         "elements": [
-            {"id": "ground_v", "type": "Sf", "parameters": {"flow": [0, 0, 0]}, "description": "the fixed point O1 (Sf: 0)"},
-            {"id": "ground_w", "type": "Sf", "parameters": {"flow": [0, 0, 0]}, "description": "the ground does not turn"},
-            {"id": "j1", "type": "CompliantJoint", "parameters": {
-                "stiffness": "K", "damping": "D", "rotational_damping": "b", "torque": "tau1_0*sin(pi*t)", "angle": "q1_0"}},
-            {"id": "link1", "type": "RigidBody", "points": {"O1": ["-L1/2", 0, 0], "O2": ["L1/2", 0, 0]},
-             "parameters": {"mass": "m1", "inertia": cylinder("m1", "r1", "L1"), "angle": "q1_0",
-                            "position": ["L1/2*cos(q1_0)", "L1/2*sin(q1_0)", 0]}},
-            {"id": "j2", "type": "CompliantJoint", "parameters": {
-                "stiffness": "K", "damping": "D", "rotational_damping": "b", "torque": "tau2_0*sin(pi*t)", "angle": "q2_0"}},
-            {"id": "link2", "type": "RigidBody", "points": {"O2": ["-L2/2", 0, 0], "O3": ["L2/2", 0, 0]},
-             "parameters": {"mass": "m2", "inertia": cylinder("m2", "r2", "L2"), "angle": "q1_0 + q2_0",
-                            "position": ["L1*cos(q1_0) + L2/2*cos(q1_0 + q2_0)", "L1*sin(q1_0) + L2/2*sin(q1_0 + q2_0)", 0]}},
-            {"id": "tip", "type": "Se", "parameters": {"effort": ["Fx", "Fy", 0]}, "description": "force at the tip O3"},
+            {
+                "id": "ground_v",
+                "type": "Sf",
+                "parameters": {"flow": [0, 0, 0]},
+                "description": "the fixed point O1 (Sf: 0)",
+            },
+            {
+                "id": "ground_w",
+                "type": "Sf",
+                "parameters": {"flow": [0, 0, 0]},
+                "description": "the ground does not turn",
+            },
+            {
+                "id": "j1",
+                "type": "CompliantJoint",
+                "parameters": {
+                    "stiffness": "K",
+                    "damping": "D",
+                    "rotational_damping": "b",
+                    "torque": "tau1_0*sin(pi*t)",
+                    "angle": "q1_0",
+                },
+            },
+            {
+                "id": "link1",
+                "type": "RigidBody",
+                "points": {"O1": ["-L1/2", 0, 0], "O2": ["L1/2", 0, 0]},
+                "parameters": {
+                    "mass": "m1",
+                    "inertia": cylinder("m1", "r1", "L1"),
+                    "angle": "q1_0",
+                    "position": ["L1/2*cos(q1_0)", "L1/2*sin(q1_0)", 0],
+                },
+            },
+            {
+                "id": "j2",
+                "type": "CompliantJoint",
+                "parameters": {
+                    "stiffness": "K",
+                    "damping": "D",
+                    "rotational_damping": "b",
+                    "torque": "tau2_0*sin(pi*t)",
+                    "angle": "q2_0",
+                },
+            },
+            {
+                "id": "link2",
+                "type": "RigidBody",
+                "points": {"O2": ["-L2/2", 0, 0], "O3": ["L2/2", 0, 0]},
+                "parameters": {
+                    "mass": "m2",
+                    "inertia": cylinder("m2", "r2", "L2"),
+                    "angle": "q1_0 + q2_0",
+                    "position": ["L1*cos(q1_0) + L2/2*cos(q1_0 + q2_0)", "L1*sin(q1_0) + L2/2*sin(q1_0 + q2_0)", 0],
+                },
+            },
+            {
+                "id": "tip",
+                "type": "Se",
+                "parameters": {"effort": ["Fx", "Fy", 0]},
+                "description": "force at the tip O3",
+            },
         ],
         "bonds": [
             {"id": "g1", "from": "ground_v", "to": "j1", "to_port": "a", "dimension": 3},
@@ -141,17 +210,34 @@ def two_link_finger() -> dict:
             {"id": "c7", "from": "tip", "to": "link2", "to_port": "O3", "dimension": 3},
         ],
         "outputs": {
-            "q1": {"expression": "j1__angle", "unit": "rad", "description": "angle of joint O1 (integral of the relative angular velocity)"},
+            "q1": {
+                "expression": "j1__angle",
+                "unit": "rad",
+                "description": "angle of joint O1 (integral of the relative angular velocity)",
+            },
             "q2": {"expression": "j2__angle", "unit": "rad", "description": "angle of joint O2"},
-            "q1_R": {"expression": "link1__angle", "unit": "rad", "description": "angle of link 1 from its orientation matrix"},
-            "q2_R": {"expression": "atan2(link1__R11*link2__R21 - link1__R21*link2__R11, link1__R11*link2__R11 + link1__R21*link2__R21)",
-                     "unit": "rad", "description": "angle of joint O2 from R_12 = R_1^T R_2 (eq. 24)"},
+            "q1_R": {
+                "expression": "link1__angle",
+                "unit": "rad",
+                "description": "angle of link 1 from its orientation matrix",
+            },
+            "q2_R": {
+                "expression": "atan2(link1__R11*link2__R21 - link1__R21*link2__R11, link1__R11*link2__R11 + link1__R21*link2__R21)",
+                "unit": "rad",
+                "description": "angle of joint O2 from R_12 = R_1^T R_2 (eq. 24)",
+            },
             "tip_x": {"expression": "link2__x + L2/2*link2__R11", "unit": "m", "description": "tip position, x"},
             "tip_y": {"expression": "link2__y + L2/2*link2__R21", "unit": "m", "description": "tip position, y"},
-            "gap1": {"expression": "sqrt(j1__K_x.q**2 + j1__K_y.q**2 + j1__K_z.q**2)", "unit": "m",
-                     "description": "stretch of joint O1 (the coincident points apart)"},
-            "gap2": {"expression": "sqrt(j2__K_x.q**2 + j2__K_y.q**2 + j2__K_z.q**2)", "unit": "m",
-                     "description": "stretch of joint O2"},
+            "gap1": {
+                "expression": "sqrt(j1__K_x.q**2 + j1__K_y.q**2 + j1__K_z.q**2)",
+                "unit": "m",
+                "description": "stretch of joint O1 (the coincident points apart)",
+            },
+            "gap2": {
+                "expression": "sqrt(j2__K_x.q**2 + j2__K_y.q**2 + j2__K_z.q**2)",
+                "unit": "m",
+                "description": "stretch of joint O2",
+            },
             "KE": {"expression": "link1__KE + link2__KE", "unit": "J", "description": "kinetic energy of the finger"},
         },
         # stiff joints (about 1400 rad/s): Radau takes about 2,700 right-hand sides where LSODA takes 37,000
@@ -161,15 +247,26 @@ def two_link_finger() -> dict:
             {"title": "Joint stretch", "signals": ["gap1", "gap2"]},
             {"title": "Tip position", "signals": ["tip_x", "tip_y"]},
         ],
-        "layout": {"elements": {
-            "ground_v": {"x": 0, "y": 0}, "ground_w": {"x": 0, "y": 200}, "j1": {"x": 300, "y": 100},
-            "link1": {"x": 620, "y": -20}, "j2": {"x": 940, "y": 100}, "link2": {"x": 1260, "y": -20},
-            "tip": {"x": 1560, "y": 100},
-        }},
+        "layout": {
+            "elements": {
+                "ground_v": {"x": 0, "y": 0},
+                "ground_w": {"x": 0, "y": 200},
+                "j1": {"x": 300, "y": 100},
+                "link1": {"x": 620, "y": -20},
+                "j2": {"x": 940, "y": 100},
+                "link2": {"x": 1260, "y": -20},
+                "tip": {"x": 1560, "y": 100},
+            }
+        },
         "scene": {
             "links": [
-                {"id": "palm", "label": "ground", "shapes": [
-                    {"kind": "box", "center": [-0.03, -0.004, 0], "size": [0.05, 0.02, 0.03], "color": "#c9a88a"}]},
+                {
+                    "id": "palm",
+                    "label": "ground",
+                    "shapes": [
+                        {"kind": "box", "center": [-0.03, -0.004, 0], "size": [0.05, 0.02, 0.03], "color": "#c9a88a"}
+                    ],
+                },
                 free_link("link1", 0.045, 0.009),
                 free_link("link2", 0.045, 0.008, tip=True),
             ],

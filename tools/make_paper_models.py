@@ -40,8 +40,13 @@ def parameters(theta_a0: float, theta_p0: float, pretension: float) -> dict:
 
 def joint_elements() -> list[dict]:
     return [
-        {"id": "tauA", "type": "Se", "label": "tauA", "parameters": {"effort": "tau0*sin(pi*t)"},
-         "description": "torque of the natural index finger at I3"},
+        {
+            "id": "tauA",
+            "type": "Se",
+            "label": "tauA",
+            "parameters": {"effort": "tau0*sin(pi*t)"},
+            "description": "torque of the natural index finger at I3",
+        },
         {"id": "wA", "type": "1", "label": "omegaA", "description": "active joint: common angular velocity"},
         {"id": "JA", "type": "I", "parameters": {"inertance": "JA"}, "initial": 0.0},
         {"id": "RjA", "type": "R", "label": "RjointA", "parameters": {"resistance": "RjointA"}},
@@ -54,17 +59,34 @@ def joint_elements() -> list[dict]:
 def string_elements(n: int, active_modulus: str, passive_modulus: str) -> list[dict]:
     k, r = f"Ks{n}", f"Rs{n}"
     return [
-        {"id": f"TF{n}A", "type": "TF", "parameters": {"modulus": active_modulus},
-         "description": f"pulley of string {n} on the active joint"},
+        {
+            "id": f"TF{n}A",
+            "type": "TF",
+            "parameters": {"modulus": active_modulus},
+            "description": f"pulley of string {n} on the active joint",
+        },
         {"id": f"F{n}", "type": "0", "label": f"F{n}", "description": f"string {n}: common tension"},
         {"id": f"ds{n}", "type": "1", "description": f"string {n}: rate of stretch"},
-        {"id": k, "type": "C", "parameters": {"stiffness": k}, "initial": f"F0/{k}",
-         "description": f"string-tube {n} compliance; initial stretch F0/{k} gives the pretension"},
-        {"id": r, "type": "R", "parameters": {"effort_law": f"max(-{k}.e, {r}*f)"},
-         "description": f"string-tube {n} damping; the law clips the tension {k}.e + {r}.e at zero: "
-                        "strings pull only (eq. 13)"},
-        {"id": f"TF{n}P", "type": "TF", "parameters": {"modulus": passive_modulus},
-         "description": f"pulley of string {n} on the passive joint"},
+        {
+            "id": k,
+            "type": "C",
+            "parameters": {"stiffness": k},
+            "initial": f"F0/{k}",
+            "description": f"string-tube {n} compliance; initial stretch F0/{k} gives the pretension",
+        },
+        {
+            "id": r,
+            "type": "R",
+            "parameters": {"effort_law": f"max(-{k}.e, {r}*f)"},
+            "description": f"string-tube {n} damping; the law clips the tension {k}.e + {r}.e at zero: "
+            "strings pull only (eq. 13)",
+        },
+        {
+            "id": f"TF{n}P",
+            "type": "TF",
+            "parameters": {"modulus": passive_modulus},
+            "description": f"pulley of string {n} on the passive joint",
+        },
     ]
 
 
@@ -93,14 +115,28 @@ def string_bonds(n: int, first: int) -> list[dict]:
 
 LAYOUT = {
     "elements": {
-        "tauA": {"x": 0, "y": 240}, "wA": {"x": 160, "y": 240}, "JA": {"x": 220, "y": 400},
+        "tauA": {"x": 0, "y": 240},
+        "wA": {"x": 160, "y": 240},
+        "JA": {"x": 220, "y": 400},
         "RjA": {"x": 40, "y": 400},
-        "TF1A": {"x": 320, "y": 120}, "F1": {"x": 480, "y": 120}, "ds1": {"x": 480, "y": 0},
-        "Ks1": {"x": 400, "y": -100}, "Rs1": {"x": 560, "y": -100}, "TF1P": {"x": 640, "y": 120},
-        "TF2A": {"x": 320, "y": 360}, "F2": {"x": 480, "y": 360}, "ds2": {"x": 480, "y": 480},
-        "Ks2": {"x": 400, "y": 580}, "Rs2": {"x": 560, "y": 580}, "TF2P": {"x": 640, "y": 360},
-        "wP": {"x": 800, "y": 240}, "JP": {"x": 740, "y": 400}, "RjP": {"x": 920, "y": 400},
-        "TF": {"x": 320, "y": 240}, "F": {"x": 480, "y": 240}, "TFP": {"x": 640, "y": 240},
+        "TF1A": {"x": 320, "y": 120},
+        "F1": {"x": 480, "y": 120},
+        "ds1": {"x": 480, "y": 0},
+        "Ks1": {"x": 400, "y": -100},
+        "Rs1": {"x": 560, "y": -100},
+        "TF1P": {"x": 640, "y": 120},
+        "TF2A": {"x": 320, "y": 360},
+        "F2": {"x": 480, "y": 360},
+        "ds2": {"x": 480, "y": 480},
+        "Ks2": {"x": 400, "y": 580},
+        "Rs2": {"x": 560, "y": 580},
+        "TF2P": {"x": 640, "y": 360},
+        "wP": {"x": 800, "y": 240},
+        "JP": {"x": 740, "y": 400},
+        "RjP": {"x": 920, "y": 400},
+        "TF": {"x": 320, "y": 240},
+        "F": {"x": 480, "y": 240},
+        "TFP": {"x": 640, "y": 240},
     }
 }
 
@@ -115,10 +151,20 @@ COMMON_OUTPUTS = {
 }
 
 OBSERVERS = [
-    {"name": "thetaA", "integrand": "wA.f", "initial": "thetaA0", "unit": "rad",
-     "description": "active joint angle (q8 in the paper)"},
-    {"name": "thetaP", "integrand": "wP.f", "initial": "thetaP0", "unit": "rad",
-     "description": "passive joint angle (q9 in the paper)"},
+    {
+        "name": "thetaA",
+        "integrand": "wA.f",
+        "initial": "thetaA0",
+        "unit": "rad",
+        "description": "active joint angle (q8 in the paper)",
+    },
+    {
+        "name": "thetaP",
+        "integrand": "wP.f",
+        "initial": "thetaP0",
+        "unit": "rad",
+        "description": "passive joint angle (q9 in the paper)",
+    },
 ]
 
 PLOTS = [
@@ -148,47 +194,114 @@ def scene(like: bool, rigid: bool = False) -> dict:
     index_len, thumb_len = 0.048, 0.034
     # Index finger: proximal phalanx fixed (part of the hand), middle+distal phalanges turn about I3.
     links = [
-        {"id": "index_proximal", "label": "index, proximal phalanx", "shapes": [
-            {"kind": "cylinder", "start": [-0.045, 0, 0], "end": [0, 0, 0], "radius": finger_r, "color": SKIN},
-            {"kind": "sphere", "center": [-0.045, 0, 0], "radius": finger_r * 1.15, "color": SKIN},
-        ]},
-        {"id": "index", "label": "index finger beyond I3 (active)", "parent": "index_proximal",
-         "joint": {"origin": [0, 0, 0], "axis": [0, 1, 0], "angle": "pi - thetaA", "label": "I3"},
-         "shapes": [
-             {"kind": "sphere", "center": [0, 0, 0], "radius": finger_r * 1.05, "color": SKIN},
-             {"kind": "cylinder", "start": [0, 0, 0], "end": [index_len, 0, 0], "radius": finger_r * 0.9, "color": SKIN},
-             {"kind": "sphere", "center": [index_len, 0, 0], "radius": finger_r * 0.9, "color": SKIN},
-             {"kind": "box", "center": [index_len - 0.006, 0, finger_r * 0.8], "size": [0.011, 0.011, 0.002], "color": NAIL},
-         ]},
+        {
+            "id": "index_proximal",
+            "label": "index, proximal phalanx",
+            "shapes": [
+                {"kind": "cylinder", "start": [-0.045, 0, 0], "end": [0, 0, 0], "radius": finger_r, "color": SKIN},
+                {"kind": "sphere", "center": [-0.045, 0, 0], "radius": finger_r * 1.15, "color": SKIN},
+            ],
+        },
+        {
+            "id": "index",
+            "label": "index finger beyond I3 (active)",
+            "parent": "index_proximal",
+            "joint": {"origin": [0, 0, 0], "axis": [0, 1, 0], "angle": "pi - thetaA", "label": "I3"},
+            "shapes": [
+                {"kind": "sphere", "center": [0, 0, 0], "radius": finger_r * 1.05, "color": SKIN},
+                {
+                    "kind": "cylinder",
+                    "start": [0, 0, 0],
+                    "end": [index_len, 0, 0],
+                    "radius": finger_r * 0.9,
+                    "color": SKIN,
+                },
+                {"kind": "sphere", "center": [index_len, 0, 0], "radius": finger_r * 0.9, "color": SKIN},
+                {
+                    "kind": "box",
+                    "center": [index_len - 0.006, 0, finger_r * 0.8],
+                    "size": [0.011, 0.011, 0.002],
+                    "color": NAIL,
+                },
+            ],
+        },
     ]
     # Thumb: unlike, pointing +x with its joint axis -y; like, turned half a turn about the vertical.
     sx = 1.0 if not like else -1.0
     t_axis = [0, -1, 0] if not like else [0, 1, 0]
     t_angle = "thetaP - pi/6" if not like else "pi - thetaP"
     links += [
-        {"id": "thumb_proximal", "label": "thumb, proximal phalanx", "offset": [0, THUMB_Y, THUMB_Z], "shapes": [
-            {"kind": "cylinder", "start": [-sx * 0.04, 0, 0], "end": [0, 0, 0], "radius": thumb_r, "color": SKIN},
-            {"kind": "sphere", "center": [-sx * 0.04, 0, 0], "radius": thumb_r * 1.15, "color": SKIN},
-        ]},
-        {"id": "thumb", "label": "thumb beyond T3 (passive)", "parent": "thumb_proximal",
-         "joint": {"origin": [0, 0, 0], "axis": t_axis, "angle": t_angle, "label": "T3"},
-         "shapes": [
-             {"kind": "sphere", "center": [0, 0, 0], "radius": thumb_r * 1.05, "color": SKIN},
-             {"kind": "cylinder", "start": [0, 0, 0], "end": [sx * thumb_len, 0, 0], "radius": thumb_r * 0.95, "color": SKIN},
-             {"kind": "sphere", "center": [sx * thumb_len, 0, 0], "radius": thumb_r * 0.95, "color": SKIN},
-             {"kind": "box", "center": [sx * (thumb_len - 0.007), 0, thumb_r * 0.85], "size": [0.012, 0.013, 0.002], "color": NAIL},
-         ]},
+        {
+            "id": "thumb_proximal",
+            "label": "thumb, proximal phalanx",
+            "offset": [0, THUMB_Y, THUMB_Z],
+            "shapes": [
+                {"kind": "cylinder", "start": [-sx * 0.04, 0, 0], "end": [0, 0, 0], "radius": thumb_r, "color": SKIN},
+                {"kind": "sphere", "center": [-sx * 0.04, 0, 0], "radius": thumb_r * 1.15, "color": SKIN},
+            ],
+        },
+        {
+            "id": "thumb",
+            "label": "thumb beyond T3 (passive)",
+            "parent": "thumb_proximal",
+            "joint": {"origin": [0, 0, 0], "axis": t_axis, "angle": t_angle, "label": "T3"},
+            "shapes": [
+                {"kind": "sphere", "center": [0, 0, 0], "radius": thumb_r * 1.05, "color": SKIN},
+                {
+                    "kind": "cylinder",
+                    "start": [0, 0, 0],
+                    "end": [sx * thumb_len, 0, 0],
+                    "radius": thumb_r * 0.95,
+                    "color": SKIN,
+                },
+                {"kind": "sphere", "center": [sx * thumb_len, 0, 0], "radius": thumb_r * 0.95, "color": SKIN},
+                {
+                    "kind": "box",
+                    "center": [sx * (thumb_len - 0.007), 0, thumb_r * 0.85],
+                    "size": [0.012, 0.013, 0.002],
+                    "color": NAIL,
+                },
+            ],
+        },
     ]
     g = 0.0045  # the two grooves sit either side of the finger's mid-plane
     pulleys = [
-        {"id": "pA1", "label": "active pulley, string 1 (r1A)", "link": "index", "center": [0, g + 0.006, 0],
-         "axis": [0, 1, 0], "radius": "r1A", "color": STEEL},
-        {"id": "pA2", "label": "active pulley, string 2 (r2A)", "link": "index", "center": [0, -g - 0.006, 0],
-         "axis": [0, 1, 0], "radius": "r2A", "color": STEEL},
-        {"id": "pP1", "label": "passive pulley, string 1 (r1P)", "link": "thumb", "center": [0, -(g + 0.007), 0],
-         "axis": t_axis, "radius": "r1P", "color": STEEL},
-        {"id": "pP2", "label": "passive pulley, string 2 (r2P)", "link": "thumb", "center": [0, g + 0.007, 0],
-         "axis": t_axis, "radius": "r2P", "color": STEEL},
+        {
+            "id": "pA1",
+            "label": "active pulley, string 1 (r1A)",
+            "link": "index",
+            "center": [0, g + 0.006, 0],
+            "axis": [0, 1, 0],
+            "radius": "r1A",
+            "color": STEEL,
+        },
+        {
+            "id": "pA2",
+            "label": "active pulley, string 2 (r2A)",
+            "link": "index",
+            "center": [0, -g - 0.006, 0],
+            "axis": [0, 1, 0],
+            "radius": "r2A",
+            "color": STEEL,
+        },
+        {
+            "id": "pP1",
+            "label": "passive pulley, string 1 (r1P)",
+            "link": "thumb",
+            "center": [0, -(g + 0.007), 0],
+            "axis": t_axis,
+            "radius": "r1P",
+            "color": STEEL,
+        },
+        {
+            "id": "pP2",
+            "label": "passive pulley, string 2 (r2P)",
+            "link": "thumb",
+            "center": [0, g + 0.007, 0],
+            "axis": t_axis,
+            "radius": "r2P",
+            "color": STEEL,
+        },
     ]
     yA1, yA2 = g + 0.006, -g - 0.006
     yP1, yP2 = THUMB_Y - (g + 0.007) * (1 if not like else -1), THUMB_Y + (g + 0.007) * (1 if not like else -1)
@@ -196,30 +309,47 @@ def scene(like: bool, rigid: bool = False) -> dict:
     # Tube 1 along the back of the finger, round behind the hand and along the back of the thumb;
     # tube 2 along the palm side of both.
     bx = -sx * 0.024  # where the tubes end beside the thumb's pulleys
-    route1 = [[-0.024, yA1, 0.013], [-0.05, yA1, 0.016], [-0.075, yA1, -0.01],
-              [-0.075, yP1, zt - 0.03]] + (
-        [[-0.05, yP1, zt - 0.02], [bx, yP1, zt - 0.013]] if not like else
-        [[-0.02, yP1, zt - 0.04], [0.05, yP1, zt - 0.03], [bx, yP1, zt - 0.013]])
+    route1 = [[-0.024, yA1, 0.013], [-0.05, yA1, 0.016], [-0.075, yA1, -0.01], [-0.075, yP1, zt - 0.03]] + (
+        [[-0.05, yP1, zt - 0.02], [bx, yP1, zt - 0.013]]
+        if not like
+        else [[-0.02, yP1, zt - 0.04], [0.05, yP1, zt - 0.03], [bx, yP1, zt - 0.013]]
+    )
     route2 = [[-0.024, yA2, -0.013], [-0.045, yA2, -0.022], [-0.055, yP2, zt + 0.03]] + (
-        [[-0.045, yP2, zt + 0.02], [bx, yP2, zt + 0.013]] if not like else
-        [[-0.03, yP2, zt + 0.035], [0.04, yP2, zt + 0.03], [bx, yP2, zt + 0.013]])
+        [[-0.045, yP2, zt + 0.02], [bx, yP2, zt + 0.013]]
+        if not like
+        else [[-0.03, yP2, zt + 0.035], [0.04, yP2, zt + 0.03], [bx, yP2, zt + 0.013]]
+    )
     # Fastening angles chosen so that about 2.3 rad of string stays wound on every pulley in the
     # middle of the paper's motion (never unwound to zero, never a full turn).
     a1, a2 = (-1.178, 0.054) if not like else (-1.178, 2.672)
     b1, b2 = (-1.463, -1.647) if not like else (-1.463, 0.971)
     strings = [
-        {"id": "s1", "label": "string-tube 1", "tension": "F1", "route": route1,
-         "start": {"pulley": "pA1", "attach": a1, "wind": -1},
-         "end": {"pulley": "pP1", "attach": a2, "wind": 1}},
-        {"id": "s2", "label": "string-tube 2", "tension": "F2", "route": route2,
-         "start": {"pulley": "pA2", "attach": b1, "wind": 1},
-         "end": {"pulley": "pP2", "attach": b2, "wind": -1}},
+        {
+            "id": "s1",
+            "label": "string-tube 1",
+            "tension": "F1",
+            "route": route1,
+            "start": {"pulley": "pA1", "attach": a1, "wind": -1},
+            "end": {"pulley": "pP1", "attach": a2, "wind": 1},
+        },
+        {
+            "id": "s2",
+            "label": "string-tube 2",
+            "tension": "F2",
+            "route": route2,
+            "start": {"pulley": "pA2", "attach": b1, "wind": 1},
+            "end": {"pulley": "pP2", "attach": b2, "wind": -1},
+        },
     ]
     if rigid:  # one inextensible string, kept taut: string 1 and its pulleys only
         pulleys = [p for p in pulleys if p["id"] in ("pA1", "pP1")]
         strings = [{**strings[0], "label": "string-tube", "tension": "F"}]
-    return {"links": links, "pulleys": pulleys, "strings": strings,
-            "camera": {"position": [0.07, -0.1, 0.035], "look_at": [-0.02, -0.014, -0.035], "up": [0, 0, 1]}}
+    return {
+        "links": links,
+        "pulleys": pulleys,
+        "strings": strings,
+        "camera": {"position": [0.07, -0.1, 0.035], "look_at": [-0.02, -0.014, -0.035], "up": [0, 0, 1]},
+    }
 
 
 SIM = {"t_end": 2.0, "points": 401, "method": "LSODA", "rtol": 1e-8, "atol": 1e-12}
@@ -267,12 +397,14 @@ def rigid() -> tuple[dict, str]:
             "Compare with string_tube_unlike.json as the string stiffness grows."
         ),
         "parameters": pars,
-        "elements": joint_elements() + [
+        "elements": joint_elements()
+        + [
             {"id": "TF", "type": "TF", "parameters": {"modulus": "r1A"}, "description": "active pulley"},
             {"id": "F", "type": "0", "label": "F", "description": "string tension"},
             {"id": "TFP", "type": "TF", "parameters": {"modulus": "-r1P"}, "description": "passive pulley (unlike)"},
         ],
-        "bonds": joint_bonds() + [
+        "bonds": joint_bonds()
+        + [
             {"id": "b4", "from": "wA", "to": "TF", "to_port": "p1"},
             {"id": "b5", "from": "TF", "from_port": "p2", "to": "F"},
             {"id": "b9", "from": "F", "to": "TFP", "to_port": "p2"},
@@ -290,24 +422,33 @@ def rigid() -> tuple[dict, str]:
 def main() -> None:
     docs = [
         compliant(
-            "string_tube_unlike", "String-tube transmission I3 -> T3 (unlike)",
+            "string_tube_unlike",
+            "String-tube transmission I3 -> T3 (unlike)",
             f"{PAPER}, Fig. 3 and Section IV.C: the natural index finger joint I3 drives the passive "
             "thumb joint T3 through two string-tube pairs in the unlike configuration (the joints "
             "turn in opposite senses). Strings carry tension only (eq. 13). Reproduces Figs. 8, 9 and 11.",
-            like=False, pretension=0.0, theta_p0=math.radians(120),
+            like=False,
+            pretension=0.0,
+            theta_p0=math.radians(120),
         ),
         compliant(
-            "string_tube_unlike_pretensioned", "String-tube transmission I3 -> T3 (unlike, 10 N pretension)",
+            "string_tube_unlike_pretensioned",
+            "String-tube transmission I3 -> T3 (unlike, 10 N pretension)",
             f"{PAPER}, Section IV.C with 10 N pretension in both strings: the tensions stay within "
             "about 10 +/- 0.013 N (Fig. 10) and the motion and powers are unchanged.",
-            like=False, pretension=10.0, theta_p0=math.radians(120),
+            like=False,
+            pretension=10.0,
+            theta_p0=math.radians(120),
         ),
         compliant(
-            "string_tube_like", "String-tube transmission (like configuration)",
+            "string_tube_like",
+            "String-tube transmission (like configuration)",
             f"{PAPER}, Section II: the like configuration, strings wound the same way on both pulleys, "
             "so the passive joint turns in the same sense as the active one "
             "(dthetaA/dthetaP = +r1P/r1A). Same parameters as Section IV.C.",
-            like=True, pretension=0.0, theta_p0=math.radians(60),
+            like=True,
+            pretension=0.0,
+            theta_p0=math.radians(60),
         ),
         rigid(),
     ]

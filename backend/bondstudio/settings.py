@@ -13,7 +13,7 @@ variable                        meaning (default)
 ``BONDSTUDIO_FRONTEND``         built editor served at ``/`` (``<repo>/frontend/dist``)
 ``BONDSTUDIO_HOST``/``_PORT``   address ``bondstudio serve`` binds (``127.0.0.1``, ``8000``)
 ``BONDSTUDIO_ALLOWED_HOSTS``    host names the service answers to, comma separated; ``*`` for any
-                                (``127.0.0.1,localhost,::1``; see ``bondstudio.api.origins``)
+                                (``127.0.0.1,localhost,::1``; see ``bondstudio.services.origins``)
 ``BONDSTUDIO_MAX_ELEMENTS``     elements in one model (5000)
 ``BONDSTUDIO_MAX_BONDS``        bonds in one model (10000)
 ``BONDSTUDIO_MAX_DOCUMENT_BYTES``  bytes of one request body or saved document (5 MB)
@@ -52,9 +52,10 @@ variable                        meaning (default)
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 #: The checkout this module lives in (``backend/bondstudio/settings.py`` -> repository root).
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -142,12 +143,12 @@ class Settings:
             return self.database_url
         return f"sqlite:///{(Path(self.data_dir) / 'bondstudio.sqlite').resolve()}"
 
-    def with_(self, **changes: Any) -> "Settings":
+    def with_(self, **changes: Any) -> Settings:
         """A copy with some settings changed (``None`` values are ignored)."""
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
 
     @classmethod
-    def from_env(cls, environ: Mapping[str, str] | None = None, **overrides: Any) -> "Settings":
+    def from_env(cls, environ: Mapping[str, str] | None = None, **overrides: Any) -> Settings:
         """Settings from ``BONDSTUDIO_*`` environment variables, then ``overrides`` on top.
 
         Raises ``ValueError`` naming the variable when a value cannot be read.
@@ -193,7 +194,9 @@ class Settings:
             try:
                 value = kind(raw)
             except ValueError:
-                what = {_flag: "flag (0 or 1)", _names: "list of host names"}.get(kind, getattr(kind, "__name__", "value"))
+                what = {_flag: "flag (0 or 1)", _names: "list of host names"}.get(
+                    kind, getattr(kind, "__name__", "value")
+                )
                 raise ValueError(f"{PREFIX}{suffix}={raw!r} is not a valid {what}") from None
             if kind in (int, float) and (value < 0 or (value == 0 and attr != "save_pause")):
                 raise ValueError(f"{PREFIX}{suffix}={raw!r} must be positive")

@@ -15,8 +15,15 @@ def fixture_model(name: str = "oscillator") -> dict:
     return json.loads((FIXTURES / f"{name}.json").read_text())
 
 
-def assert_problem(response, status: int, *, field: str | None = None, code: str | None = None,
-                   element: str | None = None, bond: str | None = None) -> dict:
+def assert_problem(
+    response,
+    status: int,
+    *,
+    field: str | None = None,
+    code: str | None = None,
+    element: str | None = None,
+    bond: str | None = None,
+) -> dict:
     """The response is an error in the one shape, and some problem names what is expected."""
     assert response.status_code == status, response.text
     body = response.json()
@@ -25,7 +32,8 @@ def assert_problem(response, status: int, *, field: str | None = None, code: str
         assert {"code", "message", "field", "elements", "bonds", "hint"} <= set(p), p
         assert p["message"]
     matches = [
-        p for p in body["detail"]
+        p
+        for p in body["detail"]
         if (field is None or p["field"] == field or (p["field"] or "").startswith(field))
         and (code is None or p["code"] == code)
         and (element is None or element in p["elements"])
@@ -35,10 +43,8 @@ def assert_problem(response, status: int, *, field: str | None = None, code: str
     return matches[0]
 
 
-
 # -- a real server process ---------------------------------------------------------------------
 
-import contextlib
 import os
 import signal
 import socket
@@ -58,8 +64,9 @@ def free_port() -> int:
 class ServerProcess:
     """``python -m bondstudio.api.server`` in its own process, on 127.0.0.1."""
 
-    def __init__(self, data_dir, models_dir=None, env: dict | None = None, port: int | None = None,
-                 host: str | None = None):
+    def __init__(
+        self, data_dir, models_dir=None, env: dict | None = None, port: int | None = None, host: str | None = None
+    ):
         self.port = port or free_port()
         self.host = host
         self.url = f"http://127.0.0.1:{self.port}"
@@ -71,7 +78,7 @@ class ServerProcess:
         self.proc: subprocess.Popen | None = None
         self.log = None
 
-    def start(self, timeout: float = 90) -> "ServerProcess":
+    def start(self, timeout: float = 90) -> ServerProcess:
         cmd = [sys.executable, "-m", "bondstudio.api.server", "--port", str(self.port), "--data", str(self.data_dir)]
         if self.host:
             cmd += ["--host", self.host]
@@ -115,7 +122,7 @@ class ServerProcess:
         if self.log:
             self.log.close()
 
-    def __enter__(self) -> "ServerProcess":
+    def __enter__(self) -> ServerProcess:
         return self.start()
 
     def __exit__(self, *exc) -> None:

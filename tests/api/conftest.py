@@ -7,12 +7,11 @@ import shutil
 from pathlib import Path
 
 import pytest
+from api_helpers import FIXTURES, TEST_HOSTS, fixture_model
 from fastapi.testclient import TestClient
 
 from bondstudio.api import create_app
-from bondstudio.settings import REPO_ROOT, Settings
-
-from api_helpers import FIXTURES, TEST_HOSTS, fixture_model
+from bondstudio.settings import Settings
 
 
 @pytest.fixture
@@ -30,8 +29,12 @@ def models_dir(tmp_path) -> Path:
 
 @pytest.fixture
 def settings(tmp_path, models_dir) -> Settings:
-    return Settings(data_dir=tmp_path / "data", models_dir=models_dir, frontend_dir=tmp_path / "no-frontend",
-                    allowed_hosts=TEST_HOSTS)
+    return Settings(
+        data_dir=tmp_path / "data",
+        models_dir=models_dir,
+        frontend_dir=tmp_path / "no-frontend",
+        allowed_hosts=TEST_HOSTS,
+    )
 
 
 @pytest.fixture

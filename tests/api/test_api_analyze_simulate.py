@@ -9,13 +9,13 @@ import time
 
 import numpy as np
 import pytest
+from api_helpers import assert_problem
 from fastapi.testclient import TestClient
 
-from api_helpers import assert_problem
 from bondstudio.api import create_app
 from bondstudio.model import parse_document
 from bondstudio.settings import REPO_ROOT
-from bondstudio.simulation import simulate
+from bondstudio.solving.simulate import simulate
 
 LIBRARY = sorted(p.stem for p in (REPO_ROOT / "models").glob("*.json"))
 
@@ -25,6 +25,7 @@ def library_model(name: str) -> dict:
 
 
 # -- analyze --------------------------------------------------------------------------------
+
 
 def test_analyze_gives_strokes_steps_states_and_equations(client, oscillator):
     r = client.post("/api/analyze", json={"model": oscillator})
@@ -57,7 +58,8 @@ def test_causal_conflict_is_200_with_partial_strokes_and_diagnostics(client, osc
         {"id": "D", "type": "R", "parameters": {"resistance": "b"}},
     ]
     oscillator["bonds"] = [
-        {"id": "b1", "from": "E1", "to": "J0"}, {"id": "b2", "from": "E2", "to": "J0"},
+        {"id": "b1", "from": "E1", "to": "J0"},
+        {"id": "b2", "from": "E2", "to": "J0"},
         {"id": "b3", "from": "J0", "to": "D"},
     ]
     r = client.post("/api/analyze", json={"model": oscillator})
@@ -68,8 +70,7 @@ def test_causal_conflict_is_200_with_partial_strokes_and_diagnostics(client, osc
     assert {"E1", "E2"} & set(conflict["elements"]) and conflict["bonds"] and conflict["hint"]
     assert a["causality"]  # the strokes that could be placed are still there
     # and simulating it is refused, naming the junction
-    assert_problem(client.post("/api/simulate", json={"model": oscillator}), 422,
-                   code="causal-conflict", element="E2")
+    assert_problem(client.post("/api/simulate", json={"model": oscillator}), 422, code="causal-conflict", element="E2")
 
 
 def test_malformed_graph_is_422_naming_element_bond_and_field(client, oscillator):
@@ -84,11 +85,16 @@ def test_malformed_graph_is_422_naming_element_bond_and_field(client, oscillator
 
 def test_unknown_name_in_a_law_is_422(client, oscillator):
     oscillator["elements"][2]["parameters"]["inertance"] = "mass_that_does_not_exist"
-    assert_problem(client.post("/api/analyze", json={"model": oscillator}), 422, element="M",
-                   field="model.elements[2].parameters.inertance")
+    assert_problem(
+        client.post("/api/analyze", json={"model": oscillator}),
+        422,
+        element="M",
+        field="model.elements[2].parameters.inertance",
+    )
 
 
 # -- simulate -------------------------------------------------------------------------------
+
 
 def test_simulate_matches_the_engine_and_the_csv_columns(client, oscillator):
     r = client.post("/api/simulate", json={"model": oscillator, "parameters": {"k": 400}, "t_end": 1, "points": 101})
@@ -98,10 +104,14 @@ def test_simulate_matches_the_engine_and_the_csv_columns(client, oscillator):
     direct = simulate(parse_document(oscillator), parameters={"k": 400}, t_end=1, points=101)
     assert body["columns"] == direct.columns
     for name in direct.series:
-        np.testing.assert_allclose(np.array(body["series"][name], dtype=float), direct.series[name], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(
+            np.array(body["series"][name], dtype=float), direct.series[name], rtol=1e-9, atol=1e-12
+        )
     assert body["stats"]["method"] == "LSODA"
 
-    r = client.post("/api/simulate?format=csv", json={"model": oscillator, "parameters": {"k": 400}, "t_end": 1, "points": 101})
+    r = client.post(
+        "/api/simulate?format=csv", json={"model": oscillator, "parameters": {"k": 400}, "t_end": 1, "points": 101}
+    )
     assert r.headers["content-type"].startswith("text/csv")
     rows = list(csv.reader(io.StringIO(r.text)))
     assert rows[0] == ["t", *direct.columns] and len(rows) == 102
@@ -120,8 +130,16 @@ def test_a_changed_parameter_changes_the_result(client, oscillator):
 def test_static_spring_deflection_is_right(client, oscillator):
     # constant force F0 on a damped spring settles at q = F0 / k
     oscillator["elements"][0]["parameters"]["effort"] = "F0*min(1, 1 + t)"
-    r = client.post("/api/simulate", json={"model": oscillator, "parameters": {"F0": 5, "b": 20, "k": 100},
-                                           "t_end": 10, "points": 11, "series": ["K.q"]})
+    r = client.post(
+        "/api/simulate",
+        json={
+            "model": oscillator,
+            "parameters": {"F0": 5, "b": 20, "k": 100},
+            "t_end": 10,
+            "points": 11,
+            "series": ["K.q"],
+        },
+    )
     assert r.json()["series"]["K.q"][-1] == pytest.approx(0.05, rel=1e-4)
 
 
@@ -137,19 +155,22 @@ def test_every_library_model_simulates_through_the_api(client, name):
     assert all(len(v) == 51 for v in r.json()["series"].values())
 
 
-@pytest.mark.parametrize("body,field,code", [
-    ({"parameters": {"nope": 1}}, "parameters.nope", "unknown-parameter"),
-    ({"parameters": {"k": "soft"}}, "parameters.k", None),
-    ({"t_end": -1}, "t_end", None),
-    ({"t_end": 0}, "t_end", None),
-    ({"points": 1}, "points", None),
-    ({"points": 10**9}, "points", "out-of-range"),
-    ({"t_end": 1e9}, "t_end", "out-of-range"),
-    ({"method": "Euler"}, "method", "bad-setting"),
-    ({"rtol": 2}, "rtol", None),
-    ({"series": ["nope"]}, "series[0]", "unknown-series"),
-    ({"colour": "red"}, "colour", None),
-])
+@pytest.mark.parametrize(
+    "body,field,code",
+    [
+        ({"parameters": {"nope": 1}}, "parameters.nope", "unknown-parameter"),
+        ({"parameters": {"k": "soft"}}, "parameters.k", None),
+        ({"t_end": -1}, "t_end", None),
+        ({"t_end": 0}, "t_end", None),
+        ({"points": 1}, "points", None),
+        ({"points": 10**9}, "points", "out-of-range"),
+        ({"t_end": 1e9}, "t_end", "out-of-range"),
+        ({"method": "Euler"}, "method", "bad-setting"),
+        ({"rtol": 2}, "rtol", None),
+        ({"series": ["nope"]}, "series[0]", "unknown-series"),
+        ({"colour": "red"}, "colour", None),
+    ],
+)
 def test_bad_simulation_requests_name_the_field(client, oscillator, body, field, code):
     assert_problem(client.post("/api/simulate", json={"model": oscillator, **body}), 422, field=field, code=code)
 
@@ -157,22 +178,40 @@ def test_bad_simulation_requests_name_the_field(client, oscillator, body, field,
 def test_document_defaults_beyond_the_limits_name_the_document_field(settings, oscillator):
     oscillator["simulation"]["points"] = 5000
     with TestClient(create_app(settings.with_(max_points=1000))) as c:
-        assert_problem(c.post("/api/simulate", json={"model": oscillator}), 422,
-                       field="model.simulation.points", code="out-of-range")
+        assert_problem(
+            c.post("/api/simulate", json={"model": oscillator}),
+            422,
+            field="model.simulation.points",
+            code="out-of-range",
+        )
 
 
 def test_bad_parameter_expression_in_the_document_is_placed_in_the_model(client, oscillator):
     oscillator["parameters"]["k"]["value"] = "m*"
-    assert_problem(client.post("/api/simulate", json={"model": oscillator}), 422,
-                   field="model.parameters.k.value", code="bad-expression")
+    assert_problem(
+        client.post("/api/simulate", json={"model": oscillator}),
+        422,
+        field="model.parameters.k.value",
+        code="bad-expression",
+    )
 
 
 def test_runaway_simulation_is_stopped_at_the_time_budget(settings, oscillator):
     # very stiff spring, explicit integrator, tight tolerances, a long span: it would run for ages
     with TestClient(create_app(settings.with_(time_budget=0.5))) as c:
         start = time.monotonic()
-        r = c.post("/api/simulate", json={"model": oscillator, "parameters": {"k": 1e9, "b": 0},
-                                          "method": "RK45", "rtol": 1e-12, "atol": 1e-14, "t_end": 1000, "points": 11})
+        r = c.post(
+            "/api/simulate",
+            json={
+                "model": oscillator,
+                "parameters": {"k": 1e9, "b": 0},
+                "method": "RK45",
+                "rtol": 1e-12,
+                "atol": 1e-14,
+                "t_end": 1000,
+                "points": 11,
+            },
+        )
         assert time.monotonic() - start < 5
         p = assert_problem(r, 422, code="time-budget", field="model")
         assert p["hint"]
@@ -180,7 +219,7 @@ def test_runaway_simulation_is_stopped_at_the_time_budget(settings, oscillator):
 
 
 def test_only_parameters_changed_reuses_the_analysis(client, oscillator):
-    from bondstudio import engine
+    from bondstudio.pipeline import analysis as engine
 
     client.post("/api/simulate", json={"model": oscillator})
     calls = []
@@ -197,6 +236,7 @@ def test_only_parameters_changed_reuses_the_analysis(client, oscillator):
 
 
 # -- validate -------------------------------------------------------------------------------
+
 
 def test_validate_reports_every_problem_with_200(client, oscillator):
     r = client.post("/api/validate", json={"model": oscillator})
@@ -218,5 +258,8 @@ def test_validate_reports_every_problem_with_200(client, oscillator):
 
 def test_validate_still_refuses_a_malformed_request(client):
     assert_problem(client.post("/api/validate", json={"model": "text"}), 422, field="model")
-    assert_problem(client.post("/api/validate", content=b"{", headers={"content-type": "application/json"}),
-                   422, code="invalid-json")
+    assert_problem(
+        client.post("/api/validate", content=b"{", headers={"content-type": "application/json"}),
+        422,
+        code="invalid-json",
+    )

@@ -10,7 +10,6 @@ import threading
 import time
 
 import httpx
-
 from api_helpers import ServerProcess, fixture_model
 
 
@@ -37,8 +36,9 @@ def test_kill_during_a_save_keeps_earlier_revisions(tmp_path):
         assert r.status_code == 201, r.text
         mid = r.json()["id"]
         for n in range(2, 5):
-            r = httpx.put(f"{server.url}/api/models/{mid}", json={"model": revision_doc(n), "message": f"r{n}"},
-                          timeout=10)
+            r = httpx.put(
+                f"{server.url}/api/models/{mid}", json={"model": revision_doc(n), "message": f"r{n}"}, timeout=10
+            )
             assert r.status_code == 200 and r.json()["revision"] == n
         saved = {n: httpx.get(f"{server.url}/api/models/{mid}/revisions/{n}").json()["document"] for n in range(1, 5)}
 
@@ -47,8 +47,9 @@ def test_kill_during_a_save_keeps_earlier_revisions(tmp_path):
 
         def fifth_save():
             try:
-                outcome["response"] = httpx.put(f"{server.url}/api/models/{mid}",
-                                                json={"model": revision_doc(5), "message": "r5"}, timeout=10)
+                outcome["response"] = httpx.put(
+                    f"{server.url}/api/models/{mid}", json={"model": revision_doc(5), "message": "r5"}, timeout=10
+                )
             except httpx.HTTPError as exc:
                 outcome["error"] = exc
 

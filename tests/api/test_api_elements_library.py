@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import json
 
+from api_helpers import assert_problem
 from fastapi.testclient import TestClient
 
-from api_helpers import assert_problem
-from bondstudio import mechanics
 from bondstudio.api import create_app
-from bondstudio.elements import library
+from bondstudio.elements import modules as mechanics
+from bondstudio.elements.types import library
 
 
 def test_elements_are_the_backend_library(client):
@@ -26,10 +26,16 @@ def test_elements_are_the_backend_library(client):
 def test_library_lists_and_opens_models(client, oscillator):
     r = client.get("/api/library")
     assert r.status_code == 200
-    assert r.json() == [{
-        "name": "oscillator", "title": "Driven mass-spring-damper",
-        "description": oscillator["description"], "elements": 5, "bonds": 4, "parameters": 4,
-    }]
+    assert r.json() == [
+        {
+            "name": "oscillator",
+            "title": "Driven mass-spring-damper",
+            "description": oscillator["description"],
+            "elements": 5,
+            "bonds": 4,
+            "parameters": 4,
+        }
+    ]
     doc = client.get("/api/library/oscillator").json()
     assert doc["name"] == oscillator["name"]
     assert {k: doc["bonds"][0][k] for k in ("id", "from", "to")} == {"id": "b1", "from": "F", "to": "J"}
@@ -55,6 +61,7 @@ def test_library_sees_changed_files(client, models_dir, oscillator):
     oscillator["name"] = "Renamed"
     (models_dir / "oscillator.json").write_text(json.dumps(oscillator))
     import os
+
     os.utime(models_dir / "oscillator.json", (1, 1))  # a different mtime, whatever the clock
     assert client.get("/api/library").json()[0]["title"] == "Renamed"
 

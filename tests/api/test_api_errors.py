@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import json
-
+from api_helpers import assert_problem
 from fastapi.testclient import TestClient
 
-from api_helpers import assert_problem
 from bondstudio.api import create_app
 
 
@@ -19,9 +17,11 @@ def test_invalid_json(client):
 
 
 def test_nan_and_infinity_are_refused(client):
-    for raw in (b'{"model": {"name": "x", "parameters": {"k": {"value": NaN}}}}',
-                b'{"model": {"name": "x", "parameters": {"k": {"value": Infinity}}}}',
-                b'{"model": {"name": "x", "parameters": {"k": {"value": 1e999}}}}'):
+    for raw in (
+        b'{"model": {"name": "x", "parameters": {"k": {"value": NaN}}}}',
+        b'{"model": {"name": "x", "parameters": {"k": {"value": Infinity}}}}',
+        b'{"model": {"name": "x", "parameters": {"k": {"value": 1e999}}}}',
+    ):
         assert_problem(post_raw(client, "/api/models", raw), 422, field="body", code="invalid-json")
 
 
@@ -40,15 +40,16 @@ def test_missing_and_extra_fields(client, oscillator):
 
 def test_bad_element_id_names_the_element_path(client, oscillator):
     oscillator["elements"][0]["id"] = "not an identifier"
-    assert_problem(client.post("/api/models", json={"model": oscillator}), 422,
-                   field="model.elements[0].id")
+    assert_problem(client.post("/api/models", json={"model": oscillator}), 422, field="model.elements[0].id")
 
 
 def test_wrong_format_and_newer_version(client, oscillator):
-    assert_problem(client.post("/api/models", json={"model": {**oscillator, "format": "other"}}), 422,
-                   field="model.format")
-    assert_problem(client.post("/api/models", json={"model": {**oscillator, "version": 99}}), 422,
-                   field="model.version")
+    assert_problem(
+        client.post("/api/models", json={"model": {**oscillator, "format": "other"}}), 422, field="model.format"
+    )
+    assert_problem(
+        client.post("/api/models", json={"model": {**oscillator, "version": 99}}), 422, field="model.version"
+    )
 
 
 def test_unknown_route_and_method(client):
@@ -65,6 +66,7 @@ def test_body_size_limit(settings, oscillator):
         def chunks():  # no Content-Length: the bytes are counted as they come
             yield b'{"model": {"name": "' + b"y" * 1500
             yield b"y" * 1500 + b'"}}'
+
         r = c.post("/api/models", content=chunks(), headers={"content-type": "application/json"})
         assert_problem(r, 413, code="too-large")
         assert c.get("/api/health").status_code == 200
@@ -78,8 +80,11 @@ def test_element_and_bond_count_limits(settings, oscillator):
 
 
 def test_every_error_body_is_json_with_the_one_shape(client):
-    for r in (client.get("/api/models/x/revisions/1"), client.post("/api/models", content=b"x"),
-              client.put("/api/models/x", json={})):
+    for r in (
+        client.get("/api/models/x/revisions/1"),
+        client.post("/api/models", content=b"x"),
+        client.put("/api/models/x", json={}),
+    ):
         assert r.headers["content-type"] == "application/json"
         assert_problem(r, r.status_code)
         assert "Traceback" not in r.text

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import sqlite3
 
+from api_helpers import assert_problem
 from fastapi.testclient import TestClient
 
-from api_helpers import assert_problem
 from bondstudio.api import create_app
 
 
@@ -67,8 +67,12 @@ def test_delete_is_reversible(client, oscillator):
 def test_stale_base_revision_is_a_conflict(client, oscillator):
     mid = create(client, oscillator)["id"]
     assert client.put(f"/api/models/{mid}", json={"model": oscillator, "base_revision": 1}).status_code == 200
-    p = assert_problem(client.put(f"/api/models/{mid}", json={"model": oscillator, "base_revision": 1}),
-                       409, code="revision-conflict", field="base_revision")
+    p = assert_problem(
+        client.put(f"/api/models/{mid}", json={"model": oscillator, "base_revision": 1}),
+        409,
+        code="revision-conflict",
+        field="base_revision",
+    )
     assert p["hint"]
     assert client.get(f"/api/models/{mid}").json()["revision"] == 2
 
@@ -82,19 +86,24 @@ def test_unknown_model_and_revision(client, oscillator):
 
 def test_invalid_document_is_not_saved_and_names_the_element(client, oscillator):
     oscillator["elements"][2]["initial"] = {"not": "a number"}
-    assert_problem(client.post("/api/models", json={"model": oscillator}), 422, element="M",
-                   field="model.elements[2].initial")
+    assert_problem(
+        client.post("/api/models", json={"model": oscillator}), 422, element="M", field="model.elements[2].initial"
+    )
     oscillator["elements"][2]["initial"] = 0
     oscillator["bonds"][1]["colour"] = "red"
-    assert_problem(client.post("/api/models", json={"model": oscillator}), 422, bond="b2",
-                   field="model.bonds[1].colour")
+    assert_problem(
+        client.post("/api/models", json={"model": oscillator}), 422, bond="b2", field="model.bonds[1].colour"
+    )
     assert client.get("/api/models").json() == []
 
 
 def test_old_document_version_is_migrated_on_save(client):
-    v0 = {"name": "old", "parameters": {"k": 3.0},
-          "elements": [{"id": "a", "type": "C"}, {"id": "j", "type": "0"}],
-          "bonds": [{"id": "b1", "source": "j", "target": "a"}]}
+    v0 = {
+        "name": "old",
+        "parameters": {"k": 3.0},
+        "elements": [{"id": "a", "type": "C"}, {"id": "j", "type": "0"}],
+        "bonds": [{"id": "b1", "source": "j", "target": "a"}],
+    }
     m = create(client, v0)
     from bondstudio.model import VERSION
 

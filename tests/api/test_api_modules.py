@@ -7,12 +7,12 @@ import copy
 import json
 
 import pytest
+from api_helpers import assert_problem
 
 import bondstudio as bs
-from api_helpers import assert_problem
-from bondstudio import mechanics
-from bondstudio.diagnostics import ModelError
-from bondstudio.elements import element_type
+from bondstudio.core.diagnostics import ModelError
+from bondstudio.elements import modules as mechanics
+from bondstudio.elements.types import element_type
 from bondstudio.settings import REPO_ROOT
 
 
@@ -25,6 +25,7 @@ def inner(client, model: dict, element: str, **extra):
 
 
 # -- the module types in the element library ---------------------------------------------------
+
 
 def test_elements_list_the_module_types_after_the_primitives(client):
     types = client.get("/api/elements").json()
@@ -44,8 +45,14 @@ def test_elements_list_the_module_types_after_the_primitives(client):
     params = {p["name"]: p for p in body["parameters"]}
     assert list(params) == ["mass", "inertia", "position", "angle", "velocity", "angular_velocity", "gravity"]
     assert {n: p["unit"] for n, p in params.items()} == {
-        "mass": "kg", "inertia": "kg m^2", "position": "m", "angle": "rad", "velocity": "m/s",
-        "angular_velocity": "rad/s", "gravity": "m/s^2"}
+        "mass": "kg",
+        "inertia": "kg m^2",
+        "position": "m",
+        "angle": "rad",
+        "velocity": "m/s",
+        "angular_velocity": "rad/s",
+        "gravity": "m/s^2",
+    }
     assert params["mass"]["required"] and params["inertia"]["required"] and not params["gravity"]["required"]
     assert params["inertia"]["dimension"] == 3 and len(params["inertia"]["default"]) == 3
     assert params["gravity"]["default"] is None  # no gravity unless asked for
@@ -67,8 +74,12 @@ def test_a_module_type_is_not_a_primitive_element():
 
 
 def _body(parameters: dict, points: dict | None = None) -> dict:
-    return {"id": "B", "type": "RigidBody", "parameters": parameters,
-            "points": points if points is not None else mechanics.RIGID_BODY.points.default}
+    return {
+        "id": "B",
+        "type": "RigidBody",
+        "parameters": parameters,
+        "points": points if points is not None else mechanics.RIGID_BODY.points.default,
+    }
 
 
 def test_the_builders_check_an_instance_against_the_same_table():
@@ -101,9 +112,13 @@ def test_a_body_dropped_with_the_defaults_and_driven_at_a_port_is_integrally_cau
     params = {p["name"]: p["default"] for p in body["parameters"] if p["default"] is not None}
     first = next(iter(body["points"]["default"]))
     doc = {
-        "format": "bondstudio-model", "version": 2, "name": "pushed body",
-        "elements": [{"id": "Se1", "type": "Se", "parameters": {"effort": 0.0}},
-                     {"id": "RigidBody1", "type": "RigidBody", "parameters": params, "points": body["points"]["default"]}],
+        "format": "bondstudio-model",
+        "version": 2,
+        "name": "pushed body",
+        "elements": [
+            {"id": "Se1", "type": "Se", "parameters": {"effort": 0.0}},
+            {"id": "RigidBody1", "type": "RigidBody", "parameters": params, "points": body["points"]["default"]},
+        ],
         "bonds": [{"id": "b1", "from": "Se1", "to": "RigidBody1", "to_port": first, "dimension": 3}],
     }
     r = client.post("/api/analyze", json={"model": doc})
@@ -112,6 +127,7 @@ def test_a_body_dropped_with_the_defaults_and_driven_at_a_port_is_integrally_cau
 
 
 # -- the inner graph of an instance ------------------------------------------------------------
+
 
 def test_inner_graph_of_a_rigid_body_with_its_ports_and_causality(client):
     model = finger()
@@ -175,22 +191,37 @@ def test_inner_causality_follows_the_outer_graph(client):
 
 def test_inner_graph_of_a_user_submodel_and_of_one_nested_in_it(client):
     cell = {
-        "description": "a mass on a spring", "parameters": {"m": {"value": 1.0, "unit": "kg"}, "k": {"value": 4.0}},
-        "elements": [{"id": "v", "type": "1"}, {"id": "M", "type": "I", "parameters": {"inertance": "m"}},
-                     {"id": "K", "type": "C", "parameters": {"stiffness": "k"}}],
+        "description": "a mass on a spring",
+        "parameters": {"m": {"value": 1.0, "unit": "kg"}, "k": {"value": 4.0}},
+        "elements": [
+            {"id": "v", "type": "1"},
+            {"id": "M", "type": "I", "parameters": {"inertance": "m"}},
+            {"id": "K", "type": "C", "parameters": {"stiffness": "k"}},
+        ],
         "bonds": [{"id": "b1", "from": "v", "to": "M"}, {"id": "b2", "from": "v", "to": "K"}],
         "ports": {"p": {"element": "v"}},
     }
     pair = {
-        "elements": [{"id": "left", "type": "module", "module": "cell"}, {"id": "right", "type": "module", "module": "cell"},
-                     {"id": "link", "type": "0"}],
-        "bonds": [{"id": "l", "from": "link", "to": "left", "to_port": "p"}, {"id": "r", "from": "link", "to": "right", "to_port": "p"}],
+        "elements": [
+            {"id": "left", "type": "module", "module": "cell"},
+            {"id": "right", "type": "module", "module": "cell"},
+            {"id": "link", "type": "0"},
+        ],
+        "bonds": [
+            {"id": "l", "from": "link", "to": "left", "to_port": "p"},
+            {"id": "r", "from": "link", "to": "right", "to_port": "p"},
+        ],
         "ports": {"drive": {"element": "link"}},
     }
     model = {
-        "format": "bondstudio-model", "version": 2, "name": "two cells", "modules": {"cell": cell, "pair": pair},
-        "elements": [{"id": "F", "type": "Se", "parameters": {"effort": "sin(t)"}},
-                     {"id": "P", "type": "module", "module": "pair"}],
+        "format": "bondstudio-model",
+        "version": 2,
+        "name": "two cells",
+        "modules": {"cell": cell, "pair": pair},
+        "elements": [
+            {"id": "F", "type": "Se", "parameters": {"effort": "sin(t)"}},
+            {"id": "P", "type": "module", "module": "pair"},
+        ],
         "bonds": [{"id": "d", "from": "F", "to": "P", "to_port": "drive"}],
     }
     outer = inner(client, model, "P").json()
@@ -203,7 +234,9 @@ def test_inner_graph_of_a_user_submodel_and_of_one_nested_in_it(client):
     assert nested["ports"][0]["bonds"] == ["r"]  # the bond of the enclosing module at its port
     assert nested["causality"] == {"b1": flat["P__right__b1"], "b2": flat["P__right__b2"]}
     assert nested["parameters"]["k"]["value"] == 4.0
-    assert_problem(inner(client, model, "P", path=["nope"]), 422, field="path[0]", code="unknown-element", element="nope")
+    assert_problem(
+        inner(client, model, "P", path=["nope"]), 422, field="path[0]", code="unknown-element", element="nope"
+    )
 
 
 def test_inner_graph_is_given_when_the_rest_of_the_model_is_broken(client):
@@ -215,13 +248,25 @@ def test_inner_graph_is_given_when_the_rest_of_the_model_is_broken(client):
     assert [p["name"] for p in body.json()["ports"]] == ["O1", "O2", "omega", "com"]
 
 
-@pytest.mark.parametrize("change, element, field, code", [
-    (lambda m: None, "nope", "element", "unknown-element"),
-    (lambda m: None, "tip", "element", "not-a-module"),
-    (lambda m: m["elements"][3]["parameters"].pop("mass"), "link1", "model.elements[3].parameters", "missing-parameter"),
-    (lambda m: m["elements"][3]["parameters"].update(colour=1), "link1", "model.elements[3].parameters.colour",
-     "unknown-parameter"),
-])
+@pytest.mark.parametrize(
+    "change, element, field, code",
+    [
+        (lambda m: None, "nope", "element", "unknown-element"),
+        (lambda m: None, "tip", "element", "not-a-module"),
+        (
+            lambda m: m["elements"][3]["parameters"].pop("mass"),
+            "link1",
+            "model.elements[3].parameters",
+            "missing-parameter",
+        ),
+        (
+            lambda m: m["elements"][3]["parameters"].update(colour=1),
+            "link1",
+            "model.elements[3].parameters.colour",
+            "unknown-parameter",
+        ),
+    ],
+)
 def test_errors_name_the_element(client, change, element, field, code):
     model = finger()
     change(model)

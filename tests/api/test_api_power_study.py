@@ -10,12 +10,11 @@ import time
 
 import numpy as np
 import pytest
+from api_helpers import TEST_HOSTS, ServerProcess, assert_problem
 from fastapi.testclient import TestClient
 
 from bondstudio.api import create_app
 from bondstudio.settings import REPO_ROOT, Settings
-
-from api_helpers import TEST_HOSTS, ServerProcess, assert_problem
 
 ACTIVE = json.loads((REPO_ROOT / "models" / "active_prosthesis.json").read_text())
 TRACKING = {"kind": "max_abs_difference", "signal": "thetaA", "other": "thetaP"}
@@ -26,13 +25,23 @@ def active() -> dict:
 
 
 def study_body(axes=None, measure=None, points=51, **more) -> dict:
-    return {"model": active(), "axes": axes or [{"parameter": "KP", "values": [2.0, 8.0]}],
-            "measure": measure or TRACKING, "settings": {"points": points}, **more}
+    return {
+        "model": active(),
+        "axes": axes or [{"parameter": "KP", "values": [2.0, 8.0]}],
+        "measure": measure or TRACKING,
+        "settings": {"points": points},
+        **more,
+    }
 
 
 def app_settings(tmp_path, **limits) -> Settings:
-    return Settings(data_dir=tmp_path / "data", models_dir=REPO_ROOT / "models",
-                    frontend_dir=tmp_path / "no-frontend", allowed_hosts=TEST_HOSTS, **{"study_workers": 2, "max_study_runs": 16, **limits})
+    return Settings(
+        data_dir=tmp_path / "data",
+        models_dir=REPO_ROOT / "models",
+        frontend_dir=tmp_path / "no-frontend",
+        allowed_hosts=TEST_HOSTS,
+        **{"study_workers": 2, "max_study_runs": 16, **limits},
+    )
 
 
 @pytest.fixture(scope="module")
@@ -54,6 +63,7 @@ def wait_for(client, study_id, timeout=60.0) -> dict:
 
 # -- the power view --------------------------------------------------------------------------
 
+
 def test_power_view_of_the_active_prosthesis_shows_the_external_power_and_balances(client):
     r = client.post("/api/power", json={"model": active(), "parameters": {"alpha": 0.2}, "points": 201})
     assert r.status_code == 200, r.text
@@ -69,8 +79,9 @@ def test_power_view_of_the_active_prosthesis_shows_the_external_power_and_balanc
     assert roles["JA"] == roles["JP"] == roles["KPA"] == "stored" and roles["RjA"] == "dissipated"
     # the NCTF's power over time is the model's own P_ext output, from /api/simulate (the solver
     # steps differ a little with the energy states, hence the tolerance)
-    sim = client.post("/api/simulate", json={"model": active(), "parameters": {"alpha": 0.2}, "points": 201,
-                                             "series": ["P_ext"]}).json()
+    sim = client.post(
+        "/api/simulate", json={"model": active(), "parameters": {"alpha": 0.2}, "points": 201, "series": ["P_ext"]}
+    ).json()
     p_ext = np.array(sim["series"]["P_ext"])
     np.testing.assert_allclose(view["elements"]["NCA"], p_ext, rtol=0, atol=1e-6 * np.abs(p_ext).max())
 
@@ -82,8 +93,12 @@ def test_power_view_with_alpha_one_has_no_external_power(client):
 
 
 def test_power_errors_name_the_field(client):
-    assert_problem(client.post("/api/power", json={"model": active(), "parameters": {"nope": 1.0}}),
-                   422, field="parameters.nope", code="unknown-parameter")
+    assert_problem(
+        client.post("/api/power", json={"model": active(), "parameters": {"nope": 1.0}}),
+        422,
+        field="parameters.nope",
+        code="unknown-parameter",
+    )
     assert_problem(client.post("/api/power", json={"model": active(), "points": 10**7}), 422, field="points")
     assert_problem(client.post("/api/power", json={"model": active(), "series": ["x"]}), 422, field="series")
     bad = active()
@@ -92,6 +107,7 @@ def test_power_errors_name_the_field(client):
 
 
 # -- studies ---------------------------------------------------------------------------------
+
 
 def test_measures_are_listed_with_the_fields_they_need(client):
     measures = {m["kind"]: m for m in client.get("/api/studies/measures").json()}
@@ -114,8 +130,15 @@ def test_a_2x2_study_gives_the_grid_of_single_simulations(client):
     assert result["axes"][1] == {"parameter": "KD", "values": [0.005, 0.02]}
     for i, kp in enumerate([2.0, 8.0]):
         for j, kd in enumerate([0.005, 0.02]):
-            sim = client.post("/api/simulate", json={"model": active(), "parameters": {"KP": kp, "KD": kd},
-                                                     "points": 51, "series": ["thetaA", "thetaP"]}).json()
+            sim = client.post(
+                "/api/simulate",
+                json={
+                    "model": active(),
+                    "parameters": {"KP": kp, "KD": kd},
+                    "points": 51,
+                    "series": ["thetaA", "thetaP"],
+                },
+            ).json()
             expected = np.max(np.abs(np.array(sim["series"]["thetaA"]) - np.array(sim["series"]["thetaP"])))
             assert result["values"][2 * i + j] == pytest.approx(expected, rel=1e-9)
     assert result["values"][2] < result["values"][0]  # tracking error falls as KP grows
@@ -152,18 +175,34 @@ def test_progress_refuses_pages_of_other_sites(client):
 
 
 def test_bad_studies_are_refused_naming_the_field(client):
-    assert_problem(client.post("/api/studies", json=study_body([{"parameter": "nope", "values": [1.0]}])),
-                   422, field="axes[0].parameter", code="unknown-parameter")
+    assert_problem(
+        client.post("/api/studies", json=study_body([{"parameter": "nope", "values": [1.0]}])),
+        422,
+        field="axes[0].parameter",
+        code="unknown-parameter",
+    )
     too_big = [{"parameter": "KP", "start": 1, "stop": 2, "count": 5}, {"parameter": "KD", "values": [0.01] * 4}]
     p = assert_problem(client.post("/api/studies", json=study_body(too_big)), 422, field="axes", code="too-many-runs")
     assert "20" in p["message"] and "16" in p["message"]
-    assert_problem(client.post("/api/studies", json=study_body([{"parameter": "KP", "values": [1.0], "count": 2}])),
-                   422, field="axes[0]")
-    assert_problem(client.post("/api/studies", json=study_body([{"parameter": "KP", "start": 1.0}])), 422, field="axes[0]")
-    assert_problem(client.post("/api/studies", json=study_body(measure={"kind": "peak", "signal": "zz"})),
-                   422, field="measure.signal", code="unknown-series")
-    assert_problem(client.post("/api/studies", json=study_body(measure={"kind": "max_abs_difference", "signal": "thetaA"})),
-                   422, field="measure.other")
+    assert_problem(
+        client.post("/api/studies", json=study_body([{"parameter": "KP", "values": [1.0], "count": 2}])),
+        422,
+        field="axes[0]",
+    )
+    assert_problem(
+        client.post("/api/studies", json=study_body([{"parameter": "KP", "start": 1.0}])), 422, field="axes[0]"
+    )
+    assert_problem(
+        client.post("/api/studies", json=study_body(measure={"kind": "peak", "signal": "zz"})),
+        422,
+        field="measure.signal",
+        code="unknown-series",
+    )
+    assert_problem(
+        client.post("/api/studies", json=study_body(measure={"kind": "max_abs_difference", "signal": "thetaA"})),
+        422,
+        field="measure.other",
+    )
     assert_problem(client.post("/api/studies", json=study_body(measure={"kind": "loudest"})), 422, field="measure.kind")
     assert_problem(client.post("/api/studies", json=study_body(points=10**7)), 422, field="settings.points")
     body = study_body()
@@ -183,8 +222,10 @@ def test_overrides_apply_to_every_run(client):
     axes = [{"parameter": "KP", "values": [8.0]}]
     plain = wait_for(client, client.post("/api/studies", json=study_body(axes)).json()["id"])
     stiff = wait_for(client, client.post("/api/studies", json=study_body(axes, parameters={"KD": 0.2})).json()["id"])
-    sim = client.post("/api/simulate", json={"model": active(), "parameters": {"KP": 8.0, "KD": 0.2}, "points": 51,
-                                             "series": ["thetaA", "thetaP"]}).json()
+    sim = client.post(
+        "/api/simulate",
+        json={"model": active(), "parameters": {"KP": 8.0, "KD": 0.2}, "points": 51, "series": ["thetaA", "thetaP"]},
+    ).json()
     expected = np.max(np.abs(np.array(sim["series"]["thetaA"]) - np.array(sim["series"]["thetaP"])))
     assert stiff["result"]["values"][0] == pytest.approx(expected, rel=1e-9)
     assert stiff["result"]["values"][0] != plain["result"]["values"][0]
@@ -216,8 +257,8 @@ def test_a_study_can_be_cancelled_and_a_full_server_refuses_more(tmp_path):
 
 
 def test_progress_over_the_real_server(tmp_path):
-    import websockets
     import httpx
+    import websockets
 
     env = {"BONDSTUDIO_STUDY_WORKERS": "2", "BONDSTUDIO_VIEWER": "0"}
     with ServerProcess(tmp_path / "data", models_dir=REPO_ROOT / "models", env=env) as server:
@@ -251,8 +292,14 @@ def test_studies_run_on_a_dask_cluster_when_one_is_set(tmp_path, client):
 
 
 def test_study_limits_are_read_from_the_environment():
-    s = Settings.from_env({"BONDSTUDIO_MAX_STUDY_RUNS": "50", "BONDSTUDIO_MAX_STUDIES": "3",
-                           "BONDSTUDIO_STUDY_WORKERS": "4", "BONDSTUDIO_DASK_SCHEDULER": "tcp://10.0.0.5:8786"})
+    s = Settings.from_env(
+        {
+            "BONDSTUDIO_MAX_STUDY_RUNS": "50",
+            "BONDSTUDIO_MAX_STUDIES": "3",
+            "BONDSTUDIO_STUDY_WORKERS": "4",
+            "BONDSTUDIO_DASK_SCHEDULER": "tcp://10.0.0.5:8786",
+        }
+    )
     assert (s.max_study_runs, s.max_studies, s.study_workers, s.dask_scheduler) == (50, 3, 4, "tcp://10.0.0.5:8786")
     with pytest.raises(ValueError, match="BONDSTUDIO_MAX_STUDY_RUNS"):
         Settings.from_env({"BONDSTUDIO_MAX_STUDY_RUNS": "0"})

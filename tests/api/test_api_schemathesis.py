@@ -19,10 +19,17 @@ from bondstudio.api import create_app
 from bondstudio.settings import REPO_ROOT, Settings
 
 _DATA = Path(tempfile.mkdtemp(prefix="bondstudio-schemathesis-"))
-app = create_app(Settings(
-    data_dir=_DATA, models_dir=REPO_ROOT / "models", frontend_dir=_DATA / "no-frontend",
-    time_budget=2.0, max_points=2001, max_t_end=100.0, allowed_hosts=("testserver", "localhost"),
-))
+app = create_app(
+    Settings(
+        data_dir=_DATA,
+        models_dir=REPO_ROOT / "models",
+        frontend_dir=_DATA / "no-frontend",
+        time_budget=2.0,
+        max_points=2001,
+        max_t_end=100.0,
+        allowed_hosts=("testserver", "localhost"),
+    )
+)
 schema = schemathesis.openapi.from_asgi("/openapi.json", app)
 
 
@@ -37,18 +44,27 @@ def errors_name_the_fault(ctx, response, case):
     for problem in body["detail"]:
         assert problem.get("message"), problem
         assert problem.get("field") or problem.get("elements") or problem.get("bonds"), (
-            f"{case.method} {case.formatted_path}: {response.status_code} names nothing at fault: {problem}")
+            f"{case.method} {case.formatted_path}: {response.status_code} names nothing at fault: {problem}"
+        )
     return None
 
 
 @schema.parametrize()
 @settings(
-    max_examples=10, derandomize=True, deadline=None, database=None,
+    max_examples=10,
+    derandomize=True,
+    deadline=None,
+    database=None,
     phases=[Phase.explicit, Phase.generate],
     suppress_health_check=list(HealthCheck),
 )
 def test_no_server_error_for_any_input(case):
-    case.call_and_validate(checks=[
-        not_a_server_error, status_code_conformance, content_type_conformance, response_schema_conformance,
-        errors_name_the_fault,
-    ])
+    case.call_and_validate(
+        checks=[
+            not_a_server_error,
+            status_code_conformance,
+            content_type_conformance,
+            response_schema_conformance,
+            errors_name_the_fault,
+        ]
+    )

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import httpx
 import pytest
-
 from api_helpers import ServerProcess, fixture_model, free_port
+
 from bondstudio.settings import REPO_ROOT
 
 
@@ -43,10 +43,13 @@ def test_bondstudio_serve_starts_the_whole_app(tmp_path):
     port = free_port()
     exe = Path(sys.executable).with_name("bondstudio")
     data = tmp_path / "data"
-    proc = subprocess.Popen([str(exe), "serve", "--port", str(port), "--data", str(data)],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            env={"PATH": "/usr/bin:/bin", "BONDSTUDIO_LOG_LEVEL": "warning",
-                                 "BONDSTUDIO_FRONTEND": str(tmp_path / "none")})
+    proc = subprocess.Popen(
+        [str(exe), "serve", "--port", str(port), "--data", str(data)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        env={"PATH": "/usr/bin:/bin", "BONDSTUDIO_LOG_LEVEL": "warning", "BONDSTUDIO_FRONTEND": str(tmp_path / "none")},
+    )
     try:
         url = f"http://127.0.0.1:{port}"
         for _ in range(300):
@@ -66,10 +69,18 @@ def test_bondstudio_serve_starts_the_whole_app(tmp_path):
 
 
 def test_runaway_simulation_is_stopped_while_others_are_served(tmp_path):
-    runaway = {"model": fixture_model(), "parameters": {"k": 1e9, "b": 0}, "method": "RK45",
-               "rtol": 1e-12, "atol": 1e-14, "t_end": 1000, "points": 11}
-    with ServerProcess(tmp_path / "data", env={"BONDSTUDIO_TIME_BUDGET": "6",
-                                               "BONDSTUDIO_MAX_SIMULATIONS": "2"}) as server:
+    runaway = {
+        "model": fixture_model(),
+        "parameters": {"k": 1e9, "b": 0},
+        "method": "RK45",
+        "rtol": 1e-12,
+        "atol": 1e-14,
+        "t_end": 1000,
+        "points": 11,
+    }
+    with ServerProcess(
+        tmp_path / "data", env={"BONDSTUDIO_TIME_BUDGET": "6", "BONDSTUDIO_MAX_SIMULATIONS": "2"}
+    ) as server:
         outcome = {}
 
         def run():
@@ -93,8 +104,19 @@ def test_runaway_simulation_is_stopped_while_others_are_served(tmp_path):
 
 def test_latency_benchmark_runs(tmp_path):
     out = subprocess.run(
-        [sys.executable, str(REPO_ROOT / "bench" / "api_latency.py"), "--requests", "5", "--clients", "2",
-         "--seconds", "0.5"], capture_output=True, text=True, timeout=120,
+        [
+            sys.executable,
+            str(REPO_ROOT / "bench" / "api_latency.py"),
+            "--requests",
+            "5",
+            "--clients",
+            "2",
+            "--seconds",
+            "0.5",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert out.returncode == 0, out.stderr
     assert "median" in out.stdout and "simulations/s" in out.stdout and "0 errors" in out.stdout
@@ -112,8 +134,9 @@ def test_live_channel_over_a_real_socket(tmp_path):
         with connect(ws_url, origin=server.url, open_timeout=30) as ws:  # as the editor's page does
             # the client offers permessage-deflate, as browsers do; the server declines by default
             assert ws.protocol.extensions == []
-            ws.send(json.dumps({"type": "simulate", "id": 1, "model": fixture_model(), "points": 11,
-                                "series": ["K.q"]}))
+            ws.send(
+                json.dumps({"type": "simulate", "id": 1, "model": fixture_model(), "points": 11, "series": ["K.q"]})
+            )
             answer = json.loads(ws.recv(timeout=30))
             assert answer["type"] == "result" and answer["id"] == 1 and len(answer["series"]["K.q"]) == 11
             ws.send(json.dumps({"type": "simulate", "id": 2, "parameters": {"k": 500}, "points": 11}))

@@ -95,20 +95,36 @@ def diagnostics(doc, code: str | None = None):
 def rc(R: float = 2.0, C: float = 0.5, q0: float = 1.0, V: float | str = 0.0, **sim):
     """Se(V) -> 1 -> R, C: series RC; with V = 0 the capacitor discharges through R."""
     return model(
-        [el("E", "Se", effort="V"), el("J", "1"), el("R1", "R", resistance="R"), el("C1", "C", compliance="C", initial="q0")],
+        [
+            el("E", "Se", effort="V"),
+            el("J", "1"),
+            el("R1", "R", resistance="R"),
+            el("C1", "C", compliance="C", initial="q0"),
+        ],
         [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
         parameters={"V": V, "R": R, "C": C, "q0": q0},
         simulation=sim or None,
     )
 
 
-def rlc(R: float = 0.5, L: float = 1.0, C: float = 0.25, q0: float = 1.0, p0: float = 0.0, V: float = 0.0,
-        effort: str = "V", **sim):
+def rlc(
+    R: float = 0.5,
+    L: float = 1.0,
+    C: float = 0.25,
+    q0: float = 1.0,
+    p0: float = 0.0,
+    V: float = 0.0,
+    effort: str = "V",
+    **sim,
+):
     """Series RLC: Se -> 1 -> R, I, C."""
     return model(
         [
-            el("E", "Se", effort=effort), el("J", "1"), el("R1", "R", resistance="R"),
-            el("L1", "I", inertance="L", initial="p0"), el("C1", "C", compliance="C", initial="q0"),
+            el("E", "Se", effort=effort),
+            el("J", "1"),
+            el("R1", "R", resistance="R"),
+            el("L1", "I", inertance="L", initial="p0"),
+            el("C1", "C", compliance="C", initial="q0"),
         ],
         [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "L1"), bond("b4", "J", "C1")],
         parameters={"V": V, "R": R, "L": L, "C": C, "q0": q0, "p0": p0},
@@ -121,8 +137,10 @@ def oscillator(m: float = 1.0, k: float = 4.0, b: float = 0.0, x0: float = 0.1, 
     """Mass-spring-damper on one 1-junction (free vibration): I, C, R."""
     return model(
         [
-            el("J", "1"), el("M", "I", inertance="m", initial="m*v0"),
-            el("K", "C", stiffness="k", initial="x0"), el("B", "R", resistance="b"),
+            el("J", "1"),
+            el("M", "I", inertance="m", initial="m*v0"),
+            el("K", "C", stiffness="k", initial="x0"),
+            el("B", "R", resistance="b"),
         ],
         [bond("b1", "J", "M"), bond("b2", "J", "K"), bond("b3", "J", "B")],
         parameters={"m": m, "k": k, "b": b, "x0": x0, "v0": v0},
@@ -131,17 +149,29 @@ def oscillator(m: float = 1.0, k: float = 4.0, b: float = 0.0, x0: float = 0.1, 
     )
 
 
-def dc_motor(V: float = 12.0, Ra: float = 1.0, La: float = 0.5, K: float = 0.1, J: float = 0.01, B: float = 0.001, **sim):
+def dc_motor(
+    V: float = 12.0, Ra: float = 1.0, La: float = 0.5, K: float = 0.1, J: float = 0.01, B: float = 0.001, **sim
+):
     """Voltage source -> armature (Ra, La) -> GY (motor constant K) -> rotor (J, bearing B)."""
     return model(
         [
-            el("V", "Se", effort="V"), el("je", "1"), el("Ra", "R", resistance="Ra"), el("La", "I", inertance="La"),
-            el("GY1", "GY", modulus="K"), el("jm", "1"), el("J", "I", inertance="J"), el("B", "R", resistance="B"),
+            el("V", "Se", effort="V"),
+            el("je", "1"),
+            el("Ra", "R", resistance="Ra"),
+            el("La", "I", inertance="La"),
+            el("GY1", "GY", modulus="K"),
+            el("jm", "1"),
+            el("J", "I", inertance="J"),
+            el("B", "R", resistance="B"),
         ],
         [
-            bond("b1", "V", "je"), bond("b2", "je", "Ra"), bond("b3", "je", "La"),
-            bond("b4", "je", "GY1", to_port="p1"), bond("b5", "GY1", "jm", from_port="p2"),
-            bond("b6", "jm", "J"), bond("b7", "jm", "B"),
+            bond("b1", "V", "je"),
+            bond("b2", "je", "Ra"),
+            bond("b3", "je", "La"),
+            bond("b4", "je", "GY1", to_port="p1"),
+            bond("b5", "GY1", "jm", from_port="p2"),
+            bond("b6", "jm", "J"),
+            bond("b7", "jm", "B"),
         ],
         parameters={"V": V, "Ra": Ra, "La": La, "K": K, "J": J, "B": B},
         outputs={"current": "je.f", "speed": "jm.f", "torque": "b5.e"},
@@ -158,15 +188,31 @@ def chain(n: int):
         bonds += [bond(f"bm{i}", f"v{i}", f"m{i}"), bond(f"bd{i}", f"v{i}", f"d{i}")]
         if i < n:
             elements += [el(f"s{i}", "0"), el(f"k{i}", "C", stiffness="k")]
-            bonds += [bond(f"ba{i}", f"v{i}", f"s{i}"), bond(f"bk{i}", f"s{i}", f"k{i}"), bond(f"bb{i}", f"s{i}", f"v{i + 1}")]
+            bonds += [
+                bond(f"ba{i}", f"v{i}", f"s{i}"),
+                bond(f"bk{i}", f"s{i}", f"k{i}"),
+                bond(f"bb{i}", f"s{i}", f"v{i + 1}"),
+            ]
     return model(elements, bonds, parameters={"F0": 1.0, "m": 1.0, "c": 0.1, "k": 10.0})
 
 
 def two_capacitors():
     return model(
-        [el("E", "Se", effort="V"), el("J1", "1"), el("R1", "R", resistance="R"), el("J0", "0"),
-         el("C1", "C", compliance="C1", initial="q1"), el("C2", "C", compliance="C2", initial="q2")],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "C1"), bond("b5", "J0", "C2")],
+        [
+            el("E", "Se", effort="V"),
+            el("J1", "1"),
+            el("R1", "R", resistance="R"),
+            el("J0", "0"),
+            el("C1", "C", compliance="C1", initial="q1"),
+            el("C2", "C", compliance="C2", initial="q2"),
+        ],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "R1"),
+            bond("b3", "J1", "J0"),
+            bond("b4", "J0", "C1"),
+            bond("b5", "J0", "C2"),
+        ],
         parameters={"V": 1.0, "R": 2.0, "C1": 0.5, "C2": 1.5, "q1": 0.0, "q2": 0.0},
         outputs={"u": "J0.e"},
     )
@@ -175,10 +221,25 @@ def two_capacitors():
 def resistor_loop():
     """Se -> 1 (R1) -> 0 (R2) -> 1 (R3, C): no storage between R1 and R2 -> algebraic loop."""
     return model(
-        [el("E", "Se", effort="V"), el("J1", "1"), el("R1", "R", resistance="R1"), el("J0", "0"), el("R2", "R", resistance="R2"),
-         el("J2", "1"), el("R3", "R", resistance="R3"), el("C1", "C", compliance="C", initial=0.0)],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"),
-         bond("b5", "J0", "J2"), bond("b6", "J2", "R3"), bond("b7", "J2", "C1")],
+        [
+            el("E", "Se", effort="V"),
+            el("J1", "1"),
+            el("R1", "R", resistance="R1"),
+            el("J0", "0"),
+            el("R2", "R", resistance="R2"),
+            el("J2", "1"),
+            el("R3", "R", resistance="R3"),
+            el("C1", "C", compliance="C", initial=0.0),
+        ],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "R1"),
+            bond("b3", "J1", "J0"),
+            bond("b4", "J0", "R2"),
+            bond("b5", "J0", "J2"),
+            bond("b6", "J2", "R3"),
+            bond("b7", "J2", "C1"),
+        ],
         parameters={"V": 1.0, "R1": 1.0, "R2": 2.0, "R3": 3.0, "C": 0.5},
         outputs={"i": "J1.f", "u": "J0.e"},
     )

@@ -10,12 +10,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from engine_helpers import bond, chain, dc_motor, el, model, oscillator, paper, rc, resistor_loop, rlc, two_capacitors
 
 import bondstudio as bs
-from bondstudio.causality import assign_causality
-from bondstudio.graph import build_graph
-
-from engine_helpers import bond, chain, dc_motor, el, model, oscillator, paper, rc, resistor_loop, rlc, two_capacitors
+from bondstudio.pipeline.causality import assign_causality
+from bondstudio.pipeline.graph import build_graph
 
 RULE_ORDER = ["source", "storage-integral", "storage-derivative", "resistor", "arbitrary"]
 
@@ -70,7 +69,13 @@ def test_dc_motor_through_a_gyrator():
     # The armature inductance sets the current; the GY, given it at p1, imposes effort (torque)
     # on the rotor junction, whose speed the rotor inertia sets.
     assert a.causality == {
-        "b1": "to", "b2": "from", "b3": "to", "b4": "from", "b5": "to", "b6": "to", "b7": "from",
+        "b1": "to",
+        "b2": "from",
+        "b3": "to",
+        "b4": "from",
+        "b5": "to",
+        "b6": "to",
+        "b7": "from",
     }
     assert a.causal.storage == {"La": "integral", "J": "integral"}
     assert a.causal.resistors == {"Ra": "resistance", "B": "resistance"}
@@ -143,7 +148,13 @@ def test_two_resistors_without_storage_between_them_form_an_algebraic_loop():
 def test_purely_resistive_network_is_one_algebraic_loop():
     doc = model(
         [el("E", "Se", effort=1.0), el("J1", "1"), el("R1", "R"), el("J0", "0"), el("R2", "R"), el("R3", "R")],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"), bond("b5", "J0", "R3")],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "R1"),
+            bond("b3", "J1", "J0"),
+            bond("b4", "J0", "R2"),
+            bond("b5", "J0", "R3"),
+        ],
     )
     a = analysis(doc)
     assert a.ok and a.system.states == []
@@ -183,9 +194,19 @@ def test_two_flow_sources_on_one_1_junction_conflict():
 
 def test_conflict_through_a_transformer_names_the_source_and_the_transformer():
     doc = model(
-        [el("E1", "Se", effort=1.0), el("E2", "Se", effort=2.0), el("T", "TF", modulus=2.0), el("J0", "0"), el("R1", "R")],
-        [bond("b1", "E1", "J0"), bond("b2", "E2", "T", to_port="p1"), bond("b3", "T", "J0", from_port="p2"),
-         bond("b4", "J0", "R1")],
+        [
+            el("E1", "Se", effort=1.0),
+            el("E2", "Se", effort=2.0),
+            el("T", "TF", modulus=2.0),
+            el("J0", "0"),
+            el("R1", "R"),
+        ],
+        [
+            bond("b1", "E1", "J0"),
+            bond("b2", "E2", "T", to_port="p1"),
+            bond("b3", "T", "J0", from_port="p2"),
+            bond("b4", "J0", "R1"),
+        ],
     )
     a = analysis(doc)
     (d,) = [d for d in a.diagnostics if d.code == "causal-conflict"]
@@ -287,7 +308,13 @@ def test_bonds_closing_a_loop_of_1_junctions_are_refused_not_a_crash(extra):
 def test_two_bonds_between_two_0_junctions_under_one_effort_conflict():
     doc = model(
         [el("E", "Se", effort="sin(t)"), el("J1", "0"), el("J2", "0"), el("R1", "R"), el("C1", "C")],
-        [bond("b1", "E", "J1"), bond("r1", "J1", "J2"), bond("r2", "J2", "J1"), bond("b2", "J2", "R1"), bond("b3", "J1", "C1")],
+        [
+            bond("b1", "E", "J1"),
+            bond("r1", "J1", "J2"),
+            bond("r2", "J2", "J1"),
+            bond("b2", "J2", "R1"),
+            bond("b3", "J1", "C1"),
+        ],
     )
     a = analysis(doc)
     conflicts = [d for d in a.errors if d.code == "causal-conflict"]
@@ -333,7 +360,8 @@ def random_graph(rng):
     if len(junctions) > 2 and rng.random() < 0.3:
         join(junctions[0], junctions[-1])
     laws = {
-        "Se": [{"effort": "1.0"}, {"effort": "sin(t)"}], "Sf": [{"flow": "cos(t)"}],
+        "Se": [{"effort": "1.0"}, {"effort": "sin(t)"}],
+        "Sf": [{"flow": "cos(t)"}],
         "I": [{"inertance": 1.0}, {"inertance": 0.5}],
         "C": [{"compliance": 1.0}, {"stiffness": 4.0}, {"effort_law": "q + q**3"}],
         "R": [{"resistance": 1.0}, {"effort_law": "2*f + f**3"}, {"flow_law": "0.5*e"}],
@@ -366,10 +394,10 @@ def test_random_graphs_are_analysed_without_crashing_and_conserve_power():
             assert exc.diagnostics and exc.diagnostics[0].code in ("loop-failed", "arithmetic", "integration-failed")
             outcomes["failed"] += 1
             continue
-        pb = r.power_balance()
+        pb = bs.power_balance(r)
         scale = max(1.0, max(float(np.max(np.abs(v))) for v in pb.values()))
         assert np.max(np.abs(pb["residual"])) < 1e-8 * scale
-        eb = r.energy_balance()  # integrated by the solver: closes to its tolerance
+        eb = bs.energy_balance(r)  # integrated by the solver: closes to its tolerance
         assert np.max(np.abs(eb["error"])) < 1e-6 * max(1.0, float(np.max(np.abs(eb["supplied"]))))
         json.dumps(a.to_dict())  # the editor's view of it, LaTeX included
         outcomes["ok"] += 1

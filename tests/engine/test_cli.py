@@ -13,10 +13,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from bondstudio.cli import main
-
 from engine_helpers import MODELS, bond, el, model, paper_data
+
+from bondstudio.cli.main import main
 
 UNLIKE = str(MODELS / "string_tube_unlike.json")
 ENTRY_POINT = Path(sys.executable).with_name("bondstudio")
@@ -78,7 +77,8 @@ def test_check_reports_derivative_causality_as_a_warning_and_succeeds(capsys):
 def test_check_exits_1_on_a_causal_conflict_naming_it(capsys, tmp_path):
     data = model(
         [el("E1", "Se", effort=1.0), el("E2", "Se", effort=2.0), el("J0", "0"), el("R1", "R")],
-        [bond("b1", "E1", "J0"), bond("b2", "E2", "J0"), bond("b3", "J0", "R1")], raw=True,
+        [bond("b1", "E1", "J0"), bond("b2", "E2", "J0"), bond("b3", "J0", "R1")],
+        raw=True,
     )
     code, out, _ = run(capsys, "check", write(tmp_path, data))
     assert code == 1
@@ -147,8 +147,9 @@ def test_csv_values_agree_with_the_model(capsys):
 
 def test_set_overrides_a_parameter(capsys):
     _, base, _ = run(capsys, "simulate", UNLIKE, "--points", "11", "--t-end", "1")
-    code, doubled, _ = run(capsys, "simulate", UNLIKE, "--points", "11", "--t-end", "1", "--set", "tau0=0.001",
-                           "--set", "F0=0")
+    code, doubled, _ = run(
+        capsys, "simulate", UNLIKE, "--points", "11", "--t-end", "1", "--set", "tau0=0.001", "--set", "F0=0"
+    )
     assert code == 0
     header, a = read_csv(base)
     _, b = read_csv(doubled)
@@ -177,8 +178,21 @@ def test_unknown_method_exits_1_naming_it(capsys):
 
 
 def test_method_and_tolerances_are_passed_on(capsys):
-    code, out, _ = run(capsys, "simulate", UNLIKE, "--method", "Radau", "--rtol", "1e-6", "--atol", "1e-9",
-                       "--points", "5", "--format", "json")
+    code, out, _ = run(
+        capsys,
+        "simulate",
+        UNLIKE,
+        "--method",
+        "Radau",
+        "--rtol",
+        "1e-6",
+        "--atol",
+        "1e-9",
+        "--points",
+        "5",
+        "--format",
+        "json",
+    )
     assert code == 0
     assert json.loads(out)["stats"]["method"] == "Radau"
 
@@ -212,7 +226,8 @@ def test_plot_writes_a_png(capsys, tmp_path):
 def test_simulate_a_document_without_plots_still_plots(capsys, tmp_path):
     data = model(
         [el("E", "Se", effort=0.0), el("J", "1"), el("R1", "R"), el("C1", "C", initial=1.0)],
-        [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")], raw=True,
+        [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
+        raw=True,
     )
     png = tmp_path / "rc.png"
     code, out, _ = run(capsys, "simulate", write(tmp_path, data), "--points", "11", "--plot", str(png))
@@ -234,9 +249,12 @@ def test_installed_entry_point():
     assert ENTRY_POINT.exists(), ENTRY_POINT
     ok = subprocess.run([str(ENTRY_POINT), "check", UNLIKE], capture_output=True, text=True, timeout=120)
     assert ok.returncode == 0 and "state equations:" in ok.stdout
-    sim = subprocess.run([str(ENTRY_POINT), "simulate", UNLIKE, "--points", "3"], capture_output=True, text=True, timeout=120)
+    sim = subprocess.run(
+        [str(ENTRY_POINT), "simulate", UNLIKE, "--points", "3"], capture_output=True, text=True, timeout=120
+    )
     assert sim.returncode == 0
     assert sim.stdout.splitlines()[0] == ",".join(expected_header(paper_data("string_tube_unlike")))
-    bad = subprocess.run([str(ENTRY_POINT), "check", str(MODELS / "no-such-model.json")], capture_output=True, text=True,
-                         timeout=120)
+    bad = subprocess.run(
+        [str(ENTRY_POINT), "check", str(MODELS / "no-such-model.json")], capture_output=True, text=True, timeout=120
+    )
     assert bad.returncode == 1

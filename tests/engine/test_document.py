@@ -8,12 +8,11 @@ import json
 import jsonschema_rs
 import numpy as np
 import pytest
+from engine_helpers import FIXTURES, MODELS, bond, el, model, paper_data, rc
 
 import bondstudio as bs
 from bondstudio.model import FORMAT, VERSION, json_schema
 from bondstudio.model.migrations import MIGRATIONS, migrate
-
-from engine_helpers import FIXTURES, MODELS, bond, el, model, paper_data, rc
 
 V0 = FIXTURES / "model_v0_rc.json"
 
@@ -37,7 +36,11 @@ def test_v0_to_v1_step_on_the_v0_fixture():
     assert new["format"] == FORMAT and new["version"] == 1
     assert new["parameters"]["R"] == {"value": 2.0}
     assert new["parameters"]["C"] == {"value": 0.5, "unit": "F"}  # already a dict: kept
-    assert [(b["id"], b["from"], b["to"]) for b in new["bonds"]] == [("b1", "E", "J"), ("b2", "J", "R1"), ("b3", "J", "C1")]
+    assert [(b["id"], b["from"], b["to"]) for b in new["bonds"]] == [
+        ("b1", "E", "J"),
+        ("b2", "J", "R1"),
+        ("b3", "J", "C1"),
+    ]
     assert all("source" not in b and "target" not in b for b in new["bonds"])
     assert new["layout"] == old["layout"] and new["elements"] == old["elements"]
 
@@ -46,7 +49,11 @@ def test_v0_fixture_migrates_through_every_step_to_the_current_version():
     old = json.loads(V0.read_text())
     new = migrate(old)
     assert new["format"] == FORMAT and new["version"] == VERSION
-    assert [(b["id"], b["from"], b["to"]) for b in new["bonds"]] == [("b1", "E", "J"), ("b2", "J", "R1"), ("b3", "J", "C1")]
+    assert [(b["id"], b["from"], b["to"]) for b in new["bonds"]] == [
+        ("b1", "E", "J"),
+        ("b2", "J", "R1"),
+        ("b3", "J", "C1"),
+    ]
     assert old == json.loads(V0.read_text()), "the input is not changed"
     data = json.loads(V0.read_text())
     for n, step in enumerate(MIGRATIONS):  # each step takes version n to n + 1
@@ -75,7 +82,12 @@ def test_current_documents_pass_through_migration_unchanged():
 
 def test_newer_and_malformed_versions_and_foreign_formats_are_refused():
     data = paper_data("string_tube_unlike")
-    for version, code in ((VERSION + 1, "newer-version"), (-1, "bad-version"), ("1", "bad-version"), (True, "bad-version")):
+    for version, code in (
+        (VERSION + 1, "newer-version"),
+        (-1, "bad-version"),
+        ("1", "bad-version"),
+        (True, "bad-version"),
+    ):
         with pytest.raises(bs.ModelError) as info:
             bs.parse_document({**data, "version": version})
         assert codes(info.value) == [code]
@@ -182,7 +194,9 @@ def test_json_schema_is_plain_json_and_describes_the_envelope():
     schema = json.loads(json.dumps(json_schema()))
     assert schema["type"] == "object"
     props = schema["properties"]
-    assert {"format", "version", "name", "parameters", "elements", "bonds", "observers", "outputs", "layout"} <= set(props)
+    assert {"format", "version", "name", "parameters", "elements", "bonds", "observers", "outputs", "layout"} <= set(
+        props
+    )
     assert "name" in schema["required"]
     bond_schema = schema["$defs"]["Bond"]
     assert "from" in bond_schema["properties"] and "from_" not in bond_schema["properties"]
@@ -198,10 +212,18 @@ def test_the_exported_schema_refuses_what_pydantic_refuses(validator):
     good = bs.parse_document(paper_data("string_tube_unlike")).to_json_dict()
     assert validator.is_valid(good)
     bad_cases = []
-    d = json.loads(json.dumps(good)); d["elements"][0]["typo"] = 1; bad_cases.append(d)  # noqa: E702
-    d = json.loads(json.dumps(good)); d["bonds"][0]["from"] = "1abc"; bad_cases.append(d)  # noqa: E702
-    d = json.loads(json.dumps(good)); d["version"] = VERSION + 5; bad_cases.append(d)  # noqa: E702
-    d = json.loads(json.dumps(good)); del d["name"]; bad_cases.append(d)  # noqa: E702
+    d = json.loads(json.dumps(good))
+    d["elements"][0]["typo"] = 1
+    bad_cases.append(d)  # noqa: E702
+    d = json.loads(json.dumps(good))
+    d["bonds"][0]["from"] = "1abc"
+    bad_cases.append(d)  # noqa: E702
+    d = json.loads(json.dumps(good))
+    d["version"] = VERSION + 5
+    bad_cases.append(d)  # noqa: E702
+    d = json.loads(json.dumps(good))
+    del d["name"]
+    bad_cases.append(d)  # noqa: E702
     for case in bad_cases:
         assert not validator.is_valid(case)
         with pytest.raises(bs.ModelError):

@@ -6,14 +6,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from engine_helpers import bond, dc_motor, el, model, oscillator, paper, paper_data, rc, resistor_loop, rlc
 
 import bondstudio as bs
-from bondstudio import expressions as ex
-from bondstudio.engine import topology_key
-from bondstudio.equations import Loop
-from bondstudio.simulation import parameter_values
-
-from engine_helpers import bond, dc_motor, el, model, oscillator, paper, paper_data, rc, resistor_loop, rlc
+from bondstudio.core import expressions as ex
+from bondstudio.pipeline.analysis import topology_key
+from bondstudio.pipeline.equations import Loop
+from bondstudio.solving.simulate import parameter_values
 
 
 def rhs_of(doc, overrides=None):
@@ -44,8 +43,10 @@ def paper_rates(x: dict[str, float], P: dict[str, float], t: float, like: bool) 
     }
 
 
-@pytest.mark.parametrize("name, like", [("string_tube_unlike", False), ("string_tube_unlike_pretensioned", False),
-                                        ("string_tube_like", True)])
+@pytest.mark.parametrize(
+    "name, like",
+    [("string_tube_unlike", False), ("string_tube_unlike_pretensioned", False), ("string_tube_like", True)],
+)
 def test_compiled_rhs_of_the_paper_models_is_eqs_15_to_19(name, like):
     doc = paper(name)
     rng = np.random.default_rng(3)
@@ -53,8 +54,19 @@ def test_compiled_rhs_of_the_paper_models_is_eqs_15_to_19(name, like):
         rhs, names, P = rhs_of(doc, overrides)
         assert names == ["JA.p", "JP.p", "Ks1.q", "Ks2.q", "thetaA", "thetaP"]
         for _ in range(40):
-            x = dict(zip(names, [rng.normal(0, 3e-5), rng.normal(0, 3e-5), rng.normal(0, 3e-7), rng.normal(0, 3e-7),
-                                 rng.uniform(0, 3), rng.uniform(0, 3)]))
+            x = dict(
+                zip(
+                    names,
+                    [
+                        rng.normal(0, 3e-5),
+                        rng.normal(0, 3e-5),
+                        rng.normal(0, 3e-7),
+                        rng.normal(0, 3e-7),
+                        rng.uniform(0, 3),
+                        rng.uniform(0, 3),
+                    ],
+                )
+            )
             t = float(rng.uniform(0, 2))
             got = rhs(t, np.array([x[n] for n in names]))
             want = paper_rates(x, P, t, like)
@@ -73,7 +85,9 @@ def test_rigid_strings_reflect_the_passive_inertia_onto_the_active_joint():
         for _ in range(20):
             p, t = rng.normal(0, 3e-5), float(rng.uniform(0, 2))
             wA = p / P["JA"]
-            dwA = (P["tau0"] * np.sin(np.pi * t) - (P["RjointA"] + n * n * P["RjointP"]) * wA) / (P["JA"] + n * n * P["JP"])
+            dwA = (P["tau0"] * np.sin(np.pi * t) - (P["RjointA"] + n * n * P["RjointP"]) * wA) / (
+                P["JA"] + n * n * P["JP"]
+            )
             got = rhs(t, np.array([p, 1.0, 2.0]))
             assert got[0] == pytest.approx(P["JA"] * dwA, rel=1e-12, abs=1e-20)
             assert got[1] == pytest.approx(wA, rel=1e-13)
@@ -82,7 +96,13 @@ def test_rigid_strings_reflect_the_passive_inertia_onto_the_active_joint():
 
 def all_models():
     return [rc(), rlc(), oscillator(b=0.2), dc_motor()] + [
-        paper(n) for n in ("string_tube_unlike", "string_tube_like", "string_tube_unlike_pretensioned", "string_tube_unlike_rigid")
+        paper(n)
+        for n in (
+            "string_tube_unlike",
+            "string_tube_like",
+            "string_tube_unlike_pretensioned",
+            "string_tube_unlike_rigid",
+        )
     ]
 
 
@@ -146,7 +166,9 @@ def test_latex_state_equations_read_like_the_paper():
     # the signs of eqs. 15-18 (unlike configuration)
     assert r"- R_{jointA} \omega_{A}" in ja and "- r_{1A} F_{1}" in ja and "+ r_{2A} F_{2}" in ja  # (15)
     jp = by_state["JP.p"]
-    assert jp.split(" = ")[1].startswith(r"-R_{jointP} \omega_{P}") and "- r_{1P} F_{1}" in jp and "+ r_{2P} F_{2}" in jp  # (16)
+    assert (
+        jp.split(" = ")[1].startswith(r"-R_{jointP} \omega_{P}") and "- r_{1P} F_{1}" in jp and "+ r_{2P} F_{2}" in jp
+    )  # (16)
     assert by_state["Ks1.q"].split(" = ")[1] == r"r_{1A} \omega_{A} + r_{1P} \omega_{P}"  # (17)
     assert by_state["Ks2.q"].split(" = ")[1] == r"-r_{2A} \omega_{A} - r_{2P} \omega_{P}"  # (18)
     assert by_state["thetaA"].startswith(r"\dot{\theta}_{A} = ")
@@ -175,9 +197,21 @@ def test_dc_motor_equations_couple_through_the_motor_constant():
 
 def test_nonlinear_storage_in_derivative_causality_is_refused_with_a_suggestion():
     doc = model(
-        [el("E", "Se", effort=1.0), el("J1", "1"), el("R1", "R"), el("J0", "0"),
-         el("C1", "C", compliance=1.0), el("C2", "C", effort_law="q + q**3")],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "C1"), bond("b5", "J0", "C2")],
+        [
+            el("E", "Se", effort=1.0),
+            el("J1", "1"),
+            el("R1", "R"),
+            el("J0", "0"),
+            el("C1", "C", compliance=1.0),
+            el("C2", "C", effort_law="q + q**3"),
+        ],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "R1"),
+            bond("b3", "J1", "J0"),
+            bond("b4", "J0", "C1"),
+            bond("b5", "J0", "C2"),
+        ],
     )
     a = bs.analyze(doc, use_cache=False)
     assert not a.ok
@@ -220,10 +254,25 @@ def test_nonlinear_algebraic_loop_is_reported_and_solved_by_newton():
     from scipy.optimize import brentq
 
     doc = model(
-        [el("E", "Se", effort="V"), el("J1", "1"), el("R1", "R", effort_law="a*f + b*f**3"), el("J0", "0"),
-         el("R2", "R", resistance="R2"), el("J2", "1"), el("R3", "R", resistance="R3"), el("C1", "C", compliance="C")],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"),
-         bond("b5", "J0", "J2"), bond("b6", "J2", "R3"), bond("b7", "J2", "C1")],
+        [
+            el("E", "Se", effort="V"),
+            el("J1", "1"),
+            el("R1", "R", effort_law="a*f + b*f**3"),
+            el("J0", "0"),
+            el("R2", "R", resistance="R2"),
+            el("J2", "1"),
+            el("R3", "R", resistance="R3"),
+            el("C1", "C", compliance="C"),
+        ],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "R1"),
+            bond("b3", "J1", "J0"),
+            bond("b4", "J0", "R2"),
+            bond("b5", "J0", "J2"),
+            bond("b6", "J2", "R3"),
+            bond("b7", "J2", "C1"),
+        ],
         parameters={"V": 2.0, "a": 1.0, "b": 0.5, "R2": 3.0, "R3": 1.5, "C": 0.5},
     )
     a = bs.analyze(doc, use_cache=False)
@@ -245,6 +294,7 @@ def test_nonlinear_algebraic_loop_is_reported_and_solved_by_newton():
 
 def test_elements_laws_use_their_own_power_in_orientation():
     """Inside a law, f is the element's own flow (power in): drawing its bond outward changes nothing."""
+
     def build(outward: bool):
         b2 = bond("b2", "R1", "J") if outward else bond("b2", "J", "R1")
         return model(

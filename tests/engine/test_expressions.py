@@ -9,8 +9,8 @@ import zlib
 import numpy as np
 import pytest
 
-from bondstudio import expressions as ex
-from bondstudio.expressions import ExpressionError, Name, Num, Ref, Var
+from bondstudio.core import expressions as ex
+from bondstudio.core.expressions import ExpressionError, Name, Num, Ref, Var
 
 
 def resolve(text: str) -> ex.Node:
@@ -49,7 +49,9 @@ def test_pi_is_a_constant_and_names_and_refs_keep_their_position():
     found = ex.names(tree)
     assert [type(n) for n in found] == [Name, Name, Ref]
     assert [(getattr(n, "name", None) or f"{n.owner}.{n.attr}", n.position) for n in found] == [
-        ("Ks1", 1), ("q", 5), ("Rs1.e", 9)
+        ("Ks1", 1),
+        ("q", 5),
+        ("Rs1.e", 9),
     ]
 
 
@@ -58,7 +60,7 @@ def test_pi_is_a_constant_and_names_and_refs_keep_their_position():
     [
         ("1 + 2*3", {}, 7.0),
         ("(1 + 2)*3", {}, 9.0),
-        ("2**3**2", {}, 2.0 ** 9),
+        ("2**3**2", {}, 2.0**9),
         ("-x**2", {"x": 3.0}, -9.0),
         ("(-x)**2", {"x": 3.0}, 9.0),
         ("2**-1", {}, 0.5),
@@ -98,10 +100,26 @@ def test_evaluation_matches_hand_computed_values(text, env, expected):
 def test_the_python_source_of_a_tree_computes_what_evaluate_computes():
     """to_python is what the compiled right-hand side is printed with: precedence must survive."""
     texts = [
-        "-x**2 + y", "(-x)**2", "x - (y - z)", "x - y - z", "x/(y*z)", "x/y/z", "-(x + y)*z",
-        "x**-1", "2**x**2", "abs(y)**2**x", "-x*y - -z", "max(x, y, z) - min(x, -y)", "x % 3 - y",
-        "x if x > y else y - z", "(x > y) + (y <= z)", "x > 0 and y > 0", "not x > y", "-x/y**2",
-        "sin(x)*cos(y) / (1 + z**2)", "abs(x - y) * sign(z)",
+        "-x**2 + y",
+        "(-x)**2",
+        "x - (y - z)",
+        "x - y - z",
+        "x/(y*z)",
+        "x/y/z",
+        "-(x + y)*z",
+        "x**-1",
+        "2**x**2",
+        "abs(y)**2**x",
+        "-x*y - -z",
+        "max(x, y, z) - min(x, -y)",
+        "x % 3 - y",
+        "x if x > y else y - z",
+        "(x > y) + (y <= z)",
+        "x > 0 and y > 0",
+        "not x > y",
+        "-x/y**2",
+        "sin(x)*cos(y) / (1 + z**2)",
+        "abs(x - y) * sign(z)",
     ]
     rng = np.random.default_rng(7)
     for text in texts:
@@ -203,8 +221,16 @@ def test_refused_expressions_name_the_fault_and_its_position(text, fault, positi
 
 @pytest.mark.parametrize(
     "text, position",
-    [("x*(", 3), ("2 +* 3", 4), ("x = 3", 3), ("x; y", 2), ("1 +", 4), ("sin(x", 4), ("x if x else ", 12),
-     ("  1 +* 2", 6)],
+    [
+        ("x*(", 3),
+        ("2 +* 3", 4),
+        ("x = 3", 3),
+        ("x; y", 2),
+        ("1 +", 4),
+        ("sin(x", 4),
+        ("x if x else ", 12),
+        ("  1 +* 2", 6),
+    ],
 )
 def test_syntax_errors_report_a_position_at_or_near_the_fault(text, position):
     with pytest.raises(ExpressionError) as info:
@@ -236,7 +262,7 @@ def test_positions_count_characters_over_every_line(text, fault):
     with pytest.raises(ExpressionError) as info:
         ex.parse(text)
     position = info.value.position
-    assert text[position - 1:].startswith(fault), (text, position)
+    assert text[position - 1 :].startswith(fault), (text, position)
 
 
 @pytest.mark.parametrize("text, at", [("(a +\n * b)", "* b"), ("(µ + é +* 2)", "* 2"), ("(1 +\n 2", "(1")])
@@ -244,7 +270,7 @@ def test_syntax_error_positions_count_characters_over_every_line(text, at):
     with pytest.raises(ExpressionError) as info:
         ex.parse(text)
     position = info.value.position
-    assert text[position - 1:].startswith(at), (text, position)  # the unclosed '(' for the last
+    assert text[position - 1 :].startswith(at), (text, position)  # the unclosed '(' for the last
 
 
 def test_names_on_later_lines_keep_their_position():
@@ -284,10 +310,28 @@ def test_only_e_f_p_q_references_are_accepted():
 @pytest.mark.parametrize(
     "text",
     [
-        "x**3 - 2*x*y", "sin(x)*cos(y)", "tan(x/2)", "exp(2*x)/y", "log(x) + log10(x)", "sqrt(x)*y",
-        "sinh(x) - cosh(y*x)", "tanh(x*y)", "asin(x/4)", "acos(x/4)", "atan(x*y)", "atan2(y, x)",
-        "abs(x - 1)", "ramp(x - 0.5)", "max(x, y, 1)", "min(x, 2*y)", "clip(x, 0, 3)",
-        "x**y", "x if x > y else y*x", "x % 1.5", "-x/y", "sign(x)*x",
+        "x**3 - 2*x*y",
+        "sin(x)*cos(y)",
+        "tan(x/2)",
+        "exp(2*x)/y",
+        "log(x) + log10(x)",
+        "sqrt(x)*y",
+        "sinh(x) - cosh(y*x)",
+        "tanh(x*y)",
+        "asin(x/4)",
+        "acos(x/4)",
+        "atan(x*y)",
+        "atan2(y, x)",
+        "abs(x - 1)",
+        "ramp(x - 0.5)",
+        "max(x, y, 1)",
+        "min(x, 2*y)",
+        "clip(x, 0, 3)",
+        "x**y",
+        "x if x > y else y*x",
+        "x % 1.5",
+        "-x/y",
+        "sign(x)*x",
     ],
 )
 def test_symbolic_derivatives_agree_with_finite_differences(text):
@@ -333,8 +377,15 @@ def test_is_affine_in_the_chosen_unknowns(text, affine):
 
 @pytest.mark.parametrize(
     "name, latex",
-    [("r1A", "r_{1A}"), ("thetaA", r"\theta_{A}"), ("tau0", r"\tau_{0}"), ("x", "x"), ("Ks1", "K_{s1}"),
-     ("omega", r"\omega"), ("Delta_s", r"\Delta_{s}")],
+    [
+        ("r1A", "r_{1A}"),
+        ("thetaA", r"\theta_{A}"),
+        ("tau0", r"\tau_{0}"),
+        ("x", "x"),
+        ("Ks1", "K_{s1}"),
+        ("omega", r"\omega"),
+        ("Delta_s", r"\Delta_{s}"),
+    ],
 )
 def test_names_print_as_latex_symbols(name, latex):
     assert ex.latex_name(name) == latex

@@ -4,17 +4,21 @@ bond, field, position), all problems at once, before causality is attempted."""
 from __future__ import annotations
 
 import pytest
+from engine_helpers import bond, el, model
 
 import bondstudio as bs
-from bondstudio.graph import build_graph
-
-from engine_helpers import bond, el, model
+from bondstudio.pipeline.graph import build_graph
 
 
 def rc_data() -> dict:
     """A valid series RC circuit as raw document data, to break in one place per test."""
     return model(
-        [el("E", "Se", effort="V"), el("J", "1"), el("R1", "R", resistance="R"), el("C1", "C", compliance="C", initial="q0")],
+        [
+            el("E", "Se", effort="V"),
+            el("J", "1"),
+            el("R1", "R", resistance="R"),
+            el("C1", "C", compliance="C", initial="q0"),
+        ],
         [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
         parameters={"V": 1.0, "R": 2.0, "C": 0.5, "q0": 0.0},
         outputs={"vC": "C1.e"},
@@ -79,8 +83,11 @@ def test_two_port_bond_without_a_port_name():
 def test_port_taken_twice():
     data = rc_data()
     data["elements"] += [el("T", "TF", modulus=2), el("R2", "R"), el("R3", "R")]
-    data["bonds"] += [bond("b4", "J", "T", to_port="p1"), bond("b5", "T", "R2", from_port="p1"),
-                      bond("b6", "T", "R3", from_port="p2")]
+    data["bonds"] += [
+        bond("b4", "J", "T", to_port="p1"),
+        bond("b5", "T", "R2", from_port="p1"),
+        bond("b6", "T", "R3", from_port="p2"),
+    ]
     diags = refused(data, "port-taken")
     assert any(d.elements == ("T",) and set(d.bonds) == {"b4", "b5"} for d in diags)
 
@@ -258,8 +265,12 @@ def test_parameters_defined_in_a_circle():
 
 @pytest.mark.parametrize(
     "outputs, named",
-    [({"y": "y + 1"}, ["y"]), ({"y": "y"}, ["y"]), ({"y": "z", "z": "y"}, ["y", "z"]),
-     ({"y": "2*z", "z": "y/2 + 1", "ok": "C1.e"}, ["y", "z"])],
+    [
+        ({"y": "y + 1"}, ["y"]),
+        ({"y": "y"}, ["y"]),
+        ({"y": "z", "z": "y"}, ["y", "z"]),
+        ({"y": "2*z", "z": "y/2 + 1", "ok": "C1.e"}, ["y", "z"]),
+    ],
 )
 def test_outputs_defined_in_terms_of_each_other_are_refused(outputs, named):
     data = rc_data()

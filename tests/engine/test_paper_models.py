@@ -8,10 +8,9 @@ import math
 
 import numpy as np
 import pytest
+from engine_helpers import paper
 
 import bondstudio as bs
-
-from engine_helpers import paper
 
 TAU0, JA, JP, RJ, R = 5e-4, 1e-5, 1.2e-5, 1e-4, 0.01
 THETA_A0, THETA_P0 = math.radians(60), math.radians(120)
@@ -130,15 +129,16 @@ def test_fig_11_input_power_and_where_it_goes(unlike):
     assert np.all(unlike["P_RjA"] >= 0) and np.all(unlike["P_RjP"] >= 0)
 
 
-@pytest.mark.parametrize("name", ["string_tube_unlike", "string_tube_unlike_pretensioned", "string_tube_like",
-                                  "string_tube_unlike_rigid"])
+@pytest.mark.parametrize(
+    "name", ["string_tube_unlike", "string_tube_unlike_pretensioned", "string_tube_like", "string_tube_unlike_rigid"]
+)
 def test_power_balance_residual_is_zero(name):
     r = bs.simulate(paper(name), points=401, energy=True)
-    pb = r.power_balance()
+    pb = bs.power_balance(r)
     scale = np.max(np.abs(pb["input"]))
     assert 1.1e-3 < scale < 1.2e-3
     assert np.max(np.abs(pb["residual"])) < 1e-10 * scale
-    eb = r.energy_balance()
+    eb = bs.energy_balance(r)
     assert np.max(np.abs(eb["error"])) < 1e-6 * np.max(np.abs(eb["supplied"]))
 
 
@@ -198,7 +198,9 @@ def test_compliant_model_converges_to_the_rigid_one_as_ks_grows():
     w, _, rise = rigid_closed_form(np.linspace(0.0, 2.0, 401))
     errors = []
     for ks in (1e3, 1e4, 1e5, 1e6):
-        r = bs.simulate(paper("string_tube_unlike"), parameters={"Ks1": ks, "Ks2": ks}, rtol=1e-10, atol=1e-14, points=401)
+        r = bs.simulate(
+            paper("string_tube_unlike"), parameters={"Ks1": ks, "Ks2": ks}, rtol=1e-10, atol=1e-14, points=401
+        )
         errors.append(np.max(np.abs(r["omegaA"] - w)))
         assert np.max(np.abs(r["thetaA"] - (THETA_A0 + rise))) < 2 * errors[-1]
     assert all(b < 0.2 * a for a, b in zip(errors, errors[1:])), errors

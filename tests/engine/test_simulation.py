@@ -8,14 +8,24 @@ import math
 
 import numpy as np
 import pytest
+from engine_helpers import (
+    MODELS,
+    bond,
+    chain,
+    dc_motor,
+    el,
+    model,
+    oscillator,
+    paper,
+    rc,
+    resistor_loop,
+    rlc,
+    two_capacitors,
+)
 from scipy.linalg import expm
 
 import bondstudio as bs
-from bondstudio import engine
-
-from engine_helpers import (
-    MODELS, bond, chain, dc_motor, el, model, oscillator, paper, rc, resistor_loop, rlc, two_capacitors,
-)
+from bondstudio.pipeline import analysis as engine
 
 RTOL, ATOL = 1e-10, 1e-12
 #: Global error allowed against a closed form: a few hundred times the local tolerances.
@@ -85,7 +95,7 @@ def test_damped_oscillator_matches_the_closed_form(b):
     # the mechanical energy only falls: all of the loss is in the damper
     energy = r["M.E"] + r["K.E"]
     assert np.all(np.diff(energy) <= 1e-14)
-    eb = r.energy_balance()
+    eb = bs.energy_balance(r)
     assert abs(eb["dissipated"][-1] - (energy[0] - energy[-1])) < 1e-4 * energy[0]
 
 
@@ -165,18 +175,40 @@ def test_algebraic_loop_simulates_like_the_hand_solved_circuit():
     u = q / C + R3 * ic
     np.testing.assert_allclose(r["u"], u, atol=1e-8)
     np.testing.assert_allclose(r["i"], (V - u) / R1, atol=1e-8)
-    assert np.max(np.abs(r.power_balance()["residual"])) < 1e-12
+    assert np.max(np.abs(bs.power_balance(r)["residual"])) < 1e-12
 
 
 def test_wheatstone_bridge_is_a_loop_with_two_tears_solved_like_nodal_analysis():
     """Se at node A; R1 A-C, R2 A-D, R3 C-ground, R4 D-ground, R5 C-D: no storage at all."""
     doc = model(
-        [el("E", "Se", effort="V*(1 + 0.5*sin(t))"), el("A", "0"), el("j1", "1"), el("R1", "R", resistance=1.0),
-         el("Cn", "0"), el("j2", "1"), el("R2", "R", resistance=2.0), el("Dn", "0"), el("R3", "R", resistance=3.0),
-         el("R4", "R", resistance=4.0), el("j5", "1"), el("R5", "R", resistance=5.0)],
-        [bond("b0", "E", "A"), bond("a1", "A", "j1"), bond("a2", "j1", "Cn"), bond("a3", "j1", "R1"),
-         bond("c1", "A", "j2"), bond("c2", "j2", "Dn"), bond("c3", "j2", "R2"),
-         bond("d1", "Cn", "R3"), bond("d2", "Dn", "R4"), bond("e1", "Cn", "j5"), bond("e2", "j5", "Dn"), bond("e3", "j5", "R5")],
+        [
+            el("E", "Se", effort="V*(1 + 0.5*sin(t))"),
+            el("A", "0"),
+            el("j1", "1"),
+            el("R1", "R", resistance=1.0),
+            el("Cn", "0"),
+            el("j2", "1"),
+            el("R2", "R", resistance=2.0),
+            el("Dn", "0"),
+            el("R3", "R", resistance=3.0),
+            el("R4", "R", resistance=4.0),
+            el("j5", "1"),
+            el("R5", "R", resistance=5.0),
+        ],
+        [
+            bond("b0", "E", "A"),
+            bond("a1", "A", "j1"),
+            bond("a2", "j1", "Cn"),
+            bond("a3", "j1", "R1"),
+            bond("c1", "A", "j2"),
+            bond("c2", "j2", "Dn"),
+            bond("c3", "j2", "R2"),
+            bond("d1", "Cn", "R3"),
+            bond("d2", "Dn", "R4"),
+            bond("e1", "Cn", "j5"),
+            bond("e2", "j5", "Dn"),
+            bond("e3", "j5", "R5"),
+        ],
         parameters={"V": 1.0},
         outputs={"uC": "Cn.e", "uD": "Dn.e", "i5": "j5.f"},
     )
@@ -191,7 +223,7 @@ def test_wheatstone_bridge_is_a_loop_with_two_tears_solved_like_nodal_analysis()
         assert r["uC"][i] == pytest.approx(uc, rel=1e-12)
         assert r["uD"][i] == pytest.approx(ud, rel=1e-12)
         assert r["i5"][i] == pytest.approx((uc - ud) / 5, rel=1e-10)
-    assert np.max(np.abs(r.power_balance()["residual"])) < 1e-14
+    assert np.max(np.abs(bs.power_balance(r)["residual"])) < 1e-14
 
 
 @pytest.mark.parametrize("flips", range(8))
@@ -202,8 +234,12 @@ def test_drawing_bonds_the_other_way_changes_no_physics(flips):
     As drawn, every bond on the 1-junction has its flow and the efforts sum to zero with the sign of
     their direction."""
     names = [("b1", "M"), ("b2", "K"), ("b3", "B")]
-    elements = [el("J", "1"), el("M", "I", inertance=1.0), el("K", "C", stiffness=4.0, initial=0.1),
-                el("B", "R", effort_law="0.3*f + 0.1*f**3")]
+    elements = [
+        el("J", "1"),
+        el("M", "I", inertance=1.0),
+        el("K", "C", stiffness=4.0, initial=0.1),
+        el("B", "R", effort_law="0.3*f + 0.1*f**3"),
+    ]
     bonds = [bond(b, e, "J") if flips >> i & 1 else bond(b, "J", e) for i, (b, e) in enumerate(names)]
     r = tight(model(elements, bonds), t_end=4.0, points=41)
     ref = tight(model(elements, [bond(b, "J", e) for b, e in names]), t_end=4.0, points=41)
@@ -213,20 +249,32 @@ def test_drawing_bonds_the_other_way_changes_no_physics(flips):
     np.testing.assert_allclose(r["M.p"], relative * ref["M.p"], atol=TOL)
     for name in ("M.E", "K.E"):
         np.testing.assert_allclose(r[name], ref[name], atol=TOL)
-    np.testing.assert_allclose(r.power_balance()["dissipated"], ref.power_balance()["dissipated"], atol=TOL)
+    np.testing.assert_allclose(bs.power_balance(r)["dissipated"], bs.power_balance(ref)["dissipated"], atol=TOL)
     np.testing.assert_allclose(r["b1.f"], r["b2.f"], rtol=1e-14, atol=1e-15)
     np.testing.assert_allclose(r["b1.f"], r["b3.f"], rtol=1e-14, atol=1e-15)
     total = sum((1.0 if b["to"] == "J" else -1.0) * r[f"{b['id']}.e"] for b in bonds)
     assert np.max(np.abs(total)) < 1e-14
-    assert np.all(r.power_balance()["dissipated"] >= 0)
+    assert np.all(bs.power_balance(r)["dissipated"] >= 0)
     assert abs(ref["M.p"]).max() > 0.05
 
 
 def test_purely_resistive_network_without_states():
     doc = model(
-        [el("E", "Se", effort="V*sin(t)"), el("J1", "1"), el("R1", "R", resistance="R1"), el("J0", "0"),
-         el("R2", "R", resistance="R2"), el("R3", "R", resistance="R3")],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"), bond("b5", "J0", "R3")],
+        [
+            el("E", "Se", effort="V*sin(t)"),
+            el("J1", "1"),
+            el("R1", "R", resistance="R1"),
+            el("J0", "0"),
+            el("R2", "R", resistance="R2"),
+            el("R3", "R", resistance="R3"),
+        ],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "R1"),
+            bond("b3", "J1", "J0"),
+            bond("b4", "J0", "R2"),
+            bond("b5", "J0", "R3"),
+        ],
         parameters={"V": 2.0, "R1": 1.0, "R2": 2.0, "R3": 6.0},
         outputs={"i": "J1.f"},
     )
@@ -238,9 +286,21 @@ def test_purely_resistive_network_without_states():
 @pytest.mark.parametrize("overrides", [{"R2": 0.0}, {"R2": 0.0, "R3": 0.0}])
 def test_a_singular_resistor_network_is_a_simulation_error_not_a_crash(overrides):
     doc = model(
-        [el("E", "Se", effort="V*sin(t)"), el("J1", "1"), el("R1", "R", resistance="R1"), el("J0", "0"),
-         el("R2", "R", resistance="R2"), el("R3", "R", resistance="R3")],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"), bond("b5", "J0", "R3")],
+        [
+            el("E", "Se", effort="V*sin(t)"),
+            el("J1", "1"),
+            el("R1", "R", resistance="R1"),
+            el("J0", "0"),
+            el("R2", "R", resistance="R2"),
+            el("R3", "R", resistance="R3"),
+        ],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "R1"),
+            bond("b3", "J1", "J0"),
+            bond("b4", "J0", "R2"),
+            bond("b5", "J0", "R3"),
+        ],
         parameters={"V": 2.0, "R1": 1.0, "R2": 2.0, "R3": 6.0},
         outputs={"i": "J1.f"},
     )
@@ -257,15 +317,32 @@ def test_nonlinear_algebraic_loop_reaches_the_dc_operating_point():
 
     params = {"V": 2.0, "a": 1.0, "b": 0.5, "R2": 3.0, "R3": 1.5, "C": 0.5}
     doc = model(
-        [el("E", "Se", effort="V"), el("J1", "1"), el("R1", "R", effort_law="a*f + b*f**3"), el("J0", "0"),
-         el("R2", "R", resistance="R2"), el("J2", "1"), el("R3", "R", resistance="R3"), el("C1", "C", compliance="C")],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "R1"), bond("b3", "J1", "J0"), bond("b4", "J0", "R2"),
-         bond("b5", "J0", "J2"), bond("b6", "J2", "R3"), bond("b7", "J2", "C1")],
+        [
+            el("E", "Se", effort="V"),
+            el("J1", "1"),
+            el("R1", "R", effort_law="a*f + b*f**3"),
+            el("J0", "0"),
+            el("R2", "R", resistance="R2"),
+            el("J2", "1"),
+            el("R3", "R", resistance="R3"),
+            el("C1", "C", compliance="C"),
+        ],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "R1"),
+            bond("b3", "J1", "J0"),
+            bond("b4", "J0", "R2"),
+            bond("b5", "J0", "J2"),
+            bond("b6", "J2", "R3"),
+            bond("b7", "J2", "C1"),
+        ],
         parameters=params,
     )
     r = tight(doc, t_end=30.0, points=31)
     # at rest no current reaches C: V - u = a i + b i^3 with i = u/R2
-    u = brentq(lambda u: params["a"] * u / params["R2"] + params["b"] * (u / params["R2"]) ** 3 - (params["V"] - u), 0, 2)
+    u = brentq(
+        lambda u: params["a"] * u / params["R2"] + params["b"] * (u / params["R2"]) ** 3 - (params["V"] - u), 0, 2
+    )
     assert r["C1.q"][-1] == pytest.approx(params["C"] * u, rel=1e-7)
     assert np.all(np.diff(r["C1.q"]) > 0)
 
@@ -285,10 +362,20 @@ def test_a_nonlinear_loop_whose_newton_start_is_flat_still_converges():
 
 def test_modulated_transformer_and_gyrator_with_time_varying_moduli():
     doc = model(
-        [el("F", "Sf", flow=1.0), el("T", "MTF", modulus="t"), el("C1", "C", compliance=1.0),
-         el("E", "Se", effort=1.0), el("G", "MGY", modulus="1 + t"), el("C2", "C", compliance=2.0)],
-        [bond("b1", "F", "T", to_port="p1"), bond("b2", "T", "C1", from_port="p2"),
-         bond("b3", "E", "G", to_port="p1"), bond("b4", "G", "C2", from_port="p2")],
+        [
+            el("F", "Sf", flow=1.0),
+            el("T", "MTF", modulus="t"),
+            el("C1", "C", compliance=1.0),
+            el("E", "Se", effort=1.0),
+            el("G", "MGY", modulus="1 + t"),
+            el("C2", "C", compliance=2.0),
+        ],
+        [
+            bond("b1", "F", "T", to_port="p1"),
+            bond("b2", "T", "C1", from_port="p2"),
+            bond("b3", "E", "G", to_port="p1"),
+            bond("b4", "G", "C2", from_port="p2"),
+        ],
     )
     r = tight(doc, t_end=2.0, points=21)
     np.testing.assert_allclose(r["C1.q"], r.t**2 / 2, atol=TOL)  # f2 = m f1 = t
@@ -328,7 +415,7 @@ def test_transformer_given_effort_at_p1_drives_an_inertia(reverse):
     np.testing.assert_allclose(r["M.p"], 3.0 / 1.5 * r.t, atol=TOL)
     np.testing.assert_allclose(r["b1.f"], (r["M.p"] / 2.0) / 1.5, atol=TOL)  # f1 = f2 / m
     np.testing.assert_allclose(r["b1.P"], (3.0 / 1.5) ** 2 * r.t / 2.0, atol=TOL)  # = d/dt p^2/(2M)
-    assert np.max(np.abs(r.power_balance()["residual"])) < 1e-12
+    assert np.max(np.abs(bs.power_balance(r)["residual"])) < 1e-12
 
 
 def test_state_modulated_transformer_onto_a_dependent_inertia_matches_lagrange():
@@ -337,10 +424,21 @@ def test_state_modulated_transformer_onto_a_dependent_inertia_matches_lagrange()
     from scipy.integrate import solve_ivp
 
     doc = model(
-        [el("E", "Se", effort="sin(t)"), el("J1", "1"), el("M1", "I", inertance=1.0), el("T", "MTF", modulus="1 + 0.1*theta"),
-         el("J2", "1"), el("M2", "I", inertance=2.0)],
-        [bond("b1", "E", "J1"), bond("b2", "J1", "M1"), bond("b3", "J1", "T", to_port="p1"),
-         bond("b4", "T", "J2", from_port="p2"), bond("b5", "J2", "M2")],
+        [
+            el("E", "Se", effort="sin(t)"),
+            el("J1", "1"),
+            el("M1", "I", inertance=1.0),
+            el("T", "MTF", modulus="1 + 0.1*theta"),
+            el("J2", "1"),
+            el("M2", "I", inertance=2.0),
+        ],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "M1"),
+            bond("b3", "J1", "T", to_port="p1"),
+            bond("b4", "T", "J2", from_port="p2"),
+            bond("b5", "J2", "M2"),
+        ],
         observers=[{"name": "theta", "integrand": "J1.f"}],
     )
     a = bs.analyze(doc, use_cache=False)
@@ -356,7 +454,7 @@ def test_state_modulated_transformer_onto_a_dependent_inertia_matches_lagrange()
     np.testing.assert_allclose(r["M1.p"], ref.y[1], atol=TOL)
     np.testing.assert_allclose(r["theta"], ref.y[0], atol=TOL)
     np.testing.assert_allclose(r["b5.f"], (1 + 0.1 * ref.y[0]) * ref.y[1], atol=TOL)
-    assert np.max(np.abs(r.energy_balance()["error"])) < 1e-8
+    assert np.max(np.abs(bs.energy_balance(r)["error"])) < 1e-8
 
 
 @pytest.mark.parametrize("alpha", [1.0, 0.25])
@@ -369,7 +467,7 @@ def test_nctf_feeds_back_a_fraction_of_the_effort_and_the_rest_is_external_power
     r = tight(doc, t_end=4.0, points=81)
     np.testing.assert_allclose(r["C1.q"], 2 * (1 - np.cos(r.t)), atol=TOL)  # f2 = m f1
     np.testing.assert_allclose(r["b1.e"], alpha * 2 * r["b2.e"], rtol=1e-12, atol=1e-15)  # e1 = alpha m e2
-    pb = r.power_balance()
+    pb = bs.power_balance(r)
     np.testing.assert_allclose(pb["input"], alpha * pb["stored"], rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(pb["external"], (1 - alpha) * pb["stored"], rtol=1e-9, atol=1e-12)
     assert np.max(np.abs(pb["residual"])) < 1e-12
@@ -397,7 +495,7 @@ def test_nonlinear_spring_energy_is_the_integral_of_its_power():
     q = exact["K.q"]
     potential = k * q**2 / 2 + k3 * q**4 / 4
     np.testing.assert_allclose(exact["K.E"], potential, atol=TOL * potential[0])
-    assert np.max(np.abs(exact.energy_balance()["error"])) < TOL * potential[0]
+    assert np.max(np.abs(bs.energy_balance(exact)["error"])) < TOL * potential[0]
 
 
 # --------------------------------------------------------------------------------------------
@@ -438,9 +536,15 @@ def test_document_simulation_settings_are_the_defaults():
 @pytest.mark.parametrize(
     "kwargs, field",
     [
-        ({"t_end": 0.0}, "t_end"), ({"t_end": -1.0}, "t_end"), ({"t_end": math.inf}, "t_end"),
-        ({"points": 1}, "points"), ({"points": 2.5}, "points"), ({"method": "Euler"}, "method"),
-        ({"rtol": 0.0}, "rtol"), ({"atol": -1.0}, "atol"), ({"max_step": 0.0}, "max_step"),
+        ({"t_end": 0.0}, "t_end"),
+        ({"t_end": -1.0}, "t_end"),
+        ({"t_end": math.inf}, "t_end"),
+        ({"points": 1}, "points"),
+        ({"points": 2.5}, "points"),
+        ({"method": "Euler"}, "method"),
+        ({"rtol": 0.0}, "rtol"),
+        ({"atol": -1.0}, "atol"),
+        ({"max_step": 0.0}, "max_step"),
     ],
 )
 def test_bad_settings_are_refused_naming_the_setting(kwargs, field):
@@ -465,7 +569,12 @@ def test_unknown_or_non_numeric_overrides_are_refused_naming_them():
 
 def test_derived_parameters_follow_their_overridden_inputs():
     doc = model(
-        [el("E", "Se", effort=0.0), el("J", "1"), el("R1", "R", resistance="R"), el("C1", "C", compliance="tau/R", initial=1.0)],
+        [
+            el("E", "Se", effort=0.0),
+            el("J", "1"),
+            el("R1", "R", resistance="R"),
+            el("C1", "C", compliance="tau/R", initial=1.0),
+        ],
         [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
         parameters={"tau": 0.5, "R": 2.0},
     )
@@ -496,7 +605,10 @@ def test_a_negative_base_to_a_fractional_power_is_reported_not_a_crash(where):
     doc = model(
         [el("E", "Se", effort=law), el("J", "1"), el("R1", "R", resistance="R"), el("C1", "C", initial="q0")],
         [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
-        parameters={"R": "(-8)**(1/3)" if where == "parameter" else 1.0, "q0": "(-1)**0.5" if where == "initial" else 0.0},
+        parameters={
+            "R": "(-8)**(1/3)" if where == "parameter" else 1.0,
+            "q0": "(-1)**0.5" if where == "initial" else 0.0,
+        },
     )
     with pytest.raises(bs.ModelError) as info:
         bs.simulate(doc, t_end=1.0, points=3)
@@ -527,20 +639,22 @@ def test_result_holds_states_outputs_bonds_and_energies():
 def test_power_balance_of_a_driven_damped_circuit():
     doc = rlc(R=0.7, effort="sin(3*t)")
     r = tight(doc, t_end=5.0, points=501, energy=True)
-    pb = r.power_balance()
+    pb = bs.power_balance(r)
     assert np.max(np.abs(pb["input"])) > 0.05
     assert np.max(np.abs(pb["residual"])) < 1e-12 * np.max(np.abs(pb["input"])) + 1e-15
     np.testing.assert_allclose(pb["dissipated"], 0.7 * r["i"] ** 2, rtol=1e-9, atol=1e-15)
-    eb = r.energy_balance()
+    eb = bs.energy_balance(r)
     assert np.max(np.abs(eb["error"])) < 1e-6 * np.max(np.abs(eb["supplied"]))
     assert eb["dissipated"][-1] > 0
 
 
 def test_sources_imposing_flow_count_as_input_power():
-    doc = model([el("F", "Sf", flow="cos(t)"), el("J", "0"), el("R1", "R", resistance=2.0)],
-                [bond("b1", "F", "J"), bond("b2", "J", "R1")])
+    doc = model(
+        [el("F", "Sf", flow="cos(t)"), el("J", "0"), el("R1", "R", resistance=2.0)],
+        [bond("b1", "F", "J"), bond("b2", "J", "R1")],
+    )
     r = bs.simulate(doc, t_end=2.0, points=21)
-    pb = r.power_balance()
+    pb = bs.power_balance(r)
     np.testing.assert_allclose(pb["input"], 2.0 * np.cos(r.t) ** 2, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(pb["dissipated"], pb["input"], rtol=1e-12, atol=1e-15)
 
@@ -581,14 +695,21 @@ def test_a_parameter_change_does_not_rederive(spy):
     assert spy == {"analyze": 1, "causality": 1, "equations": 1, "compile": 1}
     # the physics did change: the model is positively homogeneous in the torque (tension-only
     # strings clip at zero), so from rest doubling tauA doubles every motion and every tension
-    np.testing.assert_allclose(r2["thetaA"] - r2["thetaA"][0], 2 * (r1["thetaA"] - r1["thetaA"][0]), rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(
+        r2["thetaA"] - r2["thetaA"][0], 2 * (r1["thetaA"] - r1["thetaA"][0]), rtol=1e-6, atol=1e-9
+    )
     np.testing.assert_allclose(r2["F1"], 2 * r1["F1"], rtol=1e-4, atol=1e-6)
     assert r2["F1"].max() > 0.04
+
     # ... and a heavier passive link slows the joints as the reflected inertia JA + JP says:
     # J w' + R w = tau0 sin(pi t) with R = RjointA + RjointP (equal radii), from rest
     def rigid_peak(J, R=2e-4, tau0=5e-4):
         t, a = np.linspace(0, 1, 2001), R / J
-        return np.max(tau0 / (J * (a * a + np.pi**2)) * (a * np.sin(np.pi * t) - np.pi * np.cos(np.pi * t) + np.pi * np.exp(-a * t)))
+        return np.max(
+            tau0
+            / (J * (a * a + np.pi**2))
+            * (a * np.sin(np.pi * t) - np.pi * np.cos(np.pi * t) + np.pi * np.exp(-a * t))
+        )
 
     ratio = r3["omegaA"].max() / r1["omegaA"].max()
     assert ratio < 0.97
@@ -614,9 +735,15 @@ def test_a_bad_parameter_expression_is_never_hidden_by_the_cache(spy, bad):
     """Numbers stay out of the topology, expressions do not: a document whose only change is a
     broken parameter expression is analysed afresh and refused, not served a cached 'ok'."""
     data = model(
-        [el("E", "Se", effort=0.0), el("J", "1"), el("R1", "R", resistance="R"), el("C1", "C", compliance="C", initial=1.0)],
+        [
+            el("E", "Se", effort=0.0),
+            el("J", "1"),
+            el("R1", "R", resistance="R"),
+            el("C1", "C", compliance="C", initial=1.0),
+        ],
         [bond("b1", "E", "J"), bond("b2", "J", "R1"), bond("b3", "J", "C1")],
-        parameters={"R": 2.0, "C": "0.5"}, raw=True,
+        parameters={"R": 2.0, "C": "0.5"},
+        raw=True,
     )
     good = bs.analyze(bs.parse_document(data))
     assert good.ok
@@ -675,8 +802,11 @@ def test_nonlinear_inertia_and_kinked_spring_energies_are_absolute():
     # I with flow p + p**3 (energy p**2/2 + p**4/4); a tension-only string starting stretched
     K, p0 = 50.0, 0.4
     doc = model(
-        [el("J", "1"), el("M", "I", flow_law="p + p**3", initial=p0),
-         el("S", "C", effort_law="K*max(q, 0)", initial=0.02)],
+        [
+            el("J", "1"),
+            el("M", "I", flow_law="p + p**3", initial=p0),
+            el("S", "C", effort_law="K*max(q, 0)", initial=0.02),
+        ],
         [bond("b1", "J", "M"), bond("b2", "J", "S")],
         parameters={"K": K},
     )
@@ -701,8 +831,8 @@ def test_a_time_varying_law_keeps_its_energy_measured_from_the_start():
 
 
 def _numeric_jacobian(analysis, doc, x, t=0.3):
-    from bondstudio.engine import flattened
-    from bondstudio.simulation import parameter_values
+    from bondstudio.pipeline.analysis import flattened
+    from bondstudio.solving.simulate import parameter_values
 
     system = analysis.system
     values = parameter_values(flattened(doc).document, system.parameters, {})
@@ -717,11 +847,21 @@ def _numeric_jacobian(analysis, doc, x, t=0.3):
     return jac
 
 
-@pytest.mark.parametrize("name", ["string_tube_unlike", "string_tube_like", "string_tube_unlike_rigid",
-                                  "active_prosthesis", "rigid_body", "two_link_finger", "grasp_like_I2_T1"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "string_tube_unlike",
+        "string_tube_like",
+        "string_tube_unlike_rigid",
+        "active_prosthesis",
+        "rigid_body",
+        "two_link_finger",
+        "grasp_like_I2_T1",
+    ],
+)
 def test_the_jacobian_pattern_covers_every_dependence_of_the_library_models(name):
-    from bondstudio.engine import analyze
     from bondstudio.model.load import load_document
+    from bondstudio.pipeline.analysis import analyze
 
     doc = load_document(MODELS / f"{name}.json")
     analysis = analyze(doc)
@@ -732,13 +872,14 @@ def test_the_jacobian_pattern_covers_every_dependence_of_the_library_models(name
         x = rng.uniform(-1.0, 1.0, n) * 0.01 + 0.002
         jac = _numeric_jacobian(analysis, doc, x)
         outside = (np.abs(jac) > 1e-9 * (1 + np.abs(jac).max())) & ~pattern
-        assert not outside.any(), [(analysis.system.states[i].name, analysis.system.states[j].name)
-                                   for i, j in zip(*np.nonzero(outside))][:5]
+        assert not outside.any(), [
+            (analysis.system.states[i].name, analysis.system.states[j].name) for i, j in zip(*np.nonzero(outside))
+        ][:5]
     assert pattern.sum() < n * n or n <= 2  # and it is a pattern, not everything
 
 
 def test_the_jacobian_pattern_of_a_chain_is_local():
-    from bondstudio.engine import analyze
+    from bondstudio.pipeline.analysis import analyze
 
     doc = chain(31)
     system = analyze(doc).system
@@ -751,7 +892,7 @@ def test_the_jacobian_pattern_of_a_chain_is_local():
 
 @pytest.mark.parametrize("method", ["Radau", "BDF"])
 def test_a_large_sparse_model_integrates_the_same_with_its_jacobian_pattern(method, monkeypatch):
-    import bondstudio.simulation as simulation
+    import bondstudio.solving.simulate as simulation
 
     doc = chain(31)  # 61 states, 4% filled: the pattern is used
     assert simulation._jacobian_options(bs.analyze(doc).system, method)
@@ -764,7 +905,7 @@ def test_a_large_sparse_model_integrates_the_same_with_its_jacobian_pattern(meth
 
 
 def test_small_or_dense_models_keep_the_dense_jacobian():
-    import bondstudio.simulation as simulation
+    import bondstudio.solving.simulate as simulation
     from bondstudio.model.load import load_document
 
     finger = bs.analyze(load_document(MODELS / "two_link_finger.json")).system

@@ -49,18 +49,18 @@ def test_the_active_joint_feels_alpha_times_the_passive_effort(active, alpha):
 def test_with_alpha_one_the_device_is_passive_and_the_balance_closes(active):
     r = bs.simulate(active, parameters={"alpha": 1.0}, energy=True)
     assert np.max(np.abs(r["P_ext"])) < 1e-12 * np.max(np.abs(r["P_in"]))
-    eb = r.energy_balance()
+    eb = bs.energy_balance(r)
     assert np.max(np.abs(eb["error"])) < 1e-6 * np.max(np.abs(eb["supplied"]))
 
 
 def test_with_alpha_below_one_the_external_source_supplies_the_difference(active):
     r = bs.simulate(active, parameters={"alpha": 0.2}, energy=True)
-    power = r.power_balance()
+    power = bs.power_balance(r)
     # what the NCTF draws from outside is what its two ports differ by
     np.testing.assert_allclose(power["external"], r["P_ext"], rtol=1e-9, atol=1e-15)
     assert np.max(np.abs(r["P_ext"])) > 0.1 * np.max(np.abs(r["P_in"]))
     # and with it the energy balance still closes: finger + external = stored + dissipated
-    eb = r.energy_balance()
+    eb = bs.energy_balance(r)
     assert np.max(np.abs(eb["error"])) < 1e-6 * np.max(np.abs(eb["supplied"]))
     # the finger pays only alpha of the power that the device passes on to the passive side
     np.testing.assert_allclose(r["A_b4.P"], 0.2 * r["A_b5.P"], rtol=1e-9, atol=1e-18)
@@ -101,21 +101,31 @@ def test_grasp_motion_ratio_is_the_pulley_ratio_of_eq_3():
 def test_coulomb_friction_stops_the_joint_and_it_sticks():
     """A joint spun up to w0 with no torque: Coulomb friction Tc stops it at t = J w0 / Tc after
     turning J w0^2 / (2 Tc), and it stays there; a torque below Tc does not move it."""
-    doc = bs.parse_document({
-        "name": "coasting joint",
-        "parameters": {"J": {"value": 1e-5}, "Tc": {"value": 1e-4}, "w_s": {"value": 1e-4},
-                       "w0": {"value": 2.0}, "tau": {"value": 0.0}},
-        "elements": [
-            {"id": "T", "type": "Se", "parameters": {"effort": "tau"}},
-            {"id": "w", "type": "1"},
-            {"id": "J", "type": "I", "parameters": {"inertance": "J"}, "initial": "J*w0"},
-            {"id": "B", "type": "R", "parameters": {"effort_law": "Tc*tanh(f/w_s)"}},
-        ],
-        "bonds": [{"id": "b1", "from": "T", "to": "w"}, {"id": "b2", "from": "w", "to": "J"},
-                  {"id": "b3", "from": "w", "to": "B"}],
-        "observers": [{"name": "theta", "integrand": "w.f"}],
-        "outputs": {"omega": {"expression": "w.f"}},
-    })
+    doc = bs.parse_document(
+        {
+            "name": "coasting joint",
+            "parameters": {
+                "J": {"value": 1e-5},
+                "Tc": {"value": 1e-4},
+                "w_s": {"value": 1e-4},
+                "w0": {"value": 2.0},
+                "tau": {"value": 0.0},
+            },
+            "elements": [
+                {"id": "T", "type": "Se", "parameters": {"effort": "tau"}},
+                {"id": "w", "type": "1"},
+                {"id": "J", "type": "I", "parameters": {"inertance": "J"}, "initial": "J*w0"},
+                {"id": "B", "type": "R", "parameters": {"effort_law": "Tc*tanh(f/w_s)"}},
+            ],
+            "bonds": [
+                {"id": "b1", "from": "T", "to": "w"},
+                {"id": "b2", "from": "w", "to": "J"},
+                {"id": "b3", "from": "w", "to": "B"},
+            ],
+            "observers": [{"name": "theta", "integrand": "w.f"}],
+            "outputs": {"omega": {"expression": "w.f"}},
+        }
+    )
     r = bs.simulate(doc, t_end=0.5, points=1001, rtol=1e-8, atol=1e-12)
     t_stop = 1e-5 * 2.0 / 1e-4  # 0.2 s
     angle = 1e-5 * 2.0**2 / (2 * 1e-4)  # 0.2 rad

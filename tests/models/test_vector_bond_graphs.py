@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import bondstudio as bs
-from bondstudio.diagnostics import ModelError
+from bondstudio.core.diagnostics import ModelError
 
 MODELS = Path(__file__).resolve().parents[2] / "models"
 
@@ -69,8 +69,12 @@ def rigid_two_link(p, t):
     def rhs(time, y):
         q1, q2, w1, w2 = y
         c, s = np.cos(q2), np.sin(q2)
-        M = np.array([[I1 + I2 + m1 * a1**2 + m2 * (L1**2 + a2**2 + 2 * L1 * a2 * c), I2 + m2 * (a2**2 + L1 * a2 * c)],
-                      [I2 + m2 * (a2**2 + L1 * a2 * c), I2 + m2 * a2**2]])
+        M = np.array(
+            [
+                [I1 + I2 + m1 * a1**2 + m2 * (L1**2 + a2**2 + 2 * L1 * a2 * c), I2 + m2 * (a2**2 + L1 * a2 * c)],
+                [I2 + m2 * (a2**2 + L1 * a2 * c), I2 + m2 * a2**2],
+            ]
+        )
         h = m2 * L1 * a2 * s
         coriolis = np.array([-h * (2 * w1 * w2 + w2**2), h * w1**2])
         torque = np.array([p["tau1_0"] * np.sin(np.pi * time) - b * w1, p["tau2_0"] * np.sin(np.pi * time) - b * w2])
@@ -118,14 +122,18 @@ def test_without_compliance_the_translational_inertias_take_derivative_causality
 
 def vector_mass_spring(stiffness, inertance="1"):
     return {
-        "format": "bondstudio-model", "version": 2, "name": "vector mass on a spring",
+        "format": "bondstudio-model",
+        "version": 2,
+        "name": "vector mass on a spring",
         "elements": [
             {"id": "v", "type": "1"},
             {"id": "M", "type": "I", "parameters": {"inertance": inertance}, "initial": [1.0, 0.0, 0.5]},
             {"id": "K", "type": "C", "parameters": {"stiffness": stiffness}},
         ],
-        "bonds": [{"id": "b1", "from": "v", "to": "M", "dimension": 3},
-                  {"id": "b2", "from": "v", "to": "K", "dimension": 3}],
+        "bonds": [
+            {"id": "b1", "from": "v", "to": "M", "dimension": 3},
+            {"id": "b2", "from": "v", "to": "K", "dimension": 3},
+        ],
     }
 
 
@@ -136,8 +144,14 @@ def test_matrix_stiffness_couples_the_components_like_the_matrix_ode():
     r = bs.simulate(doc, t_end=3, points=61, rtol=1e-10, atol=1e-12)
     # hand-written: dp/dt = -K q, dq/dt = M^-1 p
     Km, Mi = np.array(K), np.linalg.inv(np.array(M))
-    sol = solve_ivp(lambda t, y: [*(-Km @ y[3:]), *(Mi @ y[:3])], (0, 3), [1.0, 0.0, 0.5, 0, 0, 0],
-                    t_eval=r.t, rtol=1e-11, atol=1e-13)
+    sol = solve_ivp(
+        lambda t, y: [*(-Km @ y[3:]), *(Mi @ y[:3])],
+        (0, 3),
+        [1.0, 0.0, 0.5, 0, 0, 0],
+        t_eval=r.t,
+        rtol=1e-11,
+        atol=1e-13,
+    )
     for i, a in enumerate("xyz"):
         np.testing.assert_allclose(r[f"M_{a}.p"], sol.y[i], atol=1e-7)
         np.testing.assert_allclose(r[f"K_{a}.q"], sol.y[3 + i], atol=1e-7)
@@ -171,20 +185,29 @@ def test_bad_vector_documents_name_the_culprit():
 def test_user_submodel_is_used_by_reference_with_its_own_parameters():
     spring_mass = {
         "parameters": {"m": {"value": 1.0}, "k": {"value": 4.0}},
-        "elements": [{"id": "v", "type": "1"}, {"id": "M", "type": "I", "parameters": {"inertance": "m"}},
-                     {"id": "K", "type": "C", "parameters": {"stiffness": "k"}, "initial": 0.1}],
+        "elements": [
+            {"id": "v", "type": "1"},
+            {"id": "M", "type": "I", "parameters": {"inertance": "m"}},
+            {"id": "K", "type": "C", "parameters": {"stiffness": "k"}, "initial": 0.1},
+        ],
         "bonds": [{"id": "b1", "from": "v", "to": "M"}, {"id": "b2", "from": "v", "to": "K"}],
         "outputs": {"x": {"expression": "K.q"}},
         "ports": {},
     }
-    doc = bs.parse_document({
-        "format": "bondstudio-model", "version": 2, "name": "two oscillators",
-        "parameters": {"k2": {"value": 16.0}},
-        "modules": {"oscillator": spring_mass},
-        "elements": [{"id": "a", "type": "module", "module": "oscillator"},
-                     {"id": "b", "type": "module", "module": "oscillator", "parameters": {"k": "k2"}}],
-        "bonds": [],
-    })
+    doc = bs.parse_document(
+        {
+            "format": "bondstudio-model",
+            "version": 2,
+            "name": "two oscillators",
+            "parameters": {"k2": {"value": 16.0}},
+            "modules": {"oscillator": spring_mass},
+            "elements": [
+                {"id": "a", "type": "module", "module": "oscillator"},
+                {"id": "b", "type": "module", "module": "oscillator", "parameters": {"k": "k2"}},
+            ],
+            "bonds": [],
+        }
+    )
     r = bs.simulate(doc, t_end=1, points=11, rtol=1e-10, atol=1e-12)
     np.testing.assert_allclose(r["a__x"], 0.1 * np.cos(2 * r.t), atol=1e-7)
     np.testing.assert_allclose(r["b__x"], 0.1 * np.cos(4 * r.t), atol=1e-7)

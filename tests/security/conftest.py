@@ -41,8 +41,12 @@ def models_dir(tmp_path) -> Path:
 
 @pytest.fixture
 def settings(tmp_path, models_dir) -> Settings:
-    return Settings(data_dir=tmp_path / "data", models_dir=models_dir, frontend_dir=tmp_path / "no-frontend",
-                    allowed_hosts=TEST_HOSTS)
+    return Settings(
+        data_dir=tmp_path / "data",
+        models_dir=models_dir,
+        frontend_dir=tmp_path / "no-frontend",
+        allowed_hosts=TEST_HOSTS,
+    )
 
 
 @pytest.fixture

@@ -4,10 +4,10 @@ rebinding guard), bounded path numbers and a cheap health check."""
 from __future__ import annotations
 
 import pytest
+from api_helpers import assert_problem
 from fastapi.responses import PlainTextResponse
 from fastapi.testclient import TestClient
 
-from api_helpers import assert_problem
 from bondstudio.api import create_app
 from bondstudio.api.http import DOCS_POLICY, EDITOR_POLICY
 from bondstudio.api.server import hosts_notice, served_hosts
@@ -24,13 +24,17 @@ def _directives(policy: str) -> dict[str, list[str]]:
 
 # -- security headers ----------------------------------------------------------------------------
 
-@pytest.mark.parametrize("method, path, body", [
-    ("GET", "/api/health", None),
-    ("GET", "/api/elements", None),
-    ("GET", "/api/no-such-thing", None),  # 404
-    ("POST", "/api/simulate", {"model": "not a model"}),  # 422
-    ("GET", "/", None),  # the plain index page
-])
+
+@pytest.mark.parametrize(
+    "method, path, body",
+    [
+        ("GET", "/api/health", None),
+        ("GET", "/api/elements", None),
+        ("GET", "/api/no-such-thing", None),  # 404
+        ("POST", "/api/simulate", {"model": "not a model"}),  # 422
+        ("GET", "/", None),  # the plain index page
+    ],
+)
 def test_every_answer_has_the_security_headers(client, method, path, body):
     r = client.request(method, path, json=body)
     assert r.headers["x-content-type-options"] == "nosniff"
@@ -70,8 +74,9 @@ def test_a_policy_a_route_sets_itself_is_kept(settings):
 
     @app.get("/own-policy")
     def own_policy() -> PlainTextResponse:
-        return PlainTextResponse("x", headers={"Content-Security-Policy": "default-src 'none'",
-                                               "X-Frame-Options": "DENY"})
+        return PlainTextResponse(
+            "x", headers={"Content-Security-Policy": "default-src 'none'", "X-Frame-Options": "DENY"}
+        )
 
     with TestClient(app) as c:
         r = c.get("/own-policy")
@@ -81,6 +86,7 @@ def test_a_policy_a_route_sets_itself_is_kept(settings):
 
 
 # -- allowed host names --------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("path", ["/api/health", "/api/models", "/", "/api/no-such-thing"])
 def test_a_host_name_that_is_not_allowed_is_refused(client, path):
@@ -107,8 +113,12 @@ def test_by_default_only_the_loopback_names_are_answered(tmp_path, models_dir):
 
 
 def test_allowed_hosts_from_the_environment(tmp_path, models_dir):
-    settings = Settings.from_env({"BONDSTUDIO_ALLOWED_HOSTS": "bondstudio.lan, .school.example"},
-                                 data_dir=tmp_path / "data", models_dir=models_dir, frontend_dir=tmp_path / "none")
+    settings = Settings.from_env(
+        {"BONDSTUDIO_ALLOWED_HOSTS": "bondstudio.lan, .school.example"},
+        data_dir=tmp_path / "data",
+        models_dir=models_dir,
+        frontend_dir=tmp_path / "none",
+    )
     with TestClient(create_app(settings), base_url="http://bondstudio.lan") as c:
         assert c.get("/api/health").status_code == 200
         assert c.get("/api/health", headers={"host": "room4.school.example"}).status_code == 200

@@ -10,11 +10,11 @@ from __future__ import annotations
 import json
 
 import pytest
-
 from api_helpers import assert_problem
-from bondstudio import expressions as ex
+
 from bondstudio import analyze, parse_document, simulate
-from bondstudio.diagnostics import ModelError
+from bondstudio.core import expressions as ex
+from bondstudio.core.diagnostics import ModelError
 
 HUGE_INTEGER = "1" + "0" * 400  # 1e400: past a float's range (1.8e308)
 
@@ -30,21 +30,37 @@ def _sim(client, model: dict, **settings):
 
 # -- 1. numbers past float range ---------------------------------------------------------------
 
+
 @pytest.mark.parametrize("route", ["/api/analyze", "/api/simulate", "/api/validate"])
 def test_huge_integer_parameter_is_a_422_naming_it(client, oscillator, route):
     oscillator["parameters"]["k"]["value"] = HUGE_INTEGER
-    r = client.post(route, json={"model": oscillator, "t_end": 0.1, "points": 11} if route.endswith("simulate") else {"model": oscillator})
+    r = client.post(
+        route,
+        json={"model": oscillator, "t_end": 0.1, "points": 11} if route.endswith("simulate") else {"model": oscillator},
+    )
     if route.endswith("validate"):  # 200 with ok false, every problem listed
         body = r.json()
         assert r.status_code == 200 and body["ok"] is False, body
-        assert any(d["code"] == "bad-expression" and d["field"] == "parameters.k.value" for d in body["diagnostics"]), body
+        assert any(d["code"] == "bad-expression" and d["field"] == "parameters.k.value" for d in body["diagnostics"]), (
+            body
+        )
         return
     p = assert_problem(r, 422, field="model.parameters.k.value", code="bad-expression")
     assert "too large" in p["message"]
 
 
-@pytest.mark.parametrize("effort", [HUGE_INTEGER + "*sin(t)", "1e400*sin(t)", "-1e400", "10**10000*sin(t)",
-                                    "1e308*10 + t", "exp(1000)*t", "0x" + "f" * 300])
+@pytest.mark.parametrize(
+    "effort",
+    [
+        HUGE_INTEGER + "*sin(t)",
+        "1e400*sin(t)",
+        "-1e400",
+        "10**10000*sin(t)",
+        "1e308*10 + t",
+        "exp(1000)*t",
+        "0x" + "f" * 300,
+    ],
+)
 def test_law_beyond_float_range_is_a_422_at_analysis(client, oscillator, effort):
     r = client.post("/api/analyze", json={"model": _with_effort(oscillator, effort)})
     p = assert_problem(r, 422, field="model.elements[0].parameters.effort", code="bad-expression", element="F")
@@ -65,8 +81,17 @@ def test_derived_parameter_that_overflows_names_it(client, oscillator):
     assert "finite" in p["message"]
 
 
-@pytest.mark.parametrize("text", ["-" * 1500 + "1", "not " * 400 + "t", "(" * 300 + "t" + ")" * 300,
-                                  "sin(" * 150 + "t" + ")" * 150, "2**" * 500 + "2", "1 if t else " * 150 + "0"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "-" * 1500 + "1",
+        "not " * 400 + "t",
+        "(" * 300 + "t" + ")" * 300,
+        "sin(" * 150 + "t" + ")" * 150,
+        "2**" * 500 + "2",
+        "1 if t else " * 150 + "0",
+    ],
+)
 def test_deep_expressions_are_refused_not_a_recursion_error(client, oscillator, text):
     r = client.post("/api/analyze", json={"model": _with_effort(oscillator, text)})
     assert_problem(r, 422, field="model.elements[0].parameters.effort", code="bad-expression")
@@ -75,9 +100,11 @@ def test_deep_expressions_are_refused_not_a_recursion_error(client, oscillator, 
 def test_number_values_of_a_cli_document_must_be_finite():
     """The CLI reads JSON with Python's parser, which would take Infinity, NaN and 400-digit
     integers: the first two are not JSON, the third is past a float's range."""
+
     def document(raw: str) -> str:
-        return json.dumps({"format": "bondstudio-model", "version": 2, "name": "x",
-                           "parameters": {"k": {"value": 1}}}).replace('{"value": 1}', '{"value": %s}' % raw)
+        return json.dumps(
+            {"format": "bondstudio-model", "version": 2, "name": "x", "parameters": {"k": {"value": 1}}}
+        ).replace('{"value": 1}', '{"value": %s}' % raw)
 
     for raw in ["Infinity", "-Infinity", "NaN"]:
         with pytest.raises(ModelError) as info:
@@ -89,6 +116,7 @@ def test_number_values_of_a_cli_document_must_be_finite():
 
 
 # -- 2. division by zero is never a silent 0 ----------------------------------------------------
+
 
 @pytest.mark.parametrize("effort", ["0/0", "t/0", "t % 0", "sin(t)/(1 - 1)", "(0*t)/0"])
 def test_constant_division_by_zero_is_named(client, oscillator, effort):
@@ -123,6 +151,7 @@ def test_simplifier_folds_zero_over_nonzero_constants_only():
 
 
 # -- 3. documents nested without end -----------------------------------------------------------
+
 
 def _nested(depth: int) -> str:
     return '{"a":' * depth + "1" + "}" * depth
@@ -165,6 +194,7 @@ def test_cli_document_nested_too_deep_is_a_model_error(oscillator):
 
 
 # -- 4. time spans too short for their output points --------------------------------------------
+
 
 @pytest.mark.parametrize("t_end", [5e-324, 1e-300, 1e-200, 1e-17])
 def test_tiny_t_end_is_a_422_naming_t_end_at_once(client, oscillator, t_end):

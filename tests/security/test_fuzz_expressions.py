@@ -16,18 +16,79 @@ import builtins
 import math
 
 import pytest
-from hypothesis import HealthCheck, assume, given, settings as hsettings, strategies as st
+from hypothesis import HealthCheck, assume, given
+from hypothesis import settings as hsettings
+from hypothesis import strategies as st
 
-from bondstudio import expressions as ex
+from bondstudio.core import expressions as ex
 
-FUZZ = hsettings(max_examples=200, deadline=None, derandomize=True, database=None,
-                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+FUZZ = hsettings(
+    max_examples=200,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
 
 VALUES = {"t": 0.7, "a": -1.3, "b": 2.5}
-TOKENS = ["t", "a", "b", "0", "1", "2.5", "1e308", "1e400", "9" * 320, "0x1f", "(", ")", "+", "-", "*", "/",
-          "**", "%", "<", ">=", "==", " and ", " or ", "not ", " if ", " else ", ",", "sin(", "max(", "where(",
-          "log(", "sqrt(", "F.e", "b3.f", ".x", "__class__", "__import__('os')", "lambda x: x", "[", "]",
-          "{", "}", "'s'", "\"", "@", "^", "~", ":=", "\n", "\\", "é", "\x00", "\ud800", "inf", "nan", "pi"]
+TOKENS = [
+    "t",
+    "a",
+    "b",
+    "0",
+    "1",
+    "2.5",
+    "1e308",
+    "1e400",
+    "9" * 320,
+    "0x1f",
+    "(",
+    ")",
+    "+",
+    "-",
+    "*",
+    "/",
+    "**",
+    "%",
+    "<",
+    ">=",
+    "==",
+    " and ",
+    " or ",
+    "not ",
+    " if ",
+    " else ",
+    ",",
+    "sin(",
+    "max(",
+    "where(",
+    "log(",
+    "sqrt(",
+    "F.e",
+    "b3.f",
+    ".x",
+    "__class__",
+    "__import__('os')",
+    "lambda x: x",
+    "[",
+    "]",
+    "{",
+    "}",
+    "'s'",
+    '"',
+    "@",
+    "^",
+    "~",
+    ":=",
+    "\n",
+    "\\",
+    "é",
+    "\x00",
+    "\ud800",
+    "inf",
+    "nan",
+    "pi",
+]
 
 
 class _NoEval:
@@ -48,8 +109,14 @@ class _NoEval:
 
 
 def _resolved(tree: ex.Node) -> ex.Node:
-    return ex.substitute(tree, lambda n: ex.Var(n.name if isinstance(n, ex.Name) else f"{n.owner}.{n.attr}")
-                         if isinstance(n, (ex.Name, ex.Ref)) else None)
+    return ex.substitute(
+        tree,
+        lambda n: (
+            ex.Var(n.name if isinstance(n, ex.Name) else f"{n.owner}.{n.attr}")
+            if isinstance(n, (ex.Name, ex.Ref))
+            else None
+        ),
+    )
 
 
 def _exercise(text) -> None:
@@ -86,7 +153,7 @@ def test_any_string_of_tokens_raises_only_expression_errors(text):
 
 
 @FUZZ
-@given(st.one_of(st.floats(), st.integers(min_value=-10**400, max_value=10**400), st.booleans(), st.none()))
+@given(st.one_of(st.floats(), st.integers(min_value=-(10**400), max_value=10**400), st.booleans(), st.none()))
 def test_any_number_raises_only_expression_errors(value):
     with _NoEval():
         _exercise(value)
@@ -107,14 +174,22 @@ def _chain(parts) -> str:
 
 
 def _tree(children):
-    arithmetic = st.tuples(st.sampled_from(["+", "-", "*", "/"]), children, children).map(lambda x: f"({x[1]} {x[0]} {x[2]})")
-    chains = st.tuples(children, st.lists(st.tuples(st.sampled_from(["+", "-"]), children), min_size=1, max_size=4)).map(
-        lambda x: _chain([x[0], *x[1]]))
+    arithmetic = st.tuples(st.sampled_from(["+", "-", "*", "/"]), children, children).map(
+        lambda x: f"({x[1]} {x[0]} {x[2]})"
+    )
+    chains = st.tuples(
+        children, st.lists(st.tuples(st.sampled_from(["+", "-"]), children), min_size=1, max_size=4)
+    ).map(lambda x: _chain([x[0], *x[1]]))
     return st.one_of(
-        arithmetic, chains, arithmetic, chains,
+        arithmetic,
+        chains,
+        arithmetic,
+        chains,
         children.map(lambda x: f"-{x}"),
         st.tuples(st.sampled_from(["**", "%"]), children, children).map(lambda x: f"({x[1]} {x[0]} {x[2]})"),
-        st.tuples(st.sampled_from(["<", "<=", ">", ">=", "==", "!="]), children, children).map(lambda x: f"({x[1]} {x[0]} {x[2]})"),
+        st.tuples(st.sampled_from(["<", "<=", ">", ">=", "==", "!="]), children, children).map(
+            lambda x: f"({x[1]} {x[0]} {x[2]})"
+        ),
         st.tuples(st.sampled_from(["and", "or"]), children, children).map(lambda x: f"({x[1]} {x[0]} {x[2]})"),
         children.map(lambda x: f"(-{x})"),
         children.map(lambda x: f"(not {x})"),
@@ -168,12 +243,21 @@ def oracle(text: str, values: dict[str, float]) -> tuple[float, float]:
         if isinstance(n, ast.BinOp):
             x, y = ev(n.left), ev(n.right)
             op = type(n.op)
-            return {ast.Add: lambda: x + y, ast.Sub: lambda: x - y, ast.Mult: lambda: x * y,
-                    ast.Div: lambda: x / y, ast.Pow: lambda: math.pow(x, y), ast.Mod: lambda: x % y}[op]()
+            return {
+                ast.Add: lambda: x + y,
+                ast.Sub: lambda: x - y,
+                ast.Mult: lambda: x * y,
+                ast.Div: lambda: x / y,
+                ast.Pow: lambda: math.pow(x, y),
+                ast.Mod: lambda: x % y,
+            }[op]()
         if isinstance(n, ast.Compare):
             x, y = ev(n.left), ev(n.comparators[0])
-            return float({ast.Lt: x < y, ast.LtE: x <= y, ast.Gt: x > y, ast.GtE: x >= y,
-                          ast.Eq: x == y, ast.NotEq: x != y}[type(n.ops[0])])
+            return float(
+                {ast.Lt: x < y, ast.LtE: x <= y, ast.Gt: x > y, ast.GtE: x >= y, ast.Eq: x == y, ast.NotEq: x != y}[
+                    type(n.ops[0])
+                ]
+            )
         if isinstance(n, ast.BoolOp):
             args = [ev(v) for v in n.values]
             return float(all(args) if isinstance(n.op, ast.And) else any(args))
@@ -184,9 +268,21 @@ def oracle(text: str, values: dict[str, float]) -> tuple[float, float]:
             if name == "where":
                 return ev(n.args[1]) if ev(n.args[0]) else ev(n.args[2])
             args = [ev(a) for a in n.args]
-            table = {"sin": math.sin, "cos": math.cos, "exp": math.exp, "log": math.log, "sqrt": math.sqrt,
-                     "abs": abs, "tanh": math.tanh, "atan": math.atan, "min": min, "max": max, "atan2": math.atan2,
-                     "step": lambda x: 1.0 if x >= 0 else 0.0, "sign": lambda x: math.copysign(1.0, x) if x else 0.0}
+            table = {
+                "sin": math.sin,
+                "cos": math.cos,
+                "exp": math.exp,
+                "log": math.log,
+                "sqrt": math.sqrt,
+                "abs": abs,
+                "tanh": math.tanh,
+                "atan": math.atan,
+                "min": min,
+                "max": max,
+                "atan2": math.atan2,
+                "step": lambda x: 1.0 if x >= 0 else 0.0,
+                "sign": lambda x: math.copysign(1.0, x) if x else 0.0,
+            }
             return float(table[name](*args))
         raise AssertionError(f"the generator wrote {ast.dump(n)}")
 

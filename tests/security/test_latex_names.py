@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import re
 
-from hypothesis import given, settings as hsettings, strategies as st
+from hypothesis import given
+from hypothesis import settings as hsettings
+from hypothesis import strategies as st
 
-from bondstudio.expressions import MAX_LATEX_TEXT, latex_name, latex_text
+from bondstudio.core.expressions import MAX_LATEX_TEXT, latex_name, latex_text
 
 #: The escapes latex_text writes, each of which prints one character.
 ESCAPES = re.compile(r"\\(?:textbackslash\{\}|textasciicircum\{\}|textasciitilde\{\}|[{}$&#%_])")
@@ -31,7 +33,7 @@ PAYLOADS = [
 def assert_only_prints(latex: str) -> None:
     """``latex`` is one ``\\text{...}`` group whose body has only escapes and plain characters."""
     assert latex.startswith(r"\text{") and latex.endswith("}"), latex
-    body = ESCAPES.sub("", latex[len(r"\text{"):-1])
+    body = ESCAPES.sub("", latex[len(r"\text{") : -1])
     assert not set(body) & set("\\{}"), f"an active character is left in {latex!r}"
 
 

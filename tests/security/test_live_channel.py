@@ -10,9 +10,9 @@ from __future__ import annotations
 import logging
 
 import pytest
+from api_helpers import fixture_model
 from starlette.websockets import WebSocketDisconnect
 
-from api_helpers import fixture_model
 from bondstudio.api.routers import live
 
 
@@ -20,8 +20,7 @@ def _simulate(request_id, **fields) -> dict:
     return {"type": "simulate", "id": request_id, "points": 11, "series": ["K.q"], **fields}
 
 
-def test_a_bad_model_and_an_engine_failure_are_answered_and_the_socket_keeps_serving(
-        client, monkeypatch, caplog):
+def test_a_bad_model_and_an_engine_failure_are_answered_and_the_socket_keeps_serving(client, monkeypatch, caplog):
     real = live.run_simulation
 
     def flaky(services, doc, opts):
@@ -66,12 +65,15 @@ def test_every_kind_of_bad_message_is_answered(client):
         assert ws.receive_json() == {"type": "pong", "id": 7}
 
 
-@pytest.mark.parametrize("headers", [
-    {"host": "evil.example"},  # a DNS-rebound page: its Host and Origin match, the name is not allowed
-    {"host": "evil.example", "origin": "http://evil.example"},
-    {"origin": "http://evil.example"},  # another site's page
-    {"origin": "http://127.0.0.1:9999"},  # a page of another port on this machine
-])
+@pytest.mark.parametrize(
+    "headers",
+    [
+        {"host": "evil.example"},  # a DNS-rebound page: its Host and Origin match, the name is not allowed
+        {"host": "evil.example", "origin": "http://evil.example"},
+        {"origin": "http://evil.example"},  # another site's page
+        {"origin": "http://127.0.0.1:9999"},  # a page of another port on this machine
+    ],
+)
 def test_a_socket_from_a_foreign_name_or_page_is_refused(client, headers):
     with pytest.raises(WebSocketDisconnect) as refused:
         with client.websocket_connect("/api/live", headers=headers) as ws:

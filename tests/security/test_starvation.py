@@ -2,7 +2,7 @@
 
 Every route was a sync function on one 40-thread pool: with runaway simulations and a queue,
 ``/api/health`` took 8 s (Docker's health check gives 4). Heavy work now has its own bounded
-pool and queue (``bondstudio.api.running.HeavyWork``), so the default pool stays free.
+pool and queue (``bondstudio.services.running.HeavyWork``), so the default pool stays free.
 """
 
 from __future__ import annotations
@@ -12,7 +12,6 @@ import threading
 import time
 
 import httpx
-
 from api_helpers import ServerProcess
 
 #: More runaways than the default pool has threads (40): before, they took every one.
@@ -28,8 +27,12 @@ def _runaway(oscillator: dict) -> dict:
 
 
 def test_health_and_cheap_reads_answer_while_runaways_fill_the_heavy_pool(tmp_path, models_dir, oscillator):
-    env = {"BONDSTUDIO_TIME_BUDGET": "6", "BONDSTUDIO_MAX_SIMULATIONS": "2", "BONDSTUDIO_MAX_QUEUE": "4",
-           "BONDSTUDIO_VIEWER": "0"}
+    env = {
+        "BONDSTUDIO_TIME_BUDGET": "6",
+        "BONDSTUDIO_MAX_SIMULATIONS": "2",
+        "BONDSTUDIO_MAX_QUEUE": "4",
+        "BONDSTUDIO_VIEWER": "0",
+    }
     answers: list[httpx.Response | Exception] = []
     with ServerProcess(tmp_path / "data", models_dir, env=env) as server:
         body = {"model": _runaway(oscillator)}

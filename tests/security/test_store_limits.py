@@ -6,11 +6,12 @@ from __future__ import annotations
 import inspect
 
 import pytest
+from api_helpers import assert_problem
 from fastapi.testclient import TestClient
 
-from api_helpers import assert_problem
 from bondstudio.api import create_app
-from bondstudio.api.limits import ClientRate
+from bondstudio.services.limits import ClientRate
+from bondstudio.services.problems import ApiError
 from bondstudio.store.sqlite import SQLiteStore
 
 
@@ -19,6 +20,7 @@ def create(client, doc, **extra):
 
 
 # -- a full disk and the quota -------------------------------------------------------------------
+
 
 @pytest.fixture
 def small_disk(monkeypatch):
@@ -42,8 +44,9 @@ def test_a_full_disk_is_a_507_with_a_message_and_saves_nothing(small_disk, clien
     oscillator["description"] = "x" * 400_000  # 100 pages: past the 40 the disk holds
     problem = assert_problem(create(client, oscillator), 507, code="store-full")
     assert "disk" in problem["message"] and problem["hint"]
-    problem = assert_problem(client.put(f"/api/models/{first.json()['id']}", json={"model": oscillator}),
-                             507, code="store-full")
+    problem = assert_problem(
+        client.put(f"/api/models/{first.json()['id']}", json={"model": oscillator}), 507, code="store-full"
+    )
     assert [m["id"] for m in client.get("/api/models").json()] == [first.json()["id"]]
     assert client.get(f"/api/models/{first.json()['id']}").json()["revision"] == 1  # nothing half-saved
     assert client.get("/api/health").json()["store"] == "ok"
@@ -72,6 +75,7 @@ def test_the_quota_counts_every_stored_revision(tmp_path):
 
 # -- saves per client ----------------------------------------------------------------------------
 
+
 def test_saves_past_the_rate_are_a_429_with_retry_after(settings, oscillator):
     app = create_app(settings.with_(saves_per_minute=3))
     with TestClient(app, client=("10.0.0.7", 5000)) as c, TestClient(app, client=("10.0.0.8", 5000)) as other:
@@ -98,16 +102,17 @@ def test_a_save_bucket_refills_with_time():
     assert refused.value.status == 429 and refused.value.headers == {"Retry-After": "10"}
     now[0] = 10.0  # 6 a minute: one token every 10 s
     rate.take("a")
-    with pytest.raises(Exception):
+    with pytest.raises(ApiError):
         rate.take("a")
     now[0] = 1000.0  # a bucket fills up to its size, no more
     for _ in range(6):
         rate.take("a")
-    with pytest.raises(Exception):
+    with pytest.raises(ApiError):
         rate.take("a")
 
 
 # -- paged listings ------------------------------------------------------------------------------
+
 
 def test_the_model_list_comes_in_pages(client, oscillator):
     ids = []
@@ -135,10 +140,19 @@ def test_the_default_page_is_a_hundred(tmp_path):
 
 # -- revision numbers ----------------------------------------------------------------------------
 
-@pytest.mark.parametrize("number, status", [
-    (2**63, 422), (2**64 + 5, 422), (10**30, 422), (0, 422), (-1, 422),
-    (2**63 - 1, 404), (2, 404),
-])
+
+@pytest.mark.parametrize(
+    "number, status",
+    [
+        (2**63, 422),
+        (2**64 + 5, 422),
+        (10**30, 422),
+        (0, 422),
+        (-1, 422),
+        (2**63 - 1, 404),
+        (2, 404),
+    ],
+)
 def test_a_revision_number_out_of_range_is_a_4xx_not_a_500(client, oscillator, number, status):
     mid = create(client, oscillator).json()["id"]
     r = client.get(f"/api/models/{mid}/revisions/{number}")
@@ -146,6 +160,7 @@ def test_a_revision_number_out_of_range_is_a_4xx_not_a_500(client, oscillator, n
 
 
 # -- a cheap health check ------------------------------------------------------------------------
+
 
 def test_health_is_cheap_and_checks_integrity_only_at_start_or_when_asked(client, monkeypatch):
     store = client.app.state.services.store

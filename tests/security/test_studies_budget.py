@@ -10,9 +10,9 @@ from __future__ import annotations
 import copy
 import time
 
+from api_helpers import assert_problem
 from fastapi.testclient import TestClient
 
-from api_helpers import assert_problem
 from bondstudio.api import create_app
 from bondstudio.settings import Settings
 
@@ -26,8 +26,11 @@ def _runaway(oscillator: dict) -> dict:
 
 
 def _study(doc: dict, runs: int) -> dict:
-    return {"model": doc, "axes": [{"parameter": "b", "start": 1.0, "stop": 2.0, "count": runs}],
-            "measure": {"kind": "peak", "signal": "K.q"}}
+    return {
+        "model": doc,
+        "axes": [{"parameter": "b", "start": 1.0, "stop": 2.0, "count": runs}],
+        "measure": {"kind": "peak", "signal": "K.q"},
+    }
 
 
 def _finished(client: TestClient, study_id: str, timeout: float = 120.0) -> dict:
@@ -89,6 +92,12 @@ def test_one_client_cannot_fill_every_study_slot(settings, oscillator):
 
 
 def test_the_study_budgets_are_read_from_the_environment():
-    s = Settings.from_env({"BONDSTUDIO_STUDY_BUDGET": "30", "BONDSTUDIO_CLIENT_STUDIES": "3",
-                           "BONDSTUDIO_ANALYSIS_BUDGET": "2.5", "BONDSTUDIO_MAX_QUEUE": "4"})
+    s = Settings.from_env(
+        {
+            "BONDSTUDIO_STUDY_BUDGET": "30",
+            "BONDSTUDIO_CLIENT_STUDIES": "3",
+            "BONDSTUDIO_ANALYSIS_BUDGET": "2.5",
+            "BONDSTUDIO_MAX_QUEUE": "4",
+        }
+    )
     assert (s.study_budget, s.client_studies, s.analysis_budget, s.max_queue) == (30.0, 3, 2.5, 4)

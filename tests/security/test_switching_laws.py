@@ -18,13 +18,15 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import bondstudio as bs
-import bondstudio.simulation as simulation
+import bondstudio.solving.simulate as simulation
 
 R_ON, C0, Q0 = 4.0, 1.0, 0.05
 T_END, POINTS = 4.0, 201  # two half-waves of conduction, one switch off and one back on
 
 DIODE = {
-    "format": "bondstudio-model", "version": 2, "name": "half-wave rectifier charging a capacitor",
+    "format": "bondstudio-model",
+    "version": 2,
+    "name": "half-wave rectifier charging a capacitor",
     "parameters": {"R_on": {"value": R_ON}, "C0": {"value": C0}},
     "elements": [
         {"id": "V", "type": "Se", "parameters": {"effort": "2*sin(3*t)"}},
@@ -32,8 +34,11 @@ DIODE = {
         {"id": "D", "type": "R", "parameters": {"flow_law": "e/R_on if e > 0 else 0"}},
         {"id": "Cap", "type": "C", "parameters": {"compliance": "C0"}, "initial": Q0},
     ],
-    "bonds": [{"id": "b1", "from": "V", "to": "J"}, {"id": "b2", "from": "J", "to": "D"},
-              {"id": "b3", "from": "J", "to": "Cap"}],
+    "bonds": [
+        {"id": "b1", "from": "V", "to": "J"},
+        {"id": "b2", "from": "J", "to": "D"},
+        {"id": "b3", "from": "J", "to": "Cap"},
+    ],
     "simulation": {"t_end": T_END, "points": POINTS},
 }
 
@@ -42,6 +47,7 @@ def reference_charge(t_out: np.ndarray) -> np.ndarray:
     """The capacitor's charge, by hand: off, q stays; on, dq/dt = (2 sin 3t - q/C)/R_on; the
     diode switches where its effort 2 sin 3t - q/C crosses 0 (events, then a restart). Steps
     are capped at 1 ms: an event is seen only where its sign changes between two steps."""
+
     def diode_effort(t, q):
         return 2.0 * math.sin(3.0 * t) - q[0] / C0
 
@@ -56,8 +62,17 @@ def reference_charge(t_out: np.ndarray) -> np.ndarray:
     pieces = []
     while t < t_out[-1]:
         diode_effort.direction = -1.0 if conducting else 1.0
-        sol = solve_ivp(on if conducting else off, (t, t_out[-1]), [q], method="DOP853", rtol=1e-12,
-                        atol=1e-14, events=diode_effort, dense_output=True, max_step=1e-3)
+        sol = solve_ivp(
+            on if conducting else off,
+            (t, t_out[-1]),
+            [q],
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-14,
+            events=diode_effort,
+            dense_output=True,
+            max_step=1e-3,
+        )
         assert sol.success
         pieces.append((t, sol.t[-1], sol.sol))
         # step past the event so that the next piece does not stop at once where it starts
@@ -126,16 +141,18 @@ def test_an_explicit_max_step_is_kept(diode):
 def test_lsoda_losing_a_decayed_state_is_repeated_with_bdf_and_said():
     """A joint stopped by tanh friction decays through the smallest floats; LSODA, its step
     capped, turns that into NaN while reporting success. The run is repeated with BDF."""
-    doc = bs.parse_document({
-        "name": "coasting joint",
-        "parameters": {"J": {"value": 1e-5}, "Tc": {"value": 1e-4}, "w_s": {"value": 1e-4}, "w0": {"value": 2.0}},
-        "elements": [
-            {"id": "w", "type": "1"},
-            {"id": "J", "type": "I", "parameters": {"inertance": "J"}, "initial": "J*w0"},
-            {"id": "B", "type": "R", "parameters": {"effort_law": "Tc*tanh(f/w_s)"}},
-        ],
-        "bonds": [{"id": "b2", "from": "w", "to": "J"}, {"id": "b3", "from": "w", "to": "B"}],
-    })
+    doc = bs.parse_document(
+        {
+            "name": "coasting joint",
+            "parameters": {"J": {"value": 1e-5}, "Tc": {"value": 1e-4}, "w_s": {"value": 1e-4}, "w0": {"value": 2.0}},
+            "elements": [
+                {"id": "w", "type": "1"},
+                {"id": "J", "type": "I", "parameters": {"inertance": "J"}, "initial": "J*w0"},
+                {"id": "B", "type": "R", "parameters": {"effort_law": "Tc*tanh(f/w_s)"}},
+            ],
+            "bonds": [{"id": "b2", "from": "w", "to": "J"}, {"id": "b3", "from": "w", "to": "B"}],
+        }
+    )
     r = bs.simulate(doc, t_end=0.5, points=1001, rtol=1e-8, atol=1e-12, method="LSODA")
     assert np.all(np.isfinite(r["J.p"]))
     assert r.stats["solved_by"] == "BDF"
@@ -144,19 +161,24 @@ def test_lsoda_losing_a_decayed_state_is_repeated_with_bdf_and_said():
 
 def test_a_state_that_goes_to_infinity_is_an_error_not_nulls(oscillator):
     """Blow-up within the span (dx/dt = x**2 from 1 reaches infinity at t = 1)."""
-    doc = bs.parse_document({
-        "name": "blow-up", "elements": [
-            {"id": "z", "type": "0"},
-            {"id": "K", "type": "C", "parameters": {"compliance": 1.0}, "initial": 1.0},
-            {"id": "S", "type": "Sf", "parameters": {"flow": "K.q**2"}}],
-        "bonds": [{"id": "a", "from": "S", "to": "z"}, {"id": "b", "from": "z", "to": "K"}],
-    })
+    doc = bs.parse_document(
+        {
+            "name": "blow-up",
+            "elements": [
+                {"id": "z", "type": "0"},
+                {"id": "K", "type": "C", "parameters": {"compliance": 1.0}, "initial": 1.0},
+                {"id": "S", "type": "Sf", "parameters": {"flow": "K.q**2"}},
+            ],
+            "bonds": [{"id": "a", "from": "S", "to": "z"}, {"id": "b", "from": "z", "to": "K"}],
+        }
+    )
     with pytest.raises(bs.SimulationError) as info:
         bs.simulate(doc, t_end=2.0, points=21, method="RK45")
     assert info.value.diagnostics[0].code in ("not-finite", "integration-failed", "arithmetic")
 
 
 # -- the true count of right-hand-side calls ----------------------------------------------------
+
 
 @pytest.mark.parametrize("method", sorted(bs.INTEGRATORS))
 def test_nfev_counts_every_call_of_the_right_hand_side(monkeypatch, oscillator, method):
@@ -169,6 +191,7 @@ def test_nfev_counts_every_call_of_the_right_hand_side(monkeypatch, oscillator, 
         def counted_fun(t, x):
             counted["calls"] += 1
             return fun(t, x)
+
         return real(counted_fun, *args, **kwargs)
 
     monkeypatch.setattr(simulation, "solve_ivp", counting_solve_ivp)
@@ -192,4 +215,5 @@ def test_nfev_of_the_finger_includes_the_jacobian_calls():
 
 def bs_models():
     from pathlib import Path
+
     return Path(__file__).resolve().parents[2] / "models"

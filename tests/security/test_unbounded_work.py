@@ -17,22 +17,28 @@ import time
 
 import pytest
 import uvicorn
-
 from api_helpers import assert_problem, free_port
-from bondstudio import engine
+
 from bondstudio.api import create_app
-from bondstudio.api import running
 from bondstudio.model import parse_document
-from bondstudio.model.flatten import expansion, flatten
+from bondstudio.pipeline import analysis as engine
+from bondstudio.pipeline.flatten import expansion, flatten
+from bondstudio.services import running
+from bondstudio.settings import REPO_ROOT
 
 
 def fan_out(levels: int, width: int) -> dict:
     """A model whose module m0 holds ``width`` instances of m1, ... down to m<levels>, a
     mass-spring cell: width**levels cells of 3 elements, from a document of a few kB."""
-    leaf = {"elements": [{"id": "J", "type": "1"}, {"id": "M", "type": "I", "parameters": {"inertance": 1}, "initial": 0},
-                         {"id": "K", "type": "C", "parameters": {"stiffness": 1}, "initial": 0}],
-            "bonds": [{"id": "a", "from": "J", "to": "M"}, {"id": "b", "from": "J", "to": "K"}],
-            "ports": {"p": {"element": "J"}}}
+    leaf = {
+        "elements": [
+            {"id": "J", "type": "1"},
+            {"id": "M", "type": "I", "parameters": {"inertance": 1}, "initial": 0},
+            {"id": "K", "type": "C", "parameters": {"stiffness": 1}, "initial": 0},
+        ],
+        "bonds": [{"id": "a", "from": "J", "to": "M"}, {"id": "b", "from": "J", "to": "K"}],
+        "ports": {"p": {"element": "J"}},
+    }
     modules = {f"m{levels}": leaf}
     for level in range(levels - 1, -1, -1):
         inner = [{"id": f"c{i}", "type": "module", "module": f"m{level + 1}"} for i in range(width)]
@@ -41,10 +47,17 @@ def fan_out(levels: int, width: int) -> dict:
             "bonds": [{"id": f"b{i}", "from": "J", "to": f"c{i}", "to_port": "p"} for i in range(width)],
             "ports": {"p": {"element": "J"}},
         }
-    return {"format": "bondstudio-model", "version": 2, "name": "fan-out",
-            "elements": [{"id": "S", "type": "Se", "parameters": {"effort": 1}}, {"id": "top", "type": "module", "module": "m0"}],
-            "bonds": [{"id": "in", "from": "S", "to": "top", "to_port": "p"}],
-            "modules": modules}
+    return {
+        "format": "bondstudio-model",
+        "version": 2,
+        "name": "fan-out",
+        "elements": [
+            {"id": "S", "type": "Se", "parameters": {"effort": 1}},
+            {"id": "top", "type": "module", "module": "m0"},
+        ],
+        "bonds": [{"id": "in", "from": "S", "to": "top", "to_port": "p"}],
+        "modules": modules,
+    }
 
 
 @pytest.fixture
@@ -146,7 +159,7 @@ class InProcessServer:
         self.server = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=self.port, log_level="warning"))
         self.thread = threading.Thread(target=self.server.run, daemon=True)
 
-    def __enter__(self) -> "InProcessServer":
+    def __enter__(self) -> InProcessServer:
         self.thread.start()
         deadline = time.monotonic() + 30
         while not self.server.started:
@@ -181,8 +194,10 @@ def rhs_calls(monkeypatch):
 def _post_raw(port: int, path: str, body: dict) -> socket.socket:
     data = json.dumps(body).encode()
     sock = socket.create_connection(("127.0.0.1", port), timeout=10)
-    sock.sendall(b"POST " + path.encode() + b" HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
-                 b"Content-Length: " + str(len(data)).encode() + b"\r\n\r\n" + data)
+    sock.sendall(
+        b"POST " + path.encode() + b" HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+        b"Content-Length: " + str(len(data)).encode() + b"\r\n\r\n" + data
+    )
     return sock
 
 
@@ -219,3 +234,14 @@ def test_a_runaway_with_its_client_still_there_stops_at_the_time_budget(settings
 
     with TestClient(create_app(settings.with_(time_budget=0.5))) as c:
         assert_problem(c.post("/api/simulate", json={"model": runaway(oscillator)}), 422, code="time-budget")
+
+
+def test_the_analysis_caches_hold_hashes_not_documents():
+    """Keys of the analysis and flattening caches are fixed-size hashes: at the size limit, 128
+    cached documents as their full JSON would have held 640 MB of keys."""
+    finger = parse_document((REPO_ROOT / "models" / "two_link_finger.json").read_text())
+    engine.clear_cache()
+    engine.analyze(finger)
+    assert engine._FLAT and engine._CACHE
+    for key in [*engine._FLAT, *engine._CACHE]:
+        assert len(key) == 64 and all(c in "0123456789abcdef" for c in key), key[:80]

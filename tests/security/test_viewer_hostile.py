@@ -18,7 +18,9 @@ from pathlib import Path
 
 import httpx
 import pytest
-from hypothesis import given, settings as hypothesis_settings, strategies as st
+from hypothesis import given
+from hypothesis import settings as hypothesis_settings
+from hypothesis import strategies as st
 from markdown_it import MarkdownIt
 
 import bondstudio as bs
@@ -119,13 +121,20 @@ class _Content:
 def _hostile_session(payload: str) -> Session:
     doc = bs.load_document(MODELS / "string_tube_unlike.json")
     r = bs.simulate(doc)
-    from bondstudio.simulation import parameter_values
+    from bondstudio.solving.simulate import parameter_values
 
     v = Viewer()
     for st_ in doc.scene.strings:
         st_.label = payload
-    s = v.show("tab-" + uuid.uuid4().hex, doc.scene, r.t, r.series, parameter_values(doc, list(doc.parameters)),
-               name=payload, units={"thetaA": payload, "F1": payload})
+    s = v.show(
+        "tab-" + uuid.uuid4().hex,
+        doc.scene,
+        r.t,
+        r.series,
+        parameter_values(doc, list(doc.parameters)),
+        name=payload,
+        units={"thetaA": payload, "F1": payload},
+    )
     s.time = 0.5  # string 2 is slack then: its label is in the read-out
     return s
 
@@ -154,8 +163,9 @@ def live(tmp_path_factory):
     mp = pytest.MonkeyPatch()
     mp.delenv("BONDSTUDIO_VIEWER", raising=False)
     tmp = tmp_path_factory.mktemp("viewer-hostile")
-    settings = Settings(data_dir=tmp / "data", models_dir=MODELS, frontend_dir=tmp / "no-frontend",
-                        max_viewer_sessions_per_client=3)
+    settings = Settings(
+        data_dir=tmp / "data", models_dir=MODELS, frontend_dir=tmp / "no-frontend", max_viewer_sessions_per_client=3
+    )
     with LiveServer(settings) as server:
         yield server
     mp.undo()
@@ -209,8 +219,20 @@ def test_a_hostile_model_reaches_the_browser_as_text(live, http):
 # -- odd paths, unbounded exports and results ---------------------------------------------------
 
 
-@pytest.mark.parametrize("path", ["a%20b", "%00", "..%2F..%2Fetc%2Fpasswd", "_bs/", "_bs/nope.js", "%ff",
-                                  "x" * 3000, "index.html/x", "_bs/client.js/"])
+@pytest.mark.parametrize(
+    "path",
+    [
+        "a%20b",
+        "%00",
+        "..%2F..%2Fetc%2Fpasswd",
+        "_bs/",
+        "_bs/nope.js",
+        "%ff",
+        "x" * 3000,
+        "index.html/x",
+        "_bs/client.js/",
+    ],
+)
 def test_odd_viser_paths_are_a_404_in_the_error_shape(http, path):
     r = http.get("/viser/" + path)
     assert r.status_code == 404, (path, r.status_code, r.text[:200])
@@ -257,8 +279,11 @@ def test_non_finite_results_are_refused_even_past_the_json_reader():
     from bondstudio.api.errors import ApiError
     from bondstudio.api.routers.viewer import ResultIn, _series_of
 
-    for t, series, field in [([0.0, math.inf], {}, "result.t"), ([0.0, math.nan], {}, "result.t"),
-                             ([0.0, 1.0], {"F1": [0.0, -math.inf]}, "result.series.F1")]:
+    for t, series, field in [
+        ([0.0, math.inf], {}, "result.t"),
+        ([0.0, math.nan], {}, "result.t"),
+        ([0.0, 1.0], {"F1": [0.0, -math.inf]}, "result.series.F1"),
+    ]:
         with pytest.raises(ApiError) as err:
             _series_of(ResultIn(t=t, series=series), 20001, 1e6)
         assert err.value.status == 422 and err.value.problems[0].field == field
@@ -291,7 +316,10 @@ def test_a_tiny_export_speed_is_a_422_naming_speed(http):
 def _given_result() -> dict:
     doc = bs.load_document(MODELS / "string_tube_unlike.json")
     r = bs.simulate(doc, points=51)
-    return {"t": [float(x) for x in r.t], "series": {k: [float(x) for x in r[k]] for k in ("thetaA", "thetaP", "F1", "F2")}}
+    return {
+        "t": [float(x) for x in r.t],
+        "series": {k: [float(x) for x in r[k]] for k in ("thetaA", "thetaP", "F1", "F2")},
+    }
 
 
 def test_one_client_cannot_evict_anothers_session(live, http):

@@ -34,9 +34,14 @@ def live(tmp_path_factory):
     mp = pytest.MonkeyPatch()
     mp.delenv("BONDSTUDIO_VIEWER", raising=False)
     tmp = tmp_path_factory.mktemp("viser-sockets")
-    settings = Settings(data_dir=tmp / "data", models_dir=MODELS, frontend_dir=tmp / "no-frontend",
-                        allowed_hosts=("127.0.0.1",), max_viewer_sockets_per_client=PER_CLIENT,
-                        max_viewer_sockets_total=TOTAL)
+    settings = Settings(
+        data_dir=tmp / "data",
+        models_dir=MODELS,
+        frontend_dir=tmp / "no-frontend",
+        allowed_hosts=("127.0.0.1",),
+        max_viewer_sockets_per_client=PER_CLIENT,
+        max_viewer_sockets_total=TOTAL,
+    )
     with LiveServer(settings) as server:
         yield server
     mp.undo()
@@ -48,8 +53,9 @@ def fds() -> int:
 
 
 async def _open(live, source: str = "127.0.0.1", **kw):
-    return await websockets.connect(f"{live.ws_url}/viser", subprotocols=[SUBPROTOCOL], open_timeout=10,
-                                    local_addr=(source, 0), max_size=None, **kw)
+    return await websockets.connect(
+        f"{live.ws_url}/viser", subprotocols=[SUBPROTOCOL], open_timeout=10, local_addr=(source, 0), max_size=None, **kw
+    )
 
 
 async def _close_code(ws) -> int | None:
@@ -57,7 +63,7 @@ async def _close_code(ws) -> int | None:
     try:
         while True:
             await asyncio.wait_for(ws.recv(), 1.0)
-    except asyncio.TimeoutError:
+    except TimeoutError:
         return None
     except websockets.ConnectionClosed as exc:
         return exc.rcvd.code if exc.rcvd else None
@@ -76,8 +82,12 @@ def test_a_foreign_origin_or_host_is_refused_before_the_socket_opens(live):
             await _open(live, origin="http://evil.example")
         assert err.value.response.status_code == 403
         with pytest.raises(websockets.InvalidStatus) as err:  # a DNS-rebound name, Origin to match
-            await websockets.connect(f"ws://localhost:{live.port}/viser", subprotocols=[SUBPROTOCOL],
-                                     origin=f"http://localhost:{live.port}", open_timeout=10)
+            await websockets.connect(
+                f"ws://localhost:{live.port}/viser",
+                subprotocols=[SUBPROTOCOL],
+                origin=f"http://localhost:{live.port}",
+                open_timeout=10,
+            )
         assert err.value.response.status_code == 403
         ws = await _open(live, origin=live.url)  # the app's own page
         assert await _close_code(ws) is None

@@ -16,10 +16,15 @@ def test_defaults_point_into_the_checkout():
 
 
 def test_environment_overrides(tmp_path):
-    s = Settings.from_env({
-        "BONDSTUDIO_DATA": str(tmp_path), "BONDSTUDIO_MODELS": "/m", "BONDSTUDIO_MAX_POINTS": "7",
-        "BONDSTUDIO_TIME_BUDGET": "0.5", "BONDSTUDIO_PORT": "9000",
-    })
+    s = Settings.from_env(
+        {
+            "BONDSTUDIO_DATA": str(tmp_path),
+            "BONDSTUDIO_MODELS": "/m",
+            "BONDSTUDIO_MAX_POINTS": "7",
+            "BONDSTUDIO_TIME_BUDGET": "0.5",
+            "BONDSTUDIO_PORT": "9000",
+        }
+    )
     assert s.data_dir == tmp_path and s.models_dir == Path("/m")
     assert (s.max_points, s.time_budget, s.port) == (7, 0.5, 9000)
     assert s.store_url == f"sqlite:///{tmp_path / 'bondstudio.sqlite'}"
@@ -37,8 +42,10 @@ def test_flags_read_the_usual_spellings(raw, expected):
     assert Settings.from_env({}).ws_compression is False
 
 
-@pytest.mark.parametrize("var,value", [("BONDSTUDIO_MAX_POINTS", "many"), ("BONDSTUDIO_TIME_BUDGET", "-1"),
-                                       ("BONDSTUDIO_WS_COMPRESSION", "maybe")])
+@pytest.mark.parametrize(
+    "var,value",
+    [("BONDSTUDIO_MAX_POINTS", "many"), ("BONDSTUDIO_TIME_BUDGET", "-1"), ("BONDSTUDIO_WS_COMPRESSION", "maybe")],
+)
 def test_bad_values_name_the_variable(var, value):
     with pytest.raises(ValueError, match=var):
         Settings.from_env({var: value})

@@ -8,7 +8,13 @@ import threading
 import pytest
 
 from bondstudio.store import (
-    Conflict, Deleted, NotFound, SQLiteStore, StoreError, open_store, path_from_url,
+    Conflict,
+    Deleted,
+    NotFound,
+    SQLiteStore,
+    StoreError,
+    open_store,
+    path_from_url,
 )
 
 

@@ -10,9 +10,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
 
-from bondstudio.settings import Settings  # noqa: E402
-
 from viewer_helpers import MODELS, LiveServer  # noqa: E402
+
+from bondstudio.settings import Settings  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -7,15 +7,19 @@ import math
 import numpy as np
 import pytest
 from pydantic import ValidationError
+from viewer_helpers import MODELS
 
 import bondstudio as bs
 from bondstudio.model.scene import Scene
-from bondstudio.simulation import parameter_values
+from bondstudio.solving.simulate import parameter_values
 from bondstudio.viewer.kinematics import (
-    SceneError, axis_angle, motion, quaternion_wxyz, rotation_between, tension_color,
+    SceneError,
+    axis_angle,
+    motion,
+    quaternion_wxyz,
+    rotation_between,
+    tension_color,
 )
-
-from viewer_helpers import MODELS
 
 
 def _motion(name: str, **overrides):
@@ -59,10 +63,12 @@ def test_links_turn_about_their_joint_axes(name, sense):
     np.testing.assert_allclose(pos, 0.0, atol=1e-15)  # the joint stays put
     rot_t, pos_t = m.links["thumb"]
     np.testing.assert_allclose(pos_t, np.tile([0.0, -0.028, -0.07], (len(r.t), 1)), atol=1e-12)
+
     # rotation angle about world +y, from the x-z components of the rotated x axis
     def about_y(rots):
         x = rots[:, :, 0]
         return np.unwrap(np.arctan2(-x[:, 2], x[:, 0]))
+
     d_index = np.diff(about_y(rot))
     d_thumb = np.diff(about_y(rot_t))
     moving = np.abs(d_index) > 1e-4
@@ -99,8 +105,12 @@ def _scene(**changes) -> dict:
     scene = {
         "links": [
             {"id": "base", "shapes": [{"kind": "box", "size": [0.01, 0.01, 0.01]}]},
-            {"id": "arm", "parent": "base", "joint": {"axis": [0, 0, 1], "angle": "theta"},
-             "shapes": [{"kind": "cylinder", "start": [0, 0, 0], "end": [0.05, 0, 0], "radius": 0.005}]},
+            {
+                "id": "arm",
+                "parent": "base",
+                "joint": {"axis": [0, 0, 1], "angle": "theta"},
+                "shapes": [{"kind": "cylinder", "start": [0, 0, 0], "end": [0.05, 0, 0], "radius": 0.005}],
+            },
         ],
     }
     scene.update(changes)
@@ -114,15 +124,27 @@ def test_scene_structure_is_checked():
     with pytest.raises(ValidationError, match="already used"):
         Scene.model_validate(_scene(pulleys=[{"id": "arm", "axis": [0, 0, 1], "radius": 0.01}]))
     with pytest.raises(ValidationError, match="a joint or a pose, not both"):
-        Scene.model_validate({"links": [{"id": "a", "joint": {"axis": [0, 0, 1], "angle": "x"},
-                                          "pose": {"position": ["0", "0", "0"]}}]})
+        Scene.model_validate(
+            {"links": [{"id": "a", "joint": {"axis": [0, 0, 1], "angle": "x"}, "pose": {"position": ["0", "0", "0"]}}]}
+        )
     with pytest.raises(ValidationError, match="cycle"):
         Scene.model_validate({"links": [{"id": "a", "parent": "b"}, {"id": "b", "parent": "a"}]})
     with pytest.raises(ValidationError, match="non-zero"):
         Scene.model_validate(_scene(links=[{"id": "a", "joint": {"axis": [0, 0, 0], "angle": "x"}}]))
     with pytest.raises(ValidationError, match="start pulley 'p9'"):
-        Scene.model_validate(_scene(strings=[{"id": "s", "tension": "F", "route": [[0, 0, 0], [1, 0, 0]],
-                                              "start": {"pulley": "p9"}, "end": {"pulley": "p9"}}]))
+        Scene.model_validate(
+            _scene(
+                strings=[
+                    {
+                        "id": "s",
+                        "tension": "F",
+                        "route": [[0, 0, 0], [1, 0, 0]],
+                        "start": {"pulley": "p9"},
+                        "end": {"pulley": "p9"},
+                    }
+                ]
+            )
+        )
     with pytest.raises(ValidationError, match="Extra inputs"):
         Scene.model_validate(_scene(lights=[]))
 
@@ -146,9 +168,19 @@ def test_free_bodies_take_position_and_rotation_columns():
     t = np.linspace(0, 1, 11)
     a = t * 0.5
     series = {"x": t, "u1x": np.cos(a), "u1y": np.sin(a), "u2x": -np.sin(a) * 1.01, "u2y": np.cos(a)}
-    scene = Scene.model_validate({"links": [{"id": "body", "pose": {
-        "position": ["x", "0", "2*x"],
-        "rotation": {"u1": ["u1x", "u1y", "0"], "u2": ["u2x", "u2y", "0"]}}}]})
+    scene = Scene.model_validate(
+        {
+            "links": [
+                {
+                    "id": "body",
+                    "pose": {
+                        "position": ["x", "0", "2*x"],
+                        "rotation": {"u1": ["u1x", "u1y", "0"], "u2": ["u2x", "u2y", "0"]},
+                    },
+                }
+            ]
+        }
+    )
     m = motion(scene, t, series, {})
     rot, pos = m.links["body"]
     np.testing.assert_allclose(pos[:, 2], 2 * t)
@@ -174,10 +206,17 @@ def test_a_vector_bond_graph_body_is_drawn_where_the_engine_puts_it():
     r = bs.simulate(doc, t_end=0.3, points=61)
 
     def body(n: str, length: float) -> dict:
-        return {"id": n, "pose": {
-            "position": [f"{n}__x", f"{n}__y", f"{n}__z"],
-            "rotation": {"u1": [f"{n}__R11", f"{n}__R21", f"{n}__R31"], "u2": [f"{n}__R12", f"{n}__R22", f"{n}__R32"]}},
-            "shapes": [{"kind": "cylinder", "start": [-length / 2, 0, 0], "end": [length / 2, 0, 0], "radius": 0.008}]}
+        return {
+            "id": n,
+            "pose": {
+                "position": [f"{n}__x", f"{n}__y", f"{n}__z"],
+                "rotation": {
+                    "u1": [f"{n}__R11", f"{n}__R21", f"{n}__R31"],
+                    "u2": [f"{n}__R12", f"{n}__R22", f"{n}__R32"],
+                },
+            },
+            "shapes": [{"kind": "cylinder", "start": [-length / 2, 0, 0], "end": [length / 2, 0, 0], "radius": 0.008}],
+        }
 
     pars = parameter_values(doc, list(doc.parameters))
     scene = Scene.model_validate({"links": [body("link1", pars["L1"]), body("link2", pars["L2"])]})

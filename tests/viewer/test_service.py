@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+from viewer_helpers import MODELS
 
 import bondstudio as bs
-from bondstudio.simulation import parameter_values
+from bondstudio.solving.simulate import parameter_values
 from bondstudio.viewer import service
 from bondstudio.viewer.service import Viewer, start_viewer, valid_session
-
-from viewer_helpers import MODELS
 
 
 def _show(viewer: Viewer, session: str, points: int = 401):

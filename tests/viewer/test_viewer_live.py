@@ -10,15 +10,13 @@ import uuid
 
 import msgspec
 import numpy as np
-import pytest
 import zstandard
+from viewer_helpers import MODELS, model
+from viser_client import SUBPROTOCOL, ViserTestClient
 
 import bondstudio as bs
 from bondstudio.viewer import page
 from bondstudio.viewer.kinematics import axis_angle, quaternion_wxyz
-
-from viewer_helpers import MODELS, model
-from viser_client import SUBPROTOCOL, ViserTestClient
 
 
 def _session() -> str:
@@ -97,20 +95,34 @@ def test_scene_has_the_links_and_follows_the_result(live, http):
         assert state["frames"] == 401 and state["t_end"] == 2.0 and state["clients"] == 1
         assert set(state["series"]) == {"thetaA", "thetaP", "F1", "F2"}
         names = c.wait_for(lambda c: "/bs/links/thumb" in c.nodes and set(c.nodes), what="the links")
-        for name in ("/bs/links/index_proximal", "/bs/links/index", "/bs/links/thumb_proximal",
-                     "/bs/links/thumb", "/bs/links/index/pulley_pA1", "/bs/links/thumb/pulley_pP2",
-                     "/bs/links/index_proximal/axis_index", "/bs/links/thumb_proximal/axis_thumb",
-                     "/bs/tubes/s1", "/bs/tubes/s2", "/bs/strings/s1", "/bs/strings/s2"):
+        for name in (
+            "/bs/links/index_proximal",
+            "/bs/links/index",
+            "/bs/links/thumb_proximal",
+            "/bs/links/thumb",
+            "/bs/links/index/pulley_pA1",
+            "/bs/links/thumb/pulley_pP2",
+            "/bs/links/index_proximal/axis_index",
+            "/bs/links/thumb_proximal/axis_thumb",
+            "/bs/tubes/s1",
+            "/bs/tubes/s2",
+            "/bs/strings/s1",
+            "/bs/strings/s2",
+        ):
             assert name in names, name
         # at t = 0 the index link is as thetaA(0) says
-        c.wait_for(lambda c: _same_rotation(c.wxyz["/bs/links/index"], _index_wxyz(result["thetaA"][0])),
-                   what="the initial pose")
+        c.wait_for(
+            lambda c: _same_rotation(c.wxyz["/bs/links/index"], _index_wxyz(result["thetaA"][0])),
+            what="the initial pose",
+        )
         # scrub to t = 0.5 s: the index link turns to thetaA(0.5)
         r = http.post(f"/api/viewer/{session}/time", json={"time": 0.5})
         assert r.status_code == 200 and r.json()["time"] == 0.5 and not r.json()["playing"]
         i = int(np.searchsorted(result.t, 0.5))
-        c.wait_for(lambda c: _same_rotation(c.wxyz["/bs/links/index"], _index_wxyz(result["thetaA"][i])),
-                   what="the pose at t = 0.5 s")
+        c.wait_for(
+            lambda c: _same_rotation(c.wxyz["/bs/links/index"], _index_wxyz(result["thetaA"][i])),
+            what="the pose at t = 0.5 s",
+        )
         # string 1 is taut then (red-ish), its points moved
         c.wait_for(lambda c: c.props["/bs/strings/s1"].get("points") is not None, what="string points")
         pts = np.asarray(c.props["/bs/strings/s1"]["points"]).reshape(-1, 2, 3)
@@ -153,8 +165,10 @@ def test_two_tabs_get_different_scenes(live, http):
         for c in (ca, cb):
             c.wait_for(lambda c: c.storage_requests, what="the session question")
         assert http.post(f"/api/viewer/{a}/result", json={"model": model()}).status_code == 200
-        assert http.post(f"/api/viewer/{b}/result",
-                         json={"model": model(), "parameters": {"tau0": 0.001}}).status_code == 200
+        assert (
+            http.post(f"/api/viewer/{b}/result", json={"model": model(), "parameters": {"tau0": 0.001}}).status_code
+            == 200
+        )
         for s in (a, b):
             http.post(f"/api/viewer/{s}/time", json={"time": 0.8})
         for c in (ca, cb):
@@ -184,8 +198,10 @@ def test_the_editor_may_send_the_result_it_has(live, http):
     session = _session()
     doc = bs.load_document(MODELS / "string_tube_unlike.json")
     res = bs.simulate(doc, points=101)
-    body = {"model": model(), "result": {"t": res.t.tolist(),
-                                         "series": {k: res[k].tolist() for k in ("thetaA", "thetaP", "F1", "F2")}}}
+    body = {
+        "model": model(),
+        "result": {"t": res.t.tolist(), "series": {k: res[k].tolist() for k in ("thetaA", "thetaP", "F1", "F2")}},
+    }
     r = http.post(f"/api/viewer/{session}/result", json=body)
     assert r.status_code == 200, r.text
     assert r.json()["frames"] == 101
@@ -221,7 +237,7 @@ def test_export_recording_and_html(http):
     size = int.from_bytes(raw[:8], "little")
     inner = zstandard.ZstdDecompressor().decompress(raw[8:], max_output_size=size)
     n = int.from_bytes(inner[:8], "little")
-    rec = msgspec.msgpack.decode(inner[8:8 + n])
+    rec = msgspec.msgpack.decode(inner[8 : 8 + n])
     assert rec["viserVersion"] and 1.9 < rec["durationSeconds"] < 2.2
     kinds = {m["type"] for _, m in rec["messages"]}
     assert {"FrameMessage", "CylinderMessage", "SetOrientationMessage", "LineSegmentsMessage"} <= kinds
@@ -255,8 +271,9 @@ def test_viewer_can_be_switched_off(tmp_path, monkeypatch):
     from bondstudio.settings import Settings
 
     monkeypatch.setenv("BONDSTUDIO_VIEWER", "0")
-    app = create_app(Settings(data_dir=tmp_path, models_dir=MODELS, frontend_dir=tmp_path / "none",
-                              allowed_hosts=("testserver",)))
+    app = create_app(
+        Settings(data_dir=tmp_path, models_dir=MODELS, frontend_dir=tmp_path / "none", allowed_hosts=("testserver",))
+    )
     with TestClient(app) as client:
         assert app.state.viewer is None
         r = client.get("/viser/")

@@ -15,10 +15,9 @@ from typing import Any
 
 import msgspec
 import numpy as np
+import viser
 import websockets
 import zstandard
-
-import viser
 
 SUBPROTOCOL = f"viser-v{viser.__version__}"
 
@@ -27,13 +26,13 @@ def decode_batch(raw: bytes) -> list[dict[str, Any]]:
     """The messages of one server->client frame, binary placeholders replaced by numpy arrays."""
     inner_len = int.from_bytes(raw[0:8], "little")
     comp_len = int.from_bytes(raw[8:16], "little")
-    inner = zstandard.ZstdDecompressor().decompress(raw[16:16 + comp_len], max_output_size=inner_len)
+    inner = zstandard.ZstdDecompressor().decompress(raw[16 : 16 + comp_len], max_output_size=inner_len)
     payload = msgspec.msgpack.decode(inner)
     offset = 16 + comp_len
     buffers = []
     for n in payload.get("binaryBufferLengths", ()):
         offset += (8 - offset % 8) % 8
-        buffers.append(raw[offset:offset + n])
+        buffers.append(raw[offset : offset + n])
         offset += n
 
     def fill(v):
@@ -51,8 +50,14 @@ def decode_batch(raw: bytes) -> list[dict[str, Any]]:
 class ViserTestClient:
     """One viser client in a background thread; read its scene with :attr:`nodes` and friends."""
 
-    def __init__(self, url: str, session: str | None, subprotocol: str | None = SUBPROTOCOL,
-                 model: str | None = None, panel: str | None = None):
+    def __init__(
+        self,
+        url: str,
+        session: str | None,
+        subprotocol: str | None = SUBPROTOCOL,
+        model: str | None = None,
+        panel: str | None = None,
+    ):
         self.url = url
         self.session = session
         self.model = model
@@ -74,7 +79,7 @@ class ViserTestClient:
         self._loop: asyncio.AbstractEventLoop | None = None
         self._thread = threading.Thread(target=self._run, daemon=True)
 
-    def __enter__(self) -> "ViserTestClient":
+    def __enter__(self) -> ViserTestClient:
         self._thread.start()
         if not self._ready.wait(10):
             raise TimeoutError("the viser client did not connect")
@@ -94,15 +99,27 @@ class ViserTestClient:
                 self._loop, self._ws = asyncio.get_running_loop(), ws
                 self.accepted_subprotocol = ws.subprotocol
                 # viser counts a client as connected at its first camera message (as a page sends)
-                await ws.send(msgspec.msgpack.encode({
-                    "type": "ViewerCameraMessage", "wxyz": [1.0, 0, 0, 0], "position": [0.0, -0.2, 0],
-                    "fov": 1.0, "near": 0.01, "far": 100.0, "image_height": 480, "image_width": 640,
-                    "look_at": [0.0, 0, 0], "up_direction": [0.0, 0, 1]}))
+                await ws.send(
+                    msgspec.msgpack.encode(
+                        {
+                            "type": "ViewerCameraMessage",
+                            "wxyz": [1.0, 0, 0, 0],
+                            "position": [0.0, -0.2, 0],
+                            "fov": 1.0,
+                            "near": 0.01,
+                            "far": 100.0,
+                            "image_height": 480,
+                            "image_width": 640,
+                            "look_at": [0.0, 0, 0],
+                            "up_direction": [0.0, 0, 1],
+                        }
+                    )
+                )
                 self._ready.set()
                 while not self._stop.is_set():
                     try:
                         raw = await asyncio.wait_for(ws.recv(), 0.1)
-                    except asyncio.TimeoutError:
+                    except TimeoutError:
                         continue
                     for m in decode_batch(raw):
                         await self._handle(ws, m)
@@ -118,11 +135,21 @@ class ViserTestClient:
             name = m.get("name")
             if kind == "LocalStorageGetItemRequestMessage":
                 self.storage_requests += 1
-                value = {"bondstudio-session": self.session, "bondstudio-model": self.model,
-                         "bondstudio-panel": self.panel}.get(m["key"])
-                await ws.send(msgspec.msgpack.encode({
-                    "type": "LocalStorageGetItemResponseMessage", "value": value, "error": None,
-                    "request_uuid": m["request_uuid"]}))
+                value = {
+                    "bondstudio-session": self.session,
+                    "bondstudio-model": self.model,
+                    "bondstudio-panel": self.panel,
+                }.get(m["key"])
+                await ws.send(
+                    msgspec.msgpack.encode(
+                        {
+                            "type": "LocalStorageGetItemResponseMessage",
+                            "value": value,
+                            "error": None,
+                            "request_uuid": m["request_uuid"],
+                        }
+                    )
+                )
             elif kind == "SetPositionMessage":
                 self.position[name] = np.asarray(m["position"], float)
             elif kind == "SetOrientationMessage":

@@ -8,17 +8,17 @@ API documentation (``/docs``).
 from __future__ import annotations
 
 import html
+import importlib.metadata
 import logging
+from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
-from typing import AsyncIterator
 
 from fastapi import FastAPI, Query, Request
 from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
-import bondstudio
 from bondstudio.api import errors
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.http import BodyLimit, HostGuard, SecurityHeaders, StrictJSONRoute
@@ -39,11 +39,29 @@ WebSocket `/api/live` (see `bondstudio.api.routers.live`)."""
 
 
 def _routers() -> list:
-    from bondstudio.api.routers import analyze, elements, library, live, models, simulate, viewer
-    from bondstudio.api.routers import classroom, modules, power, study
+    from bondstudio.api.routers import (
+        analyze,
+        classroom,
+        elements,
+        library,
+        live,
+        models,
+        modules,
+        power,
+        simulate,
+        study,
+        viewer,
+    )
 
-    return [elements.router, library.router, analyze.router, simulate.router, models.router, live.router,
-            viewer.router] + [power.router, study.router, classroom.router, modules.router]
+    return [
+        elements.router,
+        library.router,
+        analyze.router,
+        simulate.router,
+        models.router,
+        live.router,
+        viewer.router,
+    ] + [power.router, study.router, classroom.router, modules.router]
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -70,8 +88,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         store.close()
 
     app = FastAPI(
-        title="BondStudio", version=bondstudio_version(), description=DESCRIPTION,
-        lifespan=lifespan, separate_input_output_schemas=False,
+        title="BondStudio",
+        version=bondstudio_version(),
+        description=DESCRIPTION,
+        lifespan=lifespan,
+        separate_input_output_schemas=False,
         responses={k: errors.ERROR_RESPONSES[k] for k in (400, 413, 422)},
     )
     app.router.route_class = StrictJSONRoute
@@ -97,8 +118,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         else:
             started = getattr(request.app.state, "store_integrity", "ok")
             store_state = services.store.check() if started == "ok" else started
-        return Health(ok=True, version=bondstudio_version(), store=store_state,
-                      library=len(services.library.list()))
+        return Health(ok=True, version=bondstudio_version(), store=store_state, library=len(services.library.list()))
 
     for router in _routers():
         app.include_router(router)
@@ -107,6 +127,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     if (frontend / "index.html").is_file():
         app.mount("/", StaticFiles(directory=frontend, html=True), name="frontend")
     else:
+
         @app.get("/", response_class=HTMLResponse, include_in_schema=False)
         def index(services: ServicesDep) -> str:
             return _plain_index(services)
@@ -126,16 +147,23 @@ def _check_integrity(store) -> str:
 
 
 def bondstudio_version() -> str:
-    return getattr(bondstudio, "__version__", None) or "0.1.0"
+    """The installed package's version (pyproject.toml)."""
+    try:
+        return importlib.metadata.version("bondstudio")
+    except importlib.metadata.PackageNotFoundError:  # run from a source tree that was never installed
+        return "0.1.0"
 
 
 def _plain_index(services: Services) -> str:
-    items = "\n".join(
-        f'<li><a href="/api/library/{html.escape(m.name)}"><code>{html.escape(m.name)}</code></a>'
-        f" &mdash; {html.escape(m.title)}: {m.elements} elements, {m.bonds} bonds"
-        f"<br><small>{html.escape(m.description)}</small></li>"
-        for m in services.library.list()
-    ) or "<li>(the model library is empty)</li>"
+    items = (
+        "\n".join(
+            f'<li><a href="/api/library/{html.escape(m.name)}"><code>{html.escape(m.name)}</code></a>'
+            f" &mdash; {html.escape(m.title)}: {m.elements} elements, {m.bonds} bonds"
+            f"<br><small>{html.escape(m.description)}</small></li>"
+            for m in services.library.list()
+        )
+        or "<li>(the model library is empty)</li>"
+    )
     return f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>BondStudio</title>
 <style>body{{font-family:system-ui,sans-serif;max-width:50rem;margin:2rem auto;padding:0 1rem;line-height:1.5}}</style>

@@ -2,34 +2,15 @@
 
 from __future__ import annotations
 
-import threading
-from dataclasses import dataclass, field
 from typing import Annotated
 
 from fastapi import Depends
 from starlette.requests import HTTPConnection
 
-from bondstudio.api.limits import ClientRate
+from bondstudio.services.container import Services
 from bondstudio.settings import Settings
 from bondstudio.store import ModelStore
 from bondstudio.store.library import ModelLibrary
-
-
-@dataclass
-class Services:
-    """Everything one running app holds: made in ``create_app``, kept on ``app.state.services``."""
-
-    settings: Settings
-    store: ModelStore
-    library: ModelLibrary
-    #: Simulations that may run at once (HTTP and live channel alike); the rest wait their turn.
-    simulation_slots: threading.BoundedSemaphore = field(init=False)
-    #: Saves per client address (``BONDSTUDIO_SAVES_PER_MINUTE``).
-    save_rate: ClientRate = field(init=False)
-
-    def __post_init__(self) -> None:
-        self.simulation_slots = threading.BoundedSemaphore(self.settings.max_simulations)
-        self.save_rate = ClientRate(self.settings.saves_per_minute, "saves", "BONDSTUDIO_SAVES_PER_MINUTE")
 
 
 def get_services(conn: HTTPConnection) -> Services:

@@ -5,9 +5,9 @@ from __future__ import annotations
 from typing import Any
 
 from bondstudio.api.errors import ApiError, Problem, model_error
-from bondstudio.diagnostics import ModelError
+from bondstudio.core.diagnostics import ModelError
 from bondstudio.model import ModelDocument, parse_document
-from bondstudio.model.flatten import expansion, needs_flattening
+from bondstudio.pipeline.flatten import expansion, needs_flattening
 from bondstudio.settings import Settings
 
 
@@ -26,17 +26,23 @@ def check_size(doc: ModelDocument, settings: Settings, field: str = "model") -> 
     bonds than the limits allow (naming the module and instance that blow up)."""
     problems = []
     if len(doc.elements) > settings.max_elements:
-        problems.append(Problem(
-            code="too-many-elements", field=f"{field}.elements",
-            message=f"the model has {len(doc.elements)} elements, more than the limit of {settings.max_elements}",
-            hint="split the model, or raise BONDSTUDIO_MAX_ELEMENTS",
-        ))
+        problems.append(
+            Problem(
+                code="too-many-elements",
+                field=f"{field}.elements",
+                message=f"the model has {len(doc.elements)} elements, more than the limit of {settings.max_elements}",
+                hint="split the model, or raise BONDSTUDIO_MAX_ELEMENTS",
+            )
+        )
     if len(doc.bonds) > settings.max_bonds:
-        problems.append(Problem(
-            code="too-many-bonds", field=f"{field}.bonds",
-            message=f"the model has {len(doc.bonds)} bonds, more than the limit of {settings.max_bonds}",
-            hint="split the model, or raise BONDSTUDIO_MAX_BONDS",
-        ))
+        problems.append(
+            Problem(
+                code="too-many-bonds",
+                field=f"{field}.bonds",
+                message=f"the model has {len(doc.bonds)} bonds, more than the limit of {settings.max_bonds}",
+                hint="split the model, or raise BONDSTUDIO_MAX_BONDS",
+            )
+        )
     if problems:
         raise ApiError(422, problems)
     if doc.modules or needs_flattening(doc):  # what nested modules expand to, counted, not expanded

@@ -2,7 +2,7 @@
 
 Every error body is ``{"detail": [Problem, ...]}``, where each problem names what is at fault
 (the request field as a dotted path like ``model.elements[2].type``, the element and bond ids)
-and, where it can, says what to do. Model diagnostics (:class:`bondstudio.diagnostics.ModelError`),
+and, where it can, says what to do. Model diagnostics (:class:`bondstudio.core.diagnostics.ModelError`),
 request validation errors (pydantic), store errors and HTTP errors all come out in this shape;
 an unexpected exception is logged and answered with a bare ``internal-error`` (never a trace).
 """
@@ -10,38 +10,27 @@ an unexpected exception is logged and answered with a bare ``internal-error`` (n
 from __future__ import annotations
 
 import logging
-import re
-from typing import Any, Iterable
+from collections.abc import Iterable
+from typing import Any
 
 import orjson
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
-from pydantic import BaseModel, Field
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
-from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.core.diagnostics import ModelError
+from bondstudio.services.problems import (  # noqa: F401  (re-exported: the routers raise these)
+    ApiError,
+    ErrorBody,
+    Problem,
+    merge_union_branches,
+    model_error,
+    problems_from_diagnostics,
+)
 from bondstudio.store import Conflict, Deleted, NotFound, StoreError
 
 log = logging.getLogger("bondstudio.api")
-
-
-class Problem(BaseModel):
-    """One thing wrong with a request: what, where, and what to do about it."""
-
-    code: str = Field(description="Stable machine-readable code, e.g. 'invalid-field', 'causal-conflict'.")
-    message: str = Field(description="One sentence for people.")
-    field: str | None = Field(None, description="Request field at fault, e.g. 'model.bonds[3].to'.")
-    elements: list[str] = Field(default_factory=list, description="Ids of the elements at fault.")
-    bonds: list[str] = Field(default_factory=list, description="Ids of the bonds at fault.")
-    hint: str | None = Field(None, description="What to do about it.")
-    severity: str = "error"
-
-
-class ErrorBody(BaseModel):
-    """The body of every error answer."""
-
-    detail: list[Problem]
 
 
 #: For ``responses=`` of routes: the error shape documented in the OpenAPI schema.
@@ -55,79 +44,6 @@ ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
         (422, "The request or its model is invalid; each problem names the field or element at fault"),
     ]
 }
-
-
-class ApiError(Exception):
-    """An error the API answers with ``status`` and the given problems."""
-
-    def __init__(self, status: int, problems: Iterable[Problem | dict[str, Any]], headers: dict[str, str] | None = None):
-        self.status = status
-        self.problems = [p if isinstance(p, Problem) else Problem(**p) for p in problems]
-        self.headers = headers
-        super().__init__("; ".join(p.message for p in self.problems))
-
-    @classmethod
-    def one(cls, status: int, code: str, message: str, **where: Any) -> "ApiError":
-        return cls(status, [Problem(code=code, message=message, **where)])
-
-
-def problems_from_diagnostics(diagnostics: Iterable[Diagnostic], prefix: str = "") -> list[Problem]:
-    """Engine diagnostics as problems; ``prefix`` places a document's fields in the request."""
-    out = []
-    for d in diagnostics:
-        data = d.to_dict()
-        field = data.get("field")
-        if prefix and field is not None:
-            field = f"{prefix}.{field}" if not field.startswith("[") else f"{prefix}{field}"
-        elif prefix and field is None and not data.get("elements") and not data.get("bonds"):
-            field = prefix
-        out.append(Problem(
-            code=data.get("code") or "model-error", message=data.get("message") or str(d),
-            field=field, elements=list(data.get("elements") or []), bonds=list(data.get("bonds") or []),
-            hint=data.get("hint"), severity=data.get("severity") or "error",
-        ))
-    return out
-
-
-_UNION_TAG = re.compile(r"\.(float|int|str|bool|none|[a-z][a-z-]*\[[^.]*\])$")
-
-
-def merge_union_branches(problems: list[Problem]) -> list[Problem]:
-    """One problem per field where pydantic reported each branch of a union apart.
-
-    ``elements[0].initial.float`` and ``elements[0].initial.str`` ("should be a valid number",
-    "should be a valid string") become one problem at ``elements[0].initial``.
-    """
-    stripped = [(_UNION_TAG.sub("", p.field) if p.field else p.field) for p in problems]
-    counts: dict[str | None, int] = {}
-    for f, p in zip(stripped, problems):
-        if f != p.field:
-            counts[f] = counts.get(f, 0) + 1
-    out: list[Problem] = []
-    merged: dict[str, Problem] = {}
-    for f, p in zip(stripped, problems):
-        if f == p.field or counts.get(f, 0) < 2:
-            out.append(p)
-            continue
-        reason = p.message.rsplit(": ", 1)[-1]
-        if f in merged:
-            first = merged[f]
-            first.message = f"{first.message}, or {reason[0].lower() + reason[1:]}"
-            continue
-        who = f"element {p.elements[-1]}: " if p.elements else f"bond {p.bonds[-1]}: " if p.bonds else ""
-        merged[f] = p.model_copy(update={"field": f, "message": f"{who}{f}: {reason}"})
-        out.append(merged[f])
-    return out
-
-
-def model_error(exc: ModelError, prefix: str = "model", status: int = 422) -> ApiError:
-    """A ModelError as an API error (only its errors; warnings do not make a request fail)."""
-    problems = problems_from_diagnostics(
-        [d for d in exc.diagnostics if d.severity == "error"] or exc.diagnostics, prefix
-    )
-    if not problems:
-        problems = [Problem(code="model-error", message=str(exc) or "invalid model", field=prefix or None)]
-    return ApiError(status, merge_union_branches(problems))
 
 
 def _dotted(loc: Iterable[Any]) -> str:
@@ -166,33 +82,46 @@ def problems_from_validation(errors: Iterable[dict[str, Any]], body: Any = None)
         kind = err.get("type", "invalid")
         if kind == "json_invalid":
             reason = (err.get("ctx") or {}).get("error", "")
-            out.append(Problem(
-                code="invalid-json", field="body",
-                message=f"the request body is not valid JSON: {reason} (at character {loc[-1] if loc else 0})",
-                hint="send a JSON object with Content-Type: application/json",
-            ))
+            out.append(
+                Problem(
+                    code="invalid-json",
+                    field="body",
+                    message=f"the request body is not valid JSON: {reason} (at character {loc[-1] if loc else 0})",
+                    hint="send a JSON object with Content-Type: application/json",
+                )
+            )
             continue
         where = loc[1:] if loc and loc[0] in ("body", "query", "path", "header", "cookie") else loc
         elements, bonds = _ids_on_path(body, where) if loc and loc[0] == "body" else ([], [])
         field = _dotted(where) or (loc[0] if loc else None)
         msg = err.get("msg", "invalid value")
         who = f"element {elements[-1]}: " if elements else f"bond {bonds[-1]}: " if bonds else ""
-        out.append(Problem(
-            code="missing-field" if kind == "missing" else "invalid-field",
-            message=f"{who}{field or 'request'}: {msg}", field=field, elements=elements, bonds=bonds,
-        ))
+        out.append(
+            Problem(
+                code="missing-field" if kind == "missing" else "invalid-field",
+                message=f"{who}{field or 'request'}: {msg}",
+                field=field,
+                elements=elements,
+                bonds=bonds,
+            )
+        )
     return merge_union_branches(out) or [Problem(code="invalid-request", message="the request is invalid")]
 
 
 def _response(status: int, problems: list[Problem], headers: dict[str, str] | None = None) -> JSONResponse:
-    return JSONResponse(
-        {"detail": [p.model_dump() for p in problems]}, status_code=status, headers=headers
-    )
+    return JSONResponse({"detail": [p.model_dump() for p in problems]}, status_code=status, headers=headers)
 
 
-_HTTP_CODES = {400: "bad-request", 404: "not-found", 405: "method-not-allowed", 413: "too-large",
-               415: "unsupported-media-type", 422: "invalid-request", 429: "too-many-requests",
-               503: "busy"}
+_HTTP_CODES = {
+    400: "bad-request",
+    404: "not-found",
+    405: "method-not-allowed",
+    413: "too-large",
+    415: "unsupported-media-type",
+    422: "invalid-request",
+    429: "too-many-requests",
+    503: "busy",
+}
 
 
 def install(app: FastAPI) -> None:
@@ -229,8 +158,14 @@ def install(app: FastAPI) -> None:
                 problems = [Problem(code=code, message=text, field="path", hint="see /docs for the API")]
             elif exc.status_code == 405:
                 allowed = (getattr(exc, "headers", None) or {}).get("Allow", "")
-                problems = [Problem(code=code, message=f"{request.method} is not allowed on {request.url.path}",
-                                    field="path", hint=f"allowed: {allowed}" if allowed else None)]
+                problems = [
+                    Problem(
+                        code=code,
+                        message=f"{request.method} is not allowed on {request.url.path}",
+                        field="path",
+                        hint=f"allowed: {allowed}" if allowed else None,
+                    )
+                ]
             else:
                 problems = [Problem(code=code, message=text, field="body" if exc.status_code == 400 else None)]
         return _response(exc.status_code, problems, getattr(exc, "headers", None))
@@ -238,13 +173,20 @@ def install(app: FastAPI) -> None:
     @app.exception_handler(Exception)
     async def _unexpected(request: Request, exc: Exception) -> JSONResponse:
         log.exception("unexpected error on %s %s", request.method, request.url.path)
-        return _response(500, [Problem(
-            code="internal-error", message="the server failed on this request; it has been logged",
-            hint="please report it with the request that caused it",
-        )])
+        return _response(
+            500,
+            [
+                Problem(
+                    code="internal-error",
+                    message="the server failed on this request; it has been logged",
+                    hint="please report it with the request that caused it",
+                )
+            ],
+        )
 
 
 # -- strict JSON -------------------------------------------------------------------------------
+
 
 def loads_strict(data: bytes | str) -> Any:
     """JSON as the standard says: no NaN, Infinity or numbers that overflow to infinity.

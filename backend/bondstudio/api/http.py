@@ -1,16 +1,18 @@
 """Request plumbing shared by the routers: strict JSON bodies and a limit on their size, the
-security headers of every answer and the allowed host names."""
+security headers of every answer, the allowed host names, and which sockets may open."""
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
-from fastapi import Request, Response
+from fastapi import Request, Response, WebSocket
 from fastapi.routing import APIRoute
 from starlette.exceptions import HTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from bondstudio.api.errors import loads_strict
+from bondstudio.services.origins import origin_allowed
 
 
 class StrictJSONRequest(Request):
@@ -46,8 +48,8 @@ class BodyLimit:
 
     def _too_large(self) -> HTTPException:
         return HTTPException(
-            413, f"the request body is larger than the limit of {self.max_bytes} bytes "
-                 "(BONDSTUDIO_MAX_DOCUMENT_BYTES)",
+            413,
+            f"the request body is larger than the limit of {self.max_bytes} bytes (BONDSTUDIO_MAX_DOCUMENT_BYTES)",
         )
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
@@ -80,14 +82,32 @@ class BodyLimit:
 async def _send_error(send: Send, status: int, max_bytes: int) -> None:
     import json
 
-    body = json.dumps({"detail": [{
-        "code": "too-large", "field": "body", "elements": [], "bonds": [], "severity": "error",
-        "message": f"the request body is larger than the limit of {max_bytes} bytes",
-        "hint": "send a smaller model, or raise BONDSTUDIO_MAX_DOCUMENT_BYTES",
-    }]}).encode()
-    await send({"type": "http.response.start", "status": status,
-                "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode()),
-                            (b"connection", b"close")]})
+    body = json.dumps(
+        {
+            "detail": [
+                {
+                    "code": "too-large",
+                    "field": "body",
+                    "elements": [],
+                    "bonds": [],
+                    "severity": "error",
+                    "message": f"the request body is larger than the limit of {max_bytes} bytes",
+                    "hint": "send a smaller model, or raise BONDSTUDIO_MAX_DOCUMENT_BYTES",
+                }
+            ]
+        }
+    ).encode()
+    await send(
+        {
+            "type": "http.response.start",
+            "status": status,
+            "headers": [
+                (b"content-type", b"application/json"),
+                (b"content-length", str(len(body)).encode()),
+                (b"connection", b"close"),
+            ],
+        }
+    )
     await send({"type": "http.response.body", "body": body})
 
 
@@ -102,39 +122,43 @@ async def _send_error(send: Send, status: int, max_bytes: int) -> None:
 #: equations lost their layout; with this policy it reports no violation (editor, plots, 3D
 #: view). ``<style>`` elements stay limited to the app's own sheets (``style-src-elem``); a
 #: browser without the two CSP3 directives falls back to ``style-src``.
-EDITOR_POLICY = "; ".join([
-    "default-src 'self'",
-    "script-src 'self'",
-    "style-src 'self' 'unsafe-inline'",
-    "style-src-elem 'self'",
-    "style-src-attr 'unsafe-inline'",
-    "img-src 'self' data: blob:",
-    "font-src 'self' data:",
-    "connect-src 'self'",
-    "frame-src 'self'",
-    "worker-src 'self' blob:",
-    "object-src 'none'",
-    "base-uri 'none'",
-    "form-action 'self'",
-    "frame-ancestors 'self'",
-])
+EDITOR_POLICY = "; ".join(
+    [
+        "default-src 'self'",
+        "script-src 'self'",
+        "style-src 'self' 'unsafe-inline'",
+        "style-src-elem 'self'",
+        "style-src-attr 'unsafe-inline'",
+        "img-src 'self' data: blob:",
+        "font-src 'self' data:",
+        "connect-src 'self'",
+        "frame-src 'self'",
+        "worker-src 'self' blob:",
+        "object-src 'none'",
+        "base-uri 'none'",
+        "form-action 'self'",
+        "frame-ancestors 'self'",
+    ]
+)
 
 #: ``/docs`` (Swagger UI) and ``/redoc`` are FastAPI's pages: an inline script that starts the
 #: viewer and its bundle and styles from jsDelivr (Redoc: its fonts from Google, a blob worker).
 #: They show only the generated OpenAPI schema, never a user's text, so inline script there
 #: cannot carry a user's payload; every other path keeps :data:`EDITOR_POLICY`.
-DOCS_POLICY = "; ".join([
-    "default-src 'self'",
-    "script-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net",
-    "style-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net https://fonts.googleapis.com",
-    "img-src 'self' data: https://fastapi.tiangolo.com https://cdn.redoc.ly",
-    "font-src 'self' data: https://fonts.gstatic.com",
-    "connect-src 'self'",
-    "worker-src 'self' blob:",
-    "object-src 'none'",
-    "base-uri 'none'",
-    "frame-ancestors 'self'",
-])
+DOCS_POLICY = "; ".join(
+    [
+        "default-src 'self'",
+        "script-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net",
+        "style-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net https://fonts.googleapis.com",
+        "img-src 'self' data: https://fastapi.tiangolo.com https://cdn.redoc.ly",
+        "font-src 'self' data: https://fonts.gstatic.com",
+        "connect-src 'self'",
+        "worker-src 'self' blob:",
+        "object-src 'none'",
+        "base-uri 'none'",
+        "frame-ancestors 'self'",
+    ]
+)
 
 DOCS_PATHS = ("/docs", "/docs/oauth2-redirect", "/redoc")
 
@@ -178,10 +202,11 @@ class SecurityHeaders:
 
 # -- which host names are answered ---------------------------------------------------------------
 
+
 class HostGuard:
     """ASGI middleware: refuse a request or socket whose ``Host`` is not an allowed name.
 
-    The guard against DNS rebinding (see ``bondstudio.api.origins``): an HTTP request gets a 400
+    The guard against DNS rebinding (see ``bondstudio.services.origins``): an HTTP request gets a 400
     in the error shape, a WebSocket is closed before it opens (the handshake answers 403).
     """
 
@@ -193,7 +218,7 @@ class HostGuard:
         if scope["type"] not in ("http", "websocket"):
             await self.app(scope, receive, send)
             return
-        from bondstudio.api.origins import host_allowed
+        from bondstudio.services.origins import host_allowed
 
         host = next((v.decode("latin-1") for k, v in scope.get("headers", ()) if k == b"host"), None)
         if host_allowed(host, self.allowed_hosts):
@@ -201,17 +226,39 @@ class HostGuard:
         elif scope["type"] == "websocket":
             await send({"type": "websocket.close", "code": 1008, "reason": "host name not allowed"})
         else:
-            await _send_problem(send, 400, {
-                "code": "host-not-allowed", "field": "host",
-                "message": f"this server does not answer to the host name {(host or '')[:100]!r}",
-                "hint": "open it by an allowed name, or add this name to BONDSTUDIO_ALLOWED_HOSTS",
-            })
+            await _send_problem(
+                send,
+                400,
+                {
+                    "code": "host-not-allowed",
+                    "field": "host",
+                    "message": f"this server does not answer to the host name {(host or '')[:100]!r}",
+                    "hint": "open it by an allowed name, or add this name to BONDSTUDIO_ALLOWED_HOSTS",
+                },
+            )
 
 
 async def _send_problem(send: Send, status: int, problem: dict[str, Any]) -> None:
     import json
 
     body = json.dumps({"detail": [{"elements": [], "bonds": [], "severity": "error", **problem}]}).encode()
-    await send({"type": "http.response.start", "status": status,
-                "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]})
+    await send(
+        {
+            "type": "http.response.start",
+            "status": status,
+            "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())],
+        }
+    )
     await send({"type": "http.response.body", "body": body})
+
+
+def same_origin(ws: WebSocket) -> bool:
+    """Whether the socket was sent to an allowed host name and, when a browser opened it, from a
+    page of that host (scripts send no Origin).
+
+    Browsers let any page open a WebSocket to 127.0.0.1; this keeps other sites' pages out, and
+    the allowed names (``BONDSTUDIO_ALLOWED_HOSTS``) keep out a page whose name was rebound to
+    this server's address (see ``bondstudio.services.origins``).
+    """
+    allowed = ws.app.state.services.settings.allowed_hosts
+    return origin_allowed(ws.headers.get("origin"), ws.headers.get("host"), allowed)

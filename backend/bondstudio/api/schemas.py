@@ -12,9 +12,8 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, PlainValidator
 
-from bondstudio.elements import ElementType, ParameterSpec  # noqa: F401  (schema components)
+from bondstudio.elements.types import ElementType, ParameterSpec  # noqa: F401  (schema components)
 from bondstudio.model import ModelDocument
-
 
 
 def _json_object(value: Any) -> dict[str, Any]:
@@ -40,6 +39,7 @@ class _Request(BaseModel):
 
 # -- library --------------------------------------------------------------------------------
 
+
 class LibraryEntry(BaseModel):
     """A model of the library, as listed."""
 
@@ -52,6 +52,7 @@ class LibraryEntry(BaseModel):
 
 
 # -- saved models ---------------------------------------------------------------------------
+
 
 class SavedModelInfo(BaseModel):
     """A saved model, as listed."""
@@ -97,7 +98,8 @@ class SaveModel(_Request):
     name: str | None = Field(None, min_length=1, max_length=200, description="Rename the model.")
     message: str = Field("", max_length=2000)
     base_revision: int | None = Field(
-        None, ge=1,
+        None,
+        ge=1,
         description="The revision this edit started from; refused (409) if someone saved since.",
     )
 
@@ -106,9 +108,14 @@ class SaveModel(_Request):
 
 #: A small model for the examples of the OpenAPI page: a driven mass-spring-damper.
 EXAMPLE_MODEL: dict[str, Any] = {
-    "format": "bondstudio-model", "version": 1, "name": "Driven mass-spring-damper",
-    "parameters": {"m": {"value": 1.0, "unit": "kg"}, "k": {"value": 100.0, "unit": "N/m"},
-                   "b": {"value": 2.0, "unit": "N s/m"}},
+    "format": "bondstudio-model",
+    "version": 1,
+    "name": "Driven mass-spring-damper",
+    "parameters": {
+        "m": {"value": 1.0, "unit": "kg"},
+        "k": {"value": 100.0, "unit": "N/m"},
+        "b": {"value": 2.0, "unit": "N s/m"},
+    },
     "elements": [
         {"id": "F", "type": "Se", "parameters": {"effort": "sin(10*t)"}},
         {"id": "J", "type": "1"},
@@ -116,8 +123,12 @@ EXAMPLE_MODEL: dict[str, Any] = {
         {"id": "K", "type": "C", "parameters": {"stiffness": "k"}},
         {"id": "D", "type": "R", "parameters": {"resistance": "b"}},
     ],
-    "bonds": [{"id": "b1", "from": "F", "to": "J"}, {"id": "b2", "from": "J", "to": "M"},
-              {"id": "b3", "from": "J", "to": "K"}, {"id": "b4", "from": "J", "to": "D"}],
+    "bonds": [
+        {"id": "b1", "from": "F", "to": "J"},
+        {"id": "b2", "from": "J", "to": "M"},
+        {"id": "b3", "from": "J", "to": "K"},
+        {"id": "b4", "from": "J", "to": "D"},
+    ],
 }
 
 
@@ -143,12 +154,16 @@ class RunRequest(SimulationSettings):
     """What every simulation request carries: the model, parameter overrides, time span and
     solver options (``/api/simulate``, ``/api/power``)."""
 
-    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [
-        {"model": EXAMPLE_MODEL, "parameters": {"k": 400.0}, "t_end": 2.0, "points": 201}]})
+    model_config = ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            "examples": [{"model": EXAMPLE_MODEL, "parameters": {"k": 400.0}, "t_end": 2.0, "points": 201}]
+        },
+    )
 
     model: ModelIn
     parameters: dict[str, Number] = Field(
-        default_factory=dict, description="Model parameters to override, by name: {\"Ks1\": 2000}."
+        default_factory=dict, description='Model parameters to override, by name: {"Ks1": 2000}.'
     )
 
 
@@ -156,7 +171,8 @@ class SimulateRequest(RunRequest):
     """A simulation: the model, parameter overrides, time span and solver options."""
 
     series: list[str] | None = Field(
-        None, max_length=10_000, description="Answer only these series (default: all), e.g. [\"thetaA\", \"b3.e\"].")
+        None, max_length=10_000, description='Answer only these series (default: all), e.g. ["thetaA", "b3.e"].'
+    )
 
 
 Stroke = Literal["from", "to"]
@@ -170,6 +186,7 @@ class Health(BaseModel):
 
 
 # -- analysis -----------------------------------------------------------------------------------
+
 
 class _Open(BaseModel):
     # Engine results may grow new keys; the schema lists the ones clients rely on.
@@ -226,7 +243,8 @@ class AnalyzeResponse(_Open):
     ok: bool = Field(description="True when the model can be simulated.")
     causality: dict[str, Stroke] = Field(description="Bond id -> the end bearing the causal stroke.")
     storage: dict[str, Literal["integral", "derivative"]] = Field(
-        default_factory=dict, description="Storage element id -> its causality.")
+        default_factory=dict, description="Storage element id -> its causality."
+    )
     steps: list[CausalStep]
     states: list[StateInfo]
     equations: list[Equation] = Field(description="State equations in LaTeX, one per state.")
@@ -243,11 +261,13 @@ class ValidateResponse(BaseModel):
 
 # -- simulation ---------------------------------------------------------------------------------
 
+
 class SimulateResponse(BaseModel):
     """Time series by name: states, observers, outputs, each bond's e, f and P, storage energies."""
 
     t: list[float]
     series: dict[str, list[float | None]] = Field(
-        description="Series by name (the CLI's CSV columns, plus each bond's P and storage E); null where not finite.")
+        description="Series by name (the CLI's CSV columns, plus each bond's P and storage E); null where not finite."
+    )
     columns: list[str] = Field(description="The CSV column order (after t).")
     stats: dict[str, Any] = Field(description="method, nfev, seconds, points, t_end.")

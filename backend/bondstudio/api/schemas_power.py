@@ -12,9 +12,9 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
 
+from bondstudio.analyses.study import MeasureKind
 from bondstudio.api.errors import Problem
 from bondstudio.api.schemas import EXAMPLE_MODEL, ModelIn, Number, RunRequest, SimulationSettings, _Request
-from bondstudio.study import MeasureKind
 
 # -- the power view ------------------------------------------------------------------------------
 
@@ -31,10 +31,14 @@ class PowerRow(BaseModel):
     model_config = ConfigDict(extra="allow")
 
     element: str
-    role: Role = Field(description="input (sources), external (what a non-conservative two-port draws "
-                                   "from outside), stored (storage elements), dissipated (resistors).")
-    energy: float | None = Field(description="Energy through the element over the run, in J, in the sense "
-                                             "of its role (for a storage element: its change of energy).")
+    role: Role = Field(
+        description="input (sources), external (what a non-conservative two-port draws "
+        "from outside), stored (storage elements), dissipated (resistors)."
+    )
+    energy: float | None = Field(
+        description="Energy through the element over the run, in J, in the sense "
+        "of its role (for a storage element: its change of energy)."
+    )
     peak_power: float | None = Field(description="Largest magnitude of its power, in W.")
     energy_start: float | None = Field(None, description="Storage only: stored energy at t = 0, in J.")
     energy_end: float | None = Field(None, description="Storage only: stored energy at t_end, in J.")
@@ -60,9 +64,11 @@ class PowerResponse(BaseModel):
     t: list[float]
     series: dict[str, list[float | None]] = Field(
         description="Power by role over time, in W: input, external, stored, dissipated and the residual "
-                    "input + external - stored - dissipated.")
+        "input + external - stored - dissipated."
+    )
     elements: dict[str, list[float | None]] = Field(
-        description="Each source's, two-port's, storage's and resistor's power over time, in the sense of its role.")
+        description="Each source's, two-port's, storage's and resistor's power over time, in the sense of its role."
+    )
     table: list[PowerRow]
     totals: PowerTotals
     stats: dict[str, Any] = Field(description="method, nfev, seconds, points, t_end.")
@@ -77,15 +83,16 @@ class AxisIn(_Request):
     """One axis of a study's grid: a parameter and its values, listed or as a range."""
 
     parameter: str = Field(min_length=1, max_length=200, description="A parameter of the model.")
-    values: list[Number] | None = Field(None, min_length=1, max_length=10_000,
-                                        description="The values, in order; or give start, stop and count.")
+    values: list[Number] | None = Field(
+        None, min_length=1, max_length=10_000, description="The values, in order; or give start, stop and count."
+    )
     start: Number | None = None
     stop: Number | None = None
     count: int | None = Field(None, ge=1, le=10_000, description="Number of values from start to stop, both included.")
     spacing: Literal["linear", "log"] = Field("linear", description="log: evenly spaced in log10 (start, stop > 0).")
 
     @model_validator(mode="after")
-    def _values_or_range(self) -> "AxisIn":
+    def _values_or_range(self) -> AxisIn:
         ranged = [self.start is not None, self.stop is not None, self.count is not None]
         if self.values is not None and any(ranged):
             raise PydanticCustomError("axis", "give either values or start, stop and count, not both")
@@ -126,19 +133,30 @@ class StudySettingsIn(SimulationSettings):
 class StudyRequest(_Request):
     """A parameter study: the model over a grid of one or two parameters, one measure per run."""
 
-    model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [{
-        "model": EXAMPLE_MODEL,
-        "axes": [{"parameter": "k", "values": [100.0, 400.0]}, {"parameter": "b", "start": 1.0, "stop": 4.0, "count": 2}],
-        "measure": {"kind": "peak_abs", "signal": "K.q"},
-        "settings": {"t_end": 1.0, "points": 51},
-    }]})
+    model_config = ConfigDict(
+        extra="forbid",
+        json_schema_extra={
+            "examples": [
+                {
+                    "model": EXAMPLE_MODEL,
+                    "axes": [
+                        {"parameter": "k", "values": [100.0, 400.0]},
+                        {"parameter": "b", "start": 1.0, "stop": 4.0, "count": 2},
+                    ],
+                    "measure": {"kind": "peak_abs", "signal": "K.q"},
+                    "settings": {"t_end": 1.0, "points": 51},
+                }
+            ]
+        },
+    )
 
     model: ModelIn
     axes: list[AxisIn] = Field(min_length=1, max_length=2, description="One axis (a line) or two (a heat map).")
     measure: MeasureIn
     settings: StudySettingsIn = Field(default_factory=StudySettingsIn)
     parameters: dict[str, Number] = Field(
-        default_factory=dict, description="Other parameters to override in every run, by name.")
+        default_factory=dict, description="Other parameters to override in every run, by name."
+    )
 
 
 class StudyAxisOut(BaseModel):
@@ -168,7 +186,8 @@ class StudyResultOut(BaseModel):
     measure: StudyMeasureOut
     values: list[float | None] = Field(
         description="Row-major: values[i * len(axes[1].values) + j] is the run at axes[0].values[i], "
-                    "axes[1].values[j]; null where the run failed or was cancelled.")
+        "axes[1].values[j]; null where the run failed or was cancelled."
+    )
     shape: list[int]
     failures: list[StudyFailure]
 

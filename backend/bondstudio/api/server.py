@@ -27,8 +27,15 @@ def serve(host: str | None = None, port: int | None = None, data_dir: str | Path
     host, port = settings.host, settings.port
     print(f"BondStudio at http://{_shown(host)}:{port}  (data: {Path(settings.data_dir).resolve()})", flush=True)
     print(hosts_notice(settings, os.environ), flush=True)
-    uvicorn.run(app, host=host, port=port, workers=1, log_level=os.environ.get("BONDSTUDIO_LOG_LEVEL", "info"),
-                ws_per_message_deflate=settings.ws_compression, timeout_graceful_shutdown=5)
+    uvicorn.run(
+        app,
+        host=host,
+        port=port,
+        workers=1,
+        log_level=os.environ.get("BONDSTUDIO_LOG_LEVEL", "info"),
+        ws_per_message_deflate=settings.ws_compression,
+        timeout_graceful_shutdown=5,
+    )
 
 
 #: Bind addresses that mean "every interface": the names it is reached by are not known here.
@@ -38,7 +45,7 @@ ANY_ADDRESS = ("0.0.0.0", "::", "")
 def served_hosts(settings: Settings) -> tuple[str, ...]:
     """The host names to answer: ``BONDSTUDIO_ALLOWED_HOSTS`` (the loopback names by default),
     plus the address ``--host`` binds when it is one address (a LAN address is reached by it)."""
-    from bondstudio.api.origins import host_name
+    from bondstudio.services.origins import host_name
 
     allowed = settings.allowed_hosts
     if settings.host in ANY_ADDRESS:
@@ -51,9 +58,11 @@ def hosts_notice(settings: Settings, environ: Mapping[str, str]) -> str:
     """One line for the console: which host names are answered, and how to add one."""
     names = ", ".join(settings.allowed_hosts)
     if settings.host in ANY_ADDRESS and not environ.get("BONDSTUDIO_ALLOWED_HOSTS"):
-        return (f"Listening on every interface, but answering only the host names {names}: to reach it "
-                "from other machines set BONDSTUDIO_ALLOWED_HOSTS to the names or addresses they use "
-                "(e.g. BONDSTUDIO_ALLOWED_HOSTS=bondstudio.lan,192.168.1.20); any other Host gets a 400.")
+        return (
+            f"Listening on every interface, but answering only the host names {names}: to reach it "
+            "from other machines set BONDSTUDIO_ALLOWED_HOSTS to the names or addresses they use "
+            "(e.g. BONDSTUDIO_ALLOWED_HOSTS=bondstudio.lan,192.168.1.20); any other Host gets a 400."
+        )
     return f"Answering the host names: {names} (BONDSTUDIO_ALLOWED_HOSTS adds more)."
 
 

@@ -16,6 +16,17 @@ from bondstudio.model.document import (
 from bondstudio.model.load import load_document, parse_document
 
 __all__ = [
-    "FORMAT", "VERSION", "Bond", "Element", "ModelDocument", "Observer", "Output", "Parameter",
-    "Plot", "Simulation", "json_schema", "load_document", "parse_document",
+    "FORMAT",
+    "VERSION",
+    "Bond",
+    "Element",
+    "ModelDocument",
+    "Observer",
+    "Output",
+    "Parameter",
+    "Plot",
+    "Simulation",
+    "json_schema",
+    "load_document",
+    "parse_document",
 ]

@@ -66,12 +66,14 @@ class Element(_Strict):
         "(on a vector bond also a vector or a matrix, as a list of rows).",
     )
     initial: Value | list[Value] | None = Field(
-        None, description="Initial state of a storage element: momentum p of an I, displacement q of a C "
+        None,
+        description="Initial state of a storage element: momentum p of an I, displacement q of a C "
         "(a vector on a vector bond).",
     )
     module: Identifier | None = Field(None, description="For type 'module': the name of a submodel in 'modules'.")
     points: dict[Identifier, list[Value]] | None = Field(
-        None, description="For a RigidBody: the points (body frame, from the centre of mass) where forces act; "
+        None,
+        description="For a RigidBody: the points (body frame, from the centre of mass) where forces act; "
         "each becomes a port of dimension 3.",
     )
     description: str = ""
@@ -85,8 +87,12 @@ class Bond(_Strict):
     to: Identifier = Field(description="Element that takes power (head of the half-arrow).")
     from_port: str | None = Field(None, description="Port of a two-port element or module at the tail, e.g. 'p1'.")
     to_port: str | None = Field(None, description="Port of a two-port element or module at the head, e.g. 'p2'.")
-    dimension: int = Field(1, ge=1, le=12, description="1 for a scalar bond; n for a vector bond (multibond) of n "
-                           "scalar bonds, power e^T f.")
+    dimension: int = Field(
+        1,
+        ge=1,
+        le=12,
+        description="1 for a scalar bond; n for a vector bond (multibond) of n scalar bonds, power e^T f.",
+    )
 
 
 class Observer(_Strict):
@@ -168,7 +174,8 @@ class ModelDocument(_Strict):
         default_factory=dict, description="Editor-only data (positions); never read by the engine."
     )
     scene: Scene | None = Field(
-        None, description="What the 3D view shows (links, joints, pulleys, string-tubes) and which "
+        None,
+        description="What the 3D view shows (links, joints, pulleys, string-tubes) and which "
         "result variables move it; never read by the engine (see bondstudio.model.scene).",
     )
 

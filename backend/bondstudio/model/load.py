@@ -8,7 +8,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.model.migrations import MAX_NESTING, migrate
 
@@ -70,8 +70,15 @@ def _loads(text: str | bytes) -> Any:
     except ValueError as exc:  # NaN, Infinity
         raise ModelError([Diagnostic("invalid-json", f"not valid JSON: {exc}", hint="write a finite number")]) from None
     except RecursionError:
-        raise ModelError([Diagnostic("too-deep", f"not readable: the JSON nests more than {MAX_NESTING} deep",
-                                     hint=f"a document nests at most {MAX_NESTING} objects or lists within one another")]) from None
+        raise ModelError(
+            [
+                Diagnostic(
+                    "too-deep",
+                    f"not readable: the JSON nests more than {MAX_NESTING} deep",
+                    hint=f"a document nests at most {MAX_NESTING} objects or lists within one another",
+                )
+            ]
+        ) from None
 
 
 def parse_document(data: dict[str, Any] | str | bytes) -> ModelDocument:
@@ -79,7 +86,7 @@ def parse_document(data: dict[str, Any] | str | bytes) -> ModelDocument:
 
     Raises ModelError with one diagnostic per problem, each naming the field at fault.
     Only the document's shape is checked here; the model's meaning (element types, ports,
-    expressions) is checked by ``bondstudio.engine.analyze``.
+    expressions) is checked by ``bondstudio.pipeline.analysis.analyze``.
     """
     if isinstance(data, (str, bytes)):
         data = _loads(data)

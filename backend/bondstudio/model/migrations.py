@@ -11,7 +11,7 @@ import copy
 from collections.abc import Callable
 from typing import Any
 
-from bondstudio.diagnostics import error
+from bondstudio.core.diagnostics import error
 from bondstudio.model.document import FORMAT, VERSION
 
 Migration = Callable[[dict[str, Any]], dict[str, Any]]
@@ -38,8 +38,12 @@ def check_nesting(data: Any, limit: int = MAX_NESTING) -> None:
         node, where = stack.pop()
         if len(where) >= limit and isinstance(node, (dict, list)):
             field = _path(where[:2])
-            raise error("too-deep", f"{field}: nested more than {limit} deep (at {_path(where[:6])}...)",
-                        field=field, hint=f"a document nests at most {limit} objects or lists within one another")
+            raise error(
+                "too-deep",
+                f"{field}: nested more than {limit} deep (at {_path(where[:6])}...)",
+                field=field,
+                hint=f"a document nests at most {limit} objects or lists within one another",
+            )
         if isinstance(node, dict):
             stack.extend((v, (*where, k)) for k, v in node.items())
         elif isinstance(node, list):

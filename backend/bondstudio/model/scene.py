@@ -68,7 +68,7 @@ class Cylinder(_Strict):
     opacity: float | None = Field(None, ge=0, le=1)
 
     @model_validator(mode="after")
-    def _length(self) -> "Cylinder":
+    def _length(self) -> Cylinder:
         if math.dist(self.start, self.end) < 1e-12:
             raise ValueError("start and end must differ")
         return self
@@ -131,7 +131,7 @@ class Link(_Strict):
     shapes: list[Shape] = Field(default_factory=list)
 
     @model_validator(mode="after")
-    def _one_way_to_move(self) -> "Link":
+    def _one_way_to_move(self) -> Link:
         if self.joint is not None and self.pose is not None:
             raise ValueError(f"link {self.id}: give a joint or a pose, not both")
         return self
@@ -180,8 +180,9 @@ class StringTube(_Strict):
     route: list[Vec3] = Field(
         min_length=2,
         description="The tube's centre line in the ground frame, from the end nearer the start pulley "
-                    "to the end nearer the end pulley; the string runs straight from each tube end "
-                    "to its pulley.")
+        "to the end nearer the end pulley; the string runs straight from each tube end "
+        "to its pulley.",
+    )
     tube_radius: float = Field(0.0015, gt=0)
     tube_color: Color = "#5a6270"
     slack_below: float = Field(1e-6, ge=0, description="Tension (N) at or below which the string is slack.")
@@ -202,13 +203,16 @@ class Scene(_Strict):
     pulleys: list[Pulley] = Field(default_factory=list)
     strings: list[StringTube] = Field(default_factory=list)
     tension_max: Scalar | None = Field(
-        None, description="Tension (N) drawn fully red; default: the largest tension of the result.")
+        None, description="Tension (N) drawn fully red; default: the largest tension of the result."
+    )
     camera: Camera | None = None
     readouts: list[Expression] | None = Field(
-        None, description="Series shown as numbers beside the view, e.g. ['q1', 'q2']; default: every series the scene reads.")
+        None,
+        description="Series shown as numbers beside the view, e.g. ['q1', 'q2']; default: every series the scene reads.",
+    )
 
     @model_validator(mode="after")
-    def _references(self) -> "Scene":
+    def _references(self) -> Scene:
         problems = []
         ids: dict[str, str] = {}
         for kind, items in (("link", self.links), ("pulley", self.pulleys), ("string", self.strings)):
@@ -261,6 +265,17 @@ class Scene(_Strict):
 
 
 __all__ = [
-    "Box", "Camera", "Cylinder", "Joint", "Link", "Pose", "Pulley", "Rotation", "Scene", "Shape",
-    "Sphere", "StringEnd", "StringTube",
+    "Box",
+    "Camera",
+    "Cylinder",
+    "Joint",
+    "Link",
+    "Pose",
+    "Pulley",
+    "Rotation",
+    "Scene",
+    "Shape",
+    "Sphere",
+    "StringEnd",
+    "StringTube",
 ]

@@ -24,12 +24,22 @@ def open_store(url: str, **options: float) -> ModelStore:
         return SQLiteStore(path_from_url(url), **options)
     scheme = url.split(":", 1)[0]
     raise StoreError(
-        f"no store for {scheme!r} URLs yet", field="database_url",
+        f"no store for {scheme!r} URLs yet",
+        field="database_url",
         hint="use sqlite:///path/to/file.sqlite (PostgreSQL is planned)",
     )
 
 
 __all__ = [
-    "Conflict", "Deleted", "ModelStore", "NotFound", "Revision", "SQLiteStore", "SavedModel",
-    "StoreError", "StoreFull", "open_store", "path_from_url",
+    "Conflict",
+    "Deleted",
+    "ModelStore",
+    "NotFound",
+    "Revision",
+    "SQLiteStore",
+    "SavedModel",
+    "StoreError",
+    "StoreFull",
+    "open_store",
+    "path_from_url",
 ]

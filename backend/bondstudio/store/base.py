@@ -84,8 +84,13 @@ class ModelStore(Protocol):
     def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]: ...
 
     def save(
-        self, model_id: str, document: dict[str, Any], message: str = "", *,
-        name: str | None = None, base_revision: int | None = None,
+        self,
+        model_id: str,
+        document: dict[str, Any],
+        message: str = "",
+        *,
+        name: str | None = None,
+        base_revision: int | None = None,
     ) -> tuple[SavedModel, Revision]: ...
 
     def get(self, model_id: str, *, include_deleted: bool = False) -> SavedModel: ...

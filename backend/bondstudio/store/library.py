@@ -12,7 +12,7 @@ import threading
 from dataclasses import dataclass
 from pathlib import Path
 
-from bondstudio.diagnostics import ModelError
+from bondstudio.core.diagnostics import ModelError
 from bondstudio.model import ModelDocument, load_document
 from bondstudio.store.base import NotFound
 
@@ -75,10 +75,16 @@ class ModelLibrary:
             doc = self._load(path)
             if doc is None:
                 continue
-            out.append(LibraryModel(
-                name=path.stem, title=doc.name, description=doc.description,
-                elements=len(doc.elements), bonds=len(doc.bonds), parameters=len(doc.parameters),
-            ))
+            out.append(
+                LibraryModel(
+                    name=path.stem,
+                    title=doc.name,
+                    description=doc.description,
+                    elements=len(doc.elements),
+                    bonds=len(doc.bonds),
+                    parameters=len(doc.parameters),
+                )
+            )
         return out
 
     def get(self, name: str) -> ModelDocument:

@@ -20,10 +20,11 @@ import secrets
 import sqlite3
 import threading
 import time
-from datetime import datetime, timedelta, timezone
-from pathlib import Path
+from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Any, Iterator
+from datetime import UTC, datetime, timedelta
+from pathlib import Path
+from typing import Any
 
 from bondstudio.store.base import Conflict, Deleted, NotFound, Revision, SavedModel, StoreError, StoreFull
 
@@ -57,7 +58,7 @@ MAX_REVISION = 2**63 - 1
 
 
 def _now() -> str:
-    return datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
+    return datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
 
 
 def _encode(document: dict[str, Any]) -> tuple[str, int, str]:
@@ -69,9 +70,8 @@ def _encode(document: dict[str, Any]) -> tuple[str, int, str]:
 def path_from_url(url: str) -> Path:
     """The file of a ``sqlite:///path`` URL (``sqlite:////abs/path`` or ``sqlite:///rel/path``)."""
     if not url.startswith("sqlite:///"):
-        raise StoreError(f"not a SQLite URL: {url!r}", field="database_url",
-                         hint="write sqlite:///path/to/file.sqlite")
-    rest = url[len("sqlite:///"):]
+        raise StoreError(f"not a SQLite URL: {url!r}", field="database_url", hint="write sqlite:///path/to/file.sqlite")
+    rest = url[len("sqlite:///") :]
     if not rest:
         raise StoreError("the SQLite URL names no file", field="database_url")
     return Path(rest if rest.startswith("/") else rest)
@@ -135,7 +135,8 @@ class SQLiteStore:
         except sqlite3.OperationalError as exc:
             if _disk_full(exc):
                 raise StoreFull(
-                    "the disk of the store is full: nothing was saved", field="model",
+                    "the disk of the store is full: nothing was saved",
+                    field="model",
                     hint="ask whoever runs the server to free disk space, then save again",
                 ) from None
             raise
@@ -156,27 +157,39 @@ class SQLiteStore:
     @staticmethod
     def _model(row: sqlite3.Row) -> SavedModel:
         return SavedModel(
-            id=row["id"], name=row["name"], created_at=row["created_at"],
-            updated_at=row["updated_at"], revision=row["head"], deleted_at=row["deleted_at"],
+            id=row["id"],
+            name=row["name"],
+            created_at=row["created_at"],
+            updated_at=row["updated_at"],
+            revision=row["head"],
+            deleted_at=row["deleted_at"],
         )
 
     @staticmethod
     def _revision(row: sqlite3.Row, with_document: bool) -> Revision:
         return Revision(
-            model_id=row["model_id"], number=row["number"], created_at=row["created_at"],
-            message=row["message"], size=row["size"], sha256=row["sha256"],
+            model_id=row["model_id"],
+            number=row["number"],
+            created_at=row["created_at"],
+            message=row["message"],
+            size=row["size"],
+            sha256=row["sha256"],
             document=json.loads(row["document"]) if with_document else None,
         )
 
     def _get(self, conn: sqlite3.Connection, model_id: str, include_deleted: bool) -> SavedModel:
         row = conn.execute("SELECT * FROM models WHERE id = ?", (model_id,)).fetchone()
         if row is None:
-            raise NotFound(f"no saved model {model_id!r}", field="model_id",
-                           hint="list the saved models with GET /api/models")
+            raise NotFound(
+                f"no saved model {model_id!r}", field="model_id", hint="list the saved models with GET /api/models"
+            )
         model = self._model(row)
         if model.deleted_at and not include_deleted:
-            raise Deleted(f"model {model_id!r} is in the trash", field="model_id",
-                          hint=f"restore it with POST /api/models/{model_id}/restore")
+            raise Deleted(
+                f"model {model_id!r} is in the trash",
+                field="model_id",
+                hint=f"restore it with POST /api/models/{model_id}/restore",
+            )
         return model
 
     def get(self, model_id: str, *, include_deleted: bool = False) -> SavedModel:
@@ -214,12 +227,15 @@ class SQLiteStore:
         conn = self._conn()
         model = self._get(conn, model_id, include_deleted=True)
         n = model.revision if number is None else number
-        row = None if not 1 <= n <= MAX_REVISION else conn.execute(
-            "SELECT * FROM revisions WHERE model_id = ? AND number = ?", (model_id, n)
-        ).fetchone()
+        row = (
+            None
+            if not 1 <= n <= MAX_REVISION
+            else conn.execute("SELECT * FROM revisions WHERE model_id = ? AND number = ?", (model_id, n)).fetchone()
+        )
         if row is None:
             raise NotFound(
-                f"model {model_id!r} has no revision {n}", field="revision",
+                f"model {model_id!r} has no revision {n}",
+                field="revision",
                 hint=f"its revisions are 1 to {model.revision}",
             )
         return self._revision(row, True)
@@ -239,8 +255,9 @@ class SQLiteStore:
 
     # -- writing -------------------------------------------------------------------------
 
-    def _insert_revision(self, db: sqlite3.Connection, model_id: str, number: int,
-                         document: dict[str, Any], message: str, at: str) -> Revision:
+    def _insert_revision(
+        self, db: sqlite3.Connection, model_id: str, number: int, document: dict[str, Any], message: str, at: str
+    ) -> Revision:
         text, size, digest = _encode(document)
         self._check_quota(db, size)
         db.execute(
@@ -259,9 +276,10 @@ class SQLiteStore:
         if used + size > self.max_bytes:
             raise StoreFull(
                 f"the store is at its quota: {used} of {self.max_bytes} bytes are used and this "
-                f"revision needs {size} more (BONDSTUDIO_MAX_STORE_BYTES)", field="model",
+                f"revision needs {size} more (BONDSTUDIO_MAX_STORE_BYTES)",
+                field="model",
                 hint="delete models you no longer need (the trash is emptied after "
-                     "BONDSTUDIO_TRASH_DAYS), or ask whoever runs the server to raise the quota",
+                "BONDSTUDIO_TRASH_DAYS), or ask whoever runs the server to raise the quota",
             )
 
     def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]:
@@ -280,8 +298,13 @@ class SQLiteStore:
         return SavedModel(model_id, name, at, at, 1), rev
 
     def save(
-        self, model_id: str, document: dict[str, Any], message: str = "", *,
-        name: str | None = None, base_revision: int | None = None,
+        self,
+        model_id: str,
+        document: dict[str, Any],
+        message: str = "",
+        *,
+        name: str | None = None,
+        base_revision: int | None = None,
     ) -> tuple[SavedModel, Revision]:
         """Save a new revision of ``model_id`` (and rename it when ``name`` is given).
 
@@ -322,13 +345,9 @@ class SQLiteStore:
 
     def purge_trash(self, older_than_days: float) -> int:
         """Remove for good the models deleted more than ``older_than_days`` ago; how many."""
-        cutoff = (datetime.now(timezone.utc) - timedelta(days=older_than_days)).strftime(
-            "%Y-%m-%dT%H:%M:%S.%fZ"
-        )
+        cutoff = (datetime.now(UTC) - timedelta(days=older_than_days)).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
         with self._write() as db:
-            cur = db.execute(
-                "DELETE FROM models WHERE deleted_at IS NOT NULL AND deleted_at < ?", (cutoff,)
-            )
+            cur = db.execute("DELETE FROM models WHERE deleted_at IS NOT NULL AND deleted_at < ?", (cutoff,))
             return cur.rowcount
 
 

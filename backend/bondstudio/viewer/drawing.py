@@ -19,7 +19,13 @@ import numpy as np
 
 from bondstudio.model.scene import Box, Cylinder, Link, Scene, Sphere
 from bondstudio.viewer.kinematics import (
-    Motion, quaternion_wxyz, rotation_between, sagged, smooth_route, tension_color, unit,
+    Motion,
+    quaternion_wxyz,
+    rotation_between,
+    sagged,
+    smooth_route,
+    tension_color,
+    unit,
 )
 
 ROOT = "/bs"
@@ -64,8 +70,7 @@ class Drawing:
         self.root = api.add_frame(ROOT, show_axes=False)
         for link in scene.link_order():
             wxyz, pos = m.link_pose(link.id, frame)
-            self.links[link.id] = api.add_frame(
-                f"{ROOT}/links/{link.id}", show_axes=False, wxyz=wxyz, position=pos)
+            self.links[link.id] = api.add_frame(f"{ROOT}/links/{link.id}", show_axes=False, wxyz=wxyz, position=pos)
             for k, shape in enumerate(link.shapes):
                 self._shape(f"{ROOT}/links/{link.id}/shape{k}", shape)
         for link in scene.links:
@@ -76,17 +81,26 @@ class Drawing:
         for s in scene.strings:
             route = smooth_route(s.route)
             self.tubes[s.id] = api.add_spline_catmull_rom(
-                f"{ROOT}/tubes/{s.id}", points=route, thickness=2 * s.tube_radius, color=_rgb(s.tube_color))
+                f"{ROOT}/tubes/{s.id}", points=route, thickness=2 * s.tube_radius, color=_rgb(s.tube_color)
+            )
             for j, end in enumerate((route[0], route[-1])):  # the tube's end fittings
-                api.add_icosphere(f"{ROOT}/tubes/{s.id}/end{j}", radius=s.tube_radius * 1.3,
-                                  color=_rgb(s.tube_color), position=end)
+                api.add_icosphere(
+                    f"{ROOT}/tubes/{s.id}/end{j}", radius=s.tube_radius * 1.3, color=_rgb(s.tube_color), position=end
+                )
             self.strings[s.id] = api.add_line_segments(
-                f"{ROOT}/strings/{s.id}", points=_segments(m.strings[s.id].points[frame]),
-                colors=(150, 150, 150), thickness=STRING_THICKNESS)
+                f"{ROOT}/strings/{s.id}",
+                points=_segments(m.strings[s.id].points[frame]),
+                colors=(150, 150, 150),
+                thickness=STRING_THICKNESS,
+            )
             mid = route[len(route) // 2]
             self.labels[s.id] = api.add_label(
-                f"{ROOT}/tension/{s.id}", text=s.label or s.id, position=mid, font_screen_scale=0.8,
-                anchor="center-left")
+                f"{ROOT}/tension/{s.id}",
+                text=s.label or s.id,
+                position=mid,
+                font_screen_scale=0.8,
+                anchor="center-left",
+            )
         self.show(frame)
 
     def _shape(self, name: str, shape) -> None:
@@ -94,14 +108,23 @@ class Drawing:
         if isinstance(shape, Cylinder):
             a, b = np.asarray(shape.start, float), np.asarray(shape.end, float)
             wxyz = quaternion_wxyz(rotation_between([0, 0, 1.0], b - a))
-            api.add_cylinder(name, radius=shape.radius, height=float(np.linalg.norm(b - a)), color=_rgb(shape.color),
-                             opacity=shape.opacity, wxyz=wxyz, position=(a + b) / 2)
+            api.add_cylinder(
+                name,
+                radius=shape.radius,
+                height=float(np.linalg.norm(b - a)),
+                color=_rgb(shape.color),
+                opacity=shape.opacity,
+                wxyz=wxyz,
+                position=(a + b) / 2,
+            )
         elif isinstance(shape, Sphere):
-            api.add_icosphere(name, radius=shape.radius, color=_rgb(shape.color), opacity=shape.opacity,
-                              position=shape.center)
+            api.add_icosphere(
+                name, radius=shape.radius, color=_rgb(shape.color), opacity=shape.opacity, position=shape.center
+            )
         elif isinstance(shape, Box):
-            api.add_box(name, dimensions=shape.size, color=_rgb(shape.color), opacity=shape.opacity,
-                        position=shape.center)
+            api.add_box(
+                name, dimensions=shape.size, color=_rgb(shape.color), opacity=shape.opacity, position=shape.center
+            )
 
     def _joint_axis(self, link: Link) -> None:
         """The joint axis as a thin blue rod through the joint, fixed to the parent, with its name."""
@@ -112,24 +135,36 @@ class Drawing:
         origin = np.asarray(j.origin, float)
         half = 0.03
         wxyz = quaternion_wxyz(rotation_between([0, 0, 1.0], axis))
-        self.api.add_cylinder(f"{base}/axis_{link.id}", radius=0.0009, height=2 * half, color=AXIS_COLOR,
-                              wxyz=wxyz, position=origin)
-        self.api.add_icosphere(f"{base}/axis_{link.id}/tip", radius=0.0018, color=AXIS_COLOR,
-                               position=(0.0, 0.0, half))  # marks the positive sense
+        self.api.add_cylinder(
+            f"{base}/axis_{link.id}", radius=0.0009, height=2 * half, color=AXIS_COLOR, wxyz=wxyz, position=origin
+        )
+        self.api.add_icosphere(
+            f"{base}/axis_{link.id}/tip", radius=0.0018, color=AXIS_COLOR, position=(0.0, 0.0, half)
+        )  # marks the positive sense
         if j.label:
-            self.api.add_label(f"{base}/axis_{link.id}/label", text=j.label, position=(0.0, 0.0, half + 0.003),
-                               font_screen_scale=0.9, anchor="bottom-center")
+            self.api.add_label(
+                f"{base}/axis_{link.id}/label",
+                text=j.label,
+                position=(0.0, 0.0, half + 0.003),
+                font_screen_scale=0.9,
+                anchor="bottom-center",
+            )
 
     def _pulley(self, p, radius: float) -> None:
         base = f"{ROOT}/links/{p.link}" if p.link else f"{ROOT}/ground"
         axis = unit(p.axis)
         wxyz = quaternion_wxyz(rotation_between([0, 0, 1.0], axis))
         name = f"{base}/pulley_{p.id}"
-        self.api.add_cylinder(name, radius=radius, height=p.width, color=_rgb(p.color), wxyz=wxyz,
-                              position=p.center, radial_segments=48)
+        self.api.add_cylinder(
+            name, radius=radius, height=p.width, color=_rgb(p.color), wxyz=wxyz, position=p.center, radial_segments=48
+        )
         # A spoke shows the pulley turning; the cylinder's own z is the pulley axis.
-        self.api.add_box(f"{name}/spoke", dimensions=(radius * 1.6, radius * 0.18, p.width * 1.15),
-                         color=(70, 75, 85), position=(0.0, 0.0, 0.0))
+        self.api.add_box(
+            f"{name}/spoke",
+            dimensions=(radius * 1.6, radius * 0.18, p.width * 1.15),
+            color=(70, 75, 85),
+            position=(0.0, 0.0, 0.0),
+        )
 
     def remove(self) -> None:
         """Remove every node of the drawing (removing the root removes its descendants)."""

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bondstudio import expressions as ex
+from bondstudio.core import expressions as ex
 from bondstudio.model.scene import Link, Pulley, Scene, StringEnd, StringTube
 
 #: Points on each wound arc of a drawn string.
@@ -102,8 +102,9 @@ class _Values:
             if key in self.parameters:
                 return ex.Var("par:" + key)
             if constant:
-                raise SceneError(where, f"{key!r} is not a parameter of the model",
-                                 "sizes may use numbers and parameters only")
+                raise SceneError(
+                    where, f"{key!r} is not a parameter of the model", "sizes may use numbers and parameters only"
+                )
             if key == "t":
                 return ex.Var("t")
             if key in self.series:
@@ -111,8 +112,11 @@ class _Values:
                     self.read.append(key)
                 return ex.Var("s:" + key)
             known = ", ".join(list(self.series)[:12])
-            raise SceneError(where, f"{key!r} is neither a parameter nor a series of the result",
-                             f"use an observer, output or state, e.g. one of: {known}")
+            raise SceneError(
+                where,
+                f"{key!r} is neither a parameter nor a series of the result",
+                f"use an observer, output or state, e.g. one of: {known}",
+            )
 
         return ex.substitute(tree, rep)
 
@@ -157,12 +161,17 @@ def _eval(node: ex.Node, values):
         return -args[0]
     if op in ex.BINARY:
         a, b = args
-        return {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.divide, "**": np.power,
-                "%": np.mod}[op](a, b)
+        return {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.divide, "**": np.power, "%": np.mod}[op](a, b)
     if op in ex.COMPARE:
         a, b = args
-        return {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal,
-                "==": np.equal, "!=": np.not_equal}[op](a, b).astype(float)
+        return {
+            "<": np.less,
+            "<=": np.less_equal,
+            ">": np.greater,
+            ">=": np.greater_equal,
+            "==": np.equal,
+            "!=": np.not_equal,
+        }[op](a, b).astype(float)
     if op == "and":
         return np.logical_and.reduce(np.broadcast_arrays(*args)).astype(float)
     if op == "or":
@@ -270,9 +279,14 @@ def motion(scene: Scene, t: np.ndarray, series: Mapping[str, np.ndarray], parame
         tmax = values.constant(scene.tension_max, "scene.tension_max")
     else:
         tmax = max((float(np.max(sf.tension)) for sf in strings.values()), default=0.0)
-    return Motion(t=t, links=links, pulley_radius=radius, strings=strings,
-                  tension_max=tmax if tmax > 0 else 1.0,
-                  values={k: np.asarray(series[k], dtype=float) for k in values.read})
+    return Motion(
+        t=t,
+        links=links,
+        pulley_radius=radius,
+        strings=strings,
+        tension_max=tmax if tmax > 0 else 1.0,
+        values={k: np.asarray(series[k], dtype=float) for k in values.read},
+    )
 
 
 def _local(link: Link, values: _Values, where: str, n: int) -> tuple[np.ndarray, np.ndarray]:
@@ -318,6 +332,7 @@ def _wrap(end: StringEnd, p: Pulley, radius: float, links, toward: np.ndarray, n
     alpha = np.arctan2(dy, dx)
     beta = np.arccos(np.clip(radius / np.maximum(rho, 1e-12), -1.0, 1.0))
     s = float(end.wind)
+
     # Of the two tangent points, the one where the free part leaves against the winding sense.
     def leaves_against(phi: np.ndarray) -> np.ndarray:
         ex_, ey_ = np.cos(phi), np.sin(phi)
@@ -372,9 +387,14 @@ def _string_frames(s: StringTube, pulleys, radius, links, tension: np.ndarray, n
     # The polyline's chords fall short of the arcs; use the exact arc lengths for the length.
     chord = lambda arc: np.sum(np.linalg.norm(np.diff(arc, axis=1), axis=-1), axis=1)  # noqa: E731
     length = length - chord(arc_s) - chord(arc_e) + radius[ps.id] * wound_s + radius[pe.id] * wound_e
-    return StringFrames(points=pts.astype(np.float32), tension=tension, length=length,
-                        wound=np.stack([wound_s, wound_e], -1), slack_below=s.slack_below,
-                        free_mid=free_mid)
+    return StringFrames(
+        points=pts.astype(np.float32),
+        tension=tension,
+        length=length,
+        wound=np.stack([wound_s, wound_e], -1),
+        slack_below=s.slack_below,
+        free_mid=free_mid,
+    )
 
 
 def tension_color(tension: float, tension_max: float, slack_below: float) -> tuple[int, int, int]:

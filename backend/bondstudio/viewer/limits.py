@@ -82,8 +82,14 @@ class RepeatFilter(logging.Filter):
 
 #: The loggers a flood of sockets makes write: asyncio's accept loop (``socket.accept() out of
 #: system resource``), the websockets servers (viser's and uvicorn's), uvicorn's, and ours.
-FLOOD_LOGGERS = ("asyncio", "websockets", "websockets.server", "websockets.client", "uvicorn.error",
-                 "bondstudio.viewer")
+FLOOD_LOGGERS = (
+    "asyncio",
+    "websockets",
+    "websockets.server",
+    "websockets.client",
+    "uvicorn.error",
+    "bondstudio.viewer",
+)
 
 _installed = RepeatFilter()
 

@@ -61,20 +61,22 @@ B88_ALPHABET = "".join(chr(c) for c in range(0x21, 0x7F) if chr(c) not in "\"&<>
 #: Where the unpacked files are served, below ``/viser/``.
 ASSET_DIR = "_bs"
 
-POLICY = "; ".join([
-    "default-src 'self'",
-    "script-src 'self' 'wasm-unsafe-eval'",
-    "style-src 'self' 'unsafe-inline'",
-    "img-src 'self' data: blob:",
-    "font-src 'self' data:",
-    "connect-src 'self' data: blob:{ws}",
-    "worker-src 'self' blob:",
-    "frame-src 'none'",
-    "object-src 'none'",
-    "base-uri 'none'",
-    "form-action 'none'",
-    "frame-ancestors 'self'",
-])
+POLICY = "; ".join(
+    [
+        "default-src 'self'",
+        "script-src 'self' 'wasm-unsafe-eval'",
+        "style-src 'self' 'unsafe-inline'",
+        "img-src 'self' data: blob:",
+        "font-src 'self' data:",
+        "connect-src 'self' data: blob:{ws}",
+        "worker-src 'self' blob:",
+        "frame-src 'none'",
+        "object-src 'none'",
+        "base-uri 'none'",
+        "form-action 'none'",
+        "frame-ancestors 'self'",
+    ]
+)
 
 #: The session (and the library model, and the panel's fold) come from the page's own URL, not
 #: from localStorage, which all tabs of an origin share: ``viser-user:<key>`` items are answered
@@ -104,7 +106,9 @@ BOOT_JS = (
 
 
 #: viser 1.1.1 starts its splat sorter at load: ``X=fetch(W).then(e=>e.arrayBuffer()).then(e=>F({wasmBinary:e}));``
-_EAGER_SORTER = re.compile(r"(\w+)=fetch\((\w+)\)\.then\(e=>e\.arrayBuffer\(\)\)\.then\(e=>(\w+)\(\{wasmBinary:e\}\)\);")
+_EAGER_SORTER = re.compile(
+    r"(\w+)=fetch\((\w+)\)\.then\(e=>e\.arrayBuffer\(\)\)\.then\(e=>(\w+)\(\{wasmBinary:e\}\)\);"
+)
 
 
 def lazy_splat_sorter(js: str) -> str:
@@ -116,8 +120,12 @@ def lazy_splat_sorter(js: str) -> str:
         log.warning("3D view: viser's splat sorter not found in its bundle; the page may log a CSP violation")
         return js
     return _EAGER_SORTER.sub(
-        lambda m: f"{m[1]}={{then(a,b){{return(this.p??=fetch({m[2]}).then(e=>e.arrayBuffer())"
-                  f".then(e=>{m[3]}({{wasmBinary:e}}))).then(a,b)}}}};", js)
+        lambda m: (
+            f"{m[1]}={{then(a,b){{return(this.p??=fetch({m[2]}).then(e=>e.arrayBuffer())"
+            f".then(e=>{m[3]}({{wasmBinary:e}}))).then(a,b)}}}};"
+        ),
+        js,
+    )
 
 
 @dataclass(frozen=True)
@@ -167,18 +175,24 @@ def assets() -> dict[str, Asset]:
     wasm = gzip.decompress(_b88_decode(json.loads(wasm_text.group(1))))
     files = {
         "client.css": Asset(both[:css_len], "text/css; charset=utf-8"),
-        "client.js": Asset(lazy_splat_sorter(both[css_len:].decode("utf-8")).encode("utf-8"), "text/javascript; charset=utf-8"),
+        "client.js": Asset(
+            lazy_splat_sorter(both[css_len:].decode("utf-8")).encode("utf-8"), "text/javascript; charset=utf-8"
+        ),
         "zstd.wasm": Asset(wasm, "application/wasm"),
         "session.js": Asset(SESSION_JS.encode(), "text/javascript; charset=utf-8"),
         "boot.js": Asset(BOOT_JS.encode(), "text/javascript; charset=utf-8"),
     }
     version = hashlib.sha256(b"".join(a.body for a in files.values())).hexdigest()[:16]
-    tags = (f'<link rel="stylesheet" href="{ASSET_DIR}/client.css?v={version}">'
-            f'<script src="{ASSET_DIR}/session.js?v={version}"></script>'
-            f'<script src="{ASSET_DIR}/boot.js?v={version}" data-v="{version}"></script>')
-    page = html[: loader.start()] + tags + html[loader.end():]
-    out = {f"{ASSET_DIR}/{name}": Asset(a.body, a.media_type, gzip.compress(a.body, 6) if len(a.body) > 10_000 else None)
-           for name, a in files.items()}
+    tags = (
+        f'<link rel="stylesheet" href="{ASSET_DIR}/client.css?v={version}">'
+        f'<script src="{ASSET_DIR}/session.js?v={version}"></script>'
+        f'<script src="{ASSET_DIR}/boot.js?v={version}" data-v="{version}"></script>'
+    )
+    page = html[: loader.start()] + tags + html[loader.end() :]
+    out = {
+        f"{ASSET_DIR}/{name}": Asset(a.body, a.media_type, gzip.compress(a.body, 6) if len(a.body) > 10_000 else None)
+        for name, a in files.items()
+    }
     out[""] = Asset(page.encode("utf-8"), "text/html; charset=utf-8")
     out["index.html"] = out[""]
     return out

@@ -39,10 +39,11 @@ import math
 import re
 import secrets
 import threading
-from time import monotonic
 from collections import OrderedDict
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Callable, Literal, Mapping
+from time import monotonic
+from typing import Any, Literal
 
 import numpy as np
 
@@ -117,9 +118,15 @@ class Session:
 
     def state(self) -> dict[str, Any]:
         return {
-            "session": self.id, "revision": self.revision, "name": self.name,
-            "time": self.time, "t_end": self.t_end, "playing": self.playing, "speed": self.speed,
-            "loop": self.loop, "frames": len(self.motion) if self.motion is not None else 0,
+            "session": self.id,
+            "revision": self.revision,
+            "name": self.name,
+            "time": self.time,
+            "t_end": self.t_end,
+            "playing": self.playing,
+            "speed": self.speed,
+            "loop": self.loop,
+            "frames": len(self.motion) if self.motion is not None else 0,
             "version": self.version,
         }
 
@@ -162,7 +169,7 @@ class Viewer:
 
     # -- lifecycle -----------------------------------------------------------------------------
 
-    def start(self) -> "Viewer":
+    def start(self) -> Viewer:
         import viser
 
         from bondstudio.viewer.limits import quiet_repeats
@@ -225,8 +232,11 @@ class Viewer:
         watched = self._watched()
 
         def droppable(owner: str | None = None) -> list[Session]:  # least recently used first
-            return [s for s in self.sessions.values() if s is not new and id(s) not in watched
-                    and (owner is None or s.owner == owner)]
+            return [
+                s
+                for s in self.sessions.values()
+                if s is not new and id(s) not in watched and (owner is None or s.owner == owner)
+            ]
 
         def drop(s: Session, why: str) -> None:
             del self.sessions[s.id]
@@ -247,9 +257,17 @@ class Viewer:
             top = max(counts[s.owner] for s in candidates)  # of the heaviest owners, the LRU session
             drop(next(s for s in candidates if counts[s.owner] == top), "the most sessions")
 
-    def show(self, session_id: str, scene: Scene, t, series: Mapping[str, np.ndarray],
-             parameters: Mapping[str, float], name: str = "", units: Mapping[str, str] | None = None,
-             owner: str = "") -> Session:
+    def show(
+        self,
+        session_id: str,
+        scene: Scene,
+        t,
+        series: Mapping[str, np.ndarray],
+        parameters: Mapping[str, float],
+        name: str = "",
+        units: Mapping[str, str] | None = None,
+        owner: str = "",
+    ) -> Session:
         """Give a session a new result to show; every client of the session redraws at once.
         A new session belongs to ``owner`` (the client address that posted it).
 
@@ -282,8 +300,9 @@ class Viewer:
         self._refresh(s)
         return s
 
-    def set_playback(self, session_id: str, playing: bool | None = None, speed: float | None = None,
-                     loop: bool | None = None) -> Session | None:
+    def set_playback(
+        self, session_id: str, playing: bool | None = None, speed: float | None = None, loop: bool | None = None
+    ) -> Session | None:
         """Play, pause, set the speed or the loop of a session; None: no such session."""
         s = self.session(session_id, create=False)
         if s is None:
@@ -311,8 +330,13 @@ class Viewer:
 
     # -- export --------------------------------------------------------------------------------
 
-    def export(self, session_id: str, kind: Literal["viser", "html"] = "viser", fps: float = EXPORT_FPS,
-               speed: float | None = None) -> bytes:
+    def export(
+        self,
+        session_id: str,
+        kind: Literal["viser", "html"] = "viser",
+        fps: float = EXPORT_FPS,
+        speed: float | None = None,
+    ) -> bytes:
         """The session's animation as a ``.viser`` recording or a self-contained HTML page.
 
         Raises ``ValueError`` when ``speed`` makes more than MAX_EXPORT_FRAMES frames."""
@@ -467,6 +491,7 @@ class Viewer:
                 data = self.export(s.id, kind, speed=max(s.speed, min_export_speed(s.t_end)))
                 ext = "viser" if kind == "viser" else "html"
                 event.client.send_file_download(f"{_slug(s.name) or 'bondstudio'}.{ext}", data)
+
             return handler
 
         g["export_viser"].on_click(download("viser"))
@@ -475,8 +500,9 @@ class Viewer:
     def _message(self, view: _ClientView) -> None:
         s = view.session
         if s is None:
-            text = ("**No editor session.** Open the 3D view from the BondStudio editor "
-                    "(it loads `/viser/?session=...`).")
+            text = (
+                "**No editor session.** Open the 3D view from the BondStudio editor (it loads `/viser/?session=...`)."
+            )
         elif s.motion is None:
             text = "Waiting for a simulation result from the editor..."
         elif s.scene is None:
@@ -530,9 +556,15 @@ class Viewer:
                     s.version += 1
                 views = list(self.views.values())
             for view in views:
-                if view.session is not None and view.session.playing or (
-                        view.session is not None and view.drawing is not None
-                        and view.drawing.frame != view.session.frame()):
+                if (
+                    view.session is not None
+                    and view.session.playing
+                    or (
+                        view.session is not None
+                        and view.drawing is not None
+                        and view.drawing.frame != view.session.frame()
+                    )
+                ):
                     self._tick_view(view, gui=False)
                 elif view.session is not None and view.drawing is not None and not view.session.playing:
                     self._settle_gui(view)
@@ -603,8 +635,9 @@ def min_export_speed(t_end: float, fps: float = EXPORT_FPS) -> float:
     return max(t_end, 0.0) * fps / (MAX_EXPORT_FRAMES - 1) * (1 + 1e-9)
 
 
-def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "viser", fps: float = EXPORT_FPS,
-                     speed: float = 1.0) -> bytes:
+def export_recording(
+    scene: Scene, m: Motion, kind: Literal["viser", "html"] = "viser", fps: float = EXPORT_FPS, speed: float = 1.0
+) -> bytes:
     """Bake a motion into a recording viser plays back with no server.
 
     The scene is drawn once into a throw-away viser server bound to 127.0.0.1 (nobody connects
@@ -617,8 +650,10 @@ def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "
     if not (speed > 0 and math.isfinite(speed)):
         raise ValueError("speed must be a positive number")
     if export_frames(float(m.t[-1]), speed, fps) > MAX_EXPORT_FRAMES:
-        raise ValueError(f"speed {speed:g} makes more than {MAX_EXPORT_FRAMES} frames; "
-                         f"use at least {min_export_speed(float(m.t[-1]), fps):.3g}")
+        raise ValueError(
+            f"speed {speed:g} makes more than {MAX_EXPORT_FRAMES} frames; "
+            f"use at least {min_export_speed(float(m.t[-1]), fps):.3g}"
+        )
     with contextlib.redirect_stdout(io.StringIO()):  # viser prints a banner for every server
         server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     try:
@@ -641,8 +676,19 @@ def export_recording(scene: Scene, m: Motion, kind: Literal["viser", "html"] = "
 
 
 __all__ = [
-    "HANDSHAKE_TIMEOUT", "MAX_EXPORT_FRAMES", "MODEL_KEY", "PANEL_KEY", "SESSION_KEY", "SceneError", "Session",
-    "Viewer", "export_frames", "export_recording", "min_export_speed", "start_viewer", "valid_session",
+    "HANDSHAKE_TIMEOUT",
+    "MAX_EXPORT_FRAMES",
+    "MODEL_KEY",
+    "PANEL_KEY",
+    "SESSION_KEY",
+    "SceneError",
+    "Session",
+    "Viewer",
+    "export_frames",
+    "export_recording",
+    "min_export_speed",
+    "start_viewer",
+    "valid_session",
 ]
 
 

@@ -1,6 +1,6 @@
 /**
  * State equations grouped by the module instance they come from. A module's inner names are
- * prefixed with its instance id (`link1__M_x.p`, see backend/bondstudio/model/flatten.py), so a
+ * prefixed with its instance id (`link1__M_x.p`, see backend/bondstudio/pipeline/flatten.py), so a
  * model with modules has many equations; grouped, each instance is one line that opens.
  */
 

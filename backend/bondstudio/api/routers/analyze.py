@@ -8,14 +8,15 @@ from bondstudio.api.deps import ServicesDep
 from bondstudio.api.documents import check_size, read_model
 from bondstudio.api.errors import ERROR_RESPONSES
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.running import analysis_budget, analysis_of, analyzed, run_heavy
 from bondstudio.api.schemas import AnalyzeRequest, AnalyzeResponse, ValidateResponse
-from bondstudio.diagnostics import ModelError
+from bondstudio.core.diagnostics import ModelError
 from bondstudio.model import parse_document
+from bondstudio.services.running import analysis_budget, analysis_of, analyzed, run_heavy
 from bondstudio.settings import Settings
 
-router = APIRouter(prefix="/api", tags=["analysis"], route_class=StrictJSONRoute,
-                   responses={k: ERROR_RESPONSES[k] for k in (413, 422)})
+router = APIRouter(
+    prefix="/api", tags=["analysis"], route_class=StrictJSONRoute, responses={k: ERROR_RESPONSES[k] for k in (413, 422)}
+)
 
 
 @router.post("/analyze", response_model=AnalyzeResponse, summary="Analyse a model")
@@ -29,7 +30,7 @@ async def analyze_model(body: AnalyzeRequest, request: Request, services: Servic
     element, bond and field. The analysis is cached by the model's topology; it runs on the
     heavy-work pool within ``BONDSTUDIO_ANALYSIS_BUDGET`` seconds (422 ``analysis-budget``).
     """
-    return await run_heavy(request, services, _analyze, body, services.settings)
+    return await run_heavy(request.is_disconnected, services, _analyze, body, services.settings)
 
 
 def _analyze(body: AnalyzeRequest, settings: Settings) -> dict:
@@ -44,7 +45,7 @@ async def validate_model(body: AnalyzeRequest, request: Request, services: Servi
     (element types, bonds, ports, expressions) and its causality. Answers 200 with every
     problem found, each naming the element, bond and document field at fault; a request that
     is not JSON or carries no model object is still a 422."""
-    return await run_heavy(request, services, _validate, body, services.settings)
+    return await run_heavy(request.is_disconnected, services, _validate, body, services.settings)
 
 
 def _validate(body: AnalyzeRequest, settings: Settings) -> dict:

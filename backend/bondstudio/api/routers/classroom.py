@@ -8,17 +8,21 @@ from typing import Any, Literal
 from fastapi import APIRouter, Request
 from pydantic import BaseModel, ConfigDict, Field
 
+from bondstudio.analyses.classroom import check_strokes, suggest_fixes
 from bondstudio.api.deps import ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.running import analysis_budget, analysis_of, run_heavy
 from bondstudio.api.schemas import ModelIn
-from bondstudio.classroom import check_strokes, suggest_fixes
+from bondstudio.services.running import analysis_budget, analysis_of, run_heavy
 from bondstudio.settings import Settings
 
-router = APIRouter(prefix="/api/classroom", tags=["classroom"], route_class=StrictJSONRoute,
-                   responses={k: ERROR_RESPONSES[k] for k in (413, 422)})
+router = APIRouter(
+    prefix="/api/classroom",
+    tags=["classroom"],
+    route_class=StrictJSONRoute,
+    responses={k: ERROR_RESPONSES[k] for k in (413, 422)},
+)
 
 
 class CheckRequest(BaseModel):
@@ -26,7 +30,8 @@ class CheckRequest(BaseModel):
 
     model: ModelIn
     strokes: dict[str, Literal["from", "to"] | None] = Field(
-        default_factory=dict, description="The student's strokes: bond id -> the end bearing the stroke.")
+        default_factory=dict, description="The student's strokes: bond id -> the end bearing the stroke."
+    )
 
 
 class StrokeCheck(BaseModel):
@@ -66,7 +71,7 @@ async def check(body: CheckRequest, request: Request, services: ServicesDep) -> 
     """Compare each bond's stroke with the one SCAP places; a wrong or missing one comes with the
     reason: the step that forced the stroke and the junction or two-port rule it went through. A
     stroke that SCAP chose freely (an algebraic loop) is right either way."""
-    return await run_heavy(request, services, _check, body, services.settings)
+    return await run_heavy(request.is_disconnected, services, _check, body, services.settings)
 
 
 def _check(body: CheckRequest, settings: Settings) -> dict:
@@ -81,7 +86,7 @@ def _check(body: CheckRequest, settings: Settings) -> dict:
 async def fixes(body: FixesRequest, request: Request, services: ServicesDep) -> dict:
     """For each causal conflict and each storage element in derivative causality: a textbook fix
     (a compliance or a resistor inserted on the bond at fault) as a whole new document."""
-    return await run_heavy(request, services, _fixes, body, services.settings)
+    return await run_heavy(request.is_disconnected, services, _fixes, body, services.settings)
 
 
 def _fixes(body: FixesRequest, settings: Settings) -> dict:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from bondstudio import mechanics
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.elements import ElementType, library
+from bondstudio.elements import modules as mechanics
+from bondstudio.elements.types import ElementType, library
 
 router = APIRouter(prefix="/api/elements", tags=["elements"], route_class=StrictJSONRoute)
 

@@ -12,8 +12,9 @@ from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.schemas import LibraryEntry
 from bondstudio.model import ModelDocument
 
-router = APIRouter(prefix="/api/library", tags=["library"], route_class=StrictJSONRoute,
-                   responses={404: ERROR_RESPONSES[404]})
+router = APIRouter(
+    prefix="/api/library", tags=["library"], route_class=StrictJSONRoute, responses={404: ERROR_RESPONSES[404]}
+)
 
 
 @router.get("", response_model=list[LibraryEntry], summary="List the library models")
@@ -22,8 +23,7 @@ def list_library(library: LibraryDep) -> list[dict]:
     return [asdict(m) for m in library.list()]
 
 
-@router.get("/{name}", response_model=ModelDocument, response_model_exclude_none=True,
-            summary="Open a library model")
+@router.get("/{name}", response_model=ModelDocument, response_model_exclude_none=True, summary="Open a library model")
 def open_library_model(name: str, library: LibraryDep) -> ModelDocument:
     """The model document of a library model, by name (as listed)."""
     return library.get(name)

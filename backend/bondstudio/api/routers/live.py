@@ -32,10 +32,10 @@ from starlette.concurrency import run_in_threadpool
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ApiError, Problem, loads_strict, problems_from_validation
-from bondstudio.api.origins import origin_allowed
-from bondstudio.api.running import SimulationOptions, dumps, result_data, run_simulation
+from bondstudio.api.http import same_origin
 from bondstudio.api.schemas import ModelIn, Number, SimulationSettings
 from bondstudio.model import ModelDocument
+from bondstudio.services.running import SimulationOptions, dumps, result_data, run_simulation
 
 log = logging.getLogger("bondstudio.api.live")
 
@@ -76,8 +76,7 @@ class _Session:
                 if model_raw is not None:
                     self.doc = read_model(model_raw, self.services.settings)
             if self.doc is None:
-                raise ApiError.one(422, "missing-field", "send a model first: this connection has none",
-                                   field="model")
+                raise ApiError.one(422, "missing-field", "send a model first: this connection has none", field="model")
             result = run_simulation(self.services, self.doc, SimulationOptions.of(req))
             return {"type": "result", "id": req.id, **result_data(result, req.series)}
         except ApiError as exc:
@@ -95,26 +94,17 @@ async def _answer(session: _Session, req: LiveSimulate, skipped: list[RequestId]
         return dumps({**answer, "skipped": skipped})
     except Exception:
         log.exception("live channel: request %r failed unexpectedly", req.id)
-        problem = Problem(code="internal-error", field="model",
-                          message="the server failed on this request; it has been logged",
-                          hint="change the model or its settings and try again; please report it")
+        problem = Problem(
+            code="internal-error",
+            field="model",
+            message="the server failed on this request; it has been logged",
+            hint="change the model or its settings and try again; please report it",
+        )
         return dumps({"type": "error", "id": req.id, "detail": [problem.model_dump()], "skipped": skipped})
 
 
 def _error(request_id: RequestId, problems: list[Problem]) -> bytes:
     return dumps({"type": "error", "id": request_id, "detail": [p.model_dump() for p in problems], "skipped": []})
-
-
-def same_origin(ws: WebSocket) -> bool:
-    """Whether the socket was sent to an allowed host name and, when a browser opened it, from a
-    page of that host (scripts send no Origin).
-
-    Browsers let any page open a WebSocket to 127.0.0.1; this keeps other sites' pages out, and
-    the allowed names (``BONDSTUDIO_ALLOWED_HOSTS``) keep out a page whose name was rebound to
-    this server's address (see ``bondstudio.api.origins``).
-    """
-    allowed = ws.app.state.settings.allowed_hosts
-    return origin_allowed(ws.headers.get("origin"), ws.headers.get("host"), allowed)
 
 
 @router.websocket("/api/live")
@@ -156,14 +146,28 @@ async def live(ws: WebSocket, services: ServicesDep) -> None:
             if raw is None:
                 continue
             if len(raw) > limit:
-                await send(_error(None, [Problem(code="too-large", field="body",
-                                                 message=f"the message is larger than the limit of {limit} bytes")]))
+                await send(
+                    _error(
+                        None,
+                        [
+                            Problem(
+                                code="too-large",
+                                field="body",
+                                message=f"the message is larger than the limit of {limit} bytes",
+                            )
+                        ],
+                    )
+                )
                 continue
             try:
                 data = loads_strict(raw)
             except ValueError as exc:
-                await send(_error(None, [Problem(code="invalid-json", field="body",
-                                                 message=f"the message is not valid JSON: {exc}")]))
+                await send(
+                    _error(
+                        None,
+                        [Problem(code="invalid-json", field="body", message=f"the message is not valid JSON: {exc}")],
+                    )
+                )
                 continue
             request_id = data.get("id") if isinstance(data, dict) else None
             if not isinstance(request_id, (int, str)) or isinstance(request_id, bool):
@@ -174,8 +178,12 @@ async def live(ws: WebSocket, services: ServicesDep) -> None:
             try:
                 req = LiveSimulate.model_validate(data)
             except ValidationError as exc:
-                await send(_error(request_id, problems_from_validation(
-                    [{**e, "loc": ("body", *e["loc"])} for e in exc.errors()], data)))
+                await send(
+                    _error(
+                        request_id,
+                        problems_from_validation([{**e, "loc": ("body", *e["loc"])} for e in exc.errors()], data),
+                    )
+                )
                 continue
             if req.model is not None:
                 session.model_raw = req.model

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 from dataclasses import asdict
-
 from typing import Annotated
 
 from fastapi import APIRouter, Depends, Path, Query, Response, status
@@ -25,7 +24,9 @@ from bondstudio.store import Revision, SavedModel
 from bondstudio.store.sqlite import MAX_REVISION
 
 router = APIRouter(
-    prefix="/api/models", tags=["models"], route_class=StrictJSONRoute,
+    prefix="/api/models",
+    tags=["models"],
+    route_class=StrictJSONRoute,
     responses={k: ERROR_RESPONSES[k] for k in (404, 409, 413, 422)},
 )
 
@@ -42,6 +43,7 @@ SAVE_RESPONSES: dict[int | str, dict] = {
 SaveAllowed = Depends(allow_save)
 RevisionNumber = Annotated[int, Path(ge=1, le=MAX_REVISION, description="A revision number (the first is 1).")]
 
+
 def _out(model: SavedModel, rev: Revision) -> dict:
     # Stored documents are migrated on the way out, so an old revision opens as the current version.
     document = parse_document(rev.document)
@@ -49,16 +51,25 @@ def _out(model: SavedModel, rev: Revision) -> dict:
 
 
 def _revision_info(rev: Revision) -> dict:
-    return {"number": rev.number, "created_at": rev.created_at, "message": rev.message,
-            "size": rev.size, "sha256": rev.sha256}
+    return {
+        "number": rev.number,
+        "created_at": rev.created_at,
+        "message": rev.message,
+        "size": rev.size,
+        "sha256": rev.sha256,
+    }
 
 
 def _check_size(doc_json: dict, settings: Settings) -> None:
     size = len(json.dumps(doc_json, separators=(",", ":"), ensure_ascii=False).encode())
     if size > settings.max_document_bytes:
-        raise ApiError.one(413, "too-large", f"the document is {size} bytes, more than the limit of "
-                           f"{settings.max_document_bytes}", field="model",
-                           hint="raise BONDSTUDIO_MAX_DOCUMENT_BYTES")
+        raise ApiError.one(
+            413,
+            "too-large",
+            f"the document is {size} bytes, more than the limit of {settings.max_document_bytes}",
+            field="model",
+            hint="raise BONDSTUDIO_MAX_DOCUMENT_BYTES",
+        )
 
 
 @router.get("", response_model=list[SavedModelInfo], summary="List saved models")
@@ -75,8 +86,15 @@ def list_models(
     return [asdict(m) for m in store.list(deleted=deleted, limit=limit, offset=offset)]
 
 
-@router.post("", response_model=SavedModelOut, status_code=status.HTTP_201_CREATED, responses=SAVE_RESPONSES,
-             response_model_exclude_none=True, summary="Save a new model", dependencies=[SaveAllowed])
+@router.post(
+    "",
+    response_model=SavedModelOut,
+    status_code=status.HTTP_201_CREATED,
+    responses=SAVE_RESPONSES,
+    response_model_exclude_none=True,
+    summary="Save a new model",
+    dependencies=[SaveAllowed],
+)
 def create_model(body: CreateModel, store: StoreDep, settings: SettingsDep) -> dict:
     """Validate the document and save it as revision 1 of a new model."""
     doc = read_model(body.model, settings).to_json_dict()
@@ -85,16 +103,21 @@ def create_model(body: CreateModel, store: StoreDep, settings: SettingsDep) -> d
     return _out(model, rev)
 
 
-@router.get("/{model_id}", response_model=SavedModelOut, response_model_exclude_none=True,
-            summary="Open a saved model")
+@router.get("/{model_id}", response_model=SavedModelOut, response_model_exclude_none=True, summary="Open a saved model")
 def open_model(model_id: str, store: StoreDep) -> dict:
     """The latest revision of a saved model (404 when it is unknown or in the trash)."""
     model = store.get(model_id)
     return _out(model, store.revision(model_id))
 
 
-@router.put("/{model_id}", response_model=SavedModelOut, response_model_exclude_none=True,
-            summary="Save a new revision", responses=SAVE_RESPONSES, dependencies=[SaveAllowed])
+@router.put(
+    "/{model_id}",
+    response_model=SavedModelOut,
+    response_model_exclude_none=True,
+    summary="Save a new revision",
+    responses=SAVE_RESPONSES,
+    dependencies=[SaveAllowed],
+)
 def save_model(model_id: str, body: SaveModel, store: StoreDep, settings: SettingsDep) -> dict:
     """Save the document as the next revision; earlier revisions stay as they were."""
     doc = read_model(body.model, settings).to_json_dict()
@@ -122,8 +145,12 @@ def list_revisions(model_id: str, store: StoreDep) -> list[dict]:
     return [_revision_info(r) for r in store.revisions(model_id)]
 
 
-@router.get("/{model_id}/revisions/{number}", response_model=SavedModelOut,
-            response_model_exclude_none=True, summary="Open one revision")
+@router.get(
+    "/{model_id}/revisions/{number}",
+    response_model=SavedModelOut,
+    response_model_exclude_none=True,
+    summary="Open one revision",
+)
 def open_revision(model_id: str, number: RevisionNumber, store: StoreDep) -> dict:
     """Any revision of a saved model, by number (also of a model in the trash)."""
     model = store.get(model_id, include_deleted=True)

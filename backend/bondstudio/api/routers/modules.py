@@ -18,17 +18,21 @@ from bondstudio.api.deps import ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.running import analyzed, run_heavy
 from bondstudio.api.schemas import Diagnostic, ModelIn, Stroke
-from bondstudio.diagnostics import ModelError
-from bondstudio.engine import Analysis
+from bondstudio.core.diagnostics import ModelError
 from bondstudio.model import ModelDocument
 from bondstudio.model.document import Bond, Element, Identifier, Observer, Output, Parameter
-from bondstudio.model.flatten import ModuleInstance, instance_submodel
+from bondstudio.pipeline.analysis import Analysis
+from bondstudio.pipeline.flatten import ModuleInstance, instance_submodel
+from bondstudio.services.running import analyzed, run_heavy
 from bondstudio.settings import Settings
 
-router = APIRouter(prefix="/api/modules", tags=["modules"], route_class=StrictJSONRoute,
-                   responses={k: ERROR_RESPONSES[k] for k in (413, 422)})
+router = APIRouter(
+    prefix="/api/modules",
+    tags=["modules"],
+    route_class=StrictJSONRoute,
+    responses={k: ERROR_RESPONSES[k] for k in (413, 422)},
+)
 
 
 class InnerRequest(BaseModel):
@@ -39,8 +43,10 @@ class InnerRequest(BaseModel):
     model: ModelIn
     element: Identifier = Field(description="Id of a module element of the model, e.g. 'link1'.")
     path: list[Identifier] = Field(
-        default_factory=list, max_length=8,
-        description="To open a module nested inside it: the ids of the instances on the way in, outermost first.")
+        default_factory=list,
+        max_length=8,
+        description="To open a module nested inside it: the ids of the instances on the way in, outermost first.",
+    )
 
 
 class InnerPort(BaseModel):
@@ -60,31 +66,39 @@ class InnerResponse(BaseModel):
     path: list[str] = Field(description="The instances from the model down to this one, outermost first.")
     type: str = Field(description="RigidBody, CompliantJoint, or 'module' for a user submodel.")
     module: str | None = Field(None, description="For type 'module': the name of the submodel in the model's modules.")
-    prefix: str = Field(description="What the flattened model puts before the inner names (series 'link1__M_x.p', "
-                        "parameters 'link1__m').")
+    prefix: str = Field(
+        description="What the flattened model puts before the inner names (series 'link1__M_x.p', "
+        "parameters 'link1__m')."
+    )
     description: str = ""
     parameters: dict[str, Parameter] = Field(description="The submodel's parameters, with the instance's values.")
     elements: list[Element]
-    bonds: list[Bond] = Field(description="Inner bonds, with their dimensions; an end may name one component of a "
-                              "vector junction ('w_z').")
+    bonds: list[Bond] = Field(
+        description="Inner bonds, with their dimensions; an end may name one component of a vector junction ('w_z')."
+    )
     ports: list[InnerPort]
     observers: list[Observer] = Field(default_factory=list)
     outputs: dict[str, Output] = Field(default_factory=dict)
-    analysed: bool = Field(description="True when the whole model's causality could be assigned (then 'causality' is complete).")
+    analysed: bool = Field(
+        description="True when the whole model's causality could be assigned (then 'causality' is complete)."
+    )
     causality: dict[str, Stroke] = Field(
         description="Inner bond id -> the end bearing the causal stroke, where the analysis placed one (a vector bond "
-        "when its components agree).")
+        "when its components agree)."
+    )
     storage: dict[str, Literal["integral", "derivative"]] = Field(
-        default_factory=dict, description="Inner storage element -> its causality (when its components agree).")
-    diagnostics: list[Diagnostic] = Field(description="The analysis's diagnostics that name something inside, "
-                                          "their elements and bonds in inner ids.")
+        default_factory=dict, description="Inner storage element -> its causality (when its components agree)."
+    )
+    diagnostics: list[Diagnostic] = Field(
+        description="The analysis's diagnostics that name something inside, their elements and bonds in inner ids."
+    )
 
 
 def _inner_id(name: str, prefix: str, ids: set[str]) -> str | None:
     """The inner id a flattened name comes from (``link1__M_x`` -> ``M``), or None when outside."""
     if not name.startswith(prefix):
         return None
-    rest = name[len(prefix):]
+    rest = name[len(prefix) :]
     head = rest.split("__", 1)[0]  # a nested instance, or a part of an expanded two-port (rot_O1__xy)
     if head in ids:
         return head
@@ -103,7 +117,7 @@ def _inner(instance: ModuleInstance, analysis: Analysis) -> dict[str, Any]:
     flat_causality = analysis.causality
     causality = {b.id: flat_causality[prefix + b.id] for b in sub.bonds if prefix + b.id in flat_causality}
     by_element: dict[str, list[str]] = {}
-    for flat_id, kind in (analysis.causal.storage.items() if analysis.causal else []):
+    for flat_id, kind in analysis.causal.storage.items() if analysis.causal else []:
         inner = _inner_id(flat_id, prefix, element_ids)
         if inner is not None:
             by_element.setdefault(inner, []).append(kind)
@@ -113,20 +127,37 @@ def _inner(instance: ModuleInstance, analysis: Analysis) -> dict[str, Any]:
         elements = [i for e in d.elements if (i := _inner_id(e, prefix, ids)) is not None]
         bonds = [i for b in d.bonds if (i := _inner_id(b, prefix, ids)) is not None]
         if elements or bonds:
-            diagnostics.append({**d.to_dict(), "elements": list(dict.fromkeys(elements)), "bonds": list(dict.fromkeys(bonds))})
+            diagnostics.append(
+                {**d.to_dict(), "elements": list(dict.fromkeys(elements)), "bonds": list(dict.fromkeys(bonds))}
+            )
     iid = instance.path[-1]
     ports = []
     for name, port in sub.ports.items():
-        attached = [b["id"] for b in instance.outer_bonds
-                    if (b["from"] == iid and b.get("from_port") == name) or (b["to"] == iid and b.get("to_port") == name)]
-        ports.append({"name": name, "element": port.element, "port": port.port, "dimension": port.dimension, "bonds": attached})
+        attached = [
+            b["id"]
+            for b in instance.outer_bonds
+            if (b["from"] == iid and b.get("from_port") == name) or (b["to"] == iid and b.get("to_port") == name)
+        ]
+        ports.append(
+            {"name": name, "element": port.element, "port": port.port, "dimension": port.dimension, "bonds": attached}
+        )
     return {
-        "element": iid, "path": instance.path, "type": instance.element["type"], "module": instance.element.get("module"),
-        "prefix": prefix, "description": sub.description,
-        "parameters": sub.parameters, "elements": sub.elements, "bonds": sub.bonds, "ports": ports,
-        "observers": sub.observers, "outputs": sub.outputs,
+        "element": iid,
+        "path": instance.path,
+        "type": instance.element["type"],
+        "module": instance.element.get("module"),
+        "prefix": prefix,
+        "description": sub.description,
+        "parameters": sub.parameters,
+        "elements": sub.elements,
+        "bonds": sub.bonds,
+        "ports": ports,
+        "observers": sub.observers,
+        "outputs": sub.outputs,
         "analysed": analysis.causal is not None and analysis.causal.ok,
-        "causality": causality, "storage": storage, "diagnostics": diagnostics,
+        "causality": causality,
+        "storage": storage,
+        "diagnostics": diagnostics,
     }
 
 
@@ -136,7 +167,7 @@ def _request_field(field: str | None, path: list[str], doc: ModelDocument) -> st
     if field is None:
         return None
     if field.startswith("path["):
-        i = int(field[5:field.index("]")])
+        i = int(field[5 : field.index("]")])
         return "element" if i == 0 else f"path[{i - 1}]"
     if len(path) == 1:
         index = next((i for i, e in enumerate(doc.elements) if e.id == path[0]), None)
@@ -156,7 +187,7 @@ async def module_inner(body: InnerRequest, request: Request, services: ServicesD
     is not a module, or whose module cannot be built (a missing mass, an unknown submodel)
     answers 422 naming it.
     """
-    return await run_heavy(request, services, _module_inner, body, services.settings)
+    return await run_heavy(request.is_disconnected, services, _module_inner, body, services.settings)
 
 
 def _module_inner(body: InnerRequest, settings: Settings) -> dict:
@@ -172,4 +203,3 @@ def _module_inner(body: InnerRequest, settings: Settings) -> dict:
                 p.elements = [path[-1]]
         raise ApiError(422, problems) from None
     return _inner(instance, analyzed(doc, seconds=settings.analysis_budget))
-

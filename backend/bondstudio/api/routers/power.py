@@ -5,17 +5,23 @@ from __future__ import annotations
 from fastapi import APIRouter, Request
 from fastapi.responses import Response
 
+from bondstudio.analyses.power import power_view
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.running import SimulationOptions, dumps, run_heavy, run_simulation
 from bondstudio.api.schemas_power import PowerRequest, PowerResponse
-from bondstudio.power import power_view
+from bondstudio.services.running import SimulationOptions, dumps, run_heavy, run_simulation
 
-router = APIRouter(prefix="/api", tags=["simulation"], route_class=StrictJSONRoute,
-                   responses={**{k: ERROR_RESPONSES[k] for k in (413, 422)},
-                              503: {"model": ErrorBody, "description": "Every simulation slot is busy"}})
+router = APIRouter(
+    prefix="/api",
+    tags=["simulation"],
+    route_class=StrictJSONRoute,
+    responses={
+        **{k: ERROR_RESPONSES[k] for k in (413, 422)},
+        503: {"model": ErrorBody, "description": "Every simulation slot is busy"},
+    },
+)
 
 
 @router.post("/power", response_model=PowerResponse, summary="Power and energy transactions of a simulation")
@@ -28,7 +34,7 @@ async def power(body: PowerRequest, request: Request, services: ServicesDep) -> 
     The solver integrates the energy through every source, resistor and NCTF alongside the
     states, so the balance closes to the solver's tolerance (``totals.relative_error``).
     """
-    return await run_heavy(request, services, _power, body, services)
+    return await run_heavy(request.is_disconnected, services, _power, body, services)
 
 
 def _power(body: PowerRequest, services: Services) -> Response:

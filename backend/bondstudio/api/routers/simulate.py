@@ -7,21 +7,28 @@ from typing import Literal
 from fastapi import APIRouter, Query, Request
 from fastapi.responses import Response
 
-from bondstudio.api.deps import ServicesDep
+from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.deps import Services
-from bondstudio.api.running import SimulationOptions, dumps, result_data, run_heavy, run_simulation
 from bondstudio.api.schemas import SimulateRequest, SimulateResponse
+from bondstudio.services.running import SimulationOptions, dumps, result_data, run_heavy, run_simulation
 
-router = APIRouter(prefix="/api", tags=["simulation"], route_class=StrictJSONRoute,
-                   responses={**{k: ERROR_RESPONSES[k] for k in (413, 422)},
-                              503: {"model": ErrorBody, "description": "Every simulation slot is busy"}})
+router = APIRouter(
+    prefix="/api",
+    tags=["simulation"],
+    route_class=StrictJSONRoute,
+    responses={
+        **{k: ERROR_RESPONSES[k] for k in (413, 422)},
+        503: {"model": ErrorBody, "description": "Every simulation slot is busy"},
+    },
+)
 
 
 @router.post(
-    "/simulate", response_model=SimulateResponse, summary="Simulate a model",
+    "/simulate",
+    response_model=SimulateResponse,
+    summary="Simulate a model",
     responses={200: {"content": {"text/csv": {"schema": {"type": "string"}}}}},
 )
 async def simulate_model(
@@ -35,7 +42,7 @@ async def simulate_model(
     parameters re-integrates without re-deriving. A simulation that runs past the wall-clock
     budget (``BONDSTUDIO_TIME_BUDGET``) is stopped and reported (422, code ``time-budget``), and
     so is one whose client disconnects. Runs on the heavy-work pool (503 when its queue is full)."""
-    return await run_heavy(request, services, _simulate, body, services, format)
+    return await run_heavy(request.is_disconnected, services, _simulate, body, services, format)
 
 
 def _simulate(body: SimulateRequest, services: Services, format: str) -> Response:

@@ -18,26 +18,26 @@ code 1008). ``DELETE /api/studies/{id}`` cancels a study.
 
 from __future__ import annotations
 
+from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
-from typing import Annotated, AsyncIterator
+from typing import Annotated
 
 from fastapi import APIRouter, Depends, FastAPI, Path, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import JSONResponse
 from starlette.requests import HTTPConnection
 
+from bondstudio.analyses.study import MEASURES, Axis, Measure, Study, validate
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
-from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.routers.live import same_origin
-from bondstudio.api.running import SimulationOptions, _check_limits, analysis_of, dumps, run_heavy
+from bondstudio.api.http import StrictJSONRoute, same_origin
 from bondstudio.api.schemas_power import MeasureInfo, StudyRequest, StudyStatus
-from bondstudio.api.studies import FINISHED, StudyManager
-from bondstudio.diagnostics import ModelError
-from bondstudio.engine import Analysis
+from bondstudio.core.diagnostics import ModelError
 from bondstudio.model import ModelDocument
-from bondstudio.simulation import INTEGRATORS
-from bondstudio.study import MEASURES, Axis, Measure, Study, validate
+from bondstudio.pipeline.analysis import Analysis
+from bondstudio.services.jobs import FINISHED, StudyManager
+from bondstudio.services.running import SimulationOptions, analysis_of, check_limits, dumps, run_heavy
+from bondstudio.solving.simulate import INTEGRATORS
 
 
 @asynccontextmanager
@@ -51,8 +51,13 @@ async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         app.state.studies = None
 
 
-router = APIRouter(prefix="/api/studies", tags=["studies"], route_class=StrictJSONRoute, lifespan=lifespan,
-                   responses={k: ERROR_RESPONSES[k] for k in (413, 422)})
+router = APIRouter(
+    prefix="/api/studies",
+    tags=["studies"],
+    route_class=StrictJSONRoute,
+    lifespan=lifespan,
+    responses={k: ERROR_RESPONSES[k] for k in (413, 422)},
+)
 
 
 def _manager(app: FastAPI) -> StudyManager:
@@ -77,8 +82,16 @@ def list_measures() -> list[MeasureInfo]:
 
 
 @router.post(
-    "", status_code=202, response_model=StudyStatus, summary="Start a parameter study",
-    responses={429: {"model": ErrorBody, "description": "As many studies as the server (or one client) takes are running or waiting"}},
+    "",
+    status_code=202,
+    response_model=StudyStatus,
+    summary="Start a parameter study",
+    responses={
+        429: {
+            "model": ErrorBody,
+            "description": "As many studies as the server (or one client) takes are running or waiting",
+        }
+    },
 )
 async def start_study(body: StudyRequest, request: Request, services: ServicesDep, studies: StudiesDep) -> JSONResponse:
     """Run the model over a grid of one or two parameters (axes given as ``values`` or as
@@ -95,7 +108,7 @@ async def start_study(body: StudyRequest, request: Request, services: ServicesDe
     ``BONDSTUDIO_STUDY_BUDGET`` seconds, is stopped (status ``failed``, the reason in ``detail``).
     """
     client = request.client.host if request.client else None
-    return await run_heavy(request, services, _start, body, services, studies, client)
+    return await run_heavy(request.is_disconnected, services, _start, body, services, studies, client)
 
 
 def _start(body: StudyRequest, services: Services, studies: StudyManager, client: str | None) -> JSONResponse:
@@ -105,23 +118,38 @@ def _start(body: StudyRequest, services: Services, studies: StudyManager, client
         size *= axis.size()
     if size > settings.max_study_runs:
         sizes = " x ".join(str(a.size()) for a in body.axes)
-        raise ApiError(422, [Problem(
-            code="too-many-runs", field="axes",
-            message=f"the grid has {sizes} = {size} points, more than the limit of {settings.max_study_runs}",
-            hint="use fewer values, or raise BONDSTUDIO_MAX_STUDY_RUNS")])
+        raise ApiError(
+            422,
+            [
+                Problem(
+                    code="too-many-runs",
+                    field="axes",
+                    message=f"the grid has {sizes} = {size} points, more than the limit of {settings.max_study_runs}",
+                    hint="use fewer values, or raise BONDSTUDIO_MAX_STUDY_RUNS",
+                )
+            ],
+        )
     doc = read_model(body.model, settings)
     doc = _with_overrides(doc, body.parameters)
     opts = SimulationOptions(parameters={}, **body.settings.model_dump())
     try:
-        _check_limits(doc, opts, services)
+        check_limits(doc, opts, services)
     except ApiError as exc:
         raise _in_settings(exc) from None
     if opts.method is not None and opts.method not in INTEGRATORS:
-        raise ApiError.one(422, "invalid-field", f"settings.method: unknown integrator {opts.method!r}",
-                           field="settings.method", hint=f"use one of {', '.join(INTEGRATORS)}")
-    study = Study(doc, [Axis(a.parameter, a.grid()) for a in body.axes],
-                  Measure(body.measure.kind, body.measure.signal, body.measure.other),
-                  {**body.settings.model_dump(exclude_none=True), "time_budget": settings.time_budget})
+        raise ApiError.one(
+            422,
+            "invalid-field",
+            f"settings.method: unknown integrator {opts.method!r}",
+            field="settings.method",
+            hint=f"use one of {', '.join(INTEGRATORS)}",
+        )
+    study = Study(
+        doc,
+        [Axis(a.parameter, a.grid()) for a in body.axes],
+        Measure(body.measure.kind, body.measure.signal, body.measure.other),
+        {**body.settings.model_dump(exclude_none=True), "time_budget": settings.time_budget},
+    )
     try:
         validate(study)
     except ModelError as exc:
@@ -134,16 +162,21 @@ def _start(body: StudyRequest, services: Services, studies: StudyManager, client
     return JSONResponse(job.snapshot(), status_code=202, headers={"Location": f"/api/studies/{job.id}"})
 
 
-@router.get("/{study_id}", response_model=StudyStatus, summary="A study: how far it has come, and its result",
-            responses={404: ERROR_RESPONSES[404]})
+@router.get(
+    "/{study_id}",
+    response_model=StudyStatus,
+    summary="A study: how far it has come, and its result",
+    responses={404: ERROR_RESPONSES[404]},
+)
 def get_study(study_id: StudyId, studies: StudiesDep) -> JSONResponse:
     """``status`` (queued, running, done, failed, cancelled), runs ``done`` of ``total``; the
     ``result`` once the study is done (with what had run when it was cancelled)."""
     return JSONResponse(studies.get(study_id).snapshot())
 
 
-@router.delete("/{study_id}", response_model=StudyStatus, summary="Cancel a study",
-               responses={404: ERROR_RESPONSES[404]})
+@router.delete(
+    "/{study_id}", response_model=StudyStatus, summary="Cancel a study", responses={404: ERROR_RESPONSES[404]}
+)
 def cancel_study(study_id: StudyId, studies: StudiesDep) -> JSONResponse:
     """Runs that have not started are dropped; running ones finish. A finished study is left as it is."""
     job = studies.cancel(study_id)
@@ -160,8 +193,9 @@ async def study_progress(ws: WebSocket, study_id: str, studies: StudiesDep) -> N
     try:
         job = studies.get(study_id)
     except ApiError as exc:
-        await ws.send_text(dumps({"type": "error", "id": study_id,
-                                  "detail": [p.model_dump() for p in exc.problems]}).decode())
+        await ws.send_text(
+            dumps({"type": "error", "id": study_id, "detail": [p.model_dump() for p in exc.problems]}).decode()
+        )
         await ws.close(code=1008)
         return
     try:
@@ -174,6 +208,7 @@ async def study_progress(ws: WebSocket, study_id: str, studies: StudiesDep) -> N
 
 
 # -- checks --------------------------------------------------------------------------------------
+
 
 def _needs(kind: str) -> list[str]:
     if kind.startswith("energy"):
@@ -188,11 +223,22 @@ def _with_overrides(doc: ModelDocument, overrides: dict[str, float]) -> ModelDoc
     unknown = [n for n in overrides if n not in doc.parameters]
     if unknown:
         known = ", ".join(doc.parameters) or "none"
-        raise ApiError(422, [Problem(code="unknown-parameter", field=f"parameters.{n}",
-                                     message=f"parameters.{n}: the model has no parameter {n!r}",
-                                     hint=f"parameters: {known}") for n in unknown])
-    params = {n: (p.model_copy(update={"value": float(overrides[n])}) if n in overrides else p)
-              for n, p in doc.parameters.items()}
+        raise ApiError(
+            422,
+            [
+                Problem(
+                    code="unknown-parameter",
+                    field=f"parameters.{n}",
+                    message=f"parameters.{n}: the model has no parameter {n!r}",
+                    hint=f"parameters: {known}",
+                )
+                for n in unknown
+            ],
+        )
+    params = {
+        n: (p.model_copy(update={"value": float(overrides[n])}) if n in overrides else p)
+        for n, p in doc.parameters.items()
+    }
     return doc.model_copy(update={"parameters": params})
 
 
@@ -210,8 +256,9 @@ def series_names(analysis: Analysis) -> list[str]:
     names = [st.name for st in system.states] + list(system.outputs)
     for bond in graph.bonds:
         names += [f"{bond}.e", f"{bond}.f", f"{bond}.P"]
-    names += [f"{el.id}.E" for el in graph.elements.values()
-              if not el.type.is_junction and el.type.category == "storage"]
+    names += [
+        f"{el.id}.E" for el in graph.elements.values() if not el.type.is_junction and el.type.category == "storage"
+    ]
     return names
 
 
@@ -222,9 +269,13 @@ def _check_signals(measure: Measure, analysis: Analysis) -> None:
         value = getattr(measure, field)
         if value not in names:
             shown = ", ".join(sorted(n for n in names if "." not in n)[:30])
-            problems.append(Problem(
-                code="unknown-series", field=f"measure.{field}",
-                message=f"measure.{field}: the model's results have no series {value!r}",
-                hint=f"a state, observer or output ({shown}), or a bond's e, f or P (b3.P), or a storage's E"))
+            problems.append(
+                Problem(
+                    code="unknown-series",
+                    field=f"measure.{field}",
+                    message=f"measure.{field}: the model's results have no series {value!r}",
+                    hint=f"a state, observer or output ({shown}), or a bond's e, f or P (b3.P), or a storage's E",
+                )
+            )
     if problems:
         raise ApiError(422, problems)

@@ -59,9 +59,9 @@ from bondstudio.api.deps import ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.origins import origin_allowed
 from bondstudio.api.schemas import ModelIn
-from bondstudio.diagnostics import ModelError
+from bondstudio.core.diagnostics import ModelError
+from bondstudio.services.origins import origin_allowed
 from bondstudio.viewer import page
 from bondstudio.viewer.kinematics import SceneError
 from bondstudio.viewer.limits import SocketCap
@@ -69,9 +69,14 @@ from bondstudio.viewer.service import MAX_EXPORT_FRAMES, Viewer, export_frames, 
 
 log = logging.getLogger("bondstudio.viewer")
 
-router = APIRouter(tags=["3D view"], route_class=StrictJSONRoute,
-                   responses={**{k: ERROR_RESPONSES[k] for k in (404, 422)},
-                              503: {"model": ErrorBody, "description": "The 3D view is off"}})
+router = APIRouter(
+    tags=["3D view"],
+    route_class=StrictJSONRoute,
+    responses={
+        **{k: ERROR_RESPONSES[k] for k in (404, 422)},
+        503: {"model": ErrorBody, "description": "The 3D view is off"},
+    },
+)
 
 SessionId = Annotated[str, Path(pattern=r"^[A-Za-z0-9_-]{1,64}$", description="The editor tab's session id.")]
 
@@ -83,8 +88,17 @@ def get_viewer(conn: Request | WebSocket, headers: dict[str, str] | None = None)
     """The app's running viewer (503 when off), with this app's per-client session cap."""
     viewer = getattr(conn.app.state, "viewer", None)
     if viewer is None or viewer.server is None:
-        raise ApiError(503, [Problem(code="viewer-off", message="the 3D view is not running in this server",
-                                     hint="start the server without BONDSTUDIO_VIEWER=0")], headers=headers)
+        raise ApiError(
+            503,
+            [
+                Problem(
+                    code="viewer-off",
+                    message="the 3D view is not running in this server",
+                    hint="start the server without BONDSTUDIO_VIEWER=0",
+                )
+            ],
+            headers=headers,
+        )
     viewer.sessions_per_client = conn.app.state.services.settings.max_viewer_sessions_per_client
     return viewer
 
@@ -96,8 +110,11 @@ def _client(conn: Request | WebSocket) -> str:
 
 def _page_headers(request: Request) -> dict[str, str]:
     """The headers of every ``/viser`` answer (see ``bondstudio.viewer.page``)."""
-    return {"Content-Security-Policy": page.policy(request.headers.get("host")),
-            "X-Content-Type-Options": "nosniff", "X-Frame-Options": "SAMEORIGIN"}
+    return {
+        "Content-Security-Policy": page.policy(request.headers.get("host")),
+        "X-Content-Type-Options": "nosniff",
+        "X-Frame-Options": "SAMEORIGIN",
+    }
 
 
 # -- viser's page and socket, same origin -------------------------------------------------------
@@ -106,8 +123,7 @@ def _page_headers(request: Request) -> dict[str, str]:
 @router.get("/viser", include_in_schema=False)
 def viser_page_redirect(request: Request) -> RedirectResponse:
     query = request.url.query
-    return RedirectResponse("/viser/" + (f"?{query}" if query else ""), status_code=307,
-                            headers=_page_headers(request))
+    return RedirectResponse("/viser/" + (f"?{query}" if query else ""), status_code=307, headers=_page_headers(request))
 
 
 @router.api_route("/viser/{path:path}", methods=["GET", "HEAD"], include_in_schema=False)
@@ -117,8 +133,18 @@ def viser_page(path: str, request: Request) -> Response:
     get_viewer(request, headers)
     asset = page.assets().get(path)
     if asset is None:
-        raise ApiError(404, [Problem(code="not-found", message=f"the 3D view has no file {path[:100]!r}",
-                                     field="path", hint="open /viser/ (the 3D view's page)")], headers=headers)
+        raise ApiError(
+            404,
+            [
+                Problem(
+                    code="not-found",
+                    message=f"the 3D view has no file {path[:100]!r}",
+                    field="path",
+                    hint="open /viser/ (the 3D view's page)",
+                )
+            ],
+            headers=headers,
+        )
     body = asset.body
     if asset.gzipped is not None and "gzip" in request.headers.get("accept-encoding", ""):
         body = asset.gzipped
@@ -178,8 +204,12 @@ async def _relay(websocket: WebSocket, viewer: Viewer) -> None:
 
     try:
         upstream = await websockets.connect(
-            f"ws://127.0.0.1:{viewer.port}/", subprotocols=[SUBPROTOCOL], max_size=None,
-            compression=None, open_timeout=10, ping_interval=None,
+            f"ws://127.0.0.1:{viewer.port}/",
+            subprotocols=[SUBPROTOCOL],
+            max_size=None,
+            compression=None,
+            open_timeout=10,
+            ping_interval=None,
         )
     except Exception as exc:
         log.warning("3D view: cannot reach viser: %s", exc)
@@ -224,7 +254,7 @@ def _library_loader(services):
     """What ``/viser/?model=NAME`` shows: the library model, simulated with its own settings."""
 
     def load(name: str) -> dict:
-        from bondstudio.simulation import parameter_values, simulate
+        from bondstudio.solving.simulate import parameter_values, simulate
 
         doc = services.library.get(name)
         if doc.scene is None:
@@ -236,8 +266,14 @@ def _library_loader(services):
         finally:
             services.simulation_slots.release()
         units = {o.name: o.unit for o in doc.observers} | {k: o.unit for k, o in doc.outputs.items()}
-        return {"scene": doc.scene, "t": r.t, "series": r.series, "name": doc.name, "units": units,
-                "parameters": parameter_values(doc, list(doc.parameters))}
+        return {
+            "scene": doc.scene,
+            "t": r.t,
+            "series": r.series,
+            "name": doc.name,
+            "units": units,
+            "parameters": parameter_values(doc, list(doc.parameters)),
+        }
 
     return load
 
@@ -295,8 +331,13 @@ class ViewerState(BaseModel):
 def _state(viewer: Viewer, session: str) -> ViewerState:
     state = viewer.state(session)
     if state is None:
-        raise ApiError.one(404, "no-session", f"no 3D view session {session!r}", field="session",
-                           hint="POST a result to /api/viewer/{session}/result first")
+        raise ApiError.one(
+            404,
+            "no-session",
+            f"no 3D view session {session!r}",
+            field="session",
+            hint="POST a result to /api/viewer/{session}/result first",
+        )
     s = viewer.session(session, create=False)
     state["series"] = list(s.motion.values) if s is not None and s.motion is not None else []
     return ViewerState(**state)
@@ -308,26 +349,42 @@ def _series_of(body: ResultIn, max_points: int, max_t_end: float) -> tuple[np.nd
     finite or null (drawn as a gap). Anything else is a 422 naming the field."""
     n = len(body.t)
     if n > max_points:
-        raise ApiError.one(422, "out-of-range", f"{n} points are more than the limit of {max_points}", field="result.t",
-                           hint="send at most that many output times (the 3D view shows at most 1000 frames)")
+        raise ApiError.one(
+            422,
+            "out-of-range",
+            f"{n} points are more than the limit of {max_points}",
+            field="result.t",
+            hint="send at most that many output times (the 3D view shows at most 1000 frames)",
+        )
     t = np.asarray(body.t, dtype=float)
     if not np.all(np.isfinite(t)):
         raise ApiError.one(422, "invalid-field", "result times must be finite numbers", field="result.t")
     if t[0] < 0 or t[-1] > max_t_end:
         raise ApiError.one(422, "out-of-range", f"result times must lie from 0 to {max_t_end:g} s", field="result.t")
     if np.any(np.diff(t) < 0) or not t[-1] > t[0]:
-        raise ApiError.one(422, "invalid-field", "result times must not decrease, and must span some time",
-                           field="result.t")
+        raise ApiError.one(
+            422, "invalid-field", "result times must not decrease, and must span some time", field="result.t"
+        )
     series = {}
     for name, values in body.series.items():
         where = f"result.series.{name[:64]}"
         if len(values) != n:
-            raise ApiError.one(422, "invalid-field", f"series {name[:64]!r} has {len(values)} values for {n} times",
-                               field=where, hint="send one value (or null) per time")
+            raise ApiError.one(
+                422,
+                "invalid-field",
+                f"series {name[:64]!r} has {len(values)} values for {n} times",
+                field=where,
+                hint="send one value (or null) per time",
+            )
         v = np.asarray([math.nan if x is None else x for x in values], dtype=float)
         if np.any(np.isinf(v)):
-            raise ApiError.one(422, "invalid-field", f"series {name[:64]!r} has an infinite value", field=where,
-                               hint="send finite numbers, or null for a gap")
+            raise ApiError.one(
+                422,
+                "invalid-field",
+                f"series {name[:64]!r} has an infinite value",
+                field=where,
+                hint="send finite numbers, or null for a gap",
+            )
         series[name] = v
     return t, series
 
@@ -338,13 +395,18 @@ def show_result(session: SessionId, body: ShowRequest, services: ServicesDep, re
     and keeps its playback time. Without ``result`` the model is simulated here first (with
     ``parameters``, ``t_end``, ``points``); a scene expression that names no series of the
     result, or a model without a ``scene``, is a 422 naming the field."""
-    from bondstudio.simulation import parameter_values
+    from bondstudio.solving.simulate import parameter_values
 
     viewer = get_viewer(request)
     doc = read_model(body.model, services.settings)
     if doc.scene is None:
-        raise ApiError.one(422, "no-scene", "the model has no scene section, so the 3D view has nothing to draw",
-                           field="model.scene", hint="add a scene (links, joints, pulleys, strings) to the model")
+        raise ApiError.one(
+            422,
+            "no-scene",
+            "the model has no scene section, so the 3D view has nothing to draw",
+            field="model.scene",
+            hint="add a scene (links, joints, pulleys, strings) to the model",
+        )
     try:
         pars = parameter_values(doc, list(doc.parameters), body.parameters)
     except ModelError as exc:
@@ -357,29 +419,34 @@ def show_result(session: SessionId, body: ShowRequest, services: ServicesDep, re
         units = {o.name: o.unit for o in doc.observers} | {k: o.unit for k, o in doc.outputs.items()}
         viewer.show(session, doc.scene, t, series, pars, name=doc.name, units=units, owner=_client(request))
     except SceneError as exc:
-        raise ApiError(422, [Problem(code="scene-error", message=exc.message, field=f"model.{exc.field}",
-                                     hint=exc.hint)]) from None
+        raise ApiError(
+            422, [Problem(code="scene-error", message=exc.message, field=f"model.{exc.field}", hint=exc.hint)]
+        ) from None
     return _state(viewer, session)
 
 
 def _simulate(services, doc, body: ShowRequest):
-    from bondstudio.simulation import SimulationTimeout, simulate
+    from bondstudio.solving.simulate import SimulationTimeout, simulate
 
     s = services.settings
     t_end = body.t_end if body.t_end is not None else doc.simulation.t_end
     points = body.points if body.points is not None else doc.simulation.points
     if t_end > s.max_t_end:
-        raise ApiError.one(422, "out-of-range", f"t_end {t_end:g} s is past the limit of {s.max_t_end:g} s",
-                           field="t_end")
+        raise ApiError.one(
+            422, "out-of-range", f"t_end {t_end:g} s is past the limit of {s.max_t_end:g} s", field="t_end"
+        )
     if points > s.max_points:
-        raise ApiError.one(422, "out-of-range", f"{points} points are past the limit of {s.max_points}",
-                           field="points")
+        raise ApiError.one(422, "out-of-range", f"{points} points are past the limit of {s.max_points}", field="points")
     if not services.simulation_slots.acquire(timeout=s.time_budget):
-        raise ApiError(503, [Problem(code="busy", message="the server is busy with other simulations",
-                                     hint="try again in a moment")], headers={"Retry-After": "1"})
+        raise ApiError(
+            503,
+            [Problem(code="busy", message="the server is busy with other simulations", hint="try again in a moment")],
+            headers={"Retry-After": "1"},
+        )
     try:
-        result = simulate(doc, parameters=body.parameters, t_end=body.t_end, points=body.points,
-                          time_budget=s.time_budget)
+        result = simulate(
+            doc, parameters=body.parameters, t_end=body.t_end, points=body.points, time_budget=s.time_budget
+        )
     except (ModelError, SimulationTimeout) as exc:
         raise ApiError(422, problems_from_diagnostics(exc.diagnostics, "model")) from None
     finally:
@@ -410,9 +477,12 @@ def get_state(session: SessionId, request: Request) -> ViewerState:
     return _state(get_viewer(request), session)
 
 
-@router.get("/api/viewer/{session}/events", summary="The playback state as server-sent events",
-            response_class=StreamingResponse,
-            responses={200: {"content": {"text/event-stream": {"schema": {"type": "string"}}}}})
+@router.get(
+    "/api/viewer/{session}/events",
+    summary="The playback state as server-sent events",
+    response_class=StreamingResponse,
+    responses={200: {"content": {"text/event-stream": {"schema": {"type": "string"}}}}},
+)
 async def state_events(session: SessionId, request: Request) -> StreamingResponse:
     """One ``data:`` line of the state (as ``GET /api/viewer/{session}``) whenever it changes, at
     most ten a second: the editor moves its plot cursor while the 3D view plays."""
@@ -434,12 +504,19 @@ async def state_events(session: SessionId, request: Request) -> StreamingRespons
     return StreamingResponse(stream(), media_type="text/event-stream", headers={"Cache-Control": "no-cache"})
 
 
-@router.get("/api/viewer/{session}/export", summary="Export the animation",
-            responses={200: {"content": {"application/octet-stream": {}, "text/html": {}}}})
-async def export(session: SessionId, request: Request,
-                 format: Literal["viser", "html"] = Query("viser", description="viser: a .viser recording; "
-                                                          "html: a page that plays it with no server."),
-                 speed: float | None = Query(None, gt=0, le=100, description="Default: the session's speed.")) -> Response:
+@router.get(
+    "/api/viewer/{session}/export",
+    summary="Export the animation",
+    responses={200: {"content": {"application/octet-stream": {}, "text/html": {}}}},
+)
+async def export(
+    session: SessionId,
+    request: Request,
+    format: Literal["viser", "html"] = Query(
+        "viser", description="viser: a .viser recording; html: a page that plays it with no server."
+    ),
+    speed: float | None = Query(None, gt=0, le=100, description="Default: the session's speed."),
+) -> Response:
     """The session's animation baked into a file viser plays back on its own: a ``.viser``
     recording (for viser's player) or a self-contained HTML page for a course web site."""
     viewer = get_viewer(request)
@@ -448,14 +525,18 @@ async def export(session: SessionId, request: Request,
         raise ApiError.one(404, "no-result", f"session {session!r} has no result to export", field="session")
     frames = export_frames(state.t_end, speed or state.speed)
     if frames > MAX_EXPORT_FRAMES:
-        raise ApiError.one(422, "out-of-range", f"speed {speed or state.speed:g} makes {frames:.3g} frames of "
-                           f"{state.t_end:g} s, more than the limit of {MAX_EXPORT_FRAMES}", field="speed",
-                           hint=f"ask for a speed of at least {min_export_speed(state.t_end):.3g}")
+        raise ApiError.one(
+            422,
+            "out-of-range",
+            f"speed {speed or state.speed:g} makes {frames:.3g} frames of "
+            f"{state.t_end:g} s, more than the limit of {MAX_EXPORT_FRAMES}",
+            field="speed",
+            hint=f"ask for a speed of at least {min_export_speed(state.t_end):.3g}",
+        )
     try:
         data = await run_in_threadpool(viewer.export, session, format, speed=speed)
     except (LookupError, ValueError) as exc:  # the session went, or its speed changed meanwhile
         raise ApiError.one(422, "invalid-field", str(exc), field="speed") from None
     name = "".join(c if c.isalnum() else "-" for c in state.name).strip("-").lower()[:60] or "bondstudio"
     kind = "text/html; charset=utf-8" if format == "html" else "application/octet-stream"
-    return Response(data, media_type=kind,
-                    headers={"Content-Disposition": f'attachment; filename="{name}.{format}"'})
+    return Response(data, media_type=kind, headers={"Content-Disposition": f'attachment; filename="{name}.{format}"'})

@@ -45,13 +45,13 @@ class Deadline:
         self.cancel = cancel if cancel is not None else threading.Event()
 
     @classmethod
-    def until(cls, at: float, cancel: threading.Event) -> "Deadline":
+    def until(cls, at: float, cancel: threading.Event) -> Deadline:
         """A deadline at the moment ``at`` (``time.perf_counter``'s clock) with this cancel flag."""
         deadline = cls(math.inf, cancel)
         deadline.at = float(at)
         return deadline
 
-    def within(self, seconds: float | None) -> "Deadline":
+    def within(self, seconds: float | None) -> Deadline:
         """A deadline ``seconds`` from now (no limit for None) that shares this one's cancel flag."""
         return Deadline(math.inf if seconds is None else seconds, self.cancel)
 

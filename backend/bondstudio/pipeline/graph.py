@@ -11,12 +11,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from bondstudio import expressions as ex
-from bondstudio.budget import checkpoint
-from bondstudio.diagnostics import Diagnostic, ModelError
-from bondstudio.elements import ELEMENT_TYPES, ElementType
+from bondstudio.core import expressions as ex
+from bondstudio.core.budget import checkpoint
+from bondstudio.core.diagnostics import Diagnostic, ModelError
+from bondstudio.elements.types import ELEMENT_TYPES, ElementType
 from bondstudio.model.document import Bond, Element, ModelDocument
-from bondstudio.model.flatten import module_types
+from bondstudio.pipeline.flatten import module_types
 
 End = Literal["from", "to"]
 
@@ -92,18 +92,27 @@ def build_graph(doc: ModelDocument) -> Graph:
     bonds: dict[str, Bond] = {}
 
     for i, el in enumerate(doc.elements):
-        checkpoint()  # (a deadline of the analysis budget, see bondstudio.budget)
+        checkpoint()  # (a deadline of the analysis budget, see bondstudio.core.budget)
         where = f"elements[{i}]"
         etype = ELEMENT_TYPES.get(el.type)
         if el.id in elements:
-            problems.append(Diagnostic("duplicate-id", f"element id {el.id!r} is used twice", elements=(el.id,), field=f"{where}.id"))
+            problems.append(
+                Diagnostic(
+                    "duplicate-id", f"element id {el.id!r} is used twice", elements=(el.id,), field=f"{where}.id"
+                )
+            )
             continue
         if etype is None:
             known = ", ".join([*ELEMENT_TYPES, *module_types()])
-            problems.append(Diagnostic(
-                "unknown-element-type", f"element {el.id}: unknown type {el.type!r}", elements=(el.id,),
-                field=f"{where}.type", hint=f"use one of {known}",
-            ))
+            problems.append(
+                Diagnostic(
+                    "unknown-element-type",
+                    f"element {el.id}: unknown type {el.type!r}",
+                    elements=(el.id,),
+                    field=f"{where}.type",
+                    hint=f"use one of {known}",
+                )
+            )
             continue
         elements[el.id] = GraphElement(el.id, etype, el, i)
 
@@ -111,34 +120,61 @@ def build_graph(doc: ModelDocument) -> Graph:
         checkpoint()
         where = f"bonds[{i}]"
         if bond.id in bonds or bond.id in elements:
-            problems.append(Diagnostic("duplicate-id", f"bond id {bond.id!r} is already used", bonds=(bond.id,), field=f"{where}.id"))
+            problems.append(
+                Diagnostic(
+                    "duplicate-id", f"bond id {bond.id!r} is already used", bonds=(bond.id,), field=f"{where}.id"
+                )
+            )
             continue
         bonds[bond.id] = bond
         if bond.from_ == bond.to:
-            problems.append(Diagnostic("self-bond", f"bond {bond.id} joins {bond.to} to itself", bonds=(bond.id,), elements=(bond.to,), field=where))
+            problems.append(
+                Diagnostic(
+                    "self-bond",
+                    f"bond {bond.id} joins {bond.to} to itself",
+                    bonds=(bond.id,),
+                    elements=(bond.to,),
+                    field=where,
+                )
+            )
             continue
         for end, el_id, port in (("from", bond.from_, bond.from_port), ("to", bond.to, bond.to_port)):
             el = elements.get(el_id)
             if el is None:
                 if not any(e.id == el_id for e in doc.elements):
-                    problems.append(Diagnostic(
-                        "missing-element", f"bond {bond.id}: '{end}' names {el_id!r}, which is not an element",
-                        bonds=(bond.id,), field=f"{where}.{end}", hint="connect the bond to an existing element",
-                    ))
+                    problems.append(
+                        Diagnostic(
+                            "missing-element",
+                            f"bond {bond.id}: '{end}' names {el_id!r}, which is not an element",
+                            bonds=(bond.id,),
+                            field=f"{where}.{end}",
+                            hint="connect the bond to an existing element",
+                        )
+                    )
                 continue
             ports = el.type.ports
             if el.type.is_two_port:
                 if port not in ports:
-                    problems.append(Diagnostic(
-                        "bad-port", f"bond {bond.id}: {el.type.type} {el_id} needs a port, one of {', '.join(ports)} (got {port!r})",
-                        bonds=(bond.id,), elements=(el_id,), field=f"{where}.{end}_port",
-                    ))
+                    problems.append(
+                        Diagnostic(
+                            "bad-port",
+                            f"bond {bond.id}: {el.type.type} {el_id} needs a port, one of {', '.join(ports)} (got {port!r})",
+                            bonds=(bond.id,),
+                            elements=(el_id,),
+                            field=f"{where}.{end}_port",
+                        )
+                    )
                     continue
             elif port not in (None, "p") and not (el.type.is_junction and port is None):
-                problems.append(Diagnostic(
-                    "bad-port", f"bond {bond.id}: {el.type.type} {el_id} has no port {port!r}",
-                    bonds=(bond.id,), elements=(el_id,), field=f"{where}.{end}_port",
-                ))
+                problems.append(
+                    Diagnostic(
+                        "bad-port",
+                        f"bond {bond.id}: {el.type.type} {el_id} has no port {port!r}",
+                        bonds=(bond.id,),
+                        elements=(el_id,),
+                        field=f"{where}.{end}_port",
+                    )
+                )
                 continue
             el.attachments.append(Attachment(bond.id, end, port if el.type.is_two_port else None))
 
@@ -149,31 +185,52 @@ def build_graph(doc: ModelDocument) -> Graph:
             for port in t.ports:
                 count = sum(1 for a in el.attachments if a.port == port)
                 if count != 1:
-                    problems.append(Diagnostic(
-                        "dangling-port" if count == 0 else "port-taken",
-                        f"element {el.id}: port {port} of {t.type} has {count} bonds, needs exactly 1",
-                        elements=(el.id,), bonds=tuple(a.bond for a in el.attachments if a.port == port),
-                    ))
+                    problems.append(
+                        Diagnostic(
+                            "dangling-port" if count == 0 else "port-taken",
+                            f"element {el.id}: port {port} of {t.type} has {count} bonds, needs exactly 1",
+                            elements=(el.id,),
+                            bonds=tuple(a.bond for a in el.attachments if a.port == port),
+                        )
+                    )
         elif not t.is_junction and n != 1:
-            problems.append(Diagnostic(
-                "dangling-port" if n == 0 else "port-taken",
-                f"element {el.id}: {t.name} has {n} bonds, needs exactly 1",
-                elements=(el.id,), bonds=tuple(a.bond for a in el.attachments),
-                hint="draw one bond to it" if n == 0 else "join the bonds through a 0- or 1-junction",
-            ))
+            problems.append(
+                Diagnostic(
+                    "dangling-port" if n == 0 else "port-taken",
+                    f"element {el.id}: {t.name} has {n} bonds, needs exactly 1",
+                    elements=(el.id,),
+                    bonds=tuple(a.bond for a in el.attachments),
+                    hint="draw one bond to it" if n == 0 else "join the bonds through a 0- or 1-junction",
+                )
+            )
         elif t.is_junction and n < 2:
-            (problems if n == 0 else warnings).append(Diagnostic(
-                "dangling-port", f"element {el.id}: {t.name} has {n} bond(s)", severity="error" if n == 0 else "warning",
-                elements=(el.id,), bonds=tuple(a.bond for a in el.attachments),
-                hint="a junction joins two or more bonds",
-            ))
+            (problems if n == 0 else warnings).append(
+                Diagnostic(
+                    "dangling-port",
+                    f"element {el.id}: {t.name} has {n} bond(s)",
+                    severity="error" if n == 0 else "warning",
+                    elements=(el.id,),
+                    bonds=tuple(a.bond for a in el.attachments),
+                    hint="a junction joins two or more bonds",
+                )
+            )
 
     # Names of the model's own namespace
     names_seen: dict[str, str] = {}
-    for kind, keys in (("parameter", doc.parameters), ("observer", [o.name for o in doc.observers]), ("output", doc.outputs)):
+    for kind, keys in (
+        ("parameter", doc.parameters),
+        ("observer", [o.name for o in doc.observers]),
+        ("output", doc.outputs),
+    ):
         for name in keys:
             if name in names_seen:
-                problems.append(Diagnostic("duplicate-name", f"{kind} {name!r} has the same name as a {names_seen[name]}", field=f"{kind}s.{name}"))
+                problems.append(
+                    Diagnostic(
+                        "duplicate-name",
+                        f"{kind} {name!r} has the same name as a {names_seen[name]}",
+                        field=f"{kind}s.{name}",
+                    )
+                )
             names_seen[name] = kind
 
     def parse(text, field_name: str, element: str | None = None) -> ex.Node | None:
@@ -189,7 +246,11 @@ def build_graph(doc: ModelDocument) -> Graph:
         if node is not None:
             parameters[name] = node
         if par.min is not None and par.max is not None and par.min > par.max:
-            problems.append(Diagnostic("bad-range", f"parameter {name}: min {par.min} is above max {par.max}", field=f"parameters.{name}"))
+            problems.append(
+                Diagnostic(
+                    "bad-range", f"parameter {name}: min {par.min} is above max {par.max}", field=f"parameters.{name}"
+                )
+            )
 
     for i, el in enumerate(doc.elements):
         gel = elements.get(el.id)
@@ -200,21 +261,29 @@ def build_graph(doc: ModelDocument) -> Graph:
         for pname in given:
             if t.parameter(pname) is None:
                 known = ", ".join(p.name for p in t.parameters) or "none"
-                problems.append(Diagnostic(
-                    "unknown-parameter", f"element {el.id}: {t.type} has no parameter {pname!r} (it has: {known})",
-                    elements=(el.id,), field=f"elements[{i}].parameters.{pname}",
-                ))
+                problems.append(
+                    Diagnostic(
+                        "unknown-parameter",
+                        f"element {el.id}: {t.type} has no parameter {pname!r} (it has: {known})",
+                        elements=(el.id,),
+                        field=f"elements[{i}].parameters.{pname}",
+                    )
+                )
         choices: dict[str, list[str]] = {}
         for spec in t.parameters:
             if spec.choice:
                 choices.setdefault(spec.choice, []).append(spec.name)
-        for choice, options in choices.items():
+        for options in choices.values():
             chosen = [o for o in options if o in given]
             if len(chosen) > 1:
-                problems.append(Diagnostic(
-                    "conflicting-parameters", f"element {el.id}: give only one of {', '.join(chosen)}",
-                    elements=(el.id,), field=f"elements[{i}].parameters",
-                ))
+                problems.append(
+                    Diagnostic(
+                        "conflicting-parameters",
+                        f"element {el.id}: give only one of {', '.join(chosen)}",
+                        elements=(el.id,),
+                        field=f"elements[{i}].parameters",
+                    )
+                )
             elif not chosen:
                 default = next(t.parameter(o) for o in options if t.parameter(o).default is not None)
                 given[default.name] = default.default
@@ -229,10 +298,14 @@ def build_graph(doc: ModelDocument) -> Graph:
                 gel.laws[pname] = node
         if el.initial is not None:
             if t.state is None:
-                problems.append(Diagnostic(
-                    "unexpected-initial", f"element {el.id}: a {t.name} has no state to start from",
-                    elements=(el.id,), field=f"elements[{i}].initial",
-                ))
+                problems.append(
+                    Diagnostic(
+                        "unexpected-initial",
+                        f"element {el.id}: a {t.name} has no state to start from",
+                        elements=(el.id,),
+                        field=f"elements[{i}].initial",
+                    )
+                )
             else:
                 gel.initial = parse(el.initial, f"elements[{i}].initial", el.id)
 

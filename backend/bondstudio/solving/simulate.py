@@ -24,12 +24,12 @@ from typing import Any
 import numpy as np
 from scipy.integrate import IntegrationWarning, cumulative_trapezoid, quad, solve_ivp
 
-from bondstudio import expressions as ex
-from bondstudio.compiler import LoopSolveError, TimeBudgetExceeded, rhs_calls
-from bondstudio.diagnostics import Diagnostic, ModelError
-from bondstudio.engine import Analysis, analyze, flattened
-from bondstudio.equations import EquationSystem
+from bondstudio.core import expressions as ex
+from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
+from bondstudio.pipeline.analysis import Analysis, analyze, flattened
+from bondstudio.pipeline.compiler import LoopSolveError, TimeBudgetExceeded, rhs_calls
+from bondstudio.pipeline.equations import EquationSystem
 
 
 @dataclass(frozen=True)
@@ -105,51 +105,6 @@ class Result:
             writer.writerow([repr(float(v)) for v in row])
         return buf.getvalue()
 
-    def power_balance(self) -> dict[str, np.ndarray]:
-        """Power transactions at each output time (Fig. 11 of the paper).
-
-        ``input``: power delivered by sources; ``external``: power supplied by non-conservative
-        transformers; ``stored``: rate of change of stored energy; ``dissipated``: power taken by
-        resistors; ``residual``: input + external - stored - dissipated (zero up to rounding).
-        """
-        totals = {c: np.zeros_like(self.t) for c in ("source", "two-port", "storage", "resistor")}
-        for category, bonds in self.ports.values():
-            if category not in totals:
-                continue
-            for bond, inward in bonds:
-                p = self.series[f"{bond}.P"]
-                totals[category] = totals[category] + (p if inward else -p)
-        out = {
-            "input": -totals["source"],
-            "external": -totals["two-port"],
-            "stored": totals["storage"],
-            "dissipated": totals["resistor"],
-        }
-        out["residual"] = out["input"] + out["external"] - out["stored"] - out["dissipated"]
-        return out
-
-    def energy_balance(self) -> dict[str, np.ndarray]:
-        """Energies since t = 0: supplied (sources and external), stored (change), dissipated.
-
-        Exact to the solver's tolerance for a result of ``simulate(..., energy=True)``; otherwise
-        the supplied and dissipated energies are trapezoidal integrals over the output times.
-        """
-        from bondstudio.power import element_power, element_work
-
-        zero = np.zeros_like(self.t)
-        supplied, stored, dissipated = zero.copy(), zero.copy(), zero.copy()
-        for element, p in element_power(self).items():
-            category = self.ports[element][0]
-            if category == "storage":
-                energy = self.series[f"{element}.E"]
-                stored = stored + (energy - energy[0])
-            elif category == "resistor":
-                dissipated = dissipated + element_work(self, element, p)
-            else:
-                supplied = supplied + element_work(self, element, p)
-        return {"supplied": supplied, "stored": stored, "dissipated": dissipated,
-                "error": supplied - stored - dissipated}
-
 
 def _json_floats(a: np.ndarray) -> list[float | None]:
     if np.all(np.isfinite(a)):
@@ -157,16 +112,32 @@ def _json_floats(a: np.ndarray) -> list[float | None]:
     return [float(v) if math.isfinite(v) else None for v in a.tolist()]
 
 
-def parameter_values(doc: ModelDocument, names: list[str], overrides: dict[str, float] | None = None) -> dict[str, float]:
+def parameter_values(
+    doc: ModelDocument, names: list[str], overrides: dict[str, float] | None = None
+) -> dict[str, float]:
     """The value of every parameter: overrides first, then numbers, then expressions of others."""
     overrides = dict(overrides or {})
     problems = []
     for name, value in overrides.items():
         if name not in doc.parameters:
             known = ", ".join(doc.parameters) or "none"
-            problems.append(Diagnostic("unknown-parameter", f"parameters.{name}: the model has no parameter {name!r} (it has: {known})", field=f"parameters.{name}"))
-        elif isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or not math.isfinite(value):
-            problems.append(Diagnostic("bad-value", f"parameters.{name}: {value!r} is not a finite number", field=f"parameters.{name}"))
+            problems.append(
+                Diagnostic(
+                    "unknown-parameter",
+                    f"parameters.{name}: the model has no parameter {name!r} (it has: {known})",
+                    field=f"parameters.{name}",
+                )
+            )
+        elif (
+            isinstance(value, bool)
+            or not isinstance(value, (int, float, np.integer, np.floating))
+            or not math.isfinite(value)
+        ):
+            problems.append(
+                Diagnostic(
+                    "bad-value", f"parameters.{name}: {value!r} is not a finite number", field=f"parameters.{name}"
+                )
+            )
     if problems:
         raise ModelError(problems)
     values: dict[str, float] = {}
@@ -183,28 +154,56 @@ def parameter_values(doc: ModelDocument, names: list[str], overrides: dict[str, 
             values[name] = float(raw)
             return values[name]
         if name in visiting:
-            raise ModelError([Diagnostic("parameter-cycle", f"parameters.{name}: defined in terms of itself", field=f"parameters.{name}.value")])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "parameter-cycle",
+                        f"parameters.{name}: defined in terms of itself",
+                        field=f"parameters.{name}.value",
+                    )
+                ]
+            )
         visiting.add(name)
         try:
             tree = ex.parse(raw)
         except ex.ExpressionError as exc:
-            raise ModelError([Diagnostic("bad-expression", f"parameters.{name}.value: {exc}", field=f"parameters.{name}.value")]) from None
+            raise ModelError(
+                [Diagnostic("bad-expression", f"parameters.{name}.value: {exc}", field=f"parameters.{name}.value")]
+            ) from None
 
         def rep(n):
             if isinstance(n, ex.Name):
                 if n.name not in doc.parameters:
-                    raise ModelError([Diagnostic("unknown-name", f"parameters.{name}.value: {n.name!r} is not a parameter", field=f"parameters.{name}.value")])
+                    raise ModelError(
+                        [
+                            Diagnostic(
+                                "unknown-name",
+                                f"parameters.{name}.value: {n.name!r} is not a parameter",
+                                field=f"parameters.{name}.value",
+                            )
+                        ]
+                    )
                 return ex.Var(n.name)
             return None
 
         try:
             v = ex.evaluate(ex.substitute(tree, rep), value_of)
         except (ArithmeticError, ValueError) as exc:
-            raise ModelError([Diagnostic("bad-value", f"parameters.{name}.value: {exc}", field=f"parameters.{name}.value")]) from None
+            raise ModelError(
+                [Diagnostic("bad-value", f"parameters.{name}.value: {exc}", field=f"parameters.{name}.value")]
+            ) from None
         visiting.discard(name)
         if not math.isfinite(v):
-            raise ModelError([Diagnostic("bad-value", f"parameters.{name}.value: its value is {v!r}, not a finite number",
-                                         field=f"parameters.{name}.value", hint="check the parameters it is computed from")])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "bad-value",
+                        f"parameters.{name}.value: its value is {v!r}, not a finite number",
+                        field=f"parameters.{name}.value",
+                        hint="check the parameters it is computed from",
+                    )
+                ]
+            )
         values[name] = float(v)
         return values[name]
 
@@ -222,8 +221,9 @@ def _output_times(t_end: float, points: int) -> np.ndarray:
     t_eval = np.linspace(0.0, float(t_end), points)
     if not interval >= MIN_INTERVAL or not np.all(np.diff(t_eval) > 0):
         raise _settings_error(
-            "t_end", f"{t_end!r} s is too short for {points} output points: they would be less than "
-            f"{MIN_INTERVAL:g} s apart", hint=f"simulate at least {MIN_INTERVAL * (points - 1):g} s, or ask for fewer points",
+            "t_end",
+            f"{t_end!r} s is too short for {points} output points: they would be less than {MIN_INTERVAL:g} s apart",
+            hint=f"simulate at least {MIN_INTERVAL * (points - 1):g} s, or ask for fewer points",
         )
     return t_eval
 
@@ -248,9 +248,12 @@ def _few_steps_warning(calls: int, points: int, max_step: float) -> Diagnostic |
     if calls >= points - 1:
         return None
     return Diagnostic(
-        "few-steps", f"the integrator evaluated the model only {calls} times for {points} output times "
-        f"(max_step {max_step:g} s): it may have stepped over a switch or a short input", severity="warning",
-        field="max_step", hint="set max_step to the output interval or less (the default when none is given)",
+        "few-steps",
+        f"the integrator evaluated the model only {calls} times for {points} output times "
+        f"(max_step {max_step:g} s): it may have stepped over a switch or a short input",
+        severity="warning",
+        field="max_step",
+        hint="set max_step to the output interval or less (the default when none is given)",
     )
 
 
@@ -261,10 +264,15 @@ def _check_finite(system: EquationSystem, t: np.ndarray, y: np.ndarray) -> None:
         return
     row, col = np.argwhere(bad)[np.argmin(np.argwhere(bad)[:, 1])]
     name = system.states[row].name
-    raise SimulationError([Diagnostic(
-        "not-finite", f"the state {name} became {y[row, col]!r} at t = {t[col]:.6g}",
-        hint="check the laws and parameters for a value that grows without bound, or divides by zero",
-    )])
+    raise SimulationError(
+        [
+            Diagnostic(
+                "not-finite",
+                f"the state {name} became {y[row, col]!r} at t = {t[col]:.6g}",
+                hint="check the laws and parameters for a value that grows without bound, or divides by zero",
+            )
+        ]
+    )
 
 
 def simulate(
@@ -335,46 +343,99 @@ def simulate(
         else:
             y, nfev = np.zeros((0, points)), 0
     except TimeBudgetExceeded:
-        raise SimulationTimeout([Diagnostic("time-budget", f"the simulation ran past its budget of {time_budget:g} s and was stopped",
-                                            hint="shorten t_end, loosen the tolerances or choose a stiff method (LSODA, Radau, BDF)")]) from None
+        raise SimulationTimeout(
+            [
+                Diagnostic(
+                    "time-budget",
+                    f"the simulation ran past its budget of {time_budget:g} s and was stopped",
+                    hint="shorten t_end, loosen the tolerances or choose a stiff method (LSODA, Radau, BDF)",
+                )
+            ]
+        ) from None
     except LoopSolveError as exc:
-        raise SimulationError([Diagnostic("loop-failed", f"algebraic loop: {exc}", hint="add a storage element to break the loop")]) from None
+        raise SimulationError(
+            [Diagnostic("loop-failed", f"algebraic loop: {exc}", hint="add a storage element to break the loop")]
+        ) from None
     except (OverflowError, ZeroDivisionError, ValueError) as exc:
-        raise SimulationError([Diagnostic("arithmetic", f"arithmetic error while integrating: {exc}",
-                                          hint="check the laws and parameters for divisions by zero or domains (log, sqrt)")]) from None
+        raise SimulationError(
+            [
+                Diagnostic(
+                    "arithmetic",
+                    f"arithmetic error while integrating: {exc}",
+                    hint="check the laws and parameters for divisions by zero or domains (log, sqrt)",
+                )
+            ]
+        ) from None
     integrate_seconds = time.perf_counter() - start
     try:  # (models whose loops are not on the states' path meet them only here)
         with np.errstate(all="ignore"):
             values_at = compiled.evaluate(p, t_eval, y)
     except LoopSolveError as exc:
-        raise SimulationError([Diagnostic("loop-failed", f"algebraic loop: {exc}", hint="add a storage element to break the loop")]) from None
+        raise SimulationError(
+            [Diagnostic("loop-failed", f"algebraic loop: {exc}", hint="add a storage element to break the loop")]
+        ) from None
     except (OverflowError, ZeroDivisionError, ValueError) as exc:
-        raise SimulationError([Diagnostic("arithmetic", f"arithmetic error while evaluating the outputs: {exc}",
-                                          hint="check the laws and parameters for divisions by zero or domains (log, sqrt)")]) from None
+        raise SimulationError(
+            [
+                Diagnostic(
+                    "arithmetic",
+                    f"arithmetic error while evaluating the outputs: {exc}",
+                    hint="check the laws and parameters for divisions by zero or domains (log, sqrt)",
+                )
+            ]
+        ) from None
     # a variable that is just a parameter (an Se of effort "V") is aliased to it: give it a series
     values_at.update({"par:" + n: np.full_like(t_eval, v) for n, v in values.items()})
     few = _few_steps_warning(nfev, points, step) if system.states else None
     notes += [few] if few else []
-    return _result(analysis, t_eval, y, values_at, {
-        "method": method, "nfev": nfev, **counts, "seconds": integrate_seconds, "points": points, "t_end": float(t_end),
-        "max_step": step if math.isfinite(step) else None, "warnings": [d.to_dict() for d in notes],
-    })
+    return _result(
+        analysis,
+        t_eval,
+        y,
+        values_at,
+        {
+            "method": method,
+            "nfev": nfev,
+            **counts,
+            "seconds": integrate_seconds,
+            "points": points,
+            "t_end": float(t_end),
+            "max_step": step if math.isfinite(step) else None,
+            "warnings": [d.to_dict() for d in notes],
+        },
+    )
 
 
-def _solve(rhs, system: EquationSystem, method: str, t_eval: np.ndarray, x0: np.ndarray,
-           rtol: float, atol: float, step: float):
+def _solve(
+    rhs, system: EquationSystem, method: str, t_eval: np.ndarray, x0: np.ndarray, rtol: float, atol: float, step: float
+):
     sol = solve_ivp(
-        rhs, (0.0, float(t_eval[-1])), x0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-        max_step=step, **_jacobian_options(system, method),
+        rhs,
+        (0.0, float(t_eval[-1])),
+        x0,
+        method=method,
+        t_eval=t_eval,
+        rtol=rtol,
+        atol=atol,
+        max_step=step,
+        **_jacobian_options(system, method),
     )
     if not sol.success:
-        raise SimulationError([Diagnostic("integration-failed", f"the integrator {method} stopped at t = {sol.t[-1] if len(sol.t) else 0:.6g}: {sol.message}",
-                                          hint="try another method, a smaller max_step or looser tolerances")])
+        raise SimulationError(
+            [
+                Diagnostic(
+                    "integration-failed",
+                    f"the integrator {method} stopped at t = {sol.t[-1] if len(sol.t) else 0:.6g}: {sol.message}",
+                    hint="try another method, a smaller max_step or looser tolerances",
+                )
+            ]
+        )
     return sol
 
 
-def _integrate(rhs, system: EquationSystem, method: str, t_eval: np.ndarray, x0: np.ndarray,
-               rtol: float, atol: float, step: float) -> tuple[np.ndarray, dict[str, Any], list[Diagnostic]]:
+def _integrate(
+    rhs, system: EquationSystem, method: str, t_eval: np.ndarray, x0: np.ndarray, rtol: float, atol: float, step: float
+) -> tuple[np.ndarray, dict[str, Any], list[Diagnostic]]:
     """The states at the output times, scipy's counts and any warning.
 
     LSODA turns a state that decays through the smallest floats (below 1e-308) into NaN while
@@ -385,14 +446,24 @@ def _integrate(rhs, system: EquationSystem, method: str, t_eval: np.ndarray, x0:
     sol = _solve(rhs, system, method, t_eval, x0, rtol, atol, step)
     notes: list[Diagnostic] = []
     if method == "LSODA" and not np.all(np.isfinite(sol.y)):
-        notes.append(Diagnostic(
-            "integrator-fallback", "LSODA lost the solution (NaN) as a state decayed below the smallest float; "
-            "the run was repeated with BDF", severity="warning", field="method",
-            hint="choose BDF or Radau for this model"))
+        notes.append(
+            Diagnostic(
+                "integrator-fallback",
+                "LSODA lost the solution (NaN) as a state decayed below the smallest float; "
+                "the run was repeated with BDF",
+                severity="warning",
+                field="method",
+                hint="choose BDF or Radau for this model",
+            )
+        )
         sol = _solve(rhs, system, "BDF", t_eval, x0, rtol, atol, step)
     _check_finite(system, t_eval, sol.y)
-    counts = {"nfev_scipy": int(sol.nfev), "njev": int(sol.njev), "nlu": int(sol.nlu),
-              "solved_by": "BDF" if notes else method}
+    counts = {
+        "nfev_scipy": int(sol.nfev),
+        "njev": int(sol.njev),
+        "nlu": int(sol.nlu),
+        "solved_by": "BDF" if notes else method,
+    }
     return sol.y, counts, notes
 
 

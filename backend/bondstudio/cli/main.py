@@ -7,7 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from bondstudio.diagnostics import ModelError
+from bondstudio.core.diagnostics import ModelError
 
 
 def _load(path: str):
@@ -34,7 +34,7 @@ def _print_diagnostics(diagnostics, out) -> None:
 
 def cmd_check(args: argparse.Namespace) -> int:
     """Print causality, state equations and diagnostics; exit 1 on an invalid model."""
-    from bondstudio.engine import analyze
+    from bondstudio.pipeline.analysis import analyze
 
     try:
         doc = _load(args.model)
@@ -84,13 +84,19 @@ def _parse_set(items: list[str]) -> dict[str, float]:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from bondstudio.simulation import simulate
+    from bondstudio.solving.simulate import simulate
 
     try:
         doc = _load(args.model)
         result = simulate(
-            doc, parameters=_parse_set(args.set), t_end=args.t_end, points=args.points, method=args.method,
-            rtol=args.rtol, atol=args.atol, max_step=args.max_step,
+            doc,
+            parameters=_parse_set(args.set),
+            t_end=args.t_end,
+            points=args.points,
+            method=args.method,
+            rtol=args.rtol,
+            atol=args.atol,
+            max_step=args.max_step,
         )
     except ModelError as exc:
         print(f"{args.model}: cannot simulate", file=sys.stderr)
@@ -102,7 +108,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     else:
         sys.stdout.write(text)
     if args.plot:
-        from bondstudio.plotting import plot_result
+        from bondstudio.cli.plotting import plot_result
 
         plot_result(doc, result, args.plot)
     return 0
@@ -127,9 +133,12 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     serve = sub.add_parser("serve", help="start the web app (API, editor, 3D view)")
-    serve.add_argument("--host", default=None,
-                       help="address to bind (default: BONDSTUDIO_HOST or 127.0.0.1); one address is also "
-                            "added to the allowed host names, 0.0.0.0 needs BONDSTUDIO_ALLOWED_HOSTS")
+    serve.add_argument(
+        "--host",
+        default=None,
+        help="address to bind (default: BONDSTUDIO_HOST or 127.0.0.1); one address is also "
+        "added to the allowed host names, 0.0.0.0 needs BONDSTUDIO_ALLOWED_HOSTS",
+    )
     serve.add_argument("--port", type=int, default=None, help="port (default: BONDSTUDIO_PORT or 8000)")
     serve.add_argument("--data", default=None, help="folder for the database (default: BONDSTUDIO_DATA or ./data)")
     serve.set_defaults(func=cmd_serve)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from bondstudio.model.document import ModelDocument
-from bondstudio.simulation import Result
+from bondstudio.solving.simulate import Result
 
 
 def plot_result(doc: ModelDocument, result: Result, path: str | Path) -> None:

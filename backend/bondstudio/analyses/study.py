@@ -18,11 +18,20 @@ from typing import Any, Literal
 
 import numpy as np
 
-from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 
-MeasureKind = Literal["peak", "min", "peak_abs", "final", "mean", "max_abs_difference", "rms_difference",
-                      "energy_dissipated", "energy_supplied"]
+MeasureKind = Literal[
+    "peak",
+    "min",
+    "peak_abs",
+    "final",
+    "mean",
+    "max_abs_difference",
+    "rms_difference",
+    "energy_dissipated",
+    "energy_supplied",
+]
 MEASURES: dict[str, str] = {
     "peak": "largest value of the signal over the run",
     "min": "smallest value of the signal over the run",
@@ -88,28 +97,44 @@ def validate(study: Study) -> None:
     n = 1
     for i, axis in enumerate(study.axes):
         if axis.parameter not in study.document.parameters:
-            problems.append(Diagnostic("unknown-parameter", f"axes[{i}].parameter: the model has no parameter {axis.parameter!r}",
-                                       field=f"axes[{i}].parameter"))
+            problems.append(
+                Diagnostic(
+                    "unknown-parameter",
+                    f"axes[{i}].parameter: the model has no parameter {axis.parameter!r}",
+                    field=f"axes[{i}].parameter",
+                )
+            )
         if not axis.values or not all(np.isfinite(axis.values)):
-            problems.append(Diagnostic("bad-study", f"axes[{i}].values: give one or more finite numbers", field=f"axes[{i}].values"))
+            problems.append(
+                Diagnostic("bad-study", f"axes[{i}].values: give one or more finite numbers", field=f"axes[{i}].values")
+            )
         n *= max(1, len(axis.values))
     if n > MAX_POINTS:
         problems.append(Diagnostic("bad-study", f"the grid has {n} points; at most {MAX_POINTS}", field="axes"))
     m = study.measure
     if m.kind not in MEASURES:
-        problems.append(Diagnostic("bad-study", f"measure.kind: unknown measure {m.kind!r}; use one of {', '.join(MEASURES)}",
-                                   field="measure.kind"))
+        problems.append(
+            Diagnostic(
+                "bad-study",
+                f"measure.kind: unknown measure {m.kind!r}; use one of {', '.join(MEASURES)}",
+                field="measure.kind",
+            )
+        )
     elif not m.kind.startswith("energy") and not m.signal:
-        problems.append(Diagnostic("bad-study", f"measure.signal: the measure {m.kind} needs a signal", field="measure.signal"))
+        problems.append(
+            Diagnostic("bad-study", f"measure.signal: the measure {m.kind} needs a signal", field="measure.signal")
+        )
     elif m.kind.endswith("difference") and not m.other:
-        problems.append(Diagnostic("bad-study", f"measure.other: the measure {m.kind} needs a second signal", field="measure.other"))
+        problems.append(
+            Diagnostic("bad-study", f"measure.other: the measure {m.kind} needs a second signal", field="measure.other")
+        )
     if problems:
         raise ModelError(problems)
 
 
 def measure_result(result, measure: Measure) -> float:
     """The measure of one simulated result."""
-    from bondstudio.power import power_view
+    from bondstudio.analyses.power import power_view
 
     kind = measure.kind
     if kind.startswith("energy"):
@@ -132,13 +157,15 @@ def measure_result(result, measure: Measure) -> float:
     return float(np.sqrt(np.trapezoid(d * d, result.t) / (result.t[-1] - result.t[0])))
 
 
-def run_point(doc_json: dict[str, Any], parameters: dict[str, float], measure: Measure, settings: dict[str, Any]) -> float:
+def run_point(
+    doc_json: dict[str, Any], parameters: dict[str, float], measure: Measure, settings: dict[str, Any]
+) -> float:
     """One run of a study (top-level, so that process pools and Dask workers can call it).
 
     The worker's analysis cache makes every run after its first one a re-integration only.
     """
     from bondstudio.model import parse_document
-    from bondstudio.simulation import simulate
+    from bondstudio.solving.simulate import simulate
 
     doc = parse_document(doc_json)
     energy = measure.kind.startswith("energy")
@@ -173,8 +200,9 @@ def dask_executor(address: str | None = None) -> Executor:
     return client.get_executor()
 
 
-def run_study(study: Study, executor: Executor | None = None,
-              progress: Callable[[int, int], None] | None = None) -> StudyResult:
+def run_study(
+    study: Study, executor: Executor | None = None, progress: Callable[[int, int], None] | None = None
+) -> StudyResult:
     """Run every point of the grid on the executor; ``progress(done, total)`` after each run."""
     validate(study)
     own = executor is None
@@ -185,7 +213,9 @@ def run_study(study: Study, executor: Executor | None = None,
     values = np.full(len(points), np.nan)
     failures = []
     try:
-        futures = {executor.submit(run_point, doc_json, p, study.measure, study.settings): i for i, p in enumerate(points)}
+        futures = {
+            executor.submit(run_point, doc_json, p, study.measure, study.settings): i for i, p in enumerate(points)
+        }
         done = 0
         for future in _completed(futures):
             if future.cancelled():  # a cancelled study: runs that never ran are neither done nor failed

@@ -14,9 +14,9 @@ import copy
 from dataclasses import dataclass
 from typing import Any
 
-from bondstudio.causality import CausalStep, Forced
-from bondstudio.engine import Analysis, analyze
 from bondstudio.model.document import ModelDocument
+from bondstudio.pipeline.analysis import Analysis, analyze
+from bondstudio.pipeline.causality import CausalStep, Forced
 
 FREE_RULES = ("resistor", "arbitrary")
 
@@ -30,8 +30,13 @@ class StrokeCheck:
     reason: str
 
     def to_dict(self) -> dict[str, Any]:
-        return {"bond": self.bond, "given": self.given, "expected": self.expected,
-                "correct": self.correct, "reason": self.reason}
+        return {
+            "bond": self.bond,
+            "given": self.given,
+            "expected": self.expected,
+            "correct": self.correct,
+            "reason": self.reason,
+        }
 
 
 def _why(analysis: Analysis, step: CausalStep, forced: Forced) -> str:
@@ -65,8 +70,16 @@ def check_strokes(doc: ModelDocument, strokes: dict[str, str | None]) -> list[St
     analysis = analyze(doc)
     causal = analysis.causal
     if causal is None:
-        return [StrokeCheck(b.id, strokes.get(b.id), None, False, "the model is not a valid bond graph yet: "
-                            + "; ".join(d.message for d in analysis.errors)) for b in doc.bonds]
+        return [
+            StrokeCheck(
+                b.id,
+                strokes.get(b.id),
+                None,
+                False,
+                "the model is not a valid bond graph yet: " + "; ".join(d.message for d in analysis.errors),
+            )
+            for b in doc.bonds
+        ]
     by_bond: dict[str, tuple[CausalStep, Forced]] = {}
     for step in causal.steps:
         for forced in step.bonds:
@@ -76,7 +89,9 @@ def check_strokes(doc: ModelDocument, strokes: dict[str, str | None]) -> list[St
         given = strokes.get(bond.id)
         expected = causal.strokes.get(bond.id)
         if bond.id not in by_bond:
-            out.append(StrokeCheck(bond.id, given, expected, False, "SCAP could not place this stroke (see the diagnostics)"))
+            out.append(
+                StrokeCheck(bond.id, given, expected, False, "SCAP could not place this stroke (see the diagnostics)")
+            )
             continue
         step, forced = by_bond[bond.id]
         reason = _why(analysis, step, forced)
@@ -85,8 +100,9 @@ def check_strokes(doc: ModelDocument, strokes: dict[str, str | None]) -> list[St
         elif given == expected:
             out.append(StrokeCheck(bond.id, given, expected, True, reason))
         elif step.rule in FREE_RULES and forced.via == step.element:
-            out.append(StrokeCheck(bond.id, given, expected, True,
-                                   f"a free choice: {step.reason}; either end is right here"))
+            out.append(
+                StrokeCheck(bond.id, given, expected, True, f"a free choice: {step.reason}; either end is right here")
+            )
         else:
             wrong_at = bond.to if given == "to" else bond.from_
             out.append(StrokeCheck(bond.id, given, expected, False, f"not at {wrong_at}: {reason}"))
@@ -105,8 +121,16 @@ def _fresh(doc: dict[str, Any], base: str) -> str:
     return f"{base}{i}"
 
 
-def _insert(doc: dict[str, Any], bond_id: str, junction: str, element_type: str, parameter: str,
-            value: float, unit: str, description: str) -> tuple[dict[str, Any], str]:
+def _insert(
+    doc: dict[str, Any],
+    bond_id: str,
+    junction: str,
+    element_type: str,
+    parameter: str,
+    value: float,
+    unit: str,
+    description: str,
+) -> tuple[dict[str, Any], str]:
     """Split a bond with a new junction carrying a new C or R (and a parameter for its value)."""
     out = copy.deepcopy(doc)
     bond = next(b for b in out["bonds"] if b["id"] == bond_id)
@@ -114,8 +138,13 @@ def _insert(doc: dict[str, Any], bond_id: str, junction: str, element_type: str,
     out["elements"].append({"id": j, "type": junction})
     new_el = _fresh(out, element_type)
     par = _fresh(out, parameter[0].upper() + "fix")
-    out["parameters"][par] = {"value": value, "unit": unit, "description": description,
-                              "min": value / 100, "max": value * 100}
+    out["parameters"][par] = {
+        "value": value,
+        "unit": unit,
+        "description": description,
+        "min": value / 100,
+        "max": value * 100,
+    }
     law = {"C": "compliance", "R": "resistance"}[element_type]
     out["elements"].append({"id": new_el, "type": element_type, "parameters": {law: par}})
     b_new = _fresh(out, "b")
@@ -143,30 +172,69 @@ def suggest_fixes(doc: ModelDocument) -> list[dict[str, Any]]:
             if el is None or not d.bonds:
                 continue
             if el.type.type == "I":
-                fixed, new = _insert(data, d.bonds[0], "0", "C", "compliance", 1e-3, "flow*time/effort",
-                                     f"compliance added so that {storage} gets a state of its own")
+                fixed, new = _insert(
+                    data,
+                    d.bonds[0],
+                    "0",
+                    "C",
+                    "compliance",
+                    1e-3,
+                    "flow*time/effort",
+                    f"compliance added so that {storage} gets a state of its own",
+                )
                 label = f"Add a compliance before {storage}"
                 what = f"a 0-junction with C: {new} on bond {d.bonds[0]}: {storage} moves on its own, joined through a spring"
             else:
-                fixed, new = _insert(data, d.bonds[0], "1", "R", "resistance", 1.0, "effort/flow",
-                                     f"resistor added so that {storage} gets a state of its own")
+                fixed, new = _insert(
+                    data,
+                    d.bonds[0],
+                    "1",
+                    "R",
+                    "resistance",
+                    1.0,
+                    "effort/flow",
+                    f"resistor added so that {storage} gets a state of its own",
+                )
                 label = f"Add a resistor before {storage}"
                 what = f"a 1-junction with R: {new} on bond {d.bonds[0]}: {storage} fills through a resistance"
             fixes.append({"label": label, "description": what, "diagnostic": d.to_dict(), "model": fixed})
         elif d.code == "causal-conflict" and d.bonds:
             bond = d.bonds[0]
             if "effort" in d.message:  # two efforts meet: a resistor in series lets them differ
-                fixed, new = _insert(data, bond, "1", "R", "resistance", 1.0, "effort/flow",
-                                     f"resistor between the efforts that met at bond {bond}")
+                fixed, new = _insert(
+                    data,
+                    bond,
+                    "1",
+                    "R",
+                    "resistance",
+                    1.0,
+                    "effort/flow",
+                    f"resistor between the efforts that met at bond {bond}",
+                )
             else:  # two flows meet: a compliance in parallel lets them differ
-                fixed, new = _insert(data, bond, "0", "C", "compliance", 1e-3, "flow*time/effort",
-                                     f"compliance between the flows that met at bond {bond}")
-            fixes.append({"label": f"Insert {new} on bond {bond}", "description": d.hint or "",
-                          "diagnostic": d.to_dict(), "model": fixed})
+                fixed, new = _insert(
+                    data,
+                    bond,
+                    "0",
+                    "C",
+                    "compliance",
+                    1e-3,
+                    "flow*time/effort",
+                    f"compliance between the flows that met at bond {bond}",
+                )
+            fixes.append(
+                {
+                    "label": f"Insert {new} on bond {bond}",
+                    "description": d.hint or "",
+                    "diagnostic": d.to_dict(),
+                    "model": fixed,
+                }
+            )
     for fix in fixes:
         after = analyze(ModelDocument.model_validate(fix["model"]))
         code = fix["diagnostic"]["code"]
         culprit = set(fix["diagnostic"]["elements"][:1])
         fix["resolves"] = after.causal is not None and not any(
-            x.code == code and set(x.elements) & culprit for x in after.diagnostics)
+            x.code == code and set(x.elements) & culprit for x in after.diagnostics
+        )
     return fixes

@@ -3,7 +3,7 @@
 A :class:`StudyManager` (one per app, made by the study router's lifespan) owns the process pool
 (``BONDSTUDIO_STUDY_WORKERS`` processes, started on the first study, kept warm so that each
 worker's analysis cache makes later runs re-integrations only) and the studies, each a
-:class:`StudyJob` run by :func:`bondstudio.study.run_study` in a thread of its own.
+:class:`StudyJob` run by :func:`bondstudio.analyses.study.run_study` in a thread of its own.
 
 With ``BONDSTUDIO_DASK_SCHEDULER`` the runs go to that Dask cluster instead (same contract).
 
@@ -29,15 +29,15 @@ from collections import OrderedDict
 from collections.abc import AsyncIterator
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from typing import Any
 
-from bondstudio.api.errors import ApiError, Problem
-from bondstudio.diagnostics import ModelError
+from bondstudio.analyses.study import Study, dask_executor, run_study
+from bondstudio.core.diagnostics import ModelError
+from bondstudio.services.problems import ApiError, Problem
 from bondstudio.settings import Settings
-from bondstudio.study import Study, dask_executor, run_study
 
-log = logging.getLogger("bondstudio.api.studies")
+log = logging.getLogger("bondstudio.services.jobs")
 
 #: Finished studies kept for ``GET /api/studies/{id}``; older ones are forgotten.
 KEPT = 64
@@ -54,7 +54,7 @@ TIMEOUT_FAIL_FAST = 2
 
 
 def _now() -> str:
-    return datetime.now(timezone.utc).isoformat(timespec="milliseconds").replace("+00:00", "Z")
+    return datetime.now(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
 
 
 class _Tracked(Executor):
@@ -107,8 +107,9 @@ class _Tracked(Executor):
         self.cancel()
 
     def broken(self) -> bool:
-        return any(f.done() and not f.cancelled() and isinstance(f.exception(), BrokenProcessPool)
-                   for f in self.futures)
+        return any(
+            f.done() and not f.cancelled() and isinstance(f.exception(), BrokenProcessPool) for f in self.futures
+        )
 
 
 def _timed_out(future: Future) -> bool:
@@ -149,9 +150,15 @@ class StudyJob:
         with self._lock:
             seconds = None if self._t0 is None else (self._t1 or time.perf_counter()) - self._t0
             return {
-                "id": self.id, "status": self.status, "done": self.done, "total": self.total,
-                "created_at": self.created_at, "started_at": self.started_at, "finished_at": self.finished_at,
-                "seconds": seconds, "progress": self.progress_url,
+                "id": self.id,
+                "status": self.status,
+                "done": self.done,
+                "total": self.total,
+                "created_at": self.created_at,
+                "started_at": self.started_at,
+                "finished_at": self.finished_at,
+                "seconds": seconds,
+                "progress": self.progress_url,
                 "result": self.result if result else None,
                 "detail": [p.model_dump() for p in self.problems] if self.problems else None,
             }
@@ -218,12 +225,14 @@ class StudyManager:
                 try:
                     self._pool = dask_executor(self.settings.dask_scheduler)
                 except ImportError:
-                    raise RuntimeError("BONDSTUDIO_DASK_SCHEDULER is set but dask[distributed] is not installed") from None
+                    raise RuntimeError(
+                        "BONDSTUDIO_DASK_SCHEDULER is set but dask[distributed] is not installed"
+                    ) from None
             elif self._pool is None:
                 # forkserver: workers start from a clean process, not a fork of this threaded
                 # server, and with the engine already imported.
                 ctx = multiprocessing.get_context("forkserver")
-                ctx.set_forkserver_preload(["bondstudio.study"])
+                ctx.set_forkserver_preload(["bondstudio.analyses.study"])
                 self._pool = ProcessPoolExecutor(max_workers=self.settings.study_workers, mp_context=ctx)
             return self._pool
 
@@ -243,16 +252,31 @@ class StudyManager:
                 raise ApiError.one(503, "busy", "the server is shutting down", hint="try again in a moment")
             unfinished = sum(not j.finished for j in self.jobs.values())
             if unfinished >= 2 * self.settings.max_studies:
-                raise ApiError(429, [Problem(
-                    code="busy", message=f"{unfinished} studies are running or waiting, the most this server takes",
-                    hint="wait for one to finish (or cancel one), or raise BONDSTUDIO_MAX_STUDIES")],
-                    headers={"Retry-After": "5"})
+                raise ApiError(
+                    429,
+                    [
+                        Problem(
+                            code="busy",
+                            message=f"{unfinished} studies are running or waiting, the most this server takes",
+                            hint="wait for one to finish (or cancel one), or raise BONDSTUDIO_MAX_STUDIES",
+                        )
+                    ],
+                    headers={"Retry-After": "5"},
+                )
             mine = sum(not j.finished and j.client == client for j in self.jobs.values())
             if client is not None and mine >= self.settings.client_studies:
-                raise ApiError(429, [Problem(
-                    code="client-limit", message=f"you have {mine} studies running or waiting, the most one client may",
-                    hint="wait for one to finish (or cancel one with DELETE /api/studies/{id}), "
-                         "or raise BONDSTUDIO_CLIENT_STUDIES")], headers={"Retry-After": "5"})
+                raise ApiError(
+                    429,
+                    [
+                        Problem(
+                            code="client-limit",
+                            message=f"you have {mine} studies running or waiting, the most one client may",
+                            hint="wait for one to finish (or cancel one with DELETE /api/studies/{id}), "
+                            "or raise BONDSTUDIO_CLIENT_STUDIES",
+                        )
+                    ],
+                    headers={"Retry-After": "5"},
+                )
             job = StudyJob(study, self.progress_url, client)
             self.jobs[job.id] = job
             self._forget_old()
@@ -262,8 +286,13 @@ class StudyManager:
     def get(self, study_id: str) -> StudyJob:
         job = self.jobs.get(study_id)
         if job is None:
-            raise ApiError.one(404, "not-found", f"no study {study_id!r} (finished studies are kept for a while only)",
-                               field="path.id", hint="start it again with POST /api/studies")
+            raise ApiError.one(
+                404,
+                "not-found",
+                f"no study {study_id!r} (finished studies are kept for a while only)",
+                field="path.id",
+                hint="start it again with POST /api/studies",
+            )
         return job
 
     def cancel(self, study_id: str) -> StudyJob:
@@ -294,7 +323,7 @@ class StudyManager:
 
     def _forget_old(self) -> None:
         finished = [k for k, j in self.jobs.items() if j.finished]
-        for key in finished[:max(0, len(finished) - KEPT)]:
+        for key in finished[: max(0, len(finished) - KEPT)]:
             del self.jobs[key]
 
     def _run(self, job: StudyJob) -> None:
@@ -349,8 +378,16 @@ class StudyManager:
                 job.update(status="done", result=data)
         except Exception as exc:  # reported in the study's status, never lost in a thread
             log.exception("study %s failed", job.id)
-            job.update(status="failed", problems=[Problem(
-                code="study-failed", message=f"the study failed: {exc}", hint="please report it with the request")])
+            job.update(
+                status="failed",
+                problems=[
+                    Problem(
+                        code="study-failed",
+                        message=f"the study failed: {exc}",
+                        hint="please report it with the request",
+                    )
+                ],
+            )
         finally:
             self._slots.release()
 
@@ -376,22 +413,29 @@ class _Pace:
             per_run = (now - self.first) / (done - 1)
             projected = elapsed + per_run * (total - done)
             if projected > self.budget:
-                return _over(f"at its pace ({done} of {total} runs in {elapsed:.1f} s) the study would take "
-                             f"about {projected:.0f} s, more than its budget of {self.budget:g} s")
+                return _over(
+                    f"at its pace ({done} of {total} runs in {elapsed:.1f} s) the study would take "
+                    f"about {projected:.0f} s, more than its budget of {self.budget:g} s"
+                )
         return None
 
 
 def _over(message: str) -> Problem:
-    return Problem(code="study-budget", message=f"{message}, so it was stopped",
-                   hint="use fewer points, a shorter t_end or fewer output points, or raise BONDSTUDIO_STUDY_BUDGET")
+    return Problem(
+        code="study-budget",
+        message=f"{message}, so it was stopped",
+        hint="use fewer points, a shorter t_end or fewer output points, or raise BONDSTUDIO_STUDY_BUDGET",
+    )
 
 
 def _timing_out(time_budget: float) -> Problem:
-    return Problem(code="runs-over-budget",
-                   message=f"the first {TIMEOUT_FAIL_FAST} runs each ran past the time budget of {time_budget:g} s, "
-                           "so the study was stopped (every run would hold a worker as long)",
-                   hint="try one run with POST /api/simulate: shorten t_end, loosen the tolerances or choose a "
-                        "stiff method (LSODA, Radau, BDF)")
+    return Problem(
+        code="runs-over-budget",
+        message=f"the first {TIMEOUT_FAIL_FAST} runs each ran past the time budget of {time_budget:g} s, "
+        "so the study was stopped (every run would hold a worker as long)",
+        hint="try one run with POST /api/simulate: shorten t_end, loosen the tolerances or choose a "
+        "stiff method (LSODA, Radau, BDF)",
+    )
 
 
 def _failing(executor: _Tracked) -> Problem:
@@ -399,8 +443,11 @@ def _failing(executor: _Tracked) -> Problem:
     diagnostics = getattr(first, "diagnostics", None)
     message = diagnostics[0].message if diagnostics else (str(first) or "see result.failures")
     hint = diagnostics[0].hint if diagnostics else None
-    return Problem(code="runs-failing", message=f"the first {FAIL_FAST} runs all failed, so the study was stopped: {message}",
-                   hint=hint or "try one run with POST /api/simulate at those parameters")
+    return Problem(
+        code="runs-failing",
+        message=f"the first {FAIL_FAST} runs all failed, so the study was stopped: {message}",
+        hint=hint or "try one run with POST /api/simulate at those parameters",
+    )
 
 
 def _without(data: dict[str, Any], executor: _Tracked, job: StudyJob) -> dict[str, Any]:
@@ -411,12 +458,19 @@ def _without(data: dict[str, Any], executor: _Tracked, job: StudyJob) -> dict[st
     def was_skipped(failure: dict[str, Any]) -> bool:
         # run_study reports a cancelled run as a failure with CancelledError's empty message
         diagnostics = failure["diagnostics"]
-        return (failure["parameters"] in skipped and len(diagnostics) == 1
-                and diagnostics[0].get("code") == "run-failed" and not diagnostics[0].get("message"))
+        return (
+            failure["parameters"] in skipped
+            and len(diagnostics) == 1
+            and diagnostics[0].get("code") == "run-failed"
+            and not diagnostics[0].get("message")
+        )
 
     return {**data, "failures": [f for f in data["failures"] if not was_skipped(f)]}
 
 
 def _lost() -> Problem:
-    return Problem(code="workers-lost", message="a worker process of the study pool died (out of memory?)",
-                   hint="run a smaller study, or fewer points per run; the pool has been restarted")
+    return Problem(
+        code="workers-lost",
+        message="a worker process of the study pool died (out of memory?)",
+        hint="run a smaller study, or fewer points per run; the pool has been restarted",
+    )

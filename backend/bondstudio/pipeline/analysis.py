@@ -5,7 +5,7 @@ could be placed, the diagnostics) so that the editor can show causality while a 
 being drawn. Two documents that differ only in parameter values, names, descriptions, layout or
 plots share one analysis, which is what makes re-simulating after a slider pull cheap.
 
-Every stage checks the deadline of the work in progress (``bondstudio.budget``): an analysis
+Every stage checks the deadline of the work in progress (``bondstudio.core.budget``): an analysis
 stopped past its budget, or because its client has gone, raises ``WorkStopped`` and is not
 cached (it says nothing about the model).
 """
@@ -19,14 +19,14 @@ from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any
 
-from bondstudio.budget import checkpoint
-from bondstudio.causality import CausalGraph, assign_causality
-from bondstudio.compiler import CompiledSystem, compile_system
-from bondstudio.diagnostics import Diagnostic, ModelError
-from bondstudio.equations import EquationSystem, derive_equations
-from bondstudio.graph import Graph, build_graph
+from bondstudio.core.budget import checkpoint
+from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
-from bondstudio.model.flatten import Flattening, flatten, needs_flattening
+from bondstudio.pipeline.causality import CausalGraph, assign_causality
+from bondstudio.pipeline.compiler import CompiledSystem, compile_system
+from bondstudio.pipeline.equations import EquationSystem, derive_equations
+from bondstudio.pipeline.flatten import Flattening, flatten, needs_flattening
+from bondstudio.pipeline.graph import Graph, build_graph
 
 
 @dataclass
@@ -97,7 +97,9 @@ def topology_key(doc: ModelDocument) -> str:
         data.pop(key, None)
     # a parameter's number stays out (a slider pull re-uses the analysis), its expression does
     # not: expressions are checked when the graph is built
-    data["parameters"] = {n: p["value"] if isinstance(p["value"], str) else None for n, p in data.get("parameters", {}).items()}
+    data["parameters"] = {
+        n: p["value"] if isinstance(p["value"], str) else None for n, p in data.get("parameters", {}).items()
+    }
     for el in data.get("elements", []):
         el.pop("description", None)  # labels stay: they name junction symbols in the equations
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
@@ -160,15 +162,17 @@ def flattened(doc: ModelDocument) -> Flattening:
     once, not at every simulation. A document without modules or vector bonds is its own."""
     if not needs_flattening(doc):
         return Flattening(doc)
-    text = json.dumps(doc.to_json_dict(), sort_keys=True)
+    # keyed by a hash: 128 documents at the 5 MB size limit would hold 640 MB of keys
+    text = json.dumps(doc.to_json_dict(), sort_keys=True, separators=(",", ":"))
+    key = hashlib.sha256(text.encode()).hexdigest()
     with _LOCK:
-        hit = _FLAT.get(text)
+        hit = _FLAT.get(key)
         if hit is not None:
-            _FLAT.move_to_end(text)
+            _FLAT.move_to_end(key)
             return hit
     flat = flatten(doc)
     with _LOCK:
-        _FLAT[text] = flat
+        _FLAT[key] = flat
         while len(_FLAT) > _CACHE_SIZE:
             _FLAT.popitem(last=False)
     return flat

@@ -3,7 +3,7 @@
 Two expansions, in this order:
 
 1. **Modules.** An element of a module type (``RigidBody``, ``CompliantJoint`` from
-   ``bondstudio.mechanics``, or ``module`` naming a submodel of the document's ``modules``) is
+   ``bondstudio.elements.modules``, or ``module`` naming a submodel of the document's ``modules``) is
    replaced by the submodel's bond graph. Inner ids and names get the instance's prefix
    (``link1__w``), the submodel's parameters become model parameters (``link1__m``) whose values
    are the instance's, and outer bonds to the instance's ports are attached to the inner elements
@@ -30,9 +30,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-from bondstudio import expressions as ex
-from bondstudio.budget import checkpoint
-from bondstudio.diagnostics import Diagnostic, ModelError
+from bondstudio.core import expressions as ex
+from bondstudio.core.budget import checkpoint
+from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument, Submodel
 
 MAX_DEPTH = 8
@@ -66,7 +66,7 @@ class Flattening:
 
 def module_types() -> dict[str, Callable[[dict[str, Any]], Submodel]]:
     """The library's module types: name -> function building the submodel of an instance."""
-    from bondstudio import mechanics
+    from bondstudio.elements import modules as mechanics
 
     return {name: m.build for name, m in mechanics.MODULE_TYPES.items()}
 
@@ -116,7 +116,9 @@ def _rename_text(value: Any, rename_name: Callable[[str], str], rename_owner: Ca
         tree = ex.parse(value)
     except ex.ExpressionError as exc:
         raise ModelError([Diagnostic("bad-expression", f"{where}: {exc}", field=where)]) from None
-    return ex.unparse(tree, lambda n: rename_name(n.name) if isinstance(n, ex.Name) else f"{rename_owner(n.owner)}.{n.attr}")
+    return ex.unparse(
+        tree, lambda n: rename_name(n.name) if isinstance(n, ex.Name) else f"{rename_owner(n.owner)}.{n.attr}"
+    )
 
 
 # --------------------------------------------------------------------------------------------
@@ -137,8 +139,15 @@ def _expand_modules(data: dict[str, Any], doc: ModelDocument, record: dict[str, 
         if not instances:
             return
         if depth == MAX_DEPTH:
-            raise ModelError([Diagnostic("module-depth", f"modules nest more than {MAX_DEPTH} deep",
-                                         elements=tuple(el["id"] for el in instances))])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "module-depth",
+                        f"modules nest more than {MAX_DEPTH} deep",
+                        elements=tuple(el["id"] for el in instances),
+                    )
+                ]
+            )
         ends: dict[str, list[tuple[dict[str, Any], str]]] = {}
         for bond in data["bonds"]:
             for end in ("from", "to"):
@@ -170,12 +179,22 @@ def _submodel_of(el: dict[str, Any], doc: ModelDocument, types) -> Submodel:
         except ModelError:
             raise
         except (KeyError, TypeError, ValueError) as exc:
-            raise ModelError([Diagnostic("bad-module", f"element {el['id']}: {el['type']}: {exc}", elements=(el["id"],))]) from None
+            raise ModelError(
+                [Diagnostic("bad-module", f"element {el['id']}: {el['type']}: {exc}", elements=(el["id"],))]
+            ) from None
     name = el.get("module")
     if not name or name not in doc.modules:
         known = ", ".join(doc.modules) or "none"
-        raise ModelError([Diagnostic("unknown-module", f"element {el['id']}: module {name!r} is not in the document's modules (it has: {known})",
-                                     elements=(el["id"],), field="module")])
+        raise ModelError(
+            [
+                Diagnostic(
+                    "unknown-module",
+                    f"element {el['id']}: module {name!r} is not in the document's modules (it has: {known})",
+                    elements=(el["id"],),
+                    field="module",
+                )
+            ]
+        )
     return doc.modules[name]
 
 
@@ -191,9 +210,9 @@ class Expansion:
     elements: int
     bonds: int
     #: (instance path, module name, that instance's own Expansion) of the largest instance.
-    largest: tuple[tuple[str, ...], str, "Expansion"] | None = None
+    largest: tuple[tuple[str, ...], str, Expansion] | None = None
 
-    def culprit(self, max_elements: int, max_bonds: int) -> tuple[tuple[str, ...], str, "Expansion"] | None:
+    def culprit(self, max_elements: int, max_bonds: int) -> tuple[tuple[str, ...], str, Expansion] | None:
         """The innermost instance that alone is past a limit, following the largest instances
         down; else the largest instance at the top (many instances that only add up)."""
         found, node = None, self
@@ -213,16 +232,28 @@ class Expansion:
         total, limit = (self.elements, max_elements) if what == "elements" else (self.bonds, max_bonds)
         culprit = self.culprit(max_elements, max_bonds)
         if culprit is None:  # only vector bonds: no module to name
-            raise ModelError([Diagnostic("too-large-expansion", f"the model's vector bonds expand to {total} scalar {what}, "
-                                         f"more than the limit of {limit}", hint="use fewer or smaller vector bonds")])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "too-large-expansion",
+                        f"the model's vector bonds expand to {total} scalar {what}, more than the limit of {limit}",
+                        hint="use fewer or smaller vector bonds",
+                    )
+                ]
+            )
         path, name, sub = culprit
-        raise ModelError([Diagnostic(
-            "too-large-expansion",
-            f"module {name} (instance {'/'.join(path)}) expands to {sub.elements} elements and {sub.bonds} bonds; "
-            f"the whole model to {self.elements} elements and {self.bonds} bonds, more {what} than the limit of {limit}",
-            elements=(path[0],), field=None if name in module_types() else f"{field}.{name}",
-            hint="nest fewer instances of the module (each level multiplies them), or raise BONDSTUDIO_MAX_ELEMENTS / _MAX_BONDS",
-        )])
+        raise ModelError(
+            [
+                Diagnostic(
+                    "too-large-expansion",
+                    f"module {name} (instance {'/'.join(path)}) expands to {sub.elements} elements and {sub.bonds} bonds; "
+                    f"the whole model to {self.elements} elements and {self.bonds} bonds, more {what} than the limit of {limit}",
+                    elements=(path[0],),
+                    field=None if name in module_types() else f"{field}.{name}",
+                    hint="nest fewer instances of the module (each level multiplies them), or raise BONDSTUDIO_MAX_ELEMENTS / _MAX_BONDS",
+                )
+            ]
+        )
 
 
 def expansion(doc: ModelDocument) -> Expansion:
@@ -236,9 +267,17 @@ def expansion(doc: ModelDocument) -> Expansion:
 
     def of_module(name: str, trail: tuple[str, ...]) -> Expansion:
         if name in trail:
-            loop = " > ".join((*trail[trail.index(name):], name))
-            raise ModelError([Diagnostic("module-cycle", f"module {name} contains itself ({loop})",
-                                         field=f"modules.{name}", hint="a module may not use itself, directly or through others")])
+            loop = " > ".join((*trail[trail.index(name) :], name))
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "module-cycle",
+                        f"module {name} contains itself ({loop})",
+                        field=f"modules.{name}",
+                        hint="a module may not use itself, directly or through others",
+                    )
+                ]
+            )
         if name not in memo:
             sub = doc.modules[name]
             memo[name] = of_graph(sub.elements, sub.bonds, (*trail, name))
@@ -320,12 +359,30 @@ def instance_submodel(doc: ModelDocument, path: list[str]) -> ModuleInstance:
     for i, eid in enumerate(path):
         el = next((e for e in elements if e["id"] == eid), None)
         if el is None:
-            raise ModelError([Diagnostic("unknown-element", f"element {eid}: there is no element {eid} in {where}",
-                                         elements=(eid,), field=f"path[{i}]", hint="name a module element of the graph")])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "unknown-element",
+                        f"element {eid}: there is no element {eid} in {where}",
+                        elements=(eid,),
+                        field=f"path[{i}]",
+                        hint="name a module element of the graph",
+                    )
+                ]
+            )
         if el["type"] != "module" and el["type"] not in types:
             known = ", ".join([*types, "module"])
-            raise ModelError([Diagnostic("not-a-module", f"element {eid}: a {el['type']} is not a module and has no inner graph",
-                                         elements=(eid,), field=f"path[{i}]", hint=f"open an element of a module type ({known})")])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "not-a-module",
+                        f"element {eid}: a {el['type']} is not a module and has no inner graph",
+                        elements=(eid,),
+                        field=f"path[{i}]",
+                        hint=f"open an element of a module type ({known})",
+                    )
+                ]
+            )
         sub = _submodel_of(el, doc, types)
         found = ModuleInstance(list(path[: i + 1]), el, sub, bonds)
         inner = sub.model_dump(mode="json", by_alias=True, exclude_none=True)
@@ -336,8 +393,9 @@ def instance_submodel(doc: ModelDocument, path: list[str]) -> ModuleInstance:
     return found
 
 
-def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel,
-                 ends: list[tuple[dict[str, Any], str]]) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+def _instantiate(
+    data: dict[str, Any], inst: dict[str, Any], sub: Submodel, ends: list[tuple[dict[str, Any], str]]
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     """One module element's prefixed inner graph: its parameters, observers and outputs go into
     ``data``, the outer bonds at ``ends`` (bond, which end) are moved to the inner elements the
     ports name; returns the inner elements and bonds (the caller puts them in the graph)."""
@@ -361,9 +419,17 @@ def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel,
     overrides = dict(inst.get("parameters", {}))
     unknown = [k for k in overrides if k not in sub.parameters]
     if unknown and inst["type"] == "module":
-        raise ModelError([Diagnostic("unknown-parameter", f"element {iid}: the module has no parameter {unknown[0]!r} "
-                                     f"(it has: {', '.join(sub.parameters) or 'none'})", elements=(iid,),
-                                     field=f"parameters.{unknown[0]}")])
+        raise ModelError(
+            [
+                Diagnostic(
+                    "unknown-parameter",
+                    f"element {iid}: the module has no parameter {unknown[0]!r} "
+                    f"(it has: {', '.join(sub.parameters) or 'none'})",
+                    elements=(iid,),
+                    field=f"parameters.{unknown[0]}",
+                )
+            ]
+        )
     # A library module's parameters already hold the instance's expressions (outer names); a user
     # submodel's defaults are written in its own names.
     library = inst["type"] != "module"
@@ -382,7 +448,9 @@ def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel,
         d["id"] = prefix + e.id
         if e.label:
             d["label"] = prefix + e.label  # symbols in the equations name the instance
-        d["parameters"] = {k: _rename_text(v, name, owner, f"{d['id']}.parameters.{k}") for k, v in e.parameters.items()}
+        d["parameters"] = {
+            k: _rename_text(v, name, owner, f"{d['id']}.parameters.{k}") for k, v in e.parameters.items()
+        }
         if e.initial is not None:
             d["initial"] = _rename_text(e.initial, name, owner, f"{d['id']}.initial")
         if e.points:
@@ -394,15 +462,20 @@ def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel,
         d["id"], d["from"], d["to"] = prefix + b.id, owner(b.from_), owner(b.to)
         new_bonds.append(d)
     for o in sub.observers:
-        data.setdefault("observers", []).append({
-            "name": prefix + o.name, "integrand": _rename_text(o.integrand, name, owner, f"{iid}.observers.{o.name}"),
-            "initial": _rename_text(o.initial, name, owner, f"{iid}.observers.{o.name}.initial"),
-            "unit": o.unit, "description": f"{iid}: {o.description}".strip(": "),
-        })
+        data.setdefault("observers", []).append(
+            {
+                "name": prefix + o.name,
+                "integrand": _rename_text(o.integrand, name, owner, f"{iid}.observers.{o.name}"),
+                "initial": _rename_text(o.initial, name, owner, f"{iid}.observers.{o.name}.initial"),
+                "unit": o.unit,
+                "description": f"{iid}: {o.description}".strip(": "),
+            }
+        )
     for oname, out in sub.outputs.items():
         data.setdefault("outputs", {})[prefix + oname] = {
             "expression": _rename_text(out.expression, name, owner, f"{iid}.outputs.{oname}"),
-            "unit": out.unit, "description": f"{iid}: {out.description}".strip(": "),
+            "unit": out.unit,
+            "description": f"{iid}: {out.description}".strip(": "),
         }
 
     # outer bonds to the instance's ports
@@ -411,12 +484,30 @@ def _instantiate(data: dict[str, Any], inst: dict[str, Any], sub: Submodel,
         port = sub.ports.get(port_name) if port_name else None
         if port is None:
             known = ", ".join(sub.ports) or "none"
-            raise ModelError([Diagnostic("bad-port", f"bond {bond['id']}: {inst['type']} {iid} has no port {port_name!r} (its ports: {known})",
-                                         bonds=(bond["id"],), elements=(iid,), field=f"bonds.{bond['id']}.{end}_port")])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "bad-port",
+                        f"bond {bond['id']}: {inst['type']} {iid} has no port {port_name!r} (its ports: {known})",
+                        bonds=(bond["id"],),
+                        elements=(iid,),
+                        field=f"bonds.{bond['id']}.{end}_port",
+                    )
+                ]
+            )
         dim = bond.get("dimension", 1)
         if dim != port.dimension:
-            raise ModelError([Diagnostic("bad-dimension", f"bond {bond['id']}: port {port_name} of {iid} has dimension {port.dimension}, the bond {dim}",
-                                         bonds=(bond["id"],), elements=(iid,), field=f"bonds.{bond['id']}.dimension")])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "bad-dimension",
+                        f"bond {bond['id']}: port {port_name} of {iid} has dimension {port.dimension}, the bond {dim}",
+                        bonds=(bond["id"],),
+                        elements=(iid,),
+                        field=f"bonds.{bond['id']}.dimension",
+                    )
+                ]
+            )
         bond[end] = prefix + port.element
         if port.port:
             bond[f"{end}_port"] = port.port
@@ -453,14 +544,24 @@ def _inverse(m: list[list[Any]], where: str) -> list[list[str]]:
         det = f"({_p(a)}*{_p(d)} - {_p(b)}*{_p(c)})"
         return [[f"{_p(d)}/{det}", f"-{_p(b)}/{det}"], [f"-{_p(c)}/{det}", f"{_p(a)}/{det}"]]
     if n == 3:
+
         def c(i, j):  # cofactor
             r = [k for k in range(3) if k != i]
             s = [k for k in range(3) if k != j]
             minor = f"({_p(m[r[0]][s[0]])}*{_p(m[r[1]][s[1]])} - {_p(m[r[0]][s[1]])}*{_p(m[r[1]][s[0]])})"
             return minor if (i + j) % 2 == 0 else f"(-{minor})"
+
         det = "(" + " + ".join(f"{_p(m[0][j])}*{c(0, j)}" for j in range(3)) + ")"
         return [[f"{c(j, i)}/{det}" for j in range(3)] for i in range(3)]
-    raise ModelError([Diagnostic("bad-matrix", f"{where}: a full matrix above 3x3 cannot be inverted here; give a diagonal one", field=where)])
+    raise ModelError(
+        [
+            Diagnostic(
+                "bad-matrix",
+                f"{where}: a full matrix above 3x3 cannot be inverted here; give a diagonal one",
+                field=where,
+            )
+        ]
+    )
 
 
 def _matrix(value: Any, n: int, where: str, element: str) -> list[list[Any]] | None:
@@ -469,11 +570,28 @@ def _matrix(value: Any, n: int, where: str, element: str) -> list[list[Any]] | N
         return None
     if all(not isinstance(v, list) for v in value):
         if len(value) != n:
-            raise ModelError([Diagnostic("bad-dimension", f"element {element}: {where} has {len(value)} entries, the bond {n}",
-                                         elements=(element,), field=where)])
+            raise ModelError(
+                [
+                    Diagnostic(
+                        "bad-dimension",
+                        f"element {element}: {where} has {len(value)} entries, the bond {n}",
+                        elements=(element,),
+                        field=where,
+                    )
+                ]
+            )
         return [[value[i] if i == j else 0 for j in range(n)] for i in range(n)]
     if len(value) != n or any(not isinstance(r, list) or len(r) != n for r in value):
-        raise ModelError([Diagnostic("bad-dimension", f"element {element}: {where} must be a {n}x{n} matrix", elements=(element,), field=where)])
+        raise ModelError(
+            [
+                Diagnostic(
+                    "bad-dimension",
+                    f"element {element}: {where} must be a {n}x{n} matrix",
+                    elements=(element,),
+                    field=where,
+                )
+            ]
+        )
     return value
 
 
@@ -481,7 +599,9 @@ def _sum(terms: list[str]) -> str:
     return " + ".join(terms) if terms else "0"
 
 
-def _expand_vectors(data: dict[str, Any], vector_bonds: dict[str, list[str]], vector_elements: dict[str, list[str]]) -> None:
+def _expand_vectors(
+    data: dict[str, Any], vector_bonds: dict[str, list[str]], vector_elements: dict[str, list[str]]
+) -> None:
     elements = {e["id"]: e for e in data["elements"]}
     bonds = data["bonds"]
     problems: list[Diagnostic] = []
@@ -498,9 +618,15 @@ def _expand_vectors(data: dict[str, Any], vector_bonds: dict[str, list[str]], ve
             port = b.get(f"{end}_port")
             key = el_id if el["type"] not in TWO_PORTS else f"{el_id}:{port}"
             if key in dim_of and dim_of[key] != n and el["type"] in JUNCTIONS:
-                problems.append(Diagnostic("bad-dimension", f"junction {el_id} joins bonds of dimensions {dim_of[key]} and {n}",
-                                           elements=(el_id,), bonds=(b["id"],),
-                                           hint="attach a scalar bond to one component (e.g. J_z), or use an MTF projection"))
+                problems.append(
+                    Diagnostic(
+                        "bad-dimension",
+                        f"junction {el_id} joins bonds of dimensions {dim_of[key]} and {n}",
+                        elements=(el_id,),
+                        bonds=(b["id"],),
+                        hint="attach a scalar bond to one component (e.g. J_z), or use an MTF projection",
+                    )
+                )
             dim_of[key] = n
     for b in bonds:  # a scalar bond that names one component (w_z) makes its junction a vector one
         for end in ("from", "to"):
@@ -581,7 +707,9 @@ def _set_port(bond: dict[str, Any], end: str, port: str | None) -> None:
         bond.pop(f"{end}_port", None)
 
 
-def _one_port_field(el: dict[str, Any], n: int, bonds: list[dict[str, Any]], problems: list[Diagnostic]) -> list[dict[str, Any]]:
+def _one_port_field(
+    el: dict[str, Any], n: int, bonds: list[dict[str, Any]], problems: list[Diagnostic]
+) -> list[dict[str, Any]]:
     eid, etype = el["id"], el["type"]
     comps = components(n)
     params = el.get("parameters", {})
@@ -592,16 +720,25 @@ def _one_port_field(el: dict[str, Any], n: int, bonds: list[dict[str, Any]], pro
     for i, part in enumerate(parts):
         if isinstance(initial, list):
             if len(initial) != n:
-                problems.append(Diagnostic("bad-dimension", f"element {eid}: initial has {len(initial)} entries, the bond {n}",
-                                           elements=(eid,), field="initial"))
+                problems.append(
+                    Diagnostic(
+                        "bad-dimension",
+                        f"element {eid}: initial has {len(initial)} entries, the bond {n}",
+                        elements=(eid,),
+                        field="initial",
+                    )
+                )
             else:
                 part["initial"] = initial[i]
         elif initial is not None:
             part["initial"] = initial
         if el.get("label"):
             part["label"] = f"{el['label']}_{comps[i]}"
-    coupled = {"I": ("inertance", "flow_law", "p"), "C": ("stiffness", "effort_law", "q"),
-               "R": ("resistance", "effort_law", None)}
+    coupled = {
+        "I": ("inertance", "flow_law", "p"),
+        "C": ("stiffness", "effort_law", "q"),
+        "R": ("resistance", "effort_law", None),
+    }
     for pname, value in params.items():
         matrix = _matrix(value, n, f"parameters.{pname}", eid)
         if matrix is None:
@@ -610,8 +747,14 @@ def _one_port_field(el: dict[str, Any], n: int, bonds: list[dict[str, Any]], pro
             continue
         if all(_is_zero(matrix[i][j]) for i in range(n) for j in range(n) if i != j) or etype in ("Se", "Sf"):
             if etype in ("Se", "Sf") and not all(_is_zero(matrix[i][j]) for i in range(n) for j in range(n) if i != j):
-                problems.append(Diagnostic("bad-dimension", f"element {eid}: a source takes a vector, not a matrix",
-                                           elements=(eid,), field=f"parameters.{pname}"))
+                problems.append(
+                    Diagnostic(
+                        "bad-dimension",
+                        f"element {eid}: a source takes a vector, not a matrix",
+                        elements=(eid,),
+                        field=f"parameters.{pname}",
+                    )
+                )
             for i, part in enumerate(parts):
                 part["parameters"][pname] = matrix[i][i]
             continue
@@ -620,8 +763,14 @@ def _one_port_field(el: dict[str, Any], n: int, bonds: list[dict[str, Any]], pro
         if etype == "I" and pname == "inertance":
             matrix = _inverse(matrix, f"elements.{eid}.parameters.inertance")
         if etype not in coupled or coupled[etype][0] != pname:
-            problems.append(Diagnostic("bad-matrix", f"element {eid}: parameter {pname} cannot be a matrix",
-                                       elements=(eid,), field=f"parameters.{pname}"))
+            problems.append(
+                Diagnostic(
+                    "bad-matrix",
+                    f"element {eid}: parameter {pname} cannot be a matrix",
+                    elements=(eid,),
+                    field=f"parameters.{pname}",
+                )
+            )
             continue
         _, law, state = coupled[etype]
         for i, part in enumerate(parts):
@@ -648,19 +797,38 @@ def _two_port_field(el: dict[str, Any], n1: int, n2: int, p1_in: bool, p2_out: b
     modulus = params.get("modulus", 1.0)
     if not isinstance(modulus, list):
         if n1 != n2:
-            problems.append(Diagnostic("bad-dimension", f"element {eid}: ports of dimensions {n1} and {n2} need a {n2}x{n1} matrix modulus",
-                                       elements=(eid,), field="parameters.modulus"))
+            problems.append(
+                Diagnostic(
+                    "bad-dimension",
+                    f"element {eid}: ports of dimensions {n1} and {n2} need a {n2}x{n1} matrix modulus",
+                    elements=(eid,),
+                    field="parameters.modulus",
+                )
+            )
             return [], None
         comps = components(n1)
         parts = [{"id": f"{eid}_{c}", "type": etype, "parameters": dict(params)} for c in comps]
         return parts, (lambda port, i: (f"{eid}_{comps[i]}", port))
     if etype not in ("TF", "MTF"):
-        problems.append(Diagnostic("bad-matrix", f"element {eid}: only TF and MTF take a matrix modulus", elements=(eid,), field="parameters.modulus"))
+        problems.append(
+            Diagnostic(
+                "bad-matrix",
+                f"element {eid}: only TF and MTF take a matrix modulus",
+                elements=(eid,),
+                field="parameters.modulus",
+            )
+        )
         return [], None
     rows = modulus if isinstance(modulus[0], list) else [modulus]
     if len(rows) != n2 or any(len(r) != n1 for r in rows):
-        problems.append(Diagnostic("bad-dimension", f"element {eid}: the modulus must be {n2}x{n1} (rows: port p2, columns: port p1)",
-                                   elements=(eid,), field="parameters.modulus"))
+        problems.append(
+            Diagnostic(
+                "bad-dimension",
+                f"element {eid}: the modulus must be {n2}x{n1} (rows: port p2, columns: port p1)",
+                elements=(eid,),
+                field="parameters.modulus",
+            )
+        )
         return [], None
     c1, c2 = components(n1), components(n2)
     parts: list[dict[str, Any]] = []
@@ -668,16 +836,28 @@ def _two_port_field(el: dict[str, Any], n1: int, n2: int, p1_in: bool, p2_out: b
     for j in range(n1):
         if all(_is_zero(rows[i][j]) for i in range(n2)):
             inside_in[j] = (f"{eid}__free_{c1[j]}", None)
-            parts.append({"id": f"{eid}__free_{c1[j]}", "type": "Se", "parameters": {"effort": 0.0},
-                          "description": f"{eid}: no effort on component {c1[j]} of p1 (zero column)"})
+            parts.append(
+                {
+                    "id": f"{eid}__free_{c1[j]}",
+                    "type": "Se",
+                    "parameters": {"effort": 0.0},
+                    "description": f"{eid}: no effort on component {c1[j]} of p1 (zero column)",
+                }
+            )
         else:
             inside_in[j] = (f"{eid}__in_{c1[j]}", None)
             parts.append({"id": f"{eid}__in_{c1[j]}", "type": "1"})
     for i in range(n2):
         if all(_is_zero(rows[i][j]) for j in range(n1)):
             inside_out[i] = (f"{eid}__none_{c2[i]}", None)
-            parts.append({"id": f"{eid}__none_{c2[i]}", "type": "Sf", "parameters": {"flow": 0.0},
-                          "description": f"{eid}: no flow on component {c2[i]} of p2 (zero row)"})
+            parts.append(
+                {
+                    "id": f"{eid}__none_{c2[i]}",
+                    "type": "Sf",
+                    "parameters": {"flow": 0.0},
+                    "description": f"{eid}: no flow on component {c2[i]} of p2 (zero row)",
+                }
+            )
         else:
             inside_out[i] = (f"{eid}__out_{c2[i]}", None)
             parts.append({"id": f"{eid}__out_{c2[i]}", "type": "0"})
@@ -689,10 +869,16 @@ def _two_port_field(el: dict[str, Any], n1: int, n2: int, p1_in: bool, p2_out: b
             tid = f"{eid}__{c2[i]}{c1[j]}"
             parts.append({"id": tid, "type": "MTF", "parameters": {"modulus": rows[i][j]}})
             jin, jout = f"{eid}__in_{c1[j]}", f"{eid}__out_{c2[i]}"
-            field_bonds.append({"id": f"{tid}_in", "from": jin, "to": tid, "to_port": "p1"} if p1_in
-                               else {"id": f"{tid}_in", "from": tid, "from_port": "p1", "to": jin})
-            field_bonds.append({"id": f"{tid}_out", "from": tid, "from_port": "p2", "to": jout} if p2_out
-                               else {"id": f"{tid}_out", "from": jout, "to": tid, "to_port": "p2"})
+            field_bonds.append(
+                {"id": f"{tid}_in", "from": jin, "to": tid, "to_port": "p1"}
+                if p1_in
+                else {"id": f"{tid}_in", "from": tid, "from_port": "p1", "to": jin}
+            )
+            field_bonds.append(
+                {"id": f"{tid}_out", "from": tid, "from_port": "p2", "to": jout}
+                if p2_out
+                else {"id": f"{tid}_out", "from": jout, "to": tid, "to_port": "p2"}
+            )
     if parts:
         parts[0]["_bonds"] = field_bonds
 

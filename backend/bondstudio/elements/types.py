@@ -10,7 +10,7 @@ Port names: one-port elements have the single port ``p``; two-ports (TF, GY, MTF
 Module types (category ``module``: ``RigidBody``, ``CompliantJoint``) are described with the same
 ``ElementType``, plus their ports' dimensions (``module_ports``) and, for a RigidBody, the
 ``points`` that each become a port. Their table lives beside the functions that build their inner
-graphs (``bondstudio.mechanics``); ``ELEMENT_TYPES`` and ``element_type`` hold only the primitive
+graphs (``bondstudio.elements.modules``); ``ELEMENT_TYPES`` and ``element_type`` hold only the primitive
 elements that a flattened graph is made of.
 
 Laws of two-ports, written for bonds taking power in at ``p1`` and giving it out at ``p2``
@@ -120,9 +120,7 @@ class ElementType:
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
         d["ports"] = list(self.ports)
-        d["parameters"] = [
-            {**asdict(p), "variables": list(p.variables)} for p in self.parameters
-        ]
+        d["parameters"] = [{**asdict(p), "variables": list(p.variables)} for p in self.parameters]
         d["module_ports"] = [asdict(p) for p in self.module_ports]
         return d
 
@@ -134,32 +132,48 @@ ELEMENT_TYPES: dict[str, ElementType] = {
     t.type: t
     for t in [
         ElementType(
-            "Se", "Effort source", "source", "fixed-effort",
+            "Se",
+            "Effort source",
+            "source",
+            "fixed-effort",
             "Imposes effort on its bond: the causal stroke is at the far end.",
             "A force, torque, voltage or pressure given as a function of time.",
             parameters=(ParameterSpec("effort", _SOURCE_NOTE, "effort", 0.0, kind="law"),),
         ),
         ElementType(
-            "Sf", "Flow source", "source", "fixed-flow",
+            "Sf",
+            "Flow source",
+            "source",
+            "fixed-flow",
             "Imposes flow on its bond: the causal stroke is at the source.",
             "A velocity, angular velocity, current or volume flow given as a function of time.",
             parameters=(ParameterSpec("flow", _SOURCE_NOTE, "flow", 0.0, kind="law"),),
         ),
         ElementType(
-            "I", "Inertia", "storage", "preferred-integral",
+            "I",
+            "Inertia",
+            "storage",
+            "preferred-integral",
             "Integral causality preferred: receives effort, returns flow f = p/I (stroke at the I).",
             "Mass, moment of inertia, inductance. State: momentum p, dp/dt = e.",
             parameters=(
                 ParameterSpec("inertance", "Linear law f = p / I.", "effort*time/flow", 1.0, choice="law"),
                 ParameterSpec(
-                    "flow_law", "Nonlinear law: flow as an expression of the momentum p.", "flow",
-                    kind="law", variables=("p",), choice="law",
+                    "flow_law",
+                    "Nonlinear law: flow as an expression of the momentum p.",
+                    "flow",
+                    kind="law",
+                    variables=("p",),
+                    choice="law",
                 ),
             ),
             state="p",
         ),
         ElementType(
-            "C", "Capacitor / spring", "storage", "preferred-integral",
+            "C",
+            "Capacitor / spring",
+            "storage",
+            "preferred-integral",
             "Integral causality preferred: receives flow, returns effort (stroke at the far end).",
             "Spring, capacitor, tank. State: displacement q, dq/dt = f.",
             parameters=(
@@ -168,13 +182,19 @@ ELEMENT_TYPES: dict[str, ElementType] = {
                 ParameterSpec(
                     "effort_law",
                     "Nonlinear law: effort as an expression of the displacement q and the flow f.",
-                    "effort", kind="law", variables=("q", "f"), choice="law",
+                    "effort",
+                    kind="law",
+                    variables=("q", "f"),
+                    choice="law",
                 ),
             ),
             state="q",
         ),
         ElementType(
-            "R", "Resistor / damper", "resistor", "indifferent",
+            "R",
+            "Resistor / damper",
+            "resistor",
+            "indifferent",
             "Either causality: given flow returns effort, or given effort returns flow.",
             "Damper, bearing friction, electrical resistance. Dissipates power e*f.",
             parameters=(
@@ -182,49 +202,84 @@ ELEMENT_TYPES: dict[str, ElementType] = {
                 ParameterSpec(
                     "effort_law",
                     "Nonlinear law: effort as an expression of the flow f (and other model variables).",
-                    "effort", kind="law", variables=("f",), choice="law",
+                    "effort",
+                    kind="law",
+                    variables=("f",),
+                    choice="law",
                 ),
                 ParameterSpec(
                     "flow_law",
                     "Nonlinear law: flow as an expression of the effort e (and other model variables).",
-                    "flow", kind="law", variables=("e",), choice="law",
+                    "flow",
+                    kind="law",
+                    variables=("e",),
+                    choice="law",
                 ),
             ),
         ),
         ElementType(
-            "TF", "Transformer", "two-port", "transformer",
+            "TF",
+            "Transformer",
+            "two-port",
+            "transformer",
             "One port receives effort, the other imposes it.",
             "Lever, pulley, gear, electrical transformer: e1 = m e2, f2 = m f1.",
             ports=_MODULUS_PORTS,
             parameters=(ParameterSpec("modulus", "Constant modulus m (an expression of parameters).", "-", 1.0),),
-            min_bonds=2, max_bonds=2,
+            min_bonds=2,
+            max_bonds=2,
         ),
         ElementType(
-            "MTF", "Modulated transformer", "two-port", "transformer",
+            "MTF",
+            "Modulated transformer",
+            "two-port",
+            "transformer",
             "One port receives effort, the other imposes it.",
             "A transformer whose modulus depends on states or time: e1 = m e2, f2 = m f1.",
             ports=_MODULUS_PORTS,
-            parameters=(ParameterSpec("modulus", "Modulus m: an expression of any model variable.", "-", 1.0, kind="law"),),
-            modulated=True, min_bonds=2, max_bonds=2,
+            parameters=(
+                ParameterSpec("modulus", "Modulus m: an expression of any model variable.", "-", 1.0, kind="law"),
+            ),
+            modulated=True,
+            min_bonds=2,
+            max_bonds=2,
         ),
         ElementType(
-            "GY", "Gyrator", "two-port", "gyrator",
+            "GY",
+            "Gyrator",
+            "two-port",
+            "gyrator",
             "Both ports receive effort, or both impose it.",
             "DC motor, gyroscope coupling: e1 = r f2, e2 = r f1.",
             ports=_MODULUS_PORTS,
-            parameters=(ParameterSpec("modulus", "Constant modulus r (an expression of parameters).", "effort/flow", 1.0),),
-            min_bonds=2, max_bonds=2,
+            parameters=(
+                ParameterSpec("modulus", "Constant modulus r (an expression of parameters).", "effort/flow", 1.0),
+            ),
+            min_bonds=2,
+            max_bonds=2,
         ),
         ElementType(
-            "MGY", "Modulated gyrator", "two-port", "gyrator",
+            "MGY",
+            "Modulated gyrator",
+            "two-port",
+            "gyrator",
             "Both ports receive effort, or both impose it.",
             "A gyrator whose modulus depends on states or time: e1 = r f2, e2 = r f1.",
             ports=_MODULUS_PORTS,
-            parameters=(ParameterSpec("modulus", "Modulus r: an expression of any model variable.", "effort/flow", 1.0, kind="law"),),
-            modulated=True, min_bonds=2, max_bonds=2,
+            parameters=(
+                ParameterSpec(
+                    "modulus", "Modulus r: an expression of any model variable.", "effort/flow", 1.0, kind="law"
+                ),
+            ),
+            modulated=True,
+            min_bonds=2,
+            max_bonds=2,
         ),
         ElementType(
-            "NCTF", "Non-conservative transformer", "two-port", "transformer",
+            "NCTF",
+            "Non-conservative transformer",
+            "two-port",
+            "transformer",
             "As a transformer: one port receives effort, the other imposes it.",
             "Passes the motion on (f2 = m f1) but feeds back only a fraction of the effort "
             "(e1 = alpha m e2); an external source supplies the difference in power (paper Fig. 13).",
@@ -233,19 +288,30 @@ ELEMENT_TYPES: dict[str, ElementType] = {
                 ParameterSpec("modulus", "Flow ratio m.", "-", 1.0),
                 ParameterSpec("alpha", "Fraction of the effort fed back to port p1.", "-", 1.0),
             ),
-            min_bonds=2, max_bonds=2,
+            min_bonds=2,
+            max_bonds=2,
         ),
         ElementType(
-            "0", "0-junction", "junction", "common-effort",
+            "0",
+            "0-junction",
+            "junction",
+            "common-effort",
             "Exactly one bond brings the common effort; the flows sum to zero.",
             "Common effort (parallel connection): every bond has the same effort.",
-            ports=(), min_bonds=1, max_bonds=None,
+            ports=(),
+            min_bonds=1,
+            max_bonds=None,
         ),
         ElementType(
-            "1", "1-junction", "junction", "common-flow",
+            "1",
+            "1-junction",
+            "junction",
+            "common-flow",
             "Exactly one bond brings the common flow; the efforts sum to zero.",
             "Common flow (series connection): every bond has the same flow.",
-            ports=(), min_bonds=1, max_bonds=None,
+            ports=(),
+            min_bonds=1,
+            max_bonds=None,
         ),
     ]
 }
@@ -253,7 +319,7 @@ ELEMENT_TYPES: dict[str, ElementType] = {
 
 def element_type(name: str) -> ElementType | None:
     """The primitive element type of that name, or None (also for a module type: see
-    ``bondstudio.mechanics.module_type``)."""
+    ``bondstudio.elements.modules.module_type``)."""
     return ELEMENT_TYPES.get(name)
 
 

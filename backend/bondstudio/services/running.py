@@ -12,7 +12,7 @@ pool of its own, :class:`HeavyWork` (``BONDSTUDIO_MAX_SIMULATIONS`` threads, at 
 check and cheap reads: with runaway simulations and a queue on the default pool,
 ``/api/health`` had taken 8 s. ``run_heavy`` also watches the client: when it disconnects, the
 work's cancel flag is set, and the analysis checkpoints and the compiled right-hand side (see
-``bondstudio.budget``) stop it within one right-hand-side call.
+``bondstudio.core.budget``) stop it within one right-hand-side call.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import contextvars
 import dataclasses
 import math
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Awaitable, Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -30,25 +30,31 @@ from typing import Any, TypeVar
 
 import numpy as np
 import orjson
-from starlette.requests import Request
 
-from bondstudio import budget
-from bondstudio.api.deps import Services
-from bondstudio.api.errors import ApiError, Problem, problems_from_diagnostics
-from bondstudio.budget import Deadline, WorkStopped
-from bondstudio.diagnostics import Diagnostic, ModelError
-from bondstudio.engine import Analysis, analyze
-from bondstudio.expressions import ExpressionError
+from bondstudio.core import budget
+from bondstudio.core.budget import Deadline, WorkStopped
+from bondstudio.core.diagnostics import Diagnostic, ModelError
+from bondstudio.core.expressions import ExpressionError
 from bondstudio.model import ModelDocument
-from bondstudio.simulation import Result, SimulationTimeout, simulate
+from bondstudio.pipeline.analysis import Analysis, analyze
+from bondstudio.services.container import Services
+from bondstudio.services.problems import ApiError, Problem, problems_from_diagnostics
+from bondstudio.solving.simulate import Result, SimulationTimeout, simulate
 
 #: Codes of diagnostics that leave a graph well-formed: analysis answers 200 with ``ok: false``
 #: for these (the editor shows the strokes it could place); any other error is a malformed
 #: model (unknown element type, broken bond, bad expression, unknown name) and answers 422.
-CAUSAL_CODES = frozenset({
-    "causal-conflict", "derivative-causality", "algebraic-loop", "nonlinear-algebraic-loop",
-    "nonlinear-derivative-storage", "law-not-invertible", "not-analysable",
-})
+CAUSAL_CODES = frozenset(
+    {
+        "causal-conflict",
+        "derivative-causality",
+        "algebraic-loop",
+        "nonlinear-algebraic-loop",
+        "nonlinear-derivative-storage",
+        "law-not-invertible",
+        "not-analysable",
+    }
+)
 
 _REQUEST_FIELDS = ("t_end", "points", "method", "rtol", "atol", "max_step")
 
@@ -82,12 +88,28 @@ def analyzed(doc: ModelDocument, energy: bool = False, seconds: float | None = N
 
 def _stopped(exc: WorkStopped, seconds: float) -> ApiError:
     if exc.code == budget.CLIENT_GONE:  # nobody reads this answer; it ends the request
-        return ApiError(422, [Problem(code=budget.CLIENT_GONE, field="model", message="the client has gone; the work was stopped",
-                                      hint="send the request again")])
-    return ApiError(422, [Problem(
-        code=budget.ANALYSIS_BUDGET, field="model",
-        message=f"analysing the model took longer than the budget of {seconds:g} s and was stopped",
-        hint="make the model smaller (fewer module instances, fewer elements), or raise BONDSTUDIO_ANALYSIS_BUDGET")])
+        return ApiError(
+            422,
+            [
+                Problem(
+                    code=budget.CLIENT_GONE,
+                    field="model",
+                    message="the client has gone; the work was stopped",
+                    hint="send the request again",
+                )
+            ],
+        )
+    return ApiError(
+        422,
+        [
+            Problem(
+                code=budget.ANALYSIS_BUDGET,
+                field="model",
+                message=f"analysing the model took longer than the budget of {seconds:g} s and was stopped",
+                hint="make the model smaller (fewer module instances, fewer elements), or raise BONDSTUDIO_ANALYSIS_BUDGET",
+            )
+        ],
+    )
 
 
 def analysis_of(doc: ModelDocument, energy: bool = False, seconds: float | None = None) -> Analysis:
@@ -114,7 +136,7 @@ class SimulationOptions:
     energy: bool = False
 
     @classmethod
-    def of(cls, request: Any, **changes: Any) -> "SimulationOptions":
+    def of(cls, request: Any, **changes: Any) -> SimulationOptions:
         fields = {k: getattr(request, k) for k in cls.__dataclass_fields__ if hasattr(request, k)}
         return cls(**{**fields, **changes})
 
@@ -127,14 +149,16 @@ def _place(diagnostics: list[Diagnostic], overrides: dict[str, float]) -> list[P
         if field is None:  # about the model as a whole (time budget, integrator failure)
             out += problems_from_diagnostics([d], "model")
             continue
-        request_level = field in _REQUEST_FIELDS or d.code == "unknown-parameter" or (
-            field.startswith("parameters.") and field.split(".", 1)[1] in overrides
+        request_level = (
+            field in _REQUEST_FIELDS
+            or d.code == "unknown-parameter"
+            or (field.startswith("parameters.") and field.split(".", 1)[1] in overrides)
         )
         out += problems_from_diagnostics([d], "" if request_level else "model")
     return out
 
 
-def _check_limits(doc: ModelDocument, opts: SimulationOptions, services: Services) -> None:
+def check_limits(doc: ModelDocument, opts: SimulationOptions, services: Services) -> None:
     s = services.settings
     problems = []
     t_end = opts.t_end if opts.t_end is not None else doc.simulation.t_end
@@ -142,13 +166,23 @@ def _check_limits(doc: ModelDocument, opts: SimulationOptions, services: Service
     where_t = "t_end" if opts.t_end is not None else "model.simulation.t_end"
     where_n = "points" if opts.points is not None else "model.simulation.points"
     if t_end > s.max_t_end:
-        problems.append(Problem(code="out-of-range", field=where_t,
-                                message=f"t_end {t_end:g} s is longer than the limit of {s.max_t_end:g} s",
-                                hint="simulate a shorter span, or raise BONDSTUDIO_MAX_T_END"))
+        problems.append(
+            Problem(
+                code="out-of-range",
+                field=where_t,
+                message=f"t_end {t_end:g} s is longer than the limit of {s.max_t_end:g} s",
+                hint="simulate a shorter span, or raise BONDSTUDIO_MAX_T_END",
+            )
+        )
     if points > s.max_points:
-        problems.append(Problem(code="out-of-range", field=where_n,
-                                message=f"{points} points are more than the limit of {s.max_points}",
-                                hint="ask for fewer points, or raise BONDSTUDIO_MAX_POINTS"))
+        problems.append(
+            Problem(
+                code="out-of-range",
+                field=where_n,
+                message=f"{points} points are more than the limit of {s.max_points}",
+                hint="ask for fewer points, or raise BONDSTUDIO_MAX_POINTS",
+            )
+        )
     if problems:
         raise ApiError(422, problems)
 
@@ -159,7 +193,7 @@ def run_simulation(services: Services, doc: ModelDocument, opts: SimulationOptio
     Blocks (call it from a worker thread): waits for a free simulation slot for at most the
     time budget, then answers 503 so that a burst of requests cannot pile up without end.
     """
-    _check_limits(doc, opts, services)
+    check_limits(doc, opts, services)
     analysis = analysis_of(doc, energy=opts.energy, seconds=services.settings.analysis_budget)
     if not analysis.ok:
         raise ApiError(422, problems_from_diagnostics(analysis.errors, "model"))
@@ -167,9 +201,17 @@ def run_simulation(services: Services, doc: ModelDocument, opts: SimulationOptio
     _take_slot(services, time_budget)
     try:
         return simulate(
-            doc, parameters=opts.parameters, t_end=opts.t_end, points=opts.points, method=opts.method,
-            rtol=opts.rtol, atol=opts.atol, max_step=opts.max_step, time_budget=time_budget,
-            analysis=cancellable(analysis), energy=opts.energy,
+            doc,
+            parameters=opts.parameters,
+            t_end=opts.t_end,
+            points=opts.points,
+            method=opts.method,
+            rtol=opts.rtol,
+            atol=opts.atol,
+            max_step=opts.max_step,
+            time_budget=time_budget,
+            analysis=cancellable(analysis),
+            energy=opts.energy,
         )
     except SimulationTimeout as exc:
         raise ApiError(422, _place(exc.diagnostics, opts.parameters)) from None
@@ -190,8 +232,15 @@ def _take_slot(services: Services, seconds: float) -> None:
     while not services.simulation_slots.acquire(timeout=min(0.25, seconds)):
         waited += 0.25
         if waited >= seconds or (deadline is not None and deadline.cancelled):
-            raise ApiError(503, [Problem(code="busy", message="the server is busy with other simulations",
-                                         hint="try again in a moment")], headers={"Retry-After": "1"})
+            raise ApiError(
+                503,
+                [
+                    Problem(
+                        code="busy", message="the server is busy with other simulations", hint="try again in a moment"
+                    )
+                ],
+                headers={"Retry-After": "1"},
+            )
 
 
 class _CancellableSystem:
@@ -240,9 +289,17 @@ class HeavyWork:
         """Queue ``fn(*args)`` with ``cancel`` as its work's flag (503 when the queue is full)."""
         with self._lock:
             if self.pending >= self.workers + self.max_queue:
-                raise ApiError(503, [Problem(
-                    code="busy", message=f"{self.pending} heavy requests are running or waiting, the most this server queues",
-                    hint="try again in a moment, or raise BONDSTUDIO_MAX_QUEUE")], headers={"Retry-After": "2"})
+                raise ApiError(
+                    503,
+                    [
+                        Problem(
+                            code="busy",
+                            message=f"{self.pending} heavy requests are running or waiting, the most this server queues",
+                            hint="try again in a moment, or raise BONDSTUDIO_MAX_QUEUE",
+                        )
+                    ],
+                    headers={"Retry-After": "2"},
+                )
             self.pending += 1
         context = contextvars.copy_context()
         try:
@@ -278,12 +335,15 @@ def heavy_work(services: Services) -> HeavyWork:
         return heavy
 
 
-async def run_heavy(request: Request, services: Services, fn: Callable[..., T], *args: Any) -> T:
-    """``fn(*args)`` on the heavy pool; its work is cancelled when the client disconnects (or
-    this request is cancelled), so a runaway whose client has left stops at once."""
+async def run_heavy(
+    is_disconnected: Callable[[], Awaitable[bool]], services: Services, fn: Callable[..., T], *args: Any
+) -> T:
+    """``fn(*args)`` on the heavy pool; its work is cancelled when the client disconnects
+    (``is_disconnected()`` says so: a request's own method) or this call is cancelled, so a runaway
+    whose client has left stops at once."""
     cancel = threading.Event()
     future = heavy_work(services).submit(cancel, fn, *args)
-    watcher = asyncio.ensure_future(_watch(request, cancel))
+    watcher = asyncio.ensure_future(_watch(is_disconnected, cancel))
     try:
         return await asyncio.wrap_future(future)
     finally:
@@ -292,9 +352,9 @@ async def run_heavy(request: Request, services: Services, fn: Callable[..., T], 
         watcher.cancel()
 
 
-async def _watch(request: Request, cancel: threading.Event) -> None:
+async def _watch(is_disconnected: Callable[[], Awaitable[bool]], cancel: threading.Event) -> None:
     while not cancel.is_set():
-        if await request.is_disconnected():
+        if await is_disconnected():
             cancel.set()
             return
         await asyncio.sleep(DISCONNECT_POLL)
@@ -304,8 +364,12 @@ def _expression_problem(doc: ModelDocument, exc: ExpressionError) -> Problem:
     names = [n for n, p in doc.parameters.items() if isinstance(p.value, str) and p.value == exc.text]
     field = f"model.parameters.{names[0]}.value" if names else "model"
     who = f"parameter {names[0]}: " if names else ""
-    return Problem(code="bad-expression", field=field, message=f"{who}{exc}",
-                   hint="expressions use numbers, parameters, t and the listed functions")
+    return Problem(
+        code="bad-expression",
+        field=field,
+        message=f"{who}{exc}",
+        hint="expressions use numbers, parameters, t and the listed functions",
+    )
 
 
 def result_data(result: Result, names: list[str] | None) -> dict[str, Any]:
@@ -314,9 +378,18 @@ def result_data(result: Result, names: list[str] | None) -> dict[str, Any]:
         unknown = [(i, n) for i, n in enumerate(names) if n not in result.series]
         if unknown:
             known = ", ".join(list(result.series)[:40])
-            raise ApiError(422, [Problem(code="unknown-series", field=f"series[{i}]",
-                                         message=f"the result has no series {n!r}", hint=f"series: {known}")
-                                 for i, n in unknown[:20]])
+            raise ApiError(
+                422,
+                [
+                    Problem(
+                        code="unknown-series",
+                        field=f"series[{i}]",
+                        message=f"the result has no series {n!r}",
+                        hint=f"series: {known}",
+                    )
+                    for i, n in unknown[:20]
+                ],
+            )
     chosen = result.series if names is None else {n: result.series[n] for n in names}
     # Result.to_dict's shape, with the arrays left to orjson (to_dict's lists cost 2 ms more).
     data = result.to_dict([])

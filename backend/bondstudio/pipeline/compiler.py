@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from bondstudio import expressions as ex
-from bondstudio.equations import EquationSystem, Loop
+from bondstudio.core import expressions as ex
+from bondstudio.pipeline.equations import EquationSystem, Loop
 
 
 class TimeBudgetExceeded(Exception):
@@ -189,14 +189,20 @@ def compile_system(system: EquationSystem) -> CompiledSystem:
     needed = _needed(system, rates)
     par_names = [slot("par:" + n) for n in system.parameters]
     state_names = [slot(st.key) for st in system.states]
-    value_keys = [k for block in system.order for k in ([block] if isinstance(block, str) else block.order + block.tears)]
+    value_keys = [
+        k for block in system.order for k in ([block] if isinstance(block, str) else block.order + block.tears)
+    ]
 
     lines = ["def _make(_p, _clock, _deadline):"]
     lines += _unpack(par_names, "_p", "    ")
     lines += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
     lines += ["    _calls = [0]"]  # the true count of right-hand-side calls (see rhs_calls)
-    lines += ["    def rhs(t, _x):", "        _calls[0] += 1", "        if _clock() > _deadline:",
-              "            raise _TimeBudgetExceeded()"]
+    lines += [
+        "    def rhs(t, _x):",
+        "        _calls[0] += 1",
+        "        if _clock() > _deadline:",
+        "            raise _TimeBudgetExceeded()",
+    ]
     lines += _unpack(state_names, "_x.tolist()", "        ")
     lines += _body(system, slot, needed, "        ")
     lines.append(f"        return [{', '.join(slot(r) for r in rates)}]")
@@ -209,9 +215,7 @@ def compile_system(system: EquationSystem) -> CompiledSystem:
     source = "\n".join(lines) + "\n"
 
     namespace = ex.namespace(array=False)
-    namespace.update(
-        _TimeBudgetExceeded=TimeBudgetExceeded, _solve_linear=_solve_linear, _solve_newton=_solve_newton
-    )
+    namespace.update(_TimeBudgetExceeded=TimeBudgetExceeded, _solve_linear=_solve_linear, _solve_newton=_solve_newton)
     exec(compile(source, "<bondstudio rhs>", "exec"), namespace)  # source printed from checked trees
     return CompiledSystem(system, source, value_keys, namespace["_make"])
 

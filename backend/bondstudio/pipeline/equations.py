@@ -27,12 +27,13 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
-from bondstudio import expressions as ex
-from bondstudio.budget import checkpoint
-from bondstudio.causality import CausalGraph
-from bondstudio.diagnostics import Diagnostic, ModelError
-from bondstudio.expressions import Node, Var, add, div, mul, neg, num
-from bondstudio.graph import GraphElement
+from bondstudio.core import expressions as ex
+from bondstudio.core.budget import checkpoint
+from bondstudio.core.diagnostics import Diagnostic, ModelError
+from bondstudio.core.expressions import Node, Var, add, div, mul, neg, num
+from bondstudio.pipeline.causality import CausalGraph
+from bondstudio.pipeline.graph import GraphElement
+
 
 @dataclass(frozen=True)
 class State:
@@ -121,7 +122,7 @@ class EquationSystem:
         rows, cols = [], []
         for i, st in enumerate(self.states):
             rate = self.key_of(st.rate)
-            for j in (of([rate]) if rate not in depends else depends[rate]):
+            for j in of([rate]) if rate not in depends else depends[rate]:
                 rows.append(i)
                 cols.append(j)
         n = len(self.states)
@@ -159,8 +160,13 @@ class _Builder:
         self.origin[key] = origin
 
     # -- names -------------------------------------------------------------------------------
-    def resolve(self, node: Node, field_name: str, element: GraphElement | None = None,
-                allow: frozenset[str] = frozenset({"all"})) -> Node:
+    def resolve(
+        self,
+        node: Node,
+        field_name: str,
+        element: GraphElement | None = None,
+        allow: frozenset[str] = frozenset({"all"}),
+    ) -> Node:
         """Resolve the Names and Refs of a parsed tree to variables, or report what is unknown."""
         g = self.g
         locals_ = set()
@@ -170,10 +176,14 @@ class _Builder:
 
         def fail(msg: str, pos: int) -> None:
             who = f"element {element.id}, " if element else ""
-            self.problems.append(Diagnostic(
-                "unknown-name", f"{who}{field_name}: {msg} at position {pos}",
-                elements=(element.id,) if element else (), field=field_name,
-            ))
+            self.problems.append(
+                Diagnostic(
+                    "unknown-name",
+                    f"{who}{field_name}: {msg} at position {pos}",
+                    elements=(element.id,) if element else (),
+                    field=field_name,
+                )
+            )
 
         def replace(n: Node) -> Node | None:
             if isinstance(n, ex.Name):
@@ -236,12 +246,16 @@ class _Builder:
         if attr in ("e", "f"):  # a one-port's ID.e, ID.f are those of its bond, as drawn
             return _E(el.bond.bond) if attr == "e" else _F(el.bond.bond)
         if attr != t.state:
-            return f"{owner}.{attr} is not defined: a {t.name} has {'no state' if t.state is None else 'state ' + t.state}"
+            return (
+                f"{owner}.{attr} is not defined: a {t.name} has {'no state' if t.state is None else 'state ' + t.state}"
+            )
         return Var("x:" + el.id)
 
     def law(self, el: GraphElement, name: str) -> Node:
         i = el.index
-        allow = frozenset({"all"}) if (el.type.modulated or el.type.parameter(name).kind == "law") else frozenset({"par"})
+        allow = (
+            frozenset({"all"}) if (el.type.modulated or el.type.parameter(name).kind == "law") else frozenset({"par"})
+        )
         return self.resolve(el.laws[name], f"elements[{i}].parameters.{name}", el, allow)
 
     # -- elements ----------------------------------------------------------------------------
@@ -250,8 +264,16 @@ class _Builder:
             getattr(self, "_" + {"0": "zero", "1": "one"}.get(el.type.type, el.type.type))(el)
         for i, (name, (integrand, initial)) in enumerate(self.g.observers.items()):
             key = "obs:" + name
-            self.add_state(State(key, name, "observer", None,
-                                 self.resolve(initial, f"observers[{i}].initial", allow=frozenset({"par"})), "dobs:" + name))
+            self.add_state(
+                State(
+                    key,
+                    name,
+                    "observer",
+                    None,
+                    self.resolve(initial, f"observers[{i}].initial", allow=frozenset({"par"})),
+                    "dobs:" + name,
+                )
+            )
             self.assign("dobs:" + name, self.resolve(integrand, f"observers[{i}].integrand"), name)
         for name, tree in self.g.outputs.items():
             self.assign("out:" + name, self.resolve(tree, f"outputs.{name}.expression"), name)
@@ -313,17 +335,24 @@ class _Builder:
             if "effort_law" in el.laws:
                 self.refuse_nonlinear_derivative(el)
                 return
-            q = div(_E(b), self.law(el, "stiffness")) if "stiffness" in el.laws else mul(self.law(el, "compliance"), _E(b))
+            q = (
+                div(_E(b), self.law(el, "stiffness"))
+                if "stiffness" in el.laws
+                else mul(self.law(el, "compliance"), _E(b))
+            )
             self.assign("x:" + el.id, q, el.id)
             self.assign("f:" + b, mul(s, Var("d:x:" + el.id)), el.id)
 
     def refuse_nonlinear_derivative(self, el: GraphElement) -> None:
-        self.problems.append(Diagnostic(
-            "nonlinear-derivative-storage",
-            f"element {el.id}: a nonlinear {el.type.name} in derivative causality cannot be eliminated",
-            elements=(el.id,), bonds=(el.bond.bond,),
-            hint="add a compliance (C) or a resistor (R) between it and the storage that fixes it",
-        ))
+        self.problems.append(
+            Diagnostic(
+                "nonlinear-derivative-storage",
+                f"element {el.id}: a nonlinear {el.type.name} in derivative causality cannot be eliminated",
+                elements=(el.id,),
+                bonds=(el.bond.bond,),
+                hint="add a compliance (C) or a resistor (R) between it and the storage that fixes it",
+            )
+        )
 
     def _R(self, el: GraphElement) -> None:
         b = el.bond.bond
@@ -331,7 +360,9 @@ class _Builder:
         i = el.index
         if self.c.resistors.get(el.id) == "resistance":  # given flow, returns effort
             if "flow_law" in el.laws:
-                tree = self.invert(el, self.law(el, "flow_law"), "e", _E(b), mul(s, _F(b)), f"elements[{i}].parameters.flow_law")
+                tree = self.invert(
+                    el, self.law(el, "flow_law"), "e", _E(b), mul(s, _F(b)), f"elements[{i}].parameters.flow_law"
+                )
                 if tree is not None:
                     self.assign("e:" + b, tree, el.id)
                 return
@@ -341,7 +372,9 @@ class _Builder:
                 self.assign("e:" + b, mul(self.law(el, "resistance"), mul(s, _F(b))), el.id)
         else:  # given effort, returns flow
             if "effort_law" in el.laws:
-                tree = self.invert(el, self.law(el, "effort_law"), "f", mul(s, _F(b)), _E(b), f"elements[{i}].parameters.effort_law")
+                tree = self.invert(
+                    el, self.law(el, "effort_law"), "f", mul(s, _F(b)), _E(b), f"elements[{i}].parameters.effort_law"
+                )
                 if tree is not None:
                     self.assign("f:" + b, mul(s, tree), el.id)
                 return
@@ -362,13 +395,17 @@ class _Builder:
                 sign = 1.0 if own == Var(key) else -1.0
                 return mul(num(sign), div(ex.sub(given, offset), slope))
         other = "effort" if var == "e" else "flow"
-        self.problems.append(Diagnostic(
-            "law-not-invertible",
-            f"element {el.id}: its causality needs the {other} from the {'flow' if var == 'e' else 'effort'}, "
-            f"but the nonlinear law cannot be solved for it",
-            elements=(el.id,), bonds=(el.bond.bond,), field=field_name,
-            hint=f"give the law as {'effort_law' if var == 'e' else 'flow_law'} instead, or add a storage element next to it",
-        ))
+        self.problems.append(
+            Diagnostic(
+                "law-not-invertible",
+                f"element {el.id}: its causality needs the {other} from the {'flow' if var == 'e' else 'effort'}, "
+                f"but the nonlinear law cannot be solved for it",
+                elements=(el.id,),
+                bonds=(el.bond.bond,),
+                field=field_name,
+                hint=f"give the law as {'effort_law' if var == 'e' else 'flow_law'} instead, or add a storage element next to it",
+            )
+        )
         return None
 
     def _two_port(self, el: GraphElement, kind: str) -> None:
@@ -444,7 +481,7 @@ class _Builder:
         """Define every ``d:KEY`` that an assignment reads, by forward-mode differentiation."""
         pending = [k for tree in list(self.assignments.values()) for k in ex.variables(tree) if k.startswith("d:")]
         while pending:
-            checkpoint()  # (a deadline of the analysis budget, see bondstudio.budget)
+            checkpoint()  # (a deadline of the analysis budget, see bondstudio.core.budget)
             dkey = pending.pop()
             if dkey in self.assignments:
                 continue
@@ -542,7 +579,7 @@ def _tear(keys: list[str], deps: dict[str, set[str]], assignments: dict[str, Nod
             break
         # pick the member read by most others in the block and reading most of it
         readers = defaultdict(int)
-        for k, ds in sub.items():
+        for ds in sub.values():
             for d in ds:
                 readers[d] += 1
         best = max(sorted(remaining), key=lambda k: (readers[k] * max(1, len(sub[k])), k.startswith("e:")))
@@ -624,7 +661,9 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     for key, tree in b.assignments.items():
         if key in alias:
             continue
-        assignments[key] = ex.substitute(tree, lambda n: Var(alias[n.key]) if isinstance(n, Var) and n.key in alias else None)
+        assignments[key] = ex.substitute(
+            tree, lambda n: Var(alias[n.key]) if isinstance(n, Var) and n.key in alias else None
+        )
     deps = {k: {v for v in ex.variables(t) if v in assignments} for k, t in assignments.items()}
     order = _order(assignments, deps)
 
@@ -632,11 +671,14 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     for block in order:
         if isinstance(block, Loop) and not block.linear:
             origins = sorted({b.origin[k] for k in block.tears + block.order if b.origin.get(k) not in (None, "d/dt")})
-            diagnostics.append(Diagnostic(
-                "nonlinear-algebraic-loop",
-                f"nonlinear algebraic loop through {', '.join(origins)}: solved by Newton iteration at every step",
-                severity="info", elements=tuple(o for o in origins if o in g.elements),
-            ))
+            diagnostics.append(
+                Diagnostic(
+                    "nonlinear-algebraic-loop",
+                    f"nonlinear algebraic loop through {', '.join(origins)}: solved by Newton iteration at every step",
+                    severity="info",
+                    elements=tuple(o for o in origins if o in g.elements),
+                )
+            )
 
     display = {}
     display_junctions = {}
@@ -646,8 +688,11 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
             key = alias.get(key.key, key.key)
             if key in assignments:
                 display_junctions[key] = el.id
-                display[key] = ex.latex_name(el.doc.label) if el.doc.label else (
-                    ex.latex_subscripted("e" if el.type.type == "0" else "f", el.id))
+                display[key] = (
+                    ex.latex_name(el.doc.label)
+                    if el.doc.label
+                    else (ex.latex_subscripted("e" if el.type.type == "0" else "f", el.id))
+                )
 
     return EquationSystem(
         causal=causal,
@@ -686,19 +731,27 @@ def _check_alias_cycles(b: _Builder, alias: dict[str, str]) -> None:
     origins = sorted({b.origin[k] for k in cyclic if b.origin.get(k) in g.elements})
     junctions = [o for o in origins if g.elements[o].type.is_junction]
     where = f"close a loop of junctions {', '.join(junctions)}" if junctions else f"at {', '.join(origins)}"
-    b.problems.append(Diagnostic(
-        "undetermined-loop",
-        f"bonds {', '.join(bonds)} {where} in which a variable is only equal to itself; nothing fixes its value",
-        elements=tuple(origins), bonds=tuple(bonds),
-        hint="merge the junctions of the loop into one, or remove one of its bonds" if junctions
-        else "give the expression a value that does not refer to itself",
-    ))
+    b.problems.append(
+        Diagnostic(
+            "undetermined-loop",
+            f"bonds {', '.join(bonds)} {where} in which a variable is only equal to itself; nothing fixes its value",
+            elements=tuple(origins),
+            bonds=tuple(bonds),
+            hint="merge the junctions of the loop into one, or remove one of its bonds"
+            if junctions
+            else "give the expression a value that does not refer to itself",
+        )
+    )
     raise ModelError(b.problems)
 
 
 def _check_output_cycles(b: _Builder) -> None:
     """Outputs defined in terms of each other (or themselves) have no value: report them."""
-    deps = {k: {v for v in ex.variables(t) if v.startswith("out:")} for k, t in b.assignments.items() if k.startswith("out:")}
+    deps = {
+        k: {v for v in ex.variables(t) if v.startswith("out:")}
+        for k, t in b.assignments.items()
+        if k.startswith("out:")
+    }
     while True:
         free = [k for k, d in deps.items() if not d & deps.keys()]
         if not free:
@@ -707,25 +760,37 @@ def _check_output_cycles(b: _Builder) -> None:
             del deps[k]
     if deps:
         names = sorted(k[4:] for k in deps)
-        b.problems.append(Diagnostic(
-            "output-cycle", f"outputs {', '.join(names)} are defined in terms of each other (or themselves)",
-            field=f"outputs.{names[0]}.expression", hint="define one of them from model variables",
-        ))
+        b.problems.append(
+            Diagnostic(
+                "output-cycle",
+                f"outputs {', '.join(names)} are defined in terms of each other (or themselves)",
+                field=f"outputs.{names[0]}.expression",
+                hint="define one of them from model variables",
+            )
+        )
 
 
 def _check_parameter_cycles(trees: dict[str, Node]) -> None:
     deps = {k: {v[4:] for v in ex.variables(t)} for k, t in trees.items()}
     if _acyclic_order({k: d & set(trees) for k, d in deps.items()}) is None:
         cyclic = sorted(k for k, d in deps.items() if d)
-        raise ModelError([Diagnostic(
-            "parameter-cycle", f"parameters {', '.join(cyclic)} are defined in terms of each other in a circle",
-            field="parameters", hint="give one of them a number",
-        )])
+        raise ModelError(
+            [
+                Diagnostic(
+                    "parameter-cycle",
+                    f"parameters {', '.join(cyclic)} are defined in terms of each other in a circle",
+                    field="parameters",
+                    hint="give one of them a number",
+                )
+            ]
+        )
 
 
 def parameter_order(system: EquationSystem) -> list[str]:
     """Parameter names in an order where each comes after the ones its expression uses."""
-    deps = {k: {v[4:] for v in ex.variables(t)} & set(system.parameter_trees) for k, t in system.parameter_trees.items()}
+    deps = {
+        k: {v[4:] for v in ex.variables(t)} & set(system.parameter_trees) for k, t in system.parameter_trees.items()
+    }
     order = _acyclic_order(deps)
     assert order is not None
     return order
@@ -786,7 +851,12 @@ def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
         used = {key}
 
         def rep(n: Node) -> Node | None:
-            if isinstance(n, Var) and n.key in system.assignments and n.key not in keep and not n.key.startswith("out:"):
+            if (
+                isinstance(n, Var)
+                and n.key in system.assignments
+                and n.key not in keep
+                and not n.key.startswith("out:")
+            ):
                 sub = inline(n.key, depth + 1)
                 used.update(cones[n.key])
                 return sub
@@ -847,9 +917,11 @@ def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
             if key in keep:
                 implicit = r" \quad\text{(solved with its loop)}" if not isinstance(block, str) else ""
                 tree = inline(key)
-                definitions.append({
-                    "name": symbol(key),
-                    "latex": f"{symbol(key)} = {ex.to_latex(tree, symbol)}{implicit}",
-                    **trace(cones.get(key, frozenset({key}))),
-                })
+                definitions.append(
+                    {
+                        "name": symbol(key),
+                        "latex": f"{symbol(key)} = {ex.to_latex(tree, symbol)}{implicit}",
+                        **trace(cones.get(key, frozenset({key}))),
+                    }
+                )
     return equations, definitions

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import ast
 import math
-import sys
 import re
+import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from functools import lru_cache
@@ -203,7 +203,9 @@ def _parse_text(text: str) -> Node:
     except (RecursionError, MemoryError):  # (Python's parser has a stack of its own)
         raise ExpressionError("the expression is nested too deeply", text) from None
     except UnicodeError:
-        raise ExpressionError("the expression holds a character that is not valid text (a lone surrogate)", text) from None
+        raise ExpressionError(
+            "the expression holds a character that is not valid text (a lone surrogate)", text
+        ) from None
     except SyntaxError as exc:
         # Python reports no offset when the text ends too early: the fault is at its end
         if exc.offset and exc.lineno:
@@ -242,7 +244,9 @@ class _Source:
 def _literal(value: int | float, text: str, position: int | None) -> float:
     """A number as written, as a float; refused when it is not finite or past a float's range."""
     if isinstance(value, int) and abs(value) > LARGEST or isinstance(value, float) and math.isinf(value):
-        raise ExpressionError("the number is too large (beyond 1.8e308, a float's range): write a smaller one", text, position)
+        raise ExpressionError(
+            "the number is too large (beyond 1.8e308, a float's range): write a smaller one", text, position
+        )
     if isinstance(value, float) and math.isnan(value):
         raise ExpressionError("the number is not a number (NaN)", text, position)
     return float(value)
@@ -269,11 +273,15 @@ def _constant(node: Node, text: str, position: int) -> Node:
         except OverflowError:
             value = math.inf
         except (ArithmeticError, ValueError) as exc:
-            raise ExpressionError(f"this constant is undefined ({node.op} of these numbers: {exc})", text, position) from None
+            raise ExpressionError(
+                f"this constant is undefined ({node.op} of these numbers: {exc})", text, position
+            ) from None
     else:
         return node
     if not math.isfinite(value):
-        raise ExpressionError("this constant overflows (its value is beyond 1.8e308, a float's range): make it smaller", text, position)
+        raise ExpressionError(
+            "this constant overflows (its value is beyond 1.8e308, a float's range): make it smaller", text, position
+        )
     return node
 
 
@@ -304,7 +312,8 @@ def _convert_node(node: ast.AST, text: str, depth: int, source: _Source, pos: in
         if not isinstance(node.value, ast.Name) or node.attr not in ATTRIBUTES or node.value.id.startswith("__"):
             raise ExpressionError(
                 "attribute access is not allowed, except ID.e, ID.f, ID.p, ID.q of an element or bond",
-                text, pos,
+                text,
+                pos,
             )
         return Ref(node.value.id, node.attr, pos)
     if isinstance(node, ast.BinOp):
@@ -611,7 +620,20 @@ def diff(node: Node, key: str) -> Node:
 # --------------------------------------------------------------------------------------------
 # Emitting Python source (for the compiled right-hand side) and LaTeX (for display)
 
-_PRECEDENCE = {"or": 1, "and": 2, "not": 3, "cmp": 4, "sum": 5, "+": 5, "-": 5, "*": 6, "/": 6, "%": 6, "neg": 7, "**": 8}
+_PRECEDENCE = {
+    "or": 1,
+    "and": 2,
+    "not": 3,
+    "cmp": 4,
+    "sum": 5,
+    "+": 5,
+    "-": 5,
+    "*": 6,
+    "/": 6,
+    "%": 6,
+    "neg": 7,
+    "**": 8,
+}
 
 
 def _sum_text(args: tuple[Node, ...], emit: Callable[[Node, int], str], p: int, number: Callable[[float], str]) -> str:
@@ -742,7 +764,7 @@ def latex_name(name: str) -> str:
     base, rest = name[0], name[1:]
     for g in sorted(GREEK + list(_GREEK_UPPER), key=len, reverse=True):
         if name.startswith(g) and (len(name) == len(g) or not name[len(g)].islower()):
-            base, rest = "\\" + g, name[len(g):]
+            base, rest = "\\" + g, name[len(g) :]
             break
     rest = ",".join(part for part in rest.split("_") if part)
     return f"{base}_{{{_latex_escape(rest)}}}" if rest else base
@@ -763,8 +785,16 @@ def _latex_escape(s: str) -> str:
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 #: Text-mode spellings of the characters that LaTeX reads as commands or groups.
 _TEXT_ESCAPES = {
-    "\\": r"\textbackslash{}", "{": r"\{", "}": r"\}", "$": r"\$", "&": r"\&", "#": r"\#",
-    "%": r"\%", "_": r"\_", "^": r"\textasciicircum{}", "~": r"\textasciitilde{}",
+    "\\": r"\textbackslash{}",
+    "{": r"\{",
+    "}": r"\}",
+    "$": r"\$",
+    "&": r"\&",
+    "#": r"\#",
+    "%": r"\%",
+    "_": r"\_",
+    "^": r"\textasciicircum{}",
+    "~": r"\textasciitilde{}",
 }
 #: Longest user text set in an equation; a label is a short name (``JA``, ``junction A``).
 MAX_LATEX_TEXT = 64
@@ -862,8 +892,10 @@ def evaluate(node: Node, values: Callable[[str], float]) -> float:
         return -args[0]
     if op in BINARY:
         a, b = args
-        return {"+": a + b, "-": a - b, "*": a * b}.get(op) if op in "+-*" else (
-            a / b if op == "/" else math.pow(a, b) if op == "**" else a % b
+        return (
+            {"+": a + b, "-": a - b, "*": a * b}.get(op)
+            if op in "+-*"
+            else (a / b if op == "/" else math.pow(a, b) if op == "**" else a % b)
         )
     if op in COMPARE:
         a, b = args

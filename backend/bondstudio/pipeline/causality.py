@@ -15,9 +15,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-from bondstudio.budget import checkpoint
-from bondstudio.diagnostics import Diagnostic
-from bondstudio.graph import Attachment, End, Graph, GraphElement
+from bondstudio.core.budget import checkpoint
+from bondstudio.core.diagnostics import Diagnostic
+from bondstudio.pipeline.graph import Attachment, End, Graph, GraphElement
 
 Rule = Literal["source", "storage-integral", "storage-derivative", "resistor", "arbitrary"]
 
@@ -132,24 +132,36 @@ class _Assigner:
             hint = "check the sources and storage elements around it"
         if origins:
             msg += f" (from {', '.join(origins)})"
-        return Diagnostic("causal-conflict", msg, elements=tuple([el.id, *[o for o in origins if o != el.id]]),
-                          bonds=(bond_id,), hint=hint)
+        return Diagnostic(
+            "causal-conflict",
+            msg,
+            elements=tuple([el.id, *[o for o in origins if o != el.id]]),
+            bonds=(bond_id,),
+            hint=hint,
+        )
 
     def source_conflict(self, el: GraphElement, bond_id: str) -> Diagnostic:
         """A source whose bond another source's propagation already fixed the other way."""
         other = self.g.elements[self.g.other_end(bond_id, el.id)]
         if {"Se": "common-effort", "Sf": "common-flow"}[el.type.type] != other.type.causality:
             d = self._conflict_at(el.id, bond_id)
-            return Diagnostic(d.code, d.message, elements=tuple(dict.fromkeys((*d.elements, other.id))),
-                              bonds=d.bonds, hint=d.hint)
-        rivals = [a.bond for a in other.attachments if a.bond != bond_id and a.bond in self.origin
-                  and self.g.elements[self.g.other_end(a.bond, other.id)].type.category == "source"]
+            return Diagnostic(
+                d.code, d.message, elements=tuple(dict.fromkeys((*d.elements, other.id))), bonds=d.bonds, hint=d.hint
+            )
+        rivals = [
+            a.bond
+            for a in other.attachments
+            if a.bond != bond_id
+            and a.bond in self.origin
+            and self.g.elements[self.g.other_end(a.bond, other.id)].type.category == "source"
+        ]
         by = sorted({self.origin[b] for b in rivals} - {el.id})
         what = "effort" if el.type.type == "Se" else "flow"
         return Diagnostic(
             "causal-conflict",
             f"bond {bond_id}: two {what}s imposed on {_kind(other)}, by {' and '.join([*by, el.id])}",
-            elements=(other.id, *by, el.id), bonds=(bond_id, *rivals),
+            elements=(other.id, *by, el.id),
+            bonds=(bond_id, *rivals),
             hint=f"only one source may fix the {what} of a {other.type.name}; put a resistor or a storage "
             "element between them",
         )
@@ -157,7 +169,7 @@ class _Assigner:
     # -- propagation ------------------------------------------------------------------------
     def propagate(self, queue: list[str], step: CausalStep) -> None:
         while queue:
-            checkpoint()  # (a deadline of the analysis budget, see bondstudio.budget)
+            checkpoint()  # (a deadline of the analysis budget, see bondstudio.core.budget)
             bond_id = queue.pop()
             bond = self.g.bonds[bond_id]
             for el_id in (bond.from_, bond.to):
@@ -180,13 +192,16 @@ class _Assigner:
                 self.set_receives(open_[0], strong, step, el.id, queue)
             elif not open_ and atts:
                 kind = "effort" if strong else "flow"
-                raise _Conflict(Diagnostic(
-                    "causal-conflict",
-                    f"{_kind(el)}: no bond brings the common {kind}; the elements around it all impose "
-                    f"{'flow' if strong else 'effort'} (redundant constraint)",
-                    elements=(el.id,), bonds=tuple(a.bond for a in atts),
-                    hint="add a compliance or a resistor to one of its bonds",
-                ))
+                raise _Conflict(
+                    Diagnostic(
+                        "causal-conflict",
+                        f"{_kind(el)}: no bond brings the common {kind}; the elements around it all impose "
+                        f"{'flow' if strong else 'effort'} (redundant constraint)",
+                        elements=(el.id,),
+                        bonds=tuple(a.bond for a in atts),
+                        hint="add a compliance or a resistor to one of its bonds",
+                    )
+                )
         elif rule in ("transformer", "gyrator"):
             p1, p2 = el.port("p1"), el.port("p2")
             v1, v2 = self.receives(p1), self.receives(p2)
@@ -249,9 +264,8 @@ def assign_causality(graph: Graph) -> CausalGraph:
         if el.type.category != "storage" or s.receives(el.bond) is not None:
             continue
         integral_receives = el.type.type == "I"
-        reason = (
-            f"{el.type.type} {el.id} takes integral causality (preferred): it "
-            + ("receives effort and returns flow" if integral_receives else "receives flow and returns effort")
+        reason = f"{el.type.type} {el.id} takes integral causality (preferred): it " + (
+            "receives effort and returns flow" if integral_receives else "receives flow and returns effort"
         )
         if s.choose("storage-integral", el, el.bond, integral_receives, reason):
             continue
@@ -279,7 +293,9 @@ def assign_causality(graph: Graph) -> CausalGraph:
         if any(graph.elements[e].type.category == "source" for e in (bond.from_, bond.to)):
             continue  # a source whose causality conflicted: forcing its bond only repeats that conflict
         att = next(a for a in graph.elements[bond.to].attachments if a.bond == bond_id)
-        reason = f"bond {bond_id} is still open: stroke placed at {bond.to} (a free choice: the graph has a zero-order loop)"
+        reason = (
+            f"bond {bond_id} is still open: stroke placed at {bond.to} (a free choice: the graph has a zero-order loop)"
+        )
         if not (s.choose("arbitrary", None, att, True, reason) or s.choose("arbitrary", None, att, False, reason)):
             s.diagnostics.append(s.last_conflict)
 
@@ -292,27 +308,37 @@ def assign_causality(graph: Graph) -> CausalGraph:
             storage[el.id] = "integral" if integral else "derivative"
             if not integral:
                 forced_by = next((st.element for st in s.steps for f in st.bonds if f.bond == el.bond.bond), None)
-                s.diagnostics.append(Diagnostic(
-                    "derivative-causality",
-                    f"element {el.id}: {el.type.name} in derivative causality"
-                    + (f" (its {'flow' if el.type.type == 'I' else 'effort'} is fixed by {forced_by})" if forced_by and forced_by != el.id else "")
-                    + "; it has no state of its own",
-                    severity="warning", elements=(el.id,) + ((forced_by,) if forced_by and forced_by != el.id else ()),
-                    bonds=(el.bond.bond,),
-                    hint="a linear one is eliminated so the model still runs; add a compliance (C) or a resistor (R) "
-                    "between it and the storage that fixes it to give it a state",
-                ))
+                s.diagnostics.append(
+                    Diagnostic(
+                        "derivative-causality",
+                        f"element {el.id}: {el.type.name} in derivative causality"
+                        + (
+                            f" (its {'flow' if el.type.type == 'I' else 'effort'} is fixed by {forced_by})"
+                            if forced_by and forced_by != el.id
+                            else ""
+                        )
+                        + "; it has no state of its own",
+                        severity="warning",
+                        elements=(el.id,) + ((forced_by,) if forced_by and forced_by != el.id else ()),
+                        bonds=(el.bond.bond,),
+                        hint="a linear one is eliminated so the model still runs; add a compliance (C) or a resistor (R) "
+                        "between it and the storage that fixes it to give it a state",
+                    )
+                )
         elif el.type.category == "resistor" and s.strokes[el.bond.bond] is not None:
             resistors[el.id] = "conductance" if s.receives(el.bond) else "resistance"
     conflicted = any(d.code == "causal-conflict" for d in s.diagnostics)
     if loop_resistors and not conflicted:  # (with a conflict the strokes are not a causality to speak of)
-        s.diagnostics.append(Diagnostic(
-            "algebraic-loop",
-            f"algebraic loop: the causality of {', '.join(loop_resistors)} is not fixed by sources or storage "
-            "(a zero-order causal path between resistors); it is solved at every step",
-            severity="warning", elements=tuple(loop_resistors),
-            bonds=tuple(graph.elements[r].bond.bond for r in loop_resistors),
-            hint="add a storage element (C or I) between the resistors to remove the loop",
-        ))
+        s.diagnostics.append(
+            Diagnostic(
+                "algebraic-loop",
+                f"algebraic loop: the causality of {', '.join(loop_resistors)} is not fixed by sources or storage "
+                "(a zero-order causal path between resistors); it is solved at every step",
+                severity="warning",
+                elements=tuple(loop_resistors),
+                bonds=tuple(graph.elements[r].bond.bond for r in loop_resistors),
+                hint="add a storage element (C or I) between the resistors to remove the loop",
+            )
+        )
     diagnostics = list(dict.fromkeys(s.diagnostics))  # one conflict met by several steps is one problem
     return CausalGraph(graph, s.strokes, s.steps, diagnostics, storage, resistors, loop_resistors)

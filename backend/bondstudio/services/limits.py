@@ -13,9 +13,9 @@ import math
 import threading
 import time
 from collections import OrderedDict
-from typing import Callable
+from collections.abc import Callable
 
-from bondstudio.api.errors import ApiError
+from bondstudio.services.problems import ApiError
 
 #: Buckets kept at most; the longest unused goes first (a full bucket is the same as none).
 MAX_CLIENTS = 10_000
@@ -54,7 +54,8 @@ class ClientRate:
 
 def _problem(rate: ClientRate, wait: int) -> dict:
     return {
-        "code": "too-many-requests", "field": "body",
+        "code": "too-many-requests",
+        "field": "body",
         "message": f"too many {rate.what} from this address: at most {int(rate.capacity)} a minute",
         "hint": f"wait {wait} s and try again (whoever runs the server can raise {rate.setting})",
     }

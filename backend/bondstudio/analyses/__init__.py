@@ -1,0 +1,1 @@
+"""Analyses on top of simulation: the power view, parameter studies, classroom checks."""

@@ -1,0 +1,1 @@
+"""Solving: the integrators and ``simulate`` (compiled system + parameter values + settings -> a Result)."""
