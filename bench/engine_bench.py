@@ -34,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from chain import chain_document  # noqa: E402
 
 import bondstudio as bs  # noqa: E402
-from bondstudio.pipeline.analysis import analyze  # noqa: E402
+from bondstudio.pipeline.analysis import analyze, clear_cache  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -136,7 +136,7 @@ def chains() -> None:
 def resimulate(repeat: int = 30) -> None:
     doc = bs.load_document(ROOT / "models" / "string_tube_unlike.json")
     bs.simulate(doc)
-    first = median_of(lambda: (bs.engine.clear_cache(), bs.simulate(doc)), 10)
+    first = median_of(lambda: (clear_cache(), bs.simulate(doc)), 10)
     values = iter(np.linspace(5e4, 2e5, repeat * 10))
     again = median_of(lambda: bs.simulate(doc, parameters={"Ks1": float(next(values))}), repeat)
     print("3. re-simulation of the string-tube model after a parameter change (Ks1)")
@@ -146,7 +146,7 @@ def resimulate(repeat: int = 30) -> None:
 
 def finger(repeat: int = 3) -> None:
     doc = bs.load_document(ROOT / "models" / "two_link_finger.json")
-    cold = best_of(lambda: (bs.engine.clear_cache(), analyze(doc)), 3)
+    cold = best_of(lambda: (clear_cache(), analyze(doc)), 3)
     a = analyze(doc)
     print("4. two-link finger (Figs. 6-7), 2 s, joint stiffness 2e4 N/m (about 1400 rad/s)")
     print(
