@@ -164,7 +164,7 @@ def finger(repeat: int = 3) -> None:
 
 def sparse_jacobian(repeat: int = 3) -> None:
     """Implicit integrators with and without the Jacobian's sparsity pattern, interleaved."""
-    import bondstudio.solving.simulate as simulation
+    import bondstudio.solving.integrators as simulation
 
     print(
         "5. implicit integrators on a chain of N cells, 2 s: the Jacobian estimated column by column "

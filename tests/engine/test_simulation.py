@@ -892,7 +892,7 @@ def test_the_jacobian_pattern_of_a_chain_is_local():
 
 @pytest.mark.parametrize("method", ["Radau", "BDF"])
 def test_a_large_sparse_model_integrates_the_same_with_its_jacobian_pattern(method, monkeypatch):
-    import bondstudio.solving.simulate as simulation
+    import bondstudio.solving.integrators as simulation
 
     doc = chain(31)  # 61 states, 4% filled: the pattern is used
     assert simulation._jacobian_options(bs.analyze(doc).system, method)
@@ -905,7 +905,7 @@ def test_a_large_sparse_model_integrates_the_same_with_its_jacobian_pattern(meth
 
 
 def test_small_or_dense_models_keep_the_dense_jacobian():
-    import bondstudio.solving.simulate as simulation
+    import bondstudio.solving.integrators as simulation
     from bondstudio.model.load import load_document
 
     finger = bs.analyze(load_document(MODELS / "two_link_finger.json")).system

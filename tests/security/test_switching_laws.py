@@ -18,7 +18,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import bondstudio as bs
-import bondstudio.solving.simulate as simulation
+import bondstudio.solving.integrators as simulation
 
 R_ON, C0, Q0 = 4.0, 1.0, 0.05
 T_END, POINTS = 4.0, 201  # two half-waves of conduction, one switch off and one back on

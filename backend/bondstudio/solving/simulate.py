@@ -1,28 +1,19 @@
 """Simulation: compiled system + parameter values + settings -> time series.
 
-Integrators sit behind a small registry. The contract of every entry: integrate ``dx/dt =
-rhs(t, x)`` from ``x0`` over ``[0, t_end]``, return the states at exactly the requested output
-times, honour ``rtol``/``atol``/``max_step``, and report failure rather than return a partial
-result. All current entries are scipy's ``solve_ivp`` methods; LSODA (stiffness-switching) is the
-default because the string-tube models are stiff (natural frequencies near 1000 rad/s).
-
-The result holds every state and observer, every bond's effort, flow and power, each storage
-element's energy and the model's named outputs.
+``simulate`` checks the settings, works out the parameter values and the initial state, and
+dispatches to the chosen entry of the integrator registry (:mod:`bondstudio.solving.integrators`:
+each entry carries its ``solve`` and its capabilities, such as a Jacobian sparsity pattern or the
+entry to repeat a run with when it loses the solution); the states it returns are made into a
+:class:`~bondstudio.solving.result.Result` (:mod:`bondstudio.solving.result`).
 """
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import time
-import warnings
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.integrate import IntegrationWarning, cumulative_trapezoid, quad, solve_ivp
 
 from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
@@ -30,25 +21,20 @@ from bondstudio.model.document import ModelDocument
 from bondstudio.pipeline.analysis import Analysis, analyze, flattened
 from bondstudio.pipeline.compiler import LoopSolveError, TimeBudgetExceeded, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
+from bondstudio.solving.integrators import INTEGRATORS, Integrator, SimulationError, Solution, run
+from bondstudio.solving.result import Result, build_result
 
-
-@dataclass(frozen=True)
-class Integrator:
-    name: str
-    description: str
-    stiff: bool
-
-
-INTEGRATORS: dict[str, Integrator] = {
-    i.name: i
-    for i in [
-        Integrator("LSODA", "Adams/BDF with automatic stiffness detection (default)", True),
-        Integrator("Radau", "implicit Runge-Kutta of order 5, for stiff models", True),
-        Integrator("BDF", "backward differentiation formulas, for stiff models", True),
-        Integrator("RK45", "explicit Runge-Kutta 5(4), for non-stiff models", False),
-        Integrator("DOP853", "explicit Runge-Kutta of order 8, for smooth non-stiff models", False),
-    ]
-}
+__all__ = [
+    "INTEGRATORS",
+    "MAX_POINTS",
+    "MIN_INTERVAL",
+    "Result",
+    "SimulationError",
+    "SimulationTimeout",
+    "default_max_step",
+    "parameter_values",
+    "simulate",
+]
 
 MAX_POINTS = 1_000_000
 #: The shortest output interval (``t_end / (points - 1)``) a run may ask for, in seconds: a
@@ -58,58 +44,8 @@ MAX_POINTS = 1_000_000
 MIN_INTERVAL = 1e-15
 
 
-class SimulationError(ModelError):
-    """The integration itself failed (the model is valid)."""
-
-
 class SimulationTimeout(SimulationError):
     """The simulation ran past its wall-clock budget and was stopped."""
-
-
-@dataclass
-class Result:
-    """Time series of one simulation, by name."""
-
-    t: np.ndarray
-    series: dict[str, np.ndarray]
-    #: Column order of the CSV: states, observers, outputs, then each bond's e and f.
-    columns: list[str]
-    stats: dict[str, Any]
-    #: For the power balance: element id -> (category, [(bond, inward)]).
-    ports: dict[str, tuple[str, list[tuple[str, bool]]]] = field(repr=False, default_factory=dict)
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        try:
-            return self.series[name]
-        except KeyError:
-            raise KeyError(f"no series {name!r}; there are: {', '.join(self.series)}") from None
-
-    @property
-    def names(self) -> list[str]:
-        return list(self.series)
-
-    def to_dict(self, names: list[str] | None = None) -> dict[str, Any]:
-        chosen = self.series if names is None else {n: self[n] for n in names}
-        return {
-            "t": self.t.tolist(),
-            "series": {k: _json_floats(v) for k, v in chosen.items()},
-            "stats": self.stats,
-        }
-
-    def to_csv(self) -> str:
-        buf = io.StringIO()
-        writer = csv.writer(buf, lineterminator="\n")
-        writer.writerow(["t", *self.columns])
-        cols = [self.t] + [self.series[c] for c in self.columns]
-        for row in np.column_stack(cols):
-            writer.writerow([repr(float(v)) for v in row])
-        return buf.getvalue()
-
-
-def _json_floats(a: np.ndarray) -> list[float | None]:
-    if np.all(np.isfinite(a)):
-        return a.tolist()
-    return [float(v) if math.isfinite(v) else None for v in a.tolist()]
 
 
 def parameter_values(
@@ -338,7 +274,7 @@ def simulate(
     notes: list[Diagnostic] = []
     try:
         if system.states:
-            y, counts, notes = _integrate(rhs, system, method, t_eval, x0, rtol, atol, step)
+            y, counts, notes = _integrate(rhs, system, INTEGRATORS[method], t_eval, x0, rtol, atol, step)
             nfev = rhs_calls(rhs) if hasattr(rhs, "calls") else counts["nfev_scipy"]
         else:
             y, nfev = np.zeros((0, points)), 0
@@ -348,7 +284,7 @@ def simulate(
                 Diagnostic(
                     "time-budget",
                     f"the simulation ran past its budget of {time_budget:g} s and was stopped",
-                    hint="shorten t_end, loosen the tolerances or choose a stiff method (LSODA, Radau, BDF)",
+                    hint=f"shorten t_end, loosen the tolerances or choose a stiff method ({', '.join(_stiff())})",
                 )
             ]
         ) from None
@@ -388,7 +324,7 @@ def simulate(
     values_at.update({"par:" + n: np.full_like(t_eval, v) for n, v in values.items()})
     few = _few_steps_warning(nfev, points, step) if system.states else None
     notes += [few] if few else []
-    return _result(
+    return build_result(
         analysis,
         t_eval,
         y,
@@ -406,159 +342,42 @@ def simulate(
     )
 
 
-def _solve(
-    rhs, system: EquationSystem, method: str, t_eval: np.ndarray, x0: np.ndarray, rtol: float, atol: float, step: float
-):
-    sol = solve_ivp(
-        rhs,
-        (0.0, float(t_eval[-1])),
-        x0,
-        method=method,
-        t_eval=t_eval,
-        rtol=rtol,
-        atol=atol,
-        max_step=step,
-        **_jacobian_options(system, method),
-    )
-    if not sol.success:
-        raise SimulationError(
-            [
-                Diagnostic(
-                    "integration-failed",
-                    f"the integrator {method} stopped at t = {sol.t[-1] if len(sol.t) else 0:.6g}: {sol.message}",
-                    hint="try another method, a smaller max_step or looser tolerances",
-                )
-            ]
-        )
-    return sol
-
-
 def _integrate(
-    rhs, system: EquationSystem, method: str, t_eval: np.ndarray, x0: np.ndarray, rtol: float, atol: float, step: float
+    rhs, system: EquationSystem, integrator: Integrator, t_eval: np.ndarray, x0: np.ndarray, rtol, atol, step
 ) -> tuple[np.ndarray, dict[str, Any], list[Diagnostic]]:
-    """The states at the output times, scipy's counts and any warning.
+    """The states at the output times, the integrator's counts and any warning.
 
-    LSODA turns a state that decays through the smallest floats (below 1e-308) into NaN while
-    reporting success (a joint stopped by tanh friction, with the step capped at the output
-    interval: scipy 1.x's Fortran code divides 0 by 0). Such a run is repeated with BDF, the
-    same family of stiff formulas, and says so; a model that itself goes to infinity fails on
-    both and is reported (``not-finite``)."""
-    sol = _solve(rhs, system, method, t_eval, x0, rtol, atol, step)
+    An entry with a ``nan_fallback`` that returns NaN states while reporting success is repeated
+    with that entry, and says so. LSODA does this as a state decays through the smallest floats
+    (below 1e-308: a joint stopped by tanh friction, with the step capped at the output interval;
+    scipy 1.x's Fortran code divides 0 by 0), and is repeated with BDF, the same family of stiff
+    formulas. A model that itself goes to infinity fails on both and is reported (``not-finite``)."""
+    sol = run(integrator, rhs, system, x0, t_eval, rtol, atol, step)
     notes: list[Diagnostic] = []
-    if method == "LSODA" and not np.all(np.isfinite(sol.y)):
-        notes.append(
-            Diagnostic(
-                "integrator-fallback",
-                "LSODA lost the solution (NaN) as a state decayed below the smallest float; "
-                "the run was repeated with BDF",
-                severity="warning",
-                field="method",
-                hint="choose BDF or Radau for this model",
-            )
-        )
-        sol = _solve(rhs, system, "BDF", t_eval, x0, rtol, atol, step)
+    solved_by = integrator
+    if integrator.nan_fallback and not np.all(np.isfinite(sol.y)):
+        solved_by = INTEGRATORS[integrator.nan_fallback]
+        notes.append(_fallback_warning(integrator, solved_by))
+        sol = run(solved_by, rhs, system, x0, t_eval, rtol, atol, step)
     _check_finite(system, t_eval, sol.y)
-    counts = {
-        "nfev_scipy": int(sol.nfev),
-        "njev": int(sol.njev),
-        "nlu": int(sol.nlu),
-        "solved_by": "BDF" if notes else method,
-    }
-    return sol.y, counts, notes
+    return sol.y, _counts(sol, solved_by), notes
 
 
-#: Integrators that estimate their Jacobian by finite differences column by column and accept
-#: its sparsity pattern (LSODA takes only a band; the explicit ones need no Jacobian).
-_SPARSE_JACOBIAN = frozenset({"Radau", "BDF"})
+def _counts(sol: Solution, solved_by: Integrator) -> dict[str, Any]:
+    return {"nfev_scipy": sol.nfev, "njev": sol.njev, "nlu": sol.nlu, "solved_by": solved_by.name}
 
 
-#: With a sparsity pattern the integrators also factor the Jacobian as a sparse matrix, which
-#: only pays on large, sparse systems: on chains of mass-spring cells (non-stiff, 2 s) Radau and
-#: BDF ran 1.1-1.3x faster at 100 states, 2.6x at 400 and 12-21x at 800; the two-link finger
-#: (44 states, 37% filled) ran 1.6x slower with it (``bench/engine_bench.py`` prints the ratios).
-SPARSE_JACOBIAN_MIN_STATES = 40
-SPARSE_JACOBIAN_MAX_FILL = 0.1
+def _fallback_warning(integrator: Integrator, fallback: Integrator) -> Diagnostic:
+    return Diagnostic(
+        "integrator-fallback",
+        f"{integrator.name} lost the solution (NaN) as a state decayed below the smallest float; "
+        f"the run was repeated with {fallback.name}",
+        severity="warning",
+        field="method",
+        hint=f"choose {' or '.join([fallback.name, *_stiff(integrator, fallback)])} for this model",
+    )
 
 
-def _jacobian_options(system: EquationSystem, method: str) -> dict[str, Any]:
-    """``jac_sparsity`` for the integrators that use it, on systems large and sparse enough."""
-    n = len(system.states)
-    if method not in _SPARSE_JACOBIAN or n < SPARSE_JACOBIAN_MIN_STATES:
-        return {}
-    pattern = system.jacobian_sparsity
-    return {"jac_sparsity": pattern} if pattern.nnz <= SPARSE_JACOBIAN_MAX_FILL * n * n else {}
-
-
-def _initial_energy(system: EquationSystem, element: str, get: Callable[[str], np.ndarray]) -> float:
-    """A nonlinear storage element's energy at t = 0: its law integrated over its state from 0
-    (``E(q0) = integral of e(q) dq`` for a C, of ``f(p) dp`` for an I), so that ``ID.E`` is
-    absolute, like a linear element's. 0 when the law involves more than its state and the
-    parameters (time, other elements) or cannot be integrated from 0 (a singular law)."""
-    law = system.energy_laws.get(element)
-    if law is None:
-        return 0.0
-    x = "x:" + element
-    x0 = float(get(x)[0])
-    if x0 == 0.0:
-        return 0.0
-
-    def integrand(s: float) -> float:
-        return ex.evaluate(law, lambda key: s if key == x else float(get(key)[0]))
-
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error", IntegrationWarning)
-            value, _ = quad(integrand, 0.0, x0, limit=200, epsabs=0.0, epsrel=1e-12)
-    except (IntegrationWarning, ArithmeticError, ValueError):
-        return 0.0
-    return float(value) if math.isfinite(value) else 0.0
-
-
-def _result(analysis: Analysis, t: np.ndarray, y: np.ndarray, values: dict[str, np.ndarray], stats: dict) -> Result:
-    system = analysis.system
-    graph = analysis.graph
-
-    def get(key: str) -> np.ndarray:
-        key = system.key_of(key)
-        if key in values:
-            return values[key]
-        if key == "t":
-            return t
-        for i, st in enumerate(system.states):
-            if st.key == key:
-                return y[i]
-        raise KeyError(key)
-
-    series: dict[str, np.ndarray] = {}
-    columns: list[str] = []
-    for i, st in enumerate(system.states):
-        series[st.name] = y[i]
-        columns.append(st.name)
-    for name, key in system.outputs.items():
-        series[name] = get(key)
-        columns.append(name)
-    for bond in graph.bonds:
-        e, f = get("e:" + bond), get("f:" + bond)
-        series[f"{bond}.e"] = e
-        series[f"{bond}.f"] = f
-        series[f"{bond}.P"] = e * f
-        columns += [f"{bond}.e", f"{bond}.f"]
-    ports: dict[str, tuple[str, list[tuple[str, bool]]]] = {}
-    for el in graph.elements.values():
-        if el.type.is_junction:
-            continue
-        ports[el.id] = (el.type.category, [(a.bond, a.inward) for a in el.attachments])
-        if el.type.category == "storage":
-            key = system.energies.get(el.id)
-            if key is not None:
-                series[f"{el.id}.E"] = get(key)
-                continue
-            # a nonlinear law: the energy at the start, then what its bond brought in since
-            start = _initial_energy(system, el.id, get)
-            if f"{el.id}.W" in series:  # integrated by the solver (energy=True)
-                series[f"{el.id}.E"] = start + series[f"{el.id}.W"]
-            else:
-                a = el.bond
-                power_in = series[f"{a.bond}.P"] * (1.0 if a.inward else -1.0)
-                series[f"{el.id}.E"] = start + cumulative_trapezoid(power_in, t, initial=0.0)
-    return Result(t, series, columns, stats, ports)
+def _stiff(*leaving_out: Integrator) -> list[str]:
+    """The names of the registry's stiff integrators, in its order, but for ``leaving_out``."""
+    return [i.name for i in INTEGRATORS.values() if i.stiff and i not in leaving_out]
