@@ -186,5 +186,5 @@ def test_health_runs_on_the_event_loop_not_the_thread_pool(client):
 
 
 def test_health_reports_a_store_that_failed_its_check_at_start(client):
-    client.app.state.store_integrity = "*** in database main *** Page 7 is never used"
+    client.app.state.services.store_integrity = "*** in database main *** Page 7 is never used"
     assert client.get("/api/health").json()["store"].startswith("*** in database main")

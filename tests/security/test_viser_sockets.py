@@ -71,9 +71,9 @@ async def _close_code(ws) -> int | None:
 
 def _wait_for_count(live, n: int) -> None:
     deadline = time.monotonic() + 10
-    while live.app.state.viewer_sockets.count() != n and time.monotonic() < deadline:
+    while live.app.state.services.viewer_sockets.count() != n and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert live.app.state.viewer_sockets.count() == n
+    assert live.app.state.services.viewer_sockets.count() == n
 
 
 def test_a_foreign_origin_or_host_is_refused_before_the_socket_opens(live):
@@ -108,7 +108,7 @@ def test_sockets_past_the_caps_are_refused_and_the_app_answers(live, caplog):
         over = await _open(live)
         assert await _close_code(over) == 1013  # per client
         others = [await _open(live, "127.0.0.2") for _ in range(TOTAL - PER_CLIENT)]
-        assert live.app.state.viewer_sockets.count() == TOTAL
+        assert live.app.state.services.viewer_sockets.count() == TOTAL
         third = await _open(live, "127.0.0.3")
         assert await _close_code(third) == 1013  # in all
         held = fds()

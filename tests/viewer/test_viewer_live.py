@@ -275,7 +275,7 @@ def test_viewer_can_be_switched_off(tmp_path, monkeypatch):
         Settings(data_dir=tmp_path, models_dir=MODELS, frontend_dir=tmp_path / "none", allowed_hosts=("testserver",))
     )
     with TestClient(app) as client:
-        assert app.state.viewer is None
+        assert app.state.services.viewer is None
         r = client.get("/viser/")
         assert r.status_code == 503 and r.json()["detail"][0]["code"] == "viewer-off"
 

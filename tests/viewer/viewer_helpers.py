@@ -52,4 +52,4 @@ class LiveServer:
 
     @property
     def viewer(self):
-        return self.app.state.viewer
+        return self.app.state.services.viewer

@@ -14,7 +14,7 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
 
-from fastapi import FastAPI, Query, Request
+from fastapi import FastAPI, Query
 from fastapi.responses import HTMLResponse
 from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
@@ -78,14 +78,19 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                 log.info("purged %d model(s) deleted more than %g days ago", purged, settings.trash_days)
         except Exception:  # a purge that fails must not keep the service from starting
             log.exception("could not purge the trash")
-        app.state.store_integrity = _check_integrity(store)
+        services.store_integrity = _check_integrity(store)
         services.library.list()  # read and validate the library once, so /api/health stays cheap
-        app.state.viewer = start_viewer()  # the 3D view (viser); None with BONDSTUDIO_VIEWER=0
-        yield
-        if app.state.viewer is not None:
-            app.state.viewer.stop()
-            app.state.viewer = None
-        store.close()
+        services.viewer = start_viewer()  # the 3D view (viser); None with BONDSTUDIO_VIEWER=0
+        try:
+            yield
+        finally:
+            if services.studies is not None:  # cancels its studies and stops its pool
+                services.studies.close()
+                services.studies = None
+            if services.viewer is not None:
+                services.viewer.stop()
+                services.viewer = None
+            store.close()
 
     app = FastAPI(
         title="BondStudio",
@@ -97,8 +102,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     )
     app.router.route_class = StrictJSONRoute
     app.state.services = services
-    app.state.settings = settings
-    app.state.viewer = None
     errors.install(app)
     app.add_middleware(BodyLimit, max_bytes=settings.max_document_bytes)
     app.add_middleware(HostGuard, allowed_hosts=settings.allowed_hosts)
@@ -106,17 +109,16 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     @app.get("/api/health", response_model=Health, tags=["service"], summary="Is the service up?")
     async def health(
-        request: Request,
+        services: ServicesDep,
         deep: bool = Query(False, description="Also run SQLite's integrity check (reads the whole file)."),
     ) -> Health:
         """Cheap on purpose (a container's health check polls it): one page read of the store, on
         the event loop, off the thread pool the simulations use. The full integrity check runs
         once at start, and with ``deep=1``."""
-        services: Services = request.app.state.services
         if deep:
             store_state = await run_in_threadpool(services.store.check, True)
         else:
-            started = getattr(request.app.state, "store_integrity", "ok")
+            started = services.store_integrity or "ok"
             store_state = services.store.check() if started == "ok" else started
         return Health(ok=True, version=bondstudio_version(), store=store_state, library=len(services.library.list()))
 

@@ -1,4 +1,8 @@
-"""What the routers depend on, as ``Annotated`` aliases: settings, store, library, limits."""
+"""What the routers depend on, as ``Annotated`` aliases: every part of the app's
+:class:`~bondstudio.services.container.Services` (settings, store, model library, study manager,
+3D view) and the per-client limits. A route never reads ``app.state`` itself, so a new
+dependency (the signed-in user, say) is declared here once. They are ``async`` so that resolving
+them takes no thread of the pool that sync routes (and a queue of them) run on."""
 
 from __future__ import annotations
 
@@ -8,25 +12,52 @@ from fastapi import Depends
 from starlette.requests import HTTPConnection
 
 from bondstudio.services.container import Services
+from bondstudio.services.jobs import StudyManager
+from bondstudio.services.problems import ApiError, Problem
 from bondstudio.settings import Settings
 from bondstudio.store import ModelStore
 from bondstudio.store.library import ModelLibrary
+from bondstudio.viewer.service import Viewer
 
 
-def get_services(conn: HTTPConnection) -> Services:
+async def get_services(conn: HTTPConnection) -> Services:
     return conn.app.state.services
 
 
-def get_settings(conn: HTTPConnection) -> Settings:
+async def get_settings(conn: HTTPConnection) -> Settings:
     return conn.app.state.services.settings
 
 
-def get_store(conn: HTTPConnection) -> ModelStore:
+async def get_store(conn: HTTPConnection) -> ModelStore:
     return conn.app.state.services.store
 
 
-def get_library(conn: HTTPConnection) -> ModelLibrary:
+async def get_library(conn: HTTPConnection) -> ModelLibrary:
     return conn.app.state.services.library
+
+
+async def get_studies(conn: HTTPConnection) -> StudyManager:
+    return conn.app.state.services.study_manager()
+
+
+def get_viewer(conn: HTTPConnection, headers: dict[str, str] | None = None) -> Viewer:
+    """The app's running 3D view (503 when off), with this app's per-client session cap."""
+    services: Services = conn.app.state.services
+    viewer = services.viewer
+    if viewer is None or viewer.server is None:
+        raise ApiError(
+            503,
+            [
+                Problem(
+                    code="viewer-off",
+                    message="the 3D view is not running in this server",
+                    hint="start the server without BONDSTUDIO_VIEWER=0",
+                )
+            ],
+            headers=headers,
+        )
+    viewer.sessions_per_client = services.settings.max_viewer_sessions_per_client
+    return viewer
 
 
 def client_address(conn: HTTPConnection) -> str:
@@ -43,3 +74,5 @@ ServicesDep = Annotated[Services, Depends(get_services)]
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 StoreDep = Annotated[ModelStore, Depends(get_store)]
 LibraryDep = Annotated[ModelLibrary, Depends(get_library)]
+StudiesDep = Annotated[StudyManager, Depends(get_studies)]
+ViewerDep = Annotated[Viewer, Depends(get_viewer)]

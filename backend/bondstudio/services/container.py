@@ -1,18 +1,26 @@
-"""What one running app holds: its settings, store, model library and shared limits.
+"""What one running app holds: settings, store, model library, the 3D view, the study manager
+and the shared limits (simulation slots, save rates, viewer sockets).
 
-Made once by ``create_app`` (or by a script) and handed to the services; the API reaches it
-through the dependencies in ``bondstudio.api.deps``.
+Made once by ``create_app`` (the 3D view and the study manager are started in its lifespan) and
+kept on ``app.state.services``; routes reach every part of it through the dependencies in
+``bondstudio.api.deps``, never through ``app.state`` directly.
 """
 
 from __future__ import annotations
 
 import threading
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from bondstudio.services.limits import ClientRate
 from bondstudio.settings import Settings
 from bondstudio.store import ModelStore
 from bondstudio.store.library import ModelLibrary
+from bondstudio.viewer.limits import SocketCap
+
+if TYPE_CHECKING:  # (started in the app's lifespan; importing them here would start nothing)
+    from bondstudio.services.jobs import StudyManager
+    from bondstudio.viewer.service import Viewer
 
 
 @dataclass
@@ -26,7 +34,25 @@ class Services:
     simulation_slots: threading.BoundedSemaphore = field(init=False)
     #: Saves per client address (``BONDSTUDIO_SAVES_PER_MINUTE``).
     save_rate: ClientRate = field(init=False)
+    #: ``/viser`` sockets per client address and in all.
+    viewer_sockets: SocketCap = field(init=False)
+    #: The 3D view (viser), while the app runs; None when it is off (``BONDSTUDIO_VIEWER=0``).
+    viewer: Viewer | None = None
+    #: Parameter studies: made on first use, closed (its pool stopped) when the app stops.
+    studies: StudyManager | None = None
+    #: The store's integrity as checked at start (``PRAGMA integrity_check``); None before.
+    store_integrity: str | None = None
 
     def __post_init__(self) -> None:
-        self.simulation_slots = threading.BoundedSemaphore(self.settings.max_simulations)
-        self.save_rate = ClientRate(self.settings.saves_per_minute, "saves", "BONDSTUDIO_SAVES_PER_MINUTE")
+        s = self.settings
+        self.simulation_slots = threading.BoundedSemaphore(s.max_simulations)
+        self.save_rate = ClientRate(s.saves_per_minute, "saves", "BONDSTUDIO_SAVES_PER_MINUTE")
+        self.viewer_sockets = SocketCap(s.max_viewer_sockets_per_client, s.max_viewer_sockets_total)
+
+    def study_manager(self) -> StudyManager:
+        """The study manager (made on first use: an app used without its lifespan has none yet)."""
+        if self.studies is None:
+            from bondstudio.services.jobs import StudyManager
+
+            self.studies = StudyManager(self.settings)
+        return self.studies

@@ -18,16 +18,13 @@ code 1008). ``DELETE /api/studies/{id}`` cancels a study.
 
 from __future__ import annotations
 
-from collections.abc import AsyncIterator
-from contextlib import asynccontextmanager
 from typing import Annotated
 
-from fastapi import APIRouter, Depends, FastAPI, Path, Request, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, Path, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import JSONResponse
-from starlette.requests import HTTPConnection
 
 from bondstudio.analyses.study import MEASURES, Axis, Measure, Study, validate
-from bondstudio.api.deps import Services, ServicesDep
+from bondstudio.api.deps import Services, ServicesDep, StudiesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute, same_origin
@@ -39,39 +36,14 @@ from bondstudio.services.jobs import FINISHED, StudyManager
 from bondstudio.services.running import SimulationOptions, analysis_of, check_limits, dumps, run_heavy
 from bondstudio.solving.simulate import INTEGRATORS
 
-
-@asynccontextmanager
-async def lifespan(app: FastAPI) -> AsyncIterator[None]:
-    """One study manager per app; its pool stops (and its studies are cancelled) at shutdown."""
-    manager = _manager(app)
-    try:
-        yield
-    finally:
-        manager.close()
-        app.state.studies = None
-
-
 router = APIRouter(
     prefix="/api/studies",
     tags=["studies"],
     route_class=StrictJSONRoute,
-    lifespan=lifespan,
     responses={k: ERROR_RESPONSES[k] for k in (413, 422)},
 )
 
 
-def _manager(app: FastAPI) -> StudyManager:
-    manager = getattr(app.state, "studies", None)
-    if manager is None:  # an app used without its lifespan (no ``with TestClient(app)``)
-        manager = app.state.studies = StudyManager(app.state.services.settings)
-    return manager
-
-
-def get_studies(conn: HTTPConnection) -> StudyManager:
-    return _manager(conn.app)
-
-
-StudiesDep = Annotated[StudyManager, Depends(get_studies)]
 StudyId = Annotated[str, Path(min_length=1, max_length=64, description="The id POST /api/studies answered.")]
 
 

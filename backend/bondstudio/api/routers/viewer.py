@@ -55,7 +55,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from starlette.concurrency import run_in_threadpool
 from starlette.websockets import WebSocketDisconnect
 
-from bondstudio.api.deps import ServicesDep
+from bondstudio.api.deps import ServicesDep, get_viewer
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
@@ -64,7 +64,6 @@ from bondstudio.core.diagnostics import ModelError
 from bondstudio.services.origins import origin_allowed
 from bondstudio.viewer import page
 from bondstudio.viewer.kinematics import SceneError
-from bondstudio.viewer.limits import SocketCap
 from bondstudio.viewer.service import MAX_EXPORT_FRAMES, Viewer, export_frames, min_export_speed
 
 log = logging.getLogger("bondstudio.viewer")
@@ -82,25 +81,6 @@ SessionId = Annotated[str, Path(pattern=r"^[A-Za-z0-9_-]{1,64}$", description="T
 
 #: The subprotocol viser's page offers (viser closes any other version with 1002).
 SUBPROTOCOL = "viser-v" + importlib.metadata.version("viser")
-
-
-def get_viewer(conn: Request | WebSocket, headers: dict[str, str] | None = None) -> Viewer:
-    """The app's running viewer (503 when off), with this app's per-client session cap."""
-    viewer = getattr(conn.app.state, "viewer", None)
-    if viewer is None or viewer.server is None:
-        raise ApiError(
-            503,
-            [
-                Problem(
-                    code="viewer-off",
-                    message="the 3D view is not running in this server",
-                    hint="start the server without BONDSTUDIO_VIEWER=0",
-                )
-            ],
-            headers=headers,
-        )
-    viewer.sessions_per_client = conn.app.state.services.settings.max_viewer_sessions_per_client
-    return viewer
 
 
 def _client(conn: Request | WebSocket) -> str:
@@ -156,24 +136,15 @@ def viser_page(path: str, request: Request) -> Response:
     return Response(body, media_type=asset.media_type, headers=headers)
 
 
-def _socket_cap(websocket: WebSocket) -> SocketCap:
-    state = websocket.app.state
-    cap = getattr(state, "viewer_sockets", None)
-    if cap is None:
-        s = state.services.settings
-        cap = state.viewer_sockets = SocketCap(s.max_viewer_sockets_per_client, s.max_viewer_sockets_total)
-    return cap
-
-
 @router.websocket("/viser")
-async def viser_socket(websocket: WebSocket) -> None:
+async def viser_socket(websocket: WebSocket, services: ServicesDep) -> None:
     """Relay the page's socket to viser's, message for message, both ways (once its Origin,
     Host, version and the socket caps allow it)."""
-    settings = websocket.app.state.services.settings
+    settings = services.settings
     if not origin_allowed(websocket.headers.get("origin"), websocket.headers.get("host"), settings.allowed_hosts):
         await websocket.close(code=1008, reason="cross-origin or unknown host: 3D view socket refused")
         return
-    viewer = getattr(websocket.app.state, "viewer", None)
+    viewer = services.viewer
     if viewer is None or viewer.server is None:
         await websocket.close(code=1013, reason="the 3D view is not running")
         return
@@ -183,7 +154,7 @@ async def viser_socket(websocket: WebSocket) -> None:
         theirs = next((p[7:] for p in offered if p.startswith("viser-v")), "unknown")
         await websocket.close(code=1002, reason=f"Version mismatch. Client: {theirs[:40]}, Server: {SUBPROTOCOL[7:]}")
         return
-    cap, client = _socket_cap(websocket), _client(websocket)
+    cap, client = services.viewer_sockets, _client(websocket)
     refused = cap.acquire(client)
     if refused is not None:
         log.warning("3D view: refused a socket of %s: %s", client, refused)
@@ -192,7 +163,7 @@ async def viser_socket(websocket: WebSocket) -> None:
         return
     try:
         if viewer.loader is None:
-            viewer.loader = _library_loader(websocket.app.state.services)
+            viewer.loader = _library_loader(services)
         await _relay(websocket, viewer)
     finally:
         cap.release(client)
