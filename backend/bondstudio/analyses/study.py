@@ -14,12 +14,13 @@ import os
 from collections.abc import Callable, Iterable
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import numpy as np
 
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
+from bondstudio.solving.result import Result
 
 MeasureKind = Literal[
     "peak",
@@ -32,24 +33,8 @@ MeasureKind = Literal[
     "energy_dissipated",
     "energy_supplied",
 ]
-MEASURES: dict[str, str] = {
-    "peak": "largest value of the signal over the run",
-    "min": "smallest value of the signal over the run",
-    "peak_abs": "largest magnitude of the signal over the run",
-    "final": "value of the signal at t_end",
-    "mean": "time average of the signal",
-    "max_abs_difference": "largest |signal - other| over the run (e.g. tracking error thetaA - thetaP)",
-    "rms_difference": "root mean square of signal - other",
-    "energy_dissipated": "energy taken by all resistors over the run",
-    "energy_supplied": "energy delivered by the sources and external supplies over the run",
-}
-MAX_POINTS = 2500
-
-
-@dataclass(frozen=True)
-class Axis:
-    parameter: str
-    values: tuple[float, ...]
+#: A measure's field that names a series: ``signal``, and ``other`` for a difference.
+SeriesField = Literal["signal", "other"]
 
 
 @dataclass(frozen=True)
@@ -57,6 +42,86 @@ class Measure:
     kind: str
     signal: str | None = None
     other: str | None = None
+
+
+@dataclass(frozen=True)
+class MeasureSpec:
+    """A kind of measure: what it measures, the fields of ``Measure`` it needs, and how it is
+    computed from a result (``energy``: the runs also integrate the energy of each element)."""
+
+    kind: str
+    description: str
+    compute: Callable[[Result, Measure], float]
+    needs: tuple[SeriesField, ...] = ("signal",)
+    energy: bool = False
+
+
+def _span(result: Result) -> float:
+    return result.t[-1] - result.t[0]
+
+
+def _difference(result: Result, measure: Measure) -> np.ndarray:
+    return result[measure.signal] - result[measure.other]
+
+
+def _total(name: str) -> Callable[[Result, Measure], float]:
+    def compute(result: Result, measure: Measure) -> float:
+        from bondstudio.analyses.power import power_view
+
+        return float(power_view(result)["totals"][name])
+
+    return compute
+
+
+_DIFFERENCE: tuple[SeriesField, ...] = ("signal", "other")
+
+MEASURES: dict[str, MeasureSpec] = {
+    m.kind: m
+    for m in [
+        MeasureSpec("peak", "largest value of the signal over the run", lambda r, m: float(np.max(r[m.signal]))),
+        MeasureSpec("min", "smallest value of the signal over the run", lambda r, m: float(np.min(r[m.signal]))),
+        MeasureSpec(
+            "peak_abs",
+            "largest magnitude of the signal over the run",
+            lambda r, m: float(np.max(np.abs(r[m.signal]))),
+        ),
+        MeasureSpec("final", "value of the signal at t_end", lambda r, m: float(r[m.signal][-1])),
+        MeasureSpec(
+            "mean", "time average of the signal", lambda r, m: float(np.trapezoid(r[m.signal], r.t) / _span(r))
+        ),
+        MeasureSpec(
+            "max_abs_difference",
+            "largest |signal - other| over the run (e.g. tracking error thetaA - thetaP)",
+            lambda r, m: float(np.max(np.abs(_difference(r, m)))),
+            _DIFFERENCE,
+        ),
+        MeasureSpec(
+            "rms_difference",
+            "root mean square of signal - other",
+            lambda r, m: float(np.sqrt(np.trapezoid(_difference(r, m) ** 2, r.t) / _span(r))),
+            _DIFFERENCE,
+        ),
+        MeasureSpec(
+            "energy_dissipated", "energy taken by all resistors over the run", _total("dissipated"), (), energy=True
+        ),
+        MeasureSpec(
+            "energy_supplied",
+            "energy delivered by the sources and external supplies over the run",
+            _total("supplied"),
+            (),
+            energy=True,
+        ),
+    ]
+}
+if tuple(MEASURES) != get_args(MeasureKind):  # (the API's schema lists the kinds from MeasureKind)
+    raise ImportError(f"the measures {tuple(MEASURES)} differ from MeasureKind {get_args(MeasureKind)}")
+MAX_POINTS = 2500
+
+
+@dataclass(frozen=True)
+class Axis:
+    parameter: str
+    values: tuple[float, ...]
 
 
 @dataclass
@@ -120,41 +185,25 @@ def validate(study: Study) -> None:
                 field="measure.kind",
             )
         )
-    elif not m.kind.startswith("energy") and not m.signal:
-        problems.append(
-            Diagnostic("bad-study", f"measure.signal: the measure {m.kind} needs a signal", field="measure.signal")
-        )
-    elif m.kind.endswith("difference") and not m.other:
-        problems.append(
-            Diagnostic("bad-study", f"measure.other: the measure {m.kind} needs a second signal", field="measure.other")
-        )
+    else:
+        problems += _missing_fields(m)
     if problems:
         raise ModelError(problems)
 
 
-def measure_result(result, measure: Measure) -> float:
-    """The measure of one simulated result."""
-    from bondstudio.analyses.power import power_view
+def _missing_fields(measure: Measure) -> list[Diagnostic]:
+    """The first field the measure's kind needs that is not given, as a problem naming it."""
+    for name in MEASURES[measure.kind].needs:
+        if not getattr(measure, name):
+            what = "a signal" if name == "signal" else "a second signal"
+            text = f"measure.{name}: the measure {measure.kind} needs {what}"
+            return [Diagnostic("bad-study", text, field=f"measure.{name}")]
+    return []
 
-    kind = measure.kind
-    if kind.startswith("energy"):
-        totals = power_view(result)["totals"]
-        return float(totals["dissipated"] if kind == "energy_dissipated" else totals["supplied"])
-    x = result[measure.signal]
-    if kind == "peak":
-        return float(np.max(x))
-    if kind == "min":
-        return float(np.min(x))
-    if kind == "peak_abs":
-        return float(np.max(np.abs(x)))
-    if kind == "final":
-        return float(x[-1])
-    if kind == "mean":
-        return float(np.trapezoid(x, result.t) / (result.t[-1] - result.t[0]))
-    d = x - result[measure.other]
-    if kind == "max_abs_difference":
-        return float(np.max(np.abs(d)))
-    return float(np.sqrt(np.trapezoid(d * d, result.t) / (result.t[-1] - result.t[0])))
+
+def measure_result(result: Result, measure: Measure) -> float:
+    """The measure of one simulated result."""
+    return MEASURES[measure.kind].compute(result, measure)
 
 
 def run_point(
@@ -168,7 +217,7 @@ def run_point(
     from bondstudio.solving.simulate import simulate
 
     doc = parse_document(doc_json)
-    energy = measure.kind.startswith("energy")
+    energy = MEASURES[measure.kind].energy
     result = simulate(doc, parameters=parameters, energy=energy, **settings)
     return measure_result(result, measure)
 

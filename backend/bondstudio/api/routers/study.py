@@ -50,7 +50,7 @@ StudyId = Annotated[str, Path(min_length=1, max_length=64, description="The id P
 @router.get("/measures", response_model=list[MeasureInfo], summary="The measures a study can take of each run")
 def list_measures() -> list[MeasureInfo]:
     """Every kind of measure, what it measures and the fields of ``measure`` it needs."""
-    return [MeasureInfo(kind=kind, description=text, needs=_needs(kind)) for kind, text in MEASURES.items()]
+    return [MeasureInfo(kind=m.kind, description=m.description, needs=list(m.needs)) for m in MEASURES.values()]
 
 
 @router.post(
@@ -182,12 +182,6 @@ async def study_progress(ws: WebSocket, study_id: str, studies: StudiesDep) -> N
 # -- checks --------------------------------------------------------------------------------------
 
 
-def _needs(kind: str) -> list[str]:
-    if kind.startswith("energy"):
-        return []
-    return ["signal", "other"] if kind.endswith("difference") else ["signal"]
-
-
 def _with_overrides(doc: ModelDocument, overrides: dict[str, float]) -> ModelDocument:
     """The document with some parameters set to numbers (422 naming an unknown one)."""
     if not overrides:
@@ -237,7 +231,7 @@ def series_names(analysis: Analysis) -> list[str]:
 def _check_signals(measure: Measure, analysis: Analysis) -> None:
     names = set(series_names(analysis))
     problems = []
-    for field in _needs(measure.kind):
+    for field in MEASURES[measure.kind].needs:
         value = getattr(measure, field)
         if value not in names:
             shown = ", ".join(sorted(n for n in names if "." not in n)[:30])
