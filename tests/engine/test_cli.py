@@ -230,11 +230,29 @@ def test_simulate_a_document_without_plots_still_plots(capsys, tmp_path):
         raw=True,
     )
     png = tmp_path / "rc.png"
-    code, out, _ = run(capsys, "simulate", write(tmp_path, data), "--points", "11", "--plot", str(png))
+    code, out, _ = run(capsys, "simulate", write(tmp_path, data), "--points", "11", "--plot", str(png), "--out", "-")
     assert code == 0 and png.read_bytes()[:4] == b"\x89PNG"
     header, rows = read_csv(out)
     assert header == ["t", "C1.q", "b1.e", "b1.f", "b2.e", "b2.f", "b3.e", "b3.f"]
     np.testing.assert_allclose(rows[:, 1], np.exp(-rows[:, 0]), rtol=1e-5)
+
+
+def test_plot_alone_writes_only_the_picture(capsys, tmp_path):
+    """`--plot F.png` without `--out`: the PNG, and nothing on stdout (no CSV mixed into a shell)."""
+    png = tmp_path / "only.png"
+    code, out, err = run(capsys, "simulate", UNLIKE, "--points", "21", "--plot", str(png))
+    assert code == 0 and out == "" and err == ""
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["only.png"]
+
+
+def test_out_dash_writes_the_table_to_stdout_beside_the_plot(capsys, tmp_path):
+    png = tmp_path / "both.png"
+    code, out, _ = run(capsys, "simulate", UNLIKE, "--points", "5", "--plot", str(png), "--out", "-")
+    assert code == 0 and png.exists()
+    header, rows = read_csv(out)
+    assert header[0] == "t" and rows.shape[0] == 5
+    assert not (tmp_path / "-").exists()
 
 
 def test_simulate_exits_1_on_an_invalid_model(capsys, tmp_path):

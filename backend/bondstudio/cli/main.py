@@ -103,10 +103,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         _print_diagnostics(exc.diagnostics, sys.stderr)
         return 1
     text = result.to_csv() if args.format == "csv" else json.dumps(result.to_dict(result.columns))
-    if args.out:
-        Path(args.out).write_text(text)
-    else:
+    # With --plot alone only the picture is asked for; `--out -` puts the table on stdout as well.
+    if args.out == "-" or (args.out is None and not args.plot):
         sys.stdout.write(text)
+    elif args.out:
+        Path(args.out).write_text(text)
     if args.plot:
         from bondstudio.cli.plotting import plot_result
 
@@ -160,8 +161,17 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--atol", type=float, default=None)
     sim.add_argument("--max-step", type=float, default=None)
     sim.add_argument("--format", choices=["csv", "json"], default="csv")
-    sim.add_argument("--out", default=None, help="file to write (default: standard output)")
-    sim.add_argument("--plot", default=None, metavar="FILE.png", help="also draw the model's plots to a PNG")
+    sim.add_argument(
+        "--out",
+        default=None,
+        help="file to write, - for standard output (default: standard output, none with --plot)",
+    )
+    sim.add_argument(
+        "--plot",
+        default=None,
+        metavar="FILE.png",
+        help="draw the model's plots to a PNG (alone: only the picture, no table)",
+    )
     sim.set_defaults(func=cmd_simulate)
     return parser
 
