@@ -60,6 +60,26 @@ describe("EngineSync", () => {
     stop();
   });
 
+  it("analyses a document opened again with the same shape (the same library model twice, a revision)", async () => {
+    const { store, client, stop } = setup({});
+    const doc = addElement(store.getState().doc, library, "Se", { x: 0, y: 0 }).doc;
+    store.load(doc);
+    await wait(40);
+    expect(client.analyze).toHaveBeenCalledTimes(1);
+    expect(store.getState().analysisStatus).toBe("ok");
+    store.load(structuredClone(doc)); // Open… → the same model: same analysis key, analysis cleared
+    expect(store.getState().analysis).toBeNull();
+    await wait(40);
+    expect(client.analyze).toHaveBeenCalledTimes(2);
+    expect(store.getState().analysisStatus).toBe("ok");
+    expect(store.getState().analysis?.ok).toBe(true);
+    // An ordinary change of derived state afterwards asks for nothing more.
+    store.set({ cursorTime: 0.5 });
+    await wait(40);
+    expect(client.analyze).toHaveBeenCalledTimes(2);
+    stop();
+  });
+
   it("shows a refused model's problems as diagnostics", async () => {
     const { store, stop } = setup({
       analyze: vi.fn(async () => {

@@ -23,6 +23,8 @@ export interface LiveChannel {
 
 export class EngineSync {
   private lastKey: string | null = null;
+  /** The store's `loads` when `lastKey` was taken: a document opened again is analysed again. */
+  private lastLoads = -1;
   private timer: ReturnType<typeof setTimeout> | null = null;
   private refreshTimer: ReturnType<typeof setTimeout> | null = null;
   private analyzeSeq = 0;
@@ -51,14 +53,15 @@ export class EngineSync {
   }
 
   private onChange(): void {
-    const { doc, library } = this.store.getState();
+    const { doc, library, loads } = this.store.getState();
     if (Object.keys(library).length === 0) return; // not connected yet
     const key = analysisKey(doc);
-    if (key === this.lastKey) {
+    if (key === this.lastKey && loads === this.lastLoads) {
       this.refreshSoon();
       return;
     }
     this.lastKey = key;
+    this.lastLoads = loads;
     if (this.timer) clearTimeout(this.timer);
     this.analyzeSeq++; // an analysis still on its way is of an older document: it is not shown
     this.store.set({ analysisStatus: "pending" });

@@ -40,6 +40,8 @@ describe("share links", () => {
 
   it("shares a saved unchanged model by id, else the document itself", async () => {
     expect(await shareTargetFor(stringTube, { id: "m1", revision: 2 }, false)).toEqual({ kind: "model", id: "m1", revision: 2 });
+    // Revision 1 opened from Revisions while the latest is 2: the link opens what is on screen.
+    expect(await shareTargetFor(stringTube, { id: "m1", revision: 2, opened: 1 }, false)).toEqual({ kind: "model", id: "m1", revision: 1 });
     expect((await shareTargetFor(stringTube, { id: "m1" }, true)).kind).toBe("doc");
     expect((await shareTargetFor(stringTube, null, false)).kind).toBe("doc");
   });

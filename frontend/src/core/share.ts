@@ -74,10 +74,11 @@ export function parseShareFragment(hash: string): ShareTarget | null {
  */
 export async function shareTargetFor(
   doc: ModelDocument,
-  saved: { id: string; revision?: number } | null,
+  saved: { id: string; revision?: number; opened?: number } | null,
   dirty: boolean,
 ): Promise<ShareTarget | { kind: "too-large"; length: number }> {
-  if (saved && !dirty) return { kind: "model", id: saved.id, revision: saved.revision };
+  // The revision on screen: an older one opened from Revisions is shared as that one.
+  if (saved && !dirty) return { kind: "model", id: saved.id, revision: saved.opened ?? saved.revision };
   const data = await encodeDocument(doc);
   return data.length <= MAX_DOC_FRAGMENT ? { kind: "doc", data } : { kind: "too-large", length: data.length };
 }

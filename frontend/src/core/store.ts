@@ -32,7 +32,10 @@ export type Status = "idle" | "pending" | "ok" | "error";
 /** Where the open document lives on the server, when it was saved or opened from there. */
 export interface SavedRef {
   id: string;
+  /** The model's latest revision: what the next save is based on (a conflict check). */
   revision?: number;
+  /** The revision on screen, when an older one was opened from Revisions: what Share links to. */
+  opened?: number;
 }
 
 export interface EditorState {
@@ -85,6 +88,12 @@ export interface EditorState {
   openModule?: { path: string[] } | null;
   undoLabel?: string;
   redoLabel?: string;
+  /**
+   * Counts `load`s: a document opened again (the same library model, a revision of the same
+   * shape) has the same analysis key as the one before, yet its analysis was cleared, so the
+   * engine sync (api/sync.ts) asks again when this changes.
+   */
+  loads: number;
 }
 
 type Listener = () => void;
@@ -124,6 +133,7 @@ export class EditorStore {
       viewerSeries: [],
       canUndo: false,
       canRedo: false,
+      loads: 0,
     };
   }
 
@@ -241,6 +251,7 @@ export class EditorStore {
       overlay: null,
       readOnly: !!options.readOnly,
       openModule: null,
+      loads: this.state.loads + 1,
       ...this.historyFlags(),
     };
     this.emit();
@@ -301,6 +312,15 @@ export class EditorStore {
     const cur = this.state.selection;
     if (same(cur.elements, next.elements) && same(cur.bonds, next.bonds)) return;
     this.set({ selection: next });
+  }
+
+  /**
+   * Entering presenter mode: what was selected (or armed, or mid-gesture) in the editor is not
+   * carried onto the projector, where nothing is edited.
+   */
+  startPresenting(): void {
+    this.gesture = null;
+    this.set({ selection: EMPTY_SELECTION, armedType: null, openModule: null });
   }
 
   selectAll(): void {

@@ -3,7 +3,7 @@ import { describe, expect, it } from "vitest";
 import { addElement, deleteItems, deleteModelParameter, moveElements, renameElement, setElementParameter, setModelParameter, setName, setPlots } from "./commands";
 import { readDocument } from "./convert";
 import type { ModelDocument } from "./document";
-import { isTuning, resetTuning, tunedParameters } from "./tuning";
+import { isLogSlider, isTuning, resetTuning, SLIDER_STEPS, sliderPosition, sliderValue, tunedParameters } from "./tuning";
 import { library } from "../test/fixtures";
 
 const shared = readDocument(JSON.parse(readFileSync(new URL("../../../models/string_tube_unlike.json", import.meta.url), "utf8")));
@@ -63,5 +63,37 @@ describe("the read-only rule: tuning", () => {
     expect(back).toEqual(shared);
     expect(isTuning(tuned, back)).toBe(true);
     expect(resetTuning(shared, shared)).toBe(shared);
+  });
+});
+
+describe("a parameter's slider scale", () => {
+  it("is logarithmic over more than two decades, linear otherwise", () => {
+    expect(isLogSlider(1e3, 1e6)).toBe(true);
+    expect(isLogSlider(1, 100)).toBe(false);
+    expect(isLogSlider(0, 1e6)).toBe(false); // no log scale through zero
+    expect(isLogSlider(-1e6, -1e3)).toBe(false);
+    // Each decade of Ks1 1e3..1e6 gets a third of the slider.
+    expect(sliderPosition(1e4, 1e3, 1e6)).toBeCloseTo(SLIDER_STEPS / 3, 6);
+    expect(sliderPosition(1e5, 1e3, 1e6)).toBeCloseTo((2 * SLIDER_STEPS) / 3, 6);
+    expect(sliderValue(SLIDER_STEPS / 2, 1e3, 1e6)).toBe(31620);
+    expect(sliderPosition(5, 0, 10)).toBe(SLIDER_STEPS / 2);
+    expect(sliderValue(SLIDER_STEPS / 4, 0, 10)).toBe(2.5);
+  });
+
+  it("shows a value without moving it: 100000 stays 100000 until pulled", () => {
+    // The position is fractional (not snapped to a step): the value is never recomputed from it.
+    const at = sliderPosition(1e5, 1e3, 1e6);
+    expect(Number.isInteger(at)).toBe(false);
+    // One step either way is a small move on the log scale, not a jump of a decade.
+    const up = sliderValue(Math.ceil(at), 1e3, 1e6);
+    const down = sliderValue(Math.floor(at), 1e3, 1e6);
+    expect(up).toBeGreaterThan(1e5);
+    expect(down).toBeLessThan(1e5);
+    expect(up / down).toBeLessThan(1.01);
+    // The ends are the range's ends exactly; out-of-range values sit at the ends.
+    expect(sliderValue(0, 1e3, 1e6)).toBe(1e3);
+    expect(sliderValue(SLIDER_STEPS, 1e3, 1e6)).toBe(1e6);
+    expect(sliderPosition(5e7, 1e3, 1e6)).toBe(SLIDER_STEPS);
+    expect(sliderPosition(-1, 1e3, 1e6)).toBe(0);
   });
 });

@@ -56,3 +56,39 @@ export function resetTuning(doc: ModelDocument, shared: ModelDocument): ModelDoc
   for (const name of tuned) parameters[name] = { ...parameters[name], value: own(shared.parameters, name)!.value };
   return { ...doc, parameters };
 }
+
+/** Positions of a parameter's slider: the range input runs over 0..SLIDER_STEPS. */
+export const SLIDER_STEPS = 1000;
+
+/**
+ * Above this ratio of max to min (both positive) a slider is logarithmic: over three decades
+ * (Ks1 1e3..1e6) a linear one leaves the first decade a tenth of a millimetre per step.
+ */
+export const LOG_SLIDER_RATIO = 100;
+
+/** Whether the slider over [min, max] runs on a log scale (see LOG_SLIDER_RATIO). */
+export function isLogSlider(min: number, max: number): boolean {
+  return min > 0 && max / min > LOG_SLIDER_RATIO;
+}
+
+/**
+ * Where a value sits on its slider, 0..SLIDER_STEPS (clamped; fractional: showing the thumb
+ * there never changes the value, only the user's pull does).
+ */
+export function sliderPosition(value: number, min: number, max: number): number {
+  const v = Math.min(max, Math.max(min, value));
+  const f = isLogSlider(min, max) ? Math.log(v / min) / Math.log(max / min) : (v - min) / (max - min);
+  return Number.isFinite(f) ? f * SLIDER_STEPS : 0;
+}
+
+/**
+ * The value at a slider position the user pulled to, rounded to 4 significant digits (a pull
+ * to the middle of 1e3..1e6 gives 31620, not 31622.776...); the ends give min and max exactly.
+ */
+export function sliderValue(position: number, min: number, max: number): number {
+  if (position <= 0) return min;
+  if (position >= SLIDER_STEPS) return max;
+  const f = position / SLIDER_STEPS;
+  const v = isLogSlider(min, max) ? min * Math.pow(max / min, f) : min + f * (max - min);
+  return Math.min(max, Math.max(min, Number(v.toPrecision(4))));
+}

@@ -160,6 +160,11 @@ export function App({ store }: { store: EditorStore }) {
     return () => window.removeEventListener("beforeunload", onBeforeUnload);
   }, [store]);
 
+  // Presenter mode starts with nothing selected (a stale selection is not carried onto the projector).
+  useEffect(() => {
+    if (presenting) store.startPresenting();
+  }, [presenting, store]);
+
   // Fit the view when a different document is loaded, and in its new panel on entering or leaving presenter mode.
   const loadedName = `${doc.name}|${saved?.id ?? ""}`;
   useEffect(() => {

@@ -5,6 +5,7 @@ import { DocumentError, parseDocument, readDocument, serializeDocument } from ".
 import { emptyDocument } from "../core/document";
 import type { EditorStore } from "../core/store";
 import { useEditor } from "../hooks/useEditor";
+import { useEscape } from "../hooks/useEscape";
 
 /** Ask before throwing away unsaved changes. */
 function mayDiscard(store: EditorStore): boolean {
@@ -26,7 +27,8 @@ export async function openSaved(store: EditorStore, id: string, revision?: numbe
     const m = revision ? await api.openRevision(id, revision) : await api.openModel(id);
     const doc = readDocument(m.document);
     // An old revision opened is a draft on top of the latest: saving makes it the next revision.
-    store.load(doc, { saved: { id: m.id, revision: m.revision } });
+    // Share links to the revision on screen (`opened`), the next save follows the latest (`revision`).
+    store.load(doc, { saved: { id: m.id, revision: m.revision, opened: m.opened_revision } });
     store.notify(`Opened ${m.name}, revision ${m.opened_revision}`);
   } catch (e) {
     store.notify(`could not open the saved model: ${(e as Error).message}`, "error");
@@ -63,6 +65,7 @@ export function OpenDialog({ store, onClose }: { store: EditorStore; onClose: ()
   const [library, setLibrary] = useState<LibraryEntry[] | null>(null);
   const [saved, setSaved] = useState<SavedModelInfo[] | null>(null);
   const [error, setError] = useState<string | null>(null);
+  useEscape(onClose);
   useEffect(() => {
     api.library().then(setLibrary, (e) => setError((e as Error).message));
     api.models().then(setSaved, (e) => setError((e as Error).message));
@@ -119,6 +122,7 @@ export function OpenDialog({ store, onClose }: { store: EditorStore; onClose: ()
 export function RevisionsDialog({ store, onClose }: { store: EditorStore; onClose: () => void }) {
   const { saved } = useEditor(store);
   const [revs, setRevs] = useState<RevisionInfo[] | null>(null);
+  useEscape(onClose);
   useEffect(() => {
     if (saved) api.revisions(saved.id).then(setRevs, (e) => store.notify((e as Error).message, "error"));
   }, [saved, store]);

@@ -6,8 +6,7 @@ import type { EditorStore } from "../core/store";
 import { parameterProblems } from "../core/problems";
 import { Field } from "./Fields";
 import { useEditorSelector } from "../hooks/useEditor";
-
-const STEPS = 1000;
+import { isLogSlider, SLIDER_STEPS, sliderPosition, sliderValue } from "../core/tuning";
 
 /** A number as a slider's readout: 4 significant digits. */
 export function readout(v: number): string {
@@ -22,7 +21,7 @@ export function hasSlider(p: Parameter): p is Parameter & { value: number; min: 
 }
 
 /**
- * A parameter's slider: pulling it changes the document (one pull, one undo step; tuning, so a
+ * A parameter's slider (log scale over more than two decades, core/tuning.ts): pulling it changes the document (one pull, one undo step; tuning, so a
  * read-only shared model takes it too) and re-simulates while it moves (`onTune`).
  */
 export function ParameterSlider({ store, name, parameter: p, onTune }: { store: EditorStore; name: string; parameter: Parameter & { value: number; min: number; max: number }; onTune: () => void }) {
@@ -35,16 +34,22 @@ export function ParameterSlider({ store, name, parameter: p, onTune }: { store: 
         type="range"
         data-testid={`slider-${name}`}
         aria-label={`${name} slider`}
-        min={p.min}
-        max={p.max}
-        step={(p.max - p.min) / STEPS}
-        value={p.value}
+        min={0}
+        max={SLIDER_STEPS}
+        step={1}
+        value={sliderPosition(p.value, p.min, p.max)}
+        data-scale={isLogSlider(p.min, p.max) ? "log" : "linear"}
+        aria-valuetext={readout(p.value)}
         onPointerDown={() => store.beginGesture(`Set ${name}`)}
         onPointerUp={end}
         onKeyUp={end}
         onBlur={end}
         onChange={(e) => {
-          const v = Number(e.target.value);
+          // Positions, not values: the value moves only when the thumb leaves the step it is shown
+          // at (a touch that lands on the thumb's own, rounded, position moves nothing).
+          const at = Number(e.target.value);
+          if (Math.round(at) === Math.round(sliderPosition(p.value, p.min, p.max))) return;
+          const v = sliderValue(at, p.min, p.max);
           store.apply(`Set ${name}`, (d) => setModelParameter(d, name, { value: v }));
           onTune();
         }}

@@ -6,6 +6,7 @@ import { figuresOf } from "../core/classroom";
 import type { ModelDocument } from "../core/document";
 import type { EditorStore } from "../core/store";
 import { openLibraryModel } from "./Documents";
+import { useEscape } from "../hooks/useEscape";
 import "./classroom.css";
 
 /**
@@ -18,6 +19,7 @@ export const Tour = memo(function Tour({ store, sync, onClose }: { store: Editor
   const [at, setAt] = useState(0);
   const [doc, setDoc] = useState<ModelDocument | null>(null);
   const [error, setError] = useState<string | null>(null);
+  useEscape(onClose);
   useEffect(() => {
     api.library().then(setEntries, (e) => setError((e as Error).message));
   }, []);

@@ -14,6 +14,7 @@ import { readDocument } from "../core/convert";
 import { EditorStore } from "../core/store";
 import { library, order } from "../test/fixtures";
 import { ParameterSliders } from "./Parameters";
+import { sliderPosition } from "../core/tuning";
 import { PresenterLayout } from "./PresenterLayout";
 import { PRESENTER_KEY, PresenterMode } from "../core/presenterMode";
 
@@ -87,7 +88,8 @@ describe("ParameterSliders", () => {
     render(<ParameterSliders store={s} onTune={onTune} />);
     const slider = screen.getByTestId("slider-Ks1") as HTMLInputElement;
     fireEvent.pointerDown(slider);
-    fireEvent.change(slider, { target: { value: "200000" } });
+    // The range input runs over positions (log scale for Ks1 1e3..1e6, core/tuning.ts).
+    fireEvent.change(slider, { target: { value: String(Math.round(sliderPosition(200000, 1e3, 1e6))) } });
     fireEvent.pointerUp(slider);
     expect(s.getState().doc.parameters.Ks1.value).toBe(200000);
     expect(onTune).toHaveBeenCalled();
@@ -96,6 +98,6 @@ describe("ParameterSliders", () => {
     expect(s.tuned).toEqual(["Ks1"]);
     act(() => s.resetTuning());
     expect(s.getState().doc.parameters.Ks1.value).toBe(stringTube.parameters.Ks1.value);
-    expect((screen.getByTestId("slider-Ks1") as HTMLInputElement).value).toBe(String(stringTube.parameters.Ks1.value));
+    expect(Number((screen.getByTestId("slider-Ks1") as HTMLInputElement).value)).toBeCloseTo(sliderPosition(stringTube.parameters.Ks1.value as number, 1e3, 1e6), 0);
   });
 });
