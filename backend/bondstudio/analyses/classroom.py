@@ -47,17 +47,17 @@ def _why(analysis: Analysis, step: CausalStep, forced: Forced) -> str:
     via = graph.elements.get(forced.via)
     if via is None or forced.via == step.element:
         return f"{step.reason}; so the stroke of {forced.bond} is at {at}"
-    kind = via.type.causality
+    kind = via.spec.causality
     if kind == "common-effort":
         rule = f"0-junction {via.id} has its effort from one bond only, and gives it to all the others"
     elif kind == "common-flow":
         rule = f"1-junction {via.id} has its flow from one bond only, and gives it to all the others"
     elif kind == "transformer":
-        rule = f"{via.type.type} {via.id} passes causality through: effort in on one port, out on the other"
+        rule = f"{via.spec.type} {via.id} passes causality through: effort in on one port, out on the other"
     elif kind == "gyrator":
-        rule = f"{via.type.type} {via.id} turns causality round: both ports take effort, or both give it"
+        rule = f"{via.spec.type} {via.id} turns causality round: both ports take effort, or both give it"
     else:
-        rule = f"{via.type.name} {via.id} fixes it"
+        rule = f"{via.spec.name} {via.id} fixes it"
     return f"step {step.index + 1}: {step.reason}; then {rule}, so the stroke of {forced.bond} is at {at}"
 
 
@@ -171,7 +171,7 @@ def suggest_fixes(doc: ModelDocument) -> list[dict[str, Any]]:
             el = analysis.graph.elements.get(storage)
             if el is None or not d.bonds:
                 continue
-            if el.type.type == "I":
+            if el.spec.type == "I":
                 fixed, new = _insert(
                     data,
                     d.bonds[0],

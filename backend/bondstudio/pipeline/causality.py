@@ -18,6 +18,7 @@ from typing import Literal
 from bondstudio.core.budget import checkpoint
 from bondstudio.core.diagnostics import Diagnostic
 from bondstudio.pipeline.graph import Attachment, End, Graph, GraphElement
+from bondstudio.pipeline.laws import CausalConflict, laws_of
 
 Rule = Literal["source", "storage-integral", "storage-derivative", "resistor", "arbitrary"]
 
@@ -72,17 +73,13 @@ class CausalGraph:
         return self.strokes[a.bond] == a.end
 
 
-class _Conflict(Exception):
-    def __init__(self, diagnostic: Diagnostic):
-        self.diagnostic = diagnostic
-
-
 def _other(end: End) -> End:
     return "to" if end == "from" else "from"
 
 
-def _kind(el: GraphElement) -> str:
-    return f"{el.type.type} {el.id}" if not el.type.is_junction else f"{el.type.type}-junction {el.id}"
+def _imposes(source: GraphElement) -> str:
+    """What a source imposes on its bond: "effort" (Se) or "flow" (Sf)."""
+    return "flow" if laws_of(source).receives_effort else "effort"
 
 
 class _Assigner:
@@ -107,7 +104,7 @@ class _Assigner:
         current = self.strokes[a.bond]
         if current is not None:
             if current != stroke:
-                raise _Conflict(self._conflict_at(via, a.bond))
+                raise CausalConflict(self.conflict_at(via, a.bond))
             return
         self.strokes[a.bond] = stroke
         self.origin[a.bond] = step.element or via
@@ -115,20 +112,21 @@ class _Assigner:
         step.bonds.append(Forced(a.bond, stroke, via))
         queue.append(a.bond)
 
-    def _conflict_at(self, element_id: str, bond_id: str) -> Diagnostic:
+    def conflict_at(self, element_id: str, bond_id: str) -> Diagnostic:
+        """The causal conflict met at an element on one of its bonds, with the elements whose steps led there."""
         el = self.g.elements[element_id]
         origins = sorted({self.origin[a.bond] for a in el.attachments if a.bond in self.origin})
-        if el.type.causality == "common-effort":
+        if el.spec.causality == "common-effort":
             msg = f"bond {bond_id}: two efforts imposed on 0-junction {el.id}"
             hint = "make one of the storage elements there a derivative storage, or add a resistor"
-        elif el.type.causality == "common-flow":
+        elif el.spec.causality == "common-flow":
             msg = f"bond {bond_id}: two flows imposed on 1-junction {el.id}"
             hint = "add a compliance (C) or a resistor (R) between the flow sources"
-        elif el.type.category == "source":
-            msg = f"bond {bond_id}: source {el.id} cannot impose its {'effort' if el.type.type == 'Se' else 'flow'}"
+        elif el.spec.category == "source":
+            msg = f"bond {bond_id}: source {el.id} cannot impose its {_imposes(el)}"
             hint = "another source already fixes it; put a resistor or storage between them"
         else:
-            msg = f"bond {bond_id}: the causality of {_kind(el)} cannot be satisfied"
+            msg = f"bond {bond_id}: the causality of {el.title} cannot be satisfied"
             hint = "check the sources and storage elements around it"
         if origins:
             msg += f" (from {', '.join(origins)})"
@@ -143,8 +141,8 @@ class _Assigner:
     def source_conflict(self, el: GraphElement, bond_id: str) -> Diagnostic:
         """A source whose bond another source's propagation already fixed the other way."""
         other = self.g.elements[self.g.other_end(bond_id, el.id)]
-        if {"Se": "common-effort", "Sf": "common-flow"}[el.type.type] != other.type.causality:
-            d = self._conflict_at(el.id, bond_id)
+        if f"common-{_imposes(el)}" != other.spec.causality:
+            d = self.conflict_at(el.id, bond_id)
             return Diagnostic(
                 d.code, d.message, elements=tuple(dict.fromkeys((*d.elements, other.id))), bonds=d.bonds, hint=d.hint
             )
@@ -153,16 +151,16 @@ class _Assigner:
             for a in other.attachments
             if a.bond != bond_id
             and a.bond in self.origin
-            and self.g.elements[self.g.other_end(a.bond, other.id)].type.category == "source"
+            and self.g.elements[self.g.other_end(a.bond, other.id)].spec.category == "source"
         ]
         by = sorted({self.origin[b] for b in rivals} - {el.id})
-        what = "effort" if el.type.type == "Se" else "flow"
+        what = _imposes(el)
         return Diagnostic(
             "causal-conflict",
-            f"bond {bond_id}: two {what}s imposed on {_kind(other)}, by {' and '.join([*by, el.id])}",
+            f"bond {bond_id}: two {what}s imposed on {other.title}, by {' and '.join([*by, el.id])}",
             elements=(other.id, *by, el.id),
             bonds=(bond_id, *rivals),
-            hint=f"only one source may fix the {what} of a {other.type.name}; put a resistor or a storage "
+            hint=f"only one source may fix the {what} of a {other.spec.name}; put a resistor or a storage "
             "element between them",
         )
 
@@ -176,46 +174,8 @@ class _Assigner:
                 self.apply_rule(self.g.elements[el_id], step, queue)
 
     def apply_rule(self, el: GraphElement, step: CausalStep, queue: list[str]) -> None:
-        rule = el.type.causality
-        atts = el.attachments
-        vals = [self.receives(a) for a in atts]
-        if rule in ("common-effort", "common-flow"):
-            strong = rule == "common-effort"  # value the single strong bond has
-            hits = [a for a, v in zip(atts, vals) if v is strong]
-            open_ = [a for a, v in zip(atts, vals) if v is None]
-            if len(hits) > 1:
-                raise _Conflict(self._conflict_at(el.id, hits[-1].bond))
-            if len(hits) == 1:
-                for a in open_:
-                    self.set_receives(a, not strong, step, el.id, queue)
-            elif len(open_) == 1:
-                self.set_receives(open_[0], strong, step, el.id, queue)
-            elif not open_ and atts:
-                kind = "effort" if strong else "flow"
-                raise _Conflict(
-                    Diagnostic(
-                        "causal-conflict",
-                        f"{_kind(el)}: no bond brings the common {kind}; the elements around it all impose "
-                        f"{'flow' if strong else 'effort'} (redundant constraint)",
-                        elements=(el.id,),
-                        bonds=tuple(a.bond for a in atts),
-                        hint="add a compliance or a resistor to one of its bonds",
-                    )
-                )
-        elif rule in ("transformer", "gyrator"):
-            p1, p2 = el.port("p1"), el.port("p2")
-            v1, v2 = self.receives(p1), self.receives(p2)
-            same = rule == "gyrator"
-            if v1 is not None and v2 is None:
-                self.set_receives(p2, v1 if same else not v1, step, el.id, queue)
-            elif v2 is not None and v1 is None:
-                self.set_receives(p1, v2 if same else not v2, step, el.id, queue)
-            elif v1 is not None and v2 is not None and (v1 == v2) != same:
-                raise _Conflict(self._conflict_at(el.id, p2.bond))
-        elif rule in ("fixed-effort", "fixed-flow") and vals[0] is not None and el.id in self.placed:
-            wanted = rule == "fixed-flow"
-            if vals[0] != wanted:
-                raise _Conflict(self._conflict_at(el.id, atts[0].bond))
+        """Propagate through an element by its type's causality rule (``bondstudio.pipeline.laws``)."""
+        laws_of(el).causality.propagate(self, el, step, queue)
 
     # -- one choice = one step --------------------------------------------------------------
     def choose(self, rule: Rule, el: GraphElement | None, a: Attachment, receives: bool, reason: str) -> bool:
@@ -226,7 +186,7 @@ class _Assigner:
             queue: list[str] = []
             self.set_receives(a, receives, step, el.id if el else self.g.bonds[a.bond].from_, queue)
             self.propagate(queue, step)
-        except _Conflict as c:
+        except CausalConflict as c:
             self._undo(mark)
             self.last_conflict = c.diagnostic
             return False
@@ -246,37 +206,36 @@ def assign_causality(graph: Graph) -> CausalGraph:
     elements = list(graph.elements.values())
 
     for el in elements:
-        if el.type.category != "source":
+        if el.spec.category != "source":
             continue
         a = el.bond
-        is_se = el.type.type == "Se"
+        fixed = laws_of(el).receives_effort is True  # Sf receives effort, Se imposes it
         s.placed.add(el.id)
         if s.receives(a) is not None:
-            if s.receives(a) != (not is_se):  # another source's propagation fixed it the other way
+            if s.receives(a) != fixed:  # another source's propagation fixed it the other way
                 s.diagnostics.append(s.source_conflict(el, a.bond))
             continue
-        what = "effort" if is_se else "flow"
-        reason = f"{el.type.type} {el.id} imposes {what} on bond {a.bond}: fixed causality"
-        if not s.choose("source", el, a, not is_se, reason):
+        reason = f"{el.spec.type} {el.id} imposes {_imposes(el)} on bond {a.bond}: fixed causality"
+        if not s.choose("source", el, a, fixed, reason):
             s.diagnostics.append(s.last_conflict)
 
     for el in elements:
-        if el.type.category != "storage" or s.receives(el.bond) is not None:
+        if el.spec.category != "storage" or s.receives(el.bond) is not None:
             continue
-        integral_receives = el.type.type == "I"
-        reason = f"{el.type.type} {el.id} takes integral causality (preferred): it " + (
+        integral_receives = laws_of(el).receives_effort is True  # I receives effort, C flow
+        reason = f"{el.spec.type} {el.id} takes integral causality (preferred): it " + (
             "receives effort and returns flow" if integral_receives else "receives flow and returns effort"
         )
         if s.choose("storage-integral", el, el.bond, integral_receives, reason):
             continue
         conflict = s.last_conflict
-        reason = f"{el.type.type} {el.id} cannot take integral causality ({conflict.message}): derivative causality"
+        reason = f"{el.spec.type} {el.id} cannot take integral causality ({conflict.message}): derivative causality"
         if not s.choose("storage-derivative", el, el.bond, not integral_receives, reason):
             s.diagnostics.append(s.last_conflict)
 
     loop_resistors: list[str] = []
     for el in elements:
-        if el.type.category != "resistor" or s.receives(el.bond) is not None:
+        if el.spec.category != "resistor" or s.receives(el.bond) is not None:
             continue
         reason = f"R {el.id} is still open after sources and storage: {{}}; it lies on an algebraic loop"
         resistance = reason.format("resistance causality chosen (given flow, returns effort)")
@@ -290,7 +249,7 @@ def assign_causality(graph: Graph) -> CausalGraph:
         if stroke is not None:
             continue
         bond = graph.bonds[bond_id]
-        if any(graph.elements[e].type.category == "source" for e in (bond.from_, bond.to)):
+        if any(graph.elements[e].spec.category == "source" for e in (bond.from_, bond.to)):
             continue  # a source whose causality conflicted: forcing its bond only repeats that conflict
         att = next(a for a in graph.elements[bond.to].attachments if a.bond == bond_id)
         reason = (
@@ -302,18 +261,18 @@ def assign_causality(graph: Graph) -> CausalGraph:
     storage: dict[str, str] = {}
     resistors: dict[str, str] = {}
     for el in elements:
-        if el.type.category == "storage" and s.strokes[el.bond.bond] is not None:
+        if el.spec.category == "storage" and s.strokes[el.bond.bond] is not None:
             receives = s.receives(el.bond)
-            integral = receives == (el.type.type == "I")
+            integral = receives == (laws_of(el).receives_effort is True)
             storage[el.id] = "integral" if integral else "derivative"
             if not integral:
                 forced_by = next((st.element for st in s.steps for f in st.bonds if f.bond == el.bond.bond), None)
                 s.diagnostics.append(
                     Diagnostic(
                         "derivative-causality",
-                        f"element {el.id}: {el.type.name} in derivative causality"
+                        f"element {el.id}: {el.spec.name} in derivative causality"
                         + (
-                            f" (its {'flow' if el.type.type == 'I' else 'effort'} is fixed by {forced_by})"
+                            f" (its {'flow' if laws_of(el).receives_effort else 'effort'} is fixed by {forced_by})"
                             if forced_by and forced_by != el.id
                             else ""
                         )
@@ -325,7 +284,7 @@ def assign_causality(graph: Graph) -> CausalGraph:
                         "between it and the storage that fixes it to give it a state",
                     )
                 )
-        elif el.type.category == "resistor" and s.strokes[el.bond.bond] is not None:
+        elif el.spec.category == "resistor" and s.strokes[el.bond.bond] is not None:
             resistors[el.id] = "conductance" if s.receives(el.bond) else "resistance"
     conflicted = any(d.code == "causal-conflict" for d in s.diagnostics)
     if loop_resistors and not conflicted:  # (with a conflict the strokes are not a causality to speak of)

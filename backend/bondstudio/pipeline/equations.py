@@ -30,9 +30,10 @@ from scipy.sparse.csgraph import connected_components
 from bondstudio.core import expressions as ex
 from bondstudio.core.budget import checkpoint
 from bondstudio.core.diagnostics import Diagnostic, ModelError
-from bondstudio.core.expressions import Node, Var, add, div, mul, neg, num
+from bondstudio.core.expressions import Node, Var, add, mul, neg, num
 from bondstudio.pipeline.causality import CausalGraph
 from bondstudio.pipeline.graph import GraphElement
+from bondstudio.pipeline.laws import laws_of
 
 
 @dataclass(frozen=True)
@@ -144,7 +145,7 @@ def _F(bond: str) -> Var:
 
 class _Builder:
     def __init__(self, causal: CausalGraph):
-        self.c = causal
+        self.causal = causal
         self.g = causal.graph
         self.assignments: dict[str, Node] = {}
         self.origin: dict[str, str] = {}
@@ -170,8 +171,8 @@ class _Builder:
         """Resolve the Names and Refs of a parsed tree to variables, or report what is unknown."""
         g = self.g
         locals_ = set()
-        if element is not None and field_name.rsplit(".", 1)[-1] in {p.name for p in element.type.parameters}:
-            spec = element.type.parameter(field_name.rsplit(".", 1)[-1])
+        if element is not None and field_name.rsplit(".", 1)[-1] in {p.name for p in element.spec.parameters}:
+            spec = element.spec.parameter(field_name.rsplit(".", 1)[-1])
             locals_ = set(spec.variables) if spec else set()
 
         def fail(msg: str, pos: int) -> None:
@@ -234,12 +235,12 @@ class _Builder:
         el = g.elements.get(owner)
         if el is None:
             return f"{owner!r} is not an element or bond"
-        t = el.type
-        if t.is_junction:
-            want = "e" if t.type == "0" else "f"
+        t = el.spec
+        want = laws_of(el).common
+        if want is not None:  # a junction
             if attr != want:
                 return f"{owner}.{attr} is not defined for a {t.name} (use {owner}.{want}, or a bond id)"
-            strong = next(a for a in el.attachments if self.c.receives_effort(el.id, a) == (t.type == "0"))
+            strong = next(a for a in el.attachments if self.causal.receives_effort(el.id, a) == (want == "e"))
             return _E(strong.bond) if attr == "e" else _F(strong.bond)
         if t.is_two_port:
             return f"{owner}.{attr} is ambiguous for a two-port: use the id of one of its bonds"
@@ -253,15 +254,18 @@ class _Builder:
 
     def law(self, el: GraphElement, name: str) -> Node:
         i = el.index
+        spec = el.spec.parameter(name)
         allow = (
-            frozenset({"all"}) if (el.type.modulated or el.type.parameter(name).kind == "law") else frozenset({"par"})
+            frozenset({"all"})
+            if (el.spec.modulated or (spec is not None and spec.kind == "law"))
+            else frozenset({"par"})
         )
         return self.resolve(el.laws[name], f"elements[{i}].parameters.{name}", el, allow)
 
     # -- elements ----------------------------------------------------------------------------
     def build(self) -> None:
         for el in self.g.elements.values():
-            getattr(self, "_" + {"0": "zero", "1": "one"}.get(el.type.type, el.type.type))(el)
+            laws_of(el).equations(self, el)
         for i, (name, (integrand, initial)) in enumerate(self.g.observers.items()):
             key = "obs:" + name
             self.add_state(
@@ -289,192 +293,25 @@ class _Builder:
         i = el.index
         return self.resolve(el.initial, f"elements[{i}].initial", el, frozenset({"par"}))
 
-    def _Se(self, el: GraphElement) -> None:
-        self.assign("e:" + el.bond.bond, self.law(el, "effort"), el.id)
-
-    def _Sf(self, el: GraphElement) -> None:
-        self.assign("f:" + el.bond.bond, self.law(el, "flow"), el.id)
-
-    def _I(self, el: GraphElement) -> None:
-        b = el.bond.bond
-        s = num(1.0 if el.bond.inward else -1.0)
-        x = Var("x:" + el.id)
-        derivative = self.c.storage.get(el.id) == "derivative"
-        if not derivative:
-            if "flow_law" in el.laws:
-                flow = self.law(el, "flow_law")
-            else:
-                flow = div(x, self.law(el, "inertance"))
-            self.add_state(State("x:" + el.id, f"{el.id}.p", "p", el.id, self.initial(el), "dx:" + el.id))
-            self.assign("f:" + b, mul(s, flow), el.id)
-            self.assign("dx:" + el.id, _E(b), el.id)
-        else:
-            if "flow_law" in el.laws:
-                self.refuse_nonlinear_derivative(el)
-                return
-            inertance = self.law(el, "inertance")
-            self.assign("x:" + el.id, mul(inertance, mul(s, _F(b))), el.id)  # momentum, for references
-            self.assign("e:" + b, Var("d:x:" + el.id), el.id)
-
-    def _C(self, el: GraphElement) -> None:
-        b = el.bond.bond
-        s = num(1.0 if el.bond.inward else -1.0)
-        x = Var("x:" + el.id)
-        derivative = self.c.storage.get(el.id) == "derivative"
-        if not derivative:
-            if "effort_law" in el.laws:
-                effort = self.law(el, "effort_law")
-            elif "stiffness" in el.laws:
-                effort = mul(self.law(el, "stiffness"), x)
-            else:
-                effort = div(x, self.law(el, "compliance"))
-            self.add_state(State("x:" + el.id, f"{el.id}.q", "q", el.id, self.initial(el), "dx:" + el.id))
-            self.assign("e:" + b, effort, el.id)
-            self.assign("dx:" + el.id, mul(s, _F(b)), el.id)
-        else:
-            if "effort_law" in el.laws:
-                self.refuse_nonlinear_derivative(el)
-                return
-            q = (
-                div(_E(b), self.law(el, "stiffness"))
-                if "stiffness" in el.laws
-                else mul(self.law(el, "compliance"), _E(b))
-            )
-            self.assign("x:" + el.id, q, el.id)
-            self.assign("f:" + b, mul(s, Var("d:x:" + el.id)), el.id)
-
-    def refuse_nonlinear_derivative(self, el: GraphElement) -> None:
-        self.problems.append(
-            Diagnostic(
-                "nonlinear-derivative-storage",
-                f"element {el.id}: a nonlinear {el.type.name} in derivative causality cannot be eliminated",
-                elements=(el.id,),
-                bonds=(el.bond.bond,),
-                hint="add a compliance (C) or a resistor (R) between it and the storage that fixes it",
-            )
-        )
-
-    def _R(self, el: GraphElement) -> None:
-        b = el.bond.bond
-        s = num(1.0 if el.bond.inward else -1.0)
-        i = el.index
-        if self.c.resistors.get(el.id) == "resistance":  # given flow, returns effort
-            if "flow_law" in el.laws:
-                tree = self.invert(
-                    el, self.law(el, "flow_law"), "e", _E(b), mul(s, _F(b)), f"elements[{i}].parameters.flow_law"
-                )
-                if tree is not None:
-                    self.assign("e:" + b, tree, el.id)
-                return
-            if "effort_law" in el.laws:
-                self.assign("e:" + b, self.law(el, "effort_law"), el.id)
-            else:
-                self.assign("e:" + b, mul(self.law(el, "resistance"), mul(s, _F(b))), el.id)
-        else:  # given effort, returns flow
-            if "effort_law" in el.laws:
-                tree = self.invert(
-                    el, self.law(el, "effort_law"), "f", mul(s, _F(b)), _E(b), f"elements[{i}].parameters.effort_law"
-                )
-                if tree is not None:
-                    self.assign("f:" + b, mul(s, tree), el.id)
-                return
-            if "flow_law" in el.laws:
-                self.assign("f:" + b, mul(s, self.law(el, "flow_law")), el.id)
-            else:
-                self.assign("f:" + b, mul(s, div(_E(b), self.law(el, "resistance"))), el.id)
-
-    def invert(self, el: GraphElement, law: Node, var: str, own: Node, given: Node, field_name: str) -> Node | None:
-        """Solve ``given = law(own)`` for ``own`` when the law is affine in it; else report."""
-        own_keys = ex.variables(own)
-        if ex.is_affine(law, own_keys):
-            (key,) = own_keys
-            slope = ex.diff(law, key)
-            if not ex.variables(slope) & own_keys:
-                offset = ex.substitute(law, lambda n: ex.ZERO if isinstance(n, Var) and n.key == key else None)
-                # law = offset + slope * key_value ; own = sign * key_value
-                sign = 1.0 if own == Var(key) else -1.0
-                return mul(num(sign), div(ex.sub(given, offset), slope))
-        other = "effort" if var == "e" else "flow"
-        self.problems.append(
-            Diagnostic(
-                "law-not-invertible",
-                f"element {el.id}: its causality needs the {other} from the {'flow' if var == 'e' else 'effort'}, "
-                f"but the nonlinear law cannot be solved for it",
-                elements=(el.id,),
-                bonds=(el.bond.bond,),
-                field=field_name,
-                hint=f"give the law as {'effort_law' if var == 'e' else 'flow_law'} instead, or add a storage element next to it",
-            )
-        )
-        return None
-
-    def _two_port(self, el: GraphElement, kind: str) -> None:
-        a1, a2 = el.port("p1"), el.port("p2")
-        b1, b2 = a1.bond, a2.bond
-        s1 = num(1.0 if a1.inward else -1.0)
-        s2 = num(-1.0 if a2.inward else 1.0)
-        m = self.law(el, "modulus")
-        p2_receives = self.c.receives_effort(el.id, a2)
-        p1_receives = self.c.receives_effort(el.id, a1)
-        if kind == "GY":
-            if not p1_receives:  # both ports impose effort
-                self.assign("e:" + b1, mul(m, mul(s2, _F(b2))), el.id)
-                self.assign("e:" + b2, mul(m, mul(s1, _F(b1))), el.id)
-            else:
-                self.assign("f:" + b1, mul(s1, div(_E(b2), m)), el.id)
-                self.assign("f:" + b2, mul(s2, div(_E(b1), m)), el.id)
-            return
-        gain = mul(self.law(el, "alpha"), m) if kind == "NCTF" else m
-        if p2_receives:
-            self.assign("e:" + b1, mul(gain, _E(b2)), el.id)
-            self.assign("f:" + b2, mul(mul(s2, s1), mul(m, _F(b1))), el.id)
-        else:
-            self.assign("e:" + b2, div(_E(b1), gain), el.id)
-            self.assign("f:" + b1, mul(mul(s1, s2), div(_F(b2), m)), el.id)
-
-    def _TF(self, el):
-        self._two_port(el, "TF")
-
-    _MTF = _TF
-
-    def _GY(self, el):
-        self._two_port(el, "GY")
-
-    _MGY = _GY
-
-    def _NCTF(self, el):
-        self._two_port(el, "NCTF")
-
-    def _zero(self, el: GraphElement) -> None:
-        atts = el.attachments
-        strong = next(a for a in atts if self.c.receives_effort(el.id, a))
-        for a in atts:
-            if a is not strong:
-                self.assign("e:" + a.bond, _E(strong.bond), el.id)
-        sk = 1.0 if strong.inward else -1.0
-        terms = [mul(num(-sk * (1.0 if a.inward else -1.0)), _F(a.bond)) for a in atts if a is not strong]
-        self.assign("f:" + strong.bond, add(*terms), el.id)
-
-    def _one(self, el: GraphElement) -> None:
-        atts = el.attachments
-        strong = next(a for a in atts if not self.c.receives_effort(el.id, a))
-        for a in atts:
-            if a is not strong:
-                self.assign("f:" + a.bond, _F(strong.bond), el.id)
-        sk = 1.0 if strong.inward else -1.0
-        terms = [mul(num(-sk * (1.0 if a.inward else -1.0)), _E(a.bond)) for a in atts if a is not strong]
-        self.assign("e:" + strong.bond, add(*terms), el.id)
+    def add_element_state(self, el: GraphElement) -> None:
+        """The state ``x:ID`` of a storage element in integral causality (its ``p`` or ``q``)."""
+        state = el.spec.state or "x"
+        self.add_state(State("x:" + el.id, f"{el.id}.{state}", state, el.id, self.initial(el), "dx:" + el.id))
 
     def work_states(self) -> None:
+        """The work ``ID.W`` each source and NCTF delivers and each resistor absorbs since t = 0
+        (``ELEMENT_LAWS``' ``work``), as states of their own."""
         for el in self.g.elements.values():
-            category = el.type.category
+            laws = laws_of(el)
+            work = laws.work
             # a storage element with a nonlinear law has no closed-form energy: integrate it too
-            nonlinear_storage = category == "storage" and not {"inertance", "compliance", "stiffness"} & el.laws.keys()
-            if category not in ("source", "resistor") and el.type.type != "NCTF" and not nonlinear_storage:
+            if laws.storage is not None and not laws.storage.linear.keys() & el.laws.keys():
+                work = "absorbs"
+            if work is None:
                 continue
             power_in = add(*[mul(num(1.0 if a.inward else -1.0), mul(_E(a.bond), _F(a.bond))) for a in el.attachments])
             self.add_state(State("w:" + el.id, f"{el.id}.W", "work", el.id, ex.ZERO, "dw:" + el.id))
-            self.assign("dw:" + el.id, power_in if category in ("resistor", "storage") else neg(power_in), el.id)
+            self.assign("dw:" + el.id, power_in if work == "absorbs" else neg(power_in), el.id)
 
     # -- time derivatives for derivative causality ------------------------------------------
     def derivatives(self) -> None:
@@ -634,21 +471,18 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     energy_laws: dict[str, Node] = {}
     for el in g.elements.values():
         checkpoint()
-        if el.type.category != "storage":
+        storage = laws_of(el).storage
+        if storage is None:
             continue
         x = Var("x:" + el.id)
-        laws = el.laws
-        if "inertance" in laws:
-            tree = div(mul(x, x), mul(num(2.0), b.law(el, "inertance")))
-        elif "compliance" in laws:
-            tree = div(mul(x, x), mul(num(2.0), b.law(el, "compliance")))
-        elif "stiffness" in laws:
-            tree = mul(mul(num(0.5), b.law(el, "stiffness")), mul(x, x))
+        linear = storage.linear_law(el)
+        if linear is not None:
+            name, law = linear
+            tree = law.energy(x, b.law(el, name))
         else:
             energies[el.id] = None  # nonlinear law: energy integrated from e*f on the result
-            name = next((n for n in ("effort_law", "flow_law") if n in laws), None)
-            if name is not None and b.c.storage.get(el.id) != "derivative":
-                tree = b.law(el, name)
+            if storage.nonlinear in el.laws and b.causal.storage.get(el.id) != "derivative":
+                tree = b.law(el, storage.nonlinear)
                 if all(v == x.key or v.startswith("par:") for v in ex.variables(tree)):
                     energy_laws[el.id] = tree
             continue
@@ -683,16 +517,14 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     display = {}
     display_junctions = {}
     for el in g.elements.values():
-        if el.type.is_junction and len(el.attachments) >= 3:
-            key = b.reference(el.id, "e" if el.type.type == "0" else "f")
-            key = alias.get(key.key, key.key)
+        common = laws_of(el).common
+        if common is not None and len(el.attachments) >= 3:  # a junction
+            ref = b.reference(el.id, common)
+            assert isinstance(ref, Var)  # (a junction's common variable is always defined)
+            key = alias.get(ref.key, ref.key)
             if key in assignments:
                 display_junctions[key] = el.id
-                display[key] = (
-                    ex.latex_name(el.doc.label)
-                    if el.doc.label
-                    else (ex.latex_subscripted("e" if el.type.type == "0" else "f", el.id))
-                )
+                display[key] = ex.latex_name(el.doc.label) if el.doc.label else (ex.latex_subscripted(common, el.id))
 
     return EquationSystem(
         causal=causal,
@@ -729,7 +561,7 @@ def _check_alias_cycles(b: _Builder, alias: dict[str, str]) -> None:
     g = b.g
     bonds = sorted({k.split(":", 1)[1] for k in cyclic if k[:2] in ("e:", "f:")})
     origins = sorted({b.origin[k] for k in cyclic if b.origin.get(k) in g.elements})
-    junctions = [o for o in origins if g.elements[o].type.is_junction]
+    junctions = [o for o in origins if g.elements[o].spec.is_junction]
     where = f"close a loop of junctions {', '.join(junctions)}" if junctions else f"at {', '.join(origins)}"
     b.problems.append(
         Diagnostic(

@@ -37,8 +37,11 @@ class Attachment:
 
 @dataclass
 class GraphElement:
+    """An element of the graph: its id, its element type's spec and its bonds' attachments."""
+
     id: str
-    type: ElementType
+    #: Its element type from the library (``spec.type`` is the type's name, as ``doc.type``).
+    spec: ElementType
     doc: Element
     #: Position in the document's element list (for field paths such as ``elements[3]``).
     index: int
@@ -49,6 +52,11 @@ class GraphElement:
 
     def port(self, name: str) -> Attachment:
         return next(a for a in self.attachments if a.port == name)
+
+    @property
+    def title(self) -> str:
+        """How messages name it: ``R R1``, ``0-junction J1``."""
+        return f"{self.spec.type}-junction {self.id}" if self.spec.is_junction else f"{self.spec.type} {self.id}"
 
     @property
     def bond(self) -> Attachment:
@@ -138,7 +146,11 @@ def build_graph(doc: ModelDocument) -> Graph:
                 )
             )
             continue
-        for end, el_id, port in (("from", bond.from_, bond.from_port), ("to", bond.to, bond.to_port)):
+        ends: tuple[tuple[End, str, str | None], ...] = (
+            ("from", bond.from_, bond.from_port),
+            ("to", bond.to, bond.to_port),
+        )
+        for end, el_id, port in ends:
             el = elements.get(el_id)
             if el is None:
                 if not any(e.id == el_id for e in doc.elements):
@@ -152,35 +164,35 @@ def build_graph(doc: ModelDocument) -> Graph:
                         )
                     )
                 continue
-            ports = el.type.ports
-            if el.type.is_two_port:
+            ports = el.spec.ports
+            if el.spec.is_two_port:
                 if port not in ports:
                     problems.append(
                         Diagnostic(
                             "bad-port",
-                            f"bond {bond.id}: {el.type.type} {el_id} needs a port, one of {', '.join(ports)} (got {port!r})",
+                            f"bond {bond.id}: {el.spec.type} {el_id} needs a port, one of {', '.join(ports)} (got {port!r})",
                             bonds=(bond.id,),
                             elements=(el_id,),
                             field=f"{where}.{end}_port",
                         )
                     )
                     continue
-            elif port not in (None, "p") and not (el.type.is_junction and port is None):
+            elif port not in (None, "p") and not (el.spec.is_junction and port is None):
                 problems.append(
                     Diagnostic(
                         "bad-port",
-                        f"bond {bond.id}: {el.type.type} {el_id} has no port {port!r}",
+                        f"bond {bond.id}: {el.spec.type} {el_id} has no port {port!r}",
                         bonds=(bond.id,),
                         elements=(el_id,),
                         field=f"{where}.{end}_port",
                     )
                 )
                 continue
-            el.attachments.append(Attachment(bond.id, end, port if el.type.is_two_port else None))
+            el.attachments.append(Attachment(bond.id, end, port if el.spec.is_two_port else None))
 
     for el in elements.values():
         n = len(el.attachments)
-        t = el.type
+        t = el.spec
         if t.is_two_port:
             for port in t.ports:
                 count = sum(1 for a in el.attachments if a.port == port)
@@ -256,7 +268,7 @@ def build_graph(doc: ModelDocument) -> Graph:
         gel = elements.get(el.id)
         if gel is None:
             continue
-        t = gel.type
+        t = gel.spec
         given = dict(el.parameters)
         for pname in given:
             if t.parameter(pname) is None:
@@ -285,7 +297,8 @@ def build_graph(doc: ModelDocument) -> Graph:
                     )
                 )
             elif not chosen:
-                default = next(t.parameter(o) for o in options if t.parameter(o).default is not None)
+                default = next(p for p in map(t.parameter, options) if p is not None and p.default is not None)
+                assert default.default is not None
                 given[default.name] = default.default
         for spec in t.parameters:
             if spec.choice is None and spec.name not in given and spec.default is not None:

@@ -128,10 +128,10 @@ def build_result(
         columns += [f"{bond}.e", f"{bond}.f"]
     ports: dict[str, tuple[str, list[tuple[str, bool]]]] = {}
     for el in graph.elements.values():
-        if el.type.is_junction:
+        if el.spec.is_junction:
             continue
-        ports[el.id] = (el.type.category, [(a.bond, a.inward) for a in el.attachments])
-        if el.type.category == "storage":
+        ports[el.id] = (el.spec.category, [(a.bond, a.inward) for a in el.attachments])
+        if el.spec.category == "storage":
             key = system.energies.get(el.id)
             if key is not None:
                 series[f"{el.id}.E"] = get(key)

@@ -223,7 +223,7 @@ def series_names(analysis: Analysis) -> list[str]:
     for bond in graph.bonds:
         names += [f"{bond}.e", f"{bond}.f", f"{bond}.P"]
     names += [
-        f"{el.id}.E" for el in graph.elements.values() if not el.type.is_junction and el.type.category == "storage"
+        f"{el.id}.E" for el in graph.elements.values() if not el.spec.is_junction and el.spec.category == "storage"
     ]
     return names
 
