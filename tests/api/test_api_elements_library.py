@@ -9,13 +9,13 @@ from fastapi.testclient import TestClient
 
 from bondstudio.api import create_app
 from bondstudio.elements import modules as mechanics
-from bondstudio.elements.types import library
+from bondstudio.elements.types import element_types
 
 
 def test_elements_are_the_backend_library(client):
     r = client.get("/api/elements")
     assert r.status_code == 200
-    assert r.json() == library() + mechanics.library()  # the primitives, then the module types
+    assert r.json() == element_types() + mechanics.element_types()  # the primitives, then the module types
     types = [e["type"] for e in r.json()]
     assert types[:2] == ["Se", "Sf"] and {"I", "C", "R", "TF", "GY", "0", "1"} <= set(types)
     i = next(e for e in r.json() if e["type"] == "I")

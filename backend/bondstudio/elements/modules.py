@@ -504,6 +504,7 @@ def module_type(name: str) -> ElementType | None:
     return m.spec if m else None
 
 
-def library() -> list[dict[str, Any]]:
-    """The module types as JSON data, in palette order (after the primitive elements)."""
+def element_types() -> list[dict[str, Any]]:
+    """The module types as element types of the library, JSON data in palette order (after the
+    primitive ones, ``bondstudio.elements.types.element_types``)."""
     return [m.spec.to_dict() for m in MODULE_TYPES.values()]

@@ -1,7 +1,13 @@
-"""The element library, as data, defined once.
+"""The element library, as data, defined once: the element types (``ELEMENT_TYPES``).
+
+Words: an *element type* (``Se``, ``I``, ``0``, ``RigidBody``...) is described by its *spec*, an
+``ElementType``; the *element library* is the set of them (``ELEMENT_TYPES`` and the module types,
+served by ``GET /api/elements``), not to be confused with the *model library*, the folder of
+model documents (``bondstudio.store.library.ModelLibrary``, ``GET /api/library``).
 
 Each element type declares its ports, its parameters (with units and defaults) and its causality
-rule. The engine reads this table; the API serves it (``GET /api/elements``) and the editor builds
+rule (by name: the rules' behaviour is in ``bondstudio.pipeline.laws``). The engine reads this
+table; the API serves it (``GET /api/elements``) and the editor builds
 its palette and parameter forms from it, so nothing here is written a second time.
 
 Port names: one-port elements have the single port ``p``; two-ports (TF, GY, MTF, MGY, NCTF) have
@@ -83,6 +89,10 @@ class PointsSpec:
 
 @dataclass(frozen=True)
 class ElementType:
+    """An element type's spec: what the type is, as data (what it does is its entry in
+    ``bondstudio.pipeline.laws.ELEMENT_LAWS``, checked against this table)."""
+
+    #: The type's name, as a document's element gives it (``"type": "C"``).
     type: str
     name: str
     category: Category
@@ -323,10 +333,10 @@ def element_type(name: str) -> ElementType | None:
     return ELEMENT_TYPES.get(name)
 
 
-def library() -> list[dict[str, Any]]:
-    """The primitive elements as JSON data, in palette order (``GET /api/elements`` adds the
-    module types after them)."""
+def element_types() -> list[dict[str, Any]]:
+    """The primitive element types as JSON data, in palette order (``GET /api/elements`` adds the
+    module types, ``bondstudio.elements.modules.element_types``, after them)."""
     return [t.to_dict() for t in ELEMENT_TYPES.values()]
 
 
-__all__ = ["ELEMENT_TYPES", "ElementType", "ParameterSpec", "PointsSpec", "PortSpec", "element_type", "library"]
+__all__ = ["ELEMENT_TYPES", "ElementType", "ParameterSpec", "PointsSpec", "PortSpec", "element_type", "element_types"]

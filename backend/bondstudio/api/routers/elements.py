@@ -6,7 +6,7 @@ from fastapi import APIRouter
 
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.elements import modules as mechanics
-from bondstudio.elements.types import ElementType, library
+from bondstudio.elements.types import ElementType, element_types
 
 router = APIRouter(prefix="/api/elements", tags=["elements"], route_class=StrictJSONRoute)
 
@@ -18,4 +18,4 @@ def list_elements() -> list[dict]:
     CompliantJoint), with their ports' dimensions and, for a RigidBody, the points that make
     ports and the ones a new body starts with. The editor builds its palette and parameter forms
     from this."""
-    return library() + mechanics.library()
+    return element_types() + mechanics.element_types()
