@@ -11,12 +11,14 @@
 from __future__ import annotations
 
 import copy
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 from bondstudio.model.document import ModelDocument
-from bondstudio.pipeline.analysis import Analysis, analyze
+from bondstudio.pipeline.analysis import analyze
 from bondstudio.pipeline.causality import CausalStep, Forced
+from bondstudio.pipeline.graph import Graph
 
 FREE_RULES = ("resistor", "arbitrary")
 
@@ -39,9 +41,8 @@ class StrokeCheck:
         }
 
 
-def _why(analysis: Analysis, step: CausalStep, forced: Forced) -> str:
+def _why(graph: Graph, step: CausalStep, forced: Forced) -> str:
     """One sentence: why SCAP put this bond's stroke where it did."""
-    graph = analysis.graph
     bond = graph.bonds[forced.bond]
     at = bond.to if forced.stroke == "to" else bond.from_
     via = graph.elements.get(forced.via)
@@ -61,7 +62,7 @@ def _why(analysis: Analysis, step: CausalStep, forced: Forced) -> str:
     return f"step {step.index + 1}: {step.reason}; then {rule}, so the stroke of {forced.bond} is at {at}"
 
 
-def check_strokes(doc: ModelDocument, strokes: dict[str, str | None]) -> list[StrokeCheck]:
+def check_strokes(doc: ModelDocument, strokes: Mapping[str, str | None]) -> list[StrokeCheck]:
     """Compare a student's strokes (bond id -> "from" / "to") with SCAP's, bond by bond.
 
     A bond whose stroke SCAP chose freely (a resistor on an algebraic loop, a bond left open) is
@@ -94,7 +95,7 @@ def check_strokes(doc: ModelDocument, strokes: dict[str, str | None]) -> list[St
             )
             continue
         step, forced = by_bond[bond.id]
-        reason = _why(analysis, step, forced)
+        reason = _why(causal.graph, step, forced)
         if given is None:
             out.append(StrokeCheck(bond.id, None, expected, False, f"no stroke placed; {reason}"))
         elif given == expected:
@@ -168,7 +169,7 @@ def suggest_fixes(doc: ModelDocument) -> list[dict[str, Any]]:
     for d in analysis.diagnostics:
         if d.code == "derivative-causality" and d.elements:
             storage = d.elements[0]
-            el = analysis.graph.elements.get(storage)
+            el = analysis.causal.graph.elements.get(storage)
             if el is None or not d.bonds:
                 continue
             if el.spec.type == "I":

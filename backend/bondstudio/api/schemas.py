@@ -62,7 +62,7 @@ class SavedModelInfo(BaseModel):
     created_at: str
     updated_at: str
     revision: int = Field(description="Number of the latest revision (the first is 1).")
-    deleted_at: str | None = Field(None, description="When it went to the trash (then it can be restored).")
+    deleted_at: str | None = Field(default=None, description="When it went to the trash (then it can be restored).")
 
 
 class RevisionInfo(BaseModel):
@@ -87,18 +87,18 @@ class CreateModel(_Request):
     """Save a new model."""
 
     model: ModelIn
-    name: str | None = Field(None, min_length=1, max_length=200, description="Defaults to the document's name.")
-    message: str = Field("", max_length=2000, description="What this revision changes.")
+    name: str | None = Field(default=None, min_length=1, max_length=200, description="Defaults to the document's name.")
+    message: str = Field(default="", max_length=2000, description="What this revision changes.")
 
 
 class SaveModel(_Request):
     """Save a new revision of a model. Earlier revisions are kept."""
 
     model: ModelIn
-    name: str | None = Field(None, min_length=1, max_length=200, description="Rename the model.")
-    message: str = Field("", max_length=2000)
+    name: str | None = Field(default=None, min_length=1, max_length=200, description="Rename the model.")
+    message: str = Field(default="", max_length=2000)
     base_revision: int | None = Field(
-        None,
+        default=None,
         ge=1,
         description="The revision this edit started from; refused (409) if someone saved since.",
     )
@@ -142,12 +142,12 @@ class SimulationSettings(_Request):
     """Time span and solver options of a run, each defaulting to the model's own (simulation
     requests, the live channel's messages and a study's runs all take these)."""
 
-    t_end: Number | None = Field(None, gt=0, description="End time in seconds (default: the model's).")
-    points: int | None = Field(None, ge=2, description="Output points, evenly spaced from 0 to t_end.")
-    method: str | None = Field(None, max_length=32, description="Integrator, e.g. LSODA, BDF, Radau, RK45.")
-    rtol: Number | None = Field(None, gt=0, lt=1)
-    atol: Number | None = Field(None, gt=0)
-    max_step: Number | None = Field(None, gt=0)
+    t_end: Number | None = Field(default=None, gt=0, description="End time in seconds (default: the model's).")
+    points: int | None = Field(default=None, ge=2, description="Output points, evenly spaced from 0 to t_end.")
+    method: str | None = Field(default=None, max_length=32, description="Integrator, e.g. LSODA, BDF, Radau, RK45.")
+    rtol: Number | None = Field(default=None, gt=0, lt=1)
+    atol: Number | None = Field(default=None, gt=0)
+    max_step: Number | None = Field(default=None, gt=0)
 
 
 class RunRequest(SimulationSettings):
@@ -171,7 +171,7 @@ class SimulateRequest(RunRequest):
     """A simulation: the model, parameter overrides, time span and solver options."""
 
     series: list[str] | None = Field(
-        None, max_length=10_000, description='Answer only these series (default: all), e.g. ["thetaA", "b3.e"].'
+        default=None, max_length=10_000, description='Answer only these series (default: all), e.g. ["thetaA", "b3.e"].'
     )
 
 
@@ -196,7 +196,7 @@ class _Open(BaseModel):
 class StepBond(_Open):
     bond: str
     stroke: Stroke = Field(description="The end of the bond that bears the causal stroke.")
-    via: str | None = Field(None, description="The element that propagated this stroke.")
+    via: str | None = Field(default=None, description="The element that propagated this stroke.")
 
 
 class CausalStep(_Open):

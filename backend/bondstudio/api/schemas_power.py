@@ -40,8 +40,8 @@ class PowerRow(BaseModel):
         "of its role (for a storage element: its change of energy)."
     )
     peak_power: float | None = Field(description="Largest magnitude of its power, in W.")
-    energy_start: float | None = Field(None, description="Storage only: stored energy at t = 0, in J.")
-    energy_end: float | None = Field(None, description="Storage only: stored energy at t_end, in J.")
+    energy_start: float | None = Field(default=None, description="Storage only: stored energy at t = 0, in J.")
+    energy_end: float | None = Field(default=None, description="Storage only: stored energy at t_end, in J.")
 
 
 class PowerTotals(BaseModel):
@@ -84,29 +84,42 @@ class AxisIn(_Request):
 
     parameter: str = Field(min_length=1, max_length=200, description="A parameter of the model.")
     values: list[Number] | None = Field(
-        None, min_length=1, max_length=10_000, description="The values, in order; or give start, stop and count."
+        default=None,
+        min_length=1,
+        max_length=10_000,
+        description="The values, in order; or give start, stop and count.",
     )
     start: Number | None = None
     stop: Number | None = None
-    count: int | None = Field(None, ge=1, le=10_000, description="Number of values from start to stop, both included.")
-    spacing: Literal["linear", "log"] = Field("linear", description="log: evenly spaced in log10 (start, stop > 0).")
+    count: int | None = Field(
+        default=None, ge=1, le=10_000, description="Number of values from start to stop, both included."
+    )
+    spacing: Literal["linear", "log"] = Field(
+        default="linear", description="log: evenly spaced in log10 (start, stop > 0)."
+    )
 
     @model_validator(mode="after")
     def _values_or_range(self) -> AxisIn:
         ranged = [self.start is not None, self.stop is not None, self.count is not None]
         if self.values is not None and any(ranged):
             raise PydanticCustomError("axis", "give either values or start, stop and count, not both")
-        if self.values is None and not all(ranged):
-            raise PydanticCustomError("axis", "give values, or all of start, stop and count")
-        if self.values is None and self.spacing == "log" and not (self.start > 0 and self.stop > 0):
-            raise PydanticCustomError("axis", "log spacing needs start and stop greater than 0")
+        if self.values is None:
+            if self.start is None or self.stop is None or self.count is None:
+                raise PydanticCustomError("axis", "give values, or all of start, stop and count")
+            if self.spacing == "log" and not (self.start > 0 and self.stop > 0):
+                raise PydanticCustomError("axis", "log spacing needs start and stop greater than 0")
         return self
+
+    def _range(self) -> tuple[int, float, float]:
+        """Count, start and stop of an axis given as a range (the validator saw all three)."""
+        assert self.count is not None and self.start is not None and self.stop is not None
+        return self.count, float(self.start), float(self.stop)
 
     def grid(self) -> tuple[float, ...]:
         """The values of the axis."""
         if self.values is not None:
             return tuple(float(v) for v in self.values)
-        n, a, b = self.count, float(self.start), float(self.stop)
+        n, a, b = self._range()
         if n == 1:
             return (a,)
         if self.spacing == "log":
@@ -115,15 +128,18 @@ class AxisIn(_Request):
         return tuple(a + (b - a) * i / (n - 1) for i in range(n))
 
     def size(self) -> int:
-        return len(self.values) if self.values is not None else int(self.count)
+        """Number of values of the axis."""
+        return len(self.values) if self.values is not None else self._range()[0]
 
 
 class MeasureIn(_Request):
     """What to measure of each run (see ``GET /api/studies/measures``)."""
 
     kind: MeasureKind
-    signal: str | None = Field(None, max_length=200, description="Series measured, e.g. 'thetaA', 'F1', 'b3.P'.")
-    other: str | None = Field(None, max_length=200, description="Second series of a *_difference measure.")
+    signal: str | None = Field(
+        default=None, max_length=200, description="Series measured, e.g. 'thetaA', 'F1', 'b3.P'."
+    )
+    other: str | None = Field(default=None, max_length=200, description="Second series of a *_difference measure.")
 
 
 class StudySettingsIn(SimulationSettings):
@@ -202,10 +218,10 @@ class StudyStatus(BaseModel):
     created_at: str
     started_at: str | None = None
     finished_at: str | None = None
-    seconds: float | None = Field(None, description="Wall-clock seconds from start to finish (or so far).")
+    seconds: float | None = Field(default=None, description="Wall-clock seconds from start to finish (or so far).")
     progress: str = Field(description="WebSocket address of the progress stream.")
     result: StudyResultOut | None = None
-    detail: list[Problem] | None = Field(None, description="Why a failed study failed.")
+    detail: list[Problem] | None = Field(default=None, description="Why a failed study failed.")
 
 
 class MeasureInfo(BaseModel):

@@ -17,11 +17,13 @@ from __future__ import annotations
 
 import ast
 import math
+import operator
 import re
 import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import cast
 
 import numpy as np
 
@@ -141,7 +143,8 @@ FUNCTIONS: dict[str, Function] = {
         Function("log", (1, 1), math.log, np.log, r"\ln"),
         Function("log10", (1, 1), math.log10, np.log10, r"\log_{10}"),
         Function("sqrt", (1, 1), math.sqrt, np.sqrt),
-        Function("abs", (1, 1), abs, np.abs),
+        # abs is generic (SupportsAbs[T] -> T), which pyright does not solve against a float callable
+        Function("abs", (1, 1), cast(Callable[..., float], abs), np.abs),
         Function("sign", (1, 1), _sign, np.sign, r"\operatorname{sgn}"),
         Function("min", (2, None), min, lambda *a: np.minimum.reduce(np.broadcast_arrays(*a)), r"\min"),
         Function("max", (2, None), max, lambda *a: np.maximum.reduce(np.broadcast_arrays(*a)), r"\max"),
@@ -155,6 +158,15 @@ FUNCTIONS: dict[str, Function] = {
 
 #: Operators of the tree (besides functions) and their Python spelling.
 BINARY = {"+": "+", "-": "-", "*": "*", "/": "/", "**": "**", "%": "%"}
+#: The binary operators on Python floats, as ``evaluate`` applies them.
+_SCALAR_BINARY: dict[str, Callable[[float, float], float]] = {
+    "+": operator.add,
+    "-": operator.sub,
+    "*": operator.mul,
+    "/": operator.truediv,
+    "**": math.pow,
+    "%": operator.mod,
+}
 COMPARE = {"<": "<", "<=": "<=", ">": ">", ">=": ">=", "==": "==", "!=": "!="}
 LOGIC = {"and", "or", "not"}
 
@@ -501,9 +513,10 @@ def make(op: str, *args: Node) -> Node:
         return mul(*args)
     if op == "/":
         return div(*args)
-    if all(isinstance(a, Num) for a in args) and op in FUNCTIONS:
+    numbers = [a.value for a in args if isinstance(a, Num)]
+    if len(numbers) == len(args) and op in FUNCTIONS:
         try:
-            return Num(float(FUNCTIONS[op].scalar(*(a.value for a in args))))
+            return Num(float(FUNCTIONS[op].scalar(*numbers)))
         except (ValueError, OverflowError, ZeroDivisionError):
             pass
     if op == "**" and isinstance(args[1], Num) and args[1].value == 1.0:
@@ -645,16 +658,20 @@ def _sum_text(args: tuple[Node, ...], emit: Callable[[Node, int], str], p: int, 
             parts.append(" - " + emit(a.args[0], p + 1))
         elif isinstance(a, Num) and a.value < 0:
             parts.append(" - " + number(-a.value))
-        elif _negative_product(a):
-            parts.append(" - " + emit(mul(Num(-a.args[0].value), a.args[1]), p + 1))
+        elif (product := _negative_product(a)) is not None:
+            lead, rest = product
+            parts.append(" - " + emit(mul(Num(-lead.value), rest), p + 1))
         else:
             parts.append(" + " + emit(a, p))
     return "".join(parts)
 
 
-def _negative_product(node: Node) -> bool:
-    """A product with a negative number in front, printed as a subtraction inside sums."""
-    return isinstance(node, Op) and node.op == "*" and isinstance(node.args[0], Num) and node.args[0].value < 0
+def _negative_product(node: Node) -> tuple[Num, Node] | None:
+    """A product with a negative number in front, printed as a subtraction inside sums: that
+    number and the other factor (None for any other node)."""
+    if isinstance(node, Op) and node.op == "*" and isinstance(node.args[0], Num) and node.args[0].value < 0:
+        return node.args[0], node.args[1]
+    return None
 
 
 def _prec(node: Node) -> int:
@@ -892,11 +909,7 @@ def evaluate(node: Node, values: Callable[[str], float]) -> float:
         return -args[0]
     if op in BINARY:
         a, b = args
-        return (
-            {"+": a + b, "-": a - b, "*": a * b}.get(op)
-            if op in "+-*"
-            else (a / b if op == "/" else math.pow(a, b) if op == "**" else a % b)
-        )
+        return _SCALAR_BINARY[op](a, b)
     if op in COMPARE:
         a, b = args
         return float({"<": a < b, "<=": a <= b, ">": a > b, ">=": a >= b, "==": a == b, "!=": a != b}[op])

@@ -48,10 +48,10 @@ class Parameter(_Strict):
     """A named model parameter: what sliders and ``--set NAME=VALUE`` change."""
 
     value: Value = Field(description="A number, or an expression of other parameters.")
-    unit: str = Field("", description="SI unit, e.g. 'kg m^2', 'N/m'.")
+    unit: str = Field(default="", description="SI unit, e.g. 'kg m^2', 'N/m'.")
     description: str = ""
-    min: float | None = Field(None, description="Lower end of the slider.")
-    max: float | None = Field(None, description="Upper end of the slider.")
+    min: float | None = Field(default=None, description="Lower end of the slider.")
+    max: float | None = Field(default=None, description="Upper end of the slider.")
 
 
 class Element(_Strict):
@@ -59,20 +59,24 @@ class Element(_Strict):
 
     id: Identifier
     type: str = Field(description="An element type of the library: Se, Sf, I, C, R, TF, GY, MTF, MGY, NCTF, 0, 1.")
-    label: str | None = Field(None, description="Text shown after the type on the canvas, e.g. 'JA' in 'I: JA'.")
+    label: str | None = Field(
+        default=None, description="Text shown after the type on the canvas, e.g. 'JA' in 'I: JA'."
+    )
     parameters: dict[str, ParameterValue] = Field(
         default_factory=dict,
         description="Values of the element type's parameters and laws, each a number or an expression "
         "(on a vector bond also a vector or a matrix, as a list of rows).",
     )
     initial: Value | list[Value] | None = Field(
-        None,
+        default=None,
         description="Initial state of a storage element: momentum p of an I, displacement q of a C "
         "(a vector on a vector bond).",
     )
-    module: Identifier | None = Field(None, description="For type 'module': the name of a submodel in 'modules'.")
+    module: Identifier | None = Field(
+        default=None, description="For type 'module': the name of a submodel in 'modules'."
+    )
     points: dict[Identifier, list[Value]] | None = Field(
-        None,
+        default=None,
         description="For a RigidBody: the points (body frame, from the centre of mass) where forces act; "
         "each becomes a port of dimension 3.",
     )
@@ -85,10 +89,14 @@ class Bond(_Strict):
     id: Identifier
     from_: Identifier = Field(alias="from", description="Element that gives power (tail of the half-arrow).")
     to: Identifier = Field(description="Element that takes power (head of the half-arrow).")
-    from_port: str | None = Field(None, description="Port of a two-port element or module at the tail, e.g. 'p1'.")
-    to_port: str | None = Field(None, description="Port of a two-port element or module at the head, e.g. 'p2'.")
+    from_port: str | None = Field(
+        default=None, description="Port of a two-port element or module at the tail, e.g. 'p1'."
+    )
+    to_port: str | None = Field(
+        default=None, description="Port of a two-port element or module at the head, e.g. 'p2'."
+    )
     dimension: int = Field(
-        1,
+        default=1,
         ge=1,
         le=12,
         description="1 for a scalar bond; n for a vector bond (multibond) of n scalar bonds, power e^T f.",
@@ -100,7 +108,7 @@ class Observer(_Strict):
 
     name: Identifier
     integrand: str = Field(description="Expression to integrate over time, e.g. 'jA.f'.")
-    initial: Value = Field(0.0, description="Value at t = 0.")
+    initial: Value = Field(default=0.0, description="Value at t = 0.")
     unit: str = ""
     description: str = ""
 
@@ -116,12 +124,12 @@ class Output(_Strict):
 class Simulation(_Strict):
     """Default simulation settings of the model (each can be overridden per run)."""
 
-    t_end: float = Field(1.0, gt=0)
-    points: int = Field(501, ge=2)
+    t_end: float = Field(default=1.0, gt=0)
+    points: int = Field(default=501, ge=2)
     method: str = "LSODA"
-    rtol: float = Field(1e-8, gt=0)
-    atol: float = Field(1e-10, gt=0)
-    max_step: float | None = Field(None, gt=0)
+    rtol: float = Field(default=1e-8, gt=0)
+    atol: float = Field(default=1e-10, gt=0)
+    max_step: float | None = Field(default=None, gt=0)
 
 
 class Plot(_Strict):
@@ -129,7 +137,7 @@ class Plot(_Strict):
 
     title: str
     signals: list[str]
-    figure: str | None = Field(None, description="The paper figure the plot reproduces, e.g. 'Fig. 9'.")
+    figure: str | None = Field(default=None, description="The paper figure the plot reproduces, e.g. 'Fig. 9'.")
 
 
 class Port(_Strict):
@@ -137,7 +145,7 @@ class Port(_Strict):
 
     element: Identifier
     port: str | None = None
-    dimension: int = Field(1, ge=1, le=12)
+    dimension: int = Field(default=1, ge=1, le=12)
 
 
 class Submodel(_Strict):
@@ -174,7 +182,7 @@ class ModelDocument(_Strict):
         default_factory=dict, description="Editor-only data (positions); never read by the engine."
     )
     scene: Scene | None = Field(
-        None,
+        default=None,
         description="What the 3D view shows (links, joints, pulleys, string-tubes) and which "
         "result variables move it; never read by the engine (see bondstudio.model.scene).",
     )

@@ -54,7 +54,7 @@ class Box(_Strict):
     center: Vec3 = (0.0, 0.0, 0.0)
     size: Vec3
     color: Color = "#e0bfa0"
-    opacity: float | None = Field(None, ge=0, le=1)
+    opacity: float | None = Field(default=None, ge=0, le=1)
 
 
 class Cylinder(_Strict):
@@ -65,7 +65,7 @@ class Cylinder(_Strict):
     end: Vec3
     radius: float = Field(gt=0)
     color: Color = "#e0bfa0"
-    opacity: float | None = Field(None, ge=0, le=1)
+    opacity: float | None = Field(default=None, ge=0, le=1)
 
     @model_validator(mode="after")
     def _length(self) -> Cylinder:
@@ -81,7 +81,7 @@ class Sphere(_Strict):
     center: Vec3 = (0.0, 0.0, 0.0)
     radius: float = Field(gt=0)
     color: Color = "#e0bfa0"
-    opacity: float | None = Field(None, ge=0, le=1)
+    opacity: float | None = Field(default=None, ge=0, le=1)
 
 
 Shape = Annotated[Box | Cylinder | Sphere, Field(discriminator="kind")]
@@ -96,7 +96,7 @@ class Joint(_Strict):
     origin: Vec3 = (0.0, 0.0, 0.0)
     axis: Vec3 = Field(description="Direction of the joint axis (right-hand rule for positive angles).")
     angle: Expression = Field(description="Joint angle in rad, e.g. 'thetaA' or 'pi - thetaA'.")
-    label: str | None = Field(None, description="Name of the joint shown by its axis, e.g. 'I3'.")
+    label: str | None = Field(default=None, description="Name of the joint shown by its axis, e.g. 'I3'.")
 
     @field_validator("axis")
     @classmethod
@@ -109,14 +109,14 @@ class Rotation(_Strict):
 
     u1: tuple[Expression, Expression, Expression]
     u2: tuple[Expression, Expression, Expression]
-    u3: tuple[Expression, Expression, Expression] | None = Field(None, description="Default: u1 x u2.")
+    u3: tuple[Expression, Expression, Expression] | None = Field(default=None, description="Default: u1 x u2.")
 
 
 class Pose(_Strict):
     """A free body: its position and orientation in the parent's frame, as expressions."""
 
     position: tuple[Expression, Expression, Expression]
-    rotation: Rotation | None = Field(None, description="Default: the parent's orientation.")
+    rotation: Rotation | None = Field(default=None, description="Default: the parent's orientation.")
 
 
 class Link(_Strict):
@@ -124,10 +124,10 @@ class Link(_Strict):
 
     id: Identifier
     label: str | None = None
-    parent: Identifier | None = Field(None, description="Link this one hangs from; null: the ground.")
+    parent: Identifier | None = Field(default=None, description="Link this one hangs from; null: the ground.")
     joint: Joint | None = None
     pose: Pose | None = None
-    offset: Vec3 = Field((0.0, 0.0, 0.0), description="Origin of a fixed link in its parent's frame.")
+    offset: Vec3 = Field(default=(0.0, 0.0, 0.0), description="Origin of a fixed link in its parent's frame.")
     shapes: list[Shape] = Field(default_factory=list)
 
     @model_validator(mode="after")
@@ -142,11 +142,11 @@ class Pulley(_Strict):
 
     id: Identifier
     label: str | None = None
-    link: Identifier | None = Field(None, description="Link it is fixed to; null: the ground.")
+    link: Identifier | None = Field(default=None, description="Link it is fixed to; null: the ground.")
     center: Vec3 = (0.0, 0.0, 0.0)
     axis: Vec3 = Field(description="Axis of the pulley in its link's frame (usually the joint axis).")
     radius: Scalar = Field(description="Radius in m, a number or a parameter expression such as 'r1A'.")
-    width: float = Field(0.003, gt=0)
+    width: float = Field(default=0.003, gt=0)
     color: Color = "#8a95a5"
 
     @field_validator("axis")
@@ -183,9 +183,9 @@ class StringTube(_Strict):
         "to the end nearer the end pulley; the string runs straight from each tube end "
         "to its pulley.",
     )
-    tube_radius: float = Field(0.0015, gt=0)
+    tube_radius: float = Field(default=0.0015, gt=0)
     tube_color: Color = "#5a6270"
-    slack_below: float = Field(1e-6, ge=0, description="Tension (N) at or below which the string is slack.")
+    slack_below: float = Field(default=1e-6, ge=0, description="Tension (N) at or below which the string is slack.")
 
 
 class Camera(_Strict):
@@ -203,11 +203,11 @@ class Scene(_Strict):
     pulleys: list[Pulley] = Field(default_factory=list)
     strings: list[StringTube] = Field(default_factory=list)
     tension_max: Scalar | None = Field(
-        None, description="Tension (N) drawn fully red; default: the largest tension of the result."
+        default=None, description="Tension (N) drawn fully red; default: the largest tension of the result."
     )
     camera: Camera | None = None
     readouts: list[Expression] | None = Field(
-        None,
+        default=None,
         description="Series shown as numbers beside the view, e.g. ['q1', 'q2']; default: every series the scene reads.",
     )
 

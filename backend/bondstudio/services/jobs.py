@@ -319,7 +319,9 @@ class StudyManager:
             pool.shutdown(wait=True, cancel_futures=True)
         elif pool is not None:  # a Dask cluster's executor: drop our runs, leave the cluster
             pool.shutdown(wait=False)
-            pool._client.close()
+            client = getattr(pool, "_client", None)  # distributed's ClientExecutor keeps its Client there
+            if client is not None:
+                client.close()
 
     def _forget_old(self) -> None:
         finished = [k for k, j in self.jobs.items() if j.finished]

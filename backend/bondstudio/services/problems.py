@@ -23,10 +23,10 @@ class Problem(BaseModel):
 
     code: str = Field(description="Stable machine-readable code, e.g. 'invalid-field', 'causal-conflict'.")
     message: str = Field(description="One sentence for people.")
-    field: str | None = Field(None, description="Request field at fault, e.g. 'model.bonds[3].to'.")
+    field: str | None = Field(default=None, description="Request field at fault, e.g. 'model.bonds[3].to'.")
     elements: list[str] = Field(default_factory=list, description="Ids of the elements at fault.")
     bonds: list[str] = Field(default_factory=list, description="Ids of the bonds at fault.")
-    hint: str | None = Field(None, description="What to do about it.")
+    hint: str | None = Field(default=None, description="What to do about it.")
     severity: str = "error"
 
 
@@ -91,7 +91,7 @@ def merge_union_branches(problems: list[Problem]) -> list[Problem]:
         if f != p.field:
             counts[f] = counts.get(f, 0) + 1
     out: list[Problem] = []
-    merged: dict[str, Problem] = {}
+    merged: dict[str | None, Problem] = {}
     for f, p in zip(stripped, problems):
         if f == p.field or counts.get(f, 0) < 2:
             out.append(p)

@@ -18,10 +18,13 @@ from bondstudio.store.base import (
 from bondstudio.store.sqlite import SQLiteStore, path_from_url
 
 
-def open_store(url: str, **options: float) -> ModelStore:
-    """Open the store named by ``url``: ``sqlite:///path/file.sqlite`` (PostgreSQL later)."""
+def open_store(url: str, *, save_pause: float = 0.0, max_bytes: int | None = None) -> ModelStore:
+    """Open the store named by ``url``: ``sqlite:///path/file.sqlite`` (PostgreSQL later).
+
+    ``max_bytes`` is the quota (None: none) and ``save_pause`` for crash tests; see ``SQLiteStore``.
+    """
     if url.startswith("sqlite:///"):
-        return SQLiteStore(path_from_url(url), **options)
+        return SQLiteStore(path_from_url(url), save_pause=save_pause, max_bytes=max_bytes)
     scheme = url.split(":", 1)[0]
     raise StoreError(
         f"no store for {scheme!r} URLs yet",

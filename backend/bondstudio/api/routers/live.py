@@ -51,7 +51,7 @@ class LiveSimulate(SimulationSettings):
     id: Annotated[int | str | None, Field(union_mode="left_to_right")] = None
     model: ModelIn | None = None
     parameters: dict[str, Number] = Field(default_factory=dict)
-    series: list[str] | None = Field(None, max_length=10_000)
+    series: list[str] | None = Field(default=None, max_length=10_000)
 
 
 class _Session:

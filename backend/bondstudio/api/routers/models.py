@@ -46,6 +46,7 @@ RevisionNumber = Annotated[int, Path(ge=1, le=MAX_REVISION, description="A revis
 
 def _out(model: SavedModel, rev: Revision) -> dict:
     # Stored documents are migrated on the way out, so an old revision opens as the current version.
+    assert rev.document is not None  # only listings leave it out; create, save and revision() carry it
     document = parse_document(rev.document)
     return {**asdict(model), "opened_revision": rev.number, "message": rev.message, "document": document}
 

@@ -54,7 +54,7 @@ class InnerPort(BaseModel):
 
     name: str
     element: str = Field(description="The inner element the port is, e.g. 'P_O2'.")
-    port: str | None = Field(None, description="The inner element's port, for a two-port (e.g. 'p1').")
+    port: str | None = Field(default=None, description="The inner element's port, for a two-port (e.g. 'p1').")
     dimension: int
     bonds: list[str] = Field(description="The outer bonds attached at this port.")
 
@@ -65,7 +65,9 @@ class InnerResponse(BaseModel):
     element: str = Field(description="The instance opened.")
     path: list[str] = Field(description="The instances from the model down to this one, outermost first.")
     type: str = Field(description="RigidBody, CompliantJoint, or 'module' for a user submodel.")
-    module: str | None = Field(None, description="For type 'module': the name of the submodel in the model's modules.")
+    module: str | None = Field(
+        default=None, description="For type 'module': the name of the submodel in the model's modules."
+    )
     prefix: str = Field(
         description="What the flattened model puts before the inner names (series 'link1__M_x.p', "
         "parameters 'link1__m')."
