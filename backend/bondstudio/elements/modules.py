@@ -177,7 +177,7 @@ def _check_parameters(el: dict[str, Any], spec: ElementType) -> dict[str, Any]:
                     elements=(eid,),
                     field="parameters",
                     hint=f"give {', '.join(missing)} (units: "
-                    + ", ".join(spec.parameter(m).unit for m in missing)
+                    + ", ".join(spec.known_parameter(m).unit for m in missing)
                     + ")",
                 )
             ]
@@ -187,7 +187,7 @@ def _check_parameters(el: dict[str, Any], spec: ElementType) -> dict[str, Any]:
 
 def _scalar(params: dict[str, Any], spec: ElementType, name: str, element: str) -> Any:
     """One value of the instance (the table's default when it is not given)."""
-    value = params.get(name, spec.parameter(name).default)
+    value = params.get(name, spec.known_parameter(name).default)
     if isinstance(value, list):
         raise ModelError(
             [
@@ -225,7 +225,7 @@ def _par(value: Any, unit: str, description: str) -> dict[str, Any]:
 
 
 def _default(spec: ElementType, name: str) -> Any:
-    return spec.parameter(name).default
+    return spec.known_parameter(name).default
 
 
 def rigid_body(el: dict[str, Any]) -> Submodel:

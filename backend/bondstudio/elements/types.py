@@ -125,7 +125,15 @@ class ElementType:
         return self.category == "module"
 
     def parameter(self, name: str) -> ParameterSpec | None:
+        """The parameter of that name, or None when the type has none."""
         return next((p for p in self.parameters if p.name == name), None)
+
+    def known_parameter(self, name: str) -> ParameterSpec:
+        """The parameter of a name taken from this type's own table (KeyError if it has none)."""
+        spec = self.parameter(name)
+        if spec is None:
+            raise KeyError(f"{self.type} has no parameter {name!r}")
+        return spec
 
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)

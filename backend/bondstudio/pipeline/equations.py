@@ -33,7 +33,7 @@ from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.core.expressions import Node, Var, add, mul, neg, num
 from bondstudio.pipeline.causality import CausalGraph
 from bondstudio.pipeline.graph import GraphElement
-from bondstudio.pipeline.laws import laws_of
+from bondstudio.pipeline.laws import laws_of, own
 
 
 @dataclass(frozen=True)
@@ -218,13 +218,11 @@ class _Builder:
         return ex.substitute(node, replace)
 
     def element_variable(self, el: GraphElement, name: str) -> Node:
-        a = el.bond
-        s = 1.0 if a.inward else -1.0
-        if name == "e":
-            return _E(a.bond)
-        if name == "f":
-            return mul(num(s), _F(a.bond))
-        return Var("x:" + el.id)  # p or q
+        """A one-port's own variable named in its law: its effort, its flow (signed positive
+        into it) or its state (p or q)."""
+        if name in ("e", "f"):
+            return own(el, "e" if name == "e" else "f")
+        return Var("x:" + el.id)
 
     def reference(self, owner: str, attr: str) -> Node | str:
         g = self.g
