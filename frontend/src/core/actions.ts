@@ -7,6 +7,7 @@
 
 import { copyItems, deleteItems, GRID, moveElements, pasteItems, reverseBonds, type Clipboard } from "./commands";
 import { findElement } from "./document";
+import { exportEquationsTex, exportGraphPng, exportGraphSvg } from "./exportFiles";
 import { isModule } from "./modules";
 import type { EditorState, EditorStore } from "./store";
 
@@ -101,6 +102,8 @@ function nudge(dx: number, dy: number) {
 }
 
 const hasElements = ({ selection }: EditorState) => selection.elements.length > 0;
+
+const hasGraph = ({ doc }: EditorState) => doc.elements.length > 0;
 
 /** The one selected element when it is a module (and no module is open), else null. */
 function selectedModule({ doc, selection, library, openModule }: EditorState): string | null {
@@ -279,6 +282,31 @@ export const ACTIONS: Action[] = [
     keys: [{ key: "?" }],
     run: (ctx) => ctx.toggleHelp?.(),
     button: { text: "?" },
+  },
+  // Exports (core/exportFiles.ts): the graph as a figure, the equations as a LaTeX document.
+  {
+    id: "export-svg",
+    label: "Download the bond graph as SVG (vector: strokes and labels)",
+    keys: [],
+    enabled: hasGraph,
+    run: ({ store }) => exportGraphSvg(store.getState()),
+    button: { text: "SVG", title: () => "Download the bond graph as SVG (vector: strokes and labels)" },
+  },
+  {
+    id: "export-graph-png",
+    label: "Download the bond graph as PNG",
+    keys: [],
+    enabled: hasGraph,
+    run: ({ store }) => void exportGraphPng(store.getState()),
+    button: { text: "PNG", title: () => "Download the bond graph as PNG (the SVG, drawn at twice the screen's size)" },
+  },
+  {
+    id: "export-tex",
+    label: "Download the state equations as a LaTeX document",
+    keys: [],
+    enabled: ({ analysis }) => (analysis?.equations?.length ?? 0) > 0,
+    run: ({ store }) => exportEquationsTex(store.getState()),
+    button: { text: "LaTeX", title: () => "Download the state equations as a LaTeX document (.tex)" },
   },
 ];
 

@@ -77,3 +77,30 @@ export function plottedSeries(plots: Plot[], known: string[]): string[] | null {
   const out = [...new Set(plots.flatMap((p) => p.signals))].filter((s) => have.has(s));
   return out.length ? out : null;
 }
+
+/** A CSV field: quoted (with its quotes doubled) when it holds a comma, quote or line break. */
+function csvField(v: string): string {
+  return /[",\r\n]/.test(v) ? `"${v.replace(/"/g, '""')}"` : v;
+}
+
+/**
+ * A parameter study's result as CSV: one column per swept parameter, then the measure; one row per
+ * grid point (the first parameter slowest, as the server orders the values); a failed run's value
+ * is empty.
+ */
+export function studyToCsv(result: { axes: { parameter: string; values: number[] }[]; values: (number | null)[] }, measure: string): string {
+  const lines = [[...result.axes.map((a) => a.parameter), measure].map(csvField).join(",")];
+  const sizes = result.axes.map((a) => a.values.length);
+  const total = sizes.reduce((p, n) => p * n, 1);
+  for (let k = 0; k < total; k++) {
+    let rest = k;
+    const coords = new Array<number>(sizes.length);
+    for (let d = sizes.length - 1; d >= 0; d--) {
+      coords[d] = result.axes[d].values[rest % sizes[d]];
+      rest = Math.floor(rest / sizes[d]);
+    }
+    const v = result.values[k];
+    lines.push([...coords.map(String), v === null || v === undefined ? "" : String(v)].join(","));
+  }
+  return lines.join("\n") + "\n";
+}

@@ -2,8 +2,9 @@ import { memo, useEffect, useMemo, useRef, useState } from "react";
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { setPlots } from "../core/commands";
-import type { Plot } from "../core/document";
+import { emptyDocument, type Plot } from "../core/document";
 import { resultToCsv, defaultPlots, fileNameFor, resultKey, seriesOf, seriesGroups } from "../core/results";
+import { axisLabel, describeSeries, legendValue, seriesTitle, type SeriesInfo } from "../core/signals";
 import type { SimulationResult } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -40,6 +41,7 @@ export function ChartView({
   viewerTime,
   height = 200,
   testid,
+  info,
 }: {
   plot: Plot;
   result: SimulationResult;
@@ -50,12 +52,17 @@ export function ChartView({
   /** The chart's height in px, or "fill": as tall as its host (a presenter's panel) leaves room for. */
   height?: number | "fill";
   testid?: string;
+  /** The series named for people, with their units (legend, Y axis); by default their names. */
+  info?: Record<string, SeriesInfo>;
 }) {
   const host = useRef<HTMLDivElement>(null);
   const chart = useRef<uPlot | null>(null);
   const moving = useRef(false); // the cursor is being moved from outside (the 3D view playing)
   const signals = plot.signals.filter((s) => seriesOf(result, s));
-  const key = signals.join("|");
+  const about = (s: string): SeriesInfo => info?.[s] ?? { name: s, label: s, quantity: "", unit: null };
+  const titles = signals.map((s) => seriesTitle(about(s)));
+  const yLabel = info ? axisLabel(signals.map(about)) : "";
+  const key = [...signals, "|", ...titles, yLabel].join("|");
   const checksum = useMemo(() => {
     let s = 0;
     for (const name of signals) for (const v of seriesOf(result, name) ?? []) s += Math.abs(v ?? 0);
@@ -83,9 +90,13 @@ export function ChartView({
       axes: [
         // A filling chart is short: its time axis has no title (the plots' bar says "t = 0…T s").
         height === "fill" ? { size: Math.round(2.7 * axisPx), font } : { label: "t (s)", size: 3 * axisPx, font, labelFont: `bold ${font}` },
-        { size: Math.round(5.6 * axisPx), font, values: (_u: uPlot, splits: number[]) => splits.map(tick) },
+        // The Y axis names the quantity and unit of its series ("angle (rad)"), when they have one.
+        { size: Math.round(5.6 * axisPx), font, values: (_u: uPlot, splits: number[]) => splits.map(tick), ...(yLabel ? { label: yLabel, labelSize: Math.round(1.5 * axisPx), labelFont: `bold ${font}` } : {}) },
       ],
-      series: [{ label: "t" }, ...signals.map((s, i) => ({ label: s, stroke: COLOURS[i % COLOURS.length], width: 2 }))],
+      series: [
+        { label: "t", value: (_u: uPlot, v: number | null) => legendValue(v) },
+        ...titles.map((title, i) => ({ label: title, stroke: COLOURS[i % COLOURS.length], width: 2, value: (_u: uPlot, v: number | null) => legendValue(v) })),
+      ],
       hooks: {
         setCursor: [
           (u: uPlot) => {
@@ -126,14 +137,14 @@ export function ChartView({
 
   const missing = plot.signals.filter((s) => !seriesOf(result, s));
   return (
-    <div className={`bs-chart${height === "fill" ? " fill" : ""}`} data-testid={testid ?? `chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum}>
+    <div className={`bs-chart${height === "fill" ? " fill" : ""}`} data-testid={testid ?? `chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum} data-y-label={yLabel} data-titles={JSON.stringify(titles)}>
       <div ref={host} className="bs-chart-host" />
       {missing.length > 0 && <p className="bs-muted">Not in the result: {missing.join(", ")}</p>}
     </div>
   );
 }
 
-function SeriesPicker({ plot, names, onChange, index }: { plot: Plot; names: string[]; onChange: (p: Plot) => void; index: number }) {
+function SeriesPicker({ plot, names, onChange, index, info }: { plot: Plot; names: string[]; onChange: (p: Plot) => void; index: number; info: Record<string, SeriesInfo> }) {
   const [open, setOpen] = useState(false);
   const groups = open ? seriesGroups(names) : [];
   const chosen = new Set(plot.signals);
@@ -155,7 +166,13 @@ function SeriesPicker({ plot, names, onChange, index }: { plot: Plot; names: str
                     onChange({ ...plot, signals: next });
                   }}
                 />
-                {s}
+                {info[s] && info[s].label !== s ? (
+                  <span title={s}>
+                    {seriesTitle(info[s])} <span className="bs-muted">{s}</span>
+                  </span>
+                ) : (
+                  info[s] ? seriesTitle(info[s]) : s
+                )}
               </label>
             ))}
           </fieldset>
@@ -171,9 +188,13 @@ function SeriesPicker({ plot, names, onChange, index }: { plot: Plot; names: str
  * (presenter mode) they share out the height of their panel, in columns when it is wide.
  */
 export const Plots = memo(function Plots({ store, onRun, fill = false }: { store: EditorStore; onRun: () => Promise<void>; fill?: boolean }) {
-  const { plotsOfDoc, name, empty, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, seriesNames, stale } = useEditorSelector(store, (s) => ({
+  const { plotsOfDoc, name, empty, elements, bonds, observers, outputs, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, seriesNames, stale } = useEditorSelector(store, (s) => ({
     plotsOfDoc: s.doc.plots,
     name: s.doc.name,
+    elements: s.doc.elements,
+    bonds: s.doc.bonds,
+    observers: s.doc.observers,
+    outputs: s.doc.outputs,
     empty: s.doc.elements.length === 0,
     result: s.result,
     simulationStatus: s.simulationStatus,
@@ -186,6 +207,12 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
   }));
   const doc = { plots: plotsOfDoc, name };
   const names = seriesNames.length ? seriesNames : result ? Object.keys(result.series) : [];
+  const nameKey = names.join("\n");
+  // Series named for people (legends, Y axes, pickers): from what the engine reads of the document.
+  const info = useMemo(
+    () => describeSeries({ ...emptyDocument(), elements, bonds, observers, outputs }, [...new Set([...names, ...plotsOfDoc.flatMap((p) => p.signals)])]),
+    [elements, bonds, observers, outputs, nameKey, plotsOfDoc], // eslint-disable-line react-hooks/exhaustive-deps
+  );
   const [seq, setSeq] = useState(0);
   useEffect(() => setSeq((s) => s + 1), [result]);
   const plots = doc.plots.length > 0 ? doc.plots : result ? defaultPlots(result) : [];
@@ -197,21 +224,47 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
   };
   const hostRef = useRef<HTMLDivElement>(null);
 
+  // The plots as one picture for a report: each with its title, its chart (uPlot draws the axes,
+  // their labels and units on its canvas) and its legend drawn under it, colour by colour.
   const exportPng = () => {
-    const canvases = [...(hostRef.current?.querySelectorAll("canvas") ?? [])];
-    if (canvases.length === 0) return;
-    const w = Math.max(...canvases.map((c) => c.width));
-    const h = canvases.reduce((s, c) => s + c.height, 0);
+    const charts = [...(hostRef.current?.querySelectorAll<HTMLElement>(".bs-plot") ?? [])]
+      .map((el) => ({ el, canvas: el.querySelector("canvas"), chart: el.querySelector<HTMLElement>(".bs-chart") }))
+      .filter((c): c is { el: HTMLElement; canvas: HTMLCanvasElement; chart: HTMLElement } => c.canvas !== null && c.chart !== null);
+    if (charts.length === 0) return;
+    const scale = charts[0].canvas.width / Math.max(1, charts[0].canvas.clientWidth) || 1;
+    const px = (v: number) => Math.round(v * scale);
+    const titleH = px(26);
+    const legendRow = px(20);
+    const pad = px(12);
+    const w = Math.max(...charts.map((c) => c.canvas.width)) + 2 * pad;
+    const blocks = charts.map((c) => {
+      const titles = JSON.parse(c.chart.dataset.titles ?? "[]") as string[];
+      return { ...c, titles, title: c.el.querySelector(".bs-plot-head strong")?.textContent ?? "", height: titleH + c.canvas.height + legendRow * Math.ceil(titles.length / 2) + pad };
+    });
     const out = document.createElement("canvas");
     out.width = w;
-    out.height = h;
+    out.height = blocks.reduce((s, b) => s + b.height, 0) + pad;
     const ctx = out.getContext("2d")!;
     ctx.fillStyle = "#fff";
-    ctx.fillRect(0, 0, w, h);
-    let y = 0;
-    for (const c of canvases) {
-      ctx.drawImage(c, 0, y);
-      y += c.height;
+    ctx.fillRect(0, 0, out.width, out.height);
+    let y = pad;
+    for (const b of blocks) {
+      ctx.fillStyle = "#111";
+      ctx.textBaseline = "middle";
+      ctx.font = `600 ${px(15)}px system-ui, sans-serif`;
+      ctx.fillText(b.title, pad, y + titleH / 2);
+      ctx.drawImage(b.canvas, pad, y + titleH);
+      let ly = y + titleH + b.canvas.height + legendRow / 2;
+      ctx.font = `${px(13)}px system-ui, sans-serif`;
+      b.titles.forEach((t, i) => {
+        const x = pad + (i % 2) * ((w - 2 * pad) / 2);
+        ctx.fillStyle = COLOURS[i % COLOURS.length];
+        ctx.fillRect(x, ly - px(2), px(18), px(4));
+        ctx.fillStyle = "#222";
+        ctx.fillText(t, x + px(24), ly);
+        if (i % 2 === 1) ly += legendRow;
+      });
+      y += b.height;
     }
     download(fileNameFor(doc.name, "png"), out.toDataURL("image/png"));
   };
@@ -258,12 +311,12 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
             <div className="bs-plot-head">
               <strong>{p.title}</strong>
               {p.figure && <span className="bs-muted"> ({p.figure})</span>}
-              <SeriesPicker plot={p} names={names.length ? names : p.signals} index={i} onChange={(q) => setPlot(i, q)} />
+              <SeriesPicker plot={p} names={names.length ? names : p.signals} index={i} info={info} onChange={(q) => setPlot(i, q)} />
               <button type="button" className="bs-link" onClick={() => editPlots(plots.filter((_, j) => j !== i))}>
                 remove
               </button>
             </div>
-            {result && <ChartView plot={p} result={result} index={i} seq={seq} height={fill ? "fill" : undefined} viewerTime={cursorSource === "viewer" ? cursorTime : null} onCursor={(t) => {
+            {result && <ChartView plot={p} result={result} index={i} seq={seq} info={info} height={fill ? "fill" : undefined} viewerTime={cursorSource === "viewer" ? cursorTime : null} onCursor={(t) => {
                   if (t !== null && t !== store.getState().cursorTime) store.set({ cursorTime: t, cursorSource: "plot" });
                 }} />}
           </div>

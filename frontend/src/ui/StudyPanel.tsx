@@ -2,7 +2,7 @@ import { memo, useEffect, useMemo, useRef, useState } from "react";
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { followStudy, studiesApi, type MeasureInfo, type MeasureKind, type StudyResult } from "../api/studies";
-import { resultKey } from "../core/results";
+import { fileNameFor, resultKey, studyToCsv } from "../core/results";
 import type { EditorStore } from "../core/store";
 import {
   axesForRequest,
@@ -445,6 +445,22 @@ export const StudyPanel = memo(function StudyPanel({ store }: { store: EditorSto
               over {result.axes.map((a) => `${a.parameter} (${a.values.length})`).join(" × ")}
               {result.failures.length > 0 && ` · ${result.failures.length} runs failed (grey)`}
             </span>
+            <button
+              type="button"
+              data-testid="study-export-csv"
+              title="Download the study's values as CSV (one row per run)"
+              onClick={() => {
+                const csv = studyToCsv(result, measureLabel(result.measure));
+                const a = document.createElement("a");
+                a.href = "data:text/csv;charset=utf-8," + encodeURIComponent(csv);
+                a.download = fileNameFor(`${doc.name}-study`, "csv");
+                document.body.appendChild(a);
+                a.click();
+                a.remove();
+              }}
+            >
+              CSV
+            </button>
             {ranFor !== null && ranFor !== key && (
               <span className="bs-stale" data-testid="study-stale" title="The model changed since this study ran: run it again">
                 out of date

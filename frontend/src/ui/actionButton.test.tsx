@@ -69,6 +69,6 @@ describe("the action list", () => {
       expect(actionById(id).button, id).toBeDefined();
     }
     expect(() => actionById("no-such-action")).toThrow(/no action/);
-    expect(ACTIONS.filter((a) => a.keys.length === 0).map((a) => a.id)).toEqual(["new", "open", "revisions", "download", "upload"]);
+    expect(ACTIONS.filter((a) => a.keys.length === 0).map((a) => a.id)).toEqual(["new", "open", "revisions", "download", "upload", "export-svg", "export-graph-png", "export-tex"]);
   });
 });

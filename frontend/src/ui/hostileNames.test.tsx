@@ -40,7 +40,7 @@ vi.mock("uplot", () => ({
 import { toEdges, toNodes } from "../canvas/flowModel";
 import { EditorStore } from "../core/store";
 import { library, order } from "../test/fixtures";
-import { hostileDocument, hostileResult } from "../test/hostile";
+import { hostileDocument, hostileResult, MARKUP } from "../test/hostile";
 import { Inspector } from "./Inspector";
 import { Parameters } from "./Parameters";
 import { Plots } from "./Plots";
@@ -69,7 +69,8 @@ describe("a model named like Object.prototype", () => {
     render(<Plots store={store()} onRun={async () => {}} />);
     const chart = screen.getByTestId("chart-0");
     expect(chart.dataset.signals).toBe("constructor,toString,__proto__.p,constructor.q");
-    expect(charts[0].series.map((s) => s.label)).toEqual(["t", "constructor", "toString", "__proto__.p", "constructor.q"]);
+    // Series named for people with their (markup) units: uPlot writes a label as text, never as HTML.
+    expect(charts[0].series.map((s) => s.label)).toEqual(["t", `constructor [${MARKUP}]`, `toString [${MARKUP}]`, "__proto__ momentum", "constructor displacement"]);
     expect(charts[0].data.slice(1)).toEqual([[0, 3, 6], [0, 2, 4], [0, 0, 0], [0, 1, 2]]);
     expect(chart.textContent).toContain("Not in the result: __proto__, hasOwnProperty, valueOf");
     assertNoMarkup();
