@@ -20,6 +20,7 @@ from fastapi.responses import JSONResponse
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from bondstudio.core.diagnostics import ModelError
+from bondstudio.model.settings import BAD_SETTING
 from bondstudio.services.problems import (  # noqa: F401  (re-exported: the routers raise these)
     ApiError,
     ErrorBody,
@@ -74,6 +75,11 @@ def _ids_on_path(body: Any, loc: tuple[Any, ...]) -> tuple[list[str], list[str]]
     return elements, bonds
 
 
+#: Validation errors raised with a problem code of their own (an unknown integrator is the
+#: ``bad-setting`` it is when ``simulate`` finds it), passed on as that code.
+_OWN_CODES = frozenset({BAD_SETTING})
+
+
 def problems_from_validation(errors: Iterable[dict[str, Any]], body: Any = None) -> list[Problem]:
     """pydantic/FastAPI request errors as problems naming the field (and element, bond) at fault."""
     out = []
@@ -98,7 +104,7 @@ def problems_from_validation(errors: Iterable[dict[str, Any]], body: Any = None)
         who = f"element {elements[-1]}: " if elements else f"bond {bonds[-1]}: " if bonds else ""
         out.append(
             Problem(
-                code="missing-field" if kind == "missing" else "invalid-field",
+                code="missing-field" if kind == "missing" else kind if kind in _OWN_CODES else "invalid-field",
                 message=f"{who}{field or 'request'}: {msg}",
                 field=field,
                 elements=elements,

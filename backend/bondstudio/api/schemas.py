@@ -14,6 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, PlainValidator
 
 from bondstudio.elements.types import ElementType, ParameterSpec  # noqa: F401  (schema components)
 from bondstudio.model import ModelDocument
+from bondstudio.model.settings import SimulationSettings
 
 
 def _json_object(value: Any) -> dict[str, Any]:
@@ -136,18 +137,6 @@ class AnalyzeRequest(_Request):
     model_config = ConfigDict(extra="forbid", json_schema_extra={"examples": [{"model": EXAMPLE_MODEL}]})
 
     model: ModelIn
-
-
-class SimulationSettings(_Request):
-    """Time span and solver options of a run, each defaulting to the model's own (simulation
-    requests, the live channel's messages and a study's runs all take these)."""
-
-    t_end: Number | None = Field(default=None, gt=0, description="End time in seconds (default: the model's).")
-    points: int | None = Field(default=None, ge=2, description="Output points, evenly spaced from 0 to t_end.")
-    method: str | None = Field(default=None, max_length=32, description="Integrator, e.g. LSODA, BDF, Radau, RK45.")
-    rtol: Number | None = Field(default=None, gt=0, lt=1)
-    atol: Number | None = Field(default=None, gt=0)
-    max_step: Number | None = Field(default=None, gt=0)
 
 
 class RunRequest(SimulationSettings):

@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from bondstudio.model.scene import Scene
+from bondstudio.model.settings import Simulation
 
 FORMAT = "bondstudio-model"
 VERSION = 2
@@ -119,17 +120,6 @@ class Output(_Strict):
     expression: str
     unit: str = ""
     description: str = ""
-
-
-class Simulation(_Strict):
-    """Default simulation settings of the model (each can be overridden per run)."""
-
-    t_end: float = Field(default=1.0, gt=0)
-    points: int = Field(default=501, ge=2)
-    method: str = "LSODA"
-    rtol: float = Field(default=1e-8, gt=0)
-    atol: float = Field(default=1e-10, gt=0)
-    max_step: float | None = Field(default=None, gt=0)
 
 
 class Plot(_Strict):

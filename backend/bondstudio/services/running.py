@@ -25,17 +25,18 @@ import threading
 from collections.abc import Awaitable, Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
-from dataclasses import dataclass
 from typing import Any, TypeVar
 
 import numpy as np
 import orjson
+from pydantic import Field
 
 from bondstudio.core import budget
 from bondstudio.core.budget import Deadline, WorkStopped
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.core.expressions import ExpressionError
 from bondstudio.model import ModelDocument
+from bondstudio.model.settings import SETTINGS, SimulationSettings
 from bondstudio.pipeline.analysis import Analysis, analyze
 from bondstudio.services.container import Services
 from bondstudio.services.problems import ApiError, Problem, problems_from_diagnostics
@@ -56,7 +57,7 @@ CAUSAL_CODES = frozenset(
     }
 )
 
-_REQUEST_FIELDS = ("t_end", "points", "method", "rtol", "atol", "max_step")
+_REQUEST_FIELDS = SETTINGS
 
 
 #: Seconds of analysis when the caller gives no settings (``Settings.analysis_budget``).
@@ -122,23 +123,20 @@ def analysis_of(doc: ModelDocument, energy: bool = False, seconds: float | None 
     return analysis
 
 
-@dataclass
-class SimulationOptions:
-    parameters: dict[str, float]
-    t_end: float | None = None
-    points: int | None = None
-    method: str | None = None
-    rtol: float | None = None
-    atol: float | None = None
-    max_step: float | None = None
+class SimulationOptions(SimulationSettings):
+    """A run as a request asks for it: the settings (each ``None`` for the model's own), the
+    parameters it overrides, the series it answers and whether it integrates energy."""
+
+    parameters: dict[str, float] = Field(default_factory=dict)
     series: list[str] | None = None
     #: Also integrate the energy through sources, resistors and NCTFs (the power view).
     energy: bool = False
 
     @classmethod
     def of(cls, request: Any, **changes: Any) -> SimulationOptions:
-        fields = {k: getattr(request, k) for k in cls.__dataclass_fields__ if hasattr(request, k)}
-        return cls(**{**fields, **changes})
+        """The options of a validated request (the fields it shares with these), with ``changes``."""
+        fields = {k: getattr(request, k) for k in cls.model_fields if hasattr(request, k)}
+        return cls.model_construct(**{**fields, **changes})
 
 
 def _place(diagnostics: list[Diagnostic], overrides: dict[str, float]) -> list[Problem]:
@@ -203,12 +201,7 @@ def run_simulation(services: Services, doc: ModelDocument, opts: SimulationOptio
         return simulate(
             doc,
             parameters=opts.parameters,
-            t_end=opts.t_end,
-            points=opts.points,
-            method=opts.method,
-            rtol=opts.rtol,
-            atol=opts.atol,
-            max_step=opts.max_step,
+            **opts.given(),
             time_budget=time_budget,
             analysis=cancellable(analysis),
             energy=opts.energy,

@@ -18,6 +18,7 @@ import numpy as np
 from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
+from bondstudio.model.settings import IntegratorName, Simulation, SimulationSettings
 from bondstudio.pipeline.analysis import Analysis, analyze, flattened
 from bondstudio.pipeline.compiler import LoopSolveError, TimeBudgetExceeded, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
@@ -150,6 +151,26 @@ def _settings_error(field_name: str, message: str, hint: str | None = None) -> M
     return ModelError([Diagnostic("bad-setting", f"{field_name}: {message}", field=field_name, hint=hint)])
 
 
+def checked_settings(settings: Simulation) -> Simulation:
+    """The settings of a run, checked (they may come from a script, unvalidated): a bad one is a
+    ModelError naming it. ``points`` comes back a Python int (numpy integers from a script's
+    loop are whole numbers too)."""
+    t_end, points, method = settings.t_end, settings.points, settings.method
+    if not (isinstance(t_end, (int, float, np.integer, np.floating)) and math.isfinite(t_end) and t_end > 0):
+        raise _settings_error("t_end", f"must be a positive number, got {t_end!r}")
+    if not (isinstance(points, (int, np.integer)) and 2 <= points <= MAX_POINTS):
+        raise _settings_error("points", f"must be a whole number from 2 to {MAX_POINTS}, got {points!r}")
+    if method not in INTEGRATORS:
+        raise _settings_error("method", f"unknown integrator {method!r}; use one of {', '.join(INTEGRATORS)}")
+    for name in ("rtol", "atol"):
+        v = getattr(settings, name)
+        if not (math.isfinite(v) and v > 0):
+            raise _settings_error(name, f"must be a positive number, got {v!r}")
+    if settings.max_step is not None and not (settings.max_step > 0):
+        raise _settings_error("max_step", f"must be positive, got {settings.max_step!r}")
+    return settings.model_copy(update={"points": int(points)})
+
+
 def _output_times(t_end: float, points: int) -> np.ndarray:
     """The output times, evenly spaced from 0 to ``t_end``; a span too short for them to be
     distinct and increasing is refused, naming ``t_end``."""
@@ -216,7 +237,7 @@ def simulate(
     parameters: dict[str, float] | None = None,
     t_end: float | None = None,
     points: int | None = None,
-    method: str | None = None,
+    method: IntegratorName | str | None = None,
     rtol: float | None = None,
     atol: float | None = None,
     max_step: float | None = None,
@@ -232,25 +253,12 @@ def simulate(
     Raises ModelError for an invalid model or bad settings, SimulationError when the integrator
     fails, SimulationTimeout past ``time_budget`` seconds of wall-clock time.
     """
-    sim = doc.simulation
-    t_end = sim.t_end if t_end is None else t_end
-    points = sim.points if points is None else points
-    method = sim.method if method is None else method
-    rtol = sim.rtol if rtol is None else rtol
-    atol = sim.atol if atol is None else atol
-    max_step = sim.max_step if max_step is None else max_step
-    if not (isinstance(t_end, (int, float, np.integer, np.floating)) and math.isfinite(t_end) and t_end > 0):
-        raise _settings_error("t_end", f"must be a positive number, got {t_end!r}")
-    if not (isinstance(points, (int, np.integer)) and 2 <= points <= MAX_POINTS):
-        raise _settings_error("points", f"must be a whole number from 2 to {MAX_POINTS}, got {points!r}")
-    points = int(points)  # (numpy integers from a script's loop are whole numbers too)
-    if method not in INTEGRATORS:
-        raise _settings_error("method", f"unknown integrator {method!r}; use one of {', '.join(INTEGRATORS)}")
-    for name, v in (("rtol", rtol), ("atol", atol)):
-        if not (math.isfinite(v) and v > 0):
-            raise _settings_error(name, f"must be a positive number, got {v!r}")
-    if max_step is not None and not (max_step > 0):
-        raise _settings_error("max_step", f"must be positive, got {max_step!r}")
+    run = SimulationSettings.model_construct(
+        t_end=t_end, points=points, method=method, rtol=rtol, atol=atol, max_step=max_step
+    )
+    settings = checked_settings(doc.simulation.overridden_by(run))
+    t_end, points, method = settings.t_end, settings.points, settings.method
+    rtol, atol, max_step = settings.rtol, settings.atol, settings.max_step
     t_eval = _output_times(t_end, points)
     step = default_max_step(t_end, points) if max_step is None else float(max_step)
 

@@ -867,7 +867,7 @@ export interface components {
         PowerRequest: {
             atol?: number | null;
             max_step?: number | null;
-            method?: string | null;
+            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853") | null;
             model: components["schemas"]["ModelDocument"];
             parameters?: {
                 [key: string]: number;
@@ -1026,7 +1026,7 @@ export interface components {
         SimulateRequest: {
             atol?: number | null;
             max_step?: number | null;
-            method?: string | null;
+            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853") | null;
             model: components["schemas"]["ModelDocument"];
             parameters?: {
                 [key: string]: number;
@@ -1050,8 +1050,11 @@ export interface components {
             /** @default 1e-10 */
             atol: number;
             max_step?: number | null;
-            /** @default LSODA */
-            method: string;
+            /**
+             * @default LSODA
+             * @enum {string}
+             */
+            method: "LSODA" | "Radau" | "BDF" | "RK45" | "DOP853";
             /** @default 501 */
             points: number;
             /** @default 1e-8 */
@@ -1170,7 +1173,7 @@ export interface components {
         StudySettingsIn: {
             atol?: number | null;
             max_step?: number | null;
-            method?: string | null;
+            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853") | null;
             points?: number | null;
             rtol?: number | null;
             t_end?: number | null;

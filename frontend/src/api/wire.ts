@@ -53,6 +53,18 @@ export type Analysis = Pick<Named<S["AnalyzeResponse"]>, "ok"> & {
  */
 export type SimulationResult = Pick<S["SimulateResponse"], "t" | "series"> & { partial?: boolean };
 
+/** An integrator of the server's registry (the enum of the simulation settings' `method`). */
+export type IntegratorName = S["Simulation"]["method"];
+
+/** The integrators, in the registry's order; the compile-time check below keeps it complete. */
+export const INTEGRATORS = ["LSODA", "Radau", "BDF", "RK45", "DOP853"] as const satisfies readonly IntegratorName[];
+export const integratorsComplete: Exclude<IntegratorName, (typeof INTEGRATORS)[number]> extends never ? true : false = true;
+
+/** The text as an integrator's name, or null when the registry has none of that name. */
+export function integratorNamed(text: string): IntegratorName | null {
+  return (INTEGRATORS as readonly string[]).includes(text) ? (text as IntegratorName) : null;
+}
+
 /** What a simulation may be asked for beyond the model (`POST /api/simulate`, the live channel). */
 export type SimulateOptions = { [K in "parameters" | "t_end" | "points" | "method" | "series"]?: NonNullable<S["SimulateRequest"][K]> };
 

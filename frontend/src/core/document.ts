@@ -6,6 +6,7 @@
  * generated from the OpenAPI schema. No React here: this folder is the framework-free core.
  */
 
+import type { IntegratorName } from "../api/wire";
 import { own } from "./keys";
 
 /** A number, or an expression in the safe expression language. */
@@ -63,7 +64,7 @@ export interface Output {
 export interface Simulation {
   t_end: number;
   points: number;
-  method: string;
+  method: IntegratorName;
   rtol: number;
   atol: number;
   max_step?: number | null;

@@ -8,6 +8,7 @@ import {
   setName,
   swapPorts,
 } from "../core/commands";
+import { INTEGRATORS, integratorNamed } from "../api/wire";
 import { findBond, findElement, formatValue, parseValue, type Value } from "../core/document";
 import { parameterGroups, type ElementType } from "../core/library";
 import { own } from "../core/keys";
@@ -204,8 +205,12 @@ function ModelForm({ store }: { store: EditorStore }) {
           label="method"
           testid="field-method"
           value={doc.simulation.method}
-          description="Integrator: LSODA, BDF, Radau, RK45"
-          onCommit={(t) => store.edit("Set method", (d) => ({ ...d, simulation: { ...d.simulation, method: t.trim() } }))}
+          description={`Integrator: ${INTEGRATORS.join(", ")}`}
+          onCommit={(t) => {
+            const method = integratorNamed(t.trim());
+            if (method) store.edit("Set method", (d) => ({ ...d, simulation: { ...d.simulation, method } }));
+            else store.notify(`method must be one of ${INTEGRATORS.join(", ")}`, "error");
+          }}
         />
       </Locked>
       <p className="bs-muted">Select an element or a bond to edit it. {doc.description}</p>

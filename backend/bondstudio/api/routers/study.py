@@ -34,7 +34,6 @@ from bondstudio.model import ModelDocument
 from bondstudio.pipeline.analysis import Analysis
 from bondstudio.services.jobs import FINISHED, StudyManager
 from bondstudio.services.running import SimulationOptions, analysis_of, check_limits, dumps, run_heavy
-from bondstudio.solving.simulate import INTEGRATORS
 
 router = APIRouter(
     prefix="/api/studies",
@@ -108,14 +107,6 @@ def _start(body: StudyRequest, services: Services, studies: StudyManager, client
         check_limits(doc, opts, services)
     except ApiError as exc:
         raise _in_settings(exc) from None
-    if opts.method is not None and opts.method not in INTEGRATORS:
-        raise ApiError.one(
-            422,
-            "invalid-field",
-            f"settings.method: unknown integrator {opts.method!r}",
-            field="settings.method",
-            hint=f"use one of {', '.join(INTEGRATORS)}",
-        )
     study = Study(
         doc,
         [Axis(a.parameter, a.grid()) for a in body.axes],
