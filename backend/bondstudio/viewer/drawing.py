@@ -14,6 +14,7 @@ view of one editor session) or a throw-away server's (an exported recording). Sc
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,6 +28,9 @@ from bondstudio.viewer.kinematics import (
     tension_color,
     unit,
 )
+
+if TYPE_CHECKING:  # viser is imported where a server starts, not with this module
+    from viser import FrameHandle, LabelHandle, LineSegmentsHandle, SplineCatmullRomHandle
 
 ROOT = "/bs"
 AXIS_COLOR = (40, 90, 220)
@@ -54,10 +58,10 @@ class Drawing:
         self.scene = scene
         self.motion = motion
         self.frame = -1
-        self.links: dict[str, object] = {}
-        self.strings: dict[str, object] = {}
-        self.tubes: dict[str, object] = {}
-        self.labels: dict[str, object] = {}
+        self.links: dict[str, FrameHandle] = {}
+        self.strings: dict[str, LineSegmentsHandle] = {}
+        self.tubes: dict[str, SplineCatmullRomHandle] = {}
+        self.labels: dict[str, LabelHandle] = {}
         self._colors: dict[str, tuple[int, int, int]] = {}
         self._label_text: dict[str, str] = {}
         self._build(frame)
@@ -194,7 +198,8 @@ class Drawing:
                 # The tube hides the string inside it: tint the tube with the string's colour.
                 grey = np.asarray(_rgb(s.tube_color), float)
                 tint = grey if slack else TUBE_TINT * np.asarray(color, float) + (1 - TUBE_TINT) * grey
-                self.tubes[s.id].color = tuple(int(c) for c in tint)
+                red, green, blue = (int(c) for c in tint)
+                self.tubes[s.id].color = (red, green, blue)
                 self._colors[s.id] = color
             text = f"{s.label or s.id}: {s.tension} = {tension:.4g} N" + (" (slack)" if slack else "")
             if text != self._label_text.get(s.id):

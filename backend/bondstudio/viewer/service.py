@@ -43,13 +43,16 @@ from collections import OrderedDict
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from time import monotonic
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from bondstudio.model.scene import Scene
 from bondstudio.viewer.kinematics import Motion, SceneError, motion
 from bondstudio.viewer.text import markdown_text
+
+if TYPE_CHECKING:  # drawing is imported where a view is drawn
+    from bondstudio.viewer.drawing import Drawing
 
 log = logging.getLogger("bondstudio.viewer")
 
@@ -141,7 +144,7 @@ class _ClientView:
         self.key = key
         #: the id of a library preview's session made for this browser alone (dropped with it)
         self.own_session: str | None = None
-        self.drawing = None
+        self.drawing: Drawing | None = None
         self.revision = -1
         self.gui: dict[str, Any] = {}
         self.gui_time = 0.0
@@ -279,6 +282,7 @@ class Viewer:
             t, series = t[keep], {k: np.asarray(v)[keep] for k, v in series.items()}
         m = motion(scene, t, series, parameters)  # outside the lock: it may take a few ms
         s = self.session(session_id, owner=owner)
+        assert s is not None  # create=True: made when missing
         with self._lock:
             s.scene, s.motion, s.name, s.units = scene, m, name, dict(units or {})
             s.revision += 1

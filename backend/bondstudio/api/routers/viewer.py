@@ -172,11 +172,12 @@ async def viser_socket(websocket: WebSocket, services: ServicesDep) -> None:
 async def _relay(websocket: WebSocket, viewer: Viewer) -> None:
     """Open viser's socket, accept the browser's, and pass every message on until one closes."""
     import websockets
+    from websockets.typing import Subprotocol
 
     try:
         upstream = await websockets.connect(
             f"ws://127.0.0.1:{viewer.port}/",
-            subprotocols=[SUBPROTOCOL],
+            subprotocols=[Subprotocol(SUBPROTOCOL)],
             max_size=None,
             compression=None,
             open_timeout=10,
@@ -268,19 +269,19 @@ class ShowRequest(_Body):
 
     model: ModelIn
     parameters: dict[str, float] = Field(default_factory=dict, description="Parameter overrides (sliders).")
-    result: ResultIn | None = Field(None, description="The result to show; omitted: simulate here.")
-    t_end: float | None = Field(None, gt=0)
-    points: int | None = Field(None, ge=2)
+    result: ResultIn | None = Field(default=None, description="The result to show; omitted: simulate here.")
+    t_end: float | None = Field(default=None, gt=0)
+    points: int | None = Field(default=None, ge=2)
 
 
 class TimeRequest(_Body):
     time: float = Field(ge=0, description="Simulated time (s) to show; clamped to the result's span.")
-    playing: bool | None = Field(False, description="Play on from there (default: pause).")
+    playing: bool | None = Field(default=False, description="Play on from there (default: pause).")
 
 
 class PlaybackRequest(_Body):
     playing: bool | None = None
-    speed: float | None = Field(None, gt=0, le=100, description="Simulated seconds per second of playback.")
+    speed: float | None = Field(default=None, gt=0, le=100, description="Simulated seconds per second of playback.")
     loop: bool | None = None
 
 
@@ -295,7 +296,7 @@ class ViewerState(BaseModel):
     loop: bool
     frames: int
     version: int = Field(description="Bumped by every change of time or playback.")
-    clients: int = Field(0, description="Browsers showing this session.")
+    clients: int = Field(default=0, description="Browsers showing this session.")
     series: list[str] = Field(default_factory=list, description="Series the scene reads.")
 
 
