@@ -64,8 +64,9 @@ class Analysis:
         if self.flattening is not None:
             for vector, parts in self.flattening.vector_bonds.items():
                 strokes = {out.get(p) for p in parts}
-                if len(strokes) == 1 and None not in strokes:
-                    out[vector] = strokes.pop()
+                stroke = strokes.pop() if len(strokes) == 1 else None  # all its parts alike
+                if stroke is not None:
+                    out[vector] = stroke
         return out
 
     def to_dict(self, latex: bool = True) -> dict[str, Any]:

@@ -15,6 +15,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -217,10 +218,17 @@ def compile_system(system: EquationSystem) -> CompiledSystem:
     namespace = ex.namespace(array=False)
     namespace.update(_TimeBudgetExceeded=TimeBudgetExceeded, _solve_linear=_solve_linear, _solve_newton=_solve_newton)
     exec(compile(source, "<bondstudio rhs>", "exec"), namespace)  # source printed from checked trees
-    return CompiledSystem(system, source, value_keys, namespace["_make"])
+    return CompiledSystem(system, source, value_keys, _defined(namespace, "_make"))
 
 
-def _compile_vector(compiled: CompiledSystem):
+def _defined(namespace: dict[str, object], name: str) -> Callable[..., Any]:
+    """The function ``name`` that the printed source run in ``namespace`` defined."""
+    function = namespace[name]
+    assert callable(function)  # the printed source always defines it
+    return function
+
+
+def _compile_vector(compiled: CompiledSystem) -> Callable[..., Any]:
     """The array version of ``point`` (for systems without loops), compiled on first use."""
     system = compiled.system
     slot = _Slots(system)
@@ -237,4 +245,4 @@ def _compile_vector(compiled: CompiledSystem):
     compiled._vector_source = source
     namespace = ex.namespace(array=True)
     exec(compile(source, "<bondstudio outputs>", "exec"), namespace)  # source printed from checked trees
-    return namespace["_make"]
+    return _defined(namespace, "_make")

@@ -43,6 +43,8 @@ MAX_EXPANDED = 50_000
 ONE_PORTS = ("Se", "Sf", "I", "C", "R")
 TWO_PORTS = ("TF", "MTF", "GY", "MGY", "NCTF")
 JUNCTIONS = ("0", "1")
+#: Where an element's (port, component) of a vector bond attaches: -> (scalar element id, its port).
+Attach = Callable[[str | None, int], tuple[str, str | None]]
 
 
 def components(n: int) -> tuple[str, ...]:
@@ -643,7 +645,7 @@ def _expand_vectors(
     new_elements: list[dict[str, Any]] = []
     replaced: set[str] = set()
     # where each (element, port) of a vector bond attaches component c: element id -> fn(port, c) -> (id, port)
-    attach: dict[str, Callable[[str | None, int], tuple[str, str | None]]] = {}
+    attach: dict[str, Attach] = {}
 
     for el in data["elements"]:
         checkpoint()
@@ -670,7 +672,8 @@ def _expand_vectors(
             new_elements += parts
             replaced.add(eid)
             vector_elements[eid] = [p["id"] for p in parts]
-            attach[eid] = fn
+            if fn is not None:  # None: a problem was reported, raised below
+                attach[eid] = fn
     if problems:
         raise ModelError(problems)
 
@@ -787,7 +790,9 @@ def _one_port_field(
     return parts
 
 
-def _two_port_field(el: dict[str, Any], n1: int, n2: int, p1_in: bool, p2_out: bool, problems: list[Diagnostic]):
+def _two_port_field(
+    el: dict[str, Any], n1: int, n2: int, p1_in: bool, p2_out: bool, problems: list[Diagnostic]
+) -> tuple[list[dict[str, Any]], Attach | None]:
     """A TF/MTF on vector ports. With a matrix modulus: 1-junctions for the components of p1,
     0-junctions for those of p2 and a scalar MTF for each non-zero entry. The inner bonds point
     the way the outer ones do, so the signs are those of a scalar two-port: f2 = M f1 for bonds
@@ -882,7 +887,7 @@ def _two_port_field(el: dict[str, Any], n1: int, n2: int, p1_in: bool, p2_out: b
     if parts:
         parts[0]["_bonds"] = field_bonds
 
-    def fn(port, i):
+    def fn(port: str | None, i: int) -> tuple[str, str | None]:
         return inside_in[i] if port == "p1" else inside_out[i]
 
     return parts, fn
