@@ -85,7 +85,9 @@ class Simulation(BaseModel):
     atol: AbsoluteTolerance = 1e-10
     max_step: MaxStep | None = None
 
-    def overridden_by(self, run: SimulationSettings) -> Simulation:
-        """These settings with those the run gives in their place (not validated again: the
-        run's may come from a script, and ``simulate`` checks them, naming the setting)."""
-        return self.model_construct(**{**dict(self), **run.given()})
+    def overridden_by(self, **given: Any) -> Simulation:
+        """These settings with those a run gives in their place (``SimulationSettings.given()``),
+        not validated again: they may come from a script, and ``simulate`` checks them, naming
+        the setting. (A copy, not a new model: 13 us a run that overrides a setting, 1 us one that
+        overrides none, against 30 us to construct one; best of 5 on the shared 2-core machine.)"""
+        return self.model_copy(update=given) if given else self

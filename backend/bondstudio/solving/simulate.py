@@ -18,7 +18,7 @@ import numpy as np
 from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
-from bondstudio.model.settings import IntegratorName, Simulation, SimulationSettings
+from bondstudio.model.settings import SETTINGS, IntegratorName, Simulation
 from bondstudio.pipeline.analysis import Analysis, analyze, flattened
 from bondstudio.pipeline.compiler import LoopSolveError, TimeBudgetExceeded, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
@@ -151,10 +151,9 @@ def _settings_error(field_name: str, message: str, hint: str | None = None) -> M
     return ModelError([Diagnostic("bad-setting", f"{field_name}: {message}", field=field_name, hint=hint)])
 
 
-def checked_settings(settings: Simulation) -> Simulation:
-    """The settings of a run, checked (they may come from a script, unvalidated): a bad one is a
-    ModelError naming it. ``points`` comes back a Python int (numpy integers from a script's
-    loop are whole numbers too)."""
+def check_settings(settings: Simulation) -> None:
+    """Check the settings of a run (they may come from a script, unvalidated): a bad one is a
+    ModelError naming it."""
     t_end, points, method = settings.t_end, settings.points, settings.method
     if not (isinstance(t_end, (int, float, np.integer, np.floating)) and math.isfinite(t_end) and t_end > 0):
         raise _settings_error("t_end", f"must be a positive number, got {t_end!r}")
@@ -168,7 +167,6 @@ def checked_settings(settings: Simulation) -> Simulation:
             raise _settings_error(name, f"must be a positive number, got {v!r}")
     if settings.max_step is not None and not (settings.max_step > 0):
         raise _settings_error("max_step", f"must be positive, got {settings.max_step!r}")
-    return settings.model_copy(update={"points": int(points)})
 
 
 def _output_times(t_end: float, points: int) -> np.ndarray:
@@ -253,12 +251,17 @@ def simulate(
     Raises ModelError for an invalid model or bad settings, SimulationError when the integrator
     fails, SimulationTimeout past ``time_budget`` seconds of wall-clock time.
     """
-    run = SimulationSettings.model_construct(
-        t_end=t_end, points=points, method=method, rtol=rtol, atol=atol, max_step=max_step
+    given = zip(SETTINGS, (t_end, points, method, rtol, atol, max_step))
+    settings = doc.simulation.overridden_by(**{k: v for k, v in given if v is not None})
+    check_settings(settings)
+    t_end, method, rtol, atol, max_step = (
+        settings.t_end,
+        settings.method,
+        settings.rtol,
+        settings.atol,
+        settings.max_step,
     )
-    settings = checked_settings(doc.simulation.overridden_by(run))
-    t_end, points, method = settings.t_end, settings.points, settings.method
-    rtol, atol, max_step = settings.rtol, settings.atol, settings.max_step
+    points = int(settings.points)  # (numpy integers from a script's loop are whole numbers too)
     t_eval = _output_times(t_end, points)
     step = default_max_step(t_end, points) if max_step is None else float(max_step)
 
