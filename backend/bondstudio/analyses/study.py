@@ -49,7 +49,7 @@ class MeasureSpec:
     """A kind of measure: what it measures, the fields of ``Measure`` it needs, and how it is
     computed from a result (``energy``: the runs also integrate the energy of each element)."""
 
-    kind: str
+    kind: MeasureKind
     description: str
     compute: Callable[[Result, Measure], float]
     needs: tuple[SeriesField, ...] = ("signal",)
@@ -60,8 +60,15 @@ def _span(result: Result) -> float:
     return result.t[-1] - result.t[0]
 
 
+def _series(result: Result, name: str | None) -> np.ndarray:
+    """The series a measure's field names (``validate`` sees that its kind's fields are given)."""
+    if name is None:
+        raise KeyError("the measure names no series for this field")
+    return result[name]
+
+
 def _difference(result: Result, measure: Measure) -> np.ndarray:
-    return result[measure.signal] - result[measure.other]
+    return _series(result, measure.signal) - _series(result, measure.other)
 
 
 def _total(name: str) -> Callable[[Result, Measure], float]:
@@ -78,16 +85,20 @@ _DIFFERENCE: tuple[SeriesField, ...] = ("signal", "other")
 MEASURES: dict[str, MeasureSpec] = {
     m.kind: m
     for m in [
-        MeasureSpec("peak", "largest value of the signal over the run", lambda r, m: float(np.max(r[m.signal]))),
-        MeasureSpec("min", "smallest value of the signal over the run", lambda r, m: float(np.min(r[m.signal]))),
+        MeasureSpec(
+            "peak", "largest value of the signal over the run", lambda r, m: float(np.max(_series(r, m.signal)))
+        ),
+        MeasureSpec(
+            "min", "smallest value of the signal over the run", lambda r, m: float(np.min(_series(r, m.signal)))
+        ),
         MeasureSpec(
             "peak_abs",
             "largest magnitude of the signal over the run",
-            lambda r, m: float(np.max(np.abs(r[m.signal]))),
+            lambda r, m: float(np.max(np.abs(_series(r, m.signal)))),
         ),
-        MeasureSpec("final", "value of the signal at t_end", lambda r, m: float(r[m.signal][-1])),
+        MeasureSpec("final", "value of the signal at t_end", lambda r, m: float(_series(r, m.signal)[-1])),
         MeasureSpec(
-            "mean", "time average of the signal", lambda r, m: float(np.trapezoid(r[m.signal], r.t) / _span(r))
+            "mean", "time average of the signal", lambda r, m: float(np.trapezoid(_series(r, m.signal), r.t) / _span(r))
         ),
         MeasureSpec(
             "max_abs_difference",

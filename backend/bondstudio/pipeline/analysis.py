@@ -55,6 +55,15 @@ class Analysis:
         if not self.ok:
             raise ModelError(self.errors or [Diagnostic("not-analysable", "the model could not be analysed")])
 
+    def simulable(self) -> tuple[Graph, EquationSystem, CompiledSystem]:
+        """The graph, equations and compiled system of a model that can be simulated; raises
+        ModelError, as :meth:`raise_for_errors`, for one that cannot."""
+        self.raise_for_errors()
+        graph, system, compiled = self.graph, self.system, self.compiled
+        if graph is None or system is None or compiled is None:  # a compiled system has the other two
+            raise ModelError([Diagnostic("not-analysable", "the model could not be analysed")])
+        return graph, system, compiled
+
     @property
     def causality(self) -> dict[str, str]:
         """Bond id -> the end bearing the causal stroke (``from`` or ``to``), where one is placed."""

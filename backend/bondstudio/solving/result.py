@@ -98,8 +98,7 @@ def build_result(
 ) -> Result:
     """The result of a run: the states ``y`` at the times ``t``, the compiled outputs ``values``
     (by key), every bond's e, f and P and each storage element's energy; ``stats`` as given."""
-    system = analysis.system
-    graph = analysis.graph
+    graph, system, _ = analysis.simulable()
 
     def get(key: str) -> np.ndarray:
         key = system.key_of(key)

@@ -209,7 +209,7 @@ def _in_settings(exc: ApiError) -> ApiError:
 
 def series_names(analysis: Analysis) -> list[str]:
     """The series every result of this analysis has (as ``simulation._result`` names them)."""
-    system, graph = analysis.system, analysis.graph
+    graph, system, _ = analysis.simulable()
     names = [st.name for st in system.states] + list(system.outputs)
     for bond in graph.bonds:
         names += [f"{bond}.e", f"{bond}.f", f"{bond}.P"]
