@@ -93,6 +93,8 @@ class _Assigner:
         #: Sources whose fixed causality has had its turn; only theirs is enforced in propagation,
         #: so a source reached first through another source's propagation is reported once, at its turn.
         self.placed: set[str] = set()
+        #: Each element's causality rule (its type's, from ``ELEMENT_LAWS``), looked up once.
+        self.rules = {el_id: laws_of(el).causality.propagate for el_id, el in graph.elements.items()}
 
     # -- primitive assignment --------------------------------------------------------------
     def receives(self, a: Attachment) -> bool | None:
@@ -166,16 +168,13 @@ class _Assigner:
 
     # -- propagation ------------------------------------------------------------------------
     def propagate(self, queue: list[str], step: CausalStep) -> None:
+        """Apply, at both ends of each newly stroked bond, the causality rule of the element there."""
         while queue:
             checkpoint()  # (a deadline of the analysis budget, see bondstudio.core.budget)
             bond_id = queue.pop()
             bond = self.g.bonds[bond_id]
             for el_id in (bond.from_, bond.to):
-                self.apply_rule(self.g.elements[el_id], step, queue)
-
-    def apply_rule(self, el: GraphElement, step: CausalStep, queue: list[str]) -> None:
-        """Propagate through an element by its type's causality rule (``bondstudio.pipeline.laws``)."""
-        laws_of(el).causality.propagate(self, el, step, queue)
+                self.rules[el_id](self, self.g.elements[el_id], step, queue)
 
     # -- one choice = one step --------------------------------------------------------------
     def choose(self, rule: Rule, el: GraphElement | None, a: Attachment, receives: bool, reason: str) -> bool:

@@ -33,7 +33,7 @@ from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.core.expressions import Node, Var, add, mul, neg, num
 from bondstudio.pipeline.causality import CausalGraph
 from bondstudio.pipeline.graph import GraphElement
-from bondstudio.pipeline.laws import laws_of, own
+from bondstudio.pipeline.laws import ELEMENT_LAWS, own
 
 
 @dataclass(frozen=True)
@@ -234,7 +234,7 @@ class _Builder:
         if el is None:
             return f"{owner!r} is not an element or bond"
         t = el.spec
-        want = laws_of(el).common
+        want = ELEMENT_LAWS[el.spec.type].common
         if want is not None:  # a junction
             if attr != want:
                 return f"{owner}.{attr} is not defined for a {t.name} (use {owner}.{want}, or a bond id)"
@@ -263,7 +263,7 @@ class _Builder:
     # -- elements ----------------------------------------------------------------------------
     def build(self) -> None:
         for el in self.g.elements.values():
-            laws_of(el).equations(self, el)
+            ELEMENT_LAWS[el.spec.type].equations(self, el)
         for i, (name, (integrand, initial)) in enumerate(self.g.observers.items()):
             key = "obs:" + name
             self.add_state(
@@ -300,7 +300,7 @@ class _Builder:
         """The work ``ID.W`` each source and NCTF delivers and each resistor absorbs since t = 0
         (``ELEMENT_LAWS``' ``work``), as states of their own."""
         for el in self.g.elements.values():
-            laws = laws_of(el)
+            laws = ELEMENT_LAWS[el.spec.type]
             work = laws.work
             # a storage element with a nonlinear law has no closed-form energy: integrate it too
             if laws.storage is not None and not laws.storage.linear.keys() & el.laws.keys():
@@ -469,7 +469,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     energy_laws: dict[str, Node] = {}
     for el in g.elements.values():
         checkpoint()
-        storage = laws_of(el).storage
+        storage = ELEMENT_LAWS[el.spec.type].storage
         if storage is None:
             continue
         x = Var("x:" + el.id)
@@ -515,7 +515,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     display = {}
     display_junctions = {}
     for el in g.elements.values():
-        common = laws_of(el).common
+        common = ELEMENT_LAWS[el.spec.type].common
         if common is not None and len(el.attachments) >= 3:  # a junction
             ref = b.reference(el.id, common)
             assert isinstance(ref, Var)  # (a junction's common variable is always defined)

@@ -127,8 +127,10 @@ class StorageLaws:
         """The linear law the element is given (name, law), or None for its nonlinear law."""
         if self.nonlinear in el.laws:
             return None
-        name = next((n for n in self.linear if n in el.laws), None)
-        return None if name is None else (name, self.linear[name])
+        for name, law in self.linear.items():
+            if name in el.laws:
+                return name, law
+        return None
 
 
 @dataclass(frozen=True)
@@ -268,20 +270,22 @@ def _storage(laws: StorageLaws) -> Build:
     law gives what it returns; in derivative causality its state follows from what it receives
     (a linear law only) and it returns the state's time derivative."""
 
+    returns, integrates = laws.returns, _other(laws.returns)
+
     def equations(b: Equations, el: GraphElement) -> None:
         x = Var("x:" + el.id)
         linear = laws.linear_law(el)
         if b.causal.storage.get(el.id) != "derivative":
             out = b.law(el, laws.nonlinear) if linear is None else linear[1].output(x, b.law(el, linear[0]))
             b.add_element_state(el)
-            _set_own(b, el, laws.returns, out)
-            b.assign("dx:" + el.id, own(el, _other(laws.returns)), el.id)
+            _set_own(b, el, returns, out)
+            b.assign("dx:" + el.id, own(el, integrates), el.id)
             return
         if linear is None:
             refuse_nonlinear_derivative(b, el)
             return
-        b.assign("x:" + el.id, linear[1].state(own(el, laws.returns), b.law(el, linear[0])), el.id)
-        _set_own(b, el, _other(laws.returns), Var("d:x:" + el.id))
+        b.assign("x:" + el.id, linear[1].state(own(el, returns), b.law(el, linear[0])), el.id)
+        _set_own(b, el, integrates, Var("d:x:" + el.id))
 
     return equations
 
