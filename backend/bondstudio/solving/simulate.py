@@ -266,8 +266,7 @@ def simulate(
     step = default_max_step(t_end, points) if max_step is None else float(max_step)
 
     analysis = analysis or analyze(doc, energy=energy)
-    analysis.raise_for_errors()
-    system, compiled = analysis.system, analysis.compiled
+    _, system, compiled = analysis.simulable()
     values = parameter_values(flattened(doc).document, system.parameters, parameters)
     p = tuple(values[n] for n in system.parameters)
 
