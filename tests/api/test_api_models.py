@@ -125,3 +125,18 @@ def test_saves_persist_across_restarts_in_the_sqlite_file(settings, oscillator):
     conn.close()
     with TestClient(create_app(settings)) as c:
         assert [r["message"] for r in c.get(f"/api/models/{mid}/revisions").json()] == ["", "second"]
+
+
+def test_a_model_saved_with_a_free_text_integrator_still_opens(client, oscillator):
+    """The editor's method field was free text: a model saved with "rk45" or a name that is no
+    integrator must still open (the stored revision is not changed)."""
+    store = client.app.state.services.store
+    lower = {**oscillator, "simulation": {**oscillator.get("simulation", {}), "method": "rk45"}}
+    unknown = {**oscillator, "simulation": {**oscillator.get("simulation", {}), "method": "Euler-ish"}}
+    a, _ = store.create("lower", lower)
+    b, _ = store.create("unknown", unknown)
+    assert client.get(f"/api/models/{a.id}").json()["document"]["simulation"]["method"] == "RK45"
+    opened = client.get(f"/api/models/{b.id}")
+    assert opened.status_code == 200, opened.text
+    assert opened.json()["document"]["simulation"]["method"] == "LSODA"
+    assert store.revision(b.id, 1).document["simulation"]["method"] == "Euler-ish"

@@ -29,6 +29,8 @@ BAD_SETTING = "bad-setting"
 
 
 def _known_integrator(value: Any, handler: ValidatorFunctionWrapHandler) -> Any:
+    if isinstance(value, str):  # "rk45" or "lsoda " name a registered integrator too
+        value = next((n for n in INTEGRATOR_NAMES if n.lower() == value.strip().lower()), value)
     try:
         return handler(value)
     except ValidationError:

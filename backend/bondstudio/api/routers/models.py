@@ -8,6 +8,7 @@ of at most :data:`MAX_PAGE` models in a listing (the total is in ``X-Total-Count
 from __future__ import annotations
 
 import json
+import logging
 from dataclasses import asdict
 from typing import Annotated
 
@@ -18,10 +19,13 @@ from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.schemas import CreateModel, RevisionInfo, SavedModelInfo, SavedModelOut, SaveModel
-from bondstudio.model import parse_document
+from bondstudio.core.diagnostics import ModelError
+from bondstudio.model import ModelDocument, parse_document
 from bondstudio.settings import Settings
 from bondstudio.store import Revision, SavedModel
 from bondstudio.store.sqlite import MAX_REVISION
+
+log = logging.getLogger("bondstudio.api")
 
 router = APIRouter(
     prefix="/api/models",
@@ -47,8 +51,21 @@ RevisionNumber = Annotated[int, Path(ge=1, le=MAX_REVISION, description="A revis
 def _out(model: SavedModel, rev: Revision) -> dict:
     # Stored documents are migrated on the way out, so an old revision opens as the current version.
     assert rev.document is not None  # only listings leave it out; create, save and revision() carry it
-    document = parse_document(rev.document)
-    return {**asdict(model), "opened_revision": rev.number, "message": rev.message, "document": document}
+    return {**asdict(model), "opened_revision": rev.number, "message": rev.message, "document": _opened(rev.document)}
+
+
+def _opened(stored: dict) -> ModelDocument:
+    """A stored document as the current version. One saved before the integrator had to be a
+    registered one (the editor's method field was free text) opens with the default integrator
+    instead of not opening at all; the stored revision itself is left as it was."""
+    try:
+        return parse_document(stored)
+    except ModelError as exc:
+        if not any((d.field or "").startswith("simulation.method") for d in exc.diagnostics):
+            raise
+        method = (stored.get("simulation") or {}).get("method")
+        log.warning("a saved model names the unknown integrator %r: opened with LSODA", str(method)[:40])
+        return parse_document({**stored, "simulation": {**stored["simulation"], "method": "LSODA"}})
 
 
 def _revision_info(rev: Revision) -> dict:
