@@ -1,7 +1,8 @@
 /**
  * Exports (issue #13): the bond graph downloaded as SVG (a valid SVG with every element's label
  * and every causal stroke) and as PNG, an equation's LaTeX copied with one click, the equations
- * as a LaTeX document, and plots whose Y axes name quantity and unit (screenshot at 1280x720).
+ * as a LaTeX document, plots whose Y axes name quantity and unit (screenshot at 1280x720), and an
+ * X-Y (phase) plot.
  */
 import { expect, test, type Page } from "@playwright/test";
 import { readFileSync } from "node:fs";
@@ -81,4 +82,12 @@ test("plots name their series for people and label their Y axes (1280x720)", asy
   await page.screenshot({ path: "/tmp/pw-h11-shots/editor-1280x720.png" });
   const png = await download(page, "export-png");
   expect(png.bytes.subarray(1, 4).toString()).toBe("PNG");
+
+  // A phase plot: the joint angles against the active joint's rate.
+  await page.getByTestId("plot-x-0").selectOption("omegaA");
+  await expect(page.getByTestId("xy-0")).toHaveAttribute("data-signals", "thetaA,thetaP");
+  const img = page.getByTestId("xy-0").locator("img");
+  await expect(img).toBeVisible();
+  expect(await img.evaluate((el: HTMLImageElement) => el.naturalWidth)).toBeGreaterThan(200);
+  await page.getByTestId("plots").screenshot({ path: "/tmp/pw-h11-shots/xy-1280x720.png" });
 });

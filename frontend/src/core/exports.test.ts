@@ -139,3 +139,29 @@ describe("studyToCsv", () => {
     expect(csv.split("\n")[0]).toBe('K,"difference(a, b)"');
   });
 });
+
+import { niceTicks, xyPlotSvg } from "./xyPlot";
+describe("xyPlotSvg", () => {
+  it("draws each curve against x in data order, labels both axes, escapes the labels", () => {
+    const svg = xyPlotSvg({
+      x: { label: "angle (rad) — <thetaA>", values: [0, 1, 0.5, null, 2] },
+      yLabel: "angular velocity (rad/s)",
+      curves: [{ label: `w & "v"`, colour: "#1f4e9c", values: [1, 2, 3, 4, 5] }],
+      width: 400,
+      height: 300,
+    });
+    const xml = parse(svg);
+    expect(xml.querySelector("text.x-label")!.textContent).toBe("angle (rad) — <thetaA>");
+    expect(xml.querySelector("text.y-label")!.textContent).toBe("angular velocity (rad/s)");
+    expect(xml.querySelector("text.legend")!.textContent).toBe(`w & "v"`);
+    // Three points, a break at the missing x, then a new curve piece of one point.
+    const d = xml.querySelector("path.curve")!.getAttribute("d")!;
+    expect(d.match(/M/g)).toHaveLength(2);
+    expect(d.match(/L/g)).toHaveLength(2);
+  });
+  it("picks round ticks", () => {
+    expect(niceTicks(0, 1)).toEqual([0, 0.2, 0.4, 0.6, 0.8, 1]);
+    expect(niceTicks(-0.03, 0.031)).toEqual([-0.02, 0, 0.02]); // a step of 0.02 for about five
+    expect(niceTicks(5, 5)).toEqual([5]);
+  });
+});

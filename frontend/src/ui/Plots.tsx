@@ -5,6 +5,8 @@ import { setPlots } from "../core/commands";
 import { emptyDocument, type Plot } from "../core/document";
 import { resultToCsv, defaultPlots, fileNameFor, resultKey, seriesOf, seriesGroups } from "../core/results";
 import { axisLabel, describeSeries, legendValue, seriesTitle, type SeriesInfo } from "../core/signals";
+import { xyPlotSvg } from "../core/xyPlot";
+import "./exports.css";
 import type { SimulationResult } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -144,6 +146,53 @@ export function ChartView({
   );
 }
 
+/**
+ * An X-Y (phase) plot: the plot's series against the one chosen for x, drawn as an SVG image
+ * (core/xyPlot.ts; an image runs nothing, whatever the labels hold).
+ */
+function XyView({ plot, result, x, info, index }: { plot: Plot; result: SimulationResult; x: string; info: Record<string, SeriesInfo>; index: number }) {
+  const host = useRef<HTMLDivElement>(null);
+  const [width, setWidth] = useState(480);
+  useEffect(() => {
+    const el = host.current;
+    if (!el) return;
+    const ro = new ResizeObserver(() => el.clientWidth > 0 && setWidth(el.clientWidth));
+    ro.observe(el);
+    return () => ro.disconnect();
+  }, []);
+  const about = (s: string): SeriesInfo => info[s] ?? { name: s, label: s, quantity: "", unit: null };
+  const signals = plot.signals.filter((s) => s !== x && seriesOf(result, s));
+  const svg = xyPlotSvg({
+    x: { label: axisLabel([about(x)]) + ` — ${about(x).label}`, values: seriesOf(result, x) ?? [] },
+    yLabel: axisLabel(signals.map(about)),
+    curves: signals.map((s, i) => ({ label: seriesTitle(about(s)), colour: COLOURS[i % COLOURS.length], values: seriesOf(result, s) ?? [] })),
+    width: Math.max(240, Math.round(width)),
+    height: 300,
+  });
+  return (
+    <div ref={host} className="bs-chart bs-xy" data-testid={`xy-${index}`} data-x={x} data-signals={signals.join(",")}>
+      <img alt={`${signals.map((s) => about(s).label).join(", ")} against ${about(x).label}`} src={`data:image/svg+xml;charset=utf-8,${encodeURIComponent(svg)}`} />
+    </div>
+  );
+}
+
+/** The x of a plot: time, or one of the result's series (a phase plot). Not saved with the model. */
+function XPicker({ value, names, info, onChange, index }: { value: string; names: string[]; info: Record<string, SeriesInfo>; onChange: (x: string) => void; index: number }) {
+  return (
+    <label className="bs-x-picker bs-muted" title="Plot against time, or against another signal (an X-Y, phase plot)">
+      x:{" "}
+      <select data-testid={`plot-x-${index}`} value={value} onChange={(e) => onChange(e.target.value)}>
+        <option value="t">time</option>
+        {names.map((n) => (
+          <option key={n} value={n}>
+            {info[n] ? seriesTitle(info[n]) : n}
+          </option>
+        ))}
+      </select>
+    </label>
+  );
+}
+
 function SeriesPicker({ plot, names, onChange, index, info }: { plot: Plot; names: string[]; onChange: (p: Plot) => void; index: number; info: Record<string, SeriesInfo> }) {
   const [open, setOpen] = useState(false);
   const groups = open ? seriesGroups(names) : [];
@@ -223,6 +272,8 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
     if (result && p.signals.some((s) => !seriesOf(result, s))) void onRun();
   };
   const hostRef = useRef<HTMLDivElement>(null);
+  // Each plot's x (by index): "t", or a series for an X-Y plot. The editor's view only.
+  const [xOf, setXOf] = useState<Record<number, string>>({});
 
   // The plots as one picture for a report: each with its title, its chart (uPlot draws the axes,
   // their labels and units on its canvas) and its legend drawn under it, colour by colour.
@@ -312,11 +363,13 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
               <strong>{p.title}</strong>
               {p.figure && <span className="bs-muted"> ({p.figure})</span>}
               <SeriesPicker plot={p} names={names.length ? names : p.signals} index={i} info={info} onChange={(q) => setPlot(i, q)} />
+              {result && <XPicker value={xOf[i] ?? "t"} names={names} info={info} index={i} onChange={(x) => setXOf({ ...xOf, [i]: x })} />}
               <button type="button" className="bs-link" onClick={() => editPlots(plots.filter((_, j) => j !== i))}>
                 remove
               </button>
             </div>
-            {result && <ChartView plot={p} result={result} index={i} seq={seq} info={info} height={fill ? "fill" : undefined} viewerTime={cursorSource === "viewer" ? cursorTime : null} onCursor={(t) => {
+            {result && (xOf[i] ?? "t") !== "t" && seriesOf(result, xOf[i]) && <XyView plot={p} result={result} x={xOf[i]} info={info} index={i} />}
+            {result && ((xOf[i] ?? "t") === "t" || !seriesOf(result, xOf[i])) && <ChartView plot={p} result={result} index={i} seq={seq} info={info} height={fill ? "fill" : undefined} viewerTime={cursorSource === "viewer" ? cursorTime : null} onCursor={(t) => {
                   if (t !== null && t !== store.getState().cursorTime) store.set({ cursorTime: t, cursorSource: "plot" });
                 }} />}
           </div>
