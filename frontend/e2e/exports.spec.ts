@@ -90,4 +90,8 @@ test("plots name their series for people and label their Y axes (1280x720)", asy
   await expect(img).toBeVisible();
   expect(await img.evaluate((el: HTMLImageElement) => el.naturalWidth)).toBeGreaterThan(200);
   await page.getByTestId("plots").screenshot({ path: "/tmp/pw-h11-shots/xy-1280x720.png" });
+  // The plots' PNG takes the X-Y plot too (its image, drawn in place of a chart).
+  const withXy = await download(page, "export-png");
+  expect(withXy.bytes.subarray(1, 4).toString()).toBe("PNG");
+  expect(withXy.bytes.length).toBeGreaterThan(5000);
 });

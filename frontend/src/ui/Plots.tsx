@@ -278,19 +278,25 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
   // The plots as one picture for a report: each with its title, its chart (uPlot draws the axes,
   // their labels and units on its canvas) and its legend drawn under it, colour by colour.
   const exportPng = () => {
-    const charts = [...(hostRef.current?.querySelectorAll<HTMLElement>(".bs-plot") ?? [])]
-      .map((el) => ({ el, canvas: el.querySelector("canvas"), chart: el.querySelector<HTMLElement>(".bs-chart") }))
-      .filter((c): c is { el: HTMLElement; canvas: HTMLCanvasElement; chart: HTMLElement } => c.canvas !== null && c.chart !== null);
+    // A chart is uPlot's canvas (device pixels); an X-Y plot its image (its legend is in it).
+    const dpr = window.devicePixelRatio || 1;
+    const charts = [...(hostRef.current?.querySelectorAll<HTMLElement>(".bs-plot") ?? [])].flatMap((el) => {
+      const chart = el.querySelector<HTMLElement>(".bs-chart");
+      const canvas = el.querySelector("canvas");
+      const img = el.querySelector<HTMLImageElement>(".bs-xy img");
+      if (!chart || (!canvas && !img)) return [];
+      const size = canvas ? { w: canvas.width, h: canvas.height } : { w: Math.round(img!.clientWidth * dpr), h: Math.round(img!.clientHeight * dpr) };
+      return [{ el, chart, picture: (canvas ?? img)!, size }];
+    });
     if (charts.length === 0) return;
-    const scale = charts[0].canvas.width / Math.max(1, charts[0].canvas.clientWidth) || 1;
-    const px = (v: number) => Math.round(v * scale);
+    const px = (v: number) => Math.round(v * dpr);
     const titleH = px(26);
     const legendRow = px(20);
     const pad = px(12);
-    const w = Math.max(...charts.map((c) => c.canvas.width)) + 2 * pad;
+    const w = Math.max(...charts.map((c) => c.size.w)) + 2 * pad;
     const blocks = charts.map((c) => {
       const titles = JSON.parse(c.chart.dataset.titles ?? "[]") as string[];
-      return { ...c, titles, title: c.el.querySelector(".bs-plot-head strong")?.textContent ?? "", height: titleH + c.canvas.height + legendRow * Math.ceil(titles.length / 2) + pad };
+      return { ...c, titles, title: c.el.querySelector(".bs-plot-head strong")?.textContent ?? "", height: titleH + c.size.h + legendRow * Math.ceil(titles.length / 2) + pad };
     });
     const out = document.createElement("canvas");
     out.width = w;
@@ -304,8 +310,8 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
       ctx.textBaseline = "middle";
       ctx.font = `600 ${px(15)}px system-ui, sans-serif`;
       ctx.fillText(b.title, pad, y + titleH / 2);
-      ctx.drawImage(b.canvas, pad, y + titleH);
-      let ly = y + titleH + b.canvas.height + legendRow / 2;
+      ctx.drawImage(b.picture, pad, y + titleH, b.size.w, b.size.h);
+      let ly = y + titleH + b.size.h + legendRow / 2;
       ctx.font = `${px(13)}px system-ui, sans-serif`;
       b.titles.forEach((t, i) => {
         const x = pad + (i % 2) * ((w - 2 * pad) / 2);
