@@ -19,6 +19,7 @@ export function ActionButton({ action, ctx }: { action: Action; ctx: ActionConte
     <button
       type="button"
       data-testid={button?.testid ?? `action-${action.id}`}
+      data-action={action.id}
       disabled={view.disabled || undefined}
       title={keys ? `${view.title} (${keys})` : undefined}
       onClick={() => runAction(action, ctx)}

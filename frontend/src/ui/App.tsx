@@ -1,4 +1,4 @@
-import { useCallback, useEffect, useMemo, useRef, useState } from "react";
+import { useCallback, useEffect, useMemo, useRef, useState, type CSSProperties } from "react";
 import { api } from "../api/client";
 import { LiveSocket } from "../api/live";
 import { EngineSync } from "../api/sync";
@@ -26,6 +26,11 @@ import { usePresenter } from "../hooks/usePresenter";
 import { openedFromShareLink, Share } from "./Share";
 import { TourButton } from "./Tour";
 import { Signals } from "./Signals";
+import { ToolbarActions } from "./ToolbarActions";
+import { Splitter } from "./Splitter";
+import { usePanelSizes } from "../hooks/usePanelSizes";
+import type { PanelSizes } from "../core/panelSizes";
+import "./layout.css";
 import { View3D } from "./View3D";
 
 function isTyping(target: EventTarget | null): boolean {
@@ -83,9 +88,19 @@ function HelpOverlay({ onClose, paletteKeyList }: { onClose: () => void; palette
   );
 }
 
+/** The kept panel sizes as the CSS variables ui/layout.css reads (none: the stylesheet's default). */
+function panelVariables(sizes: PanelSizes): CSSProperties {
+  const vars: Record<string, string> = {};
+  for (const [name, px] of Object.entries(sizes)) vars[`--bs-${name}-size`] = `${px}px`;
+  return vars as CSSProperties;
+}
+
 /** The toolbar's actions (core/actions.ts), in order: the document's, then the edits and the view's. */
 const DOCUMENT_ACTIONS = ["new", "open", "save", "revisions", "download", "upload"];
 const EDIT_ACTIONS = ["undo", "redo", "reverse", "delete", "fit-view", "toggle-plots", "help"];
+/** Always on the toolbar, before Share, Tour and Present; the others give way to "More" on a narrow screen (ui/ToolbarActions.tsx). */
+const PINNED_ACTIONS = ["open", "save"];
+const GIVING_WAY = [...EDIT_ACTIONS, ...DOCUMENT_ACTIONS.filter((id) => !PINNED_ACTIONS.includes(id))];
 
 export function App({ store }: { store: EditorStore }) {
   const state = useEditorSelector(store, (s) => ({
@@ -98,6 +113,7 @@ export function App({ store }: { store: EditorStore }) {
   }));
   const { doc, message, saved, libraryOrder, plotsShown } = state;
   const presenting = usePresenter();
+  const [panelSizes, resizePanel] = usePanelSizes();
   const canvas = useRef<CanvasController | null>(null);
   const clipboard = useRef<Clipboard | null>(null);
   const [help, setHelp] = useState(false);
@@ -234,7 +250,7 @@ export function App({ store }: { store: EditorStore }) {
   const button = (id: string) => <ActionButton key={id} action={actionById(id)} ctx={ctx} />;
 
   return (
-    <div className="bs-app">
+    <div className="bs-app" style={panelVariables(panelSizes)}>
       <header className="bs-toolbar" data-testid="toolbar">
         <span className="bs-brand">BondStudio</span>
         <span className="bs-doc-name" data-testid="doc-name">
@@ -245,7 +261,7 @@ export function App({ store }: { store: EditorStore }) {
             </span>
           )}
         </span>
-        {DOCUMENT_ACTIONS.map(button)}
+        {PINNED_ACTIONS.map(button)}
         <input
           ref={upload}
           type="file"
@@ -262,8 +278,7 @@ export function App({ store }: { store: EditorStore }) {
         <TourButton store={store} sync={sync} />
         <PresenterToggle />
         <span className="bs-sep" />
-        {EDIT_ACTIONS.map(button)}
-        <span className="bs-spacer" />
+        <ToolbarActions ids={GIVING_WAY} ctx={ctx} />
         {connected === false && <span className="bs-error">offline</span>}
       </header>
       {message && (
@@ -274,13 +289,17 @@ export function App({ store }: { store: EditorStore }) {
       {presenting && <PresenterLayout store={store} graph={<Canvas store={store} onReady={onCanvasReady} overlay={ModuleView} />} fitGraph={ctx.fitView} onRun={onRun} onTune={onTune} />}
       {!presenting && <main className="bs-main">
         <Palette store={store} />
+        <Splitter panel="palette" axis="x" sign={1} target='[data-testid="palette"]' onResize={resizePanel} label="Palette's width" />
         <div className="bs-centre">
           <Canvas store={store} onReady={onCanvasReady} overlay={ModuleView} />
+          {plotsShown && <Splitter panel="bottom" axis="y" sign={-1} target='[data-testid="bottom-panel"]' onResize={resizePanel} label="Plots' height" />}
           <div className="bs-bottom" hidden={!plotsShown} data-testid="bottom-panel">
             <BottomTabs store={store} plots={<Plots store={store} onRun={onRun} />} />
+            <Splitter panel="view3d" axis="x" sign={-1} target='[data-testid="view3d"]' onResize={resizePanel} label="3D view's width" />
             <View3D store={store} />
           </div>
         </div>
+        <Splitter panel="side" axis="x" sign={-1} target='[data-testid="side-panel"]' onResize={resizePanel} label="Side panel's width" />
         <aside className="bs-side" data-testid="side-panel">
           <Inspector store={store} />
           <Diagnostics store={store} />
