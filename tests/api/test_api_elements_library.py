@@ -93,3 +93,11 @@ def test_health_and_openapi(client):
     assert "/api/models/{model_id}/revisions/{number}" in spec["paths"]
     err = spec["paths"]["/api/models"]["post"]["responses"]["422"]["content"]["application/json"]["schema"]
     assert err == {"$ref": "#/components/schemas/ErrorBody"}
+
+
+def test_operation_ids_are_the_route_functions_names(client):
+    """The client reads operation ids: they are short, unique and do not change with a path."""
+    ops = [op["operationId"] for path in client.get("/openapi.json").json()["paths"].values() for op in path.values()]
+    assert len(ops) == len(set(ops)) and len(ops) > 20
+    assert all(op.isidentifier() and op.islower() and len(op) <= 24 and "_api_" not in op for op in ops), ops
+    assert {"simulate_model", "analyze_model", "open_model", "start_study", "check_exercise"} <= set(ops)

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from fastapi import FastAPI, Query
 from fastapi.responses import HTMLResponse
+from fastapi.routing import APIRoute
 from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
@@ -98,6 +99,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         description=DESCRIPTION,
         lifespan=lifespan,
         separate_input_output_schemas=False,
+        generate_unique_id_function=operation_id,
         responses={k: errors.ERROR_RESPONSES[k] for k in (400, 413, 422)},
     )
     app.router.route_class = StrictJSONRoute
@@ -146,6 +148,12 @@ def _check_integrity(store) -> str:
     if result != "ok":
         log.error("the store failed its integrity check: %s", result)
     return result
+
+
+def operation_id(route: APIRoute) -> str:
+    """A route's OpenAPI operation id: its function's name (``simulate_model``), short and stable
+    where FastAPI's default (``simulate_model_api_simulate_post``) changes with the path."""
+    return route.name
 
 
 def bondstudio_version() -> str:

@@ -14,7 +14,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["analyze_model_api_analyze_post"];
+        post: operations["analyze_model"];
         delete?: never;
         options?: never;
         head?: never;
@@ -30,7 +30,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["check_api_classroom_check_post"];
+        post: operations["check_exercise"];
         delete?: never;
         options?: never;
         head?: never;
@@ -46,7 +46,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["fixes_api_classroom_fixes_post"];
+        post: operations["usual_fixes"];
         delete?: never;
         options?: never;
         head?: never;
@@ -60,7 +60,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["list_elements_api_elements_get"];
+        get: operations["list_elements"];
         put?: never;
         post?: never;
         delete?: never;
@@ -76,7 +76,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["health_api_health_get"];
+        get: operations["health"];
         put?: never;
         post?: never;
         delete?: never;
@@ -92,7 +92,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["list_library_api_library_get"];
+        get: operations["list_library"];
         put?: never;
         post?: never;
         delete?: never;
@@ -108,7 +108,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["open_library_model_api_library__name__get"];
+        get: operations["open_library_model"];
         put?: never;
         post?: never;
         delete?: never;
@@ -124,9 +124,9 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["list_models_api_models_get"];
+        get: operations["list_models"];
         put?: never;
-        post: operations["create_model_api_models_post"];
+        post: operations["create_model"];
         delete?: never;
         options?: never;
         head?: never;
@@ -140,10 +140,10 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["open_model_api_models__model_id__get"];
-        put: operations["save_model_api_models__model_id__put"];
+        get: operations["open_model"];
+        put: operations["save_model"];
         post?: never;
-        delete: operations["delete_model_api_models__model_id__delete"];
+        delete: operations["delete_model"];
         options?: never;
         head?: never;
         patch?: never;
@@ -158,7 +158,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["restore_model_api_models__model_id__restore_post"];
+        post: operations["restore_model"];
         delete?: never;
         options?: never;
         head?: never;
@@ -172,7 +172,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["list_revisions_api_models__model_id__revisions_get"];
+        get: operations["list_revisions"];
         put?: never;
         post?: never;
         delete?: never;
@@ -188,7 +188,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["open_revision_api_models__model_id__revisions__number__get"];
+        get: operations["open_revision"];
         put?: never;
         post?: never;
         delete?: never;
@@ -206,7 +206,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["module_inner_api_modules_inner_post"];
+        post: operations["module_inner"];
         delete?: never;
         options?: never;
         head?: never;
@@ -222,7 +222,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["power_api_power_post"];
+        post: operations["power_of_model"];
         delete?: never;
         options?: never;
         head?: never;
@@ -238,7 +238,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["simulate_model_api_simulate_post"];
+        post: operations["simulate_model"];
         delete?: never;
         options?: never;
         head?: never;
@@ -254,7 +254,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["start_study_api_studies_post"];
+        post: operations["start_study"];
         delete?: never;
         options?: never;
         head?: never;
@@ -268,10 +268,10 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["get_study_api_studies__study_id__get"];
+        get: operations["get_study"];
         put?: never;
         post?: never;
-        delete: operations["cancel_study_api_studies__study_id__delete"];
+        delete: operations["cancel_study"];
         options?: never;
         head?: never;
         patch?: never;
@@ -284,7 +284,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["list_measures_api_studies_measures_get"];
+        get: operations["list_measures"];
         put?: never;
         post?: never;
         delete?: never;
@@ -302,7 +302,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["validate_model_api_validate_post"];
+        post: operations["validate_model"];
         delete?: never;
         options?: never;
         head?: never;
@@ -316,7 +316,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["get_state_api_viewer__session__get"];
+        get: operations["get_viewer_state"];
         put?: never;
         post?: never;
         delete?: never;
@@ -332,7 +332,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["state_events_api_viewer__session__events_get"];
+        get: operations["viewer_events"];
         put?: never;
         post?: never;
         delete?: never;
@@ -348,7 +348,7 @@ export interface paths {
             path?: never;
             cookie?: never;
         };
-        get: operations["export_api_viewer__session__export_get"];
+        get: operations["export_viewer"];
         put?: never;
         post?: never;
         delete?: never;
@@ -366,7 +366,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["set_playback_api_viewer__session__playback_post"];
+        post: operations["set_viewer_playback"];
         delete?: never;
         options?: never;
         head?: never;
@@ -382,7 +382,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["show_result_api_viewer__session__result_post"];
+        post: operations["show_in_viewer"];
         delete?: never;
         options?: never;
         head?: never;
@@ -398,7 +398,7 @@ export interface paths {
         };
         get?: never;
         put?: never;
-        post: operations["set_time_api_viewer__session__time_post"];
+        post: operations["set_viewer_time"];
         delete?: never;
         options?: never;
         head?: never;
@@ -1241,7 +1241,7 @@ export interface components {
 }
 export type $defs = Record<string, never>;
 export interface operations {
-    analyze_model_api_analyze_post: {
+    analyze_model: {
         parameters: {
             query?: never;
             header?: never;
@@ -1288,7 +1288,7 @@ export interface operations {
             };
         };
     };
-    check_api_classroom_check_post: {
+    check_exercise: {
         parameters: {
             query?: never;
             header?: never;
@@ -1335,7 +1335,7 @@ export interface operations {
             };
         };
     };
-    fixes_api_classroom_fixes_post: {
+    usual_fixes: {
         parameters: {
             query?: never;
             header?: never;
@@ -1382,7 +1382,7 @@ export interface operations {
             };
         };
     };
-    list_elements_api_elements_get: {
+    list_elements: {
         parameters: {
             query?: never;
             header?: never;
@@ -1425,7 +1425,7 @@ export interface operations {
             };
         };
     };
-    health_api_health_get: {
+    health: {
         parameters: {
             query?: {
                 deep?: boolean;
@@ -1470,7 +1470,7 @@ export interface operations {
             };
         };
     };
-    list_library_api_library_get: {
+    list_library: {
         parameters: {
             query?: never;
             header?: never;
@@ -1521,7 +1521,7 @@ export interface operations {
             };
         };
     };
-    open_library_model_api_library__name__get: {
+    open_library_model: {
         parameters: {
             query?: never;
             header?: never;
@@ -1574,7 +1574,7 @@ export interface operations {
             };
         };
     };
-    list_models_api_models_get: {
+    list_models: {
         parameters: {
             query?: {
                 deleted?: boolean;
@@ -1637,7 +1637,7 @@ export interface operations {
             };
         };
     };
-    create_model_api_models_post: {
+    create_model: {
         parameters: {
             query?: never;
             header?: never;
@@ -1716,7 +1716,7 @@ export interface operations {
             };
         };
     };
-    open_model_api_models__model_id__get: {
+    open_model: {
         parameters: {
             query?: never;
             header?: never;
@@ -1777,7 +1777,7 @@ export interface operations {
             };
         };
     };
-    save_model_api_models__model_id__put: {
+    save_model: {
         parameters: {
             query?: never;
             header?: never;
@@ -1858,7 +1858,7 @@ export interface operations {
             };
         };
     };
-    delete_model_api_models__model_id__delete: {
+    delete_model: {
         parameters: {
             query?: never;
             header?: never;
@@ -1919,7 +1919,7 @@ export interface operations {
             };
         };
     };
-    restore_model_api_models__model_id__restore_post: {
+    restore_model: {
         parameters: {
             query?: never;
             header?: never;
@@ -1980,7 +1980,7 @@ export interface operations {
             };
         };
     };
-    list_revisions_api_models__model_id__revisions_get: {
+    list_revisions: {
         parameters: {
             query?: never;
             header?: never;
@@ -2041,7 +2041,7 @@ export interface operations {
             };
         };
     };
-    open_revision_api_models__model_id__revisions__number__get: {
+    open_revision: {
         parameters: {
             query?: never;
             header?: never;
@@ -2103,7 +2103,7 @@ export interface operations {
             };
         };
     };
-    module_inner_api_modules_inner_post: {
+    module_inner: {
         parameters: {
             query?: never;
             header?: never;
@@ -2150,7 +2150,7 @@ export interface operations {
             };
         };
     };
-    power_api_power_post: {
+    power_of_model: {
         parameters: {
             query?: never;
             header?: never;
@@ -2205,7 +2205,7 @@ export interface operations {
             };
         };
     };
-    simulate_model_api_simulate_post: {
+    simulate_model: {
         parameters: {
             query?: {
                 format?: "json" | "csv";
@@ -2263,7 +2263,7 @@ export interface operations {
             };
         };
     };
-    start_study_api_studies_post: {
+    start_study: {
         parameters: {
             query?: never;
             header?: never;
@@ -2318,7 +2318,7 @@ export interface operations {
             };
         };
     };
-    get_study_api_studies__study_id__get: {
+    get_study: {
         parameters: {
             query?: never;
             header?: never;
@@ -2371,7 +2371,7 @@ export interface operations {
             };
         };
     };
-    cancel_study_api_studies__study_id__delete: {
+    cancel_study: {
         parameters: {
             query?: never;
             header?: never;
@@ -2424,7 +2424,7 @@ export interface operations {
             };
         };
     };
-    list_measures_api_studies_measures_get: {
+    list_measures: {
         parameters: {
             query?: never;
             header?: never;
@@ -2467,7 +2467,7 @@ export interface operations {
             };
         };
     };
-    validate_model_api_validate_post: {
+    validate_model: {
         parameters: {
             query?: never;
             header?: never;
@@ -2514,7 +2514,7 @@ export interface operations {
             };
         };
     };
-    get_state_api_viewer__session__get: {
+    get_viewer_state: {
         parameters: {
             query?: never;
             header?: never;
@@ -2575,7 +2575,7 @@ export interface operations {
             };
         };
     };
-    state_events_api_viewer__session__events_get: {
+    viewer_events: {
         parameters: {
             query?: never;
             header?: never;
@@ -2636,7 +2636,7 @@ export interface operations {
             };
         };
     };
-    export_api_viewer__session__export_get: {
+    export_viewer: {
         parameters: {
             query?: {
                 format?: "viser" | "html";
@@ -2702,7 +2702,7 @@ export interface operations {
             };
         };
     };
-    set_playback_api_viewer__session__playback_post: {
+    set_viewer_playback: {
         parameters: {
             query?: never;
             header?: never;
@@ -2767,7 +2767,7 @@ export interface operations {
             };
         };
     };
-    show_result_api_viewer__session__result_post: {
+    show_in_viewer: {
         parameters: {
             query?: never;
             header?: never;
@@ -2832,7 +2832,7 @@ export interface operations {
             };
         };
     };
-    set_time_api_viewer__session__time_post: {
+    set_viewer_time: {
         parameters: {
             query?: never;
             header?: never;

@@ -67,7 +67,7 @@ class FixesResponse(BaseModel):
 
 
 @router.post("/check", response_model=CheckResponse, summary="Check causal strokes placed by hand")
-async def check(body: CheckRequest, request: Request, services: ServicesDep) -> dict:
+async def check_exercise(body: CheckRequest, request: Request, services: ServicesDep) -> dict:
     """Compare each bond's stroke with the one SCAP places; a wrong or missing one comes with the
     reason: the step that forced the stroke and the junction or two-port rule it went through. A
     stroke that SCAP chose freely (an algebraic loop) is right either way."""
@@ -83,7 +83,7 @@ def _check(body: CheckRequest, settings: Settings) -> dict:
 
 
 @router.post("/fixes", response_model=FixesResponse, summary="Usual fixes for causal problems")
-async def fixes(body: FixesRequest, request: Request, services: ServicesDep) -> dict:
+async def usual_fixes(body: FixesRequest, request: Request, services: ServicesDep) -> dict:
     """For each causal conflict and each storage element in derivative causality: a textbook fix
     (a compliance or a resistor inserted on the bond at fault) as a whole new document."""
     return await run_heavy(request.is_disconnected, services, _fixes, body, services.settings)

@@ -25,7 +25,7 @@ router = APIRouter(
 
 
 @router.post("/power", response_model=PowerResponse, summary="Power and energy transactions of a simulation")
-async def power(body: PowerRequest, request: Request, services: ServicesDep) -> Response:
+async def power_of_model(body: PowerRequest, request: Request, services: ServicesDep) -> Response:
     """Simulate as ``POST /api/simulate`` does (same body, limits and budget) and answer the power
     view: what the sources put in, what non-conservative two-ports (an NCTF's external supply)
     draw from outside, the rate of change of each storage element's energy and each resistor's

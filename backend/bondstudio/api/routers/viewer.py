@@ -362,7 +362,7 @@ def _series_of(body: ResultIn, max_points: int, max_t_end: float) -> tuple[np.nd
 
 
 @router.post("/api/viewer/{session}/result", response_model=ViewerState, summary="Show a result in the 3D view")
-def show_result(session: SessionId, body: ShowRequest, services: ServicesDep, request: Request) -> ViewerState:
+def show_in_viewer(session: SessionId, body: ShowRequest, services: ServicesDep, request: Request) -> ViewerState:
     """Give the session's 3D view a new result: every browser showing the session redraws at once
     and keeps its playback time. Without ``result`` the model is simulated here first (with
     ``parameters``, ``t_end``, ``points``); a scene expression that names no series of the
@@ -427,7 +427,7 @@ def _simulate(services, doc, body: ShowRequest):
 
 
 @router.post("/api/viewer/{session}/time", response_model=ViewerState, summary="Scrub the 3D view")
-def set_time(session: SessionId, body: TimeRequest, request: Request) -> ViewerState:
+def set_viewer_time(session: SessionId, body: TimeRequest, request: Request) -> ViewerState:
     """Show the session at ``time`` (the plot's cursor moved); pauses unless ``playing``."""
     viewer = get_viewer(request)
     _state(viewer, session)
@@ -436,7 +436,7 @@ def set_time(session: SessionId, body: TimeRequest, request: Request) -> ViewerS
 
 
 @router.post("/api/viewer/{session}/playback", response_model=ViewerState, summary="Play or pause the 3D view")
-def set_playback(session: SessionId, body: PlaybackRequest, request: Request) -> ViewerState:
+def set_viewer_playback(session: SessionId, body: PlaybackRequest, request: Request) -> ViewerState:
     viewer = get_viewer(request)
     _state(viewer, session)
     viewer.set_playback(session, playing=body.playing, speed=body.speed, loop=body.loop)
@@ -444,7 +444,7 @@ def set_playback(session: SessionId, body: PlaybackRequest, request: Request) ->
 
 
 @router.get("/api/viewer/{session}", response_model=ViewerState, summary="The 3D view's playback state")
-def get_state(session: SessionId, request: Request) -> ViewerState:
+def get_viewer_state(session: SessionId, request: Request) -> ViewerState:
     """Where the session's playback is: poll it (or read ``/events``) to move the plot cursor."""
     return _state(get_viewer(request), session)
 
@@ -455,7 +455,7 @@ def get_state(session: SessionId, request: Request) -> ViewerState:
     response_class=StreamingResponse,
     responses={200: {"content": {"text/event-stream": {"schema": {"type": "string"}}}}},
 )
-async def state_events(session: SessionId, request: Request) -> StreamingResponse:
+async def viewer_events(session: SessionId, request: Request) -> StreamingResponse:
     """One ``data:`` line of the state (as ``GET /api/viewer/{session}``) whenever it changes, at
     most ten a second: the editor moves its plot cursor while the 3D view plays."""
     viewer = get_viewer(request)
@@ -481,7 +481,7 @@ async def state_events(session: SessionId, request: Request) -> StreamingRespons
     summary="Export the animation",
     responses={200: {"content": {"application/octet-stream": {}, "text/html": {}}}},
 )
-async def export(
+async def export_viewer(
     session: SessionId,
     request: Request,
     format: Literal["viser", "html"] = Query(
