@@ -62,7 +62,9 @@ for (const [width, height] of [[1024, 768], [1280, 720]] as const) {
       }
       await expect(menu).toHaveCount(0);
     }
+    await page.keyboard.press("."); // fit the graph to the canvas of this size
     await page.mouse.move(0, height - 1);
+    await page.waitForTimeout(400);
     await keepScreenshot(page, `laptop-${width}x${height}.png`);
   });
 }
