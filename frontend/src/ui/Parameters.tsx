@@ -37,7 +37,7 @@ export function ParameterSlider({ store, name, parameter: p, onTune }: { store: 
         min={0}
         max={SLIDER_STEPS}
         step={1}
-        value={sliderPosition(p.value, p.min, p.max)}
+        value={Math.round(sliderPosition(p.value, p.min, p.max))}
         data-scale={isLogSlider(p.min, p.max) ? "log" : "linear"}
         aria-valuetext={readout(p.value)}
         onPointerDown={() => store.beginGesture(`Set ${name}`)}
@@ -48,7 +48,7 @@ export function ParameterSlider({ store, name, parameter: p, onTune }: { store: 
           // Positions, not values: the value moves only when the thumb leaves the step it is shown
           // at (a touch that lands on the thumb's own, rounded, position moves nothing).
           const at = Number(e.target.value);
-          if (Math.round(at) === Math.round(sliderPosition(p.value, p.min, p.max))) return;
+          if (at === Math.round(sliderPosition(p.value, p.min, p.max))) return; // the thumb's own step: no move
           const v = sliderValue(at, p.min, p.max);
           store.apply(`Set ${name}`, (d) => setModelParameter(d, name, { value: v }));
           onTune();
