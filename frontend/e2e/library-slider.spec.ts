@@ -102,7 +102,8 @@ test("slider to new plot latency, measured in the page", async ({ page }) => {
   const runs = 15;
   for (let i = 0; i < runs; i++) {
     const n = await page.evaluate(() => (window as unknown as { __lat: number[] }).__lat.length);
-    await page.keyboard.press(i % 2 ? "ArrowLeft" : "ArrowRight");
+    // Page keys: a tenth of the slider (Ks1 runs on a log scale, one arrow step is 0.7% and may not change the plot).
+    await page.keyboard.press(i % 2 ? "PageDown" : "PageUp");
     await expect.poll(() => page.evaluate(() => (window as unknown as { __lat: number[] }).__lat.length)).toBeGreaterThan(n);
   }
   const lat = (await page.evaluate(() => (window as unknown as { __lat: number[] }).__lat)).sort((a, b) => a - b);
