@@ -164,7 +164,11 @@ test("exercise: a teacher marks the model, a student places the strokes by hand,
   await expect(page.getByTestId("presenter-layout")).toHaveCount(0);
   await expect(page.getByTestId("exercise")).toHaveAttribute("data-solving", "true");
   for (const b of bonds) await expect(page.getByTestId(`bond-${b}`)).toHaveAttribute("data-causality", strokes[b]);
-  // The inspector of the clicked bond does not give the answer away either.
+  // The inspector of a selected bond does not give the answer away either (presenter mode
+  // dropped the selection: select the bond again, without a click that would place a stroke).
+  await page.evaluate(() =>
+    (window as unknown as { bondstudio: { store: { select(s: { elements: string[]; bonds: string[] }): void } } }).bondstudio.store.select({ elements: [], bonds: ["b1"] }),
+  );
   await expect(page.getByTestId("bond-causality")).toContainText("Exercise");
 
   await page.getByTestId("exercise-check").click();

@@ -84,7 +84,7 @@ test("plots name their series for people and label their Y axes (1280x720)", asy
   expect(png.bytes.subarray(1, 4).toString()).toBe("PNG");
 
   // A phase plot: the joint angles against the active joint's rate.
-  await page.getByTestId("plot-x-0").selectOption("omegaA");
+  await page.getByTestId("xaxis-0").selectOption("omegaA");
   await expect(page.getByTestId("xy-0")).toHaveAttribute("data-signals", "thetaA,thetaP");
   const img = page.getByTestId("xy-0").locator("img");
   await expect(img).toBeVisible();

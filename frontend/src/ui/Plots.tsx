@@ -181,7 +181,7 @@ function XPicker({ value, names, info, onChange, index }: { value: string; names
   return (
     <label className="bs-x-picker bs-muted" title="Plot against time, or against another signal (an X-Y, phase plot)">
       x:{" "}
-      <select data-testid={`plot-x-${index}`} value={value} onChange={(e) => onChange(e.target.value)}>
+      <select data-testid={`xaxis-${index}`} value={value} onChange={(e) => onChange(e.target.value)}>
         <option value="t">time</option>
         {names.map((n) => (
           <option key={n} value={n}>

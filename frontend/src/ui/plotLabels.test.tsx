@@ -97,14 +97,14 @@ describe("X-Y plots", () => {
   it("plots a plot's series against the signal chosen for x, as an image", () => {
     render(<Plots store={store()} onRun={async () => {}} />);
     expect(screen.queryByTestId("xy-0")).toBeNull();
-    fireEvent.change(screen.getByTestId("plot-x-0"), { target: { value: "omegaP" } });
+    fireEvent.change(screen.getByTestId("xaxis-0"), { target: { value: "omegaP" } });
     const xy = screen.getByTestId("xy-0");
     expect(xy.dataset.x).toBe("omegaP");
     expect(xy.dataset.signals).toBe("thetaA,thetaP");
     const img = xy.querySelector("img")!;
     expect(decodeURIComponent(img.src)).toContain("angular velocity (rad/s) — omegaP");
     expect(screen.queryByTestId("chart-0")).toBeNull();
-    fireEvent.change(screen.getByTestId("plot-x-0"), { target: { value: "t" } });
+    fireEvent.change(screen.getByTestId("xaxis-0"), { target: { value: "t" } });
     expect(screen.getByTestId("chart-0")).toBeTruthy();
   });
 });
