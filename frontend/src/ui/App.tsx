@@ -183,11 +183,13 @@ export function App({ store }: { store: EditorStore }) {
 
   // Fit the view when a different document is loaded, and in its new panel on entering or leaving presenter mode.
   const loadedName = `${doc.name}|${saved?.id ?? ""}`;
+  // (Fitted twice: the resizable panels settle their sizes after the first layout.)
   useEffect(() => {
-    const t = setTimeout(() => {
+    const fit = () => {
       if (store.getState().doc.elements.length > 0) canvas.current?.fitView();
-    }, 120);
-    return () => clearTimeout(t);
+    };
+    const timers = [setTimeout(fit, 120), setTimeout(fit, 600)];
+    return () => timers.forEach(clearTimeout);
   }, [loadedName, presenting, store]);
 
   const ctx: ActionContext = useMemo(
