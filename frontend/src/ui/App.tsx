@@ -110,8 +110,9 @@ export function App({ store }: { store: EditorStore }) {
     libraryOrder: s.libraryOrder,
     baseline: s.baseline,
     plotsShown: !s.plotsHidden,
+    loads: s.loads,
   }));
-  const { doc, message, saved, libraryOrder, plotsShown } = state;
+  const { doc, message, saved, libraryOrder, plotsShown, loads } = state;
   const presenting = usePresenter();
   const [panelSizes, resizePanel] = usePanelSizes();
   const canvas = useRef<CanvasController | null>(null);
@@ -182,15 +183,17 @@ export function App({ store }: { store: EditorStore }) {
   }, [presenting, store]);
 
   // Fit the view when a different document is loaded, and in its new panel on entering or leaving presenter mode.
-  const loadedName = `${doc.name}|${saved?.id ?? ""}`;
-  // (Fitted twice: the resizable panels settle their sizes after the first layout.)
+  // (Fitted twice: the resizable panels settle their sizes after the first layout. Only the
+  // document as loaded is fitted: once the user has started drawing, the view stays where it is.)
   useEffect(() => {
+    const loaded = store.getState().doc;
     const fit = () => {
-      if (store.getState().doc.elements.length > 0) canvas.current?.fitView();
+      const now = store.getState().doc;
+      if (now === loaded && now.elements.length > 0) canvas.current?.fitView();
     };
     const timers = [setTimeout(fit, 120), setTimeout(fit, 600)];
     return () => timers.forEach(clearTimeout);
-  }, [loadedName, presenting, store]);
+  }, [loads, presenting, store]);
 
   const ctx: ActionContext = useMemo(
     () => ({
