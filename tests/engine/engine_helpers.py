@@ -218,13 +218,18 @@ def two_capacitors():
     )
 
 
-def resistor_loop():
-    """Se -> 1 (R1) -> 0 (R2) -> 1 (R3, C): no storage between R1 and R2 -> algebraic loop."""
+def resistor_loop(r1_law: str | None = None, parameters: dict | None = None):
+    """Se -> 1 (R1) -> 0 (R2) -> 1 (R3, C): no storage between R1 and R2 -> algebraic loop.
+
+    ``r1_law``: R1's effort law in f instead of its resistance (a nonlinear loop);
+    ``parameters`` replace the linear loop's.
+    """
+    r1 = el("R1", "R", effort_law=r1_law) if r1_law else el("R1", "R", resistance="R1")
     return model(
         [
             el("E", "Se", effort="V"),
             el("J1", "1"),
-            el("R1", "R", resistance="R1"),
+            r1,
             el("J0", "0"),
             el("R2", "R", resistance="R2"),
             el("J2", "1"),
@@ -240,6 +245,29 @@ def resistor_loop():
             bond("b6", "J2", "R3"),
             bond("b7", "J2", "C1"),
         ],
-        parameters={"V": 1.0, "R1": 1.0, "R2": 2.0, "R3": 3.0, "C": 0.5},
+        parameters=parameters or {"V": 1.0, "R1": 1.0, "R2": 2.0, "R3": 3.0, "C": 0.5},
         outputs={"i": "J1.f", "u": "J0.e"},
+    )
+
+
+def resistive_network():
+    """Se (V sin t) -> 1 (R1) -> 0 (R2 || R3): no storage at all; i = V sin t / (R1 + R2 || R3)."""
+    return model(
+        [
+            el("E", "Se", effort="V*sin(t)"),
+            el("J1", "1"),
+            el("R1", "R", resistance="R1"),
+            el("J0", "0"),
+            el("R2", "R", resistance="R2"),
+            el("R3", "R", resistance="R3"),
+        ],
+        [
+            bond("b1", "E", "J1"),
+            bond("b2", "J1", "R1"),
+            bond("b3", "J1", "J0"),
+            bond("b4", "J0", "R2"),
+            bond("b5", "J0", "R3"),
+        ],
+        parameters={"V": 2.0, "R1": 1.0, "R2": 2.0, "R3": 6.0},
+        outputs={"i": "J1.f"},
     )

@@ -253,28 +253,7 @@ def test_linear_algebraic_loop_is_torn_and_solved_exactly():
 def test_nonlinear_algebraic_loop_is_reported_and_solved_by_newton():
     from scipy.optimize import brentq
 
-    doc = model(
-        [
-            el("E", "Se", effort="V"),
-            el("J1", "1"),
-            el("R1", "R", effort_law="a*f + b*f**3"),
-            el("J0", "0"),
-            el("R2", "R", resistance="R2"),
-            el("J2", "1"),
-            el("R3", "R", resistance="R3"),
-            el("C1", "C", compliance="C"),
-        ],
-        [
-            bond("b1", "E", "J1"),
-            bond("b2", "J1", "R1"),
-            bond("b3", "J1", "J0"),
-            bond("b4", "J0", "R2"),
-            bond("b5", "J0", "J2"),
-            bond("b6", "J2", "R3"),
-            bond("b7", "J2", "C1"),
-        ],
-        parameters={"V": 2.0, "a": 1.0, "b": 0.5, "R2": 3.0, "R3": 1.5, "C": 0.5},
-    )
+    doc = resistor_loop("a*f + b*f**3", {"V": 2.0, "a": 1.0, "b": 0.5, "R2": 3.0, "R3": 1.5, "C": 0.5})
     a = bs.analyze(doc, use_cache=False)
     assert a.ok and a.causal.resistors["R1"] == "resistance"
     (info,) = [d for d in a.diagnostics if d.code == "nonlinear-algebraic-loop"]

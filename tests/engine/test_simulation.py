@@ -18,6 +18,7 @@ from engine_helpers import (
     oscillator,
     paper,
     rc,
+    resistive_network,
     resistor_loop,
     rlc,
     two_capacitors,
@@ -259,25 +260,7 @@ def test_drawing_bonds_the_other_way_changes_no_physics(flips):
 
 
 def test_purely_resistive_network_without_states():
-    doc = model(
-        [
-            el("E", "Se", effort="V*sin(t)"),
-            el("J1", "1"),
-            el("R1", "R", resistance="R1"),
-            el("J0", "0"),
-            el("R2", "R", resistance="R2"),
-            el("R3", "R", resistance="R3"),
-        ],
-        [
-            bond("b1", "E", "J1"),
-            bond("b2", "J1", "R1"),
-            bond("b3", "J1", "J0"),
-            bond("b4", "J0", "R2"),
-            bond("b5", "J0", "R3"),
-        ],
-        parameters={"V": 2.0, "R1": 1.0, "R2": 2.0, "R3": 6.0},
-        outputs={"i": "J1.f"},
-    )
+    doc = resistive_network()
     r = bs.simulate(doc, t_end=3.0, points=31)
     np.testing.assert_allclose(r["i"], 2.0 * np.sin(r.t) / (1.0 + 2.0 * 6.0 / 8.0), rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(r["b4.f"] + r["b5.f"], r["i"], rtol=1e-12, atol=1e-15)
@@ -285,25 +268,7 @@ def test_purely_resistive_network_without_states():
 
 @pytest.mark.parametrize("overrides", [{"R2": 0.0}, {"R2": 0.0, "R3": 0.0}])
 def test_a_singular_resistor_network_is_a_simulation_error_not_a_crash(overrides):
-    doc = model(
-        [
-            el("E", "Se", effort="V*sin(t)"),
-            el("J1", "1"),
-            el("R1", "R", resistance="R1"),
-            el("J0", "0"),
-            el("R2", "R", resistance="R2"),
-            el("R3", "R", resistance="R3"),
-        ],
-        [
-            bond("b1", "E", "J1"),
-            bond("b2", "J1", "R1"),
-            bond("b3", "J1", "J0"),
-            bond("b4", "J0", "R2"),
-            bond("b5", "J0", "R3"),
-        ],
-        parameters={"V": 2.0, "R1": 1.0, "R2": 2.0, "R3": 6.0},
-        outputs={"i": "J1.f"},
-    )
+    doc = resistive_network()
     with pytest.raises(bs.SimulationError) as info:
         bs.simulate(doc, parameters=overrides, t_end=1.0, points=3)
     assert info.value.diagnostics[0].code in ("arithmetic", "loop-failed")
@@ -316,28 +281,7 @@ def test_nonlinear_algebraic_loop_reaches_the_dc_operating_point():
     from scipy.optimize import brentq
 
     params = {"V": 2.0, "a": 1.0, "b": 0.5, "R2": 3.0, "R3": 1.5, "C": 0.5}
-    doc = model(
-        [
-            el("E", "Se", effort="V"),
-            el("J1", "1"),
-            el("R1", "R", effort_law="a*f + b*f**3"),
-            el("J0", "0"),
-            el("R2", "R", resistance="R2"),
-            el("J2", "1"),
-            el("R3", "R", resistance="R3"),
-            el("C1", "C", compliance="C"),
-        ],
-        [
-            bond("b1", "E", "J1"),
-            bond("b2", "J1", "R1"),
-            bond("b3", "J1", "J0"),
-            bond("b4", "J0", "R2"),
-            bond("b5", "J0", "J2"),
-            bond("b6", "J2", "R3"),
-            bond("b7", "J2", "C1"),
-        ],
-        parameters=params,
-    )
+    doc = resistor_loop("a*f + b*f**3", params)
     r = tight(doc, t_end=30.0, points=31)
     # at rest no current reaches C: V - u = a i + b i^3 with i = u/R2
     u = brentq(
