@@ -165,23 +165,16 @@ def build_graph(doc: ModelDocument) -> Graph:
                     )
                 continue
             ports = el.spec.ports
-            if el.spec.is_two_port:
-                if port not in ports:
-                    problems.append(
-                        Diagnostic(
-                            "bad-port",
-                            f"bond {bond.id}: {el.spec.type} {el_id} needs a port, one of {', '.join(ports)} (got {port!r})",
-                            bonds=(bond.id,),
-                            elements=(el_id,),
-                            field=f"{where}.{end}_port",
-                        )
-                    )
-                    continue
-            elif port not in (None, "p") and not (el.spec.is_junction and port is None):
+            wrong = None
+            if el.spec.is_two_port and port not in ports:
+                wrong = f"needs a port, one of {', '.join(ports)} (got {port!r})"
+            elif not el.spec.is_two_port and port not in (None, "p"):
+                wrong = f"has no port {port!r}"
+            if wrong:
                 problems.append(
                     Diagnostic(
                         "bad-port",
-                        f"bond {bond.id}: {el.spec.type} {el_id} has no port {port!r}",
+                        f"bond {bond.id}: {el.spec.type} {el_id} {wrong}",
                         bonds=(bond.id,),
                         elements=(el_id,),
                         field=f"{where}.{end}_port",
