@@ -83,10 +83,17 @@ def test_malformed_graph_is_422_naming_element_bond_and_field(client, oscillator
     assert_problem(r, 422, code="bad-expression", element="D", field="model.elements[4].parameters.resistance")
 
 
-def test_unknown_name_in_a_law_is_422(client, oscillator):
+def test_unknown_name_in_a_law_keeps_the_strokes_and_refuses_the_run(client, oscillator):
+    # causality does not depend on values: the strokes are given, the name is a field diagnostic
     oscillator["elements"][2]["parameters"]["inertance"] = "mass_that_does_not_exist"
+    r = client.post("/api/analyze", json={"model": oscillator})
+    assert r.status_code == 200, r.text
+    a = r.json()
+    assert a["ok"] is False and set(a["causality"]) == {"b1", "b2", "b3", "b4"}
+    [d] = [d for d in a["diagnostics"] if d["code"] == "unknown-name"]
+    assert d["elements"] == ["M"] and d["field"] == "elements[2].parameters.inertance"
     assert_problem(
-        client.post("/api/analyze", json={"model": oscillator}),
+        client.post("/api/simulate", json={"model": oscillator}),
         422,
         element="M",
         field="model.elements[2].parameters.inertance",

@@ -57,6 +57,12 @@ CAUSAL_CODES = frozenset(
     }
 )
 
+#: Codes of diagnostics about a field's value that leave causality assignable: an unknown name
+#: in a value (``F0`` typed before the parameter exists). Causality does not depend on values,
+#: so analysis answers 200 with ``ok: false``, the strokes and the diagnostic naming the element
+#: and field (the editor offers to create the parameter) when the strokes could be assigned.
+VALUE_CODES = frozenset({"unknown-name"})
+
 _REQUEST_FIELDS = SETTINGS
 
 
@@ -115,9 +121,11 @@ def _stopped(exc: WorkStopped, seconds: float) -> ApiError:
 
 def analysis_of(doc: ModelDocument, energy: bool = False, seconds: float | None = None) -> Analysis:
     """The (cached) analysis within the analysis budget (``seconds``, default 10 s; 422
-    ``analysis-budget`` past it); 422 when the graph is malformed rather than causally at fault."""
+    ``analysis-budget`` past it); 422 when the graph is malformed rather than causally at fault
+    (an unknown name in a value is not malformed once causality was assigned: ``VALUE_CODES``)."""
     analysis = analyzed(doc, energy=energy, seconds=seconds)
-    malformed = [d for d in analysis.errors if d.code not in CAUSAL_CODES] if analysis.graph else analysis.errors
+    tolerated = CAUSAL_CODES | VALUE_CODES if analysis.causal is not None else CAUSAL_CODES
+    malformed = [d for d in analysis.errors if d.code not in tolerated] if analysis.graph else analysis.errors
     if malformed or (analysis.graph is None and not analysis.errors):
         raise ApiError(422, problems_from_diagnostics(malformed or analysis.diagnostics, "model"))
     return analysis
