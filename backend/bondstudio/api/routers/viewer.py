@@ -397,6 +397,68 @@ def show_in_viewer(session: SessionId, body: ShowRequest, services: ServicesDep,
     return _state(viewer, session)
 
 
+class ModeRequest(_Body):
+    """One mode of the linearised model to play (issue #14; see ``bondstudio.viewer.modes``)."""
+
+    model: ModelIn
+    parameters: dict[str, float] = Field(default_factory=dict, description="Parameter overrides (sliders).")
+    at: dict[str, float] | Literal["equilibrium"] = Field(
+        default_factory=lambda: {"t": 0.0}, description='The operating point: {"t": T} or "equilibrium".'
+    )
+    eigenvalue: tuple[float, float] = Field(description="The mode's eigenvalue [re, im] (1/s).")
+    shape: dict[str, tuple[float, float]] = Field(description="The mode's shape: state -> [re, im].")
+    amplitude: float = Field(default=0.2, gt=0, le=1, description="Largest turn of a link (rad).")
+    periods: int = Field(default=3, ge=1, le=10, description="Periods played (one a second), looped.")
+
+
+@router.post("/api/viewer/{session}/mode", response_model=ViewerState, summary="Play a mode in the 3D view")
+def play_mode(session: SessionId, body: ModeRequest, services: ServicesDep, request: Request) -> ViewerState:
+    """Show one mode in the session's 3D view: the links swing in the mode's shape about the
+    operating point, one period a second, looped (until the next result is shown). 422 naming
+    the field at fault: an unknown state in ``shape``, an operating point with no state."""
+    from bondstudio.solving.simulate import parameter_values
+    from bondstudio.viewer.modes import mode_result, operating_state
+
+    viewer = get_viewer(request)
+    doc = read_model(body.model, services.settings)
+    if doc.scene is None:
+        raise ApiError.one(
+            422, "no-scene", "the model has no scene section: no 3D view to play the mode in", field="model.scene"
+        )
+    try:
+        x0 = operating_state(doc, body.parameters, _mode_time(body.at), services.settings.time_budget)
+        shape = {k: list(v) for k, v in body.shape.items()}
+        t, series = mode_result(doc, body.parameters, x0, list(body.eigenvalue), shape, body.amplitude, body.periods)
+        pars = parameter_values(doc, list(doc.parameters), body.parameters)
+        hz = abs(body.eigenvalue[1]) / (2 * math.pi)
+        viewer.show(
+            session, doc.scene, t, series, pars, name=f"{doc.name}: mode at {hz:.4g} Hz", owner=_client(request)
+        )
+    except ModelError as exc:
+        raise ApiError(422, problems_from_diagnostics(exc.diagnostics)) from None
+    except SceneError as exc:
+        raise ApiError(
+            422, [Problem(code="scene-error", message=exc.message, field=f"model.{exc.field}", hint=exc.hint)]
+        ) from None
+    viewer.set_playback(session, playing=True, loop=True)
+    return _state(viewer, session)
+
+
+def _mode_time(at: dict[str, float] | str) -> float:
+    """The time of a mode's operating point; an equilibrium is 422 until the engine finds one here."""
+    if isinstance(at, dict) and set(at) == {"t"} and math.isfinite(at["t"]) and at["t"] >= 0:
+        return float(at["t"])
+    if at == "equilibrium":
+        raise ApiError.one(
+            422,
+            "no-operating-point",
+            "the 3D view plays modes about the state at a time",
+            field="at",
+            hint='send {"t": T}',
+        )
+    raise ApiError.one(422, "invalid-field", 'at must be {"t": T} with T >= 0, or "equilibrium"', field="at")
+
+
 def _simulate(services, doc, body: ShowRequest):
     from bondstudio.solving.simulate import SimulationTimeout, simulate
 
