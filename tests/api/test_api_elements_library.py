@@ -26,7 +26,9 @@ def test_elements_are_the_backend_library(client):
 def test_library_lists_and_opens_models(client, oscillator):
     r = client.get("/api/library")
     assert r.status_code == 200
-    assert r.json() == [
+    listed = r.json()
+    assert len(listed[0].pop("sketch")["nodes"]) == 5  # its small picture (test_api_models_rename.py)
+    assert listed == [
         {
             "name": "oscillator",
             "title": "Driven mass-spring-damper",

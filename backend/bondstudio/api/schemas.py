@@ -8,9 +8,10 @@ of an older version is accepted too and every problem is reported with its eleme
 
 from __future__ import annotations
 
+import unicodedata
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PlainValidator
+from pydantic import BaseModel, ConfigDict, Field, PlainValidator, field_validator
 
 from bondstudio.elements.types import ElementType, ParameterSpec  # noqa: F401  (schema components)
 from bondstudio.model import ModelDocument
@@ -41,6 +42,22 @@ class _Request(BaseModel):
 # -- library --------------------------------------------------------------------------------
 
 
+class SketchNode(BaseModel):
+    """An element of a sketch: where it sits (document units, as the layout) and whether it is a junction."""
+
+    x: float
+    y: float
+    junction: bool
+
+
+class GraphSketch(BaseModel):
+    """A graph drawn small, with no text: its elements' places and its bonds (model/sketch.py)."""
+
+    nodes: list[SketchNode] = Field(description="At most 80 elements, in the document's order.")
+    bonds: list[tuple[int, int]] = Field(description="At most 120 bonds, each the indices of its nodes (from, to).")
+    more: bool = Field(description="The graph has more elements or bonds than the sketch shows.")
+
+
 class LibraryEntry(BaseModel):
     """A model of the library, as listed."""
 
@@ -50,6 +67,7 @@ class LibraryEntry(BaseModel):
     elements: int
     bonds: int
     parameters: int
+    sketch: GraphSketch
 
 
 # -- saved models ---------------------------------------------------------------------------
@@ -64,6 +82,7 @@ class SavedModelInfo(BaseModel):
     updated_at: str
     revision: int = Field(description="Number of the latest revision (the first is 1).")
     deleted_at: str | None = Field(default=None, description="When it went to the trash (then it can be restored).")
+    sketch: GraphSketch | None = Field(default=None, description="A small picture of its graph (with ?sketches=true).")
 
 
 class RevisionInfo(BaseModel):
@@ -90,6 +109,22 @@ class CreateModel(_Request):
     model: ModelIn
     name: str | None = Field(default=None, min_length=1, max_length=200, description="Defaults to the document's name.")
     message: str = Field(default="", max_length=2000, description="What this revision changes.")
+
+
+class RenameModel(_Request):
+    """Rename a saved model (no new revision: the name is the model's)."""
+
+    name: str = Field(min_length=1, max_length=200, description="The new name: one line of text.")
+
+    @field_validator("name")
+    @classmethod
+    def _one_line(cls, name: str) -> str:
+        name = name.strip()
+        if not name:
+            raise ValueError("the name is blank: give the model a name")
+        if any(unicodedata.category(c) in ("Cc", "Zl", "Zp") for c in name):
+            raise ValueError("a name is one line of text: remove its line breaks and control characters")
+        return name
 
 
 class SaveModel(_Request):

@@ -9,11 +9,13 @@ from __future__ import annotations
 import logging
 import re
 import threading
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from bondstudio.core.diagnostics import ModelError
 from bondstudio.model import ModelDocument, load_document
+from bondstudio.model.sketch import graph_sketch
 from bondstudio.store.base import NotFound
 
 log = logging.getLogger("bondstudio.library")
@@ -31,6 +33,8 @@ class LibraryModel:
     elements: int
     bonds: int
     parameters: int
+    #: Where its elements sit and which bonds join them, for a small picture (model/sketch.py).
+    sketch: dict[str, Any] = field(default_factory=dict)
 
 
 class ModelLibrary:
@@ -83,6 +87,7 @@ class ModelLibrary:
                     elements=len(doc.elements),
                     bonds=len(doc.bonds),
                     parameters=len(doc.parameters),
+                    sketch=graph_sketch(doc.to_json_dict()),
                 )
             )
         return out

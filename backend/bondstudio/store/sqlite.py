@@ -240,6 +240,28 @@ class SQLiteStore:
             )
         return self._revision(row, True)
 
+    def outlines(self, model_ids: list[str], max_items: int) -> dict[str, dict[str, Any]]:
+        """Of each model's latest revision, the parts a sketch reads, as a small document: the
+        first ``max_items`` elements (id, type) and bonds (from, to), and the layout's positions.
+        SQLite's JSON functions pick them out, so no whole document is decoded here."""
+        if not model_ids:
+            return {}
+        marks = ",".join("?" * len(model_ids))
+        rows = self._conn().execute(
+            "SELECT m.id AS id, json_object("
+            " 'elements', (SELECT json_group_array(json_object('id', json_extract(e.value, '$.id'),"
+            "   'type', json_extract(e.value, '$.type')))"
+            "   FROM (SELECT value FROM json_each(r.document, '$.elements') LIMIT ?) AS e),"
+            " 'bonds', (SELECT json_group_array(json_object('from', json_extract(b.value, '$.from'),"
+            "   'to', json_extract(b.value, '$.to')))"
+            "   FROM (SELECT value FROM json_each(r.document, '$.bonds') LIMIT ?) AS b),"
+            " 'layout', json_object('elements', json(coalesce(json_extract(r.document, '$.layout.elements'), '{}')))"
+            ") AS outline"
+            f" FROM models m JOIN revisions r ON r.model_id = m.id AND r.number = m.head WHERE m.id IN ({marks})",
+            (max_items, max_items, *model_ids),
+        )
+        return {row["id"]: json.loads(row["outline"]) for row in rows}
+
     def check(self, deep: bool = False) -> str:
         """``"ok"`` when the store answers: one page read (``deep``: SQLite's integrity check,
         which reads every page: 0.5 s on an 800 MB file)."""
@@ -327,6 +349,14 @@ class SQLiteStore:
                 (number, at, new_name, model_id),
             )
         return SavedModel(model_id, new_name, model.created_at, at, number), rev
+
+    def rename(self, model_id: str, name: str) -> SavedModel:
+        """Give a model a new name. No revision is added: the name is the model's, not a
+        revision's (opening any revision shows the model's name)."""
+        with self._write() as db:
+            model = self._get(db, model_id, include_deleted=False)
+            db.execute("UPDATE models SET name = ? WHERE id = ?", (name, model_id))
+        return SavedModel(model.id, name, model.created_at, model.updated_at, model.revision)
 
     def delete(self, model_id: str) -> SavedModel:
         """Move a model to the trash (its revisions stay until the trash is purged)."""

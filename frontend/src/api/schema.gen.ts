@@ -146,7 +146,7 @@ export interface paths {
         delete: operations["delete_model"];
         options?: never;
         head?: never;
-        patch?: never;
+        patch: operations["rename_model"];
         trace?: never;
     };
     "/api/models/{model_id}/restore": {
@@ -351,6 +351,22 @@ export interface paths {
         get: operations["export_viewer"];
         put?: never;
         post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/viewer/{session}/mode": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["play_mode"];
         delete?: never;
         options?: never;
         head?: never;
@@ -644,6 +660,14 @@ export interface components {
         FixesResponse: {
             fixes: components["schemas"]["Fix"][];
         };
+        GraphSketch: {
+            bonds: [
+                number,
+                number
+            ][];
+            more: boolean;
+            nodes: components["schemas"]["SketchNode"][];
+        };
         Health: {
             library: number;
             ok: boolean;
@@ -716,6 +740,7 @@ export interface components {
             elements: number;
             name: string;
             parameters: number;
+            sketch: components["schemas"]["GraphSketch"];
             title: string;
         };
         Link: {
@@ -782,6 +807,29 @@ export interface components {
              * @constant
              */
             version: 2;
+        };
+        ModeRequest: {
+            /** @default 0.2 */
+            amplitude: number;
+            at?: {
+                [key: string]: number;
+            } | "equilibrium";
+            eigenvalue: [
+                number,
+                number
+            ];
+            model: components["schemas"]["ModelDocument"];
+            parameters?: {
+                [key: string]: number;
+            };
+            /** @default 3 */
+            periods: number;
+            shape: {
+                [key: string]: [
+                    number,
+                    number
+                ];
+            };
         };
         Observer: {
             /** @default  */
@@ -949,6 +997,9 @@ export interface components {
             /** @default 0.003 */
             width: number;
         };
+        RenameModel: {
+            name: string;
+        };
         ResultIn: {
             series: {
                 [key: string]: (number | null)[];
@@ -985,6 +1036,7 @@ export interface components {
             id: string;
             name: string;
             revision: number;
+            sketch?: components["schemas"]["GraphSketch"] | null;
             updated_at: string;
         };
         SavedModelOut: {
@@ -997,6 +1049,7 @@ export interface components {
             name: string;
             opened_revision: number;
             revision: number;
+            sketch?: components["schemas"]["GraphSketch"] | null;
             updated_at: string;
         };
         SaveModel: {
@@ -1061,6 +1114,11 @@ export interface components {
             rtol: number;
             /** @default 1 */
             t_end: number;
+        };
+        SketchNode: {
+            junction: boolean;
+            x: number;
+            y: number;
         };
         Sphere: {
             /**
@@ -1580,6 +1638,7 @@ export interface operations {
                 deleted?: boolean;
                 limit?: number;
                 offset?: number;
+                sketches?: boolean;
             };
             header?: never;
             path?: never;
@@ -1868,6 +1927,71 @@ export interface operations {
             cookie?: never;
         };
         requestBody?: never;
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["SavedModelInfo"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            409: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    rename_model: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                model_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["RenameModel"];
+            };
+        };
         responses: {
             200: {
                 headers: {
@@ -2658,6 +2782,71 @@ export interface operations {
                     "application/json": unknown;
                     "application/octet-stream": unknown;
                     "text/html": unknown;
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    play_mode: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                session: string;
+            };
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["ModeRequest"];
+            };
+        };
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ViewerState"];
                 };
             };
             400: {

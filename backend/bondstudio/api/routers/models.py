@@ -18,9 +18,10 @@ from bondstudio.api.deps import SettingsDep, StoreDep, allow_save
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.schemas import CreateModel, RevisionInfo, SavedModelInfo, SavedModelOut, SaveModel
+from bondstudio.api.schemas import CreateModel, RenameModel, RevisionInfo, SavedModelInfo, SavedModelOut, SaveModel
 from bondstudio.core.diagnostics import ModelError
 from bondstudio.model import ModelDocument, parse_document
+from bondstudio.model.sketch import MAX_SKETCH_BONDS, MAX_SKETCH_ELEMENTS, graph_sketch
 from bondstudio.settings import Settings
 from bondstudio.store import Revision, SavedModel
 from bondstudio.store.sqlite import MAX_REVISION
@@ -51,7 +52,9 @@ RevisionNumber = Annotated[int, Path(ge=1, le=MAX_REVISION, description="A revis
 def _out(model: SavedModel, rev: Revision) -> dict:
     # Stored documents are migrated on the way out, so an old revision opens as the current version.
     assert rev.document is not None  # only listings leave it out; create, save and revision() carry it
-    return {**asdict(model), "opened_revision": rev.number, "message": rev.message, "document": _opened(rev.document)}
+    # The name is the model's (a rename adds no revision): every revision opens under it.
+    document = _opened(rev.document).model_copy(update={"name": model.name})
+    return {**asdict(model), "opened_revision": rev.number, "message": rev.message, "document": document}
 
 
 def _opened(stored: dict) -> ModelDocument:
@@ -97,11 +100,18 @@ def list_models(
     deleted: bool = Query(False, description="List the trash instead."),
     limit: int = Query(PAGE, ge=1, le=MAX_PAGE, description="Models in this page."),
     offset: int = Query(0, ge=0, le=MAX_REVISION, description="Models to skip (the page starts after them)."),
+    sketches: bool = Query(False, description="Give each model's sketch: a small picture of its graph, no text."),
 ) -> list[dict]:
     """Saved models, latest change first (or the models in the trash), a page at a time; the
-    ``X-Total-Count`` header says how many there are in all."""
+    ``X-Total-Count`` header says how many there are in all. With ``sketches``, each comes with
+    where its elements sit and which bonds join them (at most 80 and 120: about 1 kB a model)."""
     response.headers["X-Total-Count"] = str(store.count(deleted=deleted))
-    return [asdict(m) for m in store.list(deleted=deleted, limit=limit, offset=offset)]
+    models = [asdict(m) for m in store.list(deleted=deleted, limit=limit, offset=offset)]
+    if sketches:
+        outlines = store.outlines([m["id"] for m in models], max(MAX_SKETCH_ELEMENTS, MAX_SKETCH_BONDS) + 1)
+        for m in models:
+            m["sketch"] = graph_sketch(outlines.get(m["id"], {}))
+    return models
 
 
 @router.post(
@@ -142,6 +152,12 @@ def save_model(model_id: str, body: SaveModel, store: StoreDep, settings: Settin
     _check_size(doc, settings)
     model, rev = store.save(model_id, doc, body.message, name=body.name, base_revision=body.base_revision)
     return _out(model, rev)
+
+
+@router.patch("/{model_id}", response_model=SavedModelInfo, summary="Rename a saved model")
+def rename_model(model_id: str, body: RenameModel, store: StoreDep) -> dict:
+    """Give the model a new name; no revision is added (every revision opens under the new name)."""
+    return asdict(store.rename(model_id, body.name))
 
 
 @router.delete("/{model_id}", response_model=SavedModelInfo, summary="Move a model to the trash")
