@@ -1,21 +1,23 @@
 import { memo, useState, type ReactNode } from "react";
 import type { EditorStore } from "../core/store";
+import { FrequencyPanel } from "./FrequencyPanel";
 import { PowerView } from "./PowerView";
 import { StudyPanel } from "./StudyPanel";
 import "./power-study.css";
 
-export type BottomTab = "plots" | "power" | "study";
+export type BottomTab = "plots" | "power" | "frequency" | "study";
 
 const TABS: [BottomTab, string, string][] = [
   ["plots", "Plots", "The result's signals over time"],
   ["power", "Power", "Power transactions and the energy balance of a run"],
+  ["frequency", "Frequency", "The model linearised: Bode plot, poles and zeros, modes"],
   ["study", "Study", "A parameter study: one or two parameters over a grid, one measure"],
 ];
 
 /**
  * The bottom panel's tabs: the plots (given, as the editor builds them), the power view and the
  * parameter study. The plots stay mounted (their charts and picker keep their state); the power
- * view is computed only while shown; a study keeps running while another tab is shown.
+ * view and the frequency domain are computed only while shown; a study keeps running while another tab is shown.
  */
 export const BottomTabs = memo(function BottomTabs({ store, plots }: { store: EditorStore; plots: ReactNode }) {
   const [tab, setTab] = useState<BottomTab>("plots");
@@ -39,6 +41,11 @@ export const BottomTabs = memo(function BottomTabs({ store, plots }: { store: Ed
       {tab === "power" && (
         <div className="bs-tab-page">
           <PowerView store={store} />
+        </div>
+      )}
+      {tab === "frequency" && (
+        <div className="bs-tab-page">
+          <FrequencyPanel store={store} />
         </div>
       )}
       {studyOpened && (
