@@ -135,3 +135,9 @@ def test_the_route_plays_the_mode(http, tube):
     assert bad.json()["detail"][0]["field"] == "shape.nope.q"
     eq = http.post("/api/viewer/tab-modes/mode", json=body | {"at": "equilibrium"})
     assert eq.status_code == 422 and eq.json()["detail"][0]["field"] == "at"
+    # the linearisation's own operating point (an equilibrium's, say) is used as sent
+    x0 = {n: 0.0 for n in names} | {"thetaA": 0.5, "thetaP": 2.0}
+    given = http.post("/api/viewer/tab-modes/mode", json=body | {"at": "equilibrium", "state": x0})
+    assert given.status_code == 200, given.text
+    short = http.post("/api/viewer/tab-modes/mode", json=body | {"state": {"thetaA": 0.5}})
+    assert short.status_code == 422 and short.json()["detail"][0]["field"] == "state"

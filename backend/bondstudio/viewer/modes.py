@@ -146,7 +146,7 @@ def mode_result(
     states = [st.name for st in system.states]
     missing = [s for s in states if s not in x0]
     if missing:
-        raise _error("unknown-state", f"the operating point has no value for {missing[0]!r}", "at")
+        raise _error("unknown-state", f"the operating point has no value for {missing[0]!r}", "state")
     values = parameter_values(flattened(doc).document, system.parameters, dict(parameters or {}))
     p = tuple(values[n] for n in system.parameters)
     v = shape_vector(states, shape)

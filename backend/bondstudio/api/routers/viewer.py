@@ -405,6 +405,9 @@ class ModeRequest(_Body):
     at: dict[str, float] | Literal["equilibrium"] = Field(
         default_factory=lambda: {"t": 0.0}, description='The operating point: {"t": T} or "equilibrium".'
     )
+    state: dict[str, float] | None = Field(
+        default=None, description="The operating point's state by name (the linearisation's at.state); else from at."
+    )
     eigenvalue: tuple[float, float] = Field(description="The mode's eigenvalue [re, im] (1/s).")
     shape: dict[str, tuple[float, float]] = Field(description="The mode's shape: state -> [re, im].")
     amplitude: float = Field(default=0.2, gt=0, le=1, description="Largest turn of a link (rad).")
@@ -414,8 +417,10 @@ class ModeRequest(_Body):
 @router.post("/api/viewer/{session}/mode", response_model=ViewerState, summary="Play a mode in the 3D view")
 def play_mode(session: SessionId, body: ModeRequest, services: ServicesDep, request: Request) -> ViewerState:
     """Show one mode in the session's 3D view: the links swing in the mode's shape about the
-    operating point, one period a second, looped (until the next result is shown). 422 naming
-    the field at fault: an unknown state in ``shape``, an operating point with no state."""
+    operating point (``state``, as the linearisation answered it, or the run's state at
+    ``at.t``), one period a second, looped (until the next result is shown). 422 naming the
+    field at fault: an unknown state in ``shape``, a ``state`` missing one, an equilibrium with
+    no ``state``."""
     from bondstudio.solving.simulate import parameter_values
     from bondstudio.viewer.modes import mode_result, operating_state
 
@@ -426,7 +431,7 @@ def play_mode(session: SessionId, body: ModeRequest, services: ServicesDep, requ
             422, "no-scene", "the model has no scene section: no 3D view to play the mode in", field="model.scene"
         )
     try:
-        x0 = operating_state(doc, body.parameters, _mode_time(body.at), services.settings.time_budget)
+        x0 = body.state or operating_state(doc, body.parameters, _mode_time(body.at), services.settings.time_budget)
         shape = {k: list(v) for k, v in body.shape.items()}
         t, series = mode_result(doc, body.parameters, x0, list(body.eigenvalue), shape, body.amplitude, body.periods)
         pars = parameter_values(doc, list(doc.parameters), body.parameters)
@@ -445,16 +450,16 @@ def play_mode(session: SessionId, body: ModeRequest, services: ServicesDep, requ
 
 
 def _mode_time(at: dict[str, float] | str) -> float:
-    """The time of a mode's operating point; an equilibrium is 422 until the engine finds one here."""
+    """The time of a mode's operating point (an equilibrium comes as the linearisation's ``state``)."""
     if isinstance(at, dict) and set(at) == {"t"} and math.isfinite(at["t"]) and at["t"] >= 0:
         return float(at["t"])
     if at == "equilibrium":
         raise ApiError.one(
             422,
             "no-operating-point",
-            "the 3D view plays modes about the state at a time",
+            "an equilibrium has no time to simulate to: send the state the linearisation found",
             field="at",
-            hint='send {"t": T}',
+            hint="send the linearisation's at.state as state",
         )
     raise ApiError.one(422, "invalid-field", 'at must be {"t": T} with T >= 0, or "equilibrium"', field="at")
 
