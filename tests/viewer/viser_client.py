@@ -73,6 +73,8 @@ class ViserTestClient:
         self.accepted_subprotocol: str | None = None
         self.storage_requests = 0
         self.panel_collapsed: bool | None = None  # the last fold the server asked of a panel
+        #: camera messages from the server, in order: (type, value, initial)
+        self.camera: list[tuple[str, Any, bool]] = []
         self._lock = threading.RLock()
         self._ready = threading.Event()
         self._stop = threading.Event()
@@ -163,6 +165,9 @@ class ViserTestClient:
                 self.gui.setdefault(m["uuid"], {}).update(m["updates"])
             elif kind == "GuiSetPanelCollapsedMessage":
                 self.panel_collapsed = bool(m["collapsed"])
+            elif kind.startswith("SetCamera"):
+                value = next((m[k] for k in ("position", "look_at", "fov", "near", "far") if k in m), None)
+                self.camera.append((kind, value, bool(m.get("initial"))))
             elif kind.endswith("Message") and name is not None and "props" in m:
                 self.nodes[name] = kind
                 self.props[name] = dict(m["props"])

@@ -26,6 +26,11 @@ One :class:`Viewer` runs per process (start it in the app's lifespan). It owns a
 - The animation thread ticks ``fps`` times a second and sleeps between ticks (a busy loop would
   starve viser's network thread); each tick advances the playing sessions and sends each client
   whose frame changed one atomic batch of poses.
+- Each client's camera is placed to fit its scene (:mod:`bondstudio.viewer.framing`: every link,
+  pulley and string at every frame of the run in view, with a margin, for the client's own
+  width/height) when it first draws a scene or is shown another one, and again when its view
+  changes shape (the editor's Enlarge) while nobody has moved the camera; the same pose is the
+  target of viser's *Reset View*.
 - :meth:`Viewer.export` bakes a session into a self-contained ``.viser`` recording or HTML page
   (viser's own player; no server needed to watch it).
 """
@@ -48,6 +53,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from bondstudio.model.scene import Scene
+from bondstudio.viewer.framing import CameraPose, frame_scene
 from bondstudio.viewer.kinematics import Motion, SceneError, motion
 from bondstudio.viewer.text import markdown_text
 
@@ -85,6 +91,11 @@ EXPORT_FPS = 30.0
 MAX_FRAMES = 1000
 #: Read-outs and the time slider are refreshed at most this often (Hz) while playing.
 GUI_RATE = 10.0
+#: A client's view whose width/height changes by more than this share is framed again (when its
+#: camera is still where the framing put it).
+REFRAME_ASPECT = 0.03
+#: The width/height an exported recording is framed for (a browser window, wider than high).
+EXPORT_ASPECT = 1.4
 
 
 def valid_session(session: str) -> bool:
@@ -149,6 +160,10 @@ class _ClientView:
         self.gui: dict[str, Any] = {}
         self.gui_time = 0.0
         self.lock = threading.Lock()
+        #: the scene the camera was last framed for, the pose and the view's width/height then
+        self.framed_scene: Scene | None = None
+        self.framed: CameraPose | None = None
+        self.framed_aspect = 0.0
 
 
 class Viewer:
@@ -361,6 +376,7 @@ class Viewer:
             key = None
         view = _ClientView(client, None, key if key and valid_session(key) else None)
         self._build_gui(view)
+        client.camera.on_update(lambda camera: self._camera_changed(view))
         with self._lock:
             self.views[client.client_id] = view
             if view.key is not None and view.session is None:
@@ -433,16 +449,42 @@ class Viewer:
                         return
                     view.drawing = Drawing(client.scene, s.scene, s.motion, frame=s.frame())
                     view.revision = s.revision
-                    cam = s.scene.camera
-                    if cam is not None and not view.gui.get("_camera_set"):
-                        client.camera.position = cam.position
-                        client.camera.look_at = cam.look_at
-                        client.camera.up_direction = cam.up
-                        view.gui["_camera_set"] = True
+                    if view.framed_scene != s.scene:  # its first scene, or another model's
+                        self._frame(view)
                     self._message(view)
                     self._update_gui(view, force=True)
             except Exception:  # a client that left while being drawn
                 log.debug("3D view: could not draw for client %d", client.client_id, exc_info=True)
+
+    def _frame(self, view: _ClientView) -> None:
+        """Place a client's camera so its whole scene is in view (caller holds ``view.lock``)."""
+        s, client = view.session, view.client
+        if s is None or s.scene is None or s.motion is None:
+            return
+        aspect = _aspect(client)
+        try:
+            pose = frame_scene(s.scene, s.motion, aspect=aspect)
+            _apply_camera(client, pose)
+        except (ValueError, FloatingPointError):  # a camera viser refuses: keep the one it has, draw on
+            log.info("3D view: could not frame the scene for client %d", client.client_id, exc_info=True)
+            return
+        view.framed_scene, view.framed, view.framed_aspect = s.scene, pose, aspect
+
+    def _camera_changed(self, view: _ClientView) -> None:
+        """A client's camera moved or its view changed shape: frame again when the shape changed
+        and the camera is still where the framing put it (nobody turned or zoomed it)."""
+        pose = view.framed
+        if pose is None or abs(_aspect(view.client) / view.framed_aspect - 1) < REFRAME_ASPECT:
+            return
+        if not _camera_at(view.client, pose) or not view.lock.acquire(blocking=False):
+            return
+        try:
+            with view.client.atomic():
+                self._frame(view)
+        except Exception:  # a client that left meanwhile
+            log.debug("3D view: could not frame client %d", view.client.client_id, exc_info=True)
+        finally:
+            view.lock.release()
 
     # -- controls (client.gui) ------------------------------------------------------------------
 
@@ -600,6 +642,52 @@ class Viewer:
                 self._update_gui(view, force=True)
 
 
+def _aspect(client) -> float:
+    """A client's view width over height (4/3 until its browser has said)."""
+    try:
+        aspect = float(client.camera.aspect)
+    except (AssertionError, ZeroDivisionError, ValueError):
+        return 4 / 3
+    return aspect if math.isfinite(aspect) and aspect > 0 else 4 / 3
+
+
+def _camera_at(client, pose: CameraPose) -> bool:
+    """Is the client's camera where ``pose`` put it (to a thousandth of the viewing distance)?"""
+    try:
+        position, look_at = np.asarray(client.camera.position), np.asarray(client.camera.look_at)
+    except AssertionError:
+        return False
+    tol = 1e-3 * pose.distance
+    return bool(np.linalg.norm(position - pose.position) < tol and np.linalg.norm(look_at - pose.look_at) < tol)
+
+
+def _apply_camera(client, pose: CameraPose) -> None:
+    """Move a client's camera to ``pose`` (viser's per-client camera API: up, then position, then
+    look-at, as the position setter drags the look-at along) and make it the client's *Reset View*
+    target (viser's initial-camera messages, sent to this client alone)."""
+    cam = client.camera
+    cam.fov = pose.fov
+    cam.near, cam.far = pose.near, pose.far
+    cam.up_direction = pose.up
+    cam.position = pose.position
+    cam.look_at = pose.look_at
+    try:
+        from viser import _messages as msgs
+
+        for message in (
+            msgs.SetCameraUpDirectionMessage(pose.up, initial=True),
+            msgs.SetCameraPositionMessage(pose.position, initial=True),
+            msgs.SetCameraLookAtMessage(pose.look_at, initial=True),
+            msgs.SetCameraFovMessage(pose.fov, initial=True),
+        ):
+            # viser's buffer keeps one message per key (the class name): give these keys of their
+            # own, or each would replace the live message of its kind queued just before.
+            object.__setattr__(message, "_cached_redundancy_key", f"bondstudio-reset:{type(message).__name__}")
+            client._websock_connection.queue_message(message)
+    except (AttributeError, ImportError, TypeError):  # another viser: Reset View keeps its default
+        log.debug("3D view: cannot set the Reset View target", exc_info=True)
+
+
 def _speed_option(speed: float) -> str:
     return min(SPEEDS, key=lambda o: abs(float(o) - speed))
 
@@ -664,10 +752,11 @@ def export_recording(
         server.gui.configure_theme(show_share_button=False)
         serializer = server.get_scene_serializer()
         drawing = Drawing(server.scene, scene, m, frame=0)
-        if scene.camera is not None:
-            server.initial_camera.position = scene.camera.position
-            server.initial_camera.look_at = scene.camera.look_at
-            server.initial_camera.up = scene.camera.up
+        pose = frame_scene(scene, m, aspect=EXPORT_ASPECT)
+        server.initial_camera.up = pose.up
+        server.initial_camera.position = pose.position
+        server.initial_camera.look_at = pose.look_at
+        server.initial_camera.fov = pose.fov
         for t in frame_times(float(m.t[-1]), speed, fps):
             drawing.show(m.index(float(t)))
             serializer.insert_sleep(float(1.0 / fps))
