@@ -45,6 +45,7 @@ def _routers() -> list:
         classroom,
         elements,
         library,
+        linearize,
         live,
         models,
         modules,
@@ -62,7 +63,7 @@ def _routers() -> list:
         models.router,
         live.router,
         viewer.router,
-    ] + [power.router, study.router, classroom.router, modules.router]
+    ] + [power.router, study.router, classroom.router, modules.router, linearize.router]
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:

@@ -117,6 +117,22 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/linearize": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["linearize_model"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/models": {
         parameters: {
             query?: never;
@@ -444,6 +460,12 @@ export interface components {
         } & {
             [key: string]: unknown;
         };
+        AtTime: {
+            /** @default false */
+            equilibrium: boolean;
+            /** @default 0 */
+            t: number;
+        };
         AxisIn: {
             count?: number | null;
             parameter: string;
@@ -660,6 +682,12 @@ export interface components {
         FixesResponse: {
             fixes: components["schemas"]["Fix"][];
         };
+        FrequenciesIn: {
+            /** @default 200 */
+            count: number;
+            start?: number | null;
+            stop?: number | null;
+        };
         GraphSketch: {
             bonds: [
                 number,
@@ -743,6 +771,37 @@ export interface components {
             sketch: components["schemas"]["GraphSketch"];
             title: string;
         };
+        LinearizeRequest: {
+            at?: components["schemas"]["AtTime"] | "equilibrium";
+            frequencies?: components["schemas"]["FrequenciesIn"];
+            inputs?: string[];
+            model: components["schemas"]["ModelDocument"];
+            outputs?: string[];
+            parameters?: {
+                [key: string]: number;
+            };
+        };
+        LinearizeResponse: {
+            A: number[][];
+            at: components["schemas"]["PointOut"];
+            B: number[][];
+            C: number[][];
+            D: number[][];
+            eigenvalues: [
+                number,
+                number
+            ][];
+            frequency: number[];
+            inputs: string[];
+            /** @enum {string} */
+            jacobian: "exact" | "finite-differences";
+            modes: components["schemas"]["ModeOut"][];
+            notes: components["schemas"]["NoteOut"][];
+            outputs: string[];
+            responses: components["schemas"]["ResponseOut"][];
+            states: string[];
+            time_scales: components["schemas"]["TimeScalesOut"];
+        };
         Link: {
             id: string;
             joint?: components["schemas"]["Joint"] | null;
@@ -808,6 +867,24 @@ export interface components {
              */
             version: 2;
         };
+        ModeOut: {
+            damped_frequency: number;
+            damping: number | null;
+            eigenvalue: [
+                number,
+                number
+            ];
+            frequency: number;
+            participation: {
+                [key: string]: number;
+            };
+            shape: {
+                [key: string]: [
+                    number,
+                    number
+                ];
+            };
+        };
         ModeRequest: {
             /** @default 0.2 */
             amplitude: number;
@@ -830,6 +907,20 @@ export interface components {
                     number
                 ];
             };
+            state?: {
+                [key: string]: number;
+            } | null;
+        };
+        NoteOut: {
+            bonds: string[];
+            code: string;
+            elements: string[];
+            field?: string | null;
+            hint?: string | null;
+            message: string;
+            severity: string;
+        } & {
+            [key: string]: unknown;
         };
         Observer: {
             /** @default  */
@@ -884,6 +975,12 @@ export interface components {
             figure?: string | null;
             signals: string[];
             title: string;
+        };
+        PointOut: {
+            state: {
+                [key: string]: number;
+            };
+            t: number;
         };
         PointsSpec: {
             default: {
@@ -999,6 +1096,21 @@ export interface components {
         };
         RenameModel: {
             name: string;
+        };
+        ResponseOut: {
+            gain: number | null;
+            input: string;
+            magnitude: (number | null)[];
+            output: string;
+            phase: (number | null)[];
+            poles: [
+                number,
+                number
+            ][];
+            zeros: [
+                number,
+                number
+            ][];
         };
         ResultIn: {
             series: {
@@ -1270,6 +1382,10 @@ export interface components {
             /** @default false */
             playing: boolean | null;
             time: number;
+        };
+        TimeScalesOut: {
+            fastest: number | null;
+            slowest: number | null;
         };
         ValidateResponse: {
             diagnostics: components["schemas"]["Diagnostic"][];
@@ -1623,6 +1739,61 @@ export interface operations {
                 };
             };
             422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    linearize_model: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["LinearizeRequest"];
+            };
+        };
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["LinearizeResponse"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            503: {
                 headers: {
                     [name: string]: unknown;
                 };
