@@ -151,6 +151,12 @@ class Submodel(_Strict):
     ports: dict[Identifier, Port] = Field(default_factory=dict)
 
 
+#: The physical domain a document's bonds are in: the editor shows efforts, flows and element
+#: parameters in its units (rotation: N·m and rad/s, ...); "generic" shows the derived names
+#: (effort*time/flow). Never read by the engine.
+Domain = Literal["generic", "rotation", "translation", "electrical", "hydraulic"]
+
+
 class ModelDocument(_Strict):
     """A whole model document (format ``bondstudio-model``, version 2)."""
 
@@ -167,6 +173,11 @@ class ModelDocument(_Strict):
         default_factory=dict, description="Submodels used by elements of type 'module'."
     )
     simulation: Simulation = Field(default_factory=Simulation)
+    domain: Domain = Field(
+        default="generic",
+        description="The physical domain whose units the editor shows (rotation: N·m, rad/s; translation: N, "
+        "m/s; electrical: V, A; hydraulic: Pa, m³/s); 'generic' for derived names. Never read by the engine.",
+    )
     plots: list[Plot] = Field(default_factory=list)
     layout: dict[str, Any] = Field(
         default_factory=dict, description="Editor-only data (positions); never read by the engine."

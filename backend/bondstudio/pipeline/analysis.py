@@ -103,7 +103,7 @@ _LOCK = threading.Lock()
 def topology_key(doc: ModelDocument) -> str:
     """A hash of everything the equations depend on: not parameter numbers, layout or text."""
     data = doc.to_json_dict()
-    for key in ("name", "description", "layout", "plots", "simulation"):
+    for key in ("name", "description", "layout", "plots", "simulation", "domain"):
         data.pop(key, None)
     # a parameter's number stays out (a slider pull re-uses the analysis), its expression does
     # not: expressions are checked when the graph is built

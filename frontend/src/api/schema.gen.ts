@@ -838,6 +838,11 @@ export interface components {
             bonds?: components["schemas"]["Bond"][];
             /** @default  */
             description: string;
+            /**
+             * @default generic
+             * @enum {string}
+             */
+            domain: "generic" | "rotation" | "translation" | "electrical" | "hydraulic";
             elements?: components["schemas"]["Element"][];
             /**
              * @default bondstudio-model

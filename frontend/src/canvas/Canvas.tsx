@@ -16,8 +16,9 @@ import {
 } from "@xyflow/react";
 import "@xyflow/react/dist/style.css";
 import { memo, useCallback, useEffect, useMemo, useRef, useState, type ComponentType } from "react";
-import { addBond, addElement, CommandError, GRID, moveElements } from "../core/commands";
-import type { Point } from "../core/document";
+import { addBond, addElement, CommandError, GRID, moveElements, snap } from "../core/commands";
+import { positionOf, type ModelDocument, type Point } from "../core/document";
+import { freeSpot } from "../core/layout";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 import { BondEdgeView } from "./BondEdgeView";
@@ -43,6 +44,25 @@ const edgeTypes = { bond: BondEdgeView };
 
 /** Offset from the drop point to a new node's top-left corner, so it lands centred. */
 const DROP_OFFSET = { x: 2 * GRID, y: GRID };
+
+/** A box's size on the canvas before it is measured (document units): a junction, or an element. */
+const UNMEASURED = { junction: { width: 32, height: 32 }, element: { width: 76, height: 36 } };
+
+/**
+ * Where an element dropped at `at` (document units, snapped) goes: there, or the nearest free
+ * grid point when its box would cover another element's (core/layout.ts freeSpot).
+ */
+function dropSpot(doc: ModelDocument, type: string, at: Point, measured: Record<string, { width: number; height: number }>): Point {
+  const sizeOf = (id: string, t: string) => {
+    const m = own(measured, id);
+    return m ? { width: m.width / LAYOUT_SCALE, height: m.height / LAYOUT_SCALE } : t === "0" || t === "1" ? UNMEASURED.junction : UNMEASURED.element;
+  };
+  const taken = doc.elements.flatMap((e) => {
+    const p = positionOf(doc, e.id);
+    return p ? [{ ...p, ...sizeOf(e.id, e.type) }] : [];
+  });
+  return freeSpot({ ...at, ...sizeOf("", type) }, taken, GRID, 6);
+}
 
 interface Connecting {
   from: string;
@@ -212,7 +232,8 @@ function CanvasInner({ store, onReady, overlay: Overlay }: CanvasProps) {
     try {
       const id = store.apply(`Add ${type}`, (d) => {
         const p = fromFlow(at);
-        const r = addElement(d, library, type, { x: p.x - DROP_OFFSET.x, y: p.y - DROP_OFFSET.y });
+        const spot = dropSpot(d, type, snap({ x: p.x - DROP_OFFSET.x, y: p.y - DROP_OFFSET.y }), measured);
+        const r = addElement(d, library, type, spot);
         return { doc: r.doc, result: r.id };
       });
       if (id) store.select({ elements: [id] });
@@ -258,13 +279,14 @@ function CanvasInner({ store, onReady, overlay: Overlay }: CanvasProps) {
         onNodesChange={onNodesChange}
         onEdgesChange={onEdgesChange}
         onPaneClick={onPaneClick}
-        onNodeDoubleClick={(_, node) => node.type === "module" && store.openModuleView([node.id])}
+        onNodeDoubleClick={(_, node) => (node.type === "module" ? store.openModuleView([node.id]) : store.inspect(node.id))}
         nodesConnectable={false}
         snapToGrid
         snapGrid={[GRID * LAYOUT_SCALE, GRID * LAYOUT_SCALE]}
         deleteKeyCode={null}
         selectionKeyCode="Shift"
         multiSelectionKeyCode={["Control", "Meta", "Shift"]}
+        zoomOnDoubleClick={false}
         minZoom={0.2}
         maxZoom={4}
         proOptions={{ hideAttribution: true }}

@@ -23,6 +23,7 @@ import {
   type Value,
   LATEST_VERSION,
 } from "./document";
+import type { Domain } from "./domains";
 import { CommandError } from "./errors";
 import { dict, dictOf, hasOwn, own } from "./keys";
 import { defaultParameters, isModuleType, isTwoPort, type Library } from "./library";
@@ -382,6 +383,11 @@ export function pasteItems(
 /** Rename the model. */
 export function setName(doc: ModelDocument, name: string): ModelDocument {
   return name === doc.name ? doc : { ...doc, name };
+}
+
+/** Choose the document's physical domain: the units its efforts, flows and parameters are shown in. */
+export function setDomain(doc: ModelDocument, domain: Domain): ModelDocument {
+  return doc.domain === domain ? doc : { ...doc, domain };
 }
 
 /** Replace the default plots. */

@@ -7,6 +7,7 @@
  */
 
 import type { IntegratorName } from "../api/wire";
+import type { Domain } from "./domains";
 import { own } from "./keys";
 
 /** A number, or an expression in the safe expression language. */
@@ -127,6 +128,8 @@ export interface ModelDocument {
   observers: Observer[];
   outputs: Record<string, Output>;
   simulation: Simulation;
+  /** The physical domain whose units the editor shows (core/domains.ts); absent: "generic". */
+  domain?: Domain;
   plots: Plot[];
   layout: Layout;
   /** Submodels used by elements of type `module` (kept as they are; the editor does not edit them). */

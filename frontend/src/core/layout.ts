@@ -268,3 +268,32 @@ export function layeredLayout(nodes: LayoutNode[], edges: LayoutEdge[], options:
   const width = count ? columnX[count - 1] + columnWidth[count - 1] : 0;
   return { positions, bends, columns, width, height: Number.isFinite(maxY) ? maxY - top : 0 };
 }
+
+/** A node's box for placement: its top-left corner and its size. */
+export interface PlacedBox {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+function overlaps(a: PlacedBox, b: PlacedBox, gap: number): boolean {
+  return a.x < b.x + b.width + gap && b.x < a.x + a.width + gap && a.y < b.y + b.height + gap && b.y < a.y + a.height + gap;
+}
+
+/**
+ * Where a dropped node goes: `want` (its top-left corner) when its box there keeps `gap` clear
+ * of every box in `taken`, else the nearest free point of the grid of `step` around it (the
+ * nearest first; at equal distance the one above, then to the left). Pure: a drop on another
+ * element lands beside it, never over it. Past `reach` steps away it gives `want` back.
+ */
+export function freeSpot(want: PlacedBox, taken: PlacedBox[], step: number, gap = 0, reach = 30): { x: number; y: number } {
+  const candidates: { dx: number; dy: number; d: number }[] = [];
+  for (let dy = -reach; dy <= reach; dy++) for (let dx = -reach; dx <= reach; dx++) candidates.push({ dx, dy, d: dx * dx + dy * dy });
+  candidates.sort((a, b) => a.d - b.d || a.dy - b.dy || a.dx - b.dx);
+  for (const c of candidates) {
+    const box = { ...want, x: want.x + c.dx * step, y: want.y + c.dy * step };
+    if (!taken.some((t) => overlaps(box, t, gap))) return { x: box.x, y: box.y };
+  }
+  return { x: want.x, y: want.y };
+}

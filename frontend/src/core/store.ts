@@ -89,6 +89,11 @@ export interface EditorState {
   undoLabel?: string;
   redoLabel?: string;
   /**
+   * Asks the inspector to focus an element's main field (a double-click on it): `n` counts the
+   * requests, so the same element asked twice is focused twice.
+   */
+  focusRequest?: { element: string; n: number } | null;
+  /**
    * Counts `load`s: a document opened again (the same library model, a revision of the same
    * shape) has the same analysis key as the one before, yet its analysis was cleared, so the
    * engine sync (api/sync.ts) asks again when this changes.
@@ -312,6 +317,12 @@ export class EditorStore {
     const cur = this.state.selection;
     if (same(cur.elements, next.elements) && same(cur.bonds, next.bonds)) return;
     this.set({ selection: next });
+  }
+
+  /** Select an element and ask the inspector to focus its main field (a double-click on it). */
+  inspect(id: string): void {
+    this.select({ elements: [id] });
+    this.set({ focusRequest: { element: id, n: (this.state.focusRequest?.n ?? 0) + 1 } });
   }
 
   /**

@@ -4,7 +4,7 @@
  * form while the model is read-only.
  */
 
-import { useEffect, useState, type ReactNode } from "react";
+import { useEffect, useRef, useState, type ReactNode } from "react";
 import type { Diagnostic } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -18,12 +18,20 @@ export interface FieldProps {
   problems?: Diagnostic[];
   onCommit: (text: string) => void;
   description?: string;
+  /** When it changes to a number, the field takes the focus with its text selected (a double-click on the element). */
+  focusToken?: number;
 }
 
 /** A text field that commits on Enter or when it loses focus (one edit, one undo step). */
-export function Field({ label, value, unit, testid, placeholder, problems, onCommit, description }: FieldProps) {
+export function Field({ label, value, unit, testid, placeholder, problems, onCommit, description, focusToken }: FieldProps) {
   const [text, setText] = useState(value);
+  const input = useRef<HTMLInputElement>(null);
   useEffect(() => setText(value), [value]);
+  useEffect(() => {
+    if (focusToken === undefined) return;
+    input.current?.focus();
+    input.current?.select();
+  }, [focusToken]);
   const commit = () => {
     if (text !== value) onCommit(text);
   };
@@ -33,6 +41,7 @@ export function Field({ label, value, unit, testid, placeholder, problems, onCom
       <span className="bs-field-label">{label}</span>
       <span className="bs-field-input">
         <input
+          ref={input}
           data-testid={testid}
           value={text}
           placeholder={placeholder}

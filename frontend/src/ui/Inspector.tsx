@@ -1,15 +1,19 @@
-import { memo } from "react";
+import { memo, useRef } from "react";
 import {
   renameElement,
   reverseBonds,
+  setDomain,
   setElementInitial,
   setElementLabel,
   setElementParameter,
+  setModelParameter,
   setName,
   swapPorts,
 } from "../core/commands";
-import { INTEGRATORS, integratorNamed } from "../api/wire";
-import { findBond, findElement, formatValue, parseValue, type Value } from "../core/document";
+import { INTEGRATORS, integratorNamed, type Diagnostic } from "../api/wire";
+import { findBond, findElement, formatValue, parseValue, type Parameter, type ParameterValue, type Value } from "../core/document";
+import { DOMAINS, domainOf, domainUnit, isDomain, stateUnit } from "../core/domains";
+import { offeredParameter, unknownNames } from "../core/newParameter";
 import { parameterGroups, type ElementType } from "../core/library";
 import { own } from "../core/keys";
 import { isModule } from "../core/modules";
@@ -23,14 +27,49 @@ import { ChartView } from "./Plots";
 
 const plural = (n: number, word: string) => `${n} ${word}${n === 1 ? "" : "s"}`;
 
+/**
+ * Under a field that names parameters no one has defined: a button per name, "create parameter
+ * F0", which adds it (with the unit and slider range `make` gives it) as one undo step.
+ */
+function CreateParameters({ store, problems, known, make }: { store: EditorStore; problems: Diagnostic[]; known: Record<string, Parameter>; make: (name: string) => Parameter }) {
+  const names = unknownNames(problems, known);
+  if (names.length === 0) return null;
+  return (
+    <div className="bs-create-parameters">
+      {names.map((name) => (
+        <button
+          key={name}
+          type="button"
+          className="bs-create-parameter"
+          data-testid="create-parameter"
+          data-name={name}
+          onClick={() => store.edit(`Create parameter ${name}`, (d) => setModelParameter(d, name, make(name)))}
+        >
+          create parameter <code>{name}</code>
+        </button>
+      ))}
+    </div>
+  );
+}
+
 function ElementForm({ store, id }: { store: EditorStore; id: string }) {
-  const { doc, library, analysis } = useEditorSelector(store, (s) => ({ doc: s.doc, library: s.library, analysis: s.analysis }));
+  const { doc, library, analysis, focus } = useEditorSelector(store, (s) => ({ doc: s.doc, library: s.library, analysis: s.analysis, focus: s.focusRequest }));
+  /** The number each field held before a name was typed over it (`${id} ${field}`): a new parameter's value. */
+  const replaced = useRef(new Map<string, ParameterValue>());
   const element = findElement(doc, id);
   if (!element) return null;
   if (isModule(element, library)) return <ModuleForm store={store} id={id} />;
   const spec: ElementType | undefined = own(library, element.type);
   const diags = analysis?.diagnostics;
   const params = element.parameters ?? {};
+  const domain = domainOf(doc);
+  const focusToken = focus && focus.element === id ? focus.n : undefined;
+  const groups = spec ? parameterGroups(spec) : [];
+  const remember = (field: string, old: ParameterValue | null | undefined) => {
+    if (typeof old === "number") replaced.current.set(`${id} ${field}`, old);
+  };
+  const offer = (field: string, text: string, unit: string | undefined, fallback: ParameterValue | null | undefined) => (name: string) =>
+    offeredParameter({ name, text, unit, domain, replaced: replaced.current.get(`${id} ${field}`) ?? fallback, usedBy: `${id} ${field.replace(/_/g, " ")}` });
   return (
     <div className="bs-inspector" data-testid="inspector" data-element={id}>
       <h3>
@@ -42,6 +81,7 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
           label="id"
           testid="field-id"
           value={element.id}
+          focusToken={groups.length === 0 ? focusToken : undefined}
           description="Name used in expressions (e.g. JA.f) and on the canvas when there is no label"
           onCommit={(t) => {
             store.edit("Rename element", (d) => renameElement(d, id, t.trim()));
@@ -59,8 +99,10 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
           />
         )}
         {spec &&
-          parameterGroups(spec).map((group) => {
-            const active = group.find((p) => params[p.name] !== undefined) ?? group[0];
+          groups.map((group, index) => {
+            const active = group.find((p) => own(params, p.name) !== undefined) ?? group[0];
+            const problems = fieldProblems(diags, id, active.name);
+            const text = formatValue(own(params, active.name));
             return (
               <div key={group.map((g) => g.name).join("|")} className="bs-param-group">
                 {group.length > 1 && (
@@ -83,26 +125,43 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
                 <Field
                   label={active.name.replace(/_/g, " ")}
                   testid={`param-${active.name}`}
-                  value={formatValue(params[active.name])}
-                  unit={active.unit}
+                  value={text}
+                  unit={domainUnit(active.unit, domain)}
+                  focusToken={index === 0 ? focusToken : undefined}
                   description={active.description + (active.variables.length ? ` Variables: ${active.variables.join(", ")}.` : "")}
                   placeholder={active.default !== undefined && active.default !== null ? String(active.default) : ""}
-                  problems={fieldProblems(diags, id, active.name)}
-                  onCommit={(t) => store.edit(`Set ${active.name}`, (d) => setElementParameter(d, library, id, active.name, parseValue(t)))}
+                  problems={problems}
+                  onCommit={(t) => {
+                    remember(active.name, own(params, active.name));
+                    store.edit(`Set ${active.name}`, (d) => setElementParameter(d, library, id, active.name, parseValue(t)));
+                  }}
                 />
+                <CreateParameters store={store} problems={problems} known={doc.parameters} make={offer(active.name, text, active.unit, active.default)} />
               </div>
             );
           })}
         {spec?.state && (
-          <Field
-            label={`initial ${spec.state}`}
-            testid="field-initial"
-            value={formatValue(element.initial)}
-            placeholder="0"
-            problems={fieldProblems(diags, id, "initial")}
-            description={`Initial ${spec.state === "p" ? "momentum" : "displacement"} of the state`}
-            onCommit={(t) => store.edit("Set initial state", (d) => setElementInitial(d, id, parseValue(t) as Value | Value[] | ""))}
-          />
+          <>
+            <Field
+              label={`initial ${spec.state}`}
+              testid="field-initial"
+              value={formatValue(element.initial)}
+              unit={domain === "generic" ? undefined : stateUnit(spec.state, domain)}
+              placeholder="0"
+              problems={fieldProblems(diags, id, "initial")}
+              description={`Initial ${spec.state === "p" ? "momentum" : "displacement"} of the state`}
+              onCommit={(t) => {
+                remember("initial", typeof element.initial === "number" ? element.initial : null);
+                store.edit("Set initial state", (d) => setElementInitial(d, id, parseValue(t) as Value | Value[] | ""));
+              }}
+            />
+            <CreateParameters
+              store={store}
+              problems={fieldProblems(diags, id, "initial")}
+              known={doc.parameters}
+              make={offer("initial", formatValue(element.initial), spec.state === "p" ? "effort*time" : "flow*time", null)}
+            />
+          </>
         )}
         {spec && spec.ports.length >= 2 && (
           <p className="bs-ports" data-testid="ports">
@@ -201,17 +260,44 @@ function ModelForm({ store }: { store: EditorStore }) {
             else store.notify("points must be a whole number from 2", "error");
           }}
         />
-        <Field
-          label="method"
-          testid="field-method"
-          value={doc.simulation.method}
-          description={`Integrator: ${INTEGRATORS.join(", ")}`}
-          onCommit={(t) => {
-            const method = integratorNamed(t.trim());
-            if (method) store.edit("Set method", (d) => ({ ...d, simulation: { ...d.simulation, method } }));
-            else store.notify(`method must be one of ${INTEGRATORS.join(", ")}`, "error");
-          }}
-        />
+        <label className="bs-field" title="The integrator a run uses">
+          <span className="bs-field-label">method</span>
+          <span className="bs-field-input">
+            <select
+              data-testid="field-method"
+              value={doc.simulation.method}
+              onChange={(e) => {
+                const method = integratorNamed(e.target.value);
+                if (method) store.edit("Set method", (d) => ({ ...d, simulation: { ...d.simulation, method } }));
+              }}
+            >
+              {INTEGRATORS.map((m) => (
+                <option key={m} value={m}>
+                  {m}
+                </option>
+              ))}
+            </select>
+          </span>
+        </label>
+        <label className="bs-field" title="The physical domain of the bonds: the units efforts, flows and element parameters are shown in">
+          <span className="bs-field-label">domain</span>
+          <span className="bs-field-input">
+            <select
+              data-testid="field-domain"
+              value={domainOf(doc)}
+              onChange={(e) => {
+                const domain = e.target.value;
+                if (isDomain(domain)) store.edit("Set domain", (d) => setDomain(d, domain));
+              }}
+            >
+              {DOMAINS.map((d) => (
+                <option key={d.domain} value={d.domain}>
+                  {d.label}
+                </option>
+              ))}
+            </select>
+          </span>
+        </label>
       </Locked>
       <p className="bs-muted">Select an element or a bond to edit it. {doc.description}</p>
     </div>
