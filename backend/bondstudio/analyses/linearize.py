@@ -486,6 +486,7 @@ def _namer(system: EquationSystem) -> Callable[[Node], str]:
         if not el.spec.is_junction:
             for a in el.attachments:
                 owner.setdefault(a.bond, el.id)
+    junction = system.display_junctions  # a junction's common variable: ds1.f
     states = {st.key: st.name for st in system.states}
 
     def word(key: str) -> str:
@@ -493,7 +494,7 @@ def _namer(system: EquationSystem) -> Callable[[Node], str]:
         if key in states:
             return states[key]
         if kind in ("e", "f"):
-            return f"{owner.get(rest, rest)}.{kind}"
+            return f"{owner.get(rest) or junction.get(key) or rest}.{kind}"
         if kind in ("par", "out", "obs"):
             return rest
         return key
@@ -545,6 +546,8 @@ def linearize(
     settings, the given parameters); the API passes one within its limits. Raises ModelError for
     a model that cannot run, an unknown input or output, or a point with no equilibrium.
     """
+    if method not in ("exact", "finite-differences"):
+        raise ValueError(f"method must be 'exact' or 'finite-differences', not {method!r}")
     at = at or OperatingPoint()
     _check_point(at)
     analyze(doc).simulable()
