@@ -64,3 +64,40 @@ def test_unknown_input_output_and_bad_points_are_named(client):
         client.post("/api/linearize", json=body(frequencies={"count": 10**7})), 422, field="frequencies.count"
     )
     assert_problem(client.post("/api/linearize", json=body(parameters={"nope": 1})), 422, field="parameters.nope")
+
+
+# -- the live channel ---------------------------------------------------------------------------
+
+
+def test_the_live_channel_linearises_beside_a_run(client):
+    ask = {"inputs": ["F"], "outputs": ["K.q"], "at": "equilibrium", "frequencies": {"start": 1, "stop": 100, "count": 20}}
+    with client.websocket_connect("/api/live") as ws:
+        ws.send_json({"type": "simulate", "id": 1, "model": fixture_model(), "points": 11, "series": ["K.q"], "linearize": ask})
+        first = ws.receive_json()
+        assert first["type"] == "result" and len(first["series"]["K.q"]) == 11
+        (mode,) = first["linearization"]["modes"]
+        assert math.isclose(mode["frequency"], math.sqrt(K / M))
+        # a slider pull: the same linearisation with the new stiffness
+        ws.send_json({"type": "simulate", "id": 2, "parameters": {"k": 400}, "points": 11, "linearize": ask})
+        second = ws.receive_json()
+        assert math.isclose(second["linearization"]["modes"][0]["frequency"], 20.0)
+        # an old message, without linearize, is answered as before
+        ws.send_json({"type": "simulate", "id": 3, "points": 11, "series": ["K.q"]})
+        third = ws.receive_json()
+        assert third["type"] == "result" and "linearization" not in third
+
+
+def test_a_failed_linearisation_keeps_the_run_and_names_the_fault(client):
+    with client.websocket_connect("/api/live") as ws:
+        ws.send_json({"type": "simulate", "id": 1, "model": fixture_model(), "points": 11, "linearize": {"inputs": ["K"]}})
+        answer = ws.receive_json()
+    assert answer["type"] == "result" and answer["linearization"] is None and answer["series"]
+    (problem,) = answer["linearization_detail"]
+    assert problem["code"] == "not-a-source" and problem["field"] == "inputs[0]"
+
+
+def test_a_malformed_linearize_field_is_an_error_naming_it(client):
+    with client.websocket_connect("/api/live") as ws:
+        ws.send_json({"type": "simulate", "id": 1, "model": fixture_model(), "linearize": {"frequencies": {"count": 10**6}}})
+        answer = ws.receive_json()
+    assert answer["type"] == "error" and any("frequencies.count" in (p["field"] or "") for p in answer["detail"]), answer

@@ -50,7 +50,39 @@ class FrequenciesIn(_Request):
         return FrequencyGrid(self.start, self.stop, self.count)
 
 
-class LinearizeRequest(_Request):
+class LinearizeOptions(_Request):
+    """What to linearise about and for: inputs, outputs, the operating point, the frequencies
+    (the live channel's ``linearize`` field; ``POST /api/linearize`` adds the model)."""
+
+    inputs: list[SeriesName] = Field(
+        default_factory=list, max_length=MAX_INPUTS, description="Source elements (Se, Sf): their effort or flow."
+    )
+    outputs: list[SeriesName] = Field(
+        default_factory=list,
+        max_length=MAX_OUTPUTS,
+        description='Result series: states, outputs, BOND.e, BOND.f, e.g. ["thetaP", "b3.e"].',
+    )
+    at: At = Field(
+        default_factory=AtTime,
+        description='{"t": T} (default t = 0), {"t": T, "equilibrium": true} or "equilibrium" (t = 0).',
+    )
+    frequencies: FrequenciesIn = Field(default_factory=FrequenciesIn)
+
+    def point(self) -> OperatingPoint:
+        return OperatingPoint(float(self.at.t), self.at.equilibrium)
+
+    def arguments(self, parameters: dict[str, float]) -> dict[str, Any]:
+        """The engine's keyword arguments, with these parameter overrides."""
+        return {
+            "parameters": dict(parameters),
+            "inputs": list(self.inputs),
+            "outputs": list(self.outputs),
+            "at": self.point(),
+            "frequencies": self.frequencies.grid(),
+        }
+
+
+class LinearizeRequest(LinearizeOptions):
     """A model to linearise, the sources taken as inputs, the series taken as outputs and where."""
 
     model_config = ConfigDict(
@@ -70,22 +102,6 @@ class LinearizeRequest(_Request):
 
     model: ModelIn
     parameters: dict[str, Number] = Field(default_factory=dict, description='Parameters to override: {"Ks1": 2000}.')
-    inputs: list[SeriesName] = Field(
-        default_factory=list, max_length=MAX_INPUTS, description="Source elements (Se, Sf): their effort or flow."
-    )
-    outputs: list[SeriesName] = Field(
-        default_factory=list,
-        max_length=MAX_OUTPUTS,
-        description='Result series: states, outputs, BOND.e, BOND.f, e.g. ["thetaP", "b3.e"].',
-    )
-    at: At = Field(
-        default_factory=AtTime,
-        description='{"t": T} (default t = 0), {"t": T, "equilibrium": true} or "equilibrium" (t = 0).',
-    )
-    frequencies: FrequenciesIn = Field(default_factory=FrequenciesIn)
-
-    def point(self) -> OperatingPoint:
-        return OperatingPoint(float(self.at.t), self.at.equilibrium)
 
 
 Complex = tuple[float, float]
@@ -158,14 +174,3 @@ class LinearizeResponse(BaseModel):
     responses: list[ResponseOut]
     time_scales: TimeScalesOut
     notes: list[NoteOut]
-
-
-def linearize_arguments(body: Any) -> dict[str, Any]:
-    """The engine's keyword arguments from a validated request (HTTP or live channel)."""
-    return {
-        "parameters": dict(body.parameters),
-        "inputs": list(body.inputs),
-        "outputs": list(body.outputs),
-        "at": body.point(),
-        "frequencies": body.frequencies.grid(),
-    }

@@ -9,7 +9,7 @@ from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.schemas_linearize import LinearizeRequest, LinearizeResponse, linearize_arguments
+from bondstudio.api.schemas_linearize import LinearizeRequest, LinearizeResponse
 from bondstudio.services.linearizing import linearize_within_limits
 from bondstudio.services.running import dumps, run_heavy
 
@@ -39,5 +39,5 @@ async def linearize_model(body: LinearizeRequest, request: Request, services: Se
 
 def _linearize(body: LinearizeRequest, services: Services) -> Response:
     doc = read_model(body.model, services.settings)
-    data = linearize_within_limits(services, doc, **linearize_arguments(body))
+    data = linearize_within_limits(services, doc, **body.arguments(body.parameters))
     return Response(dumps(data), media_type="application/json")

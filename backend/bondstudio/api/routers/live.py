@@ -7,7 +7,11 @@ The client sends JSON text messages::
 ``model`` is needed on the first message only; later ones may leave it out to reuse the last
 model sent (a slider pull then sends just ``parameters``). ``t_end``, ``points``, ``method``,
 ``rtol``, ``atol``, ``max_step`` and ``series`` are as for ``POST /api/simulate``; ``id`` is any
-number or string and is echoed back. The server answers each request it runs with::
+number or string and is echoed back. A message may also ask for a linearisation beside the run,
+``"linearize": {"inputs", "outputs", "at", "frequencies"}`` (as for ``POST /api/linearize``, with
+the message's parameters): the result then carries ``linearization`` (that route's answer), or
+``linearization: null`` and ``linearization_detail`` (the problems) when it failed. The server
+answers each request it runs with::
 
     {"type": "result", "id": 7, "t": [...], "series": {...}, "columns": [...], "stats": {...}, "skipped": [5, 6]}
     {"type": "error",  "id": 7, "detail": [{"code", "message", "field", ...}], "skipped": []}
@@ -34,7 +38,9 @@ from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ApiError, Problem, loads_strict, problems_from_validation
 from bondstudio.api.http import same_origin
 from bondstudio.api.schemas import ModelIn, Number, SimulationSettings
+from bondstudio.api.schemas_linearize import LinearizeOptions
 from bondstudio.model import ModelDocument
+from bondstudio.services.linearizing import linearize_within_limits
 from bondstudio.services.running import SimulationOptions, dumps, result_data, run_simulation
 
 log = logging.getLogger("bondstudio.api.live")
@@ -52,6 +58,7 @@ class LiveSimulate(SimulationSettings):
     model: ModelIn | None = None
     parameters: dict[str, Number] = Field(default_factory=dict)
     series: list[str] | None = Field(default=None, max_length=10_000)
+    linearize: LinearizeOptions | None = None
 
 
 class _Session:
@@ -78,9 +85,20 @@ class _Session:
             if self.doc is None:
                 raise ApiError.one(422, "missing-field", "send a model first: this connection has none", field="model")
             result = run_simulation(self.services, self.doc, SimulationOptions.of(req))
-            return {"type": "result", "id": req.id, **result_data(result, req.series)}
+            return {"type": "result", "id": req.id, **result_data(result, req.series), **self.linearization(req)}
         except ApiError as exc:
             return {"type": "error", "id": req.id, "detail": [p.model_dump() for p in exc.problems]}
+
+    def linearization(self, req: LiveSimulate) -> dict[str, Any]:
+        """The linearisation a request asked for beside its run, or the problems that stopped it."""
+        if req.linearize is None or self.doc is None:
+            return {}
+        try:
+            options = req.linearize.arguments(req.parameters)
+            return {"linearization": linearize_within_limits(self.services, self.doc, **options)}
+        except ApiError as exc:
+            detail = [p.model_dump() for p in exc.problems]
+            return {"linearization": None, "linearization_detail": detail}
 
 
 async def _answer(session: _Session, req: LiveSimulate, skipped: list[RequestId]) -> bytes:
