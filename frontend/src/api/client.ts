@@ -66,7 +66,20 @@ export const api = {
   /** The inner graph of a module element (`path`: instances nested inside it, outermost first). */
   moduleInner: (model: ModelDocument, element: string, path: string[] = [], signal?: AbortSignal) =>
     request<InnerGraph>("POST", "/api/modules/inner", { model, element, path }, signal),
-  models: () => request<SavedModelInfo[]>("GET", "/api/models"),
+  /** The saved models (the first page, latest change first); `sketches`: each with a small picture of its graph. */
+  models: (options: { sketches?: boolean; deleted?: boolean } = {}) => {
+    const query = new URLSearchParams();
+    if (options.sketches) query.set("sketches", "true");
+    if (options.deleted) query.set("deleted", "true");
+    const q = query.toString();
+    return request<SavedModelInfo[]>("GET", `/api/models${q ? `?${q}` : ""}`);
+  },
+  /** Give a saved model a new name (no new revision). */
+  renameModel: (id: string, name: string) => request<SavedModelInfo>("PATCH", `/api/models/${encodeURIComponent(id)}`, { name }),
+  /** Move a saved model to the trash (restorable). */
+  deleteModel: (id: string) => request<SavedModelInfo>("DELETE", `/api/models/${encodeURIComponent(id)}`),
+  /** Take a saved model out of the trash. */
+  restoreModel: (id: string) => request<SavedModelInfo>("POST", `/api/models/${encodeURIComponent(id)}/restore`),
   openModel: (id: string) => request<SavedModel>("GET", `/api/models/${encodeURIComponent(id)}`),
   createModel: (model: ModelDocument, name?: string, message = "") =>
     request<SavedModel>("POST", "/api/models", { model, name, message }),

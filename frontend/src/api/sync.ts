@@ -35,6 +35,15 @@ export class EngineSync {
   /** Whether a finished analysis without errors should start a simulation by itself. */
   autoSimulate = false;
 
+  /**
+   * Run the model just opened at once: its first analysis without errors starts one simulation
+   * (a share link, a library model, the tour, a reload); after that, edits follow as usual (a
+   * shown result is kept up to date).
+   */
+  runWhenAnalysed(): void {
+    this.autoSimulate = true;
+  }
+
   constructor(
     private readonly store: EditorStore,
     private readonly client: EngineClient = api,
@@ -97,7 +106,10 @@ export class EngineSync {
       if (seq !== this.analyzeSeq) return;
       this.store.set({ analysis, analysisStatus: "ok" });
       // Once a result is shown, an edit that still analyses fine updates it by itself.
-      if (analysis.ok && (this.autoSimulate || this.store.getState().result)) void this.simulate();
+      if (analysis.ok && (this.autoSimulate || this.store.getState().result)) {
+        this.autoSimulate = false;
+        void this.simulate();
+      }
     } catch (e) {
       if (seq !== this.analyzeSeq) return;
       // A refused model (422) comes with diagnostics naming what is wrong: show them as analysis.

@@ -74,6 +74,9 @@ export type LibraryEntry = S["LibraryEntry"];
 /** A saved model as listed (`GET /api/models`). */
 export type SavedModelInfo = S["SavedModelInfo"];
 
+/** A graph drawn small, with no text: its elements' places and its bonds as indices (`?sketches=true`, the library). */
+export type GraphSketch = S["GraphSketch"];
+
 /** A saved model opened or saved, with its document as the server sends it (read with readDocument). */
 export type SavedModel = S["SavedModelOut"];
 

@@ -11,7 +11,8 @@ import type { EditorStore } from "../core/store";
 import { ActionButton } from "./ActionButton";
 import { BottomTabs } from "./BottomTabs";
 import { Diagnostics } from "./Diagnostics";
-import { downloadDocument, newDocument, OpenDialog, RevisionsDialog, saveToServer, uploadDocument } from "./Documents";
+import { downloadDocument, newDocument, RevisionsDialog, saveToServer, uploadDocument } from "./Documents";
+import { OpenDialog } from "./OpenDialog";
 import { Equations } from "./Equations";
 import { Exercise } from "./Exercise";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -133,6 +134,8 @@ export function App({ store }: { store: EditorStore }) {
   useEffect(() => {
     const draft = openedFromShareLink() ? null : readDraft(window.localStorage);
     if (draft) store.load(draft.doc, { saved: draft.saved, baseline: draft.baseline });
+    // A model restored by a reload runs at once, as one opened from a share link does.
+    if (draft && draft.doc.elements.length > 0) sync.runWhenAnalysed();
     api.elements().then(
       (types) => {
         const { library, order } = indexLibrary(types);
@@ -315,7 +318,7 @@ export function App({ store }: { store: EditorStore }) {
         </aside>
       </main>}
       {help && <HelpOverlay onClose={closeHelp} paletteKeyList={Object.entries(keys)} />}
-      {dialog === "open" && <OpenDialog store={store} onClose={() => setDialog(null)} />}
+      {dialog === "open" && <OpenDialog store={store} sync={sync} onClose={() => setDialog(null)} />}
       {dialog === "revisions" && <RevisionsDialog store={store} onClose={() => setDialog(null)} />}
     </div>
   );

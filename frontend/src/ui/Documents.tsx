@@ -1,6 +1,11 @@
+/**
+ * The document's way in and out: open a library or saved model, save to the server, revisions,
+ * download and upload. (The Open dialog itself is ui/OpenDialog.tsx.)
+ */
 import { useEffect, useState } from "react";
 import { api, ApiError } from "../api/client";
-import type { LibraryEntry, RevisionInfo, SavedModelInfo } from "../api/wire";
+import type { EngineSync } from "../api/sync";
+import type { RevisionInfo } from "../api/wire";
 import { DocumentError, parseDocument, readDocument, serializeDocument } from "../core/convert";
 import { emptyDocument } from "../core/document";
 import type { EditorStore } from "../core/store";
@@ -8,14 +13,16 @@ import { useEditor } from "../hooks/useEditor";
 import { useEscape } from "../hooks/useEscape";
 
 /** Ask before throwing away unsaved changes. */
-function mayDiscard(store: EditorStore): boolean {
+export function mayDiscard(store: EditorStore): boolean {
   return !store.dirty || window.confirm("The model has unsaved changes. Discard them?");
 }
 
-export async function openLibraryModel(store: EditorStore, name: string): Promise<void> {
+/** Open a library model; with `sync`, run it at once (its first analysis without errors simulates, as a share link's does). */
+export async function openLibraryModel(store: EditorStore, name: string, sync?: EngineSync): Promise<void> {
   try {
     const doc = readDocument(await api.libraryModel(name));
     store.load(doc);
+    sync?.runWhenAnalysed();
     store.notify(`Opened library model ${name}`);
   } catch (e) {
     store.notify(`could not open ${name}: ${(e as Error).message}`, "error");
@@ -58,64 +65,6 @@ export async function saveToServer(store: EditorStore): Promise<void> {
 export function newDocument(store: EditorStore): void {
   if (!mayDiscard(store)) return;
   store.load(emptyDocument());
-}
-
-/** The Open dialog: the model library and the saved models. */
-export function OpenDialog({ store, onClose }: { store: EditorStore; onClose: () => void }) {
-  const [library, setLibrary] = useState<LibraryEntry[] | null>(null);
-  const [saved, setSaved] = useState<SavedModelInfo[] | null>(null);
-  const [error, setError] = useState<string | null>(null);
-  useEscape(onClose);
-  useEffect(() => {
-    api.library().then(setLibrary, (e) => setError((e as Error).message));
-    api.models().then(setSaved, (e) => setError((e as Error).message));
-  }, []);
-  const pick = async (f: () => Promise<void>) => {
-    if (!mayDiscard(store)) return;
-    onClose();
-    await f();
-  };
-  return (
-    <div className="bs-modal-back" onClick={onClose}>
-      <div className="bs-modal" role="dialog" aria-label="Open a model" data-testid="open-dialog" onClick={(e) => e.stopPropagation()}>
-        <header>
-          <h2>Open a model</h2>
-          <button type="button" onClick={onClose} aria-label="Close">
-            ✕
-          </button>
-        </header>
-        {error && <p className="bs-error">{error}</p>}
-        <h3>Library</h3>
-        <ul className="bs-list">
-          {library === null && <li className="bs-muted">Loading…</li>}
-          {library?.length === 0 && <li className="bs-muted">The library is empty.</li>}
-          {library?.map((m) => (
-            <li key={m.name}>
-              <button type="button" data-testid={`library-${m.name}`} onClick={() => pick(() => openLibraryModel(store, m.name))}>
-                <b>{m.title}</b> <code>{m.name}</code>
-                <span className="bs-muted">
-                  {" "}
-                  — {m.elements} elements, {m.bonds} bonds. {m.description}
-                </span>
-              </button>
-            </li>
-          ))}
-        </ul>
-        <h3>Saved models</h3>
-        <ul className="bs-list">
-          {saved === null && <li className="bs-muted">Loading…</li>}
-          {saved?.length === 0 && <li className="bs-muted">Nothing saved yet.</li>}
-          {saved?.map((m) => (
-            <li key={m.id}>
-              <button type="button" data-testid={`saved-${m.id}`} onClick={() => pick(() => openSaved(store, m.id))}>
-                <b>{m.name}</b> <span className="bs-muted">revision {m.revision}, {new Date(m.updated_at).toLocaleString()}</span>
-              </button>
-            </li>
-          ))}
-        </ul>
-      </div>
-    </div>
-  );
 }
 
 /** The revisions of the saved model the document came from. */

@@ -22,7 +22,7 @@ async function openTarget(store: EditorStore, sync: EngineSync, target: ShareTar
     }
     store.load(doc, { readOnly: true });
     // Ready to run: the first analysis without errors simulates by itself.
-    sync.autoSimulate = true;
+    sync.runWhenAnalysed();
     store.notify(`Opened the shared model ${doc.name} (read-only)`);
   } catch (e) {
     store.notify(`could not open the shared link: ${(e as Error).message}`, "error");

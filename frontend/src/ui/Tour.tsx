@@ -40,15 +40,8 @@ export const Tour = memo(function Tour({ store, sync, onClose }: { store: Editor
     if (!entry) return;
     if (store.dirty && !window.confirm("The model has unsaved changes. Discard them?")) return;
     onClose();
-    await openLibraryModel(store, entry.name);
     // Ready to run: the first analysis without errors simulates; later edits follow as usual.
-    sync.autoSimulate = true;
-    const stop = store.subscribe(() => {
-      if (store.getState().result) {
-        sync.autoSimulate = false;
-        stop();
-      }
-    });
+    await openLibraryModel(store, entry.name, sync);
   };
   const figures = doc ? figuresOf(doc) : [];
   return (

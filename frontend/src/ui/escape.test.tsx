@@ -15,7 +15,7 @@ vi.mock("../api/client", () => ({
   ApiError: class extends Error {},
 }));
 
-import { OpenDialog } from "./Documents";
+import { OpenDialog } from "./OpenDialog";
 import { Tour } from "./Tour";
 
 afterEach(cleanup);
