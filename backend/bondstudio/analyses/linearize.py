@@ -52,6 +52,8 @@ DEFAULT_COUNT = 200
 PIECEWISE = frozenset({"min", "max", "abs", "sign", "step", "ramp", "clip", "where", "pulse", "%"})
 #: A branch point this close (relative) to the operating point is a kink.
 KINK_BAND = 1e-9
+#: An eigenvalue this small against the largest (or against 1) is zero: a pure integrator.
+ZERO_EIGENVALUE = 1e-10
 _SOURCE_LAWS = {"Se": "effort", "Sf": "flow"}
 
 
@@ -153,7 +155,7 @@ def _check_inputs(flat: ModelDocument, inputs: Sequence[str]) -> None:
             problems.append(
                 _problem(
                     "not-a-source",
-                    f"{where}: {source} is a {types[source]}, not a source (Se or Sf)",
+                    f"{where}: {source} is of type {types[source]}, not a source (Se or Sf)",
                     where,
                     elements=(source,),
                     hint="choose an Se or Sf element as an input",
@@ -749,23 +751,28 @@ def modes(a: np.ndarray, states: Sequence[str]) -> list[dict[str, Any]]:
     return out
 
 
+def _nonzero(eig: np.ndarray) -> np.ndarray:
+    """The eigenvalues that are not zero to rounding (a pure integrator's 1e-13 is zero)."""
+    if not eig.size:
+        return eig
+    return eig[np.abs(eig) > ZERO_EIGENVALUE * max(1.0, float(np.max(np.abs(eig))))]
+
+
 def time_scales(eig: np.ndarray) -> dict[str, float | None]:
     """The slowest and fastest time scales in seconds: 1/|Re| of a real eigenvalue, the period
     2 pi/|Im| of an oscillatory one (eigenvalue 0, a pure integrator, has none)."""
     scales = []
-    for lam in eig:
-        if abs(lam) == 0:
-            continue
+    for lam in _nonzero(eig):
         if abs(lam.imag) > 1e-9 * abs(lam):
             scales.append(2 * math.pi / abs(lam.imag))
-        elif abs(lam.real) > 0:
+        else:
             scales.append(1.0 / abs(lam.real))
     return {"slowest": float(max(scales)) if scales else None, "fastest": float(min(scales)) if scales else None}
 
 
 def frequency_grid(grid: FrequencyGrid, eig: np.ndarray) -> np.ndarray:
     """The log grid of angular frequencies: as given, or a decade beyond the eigenvalues."""
-    mags = np.abs(eig[np.abs(eig) > 0]) if eig.size else np.zeros(0)
+    mags = np.abs(_nonzero(eig))
     low = float(mags.min()) / 10 if mags.size else 0.1
     high = float(mags.max()) * 10 if mags.size else 100.0
     start = grid.start if grid.start is not None else low

@@ -1,4 +1,4 @@
-"""The ``bondstudio`` command: serve the app, check a model, simulate a model."""
+"""The ``bondstudio`` command: serve the app, check a model, simulate a model, linearise one (cli/linearize.py)."""
 
 from __future__ import annotations
 
@@ -173,6 +173,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="draw the model's plots to a PNG (alone: only the picture, no table)",
     )
     sim.set_defaults(func=cmd_simulate)
+
+    from bondstudio.cli import linearize
+
+    linearize.add_parser(sub, lambda args: linearize.cmd_linearize(args, _load, _parse_set, _print_diagnostics))
     return parser
 
 
