@@ -107,3 +107,21 @@ test("the integration method is a list of the server's integrators", async ({ pa
   await method.selectOption("Radau");
   expect(await editorState<string>(page, "(s) => s.doc.simulation.method")).toBe("Radau");
 });
+
+test("a new model's end time is chosen from its time constants, and kept once the user sets it", async ({ page }) => {
+  await drawDrive(page); // I1 = 1, R1 = 1: tau = I/R = 1 s
+  await showModel(page);
+  await expect(page.getByTestId("field-t_end")).toHaveValue("5");
+  await expect(page.getByTestId("end-time-choice")).toContainText("1 s");
+  await selectElement(page, "I1");
+  await setField(page, "param-inertance", "4"); // tau = 4 s -> 20 s
+  await showModel(page);
+  await expect(page.getByTestId("field-t_end")).toHaveValue("20");
+  await setField(page, "field-t_end", "3");
+  await expect(page.getByTestId("end-time-choice")).toHaveCount(0);
+  await selectElement(page, "R1");
+  await setField(page, "param-resistance", "0.1");
+  await waitForAnalysis(page);
+  await showModel(page);
+  await expect(page.getByTestId("field-t_end")).toHaveValue("3");
+});

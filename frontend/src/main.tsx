@@ -1,5 +1,6 @@
 import { StrictMode } from "react";
 import { createRoot } from "react-dom/client";
+import { EndTimeChooser } from "./api/endTime";
 import { EditorStore } from "./core/store";
 import { App } from "./ui/App";
 import "./styles.css";
@@ -7,6 +8,8 @@ import "./styles.css";
 const store = new EditorStore();
 // For end-to-end tests and the console: the one store of this page.
 (window as unknown as { bondstudio: { store: EditorStore } }).bondstudio = { store };
+// A new model's end time follows its time constants until the user sets one (api/endTime.ts).
+new EndTimeChooser(store).start();
 
 createRoot(document.getElementById("root")!).render(
   <StrictMode>

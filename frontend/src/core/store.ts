@@ -93,6 +93,8 @@ export interface EditorState {
    * requests, so the same element asked twice is focused twice.
    */
   focusRequest?: { element: string; n: number } | null;
+  /** The end time chosen for a new model from its slowest time constant (api/endTime.ts), shown beside the field. */
+  endTimeChoice?: { t_end: number; slowest: number } | null;
   /**
    * Counts `load`s: a document opened again (the same library model, a revision of the same
    * shape) has the same analysis key as the one before, yet its analysis was cleared, so the

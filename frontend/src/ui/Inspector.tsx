@@ -14,6 +14,7 @@ import { INTEGRATORS, integratorNamed, type Diagnostic } from "../api/wire";
 import { findBond, findElement, formatValue, parseValue, type Parameter, type ParameterValue, type Value } from "../core/document";
 import { DOMAINS, domainOf, domainUnit, isDomain, stateUnit } from "../core/domains";
 import { offeredParameter, unknownNames } from "../core/newParameter";
+import { timeText, TIME_SCALES_SHOWN } from "../core/endTime";
 import { parameterGroups, type ElementType } from "../core/library";
 import { own } from "../core/keys";
 import { isModule } from "../core/modules";
@@ -233,7 +234,7 @@ function BondForm({ store, id }: { store: EditorStore; id: string }) {
 }
 
 function ModelForm({ store }: { store: EditorStore }) {
-  const doc = useEditorSelector(store, (s) => s.doc);
+  const { doc, choice } = useEditorSelector(store, (s) => ({ doc: s.doc, choice: s.endTimeChoice }));
   return (
     <div className="bs-inspector" data-testid="inspector" data-model>
       <h3>Model</h3>
@@ -250,6 +251,11 @@ function ModelForm({ store }: { store: EditorStore }) {
             else store.notify("end time must be a number above 0", "error");
           }}
         />
+        {choice && choice.t_end === doc.simulation.t_end && (
+          <p className="bs-muted bs-end-time-choice" data-testid="end-time-choice">
+            Chosen from the time constants: about {TIME_SCALES_SHOWN} × the slowest, {timeText(choice.slowest)}.
+          </p>
+        )}
         <Field
           label="points"
           testid="field-points"
