@@ -1,6 +1,8 @@
 import { describe, expect, it } from "vitest";
 import elements from "../test/elements.json";
-import { DOMAINS, domainOf, domainUnit, isDomain, stateUnit, type Domain } from "./domains";
+import { DOMAINS, domainOf, domainUnit, isDomain, signalUnit, stateUnit, type Domain } from "./domains";
+import { emptyDocument } from "./document";
+import { describeSeries } from "./signals";
 
 /** Each library parameter's unit in a domain, by element type and parameter name. */
 function unitsIn(domain: Domain): Record<string, string | undefined> {
@@ -57,5 +59,22 @@ describe("physical domains", () => {
     expect(domainOf({ domain: "__proto__" })).toBe("generic");
     expect(DOMAINS.map((d) => d.domain).every(isDomain)).toBe(true);
     expect(DOMAINS).toHaveLength(5);
+  });
+
+  it("give a result's efforts, flows, states and powers their units in plots", () => {
+    expect(["e", "f", "p", "q", "P", "E", "x"].map((v) => signalUnit(v, "electrical"))).toEqual(["V", "A", "Wb", "C", "W", "J", null]);
+    expect(signalUnit("e", "generic")).toBeNull();
+    const doc = {
+      ...emptyDocument(),
+      domain: "rotation" as const,
+      elements: [{ id: "S", type: "Se" }, { id: "J", type: "1" }, { id: "JA", type: "I" }],
+      bonds: [{ id: "b1", from: "S", to: "J" }, { id: "b2", from: "J", to: "JA" }],
+      outputs: { omegaA: { expression: "b2.f", unit: "rpm" } },
+    };
+    const info = describeSeries(doc, ["b1.e", "b2.f", "JA.p", "b2.P"]);
+    expect([info["b1.e"].unit, info["b1.e"].quantity]).toEqual(["N·m", "torque"]);
+    expect(info["b2.f"].unit).toBe("rpm"); // an output's own unit comes first
+    expect([info["JA.p"].unit, info["b2.P"].unit]).toEqual(["N·m·s", "W"]);
+    expect(describeSeries({ ...doc, domain: "generic" }, ["b1.e"])["b1.e"].unit).toBeNull();
   });
 });

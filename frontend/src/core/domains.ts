@@ -75,6 +75,22 @@ export function domainUnit(unit: string | undefined, domain: Domain): string | u
   return quantity ? UNITS[domain][quantity] : unit;
 }
 
+/** The library quantity of each variable a result names (`b2.e`, `JA.p`, `b2.P`). */
+const SIGNAL_QUANTITY: Record<string, string> = { e: "effort", f: "flow", p: "effort*time", q: "flow*time" };
+
+/**
+ * The unit of a result's variable in the domain: a bond's effort `e` and flow `f`, a storage
+ * element's state `p` or `q`, power `P` in W, energy `E` and work `W` in J; null in the generic
+ * domain (and for anything else), where the document alone names units.
+ */
+export function signalUnit(variable: string, domain: Domain): string | null {
+  if (domain === "generic") return null;
+  if (variable === "P") return "W";
+  if (variable === "E" || variable === "W") return "J";
+  const quantity = own(SIGNAL_QUANTITY, variable);
+  return quantity ? (domainUnit(quantity, domain) ?? null) : null;
+}
+
 /** The unit of a storage element's state (`p`: momentum, `q`: displacement) in the domain. */
 export function stateUnit(state: string, domain: Domain): string {
   return domainUnit(state === "p" ? "effort*time" : "flow*time", domain) ?? "";

@@ -8,6 +8,7 @@
  */
 
 import { elementLabel, type Element, type ModelDocument } from "./document";
+import { domainOf, signalUnit } from "./domains";
 import { dict, own } from "./keys";
 
 export interface SeriesInfo {
@@ -116,7 +117,7 @@ export function describeSeries(doc: ModelDocument, names: string[]): Record<stri
       same = [name];
     }
     const alias = readers(same);
-    const unit = alias.find(([, v]) => v.unit)?.[1].unit ?? null;
+    const unit = alias.find(([, v]) => v.unit)?.[1].unit ?? signalUnit(k, domainOf(doc));
     const quantity = (unit && own(QUANTITY_OF_UNIT, unit)) || kind;
     const label = `${who} ${kind}${alias.length ? ` (${alias.map(([n]) => n).join(", ")})` : ""}`;
     out[name] = { name, label, quantity, unit };

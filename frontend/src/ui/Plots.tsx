@@ -237,13 +237,14 @@ function SeriesPicker({ plot, names, onChange, index, info }: { plot: Plot; name
  * (presenter mode) they share out the height of their panel, in columns when it is wide.
  */
 export const Plots = memo(function Plots({ store, onRun, fill = false }: { store: EditorStore; onRun: () => Promise<void>; fill?: boolean }) {
-  const { plotsOfDoc, name, empty, elements, bonds, observers, outputs, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, seriesNames, stale } = useEditorSelector(store, (s) => ({
+  const { plotsOfDoc, name, empty, elements, bonds, observers, outputs, domain, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, seriesNames, stale } = useEditorSelector(store, (s) => ({
     plotsOfDoc: s.doc.plots,
     name: s.doc.name,
     elements: s.doc.elements,
     bonds: s.doc.bonds,
     observers: s.doc.observers,
     outputs: s.doc.outputs,
+    domain: s.doc.domain,
     empty: s.doc.elements.length === 0,
     result: s.result,
     simulationStatus: s.simulationStatus,
@@ -259,8 +260,8 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
   const nameKey = names.join("\n");
   // Series named for people (legends, Y axes, pickers): from what the engine reads of the document.
   const info = useMemo(
-    () => describeSeries({ ...emptyDocument(), elements, bonds, observers, outputs }, [...new Set([...names, ...plotsOfDoc.flatMap((p) => p.signals)])]),
-    [elements, bonds, observers, outputs, nameKey, plotsOfDoc], // eslint-disable-line react-hooks/exhaustive-deps
+    () => describeSeries({ ...emptyDocument(), elements, bonds, observers, outputs, domain }, [...new Set([...names, ...plotsOfDoc.flatMap((p) => p.signals)])]),
+    [elements, bonds, observers, outputs, domain, nameKey, plotsOfDoc], // eslint-disable-line react-hooks/exhaustive-deps
   );
   const [seq, setSeq] = useState(0);
   useEffect(() => setSeq((s) => s + 1), [result]);
