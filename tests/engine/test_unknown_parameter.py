@@ -27,6 +27,7 @@ def test_unknown_name_keeps_every_stroke_and_names_the_field():
     [d] = a.errors
     assert d.code == "unknown-name" and d.elements == ("S",)
     assert d.field == "elements[0].parameters.effort" and "'F0'" in d.message
+    assert d.hint and "add a model parameter named F0" in d.hint
 
 
 def test_the_same_strokes_once_the_parameter_exists():

@@ -175,7 +175,7 @@ class _Builder:
             spec = element.spec.parameter(field_name.rsplit(".", 1)[-1])
             locals_ = set(spec.variables) if spec else set()
 
-        def fail(msg: str, pos: int) -> None:
+        def fail(msg: str, pos: int, hint: str | None = None) -> None:
             who = f"element {element.id}, " if element else ""
             self.problems.append(
                 Diagnostic(
@@ -183,6 +183,7 @@ class _Builder:
                     f"{who}{field_name}: {msg} at position {pos}",
                     elements=(element.id,) if element else (),
                     field=field_name,
+                    hint=hint,
                 )
             )
 
@@ -200,7 +201,12 @@ class _Builder:
                         return Var("obs:" + name)
                     if name in g.outputs:
                         return Var("out:" + name)
-                    fail(f"unknown name {name!r}", n.position)
+                    fail(
+                        f"unknown name {name!r}",
+                        n.position,
+                        f"add a model parameter named {name} (the editor offers to create it), "
+                        "or name a parameter, observer or output that exists",
+                    )
                 else:
                     fail(f"{name!r} is not a parameter (only parameters may be used here)", n.position)
                 return ex.ZERO
