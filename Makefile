@@ -88,6 +88,7 @@ endif
 
 bench: backend
 	$(BIN)/python bench/engine_bench.py
+	$(BIN)/python bench/linearize_bench.py
 	$(BIN)/python bench/api_latency.py
 
 clean:

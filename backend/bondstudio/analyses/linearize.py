@@ -24,8 +24,11 @@ the period of an oscillatory one).
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -75,6 +78,29 @@ class FrequencyGrid:
     count: int = DEFAULT_COUNT
 
 
+@dataclass(frozen=True)
+class Spectrum:
+    """The eigenvalues of A, its right eigenvectors (columns) and, when A is diagonalisable with
+    a well-conditioned basis, their inverse (the left eigenvectors as rows)."""
+
+    values: np.ndarray
+    vectors: np.ndarray
+    left: np.ndarray | None
+
+
+def spectrum(a: np.ndarray) -> Spectrum:
+    """The eigen-decomposition of ``a``, once for the modes, the responses and the time scales."""
+    if a.size == 0:
+        return Spectrum(np.zeros(0, dtype=complex), np.zeros((0, 0), dtype=complex), None)
+    values, vectors = np.linalg.eig(a)
+    try:
+        left = np.linalg.inv(vectors)
+    except np.linalg.LinAlgError:
+        return Spectrum(values, vectors, None)
+    condition = np.linalg.norm(vectors, 1) * np.linalg.norm(left, 1)
+    return Spectrum(values, vectors, left if condition < 1e8 else None)
+
+
 @dataclass
 class Linearization:
     """A model linearised about a point: ``dx = A dx + B du``, ``dy = C dx + D du``."""
@@ -92,9 +118,13 @@ class Linearization:
     notes: list[Diagnostic] = field(default_factory=list)
     frequencies: FrequencyGrid = field(default_factory=FrequencyGrid)
 
+    @cached_property
+    def spectrum(self) -> Spectrum:
+        return spectrum(self.A)
+
     @property
     def eigenvalues(self) -> np.ndarray:
-        return np.linalg.eigvals(self.A) if self.A.size else np.zeros(0, dtype=complex)
+        return self.spectrum.values
 
     def to_dict(self) -> dict[str, Any]:
         """JSON data for the API and the CLI."""
@@ -111,7 +141,7 @@ class Linearization:
             "D": self.D.tolist(),
             "jacobian": self.method,
             "eigenvalues": [[float(v.real), float(v.imag)] for v in _sorted(eig)],
-            "modes": modes(self.A, self.states),
+            "modes": modes(self.spectrum, self.states),
             "frequency": omega.tolist(),
             "responses": responses(self, omega),
             "time_scales": time_scales(eig),
@@ -142,6 +172,32 @@ def _input_document(flat: ModelDocument, inputs: Sequence[str]) -> tuple[ModelDo
         element.setdefault("parameters", {})[law] = f"{text} + {name}"
         data["parameters"][name] = {"value": 0.0}
     return parse_document(data), names
+
+
+_WITH_INPUTS: OrderedDict[tuple[str, tuple[str, ...]], tuple[EquationSystem, CompiledSystem, list[str]]] = OrderedDict()
+_WITH_INPUTS_SIZE = 64
+_LOCK = threading.Lock()
+
+
+def _with_inputs(
+    flat: ModelDocument, topology: str, inputs: Sequence[str]
+) -> tuple[EquationSystem, CompiledSystem, list[str]]:
+    """The equations and compiled system of the flattened document with its inputs, and the
+    inputs' parameters; cached by the model's topology and the inputs, so a slider pull parses
+    no document."""
+    key = (topology, tuple(inputs))
+    with _LOCK:
+        hit = _WITH_INPUTS.get(key)
+        if hit is not None:
+            _WITH_INPUTS.move_to_end(key)
+            return hit
+    with_inputs, u_names = _input_document(flat, inputs)
+    _, system, compiled = analyze(with_inputs).simulable()
+    with _LOCK:
+        _WITH_INPUTS[key] = (system, compiled, u_names)
+        while len(_WITH_INPUTS) > _WITH_INPUTS_SIZE:
+            _WITH_INPUTS.popitem(last=False)
+    return system, compiled, u_names
 
 
 def _check_inputs(flat: ModelDocument, inputs: Sequence[str]) -> None:
@@ -216,6 +272,7 @@ class _Forward:
         self.width = len(seeds) + max((len(loop.tears) for loop in system.loops), default=0)
         self.tangent: dict[str, np.ndarray | None] = {}
         self.notes: list[Diagnostic] = []
+        self._units: dict[str, np.ndarray] = {}
         self._names = names
         self._origin = ""
 
@@ -242,8 +299,10 @@ class _Forward:
         if key in self.tangent:
             return self.values[key], self.tangent[key]
         if key in self.seeds:
-            d = np.zeros(self.width)
-            d[self.seeds[key]] = 1.0
+            d = self._units.get(key)
+            if d is None:  # (tangents are never changed in place: one unit vector serves every read)
+                d = self._units[key] = np.zeros(self.width)
+                d[self.seeds[key]] = 1.0
             return self.values[key], d
         return self.values[key], None
 
@@ -552,17 +611,18 @@ def linearize(
         raise ValueError(f"method must be 'exact' or 'finite-differences', not {method!r}")
     at = at or OperatingPoint()
     _check_point(at)
-    analyze(doc).simulable()
+    analysis = analyze(doc)
+    analysis.simulable()
     flat = flattened(doc).document
     _check_inputs(flat, inputs)
-    with_inputs, u_names = _input_document(flat, inputs)
-    _, system, compiled = analyze(with_inputs).simulable()
+    system, compiled, u_names = _with_inputs(flat, analysis.topology, inputs)
     if not system.states:
         raise ModelError(
             [Diagnostic("no-states", "the model has no states: there is nothing to linearise", hint="add an I or C")]
         )
     out_keys = output_keys(system, outputs)
-    values = parameter_values(with_inputs, system.parameters, {**(parameters or {}), **dict.fromkeys(u_names, 0.0)})
+    own = [n for n in system.parameters if n not in u_names]
+    values = {**parameter_values(flat, own, parameters), **dict.fromkeys(u_names, 0.0)}
     point = _Point(system, compiled, list(system.parameters), values, u_names)
     seeds = {st.key: i for i, st in enumerate(system.states)}
     seeds.update({"par:" + u: len(system.states) + j for j, u in enumerate(u_names)})
@@ -715,20 +775,15 @@ def _sorted(eig: np.ndarray) -> np.ndarray:
     return eig[np.lexsort((np.imag(eig), np.abs(eig)))] if eig.size else eig
 
 
-def modes(a: np.ndarray, states: Sequence[str]) -> list[dict[str, Any]]:
+def modes(spec: Spectrum, states: Sequence[str]) -> list[dict[str, Any]]:
     """One mode per real eigenvalue and per conjugate pair (Im >= 0), slowest first: natural
     frequency |lambda| (rad/s), damping ratio -Re/|lambda|, its shape (the eigenvector scaled so its
     largest entry is 1) and each state's participation (|v_k w_k|, summing to 1)."""
-    if a.size == 0:
-        return []
-    w, v = np.linalg.eig(a)
-    try:
-        left = np.linalg.inv(v)
-        participation = np.abs(v * left.T)
-    except np.linalg.LinAlgError:
-        participation = np.abs(v) ** 2
+    w, v = spec.values, spec.vectors
+    participation = np.abs(v * spec.left.T) if spec.left is not None else np.abs(v) ** 2
     out = []
     for i in np.lexsort((np.imag(w), np.abs(w))):
+        checkpoint()
         lam = complex(w[i])
         if lam.imag < -1e-12 * max(1.0, abs(lam)):
             continue
@@ -740,12 +795,12 @@ def modes(a: np.ndarray, states: Sequence[str]) -> list[dict[str, Any]]:
         wn = float(abs(lam))
         out.append(
             {
-                "eigenvalue": [float(lam.real), float(lam.imag)],
+                "eigenvalue": [lam.real, lam.imag],
                 "frequency": wn,
-                "damped_frequency": float(abs(lam.imag)),
-                "damping": float(-lam.real / wn) if wn > 0 else None,
-                "shape": {s: [float(np.real(c)), float(np.imag(c))] for s, c in zip(states, vec)},
-                "participation": {s: float(p) for s, p in zip(states, share)},
+                "damped_frequency": abs(lam.imag),
+                "damping": -lam.real / wn if wn > 0 else None,
+                "shape": dict(zip(states, np.column_stack([np.real(vec), np.imag(vec)]).tolist())),
+                "participation": dict(zip(states, share.tolist())),
             }
         )
     return out
@@ -808,15 +863,15 @@ def _check_grid(start: float, stop: float, count: int) -> None:
         raise ModelError(problems)
 
 
-def frequency_response(a, b, c, d, omega: np.ndarray) -> np.ndarray:
-    """G(j omega) = C (j omega I - A)^-1 B + D, shape (len(omega), outputs, inputs)."""
-    n = a.shape[0]
-    w, v = np.linalg.eig(a)
-    if np.linalg.cond(v) < 1e8:
-        vinv = np.linalg.inv(v)
-        cv, wb = c @ v, vinv @ b
-        resolvent = 1.0 / (1j * omega[:, None] - w[None, :])  # (f, n)
+def frequency_response(a, b, c, d, omega: np.ndarray, spec: Spectrum | None = None) -> np.ndarray:
+    """G(j omega) = C (j omega I - A)^-1 B + D, shape (len(omega), outputs, inputs): through the
+    eigenvectors when A is diagonalisable (O(n) a frequency), by a solve at each frequency otherwise."""
+    spec = spec or spectrum(a)
+    if spec.left is not None:
+        cv, wb = c @ spec.vectors, spec.left @ b
+        resolvent = 1.0 / (1j * omega[:, None] - spec.values[None, :])  # (f, n)
         return np.einsum("in,fn,nj->fij", cv, resolvent, wb) + d[None, :, :]
+    n = a.shape[0]
     out = np.empty((len(omega), c.shape[0], b.shape[1]), dtype=complex)
     for k, om in enumerate(omega):
         checkpoint()
@@ -848,7 +903,7 @@ def responses(lin: Linearization, omega: np.ndarray) -> list[dict[str, Any]]:
     poles, zeros and gain."""
     if not lin.inputs or not lin.outputs:
         return []
-    g = frequency_response(lin.A, lin.B, lin.C, lin.D, omega)
+    g = frequency_response(lin.A, lin.B, lin.C, lin.D, omega, lin.spectrum)
     poles = [[float(p.real), float(p.imag)] for p in _sorted(lin.eigenvalues)]
     out = []
     for j, source in enumerate(lin.inputs):
