@@ -653,7 +653,13 @@ def linearize(
         raise ModelError([Diagnostic("loop-failed", f"algebraic loop at the operating point: {exc}")]) from None
     except (OverflowError, ZeroDivisionError, ValueError) as exc:
         raise ModelError(
-            [Diagnostic("arithmetic", f"arithmetic error at the operating point: {exc}", hint="linearise elsewhere")]
+            [
+                Diagnostic(
+                    "no-derivative",
+                    f"a law has no derivative at the operating point ({exc})",
+                    hint="linearise at another time or point, away from a law's edge (sqrt or log of 0, a division by zero)",
+                )
+            ]
         ) from None
     n = len(system.states)
     states = [st.name for st in system.states]
