@@ -15,6 +15,8 @@ import type { ViewerState } from "./wire";
 export interface ModePlayback {
   parameters?: Record<string, number>;
   at: OperatingPoint;
+  /** The operating point's state as the linearisation answered it (`at.state`): an equilibrium's too. */
+  state?: Record<string, number>;
   eigenvalue: Complex;
   shape: Record<string, Complex>;
   /** The largest excursion of any state, as a fraction of its scale (see viewer/modes.py). */

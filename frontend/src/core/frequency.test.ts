@@ -20,6 +20,7 @@ import {
   radPerSecond,
   responseOf,
   stateElement,
+  zeroToRounding,
   type FrequencyMode,
   type Linearization,
 } from "./frequency";
@@ -152,6 +153,12 @@ describe("axes and notes", () => {
     expect(b.re[1]).toBeGreaterThan(0);
     expect(b.im[1]).toBeGreaterThan(537);
     expect(b.im[0]).toBe(-b.im[1]);
+  });
+
+  it("read a frequency that is zero to rounding as 0", () => {
+    expect(zeroToRounding(1.136e-13, 1914.85)).toBe(0);
+    expect(zeroToRounding(9.09, 1914.85)).toBe(9.09);
+    expect(zeroToRounding(0, 0)).toBe(0);
   });
 
   it("read a note as text: a string, or a diagnostic's message and hint", () => {

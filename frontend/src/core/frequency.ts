@@ -18,7 +18,8 @@ export type Complex = [number, number];
 export interface FrequencyMode {
   eigenvalue: Complex;
   frequency: number;
-  damping: number;
+  /** -Re/|l|; null for an eigenvalue 0 (a free body, a pure integrator). */
+  damping: number | null;
   shape: Record<string, Complex>;
   participation?: Record<string, number>;
 }
@@ -37,6 +38,8 @@ export interface FrequencyResponse {
 /** The answer of `POST /api/linearize` (the fields the tab reads). */
 export interface Linearization {
   states: string[];
+  /** The operating point: its time and the state there, by name. */
+  at?: { t: number; state: Record<string, number> };
   eigenvalues: Complex[];
   modes: FrequencyMode[];
   /** The frequency grid in rad/s. */
@@ -227,4 +230,9 @@ export function poleZeroBounds(points: readonly Complex[]): { re: [number, numbe
   const pad = 0.08 * span;
   const half = Math.max(im, 0.25 * span) + pad;
   return { re: [lo - pad, hi + pad], im: [-half, half] };
+}
+
+/** A natural frequency read as 0 when it is zero to rounding beside the fastest mode's (an integrator's 1e-13). */
+export function zeroToRounding(frequency: number, fastest: number): number {
+  return Math.abs(frequency) <= 1e-9 * Math.abs(fastest) ? 0 : frequency;
 }

@@ -12,6 +12,7 @@ import {
   modeRows,
   modeStates,
   niceTicks,
+  zeroToRounding,
   noteText,
   operatingPoint,
   outputChoices,
@@ -35,6 +36,9 @@ import "./frequency.css";
 /** Milliseconds a change waits before it is linearised (a slider drag makes many). */
 const DEBOUNCE_MS = 120;
 const BODE_SYNC = "bondstudio-bode";
+
+/** An axis tick's text; uPlot leaves out some ticks of a log axis as null. */
+const ticks = (_u: uPlot, splits: (number | null)[]) => splits.map((v) => (v === null || v === undefined || !Number.isFinite(v) ? "" : tick(v)));
 
 type Status = "idle" | "pending" | "ok" | "error";
 
@@ -68,13 +72,21 @@ export const FrequencyPanel = memo(function FrequencyPanel({ store }: { store: E
   const [amplitude, setAmplitude] = useState(0.2);
   const rows = answer ? modeRows(answer.modes) : [];
   const mode = chosen !== null ? (rows[chosen] ?? null) : null;
-  const play = usePlayMode(store, atKind, atT, amplitude);
+  const play = usePlayMode(store, atKind, atT, answer?.at?.state);
   useModeOverlay(store, mode, doc);
+  const replay = useRef<ReturnType<typeof setTimeout> | null>(null);
+  useEffect(() => () => void (replay.current && clearTimeout(replay.current)), []);
 
   const choose = (i: number) => {
     const next = chosen === i ? null : i;
     setChosen(next);
-    if (next !== null && rows[next]) play(rows[next]);
+    if (next !== null && rows[next]) play(rows[next], amplitude);
+  };
+  // A new amplitude plays the chosen mode again, once the range input rests for a moment.
+  const changeAmplitude = (a: number) => {
+    setAmplitude(a);
+    if (replay.current) clearTimeout(replay.current);
+    if (mode) replay.current = setTimeout(() => play(mode, a), 250);
   };
 
   return (
@@ -104,21 +116,19 @@ export const FrequencyPanel = memo(function FrequencyPanel({ store }: { store: E
           {error}
         </p>
       )}
-      {answer && (answer.notes?.length ?? 0) > 0 && (
-        <ul className="bs-frequency-notes" data-testid="freq-notes">
-          {answer.notes?.map((n, i) => <li key={i}>{noteText(n)}</li>)}
-        </ul>
-      )}
       {answer && (
         <div className="bs-frequency-body">
           <div className="bs-frequency-bode">
             {response ? <Bode frequency={answer.frequency} response={response} seq={seq} /> : <p className="bs-muted">No response of this output to this input.</p>}
           </div>
-          <div className="bs-frequency-side">
-            <PoleZeroMap poles={response?.poles.length ? response.poles : answer.eigenvalues} zeros={response?.zeros ?? []} />
-            <ModesTable rows={rows} chosen={chosen} doc={doc} onChoose={choose} amplitude={amplitude} onAmplitude={setAmplitude} hasScene={!!doc.scene} />
-          </div>
+          <PoleZeroMap poles={response?.poles.length ? response.poles : answer.eigenvalues} zeros={response?.zeros ?? []} />
+          <ModesTable rows={rows} chosen={chosen} doc={doc} onChoose={choose} amplitude={amplitude} onAmplitude={changeAmplitude} hasScene={!!doc.scene} />
         </div>
+      )}
+      {answer && (answer.notes?.length ?? 0) > 0 && (
+        <ul className="bs-frequency-notes" data-testid="freq-notes">
+          {answer.notes?.map((n, i) => <li key={i}>{noteText(n)}</li>)}
+        </ul>
       )}
     </section>
   );
@@ -129,7 +139,7 @@ function statusText(status: Status, answer: Linearization | null, empty: boolean
   if (analysisOk === false) return "Fix the model's errors first.";
   if (status === "pending") return "Linearising…";
   if (!answer) return "";
-  return `${answer.states.length} states, ${answer.modes.length} eigenvalues, ${answer.frequency.length} frequencies`;
+  return `${answer.states.length} states, ${answer.modes.length} modes; ω = ${shortValue(answer.frequency[0], 3)}…${shortValue(answer.frequency[answer.frequency.length - 1], 3)} rad/s`;
 }
 
 /** A select of names (React text), or a muted word when there is none. */
@@ -198,16 +208,16 @@ function useLinearization(store: EditorStore, doc: ModelDocument, input: string 
 }
 
 /** Plays a mode in this tab's 3D view (when the model has a scene); errors go to the editor's message. */
-function usePlayMode(store: EditorStore, atKind: "t" | "equilibrium", atT: number, amplitude: number) {
+function usePlayMode(store: EditorStore, atKind: "t" | "equilibrium", atT: number, state: Record<string, number> | undefined) {
   return useCallback(
-    (mode: FrequencyMode) => {
+    (mode: FrequencyMode, amplitude: number) => {
       const doc = store.getState().doc;
       if (!doc.scene) return;
       frequencyApi
-        .playMode(viewerSession(), doc, { at: operatingPoint(atKind, atT), eigenvalue: mode.eigenvalue, shape: mode.shape, amplitude })
+        .playMode(viewerSession(), doc, { at: operatingPoint(atKind, atT), state, eigenvalue: mode.eigenvalue, shape: mode.shape, amplitude })
         .catch((e) => store.notify(`3D view: ${(e as Error).message}`, "error"));
     },
-    [store, atKind, atT, amplitude],
+    [store, atKind, atT, state],
   );
 }
 
@@ -257,13 +267,13 @@ function BodeChart({ x, y, label, title, colour, testid, onCursor, xLabel }: { x
     const font = "13px system-ui";
     const opts: uPlot.Options = {
       width: Math.max(240, el.clientWidth),
-      height: xLabel ? 150 : 130,
+      height: xLabel ? 138 : 112,
       cursor: { sync: { key: BODE_SYNC, setSeries: false }, drag: { x: false, y: false } },
       legend: { show: false },
       scales: { x: { time: false, distr: 3, log: 10 } },
       axes: [
-        { ...(xLabel ? { label: "ω (rad/s)", labelFont: `bold ${font}`, size: 40 } : { size: 28 }), font, values: (_u: uPlot, splits: number[]) => splits.map(tick) },
-        { label, labelFont: `bold ${font}`, labelSize: 20, size: 62, font, values: (_u: uPlot, splits: number[]) => splits.map(tick) },
+        { ...(xLabel ? { label: "ω (rad/s)", labelFont: `bold ${font}`, size: 40 } : { size: 28 }), font, values: ticks },
+        { label, labelFont: `bold ${font}`, labelSize: 20, size: 62, font, values: ticks },
       ],
       series: [{ label: "ω" }, { label: title, stroke: colour, width: 2 }],
       hooks: { setCursor: [(u: uPlot) => onCursor(u.cursor.idx ?? null)] },
@@ -285,7 +295,7 @@ function BodeChart({ x, y, label, title, colour, testid, onCursor, xLabel }: { x
   return <div ref={host} className="bs-chart bs-bode-chart" data-testid={testid} data-values={values.length} data-first={values.length ? values[0].toFixed(4) : ""} />;
 }
 
-const PZ_W = 260;
+const PZ_W = 220;
 const PZ_H = 170;
 const PZ_M = { left: 44, right: 8, top: 8, bottom: 30 };
 
@@ -335,6 +345,7 @@ function PoleZeroMap({ poles, zeros }: { poles: Complex[]; zeros: Complex[] }) {
 
 /** The modes: natural frequency in Hz and rad/s, damping ratio, the states that take part; a row plays its mode. */
 function ModesTable({ rows, chosen, doc, onChoose, amplitude, onAmplitude, hasScene }: { rows: FrequencyMode[]; chosen: number | null; doc: ModelDocument; onChoose: (i: number) => void; amplitude: number; onAmplitude: (a: number) => void; hasScene: boolean }) {
+  const fastest = Math.max(0, ...rows.map((m) => m.frequency));
   return (
     <div className="bs-modes">
       <div className="bs-plot-head">
@@ -353,12 +364,12 @@ function ModesTable({ rows, chosen, doc, onChoose, amplitude, onAmplitude, hasSc
             <th>f (Hz)</th>
             <th>ω (rad/s)</th>
             <th title="Damping ratio ζ">ζ</th>
-            <th>states (elements)</th>
+            <th title="The states taking part (a tenth of the largest participation or more); their elements are lit on the graph">states taking part</th>
           </tr>
         </thead>
         <tbody>
           {rows.map((m, i) => (
-            <ModeRow key={i} mode={m} index={i} chosen={chosen === i} doc={doc} onChoose={onChoose} />
+            <ModeRow key={i} mode={m} index={i} chosen={chosen === i} doc={doc} onChoose={onChoose} fastest={fastest} />
           ))}
         </tbody>
       </table>
@@ -367,13 +378,14 @@ function ModesTable({ rows, chosen, doc, onChoose, amplitude, onAmplitude, hasSc
   );
 }
 
-function ModeRow({ mode, index, chosen, doc, onChoose }: { mode: FrequencyMode; index: number; chosen: boolean; doc: ModelDocument; onChoose: (i: number) => void }) {
+function ModeRow({ mode, index, chosen, doc, onChoose, fastest }: { mode: FrequencyMode; index: number; chosen: boolean; doc: ModelDocument; onChoose: (i: number) => void; fastest: number }) {
   const elements = modeElements(mode, doc);
+  const w = zeroToRounding(mode.frequency, fastest);
   return (
     <tr data-testid={`freq-mode-${index}`} data-frequency-hz={hertz(mode.frequency)} data-elements={elements.join(",")} className={chosen ? "chosen" : ""} aria-selected={chosen} tabIndex={0} title="Light its storage elements on the graph and play it in the 3D view" onClick={() => onChoose(index)} onKeyDown={(e) => (e.key === "Enter" || e.key === " ") && onChoose(index)}>
       <td>{index + 1}</td>
-      <td className="num">{shortValue(hertz(mode.frequency))}</td>
-      <td className="num">{shortValue(mode.frequency)}</td>
+      <td className="num">{shortValue(hertz(w))}</td>
+      <td className="num">{shortValue(w)}</td>
       <td className="num">{shortValue(mode.damping, 3)}</td>
       <td>{modeStates(mode).join(", ")}</td>
     </tr>
