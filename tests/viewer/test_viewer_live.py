@@ -366,3 +366,20 @@ def test_the_presenter_asks_for_the_control_panel_folded(live, http):
         c.wait_for(lambda c: c.storage_requests >= 2, what="the panel question")
         time.sleep(0.3)
         assert c.panel_collapsed is not True
+
+
+def test_the_page_keeps_notices_off_the_panel_and_folds_it_at_any_width(http):
+    """viser's notices ("WebGL unavailable", ...) are moved to the bottom left under the control
+    panel by the page's own stylesheet; with ?panel=minimized the page keeps viser's floating
+    panel (which folds) instead of its phone layout's bottom sheet (which does not)."""
+    r = http.get("/viser/?session=abc&panel=minimized")
+    css_src = re.search(r'href="(_bs/bondstudio\.css\?v=[0-9a-f]+)"', r.text)
+    assert css_src is not None and r.text.index("_bs/client.css") < css_src.start()  # after viser's own
+    css = http.get("/viser/" + css_src.group(1))
+    assert css.status_code == 200 and css.headers["content-type"].startswith("text/css")
+    rule = css.text.split("}")[0]
+    assert ".mantine-Notifications-root" in rule and "bottom:" in rule and "top:auto!important" in rule
+    assert "z-index:5!important" in rule  # under the panel's z-index 10
+    session_js = http.get("/viser/_bs/session.js").text
+    assert page.MOBILE_QUERY == "(max-width:36em)" and page.MOBILE_QUERY in session_js
+    assert "q.get('panel')==='minimized'&&window.matchMedia" in session_js

@@ -8,8 +8,9 @@ Content-Security-Policy without ``'unsafe-inline'`` would block all of it, and w
 hidden in user text would run. So the app unpacks the page once, here, and serves:
 
 - ``/viser/`` (and ``/viser/index.html``): viser's ``<head>`` without the loader, then
-  ``<link rel=stylesheet href=_bs/client.css>``, ``<script src=_bs/session.js>`` (reads
-  ``?session=`` and friends, see :data:`SESSION_JS`) and ``<script src=_bs/boot.js>``;
+  ``<link rel=stylesheet href=_bs/client.css>``, ``<link rel=stylesheet href=_bs/bondstudio.css>``
+  (:data:`PAGE_CSS`: viser's notices kept off its control panel), ``<script src=_bs/session.js>``
+  (reads ``?session=`` and friends, see :data:`SESSION_JS`) and ``<script src=_bs/boot.js>``;
 - ``_bs/boot.js`` (:data:`BOOT_JS`): compiles ``_bs/zstd.wasm`` and publishes it as
   ``globalThis.__viserZstdWasm`` (viser's ``src/zstd.ts`` takes its WebSocket decoders from
   there, as from its own loader), then adds the module script ``_bs/client.js``;
@@ -78,9 +79,16 @@ POLICY = "; ".join(
     ]
 )
 
+#: viser's query for its phone layout (Mantine's ``xs`` breakpoint, spaces removed): below 576 px
+#: it shows the control panel as a bottom sheet, open, which ``main_panel.minimize()`` does not
+#: fold; the editor's 3D panel is often that narrow. With ``?panel=minimized`` the page answers
+#: this query "no", so viser keeps its floating panel, which folds to its title bar.
+MOBILE_QUERY = "(max-width:36em)"
+
 #: The session (and the library model, and the panel's fold) come from the page's own URL, not
 #: from localStorage, which all tabs of an origin share: ``viser-user:<key>`` items are answered
-#: from ``?session=``, ``?model=`` (both also stored) and ``?panel=`` (this page's alone).
+#: from ``?session=``, ``?model=`` (both also stored) and ``?panel=`` (this page's alone; ``minimized``
+#: also keeps viser's floating panel at any width, see :data:`MOBILE_QUERY`).
 SESSION_JS = (
     "(function(){try{"
     "var q=new URLSearchParams(location.search),ok=/^[A-Za-z0-9_-]{1,64}$/,a={};"
@@ -89,7 +97,25 @@ SESSION_JS = (
     "if(v&&ok.test(v)){a[p[1]]=v;if(p[2]){try{localStorage.setItem(p[1],v)}catch(e){}}}else if(!p[2]){a[p[1]]=null}});"
     "var g=Storage.prototype.getItem;"
     "Storage.prototype.getItem=function(n){return(this===window.localStorage&&a.hasOwnProperty(n))?a[n]:g.call(this,n)};"
+    # a folded panel: the floating one at any width (see MOBILE_QUERY)
+    "if(q.get('panel')==='minimized'){document.documentElement.classList.add('bs-embedded')}"
+    "if(q.get('panel')==='minimized'&&window.matchMedia){var mm=window.matchMedia.bind(window),no=function(){};"
+    "window.matchMedia=function(s){if(String(s).replace(/\\s+/g,'')==='"
+    + MOBILE_QUERY
+    + "'){return{matches:false,media:String(s),onchange:null,addListener:no,removeListener:no,"
+    "addEventListener:no,removeEventListener:no,dispatchEvent:function(){return false}}}return mm(s)}}"
     "}catch(e){}})();\n"
+)
+
+#: viser's notices ("Software WebGL rendering detected", "WebGL unavailable", ...) open at the top
+#: left, 20em wide, above everything: in the editor's narrow 3D panel they covered the control
+#: panel's title bar and controls. Here they sit at the bottom left, no wider than the view, under
+#: the control panel (a floating Mantine Paper at z-index 10), still over the 3D canvas; in a page
+#: embedded with ``?panel=minimized`` (class ``bs-embedded``) they show their title only.
+PAGE_CSS = (
+    ".mantine-Notifications-root{top:auto!important;bottom:.75em!important;left:.75em!important;"
+    "width:min(20em,calc(100% - 1.5em))!important;z-index:5!important}\n"
+    ".bs-embedded .mantine-Notification-description{display:none}\n"
 )
 
 #: Publishes the zstd decoder as viser's own loader does, then starts the client.
@@ -179,12 +205,14 @@ def assets() -> dict[str, Asset]:
             lazy_splat_sorter(both[css_len:].decode("utf-8")).encode("utf-8"), "text/javascript; charset=utf-8"
         ),
         "zstd.wasm": Asset(wasm, "application/wasm"),
+        "bondstudio.css": Asset(PAGE_CSS.encode(), "text/css; charset=utf-8"),
         "session.js": Asset(SESSION_JS.encode(), "text/javascript; charset=utf-8"),
         "boot.js": Asset(BOOT_JS.encode(), "text/javascript; charset=utf-8"),
     }
     version = hashlib.sha256(b"".join(a.body for a in files.values())).hexdigest()[:16]
     tags = (
         f'<link rel="stylesheet" href="{ASSET_DIR}/client.css?v={version}">'
+        f'<link rel="stylesheet" href="{ASSET_DIR}/bondstudio.css?v={version}">'
         f'<script src="{ASSET_DIR}/session.js?v={version}"></script>'
         f'<script src="{ASSET_DIR}/boot.js?v={version}" data-v="{version}"></script>'
     )
@@ -211,4 +239,15 @@ def policy(host: str | None) -> str:
     return POLICY.format(ws=ws)
 
 
-__all__ = ["ASSET_DIR", "Asset", "BOOT_JS", "POLICY", "SESSION_JS", "assets", "policy", "version", "viser_index"]
+__all__ = [
+    "ASSET_DIR",
+    "Asset",
+    "BOOT_JS",
+    "PAGE_CSS",
+    "POLICY",
+    "SESSION_JS",
+    "assets",
+    "policy",
+    "version",
+    "viser_index",
+]

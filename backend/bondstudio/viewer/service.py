@@ -164,6 +164,8 @@ class _ClientView:
         self.framed_scene: Scene | None = None
         self.framed: CameraPose | None = None
         self.framed_aspect = 0.0
+        #: the page asked for the control panel folded, and the fold is to be sent once more
+        self.fold = False
 
 
 class Viewer:
@@ -388,11 +390,13 @@ class Viewer:
                     view.session = shown
                     view.own_session = None if view.key else shown.id
         try:
-            if client.local_storage.get_item(PANEL_KEY, timeout=HANDSHAKE_TIMEOUT) == "minimized":
-                client.gui.main_panel.minimize()
+            folded = client.local_storage.get_item(PANEL_KEY, timeout=HANDSHAKE_TIMEOUT) == "minimized"
         except (TimeoutError, RuntimeError):
-            pass
+            folded = False
+        view.fold = folded
         self._draw(view)
+        if folded:
+            client.gui.main_panel.minimize()
 
     def _preview(self, client, key: str | None) -> Session | None:
         """For ``/viser/?model=NAME``: simulate a library model into the client's session ``key``
@@ -473,6 +477,9 @@ class Viewer:
     def _camera_changed(self, view: _ClientView) -> None:
         """A client's camera moved or its view changed shape: frame again when the shape changed
         and the camera is still where the framing put it (nobody turned or zoomed it)."""
+        if view.fold:  # viser's client may drop a fold that comes before its panel is placed: again,
+            view.fold = False  # now that the browser has drawn (it reports its camera after that)
+            view.client.gui.main_panel.minimize()
         pose = view.framed
         if pose is None or abs(_aspect(view.client) / view.framed_aspect - 1) < REFRAME_ASPECT:
             return

@@ -1,5 +1,5 @@
 import { describe, expect, it } from "vitest";
-import { SESSION_ID, newViewerSession, viewerSession } from "./View3D";
+import { SESSION_ID, newViewerSession, viewerSession, viewerUrl } from "./View3D";
 
 function memory() {
   const data = new Map<string, string>();
@@ -38,5 +38,19 @@ describe("viewerSession", () => {
     expect(asked).toBe(1);
     const many = new Set(Array.from({ length: 1000 }, () => newViewerSession()));
     expect(many.size).toBe(1000);
+  });
+});
+
+describe("viewerUrl", () => {
+  it("names the session in the viewer page's URL, and folds viser's panel when asked", () => {
+    expect(viewerUrl("tab-00ff")).toBe("/viser/?session=tab-00ff");
+    expect(viewerUrl("tab-00ff", "minimized")).toBe("/viser/?session=tab-00ff&panel=minimized");
+    expect(viewerUrl("tab-00ff", "open")).toBe("/viser/?session=tab-00ff");
+  });
+  it("encodes an id so it cannot add parameters of its own", () => {
+    const url = new URL(viewerUrl("a&panel=open#x y"), "http://host");
+    expect(url.searchParams.get("session")).toBe("a&panel=open#x y");
+    expect(url.searchParams.getAll("panel")).toEqual([]);
+    expect(url.hash).toBe("");
   });
 });
