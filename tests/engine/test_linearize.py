@@ -316,3 +316,28 @@ def test_a_string_exactly_at_zero_tension_is_a_kink():
     lin = linearize(paper("string_tube_unlike"), inputs=["tauA"], outputs=["thetaP"])
     kinks = [n for n in lin.notes if n.code == "kink"]
     assert {n.elements for n in kinks} == {("Rs1",), ("Rs2",)} and all(n.severity == "warning" for n in kinks)
+
+
+def test_an_output_that_does_not_see_the_input_has_a_zero_response():
+    doc = model(
+        [
+            el("F", "Se", effort="0"),
+            el("J", "1"),
+            el("m", "I", inertance="1"),
+            el("C2", "C", compliance="1", initial=1.0),
+            el("R2", "R", resistance="1"),
+            el("J2", "0"),
+        ],
+        [bond("b1", "F", "J"), bond("b2", "J", "m"), bond("b3", "J2", "C2"), bond("b4", "J2", "R2")],
+    )
+    lin = linearize(doc, inputs=["F"], outputs=["C2.q"], frequencies=FrequencyGrid(0.1, 10.0, 5))
+    (resp,) = lin.to_dict()["responses"]
+    assert resp["zeros"] == [] and resp["gain"] == 0.0 and resp["magnitude"] == [0.0] * 5
+
+
+def test_too_many_pairs_are_refused_naming_the_outputs():
+    doc = parse_document(chain_document(25))
+    outputs = [f"k{i}.q" for i in range(25)] + [f"m{i}.p" for i in range(25)]
+    with pytest.raises(ModelError) as err:
+        linearize(doc, inputs=["F"] * 1, outputs=outputs * 9)
+    assert err.value.diagnostics[0].code == "too-many-pairs" and err.value.diagnostics[0].field == "outputs"

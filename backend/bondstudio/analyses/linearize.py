@@ -49,6 +49,8 @@ from bondstudio.solving.simulate import parameter_values, simulate
 
 #: The most frequencies one response may have.
 MAX_FREQUENCIES = 2000
+#: The most input/output pairs (transfer functions) one linearisation answers.
+MAX_PAIRS = 400
 #: Frequencies of the default grid.
 DEFAULT_COUNT = 200
 #: The laws of these functions have branches: their choices and kinks are reported.
@@ -621,6 +623,18 @@ def linearize(
             [Diagnostic("no-states", "the model has no states: there is nothing to linearise", hint="add an I or C")]
         )
     out_keys = output_keys(system, outputs)
+    if len(inputs) * len(outputs) > MAX_PAIRS:
+        raise ModelError(
+            [
+                _problem(
+                    "too-many-pairs",
+                    f"outputs: {len(inputs)} inputs and {len(outputs)} outputs make {len(inputs) * len(outputs)} "
+                    f"transfer functions, more than the {MAX_PAIRS} one linearisation answers",
+                    "outputs",
+                    hint="ask for fewer inputs or outputs at a time",
+                )
+            ]
+        )
     own = [n for n in system.parameters if n not in u_names]
     values = {**parameter_values(flat, own, parameters), **dict.fromkeys(u_names, 0.0)}
     point = _Point(system, compiled, list(system.parameters), values, u_names)
@@ -885,10 +899,30 @@ def frequency_response(a, b, c, d, omega: np.ndarray, spec: Spectrum | None = No
     return out
 
 
-def zeros_and_gain(a, b, c, d) -> tuple[np.ndarray, float]:
+def _blind(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> bool:
+    """True when the output never sees the input: every Markov parameter C A^k B (k < n) is zero
+    to rounding (each A^k B scaled to length 1 so that none overflows)."""
+    v = b[:, 0]
+    scale = float(np.linalg.norm(c))
+    for _ in range(a.shape[0]):
+        size = float(np.linalg.norm(v))
+        if size == 0 or not math.isfinite(size):
+            return size == 0
+        v = v / size
+        if abs(float(c[0] @ v)) > 1e-12 * scale:
+            return False
+        v = a @ v
+    return True
+
+
+def zeros_and_gain(a, b, c, d) -> tuple[np.ndarray, float | None]:
     """The invariant zeros of one input/output pair (the finite generalised eigenvalues of the
-    system matrix) and its gain k of G(s) = k prod(s - z) / prod(s - p)."""
+    system matrix) and its gain k of G(s) = k prod(s - z) / prod(s - p) (the first non-zero
+    Markov parameter; None when it overflows). A pair whose output does not see its input
+    (G = 0) has no zeros and gain 0."""
     n = a.shape[0]
+    if d[0, 0] == 0 and _blind(a, b, c):
+        return np.zeros(0, dtype=complex), 0.0
     big = np.block([[a, b], [-c, -d]])
     mass = np.zeros((n + 1, n + 1))
     mass[:n, :n] = np.eye(n)
@@ -898,10 +932,11 @@ def zeros_and_gain(a, b, c, d) -> tuple[np.ndarray, float]:
     if d[0, 0] != 0:
         return zeros, float(d[0, 0])
     markov = b
-    for _ in range(n - len(zeros) - 1):
-        markov = a @ markov
-    gain = float((c @ markov)[0, 0])
-    return zeros, gain if math.isfinite(gain) else 0.0
+    with np.errstate(all="ignore"):
+        for _ in range(n - len(zeros) - 1):
+            markov = a @ markov
+        gain = float((c @ markov)[0, 0])
+    return zeros, gain if math.isfinite(gain) else None
 
 
 def responses(lin: Linearization, omega: np.ndarray) -> list[dict[str, Any]]:
