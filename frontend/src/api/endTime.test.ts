@@ -25,13 +25,13 @@ function draw(store: EditorStore, inertance: number, analysed = true): void {
   if (analysed) store.set({ analysis: { ...OK }, analysisStatus: "ok" });
 }
 
-const settle = () => new Promise((r) => setTimeout(r, 0));
+const settle = () => new Promise((r) => setTimeout(r, 5));
 
 describe("a new model's end time", () => {
   it("is set from the slowest time constant once its analysis is ok, and marked as chosen", async () => {
     const store = new EditorStore();
     const { c, api } = client(4);
-    new EndTimeChooser(store, api).start();
+    new EndTimeChooser(store, api, 0).start();
     draw(store, 2);
     await settle();
     expect(c.calls).toBe(1);
@@ -48,7 +48,7 @@ describe("a new model's end time", () => {
   it("is kept once the user sets it", async () => {
     const store = new EditorStore();
     const { c, api } = client(4);
-    new EndTimeChooser(store, api).start();
+    new EndTimeChooser(store, api, 0).start();
     store.apply("Set end time", (d) => ({ ...d, simulation: { ...d.simulation, t_end: 3 } }));
     draw(store, 2);
     await settle();
@@ -59,7 +59,7 @@ describe("a new model's end time", () => {
   it("is never chosen for a model opened with elements (a library model, a saved one)", async () => {
     const store = new EditorStore();
     const { c, api } = client(4);
-    new EndTimeChooser(store, api).start();
+    new EndTimeChooser(store, api, 0).start();
     const opened: ModelDocument = { ...emptyDocument("Oscillator"), elements: [{ id: "m", type: "I" }] };
     store.load(opened, { saved: { id: "abc", revision: 1 } });
     store.set({ analysis: OK, analysisStatus: "ok" });
@@ -71,7 +71,7 @@ describe("a new model's end time", () => {
   it("stays as it was when the model has no time scale or the answer is stale", async () => {
     const store = new EditorStore();
     const { c, api } = client(null); // pure integrators only
-    new EndTimeChooser(store, api).start();
+    new EndTimeChooser(store, api, 0).start();
     draw(store, 2);
     await settle();
     expect(c.calls).toBe(1);
@@ -83,9 +83,18 @@ describe("a new model's end time", () => {
     store.apply("Draw more", (d) => ({ ...d, elements: [...d.elements, { id: "r", type: "R" }] }));
     await settle();
     expect(store.getState().doc.simulation.t_end).toBe(1);
-    expect(c.calls).toBe(2);
+    expect(c.calls).toBe(1);
     draw(store, 4, false);
     await settle();
-    expect(c.calls).toBe(2);
+    expect(c.calls).toBe(1);
+    // and an answer that comes back after the model changed is dropped
+    const slow: TimeScalesClient = { linearize: () => new Promise((r) => setTimeout(() => r({ time_scales: { slowest: 4 } }), 20)) };
+    const store2 = new EditorStore();
+    new EndTimeChooser(store2, slow, 0).start();
+    draw(store2, 2);
+    await settle();
+    store2.apply("Draw more", (d) => ({ ...d, elements: [...d.elements, { id: "r", type: "R" }] }));
+    await new Promise((r) => setTimeout(r, 40));
+    expect(store2.getState().doc.simulation.t_end).toBe(1);
   });
 });

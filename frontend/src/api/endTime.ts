@@ -36,9 +36,13 @@ export class EndTimeChooser {
   private seen: Analysis | null = null;
   private pending: AbortController | null = null;
 
+  private timer: ReturnType<typeof setTimeout> | null = null;
+
+  /** `settleMs`: how long an analysis must stay the latest before the engine is asked (edits come in bursts). */
   constructor(
     private readonly store: EditorStore,
     private readonly client: TimeScalesClient = frequencyApi,
+    private readonly settleMs = 800,
   ) {}
 
   /** Watch the store; returns a function that stops watching. */
@@ -47,7 +51,7 @@ export class EndTimeChooser {
     this.onChange();
     return () => {
       unsubscribe();
-      this.pending?.abort();
+      this.stop();
     };
   }
 
@@ -60,8 +64,17 @@ export class EndTimeChooser {
     // Each new analysis once: an edit keeps the old one shown (and "ok") until its own comes back.
     if (s.analysis === this.seen || s.analysisStatus !== "ok") return;
     this.seen = s.analysis;
+    if (this.timer) clearTimeout(this.timer);
+    this.timer = null;
     if (!s.analysis?.ok || !s.analysis.states?.length) return;
-    void this.ask(s.doc, analysisKey(s.doc));
+    const analysis = s.analysis;
+    const key = analysisKey(s.doc);
+    this.timer = setTimeout(() => {
+      this.timer = null;
+      const now = this.store.getState();
+      // still the latest analysis, of the document as it is (an edit since is analysed anew)
+      if (this.choosing && now.analysis === analysis && analysisKey(now.doc) === key) void this.ask(now.doc, key);
+    }, this.settleMs);
   }
 
   /** A document was opened: it is the chooser's when it is new (empty, the default end time). */
@@ -69,6 +82,8 @@ export class EndTimeChooser {
     const s = this.store.getState();
     this.loads = s.loads;
     this.pending?.abort();
+    if (this.timer) clearTimeout(this.timer);
+    this.timer = null;
     this.seen = null;
     this.choosing = !s.saved && !s.readOnly && s.doc.elements.length === 0 && s.doc.simulation.t_end === DEFAULT_SIMULATION.t_end;
     this.expected = s.doc.simulation.t_end;
@@ -78,6 +93,8 @@ export class EndTimeChooser {
   private stop(): void {
     this.choosing = false;
     this.pending?.abort();
+    if (this.timer) clearTimeout(this.timer);
+    this.timer = null;
   }
 
   private async ask(doc: ModelDocument, key: string): Promise<void> {
@@ -86,7 +103,9 @@ export class EndTimeChooser {
     this.pending = pending;
     let slowest: number | null;
     try {
-      slowest = slowestOf(await this.client.linearize(doc, { inputs: [], outputs: [], at: { t: 0 } }, pending.signal));
+      // no inputs, outputs nor frequency grid to speak of: only the eigenvalues are wanted
+      const options: LinearizeOptions = { inputs: [], outputs: [], at: { t: 0 }, frequencies: { start: 1, stop: 10, count: 2 } };
+      slowest = slowestOf(await this.client.linearize(doc, options, pending.signal));
     } catch {
       return; // a model the engine cannot linearise keeps its end time
     }

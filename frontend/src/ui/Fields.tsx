@@ -22,11 +22,21 @@ export interface FieldProps {
   focusToken?: number;
 }
 
-/** A text field that commits on Enter or when it loses focus (one edit, one undo step). */
+/**
+ * A text field that commits on Enter or when it loses focus (one edit, one undo step). A value
+ * changed from elsewhere is shown, unless the user is typing in the field: what they typed is
+ * kept (and committed) rather than overwritten (a new model's end time chosen meanwhile).
+ */
 export function Field({ label, value, unit, testid, placeholder, problems, onCommit, description, focusToken }: FieldProps) {
   const [text, setText] = useState(value);
   const input = useRef<HTMLInputElement>(null);
-  useEffect(() => setText(value), [value]);
+  const shown = useRef(value);
+  useEffect(() => {
+    const el = input.current;
+    const typing = !!el && el.ownerDocument.activeElement === el && el.value !== shown.current;
+    shown.current = value;
+    if (!typing) setText(value);
+  }, [value]);
   useEffect(() => {
     if (focusToken === undefined) return;
     input.current?.focus();
