@@ -69,7 +69,7 @@ export const FrequencyPanel = memo(function FrequencyPanel({ store }: { store: E
   const { answer, status, error, seq } = useLinearization(store, doc, input, output, atKind, atT, !empty && analysisOk !== false);
   const response = responseOf(answer, input, output);
   const [chosen, setChosen] = useState<number | null>(null);
-  const [amplitude, setAmplitude] = useState(0.2);
+  const [amplitude, setAmplitude] = useState(0.05);
   const rows = answer ? modeRows(answer.modes) : [];
   const mode = chosen !== null ? (rows[chosen] ?? null) : null;
   const play = usePlayMode(store, atKind, atT, answer?.at?.state);
@@ -267,13 +267,14 @@ function BodeChart({ x, y, label, title, colour, testid, onCursor, xLabel }: { x
     const font = "13px system-ui";
     const opts: uPlot.Options = {
       width: Math.max(240, el.clientWidth),
-      height: xLabel ? 138 : 112,
+      height: xLabel ? 126 : 100,
       cursor: { sync: { key: BODE_SYNC, setSeries: false }, drag: { x: false, y: false } },
       legend: { show: false },
-      scales: { x: { time: false, distr: 3, log: 10 } },
+      // The frequency axis spans the grid (not whole decades); the Y axes tick every ~14 px (short charts).
+      scales: { x: { time: false, distr: 3, log: 10, range: (_u: uPlot, lo: number | null, hi: number | null): uPlot.Range.MinMax => [lo, hi] } },
       axes: [
         { ...(xLabel ? { label: "ω (rad/s)", labelFont: `bold ${font}`, size: 40 } : { size: 28 }), font, values: ticks },
-        { label, labelFont: `bold ${font}`, labelSize: 20, size: 62, font, values: ticks },
+        { label, labelFont: `bold ${font}`, labelSize: 20, size: 62, font, space: 14, values: ticks },
       ],
       series: [{ label: "ω" }, { label: title, stroke: colour, width: 2 }],
       hooks: { setCursor: [(u: uPlot) => onCursor(u.cursor.idx ?? null)] },
@@ -353,7 +354,7 @@ function ModesTable({ rows, chosen, doc, onChoose, amplitude, onAmplitude, hasSc
         {hasScene && (
           <label className="bs-muted" title="Largest turn of a link while a mode plays in the 3D view">
             amplitude{" "}
-            <input type="range" data-testid="freq-amplitude" min={0.02} max={0.6} step={0.02} value={amplitude} onChange={(e) => onAmplitude(Number(e.target.value))} /> {amplitude.toFixed(2)} rad
+            <input type="range" data-testid="freq-amplitude" min={0.01} max={0.5} step={0.01} value={amplitude} onChange={(e) => onAmplitude(Number(e.target.value))} /> {amplitude.toFixed(2)} rad
           </label>
         )}
       </div>
