@@ -9,6 +9,7 @@
 import type { ModelDocument } from "../core/document";
 import type { Complex, LinearizeOptions, Linearization, OperatingPoint } from "../core/frequency";
 import { request } from "./client";
+import type { components } from "./schema.gen";
 import type { ViewerState } from "./wire";
 
 /** The mode to play: its eigenvalue and shape (from the answer), about the same operating point. */
@@ -32,3 +33,7 @@ export const frequencyApi = {
   playMode: (session: string, model: ModelDocument, mode: ModePlayback, signal?: AbortSignal) =>
     request<ViewerState>("POST", `/api/viewer/${encodeURIComponent(session)}/mode`, { model, ...mode }, signal),
 };
+
+/** The generated answer of `POST /api/linearize` reads as core's Linearization (a compile-time check). */
+type Generated = components["schemas"]["LinearizeResponse"];
+export const LINEARIZATION_MATCHES: Generated extends Linearization ? true : never = true;
