@@ -70,9 +70,16 @@ def test_unknown_input_output_and_bad_points_are_named(client):
 
 
 def test_the_live_channel_linearises_beside_a_run(client):
-    ask = {"inputs": ["F"], "outputs": ["K.q"], "at": "equilibrium", "frequencies": {"start": 1, "stop": 100, "count": 20}}
+    ask = {
+        "inputs": ["F"],
+        "outputs": ["K.q"],
+        "at": "equilibrium",
+        "frequencies": {"start": 1, "stop": 100, "count": 20},
+    }
     with client.websocket_connect("/api/live") as ws:
-        ws.send_json({"type": "simulate", "id": 1, "model": fixture_model(), "points": 11, "series": ["K.q"], "linearize": ask})
+        ws.send_json(
+            {"type": "simulate", "id": 1, "model": fixture_model(), "points": 11, "series": ["K.q"], "linearize": ask}
+        )
         first = ws.receive_json()
         assert first["type"] == "result" and len(first["series"]["K.q"]) == 11
         (mode,) = first["linearization"]["modes"]
@@ -89,7 +96,9 @@ def test_the_live_channel_linearises_beside_a_run(client):
 
 def test_a_failed_linearisation_keeps_the_run_and_names_the_fault(client):
     with client.websocket_connect("/api/live") as ws:
-        ws.send_json({"type": "simulate", "id": 1, "model": fixture_model(), "points": 11, "linearize": {"inputs": ["K"]}})
+        ws.send_json(
+            {"type": "simulate", "id": 1, "model": fixture_model(), "points": 11, "linearize": {"inputs": ["K"]}}
+        )
         answer = ws.receive_json()
     assert answer["type"] == "result" and answer["linearization"] is None and answer["series"]
     (problem,) = answer["linearization_detail"]
@@ -98,6 +107,10 @@ def test_a_failed_linearisation_keeps_the_run_and_names_the_fault(client):
 
 def test_a_malformed_linearize_field_is_an_error_naming_it(client):
     with client.websocket_connect("/api/live") as ws:
-        ws.send_json({"type": "simulate", "id": 1, "model": fixture_model(), "linearize": {"frequencies": {"count": 10**6}}})
+        ws.send_json(
+            {"type": "simulate", "id": 1, "model": fixture_model(), "linearize": {"frequencies": {"count": 10**6}}}
+        )
         answer = ws.receive_json()
-    assert answer["type"] == "error" and any("frequencies.count" in (p["field"] or "") for p in answer["detail"]), answer
+    assert answer["type"] == "error" and any("frequencies.count" in (p["field"] or "") for p in answer["detail"]), (
+        answer
+    )
