@@ -6,22 +6,60 @@ import { join } from "node:path";
 /**
  * End-to-end tests: the real server (`bondstudio serve`, which serves the built editor from
  * frontend/dist) with a fresh data folder, driven in Debian's Chromium.
+ *
+ * The specs run in two lanes at once, each lane one worker with its own server (lane "a" on
+ * BONDSTUDIO_E2E_PORT, default 8765; lane "b" 100 above it) and data folder
+ * (a spec may count the saved models, so two specs must never share a server at the same time).
+ * Lane "a" takes the specs listed below, lane "b" every other one (a new spec lands in "b"; move it
+ * to "a" if "b" grows longer). BONDSTUDIO_E2E_LANES=1 runs everything in one lane.
  */
 const PORT = Number(process.env.BONDSTUDIO_E2E_PORT ?? 8765);
-const data = mkdtempSync(join(tmpdir(), "bondstudio-e2e-"));
+const LANES = process.env.BONDSTUDIO_E2E_LANES === "1" ? 1 : 2;
+const LANE_A = [
+  "presenter-tour.spec.ts",
+  "modules.spec.ts",
+  "security.spec.ts",
+  "share.spec.ts",
+  "exports.spec.ts",
+  "editing.spec.ts",
+  "view3d.spec.ts",
+  "frequency.spec.ts",
+  "drawing.spec.ts",
+].map((f) => `**/${f}`);
+
+function server(lane: number) {
+  const data = mkdtempSync(join(tmpdir(), "bondstudio-e2e-"));
+  const port = PORT + 100 * lane;
+  return {
+    command: `../.venv/bin/bondstudio serve --port ${port} --data ${data}`,
+    url: `http://127.0.0.1:${port}/api/health`,
+    reuseExistingServer: process.env.BONDSTUDIO_E2E_REUSE === "1",
+    timeout: 60_000,
+    stdout: "pipe" as const,
+    stderr: "pipe" as const,
+    env: { BONDSTUDIO_FRONTEND: join(process.cwd(), "dist"), BONDSTUDIO_LOG_LEVEL: "warning" },
+  };
+}
+
+const lanes =
+  LANES === 1
+    ? [{ name: "all", workers: 1, use: { baseURL: `http://127.0.0.1:${PORT}` } }]
+    : [
+        { name: "a", workers: 1, testMatch: LANE_A, use: { baseURL: `http://127.0.0.1:${PORT}` } },
+        { name: "b", workers: 1, testIgnore: LANE_A, use: { baseURL: `http://127.0.0.1:${PORT + 100}` } },
+      ];
 
 export default defineConfig({
   testDir: "e2e",
   timeout: 90_000,
   expect: { timeout: 15_000 },
   fullyParallel: false,
-  workers: 1,
+  workers: LANES,
   // One retry on CI: a shared, busy machine can stall a browser; a retried test is still reported as flaky.
   retries: process.env.CI ? 1 : 0,
-  reporter: process.env.CI ? [["list"]] : [["list"]],
+  reporter: [["list"]],
   outputDir: "test-results",
   use: {
-    baseURL: `http://127.0.0.1:${PORT}`,
     viewport: { width: 1600, height: 1000 },
     trace: "retain-on-failure",
     screenshot: "only-on-failure",
@@ -30,13 +68,6 @@ export default defineConfig({
       args: ["--no-sandbox", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run"],
     },
   },
-  webServer: {
-    command: `../.venv/bin/bondstudio serve --port ${PORT} --data ${data}`,
-    url: `http://127.0.0.1:${PORT}/api/health`,
-    reuseExistingServer: process.env.BONDSTUDIO_E2E_REUSE === "1",
-    timeout: 60_000,
-    stdout: "pipe",
-    stderr: "pipe",
-    env: { BONDSTUDIO_FRONTEND: join(process.cwd(), "dist"), BONDSTUDIO_LOG_LEVEL: "warning" },
-  },
+  projects: lanes,
+  webServer: lanes.map((_, lane) => server(lane)),
 });
