@@ -35,6 +35,12 @@ for (const [width, height] of [[1024, 768], [1280, 720]] as const) {
     const scroll = await page.evaluate(() => ({ content: document.scrollingElement!.scrollWidth, view: window.innerWidth }));
     expect(scroll.content).toBeLessThanOrEqual(scroll.view);
     expect((await page.getByTestId("plots").boundingBox())!.width).toBeGreaterThan(300);
+    // Every tab of the bottom panel is inside it (they wrap rather than run off its edge).
+    const tabs = (await page.getByTestId("bottom-tabs").boundingBox())!;
+    for (const tab of ["plots", "power", "frequency", "study"]) {
+      const box = (await page.getByTestId(`tab-${tab}`).boundingBox())!;
+      expect(box.x + box.width, `tab ${tab}`).toBeLessThanOrEqual(tabs.x + tabs.width + 0.5);
+    }
     // The palette and the side panel scroll down only, never sideways.
     for (const panel of ["palette", "side-panel"]) {
       const over = await page.getByTestId(panel).evaluate((el) => el.scrollWidth - el.clientWidth);
