@@ -86,10 +86,13 @@ ifneq ($(HAVE_FRONTEND),)
 	cd frontend && PATH="$(BIN):$$PATH" npm run e2e
 endif
 
-bench: backend
+bench: backend $(if $(HAVE_FRONTEND),frontend chromium)
 	$(BIN)/python bench/engine_bench.py
 	$(BIN)/python bench/linearize_bench.py
 	$(BIN)/python bench/api_latency.py
+ifneq ($(HAVE_FRONTEND),)
+	cd frontend && node scripts/bench-frequency-slider.mjs
+endif
 
 clean:
 	rm -rf $(VENV) frontend/node_modules frontend/dist

@@ -34,7 +34,6 @@ import { viewerSession } from "./View3D";
 import "./frequency.css";
 
 /** Milliseconds a change waits before it is linearised (a slider drag makes many). */
-const DEBOUNCE_MS = 120;
 const BODE_SYNC = "bondstudio-bode";
 
 /** An axis tick's text; uPlot leaves out some ticks of a log axis as null. */
@@ -47,7 +46,7 @@ type Status = "idle" | "pending" | "ok" | "error";
  * point (`POST /api/linearize`), drawn as a Bode plot of the chosen output's response to the
  * chosen input (magnitude in dB, phase in degrees, log frequency), a pole-zero map and a table
  * of the modes. Computed only while the tab is shown, again after every change of the model (a
- * slider pull), debounced, the newest answer kept and any older one dropped. A mode's row lights
+ * slider pull): at once, or, while an answer is on its way, the newest change right after it. A mode's row lights
  * its storage elements on the graph and plays the mode in the 3D view. Names are React text.
  */
 export const FrequencyPanel = memo(function FrequencyPanel({ store }: { store: EditorStore }) {
@@ -163,29 +162,37 @@ function Chooser({ label, testid, value, options, onChange, empty }: { label: st
 }
 
 /**
- * The linearisation of the document with the chosen input, output and operating point: asked
- * for at once, then again DEBOUNCE_MS after each change; an answer older than the newest request
- * is dropped (and its request aborted).
+ * The linearisation of the document with the chosen input, output and operating point, kept
+ * current the way a slider needs it: a change is asked for at once when no request is on its
+ * way; while one is, only the newest change waits, and is asked for as soon as that answer is in
+ * (no debounce: a slider move shows its Bode plot one round trip later, and a drag is followed
+ * at the rate the server answers). An answer to a request the panel no longer wants is dropped.
  */
 function useLinearization(store: EditorStore, doc: ModelDocument, input: string | null, output: string | null, atKind: "t" | "equilibrium", atT: number, enabled: boolean) {
   const [answer, setAnswer] = useState<Linearization | null>(null);
   const [status, setStatus] = useState<Status>("idle");
   const [error, setError] = useState<string | null>(null);
   const [seq, setSeq] = useState(0);
-  const latest = useRef(0);
   const running = useRef<AbortController | null>(null);
-  const first = useRef(true);
+  const waiting = useRef(false);
+  const latest = useRef(0);
   const key = `${resultKey(doc)}|${input}|${output}|${atKind}|${atT}`;
+  const choice = useRef({ input, output, atKind, atT });
+  choice.current = { input, output, atKind, atT };
 
   const compute = useCallback(async () => {
+    if (running.current) {
+      waiting.current = true; // asked for once the answer on its way is in
+      return;
+    }
     const id = ++latest.current;
-    running.current?.abort();
     const ctl = new AbortController();
     running.current = ctl;
     setStatus("pending");
+    const c = choice.current;
     try {
-      const a = await frequencyApi.linearize(store.getState().doc, { inputs: input ? [input] : [], outputs: output ? [output] : [], at: operatingPoint(atKind, atT) }, ctl.signal);
-      if (id !== latest.current) return; // a newer request is on its way
+      const a = await frequencyApi.linearize(store.getState().doc, { inputs: c.input ? [c.input] : [], outputs: c.output ? [c.output] : [], at: operatingPoint(c.atKind, c.atT) }, ctl.signal);
+      if (id !== latest.current || ctl.signal.aborted) return;
       setAnswer(a);
       setSeq((n) => n + 1);
       setStatus("ok");
@@ -194,16 +201,25 @@ function useLinearization(store: EditorStore, doc: ModelDocument, input: string 
       if (id !== latest.current || ctl.signal.aborted) return;
       setStatus("error");
       setError((e as Error).message);
+    } finally {
+      if (running.current === ctl) running.current = null;
+      if (waiting.current && !ctl.signal.aborted) {
+        waiting.current = false;
+        void compute();
+      }
     }
-  }, [store, input, output, atKind, atT]);
+  }, [store]);
 
   useEffect(() => {
-    if (!enabled) return;
-    const t = setTimeout(() => void compute(), first.current ? 0 : DEBOUNCE_MS);
-    first.current = false;
-    return () => clearTimeout(t);
-  }, [key, enabled]); // eslint-disable-line react-hooks/exhaustive-deps
-  useEffect(() => () => running.current?.abort(), []);
+    if (enabled) void compute();
+  }, [key, enabled, compute]);
+  useEffect(
+    () => () => {
+      latest.current++;
+      running.current?.abort();
+    },
+    [],
+  );
   return { answer, status, error, seq };
 }
 

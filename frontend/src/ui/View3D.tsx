@@ -148,7 +148,7 @@ export const View3D = memo(function View3D({ store, panel = "minimized" }: { sto
               </a>
             </>
           )}
-          <button type="button" className="bs-link" onClick={() => setOpen(!open)}>
+          <button type="button" className="bs-link" data-testid="view3d-toggle" onClick={() => setOpen(!open)}>
             {open ? "hide" : "show"}
           </button>
         </header>

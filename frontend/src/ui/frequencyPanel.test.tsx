@@ -150,7 +150,7 @@ describe("FrequencyPanel", () => {
     await waitFor(() => expect(screen.getByTestId("freq-error").textContent).toBe("no equilibrium: the active link turns freely (linearise about the state at a time)"));
   });
 
-  it("asks again after a parameter change and keeps only the newest answer", async () => {
+  it("asks again after a parameter change: at once when idle, else the newest change once the answer on its way is in", async () => {
     vi.useFakeTimers({ shouldAdvanceTime: true });
     try {
       const doc = hostileDocument();
@@ -159,6 +159,12 @@ describe("FrequencyPanel", () => {
         calls.push({ url, body: JSON.parse(String(init.body)) });
         return new Promise<Response>((resolve) => pending.push(resolve));
       });
+      const answer = (hz: number) => {
+        const a = oscillator("toString", "__proto__.p", ["__proto__.p", "constructor.q"]);
+        a.modes[0].frequency = 2 * Math.PI * hz;
+        return new Response(JSON.stringify(a));
+      };
+      const shownHz = () => Number(screen.getByTestId("freq-mode-0").dataset.frequencyHz);
       const store = storeOf(doc, ["__proto__.p", "constructor.q"]);
       render(<FrequencyPanel store={store} />);
       await waitFor(() => expect(calls).toHaveLength(1));
@@ -168,19 +174,16 @@ describe("FrequencyPanel", () => {
       await act(async () => {
         vi.advanceTimersByTime(200);
       });
-      expect(calls).toHaveLength(2); // debounced: one request for both pulls
+      expect(calls).toHaveLength(1); // one request at a time: the two pulls wait for the first answer
+      await act(async () => pending[0](answer(3)));
+      await waitFor(() => expect(calls).toHaveLength(2)); // then only the newest pull is asked for
       expect(own((calls[1].body.model as ModelDocument).parameters, "hasOwnProperty")?.value).toBe(300);
-      const answer = (hz: number) => {
-        const a = oscillator("toString", "__proto__.p", ["__proto__.p", "constructor.q"]);
-        a.modes[0].frequency = 2 * Math.PI * hz;
-        return new Response(JSON.stringify(a));
-      };
-      await act(async () => {
-        pending[1](answer(7));
-        pending[0](answer(3)); // the older answer comes last: dropped
-      });
-      await waitFor(() => expect(screen.getByTestId("frequency-panel").dataset.status).toBe("ok"));
-      expect(Number(screen.getByTestId("freq-mode-0").dataset.frequencyHz)).toBeCloseTo(7, 9);
+      await act(async () => pending[1](answer(7)));
+      await waitFor(() => expect(shownHz()).toBeCloseTo(7, 9));
+      // Idle again: the next pull is asked for at once, with no timer to wait for.
+      act(() => tune(400));
+      await waitFor(() => expect(calls).toHaveLength(3));
+      expect(own((calls[2].body.model as ModelDocument).parameters, "hasOwnProperty")?.value).toBe(400);
     } finally {
       vi.useRealTimers();
     }

@@ -49,11 +49,15 @@ SaveAllowed = Depends(allow_save)
 RevisionNumber = Annotated[int, Path(ge=1, le=MAX_REVISION, description="A revision number (the first is 1).")]
 
 
-def _out(model: SavedModel, rev: Revision) -> dict:
+def _out(model: SavedModel, rev: Revision, *, opened: bool = False) -> dict:
+    """A saved model with one revision's document: as it was saved (the answer to a save), or
+    ``opened`` under the model's name (a rename adds no revision, so every revision opens under
+    the name the model has now)."""
     # Stored documents are migrated on the way out, so an old revision opens as the current version.
     assert rev.document is not None  # only listings leave it out; create, save and revision() carry it
-    # The name is the model's (a rename adds no revision): every revision opens under it.
-    document = _opened(rev.document).model_copy(update={"name": model.name})
+    document = _opened(rev.document)
+    if opened:
+        document = document.model_copy(update={"name": model.name})
     return {**asdict(model), "opened_revision": rev.number, "message": rev.message, "document": document}
 
 
@@ -135,7 +139,7 @@ def create_model(body: CreateModel, store: StoreDep, settings: SettingsDep) -> d
 def open_model(model_id: str, store: StoreDep) -> dict:
     """The latest revision of a saved model (404 when it is unknown or in the trash)."""
     model = store.get(model_id)
-    return _out(model, store.revision(model_id))
+    return _out(model, store.revision(model_id), opened=True)
 
 
 @router.put(
@@ -188,4 +192,4 @@ def list_revisions(model_id: str, store: StoreDep) -> list[dict]:
 def open_revision(model_id: str, number: RevisionNumber, store: StoreDep) -> dict:
     """Any revision of a saved model, by number (also of a model in the trash)."""
     model = store.get(model_id, include_deleted=True)
-    return _out(model, store.revision(model_id, number))
+    return _out(model, store.revision(model_id, number), opened=True)
