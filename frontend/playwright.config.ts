@@ -7,14 +7,15 @@ import { join } from "node:path";
  * End-to-end tests: the real server (`bondstudio serve`, which serves the built editor from
  * frontend/dist) with a fresh data folder, driven in Debian's Chromium.
  *
- * The specs run in two lanes at once, each lane one worker with its own server (lane "a" on
- * BONDSTUDIO_E2E_PORT, default 8765; lane "b" 100 above it) and data folder
+ * BONDSTUDIO_E2E_LANES=2 runs the specs in two lanes at once, each lane one worker with its own
+ * server (lane "a" on BONDSTUDIO_E2E_PORT, default 8765; lane "b" 100 above it) and data folder
  * (a spec may count the saved models, so two specs must never share a server at the same time).
- * Lane "a" takes the specs listed below, lane "b" every other one (a new spec lands in "b"; move it
- * to "a" if "b" grows longer). BONDSTUDIO_E2E_LANES=1 runs everything in one lane.
+ * Lane "a" takes the specs listed below, lane "b" every other one. One lane is the default: on
+ * a 2-core machine two Chromiums rendering the 3D view in software starve each other (measured:
+ * five specs timed out in two lanes, none in one), so two lanes pay only on a machine with more.
  */
 const PORT = Number(process.env.BONDSTUDIO_E2E_PORT ?? 8765);
-const LANES = process.env.BONDSTUDIO_E2E_LANES === "1" ? 1 : 2;
+const LANES = process.env.BONDSTUDIO_E2E_LANES === "2" ? 2 : 1;
 const LANE_A = [
   "presenter-tour.spec.ts",
   "modules.spec.ts",
@@ -51,7 +52,9 @@ const lanes =
 
 export default defineConfig({
   testDir: "e2e",
-  timeout: 90_000,
+  // A whole spec on a busy 2-core machine: the longest (building a graph by mouse, the finger
+  // model with its 3D view) take 70-80 s alone.
+  timeout: 150_000,
   expect: { timeout: 15_000 },
   fullyParallel: false,
   workers: LANES,
