@@ -46,6 +46,12 @@ ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
     ]
 }
 
+#: The error answers of a route whose work runs on the heavy-work pool (simulate, power, linearize).
+HEAVY_RESPONSES: dict[int | str, dict[str, Any]] = {
+    **{k: ERROR_RESPONSES[k] for k in (413, 422)},
+    503: {"model": ErrorBody, "description": "Every simulation slot is busy"},
+}
+
 
 def _dotted(loc: Iterable[Any]) -> str:
     out = ""

@@ -8,7 +8,7 @@ from fastapi.responses import Response
 from bondstudio.analyses.power import power_view
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
-from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
+from bondstudio.api.errors import HEAVY_RESPONSES
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.schemas_power import PowerRequest, PowerResponse
 from bondstudio.services.running import SimulationOptions, dumps, run_heavy, run_simulation
@@ -17,10 +17,7 @@ router = APIRouter(
     prefix="/api",
     tags=["simulation"],
     route_class=StrictJSONRoute,
-    responses={
-        **{k: ERROR_RESPONSES[k] for k in (413, 422)},
-        503: {"model": ErrorBody, "description": "Every simulation slot is busy"},
-    },
+    responses=HEAVY_RESPONSES,
 )
 
 

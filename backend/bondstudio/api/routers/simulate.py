@@ -9,7 +9,7 @@ from fastapi.responses import Response
 
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
-from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
+from bondstudio.api.errors import HEAVY_RESPONSES
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.schemas import SimulateRequest, SimulateResponse
 from bondstudio.services.running import SimulationOptions, dumps, result_data, run_heavy, run_simulation
@@ -18,10 +18,7 @@ router = APIRouter(
     prefix="/api",
     tags=["simulation"],
     route_class=StrictJSONRoute,
-    responses={
-        **{k: ERROR_RESPONSES[k] for k in (413, 422)},
-        503: {"model": ErrorBody, "description": "Every simulation slot is busy"},
-    },
+    responses=HEAVY_RESPONSES,
 )
 
 
