@@ -50,6 +50,7 @@ def _routers() -> list:
         models,
         modules,
         power,
+        runs,
         simulate,
         study,
         viewer,
@@ -63,7 +64,7 @@ def _routers() -> list:
         models.router,
         live.router,
         viewer.router,
-    ] + [power.router, study.router, classroom.router, modules.router, linearize.router]
+    ] + [power.router, study.router, classroom.router, modules.router, linearize.router, runs.router]
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:

@@ -16,6 +16,7 @@ from pydantic import BaseModel, ConfigDict, Field, PlainValidator, field_validat
 from bondstudio.elements.types import ElementType, ParameterSpec  # noqa: F401  (schema components)
 from bondstudio.model import ModelDocument
 from bondstudio.model.settings import SimulationSettings
+from bondstudio.services.stopping import RUN_ID_PATTERN
 
 
 def _json_object(value: Any) -> dict[str, Any]:
@@ -33,6 +34,18 @@ ModelIn = Annotated[
 ]
 
 Number = Annotated[float, Field(allow_inf_nan=False)]
+
+#: The id a client gives a heavy request so that it can stop it (``POST /api/runs/{run}/stop``).
+RunId = Annotated[
+    str,
+    Field(
+        pattern=RUN_ID_PATTERN,
+        description="An id of this client's choosing (8-64 characters of A-Z, a-z, 0-9, _ and -; a random "
+        "128-bit token, as it is a capability): while the work is in flight, POST /api/runs/{run}/stop stops "
+        "it, and a simulation then answers what it computed so far with partial: true.",
+        examples=["c0ffee5a1b2c4d6e8f90a1b2c3d4e5f6"],
+    ),
+]
 
 
 class _Request(BaseModel):
@@ -189,6 +202,7 @@ class RunRequest(SimulationSettings):
     parameters: dict[str, Number] = Field(
         default_factory=dict, description='Model parameters to override, by name: {"Ks1": 2000}.'
     )
+    run: RunId | None = None
 
 
 class SimulateRequest(RunRequest):
@@ -295,3 +309,7 @@ class SimulateResponse(BaseModel):
     )
     columns: list[str] = Field(description="The CSV column order (after t).")
     stats: dict[str, Any] = Field(description="method, nfev, seconds, points, t_end.")
+    partial: bool = Field(
+        default=False, description="The run was stopped (POST /api/runs/{run}/stop): the series end at stopped_at."
+    )
+    stopped_at: float | None = Field(default=None, description="The last time a stopped run reached, in s.")

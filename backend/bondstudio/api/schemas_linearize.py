@@ -12,7 +12,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
 from bondstudio.analyses.linearize import DEFAULT_COUNT, MAX_FREQUENCIES, FrequencyGrid, OperatingPoint
-from bondstudio.api.schemas import EXAMPLE_MODEL, ModelIn, Number, _Request
+from bondstudio.api.schemas import EXAMPLE_MODEL, ModelIn, Number, RunId, _Request
 
 #: The most inputs and outputs one request may name.
 MAX_INPUTS = 50
@@ -102,6 +102,7 @@ class LinearizeRequest(LinearizeOptions):
 
     model: ModelIn
     parameters: dict[str, Number] = Field(default_factory=dict, description='Parameters to override: {"Ks1": 2000}.')
+    run: RunId | None = None
 
 
 Complex = tuple[float, float]

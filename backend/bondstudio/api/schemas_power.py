@@ -72,6 +72,10 @@ class PowerResponse(BaseModel):
     table: list[PowerRow]
     totals: PowerTotals
     stats: dict[str, Any] = Field(description="method, nfev, seconds, points, t_end.")
+    partial: bool = Field(
+        default=False, description="The run was stopped (POST /api/runs/{run}/stop): the view is of t = 0..stopped_at."
+    )
+    stopped_at: float | None = Field(default=None, description="The last time a stopped run reached, in s.")
 
 
 # -- parameter studies ---------------------------------------------------------------------------

@@ -19,6 +19,7 @@ from bondstudio.model import ModelDocument
 from bondstudio.services.container import Services
 from bondstudio.services.problems import ApiError, Problem, problems_from_diagnostics
 from bondstudio.services.running import SimulationOptions, analysis_budget, analysis_of, run_simulation
+from bondstudio.services.stopping import stopped_problem
 from bondstudio.solving.result import Result
 
 #: Fields of a linearisation request that an engine diagnostic may name as they are.
@@ -64,9 +65,12 @@ def linearize_within_limits(
 
     def run(t: float) -> Result:
         try:
-            return run_simulation(services, doc, SimulationOptions.model_construct(parameters=parameters, t_end=t))
+            result = run_simulation(services, doc, SimulationOptions.model_construct(parameters=parameters, t_end=t))
         except ApiError as exc:
             raise ApiError(exc.status, _at_t(exc.problems), exc.headers) from None
+        if result.stats.get("partial"):  # stopped short of at.t: that is not the operating point
+            raise ApiError(422, [stopped_problem("the run to the operating point")])
+        return result
 
     try:
         with analysis_budget(services.settings.analysis_budget):

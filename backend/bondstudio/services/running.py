@@ -12,7 +12,10 @@ pool of its own, :class:`HeavyWork` (``BONDSTUDIO_MAX_SIMULATIONS`` threads, at 
 check and cheap reads: with runaway simulations and a queue on the default pool,
 ``/api/health`` had taken 8 s. ``run_heavy`` also watches the client: when it disconnects, the
 work's cancel flag is set, and the analysis checkpoints and the compiled right-hand side (see
-``bondstudio.core.budget``) stop it within one right-hand-side call.
+``bondstudio.core.budget``) stop it within one right-hand-side call. The client may also stop
+the work itself: a request's ``run`` id is registered while its work is in flight
+(:mod:`bondstudio.services.stopping`), and ``POST /api/runs/{run}/stop`` sets the same flag; a
+simulation then answers what it computed so far, marked ``partial`` with ``stopped_at``.
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ from bondstudio.model.settings import SETTINGS, SimulationSettings
 from bondstudio.pipeline.analysis import Analysis, analyze
 from bondstudio.services.container import Services
 from bondstudio.services.problems import ApiError, Problem, problems_from_diagnostics
+from bondstudio.services.stopping import StopFlag, run_registry, stopped_by_client, stopped_problem
 from bondstudio.solving.simulate import Result, SimulationTimeout, simulate
 
 #: Codes of diagnostics that leave a graph well-formed: analysis answers 200 with ``ok: false``
@@ -83,6 +87,8 @@ def analysis_budget(seconds: float | None = None) -> Iterator[Deadline]:
         with budget.working_within(deadline):
             yield deadline
     except WorkStopped as exc:
+        if stopped_by_client(deadline.cancel):
+            raise ApiError(422, [stopped_problem()]) from None
         raise _stopped(exc, seconds) from None
 
 
@@ -215,6 +221,9 @@ def run_simulation(services: Services, doc: ModelDocument, opts: SimulationOptio
             energy=opts.energy,
         )
     except SimulationTimeout as exc:
+        current = budget.current()
+        if current is not None and stopped_by_client(current.cancel):  # stopped before any output time
+            raise ApiError(422, [stopped_problem("the simulation")]) from None
         raise ApiError(422, _place(exc.diagnostics, opts.parameters)) from None
     except ModelError as exc:
         raise ApiError(422, _place(exc.diagnostics, opts.parameters)) from None
@@ -232,6 +241,8 @@ def _take_slot(services: Services, seconds: float) -> None:
     waited = 0.0
     while not services.simulation_slots.acquire(timeout=min(0.25, seconds)):
         waited += 0.25
+        if deadline is not None and stopped_by_client(deadline.cancel):
+            raise ApiError(422, [stopped_problem("the simulation")])
         if waited >= seconds or (deadline is not None and deadline.cancelled):
             raise ApiError(
                 503,
@@ -317,6 +328,8 @@ class HeavyWork:
 
 
 def _within(cancel: threading.Event, fn: Callable[..., T], args: tuple) -> T:
+    if stopped_by_client(cancel):  # stopped while it waited its turn
+        raise ApiError(422, [stopped_problem("the work")])
     if cancel.is_set():  # the client left while this waited its turn
         raise ApiError(422, [Problem(code=budget.CLIENT_GONE, message="the client has gone; the work was not started")])
     with budget.working_within(Deadline(math.inf, cancel)):
@@ -337,13 +350,29 @@ def heavy_work(services: Services) -> HeavyWork:
 
 
 async def run_heavy(
-    is_disconnected: Callable[[], Awaitable[bool]], services: Services, fn: Callable[..., T], *args: Any
+    is_disconnected: Callable[[], Awaitable[bool]],
+    services: Services,
+    fn: Callable[..., T],
+    *args: Any,
+    run: str | None = None,
 ) -> T:
     """``fn(*args)`` on the heavy pool; its work is cancelled when the client disconnects
     (``is_disconnected()`` says so: a request's own method) or this call is cancelled, so a runaway
-    whose client has left stops at once."""
-    cancel = threading.Event()
-    future = heavy_work(services).submit(cancel, fn, *args)
+    whose client has left stops at once. With ``run`` (the request's run id) the work can also be
+    stopped by ``POST /api/runs/{run}/stop`` while it is in flight: the id is registered before
+    the work is queued and forgotten when it ends (409 when that id is in flight already)."""
+    cancel = StopFlag()
+    runs, stop = run_registry(services), cancel.stop
+    if run is not None:
+        runs.add(run, stop)
+    try:
+        future = heavy_work(services).submit(cancel, fn, *args)
+    except BaseException:
+        if run is not None:
+            runs.remove(run, stop)
+        raise
+    if run is not None:  # forgotten when the work ends, not when this call does
+        future.add_done_callback(lambda _: runs.remove(run, stop))
     watcher = asyncio.ensure_future(_watch(is_disconnected, cancel))
     try:
         return await asyncio.wrap_future(future)
@@ -394,10 +423,21 @@ def result_data(result: Result, names: list[str] | None) -> dict[str, Any]:
     chosen = result.series if names is None else {n: result.series[n] for n in names}
     # Result.to_dict's shape, with the arrays left to orjson (to_dict's lists cost 2 ms more).
     data = result.to_dict([])
+    data.update(stopped_at(result))
     data["t"] = np.ascontiguousarray(result.t, dtype=float)
     data["series"] = {k: np.ascontiguousarray(v, dtype=float) for k, v in chosen.items()}
     data["columns"] = [c for c in result.columns if names is None or c in chosen]
     return data
+
+
+def stopped_at(result: Result) -> dict[str, Any]:
+    """``partial`` (the run was stopped before its end time) and ``stopped_at`` (the last time it
+    reached, None when it was not stopped), from the result's stats."""
+    partial = bool(result.stats.get("partial", False))
+    at = result.stats.get("stopped_at") if partial else None
+    if partial and at is None and len(result.t):
+        at = float(result.t[-1])
+    return {"partial": partial, "stopped_at": None if at is None else float(at)}
 
 
 def dumps(data: Any) -> bytes:

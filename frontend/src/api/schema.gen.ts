@@ -245,6 +245,22 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/runs/{run}/stop": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["stop_run"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/simulate": {
         parameters: {
             query?: never;
@@ -780,6 +796,7 @@ export interface components {
             parameters?: {
                 [key: string]: number;
             };
+            run?: string | null;
         };
         LinearizeResponse: {
             A: number[][];
@@ -1024,18 +1041,22 @@ export interface components {
             };
             points?: number | null;
             rtol?: number | null;
+            run?: string | null;
             t_end?: number | null;
         };
         PowerResponse: {
             elements: {
                 [key: string]: (number | null)[];
             };
+            /** @default false */
+            partial: boolean;
             series: {
                 [key: string]: (number | null)[];
             };
             stats: {
                 [key: string]: unknown;
             };
+            stopped_at?: number | null;
             t: number[];
             table: components["schemas"]["PowerRow"][];
             totals: components["schemas"]["PowerTotals"];
@@ -1147,6 +1168,15 @@ export interface components {
                 string
             ] | null;
         };
+        RunStopping: {
+            detail: string;
+            run: string;
+            /**
+             * @default stopping
+             * @constant
+             */
+            status: "stopping";
+        };
         SavedModelInfo: {
             created_at: string;
             deleted_at?: string | null;
@@ -1203,17 +1233,21 @@ export interface components {
             };
             points?: number | null;
             rtol?: number | null;
+            run?: string | null;
             series?: string[] | null;
             t_end?: number | null;
         };
         SimulateResponse: {
             columns: string[];
+            /** @default false */
+            partial: boolean;
             series: {
                 [key: string]: (number | null)[];
             };
             stats: {
                 [key: string]: unknown;
             };
+            stopped_at?: number | null;
             t: number[];
         };
         Simulation: {
@@ -2496,6 +2530,59 @@ export interface operations {
                 };
             };
             503: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    stop_run: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                run: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            202: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunStopping"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
                 headers: {
                     [name: string]: unknown;
                 };

@@ -30,8 +30,10 @@ async def linearize_model(body: LinearizeRequest, request: Request, services: Se
     damping ratio, shape, participation), per input/output pair the frequency response
     (magnitude absolute, phase in degrees, unwrapped), poles, zeros and gain, the time scales,
     and notes (a piecewise law's branch, a kink at the point). 422 naming the input, output or
-    why there is no operating point. Runs on the heavy-work pool (503 when its queue is full)."""
-    return await run_heavy(request.is_disconnected, services, _linearize, body, services)
+    why there is no operating point. Runs on the heavy-work pool (503 when its queue is full).
+    With ``run`` it can be stopped (``POST /api/runs/{run}/stop``): a linearisation has no partial
+    answer, so a stopped one answers 422 ``stopped``."""
+    return await run_heavy(request.is_disconnected, services, _linearize, body, services, run=body.run)
 
 
 def _linearize(body: LinearizeRequest, services: Services) -> Response:

@@ -21,12 +21,20 @@ queued: only the newest waits, and those it replaced are listed in the next answ
 ``skipped``. So a fast drag never piles up work and the last position is always answered.
 ``{"type": "ping"}`` is answered with ``{"type": "pong"}``. A browser page of another origin
 is refused (close code 1008).
+
+``{"type": "stop", "id": 8}`` stops the run in flight (the editor's Stop button) and drops the
+request waiting, if any. It is answered at once with
+``{"type": "stopping", "id": 8, "run": 7, "skipped": [...]}`` (``run``: the id of the request it
+stopped, null when none was running); the stopped request then answers its result as far as it
+got, ``partial: true`` and ``stopped_at`` (the last time reached), or the error ``stopped`` when
+it had computed nothing yet. The connection then takes the next request as before.
 """
 
 from __future__ import annotations
 
 import asyncio
 import logging
+import math
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, WebSocket, WebSocketDisconnect
@@ -39,9 +47,12 @@ from bondstudio.api.errors import ApiError, Problem, loads_strict, problems_from
 from bondstudio.api.http import same_origin
 from bondstudio.api.schemas import ModelIn, Number, SimulationSettings
 from bondstudio.api.schemas_linearize import LinearizeOptions
+from bondstudio.core import budget
+from bondstudio.core.budget import Deadline
 from bondstudio.model import ModelDocument
 from bondstudio.services.linearizing import linearize_within_limits
 from bondstudio.services.running import SimulationOptions, dumps, result_data, run_simulation
+from bondstudio.services.stopping import StopFlag
 
 log = logging.getLogger("bondstudio.api.live")
 
@@ -62,7 +73,8 @@ class LiveSimulate(SimulationSettings):
 
 
 class _Session:
-    """The state of one connection: the last model sent and the newest waiting request."""
+    """The state of one connection: the last model sent, the newest waiting request and the
+    one running (with its stop flag)."""
 
     def __init__(self, services: Services):
         self.services = services
@@ -73,9 +85,28 @@ class _Session:
         self.pending: LiveSimulate | None = None
         self.skipped: list[RequestId] = []
         self.wake = asyncio.Event()
+        self.running: LiveSimulate | None = None
+        self.flag: StopFlag | None = None
 
-    def compute(self, req: LiveSimulate, model_version: int, model_raw: dict | None) -> dict[str, Any]:
-        """Run one request (in a worker thread) and return the answer."""
+    def compute(
+        self, req: LiveSimulate, model_version: int, model_raw: dict | None, flag: StopFlag | None = None
+    ) -> dict[str, Any]:
+        """Run one request (in a worker thread) and return the answer; setting ``flag`` stops it
+        (its answer is then what it computed so far, marked partial)."""
+        with budget.working_within(Deadline(math.inf, flag)):
+            return self._compute(req, model_version, model_raw)
+
+    def stop(self) -> RequestId | None:
+        """Stop the request running and drop the one waiting; the id of the one stopped, if any."""
+        if self.pending is not None:
+            self.skipped.append(self.pending.id)
+            self.pending = None
+        if self.running is None or self.flag is None:
+            return None
+        self.flag.stop()
+        return self.running.id
+
+    def _compute(self, req: LiveSimulate, model_version: int, model_raw: dict | None) -> dict[str, Any]:
         try:
             if model_version != self.doc_version:
                 self.doc = None
@@ -85,7 +116,9 @@ class _Session:
             if self.doc is None:
                 raise ApiError.one(422, "missing-field", "send a model first: this connection has none", field="model")
             result = run_simulation(self.services, self.doc, SimulationOptions.of(req))
-            return {"type": "result", "id": req.id, **result_data(result, req.series), **self.linearization(req)}
+            data = result_data(result, req.series)
+            beside = {} if data["partial"] else self.linearization(req)  # (a stopped run has no operating point)
+            return {"type": "result", "id": req.id, **data, **beside}
         except ApiError as exc:
             return {"type": "error", "id": req.id, "detail": [p.model_dump() for p in exc.problems]}
 
@@ -107,8 +140,10 @@ async def _answer(session: _Session, req: LiveSimulate, skipped: list[RequestId]
     An unexpected failure of the engine is logged (once, with its trace) and answered as an
     ``internal-error``; the connection keeps serving the requests after it.
     """
+    flag = session.flag = StopFlag()
+    session.running = req
     try:
-        answer = await run_in_threadpool(session.compute, req, session.model_version, session.model_raw)
+        answer = await run_in_threadpool(session.compute, req, session.model_version, session.model_raw, flag)
         return dumps({**answer, "skipped": skipped})
     except Exception:
         log.exception("live channel: request %r failed unexpectedly", req.id)
@@ -119,6 +154,9 @@ async def _answer(session: _Session, req: LiveSimulate, skipped: list[RequestId]
             hint="change the model or its settings and try again; please report it",
         )
         return dumps({"type": "error", "id": req.id, "detail": [problem.model_dump()], "skipped": skipped})
+    finally:
+        flag.set()  # (a cancelled answer's thread stops too: the client has gone)
+        session.running = session.flag = None
 
 
 def _error(request_id: RequestId, problems: list[Problem]) -> bytes:
@@ -192,6 +230,11 @@ async def live(ws: WebSocket, services: ServicesDep) -> None:
                 request_id = None
             if isinstance(data, dict) and data.get("type") == "ping":
                 await send(dumps({"type": "pong", "id": request_id}))
+                continue
+            if isinstance(data, dict) and data.get("type") == "stop":
+                stopped = session.stop()
+                skipped, session.skipped = session.skipped, []
+                await send(dumps({"type": "stopping", "id": request_id, "run": stopped, "skipped": skipped}))
                 continue
             try:
                 req = LiveSimulate.model_validate(data)

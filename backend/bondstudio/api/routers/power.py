@@ -11,7 +11,7 @@ from bondstudio.api.documents import read_model
 from bondstudio.api.errors import HEAVY_RESPONSES
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.schemas_power import PowerRequest, PowerResponse
-from bondstudio.services.running import SimulationOptions, dumps, run_heavy, run_simulation
+from bondstudio.services.running import SimulationOptions, dumps, run_heavy, run_simulation, stopped_at
 
 router = APIRouter(
     prefix="/api",
@@ -30,8 +30,11 @@ async def power_of_model(body: PowerRequest, request: Request, services: Service
 
     The solver integrates the energy through every source, resistor and NCTF alongside the
     states, so the balance closes to the solver's tolerance (``totals.relative_error``).
+
+    With ``run`` it can be stopped as ``/api/simulate`` can: the view is then of the run up to
+    ``stopped_at``, with ``partial: true``.
     """
-    return await run_heavy(request.is_disconnected, services, _power, body, services)
+    return await run_heavy(request.is_disconnected, services, _power, body, services, run=body.run)
 
 
 def _power(body: PowerRequest, services: Services) -> Response:
@@ -39,4 +42,5 @@ def _power(body: PowerRequest, services: Services) -> Response:
     result = run_simulation(services, doc, SimulationOptions.of(body, energy=True))
     view = power_view(result)
     view["stats"] = result.stats
+    view.update(stopped_at(result))
     return Response(dumps(view), media_type="application/json")

@@ -38,8 +38,13 @@ async def simulate_model(
     model's own). The analysis is cached by topology, so a request that only changes
     parameters re-integrates without re-deriving. A simulation that runs past the wall-clock
     budget (``BONDSTUDIO_TIME_BUDGET``) is stopped and reported (422, code ``time-budget``), and
-    so is one whose client disconnects. Runs on the heavy-work pool (503 when its queue is full)."""
-    return await run_heavy(request.is_disconnected, services, _simulate, body, services, format)
+    so is one whose client disconnects. Runs on the heavy-work pool (503 when its queue is full).
+
+    With ``run`` (an id of the client's choosing) the run can be stopped while it is in flight,
+    ``POST /api/runs/{run}/stop``: it then answers 200 with the series up to the time it reached,
+    ``partial: true`` and ``stopped_at`` (422 ``stopped`` when it was stopped before its first
+    step; 409 when a run of that id is in flight already)."""
+    return await run_heavy(request.is_disconnected, services, _simulate, body, services, format, run=body.run)
 
 
 def _simulate(body: SimulateRequest, services: Services, format: str) -> Response:
