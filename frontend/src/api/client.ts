@@ -6,7 +6,8 @@
 import type { ModelDocument } from "../core/document";
 import type { InnerGraph } from "../core/innerView";
 import type { ElementType } from "../core/library";
-import type { Analysis, LibraryEntry, Problem, RevisionInfo, SavedModel, SavedModelInfo, SimulateOptions, SimulationResult, ViewerState } from "./wire";
+import { stoppedAtOf } from "../core/stopping";
+import type { Analysis, LibraryEntry, Problem, RevisionInfo, SavedModel, SavedModelInfo, SimulateAnswer, SimulateOptions, SimulationResult, ViewerState } from "./wire";
 
 export class ApiError extends Error {
   constructor(
@@ -50,6 +51,12 @@ export function problemsOf(data: unknown, status: number, text = ""): Problem[] 
   return [{ code: `http-${status}`, severity: "error", message: text.slice(0, 300) || `the server answered ${status}` }];
 }
 
+/** A simulation's answer as the editor keeps it: its series, and where a stopped run stopped. */
+export function simulationResult(answer: SimulateAnswer): SimulationResult {
+  const stoppedAt = stoppedAtOf(answer);
+  return { t: answer.t ?? [], series: answer.series ?? {}, ...(stoppedAt === undefined ? {} : { stoppedAt }) };
+}
+
 export const api = {
   showInViewer: (session: string, model: ModelDocument, result: SimulationResult) =>
     request<ViewerState>("POST", `/api/viewer/${encodeURIComponent(session)}/result`, { model, result: { t: result.t, series: result.series } }),
@@ -61,8 +68,11 @@ export const api = {
   library: () => request<LibraryEntry[]>("GET", "/api/library"),
   libraryModel: (name: string) => request<ModelDocument>("GET", `/api/library/${encodeURIComponent(name)}`),
   analyze: (model: ModelDocument, signal?: AbortSignal) => request<Analysis>("POST", "/api/analyze", { model }, signal),
-  simulate: (model: ModelDocument, options: SimulateOptions = {}, signal?: AbortSignal) =>
-    request<SimulationResult>("POST", "/api/simulate", { model, ...options }, signal),
+  /** A run; with `run` (core/stopping.ts newRunId) it can be stopped while in flight (`stopRun`). */
+  simulate: (model: ModelDocument, options: SimulateOptions = {}, signal?: AbortSignal, run?: string) =>
+    request<SimulateAnswer>("POST", "/api/simulate", { model, ...options, ...(run ? { run } : {}) }, signal).then(simulationResult),
+  /** Stop the run of this id (`POST /api/runs/{run}/stop`): 404 (an ApiError) when it is no longer in flight. */
+  stopRun: (run: string) => request<{ run: string; status: string }>("POST", `/api/runs/${encodeURIComponent(run)}/stop`),
   /** The inner graph of a module element (`path`: instances nested inside it, outermost first). */
   moduleInner: (model: ModelDocument, element: string, path: string[] = [], signal?: AbortSignal) =>
     request<InnerGraph>("POST", "/api/modules/inner", { model, element, path }, signal),

@@ -6,7 +6,7 @@
 
 import type { ModelDocument } from "../core/document";
 import type { SimulateOptions, SimulationResult } from "./wire";
-import { problemsOf, ApiError } from "./client";
+import { problemsOf, ApiError, simulationResult } from "./client";
 import type { LiveChannel } from "./sync";
 
 /** The document without its numeric parameter values: equal keys mean "send parameters only". */
@@ -74,7 +74,7 @@ export class LiveSocket implements LiveChannel {
   }
 
   private onMessage(text: string): void {
-    let msg: { type: string; id?: number; t?: number[]; series?: Record<string, number[]>; detail?: unknown; skipped?: number[] };
+    let msg: { type: string; id?: number; t?: number[]; series?: Record<string, number[]>; partial?: boolean; stopped_at?: number | null; detail?: unknown; skipped?: number[] };
     try {
       msg = JSON.parse(text);
     } catch {
@@ -90,7 +90,7 @@ export class LiveSocket implements LiveChannel {
     this.pending.delete(msg.id);
     this.roundTrips.push(performance.now() - p.sentAt);
     if (this.roundTrips.length > 200) this.roundTrips.shift();
-    if (msg.type === "result") p.resolve({ t: msg.t ?? [], series: msg.series ?? {} });
+    if (msg.type === "result") p.resolve(simulationResult({ t: msg.t ?? [], series: msg.series ?? {}, partial: msg.partial, stopped_at: msg.stopped_at }));
     else if (msg.type === "error") {
       this.sentKey = null; // the server may not hold a usable model: send it again next time
       p.reject(new ApiError(422, problemsOf({ detail: msg.detail }, 422)));
@@ -115,6 +115,16 @@ export class LiveSocket implements LiveChannel {
       this.pending.set(id, { resolve, reject, sentAt: performance.now() });
       ws.send(JSON.stringify(message));
     });
+  }
+
+  /**
+   * Stop the run in flight on this connection (the Stop button): it answers what it computed so
+   * far, marked partial (`stoppedAt`); a request still waiting is dropped (its promise rejects
+   * as skipped). Nothing to do when the socket is not open (nothing of ours is running).
+   */
+  stop(): void {
+    if (!this.ws || this.ws.readyState !== WebSocket.OPEN) return;
+    this.ws.send(JSON.stringify({ type: "stop", id: this.nextId++ }));
   }
 
   close(): void {

@@ -2,6 +2,9 @@
  * Keeps derived state in step with the document: after every edit (debounced) it asks the server
  * for the analysis (causality, equations, diagnostics); on request it simulates. Stale answers
  * are dropped: only the answer to the latest document is shown. Nothing here enters history.
+ * A simulation in flight can be stopped (`stop`, the Stop button): over the live channel by its
+ * stop message, over REST by the run id the request carried (`POST /api/runs/{run}/stop`); the
+ * run then answers what it computed so far, shown as a partial result (`stoppedAt`).
  */
 
 import { analysisKey } from "../core/convert";
@@ -9,16 +12,21 @@ import type { ModelDocument } from "../core/document";
 import type { Analysis, SimulateOptions, SimulationResult } from "./wire";
 import type { EditorStore } from "../core/store";
 import { plottedSeries, resultKey } from "../core/results";
+import { newRunId } from "../core/stopping";
 import { api, ApiError } from "./client";
 
 export interface EngineClient {
   analyze(model: ModelDocument, signal?: AbortSignal): Promise<Analysis>;
-  simulate(model: ModelDocument, options?: SimulateOptions, signal?: AbortSignal): Promise<SimulationResult>;
+  /** `run`: the id by which `stopRun` can stop this run while it is in flight. */
+  simulate(model: ModelDocument, options?: SimulateOptions, signal?: AbortSignal, run?: string): Promise<SimulationResult>;
+  stopRun?(run: string): Promise<unknown>;
 }
 
 /** Something that answers simulation requests faster than REST, e.g. the WebSocket live channel. */
 export interface LiveChannel {
   simulate(model: ModelDocument, options: SimulateOptions): Promise<SimulationResult>;
+  /** Stop the run in flight on the channel (it answers what it computed so far). */
+  stop?(): void;
 }
 
 export class EngineSync {
@@ -31,6 +39,9 @@ export class EngineSync {
   private simSeq = 0;
   private simBusy = false;
   private simQueued: { since: number; onlyPlotted: boolean } | null = null;
+  /** How the simulation in flight was sent, so that `stop` reaches it: the live channel, or REST with its run id. */
+  private inFlight: { via: "live" } | { via: "rest"; run: string } | null = null;
+  private stopAsked = false;
   live: LiveChannel | null = null;
   /** Whether a finished analysis without errors should start a simulation by itself. */
   autoSimulate = false;
@@ -129,13 +140,31 @@ export class EngineSync {
     const options: SimulateOptions = series ? { series } : {};
     if (this.live) {
       try {
+        this.inFlight = { via: "live" };
         return await this.live.simulate(doc, options);
       } catch (e) {
         if (e instanceof ApiError || (e as Error).name === "SkippedError") throw e;
         this.live = null; // no live channel here: REST from now on
       }
     }
-    return this.client.simulate(doc, options);
+    if (this.stopAsked) throw new ApiError(422, [{ code: "stopped", severity: "error", message: "the simulation was stopped before it computed anything" }]);
+    const run = newRunId();
+    this.inFlight = { via: "rest", run };
+    return this.client.simulate(doc, options, undefined, run);
+  }
+
+  /**
+   * Stop the simulation in flight (the Stop button): it answers what it computed so far, which is
+   * shown marked partial; a run asked for meanwhile is dropped, not started after it.
+   */
+  stop(): void {
+    this.simQueued = null;
+    const running = this.inFlight;
+    if (!this.simBusy || !running) return;
+    this.stopAsked = true;
+    if (running.via === "live") this.live?.stop?.();
+    // 404: it had ended meanwhile (its answer is on its way). Either way its answer is shown.
+    else void this.client.stopRun?.(running.run).catch(() => undefined);
   }
 
   /**
@@ -156,6 +185,7 @@ export class EngineSync {
     try {
       for (;;) {
         const seq = ++this.simSeq;
+        this.stopAsked = false;
         const { doc, seriesNames, viewerSeries } = this.store.getState();
         const plotted = onlyPlotted ? plottedSeries(doc.plots, seriesNames) : null;
         // The 3D view moves with the plots: what its scene reads comes along.
@@ -176,9 +206,15 @@ export class EngineSync {
             });
           }
         } catch (e) {
-          if ((e as Error).name !== "SkippedError") {
+          if (e instanceof ApiError && e.problems.some((p) => p.code === "stopped")) {
+            // Stopped before its first step: nothing to show; the last result stays as it was.
+            this.store.set({ simulationStatus: this.store.getState().result ? "ok" : "idle", simulationError: null });
+            this.store.notify("Stopped before the simulation computed anything.");
+          } else if ((e as Error).name !== "SkippedError") {
             this.store.set({ simulationStatus: "error", simulationError: (e as Error).message });
           }
+        } finally {
+          this.inFlight = null;
         }
         if (!this.simQueued) break;
         start = this.simQueued.since;

@@ -49,9 +49,14 @@ export type Analysis = Pick<Named<S["AnalyzeResponse"]>, "ok"> & {
 /**
  * The time series of `POST /api/simulate` (and of the live channel): values by series name, null
  * where the value is not a finite number. `partial` is the editor's own: true when only some
- * series were asked for (a slider pull answers only what is plotted).
+ * series were asked for (a slider pull answers only what is plotted). `stoppedAt` is the editor's
+ * name for a stopped run's answer (the server's `partial: true` and `stopped_at`): the run was
+ * stopped there and its series end at that time (core/stopping.ts).
  */
-export type SimulationResult = Pick<S["SimulateResponse"], "t" | "series"> & { partial?: boolean };
+export type SimulationResult = Pick<S["SimulateResponse"], "t" | "series"> & { partial?: boolean; stoppedAt?: number };
+
+/** What the server answers a simulation with (`POST /api/simulate`, the live channel's result), as the editor reads it. */
+export type SimulateAnswer = Pick<S["SimulateResponse"], "t" | "series"> & Partial<Pick<S["SimulateResponse"], "partial" | "stopped_at">>;
 
 /** An integrator of the server's registry (the enum of the simulation settings' `method`). */
 export type IntegratorName = S["Simulation"]["method"];

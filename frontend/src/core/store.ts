@@ -93,6 +93,8 @@ export interface EditorState {
    * requests, so the same element asked twice is focused twice.
    */
   focusRequest?: { element: string; n: number } | null;
+  /** The id of the parameter study in flight (ui/StudyPanel.tsx), so that the Stop button beside Run can stop it too. */
+  studyInFlight?: string | null;
   /** The end time chosen for a new model from its slowest time constant (api/endTime.ts), shown beside the field. */
   endTimeChoice?: { t_end: number; slowest: number } | null;
   /**

@@ -27,6 +27,7 @@ import { usePresenter } from "../hooks/usePresenter";
 import { openedFromShareLink, Share } from "./Share";
 import { TourButton } from "./Tour";
 import { Signals } from "./Signals";
+import { stopWork } from "./StopButton";
 import { ToolbarActions } from "./ToolbarActions";
 import { Splitter } from "./Splitter";
 import { usePanelSizes } from "../hooks/usePanelSizes";
@@ -247,6 +248,7 @@ export function App({ store }: { store: EditorStore }) {
   }, [ctx, keys, store]);
 
   const onRun = useCallback(() => sync.simulate(), [sync]);
+  const onStop = useCallback(() => stopWork(store, sync), [store, sync]);
   const closeHelp = useCallback(() => setHelp(false), []);
   const onCanvasReady = useCallback((c: CanvasController) => {
     canvas.current = c;
@@ -302,7 +304,7 @@ export function App({ store }: { store: EditorStore }) {
           <Canvas store={store} onReady={onCanvasReady} overlay={ModuleView} />
           {plotsShown && <Splitter panel="bottom" axis="y" sign={-1} target='[data-testid="bottom-panel"]' onResize={resizePanel} label="Plots' height" />}
           <div className="bs-bottom" hidden={!plotsShown} data-testid="bottom-panel">
-            <BottomTabs store={store} plots={<Plots store={store} onRun={onRun} />} />
+            <BottomTabs store={store} plots={<Plots store={store} onRun={onRun} onStop={onStop} />} />
             <Splitter panel="view3d" axis="x" sign={-1} target='[data-testid="view3d"]' onResize={resizePanel} label="3D view's width" />
             <View3D store={store} />
           </div>

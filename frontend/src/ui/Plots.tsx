@@ -10,6 +10,8 @@ import "./exports.css";
 import type { SimulationResult } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
+import { canStop, runStatusText } from "../core/stopping";
+import { StopButton } from "./StopButton";
 
 const COLOURS = ["#1f4e9c", "#d0021b", "#2a9d3a", "#c25e00", "#7b2cbf", "#0096c7", "#6b4226", "#e0218a"];
 const SYNC_KEY = "bondstudio-time";
@@ -236,8 +238,8 @@ function SeriesPicker({ plot, names, onChange, index, info }: { plot: Plot; name
  * (`plots`: a paper model opens with its figures); with none, the states are shown. With `fill`
  * (presenter mode) they share out the height of their panel, in columns when it is wide.
  */
-export const Plots = memo(function Plots({ store, onRun, fill = false }: { store: EditorStore; onRun: () => Promise<void>; fill?: boolean }) {
-  const { plotsOfDoc, name, empty, elements, bonds, observers, outputs, domain, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, seriesNames, stale } = useEditorSelector(store, (s) => ({
+export const Plots = memo(function Plots({ store, onRun, onStop, fill = false }: { store: EditorStore; onRun: () => Promise<void>; onStop?: () => void; fill?: boolean }) {
+  const { plotsOfDoc, name, empty, elements, bonds, observers, outputs, domain, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, seriesNames, stale, studyInFlight } = useEditorSelector(store, (s) => ({
     plotsOfDoc: s.doc.plots,
     name: s.doc.name,
     elements: s.doc.elements,
@@ -254,7 +256,10 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
     lastLatencyMs: s.lastLatencyMs,
     seriesNames: s.seriesNames,
     stale: s.result !== null && s.resultKey !== null && s.resultKey !== resultKey(s.doc),
+    studyInFlight: s.studyInFlight ?? null,
   }));
+  const runButton = useRef<HTMLButtonElement>(null);
+  const stoppable = onStop !== undefined && canStop({ simulating: simulationStatus === "pending", study: studyInFlight });
   const doc = { plots: plotsOfDoc, name };
   const names = seriesNames.length ? seriesNames : result ? Object.keys(result.series) : [];
   const nameKey = names.join("\n");
@@ -330,11 +335,21 @@ export const Plots = memo(function Plots({ store, onRun, fill = false }: { store
   return (
     <section className={`bs-plots${fill ? " fill" : ""}`} data-testid="plots" data-status={simulationStatus}>
       <header className="bs-plots-bar">
-        <button type="button" className="bs-primary" data-testid="run" onClick={onRun} disabled={empty}>
+        <button ref={runButton} type="button" className="bs-primary" data-testid="run" onClick={onRun} disabled={empty}>
           ▶ Run
         </button>
-        <span className="bs-muted" data-testid="simulation-status">
-          {simulationStatus === "pending" ? "Simulating…" : simulationStatus === "error" ? "" : result ? `${result.t.length} points, t = 0…${result.t[result.t.length - 1]} s` : "Not run yet."}
+        {stoppable && (
+          <StopButton
+            testid="run-stop"
+            title={simulationStatus === "pending" ? "Stop the run: show what it computed so far" : "Stop the study: keep the points that ran"}
+            onStop={() => {
+              onStop();
+              runButton.current?.focus(); // (the Stop button goes away: the keyboard stays beside it)
+            }}
+          />
+        )}
+        <span className="bs-muted" data-testid="simulation-status" data-stopped-at={result?.stoppedAt}>
+          {runStatusText(simulationStatus, result)}
           {lastLatencyMs !== null && simulationStatus === "ok" ? ` · ${Math.round(lastLatencyMs)} ms` : ""}
         </span>
         {stale && simulationStatus !== "pending" && (

@@ -28,7 +28,9 @@ import {
   type StudyProgress,
 } from "../core/study";
 import { useEditorSelector } from "../hooks/useEditor";
+import { studyInFlight } from "../core/stopping";
 import { tick } from "./Plots";
+import { StopButton } from "./StopButton";
 import "./power-study.css";
 
 function measureLabel(m: { kind: string; signal?: string | null; other?: string | null }): string {
@@ -312,7 +314,13 @@ export const StudyPanel = memo(function StudyPanel({ store }: { store: EditorSto
   const problems = axes.map(axisProblem).filter((p): p is string => p !== null);
   if (axes.length === 2 && axes[0].parameter === axes[1].parameter) problems.push("the two axes vary the same parameter: choose another for one of them");
   const size = gridSize(axes);
-  const running = progress.status === "starting" || progress.status === "queued" || progress.status === "running";
+  const running = studyInFlight(progress.status);
+  // The study in flight, for the Stop button beside Run (ui/Plots.tsx), which stops it too.
+  const inFlight = running ? progress.id : null;
+  useEffect(() => {
+    if ((store.getState().studyInFlight ?? null) !== inFlight) store.set({ studyInFlight: inFlight });
+  }, [store, inFlight]);
+  useEffect(() => () => store.set({ studyInFlight: null }), [store]);
   const ran = runsThatRan(progress, progress.result);
   const fraction = progressFraction({ ...progress, done: ran });
   const unitOf = (name: string) => params.find((p) => p.name === name)?.unit ?? "";
@@ -406,9 +414,7 @@ export const StudyPanel = memo(function StudyPanel({ store }: { store: EditorSto
         <button type="button" className="bs-primary" data-testid="study-run" disabled={running || problems.length > 0 || size === 0} onClick={() => void run()}>
           ▶ Run study ({size} {size === 1 ? "run" : "runs"})
         </button>
-        <button type="button" data-testid="study-cancel" disabled={!running || !progress.id} onClick={cancel}>
-          Cancel
-        </button>
+        <StopButton testid="study-cancel" disabled={!running || !progress.id} onStop={cancel} title="Stop the study: keep the points that ran" />
         <div
           className="bs-progress"
           role="progressbar"
