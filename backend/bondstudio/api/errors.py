@@ -46,9 +46,10 @@ ERROR_RESPONSES: dict[int | str, dict[str, Any]] = {
     ]
 }
 
-#: The error answers of a route whose work runs on the heavy-work pool (simulate, power, linearize).
+#: The error answers of a route whose work runs on the heavy-work pool (simulate, power, linearize;
+#: 409: a run of the request's ``run`` id is in flight already).
 HEAVY_RESPONSES: dict[int | str, dict[str, Any]] = {
-    **{k: ERROR_RESPONSES[k] for k in (413, 422)},
+    **{k: ERROR_RESPONSES[k] for k in (409, 413, 422)},
     503: {"model": ErrorBody, "description": "Every simulation slot is busy"},
 }
 
