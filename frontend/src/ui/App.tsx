@@ -296,7 +296,7 @@ export function App({ store }: { store: EditorStore }) {
           {message.text}
         </div>
       )}
-      {presenting && <PresenterLayout store={store} graph={<Canvas store={store} onReady={onCanvasReady} overlay={ModuleView} />} fitGraph={ctx.fitView} onRun={onRun} onTune={onTune} />}
+      {presenting && <PresenterLayout store={store} graph={<Canvas store={store} onReady={onCanvasReady} overlay={ModuleView} />} fitGraph={ctx.fitView} onRun={onRun} onStop={onStop} onTune={onTune} />}
       {!presenting && <main className="bs-main">
         <Palette store={store} />
         <Splitter panel="palette" axis="x" sign={1} target='[data-testid="palette"]' onResize={resizePanel} label="Palette's width" />

@@ -22,11 +22,13 @@ import "./presenter.css";
  * its panel, which is done whenever the panel changes size (on entering presenter mode, when the
  * slider strip appears for a model with sliders, when the window is resized).
  */
-export const PresenterLayout = memo(function PresenterLayout({ store, graph, fitGraph, onRun, onTune }: {
+export const PresenterLayout = memo(function PresenterLayout({ store, graph, fitGraph, onRun, onStop, onTune }: {
   store: EditorStore;
   graph: ReactNode;
   fitGraph?: () => void;
   onRun: () => Promise<void>;
+  /** The Stop beside Run (ui/StopButton.tsx stopWork). */
+  onStop?: () => void;
   onTune: () => void;
 }) {
   const { hasScene, exercise } = useEditorSelector(store, (s) => ({ hasScene: !!s.doc.scene, exercise: isExercise(s.doc) }));
@@ -56,7 +58,7 @@ export const PresenterLayout = memo(function PresenterLayout({ store, graph, fit
         <Equations store={store} />
       </section>
       <section className="bs-panel bs-panel-plots" data-testid="panel-plots" aria-label="Plots">
-        <Plots store={store} onRun={onRun} fill />
+        <Plots store={store} onRun={onRun} onStop={onStop} fill />
       </section>
       {hasScene && (
         <section className="bs-panel bs-panel-3d" data-testid="panel-3d" aria-label="3D view">
