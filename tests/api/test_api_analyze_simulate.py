@@ -172,7 +172,7 @@ def test_every_library_model_simulates_through_the_api(client, name):
         ({"points": 1}, "points", None),
         ({"points": 10**9}, "points", "out-of-range"),
         ({"t_end": 1e9}, "t_end", "out-of-range"),
-        ({"method": "Euler"}, "method", "bad-setting"),
+        ({"method": "Heun"}, "method", "bad-setting"),
         ({"rtol": 2}, "rtol", None),
         ({"series": ["nope"]}, "series[0]", "unknown-series"),
         ({"colour": "red"}, "colour", None),

@@ -206,7 +206,7 @@ def test_bad_studies_are_refused_naming_the_field(client):
     assert_problem(client.post("/api/studies", json=study_body(measure={"kind": "loudest"})), 422, field="measure.kind")
     assert_problem(client.post("/api/studies", json=study_body(points=10**7)), 422, field="settings.points")
     body = study_body()
-    body["settings"]["method"] = "Euler"
+    body["settings"]["method"] = "Heun"
     assert_problem(client.post("/api/studies", json=body), 422, field="settings.method")
     assert_problem(client.post("/api/studies", json=study_body(parameters={"nope": 1.0})), 422, field="parameters.nope")
     bad = study_body()

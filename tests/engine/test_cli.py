@@ -173,8 +173,8 @@ def test_set_without_a_number_is_refused(capsys):
 
 
 def test_unknown_method_exits_1_naming_it(capsys):
-    code, _, err = run(capsys, "simulate", UNLIKE, "--method", "Euler")
-    assert code == 1 and "Euler" in err and "LSODA" in err
+    code, _, err = run(capsys, "simulate", UNLIKE, "--method", "Heun")
+    assert code == 1 and "Heun" in err and "LSODA" in err
 
 
 def test_method_and_tolerances_are_passed_on(capsys):

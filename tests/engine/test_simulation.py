@@ -446,8 +446,8 @@ def test_nonlinear_spring_energy_is_the_integral_of_its_power():
 # Integrators, settings, output times
 
 
-@pytest.mark.parametrize("method", sorted(bs.INTEGRATORS))
-def test_every_integrator_meets_its_tolerance_on_the_rc_decay(method):
+@pytest.mark.parametrize("method", sorted(n for n, i in bs.INTEGRATORS.items() if not i.fixed_step))
+def test_every_adaptive_integrator_meets_its_tolerance_on_the_rc_decay(method):
     errors = []
     for rtol in (1e-5, 1e-9):  # (steps not capped, so the tolerance is what bounds the error)
         r = bs.simulate(rc(), method=method, rtol=rtol, atol=rtol * 1e-3, t_end=3.0, points=31, max_step=np.inf)
@@ -485,7 +485,7 @@ def test_document_simulation_settings_are_the_defaults():
         ({"t_end": math.inf}, "t_end"),
         ({"points": 1}, "points"),
         ({"points": 2.5}, "points"),
-        ({"method": "Euler"}, "method"),
+        ({"method": "Heun"}, "method"),
         ({"rtol": 0.0}, "rtol"),
         ({"atol": -1.0}, "atol"),
         ({"max_step": 0.0}, "max_step"),
@@ -497,7 +497,7 @@ def test_bad_settings_are_refused_naming_the_setting(kwargs, field):
     (d,) = info.value.diagnostics
     assert d.field == field and field in d.message
     if field == "method":
-        assert "Euler" in d.message and "LSODA" in d.message
+        assert "Heun" in d.message and "LSODA" in d.message
 
 
 def test_unknown_or_non_numeric_overrides_are_refused_naming_them():

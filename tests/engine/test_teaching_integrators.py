@@ -369,17 +369,18 @@ def test_hostile_state_names_are_only_quoted_as_text():
 # -- A of a model at its start -------------------------------------------------------------------
 
 
-def test_jacobian_at_start_of_a_mass_spring_damper_is_its_closed_form():
+def test_jacobian_at_start_of_a_mass_spring_damper_is_its_closed_form():  # (central differences)
     m, k, b = 2.0, 50.0, 3.0
     doc = oscillator(m=m, k=k, b=b, x0=0.1)
     analysis = analyze(doc)
     _, system, _ = analysis.simulable()
     values = parameter_values(doc, system.parameters)
     names = [st.name for st in system.states]
-    a = jacobian_at_start(analysis, values, np.array([0.0, 0.1]))
+    rhs, _ = analysis.compiled.make(tuple(values[n] for n in system.parameters))
+    a = jacobian_at_start(rhs, np.array([0.0, 0.1]))
     expected = {("M.p", "M.p"): -b / m, ("M.p", "K.q"): -k, ("K.q", "M.p"): 1 / m, ("K.q", "K.q"): 0.0}
     for (row, col), value in expected.items():
-        assert a[names.index(row), names.index(col)] == pytest.approx(value, rel=1e-14, abs=1e-15)
+        assert a[names.index(row), names.index(col)] == pytest.approx(value, rel=1e-8, abs=1e-9)
     kinds = [st.kind for st in system.states]
     assert sorted(kinds) == ["p", "q"]
     # symplectic Euler on it: the closed form of a damped mass-spring (below)
@@ -394,7 +395,9 @@ def test_jacobian_at_start_of_a_dc_motor_is_its_closed_form():
     analysis = analyze(doc)
     _, system, _ = analysis.simulable()
     names = [st.name for st in system.states]
-    a = jacobian_at_start(analysis, parameter_values(doc, system.parameters), np.zeros(2))
+    values = parameter_values(doc, system.parameters)
+    rhs, _ = analysis.compiled.make(tuple(values[n] for n in system.parameters))
+    a = jacobian_at_start(rhs, np.zeros(2))
     i, j = names.index("La.p"), names.index("J.p")
     # dLa.p/dt = V - Ra/La La.p - K/J J.p ; dJ.p/dt = K/La La.p - B/J J.p
     assert a[i, i] == pytest.approx(-Ra / La) and a[i, j] == pytest.approx(-K / J)

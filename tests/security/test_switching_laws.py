@@ -18,7 +18,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import bondstudio as bs
-import bondstudio.solving.integrators as simulation
+import bondstudio.solving.simulate as stepping
 
 R_ON, C0, Q0 = 4.0, 1.0, 0.05
 T_END, POINTS = 4.0, 201  # two half-waves of conduction, one switch off and one back on
@@ -103,11 +103,16 @@ def test_reference_switches_and_charges_as_the_issue_says(reference):
     assert flat.any() and not flat.all()
 
 
+#: The error each method may make on the diode at the default step (the output interval, 0.02 s):
+#: the adaptive ones their tolerance's, the fixed-step teaching methods their order's.
+DIODE_ERROR = {"Euler": 5e-3, "SymplecticEuler": 5e-3, "RK4": 1e-5}
+
+
 @pytest.mark.parametrize("method", sorted(bs.INTEGRATORS))
 def test_every_method_follows_the_switching_diode(diode, reference, method):
     r = bs.simulate(diode, method=method)
     error = np.max(np.abs(r["Cap.q"] - reference))
-    assert error < 1e-5, (method, error)
+    assert error < DIODE_ERROR.get(method, 1e-5), (method, error)
     assert r.stats["max_step"] == pytest.approx(T_END / (POINTS - 1))
     assert r.stats["warnings"] == []
 
@@ -182,19 +187,24 @@ def test_a_state_that_goes_to_infinity_is_an_error_not_nulls(oscillator):
 
 @pytest.mark.parametrize("method", sorted(bs.INTEGRATORS))
 def test_nfev_counts_every_call_of_the_right_hand_side(monkeypatch, oscillator, method):
-    """A wrapper around scipy's solve_ivp counts the calls of the function it is given, by
-    itself; simulate's ``nfev`` must be that count (scipy's figure is kept as ``nfev_scipy``)."""
+    """A wrapper around the right-hand side the integrator is given counts its calls, by itself;
+    simulate's ``nfev`` must be that count (scipy's figure is kept as ``nfev_scipy``)."""
     counted = {"calls": 0}
-    real = simulation.solve_ivp
+    real = stepping.solver_maker
 
-    def counting_solve_ivp(fun, *args, **kwargs):
-        def counted_fun(t, x):
-            counted["calls"] += 1
-            return fun(t, x)
+    def counting_maker(*args, **kwargs):
+        new = real(*args, **kwargs)
 
-        return real(counted_fun, *args, **kwargs)
+        def counted_new(fun, t, x):
+            def counted_fun(t, x):
+                counted["calls"] += 1
+                return fun(t, x)
 
-    monkeypatch.setattr(simulation, "solve_ivp", counting_solve_ivp)
+            return new(counted_fun, t, x)
+
+        return counted_new
+
+    monkeypatch.setattr(stepping, "solver_maker", counting_maker)
     doc = bs.parse_document(oscillator)
     r = bs.simulate(doc, method=method, t_end=2.0, points=201)
     assert r.stats["nfev"] == counted["calls"] > 0

@@ -156,7 +156,11 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="override a parameter")
     sim.add_argument("--t-end", type=float, default=None)
     sim.add_argument("--points", type=int, default=None)
-    sim.add_argument("--method", default=None, help="LSODA (default), Radau, BDF, RK45, DOP853")
+    sim.add_argument(
+        "--method",
+        default=None,
+        help="LSODA (default), Radau, BDF, RK45, DOP853; fixed-step teaching methods Euler, RK4, SymplecticEuler",
+    )
     sim.add_argument("--rtol", type=float, default=None)
     sim.add_argument("--atol", type=float, default=None)
     sim.add_argument("--max-step", type=float, default=None)

@@ -21,7 +21,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, ValidatorFun
 from pydantic_core import PydanticCustomError
 
 #: The registered integrators, in the registry's order (the first is the default).
-IntegratorName = Literal["LSODA", "Radau", "BDF", "RK45", "DOP853"]
+IntegratorName = Literal["LSODA", "Radau", "BDF", "RK45", "DOP853", "Euler", "RK4", "SymplecticEuler"]
 INTEGRATOR_NAMES: tuple[str, ...] = get_args(IntegratorName)
 
 #: The error type (and problem code) of an unknown integrator, as ``simulate`` reports it.

@@ -15,12 +15,14 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
 from bondstudio.core import expressions as ex
 from bondstudio.pipeline.equations import EquationSystem, Loop
+from bondstudio.pipeline.switching import Switching, find_switching, mode_key
 
 
 class TimeBudgetExceeded(Exception):
@@ -89,9 +91,28 @@ class CompiledSystem:
     _vector: Callable | None = field(default=None, repr=False)
     _vector_source: str | None = field(default=None, repr=False)
 
+    _switched: tuple[Switching, Callable] | None = field(default=None, repr=False)
+    _switched_source: str | None = field(default=None, repr=False)
+
     @property
     def n_states(self) -> int:
         return len(self.system.states)
+
+    @cached_property
+    def switching(self) -> Switching | None:
+        """The held relations of the system's laws (None: every law is smooth)."""
+        return find_switching(self.system)
+
+    def make_switched(self, parameters: tuple[float, ...], deadline: float, modes: list[float]):
+        """Bind parameter values and a list of modes: returns ``(rhs, point, surfaces)``.
+
+        ``rhs`` and ``point`` read relation K's truth from ``modes[K]`` (1.0 or 0.0; a negative
+        entry evaluates it as written, for a relation given up as chattering); ``surfaces(t, x)``
+        gives every relation's ``lhs - rhs`` under the same modes. The caller owns ``modes``
+        and flips entries between steps. Only for a system with ``switching``."""
+        if self._switched is None:
+            self._switched = _compile_switched(self)
+        return self._switched[1](parameters, time.perf_counter, deadline, modes)
 
     def make(self, parameters: tuple[float, ...], deadline: float = math.inf):
         """Bind parameter values: returns ``(rhs, point)`` callables for the integrator."""
@@ -123,42 +144,53 @@ class _Slots:
         return self.map[key]
 
 
-def _needed(system: EquationSystem, roots: list[str]) -> set[str]:
+def _needed(system: EquationSystem, roots: list[str], assignments: dict[str, ex.Node] | None = None) -> set[str]:
     """The assignments that the roots depend on; a loop that any of them needs is needed whole."""
+    trees = system.assignments if assignments is None else assignments
     members = {k: loop for loop in system.loops for k in loop.tears + loop.order}
     needed: set[str] = set()
-    stack = [r for r in roots if r in system.assignments]
+    stack = [r for r in roots if r in trees]
     while stack:
         k = stack.pop()
         if k in needed:
             continue
         needed.add(k)
-        stack.extend(v for v in ex.variables(system.assignments[k]) if v in system.assignments)
+        stack.extend(v for v in ex.variables(trees[k]) if v in trees)
         if k in members:
             stack.extend(members[k].tears + members[k].order)
     return needed
 
 
-def _body(system: EquationSystem, slot: _Slots, keys: set[str] | None, indent: str, array: bool = False) -> list[str]:
+def _body(
+    system: EquationSystem,
+    slot: Callable[[str], str],
+    keys: set[str] | None,
+    indent: str,
+    array: bool = False,
+    assignments: dict[str, ex.Node] | None = None,
+) -> list[str]:
+    """The assignments (``keys`` of them, or all) in evaluation order; ``assignments`` stands for
+    the system's own (the switched variant gives its laws with the relations held)."""
+    trees = system.assignments if assignments is None else assignments
     lines: list[str] = []
     for block in system.order:
         if isinstance(block, str):
             if keys is None or block in keys:
-                lines.append(f"{indent}{slot(block)} = {ex.to_python(system.assignments[block], slot, array)}")
+                lines.append(f"{indent}{slot(block)} = {ex.to_python(trees[block], slot, array)}")
             continue
         if keys is not None and not (set(block.tears) & keys or set(block.order) & keys):
             continue
-        lines.extend(_loop_lines(system, block, slot, indent))
+        lines.extend(_loop_lines(trees, block, slot, indent))
     return lines
 
 
-def _loop_lines(system: EquationSystem, loop: Loop, slot: _Slots, indent: str) -> list[str]:
+def _loop_lines(trees: dict[str, ex.Node], loop: Loop, slot: Callable[[str], str], indent: str) -> list[str]:
     z = [f"z{i}" for i in range(len(loop.tears))]
     inner = indent + "    "
     out = [f"{indent}def _loop{loop.index}({', '.join(z)}):"]
     out += [f"{inner}{slot(k)} = {zi}" for k, zi in zip(loop.tears, z)]
-    out += [f"{inner}{slot(k)} = {ex.to_python(system.assignments[k], slot)}" for k in loop.order]
-    residuals = ", ".join(f"({ex.to_python(system.assignments[k], slot)}) - {zi}" for k, zi in zip(loop.tears, z))
+    out += [f"{inner}{slot(k)} = {ex.to_python(trees[k], slot)}" for k in loop.order]
+    residuals = ", ".join(f"({ex.to_python(trees[k], slot)}) - {zi}" for k, zi in zip(loop.tears, z))
     values = [slot(k) for k in loop.order + loop.tears]
     out.append(f"{inner}return ({residuals},), ({', '.join(values)},)")
     n = len(z)
@@ -246,3 +278,58 @@ def _compile_vector(compiled: CompiledSystem) -> Callable[..., Any]:
     namespace = ex.namespace(array=True)
     exec(compile(source, "<bondstudio outputs>", "exec"), namespace)  # source printed from checked trees
     return _defined(namespace, "_make")
+
+
+def _compile_switched(compiled: CompiledSystem) -> tuple[Switching, Callable[..., Any]]:
+    """The right-hand side, ``point`` and the surfaces with every held relation read from ``_m``
+    (see ``CompiledSystem.make_switched``), compiled on first use."""
+    system = compiled.system
+    switching = compiled.switching
+    assert switching is not None  # (make_switched is only called on a switched system)
+    base = _Slots(system)
+    live: dict[str, str] = {}
+
+    def slot(key: str) -> str:
+        if key in live:
+            return live[key]
+        return base(key)
+
+    for r in switching.relations:  # (a relation's sides may hold relations listed before it)
+        k = r.index
+        text = f"{ex.to_python(r.lhs, slot)} {r.op} {ex.to_python(r.rhs, slot)}"
+        live[mode_key(k)] = f"(_m[{k}] if _m[{k}] >= 0.0 else (1.0 if {text} else 0.0))"
+    trees = switching.assignments
+    rates = [system.key_of(st.rate) for st in system.states]
+    par_names = [base("par:" + n) for n in system.parameters]
+    state_names = [base(st.key) for st in system.states]
+    surfaces = [ex.to_python(ex.sub(r.lhs, r.rhs), slot) for r in switching.relations]
+    surface_keys = _needed(system, sorted(switching.reads), trees)
+    lines = ["def _make(_p, _clock, _deadline, _m):"]
+    lines += _unpack(par_names, "_p", "    ")
+    lines += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
+    lines += ["    _calls = [0]"]
+    lines += [
+        "    def rhs(t, _x):",
+        "        _calls[0] += 1",
+        "        if _clock() > _deadline:",
+        "            raise _TimeBudgetExceeded()",
+    ]
+    lines += _unpack(state_names, "_x.tolist()", "        ")
+    lines += _body(system, slot, _needed(system, rates, trees), "        ", assignments=trees)
+    lines.append(f"        return [{', '.join(base(r) for r in rates)}]")
+    lines += ["    def point(t, _x):"]
+    lines += _unpack(state_names, "_x.tolist()", "        ")
+    lines += _body(system, slot, None, "        ", assignments=trees)
+    lines.append(f"        return [{', '.join(base(k) for k in compiled.value_keys)}]")
+    lines += ["    def surfaces(t, _x):"]
+    lines += _unpack(state_names, "_x.tolist()", "        ")
+    lines += _body(system, slot, surface_keys, "        ", assignments=trees)
+    lines.append(f"        return [{', '.join(surfaces)}]")
+    lines.append("    rhs.calls = _calls")
+    lines.append("    return rhs, point, surfaces")
+    source = "\n".join(lines) + "\n"
+    compiled._switched_source = source
+    namespace = ex.namespace(array=False)
+    namespace.update(_TimeBudgetExceeded=TimeBudgetExceeded, _solve_linear=_solve_linear, _solve_newton=_solve_newton)
+    exec(compile(source, "<bondstudio switched rhs>", "exec"), namespace)  # source printed from checked trees
+    return switching, _defined(namespace, "_make")

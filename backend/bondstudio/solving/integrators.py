@@ -1,13 +1,14 @@
-"""The integrator registry: each entry carries its ``solve`` and what it can do.
+"""The integrator registry: each entry carries its integrator and what it can do.
 
 As in SciPy's ``solve_ivp`` method table, ``simulate`` dispatches through the entry and reads its
-capabilities; it has no branch on a method's name. Every ``solve`` keeps one contract: integrate
-``dx/dt = rhs(t, x)`` from ``x0`` over ``[0, t_eval[-1]]``, return the states at exactly the
-output times ``t_eval``, honour ``rtol``, ``atol`` and ``max_step``, and raise
-:class:`SimulationError` on failure rather than return a partial result. An entry that accepts a
-Jacobian sparsity pattern is given one (``jac_sparsity``) on large, sparse systems.
+capabilities; it has no branch on a method's name. Every entry's integrator is a scipy
+``OdeSolver`` class (``step()``, ``dense_output()``), which the stepping loop of
+:mod:`bondstudio.solving.events` drives: it fills the output times, locates events and keeps what
+was reached when the work stops. An entry that accepts a Jacobian sparsity pattern is given one
+(``jac_sparsity``) on large, sparse systems.
 
-All current entries are scipy's ``solve_ivp`` methods; LSODA (stiffness-switching) is the
+The entries are scipy's ``solve_ivp`` methods and three fixed-step teaching methods
+(:mod:`bondstudio.solving.teaching`: explicit Euler, RK4, symplectic Euler); LSODA (stiffness-switching) is the
 default because the string-tube models are stiff (natural frequencies near 1000 rad/s). The
 names are declared with the settings (:data:`bondstudio.model.settings.INTEGRATOR_NAMES`, below
 this stage, so that the document and the API can list them); the registry is checked against
@@ -18,86 +19,36 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
+from scipy.integrate import BDF, DOP853, LSODA, RK45, OdeSolver, Radau
 
-from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.settings import INTEGRATOR_NAMES
 from bondstudio.pipeline.equations import EquationSystem
-
-
-class SimulationError(ModelError):
-    """The integration itself failed (the model is valid)."""
-
-
-@dataclass(frozen=True)
-class Solution:
-    """What a ``solve`` returns: the states at the output times (one row per state) and its counts."""
-
-    y: np.ndarray
-    nfev: int
-    njev: int = 0
-    nlu: int = 0
-
-
-class Solve(Protocol):
-    """The one contract of an integrator (see the module docstring)."""
-
-    def __call__(
-        self,
-        rhs: Callable[[float, np.ndarray], Any],
-        x0: np.ndarray,
-        t_eval: np.ndarray,
-        rtol: float,
-        atol: float,
-        max_step: float,
-        jac_sparsity: Any = None,
-    ) -> Solution: ...
+from bondstudio.solving.events import SimulationError
+from bondstudio.solving.teaching import ClassicalRK4, ExplicitEuler, SymplecticEuler
 
 
 @dataclass(frozen=True)
 class Integrator:
-    """A registry entry: its name, how to call it and its capabilities."""
+    """A registry entry: its name, its scipy ``OdeSolver`` class and its capabilities."""
 
     name: str
     description: str
-    solve: Solve
+    solver: Callable[..., OdeSolver]  # an OdeSolver class: (fun, t0, y0, t_bound, rtol=, atol=, max_step=, ...)
     #: Meant for stiff models (implicit, or switching to implicit formulas).
     stiff: bool
     #: Estimates a Jacobian (its finite-difference calls are outside scipy's nfev).
     jacobian: bool = False
     #: Accepts the Jacobian's sparsity pattern (finite differences column group by column group).
     sparsity: bool = False
-    #: Supports locating events (all of scipy's methods do; the ``solve`` contract takes none yet).
-    events: bool = True
     #: The entry a run is repeated with when this one returns NaN states while reporting success.
     nan_fallback: str | None = None
-
-
-def scipy_solve(method: str) -> Solve:
-    """The ``solve`` of one of scipy's ``solve_ivp`` methods."""
-
-    def solve(rhs, x0, t_eval, rtol, atol, max_step, jac_sparsity=None) -> Solution:
-        extra = {} if jac_sparsity is None else {"jac_sparsity": jac_sparsity}
-        span = (0.0, float(t_eval[-1]))
-        opts = dict(method=method, t_eval=t_eval, rtol=rtol, atol=atol, max_step=max_step)
-        sol = solve_ivp(rhs, span, x0, **opts, **extra)
-        if not sol.success:
-            stop = sol.t[-1] if len(sol.t) else 0
-            raise SimulationError(
-                [
-                    Diagnostic(
-                        "integration-failed",
-                        f"the integrator {method} stopped at t = {stop:.6g}: {sol.message}",
-                        hint="try another method, a smaller max_step or looser tolerances",
-                    )
-                ]
-            )
-        return Solution(sol.y, int(sol.nfev), int(sol.njev), int(sol.nlu))
-
-    return solve
+    #: Steps by ``max_step`` exactly (a teaching method): its stability on the model is checked.
+    fixed_step: bool = False
+    #: Is told which states are momenta (``kinds``: p, q, ...), as symplectic Euler must be.
+    partitioned: bool = False
 
 
 INTEGRATORS: dict[str, Integrator] = {
@@ -106,7 +57,7 @@ INTEGRATORS: dict[str, Integrator] = {
         Integrator(
             "LSODA",
             "Adams/BDF with automatic stiffness detection (default)",
-            scipy_solve("LSODA"),
+            LSODA,
             stiff=True,
             jacobian=True,  # a banded pattern only, so no sparsity
             nan_fallback="BDF",
@@ -114,7 +65,7 @@ INTEGRATORS: dict[str, Integrator] = {
         Integrator(
             "Radau",
             "implicit Runge-Kutta of order 5, for stiff models",
-            scipy_solve("Radau"),
+            Radau,
             stiff=True,
             jacobian=True,
             sparsity=True,
@@ -122,14 +73,26 @@ INTEGRATORS: dict[str, Integrator] = {
         Integrator(
             "BDF",
             "backward differentiation formulas, for stiff models",
-            scipy_solve("BDF"),
+            BDF,
             stiff=True,
             jacobian=True,
             sparsity=True,
         ),
-        Integrator("RK45", "explicit Runge-Kutta 5(4), for non-stiff models", scipy_solve("RK45"), stiff=False),
+        Integrator("RK45", "explicit Runge-Kutta 5(4), for non-stiff models", RK45, stiff=False),
+        Integrator("DOP853", "explicit Runge-Kutta of order 8, for smooth non-stiff models", DOP853, stiff=False),
         Integrator(
-            "DOP853", "explicit Runge-Kutta of order 8, for smooth non-stiff models", scipy_solve("DOP853"), stiff=False
+            "Euler", "explicit Euler, fixed step max_step (teaching)", ExplicitEuler, stiff=False, fixed_step=True
+        ),
+        Integrator(
+            "RK4", "classical Runge-Kutta 4, fixed step max_step (teaching)", ClassicalRK4, stiff=False, fixed_step=True
+        ),
+        Integrator(
+            "SymplecticEuler",
+            "symplectic Euler: momenta first, then displacements with the new momenta; fixed step (teaching)",
+            SymplecticEuler,
+            stiff=False,
+            fixed_step=True,
+            partitioned=True,
         ),
     ]
 }
@@ -155,15 +118,25 @@ def _jacobian_options(system: EquationSystem, method: str) -> dict[str, Any]:
     return {"jac_sparsity": pattern} if pattern.nnz <= SPARSE_JACOBIAN_MAX_FILL * n * n else {}
 
 
-def run(
+def solver_maker(
     integrator: Integrator,
-    rhs: Callable[[float, np.ndarray], Any],
     system: EquationSystem,
-    x0: np.ndarray,
-    t_eval: np.ndarray,
+    t_end: float,
     rtol: float,
     atol: float,
     max_step: float,
-) -> Solution:
-    """One entry's ``solve`` on a system, with its sparsity pattern when the entry takes one."""
-    return integrator.solve(rhs, x0, t_eval, rtol, atol, max_step, **_jacobian_options(system, integrator.name))
+) -> Callable[[Callable[[float, np.ndarray], Any], float, np.ndarray], OdeSolver]:
+    """``new(fun, t, x)``: the entry's integrator of ``dx/dt = fun(t, x)`` started at a point, over
+    the rest of ``[0, t_end]``, with the run's tolerances, largest step and (on large, sparse
+    systems) Jacobian pattern."""
+    extra: dict[str, Any] = dict(_jacobian_options(system, integrator.name))
+    if integrator.partitioned:
+        extra["kinds"] = [st.kind for st in system.states]
+
+    def new(fun: Callable[[float, np.ndarray], Any], t: float, x: np.ndarray) -> OdeSolver:
+        return integrator.solver(fun, t, x, t_end, rtol=rtol, atol=atol, max_step=max_step, **extra)
+
+    return new
+
+
+__all__ = ["INTEGRATORS", "Integrator", "SimulationError", "solver_maker"]

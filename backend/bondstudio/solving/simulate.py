@@ -11,18 +11,32 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from bondstudio.core import budget
 from bondstudio.core import expressions as ex
+from bondstudio.core.budget import Deadline
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.model.settings import SETTINGS, IntegratorName, Simulation
 from bondstudio.pipeline.analysis import Analysis, analyze, flattened
-from bondstudio.pipeline.compiler import LoopSolveError, TimeBudgetExceeded, rhs_calls
+from bondstudio.pipeline.compiler import LoopSolveError, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
-from bondstudio.solving.integrators import INTEGRATORS, Integrator, SimulationError, Solution, run
+from bondstudio.pipeline.switching import Relation, describe
+from bondstudio.solving import teaching
+from bondstudio.solving.events import (
+    CHATTER_EVENTS,
+    CHATTER_WINDOW,
+    Held,
+    SimulationError,
+    Stopped,
+    Trajectory,
+    integrate,
+)
+from bondstudio.solving.integrators import INTEGRATORS, Integrator, solver_maker
 from bondstudio.solving.result import Result, build_result
 
 __all__ = [
@@ -38,6 +52,8 @@ __all__ = [
 ]
 
 MAX_POINTS = 1_000_000
+#: Events listed in a result at most (``event_count`` says how many there were).
+MAX_LISTED_EVENTS = 1000
 #: The shortest output interval (``t_end / (points - 1)``) a run may ask for, in seconds: a
 #: femtosecond, far below any mechanism's or circuit's time scale. Below it the output times
 #: stop being distinct (``t_end = 5e-324``: "t_eval not properly sorted") and LSODA, given a
@@ -167,6 +183,12 @@ def check_settings(settings: Simulation) -> None:
             raise _settings_error(name, f"must be a positive number, got {v!r}")
     if settings.max_step is not None and not (settings.max_step > 0):
         raise _settings_error("max_step", f"must be positive, got {settings.max_step!r}")
+    if INTEGRATORS[method].fixed_step and settings.max_step is not None and not math.isfinite(settings.max_step):
+        raise _settings_error(
+            "max_step",
+            f"{method} takes a fixed step of max_step: it must be finite, got {settings.max_step!r}",
+            hint="leave max_step out to step by the output interval",
+        )
 
 
 def _output_times(t_end: float, points: int) -> np.ndarray:
@@ -278,40 +300,30 @@ def simulate(
     except (ArithmeticError, ValueError) as exc:
         raise ModelError([Diagnostic("bad-initial", f"initial value: {exc}")]) from None
     start = time.perf_counter()
-    deadline = start + time_budget if time_budget else math.inf
-    rhs, _ = compiled.make(p, deadline)
-    counts: dict[str, Any] = {"nfev_scipy": 0, "njev": 0, "nlu": 0}
-    notes: list[Diagnostic] = []
+    deadline = _deadline(start + time_budget if time_budget else math.inf)
+    stopped_at: float | None = None
     try:
         if system.states:
-            y, counts, notes = _integrate(rhs, system, INTEGRATORS[method], t_eval, x0, rtol, atol, step)
-            nfev = rhs_calls(rhs) if hasattr(rhs, "calls") else counts["nfev_scipy"]
+            run = _integrate(compiled, p, deadline, system, INTEGRATORS[method], t_eval, x0, rtol, atol, step)
         else:
-            y, nfev = np.zeros((0, points)), 0
-    except TimeBudgetExceeded:
-        raise SimulationTimeout(
-            [
-                Diagnostic(
-                    "time-budget",
-                    f"the simulation ran past its budget of {time_budget:g} s and was stopped",
-                    hint=f"shorten t_end, loosen the tolerances or choose a stiff method ({', '.join(_stiff())})",
-                )
-            ]
-        ) from None
+            run = Run(Trajectory(np.zeros((0, points)), points))
+    except _StoppedRun as exc:
+        if not _cancelled(deadline):
+            raise _timeout(time_budget) from None
+        run = exc.run  # the work was stopped: what was reached is the (partial) result
+        stopped_at = run.trajectory.t
     except LoopSolveError as exc:
         raise SimulationError(
             [Diagnostic("loop-failed", f"algebraic loop: {exc}", hint="add a storage element to break the loop")]
         ) from None
     except (OverflowError, ZeroDivisionError, ValueError) as exc:
-        raise SimulationError(
-            [
-                Diagnostic(
-                    "arithmetic",
-                    f"arithmetic error while integrating: {exc}",
-                    hint="check the laws and parameters for divisions by zero or domains (log, sqrt)",
-                )
-            ]
-        ) from None
+        raise SimulationError([_arithmetic(f"arithmetic error while integrating: {exc}")]) from None
+    trajectory = run.trajectory
+    y, counts, notes = trajectory.y[:, : trajectory.reached], run.counts, run.notes
+    if INTEGRATORS[method].fixed_step and system.states:
+        notes += _stability(compiled, p, system, method, x0, step)
+    t_eval = t_eval[: trajectory.reached]
+    nfev = run.nfev
     integrate_seconds = time.perf_counter() - start
     try:  # (models whose loops are not on the states' path meet them only here)
         with np.errstate(all="ignore"):
@@ -321,18 +333,10 @@ def simulate(
             [Diagnostic("loop-failed", f"algebraic loop: {exc}", hint="add a storage element to break the loop")]
         ) from None
     except (OverflowError, ZeroDivisionError, ValueError) as exc:
-        raise SimulationError(
-            [
-                Diagnostic(
-                    "arithmetic",
-                    f"arithmetic error while evaluating the outputs: {exc}",
-                    hint="check the laws and parameters for divisions by zero or domains (log, sqrt)",
-                )
-            ]
-        ) from None
+        raise SimulationError([_arithmetic(f"arithmetic error while evaluating the outputs: {exc}")]) from None
     # a variable that is just a parameter (an Se of effort "V") is aliased to it: give it a series
     values_at.update({"par:" + n: np.full_like(t_eval, v) for n, v in values.items()})
-    few = _few_steps_warning(nfev, points, step) if system.states else None
+    few = _few_steps_warning(nfev, points, step) if system.states and stopped_at is None else None
     notes += [few] if few else []
     return build_result(
         analysis,
@@ -344,37 +348,209 @@ def simulate(
             "nfev": nfev,
             **counts,
             "seconds": integrate_seconds,
-            "points": points,
+            "points": len(t_eval),
             "t_end": float(t_end),
             "max_step": step if math.isfinite(step) else None,
             "warnings": [d.to_dict() for d in notes],
+            "events": run.events,
+            "event_count": len(trajectory.events),
+            "partial": stopped_at is not None,
+            "stopped_at": stopped_at,
         },
     )
 
 
+@dataclass
+class Run:
+    """What one integration gave: the trajectory, counts, warnings and the events as listed."""
+
+    trajectory: Trajectory
+    counts: dict[str, Any] = field(default_factory=lambda: {"nfev_scipy": 0, "njev": 0, "nlu": 0})
+    notes: list[Diagnostic] = field(default_factory=list)
+    events: list[dict[str, Any]] = field(default_factory=list)
+    nfev: int = 0
+
+
+class _StoppedRun(Stopped):
+    def __init__(self, run: Run):
+        super().__init__(run.trajectory)
+        self.run = run
+
+
 def _integrate(
-    rhs, system: EquationSystem, integrator: Integrator, t_eval: np.ndarray, x0: np.ndarray, rtol, atol, step
-) -> tuple[np.ndarray, dict[str, Any], list[Diagnostic]]:
-    """The states at the output times, the integrator's counts and any warning.
+    compiled, p, deadline, system: EquationSystem, integrator: Integrator, t_eval, x0, rtol, atol, step
+) -> Run:
+    """The states at the output times, the integrator's counts, any warning and the events.
 
-    An entry with a ``nan_fallback`` that returns NaN states while reporting success is repeated
-    with that entry, and says so. LSODA does this as a state decays through the smallest floats
-    (below 1e-308: a joint stopped by tanh friction, with the step capped at the output interval;
-    scipy 1.x's Fortran code divides 0 by 0), and is repeated with BDF, the same family of stiff
-    formulas. A model that itself goes to infinity fails on both and is reported (``not-finite``)."""
-    sol = run(integrator, rhs, system, x0, t_eval, rtol, atol, step)
+    A system whose laws switch is integrated with its relations held and its events located
+    (:mod:`bondstudio.solving.events`); when holding a branch beyond its surface fails (a
+    ``sqrt`` of what only the other branch keeps positive) it is integrated as written instead,
+    and says so. An entry with a ``nan_fallback`` that returns NaN states while reporting success
+    is repeated with that entry, and says so. LSODA does this as a state decays through the
+    smallest floats (below 1e-308: a joint stopped by tanh friction, with the step capped at the
+    output interval; scipy 1.x's Fortran code divides 0 by 0), and is repeated with BDF, the same
+    family of stiff formulas. A model that itself goes to infinity fails on both and is reported
+    (``not-finite``)."""
     notes: list[Diagnostic] = []
-    solved_by = integrator
-    if integrator.nan_fallback and not np.all(np.isfinite(sol.y)):
-        solved_by = INTEGRATORS[integrator.nan_fallback]
-        notes.append(_fallback_warning(integrator, solved_by))
-        sol = run(solved_by, rhs, system, x0, t_eval, rtol, atol, step)
-    _check_finite(system, t_eval, sol.y)
-    return sol.y, _counts(sol, solved_by), notes
+    run = _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, step, notes)
+    if integrator.nan_fallback and not np.all(np.isfinite(run.trajectory.y[:, : run.trajectory.reached])):
+        fallback = INTEGRATORS[integrator.nan_fallback]
+        notes.append(_fallback_warning(integrator, fallback))
+        run = _attempt(compiled, p, deadline, system, fallback, t_eval, x0, rtol, atol, step, notes)
+    _check_finite(system, t_eval, run.trajectory.y[:, : run.trajectory.reached])
+    run.notes = notes + run.notes
+    return run
 
 
-def _counts(sol: Solution, solved_by: Integrator) -> dict[str, Any]:
-    return {"nfev_scipy": sol.nfev, "njev": sol.njev, "nlu": sol.nlu, "solved_by": solved_by.name}
+def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, step, notes) -> Run:
+    """One integration with one entry (held relations first, as written if holding them fails)."""
+    switching = compiled.switching
+    if switching is not None:
+        modes = [0.0] * len(switching.relations)
+        rhs, _, surfaces = compiled.make_switched(p, deadline, modes)
+        held = Held(surfaces, modes, switching.relations)
+        try:
+            return _run(rhs, held, system, integrator, t_eval, x0, rtol, atol, step)
+        except (OverflowError, ZeroDivisionError, ValueError, LoopSolveError) as exc:
+            notes.append(_unheld_warning(exc))
+    rhs, _ = compiled.make(p, deadline)
+    return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step)
+
+
+def _run(rhs, held: Held | None, system, integrator, t_eval, x0, rtol, atol, step) -> Run:
+    new = solver_maker(integrator, system, float(t_eval[-1]), rtol, atol, step)
+    try:
+        trajectory = integrate(new, rhs, x0, t_eval, held)
+    except Stopped as exc:
+        raise _StoppedRun(_finish(exc.trajectory, rhs, held, system, integrator)) from None
+    return _finish(trajectory, rhs, held, system, integrator)
+
+
+def _finish(trajectory: Trajectory, rhs, held: Held | None, system, integrator: Integrator) -> Run:
+    run = Run(trajectory)
+    run.counts = {
+        "nfev_scipy": trajectory.nfev,
+        "njev": trajectory.njev,
+        "nlu": trajectory.nlu,
+        "solved_by": integrator.name,
+    }
+    run.nfev = rhs_calls(rhs) if hasattr(rhs, "calls") else trajectory.nfev
+    if held is not None:
+        name = _namer(system)
+        texts = [describe(r, name) for r in held.relations]
+        run.events = [
+            {
+                "t": e.t,
+                "element": held.relations[e.relation].element,
+                "relation": texts[e.relation],
+                "now": e.now,
+                "kind": e.kind,
+            }
+            for e in trajectory.events[:MAX_LISTED_EVENTS]
+        ]
+        run.notes += [_chattering_warning(held.relations[k], texts[k], t) for k, t in trajectory.chattering]
+        run.notes += [_sliding_note(held.relations[k], texts[k], t) for k, t in trajectory.slid]
+    return run
+
+
+def _namer(system: EquationSystem):
+    """Names of the variables a relation reads, as the equations and plots call them."""
+    states = {st.key: st.name for st in system.states}
+
+    def name(key: str) -> str:
+        if key in states:
+            return states[key]
+        kind, _, rest = key.partition(":")
+        if kind in ("e", "f"):
+            return f"{rest}.{kind}"
+        return rest or key
+
+    return name
+
+
+def _chattering_warning(relation: Relation, text: str, t: float) -> Diagnostic:
+    where = f"the law of {relation.element!r}" if relation.element else "a law"
+    return Diagnostic(
+        "chattering",
+        f"{where} switches ({text}) back and forth {CHATTER_EVENTS} times within "
+        f"{CHATTER_WINDOW:g} of the run at t = {t:.6g} s: from there it is integrated as written",
+        severity="warning",
+        elements=(relation.element,) if relation.element else (),
+        hint="a mass held by Coulomb friction, or a contact coming to rest, chatters: use a stick-slip "
+        "element or an end stop, or a smooth law (tanh instead of sign)",
+    )
+
+
+#: A teaching method's stability is checked on models of up to this many states (an eigenvalue
+#: problem or a few dozen: about 2.5 s at 200 states for symplectic Euler on a damped model).
+STABILITY_MAX_STATES = 120
+
+
+def _stability(compiled, p, system: EquationSystem, method: str, x0: np.ndarray, step: float) -> list[Diagnostic]:
+    """The ``unstable-step`` warning of a fixed-step method whose step is beyond the largest
+    stable one for the model linearised at its start (none when it is stable, or too large to
+    check)."""
+    if len(system.states) > STABILITY_MAX_STATES:
+        return []
+    rhs, _ = compiled.make(p)
+    try:
+        with np.errstate(all="ignore"):
+            a = teaching.jacobian_at_start(rhs, x0)
+    except (ArithmeticError, ValueError, LoopSolveError):
+        return []
+    kinds = [st.kind for st in system.states]
+    warning = teaching.stability_warning(method, a, kinds, step, [st.name for st in system.states])
+    return [warning] if warning else []
+
+
+def _sliding_note(relation: Relation, text: str, t: float) -> Diagnostic:
+    where = f"the law of {relation.element!r}" if relation.element else "a law"
+    return Diagnostic(
+        "sliding",
+        f"{where} switched ({text}) back and forth at t = {t:.6g} s: from there the state slides on its "
+        "switch, held there by both sides (a mass stuck by Coulomb friction), until one side lets it go",
+        severity="info",
+        elements=(relation.element,) if relation.element else (),
+    )
+
+
+def _unheld_warning(exc: Exception) -> Diagnostic:
+    return Diagnostic(
+        "switching-not-held",
+        f"holding a law's branch past its switch failed ({exc}): the switching laws were integrated as "
+        "written, so their switches are not located",
+        severity="warning",
+        hint="write the law so each branch is defined on both sides of its switch (where(x > 0, sqrt(abs(x)), 0))",
+    )
+
+
+def _deadline(at: float) -> float | Deadline:
+    """The moment the right-hand side stops at, sharing the cancel flag of the work in progress
+    (the Stop button, or the client gone) when there is one."""
+    work = budget.current()
+    return Deadline.until(at, work.cancel) if work is not None else at
+
+
+def _cancelled(deadline: float | Deadline) -> bool:
+    return isinstance(deadline, Deadline) and deadline.cancelled
+
+
+def _timeout(time_budget: float | None) -> SimulationTimeout:
+    return SimulationTimeout(
+        [
+            Diagnostic(
+                "time-budget",
+                f"the simulation ran past its budget of {time_budget:g} s and was stopped",
+                hint=f"shorten t_end, loosen the tolerances or choose a stiff method ({', '.join(_stiff())})",
+            )
+        ]
+    )
+
+
+def _arithmetic(message: str) -> Diagnostic:
+    return Diagnostic(
+        "arithmetic", message, hint="check the laws and parameters for divisions by zero or domains (log, sqrt)"
+    )
 
 
 def _fallback_warning(integrator: Integrator, fallback: Integrator) -> Diagnostic:

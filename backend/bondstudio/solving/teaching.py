@@ -471,25 +471,18 @@ def stability_warning(
 # -- A of a model ----------------------------------------------------------------------------
 
 
-def jacobian_at_start(analysis: Any, parameter_values: dict[str, float], x0: Any, t: float = 0.0) -> np.ndarray:
-    """The exact Jacobian ``A = d(rates)/d(states)`` of an analysed model at the state ``x0`` and
-    time ``t`` (default the start), for :func:`stability_warning`.
-
-    It is the linearisation's forward-mode pass (``analyses.linearize.exact_jacobian``) over the
-    model's own system (no inputs), with central differences of the compiled rates where a law
-    has no derivative there (a domain edge), as :func:`~bondstudio.analyses.linearize.linearize`
-    does. ``parameter_values`` holds every parameter of the system (``simulate``'s ``values``).
-    """
-    # imported here: the linearisation imports simulate, which imports the integrators
-    from bondstudio.analyses import linearize as lin
-
-    _, system, compiled = analysis.simulable()
+def jacobian_at_start(rhs: Any, x0: Any, t: float = 0.0) -> np.ndarray:
+    """``A = d(rates)/d(states)`` of a right-hand side at the state ``x0`` and time ``t`` (default
+    the start), for :func:`stability_warning`: central differences, one pair of calls a state.
+    (The exact forward-mode Jacobian is the linearisation's, a stage above this one; for where a
+    step's stability limit lies, differences are exact enough.)"""
     x0 = np.asarray(x0, dtype=float)
-    point = lin._Point(system, compiled, list(system.parameters), dict(parameter_values), [])
-    seeds = {st.key: i for i, st in enumerate(system.states)}
-    keys = [system.key_of(st.rate) for st in system.states]
-    try:
-        jac, _ = lin.exact_jacobian(system, point.variables(t, x0), seeds, keys, lin._namer(system))
-    except (ArithmeticError, ValueError):
-        jac = lin.finite_difference_jacobian(point, t, x0, [])
-    return np.asarray(jac, dtype=float).reshape(len(x0), len(x0))
+    n = len(x0)
+    jac = np.empty((n, n))
+    for j in range(n):
+        h = 1e-6 * max(1.0, abs(x0[j]))
+        ahead, behind = x0.copy(), x0.copy()
+        ahead[j] += h
+        behind[j] -= h
+        jac[:, j] = (np.asarray(rhs(t, ahead), dtype=float) - np.asarray(rhs(t, behind), dtype=float)) / (2 * h)
+    return jac

@@ -1034,7 +1034,7 @@ export interface components {
         PowerRequest: {
             atol?: number | null;
             max_step?: number | null;
-            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853") | null;
+            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853" | "Euler" | "RK4" | "SymplecticEuler") | null;
             model: components["schemas"]["ModelDocument"];
             parameters?: {
                 [key: string]: number;
@@ -1226,7 +1226,7 @@ export interface components {
         SimulateRequest: {
             atol?: number | null;
             max_step?: number | null;
-            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853") | null;
+            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853" | "Euler" | "RK4" | "SymplecticEuler") | null;
             model: components["schemas"]["ModelDocument"];
             parameters?: {
                 [key: string]: number;
@@ -1258,7 +1258,7 @@ export interface components {
              * @default LSODA
              * @enum {string}
              */
-            method: "LSODA" | "Radau" | "BDF" | "RK45" | "DOP853";
+            method: "LSODA" | "Radau" | "BDF" | "RK45" | "DOP853" | "Euler" | "RK4" | "SymplecticEuler";
             /** @default 501 */
             points: number;
             /** @default 1e-8 */
@@ -1382,7 +1382,7 @@ export interface components {
         StudySettingsIn: {
             atol?: number | null;
             max_step?: number | null;
-            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853") | null;
+            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853" | "Euler" | "RK4" | "SymplecticEuler") | null;
             points?: number | null;
             rtol?: number | null;
             t_end?: number | null;

@@ -53,16 +53,38 @@ export type Analysis = Pick<Named<S["AnalyzeResponse"]>, "ok"> & {
  * name for a stopped run's answer (the server's `partial: true` and `stopped_at`): the run was
  * stopped there and its series end at that time (core/stopping.ts).
  */
-export type SimulationResult = Pick<S["SimulateResponse"], "t" | "series"> & { partial?: boolean; stoppedAt?: number };
+export type SimulationResult = Pick<S["SimulateResponse"], "t" | "series"> & { partial?: boolean; stoppedAt?: number } & Partial<RunNotes>;
+
+/**
+ * One switch of a law in a run (issue #15), as the server lists it in `stats.events`. The schema
+ * types `stats` as a plain dictionary, so this shape (and RunNotes) is written out here and
+ * checked as it is read (core/events.ts runNotesOf): a relation flipped ("switch", `now` its
+ * truth after), or the state began ("slide") or ended ("leave", `now` the side it left to)
+ * being held on its switch. `element` and `relation` are user text.
+ */
+export interface RunEvent {
+  t: number;
+  element: string | null;
+  relation: string;
+  now: boolean;
+  kind: "switch" | "slide" | "leave";
+}
+
+/** What a run's stats say beside its series: its events (at most 1000 listed), how many there were, its warnings. */
+export interface RunNotes {
+  events: RunEvent[];
+  eventCount: number;
+  warnings: Diagnostic[];
+}
 
 /** What the server answers a simulation with (`POST /api/simulate`, the live channel's result), as the editor reads it. */
-export type SimulateAnswer = Pick<S["SimulateResponse"], "t" | "series"> & Partial<Pick<S["SimulateResponse"], "partial" | "stopped_at">>;
+export type SimulateAnswer = Pick<S["SimulateResponse"], "t" | "series"> & Partial<Pick<S["SimulateResponse"], "partial" | "stopped_at" | "stats">>;
 
 /** An integrator of the server's registry (the enum of the simulation settings' `method`). */
 export type IntegratorName = S["Simulation"]["method"];
 
 /** The integrators, in the registry's order; the compile-time check below keeps it complete. */
-export const INTEGRATORS = ["LSODA", "Radau", "BDF", "RK45", "DOP853"] as const satisfies readonly IntegratorName[];
+export const INTEGRATORS = ["LSODA", "Radau", "BDF", "RK45", "DOP853", "Euler", "RK4", "SymplecticEuler"] as const satisfies readonly IntegratorName[];
 export const integratorsComplete: Exclude<IntegratorName, (typeof INTEGRATORS)[number]> extends never ? true : false = true;
 
 /** The text as an integrator's name, or null when the registry has none of that name. */
