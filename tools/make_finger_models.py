@@ -10,17 +10,37 @@ data for describing the kinematics of the human hand', Ergonomics 35(3), 1992: s
 fractions of hand length). Segments as solid cylinders of radius 9 and 8 mm with the density of
 soft tissue and bone (about 1.1 g/cm^3): 0.011 kg and 0.008 kg.
 
+End stops (issue #15): the joints' anatomical ranges of motion from the American Academy of
+Orthopaedic Surgeons, 'Joint Motion: Method of Measuring and Recording' (AAOS, Chicago, 1965):
+metacarpophalangeal (MCP) joint 0-90 degrees of flexion and up to 45 degrees of hyperextension,
+proximal interphalangeal (PIP) joint 0-100 degrees of flexion (none beyond straight), distal
+interphalangeal (DIP) joint 0-90 degrees and about 10 degrees of hyperextension. In the two-link
+finger j1 at O1 is the MCP joint and j2 at O2 the PIP joint (the DIP joint is inside link 2, the
+middle and distal phalanges taken as one). Its joint angles are 0 for a straight finger along x
+and grow as the finger curls towards +y (the paper's Fig. 7 starts it curled, q1 = 0.3 and
+q2 = 0.5 rad, and the positive torques of its first second curl it further): flexion is the
+positive angle, so MCP [-45, 90] degrees and PIP [0, 100] degrees. The paper's scenario stays
+inside them (q1 0.30-0.62 rad, q2 0.50-0.66 rad), so its results are unchanged; a torque of about
+10 mN m at O1 (tau1_0 = 0.01, its slider's top) drives the MCP joint onto its
+stop at 90 degrees from t = 0.71 s to 1.0 s.
+
 Run: python tools/make_finger_models.py
 """
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 from modelkit import PAPER, par
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
+
+#: Ranges of motion of the finger joints, degrees of flexion (negative: hyperextension), AAOS 1965.
+AAOS_1965 = "American Academy of Orthopaedic Surgeons, 'Joint Motion: Method of Measuring and Recording' (1965)"
+MCP_RANGE = (-45.0, 90.0)
+PIP_RANGE = (0.0, 100.0)
 
 
 def cylinder(m: str, r: str, length: str) -> list[str]:
@@ -115,7 +135,12 @@ def two_link_finger() -> dict:
             "joint z axes; a force may act at the tip. Each joint has a stiffness [K] and a damping [R] "
             "between its coincident points (soft tissue and fluid), so the whole graph is integrally causal; "
             "joint angles come from the relative angular velocity about z ([0 0 1] projections). Sizes: "
-            "adult index finger (Buchholz et al., Ergonomics 1992), cylinders of soft tissue and bone."
+            "adult index finger (Buchholz et al., Ergonomics 1992), cylinders of soft tissue and bone. "
+            "End stops: O1 is the MCP joint, O2 the PIP joint (the DIP joint is inside link 2); flexion is "
+            "the positive angle (0: straight along x); their anatomical ranges, MCP -45 to 90 degrees "
+            "(hyperextension to flexion) and PIP 0 to 100 degrees, are from the "
+            f"{AAOS_1965}. The paper's motion stays inside them; raise tau1_0 to 0.01 N m (its slider's top) to drive "
+            "the MCP joint onto its stop (stop1 shows the stop torque)."
         ),
         "parameters": {
             "L1": par(0.045, "m", "length of link 1 (proximal phalanx)"),
@@ -131,6 +156,10 @@ def two_link_finger() -> dict:
             "tau2_0": par(1e-3, "N m", "amplitude of the torque at O2", 0.0, 0.01),
             "q1_0": par(0.3, "rad", "initial angle of joint O1"),
             "q2_0": par(0.5, "rad", "initial angle of joint O2"),
+            "q1_min": par(math.radians(MCP_RANGE[0]), "rad", "MCP (O1) hyperextension limit, AAOS 1965"),
+            "q1_max": par(math.radians(MCP_RANGE[1]), "rad", "MCP (O1) flexion limit, AAOS 1965"),
+            "q2_min": par(math.radians(PIP_RANGE[0]), "rad", "PIP (O2) extension limit, AAOS 1965"),
+            "q2_max": par(math.radians(PIP_RANGE[1]), "rad", "PIP (O2) flexion limit, AAOS 1965"),
             "Fx": par(0.0, "N", "tip force, x"),
             "Fy": par(0.0, "N", "tip force, y"),
         },
@@ -156,6 +185,8 @@ def two_link_finger() -> dict:
                     "rotational_damping": "b",
                     "torque": "tau1_0*sin(pi*t)",
                     "angle": "q1_0",
+                    "angle_min": "q1_min",
+                    "angle_max": "q1_max",
                 },
             },
             {
@@ -178,6 +209,8 @@ def two_link_finger() -> dict:
                     "rotational_damping": "b",
                     "torque": "tau2_0*sin(pi*t)",
                     "angle": "q2_0",
+                    "angle_min": "q2_min",
+                    "angle_max": "q2_max",
                 },
             },
             {
@@ -239,6 +272,8 @@ def two_link_finger() -> dict:
                 "description": "stretch of joint O2",
             },
             "KE": {"expression": "link1__KE + link2__KE", "unit": "J", "description": "kinetic energy of the finger"},
+            "stop1": {"expression": "j1__stop_torque", "unit": "N m", "description": "end-stop torque at O1 (MCP)"},
+            "stop2": {"expression": "j2__stop_torque", "unit": "N m", "description": "end-stop torque at O2 (PIP)"},
         },
         # stiff joints (about 1400 rad/s): Radau takes about 2,700 right-hand sides where LSODA takes 37,000
         "simulation": {"t_end": 2.0, "points": 401, "method": "Radau", "rtol": 1e-8, "atol": 1e-12},
@@ -246,6 +281,7 @@ def two_link_finger() -> dict:
             {"title": "Joint angles", "signals": ["q1", "q2"], "figure": "Fig. 7"},
             {"title": "Joint stretch", "signals": ["gap1", "gap2"]},
             {"title": "Tip position", "signals": ["tip_x", "tip_y"]},
+            {"title": "End-stop torques", "signals": ["stop1", "stop2"]},
         ],
         "layout": {
             "elements": {
@@ -271,7 +307,7 @@ def two_link_finger() -> dict:
                 free_link("link2", 0.045, 0.008, tip=True),
             ],
             "camera": {"position": [0.02, 0.012, 0.11], "look_at": [0.02, 0.012, 0.0], "up": [0, 1, 0]},
-            "readouts": ["q1", "q2", "tip_x", "tip_y"],
+            "readouts": ["q1", "q2", "tip_x", "tip_y", "stop1", "stop2"],
         },
     }
 

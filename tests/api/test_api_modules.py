@@ -62,7 +62,18 @@ def test_elements_list_the_module_types_after_the_primitives(client):
     assert [(p["name"], p["dimension"]) for p in joint["module_ports"]] == [("a", 3), ("b", 3), ("wa", 3), ("wb", 3)]
     assert joint["points"] is None
     jp = {p["name"]: p for p in joint["parameters"]}
-    assert set(jp) == {"stiffness", "damping", "rotational_damping", "torque", "angle"}
+    assert set(jp) == {
+        "stiffness",
+        "damping",
+        "rotational_damping",
+        "torque",
+        "angle",
+        "angle_min",
+        "angle_max",
+        "stop_stiffness",
+        "stop_damping",
+    }
+    assert jp["angle_min"]["default"] is None and jp["angle_max"]["default"] is None  # no stop unless asked for
     assert jp["stiffness"]["unit"] == "N/m" and jp["stiffness"]["default"] == 1e4
     assert jp["torque"]["kind"] == "law" and jp["rotational_damping"]["unit"] == "N m s/rad"
 

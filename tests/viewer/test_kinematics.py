@@ -229,7 +229,7 @@ def test_a_vector_bond_graph_body_is_drawn_where_the_engine_puts_it():
 
 def test_the_finger_scene_reads_out_the_joint_angles_it_names():
     doc = bs.load_document(MODELS / "two_link_finger.json")
-    assert doc.scene.readouts == ["q1", "q2", "tip_x", "tip_y"]
+    assert doc.scene.readouts == ["q1", "q2", "tip_x", "tip_y", "stop1", "stop2"]  # stop1, stop2: the end stops
     r = bs.simulate(doc, t_end=0.1, points=11)
     m = motion(doc.scene, r.t, r.series, parameter_values(doc, list(doc.parameters)))
     for name in doc.scene.readouts:

@@ -20,6 +20,18 @@ finger, and no derivative causality), and a torque source about the joint axis, 
 acting on body b and, reacted, on body a through the projections [0 0 1] of their angular
 velocities. The joint angle is the integral of the relative angular velocity about the axis.
 
+End stops (issue #15): a joint may carry a range ``[angle_min, angle_max]`` (either side may be left
+out: no stop there). A limit adds a second torque source on the relative angular velocity's
+1-junction, beside the joint torque: zero inside the range, beyond it a stiff contact of stiffness
+``stop_stiffness`` and damping ``stop_damping`` pushing the angle back, written as a ``where`` law
+of the joint angle and its rate. Every relation of a law is an event of the integrator
+(``bondstudio.pipeline.switching``), so the instant a stop is hit is located exactly and listed
+in the result's events under the joint's stop element (``j1__stop``): one relation per side, so
+a hit and a release are one event each. (As a Kelvin-Voigt contact, the damping also acts while
+the angle leaves the stop: a pull of at most ``stop_damping`` times the rate, 10 mN m at 1 rad/s
+by default; clipping it at zero would add a relation, and an event, that flips inside the range.)
+A joint without limits has no stop element: its equations are those it had before stops existed.
+
 The types' ports, parameters (units, defaults, meanings) and default points are data
 (``RIGID_BODY``, ``COMPLIANT_JOINT`` in ``MODULE_TYPES``): the builders check an instance against
 them and ``GET /api/elements`` serves them, so the palette and the inspector read the same table.
@@ -31,6 +43,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.elements.types import ElementType, ParameterSpec, PointsSpec, PortSpec
 from bondstudio.model.document import Submodel
@@ -93,6 +106,18 @@ RIGID_BODY = ElementType(
     ),
 )
 
+#: Default stiffness of a joint's end stops, N m/rad. A finger's joint torques are of the order of
+#: 1-100 mN m in the library's models and up to about 1 N m at full grip: at 10 N m/rad a stop gives
+#: way 0.1-10 mrad (well under a degree) to the first and 0.1 rad to the second, like the stiffening
+#: capsule and ligaments at the end of a finger joint's range; the contact's frequency sqrt(k/J), with
+#: J about 3e-5 kg m^2 for a whole finger about its MCP joint, is about 580 rad/s, below the
+#: compliant joints' own 1400 rad/s, so a stop does not make a finger model stiffer to integrate.
+STOP_STIFFNESS = 10.0
+#: Default damping of the end stops, N m s/rad: a damping ratio d / (2 sqrt(k J)) of 0.3 for a whole
+#: finger (J = 3e-5 kg m^2) to 0.7 for a distal link alone (J = 5e-6 kg m^2) at the default
+#: stiffness, so a link that hits its stop comes to rest in a bounce or two.
+STOP_DAMPING = 0.01
+
 COMPLIANT_JOINT = ElementType(
     "CompliantJoint",
     "Compliant joint",
@@ -128,6 +153,30 @@ COMPLIANT_JOINT = ElementType(
             kind="law",
         ),
         ParameterSpec("angle", "Initial joint angle.", "rad", 0.0),
+        ParameterSpec(
+            "angle_min",
+            "Lower end stop of the joint angle (a number or a parameter expression, e.g. -pi/4); "
+            "leave it out for no stop on that side.",
+            "rad",
+        ),
+        ParameterSpec(
+            "angle_max",
+            "Upper end stop of the joint angle (a number or a parameter expression, e.g. pi/2); "
+            "leave it out for no stop on that side.",
+            "rad",
+        ),
+        ParameterSpec(
+            "stop_stiffness",
+            "Stiffness of the end stops (torque per radian beyond a limit); used only with a limit.",
+            "N m/rad",
+            STOP_STIFFNESS,
+        ),
+        ParameterSpec(
+            "stop_damping",
+            "Damping of the end stops while the angle is beyond a limit; used only with a limit.",
+            "N m s/rad",
+            STOP_DAMPING,
+        ),
     ),
     min_bonds=0,
     max_bonds=None,
@@ -434,6 +483,7 @@ def compliant_joint(el: dict[str, Any]) -> Submodel:
         "angle0": _par(_scalar(p, spec, "angle", eid), "rad", "initial joint angle"),
         "b": _par(_scalar(p, spec, "rotational_damping", eid), "N m s/rad", "viscous damping about the joint axis"),
     }
+    stop = _end_stops(p, spec, eid, parameters)
     return Submodel.model_validate(
         {
             "description": f"compliant revolute joint {eid}",
@@ -459,6 +509,7 @@ def compliant_joint(el: dict[str, Any]) -> Submodel:
                 {"id": "U", "type": "1", "label": "w_rel", "description": "relative angular velocity about the axis"},
                 {"id": "tau", "type": "Se", "parameters": {"effort": _scalar(p, spec, "torque", eid)}},
                 {"id": "Rrot", "type": "R", "parameters": {"resistance": "b"}},
+                *stop["elements"],
             ],
             "bonds": [
                 {"id": "bS", "from": "X", "to": "S", "dimension": 3},
@@ -469,6 +520,7 @@ def compliant_joint(el: dict[str, Any]) -> Submodel:
                 {"id": "bU", "from": "U", "to": "T"},
                 {"id": "bA", "from": "projA", "from_port": "p2", "to": "T"},
                 {"id": "bB", "from": "T", "to": "projB", "to_port": "p2"},
+                *stop["bonds"],
             ],
             "observers": [
                 {
@@ -482,6 +534,7 @@ def compliant_joint(el: dict[str, Any]) -> Submodel:
             "outputs": {
                 "torque": {"expression": "T.e", "unit": "N m", "description": "joint torque"},
                 **{f"F{a}": {"expression": f"X_{a}.e", "unit": "N", "description": f"joint force, {a}"} for a in AXES},
+                **stop["outputs"],
             },
             "ports": {
                 "a": {"element": "X", "dimension": 3},
@@ -491,6 +544,99 @@ def compliant_joint(el: dict[str, Any]) -> Submodel:
             },
         }
     )
+
+
+#: The joint angle's rate, the integrand of its ``angle`` observer (w_b - w_a about the axis).
+_ANGLE_RATE = "(bB.f - bA.f)"
+
+
+def _limit(p: dict[str, Any], spec: ElementType, name: str, element: str) -> tuple[Any, float | None]:
+    """A limit as given (None when left out) and its value when it is a constant (else None).
+
+    A limit is one value, a number or an expression; text that is not an expression is refused
+    here, naming the field, rather than later as a parameter of the inner graph."""
+    value = _scalar(p, spec, name, element)
+    if value is None:
+        return None, None
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        raise ModelError(
+            [
+                Diagnostic(
+                    "bad-parameter",
+                    f"element {element}: {name} must be a number or an expression, not {type(value).__name__}",
+                    elements=(element,),
+                    field=f"parameters.{name}",
+                )
+            ]
+        )
+    try:
+        node = ex.parse(value)
+    except ex.ExpressionError as exc:
+        raise ModelError(
+            [
+                Diagnostic(
+                    "bad-expression",
+                    f"element {element}: {name}: {exc}",
+                    elements=(element,),
+                    field=f"parameters.{name}",
+                    hint=f"give {name} in rad as a number or an expression of parameters, e.g. pi/2, "
+                    "or leave it out for no stop on that side",
+                )
+            ]
+        ) from None
+    return value, node.value if isinstance(node, ex.Num) else None
+
+
+def _end_stops(p: dict[str, Any], spec: ElementType, element: str, parameters: dict[str, Any]) -> dict[str, Any]:
+    """The inner elements, bonds and outputs of a joint's end stops (none without a limit), and
+    their parameters added to ``parameters``.
+
+    The stop torque acts on the 1-junction U of the relative angular velocity, as the joint
+    torque does: beyond ``angle_max`` it is k (angle_max - angle) - d rate, beyond ``angle_min``
+    k (angle_min - angle) - d rate, and 0 in between."""
+    lo, lo_value = _limit(p, spec, "angle_min", element)
+    hi, hi_value = _limit(p, spec, "angle_max", element)
+    if lo is None and hi is None:
+        return {"elements": [], "bonds": [], "outputs": {}}
+    if lo_value is not None and hi_value is not None and lo_value >= hi_value:
+        raise ModelError(
+            [
+                Diagnostic(
+                    "bad-parameter",
+                    f"element {element}: angle_min ({lo_value:g} rad) must be below angle_max ({hi_value:g} rad)",
+                    elements=(element,),
+                    field="parameters.angle_min",
+                    hint="swap them, or leave one out for a stop on one side only",
+                )
+            ]
+        )
+    parameters["k_stop"] = _par(_scalar(p, spec, "stop_stiffness", element), "N m/rad", "stiffness of the end stops")
+    parameters["d_stop"] = _par(_scalar(p, spec, "stop_damping", element), "N m s/rad", "damping of the end stops")
+    law = "0"
+    if lo is not None:
+        parameters["angle_lo"] = _par(lo, "rad", "lower end stop of the joint angle")
+        law = f"where(angle < angle_lo, k_stop*(angle_lo - angle) - d_stop*{_ANGLE_RATE}, {law})"
+    if hi is not None:
+        parameters["angle_hi"] = _par(hi, "rad", "upper end stop of the joint angle")
+        law = f"where(angle > angle_hi, k_stop*(angle_hi - angle) - d_stop*{_ANGLE_RATE}, {law})"
+    return {
+        "elements": [
+            {
+                "id": "stop",
+                "type": "Se",
+                "parameters": {"effort": law},
+                "description": "end stops: a stiff, damped contact torque beyond a limit of the joint angle",
+            }
+        ],
+        "bonds": [{"id": "bStop", "from": "stop", "to": "U"}],
+        "outputs": {
+            "stop_torque": {
+                "expression": "bStop.e",
+                "unit": "N m",
+                "description": "torque of the end stops (0 inside the range)",
+            }
+        },
+    }
 
 
 MODULE_TYPES: dict[str, ModuleType] = {
