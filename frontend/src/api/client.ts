@@ -6,6 +6,7 @@
 import type { ModelDocument } from "../core/document";
 import type { InnerGraph } from "../core/innerView";
 import type { ElementType } from "../core/library";
+import { runNotesOf } from "../core/events";
 import { stoppedAtOf } from "../core/stopping";
 import type { Analysis, LibraryEntry, Problem, RevisionInfo, SavedModel, SavedModelInfo, SimulateAnswer, SimulateOptions, SimulationResult, ViewerState } from "./wire";
 
@@ -51,10 +52,19 @@ export function problemsOf(data: unknown, status: number, text = ""): Problem[] 
   return [{ code: `http-${status}`, severity: "error", message: text.slice(0, 300) || `the server answered ${status}` }];
 }
 
-/** A simulation's answer as the editor keeps it: its series, and where a stopped run stopped. */
+/**
+ * A simulation's answer as the editor keeps it: its series, where a stopped run stopped, and the
+ * events and warnings of its stats when it has any (core/events.ts).
+ */
 export function simulationResult(answer: SimulateAnswer): SimulationResult {
   const stoppedAt = stoppedAtOf(answer);
-  return { t: answer.t ?? [], series: answer.series ?? {}, ...(stoppedAt === undefined ? {} : { stoppedAt }) };
+  const notes = runNotesOf(answer.stats);
+  return {
+    t: answer.t ?? [],
+    series: answer.series ?? {},
+    ...(stoppedAt === undefined ? {} : { stoppedAt }),
+    ...(notes.eventCount > 0 || notes.warnings.length > 0 ? notes : {}),
+  };
 }
 
 export const api = {

@@ -74,7 +74,7 @@ export class LiveSocket implements LiveChannel {
   }
 
   private onMessage(text: string): void {
-    let msg: { type: string; id?: number; t?: number[]; series?: Record<string, number[]>; partial?: boolean; stopped_at?: number | null; detail?: unknown; skipped?: number[] };
+    let msg: { type: string; id?: number; t?: number[]; series?: Record<string, number[]>; partial?: boolean; stopped_at?: number | null; stats?: Record<string, unknown>; detail?: unknown; skipped?: number[] };
     try {
       msg = JSON.parse(text);
     } catch {
@@ -90,7 +90,7 @@ export class LiveSocket implements LiveChannel {
     this.pending.delete(msg.id);
     this.roundTrips.push(performance.now() - p.sentAt);
     if (this.roundTrips.length > 200) this.roundTrips.shift();
-    if (msg.type === "result") p.resolve(simulationResult({ t: msg.t ?? [], series: msg.series ?? {}, partial: msg.partial, stopped_at: msg.stopped_at }));
+    if (msg.type === "result") p.resolve(simulationResult({ t: msg.t ?? [], series: msg.series ?? {}, partial: msg.partial, stopped_at: msg.stopped_at, stats: msg.stats }));
     else if (msg.type === "error") {
       this.sentKey = null; // the server may not hold a usable model: send it again next time
       p.reject(new ApiError(422, problemsOf({ detail: msg.detail }, 422)));

@@ -1,4 +1,5 @@
 import { memo, useEffect, useMemo, useRef, useState } from "react";
+import { createPortal } from "react-dom";
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { setPlots } from "../core/commands";
@@ -7,11 +8,13 @@ import { resultToCsv, defaultPlots, fileNameFor, resultKey, seriesOf, seriesGrou
 import { axisLabel, describeSeries, legendValue, seriesTitle, type SeriesInfo } from "../core/signals";
 import { xyPlotSvg } from "../core/xyPlot";
 import "./exports.css";
-import type { SimulationResult } from "../api/wire";
+import type { Diagnostic, SimulationResult } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 import { canStop, runStatusText } from "../core/stopping";
 import { StopButton } from "./StopButton";
+import { EventMarks, type PlotFrame } from "./EventMarks";
+import { eventCountText } from "../core/events";
 
 const COLOURS = ["#1f4e9c", "#d0021b", "#2a9d3a", "#c25e00", "#7b2cbf", "#0096c7", "#6b4226", "#e0218a"];
 const SYNC_KEY = "bondstudio-time";
@@ -62,6 +65,8 @@ export function ChartView({
   const host = useRef<HTMLDivElement>(null);
   const chart = useRef<uPlot | null>(null);
   const moving = useRef(false); // the cursor is being moved from outside (the 3D view playing)
+  // The chart's plot area (uPlot's over layer) and its window, for the run's event marks.
+  const [area, setArea] = useState<{ over: HTMLElement; frame: PlotFrame } | null>(null);
   const signals = plot.signals.filter((s) => seriesOf(result, s));
   const about = (s: string): SeriesInfo => info?.[s] ?? { name: s, label: s, quantity: "", unit: null };
   const titles = signals.map((s) => seriesTitle(about(s)));
@@ -72,6 +77,15 @@ export function ChartView({
     for (const name of signals) for (const v of seriesOf(result, name) ?? []) s += Math.abs(v ?? 0);
     return s.toPrecision(8);
   }, [result, key]); // eslint-disable-line react-hooks/exhaustive-deps
+
+  // Where the plot area is and what window it shows (uPlot's hooks call this as they change).
+  const frameOf = (u: uPlot) => {
+    const over = (u as Partial<uPlot>).over;
+    const x = u.scales?.x;
+    if (!over || typeof x?.min !== "number" || typeof x.max !== "number") return;
+    const frame = { width: over.clientWidth, height: over.clientHeight, min: x.min, max: x.max };
+    setArea((a) => (a && a.over === over && a.frame.width === frame.width && a.frame.height === frame.height && a.frame.min === frame.min && a.frame.max === frame.max ? a : { over, frame }));
+  };
 
   useEffect(() => {
     const el = host.current;
@@ -88,7 +102,9 @@ export function ChartView({
     const opts: uPlot.Options = {
       width: Math.max(200, el.clientWidth),
       height: sizeNow(null),
-      cursor: { sync: { key: SYNC_KEY, setSeries: false }, drag: { x: true, y: false } },
+      // The cursor follows the mouse over the plot area's children too (a run's event marks,
+      // ui/EventMarks.tsx), not only over the area itself (uPlot's default).
+      cursor: { sync: { key: SYNC_KEY, setSeries: false }, drag: { x: true, y: false }, bind: { mousemove: (_u, _area, handler) => (e) => handler(e) } },
       legend: { show: true },
       scales: { x: { time: false } },
       axes: [
@@ -102,6 +118,8 @@ export function ChartView({
         ...titles.map((title, i) => ({ label: title, stroke: COLOURS[i % COLOURS.length], width: 2, value: (_u: uPlot, v: number | null) => legendValue(v) })),
       ],
       hooks: {
+        setScale: [(u: uPlot, scale: string) => scale === "x" && frameOf(u)],
+        setSize: [(u: uPlot) => frameOf(u)],
         setCursor: [
           (u: uPlot) => {
             if (moving.current) return;
@@ -114,6 +132,7 @@ export function ChartView({
     const data: uPlot.AlignedData = [result.t, ...signals.map((s) => seriesOf(result, s) ?? [])];
     chart.current?.destroy();
     chart.current = new uPlot(opts, data, el);
+    frameOf(chart.current);
     if (height === "fill") chart.current.setSize({ width: Math.max(200, el.clientWidth), height: sizeNow(chart.current) });
     const ro = new ResizeObserver(() => {
       if (chart.current && el.clientWidth > 0) chart.current.setSize({ width: el.clientWidth, height: sizeNow(chart.current) });
@@ -123,6 +142,7 @@ export function ChartView({
       ro.disconnect();
       chart.current?.destroy();
       chart.current = null;
+      setArea(null);
     };
   }, [key]); // eslint-disable-line react-hooks/exhaustive-deps
 
@@ -143,6 +163,7 @@ export function ChartView({
   return (
     <div className={`bs-chart${height === "fill" ? " fill" : ""}`} data-testid={testid ?? `chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum} data-y-label={yLabel} data-titles={JSON.stringify(titles)}>
       <div ref={host} className="bs-chart-host" />
+      {area && result.events && result.events.length > 0 && createPortal(<EventMarks events={result.events} frame={area.frame} end={result.t[result.t.length - 1] ?? area.frame.max} />, area.over)}
       {missing.length > 0 && <p className="bs-muted">Not in the result: {missing.join(", ")}</p>}
     </div>
   );
@@ -230,6 +251,38 @@ function SeriesPicker({ plot, names, onChange, index, info }: { plot: Plot; name
         ))}
       </div>}
     </details>
+  );
+}
+
+/** Run warnings shown at first; the rest behind "… and N more". */
+const WARNINGS_SHOWN = 3;
+
+/**
+ * What the run warned of (its stats' warnings: chattering, sliding, a switch no longer held, an
+ * unstable fixed step), listed as the analysis lists its diagnostics: clicking one selects the
+ * elements it names.
+ */
+function RunWarnings({ warnings, store }: { warnings: Diagnostic[]; store: EditorStore }) {
+  const [all, setAll] = useState(false);
+  const shown = all ? warnings : warnings.slice(0, WARNINGS_SHOWN);
+  return (
+    <ul className="bs-diagnostic-list bs-run-warnings" data-testid="run-warnings">
+      {shown.map((d, i) => (
+        <li key={i}>
+          <button type="button" className={`bs-diagnostic severity-${d.severity}`} data-testid="run-warning" data-code={d.code} onClick={() => store.select({ elements: d.elements ?? [], bonds: d.bonds ?? [] })}>
+            <span className="bs-diagnostic-code">{d.code}</span> {d.message}
+            {d.hint && <span className="bs-hint"> {d.hint}</span>}
+          </button>
+        </li>
+      ))}
+      {shown.length < warnings.length && (
+        <li>
+          <button type="button" className="bs-link" data-testid="run-warnings-more" onClick={() => setAll(true)}>
+            … and {warnings.length - shown.length} more
+          </button>
+        </li>
+      )}
+    </ul>
   );
 }
 
@@ -348,10 +401,15 @@ export const Plots = memo(function Plots({ store, onRun, onStop, fill = false }:
             }}
           />
         )}
-        <span className="bs-muted" data-testid="simulation-status" data-stopped-at={result?.stoppedAt}>
+        <span className="bs-muted" data-testid="simulation-status" data-stopped-at={result?.stoppedAt} title={runStatusText(simulationStatus, result)}>
           {runStatusText(simulationStatus, result)}
           {lastLatencyMs !== null && simulationStatus === "ok" ? ` · ${Math.round(lastLatencyMs)} ms` : ""}
         </span>
+        {result?.eventCount && simulationStatus !== "pending" ? (
+          <span className="bs-muted" data-testid="event-count" data-count={result.eventCount} data-listed={result.events?.length ?? 0} title="Where the run's laws switched: the ticks at the top of each plot (a band: held on a switch)">
+            {eventCountText(result.events?.length ?? 0, result.eventCount)}
+          </span>
+        ) : null}
         {stale && simulationStatus !== "pending" && (
           <span className="bs-stale" data-testid="stale" title="The model changed since this result: Run again">
             out of date
@@ -378,6 +436,7 @@ export const Plots = memo(function Plots({ store, onRun, onStop, fill = false }:
           {simulationError}
         </p>
       )}
+      {result?.warnings && result.warnings.length > 0 && simulationStatus !== "pending" && <RunWarnings warnings={result.warnings} store={store} />}
       <div ref={hostRef} className="bs-plot-stack">
         {plots.map((p, i) => (
           <div key={i} className="bs-plot" data-testid={`plot-${i}`}>
