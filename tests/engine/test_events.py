@@ -342,3 +342,18 @@ def test_a_branch_undefined_past_its_switch_is_integrated_as_written_and_said():
     codes = [w["code"] for w in r.stats["warnings"]]
     assert codes in ([], ["switching-not-held"])  # held if the step never crosses q = 0 with the square root
     assert np.all(r["tank.q"] >= -1e-9)
+
+
+def test_a_switch_that_flips_too_fast_and_holds_nothing_is_given_up_naming_the_element(monkeypatch):
+    """A square-wave drive flipping every half millisecond, with the chattering window widened
+    to a fifth of the run (so the test is short): twelve flips within it are chattering; the drive's
+    own rate does not depend on its branch, so there is no slide, and the relation is evaluated
+    as written from there, with a warning naming the source."""
+    import bondstudio.solving.events as events
+
+    monkeypatch.setattr(events, "CHATTER_WINDOW", 0.2)
+    r = bs.simulate(rc_step("V*(sin(w*t) > 0)", t_end=0.05, points=51, w=2 * math.pi * 1000), max_step=1e-4)
+    (warning,) = [w for w in r.stats["warnings"] if w["code"] == "chattering"]
+    assert warning["elements"] == ["E"] and warning["severity"] == "warning"
+    assert r.stats["event_count"] == events.CHATTER_EVENTS  # none after it was given up
+    assert np.all(np.isfinite(r["C.q"])) and r["C.q"][-1] > 0
