@@ -215,19 +215,26 @@ def rhs_calls(rhs: Callable) -> int:
     return rhs.calls[0]
 
 
-def compile_system(system: EquationSystem) -> CompiledSystem:
-    """Emit and compile the right-hand side of an equation system."""
-    slot = _Slots(system)
-    rates = [system.key_of(st.rate) for st in system.states]
-    needed = _needed(system, rates)
-    par_names = [slot("par:" + n) for n in system.parameters]
-    state_names = [slot(st.key) for st in system.states]
-    value_keys = [
-        k for block in system.order for k in ([block] if isinstance(block, str) else block.order + block.tears)
-    ]
+def _value_keys(system: EquationSystem) -> list[str]:
+    return [k for block in system.order for k in ([block] if isinstance(block, str) else block.order + block.tears)]
 
-    lines = ["def _make(_p, _clock, _deadline):"]
-    lines += _unpack(par_names, "_p", "    ")
+
+def _scalar_source(
+    system: EquationSystem,
+    slot: Callable[[str], str],
+    trees: dict[str, ex.Node] | None = None,
+    surfaces: tuple[set[str], list[str]] | None = None,
+) -> str:
+    """The source of ``_make``: it binds the parameters and returns ``rhs`` and ``point`` (and,
+    given ``surfaces`` — the assignments they read and their expressions — ``surfaces`` too, and
+    a ``_m`` argument, the modes ``slot`` reads held relations from). ``trees`` stands for the
+    system's assignments (the switched variant's, with the relations held)."""
+    base = _Slots(system)
+    rates = [system.key_of(st.rate) for st in system.states]
+    state_names = [base(st.key) for st in system.states]
+    unpack_x = _unpack(state_names, "_x.tolist()", "        ")
+    lines = [f"def _make(_p, _clock, _deadline{', _m' if surfaces else ''}):"]
+    lines += _unpack([base("par:" + n) for n in system.parameters], "_p", "    ")
     lines += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
     lines += ["    _calls = [0]"]  # the true count of right-hand-side calls (see rhs_calls)
     lines += [
@@ -236,21 +243,34 @@ def compile_system(system: EquationSystem) -> CompiledSystem:
         "        if _clock() > _deadline:",
         "            raise _TimeBudgetExceeded()",
     ]
-    lines += _unpack(state_names, "_x.tolist()", "        ")
-    lines += _body(system, slot, needed, "        ")
-    lines.append(f"        return [{', '.join(slot(r) for r in rates)}]")
-    lines += ["    def point(t, _x):"]
-    lines += _unpack(state_names, "_x.tolist()", "        ")
-    lines += _body(system, slot, None, "        ")
-    lines.append(f"        return [{', '.join(slot(k) for k in value_keys)}]")
+    lines += unpack_x
+    lines += _body(system, slot, _needed(system, rates, trees), "        ", assignments=trees)
+    lines.append(f"        return [{', '.join(base(r) for r in rates)}]")
+    lines += ["    def point(t, _x):", *unpack_x]
+    lines += _body(system, slot, None, "        ", assignments=trees)
+    lines.append(f"        return [{', '.join(base(k) for k in _value_keys(system))}]")
+    if surfaces:
+        keys, expressions = surfaces
+        lines += ["    def surfaces(t, _x):", *unpack_x]
+        lines += _body(system, slot, keys, "        ", assignments=trees)
+        lines.append(f"        return [{', '.join(expressions)}]")
     lines.append("    rhs.calls = _calls")
-    lines.append("    return rhs, point")
-    source = "\n".join(lines) + "\n"
+    lines.append(f"    return rhs, point{', surfaces' if surfaces else ''}")
+    return "\n".join(lines) + "\n"
 
+
+def _compiled_make(source: str, filename: str) -> Callable[..., Any]:
+    """Run the printed source of ``_make`` among the whitelisted helpers; its ``_make``."""
     namespace = ex.namespace(array=False)
     namespace.update(_TimeBudgetExceeded=TimeBudgetExceeded, _solve_linear=_solve_linear, _solve_newton=_solve_newton)
-    exec(compile(source, "<bondstudio rhs>", "exec"), namespace)  # source printed from checked trees
-    return CompiledSystem(system, source, value_keys, _defined(namespace, "_make"))
+    exec(compile(source, filename, "exec"), namespace)  # source printed from checked trees
+    return _defined(namespace, "_make")
+
+
+def compile_system(system: EquationSystem) -> CompiledSystem:
+    """Emit and compile the right-hand side of an equation system."""
+    source = _scalar_source(system, _Slots(system))
+    return CompiledSystem(system, source, _value_keys(system), _compiled_make(source, "<bondstudio rhs>"))
 
 
 def _defined(namespace: dict[str, object], name: str) -> Callable[..., Any]:
@@ -299,37 +319,8 @@ def _compile_switched(compiled: CompiledSystem) -> tuple[Switching, Callable[...
         text = f"{ex.to_python(r.lhs, slot)} {r.op} {ex.to_python(r.rhs, slot)}"
         live[mode_key(k)] = f"(_m[{k}] if _m[{k}] >= 0.0 else (1.0 if {text} else 0.0))"
     trees = switching.assignments
-    rates = [system.key_of(st.rate) for st in system.states]
-    par_names = [base("par:" + n) for n in system.parameters]
-    state_names = [base(st.key) for st in system.states]
     surfaces = [ex.to_python(ex.sub(r.lhs, r.rhs), slot) for r in switching.relations]
     surface_keys = _needed(system, sorted(switching.reads), trees)
-    lines = ["def _make(_p, _clock, _deadline, _m):"]
-    lines += _unpack(par_names, "_p", "    ")
-    lines += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
-    lines += ["    _calls = [0]"]
-    lines += [
-        "    def rhs(t, _x):",
-        "        _calls[0] += 1",
-        "        if _clock() > _deadline:",
-        "            raise _TimeBudgetExceeded()",
-    ]
-    lines += _unpack(state_names, "_x.tolist()", "        ")
-    lines += _body(system, slot, _needed(system, rates, trees), "        ", assignments=trees)
-    lines.append(f"        return [{', '.join(base(r) for r in rates)}]")
-    lines += ["    def point(t, _x):"]
-    lines += _unpack(state_names, "_x.tolist()", "        ")
-    lines += _body(system, slot, None, "        ", assignments=trees)
-    lines.append(f"        return [{', '.join(base(k) for k in compiled.value_keys)}]")
-    lines += ["    def surfaces(t, _x):"]
-    lines += _unpack(state_names, "_x.tolist()", "        ")
-    lines += _body(system, slot, surface_keys, "        ", assignments=trees)
-    lines.append(f"        return [{', '.join(surfaces)}]")
-    lines.append("    rhs.calls = _calls")
-    lines.append("    return rhs, point, surfaces")
-    source = "\n".join(lines) + "\n"
+    source = _scalar_source(system, slot, trees, (surface_keys, surfaces))
     compiled._switched_source = source
-    namespace = ex.namespace(array=False)
-    namespace.update(_TimeBudgetExceeded=TimeBudgetExceeded, _solve_linear=_solve_linear, _solve_newton=_solve_newton)
-    exec(compile(source, "<bondstudio switched rhs>", "exec"), namespace)  # source printed from checked trees
-    return switching, _defined(namespace, "_make")
+    return switching, _compiled_make(source, "<bondstudio switched rhs>")
