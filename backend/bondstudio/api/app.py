@@ -51,6 +51,7 @@ def _routers() -> list:
         modules,
         power,
         runs,
+        sensitivity,
         simulate,
         study,
         viewer,
@@ -64,7 +65,14 @@ def _routers() -> list:
         models.router,
         live.router,
         viewer.router,
-    ] + [power.router, study.router, classroom.router, modules.router, linearize.router, runs.router]
+        power.router,
+        study.router,
+        classroom.router,
+        modules.router,
+        linearize.router,
+        sensitivity.router,
+        runs.router,
+    ]
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
