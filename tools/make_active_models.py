@@ -264,6 +264,7 @@ def grasp_like() -> dict:
         like=True,
         pretension=5.0,
         theta_p0=math.radians(30),
+        stop=False,  # its passive joint is T1, not T3: T3's range is not T1's
     )
     for k in ("r1P", "r2P"):
         doc["parameters"][k]["value"] = 0.015

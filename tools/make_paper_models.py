@@ -4,6 +4,21 @@ The three compliant variants share one graph (Fig. 3) and differ in the signs of
 transformer moduli (like / unlike) and in the pretension; the rigid variant drops the string
 compliance to exercise derivative causality. Generating them keeps the four documents consistent;
 the JSON files are what the library serves. Run: python tools/make_paper_models.py
+
+Joint stop (issue #15): the passive joint P stands for the thumb's interphalangeal joint T3 (the
+paper's T1-T3 are the thumb's CMC, MCP and IP joints, as I1-I3 are the index's CMC, MCP and PIP).
+Its anatomical range is 80 degrees of flexion to 20 degrees of hyperextension, from the American
+Academy of Orthopaedic Surgeons, 'Joint Motion: Method of Measuring and Recording' (1965). The
+paper gives its joint angles in its own frame, not as flexion (its I3 starts at thetaA = 60
+degrees, 120 degrees from the straight index, past the PIP's anatomical 100), so it does not say
+where the thumb is straight: we put T3 straight at thetaP = 45 degrees in the unlike configuration
+(flexion thetaP - 45 degrees: the joints turn in opposite senses) and at 135 degrees in the like
+one (flexion 135 degrees - thetaP, the index's sense). Either way the paper's motion, an 89 degree
+sweep from 75 degrees of flexion to 14 degrees of hyperextension, lies inside the range with 5
+degrees to spare at each end, so the paper's figures are unchanged; the tau0 slider's top
+(2 mN m) drives the thumb onto its stop where, without it, thetaP swung to -235 degrees. The stop
+is an Se on the passive joint's 1-junction with a where-law of thetaP and omegaP, the shape of the
+CompliantJoint's end stops (elements/modules.py): hitting it is an event listed under stopP.
 """
 
 from __future__ import annotations
@@ -15,6 +30,52 @@ from pathlib import Path
 from modelkit import PAPER, par  # run as a script from tools/
 
 MODELS = Path(__file__).resolve().parent.parent / "models"
+
+AAOS_1965 = "American Academy of Orthopaedic Surgeons, 'Joint Motion: Method of Measuring and Recording' (1965)"
+#: The thumb's IP joint (T3), degrees of flexion (negative: hyperextension), AAOS 1965.
+T3_RANGE = (-20.0, 80.0)
+#: thetaP (degrees) of a straight T3 and the sense of its flexion in thetaP, per configuration.
+T3_STRAIGHT = {False: (45.0, 1.0), True: (135.0, -1.0)}
+
+
+def stop_range(like: bool) -> tuple[float, float]:
+    """thetaP at the ends of T3's anatomical range (rad), lower first."""
+    zero, sense = T3_STRAIGHT[like]
+    ends = sorted(zero + sense * flexion for flexion in T3_RANGE)
+    return math.radians(ends[0]), math.radians(ends[1])
+
+
+def stop_parameters(like: bool) -> dict:
+    lo, hi = stop_range(like)
+    ext, flex = ("thetaP_min", "thetaP_max") if not like else ("thetaP_max", "thetaP_min")
+    names = {ext: "hyperextension", flex: "flexion"}
+    return {
+        "thetaP_min": par(lo, "rad", f"passive joint (thumb IP, T3) {names['thetaP_min']} limit, AAOS 1965"),
+        "thetaP_max": par(hi, "rad", f"passive joint (thumb IP, T3) {names['thetaP_max']} limit, AAOS 1965"),
+        "Kstop": par(10.0, "N m/rad", "stiffness of the passive joint's stop (mN m press it a fraction of a mrad)"),
+        "Rstop": par(0.01, "N m s/rad", "damping of the passive joint's stop (damping ratio about 0.4 on JP)"),
+    }
+
+
+#: The stop torque on the passive joint: a stiff, damped contact beyond either limit, 0 between.
+STOP_LAW = (
+    "where(thetaP < thetaP_min, Kstop*(thetaP_min - thetaP) - Rstop*wP.f, "
+    "where(thetaP > thetaP_max, Kstop*(thetaP_max - thetaP) - Rstop*wP.f, 0))"
+)
+
+STOP_ELEMENT = {
+    "id": "stopP",
+    "type": "Se",
+    "label": "tau_stop",
+    "parameters": {"effort": STOP_LAW},
+    "description": "stop of the passive joint (thumb IP, T3): a stiff, damped contact torque beyond its "
+    "anatomical range (AAOS 1965), 0 inside it",
+}
+STOP_BOND = {"id": "b20", "from": "stopP", "to": "wP"}
+STOP_OUTPUTS = {
+    "tau_stop": {"expression": "stopP.e", "unit": "N m", "description": "torque of the passive joint's stop"},
+    "P_stop": {"expression": "stopP.e*stopP.f", "unit": "W", "description": "power of the passive joint's stop"},
+}
 
 
 def parameters(theta_a0: float, theta_p0: float, pretension: float) -> dict:
@@ -355,13 +416,34 @@ def scene(like: bool, rigid: bool = False) -> dict:
 SIM = {"t_end": 2.0, "points": 401, "method": "LSODA", "rtol": 1e-8, "atol": 1e-12}
 
 
-def compliant(name: str, title: str, description: str, like: bool, pretension: float, theta_p0: float) -> dict:
+def with_stop(doc: dict, like: bool) -> dict:
+    """``doc`` with the passive joint's stop (T3's anatomical range): its parameters, its Se on
+    the passive 1-junction, its torque and power as outputs and a place on the canvas."""
+    doc["description"] += (
+        " The passive joint stands for the thumb's IP joint T3 and stops at its anatomical range, "
+        f"80 degrees of flexion to 20 degrees of hyperextension ({AAOS_1965}), placed on thetaP so "
+        "that the paper's motion stays inside it (see the parameters thetaP_min and thetaP_max); "
+        "raise tau0 to 0.002 N m (its slider's top) to drive the thumb onto its stop (stopP shows the torque)."
+    )
+    doc["parameters"].update(stop_parameters(like))
+    doc["elements"].append(STOP_ELEMENT)
+    doc["bonds"].append(STOP_BOND)
+    doc["outputs"].update(STOP_OUTPUTS)
+    doc["layout"] = {"elements": {**doc["layout"]["elements"], "stopP": {"x": 960, "y": 240}}}
+    return doc
+
+
+def compliant(
+    name: str, title: str, description: str, like: bool, pretension: float, theta_p0: float, stop: bool = True
+) -> tuple[dict, str]:
+    """A compliant string-tube model; ``stop`` gives its passive joint T3's stop (a model whose
+    passive joint is another joint, such as T1 for grasping, leaves it out)."""
     p1 = "r1P" if like else "-r1P"
     p2 = "-r2P" if like else "r2P"
     plots = [dict(p) for p in PLOTS]
     if pretension:
         plots[2] = {"title": "String tensions (pretensioned)", "signals": ["F1", "F2"], "figure": "Fig. 10"}
-    return {
+    doc = {
         "format": "bondstudio-model",
         "version": 2,
         "name": title,
@@ -379,14 +461,15 @@ def compliant(name: str, title: str, description: str, like: bool, pretension: f
         "plots": plots,
         "layout": LAYOUT,
         "scene": scene(like),
-    }, name
+    }
+    return (with_stop(doc, like) if stop else doc), name
 
 
 def rigid() -> tuple[dict, str]:
     pars = parameters(math.radians(60), math.radians(120), 0.0)
     for k in ("Ks1", "Ks2", "Rs1", "Rs2", "r2A", "r2P", "F0"):
         del pars[k]
-    return {
+    doc = {
         "format": "bondstudio-model",
         "version": 2,
         "name": "String-tube transmission, rigid string (unlike)",
@@ -416,7 +499,8 @@ def rigid() -> tuple[dict, str]:
         "plots": [PLOTS[0], PLOTS[1], {"title": "String tension", "signals": ["F"]}, PLOTS[3]],
         "layout": LAYOUT,
         "scene": scene(like=False, rigid=True),
-    }, "string_tube_unlike_rigid"
+    }
+    return with_stop(doc, like=False), "string_tube_unlike_rigid"
 
 
 def main() -> None:

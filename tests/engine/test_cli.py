@@ -147,16 +147,17 @@ def test_csv_values_agree_with_the_model(capsys):
 
 def test_set_overrides_a_parameter(capsys):
     _, base, _ = run(capsys, "simulate", UNLIKE, "--points", "11", "--t-end", "1")
-    code, doubled, _ = run(
-        capsys, "simulate", UNLIKE, "--points", "11", "--t-end", "1", "--set", "tau0=0.001", "--set", "F0=0"
+    # half the torque, half the motion (double would swing the thumb onto its joint stop)
+    code, halved, _ = run(
+        capsys, "simulate", UNLIKE, "--points", "11", "--t-end", "1", "--set", "tau0=0.00025", "--set", "F0=0"
     )
     assert code == 0
     header, a = read_csv(base)
-    _, b = read_csv(doubled)
+    _, b = read_csv(halved)
     i = header.index("b1.e")
-    np.testing.assert_allclose(b[:, i], 2 * a[:, i], rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(b[:, i], 0.5 * a[:, i], rtol=1e-12, atol=1e-18)
     j = header.index("thetaA")
-    np.testing.assert_allclose(b[:, j] - b[0, j], 2 * (a[:, j] - a[0, j]), rtol=1e-4, atol=1e-7)
+    np.testing.assert_allclose(b[:, j] - b[0, j], 0.5 * (a[:, j] - a[0, j]), rtol=1e-4, atol=1e-7)
 
 
 def test_set_of_an_unknown_parameter_exits_1_naming_it(capsys):

@@ -33,9 +33,16 @@ def paper_rates(x: dict[str, float], P: dict[str, float], t: float, like: bool) 
     F1 = max(0.0, P["Ks1"] * x["Ks1.q"] + P["Rs1"] * ds1)  # (11), (13)
     F2 = max(0.0, P["Ks2"] * x["Ks2.q"] + P["Rs2"] * ds2)  # (12), (13)
     tau = P["tau0"] * np.sin(np.pi * t)
+    # the passive joint's stop (issue #15, not in the paper): a damped spring beyond its range
+    th = x["thetaP"]
+    stop = 0.0
+    if th < P["thetaP_min"]:
+        stop = P["Kstop"] * (P["thetaP_min"] - th) - P["Rstop"] * wP
+    elif th > P["thetaP_max"]:
+        stop = P["Kstop"] * (P["thetaP_max"] - th) - P["Rstop"] * wP
     return {
         "JA.p": tau - P["RjointA"] * wA - P["r1A"] * F1 + P["r2A"] * F2,  # (15)
-        "JP.p": -P["RjointP"] * wP + s * (P["r1P"] * F1 - P["r2P"] * F2),  # (16)
+        "JP.p": -P["RjointP"] * wP + s * (P["r1P"] * F1 - P["r2P"] * F2) + stop,  # (16)
         "Ks1.q": ds1,  # (17)
         "Ks2.q": ds2,  # (18)
         "thetaA": wA,  # (19)

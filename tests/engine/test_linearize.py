@@ -299,7 +299,15 @@ def test_the_pretensioned_string_tube_has_its_string_mode():
     string_mode = oscillatory[0]
     assert string_mode["participation"]["Ks1.q"] > 0.05 and string_mode["participation"]["Ks2.q"] > 0.05
     assert {n["code"] for n in data["notes"]} == {"branch"}
-    assert all("Rs1 * ds1.f" in n["message"] or "Rs2 * ds2.f" in n["message"] for n in data["notes"])
+    strings = [n for n in data["notes"] if n["elements"] != ["stopP"]]
+    assert len(strings) == 2
+    assert all("Rs1 * ds1.f" in n["message"] or "Rs2 * ds2.f" in n["message"] for n in strings)
+    # the passive joint's stop is inside its range there: its law follows the branch 0
+    assert any(
+        n["message"].endswith("follows its branch 0.0 at this point; the linear model holds while it does")
+        for n in data["notes"]
+        if n["elements"] == ["stopP"]
+    )
 
 
 def test_a_slack_string_tube_loses_the_string_mode_and_the_notes_say_why():

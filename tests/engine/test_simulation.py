@@ -634,16 +634,17 @@ def test_a_parameter_change_does_not_rederive(spy):
     doc = paper("string_tube_unlike")
     r1 = tight(doc, t_end=1.0, points=101)
     assert spy == {"analyze": 1, "causality": 1, "equations": 1, "compile": 1}
-    r2 = tight(doc, parameters={"tau0": 0.001}, t_end=1.0, points=101)
+    r2 = tight(doc, parameters={"tau0": 0.00025}, t_end=1.0, points=101)
     r3 = bs.simulate(doc, parameters={"JP": 2.4e-5, "Ks1": 2e5}, t_end=1.0, points=101)
     assert spy == {"analyze": 1, "causality": 1, "equations": 1, "compile": 1}
     # the physics did change: the model is positively homogeneous in the torque (tension-only
-    # strings clip at zero), so from rest doubling tauA doubles every motion and every tension
+    # strings clip at zero), so from rest halving tauA halves every motion and every tension
+    # (doubling it would swing the thumb onto its joint stop, which is not homogeneous)
     np.testing.assert_allclose(
-        r2["thetaA"] - r2["thetaA"][0], 2 * (r1["thetaA"] - r1["thetaA"][0]), rtol=1e-6, atol=1e-9
+        r2["thetaA"] - r2["thetaA"][0], 0.5 * (r1["thetaA"] - r1["thetaA"][0]), rtol=1e-6, atol=1e-9
     )
-    np.testing.assert_allclose(r2["F1"], 2 * r1["F1"], rtol=1e-4, atol=1e-6)
-    assert r2["F1"].max() > 0.04
+    np.testing.assert_allclose(r2["F1"], 0.5 * r1["F1"], rtol=1e-4, atol=1e-6)
+    assert r2["F1"].max() > 0.01
 
     # ... and a heavier passive link slows the joints as the reflected inertia JA + JP says:
     # J w' + R w = tau0 sin(pi t) with R = RjointA + RjointP (equal radii), from rest

@@ -51,7 +51,7 @@ describe("defaults", () => {
     expect(defaultOutput(tube, [])).toBe("omegaA"); // the first named output
     expect(defaultInput(emptyDocument("e"))).toBeNull();
     expect(defaultOutput(emptyDocument("e"), [])).toBeNull();
-    expect(outputChoices(tube, ["JA.p", "F1"])).toEqual(["JA.p", "F1", "omegaA", "omegaP", "P_in", "P_JA", "P_JP", "P_RjA", "P_RjP", "F2"]);
+    expect(outputChoices(tube, ["JA.p", "F1"])).toEqual(["JA.p", "F1", "omegaA", "omegaP", "P_in", "P_JA", "P_JP", "P_RjA", "P_RjP", "F2", "tau_stop", "P_stop"]);
   });
 
   it("keep a choice still offered, else fall back", () => {
