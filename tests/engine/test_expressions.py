@@ -296,11 +296,14 @@ def test_dunder_owner_of_a_reference_is_refused():
         ex.parse("__class__.e")
 
 
-def test_only_e_f_p_q_references_are_accepted():
+def test_only_e_f_p_q_references_and_data_columns_are_accepted():
     for attr in "efpq":
         assert ex.parse(f"JA.{attr}") == Ref("JA", attr, 1)
-    with pytest.raises(ExpressionError, match="attribute"):
-        ex.parse("JA.x")
+    # NAME.COLUMN of a data set parses the same way; what it names is resolved with the model
+    assert ex.parse("torque.tau") == Ref("torque", "tau", 1)
+    for bad in ("JA._x", "JA.__class__", "JA.e.f", "f(1).e"):
+        with pytest.raises(ExpressionError, match="attribute|function"):
+            ex.parse(bad)
 
 
 # --------------------------------------------------------------------------------------------

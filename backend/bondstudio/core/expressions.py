@@ -2,6 +2,7 @@
 
 Inputs (``0.0005*sin(pi*t)``), nonlinear laws (``max(-Ks1.e, Rs1*f)``) and derived parameters are
 written in a small language: numbers, names, ``ID.e`` / ``ID.f`` / ``ID.p`` / ``ID.q`` references,
+``NAME.COLUMN`` of a measured data set (read at the current time),
 arithmetic (``+ - * / ** %``), comparisons, ``and or not``, ``a if c else b`` and a whitelist of
 functions. Text is parsed with Python's parser into a syntax tree (nothing is executed), every
 node is checked against the whitelist and turned into this module's own tree.
@@ -29,6 +30,8 @@ import numpy as np
 
 #: Attributes an expression may read of an element or bond: effort, flow, momentum, displacement.
 ATTRIBUTES = frozenset({"e", "f", "p", "q"})
+#: A data set's column as ``NAME.COLUMN`` reads it (``torque.tau``).
+_COLUMN = re.compile(r"[A-Za-z][A-Za-z0-9_]{0,63}")
 CONSTANTS = {"pi": math.pi}
 
 
@@ -321,9 +324,16 @@ def _convert_node(node: ast.AST, text: str, depth: int, source: _Source, pos: in
             raise ExpressionError(f"{node.id} is a function: call it, e.g. {node.id}(x)", text, pos)
         return Name(node.id, pos)
     if isinstance(node, ast.Attribute):
-        if not isinstance(node.value, ast.Name) or node.attr not in ATTRIBUTES or node.value.id.startswith("__"):
+        # ID.e/.f/.p/.q of an element or bond, or NAME.COLUMN of a data set (a column is an
+        # identifier without a leading _, so no dunder of any kind): which one is resolved later
+        if (
+            not isinstance(node.value, ast.Name)
+            or not (node.attr in ATTRIBUTES or _COLUMN.fullmatch(node.attr))
+            or node.value.id.startswith("__")
+        ):
             raise ExpressionError(
-                "attribute access is not allowed, except ID.e, ID.f, ID.p, ID.q of an element or bond",
+                "attribute access is not allowed, except ID.e, ID.f, ID.p, ID.q of an element or bond "
+                "and NAME.COLUMN of a data set",
                 text,
                 pos,
             )

@@ -13,8 +13,9 @@ from __future__ import annotations
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
+from bondstudio.model.datasets import Dataset
 from bondstudio.model.scene import Scene
 from bondstudio.model.settings import Simulation
 
@@ -172,6 +173,11 @@ class ModelDocument(_Strict):
     modules: dict[Identifier, Submodel] = Field(
         default_factory=dict, description="Submodels used by elements of type 'module'."
     )
+    datasets: dict[Identifier, Dataset] = Field(
+        default_factory=dict,
+        description="Measured data sets: named tables of a time column and named columns, read in "
+        "expressions as NAME.COLUMN at the current time (see bondstudio.model.datasets).",
+    )
     simulation: Simulation = Field(default_factory=Simulation)
     domain: Domain = Field(
         default="generic",
@@ -195,6 +201,28 @@ class ModelDocument(_Strict):
             if name in RESERVED_NAMES:
                 raise ValueError(f"parameter name {name!r} is reserved in expressions; rename it")
         return parameters
+
+    @field_validator("datasets")
+    @classmethod
+    def _datasets_own_names(cls, datasets: dict[str, Dataset], info: ValidationInfo) -> dict[str, Dataset]:
+        # NAME.COLUMN must say which thing it reads: a data set's name is nobody else's
+        taken: dict[str, str] = {}
+        for kind, names in (
+            ("element", [e.id for e in info.data.get("elements", [])]),
+            ("bond", [b.id for b in info.data.get("bonds", [])]),
+            ("parameter", list(info.data.get("parameters", {}))),
+            ("observer", [o.name for o in info.data.get("observers", [])]),
+            ("output", list(info.data.get("outputs", {}))),
+        ):
+            taken.update({name: kind for name in names if name not in taken})
+        for name in datasets:
+            if name in RESERVED_NAMES:
+                raise ValueError(f"data set name {name!r} is reserved in expressions; rename it")
+            if name in taken:
+                kind = taken[name]
+                article = "an" if kind[0] in "eo" else "a"
+                raise ValueError(f"data set name {name!r} is already the name of {article} {kind}; rename one of them")
+        return datasets
 
     def to_json_dict(self) -> dict[str, Any]:
         """The document as plain JSON data, with ``from`` spelled as in the file."""

@@ -80,6 +80,11 @@ def _v1_to_v2(doc: dict[str, Any]) -> dict[str, Any]:
     return {**doc, "version": 2}
 
 
+#: Version 2 gained ``datasets`` (measured tables, issue #16) without a version step: the section
+#: defaults to empty, so every document written before it reads and runs exactly as it did, and
+#: nothing it held changes meaning. (A reader older than the section refuses a document that has
+#: one, naming the field, as it refuses any field it does not know.)
+#:
 #: MIGRATIONS[n] turns version n into version n + 1.
 MIGRATIONS: list[Migration] = [_v0_to_v1, _v1_to_v2]
 assert len(MIGRATIONS) == VERSION, "one migration per version step"

@@ -139,6 +139,8 @@ class _Slots:
             self.map["par:" + name] = f"p{i}"
         for j, key in enumerate(system.assignments):
             self.map[key] = f"v{j}"
+        for i, key in enumerate(system.tables):  # a measured column: a lookup at the current time
+            self.map[key] = f"_data{i}(t)"
 
     def __call__(self, key: str) -> str:
         return self.map[key]
@@ -259,9 +261,18 @@ def _scalar_source(
     return "\n".join(lines) + "\n"
 
 
-def _compiled_make(source: str, filename: str) -> Callable[..., Any]:
-    """Run the printed source of ``_make`` among the whitelisted helpers; its ``_make``."""
+def _data_lookups(system: EquationSystem, array: bool) -> dict[str, Callable[..., Any]]:
+    """The ``_dataI`` lookups the printed source calls for the measured columns it reads, bound
+    with their samples (``bondstudio.pipeline.tables``)."""
+    return {f"_data{i}": table.array() if array else table.scalar() for i, table in enumerate(system.tables.values())}
+
+
+def _compiled_make(source: str, filename: str, system: EquationSystem | None = None) -> Callable[..., Any]:
+    """Run the printed source of ``_make`` among the whitelisted helpers (and the lookups of the
+    measured columns ``system`` reads); its ``_make``."""
     namespace = ex.namespace(array=False)
+    if system is not None:
+        namespace.update(_data_lookups(system, array=False))
     namespace.update(_TimeBudgetExceeded=TimeBudgetExceeded, _solve_linear=_solve_linear, _solve_newton=_solve_newton)
     exec(compile(source, filename, "exec"), namespace)  # source printed from checked trees
     return _defined(namespace, "_make")
@@ -270,7 +281,7 @@ def _compiled_make(source: str, filename: str) -> Callable[..., Any]:
 def compile_system(system: EquationSystem) -> CompiledSystem:
     """Emit and compile the right-hand side of an equation system."""
     source = _scalar_source(system, _Slots(system))
-    return CompiledSystem(system, source, _value_keys(system), _compiled_make(source, "<bondstudio rhs>"))
+    return CompiledSystem(system, source, _value_keys(system), _compiled_make(source, "<bondstudio rhs>", system))
 
 
 def _defined(namespace: dict[str, object], name: str) -> Callable[..., Any]:
@@ -296,6 +307,7 @@ def _compile_vector(compiled: CompiledSystem) -> Callable[..., Any]:
     source = "\n".join(lines) + "\n"
     compiled._vector_source = source
     namespace = ex.namespace(array=True)
+    namespace.update(_data_lookups(system, array=True))
     exec(compile(source, "<bondstudio outputs>", "exec"), namespace)  # source printed from checked trees
     return _defined(namespace, "_make")
 
@@ -323,4 +335,4 @@ def _compile_switched(compiled: CompiledSystem) -> tuple[Switching, Callable[...
     surface_keys = _needed(system, sorted(switching.reads), trees)
     source = _scalar_source(system, slot, trees, (surface_keys, surfaces))
     compiled._switched_source = source
-    return switching, _compiled_make(source, "<bondstudio switched rhs>")
+    return switching, _compiled_make(source, "<bondstudio switched rhs>", system)

@@ -34,6 +34,8 @@ from bondstudio.core.expressions import Node, Var, add, mul, neg, num
 from bondstudio.pipeline.causality import CausalGraph
 from bondstudio.pipeline.graph import GraphElement
 from bondstudio.pipeline.laws import ELEMENT_LAWS, own
+from bondstudio.pipeline.tables import PREFIX as DATA
+from bondstudio.pipeline.tables import Table, data_key, tables_of
 
 
 @dataclass(frozen=True)
@@ -80,6 +82,8 @@ class EquationSystem:
     #: A nonlinear storage element's law as a function of its own state ``x:ID`` and parameters
     #: only (its effort for a C, its flow for an I): the energy at the start is its integral from 0.
     energy_laws: dict[str, Node] = field(default_factory=dict)
+    #: The data set columns the assignments read (``data:NAME.COLUMN``), with their samples.
+    tables: dict[str, Table] = field(default_factory=dict)
 
     def key_of(self, key: str) -> str:
         """The key that holds a variable's value after aliases are followed."""
@@ -211,6 +215,15 @@ class _Builder:
                     fail(f"{name!r} is not a parameter (only parameters may be used here)", n.position)
                 return ex.ZERO
             if isinstance(n, ex.Ref):
+                if "all" not in allow and n.owner in g.doc.datasets:
+                    fail(
+                        f"{n.owner}.{n.attr} is a measured column, which changes in time, and this value is a "
+                        "constant (only parameters)",
+                        n.position,
+                        f"read {n.owner}.{n.attr} in the law that uses this value (a source's effort or flow, "
+                        "a resistor's law), e.g. gain*{n.owner}.{n.attr}",
+                    )
+                    return ex.ZERO
                 if "all" not in allow:
                     fail(f"{n.owner}.{n.attr} cannot be used here (only parameters)", n.position)
                     return ex.ZERO
@@ -232,13 +245,18 @@ class _Builder:
 
     def reference(self, owner: str, attr: str) -> Node | str:
         g = self.g
+        dataset = g.doc.datasets.get(owner)
+        if dataset is not None:  # NAME.COLUMN: a measured column at the current time
+            if attr not in dataset.columns:
+                return f"data set {owner} has no column {attr!r} (it has: {', '.join(dataset.columns)})"
+            return Var(data_key(owner, attr))
         if owner in g.bonds:
             if attr in ("e", "f"):
                 return _E(owner) if attr == "e" else _F(owner)
             return f"bond {owner} has no {attr!r}: use {owner}.e or {owner}.f"
         el = g.elements.get(owner)
         if el is None:
-            return f"{owner!r} is not an element or bond"
+            return f"{owner!r} is not an element, bond or data set"
         t = el.spec
         want = ELEMENT_LAWS[el.spec.type].common
         if want is not None:  # a junction
@@ -337,6 +355,9 @@ class _Builder:
             for u in sorted(ex.variables(tree)):
                 if u.startswith("par:"):
                     continue
+                if u.startswith(DATA):
+                    self.problems.append(_data_rate(u, self.origin.get(key)))
+                    continue
                 partial = ex.diff(tree, u)
                 if partial == ex.ZERO:
                     continue
@@ -348,10 +369,24 @@ class _Builder:
             self.assign(dkey, add(*terms), "d/dt")
 
 
+def _data_rate(key: str, origin: str | None) -> Diagnostic:
+    """A measured column met where the equations need its rate (a storage element in derivative
+    causality driven by it): the samples have no derivative worth integrating."""
+    column = key[len(DATA) :]
+    return Diagnostic(
+        "data-rate",
+        f"{f'element {origin}: ' if origin else ''}the equations need the time derivative of the measured column "
+        f"{column} (a storage element in derivative causality is driven by it)",
+        elements=(origin,) if origin else (),
+        hint="drive the storage element through a resistor, or give it integral causality",
+    )
+
+
 def _aliases(assignments: dict[str, Node]) -> dict[str, str]:
     alias: dict[str, str] = {}
     for key, tree in assignments.items():
-        if isinstance(tree, Var):
+        # a data column is read by a call, not a slot: a variable equal to it keeps its assignment
+        if isinstance(tree, Var) and not tree.key.startswith(DATA):
             alias[key] = tree.key
     # follow chains
     for key in list(alias):
@@ -504,6 +539,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
         )
     deps = {k: {v for v in ex.variables(t) if v in assignments} for k, t in assignments.items()}
     order = _order(assignments, deps)
+    read = {v for tree in assignments.values() for v in ex.variables(tree) if v.startswith(DATA)}
 
     diagnostics = list(causal.diagnostics)
     for block in order:
@@ -545,6 +581,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
         diagnostics=diagnostics,
         origins={k: o for k, o in b.origin.items() if o in g.elements},
         display_junctions=display_junctions,
+        tables=tables_of(g.doc.datasets, read),
     )
 
 
@@ -644,6 +681,9 @@ def _symbol_factory(system: EquationSystem):
             return system.display[key]
         if key == "t":
             return "t"
+        if key.startswith(DATA):  # a measured column at time t: torque.tau(t)
+            column = key[len(DATA) :].replace("_", "\\_")
+            return rf"\mathrm{{{column}}}(t)"
         kind, _, name = key.partition(":")
         if kind == "x":
             st = states.get(key)

@@ -18,12 +18,16 @@ give:
   velocity held at 0, until the force on it exceeds the friction, then slips); the slide starts
   and ends as events. Where they do not (a ball coming to rest on a stiff floor) the relation is
   no longer held, but evaluated as written from then on, and the run says so, naming the element;
+* **breaks**: instants the integrator must not step over (the instants where a measured column
+  a law reads jumps): each integrator's span ends at the next one and a new one starts there
+  (:class:`Breaks`);
 * **a partial result**: when the work is stopped (the right-hand side raises
   ``TimeBudgetExceeded``) the output times reached so far are kept in :class:`Stopped`.
 """
 
 from __future__ import annotations
 
+import bisect
 import math
 from collections import deque
 from collections.abc import Callable, Sequence
@@ -115,11 +119,12 @@ class Held:
 
 
 def integrate(
-    new_solver: Callable[[Callable[[float, np.ndarray], Any], float, np.ndarray], OdeSolver],
+    new_solver: Callable[..., OdeSolver],
     rhs: Callable[[float, np.ndarray], Any],
     x0: np.ndarray,
     t_eval: np.ndarray,
     held: Held | None = None,
+    breaks: Sequence[float] = (),
 ) -> Trajectory:
     """Integrate ``dx/dt = rhs(t, x)`` from ``x0`` at t = 0 to ``t_eval[-1]``; the states at
     every output time.
@@ -127,7 +132,8 @@ def integrate(
     ``new_solver(fun, t, x)`` makes the integrator afresh at a point (its span ends at
     ``t_eval[-1]``); ``fun`` is ``rhs`` or, while the state slides on a surface, the sliding field.
     Raises :class:`SimulationError` when the integrator fails, :class:`Stopped` (with what was
-    reached) when the right-hand side says the work must stop."""
+    reached) when the right-hand side says the work must stop. ``breaks`` (sorted times) are never
+    stepped over: the integrator's span ends at each and it starts afresh there."""
     n, m = len(x0), len(t_eval)
     t_end = float(t_eval[-1])
     out = Trajectory(np.full((n, m), np.nan), 1)
@@ -138,8 +144,9 @@ def integrate(
     solver: OdeSolver | None = None
     slide: Slide | None = None
     g_old = list(held.surfaces(0.0, x0)) if held is not None else []
+    ahead = Breaks(breaks, t_end)
     try:
-        solver = new_solver(rhs, 0.0, x0)
+        solver = ahead.start(new_solver, rhs, 0.0, x0)
         while True:
             message = solver.step()
             if solver.status == "failed":
@@ -183,7 +190,7 @@ def integrate(
                     _fill(out, t_eval, dense, t_end)
                     return out
                 solver = None  # (counted: a failure to start afresh must not count it twice)
-                solver = new_solver(slide.field if slide is not None else rhs, t_star, x_star)
+                solver = ahead.start(new_solver, slide.field if slide is not None else rhs, t_star, x_star)
                 assert held is not None
                 g_old = list(held.surfaces(t_star, x_star))
                 continue
@@ -191,11 +198,52 @@ def integrate(
                 _fill(out, t_eval, solver.dense_output(), t_new)
             if solver.status == "finished":
                 _count(out, solver)
-                return out
+                if not ahead.before_end(t_new):
+                    return out
+                x_new = np.array(solver.y, dtype=float)  # (a break: afresh from it, on the same field)
+                solver = None
+                solver = ahead.start(new_solver, slide.field if slide is not None else rhs, t_new, x_new)
+                if held is not None:
+                    g_old = list(held.surfaces(t_new, x_new))
     except TimeBudgetExceeded:
         if solver is not None:
             _count(out, solver)
         raise Stopped(out) from None
+
+
+class Breaks:
+    """The breaks of a run ahead of the integrator: where each integrator's span must end."""
+
+    def __init__(self, times: Sequence[float], t_end: float):
+        self.times = [float(b) for b in times if 0.0 < b < t_end]
+        self.t_end = t_end
+
+    def _gap(self, t: float) -> float:
+        return 4 * _EPS * max(1.0, abs(t))
+
+    def next(self, t: float) -> float | None:
+        """The first break after ``t`` (by more than a few ulps), or None."""
+        i = bisect.bisect_right(self.times, t + self._gap(t))
+        return self.times[i] if i < len(self.times) else None
+
+    def before_end(self, t: float) -> bool:
+        """Whether an integrator that finished at ``t`` stopped at a break short of the end."""
+        return self.t_end - t > self._gap(self.t_end)
+
+    def start(self, new_solver: Callable[..., OdeSolver], fun: Callable[[float, np.ndarray], Any], t: float, x):
+        """A new integrator at ``(t, x)`` whose span ends at the next break (or the run's end).
+
+        Up to a break the field is read from its left: a step that ends on the break (the last
+        stage of RK4, of RK45) sees the value held before the jump, not the one after it."""
+        bound = self.next(t)
+        if bound is None:
+            return new_solver(fun, t, x)
+        before = float(np.nextafter(bound, -np.inf))
+
+        def left(s: float, y: np.ndarray) -> Any:
+            return fun(s if s < bound else before, y)
+
+        return new_solver(left, t, x, bound)
 
 
 class Slide:
@@ -410,6 +458,7 @@ __all__ = [
     "CHATTER_EVENTS",
     "CHATTER_WINDOW",
     "MAX_EVENTS",
+    "Breaks",
     "Event",
     "Held",
     "SimulationError",

@@ -125,16 +125,18 @@ def solver_maker(
     rtol: float,
     atol: float,
     max_step: float,
-) -> Callable[[Callable[[float, np.ndarray], Any], float, np.ndarray], OdeSolver]:
-    """``new(fun, t, x)``: the entry's integrator of ``dx/dt = fun(t, x)`` started at a point, over
-    the rest of ``[0, t_end]``, with the run's tolerances, largest step and (on large, sparse
-    systems) Jacobian pattern."""
+) -> Callable[..., OdeSolver]:
+    """``new(fun, t, x, bound=None)``: the entry's integrator of ``dx/dt = fun(t, x)`` started at a
+    point, over the rest of ``[0, t_end]`` (or up to ``bound``, a break), with the run's
+    tolerances, largest step and (on large, sparse systems) Jacobian pattern."""
     extra: dict[str, Any] = dict(_jacobian_options(system, integrator.name))
     if integrator.partitioned:
         extra["kinds"] = [st.kind for st in system.states]
 
-    def new(fun: Callable[[float, np.ndarray], Any], t: float, x: np.ndarray) -> OdeSolver:
-        return integrator.solver(fun, t, x, t_end, rtol=rtol, atol=atol, max_step=max_step, **extra)
+    def new(fun: Callable[[float, np.ndarray], Any], t: float, x: np.ndarray, bound: float | None = None) -> OdeSolver:
+        # ``bound``: an earlier end of the span, a break it must not step over (a data sample)
+        end = t_end if bound is None else bound
+        return integrator.solver(fun, t, x, end, rtol=rtol, atol=atol, max_step=max_step, **extra)
 
     return new
 

@@ -22,6 +22,7 @@ from bondstudio.core.budget import Deadline
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.model.settings import SETTINGS, IntegratorName, Simulation
+from bondstudio.pipeline import tables
 from bondstudio.pipeline.analysis import Analysis, analyze, flattened
 from bondstudio.pipeline.compiler import LoopSolveError, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
@@ -289,6 +290,7 @@ def simulate(
 
     analysis = analysis or analyze(doc, energy=energy)
     _, system, compiled = analysis.simulable()
+    tables.check_span(system.tables.values(), float(t_end))
     values = parameter_values(flattened(doc).document, system.parameters, parameters)
     p = tuple(values[n] for n in system.parameters)
 
@@ -420,10 +422,15 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
 def _run(rhs, held: Held | None, system, integrator, t_eval, x0, rtol, atol, step) -> Run:
     new = solver_maker(integrator, system, float(t_eval[-1]), rtol, atol, step)
     try:
-        trajectory = integrate(new, rhs, x0, t_eval, held)
+        trajectory = integrate(new, rhs, x0, t_eval, held, _breaks(system, float(t_eval[-1])))
     except Stopped as exc:
         raise _StoppedRun(_finish(exc.trajectory, rhs, held, system, integrator)) from None
     return _finish(trajectory, rhs, held, system, integrator)
+
+
+def _breaks(system: EquationSystem, t_end: float) -> list[float]:
+    """The instants not to step over: the sample times of the measured columns the laws read."""
+    return tables.breaks(system.tables.values(), t_end)
 
 
 def _finish(trajectory: Trajectory, rhs, held: Held | None, system, integrator: Integrator) -> Run:
