@@ -26,13 +26,13 @@ import threading
 import time
 import uuid
 from collections import OrderedDict
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from datetime import UTC, datetime
-from typing import Any
+from typing import Any, Protocol
 
-from bondstudio.analyses.study import Study, dask_executor, run_study
+from bondstudio.analyses.study import dask_executor, run_study
 from bondstudio.core.diagnostics import ModelError
 from bondstudio.services.problems import ApiError, Problem
 from bondstudio.settings import Settings
@@ -117,12 +117,32 @@ def _timed_out(future: Future) -> bool:
     return isinstance(exc, ModelError) and any(d.code == "time-budget" for d in exc.diagnostics)
 
 
-class StudyJob:
-    """One study: its state, and the watchers of its progress."""
+class Batch(Protocol):
+    """What a study job runs: a set of independent runs (a grid's points, Monte Carlo's samples)."""
 
-    def __init__(self, study: Study, progress_url: str, client: str | None = None):
+    def points(self) -> list[dict[str, float]]: ...
+
+
+#: ``runner(batch, executor, progress)``: runs every point on the executor; its result has ``to_dict()``.
+Runner = Callable[[Any, Executor, Callable[[int, int], None]], Any]
+
+
+class StudyJob:
+    """One study (a grid, or Monte Carlo's samples): its state, and the watchers of its progress."""
+
+    def __init__(
+        self,
+        study: Batch,
+        progress_url: str,
+        client: str | None = None,
+        runner: Runner | None = None,
+        kind: str = "grid",
+    ):
         self.id = uuid.uuid4().hex[:16]
         self.study = study
+        #: What runs it (``run_study`` for a grid, ``run_montecarlo`` for drawn samples), and its kind.
+        self.runner: Runner = runner or run_study  # type: ignore[assignment]
+        self.kind = kind
         #: The client address that started it (for the per-client limit).
         self.client = client
         self.status = "queued"
@@ -232,7 +252,7 @@ class StudyManager:
                 # forkserver: workers start from a clean process, not a fork of this threaded
                 # server, and with the engine already imported.
                 ctx = multiprocessing.get_context("forkserver")
-                ctx.set_forkserver_preload(["bondstudio.analyses.study"])
+                ctx.set_forkserver_preload(["bondstudio.analyses.study", "bondstudio.analyses.montecarlo"])
                 self._pool = ProcessPoolExecutor(max_workers=self.settings.study_workers, mp_context=ctx)
             return self._pool
 
@@ -244,9 +264,18 @@ class StudyManager:
 
     # -- studies ---------------------------------------------------------------------------
 
-    def submit(self, study: Study, client: str | None = None) -> StudyJob:
+    def submit(
+        self,
+        study: Batch,
+        client: str | None = None,
+        runner: Runner | None = None,
+        kind: str = "grid",
+        progress_url: str | None = None,
+    ) -> StudyJob:
         """Start a study in the background (429 when as many as may wait are waiting, or when the
-        client address has as many running or waiting as one client may)."""
+        client address has as many running or waiting as one client may). A grid by default;
+        Monte Carlo passes its ``runner``, ``kind`` and progress address: every kind shares the
+        pool, the limits and the budget."""
         with self._lock:
             if self._closed:
                 raise ApiError.one(503, "busy", "the server is shutting down", hint="try again in a moment")
@@ -277,26 +306,27 @@ class StudyManager:
                     ],
                     headers={"Retry-After": "5"},
                 )
-            job = StudyJob(study, self.progress_url, client)
+            job = StudyJob(study, progress_url or self.progress_url, client, runner, kind)
             self.jobs[job.id] = job
             self._forget_old()
         threading.Thread(target=self._run, args=(job,), name=f"study-{job.id}", daemon=True).start()
         return job
 
-    def get(self, study_id: str) -> StudyJob:
+    def get(self, study_id: str, kind: str = "grid") -> StudyJob:
+        """The study of this id and kind (404 otherwise: a Monte Carlo id is not a grid's)."""
         job = self.jobs.get(study_id)
-        if job is None:
+        if job is None or job.kind != kind:
             raise ApiError.one(
                 404,
                 "not-found",
                 f"no study {study_id!r} (finished studies are kept for a while only)",
                 field="path.id",
-                hint="start it again with POST /api/studies",
+                hint="start it again (POST /api/studies, or /api/montecarlo for a Monte Carlo study)",
             )
         return job
 
-    def cancel(self, study_id: str) -> StudyJob:
-        job = self.get(study_id)
+    def cancel(self, study_id: str, kind: str = "grid") -> StudyJob:
+        job = self.get(study_id, kind)
         with job._lock:
             job.cancel_requested = True
             executor = job.executor
@@ -314,7 +344,7 @@ class StudyManager:
             pool, self._pool = self._pool, None
         for job in jobs:
             if not job.finished:
-                self.cancel(job.id)
+                self.cancel(job.id, job.kind)
         if isinstance(pool, ProcessPoolExecutor):
             pool.shutdown(wait=True, cancel_futures=True)
         elif pool is not None:  # a Dask cluster's executor: drop our runs, leave the cluster
@@ -362,7 +392,7 @@ class StudyManager:
                         executor.give_up(over)
 
             try:
-                result = run_study(job.study, executor, progress=progress)
+                result = job.runner(job.study, executor, progress)
             except BrokenProcessPool:
                 self._reset_pool(pool)
                 job.update(status="failed", problems=[_lost()])

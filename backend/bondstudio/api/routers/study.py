@@ -101,12 +101,12 @@ def _start(body: StudyRequest, services: Services, studies: StudyManager, client
             ],
         )
     doc = read_model(body.model, settings)
-    doc = _with_overrides(doc, body.parameters)
+    doc = with_overrides(doc, body.parameters)
     opts = SimulationOptions(parameters={}, **body.settings.model_dump())
     try:
         check_limits(doc, opts, services)
     except ApiError as exc:
-        raise _in_settings(exc) from None
+        raise in_settings(exc) from None
     study = Study(
         doc,
         [Axis(a.parameter, a.grid()) for a in body.axes],
@@ -149,12 +149,18 @@ def cancel_study(study_id: StudyId, studies: StudiesDep) -> JSONResponse:
 @router.websocket("/{study_id}/progress")
 async def study_progress(ws: WebSocket, study_id: str, studies: StudiesDep) -> None:
     """The study's progress as it runs, then the finished study (see the module's docstring)."""
+    await stream_progress(ws, study_id, studies)
+
+
+async def stream_progress(ws: WebSocket, study_id: str, studies: StudyManager, kind: str = "grid") -> None:
+    """A study's progress stream (any kind): refused across origins, an error message for an
+    unknown id, progress snapshots, then the finished study; the server then closes."""
     if not same_origin(ws):
         await ws.close(code=1008, reason="cross-origin WebSocket refused")
         return
     await ws.accept()
     try:
-        job = studies.get(study_id)
+        job = studies.get(study_id, kind)
     except ApiError as exc:
         await ws.send_text(
             dumps({"type": "error", "id": study_id, "detail": [p.model_dump() for p in exc.problems]}).decode()
@@ -163,8 +169,8 @@ async def study_progress(ws: WebSocket, study_id: str, studies: StudiesDep) -> N
         return
     try:
         async for snap in job.changes():
-            kind = "finished" if snap["status"] in FINISHED else "progress"
-            await ws.send_text(dumps({"type": kind, **snap}).decode())
+            message = "finished" if snap["status"] in FINISHED else "progress"
+            await ws.send_text(dumps({"type": message, **snap}).decode())
         await ws.close()
     except WebSocketDisconnect:
         pass
@@ -173,7 +179,7 @@ async def study_progress(ws: WebSocket, study_id: str, studies: StudiesDep) -> N
 # -- checks --------------------------------------------------------------------------------------
 
 
-def _with_overrides(doc: ModelDocument, overrides: dict[str, float]) -> ModelDocument:
+def with_overrides(doc: ModelDocument, overrides: dict[str, float]) -> ModelDocument:
     """The document with some parameters set to numbers (422 naming an unknown one)."""
     if not overrides:
         return doc
@@ -199,7 +205,7 @@ def _with_overrides(doc: ModelDocument, overrides: dict[str, float]) -> ModelDoc
     return doc.model_copy(update={"parameters": params})
 
 
-def _in_settings(exc: ApiError) -> ApiError:
+def in_settings(exc: ApiError) -> ApiError:
     """Limits checked as for a simulation, placed in the study's ``settings``."""
     for p in exc.problems:
         if p.field and not p.field.startswith("model."):
