@@ -229,6 +229,38 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/montecarlo": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["start_montecarlo"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/montecarlo/{study_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get: operations["get_montecarlo"];
+        put?: never;
+        post?: never;
+        delete: operations["cancel_montecarlo"];
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/power": {
         parameters: {
             query?: never;
@@ -255,6 +287,22 @@ export interface paths {
         get?: never;
         put?: never;
         post: operations["stop_run"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/sensitivity": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["sensitivity_of_model"];
         delete?: never;
         options?: never;
         head?: never;
@@ -608,6 +656,38 @@ export interface components {
                 number
             ];
         };
+        DataColumn: {
+            /** @default  */
+            description: string;
+            /** @default  */
+            unit: string;
+            values: number[];
+        };
+        Dataset: {
+            columns: {
+                [key: string]: components["schemas"]["DataColumn"];
+            };
+            /** @default  */
+            description: string;
+            /**
+             * @default linear
+             * @enum {string}
+             */
+            interpolation: "linear" | "hold";
+            /**
+             * @default hold
+             * @enum {string}
+             */
+            outside: "hold" | "zero" | "refuse";
+            /** @default  */
+            source: string;
+            time: number[];
+            /**
+             * @default s
+             * @constant
+             */
+            time_unit: "s";
+        };
         Definition: {
             latex: string;
             name: string;
@@ -628,6 +708,15 @@ export interface components {
             severity: "error" | "warning" | "info";
         } & {
             [key: string]: unknown;
+        };
+        DistributionIn: {
+            /** @enum {string} */
+            kind: "normal" | "uniform" | "loguniform";
+            max?: number | null;
+            mean?: number | null;
+            min?: number | null;
+            parameter: string;
+            std?: number | null;
         };
         Element: {
             /** @default  */
@@ -853,6 +942,9 @@ export interface components {
         };
         ModelDocument: {
             bonds?: components["schemas"]["Bond"][];
+            datasets?: {
+                [key: string]: components["schemas"]["Dataset"];
+            };
             /** @default  */
             description: string;
             /**
@@ -932,6 +1024,57 @@ export interface components {
             state?: {
                 [key: string]: number;
             } | null;
+        };
+        MonteCarloRequest: {
+            distributions: components["schemas"]["DistributionIn"][];
+            model: components["schemas"]["ModelDocument"];
+            outputs: string[];
+            parameters?: {
+                [key: string]: number;
+            };
+            /** @default 100 */
+            samples: number;
+            /** @default 0 */
+            seed: number;
+            settings?: components["schemas"]["StudySettingsIn"];
+        };
+        MonteCarloResultOut: {
+            curves: {
+                [key: string]: (number | null)[][];
+            };
+            failures: {
+                [key: string]: unknown;
+            }[];
+            mean: {
+                [key: string]: (number | null)[];
+            };
+            quantiles: {
+                [key: string]: {
+                    [key: string]: (number | null)[];
+                };
+            };
+            runs: number;
+            samples: {
+                [key: string]: number;
+            }[];
+            std: {
+                [key: string]: (number | null)[];
+            };
+            t: number[];
+        };
+        MonteCarloStatus: {
+            created_at: string;
+            detail?: components["schemas"]["Problem"][] | null;
+            done: number;
+            finished_at?: string | null;
+            id: string;
+            progress: string;
+            result?: components["schemas"]["MonteCarloResultOut"] | null;
+            seconds?: number | null;
+            started_at?: string | null;
+            /** @enum {string} */
+            status: "queued" | "running" | "done" | "failed" | "cancelled";
+            total: number;
         };
         NoteOut: {
             bonds: string[];
@@ -1120,6 +1263,12 @@ export interface components {
             /** @default 0.003 */
             width: number;
         };
+        RankedOut: {
+            parameter: string;
+            peak: number | null;
+            peak_t: number | null;
+            score: number;
+        };
         RenameModel: {
             name: string;
         };
@@ -1213,6 +1362,46 @@ export interface components {
             readouts?: string[] | null;
             strings?: components["schemas"]["StringTube"][];
             tension_max?: number | string | null;
+        };
+        SensitivityRequest: {
+            atol?: number | null;
+            max_step?: number | null;
+            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853" | "Euler" | "RK4" | "SymplecticEuler") | null;
+            model: components["schemas"]["ModelDocument"];
+            outputs: string[];
+            parameters?: {
+                [key: string]: number;
+            };
+            points?: number | null;
+            rtol?: number | null;
+            run?: string | null;
+            /** @default 0.001 */
+            step: number;
+            t_end?: number | null;
+            vary?: string[] | null;
+        };
+        SensitivityResponse: {
+            derivative: {
+                [key: string]: {
+                    [key: string]: (number | null)[];
+                };
+            };
+            normalised: {
+                [key: string]: {
+                    [key: string]: (number | null)[];
+                };
+            };
+            notes: components["schemas"]["NoteOut"][];
+            outputs: string[];
+            parameters: string[];
+            ranking: {
+                [key: string]: components["schemas"]["RankedOut"][];
+            };
+            runs: number;
+            t: number[];
+            values: {
+                [key: string]: number;
+            };
         };
         ShowRequest: {
             model: components["schemas"]["ModelDocument"];
@@ -2492,6 +2681,167 @@ export interface operations {
             };
         };
     };
+    start_montecarlo: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["MonteCarloRequest"];
+            };
+        };
+        responses: {
+            202: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["MonteCarloStatus"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            429: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    get_montecarlo: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                study_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["MonteCarloStatus"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    cancel_montecarlo: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                study_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["MonteCarloStatus"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
     power_of_model: {
         parameters: {
             query?: never;
@@ -2599,6 +2949,69 @@ export interface operations {
                 };
             };
             422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    sensitivity_of_model: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["SensitivityRequest"];
+            };
+        };
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["SensitivityResponse"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            409: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            503: {
                 headers: {
                     [name: string]: unknown;
                 };
