@@ -72,6 +72,8 @@ def test_elements_list_the_module_types_after_the_primitives(client):
         "angle_max",
         "stop_stiffness",
         "stop_damping",
+        "stop_model",
+        "restitution",
     }
     assert jp["angle_min"]["default"] is None and jp["angle_max"]["default"] is None  # no stop unless asked for
     assert jp["stiffness"]["unit"] == "N/m" and jp["stiffness"]["default"] == 1e4

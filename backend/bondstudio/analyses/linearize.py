@@ -512,6 +512,7 @@ class _Point:
         out = dict(zip(self.compiled.value_keys, point(t, x)))
         out.update({"par:" + n: v for n, v in zip(self.names, self.parameters(u))})
         out.update({st.key: float(v) for st, v in zip(self.system.states, x)})
+        out.update({key: 0.0 for key in self.compiled.inputs})  # (end stops free: a limit is an event)
         out["t"] = t
         return out
 

@@ -32,6 +32,13 @@ the angle leaves the stop: a pull of at most ``stop_damping`` times the rate, 10
 by default; clipping it at zero would add a relation, and an event, that flips inside the range.)
 A joint without limits has no stop element: its equations are those it had before stops existed.
 
+With ``stop_model: "impulse"`` the stops are instead an end stop element (``Stop``, see
+``bondstudio.solving.impacts``) on the same 1-junction, its displacement the joint angle: reaching
+a limit is an impact that reverses the joint's rate times ``restitution`` (the momenta of both
+bodies change as the junctions pass the impulse on), and a rebound too small to resolve rests on
+the limit until the torque pulls it away. "contact" (the default) is what most users draw and
+shows the contact torque in time; "impulse" conserves what it should and needs no stiffness.
+
 The types' ports, parameters (units, defaults, meanings) and default points are data
 (``RIGID_BODY``, ``COMPLIANT_JOINT`` in ``MODULE_TYPES``): the builders check an instance against
 them and ``GET /api/elements`` serves them, so the palette and the inspector read the same table.
@@ -45,7 +52,7 @@ from typing import Any
 
 from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
-from bondstudio.elements.types import ElementType, ParameterSpec, PointsSpec, PortSpec
+from bondstudio.elements.types import STOP_RESTITUTION, ElementType, ParameterSpec, PointsSpec, PortSpec
 from bondstudio.model.document import Submodel
 
 AXES = ("x", "y", "z")
@@ -176,6 +183,21 @@ COMPLIANT_JOINT = ElementType(
             "Damping of the end stops while the angle is beyond a limit; used only with a limit.",
             "N m s/rad",
             STOP_DAMPING,
+        ),
+        ParameterSpec(
+            "stop_model",
+            'How a limit stops the joint: "contact" (a stiff, damped contact torque beyond it, with '
+            'stop_stiffness and stop_damping) or "impulse" (an impact reversing the joint\'s rate '
+            "times restitution, then a rest on the limit).",
+            "-",
+            "contact",
+        ),
+        ParameterSpec(
+            "restitution",
+            "Coefficient of restitution of the end stops, from 0 (no rebound) to 1 (no loss); used only "
+            'with stop_model "impulse".',
+            "-",
+            STOP_RESTITUTION,
         ),
     ),
     min_bonds=0,
@@ -610,6 +632,8 @@ def _end_stops(p: dict[str, Any], spec: ElementType, element: str, parameters: d
                 )
             ]
         )
+    if _stop_model(p, spec, element) == "impulse":
+        return _impulse_stops(p, spec, element, parameters, lo, hi)
     parameters["k_stop"] = _par(_scalar(p, spec, "stop_stiffness", element), "N m/rad", "stiffness of the end stops")
     parameters["d_stop"] = _par(_scalar(p, spec, "stop_damping", element), "N m s/rad", "damping of the end stops")
     law = "0"
@@ -634,6 +658,84 @@ def _end_stops(p: dict[str, Any], spec: ElementType, element: str, parameters: d
                 "expression": "bStop.e",
                 "unit": "N m",
                 "description": "torque of the end stops (0 inside the range)",
+            }
+        },
+    }
+
+
+STOP_MODELS = ("contact", "impulse")
+
+
+def _stop_model(p: dict[str, Any], spec: ElementType, element: str) -> str:
+    model = _scalar(p, spec, "stop_model", element)
+    if model not in STOP_MODELS:
+        raise ModelError(
+            [
+                Diagnostic(
+                    "bad-parameter",
+                    f"element {element}: stop_model must be one of {', '.join(STOP_MODELS)}, not {model!r}",
+                    elements=(element,),
+                    field="parameters.stop_model",
+                    hint='"contact": a stiff, damped contact torque; "impulse": an impact with restitution',
+                )
+            ]
+        )
+    return model
+
+
+def _impulse_stops(
+    p: dict[str, Any], spec: ElementType, element: str, parameters: dict[str, Any], lo: Any, hi: Any
+) -> dict[str, Any]:
+    """The joint's stops as one end stop element (``Stop``) on the relative angular velocity's
+    1-junction U, its displacement the joint angle (from ``angle0``): its effort is the torque U
+    gives it, so the torque of the stops on the joint is its negative."""
+    e = _scalar(p, spec, "restitution", element)
+    if isinstance(e, bool) or not isinstance(e, int | float | str):
+        raise ModelError(
+            [
+                Diagnostic(
+                    "bad-parameter",
+                    f"element {element}: restitution must be a number or an expression, not {type(e).__name__}",
+                    elements=(element,),
+                    field="parameters.restitution",
+                )
+            ]
+        )
+    if isinstance(e, int | float) and not 0.0 <= e <= 1.0:
+        raise ModelError(
+            [
+                Diagnostic(
+                    "bad-parameter",
+                    f"element {element}: restitution is {e:g}; it must be from 0 (no rebound) to 1 (no loss)",
+                    elements=(element,),
+                    field="parameters.restitution",
+                )
+            ]
+        )
+    parameters["e_stop"] = _par(e, "-", "coefficient of restitution of the end stops")
+    limits: dict[str, Any] = {"restitution": "e_stop"}
+    if lo is not None:
+        parameters["angle_lo"] = _par(lo, "rad", "lower end stop of the joint angle")
+        limits["lower"] = "angle_lo"
+    if hi is not None:
+        parameters["angle_hi"] = _par(hi, "rad", "upper end stop of the joint angle")
+        limits["upper"] = "angle_hi"
+    return {
+        "elements": [
+            {
+                "id": "stop",
+                "type": "Stop",
+                "parameters": limits,
+                "initial": "angle0",
+                "description": "end stops: an impact with restitution at a limit of the joint angle",
+            }
+        ],
+        "bonds": [{"id": "bStop", "from": "U", "to": "stop"}],
+        "outputs": {
+            "stop_torque": {
+                "expression": "-bStop.e",
+                "unit": "N m",
+                "description": "torque of the end stops (0 but while the joint rests on one)",
             }
         },
     }

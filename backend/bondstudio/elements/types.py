@@ -143,6 +143,8 @@ class ElementType:
         return d
 
 
+#: A Stop's coefficient of restitution when none is given (a hard ball on a hard floor is 0.5-0.9).
+STOP_RESTITUTION = 0.5
 _SOURCE_NOTE = "An expression of t and of any model variable, e.g. 0.0005*sin(pi*t)."
 _MODULUS_PORTS = ("p1", "p2")
 
@@ -166,6 +168,38 @@ ELEMENT_TYPES: dict[str, ElementType] = {
             "Imposes flow on its bond: the causal stroke is at the source.",
             "A velocity, angular velocity, current or volume flow given as a function of time.",
             parameters=(ParameterSpec("flow", _SOURCE_NOTE, "flow", 0.0, kind="law"),),
+        ),
+        ElementType(
+            "Stop",
+            "End stop",
+            "source",
+            "fixed-effort",
+            "Imposes effort on its bond, as an effort source: 0 while free, the contact's while it rests.",
+            "A limit of the displacement q of its 1-junction's flow (a gap, a floor, a joint's range): "
+            "reaching it is an impact whose impulse reverses the velocity times the restitution e, "
+            "conserving the momentum of the rest of the system; a rebound too small to resolve rests "
+            "on the limit (its effort holds the velocity at 0) until the body is pulled away. "
+            "State: displacement q, dq/dt = f.",
+            parameters=(
+                ParameterSpec(
+                    "lower",
+                    "Lower limit of q (a number or a parameter expression); leave it out for no limit below.",
+                    "flow*time",
+                ),
+                ParameterSpec(
+                    "upper",
+                    "Upper limit of q (a number or a parameter expression); leave it out for no limit above.",
+                    "flow*time",
+                ),
+                ParameterSpec(
+                    "restitution",
+                    "Coefficient of restitution e from 0 (the body stops on the limit) to 1 (it rebounds "
+                    "at the speed it came: no energy lost).",
+                    "-",
+                    STOP_RESTITUTION,
+                ),
+            ),
+            state="q",
         ),
         ElementType(
             "I",
@@ -347,4 +381,13 @@ def element_types() -> list[dict[str, Any]]:
     return [t.to_dict() for t in ELEMENT_TYPES.values()]
 
 
-__all__ = ["ELEMENT_TYPES", "ElementType", "ParameterSpec", "PointsSpec", "PortSpec", "element_type", "element_types"]
+__all__ = [
+    "ELEMENT_TYPES",
+    "STOP_RESTITUTION",
+    "ElementType",
+    "ParameterSpec",
+    "PointsSpec",
+    "PortSpec",
+    "element_type",
+    "element_types",
+]

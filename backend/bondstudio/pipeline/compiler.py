@@ -22,6 +22,7 @@ import numpy as np
 
 from bondstudio.core import expressions as ex
 from bondstudio.pipeline.equations import EquationSystem, Loop
+from bondstudio.pipeline.laws import stop_input
 from bondstudio.pipeline.switching import Switching, find_switching, mode_key
 
 
@@ -99,6 +100,12 @@ class CompiledSystem:
         return len(self.system.states)
 
     @cached_property
+    def inputs(self) -> list[str]:
+        """The keys of the inputs the stepping loop owns (each Stop's effort, ``in:ID``), in the
+        order of ``rhs.inputs``: the list the compiled code reads them from (all 0 when made)."""
+        return stop_inputs(self.system)
+
+    @cached_property
     def switching(self) -> Switching | None:
         """The held relations of the system's laws (None: every law is smooth)."""
         return find_switching(self.system)
@@ -118,16 +125,26 @@ class CompiledSystem:
         """Bind parameter values: returns ``(rhs, point)`` callables for the integrator."""
         return self._make(parameters, time.perf_counter, deadline)
 
-    def evaluate(self, parameters: tuple[float, ...], t: np.ndarray, x: np.ndarray) -> dict[str, np.ndarray]:
-        """Every variable at every output time: ``x`` has one row per state, one column per time."""
+    def evaluate(
+        self, parameters: tuple[float, ...], t: np.ndarray, x: np.ndarray, inputs: list[np.ndarray] | None = None
+    ) -> dict[str, np.ndarray]:
+        """Every variable at every output time: ``x`` has one row per state, one column per time;
+        ``inputs`` one series per entry of ``inputs`` (left out: all 0, every stop free)."""
+        series = inputs if inputs is not None else [np.zeros_like(t, dtype=float) for _ in self.inputs]
         if not self.system.loops:
             if self._vector is None:
                 self._vector = _compile_vector(self)
-            values = self._vector(parameters)(t, x)
+            make = self._vector
+            values = (make(parameters, series) if self.inputs else make(parameters))(t, x)
             return {k: np.broadcast_to(np.asarray(v, dtype=float), t.shape) for k, v in zip(self.value_keys, values)}
-        _, point = self.make(parameters)
-        rows = np.array([point(float(ti), x[:, i]) for i, ti in enumerate(t)], dtype=float).reshape(len(t), -1)
-        return {k: rows[:, j] for j, k in enumerate(self.value_keys)}
+        rhs, point = self.make(parameters)
+        rows = []
+        for i, ti in enumerate(t):
+            for j, u in enumerate(series):
+                rhs.inputs[j] = float(u[i])
+            rows.append(point(float(ti), x[:, i]))
+        table = np.array(rows, dtype=float).reshape(len(t), -1)
+        return {k: table[:, j] for j, k in enumerate(self.value_keys)}
 
 
 class _Slots:
@@ -139,6 +156,8 @@ class _Slots:
             self.map["par:" + name] = f"p{i}"
         for j, key in enumerate(system.assignments):
             self.map[key] = f"v{j}"
+        for j, key in enumerate(stop_inputs(system)):
+            self.map[key] = f"_u[{j}]"
         for i, key in enumerate(system.tables):  # a measured column: a lookup at the current time
             self.map[key] = f"_data{i}(t)"
 
@@ -210,6 +229,11 @@ def _unpack(names: list[str], source: str, indent: str) -> list[str]:
     return [f"{indent}{', '.join(names)}, = {source}"]
 
 
+def stop_inputs(system: EquationSystem) -> list[str]:
+    """The input keys of a system's Stops, in the order of its graph's elements."""
+    return [stop_input(el.id) for el in system.causal.graph.elements.values() if el.spec.type == "Stop"]
+
+
 def rhs_calls(rhs: Callable) -> int:
     """How many times a right-hand side from ``CompiledSystem.make`` has been called: every call,
     the integrator's steps and its finite-difference Jacobians alike (scipy's ``nfev`` leaves
@@ -239,6 +263,8 @@ def _scalar_source(
     lines += _unpack([base("par:" + n) for n in system.parameters], "_p", "    ")
     lines += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
     lines += ["    _calls = [0]"]  # the true count of right-hand-side calls (see rhs_calls)
+    inputs = stop_inputs(system)
+    lines += [f"    _u = [0.0] * {len(inputs)}"] if inputs else []  # (each Stop's effort: the loop sets it)
     lines += [
         "    def rhs(t, _x):",
         "        _calls[0] += 1",
@@ -257,6 +283,7 @@ def _scalar_source(
         lines += _body(system, slot, keys, "        ", assignments=trees)
         lines.append(f"        return [{', '.join(expressions)}]")
     lines.append("    rhs.calls = _calls")
+    lines += ["    rhs.inputs = _u"] if inputs else []
     lines.append(f"    return rhs, point{', surfaces' if surfaces else ''}")
     return "\n".join(lines) + "\n"
 
@@ -297,7 +324,7 @@ def _compile_vector(compiled: CompiledSystem) -> Callable[..., Any]:
     slot = _Slots(system)
     par_names = [slot("par:" + n) for n in system.parameters]
     state_names = [slot(st.key) for st in system.states]
-    lines = ["def _make(_p):"]
+    lines = [f"def _make(_p{', _u' if compiled.inputs else ''}):"]
     lines += _unpack(par_names, "_p", "    ")
     lines += ["    def evaluate(t, _x):"]
     lines += _unpack(state_names, "_x", "        ")

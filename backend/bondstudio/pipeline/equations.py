@@ -697,6 +697,8 @@ def _symbol_factory(system: EquationSystem):
             return rf"\dot{{{head}}}{sep}{tail}"
         if kind in ("par", "obs", "out"):
             return ex.latex_name(name)
+        if kind == "in":  # an end stop's effort, which the stepping loop sets
+            return ex.latex_subscripted("e", name)
         return ex.latex_subscripted(kind, name)
 
     return symbol

@@ -34,7 +34,7 @@ from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic
 from bondstudio.core.expressions import Node, Var, add, div, mul, num
 from bondstudio.elements.types import ELEMENT_TYPES, CausalityRule
-from bondstudio.pipeline.graph import Attachment, GraphElement
+from bondstudio.pipeline.graph import Attachment, Graph, GraphElement
 
 Variable = Literal["e", "f"]
 
@@ -77,6 +77,8 @@ class Equations(Protocol):
     """What an element's equations need of the equation builder."""
 
     problems: list[Diagnostic]
+    #: The graph (a Stop checks the element it is bonded to).
+    g: Graph
 
     @property
     def causal(self) -> Causal: ...
@@ -303,6 +305,54 @@ def refuse_nonlinear_derivative(b: Equations, el: GraphElement) -> None:
     )
 
 
+def stop_input(element: str) -> str:
+    """The key of a Stop's effort: an input the stepping loop owns (``bondstudio.solving.impacts``),
+    0 while the stop is free, the contact effort while it rests."""
+    return "in:" + element
+
+
+def stop_limit(element: str, name: str) -> str:
+    """The key of a Stop's ``lower``, ``upper`` or ``restitution`` (an expression of parameters)."""
+    return f"stop:{element}:{name}"
+
+
+def _stop(b: Equations, el: GraphElement) -> None:
+    """Stop: its displacement q integrates its flow, as a C's does; its effort is its input
+    (``stop_input``), which the stepping loop sets; its limits and restitution are assignments of
+    parameters the loop reads. It must sit on a 1-junction, whose common flow it limits."""
+    i = el.index
+    junction = b.g.elements[b.g.other_end(el.bond.bond, el.id)]
+    if junction.spec.type != "1":
+        b.problems.append(
+            Diagnostic(
+                "stop-not-on-1-junction",
+                f"element {el.id}: an end stop limits the flow of a 1-junction, but it is bonded to {junction.title}",
+                elements=(el.id,),
+                bonds=(el.bond.bond,),
+                field=f"elements[{i}]",
+                hint="bond the stop to the 1-junction of the velocity it limits",
+            )
+        )
+        return
+    limits = [name for name in ("lower", "upper") if name in el.laws]
+    if not limits:
+        b.problems.append(
+            Diagnostic(
+                "stop-without-limit",
+                f"element {el.id}: an end stop needs a lower or an upper limit (or both)",
+                elements=(el.id,),
+                field=f"elements[{i}].parameters.lower",
+                hint="give lower (a floor) or upper (a ceiling) as a number or a parameter expression",
+            )
+        )
+        return
+    b.add_element_state(el)
+    b.assign("e:" + el.bond.bond, Var(stop_input(el.id)), el.id)
+    b.assign("dx:" + el.id, own(el, "f"), el.id)
+    for name in [*limits, "restitution"]:
+        b.assign(stop_limit(el.id, name), b.law(el, name), el.id)
+
+
 def _resistor(b: Equations, el: GraphElement) -> None:
     """R: given flow it returns effort (resistance causality), given effort it returns flow."""
     bond = el.bond.bond
@@ -435,6 +485,7 @@ CAPACITOR = StorageLaws(returns="e", linear={"stiffness": _STIFFNESS, "complianc
 ELEMENT_LAWS: dict[str, ElementLaws] = {
     "Se": ElementLaws(FIXED_EFFORT, False, _source("effort", "e"), work="delivers"),
     "Sf": ElementLaws(FIXED_FLOW, True, _source("flow", "f"), work="delivers"),
+    "Stop": ElementLaws(FIXED_EFFORT, False, _stop),
     "I": ElementLaws(PREFERRED_INTEGRAL, True, _storage(INERTIA), storage=INERTIA),
     "C": ElementLaws(PREFERRED_INTEGRAL, False, _storage(CAPACITOR), storage=CAPACITOR),
     "R": ElementLaws(INDIFFERENT, None, _resistor, work="absorbs"),

@@ -21,6 +21,9 @@ give:
 * **breaks**: instants the integrator must not step over (the instants where a measured column
   a law reads jumps): each integrator's span ends at the next one and a new one starts there
   (:class:`Breaks`);
+* **end stops** (:mod:`bondstudio.solving.impacts`): a Stop's limits are watched after every step
+  too; where one is crossed the step is cut there, the impulse (or the rest, or the leave) is
+  applied and the integrator starts afresh from the state after it;
 * **a partial result**: when the work is stopped (the right-hand side raises
   ``TimeBudgetExceeded``) the output times reached so far are kept in :class:`Stopped`.
 """
@@ -32,7 +35,7 @@ import math
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 from scipy.integrate import OdeSolver
@@ -42,6 +45,9 @@ from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.pipeline.compiler import TimeBudgetExceeded
 from bondstudio.pipeline.switching import Relation
+
+if TYPE_CHECKING:
+    from bondstudio.solving.impacts import Stops
 
 #: A relation flipping this many times in a row ...
 CHATTER_EVENTS = 12
@@ -59,12 +65,15 @@ class SimulationError(ModelError):
 @dataclass(frozen=True)
 class Event:
     """At ``t`` a held relation (its index) flipped to ``now`` (``kind`` "switch"), or the state
-    began (``"slide"``) or ended (``"leave"``, ``now`` the side it left to) sliding on its surface."""
+    began (``"slide"``) or ended (``"leave"``, ``now`` the side it left to) sliding on its surface;
+    or (``relation`` -1, ``stop`` the limit's index) an end stop's ``"impact"``, ``"rest"`` or
+    ``"leave"``."""
 
     t: float
     relation: int
     now: bool
     kind: str = "switch"
+    stop: int = -1
 
 
 @dataclass
@@ -125,12 +134,14 @@ def integrate(
     t_eval: np.ndarray,
     held: Held | None = None,
     breaks: Sequence[float] = (),
+    stops: Stops | None = None,
 ) -> Trajectory:
     """Integrate ``dx/dt = rhs(t, x)`` from ``x0`` at t = 0 to ``t_eval[-1]``; the states at
     every output time.
 
     ``new_solver(fun, t, x)`` makes the integrator afresh at a point (its span ends at
-    ``t_eval[-1]``); ``fun`` is ``rhs`` or, while the state slides on a surface, the sliding field.
+    ``t_eval[-1]``); ``fun`` is ``rhs`` or, while the state slides on a surface, the sliding field
+    (while an end stop rests, its held field: ``stops``, see :mod:`bondstudio.solving.impacts`).
     Raises :class:`SimulationError` when the integrator fails, :class:`Stopped` (with what was
     reached) when the right-hand side says the work must stop. ``breaks`` (sorted times) are never
     stepped over: the integrator's span ends at each and it starts afresh there."""
@@ -145,8 +156,15 @@ def integrate(
     slide: Slide | None = None
     g_old = list(held.surfaces(0.0, x0)) if held is not None else []
     ahead = Breaks(breaks, t_end)
+
+    def fun() -> Callable[[float, np.ndarray], Any]:
+        """The field to integrate now: sliding, an end stop resting, or the right-hand side."""
+        field = slide.field if slide is not None else rhs
+        return stops.fun(field) if stops is not None else field
+
     try:
-        solver = ahead.start(new_solver, rhs, 0.0, x0)
+        x_start = stops.start(x0, out) if stops is not None else x0
+        solver = ahead.start(new_solver, fun(), 0.0, x_start)
         while True:
             message = solver.step()
             if solver.status == "failed":
@@ -154,12 +172,16 @@ def integrate(
                 _count(out, solver)
                 raise SimulationError([_failed(solver, message)])
             t_old, t_new = float(cast(float, solver.t_old)), float(solver.t)
+            y_new = solver.y
+            hit = stops.watch(solver.dense_output, t_old, t_new, y_new) if stops is not None else None
+            if hit is not None:  # the step is cut at the end stop's event
+                t_new, y_new = hit.t, hit.x
             out.t = t_new
             restart: tuple[float, np.ndarray, Any] | None = None
             if held is not None:
-                g_new = list(held.surfaces(t_new, solver.y))
+                g_new = list(held.surfaces(t_new, y_new))
                 flips = held.flipped(g_new)
-                leaving = slide.leaving(t_new, solver.y) if slide is not None else None
+                leaving = slide.leaving(t_new, y_new) if slide is not None else None
                 if flips or leaving is not None:
                     dense = solver.dense_output()
                     t_star, crossed = (
@@ -182,6 +204,11 @@ def integrate(
                     restart = (t_star, x_star, dense)
                 else:
                     g_old = g_new
+            if restart is None and hit is not None:
+                assert stops is not None
+                dense = solver.dense_output()
+                _fill(out, t_eval, dense, hit.t)
+                restart = (hit.t, stops.apply(hit, out), dense)
             if restart is not None:
                 t_star, x_star, dense = restart
                 _count(out, solver)
@@ -190,9 +217,9 @@ def integrate(
                     _fill(out, t_eval, dense, t_end)
                     return out
                 solver = None  # (counted: a failure to start afresh must not count it twice)
-                solver = ahead.start(new_solver, slide.field if slide is not None else rhs, t_star, x_star)
-                assert held is not None
-                g_old = list(held.surfaces(t_star, x_star))
+                solver = ahead.start(new_solver, fun(), t_star, x_star)
+                if held is not None:
+                    g_old = list(held.surfaces(t_star, x_star))
                 continue
             if out.reached < m and t_eval[out.reached] <= t_new:
                 _fill(out, t_eval, solver.dense_output(), t_new)
@@ -202,7 +229,7 @@ def integrate(
                     return out
                 x_new = np.array(solver.y, dtype=float)  # (a break: afresh from it, on the same field)
                 solver = None
-                solver = ahead.start(new_solver, slide.field if slide is not None else rhs, t_new, x_new)
+                solver = ahead.start(new_solver, fun(), t_new, x_new)
                 if held is not None:
                     g_old = list(held.surfaces(t_new, x_new))
     except TimeBudgetExceeded:
@@ -444,7 +471,8 @@ def _failed(solver: OdeSolver, message: str | None) -> Diagnostic:
 def _too_many(held: Held, out: Trajectory) -> Diagnostic:
     counts: dict[int, int] = {}
     for e in out.events:
-        counts[e.relation] = counts.get(e.relation, 0) + 1
+        if e.relation >= 0:  # (an end stop's events are counted by the stops)
+            counts[e.relation] = counts.get(e.relation, 0) + 1
     busiest = held.relations[max(counts, key=lambda k: counts[k])]
     return Diagnostic(
         "too-many-events",

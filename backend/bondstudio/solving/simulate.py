@@ -27,7 +27,7 @@ from bondstudio.pipeline.analysis import Analysis, analyze, flattened
 from bondstudio.pipeline.compiler import LoopSolveError, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
 from bondstudio.pipeline.switching import Relation, describe
-from bondstudio.solving import teaching
+from bondstudio.solving import impacts, teaching
 from bondstudio.solving.events import (
     CHATTER_EVENTS,
     CHATTER_WINDOW,
@@ -327,15 +327,17 @@ def simulate(
     t_eval = t_eval[: trajectory.reached]
     nfev = run.nfev
     integrate_seconds = time.perf_counter() - start
+    inputs = run.stops.series(t_eval, y) if run.stops is not None else None  # (the stops' efforts)
     try:  # (models whose loops are not on the states' path meet them only here)
         with np.errstate(all="ignore"):
-            values_at = compiled.evaluate(p, t_eval, y)
+            values_at = compiled.evaluate(p, t_eval, y, inputs)
     except LoopSolveError as exc:
         raise SimulationError(
             [Diagnostic("loop-failed", f"algebraic loop: {exc}", hint="add a storage element to break the loop")]
         ) from None
     except (OverflowError, ZeroDivisionError, ValueError) as exc:
         raise SimulationError([_arithmetic(f"arithmetic error while evaluating the outputs: {exc}")]) from None
+    values_at.update(_stop_efforts(compiled, t_eval, inputs))
     # a variable that is just a parameter (an Se of effort "V") is aliased to it: give it a series
     values_at.update({"par:" + n: np.full_like(t_eval, v) for n, v in values.items()})
     few = _few_steps_warning(nfev, points, step) if system.states and stopped_at is None else None
@@ -371,6 +373,8 @@ class Run:
     notes: list[Diagnostic] = field(default_factory=list)
     events: list[dict[str, Any]] = field(default_factory=list)
     nfev: int = 0
+    #: The run's end stops (their rests give their efforts' series), None without any.
+    stops: impacts.Stops | None = None
 
 
 class _StoppedRun(Stopped):
@@ -411,21 +415,23 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
         modes = [0.0] * len(switching.relations)
         rhs, _, surfaces = compiled.make_switched(p, deadline, modes)
         held = Held(surfaces, modes, switching.relations)
+        stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
         try:
-            return _run(rhs, held, system, integrator, t_eval, x0, rtol, atol, step)
+            return _run(rhs, held, system, integrator, t_eval, x0, rtol, atol, step, stops)
         except (OverflowError, ZeroDivisionError, ValueError, LoopSolveError) as exc:
             notes.append(_unheld_warning(exc))
     rhs, _ = compiled.make(p, deadline)
-    return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step)
+    stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
+    return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step, stops)
 
 
-def _run(rhs, held: Held | None, system, integrator, t_eval, x0, rtol, atol, step) -> Run:
+def _run(rhs, held: Held | None, system, integrator, t_eval, x0, rtol, atol, step, stops=None) -> Run:
     new = solver_maker(integrator, system, float(t_eval[-1]), rtol, atol, step)
     try:
-        trajectory = integrate(new, rhs, x0, t_eval, held, _breaks(system, float(t_eval[-1])))
+        trajectory = integrate(new, rhs, x0, t_eval, held, _breaks(system, float(t_eval[-1])), stops)
     except Stopped as exc:
-        raise _StoppedRun(_finish(exc.trajectory, rhs, held, system, integrator)) from None
-    return _finish(trajectory, rhs, held, system, integrator)
+        raise _StoppedRun(_finish(exc.trajectory, rhs, held, system, integrator, stops)) from None
+    return _finish(trajectory, rhs, held, system, integrator, stops)
 
 
 def _breaks(system: EquationSystem, t_end: float) -> list[float]:
@@ -433,7 +439,9 @@ def _breaks(system: EquationSystem, t_end: float) -> list[float]:
     return tables.breaks(system.tables.values(), t_end)
 
 
-def _finish(trajectory: Trajectory, rhs, held: Held | None, system, integrator: Integrator) -> Run:
+def _finish(
+    trajectory: Trajectory, rhs, held: Held | None, system, integrator: Integrator, stops: impacts.Stops | None = None
+) -> Run:
     run = Run(trajectory)
     run.counts = {
         "nfev_scipy": trajectory.nfev,
@@ -442,22 +450,33 @@ def _finish(trajectory: Trajectory, rhs, held: Held | None, system, integrator: 
         "solved_by": integrator.name,
     }
     run.nfev = rhs_calls(rhs) if hasattr(rhs, "calls") else trajectory.nfev
+    texts = [describe(r, _namer(system)) for r in held.relations] if held is not None else []
+    run.events = [_listed(e, held, texts, stops) for e in trajectory.events[:MAX_LISTED_EVENTS]]
     if held is not None:
-        name = _namer(system)
-        texts = [describe(r, name) for r in held.relations]
-        run.events = [
-            {
-                "t": e.t,
-                "element": held.relations[e.relation].element,
-                "relation": texts[e.relation],
-                "now": e.now,
-                "kind": e.kind,
-            }
-            for e in trajectory.events[:MAX_LISTED_EVENTS]
-        ]
         run.notes += [_chattering_warning(held.relations[k], texts[k], t) for k, t in trajectory.chattering]
         run.notes += [_sliding_note(held.relations[k], texts[k], t) for k, t in trajectory.slid]
+    if stops is not None:
+        run.notes += stops.notes()
+        run.stops = stops
     return run
+
+
+def _listed(e, held: Held | None, texts: list[str], stops: impacts.Stops | None) -> dict[str, Any]:
+    """An event as a result lists it: a held relation's (its element and relation text) or an end
+    stop's (its element and the limit reached: ``ball_stop.q <= 0``)."""
+    if e.stop >= 0 and stops is not None:
+        element, text = stops.describe(e)
+    else:
+        assert held is not None  # (every other event is a held relation's)
+        element, text = held.relations[e.relation].element, texts[e.relation]
+    return {"t": e.t, "element": element, "relation": text, "now": e.now, "kind": e.kind}
+
+
+def _stop_efforts(compiled, t_eval: np.ndarray, inputs: list[np.ndarray] | None) -> dict[str, np.ndarray]:
+    """Each Stop's effort series (its bond's effort is aliased to it): 0 where it is free."""
+    if inputs is None:
+        return {key: np.zeros_like(t_eval) for key in compiled.inputs}
+    return dict(zip(compiled.inputs, inputs))
 
 
 def _namer(system: EquationSystem):
