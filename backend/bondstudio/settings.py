@@ -35,6 +35,8 @@ variable                        meaning (default)
 ``BONDSTUDIO_STUDY_WORKERS``    processes of the study pool (number of CPUs)
 ``BONDSTUDIO_STUDY_BUDGET``     wall-clock seconds one study's runs may take in all (600)
 ``BONDSTUDIO_CLIENT_STUDIES``   studies one client address may have running or waiting (2)
+``BONDSTUDIO_MAX_FITS``         parameter fits that run at once; one more is refused with 429 (2)
+``BONDSTUDIO_FIT_BUDGET``       wall-clock seconds one fit may take in all (120)
 ``BONDSTUDIO_DASK_SCHEDULER``   run studies on this Dask cluster (``tcp://host:8786``), not the pool
 ``BONDSTUDIO_WS_COMPRESSION``   compress WebSocket messages (permessage-deflate): ``1`` for
                                 a slow network; off by default, since on loopback and a LAN
@@ -122,6 +124,10 @@ class Settings:
     study_budget: float = 600.0
     #: Studies one client address may have running or waiting at once.
     client_studies: int = 2
+    #: Parameter fits that run at once (each a thread: a fit's runs are sequential), and the
+    #: seconds one fit may take in all (its runs each within ``time_budget`` too).
+    max_fits: int = 2
+    fit_budget: float = 120.0
     #: Address of a Dask scheduler to run studies on (``dask[distributed]`` extra); None: the pool.
     dask_scheduler: str | None = None
     #: Compress WebSocket messages (live channel, 3D view). Off: deflating a slider's 90 kB answer
@@ -180,6 +186,8 @@ class Settings:
             "STUDY_WORKERS": ("study_workers", int),
             "STUDY_BUDGET": ("study_budget", float),
             "CLIENT_STUDIES": ("client_studies", int),
+            "MAX_FITS": ("max_fits", int),
+            "FIT_BUDGET": ("fit_budget", float),
             "DASK_SCHEDULER": ("dask_scheduler", str),
             "WS_COMPRESSION": ("ws_compression", _flag),
             "MAX_VIEWER_SOCKETS_PER_CLIENT": ("max_viewer_sockets_per_client", int),

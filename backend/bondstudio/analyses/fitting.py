@@ -183,6 +183,11 @@ def _parameter_problems(fit: Fit) -> list[Diagnostic]:
     problems = []
     if not fit.parameters:
         problems.append(_problem("bad-fit", "fit", "give one or more parameters to fit"))
+    for name, value in fit.overrides.items():
+        if name not in doc.parameters:
+            problems.append(_problem("unknown-parameter", f"parameters.{name}", f"the model has no parameter {name!r}"))
+        elif not _finite(value):
+            problems.append(_problem("bad-value", f"parameters.{name}", f"{value!r} is not a finite number"))
     seen: set[str] = set()
     for i, p in enumerate(fit.parameters):
         where = f"fit[{i}]"

@@ -24,6 +24,7 @@ from bondstudio.api import errors
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.http import BodyLimit, HostGuard, SecurityHeaders, StrictJSONRoute
 from bondstudio.api.schemas import Health
+from bondstudio.services.fitting import close_fits
 from bondstudio.settings import Settings
 from bondstudio.store import open_store
 from bondstudio.store.library import ModelLibrary
@@ -44,6 +45,7 @@ def _routers() -> list:
         analyze,
         classroom,
         elements,
+        fits,
         library,
         linearize,
         live,
@@ -74,6 +76,7 @@ def _routers() -> list:
         linearize.router,
         sensitivity.router,
         runs.router,
+        fits.router,
     ]
 
 
@@ -97,6 +100,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         try:
             yield
         finally:
+            close_fits(services)  # cancels its fits
             if services.studies is not None:  # cancels its studies and stops its pool
                 services.studies.close()
                 services.studies = None

@@ -1,0 +1,270 @@
+"""Parameter fits of the API: checked up front, then run in the background, one thread each.
+
+A fit is sequential (each step of the optimiser needs the runs before it), so unlike a study it
+needs no process pool: a :class:`FitJob` runs :func:`bondstudio.analyses.fitting.fit` in a thread
+of its own, on the analysis the request was checked with (every evaluation a re-integration).
+The :class:`FitManager` of an app (made on first use, kept with its services like the run
+registry, closed with the app) holds the fits: at most ``BONDSTUDIO_MAX_FITS`` run at once and
+one more is refused (429 with ``Retry-After``), each within ``BONDSTUDIO_FIT_BUDGET`` seconds in
+all and its runs each within the simulation time budget. A cancelled fit stops within one run
+(the compiled right-hand side reads its cancel flag) and keeps the best values it had found, as
+does one stopped by its budget. Finished fits are kept in memory (the last :data:`KEPT`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import threading
+import time
+import uuid
+from collections import OrderedDict
+from collections.abc import AsyncIterator
+from datetime import UTC, datetime
+from typing import Any
+
+from bondstudio.analyses.fitting import Fit, FitStopped, fit
+from bondstudio.core.diagnostics import ModelError
+from bondstudio.pipeline.analysis import Analysis
+from bondstudio.services.problems import ApiError, Problem, problems_from_diagnostics
+from bondstudio.services.stopping import StopFlag
+from bondstudio.settings import Settings
+
+log = logging.getLogger("bondstudio.services.fitting")
+
+#: Finished fits kept for ``GET /api/fits/{id}``; older ones are forgotten.
+KEPT = 64
+
+FINISHED = frozenset({"done", "failed", "cancelled"})
+
+
+def _now() -> str:
+    return datetime.now(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
+
+
+class FitJob:
+    """One fit: its state (iteration, cost, evaluations), its cancel flag and its watchers."""
+
+    def __init__(self, spec: Fit, analysis: Analysis, progress_url: str, client: str | None = None):
+        self.id = uuid.uuid4().hex
+        self.spec = spec
+        self.analysis = analysis
+        self.client = client
+        self.status = "queued"
+        self.iteration = 0
+        self.cost: float | None = None
+        self.evaluations = 0
+        self.result: dict[str, Any] | None = None
+        #: The best values found by a fit that was stopped (cancelled, or past its budget).
+        self.best: dict[str, float] | None = None
+        self.problems: list[Problem] | None = None
+        self.created_at = _now()
+        self.started_at: str | None = None
+        self.finished_at: str | None = None
+        self._t0: float | None = None
+        self._t1: float | None = None
+        self.progress_url = progress_url.format(id=self.id)
+        self.cancel = StopFlag()
+        self._lock = threading.Lock()
+        self._watchers: set[tuple[asyncio.AbstractEventLoop, asyncio.Event]] = set()
+
+    @property
+    def finished(self) -> bool:
+        return self.status in FINISHED
+
+    def snapshot(self, result: bool = True) -> dict[str, Any]:
+        """The fit as JSON data (``FitStatus``); the result only with ``result``."""
+        with self._lock:
+            seconds = None if self._t0 is None else (self._t1 or time.perf_counter()) - self._t0
+            return {
+                "id": self.id,
+                "status": self.status,
+                "iteration": self.iteration,
+                "cost": self.cost,
+                "evaluations": self.evaluations,
+                "created_at": self.created_at,
+                "started_at": self.started_at,
+                "finished_at": self.finished_at,
+                "seconds": seconds,
+                "progress": self.progress_url,
+                "result": self.result if result else None,
+                "best": self.best,
+                "detail": [p.model_dump() for p in self.problems] if self.problems else None,
+            }
+
+    def update(self, **changes: Any) -> None:
+        """Change the state (from any thread) and wake every watcher."""
+        with self._lock:
+            for k, v in changes.items():
+                setattr(self, k, v)
+            if changes.get("status") == "running":
+                self._t0 = time.perf_counter()
+                self.started_at = _now()
+            if changes.get("status") in FINISHED:
+                self._t1 = time.perf_counter()
+                self.finished_at = _now()
+            watchers = list(self._watchers)
+        for loop, event in watchers:
+            try:
+                loop.call_soon_threadsafe(event.set)
+            except RuntimeError:  # that watcher's loop has closed
+                pass
+
+    async def changes(self, min_interval: float = 0.05) -> AsyncIterator[dict[str, Any]]:
+        """Snapshots as the fit progresses, at most one per ``min_interval`` seconds (later ones
+        replace earlier ones), ending with the finished fit, result included."""
+        loop = asyncio.get_running_loop()
+        event = asyncio.Event()
+        watcher = (loop, event)
+        with self._lock:
+            self._watchers.add(watcher)
+        try:
+            while True:
+                event.clear()
+                snap = self.snapshot(result=False)
+                if snap["status"] in FINISHED:
+                    yield self.snapshot()
+                    return
+                yield snap
+                await asyncio.sleep(min_interval)
+                await event.wait()
+        finally:
+            with self._lock:
+                self._watchers.discard(watcher)
+
+
+class FitManager:
+    """The fits of one app."""
+
+    def __init__(self, settings: Settings, progress_url: str = "/api/fits/{id}/progress"):
+        self.settings = settings
+        self.progress_url = progress_url
+        self.jobs: OrderedDict[str, FitJob] = OrderedDict()
+        self._lock = threading.Lock()
+        self._closed = False
+
+    def submit(self, spec: Fit, analysis: Analysis, client: str | None = None) -> FitJob:
+        """Start a fit in a thread of its own (429 when ``max_fits`` are running already)."""
+        with self._lock:
+            if self._closed:
+                raise ApiError.one(503, "busy", "the server is shutting down", hint="try again in a moment")
+            running = sum(not j.finished for j in self.jobs.values())
+            if running >= self.settings.max_fits:
+                raise ApiError(
+                    429,
+                    [
+                        Problem(
+                            code="busy",
+                            message=f"{running} fits are running, the most this server takes at once",
+                            hint="wait for one to finish (or cancel one with DELETE /api/fits/{id}), "
+                            "or raise BONDSTUDIO_MAX_FITS",
+                        )
+                    ],
+                    headers={"Retry-After": "5"},
+                )
+            job = FitJob(spec, analysis, self.progress_url, client)
+            self.jobs[job.id] = job
+            self._forget_old()
+        threading.Thread(target=self._run, args=(job,), name=f"fit-{job.id}", daemon=True).start()
+        return job
+
+    def get(self, fit_id: str) -> FitJob:
+        job = self.jobs.get(fit_id)
+        if job is None:
+            raise ApiError.one(
+                404,
+                "not-found",
+                f"no fit {fit_id!r} (finished fits are kept for a while only)",
+                field="path.id",
+                hint="start it again with POST /api/fits",
+            )
+        return job
+
+    def cancel(self, fit_id: str) -> FitJob:
+        """Stop a fit within one run (it ends ``cancelled`` with the best values it had found)."""
+        job = self.get(fit_id)
+        job.cancel.stop()
+        return job
+
+    def close(self) -> None:
+        """Cancel every fit (the app is shutting down)."""
+        with self._lock:
+            self._closed = True
+            jobs = list(self.jobs.values())
+        for job in jobs:
+            job.cancel.stop()
+
+    def _forget_old(self) -> None:
+        finished = [k for k, j in self.jobs.items() if j.finished]
+        for key in finished[: max(0, len(finished) - KEPT)]:
+            del self.jobs[key]
+
+    def _run(self, job: FitJob) -> None:
+        if job.cancel.is_set():
+            job.update(status="cancelled")
+            return
+        job.update(status="running")
+
+        def progress(iteration: int, cost: float, evaluations: int) -> None:
+            job.update(iteration=iteration, cost=cost, evaluations=evaluations)
+
+        try:
+            result = fit(
+                job.spec,
+                progress=progress,
+                cancel=job.cancel,
+                time_budget=self.settings.fit_budget,
+                run_budget=self.settings.time_budget,
+                analysis=job.analysis,
+            )
+        except FitStopped as exc:
+            if exc.code == "cancelled":
+                job.update(status="cancelled", best=exc.best)
+            else:
+                job.update(status="failed", best=exc.best, problems=[_over(exc, self.settings.fit_budget)])
+        except ModelError as exc:  # a run failed (an integrator, a run's time budget) at some values
+            job.update(status="failed", problems=problems_from_diagnostics(exc.diagnostics))
+        except Exception as exc:  # reported in the fit's status, never lost in a thread
+            log.exception("fit %s failed", job.id)
+            job.update(
+                status="failed",
+                problems=[
+                    Problem(
+                        code="fit-failed", message=f"the fit failed: {exc}", hint="please report it with the request"
+                    )
+                ],
+            )
+        else:
+            data = result.to_dict()
+            job.update(status="done", result=data, cost=data["cost"], evaluations=data["evaluations"])
+
+
+def _over(exc: FitStopped, budget: float) -> Problem:
+    return Problem(
+        code=exc.code,
+        message=f"{exc}, so it was stopped (the best values it had found are in best)",
+        hint="start nearer the answer, fit fewer parameters or fewer points, "
+        f"or raise BONDSTUDIO_FIT_BUDGET ({budget:g} s)",
+    )
+
+
+_MANAGER_LOCK = threading.Lock()
+
+
+def fit_manager(services: Any) -> FitManager:
+    """The app's fit manager (made on first use, kept with its services)."""
+    with _MANAGER_LOCK:
+        manager = services.__dict__.get("fits")
+        if manager is None:
+            manager = services.__dict__["fits"] = FitManager(services.settings)
+        return manager
+
+
+def close_fits(services: Any) -> None:
+    """Cancel the app's fits, if it made any (its lifespan ends)."""
+    manager = services.__dict__.pop("fits", None)
+    if manager is not None:
+        manager.close()
+
+
+__all__ = ["FINISHED", "FitJob", "FitManager", "close_fits", "fit_manager"]
