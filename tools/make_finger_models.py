@@ -308,6 +308,36 @@ def two_link_finger() -> dict:
             ],
             "camera": {"position": [0.02, 0.012, 0.11], "look_at": [0.02, 0.012, 0.0], "up": [0, 1, 0]},
             "readouts": ["q1", "q2", "tip_x", "tip_y", "stop1", "stop2"],
+            # The joints' stops in the 3D view: a red ring at the joint while it is on a limit,
+            # the range faint about it. O1 is fixed to the ground (the palm's frame); O2 is the end
+            # of link 1 (its frame's x, half its length out), where link 2 lies along link 1 at q2 = 0.
+            "stops": [
+                {
+                    "id": "stop_mcp",
+                    "label": "MCP stop (O1)",
+                    "link": "palm",
+                    "axis": [0, 0, 1],
+                    "angle": "q1",
+                    "min": "q1_min",
+                    "max": "q1_max",
+                    "zero": [1, 0, 0],
+                    "radius": 0.012,
+                    "range_radius": 0.03,
+                },
+                {
+                    "id": "stop_pip",
+                    "label": "PIP stop (O2)",
+                    "link": "link1",
+                    "center": [0.0225, 0, 0],
+                    "axis": [0, 0, 1],
+                    "angle": "q2",
+                    "min": "q2_min",
+                    "max": "q2_max",
+                    "zero": [1, 0, 0],
+                    "radius": 0.011,
+                    "range_radius": 0.03,
+                },
+            ],
         },
     }
 

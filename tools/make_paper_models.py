@@ -240,7 +240,7 @@ THUMB_Z = -0.07  # the thumb lies below the index finger, set off sideways
 THUMB_Y = -0.028
 
 
-def scene(like: bool, rigid: bool = False) -> dict:
+def scene(like: bool, rigid: bool = False, stop: bool = True) -> dict:
     """The 3D view: the index finger turning about I3, the thumb about T3, the pulleys on both
     joints and the two string-tubes between them.
 
@@ -405,11 +405,36 @@ def scene(like: bool, rigid: bool = False) -> dict:
     if rigid:  # one inextensible string, kept taut: string 1 and its pulleys only
         pulleys = [p for p in pulleys if p["id"] in ("pA1", "pP1")]
         strings = [{**strings[0], "label": "string-tube", "tension": "F"}]
-    return {
+    out = {
         "links": links,
         "pulleys": pulleys,
         "strings": strings,
         "camera": {"position": [0.07, -0.1, 0.035], "look_at": [-0.02, -0.014, -0.035], "up": [0, 0, 1]},
+    }
+    if stop:
+        out["stops"] = [thumb_stop(like, thumb_len)]
+    return out
+
+
+def thumb_stop(like: bool, thumb_len: float) -> dict:
+    """T3's stop in the 3D view: a red ring at the thumb's joint while thetaP is at or past a
+    limit, and the range as a faint arc beyond the thumb's tip. Both configurations draw the thumb
+    turning about -y by thetaP from a direction fixed in the proximal phalanx: unlike, the thumb is
+    drawn straight (+x) at thetaP = 30 degrees, so thetaP = 0 points 30 degrees the other way;
+    like, it is drawn along -x turned by pi - thetaP about +y, which is +x turned by thetaP about -y."""
+    zero = [math.cos(math.pi / 6), 0.0, -math.sin(math.pi / 6)] if not like else [1.0, 0.0, 0.0]
+    return {
+        "id": "stopP",
+        "label": "T3 stop",
+        "link": "thumb_proximal",
+        "center": [0.0, 0.0, 0.0],
+        "axis": [0, -1, 0],
+        "angle": "thetaP",
+        "min": "thetaP_min",
+        "max": "thetaP_max",
+        "zero": [round(c, 12) for c in zero],
+        "radius": 0.014,
+        "range_radius": round(thumb_len + 0.016, 6),
     }
 
 
@@ -460,7 +485,7 @@ def compliant(
         "simulation": SIM,
         "plots": plots,
         "layout": LAYOUT,
-        "scene": scene(like),
+        "scene": scene(like, stop=stop),
     }
     return (with_stop(doc, like) if stop else doc), name
 

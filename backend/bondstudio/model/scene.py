@@ -10,7 +10,10 @@ ground when ``parent`` is null) by one of
   bodies of a vector bond graph;
 - neither: the link is fixed to its parent (e.g. the proximal phalanx of a finger).
 
-*Pulleys* are fixed to a link and turn with it. *Strings* (string-tube pairs) run from a
+*Stops* mark a joint's limits: while the joint's ``angle`` (an expression of the result, the
+coordinate the limits bound) is at or beyond ``min`` or ``max``, a red ring shows at the joint;
+with a ``zero`` direction the allowed range is drawn faintly as an arc. *Pulleys* are fixed to
+a link and turn with it. *Strings* (string-tube pairs) run from a
 pulley through a tube, a fixed route in the ground frame, to another pulley; each string is
 coloured by its ``tension`` expression (grey and sagging when slack).
 
@@ -188,6 +191,50 @@ class StringTube(_Strict):
     slack_below: float = Field(default=1e-6, ge=0, description="Tension (N) at or below which the string is slack.")
 
 
+class JointStop(_Strict):
+    """A joint's limits in the 3D view: a red ring at the joint while it is at or beyond one.
+
+    The ring lies at ``center`` of ``link``'s frame (the joint's parent, whose frame does not
+    turn with the joint), about ``axis``. ``angle`` is the joint coordinate the limits bound
+    (``thetaP``, a CompliantJoint's ``j1__angle`` or an observer of it), ``min`` and ``max`` the
+    limits in rad, numbers or parameter expressions (``thetaP_min``); one may be left out. With
+    ``zero``, the direction in ``link``'s frame in which the moving link points at angle 0 (and
+    turning about ``axis`` by the angle), the allowed range is drawn as a faint arc."""
+
+    id: Identifier
+    label: str | None = None
+    link: Identifier | None = Field(default=None, description="Link whose frame holds the joint; null: the ground.")
+    center: Vec3 = (0.0, 0.0, 0.0)
+    axis: Vec3 = Field(description="The joint axis in the link's frame: the ring's normal, the range's sense.")
+    angle: Expression = Field(description="The joint coordinate the limits bound, e.g. 'thetaP'.")
+    min: Scalar | None = Field(default=None, description="Lower limit (rad), a number or a parameter expression.")
+    max: Scalar | None = Field(default=None, description="Upper limit (rad), a number or a parameter expression.")
+    zero: Vec3 | None = Field(
+        default=None,
+        description="Direction of the moving link at angle 0 in the link's frame; given, the range is drawn.",
+    )
+    radius: float = Field(default=0.012, gt=0, description="Radius of the ring (m).")
+    range_radius: float | None = Field(
+        default=None, gt=0, description="Radius of the range arc (m), beyond the link's width; default 3 radius."
+    )
+
+    @field_validator("axis")
+    @classmethod
+    def _axis_nonzero(cls, v: Vec3) -> Vec3:
+        return _nonzero(v)
+
+    @field_validator("zero")
+    @classmethod
+    def _zero_nonzero(cls, v: Vec3 | None) -> Vec3 | None:
+        return None if v is None else _nonzero(v)
+
+    @model_validator(mode="after")
+    def _a_limit(self) -> JointStop:
+        if self.min is None and self.max is None:
+            raise ValueError(f"stop {self.id}: give min, max or both")
+        return self
+
+
 class Camera(_Strict):
     """Where the 3D view looks from at first."""
 
@@ -202,6 +249,7 @@ class Scene(_Strict):
     links: list[Link] = Field(default_factory=list)
     pulleys: list[Pulley] = Field(default_factory=list)
     strings: list[StringTube] = Field(default_factory=list)
+    stops: list[JointStop] = Field(default_factory=list, description="Joint limits shown at their joints.")
     tension_max: Scalar | None = Field(
         default=None, description="Tension (N) drawn fully red; default: the largest tension of the result."
     )
@@ -215,7 +263,12 @@ class Scene(_Strict):
     def _references(self) -> Scene:
         problems = []
         ids: dict[str, str] = {}
-        for kind, items in (("link", self.links), ("pulley", self.pulleys), ("string", self.strings)):
+        for kind, items in (
+            ("link", self.links),
+            ("pulley", self.pulleys),
+            ("string", self.strings),
+            ("stop", self.stops),
+        ):
             for item in items:
                 if item.id in ids:
                     problems.append(f"{kind} {item.id}: the id is already used by a {ids[item.id]}")
@@ -232,6 +285,9 @@ class Scene(_Strict):
                     break
                 seen.add(cur.id)
                 cur = links[cur.parent]
+        for stop in self.stops:
+            if stop.link is not None and stop.link not in links:
+                problems.append(f"stop {stop.id}: link {stop.link!r} is not a link of the scene")
         pulleys = {p.id for p in self.pulleys}
         for p in self.pulleys:
             if p.link is not None and p.link not in links:
@@ -276,6 +332,7 @@ __all__ = [
     "Scene",
     "Shape",
     "Sphere",
+    "JointStop",
     "StringEnd",
     "StringTube",
 ]

@@ -8,7 +8,11 @@ view of one editor session) or a throw-away server's (an exported recording). Sc
   are children, so they move with it and need no messages of their own;
 - ``/bs/tubes/<id>``: each tube's route (static);
 - ``/bs/strings/<id>``: each string's polyline, coloured by its tension (moved each tick);
-- ``/bs/tension/<id>``: a label with the tension beside each tube.
+- ``/bs/tension/<id>``: a label with the tension beside each tube;
+- ``stop_<id>`` under its link's frame (``/bs/stops`` for the ground): the allowed range as a
+  faint arc (static), and ``hit``, a red ring round the joint with a translucent red ball and a
+  label, made once and shown only while the joint is at or beyond a limit (viser 1.1.1 has no
+  colour setter on meshes, and toggling ``visible`` is one small message).
 """
 
 from __future__ import annotations
@@ -18,7 +22,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bondstudio.model.scene import Box, Cylinder, Link, Scene, Sphere
+from bondstudio.model.scene import Box, Cylinder, JointStop, Link, Scene, Sphere
 from bondstudio.viewer.kinematics import (
     Motion,
     quaternion_wxyz,
@@ -39,6 +43,10 @@ STRING_THICKNESS = 0.0009
 TUBE_TINT = 0.7
 #: How far a slack string's free stretches sag, as a fraction of the pulley radius.
 SLACK_SAG = 0.6
+STOP_COLOR = (220, 30, 30)
+RANGE_COLOR = (225, 160, 160)
+#: Points on a stop's ring.
+RING_POINTS = 40
 
 
 def _rgb(color: str) -> tuple[int, int, int]:
@@ -64,6 +72,9 @@ class Drawing:
         self.labels: dict[str, LabelHandle] = {}
         self._colors: dict[str, tuple[int, int, int]] = {}
         self._label_text: dict[str, str] = {}
+        self.stops: dict[str, FrameHandle] = {}
+        self._stop_labels: dict[str, LabelHandle] = {}
+        self._stop_side: dict[str, int] = {}
         self._build(frame)
 
     # -- building ------------------------------------------------------------------------------
@@ -82,6 +93,8 @@ class Drawing:
                 self._joint_axis(link)
         for p in scene.pulleys:
             self._pulley(p, m.pulley_radius[p.id])
+        for stop in scene.stops:
+            self._stop(stop)
         for s in scene.strings:
             route = smooth_route(s.route)
             self.tubes[s.id] = api.add_spline_catmull_rom(
@@ -170,6 +183,43 @@ class Drawing:
             position=(0.0, 0.0, 0.0),
         )
 
+    def _stop(self, stop: JointStop) -> None:
+        """The stop's faint range arc (if any) and its hidden marker: a red ring about the joint
+        axis, a translucent red ball on the joint and a label."""
+        base = f"{ROOT}/links/{stop.link}/stop_{stop.id}" if stop.link else f"{ROOT}/stops/stop_{stop.id}"
+        api, frames = self.api, self.motion.stops[stop.id]
+        center, axis, r = np.asarray(stop.center, float), unit(stop.axis), stop.radius
+        api.add_frame(base, show_axes=False)
+        if frames.arc is not None:  # the range, with a short tick across each end
+            ends = [frames.arc[0], frames.arc[-1]]
+            ticks = [np.stack([center + 0.85 * (e - center), center + 1.15 * (e - center)]) for e in ends]
+            api.add_line_segments(
+                f"{base}/range",
+                points=np.concatenate([_segments(frames.arc), *(_segments(t) for t in ticks)]),
+                colors=RANGE_COLOR,
+                thickness=0.0006,
+            )
+        u = np.cross(axis, [1.0, 0, 0])
+        if np.linalg.norm(u) < 1e-6:
+            u = np.cross(axis, [0, 1.0, 0])
+        u = unit(u)
+        v = np.cross(axis, u)
+        phi = np.linspace(0.0, 2 * math.pi, RING_POINTS + 1)
+        ring = center + 1.05 * r * (np.cos(phi)[:, None] * u + np.sin(phi)[:, None] * v)
+        side = int(frames.side[max(self.frame, 0)])
+        hit = api.add_frame(f"{base}/hit", show_axes=False, visible=side != 0)
+        api.add_line_segments(f"{base}/hit/ring", points=_segments(ring), colors=STOP_COLOR, thickness=0.0018)
+        api.add_icosphere(f"{base}/hit/ball", radius=0.45 * r, color=STOP_COLOR, opacity=0.45, position=center)
+        self._stop_labels[stop.id] = api.add_label(
+            f"{base}/hit/label",
+            text=_stop_text(stop, side),
+            position=center + 1.3 * r * v,
+            font_screen_scale=0.8,
+            anchor="bottom-center",
+        )
+        self.stops[stop.id] = hit
+        self._stop_side[stop.id] = side
+
     def remove(self) -> None:
         """Remove every node of the drawing (removing the root removes its descendants)."""
         self.root.remove()
@@ -205,8 +255,20 @@ class Drawing:
             if text != self._label_text.get(s.id):
                 self.labels[s.id].text = text
                 self._label_text[s.id] = text
+        for stop in self.scene.stops:
+            side = int(m.stops[stop.id].side[i])
+            if side != self._stop_side.get(stop.id):
+                self.stops[stop.id].visible = side != 0
+                if side != 0:
+                    self._stop_labels[stop.id].text = _stop_text(stop, side)
+                self._stop_side[stop.id] = side
         self.frame = i
         return True
+
+
+def _stop_text(stop: JointStop, side: int) -> str:
+    """The marker's label: which stop the joint is on (its name is user text, shown as text)."""
+    return f"{stop.label or stop.id}: at its {'lower' if side < 0 else 'upper'} limit"
 
 
 def frame_count(t_end: float, speed: float, fps: float) -> int:

@@ -10,6 +10,9 @@ the point where it leaves the rim (the tangent towards the tube), the tube's rou
 same at the end pulley. Its length therefore changes with the joint angles exactly as the
 wound arcs do; for a scene that matches its bond graph the change equals the string stretch
 the engine computes (tested in ``tests/viewer/test_kinematics.py``).
+
+A stop is at its limit, frame by frame, where its angle is at or beyond ``min`` or ``max``;
+its range arc (when the scene gives the direction of angle 0) is fixed in its link's frame.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bondstudio.core import expressions as ex
-from bondstudio.model.scene import Link, Pulley, Scene, StringEnd, StringTube
+from bondstudio.model.scene import JointStop, Link, Pulley, Scene, StringEnd, StringTube
 
 #: Points on each wound arc of a drawn string.
 ARC_POINTS = 24
@@ -48,6 +51,22 @@ class StringFrames:
 
 
 @dataclass
+class StopFrames:
+    angle: np.ndarray  # (N,) the joint coordinate the limits bound
+    lo: float | None
+    hi: float | None
+    #: (N,) -1 at or beyond the lower limit, +1 at or beyond the upper one, 0 inside the range
+    side: np.ndarray
+    #: (M, 3) the allowed range as an arc in the stop's link frame (None without a zero direction)
+    arc: np.ndarray | None = None
+
+    @property
+    def hit(self) -> np.ndarray:
+        """(N,) True where the joint is at or beyond a limit."""
+        return self.side != 0
+
+
+@dataclass
 class Motion:
     """A scene's poses at every output time of a result."""
 
@@ -59,6 +78,7 @@ class Motion:
     tension_max: float
     #: the result series the scene reads, by name (for the read-outs)
     values: dict[str, np.ndarray] = field(default_factory=dict)
+    stops: dict[str, StopFrames] = field(default_factory=dict)
 
     def __len__(self) -> int:
         return len(self.t)
@@ -273,6 +293,8 @@ def motion(scene: Scene, t: np.ndarray, series: Mapping[str, np.ndarray], parame
         tension = values.array(s.tension, f"scene.strings[{i}].tension")
         strings[s.id] = _string_frames(s, pulleys, radius, links, tension, n)
 
+    stops = {stop.id: _stop_frames(stop, values, f"scene.stops[{i}]") for i, stop in enumerate(scene.stops)}
+
     for i, name in enumerate(scene.readouts or ()):
         values.array(name, f"scene.readouts[{i}]")  # checks the name and marks it read
     if scene.tension_max is not None:
@@ -286,7 +308,39 @@ def motion(scene: Scene, t: np.ndarray, series: Mapping[str, np.ndarray], parame
         strings=strings,
         tension_max=tmax if tmax > 0 else 1.0,
         values={k: np.asarray(series[k], dtype=float) for k in values.read},
+        stops=stops,
     )
+
+
+#: Points on a stop's range arc.
+RANGE_POINTS = 48
+
+
+def _stop_frames(stop: JointStop, values: _Values, where: str) -> StopFrames:
+    angle = values.array(stop.angle, f"{where}.angle")
+    lo = None if stop.min is None else values.constant(stop.min, f"{where}.min")
+    hi = None if stop.max is None else values.constant(stop.max, f"{where}.max")
+    if lo is not None and hi is not None and lo >= hi:
+        raise SceneError(f"{where}.min", f"min ({lo:g} rad) must be below max ({hi:g} rad)")
+    side = np.zeros(len(angle), dtype=np.int8)
+    if lo is not None:
+        side[angle <= lo] = -1
+    if hi is not None:
+        side[angle >= hi] = 1
+    arc = None
+    if stop.zero is not None:
+        a0 = lo if lo is not None else float(np.min(angle))
+        a1 = hi if hi is not None else float(np.max(angle))
+        off = np.asarray(stop.zero, float) - np.dot(stop.zero, unit(stop.axis)) * unit(stop.axis)
+        if np.linalg.norm(off) < 1e-9:
+            raise SceneError(
+                f"{where}.zero", "must not lie along the axis", "give the moving link's direction at angle 0"
+            )
+        zero = unit(off)
+        turns = axis_angle(stop.axis, np.linspace(a0, a1, RANGE_POINTS))
+        reach = stop.range_radius if stop.range_radius is not None else 3 * stop.radius
+        arc = np.asarray(stop.center, float) + reach * (turns @ zero)
+    return StopFrames(angle=angle, lo=lo, hi=hi, side=side, arc=arc)
 
 
 def _local(link: Link, values: _Values, where: str, n: int) -> tuple[np.ndarray, np.ndarray]:
