@@ -867,6 +867,39 @@ export interface components {
                 number
             ];
         };
+        JointStop: {
+            angle: string;
+            axis: [
+                number,
+                number,
+                number
+            ];
+            /**
+             * @default [
+             *       0,
+             *       0,
+             *       0
+             *     ]
+             */
+            center: [
+                number,
+                number,
+                number
+            ];
+            id: string;
+            label?: string | null;
+            link?: string | null;
+            max?: number | string | null;
+            min?: number | string | null;
+            /** @default 0.012 */
+            radius: number;
+            range_radius?: number | null;
+            zero?: [
+                number,
+                number,
+                number
+            ] | null;
+        };
         LibraryEntry: {
             bonds: number;
             description: string;
@@ -1360,6 +1393,7 @@ export interface components {
             links?: components["schemas"]["Link"][];
             pulleys?: components["schemas"]["Pulley"][];
             readouts?: string[] | null;
+            stops?: components["schemas"]["JointStop"][];
             strings?: components["schemas"]["StringTube"][];
             tension_max?: number | string | null;
         };
