@@ -21,6 +21,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 import bondstudio as bs
+from bondstudio.analyses import power
 from bondstudio.api import create_app
 from bondstudio.core import budget
 from bondstudio.core.diagnostics import ModelError
@@ -102,6 +103,22 @@ def test_the_ball_bounces_at_the_closed_form_times_and_heights_and_rests_on_its_
     assert np.max(np.abs(r["floor.q"][resting])) < 1e-12
     (note,) = [w for w in r.stats["warnings"] if w["code"] == "resting"]
     assert note["severity"] == "info" and note["elements"] == ["floor"] and f"after {n} impacts" in note["message"]
+
+
+def test_the_energy_the_impacts_take_closes_the_energy_balance():
+    """Each impact takes (1 - e^2) of the ball's kinetic energy, so after the n-th the stop has
+    taken m g h0 (1 - e^(2n)); with it the power view's balance closes (to the solver's tolerance:
+    the sources' work is integrated with energy=True)."""
+    e = 0.5
+    r = bs.simulate(ball(e), energy=True, **TIGHT)
+    impacts_at = np.array([x["t"] for x in r.stats["events"] if x["kind"] == "impact"])
+    taken = np.array([np.count_nonzero(impacts_at < ti) for ti in r.t])
+    np.testing.assert_allclose(r["floor.W"], M * G * H0 * (1 - e ** (2 * taken)), rtol=1e-9, atol=1e-9)
+    balance = power.energy_balance(r)
+    assert np.max(np.abs(balance["error"])) < 1e-8 * M * G * H0
+    assert balance["dissipated"][-1] == pytest.approx(M * G * H0, rel=1e-9)  # all of it, at rest on the floor
+    (row,) = [row for row in power.power_view(r)["table"] if row["element"] == "floor"]
+    assert row["role"] == "dissipated"
 
 
 def test_a_perfectly_elastic_ball_keeps_its_energy_over_many_bounces():

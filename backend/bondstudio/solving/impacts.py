@@ -97,6 +97,9 @@ class Stops:
     #: The impacts before each rest, per limit; the fastest impact speed of each limit.
     impacts: dict[int, int] = field(default_factory=dict)
     fastest: dict[int, float] = field(default_factory=dict)
+    #: (t, limit, energy) the stop took at each impulse: its effort's impulse times the mean of
+    #: its flow before and after (exact for an impulse on rates affine in the effort).
+    losses: list[tuple[float, int, float]] = field(default_factory=list)
     _recent: dict[int, deque[float]] = field(default_factory=dict)
 
     # -- what the system does -------------------------------------------------------------------
@@ -268,8 +271,10 @@ class Stops:
         g = self._along(t, x, k, b)
         if g == 0.0 or not math.isfinite(g):
             raise SimulationError([_not_moved(limit)])
-        x = x + b * (-(1.0 + limit.restitution) * v / g)
+        impulse = -(1.0 + limit.restitution) * v / g
+        x = x + b * impulse
         x[limit.state] = limit.value
+        self.losses.append((t, k, impulse * (v + self.flow(t, x, k)) / 2))
         self._event(out, Event(t, -1, True, "impact", stop=k))
         self.impacts[k] = self.impacts.get(k, 0) + 1
         self.fastest[k] = max(self.fastest.get(k, 0.0), abs(v))
@@ -303,8 +308,10 @@ class Stops:
         g = self._along(t, x, k, b)
         if g == 0.0 or not math.isfinite(g):
             raise SimulationError([_not_moved(limit)])
-        x = x - b * (self.flow(t, x, k) / g)
+        v = self.flow(t, x, k)
+        x = x - b * (v / g)
         x[limit.state] = limit.value
+        self.losses.append((t, k, -v / g * v / 2))
         self.resting.append(k)
         if min(self._pushes(t, x)) < 0.0:  # pulled away already: nothing holds it
             self.resting.remove(k)
@@ -336,6 +343,15 @@ class Stops:
                     out[self.limits[k].stop][i] = float(uk)
         finally:
             self.resting = saved
+        return out
+
+    def absorbed(self, t: np.ndarray) -> list[np.ndarray]:
+        """Each stop's energy taken by its impulses up to each output time (an impact at an
+        output time is counted from the next one: the output there is the state before it)."""
+        n_stops = 1 + max(limit.stop for limit in self.limits)
+        out = [np.zeros_like(t, dtype=float) for _ in range(n_stops)]
+        for at, k, energy in self.losses:
+            out[self.limits[k].stop] += np.where(t > at, energy, 0.0)
         return out
 
     def describe(self, event: Event) -> tuple[str, str]:

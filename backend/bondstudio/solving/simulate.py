@@ -342,7 +342,7 @@ def simulate(
     values_at.update({"par:" + n: np.full_like(t_eval, v) for n, v in values.items()})
     few = _few_steps_warning(nfev, points, step) if system.states and stopped_at is None else None
     notes += [few] if few else []
-    return build_result(
+    result = build_result(
         analysis,
         t_eval,
         y,
@@ -362,6 +362,18 @@ def simulate(
             "stopped_at": stopped_at,
         },
     )
+    if run.stops is not None:
+        _stop_losses(result, compiled, run.stops)
+    return result
+
+
+def _stop_losses(result: Result, compiled, stops: impacts.Stops) -> None:
+    """Each Stop's part in the energy balance: the energy its impacts took (``ID.W``, a step at
+    each impact: ``(1 - e^2) / 2`` of the kinetic energy of the relative motion), as a dissipator's."""
+    for key, absorbed in zip(compiled.inputs, stops.absorbed(result.t)):
+        element = key.partition(":")[2]
+        result.series[f"{element}.W"] = absorbed
+        result.ports[element] = ("resistor", result.ports[element][1])
 
 
 @dataclass
