@@ -17,6 +17,8 @@ variable                        meaning (default)
 ``BONDSTUDIO_MAX_ELEMENTS``     elements in one model (5000)
 ``BONDSTUDIO_MAX_BONDS``        bonds in one model (10000)
 ``BONDSTUDIO_MAX_DOCUMENT_BYTES``  bytes of one request body or saved document (5 MB)
+``BONDSTUDIO_MAX_DATA_VALUES``  numbers in all the data sets of one model (times and values;
+                                200000); more: 413 naming the data set
 ``BONDSTUDIO_MAX_STORE_BYTES``  bytes of every saved revision together, trash included; a save
                                 past it is refused with 507 (1 GB)
 ``BONDSTUDIO_SAVES_PER_MINUTE`` saves (new models and revisions) one client address may make
@@ -104,6 +106,9 @@ class Settings:
     max_elements: int = 5_000
     max_bonds: int = 10_000
     max_document_bytes: int = 5_000_000
+    #: Numbers (times and values) in all the data sets of one model: 200,000 is 100 s of two
+    #: columns at 1 kHz, about 4 MB of JSON (the body limit stays the outer bound).
+    max_data_values: int = 200_000
     #: Bytes of all saved revisions (the storage quota) and saves per client address per minute:
     #: unbounded, one client saved 8,000 models (800 MB) in a minute.
     max_store_bytes: int = 1_000_000_000
@@ -172,6 +177,7 @@ class Settings:
             "MAX_ELEMENTS": ("max_elements", int),
             "MAX_BONDS": ("max_bonds", int),
             "MAX_DOCUMENT_BYTES": ("max_document_bytes", int),
+            "MAX_DATA_VALUES": ("max_data_values", int),
             "MAX_STORE_BYTES": ("max_store_bytes", int),
             "SAVES_PER_MINUTE": ("saves_per_minute", int),
             "MAX_POINTS": ("max_points", int),

@@ -10,6 +10,7 @@ of the registry), the rules outside the measured span, and the faults named wher
 from __future__ import annotations
 
 import copy
+import json
 import math
 
 import numpy as np
@@ -281,3 +282,59 @@ def test_the_scalar_and_array_lookups_agree_with_numpy(interpolation, outside):
     read, read_all = table.scalar(), table.array()
     np.testing.assert_allclose([read(float(ti)) for ti in t], want, rtol=0, atol=1e-15)
     np.testing.assert_allclose(read_all(t), want, rtol=0, atol=1e-15)
+
+
+# -- the command line ----------------------------------------------------------------------------------
+
+
+def _cli(capsys, *argv: str) -> tuple[int, str, str]:
+    from bondstudio.cli.main import main
+
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def _rc_file(tmp_path, drive: str, datasets: dict | None = None) -> str:
+    path = tmp_path / "rc.json"
+    path.write_text(json.dumps(rc(drive, datasets).to_json_dict()))
+    return str(path)
+
+
+def test_simulate_with_data_reads_a_csv_and_drives_the_model(tmp_path, capsys):
+    """``--data step=FILE.csv`` adds the data set; a held step in ms (the model's rule for
+    ``step`` kept when it replaces the model's own) charges the RC on its closed form."""
+    model_path = _rc_file(tmp_path, "step.v", {"step": dataset([0.0, 1.0], {"v": [0.0, 0.0]}, interpolation="hold")})
+    (tmp_path / "step.csv").write_text("time [ms];v [V]\n0;0\n313,72549;2\n")
+    code, out, err = _cli(capsys, "simulate", model_path, "--data", f"step={tmp_path / 'step.csv'}", "--format", "json")
+    assert code == 0, err
+    r = json.loads(out)
+    t = np.asarray(r["t"])
+    np.testing.assert_allclose(r["series"]["C.q"], rc_charge(t, 0.31372549), atol=2e-7)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("t,v\n0,0\n0.5,abc\n", "row 3, column 'v': 'abc' is not a number"),
+        ("t,v\n0,0\n0.5\n", "row 3: 1 cells for 2 columns"),
+        ("t,v\n0,0\n-1,1\n", "row 3, column 't': time -1 is not after 0"),
+    ],
+)
+def test_simulate_with_a_bad_csv_names_the_row_and_column_and_exits_2(tmp_path, capsys, text, message):
+    model_path = _rc_file(tmp_path, "V")
+    (tmp_path / "bad.csv").write_text(text)
+    code, out, err = _cli(capsys, "simulate", model_path, "--data", f"m={tmp_path / 'bad.csv'}")
+    assert code == 2 and out == ""
+    assert message in err and "bad.csv" in err
+
+
+def test_simulate_with_data_refuses_a_missing_file_a_bad_option_and_a_taken_name(tmp_path, capsys):
+    model_path = _rc_file(tmp_path, "V")
+    code, _, err = _cli(capsys, "simulate", model_path, "--data", f"m={tmp_path / 'none.csv'}")
+    assert code == 2 and "none.csv" in err
+    code, _, err = _cli(capsys, "simulate", model_path, "--data", "m")
+    assert code == 2 and "NAME=FILE.csv" in err
+    (tmp_path / "ok.csv").write_text("t,v\n0,1\n")
+    code, _, err = _cli(capsys, "simulate", model_path, "--data", f"E={tmp_path / 'ok.csv'}")
+    assert code == 2 and "already the name of an element" in err

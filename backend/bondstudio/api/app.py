@@ -44,6 +44,7 @@ def _routers() -> list:
     from bondstudio.api.routers import (
         analyze,
         classroom,
+        datasets,
         elements,
         fits,
         library,
@@ -76,6 +77,7 @@ def _routers() -> list:
         linearize.router,
         sensitivity.router,
         runs.router,
+        datasets.router,
         fits.router,
     ]
 

@@ -83,11 +83,64 @@ def _parse_set(items: list[str]) -> dict[str, float]:
     return out
 
 
+class _BadData(Exception):
+    """A ``--data`` file that cannot be read as a data set: what to print, before exit 2."""
+
+    def __init__(self, where: str, diagnostics):
+        super().__init__(where)
+        self.where = where
+        self.diagnostics = diagnostics
+
+
+def _with_data(doc, items: list[str]):
+    """The document with each ``--data NAME=FILE.csv`` added, or replacing the data set of that
+    name (whose interpolation, outside rule and description it keeps: the measurements change,
+    not how the model reads them)."""
+    if not items:
+        return doc
+    from bondstudio.core.diagnostics import Diagnostic
+    from bondstudio.model import parse_document
+    from bondstudio.model.csvdata import parse_csv
+
+    data = doc.to_json_dict()
+    datasets = data.setdefault("datasets", {})
+    for item in items:
+        name, sep, file = item.partition("=")
+        name = name.strip()
+        if not sep or not name or not file:
+            raise _BadData(f"--data {item!r}", [Diagnostic("bad-option", "write --data NAME=FILE.csv")])
+        try:
+            text = Path(file).read_text(encoding="utf-8-sig")
+        except (OSError, UnicodeError) as exc:
+            reason = exc.strerror if isinstance(exc, OSError) else "not UTF-8 text"
+            raise _BadData(file, [Diagnostic("unreadable", f"{file}: {reason}")]) from None
+        try:
+            table = parse_csv(text, name, source=Path(file).name).model_dump(mode="json")
+        except ModelError as exc:
+            raise _BadData(file, exc.diagnostics) from None
+        old = datasets.get(name, {})
+        datasets[name] = {**table, **{k: old[k] for k in ("interpolation", "outside", "description") if k in old}}
+    try:
+        return parse_document(data)
+    except ModelError as exc:  # (a name that is an element's, say)
+        raise _BadData("--data", exc.diagnostics) from None
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from bondstudio.solving.simulate import simulate
 
     try:
         doc = _load(args.model)
+        doc = _with_data(doc, args.data)
+    except _BadData as exc:
+        print(f"{exc.where}: cannot read the data", file=sys.stderr)
+        _print_diagnostics(exc.diagnostics, sys.stderr)
+        return 2
+    except ModelError as exc:
+        print(f"{args.model}: cannot simulate", file=sys.stderr)
+        _print_diagnostics(exc.diagnostics, sys.stderr)
+        return 1
+    try:
         result = simulate(
             doc,
             parameters=_parse_set(args.set),
@@ -154,6 +207,14 @@ def build_parser() -> argparse.ArgumentParser:
     sim = sub.add_parser("simulate", help="simulate a model; CSV or JSON out, optional PNG plot")
     sim.add_argument("model")
     sim.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", help="override a parameter")
+    sim.add_argument(
+        "--data",
+        action="append",
+        default=[],
+        metavar="NAME=FILE.csv",
+        help="add a measured data set (or replace the model's of that name) from a CSV file; laws read its "
+        "columns as NAME.COLUMN",
+    )
     sim.add_argument("--t-end", type=float, default=None)
     sim.add_argument("--points", type=int, default=None)
     sim.add_argument(
@@ -181,6 +242,10 @@ def build_parser() -> argparse.ArgumentParser:
     from bondstudio.cli import linearize
 
     linearize.add_parser(sub, lambda args: linearize.cmd_linearize(args, _load, _parse_set, _print_diagnostics))
+
+    from bondstudio.cli import fit
+
+    fit.add_parser(sub, lambda args: fit.cmd_fit(args, _load, _parse_set, _print_diagnostics))
     return parser
 
 

@@ -34,10 +34,12 @@ _UNIT = re.compile(r"^(?P<name>.*?)\s*[\[(](?P<unit>[^\[\]()]*)[\])]\s*$")
 #: Seconds in one of each time unit a header may give.
 _TIME_UNITS = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "min": 60.0}
 _DELIMITERS = ",;\t"
+#: The code of a file refused for its length (an API answers it 413, the rest 422).
+TOO_MANY_ROWS = "too-many-rows"
 
 
-def _refuse(message: str, field: str = "csv", hint: str | None = None) -> ModelError:
-    return ModelError([Diagnostic("bad-csv", message, field=field, hint=hint)])
+def _refuse(message: str, field: str = "csv", hint: str | None = None, code: str = "bad-csv") -> ModelError:
+    return ModelError([Diagnostic(code, message, field=field, hint=hint)])
 
 
 def _shown(text: str, most: int = 40) -> str:
@@ -113,7 +115,9 @@ def parse_csv(
         raise _refuse("the file is empty: it needs a header row and at least one row of numbers")
     if len(lines) - 1 > max_rows:
         raise _refuse(
-            f"the file has {len(lines) - 1} rows of data, more than the limit of {max_rows}", hint="resample it"
+            f"the file has {len(lines) - 1} rows of data, more than the limit of {max_rows}",
+            hint="resample it more coarsely, or split it",
+            code=TOO_MANY_ROWS,
         )
     delimiter = _delimiter(lines[0])
     reader = csv.reader(lines, delimiter=delimiter, skipinitialspace=True)
@@ -182,4 +186,4 @@ def parse_csv(
         raise _refuse(f"the data are not a table: {exc.errors()[0]['msg']}") from None
 
 
-__all__ = ["MAX_COLUMNS", "MAX_ROWS", "parse_csv"]
+__all__ = ["MAX_COLUMNS", "MAX_ROWS", "TOO_MANY_ROWS", "parse_csv"]
