@@ -67,7 +67,7 @@ export interface RunEvent {
   element: string | null;
   relation: string;
   now: boolean;
-  kind: "switch" | "slide" | "leave";
+  kind: "switch" | "slide" | "leave" | "impact" | "rest";
 }
 
 /** What a run's stats say beside its series: its events (at most 1000 listed), how many there were, its warnings. */

@@ -59,6 +59,18 @@ describe("the marks of a time plot", () => {
     ]);
   });
 
+  it("ticks an end stop's impacts and bands its rest until the body leaves", () => {
+    const stop = (t: number, kind: RunEvent["kind"], now = true) => at(t, kind, now, "floor", "floor.q <= 0");
+    const events = [stop(0.4515, "impact"), stop(0.9031, "impact"), stop(1.3546, "impact"), stop(1.3546, "rest"), stop(2.0, "leave", false)];
+    const { ticks, bands } = eventMarks(events, frame, 2.5);
+    expect(ticks.map((k) => k.x)).toEqual([90.3, 180.62, 270.92].map((x) => expect.closeTo(x, 9)));
+    expect(bands.map((b) => [b.x0, b.x1, b.from.kind, b.to?.kind])).toEqual([[expect.closeTo(270.92, 9), 400, "rest", "leave"]]);
+    expect(eventText(events[0])).toBe("t = 0.4515 s · floor: floor.q <= 0 impact");
+    expect(eventText(events[3])).toBe("t = 1.355 s · floor: floor.q <= 0 at rest on the stop");
+    expect(bandText(bands[0])).toBe("held from t = 1.355 s to 2 s · floor: floor.q <= 0");
+    expect(runNotesOf({ events: [{ t: 1, relation: "floor.q <= 0", kind: "rest", now: true }] }).events[0].kind).toBe("rest");
+  });
+
   it("a leave with no slide before it makes no band", () => {
     expect(eventMarks([at(0.5, "leave", true)], frame, 2.5)).toEqual({ ticks: [], bands: [] });
   });

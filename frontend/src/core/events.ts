@@ -3,7 +3,8 @@
  * stats (a law's `where`, `step`, `sign`, `max`, comparisons flipping), read defensively (the
  * schema types stats as a plain dictionary), and the marks a time plot draws for them: a tick at
  * the plot's top edge for each switch, a band for each interval the state was held on a switch
- * (a "slide" until its "leave": a mass stuck by Coulomb friction), their tooltips as plain text
+ * (a "slide" until its "leave": a mass stuck by Coulomb friction; an end stop's "rest" until its
+ * "leave", its "impact"s being ticks), their tooltips as plain text
  * and the status line's count. No React here; ui/EventMarks.tsx draws the marks.
  */
 
@@ -12,10 +13,13 @@ import { shortTime } from "./stopping";
 
 export type { RunEvent, RunNotes };
 
-/** What an event is: a relation flipped, the state began sliding on its switch, or let go of it. */
+/**
+ * What an event is: a relation flipped, the state began sliding on its switch, or let go of it;
+ * an end stop's impact, or its body coming to rest on the stop (until it leaves).
+ */
 export type EventKind = RunEvent["kind"];
 
-const KINDS: readonly string[] = ["switch", "slide", "leave"];
+const KINDS: readonly string[] = ["switch", "slide", "leave", "impact", "rest"];
 
 function strings(v: unknown): string[] {
   return Array.isArray(v) ? v.filter((s): s is string => typeof s === "string") : [];
@@ -106,9 +110,9 @@ export function eventMarks(events: RunEvent[], frame: TimeFrame, end: number): {
   };
   for (const e of events) {
     const key = JSON.stringify([e.element, e.relation]);
-    if (e.kind === "switch") {
+    if (e.kind === "switch" || e.kind === "impact") {
       if (inside(e.t)) ticks.push({ x: timeToX(e.t, frame), event: e });
-    } else if (e.kind === "slide") {
+    } else if (e.kind === "slide" || e.kind === "rest") {
       if (!open.has(key)) open.set(key, e);
     } else {
       const from = open.get(key);
@@ -131,6 +135,8 @@ function whose(e: RunEvent): string {
 export function eventText(e: RunEvent): string {
   const at = `t = ${shortTime(e.t)} s · ${whose(e)}${e.relation}`;
   if (e.kind === "slide") return `${at} held (sliding on the switch)`;
+  if (e.kind === "impact") return `${at} impact`;
+  if (e.kind === "rest") return `${at} at rest on the stop`;
   if (e.kind === "leave") return `${at} let go → ${e.now}`;
   return `${at} → ${e.now}`;
 }
