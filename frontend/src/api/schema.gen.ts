@@ -53,6 +53,22 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/datasets/parse": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["parse_dataset"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/elements": {
         parameters: {
             query?: never;
@@ -64,6 +80,38 @@ export interface paths {
         put?: never;
         post?: never;
         delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/fits": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["start_fit"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/fits/{fit_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get: operations["get_fit"];
+        put?: never;
+        post?: never;
+        delete: operations["cancel_fit"];
         options?: never;
         head?: never;
         patch?: never;
@@ -688,6 +736,26 @@ export interface components {
              */
             time_unit: "s";
         };
+        DatasetParseRequest: {
+            csv: string;
+            /**
+             * @default linear
+             * @enum {string}
+             */
+            interpolation: "linear" | "hold";
+            name: string;
+            /**
+             * @default hold
+             * @enum {string}
+             */
+            outside: "hold" | "zero" | "refuse";
+            /** @default  */
+            source: string;
+            time?: string | null;
+            units?: {
+                [key: string]: string;
+            } | null;
+        };
         Definition: {
             latex: string;
             name: string;
@@ -769,6 +837,107 @@ export interface components {
         };
         ErrorBody: {
             detail: components["schemas"]["Problem"][];
+        };
+        FitCurves: {
+            measured: {
+                [key: string]: number[];
+            };
+            series: {
+                [key: string]: number[];
+            };
+            t: number[];
+        };
+        FitDataIn: {
+            dataset?: string | null;
+            series?: {
+                [key: string]: number[];
+            } | null;
+            t?: number[] | null;
+        };
+        FitMatchIn: {
+            column: string;
+            series: string;
+            /** @default 1 */
+            weight: number;
+        };
+        FitNote: {
+            /** @enum {string} */
+            kind: "no-effect" | "loose" | "correlated";
+            message: string;
+            parameters: string[];
+        };
+        FitParameterIn: {
+            log?: boolean | null;
+            max: number;
+            min: number;
+            parameter: string;
+            start?: number | null;
+        };
+        FitRequest: {
+            data: components["schemas"]["FitDataIn"];
+            fit: components["schemas"]["FitParameterIn"][];
+            match: components["schemas"]["FitMatchIn"][];
+            model: components["schemas"]["ModelDocument"];
+            parameters?: {
+                [key: string]: number;
+            };
+            settings?: components["schemas"]["FitSettingsIn"];
+            window?: components["schemas"]["FitWindowIn"];
+        };
+        FitResultOut: {
+            correlation: (number | null)[][];
+            cost: number;
+            curves: components["schemas"]["FitCurves"];
+            evaluations: number;
+            identifiability: components["schemas"]["FitNote"][];
+            iterations: number;
+            message: string;
+            parameters: {
+                [key: string]: number;
+            };
+            rms: {
+                [key: string]: number;
+            };
+            scales: {
+                [key: string]: "log" | "linear";
+            };
+            seconds: number;
+            std: {
+                [key: string]: number | null;
+            };
+            success: boolean;
+        } & {
+            [key: string]: unknown;
+        };
+        FitSettingsIn: {
+            atol?: number | null;
+            /** @default 200 */
+            max_evaluations: number;
+            max_step?: number | null;
+            method?: ("LSODA" | "Radau" | "BDF" | "RK45" | "DOP853" | "Euler" | "RK4" | "SymplecticEuler") | null;
+            rtol?: number | null;
+        };
+        FitStatus: {
+            best?: {
+                [key: string]: number;
+            } | null;
+            cost?: number | null;
+            created_at: string;
+            detail?: components["schemas"]["Problem"][] | null;
+            evaluations: number;
+            finished_at?: string | null;
+            id: string;
+            iteration: number;
+            progress: string;
+            result?: components["schemas"]["FitResultOut"] | null;
+            seconds?: number | null;
+            started_at?: string | null;
+            /** @enum {string} */
+            status: "queued" | "running" | "done" | "failed" | "cancelled";
+        };
+        FitWindowIn: {
+            t0?: number | null;
+            t1?: number | null;
         };
         Fix: {
             description: string;
@@ -1818,6 +1987,53 @@ export interface operations {
             };
         };
     };
+    parse_dataset: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["DatasetParseRequest"];
+            };
+        };
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["Dataset"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
     list_elements: {
         parameters: {
             query?: never;
@@ -1836,6 +2052,167 @@ export interface operations {
                 };
             };
             400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    start_fit: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["FitRequest"];
+            };
+        };
+        responses: {
+            202: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["FitStatus"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            429: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    get_fit: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                fit_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["FitStatus"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            404: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    cancel_fit: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                fit_id: string;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["FitStatus"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            404: {
                 headers: {
                     [name: string]: unknown;
                 };
