@@ -209,7 +209,7 @@ class Drawing:
         side = int(frames.side[max(self.frame, 0)])
         hit = api.add_frame(f"{base}/hit", show_axes=False, visible=side != 0)
         api.add_line_segments(f"{base}/hit/ring", points=_segments(ring), colors=STOP_COLOR, thickness=0.0018)
-        api.add_icosphere(f"{base}/hit/ball", radius=0.45 * r, color=STOP_COLOR, opacity=0.45, position=center)
+        api.add_icosphere(f"{base}/hit/ball", radius=0.85 * r, color=STOP_COLOR, opacity=0.35, position=center)
         self._stop_labels[stop.id] = api.add_label(
             f"{base}/hit/label",
             text=_stop_text(stop, side),
