@@ -37,23 +37,23 @@ export function progressUrl(path: string, location: Pick<Location, "protocol" | 
 /**
  * Follow a study: every progress message goes to `onMessage` until the finished one. Without a
  * WebSocket (or if it drops before the end) the study is polled instead. Returns a function that
- * stops following.
+ * stops following. `get` reads the study when polling (a Monte Carlo study is read under its own route).
  */
-export function followStudy(study: StudyStatus, onMessage: (m: ProgressMessage<StudyResult>) => void, pollMs = 400): () => void {
+export function followStudy<R = StudyResult>(study: Pick<StudyStatus, "id" | "progress">, onMessage: (m: ProgressMessage<R>) => void, pollMs = 400, get: (id: string) => Promise<unknown> = studiesApi.get): () => void {
   let stopped = false;
   let finished = false;
   let timer: ReturnType<typeof setTimeout> | null = null;
   let ws: WebSocket | null = null;
-  const deliver = (m: ProgressMessage<StudyResult>) => {
+  const deliver = (m: ProgressMessage<R>) => {
     if (stopped) return;
     if (m.type === "finished" || m.type === "error" || ["done", "failed", "cancelled"].includes(m.status ?? "")) finished = true;
     onMessage(m);
   };
   const poll = () => {
     if (stopped || finished) return;
-    studiesApi.get(study.id).then(
+    get(study.id).then(
       (s) => {
-        deliver(s as ProgressMessage<StudyResult>);
+        deliver(s as ProgressMessage<R>);
         if (!finished) timer = setTimeout(poll, pollMs);
       },
       () => !stopped && (timer = setTimeout(poll, pollMs * 2)),
@@ -64,7 +64,7 @@ export function followStudy(study: StudyStatus, onMessage: (m: ProgressMessage<S
     ws = new WebSocket(progressUrl(study.progress));
     ws.onmessage = (e) => {
       try {
-        deliver(JSON.parse(String(e.data)) as ProgressMessage<StudyResult>);
+        deliver(JSON.parse(String(e.data)) as ProgressMessage<R>);
       } catch {
         /* not a message of ours */
       }
