@@ -2,16 +2,18 @@ import { memo, useState, type ReactNode } from "react";
 import type { EditorStore } from "../core/store";
 import { FrequencyPanel } from "./FrequencyPanel";
 import { PowerView } from "./PowerView";
+import { SensitivityPanel } from "./SensitivityPanel";
 import { StudyPanel } from "./StudyPanel";
 import "./power-study.css";
 
-export type BottomTab = "plots" | "power" | "frequency" | "study";
+export type BottomTab = "plots" | "power" | "frequency" | "study" | "sensitivity";
 
 const TABS: [BottomTab, string, string][] = [
   ["plots", "Plots", "The result's signals over time"],
   ["power", "Power", "Power transactions and the energy balance of a run"],
   ["frequency", "Frequency", "The model linearised: Bode plot, poles and zeros, modes"],
   ["study", "Study", "A parameter study: one or two parameters over a grid, one measure"],
+  ["sensitivity", "Sensitivity", "Which parameter moves which output, and when; Monte Carlo bands of drawn parameters"],
 ];
 
 /**
@@ -22,9 +24,11 @@ const TABS: [BottomTab, string, string][] = [
 export const BottomTabs = memo(function BottomTabs({ store, plots }: { store: EditorStore; plots: ReactNode }) {
   const [tab, setTab] = useState<BottomTab>("plots");
   const [studyOpened, setStudyOpened] = useState(false);
+  const [sensitivityOpened, setSensitivityOpened] = useState(false); // kept mounted: a Monte Carlo runs on while another tab is shown
   const choose = (t: BottomTab) => {
     setTab(t);
     if (t === "study") setStudyOpened(true);
+    if (t === "sensitivity") setSensitivityOpened(true);
   };
   return (
     <div className="bs-bottom-tabs" data-testid="bottom-tabs" data-tab={tab}>
@@ -46,6 +50,11 @@ export const BottomTabs = memo(function BottomTabs({ store, plots }: { store: Ed
       {tab === "frequency" && (
         <div className="bs-tab-page">
           <FrequencyPanel store={store} />
+        </div>
+      )}
+      {sensitivityOpened && (
+        <div className="bs-tab-page" hidden={tab !== "sensitivity"}>
+          <SensitivityPanel store={store} />
         </div>
       )}
       {studyOpened && (
