@@ -140,6 +140,15 @@ def test_a_ball_without_restitution_sticks_at_its_first_impact():
     np.testing.assert_allclose(r["b3.e"][after], -M * G, rtol=1e-12)
 
 
+def test_a_ball_starting_on_the_floor_rests_there_from_the_start():
+    doc = ball(0.5)
+    doc.elements[3].initial = 0.0
+    r = bs.simulate(doc, **TIGHT)
+    assert kinds(r) == ["rest"] and r.stats["events"][0]["t"] == 0.0
+    assert np.max(np.abs(r["floor.q"])) < 1e-12 and np.max(np.abs(r["ball.p"])) < 1e-12
+    np.testing.assert_allclose(r["b3.e"][1:], -M * G, rtol=1e-12)
+
+
 def test_a_resting_body_leaves_when_the_force_on_it_turns_round():
     """Gravity and a lift that grows past the weight: the ball rests from its first impact (e = 0)
     until the lift exceeds m g at t = 2 s, then rises with the net force (t - 2) m g / 2."""

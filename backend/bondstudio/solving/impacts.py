@@ -162,10 +162,13 @@ class Stops:
         """For each resting limit, how hard its effort pushes the flow away from the limit
         (negative: it would have to pull)."""
         u, free, responses = self._constraint(t, x, self.resting)
-        return [
+        pushes = [
             self.limits[k].outward * float(uk) * self._along(t, x, k, responses[i])
             for i, (k, uk) in enumerate(zip(self.resting, u))
         ]
+        for k, uk in zip(self.resting, u):  # (what a held relation reads of the efforts meanwhile)
+            self.inputs[self.limits[k].stop] = float(uk)
+        return pushes
 
     # -- the loop's side --------------------------------------------------------------------------
     def start(self, x: np.ndarray, out: Trajectory) -> np.ndarray:
@@ -174,8 +177,11 @@ class Stops:
             gap = limit.gap(x)
             if gap < 0.0:
                 raise ModelError([_beyond(limit, float(x[limit.state]))])
-            if gap == 0.0 and limit.outward * self.flow(0.0, x, k) <= 0.0:
+            moving = limit.outward * self.flow(0.0, x, k) if gap == 0.0 else 0.0
+            if gap == 0.0 and moving < 0.0:
                 x = self._impact(Hit("impact", k, 0.0, x), out)
+            elif gap == 0.0 and moving == 0.0:  # at rest on it: held there while pressed onto it
+                x = self._rest(k, 0.0, x, out)
         return x
 
     def watch(self, dense: Callable[[], Any], t_old: float, t_new: float, x_new: np.ndarray) -> Hit | None:
