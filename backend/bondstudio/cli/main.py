@@ -243,6 +243,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     linearize.add_parser(sub, lambda args: linearize.cmd_linearize(args, _load, _parse_set, _print_diagnostics))
 
+    from bondstudio.cli import sensitivity
+
+    sensitivity.add_parser(sub, lambda args: sensitivity.cmd_sensitivity(args, _load, _parse_set, _print_diagnostics))
+
     from bondstudio.cli import fit
 
     fit.add_parser(sub, lambda args: fit.cmd_fit(args, _load, _parse_set, _print_diagnostics))
