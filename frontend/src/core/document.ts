@@ -104,6 +104,27 @@ export interface Submodel {
   ports?: Record<string, SubmodelPort>;
 }
 
+/** One measured column of a data set: its unit and one value per sample time. */
+export interface DataColumn {
+  unit?: string;
+  description?: string;
+  values: number[];
+}
+
+/**
+ * A named table of measurements (backend/bondstudio/model/datasets.py): strictly increasing
+ * times in s and columns of the same length; core/datasets.ts reads and edits them.
+ */
+export interface Dataset {
+  description?: string;
+  source?: string;
+  time: number[];
+  time_unit?: "s";
+  columns: Record<string, DataColumn>;
+  interpolation?: "linear" | "hold";
+  outside?: "hold" | "zero" | "refuse";
+}
+
 /** Editor-only data; the engine never reads it. `elements` holds canvas positions by element id. */
 export interface Layout {
   elements?: Record<string, Point>;
@@ -136,6 +157,8 @@ export interface ModelDocument {
   modules?: Record<string, Submodel>;
   /** What the 3D view shows; never read by the engine. */
   scene?: Record<string, unknown> | null;
+  /** Measured data sets by name (core/datasets.ts); laws read a column as NAME.COLUMN. */
+  datasets?: Record<string, Dataset>;
 }
 
 export const FORMAT = "bondstudio-model";

@@ -3,7 +3,8 @@
  *
  * A document is treated as a set of records, each with a key: `element:ID`, `bond:ID`,
  * `parameter:NAME`, `output:NAME`, `position:ID` (canvas position), `field:NAME` (name,
- * description, simulation, observers, plots) and `layout:KEY` (other editor-only data).
+ * description, simulation, observers, plots, modules, scene, datasets) and `layout:KEY` (other
+ * editor-only data).
  * A diff maps keys to the record's value before and after, and for ordered records their index,
  * so that undoing a deletion puts the record back where it was.
  *
@@ -30,7 +31,7 @@ export interface HistoryEntry {
 
 type Entries = [string, unknown][];
 
-const FIELDS = ["name", "description", "simulation", "observers", "plots", "modules", "scene"] as const;
+const FIELDS = ["name", "description", "simulation", "observers", "plots", "modules", "scene", "datasets"] as const;
 
 interface Collection {
   prefix: string;

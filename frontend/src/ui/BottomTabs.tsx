@@ -1,12 +1,14 @@
 import { memo, useState, type ReactNode } from "react";
 import type { EditorStore } from "../core/store";
+import { DataPanel } from "./DataPanel";
+import { FitPanel } from "./FitPanel";
 import { FrequencyPanel } from "./FrequencyPanel";
 import { PowerView } from "./PowerView";
 import { SensitivityPanel } from "./SensitivityPanel";
 import { StudyPanel } from "./StudyPanel";
 import "./power-study.css";
 
-export type BottomTab = "plots" | "power" | "frequency" | "study" | "sensitivity";
+export type BottomTab = "plots" | "power" | "frequency" | "study" | "data" | "fit" | "sensitivity";
 
 const TABS: [BottomTab, string, string][] = [
   ["plots", "Plots", "The result's signals over time"],
@@ -14,6 +16,8 @@ const TABS: [BottomTab, string, string][] = [
   ["frequency", "Frequency", "The model linearised: Bode plot, poles and zeros, modes"],
   ["study", "Study", "A parameter study: one or two parameters over a grid, one measure"],
   ["sensitivity", "Sensitivity", "Which parameter moves which output, and when; Monte Carlo bands of drawn parameters"],
+  ["data", "Data", "Measured data: upload or paste a CSV, plot its columns over the simulated signals"],
+  ["fit", "Fit", "Fit parameters to measured data: the cost falling live, the fitted values ± std"],
 ];
 
 /**
@@ -24,10 +28,12 @@ const TABS: [BottomTab, string, string][] = [
 export const BottomTabs = memo(function BottomTabs({ store, plots }: { store: EditorStore; plots: ReactNode }) {
   const [tab, setTab] = useState<BottomTab>("plots");
   const [studyOpened, setStudyOpened] = useState(false);
+  const [fitOpened, setFitOpened] = useState(false);
   const [sensitivityOpened, setSensitivityOpened] = useState(false); // kept mounted: a Monte Carlo runs on while another tab is shown
   const choose = (t: BottomTab) => {
     setTab(t);
     if (t === "study") setStudyOpened(true);
+    if (t === "data" || t === "fit") setFitOpened(true);
     if (t === "sensitivity") setSensitivityOpened(true);
   };
   return (
@@ -61,6 +67,17 @@ export const BottomTabs = memo(function BottomTabs({ store, plots }: { store: Ed
         <div className="bs-tab-page" hidden={tab !== "study"}>
           <StudyPanel store={store} />
         </div>
+      )}
+      {/* Measured data and fits stay mounted once opened: a pasted file and a running fit are kept. */}
+      {(tab === "data" || tab === "fit" || fitOpened) && (
+        <>
+          <div className="bs-tab-page" hidden={tab !== "data"}>
+            <DataPanel store={store} />
+          </div>
+          <div className="bs-tab-page" hidden={tab !== "fit"}>
+            <FitPanel store={store} />
+          </div>
+        </>
       )}
     </div>
   );

@@ -15,8 +15,13 @@ import { canStop, runStatusText } from "../core/stopping";
 import { StopButton } from "./StopButton";
 import { EventMarks, type PlotFrame } from "./EventMarks";
 import { eventCountText } from "../core/events";
+import { alignOverlay, datasetsOf, measuredSeries, measuredSignals, residual, rms, type Dataset, type MeasuredSeries } from "../core/datasets";
+import "./fitting.css";
 
 const COLOURS = ["#1f4e9c", "#d0021b", "#2a9d3a", "#c25e00", "#7b2cbf", "#0096c7", "#6b4226", "#e0218a"];
+/** Measured columns are points in colours of their own (not the simulated lines' palette). */
+const MEASURED_COLOURS = ["#e07b00", "#00897b", "#8e24aa", "#5d4037"];
+const NO_DATASETS: Map<string, Dataset> = new Map();
 const SYNC_KEY = "bondstudio-time";
 /** The smallest plot area a filling chart keeps (below it, its panel scrolls). */
 const MIN_FILL_HEIGHT = 80;
@@ -49,6 +54,7 @@ export function ChartView({
   height = 200,
   testid,
   info,
+  datasets = NO_DATASETS,
 }: {
   plot: Plot;
   result: SimulationResult;
@@ -61,6 +67,8 @@ export function ChartView({
   testid?: string;
   /** The series named for people, with their units (legend, Y axis); by default their names. */
   info?: Record<string, SeriesInfo>;
+  /** The model's data sets: a plot's `NAME.COLUMN` signals are drawn from them over the result. */
+  datasets?: Map<string, Dataset>;
 }) {
   const host = useRef<HTMLDivElement>(null);
   const chart = useRef<uPlot | null>(null);
@@ -68,10 +76,15 @@ export function ChartView({
   // The chart's plot area (uPlot's over layer) and its window, for the run's event marks.
   const [area, setArea] = useState<{ over: HTMLElement; frame: PlotFrame } | null>(null);
   const signals = plot.signals.filter((s) => seriesOf(result, s));
+  const overlay = plot.signals.filter((s) => !seriesOf(result, s)).map((s) => measuredSeries(datasets, s)).filter((m): m is MeasuredSeries => m !== undefined);
+  const overlayTitles = overlay.map((m) => `${m.signal}${m.unit ? ` [${m.unit}]` : ""} (measured)`);
+  // One x for both (uPlot draws every series on it): the result's times and the data's, merged.
+  const dataOf = (): uPlot.AlignedData =>
+    (overlay.length ? alignOverlay(result.t, signals.map((s) => seriesOf(result, s) ?? []), overlay) : [result.t, ...signals.map((s) => seriesOf(result, s) ?? [])]) as uPlot.AlignedData;
   const about = (s: string): SeriesInfo => info?.[s] ?? { name: s, label: s, quantity: "", unit: null };
   const titles = signals.map((s) => seriesTitle(about(s)));
   const yLabel = info ? axisLabel(signals.map(about)) : "";
-  const key = [...signals, "|", ...titles, yLabel].join("|");
+  const key = [...signals, "|", ...titles, yLabel, "|", ...overlayTitles].join("|");
   const checksum = useMemo(() => {
     let s = 0;
     for (const name of signals) for (const v of seriesOf(result, name) ?? []) s += Math.abs(v ?? 0);
@@ -115,7 +128,11 @@ export function ChartView({
       ],
       series: [
         { label: "t", value: (_u: uPlot, v: number | null) => legendValue(v) },
-        ...titles.map((title, i) => ({ label: title, stroke: COLOURS[i % COLOURS.length], width: 2, value: (_u: uPlot, v: number | null) => legendValue(v) })),
+        ...titles.map((title, i) => ({ label: title, stroke: COLOURS[i % COLOURS.length], width: 2, spanGaps: overlay.length > 0, value: (_u: uPlot, v: number | null) => legendValue(v) })),
+        ...overlayTitles.map((title, i) => {
+          const colour = MEASURED_COLOURS[i % MEASURED_COLOURS.length];
+          return { label: title, stroke: colour, width: 1, dash: [4, 3], paths: () => null, points: { show: true, size: 6, width: 1.5, stroke: colour, fill: "#fff" }, value: (_u: uPlot, v: number | null) => legendValue(v) };
+        }),
       ],
       hooks: {
         setScale: [(u: uPlot, scale: string) => scale === "x" && frameOf(u)],
@@ -129,7 +146,7 @@ export function ChartView({
         ],
       },
     };
-    const data: uPlot.AlignedData = [result.t, ...signals.map((s) => seriesOf(result, s) ?? [])];
+    const data = dataOf();
     chart.current?.destroy();
     chart.current = new uPlot(opts, data, el);
     frameOf(chart.current);
@@ -147,8 +164,8 @@ export function ChartView({
   }, [key]); // eslint-disable-line react-hooks/exhaustive-deps
 
   useEffect(() => {
-    chart.current?.setData([result.t, ...signals.map((s) => seriesOf(result, s) ?? [])]);
-  }, [result]); // eslint-disable-line react-hooks/exhaustive-deps
+    chart.current?.setData(dataOf());
+  }, [result, datasets]); // eslint-disable-line react-hooks/exhaustive-deps
 
   // The 3D view plays: its time moves the cursor.
   useEffect(() => {
@@ -159,9 +176,9 @@ export function ChartView({
     moving.current = false;
   }, [viewerTime]);
 
-  const missing = plot.signals.filter((s) => !seriesOf(result, s));
+  const missing = plot.signals.filter((s) => !seriesOf(result, s) && !overlay.some((m) => m.signal === s));
   return (
-    <div className={`bs-chart${height === "fill" ? " fill" : ""}`} data-testid={testid ?? `chart-${index}`} data-signals={signals.join(",")} data-seq={seq} data-checksum={checksum} data-y-label={yLabel} data-titles={JSON.stringify(titles)}>
+    <div className={`bs-chart${height === "fill" ? " fill" : ""}`} data-testid={testid ?? `chart-${index}`} data-signals={signals.join(",")} data-measured={overlay.map((m) => m.signal).join(",")} data-measured-points={overlay.reduce((n, m) => n + m.t.length, 0)} data-seq={seq} data-checksum={checksum} data-y-label={yLabel} data-titles={JSON.stringify(titles)}>
       <div ref={host} className="bs-chart-host" />
       {area && result.events && result.events.length > 0 && createPortal(<EventMarks events={result.events} frame={area.frame} end={result.t[result.t.length - 1] ?? area.frame.max} />, area.over)}
       {missing.length > 0 && <p className="bs-muted">Not in the result: {missing.join(", ")}</p>}
@@ -216,9 +233,10 @@ function XPicker({ value, names, info, onChange, index }: { value: string; names
   );
 }
 
-function SeriesPicker({ plot, names, onChange, index, info }: { plot: Plot; names: string[]; onChange: (p: Plot) => void; index: number; info: Record<string, SeriesInfo> }) {
+function SeriesPicker({ plot, names, measured = [], onChange, index, info }: { plot: Plot; names: string[]; measured?: string[]; onChange: (p: Plot) => void; index: number; info: Record<string, SeriesInfo> }) {
   const [open, setOpen] = useState(false);
-  const groups = open ? seriesGroups(names) : [];
+  // The model's measured columns (NAME.COLUMN) come last, as a group of their own.
+  const groups: [string, string[]][] = open ? [...seriesGroups(names.filter((n) => !measured.includes(n))), ...(measured.length ? [["Measured", measured] as [string, string[]]] : [])] : [];
   const chosen = new Set(plot.signals);
   return (
     <details className="bs-signal-picker" data-testid={`signals-${index}`} onToggle={(e) => setOpen((e.target as HTMLDetailsElement).open)}>
@@ -251,6 +269,80 @@ function SeriesPicker({ plot, names, onChange, index, info }: { plot: Plot; name
         ))}
       </div>}
     </details>
+  );
+}
+
+/**
+ * A measured column's residual: the simulated series read at the measured times (straight lines
+ * between its samples) minus the measurement, on the plots' time cursor.
+ */
+function ResidualView({ result, measured, series, index }: { result: SimulationResult; measured: MeasuredSeries; series: string; index: number }) {
+  const host = useRef<HTMLDivElement>(null);
+  const values = useMemo(() => residual(result.t, seriesOf(result, series) ?? [], measured), [result, series, measured]);
+  useEffect(() => {
+    const el = host.current;
+    if (!el) return;
+    const font = "13px system-ui";
+    const u = new uPlot(
+      {
+        width: Math.max(200, el.clientWidth),
+        height: 130,
+        cursor: { sync: { key: SYNC_KEY, setSeries: false } },
+        legend: { show: true },
+        scales: { x: { time: false } },
+        axes: [
+          { size: 30, font },
+          { size: 78, font, values: (_u: uPlot, splits: number[]) => splits.map(tick), label: measured.unit ? `residual (${measured.unit})` : "residual", labelSize: 20, labelFont: `bold ${font}` },
+        ],
+        series: [
+          { label: "t", value: (_u: uPlot, v: number | null) => legendValue(v) },
+          { label: `${series} − ${measured.signal}`, stroke: MEASURED_COLOURS[0], width: 1, points: { show: true, size: 4 }, value: (_u: uPlot, v: number | null) => legendValue(v) },
+        ],
+      },
+      [measured.t, values] as uPlot.AlignedData,
+      el,
+    );
+    const ro = new ResizeObserver(() => el.clientWidth > 0 && u.setSize({ width: el.clientWidth, height: 130 }));
+    ro.observe(el);
+    return () => {
+      ro.disconnect();
+      u.destroy();
+    };
+  }, [values, measured, series]);
+  const r = rms(values);
+  return (
+    <div className="bs-chart bs-residual" data-testid={`residual-${index}`} data-measured={measured.signal} data-series={series} data-rms={r ?? ""} data-values={JSON.stringify(values)}>
+      <div ref={host} className="bs-chart-host" />
+    </div>
+  );
+}
+
+/** Which simulated series a plot's measured column is compared with (its residual), or none. */
+function ComparePicker({ measured, names, value, onChange, index }: { measured: string[]; names: string[]; value: { measured: string; series: string } | undefined; onChange: (v: { measured: string; series: string } | undefined) => void; index: number }) {
+  const m = value && measured.includes(value.measured) ? value.measured : measured[0];
+  return (
+    <label className="bs-compare bs-muted" title="The residual: the simulated series at the measured times minus the measurement">
+      residual:{" "}
+      {measured.length > 1 && (
+        <select data-testid={`compare-measured-${index}`} value={m} onChange={(e) => onChange(value ? { ...value, measured: e.target.value } : undefined)}>
+          {measured.map((n) => (
+            <option key={n} value={n}>
+              {n}
+            </option>
+          ))}
+        </select>
+      )}
+      {measured.length === 1 && <span>{m} </span>}
+      vs{" "}
+      <select data-testid={`compare-${index}`} value={value?.series ?? ""} onChange={(e) => onChange(e.target.value ? { measured: m, series: e.target.value } : undefined)}>
+        <option value="">none</option>
+        {names.map((n) => (
+          <option key={n} value={n}>
+            {n}
+          </option>
+        ))}
+      </select>
+    </label>
   );
 }
 
@@ -292,7 +384,7 @@ function RunWarnings({ warnings, store }: { warnings: Diagnostic[]; store: Edito
  * (presenter mode) they share out the height of their panel, in columns when it is wide.
  */
 export const Plots = memo(function Plots({ store, onRun, onStop, fill = false }: { store: EditorStore; onRun: () => Promise<void>; onStop?: () => void; fill?: boolean }) {
-  const { plotsOfDoc, name, empty, elements, bonds, observers, outputs, domain, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, seriesNames, stale, studyInFlight } = useEditorSelector(store, (s) => ({
+  const { plotsOfDoc, datasetsOfDoc, name, empty, elements, bonds, observers, outputs, domain, result, simulationStatus, simulationError, cursorTime, cursorSource, lastLatencyMs, seriesNames, stale, studyInFlight } = useEditorSelector(store, (s) => ({
     plotsOfDoc: s.doc.plots,
     name: s.doc.name,
     elements: s.doc.elements,
@@ -310,6 +402,7 @@ export const Plots = memo(function Plots({ store, onRun, onStop, fill = false }:
     seriesNames: s.seriesNames,
     stale: s.result !== null && s.resultKey !== null && s.resultKey !== resultKey(s.doc),
     studyInFlight: s.studyInFlight ?? null,
+    datasetsOfDoc: s.doc.datasets,
   }));
   const runButton = useRef<HTMLButtonElement>(null);
   const stoppable = onStop !== undefined && canStop({ simulating: simulationStatus === "pending", study: studyInFlight });
@@ -325,11 +418,15 @@ export const Plots = memo(function Plots({ store, onRun, onStop, fill = false }:
   useEffect(() => setSeq((s) => s + 1), [result]);
   const plots = doc.plots.length > 0 ? doc.plots : result ? defaultPlots(result) : [];
   const editPlots = (next: Plot[]) => store.apply("Change plots", (d) => setPlots(d, next));
+  const datasets = useMemo(() => datasetsOf({ datasets: datasetsOfDoc }), [datasetsOfDoc]);
+  const measured = useMemo(() => measuredSignals({ datasets: datasetsOfDoc }), [datasetsOfDoc]);
   const setPlot = (i: number, p: Plot) => {
     editPlots(plots.map((q, j) => (j === i ? p : q)));
-    // A signal that the last (partial) result lacks needs a full run.
-    if (result && p.signals.some((s) => !seriesOf(result, s))) void onRun();
+    // A signal that the last (partial) result lacks needs a full run (a measured column does not).
+    if (result && p.signals.some((s) => !seriesOf(result, s) && !measured.includes(s))) void onRun();
   };
+  // Each plot's residual (by index): a measured column against a simulated series. The editor's view only.
+  const [compareOf, setCompareOf] = useState<Record<number, { measured: string; series: string } | undefined>>({});
   const hostRef = useRef<HTMLDivElement>(null);
   // Each plot's x (by index): "t", or a series for an X-Y plot. The editor's view only.
   const [xOf, setXOf] = useState<Record<number, string>>({});
@@ -443,16 +540,24 @@ export const Plots = memo(function Plots({ store, onRun, onStop, fill = false }:
             <div className="bs-plot-head">
               <strong>{p.title}</strong>
               {p.figure && <span className="bs-muted"> ({p.figure})</span>}
-              <SeriesPicker plot={p} names={names.length ? names : p.signals} index={i} info={info} onChange={(q) => setPlot(i, q)} />
+              <SeriesPicker plot={p} names={names.length ? names : p.signals} measured={measured} index={i} info={info} onChange={(q) => setPlot(i, q)} />
+              {result && p.signals.some((s) => measured.includes(s)) && (
+                <ComparePicker measured={p.signals.filter((s) => measured.includes(s))} names={names} value={compareOf[i]} index={i} onChange={(v) => setCompareOf({ ...compareOf, [i]: v })} />
+              )}
               {result && <XPicker value={xOf[i] ?? "t"} names={names} info={info} index={i} onChange={(x) => setXOf({ ...xOf, [i]: x })} />}
               <button type="button" className="bs-link" onClick={() => editPlots(plots.filter((_, j) => j !== i))}>
                 remove
               </button>
             </div>
             {result && (xOf[i] ?? "t") !== "t" && seriesOf(result, xOf[i]) && <XyView plot={p} result={result} x={xOf[i]} info={info} index={i} />}
-            {result && ((xOf[i] ?? "t") === "t" || !seriesOf(result, xOf[i])) && <ChartView plot={p} result={result} index={i} seq={seq} info={info} height={fill ? "fill" : undefined} viewerTime={cursorSource === "viewer" ? cursorTime : null} onCursor={(t) => {
+            {result && ((xOf[i] ?? "t") === "t" || !seriesOf(result, xOf[i])) && <ChartView plot={p} result={result} index={i} seq={seq} info={info} datasets={datasets} height={fill ? "fill" : undefined} viewerTime={cursorSource === "viewer" ? cursorTime : null} onCursor={(t) => {
                   if (t !== null && t !== store.getState().cursorTime) store.set({ cursorTime: t, cursorSource: "plot" });
                 }} />}
+            {result && (() => {
+              const c = compareOf[i];
+              const m = c && p.signals.includes(c.measured) ? measuredSeries(datasets, c.measured) : undefined;
+              return c && m && seriesOf(result, c.series) ? <ResidualView result={result} measured={m} series={c.series} index={i} /> : null;
+            })()}
           </div>
         ))}
       </div>
