@@ -31,9 +31,10 @@ import math
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
+from scipy.optimize import brentq
 
 from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
@@ -458,9 +459,9 @@ def _check(element: str, index: int, given: dict[str, float]) -> None:
 
 
 def _root(f: Callable[[float], float], a: float, b: float) -> float:
-    from scipy.optimize import brentq
-
-    return float(brentq(f, a, b, xtol=4 * _EPS * max(1.0, abs(b)), rtol=np.float64(4 * _EPS)))  # type: ignore[arg-type]
+    """Where ``f`` changes sign in ``[a, b]``, to a few ulps of t (Brent's method)."""
+    root = brentq(f, a, b, xtol=4 * _EPS * max(1.0, abs(b)), rtol=np.float64(4 * _EPS))
+    return float(cast(float, root))
 
 
 def _beyond(limit: Limit, q: float) -> Diagnostic:
