@@ -338,3 +338,16 @@ def test_simulate_with_data_refuses_a_missing_file_a_bad_option_and_a_taken_name
     (tmp_path / "ok.csv").write_text("t,v\n0,1\n")
     code, _, err = _cli(capsys, "simulate", model_path, "--data", f"E={tmp_path / 'ok.csv'}")
     assert code == 2 and "already the name of an element" in err
+
+
+def test_a_changed_sample_is_another_analysis_and_the_same_samples_the_same():
+    """The samples are compiled into the right-hand side, so they are part of the analysis's
+    key (as a digest of the numbers); the same numbers again reuse the analysis."""
+    wave = square_wave()
+    first = analyze(rc("wave.u", wave))
+    assert analyze(rc("wave.u", copy.deepcopy(wave))) is first
+    wave["wave"]["columns"]["u"]["values"][3] = 1.5
+    changed = analyze(rc("wave.u", wave))
+    assert changed is not first
+    assert changed.system.tables["data:wave.u"].values[3] == 1.5
+    assert first.system.tables["data:wave.u"].values[3] == 2.0

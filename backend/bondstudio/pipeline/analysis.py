@@ -19,8 +19,11 @@ from collections import OrderedDict
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from bondstudio.core.budget import checkpoint
 from bondstudio.core.diagnostics import Diagnostic, ModelError
+from bondstudio.model.datasets import Dataset
 from bondstudio.model.document import ModelDocument
 from bondstudio.pipeline.causality import CausalGraph, assign_causality
 from bondstudio.pipeline.compiler import CompiledSystem, compile_system
@@ -101,8 +104,12 @@ _LOCK = threading.Lock()
 
 
 def topology_key(doc: ModelDocument) -> str:
-    """A hash of everything the equations depend on: not parameter numbers, layout or text."""
-    data = doc.to_json_dict()
+    """A hash of everything the equations depend on: not parameter numbers, layout or text.
+
+    Data sets count (their samples are bound into the compiled code) by a digest of their
+    numbers: printed as JSON, 200,000 of them took 0.3 s a slider pull."""
+    data = doc.model_dump(mode="json", by_alias=True, exclude_none=True, exclude={"datasets"})
+    data["datasets"] = {name: _digest(dataset) for name, dataset in doc.datasets.items()}
     for key in ("name", "description", "layout", "plots", "simulation", "domain"):
         data.pop(key, None)
     # a parameter's number stays out (a slider pull re-uses the analysis), its expression does
@@ -114,6 +121,16 @@ def topology_key(doc: ModelDocument) -> str:
         el.pop("description", None)  # labels stay: they name junction symbols in the equations
     text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _digest(dataset: Dataset) -> str:
+    """A data set's samples and rules, hashed as binary floats."""
+    h = hashlib.sha256(f"{dataset.interpolation}:{dataset.outside}:".encode())
+    h.update(np.asarray(dataset.time, dtype=float).tobytes())
+    for column, values in dataset.columns.items():
+        h.update(f":{column}:".encode())
+        h.update(np.asarray(values.values, dtype=float).tobytes())
+    return h.hexdigest()
 
 
 def analyze(doc: ModelDocument, use_cache: bool = True, energy: bool = False) -> Analysis:
