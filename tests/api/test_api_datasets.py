@@ -197,3 +197,11 @@ def test_a_data_set_with_a_bad_value_is_refused_naming_it(client, oscillator):
     doc["datasets"]["force"]["time"][2] = doc["datasets"]["force"]["time"][1]
     p = assert_problem(client.post("/api/simulate", json={"model": doc}), 422, field="model.datasets.force")
     assert "time[2]" in p["message"] and "is not after" in p["message"]
+
+
+def test_the_power_view_and_the_equations_of_a_data_driven_model(client, oscillator):
+    doc = sampled_force(oscillator, h=0.01)
+    power = client.post("/api/power", json={"model": doc})
+    assert power.status_code == 200, power.text
+    analysis = client.post("/api/analyze", json={"model": doc}).json()
+    assert any(r"\mathrm{force.F}(t)" in eq["latex"] for eq in analysis["equations"])

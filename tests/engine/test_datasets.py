@@ -351,3 +351,14 @@ def test_a_changed_sample_is_another_analysis_and_the_same_samples_the_same():
     assert changed is not first
     assert changed.system.tables["data:wave.u"].values[3] == 1.5
     assert first.system.tables["data:wave.u"].values[3] == 2.0
+
+
+def test_a_linearisation_reads_a_measured_column_as_a_known_signal():
+    """At its operating point a column is the value it has there, not an input: the string tube
+    driven by its sampled torque linearises to the same A and B as with the expression."""
+    from bondstudio.analyses.linearize import linearize
+
+    written = linearize(bs.parse_document(paper_data("string_tube_like")))
+    measured = linearize(bs.parse_document(_string_tube_with_measured_torque(1e-3)))
+    np.testing.assert_array_equal(np.asarray(measured.A), np.asarray(written.A))
+    np.testing.assert_array_equal(np.asarray(measured.B), np.asarray(written.B))

@@ -513,6 +513,8 @@ class _Point:
         out.update({"par:" + n: v for n, v in zip(self.names, self.parameters(u))})
         out.update({st.key: float(v) for st, v in zip(self.system.states, x)})
         out.update({key: 0.0 for key in self.compiled.inputs})  # (end stops free: a limit is an event)
+        # a measured column is a known signal at the operating point (its value at t), not an input
+        out.update({key: table.scalar()(t) for key, table in self.system.tables.items()})
         out["t"] = t
         return out
 
