@@ -21,7 +21,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 import bondstudio as bs
-from bondstudio.analyses import power
+from bondstudio.analyses import linearize, power
 from bondstudio.api import create_app
 from bondstudio.core import budget
 from bondstudio.core.diagnostics import ModelError
@@ -164,6 +164,16 @@ def test_a_resting_body_leaves_when_the_force_on_it_turns_round():
     np.testing.assert_allclose(r["b3.e"][resting], -M * G * (1 - r.t[resting] / 2), rtol=1e-9, atol=1e-9)
     s = r.t[r.t > 2.0] - 2.0
     np.testing.assert_allclose(r["floor.q"][r.t > 2.0], G * s**3 / 12, atol=1e-9)  # q''' = g/2 from rest
+
+
+def test_a_linearisation_sees_the_stop_free_and_the_equations_name_its_effort():
+    """A limit is an event, not a linear law: about the start the ball is in free fall,
+    d(p)/dt = -m g + 0 p, d(q)/dt = p / m; the state equations read the stop's effort e_floor."""
+    lin = linearize.linearize(ball())
+    assert lin.states == ["ball.p", "floor.q"]
+    np.testing.assert_allclose(lin.A, [[0.0, 0.0], [1 / M, 0.0]], atol=1e-12)
+    (momentum, _) = bs.analyze(ball()).system.latex[0]
+    assert momentum["latex"] == r"\dot{p}_{ball} = -m g_{0} - e_{floor}"
 
 
 # -- momentum shared through a stop on a relative velocity -----------------------------------------
