@@ -173,7 +173,8 @@ class Stops:
 
     # -- the loop's side --------------------------------------------------------------------------
     def start(self, x: np.ndarray, out: Trajectory) -> np.ndarray:
-        """The state at t = 0: beyond a limit is refused; on one and moving into it, an impact."""
+        """The state at t = 0: beyond a limit is refused; on one and moving into it, an impact;
+        on one and still, a rest (while its effort pushes)."""
         for k, limit in enumerate(self.limits):
             gap = limit.gap(x)
             if gap < 0.0:
@@ -186,8 +187,8 @@ class Stops:
         return x
 
     def watch(self, dense: Callable[[], Any], t_old: float, t_new: float, x_new: np.ndarray) -> Hit | None:
-        """The first limit event in the step ``[t_old, t_new]``, None without one (nothing is
-        changed: the loop applies it with :meth:`apply` when no held relation flips before it)."""
+        """The first limit event in the step ``[t_old, t_new]``, None without one (none is applied
+        yet: the loop applies it with :meth:`apply` when no held relation flips before it)."""
         hits: list[Hit] = []
         interpolant = None
         for k, limit in enumerate(self.limits):
