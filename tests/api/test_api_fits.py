@@ -100,7 +100,7 @@ def test_a_fit_is_started_followed_and_answers_the_values_their_errors_and_curve
         assert abs(result["parameters"][name] - truth) < 3 * result["std"][name]
         assert result["parameters"][name] == pytest.approx(engine.parameters[name], rel=1e-9)
         assert result["std"][name] == pytest.approx(engine.std[name], rel=1e-6)
-    assert result["correlation"][0][0] == 1.0 and -1 < result["correlation"][0][1] < 1
+    assert result["correlation"][0][0] == pytest.approx(1.0) and -1 < result["correlation"][0][1] < 1
     assert result["cost"] == pytest.approx(engine.cost, rel=1e-9)
     assert result["evaluations"] == engine.evaluations == done["evaluations"]
     assert result["identifiability"] == [] and result["scales"] == {"k": "log", "b": "log"}
@@ -215,3 +215,20 @@ def test_fit_limits_are_read_from_the_environment():
     assert (s.max_fits, s.fit_budget) == (3, 7.5)
     with pytest.raises(ValueError, match="BONDSTUDIO_MAX_FITS"):
         Settings.from_env({"BONDSTUDIO_MAX_FITS": "0"})
+
+
+def test_a_data_set_of_the_model_fits_as_the_same_data_inline(client):
+    model = copy.deepcopy(EXAMPLE_MODEL)
+    model["datasets"] = {"capture": {"time": T.tolist(), "columns": {"x": {"unit": "m", "values": X}}}}
+    stored = wait_for(
+        client, client.post("/api/fits", json=body(model=model, data={"dataset": "capture"})).json()["id"]
+    )
+    inline = wait_for(client, client.post("/api/fits", json=body()).json()["id"])
+    assert stored["status"] == inline["status"] == "done"
+    assert stored["result"]["parameters"] == pytest.approx(inline["result"]["parameters"], rel=1e-12)
+    assert_problem(
+        client.post("/api/fits", json=body(model=model, data={"dataset": "other"})),
+        422,
+        field="data.dataset",
+        code="unknown-dataset",
+    )

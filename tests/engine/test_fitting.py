@@ -284,3 +284,10 @@ def test_a_missing_data_set_is_refused_naming_it():
     with pytest.raises(ModelError) as info:
         data_of_dataset(msd(), "capture")
     assert [d.field for d in info.value.diagnostics] == ["data.dataset"]
+
+
+def test_a_data_set_of_the_model_is_fit_data():
+    d = copy.deepcopy(EXAMPLE_MODEL)
+    d["datasets"] = {"capture": {"time": [0.1, 0.2], "columns": {"x": {"unit": "m", "values": [1.0, 2.0]}}}}
+    data = data_of_dataset(parse_document(d), "capture")
+    assert data == Data((0.1, 0.2), {"x": (1.0, 2.0)})

@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, cast
@@ -52,10 +53,18 @@ LOG_RATIO = 100.0
 #: The tolerances of the fit's runs at most: the Jacobian's finite differences (a step of
 #: :data:`STEP` in each parameter) then stand well above the integrator's error.
 FIT_RTOL = 1e-10
-#: Relative step of the forward differences (of ln p in log scale, else of p): the string
-#: tube's thetaP moves by 2e-8 rad for 0.1 % of Ks1, a hundred times its error at FIT_RTOL,
-#: while the step's own truncation error is of the order of the step, 0.1 % of the slope.
-STEP = 1e-3
+#: Relative step of the forward differences (of ln p in log scale, else of p). The string tube's
+#: thetaP moves by only 2e-8 rad for 0.1 % of Ks1, near its integration error even at FIT_RTOL:
+#: the Jacobian's Ks1 column then varied by 5.6 % from one point to the next (0.01 % apart),
+#: 1.3 % at a 0.3 % step and 0.05 % at 1 %, while a 1 % step's own truncation error is about
+#: 1 % of the slope (a 3 % step gave a column 0.8 % smaller), far below a standard error's use.
+STEP = 1e-2
+#: The optimiser stops when a step lowers the cost by less than this fraction of it: the fit is
+#: then within about sqrt(FTOL m) standard errors of the optimum (0.02 for 400 points), and the
+#: string tube's last three of nine iterations, each of three runs, changed nothing the answer
+#: shows. XTOL likewise for a step of the parameters (in the optimiser's scale).
+FTOL = 1e-6
+XTOL = 1e-6
 #: A correlation beyond this means the data fix only a combination of the two parameters.
 CORRELATED = 0.99
 #: A standard error beyond this fraction of the value means the data hardly fix the parameter.
@@ -381,9 +390,11 @@ class _Problem:
     progress: Callable[[int, float, int], None] | None
     evaluations: int = 0
     iterations: int = 0
-    last_x: np.ndarray | None = None
-    last_r: np.ndarray | None = None
     best: tuple[float, np.ndarray] | None = None
+    #: The runs' series by parameters (the last few): the curves and the Jacobian at the
+    #: solution reuse the runs made there instead of repeating them.
+    runs: OrderedDict[bytes, list[np.ndarray]] = field(default_factory=OrderedDict)
+    last_jacobian: tuple[np.ndarray, np.ndarray] | None = None
 
     def to_values(self, x: np.ndarray) -> dict[str, float]:
         return {p.name: float(10.0 ** x[i]) if p.in_log() else float(x[i]) for i, p in enumerate(self.fit.parameters)}
@@ -393,6 +404,9 @@ class _Problem:
 
     def simulated(self, x: np.ndarray) -> list[np.ndarray]:
         """The matched series at the measured times for the parameters ``x``."""
+        key = x.tobytes()
+        if key in self.runs:
+            return self.runs[key]
         if self.deadline.cancelled:
             raise FitStopped("cancelled", "the fit was cancelled")
         if self.deadline.passed():
@@ -413,28 +427,35 @@ class _Problem:
         )
         if result.stats.get("partial"):
             raise FitStopped("cancelled", "the fit was cancelled")
-        return [_read(result, m.series, self.times, self.grid) for m in self.fit.matches]
+        series = [_read(result, m.series, self.times, self.grid) for m in self.fit.matches]
+        self.runs[key] = series
+        while len(self.runs) > 2 * len(x) + 2:
+            self.runs.popitem(last=False)
+        return series
 
     def residuals(self, x: np.ndarray) -> np.ndarray:
         sim = self.simulated(x)
         r = np.concatenate([m.weight * (s - y) for m, s, y in zip(self.fit.matches, sim, self.measured)])
         if not np.all(np.isfinite(r)):
             r = np.where(np.isfinite(r), r, 1e150)  # a run that blew up is a very bad fit, not a crash
-        self.last_x, self.last_r = x.copy(), r
         cost = 0.5 * float(r @ r)
         if self.best is None or cost < self.best[0]:
             self.best = (cost, x.copy())
         return r
 
     def jacobian(self, x: np.ndarray) -> np.ndarray:
-        """Forward differences (one run a parameter), stepping inwards at an upper bound; least
-        squares evaluates the residuals at ``x`` just before, so they are reused. Each call is
-        one iteration of the optimiser, reported to ``progress``."""
-        cached = self.last_r is not None and self.last_x is not None and np.array_equal(self.last_x, x)
-        r0 = self.last_r if cached and self.last_r is not None else self.residuals(x)
+        """The optimiser's Jacobian: each call is one of its iterations, reported to ``progress``."""
+        r0 = self.residuals(x)  # (least squares has just evaluated them: the run is reused)
         self.iterations += 1
         if self.progress is not None:
             self.progress(self.iterations, 0.5 * float(r0 @ r0), self.evaluations)
+        return self.differences(x)
+
+    def differences(self, x: np.ndarray) -> np.ndarray:
+        """Forward differences (one run a parameter), stepping inwards at an upper bound."""
+        if self.last_jacobian is not None and np.array_equal(self.last_jacobian[0], x):
+            return self.last_jacobian[1]
+        r0 = self.residuals(x)
         jac = np.empty((r0.size, x.size))
         lo, hi = self.bounds()
         for j, p in enumerate(self.fit.parameters):
@@ -445,7 +466,7 @@ class _Problem:
             xj[j] += h
             r = self.residuals(xj)
             jac[:, j] = (r - r0) / h
-        self.last_x, self.last_r = x.copy(), r0
+        self.last_jacobian = (x.copy(), jac)
         return jac
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -504,11 +525,13 @@ def fit(
                 method="trf",
                 x_scale="jac",
                 max_nfev=max(1, problem.max_evaluations // (n + 1)),
+                ftol=FTOL,
+                xtol=XTOL,
             )
         except FitStopped as exc:
             exc.best = problem.to_values(problem.best[1]) if problem.best else None
             raise
-        jac = problem.jacobian(solution.x)  # at the solution, for the standard errors
+        jac = problem.differences(solution.x)  # at the solution, for the standard errors
     return _result(problem, solution, jac, time.perf_counter() - start)
 
 
