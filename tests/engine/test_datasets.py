@@ -362,3 +362,12 @@ def test_a_linearisation_reads_a_measured_column_as_a_known_signal():
     measured = linearize(bs.parse_document(_string_tube_with_measured_torque(1e-3)))
     np.testing.assert_array_equal(np.asarray(measured.A), np.asarray(written.A))
     np.testing.assert_array_equal(np.asarray(measured.B), np.asarray(written.B))
+
+
+def test_a_relation_of_a_held_column_switches_at_its_breaks():
+    """``where(wave.u > 1, V, 0)`` is held like any relation; the column jumps at a break, and
+    the relation's switch is listed there (the last at t = 1, the final sample's jump)."""
+    switched = bs.simulate(rc("where(wave.u > 1, V, 0)", square_wave()), **TIGHT)
+    direct = bs.simulate(rc("wave.u", square_wave()), **TIGHT)
+    assert [round(e["t"], 12) for e in switched.stats["events"]] == [*SQUARE_EDGES, 1.0]
+    np.testing.assert_allclose(switched["C.q"], direct["C.q"], atol=1e-10)
