@@ -212,12 +212,57 @@ def test_an_unknown_data_set_is_named_with_the_element_and_field():
     assert "'waves' is not an element, bond or data set" in d.message
 
 
-def test_a_measured_column_in_a_parameter_is_refused_with_what_to_do():
+def _rc_with(parameters: dict[str, str], drive: str, **fields):
     data = rc("V", square_wave()).to_json_dict()
-    data["parameters"]["V"]["value"] = "wave.u"
-    (d,) = _fault(bs.parse_document(data))
-    assert d.field == "parameters.V.value" and "changes in time" in d.message
-    assert d.hint is not None and "wave.u" in d.hint
+    data["parameters"].update({k: {"value": v} for k, v in parameters.items()})
+    data["elements"][0]["parameters"]["effort"] = drive
+    for key, value in fields.items():
+        element, field = key.split("__")
+        (target,) = [e for e in data["elements"] if e["id"] == element]
+        target.setdefault("parameters", {})[field] = value
+    return bs.parse_document(data)
+
+
+def test_a_parameter_follows_a_column_wherever_a_law_reads_it():
+    """``V = wave.u`` (and ``V2 = 2*V``, through it) vary as the column does where a law reads
+    them: the source's effort, and a linear resistor's coefficient."""
+    direct = bs.simulate(rc("wave.u", square_wave()), **TIGHT)
+    through = bs.simulate(_rc_with({"V": "wave.u", "V2": "2*V"}, "V2/2"), **TIGHT)
+    np.testing.assert_allclose(through["C.q"], direct["C.q"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(through["b1.e"], direct["b1.e"], rtol=0, atol=0)
+    # a resistance that follows the wave: e = R f with R = 0.25 + 0.125 u (0.5 while u = 2)
+    varying = bs.simulate(_rc_with({"R1": "0.25 + 0.125*wave.u"}, "2", R__resistance="R1"), **TIGHT)
+    constant = bs.simulate(rc("2"), **TIGHT)
+    first = varying.t <= 0.25
+    np.testing.assert_allclose(varying["C.q"][first], constant["C.q"][first], atol=1e-9)
+    tau = 0.25 * 0.2  # R = 0.25 while u = 0: a faster charge from where it was at 0.25
+    later = (varying.t > 0.25) & (varying.t <= 0.5)
+    q25 = float(np.interp(0.25, constant.t, constant["C.q"]))
+    want = 0.4 - (0.4 - q25) * np.exp(-(varying.t[later] - 0.25) / tau)
+    np.testing.assert_allclose(varying["C.q"][later], want, atol=1e-7)
+
+
+def test_a_parameter_that_follows_a_column_cannot_be_set_nor_start_a_state():
+    doc = _rc_with({"V": "wave.u", "V2": "2*V"}, "V2/2")
+    with pytest.raises(ModelError) as caught:
+        bs.simulate(doc, parameters={"V2": 1.0})
+    (d,) = caught.value.diagnostics
+    assert d.code == "follows-data" and d.field == "parameters.V2"
+    (d,) = _fault(_initial(doc))
+    assert d.code == "initial-follows-data" and d.field == "parameters.V.value" and d.elements == ("C",)
+
+
+def _initial(doc):
+    data = doc.to_json_dict()
+    (c,) = [e for e in data["elements"] if e["id"] == "C"]
+    c["initial"] = "V"
+    return bs.parse_document(data)
+
+
+def test_a_column_read_directly_where_a_constant_is_wanted_is_refused_with_what_to_do():
+    (d,) = _fault(_rc_with({}, "1", R__resistance="wave.u"))
+    assert d.field == "elements[2].parameters.resistance" and "changes in time" in d.message
+    assert d.hint is not None and "define a parameter that reads it (g = wave.u)" in d.hint
 
 
 def test_a_data_set_name_is_nobody_elses():

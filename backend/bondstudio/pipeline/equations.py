@@ -157,6 +157,8 @@ class _Builder:
         self.problems: list[Diagnostic] = []
         self.state_keys: set[str] = set()
         self.rates: dict[str, str] = {}  # state key -> rate key
+        #: Parameters that follow measured data, with their expanded expressions (see ``follow``).
+        self.following: dict[str, Node] = {}
 
     def assign(self, key: str, tree: Node, origin: str) -> None:
         if key in self.assignments:
@@ -215,13 +217,19 @@ class _Builder:
                     fail(f"{name!r} is not a parameter (only parameters may be used here)", n.position)
                 return ex.ZERO
             if isinstance(n, ex.Ref):
+                if "data" in allow and n.owner in g.doc.datasets:  # (a parameter following data)
+                    resolved = self.reference(n.owner, n.attr)
+                    if isinstance(resolved, str):
+                        fail(resolved, n.position)
+                        return ex.ZERO
+                    return resolved
                 if "all" not in allow and n.owner in g.doc.datasets:
                     fail(
                         f"{n.owner}.{n.attr} is a measured column, which changes in time, and this value is a "
                         "constant (only parameters)",
                         n.position,
-                        f"read {n.owner}.{n.attr} in the law that uses this value (a source's effort or flow, "
-                        "a resistor's law), e.g. gain*{n.owner}.{n.attr}",
+                        f"define a parameter that reads it (g = {n.owner}.{n.attr}) and use that here: a parameter "
+                        "follows the column wherever a law reads it (an initial value, read once, cannot)",
                     )
                     return ex.ZERO
                 if "all" not in allow:
@@ -335,6 +343,30 @@ class _Builder:
             self.add_state(State("w:" + el.id, f"{el.id}.W", "work", el.id, ex.ZERO, "dw:" + el.id))
             self.assign("dw:" + el.id, power_in if work == "absorbs" else neg(power_in), el.id)
 
+    # -- parameters that follow measured data -------------------------------------------------
+    def follow(self, following: dict[str, Node]) -> None:
+        """Put the expression of each parameter that follows a measured column in time (its own
+        or through other parameters) where the laws read it, so it varies as the column does; an
+        initial value, read once, cannot follow one."""
+        self.following = following
+        if not following:
+            return
+        for key, tree in self.assignments.items():
+            self.assignments[key] = _inlined(tree, following)
+        for st in self.states:
+            reads = sorted(v[4:] for v in ex.variables(st.initial) if v[4:] in following and v.startswith("par:"))
+            if reads:
+                self.problems.append(
+                    Diagnostic(
+                        "initial-follows-data",
+                        f"{f'element {st.element}: ' if st.element else ''}the initial value of {st.name} reads "
+                        f"{reads[0]}, which follows a measured column in time and has no one value to start from",
+                        elements=(st.element,) if st.element else (),
+                        field=f"parameters.{reads[0]}.value",
+                        hint="start from a parameter of its own (a number)",
+                    )
+                )
+
     # -- time derivatives for derivative causality ------------------------------------------
     def derivatives(self) -> None:
         """Define every ``d:KEY`` that an assignment reads, by forward-mode differentiation."""
@@ -367,6 +399,46 @@ class _Builder:
                 terms.append(mul(partial, Var("d:" + u)))
                 pending.append("d:" + u)
             self.assign(dkey, add(*terms), "d/dt")
+
+
+def _following(trees: dict[str, Node]) -> dict[str, Node]:
+    """The parameters whose value reads a measured column (``data:``), directly or through other
+    parameters, each with its expression expanded down to columns, numbers and constant
+    parameters (the parameters have no cycles, checked before)."""
+    reads = {n: {v[4:] for v in ex.variables(t) if v.startswith("par:")} for n, t in trees.items()}
+    following = {n for n, t in trees.items() if any(v.startswith(DATA) for v in ex.variables(t))}
+    grown = True
+    while grown:
+        more = {n for n in trees if n not in following and reads[n] & following}
+        following |= more
+        grown = bool(more)
+    expanded: dict[str, Node] = {}
+
+    def expand(name: str) -> Node:
+        if name not in expanded:
+            expanded[name] = ex.substitute(
+                trees[name],
+                lambda m: (
+                    expand(m.key[4:])
+                    if isinstance(m, Var) and m.key[4:] in following and m.key.startswith("par:")
+                    else None
+                ),
+            )
+        return expanded[name]
+
+    return {n: expand(n) for n in sorted(following)}
+
+
+def _inlined(tree: Node, following: dict[str, Node]) -> Node:
+    """A tree with each parameter that follows data replaced by its expanded expression."""
+    if not any(v.startswith("par:") and v[4:] in following for v in ex.variables(tree)):
+        return tree
+    return ex.substitute(
+        tree,
+        lambda m: (
+            following[m.key[4:]] if isinstance(m, Var) and m.key.startswith("par:") and m.key[4:] in following else None
+        ),
+    )
 
 
 def _data_rate(key: str, origin: str | None) -> Diagnostic:
@@ -496,15 +568,17 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     _check_output_cycles(b)
     if work:
         b.work_states()
-    if not b.problems:
-        b.derivatives()
     g = causal.graph
     parameter_trees = {}
     for name, tree in g.parameters.items():
-        parameter_trees[name] = b.resolve(tree, f"parameters.{name}.value", allow=frozenset({"par"}))
+        parameter_trees[name] = b.resolve(tree, f"parameters.{name}.value", allow=frozenset({"par", "data"}))
+    if not b.problems:
+        _check_parameter_cycles(parameter_trees)
+        b.follow(_following(parameter_trees))
+    if not b.problems:
+        b.derivatives()
     if b.problems:
         raise ModelError(b.problems)
-    _check_parameter_cycles(parameter_trees)
 
     energies: dict[str, str | None] = {}
     energy_laws: dict[str, Node] = {}
@@ -525,7 +599,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
                 if all(v == x.key or v.startswith("par:") for v in ex.variables(tree)):
                     energy_laws[el.id] = tree
             continue
-        b.assign("E:" + el.id, tree, el.id)
+        b.assign("E:" + el.id, _inlined(tree, b.following), el.id)
         energies[el.id] = "E:" + el.id
 
     alias = _aliases(b.assignments)

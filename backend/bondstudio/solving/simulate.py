@@ -92,6 +92,8 @@ def parameter_values(
                     "bad-value", f"parameters.{name}: {value!r} is not a finite number", field=f"parameters.{name}"
                 )
             )
+    following = _following(doc) if overrides else set()
+    problems += [_follows_data(doc, name) for name in overrides if name in following]
     if problems:
         raise ModelError(problems)
     values: dict[str, float] = {}
@@ -126,6 +128,8 @@ def parameter_values(
             ) from None
 
         def rep(n):
+            if isinstance(n, ex.Ref) and n.owner in doc.datasets:  # following data: its value at t = 0
+                return ex.Num(_column_at_start(doc, n.owner, n.attr, name))
             if isinstance(n, ex.Name):
                 if n.name not in doc.parameters:
                     raise ModelError(
@@ -162,6 +166,56 @@ def parameter_values(
         return values[name]
 
     return {n: value_of(n) for n in names}
+
+
+def _following(doc: ModelDocument) -> set[str]:
+    """The parameters whose expression reads a measured column (``NAME.COLUMN``), directly or
+    through other parameters."""
+    if not doc.datasets:
+        return set()
+    reads: dict[str, set[str]] = {}
+    following: set[str] = set()
+    for name, parameter in doc.parameters.items():
+        if not isinstance(parameter.value, str):
+            continue
+        try:
+            found = ex.names(ex.parse(parameter.value))
+        except ex.ExpressionError:
+            continue
+        reads[name] = {n.name for n in found if isinstance(n, ex.Name)}
+        if any(isinstance(n, ex.Ref) and n.owner in doc.datasets for n in found):
+            following.add(name)
+    grown = True
+    while grown:
+        more = {n for n, r in reads.items() if n not in following and r & following}
+        following |= more
+        grown = bool(more)
+    return following
+
+
+def _follows_data(doc: ModelDocument, name: str) -> Diagnostic:
+    return Diagnostic(
+        "follows-data",
+        f"parameters.{name}: it follows a measured column in time, so it cannot be set",
+        field=f"parameters.{name}",
+        hint="set the parameters its expression reads, or change the data set",
+    )
+
+
+def _column_at_start(doc: ModelDocument, dataset: str, column: str, name: str) -> float:
+    """A column's value at t = 0, as a parameter that follows it is shown and starts."""
+    table = doc.datasets[dataset]
+    if column not in table.columns:
+        raise ModelError(
+            [
+                Diagnostic(
+                    "unknown-name",
+                    f"parameters.{name}.value: data set {dataset} has no column {column!r}",
+                    field=f"parameters.{name}.value",
+                )
+            ]
+        )
+    return tables.Table.of(dataset, table, column).scalar()(0.0)
 
 
 def _settings_error(field_name: str, message: str, hint: str | None = None) -> ModelError:
