@@ -1,6 +1,6 @@
 import { describe, expect, it } from "vitest";
 import { emptyDocument, type ModelDocument } from "./document";
-import { acceptFit, correlationColour, fitParameterRows, fitProblems, fitRequest, IDLE_FIT, reduceFit, withStd, type FitForm, type FitProgress } from "./fit";
+import { acceptFit, correlationColour, costPlotGeometry, fitParameterRows, fitProblems, fitRequest, IDLE_FIT, reduceFit, withStd, type FitForm, type FitProgress } from "./fit";
 
 const DOC: ModelDocument = {
   ...emptyDocument("msd"),
@@ -99,5 +99,23 @@ describe("the fit's result", () => {
     expect(out.parameters.b).toEqual({ value: 3.5, min: 0, max: 50 });
     expect(Object.keys(out.parameters)).toEqual(["m", "k", "b", "g"]);
     expect(DOC.parameters.k.value).toBe(100);
+  });
+});
+
+describe("the cost plot", () => {
+  it("puts each iteration's cost on a log scale between whole decades", () => {
+    const g = costPlotGeometry([[1, 1e-2], [2, 1e-5], [3, 1e-8]], 320, 150);
+    // Decades -8..-2 over the plot's 116 px height from y = 8: 1e-2 at the top, 1e-8 at the bottom.
+    expect(g.points.map(([x]) => x)).toEqual([52, 52 + 129, 310]);
+    expect(g.points.map(([, y]) => y)).toEqual([8, 8 + 58, 124]);
+    expect(g.yTicks.map((t) => t.label)).toEqual(["1e-2", "1e-4", "1e-6", "1e-8"]);
+    expect(g.xTicks.map((t) => t.label)).toEqual(["1", "2", "3"]);
+  });
+
+  it("draws one point, and leaves out costs a log scale cannot show", () => {
+    const g = costPlotGeometry([[4, 0.5], [5, 0], [6, Number.NaN]], 320, 150);
+    expect(g.points).toHaveLength(1);
+    expect(g.yTicks.map((t) => t.label)).toEqual(["1e0", "1e-1"]);
+    expect(costPlotGeometry([], 320, 150).points).toEqual([]);
   });
 });

@@ -183,3 +183,36 @@ export function acceptFit(doc: ModelDocument, values: Record<string, number>): M
   }
   return out;
 }
+
+/** Where the cost plot draws: its points, and ticks at whole decades of the cost (log scale). */
+export interface CostPlotGeometry {
+  points: [number, number][];
+  yTicks: { y: number; label: string }[];
+  xTicks: { x: number; label: string }[];
+}
+
+/**
+ * The cost per iteration on a log scale within a box (`left`..`width`, `top`..`height` less the
+ * margins): the decades spanned (at least one) with at most 6 labelled, the iterations evenly.
+ */
+export function costPlotGeometry(costs: readonly [number, number][], width: number, height: number, margin = { left: 52, right: 10, top: 8, bottom: 26 }): CostPlotGeometry {
+  const good = costs.filter(([, c]) => c > 0 && Number.isFinite(c));
+  if (good.length === 0) return { points: [], yTicks: [], xTicks: [] };
+  const logs = good.map(([, c]) => Math.log10(c));
+  let lo = Math.floor(Math.min(...logs));
+  let hi = Math.ceil(Math.max(...logs));
+  if (hi === lo) [lo, hi] = [lo - 1, hi + 1];
+  const its = good.map(([i]) => i);
+  const [i0, i1] = [Math.min(...its), Math.max(...its) === Math.min(...its) ? Math.min(...its) + 1 : Math.max(...its)];
+  const w = width - margin.left - margin.right;
+  const h = height - margin.top - margin.bottom;
+  const x = (i: number) => margin.left + ((i - i0) / (i1 - i0)) * w;
+  const y = (l: number) => margin.top + ((hi - l) / (hi - lo)) * h;
+  const every = Math.max(1, Math.ceil((hi - lo) / 5));
+  const yTicks = [];
+  for (let d = hi; d >= lo; d -= every) yTicks.push({ y: y(d), label: `1e${d}` });
+  const step = Math.max(1, Math.ceil((i1 - i0) / 6));
+  const xTicks = [];
+  for (let i = i0; i <= i1; i += step) xTicks.push({ x: x(i), label: String(i) });
+  return { points: good.map(([i], k) => [x(i), y(logs[k])]), yTicks, xTicks };
+}

@@ -3,7 +3,7 @@ import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { fitsApi, followFit } from "../api/fits";
 import { datasetsOf } from "../core/datasets";
-import { acceptFit, correlationColour, fitParameterRows, fitProblems, fitRequest, IDLE_FIT, reduceFit, withStd, type FitForm, type FitMatchForm, type FitParameterForm, type FitProgress, type FitResult } from "../core/fit";
+import { acceptFit, correlationColour, costPlotGeometry, fitParameterRows, fitProblems, fitRequest, IDLE_FIT, reduceFit, withStd, type FitForm, type FitMatchForm, type FitParameterForm, type FitProgress, type FitResult } from "../core/fit";
 import { own } from "../core/keys";
 import type { EditorStore } from "../core/store";
 import { FINISHED } from "../core/study";
@@ -34,37 +34,38 @@ function NumberField({ value, onChange, testid, nullable = false, placeholder }:
   );
 }
 
-/** The cost at each iteration, on a log scale, as the fit reports it. */
+/** The cost at each iteration on a log scale, as the fit reports it (SVG: its labels are text). */
 function CostPlot({ costs }: { costs: [number, number][] }) {
-  const host = useRef<HTMLDivElement>(null);
-  const chart = useRef<uPlot | null>(null);
-  const data = useMemo<uPlot.AlignedData>(() => [costs.map((c) => c[0]), costs.map((c) => c[1])], [costs]);
-  useEffect(() => {
-    const el = host.current;
-    if (!el) return;
-    chart.current = new uPlot(
-      {
-        width: Math.max(220, el.clientWidth),
-        height: 150,
-        legend: { show: false },
-        cursor: { show: false },
-        scales: { x: { time: false }, y: { distr: 3 } },
-        axes: [
-          { label: "iteration", size: 36, font: "12px system-ui", labelFont: "bold 12px system-ui", values: (_u, s) => s.map(tick) },
-          { label: "cost", size: 62, font: "12px system-ui", labelSize: 18, labelFont: "bold 12px system-ui", values: (_u, s) => s.map(tick) },
-        ],
-        series: [{}, { stroke: "#d0021b", width: 2, points: { show: true, size: 5 } }],
-      },
-      data,
-      el,
-    );
-    return () => {
-      chart.current?.destroy();
-      chart.current = null;
-    };
-  }, []); // eslint-disable-line react-hooks/exhaustive-deps
-  useEffect(() => chart.current?.setData(data), [data]);
-  return <div ref={host} className="bs-fit-cost" data-testid="fit-cost-plot" data-points={costs.length} data-costs={JSON.stringify(costs.map((c) => c[1]))} />;
+  const [width, height] = [320, 150];
+  const g = costPlotGeometry(costs, width, height);
+  return (
+    <svg className="bs-fit-cost" width={width} height={height} role="img" aria-label="The cost per iteration, log scale" data-testid="fit-cost-plot" data-points={costs.length} data-costs={JSON.stringify(costs.map((c) => c[1]))}>
+      <rect x={52} y={8} width={width - 62} height={height - 34} fill="#fff" stroke="#c8ccd4" />
+      {g.yTicks.map((t) => (
+        <g key={t.label}>
+          <line x1={52} x2={width - 10} y1={t.y} y2={t.y} stroke="#eceef2" />
+          <text x={48} y={t.y + 4} textAnchor="end" fontSize={11}>
+            {t.label}
+          </text>
+        </g>
+      ))}
+      {g.xTicks.map((t) => (
+        <text key={t.label} x={t.x} y={height - 13} textAnchor="middle" fontSize={11}>
+          {t.label}
+        </text>
+      ))}
+      <text x={(width + 42) / 2} y={height - 1} textAnchor="middle" fontSize={11} fontWeight={600}>
+        iteration
+      </text>
+      <text x={10} y={(height - 18) / 2} textAnchor="middle" fontSize={11} fontWeight={600} transform={`rotate(-90 10 ${(height - 18) / 2})`}>
+        cost
+      </text>
+      <polyline points={g.points.map(([x, y]) => `${x.toFixed(1)},${y.toFixed(1)}`).join(" ")} fill="none" stroke="#d0021b" strokeWidth={2} />
+      {g.points.map(([x, y], i) => (
+        <circle key={i} cx={x} cy={y} r={3} fill="#d0021b" />
+      ))}
+    </svg>
+  );
 }
 
 /** A matched column and the fitted series at the measured times: points and a line. */
@@ -106,9 +107,10 @@ function FitCurve({ result, match }: { result: FitResult; match: FitMatchForm })
 }
 
 /** The fitted values ± std, the correlations coloured by |r|, what the data cannot fix, the curves. */
-function FitResultView({ result, names, matches }: { result: FitResult; names: string[]; matches: FitMatchForm[] }) {
+function FitResultView({ result, names, matches, costs }: { result: FitResult; names: string[]; matches: FitMatchForm[]; costs: [number, number][] }) {
   return (
     <div className="bs-fit-result" data-testid="fit-result" data-success={result.success}>
+      {costs.length > 0 && <CostPlot costs={costs} />}
       <table className="bs-fit-table" data-testid="fit-values">
         <thead>
           <tr>
@@ -392,14 +394,14 @@ export const FitPanel = memo(function FitPanel({ store }: { store: EditorStore }
           Stopped; best so far: {Object.entries(progress.best).map(([k, v]) => `${k} = ${Number(v.toPrecision(6))}`).join(", ")}
         </p>
       )}
-      {progress.status !== "idle" && progress.costs.length > 0 && (
+      {!progress.result && progress.status !== "idle" && progress.costs.length > 0 && (
         <div className="bs-fit-running">
           <CostPlot costs={progress.costs} />
         </div>
       )}
       {progress.result && fitted && (
         <>
-          <FitResultView result={progress.result} names={fitted.names} matches={fitted.matches} />
+          <FitResultView result={progress.result} names={fitted.names} matches={fitted.matches} costs={progress.costs} />
           <div className="bs-fit-actions">
             <button type="button" className="bs-primary" data-testid="fit-accept" title="Write the fitted values into the parameters (undoable) and save a new revision" onClick={() => void accept()}>
               Accept

@@ -286,7 +286,7 @@ function ResidualView({ result, measured, series, index }: { result: SimulationR
     const u = new uPlot(
       {
         width: Math.max(200, el.clientWidth),
-        height: 130,
+        height: 110,
         cursor: { sync: { key: SYNC_KEY, setSeries: false } },
         legend: { show: true },
         scales: { x: { time: false } },
@@ -302,7 +302,7 @@ function ResidualView({ result, measured, series, index }: { result: SimulationR
       [measured.t, values] as uPlot.AlignedData,
       el,
     );
-    const ro = new ResizeObserver(() => el.clientWidth > 0 && u.setSize({ width: el.clientWidth, height: 130 }));
+    const ro = new ResizeObserver(() => el.clientWidth > 0 && u.setSize({ width: el.clientWidth, height: 110 }));
     ro.observe(el);
     return () => {
       ro.disconnect();
