@@ -207,7 +207,8 @@ def test_a_fit_past_its_budget_fails_saying_so_with_its_best_values(tmp_path):
         job = client.post("/api/fits", json=slow()).json()
         failed = wait_for(client, job["id"], timeout=10.0)
         assert failed["status"] == "failed", failed
-        assert failed["detail"][0]["code"] in ("fit-budget", "time-budget"), failed
+        assert failed["detail"][0]["code"] == "fit-budget", failed
+        assert "budget of 0.5 s" in failed["detail"][0]["message"]
 
 
 def test_fit_limits_are_read_from_the_environment():
@@ -232,3 +233,15 @@ def test_a_data_set_of_the_model_fits_as_the_same_data_inline(client):
         field="data.dataset",
         code="unknown-dataset",
     )
+
+
+def test_a_fit_with_a_run_id_is_stopped_by_the_stop_route_and_forgotten_when_it_ends(client):
+    run = "fit-run-0123456789"
+    job = client.post("/api/fits", json=slow(run=run)).json()
+    assert_problem(client.post("/api/fits", json=slow(run=run)), 409, field="run", code="run-in-flight")
+    time.sleep(0.2)
+    assert client.post(f"/api/runs/{run}/stop").status_code == 202
+    stopped = wait_for(client, job["id"], timeout=5.0)
+    assert stopped["status"] == "cancelled"
+    assert client.post(f"/api/runs/{run}/stop").status_code == 404  # forgotten as it ended
+    assert_problem(client.post("/api/fits", json=body(run="short")), 422, field="run")

@@ -40,7 +40,7 @@ from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.pipeline.analysis import Analysis, analyze
 from bondstudio.solving.result import Result
-from bondstudio.solving.simulate import simulate
+from bondstudio.solving.simulate import SimulationTimeout, simulate
 
 #: Measured times (per column) a fit may take.
 MAX_DATA_POINTS = 20_000
@@ -416,15 +416,20 @@ class _Problem:
         self.evaluations += 1
         remaining = self.deadline.at - time.perf_counter()
         run_budget = min(self.run_budget or math.inf, remaining)
-        result = simulate(
-            self.fit.document,
-            parameters={**self.fit.overrides, **self.to_values(x)},
-            t_end=self.grid.t_end,
-            points=self.grid.points,
-            analysis=self.analysis,
-            time_budget=run_budget if math.isfinite(run_budget) else None,
-            **self.settings,
-        )
+        try:
+            result = simulate(
+                self.fit.document,
+                parameters={**self.fit.overrides, **self.to_values(x)},
+                t_end=self.grid.t_end,
+                points=self.grid.points,
+                analysis=self.analysis,
+                time_budget=run_budget if math.isfinite(run_budget) else None,
+                **self.settings,
+            )
+        except SimulationTimeout:
+            if self.deadline.passed():  # the fit's budget ran out during the run, not the run's own
+                raise FitStopped("fit-budget", f"the fit used its budget of {self.deadline.seconds:g} s") from None
+            raise
         if result.stats.get("partial"):
             raise FitStopped("cancelled", "the fit was cancelled")
         series = [_read(result, m.series, self.times, self.grid) for m in self.fit.matches]
@@ -563,6 +568,7 @@ def _check_series(problem: _Problem, x0: np.ndarray) -> None:
         t_end=problem.grid.t_end,
         points=2,
         analysis=problem.analysis,
+        time_budget=problem.run_budget,
         **{k: v for k, v in problem.settings.items() if k == "method"},
     )
     validate(problem.fit, list(result.series))

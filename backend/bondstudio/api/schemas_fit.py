@@ -13,7 +13,7 @@ from pydantic_core import PydanticCustomError
 
 from bondstudio.analyses.fitting import MAX_DATA_POINTS, MAX_EVALUATIONS
 from bondstudio.api.errors import Problem
-from bondstudio.api.schemas import EXAMPLE_MODEL, ModelIn, Number, _Request
+from bondstudio.api.schemas import EXAMPLE_MODEL, ModelIn, Number, RunId, _Request
 from bondstudio.model.settings import AbsoluteTolerance, MaxStep, Method, RelativeTolerance
 
 FitStatusName = Literal["queued", "running", "done", "failed", "cancelled"]
@@ -117,6 +117,7 @@ class FitRequest(_Request):
     match: list[FitMatchIn] = Field(max_length=50, description="The columns to match (one or more).")
     window: FitWindowIn = Field(default_factory=FitWindowIn)
     settings: FitSettingsIn = Field(default_factory=FitSettingsIn)
+    run: RunId | None = None
 
 
 class FitNote(BaseModel):

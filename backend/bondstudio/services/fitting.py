@@ -19,7 +19,7 @@ import threading
 import time
 import uuid
 from collections import OrderedDict
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from datetime import UTC, datetime
 from typing import Any
 
@@ -65,6 +65,8 @@ class FitJob:
         self._t1: float | None = None
         self.progress_url = progress_url.format(id=self.id)
         self.cancel = StopFlag()
+        #: Called once as the fit finishes, before anyone can see it finished (forgets its run id).
+        self.on_finish: Callable[[], None] | None = None
         self._lock = threading.Lock()
         self._watchers: set[tuple[asyncio.AbstractEventLoop, asyncio.Event]] = set()
 
@@ -94,6 +96,9 @@ class FitJob:
 
     def update(self, **changes: Any) -> None:
         """Change the state (from any thread) and wake every watcher."""
+        if changes.get("status") in FINISHED and self.on_finish is not None:
+            self.on_finish()
+            self.on_finish = None
         with self._lock:
             for k, v in changes.items():
                 setattr(self, k, v)
@@ -143,8 +148,14 @@ class FitManager:
         self._lock = threading.Lock()
         self._closed = False
 
-    def submit(self, spec: Fit, analysis: Analysis, client: str | None = None) -> FitJob:
-        """Start a fit in a thread of its own (429 when ``max_fits`` are running already)."""
+    def submit(
+        self, spec: Fit, analysis: Analysis, client: str | None = None, run: str | None = None, runs: Any = None
+    ) -> FitJob:
+        """Start a fit in a thread of its own (429 when ``max_fits`` are running already). With
+        ``run`` (an id of the client's choosing) the fit is also registered in ``runs``, the app's
+        :class:`~bondstudio.services.stopping.RunRegistry`, while it runs, so that ``POST
+        /api/runs/{run}/stop`` stops it as ``DELETE /api/fits/{id}`` does (409 when that id is in
+        flight already)."""
         with self._lock:
             if self._closed:
                 raise ApiError.one(503, "busy", "the server is shutting down", hint="try again in a moment")
@@ -163,6 +174,9 @@ class FitManager:
                     headers={"Retry-After": "5"},
                 )
             job = FitJob(spec, analysis, self.progress_url, client)
+            if run is not None and runs is not None:
+                runs.add(run, job.cancel.stop)
+                job.on_finish = lambda: runs.remove(run, job.cancel.stop)
             self.jobs[job.id] = job
             self._forget_old()
         threading.Thread(target=self._run, args=(job,), name=f"fit-{job.id}", daemon=True).start()

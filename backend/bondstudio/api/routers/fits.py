@@ -14,7 +14,8 @@ WebSocket ``/api/fits/{id}/progress`` streams it, as the studies' socket does::
 Progress messages are coalesced (at most about 20 a second); the last is always the finished
 fit (``done``, ``failed`` or ``cancelled``), and then the server closes the socket. A browser
 page of another origin is refused (close code 1008). ``DELETE /api/fits/{id}`` cancels a fit:
-it stops within one run of the model and keeps the best values it had found (``best``).
+it stops within one run of the model and keeps the best values it had found (``best``); a fit
+started with a ``run`` id stops the same way by ``POST /api/runs/{run}/stop`` while it runs.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ from bondstudio.api.schemas_fit import FitRequest, FitStatus
 from bondstudio.core.diagnostics import ModelError
 from bondstudio.services.fitting import FINISHED, fit_manager
 from bondstudio.services.running import analysis_of, dumps, run_heavy
+from bondstudio.services.stopping import run_registry
 
 router = APIRouter(
     prefix="/api/fits",
@@ -105,7 +107,7 @@ def _start(body: FitRequest, services: Services, client: str | None) -> JSONResp
         validate(spec, series_names(analysis))
     except ModelError as exc:
         raise ApiError(422, problems_from_diagnostics(exc.diagnostics)) from None
-    job = fit_manager(services).submit(spec, analysis, client)
+    job = fit_manager(services).submit(spec, analysis, client, run=body.run, runs=run_registry(services))
     return JSONResponse(job.snapshot(), status_code=202, headers={"Location": f"/api/fits/{job.id}"})
 
 
