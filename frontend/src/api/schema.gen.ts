@@ -881,6 +881,7 @@ export interface components {
             parameters?: {
                 [key: string]: number;
             };
+            run?: string | null;
             settings?: components["schemas"]["FitSettingsIn"];
             window?: components["schemas"]["FitWindowIn"];
         };
