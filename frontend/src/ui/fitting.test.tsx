@@ -36,6 +36,7 @@ vi.mock("uplot", () => ({
   },
 }));
 import type { Dataset } from "../core/datasets";
+import { own } from "../core/keys";
 import { EditorStore } from "../core/store";
 import { library, order } from "../test/fixtures";
 import { hostileDocument, hostileResult, MARKUP } from "../test/hostile";
@@ -134,5 +135,81 @@ describe("the measured overlay", () => {
     expect(JSON.parse(res.dataset.values ?? "")).toEqual([1.5 - 7, 3 - 8]);
     expect(Number(res.dataset.rms)).toBeCloseTo(Math.sqrt((5.5 ** 2 + 5 ** 2) / 2), 12);
     expect(charts.at(-1)?.data).toEqual([[0.25, 0.5], [1.5 - 7, 3 - 8]]);
+  });
+});
+
+describe("the Fit tab", () => {
+  // As the server's JSON reads: __proto__ an own key (an object literal would set the prototype).
+  const RESULT = {
+    parameters: JSON.parse('{"__proto__": 2.5, "hasOwnProperty": 120}') as Record<string, number>,
+    std: JSON.parse('{"__proto__": 0.01, "hasOwnProperty": null}') as Record<string, number | null>,
+    correlation: [[1, -0.95], [-0.95, 1]],
+    cost: 1e-9,
+    rms: {},
+    evaluations: 9,
+    iterations: 3,
+    message: `done ${MARKUP}`,
+    success: true,
+    identifiability: [{ kind: "correlated", parameters: ["__proto__", "hasOwnProperty"], message: `fixed only together ${MARKUP}` }],
+    curves: { t: [0.25, 0.5], series: { constructor: [7.1, 7.9] }, measured: { constructor: [7, 8] } },
+  };
+
+  async function fitted(): Promise<{ s: EditorStore; bodies: unknown[] }> {
+    vi.stubGlobal("WebSocket", undefined); // followed by polling
+    const bodies: unknown[] = [];
+    vi.stubGlobal(
+      "fetch",
+      vi.fn(async (...call: [string, RequestInit]) => {
+        const init = call[1];
+        if (init.method === "POST") {
+          bodies.push(JSON.parse(String(init.body)));
+          return new Response(JSON.stringify({ id: "f1", status: "queued", iteration: 0, evaluations: 0, progress: "/api/fits/f1/progress" }), { status: 202 });
+        }
+        return new Response(JSON.stringify(JSON.parse(JSON.stringify({ id: "f1", status: "done", iteration: 3, cost: 1e-9, evaluations: 9, result: RESULT }))), { status: 200 });
+      }),
+    );
+    const s = store();
+    s.set({ seriesNames: ["constructor", "toString"] });
+    const { FitPanel } = await import("./FitPanel");
+    render(<FitPanel store={s} />);
+    fireEvent.click(screen.getByTestId("fit-on-__proto__"));
+    fireEvent.click(screen.getByTestId("fit-on-hasOwnProperty"));
+    fireEvent.click(screen.getByTestId("fit-start"));
+    await waitFor(() => expect(screen.getByTestId("fit-panel").dataset.status).toBe("done"));
+    return { s, bodies };
+  }
+
+  it("sends the fit built from the form and shows its result, names and messages as text", async () => {
+    const { bodies } = await fitted();
+    expect(bodies[0]).toMatchObject({
+      data: { dataset: NAME },
+      fit: [{ parameter: "__proto__", min: 0.1, max: 10, start: 1, log: true }, { parameter: "hasOwnProperty", min: 1, max: 1000, start: 100, log: true }],
+      match: [{ series: "constructor", column: "constructor", weight: 1 }],
+    });
+    const rows = screen.getAllByTestId("fit-value");
+    expect(rows.map((r) => [r.dataset.parameter, r.dataset.value])).toEqual([["__proto__", "2.5"], ["hasOwnProperty", "120"]]);
+    expect(rows[0].textContent).toContain("2.500 ± 0.010");
+    const cells = [...screen.getByTestId("fit-correlation").querySelectorAll("td")].map((c) => c.dataset.r);
+    expect(cells).toEqual(["1", "-0.95", "-0.95", "1"]);
+    expect(screen.getByTestId("fit-notes").textContent).toBe(`fixed only together ${MARKUP}`);
+    expect(screen.getByTestId("fit-message").textContent).toContain(`done ${MARKUP}`);
+    expect(screen.getByTestId("fit-curve").dataset.points).toBe("2");
+    assertNoMarkup();
+  });
+
+  it("Accept writes the fitted values in one undoable edit; Discard leaves the model alone", async () => {
+    const { s } = await fitted();
+    const before = s.getState().doc;
+    fireEvent.click(screen.getByTestId("fit-discard"));
+    expect(s.getState().doc).toBe(before);
+    expect(screen.queryByTestId("fit-result")).toBeNull();
+    cleanup();
+    const again = await fitted();
+    fireEvent.click(screen.getByTestId("fit-accept"));
+    await waitFor(() => expect(own(again.s.getState().doc.parameters, "hasOwnProperty")?.value).toBe(120));
+    expect(own(again.s.getState().doc.parameters, "__proto__")?.value).toBe(2.5);
+    expect(again.s.getState().message?.text ?? "").toMatch(/not saved on the server yet/);
+    again.s.undo();
+    expect(own(again.s.getState().doc.parameters, "hasOwnProperty")?.value).toBe(100);
   });
 });
