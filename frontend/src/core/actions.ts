@@ -252,7 +252,7 @@ export const ACTIONS: Action[] = [
     label: "Fit view",
     keys: [{ key: "!", shift: true }, { key: "." }],
     run: (ctx) => ctx.fitView?.(),
-    button: { text: "Fit" },
+    button: { text: "Fit view" },
   },
   {
     id: "zoom-in",
