@@ -90,6 +90,7 @@ bench: backend $(if $(HAVE_FRONTEND),frontend chromium)
 	$(BIN)/python bench/engine_bench.py
 	$(BIN)/python bench/linearize_bench.py
 	$(BIN)/python bench/events_bench.py
+	$(BIN)/python bench/impacts_bench.py
 	$(BIN)/python bench/fit_bench.py
 	$(BIN)/python bench/api_latency.py
 ifneq ($(HAVE_FRONTEND),)
