@@ -28,7 +28,14 @@ from fastapi.responses import JSONResponse
 from bondstudio.analyses.fitting import Data, Fit, FitParameter, Match, data_of_dataset, validate
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.documents import read_model
-from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
+from bondstudio.api.errors import (
+    ERROR_RESPONSES,
+    HEAVY_RESPONSES,
+    ApiError,
+    ErrorBody,
+    Problem,
+    problems_from_diagnostics,
+)
 from bondstudio.api.http import StrictJSONRoute, same_origin
 from bondstudio.api.routers.study import series_names
 from bondstudio.api.schemas_fit import FitRequest, FitStatus
@@ -52,7 +59,10 @@ FitId = Annotated[str, Path(min_length=1, max_length=64, description="The id POS
     status_code=202,
     response_model=FitStatus,
     summary="Start fitting parameters to measured data",
-    responses={429: {"model": ErrorBody, "description": "As many fits as the server takes at once are running"}},
+    responses={
+        **HEAVY_RESPONSES,
+        429: {"model": ErrorBody, "description": "As many fits as the server takes at once are running"},
+    },
 )
 async def start_fit(body: FitRequest, request: Request, services: ServicesDep) -> JSONResponse:
     """Choose the ``fit`` parameters (within their bounds, in log scale where they span decades)
