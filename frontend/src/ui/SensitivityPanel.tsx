@@ -101,7 +101,7 @@ function SensitivityChart({ answer, output, highlighted }: { answer: Sensitivity
       scales: { x: { time: false } },
       axes: [
         { label: "t (s)", size: 38, font: FONT, labelFont: `bold ${FONT}`, values: (_u, s) => s.map(tick) },
-        { label: `(p / ${output}) d${output}/dp`, labelSize: 20, labelFont: `bold ${FONT}`, size: 62, font: FONT, values: (_u, s) => s.map(tick) },
+        { label: "(p / y) dy/dp", labelSize: 20, labelFont: `bold ${FONT}`, size: 62, font: FONT, values: (_u, s) => s.map(tick) },
       ],
       series: [
         { label: "t" },
@@ -127,46 +127,48 @@ function SensitivityChart({ answer, output, highlighted }: { answer: Sensitivity
 /** The ranking of one output's parameters: score as a bar, the peak |S| and when; a row highlights its curve. */
 function RankingTable({ rows, highlighted, onChoose }: { rows: RankingRow[]; highlighted: string | null; onChoose: (p: string) => void }) {
   return (
-    <table className="bs-sens-table" data-testid="sens-ranking">
-      <thead>
-        <tr>
-          <th>#</th>
-          <th>parameter</th>
-          <th title="RMS over the run of p dy/dp / max|y|: the share of the output's scale a 100 % change of the parameter moves">score</th>
-          <th title="The largest |(p / y) dy/dp|, where it is given">peak |S|</th>
-          <th title="When the peak occurs">at t (s)</th>
-        </tr>
-      </thead>
-      <tbody>
-        {rows.map((r) => (
-          <tr
-            key={r.parameter}
-            data-testid="sens-row"
-            data-parameter={r.parameter}
-            data-score={r.score}
-            data-rank={r.rank}
-            className={highlighted === r.parameter ? "chosen" : ""}
-            aria-selected={highlighted === r.parameter}
-            tabIndex={0}
-            title="Highlight its curve"
-            onClick={() => onChoose(r.parameter)}
-            onKeyDown={(e) => (e.key === "Enter" || e.key === " ") && (e.preventDefault(), onChoose(r.parameter))}
-          >
-            <td className="num">{r.rank}</td>
-            <td>
-              <span className="bs-swatch" style={{ background: r.colour }} />
-              {r.parameter}
-            </td>
-            <td className="bs-sens-score">
-              <span className="bs-sens-bar" style={{ width: `${(r.share * 100).toFixed(1)}%`, background: r.colour }} />
-              <span className="num">{shortNumber(r.score)}</span>
-            </td>
-            <td className="num">{shortNumber(r.peak)}</td>
-            <td className="num">{shortNumber(r.peakT)}</td>
+    <div className="bs-sens-table-host">
+      <table className="bs-sens-table" data-testid="sens-ranking">
+        <thead>
+          <tr>
+            <th>#</th>
+            <th>parameter</th>
+            <th title="RMS over the run of p dy/dp / max|y|: the share of the output's scale a 100 % change of the parameter moves">score</th>
+            <th title="The largest |(p / y) dy/dp|, where it is given">peak |S|</th>
+            <th title="When the peak occurs">at t (s)</th>
           </tr>
-        ))}
-      </tbody>
-    </table>
+        </thead>
+        <tbody>
+          {rows.map((r) => (
+            <tr
+              key={r.parameter}
+              data-testid="sens-row"
+              data-parameter={r.parameter}
+              data-score={r.score}
+              data-rank={r.rank}
+              className={highlighted === r.parameter ? "chosen" : ""}
+              aria-selected={highlighted === r.parameter}
+              tabIndex={0}
+              title="Highlight its curve"
+              onClick={() => onChoose(r.parameter)}
+              onKeyDown={(e) => (e.key === "Enter" || e.key === " ") && (e.preventDefault(), onChoose(r.parameter))}
+            >
+              <td className="num">{r.rank}</td>
+              <td>
+                <span className="bs-swatch" style={{ background: r.colour }} />
+                {r.parameter}
+              </td>
+              <td className="bs-sens-score">
+                <span className="bs-sens-bar" style={{ width: `${(r.share * 100).toFixed(1)}%`, background: r.colour }} />
+                <span className="num">{shortNumber(r.score)}</span>
+              </td>
+              <td className="num">{shortNumber(r.peak)}</td>
+              <td className="num">{shortNumber(r.peakT)}</td>
+            </tr>
+          ))}
+        </tbody>
+      </table>
+    </div>
   );
 }
 
@@ -177,7 +179,7 @@ function OutputSensitivity({ answer, output }: { answer: SensitivityResponse; ou
     <div className="bs-sens-output" data-testid="sens-output" data-output={output}>
       <div className="bs-plot-head">
         <strong>Sensitivity of {output}</strong>
-        <span className="bs-muted">normalised (p / y) dy/dp over time; gaps where |y| is too small to divide by</span>
+        <span className="bs-muted">normalised, y = {output}; gaps where |y| is too small to divide by; click a parameter to highlight its curve</span>
       </div>
       <div className="bs-sens-body">
         <SensitivityChart answer={answer} output={output} highlighted={highlighted} />
@@ -331,8 +333,8 @@ function BandChart({ result, output, nominal }: { result: MonteCarloResult; outp
       ],
       bands: [{ series: [1, 2], fill: "rgba(31, 78, 156, 0.14)" }],
       hooks: {
-        // The band is drawn when uPlot has built the fill's path between the 95 % and 5 % series.
-        draw: [(u: uPlot) => setDrawn(!!(u.series[1] as uPlot.Series & { _paths?: { band?: unknown } })._paths?.band)],
+        // The band is drawn when uPlot has built the clip of its fill on the lower edge (the 5 % series).
+        draw: [(u: uPlot) => setDrawn(!!(u.series[2] as uPlot.Series & { _paths?: { band?: unknown } })._paths?.band)],
       },
     };
     const u = new uPlot(opts, band.data as uPlot.AlignedData, el);

@@ -100,7 +100,7 @@ describe("SensitivityPanel", () => {
     expect(call.body!.vary).toEqual(["__proto__", "hasOwnProperty", "isPrototypeOf"]);
     expect(call.body!.outputs).toEqual(["toString"]);
     expect(String(call.body!.run)).toMatch(/^[0-9a-f]{32}$/);
-    expect((call.body!.model as ModelDocument).parameters.hasOwnProperty.value).toBe(100);
+    expect(new Map(Object.entries((call.body!.model as ModelDocument).parameters)).get("hasOwnProperty")?.value).toBe(100);
 
     // Ranked as answered (reversed), names as text; markup stays text everywhere.
     const rows = screen.getAllByTestId("sens-row");
