@@ -122,6 +122,30 @@ describe("SensitivityPanel", () => {
     await waitFor(() => expect(screen.getByTestId("sens-chart").dataset.highlighted).toBe(""));
   });
 
+  it("Stop sends the run's id to POST /api/runs/{run}/stop; the stopped answer says so, without a result", async () => {
+    let answer: (r: Response) => void = () => undefined;
+    const sent: { url: string; body?: Record<string, unknown> }[] = [];
+    vi.stubGlobal("fetch", (url: string, init: RequestInit = {}) => {
+      sent.push({ url, body: init.body ? JSON.parse(String(init.body)) : undefined });
+      if (url === "/api/sensitivity") return new Promise<Response>((resolve) => (answer = resolve));
+      // The stop: the run in flight answers 422 stopped.
+      answer(new Response(JSON.stringify({ detail: [{ code: "stopped", message: "the run was stopped" }] }), { status: 422 }));
+      return Promise.resolve(new Response(JSON.stringify({ run: "x", status: "stopping" })));
+    });
+    const store = new EditorStore(hostileDocument());
+    store.set({ seriesNames: ["toString"] });
+    render(<SensitivityPanel store={store} />);
+    expect((screen.getByTestId("sens-stop") as HTMLButtonElement).disabled).toBe(true);
+    fireEvent.click(screen.getByTestId("sens-run"));
+    await waitFor(() => expect(screen.getByTestId("sens-section").dataset.status).toBe("running"));
+    fireEvent.click(screen.getByTestId("sens-stop"));
+    await waitFor(() => expect(screen.getByTestId("sens-section").dataset.status).toBe("stopped"));
+    const run = String(sent[0].body!.run);
+    expect(sent[1].url).toBe(`/api/runs/${run}/stop`);
+    expect(screen.getByTestId("sens-error").textContent).toMatch(/^Stopped/);
+    expect(screen.queryByTestId("sens-output")).toBeNull();
+  });
+
   it("runs a Monte Carlo to its end by polling and draws the band, the mean and the nominal run; failures counted", async () => {
     let polls = 0;
     const t = [0, 1, 2];
