@@ -35,7 +35,7 @@ import math
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, cast
+from typing import Any, Protocol, cast
 
 import numpy as np
 from scipy.integrate import OdeSolver
@@ -45,9 +45,6 @@ from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.pipeline.compiler import TimeBudgetExceeded
 from bondstudio.pipeline.switching import Relation
-
-if TYPE_CHECKING:
-    from bondstudio.solving.impacts import Stops
 
 #: A relation flipping this many times in a row ...
 CHATTER_EVENTS = 12
@@ -101,6 +98,31 @@ class Stopped(Exception):  # noqa: N818 (it is not an error: the work was asked 
     def __init__(self, trajectory: Trajectory):
         super().__init__(f"stopped at t = {trajectory.t:g}")
         self.trajectory = trajectory
+
+
+class LimitHit(Protocol):
+    """An end stop's event found in a step (``bondstudio.solving.impacts.Hit``): when it is and
+    the state there."""
+
+    @property
+    def t(self) -> float: ...
+
+    @property
+    def x(self) -> np.ndarray: ...
+
+
+class Stops(Protocol):
+    """What the loop needs of a model's end stops (``bondstudio.solving.impacts.Stops``, which
+    imports this module: the loop knows them by this shape only, so the two do not import each
+    other)."""
+
+    def start(self, x: np.ndarray, out: Trajectory) -> np.ndarray: ...
+
+    def watch(self, dense: Callable[[], Any], t_old: float, t_new: float, x_new: np.ndarray) -> LimitHit | None: ...
+
+    def apply(self, hit: Any, out: Trajectory) -> np.ndarray: ...
+
+    def fun(self, rhs: Callable[[float, np.ndarray], Any]) -> Callable[[float, np.ndarray], Any]: ...
 
 
 @dataclass
