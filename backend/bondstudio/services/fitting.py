@@ -8,134 +8,44 @@ registry, closed with the app) holds the fits: at most ``BONDSTUDIO_MAX_FITS`` r
 one more is refused (429 with ``Retry-After``), each within ``BONDSTUDIO_FIT_BUDGET`` seconds in
 all and its runs each within the simulation time budget. A cancelled fit stops within one run
 (the compiled right-hand side reads its cancel flag) and keeps the best values it had found, as
-does one stopped by its budget. Finished fits are kept in memory (the last :data:`KEPT`).
+does one stopped by its budget. Finished fits are kept in memory (the last
+:data:`~bondstudio.services.background.KEPT`).
 """
 
 from __future__ import annotations
 
-import asyncio
 import logging
 import threading
-import time
-import uuid
 from collections import OrderedDict
-from collections.abc import AsyncIterator, Callable
-from datetime import UTC, datetime
 from typing import Any
 
 from bondstudio.analyses.fitting import Fit, FitStopped, fit
 from bondstudio.core.diagnostics import ModelError
 from bondstudio.pipeline.analysis import Analysis
+from bondstudio.services.background import FINISHED, BackgroundJob, forget_old
 from bondstudio.services.problems import ApiError, Problem, problems_from_diagnostics
 from bondstudio.services.stopping import StopFlag
 from bondstudio.settings import Settings
 
 log = logging.getLogger("bondstudio.services.fitting")
 
-#: Finished fits kept for ``GET /api/fits/{id}``; older ones are forgotten.
-KEPT = 64
 
-FINISHED = frozenset({"done", "failed", "cancelled"})
-
-
-def _now() -> str:
-    return datetime.now(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
-
-
-class FitJob:
-    """One fit: its state (iteration, cost, evaluations), its cancel flag and its watchers."""
+class FitJob(BackgroundJob):
+    """One fit: its iteration, cost and evaluations so far, its cancel flag and its best values."""
 
     def __init__(self, spec: Fit, analysis: Analysis, progress_url: str, client: str | None = None):
-        self.id = uuid.uuid4().hex
+        super().__init__(progress_url, client)
         self.spec = spec
         self.analysis = analysis
-        self.client = client
-        self.status = "queued"
         self.iteration = 0
         self.cost: float | None = None
         self.evaluations = 0
-        self.result: dict[str, Any] | None = None
         #: The best values found by a fit that was stopped (cancelled, or past its budget).
         self.best: dict[str, float] | None = None
-        self.problems: list[Problem] | None = None
-        self.created_at = _now()
-        self.started_at: str | None = None
-        self.finished_at: str | None = None
-        self._t0: float | None = None
-        self._t1: float | None = None
-        self.progress_url = progress_url.format(id=self.id)
         self.cancel = StopFlag()
-        #: Called once as the fit finishes, before anyone can see it finished (forgets its run id).
-        self.on_finish: Callable[[], None] | None = None
-        self._lock = threading.Lock()
-        self._watchers: set[tuple[asyncio.AbstractEventLoop, asyncio.Event]] = set()
 
-    @property
-    def finished(self) -> bool:
-        return self.status in FINISHED
-
-    def snapshot(self, result: bool = True) -> dict[str, Any]:
-        """The fit as JSON data (``FitStatus``); the result only with ``result``."""
-        with self._lock:
-            seconds = None if self._t0 is None else (self._t1 or time.perf_counter()) - self._t0
-            return {
-                "id": self.id,
-                "status": self.status,
-                "iteration": self.iteration,
-                "cost": self.cost,
-                "evaluations": self.evaluations,
-                "created_at": self.created_at,
-                "started_at": self.started_at,
-                "finished_at": self.finished_at,
-                "seconds": seconds,
-                "progress": self.progress_url,
-                "result": self.result if result else None,
-                "best": self.best,
-                "detail": [p.model_dump() for p in self.problems] if self.problems else None,
-            }
-
-    def update(self, **changes: Any) -> None:
-        """Change the state (from any thread) and wake every watcher."""
-        if changes.get("status") in FINISHED and self.on_finish is not None:
-            self.on_finish()
-            self.on_finish = None
-        with self._lock:
-            for k, v in changes.items():
-                setattr(self, k, v)
-            if changes.get("status") == "running":
-                self._t0 = time.perf_counter()
-                self.started_at = _now()
-            if changes.get("status") in FINISHED:
-                self._t1 = time.perf_counter()
-                self.finished_at = _now()
-            watchers = list(self._watchers)
-        for loop, event in watchers:
-            try:
-                loop.call_soon_threadsafe(event.set)
-            except RuntimeError:  # that watcher's loop has closed
-                pass
-
-    async def changes(self, min_interval: float = 0.05) -> AsyncIterator[dict[str, Any]]:
-        """Snapshots as the fit progresses, at most one per ``min_interval`` seconds (later ones
-        replace earlier ones), ending with the finished fit, result included."""
-        loop = asyncio.get_running_loop()
-        event = asyncio.Event()
-        watcher = (loop, event)
-        with self._lock:
-            self._watchers.add(watcher)
-        try:
-            while True:
-                event.clear()
-                snap = self.snapshot(result=False)
-                if snap["status"] in FINISHED:
-                    yield self.snapshot()
-                    return
-                yield snap
-                await asyncio.sleep(min_interval)
-                await event.wait()
-        finally:
-            with self._lock:
-                self._watchers.discard(watcher)
+    def fields(self) -> dict[str, Any]:
+        return {"iteration": self.iteration, "cost": self.cost, "evaluations": self.evaluations, "best": self.best}
 
 
 class FitManager:
@@ -178,7 +88,7 @@ class FitManager:
                 runs.add(run, job.cancel.stop)
                 job.on_finish = lambda: runs.remove(run, job.cancel.stop)
             self.jobs[job.id] = job
-            self._forget_old()
+            forget_old(self.jobs)
         threading.Thread(target=self._run, args=(job,), name=f"fit-{job.id}", daemon=True).start()
         return job
 
@@ -207,11 +117,6 @@ class FitManager:
             jobs = list(self.jobs.values())
         for job in jobs:
             job.cancel.stop()
-
-    def _forget_old(self) -> None:
-        finished = [k for k, j in self.jobs.items() if j.finished]
-        for key in finished[: max(0, len(finished) - KEPT)]:
-            del self.jobs[key]
 
     def _run(self, job: FitJob) -> None:
         if job.cancel.is_set():

@@ -14,35 +14,28 @@ that has ``BONDSTUDIO_CLIENT_STUDIES`` running or waiting; a grid may have at mo
 ``BONDSTUDIO_STUDY_BUDGET`` seconds in all. A study is stopped (``failed``, the reason in
 ``detail``) when its first runs all fail, when its first runs all run past the time budget,
 when it has used its budget, or when its pace says it would. Finished studies are kept in memory (the last
-:data:`KEPT`), not in the store: a study is a computation, not a document.
+:data:`~bondstudio.services.background.KEPT`), not in the store: a study is a computation, not a document.
 """
 
 from __future__ import annotations
 
-import asyncio
 import logging
 import multiprocessing
 import threading
 import time
-import uuid
 from collections import OrderedDict
-from collections.abc import AsyncIterator, Callable
+from collections.abc import Callable
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from datetime import UTC, datetime
 from typing import Any, Protocol
 
 from bondstudio.analyses.study import dask_executor, run_study
 from bondstudio.core.diagnostics import ModelError
+from bondstudio.services.background import BackgroundJob, forget_old
 from bondstudio.services.problems import ApiError, Problem
 from bondstudio.settings import Settings
 
 log = logging.getLogger("bondstudio.services.jobs")
-
-#: Finished studies kept for ``GET /api/studies/{id}``; older ones are forgotten.
-KEPT = 64
-
-FINISHED = frozenset({"done", "failed", "cancelled"})
 
 #: A study whose first this many runs all fail is stopped (every run would fail the same way).
 FAIL_FAST = 4
@@ -51,10 +44,6 @@ FAIL_FAST = 4
 #: holds a worker for the whole budget (16 runaways held both workers for 89 s; 1,000 would
 #: have held them for over an hour).
 TIMEOUT_FAIL_FAST = 2
-
-
-def _now() -> str:
-    return datetime.now(UTC).isoformat(timespec="milliseconds").replace("+00:00", "Z")
 
 
 class _Tracked(Executor):
@@ -127,8 +116,8 @@ class Batch(Protocol):
 Runner = Callable[[Any, Executor, Callable[[int, int], None]], Any]
 
 
-class StudyJob:
-    """One study (a grid, or Monte Carlo's samples): its state, and the watchers of its progress."""
+class StudyJob(BackgroundJob):
+    """One study (a grid, or Monte Carlo's samples): its runs done of total, and what runs it."""
 
     def __init__(
         self,
@@ -138,90 +127,18 @@ class StudyJob:
         runner: Runner | None = None,
         kind: str = "grid",
     ):
-        self.id = uuid.uuid4().hex[:16]
+        super().__init__(progress_url, client, id_length=16)
         self.study = study
         #: What runs it (``run_study`` for a grid, ``run_montecarlo`` for drawn samples), and its kind.
         self.runner: Runner = runner or run_study  # type: ignore[assignment]
         self.kind = kind
-        #: The client address that started it (for the per-client limit).
-        self.client = client
-        self.status = "queued"
         self.done = 0
         self.total = len(study.points())
-        self.result: dict[str, Any] | None = None
-        self.problems: list[Problem] | None = None
-        self.created_at = _now()
-        self.started_at: str | None = None
-        self.finished_at: str | None = None
-        self._t0: float | None = None
-        self._t1: float | None = None
-        self.progress_url = progress_url.format(id=self.id)
         self.executor: _Tracked | None = None
         self.cancel_requested = False
-        self._lock = threading.Lock()
-        self._watchers: set[tuple[asyncio.AbstractEventLoop, asyncio.Event]] = set()
 
-    @property
-    def finished(self) -> bool:
-        return self.status in FINISHED
-
-    def snapshot(self, result: bool = True) -> dict[str, Any]:
-        """The study as JSON data (``StudyStatus``); the result only with ``result``."""
-        with self._lock:
-            seconds = None if self._t0 is None else (self._t1 or time.perf_counter()) - self._t0
-            return {
-                "id": self.id,
-                "status": self.status,
-                "done": self.done,
-                "total": self.total,
-                "created_at": self.created_at,
-                "started_at": self.started_at,
-                "finished_at": self.finished_at,
-                "seconds": seconds,
-                "progress": self.progress_url,
-                "result": self.result if result else None,
-                "detail": [p.model_dump() for p in self.problems] if self.problems else None,
-            }
-
-    def update(self, **changes: Any) -> None:
-        """Change the state (from any thread) and wake every watcher."""
-        with self._lock:
-            for k, v in changes.items():
-                setattr(self, k, v)
-            if changes.get("status") == "running":
-                self._t0 = time.perf_counter()
-                self.started_at = _now()
-            if changes.get("status") in FINISHED:
-                self._t1 = time.perf_counter()
-                self.finished_at = _now()
-            watchers = list(self._watchers)
-        for loop, event in watchers:
-            try:
-                loop.call_soon_threadsafe(event.set)
-            except RuntimeError:  # that watcher's loop has closed
-                pass
-
-    async def changes(self, min_interval: float = 0.05) -> AsyncIterator[dict[str, Any]]:
-        """Snapshots as the study progresses, at most one per ``min_interval`` seconds (later ones
-        replace earlier ones), ending with the finished study, result included."""
-        loop = asyncio.get_running_loop()
-        event = asyncio.Event()
-        watcher = (loop, event)
-        with self._lock:
-            self._watchers.add(watcher)
-        try:
-            while True:
-                event.clear()
-                snap = self.snapshot(result=False)
-                if snap["status"] in FINISHED:
-                    yield self.snapshot()
-                    return
-                yield snap
-                await asyncio.sleep(min_interval)
-                await event.wait()
-        finally:
-            with self._lock:
-                self._watchers.discard(watcher)
+    def fields(self) -> dict[str, Any]:
+        return {"done": self.done, "total": self.total}
 
 
 class StudyManager:
@@ -308,7 +225,7 @@ class StudyManager:
                 )
             job = StudyJob(study, progress_url or self.progress_url, client, runner, kind)
             self.jobs[job.id] = job
-            self._forget_old()
+            forget_old(self.jobs)
         threading.Thread(target=self._run, args=(job,), name=f"study-{job.id}", daemon=True).start()
         return job
 
@@ -352,11 +269,6 @@ class StudyManager:
             client = getattr(pool, "_client", None)  # distributed's ClientExecutor keeps its Client there
             if client is not None:
                 client.close()
-
-    def _forget_old(self) -> None:
-        finished = [k for k, j in self.jobs.items() if j.finished]
-        for key in finished[: max(0, len(finished) - KEPT)]:
-            del self.jobs[key]
 
     def _run(self, job: StudyJob) -> None:
         while not self._slots.acquire(timeout=0.5):

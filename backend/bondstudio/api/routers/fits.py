@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Path, Request, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, Path, Request, WebSocket
 from fastapi.responses import JSONResponse
 
 from bondstudio.analyses.fitting import Data, Fit, FitParameter, Match, data_of_dataset, validate
@@ -36,12 +36,13 @@ from bondstudio.api.errors import (
     Problem,
     problems_from_diagnostics,
 )
-from bondstudio.api.http import StrictJSONRoute, same_origin
+from bondstudio.api.http import StrictJSONRoute
+from bondstudio.api.progress import stream_progress
 from bondstudio.api.routers.study import series_names
 from bondstudio.api.schemas_fit import FitRequest, FitStatus
 from bondstudio.core.diagnostics import ModelError
-from bondstudio.services.fitting import FINISHED, fit_manager
-from bondstudio.services.running import analysis_of, dumps, run_heavy
+from bondstudio.services.fitting import fit_manager
+from bondstudio.services.running import analysis_of, run_heavy
 from bondstudio.services.stopping import run_registry
 
 router = APIRouter(
@@ -144,25 +145,7 @@ def cancel_fit(fit_id: FitId, services: ServicesDep) -> JSONResponse:
 @router.websocket("/{fit_id}/progress")
 async def fit_progress(ws: WebSocket, fit_id: str, services: ServicesDep) -> None:
     """The fit's progress as it runs, then the finished fit (see the module's docstring)."""
-    if not same_origin(ws):
-        await ws.close(code=1008, reason="cross-origin WebSocket refused")
-        return
-    await ws.accept()
-    try:
-        job = fit_manager(services).get(fit_id)
-    except ApiError as exc:
-        await ws.send_text(
-            dumps({"type": "error", "id": fit_id, "detail": [p.model_dump() for p in exc.problems]}).decode()
-        )
-        await ws.close(code=1008)
-        return
-    try:
-        async for snap in job.changes():
-            kind = "finished" if snap["status"] in FINISHED else "progress"
-            await ws.send_text(dumps({"type": kind, **snap}).decode())
-        await ws.close()
-    except WebSocketDisconnect:
-        pass
+    await stream_progress(ws, fit_id, fit_manager(services).get)
 
 
 __all__ = ["Problem", "router"]

@@ -18,7 +18,8 @@ from bondstudio.api.deps import Services, ServicesDep, StudiesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
-from bondstudio.api.routers.study import in_settings, series_names, stream_progress, with_overrides
+from bondstudio.api.progress import stream_progress
+from bondstudio.api.routers.study import in_settings, series_names, with_overrides
 from bondstudio.api.schemas_montecarlo import MonteCarloRequest, MonteCarloStatus
 from bondstudio.core.diagnostics import ModelError
 from bondstudio.services.jobs import StudyManager
@@ -128,4 +129,4 @@ def cancel_montecarlo(study_id: StudyId, studies: StudiesDep) -> JSONResponse:
 @router.websocket("/{study_id}/progress")
 async def montecarlo_progress(ws: WebSocket, study_id: str, studies: StudiesDep) -> None:
     """The study's progress as it runs, then the finished study with its band."""
-    await stream_progress(ws, study_id, studies, KIND)
+    await stream_progress(ws, study_id, lambda i: studies.get(i, KIND))

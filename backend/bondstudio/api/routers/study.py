@@ -20,20 +20,21 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Path, Request, WebSocket, WebSocketDisconnect
+from fastapi import APIRouter, Path, Request, WebSocket
 from fastapi.responses import JSONResponse
 
 from bondstudio.analyses.study import MEASURES, Axis, Measure, Study, validate
 from bondstudio.api.deps import Services, ServicesDep, StudiesDep
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
-from bondstudio.api.http import StrictJSONRoute, same_origin
+from bondstudio.api.http import StrictJSONRoute
+from bondstudio.api.progress import stream_progress
 from bondstudio.api.schemas_power import MeasureInfo, StudyRequest, StudyStatus
 from bondstudio.core.diagnostics import ModelError
 from bondstudio.model import ModelDocument
 from bondstudio.pipeline.analysis import Analysis
-from bondstudio.services.jobs import FINISHED, StudyManager
-from bondstudio.services.running import SimulationOptions, analysis_of, check_limits, dumps, run_heavy
+from bondstudio.services.jobs import StudyManager
+from bondstudio.services.running import SimulationOptions, analysis_of, check_limits, run_heavy
 
 router = APIRouter(
     prefix="/api/studies",
@@ -149,31 +150,7 @@ def cancel_study(study_id: StudyId, studies: StudiesDep) -> JSONResponse:
 @router.websocket("/{study_id}/progress")
 async def study_progress(ws: WebSocket, study_id: str, studies: StudiesDep) -> None:
     """The study's progress as it runs, then the finished study (see the module's docstring)."""
-    await stream_progress(ws, study_id, studies)
-
-
-async def stream_progress(ws: WebSocket, study_id: str, studies: StudyManager, kind: str = "grid") -> None:
-    """A study's progress stream (any kind): refused across origins, an error message for an
-    unknown id, progress snapshots, then the finished study; the server then closes."""
-    if not same_origin(ws):
-        await ws.close(code=1008, reason="cross-origin WebSocket refused")
-        return
-    await ws.accept()
-    try:
-        job = studies.get(study_id, kind)
-    except ApiError as exc:
-        await ws.send_text(
-            dumps({"type": "error", "id": study_id, "detail": [p.model_dump() for p in exc.problems]}).decode()
-        )
-        await ws.close(code=1008)
-        return
-    try:
-        async for snap in job.changes():
-            message = "finished" if snap["status"] in FINISHED else "progress"
-            await ws.send_text(dumps({"type": message, **snap}).decode())
-        await ws.close()
-    except WebSocketDisconnect:
-        pass
+    await stream_progress(ws, study_id, studies.get)
 
 
 # -- checks --------------------------------------------------------------------------------------
