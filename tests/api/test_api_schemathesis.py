@@ -24,9 +24,16 @@ app = create_app(
         data_dir=_DATA,
         models_dir=REPO_ROOT / "models",
         frontend_dir=_DATA / "no-frontend",
-        time_budget=2.0,
-        max_points=2001,
-        max_t_end=100.0,
+        # small limits: a generated request may ask for the most the server allows, and
+        # sensitivities (2n + 1 runs), studies and fits multiply it; the background work a
+        # request starts (a fit, a Monte Carlo study) ends soon rather than taking the machine
+        # from the requests after it
+        time_budget=0.5,
+        fit_budget=1.0,
+        study_budget=2.0,
+        max_study_runs=8,
+        max_points=501,
+        max_t_end=10.0,
         allowed_hosts=("testserver", "localhost"),
     )
 )

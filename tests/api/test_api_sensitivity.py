@@ -64,3 +64,18 @@ def test_the_default_varies_the_parameters_given_as_numbers(client):
     r = client.post("/api/sensitivity", json={"model": fixture_model(), "outputs": ["K.q"], "points": 51})
     assert r.status_code == 200, r.text
     assert r.json()["parameters"] == ["m", "k", "b", "F0"]
+
+
+def test_the_whole_request_has_the_time_budget(client, monkeypatch):
+    """Each run is within the simulation time budget, and so are all of them together: past it
+    no further run starts, and the answer is a 422 naming what to vary less (a clock that moves
+    a long way between runs stands for slow runs)."""
+    from itertools import count
+
+    from bondstudio.services import sensitivities
+
+    ticks = count(0.0, 1e6)
+    monkeypatch.setattr(sensitivities, "perf_counter", lambda: next(ticks))
+    r = client.post("/api/sensitivity", json=body())
+    assert_problem(r, 422, field="vary", code="time-budget")
+    assert "after 1 runs" in r.json()["detail"][0]["message"]

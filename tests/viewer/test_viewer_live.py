@@ -94,8 +94,7 @@ def test_scene_has_the_links_and_follows_the_result(live, http):
         state = r.json()
         assert state["frames"] == 401 and state["t_end"] == 2.0 and state["clients"] == 1
         assert set(state["series"]) == {"thetaA", "thetaP", "F1", "F2"}
-        names = c.wait_for(lambda c: "/bs/links/thumb" in c.nodes and set(c.nodes), what="the links")
-        for name in (
+        expected = {
             "/bs/links/index_proximal",
             "/bs/links/index",
             "/bs/links/thumb_proximal",
@@ -108,8 +107,9 @@ def test_scene_has_the_links_and_follows_the_result(live, http):
             "/bs/tubes/s2",
             "/bs/strings/s1",
             "/bs/strings/s2",
-        ):
-            assert name in names, name
+        }
+        # the scene's nodes arrive one message at a time: wait for the whole scene, not its first link
+        c.wait_for(lambda c: expected <= set(c.nodes), what=f"the scene's nodes {sorted(expected)}")
         # at t = 0 the index link is as thetaA(0) says
         c.wait_for(
             lambda c: _same_rotation(c.wxyz["/bs/links/index"], _index_wxyz(result["thetaA"][0])),
