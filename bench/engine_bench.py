@@ -6,7 +6,9 @@ so compare the ratios, not the absolute figures).
    tolerances and output times (target: ratio at most 1.2), and the full ``simulate`` call.
 2. Analysis (graph + causality + equations + compile) of a chain of N mass-spring-damper cells
    (targets: 80 states under 50 ms; 10,000 bonds under 2 s).
-3. Re-simulation after a parameter change (cached analysis, no re-derivation).
+3. Re-simulation after a parameter change (cached analysis, no re-derivation), and the slider
+   path with LSODA stepped directly (``bondstudio.solving.lsoda``) and with scipy's LSODA class,
+   each against the hand-written ``solve_ivp`` RHS (target: at most 0.6x).
 4. The two-link finger of Figs. 6-7 (vector bond graphs, stiff compliant joints), 2 s: analysis,
    simulation time and right-hand-side evaluations per integrator.
 5. Radau and BDF on chains of 50 and 200 cells, with the Jacobian dense or with its sparsity
@@ -22,6 +24,7 @@ Run: .venv/bin/python bench/engine_bench.py
 from __future__ import annotations
 
 import math
+import os
 import statistics
 import sys
 import time
@@ -142,6 +145,60 @@ def resimulate(repeat: int = 30) -> None:
     print("3. re-simulation of the string-tube model after a parameter change (Ks1)")
     print(f"   cold: derive + compile + simulate  {first * 1e3:7.2f} ms")
     print(f"   warm: parameter change, simulate   {again * 1e3:7.2f} ms   (analysis reused from the cache)")
+    slider_path(doc, repeat * 2)
+
+
+def slider_path(doc, repeat: int) -> None:
+    """The slider path (a parameter change re-simulated, the analysis cached) with LSODA stepped
+    directly and with scipy's LSODA class in the same stepping loop, against the hand-written
+    ``solve_ivp`` RHS (same method, tolerances and output times), interleaved; CPU time, since
+    the machine is shared (each figure the median of ``repeat`` runs)."""
+    from bondstudio.solving import lsoda
+    from bondstudio.solving import simulate as simulating
+
+    sim = doc.simulation
+    values = {k: float(v.value) for k, v in doc.parameters.items()}
+    names = ["JA", "JP", "RjointA", "RjointP", "Ks1", "Ks2", "Rs1", "Rs2", "r1A", "r2A", "r1P", "r2P", "tau0"]
+    hand = hand_written_rhs([values[n] for n in names])
+    x0 = np.array([0, 0, 0, 0, values["thetaA0"], values["thetaP0"]], dtype=float)
+    t_eval = np.linspace(0, sim.t_end, sim.points)
+    ks = iter(np.linspace(5e4, 2e5, repeat * 4))
+    times: dict[str, list[float]] = {"hand": [], "direct": [], "plain": []}
+    integration: dict[str, list[float]] = {"direct": [], "plain": []}
+    saved, integrate, spent = lsoda.DIRECT, simulating.integrate, [0.0]
+
+    def timed(*args, **kwargs):  # (the stepping loop's own CPU time)
+        t0 = time.process_time()
+        try:
+            return integrate(*args, **kwargs)
+        finally:
+            spent[0] += time.process_time() - t0
+
+    simulating.integrate = timed
+    try:
+        for _ in range(repeat):
+            t0 = time.process_time()
+            solve_ivp(hand, (0, sim.t_end), x0, method=sim.method, t_eval=t_eval, rtol=sim.rtol, atol=sim.atol)
+            times["hand"].append(time.process_time() - t0)
+            for mode in ("direct", "plain"):
+                lsoda.DIRECT, spent[0] = mode == "direct", 0.0
+                t0 = time.process_time()
+                bs.simulate(doc, parameters={"Ks1": float(next(ks))})
+                times[mode].append(time.process_time() - t0)
+                integration[mode].append(spent[0])
+    finally:
+        lsoda.DIRECT, simulating.integrate = saved, integrate
+    h = statistics.median(times["hand"])
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"   slider path, CPU time, median of {repeat} interleaved (load average {load}):")
+    print(f"   hand-written RHS, solve_ivp        {h * 1e3:7.2f} ms")
+    for mode, label in (("direct", "LSODA stepped directly"), ("plain", "scipy's LSODA class")):
+        full, part = statistics.median(times[mode]), statistics.median(integration[mode])
+        target = "   (target <= 0.6)" if mode == "direct" else ""
+        print(
+            f"   {label:22s} simulate() {full * 1e3:6.2f} ms = {full / h:4.2f}x, "
+            f"its stepping loop {part * 1e3:6.2f} ms = {part / h:4.2f}x{target}"
+        )
 
 
 def finger(repeat: int = 3) -> None:

@@ -35,6 +35,7 @@ import math
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
 from typing import Any, Protocol, cast
 
 import numpy as np
@@ -44,7 +45,8 @@ from scipy.optimize import brentq
 from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.pipeline.compiler import TimeBudgetExceeded
-from bondstudio.pipeline.switching import Relation
+from bondstudio.pipeline.switching import HELD, Relation
+from bondstudio.solving.lsoda import DirectLSODA, Outputs
 
 #: A relation flipping this many times in a row ...
 CHATTER_EVENTS = 12
@@ -148,6 +150,28 @@ class Held:
         """The held relations whose truth at surfaces ``g`` is not their mode."""
         return [r.index for r, m, v in zip(self.relations, self.modes, g) if m >= 0.0 and r.truth(v) != (m > 0.5)]
 
+    @cached_property
+    def any_flipped(self) -> Callable[[Sequence[float]], bool]:
+        """Whether :meth:`flipped` would list any relation at surfaces ``g``: one expression of
+        every relation's test, checked after every step (printed from the relations' operators,
+        which are only ever those of ``HELD``, and their positions)."""
+        return _flip_test(tuple(r.op for r in self.relations))(self.modes)
+
+
+@lru_cache(maxsize=256)
+def _flip_test(ops: tuple[str, ...]) -> Callable[[list[float]], Callable[[Sequence[float]], bool]]:
+    """``make(modes)``: the test of :meth:`Held.any_flipped` for relations of these operators
+    (printed and compiled once per tuple of operators, every one of them one of ``HELD``)."""
+    terms = []
+    for i, op in enumerate(ops):
+        if op not in HELD:
+            raise ValueError(f"not a held relation: {op!r}")
+        terms.append(f"(_m[{i}] >= 0.0 and (_g[{i}] {op} 0.0) != (_m[{i}] > 0.5))")
+    source = f"def make(_m):\n    def any_flipped(_g):\n        return {' or '.join(terms) or 'False'}\n    return any_flipped\n"
+    namespace: dict[str, Any] = {}
+    exec(source, namespace)  # noqa: S102 (operators of HELD and indices only)
+    return namespace["make"]
+
 
 def integrate(
     new_solver: Callable[..., OdeSolver],
@@ -184,11 +208,32 @@ def integrate(
         field = slide.field if slide is not None else rhs
         return stops.fun(field) if stops is not None else field
 
+    times, later = t_eval.tolist(), Outputs()
+
+    def quiet(t: float, x: np.ndarray) -> bool:
+        """Whether the loop has nothing to do at a step but note it: no relation flipped (no slide,
+        no end stop: see below). It fills the output times the step passed, as the loop does.
+        :class:`bondstudio.solving.lsoda.DirectLSODA` takes such steps one after another without
+        coming back to the loop (``steps_while``)."""
+        nonlocal g_old
+        if held is not None:
+            g = held.surfaces(t, x)
+            if held.any_flipped(g):
+                return False
+            g_old = g
+        out.t = t
+        if out.reached < m and times[out.reached] <= t:
+            stop = bisect.bisect_right(times, t)
+            later.add(cast(DirectLSODA, solver), t, out.reached, stop)  # (filled when the run ends)
+            out.reached = stop
+        return True
+
     try:
         x_start = stops.start(x0, out) if stops is not None else x0
         solver = ahead.start(new_solver, fun(), 0.0, x_start)
         while True:
-            message = solver.step()
+            quick = isinstance(solver, DirectLSODA) and slide is None and stops is None
+            message = solver.steps_while(quiet) if quick else solver.step()
             if solver.status == "failed":
                 out.t = float(solver.t)
                 _count(out, solver)
@@ -258,6 +303,8 @@ def integrate(
         if solver is not None:
             _count(out, solver)
         raise Stopped(out) from None
+    finally:
+        later.write(out.y, t_eval)
 
 
 class Breaks:

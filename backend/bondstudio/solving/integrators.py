@@ -22,10 +22,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.integrate import BDF, DOP853, LSODA, RK45, OdeSolver, Radau
+from scipy.integrate import BDF, DOP853, RK45, OdeSolver, Radau
 
 from bondstudio.model.settings import INTEGRATOR_NAMES
 from bondstudio.pipeline.equations import EquationSystem
+from bondstudio.solving import lsoda
 from bondstudio.solving.events import SimulationError
 from bondstudio.solving.teaching import ClassicalRK4, ExplicitEuler, SymplecticEuler
 
@@ -57,7 +58,7 @@ INTEGRATORS: dict[str, Integrator] = {
         Integrator(
             "LSODA",
             "Adams/BDF with automatic stiffness detection (default)",
-            LSODA,
+            lsoda.lsoda,  # (scipy's compiled LSODA stepped directly: bondstudio.solving.lsoda)
             stiff=True,
             jacobian=True,  # a banded pattern only, so no sparsity
             nan_fallback="BDF",

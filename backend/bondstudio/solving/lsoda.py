@@ -1,0 +1,289 @@
+"""LSODA stepped directly: scipy's compiled LSODA routine called one step at a time, without the
+``OdeSolver`` wrappers around it.
+
+scipy's :class:`scipy.integrate.LSODA` takes each step through three layers of Python
+(``OdeSolver.step``, ``ode.run``, a wrapper of the right-hand side that counts and converts every
+call) and builds a new dense-output object for every output time it fills. On the string tube
+(2 s, rtol 1e-8, about 600 steps and 1,500 right-hand-side calls) those layers cost more than the
+model's own laws. :class:`DirectLSODA` has the same shape (``step()``, ``t``, ``t_old``, ``y``,
+``status``, ``dense_output()``, ``nfev``, ``njev``, ``nlu``), so the stepping loop of
+:mod:`bondstudio.solving.events` drives it exactly as it drives every other integrator: one
+step per ``step()``, its surfaces checked after each, nothing stepped over. It calls the same
+routine with the same work arrays and options as scipy's class (``itask`` 5: one step, never past
+``t_bound``), so it takes the very same steps; only the Python around them is gone. Its dense
+output reads the Nordsieck history the routine leaves in its work array, as scipy's does.
+
+The routine is a private name of scipy (``scipy.integrate._odepack.lsoda``, what
+``scipy.integrate.ode('lsoda')`` and ``LSODA`` call); :data:`AVAILABLE` is False when this
+scipy does not have it in the shape used here, and the registry then keeps scipy's class.
+
+A Jacobian ``jac(t, x)`` (a dense n x n array) may be given: LSODA then uses it instead of
+finite differences (``jt`` 1).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from scipy.integrate import LSODA, DenseOutput, OdeSolver
+
+try:  # (the compiled routine behind scipy's LSODA; private, so checked below before use)
+    from scipy.integrate._odepack import lsoda as _lsoda  # pyright: ignore[reportMissingImports]
+except ImportError:  # pragma: no cover (another scipy)
+    _lsoda = None
+
+_EPS = float(np.finfo(float).eps)
+#: LSODA's method orders at most (Adams, BDF), as scipy's ``ode('lsoda')`` sets them.
+_MAX_ORDER_ADAMS, _MAX_ORDER_BDF = 12, 5
+#: Positions in the work arrays (ODEPACK's RWORK/IWORK, 0-based): step size used last and to be
+#: tried next, the order used last and to be tried next, counts of f and Jacobian evaluations.
+_H_USED, _H_NEXT, _ORDER_USED, _ORDER_NEXT, _NFE, _NJE = 10, 11, 13, 14, 11, 12
+_MESSAGES = {
+    -1: "excess work done on this call",
+    -2: "excess accuracy requested (tolerances too small)",
+    -3: "illegal input detected",
+    -4: "repeated error test failures",
+    -5: "repeated convergence failures (perhaps a bad Jacobian or tolerances)",
+    -6: "an error weight became zero (a state's absolute tolerance is 0 and the state 0)",
+    -7: "internal workspace insufficient",
+}
+
+
+class DirectLSODA(OdeSolver):
+    """LSODA stepping ``dx/dt = fun(t, x)`` from ``(t0, y0)`` towards ``t_bound`` (never past it),
+    one step per :meth:`step`; the arguments are scipy's ``LSODA``'s."""
+
+    def __init__(
+        self,
+        fun: Callable[[float, np.ndarray], Any],
+        t0: float,
+        y0: np.ndarray,
+        t_bound: float,
+        first_step: float | None = None,
+        min_step: float = 0.0,
+        max_step: float = np.inf,
+        rtol: float = 1e-3,
+        atol: float | np.ndarray = 1e-6,
+        jac: Callable[[float, np.ndarray], Any] | None = None,
+        **_ignored: Any,
+    ):
+        # (no OdeSolver.__init__: it wraps ``fun`` in a counting, converting layer, the cost this
+        # class exists to leave out; the attributes the loop reads are set here)
+        if _lsoda is None:  # pragma: no cover
+            raise RuntimeError("this scipy has no compiled LSODA routine to call directly")
+        y = np.array(y0, dtype=float)
+        n = y.size
+        self.n, self.t, self.t_old, self.t_bound, self.direction = n, float(t0), None, float(t_bound), 1.0
+        if self.t_bound < self.t:
+            raise ValueError("DirectLSODA integrates forwards only")
+        self.fun, self.y, self.status, self.vectorized = fun, y.copy(), "running", False
+        if max_step <= 0:
+            raise ValueError("`max_step` must be positive.")
+        self._fun, self._jac = fun, jac
+        self.rtol = max(float(rtol), 100 * _EPS)  # (scipy's own floor)
+        self.atol = float(atol) if isinstance(atol, (int, float)) else np.asarray(atol, dtype=float)
+        self._jt = 1 if jac is not None else 2  # a given full Jacobian, or finite differences
+        size = max(20 + (_MAX_ORDER_ADAMS + 4) * n, 22 + (_MAX_ORDER_BDF + 4) * n + n * n)
+        self._rwork = rwork = np.zeros(size)
+        rwork[0] = self.t_bound  # tcrit: itask 5 never steps past it
+        rwork[4] = 0.0 if first_step is None else float(first_step)  # (0: LSODA chooses)
+        rwork[5] = 0.0 if not np.isfinite(max_step) else float(max_step)  # (0: no limit)
+        rwork[6] = float(min_step)
+        self._iwork = iwork = np.zeros(20 + n, dtype=np.int32)
+        iwork[5] = 500  # steps per call at most (one is taken per call)
+        iwork[7], iwork[8] = _MAX_ORDER_ADAMS, _MAX_ORDER_BDF
+        self._doubles = np.zeros(240)  # the routine's own state between calls
+        self._ints = np.zeros(48, dtype=np.int32)
+        self._x = y  # (the array the routine advances in place)
+        self._istate = 1  # (1: the first call; 2 after it)
+        self.njev = self.nlu = 0
+
+    @property
+    def nfev(self) -> int:  # pyright: ignore[reportIncompatibleVariableOverride]
+        """Right-hand-side calls so far (the routine's count, its finite-difference Jacobians'
+        calls included)."""
+        return int(self._iwork[_NFE])
+
+    @nfev.setter
+    def nfev(self, value: int) -> None:  # (OdeSolver declares it an attribute)
+        pass
+
+    def step(self) -> str | None:
+        """One step (``itask`` 5: not past ``t_bound``); a message when it failed."""
+        if self.status != "running":
+            raise RuntimeError("Attempt to step on a failed or finished solver.")
+        t = self.t
+        if t == self.t_bound:
+            self.t_old, self.status = t, "finished"
+            return None
+        x, t_new, istate = _lsoda(  # pyright: ignore[reportOptionalCall]
+            self._fun,
+            self._x,
+            t,
+            self.t_bound,
+            self.rtol,
+            self.atol,
+            5,
+            self._istate,
+            self._rwork,
+            self._iwork,
+            self._jac,
+            self._jt,
+            (),
+            1,
+            (),
+            self._doubles,
+            self._ints,
+        )
+        if istate < 0:
+            self.status = "failed"
+            return f"LSODA: {_MESSAGES.get(int(istate), f'istate {int(istate)}')}"
+        self._istate = 2
+        self._x = x
+        self.t_old, self.t = t, float(t_new)
+        self.y = x.copy()  # (the routine advances its array in place)
+        self.njev = self.nlu = int(self._iwork[_NJE])
+        if self.t >= self.t_bound:
+            self.status = "finished"
+        return None
+
+    def steps_while(self, quiet: Callable[[float, np.ndarray], bool]) -> str | None:
+        """Steps, one after another, as long as ``quiet(t, x)`` says the stepping loop has nothing
+        to do at the step just taken (no relation flipped; it notes the output times the step
+        passed itself): the loop sees only the step it must look at, the last one, or a failure
+        (its message), exactly as after as many calls of :meth:`step`. (:meth:`step` written
+        out, its attributes set once at the end: this loop is most of a run's Python.)"""
+        if self.status != "running" or self.t == self.t_bound:
+            return self.step()
+        routine, fun, jac, jt, rtol, atol = _lsoda, self._fun, self._jac, self._jt, self.rtol, self.atol
+        rwork, iwork, doubles, ints = self._rwork, self._iwork, self._doubles, self._ints
+        t_bound, x, t, istate = self.t_bound, self._x, self.t, self._istate
+        t_old = t
+        try:
+            while True:
+                x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
+                    fun, x, t, t_bound, rtol, atol, 5, istate, rwork, iwork, jac, jt, (), 1, (), doubles, ints
+                )
+                if istate < 0:
+                    self.status = "failed"
+                    return f"LSODA: {_MESSAGES.get(int(istate), f'istate {int(istate)}')}"
+                istate, t_old, t = 2, t, float(t_new)
+                if t >= t_bound:
+                    self.status = "finished"
+                    return None
+                if not quiet(t, x):
+                    return None
+        finally:
+            self._istate, self._x, self.t_old, self.t = istate, x, t_old, t
+            self.y = x.copy()
+            self.njev = self.nlu = int(iwork[_NJE])
+
+    def dense_output(self) -> Nordsieck:  # pyright: ignore[reportIncompatibleMethodOverride]
+        """The last step's interpolant, from the Nordsieck history in the work array (up to the
+        order the step used; the history is kept for the next step, so when the order is to drop
+        its last column is rescaled to the step size of the others)."""
+        if self.t_old is None:
+            raise RuntimeError("Dense output is available after a successful step was made.")
+        iwork, rwork, n = self._iwork, self._rwork, self.n
+        order = int(iwork[_ORDER_USED])
+        h = float(rwork[_H_NEXT])
+        yh = rwork[20 : 20 + (order + 1) * n].reshape((n, order + 1), order="F").copy()
+        if iwork[_ORDER_NEXT] < order:
+            yh[:, -1] *= (h / rwork[_H_USED]) ** order
+        return Nordsieck(self.t_old, self.t, h, yh)
+
+
+class Outputs:
+    """Output times a run's quiet steps passed, filled after the run in one evaluation of the
+    steps' Nordsieck histories instead of one interpolant per output time.
+
+    ``add`` keeps a copy of the work arrays after a step (where its history is) for the output
+    times ``t_eval[start:stop]``; ``write`` evaluates every one of them as
+    :meth:`DirectLSODA.dense_output` does and puts the states into those columns of ``y``."""
+
+    def __init__(self) -> None:
+        self.spans: list[tuple[int, int, float, np.ndarray, np.ndarray]] = []
+
+    def add(self, solver: DirectLSODA, t: float, start: int, stop: int) -> None:
+        """The output times ``start:stop`` of the step of ``solver`` that ended at ``t``."""
+        self.spans.append((start, stop, t, solver._rwork.copy(), solver._iwork.copy()))  # noqa: SLF001
+
+    def write(self, y: np.ndarray, t_eval: np.ndarray) -> None:
+        if not self.spans:
+            return
+        n = y.shape[0]
+        starts = np.array([s[0] for s in self.spans])
+        counts = np.array([s[1] for s in self.spans]) - starts
+        step = np.repeat(np.arange(len(self.spans)), counts)
+        columns = starts[step] + np.arange(len(step)) - np.repeat(np.cumsum(counts) - counts, counts)
+        t_step = np.array([s[2] for s in self.spans])
+        ints = np.array([s[4][_ORDER_USED : _ORDER_NEXT + 1] for s in self.spans])
+        order, order_next = ints[:, 0].astype(int), ints[:, 1].astype(int)
+        width = int(order.max()) + 1
+        reals = np.array([s[3][: 20 + width * n] for s in self.spans])
+        h, h_used = reals[:, _H_NEXT], reals[:, _H_USED]
+        yh = reals[:, 20:].reshape(len(self.spans), width, n)  # (step, power, state)
+        j = np.arange(width)
+        yh[j[None, :] > order[:, None]] = 0.0  # (beyond each step's order: not its history)
+        drop = np.flatnonzero(order_next < order)  # (the last column rescaled, as dense_output does)
+        yh[drop, order[drop]] *= ((h[drop] / h_used[drop]) ** order[drop])[:, None]
+        u = (t_eval[columns] - t_step[step]) / h[step]
+        y[:, columns] = np.einsum("kjn,kj->nk", yh[step], u[:, None] ** j)
+        self.spans.clear()
+
+
+class Nordsieck(DenseOutput):
+    """The interpolant of one LSODA step: ``x(s) = yh . ((s - t) / h)^j``, j = 0 .. order."""
+
+    def __init__(self, t_old: float, t: float, h: float, yh: np.ndarray):
+        # (DenseOutput.__init__'s four attributes, set directly: one of these is made per output time)
+        self.t_old, self.t, self.t_min, self.t_max = t_old, t, min(t_old, t), max(t_old, t)
+        self.h, self.yh = h, yh
+        self.powers = np.arange(yh.shape[1])  # (integer powers, as scipy's: the same values)
+
+    def __call__(self, t: Any) -> np.ndarray:
+        if isinstance(t, float):  # (the event searches ask for one time at a time)
+            return self.yh @ (((t - self.t) / self.h) ** self.powers)
+        s = np.asarray(t, dtype=float)
+        if s.ndim > 1:
+            raise ValueError("`t` must be a float or a 1-D array.")
+        if s.ndim == 0:
+            return self.yh @ (((float(s) - self.t) / self.h) ** self.powers)
+        return self.yh @ (((s - self.t) / self.h) ** self.powers[:, None])
+
+    def _call_impl(self, t: np.ndarray) -> np.ndarray:
+        return self(t)
+
+
+def _works() -> bool:
+    """Whether this scipy has the compiled routine in the shape used here (one step of
+    dx/dt = -x, checked once at import)."""
+    if _lsoda is None:  # pragma: no cover
+        return False
+    try:
+        solver = DirectLSODA(lambda t, x: -x, 0.0, np.ones(1), 1.0, rtol=1e-6, atol=1e-9)
+        return solver.step() is None and 0.0 < solver.t <= 1.0 and 0.0 < solver.y[0] < 1.0
+    except Exception:  # pragma: no cover (a private routine whose arguments changed)  # noqa: BLE001
+        return False
+
+
+#: Whether this scipy has the compiled routine in the shape used here.
+AVAILABLE = _works()
+#: Whether the registry's LSODA entry steps with :class:`DirectLSODA` (True) or with scipy's
+#: ``LSODA`` class (False: the plain path, which the tests and ``bench/engine_bench.py`` compare
+#: it with).
+DIRECT = True
+
+
+def lsoda(
+    fun: Callable[[float, np.ndarray], Any], t0: float, y0: np.ndarray, t_bound: float, **options: Any
+) -> OdeSolver:
+    """The registry's LSODA: :class:`DirectLSODA` when :data:`DIRECT` and available, else scipy's."""
+    if DIRECT and AVAILABLE:
+        return DirectLSODA(fun, t0, y0, t_bound, **options)
+    return LSODA(fun, t0, y0, t_bound, **options)
+
+
+__all__ = ["AVAILABLE", "DIRECT", "DirectLSODA", "Nordsieck", "Outputs", "lsoda"]

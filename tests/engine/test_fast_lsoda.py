@@ -1,0 +1,207 @@
+"""LSODA stepped directly (``bondstudio.solving.lsoda``) against scipy's ``LSODA`` class driven by
+the same stepping loop (the plain path): the same steps, trajectories, events and counts, every
+switch still found, budgets and Stop still honoured.
+
+The direct stepper calls the routine scipy's class calls, with the same work arrays, so the two
+take the same steps: the counts must be equal and the trajectories equal to rounding; they are
+compared to a tolerance scaled by the run's own rtol and atol."""
+
+from __future__ import annotations
+
+import math
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import LSODA
+
+import bondstudio as bs
+from bondstudio.core import budget
+from bondstudio.pipeline.switching import HELD, Relation
+from bondstudio.solving import events, lsoda
+from bondstudio.solving.events import SLIDING, Held
+from tests.engine.engine_helpers import paper
+from tests.engine.test_events import ball, ball_closed_form, rc_step, rubbing_mass
+from tests.engine.test_impacts import ball as stop_ball
+
+MODELS = sorted(p.stem for p in (Path(__file__).resolve().parents[2] / "models").glob("*.json"))
+COUNTS = ("nfev", "nfev_scipy", "njev", "nlu")
+pytestmark = pytest.mark.skipif(not lsoda.AVAILABLE, reason="this scipy has no compiled LSODA to call")
+
+
+def run_both(doc, monkeypatch, **options) -> tuple[bs.Result, bs.Result]:
+    """The plain path's result and the direct stepper's, and a check that each used its stepper."""
+    made = {"direct": 0}
+    init = lsoda.DirectLSODA.__init__
+
+    def counted(self, *args, **kwargs):
+        made["direct"] += 1
+        init(self, *args, **kwargs)
+
+    monkeypatch.setattr(lsoda.DirectLSODA, "__init__", counted)
+    out = []
+    for direct in (False, True):
+        monkeypatch.setattr(lsoda, "DIRECT", direct)
+        before = made["direct"]
+        out.append(bs.simulate(doc, method="LSODA", **options))
+        assert (made["direct"] > before) == direct
+    return out[0], out[1]
+
+
+def assert_same(plain: bs.Result, direct: bs.Result, rtol: float, atol: float, counts=COUNTS) -> None:
+    """Same output times, series (to 10 (atol + rtol |x|) of each series' largest value), events
+    (times to a few ulps) and counts."""
+    np.testing.assert_array_equal(plain.t, direct.t)
+    assert plain.series.keys() == direct.series.keys()
+    for key, a in plain.series.items():
+        b = direct.series[key]
+        assert a.shape == b.shape, key
+        scale = float(np.max(np.abs(a))) if a.size else 0.0
+        np.testing.assert_allclose(b, a, rtol=0, atol=10 * (atol + rtol * scale), err_msg=key)
+    ea, eb = plain.stats["events"], direct.stats["events"]
+    assert [(e["kind"], e["element"], e["relation"], e["now"]) for e in ea] == [
+        (e["kind"], e["element"], e["relation"], e["now"]) for e in eb
+    ]
+    for x, y in zip(ea, eb):
+        assert y["t"] == pytest.approx(x["t"], abs=8 * np.finfo(float).eps * max(1.0, x["t"]))
+    for key in (*counts, "event_count", "partial", "stopped_at", "solved_by", "points", "max_step"):
+        assert direct.stats[key] == plain.stats[key], key
+    assert [w["code"] for w in direct.stats["warnings"]] == [w["code"] for w in plain.stats["warnings"]]
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_every_library_model_runs_the_same_with_both_steppers(name, monkeypatch):
+    doc = paper(name)
+    plain, direct = run_both(doc, monkeypatch)
+    assert_same(plain, direct, doc.simulation.rtol, doc.simulation.atol)
+
+
+EVENT_MODELS = {
+    # a stiff where-law floor: three contacts, each entered and left
+    "bouncing ball": (lambda: ball(2.5), {"rtol": 1e-10, "atol": 1e-12}),
+    # an RC driven by a square wave: a time event at every edge
+    "square-wave RC": (lambda: rc_step("V*(sin(w*t) > 0)", t_end=1.0, points=201, w=2 * math.pi * 10), {}),
+    # Coulomb friction that chatters: the mass slides on v = 0 (the loop's plain steps while sliding)
+    "stuck friction": (lambda: rubbing_mass("F0", 1.0, 3.0, 301, F0=0.2), {}),
+    # and slips again under a slow sine
+    "stick-slip": (lambda: rubbing_mass("F0*sin(w*t)", 0.0, 6.0, 601, F0=1.5, w=1.0), {}),
+    # a ball on a Stop element: impacts and a rest (the loop's plain steps, with the end stops)
+    "ball on a Stop": (lambda: stop_ball(0.5), {"rtol": 1e-10, "atol": 1e-12}),
+}
+
+
+@pytest.mark.parametrize("name", EVENT_MODELS)
+def test_the_event_models_switch_at_the_same_instants_with_both_steppers(name, monkeypatch):
+    make, options = EVENT_MODELS[name]
+    doc = make()
+    plain, direct = run_both(doc, monkeypatch, **options)
+    assert plain.stats["event_count"] > 0
+    rtol, atol = options.get("rtol", doc.simulation.rtol), options.get("atol", doc.simulation.atol)
+    assert_same(plain, direct, rtol, atol)
+
+
+def test_switches_that_flip_and_flip_back_within_one_output_interval_are_found(monkeypatch):
+    """Two output times only (0 and 2.5 s): the stepper takes every step of the run without
+    coming back to the loop for an output time, yet each of the ball's three contacts (the floor's
+    relation flipping and flipping back) is found where the closed form has it."""
+    times, _ = ball_closed_form(2.5)
+    plain, direct = run_both(ball(2.5, points=2), monkeypatch, rtol=1e-10, atol=1e-12)
+    assert_same(plain, direct, 1e-10, 1e-12)
+    assert direct.t.tolist() == [0.0, 2.5]
+    assert [e["now"] for e in direct.stats["events"]] == [True, False] * 3
+    np.testing.assert_allclose([e["t"] for e in direct.stats["events"]], times, atol=1e-6)
+
+
+def test_a_time_budget_stops_the_direct_stepper(monkeypatch):
+    monkeypatch.setattr(lsoda, "DIRECT", True)
+    with pytest.raises(bs.SimulationTimeout) as info:
+        bs.simulate(paper("string_tube_unlike"), time_budget=1e-9)
+    assert info.value.diagnostics[0].code == "time-budget"
+
+
+def test_a_run_stopped_mid_way_gives_the_same_partial_result_with_both_steppers(monkeypatch):
+    """The work is stopped (its cancel flag set) at the string tube's first switch after t = 0,
+    so where it stops does not depend on the machine: both results are partial, up to the
+    switch, with the same series so far (the direct stepper's output times are filled from its
+    steps' histories when the run ends, stopped or not)."""
+    flip = events._flip  # noqa: SLF001
+    cancel = threading.Event()
+
+    def flip_then_stop(held, k, t, out, recent, t_end):
+        chatters = flip(held, k, t, out, recent, t_end)
+        if t > 0.5:
+            cancel.set()
+        return chatters
+
+    monkeypatch.setattr(events, "_flip", flip_then_stop)
+    results = []
+    for direct in (False, True):
+        cancel.clear()
+        monkeypatch.setattr(lsoda, "DIRECT", direct)
+        with budget.working_within(budget.Deadline(cancel=cancel)):
+            results.append(bs.simulate(paper("string_tube_unlike")))
+    plain, fast = results
+    assert plain.stats["partial"] is True and 0.5 < plain.stats["stopped_at"] < 1.5
+    assert plain.t[-1] <= plain.stats["stopped_at"] and len(plain.t) < 401
+    assert np.all(np.isfinite(fast["thetaP"]))
+    # (the routine's own count leaves out the call that raised, and any of its step before it:
+    # scipy's class counts them; the true count, nfev, is the same)
+    assert_same(plain, fast, 1e-8, 1e-12, counts=("nfev", "njev", "nlu"))
+    assert 0 <= plain.stats["nfev_scipy"] - fast.stats["nfev_scipy"] <= 10
+
+
+def test_the_dense_output_is_scipys_own():
+    """Steps and dense output against scipy's LSODA class on a stiff, oscillating system."""
+    a = np.array([[-1000.0, 1.0], [-50.0, -0.5]])
+
+    def fun(t, x):
+        return a @ x + np.array([math.sin(40 * t), 0.0])
+
+    plain = LSODA(fun, 0.0, np.array([1.0, 0.0]), 2.0, rtol=1e-9, atol=1e-12, max_step=0.05)
+    direct = lsoda.DirectLSODA(fun, 0.0, np.array([1.0, 0.0]), 2.0, rtol=1e-9, atol=1e-12, max_step=0.05)
+    steps = 0
+    while plain.status == "running":
+        assert plain.step() is None and direct.step() is None
+        assert direct.t == plain.t and direct.t_old == plain.t_old and direct.status == plain.status
+        np.testing.assert_array_equal(direct.y, plain.y)
+        s = np.linspace(plain.t_old, plain.t, 5)
+        np.testing.assert_allclose(direct.dense_output()(s), plain.dense_output()(s), rtol=1e-13, atol=1e-15)
+        np.testing.assert_allclose(direct.dense_output()(float(s[2])), plain.dense_output()(s[2]), rtol=1e-13)
+        steps += 1
+    assert steps > 50 and direct.nfev == plain.nfev and direct.njev == plain.njev
+
+
+def test_the_outputs_filled_after_the_run_are_the_dense_outputs_values():
+    """``Outputs`` (every output time of a run evaluated at its end) against each step's own
+    dense output, over steps of every order LSODA used."""
+
+    def fun(t, x):
+        return [x[1], -x[0] - 0.1 * x[1] + math.cos(3 * t)]
+
+    t_eval = np.linspace(0.0, 10.0, 1001)
+    solver = lsoda.DirectLSODA(fun, 0.0, np.array([1.0, 0.0]), 10.0, rtol=1e-10, atol=1e-12)
+    later, y, expected, reached, orders = lsoda.Outputs(), np.zeros((2, 1001)), np.zeros((2, 1001)), 0, set()
+    while solver.status == "running":
+        solver.step()
+        stop = int(np.searchsorted(t_eval, solver.t, side="right"))
+        if stop > reached:
+            later.add(solver, solver.t, reached, stop)
+            expected[:, reached:stop] = solver.dense_output()(t_eval[reached:stop])
+            reached = stop
+        orders.add(int(solver._iwork[13]))  # noqa: SLF001
+    later.write(y, t_eval)
+    assert reached == 1001 and len(orders) >= 3
+    np.testing.assert_allclose(y, expected, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(y[0], expected[0], atol=0)  # (the same formula: to rounding)
+
+
+def test_the_compiled_flip_test_agrees_with_the_relations_own():
+    rng = np.random.default_rng(17)
+    relations = [Relation(i, op, None, None, None, f"k{i}") for i, op in enumerate(HELD * 2)]  # type: ignore[arg-type]
+    modes = [0.0] * len(relations)
+    held = Held(lambda t, x: [], modes, relations)
+    for _ in range(500):
+        g = rng.choice([-1.0, -1e-300, 0.0, 1e-300, 2.0], size=len(relations)).tolist()
+        modes[:] = rng.choice([0.0, 1.0, -1.0, SLIDING], size=len(relations)).tolist()
+        assert held.any_flipped(g) == bool(held.flipped(g))
