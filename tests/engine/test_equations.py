@@ -202,30 +202,6 @@ def test_dc_motor_equations_couple_through_the_motor_constant():
     assert got[1] == pytest.approx(P["K"] * i - P["B"] * w, rel=1e-14)
 
 
-def test_nonlinear_storage_in_derivative_causality_is_refused_with_a_suggestion():
-    doc = model(
-        [
-            el("E", "Se", effort=1.0),
-            el("J1", "1"),
-            el("R1", "R"),
-            el("J0", "0"),
-            el("C1", "C", compliance=1.0),
-            el("C2", "C", effort_law="q + q**3"),
-        ],
-        [
-            bond("b1", "E", "J1"),
-            bond("b2", "J1", "R1"),
-            bond("b3", "J1", "J0"),
-            bond("b4", "J0", "C1"),
-            bond("b5", "J0", "C2"),
-        ],
-    )
-    a = bs.analyze(doc, use_cache=False)
-    assert not a.ok
-    (d,) = [d for d in a.diagnostics if d.code == "nonlinear-derivative-storage"]
-    assert d.elements == ("C2",) and "C2" in d.message and "compliance" in d.hint and "resistor" in d.hint
-
-
 def test_a_nonlinear_law_that_cannot_be_inverted_for_its_causality_is_refused():
     # In a series RC the resistor is given the effort (conductance): an effort law f**3 must be inverted.
     doc = model(

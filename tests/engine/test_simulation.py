@@ -163,7 +163,9 @@ def test_two_capacitors_on_one_junction_act_as_their_sum():
     np.testing.assert_allclose(r["C2.E"], C2 * u**2 / 2, atol=TOL)
     i_total = (V - u) / R
     np.testing.assert_allclose(r["b5.f"], i_total * C2 / (C1 + C2), atol=1e-7)
-    assert "C2.q" not in r.names
+    # ... and its charge, solved from its effort at each point: a series, not a state (nor a CSV column)
+    np.testing.assert_allclose(r["C2.q"], C2 * u, atol=TOL)
+    assert "C2.q" not in r.columns and r.columns[0] == "C1.q"
 
 
 def test_algebraic_loop_simulates_like_the_hand_solved_circuit():

@@ -835,6 +835,124 @@ def latex_text(text: str) -> str:
     return r"\text{" + "".join(_TEXT_ESCAPES.get(ch, ch) for ch in shown) + "}"
 
 
+# --------------------------------------------------------------------------------------------
+# Reading forms (for the equations shown, never for the compiled code)
+
+
+def solved_for(tree: Node, key: str) -> Node | None:
+    """``key`` from the equation ``key = tree`` when ``tree`` is affine in it, as a reader would
+    write it: ``key = c D / N`` with ``1 - d tree/d key = N / D`` over one denominator (the fluid
+    piston's ``I_f (P - ...) / (I_f + A^2 m)``). None when the tree is not affine in ``key`` or
+    the coefficient vanishes identically (a singular loop)."""
+    if not is_affine(tree, {key}):
+        return None
+    slope = diff(tree, key)
+    if key in variables(slope):
+        return None
+    rest = _without_zero_quotients(substitute(tree, lambda n: ZERO if isinstance(n, Var) and n.key == key else None))
+    minus = neg(slope)
+    numerator, denominator = _fraction(
+        Op("sum", (ONE, *(minus.args if isinstance(minus, Op) and minus.op == "sum" else (minus,))))
+    )
+    numerator, denominator = tidy(numerator), tidy(denominator)
+    if numerator == ZERO:
+        return None
+    top, bottom = _fraction(rest)
+    if bottom == denominator:  # (c / D) D / N: the D's cancel
+        top, denominator = tidy(top), ONE
+    else:
+        top = rest
+    top = tidy(mul(denominator, top))
+    return top if numerator == ONE else div(top, numerator)
+
+
+def _without_zero_quotients(node: Node) -> Node:
+    """The tree with each ``0 / b`` read as 0 (for display: the compiled code keeps them)."""
+    if not isinstance(node, Op):
+        return node
+    args = tuple(_without_zero_quotients(a) for a in node.args)
+    if node.op == "/" and args[0] == ZERO:
+        return ZERO
+    return node if args == node.args else make(node.op, *args)
+
+
+def _fraction(node: Node) -> tuple[Node, Node]:
+    """A tree as numerator and denominator (products and sums of quotients over one denominator)."""
+    if not isinstance(node, Op):
+        return node, ONE
+    if node.op == "neg":
+        n, d = _fraction(node.args[0])
+        return neg(n), d
+    if node.op == "*":
+        (n1, d1), (n2, d2) = _fraction(node.args[0]), _fraction(node.args[1])
+        return mul(n1, n2), mul(d1, d2)
+    if node.op == "/":
+        (n1, d1), (n2, d2) = _fraction(node.args[0]), _fraction(node.args[1])
+        return mul(n1, d2), mul(d1, n2)
+    if node.op == "sum":
+        parts = [_fraction(a) for a in node.args]
+        dens = list(dict.fromkeys(d for _, d in parts if d != ONE))
+        if not dens:
+            return node, ONE
+        terms = []
+        for n, d in parts:
+            others = [x for x in dens if x != d]
+            factor = others[0] if others else ONE
+            for x in others[1:]:
+                factor = mul(factor, x)
+            terms.append(mul(n, factor))
+        common = dens[0]
+        for x in dens[1:]:
+            common = mul(common, x)
+        return add(*terms), common
+    return node, ONE
+
+
+def tidy(node: Node) -> Node:
+    """A product with its numbers gathered in front and a factor met twice written as a power
+    (``-(3 (x^2 y))`` for ``(-3 x^2) y``, ``A^2 m`` for ``A (m A)``), through sums; other nodes
+    as they are."""
+    if not isinstance(node, Op):
+        return node
+    if node.op == "sum":
+        return add(*(tidy(a) for a in node.args))
+    if node.op not in ("*", "neg"):
+        return node
+    coefficient = 1.0
+    factors: dict[Node, float] = {}
+
+    def gather(n: Node) -> None:
+        nonlocal coefficient
+        if isinstance(n, Num):
+            coefficient *= n.value
+        elif isinstance(n, Op) and n.op == "neg":
+            coefficient = -coefficient
+            gather(n.args[0])
+        elif isinstance(n, Op) and n.op == "*":
+            gather(n.args[0])
+            gather(n.args[1])
+        elif isinstance(n, Op) and n.op == "**" and isinstance(n.args[1], Num):
+            factors[n.args[0]] = factors.get(n.args[0], 0.0) + n.args[1].value
+        else:
+            n = tidy(n)
+            factors[n] = factors.get(n, 0.0) + 1.0
+
+    gather(node)
+    out: Node | None = None
+    for base, power in factors.items():
+        term = base if power == 1.0 else make("**", base, Num(power))
+        out = term if out is None else Op("*", (out, term))
+    if out is None:
+        return Num(coefficient)
+    if coefficient == 0.0:
+        return ZERO
+    if coefficient == -1.0:
+        return neg(out)
+    if coefficient < 0:
+        return neg(mul(Num(-coefficient), out))
+    return mul(Num(coefficient), out)
+
+
 def to_latex(node: Node, symbol: Callable[[str], str]) -> str:
     """LaTeX for a resolved tree; ``symbol(key)`` gives each variable's symbol."""
 
@@ -855,6 +973,8 @@ def to_latex(node: Node, symbol: Callable[[str], str]) -> str:
             left, right = emit(args[0], p), emit(args[1], p)
             sep = r" \cdot " if isinstance(args[1], Num) or (isinstance(args[0], Num) and right[:1].isdigit()) else " "
             text = f"{left}{sep}{right}"
+        elif op == "/" and isinstance(args[1], Op) and args[1].op == "/" and args[1].args[0] == ONE:
+            return emit(mul(args[1].args[1], args[0]), parent)  # q / (1/k) reads k q
         elif op == "/":
             return rf"\frac{{{emit(args[0])}}}{{{emit(args[1])}}}"
         elif op == "**":

@@ -13,12 +13,13 @@ receives the effort and returns the flow.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import combinations
 from typing import Literal
 
 from bondstudio.core.budget import checkpoint
 from bondstudio.core.diagnostics import Diagnostic
 from bondstudio.pipeline.graph import Attachment, End, Graph, GraphElement
-from bondstudio.pipeline.laws import CausalConflict, laws_of
+from bondstudio.pipeline.laws import CausalConflict, laws_of, written_causality
 
 Rule = Literal["source", "storage-integral", "storage-derivative", "resistor", "arbitrary"]
 
@@ -199,6 +200,95 @@ class _Assigner:
             self.origin.pop(b, None)
 
 
+#: At most this many resistors with a nonlinear law are tried both ways (2^n passes) for an
+#: assignment of an algebraic loop that uses every law as written.
+MAX_WRITTEN_SEARCH = 8
+
+
+def _loop_resistors(s: _Assigner, resistors: list[GraphElement]) -> list[str]:
+    """The causality of the resistors still open after sources and storage (each one lies on an
+    algebraic loop), as freely chosen: a resistor whose nonlinear law serves only one causality
+    as written (``laws.written_causality``) is placed first and in that one, the others in
+    resistance causality, the other one where that conflicts. When a law would still have to be
+    inverted, the other first choices of the written-law resistors are tried (at most
+    ``MAX_WRITTEN_SEARCH`` of them) and the assignment that inverts fewest laws is kept; with
+    none left that inverts none, a warning names the loop's resistors and the law to invert."""
+    open_ = [el for el in resistors if s.receives(el.bond) is None]
+    written = {el.id: written_causality(el) for el in open_}
+    ordered = sorted(open_, key=lambda el: written[el.id] is None)
+    strict = [el for el in ordered if written[el.id] is not None]
+    marks = (len(s.trail), len(s.steps), len(s.diagnostics))
+
+    def run(flipped: frozenset[str]) -> tuple[list[str], list[GraphElement]]:
+        chosen: list[str] = []
+        for el in ordered:
+            if s.receives(el.bond) is not None:
+                continue
+            reason = f"R {el.id} is still open after sources and storage: {{}}; it lies on an algebraic loop"
+            law = written[el.id]
+            conductance_first = (law == "conductance") != (el.id in flipped)
+            tried = []
+            for conductance in (conductance_first, not conductance_first):
+                what = "conductance" if conductance else "resistance"
+                why = (
+                    "conductance causality chosen (given effort, returns flow)"
+                    if conductance
+                    else "resistance causality chosen (given flow, returns effort)"
+                )
+                if law == what:
+                    why += f", the one its {'flow' if conductance else 'effort'}_law is written for"
+                tried.append((conductance, reason.format(why)))
+            if any(s.choose("resistor", el, el.bond, c, text) for c, text in tried):
+                chosen.append(el.id)
+            else:
+                s.diagnostics.append(s.last_conflict)
+        def used_as(el: GraphElement) -> str | None:
+            receives = s.receives(el.bond)
+            return None if receives is None else "conductance" if receives else "resistance"
+
+        return chosen, [el for el in strict if used_as(el) not in (None, written[el.id])]
+
+    def undo() -> None:
+        s._undo(marks[0])
+        del s.steps[marks[1] :]
+        del s.diagnostics[marks[2] :]
+
+    chosen, inverted = run(frozenset())
+    if inverted and len(strict) <= MAX_WRITTEN_SEARCH:
+        best: tuple[int, frozenset[str]] = (len(inverted), frozenset())
+        for size in range(1, len(strict) + 1):
+            for flips in combinations([el.id for el in strict], size):
+                checkpoint()
+                undo()
+                _, others = run(frozenset(flips))
+                if len(others) < best[0]:
+                    best = (len(others), frozenset(flips))
+                if best[0] == 0:
+                    break
+            if best[0] == 0:
+                break
+        undo()
+        chosen, inverted = run(best[1])
+    if inverted:
+        loop = sorted({*chosen, *(el.id for el in inverted)})
+        names = ", ".join(
+            f"{el.id}'s {'flow_law' if written[el.id] == 'conductance' else 'effort_law'}" for el in inverted
+        )
+        s.diagnostics.append(
+            Diagnostic(
+                "loop-law-form",
+                f"algebraic loop through {', '.join(loop)}: no causality uses every nonlinear law as written; "
+                f"{names} would have to be solved for the other variable",
+                severity="warning",
+                elements=tuple(dict.fromkeys([*(el.id for el in inverted), *loop])),
+                bonds=tuple(el.bond.bond for el in inverted),
+                hint="write one of these laws the other way (effort_law as flow_law or back), or add a storage "
+                "element between the resistors",
+            )
+        )
+    return chosen
+
+
 def assign_causality(graph: Graph) -> CausalGraph:
     """Run SCAP on a validated graph."""
     s = _Assigner(graph)
@@ -232,17 +322,7 @@ def assign_causality(graph: Graph) -> CausalGraph:
         if not s.choose("storage-derivative", el, el.bond, not integral_receives, reason):
             s.diagnostics.append(s.last_conflict)
 
-    loop_resistors: list[str] = []
-    for el in elements:
-        if el.spec.category != "resistor" or s.receives(el.bond) is not None:
-            continue
-        reason = f"R {el.id} is still open after sources and storage: {{}}; it lies on an algebraic loop"
-        resistance = reason.format("resistance causality chosen (given flow, returns effort)")
-        conductance = reason.format("conductance causality chosen (given effort, returns flow)")
-        if s.choose("resistor", el, el.bond, False, resistance) or s.choose("resistor", el, el.bond, True, conductance):
-            loop_resistors.append(el.id)
-        else:
-            s.diagnostics.append(s.last_conflict)
+    loop_resistors = _loop_resistors(s, [el for el in elements if el.spec.category == "resistor"])
 
     for bond_id, stroke in list(s.strokes.items()):
         if stroke is not None:

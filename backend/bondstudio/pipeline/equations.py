@@ -594,7 +594,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
             tree = law.energy(x, b.law(el, name))
         else:
             energies[el.id] = None  # nonlinear law: energy integrated from e*f on the result
-            if storage.nonlinear in el.laws and b.causal.storage.get(el.id) != "derivative":
+            if storage.nonlinear in el.laws:  # (in derivative causality x:ID is solved for, as a value)
                 tree = b.law(el, storage.nonlinear)
                 if all(v == x.key or v.startswith("par:") for v in ex.variables(tree)):
                     energy_laws[el.id] = tree
@@ -761,7 +761,8 @@ def _symbol_factory(system: EquationSystem):
         kind, _, name = key.partition(":")
         if kind == "x":
             st = states.get(key)
-            return ex.latex_subscripted(st.kind if st else "x", name)
+            el = system.causal.graph.elements.get(name)  # (a storage element in derivative causality)
+            return ex.latex_subscripted(st.kind if st else (el.spec.state if el and el.spec.state else "x"), name)
         if kind == "dx":
             st = states.get("x:" + name)
             return ex.latex_subscripted(rf"\dot{{{st.kind if st else 'x'}}}", name)
@@ -820,6 +821,28 @@ def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
         cones[key] = frozenset(used)
         return memo[key]
 
+    # A loop linear in its one tear is shown solved for it (the reduced equation a reader writes:
+    # the fluid piston's (I_f + A^2 m)); a storage element's state in derivative causality with a
+    # nonlinear law is shown as the constraint it solves (law(q) = what it receives).
+    solved: dict[str, Node] = {}
+    constraints: dict[str, str] = {}
+    for loop in system.loops:
+        if len(loop.tears) != 1:
+            continue
+        (tear,) = loop.tears
+        implicit = inline(tear)
+        if loop.linear:
+            tree = ex.solved_for(implicit, tear)
+            if tree is not None:
+                solved[tear] = tree
+        elif not loop.order and tear.startswith("x:") and isinstance(implicit, ex.Op) and implicit.op == "sum":
+            z = Var(tear)
+            if implicit.args[0] == z:  # x = x - (law(x) - received), see laws._storage
+                rest = implicit.args[1:]
+                law = ex.tidy(ex.neg(ex.add(*(t for t in rest if tear in ex.variables(t)))))
+                received = ex.tidy(ex.add(*(t for t in rest if tear not in ex.variables(t))))
+                constraints[tear] = f"{ex.to_latex(law, symbol)} = {ex.to_latex(received, symbol)}"
+
     def trace(keys) -> dict[str, list[str]]:
         """Bonds and elements behind a set of keys. A junction variable shown by its symbol
         stands for its junction, not for every bond that shares it."""
@@ -849,7 +872,7 @@ def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
     equations = []
     for st in system.states:
         rate = system.key_of(st.rate)
-        rhs = inline(rate) if rate in system.assignments else Var(rate)
+        rhs = solved.get(rate) or (inline(rate) if rate in system.assignments else Var(rate))
         cone = cones.get(rate, frozenset({rate}))
         if st.key.startswith("x:"):
             lhs = symbol("dx:" + st.key[2:])
@@ -869,10 +892,15 @@ def _latex(system: EquationSystem) -> tuple[list[dict], list[dict]]:
             if key in keep:
                 implicit = r" \quad\text{(solved with its loop)}" if not isinstance(block, str) else ""
                 tree = inline(key)
+                if key in solved:
+                    tree, implicit = solved[key], ""
+                text = f"{symbol(key)} = {ex.to_latex(tree, symbol)}{implicit}"
+                if key in constraints:
+                    text = rf"{constraints[key]} \quad\text{{(solved for }}{symbol(key)}\text{{ at every step)}}"
                 definitions.append(
                     {
                         "name": symbol(key),
-                        "latex": f"{symbol(key)} = {ex.to_latex(tree, symbol)}{implicit}",
+                        "latex": text,
                         **trace(cones.get(key, frozenset({key}))),
                     }
                 )

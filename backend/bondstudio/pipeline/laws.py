@@ -270,7 +270,7 @@ def _source(parameter: str, var: Variable) -> Build:
 def _storage(laws: StorageLaws) -> Build:
     """I and C: in integral causality the state integrates what the element receives and its
     law gives what it returns; in derivative causality its state follows from what it receives
-    (a linear law only) and it returns the state's time derivative."""
+    (solved from a nonlinear law) and it returns the state's time derivative."""
 
     returns, integrates = laws.returns, _other(laws.returns)
 
@@ -284,23 +284,38 @@ def _storage(laws: StorageLaws) -> Build:
             b.assign("dx:" + el.id, own(el, integrates), el.id)
             return
         if linear is None:
-            refuse_nonlinear_derivative(b, el)
-            return
-        b.assign("x:" + el.id, linear[1].state(own(el, returns), b.law(el, linear[0])), el.id)
+            law = b.law(el, laws.nonlinear)
+            if x.key not in ex.variables(law):
+                refuse_nonlinear_derivative(b, el)
+                return
+            # Its state solves law(x) = received. Written as the fixed point x = x - (law(x) - received),
+            # it is a block of its own that the loop solver solves at every evaluation (Newton,
+            # warm-started; exactly when the law is affine); its rate d:x follows by differentiating
+            # that same assignment, law'(x) dx = d(received), a block linear in the rates.
+            b.assign("x:" + el.id, ex.sub(x, ex.sub(law, own(el, returns))), el.id)
+        else:
+            b.assign("x:" + el.id, linear[1].state(own(el, returns), b.law(el, linear[0])), el.id)
         _set_own(b, el, integrates, Var("d:x:" + el.id))
 
     return equations
 
 
 def refuse_nonlinear_derivative(b: Equations, el: GraphElement) -> None:
-    """A nonlinear storage element in derivative causality: its state cannot be solved for."""
+    """A storage element in derivative causality whose law does not read its state: what it
+    receives is fixed, but nothing says which state it is at (its law has no inverse)."""
+    law = "effort_law" if el.spec.type == "C" else "flow_law"
+    state = el.spec.state or "x"
     b.problems.append(
         Diagnostic(
             "nonlinear-derivative-storage",
-            f"element {el.id}: a nonlinear {el.spec.name} in derivative causality cannot be eliminated",
+            f"element {el.id}: a {el.spec.name} in derivative causality is given its "
+            f"{'effort' if law == 'effort_law' else 'flow'} by the graph, but its {law} does not read its "
+            f"state {state}, so nothing fixes {state} (the law cannot be solved for it)",
             elements=(el.id,),
             bonds=(el.bond.bond,),
-            hint="add a compliance (C) or a resistor (R) between it and the storage that fixes it",
+            field=f"elements[{el.index}].parameters.{law}",
+            hint=f"make its {law} depend on {state}, or add a compliance (C) or a resistor (R) between it and the "
+            "storage that fixes it",
         )
     )
 
@@ -382,6 +397,37 @@ def _resistor(b: Equations, el: GraphElement) -> None:
             b.assign("f:" + bond, mul(s, b.law(el, "flow_law")), el.id)
         else:
             b.assign("f:" + bond, mul(s, div(_E(bond), b.law(el, "resistance"))), el.id)
+
+
+def written_causality(el: GraphElement) -> Literal["resistance", "conductance"] | None:
+    """The one causality a resistor's law can be used in as written, when the other would need
+    it inverted: an effort law (e of f) that is not affine in f only in resistance causality, a
+    flow law (f of e) not affine in e only in conductance causality. None for a linear resistance
+    or an affine law, which serve both."""
+    forms: tuple[tuple[str, str, Literal["resistance", "conductance"]], ...] = (
+        ("effort_law", "f", "resistance"),
+        ("flow_law", "e", "conductance"),
+    )
+    for name, variable, causality in forms:
+        if name in el.laws:
+            tree = _resolved(el.laws[name], variable)
+            affine = ex.is_affine(tree, {"own"}) and "own" not in ex.variables(ex.diff(tree, "own"))
+            return None if affine else causality
+    return None
+
+
+def _resolved(tree: Node, own: str) -> Node:
+    """An unresolved law with its name ``own`` as the variable ``own`` and every other name and
+    reference as a variable of its own (so that it can be differentiated)."""
+
+    def replace(n: Node) -> Node | None:
+        if isinstance(n, ex.Name):
+            return Var("own" if n.name == own else "name:" + n.name)
+        if isinstance(n, ex.Ref):
+            return Var(f"ref:{n.owner}.{n.attr}")
+        return None
+
+    return ex.substitute(tree, replace)
 
 
 def invert(b: Equations, el: GraphElement, law: Node, var: str, own: Node, given: Node, field_name: str) -> Node | None:

@@ -131,6 +131,9 @@ def build_result(
             continue
         ports[el.id] = (el.spec.category, [(a.bond, a.inward) for a in el.attachments])
         if el.spec.category == "storage":
+            if system.causal.storage.get(el.id) == "derivative" and el.spec.state:
+                # its state has no integral of its own: the one it is solved at (ID.q, ID.p)
+                series[f"{el.id}.{el.spec.state}"] = get("x:" + el.id)
             key = system.energies.get(el.id)
             if key is not None:
                 series[f"{el.id}.E"] = get(key)
