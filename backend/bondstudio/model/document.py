@@ -13,8 +13,9 @@ from __future__ import annotations
 import re
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator, model_validator
 
+from bondstudio.core import units
 from bondstudio.model.datasets import Dataset
 from bondstudio.model.scene import Scene
 from bondstudio.model.settings import Simulation
@@ -54,6 +55,29 @@ class Parameter(_Strict):
     description: str = ""
     min: float | None = Field(default=None, description="Lower end of the slider.")
     max: float | None = Field(default=None, description="Upper end of the slider.")
+
+    @model_validator(mode="after")
+    def _value_with_unit(self) -> Parameter:
+        """A value written with a unit (``"10 mm"``, ``"5 N/mm"``) becomes a number in the
+        parameter's unit, or in the SI base unit of its dimension when the parameter has none."""
+        text = self.value
+        if not isinstance(text, str):
+            return self
+        written = units.value_with_unit(text)
+        if written is None:
+            return self
+        number, unit = written
+        try:
+            if self.unit.strip():
+                self.value = units.convert(number, unit, self.unit)
+            else:
+                self.value = number * units.si_factor(unit)
+                self.unit = units.base_unit(units.dimension(unit))
+        except units.UnitError as exc:
+            shown = text if len(text) <= 40 else text[:40] + "..."
+            raise ValueError(f"the value {shown!r} is not in the parameter's unit: {exc}") from None
+        return self
+
 
 
 class Element(_Strict):

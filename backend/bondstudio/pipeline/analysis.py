@@ -31,6 +31,7 @@ from bondstudio.pipeline.compiler import CompiledSystem, compile_system
 from bondstudio.pipeline.equations import EquationSystem, derive_equations
 from bondstudio.pipeline.flatten import Flattening, flatten, needs_flattening
 from bondstudio.pipeline.graph import Graph, build_graph
+from bondstudio.pipeline.units import check_units
 
 
 @dataclass
@@ -111,12 +112,14 @@ def topology_key(doc: ModelDocument) -> str:
     numbers: printed as JSON, 200,000 of them took 0.3 s a slider pull."""
     data = doc.model_dump(mode="json", by_alias=True, exclude_none=True, exclude={"datasets"})
     data["datasets"] = {name: _digest(dataset) for name, dataset in doc.datasets.items()}
-    for key in ("name", "description", "layout", "plots", "simulation", "domain"):
+    for key in ("name", "description", "layout", "plots", "simulation"):
         data.pop(key, None)
     # a parameter's number stays out (a slider pull re-uses the analysis), its expression does
-    # not: expressions are checked when the graph is built
+    # not: expressions are checked when the graph is built; its unit and the domain are read by
+    # the unit check
     data["parameters"] = {
-        n: p["value"] if isinstance(p["value"], str) else None for n, p in data.get("parameters", {}).items()
+        n: [p["value"] if isinstance(p["value"], str) else None, p.get("unit", "")]
+        for n, p in data.get("parameters", {}).items()
     }
     for el in data.get("elements", []):
         el.pop("description", None)  # labels stay: they name junction symbols in the equations
@@ -166,6 +169,23 @@ def analyze(doc: ModelDocument, use_cache: bool = True, energy: bool = False) ->
 
 
 def _analyze(doc: ModelDocument, key: str, energy: bool = False) -> Analysis:
+    result = _derive(doc, key, energy)
+    if result.graph is not None:  # unit warnings: the model still runs (see pipeline/units.py)
+        result.diagnostics += check_units(result.graph, doc.domain, _origins(result.flattening))
+    return result
+
+
+def _origins(flat: Flattening | None) -> dict[str, str]:
+    """Each element of the flattened graph that the document does not have -> the document's
+    element it came from (a module instance, a vector element)."""
+    out: dict[str, str] = {}
+    if flat is not None:
+        for outer, inner in [*flat.modules.items(), *flat.vector_elements.items()]:
+            out.update({i: outer for i in inner if i != outer})
+    return out
+
+
+def _derive(doc: ModelDocument, key: str, energy: bool = False) -> Analysis:
     result = Analysis(key)
     try:
         result.flattening = flattened(doc)
