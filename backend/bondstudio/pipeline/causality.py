@@ -341,6 +341,7 @@ def _loop_resistors(s: _Assigner, resistors: list[GraphElement]) -> list[str]:
                 chosen.append(el.id)
             else:
                 s.diagnostics.append(s.last_conflict)
+
         def used_as(el: GraphElement) -> str | None:
             receives = s.receives(el.bond)
             return None if receives is None else "conductance" if receives else "resistance"
@@ -470,8 +471,8 @@ def assign_causality(graph: Graph) -> CausalGraph:
                         severity="warning",
                         elements=(el.id,) + ((forced_by,) if forced_by and forced_by != el.id else ()),
                         bonds=(el.bond.bond,),
-                        hint="a linear one is eliminated so the model still runs; add a compliance (C) or a resistor (R) "
-                        "between it and the storage that fixes it to give it a state",
+                        hint="it is eliminated (its state solved from what it receives) so the model still runs; add a "
+                        "compliance (C) or a resistor (R) between it and the storage that fixes it to give it a state",
                     )
                 )
         elif el.spec.category == "resistor" and s.strokes[el.bond.bond] is not None:
