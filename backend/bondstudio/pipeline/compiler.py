@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from bondstudio.core import expressions as ex
+from bondstudio.pipeline import linear_part
 from bondstudio.pipeline.equations import EquationSystem, Loop
 from bondstudio.pipeline.laws import stop_input
 from bondstudio.pipeline.switching import Switching, find_switching, mode_key
@@ -121,9 +122,21 @@ class CompiledSystem:
             self._switched = _compile_switched(self)
         return self._switched[1](parameters, time.perf_counter, deadline, modes)
 
-    def make(self, parameters: tuple[float, ...], deadline: float = math.inf):
-        """Bind parameter values: returns ``(rhs, point)`` callables for the integrator."""
-        return self._make(parameters, time.perf_counter, deadline)
+    def make(self, parameters: tuple[float, ...], deadline: float = math.inf, *, fast: bool = True):
+        """Bind parameter values: returns ``(rhs, point)`` callables for the integrator. On a large
+        system with a linear part, ``rhs`` is the sparse ``A x + B w + c`` form (``fast=False``:
+        always the straight-line code; both give the same rates)."""
+        rhs, point = self._make(parameters, time.perf_counter, deadline)
+        if fast and self.fast_rhs is not None:
+            rhs = self.fast_rhs(parameters, deadline, getattr(rhs, "inputs", None)) or rhs
+        return rhs, point
+
+    @cached_property
+    def fast_rhs(self) -> Callable[..., Any] | None:
+        """``(parameters, deadline, inputs) -> rhs | None``: the right-hand side as the sparse
+        product of the system's linear part plus scalar code for the rest, compiled on first use
+        (None: a small system, or too little of it is linear for the product to pay)."""
+        return _compile_fast(self.system)
 
     def evaluate(
         self, parameters: tuple[float, ...], t: np.ndarray, x: np.ndarray, inputs: list[np.ndarray] | None = None
@@ -136,7 +149,7 @@ class CompiledSystem:
                 self._vector = _compile_vector(self)
             make = self._vector
             values = (make(parameters, series) if self.inputs else make(parameters))(t, x)
-            return {k: np.broadcast_to(np.asarray(v, dtype=float), t.shape) for k, v in zip(self.value_keys, values)}
+            return {k: _series(v, t.shape) for k, v in zip(self.value_keys, values)}
         rhs, point = self.make(parameters)
         rows = []
         for i, ti in enumerate(t):
@@ -145,6 +158,17 @@ class CompiledSystem:
             rows.append(point(float(ti), x[:, i]))
         table = np.array(rows, dtype=float).reshape(len(t), -1)
         return {k: table[:, j] for j, k in enumerate(self.value_keys)}
+
+
+def _series(value: Any, shape: tuple[int, ...]) -> np.ndarray:
+    """A value of the array code as a series over the output times: most already are one (a
+    constant is broadcast; ``np.broadcast_to`` on every value cost 30 us each, 0.2 s for the
+    7,000 values of a 1,000-cell chain)."""
+    if type(value) is np.ndarray and value.shape == shape and value.dtype == np.float64:
+        view = value.view()  # (read-only, as broadcast_to's: a series may be a row of the states)
+        view.flags.writeable = False
+        return view
+    return np.broadcast_to(np.asarray(value, dtype=float), shape)
 
 
 class _Slots:
@@ -363,3 +387,97 @@ def _compile_switched(compiled: CompiledSystem) -> tuple[Switching, Callable[...
     source = _scalar_source(system, slot, trees, (surface_keys, surfaces))
     compiled._switched_source = source
     return switching, _compiled_make(source, "<bondstudio switched rhs>", system)
+
+
+#: The sparse form of the right-hand side is used from this many states on, when its scalar
+#: part holds at most ``FAST_MAX_SCALAR_SHARE`` of the straight-line code's assignments: below,
+#: the product's fixed cost is more than the straight-line code it saves (``bench/large_models_bench.py``).
+FAST_MIN_STATES = 32
+FAST_MAX_SCALAR_SHARE = 0.5
+#: Up to this many entries of ``B`` and ``c`` are added one by one; more, as sparse products.
+FAST_MAX_SCALAR_ADDS = 32
+
+
+def _compile_fast(system: EquationSystem) -> Callable[..., Any] | None:
+    """The maker of the sparse right-hand side (see ``CompiledSystem.fast_rhs``)."""
+    if len(system.states) < FAST_MIN_STATES:
+        return None
+    part = linear_part.extract(system)
+    if part is None:
+        return None
+    slot = _Slots(system)
+    rates = [system.key_of(st.rate) for st in system.states]
+    needed = _needed(system, part.terms)
+    if len(needed) > FAST_MAX_SCALAR_SHARE * len(_needed(system, rates)):
+        return None
+    states = {st.key: i for i, st in enumerate(system.states)}
+    read = sorted({states[v] for k in needed for v in ex.variables(system.assignments[k]) if v in states})
+    extra = part.b + [(i, -1, k) for i, k in part.c]
+    one_by_one = len(extra) <= FAST_MAX_SCALAR_ADDS
+    lines = ["def _make(_p, _clock, _deadline, _u, _mv, _mvb, _bk):"]
+    lines += _unpack([slot("par:" + n) for n in system.parameters], "_p", "    ")
+    lines += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
+    lines += ["    _calls = [0]"]
+    if one_by_one:
+        lines += _unpack([f"_b{e}" for e in range(len(extra))], "_bk", "    ")
+    lines += [
+        "    def rhs(t, _x):",
+        "        _calls[0] += 1",
+        "        if _clock() > _deadline:",
+        "            raise _TimeBudgetExceeded()",
+    ]
+    lines += [f"        x{i} = _x.item({i})" for i in read]
+    lines += _body(system, slot, needed, "        ")
+    lines.append("        _y = _mv(_x)")
+    if one_by_one:
+        for e, (row, column, _) in enumerate(extra):
+            lines.append(f"        _y[{row}] += _b{e}" + (f" * {slot(part.terms[column])}" if column >= 0 else ""))
+    else:
+        lines.append(f"        _y += _mvb(_array([{', '.join(slot(k) for k in part.terms)}, 1.0]))")
+    lines += ["        return _y", "    rhs.calls = _calls", "    rhs.inputs = _u", "    return rhs"]
+    lines += ["def _coefficients(_p):"]
+    lines += _unpack([slot("par:" + n) for n in system.parameters], "_p", "    ")
+    distinct = {k: None for k in part.coefficients}  # (the same few coefficients recur cell after cell)
+    place = {k: i for i, k in enumerate(distinct)}
+    lines.append(f"    return [{', '.join(ex.to_python(k, slot) for k in distinct)}]")
+    source = "\n".join(lines) + "\n"
+    namespace = ex.namespace(array=False)
+    namespace.update(_data_lookups(system, array=False))
+    namespace.update(
+        _TimeBudgetExceeded=TimeBudgetExceeded,
+        _solve_linear=_solve_linear,
+        _solve_newton=_solve_newton,
+        _array=np.array,
+    )
+    exec(compile(source, "<bondstudio sparse rhs>", "exec"), namespace)  # source printed from checked trees
+    make, coefficients = _defined(namespace, "_make"), _defined(namespace, "_coefficients")
+    n, n_a = len(system.states), len(part.a)
+    a_ptr, a_idx, a_order = linear_part.structure(part.a, n)
+    # B and c as one matrix on (w, 1): c is the last column
+    b_entries = [(i, j if j >= 0 else len(part.terms), k) for i, j, k in extra]
+    b_ptr, b_idx, b_order = linear_part.structure(b_entries, n)
+    n_inputs = len(stop_inputs(system))
+    places = np.array([place[k] for k in part.coefficients], dtype=np.intp)
+    a_order = np.array(a_order, dtype=np.intp)
+
+    def fast(parameters: tuple[float, ...], deadline: float, inputs: list[float] | None):
+        try:
+            distinct_values = np.array(coefficients(parameters), dtype=float)
+        except (ArithmeticError, ValueError):  # (the straight-line code meets it where it happens)
+            return None
+        if not np.all(np.isfinite(distinct_values)):
+            return None
+        values = distinct_values[places]
+        a_data = values[a_order]
+        bk = values[n_a:].tolist()
+        mvb = None
+        if not one_by_one:
+            b_data = values[n_a:][np.array(b_order, dtype=np.intp)]
+            mvb = linear_part.matvec(b_ptr, b_idx, b_data, (n, len(part.terms) + 1))
+        u = inputs if inputs is not None else [0.0] * n_inputs
+        return make(
+            parameters, time.perf_counter, deadline, u, linear_part.matvec(a_ptr, a_idx, a_data, (n, n)), mvb, bk
+        )
+
+    fast.source = source  # pyright: ignore[reportFunctionMemberAccess]
+    return fast
