@@ -19,6 +19,7 @@ import { parameterGroups, type ElementType } from "../core/library";
 import { own } from "../core/keys";
 import { isModule } from "../core/modules";
 import { fieldProblems } from "../core/problems";
+import { valueWithUnit } from "../core/units";
 import { seriesOf } from "../core/results";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -133,8 +134,15 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
                   placeholder={active.default !== undefined && active.default !== null ? String(active.default) : ""}
                   problems={problems}
                   onCommit={(t) => {
+                    // "5 N/mm" in a stiffness shown in N/m is 5000 (a domain's units; generic names no unit)
+                    const typed = domain === "generic" ? ({ kind: "none" } as const) : valueWithUnit(t, domainUnit(active.unit, domain));
+                    if (typed.kind === "wrong") {
+                      store.notify(`${id} ${active.name.replace(/_/g, " ")}: ${typed.message}`, "error");
+                      return;
+                    }
                     remember(active.name, own(params, active.name));
-                    store.edit(`Set ${active.name}`, (d) => setElementParameter(d, library, id, active.name, parseValue(t)));
+                    const v = typed.kind === "value" ? typed.value : parseValue(t);
+                    store.edit(`Set ${active.name}`, (d) => setElementParameter(d, library, id, active.name, v));
                   }}
                 />
                 <CreateParameters store={store} problems={problems} known={doc.parameters} make={offer(active.name, text, active.unit, active.default)} />
