@@ -10,9 +10,11 @@ so compare the ratios, not the absolute figures).
    path with LSODA stepped directly (``bondstudio.solving.lsoda``) and with scipy's LSODA class,
    each against the hand-written ``solve_ivp`` RHS (target: at most 0.6x).
 4. The two-link finger of Figs. 6-7 (vector bond graphs, stiff compliant joints), 2 s: analysis,
-   simulation time and right-hand-side evaluations per integrator.
+   and per integrator the time and right-hand-side calls with finite-difference Jacobians
+   (before) and the analytic one (after, ``pipeline/jacobian.py``), with and without a step limit.
 5. Radau and BDF on chains of 50 and 200 cells, with the Jacobian dense or with its sparsity
-   pattern (what ``simulate`` passes on for large, sparse systems).
+   pattern (what ``simulate`` passes on for large, sparse systems), each by finite differences
+   (the analytic Jacobian off), then finite differences against the analytic Jacobian.
 6. The default maximum step (the output interval) against none, on every library model with
    its own settings and method, and on the finger with each stiff method: time and RHS calls.
 
@@ -210,13 +212,40 @@ def finger(repeat: int = 3) -> None:
         f"   analysis (modules + vector bonds expanded to {len(a.graph.bonds)} scalar bonds, "
         f"{len(a.system.states)} states)  {cold * 1e3:7.1f} ms"
     )
-    for method in ("Radau", "LSODA", "BDF"):
-        result = bs.simulate(doc, method=method)
-        t = best_of(lambda: bs.simulate(doc, method=method), repeat)
-        print(
-            f"   {method:6s} {t * 1e3:8.1f} ms  {result.stats['nfev']:6d} RHS evaluations "
-            f"({result.stats['nfev_scipy']} by scipy's count, which leaves out the Jacobian's)"
-        )
+    print(
+        "   each method with finite-difference Jacobians (before) and the analytic one (after), "
+        "interleaved; RHS calls all counted, of them the Jacobians'"
+    )
+    for max_step in (None, math.inf):
+        print(f"   max_step {'default (the output interval)' if max_step is None else 'none'}:")
+        for method in ("Radau", "LSODA", "BDF"):
+            best, stats = with_and_without_jacobian(doc, method, repeat, max_step=max_step)
+            line = [f"   {method:6s}"]
+            for kind in ("before", "after"):
+                s = stats[kind]
+                line.append(
+                    f"{kind} {best[kind] * 1e3:7.1f} ms {s['nfev']:6d} calls ({s['nfev_jacobian']:5d} Jacobian, "
+                    f"{s['njev']:4d} Jacobians)"
+                )
+            print("  ".join(line) + f"   ratio {best['before'] / best['after']:5.2f}")
+
+
+def with_and_without_jacobian(doc, method: str, repeat: int, **settings) -> tuple[dict, dict]:
+    """Best times and the stats of runs with finite-difference and analytic Jacobians, interleaved."""
+    import bondstudio.solving.integrators as integrators
+
+    best, stats = {"before": math.inf, "after": math.inf}, {}
+    for _ in range(repeat):
+        for kind in best:
+            integrators.ANALYTIC_JACOBIAN = kind == "after"
+            try:
+                t0 = time.perf_counter()
+                r = bs.simulate(doc, method=method, **settings)
+                best[kind] = min(best[kind], time.perf_counter() - t0)
+                stats[kind] = r.stats
+            finally:
+                integrators.ANALYTIC_JACOBIAN = True
+    return best, stats
 
 
 def sparse_jacobian(repeat: int = 3) -> None:
@@ -237,15 +266,23 @@ def sparse_jacobian(repeat: int = 3) -> None:
                 for mode in best:
                     saved = simulation.SPARSE_JACOBIAN_MAX_FILL
                     simulation.SPARSE_JACOBIAN_MAX_FILL = 1.0 if mode == "sparse" else -1.0
+                    simulation.ANALYTIC_JACOBIAN = False  # (the estimated Jacobian, as first measured)
                     try:
                         t0 = time.perf_counter()
                         bs.simulate(doc, method=method, t_end=2.0)
                         best[mode] = min(best[mode], time.perf_counter() - t0)
                     finally:
                         simulation.SPARSE_JACOBIAN_MAX_FILL = saved
+                        simulation.ANALYTIC_JACOBIAN = True
             print(
                 f"   N = {n:3d} ({len(a.system.states)} states, {fill:.1%} filled) {method:5s}  dense {best['dense'] * 1e3:7.1f} ms"
                 f"   sparse {best['sparse'] * 1e3:7.1f} ms   ratio {best['dense'] / best['sparse']:5.1f}"
+            )
+            jac, stats = with_and_without_jacobian(doc, method, repeat, t_end=2.0)
+            print(
+                f"   {'':33s}{method:5s}  finite differences {jac['before'] * 1e3:7.1f} ms ({stats['before']['nfev']} calls)"
+                f"   analytic {jac['after'] * 1e3:7.1f} ms ({stats['after']['nfev']} calls)"
+                f"   ratio {jac['before'] / jac['after']:5.2f}"
             )
 
 

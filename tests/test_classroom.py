@@ -21,7 +21,12 @@ def test_correct_strokes_are_all_right_and_one_wrong_stroke_is_named_with_its_re
     wrong = [c for c in checks.values() if not c.correct]
     assert [c.bond for c in wrong] == ["b3"]
     reason = checks["b3"].reason
-    assert "1-junction wA" in reason and "JA" in reason and "stroke of b3 is at wA" in reason
+    assert (
+        "1-junction wA" in reason
+        and "JA" in reason
+        and "you gave 1-junction wA its flow from b2" in reason
+        and "its stroke belongs at wA" in reason
+    )
 
 
 def test_missing_strokes_are_reported():

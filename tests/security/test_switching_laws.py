@@ -18,6 +18,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import bondstudio as bs
+import bondstudio.solving.integrators as integrators
 import bondstudio.solving.simulate as stepping
 
 R_ON, C0, Q0 = 4.0, 1.0, 0.05
@@ -143,9 +144,10 @@ def test_an_explicit_max_step_is_kept(diode):
     assert r.stats["max_step"] == 1e-3 and r.stats["warnings"] == []
 
 
-def test_lsoda_losing_a_decayed_state_is_repeated_with_bdf_and_said():
+def test_lsoda_losing_a_decayed_state_is_repeated_with_bdf_and_said(monkeypatch):
     """A joint stopped by tanh friction decays through the smallest floats; LSODA, its step
-    capped, turns that into NaN while reporting success. The run is repeated with BDF."""
+    capped and its Jacobian estimated by differences, turns that into NaN while reporting
+    success. The run is repeated with BDF. (With the analytic Jacobian LSODA keeps it finite.)"""
     doc = bs.parse_document(
         {
             "name": "coasting joint",
@@ -158,10 +160,14 @@ def test_lsoda_losing_a_decayed_state_is_repeated_with_bdf_and_said():
             "bonds": [{"id": "b2", "from": "w", "to": "J"}, {"id": "b3", "from": "w", "to": "B"}],
         }
     )
+    exact = bs.simulate(doc, t_end=0.5, points=1001, rtol=1e-8, atol=1e-12, method="LSODA")
+    assert np.all(np.isfinite(exact["J.p"])) and exact.stats["solved_by"] == "LSODA"
+    monkeypatch.setattr(integrators, "ANALYTIC_JACOBIAN", False)
     r = bs.simulate(doc, t_end=0.5, points=1001, rtol=1e-8, atol=1e-12, method="LSODA")
     assert np.all(np.isfinite(r["J.p"]))
     assert r.stats["solved_by"] == "BDF"
     assert [w["code"] for w in r.stats["warnings"]] == ["integrator-fallback"]
+    np.testing.assert_allclose(exact["J.p"], r["J.p"], rtol=1e-5, atol=1e-10)
 
 
 def test_a_state_that_goes_to_infinity_is_an_error_not_nulls(oscillator):
@@ -215,12 +221,22 @@ def test_nfev_counts_every_call_of_the_right_hand_side(monkeypatch, oscillator, 
         assert r.stats["nfev"] >= r.stats["nfev_scipy"]
 
 
-def test_nfev_of_the_finger_includes_the_jacobian_calls():
-    """The two-link finger (44 states) with Radau and no step limit: scipy counted 2,699 calls
-    where the model was evaluated 6,659 times; the estimated Jacobians make up the difference."""
+def test_nfev_of_the_finger_includes_the_jacobian_calls(monkeypatch):
+    """The two-link finger (44 states) with Radau and no step limit: with finite-difference
+    Jacobians scipy counted 2,699 calls where the model was evaluated 6,659 times, the estimated
+    Jacobians making up the difference (``nfev_jacobian``); with the analytic Jacobian every call
+    is one of scipy's and none is a Jacobian's."""
     doc = bs.load_document(bs_models() / "two_link_finger.json")
+    monkeypatch.setattr(integrators, "ANALYTIC_JACOBIAN", False)
     r = bs.simulate(doc, method="Radau", max_step=math.inf)
+    assert r.stats["jacobian"] == "finite-differences"
     assert r.stats["nfev"] >= r.stats["nfev_scipy"] + r.stats["njev"] * 44
+    assert r.stats["nfev_jacobian"] == r.stats["nfev"] - r.stats["nfev_scipy"]
+    monkeypatch.setattr(integrators, "ANALYTIC_JACOBIAN", True)
+    fast = bs.simulate(doc, method="Radau", max_step=math.inf)
+    assert fast.stats["jacobian"] == "analytic" and fast.stats["nfev_jacobian"] == 0
+    assert fast.stats["nfev"] == fast.stats["nfev_scipy"]
+    assert fast.stats["jacobian_evaluations"] == fast.stats["njev"] > 0
 
 
 def bs_models():

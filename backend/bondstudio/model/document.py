@@ -79,6 +79,28 @@ class Parameter(_Strict):
         return self
 
 
+#: How firmly a causality preference holds: "fixed" (a hard constraint: the stroke stays, a
+#: conflict is named) or "preferred" (taken when the graph allows it, as 20-sim's preferences).
+Strength = Literal["fixed", "preferred"]
+
+
+class StorageCausality(_Strict):
+    """A storage element's (I, C) causality chosen by hand: integral or derivative, fixed or preferred.
+
+    Without it a storage element prefers integral causality."""
+
+    kind: Literal["integral", "derivative"] = Field(description="Integral (it has a state) or derivative causality.")
+    strength: Strength = Field(default="preferred", description="'fixed' always holds; 'preferred' when possible.")
+
+
+class BondCausality(_Strict):
+    """A bond's causal stroke chosen by hand: at its ``from`` or ``to`` end, fixed or preferred.
+
+    Without it the bond is indifferent: SCAP places its stroke."""
+
+    stroke: Literal["from", "to"] = Field(description="The end of the bond that bears the causal stroke.")
+    strength: Strength = Field(default="fixed", description="'fixed' always holds; 'preferred' when possible.")
+
 
 class Element(_Strict):
     """One bond-graph element: a source, a storage, a resistor, a two-port or a junction."""
@@ -106,6 +128,11 @@ class Element(_Strict):
         description="For a RigidBody: the points (body frame, from the centre of mass) where forces act; "
         "each becomes a port of dimension 3.",
     )
+    causality: StorageCausality | None = Field(
+        default=None,
+        description="Storage elements (I, C) only: integral or derivative causality, fixed or preferred "
+        "(default: integral preferred).",
+    )
     description: str = ""
 
 
@@ -126,6 +153,9 @@ class Bond(_Strict):
         ge=1,
         le=12,
         description="1 for a scalar bond; n for a vector bond (multibond) of n scalar bonds, power e^T f.",
+    )
+    causality: BondCausality | None = Field(
+        default=None, description="The causal stroke chosen by hand (fixed or preferred); none: SCAP places it."
     )
 
 

@@ -1,7 +1,9 @@
 """Causality: the sequential causality assignment procedure (SCAP) on a validated graph.
 
-Order: fixed causality of sources first, then integral causality on storage elements (derivative
-where integral is impossible), then resistors whose causality is still open (each one marks an
+Order: fixed causality of sources first, then the strokes and storage causalities fixed by hand
+(the document's ``causality`` of a bond or a storage element), then each storage element's preferred
+causality (integral unless the document prefers derivative; the other where it is impossible), then
+the strokes preferred by hand, then resistors whose causality is still open (each one marks an
 algebraic loop), then any bond still open. After every choice the consequences are propagated
 through junctions and two-ports. Each choice is recorded as a step with the bonds it forced and why,
 so the editor can replay the procedure.
@@ -21,7 +23,7 @@ from bondstudio.core.diagnostics import Diagnostic
 from bondstudio.pipeline.graph import Attachment, End, Graph, GraphElement
 from bondstudio.pipeline.laws import CausalConflict, laws_of, written_causality
 
-Rule = Literal["source", "storage-integral", "storage-derivative", "resistor", "arbitrary"]
+Rule = Literal["source", "fixed", "storage-integral", "storage-derivative", "preferred", "resistor", "arbitrary"]
 
 
 @dataclass(frozen=True)
@@ -200,6 +202,103 @@ class _Assigner:
             self.origin.pop(b, None)
 
 
+def _at_to(graph: Graph, bond_id: str) -> Attachment:
+    bond = graph.bonds[bond_id]
+    return next(a for a in graph.elements[bond.to].attachments if a.bond == bond_id)
+
+
+def _forces(step: CausalStep) -> str:
+    others = [f"{f.bond} at {f.stroke}" for f in step.bonds[1:]]
+    return f"; it forces {', '.join(others)}" if others else "; it forces no other stroke"
+
+
+def _fixed_by_hand(s: _Assigner, graph: Graph) -> None:
+    """The strokes and storage causalities fixed by hand: each stays, says what it forces, and a
+    conflict with the sources or another fixed choice is named with its bond."""
+    wanted: list[tuple[str, End, str, GraphElement | None]] = []  # bond, stroke, what, storage element
+    for bond_id, bond in graph.bonds.items():
+        if bond.causality is not None and bond.causality.strength == "fixed":
+            at = bond.to if bond.causality.stroke == "to" else bond.from_
+            wanted.append((bond_id, bond.causality.stroke, f"the stroke of bond {bond_id} is fixed at {at}", None))
+    for el in graph.elements.values():
+        choice = el.doc.causality
+        if choice is None or choice.strength != "fixed" or el.spec.category != "storage":
+            continue
+        integral_receives = laws_of(el).receives_effort is True
+        receives = integral_receives if choice.kind == "integral" else not integral_receives
+        a = el.bond
+        stroke: End = a.end if receives else _other(a.end)
+        wanted.append((a.bond, stroke, f"{el.spec.type} {el.id} is fixed in {choice.kind} causality", el))
+    for bond_id, stroke, what, el in wanted:
+        current = s.strokes[bond_id]
+        if current == stroke:
+            continue
+        if current is not None:
+            by = s.origin.get(bond_id)
+            by_title = graph.elements[by].title if by in graph.elements else "another choice"
+            bond = graph.bonds[bond_id]
+            there = bond.to if current == "to" else bond.from_
+            via = next((f.via for st in s.steps for f in st.bonds if f.bond == bond_id), None)
+            through = f" through {graph.elements[via].title}" if via in graph.elements and via != by else ""
+            message = f"{what} by hand, but {by_title} already puts it at {there}{through}"
+            s.diagnostics.append(_fixed_conflict(graph, bond_id, el, message))
+            continue
+        a = _at_to(graph, bond_id)
+        if s.choose("fixed", el, a, stroke == "to", f"{what} by hand"):
+            s.steps[-1].reason += _forces(s.steps[-1])
+        else:
+            s.diagnostics.append(
+                _fixed_conflict(graph, bond_id, el, f"{what} by hand, which conflicts: {s.last_conflict.message}")
+            )
+
+
+def _fixed_conflict(graph: Graph, bond_id: str, el: GraphElement | None, message: str) -> Diagnostic:
+    bond = graph.bonds[bond_id]
+    if el is not None:
+        where = f"elements[{el.index}].causality"
+    else:
+        where = next((f"bonds[{i}].causality" for i, b in enumerate(graph.doc.bonds) if b.id == bond_id), None)
+    return Diagnostic(
+        "fixed-causality-conflict",
+        f"bond {bond_id}: {message}",
+        elements=tuple(dict.fromkeys([*([el.id] if el else []), bond.from_, bond.to])),
+        bonds=(bond_id,),
+        field=where,
+        hint="free the stroke (indifferent) or make it preferred, or change the choice it conflicts with",
+    )
+
+
+def _preferred_by_hand(s: _Assigner, graph: Graph) -> None:
+    """The strokes preferred by hand, after the storage elements: each is taken when still open
+    and consistent; one that cannot be is a warning naming its bond."""
+    for bond_id, bond in graph.bonds.items():
+        if bond.causality is None or bond.causality.strength != "preferred":
+            continue
+        stroke = bond.causality.stroke
+        at = bond.to if stroke == "to" else bond.from_
+        current = s.strokes[bond_id]
+        if current == stroke:
+            continue
+        reason = f"the stroke of bond {bond_id} is preferred at {at}"
+        if current is None and s.choose("preferred", None, _at_to(graph, bond_id), stroke == "to", reason):
+            s.steps[-1].reason += _forces(s.steps[-1])
+            continue
+        if current is None:
+            why = s.last_conflict.message
+        else:
+            why = f"{s.origin.get(bond_id, 'an earlier step')} puts it at {current}"
+        s.diagnostics.append(
+            Diagnostic(
+                "preferred-causality",
+                f"bond {bond_id}: the stroke preferred at {at} cannot be placed ({why})",
+                severity="warning",
+                elements=(bond.from_, bond.to),
+                bonds=(bond_id,),
+                hint="the preference is kept in the document; fix the stroke to make it hold",
+            )
+        )
+
+
 #: At most this many resistors with a nonlinear law are tried both ways (2^n passes) for an
 #: assignment of an algebraic loop that uses every law as written.
 MAX_WRITTEN_SEARCH = 8
@@ -309,10 +408,20 @@ def assign_causality(graph: Graph) -> CausalGraph:
         if not s.choose("source", el, a, fixed, reason):
             s.diagnostics.append(s.last_conflict)
 
+    _fixed_by_hand(s, graph)
+
     for el in elements:
         if el.spec.category != "storage" or s.receives(el.bond) is not None:
             continue
         integral_receives = laws_of(el).receives_effort is True  # I receives effort, C flow
+        if el.doc.causality is not None and el.doc.causality.kind == "derivative":  # preferred by hand
+            reason = f"{el.spec.type} {el.id} takes derivative causality (preferred by hand)"
+            if s.choose("storage-derivative", el, el.bond, not integral_receives, reason):
+                continue
+            reason = f"{el.spec.type} {el.id} cannot take derivative causality ({s.last_conflict.message}): integral"
+            if not s.choose("storage-integral", el, el.bond, integral_receives, reason):
+                s.diagnostics.append(s.last_conflict)
+            continue
         reason = f"{el.spec.type} {el.id} takes integral causality (preferred): it " + (
             "receives effort and returns flow" if integral_receives else "receives flow and returns effort"
         )
@@ -322,6 +431,8 @@ def assign_causality(graph: Graph) -> CausalGraph:
         reason = f"{el.spec.type} {el.id} cannot take integral causality ({conflict.message}): derivative causality"
         if not s.choose("storage-derivative", el, el.bond, not integral_receives, reason):
             s.diagnostics.append(s.last_conflict)
+
+    _preferred_by_hand(s, graph)
 
     loop_resistors = _loop_resistors(s, [el for el in elements if el.spec.category == "resistor"])
 

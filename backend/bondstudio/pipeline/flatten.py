@@ -691,6 +691,8 @@ def _expand_vectors(
         ids = []
         for i, c in enumerate(comps):
             nb = {"id": f"{b['id']}_{c}", "from": b["from"], "to": b["to"]}
+            if "causality" in b:  # a stroke chosen by hand holds on every component
+                nb["causality"] = b["causality"]
             for end in ("from", "to"):
                 port = b.get(f"{end}_port")
                 if b[end] in attach:

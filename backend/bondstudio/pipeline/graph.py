@@ -92,6 +92,46 @@ def _expression_diagnostic(exc: ex.ExpressionError, field: str, element: str | N
     )
 
 
+def _causality_choices(elements: dict[str, GraphElement]) -> list[Diagnostic]:
+    """A causality chosen by hand on an element is for storage elements (I, C) only."""
+    return [
+        Diagnostic(
+            "bad-causality-choice",
+            f"element {el.id}: a {el.spec.name} has no integral or derivative causality to choose",
+            elements=(el.id,),
+            field=f"elements[{el.index}].causality",
+            hint="choose integral or derivative causality on an I or a C; fix a stroke on a bond instead",
+        )
+        for el in elements.values()
+        if el.doc.causality is not None and el.spec.category != "storage"
+    ]
+
+
+def _sources_drawn_inward(elements: dict[str, GraphElement]) -> list[Diagnostic]:
+    """A source imposes its value on its bond as drawn: a bond pointing into it reverses it."""
+    out = []
+    for el in elements.values():
+        if el.spec.category != "source" or len(el.attachments) != 1 or not el.attachments[0].inward:
+            continue
+        what = "effort" if el.spec.type == "Se" else "flow"
+        law = el.doc.parameters.get(what, 0.0)
+        if isinstance(law, (int, float)) and law == 0:
+            continue  # a zero source (a free axis of a joint) is the same either way round
+        bond = el.attachments[0].bond
+        out.append(
+            Diagnostic(
+                "source-direction",
+                f"element {el.id}: bond {bond} points into the source, so {el.id} imposes its {what} on the bond "
+                f"as drawn and a positive {what} takes power in (the source absorbs it)",
+                severity="warning",
+                elements=(el.id,),
+                bonds=(bond,),
+                hint=f"draw bond {bond} from {el.id} (reverse it) unless the source is meant to absorb power",
+            )
+        )
+    return out
+
+
 def build_graph(doc: ModelDocument) -> Graph:
     """Check a document's structure and expressions; raise ModelError listing every problem."""
     problems: list[Diagnostic] = []
@@ -219,6 +259,9 @@ def build_graph(doc: ModelDocument) -> Graph:
                     hint="a junction joins two or more bonds",
                 )
             )
+
+    problems += _causality_choices(elements)
+    warnings += _sources_drawn_inward(elements)
 
     # Names of the model's own namespace
     names_seen: dict[str, str] = {}

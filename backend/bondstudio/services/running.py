@@ -52,6 +52,7 @@ from bondstudio.solving.simulate import Result, SimulationTimeout, simulate
 CAUSAL_CODES = frozenset(
     {
         "causal-conflict",
+        "fixed-causality-conflict",
         "derivative-causality",
         "algebraic-loop",
         "nonlinear-algebraic-loop",

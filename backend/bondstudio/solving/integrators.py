@@ -25,7 +25,9 @@ import numpy as np
 from scipy.integrate import BDF, DOP853, RK45, OdeSolver, Radau
 
 from bondstudio.model.settings import INTEGRATOR_NAMES
+from bondstudio.pipeline.compiler import CompiledSystem
 from bondstudio.pipeline.equations import EquationSystem
+from bondstudio.pipeline.jacobian import Jacobian, make_jacobian
 from bondstudio.solving import lsoda
 from bondstudio.solving.events import SimulationError
 from bondstudio.solving.teaching import ClassicalRK4, ExplicitEuler, SymplecticEuler
@@ -50,6 +52,9 @@ class Integrator:
     fixed_step: bool = False
     #: Is told which states are momenta (``kinds``: p, q, ...), as symplectic Euler must be.
     partitioned: bool = False
+    #: Takes an analytic Jacobian ``jac(t, x)`` (:mod:`bondstudio.pipeline.jacobian`): "sparse"
+    #: (a csc matrix on large, sparse systems, else dense) or "dense"; None: it needs none.
+    analytic_jacobian: str | None = None
 
 
 INTEGRATORS: dict[str, Integrator] = {
@@ -62,6 +67,7 @@ INTEGRATORS: dict[str, Integrator] = {
             stiff=True,
             jacobian=True,  # a banded pattern only, so no sparsity
             nan_fallback="BDF",
+            analytic_jacobian="dense",
         ),
         Integrator(
             "Radau",
@@ -70,6 +76,7 @@ INTEGRATORS: dict[str, Integrator] = {
             stiff=True,
             jacobian=True,
             sparsity=True,
+            analytic_jacobian="sparse",
         ),
         Integrator(
             "BDF",
@@ -78,6 +85,7 @@ INTEGRATORS: dict[str, Integrator] = {
             stiff=True,
             jacobian=True,
             sparsity=True,
+            analytic_jacobian="sparse",
         ),
         Integrator("RK45", "explicit Runge-Kutta 5(4), for non-stiff models", RK45, stiff=False),
         Integrator("DOP853", "explicit Runge-Kutta of order 8, for smooth non-stiff models", DOP853, stiff=False),
@@ -119,6 +127,26 @@ def _jacobian_options(system: EquationSystem, method: str) -> dict[str, Any]:
     return {"jac_sparsity": pattern} if pattern.nnz <= SPARSE_JACOBIAN_MAX_FILL * n * n else {}
 
 
+#: Give the integrators that take one the analytic Jacobian (False: finite differences, as
+#: before; the benchmark and the tests compare the two).
+ANALYTIC_JACOBIAN = True
+
+
+def analytic_jacobian(
+    integrator: Integrator,
+    compiled: CompiledSystem,
+    parameters: tuple[float, ...],
+    rhs: Callable[[float, np.ndarray], Any],
+    modes: list[float] | None = None,
+) -> Jacobian | None:
+    """The analytic Jacobian of ``rhs`` for an entry that takes one (sparse where the entry
+    would be given the sparsity pattern), None otherwise or when the system has none."""
+    if not ANALYTIC_JACOBIAN or integrator.analytic_jacobian is None:
+        return None
+    sparse = integrator.analytic_jacobian == "sparse" and bool(_jacobian_options(compiled.system, integrator.name))
+    return make_jacobian(compiled, parameters, rhs, sparse, modes)
+
+
 def solver_maker(
     integrator: Integrator,
     system: EquationSystem,
@@ -126,10 +154,13 @@ def solver_maker(
     rtol: float,
     atol: float,
     max_step: float,
+    jacobian: tuple[Callable[[float, np.ndarray], Any], Jacobian] | None = None,
 ) -> Callable[..., OdeSolver]:
     """``new(fun, t, x, bound=None)``: the entry's integrator of ``dx/dt = fun(t, x)`` started at a
     point, over the rest of ``[0, t_end]`` (or up to ``bound``, a break), with the run's
-    tolerances, largest step and (on large, sparse systems) Jacobian pattern."""
+    tolerances, largest step and (on large, sparse systems) Jacobian pattern. ``jacobian``:
+    ``(rhs, jac)``, the analytic Jacobian of ``rhs``, given as ``jac`` to an integrator started on
+    ``rhs`` itself or on a wrapper whose ``field`` it is (not on a sliding or resting field)."""
     extra: dict[str, Any] = dict(_jacobian_options(system, integrator.name))
     if integrator.partitioned:
         extra["kinds"] = [st.kind for st in system.states]
@@ -137,9 +168,12 @@ def solver_maker(
     def new(fun: Callable[[float, np.ndarray], Any], t: float, x: np.ndarray, bound: float | None = None) -> OdeSolver:
         # ``bound``: an earlier end of the span, a break it must not step over (a data sample)
         end = t_end if bound is None else bound
-        return integrator.solver(fun, t, x, end, rtol=rtol, atol=atol, max_step=max_step, **extra)
+        more = extra
+        if jacobian is not None and (fun is jacobian[0] or getattr(fun, "field", None) is jacobian[0]):
+            more = {**extra, "jac": jacobian[1]}
+        return integrator.solver(fun, t, x, end, rtol=rtol, atol=atol, max_step=max_step, **more)
 
     return new
 
 
-__all__ = ["INTEGRATORS", "Integrator", "SimulationError", "solver_maker"]
+__all__ = ["INTEGRATORS", "Integrator", "SimulationError", "analytic_jacobian", "solver_maker"]

@@ -26,6 +26,7 @@ from bondstudio.pipeline import tables
 from bondstudio.pipeline.analysis import Analysis, analyze, flattened
 from bondstudio.pipeline.compiler import LoopSolveError, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
+from bondstudio.pipeline.jacobian import Jacobian
 from bondstudio.pipeline.switching import Relation, describe
 from bondstudio.solving import impacts, teaching
 from bondstudio.solving.events import (
@@ -37,7 +38,7 @@ from bondstudio.solving.events import (
     Trajectory,
     integrate,
 )
-from bondstudio.solving.integrators import INTEGRATORS, Integrator, solver_maker
+from bondstudio.solving.integrators import INTEGRATORS, Integrator, analytic_jacobian, solver_maker
 from bondstudio.solving.result import Result, build_result
 
 __all__ = [
@@ -482,22 +483,24 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
         rhs, _, surfaces = compiled.make_switched(p, deadline, modes)
         held = Held(surfaces, modes, switching.relations)
         stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
+        jac = analytic_jacobian(integrator, compiled, p, rhs, modes)  # (of the current modes)
         try:
-            return _run(rhs, held, system, integrator, t_eval, x0, rtol, atol, step, stops)
+            return _run(rhs, held, system, integrator, t_eval, x0, rtol, atol, step, stops, jac)
         except (OverflowError, ZeroDivisionError, ValueError, LoopSolveError) as exc:
             notes.append(_unheld_warning(exc))
     rhs, _ = compiled.make(p, deadline)
     stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
-    return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step, stops)
+    jac = analytic_jacobian(integrator, compiled, p, rhs)
+    return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step, stops, jac)
 
 
-def _run(rhs, held: Held | None, system, integrator, t_eval, x0, rtol, atol, step, stops=None) -> Run:
-    new = solver_maker(integrator, system, float(t_eval[-1]), rtol, atol, step)
+def _run(rhs, held: Held | None, system, integrator, t_eval, x0, rtol, atol, step, stops=None, jac=None) -> Run:
+    new = solver_maker(integrator, system, float(t_eval[-1]), rtol, atol, step, (rhs, jac) if jac else None)
     try:
         trajectory = integrate(new, rhs, x0, t_eval, held, _breaks(system, float(t_eval[-1])), stops)
     except Stopped as exc:
-        raise _StoppedRun(_finish(exc.trajectory, rhs, held, system, integrator, stops)) from None
-    return _finish(trajectory, rhs, held, system, integrator, stops)
+        raise _StoppedRun(_finish(exc.trajectory, rhs, held, system, integrator, stops, jac)) from None
+    return _finish(trajectory, rhs, held, system, integrator, stops, jac)
 
 
 def _breaks(system: EquationSystem, t_end: float) -> list[float]:
@@ -506,16 +509,23 @@ def _breaks(system: EquationSystem, t_end: float) -> list[float]:
 
 
 def _finish(
-    trajectory: Trajectory, rhs, held: Held | None, system, integrator: Integrator, stops: impacts.Stops | None = None
+    trajectory: Trajectory,
+    rhs,
+    held: Held | None,
+    system,
+    integrator: Integrator,
+    stops: impacts.Stops | None = None,
+    jac: Jacobian | None = None,
 ) -> Run:
     run = Run(trajectory)
+    run.nfev = rhs_calls(rhs) if hasattr(rhs, "calls") else trajectory.nfev
     run.counts = {
         "nfev_scipy": trajectory.nfev,
         "njev": trajectory.njev,
         "nlu": trajectory.nlu,
         "solved_by": integrator.name,
+        **_jacobian_counts(trajectory, run.nfev, system, integrator, jac),
     }
-    run.nfev = rhs_calls(rhs) if hasattr(rhs, "calls") else trajectory.nfev
     texts = [describe(r, _namer(system)) for r in held.relations] if held is not None else []
     run.events = [_listed(e, held, texts, stops) for e in trajectory.events[:MAX_LISTED_EVENTS]]
     if held is not None:
@@ -525,6 +535,31 @@ def _finish(
         run.notes += stops.notes()
         run.stops = stops
     return run
+
+
+def _jacobian_counts(
+    trajectory: Trajectory, nfev: int, system, integrator: Integrator, jac: Jacobian | None
+) -> dict[str, Any]:
+    """How the run's Jacobians were made: ``jacobian`` ("analytic", "finite-differences" or None
+    for an explicit method), ``jacobian_evaluations`` (the analytic ones, counted as made) and
+    ``nfev_jacobian``, the right-hand-side calls spent on Jacobians (part of ``nfev``, which counts
+    every call): n + 1 for each analytic evaluation answered by differences (a law without a
+    derivative there); with finite differences LSODA's n a Jacobian (its own count includes
+    them), Radau's and BDF's the calls outside scipy's count (its difference columns, and an end
+    stop's own calls)."""
+    if jac is not None:
+        return {
+            "jacobian": "analytic",
+            "jacobian_evaluations": jac.calls,
+            "nfev_jacobian": jac.fallbacks * (len(system.states) + 1),
+        }
+    if not integrator.jacobian:
+        return {"jacobian": None, "jacobian_evaluations": 0, "nfev_jacobian": 0}
+    if integrator.sparsity:  # (scipy's count leaves the difference columns out)
+        spent = max(0, nfev - trajectory.nfev)
+    else:
+        spent = trajectory.njev * len(system.states)
+    return {"jacobian": "finite-differences", "jacobian_evaluations": 0, "nfev_jacobian": spent}
 
 
 def _listed(e, held: Held | None, texts: list[str], stops: impacts.Stops | None) -> dict[str, Any]:

@@ -21,6 +21,22 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/classroom/assignments": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        post: operations["causal_assignments"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/classroom/check": {
         parameters: {
             query?: never;
@@ -572,6 +588,20 @@ export interface components {
         } & {
             [key: string]: unknown;
         };
+        AssignmentsRequest: {
+            /** @default true */
+            equations: boolean;
+            /** @default 16 */
+            limit: number;
+            model: components["schemas"]["ModelDocument"];
+        };
+        AssignmentsResponse: {
+            assignments: components["schemas"]["CausalAssignment"][];
+            complete: boolean;
+            cost: number[] | null;
+            limit: number;
+            stopped: ("limit" | "budget") | null;
+        };
         AtTime: {
             /** @default false */
             equilibrium: boolean;
@@ -591,6 +621,7 @@ export interface components {
             values?: number[] | null;
         };
         Bond: {
+            causality?: components["schemas"]["BondCausality"] | null;
             /** @default 1 */
             dimension: number;
             from: string;
@@ -598,6 +629,15 @@ export interface components {
             id: string;
             to: string;
             to_port?: string | null;
+        };
+        BondCausality: {
+            /**
+             * @default fixed
+             * @enum {string}
+             */
+            strength: "fixed" | "preferred";
+            /** @enum {string} */
+            stroke: "from" | "to";
         };
         Box: {
             /**
@@ -656,6 +696,24 @@ export interface components {
                 number,
                 number
             ];
+        };
+        CausalAssignment: {
+            applicable: boolean;
+            cost: number[];
+            definitions: components["schemas"]["Definition"][];
+            differs: string[];
+            equations: components["schemas"]["Equation"][];
+            overrides: {
+                [key: string]: "from" | "to";
+            };
+            problems: components["schemas"]["Diagnostic"][];
+            scap: boolean;
+            storage: {
+                [key: string]: "integral" | "derivative";
+            };
+            strokes: {
+                [key: string]: "from" | "to";
+            };
         };
         CausalStep: {
             bonds?: components["schemas"]["StepBond"][];
@@ -787,6 +845,7 @@ export interface components {
             std?: number | null;
         };
         Element: {
+            causality?: components["schemas"]["StorageCausality"] | null;
             /** @default  */
             description: string;
             id: string;
@@ -1702,6 +1761,15 @@ export interface components {
         } & {
             [key: string]: unknown;
         };
+        StorageCausality: {
+            /** @enum {string} */
+            kind: "integral" | "derivative";
+            /**
+             * @default preferred
+             * @enum {string}
+             */
+            strength: "fixed" | "preferred";
+        };
         StringEnd: {
             /** @default 0 */
             attach: number;
@@ -1736,6 +1804,8 @@ export interface components {
             expected: ("from" | "to") | null;
             given: ("from" | "to") | null;
             reason: string;
+            /** @enum {string} */
+            status: "correct" | "wrong" | "open";
         };
         StudyAxisOut: {
             parameter: string;
@@ -1866,6 +1936,53 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["AnalyzeResponse"];
+                };
+            };
+            400: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            413: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ErrorBody"];
+                };
+            };
+        };
+    };
+    causal_assignments: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["AssignmentsRequest"];
+            };
+        };
+        responses: {
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["AssignmentsResponse"];
                 };
             };
             400: {

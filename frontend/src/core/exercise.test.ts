@@ -37,8 +37,8 @@ describe("exercise", () => {
 
   it("marks the checked strokes until they are changed", () => {
     const checks: StrokeCheck[] = [
-      { bond: "b1", given: "to", expected: "to", correct: true, reason: "source" },
-      { bond: "b2", given: "from", expected: "to", correct: false, reason: "not at j1: because" },
+      { bond: "b1", given: "to", expected: "to", correct: true, reason: "source", status: "correct" },
+      { bond: "b2", given: "from", expected: "to", correct: false, reason: "not at j1: because", status: "wrong" },
     ];
     const strokes = { b1: "to", b2: "from" } as const;
     const o = exerciseOverlay({ ...strokes }, checks);

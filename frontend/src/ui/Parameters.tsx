@@ -4,6 +4,7 @@ import { formatValue, isIdentifier, parseValue, type Parameter } from "../core/d
 import { hasOwn } from "../core/keys";
 import type { EditorStore } from "../core/store";
 import { parameterProblems } from "../core/problems";
+import { valueWithUnit } from "../core/units";
 import { Field } from "./Fields";
 import { useEditorSelector } from "../hooks/useEditor";
 import { isLogSlider, SLIDER_STEPS, sliderPosition, sliderValue } from "../core/tuning";
@@ -84,7 +85,14 @@ export const Parameters = memo(function Parameters({ store, onTune }: { store: E
             description={p.description}
             problems={parameterProblems(analysis?.diagnostics, name)}
             onCommit={(t) => {
-              const v = parseValue(t);
+              // "10 mm" in a parameter in m is 0.01; a unit of another dimension is refused here,
+              // one this side does not know is left to the server (it converts it, or names it)
+              const typed = valueWithUnit(t, p.unit);
+              if (typed.kind === "wrong") {
+                store.notify(`parameter ${name}: ${typed.message}`, "error");
+                return;
+              }
+              const v = typed.kind === "value" ? typed.value : parseValue(t);
               if (v === "" || Array.isArray(v)) {
                 if (Array.isArray(v)) store.notify(`parameter ${name}: a model parameter is a number or an expression`, "error");
                 return;

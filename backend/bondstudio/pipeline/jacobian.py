@@ -1,0 +1,222 @@
+"""Equation system -> compiled analytic Jacobian ``d(rates)/d(states)`` for the implicit integrators.
+
+Each assignment's partial derivatives by the variables it reads are taken symbolically from its
+expression tree (``core.expressions.diff``; a piecewise law on the branch it is on), and the chain
+rule is printed, in the compiler's evaluation order, as straight-line code over the nonzero
+entries only: an assignment's tangent is the list of states it depends on, so the code is as
+sparse as the Jacobian (a pure alias costs no line). The source is compiled once per topology and
+per variant, like the right-hand side: the plain laws, or the switched laws with their relations
+held (the Jacobian of the current mode: it reads the same list of modes as the switched
+right-hand side, and the same end-stop efforts). Parameters are unpacked when it is made, never
+constants of the code.
+
+A system whose rates go through an algebraic loop has no compiled Jacobian here (``None``): the
+integrators estimate it by finite differences as before. At a point where a law has no
+derivative (``sqrt`` of 0, a division by zero), :class:`Jacobian` falls back to forward
+differences of the right-hand side for that evaluation.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from scipy.sparse import csc_matrix
+
+from bondstudio.core import expressions as ex
+from bondstudio.pipeline.compiler import CompiledSystem, _body, _compiled_make, _needed, _Slots, _unpack
+from bondstudio.pipeline.switching import mode_key
+
+#: The variants a compiled system's Jacobians are cached under (in the system's own dict).
+_CACHE_KEY = "_bondstudio_jacobians"
+
+
+@dataclass
+class JacobianCode:
+    """The printed and compiled Jacobian of one system (one variant): its nonzero entries' rows
+    and columns, in the order the compiled function returns their values (column by column)."""
+
+    source: str
+    rows: np.ndarray
+    cols: np.ndarray
+    n: int
+    _make: Callable[..., Any]
+
+    @property
+    def nnz(self) -> int:
+        return len(self.rows)
+
+
+class Jacobian:
+    """``jac(t, x)``: the analytic Jacobian of one right-hand side (bound to its parameters, its
+    modes and its end-stop efforts), dense or sparse (csc). ``calls`` counts its evaluations,
+    ``fallbacks`` those answered by finite differences (a law without a derivative there)."""
+
+    def __init__(self, code: JacobianCode, evaluate: Callable[[float, np.ndarray], list[float]], rhs, sparse: bool):
+        self.code = code
+        self.sparse = sparse
+        self.calls = 0
+        self.fallbacks = 0
+        self._evaluate = evaluate
+        self._rhs = rhs
+        n = code.n
+        indptr = np.zeros(n + 1, dtype=np.int32)
+        np.add.at(indptr, code.cols + 1, 1)
+        self._indptr = np.cumsum(indptr).astype(np.int32)
+        self._indices = code.rows.astype(np.int32)
+        self._flat = code.rows * n + code.cols
+
+    def __call__(self, t: float, x: np.ndarray) -> Any:
+        self.calls += 1
+        n = self.code.n
+        try:
+            data = np.array(self._evaluate(t, np.asarray(x, dtype=float)), dtype=float)
+            if not np.all(np.isfinite(data)):
+                raise ArithmeticError("not finite")
+        except (ArithmeticError, ValueError):
+            self.fallbacks += 1
+            return self._differences(t, np.asarray(x, dtype=float))
+        if self.sparse:
+            return csc_matrix((data, self._indices, self._indptr), shape=(n, n))
+        out = np.zeros(n * n)
+        out[self._flat] = data
+        return out.reshape(n, n)
+
+    def _differences(self, t: float, x: np.ndarray) -> Any:
+        """Forward differences of the right-hand side, column by column (no derivative here)."""
+        n = self.code.n
+        f0 = np.asarray(self._rhs(t, x), dtype=float)
+        out = np.empty((n, n))
+        for j in range(n):
+            h = math.sqrt(np.finfo(float).eps) * max(1.0, abs(float(x[j])))
+            y = x.copy()
+            y[j] += h
+            out[:, j] = (np.asarray(self._rhs(t, y), dtype=float) - f0) / h
+        return csc_matrix(out) if self.sparse else out
+
+
+def jacobian_code(compiled: CompiledSystem, switched: bool) -> JacobianCode | None:
+    """The compiled Jacobian of a system's plain laws (or, ``switched``, its laws with the
+    relations held), made on first use and kept with the compiled system; None when its rates
+    go through an algebraic loop or a law has no symbolic derivative."""
+    cache: dict[bool, JacobianCode | None] = vars(compiled).setdefault(_CACHE_KEY, {})
+    if switched not in cache:
+        cache[switched] = _compile(compiled, switched)
+    return cache[switched]
+
+
+def make_jacobian(
+    compiled: CompiledSystem,
+    parameters: tuple[float, ...],
+    rhs,
+    sparse: bool,
+    modes: list[float] | None = None,
+    deadline: float = math.inf,
+) -> Jacobian | None:
+    """The analytic Jacobian of ``rhs`` (from ``compiled.make``, or ``make_switched`` with
+    ``modes``), bound to the same parameters, modes and end-stop efforts; None when the system
+    has none (an algebraic loop on the rates' path)."""
+    code = jacobian_code(compiled, modes is not None)
+    if code is None:
+        return None
+    inputs = getattr(rhs, "inputs", [])
+    evaluate = code._make(parameters, time.perf_counter, deadline, modes if modes is not None else [], inputs)
+    return Jacobian(code, evaluate, rhs, sparse)
+
+
+def _compile(compiled: CompiledSystem, switched: bool) -> JacobianCode | None:
+    system = compiled.system
+    base = _Slots(system)
+    trees = system.assignments
+    slot: Callable[[str], str] = base
+    if switched:
+        switching = compiled.switching
+        if switching is None:
+            return None
+        trees = switching.assignments
+        live: dict[str, str] = {}
+
+        def held_slot(key: str) -> str:
+            return live[key] if key in live else base(key)
+
+        for r in switching.relations:  # (as the switched right-hand side reads its modes)
+            k = r.index
+            text = f"{ex.to_python(r.lhs, held_slot)} {r.op} {ex.to_python(r.rhs, held_slot)}"
+            live[mode_key(k)] = f"(_m[{k}] if _m[{k}] >= 0.0 else (1.0 if {text} else 0.0))"
+        slot = held_slot
+    rates = [system.key_of(st.rate) for st in system.states]
+    needed = _needed(system, rates, trees)
+    loop_members = {k for loop in system.loops for k in loop.tears + loop.order}
+    if needed & loop_members:
+        return None
+    index = {st.key: i for i, st in enumerate(system.states)}
+    # tangent[key]: state index -> the source of d(key)/d(state)
+    tangent: dict[str, dict[int, str]] = {key: {i: "1.0"} for key, i in index.items()}
+    lines: list[str] = []
+    counter = 0
+    try:
+        for block in system.order:
+            if not isinstance(block, str) or block not in needed:
+                continue
+            tree = trees[block]
+            terms: dict[int, list[str]] = {}
+            for var in sorted(ex.variables(tree)):
+                var_tangent = tangent.get(system.key_of(var))
+                if not var_tangent:
+                    continue
+                partial = ex.diff(tree, var)
+                if isinstance(partial, ex.Num):
+                    if partial.value == 0.0:
+                        continue
+                    factor = None if partial.value == 1.0 else repr(float(partial.value))
+                else:
+                    factor = f"_a{counter}"
+                    counter += 1
+                    lines.append(f"        {factor} = {ex.to_python(partial, slot)}")
+                for s, d in var_tangent.items():
+                    if factor is None:
+                        terms.setdefault(s, []).append(d)
+                    elif d == "1.0":
+                        terms.setdefault(s, []).append(factor)
+                    else:
+                        terms.setdefault(s, []).append(f"{factor} * {d}")
+            own: dict[int, str] = {}
+            for s, parts in sorted(terms.items()):
+                if len(parts) == 1 and _is_name(parts[0]):
+                    own[s] = parts[0]  # (an alias or a unit factor: no line of its own)
+                    continue
+                name = f"_d{counter}"
+                counter += 1
+                lines.append(f"        {name} = {' + '.join(parts)}")
+                own[s] = name
+            tangent[block] = own
+    except (ValueError, TypeError):  # a law with no derivative known: the integrators estimate it
+        return None
+    entries: dict[tuple[int, int], str] = {}
+    for i, key in enumerate(rates):
+        for s, d in tangent.get(key, {}).items():
+            entries[(s, i)] = d
+    order = sorted(entries)  # column by column (csc), rows ascending
+    n = len(system.states)
+    head = ["def _make(_p, _clock, _deadline, _m, _u):"]
+    head += _unpack([base("par:" + name) for name in system.parameters], "_p", "    ")
+    head += ["    def jac(t, _x):"]
+    head += _unpack([base(st.key) for st in system.states], "_x.tolist()", "        ")
+    body = _body(system, slot, needed, "        ", assignments=trees)
+    values = ", ".join(entries[e] for e in order)
+    source = "\n".join([*head, *body, *lines, f"        return [{values}]", "    return jac"]) + "\n"
+    make = _compiled_make(source, "<bondstudio jacobian>", system)
+    rows = np.array([i for _, i in order], dtype=np.int64)
+    cols = np.array([s for s, _ in order], dtype=np.int64)
+    return JacobianCode(source, rows, cols, n, make)
+
+
+def _is_name(text: str) -> bool:
+    return text.isidentifier() or text == "1.0"
+
+
+__all__ = ["Jacobian", "JacobianCode", "jacobian_code", "make_jacobian"]
