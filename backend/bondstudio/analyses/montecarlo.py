@@ -9,8 +9,9 @@ standard deviation and the 5, 50 and 95 % points of the runs (``numpy.percentile
 estimate), so the editor can draw the band behind the nominal curve.
 
 Runs are independent, so they go to the study's executors (a process pool or a Dask cluster)
-through :func:`run_sample`, with the same contract as a study's grid: call it for each sample,
-report progress as each arrives, collect. A run that fails is listed and left out of the band; a
+in batches (:mod:`bondstudio.analyses.batches`, each run a :class:`SampleRun`), with the same
+contract as a study's grid: the document parsed once per worker, the samples' parameter vectors
+sent, each batch's output series sent back as one array, progress as each batch arrives. A run that fails is listed and left out of the band; a
 normal draw that lands where the parameter cannot be (a negative mass) is such a failure rather
 than silently clipped, unless the distribution is truncated to ``min``/``max``.
 """
@@ -19,16 +20,18 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from concurrent.futures import Executor, as_completed
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
 
+from bondstudio.analyses.batches import run_batches
 from bondstudio.analyses.study import SerialExecutor
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.model.load import parse_document
+from bondstudio.pipeline.analysis import Analysis
 from bondstudio.solving.simulate import parameter_values, simulate
 
 Kind = Literal["normal", "uniform", "loguniform"]
@@ -190,46 +193,49 @@ def _normal(rng, mean: float, std: float, lo: float | None, hi: float | None, n:
 
 
 def run_sample(doc_json: dict[str, Any], parameters: dict[str, float], outputs: list[str], settings: dict[str, Any]):
-    """One run (top-level, so that process pools and Dask workers can call it): its time grid and
-    every output's series."""
-    result = simulate(parse_document(doc_json), parameters=parameters, **settings)
-    if result.stats.get("partial"):
-        raise ModelError([Diagnostic("stopped", "the run was stopped before its end")])
-    return result.t, {y: np.asarray(result[y], dtype=float) for y in outputs}
+    """One run on its own: its time grid and every output's series (the study runs them in
+    batches: :class:`SampleRun`)."""
+    series, t = SampleRun(tuple(outputs), settings).run(parse_document(doc_json), None, parameters)
+    return t, {y: series[k] for k, y in enumerate(outputs)}
+
+
+@dataclass(frozen=True)
+class SampleRun:
+    """Each run of a Monte Carlo batch: its output series (one row per output) and times."""
+
+    outputs: tuple[str, ...]
+    settings: dict[str, Any]
+    energy: bool = False
+
+    def run(
+        self, doc: ModelDocument, analysis: Analysis | None, parameters: dict[str, float]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        result = simulate(doc, parameters=parameters, analysis=analysis, **self.settings)
+        if result.stats.get("partial"):
+            raise ModelError([Diagnostic("stopped", "the run was stopped before its end")])
+        return np.array([np.asarray(result[y], dtype=float) for y in self.outputs]), result.t
+
+    def problem(self, exc: Exception) -> list[dict[str, Any]]:
+        if isinstance(exc, ModelError):
+            return [d.to_dict() for d in exc.diagnostics]
+        if isinstance(exc, KeyError):  # an output the result has not: every run fails alike
+            message = str(exc.args[0]) if exc.args else "unknown output"
+            return [{"code": "unknown-series", "message": message}]
+        return [{"code": "run-failed", "message": str(exc)}]  # a run that failed in another way
 
 
 def run_montecarlo(
     mc: MonteCarlo, executor: Executor | None = None, progress: Callable[[int, int], None] | None = None
 ) -> Band:
     """Run every sample on the executor (in this process without one); ``progress(done, total)``
-    after each run."""
+    as each batch of runs comes back."""
     samples = draw(mc)
     executor = executor or SerialExecutor()
-    doc_json = mc.document.to_json_dict()
-    futures = {executor.submit(run_sample, doc_json, p, mc.outputs, mc.settings): i for i, p in enumerate(samples)}
-    got: dict[int, dict[str, np.ndarray]] = {}
-    t: np.ndarray | None = None
-    failures: list[dict[str, Any]] = []
-    done = 0
-    for future in as_completed(list(futures)):
-        if future.cancelled():
-            continue
-        i = futures[future]
-        try:
-            ti, series = future.result()
-            t = ti if t is None else t
-            got[i] = series
-        except ModelError as exc:
-            failures.append({"parameters": samples[i], "diagnostics": [d.to_dict() for d in exc.diagnostics]})
-        except KeyError as exc:  # an output the result has not: every run fails alike
-            message = str(exc.args[0]) if exc.args else "unknown output"
-            failures.append({"parameters": samples[i], "diagnostics": [{"code": "unknown-series", "message": message}]})
-        except Exception as exc:  # a run that failed in another way is reported, not fatal
-            failures.append({"parameters": samples[i], "diagnostics": [{"code": "run-failed", "message": str(exc)}]})
-        done += 1
-        if progress:
-            progress(done, len(samples))
-    return summarise(mc, samples, got, t, failures)
+    kind = SampleRun(tuple(mc.outputs), mc.settings)
+    collected = run_batches(kind, mc.document.to_json_dict(), samples, executor, progress)
+    got = {i: {y: rows[k] for k, y in enumerate(mc.outputs)} for i, rows in collected.values.items()}
+    failures = [{"parameters": samples[i], "diagnostics": collected.failures[i]} for i in sorted(collected.failures)]
+    return summarise(mc, samples, got, collected.t, failures)
 
 
 def summarise(
@@ -258,4 +264,4 @@ def summarise(
     return Band(t, mean, std, quantiles, curves, samples, failures, len(order))
 
 
-__all__ = ["Band", "Distribution", "MonteCarlo", "draw", "run_montecarlo", "run_sample", "validate"]
+__all__ = ["Band", "Distribution", "MonteCarlo", "draw", "run_montecarlo", "run_sample", "SampleRun", "validate"]

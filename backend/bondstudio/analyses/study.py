@@ -3,23 +3,28 @@
 A study names the parameters and their values (the axes), a measure of each run (peak tension,
 tracking error, energy lost, ...) and the simulation settings. Runs are independent, so they go
 to an executor: a process pool over this machine's cores by default, or a Dask cluster when one
-machine is not enough. Every executor has the same contract: call ``run_point`` for each point of
-the grid, report each value as it arrives (for a progress bar), and return them all.
+machine is not enough. Every executor has the same contract: the points go to it in batches
+(:mod:`bondstudio.analyses.batches`: the document once per batch, parsed and analysed once per
+worker, then only parameter vectors; each batch sends back its runs' measures as one array),
+progress is reported as each batch arrives (for a progress bar), and the values are placed by
+index, the same to the float whichever executor ran them.
 """
 
 from __future__ import annotations
 
 import itertools
 import os
-from collections.abc import Callable, Iterable
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from collections.abc import Callable
+from concurrent.futures import Executor, ProcessPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Literal, get_args
 
 import numpy as np
 
+from bondstudio.analyses.batches import run_batches
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
+from bondstudio.pipeline.analysis import Analysis
 from bondstudio.solving.result import Result
 
 MeasureKind = Literal[
@@ -220,17 +225,37 @@ def measure_result(result: Result, measure: Measure) -> float:
 def run_point(
     doc_json: dict[str, Any], parameters: dict[str, float], measure: Measure, settings: dict[str, Any]
 ) -> float:
-    """One run of a study (top-level, so that process pools and Dask workers can call it).
-
-    The worker's analysis cache makes every run after its first one a re-integration only.
-    """
+    """One run of a study on its own (studies themselves run in batches: :class:`StudyRun`)."""
     from bondstudio.model import parse_document
-    from bondstudio.solving.simulate import simulate
 
     doc = parse_document(doc_json)
-    energy = MEASURES[measure.kind].energy
-    result = simulate(doc, parameters=parameters, energy=energy, **settings)
-    return measure_result(result, measure)
+    value, _ = StudyRun(measure, settings).run(doc, None, parameters)
+    return float(value)
+
+
+@dataclass(frozen=True)
+class StudyRun:
+    """Each run of a study in a batch: simulate at the point's parameters, take the measure."""
+
+    measure: Measure
+    settings: dict[str, Any]
+
+    @property
+    def energy(self) -> bool:
+        return MEASURES[self.measure.kind].energy
+
+    def run(
+        self, doc: ModelDocument, analysis: Analysis | None, parameters: dict[str, float]
+    ) -> tuple[np.ndarray, None]:
+        from bondstudio.solving.simulate import simulate
+
+        result = simulate(doc, parameters=parameters, energy=self.energy, analysis=analysis, **self.settings)
+        return np.asarray(measure_result(result, self.measure)), None
+
+    def problem(self, exc: Exception) -> list[dict[str, Any]]:
+        if isinstance(exc, ModelError):
+            return [d.to_dict() for d in exc.diagnostics]
+        return [{"code": "run-failed", "message": str(exc)}]  # a run that failed in another way
 
 
 class SerialExecutor(Executor):
@@ -263,38 +288,23 @@ def dask_executor(address: str | None = None) -> Executor:
 def run_study(
     study: Study, executor: Executor | None = None, progress: Callable[[int, int], None] | None = None
 ) -> StudyResult:
-    """Run every point of the grid on the executor; ``progress(done, total)`` after each run."""
+    """Run every point of the grid on the executor; ``progress(done, total)`` as each batch of
+    runs comes back. A failed run is NaN with its problem in ``failures``; a run that never ran
+    (the study was stopped) is NaN and not a failure."""
     validate(study)
     own = executor is None
     executor = executor or default_executor()
     points = study.points()
-    doc_json = study.document.to_json_dict()
     shape = tuple(len(a.values) for a in study.axes)
     values = np.full(len(points), np.nan)
-    failures = []
     try:
-        futures = {
-            executor.submit(run_point, doc_json, p, study.measure, study.settings): i for i, p in enumerate(points)
-        }
-        done = 0
-        for future in _completed(futures):
-            if future.cancelled():  # a cancelled study: runs that never ran are neither done nor failed
-                continue
-            i = futures[future]
-            try:
-                values[i] = future.result()
-            except ModelError as exc:
-                failures.append({"parameters": points[i], "diagnostics": [d.to_dict() for d in exc.diagnostics]})
-            except Exception as exc:  # a run that failed in another way is reported, not fatal
-                failures.append({"parameters": points[i], "diagnostics": [{"code": "run-failed", "message": str(exc)}]})
-            done += 1
-            if progress:
-                progress(done, len(points))
+        got = run_batches(
+            StudyRun(study.measure, study.settings), study.document.to_json_dict(), points, executor, progress
+        )
     finally:
         if own:
             executor.shutdown(wait=True)
+    for i, value in got.values.items():
+        values[i] = float(value)
+    failures = [{"parameters": points[i], "diagnostics": got.failures[i]} for i in sorted(got.failures)]
     return StudyResult(study.axes, study.measure, values.reshape(shape), failures)
-
-
-def _completed(futures: Iterable):
-    return as_completed(list(futures))

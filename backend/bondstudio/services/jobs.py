@@ -29,8 +29,8 @@ from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
+from bondstudio.analyses.batches import first_problem, outcomes, workers_of
 from bondstudio.analyses.study import dask_executor, run_study
-from bondstudio.core.diagnostics import ModelError
 from bondstudio.services.background import BackgroundJob, forget_old
 from bondstudio.services.problems import ApiError, Problem
 from bondstudio.settings import Settings
@@ -47,7 +47,8 @@ TIMEOUT_FAIL_FAST = 2
 
 
 class _Tracked(Executor):
-    """The shared pool as one study sees it: keeps the study's futures so it can cancel them."""
+    """The shared pool as one study sees it: keeps the study's futures (each a batch of runs,
+    see :mod:`bondstudio.analyses.batches`) so it can cancel them and judge the runs so far."""
 
     def __init__(self, pool: Executor):
         self.pool = pool
@@ -57,7 +58,18 @@ class _Tracked(Executor):
         self.gave_up: Problem | None = None
         self._lock = threading.Lock()
 
+    @property
+    def workers(self) -> int:
+        """How many runs the pool runs at once (the batches are sized by it)."""
+        return workers_of(self.pool)
+
     def submit(self, fn, /, *args, **kwargs) -> Future:
+        with self._lock:
+            if self.cancelled:  # not even handed to the pool (it may be shutting down)
+                future: Future = Future()
+                future.cancel()
+                future.set_running_or_notify_cancel()  # (so that wait() sees it done)
+                return future
         future = self.pool.submit(fn, *args, **kwargs)
         with self._lock:
             self.futures.append(future)
@@ -75,20 +87,28 @@ class _Tracked(Executor):
     def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:  # the pool is shared
         pass
 
+    def codes(self) -> list[str | None]:
+        """Each run that has finished: its first problem's code, None when it succeeded."""
+        with self._lock:
+            futures = list(self.futures)
+        return outcomes(futures)
+
+    def first_problem(self) -> dict[str, Any] | None:
+        with self._lock:
+            futures = list(self.futures)
+        return first_problem(futures)
+
     def all_failing(self) -> bool:
         """The first :data:`FAIL_FAST` runs to finish have all failed (and none has succeeded)."""
         if self.cancelled:
             return False
-        finished = [f for f in self.futures if f.done() and not f.cancelled()]
-        return len(finished) >= FAIL_FAST and all(f.exception() is not None for f in finished)
-
-    def finished(self) -> list[Future]:
-        return [f for f in self.futures if f.done() and not f.cancelled()]
+        codes = self.codes()
+        return len(codes) >= FAIL_FAST and all(c is not None for c in codes)
 
     def all_timing_out(self) -> bool:
         """The first :data:`TIMEOUT_FAIL_FAST` runs to finish all ran past the time budget."""
-        finished = self.finished()
-        return len(finished) >= TIMEOUT_FAIL_FAST and all(_timed_out(f) for f in finished)
+        codes = self.codes()
+        return len(codes) >= TIMEOUT_FAIL_FAST and all(c == "time-budget" for c in codes)
 
     def give_up(self, problem: Problem) -> None:
         if self.gave_up is None:
@@ -99,11 +119,6 @@ class _Tracked(Executor):
         return any(
             f.done() and not f.cancelled() and isinstance(f.exception(), BrokenProcessPool) for f in self.futures
         )
-
-
-def _timed_out(future: Future) -> bool:
-    exc = future.exception()
-    return isinstance(exc, ModelError) and any(d.code == "time-budget" for d in exc.diagnostics)
 
 
 class Batch(Protocol):
@@ -288,7 +303,7 @@ class StudyManager:
                 executor.cancelled = job.cancel_requested  # a cancel that came just now
             job.update(status="running")
 
-            pace = _Pace(self.settings.study_budget, self.settings.study_workers)
+            pace = _Pace(self.settings.study_budget, executor.workers)
 
             def progress(done: int, total: int) -> None:
                 job.update(done=done)
@@ -315,9 +330,9 @@ class StudyManager:
                 return
             data = result.to_dict()
             if executor.gave_up is not None:
-                job.update(status="failed", result=_without(data, executor, job), problems=[executor.gave_up])
+                job.update(status="failed", result=data, problems=[executor.gave_up])
             elif executor.cancelled:
-                job.update(status="cancelled", result=_without(data, executor, job))
+                job.update(status="cancelled", result=data)
             else:
                 job.update(status="done", result=data)
         except Exception as exc:  # reported in the study's status, never lost in a thread
@@ -343,18 +358,20 @@ class _Pace:
         self.budget = budget
         self.workers = max(1, workers)
         self.start = time.perf_counter()
-        self.first: float | None = None  # when the first run finished (the pool is warm)
+        self.first: float | None = None  # when the first batch came back (the pool is warm)
+        self.first_done = 0  # and the runs it brought
 
     def verdict(self, done: int, total: int) -> Problem | None:
         """A ``study-budget`` problem when the study has used its budget, or when (a round of
         runs after the pool warmed up) its pace projects it past the budget; else None."""
         now = time.perf_counter()
         elapsed = now - self.start
-        self.first = self.first or now
+        if self.first is None:
+            self.first, self.first_done = now, done
         if elapsed > self.budget:
             return _over(f"the study used its budget of {self.budget:g} s after {done} of {total} runs")
-        if done > self.workers and done < total:
-            per_run = (now - self.first) / (done - 1)
+        if done - self.first_done >= self.workers and done < total:  # runs come back in batches
+            per_run = (now - self.first) / (done - self.first_done)
             projected = elapsed + per_run * (total - done)
             if projected > self.budget:
                 return _over(
@@ -383,33 +400,14 @@ def _timing_out(time_budget: float) -> Problem:
 
 
 def _failing(executor: _Tracked) -> Problem:
-    first = next((f.exception() for f in executor.finished() if f.exception() is not None), None)
-    diagnostics = getattr(first, "diagnostics", None)
-    message = diagnostics[0].message if diagnostics else (str(first) or "see result.failures")
-    hint = diagnostics[0].hint if diagnostics else None
+    first = executor.first_problem() or {}
+    message = first.get("message") or "see result.failures"
+    hint = first.get("hint")
     return Problem(
         code="runs-failing",
         message=f"the first {FAIL_FAST} runs all failed, so the study was stopped: {message}",
         hint=hint or "try one run with POST /api/simulate at those parameters",
     )
-
-
-def _without(data: dict[str, Any], executor: _Tracked, job: StudyJob) -> dict[str, Any]:
-    """The result without the runs that were cancelled before they started (they did not fail)."""
-    points = job.study.points()
-    skipped = [points[i] for i, f in enumerate(executor.futures) if f.cancelled()]
-
-    def was_skipped(failure: dict[str, Any]) -> bool:
-        # run_study reports a cancelled run as a failure with CancelledError's empty message
-        diagnostics = failure["diagnostics"]
-        return (
-            failure["parameters"] in skipped
-            and len(diagnostics) == 1
-            and diagnostics[0].get("code") == "run-failed"
-            and not diagnostics[0].get("message")
-        )
-
-    return {**data, "failures": [f for f in data["failures"] if not was_skipped(f)]}
 
 
 def _lost() -> Problem:

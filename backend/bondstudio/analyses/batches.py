@@ -1,0 +1,305 @@
+"""The runs of a study in batches on workers (a process pool, a Dask cluster, or this process).
+
+A parameter study or a Monte Carlo study is many runs of one document that differ only in some
+parameters. Sending each run to a worker on its own cost more than the run: the document was
+pickled with every run and parsed and looked up in the analysis cache again on the worker, a
+round trip through the pool per run, and the parent woken for each. Here a worker gets the
+document once per batch with a key (its hash), keeps the parsed document and its analysis (the
+compiled system) per key, and is then sent only the parameter vectors of the batch's runs; it
+sends back one :class:`BatchOutcome`: the indices it ran, their values as one numpy array (only
+what the study keeps: a measure's number, Monte Carlo's output series) and each failed run's
+own problem.
+
+A batch is about ``n / (2 workers)`` runs (at most :data:`MAX_BATCH`), and it hands back what it
+ran after :data:`SLICE` seconds: the rest is sent again, so progress still moves, a stopped study
+stops within about that time plus one run, and a run past the time budget does not make the
+batch's other runs wait behind it. At most ``workers + 1`` batches are in flight, so a stop
+finds the others not yet started. Results are placed by index: the values are the same, to the
+float, whichever executor ran them and in whatever order.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import time
+from collections import OrderedDict, deque
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_COMPLETED, CancelledError, Executor, Future, wait
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import numpy as np
+
+from bondstudio.model.document import ModelDocument
+from bondstudio.pipeline.analysis import Analysis, analyze
+
+#: Seconds a batch runs before it hands back what it ran (the rest is sent again).
+SLICE = 0.5
+#: Runs in one batch at most.
+MAX_BATCH = 64
+#: Seconds between looks at the batches in flight when none has come back (a cancelled one).
+WAKE = 0.25
+#: Documents (with their analyses) a worker keeps, the most recent ones.
+KEPT_DOCUMENTS = 4
+
+
+class RunKind(Protocol):
+    """What each run of a batch does (picklable: it goes to the workers).
+
+    ``run`` answers the run's value (an array of the same shape for every run) and its output
+    times (or None when the study does not keep them); ``problem`` turns a run's failure into
+    its diagnostics (dicts, as the study reports them)."""
+
+    @property
+    def energy(self) -> bool: ...
+
+    def run(
+        self, doc: ModelDocument, analysis: Analysis, parameters: dict[str, float]
+    ) -> tuple[np.ndarray, np.ndarray | None]: ...
+
+    def problem(self, exc: Exception) -> list[dict[str, Any]]: ...
+
+
+@dataclass
+class BatchOutcome:
+    """What a worker sends back for one batch."""
+
+    #: The indices of the runs it ran, in the order it ran them, and each one's first problem code
+    #: (None for a run that succeeded).
+    ran: list[int] = field(default_factory=list)
+    codes: list[str | None] = field(default_factory=list)
+    #: The runs that succeeded and their values, stacked (shape ``(len(ok), *value shape)``).
+    ok: list[int] = field(default_factory=list)
+    values: np.ndarray | None = None
+    #: The runs that failed, each with its own diagnostics.
+    failures: list[tuple[int, list[dict[str, Any]]]] = field(default_factory=list)
+    #: The runs it did not reach within its slice (sent again).
+    rest: list[int] = field(default_factory=list)
+    #: The output times of the first run that kept them.
+    t: np.ndarray | None = None
+
+
+@dataclass
+class Collected:
+    """Every run's value or problem, by index."""
+
+    values: dict[int, np.ndarray] = field(default_factory=dict)
+    failures: dict[int, list[dict[str, Any]]] = field(default_factory=dict)
+    t: np.ndarray | None = None
+
+
+def document_key(doc_json: dict[str, Any]) -> str:
+    """The key a worker keeps a document under: the hash of its JSON text."""
+    text = json.dumps(doc_json, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+# -- on the worker -----------------------------------------------------------------------------
+
+#: key -> the parsed document and its analyses by ``energy`` (this process's own).
+_KEPT: OrderedDict[str, tuple[ModelDocument, dict[bool, Analysis]]] = OrderedDict()
+
+
+def _prepared(key: str, doc_json: dict[str, Any], energy: bool) -> tuple[ModelDocument, Analysis]:
+    """The document of this key, parsed once per process, and its analysis."""
+    from bondstudio.model.load import parse_document
+
+    kept = _KEPT.get(key)
+    if kept is None:
+        kept = _KEPT[key] = (parse_document(doc_json), {})
+        while len(_KEPT) > KEPT_DOCUMENTS:
+            _KEPT.popitem(last=False)
+    _KEPT.move_to_end(key)
+    doc, analyses = kept
+    if energy not in analyses:
+        analyses[energy] = analyze(doc, energy=energy)
+    return doc, analyses[energy]
+
+
+def run_batch(
+    kind: RunKind,
+    key: str,
+    doc_json: dict[str, Any],
+    names: list[str],
+    rows: np.ndarray,
+    indices: list[int],
+    slice_seconds: float | None = None,
+) -> BatchOutcome:
+    """Run the batch's runs (row ``k`` of ``rows`` gives run ``indices[k]`` its parameters
+    ``names``) until all ran or ``slice_seconds`` (:data:`SLICE`) have passed (top-level, for
+    pools and Dask)."""
+    slice_seconds = SLICE if slice_seconds is None else slice_seconds
+    out = BatchOutcome()
+    try:
+        doc, analysis = _prepared(key, doc_json, kind.energy)
+    except Exception as exc:  # every run would fail alike: each is reported so
+        problem = kind.problem(exc)
+        out.ran, out.codes = list(indices), [_code(problem)] * len(indices)
+        out.failures = [(i, problem) for i in indices]
+        return out
+    start = time.perf_counter()
+    values: list[np.ndarray] = []
+    for k, i in enumerate(indices):
+        if k and time.perf_counter() - start > slice_seconds:
+            out.rest = list(indices[k:])
+            break
+        parameters = dict(zip(names, rows[k].tolist(), strict=True))
+        try:
+            value, t = kind.run(doc, analysis, parameters)
+        except Exception as exc:  # the run's own problem, not the batch's
+            problem = kind.problem(exc)
+            out.failures.append((i, problem))
+            out.codes.append(_code(problem))
+        else:
+            values.append(np.asarray(value, dtype=float))
+            out.ok.append(i)
+            out.codes.append(None)
+            if out.t is None and t is not None:
+                out.t = np.asarray(t, dtype=float)
+        out.ran.append(i)
+    if values:
+        out.values = np.stack(values)
+    return out
+
+
+def _code(problem: list[dict[str, Any]]) -> str:
+    return str(problem[0].get("code", "run-failed")) if problem else "run-failed"
+
+
+# -- on the caller -----------------------------------------------------------------------------
+
+
+def workers_of(executor: Executor) -> int:
+    """How many runs the executor runs at once (a study's ``workers``, a process pool's
+    processes, a Dask cluster's threads; 1 when it does not say)."""
+    n = getattr(executor, "workers", None)
+    if n is None:
+        n = getattr(executor, "_max_workers", None)  # ProcessPoolExecutor
+    if n is None:
+        client = getattr(executor, "_client", None)  # distributed's ClientExecutor
+        try:
+            n = sum(client.nthreads().values()) if client is not None else None
+        except Exception:  # a cluster that does not answer: batches as for one worker
+            n = None
+    return max(1, int(n or 1))
+
+
+def batch_size(runs: int, workers: int) -> int:
+    """Runs per batch: two batches per worker, at most :data:`MAX_BATCH`."""
+    return max(1, min(MAX_BATCH, math.ceil(runs / (2 * workers))))
+
+
+def run_batches(
+    kind: RunKind,
+    doc_json: dict[str, Any],
+    points: Sequence[dict[str, float]],
+    executor: Executor,
+    progress: Callable[[int, int], None] | None = None,
+) -> Collected:
+    """Run every point on the executor in batches; ``progress(done, total)`` after each batch.
+
+    A batch that comes back cancelled (the study was stopped) ends the sending: the runs not yet
+    run are neither values nor failures. A batch that failed as a whole (a worker lost) has each
+    of its runs fail with that problem."""
+    got = Collected()
+    total = len(points)
+    if not total:
+        return got
+    names = list(points[0])
+    if any(list(p) != names for p in points):
+        raise ValueError("every point of a study sets the same parameters")
+    matrix = np.array([[float(p[n]) for n in names] for p in points], dtype=float).reshape(total, len(names))
+    key = document_key(doc_json)
+    workers = workers_of(executor)
+    size = batch_size(total, workers)
+    pending: deque[list[int]] = deque(list(range(a, min(a + size, total))) for a in range(0, total, size))
+    inflight: dict[Future, list[int]] = {}
+    done = 0
+    stopped = False
+    while pending or inflight:
+        while pending and not stopped and len(inflight) < workers + 1:
+            indices = pending.popleft()
+            future = executor.submit(run_batch, kind, key, doc_json, names, matrix[indices], indices)
+            inflight[future] = indices
+        if not inflight:
+            break
+        finished, _ = wait(list(inflight), timeout=WAKE, return_when=FIRST_COMPLETED)
+        # (a future cancelled before its pool took it counts as done only once the pool drops it)
+        finished |= {f for f in inflight if f.cancelled()}
+        for future in sorted(finished, key=lambda f: inflight[f][0]):
+            indices = inflight.pop(future)
+            if future.cancelled():
+                stopped = True
+                continue
+            try:
+                outcome: BatchOutcome = future.result()
+            except CancelledError:
+                stopped = True
+                continue
+            except Exception as exc:  # the batch as a whole (a worker lost): each of its runs failed
+                problem = kind.problem(exc)
+                got.failures.update((i, problem) for i in indices)
+                done += len(indices)
+            else:
+                done += _merge(got, outcome)
+                if outcome.rest and not stopped:
+                    pending.appendleft(outcome.rest)
+            if progress:
+                progress(done, total)
+    return got
+
+
+def _merge(got: Collected, outcome: BatchOutcome) -> int:
+    if outcome.values is not None:
+        got.values.update(zip(outcome.ok, outcome.values, strict=True))
+    got.failures.update(outcome.failures)
+    if got.t is None and outcome.t is not None:
+        got.t = outcome.t
+    return len(outcome.ran)
+
+
+def outcomes(futures: Sequence[Future]) -> list[str | None]:
+    """Each finished run's first problem code (None for one that succeeded), from the batches
+    that have come back; a batch that failed as a whole counts as one failed run."""
+    codes: list[str | None] = []
+    for f in futures:
+        if not f.done() or f.cancelled():
+            continue
+        if f.exception() is not None:
+            codes.append("run-failed")
+            continue
+        result = f.result()
+        codes += result.codes if isinstance(result, BatchOutcome) else [None]
+    return codes
+
+
+def first_problem(futures: Sequence[Future]) -> dict[str, Any] | None:
+    """The first diagnostic of the first failed run among the batches that have come back."""
+    for f in futures:
+        if not f.done() or f.cancelled():
+            continue
+        exc = f.exception()
+        if exc is not None:
+            return {"code": "run-failed", "message": str(exc)}
+        result = f.result()
+        if isinstance(result, BatchOutcome):
+            for _, problem in result.failures:
+                if problem:
+                    return problem[0]
+    return None
+
+
+__all__ = [
+    "BatchOutcome",
+    "Collected",
+    "RunKind",
+    "batch_size",
+    "document_key",
+    "first_problem",
+    "outcomes",
+    "run_batch",
+    "run_batches",
+    "workers_of",
+]
