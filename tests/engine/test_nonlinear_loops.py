@@ -171,6 +171,42 @@ def test_a_cubic_compliance_in_parallel_simulates_against_the_hand_reduced_ode(c
     np.testing.assert_allclose(r[f"{lin_id}.q"], 0.8 * e_cub, rtol=1e-6, atol=1e-9)
 
 
+def test_a_nonlinear_inertia_in_derivative_causality_simulates_against_the_hand_reduced_ode():
+    # Se -> 1 (M1 linear, M2 with v = p + k3 p^3, damper b): one velocity, the total momentum P the state
+    doc = model(
+        [
+            el("F", "Se", effort="F0"),
+            el("J", "1"),
+            el("M1", "I", inertance="m1"),
+            el("M2", "I", flow_law="p + k3*p**3"),
+            el("B", "R", resistance="b"),
+        ],
+        [bond("b1", "F", "J"), bond("b2", "J", "M1"), bond("b3", "J", "M2"), bond("b4", "J", "B")],
+        parameters={"F0": 2.0, "m1": 0.7, "k3": 1.5, "b": 0.4},
+    )
+    a = bs.analyze(doc, use_cache=False)
+    assert a.ok and a.causal.storage == {"M1": "integral", "M2": "derivative"}
+    F0, m1, k3, b = 2.0, 0.7, 1.5, 0.4
+
+    def p2_of(P):  # m1 v + p2 = P with v = p2 + k3 p2^3
+        return brentq(lambda p2: m1 * (p2 + k3 * p2**3) + p2 - P, -50.0, 50.0, xtol=1e-15)
+
+    def rate(t, y):
+        p2 = p2_of(y[0])
+        return [F0 - b * (p2 + k3 * p2**3)]
+
+    ts = np.linspace(0.0, 3.0, 31)
+    ref = solve_ivp(rate, (0.0, 3.0), [0.0], t_eval=ts, rtol=1e-11, atol=1e-13)
+    p2 = np.array([p2_of(P) for P in ref.y[0]])
+    r = bs.simulate(doc, t_end=3.0, points=31)
+    assert p2[-1] > 1.0
+    np.testing.assert_allclose(r["M2.p"], p2, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(r["M1.p"], ref.y[0] - p2, rtol=1e-6, atol=1e-9)
+    _, definitions = a.system.latex
+    by_name = {d["name"]: d["latex"] for d in definitions}
+    assert by_name["p_{M2}"].startswith(r"p_{M2} + k_{3} p_{M2}^{3} = f_{J} ")
+
+
 def test_the_cubic_compliance_in_derivative_causality_shows_the_constraint_it_solves():
     doc = parallel_cs({"compliance": "Cl"}, {"effort_law": "q + k3*q**3"})
     equations, definitions = bs.analyze(doc, use_cache=False).system.latex
