@@ -360,3 +360,11 @@ def _inlined_tree(system, key: str):
         return None
 
     return ex.substitute(system.assignments[key], rep)
+
+
+def test_the_parallel_cs_linearise_through_the_solved_state():
+    """At q = 0 the cubic law's slope is 1: dq1/dt = -q1 / (R (Cl + 1)), the two in parallel."""
+    from bondstudio.analyses.linearize import linearize
+
+    lin = linearize(parallel_cs({"compliance": "Cl"}, {"effort_law": "q + k3*q**3"}))
+    np.testing.assert_allclose(lin.A, [[-1.0 / (0.5 * (0.8 + 1.0))]], rtol=1e-6)
