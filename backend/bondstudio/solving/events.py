@@ -209,6 +209,7 @@ def integrate(
         return stops.fun(field) if stops is not None else field
 
     times, later = t_eval.tolist(), Outputs()
+    surfaces, any_flipped = (held.surfaces, held.any_flipped) if held is not None else (None, None)
 
     def quiet(t: float, x: np.ndarray) -> bool:
         """Whether the loop has nothing to do at a step but note it: no relation flipped (no slide,
@@ -216,9 +217,9 @@ def integrate(
         :class:`bondstudio.solving.lsoda.DirectLSODA` takes such steps one after another without
         coming back to the loop (``steps_while``)."""
         nonlocal g_old
-        if held is not None:
-            g = held.surfaces(t, x)
-            if held.any_flipped(g):
+        if surfaces is not None:
+            g = surfaces(t, x)
+            if any_flipped(g):  # pyright: ignore[reportOptionalCall]
                 return False
             g_old = g
         out.t = t
@@ -232,8 +233,10 @@ def integrate(
         x_start = stops.start(x0, out) if stops is not None else x0
         solver = ahead.start(new_solver, fun(), 0.0, x_start)
         while True:
-            quick = isinstance(solver, DirectLSODA) and slide is None and stops is None
-            message = solver.steps_while(quiet) if quick else solver.step()
+            if isinstance(solver, DirectLSODA) and slide is None and stops is None:
+                message = solver.steps_while(quiet)  # (the steps quiet() passes, then one to look at)
+            else:
+                message = solver.step()
             if solver.status == "failed":
                 out.t = float(solver.t)
                 _count(out, solver)
@@ -339,7 +342,6 @@ class Breaks:
         def left(s: float, y: np.ndarray) -> Any:
             return fun(s if s < bound else before, y)
 
-        left.field = fun  # (the field it reads: an integrator started on it is given its Jacobian)
         return new_solver(left, t, x, bound)
 
 
