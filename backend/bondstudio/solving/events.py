@@ -342,6 +342,7 @@ class Breaks:
         def left(s: float, y: np.ndarray) -> Any:
             return fun(s if s < bound else before, y)
 
+        left.field = fun  # (the field it reads: an integrator started on it is given its Jacobian)
         return new_solver(left, t, x, bound)
 
 
