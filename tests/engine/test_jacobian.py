@@ -108,9 +108,7 @@ def test_the_jacobian_is_the_central_differences_of_the_rhs(name):
     rng = np.random.default_rng(7)
     rhs, _ = compiled.make(p)
     jac = make_jacobian(compiled, p, rhs, sparse=False)
-    if jac is None:  # (an algebraic loop on the rates' path: the integrators estimate it)
-        assert system.loops
-        return
+    assert jac is not None
     pattern = system.jacobian_sparsity.toarray() != 0
     for _ in range(3):
         x = near(x0, rng)
@@ -141,9 +139,7 @@ def test_the_jacobian_is_linearize_s_a_matrix(name):
     _, compiled, p, x0 = bound(doc)
     rhs, _ = compiled.make(p)
     jac = make_jacobian(compiled, p, rhs, sparse=False)
-    if jac is None:
-        assert compiled.system.loops
-        return
+    assert jac is not None
     lin = linearize(doc)
     a = jac(0.0, x0)
     if lin.method == "exact":
@@ -182,12 +178,71 @@ def test_a_law_without_a_derivative_at_the_point_falls_back_to_differences():
     assert jac.fallbacks == 1
 
 
-def test_an_algebraic_loop_on_the_rates_path_leaves_the_jacobian_to_the_integrator():
-    doc = resistor_loop()
-    _, compiled, _, _ = bound(doc)
-    assert jacobian_code(compiled, switched=False) is None
-    r = bs.simulate(doc, method="Radau", t_end=2.0)
-    assert r.stats["jacobian"] == "finite-differences" and r.stats["nfev_jacobian"] > 0
+def bridge():
+    """The Wheatstone bridge of test_simulation with nonlinear arms, charging a capacitor through
+    a resistor from one corner: a nonlinear algebraic loop of three tears on the rate's path."""
+    return model(
+        [
+            el("E", "Se", effort="V*(1 + 0.5*sin(t))"),
+            el("A", "0"),
+            el("j1", "1"),
+            el("R1", "R", effort_law="R1*f + 0.2*f**3"),
+            el("Cn", "0"),
+            el("j2", "1"),
+            el("R2", "R", resistance=2.0),
+            el("Dn", "0"),
+            el("R3", "R", resistance=3.0),
+            el("R4", "R", resistance=4.0),
+            el("j5", "1"),
+            el("R5", "R", effort_law="5*f + tanh(f)"),
+            el("jc", "1"),
+            el("Rc", "R", resistance=0.5),
+            el("C1", "C", compliance=0.1, initial=0.3),
+        ],
+        [
+            bond("b0", "E", "A"),
+            bond("a1", "A", "j1"),
+            bond("a2", "j1", "Cn"),
+            bond("a3", "j1", "R1"),
+            bond("c1", "A", "j2"),
+            bond("c2", "j2", "Dn"),
+            bond("c3", "j2", "R2"),
+            bond("d1", "Cn", "R3"),
+            bond("d2", "Dn", "R4"),
+            bond("e1", "Cn", "j5"),
+            bond("e2", "j5", "Dn"),
+            bond("e3", "j5", "R5"),
+            bond("f1", "Dn", "jc"),
+            bond("f2", "jc", "Rc"),
+            bond("f3", "jc", "C1"),
+        ],
+        parameters={"V": 1.0, "R1": 1.0},
+    )
+
+
+@pytest.mark.parametrize(
+    ("doc", "tears"),
+    [(resistor_loop(), 1), (resistor_loop("R1*f + f**3"), 1), (bridge(), 3)],
+    ids=["linear", "nonlinear", "three tears"],
+)
+def test_a_loop_on_the_rates_path_is_differentiated_through_its_tears(doc, tears, monkeypatch):
+    """The implicit function theorem through the tears, against central differences of the
+    compiled right-hand side (which solves the loop at every call), and runs with it."""
+    system, compiled, p, x0 = bound(doc)
+    assert [len(loop.tears) for loop in system.loops] == [tears]
+    code = jacobian_code(compiled, switched=False)
+    assert code is not None
+    rhs, _ = compiled.make(p)
+    jac = make_jacobian(compiled, p, rhs, sparse=False)
+    assert jac is not None
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        x = near(x0, rng) + 0.1
+        close(jac(0.2, x), central(rhs, 0.2, x))
+    assert jac.fallbacks == 0
+    plain, fast = runs(doc, "Radau", monkeypatch)
+    assert fast.stats["jacobian"] == "analytic" and fast.stats["nfev_jacobian"] == 0
+    same_trajectories(doc, plain, fast, 1e-6)
 
 
 def runs(doc, method: str, monkeypatch) -> tuple[bs.Result, bs.Result]:

@@ -10,10 +10,12 @@ held (the Jacobian of the current mode: it reads the same list of modes as the s
 right-hand side, and the same end-stop efforts). Parameters are unpacked when it is made, never
 constants of the code.
 
-A system whose rates go through an algebraic loop has no compiled Jacobian here (``None``): the
-integrators estimate it by finite differences as before. At a point where a law has no
-derivative (``sqrt`` of 0, a division by zero), :class:`Jacobian` falls back to forward
-differences of the right-hand side for that evaluation.
+Through a torn algebraic loop (derivative causality eliminated, resistors in a loop) the members'
+tangents are printed through the tears, and the tears' own follow from the loop's residuals by
+the implicit function theorem, solved at each evaluation. At a point where a law has no
+derivative (``sqrt`` of 0, a division by zero, a singular loop), :class:`Jacobian` falls back to
+forward differences of the right-hand side for that evaluation. A law with no symbolic
+derivative leaves the system without a compiled Jacobian (``None``): the integrators estimate it.
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from scipy.sparse import csc_matrix
 
 from bondstudio.core import expressions as ex
 from bondstudio.pipeline.compiler import CompiledSystem, _body, _compiled_make, _needed, _Slots, _unpack
+from bondstudio.pipeline.equations import Loop
 from bondstudio.pipeline.switching import mode_key
 
 #: The variants a compiled system's Jacobians are cached under (in the system's own dict).
@@ -77,7 +80,7 @@ class Jacobian:
             data = np.array(self._evaluate(t, np.asarray(x, dtype=float)), dtype=float)
             if not np.all(np.isfinite(data)):
                 raise ArithmeticError("not finite")
-        except (ArithmeticError, ValueError):
+        except (ArithmeticError, ValueError, np.linalg.LinAlgError):
             self.fallbacks += 1
             return self._differences(t, np.asarray(x, dtype=float))
         if self.sparse:
@@ -101,8 +104,8 @@ class Jacobian:
 
 def jacobian_code(compiled: CompiledSystem, switched: bool) -> JacobianCode | None:
     """The compiled Jacobian of a system's plain laws (or, ``switched``, its laws with the
-    relations held), made on first use and kept with the compiled system; None when its rates
-    go through an algebraic loop or a law has no symbolic derivative."""
+    relations held), made on first use and kept with the compiled system; None when a law has
+    no symbolic derivative."""
     cache: dict[bool, JacobianCode | None] = vars(compiled).setdefault(_CACHE_KEY, {})
     if switched not in cache:
         cache[switched] = _compile(compiled, switched)
@@ -119,12 +122,14 @@ def make_jacobian(
 ) -> Jacobian | None:
     """The analytic Jacobian of ``rhs`` (from ``compiled.make``, or ``make_switched`` with
     ``modes``), bound to the same parameters, modes and end-stop efforts; None when the system
-    has none (an algebraic loop on the rates' path)."""
+    has none (a law without a symbolic derivative)."""
     code = jacobian_code(compiled, modes is not None)
     if code is None:
         return None
     inputs = getattr(rhs, "inputs", [])
-    evaluate = code._make(parameters, time.perf_counter, deadline, modes if modes is not None else [], inputs)
+    evaluate = code._make(
+        parameters, time.perf_counter, deadline, modes if modes is not None else [], inputs, _tangent_solve
+    )
     return Jacobian(code, evaluate, rhs, sparse)
 
 
@@ -150,69 +155,132 @@ def _compile(compiled: CompiledSystem, switched: bool) -> JacobianCode | None:
         slot = held_slot
     rates = [system.key_of(st.rate) for st in system.states]
     needed = _needed(system, rates, trees)
-    loop_members = {k for loop in system.loops for k in loop.tears + loop.order}
-    if needed & loop_members:
-        return None
-    index = {st.key: i for i, st in enumerate(system.states)}
-    # tangent[key]: state index -> the source of d(key)/d(state)
-    tangent: dict[str, dict[int, str]] = {key: {i: "1.0"} for key, i in index.items()}
-    lines: list[str] = []
-    counter = 0
+    n = len(system.states)
+    printer = _Printer(system, trees, slot)
     try:
         for block in system.order:
-            if not isinstance(block, str) or block not in needed:
-                continue
-            tree = trees[block]
-            terms: dict[int, list[str]] = {}
-            for var in sorted(ex.variables(tree)):
-                var_tangent = tangent.get(system.key_of(var))
-                if not var_tangent:
-                    continue
-                partial = ex.diff(tree, var)
-                if isinstance(partial, ex.Num):
-                    if partial.value == 0.0:
-                        continue
-                    factor = None if partial.value == 1.0 else repr(float(partial.value))
-                else:
-                    factor = f"_a{counter}"
-                    counter += 1
-                    lines.append(f"        {factor} = {ex.to_python(partial, slot)}")
-                for s, d in var_tangent.items():
-                    if factor is None:
-                        terms.setdefault(s, []).append(d)
-                    elif d == "1.0":
-                        terms.setdefault(s, []).append(factor)
-                    else:
-                        terms.setdefault(s, []).append(f"{factor} * {d}")
-            own: dict[int, str] = {}
-            for s, parts in sorted(terms.items()):
-                if len(parts) == 1 and _is_name(parts[0]):
-                    own[s] = parts[0]  # (an alias or a unit factor: no line of its own)
-                    continue
-                name = f"_d{counter}"
-                counter += 1
-                lines.append(f"        {name} = {' + '.join(parts)}")
-                own[s] = name
-            tangent[block] = own
+            if isinstance(block, str):
+                if block in needed:
+                    printer.tangent[block] = printer.chain(trees[block])
+            elif set(block.tears) & needed:
+                printer.loop(block)
     except (ValueError, TypeError):  # a law with no derivative known: the integrators estimate it
         return None
     entries: dict[tuple[int, int], str] = {}
     for i, key in enumerate(rates):
-        for s, d in tangent.get(key, {}).items():
+        for s, d in printer.tangent.get(key, {}).items():
             entries[(s, i)] = d
     order = sorted(entries)  # column by column (csc), rows ascending
-    n = len(system.states)
-    head = ["def _make(_p, _clock, _deadline, _m, _u):"]
+    head = ["def _make(_p, _clock, _deadline, _m, _u, _tangent_solve):"]
     head += _unpack([base("par:" + name) for name in system.parameters], "_p", "    ")
+    head += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
     head += ["    def jac(t, _x):"]
     head += _unpack([base(st.key) for st in system.states], "_x.tolist()", "        ")
     body = _body(system, slot, needed, "        ", assignments=trees)
     values = ", ".join(entries[e] for e in order)
-    source = "\n".join([*head, *body, *lines, f"        return [{values}]", "    return jac"]) + "\n"
+    source = "\n".join([*head, *body, *printer.lines, f"        return [{values}]", "    return jac"]) + "\n"
     make = _compiled_make(source, "<bondstudio jacobian>", system)
     rows = np.array([i for _, i in order], dtype=np.int64)
     cols = np.array([s for s, _ in order], dtype=np.int64)
     return JacobianCode(source, rows, cols, n, make)
+
+
+class _Printer:
+    """Prints the chain rule: ``tangent[key]`` maps a state's index to the source of
+    d(key)/d(state); indices from n on stand, inside a torn loop, for its tears."""
+
+    def __init__(self, system, trees: dict[str, ex.Node], slot: Callable[[str], str]):
+        self.system = system
+        self.trees = trees
+        self.slot = slot
+        self.n = len(system.states)
+        self.tangent: dict[str, dict[int, str]] = {st.key: {i: "1.0"} for i, st in enumerate(system.states)}
+        self.lines: list[str] = []
+        self._count = 0
+
+    def name(self, stem: str) -> str:
+        self._count += 1
+        return f"{stem}{self._count}"
+
+    def emit(self, text: str, stem: str = "_d") -> str:
+        if _is_name(text):
+            return text
+        name = self.name(stem)
+        self.lines.append(f"        {name} = {text}")
+        return name
+
+    def chain(self, tree: ex.Node) -> dict[int, str]:
+        """The tangent of one tree from those of the variables it reads."""
+        terms: dict[int, list[str]] = {}
+        for var in sorted(ex.variables(tree)):
+            var_tangent = self.tangent.get(self.system.key_of(var))
+            if not var_tangent:
+                continue
+            partial = ex.diff(tree, var)
+            if isinstance(partial, ex.Num):
+                if partial.value == 0.0:
+                    continue
+                factor = None if partial.value == 1.0 else repr(float(partial.value))
+            else:
+                factor = self.emit(ex.to_python(partial, self.slot), "_a")
+            for s, d in var_tangent.items():
+                if factor is None:
+                    terms.setdefault(s, []).append(d)
+                elif d == "1.0":
+                    terms.setdefault(s, []).append(factor)
+                else:
+                    terms.setdefault(s, []).append(f"{factor} * {d}")
+        return {s: self.emit(" + ".join(parts)) for s, parts in sorted(terms.items())}
+
+    def loop(self, loop: Loop) -> None:
+        """A torn loop's members: their tangents through the tears, whose own tangents follow
+        from the residuals ``g(tears) - tears = 0`` (implicit function theorem:
+        dz/dx = -(dr/dz)^-1 dr/dx, solved at each evaluation)."""
+        n, k = self.n, len(loop.tears)
+        for i, tear in enumerate(loop.tears):
+            self.tangent[tear] = {n + i: "1.0"}
+        for key in loop.order:
+            self.tangent[key] = self.chain(self.trees[key])
+        residuals = [self.chain(self.trees[tear]) for tear in loop.tears]
+        states = sorted({s for r in residuals for s in r if s < n})
+        dz: list[dict[int, str]] = [{} for _ in range(k)]
+        if k == 1:
+            r = residuals[0]
+            inverse = self.emit(f"1.0 / ({r.get(n, '0.0')} - 1.0)", "_g")
+            for s in states:
+                if s in r:
+                    dz[0][s] = self.emit(f"-{r[s]} * {inverse}")
+        else:
+            rz = (
+                "["
+                + ", ".join(
+                    "[" + ", ".join(f"{r.get(n + j, '0.0')}{' - 1.0' if i == j else ''}" for j in range(k)) + "]"
+                    for i, r in enumerate(residuals)
+                )
+                + "]"
+            )
+            rs = "[" + ", ".join("[" + ", ".join(r.get(s, "0.0") for s in states) + "]" for r in residuals) + "]"
+            solved = self.emit(f"_tangent_solve({rz}, {rs})", "_z")
+            for i in range(k):
+                for j, s in enumerate(states):
+                    dz[i][s] = self.emit(f"{solved}[{i}][{j}]")
+        for key in loop.order:
+            own = self.tangent[key]
+            full: dict[int, list[str]] = {s: [d] for s, d in own.items() if s < n}
+            for i in range(k):
+                through = own.get(n + i)
+                if through is None:
+                    continue
+                for s, d in dz[i].items():
+                    full.setdefault(s, []).append(f"{through} * {d}")
+            self.tangent[key] = {s: self.emit(" + ".join(parts)) for s, parts in sorted(full.items())}
+        for i, tear in enumerate(loop.tears):
+            self.tangent[tear] = dz[i]
+
+
+def _tangent_solve(rz: list[list[float]], rs: list[list[float]]) -> list[list[float]]:
+    """-(rz^-1 rs): the tears' tangents of a loop of more than one tear."""
+    return (-np.linalg.solve(np.array(rz, dtype=float), np.array(rs, dtype=float))).tolist()
 
 
 def _is_name(text: str) -> bool:
