@@ -368,3 +368,40 @@ def test_the_parallel_cs_linearise_through_the_solved_state():
 
     lin = linearize(parallel_cs({"compliance": "Cl"}, {"effort_law": "q + k3*q**3"}))
     np.testing.assert_allclose(lin.A, [[-1.0 / (0.5 * (0.8 + 1.0))]], rtol=1e-6)
+
+
+def test_newton_on_one_unknown_takes_the_matrix_forms_steps():
+    """The float path for one unknown lands where the numpy matrix path does, from the same guess,
+    on smooth, flat-start and clipped residuals, and fails where it fails (a clipped law from too
+    far out, a residual with no root)."""
+    from bondstudio.pipeline.compiler import LoopSolveError, _solve_newton, _solve_newton_matrix
+
+    blocks = {
+        "cubic": lambda z: ((1.2 - z - 2.0 * z**3,), (z, z * z)),
+        "flat near 0": lambda z: ((-0.5 if abs(z) < 0.005 else z - 0.5,), (z,)),
+        "clipped": lambda z: ((min(max(z, -1.0), 1.0) * 3.0 + 0.25 * z - 0.7,), (z,)),
+        "exp": lambda z: ((np.exp(z) - 3.0,), (z,)),
+        "no root": lambda z: ((z * z + 1.0,), (z,)),
+    }
+
+    def outcome(solve, block, start):
+        guess = [start]
+        try:
+            return solve(block, guess), guess[0]
+        except LoopSolveError:
+            return "fails"
+
+    failures = 0
+    for name, block in blocks.items():
+        for start in (0.0, 0.4, -2.0):
+            one = outcome(lambda b, g: _solve_newton(b, 1, g), block, start)
+            matrix = outcome(lambda b, g: _solve_newton_matrix(b, 1, g), block, start)
+            if matrix == "fails":
+                failures += 1
+                assert one == "fails", (name, start)
+                continue
+            assert one != "fails", (name, start)
+            np.testing.assert_allclose(one[0], matrix[0], rtol=1e-13, atol=1e-15, err_msg=name)
+            assert one[1] == pytest.approx(matrix[1], rel=1e-13, abs=1e-15), name
+            assert abs(block(one[1])[0][0]) < 1e-10, name
+    assert failures == 4  # no root from each start, and the clipped law from -2

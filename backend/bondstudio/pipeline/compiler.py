@@ -59,7 +59,38 @@ def _solve_linear(block: Callable, n: int):
 
 
 def _solve_newton(block: Callable, n: int, guess: list[float]):
-    """Newton's method with a finite-difference Jacobian, warm-started from the last solution."""
+    """Newton's method with a finite-difference Jacobian, warm-started from the last solution.
+    One unknown (a nonlinear storage element's state in derivative causality, a loop of one
+    nonlinear resistor) is solved with floats: the same steps as the matrix form without numpy's
+    overhead on 1x1 arrays (a run of the parallel C's with the cubic one dependent took 12.5 times
+    its integral twin's time, 1.3 times with floats)."""
+    if n == 1:
+        return _solve_newton_scalar(block, guess)
+    return _solve_newton_matrix(block, n, guess)
+
+
+def _solve_newton_scalar(block: Callable, guess: list[float]):
+    """``_solve_newton_matrix`` for one unknown, step for step."""
+    z = float(guess[0])
+    for _ in range(60):
+        r = float(block(z)[0][0])
+        if not math.isfinite(r):
+            break
+        h = 1e-7 * (1.0 + abs(z))
+        slope = (float(block(z + h)[0][0]) - r) / h
+        if slope == 0.0:  # a flat point (a clipped or saturating law): step off it
+            z = z + 1e-3 * (1.0 + abs(z))
+            continue
+        dz = -r / slope
+        z = z + dz
+        if abs(dz) <= 1e-12 * (1.0 + abs(z)):
+            guess[0] = z
+            return block(z)[1]
+    raise LoopSolveError("nonlinear algebraic loop did not converge")
+
+
+def _solve_newton_matrix(block: Callable, n: int, guess: list[float]):
+    """Newton's method on n unknowns (see ``_solve_newton``)."""
     z = np.array(guess, dtype=float)
     for _ in range(60):
         r = np.asarray(block(*z.tolist())[0], dtype=float)
