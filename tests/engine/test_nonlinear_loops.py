@@ -171,6 +171,17 @@ def test_a_cubic_compliance_in_parallel_simulates_against_the_hand_reduced_ode(c
     np.testing.assert_allclose(r[f"{lin_id}.q"], 0.8 * e_cub, rtol=1e-6, atol=1e-9)
 
 
+@pytest.mark.parametrize("method", ["Radau", "BDF", "RK45"])
+def test_the_solved_state_serves_every_integrator(method):
+    # the implicit ones differentiate the rates through the solved state (the analytic Jacobian)
+    doc = parallel_cs({"compliance": "Cl"}, {"effort_law": "q + k3*q**3"})
+    ts = np.linspace(0.0, 3.0, 31)
+    q_lin, q_cub = parallel_reference(ts, Cl=0.8, k3=2.0, V=1.5, R=0.5)
+    r = bs.simulate(doc, t_end=3.0, points=31, method=method, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(r["C2.q"], q_cub, rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(r["C1.q"], q_lin, rtol=1e-6, atol=1e-8)
+
+
 def test_a_nonlinear_inertia_in_derivative_causality_simulates_against_the_hand_reduced_ode():
     # Se -> 1 (M1 linear, M2 with v = p + k3 p^3, damper b): one velocity, the total momentum P the state
     doc = model(
