@@ -121,3 +121,9 @@ export type StrokeCheck = S["StrokeCheck"];
 
 /** The answer of `POST /api/classroom/check`. */
 export type CheckResult = S["CheckResponse"];
+
+/** One valid causal assignment, with the overrides that make it stick (`POST /api/classroom/assignments`). */
+export type CausalAssignment = S["CausalAssignment"];
+
+/** The answer of `POST /api/classroom/assignments`. */
+export type AssignmentsResult = S["AssignmentsResponse"];

@@ -34,6 +34,8 @@ export interface Element {
   module?: string | null;
   /** For a RigidBody: points where forces act. */
   points?: Record<string, Value[]> | null;
+  /** A storage element's causality chosen by hand (default: integral preferred). */
+  causality?: { kind: "integral" | "derivative"; strength?: "fixed" | "preferred" } | null;
   description?: string;
 }
 
@@ -46,6 +48,8 @@ export interface Bond {
   to_port?: string | null;
   /** 1 for a scalar bond, n for a vector bond of n scalar bonds. */
   dimension?: number;
+  /** The causal stroke chosen by hand: fixed (it stays) or preferred; none: SCAP places it. */
+  causality?: { stroke: "from" | "to"; strength?: "fixed" | "preferred" } | null;
 }
 
 export interface Observer {

@@ -14,6 +14,7 @@ import { Diagnostics } from "./Diagnostics";
 import { downloadDocument, newDocument, RevisionsDialog, saveToServer, uploadDocument } from "./Documents";
 import { OpenDialog } from "./OpenDialog";
 import { Equations } from "./Equations";
+import { CausalChoices } from "./CausalChoices";
 import { Exercise } from "./Exercise";
 import { useEditorSelector } from "../hooks/useEditor";
 import { Inspector } from "./Inspector";
@@ -315,6 +316,7 @@ export function App({ store }: { store: EditorStore }) {
           <Diagnostics store={store} />
           <Exercise store={store} />
           <Equations store={store} />
+          <CausalChoices store={store} />
           <Parameters store={store} onTune={onTune} />
           <Signals store={store} />
         </aside>

@@ -11,7 +11,7 @@ import {
   swapPorts,
 } from "../core/commands";
 import { INTEGRATORS, integratorNamed, type Diagnostic } from "../api/wire";
-import { findBond, findElement, formatValue, parseValue, type Parameter, type ParameterValue, type Value } from "../core/document";
+import { findBond, findElement, formatValue, parseValue, type ModelDocument, type Parameter, type ParameterValue, type Value } from "../core/document";
 import { DOMAINS, domainOf, domainUnit, isDomain, stateUnit } from "../core/domains";
 import { offeredParameter, unknownNames } from "../core/newParameter";
 import { timeText, TIME_SCALES_SHOWN } from "../core/endTime";
@@ -149,8 +149,10 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
               </div>
             );
           })}
+        {(element.type === "Se" || element.type === "Sf") && <SourceDirection doc={doc} id={id} effort={element.type === "Se"} />}
         {spec?.state && (
           <>
+            <StorageCausalityField store={store} id={id} element={element} />
             <Field
               label={`initial ${spec.state}`}
               testid="field-initial"
@@ -190,6 +192,53 @@ function ElementForm({ store, id }: { store: EditorStore; id: string }) {
   );
 }
 
+/** Under a source's value: it imposes that value on its bond as drawn (reversing the bond reverses it). */
+function SourceDirection({ doc, id, effort }: { doc: ModelDocument; id: string; effort: boolean }) {
+  const bond = doc.bonds.find((b) => b.from === id || b.to === id);
+  if (!bond) return null;
+  const what = effort ? "effort" : "flow";
+  const inward = bond.to === id;
+  return (
+    <p className={inward ? "bs-warning" : "bs-muted"} data-testid="source-direction" data-inward={inward ? "true" : "false"}>
+      Imposes its {what} on bond {bond.id} as drawn ({bond.from} → {bond.to}): a positive {what}{" "}
+      {inward ? "takes power in (the bond points into the source); reverse the bond for a source that delivers power" : "delivers power along the bond"}. Reversing the bond reverses the source.
+    </p>
+  );
+}
+
+/** A storage element's causality chosen by hand: integral preferred (the default), or fixed, or derivative. */
+function StorageCausalityField({ store, id, element }: { store: EditorStore; id: string; element: ModelDocument["elements"][number] }) {
+  const c = element.causality;
+  const value = c ? `${c.kind}-${c.strength ?? "preferred"}` : "";
+  return (
+    <label className="bs-field">
+      <span>causality</span>
+      <select
+        data-testid="storage-causality"
+        value={value}
+        onChange={(e) =>
+          store.apply("Set causality", (d) => ({
+            ...d,
+            elements: d.elements.map((el) => {
+              if (el.id !== id) return el;
+              const { causality: _old, ...rest } = el;
+              void _old;
+              if (!e.target.value) return rest;
+              const [kind, strength] = e.target.value.split("-") as ["integral" | "derivative", "fixed" | "preferred"];
+              return { ...rest, causality: { kind, strength } };
+            }),
+          }))
+        }
+      >
+        <option value="">integral preferred (default)</option>
+        <option value="integral-fixed">integral, fixed</option>
+        <option value="derivative-preferred">derivative preferred</option>
+        <option value="derivative-fixed">derivative, fixed</option>
+      </select>
+    </label>
+  );
+}
+
 function BondForm({ store, id }: { store: EditorStore; id: string }) {
   const { doc, analysis, result, exercise } = useEditorSelector(store, (s) => ({ doc: s.doc, analysis: s.analysis, result: s.result, exercise: s.overlay?.mode === "exercise" }));
   const signals = [`${id}.e`, `${id}.f`, `${id}.P`];
@@ -210,6 +259,28 @@ function BondForm({ store, id }: { store: EditorStore; id: string }) {
       <p data-testid="bond-causality">
         {exercise ? "Exercise: place its causal stroke yourself." : stroke ? `Causal stroke at the ${stroke === "to" ? bond.to : bond.from} end (${stroke}).` : "Causality not assigned."}
       </p>
+      {!exercise && bond.causality && (
+        <p data-testid="bond-override">
+          Stroke {bond.causality.strength === "preferred" ? "preferred" : "fixed by hand"} at {bond.causality.stroke === "to" ? bond.to : bond.from}.{" "}
+          <button
+            type="button"
+            data-testid="bond-override-free"
+            onClick={() =>
+              store.apply("Free the stroke", (d) => ({
+                ...d,
+                bonds: d.bonds.map((b) => {
+                  if (b.id !== id) return b;
+                  const { causality: _old, ...rest } = b;
+                  void _old;
+                  return rest;
+                }),
+              }))
+            }
+          >
+            Free it
+          </button>
+        </p>
+      )}
       <p className="bs-muted">
         Variables: <code>{id}.e</code>, <code>{id}.f</code>, <code>{id}.P</code>
       </p>
