@@ -89,6 +89,7 @@ endif
 bench: backend $(if $(HAVE_FRONTEND),frontend chromium)
 	$(BIN)/python bench/engine_bench.py
 	$(BIN)/python bench/large_models_bench.py
+	$(BIN)/python bench/cache_memory_bench.py
 	$(BIN)/python bench/linearize_bench.py
 	$(BIN)/python bench/events_bench.py
 	$(BIN)/python bench/impacts_bench.py

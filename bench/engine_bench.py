@@ -5,7 +5,7 @@ so compare the ratios, not the absolute figures).
    integration against a hand-written scipy right-hand side of the paper's eqs. 4-19, same solver,
    tolerances and output times (target: ratio at most 1.2), and the full ``simulate`` call.
 2. Analysis (graph + causality + equations + compile) of a chain of N mass-spring-damper cells
-   (targets: 80 states under 50 ms; 10,000 bonds under 2 s).
+   (targets: 80 states under 50 ms; 10,000 bonds under 0.5 s), and the cache's bytes after ten.
 3. Re-simulation after a parameter change (cached analysis, no re-derivation), and the slider
    path with LSODA stepped directly (``bondstudio.solving.lsoda``) and with scipy's LSODA class,
    each against the hand-written ``solve_ivp`` RHS (target: at most 0.6x).
@@ -124,18 +124,35 @@ def string_tube(repeat: int = 30) -> None:
 
 
 def chains() -> None:
+    import os
+
     print("2. analysis (graph + causality + equations + compile) of a chain of N mass-spring-damper cells")
+    print(f"   (load average {os.getloadavg()[0]:.1f}; the cyclic collector on, as in the service: analyze pauses it)")
     for n in (10, 40, 100, 1000, 2000):
         doc = bs.parse_document(chain_document(n))
-        reps = 5 if n <= 100 else 2
+        reps = 5 if n <= 100 else 3
+        analyze(doc, use_cache=False)  # (warm: the expression parser's cache, imports)
         t = best_of(lambda: analyze(doc, use_cache=False), reps)
         a = analyze(doc, use_cache=False)
         note = ""
         if len(a.system.states) == 80:
             note = "  (target: 80 states < 50 ms)"
+        if n == 100:
+            note = "  (was 33 ms, 2026-12-13: keep it so or better)"
         if len(doc.bonds) == 10000:
-            note = "  (target: 10,000 bonds < 2 s)"
+            note = "  (target: 10,000 bonds < 0.5 s; was 1.08 s)"
         print(f"   N = {n:5d}: {len(doc.bonds):6d} bonds, {len(a.system.states):5d} states  {t * 1e3:8.1f} ms{note}")
+    # the memory a cached analysis holds, by the cache's estimate (bench/cache_memory_bench.py
+    # measures it with tracemalloc and bounds the cache over many models)
+    from bondstudio.pipeline.analysis import cache_bytes
+
+    clear_cache()
+    for n in range(200, 210):
+        analyze(bs.parse_document(chain_document(n)))
+    print(
+        f"   cache: 10 chains of 200-209 cells held {cache_bytes() / 1e6:.1f} MB (estimated; bound BONDSTUDIO_ANALYSIS_CACHE_MB)"
+    )
+    clear_cache()
 
 
 def resimulate(repeat: int = 30) -> None:

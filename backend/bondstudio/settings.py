@@ -29,6 +29,9 @@ variable                        meaning (default)
 ``BONDSTUDIO_MAX_SIMULATIONS``  simulations that run at once; more wait (number of CPUs)
 ``BONDSTUDIO_ANALYSIS_BUDGET``  wall-clock seconds one analysis (flatten, causality, equations,
                                 compile) may take (10)
+``BONDSTUDIO_ANALYSIS_CACHE_MB``  megabytes of cached analyses (and as many of flattened
+                                documents), by an estimate of each one's size; the least
+                                recently used go first (256)
 ``BONDSTUDIO_MAX_QUEUE``        heavy requests (analysis, simulation, power, classroom, modules)
                                 that may wait for one of the MAX_SIMULATIONS workers; more: 503 (16)
 ``BONDSTUDIO_TRASH_DAYS``       days a deleted model can be restored (30)
@@ -119,6 +122,9 @@ class Settings:
     max_simulations: int = field(default_factory=lambda: max(1, os.cpu_count() or 1))
     #: Seconds one analysis may take: 4,127 expanded elements took about 2 s to analyse here.
     analysis_budget: float = 10.0
+    #: Megabytes of cached analyses (one of a 5,000-element model holds about 21 MB; counted,
+    #: 128 of them took a process to 2.9 GB), and as many of flattened documents.
+    analysis_cache_mb: float = 256.0
     #: Heavy requests waiting for a worker, beyond the MAX_SIMULATIONS running.
     max_queue: int = 16
     trash_days: float = 30.0
@@ -185,6 +191,7 @@ class Settings:
             "TIME_BUDGET": ("time_budget", float),
             "MAX_SIMULATIONS": ("max_simulations", int),
             "ANALYSIS_BUDGET": ("analysis_budget", float),
+            "ANALYSIS_CACHE_MB": ("analysis_cache_mb", float),
             "MAX_QUEUE": ("max_queue", int),
             "TRASH_DAYS": ("trash_days", float),
             "MAX_STUDIES": ("max_studies", int),

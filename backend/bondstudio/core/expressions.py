@@ -21,7 +21,7 @@ import math
 import operator
 import re
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import cast
@@ -410,8 +410,44 @@ def names(node: Node) -> list[Name | Ref]:
 
 
 def variables(node: Node) -> set[str]:
-    """Keys of the resolved variables a tree reads."""
-    return {n.key for n in walk(node) if isinstance(n, Var)}
+    """Keys of the resolved variables a tree reads.
+
+    Walked by hand rather than through ``walk``: the analysis of a 10,000-bond chain asks
+    66,000 times, and the generator and ``children`` calls were 2.5x the cost of this loop
+    (``tests/engine/test_analysis_fast_paths.py`` compares the two)."""
+    out: set[str] = set()
+    stack = [node]
+    while stack:
+        n = stack.pop()
+        kind = type(n)
+        if kind is Var:
+            out.add(n.key)  # pyright: ignore[reportAttributeAccessIssue]  (a Var by its type)
+        elif kind is Op:
+            stack.extend(n.args)  # pyright: ignore[reportAttributeAccessIssue]  (an Op by its type)
+        elif kind is not Num and kind is not Name and kind is not Ref:  # (a kind of node added later)
+            stack.extend(n.children())
+            if isinstance(n, Var):
+                out.add(n.key)
+    return out
+
+
+def renamed(node: Node, names: Mapping[str, str]) -> Node:
+    """``substitute`` of each Var whose key ``names`` maps by a Var of the new key (the same
+    tree, rebuilt through the same constructors), without a call per leaf: 3x faster on the
+    28,000 assignments of a 10,000-bond chain, whose aliases are followed this way."""
+    kind = type(node)
+    if kind is Var:
+        new = names.get(node.key)  # pyright: ignore[reportAttributeAccessIssue]  (a Var by its type)
+        return node if new is None else Var(new)
+    if kind is Op:
+        old_args: tuple[Node, ...] = node.args  # pyright: ignore[reportAttributeAccessIssue]  (an Op by its type)
+        args = tuple([renamed(a, names) for a in old_args])
+        if args == old_args:
+            return node
+        return make(node.op, *args)  # pyright: ignore[reportAttributeAccessIssue]
+    if kind is Num or kind is Name or kind is Ref:
+        return node
+    return substitute(node, lambda n: Var(names[n.key]) if isinstance(n, Var) and n.key in names else None)
 
 
 def substitute(node: Node, replace: Callable[[Node], Node | None]) -> Node:

@@ -31,6 +31,7 @@ Laws of two-ports, written for bonds taking power in at ``p1`` and giving it out
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from functools import cached_property
 from typing import Any, Literal
 
 Category = Literal["source", "storage", "resistor", "two-port", "junction", "module"]
@@ -124,9 +125,14 @@ class ElementType:
     def is_module(self) -> bool:
         return self.category == "module"
 
+    @cached_property
+    def _parameters_by_name(self) -> dict[str, ParameterSpec]:
+        return {p.name: p for p in reversed(self.parameters)}  # (the first of a name, as before)
+
     def parameter(self, name: str) -> ParameterSpec | None:
-        """The parameter of that name, or None when the type has none."""
-        return next((p for p in self.parameters if p.name == name), None)
+        """The parameter of that name, or None when the type has none (looked up in an index:
+        the analysis of a 10,000-bond chain asks 16,000 times)."""
+        return self._parameters_by_name.get(name)
 
     def known_parameter(self, name: str) -> ParameterSpec:
         """The parameter of a name taken from this type's own table (KeyError if it has none)."""

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import hashlib
 import json
-import threading
-from collections import OrderedDict
+import logging
+import os
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -23,6 +23,7 @@ import numpy as np
 import orjson
 
 from bondstudio.core.budget import checkpoint
+from bondstudio.core.collector import collector_paused
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.datasets import Dataset
 from bondstudio.model.document import ModelDocument
@@ -31,7 +32,9 @@ from bondstudio.pipeline.compiler import CompiledSystem, compile_system
 from bondstudio.pipeline.equations import EquationSystem, derive_equations
 from bondstudio.pipeline.flatten import Flattening, flatten, needs_flattening
 from bondstudio.pipeline.graph import Graph, build_graph
+from bondstudio.pipeline.sized_cache import SizedCache
 from bondstudio.pipeline.units import check_units
+from bondstudio.settings import PREFIX, Settings
 
 
 @dataclass
@@ -100,9 +103,56 @@ class Analysis:
         return out
 
 
-_CACHE: OrderedDict[str, Analysis] = OrderedDict()
-_CACHE_SIZE = 128
-_LOCK = threading.Lock()
+MB = 1_000_000
+
+
+def _cache_megabytes() -> float:
+    """``BONDSTUDIO_ANALYSIS_CACHE_MB`` from the environment (the service sets its own at start,
+    see ``configure_cache``); a value that cannot be read is logged and the default kept."""
+    name = PREFIX + "ANALYSIS_CACHE_MB"
+    try:
+        return Settings.from_env({name: os.environ[name]} if name in os.environ else {}).analysis_cache_mb
+    except ValueError as exc:
+        logging.getLogger(__name__).warning("%s; the analysis cache keeps %s MB", exc, Settings().analysis_cache_mb)
+        return Settings().analysis_cache_mb
+
+
+#: Analyses by topology key, least recently used out first, bounded by their estimated bytes
+#: (``entry_bytes``): counted, 128 analyses of large models took a process to 2.9 GB.
+_CACHE: SizedCache[Analysis] = SizedCache(int(_cache_megabytes() * MB))
+
+
+def configure_cache(megabytes: float) -> None:
+    """Bound the analysis and flattening caches to ``megabytes`` (each; least recently used out)."""
+    _CACHE.max_bytes = int(megabytes * MB)
+    _FLAT.max_bytes = int(megabytes * MB)
+
+
+def cache_bytes() -> int:
+    """The estimated bytes the analysis cache holds now."""
+    return _CACHE.bytes
+
+
+# Bytes a cached analysis holds per bond and per assignment, measured with tracemalloc on the
+# library models and chains of 10 to 1,000 cells after the editor's and a simulation's use of
+# it (a chain of 400 cells: 4.6 MB analysed, 1.5 MB more with its LaTeX, 1.3 MB more after a
+# run: the array outputs, the sparse right-hand side, the Jacobian's pattern); see
+# bench/cache_memory_bench.py, which prints the estimate against the measure for each.
+_ENTRY_BASE = 60_000
+_PER_BOND = 1_500
+_PER_ASSIGNMENT = 1_600
+
+
+def entry_bytes(analysis: Analysis) -> int:
+    """An estimate of the bytes a cached analysis holds, from the sizes of what it derived
+    (no walk of its objects: the estimate costs microseconds, a tracemalloc measure slows the
+    analysis several times)."""
+    size = _ENTRY_BASE
+    if analysis.graph is not None:
+        size += _PER_BOND * len(analysis.graph.bonds)
+    if analysis.system is not None:
+        size += _PER_ASSIGNMENT * len(analysis.system.assignments)
+    return size
 
 
 def topology_key(doc: ModelDocument) -> str:
@@ -152,19 +202,16 @@ def analyze(doc: ModelDocument, use_cache: bool = True, energy: bool = False) ->
     With ``energy``, the energies through sources, resistors and NCTFs are integrated as states
     (see ``derive_equations``): a separate, cached system.
     """
-    key = topology_key(doc) + ("+energy" if energy else "")
-    if use_cache:
-        with _LOCK:
+    # the cyclic collector is held off meanwhile: a third of a large analysis went into it
+    with collector_paused():
+        key = topology_key(doc) + ("+energy" if energy else "")
+        if use_cache:
             hit = _CACHE.get(key)
             if hit is not None:
-                _CACHE.move_to_end(key)
                 return hit
-    analysis = _analyze(doc, key, energy)
+        analysis = _analyze(doc, key, energy)
     if use_cache:
-        with _LOCK:
-            _CACHE[key] = analysis
-            while len(_CACHE) > _CACHE_SIZE:
-                _CACHE.popitem(last=False)
+        _CACHE.put(key, analysis, entry_bytes(analysis))
     return analysis
 
 
@@ -211,7 +258,9 @@ def _derive(doc: ModelDocument, key: str, energy: bool = False) -> Analysis:
     return result
 
 
-_FLAT: OrderedDict[str, Flattening] = OrderedDict()
+#: Flattened documents by a hash of the whole document, bounded as the analyses are.
+_FLAT: SizedCache[Flattening] = SizedCache(int(_cache_megabytes() * MB))
+_PER_FLAT_PART = 2_000  # bytes per element and bond of a flattened document (measured as above)
 
 
 def flattened(doc: ModelDocument) -> Flattening:
@@ -222,20 +271,15 @@ def flattened(doc: ModelDocument) -> Flattening:
     # keyed by a hash: 128 documents at the 5 MB size limit would hold 640 MB of keys
     text = json.dumps(doc.to_json_dict(), sort_keys=True, separators=(",", ":"))
     key = hashlib.sha256(text.encode()).hexdigest()
-    with _LOCK:
-        hit = _FLAT.get(key)
-        if hit is not None:
-            _FLAT.move_to_end(key)
-            return hit
+    hit = _FLAT.get(key)
+    if hit is not None:
+        return hit
     flat = flatten(doc)
-    with _LOCK:
-        _FLAT[key] = flat
-        while len(_FLAT) > _CACHE_SIZE:
-            _FLAT.popitem(last=False)
+    flat_doc = flat.document
+    _FLAT.put(key, flat, _ENTRY_BASE + _PER_FLAT_PART * (len(flat_doc.elements) + len(flat_doc.bonds)))
     return flat
 
 
 def clear_cache() -> None:
-    with _LOCK:
-        _CACHE.clear()
-        _FLAT.clear()
+    _CACHE.clear()
+    _FLAT.clear()

@@ -305,11 +305,13 @@ def _scalar_source(
     slot: Callable[[str], str],
     trees: dict[str, ex.Node] | None = None,
     surfaces: tuple[set[str], list[str]] | None = None,
+    point: bool = True,
 ) -> str:
     """The source of ``_make``: it binds the parameters and returns ``rhs`` and ``point`` (and,
     given ``surfaces`` — the assignments they read and their expressions — ``surfaces`` too, and
     a ``_m`` argument, the modes ``slot`` reads held relations from). ``trees`` stands for the
-    system's assignments (the switched variant's, with the relations held)."""
+    system's assignments (the switched variant's, with the relations held). Without ``point``,
+    ``_make`` returns None in its place (see ``compile_system``)."""
     base = _Slots(system)
     rates = [system.key_of(st.rate) for st in system.states]
     state_names = [base(st.key) for st in system.states]
@@ -329,9 +331,12 @@ def _scalar_source(
     lines += unpack_x
     lines += _body(system, slot, _needed(system, rates, trees), "        ", assignments=trees)
     lines.append(f"        return [{', '.join(base(r) for r in rates)}]")
-    lines += ["    def point(t, _x):", *unpack_x]
-    lines += _body(system, slot, None, "        ", assignments=trees)
-    lines.append(f"        return [{', '.join(base(k) for k in _value_keys(system))}]")
+    if point:
+        lines += ["    def point(t, _x):", *unpack_x]
+        lines += _body(system, slot, None, "        ", assignments=trees)
+        lines.append(f"        return [{', '.join(base(k) for k in _value_keys(system))}]")
+    else:
+        lines.append("    point = None")
     if surfaces:
         keys, expressions = surfaces
         lines += ["    def surfaces(t, _x):", *unpack_x]
@@ -361,9 +366,42 @@ def _compiled_make(source: str, filename: str, system: EquationSystem | None = N
 
 
 def compile_system(system: EquationSystem) -> CompiledSystem:
-    """Emit and compile the right-hand side of an equation system."""
-    source = _scalar_source(system, _Slots(system))
-    return CompiledSystem(system, source, _value_keys(system), _compiled_make(source, "<bondstudio rhs>", system))
+    """Emit and compile the right-hand side of an equation system.
+
+    ``point`` (every variable at one instant) is compiled on its first call, not here: it is
+    every assignment again, and printing and compiling it was 60% of compiling a 10,000-bond
+    chain, whose runs never call it (results are evaluated by the array code)."""
+    source = _scalar_source(system, _Slots(system), point=False)
+    make = _with_lazy_point(_compiled_make(source, "<bondstudio rhs>", system), system)
+    return CompiledSystem(system, source, _value_keys(system), make)
+
+
+def _with_lazy_point(make: Callable[..., Any], system: EquationSystem) -> Callable[..., Any]:
+    """``make`` (whose ``point`` is None) returning a ``point`` that compiles, on its first call,
+    the source with ``point`` (once per system) and reads the stepping loop's inputs from the
+    ``rhs`` beside it."""
+    full: list[Callable[..., Any]] = []
+
+    def with_point(parameters: tuple[float, ...], clock: Callable[[], float], deadline: float):
+        rhs, _ = make(parameters, clock, deadline)
+        own: list[Any] = []  # (the point made, its inputs)
+        inputs = getattr(rhs, "inputs", None)
+
+        def point(t, x):
+            if not own:
+                if not full:
+                    source = _scalar_source(system, _Slots(system))
+                    full.append(_compiled_make(source, "<bondstudio rhs>", system))
+                rhs_with_point, point_made = full[0](parameters, clock, deadline)
+                own[:] = [point_made, getattr(rhs_with_point, "inputs", None)]
+            made, made_inputs = own
+            if inputs is not None and made_inputs is not None:
+                made_inputs[:] = inputs  # (each Stop's effort, as the stepping loop set it)
+            return made(t, x)
+
+        return rhs, point
+
+    return with_point
 
 
 def _defined(namespace: dict[str, object], name: str) -> Callable[..., Any]:

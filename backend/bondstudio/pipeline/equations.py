@@ -177,9 +177,9 @@ class _Builder:
         """Resolve the Names and Refs of a parsed tree to variables, or report what is unknown."""
         g = self.g
         locals_ = set()
-        if element is not None and field_name.rsplit(".", 1)[-1] in {p.name for p in element.spec.parameters}:
-            spec = element.spec.parameter(field_name.rsplit(".", 1)[-1])
-            locals_ = set(spec.variables) if spec else set()
+        spec = element.spec.parameter(field_name.rsplit(".", 1)[-1]) if element is not None else None
+        if spec is not None:
+            locals_ = set(spec.variables)
 
         def fail(msg: str, pos: int, hint: str | None = None) -> None:
             who = f"element {element.id}, " if element else ""
@@ -483,15 +483,16 @@ def _order(assignments: dict[str, Node], deps: dict[str, set[str]]) -> list[str 
                 cols.append(index[k])
     n = len(keys)
     graph = csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
-    ncomp, labels = connected_components(graph, directed=True, connection="strong")
+    ncomp, label_array = connected_components(graph, directed=True, connection="strong")
+    labels: list[int] = label_array.tolist()  # (reading a numpy array item by item cost 0.1 s at 10,000 bonds)
     members: dict[int, list[str]] = defaultdict(list)
     for k in keys:
-        members[int(labels[index[k]])].append(k)
+        members[labels[index[k]]].append(k)
     # Kahn's algorithm on the condensed graph
     indeg = [0] * ncomp
     succ: dict[int, set[int]] = defaultdict(set)
     for r, c in zip(rows, cols):
-        lr, lc = int(labels[r]), int(labels[c])
+        lr, lc = labels[r], labels[c]
         if lr != lc and lc not in succ[lr]:
             succ[lr].add(lc)
             indeg[lc] += 1
@@ -608,12 +609,12 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     for key, tree in b.assignments.items():
         if key in alias:
             continue
-        assignments[key] = ex.substitute(
-            tree, lambda n: Var(alias[n.key]) if isinstance(n, Var) and n.key in alias else None
-        )
-    deps = {k: {v for v in ex.variables(t) if v in assignments} for k, t in assignments.items()}
+        assignments[key] = ex.renamed(tree, alias)
+    reads = {k: ex.variables(t) for k, t in assignments.items()}
+    deps = {k: {v for v in vs if v in assignments} for k, vs in reads.items()}
     order = _order(assignments, deps)
-    read = {v for tree in assignments.values() for v in ex.variables(tree) if v.startswith(DATA)}
+    read = {v for vs in reads.values() for v in vs if v.startswith(DATA)}
+    del reads
 
     diagnostics = list(causal.diagnostics)
     for block in order:

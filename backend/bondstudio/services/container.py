@@ -12,6 +12,7 @@ import threading
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
+from bondstudio.pipeline.analysis import configure_cache
 from bondstudio.services.limits import ClientRate
 from bondstudio.settings import Settings
 from bondstudio.store import ModelStore
@@ -48,6 +49,7 @@ class Services:
         self.simulation_slots = threading.BoundedSemaphore(s.max_simulations)
         self.save_rate = ClientRate(s.saves_per_minute, "saves", "BONDSTUDIO_SAVES_PER_MINUTE")
         self.viewer_sockets = SocketCap(s.max_viewer_sockets_per_client, s.max_viewer_sockets_total)
+        configure_cache(s.analysis_cache_mb)  # (the engine's caches are the process's)
 
     def study_manager(self) -> StudyManager:
         """The study manager (made on first use: an app used without its lifespan has none yet)."""

@@ -1,0 +1,161 @@
+"""The analysis's fast paths (issue #17: 10,000 bonds under 0.5 s) give what the plain ones give.
+
+Each fast path is compared with the plain code it replaced, kept here: the variables a tree
+reads (a loop by hand against ``walk``), aliases followed (``renamed`` against ``substitute``),
+an element type's parameter (an index against the linear search), ``point`` compiled on its
+first call (against the source that has it from the start), and, with all the plain versions
+put back at once, the whole analysis of every library model and of chains: the same causality,
+steps, states, assignments, order and LaTeX equations.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import bondstudio as bs
+from bondstudio.core import expressions as ex
+from bondstudio.elements.types import ELEMENT_TYPES, ElementType
+from bondstudio.pipeline import compiler
+from bondstudio.pipeline.analysis import analyze
+from bondstudio.settings import REPO_ROOT
+from tests.engine.engine_helpers import bond, el, model
+
+sys.path.insert(0, str(REPO_ROOT / "bench"))
+from chain import chain_document  # noqa: E402
+
+LIBRARY = sorted((REPO_ROOT / "models").glob("*.json"))
+
+
+def plain_variables(node: ex.Node) -> set[str]:
+    return {n.key for n in ex.walk(node) if isinstance(n, ex.Var)}
+
+
+def plain_renamed(node: ex.Node, names) -> ex.Node:
+    return ex.substitute(node, lambda n: ex.Var(names[n.key]) if isinstance(n, ex.Var) and n.key in names else None)
+
+
+def plain_parameter(self: ElementType, name: str):
+    return next((p for p in self.parameters if p.name == name), None)
+
+
+def ball_on_a_stop() -> bs.ModelDocument:
+    return model(
+        [
+            el("g", "Se", effort="-m*g0"),
+            el("v", "1"),
+            el("ball", "I", inertance="m", initial=0.0),
+            el("floor", "Stop", initial="h0", lower=0, restitution=0.5),
+            el("d", "R", resistance="c"),
+        ],
+        [bond("b1", "g", "v"), bond("b2", "v", "ball"), bond("b3", "v", "floor"), bond("b4", "v", "d")],
+        parameters={"m": 2.0, "g0": 9.81, "h0": 1.0, "c": 0.3},
+    )
+
+
+def documents() -> list[tuple[str, bs.ModelDocument]]:
+    docs = [(p.stem, bs.load_document(p)) for p in LIBRARY]
+    docs += [(f"chain{n}", bs.parse_document(chain_document(n))) for n in (1, 7, 60)]
+    docs.append(("ball-on-a-stop", ball_on_a_stop()))
+    return docs
+
+
+DOCUMENTS = documents()
+
+
+def test_the_library_and_chains_are_all_compared():
+    assert len(LIBRARY) >= 8
+    assert all(analyze(doc, use_cache=False).ok for _, doc in DOCUMENTS)
+
+
+@pytest.mark.parametrize("name,doc", DOCUMENTS, ids=[n for n, _ in DOCUMENTS])
+def test_variables_and_renamed_are_those_of_the_plain_walk(name, doc):
+    a = analyze(doc, use_cache=False)
+    assert a.system is not None
+    trees = [*a.system.assignments.values(), *a.system.parameter_trees.values(), *(s.initial for s in a.system.states)]
+    alias = {k: f"renamed:{k}" for k in list(a.system.assignments)[::2]}
+    alias.update(a.system.alias)
+    for tree in trees:
+        assert ex.variables(tree) == plain_variables(tree)
+        assert ex.renamed(tree, alias) == plain_renamed(tree, alias)
+    assert any(ex.renamed(t, alias) != t for t in trees)  # (the renaming did rename something)
+
+
+def test_renamed_folds_as_substitute_does():
+    x, y = ex.Var("x"), ex.Var("y")
+    tree = ex.Op("sum", (x, ex.Op("neg", (y,))))
+    assert ex.renamed(tree, {"y": "x"}) == plain_renamed(tree, {"y": "x"}) == ex.add(x, ex.neg(x))
+
+
+def test_a_parameter_by_its_index_is_the_first_of_its_name():
+    from bondstudio.elements.modules import MODULE_TYPES
+
+    types = [*ELEMENT_TYPES.values(), *(m.spec for m in MODULE_TYPES.values())]
+    for spec in types:
+        for name in [p.name for p in spec.parameters] + ["nothing", ""]:
+            assert spec.parameter(name) is plain_parameter(spec, name)
+
+
+@pytest.mark.parametrize("name,doc", DOCUMENTS, ids=[n for n, _ in DOCUMENTS])
+def test_point_compiled_on_first_call_is_the_point_compiled_with_rhs(name, doc):
+    a = analyze(doc, use_cache=False)
+    assert a.compiled is not None and a.system is not None
+    system = a.system
+    assert "def point" not in a.compiled.source
+    full = compiler._compiled_make(compiler._scalar_source(system, compiler._Slots(system)), "<full>", system)
+    rng = np.random.default_rng(7)
+    parameters = tuple(rng.uniform(0.5, 2.0, size=len(system.parameters)).tolist())
+    rhs, point = a.compiled.make(parameters)
+    rhs_full, point_full = full(parameters, time.perf_counter, math.inf)
+    for t in (0.0, 0.37):
+        x = rng.normal(scale=0.1, size=len(system.states))
+        if a.compiled.inputs:  # a Stop's effort, set by the stepping loop between calls
+            rhs.inputs[:] = rhs_full.inputs[:] = rng.normal(size=len(a.compiled.inputs)).tolist()
+        assert np.array_equal(np.asarray(point(t, x)), np.asarray(point_full(t, x)))
+        # (a large system's rhs may be the sparse product of its linear part: equal to rounding)
+        np.testing.assert_allclose(np.asarray(rhs(t, x)), np.asarray(rhs_full(t, x)), rtol=1e-12, atol=1e-12)
+    assert name != "ball-on-a-stop" or a.compiled.inputs
+
+
+def summary(doc: bs.ModelDocument) -> dict:
+    a = analyze(doc, use_cache=False)
+    assert a.system is not None and a.compiled is not None
+    return {
+        "dict": a.to_dict(latex=True),
+        "assignments": a.system.assignments,
+        "order": [b if isinstance(b, str) else (b.tears, b.order, b.linear) for b in a.system.order],
+        "alias": a.system.alias,
+        "value_keys": a.compiled.value_keys,
+    }
+
+
+@pytest.mark.parametrize("name,doc", DOCUMENTS, ids=[n for n, _ in DOCUMENTS])
+def test_the_whole_analysis_is_that_of_the_plain_paths(name, doc, monkeypatch):
+    fast = summary(doc)
+    with monkeypatch.context() as m:
+        m.setattr(ex, "variables", plain_variables)
+        m.setattr(ex, "renamed", plain_renamed)
+        m.setattr(ElementType, "parameter", plain_parameter)
+        plain = summary(doc)
+    assert fast == plain
+
+
+def test_a_10000_bond_chain_is_analysed_with_the_fast_paths_as_with_the_plain_ones(monkeypatch):
+    doc = bs.parse_document(chain_document(2000))
+    fast = summary(doc)
+    with monkeypatch.context() as m:
+        m.setattr(ex, "variables", plain_variables)
+        m.setattr(ex, "renamed", plain_renamed)
+        m.setattr(ElementType, "parameter", plain_parameter)
+        plain = summary(doc)
+    assert len(fast["dict"]["states"]) == 4000
+    assert fast == plain
+
+
+def test_bench_chain_is_where_the_test_reads_it():
+    assert Path(chain_document.__code__.co_filename).name == "chain.py"
