@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib.util
 import math
+import time
 from pathlib import Path
 
 import numpy as np
@@ -198,15 +199,43 @@ def _chain_with(n: int, damper: dict | None = None, drive: str | None = None, da
 def test_a_switching_law_is_scalar_code_and_the_switched_run_matches_the_plain_one(monkeypatch):
     """A tension-only damper (``max``): the law is a term; the run holds its relations exactly as
     the plain code does."""
-    doc = _chain_with(30, damper={"effort_law": "max(0, b*f)"})
+    doc = _chain_with(20, damper={"effort_law": "max(0, b*f)"})
     a = analyze(doc)
     system = a.system
     assert a.compiled.switching is not None
     part = linear_part.extract(system)
-    assert part is not None and len(part.terms) == 31  # the drive and each damper's law
+    assert part is not None and len(part.terms) == 21  # the drive and each damper's law
     forced_maker = _forced_maker(system, monkeypatch)
     assert _compare_on_random_states(system, _parameters(doc, system), forced_maker) == 25
+    assert a.compiled.fast_switched_rhs is not None  # (40 states, 20 switching dampers)
     _same_run(doc, monkeypatch)
+
+
+def test_the_switched_sparse_form_reads_the_modes_as_the_switched_code_does(monkeypatch):
+    """Each relation held true, held false or evaluated as written (a negative entry): the
+    sparse form of the switched code gives its rates, and changes with the modes it is handed."""
+    doc = _chain_with(40, damper={"effort_law": "max(0, b*f)"})
+    a = analyze(doc)
+    system, switching = a.system, a.compiled.switching
+    assert switching is not None and len(switching.relations) == 40
+    p = _parameters(doc, system)
+    modes = [1.0] * len(switching.relations)
+    plain, _, _ = compiler._compile_switched(a.compiled)[1](p, time.perf_counter, math.inf, modes)
+    with monkeypatch.context() as m:
+        m.setattr(compiler, "FAST_MIN_STATES", 0)
+        m.setattr(compiler, "FAST_MAX_SCALAR_SHARE", 1.0)
+        maker = compiler._compile_fast(system, (switching, compiler._switched_slot(system, switching)))
+    assert maker is not None
+    fast = maker(p, math.inf, getattr(plain, "inputs", None), modes)
+    rng = np.random.default_rng(7)
+    seen = set()
+    for _ in range(30):
+        modes[:] = rng.choice([1.0, 0.0, -1.0], size=len(modes)).tolist()  # (the caller flips them in place)
+        x, t = rng.normal(size=len(system.states)), float(rng.uniform(0, 2))
+        want, got = np.asarray(plain(t, x)), np.asarray(fast(t, x))
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+        seen.add(tuple(np.round(want, 9)))
+    assert len(seen) == 30  # (the modes change the rates: the comparison is not of constants)
 
 
 def test_a_measured_column_drive_is_scalar_code(monkeypatch):

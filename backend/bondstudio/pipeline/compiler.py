@@ -151,7 +151,19 @@ class CompiledSystem:
         and flips entries between steps. Only for a system with ``switching``."""
         if self._switched is None:
             self._switched = _compile_switched(self)
-        return self._switched[1](parameters, time.perf_counter, deadline, modes)
+        rhs, point, surfaces = self._switched[1](parameters, time.perf_counter, deadline, modes)
+        if self.fast_switched_rhs is not None:
+            rhs = self.fast_switched_rhs(parameters, deadline, getattr(rhs, "inputs", None), modes) or rhs
+        return rhs, point, surfaces
+
+    @cached_property
+    def fast_switched_rhs(self) -> Callable[..., Any] | None:
+        """``(parameters, deadline, inputs, modes) -> rhs | None``: ``fast_rhs`` with the relations
+        held (the laws that read them are scalar code), compiled on first use."""
+        switching = self.switching
+        if switching is None or len(self.system.states) < FAST_MIN_STATES:
+            return None
+        return _compile_fast(self.system, (switching, _switched_slot(self.system, switching)))
 
     def make(self, parameters: tuple[float, ...], deadline: float = math.inf, *, fast: bool = True):
         """Bind parameter values: returns ``(rhs, point)`` callables for the integrator. On a large
@@ -432,12 +444,9 @@ def _compile_vector(compiled: CompiledSystem) -> Callable[..., Any]:
     return _defined(namespace, "_make")
 
 
-def _compile_switched(compiled: CompiledSystem) -> tuple[Switching, Callable[..., Any]]:
-    """The right-hand side, ``point`` and the surfaces with every held relation read from ``_m``
-    (see ``CompiledSystem.make_switched``), compiled on first use."""
-    system = compiled.system
-    switching = compiled.switching
-    assert switching is not None  # (make_switched is only called on a switched system)
+def _switched_slot(system: EquationSystem, switching: Switching) -> Callable[[str], str]:
+    """The slots of the switched code: relation K's mode read from ``_m[K]`` (evaluated as
+    written where the entry is negative), the rest as in the plain code."""
     base = _Slots(system)
     live: dict[str, str] = {}
 
@@ -450,6 +459,16 @@ def _compile_switched(compiled: CompiledSystem) -> tuple[Switching, Callable[...
         k = r.index
         text = f"{ex.to_python(r.lhs, slot)} {r.op} {ex.to_python(r.rhs, slot)}"
         live[mode_key(k)] = f"(_m[{k}] if _m[{k}] >= 0.0 else (1.0 if {text} else 0.0))"
+    return slot
+
+
+def _compile_switched(compiled: CompiledSystem) -> tuple[Switching, Callable[..., Any]]:
+    """The right-hand side, ``point`` and the surfaces with every held relation read from ``_m``
+    (see ``CompiledSystem.make_switched``), compiled on first use."""
+    system = compiled.system
+    switching = compiled.switching
+    assert switching is not None  # (make_switched is only called on a switched system)
+    slot = _switched_slot(system, switching)
     trees = switching.assignments
     surfaces = [ex.to_python(ex.sub(r.lhs, r.rhs), slot) for r in switching.relations]
     surface_keys = _needed(system, sorted(switching.reads), trees)
@@ -467,23 +486,35 @@ FAST_MAX_SCALAR_SHARE = 0.5
 FAST_MAX_SCALAR_ADDS = 32
 
 
-def _compile_fast(system: EquationSystem) -> Callable[..., Any] | None:
-    """The maker of the sparse right-hand side (see ``CompiledSystem.fast_rhs``)."""
+def _compile_fast(
+    system: EquationSystem, switched: tuple[Switching, Callable[[str], str]] | None = None
+) -> Callable[..., Any] | None:
+    """The maker of the sparse right-hand side (see ``CompiledSystem.fast_rhs``); with
+    ``switched`` (the relations and the slot reading their modes from ``_m``), of the one with
+    the relations held (see ``CompiledSystem.make_switched``): its maker takes the modes too."""
     if len(system.states) < FAST_MIN_STATES:
         return None
-    part = linear_part.extract(system)
+    trees = system.assignments if switched is None else switched[0].assignments
+    part = linear_part.extract(system, trees)
     if part is None:
         return None
-    slot = _Slots(system)
+    slot = _Slots(system) if switched is None else switched[1]
     rates = [system.key_of(st.rate) for st in system.states]
-    needed = _needed(system, part.terms)
-    if len(needed) > FAST_MAX_SCALAR_SHARE * len(_needed(system, rates)):
+    roots = list(part.terms)
+    sides: set[str] = set()  # (what a relation given up as chattering reads, evaluated as written)
+    if switched is not None:
+        roots += sorted(switched[0].reads)
+        for r in switched[0].relations:
+            sides |= ex.variables(r.lhs) | ex.variables(r.rhs)
+    needed = _needed(system, roots, trees)
+    if len(needed) > FAST_MAX_SCALAR_SHARE * len(_needed(system, rates, trees)):
         return None
     states = {st.key: i for i, st in enumerate(system.states)}
-    read = sorted({states[v] for k in needed for v in ex.variables(system.assignments[k]) if v in states})
+    read = {v for k in needed for v in ex.variables(trees[k])} | sides
+    read = sorted(states[v] for v in read if v in states)
     extra = part.b + [(i, -1, k) for i, k in part.c]
     one_by_one = len(extra) <= FAST_MAX_SCALAR_ADDS
-    lines = ["def _make(_p, _clock, _deadline, _u, _mv, _mvb, _bk):"]
+    lines = [f"def _make(_p, _clock, _deadline, _u, _mv, _mvb, _bk{', _m' if switched else ''}):"]
     lines += _unpack([slot("par:" + n) for n in system.parameters], "_p", "    ")
     lines += [f"    _guess{loop.index} = [0.0] * {len(loop.tears)}" for loop in system.loops if not loop.linear]
     lines += ["    _calls = [0]"]
@@ -496,7 +527,7 @@ def _compile_fast(system: EquationSystem) -> Callable[..., Any] | None:
         "            raise _TimeBudgetExceeded()",
     ]
     lines += [f"        x{i} = _x.item({i})" for i in read]
-    lines += _body(system, slot, needed, "        ")
+    lines += _body(system, slot, needed, "        ", assignments=trees)
     lines.append("        _y = _mv(_x)")
     if one_by_one:
         for e, (row, column, _) in enumerate(extra):
@@ -529,7 +560,7 @@ def _compile_fast(system: EquationSystem) -> Callable[..., Any] | None:
     places = np.array([place[k] for k in part.coefficients], dtype=np.intp)
     a_order = np.array(a_order, dtype=np.intp)
 
-    def fast(parameters: tuple[float, ...], deadline: float, inputs: list[float] | None):
+    def fast(parameters: tuple[float, ...], deadline: float, inputs: list[float] | None, *modes: list[float]):
         try:
             distinct_values = np.array(coefficients(parameters), dtype=float)
         except (ArithmeticError, ValueError):  # (the straight-line code meets it where it happens)
@@ -545,7 +576,14 @@ def _compile_fast(system: EquationSystem) -> Callable[..., Any] | None:
             mvb = linear_part.matvec(b_ptr, b_idx, b_data, (n, len(part.terms) + 1))
         u = inputs if inputs is not None else [0.0] * n_inputs
         return make(
-            parameters, time.perf_counter, deadline, u, linear_part.matvec(a_ptr, a_idx, a_data, (n, n)), mvb, bk
+            parameters,
+            time.perf_counter,
+            deadline,
+            u,
+            linear_part.matvec(a_ptr, a_idx, a_data, (n, n)),
+            mvb,
+            bk,
+            *modes,
         )
 
     fast.source = source  # pyright: ignore[reportFunctionMemberAccess]
