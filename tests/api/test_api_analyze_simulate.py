@@ -121,7 +121,8 @@ def test_simulate_matches_the_engine_and_the_csv_columns(client, oscillator):
     )
     assert r.headers["content-type"].startswith("text/csv")
     rows = list(csv.reader(io.StringIO(r.text)))
-    assert rows[0] == ["t", *direct.columns] and len(rows) == 102
+    assert [h.split(" [")[0] for h in rows[0]] == ["t", *direct.columns] and len(rows) == 102
+    assert rows[0][0] == "t [s]" and "K.q [m]" in rows[0]  # each header with its unit
 
 
 def test_a_changed_parameter_changes_the_result(client, oscillator):

@@ -43,8 +43,9 @@ def expected_header(data: dict) -> list[str]:
 
 
 def read_csv(text: str) -> tuple[list[str], np.ndarray]:
+    """The header's series names (without their units: ``thetaA [rad]`` is ``thetaA``) and the rows."""
     rows = list(csv.reader(io.StringIO(text)))
-    return rows[0], np.array([[float(v) for v in r] for r in rows[1:]])
+    return [h.split(" [")[0] for h in rows[0]], np.array([[float(v) for v in r] for r in rows[1:]])
 
 
 # --------------------------------------------------------------------------------------------
@@ -121,6 +122,18 @@ def test_simulate_csv_header_is_t_states_observers_outputs_and_every_bond(capsys
     assert header == expected_header(data)
     assert header[:7] == ["t", "JA.p", "JP.p", "Ks1.q", "Ks2.q", "thetaA", "thetaP"]
     assert rows.shape == (21, len(header))
+    # each header carries its unit: the observers' own, the states' and bonds' from the unit check
+    with_units = out.splitlines()[0].split(",")
+    assert with_units[:7] == [
+        "t [s]",
+        "JA.p [N·m·s]",
+        "JP.p [N·m·s]",
+        "Ks1.q [m]",
+        "Ks2.q [m]",
+        "thetaA [rad]",
+        "thetaP [rad]",
+    ]
+    assert "F1 [N]" in with_units and "b5.e [N]" in with_units and "b5.f [m/s]" in with_units
 
 
 @pytest.mark.parametrize("points, t_end", [(5, None), (11, "0.5"), (2, "3")])
@@ -272,7 +285,7 @@ def test_installed_entry_point():
         [str(ENTRY_POINT), "simulate", UNLIKE, "--points", "3"], capture_output=True, text=True, timeout=120
     )
     assert sim.returncode == 0
-    assert sim.stdout.splitlines()[0] == ",".join(expected_header(paper_data("string_tube_unlike")))
+    assert read_csv(sim.stdout)[0] == expected_header(paper_data("string_tube_unlike"))
     bad = subprocess.run(
         [str(ENTRY_POINT), "check", str(MODELS / "no-such-model.json")], capture_output=True, text=True, timeout=120
     )

@@ -126,6 +126,15 @@ def _with_data(doc, items: list[str]):
         raise _BadData("--data", exc.diagnostics) from None
 
 
+def _series_units(doc) -> dict[str, str] | None:
+    """Each series' unit for the CSV header (``thetaA [rad]``), from the unit check's bonds."""
+    from bondstudio.pipeline.analysis import analyze
+    from bondstudio.pipeline.units import series_units
+
+    graph = analyze(doc).graph
+    return series_units(graph, doc.domain) if graph is not None else None
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from bondstudio.solving.simulate import simulate
 
@@ -155,7 +164,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         print(f"{args.model}: cannot simulate", file=sys.stderr)
         _print_diagnostics(exc.diagnostics, sys.stderr)
         return 1
-    text = result.to_csv() if args.format == "csv" else json.dumps(result.to_dict(result.columns))
+    text = result.to_csv(_series_units(doc)) if args.format == "csv" else json.dumps(result.to_dict(result.columns))
     # With --plot alone only the picture is asked for; `--out -` puts the table on stdout as well.
     if args.out == "-" or (args.out is None and not args.plot):
         sys.stdout.write(text)

@@ -573,4 +573,47 @@ def bond_units(graph: Graph, domain: str = "generic") -> dict[str, tuple[str, st
     return out
 
 
-__all__ = ["FREE", "MAX_WARNINGS", "UnitCheck", "bond_units", "check_units"]
+def series_units(graph: Graph, domain: str = "generic") -> dict[str, str]:
+    """The unit of each result series the check can tell (for a CSV header, ``thetaA [rad]``):
+    ``t``, each bond's ``.e``, ``.f`` and ``.P``, each storage element's state and energy, and the
+    observers and outputs (their own unit as written when it is a unit, else the one found)."""
+    check = UnitCheck(graph, domain)
+    for name in graph.doc.parameters:
+        check.parameter(name)
+    check.assign()
+    out: dict[str, str] = {"t": "s"}
+    for b in graph.bonds:
+        dims = check.bond_dims(b)
+        if dims is not None:
+            out[f"{b}.e"], out[f"{b}.f"], out[f"{b}.P"] = u.show(dims[0]), u.show(dims[1]), "W"
+    for el in graph.elements.values():
+        state = el.spec.state
+        dims = check.bond_dims(el.attachments[0].bond) if state and el.attachments else None
+        if state and dims is not None:
+            out[f"{el.id}.{state}"] = u.show(u.mul(dims[0] if state == "p" else dims[1], TIME))
+            out[f"{el.id}.E"] = "J"
+    for i, (name, (integrand, _initial)) in enumerate(graph.observers.items()):
+        obs = graph.doc.observers[i] if i < len(graph.doc.observers) else None
+        found = check.dim(integrand, _Context(name, "integrand", None, ()))
+        shown = _declared(obs.unit if obs else "") or (u.show(u.mul(found, TIME)) if isinstance(found, tuple) else None)
+        if shown:
+            out[name] = shown
+    for name, node in graph.outputs.items():
+        out_doc = graph.doc.outputs.get(name)
+        found = check.dim(node, _Context(name, "expression", None, ()))
+        shown = _declared(out_doc.unit if out_doc else "") or (u.show(found) if isinstance(found, tuple) else None)
+        if shown:
+            out[name] = shown
+    return out
+
+
+def _declared(text: str) -> str | None:
+    """A unit as its author wrote it, when it is one (``rad``, ``N m``)."""
+    try:
+        u.dimension(text)
+    except u.UnitError:
+        return None
+    return text.strip() or None
+
+
+__all__ = ["FREE", "MAX_WARNINGS", "UnitCheck", "bond_units", "check_units", "series_units"]

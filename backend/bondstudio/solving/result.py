@@ -10,7 +10,7 @@ import csv
 import io
 import math
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -52,10 +52,13 @@ class Result:
             "stats": self.stats,
         }
 
-    def to_csv(self) -> str:
+    def to_csv(self, units: Mapping[str, str] | None = None) -> str:
+        """``t`` then the columns, one row per output time; with ``units`` (series -> unit, see
+        ``bondstudio.pipeline.units.series_units``) each header with its unit: ``thetaA [rad]``."""
         buf = io.StringIO()
         writer = csv.writer(buf, lineterminator="\n")
-        writer.writerow(["t", *self.columns])
+        names = ["t", *self.columns]
+        writer.writerow([f"{n} [{units[n]}]" if units and n in units else n for n in names])
         cols = [self.t] + [self.series[c] for c in self.columns]
         for row in np.column_stack(cols):
             writer.writerow([repr(float(v)) for v in row])

@@ -12,6 +12,8 @@ from bondstudio.api.documents import read_model
 from bondstudio.api.errors import HEAVY_RESPONSES
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.schemas import SimulateRequest, SimulateResponse
+from bondstudio.pipeline.analysis import analyze
+from bondstudio.pipeline.units import series_units
 from bondstudio.services.running import SimulationOptions, dumps, result_data, run_heavy, run_simulation
 
 router = APIRouter(
@@ -50,7 +52,9 @@ async def simulate_model(
 def _simulate(body: SimulateRequest, services: Services, format: str) -> Response:
     doc = read_model(body.model, services.settings)
     result = run_simulation(services, doc, SimulationOptions.of(body))
-    if format == "csv":
-        return Response(result.to_csv(), media_type="text/csv")
+    if format == "csv":  # each column's header with its unit (thetaA [rad]), as the CLI writes it
+        graph = analyze(doc).graph
+        units = series_units(graph, doc.domain) if graph is not None else None
+        return Response(result.to_csv(units), media_type="text/csv")
     # Serialised here with orjson: a result is tens of thousands of floats.
     return Response(dumps(result_data(result, body.series)), media_type="application/json")
