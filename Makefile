@@ -94,6 +94,7 @@ bench: backend $(if $(HAVE_FRONTEND),frontend chromium)
 	$(BIN)/python bench/events_bench.py
 	$(BIN)/python bench/impacts_bench.py
 	$(BIN)/python bench/fit_bench.py
+	$(BIN)/python bench/study_bench.py
 	$(BIN)/python bench/api_latency.py
 ifneq ($(HAVE_FRONTEND),)
 	cd frontend && node scripts/bench-frequency-slider.mjs

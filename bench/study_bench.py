@@ -1,0 +1,194 @@
+"""Parameter studies on workers (issue #17): 40 and 200 string-tube runs on 2 worker processes
+against the same runs one after another; targets 0.6x (40 runs) and 0.55x (200 runs).
+
+Each study varies Ks1 of models/string_tube_unlike.json over a grid and takes the peak of F1 (the
+model's own settings: 2 s, LSODA). Measured side by side, in alternating rounds (the median of
+``rounds`` is printed; this 2-core machine is shared, so read the ratios and the load average):
+
+- one after another: ``simulate()`` of each point in this process, its analysis cached (the
+  reference of the targets), and ``run_study`` on ``SerialExecutor`` (the same batches in this
+  process: what the batching itself costs);
+- the study on a warm pool of 2 forkserver processes (as the server keeps it) in batches, and
+  beside it the old way on the same pool: one task per run, the document sent and parsed with
+  each, every run's measure sent back alone (``run_point``);
+- the same study on a Dask ``LocalCluster`` of 1, 2 and 4 worker processes (one thread each): its
+  throughput in runs per second should grow with the workers up to this machine's cores.
+
+The values of every path are checked equal to the float before anything is printed.
+
+Linux shares the cores fairly between sessions (``sched_autogroup``), not between processes: a
+pool's workers share their session's part. On a machine where other sessions keep the cores busy
+two workers then get no more CPU than one process, and the wall-clock ratio says nothing about the
+code. So the CPU each path used is printed too: this process's and the busiest worker's (from
+/proc). A study on an idle machine takes about its busiest worker's CPU time, so that worker's CPU
+against the CPU of the runs one after another is the ratio the study has where nothing competes.
+
+Run: .venv/bin/python bench/study_bench.py [rounds [dask_runs]]
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+
+import numpy as np
+
+import bondstudio as bs
+from bondstudio.analyses.study import Axis, Measure, SerialExecutor, Study, run_point, run_study
+from bondstudio.pipeline.analysis import analyze
+from bondstudio.settings import REPO_ROOT
+
+TARGETS = {40: 0.6, 200: 0.55}
+MEASURE = Measure("peak", "F1")
+
+
+def study_of(doc, runs: int) -> Study:
+    return Study(doc, [Axis("Ks1", tuple(float(v) for v in np.linspace(3e4, 3e5, runs)))], MEASURE, {})
+
+
+def one_after_another(study: Study) -> np.ndarray:
+    analysis = analyze(study.document)
+    out = [float(np.max(bs.simulate(study.document, parameters=p, analysis=analysis)["F1"])) for p in study.points()]
+    return np.array(out)
+
+
+def per_run_tasks(study: Study, pool: Executor) -> np.ndarray:
+    """The way studies ran before batches: one task per run, the document with each."""
+    doc_json = study.document.to_json_dict()
+    points = study.points()
+    futures = {pool.submit(run_point, doc_json, p, MEASURE, study.settings): i for i, p in enumerate(points)}
+    values = np.full(len(points), np.nan)
+    for f in as_completed(futures):
+        values[futures[f]] = f.result()
+    return values
+
+
+def timed(fn: Callable[[], np.ndarray]) -> tuple[float, np.ndarray]:
+    start = time.perf_counter()
+    values = fn()
+    return time.perf_counter() - start, np.asarray(values, dtype=float).ravel()
+
+
+def dask_clusters(sizes: tuple[int, ...]):
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        return None
+    clusters = {}
+    for n in sizes:
+        cluster = LocalCluster(
+            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
+        )
+        client = Client(cluster)
+        clusters[n] = (cluster, client, client.get_executor())
+    return clusters
+
+
+def cpu_seconds(pid: int) -> float:
+    """User and system CPU seconds of a process so far (from /proc; 0 where there is none)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def compare(
+    paths: dict[str, Callable[[Study], np.ndarray]], study: Study, rounds: int, workers: list[int] = ()
+) -> tuple[dict[str, float], dict[str, tuple[float, float]]]:
+    """Median seconds of each path over alternating rounds (every path's values checked equal),
+    and the median CPU seconds each path used: this process's, and the busiest worker's."""
+    times: dict[str, list[float]] = {name: [] for name in paths}
+    cpu: dict[str, list[tuple[float, float]]] = {name: [] for name in paths}
+    reference = None
+    for _ in range(rounds):
+        for name, fn in paths.items():
+            before, own = [cpu_seconds(p) for p in workers], time.process_time()
+            seconds, values = timed(lambda fn=fn: fn(study))
+            own = time.process_time() - own
+            busiest = max((cpu_seconds(p) - b for p, b in zip(workers, before, strict=True)), default=0.0)
+            times[name].append(seconds)
+            cpu[name].append((own, busiest))
+            if reference is None:
+                reference = values
+            elif not np.array_equal(values, reference):
+                raise AssertionError(f"{name}: values differ from the first path's")
+    median = {name: statistics.median(ts) for name, ts in times.items()}
+    cpu_median = {
+        name: (statistics.median(c[0] for c in cs), statistics.median(c[1] for c in cs)) for name, cs in cpu.items()
+    }
+    return median, cpu_median
+
+
+def main(rounds: int = 3, dask_runs: int = 100) -> int:
+    doc = bs.load_document(REPO_ROOT / "models" / "string_tube_unlike.json")
+    ctx = multiprocessing.get_context("forkserver")
+    ctx.set_forkserver_preload(["bondstudio.analyses.study", "bondstudio.analyses.montecarlo"])
+    print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} ({os.cpu_count()} cores)")
+    start = time.perf_counter()
+    pool = ProcessPoolExecutor(max_workers=2, mp_context=ctx)
+    run_study(study_of(doc, 4), pool)  # the pool warm, as the server keeps it
+    cold = time.perf_counter() - start
+    ok = True
+    try:
+        paths: dict[str, Callable[[Study], np.ndarray]] = {
+            "one after another (simulate)": one_after_another,
+            "run_study, SerialExecutor": lambda s: run_study(s, SerialExecutor()).values,
+            "2 processes, batches": lambda s: run_study(s, pool).values,
+            "2 processes, one task per run (before)": lambda s: per_run_tasks(s, pool),
+        }
+        for runs, target in TARGETS.items():
+            median, cpu = compare(paths, study_of(doc, runs), rounds, list(pool._processes))
+            base = median["one after another (simulate)"]
+            base_cpu = cpu["one after another (simulate)"][0]
+            print(f"\n{runs} runs (median of {rounds} rounds; every path's values equal to the float):")
+            print(f"  {'':40s} {'wall':>8s}  {'ratio':>5s}  {'runs/s':>6s}   CPU here / busiest worker")
+            for name, t in median.items():
+                here, worker = cpu[name]
+                print(
+                    f"  {name:40s} {t * 1e3:6.0f} ms  {t / base:5.2f}x  {runs / t:6.0f}   "
+                    f"{here * 1e3:6.0f} / {worker * 1e3:6.0f} ms"
+                )
+            ratio = median["2 processes, batches"] / base
+            met = ratio <= target
+            ok &= met
+            print(f"  target: 2 processes <= {target}x one after another: {ratio:.2f}x, {'met' if met else 'MISSED'}")
+            # On an idle machine the study takes about its busiest worker's CPU time: the ratio
+            # it would have where nothing else competes for the cores (see the module docstring).
+            worker = cpu["2 processes, batches"][1]
+            print(f"  busiest worker's CPU / one after another's CPU: {worker / base_cpu:.2f}x")
+        print(f"the pool's start (2 forkserver processes, first 4 runs): {cold * 1e3:.0f} ms, once per server")
+    finally:
+        pool.shutdown()
+    clusters = dask_clusters((1, 2, 4))
+    if clusters is None:
+        print("\nDask: not installed (pip install 'dask[distributed]')")
+    else:
+        try:
+            for _, _, executor in clusters.values():
+                run_study(study_of(doc, 8), executor)  # workers warm
+            dask_paths: dict[str, Callable[[Study], np.ndarray]] = {"one after another (simulate)": one_after_another}
+            for n, (_, _, executor) in clusters.items():
+                dask_paths[f"Dask LocalCluster, {n} worker(s)"] = lambda s, e=executor: run_study(s, e).values
+            median, _ = compare(dask_paths, study_of(doc, dask_runs), rounds)
+            one = median["Dask LocalCluster, 1 worker(s)"]
+            print(f"\nDask, {dask_runs} runs (median of {rounds} rounds), throughput against 1 worker:")
+            for name, t in median.items():
+                print(f"  {name:40s} {t * 1e3:8.0f} ms  {dask_runs / t:6.0f} runs/s  {one / t:5.2f}x")
+        finally:
+            for cluster, client, _ in clusters.values():
+                client.close()
+                cluster.close()
+    print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(*(int(a) for a in sys.argv[1:3])))
