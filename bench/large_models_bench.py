@@ -10,6 +10,8 @@ engine's right-hand side against a vectorised NumPy one written by hand, side by
 3. Compile cost: the first run of a new topology (analysis + compiling the sparse form + the run)
    against a run of the cached topology after a parameter change (binding the parameters + the
    run); the sparse form is compiled once per topology and kept with the cached analysis.
+4. A chain whose 100 dampers switch (``max``): ``simulate`` with the switched code in the sparse
+   form against its straight-line code (same events, same series).
 
 ``python bench/large_models_bench.py 1 3`` runs some sections.
 
@@ -192,7 +194,44 @@ def compile_cost(repeat: int = 3) -> None:
         )
 
 
-SECTIONS = {1: lsoda, 2: stiff, 3: compile_cost}
+def switched(repeat: int = 5) -> None:
+    """A chain whose dampers pull only (``max(0, b*f)``): ``simulate`` holds the relations and
+    locates the switches, with the switched code in the sparse form or as straight-line code."""
+    from bondstudio.pipeline import compiler
+
+    print("4. chain of 100 cells with tension-only dampers (100 switching laws), LSODA, 2 s: full simulate()")
+    data = chain_document(100)
+    for element in data["elements"]:
+        if element["type"] == "R":
+            element["parameters"] = {"effort_law": "max(0, b*f)"}
+    doc = bs.parse_document(data)
+    times: dict[str, list[float]] = {"sparse": [], "plain": []}
+    results = {}
+    saved = compiler.FAST_MIN_STATES
+    try:
+        for _ in range(repeat):
+            for mode in times:
+                compiler.FAST_MIN_STATES = saved if mode == "sparse" else 10**9
+                clear_cache()
+                bs.simulate(doc, t_end=0.1)  # (the variants compiled outside the timing)
+                t0 = time.perf_counter()
+                results[mode] = bs.simulate(doc, t_end=2.0)
+                times[mode].append(time.perf_counter() - t0)
+    finally:
+        compiler.FAST_MIN_STATES = saved
+        clear_cache()
+    a, b = results["sparse"], results["plain"]
+    assert a.stats["event_count"] == b.stats["event_count"], "the two runs switched differently"
+    scale = max(float(np.max(np.abs(b.series[k]))) for k in ("m0.p", "k99.q"))
+    assert all(np.allclose(a.series[k], b.series[k], rtol=0, atol=1e-6 * scale) for k in ("m0.p", "k99.q"))
+    s, p = statistics.median(times["sparse"]), statistics.median(times["plain"])
+    print(
+        f"   sparse {s * 1e3:8.1f} ms   plain {p * 1e3:8.1f} ms   ratio sparse / plain {s / p:5.2f}"
+        f"   ({a.stats['event_count']} events, {a.stats['nfev']} RHS calls)"
+    )
+
+
+SECTIONS = {1: lsoda, 2: stiff, 3: compile_cost, 4: switched}
 
 if __name__ == "__main__":
     print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
