@@ -297,3 +297,14 @@ def test_a_large_sparse_system_gets_a_sparse_jacobian(monkeypatch):
     assert integrators.analytic_jacobian(integrators.INTEGRATORS["RK45"], compiled, p, rhs) is None
     plain, fast = runs(doc, "BDF", monkeypatch)
     same_trajectories(doc, plain, fast, 1e-5)
+
+
+def test_the_code_is_compiled_at_the_first_evaluation():
+    """A run that never needs a Jacobian (LSODA on its non-stiff formulas) compiles none."""
+    doc = bs.parse_document(chain_document(7))
+    _, compiled, p, x0 = bound(doc)
+    rhs, _ = compiled.make(p)
+    jac = make_jacobian(compiled, p, rhs, sparse=False)
+    assert jac.code is None and jac.analytic
+    close(jac(0.0, x0), central(rhs, 0.0, x0))
+    assert jac.code is not None and jac.code.nnz == int(np.count_nonzero(jac(0.0, x0)))

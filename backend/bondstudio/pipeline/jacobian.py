@@ -56,33 +56,56 @@ class JacobianCode:
 
 class Jacobian:
     """``jac(t, x)``: the analytic Jacobian of one right-hand side (bound to its parameters, its
-    modes and its end-stop efforts), dense or sparse (csc). ``calls`` counts its evaluations,
-    ``fallbacks`` those answered by finite differences (a law without a derivative there)."""
+    modes and its end-stop efforts), dense or sparse (csc). Its code is compiled on the first
+    evaluation (an LSODA run that never turns stiff needs none: printing and compiling the
+    1,000-cell chain's takes about a second). ``calls`` counts its evaluations, ``fallbacks``
+    those answered by finite differences (a law without a derivative there, or none known)."""
 
-    def __init__(self, code: JacobianCode, evaluate: Callable[[float, np.ndarray], list[float]], rhs, sparse: bool):
-        self.code = code
+    def __init__(
+        self, n: int, code: Callable[[], JacobianCode | None], bind: Callable[[JacobianCode], Any], rhs, sparse: bool
+    ):
+        self.n = n
         self.sparse = sparse
         self.calls = 0
         self.fallbacks = 0
-        self._evaluate = evaluate
-        self._rhs = rhs
-        n = code.n
-        indptr = np.zeros(n + 1, dtype=np.int32)
+        self.code: JacobianCode | None = None
+        self._code, self._bind, self._rhs = code, bind, rhs
+        self._evaluate: Callable[[float, np.ndarray], list[float]] | None = None
+        self._made = False
+
+    @property
+    def analytic(self) -> bool:
+        """False once it has found that the system has no compiled Jacobian (differences only)."""
+        return not self._made or self.code is not None
+
+    def _make(self) -> None:
+        self._made = True
+        code = self.code = self._code()
+        if code is None:
+            return
+        indptr = np.zeros(self.n + 1, dtype=np.int32)
         np.add.at(indptr, code.cols + 1, 1)
         self._indptr = np.cumsum(indptr).astype(np.int32)
         self._indices = code.rows.astype(np.int32)
-        self._flat = code.rows * n + code.cols
+        self._flat = code.rows * self.n + code.cols
+        self._evaluate = self._bind(code)
 
     def __call__(self, t: float, x: np.ndarray) -> Any:
         self.calls += 1
-        n = self.code.n
+        if not self._made:
+            self._make()
+        x = np.asarray(x, dtype=float)
+        if self._evaluate is None:
+            self.fallbacks += 1
+            return self._differences(t, x)
         try:
-            data = np.array(self._evaluate(t, np.asarray(x, dtype=float)), dtype=float)
+            data = np.array(self._evaluate(t, x), dtype=float)
             if not np.all(np.isfinite(data)):
                 raise ArithmeticError("not finite")
         except (ArithmeticError, ValueError, np.linalg.LinAlgError):
             self.fallbacks += 1
-            return self._differences(t, np.asarray(x, dtype=float))
+            return self._differences(t, x)
+        n = self.n
         if self.sparse:
             return csc_matrix((data, self._indices, self._indptr), shape=(n, n))
         out = np.zeros(n * n)
@@ -91,7 +114,7 @@ class Jacobian:
 
     def _differences(self, t: float, x: np.ndarray) -> Any:
         """Forward differences of the right-hand side, column by column (no derivative here)."""
-        n = self.code.n
+        n = self.n
         f0 = np.asarray(self._rhs(t, x), dtype=float)
         out = np.empty((n, n))
         for j in range(n):
@@ -119,18 +142,18 @@ def make_jacobian(
     sparse: bool,
     modes: list[float] | None = None,
     deadline: float = math.inf,
-) -> Jacobian | None:
+) -> Jacobian:
     """The analytic Jacobian of ``rhs`` (from ``compiled.make``, or ``make_switched`` with
-    ``modes``), bound to the same parameters, modes and end-stop efforts; None when the system
-    has none (a law without a symbolic derivative)."""
-    code = jacobian_code(compiled, modes is not None)
-    if code is None:
-        return None
+    ``modes``), bound to the same parameters, modes and end-stop efforts (compiled when first
+    evaluated; differences of ``rhs`` when the system has none: a law without a symbolic
+    derivative)."""
+    switched = modes is not None
     inputs = getattr(rhs, "inputs", [])
-    evaluate = code._make(
-        parameters, time.perf_counter, deadline, modes if modes is not None else [], inputs, _tangent_solve
-    )
-    return Jacobian(code, evaluate, rhs, sparse)
+
+    def bind(code: JacobianCode) -> Any:
+        return code._make(parameters, time.perf_counter, deadline, modes if switched else [], inputs, _tangent_solve)
+
+    return Jacobian(len(compiled.system.states), lambda: jacobian_code(compiled, switched), bind, rhs, sparse)
 
 
 def _compile(compiled: CompiledSystem, switched: bool) -> JacobianCode | None:
