@@ -22,7 +22,7 @@ from bondstudio.core.budget import Deadline
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.model.settings import SETTINGS, IntegratorName, Simulation
-from bondstudio.pipeline import tables, watching
+from bondstudio.pipeline import tables
 from bondstudio.pipeline.analysis import Analysis, analyze, flattened
 from bondstudio.pipeline.compiler import LoopSolveError, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
@@ -481,7 +481,7 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
     if switching is not None:
         modes = [0.0] * len(switching.relations)
         rhs, _, surfaces = compiled.make_switched(p, deadline, modes)
-        held = Held(surfaces, modes, switching.relations, _watcher(compiled, p, deadline, modes, rhs))
+        held = Held(surfaces, modes, switching.relations)
         stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
         jac = analytic_jacobian(integrator, compiled, p, rhs, modes)  # (of the current modes)
         try:
@@ -492,16 +492,6 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
     stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
     jac = analytic_jacobian(integrator, compiled, p, rhs)
     return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step, stops, jac)
-
-
-def _watcher(compiled, p, deadline, modes: list[float], rhs):
-    """The maker of the switched right-hand side that watches its surfaces (LSODA's interval
-    mode), counting its calls with ``rhs``'s."""
-
-    def watcher(sides: list[float], margins: list[float], flag: list[int], before) -> Any:
-        return watching.make_watched(compiled, p, deadline, modes, rhs.calls, sides, margins, flag, before)
-
-    return watcher if hasattr(rhs, "calls") else None
 
 
 def _run(rhs, held: Held | None, system, integrator, t_eval, x0, rtol, atol, step, stops=None, jac=None) -> Run:
