@@ -159,3 +159,84 @@ def test_a_10000_bond_chain_is_analysed_with_the_fast_paths_as_with_the_plain_on
 
 def test_bench_chain_is_where_the_test_reads_it():
     assert Path(chain_document.__code__.co_filename).name == "chain.py"
+
+
+@pytest.mark.parametrize("name,doc", DOCUMENTS, ids=[n for n, _ in DOCUMENTS])
+def test_only_a_storage_in_derivative_causality_makes_the_equations_read_a_rate(name, doc):
+    """``derivatives`` skips its scan of every assignment for ``d:`` keys when no storage element
+    is in derivative causality: the scan would have found none (and finds some where one is)."""
+    a = analyze(doc, use_cache=False)
+    assert a.causal is not None and a.system is not None
+    reads_a_rate = any(k.startswith("d:") for t in a.system.assignments.values() for k in ex.variables(t))
+    defines_a_rate = any(k.startswith("d:") for k in a.system.assignments)
+    if "derivative" in a.causal.storage.values():
+        assert reads_a_rate and defines_a_rate
+    else:
+        assert not reads_a_rate and not defines_a_rate
+
+
+def test_a_library_model_has_a_storage_in_derivative_causality():
+    storage = [analyze(doc, use_cache=False).causal for _, doc in DOCUMENTS]
+    assert any(c is not None and "derivative" in c.storage.values() for c in storage)
+
+
+def plain_order(assignments, deps):
+    """``equations._order`` as it was: the labels read from numpy item by item, sorted by a key."""
+    from collections import defaultdict
+
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from bondstudio.pipeline import equations
+
+    keys = list(assignments)
+    index = {k: i for i, k in enumerate(keys)}
+    rows, cols = [], []
+    for k in keys:
+        for d in deps[k]:
+            if d in index:
+                rows.append(index[d])
+                cols.append(index[k])
+    n = len(keys)
+    ncomp, labels = connected_components(
+        csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n)), directed=True, connection="strong"
+    )
+    members = defaultdict(list)
+    for k in keys:
+        members[int(labels[index[k]])].append(k)
+    indeg = [0] * ncomp
+    succ = defaultdict(set)
+    for r, c in zip(rows, cols):
+        lr, lc = int(labels[r]), int(labels[c])
+        if lr != lc and lc not in succ[lr]:
+            succ[lr].add(lc)
+            indeg[lc] += 1
+    ready = [c for c in range(ncomp) if indeg[c] == 0]
+    ready.sort(key=lambda c: -index[members[c][0]])
+    out, loops = [], 0
+    while ready:
+        comp = ready.pop()
+        ks = members[comp]
+        if len(ks) == 1 and ks[0] not in deps[ks[0]]:
+            out.append(ks[0])
+        else:
+            out.append(equations._tear(ks, deps, assignments, loops))
+            loops += 1
+        for nxt in sorted(succ[comp], key=lambda c: -index[members[c][0]]):
+            indeg[nxt] -= 1
+            if indeg[nxt] == 0:
+                ready.append(nxt)
+    return out
+
+
+@pytest.mark.parametrize("name,doc", DOCUMENTS, ids=[n for n, _ in DOCUMENTS])
+def test_the_order_is_that_of_the_plain_ordering(name, doc):
+    from bondstudio.pipeline import equations
+
+    a = analyze(doc, use_cache=False)
+    assert a.system is not None
+    assignments = a.system.assignments
+    deps = {k: {v for v in plain_variables(t) if v in assignments} for k, t in assignments.items()}
+    # (reversed too: another order of the same assignments, so the sorting is exercised)
+    for trees in (assignments, dict(reversed(list(assignments.items())))):
+        assert equations._order(trees, deps) == plain_order(trees, deps)

@@ -370,6 +370,8 @@ class _Builder:
     # -- time derivatives for derivative causality ------------------------------------------
     def derivatives(self) -> None:
         """Define every ``d:KEY`` that an assignment reads, by forward-mode differentiation."""
+        if "derivative" not in self.causal.storage.values():
+            return  # (only a storage element in derivative causality reads a rate: laws.py, d:x:ID)
         pending = [k for tree in list(self.assignments.values()) for k in ex.variables(tree) if k.startswith("d:")]
         while pending:
             checkpoint()  # (a deadline of the analysis budget, see bondstudio.core.budget)
@@ -431,6 +433,8 @@ def _following(trees: dict[str, Node]) -> dict[str, Node]:
 
 def _inlined(tree: Node, following: dict[str, Node]) -> Node:
     """A tree with each parameter that follows data replaced by its expanded expression."""
+    if not following:
+        return tree
     if not any(v.startswith("par:") and v[4:] in following for v in ex.variables(tree)):
         return tree
     return ex.substitute(
@@ -462,8 +466,10 @@ def _aliases(assignments: dict[str, Node]) -> dict[str, str]:
             alias[key] = tree.key
     # follow chains
     for key in list(alias):
-        seen = {key}
         target = alias[key]
+        if target not in alias:
+            continue  # (most: no chain to follow)
+        seen = {key}
         while target in alias and target not in seen:
             seen.add(target)
             target = alias[target]
@@ -496,8 +502,11 @@ def _order(assignments: dict[str, Node], deps: dict[str, set[str]]) -> list[str 
         if lr != lc and lc not in succ[lr]:
             succ[lr].add(lc)
             indeg[lc] += 1
+    first = [0] * ncomp  # each component by the position of its first member (all different)
+    for c, ks in members.items():
+        first[c] = index[ks[0]]
     ready = [c for c in range(ncomp) if indeg[c] == 0]
-    ready.sort(key=lambda c: -index[members[c][0]])
+    ready.sort(key=first.__getitem__, reverse=True)
     out: list[str | Loop] = []
     loops = 0
     while ready:
@@ -509,7 +518,8 @@ def _order(assignments: dict[str, Node], deps: dict[str, set[str]]) -> list[str 
         else:
             out.append(_tear(ks, deps, assignments, loops))
             loops += 1
-        for nxt in sorted(succ[comp], key=lambda c: -index[members[c][0]]):
+        after = succ[comp]
+        for nxt in sorted(after, key=first.__getitem__, reverse=True) if len(after) > 1 else after:
             indeg[nxt] -= 1
             if indeg[nxt] == 0:
                 ready.append(nxt)
@@ -613,7 +623,7 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     reads = {k: ex.variables(t) for k, t in assignments.items()}
     deps = {k: {v for v in vs if v in assignments} for k, vs in reads.items()}
     order = _order(assignments, deps)
-    read = {v for vs in reads.values() for v in vs if v.startswith(DATA)}
+    read = {v for vs in reads.values() for v in vs if v.startswith(DATA)} if g.doc.datasets else set()
     del reads
 
     diagnostics = list(causal.diagnostics)
