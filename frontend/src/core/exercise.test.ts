@@ -35,6 +35,14 @@ describe("exercise", () => {
     expect(strokesToCheck(d, { b2: "to" })).toEqual({ b1: null, b2: "to" });
   });
 
+  it("does not mark a bond still open (it has no stroke to be wrong)", () => {
+    const checks: StrokeCheck[] = [
+      { bond: "b1", given: "to", expected: "to", correct: true, reason: "consistent", status: "correct" },
+      { bond: "b2", given: null, expected: "to", correct: false, reason: "no stroke placed; ...", status: "open" },
+    ];
+    expect(exerciseOverlay({ b1: "to" }, checks).marks).toEqual({ b1: { correct: true, reason: "consistent" } });
+  });
+
   it("marks the checked strokes until they are changed", () => {
     const checks: StrokeCheck[] = [
       { bond: "b1", given: "to", expected: "to", correct: true, reason: "source", status: "correct" },

@@ -57,6 +57,9 @@ export function currentChecks(checks: StrokeCheck[] | null, strokes: Strokes): S
 /** What the canvas shows while a student works: their strokes, ends to click, the verdicts. */
 export function exerciseOverlay(strokes: Strokes, checks: StrokeCheck[] | null): CanvasOverlay {
   const marks: CanvasOverlay["marks"] = {};
-  for (const c of currentChecks(checks, strokes) ?? []) marks[c.bond] = { correct: c.correct, reason: c.reason };
+  for (const c of currentChecks(checks, strokes) ?? []) {
+    if (c.status === "open") continue; // no stroke there to mark
+    marks[c.bond] = { correct: c.correct, reason: c.reason };
+  }
   return { mode: "exercise", strokes: { ...strokes }, editable: true, marks };
 }

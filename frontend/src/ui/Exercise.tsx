@@ -8,7 +8,9 @@ import "./classroom.css";
 /**
  * Exercises. A teacher ticks "Exercise" (an undoable edit of the document's layout); whoever opens
  * the model then sees the graph without strokes, places them by clicking bond ends (again to take
- * one away), and Check marks each wrong stroke on the canvas with the server's reason.
+ * one away), and Check marks each wrong stroke on the canvas with the server's reason (any valid
+ * assignment that honours the preferences is right, not only SCAP's); bonds still without a
+ * stroke are listed as open, with what the strokes placed already force there.
  * "Show the answer" leaves the exercise for this session without changing the document.
  */
 export const Exercise = memo(function Exercise({ store }: { store: EditorStore }) {
@@ -78,7 +80,9 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
   };
 
   const shown = currentChecks(checks, strokes);
-  const wrong = (shown ?? []).filter((c) => !c.correct);
+  // open: no stroke yet (with what the student's strokes already force there); wrong: against them
+  const wrong = (shown ?? []).filter((c) => !c.correct && c.status !== "open");
+  const open = (shown ?? []).filter((c) => c.status === "open");
   const right = (shown ?? []).filter((c) => c.correct).length;
   const placed = Object.keys(strokes).length;
   return (
@@ -119,6 +123,22 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
             <p className={`bs-exercise-score ${wrong.length ? "bad" : "ok"}`} data-testid="exercise-score" data-correct={right} data-total={bondCount}>
               {wrong.length === 0 && right === bondCount ? "All strokes right." : `${right} of ${bondCount} right.`}
             </p>
+          )}
+          {open.length > 0 && (
+            <details className="bs-exercise-open" data-testid="exercise-open" data-count={open.length}>
+              <summary>
+                {open.length} still open
+              </summary>
+              <ul>
+                {open.map((c) => (
+                  <li key={c.bond}>
+                    <button type="button" data-testid={`open-${c.bond}`} onClick={() => store.select({ bonds: [c.bond] })}>
+                      <b>{c.bond}</b> {c.reason}
+                    </button>
+                  </li>
+                ))}
+              </ul>
+            </details>
           )}
           {wrong.length > 0 && (
             <ul className="bs-exercise-wrong">
