@@ -7,7 +7,10 @@ restored, and only a purge of the trash (older than a set age) removes it for go
 
 from __future__ import annotations
 
+import hashlib
+import json
 from dataclasses import dataclass
+from datetime import UTC, datetime
 from typing import Any, Protocol
 
 
@@ -46,11 +49,36 @@ class Conflict(StoreError):
     status = 409
 
 
+class Unavailable(StoreError):
+    """The database server does not answer (down, restarting, every connection busy)."""
+
+    code = "store-unavailable"
+    status = 503
+
+
 class StoreFull(StoreError):
     """The save does not fit: the disk is full, or the store is at its quota. Nothing was saved."""
 
     code = "store-full"
     status = 507
+
+
+def now_text() -> str:
+    """Now, as every store writes times: UTC, ISO 8601 to the microsecond (sorts as text)."""
+    return datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
+
+
+def encode_document(document: dict[str, Any]) -> tuple[str, int, str]:
+    """A document as stored: its JSON text, the text's bytes in UTF-8 and their SHA-256.
+    Not JSON (NaN, infinities, other objects): ValueError/TypeError, before anything is written."""
+    text = json.dumps(document, ensure_ascii=False, separators=(",", ":"), allow_nan=False)
+    raw = text.encode()
+    return text, len(raw), hashlib.sha256(raw).hexdigest()
+
+
+#: The largest revision number a store holds (a 64-bit signed integer in SQLite and PostgreSQL);
+#: a bigger one cannot name a stored revision.
+MAX_REVISION = 2**63 - 1
 
 
 @dataclass(frozen=True)
@@ -79,7 +107,7 @@ class Revision:
 
 
 class ModelStore(Protocol):
-    """What the API needs of a store; SQLite now, PostgreSQL by URL later."""
+    """What the API needs of a store: SQLite (``store/sqlite.py``) or PostgreSQL (``store/postgres.py``)."""
 
     def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]: ...
 

@@ -14,7 +14,6 @@ One connection per thread (FastAPI runs plain ``def`` endpoints in a thread pool
 
 from __future__ import annotations
 
-import hashlib
 import json
 import secrets
 import sqlite3
@@ -26,7 +25,18 @@ from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from typing import Any
 
-from bondstudio.store.base import Conflict, Deleted, NotFound, Revision, SavedModel, StoreError, StoreFull
+from bondstudio.store.base import (
+    MAX_REVISION,
+    Conflict,
+    Deleted,
+    NotFound,
+    Revision,
+    SavedModel,
+    StoreError,
+    StoreFull,
+    encode_document,
+    now_text,
+)
 
 SCHEMA_VERSION = 1
 
@@ -52,19 +62,6 @@ CREATE TABLE IF NOT EXISTS revisions (
 CREATE INDEX IF NOT EXISTS models_updated ON models(updated_at);
 CREATE INDEX IF NOT EXISTS revisions_size ON revisions(size);
 """
-
-#: The largest revision number SQLite can hold (a bigger one cannot name a stored revision).
-MAX_REVISION = 2**63 - 1
-
-
-def _now() -> str:
-    return datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
-
-
-def _encode(document: dict[str, Any]) -> tuple[str, int, str]:
-    text = json.dumps(document, ensure_ascii=False, separators=(",", ":"), allow_nan=False)
-    raw = text.encode()
-    return text, len(raw), hashlib.sha256(raw).hexdigest()
 
 
 def path_from_url(url: str) -> Path:
@@ -280,7 +277,7 @@ class SQLiteStore:
     def _insert_revision(
         self, db: sqlite3.Connection, model_id: str, number: int, document: dict[str, Any], message: str, at: str
     ) -> Revision:
-        text, size, digest = _encode(document)
+        text, size, digest = encode_document(document)
         self._check_quota(db, size)
         db.execute(
             "INSERT INTO revisions (model_id, number, created_at, message, size, sha256, document)"
@@ -306,7 +303,7 @@ class SQLiteStore:
 
     def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]:
         """Save a new model; its first revision is 1."""
-        at = _now()
+        at = now_text()
         with self._write() as db:
             for _ in range(5):
                 model_id = secrets.token_hex(8)
@@ -332,7 +329,7 @@ class SQLiteStore:
 
         With ``base_revision``, refuse (Conflict) when someone saved after that revision.
         """
-        at = _now()
+        at = now_text()
         with self._write() as db:
             model = self._get(db, model_id, include_deleted=False)
             if base_revision is not None and base_revision != model.revision:
@@ -360,7 +357,7 @@ class SQLiteStore:
 
     def delete(self, model_id: str) -> SavedModel:
         """Move a model to the trash (its revisions stay until the trash is purged)."""
-        at = _now()
+        at = now_text()
         with self._write() as db:
             model = self._get(db, model_id, include_deleted=False)
             db.execute("UPDATE models SET deleted_at = ? WHERE id = ?", (at, model_id))
