@@ -19,7 +19,7 @@ FRONTEND_SRC := $(shell find frontend/src frontend/public frontend/index.html fr
                   frontend/tsconfig.json frontend/scripts -type f 2>/dev/null)
 CHROMIUM := /usr/bin/chromium
 
-.PHONY: help run test lint setup backend frontend chromium bench clean
+.PHONY: help run test lint setup backend frontend chromium postgresql bench clean
 
 help:
 	@echo "make run    - install and start BondStudio at http://$(HOST):$(PORT)"
@@ -61,6 +61,15 @@ chromium:
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq chromium; \
 	fi
 
+# The PostgreSQL store's tests start a throwaway server from Debian's binaries (initdb, pg_ctl).
+postgresql:
+	@if ! ls /usr/lib/postgresql/*/bin/initdb >/dev/null 2>&1 && ! command -v initdb >/dev/null; then \
+	  echo "installing Debian's postgresql for the PostgreSQL store tests"; \
+	  SUDO=$$( [ "$$(id -u)" = 0 ] && echo "" || echo sudo ); \
+	  $$SUDO apt-get update -qq; \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq postgresql; \
+	fi
+
 setup: backend frontend
 
 run: setup
@@ -79,7 +88,7 @@ ifneq ($(HAVE_FRONTEND),)
 	cd frontend && npm run lint
 endif
 
-test: setup lint $(if $(HAVE_FRONTEND),chromium)
+test: setup lint postgresql $(if $(HAVE_FRONTEND),chromium)
 	$(BIN)/python -m pytest tests -q
 ifneq ($(HAVE_FRONTEND),)
 	cd frontend && PATH="$(BIN):$$PATH" npm test
