@@ -57,7 +57,9 @@ test("open the library model: its figure plots by default, a slider pull re-plot
   const downloading = page.waitForEvent("download");
   await page.getByTestId("export-csv").click();
   const csv = (await import("node:fs")).readFileSync(await (await downloading).path(), "utf8").split("\n");
-  expect(csv[0].split(",")).toEqual(expect.arrayContaining(["t", "thetaA", "F1", "b6.e", "JA.p"]));
+  // each header with its unit where the document says it (thetaA [rad]): the names without them
+  expect(csv[0].split(",").map((h) => h.split(" [")[0])).toEqual(expect.arrayContaining(["t", "thetaA", "F1", "b6.e", "JA.p"]));
+  expect(csv[0].split(",")).toEqual(expect.arrayContaining(["t [s]", "thetaA [rad]", "F1 [N]"]));
   expect(csv.filter((l) => l.trim() !== "")).toHaveLength(1 + 401);
 
   // PNG export: the stacked plots as one picture.

@@ -10,6 +10,12 @@ describe("results", () => {
     expect(csv).toHaveLength(4);
     expect(csv[2]).toBe("0.5,1,1.5,3,0,0");
   });
+  it("writes each header with its unit when told them, quoting a unit that holds a comma", () => {
+    const units: Record<string, string> = { "JA.p": "N·m·s", thetaA: "rad", "b1.e": 'a,"b' };
+    const csv = resultToCsv(result, (n) => (Object.prototype.hasOwnProperty.call(units, n) ? units[n] : null)).split("\n");
+    expect(csv[0]).toBe('t [s],JA.p [N·m·s],thetaA [rad],"b1.e [a,""b]",b1.f,b1.P');
+    expect(csv[1]).toBe("0,0,1,3,0,0");
+  });
   it("groups signals by kind", () => {
     expect(seriesGroups(Object.keys(result.series))).toEqual([
       ["observers and outputs", ["thetaA"]],

@@ -28,10 +28,19 @@ export function fileNameFor(name: string, extension: string): string {
   return `${base || "model"}.${extension}`;
 }
 
-/** The result as CSV: `t` then every series, one row per output time (as the CLI writes it). */
-export function resultToCsv(result: SimulationResult): string {
+/** A header cell: quoted when a unit (the document's text) holds a comma, a quote or a line break. */
+function headerCell(name: string, unit: string | null | undefined): string {
+  const cell = unit ? `${name} [${unit}]` : name;
+  return /[",\r\n]/.test(cell) ? `"${cell.replace(/"/g, '""')}"` : cell;
+}
+
+/**
+ * The result as CSV: `t` then every series, one row per output time (as the CLI writes it);
+ * with `units` (series -> unit, e.g. from describeSeries) each header carries its unit, `thetaA [rad]`.
+ */
+export function resultToCsv(result: SimulationResult, units?: (name: string) => string | null | undefined): string {
   const names = Object.keys(result.series);
-  const lines = [["t", ...names].join(",")];
+  const lines = [[headerCell("t", units ? "s" : null), ...names.map((n) => headerCell(n, units?.(n)))].join(",")];
   for (let i = 0; i < result.t.length; i++) {
     lines.push([result.t[i], ...names.map((n) => seriesOf(result, n)?.[i])].map((v) => (v === undefined || v === null ? "" : String(v))).join(","));
   }

@@ -5,6 +5,7 @@ import "uplot/dist/uPlot.min.css";
 import { setPlots } from "../core/commands";
 import { emptyDocument, type Plot } from "../core/document";
 import { resultToCsv, defaultPlots, fileNameFor, resultKey, seriesOf, seriesGroups } from "../core/results";
+import { own } from "../core/keys";
 import { axisLabel, describeSeries, legendValue, seriesTitle, type SeriesInfo } from "../core/signals";
 import { xyPlotSvg } from "../core/xyPlot";
 import "./exports.css";
@@ -520,7 +521,11 @@ export const Plots = memo(function Plots({ store, onRun, onStop, fill = false }:
         <button type="button" disabled={!result} data-testid="export-csv" onClick={async () => {
             if (store.getState().result?.partial) await onRun(); // export every signal, not only the plotted ones
             const r = store.getState().result;
-            if (r) download(fileNameFor(doc.name, "csv"), "data:text/csv;charset=utf-8," + encodeURIComponent(resultToCsv(r)));
+            if (r) {
+              // each header with the unit its plot shows (thetaA [rad]), as the CLI's CSV has
+              const info = describeSeries({ ...emptyDocument(), elements, bonds, observers, outputs, domain }, Object.keys(r.series));
+              download(fileNameFor(doc.name, "csv"), "data:text/csv;charset=utf-8," + encodeURIComponent(resultToCsv(r, (n) => own(info, n)?.unit)));
+            }
           }}>
           CSV
         </button>
