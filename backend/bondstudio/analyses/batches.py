@@ -1,14 +1,15 @@
 """The runs of a study in batches on workers (a process pool, a Dask cluster, or this process).
 
 A parameter study or a Monte Carlo study is many runs of one document that differ only in some
-parameters. Sending each run to a worker on its own cost more than the run: the document was
-pickled with every run and parsed and looked up in the analysis cache again on the worker, a
-round trip through the pool per run, and the parent woken for each. Here a worker gets the
-document once per batch with a key (its hash), keeps the parsed document and its analysis (the
-compiled system) per key, and is then sent only the parameter vectors of the batch's runs; it
-sends back one :class:`BatchOutcome`: the indices it ran, their values as one numpy array (only
-what the study keeps: a measure's number, Monte Carlo's output series) and each failed run's
-own problem.
+parameters. Sent to the workers one run at a time, each run carried the document, parsed it again,
+looked up its analysis by hashing it and came back alone through the pool: on the string tube the
+busiest of two workers used 0.6-0.7x the CPU of all the runs one after another, where 0.5x is
+the most two can share. Here a worker gets the document once per batch with a key (its hash),
+keeps the parsed document per key and looks up its analysis (the compiled system, cached per
+topology) once per batch, not once per run, and is otherwise sent only the batch's parameter
+vectors; it sends back one :class:`BatchOutcome`: the indices it ran, their values as one numpy
+array (only what the study keeps: a measure's number, Monte Carlo's output series) and each
+failed run's own problem.
 
 A batch is about ``n / (2 workers)`` runs (at most :data:`MAX_BATCH`), and it hands back what it
 ran after :data:`SLICE` seconds: the rest is sent again, so progress still moves, a stopped study
@@ -41,8 +42,8 @@ SLICE = 0.5
 MAX_BATCH = 64
 #: Seconds between looks at the batches in flight when none has come back (a cancelled one).
 WAKE = 0.25
-#: Documents (with their analyses) a worker keeps, the most recent ones.
-KEPT_DOCUMENTS = 4
+#: Documents a worker keeps parsed, the most recent ones.
+KEPT_DOCUMENTS = 8
 
 
 class RunKind(Protocol):
@@ -98,24 +99,22 @@ def document_key(doc_json: dict[str, Any]) -> str:
 
 # -- on the worker -----------------------------------------------------------------------------
 
-#: key -> the parsed document and its analyses by ``energy`` (this process's own).
-_KEPT: OrderedDict[str, tuple[ModelDocument, dict[bool, Analysis]]] = OrderedDict()
+#: key -> the parsed document (this process's own; its analysis is in the analysis cache, which
+#: bounds what it keeps: a batch looks it up once for all its runs).
+_KEPT: OrderedDict[str, ModelDocument] = OrderedDict()
 
 
 def _prepared(key: str, doc_json: dict[str, Any], energy: bool) -> tuple[ModelDocument, Analysis]:
-    """The document of this key, parsed once per process, and its analysis."""
+    """The document of this key, parsed once per process, and its (cached) analysis."""
     from bondstudio.model.load import parse_document
 
-    kept = _KEPT.get(key)
-    if kept is None:
-        kept = _KEPT[key] = (parse_document(doc_json), {})
+    doc = _KEPT.get(key)
+    if doc is None:
+        doc = _KEPT[key] = parse_document(doc_json)
         while len(_KEPT) > KEPT_DOCUMENTS:
             _KEPT.popitem(last=False)
     _KEPT.move_to_end(key)
-    doc, analyses = kept
-    if energy not in analyses:
-        analyses[energy] = analyze(doc, energy=energy)
-    return doc, analyses[energy]
+    return doc, analyze(doc, energy=energy)
 
 
 def run_batch(
