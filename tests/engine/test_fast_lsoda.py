@@ -40,6 +40,7 @@ def run_both(doc, monkeypatch, **options) -> tuple[bs.Result, bs.Result]:
         init(self, *args, **kwargs)
 
     monkeypatch.setattr(lsoda.DirectLSODA, "__init__", counted)
+    monkeypatch.setattr(lsoda, "INTERVALS", False)  # (one step per call: the very same steps)
     out = []
     for direct in (False, True):
         monkeypatch.setattr(lsoda, "DIRECT", direct)
@@ -120,7 +121,8 @@ def test_a_time_budget_stops_the_direct_stepper(monkeypatch):
     assert info.value.diagnostics[0].code == "time-budget"
 
 
-def test_a_run_stopped_mid_way_gives_the_same_partial_result_with_both_steppers(monkeypatch):
+@pytest.mark.parametrize("intervals", [False, True])
+def test_a_run_stopped_mid_way_gives_the_same_partial_result_with_both_steppers(intervals, monkeypatch):
     """The work is stopped (its cancel flag set) at the string tube's first switch after t = 0,
     so where it stops does not depend on the machine: both results are partial, up to the
     switch, with the same series so far (the direct stepper's output times are filled from its
@@ -135,6 +137,7 @@ def test_a_run_stopped_mid_way_gives_the_same_partial_result_with_both_steppers(
         return chatters
 
     monkeypatch.setattr(events, "_flip", flip_then_stop)
+    monkeypatch.setattr(lsoda, "INTERVALS", intervals)  # (the switch is found in a redone interval)
     results = []
     for direct in (False, True):
         cancel.clear()
@@ -147,7 +150,9 @@ def test_a_run_stopped_mid_way_gives_the_same_partial_result_with_both_steppers(
     assert np.all(np.isfinite(fast["thetaP"]))
     # (the routine's own count leaves out the call that raised, and any of its step before it:
     # scipy's class counts them; the true count, nfev, is the same)
-    assert_same(plain, fast, 1e-8, 1e-12, counts=("nfev", "njev", "nlu"))
+    # (interval mode's true count also has the calls of the intervals it took twice)
+    assert_same(plain, fast, 1e-8, 1e-12, counts=("njev", "nlu") if intervals else ("nfev", "njev", "nlu"))
+    assert fast.stats["nfev"] >= plain.stats["nfev"]
     assert 0 <= plain.stats["nfev_scipy"] - fast.stats["nfev_scipy"] <= 10
 
 
@@ -205,3 +210,64 @@ def test_the_compiled_flip_test_agrees_with_the_relations_own():
         g = rng.choice([-1.0, -1e-300, 0.0, 1e-300, 2.0], size=len(relations)).tolist()
         modes[:] = rng.choice([0.0, 1.0, -1.0, SLIDING], size=len(relations)).tolist()
         assert held.any_flipped(g) == bool(held.flipped(g))
+
+
+# Interval mode (DirectLSODA.interval, bondstudio.solving.watch): whole output intervals in one
+# call of the routine, each taken again one step at a time where a relation came near its surface.
+
+
+def run_modes(doc, monkeypatch, **options) -> tuple[bs.Result, bs.Result, dict[str, int]]:
+    """The direct stepper's result one step per call and in interval mode, and how many
+    intervals interval mode integrated whole (``clean``) and took again step by step (``redone``)."""
+    monkeypatch.setattr(lsoda, "DIRECT", True)
+    tally = {"clean": 0, "redone": 0}
+    interval = lsoda.DirectLSODA.interval
+
+    def counted(self, tout, flag):
+        clean = interval(self, tout, flag)
+        tally["clean" if clean else "redone"] += 1
+        return clean
+
+    monkeypatch.setattr(lsoda.DirectLSODA, "interval", counted)
+    out = []
+    for intervals in (False, True):
+        monkeypatch.setattr(lsoda, "INTERVALS", intervals)
+        out.append(bs.simulate(doc, method="LSODA", **options))
+    return out[0], out[1], tally
+
+
+def assert_same_in_interval_mode(step: bs.Result, whole: bs.Result, rtol: float, atol: float) -> None:
+    """The same steps: the routine's own counts equal (a redone interval's are put back with its
+    work arrays), the true count of right-hand-side calls no smaller (it counts the calls of the
+    intervals taken twice), trajectories and events as ``assert_same`` has them."""
+    assert_same(step, whole, rtol, atol, counts=("nfev_scipy", "njev", "nlu"))
+    assert whole.stats["nfev"] >= step.stats["nfev"]
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_every_library_model_runs_the_same_in_interval_mode(name, monkeypatch):
+    doc = paper(name)
+    step, whole, tally = run_modes(doc, monkeypatch)
+    assert_same_in_interval_mode(step, whole, doc.simulation.rtol, doc.simulation.atol)
+    monkeypatch.setattr(lsoda, "DIRECT", False)  # and scipy's class, to the tolerance
+    plain = bs.simulate(doc, method="LSODA")
+    assert_same(plain, whole, doc.simulation.rtol, doc.simulation.atol, counts=("nfev_scipy", "njev", "nlu"))
+    if step.stats["solved_by"] == "LSODA":
+        assert tally["clean"] > 0
+
+
+@pytest.mark.parametrize("name", EVENT_MODELS)
+def test_the_event_models_switch_at_the_same_instants_in_interval_mode(name, monkeypatch):
+    make, options = EVENT_MODELS[name]
+    doc = make()
+    rtol, atol = options.get("rtol", doc.simulation.rtol), options.get("atol", doc.simulation.atol)
+    step, whole, tally = run_modes(doc, monkeypatch, **options)
+    assert step.stats["event_count"] > 0
+    assert_same_in_interval_mode(step, whole, rtol, atol)
+    monkeypatch.setattr(lsoda, "DIRECT", False)  # and scipy's class, to the tolerance
+    plain = bs.simulate(doc, method="LSODA", **options)
+    assert_same(plain, whole, rtol, atol, counts=("nfev_scipy", "njev", "nlu"))
+    if name == "ball on a Stop":  # (an end stop: the loop's plain steps throughout)
+        assert tally == {"clean": 0, "redone": 0}
+    else:
+        assert tally["redone"] > 0 and tally["clean"] > 0

@@ -46,6 +46,7 @@ from bondstudio.core import expressions as ex
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.pipeline.compiler import TimeBudgetExceeded
 from bondstudio.pipeline.switching import HELD, Relation
+from bondstudio.solving import lsoda, watch
 from bondstudio.solving.lsoda import DirectLSODA, Outputs
 
 #: A relation flipping this many times in a row ...
@@ -91,6 +92,10 @@ class Trajectory:
     slid: list[tuple[int, float]] = field(default_factory=list)
     #: The last time the integration reached.
     t: float = 0.0
+    #: Output intervals LSODA integrated whole (interval mode), and those it took again one step
+    #: at a time because a relation came near its surface (or the routine failed) in them.
+    intervals: int = 0
+    redone: int = 0
 
 
 class Stopped(Exception):  # noqa: N818 (it is not an error: the work was asked to stop)
@@ -135,6 +140,10 @@ class Held:
     surfaces: Callable[[float, np.ndarray], Sequence[float]]
     modes: list[float]
     relations: list[Relation]
+    #: ``watcher(sides, margins, flag, before)``: the right-hand side with the surfaces watched
+    #: in the same call (see :mod:`bondstudio.solving.watch`; ``bondstudio.pipeline.watching``),
+    #: or None (then a wrapper calls the right-hand side and ``surfaces``).
+    watcher: Callable[..., Callable[[float, np.ndarray], Any] | None] | None = None
 
     def start(self, x0: np.ndarray) -> None:
         """Set every mode to its relation's truth at t = 0 (a relation inside another one's sides
@@ -203,9 +212,14 @@ def integrate(
     g_old = list(held.surfaces(0.0, x0)) if held is not None else []
     ahead = Breaks(breaks, t_end)
 
+    watched: Callable[[float, np.ndarray], Any] | None = None  # (rhs watching the surfaces)
+    flag: list[int] | None = None  # (raised by it; None: no interval mode)
+    redo_to = math.inf  # (one step at a time up to here: an interval being taken again)
+    arm: Callable[[], None] | None = None  # (sets the watch's sides from the modes)
+
     def fun() -> Callable[[float, np.ndarray], Any]:
         """The field to integrate now: sliding, an end stop resting, or the right-hand side."""
-        field = slide.field if slide is not None else rhs
+        field = slide.field if slide is not None else watched or rhs
         return stops.fun(field) if stops is not None else field
 
     times, later = t_eval.tolist(), Outputs()
@@ -229,12 +243,65 @@ def integrate(
             out.reached = stop
         return True
 
+    def quiet_until(t: float, x: np.ndarray) -> bool:
+        return quiet(t, x) and t < redo_to
+
+    def intervals(solver: DirectLSODA) -> bool:
+        """Interval mode: whole output intervals in one call of the routine each, as long as
+        each is clean (see :mod:`bondstudio.solving.watch`: no relation flipped at any of its
+        steps, so the loop has nothing to do but fill the output time). True: the solver
+        finished (a break or the end) for the loop to look at; False: the next interval is to be
+        taken one step at a time (it is put back as it was; ``redo_to`` its end)."""
+        nonlocal redo_to
+        assert flag is not None
+        if arm is not None:
+            arm()  # (the modes may have flipped since the last interval)
+        reached = out.reached
+        try:
+            while reached < m:
+                tout = times[reached]
+                if not solver.interval(tout, flag):
+                    redo_to, out.redone = min(tout, solver.t_bound), out.redone + 1
+                    return False
+                out.intervals += 1
+                t = solver.t
+                if t >= tout:  # (from the last step's history, as in step mode: the routine's own
+                    # value at tout leaves out its highest column where the order is to drop)
+                    stop = bisect.bisect_right(times, t, reached + 1)
+                    later.add(solver, t, reached, stop)
+                    reached = stop
+                out.t = t
+                if solver.status != "running":
+                    return True
+            return False
+        finally:
+            out.reached = reached
+
     try:
         x_start = stops.start(x0, out) if stops is not None else x0
         solver = ahead.start(new_solver, fun(), 0.0, x_start)
+        if lsoda.INTERVALS and isinstance(solver, DirectLSODA) and stops is None:  # interval mode
+            flag, redo_to = [0], -math.inf
+            if held is not None:  # (every evaluation watches the surfaces)
+                floor = watch.floors(held.surfaces, x_start, solver.rtol, solver.atol)
+                ops, k = [r.op for r in held.relations], len(held.relations)
+                sides, w2 = [0.0] * k, [-math.inf] * k
+                watched = held.watcher(sides, w2, flag, g_old) if held.watcher is not None else None
+                if watched is None:
+                    watched = watch.watched(rhs, held.surfaces, sides, w2, flag, g_old)
+
+                def arm_watch() -> None:
+                    watch.arm(ops, held.modes, floor, sides, w2)
+
+                arm = arm_watch
+
+                watched.field = rhs  # pyright: ignore[reportFunctionMemberAccess] (its Jacobian is rhs's)
+                solver = ahead.start(new_solver, fun(), 0.0, x_start)
         while True:
             if isinstance(solver, DirectLSODA) and slide is None and stops is None:
-                message = solver.steps_while(quiet)  # (the steps quiet() passes, then one to look at)
+                message = None
+                if flag is None or solver.t < redo_to or not intervals(solver):
+                    message = solver.steps_while(quiet_until)  # (the steps quiet() passes, then one to look at)
             else:
                 message = solver.step()
             if solver.status == "failed":
@@ -342,7 +409,9 @@ class Breaks:
         def left(s: float, y: np.ndarray) -> Any:
             return fun(s if s < bound else before, y)
 
-        left.field = fun  # (the field it reads: an integrator started on it is given its Jacobian)
+        left.field = getattr(
+            fun, "field", fun
+        )  # (the field it reads: an integrator started on it is given its Jacobian)
         return new_solver(left, t, x, bound)
 
 

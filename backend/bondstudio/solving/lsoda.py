@@ -40,6 +40,8 @@ _MAX_ORDER_ADAMS, _MAX_ORDER_BDF = 12, 5
 #: Positions in the work arrays (ODEPACK's RWORK/IWORK, 0-based): step size used last and to be
 #: tried next, the order used last and to be tried next, counts of f and Jacobian evaluations.
 _H_USED, _H_NEXT, _ORDER_USED, _ORDER_NEXT, _NFE, _NJE = 10, 11, 13, 14, 11, 12
+#: The routine's current time (RWORK(13), TCUR: the end of its last step).
+_T_CURRENT = 12
 _MESSAGES = {
     -1: "excess work done on this call",
     -2: "excess accuracy requested (tolerances too small)",
@@ -98,6 +100,7 @@ class DirectLSODA(OdeSolver):
         self._ints = np.zeros(48, dtype=np.int32)
         self._x = y  # (the array the routine advances in place)
         self._istate = 1  # (1: the first call; 2 after it)
+        self._saved: tuple[np.ndarray, ...] | None = None  # (interval(): the arrays as before its call)
         self.njev = self.nlu = 0
 
     @property
@@ -179,6 +182,51 @@ class DirectLSODA(OdeSolver):
             self._istate, self._x, self.t_old, self.t = istate, x, t_old, t
             self.y = x.copy()
             self.njev = self.nlu = int(iwork[_NJE])
+
+    def interval(self, tout: float, flag: list[int]) -> bool:
+        """Every step up to ``tout`` (not past ``t_bound``) in one call of the routine (``itask``
+        4: to ``tout``, never past ``tcrit``, the routine's own steps with no Python between
+        them but the right-hand side's), its ``fun`` a watched one raising ``flag`` (see
+        :mod:`bondstudio.solving.watch`). True: the call went through with the flag down; the
+        solver is as after the last of those steps (``t`` its end, at or past ``tout``; ``t_old``
+        its start; ``y`` its state; its dense output holds ``tout``). False: the flag went up (a relation may
+        have flipped at a step's end) or the routine failed, and everything is put back as it was
+        before the call, to be stepped again one step at a time."""
+        if self.status != "running" or self.t >= self.t_bound:
+            return False
+        rwork, iwork, doubles, ints, x = self._rwork, self._iwork, self._doubles, self._ints, self._x
+        saved = self._saved
+        if saved is None:
+            saved = self._saved = (x.copy(), rwork.copy(), iwork.copy(), doubles.copy(), ints.copy())
+        else:
+            for keep, now in zip(saved, (x, rwork, iwork, doubles, ints)):
+                np.copyto(keep, now)
+        flag[0] = 0
+        t_bound = self.t_bound
+        tout = min(float(tout), t_bound)
+        routine, fun, jac, jt, rtol, atol = _lsoda, self._fun, self._jac, self._jt, self.rtol, self.atol
+        t_new, istate = self.t, self._istate
+        if istate == 1:  # (the first step as step() takes it: its size is chosen from the span to tout)
+            x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
+                fun, x, t_new, t_bound, rtol, atol, 5, 1, rwork, iwork, jac, jt, (), 1, (), doubles, ints
+            )
+        if istate > 0 and t_new < tout:
+            x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
+                fun, x, t_new, tout, rtol, atol, 4, istate, rwork, iwork, jac, jt, (), 1, (), doubles, ints
+            )
+        if istate < 0 or flag[0]:
+            for keep, now in zip(saved, (self._x, rwork, iwork, doubles, ints)):
+                np.copyto(now, keep)
+            return False
+        self._istate = 2
+        t = float(rwork[_T_CURRENT])
+        self.t_old = t - float(rwork[_H_USED])
+        self.t = t_bound if t_new >= t_bound else t  # (tcrit hit to rounding: at it)
+        self._x = self.y = rwork[20 : 20 + self.n].copy()  # (the state at the last step's end, as step() has it)
+        self.njev = self.nlu = int(iwork[_NJE])
+        if self.t >= t_bound:
+            self.status = "finished"
+        return True
 
     def dense_output(self) -> Nordsieck:  # pyright: ignore[reportIncompatibleMethodOverride]
         """The last step's interpolant, from the Nordsieck history in the work array (up to the
@@ -275,6 +323,10 @@ AVAILABLE = _works()
 #: ``LSODA`` class (False: the plain path, which the tests and ``bench/engine_bench.py`` compare
 #: it with).
 DIRECT = True
+#: Whether the stepping loop integrates :class:`DirectLSODA` a whole output interval per call
+#: where it can (interval mode, :meth:`DirectLSODA.interval`; False: one step per call, the
+#: path the tests compare it with).
+INTERVALS = True
 
 
 def lsoda(
@@ -286,4 +338,4 @@ def lsoda(
     return LSODA(fun, t0, y0, t_bound, **options)
 
 
-__all__ = ["AVAILABLE", "DIRECT", "DirectLSODA", "Nordsieck", "Outputs", "lsoda"]
+__all__ = ["AVAILABLE", "DIRECT", "INTERVALS", "DirectLSODA", "Nordsieck", "Outputs", "lsoda"]
