@@ -4,6 +4,9 @@ import { actionById, type ActionContext } from "../core/actions";
 import type { TracedEquation } from "../core/classroom";
 import { groupEquations, OPEN_GROUPS_UP_TO } from "../core/equationGroups";
 import { equationLatex } from "../core/latexDocument";
+import { emptyDocument } from "../core/document";
+import { own } from "../core/keys";
+import { describeSeries } from "../core/signals";
 import type { EditorStore } from "../core/store";
 import { ActionButton } from "./ActionButton";
 import { BondUses, TracedEquationView } from "./EquationTrace";
@@ -62,11 +65,16 @@ function CopyLatex({ latex, id }: { latex: string; id: string }) {
   );
 }
 
-/** An equation with its copy button. */
-function Equation({ store, equation, html }: { store: EditorStore; equation: TracedEquation; html: string }) {
+/** An equation with its state's unit (where the document tells it) and its copy button. */
+function Equation({ store, equation, html, unit }: { store: EditorStore; equation: TracedEquation; html: string; unit?: string | null }) {
   return (
     <div className="bs-equation-row">
       <TracedEquationView store={store} equation={equation} html={html} />
+      {unit && (
+        <span className="bs-muted bs-equation-unit" data-testid={`equation-unit-${equation.state ?? ""}`} title={`${equation.state ?? "the state"} is in ${unit}`}>
+          [{unit}]
+        </span>
+      )}
       <CopyLatex latex={equationLatex(equation)} id={equation.state ?? equation.latex} />
     </div>
   );
@@ -78,15 +86,22 @@ function Equation({ store, equation, html }: { store: EditorStore; equation: Tra
  * A module instance's equations are grouped under one line that opens (closed on long lists).
  */
 export const Equations = memo(function Equations({ store }: { store: EditorStore }) {
-  const { analysis, solving, elements } = useEditorSelector(store, (s) => ({
+  const { analysis, solving, elements, bonds, observers, outputs, domain } = useEditorSelector(store, (s) => ({
     analysis: s.analysis,
     solving: s.overlay?.mode === "exercise",
     elements: s.doc.elements,
+    bonds: s.doc.bonds,
+    observers: s.doc.observers,
+    outputs: s.doc.outputs,
+    domain: s.doc.domain,
   }));
   const eqs = solving ? NONE : (analysis?.equations ?? NONE);
   const defs = solving ? NONE : (analysis?.definitions ?? NONE);
   const html = useMemo(() => ({ eqs: eqs.map((e) => tex(e.latex)), defs: defs.map((d) => tex(d.latex)) }), [eqs, defs]);
   const groups = useMemo(() => groupEquations(eqs.map((e, i) => ({ ...e, html: html.eqs[i] })), { elements }), [eqs, html, elements]);
+  // each state's unit as the plots show it: an observer's own, a p or q in the model's domain
+  const units = useMemo(() => describeSeries({ ...emptyDocument(), elements, bonds, observers, outputs, domain }, eqs.map((e) => e.state ?? "").filter((n) => n !== "")), [eqs, elements, bonds, observers, outputs, domain]);
+  const unitOf = (e: TracedEquation) => (e.state ? own(units, e.state)?.unit : null);
   const open = eqs.length <= OPEN_GROUPS_UP_TO;
   const ctx: ActionContext = useMemo(() => ({ store, clipboard: { current: null } }), [store]);
   if (solving) {
@@ -112,7 +127,7 @@ export const Equations = memo(function Equations({ store }: { store: EditorStore
       <BondUses store={store} />
       {groups.map((g) =>
         g.module === null ? (
-          g.equations.map((e) => <Equation key={e.state} store={store} equation={e} html={e.html} />)
+          g.equations.map((e) => <Equation key={e.state} store={store} equation={e} html={e.html} unit={unitOf(e)} />)
         ) : (
           // A module instance's equations (its inner names carry its prefix): one line that opens.
           <details key={g.module} className="bs-equation-group" open={open} data-testid={`equations-of-${g.module}`}>
@@ -120,7 +135,7 @@ export const Equations = memo(function Equations({ store }: { store: EditorStore
               {g.title} · {g.equations.length} state equation{g.equations.length === 1 ? "" : "s"}
             </summary>
             {g.equations.map((e) => (
-              <Equation key={e.state} store={store} equation={e} html={e.html} />
+              <Equation key={e.state} store={store} equation={e} html={e.html} unit={unitOf(e)} />
             ))}
           </details>
         ),

@@ -36,4 +36,19 @@ describe("Equations", () => {
     expect(document.querySelectorAll("details.bs-equation-group")).toHaveLength(0);
     expect(screen.getAllByTestId(/^equation-q/)).toHaveLength(2);
   });
+
+  it("shows each state's unit: an observer's own, a momentum in the model's domain", () => {
+    const s = new EditorStore();
+    const doc = {
+      ...emptyDocument(),
+      domain: "rotation" as const,
+      elements: [{ id: "JA", type: "I" }],
+      observers: [{ name: "thetaA", integrand: "JA.f", unit: "rad" }],
+    };
+    s.load(doc);
+    s.set({ analysis: { ok: true, causality: {}, diagnostics: [], equations: ["JA.p", "thetaA"].map((state) => ({ state, latex: "\\dot{x} = 0" })) } });
+    render(<Equations store={s} />);
+    expect(screen.getByTestId("equation-unit-thetaA").textContent).toBe("[rad]");
+    expect(screen.getByTestId("equation-unit-JA.p").textContent).toBe("[N·m·s]");
+  });
 });
