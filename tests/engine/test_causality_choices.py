@@ -18,7 +18,7 @@ from bondstudio.analyses.assignments import other_assignments
 from bondstudio.analyses.classroom import check_strokes
 from bondstudio.core.diagnostics import ModelError
 from bondstudio.pipeline.analysis import analyze
-from bondstudio.pipeline.causal_choices import search
+from bondstudio.pipeline.causal_choices import Completion, completes, search
 
 MODELS = Path(__file__).resolve().parents[2] / "models"
 
@@ -358,3 +358,23 @@ def test_a_source_whose_bond_points_into_it_is_warned_about():
         assert not [
             d for d in analyze(bs.load_document(MODELS / f"{name}.json")).diagnostics if d.code == "source-direction"
         ]
+
+
+@pytest.mark.parametrize("make", [rr_loop, parallel_cs, series_rc])
+def test_the_incremental_completion_answers_as_a_search_from_scratch(make):
+    # the checker's fast path (strokes accepted one by one, a witness answering at once) against
+    # the plain question asked afresh for every stroke: the same answer for every answer sheet
+    graph = analyze(doc_of(make())).graph
+    best = search(graph, limit=1).best_cost
+    bonds = list(graph.bonds)
+    for ends in itertools.product(("from", "to", None), repeat=len(bonds)):
+        completion = Completion(graph, best)
+        accepted: dict = {}
+        for bond, end in zip(bonds, ends):
+            if end is None:
+                continue
+            fits = completion.fits(bond, end)
+            assert fits == completes(graph, {**accepted, bond: end}, best), (ends, bond)
+            if fits:
+                accepted[bond] = end
+                completion.accept(bond, end)

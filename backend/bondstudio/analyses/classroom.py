@@ -17,7 +17,7 @@ from typing import Any, Literal
 
 from bondstudio.model.document import ModelDocument
 from bondstudio.pipeline.analysis import analyze
-from bondstudio.pipeline.causal_choices import completes, hand_fixed, preferred_stroke, search
+from bondstudio.pipeline.causal_choices import Completion, completes, hand_fixed, preferred_stroke, search
 from bondstudio.pipeline.causality import CausalGraph, _Assigner
 from bondstudio.pipeline.graph import End, Graph, GraphElement
 from bondstudio.pipeline.laws import laws_of
@@ -212,13 +212,15 @@ def check_strokes(doc: ModelDocument, strokes: Mapping[str, str | None]) -> list
     best = found.best_cost
     accepted: dict[str, End] = {}
     verdict: dict[str, StrokeCheck] = {}
+    completion = Completion(graph, best)
     for bond_id in _scap_order(causal):
         given = strokes.get(bond_id)
         if given not in ("from", "to"):
             continue
         stroke: End = "to" if given == "to" else "from"
-        if best is not None and completes(graph, {**accepted, bond_id: stroke}, best):
+        if best is not None and completion.fits(bond_id, stroke):
             accepted[bond_id] = stroke
+            completion.accept(bond_id, stroke)
             continue
         reason = _refusal(graph, accepted, bond_id, stroke, best)
         if best is None:
@@ -226,6 +228,9 @@ def check_strokes(doc: ModelDocument, strokes: Mapping[str, str | None]) -> list
         verdict[bond_id] = StrokeCheck(bond_id, given, _other(stroke), False, reason, "wrong")
     student = _Student(graph, accepted)
     complete = len(accepted) == len(graph.bonds)
+    right = "right: your strokes make a complete, valid assignment"
+    if complete and (not found.complete or _several(graph)):
+        right += " (one of several: the graph has a free choice)"
     out = []
     for bond in doc.bonds:
         if bond.id in verdict:
@@ -239,12 +244,7 @@ def check_strokes(doc: ModelDocument, strokes: Mapping[str, str | None]) -> list
         given = strokes.get(bond.id)
         forced = student.s.strokes.get(bond.id)
         if given in ("from", "to"):
-            reason = (
-                "right: your strokes make a complete, valid assignment"
-                + (" (one of several: the graph has a free choice)" if not found.complete or _several(graph) else "")
-                if complete
-                else "consistent with your other strokes and the rules"
-            )
+            reason = right if complete else "consistent with your other strokes and the rules"
             out.append(StrokeCheck(bond.id, given, given, True, reason, "correct"))
         elif forced is not None and bond.id not in accepted:
             out.append(StrokeCheck(bond.id, None, forced, False, f"no stroke placed; {student.why(bond.id)}", "open"))

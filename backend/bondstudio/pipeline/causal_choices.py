@@ -113,6 +113,19 @@ class _Searcher:
         self.order = order
         self.nodes = 0
         self.node_budget = node_budget
+        #: The cost of the strokes placed so far, kept as strokes are placed and undone.
+        self.off_storage = 0
+        self.off_bonds = 0
+
+    def _count(self, bonds: list[str], sign: int) -> None:
+        st = self.s.strokes
+        for b in bonds:
+            want = self.prefer.get(b)
+            if want is not None and st[b] != want:
+                self.off_storage += sign
+            want = self.preferred_bonds.get(b)
+            if want is not None and st[b] != want:
+                self.off_bonds += sign
 
     def place(self, bond_id: str, stroke: End) -> bool:
         """Put a stroke with its propagation; False (and nothing changed) on a conflict."""
@@ -134,13 +147,16 @@ class _Searcher:
         except CausalConflict:
             s._undo(mark)
             return False
+        self._count(s.trail[mark:], +1)
         return True
 
+    def undo(self, mark: int) -> None:
+        """Take back every stroke placed since the trail had length ``mark``."""
+        self._count(self.s.trail[mark:], -1)
+        self.s._undo(mark)
+
     def cost(self) -> tuple[int, int]:
-        st = self.s.strokes
-        storage = sum(1 for b, want in self.prefer.items() if st[b] is not None and st[b] != want)
-        bonds = sum(1 for b, want in self.preferred_bonds.items() if st[b] is not None and st[b] != want)
-        return storage, bonds
+        return self.off_storage, self.off_bonds
 
     def assignment(self) -> Assignment:
         strokes: dict[str, End] = {b: v for b, v in self.s.strokes.items() if v is not None}
@@ -148,6 +164,63 @@ class _Searcher:
             el.id: "integral" if strokes[el.bond.bond] == integral_stroke(el) else "derivative" for el in self.storage
         }
         return Assignment(strokes, storage, self.cost())
+
+    def start(self, given: dict[str, End]) -> bool:
+        """Place the sources' strokes, those fixed by hand and ``given``; False on a conflict."""
+        for el in self.g.elements.values():  # the sources first: their causality is fixed
+            if el.spec.category == "source":
+                a = el.bond
+                receives = laws_of(el).receives_effort is True
+                imposed: End = a.end if receives else ("to" if a.end == "from" else "from")
+                if not self.place(a.bond, imposed):
+                    return False
+        fixed: dict[str, End] = {**hand_fixed(self.g), **given}
+        return all(self.place(bond_id, stroke) for bond_id, stroke in fixed.items())
+
+    def run(self, out: Search, limit: int, max_cost: tuple[int, int] | None, first: bool) -> None:
+        """Depth first from the strokes placed, collecting into ``out`` (see ``search``)."""
+        best: list[tuple[int, int] | None] = [max_cost]
+        more = [False]  # one more than the limit was seen: only a strictly better assignment counts now
+        order, strokes = self.order, self.s.strokes
+
+        def dfs(i: int) -> bool:
+            """From the ``i``-th bond of the order on; True to stop (the bound is reached, or any
+            assignment was enough)."""
+            c = self.cost()
+            bound = best[0]
+            if bound is not None and (c > bound or (more[0] and c >= bound)):
+                return False
+            while i < len(order) and strokes[order[i]] is not None:
+                i += 1
+            if i == len(order):
+                if out.assignments and c < out.assignments[0].cost:
+                    out.assignments.clear()
+                    more[0] = False
+                    out.complete, out.stopped = True, None
+                best[0] = c
+                if len(out.assignments) < limit:
+                    out.assignments.append(self.assignment())
+                    return first
+                out.complete, out.stopped = False, "limit"
+                more[0] = True
+                return c == (0, 0)
+            bond_id = order[i]
+            want: End = self.prefer.get(bond_id) or self.preferred_bonds.get(bond_id) or "to"  # (either first)
+            other: End = "from" if want == "to" else "to"
+            for stroke in (want, other):
+                mark = len(self.s.trail)
+                if self.place(bond_id, stroke):
+                    stop = dfs(i + 1)
+                    self.undo(mark)
+                    if stop:
+                        return True
+            return False
+
+        try:
+            dfs(0)
+        except _OutOfBudget:
+            out.complete, out.stopped = False, "budget"
+        out.nodes = self.nodes
 
 
 class _OutOfBudget(Exception):
@@ -170,60 +243,60 @@ def search(
     found within it is enough."""
     out = Search()
     sr = _Searcher(graph, node_budget)
-    fixed: dict[str, End] = {**hand_fixed(graph), **(given or {})}
     try:
-        for el in graph.elements.values():  # the sources first: their causality is fixed
-            if el.spec.category == "source":
-                a = el.bond
-                receives = laws_of(el).receives_effort is True
-                imposed: End = a.end if receives else ("to" if a.end == "from" else "from")
-                if not sr.place(a.bond, imposed):
-                    return out
-        for bond_id, stroke in fixed.items():
-            if not sr.place(bond_id, stroke):
-                return out
+        if not sr.start(given or {}):
+            return out
     except _OutOfBudget:
         out.complete, out.stopped = False, "budget"
         return out
-    best: list[tuple[int, int] | None] = [max_cost]
-    more = [False]  # one more than the limit was seen: only a strictly better assignment counts now
-
-    def dfs() -> bool:
-        """Depth first; True to stop (the bound is reached, or any assignment was enough)."""
-        c = sr.cost()
-        bound = best[0]
-        if bound is not None and (c > bound or (more[0] and c >= bound)):
-            return False
-        bond_id = next((b for b in sr.order if sr.s.strokes[b] is None), None)
-        if bond_id is None:
-            if out.assignments and c < out.assignments[0].cost:
-                out.assignments.clear()
-                more[0] = False
-                out.complete, out.stopped = True, None
-            best[0] = c
-            if len(out.assignments) < limit:
-                out.assignments.append(sr.assignment())
-                return first
-            out.complete, out.stopped = False, "limit"
-            more[0] = True
-            return c == (0, 0)
-        want: End = sr.prefer.get(bond_id) or sr.preferred_bonds.get(bond_id) or "to"  # (either first)
-        other: End = "from" if want == "to" else "to"
-        for stroke in (want, other):
-            mark = len(sr.s.trail)
-            if sr.place(bond_id, stroke):
-                stop = dfs()
-                sr.s._undo(mark)
-                if stop:
-                    return True
-        return False
-
-    try:
-        dfs()
-    except _OutOfBudget:
-        out.complete, out.stopped = False, "budget"
-    out.nodes = sr.nodes
+    sr.run(out, limit, max_cost, first)
     return out
+
+
+class Completion:
+    """Strokes accepted one by one, each asked first whether it still completes into a valid
+    assignment no costlier than ``cost``: the exercise checker's question. A witness (a valid
+    assignment holding every accepted stroke) answers yes at once for a stroke it holds too; only
+    a stroke it disagrees with costs a search, from the strokes accepted so far (each query has
+    its own node budget)."""
+
+    def __init__(self, graph: Graph, cost: tuple[int, int] | None, node_budget: int = NODE_BUDGET):
+        self.sr = _Searcher(graph, node_budget)
+        self.cost = cost
+        self.witness: Assignment | None = None
+        self._candidate: tuple[str, End, Assignment] | None = None
+        self.ok = self.sr.start({})
+
+    def fits(self, bond_id: str, stroke: End) -> bool | None:
+        """Whether the accepted strokes and this one complete; None when the budget ran out."""
+        if not self.ok:
+            return False
+        if self.witness is not None and self.witness.strokes.get(bond_id) == stroke:
+            return True
+        sr = self.sr
+        sr.nodes = 0
+        mark = len(sr.s.trail)
+        try:
+            if not sr.place(bond_id, stroke):
+                return False
+            out = Search()
+            sr.run(out, 1, self.cost, True)
+            if out.assignments:
+                self._candidate = (bond_id, stroke, out.assignments[0])
+                return True
+            return None if out.stopped == "budget" else False
+        except _OutOfBudget:
+            return None
+        finally:
+            sr.undo(mark)
+
+    def accept(self, bond_id: str, stroke: End) -> None:
+        """Keep a stroke that fits."""
+        if self._candidate is not None and self._candidate[:2] == (bond_id, stroke):
+            self.witness = self._candidate[2]
+        self._candidate = None
+        self.sr.nodes = 0
+        self.sr.place(bond_id, stroke)
 
 
 def completes(graph: Graph, given: dict[str, End], cost: tuple[int, int] | None) -> bool | None:
