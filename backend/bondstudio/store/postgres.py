@@ -92,6 +92,8 @@ POOL_TIMEOUT = 30.0
 #: Milliseconds one statement may run (waiting for a row lock included), then 503.
 STATEMENT_TIMEOUT_MS = 30_000
 CONNECT_TIMEOUT_S = 10
+#: Seconds the shallow health check waits for a connection (it runs on the event loop).
+HEALTH_TIMEOUT = 2.0
 
 
 def is_postgres_url(url: str) -> bool:
@@ -177,11 +179,12 @@ class PostgresStore:
     # -- connections ---------------------------------------------------------------------
 
     @contextmanager
-    def _tx(self) -> Iterator[psycopg.Cursor[dict[str, Any]]]:
+    def _tx(self, timeout: float | None = None) -> Iterator[psycopg.Cursor[dict[str, Any]]]:
         """One transaction: committed when the block ends, rolled back when it raises. A full
-        disk is :class:`StoreFull`, a server that does not answer :class:`Unavailable`."""
+        disk is :class:`StoreFull`, a server that does not answer :class:`Unavailable` (after
+        ``timeout`` seconds of waiting for a connection: ``POOL_TIMEOUT`` when None)."""
         try:
-            with self._pool.connection() as conn:
+            with self._pool.connection(timeout=timeout) as conn:
                 with conn.cursor(row_factory=dict_row) as cur:
                     yield cur
         except pg_errors.DiskFull:
@@ -356,8 +359,9 @@ class PostgresStore:
 
     def check(self, deep: bool = False) -> str:
         """``"ok"`` when the store answers: one row read (``deep``: also the schema's version and
-        every model's head revision is there)."""
-        with self._tx() as cur:
+        every model's head revision is there). The shallow check is the health check's, which
+        runs on the event loop: it waits at most ``HEALTH_TIMEOUT`` seconds for a connection."""
+        with self._tx(None if deep else HEALTH_TIMEOUT) as cur:
             cur.execute("SELECT 1 FROM models LIMIT 1")
             cur.fetchall()
             if not deep:
