@@ -8,7 +8,9 @@ container and in tests.
 variable                        meaning (default)
 ==============================  =============================================================
 ``BONDSTUDIO_DATA``             folder of the saved-models database (``<repo>/data``)
-``BONDSTUDIO_DATABASE_URL``     store URL (``sqlite:///<data>/bondstudio.sqlite``)
+``BONDSTUDIO_DATABASE_URL``     store URL: ``sqlite:///path/file.sqlite`` or a PostgreSQL
+                                database, ``postgresql://user:password@host:5432/db``
+                                (``sqlite:///<data>/bondstudio.sqlite``)
 ``BONDSTUDIO_MODELS``           folder of the model library (``<repo>/models``)
 ``BONDSTUDIO_FRONTEND``         built editor served at ``/`` (``<repo>/frontend/dist``)
 ``BONDSTUDIO_HOST``/``_PORT``   address ``bondstudio serve`` binds (``127.0.0.1``, ``8000``)
