@@ -9,6 +9,7 @@ entry to repeat a run with when it loses the solution); the states it returns ar
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -22,7 +23,7 @@ from bondstudio.core.budget import Deadline
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.model.settings import SETTINGS, IntegratorName, Simulation
-from bondstudio.pipeline import tables
+from bondstudio.pipeline import tables, watching
 from bondstudio.pipeline.analysis import Analysis, analyze, flattened
 from bondstudio.pipeline.compiler import LoopSolveError, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
@@ -249,7 +250,13 @@ def check_settings(settings: Simulation) -> None:
 
 def _output_times(t_end: float, points: int) -> np.ndarray:
     """The output times, evenly spaced from 0 to ``t_end``; a span too short for them to be
-    distinct and increasing is refused, naming ``t_end``."""
+    distinct and increasing is refused, naming ``t_end`` (made and checked once per span and
+    count: a slider pull asks for the same ones again; each run gets its own copy)."""
+    return _checked_output_times(float(t_end), int(points)).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _checked_output_times(t_end: float, points: int) -> np.ndarray:
     interval = float(t_end) / (points - 1)
     t_eval = np.linspace(0.0, float(t_end), points)
     if not interval >= MIN_INTERVAL or not np.all(np.diff(t_eval) > 0):
@@ -481,7 +488,7 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
     if switching is not None:
         modes = [0.0] * len(switching.relations)
         rhs, _, surfaces = compiled.make_switched(p, deadline, modes)
-        held = Held(surfaces, modes, switching.relations)
+        held = Held(surfaces, modes, switching.relations, _watcher(compiled, p, deadline, modes, rhs))
         stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
         jac = analytic_jacobian(integrator, compiled, p, rhs, modes)  # (of the current modes)
         try:
@@ -492,6 +499,16 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
     stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
     jac = analytic_jacobian(integrator, compiled, p, rhs)
     return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step, stops, jac)
+
+
+def _watcher(compiled, p, deadline, modes: list[float], rhs):
+    """The maker of the switched right-hand side that watches its surfaces (LSODA's interval
+    mode), counting its calls with ``rhs``'s."""
+
+    def watcher(sides: list[float], margins: list[float], flag: list[int], before) -> Any:
+        return watching.make_watched(compiled, p, deadline, modes, rhs.calls, sides, margins, flag, before)
+
+    return watcher if hasattr(rhs, "calls") else None
 
 
 def _run(rhs, held: Held | None, system, integrator, t_eval, x0, rtol, atol, step, stops=None, jac=None) -> Run:
@@ -526,7 +543,7 @@ def _finish(
         "solved_by": integrator.name,
         **_jacobian_counts(trajectory, run.nfev, system, integrator, jac),
     }
-    texts = [describe(r, _namer(system)) for r in held.relations] if held is not None else []
+    texts = _relation_texts(system, held.relations) if held is not None else []
     run.events = [_listed(e, held, texts, stops) for e in trajectory.events[:MAX_LISTED_EVENTS]]
     if held is not None:
         run.notes += [_chattering_warning(held.relations[k], texts[k], t) for k, t in trajectory.chattering]
@@ -578,6 +595,24 @@ def _stop_efforts(compiled, t_eval: np.ndarray, inputs: list[np.ndarray] | None)
     if inputs is None:
         return {key: np.zeros_like(t_eval) for key in compiled.inputs}
     return dict(zip(compiled.inputs, inputs))
+
+
+#: The relations' texts of the last few systems run (by the relations' list, kept with them so an
+#: id is not reused while its entry lives): a slider pull lists the same relations again.
+_TEXTS: dict[int, tuple[list[Relation], list[str]]] = {}
+
+
+def _relation_texts(system: EquationSystem, relations: list[Relation]) -> list[str]:
+    """Each relation as the results list it (``describe``), made once per system's relations."""
+    entry = _TEXTS.get(id(relations))
+    if entry is not None and entry[0] is relations:
+        return entry[1]
+    name = _namer(system)
+    texts = [describe(r, name) for r in relations]
+    if len(_TEXTS) >= 64:  # (a bound, not an order: the next few are made again)
+        _TEXTS.clear()
+    _TEXTS[id(relations)] = (relations, texts)
+    return texts
 
 
 def _namer(system: EquationSystem):
