@@ -91,3 +91,21 @@ def test_redacted():
     assert redacted("postgresql://u:pw@h:5432/d") == "postgresql://u:***@h:5432/d"
     assert redacted("postgresql://u@h/d") == "postgresql://u@h/d"
     assert "pw" not in redacted("postgres://u:pw@h/d?sslmode=require")
+
+
+def test_a_save_stuck_behind_a_lock_is_stopped_by_the_statement_budget(postgres_url, monkeypatch):
+    from bondstudio.store import postgres
+
+    monkeypatch.setattr(postgres, "STATEMENT_TIMEOUT_MS", 300)
+    s = open_store(postgres_url)
+    try:
+        m, _ = s.create("m", {"k": 1})
+        with psycopg.connect(postgres_url) as other:  # another process holds the model's row
+            other.execute("SELECT 1 FROM models WHERE id = %s FOR UPDATE", (m.id,))
+            with pytest.raises(Unavailable) as err:
+                s.save(m.id, {"k": 2})
+            assert err.value.status == 503 and "0.3 s" in err.value.message
+        assert s.get(m.id).revision == 1  # nothing was saved; with the lock gone, a save goes through
+        assert s.save(m.id, {"k": 2})[1].number == 2
+    finally:
+        s.close()

@@ -193,6 +193,12 @@ class PostgresStore:
                 field="model",
                 hint="ask whoever runs the server to free disk space, then save again",
             ) from None
+        except pg_errors.QueryCanceled:  # statement_timeout: a stuck lock or an overloaded server
+            raise Unavailable(
+                f"the store's database took more than {STATEMENT_TIMEOUT_MS / 1000:g} s to answer: nothing was changed",
+                field="database_url",
+                hint="try again shortly; if it lasts, ask whoever runs the server to check the database",
+            ) from None
         except (psycopg_pool.PoolTimeout, psycopg.OperationalError):
             raise _unavailable(self.url) from None
 
