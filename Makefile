@@ -95,7 +95,7 @@ ifneq ($(HAVE_FRONTEND),)
 	cd frontend && PATH="$(BIN):$$PATH" npm run e2e
 endif
 
-bench: backend $(if $(HAVE_FRONTEND),frontend chromium)
+bench: backend postgresql $(if $(HAVE_FRONTEND),frontend chromium)
 	$(BIN)/python bench/engine_bench.py
 	$(BIN)/python bench/large_models_bench.py
 	$(BIN)/python bench/cache_memory_bench.py
@@ -105,6 +105,7 @@ bench: backend $(if $(HAVE_FRONTEND),frontend chromium)
 	$(BIN)/python bench/fit_bench.py
 	$(BIN)/python bench/study_bench.py
 	$(BIN)/python bench/api_latency.py
+	$(BIN)/python bench/store_bench.py
 ifneq ($(HAVE_FRONTEND),)
 	cd frontend && node scripts/bench-frequency-slider.mjs
 endif
