@@ -8,6 +8,7 @@ as root, so as root the server runs as the ``postgres`` user (``runuser -u postg
 
 from __future__ import annotations
 
+import atexit
 import glob
 import os
 import shutil
@@ -93,6 +94,7 @@ class Cluster:
         options = (
             f"-p {self.port} -k {self.root} -c listen_addresses=127.0.0.1 -c max_connections=200 -c shared_buffers=16MB"
         )
+        atexit.register(self.stop)  # a session cut short (Ctrl-C, -x) leaves no server running
         self._run(str(self.bin_dir / "pg_ctl"), "-D", str(self.data), "-l", str(self.log), "-o", options, "-w", "start")
         self.started = True
         return self
@@ -114,8 +116,10 @@ class Cluster:
             conn.execute(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
 
     def stop(self) -> None:
+        """Stop the server (once; later calls do nothing) and remove its folder."""
         try:
             if self.started:
+                self.started = False
                 self._run(str(self.bin_dir / "pg_ctl"), "-D", str(self.data), "-m", "fast", "-w", "stop")
         finally:
             shutil.rmtree(self.root, ignore_errors=True)
