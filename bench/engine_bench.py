@@ -7,7 +7,8 @@ so compare the ratios, not the absolute figures).
 2. Analysis (graph + causality + equations + compile) of a chain of N mass-spring-damper cells
    (targets: 80 states under 50 ms; 10,000 bonds under 0.5 s), and the cache's bytes after ten.
 3. Re-simulation after a parameter change (cached analysis, no re-derivation), and the slider
-   path with LSODA stepped directly (``bondstudio.solving.lsoda``) and with scipy's LSODA class,
+   path with LSODA called directly (``bondstudio.solving.lsoda``: whole output intervals per call, and
+   one step per call) and with scipy's LSODA class,
    each against the hand-written ``solve_ivp`` RHS (target: at most 0.6x).
 4. The two-link finger of Figs. 6-7 (vector bond graphs, stiff compliant joints), 2 s: analysis,
    and per integrator the time and right-hand-side calls with finite-difference Jacobians
@@ -182,9 +183,9 @@ def slider_path(doc, repeat: int) -> None:
     x0 = np.array([0, 0, 0, 0, values["thetaA0"], values["thetaP0"]], dtype=float)
     t_eval = np.linspace(0, sim.t_end, sim.points)
     ks = iter(np.linspace(5e4, 2e5, repeat * 4))
-    times: dict[str, list[float]] = {"hand": [], "direct": [], "plain": []}
-    integration: dict[str, list[float]] = {"direct": [], "plain": []}
-    saved, integrate, spent = lsoda.DIRECT, simulating.integrate, [0.0]
+    times: dict[str, list[float]] = {"hand": [], "direct": [], "steps": [], "plain": []}
+    integration: dict[str, list[float]] = {"direct": [], "steps": [], "plain": []}
+    saved, integrate, spent = (lsoda.DIRECT, lsoda.INTERVALS), simulating.integrate, [0.0]
 
     def timed(*args, **kwargs):  # (the stepping loop's own CPU time)
         t0 = time.process_time()
@@ -199,19 +200,23 @@ def slider_path(doc, repeat: int) -> None:
             t0 = time.process_time()
             solve_ivp(hand, (0, sim.t_end), x0, method=sim.method, t_eval=t_eval, rtol=sim.rtol, atol=sim.atol)
             times["hand"].append(time.process_time() - t0)
-            for mode in ("direct", "plain"):
-                lsoda.DIRECT, spent[0] = mode == "direct", 0.0
+            for mode in ("direct", "steps", "plain"):
+                lsoda.DIRECT, lsoda.INTERVALS, spent[0] = mode != "plain", mode == "direct", 0.0
                 t0 = time.process_time()
                 bs.simulate(doc, parameters={"Ks1": float(next(ks))})
                 times[mode].append(time.process_time() - t0)
                 integration[mode].append(spent[0])
     finally:
-        lsoda.DIRECT, simulating.integrate = saved, integrate
+        (lsoda.DIRECT, lsoda.INTERVALS), simulating.integrate = saved, integrate
     h = statistics.median(times["hand"])
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"   slider path, CPU time, median of {repeat} interleaved (load average {load}):")
     print(f"   hand-written RHS, solve_ivp        {h * 1e3:7.2f} ms")
-    for mode, label in (("direct", "LSODA stepped directly"), ("plain", "scipy's LSODA class")):
+    for mode, label in (
+        ("direct", "LSODA, whole intervals"),
+        ("steps", "LSODA, a step per call"),
+        ("plain", "scipy's LSODA class"),
+    ):
         full, part = statistics.median(times[mode]), statistics.median(integration[mode])
         target = "   (target <= 0.6)" if mode == "direct" else ""
         print(

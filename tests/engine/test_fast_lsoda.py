@@ -271,3 +271,86 @@ def test_the_event_models_switch_at_the_same_instants_in_interval_mode(name, mon
         assert tally == {"clean": 0, "redone": 0}
     else:
         assert tally["redone"] > 0 and tally["clean"] > 0
+
+
+@pytest.mark.parametrize("c", [1.0 - 1e-7, 1.0 + 1e-12])
+def test_a_surface_grazed_at_its_peak_is_decided_as_in_step_mode(c, monkeypatch):
+    """A time relation that the drive only grazes (``sin(w t) > c`` with c just under 1: true for
+    about 5e-4 s at each peak, or c just over 1: never true): interval mode takes the intervals
+    around each peak again one step at a time (the surface comes within its margin) and switches
+    exactly where one step per call does, or not at all."""
+    doc = rc_step("V*(sin(w*t) > c)", t_end=2.0, points=41, w=2 * math.pi, c=c)
+    step, whole, tally = run_modes(doc, monkeypatch)
+    assert_same_in_interval_mode(step, whole, doc.simulation.rtol, doc.simulation.atol)
+    assert tally["redone"] >= 2 and tally["clean"] > 0
+    if c > 1.0:
+        assert step.stats["event_count"] == 0
+
+
+def test_the_generated_watched_rhs_is_the_switched_rhs_and_flags_as_the_wrapper():
+    """``pipeline.watching``'s right-hand side (surfaces in the same call) against the switched
+    ``rhs`` and ``watch.watched`` around it: the same rates, the same calls counted, and the flag
+    raised at the same evaluations, on random states near and far from the string tube's
+    surfaces, in random modes (held either way, or not held)."""
+    from bondstudio.pipeline import watching
+    from bondstudio.pipeline.analysis import analyze
+    from bondstudio.solving import watch
+
+    doc = paper("string_tube_unlike")
+    compiled = analyze(doc).compiled
+    p = tuple(float(doc.parameters[n].value) for n in compiled.system.parameters)
+    k = len(compiled.switching.relations)
+    modes = [0.0] * k
+    rhs, _, surfaces = compiled.make_switched(p, math.inf, modes)
+    ops = [r.op for r in compiled.switching.relations]
+    rng = np.random.default_rng(7)
+    x = rng.normal(scale=1e-3, size=6)
+    sides_a, w2_a, flag_a = [0.0] * k, [0.0] * k, [0]
+    sides_b, w2_b, flag_b = [0.0] * k, [0.0] * k, [0]
+    before = surfaces(0.0, x)
+    fast = watching.make_watched(compiled, p, math.inf, modes, rhs.calls, sides_a, w2_a, flag_a, before)
+    assert fast is not None
+    slow = watch.watched(rhs, surfaces, sides_b, w2_b, flag_b, before)
+    raised = 0
+    for _ in range(400):
+        modes[:] = rng.choice([0.0, 1.0, -1.0], size=k).tolist()
+        floor = (10.0 ** rng.uniform(-8, 0, size=k)).tolist()
+        watch.arm(ops, modes, floor, sides_a, w2_a)
+        watch.arm(ops, modes, floor, sides_b, w2_b)
+        x = x + rng.normal(scale=10.0 ** rng.uniform(-9, -2), size=6)
+        t = float(rng.uniform(0, 2))
+        flag_a[0] = flag_b[0] = 0
+        calls = rhs.calls[0]
+        np.testing.assert_array_equal(np.asarray(fast(t, x)), np.asarray(rhs(t, x)))
+        assert rhs.calls[0] == calls + 2  # (the watched one counts in rhs's own list)
+        slow(t, x)
+        assert flag_a[0] == flag_b[0]
+        raised += flag_a[0]
+    assert 0 < raised < 400
+
+
+def test_the_watch_raises_its_flag_on_the_wrong_side_near_the_surface_and_on_nan():
+    from bondstudio.solving import watch
+
+    g = [0.0]
+    sides, w2, flag = [0.0], [0.0], [0]
+    fun = watch.watched(lambda t, x: x, lambda t, x: g, sides, w2, flag, [1.0])
+
+    def raised(value: float, mode: float, op: str = ">", floor: float = 1e-3) -> bool:
+        watch.arm([op], [mode], [floor], sides, w2)
+        g[0] = value
+        flag[0] = 0
+        fun(0.0, np.zeros(1))
+        return bool(flag[0])
+
+    assert not raised(1.0, 1.0)  # held true (">"), far on its side, not moving
+    assert raised(-1.0, 1.0)  # the wrong side
+    assert not raised(-1.0, 0.0)  # held false: g <= 0 is its side
+    assert raised(1.0, 0.0)
+    assert not raised(1.0, 0.0, "<")  # "<" held false: g >= 0 is its side
+    assert raised(0.5, 1.0)  # moving 0.5 a call, 0.5 from the surface: near
+    assert raised(0.3, 1.0, floor=0.0)  # moving 0.2 a call, 0.3 from it: near
+    assert not raised(0.3, 1.0, floor=0.0)  # not moving: far enough
+    assert raised(0.3, 1.0, floor=0.3)  # within the floor
+    assert not raised(-5.0, -1.0) and not raised(5.0, -1.0) and not raised(0.0, -1.0)  # not held
+    assert raised(math.nan, 1.0)

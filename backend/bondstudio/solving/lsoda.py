@@ -324,9 +324,12 @@ AVAILABLE = _works()
 #: it with).
 DIRECT = True
 #: Whether the stepping loop integrates :class:`DirectLSODA` a whole output interval per call
-#: where it can (interval mode, :meth:`DirectLSODA.interval`; False: one step per call, the
-#: path the tests compare it with).
-INTERVALS = True
+#: where it can (interval mode, :meth:`DirectLSODA.interval`, tested against one step per call).
+#: Off: on the string tube it is 10-25% slower than one step per call (at 401, 41 and 5 output
+#: points alike), since watching the surfaces at every evaluation costs more (about 1.7 us a call,
+#: 1.7 calls a step) than the Python it saves between steps (a call of the routine and the
+#: surfaces once a step, about 3 us), and the intervals it redoes; ``bench/engine_bench.py`` 3.
+INTERVALS = False
 
 
 def lsoda(
