@@ -75,19 +75,15 @@ def timed(fn: Callable[[], np.ndarray]) -> tuple[float, np.ndarray]:
     return time.perf_counter() - start, np.asarray(values, dtype=float).ravel()
 
 
-def dask_clusters(sizes: tuple[int, ...]):
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        return None
-    clusters = {}
-    for n in sizes:
-        cluster = LocalCluster(
-            n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
-        )
-        client = Client(cluster)
-        clusters[n] = (cluster, client, client.get_executor())
-    return clusters
+def dask_cluster(n: int):
+    """A Dask LocalCluster of ``n`` worker processes (one thread each), its client and executor."""
+    from distributed import Client, LocalCluster
+
+    cluster = LocalCluster(
+        n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0", silence_logs=logging.ERROR
+    )
+    client = Client(cluster)
+    return cluster, client, client.get_executor()
 
 
 def cpu_seconds(pid: int) -> float:
@@ -167,25 +163,31 @@ def main(rounds: int = 3, dask_runs: int = 100) -> int:
         print(f"the pool's start (2 forkserver processes, first 4 runs): {cold * 1e3:.0f} ms, once per server")
     finally:
         pool.shutdown()
-    clusters = dask_clusters((1, 2, 4))
-    if clusters is None:
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
         print("\nDask: not installed (pip install 'dask[distributed]')")
     else:
-        try:
-            for _, _, executor in clusters.values():
-                run_study(study_of(doc, 8), executor)  # workers warm
-            dask_paths: dict[str, Callable[[Study], np.ndarray]] = {"one after another (simulate)": one_after_another}
-            for n, (_, _, executor) in clusters.items():
-                dask_paths[f"Dask LocalCluster, {n} worker(s)"] = lambda s, e=executor: run_study(s, e).values
-            median, _ = compare(dask_paths, study_of(doc, dask_runs), rounds)
-            one = median["Dask LocalCluster, 1 worker(s)"]
-            print(f"\nDask, {dask_runs} runs (median of {rounds} rounds), throughput against 1 worker:")
-            for name, t in median.items():
-                print(f"  {name:40s} {t * 1e3:8.0f} ms  {dask_runs / t:6.0f} runs/s  {one / t:5.2f}x")
-        finally:
-            for cluster, client, _ in clusters.values():
+        # one cluster at a time: an idle cluster's scheduler, nannies and workers would share the
+        # cores (and this session's part of them) with the one measured
+        print(f"\nDask, {dask_runs} runs (median of {rounds} rounds), each cluster beside the runs one after another:")
+        study = study_of(doc, dask_runs)
+        for n in (1, 2, 4):
+            cluster, client, executor = dask_cluster(n)
+            try:
+                run_study(study_of(doc, 4 * n), executor)  # workers warm
+                median, _ = compare(
+                    {"one after another": one_after_another, "dask": lambda s, e=executor: run_study(s, e).values},
+                    study,
+                    rounds,
+                )
+            finally:
                 client.close()
                 cluster.close()
+            t, base = median["dask"], median["one after another"]
+            print(
+                f"  {n} worker(s): {t * 1e3:6.0f} ms, {dask_runs / t:5.0f} runs/s, {t / base:5.2f}x one after another"
+            )
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0 if ok else 1
 
