@@ -40,6 +40,8 @@ _MAX_ORDER_ADAMS, _MAX_ORDER_BDF = 12, 5
 #: Positions in the work arrays (ODEPACK's RWORK/IWORK, 0-based): step size used last and to be
 #: tried next, the order used last and to be tried next, counts of f and Jacobian evaluations.
 _H_USED, _H_NEXT, _ORDER_USED, _ORDER_NEXT, _NFE, _NJE = 10, 11, 13, 14, 11, 12
+#: Columns of the Nordsieck history at most (order 12 and below): what an output time needs.
+_HISTORY_COLUMNS = _MAX_ORDER_ADAMS + 1
 #: The routine's current time (RWORK(13), TCUR: the end of its last step).
 _T_CURRENT = 12
 _MESSAGES = {
@@ -256,7 +258,10 @@ class Outputs:
 
     def add(self, solver: DirectLSODA, t: float, start: int, stop: int) -> None:
         """The output times ``start:stop`` of the step of ``solver`` that ended at ``t``."""
-        self.spans.append((start, stop, t, solver._rwork.copy(), solver._iwork.copy()))  # noqa: SLF001
+        # only the history's part of the work array: the rest holds LSODA's n x n matrices (32 MB at
+        # 2,000 states), which a copy per step would drag along
+        history = solver._rwork[: 20 + _HISTORY_COLUMNS * solver.n]  # noqa: SLF001
+        self.spans.append((start, stop, t, history.copy(), solver._iwork.copy()))  # noqa: SLF001
 
     def write(self, y: np.ndarray, t_eval: np.ndarray) -> None:
         if not self.spans:
