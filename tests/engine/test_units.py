@@ -300,6 +300,9 @@ def test_unit_text_read_as_dimensions():
         ("N m (", "not written as a unit"),
         ("degC", "offset"),
         ("m\u0000", "not part of a unit"),
+        ("9^9^9", "raised to a power again"),  # a 370-million-digit integer: it would never end
+        ("7²9²0/1N46", "raised to a power again"),
+        ("m 99", "no numbers but exponents"),
     ],
 )
 def test_hostile_unit_text_is_refused_with_a_reason(text, why):

@@ -33,7 +33,8 @@ DIMENSIONLESS: Dimension = (0,) * len(BASES)
 #: The longest unit text read (``kg·m²/(s²·A)`` is 12 characters).
 MAX_UNIT_LENGTH = 64
 _ALLOWED = re.compile(r"[A-Za-z0-9 *·/^().\-_²³µΩ°%]*")
-_EXPONENT = re.compile(r"(\*\*|\^)\s*\(?\s*-?\s*(\d+)")
+_EXPONENT = re.compile(r"(\*\*|\^)\s*\(?\s*-?\s*(\d+)\s*\)?")
+_CHAINED = re.compile(r"(\*\*|\^)\s*\(?\s*-?\s*\d+\s*\)?\s*(\*\*|\^)")
 _NUMBER = re.compile(r"\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*")
 #: What a dimensionless unit may be written as.
 _NONE = frozenset({"-", "1", "%", "rad", "radian", "radians"})
@@ -59,16 +60,17 @@ def _registry() -> Any:
 
 
 def _clean(text: str) -> str:
-    """Unit text as pint's parser reads it, or UnitError for text outside the whitelist."""
+    """Unit text as pint's parser reads it, or UnitError for text outside the whitelist.
+
+    Numbers are what could make pint's arithmetic run away (``9^9^9`` is a 370-million-digit
+    integer): the only numbers allowed are exponents of at most two digits, never raised again,
+    and a bare ``1`` (``1/s``)."""
     if len(text) > MAX_UNIT_LENGTH:
         raise UnitError(f"longer than {MAX_UNIT_LENGTH} characters")
     if not _ALLOWED.fullmatch(text):
         bad = next(c for c in text if not _ALLOWED.fullmatch(c))
         raise UnitError(f"the character {bad!r} is not part of a unit")
-    for match in _EXPONENT.finditer(text):
-        if len(match.group(2)) > 2:
-            raise UnitError("an exponent has more than two digits")
-    return (
+    cleaned = (
         text.replace("·", "*")
         .replace("²", "^2")
         .replace("³", "^3")
@@ -77,6 +79,15 @@ def _clean(text: str) -> str:
         .replace("°", "degree")
         .replace("%", "percent")
     )
+    for match in _EXPONENT.finditer(cleaned):
+        if len(match.group(2)) > 2:
+            raise UnitError("an exponent has more than two digits")
+    if _CHAINED.search(cleaned):
+        raise UnitError("an exponent is raised to a power again")
+    rest = _EXPONENT.sub(" ", cleaned)
+    if any(number != "1" for number in re.findall(r"\d+", rest)):
+        raise UnitError("a unit holds no numbers but exponents (m^2) and 1 (1/s)")
+    return cleaned
 
 
 @lru_cache(maxsize=1024)
