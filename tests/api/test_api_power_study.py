@@ -251,8 +251,11 @@ def test_a_study_can_be_cancelled_and_a_full_server_refuses_more(tmp_path):
         a, b = wait_for(client, first["id"]), wait_for(client, second["id"])
         assert a["status"] == b["status"] == "cancelled"
         assert a["result"] is not None and a["result"]["failures"] == []
-        assert sum(v is None for v in a["result"]["values"]) > 100  # most runs never started
-        assert a["done"] < a["total"]  # and they are not counted as done
+        # the runs sent to the worker before the cancel finish (at most two batches of 64: the
+        # worker plus one waiting); the rest never start, and they are not counted as done
+        never = sum(v is None for v in a["result"]["values"])
+        assert never >= 200 - 2 * 64
+        assert a["done"] == a["total"] - never < a["total"]
         assert client.post("/api/studies", json=study_body()).status_code == 202  # room again
 
 
