@@ -1,5 +1,6 @@
 """Classroom aids: strokes checked against SCAP with reasons, textbook fixes, equations traced."""
 
+import json
 from pathlib import Path
 
 import bondstudio as bs
@@ -37,22 +38,8 @@ def test_missing_strokes_are_reported():
 
 
 def two_capacitors():
-    return bs.parse_document(
-        {
-            "name": "two capacitors",
-            "elements": [
-                {"id": "S", "type": "Sf", "parameters": {"flow": "sin(t)"}},
-                {"id": "J", "type": "0"},
-                {"id": "C1", "type": "C"},
-                {"id": "C2", "type": "C"},
-            ],
-            "bonds": [
-                {"id": "b1", "from": "S", "to": "J"},
-                {"id": "b2", "from": "J", "to": "C1"},
-                {"id": "b3", "from": "J", "to": "C2"},
-            ],
-        }
-    )
+    """A flow source on a 0-junction with two capacitors: one of them must take derivative causality."""
+    return bs.parse_document(json.loads((Path(__file__).parent / "fixtures" / "parallel_capacitors.json").read_text()))
 
 
 def test_derivative_causality_fix_gives_the_storage_a_state_and_the_model_runs():

@@ -45,24 +45,8 @@ def test_bad_strokes_and_bad_models_answer_422_naming_the_field(client):
 
 
 def rr_loop():
-    return {
-        "name": "RR loop",
-        "elements": [
-            {"id": "S", "type": "Se", "parameters": {"effort": "1"}},
-            {"id": "J1", "type": "1"},
-            {"id": "R1", "type": "R"},
-            {"id": "J0", "type": "0"},
-            {"id": "R2", "type": "R"},
-            {"id": "R3", "type": "R"},
-        ],
-        "bonds": [
-            {"id": "b1", "from": "S", "to": "J1"},
-            {"id": "b2", "from": "J1", "to": "R1"},
-            {"id": "b3", "from": "J1", "to": "J0"},
-            {"id": "b4", "from": "J0", "to": "R2"},
-            {"id": "b5", "from": "J0", "to": "R3"},
-        ],
-    }
+    """An effort source on a 1-junction with R1, and a 0-junction with R2 and R3: an algebraic loop."""
+    return json.loads((REPO_ROOT / "tests" / "fixtures" / "rr_loop.json").read_text())
 
 
 def test_the_other_assignments_come_with_overrides_that_stick_through_analyze(client):

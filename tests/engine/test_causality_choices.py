@@ -21,46 +21,17 @@ from bondstudio.pipeline.analysis import analyze
 from bondstudio.pipeline.causal_choices import Completion, completes, search
 
 MODELS = Path(__file__).resolve().parents[2] / "models"
+FIXTURES = Path(__file__).resolve().parents[1] / "fixtures"
 
 
 def rr_loop():
     """An effort source on a 1-junction with R1, and a 0-junction with R2 and R3: an algebraic loop."""
-    return {
-        "name": "RR loop",
-        "elements": [
-            {"id": "S", "type": "Se", "parameters": {"effort": "1"}},
-            {"id": "J1", "type": "1"},
-            {"id": "R1", "type": "R"},
-            {"id": "J0", "type": "0"},
-            {"id": "R2", "type": "R"},
-            {"id": "R3", "type": "R"},
-        ],
-        "bonds": [
-            {"id": "b1", "from": "S", "to": "J1"},
-            {"id": "b2", "from": "J1", "to": "R1"},
-            {"id": "b3", "from": "J1", "to": "J0"},
-            {"id": "b4", "from": "J0", "to": "R2"},
-            {"id": "b5", "from": "J0", "to": "R3"},
-        ],
-    }
+    return json.loads((FIXTURES / "rr_loop.json").read_text())
 
 
 def parallel_cs():
     """A flow source on a 0-junction with two capacitors: one of them must take derivative causality."""
-    return {
-        "name": "two C in parallel",
-        "elements": [
-            {"id": "S", "type": "Sf", "parameters": {"flow": "sin(t)"}},
-            {"id": "J", "type": "0"},
-            {"id": "C1", "type": "C"},
-            {"id": "C2", "type": "C"},
-        ],
-        "bonds": [
-            {"id": "b1", "from": "S", "to": "J"},
-            {"id": "b2", "from": "J", "to": "C1"},
-            {"id": "b3", "from": "J", "to": "C2"},
-        ],
-    }
+    return json.loads((FIXTURES / "parallel_capacitors.json").read_text())
 
 
 def series_rc():
