@@ -30,7 +30,6 @@ from bondstudio.analyses.batches import run_batches
 from bondstudio.analyses.study import SerialExecutor
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
-from bondstudio.model.load import parse_document
 from bondstudio.pipeline.analysis import Analysis
 from bondstudio.solving.simulate import parameter_values, simulate
 
@@ -192,13 +191,6 @@ def _normal(rng, mean: float, std: float, lo: float | None, hi: float | None, n:
     )
 
 
-def run_sample(doc_json: dict[str, Any], parameters: dict[str, float], outputs: list[str], settings: dict[str, Any]):
-    """One run on its own: its time grid and every output's series (the study runs them in
-    batches: :class:`SampleRun`)."""
-    series, t = SampleRun(tuple(outputs), settings).run(parse_document(doc_json), None, parameters)
-    return t, {y: series[k] for k, y in enumerate(outputs)}
-
-
 @dataclass(frozen=True)
 class SampleRun:
     """Each run of a Monte Carlo batch: its output series (one row per output) and times."""
@@ -264,4 +256,4 @@ def summarise(
     return Band(t, mean, std, quantiles, curves, samples, failures, len(order))
 
 
-__all__ = ["Band", "Distribution", "MonteCarlo", "draw", "run_montecarlo", "run_sample", "SampleRun", "validate"]
+__all__ = ["Band", "Distribution", "MonteCarlo", "draw", "run_montecarlo", "SampleRun", "validate"]

@@ -321,9 +321,7 @@ def integrate(
                 leaving = slide.leaving(t_new, y_new) if slide is not None else None
                 if flips or leaving is not None:
                     dense = solver.dense_output()
-                    t_star, crossed = (
-                        _locate(held, flips, dense, t_old, t_new, g_old, g_new) if flips else (math.inf, [])
-                    )
+                    t_star, crossed = _locate(held, flips, dense, t_old, t_new) if flips else (math.inf, [])
                     if slide is not None and leaving is not None:
                         t_leave = slide.locate(dense, t_old, t_new, leaving)
                         if t_leave <= t_star:
@@ -552,8 +550,6 @@ def _locate(
     dense: Any,
     t_old: float,
     t_new: float,
-    g_old: Sequence[float],
-    g_new: Sequence[float],
 ) -> tuple[float, list[int]]:
     """The first crossing in the step among the flipped relations, and every relation that
     crosses there (within a few ulps)."""
