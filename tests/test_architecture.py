@@ -3,7 +3,8 @@
 Layers, top to bottom (a module may import its own layer and those below it, never above):
 
     api, cli                      the FastAPI app and the command line
-    services, store, viewer       running work within limits, saved models, the 3D view
+    services, store, viewer,      running work within limits, saved models, the 3D view,
+    accounts                      users, sessions, share links, classes
     analyses                      power view, parameter studies, classroom checks
     solving                       integrators and simulate()
     pipeline                      flatten -> graph -> causality -> equations -> compiler
@@ -36,6 +37,7 @@ LAYERS: dict[str, int] = {
     "solving": 4,
     "analyses": 5,
     "services": 6,
+    "accounts": 6,
     "store": 6,
     "viewer": 6,
     "api": 7,

@@ -16,6 +16,8 @@ variable                        meaning (default)
 ``BONDSTUDIO_HOST``/``_PORT``   address ``bondstudio serve`` binds (``127.0.0.1``, ``8000``)
 ``BONDSTUDIO_ALLOWED_HOSTS``    host names the service answers to, comma separated; ``*`` for any
                                 (``127.0.0.1,localhost,::1``; see ``bondstudio.services.origins``)
+``BONDSTUDIO_AUTH``             accounts and sign-in: ``on``, ``off`` or ``auto``: on when the
+                                service binds an address other than loopback (``auto``)
 ``BONDSTUDIO_MAX_ELEMENTS``     elements in one model (5000)
 ``BONDSTUDIO_MAX_BONDS``        bonds in one model (10000)
 ``BONDSTUDIO_MAX_DOCUMENT_BYTES``  bytes of one request body or saved document (5 MB)
@@ -87,6 +89,18 @@ def _flag(raw: str) -> bool:
     raise ValueError(raw)
 
 
+def _auth_mode(raw: str) -> str:
+    """``on``, ``off`` or ``auto`` (any case; 1/0, true/false, yes/no too)."""
+    value = raw.strip().lower()
+    if value == "auto":
+        return value
+    return "on" if _flag(value) else "off"
+
+
+#: Addresses of this machine only: served on one of them, ``auth=auto`` needs no sign-in.
+LOOPBACK_HOSTS = frozenset({"127.0.0.1", "localhost", "::1"})
+
+
 def _names(raw: str) -> tuple[str, ...]:
     """A comma-separated list of names, e.g. ``bondstudio.lan,192.168.1.20``."""
     names = tuple(n.strip().lower() for n in raw.split(",") if n.strip())
@@ -107,6 +121,9 @@ class Settings:
     port: int = 8000
     #: Host names a request's Host header may name (DNS rebinding guard); "*" allows any.
     allowed_hosts: tuple[str, ...] = ("127.0.0.1", "localhost", "::1")
+    #: Accounts and sign-in (``bondstudio.accounts``): ``on``, ``off``, or ``auto`` (on when
+    #: ``host`` is not a loopback address, so ``make run`` on 127.0.0.1 stays login-free).
+    auth: str = "auto"
 
     max_elements: int = 5_000
     max_bonds: int = 10_000
@@ -162,6 +179,13 @@ class Settings:
             return self.database_url
         return f"sqlite:///{(Path(self.data_dir) / 'bondstudio.sqlite').resolve()}"
 
+    @property
+    def auth_enabled(self) -> bool:
+        """Whether people sign in: ``auth`` on, or ``auto`` and served beyond loopback."""
+        if self.auth == "auto":
+            return self.host.strip("[]").lower() not in LOOPBACK_HOSTS
+        return self.auth == "on"
+
     def with_(self, **changes: Any) -> Settings:
         """A copy with some settings changed (``None`` values are ignored)."""
         return replace(self, **{k: v for k, v in changes.items() if v is not None})
@@ -181,6 +205,7 @@ class Settings:
             "DATABASE_URL": ("database_url", str),
             "HOST": ("host", str),
             "ALLOWED_HOSTS": ("allowed_hosts", _names),
+            "AUTH": ("auth", _auth_mode),
             "PORT": ("port", int),
             "MAX_ELEMENTS": ("max_elements", int),
             "MAX_BONDS": ("max_bonds", int),
@@ -217,7 +242,7 @@ class Settings:
             try:
                 value = kind(raw)
             except ValueError:
-                what = {_flag: "flag (0 or 1)", _names: "list of host names"}.get(
+                what = {_flag: "flag (0 or 1)", _names: "list of host names", _auth_mode: "mode (on, off or auto)"}.get(
                     kind, getattr(kind, "__name__", "value")
                 )
                 raise ValueError(f"{PREFIX}{suffix}={raw!r} is not a valid {what}") from None

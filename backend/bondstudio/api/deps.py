@@ -11,6 +11,7 @@ from typing import Annotated
 from fastapi import Depends
 from starlette.requests import HTTPConnection
 
+from bondstudio.accounts.identity import LOCAL, User
 from bondstudio.services.container import Services
 from bondstudio.services.jobs import StudyManager
 from bondstudio.services.problems import ApiError, Problem
@@ -60,6 +61,16 @@ def get_viewer(conn: HTTPConnection, headers: dict[str, str] | None = None) -> V
     return viewer
 
 
+async def get_user(conn: HTTPConnection) -> User:
+    """Who is asking: :data:`~bondstudio.accounts.identity.LOCAL` when accounts are off
+    (``BONDSTUDIO_AUTH``), else the user signed in on this request's session; 401
+    ``not-signed-in`` when nobody is."""
+    services: Services = conn.app.state.services
+    if not services.settings.auth_enabled:
+        return LOCAL
+    raise ApiError(401, [Problem(code="not-signed-in", message="sign in first", hint="POST /api/auth/login")])
+
+
 def client_address(conn: HTTPConnection) -> str:
     """The address a request came from (a proxy in front makes every client one address)."""
     return conn.client.host if conn.client else "unknown"
@@ -76,3 +87,5 @@ StoreDep = Annotated[ModelStore, Depends(get_store)]
 LibraryDep = Annotated[ModelLibrary, Depends(get_library)]
 StudiesDep = Annotated[StudyManager, Depends(get_studies)]
 ViewerDep = Annotated[Viewer, Depends(get_viewer)]
+#: The user asking (``LOCAL`` with accounts off); 401 when accounts are on and nobody signed in.
+CurrentUserDep = Annotated[User, Depends(get_user)]

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from bondstudio.pipeline.analysis import configure_cache
+from bondstudio.services.broker import Broker
 from bondstudio.services.limits import ClientRate
 from bondstudio.settings import Settings
 from bondstudio.store import ModelStore
@@ -43,6 +44,8 @@ class Services:
     studies: StudyManager | None = None
     #: The store's integrity as checked at start (``PRAGMA integrity_check``); None before.
     store_integrity: str | None = None
+    #: Messages between requests (live sessions, dashboards, progress): ``services/broker.py``.
+    broker: Broker = field(default_factory=Broker)
 
     def __post_init__(self) -> None:
         s = self.settings

@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Sequence
+from contextlib import AbstractContextManager
 from dataclasses import dataclass
 from datetime import UTC, datetime
-from typing import Any, Protocol
+from typing import Any, Literal, Protocol
 
 
 class StoreError(Exception):
@@ -106,6 +108,33 @@ class Revision:
     document: dict[str, Any] | None = None  # None in listings
 
 
+Dialect = Literal["sqlite", "postgresql"]
+
+
+class Transaction(Protocol):
+    """One open transaction of :class:`Tables`: statements run in it, in order."""
+
+    def execute(self, sql: str, params: Sequence[Any] = ()) -> int:
+        """Run one statement; the number of rows it changed."""
+        ...
+
+    def one(self, sql: str, params: Sequence[Any] = ()) -> dict[str, Any] | None:
+        """The first row of a query (None when there is none)."""
+        ...
+
+    def all(self, sql: str, params: Sequence[Any] = ()) -> list[dict[str, Any]]:
+        """Every row of a query."""
+        ...
+
+
+class Tables(Protocol):
+    """The store's database as plain SQL, for the tables beside the models (``store/tables.py``)."""
+
+    dialect: Dialect
+
+    def transaction(self) -> AbstractContextManager[Transaction]: ...
+
+
 class ModelStore(Protocol):
     """What the API needs of a store: SQLite (``store/sqlite.py``) or PostgreSQL (``store/postgres.py``)."""
 
@@ -146,3 +175,7 @@ class ModelStore(Protocol):
     def used_bytes(self) -> int: ...
 
     def close(self) -> None: ...
+
+    #: The same database as plain SQL, for the tables beside the models (``store/tables.py``).
+    @property
+    def tables(self) -> Tables: ...

@@ -49,6 +49,7 @@ from bondstudio.store.base import (
     encode_document,
     now_text,
 )
+from bondstudio.store.tables import Dialect, Duplicate, Transaction, postgres_sql
 
 SCHEMA_VERSION = 1
 
@@ -139,6 +140,8 @@ class PostgresStore:
         self.url = url
         self.save_pause = save_pause
         self.max_bytes = max_bytes
+        #: The same database as plain SQL, for the tables beside the models (``store/tables.py``).
+        self.tables = PostgresTables(self)
         try:
             conninfo = make_conninfo(url, connect_timeout=CONNECT_TIMEOUT_S)
         except psycopg.ProgrammingError as exc:
@@ -507,3 +510,42 @@ class PostgresStore:
         with self._tx() as cur:
             cur.execute("DELETE FROM models WHERE deleted_at IS NOT NULL AND deleted_at < %s", (cutoff,))
             return cur.rowcount
+
+
+class _PostgresTransaction:
+    """A :class:`~bondstudio.store.tables.Transaction` on one pooled connection's cursor."""
+
+    def __init__(self, cur: psycopg.Cursor[dict[str, Any]]):
+        self._cur = cur
+
+    def _run(self, sql: str, params: Any) -> psycopg.Cursor[dict[str, Any]]:
+        try:
+            self._cur.execute(postgres_sql(sql), tuple(params))  # pyright: ignore[reportArgumentType]
+        except pg_errors.UniqueViolation as exc:
+            raise Duplicate(f"already taken: {exc.diag.message_detail or exc}") from None
+        return self._cur
+
+    def execute(self, sql: str, params: Any = ()) -> int:
+        return self._run(sql, params).rowcount
+
+    def one(self, sql: str, params: Any = ()) -> dict[str, Any] | None:
+        cur = self._run(sql, params)
+        return cur.fetchone() if cur.description is not None else None
+
+    def all(self, sql: str, params: Any = ()) -> list[dict[str, Any]]:
+        cur = self._run(sql, params)
+        return cur.fetchall() if cur.description is not None else []
+
+
+class PostgresTables:
+    """The store's PostgreSQL database as plain SQL (see ``bondstudio.store.tables``)."""
+
+    dialect: Dialect = "postgresql"
+
+    def __init__(self, store: PostgresStore):
+        self._store = store
+
+    @contextmanager
+    def transaction(self) -> Iterator[Transaction]:
+        with self._store._tx() as cur:  # noqa: SLF001 (the store's own transaction and its errors)
+            yield _PostgresTransaction(cur)

@@ -37,6 +37,7 @@ from bondstudio.store.base import (
     encode_document,
     now_text,
 )
+from bondstudio.store.tables import Dialect, Duplicate, Transaction
 
 SCHEMA_VERSION = 1
 
@@ -100,6 +101,8 @@ class SQLiteStore:
             )
         conn.executescript(_SCHEMA)
         conn.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+        #: The same database as plain SQL, for the tables beside the models (``store/tables.py``).
+        self.tables = SQLiteTables(self)
 
     # -- connections ---------------------------------------------------------------------
 
@@ -388,3 +391,42 @@ def _rollback(conn: sqlite3.Connection) -> None:
 def _disk_full(exc: sqlite3.Error) -> bool:
     """Is this SQLite's "database or disk is full" (SQLITE_FULL, also when the WAL cannot grow)?"""
     return getattr(exc, "sqlite_errorcode", None) == sqlite3.SQLITE_FULL or "disk is full" in str(exc)
+
+
+class _SQLiteTransaction:
+    """A :class:`~bondstudio.store.tables.Transaction` on one SQLite connection."""
+
+    def __init__(self, conn: sqlite3.Connection):
+        self._conn = conn
+
+    def _run(self, sql: str, params: Any) -> sqlite3.Cursor:
+        try:
+            return self._conn.execute(sql, tuple(params))
+        except sqlite3.IntegrityError as exc:
+            if "UNIQUE" in str(exc) or "PRIMARY KEY" in str(exc):
+                raise Duplicate(f"already taken: {exc}") from None
+            raise
+
+    def execute(self, sql: str, params: Any = ()) -> int:
+        return self._run(sql, params).rowcount
+
+    def one(self, sql: str, params: Any = ()) -> dict[str, Any] | None:
+        row = self._run(sql, params).fetchone()
+        return dict(row) if row is not None else None
+
+    def all(self, sql: str, params: Any = ()) -> list[dict[str, Any]]:
+        return [dict(r) for r in self._run(sql, params).fetchall()]
+
+
+class SQLiteTables:
+    """The store's SQLite file as plain SQL (see ``bondstudio.store.tables``)."""
+
+    dialect: Dialect = "sqlite"
+
+    def __init__(self, store: SQLiteStore):
+        self._store = store
+
+    @contextmanager
+    def transaction(self) -> Iterator[Transaction]:
+        with self._store._write() as conn:  # noqa: SLF001 (the store's own transaction: BEGIN IMMEDIATE)
+            yield _SQLiteTransaction(conn)

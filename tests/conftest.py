@@ -1,4 +1,4 @@
-"""Fixtures of the store tests: ``store_url`` names a new empty store of each kind in turn, SQLite
+"""Fixtures shared by every test folder: ``store_url`` names a new empty store of each kind in turn, SQLite
 (a file in the test's folder) and PostgreSQL (a database of a server this test session starts
 from the system's binaries; see ``pg_cluster.py``)."""
 
