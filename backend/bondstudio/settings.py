@@ -14,6 +14,8 @@ variable                        meaning (default)
 ``BONDSTUDIO_MODELS``           folder of the model library (``<repo>/models``)
 ``BONDSTUDIO_FRONTEND``         built editor served at ``/`` (``<repo>/frontend/dist``)
 ``BONDSTUDIO_HOST``/``_PORT``   address ``bondstudio serve`` binds (``127.0.0.1``, ``8000``)
+``BONDSTUDIO_WORKERS``          server processes ``bondstudio serve`` starts, sharing the port
+                                (1; see ``bondstudio.services.workers``)
 ``BONDSTUDIO_ALLOWED_HOSTS``    host names the service answers to, comma separated; ``*`` for any
                                 (``127.0.0.1,localhost,::1``; see ``bondstudio.services.origins``)
 ``BONDSTUDIO_AUTH``             accounts and sign-in: ``on``, ``off`` or ``auto``: on when the
@@ -119,6 +121,8 @@ class Settings:
     database_url: str | None = None
     host: str = "127.0.0.1"
     port: int = 8000
+    #: Server processes (uvicorn workers) sharing the port: see ``bondstudio.services.workers``.
+    workers: int = 1
     #: Host names a request's Host header may name (DNS rebinding guard); "*" allows any.
     allowed_hosts: tuple[str, ...] = ("127.0.0.1", "localhost", "::1")
     #: Accounts and sign-in (``bondstudio.accounts``): ``on``, ``off``, or ``auto`` (on when
@@ -207,6 +211,7 @@ class Settings:
             "ALLOWED_HOSTS": ("allowed_hosts", _names),
             "AUTH": ("auth", _auth_mode),
             "PORT": ("port", int),
+            "WORKERS": ("workers", int),
             "MAX_ELEMENTS": ("max_elements", int),
             "MAX_BONDS": ("max_bonds", int),
             "MAX_DOCUMENT_BYTES": ("max_document_bytes", int),

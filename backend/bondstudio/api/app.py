@@ -24,6 +24,7 @@ from bondstudio.api import errors
 from bondstudio.api.deps import Services, ServicesDep
 from bondstudio.api.http import BodyLimit, HostGuard, SecurityHeaders, StrictJSONRoute
 from bondstudio.api.schemas import Health
+from bondstudio.api.workers import WorkerHeader
 from bondstudio.services.fitting import close_fits
 from bondstudio.settings import Settings
 from bondstudio.store import open_store
@@ -126,6 +127,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.add_middleware(BodyLimit, max_bytes=settings.max_document_bytes)
     app.add_middleware(HostGuard, allowed_hosts=settings.allowed_hosts)
     app.add_middleware(SecurityHeaders)  # outermost: the guards' refusals carry the headers too
+    if settings.workers > 1:  # which process answered (tests and benches of several workers)
+        app.add_middleware(WorkerHeader)
 
     @app.get("/api/health", response_model=Health, tags=["service"], summary="Is the service up?")
     async def health(

@@ -9,33 +9,74 @@ from pathlib import Path
 from bondstudio.settings import Settings
 
 
-def serve(host: str | None = None, port: int | None = None, data_dir: str | Path | None = None) -> None:
-    """Serve the whole app (API, editor, library) in this process with one uvicorn worker.
+def serve(
+    host: str | None = None, port: int | None = None, data_dir: str | Path | None = None, workers: int | None = None
+) -> None:
+    """Serve the whole app (API, editor, library) with ``workers`` uvicorn processes (default:
+    ``BONDSTUDIO_WORKERS``, 1) sharing one listening socket.
 
     Other settings (and ``host``, ``port`` when None) come from ``BONDSTUDIO_*`` environment
     variables (see ``bondstudio.settings``). A ``host`` that is one address is added to the
     allowed host names; ``0.0.0.0`` needs ``BONDSTUDIO_ALLOWED_HOSTS`` (a notice says so).
-    One worker on purpose: the 3D viewer runs its own server thread per process.
+    With several workers, what each process holds and how the others reach it is written in
+    ``bondstudio.services.workers``.
     """
     import uvicorn
 
-    from bondstudio.api.app import create_app
-
-    settings = Settings.from_env(host=host, port=port, data_dir=Path(data_dir) if data_dir else None)
+    settings = Settings.from_env(
+        host=host, port=port, data_dir=Path(data_dir).resolve() if data_dir else None, workers=workers
+    )
+    if settings.workers < 1:
+        raise SystemExit(f"--workers {settings.workers}: give at least 1")
     settings = settings.with_(allowed_hosts=served_hosts(settings))
-    app = create_app(settings)
     host, port = settings.host, settings.port
     print(f"BondStudio at http://{_shown(host)}:{port}  (data: {Path(settings.data_dir).resolve()})", flush=True)
     print(hosts_notice(settings, os.environ), flush=True)
-    uvicorn.run(
-        app,
-        host=host,
-        port=port,
-        workers=1,
-        log_level=os.environ.get("BONDSTUDIO_LOG_LEVEL", "info"),
-        ws_per_message_deflate=settings.ws_compression,
-        timeout_graceful_shutdown=5,
-    )
+    options: dict = {
+        "host": host,
+        "port": port,
+        "log_level": os.environ.get("BONDSTUDIO_LOG_LEVEL", "info"),
+        "ws_per_message_deflate": settings.ws_compression,
+        "timeout_graceful_shutdown": 5,
+    }
+    if settings.workers == 1:
+        from bondstudio.api.app import create_app
+
+        uvicorn.run(create_app(settings), workers=1, **options)
+        return
+    # uvicorn starts each worker as a new interpreter (spawn) that builds its own app from the
+    # environment: hand it the settings this command decided.
+    os.environ.update(worker_environment(settings))
+    prepare_store(settings)
+    print(f"{settings.workers} worker processes", flush=True)
+    uvicorn.run("bondstudio.api.server:worker_app", factory=True, workers=settings.workers, **options)
+
+
+def worker_environment(settings: Settings) -> dict[str, str]:
+    """The variables a worker process reads its settings from: what ``serve`` was told on the
+    command line (host, port, data folder, workers) and the host names it decided to answer."""
+    return {
+        "BONDSTUDIO_HOST": settings.host,
+        "BONDSTUDIO_PORT": str(settings.port),
+        "BONDSTUDIO_DATA": str(Path(settings.data_dir).resolve()),
+        "BONDSTUDIO_ALLOWED_HOSTS": ",".join(settings.allowed_hosts),
+        "BONDSTUDIO_WORKERS": str(settings.workers),
+    }
+
+
+def prepare_store(settings: Settings) -> None:
+    """Create or migrate the store once, before the workers start (each opens it again; that
+    is safe at once too, but one process doing it first keeps their start-up quick)."""
+    from bondstudio.store import open_store
+
+    open_store(settings.store_url, max_bytes=settings.max_store_bytes).close()
+
+
+def worker_app():
+    """One worker's app, for uvicorn's ``factory=True``: the settings from the environment."""
+    from bondstudio.api.app import create_app
+
+    return create_app(Settings.from_env())
 
 
 #: Bind addresses that mean "every interface": the names it is reached by are not known here.
@@ -77,8 +118,9 @@ def main() -> None:  # ``python -m bondstudio.api.server``, usable before the CL
     p.add_argument("--host", default=os.environ.get("BONDSTUDIO_HOST", "127.0.0.1"))
     p.add_argument("--port", type=int, default=int(os.environ.get("BONDSTUDIO_PORT", "8000")))
     p.add_argument("--data", default=None)
+    p.add_argument("--workers", type=int, default=None)
     a = p.parse_args()
-    serve(a.host, a.port, a.data)
+    serve(a.host, a.port, a.data, a.workers)
 
 
 if __name__ == "__main__":

@@ -187,7 +187,7 @@ def cmd_schema(args: argparse.Namespace) -> int:
 def cmd_serve(args: argparse.Namespace) -> int:
     from bondstudio.api.server import serve
 
-    serve(host=args.host, port=args.port, data_dir=args.data)
+    serve(host=args.host, port=args.port, data_dir=args.data, workers=args.workers)
     return 0
 
 
@@ -204,6 +204,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     serve.add_argument("--port", type=int, default=None, help="port (default: BONDSTUDIO_PORT or 8000)")
     serve.add_argument("--data", default=None, help="folder for the database (default: BONDSTUDIO_DATA or ./data)")
+    serve.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="server processes sharing the port (default: BONDSTUDIO_WORKERS or 1)",
+    )
     serve.set_defaults(func=cmd_serve)
 
     schema = sub.add_parser("schema", help="print the JSON Schema of the model document")
