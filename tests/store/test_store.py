@@ -19,6 +19,7 @@ from bondstudio.store import (
     open_store,
     path_from_url,
 )
+from bondstudio.store.sqlite import SCHEMA_VERSION as SQLITE_SCHEMA_VERSION
 
 
 def doc(name: str = "m", k: float = 1.0) -> dict:
@@ -339,7 +340,7 @@ def test_sqlite_file_is_created_in_wal_mode(sqlite_store):
     assert sqlite_store.path.exists()
     conn = sqlite3.connect(sqlite_store.path)
     assert conn.execute("PRAGMA journal_mode").fetchone()[0] == "wal"
-    assert conn.execute("PRAGMA user_version").fetchone()[0] == 1
+    assert conn.execute("PRAGMA user_version").fetchone()[0] == SQLITE_SCHEMA_VERSION
     conn.close()
 
 

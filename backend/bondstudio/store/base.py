@@ -78,6 +78,15 @@ def encode_document(document: dict[str, Any]) -> tuple[str, int, str]:
     return text, len(raw), hashlib.sha256(raw).hexdigest()
 
 
+def owner_filter(deleted: bool, owner: str | None, unowned: bool) -> tuple[str, tuple[str, ...]]:
+    """The ``WHERE`` of a listing (``?`` placeholders) and its parameters: the trash or not, and
+    with ``owner`` only that account's models (``unowned``: and those of no one); None: all."""
+    where = "deleted_at IS NOT NULL" if deleted else "deleted_at IS NULL"
+    if owner is None:
+        return where, ()
+    return where + (" AND (owner_id = ? OR owner_id IS NULL)" if unowned else " AND owner_id = ?"), (owner,)
+
+
 #: The largest revision number a store holds (a 64-bit signed integer in SQLite and PostgreSQL);
 #: a bigger one cannot name a stored revision.
 MAX_REVISION = 2**63 - 1
@@ -93,6 +102,8 @@ class SavedModel:
     updated_at: str
     revision: int  # number of the latest revision (the first is 1)
     deleted_at: str | None = None
+    #: The account that created it (``User.id``); None for a model saved with accounts off.
+    owner_id: str | None = None
 
 
 @dataclass(frozen=True)
@@ -138,7 +149,9 @@ class Tables(Protocol):
 class ModelStore(Protocol):
     """What the API needs of a store: SQLite (``store/sqlite.py``) or PostgreSQL (``store/postgres.py``)."""
 
-    def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]: ...
+    def create(
+        self, name: str, document: dict[str, Any], message: str = "", *, owner: str | None = None
+    ) -> tuple[SavedModel, Revision]: ...
 
     def save(
         self,
@@ -152,9 +165,17 @@ class ModelStore(Protocol):
 
     def get(self, model_id: str, *, include_deleted: bool = False) -> SavedModel: ...
 
-    def list(self, *, deleted: bool = False, limit: int | None = None, offset: int = 0) -> list[SavedModel]: ...
+    def list(
+        self,
+        *,
+        deleted: bool = False,
+        limit: int | None = None,
+        offset: int = 0,
+        owner: str | None = None,
+        unowned: bool = False,
+    ) -> list[SavedModel]: ...
 
-    def count(self, *, deleted: bool = False) -> int: ...
+    def count(self, *, deleted: bool = False, owner: str | None = None, unowned: bool = False) -> int: ...
 
     def revisions(self, model_id: str) -> list[Revision]: ...
 

@@ -26,6 +26,7 @@ import secrets
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import replace
 from datetime import UTC, datetime, timedelta
 from typing import Any, LiteralString
 from urllib.parse import urlsplit, urlunsplit
@@ -48,10 +49,11 @@ from bondstudio.store.base import (
     Unavailable,
     encode_document,
     now_text,
+    owner_filter,
 )
 from bondstudio.store.tables import Dialect, Duplicate, Transaction, postgres_sql
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 #: Each migration takes the schema from its index to the next version (idempotent statements).
 #: Text columns that are sorted or compared (ids, times) use the "C" collation: byte order,
@@ -79,6 +81,11 @@ MIGRATIONS: tuple[LiteralString, ...] = (
     );
     CREATE INDEX IF NOT EXISTS models_updated ON models(updated_at);
     CREATE INDEX IF NOT EXISTS revisions_size ON revisions(size);
+    """,
+    # 2: each model's owner (the account that created it; NULL when saved with accounts off).
+    """
+    ALTER TABLE models ADD COLUMN IF NOT EXISTS owner_id TEXT COLLATE "C";
+    CREATE INDEX IF NOT EXISTS models_owner ON models(owner_id, updated_at);
     """,
 )
 
@@ -118,6 +125,11 @@ def _unavailable(url: str) -> Unavailable:
         field="database_url",
         hint="try again shortly; if it lasts, ask whoever runs the server to check the database",
     )
+
+
+def _no_nul(text: str | None) -> str | None:
+    """PostgreSQL's text holds no NUL character (and no account id has one)."""
+    return None if text is None else text.replace("\x00", "\ufffd")
 
 
 def _configure(conn: psycopg.Connection) -> None:
@@ -248,6 +260,7 @@ class PostgresStore:
             updated_at=row["updated_at"],
             revision=int(row["head"]),
             deleted_at=row["deleted_at"],
+            owner_id=row["owner_id"],
         )
 
     @staticmethod
@@ -290,22 +303,31 @@ class PostgresStore:
         with self._tx() as cur:
             return self._get(cur, model_id, include_deleted)
 
-    def list(self, *, deleted: bool = False, limit: int | None = None, offset: int = 0) -> list[SavedModel]:
+    def list(
+        self,
+        *,
+        deleted: bool = False,
+        limit: int | None = None,
+        offset: int = 0,
+        owner: str | None = None,
+        unowned: bool = False,
+    ) -> list[SavedModel]:
         """Saved models, latest change first: those not deleted, or (``deleted``) the trash;
-        ``limit`` of them (None: all) after skipping ``offset``."""
-        where = "deleted_at IS NOT NULL" if deleted else "deleted_at IS NULL"
+        ``limit`` of them (None: all) after skipping ``offset``; ``owner`` and ``unowned`` as
+        for ``SQLiteStore.list``."""
+        where, params = owner_filter(deleted, _no_nul(owner), unowned)
         with self._tx() as cur:
             cur.execute(
-                f"SELECT * FROM models WHERE {where} ORDER BY updated_at DESC, id LIMIT %s OFFSET %s",
-                (limit, offset),
+                postgres_sql(f"SELECT * FROM models WHERE {where} ORDER BY updated_at DESC, id LIMIT ? OFFSET ?"),  # pyright: ignore[reportArgumentType]
+                (*params, limit, offset),
             )
             return [self._model(r) for r in cur.fetchall()]
 
-    def count(self, *, deleted: bool = False) -> int:
+    def count(self, *, deleted: bool = False, owner: str | None = None, unowned: bool = False) -> int:
         """How many models :meth:`list` lists in all."""
-        where = "deleted_at IS NOT NULL" if deleted else "deleted_at IS NULL"
+        where, params = owner_filter(deleted, _no_nul(owner), unowned)
         with self._tx() as cur:
-            cur.execute(f"SELECT count(*) AS n FROM models WHERE {where}")
+            cur.execute(postgres_sql(f"SELECT count(*) AS n FROM models WHERE {where}"), params)  # pyright: ignore[reportArgumentType]
             row = cur.fetchone()
             return int(row["n"]) if row else 0
 
@@ -432,24 +454,26 @@ class PostgresStore:
                 "BONDSTUDIO_TRASH_DAYS), or ask whoever runs the server to raise the quota",
             )
 
-    def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]:
-        """Save a new model; its first revision is 1."""
+    def create(
+        self, name: str, document: dict[str, Any], message: str = "", *, owner: str | None = None
+    ) -> tuple[SavedModel, Revision]:
+        """Save a new model, owned by account ``owner`` (None: no one's); its first revision is 1."""
         at = now_text()
         with self._tx() as cur:
             model_id = ""
             for _ in range(5):
                 model_id = secrets.token_hex(8)
                 cur.execute(
-                    "INSERT INTO models (id, name, created_at, updated_at, head) VALUES (%s, %s, %s, %s, 1)"
+                    "INSERT INTO models (id, name, created_at, updated_at, head, owner_id) VALUES (%s, %s, %s, %s, 1, %s)"
                     " ON CONFLICT (id) DO NOTHING",
-                    (model_id, name.encode(), at, at),
+                    (model_id, name.encode(), at, at, _no_nul(owner)),
                 )
                 if cur.rowcount == 1:
                     break
             else:  # pragma: no cover - five 64-bit collisions in a row
                 raise StoreError("could not choose a new model id", field="model")
             rev = self._insert_revision(cur, model_id, 1, document, message, at)
-        return SavedModel(model_id, name, at, at, 1), rev
+        return SavedModel(model_id, name, at, at, 1, owner_id=owner), rev
 
     def save(
         self,
@@ -480,14 +504,14 @@ class PostgresStore:
                 "UPDATE models SET head = %s, updated_at = %s, name = %s WHERE id = %s",
                 (number, at, new_name.encode(), model_id),
             )
-        return SavedModel(model_id, new_name, model.created_at, at, number), rev
+        return replace(model, name=new_name, updated_at=at, revision=number), rev
 
     def rename(self, model_id: str, name: str) -> SavedModel:
         """Give a model a new name. No revision is added (see ``SQLiteStore.rename``)."""
         with self._tx() as cur:
             model = self._get(cur, model_id, include_deleted=False, lock=True)
             cur.execute("UPDATE models SET name = %s WHERE id = %s", (name.encode(), model_id))
-        return SavedModel(model.id, name, model.created_at, model.updated_at, model.revision)
+        return replace(model, name=name)
 
     def delete(self, model_id: str) -> SavedModel:
         """Move a model to the trash (its revisions stay until the trash is purged)."""
@@ -495,14 +519,14 @@ class PostgresStore:
         with self._tx() as cur:
             model = self._get(cur, model_id, include_deleted=False, lock=True)
             cur.execute("UPDATE models SET deleted_at = %s WHERE id = %s", (at, model_id))
-        return SavedModel(model.id, model.name, model.created_at, model.updated_at, model.revision, at)
+        return replace(model, deleted_at=at)
 
     def restore(self, model_id: str) -> SavedModel:
         """Take a model out of the trash."""
         with self._tx() as cur:
             model = self._get(cur, model_id, include_deleted=True, lock=True)
             cur.execute("UPDATE models SET deleted_at = NULL WHERE id = %s", (model_id,))
-        return SavedModel(model.id, model.name, model.created_at, model.updated_at, model.revision)
+        return replace(model, deleted_at=None)
 
     def purge_trash(self, older_than_days: float) -> int:
         """Remove for good the models deleted more than ``older_than_days`` ago; how many."""

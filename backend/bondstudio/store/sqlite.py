@@ -21,6 +21,7 @@ import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import replace
 from datetime import UTC, datetime, timedelta
 from pathlib import Path
 from typing import Any
@@ -36,10 +37,11 @@ from bondstudio.store.base import (
     StoreFull,
     encode_document,
     now_text,
+    owner_filter,
 )
 from bondstudio.store.tables import Dialect, Duplicate, Transaction
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS models (
@@ -63,6 +65,17 @@ CREATE TABLE IF NOT EXISTS revisions (
 CREATE INDEX IF NOT EXISTS models_updated ON models(updated_at);
 CREATE INDEX IF NOT EXISTS revisions_size ON revisions(size);
 """
+
+#: Each step takes the file from its index + 1 to the next version (``PRAGMA user_version``);
+#: a new file gets :data:`_SCHEMA` (version 1's tables) and then every step.
+#: 2: each model's owner (``owner_id``, the account that created it; NULL when saved with
+#: accounts off), indexed for a user's listing.
+_STEPS: tuple[tuple[str, ...], ...] = (
+    (
+        "ALTER TABLE models ADD COLUMN owner_id TEXT",
+        "CREATE INDEX IF NOT EXISTS models_owner ON models(owner_id, updated_at)",
+    ),
+)
 
 
 def path_from_url(url: str) -> Path:
@@ -92,17 +105,32 @@ class SQLiteStore:
         self._local = threading.local()
         self._all: list[sqlite3.Connection] = []
         self._lock = threading.Lock()
-        conn = self._conn()
-        version = conn.execute("PRAGMA user_version").fetchone()[0]
-        if version > SCHEMA_VERSION:
-            raise StoreError(
-                f"{self.path}: database schema {version} is newer than this program ({SCHEMA_VERSION})",
-                hint="upgrade BondStudio, or point BONDSTUDIO_DATA at another folder",
-            )
-        conn.executescript(_SCHEMA)
-        conn.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+        self._migrate(self._conn())
         #: The same database as plain SQL, for the tables beside the models (``store/tables.py``).
         self.tables = SQLiteTables(self)
+
+    def _migrate(self, conn: sqlite3.Connection) -> None:
+        """Create the tables, or bring an older file's up to :data:`SCHEMA_VERSION` in place, in
+        one transaction (two processes opening one file at once take turns)."""
+        conn.execute("BEGIN IMMEDIATE")
+        try:
+            version = conn.execute("PRAGMA user_version").fetchone()[0]
+            if version > SCHEMA_VERSION:
+                raise StoreError(
+                    f"{self.path}: database schema {version} is newer than this program ({SCHEMA_VERSION})",
+                    hint="upgrade BondStudio, or point BONDSTUDIO_DATA at another folder",
+                )
+            for statement in _SCHEMA.split(";"):  # (executescript would commit the transaction)
+                if statement.strip():
+                    conn.execute(statement)
+            for step in _STEPS[max(version, 1) - 1 :]:
+                for statement in step:
+                    conn.execute(statement)
+            conn.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+            conn.execute("COMMIT")
+        except BaseException:
+            _rollback(conn)
+            raise
 
     # -- connections ---------------------------------------------------------------------
 
@@ -163,6 +191,7 @@ class SQLiteStore:
             updated_at=row["updated_at"],
             revision=row["head"],
             deleted_at=row["deleted_at"],
+            owner_id=row["owner_id"],
         )
 
     @staticmethod
@@ -196,20 +225,29 @@ class SQLiteStore:
         """The saved model ``model_id``; raises NotFound, or Deleted when it is in the trash."""
         return self._get(self._conn(), model_id, include_deleted)
 
-    def list(self, *, deleted: bool = False, limit: int | None = None, offset: int = 0) -> list[SavedModel]:
+    def list(
+        self,
+        *,
+        deleted: bool = False,
+        limit: int | None = None,
+        offset: int = 0,
+        owner: str | None = None,
+        unowned: bool = False,
+    ) -> list[SavedModel]:
         """Saved models, latest change first: those not deleted, or (``deleted``) the trash;
-        ``limit`` of them (None: all) after skipping ``offset``."""
-        where = "deleted_at IS NOT NULL" if deleted else "deleted_at IS NULL"
+        ``limit`` of them (None: all) after skipping ``offset``. With ``owner``, only that
+        account's (and, ``unowned``, those with no owner too); None: everyone's."""
+        where, params = owner_filter(deleted, owner, unowned)
         rows = self._conn().execute(
             f"SELECT * FROM models WHERE {where} ORDER BY updated_at DESC, id LIMIT ? OFFSET ?",
-            (-1 if limit is None else limit, offset),
+            (*params, -1 if limit is None else limit, offset),
         )
         return [self._model(r) for r in rows]
 
-    def count(self, *, deleted: bool = False) -> int:
+    def count(self, *, deleted: bool = False, owner: str | None = None, unowned: bool = False) -> int:
         """How many models :meth:`list` lists in all."""
-        where = "deleted_at IS NOT NULL" if deleted else "deleted_at IS NULL"
-        return self._conn().execute(f"SELECT count(*) FROM models WHERE {where}").fetchone()[0]
+        where, params = owner_filter(deleted, owner, unowned)
+        return self._conn().execute(f"SELECT count(*) FROM models WHERE {where}", params).fetchone()[0]
 
     def revisions(self, model_id: str) -> list[Revision]:
         """Every revision of a model, oldest first, without documents."""
@@ -304,8 +342,11 @@ class SQLiteStore:
                 "BONDSTUDIO_TRASH_DAYS), or ask whoever runs the server to raise the quota",
             )
 
-    def create(self, name: str, document: dict[str, Any], message: str = "") -> tuple[SavedModel, Revision]:
-        """Save a new model; its first revision is 1."""
+    def create(
+        self, name: str, document: dict[str, Any], message: str = "", *, owner: str | None = None
+    ) -> tuple[SavedModel, Revision]:
+        """Save a new model, owned by account ``owner`` (None: no one's, accounts off); its
+        first revision is 1."""
         at = now_text()
         with self._write() as db:
             for _ in range(5):
@@ -313,11 +354,11 @@ class SQLiteStore:
                 if db.execute("SELECT 1 FROM models WHERE id = ?", (model_id,)).fetchone() is None:
                     break
             db.execute(
-                "INSERT INTO models (id, name, created_at, updated_at, head) VALUES (?, ?, ?, ?, 1)",
-                (model_id, name, at, at),
+                "INSERT INTO models (id, name, created_at, updated_at, head, owner_id) VALUES (?, ?, ?, ?, 1, ?)",
+                (model_id, name, at, at, owner),
             )
             rev = self._insert_revision(db, model_id, 1, document, message, at)
-        return SavedModel(model_id, name, at, at, 1), rev
+        return SavedModel(model_id, name, at, at, 1, owner_id=owner), rev
 
     def save(
         self,
@@ -348,7 +389,7 @@ class SQLiteStore:
                 "UPDATE models SET head = ?, updated_at = ?, name = ? WHERE id = ?",
                 (number, at, new_name, model_id),
             )
-        return SavedModel(model_id, new_name, model.created_at, at, number), rev
+        return replace(model, name=new_name, updated_at=at, revision=number), rev
 
     def rename(self, model_id: str, name: str) -> SavedModel:
         """Give a model a new name. No revision is added: the name is the model's, not a
@@ -356,7 +397,7 @@ class SQLiteStore:
         with self._write() as db:
             model = self._get(db, model_id, include_deleted=False)
             db.execute("UPDATE models SET name = ? WHERE id = ?", (name, model_id))
-        return SavedModel(model.id, name, model.created_at, model.updated_at, model.revision)
+        return replace(model, name=name)
 
     def delete(self, model_id: str) -> SavedModel:
         """Move a model to the trash (its revisions stay until the trash is purged)."""
@@ -364,14 +405,14 @@ class SQLiteStore:
         with self._write() as db:
             model = self._get(db, model_id, include_deleted=False)
             db.execute("UPDATE models SET deleted_at = ? WHERE id = ?", (at, model_id))
-        return SavedModel(model.id, model.name, model.created_at, model.updated_at, model.revision, at)
+        return replace(model, deleted_at=at)
 
     def restore(self, model_id: str) -> SavedModel:
         """Take a model out of the trash."""
         with self._write() as db:
             model = self._get(db, model_id, include_deleted=True)
             db.execute("UPDATE models SET deleted_at = NULL WHERE id = ?", (model_id,))
-        return SavedModel(model.id, model.name, model.created_at, model.updated_at, model.revision)
+        return replace(model, deleted_at=None)
 
     def purge_trash(self, older_than_days: float) -> int:
         """Remove for good the models deleted more than ``older_than_days`` ago; how many."""
