@@ -8,6 +8,7 @@ import gc
 import sys
 import threading
 import tracemalloc
+import weakref
 
 import pytest
 
@@ -196,6 +197,39 @@ def test_analyses_on_many_threads_agree_and_give_the_collector_back():
     assert off_inside and all(off_inside)
     assert gc.isenabled() and collector.paused_blocks() == 0
     assert len(engine._CACHE) == 5  # one per distinct topology
+
+
+def test_what_a_paused_block_made_is_old_afterwards_and_not_walked():
+    """The objects made in the block go to the oldest generation when the collector comes back
+    (a young one would be walked whole at the next allocation), and still are collected there."""
+    gc.collect()
+    with collector.collector_paused():
+        made = [[i] for i in range(1000)]
+        ring = _Ring()
+        ring.me = ring  # (a cycle: garbage only a collection can free)
+        assert gc.get_count()[0] >= 1000
+    assert gc.get_count()[0] < 50 and gc.get_freeze_count() == 0
+    oldest = {id(o) for o in gc.get_objects(generation=2)}
+    assert id(made) in oldest and all(id(m) in oldest for m in made[::97]) and id(ring) in oldest
+    gone = weakref.ref(ring)
+    del ring
+    gc.collect()
+    assert gone() is None
+
+
+class _Ring:
+    me: object = None
+
+
+def test_a_pause_leaves_the_objects_the_process_froze_frozen():
+    gc.freeze()
+    try:
+        frozen = gc.get_freeze_count()
+        with collector.collector_paused():
+            made = [[i] for i in range(100)]
+        assert gc.get_freeze_count() == frozen and made
+    finally:
+        gc.unfreeze()
 
 
 def test_nested_and_interleaved_pauses_restore_the_first_state():

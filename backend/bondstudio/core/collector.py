@@ -11,6 +11,14 @@ what it was before. The collector is one per process and analyses run on several
 once (the API's heavy-work pool), so the pauses are counted: the first block to enter turns it
 off, the last to leave restores the state the first one found, and a thread in the middle of
 an analysis never sees it turned back on under it. A block that raises restores it too.
+
+Turned back on, the collector would find everything the analysis made in its youngest
+generation and walk it all at its next allocation: 0.14-0.18 s after a 10,000-bond chain, 12% of
+the analysis, to learn that nothing is garbage. So the last block out first moves the young
+generations into the oldest one unwalked (``gc.freeze()`` then ``gc.unfreeze()``: two list
+splices), where the analysis, long-lived in the cache, is walked only by the rare full
+collections, as any old object is. This is skipped when the process has frozen objects of its
+own (a server that froze its imports before forking), which ``unfreeze`` would thaw.
 """
 
 from __future__ import annotations
@@ -41,6 +49,9 @@ def collector_paused() -> Iterator[None]:
         with _lock:
             _depth -= 1
             if _depth == 0 and _was_enabled:
+                if gc.get_freeze_count() == 0:
+                    gc.freeze()  # (every tracked object out of the young generations...)
+                    gc.unfreeze()  # (...and into the oldest, none of them walked)
                 gc.enable()
 
 
