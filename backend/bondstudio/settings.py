@@ -20,6 +20,17 @@ variable                        meaning (default)
                                 (``127.0.0.1,localhost,::1``; see ``bondstudio.services.origins``)
 ``BONDSTUDIO_AUTH``             accounts and sign-in: ``on``, ``off`` or ``auto``: on when the
                                 service binds an address other than loopback (``auto``)
+``BONDSTUDIO_SECURE_COOKIES``   send the session cookies with ``Secure`` always (``1`` behind
+                                a TLS proxy); else only on a request that came over https (0)
+``BONDSTUDIO_TRUST_PROXY``      ``1``: a reverse proxy in front sets ``X-Forwarded-Proto`` and
+                                ``X-Forwarded-For``, which then say https and the client's
+                                address (its last entry); never trusted otherwise (0)
+``BONDSTUDIO_SESSION_IDLE_HOURS``  hours a session may go unused before it ends (12)
+``BONDSTUDIO_SESSION_DAYS``     days a session lasts at most, used or not (14)
+``BONDSTUDIO_LOGINS_PER_MINUTE``  sign-in attempts per e-mail per minute, in bursts of as many;
+                                more get 429 ``too-many-logins`` (10)
+``BONDSTUDIO_CLIENT_LOGINS_PER_MINUTE``  sign-in attempts per client address per minute (60:
+                                a class behind one NAT signing in at once)
 ``BONDSTUDIO_MAX_ELEMENTS``     elements in one model (5000)
 ``BONDSTUDIO_MAX_BONDS``        bonds in one model (10000)
 ``BONDSTUDIO_MAX_DOCUMENT_BYTES``  bytes of one request body or saved document (5 MB)
@@ -128,6 +139,17 @@ class Settings:
     #: Accounts and sign-in (``bondstudio.accounts``): ``on``, ``off``, or ``auto`` (on when
     #: ``host`` is not a loopback address, so ``make run`` on 127.0.0.1 stays login-free).
     auth: str = "auto"
+    #: Session cookies always ``Secure`` (a TLS proxy in front), and whether that proxy's
+    #: ``X-Forwarded-Proto``/``-For`` are believed (``bondstudio.api.auth_guard``).
+    secure_cookies: bool = False
+    trust_proxy: bool = False
+    #: A session ends after this long unused, and this long after sign-in in any case.
+    session_idle_hours: float = 12.0
+    session_days: float = 14.0
+    #: Sign-in attempts per minute per e-mail and per client address (each Argon2 check costs
+    #: 64 MiB and about 0.1 s of a core: unbounded, a loop of wrong passwords is a slow DoS).
+    logins_per_minute: int = 10
+    client_logins_per_minute: int = 60
 
     max_elements: int = 5_000
     max_bonds: int = 10_000
@@ -210,6 +232,12 @@ class Settings:
             "HOST": ("host", str),
             "ALLOWED_HOSTS": ("allowed_hosts", _names),
             "AUTH": ("auth", _auth_mode),
+            "SECURE_COOKIES": ("secure_cookies", _flag),
+            "TRUST_PROXY": ("trust_proxy", _flag),
+            "SESSION_IDLE_HOURS": ("session_idle_hours", float),
+            "SESSION_DAYS": ("session_days", float),
+            "LOGINS_PER_MINUTE": ("logins_per_minute", int),
+            "CLIENT_LOGINS_PER_MINUTE": ("client_logins_per_minute", int),
             "PORT": ("port", int),
             "WORKERS": ("workers", int),
             "MAX_ELEMENTS": ("max_elements", int),

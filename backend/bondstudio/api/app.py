@@ -14,14 +14,15 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
 
-from fastapi import FastAPI, Query
+from fastapi import Depends, FastAPI, Query
 from fastapi.responses import HTMLResponse
 from fastapi.routing import APIRoute
 from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
+from bondstudio.accounts.users import migrate_accounts
 from bondstudio.api import errors
-from bondstudio.api.deps import Services, ServicesDep
+from bondstudio.api.deps import Services, ServicesDep, get_user
 from bondstudio.api.http import BodyLimit, HostGuard, SecurityHeaders, StrictJSONRoute
 from bondstudio.api.schemas import Health
 from bondstudio.api.workers import WorkerHeader
@@ -59,10 +60,11 @@ def _routers() -> list:
         sensitivity,
         simulate,
         study,
+        users,
         viewer,
     )
 
-    return [
+    return [  # each behind the sign-in gate (see create_app)
         elements.router,
         library.router,
         analyze.router,
@@ -80,13 +82,23 @@ def _routers() -> list:
         runs.router,
         datasets.router,
         fits.router,
+        users.router,
     ]
+
+
+def _open_routers() -> list:
+    """Routers outside the sign-in gate: each of their routes that needs a user asks for one
+    (``CurrentUserDep``)."""
+    from bondstudio.api.routers import auth
+
+    return [auth.router]
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
     """A new app serving ``settings`` (default: from the environment)."""
     settings = settings or Settings.from_env()
     store = open_store(settings.store_url, save_pause=settings.save_pause, max_bytes=settings.max_store_bytes)
+    migrate_accounts(store.tables)  # users and sessions (bondstudio.accounts.users)
     services = Services(settings=settings, store=store, library=ModelLibrary(settings.models_dir))
 
     @asynccontextmanager
@@ -145,7 +157,14 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             store_state = services.store.check() if started == "ok" else started
         return Health(ok=True, version=bondstudio_version(), store=store_state, library=len(services.library.list()))
 
+    # The sign-in gate: with accounts on (BONDSTUDIO_AUTH) every route and socket of these
+    # routers needs a signed-in user (401 not-signed-in; a socket is closed with 1008), and a
+    # POST/PUT/PATCH/DELETE the session's CSRF token (403 csrf): see api/auth_guard.py.
+    # /api/health and the open routers' routes are reachable by anyone.
+    gate = [Depends(get_user)]
     for router in _routers():
+        app.include_router(router, dependencies=gate)
+    for router in _open_routers():
         app.include_router(router)
 
     frontend = Path(settings.frontend_dir)

@@ -9,9 +9,12 @@ from __future__ import annotations
 from typing import Annotated
 
 from fastapi import Depends
+from starlette.concurrency import run_in_threadpool
 from starlette.requests import HTTPConnection
 
 from bondstudio.accounts.identity import LOCAL, User
+from bondstudio.accounts.sessions import Session
+from bondstudio.api.auth_guard import client_address, current_session, signed_in_session
 from bondstudio.services.container import Services
 from bondstudio.services.jobs import StudyManager
 from bondstudio.services.problems import ApiError, Problem
@@ -63,17 +66,24 @@ def get_viewer(conn: HTTPConnection, headers: dict[str, str] | None = None) -> V
 
 async def get_user(conn: HTTPConnection) -> User:
     """Who is asking: :data:`~bondstudio.accounts.identity.LOCAL` when accounts are off
-    (``BONDSTUDIO_AUTH``), else the user signed in on this request's session; 401
-    ``not-signed-in`` when nobody is."""
+    (``BONDSTUDIO_AUTH``), else the user signed in on this request's session (a
+    state-changing request must echo the session's CSRF token: 403 ``csrf``); 401
+    ``not-signed-in`` when nobody is (a socket: closed with 1008). See ``api/auth_guard.py``.
+    The store lookup runs on the thread pool, never on the event loop; with accounts off
+    nothing is looked up."""
     services: Services = conn.app.state.services
     if not services.settings.auth_enabled:
         return LOCAL
-    raise ApiError(401, [Problem(code="not-signed-in", message="sign in first", hint="POST /api/auth/login")])
+    session = await run_in_threadpool(signed_in_session, conn)
+    return session.user
 
 
-def client_address(conn: HTTPConnection) -> str:
-    """The address a request came from (a proxy in front makes every client one address)."""
-    return conn.client.host if conn.client else "unknown"
+async def get_session(conn: HTTPConnection) -> Session | None:
+    """The request's live session (None with accounts off or nobody signed in); no CSRF check:
+    for routes that say who is signed in without changing anything."""
+    if not conn.app.state.services.settings.auth_enabled:
+        return None
+    return await run_in_threadpool(current_session, conn)
 
 
 def allow_save(conn: HTTPConnection) -> None:
@@ -89,3 +99,5 @@ StudiesDep = Annotated[StudyManager, Depends(get_studies)]
 ViewerDep = Annotated[Viewer, Depends(get_viewer)]
 #: The user asking (``LOCAL`` with accounts off); 401 when accounts are on and nobody signed in.
 CurrentUserDep = Annotated[User, Depends(get_user)]
+#: The request's live session, unchecked (None with accounts off or when nobody is signed in).
+SessionDep = Annotated[Session | None, Depends(get_session)]

@@ -36,6 +36,9 @@ class Services:
     simulation_slots: threading.BoundedSemaphore = field(init=False)
     #: Saves per client address (``BONDSTUDIO_SAVES_PER_MINUTE``).
     save_rate: ClientRate = field(init=False)
+    #: Sign-in attempts per e-mail and per client address (``BONDSTUDIO_LOGINS_PER_MINUTE``).
+    login_rate_email: ClientRate = field(init=False)
+    login_rate_client: ClientRate = field(init=False)
     #: ``/viser`` sockets per client address and in all.
     viewer_sockets: SocketCap = field(init=False)
     #: The 3D view (viser), while the app runs; None when it is off (``BONDSTUDIO_VIEWER=0``).
@@ -51,6 +54,19 @@ class Services:
         s = self.settings
         self.simulation_slots = threading.BoundedSemaphore(s.max_simulations)
         self.save_rate = ClientRate(s.saves_per_minute, "saves", "BONDSTUDIO_SAVES_PER_MINUTE")
+        self.login_rate_email = ClientRate(
+            s.logins_per_minute,
+            "sign-in attempts",
+            "BONDSTUDIO_LOGINS_PER_MINUTE",
+            code="too-many-logins",
+            source="for this e-mail",
+        )
+        self.login_rate_client = ClientRate(
+            s.client_logins_per_minute,
+            "sign-in attempts",
+            "BONDSTUDIO_CLIENT_LOGINS_PER_MINUTE",
+            code="too-many-logins",
+        )
         self.viewer_sockets = SocketCap(s.max_viewer_sockets_per_client, s.max_viewer_sockets_total)
         configure_cache(s.analysis_cache_mb)  # (the engine's caches are the process's)
 

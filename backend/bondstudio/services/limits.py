@@ -1,4 +1,5 @@
-"""Per-client limits: a token bucket per client address, for saves (``BONDSTUDIO_SAVES_PER_MINUTE``).
+"""Per-client limits: a token bucket per client address, for saves (``BONDSTUDIO_SAVES_PER_MINUTE``)
+and sign-in attempts (per address and per e-mail: ``BONDSTUDIO_LOGINS_PER_MINUTE``).
 
 Unlimited, one client saved 8,000 models (800 MB) in a minute. Each client address has a bucket
 of ``per_minute`` tokens that refills at ``per_minute`` a minute; a save takes one, and a save
@@ -24,12 +25,24 @@ MAX_CLIENTS = 10_000
 class ClientRate:
     """Token buckets per client address: ``take(client)`` or 429."""
 
-    def __init__(self, per_minute: int, what: str, setting: str, clock: Callable[[], float] = time.monotonic):
+    def __init__(
+        self,
+        per_minute: int,
+        what: str,
+        setting: str,
+        clock: Callable[[], float] = time.monotonic,
+        *,
+        code: str = "too-many-requests",
+        source: str = "from this address",
+    ):
         self.capacity = float(per_minute)
         self.rate = per_minute / 60.0  # tokens a second
         self.what = what
         self.setting = setting
         self.clock = clock
+        #: The refusal's code, and what a bucket is of in its message ("from this address", "for this e-mail").
+        self.code = code
+        self.source = source
         self._buckets: OrderedDict[str, tuple[float, float]] = OrderedDict()  # client -> (tokens, at)
         self._lock = threading.Lock()
 
@@ -54,9 +67,9 @@ class ClientRate:
 
 def _problem(rate: ClientRate, wait: int) -> dict:
     return {
-        "code": "too-many-requests",
+        "code": rate.code,
         "field": "body",
-        "message": f"too many {rate.what} from this address: at most {int(rate.capacity)} a minute",
+        "message": f"too many {rate.what} {rate.source}: at most {int(rate.capacity)} a minute",
         "hint": f"wait {wait} s and try again (whoever runs the server can raise {rate.setting})",
     }
 
