@@ -91,13 +91,31 @@ class Cluster:
             "--locale=C.UTF-8",
             "--no-instructions",
         )
-        options = (
+        self._options = (
             f"-p {self.port} -k {self.root} -c listen_addresses=127.0.0.1 -c max_connections=200 -c shared_buffers=16MB"
         )
         atexit.register(self.stop)  # a session cut short (Ctrl-C, -x) leaves no server running
-        self._run(str(self.bin_dir / "pg_ctl"), "-D", str(self.data), "-l", str(self.log), "-o", options, "-w", "start")
+        self._run(
+            str(self.bin_dir / "pg_ctl"), "-D", str(self.data), "-l", str(self.log), "-o", self._options, "-w", "start"
+        )
         self.started = True
         return self
+
+    def restart(self) -> None:
+        """Stop the server (its connections cut, as a crash or an upgrade would) and start it again."""
+        self._run(
+            str(self.bin_dir / "pg_ctl"),
+            "-D",
+            str(self.data),
+            "-l",
+            str(self.log),
+            "-o",
+            self._options,
+            "-m",
+            "fast",
+            "-w",
+            "restart",
+        )
 
     def url(self, database: str = "postgres") -> str:
         return f"postgresql://{SUPERUSER}@127.0.0.1:{self.port}/{database}"

@@ -60,6 +60,10 @@ variable                        meaning (default)
 ``BONDSTUDIO_MAX_FITS``         parameter fits that run at once; one more is refused with 429 (2)
 ``BONDSTUDIO_FIT_BUDGET``       wall-clock seconds one fit may take in all (120)
 ``BONDSTUDIO_DASK_SCHEDULER``   run studies on this Dask cluster (``tcp://host:8786``), not the pool
+``BONDSTUDIO_BROKER``           messages between processes (live sessions, progress): ``local``,
+                                a PostgreSQL URL (LISTEN/NOTIFY) or ``unix:/path`` (a relay);
+                                unset: the store's PostgreSQL, else ``local`` (``bondstudio serve
+                                --workers N`` on SQLite starts a relay; ``services/broker.py``)
 ``BONDSTUDIO_WS_COMPRESSION``   compress WebSocket messages (permessage-deflate): ``1`` for
                                 a slow network; off by default, since on loopback and a LAN
                                 compressing a slider's answer costs more than sending it (0)
@@ -186,6 +190,8 @@ class Settings:
     fit_budget: float = 120.0
     #: Address of a Dask scheduler to run studies on (``dask[distributed]`` extra); None: the pool.
     dask_scheduler: str | None = None
+    #: Messages between processes (``bondstudio.services.broker.open_broker``); None: chosen by the store.
+    broker_url: str | None = None
     #: Compress WebSocket messages (live channel, 3D view). Off: deflating a slider's 90 kB answer
     #: took 6 ms of a 16 ms round trip on loopback, 32 ms of 42 ms for every series
     #: (``bench/api_latency.py`` prints both).
@@ -262,6 +268,7 @@ class Settings:
             "MAX_FITS": ("max_fits", int),
             "FIT_BUDGET": ("fit_budget", float),
             "DASK_SCHEDULER": ("dask_scheduler", str),
+            "BROKER": ("broker_url", str),
             "WS_COMPRESSION": ("ws_compression", _flag),
             "MAX_VIEWER_SOCKETS_PER_CLIENT": ("max_viewer_sockets_per_client", int),
             "MAX_VIEWER_SOCKETS_TOTAL": ("max_viewer_sockets_total", int),

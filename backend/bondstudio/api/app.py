@@ -122,6 +122,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             if services.viewer is not None:
                 services.viewer.stop()
                 services.viewer = None
+            services.broker.close()
             store.close()
 
     app = FastAPI(

@@ -4,8 +4,20 @@ it, a submission to the teacher's dashboard, a study's progress to its WebSocket
 :class:`Broker` is what the rest of the program uses: ``publish(topic, message)`` from any
 thread, and ``subscribe(topic)`` in an async block, whose messages come in order. A subscriber
 that falls behind loses the oldest of its waiting messages, never the newest (a slider's last
-position always arrives), and ``dropped`` counts them. This one is in-process (one server
-process); a broker across processes keeps the same interface.
+position always arrives), and ``dropped`` counts them. ``Broker`` itself is in-process (one
+server process). Across processes (``bondstudio serve --workers N``, or several machines on one
+database) the same interface is a :class:`RemoteBroker`: this process's subscribers get a
+message at once, as here, and the message goes to the other processes through
+
+- PostgreSQL's LISTEN/NOTIFY (``services/broker_postgres.py``), when the store is PostgreSQL:
+  nothing more to run;
+- a relay on a Unix socket (``services/broker_relay.py``), which ``bondstudio serve`` starts
+  before its workers when the store is SQLite.
+
+:func:`open_broker` picks one from the settings (``BONDSTUDIO_BROKER``). Each publisher's
+messages reach every process's subscribers in the order it published them; a remote broker
+whose server goes away keeps its subscribers and reconnects (messages published meanwhile wait,
+the oldest dropped past ``OUTBOX_SIZE``; ``lost`` counts them).
 
     async with broker.subscribe("follow:" + class_id) as inbox:
         async for message in inbox:
@@ -14,90 +26,47 @@ process); a broker across processes keeps the same interface.
 
 from __future__ import annotations
 
-import asyncio
-import threading
-from collections import defaultdict
-from collections.abc import AsyncIterator
-from contextlib import asynccontextmanager
-from typing import Any
+from typing import TYPE_CHECKING
 
-#: Messages one subscriber may have waiting before its oldest are dropped.
-INBOX_SIZE = 256
+from bondstudio.services.broker_base import INBOX_SIZE, OUTBOX_SIZE, Broker, Inbox, RemoteBroker, log
+
+if TYPE_CHECKING:
+    from bondstudio.settings import Settings
 
 
-class Inbox:
-    """One subscriber's messages, in order; iterate with ``async for``."""
-
-    def __init__(self, loop: asyncio.AbstractEventLoop, size: int):
-        self._loop = loop
-        self._queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue(size)
-        self.dropped = 0
-
-    def _put(self, message: dict[str, Any]) -> None:  # on the subscriber's loop
-        while self._queue.full():
-            self._queue.get_nowait()
-            self.dropped += 1
-        self._queue.put_nowait(message)
-
-    def deliver(self, message: dict[str, Any]) -> None:
-        """Hand ``message`` over from any thread."""
-        try:
-            running = asyncio.get_running_loop()
-        except RuntimeError:
-            running = None
-        if running is self._loop:
-            self._put(message)
-        elif not self._loop.is_closed():
-            self._loop.call_soon_threadsafe(self._put, message)
-
-    async def get(self) -> dict[str, Any]:
-        return await self._queue.get()
-
-    def __aiter__(self) -> AsyncIterator[dict[str, Any]]:
-        return self._iterate()
-
-    async def _iterate(self) -> AsyncIterator[dict[str, Any]]:
-        while True:
-            yield await self._queue.get()
+def open_broker(settings: Settings) -> Broker:
+    """The broker the settings name (``BONDSTUDIO_BROKER``): ``local`` (this process only), a
+    PostgreSQL URL (LISTEN/NOTIFY) or ``unix:/path/to/socket`` (a relay, see
+    ``broker_relay.py``). Unset: PostgreSQL's when the store is PostgreSQL (any number of
+    processes may share it), else this process's."""
+    url = settings.broker_url or ""
+    if not url:
+        store = settings.store_url
+        if store.startswith(("postgresql://", "postgres://")):
+            url = store
+        else:
+            if getattr(settings, "workers", 1) > 1:
+                log.warning(
+                    "several workers on a SQLite store without BONDSTUDIO_BROKER: live messages stay in "
+                    "each process (bondstudio serve starts a relay and sets it)"
+                )
+            url = "local"
+    return broker_at(url)
 
 
-class Broker:
-    """Topics and their subscribers, in this process (see the module docstring)."""
+def broker_at(url: str, inbox_size: int = INBOX_SIZE) -> Broker:
+    """The broker of a ``BONDSTUDIO_BROKER`` value (see :func:`open_broker`)."""
+    if url == "local":
+        return Broker(inbox_size)
+    if url.startswith(("postgresql://", "postgres://")):
+        from bondstudio.services.broker_postgres import PostgresBroker
 
-    def __init__(self, inbox_size: int = INBOX_SIZE):
-        self._inbox_size = inbox_size
-        self._lock = threading.Lock()
-        self._topics: defaultdict[str, set[Inbox]] = defaultdict(set)
+        return PostgresBroker(url, inbox_size)
+    if url.startswith("unix:"):
+        from bondstudio.services.broker_relay import RelayBroker
 
-    def publish(self, topic: str, message: dict[str, Any]) -> int:
-        """Send ``message`` (JSON data) to every subscriber of ``topic``; how many there were."""
-        with self._lock:
-            inboxes = list(self._topics.get(topic, ()))
-        for inbox in inboxes:
-            inbox.deliver(message)
-        return len(inboxes)
-
-    def subscribers(self, topic: str) -> int:
-        with self._lock:
-            return len(self._topics.get(topic, ()))
-
-    @asynccontextmanager
-    async def subscribe(self, topic: str) -> AsyncIterator[Inbox]:
-        inbox = Inbox(asyncio.get_running_loop(), self._inbox_size)
-        with self._lock:
-            self._topics[topic].add(inbox)
-        try:
-            yield inbox
-        finally:
-            with self._lock:
-                subscribers = self._topics.get(topic)
-                if subscribers is not None:
-                    subscribers.discard(inbox)
-                    if not subscribers:
-                        del self._topics[topic]
-
-    def close(self) -> None:
-        """Nothing to release in one process (a broker across processes closes its connection)."""
+        return RelayBroker(url.removeprefix("unix:"), inbox_size)
+    raise ValueError(f"BONDSTUDIO_BROKER={url!r}: write local, postgresql://... or unix:/path/to/socket")
 
 
-__all__ = ["INBOX_SIZE", "Broker", "Inbox"]
+__all__ = ["INBOX_SIZE", "OUTBOX_SIZE", "Broker", "Inbox", "RemoteBroker", "broker_at", "open_broker"]

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from bondstudio.pipeline.analysis import configure_cache
-from bondstudio.services.broker import Broker
+from bondstudio.services.broker import Broker, open_broker
 from bondstudio.services.limits import ClientRate
 from bondstudio.settings import Settings
 from bondstudio.store import ModelStore
@@ -47,8 +47,9 @@ class Services:
     studies: StudyManager | None = None
     #: The store's integrity as checked at start (``PRAGMA integrity_check``); None before.
     store_integrity: str | None = None
-    #: Messages between requests (live sessions, dashboards, progress): ``services/broker.py``.
-    broker: Broker = field(default_factory=Broker)
+    #: Messages between requests (live sessions, dashboards, progress), across the processes
+    #: when there are several (``BONDSTUDIO_BROKER``): ``services/broker.py``.
+    broker: Broker = field(init=False)
 
     def __post_init__(self) -> None:
         s = self.settings
@@ -68,6 +69,7 @@ class Services:
             code="too-many-logins",
         )
         self.viewer_sockets = SocketCap(s.max_viewer_sockets_per_client, s.max_viewer_sockets_total)
+        self.broker = open_broker(s)  # (a broker across processes connects on first use)
         configure_cache(s.analysis_cache_mb)  # (the engine's caches are the process's)
 
     def study_manager(self) -> StudyManager:
