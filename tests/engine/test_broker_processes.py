@@ -213,3 +213,31 @@ def test_the_settings_choose_the_broker(tmp_path):
     with pytest.raises(ValueError, match="BONDSTUDIO_BROKER='redis://x'"):
         open_broker(Settings(broker_url="redis://x"))
     assert Settings.from_env({"BONDSTUDIO_BROKER": "unix:/run/b.sock"}).broker_url == "unix:/run/b.sock"
+
+
+def test_serve_starts_a_relay_for_several_workers_on_sqlite_only(tmp_path):
+    from bondstudio.services.broker import relay_for_workers
+
+    assert relay_for_workers(Settings(data_dir=tmp_path, workers=1)) is None
+    assert relay_for_workers(Settings(data_dir=tmp_path, workers=2, database_url="postgresql://u@h/db")) is None
+    assert relay_for_workers(Settings(data_dir=tmp_path, workers=2, broker_url="local")) is None
+    relay = relay_for_workers(Settings(data_dir=tmp_path, workers=2))
+    assert relay is not None
+    try:
+        assert relay.url.startswith("unix:") and oct(os.stat(os.path.dirname(relay.relay.path)).st_mode)[-3:] == "700"
+        # the workers' settings name it, and their brokers reach each other through it
+        env = Settings.from_env({"BONDSTUDIO_BROKER": relay.url, "BONDSTUDIO_WORKERS": "2"})
+        assert isinstance(open_broker(env), RelayBroker)
+        child = Child(relay.url, "t")
+        publisher = open_broker(env)
+        try:
+            assert child.next() == ["ready\n"]
+            publisher.publish("t", {"i": 5, "last": True})
+            assert child.next()[:2] == ["got", "5"]
+            child.wait()
+        finally:
+            child.kill()
+            publisher.close()
+    finally:
+        relay.stop()
+    assert not os.path.exists(relay.relay.path)

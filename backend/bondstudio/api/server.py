@@ -47,9 +47,23 @@ def serve(
     # uvicorn starts each worker as a new interpreter (spawn) that builds its own app from the
     # environment: hand it the settings this command decided.
     os.environ.update(worker_environment(settings))
+    _start_relay(settings)
     prepare_store(settings)
     print(f"{settings.workers} worker processes", flush=True)
     uvicorn.run("bondstudio.api.server:worker_app", factory=True, workers=settings.workers, **options)
+
+
+def _start_relay(settings: Settings) -> None:
+    """SQLite: the workers' broker, a relay in this process (``services/broker_relay.py``),
+    named to them in ``BONDSTUDIO_BROKER``; stopped when this process exits."""
+    import atexit
+
+    from bondstudio.services.broker import relay_for_workers
+
+    relay = relay_for_workers(settings)
+    if relay is not None:
+        os.environ["BONDSTUDIO_BROKER"] = relay.url
+        atexit.register(relay.stop)
 
 
 def worker_environment(settings: Settings) -> dict[str, str]:

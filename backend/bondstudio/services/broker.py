@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING
 from bondstudio.services.broker_base import INBOX_SIZE, OUTBOX_SIZE, Broker, Inbox, RemoteBroker, log
 
 if TYPE_CHECKING:
+    from bondstudio.services.broker_relay import RunningRelay
     from bondstudio.settings import Settings
 
 
@@ -54,6 +55,19 @@ def open_broker(settings: Settings) -> Broker:
     return broker_at(url)
 
 
+def relay_for_workers(settings: Settings) -> RunningRelay | None:
+    """For ``bondstudio serve --workers N``: a relay started in this (the supervising) process
+    when its workers need one (several of them, a SQLite store, ``BONDSTUDIO_BROKER`` unset);
+    ``serve`` gives the workers its ``url``. None when they do not."""
+    if settings.broker_url or getattr(settings, "workers", 1) < 2:
+        return None
+    if settings.store_url.startswith(("postgresql://", "postgres://")):
+        return None  # the workers use the store's LISTEN/NOTIFY
+    from bondstudio.services.broker_relay import start_relay
+
+    return start_relay()
+
+
 def broker_at(url: str, inbox_size: int = INBOX_SIZE) -> Broker:
     """The broker of a ``BONDSTUDIO_BROKER`` value (see :func:`open_broker`)."""
     if url == "local":
@@ -69,4 +83,13 @@ def broker_at(url: str, inbox_size: int = INBOX_SIZE) -> Broker:
     raise ValueError(f"BONDSTUDIO_BROKER={url!r}: write local, postgresql://... or unix:/path/to/socket")
 
 
-__all__ = ["INBOX_SIZE", "OUTBOX_SIZE", "Broker", "Inbox", "RemoteBroker", "broker_at", "open_broker"]
+__all__ = [
+    "INBOX_SIZE",
+    "OUTBOX_SIZE",
+    "Broker",
+    "Inbox",
+    "RemoteBroker",
+    "broker_at",
+    "open_broker",
+    "relay_for_workers",
+]
