@@ -20,6 +20,8 @@ from fastapi.routing import APIRoute
 from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
+from bondstudio.accounts.classes import migrate_classes
+from bondstudio.accounts.shares import migrate_shares
 from bondstudio.accounts.users import migrate_accounts
 from bondstudio.api import errors
 from bondstudio.api.deps import Services, ServicesDep, get_user
@@ -58,6 +60,7 @@ def _routers() -> list:
         power,
         runs,
         sensitivity,
+        shares,
         simulate,
         study,
         users,
@@ -82,6 +85,7 @@ def _routers() -> list:
         runs.router,
         datasets.router,
         fits.router,
+        shares.router,
         users.router,
     ]
 
@@ -89,9 +93,9 @@ def _routers() -> list:
 def _open_routers() -> list:
     """Routers outside the sign-in gate: each of their routes that needs a user asks for one
     (``CurrentUserDep``)."""
-    from bondstudio.api.routers import auth
+    from bondstudio.api.routers import auth, shares
 
-    return [auth.router]
+    return [auth.router, shares.public_router]
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -99,6 +103,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or Settings.from_env()
     store = open_store(settings.store_url, save_pause=settings.save_pause, max_bytes=settings.max_store_bytes)
     migrate_accounts(store.tables)  # users and sessions (bondstudio.accounts.users)
+    migrate_classes(store.tables)  # classes, members, assignments, submissions (bondstudio.accounts.classes)
+    migrate_shares(store.tables)  # share links (bondstudio.accounts.shares)
     services = Services(settings=settings, store=store, library=ModelLibrary(settings.models_dir))
 
     @asynccontextmanager

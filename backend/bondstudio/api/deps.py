@@ -91,6 +91,11 @@ def allow_save(conn: HTTPConnection) -> None:
     conn.app.state.services.save_rate.take(client_address(conn))
 
 
+def allow_shared_read(conn: HTTPConnection) -> None:
+    """Dependency of reading a model by share link: one token of the client's bucket, or 429."""
+    conn.app.state.services.shared_reads.take(client_address(conn))
+
+
 ServicesDep = Annotated[Services, Depends(get_services)]
 SettingsDep = Annotated[Settings, Depends(get_settings)]
 StoreDep = Annotated[ModelStore, Depends(get_store)]

@@ -25,6 +25,11 @@ if TYPE_CHECKING:  # (started in the app's lifespan; importing them here would s
     from bondstudio.viewer.service import Viewer
 
 
+#: Models one client address may open by share link a minute (a class behind one NAT opening
+#: a link together is 30; a token of 256 bits is not guessed, this bounds the work).
+SHARED_READS_PER_MINUTE = 120
+
+
 @dataclass
 class Services:
     """Everything one running app holds: made in ``create_app``, kept on ``app.state.services``."""
@@ -39,6 +44,8 @@ class Services:
     #: Sign-in attempts per e-mail and per client address (``BONDSTUDIO_LOGINS_PER_MINUTE``).
     login_rate_email: ClientRate = field(init=False)
     login_rate_client: ClientRate = field(init=False)
+    #: Models opened by share link per client address (:data:`SHARED_READS_PER_MINUTE`).
+    shared_reads: ClientRate = field(init=False)
     #: ``/viser`` sockets per client address and in all.
     viewer_sockets: SocketCap = field(init=False)
     #: The 3D view (viser), while the app runs; None when it is off (``BONDSTUDIO_VIEWER=0``).
@@ -68,6 +75,7 @@ class Services:
             "BONDSTUDIO_CLIENT_LOGINS_PER_MINUTE",
             code="too-many-logins",
         )
+        self.shared_reads = ClientRate(SHARED_READS_PER_MINUTE, "shared models opened", "SHARED_READS_PER_MINUTE")
         self.viewer_sockets = SocketCap(s.max_viewer_sockets_per_client, s.max_viewer_sockets_total)
         self.broker = open_broker(s)  # (a broker across processes connects on first use)
         configure_cache(s.analysis_cache_mb)  # (the engine's caches are the process's)
