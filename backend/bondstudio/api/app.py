@@ -51,6 +51,7 @@ def _routers() -> list:
         datasets,
         elements,
         fits,
+        follow,
         library,
         linearize,
         live,
@@ -85,6 +86,7 @@ def _routers() -> list:
         runs.router,
         datasets.router,
         fits.router,
+        follow.router,
         shares.router,
         users.router,
     ]
