@@ -1,4 +1,5 @@
-"""The ``bondstudio`` command: serve the app, check a model, simulate a model, linearise one (cli/linearize.py)."""
+"""The ``bondstudio`` command: serve the app, check a model, simulate a model, linearise one
+(cli/linearize.py), manage accounts (cli/users.py)."""
 
 from __future__ import annotations
 
@@ -265,6 +266,10 @@ def build_parser() -> argparse.ArgumentParser:
     from bondstudio.cli import fit
 
     fit.add_parser(sub, lambda args: fit.cmd_fit(args, _load, _parse_set, _print_diagnostics))
+
+    from bondstudio.cli import users
+
+    users.add_parser(sub)
     return parser
 
 
