@@ -16,6 +16,8 @@ variable                        meaning (default)
 ``BONDSTUDIO_HOST``/``_PORT``   address ``bondstudio serve`` binds (``127.0.0.1``, ``8000``)
 ``BONDSTUDIO_WORKERS``          server processes ``bondstudio serve`` starts, sharing the port
                                 (1; see ``bondstudio.services.workers``)
+``BONDSTUDIO_VIEWER_SOCKET``    set by ``bondstudio serve`` for its workers: the Unix socket of
+                                the process that serves the 3D view for all of them (none)
 ``BONDSTUDIO_ALLOWED_HOSTS``    host names the service answers to, comma separated; ``*`` for any
                                 (``127.0.0.1,localhost,::1``; see ``bondstudio.services.origins``)
 ``BONDSTUDIO_AUTH``             accounts and sign-in: ``on``, ``off`` or ``auto``: on when the
@@ -138,6 +140,8 @@ class Settings:
     port: int = 8000
     #: Server processes (uvicorn workers) sharing the port: see ``bondstudio.services.workers``.
     workers: int = 1
+    #: The 3D view's own process (several workers): its Unix socket; None: this process's viser.
+    viewer_socket: str | None = None
     #: Host names a request's Host header may name (DNS rebinding guard); "*" allows any.
     allowed_hosts: tuple[str, ...] = ("127.0.0.1", "localhost", "::1")
     #: Accounts and sign-in (``bondstudio.accounts``): ``on``, ``off``, or ``auto`` (on when
@@ -246,6 +250,7 @@ class Settings:
             "CLIENT_LOGINS_PER_MINUTE": ("client_logins_per_minute", int),
             "PORT": ("port", int),
             "WORKERS": ("workers", int),
+            "VIEWER_SOCKET": ("viewer_socket", str),
             "MAX_ELEMENTS": ("max_elements", int),
             "MAX_BONDS": ("max_bonds", int),
             "MAX_DOCUMENT_BYTES": ("max_document_bytes", int),

@@ -27,6 +27,7 @@ from bondstudio.api import errors
 from bondstudio.api.deps import Services, ServicesDep, get_user
 from bondstudio.api.http import BodyLimit, HostGuard, SecurityHeaders, StrictJSONRoute
 from bondstudio.api.schemas import Health
+from bondstudio.api.viewer_forward import ForwardedClient, ViewerForward
 from bondstudio.api.workers import WorkerHeader
 from bondstudio.services.fitting import close_fits
 from bondstudio.settings import Settings
@@ -100,8 +101,9 @@ def _open_routers() -> list:
     return [auth.router, shares.public_router]
 
 
-def create_app(settings: Settings | None = None) -> FastAPI:
-    """A new app serving ``settings`` (default: from the environment)."""
+def create_app(settings: Settings | None = None, *, viewer_process: bool = False) -> FastAPI:
+    """A new app serving ``settings`` (default: from the environment). ``viewer_process``: the
+    app of the 3D view's own process with several workers (``api/viewer_forward.py``)."""
     settings = settings or Settings.from_env()
     store = open_store(settings.store_url, save_pause=settings.save_pause, max_bytes=settings.max_store_bytes)
     migrate_accounts(store.tables)  # users and sessions (bondstudio.accounts.users)
@@ -119,7 +121,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             log.exception("could not purge the trash")
         services.store_integrity = _check_integrity(store)
         services.library.list()  # read and validate the library once, so /api/health stays cheap
-        services.viewer = start_viewer()  # the 3D view (viser); None with BONDSTUDIO_VIEWER=0
+        if not settings.viewer_socket:  # (with several workers the viewer process has it)
+            services.viewer = start_viewer()  # the 3D view (viser); None with BONDSTUDIO_VIEWER=0
         try:
             yield
         finally:
@@ -145,11 +148,15 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.router.route_class = StrictJSONRoute
     app.state.services = services
     errors.install(app)
+    if settings.viewer_socket:  # several workers: the 3D view is the viewer process's
+        app.add_middleware(ViewerForward, socket_path=settings.viewer_socket)
     app.add_middleware(BodyLimit, max_bytes=settings.max_document_bytes)
     app.add_middleware(HostGuard, allowed_hosts=settings.allowed_hosts)
     app.add_middleware(SecurityHeaders)  # outermost: the guards' refusals carry the headers too
     if settings.workers > 1:  # which process answered (tests and benches of several workers)
         app.add_middleware(WorkerHeader)
+    if viewer_process:  # the browser's address, as the worker that forwarded the request saw it
+        app.add_middleware(ForwardedClient)
 
     @app.get("/api/health", response_model=Health, tags=["service"], summary="Is the service up?")
     async def health(

@@ -2,9 +2,19 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
-from collections.abc import Mapping
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Iterator, Mapping
 from pathlib import Path
+
+import httpx
 
 from bondstudio.settings import Settings
 
@@ -49,8 +59,19 @@ def serve(
     os.environ.update(worker_environment(settings))
     _start_relay(settings)
     prepare_store(settings)
-    print(f"{settings.workers} worker processes", flush=True)
-    uvicorn.run("bondstudio.api.server:worker_app", factory=True, workers=settings.workers, **options)
+    with ViewerProcess.started(os.environ) as viewer:  # the 3D view of every worker
+        if viewer is not None:
+            os.environ["BONDSTUDIO_VIEWER_SOCKET"] = viewer.socket_path
+        print(f"{settings.workers} worker processes", flush=True)
+        uvicorn.run(
+            "bondstudio.api.server:worker_app",
+            factory=True,
+            workers=settings.workers,
+            # uvicorn kills a worker that does not answer its ping in time and starts another:
+            # at its 5 s default, workers starting on a busy machine were killed over and over
+            timeout_worker_healthcheck=WORKER_HEALTHCHECK,
+            **options,
+        )
 
 
 def _start_relay(settings: Settings) -> None:
@@ -86,11 +107,113 @@ def prepare_store(settings: Settings) -> None:
     open_store(settings.store_url, max_bytes=settings.max_store_bytes).close()
 
 
+class ViewerProcess:
+    """The process that serves the 3D view for every worker (``api/viewer_forward.py``): the
+    app with its viser server, on a Unix socket in a folder of its own (mode 0700). Started
+    again when it dies while the workers run (its sessions are lost then: the editor posts its
+    next result anew)."""
+
+    def __init__(self, environ: Mapping[str, str]):
+        self.folder = tempfile.mkdtemp(prefix="bondstudio-viewer-")
+        self.socket_path = str(Path(self.folder) / "viewer.sock")
+        self.env = {k: v for k, v in environ.items() if k != "BONDSTUDIO_VIEWER_SOCKET"}
+        self.proc: subprocess.Popen | None = None
+        self._stopping = threading.Event()
+        self._watch: threading.Thread | None = None
+
+    @classmethod
+    @contextlib.contextmanager
+    def started(cls, environ: Mapping[str, str]) -> Iterator[ViewerProcess | None]:
+        """The viewer process while the block runs; None when the 3D view is off."""
+        if environ.get("BONDSTUDIO_VIEWER", "1").strip().lower() in ("0", "off", "false", "no"):
+            yield None
+            return
+        viewer = cls(environ)
+        try:
+            viewer.start()
+            viewer._watch = threading.Thread(target=viewer._keep_running, name="viewer-process", daemon=True)
+            viewer._watch.start()
+            yield viewer
+        finally:
+            viewer.stop()
+
+    def start(self, timeout: float = 60.0) -> None:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(self.socket_path)
+        cmd = [sys.executable, "-m", "bondstudio.api.server", "--viewer-socket", self.socket_path]
+        # a session of its own: a Ctrl-C of the terminal stops the workers, and this process after them
+        self.proc = subprocess.Popen(cmd, env=self.env, start_new_session=True)
+        deadline = time.monotonic() + timeout
+        with httpx.Client(transport=httpx.HTTPTransport(uds=self.socket_path), timeout=2) as client:
+            while time.monotonic() < deadline:
+                if self.proc.poll() is not None:
+                    raise SystemExit(f"the 3D view's process exited with {self.proc.returncode}")
+                try:
+                    client.get("http://viewer/api/health")  # any answer (its Host is no allowed name: 400)
+                    return
+                except httpx.HTTPError:
+                    pass
+                time.sleep(0.1)
+        self.proc.kill()
+        raise SystemExit(f"the 3D view's process did not start in {timeout:g} s")
+
+    def _keep_running(self) -> None:
+        while not self._stopping.is_set():
+            proc = self.proc
+            if proc is not None and proc.poll() is not None and not self._stopping.is_set():
+                print(f"the 3D view's process exited ({proc.returncode}); starting it again", flush=True)
+                try:
+                    self.start()
+                except SystemExit as exc:
+                    print(exc, flush=True)
+            self._stopping.wait(1.0)
+
+    def stop(self) -> None:
+        self._stopping.set()
+        proc = self.proc
+        if proc is not None and proc.poll() is None:
+            proc.terminate()
+            try:
+                proc.wait(10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait(5)
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+
+def serve_viewer(socket_path: str) -> None:
+    """The viewer process's server (``ViewerProcess``): the app, its 3D view, on ``socket_path``.
+    Ends when the process that started it is gone (killed with no chance to stop it)."""
+    import uvicorn
+
+    from bondstudio.api.app import create_app
+
+    parent = os.getppid()
+
+    def orphaned() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os.kill(os.getpid(), signal.SIGTERM)
+
+    threading.Thread(target=orphaned, name="parent-watch", daemon=True).start()
+    settings = Settings.from_env()
+    uvicorn.run(
+        create_app(settings, viewer_process=True),
+        uds=socket_path,
+        log_level=os.environ.get("BONDSTUDIO_LOG_LEVEL", "info"),
+        timeout_graceful_shutdown=5,
+    )
+
+
 def worker_app():
     """One worker's app, for uvicorn's ``factory=True``: the settings from the environment."""
     from bondstudio.api.app import create_app
 
     return create_app(Settings.from_env())
+
+
+#: Seconds a worker has to answer uvicorn's health check (and to start) before it is replaced.
+WORKER_HEALTHCHECK = 60
 
 
 #: Bind addresses that mean "every interface": the names it is reached by are not known here.
@@ -133,7 +256,11 @@ def main() -> None:  # ``python -m bondstudio.api.server``, usable before the CL
     p.add_argument("--port", type=int, default=int(os.environ.get("BONDSTUDIO_PORT", "8000")))
     p.add_argument("--data", default=None)
     p.add_argument("--workers", type=int, default=None)
+    p.add_argument("--viewer-socket", default=None, help="(internal) serve the 3D view of several workers here")
     a = p.parse_args()
+    if a.viewer_socket:
+        serve_viewer(a.viewer_socket)
+        return
     serve(a.host, a.port, a.data, a.workers)
 
 

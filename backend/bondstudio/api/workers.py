@@ -12,7 +12,7 @@ import os
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 #: The header naming the worker process that answered.
-WORKER_HEADER = "x-bondstudio-worker"
+WORKER_HEADER = b"x-bondstudio-worker"
 
 
 class WorkerHeader:
@@ -20,7 +20,7 @@ class WorkerHeader:
 
     def __init__(self, app: ASGIApp):
         self.app = app
-        self.header = (WORKER_HEADER.encode(), str(os.getpid()).encode())
+        self.header = (WORKER_HEADER, str(os.getpid()).encode())
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
