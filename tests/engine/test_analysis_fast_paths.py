@@ -44,6 +44,26 @@ def plain_parameter(self: ElementType, name: str):
     return next((p for p in self.parameters if p.name == name), None)
 
 
+def plain_given_by_default(self: ElementType):
+    """What ``build_graph`` worked out per element before the type kept it."""
+    choices: dict[str, list[str]] = {}
+    for spec in self.parameters:
+        if spec.choice:
+            choices.setdefault(spec.choice, []).append(spec.name)
+    defaults = [(p.name, p.default) for p in self.parameters if p.choice is None and p.default is not None]
+    return tuple(tuple(o) for o in choices.values()), tuple(defaults)
+
+
+def with_plain_paths(m: pytest.MonkeyPatch) -> None:
+    """Every fast path of the analysis replaced by the plain code it replaced."""
+    m.setattr(ex, "variables", plain_variables)
+    m.setattr(ex, "renamed", plain_renamed)
+    m.setattr(ElementType, "parameter", plain_parameter)
+    m.setattr(ElementType, "given_by_default", property(plain_given_by_default))
+    for name, category in (("is_junction", "junction"), ("is_two_port", "two-port"), ("is_module", "module")):
+        m.setattr(ElementType, name, property(lambda self, c=category: self.category == c))
+
+
 def ball_on_a_stop() -> bs.ModelDocument:
     return model(
         [
@@ -101,6 +121,20 @@ def test_a_parameter_by_its_index_is_the_first_of_its_name():
             assert spec.parameter(name) is plain_parameter(spec, name)
 
 
+def test_what_a_type_keeps_is_what_was_worked_out_per_element():
+    from bondstudio.elements.modules import MODULE_TYPES
+
+    types = [*ELEMENT_TYPES.values(), *(m.spec for m in MODULE_TYPES.values())]
+    assert any(t.given_by_default[0] for t in types) and any(t.given_by_default[1] for t in types)
+    for spec in types:
+        assert spec.given_by_default == plain_given_by_default(spec)
+        assert (spec.is_junction, spec.is_two_port, spec.is_module) == (
+            spec.category == "junction",
+            spec.category == "two-port",
+            spec.category == "module",
+        )
+
+
 @pytest.mark.parametrize("name,doc", DOCUMENTS, ids=[n for n, _ in DOCUMENTS])
 def test_point_compiled_on_first_call_is_the_point_compiled_with_rhs(name, doc):
     a = analyze(doc, use_cache=False)
@@ -138,9 +172,7 @@ def summary(doc: bs.ModelDocument) -> dict:
 def test_the_whole_analysis_is_that_of_the_plain_paths(name, doc, monkeypatch):
     fast = summary(doc)
     with monkeypatch.context() as m:
-        m.setattr(ex, "variables", plain_variables)
-        m.setattr(ex, "renamed", plain_renamed)
-        m.setattr(ElementType, "parameter", plain_parameter)
+        with_plain_paths(m)
         plain = summary(doc)
     assert fast == plain
 
@@ -149,9 +181,7 @@ def test_a_10000_bond_chain_is_analysed_with_the_fast_paths_as_with_the_plain_on
     doc = bs.parse_document(chain_document(2000))
     fast = summary(doc)
     with monkeypatch.context() as m:
-        m.setattr(ex, "variables", plain_variables)
-        m.setattr(ex, "renamed", plain_renamed)
-        m.setattr(ElementType, "parameter", plain_parameter)
+        with_plain_paths(m)
         plain = summary(doc)
     assert len(fast["dict"]["states"]) == 4000
     assert fast == plain

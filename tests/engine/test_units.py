@@ -419,3 +419,49 @@ def test_the_check_is_linear_in_the_graph():
     units = bond_units(g)
     assert len(units) == len(g.bonds)
     assert set(units.values()) == {("N", "m/s")}
+
+
+# -- elements alike are checked once ------------------------------------------------------------
+
+
+def _chain_with_mistakes() -> dict:
+    """A 30-cell chain whose cells are alike but for a few: a spring of the wrong unit at
+    cells 3 and 17 (the same mistake twice), a damper reading another cell's momentum at 9,
+    an initial value of the wrong unit at 21."""
+    import sys
+
+    from bondstudio.settings import REPO_ROOT
+
+    sys.path.insert(0, str(REPO_ROOT / "bench"))
+    from chain import chain_document
+
+    data = chain_document(30)
+    data["parameters"]["kw"] = {"value": 100.0, "unit": "N"}
+    data["parameters"]["x0"] = {"value": 0.1, "unit": "kg"}
+    for element in data["elements"]:
+        if element["id"] in ("k3", "k17"):
+            element["parameters"] = {"stiffness": "kw"}
+        if element["id"] == "d9":
+            element["parameters"] = {"resistance": "b + m4.p"}
+        if element["id"] == "k21":
+            element["initial"] = "x0"
+    return data
+
+
+@pytest.mark.parametrize("mistakes", [True, False])
+def test_elements_alike_checked_once_warn_as_each_checked_alone(mistakes, monkeypatch):
+    """``check_element`` skips an element like one checked without a warning: the warnings are
+    those of checking every element (each of the alike mistakes named, in the same order)."""
+    from bondstudio.pipeline.units import UnitCheck
+
+    data = _chain_with_mistakes() if mistakes else _oscillator()
+    once = unit_warnings(data)
+    with monkeypatch.context() as m:
+        m.setattr(UnitCheck, "check_element", lambda self, el: None if el.spec.is_junction else self._check_fields(el))
+        each = unit_warnings(data)
+    assert once == each
+    if mistakes:
+        named = [d.elements for d in once]
+        assert ("k3",) in named and ("k17",) in named and ("d9",) in named and ("k21",) in named
+    else:
+        assert once == []

@@ -113,17 +113,34 @@ class ElementType:
     #: For a module type whose points make ports (RigidBody): what they are; they come first.
     points: PointsSpec | None = None
 
-    @property
+    # (cached: the analysis of a 10,000-bond chain asks these 100,000 times)
+    @cached_property
     def is_junction(self) -> bool:
         return self.category == "junction"
 
-    @property
+    @cached_property
     def is_two_port(self) -> bool:
         return self.category == "two-port"
 
-    @property
+    @cached_property
     def is_module(self) -> bool:
         return self.category == "module"
+
+    @cached_property
+    def given_by_default(
+        self,
+    ) -> tuple[tuple[tuple[str, ...], ...], tuple[tuple[str, float | str | list[float | str]], ...]]:
+        """What a document's element of this type gets without writing it: each group of
+        parameters of which one is given (``choice``: resistance or conductance), in order, and
+        each other parameter's default, ``(name, value)`` (``build_graph`` asks for every element)."""
+        choices: dict[str, list[str]] = {}
+        for spec in self.parameters:
+            if spec.choice:
+                choices.setdefault(spec.choice, []).append(spec.name)
+        defaults = tuple(
+            (spec.name, spec.default) for spec in self.parameters if spec.choice is None and spec.default is not None
+        )
+        return tuple(tuple(options) for options in choices.values()), defaults
 
     @cached_property
     def _parameters_by_name(self) -> dict[str, ParameterSpec]:

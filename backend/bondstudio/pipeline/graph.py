@@ -317,11 +317,8 @@ def build_graph(doc: ModelDocument) -> Graph:
                         field=f"elements[{i}].parameters.{pname}",
                     )
                 )
-        choices: dict[str, list[str]] = {}
-        for spec in t.parameters:
-            if spec.choice:
-                choices.setdefault(spec.choice, []).append(spec.name)
-        for options in choices.values():
+        choices, defaults = t.given_by_default
+        for options in choices:
             chosen = [o for o in options if o in given]
             if len(chosen) > 1:
                 problems.append(
@@ -336,9 +333,9 @@ def build_graph(doc: ModelDocument) -> Graph:
                 default = next(p for p in map(t.parameter, options) if p is not None and p.default is not None)
                 assert default.default is not None
                 given[default.name] = default.default
-        for spec in t.parameters:
-            if spec.choice is None and spec.name not in given and spec.default is not None:
-                given[spec.name] = spec.default
+        for pname, value in defaults:
+            if pname not in given:
+                given[pname] = value
         for pname, value in given.items():
             if t.parameter(pname) is None:
                 continue

@@ -112,6 +112,8 @@ class UnitCheck:
     _memo: dict[tuple[object, ...], tuple[Dim, tuple[str, ...]]] = field(default_factory=dict)
     _votes: dict[tuple[object, ...], tuple[u.Dimension, u.Dimension] | None] = field(default_factory=dict)
     _expected: dict[tuple[object, ...], Dim] = field(default_factory=dict)
+    #: Elements checked without a warning, by what the check reads of them (see check_element).
+    _quiet: set[tuple[object, ...]] = field(default_factory=set)
 
     # -- reporting ---------------------------------------------------------------------------
     def warn(self, code: str, message: str, elements: tuple[str, ...], path: str | None, hint: str | None) -> None:
@@ -488,9 +490,22 @@ class UnitCheck:
         return None, None
 
     def check_element(self, el: GraphElement) -> None:
+        """Warn about each field of an element whose units disagree with its bonds'. An element
+        like one checked already without a warning (same type, laws, initial value and bonds'
+        dimensions: the cells of a chain) is not read again, since it would give none."""
         t = el.spec
         if t.is_junction:
             return
+        like = (t.type, el.initial, *el.laws.items(), *((a.port, self.bond_dims(a.bond)) for a in el.attachments))
+        if like in self._quiet:
+            return
+        told = len(self.warnings) + self._dropped
+        self._check_fields(el)
+        if len(self.warnings) + self._dropped == told:
+            self._quiet.add(like)
+
+    def _check_fields(self, el: GraphElement) -> None:
+        t = el.spec
         for name, node in el.laws.items():
             checkpoint()
             spec = t.parameter(name)
