@@ -4,8 +4,14 @@ from the system's binaries; see ``pg_cluster.py``)."""
 
 from __future__ import annotations
 
+import os
 import sys
 import warnings
+
+# the native right-hand side (bondstudio.pipeline.native) off: every test runs the Python code,
+# deterministically, with no compile in the background; tests/engine/test_native.py turns it on
+# and compares the two
+os.environ.setdefault("BONDSTUDIO_NATIVE_RHS", "0")
 
 import pytest
 from pg_cluster import Cluster, find_bin_dir

@@ -21,10 +21,10 @@ from typing import Any
 import numpy as np
 
 from bondstudio.core import expressions as ex
-from bondstudio.pipeline import linear_part
+from bondstudio.pipeline import linear_part, native
 from bondstudio.pipeline.equations import EquationSystem, Loop
 from bondstudio.pipeline.laws import stop_input
-from bondstudio.pipeline.switching import Switching, find_switching, mode_key
+from bondstudio.pipeline.switching import HELD, Switching, find_switching, mode_key
 
 
 class TimeBudgetExceeded(Exception):
@@ -142,19 +142,32 @@ class CompiledSystem:
         """The held relations of the system's laws (None: every law is smooth)."""
         return find_switching(self.system)
 
-    def make_switched(self, parameters: tuple[float, ...], deadline: float, modes: list[float]):
+    def make_switched(
+        self, parameters: tuple[float, ...], deadline: float, modes: list[float], *, compiled: bool = False
+    ):
         """Bind parameter values and a list of modes: returns ``(rhs, point, surfaces)``.
 
         ``rhs`` and ``point`` read relation K's truth from ``modes[K]`` (1.0 or 0.0; a negative
         entry evaluates it as written, for a relation given up as chattering); ``surfaces(t, x)``
         gives every relation's ``lhs - rhs`` under the same modes. The caller owns ``modes``
-        and flips entries between steps. Only for a system with ``switching``."""
+        and flips entries between steps. Only for a system with ``switching``.
+
+        With ``compiled`` and ``modes`` a ``native.Modes``, ``rhs`` and ``surfaces`` are the
+        native code's when it is ready (``bondstudio.pipeline.native``; its first use starts the
+        compile), the same rates and surfaces to rounding."""
         if self._switched is None:
             self._switched = _compile_switched(self)
         rhs, point, surfaces = self._switched[1](parameters, time.perf_counter, deadline, modes)
         if self.fast_switched_rhs is not None:
             rhs = self.fast_switched_rhs(parameters, deadline, getattr(rhs, "inputs", None), modes) or rhs
+        elif compiled and isinstance(modes, native.Modes) and (code := native.get(self)) is not None:
+            rhs, surfaces = code.make(parameters, time.perf_counter, deadline, modes, TimeBudgetExceeded)
         return rhs, point, surfaces
+
+    def native_source(self) -> str:
+        """The module of the native code (``bondstudio.pipeline.native``): ``rates`` and, with held
+        relations, ``surfaces``, printed as the Python code is (raises ``native.NotCompilable``)."""
+        return _native_source(self)
 
     @cached_property
     def fast_switched_rhs(self) -> Callable[..., Any] | None:
@@ -165,13 +178,19 @@ class CompiledSystem:
             return None
         return _compile_fast(self.system, (switching, _switched_slot(self.system, switching)))
 
-    def make(self, parameters: tuple[float, ...], deadline: float = math.inf, *, fast: bool = True):
+    def make(
+        self, parameters: tuple[float, ...], deadline: float = math.inf, *, fast: bool = True, compiled: bool = False
+    ):
         """Bind parameter values: returns ``(rhs, point)`` callables for the integrator. On a large
         system with a linear part, ``rhs`` is the sparse ``A x + B w + c`` form (``fast=False``:
-        always the straight-line code; both give the same rates)."""
+        always the straight-line code; both give the same rates). With ``compiled``, on a system
+        without the sparse form, ``rhs`` is the native code's when it is ready (see
+        ``make_switched``; relations evaluated as written)."""
         rhs, point = self._make(parameters, time.perf_counter, deadline)
         if fast and self.fast_rhs is not None:
             rhs = self.fast_rhs(parameters, deadline, getattr(rhs, "inputs", None)) or rhs
+        elif compiled and fast and self.switching is None and (code := native.get(self)) is not None:
+            rhs, _ = code.make(parameters, time.perf_counter, deadline, None, TimeBudgetExceeded)
         return rhs, point
 
     @cached_property
@@ -305,7 +324,7 @@ def rhs_calls(rhs: Callable) -> int:
     """How many times a right-hand side from ``CompiledSystem.make`` has been called: every call,
     the integrator's steps and its finite-difference Jacobians alike (scipy's ``nfev`` leaves
     out the Jacobian's calls of Radau and BDF: 2,699 of the two-link finger's 6,659)."""
-    return rhs.calls[0]
+    return int(rhs.calls[0])
 
 
 def _value_keys(system: EquationSystem) -> list[str]:
@@ -477,6 +496,54 @@ def _compile_switched(compiled: CompiledSystem) -> tuple[Switching, Callable[...
     return switching, _compiled_make(source, "<bondstudio switched rhs>", system)
 
 
+def _native_source(compiled: CompiledSystem) -> str:
+    """The module of a compiled system's native code: the switched rates and surfaces (or the
+    plain rates, without held relations) with the slots of the Python code, states and
+    parameters read from arrays (see ``bondstudio.pipeline.native``)."""
+    system = compiled.system
+    if not system.states:
+        raise native.NotCompilable("no states")
+    if system.loops:
+        raise native.NotCompilable("algebraic loops (solved by Newton's method or a linear solve)")
+    if system.tables:
+        raise native.NotCompilable("measured columns")
+    if compiled.inputs:
+        raise native.NotCompilable("end stops")
+    if len(system.assignments) > native.MAX_ASSIGNMENTS:
+        raise native.NotCompilable(f"more than {native.MAX_ASSIGNMENTS} assignments")
+    switching = compiled.switching
+    if (compiled.fast_switched_rhs if switching is not None else compiled.fast_rhs) is not None:
+        raise native.NotCompilable("the sparse form A x + B w + c runs instead")
+    base = _Slots(system)
+    reads = [f"    {base(st.key)} = _x[{i}]" for i, st in enumerate(system.states)]
+    reads += [f"    {base('par:' + n)} = _p[{i}]" for i, n in enumerate(system.parameters)]
+    slot = _switched_slot(system, switching) if switching is not None else base
+    trees = switching.assignments if switching is not None else None
+    rates = [system.key_of(st.rate) for st in system.states]
+    body = _body(system, slot, _needed(system, rates, trees), "    ", assignments=trees)
+    rate_lines = [*reads, *body, f"    return ({', '.join(base(r) for r in rates)},)"]
+    if switching is None:
+        return native.module_text(rate_lines, None)
+    relations = switching.relations
+    values = [ex.to_python(ex.sub(r.lhs, r.rhs), slot) for r in relations]
+    keys = _needed(system, sorted(switching.reads), trees)
+    surface_body = [*reads, *_body(system, slot, keys, "    ", assignments=trees)]
+    surface_body += [f"    _g{k} = {v}" for k, v in enumerate(values)]
+    g = [f"_g{k}" for k in range(len(relations))]
+    for r in relations:
+        if r.op not in HELD:
+            raise native.NotCompilable(f"not a held relation: {r.op!r}")
+    # whether any relation's truth is not its mode (Held.any_flipped)
+    flips = [
+        f"(_m[{k}] >= 0.0 and ({gk} {r.op} 0.0) != (_m[{k}] > 0.5))" for k, (gk, r) in enumerate(zip(g, relations))
+    ]
+    return native.module_text(
+        rate_lines,
+        [*surface_body, f"    return ({', '.join(g)},)"],
+        [*surface_body, f"    return {' or '.join(flips)}"],
+    )
+
+
 #: The sparse form of the right-hand side is used from this many states on, when its scalar
 #: part holds at most ``FAST_MAX_SCALAR_SHARE`` of the straight-line code's assignments: below,
 #: the product's fixed cost is more than the straight-line code it saves (``bench/large_models_bench.py``).
@@ -575,7 +642,7 @@ def _compile_fast(
             b_data = values[n_a:][np.array(b_order, dtype=np.intp)]
             mvb = linear_part.matvec(b_ptr, b_idx, b_data, (n, len(part.terms) + 1))
         u = inputs if inputs is not None else [0.0] * n_inputs
-        return make(
+        rhs = make(
             parameters,
             time.perf_counter,
             deadline,
@@ -585,6 +652,8 @@ def _compile_fast(
             bk,
             *modes,
         )
+        rhs.form = "sparse"  # (what a result's stats say ran)
+        return rhs
 
     fast.source = source  # pyright: ignore[reportFunctionMemberAccess]
     return fast

@@ -265,8 +265,8 @@ class _CancellableSystem:
         self._compiled = compiled
         self._cancel = cancel
 
-    def make(self, parameters: tuple[float, ...], deadline: float = math.inf):
-        return self._compiled.make(parameters, Deadline.until(float(deadline), self._cancel))
+    def make(self, parameters: tuple[float, ...], deadline: float = math.inf, **options: Any):
+        return self._compiled.make(parameters, Deadline.until(float(deadline), self._cancel), **options)
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._compiled, name)

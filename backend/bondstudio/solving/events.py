@@ -224,18 +224,20 @@ def integrate(
 
     times, later = t_eval.tolist(), Outputs()
     surfaces, any_flipped = (held.surfaces, held.any_flipped) if held is not None else (None, None)
+    # the native code's test of every relation at once (``bondstudio.pipeline.native``)
+    flipped, (p_args, m_args) = getattr(surfaces, "flipped", (None, (None, None)))
 
     def quiet(t: float, x: np.ndarray) -> bool:
         """Whether the loop has nothing to do at a step but note it: no relation flipped (no slide,
         no end stop: see below). It fills the output times the step passed, as the loop does.
         :class:`bondstudio.solving.lsoda.DirectLSODA` takes such steps one after another without
         coming back to the loop (``steps_while``)."""
-        nonlocal g_old
-        if surfaces is not None:
-            g = surfaces(t, x)
-            if any_flipped(g):  # pyright: ignore[reportOptionalCall]
+        if flipped is not None:
+            if flipped(t, x, p_args, m_args):
                 return False
-            g_old = g
+        elif surfaces is not None:
+            if any_flipped(surfaces(t, x)):  # pyright: ignore[reportOptionalCall]
+                return False
         out.t = t
         if out.reached < m and times[out.reached] <= t:
             stop = bisect.bisect_right(times, t)

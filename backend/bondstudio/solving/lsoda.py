@@ -29,6 +29,8 @@ from typing import Any
 import numpy as np
 from scipy.integrate import LSODA, DenseOutput, OdeSolver
 
+from bondstudio.pipeline.compiler import TimeBudgetExceeded
+
 try:  # (the compiled routine behind scipy's LSODA; private, so checked below before use)
     from scipy.integrate._odepack import lsoda as _lsoda  # pyright: ignore[reportMissingImports]
 except ImportError:  # pragma: no cover (another scipy)
@@ -85,7 +87,11 @@ class DirectLSODA(OdeSolver):
         self.fun, self.y, self.status, self.vectorized = fun, y.copy(), "running", False
         if max_step <= 0:
             raise ValueError("`max_step` must be positive.")
-        self._fun, self._jac = fun, jac
+        # a native right-hand side (``bondstudio.pipeline.native``) is called by the routine itself,
+        # with its arrays as the extra arguments, and its deadline checked after every step
+        native = getattr(fun, "native", None)
+        self._fun, self._args, self._over = native if native is not None else (fun, (), None)
+        self._jac = jac if jac is None or native is None else _dropping_arguments(jac)
         self.rtol = max(float(rtol), 100 * _EPS)  # (scipy's own floor)
         self.atol = float(atol) if isinstance(atol, (int, float)) else np.asarray(atol, dtype=float)
         self._jt = 1 if jac is not None else 2  # a given full Jacobian, or finite differences
@@ -136,12 +142,14 @@ class DirectLSODA(OdeSolver):
             self._iwork,
             self._jac,
             self._jt,
-            (),
+            self._args,
             1,
             (),
             self._doubles,
             self._ints,
         )
+        if self._over is not None and self._over():
+            raise TimeBudgetExceeded()
         if istate < 0:
             self.status = "failed"
             return f"LSODA: {_MESSAGES.get(int(istate), f'istate {int(istate)}')}"
@@ -163,14 +171,23 @@ class DirectLSODA(OdeSolver):
         if self.status != "running" or self.t == self.t_bound:
             return self.step()
         routine, fun, jac, jt, rtol, atol = _lsoda, self._fun, self._jac, self._jt, self.rtol, self.atol
-        rwork, iwork, doubles, ints = self._rwork, self._iwork, self._doubles, self._ints
+        rwork, iwork, doubles, ints, args, over = (
+            self._rwork,
+            self._iwork,
+            self._doubles,
+            self._ints,
+            self._args,
+            self._over,
+        )
         t_bound, x, t, istate = self.t_bound, self._x, self.t, self._istate
         t_old = t
         try:
             while True:
                 x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
-                    fun, x, t, t_bound, rtol, atol, 5, istate, rwork, iwork, jac, jt, (), 1, (), doubles, ints
+                    fun, x, t, t_bound, rtol, atol, 5, istate, rwork, iwork, jac, jt, args, 1, (), doubles, ints
                 )
+                if over is not None and over():
+                    raise TimeBudgetExceeded()
                 if istate < 0:
                     self.status = "failed"
                     return f"LSODA: {_MESSAGES.get(int(istate), f'istate {int(istate)}')}"
@@ -207,15 +224,18 @@ class DirectLSODA(OdeSolver):
         t_bound = self.t_bound
         tout = min(float(tout), t_bound)
         routine, fun, jac, jt, rtol, atol = _lsoda, self._fun, self._jac, self._jt, self.rtol, self.atol
+        args = self._args
         t_new, istate = self.t, self._istate
         if istate == 1:  # (the first step as step() takes it: its size is chosen from the span to tout)
             x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
-                fun, x, t_new, t_bound, rtol, atol, 5, 1, rwork, iwork, jac, jt, (), 1, (), doubles, ints
+                fun, x, t_new, t_bound, rtol, atol, 5, 1, rwork, iwork, jac, jt, args, 1, (), doubles, ints
             )
         if istate > 0 and t_new < tout:
             x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
-                fun, x, t_new, tout, rtol, atol, 4, istate, rwork, iwork, jac, jt, (), 1, (), doubles, ints
+                fun, x, t_new, tout, rtol, atol, 4, istate, rwork, iwork, jac, jt, args, 1, (), doubles, ints
             )
+        if self._over is not None and self._over():
+            raise TimeBudgetExceeded()
         if istate < 0 or flag[0]:
             for keep, now in zip(saved, (self._x, rwork, iwork, doubles, ints)):
                 np.copyto(now, keep)
@@ -243,6 +263,16 @@ class DirectLSODA(OdeSolver):
         if iwork[_ORDER_NEXT] < order:
             yh[:, -1] *= (h / rwork[_H_USED]) ** order
         return Nordsieck(self.t_old, self.t, h, yh)
+
+
+def _dropping_arguments(jac: Callable[[float, np.ndarray], Any]) -> Callable[..., Any]:
+    """``jac`` called as the routine calls it when its right-hand side takes extra arguments:
+    with those too."""
+
+    def called(t: float, x: np.ndarray, *_extra: Any) -> Any:
+        return jac(t, x)
+
+    return called
 
 
 class Outputs:

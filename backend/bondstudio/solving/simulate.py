@@ -23,7 +23,7 @@ from bondstudio.core.budget import Deadline
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.model.settings import SETTINGS, IntegratorName, Simulation
-from bondstudio.pipeline import tables, watching
+from bondstudio.pipeline import native, tables, watching
 from bondstudio.pipeline.analysis import Analysis, analyze, flattened
 from bondstudio.pipeline.compiler import LoopSolveError, rhs_calls
 from bondstudio.pipeline.equations import EquationSystem
@@ -486,8 +486,8 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
     """One integration with one entry (held relations first, as written if holding them fails)."""
     switching = compiled.switching
     if switching is not None:
-        modes = [0.0] * len(switching.relations)
-        rhs, _, surfaces = compiled.make_switched(p, deadline, modes)
+        modes = native.Modes([0.0] * len(switching.relations))  # (mirrored for the native code)
+        rhs, _, surfaces = compiled.make_switched(p, deadline, modes, compiled=True)
         held = Held(surfaces, modes, switching.relations, _watcher(compiled, p, deadline, modes, rhs))
         stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
         jac = analytic_jacobian(integrator, compiled, p, rhs, modes)  # (of the current modes)
@@ -495,7 +495,7 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
             return _run(rhs, held, system, integrator, t_eval, x0, rtol, atol, step, stops, jac)
         except (OverflowError, ZeroDivisionError, ValueError, LoopSolveError) as exc:
             notes.append(_unheld_warning(exc))
-    rhs, _ = compiled.make(p, deadline)
+    rhs, _ = compiled.make(p, deadline, compiled=True)
     stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
     jac = analytic_jacobian(integrator, compiled, p, rhs)
     return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step, stops, jac)
@@ -537,6 +537,7 @@ def _finish(
     run = Run(trajectory)
     run.nfev = rhs_calls(rhs) if hasattr(rhs, "calls") else trajectory.nfev
     run.counts = {
+        "rhs": getattr(rhs, "form", "python"),  # (which right-hand side ran: native, sparse or python)
         "nfev_scipy": trajectory.nfev,
         "njev": trajectory.njev,
         "nlu": trajectory.nlu,

@@ -1,0 +1,522 @@
+"""The right-hand side compiled to machine code (numba), where it pays and where it can be.
+
+The straight-line code of ``System.make`` and ``make_switched`` is printed once more, from
+the same checked trees and slots, as a module of numba functions: ``rates(t, x, p, m, c)``
+(the rates as a tuple; ``p`` the parameter values, ``m`` the held relations' modes, ``c[0]`` the
+call count, incremented) and ``surfaces(t, x, p, m)``. Parameters and modes are arrays read at
+every call, so a slider pull compiles nothing: the machine code is made once per topology (the
+analysis cache keys by topology and keeps it with the compiled system) and kept on disk, keyed
+by a hash of the printed source, so another process (a worker, the next server) loads it in
+milliseconds instead of compiling it again (``BONDSTUDIO_NATIVE_CACHE``, default
+``~/.cache/bondstudio/native``; no cache where that folder cannot be written).
+
+LSODA stepped directly (``bondstudio.solving.lsoda``) calls ``rates`` itself with the arrays as
+its extra arguments (``rhs.native``), so no Python runs between the routine and the laws; every
+other caller goes through ``rhs(t, x)``, which checks the deadline and the array it is given
+(numba reads a non-contiguous or integer array wrongly) as the Python code does. The stepping
+loop still checks every relation after every step, with the compiled ``surfaces``.
+
+The laws keep Python's semantics: a division by zero raises ZeroDivisionError, a domain error
+(``sqrt(-1)``, ``log(0)``, ``sin(inf)``, ``(-1) ** 0.5``) ValueError and an overflow of ``exp``,
+``sinh``, ``cosh`` or ``**`` OverflowError, as ``math`` does, so a run fails, or falls back to the
+relations written as they are, exactly as with the Python code; ``min`` and ``max`` treat NaN as
+Python's do.
+
+What is not compiled runs as before, the Python code: a system with algebraic loops (Newton or
+linear solves), measured columns, end stops, one large enough for the sparse form or for a long
+compile (``MAX_ASSIGNMENTS``); a machine without numba; any failure to print, compile or load.
+``ENABLED`` (``BONDSTUDIO_NATIVE_RHS=0``) turns it off. The first use of a topology compiles in
+a background thread (``BACKGROUND``), the runs meanwhile use the Python code: a new model's
+first run is not held up by the compile (about a second). A result's stats say which ran
+(``rhs``: ``native``, ``python`` or ``sparse``).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import re
+import sys
+import tempfile
+import threading
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from bondstudio.core import expressions as ex
+from bondstudio.pipeline.equations import EquationSystem
+
+
+class System(Protocol):
+    """What this module reads of a ``CompiledSystem`` (the compiler imports this module)."""
+
+    system: EquationSystem
+
+    @property
+    def switching(self) -> Any: ...
+
+    def native_source(self) -> str: ...
+
+
+def _enabled_by_environment() -> bool:
+    return os.environ.get("BONDSTUDIO_NATIVE_RHS", "1").strip().lower() not in ("0", "off", "false", "no")
+
+
+#: Whether ``simulate`` may use the compiled right-hand side (``BONDSTUDIO_NATIVE_RHS=0``: never).
+ENABLED = _enabled_by_environment()
+#: Compile a topology's code in a background thread on its first use (False: at once, in the
+#: caller: the tests and the benchmark).
+BACKGROUND = True
+#: Systems of more assignments than this keep the Python code (LLVM's time grows faster than
+#: the code: minutes for thousands of lines; such systems mostly take the sparse form anyway).
+MAX_ASSIGNMENTS = 1500
+
+#: The helpers the printed code calls, with Python's ``math`` semantics (errors raised, not NaN).
+_HELPERS = """
+import math
+from numba import njit
+
+_INF = math.inf
+_NAN = math.nan
+
+
+@njit(cache=_CACHE)
+def _fn_sin(x):
+    if math.isinf(x):
+        raise ValueError("math domain error")
+    return math.sin(x)
+
+
+@njit(cache=_CACHE)
+def _fn_cos(x):
+    if math.isinf(x):
+        raise ValueError("math domain error")
+    return math.cos(x)
+
+
+@njit(cache=_CACHE)
+def _fn_tan(x):
+    if math.isinf(x):
+        raise ValueError("math domain error")
+    return math.tan(x)
+
+
+@njit(cache=_CACHE)
+def _fn_asin(x):
+    if abs(x) > 1.0:
+        raise ValueError("math domain error")
+    return math.asin(x)
+
+
+@njit(cache=_CACHE)
+def _fn_acos(x):
+    if abs(x) > 1.0:
+        raise ValueError("math domain error")
+    return math.acos(x)
+
+
+@njit(cache=_CACHE)
+def _fn_atan(x):
+    return math.atan(x)
+
+
+@njit(cache=_CACHE)
+def _fn_atan2(y, x):
+    return math.atan2(y, x)
+
+
+@njit(cache=_CACHE)
+def _ranged(r, x):
+    if math.isinf(r) and math.isfinite(x):
+        raise OverflowError("math range error")
+    return r
+
+
+@njit(cache=_CACHE)
+def _fn_sinh(x):
+    return _ranged(math.sinh(x), x)
+
+
+@njit(cache=_CACHE)
+def _fn_cosh(x):
+    return _ranged(math.cosh(x), x)
+
+
+@njit(cache=_CACHE)
+def _fn_tanh(x):
+    return math.tanh(x)
+
+
+@njit(cache=_CACHE)
+def _fn_exp(x):
+    return _ranged(math.exp(x), x)
+
+
+@njit(cache=_CACHE)
+def _fn_log(x):
+    if x <= 0.0:
+        raise ValueError("math domain error")
+    return math.log(x)
+
+
+@njit(cache=_CACHE)
+def _fn_log10(x):
+    if x <= 0.0:
+        raise ValueError("math domain error")
+    return math.log10(x)
+
+
+@njit(cache=_CACHE)
+def _fn_sqrt(x):
+    if x < 0.0:
+        raise ValueError("math domain error")
+    return math.sqrt(x)
+
+
+@njit(cache=_CACHE)
+def _fn_pow(x, y):
+    r = math.pow(x, y)
+    if math.isfinite(x) and math.isfinite(y):
+        if math.isnan(r):
+            raise ValueError("math domain error")
+        if math.isinf(r):
+            if x == 0.0:
+                raise ValueError("math domain error")
+            raise OverflowError("math range error")
+    return r
+
+
+@njit(cache=_CACHE)
+def _fn_abs(x):
+    return abs(x)
+
+
+@njit(cache=_CACHE)
+def _fn_sign(x):
+    return 1.0 if x > 0.0 else (-1.0 if x < 0.0 else 0.0)
+
+
+@njit(cache=_CACHE)
+def _fn_min(*a):
+    r = a[0]
+    for i in range(1, len(a)):
+        if a[i] < r:
+            r = a[i]
+    return r
+
+
+@njit(cache=_CACHE)
+def _fn_max(*a):
+    r = a[0]
+    for i in range(1, len(a)):
+        if a[i] > r:
+            r = a[i]
+    return r
+
+
+@njit(cache=_CACHE)
+def _fn_step(x):
+    return 1.0 if x >= 0.0 else 0.0
+
+
+@njit(cache=_CACHE)
+def _fn_ramp(x):
+    return x if x > 0.0 else 0.0
+
+
+@njit(cache=_CACHE)
+def _fn_pulse(x, w):
+    return 1.0 if 0.0 <= x < w else 0.0
+
+
+@njit(cache=_CACHE)
+def _fn_clip(x, lo, hi):
+    return lo if x < lo else (hi if x > hi else x)
+
+
+@njit(cache=_CACHE)
+def _fn_where(c, a, b):
+    return a if c else b
+"""
+
+#: The function names the helpers define (every ``_fn_`` name the printer may emit must be one).
+_FUNCTIONS = frozenset(set(ex.FUNCTIONS) | {"pow"})
+
+
+class NotCompilable(Exception):
+    """The system has something the native code does not do (the Python code runs instead)."""
+
+
+class Modes(list):
+    """The held relations' modes, as ``make_switched`` takes them (a list the stepping loop
+    flips), mirrored in an array that the native code reads: every assignment, of an entry or a
+    slice, goes to both (no other way of changing the list is used on modes)."""
+
+    def __init__(self, values: Sequence[float]):
+        super().__init__(float(v) for v in values)
+        self.array = np.array(self, dtype=float)
+
+    def __setitem__(self, index: Any, value: Any) -> None:
+        super().__setitem__(index, value)
+        self.array[index] = list.__getitem__(self, index)
+
+
+@dataclass
+class Native:
+    """The machine code of one compiled system: its entry points (numba's compiled wrappers,
+    called without numba's type dispatch) and what compiling it took."""
+
+    rates: Callable[..., tuple[float, ...]]
+    surfaces: Callable[..., tuple[float, ...]] | None
+    flipped: Callable[..., bool] | None
+    n_states: int
+    n_relations: int
+    #: Seconds spent printing, compiling (or loading from the disk cache) and first calling it.
+    seconds: float
+    #: Whether it was loaded from the disk cache (no LLVM compile).
+    cached: bool
+    source: str
+
+    def make(
+        self,
+        parameters: tuple[float, ...],
+        clock: Callable[[], float],
+        deadline: Any,
+        modes: Modes | None,
+        exceeded: type[Exception],
+    ) -> tuple[Callable[..., Any], Callable[..., Any] | None]:
+        """``(rhs, surfaces)`` bound to the parameter values and ``modes`` (None: a system without
+        held relations, or its plain code), as ``make_switched``'s are; ``rhs`` raises
+        ``exceeded`` past the deadline."""
+        p = np.array(parameters, dtype=float)
+        m = modes.array if modes is not None else np.zeros(max(self.n_relations, 1))
+        calls = np.zeros(1, dtype=np.int64)
+        rates, n = self.rates, self.n_states
+        shape = (n,)
+        f64 = np.dtype(float)
+
+        def state(x: Any) -> np.ndarray:
+            # (numba's wrapper reads any array as contiguous float64 of the right size: make it one)
+            if type(x) is not np.ndarray or x.dtype != f64 or x.shape != shape or not x.flags.c_contiguous:
+                x = np.ascontiguousarray(x, dtype=float)
+                if x.shape != shape:
+                    raise ValueError(f"a state of {n} values was expected, got shape {x.shape}")
+            return x
+
+        def rhs(t: float, x: Any) -> tuple[float, ...]:
+            if clock() > deadline:
+                raise exceeded()
+            return rates(float(t), state(x), p, m, calls)
+
+        rhs.calls = calls  # pyright: ignore[reportFunctionMemberAccess]
+        rhs.form = "native"  # pyright: ignore[reportFunctionMemberAccess] (what a result's stats say ran)
+        #: what LSODA stepped directly calls instead of ``rhs``: (function, its extra arguments,
+        #: the deadline check it makes after every step in place of the one in ``rhs``)
+        rhs.native = (rates, (p, m, calls), lambda: clock() > deadline)  # pyright: ignore[reportFunctionMemberAccess]
+        if self.surfaces is None or self.flipped is None or modes is None:
+            return rhs, None
+        surface_code = self.surfaces
+
+        def surfaces(t: float, x: Any) -> tuple[float, ...]:
+            return surface_code(float(t), state(x), p, m)
+
+        #: whether any held relation's truth is not its mode, as ``(function, its extra arguments)``
+        #: called with ``(t, x)`` first (x: an array as the routine gives it)
+        surfaces.flipped = (self.flipped, (p, m))  # pyright: ignore[reportFunctionMemberAccess]
+
+        return rhs, surfaces
+
+
+def available() -> bool:
+    """Whether numba can be imported here (a machine without it runs the Python code)."""
+    return _numba() is not None
+
+
+_NUMBA: list[Any] = []
+
+
+def _numba() -> Any:
+    if not _NUMBA:
+        try:
+            import numba  # noqa: PLC0415 (optional, and about 0.5 s to import: only when used)
+
+            _NUMBA.append(numba)
+        except Exception:  # noqa: BLE001 (any failure to import it: no native code)
+            _NUMBA.append(None)
+    return _NUMBA[0]
+
+
+def module_text(
+    rates: list[str],
+    surfaces: list[str] | None = None,
+    flipped: list[str] | None = None,
+) -> str:
+    """The module of a system's native code: the helpers, ``rates`` and (for a system with held
+    relations) ``surfaces`` and ``flipped`` (whether any held relation's truth is not its mode,
+    ``Held.any_flipped``); each given as the lines of its body (reading ``_x``, ``_p``, ``_m``, printed by the compiler
+    from the checked trees) ending in its return. Raises NotCompilable for a function the helpers
+    do not have."""
+    lines = [_HELPERS.replace("_CACHE", "CACHE"), "", "@njit(cache=CACHE)", "def rates(t, _x, _p, _m, _c):"]
+    lines += ["    _c[0] += 1", *rates]
+    if surfaces is not None and flipped is not None:
+        lines += ["", "", "@njit(cache=CACHE)", "def surfaces(t, _x, _p, _m):", *surfaces]
+        lines += ["", "", "@njit(cache=CACHE)", "def flipped(t, _x, _p, _m):", *flipped]
+    text = "\n".join(lines) + "\n"
+    for name in set(re.findall(r"\b_fn_(\w+)\(", text)):
+        if name not in _FUNCTIONS:
+            raise NotCompilable(f"function {name} has no native form")
+    return text.replace("_float('inf')", "_INF").replace("_float('-inf')", "(-_INF)").replace("_float('nan')", "_NAN")
+
+
+# --- compiling and the disk cache --------------------------------------------------------------
+
+_LOCK = threading.Lock()
+_POOL: list[ThreadPoolExecutor] = []
+_ATTRIBUTE = "_native"  # (where a compiled system keeps its Native, its Future or its failure)
+
+
+def _cache_dir() -> Path | None:
+    """The folder of the disk cache, made if need be; None where it cannot be written."""
+    given = os.environ.get("BONDSTUDIO_NATIVE_CACHE")
+    if given is not None and given.strip() in ("", "0", "off"):
+        return None
+    if given:
+        folder = Path(given)
+    else:
+        home = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+        folder = Path(home) / "bondstudio" / "native"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f".probe-{os.getpid()}-{threading.get_ident()}"
+        probe.write_text("")
+        probe.unlink()
+    except OSError:
+        return None
+    return folder
+
+
+def build(compiled: System) -> Native:
+    """Print, compile (or load from the disk cache) and check the native code of a compiled
+    system, in the caller (raises NotCompilable, or whatever compiling raised)."""
+    start = time.perf_counter()
+    numba = _numba()
+    if numba is None:
+        raise NotCompilable("numba is not installed")
+    text = compiled.native_source()
+    digest = hashlib.sha256(f"numba {numba.__version__}\n{text}".encode()).hexdigest()[:24]
+    folder = _cache_dir()
+    name = f"bondstudio_native_{digest}"
+    cached = False
+    if folder is not None:
+        path = folder / f"{name}.py"
+        file_text = f"CACHE = True\n{text}"
+        same = path.exists() and path.read_text() == file_text
+        cached = same and any(folder.glob(f"**/{name}*.nbi"))  # (numba's index of its cached code)
+        if not same:
+            fd, temp = tempfile.mkstemp(dir=folder, suffix=".tmp")
+            with os.fdopen(fd, "w") as f:
+                f.write(file_text)
+            os.replace(temp, path)  # (whole, or not at all: another process may be reading it)
+        spec = importlib.util.spec_from_file_location(name, path)
+        assert spec is not None and spec.loader is not None
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module  # (numba's disk cache finds the module by its name)
+        spec.loader.exec_module(module)  # (printed from checked trees, as the Python code)
+        namespace = vars(module)
+    else:
+        namespace: dict[str, Any] = {"CACHE": False, "__name__": name}
+        exec(compile(text, f"<{name}>", "exec"), namespace)  # source printed from checked trees
+    n, k = len(compiled.system.states), len(compiled.switching.relations) if compiled.switching else 0
+    x = np.zeros(n)
+    p = np.zeros(len(compiled.system.parameters))
+    m = np.zeros(max(k, 1))
+    calls = np.zeros(1, dtype=np.int64)
+    rates = _entry(namespace["rates"], (0.0, x, p, m, calls))
+    surfaces = flipped = None
+    if k:
+        surfaces = _entry(namespace["surfaces"], (0.0, x, p, m))
+        flipped = _entry(namespace["flipped"], (0.0, x, p, m))
+    return Native(rates, surfaces, flipped, n, k, time.perf_counter() - start, cached, text)
+
+
+def _entry(function: Any, args: tuple[Any, ...]) -> Callable[..., Any]:
+    """The compiled wrapper of a numba function for these argument types (compiled, or loaded,
+    here): called without numba's dispatch on types, a third of a call's cost."""
+    return function.compile(tuple(function.typeof_pyval(a) for a in args))  # (numba gives its entry point)
+
+
+def get(compiled: System) -> Native | None:
+    """The native code of a compiled system when it is ready; on first use it is compiled (in a
+    background thread with ``BACKGROUND``, at once otherwise). None: not ready, not compilable,
+    or turned off."""
+    if not ENABLED:
+        return None
+    state = getattr(compiled, _ATTRIBUTE, None)
+    if isinstance(state, Native):
+        return state
+    if state is not None:
+        if isinstance(state, Future) and state.done():
+            return _settle(compiled, state)
+        return None  # (being compiled, or not compilable)
+    with _LOCK:
+        if getattr(compiled, _ATTRIBUTE, None) is not None:
+            return get(compiled)
+        if not BACKGROUND:
+            setattr(compiled, _ATTRIBUTE, _attempt(compiled))
+            return get(compiled)
+        if not _POOL:
+            _POOL.append(ThreadPoolExecutor(1, thread_name_prefix="bondstudio-native"))
+        setattr(compiled, _ATTRIBUTE, _POOL[0].submit(_attempt, compiled))
+    return None
+
+
+def _settle(compiled: System, future: Future) -> Native | None:
+    result = future.result()
+    setattr(compiled, _ATTRIBUTE, result)
+    return result if isinstance(result, Native) else None
+
+
+class Failed:
+    """Why a system has no native code (kept so it is not tried again)."""
+
+    def __init__(self, reason: str):
+        self.reason = reason
+
+    def __repr__(self) -> str:
+        return f"Failed({self.reason!r})"
+
+
+def _attempt(compiled: System) -> Native | Failed:
+    try:
+        return build(compiled)
+    except NotCompilable as exc:
+        return Failed(str(exc))
+    except Exception as exc:  # noqa: BLE001 (any failure to compile: the Python code runs)
+        print(f"bondstudio: native right-hand side not compiled: {exc!r}", file=sys.stderr)
+        return Failed(f"{type(exc).__name__}: {exc}")
+
+
+def wait(compiled: System, timeout: float | None = None) -> Native | None:
+    """The native code of a compiled system, waiting for its compile if one is under way."""
+    get(compiled)
+    state = getattr(compiled, _ATTRIBUTE, None)
+    if isinstance(state, Future):
+        state.result(timeout)
+        return _settle(compiled, state)
+    return state if isinstance(state, Native) else None
+
+
+def reason(compiled: System) -> str | None:
+    """Why a compiled system has no native code (None: it has, it is being compiled, or it was
+    never asked for)."""
+    state = getattr(compiled, _ATTRIBUTE, None)
+    return state.reason if isinstance(state, Failed) else None
+
+
+__all__ = ["BACKGROUND", "ENABLED", "MAX_ASSIGNMENTS", "Modes", "Native", "NotCompilable", "available", "build", "get"]
