@@ -3,6 +3,7 @@ import { createRoot } from "react-dom/client";
 import { EndTimeChooser } from "./api/endTime";
 import { EditorStore } from "./core/store";
 import { App } from "./ui/App";
+import { SignInGate } from "./ui/SignIn";
 import "./styles.css";
 
 const store = new EditorStore();
@@ -13,6 +14,9 @@ new EndTimeChooser(store).start();
 
 createRoot(document.getElementById("root")!).render(
   <StrictMode>
-    <App store={store} />
+    {/* With accounts on, the sign-in page until someone is signed in (ui/SignIn.tsx). */}
+    <SignInGate>
+      <App store={store} />
+    </SignInGate>
   </StrictMode>,
 );

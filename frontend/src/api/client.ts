@@ -19,12 +19,58 @@ export class ApiError extends Error {
   }
 }
 
-/** One JSON request; a failure throws an ApiError carrying the server's problems. */
+/** The readable cookie holding the session's CSRF token (set at sign-in; backend accounts/sessions.py). */
+export const CSRF_COOKIE = "bondstudio_csrf";
+/** The header every state-changing request echoes it in (403 `csrf` without it, with accounts on). */
+export const CSRF_HEADER = "X-CSRF-Token";
+const UNSAFE_METHODS = new Set(["POST", "PUT", "PATCH", "DELETE"]);
+
+/** The CSRF token of this browser's session, from `document.cookie` (undefined: none, accounts off). */
+export function csrfToken(cookies: string = typeof document === "undefined" ? "" : document.cookie): string | undefined {
+  for (const part of cookies.split(";")) {
+    const eq = part.indexOf("=");
+    if (eq < 0) continue;
+    if (part.slice(0, eq).trim() === CSRF_COOKIE) {
+      const value = part.slice(eq + 1).trim();
+      return value || undefined;
+    }
+  }
+  return undefined;
+}
+
+/** The headers of one request: JSON when it has a body, the CSRF token when it changes something. */
+export function requestHeaders(method: string, hasBody: boolean, cookies?: string): Record<string, string> {
+  const headers: Record<string, string> = {};
+  if (hasBody) headers["Content-Type"] = "application/json";
+  if (UNSAFE_METHODS.has(method.toUpperCase())) {
+    const token = csrfToken(cookies);
+    if (token) headers[CSRF_HEADER] = token;
+  }
+  return headers;
+}
+
+const signedOutListeners = new Set<() => void>();
+
+/**
+ * Call `listener` whenever the server answers 401 `not-signed-in` (the session ended: signed out
+ * elsewhere, expired, revoked); the sign-in page (ui/SignIn.tsx) comes back. Returns the unsubscribe.
+ */
+export function onSignedOut(listener: () => void): () => void {
+  signedOutListeners.add(listener);
+  return () => signedOutListeners.delete(listener);
+}
+
+/**
+ * One JSON request; a failure throws an ApiError carrying the server's problems. Every request of
+ * the editor goes through here (same origin: the session cookie goes along), so each POST, PUT,
+ * PATCH and DELETE carries the CSRF token.
+ */
 export async function request<T>(method: string, path: string, body?: unknown, signal?: AbortSignal): Promise<T> {
   const res = await fetch(path, {
     method,
-    headers: body === undefined ? undefined : { "Content-Type": "application/json" },
+    headers: requestHeaders(method, body !== undefined),
     body: body === undefined ? undefined : JSON.stringify(body),
+    credentials: "same-origin",
     signal,
   });
   const text = await res.text();
@@ -34,7 +80,11 @@ export async function request<T>(method: string, path: string, body?: unknown, s
   } catch {
     data = undefined;
   }
-  if (!res.ok) throw new ApiError(res.status, problemsOf(data, res.status, text));
+  if (!res.ok) {
+    const problems = problemsOf(data, res.status, text);
+    if (res.status === 401 && problems.some((p) => p.code === "not-signed-in")) for (const l of [...signedOutListeners]) l();
+    throw new ApiError(res.status, problems);
+  }
   return data as T;
 }
 

@@ -30,6 +30,7 @@ import { TourButton } from "./Tour";
 import { Signals } from "./Signals";
 import { stopWork } from "./StopButton";
 import { ToolbarActions } from "./ToolbarActions";
+import { AccountMenu } from "./SignIn";
 import { Splitter } from "./Splitter";
 import { usePanelSizes } from "../hooks/usePanelSizes";
 import type { PanelSizes } from "../core/panelSizes";
@@ -290,6 +291,7 @@ export function App({ store }: { store: EditorStore }) {
         <PresenterToggle />
         <span className="bs-sep" />
         <ToolbarActions ids={GIVING_WAY} ctx={ctx} />
+        <AccountMenu />
         {connected === false && <span className="bs-error">offline</span>}
       </header>
       {message && (
