@@ -16,6 +16,7 @@ import { OpenDialog } from "./OpenDialog";
 import { Equations } from "./Equations";
 import { CausalChoices } from "./CausalChoices";
 import { Exercise } from "./Exercise";
+import { FollowBar } from "./Follow";
 import { useEditorSelector } from "../hooks/useEditor";
 import { Inspector } from "./Inspector";
 import { ModuleView } from "./ModuleView";
@@ -287,6 +288,7 @@ export function App({ store }: { store: EditorStore }) {
           }}
         />
         <Share store={store} sync={sync} />
+        <FollowBar store={store} sync={sync} />
         <TourButton store={store} sync={sync} />
         <PresenterToggle />
         <span className="bs-sep" />

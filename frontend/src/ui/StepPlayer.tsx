@@ -1,7 +1,8 @@
-import { memo, useEffect, useMemo, useState } from "react";
+import { memo, useEffect, useMemo, useState, useSyncExternalStore } from "react";
 import { classroomApi } from "../api/classroom";
 import type { Fix } from "../api/wire";
 import { applyFix, hasFixableProblem, playerSteps, stepOverlay, stepView, type CausalStep } from "../core/classroom";
+import { stepLink } from "../core/following";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 import "./classroom.css";
@@ -38,6 +39,17 @@ export const StepPlayer = memo(function StepPlayer({ store }: { store: EditorSto
     setIndex(-1);
     setPlaying(false);
   }, [steps]);
+
+  // Following the teacher live (ui/Follow.tsx): the teacher's step is shown, here and after each
+  // new analysis; and the step shown is told (sent to the class while the teacher leads).
+  const remote = useSyncExternalStore(stepLink.subscribe, stepLink.getRemote);
+  useEffect(() => {
+    if (remote === null || steps.length === 0) return;
+    setOpen(true);
+    setPlaying(false);
+    setIndex(Math.max(-1, Math.min(steps.length - 1, remote)));
+  }, [remote, steps]);
+  useEffect(() => stepLink.show(view.index), [view.index]);
 
   // Draw the shown step over the canvas; clear it when the player stops.
   useEffect(() => {
