@@ -19,7 +19,8 @@ ENV PYTHONDONTWRITEBYTECODE=1 PYTHONUNBUFFERED=1 PIP_NO_CACHE_DIR=1 \
 WORKDIR /app
 COPY README.md /app/README.md
 COPY backend/ /app/backend/
-RUN pip install --disable-pip-version-check /app/backend
+# the study extra: dask[distributed], for the app and the Dask scheduler and workers of docker-compose.yml
+RUN pip install --disable-pip-version-check "/app/backend[study]"
 COPY models/ /app/models/
 COPY --from=frontend /src/frontend/dist/ /app/frontend/dist/
 RUN useradd --system --uid 10001 --home-dir /data bondstudio && mkdir -p /data && chown bondstudio /data

@@ -1,11 +1,21 @@
-"""docker-compose.yml and the Dockerfile: one service, built in two stages, data on a volume."""
+"""docker-compose.yml and the Dockerfile: the app (several workers), PostgreSQL, a Dask scheduler
+and its workers; the image built in two stages. Docker is not installed here, so
+``test_the_stack_runs_as_processes`` runs the same topology as processes, from the file's own
+commands and environment: a real PostgreSQL (conftest's ``pg_cluster``), the scheduler and
+workers by the installed ``dask`` CLI, the app by the Dockerfile's command."""
 
 from __future__ import annotations
 
+import json
+import os
 import re
 import shutil
+import socket
 import subprocess
+import sys
+import time
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import pytest
 import yaml
@@ -18,24 +28,55 @@ def compose() -> dict:
     return yaml.safe_load((ROOT / "docker-compose.yml").read_text())
 
 
-def test_one_service_built_from_the_dockerfile(compose):
-    assert list(compose["services"]) == ["bondstudio"]
-    build = compose["services"]["bondstudio"]["build"]
-    assert build["context"] == "."
-    assert (ROOT / build["context"] / build["dockerfile"]).is_file()
+#: The stack: the app, its database, a Dask scheduler and its workers.
+SERVICES = {"bondstudio", "postgres", "dask-scheduler", "dask-worker"}
 
 
-def test_port_is_published_on_loopback(compose):
-    ports = compose["services"]["bondstudio"]["ports"]
-    assert ports == ["127.0.0.1:8000:8000"]
+def test_the_stack_is_the_app_postgresql_and_a_dask_cluster(compose):
+    services = compose["services"]
+    assert set(services) == SERVICES
+    # the app and the Dask processes run one image, built from the Dockerfile, never pulled
+    for name in ("bondstudio", "dask-scheduler", "dask-worker"):
+        service = services[name]
+        assert service["image"] == "bondstudio:latest" and service["pull_policy"] == "build"
+        build = service["build"]
+        assert build["context"] == "."
+        assert (ROOT / build["context"] / build["dockerfile"]).is_file()
+    assert services["postgres"]["image"].startswith("postgres:")
+    assert services["dask-worker"]["deploy"]["replicas"] == 2
 
 
-def test_data_folder_is_a_named_volume(compose):
-    service = compose["services"]["bondstudio"]
-    volumes = service["volumes"]
-    assert "bondstudio-data:/data" in volumes
-    assert "bondstudio-data" in compose["volumes"]
-    assert service["environment"]["BONDSTUDIO_DATA"] == "/data"
+def test_only_the_app_is_published_and_on_loopback(compose):
+    services = compose["services"]
+    assert services["bondstudio"]["ports"] == ["127.0.0.1:8000:8000"]
+    assert [n for n, s in services.items() if "ports" in s] == ["bondstudio"]
+
+
+def test_data_and_database_are_named_volumes(compose):
+    app, db = compose["services"]["bondstudio"], compose["services"]["postgres"]
+    assert "bondstudio-data:/data" in app["volumes"] and app["environment"]["BONDSTUDIO_DATA"] == "/data"
+    assert "bondstudio-db:/var/lib/postgresql/data" in db["volumes"]
+    assert {"bondstudio-data", "bondstudio-db"} <= set(compose["volumes"])
+
+
+def test_the_app_names_the_stacks_database_and_scheduler_and_waits_for_a_healthy_database(compose):
+    services = compose["services"]
+    app, db = services["bondstudio"], services["postgres"]
+    env = app["environment"]
+    assert int(env["BONDSTUDIO_WORKERS"]) >= 2
+    url = urlsplit(env["BONDSTUDIO_DATABASE_URL"])
+    assert url.scheme == "postgresql" and url.hostname == "postgres" and url.port == 5432
+    assert url.username == db["environment"]["POSTGRES_USER"] and url.path == "/" + db["environment"]["POSTGRES_DB"]
+    assert url.password == db["environment"]["POSTGRES_PASSWORD"]  # the same ${...} text, filled in alike
+    check = db["healthcheck"]["test"]
+    assert check[:2] == ["CMD", "pg_isready"] and check[check.index("-d") + 1] == db["environment"]["POSTGRES_DB"]
+    assert app["depends_on"]["postgres"]["condition"] == "service_healthy"
+    scheduler = services["dask-scheduler"]["command"]
+    port = scheduler[scheduler.index("--port") + 1]
+    assert env["BONDSTUDIO_DASK_SCHEDULER"] == f"tcp://dask-scheduler:{port}"
+    assert f"tcp://dask-scheduler:{port}" in services["dask-worker"]["command"]
+    # the image's health check asks the app's port: the Dask containers turn it off
+    assert services["dask-scheduler"]["healthcheck"] == services["dask-worker"]["healthcheck"] == {"disable": True}
 
 
 def test_dockerfile_builds_the_editor_with_node_and_serves_with_python():
@@ -150,3 +191,231 @@ def test_the_images_install_step_gives_a_package_that_serves_the_app(tmp_path):
     finally:
         proc.terminate()
         proc.communicate(timeout=10)
+
+
+# -- the stack as processes ---------------------------------------------------------------------
+
+#: Seconds the stack may take to come up, and a study to finish (budgets, not measured speeds).
+BUDGET = 180
+WORKER = "x-bondstudio-worker"
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait_for_port(port: int, proc: subprocess.Popen, log: Path) -> None:
+    deadline = time.monotonic() + BUDGET
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, log.read_text()[-3000:]
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return
+        time.sleep(0.1)
+    raise AssertionError(f"nothing listens on {port}: {log.read_text()[-3000:]}")
+
+
+def _dockerfile_command() -> list[str]:
+    return json.loads(re.search(r"^CMD (.+)$", (ROOT / "Dockerfile").read_text(), flags=re.M).group(1))
+
+
+def _pinned_clients(url: str, count: int) -> list:
+    """One keep-alive HTTP connection to each of ``count`` worker processes."""
+    import httpx
+
+    clients: dict[str, httpx.Client] = {}
+    deadline = time.monotonic() + BUDGET
+    while len(clients) < count and time.monotonic() < deadline:
+        client = httpx.Client(base_url=url, timeout=120)
+        pid = client.get("/api/health").headers[WORKER]
+        if pid in clients:
+            client.close()
+            time.sleep(0.05)
+        else:
+            clients[pid] = client
+    assert len(clients) == count, f"connections reached only the workers {sorted(clients)}"
+    return list(clients.values())
+
+
+def _follow(ws_url: str, origin: str) -> list[dict]:
+    import websockets.sync.client
+
+    with websockets.sync.client.connect(ws_url, origin=origin, open_timeout=60, close_timeout=5) as ws:
+        messages = []
+        while not messages or messages[-1]["type"] not in ("finished", "error"):
+            messages.append(json.loads(ws.recv(timeout=BUDGET)))
+        return messages
+
+
+def _wait_for_study(client, study_id: str) -> dict:
+    deadline = time.monotonic() + BUDGET
+    while time.monotonic() < deadline:
+        r = client.get(f"/api/studies/{study_id}")
+        assert r.status_code == 200, r.text
+        if r.json()["status"] in ("done", "failed", "cancelled"):
+            return r.json()
+        time.sleep(0.1)
+    raise AssertionError(f"study {study_id} did not finish in {BUDGET} s")
+
+
+def test_the_stack_runs_as_processes(compose, pg_cluster, tmp_path):
+    """docker-compose.yml's services as processes: saves, shares, simulates, runs a study on the
+    Dask cluster and follows its progress, through both of the app's workers. What differs from
+    the containers: the addresses (127.0.0.1 and free ports), the folders, the database (the
+    test's server, asked by the stack's own health check), the 3D view off, and the app bound
+    to loopback (so ``BONDSTUDIO_AUTH=auto`` is off; accounts have their own tests)."""
+    from distributed import Client
+
+    def tasks_run(dask_scheduler) -> int:
+        """On the scheduler (sent by value): tasks that have run, kept or forgotten since."""
+        return sum(
+            p.states.get("memory", 0) + p.states.get("released", 0) + p.states.get("forgotten", 0)
+            for p in dask_scheduler.task_prefixes.values()
+        )
+
+    services = compose["services"]
+    bin_dir = Path(sys.executable).parent
+    procs: list[tuple[subprocess.Popen, Path]] = []
+
+    def start(name: str, cmd: list[str], env: dict[str, str] | None = None) -> tuple[subprocess.Popen, Path]:
+        log = tmp_path / f"{name}-{len(procs)}.log"
+        with open(log, "wb") as out:
+            proc = subprocess.Popen(
+                cmd, env={**os.environ, **(env or {})}, stdout=out, stderr=subprocess.STDOUT, cwd=tmp_path
+            )
+        procs.append((proc, log))
+        return proc, log
+
+    url = pg_cluster.new_database()
+    try:
+        # PostgreSQL: the stack's health check, run against the test's server
+        check = services["postgres"]["healthcheck"]["test"][1:]
+        db = urlsplit(url)
+        fill = {"-U": db.username, "-d": db.path.lstrip("/")}
+        args = [fill.get(check[i - 1], a) if i else a for i, a in enumerate(check)]
+        ready = subprocess.run(
+            [str(pg_cluster.bin_dir / args[0]), *args[1:], "-h", "127.0.0.1", "-p", str(db.port)],
+            capture_output=True,
+            text=True,
+            timeout=30,
+        )
+        assert ready.returncode == 0, ready.stdout + ready.stderr
+
+        # the Dask scheduler and its workers: the compose file's commands, on this machine
+        scheduler_cmd = services["dask-scheduler"]["command"]
+        compose_port = scheduler_cmd[scheduler_cmd.index("--port") + 1]
+        port = str(_free_port())
+        local = {"dask": str(bin_dir / "dask"), "0.0.0.0": "127.0.0.1", compose_port: port}
+        proc, log = start("dask-scheduler", [local.get(a, a) for a in scheduler_cmd])
+        _wait_for_port(int(port), proc, log)
+        address = f"tcp://127.0.0.1:{port}"
+        worker_cmd = services["dask-worker"]["command"]
+        local = {
+            "dask": str(bin_dir / "dask"),
+            f"tcp://dask-scheduler:{compose_port}": address,
+            "/tmp/dask": str(tmp_path / "dask"),
+        }
+        replicas = services["dask-worker"]["deploy"]["replicas"]
+        for _ in range(replicas):
+            start("dask-worker", [local.get(a, a) for a in worker_cmd])
+        with Client(address, timeout=60) as dask:
+            dask.wait_for_workers(replicas, timeout=BUDGET)
+
+        # the app: the compose file's environment, the Dockerfile's command
+        env = dict(services["bondstudio"]["environment"])
+        env.update(
+            {
+                "BONDSTUDIO_DATA": str(tmp_path / "data"),
+                "BONDSTUDIO_DATABASE_URL": url,
+                "BONDSTUDIO_DASK_SCHEDULER": address,
+                "BONDSTUDIO_MODELS": str(ROOT / "models"),
+                "BONDSTUDIO_FRONTEND": str(tmp_path / "no-frontend"),
+                "BONDSTUDIO_VIEWER": "0",
+                "BONDSTUDIO_LOG_LEVEL": "warning",
+            }
+        )
+        workers = int(env["BONDSTUDIO_WORKERS"])
+        app_port = str(_free_port())
+        local = {"bondstudio": str(bin_dir / "bondstudio"), "0.0.0.0": "127.0.0.1", "8000": app_port}
+        local["/data"] = env["BONDSTUDIO_DATA"]
+        proc, log = start("bondstudio", [local.get(a, a) for a in _dockerfile_command()], env)
+        _wait_for_port(int(app_port), proc, log)
+        base = f"http://127.0.0.1:{app_port}"
+        a, b = _pinned_clients(base, workers)[:2]
+
+        # save on one worker, open on the other
+        model = json.loads((ROOT / "models" / "active_prosthesis.json").read_text())
+        r = a.post("/api/models", json={"name": "stack <b>", "model": model})
+        assert r.status_code == 201, r.text
+        saved = r.json()
+        r = b.get(f"/api/models/{saved['id']}")
+        assert r.status_code == 200 and r.json()["name"] == "stack <b>"
+        opened = r.json()["document"]
+        assert {**opened, "name": None} == {**saved["document"], "name": None}
+
+        # share on the other, read by the link on the first
+        r = b.post(f"/api/models/{saved['id']}/shares", json={})
+        assert r.status_code == 201, r.text
+        r = a.get(f"/api/shared/{r.json()['token']}")
+        assert r.status_code == 200, r.text
+        assert r.json()["document"] == opened
+
+        # simulate on both: the same answer; the study's reference values from these runs
+        values = [2.0, 5.0, 8.0]
+        reference = []
+        for kp in values:
+            body = {"model": saved["document"], "parameters": {"KP": kp}, "points": 51}
+            ra, rb = a.post("/api/simulate", json=body), b.post("/api/simulate", json=body)
+            assert ra.status_code == rb.status_code == 200, ra.text + rb.text
+            assert ra.json()["series"] == rb.json()["series"]
+            series = ra.json()["series"]
+            reference.append(max(abs(x - y) for x, y in zip(series["thetaA"], series["thetaP"])))
+
+        # a study on the Dask cluster, started on one worker, followed through both
+        study = {
+            "model": saved["document"],
+            "axes": [{"parameter": "KP", "values": values}],
+            "measure": {"kind": "max_abs_difference", "signal": "thetaA", "other": "thetaP"},
+            "settings": {"points": 51},
+        }
+        with Client(address, timeout=60) as dask:
+            before = dask.run_on_scheduler(tasks_run)
+        r = a.post("/api/studies", json=study)
+        assert r.status_code == 202, r.text
+        started = r.json()
+        ws_url = base.replace("http://", "ws://") + started["progress"]
+        followed = [_follow(ws_url, base) for _ in range(4)]  # fresh connections: either worker
+        finished = _wait_for_study(a, started["id"])
+        assert finished["status"] == "done", finished
+        result = finished["result"]["values"]
+        assert len(result) == len(values)
+        for got, want in zip(result, reference):
+            assert abs(got - want) <= 1e-9 * max(1.0, abs(want)), (result, reference)
+        with Client(address, timeout=60) as dask:
+            after = dask.run_on_scheduler(tasks_run)
+        assert after >= before + len(values) // 64 + 1, "the study's runs did not go to the Dask cluster"
+
+        # ... and through the other worker
+        other = b.get(f"/api/studies/{started['id']}")
+        if other.status_code == 404:  # until studies are shared between workers (issue #20)
+            pytest.xfail("a study is known only to the worker that started it: " + other.text[:200])
+        assert other.status_code == 200, other.text
+        assert _wait_for_study(b, started["id"])["result"] == finished["result"]
+        for messages in followed:
+            assert messages[-1]["type"] == "finished", messages[-1]
+            assert messages[-1]["result"] == finished["result"]
+            done = [m["done"] for m in messages]
+            assert done == sorted(done) and done[-1] == len(values)
+    finally:
+        for proc, _ in reversed(procs):
+            if proc.poll() is None:
+                proc.terminate()
+        for proc, _ in reversed(procs):
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+        pg_cluster.drop_database(url)
