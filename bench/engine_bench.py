@@ -7,9 +7,10 @@ so compare the ratios, not the absolute figures).
 2. Analysis (graph + causality + equations + compile) of a chain of N mass-spring-damper cells
    (targets: 80 states under 50 ms; 10,000 bonds under 0.5 s), and the cache's bytes after ten.
 3. Re-simulation after a parameter change (cached analysis, no re-derivation), and the slider
-   path with LSODA called directly (``bondstudio.solving.lsoda``: whole output intervals per call, and
-   one step per call) and with scipy's LSODA class,
-   each against the hand-written ``solve_ivp`` RHS (target: at most 0.6x).
+   path with LSODA called directly (``bondstudio.solving.lsoda``: the native right-hand side of
+   ``pipeline/native.py``, the Python code one step per call and in whole output intervals) and
+   with scipy's LSODA class, each against the hand-written ``solve_ivp`` RHS (target: the native
+   row at most 0.6x; the script exits 1 when it is missed), after the native code's compile cost.
 4. The two-link finger of Figs. 6-7 (vector bond graphs, stiff compliant joints), 2 s: analysis,
    and per integrator the time and right-hand-side calls with finite-difference Jacobians
    (before) and the analytic one (after, ``pipeline/jacobian.py``), with and without a step limit.
@@ -43,6 +44,12 @@ import bondstudio as bs  # noqa: E402
 from bondstudio.pipeline.analysis import analyze, clear_cache  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
+
+# the native right-hand side (pipeline/native.py) off but where a section turns it on: a compile
+# in the background would share the cores with what is measured
+from bondstudio.pipeline import native  # noqa: E402
+
+native.ENABLED = False
 
 
 def hand_written_rhs(p):
@@ -156,7 +163,7 @@ def chains() -> None:
     clear_cache()
 
 
-def resimulate(repeat: int = 30) -> None:
+def resimulate(repeat: int = 30) -> bool:
     doc = bs.load_document(ROOT / "models" / "string_tube_unlike.json")
     bs.simulate(doc)
     first = median_of(lambda: (clear_cache(), bs.simulate(doc)), 10)
@@ -165,14 +172,23 @@ def resimulate(repeat: int = 30) -> None:
     print("3. re-simulation of the string-tube model after a parameter change (Ks1)")
     print(f"   cold: derive + compile + simulate  {first * 1e3:7.2f} ms")
     print(f"   warm: parameter change, simulate   {again * 1e3:7.2f} ms   (analysis reused from the cache)")
-    slider_path(doc, repeat * 2)
+    return slider_path(doc, repeat * 2)
 
 
-def slider_path(doc, repeat: int) -> None:
+#: The slider path's target: simulate() after a parameter change against the hand-written RHS.
+SLIDER_TARGET = 0.6
+
+
+def slider_path(doc, repeat: int) -> bool:
     """The slider path (a parameter change re-simulated, the analysis cached) with LSODA stepped
-    directly and with scipy's LSODA class in the same stepping loop, against the hand-written
-    ``solve_ivp`` RHS (same method, tolerances and output times), interleaved; CPU time, since
-    the machine is shared (each figure the median of ``repeat`` runs)."""
+    directly (the native right-hand side, ``pipeline/native.py``, and the Python code, one step
+    per call; the Python code in whole intervals) and with scipy's LSODA class in the same stepping
+    loop, against the hand-written ``solve_ivp`` RHS (same method, tolerances and output times),
+    interleaved; CPU time, since the machine is shared (each figure the median of ``repeat``
+    runs). First the native code's compile, once per topology: cold into an empty disk cache,
+    then loaded from it. True when the native row meets the target."""
+    import tempfile
+
     from bondstudio.solving import lsoda
     from bondstudio.solving import simulate as simulating
 
@@ -182,10 +198,29 @@ def slider_path(doc, repeat: int) -> None:
     hand = hand_written_rhs([values[n] for n in names])
     x0 = np.array([0, 0, 0, 0, values["thetaA0"], values["thetaP0"]], dtype=float)
     t_eval = np.linspace(0, sim.t_end, sim.points)
-    ks = iter(np.linspace(5e4, 2e5, repeat * 4))
-    times: dict[str, list[float]] = {"hand": [], "direct": [], "steps": [], "plain": []}
-    integration: dict[str, list[float]] = {"direct": [], "steps": [], "plain": []}
-    saved, integrate, spent = (lsoda.DIRECT, lsoda.INTERVALS), simulating.integrate, [0.0]
+    compiled = analyze(doc).compiled
+    saved_env = os.environ.get("BONDSTUDIO_NATIVE_CACHE")
+    with tempfile.TemporaryDirectory() as folder:
+        os.environ["BONDSTUDIO_NATIVE_CACHE"] = folder
+        try:
+            cold = native.build(compiled)
+            warm = native.build(compiled)
+        finally:
+            if saved_env is None:
+                os.environ.pop("BONDSTUDIO_NATIVE_CACHE", None)
+            else:
+                os.environ["BONDSTUDIO_NATIVE_CACHE"] = saved_env
+    compiled._native = warm  # noqa: SLF001 (the code just built: no background compile while measuring)
+    print(
+        f"   native RHS, once per topology: compiled {cold.seconds * 1e3:.0f} ms (numba's import included), "
+        f"loaded from the disk cache {warm.seconds * 1e3:.0f} ms"
+    )
+    ks = iter(np.linspace(5e4, 2e5, repeat * 5))
+    modes = ("native", "steps", "intervals", "plain")
+    times: dict[str, list[float]] = {"hand": [], **{m: [] for m in modes}}
+    integration: dict[str, list[float]] = {m: [] for m in modes}
+    saved = (lsoda.DIRECT, lsoda.INTERVALS, native.ENABLED)
+    integrate, spent = simulating.integrate, [0.0]
 
     def timed(*args, **kwargs):  # (the stepping loop's own CPU time)
         t0 = time.process_time()
@@ -200,29 +235,36 @@ def slider_path(doc, repeat: int) -> None:
             t0 = time.process_time()
             solve_ivp(hand, (0, sim.t_end), x0, method=sim.method, t_eval=t_eval, rtol=sim.rtol, atol=sim.atol)
             times["hand"].append(time.process_time() - t0)
-            for mode in ("direct", "steps", "plain"):
-                lsoda.DIRECT, lsoda.INTERVALS, spent[0] = mode != "plain", mode == "direct", 0.0
+            for mode in modes:
+                lsoda.DIRECT, lsoda.INTERVALS = mode != "plain", mode == "intervals"
+                native.ENABLED, spent[0] = mode == "native", 0.0
                 t0 = time.process_time()
-                bs.simulate(doc, parameters={"Ks1": float(next(ks))})
+                r = bs.simulate(doc, parameters={"Ks1": float(next(ks))})
                 times[mode].append(time.process_time() - t0)
                 integration[mode].append(spent[0])
+                assert r.stats["rhs"] == ("native" if mode == "native" else "python"), r.stats["rhs"]
     finally:
-        (lsoda.DIRECT, lsoda.INTERVALS), simulating.integrate = saved, integrate
+        (lsoda.DIRECT, lsoda.INTERVALS, native.ENABLED), simulating.integrate = saved, integrate
     h = statistics.median(times["hand"])
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"   slider path, CPU time, median of {repeat} interleaved (load average {load}):")
     print(f"   hand-written RHS, solve_ivp        {h * 1e3:7.2f} ms")
     for mode, label in (
-        ("direct", "LSODA, whole intervals"),
-        ("steps", "LSODA, a step per call"),
+        ("native", "LSODA, native RHS"),
+        ("steps", "LSODA, Python RHS"),
+        ("intervals", "LSODA, Python, intervals"),
         ("plain", "scipy's LSODA class"),
     ):
         full, part = statistics.median(times[mode]), statistics.median(integration[mode])
-        target = "   (target <= 0.6)" if mode == "direct" else ""
+        target = f"   (target <= {SLIDER_TARGET})" if mode == "native" else ""
         print(
-            f"   {label:22s} simulate() {full * 1e3:6.2f} ms = {full / h:4.2f}x, "
+            f"   {label:24s} simulate() {full * 1e3:6.2f} ms = {full / h:4.2f}x, "
             f"its stepping loop {part * 1e3:6.2f} ms = {part / h:4.2f}x{target}"
         )
+    ratio = statistics.median(times["native"]) / h
+    met = ratio <= SLIDER_TARGET
+    print(f"   target: simulate() with the native RHS <= {SLIDER_TARGET}x: {ratio:.2f}x, {'met' if met else 'MISSED'}")
+    return met
 
 
 def finger(repeat: int = 3) -> None:
@@ -335,5 +377,10 @@ def max_step_cost(repeat: int = 3) -> None:
 SECTIONS = {1: string_tube, 2: chains, 3: resimulate, 4: finger, 5: sparse_jacobian, 6: max_step_cost}
 
 if __name__ == "__main__":
+    missed = []
     for number in [int(a) for a in sys.argv[1:]] or sorted(SECTIONS):
-        SECTIONS[number]()
+        if SECTIONS[number]() is False:  # (a section with a target it checks: 3)
+            missed.append(number)
+    if missed:
+        print(f"targets missed in section(s) {', '.join(map(str, missed))}")
+    sys.exit(1 if missed else 0)

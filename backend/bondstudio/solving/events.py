@@ -303,7 +303,8 @@ def integrate(
             if isinstance(solver, DirectLSODA) and slide is None and stops is None:
                 message = None
                 if flag is None or solver.t < redo_to or not intervals(solver):
-                    message = solver.steps_while(quiet_until)  # (the steps quiet() passes, then one to look at)
+                    # (the steps quiet() passes, then one to look at; up to redo_to in interval mode)
+                    message = solver.steps_while(quiet if flag is None else quiet_until)
             else:
                 message = solver.step()
             if solver.status == "failed":
