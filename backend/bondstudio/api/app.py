@@ -21,6 +21,7 @@ from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
 from bondstudio.accounts.classes import migrate_classes
+from bondstudio.accounts.sessions import purge_sessions
 from bondstudio.accounts.shares import migrate_shares
 from bondstudio.accounts.users import migrate_accounts
 from bondstudio.api import errors
@@ -119,6 +120,10 @@ def create_app(settings: Settings | None = None, *, viewer_process: bool = False
                 log.info("purged %d model(s) deleted more than %g days ago", purged, settings.trash_days)
         except Exception:  # a purge that fails must not keep the service from starting
             log.exception("could not purge the trash")
+        try:  # rows of sessions that ended (expired, revoked) a month ago
+            purge_sessions(store.tables)
+        except Exception:
+            log.exception("could not purge ended sessions")
         services.store_integrity = _check_integrity(store)
         services.library.list()  # read and validate the library once, so /api/health stays cheap
         if not settings.viewer_socket:  # (with several workers the viewer process has it)

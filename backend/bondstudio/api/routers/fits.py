@@ -26,7 +26,7 @@ from fastapi import APIRouter, Path, Request, WebSocket
 from fastapi.responses import JSONResponse
 
 from bondstudio.analyses.fitting import Data, Fit, FitParameter, Match, data_of_dataset, validate
-from bondstudio.api.deps import Services, ServicesDep
+from bondstudio.api.deps import Services, ServicesDep, client_address
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import (
     ERROR_RESPONSES,
@@ -78,7 +78,7 @@ async def start_fit(body: FitRequest, request: Request, services: ServicesDep) -
     words each parameter these data cannot fix. Limits: ``BONDSTUDIO_MAX_FITS`` fits at once
     (beyond: 429), each within ``BONDSTUDIO_FIT_BUDGET`` seconds and its runs within the
     simulation time budget; at most 20,000 measured times."""
-    client = request.client.host if request.client else None
+    client = client_address(request) if request.client else None
     return await run_heavy(request.is_disconnected, services, _start, body, services, client)
 
 

@@ -14,7 +14,7 @@ from fastapi import APIRouter, Path, Request, WebSocket
 from fastapi.responses import JSONResponse
 
 from bondstudio.analyses.montecarlo import Distribution, MonteCarlo, run_montecarlo, validate
-from bondstudio.api.deps import Services, ServicesDep, StudiesDep
+from bondstudio.api.deps import Services, ServicesDep, StudiesDep, client_address
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
@@ -52,7 +52,7 @@ async def start_montecarlo(
     points, and the first runs as they are. Limits as for ``/api/studies`` (``samples`` counts
     against ``BONDSTUDIO_MAX_STUDY_RUNS``); follow it with ``GET /api/montecarlo/{id}`` or the
     WebSocket ``/api/montecarlo/{id}/progress``; cancel it with ``DELETE``."""
-    client = request.client.host if request.client else None
+    client = client_address(request) if request.client else None
     return await run_heavy(request.is_disconnected, services, _start, body, services, studies, client)
 
 

@@ -24,7 +24,7 @@ from fastapi import APIRouter, Path, Request, WebSocket
 from fastapi.responses import JSONResponse
 
 from bondstudio.analyses.study import MEASURES, Axis, Measure, Study, validate
-from bondstudio.api.deps import Services, ServicesDep, StudiesDep
+from bondstudio.api.deps import Services, ServicesDep, StudiesDep, client_address
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
@@ -79,7 +79,7 @@ async def start_study(body: StudyRequest, request: Request, services: ServicesDe
     runs all fail or all run past the time budget, or that uses (or is on a pace to use) its
     ``BONDSTUDIO_STUDY_BUDGET`` seconds, is stopped (status ``failed``, the reason in ``detail``).
     """
-    client = request.client.host if request.client else None
+    client = client_address(request) if request.client else None
     return await run_heavy(request.is_disconnected, services, _start, body, services, studies, client)
 
 

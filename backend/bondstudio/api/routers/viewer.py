@@ -55,7 +55,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from starlette.concurrency import run_in_threadpool
 from starlette.websockets import WebSocketDisconnect
 
-from bondstudio.api.deps import ServicesDep, get_viewer
+from bondstudio.api.deps import ServicesDep, client_address, get_viewer
 from bondstudio.api.documents import read_model
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody, Problem, problems_from_diagnostics
 from bondstudio.api.http import StrictJSONRoute
@@ -84,8 +84,9 @@ SUBPROTOCOL = "viser-v" + importlib.metadata.version("viser")
 
 
 def _client(conn: Request | WebSocket) -> str:
-    """The client address a request or socket came from (its sessions and sockets are counted)."""
-    return conn.client.host if conn.client is not None else "unknown"
+    """The client address a request or socket came from (its sessions and sockets are counted;
+    behind a trusted proxy, the address it forwarded: api/auth_guard.py)."""
+    return client_address(conn)
 
 
 def _page_headers(request: Request) -> dict[str, str]:
