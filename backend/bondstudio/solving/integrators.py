@@ -22,13 +22,13 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.integrate import BDF, DOP853, RK45, OdeSolver, Radau
+from scipy.integrate import BDF, DOP853, RK45, OdeSolver
 
 from bondstudio.model.settings import INTEGRATOR_NAMES
 from bondstudio.pipeline.compiler import CompiledSystem
 from bondstudio.pipeline.equations import EquationSystem
 from bondstudio.pipeline.jacobian import Jacobian, make_jacobian
-from bondstudio.solving import lsoda
+from bondstudio.solving import lsoda, radau
 from bondstudio.solving.events import SimulationError
 from bondstudio.solving.teaching import ClassicalRK4, ExplicitEuler, SymplecticEuler
 
@@ -72,7 +72,7 @@ INTEGRATORS: dict[str, Integrator] = {
         Integrator(
             "Radau",
             "implicit Runge-Kutta of order 5, for stiff models",
-            Radau,
+            radau.Radau,  # (scipy's, its dense LU factors and solves straight into LAPACK: solving/radau.py)
             stiff=True,
             jacobian=True,
             sparsity=True,
