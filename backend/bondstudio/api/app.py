@@ -21,6 +21,7 @@ from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
 from bondstudio.accounts.classes import migrate_classes
+from bondstudio.accounts.classes import migrate_classes
 from bondstudio.accounts.sessions import purge_sessions
 from bondstudio.accounts.shares import migrate_shares
 from bondstudio.accounts.users import migrate_accounts
@@ -49,6 +50,7 @@ WebSocket `/api/live` (see `bondstudio.api.routers.live`)."""
 def _routers() -> list:
     from bondstudio.api.routers import (
         analyze,
+        classes,
         classroom,
         datasets,
         elements,
@@ -82,6 +84,7 @@ def _routers() -> list:
         study.router,
         montecarlo.router,
         classroom.router,
+        classes.router,
         modules.router,
         linearize.router,
         sensitivity.router,
@@ -97,9 +100,9 @@ def _routers() -> list:
 def _open_routers() -> list:
     """Routers outside the sign-in gate: each of their routes that needs a user asks for one
     (``CurrentUserDep``)."""
-    from bondstudio.api.routers import auth, shares
+    from bondstudio.api.routers import auth, classes, shares
 
-    return [auth.router, shares.public_router]
+    return [auth.router, shares.public_router, classes.join_router]
 
 
 def create_app(settings: Settings | None = None, *, viewer_process: bool = False) -> FastAPI:
