@@ -127,3 +127,18 @@ export type CausalAssignment = S["CausalAssignment"];
 
 /** The answer of `POST /api/classroom/assignments`. */
 export type AssignmentsResult = S["AssignmentsResponse"];
+
+/** A class as its teacher or one of its students sees it (`/api/classes`; the join code to its teacher only). */
+export type SchoolClass = S["ClassOut"];
+/** A model or exercise assigned to a class. */
+export type Assignment = S["AssignmentOut"];
+/** An assignment opened: with the document of its revision, read-only. */
+export type AssignmentOpened = S["AssignmentOpened"];
+/** A student of a class. */
+export type ClassMember = S["MemberOut"];
+/** A submission as the server graded it. */
+export type Submission = S["SubmissionOut"];
+/** The teacher's dashboard of a class: per exercise, per student, done / stuck / not started. */
+export type ClassDashboard = S["Dashboard"];
+export type ExerciseProgress = S["ExerciseProgress"];
+export type StudentProgress = S["StudentProgress"];

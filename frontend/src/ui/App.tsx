@@ -15,6 +15,7 @@ import { downloadDocument, newDocument, RevisionsDialog, saveToServer, uploadDoc
 import { OpenDialog } from "./OpenDialog";
 import { Equations } from "./Equations";
 import { CausalChoices } from "./CausalChoices";
+import { ClassesButton } from "./Classes";
 import { Exercise } from "./Exercise";
 import { FollowBar } from "./Follow";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -289,6 +290,7 @@ export function App({ store }: { store: EditorStore }) {
         />
         <Share store={store} sync={sync} />
         <FollowBar store={store} sync={sync} />
+        <ClassesButton store={store} sync={sync} />
         <TourButton store={store} sync={sync} />
         <PresenterToggle />
         <span className="bs-sep" />

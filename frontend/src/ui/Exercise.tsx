@@ -1,5 +1,7 @@
 import { memo, useCallback, useEffect, useMemo, useState } from "react";
+import { classesApi } from "../api/classes";
 import { classroomApi } from "../api/classroom";
+import { openedAssignment, secondsSince } from "../core/assignment";
 import { currentChecks, exerciseOverlay, isExercise, setExercise, strokesToCheck, toggleStroke, type ExerciseWork } from "../core/exercise";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -25,6 +27,7 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
   }));
   const [busy, setBusy] = useState(false);
   const [error, setError] = useState<string | null>(null);
+  const [submitted, setSubmitted] = useState<string | null>(null);
 
   // A document opened (or marked) as an exercise starts afresh; unmarking ends it. The work is
   // kept in the store, so it outlives this panel (presenter mode shows another one).
@@ -43,7 +46,10 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
     },
     [store, docKey],
   );
-  useEffect(() => setError(null), [docKey]);
+  useEffect(() => {
+    setError(null);
+    setSubmitted(null);
+  }, [docKey]);
 
   // While solving, the canvas shows the student's strokes (and keeps showing them).
   useEffect(() => {
@@ -70,8 +76,17 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
     setError(null);
     try {
       const d = store.getState().doc;
-      const r = await classroomApi.check(d, strokesToCheck(d, strokes));
-      update(() => ({ checks: r.checks }));
+      // An exercise opened from a class assignment: the Check is a submission, graded by the
+      // server on the assigned revision and shown on the teacher's dashboard.
+      const assigned = openedAssignment(store);
+      if (assigned?.kind === "exercise") {
+        const r = await classesApi.submit(assigned.id, strokesToCheck(d, strokes), secondsSince(assigned));
+        update(() => ({ checks: r.result.checks }));
+        setSubmitted(assigned.title);
+      } else {
+        const r = await classroomApi.check(d, strokesToCheck(d, strokes));
+        update(() => ({ checks: r.checks }));
+      }
     } catch (e) {
       setError((e as Error).message);
     } finally {
@@ -119,6 +134,11 @@ export const Exercise = memo(function Exercise({ store }: { store: EditorStore }
             </button>
           </div>
           {error && <p className="bs-error">{error}</p>}
+          {submitted !== null && (
+            <p className="bs-muted" data-testid="exercise-submitted">
+              Sent to your teacher ({submitted}).
+            </p>
+          )}
           {shown && (
             <p className={`bs-exercise-score ${wrong.length ? "bad" : "ok"}`} data-testid="exercise-score" data-correct={right} data-total={bondCount}>
               {wrong.length === 0 && right === bondCount ? "All strokes right." : `${right} of ${bondCount} right.`}
