@@ -42,6 +42,8 @@ def compiled_at_once(monkeypatch, native_cache):
     """The native code on, compiled in the caller (not in the background) into the session's cache."""
     monkeypatch.setattr(native, "ENABLED", True)
     monkeypatch.setattr(native, "BACKGROUND", False)
+    monkeypatch.setattr(native, "MIN_RUNS", 1)
+    monkeypatch.setattr(native, "MAX_TOPOLOGIES", 10**6)
     monkeypatch.setenv("BONDSTUDIO_NATIVE_CACHE", str(native_cache))
 
 
@@ -186,6 +188,17 @@ def test_a_background_compile_runs_the_python_code_meanwhile(monkeypatch):
     second = bs.simulate(doc)
     assert second.stats["rhs"] == "native"
     assert_same(first, second, doc.simulation.rtol, doc.simulation.atol)
+
+
+def test_a_topology_is_compiled_on_its_third_run_and_only_so_many(monkeypatch):
+    monkeypatch.setattr(native, "MIN_RUNS", 3)
+    doc = rc_step("V*step(sin(17*t))", 1.0, 101, R0=1.7)
+    assert [bs.simulate(doc).stats["rhs"] for _ in range(4)] == ["python", "python", "native", "native"]
+    monkeypatch.setattr(native, "MIN_RUNS", 1)
+    monkeypatch.setattr(native, "MAX_TOPOLOGIES", len(native._MADE))  # noqa: SLF001 (as if all were used)
+    doc = rc_step("V*step(sin(19*t))", 1.0, 101, R0=1.9)
+    assert bs.simulate(doc).stats["rhs"] == "python"
+    assert "topologies compiled in this process" in (native.reason(analyze(doc).compiled) or "")
 
 
 def test_the_disk_cache_gives_the_same_code_without_compiling(monkeypatch):

@@ -25,9 +25,10 @@ Python's do.
 What is not compiled runs as before, the Python code: a system with algebraic loops (Newton or
 linear solves), measured columns, end stops, one large enough for the sparse form or for a long
 compile (``MAX_ASSIGNMENTS``); a machine without numba; any failure to print, compile or load.
-``ENABLED`` (``BONDSTUDIO_NATIVE_RHS=0``) turns it off. The first use of a topology compiles in
-a background thread (``BACKGROUND``), the runs meanwhile use the Python code: a new model's
-first run is not held up by the compile (about a second). A result's stats say which ran
+``ENABLED`` (``BONDSTUDIO_NATIVE_RHS=0``) turns it off. A topology is compiled on its third run
+(``MIN_RUNS``: a slider being moved, not every edit), in a background thread (``BACKGROUND``),
+the runs meanwhile using the Python code, so no run waits for the compile (about a second);
+at most ``MAX_TOPOLOGIES`` per process, since numba never frees machine code. A result's stats say which ran
 (``rhs``: ``native``, ``python`` or ``sparse``).
 """
 
@@ -73,6 +74,12 @@ ENABLED = _enabled_by_environment()
 #: Compile a topology's code in a background thread on its first use (False: at once, in the
 #: caller: the tests and the benchmark).
 BACKGROUND = True
+#: A topology is compiled on its ``MIN_RUNS``-th run (a slider being moved), not on its first:
+#: an edit makes a new topology, and most are run once or twice before the next.
+MIN_RUNS = 3
+#: Topologies compiled in one process at most: numba never frees machine code (about 6.5 MB of
+#: memory each, measured on a small model, kept when the analysis cache lets the system go).
+MAX_TOPOLOGIES = 32
 #: Systems of more assignments than this keep the Python code (LLVM's time grows faster than
 #: the code: minutes for thousands of lines; such systems mostly take the sparse form anyway).
 MAX_ASSIGNMENTS = 1500
@@ -379,6 +386,8 @@ def module_text(
 _LOCK = threading.Lock()
 _POOL: list[ThreadPoolExecutor] = []
 _ATTRIBUTE = "_native"  # (where a compiled system keeps its Native, its Future or its failure)
+_RUNS = "_native_runs"  # (and how many times it was asked for before its compile)
+_MADE: list[None] = []  # (one entry per topology whose compile was started in this process)
 
 
 def _cache_dir() -> Path | None:
@@ -426,23 +435,32 @@ def build(compiled: System) -> Native:
         spec = importlib.util.spec_from_file_location(name, path)
         assert spec is not None and spec.loader is not None
         module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module  # (numba's disk cache finds the module by its name)
-        spec.loader.exec_module(module)  # (printed from checked trees, as the Python code)
-        namespace = vars(module)
+        sys.modules[name] = module  # (numba's disk cache finds the module by its name while loading)
+        try:
+            spec.loader.exec_module(module)  # (printed from checked trees, as the Python code)
+            entries = _entries(vars(module), compiled)
+        finally:  # (not kept there: a module per topology would never be freed)
+            sys.modules.pop(name, None)
     else:
         namespace: dict[str, Any] = {"CACHE": False, "__name__": name}
         exec(compile(text, f"<{name}>", "exec"), namespace)  # source printed from checked trees
+        entries = _entries(namespace, compiled)
+    n, k = len(compiled.system.states), len(compiled.switching.relations) if compiled.switching else 0
+    return Native(*entries, n, k, time.perf_counter() - start, cached, text)
+
+
+def _entries(namespace: dict[str, Any], compiled: System) -> tuple[Any, Any, Any]:
+    """``rates``, ``surfaces`` and ``flipped`` of the module, compiled (or loaded) for the arrays
+    the stepping loop gives them."""
     n, k = len(compiled.system.states), len(compiled.switching.relations) if compiled.switching else 0
     x = np.zeros(n)
     p = np.zeros(len(compiled.system.parameters))
     m = np.zeros(max(k, 1))
     calls = np.zeros(1, dtype=np.int64)
     rates = _entry(namespace["rates"], (0.0, x, p, m, calls))
-    surfaces = flipped = None
-    if k:
-        surfaces = _entry(namespace["surfaces"], (0.0, x, p, m))
-        flipped = _entry(namespace["flipped"], (0.0, x, p, m))
-    return Native(rates, surfaces, flipped, n, k, time.perf_counter() - start, cached, text)
+    if not k:
+        return rates, None, None
+    return rates, _entry(namespace["surfaces"], (0.0, x, p, m)), _entry(namespace["flipped"], (0.0, x, p, m))
 
 
 def _entry(function: Any, args: tuple[Any, ...]) -> Callable[..., Any]:
@@ -452,9 +470,9 @@ def _entry(function: Any, args: tuple[Any, ...]) -> Callable[..., Any]:
 
 
 def get(compiled: System) -> Native | None:
-    """The native code of a compiled system when it is ready; on first use it is compiled (in a
-    background thread with ``BACKGROUND``, at once otherwise). None: not ready, not compilable,
-    or turned off."""
+    """The native code of a compiled system when it is ready; on its ``MIN_RUNS``-th use it is
+    compiled (in a background thread with ``BACKGROUND``, at once otherwise). None: not yet, not
+    ready, not compilable, or turned off."""
     if not ENABLED:
         return None
     state = getattr(compiled, _ATTRIBUTE, None)
@@ -467,6 +485,14 @@ def get(compiled: System) -> Native | None:
     with _LOCK:
         if getattr(compiled, _ATTRIBUTE, None) is not None:
             return get(compiled)
+        runs = getattr(compiled, _RUNS, 0) + 1
+        setattr(compiled, _RUNS, runs)
+        if runs < MIN_RUNS:
+            return None
+        if len(_MADE) >= MAX_TOPOLOGIES:
+            setattr(compiled, _ATTRIBUTE, Failed(f"{MAX_TOPOLOGIES} topologies compiled in this process already"))
+            return None
+        _MADE.append(None)
         if not BACKGROUND:
             setattr(compiled, _ATTRIBUTE, _attempt(compiled))
             return get(compiled)
@@ -519,4 +545,16 @@ def reason(compiled: System) -> str | None:
     return state.reason if isinstance(state, Failed) else None
 
 
-__all__ = ["BACKGROUND", "ENABLED", "MAX_ASSIGNMENTS", "Modes", "Native", "NotCompilable", "available", "build", "get"]
+__all__ = [
+    "BACKGROUND",
+    "ENABLED",
+    "MAX_ASSIGNMENTS",
+    "MAX_TOPOLOGIES",
+    "MIN_RUNS",
+    "Modes",
+    "Native",
+    "NotCompilable",
+    "available",
+    "build",
+    "get",
+]
