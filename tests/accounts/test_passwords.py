@@ -81,3 +81,22 @@ def test_a_weaker_hash_still_verifies_and_asks_for_a_rehash():
     assert needs_rehash(weak)
     assert needs_rehash("not a hash")
     assert not verify_password("not a hash", "correct horse battery")
+
+
+def test_hashes_at_once_are_bounded(monkeypatch):
+    h = hash_password("correct horse battery")
+    monkeypatch.setattr(passwords, "WAIT", 0.05)
+    taken = 0
+    while passwords._slots.acquire(blocking=False):  # every slot busy
+        taken += 1
+    assert taken == passwords.HASH_SLOTS
+    try:
+        with pytest.raises(ApiError) as busy:
+            verify_password(h, "correct horse battery")
+        assert busy.value.status == 503 and busy.value.problems[0].code == "busy"
+        with pytest.raises(ApiError):
+            hash_password("correct horse battery")
+    finally:
+        for _ in range(taken):
+            passwords._slots.release()
+    assert verify_password(h, "correct horse battery")  # free again

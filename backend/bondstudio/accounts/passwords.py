@@ -7,11 +7,16 @@ made with weaker parameters is still checked, and :func:`needs_rehash` says when
 
 :func:`verify_password` with no hash (an unknown e-mail) still runs one verification against
 a fixed hash, so that a sign-in for an unknown e-mail takes as long as a wrong password.
+At most :data:`HASH_SLOTS` hashes or checks run at once (each holds 64 MiB); the rest wait.
 """
 
 from __future__ import annotations
 
 import functools
+import os
+import threading
+from collections.abc import Callable
+from typing import TypeVar
 
 from argon2 import PasswordHasher
 from argon2.exceptions import InvalidHashError, VerificationError, VerifyMismatchError
@@ -24,12 +29,32 @@ MAX_BYTES = 1024
 #: argon2-cffi's defaults (RFC 9106's second recommendation: Argon2id, 3 passes, 64 MiB, 4 lanes).
 _hasher = PasswordHasher()
 
+#: Argon2 computations at once: each holds 64 MiB, and sign-ins run on the server's thread pool
+#: (40 threads: 2.5 GB if a burst of sign-ins from many addresses all hashed at once).
+#: More wait their turn, at most :data:`WAIT` seconds, then get 503 ``busy``.
+HASH_SLOTS = max(2, os.cpu_count() or 2)
+WAIT = 10.0
+_slots = threading.BoundedSemaphore(HASH_SLOTS)
+
+T = TypeVar("T")
+
+
+def _in_a_slot(work: Callable[[], T]) -> T:
+    if not _slots.acquire(timeout=WAIT):
+        raise ApiError.one(
+            503, "busy", "the server is checking too many passwords at once", hint="try again in a few seconds"
+        )
+    try:
+        return work()
+    finally:
+        _slots.release()
+
 
 @functools.cache
 def _dummy_hash() -> str:
     """Checked against when the e-mail is unknown (the same parameters as every new hash; made
     on first use, not at import: one hash costs 0.1-0.3 s)."""
-    return _hasher.hash("not a password of anyone: only spends the time of one check")
+    return _in_a_slot(lambda: _hasher.hash("not a password of anyone: only spends the time of one check"))
 
 
 def check_strength(password: str, field: str = "password") -> None:
@@ -49,7 +74,7 @@ def check_strength(password: str, field: str = "password") -> None:
 def hash_password(password: str) -> str:
     """The Argon2id hash of a new password (checked by :func:`check_strength` first)."""
     check_strength(password)
-    return _hasher.hash(password)
+    return _in_a_slot(lambda: _hasher.hash(password))
 
 
 def verify_password(stored_hash: str | None, password: str) -> bool:
@@ -58,7 +83,8 @@ def verify_password(stored_hash: str | None, password: str) -> bool:
     if not isinstance(password, str) or len(password.encode("utf-8", "surrogatepass")) > MAX_BYTES:
         return False
     try:
-        ok = _hasher.verify(stored_hash or _dummy_hash(), password)
+        against = stored_hash or _dummy_hash()
+        ok = _in_a_slot(lambda: _hasher.verify(against, password))
     except (VerifyMismatchError, VerificationError, InvalidHashError):
         return False
     return ok and stored_hash is not None

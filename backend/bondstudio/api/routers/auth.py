@@ -51,6 +51,7 @@ SIGNED_IN_RESPONSES: dict[int | str, dict] = {
         401: {"model": ErrorBody, "description": "The e-mail or the password is wrong (wrong-login)"},
         422: ERROR_RESPONSES[422],
         429: {"model": ErrorBody, "description": "Too many attempts for this e-mail or address (see Retry-After)"},
+        503: {"model": ErrorBody, "description": "Too many passwords being checked at once (busy)"},
     },
 )
 def login(body: LoginRequest, request: Request, response: Response, services: ServicesDep) -> Me:
