@@ -7,6 +7,7 @@ raises, NaN in ``min``/``max``)."""
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 from pathlib import Path
@@ -346,3 +347,32 @@ def test_a_division_by_zero_fails_the_run_as_in_python(monkeypatch):
         codes.append([d.code for d in info.value.diagnostics])
     assert codes[0] == codes[1]
     assert compilable(doc)
+
+
+def test_the_api_runs_the_native_code_on_a_slider_path(tmp_path, monkeypatch):
+    """POST /api/simulate (the heavy-work pool, the cancellable system around the compiled one)
+    of the string tube with Ks1 changed: the native code runs, with the engine's Python answer."""
+    from fastapi.testclient import TestClient
+
+    from bondstudio.api import create_app
+    from bondstudio.settings import Settings
+
+    document = (REPO / "models" / "string_tube_unlike.json").read_text()
+    settings = Settings(
+        data_dir=tmp_path / "data",
+        models_dir=REPO / "models",
+        frontend_dir=tmp_path / "no-frontend",
+        allowed_hosts=("testserver",),
+    )
+    with TestClient(create_app(settings)) as client:
+        for ks in (9e4, 1.1e5):
+            r = client.post(
+                "/api/simulate", json={"model": json.loads(document), "parameters": {"Ks1": ks}, "series": ["thetaP"]}
+            )
+            assert r.status_code == 200, r.text
+            body = r.json()
+            assert body["stats"]["rhs"] == "native"
+            monkeypatch.setattr(native, "ENABLED", False)
+            plain = bs.simulate(paper("string_tube_unlike"), parameters={"Ks1": ks})
+            monkeypatch.setattr(native, "ENABLED", True)
+            np.testing.assert_allclose(body["series"]["thetaP"], plain["thetaP"], rtol=0, atol=1e-12)
