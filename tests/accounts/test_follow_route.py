@@ -105,3 +105,10 @@ def test_another_origin_is_refused(client):
         with client.websocket_connect("/api/classes/c1/live", headers={"origin": "http://evil.example"}) as ws:
             ws.receive_json()
     assert refused.value.code == 1008
+
+
+def test_a_class_id_past_any_length_is_refused(client):
+    with pytest.raises(WebSocketDisconnect) as refused:
+        with client.websocket_connect("/api/classes/" + "c" * 300 + "/live") as ws:
+            ws.receive_json()
+    assert refused.value.code == 1008 and refused.value.reason.startswith("not-in-class")

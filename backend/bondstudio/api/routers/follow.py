@@ -33,7 +33,7 @@ from fastapi import APIRouter, WebSocket, WebSocketDisconnect
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
 from starlette.concurrency import run_in_threadpool
 
-from bondstudio.accounts.following import FollowRefused, Lead, OverBudget, Relay
+from bondstudio.accounts.following import FollowRefused, Lead, NotInClass, OverBudget, Relay
 from bondstudio.accounts.identity import User
 from bondstudio.api.deps import Services, ServicesDep, get_user
 from bondstudio.api.documents import read_model
@@ -153,7 +153,9 @@ async def follow_live(ws: WebSocket, class_id: str, services: ServicesDep) -> No
         return
     relay = Relay(services.broker, services.store.tables)
     try:
-        role = await run_in_threadpool(relay.check, class_id[:NAME_LENGTH], user, False)
+        if len(class_id) > NAME_LENGTH:  # (no class has such an id)
+            raise NotInClass(f"you are not in class {class_id[:40]}...")
+        role = await run_in_threadpool(relay.check, class_id, user, False)
     except FollowRefused as exc:
         await ws.close(code=1008, reason=f"{exc.code}: {exc}"[:120])
         return
