@@ -195,6 +195,8 @@ def test_a_topology_is_compiled_on_its_third_run_and_only_so_many(monkeypatch):
     monkeypatch.setattr(native, "MIN_RUNS", 3)
     doc = rc_step("V*step(sin(17*t))", 1.0, 101, R0=1.7)
     assert [bs.simulate(doc).stats["rhs"] for _ in range(4)] == ["python", "python", "native", "native"]
+    other = analyze(rc_step("V*step(sin(23*t))", 1.0, 101, R0=2.3)).compiled
+    assert native.wait(other) is not None  # (asked for by name: compiled at once, whatever MIN_RUNS)
     monkeypatch.setattr(native, "MIN_RUNS", 1)
     monkeypatch.setattr(native, "MAX_TOPOLOGIES", len(native._MADE))  # noqa: SLF001 (as if all were used)
     doc = rc_step("V*step(sin(19*t))", 1.0, 101, R0=1.9)

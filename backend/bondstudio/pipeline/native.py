@@ -529,7 +529,10 @@ def _attempt(compiled: System) -> Native | Failed:
 
 
 def wait(compiled: System, timeout: float | None = None) -> Native | None:
-    """The native code of a compiled system, waiting for its compile if one is under way."""
+    """The native code of a compiled system, compiled now if it was not (whatever ``MIN_RUNS``),
+    waiting for its compile if one is under way."""
+    if getattr(compiled, _ATTRIBUTE, None) is None:
+        setattr(compiled, _RUNS, max(getattr(compiled, _RUNS, 0), MIN_RUNS - 1))
     get(compiled)
     state = getattr(compiled, _ATTRIBUTE, None)
     if isinstance(state, Future):
