@@ -234,3 +234,13 @@ def test_accounts_off_needs_no_cookie(tmp_path):
         assert httpx.get(server.url + "/api/auth/sessions").json() == []
         r = httpx.post(server.url + "/api/auth/login", json={"email": "a@example.org", "password": PASSWORD})
         assert r.status_code == 400 and r.json()["detail"][0]["code"] == "accounts-off"
+
+
+def test_no_sign_in_from_another_sites_form(server):
+    # A page of another site can post a form (text/plain, urlencoded, multipart) without asking,
+    # never a JSON body: the login reads JSON only, so no site can sign a browser in to its account.
+    body = '{"email": "student@example.org", "password": "correct horse battery"}'
+    for kind in ("text/plain", "application/x-www-form-urlencoded", "multipart/form-data; boundary=x"):
+        r = httpx.post(server.url + "/api/auth/login", content=body, headers={"Content-Type": kind})
+        assert r.status_code == 422, (kind, r.text)
+        assert "bondstudio_session" not in set_cookies(r)
