@@ -128,3 +128,27 @@ def test_what_the_wrappers_check_is_still_checked():
         warnings.simplefilter("always")
         solver._factor(np.zeros((3, 3)))
     assert any(issubclass(w.category, scipy.linalg.LinAlgWarning) for w in seen)
+
+
+def test_the_interpolant_gives_scipys_values_to_the_bit():
+    """At single times and at arrays of times, inside and just outside each step."""
+
+    def run(direct: bool) -> list:
+        radau.DIRECT = direct
+        try:
+            solver = radau.Radau(lambda t, x: np.array([x[1], -50.0 * x[0] - 0.3 * x[1]]), 0.0, np.array([1.0, 0]), 2)
+            out = []
+            for _ in range(12):
+                solver.step()
+                sol = solver.dense_output()
+                assert (type(sol) is radau._DenseOutput) == direct
+                h = solver.t - solver.t_old
+                out += [sol(solver.t_old + f * h) for f in (0.0, 0.37, 1.0, 1.2)]
+                out.append(sol(solver.t_old + h * np.array([0.1, 0.5, 0.9, -0.1])))
+            return out
+        finally:
+            radau.DIRECT = True
+
+    fast, plain = run(True), run(False)
+    assert len(fast) == 60 and fast[0].shape == (2,) and fast[4].shape == (2, 4)
+    assert all(np.array_equal(a, b) for a, b in zip(fast, plain, strict=True))
