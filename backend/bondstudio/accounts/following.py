@@ -23,7 +23,8 @@ server processes:
 
 Only the class's teacher leads (:class:`NotTeacher` for its students, :class:`NotInClass` for
 anyone else, who may not follow either). A lead has a budget, :data:`MESSAGES_PER_SECOND`
-(a token bucket: :class:`Budget`); the editor sends at most about 20 a second.
+(a token bucket: :class:`Budget`); the editor sends at most 20 a second of each of parameters,
+time and step, and 4 models: 64 at most while a slider is dragged as the 3D view plays.
 """
 
 from __future__ import annotations
@@ -47,8 +48,8 @@ KINDS = ("live", "open", "parameters", "step", "time")
 #: The kinds an ``open`` makes stale (they belong to the model before it).
 OF_THE_MODEL = ("parameters", "step", "time")
 #: What a teacher's connection may send in a second, on average, and at once.
-MESSAGES_PER_SECOND = 50.0
-BURST = 100
+MESSAGES_PER_SECOND = 80.0
+BURST = 160
 
 
 class FollowRefused(Exception):

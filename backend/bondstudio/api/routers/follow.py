@@ -211,7 +211,11 @@ async def _read_teacher(ws: WebSocket, lead: Lead, services: Services) -> None:
             continue
         except OverBudget as exc:
             await ws.send_text(
-                _problem("too-many-messages", f"{exc}: this one was not relayed", hint="send at most 20 a second")
+                _problem(
+                    "too-many-messages",
+                    f"{exc}: this one was not relayed",
+                    hint="send at most 20 a second of each kind",
+                )
             )
             continue
         if message["type"] == "end":
