@@ -49,6 +49,9 @@ class BackgroundJob:
         self.progress_url = progress_url.format(id=self.id)
         #: Called once as the job finishes, before anyone can see it finished.
         self.on_finish: Callable[[], None] | None = None
+        #: Called after every change, from the thread that made it (the job's records for the
+        #: other workers: ``services/shared_jobs.py``).
+        self.on_change: Callable[[BackgroundJob], None] | None = None
         self._t0: float | None = None
         self._t1: float | None = None
         self._lock = threading.Lock()
@@ -99,6 +102,8 @@ class BackgroundJob:
                 loop.call_soon_threadsafe(event.set)
             except RuntimeError:  # that watcher's loop has closed
                 pass
+        if self.on_change is not None:
+            self.on_change(self)
 
     async def changes(self, min_interval: float = 0.05) -> AsyncIterator[dict[str, Any]]:
         """Snapshots as the job progresses, at most one per ``min_interval`` seconds (later ones

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 from bondstudio.pipeline.analysis import configure_cache
 from bondstudio.services.broker import Broker, open_broker
 from bondstudio.services.limits import ClientRate
+from bondstudio.services.workers import several_workers
 from bondstudio.settings import Settings
 from bondstudio.store import ModelStore
 from bondstudio.store.library import ModelLibrary
@@ -22,6 +23,7 @@ from bondstudio.viewer.limits import SocketCap
 
 if TYPE_CHECKING:  # (started in the app's lifespan; importing them here would start nothing)
     from bondstudio.services.jobs import StudyManager
+    from bondstudio.services.shared_jobs import JobRecords
     from bondstudio.viewer.service import Viewer
 
 
@@ -57,6 +59,9 @@ class Services:
     #: Messages between requests (live sessions, dashboards, progress), across the processes
     #: when there are several (``BONDSTUDIO_BROKER``): ``services/broker.py``.
     broker: Broker = field(init=False)
+    #: With several workers: every worker's studies and fits, by their rows in the store
+    #: (``services/shared_jobs.py``); None with one.
+    job_records: JobRecords | None = None
 
     def __post_init__(self) -> None:
         s = self.settings
@@ -79,11 +84,15 @@ class Services:
         self.viewer_sockets = SocketCap(s.max_viewer_sockets_per_client, s.max_viewer_sockets_total)
         self.broker = open_broker(s)  # (a broker across processes connects on first use)
         configure_cache(s.analysis_cache_mb)  # (the engine's caches are the process's)
+        if several_workers(s):  # (see services/workers.py)
+            from bondstudio.services.shared_jobs import JobRecords
+
+            self.job_records = JobRecords(self.store.tables, self.broker)
 
     def study_manager(self) -> StudyManager:
         """The study manager (made on first use: an app used without its lifespan has none yet)."""
         if self.studies is None:
             from bondstudio.services.jobs import StudyManager
 
-            self.studies = StudyManager(self.settings)
+            self.studies = StudyManager(self.settings, records=self.job_records)
         return self.studies

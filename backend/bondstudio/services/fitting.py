@@ -24,6 +24,7 @@ from bondstudio.core.diagnostics import ModelError
 from bondstudio.pipeline.analysis import Analysis
 from bondstudio.services.background import FINISHED, BackgroundJob, forget_old
 from bondstudio.services.problems import ApiError, Problem, problems_from_diagnostics
+from bondstudio.services.shared_jobs import JobRecords, RemoteJob
 from bondstudio.services.stopping import StopFlag
 from bondstudio.settings import Settings
 
@@ -51,9 +52,13 @@ class FitJob(BackgroundJob):
 class FitManager:
     """The fits of one app."""
 
-    def __init__(self, settings: Settings, progress_url: str = "/api/fits/{id}/progress"):
+    def __init__(
+        self, settings: Settings, progress_url: str = "/api/fits/{id}/progress", records: JobRecords | None = None
+    ):
         self.settings = settings
         self.progress_url = progress_url
+        #: With several workers: every worker's fits (``services/shared_jobs.py``); None: this process's only.
+        self.records = records
         self.jobs: OrderedDict[str, FitJob] = OrderedDict()
         self._lock = threading.Lock()
         self._closed = False
@@ -70,6 +75,8 @@ class FitManager:
             if self._closed:
                 raise ApiError.one(503, "busy", "the server is shutting down", hint="try again in a moment")
             running = sum(not j.finished for j in self.jobs.values())
+            if self.records is not None:  # every worker's
+                running = self.records.unfinished(["fit"])
             if running >= self.settings.max_fits:
                 raise ApiError(
                     429,
@@ -89,11 +96,18 @@ class FitManager:
                 job.on_finish = lambda: runs.remove(run, job.cancel.stop)
             self.jobs[job.id] = job
             forget_old(self.jobs)
+        if self.records is not None:  # before the 202: a GET on another worker must find it
+            self.records.add(job, "fit", job.cancel.stop)
         threading.Thread(target=self._run, args=(job,), name=f"fit-{job.id}", daemon=True).start()
         return job
 
-    def get(self, fit_id: str) -> FitJob:
+    def get(self, fit_id: str) -> FitJob | RemoteJob:
+        """The fit of this id; with several workers, another worker's from its record."""
         job = self.jobs.get(fit_id)
+        if job is None and self.records is not None:
+            remote = self.records.find(fit_id, "fit")
+            if remote is not None:
+                return remote
         if job is None:
             raise ApiError.one(
                 404,
@@ -104,9 +118,13 @@ class FitManager:
             )
         return job
 
-    def cancel(self, fit_id: str) -> FitJob:
+    def cancel(self, fit_id: str) -> FitJob | RemoteJob:
         """Stop a fit within one run (it ends ``cancelled`` with the best values it had found)."""
         job = self.get(fit_id)
+        if isinstance(job, RemoteJob):  # its worker reads the request within a fraction of a second
+            if not job.finished and self.records is not None:
+                self.records.request_cancel(fit_id, "fit")
+            return job
         job.cancel.stop()
         return job
 
@@ -175,7 +193,8 @@ def fit_manager(services: Any) -> FitManager:
     with _MANAGER_LOCK:
         manager = services.__dict__.get("fits")
         if manager is None:
-            manager = services.__dict__["fits"] = FitManager(services.settings)
+            records = getattr(services, "job_records", None)
+            manager = services.__dict__["fits"] = FitManager(services.settings, records=records)
         return manager
 
 

@@ -33,9 +33,13 @@ from bondstudio.analyses.batches import first_problem, outcomes, workers_of
 from bondstudio.analyses.study import dask_executor, run_study
 from bondstudio.services.background import BackgroundJob, forget_old
 from bondstudio.services.problems import ApiError, Problem
+from bondstudio.services.shared_jobs import JobRecords, RemoteJob
 from bondstudio.settings import Settings
 
 log = logging.getLogger("bondstudio.services.jobs")
+
+#: The kinds of study that share the pool and its limits.
+STUDY_KINDS = ("grid", "montecarlo")
 
 #: A study whose first this many runs all fail is stopped (every run would fail the same way).
 FAIL_FAST = 4
@@ -159,9 +163,13 @@ class StudyJob(BackgroundJob):
 class StudyManager:
     """The studies of one app and the process pool they run on."""
 
-    def __init__(self, settings: Settings, progress_url: str = "/api/studies/{id}/progress"):
+    def __init__(
+        self, settings: Settings, progress_url: str = "/api/studies/{id}/progress", records: JobRecords | None = None
+    ):
         self.settings = settings
         self.progress_url = progress_url
+        #: With several workers: every worker's studies (``services/shared_jobs.py``); None: this process's only.
+        self.records = records
         self.jobs: OrderedDict[str, StudyJob] = OrderedDict()
         self._lock = threading.Lock()
         self._slots = threading.BoundedSemaphore(settings.max_studies)
@@ -212,6 +220,8 @@ class StudyManager:
             if self._closed:
                 raise ApiError.one(503, "busy", "the server is shutting down", hint="try again in a moment")
             unfinished = sum(not j.finished for j in self.jobs.values())
+            if self.records is not None:  # every worker's (this one's are among them)
+                unfinished = self.records.unfinished(STUDY_KINDS)
             if unfinished >= 2 * self.settings.max_studies:
                 raise ApiError(
                     429,
@@ -225,6 +235,8 @@ class StudyManager:
                     headers={"Retry-After": "5"},
                 )
             mine = sum(not j.finished and j.client == client for j in self.jobs.values())
+            if self.records is not None and client is not None:
+                mine = self.records.unfinished(STUDY_KINDS, client)
             if client is not None and mine >= self.settings.client_studies:
                 raise ApiError(
                     429,
@@ -241,12 +253,19 @@ class StudyManager:
             job = StudyJob(study, progress_url or self.progress_url, client, runner, kind)
             self.jobs[job.id] = job
             forget_old(self.jobs)
+        if self.records is not None:  # before the 202: a GET on another worker must find it
+            self.records.add(job, kind, lambda: self._cancel_own(job))
         threading.Thread(target=self._run, args=(job,), name=f"study-{job.id}", daemon=True).start()
         return job
 
-    def get(self, study_id: str, kind: str = "grid") -> StudyJob:
-        """The study of this id and kind (404 otherwise: a Monte Carlo id is not a grid's)."""
+    def get(self, study_id: str, kind: str = "grid") -> StudyJob | RemoteJob:
+        """The study of this id and kind (404 otherwise: a Monte Carlo id is not a grid's); with
+        several workers, another worker's from its record."""
         job = self.jobs.get(study_id)
+        if (job is None or job.kind != kind) and self.records is not None:
+            remote = self.records.find(study_id, kind)
+            if remote is not None:
+                return remote
         if job is None or job.kind != kind:
             raise ApiError.one(
                 404,
@@ -257,8 +276,16 @@ class StudyManager:
             )
         return job
 
-    def cancel(self, study_id: str, kind: str = "grid") -> StudyJob:
+    def cancel(self, study_id: str, kind: str = "grid") -> StudyJob | RemoteJob:
         job = self.get(study_id, kind)
+        if isinstance(job, RemoteJob):  # its worker reads the request within a fraction of a second
+            if not job.finished and self.records is not None:
+                self.records.request_cancel(study_id, kind)
+            return job
+        self._cancel_own(job)
+        return job
+
+    def _cancel_own(self, job: StudyJob) -> None:
         with job._lock:
             job.cancel_requested = True
             executor = job.executor
@@ -266,7 +293,6 @@ class StudyManager:
             executor.cancel()
         if job.status == "queued":
             job.update(status="cancelled")
-        return job
 
     def close(self) -> None:
         """Cancel every study and stop the pool (the app is shutting down)."""
@@ -276,7 +302,7 @@ class StudyManager:
             pool, self._pool = self._pool, None
         for job in jobs:
             if not job.finished:
-                self.cancel(job.id, job.kind)
+                self._cancel_own(job)
         if isinstance(pool, ProcessPoolExecutor):
             pool.shutdown(wait=True, cancel_futures=True)
         elif pool is not None:  # a Dask cluster's executor: drop our runs, leave the cluster

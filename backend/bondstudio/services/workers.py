@@ -1,0 +1,61 @@
+"""Several worker processes (``bondstudio serve --workers N``): which state lives where, and why.
+
+uvicorn's workers share one listening socket, so each connection of a browser reaches any of
+them. What one process held in memory was therefore either moved to where every worker reads
+it, or routed so that it is always reached in the one process that holds it:
+
+==========================  ==================================================================
+state                       where it lives with several workers
+==========================  ==================================================================
+saved models, accounts      the store (SQLite in WAL mode, one writer at a time by ``BEGIN
+                            IMMEDIATE``, or PostgreSQL): shared already. ``serve`` creates or
+                            migrates it once before the workers start; each worker opening it
+                            again finds it up to date (SQLite: ``CREATE ... IF NOT EXISTS``
+                            with a 30 s busy wait; PostgreSQL: an advisory lock).
+3D view sessions, viser     **routed**: one viewer process holds them (``api/viewer_forward.py``);
+                            every worker forwards ``/viser`` and ``/api/viewer/`` to it. A
+                            session is a viser scene per browser plus the playback clock, held
+                            by viser's server and the animation thread: it cannot be split, and
+                            copies in each worker would drift and draw N times. One process also
+                            keeps the per-client and total caps on sessions and ``/viser``
+                            sockets exact. The cost: one more local hop, and a result posted
+                            without one is simulated in that process.
+studies, Monte Carlo, fits  **moved**: they run where their ``POST`` landed (their pool, thread
+                            or Dask client cannot move), and their records are rows of the store
+                            and their progress messages on the broker (``shared_jobs.py``), so
+                            ``GET``, ``DELETE`` and the progress socket work from any worker;
+                            the limits on jobs waiting or running, per server and per client,
+                            count the rows. A job whose process died is answered ``failed``
+                            (``worker-lost``) after 30 s without its stamp.
+study pool                  each worker starts its own, of ``BONDSTUDIO_STUDY_WORKERS``
+                            processes (set it to the cores divided by the workers), or all share
+                            the Dask cluster of ``BONDSTUDIO_DASK_SCHEDULER``: the runs' progress
+                            comes back to the worker that sent them and reaches any worker's
+                            socket as above.
+live channel ``/api/live``  per socket, and a socket stays with the worker that accepted it:
+                            nothing shared. (A teacher's live session reaches the students'
+                            sockets on any worker through the broker, ``services/broker.py``.)
+runs in flight (``run``)    per process: ``POST /api/runs/{run}/stop`` reaching another worker
+                            than the run's answers 404 (the editor's Stop button then does not
+                            stop that run; the run still ends within its time budget).
+analysis caches             per process, on purpose: a miss costs one analysis, and sharing
+                            compiled systems between processes would cost more than it saves.
+simulation slots and queue  per process: that is the point, N workers run N times as many.
+save and sign-in rates      per process: a client may make up to N times
+                            ``BONDSTUDIO_SAVES_PER_MINUTE`` saves (and sign-in attempts) a
+                            minute, as many as there are workers its connections reach; the
+                            storage quota is checked in the store and holds for all.
+==========================  ==================================================================
+"""
+
+from __future__ import annotations
+
+from bondstudio.settings import Settings
+
+
+def several_workers(settings: Settings) -> bool:
+    """Whether this process is one of several workers (its jobs are recorded for the others)."""
+    return settings.workers > 1
+
+
+__all__ = ["several_workers"]
