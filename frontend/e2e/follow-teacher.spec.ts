@@ -94,16 +94,23 @@ test("two students' sliders and step player follow the teacher's", async ({ brow
   const teacher = await teacherCtx.newPage();
   await teacher.goto(url + "/");
   await openLibrary(teacher, MODEL);
-  await teacher.evaluate(
-    ([id, name]) => (window as unknown as { bondstudio: { following: { lead(id: string, name: string): void } } }).bondstudio.following.lead(id, name),
-    [klass.id, klass.name],
-  );
+  await teacher.getByTestId("classes").click();
+  const card = teacher.locator(`[data-testid="class"][data-class-id="${klass.id}"]`);
+  await card.getByTestId("go-live").click();
+  await expect(card.getByTestId("go-live")).toHaveAttribute("aria-pressed", "true");
+  await teacher.keyboard.press("Escape");
+  await expect(teacher.getByTestId("classes-dialog")).toHaveCount(0);
   await expect(teacher.getByTestId("live-bar")).toHaveAttribute("data-status", "open");
   await expect(teacher.getByTestId("live-class")).toHaveText("Dynamics, group B");
 
-  // The students follow (a link the teacher gives: #follow=<class id>): the model opens read-only.
+  // The students follow, Ann from her Classes, Bob from a link the teacher gives
+  // (#follow=<class id>): the model opens read-only.
+  await students[0].page.goto(`${url}/`);
+  await students[0].page.getByTestId("classes").click();
+  await students[0].page.getByTestId("follow-class").click();
+  await students[0].page.keyboard.press("Escape");
+  await students[1].page.goto(`${url}/#follow=${klass.id}`);
   for (const s of students) {
-    await s.page.goto(`${url}/#follow=${klass.id}`);
     await expect(s.page.getByTestId("follow-banner")).toHaveAttribute("data-status", "open");
     await expect(s.page.getByTestId("follow-teacher")).toHaveText("Grace Hopper");
     await expect(s.page.getByTestId("doc-name")).toContainText(await teacher.getByTestId("doc-name").innerText());

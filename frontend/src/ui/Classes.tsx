@@ -9,6 +9,7 @@ import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 import { useEscape } from "../hooks/useEscape";
 import { Dashboard } from "./Dashboard";
+import { FollowButton, GoLiveButton } from "./Follow";
 import "./classes.css";
 
 /**
@@ -277,6 +278,8 @@ function ClassCard({
             Dashboard
           </button>
         )}
+        {/* following the teacher live (ui/Follow.tsx) */}
+        {teacher ? <GoLiveButton classId={klass.id} className={klass.name} /> : <FollowButton classId={klass.id} className={klass.name} />}
       </div>
       {assignments.length > 0 ? (
         <ul className="bs-assignments">
