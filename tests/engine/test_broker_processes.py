@@ -241,3 +241,16 @@ def test_serve_starts_a_relay_for_several_workers_on_sqlite_only(tmp_path):
     finally:
         relay.stop()
     assert not os.path.exists(relay.relay.path)
+
+
+def test_a_closed_broker_still_serves_this_process_and_counts_what_it_did_not_send(tmp_path):
+    async def main():
+        broker = broker_at(f"unix:{tmp_path}/nobody-listens.sock")  # never connects
+        broker.publish("t", {"i": 0})  # waits in the outbox while it tries
+        broker.close()
+        async with broker.subscribe("t") as inbox:  # the app stopping: no error, no transport
+            assert broker.publish("t", {"i": 1}) == 1
+            assert (await asyncio.wait_for(inbox.get(), 5)) == {"i": 1}
+        assert isinstance(broker, RemoteBroker) and broker.lost >= 1 and not broker.connected.is_set()
+
+    asyncio.run(main())

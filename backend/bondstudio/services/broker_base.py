@@ -151,6 +151,8 @@ class RemoteBroker(Broker):
         count = super().publish(topic, message)
         loop = self._start()
         try:
+            if loop is None:  # closed (the app stopping): this process's subscribers had it
+                raise RuntimeError("closed")
             loop.call_soon_threadsafe(self._enqueue, topic, payload)
         except RuntimeError:  # closed meanwhile
             self.lost += 1
@@ -224,7 +226,8 @@ class RemoteBroker(Broker):
 
     # -- the transport's thread ------------------------------------------------------------------
 
-    def _start(self) -> asyncio.AbstractEventLoop:
+    def _start(self) -> asyncio.AbstractEventLoop | None:
+        """The transport's loop, started on first use; None once closed."""
         loop = self._loop
         if loop is not None:
             return loop
@@ -232,7 +235,7 @@ class RemoteBroker(Broker):
             if self._loop is not None:
                 return self._loop
             if self._closed:
-                raise RuntimeError("the broker is closed")
+                return None
             loop = asyncio.new_event_loop()
             ready = threading.Event()
 
