@@ -13,8 +13,11 @@ import { join } from "node:path";
  * Lane "a" takes the specs listed below, lane "b" every other one. One lane is the default: on
  * a 2-core machine two Chromiums rendering the 3D view in software starve each other (measured:
  * five specs timed out in two lanes, none in one), so two lanes pay only on a machine with more.
+ * BONDSTUDIO_E2E_WORKERS=N serves with `bondstudio serve --workers N` (default 1).
  */
 const PORT = Number(process.env.BONDSTUDIO_E2E_PORT ?? 8765);
+// BONDSTUDIO_E2E_WORKERS=2 serves with `--workers 2` (the 3D view then goes through its own process).
+const SERVER_WORKERS = Number(process.env.BONDSTUDIO_E2E_WORKERS ?? 1);
 const LANES = process.env.BONDSTUDIO_E2E_LANES === "2" ? 2 : 1;
 const LANE_A = [
   "presenter-tour.spec.ts",
@@ -32,7 +35,7 @@ function server(lane: number) {
   const data = mkdtempSync(join(tmpdir(), "bondstudio-e2e-"));
   const port = PORT + 100 * lane;
   return {
-    command: `../.venv/bin/bondstudio serve --port ${port} --data ${data}`,
+    command: `../.venv/bin/bondstudio serve --port ${port} --data ${data} --workers ${SERVER_WORKERS}`,
     url: `http://127.0.0.1:${port}/api/health`,
     reuseExistingServer: process.env.BONDSTUDIO_E2E_REUSE === "1",
     timeout: 60_000,
