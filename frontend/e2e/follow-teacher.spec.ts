@@ -176,5 +176,18 @@ test("two students' sliders and step player follow the teacher's", async ({ brow
   await teacher.getByTestId("live-end").click();
   await expect(ann.getByTestId("follow-banner")).toHaveAttribute("data-ended", "true");
 
+  // An assignment the teacher opens from the class: its toolbar has Go live, and Ann follows it.
+  const doc = await editorState<object>(teacher, "(s) => s.doc");
+  const saved = await post(teacherCtx, teacherCtx.request, "/api/models", { model: { ...doc, name: "Prosthesis, week 3" } });
+  await post(teacherCtx, teacherCtx.request, `/api/classes/${klass.id}/assignments`, { model_id: saved.id, kind: "model", title: "Week 3" });
+  await teacher.getByTestId("classes").click();
+  await teacher.getByTestId("open-assignment").click();
+  await expect(teacher.getByTestId("classes-dialog")).toHaveCount(0);
+  await teacher.getByTestId("toolbar").getByTestId("go-live").click();
+  await expect(teacher.getByTestId("live-bar")).toHaveAttribute("data-status", "open");
+  await expect(ann.getByTestId("follow-banner")).toHaveAttribute("data-ended", "false");
+  await expect(ann.getByTestId("doc-name")).toContainText("Prosthesis, week 3");
+  await teacher.getByTestId("live-end").click();
+
   for (const c of [teacherCtx, ...students.map((s) => s.ctx)]) await c.close();
 });

@@ -1,12 +1,16 @@
-import { memo, useEffect, useSyncExternalStore } from "react";
+import { memo, useEffect, useState, useSyncExternalStore } from "react";
+import { request } from "../api/client";
 import { FollowChannel, followUrl, Throttle, type ChannelStatus, type FollowMessage, type FollowTeacher } from "../api/follow";
 import { liveModelKey, numericParameters } from "../api/live";
 import type { EngineSync } from "../api/sync";
+import type { SchoolClass } from "../api/wire";
+import { openedAssignment } from "../core/assignment";
 import { setModelParameter } from "../core/commands";
 import { readDocument } from "../core/convert";
 import { stepLink } from "../core/following";
 import { own } from "../core/keys";
 import type { EditorStore } from "../core/store";
+import { useEditorSelector } from "../hooks/useEditor";
 import "./follow.css";
 
 /** Slider moves and the 3D view's time: at most 20 a second each, the last always sent. */
@@ -238,7 +242,7 @@ export const FollowBar = memo(function FollowBar({ store, sync }: { store: Edito
     return () => window.removeEventListener("hashchange", fromHash);
   }, [store, sync]);
 
-  if (state.mode === "off") return null;
+  if (state.mode === "off") return <AssignmentGoLive store={store} />;
   const connecting = state.status !== "open" ? <span className="bs-muted"> (connecting…)</span> : null;
   if (state.mode === "lead") {
     return (
@@ -273,6 +277,29 @@ export const FollowBar = memo(function FollowBar({ store, sync }: { store: Edito
     </span>
   );
 });
+
+/**
+ * The toolbar's "Go live" while the open model is an assignment of a class one teaches (opened
+ * from the Classes dialog): that class follows it.
+ */
+function AssignmentGoLive({ store }: { store: EditorStore }) {
+  const loads = useEditorSelector(store, (s) => s.loads);
+  const [klass, setKlass] = useState<SchoolClass | null>(null);
+  useEffect(() => {
+    const a = openedAssignment(store);
+    setKlass(null);
+    if (!a) return;
+    let current = true;
+    request<SchoolClass>("GET", `/api/classes/${encodeURIComponent(a.classId)}`).then(
+      (c) => current && setKlass(c.role === "teacher" ? c : null),
+      () => undefined,
+    );
+    return () => {
+      current = false;
+    };
+  }, [loads, store]);
+  return klass ? <GoLiveButton classId={klass.id} className={klass.name} /> : null;
+}
 
 /** A teacher's "Go live" for a class (its card in the Classes dialog): toggles leading it. */
 export function GoLiveButton({ classId, className, onDone }: { classId: string; className: string; onDone?: () => void }) {
