@@ -149,7 +149,9 @@ def _not_found(class_id: str) -> ApiError:
 
 
 def _teachers_only(what: str) -> ApiError:
-    return ApiError.one(403, "teachers-only", f"only the class's teacher may {what}", hint="ask your teacher to do it")
+    return ApiError.one(
+        403, "teachers-only", f"only the class's teacher may {what}", field="class_id", hint="ask your teacher to do it"
+    )
 
 
 def _class_row(tx: Transaction, class_id: str) -> dict[str, Any] | None:

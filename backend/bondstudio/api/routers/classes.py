@@ -29,7 +29,7 @@ from bondstudio.accounts.submissions import assigned_document, grade, save_submi
 from bondstudio.accounts.users import create_user
 from bondstudio.api.auth_guard import check_csrf, client_address, current_session, request_is_https
 from bondstudio.api.deps import CurrentUserDep, Services, ServicesDep
-from bondstudio.api.errors import ErrorBody
+from bondstudio.api.errors import HEAVY_RESPONSES, ErrorBody
 from bondstudio.api.http import StrictJSONRoute, same_origin
 from bondstudio.api.schemas_classes import (
     AssignmentCreate,
@@ -216,7 +216,7 @@ def delete_assignment(assignment_id: str, user: CurrentUserDep, services: Servic
     response_model=SubmissionOut,
     status_code=201,
     summary="Submit an attempt at an exercise",
-    responses=_responses(409),
+    responses={**_responses(409), 503: HEAVY_RESPONSES[503]},
 )
 async def submit(
     assignment_id: str, body: SubmissionCreate, request: Request, user: CurrentUserDep, services: ServicesDep
@@ -227,7 +227,12 @@ async def submit(
     tables, store = services.store.tables, services.store
     a, _ = await run_in_threadpool(cl.assignment_for, tables, assignment_id, user)
     if a.kind != "exercise":
-        raise ApiError.one(409, "not-an-exercise", f"assignment {a.title!r} is a model to look at, not an exercise")
+        raise ApiError.one(
+            409,
+            "not-an-exercise",
+            f"assignment {a.title!r} is a model to look at, not an exercise",
+            field="assignment_id",
+        )
     document = await run_in_threadpool(assigned_document, store, a)
     result = await run_heavy(
         request.is_disconnected, services, grade, document, body.strokes, services.settings.analysis_budget
