@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import hashlib
 import secrets
+from collections.abc import Sequence
 from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
 from typing import Any, Literal, Protocol, cast
@@ -140,19 +141,23 @@ def session_for_token(
         return None
     lifetimes = lifetimes or Lifetimes()
     at = _now(now)
-    with tables.transaction() as tx:
+    with tables.transaction(write=False) as tx:
         row = tx.one(
             _SELECT + "WHERE s.token_sha256 = ? AND s.revoked_at IS NULL AND u.disabled_at IS NULL",
             (token_hash(token),),
         )
-        if row is None:
-            return None
-        last_seen = _time(row["last_seen_at"])
-        if at >= _time(row["expires_at"]) or at >= last_seen + lifetimes.idle:
-            return None
-        if at - last_seen >= TOUCH_EVERY:
-            tx.execute("UPDATE sessions SET last_seen_at = ? WHERE id = ?", (_text(at), row["id"]))
-            row = {**row, "last_seen_at": _text(at)}
+    if row is None:
+        return None
+    last_seen = _time(row["last_seen_at"])
+    if at >= _time(row["expires_at"]) or at >= last_seen + lifetimes.idle:
+        return None
+    if at - last_seen >= TOUCH_EVERY:  # a write at most once a minute per session, in a write transaction
+        with tables.transaction() as tx:
+            tx.execute(
+                "UPDATE sessions SET last_seen_at = ? WHERE id = ? AND last_seen_at < ?",
+                (_text(at), row["id"], _text(at)),
+            )
+        row = {**row, "last_seen_at": _text(at)}
     return _session(row)
 
 
@@ -170,7 +175,7 @@ def list_sessions(
     """A user's live sessions, newest first."""
     lifetimes = lifetimes or Lifetimes()
     at = _now(now)
-    with tables.transaction() as tx:
+    with tables.transaction(write=False) as tx:
         rows = tx.all(
             _SELECT + "WHERE s.user_id = ? AND s.revoked_at IS NULL AND s.expires_at > ? AND s.last_seen_at > ? "
             "ORDER BY s.created_at DESC, s.id",
@@ -196,6 +201,25 @@ def revoke_user_sessions(tables: Tables, user_id: str) -> int:
         return tx.execute(
             "UPDATE sessions SET revoked_at = ? WHERE user_id = ? AND revoked_at IS NULL", (_text(_now(None)), user_id)
         )
+
+
+#: The broker's topic of ended sessions: ``{"sessions": [session ids], "user": user id or None,
+#: "reason": text}`` (``api/session_sockets.py`` closes their open WebSockets).
+SESSIONS_ENDED = "sessions-ended"
+
+
+class Publisher(Protocol):
+    """What :func:`announce_ended` needs of ``services.broker``."""
+
+    def publish(self, topic: str, message: dict[str, Any]) -> int: ...
+
+
+def announce_ended(
+    broker: Publisher, reason: str, *, session_ids: Sequence[str] = (), user_id: str | None = None
+) -> None:
+    """Tell every process that these sessions (or every session of ``user_id``) ended, so their
+    open WebSockets close now rather than at their next check."""
+    broker.publish(SESSIONS_ENDED, {"sessions": list(session_ids)[:100], "user": user_id, "reason": reason[:100]})
 
 
 def purge_sessions(tables: Tables, *, older_than: timedelta = timedelta(days=30), now: datetime | None = None) -> int:
@@ -257,8 +281,11 @@ __all__ = [
     "CSRF_COOKIE",
     "CSRF_HEADER",
     "SESSION_COOKIE",
+    "SESSIONS_ENDED",
     "Lifetimes",
+    "Publisher",
     "Session",
+    "announce_ended",
     "clear_session_cookies",
     "list_sessions",
     "purge_sessions",

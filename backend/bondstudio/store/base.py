@@ -143,7 +143,10 @@ class Tables(Protocol):
 
     dialect: Dialect
 
-    def transaction(self) -> AbstractContextManager[Transaction]: ...
+    def transaction(self, *, write: bool = True) -> AbstractContextManager[Transaction]:
+        """One transaction; ``write=False``: one that only reads (SQLite ``BEGIN DEFERRED``,
+        taking no write lock; PostgreSQL ``READ ONLY``)."""
+        ...
 
 
 class ModelStore(Protocol):

@@ -570,6 +570,8 @@ class PostgresTables:
         self._store = store
 
     @contextmanager
-    def transaction(self) -> Iterator[Transaction]:
+    def transaction(self, *, write: bool = True) -> Iterator[Transaction]:
         with self._store._tx() as cur:  # noqa: SLF001 (the store's own transaction and its errors)
+            if not write:
+                cur.execute("SET TRANSACTION READ ONLY")
             yield _PostgresTransaction(cur)

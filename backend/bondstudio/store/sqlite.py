@@ -149,11 +149,12 @@ class SQLiteStore:
         return conn
 
     @contextmanager
-    def _write(self) -> Iterator[sqlite3.Connection]:
-        """One write transaction; a full disk rolls it back and raises :class:`StoreFull`."""
+    def _write(self, begin: str = "BEGIN IMMEDIATE") -> Iterator[sqlite3.Connection]:
+        """One write transaction; a full disk rolls it back and raises :class:`StoreFull`.
+        ``begin="BEGIN DEFERRED"``: one that only reads (no write lock; one snapshot)."""
         conn = self._conn()
         try:
-            conn.execute("BEGIN IMMEDIATE")
+            conn.execute(begin)
             try:
                 yield conn
                 conn.execute("COMMIT")
@@ -468,6 +469,7 @@ class SQLiteTables:
         self._store = store
 
     @contextmanager
-    def transaction(self) -> Iterator[Transaction]:
-        with self._store._write() as conn:  # noqa: SLF001 (the store's own transaction: BEGIN IMMEDIATE)
+    def transaction(self, *, write: bool = True) -> Iterator[Transaction]:
+        begin = "BEGIN IMMEDIATE" if write else "BEGIN DEFERRED"
+        with self._store._write(begin) as conn:  # noqa: SLF001 (the store's own transaction)
             yield _SQLiteTransaction(conn)

@@ -14,9 +14,13 @@ parameters), the types ``TEXT``, ``BIGINT`` and ``DOUBLE PRECISION``, booleans a
 0/1, times as text (:func:`~bondstudio.store.base.now_text`, which sorts), ``ON CONFLICT``,
 ``RETURNING``. Rows come back as dicts.
 
-A transaction commits when its block ends and rolls back when it raises. In SQLite every
+A transaction commits when its block ends and rolls back when it raises. In SQLite a
 transaction is ``BEGIN IMMEDIATE`` (one writer at a time; reads inside it see one state); in
-PostgreSQL it is the default read-committed transaction of one pooled connection. A unique key
+PostgreSQL it is the default read-committed transaction of one pooled connection. One that only
+reads, ``transaction(write=False)`` (a session lookup on every request), is SQLite's ``BEGIN
+DEFERRED`` (no write lock: readers never queue behind a writer in WAL mode) and PostgreSQL's
+``READ ONLY``: write nothing in it (PostgreSQL refuses the write; SQLite would take the
+write lock late, and may have to give up with "database is locked"). A unique key
 broken is :class:`Duplicate` in both; a full disk :class:`StoreFull`; a server that does not
 answer :class:`Unavailable`.
 
