@@ -29,6 +29,7 @@ from bondstudio.api import errors
 from bondstudio.api.deps import Services, ServicesDep, get_user
 from bondstudio.api.http import BodyLimit, HostGuard, SecurityHeaders, StrictJSONRoute
 from bondstudio.api.schemas import Health
+from bondstudio.api.session_sockets import SessionSockets
 from bondstudio.api.viewer_forward import ForwardedClient, ViewerForward
 from bondstudio.api.workers import WorkerHeader
 from bondstudio.services.fitting import close_fits
@@ -158,6 +159,8 @@ def create_app(settings: Settings | None = None, *, viewer_process: bool = False
     errors.install(app)
     if settings.viewer_socket:  # several workers: the 3D view is the viewer process's
         app.add_middleware(ViewerForward, socket_path=settings.viewer_socket)
+    if settings.auth_enabled:  # an ended session's open sockets close (outside ViewerForward: /viser too)
+        app.add_middleware(SessionSockets, services=services)
     app.add_middleware(BodyLimit, max_bytes=settings.max_document_bytes)
     app.add_middleware(HostGuard, allowed_hosts=settings.allowed_hosts)
     app.add_middleware(SecurityHeaders)  # outermost: the guards' refusals carry the headers too

@@ -19,6 +19,7 @@ from fastapi import APIRouter, Path, Request, Response, status
 from bondstudio.accounts.sessions import (
     SESSION_COOKIE,
     Lifetimes,
+    announce_ended,
     clear_session_cookies,
     list_sessions,
     revoke_session,
@@ -99,7 +100,9 @@ def logout(request: Request, user: CurrentUserDep, session: SessionDep) -> Respo
     del user  # (asked for the check: signed in, with the CSRF token)
     response = Response(status_code=status.HTTP_204_NO_CONTENT)
     if session is not None:
-        revoke_session(request.app.state.services.store.tables, session.id)
+        services = request.app.state.services
+        if revoke_session(services.store.tables, session.id):
+            announce_ended(services.broker, "signed out", session_ids=[session.id])
         clear_session_cookies(response, secure=request_is_https(request))
     return response
 
@@ -157,4 +160,5 @@ def revoke_my_session(
     """Signs that browser out (its next request is 401). Another user's session is a 404."""
     if user.local or not revoke_session(services.store.tables, session_id, user_id=user.id):
         raise ApiError.one(404, "not-found", "you have no live session with this id", field="session_id")
+    announce_ended(services.broker, "this session was ended from another browser", session_ids=[session_id])
     return Response(status_code=status.HTTP_204_NO_CONTENT)

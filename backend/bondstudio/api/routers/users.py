@@ -13,7 +13,7 @@ from typing import Annotated
 from fastapi import APIRouter, Path, status
 
 from bondstudio.accounts.identity import User
-from bondstudio.accounts.sessions import revoke_user_sessions
+from bondstudio.accounts.sessions import announce_ended, revoke_user_sessions
 from bondstudio.accounts.users import create_user, disable_user, find_by_id, list_users, set_name, set_role
 from bondstudio.api.deps import CurrentUserDep, ServicesDep
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError, ErrorBody
@@ -89,4 +89,5 @@ def patch_account(user_id: UserId, body: PatchUser, services: ServicesDep, user:
         account = disable_user(tables, user_id, body.disabled)
         if body.disabled:
             revoke_user_sessions(tables, user_id)
+            announce_ended(services.broker, "the account was disabled", user_id=user_id)
     return AccountOut.of_account(account)
