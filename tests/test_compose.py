@@ -399,8 +399,6 @@ def test_the_stack_runs_as_processes(compose, pg_cluster, tmp_path):
 
         # ... and through the other worker
         other = b.get(f"/api/studies/{started['id']}")
-        if other.status_code == 404:  # until studies are shared between workers (issue #20)
-            pytest.xfail("a study is known only to the worker that started it: " + other.text[:200])
         assert other.status_code == 200, other.text
         assert _wait_for_study(b, started["id"])["result"] == finished["result"]
         for messages in followed:
