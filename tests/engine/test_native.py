@@ -20,6 +20,7 @@ from bondstudio.core import expressions as ex
 from bondstudio.pipeline import compiler, native
 from bondstudio.pipeline.analysis import analyze, clear_cache
 from bondstudio.solving import lsoda
+from bondstudio.solving import simulate as simulating
 from tests.engine.engine_helpers import bond, el, model, paper
 from tests.engine.test_events import ball, rc_step, rubbing_mass
 from tests.engine.test_fast_lsoda import MODELS, assert_same
@@ -49,8 +50,10 @@ def compiled_at_once(monkeypatch, native_cache):
 
 
 def run_both(doc, monkeypatch, **options) -> tuple[bs.Result, bs.Result]:
-    """The Python code's result and the native code's (with the same analysis)."""
+    """The Python code's result and the native code's (with the same analysis and the same
+    Jacobian: LSODA's own differences on small systems are tested below)."""
     monkeypatch.setattr(lsoda, "INTERVALS", False)
+    monkeypatch.setattr(simulating, "NATIVE_DIFFERENCES_MAX_STATES", 0)
     out = []
     for on in (False, True):
         monkeypatch.setattr(native, "ENABLED", on)
@@ -377,4 +380,35 @@ def test_the_api_runs_the_native_code_on_a_slider_path(tmp_path, monkeypatch):
             monkeypatch.setattr(native, "ENABLED", False)
             plain = bs.simulate(paper("string_tube_unlike"), parameters={"Ks1": ks})
             monkeypatch.setattr(native, "ENABLED", True)
-            np.testing.assert_allclose(body["series"]["thetaP"], plain["thetaP"], rtol=0, atol=1e-12)
+            # (to the tolerances: the native run differences its own Jacobian, the plain one is analytic)
+            np.testing.assert_allclose(body["series"]["thetaP"], plain["thetaP"], rtol=0, atol=1e-7)
+
+
+@pytest.mark.parametrize(
+    "doc",
+    [
+        pytest.param(paper("string_tube_unlike"), id="string tube"),
+        pytest.param(ball(2.5, 501), id="bouncing ball"),
+        pytest.param(rubbing_mass("2*sin(t)", 0.0, 6.0, 301), id="Coulomb friction"),
+    ],
+)
+def test_lsoda_differences_its_own_jacobian_on_a_small_native_system(doc, monkeypatch):
+    """A small system with the native RHS: LSODA's own finite differences instead of the analytic
+    Jacobian; the same trajectories (to the tolerances) and events as the Python code's run with
+    the analytic Jacobian, and the stats say so."""
+    monkeypatch.setattr(lsoda, "INTERVALS", False)
+    monkeypatch.setattr(native, "ENABLED", False)
+    python = bs.simulate(doc, rtol=1e-9, atol=1e-12)
+    monkeypatch.setattr(native, "ENABLED", True)
+    fast = bs.simulate(doc, rtol=1e-9, atol=1e-12)
+    assert (python.stats["jacobian"], fast.stats["jacobian"]) == ("analytic", "finite-differences")
+    assert fast.stats["rhs"] == "native"
+    assert [(e["relation"], e["now"]) for e in fast.stats["events"]] == [
+        (e["relation"], e["now"]) for e in python.stats["events"]
+    ]
+    for a, b in zip(python.stats["events"], fast.stats["events"]):
+        assert b["t"] == pytest.approx(a["t"], abs=1e-7)
+    for key in [st.name for st in analyze(doc).system.states]:
+        scale = float(np.max(np.abs(python[key])))
+        # (other steps: the global error, some hundred times the tolerances at most)
+        np.testing.assert_allclose(fast[key], python[key], rtol=0, atol=100 * (1e-12 + 1e-9 * scale), err_msg=key)

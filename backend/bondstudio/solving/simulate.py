@@ -490,15 +490,33 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
         rhs, _, surfaces = compiled.make_switched(p, deadline, modes, compiled=True)
         held = Held(surfaces, modes, switching.relations, _watcher(compiled, p, deadline, modes, rhs))
         stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
-        jac = analytic_jacobian(integrator, compiled, p, rhs, modes)  # (of the current modes)
+        jac = _jacobian(integrator, compiled, p, rhs, modes)  # (of the current modes)
         try:
             return _run(rhs, held, system, integrator, t_eval, x0, rtol, atol, step, stops, jac)
         except (OverflowError, ZeroDivisionError, ValueError, LoopSolveError) as exc:
             notes.append(_unheld_warning(exc))
     rhs, _ = compiled.make(p, deadline, compiled=True)
     stops = impacts.stops_of(compiled, p, rhs, float(t_eval[-1]), rtol, atol)
-    jac = analytic_jacobian(integrator, compiled, p, rhs)
+    jac = _jacobian(integrator, compiled, p, rhs)
     return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step, stops, jac)
+
+
+#: LSODA with the native right-hand side differences its own Jacobian on systems of at most
+#: this many states: n calls of machine code cost less than the analytic Jacobian's Python (the
+#: string tube's slider path 1.18x -> 1.09x the hand-written RHS at load 17; the finger, 44
+#: states, alike either way with LSODA, so larger systems keep the analytic one). 0: never.
+NATIVE_DIFFERENCES_MAX_STATES = 16
+
+
+def _jacobian(integrator: Integrator, compiled, p, rhs, modes: list[float] | None = None) -> Jacobian | None:
+    """The analytic Jacobian the entry is given (None: it differences its own, or needs none)."""
+    if (
+        integrator.name == "LSODA"
+        and getattr(rhs, "form", None) == "native"
+        and len(compiled.system.states) <= NATIVE_DIFFERENCES_MAX_STATES
+    ):
+        return None
+    return analytic_jacobian(integrator, compiled, p, rhs, modes)
 
 
 def _watcher(compiled, p, deadline, modes: list[float], rhs):
