@@ -108,6 +108,7 @@ bench: backend postgresql $(if $(HAVE_FRONTEND),frontend chromium)
 	$(BIN)/python bench/store_bench.py
 	$(BIN)/python bench/workers_bench.py
 	$(BIN)/python bench/follow_bench.py
+	$(BIN)/python bench/auth_bench.py
 ifneq ($(HAVE_FRONTEND),)
 	cd frontend && node scripts/bench-frequency-slider.mjs
 endif
