@@ -118,7 +118,7 @@ export function ClassesDialog({
         )}
         {me === null && <p className="bs-muted">Loading…</p>}
         {me !== null && !teaches && (
-          <JoinForm
+          <JoinClassForm
             signedOut={signedOut}
             onJoined={(c) => {
               setError(null);
@@ -153,7 +153,12 @@ export function ClassesDialog({
   );
 }
 
-function JoinForm({ signedOut, onJoined, onError }: { signedOut: boolean; onJoined: (c: SchoolClass) => void; onError: (e: string) => void }) {
+/**
+ * Join a class with its code; `signedOut`: also the e-mail, name and password of the new student
+ * account it makes (the answer signs it in). Exported for the sign-in page, where a student who
+ * has no account yet starts.
+ */
+export function JoinClassForm({ signedOut, onJoined, onError }: { signedOut: boolean; onJoined: (c: SchoolClass) => void; onError: (e: string) => void }) {
   const [code, setCode] = useState("");
   const [email, setEmail] = useState("");
   const [name, setName] = useState("");
