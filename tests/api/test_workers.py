@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -320,3 +321,30 @@ def test_the_live_channel_works_on_each_worker(server):
     assert len(answered) == 2, "100 sockets all reached one worker"
     one, two = answered.values()
     assert one == two  # the same model and parameters on either worker: the same run
+
+
+def test_a_run_in_flight_on_one_worker_is_stopped_from_the_other(workers):
+    """POST /api/runs/{run}/stop on the worker that does not hold the run: asked over the broker."""
+    from test_api_stop import long_body, new_run
+
+    a, b = workers
+    run = new_run()
+    out: dict = {}
+
+    def simulate() -> None:
+        out["response"] = a.post("/api/simulate", json=long_body(run))
+
+    thread = threading.Thread(target=simulate)
+    thread.start()
+    deadline = time.monotonic() + 60
+    while True:  # until the run is in flight on a (the stop answers 202 only then)
+        stop = b.post(f"/api/runs/{run}/stop")
+        if stop.status_code == 202 or time.monotonic() > deadline:
+            break
+    assert stop.status_code == 202, stop.text
+    thread.join(60)
+    assert not thread.is_alive(), "the stopped run never answered"
+    body = out["response"].json()
+    assert out["response"].status_code == 200 and body["partial"] is True, body
+    # an id no worker has in flight: the same 404 from either
+    assert b.post(f"/api/runs/{new_run()}/stop").status_code == 404

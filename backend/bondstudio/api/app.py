@@ -7,6 +7,7 @@ API documentation (``/docs``).
 
 from __future__ import annotations
 
+import asyncio
 import html
 import importlib.metadata
 import logging
@@ -33,6 +34,9 @@ from bondstudio.api.session_sockets import SessionSockets
 from bondstudio.api.viewer_forward import ForwardedClient, ViewerForward
 from bondstudio.api.workers import WorkerHeader
 from bondstudio.services.fitting import close_fits
+from bondstudio.services.run_stops import serve_stops
+from bondstudio.services.stopping import run_registry
+from bondstudio.services.workers import several_workers
 from bondstudio.settings import Settings
 from bondstudio.store import open_store
 from bondstudio.store.library import ModelLibrary
@@ -116,6 +120,8 @@ def create_app(settings: Settings | None = None, *, viewer_process: bool = False
     migrate_shares(store.tables)  # share links (bondstudio.accounts.shares)
     services = Services(settings=settings, store=store, library=ModelLibrary(settings.models_dir))
 
+    several = several_workers(settings) and not viewer_process
+
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         try:
@@ -132,9 +138,13 @@ def create_app(settings: Settings | None = None, *, viewer_process: bool = False
         services.library.list()  # read and validate the library once, so /api/health stays cheap
         if not settings.viewer_socket:  # (with several workers the viewer process has it)
             services.viewer = start_viewer()  # the 3D view (viser); None with BONDSTUDIO_VIEWER=0
+        # several workers: a stop asked of a run another worker holds (services/run_stops.py)
+        stops = asyncio.create_task(serve_stops(run_registry(services), services.broker)) if several else None
         try:
             yield
         finally:
+            if stops is not None:
+                stops.cancel()
             close_fits(services)  # cancels its fits
             if services.studies is not None:  # cancels its studies and stops its pool
                 services.studies.close()
@@ -161,6 +171,8 @@ def create_app(settings: Settings | None = None, *, viewer_process: bool = False
         app.add_middleware(ViewerForward, socket_path=settings.viewer_socket)
     if settings.auth_enabled:  # an ended session's open sockets close (outside ViewerForward: /viser too)
         app.add_middleware(SessionSockets, services=services)
+    if settings.viewer_socket:  # several workers: the 3D view is the viewer process's
+        app.add_middleware(ViewerForward, socket_path=settings.viewer_socket)
     app.add_middleware(BodyLimit, max_bytes=settings.max_document_bytes)
     app.add_middleware(HostGuard, allowed_hosts=settings.allowed_hosts)
     app.add_middleware(SecurityHeaders)  # outermost: the guards' refusals carry the headers too

@@ -35,9 +35,9 @@ study pool                  each worker starts its own, of ``BONDSTUDIO_STUDY_WO
 live channel ``/api/live``  per socket, and a socket stays with the worker that accepted it:
                             nothing shared. (A teacher's live session reaches the students'
                             sockets on any worker through the broker, ``services/broker.py``.)
-runs in flight (``run``)    per process: ``POST /api/runs/{run}/stop`` reaching another worker
-                            than the run's answers 404 (the editor's Stop button then does not
-                            stop that run; the run still ends within its time budget).
+runs in flight (``run``)    per process, each registered where it runs; a stop reaching another
+                            worker is asked of all over the broker (``run_stops.py``), and the
+                            run's worker answers that it stopped it (a 404 after about a second).
 analysis caches             per process, on purpose: a miss costs one analysis, and sharing
                             compiled systems between processes would cost more than it saves.
 simulation slots and queue  per process: that is the point, N workers run N times as many.

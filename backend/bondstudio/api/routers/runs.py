@@ -18,7 +18,9 @@ from pydantic import BaseModel, Field
 from bondstudio.api.deps import ServicesDep
 from bondstudio.api.errors import ERROR_RESPONSES, ApiError
 from bondstudio.api.http import StrictJSONRoute
+from bondstudio.services.run_stops import stop_anywhere
 from bondstudio.services.stopping import RUN_ID_PATTERN, run_registry
+from bondstudio.services.workers import several_workers
 
 router = APIRouter(prefix="/api/runs", tags=["simulation"], route_class=StrictJSONRoute)
 
@@ -45,8 +47,14 @@ async def stop_run(run: RunPath, services: ServicesDep) -> JSONResponse:
     it was in flight (its request then answers within a fraction of a second: a simulation with
     the series computed so far, ``partial: true`` and ``stopped_at``), 404 when no run of that id
     is in flight (never started, or already answered). Cheap, on the event loop: a stop is not
-    kept waiting behind the work it stops."""
-    if not run_registry(services).stop(run):
+    kept waiting behind the work it stops. With several workers the run may be another's: it is
+    asked over the broker (a 404 then comes after about a second)."""
+    registry = run_registry(services)
+    if several_workers(services.settings):
+        stopped = await stop_anywhere(run, registry, services.broker)
+    else:
+        stopped = registry.stop(run)
+    if not stopped:
         raise ApiError.one(
             404,
             "not-found",
