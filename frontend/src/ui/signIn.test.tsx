@@ -131,6 +131,33 @@ describe("the sign-in gate", () => {
     expect(calls.some((c) => c.method === "POST" && c.url === "/api/auth/logout")).toBe(true);
   });
 
+  it("lets a new student join a class with its code, which signs them in", async () => {
+    let signedIn = false;
+    answers["GET /api/auth/me"] = () => json(200, { auth: true, user: signedIn ? { ...TEACHER, role: "student" } : null, csrf: null });
+    answers["POST /api/classes/join"] = (call) => {
+      const body = JSON.parse(call.body ?? "{}") as Record<string, string>;
+      if (body.code !== "ABCD2345") return json(404, { detail: [{ code: "not-found", message: "no class has this join code", field: "code" }] });
+      signedIn = true;
+      return json(200, { id: "c1", name: "Mechatronics", join_code: null, role: "student", teacher: "T", members: 1 });
+    };
+    render(<SignInGate><Editor /></SignInGate>);
+    fireEvent.click(await screen.findByTestId("sign-in-join"));
+    const fill = (code: string) => {
+      fireEvent.change(screen.getByTestId("join-code-input"), { target: { value: code } });
+      fireEvent.change(screen.getByTestId("join-email"), { target: { value: "s@example.org" } });
+      fireEvent.change(screen.getByTestId("join-name"), { target: { value: "Sam" } });
+      fireEvent.change(screen.getByTestId("join-password"), { target: { value: "a long password" } });
+      fireEvent.submit(screen.getByTestId("join-form"));
+    };
+    fill("WRONG999");
+    expect((await screen.findByTestId("sign-in-error")).textContent).toContain("no class has this join code");
+    expect(screen.queryByTestId("editor")).toBeNull();
+    fill("ABCD2345");
+    await screen.findByTestId("editor");
+    const join = calls.filter((c) => c.url === "/api/classes/join").at(-1);
+    expect(JSON.parse(join?.body ?? "{}")).toEqual({ code: "ABCD2345", email: "s@example.org", name: "Sam", password: "a long password" });
+  });
+
   it("says a network failure is one", () => {
     expect(signInError(new TypeError("fetch failed"))).toMatch(/cannot be reached/);
     expect(signInError(new ApiError(429, [{ code: "too-many-logins", message: "m", severity: "error", hint: null }] as never))).toBe(
