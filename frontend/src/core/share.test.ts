@@ -2,7 +2,19 @@ import { describe, expect, it } from "vitest";
 import { readFileSync } from "node:fs";
 import { readDocument } from "./convert";
 import { emptyDocument } from "./document";
-import { decodeDocument, encodeDocument, fromBase64Url, MAX_DOC_FRAGMENT, parseShareFragment, shareFragment, shareTargetFor, toBase64Url } from "./share";
+import {
+  decodeDocument,
+  encodeDocument,
+  EXPIRY_CHOICES,
+  expiryLabel,
+  fromBase64Url,
+  MAX_DOC_FRAGMENT,
+  parseShareFragment,
+  shareFragment,
+  shareLinkState,
+  shareTargetFor,
+  toBase64Url,
+} from "./share";
 
 const stringTube = readDocument(JSON.parse(readFileSync(new URL("../../../models/string_tube_unlike.json", import.meta.url), "utf8")));
 
@@ -44,5 +56,26 @@ describe("share links", () => {
     expect(await shareTargetFor(stringTube, { id: "m1", revision: 2, opened: 1 }, false)).toEqual({ kind: "model", id: "m1", revision: 1 });
     expect((await shareTargetFor(stringTube, { id: "m1" }, true)).kind).toBe("doc");
     expect((await shareTargetFor(stringTube, null, false)).kind).toBe("doc");
+  });
+
+  it("reads a capability link's token, and nothing that is no token", () => {
+    const token = "Abc_-0123456789abcdefghijklmnopqrstuvwxyzAB";
+    expect(parseShareFragment(shareFragment({ kind: "shared", token }))).toEqual({ kind: "shared", token });
+    expect(shareFragment({ kind: "shared", token })).toBe(`#shared=${token}`);
+    expect(parseShareFragment("#shared=")).toBeNull();
+    expect(parseShareFragment("#shared=short")).toBeNull();
+    expect(parseShareFragment("#shared=%3Cscript%3Ealert(1)%3C%2Fscript%3Exxxxxxxxxxxxxxxx")).toBeNull();
+    expect(parseShareFragment(`#shared=${"x".repeat(65)}`)).toBeNull();
+    // A document in the link still opens as before.
+    expect(parseShareFragment("#doc=abc")).toEqual({ kind: "doc", data: "abc" });
+  });
+
+  it("offers never, 1, 7 and 30 days, and says how a listed link stands", () => {
+    expect(EXPIRY_CHOICES).toEqual([null, 1, 7, 30]);
+    expect(EXPIRY_CHOICES.map(expiryLabel)).toEqual(["never expires", "expires in 1 day", "expires in 7 days", "expires in 30 days"]);
+    expect(shareLinkState({ state: "open", expires_at: null })).toBe("open, never expires");
+    expect(shareLinkState({ state: "open", expires_at: "2030-01-08T12:00:00.000000Z" })).toBe("open until 2030-01-08 12:00");
+    expect(shareLinkState({ state: "expired", expires_at: "2030-01-08T12:00:00.000000Z" })).toBe("expired 2030-01-08 12:00");
+    expect(shareLinkState({ state: "revoked", revoked_at: "2030-01-02T03:04:05.000000Z" })).toBe("revoked 2030-01-02 03:04");
   });
 });

@@ -3,6 +3,10 @@
  * revision: `#model=<id>&rev=<n>`); a small unsaved one travels whole in the URL fragment
  * (`#doc=<deflate-raw, base64url>`), which never reaches the server. No dependency: the browser's
  * CompressionStream does the compressing.
+ *
+ * With accounts on, a saved model opens only for its owner (and its class), so it is shared by a
+ * capability: `#shared=<token>`, a link the server made (read-only, revocable, maybe expiring)
+ * that opens the model for whoever holds it, signed in or not.
  */
 
 import { readDocument } from "./convert";
@@ -11,7 +15,33 @@ import type { ModelDocument } from "./document";
 /** Longest fragment offered for a document carried in the link (browsers and chat tools cope). */
 export const MAX_DOC_FRAGMENT = 16_000;
 
-export type ShareTarget = { kind: "model"; id: string; revision?: number } | { kind: "doc"; data: string };
+export type ShareTarget =
+  | { kind: "model"; id: string; revision?: number }
+  | { kind: "doc"; data: string }
+  | { kind: "shared"; token: string };
+
+/** The expiry choices of a share link, in days (null: never). */
+export const EXPIRY_CHOICES: readonly (number | null)[] = [null, 1, 7, 30];
+
+/** How an expiry choice reads in the dialog. */
+export function expiryLabel(days: number | null): string {
+  if (days === null) return "never expires";
+  return days === 1 ? "expires in 1 day" : `expires in ${days} days`;
+}
+
+/** A share link token as the server makes them (URL-safe base64 of 32 bytes); anything else is no token. */
+export const TOKEN_PATTERN = /^[A-Za-z0-9_-]{16,64}$/;
+
+/** How a listed share link reads: open (until when), expired or revoked. */
+export function shareLinkState(link: { state: string; expires_at?: string | null; revoked_at?: string | null }): string {
+  if (link.state === "revoked") return `revoked ${shortTime(link.revoked_at)}`.trim();
+  if (link.state === "expired") return `expired ${shortTime(link.expires_at)}`.trim();
+  return link.expires_at ? `open until ${shortTime(link.expires_at)}` : "open, never expires";
+}
+
+function shortTime(at: string | null | undefined): string {
+  return at ? at.slice(0, 16).replace("T", " ") : "";
+}
 
 async function through(bytes: Uint8Array, stream: CompressionStream | DecompressionStream): Promise<Uint8Array> {
   const out = new Blob([bytes as BlobPart]).stream().pipeThrough(stream);
@@ -52,6 +82,7 @@ export async function decodeDocument(data: string): Promise<ModelDocument> {
 /** The fragment of a share link. */
 export function shareFragment(target: ShareTarget): string {
   if (target.kind === "doc") return `#doc=${target.data}`;
+  if (target.kind === "shared") return `#shared=${target.token}`;
   return `#model=${encodeURIComponent(target.id)}${target.revision ? `&rev=${target.revision}` : ""}`;
 }
 
@@ -60,6 +91,8 @@ export function parseShareFragment(hash: string): ShareTarget | null {
   const params = new URLSearchParams(hash.replace(/^#/, ""));
   const doc = params.get("doc");
   if (doc) return { kind: "doc", data: doc };
+  const token = params.get("shared");
+  if (token !== null) return TOKEN_PATTERN.test(token) ? { kind: "shared", token } : null;
   const id = params.get("model");
   if (id) {
     const rev = Number(params.get("rev"));
