@@ -76,9 +76,8 @@ class Worker:
         return self._pin().stream(method, url, **kw)
 
 
-@pytest.fixture(scope="module")
-def workers(server):
-    """One :class:`Worker` per worker process."""
+def pin_workers(server) -> list[Worker]:
+    """One :class:`Worker` per worker process of ``server`` (2)."""
     clients: dict[str, httpx.Client] = {}
     deadline = time.monotonic() + 120  # the second worker may still be starting
     while len(clients) < 2 and time.monotonic() < deadline:
@@ -90,7 +89,12 @@ def workers(server):
         else:
             clients[pid] = client
     assert len(clients) == 2, "every connection for 2 minutes reached one worker"
-    pinned = [Worker(server.url, pid, c) for pid, c in clients.items()]
+    return [Worker(server.url, pid, c) for pid, c in clients.items()]
+
+
+@pytest.fixture(scope="module")
+def workers(server):
+    pinned = pin_workers(server)
     yield pinned
     for w in pinned:
         w.client.close()
@@ -348,3 +352,31 @@ def test_a_run_in_flight_on_one_worker_is_stopped_from_the_other(workers):
     assert out["response"].status_code == 200 and body["partial"] is True, body
     # an id no worker has in flight: the same 404 from either
     assert b.post(f"/api/runs/{new_run()}/stop").status_code == 404
+
+
+def test_a_study_on_a_dask_cluster_is_followed_from_the_other_worker(tmp_path):
+    """BONDSTUDIO_DASK_SCHEDULER: both workers send their runs to one cluster (2 Dask workers);
+    the progress of a study started on one reaches a socket on the other."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        env = {
+            "BONDSTUDIO_WORKERS": "2",
+            "BONDSTUDIO_DASK_SCHEDULER": cluster.scheduler_address,
+            "BONDSTUDIO_VIEWER": "0",
+        }
+        srv = ServerProcess(tmp_path / "data", env=env).start(timeout=180)
+        try:
+            pinned = pin_workers(srv)
+            axes = [{"parameter": "KP", "start": 1.0, "stop": 100.0, "count": 8, "spacing": "log"}]
+            transitions = cluster.scheduler.transition_counter
+            r = pinned[0].post("/api/studies", json=study_body(axes, {"kind": "energy_dissipated"}))
+            assert r.status_code == 202, r.text
+            owner, other = _other(pinned, r)
+            messages = _follow_elsewhere(srv, r.json()["progress"], _pid(r))
+            assert messages[-1]["status"] == "done" and len(messages[-1]["result"]["values"]) == 8, messages[-1]
+            assert [m["done"] for m in messages] == sorted(m["done"] for m in messages)
+            assert other.get(f"/api/studies/{r.json()['id']}").json()["result"] == messages[-1]["result"]
+            assert owner.get(f"/api/studies/{r.json()['id']}").json()["result"] == messages[-1]["result"]
+            assert cluster.scheduler.transition_counter > transitions  # the runs went to the cluster
+        finally:
+            srv.stop()
