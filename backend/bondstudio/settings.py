@@ -51,6 +51,11 @@ variable                        meaning (default)
 ``BONDSTUDIO_ANALYSIS_CACHE_MB``  megabytes of cached analyses (and as many of flattened
                                 documents), by an estimate of each one's size; the least
                                 recently used go first (256)
+``BONDSTUDIO_SIMULATION_MEMO_MB``  megabytes of recent simulation results kept per process:
+                                a run asked again with the same model, parameters and
+                                settings (thirty students following a teacher) is answered
+                                from it, and identical runs in flight are computed once; 0
+                                turns it off (64)
 ``BONDSTUDIO_MAX_QUEUE``        heavy requests (analysis, simulation, power, classroom, modules)
                                 that may wait for one of the MAX_SIMULATIONS workers; more: 503 (16)
 ``BONDSTUDIO_TRASH_DAYS``       days a deleted model can be restored (30)
@@ -178,6 +183,8 @@ class Settings:
     #: Megabytes of cached analyses (one of a 5,000-element model holds about 21 MB; counted,
     #: 128 of them took a process to 2.9 GB), and as many of flattened documents.
     analysis_cache_mb: float = 256.0
+    #: Megabytes of recent simulation results (``services/simulation_memo.py``); 0: off.
+    simulation_memo_mb: float = 64.0
     #: Heavy requests waiting for a worker, beyond the MAX_SIMULATIONS running.
     max_queue: int = 16
     trash_days: float = 30.0
@@ -263,6 +270,7 @@ class Settings:
             "MAX_SIMULATIONS": ("max_simulations", int),
             "ANALYSIS_BUDGET": ("analysis_budget", float),
             "ANALYSIS_CACHE_MB": ("analysis_cache_mb", float),
+            "SIMULATION_MEMO_MB": ("simulation_memo_mb", float),
             "MAX_QUEUE": ("max_queue", int),
             "TRASH_DAYS": ("trash_days", float),
             "MAX_STUDIES": ("max_studies", int),

@@ -43,6 +43,7 @@ from bondstudio.model.settings import SETTINGS, SimulationSettings
 from bondstudio.pipeline.analysis import Analysis, analyze
 from bondstudio.services.container import Services
 from bondstudio.services.problems import ApiError, Problem, problems_from_diagnostics
+from bondstudio.services.simulation_memo import run_key, simulation_memo
 from bondstudio.services.stopping import StopFlag, run_registry, stopped_by_client, stopped_problem
 from bondstudio.solving.simulate import Result, SimulationTimeout, simulate
 
@@ -205,8 +206,18 @@ def run_simulation(services: Services, doc: ModelDocument, opts: SimulationOptio
 
     Blocks (call it from a worker thread): waits for a free simulation slot for at most the
     time budget, then answers 503 so that a burst of requests cannot pile up without end.
+    Identical runs (same model, parameters and settings) are computed once per process: those
+    in flight together share the one run, recent results are kept (``services/simulation_memo``).
     """
     check_limits(doc, opts, services)
+    memo = simulation_memo(services)
+    if not memo.enabled:
+        return _simulate(services, doc, opts)
+    options = {"parameters": opts.parameters, "settings": opts.given(), "energy": opts.energy}
+    return memo.run(run_key(doc, options), lambda: _simulate(services, doc, opts))
+
+
+def _simulate(services: Services, doc: ModelDocument, opts: SimulationOptions) -> Result:
     analysis = analysis_of(doc, energy=opts.energy, seconds=services.settings.analysis_budget)
     if not analysis.ok:
         raise ApiError(422, problems_from_diagnostics(analysis.errors, "model"))
