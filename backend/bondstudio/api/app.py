@@ -22,7 +22,6 @@ from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
 from bondstudio.accounts.classes import migrate_classes
-from bondstudio.accounts.classes import migrate_classes
 from bondstudio.accounts.sessions import purge_sessions
 from bondstudio.accounts.shares import migrate_shares
 from bondstudio.accounts.users import migrate_accounts
