@@ -299,7 +299,9 @@ class Settings:
                     kind, getattr(kind, "__name__", "value")
                 )
                 raise ValueError(f"{PREFIX}{suffix}={raw!r} is not a valid {what}") from None
-            if kind in (int, float) and (value < 0 or (value == 0 and attr != "save_pause")):
+            if kind in (int, float) and (
+                value < 0 or (value == 0 and attr not in ("save_pause", "simulation_memo_mb"))
+            ):
                 raise ValueError(f"{PREFIX}{suffix}={raw!r} must be positive")
             values[attr] = value
         settings = cls(**values)

@@ -256,3 +256,13 @@ def test_the_memo_off_runs_every_request(client, counted, monkeypatch):
     run_simulation(services, doc, opts())
     run_simulation(services, doc, opts())
     assert len(calls) == 2
+
+
+def test_the_memo_is_sized_by_its_setting_and_0_turns_it_off():
+    from bondstudio.settings import Settings
+
+    assert Settings.from_env({"BONDSTUDIO_SIMULATION_MEMO_MB": "0"}).simulation_memo_mb == 0
+    assert Settings.from_env({}).simulation_memo_mb == 64.0
+    with pytest.raises(ValueError, match="SIMULATION_MEMO_MB"):
+        Settings.from_env({"BONDSTUDIO_SIMULATION_MEMO_MB": "-1"})
+    assert not SimulationMemo(0).enabled and SimulationMemo(64_000_000).enabled
