@@ -12,6 +12,7 @@ import { createContext, useCallback, useContext, useEffect, useMemo, useRef, use
 import { authApi, retryAfterSeconds, type Me, type SessionInfo } from "../api/auth";
 import { ApiError, onSignedOut } from "../api/client";
 import { useEscape } from "../hooks/useEscape";
+import { browserName, sessionTimes } from "../core/sessions";
 import { JoinClassForm } from "./Classes";
 import "./signIn.css";
 
@@ -178,11 +179,12 @@ function SessionsDialog({ onClose }: { onClose: () => void }) {
         <ul className="bs-sessions">
           {sessions?.map((s) => (
             <li key={s.id} data-testid="session-row" data-current={s.current ? "true" : "false"}>
-              <span>
-                <strong>{s.current ? "This browser" : s.user_agent.slice(0, 80) || "A browser"}</strong>
+              <span title={s.user_agent}>
+                <strong>{browserName(s.user_agent)}</strong>
+                {s.current && <span className="bs-session-current">This browser</span>}
                 <br />
                 <span className="bs-muted">
-                  from {s.address}, signed in {s.created_at.slice(0, 16).replace("T", " ")} UTC, last used {s.last_seen_at.slice(0, 16).replace("T", " ")} UTC
+                  {s.address} · {sessionTimes(s.created_at, s.last_seen_at)}
                 </span>
               </span>
               {!s.current && (
