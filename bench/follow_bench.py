@@ -10,6 +10,13 @@ socket stamps each move it receives. Delivery latency (teacher's send to a stude
 one clock: all clients are in this process) is printed as p50/p95/max against the 200 ms target,
 with the moves delivered (a student's socket gets the latest of each kind, so a slow one may
 skip a move, never lag) and the load average. Exits 1 when p95 misses the target.
+
+With ``--simulate`` each student also asks for the simulation of each move, as the editor does:
+a socket of its own on ``/api/live`` (the model sent with the first request, then only the
+parameter values the teacher sent), and the time from the teacher's send to the student's result
+is printed (p50/p95), with the server's CPU seconds per teacher move (its process and children,
+from psutil). ``--memo both`` (the default with ``--simulate``) runs it twice side by side, the
+simulation memo on and off (``BONDSTUDIO_SIMULATION_MEMO_MB=0``), and prints the ratio.
 """
 
 from __future__ import annotations
@@ -26,6 +33,7 @@ import time
 from pathlib import Path
 
 import httpx
+import psutil
 import websockets
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -59,14 +67,69 @@ def cookie(http: httpx.Client) -> str:
     return "; ".join(f"{k}={v}" for k, v in http.cookies.items())
 
 
-async def run(url: str, cookies: list[str], class_id: str, rate: float, seconds: float) -> tuple[list[float], int, int]:
+class Simulating:
+    """Each student's simulations of the moves (``--simulate``): send-to-result times and results."""
+
+    def __init__(self) -> None:
+        self.latencies: list[float] = []
+        self.errors = 0
+        self.results = 0
+        self.last_error = ""
+
+
+async def run(
+    url: str, cookies: list[str], class_id: str, rate: float, seconds: float, simulating: Simulating | None = None
+) -> tuple[list[float], int, int]:
     ws_url = url.replace("http://", "ws://") + f"/api/classes/{class_id}/live"
+    live_url = url.replace("http://", "ws://") + "/api/live"
     sent_at: dict[int, float] = {}
     latencies: list[float] = []
     received = [0]
     moves = int(rate * seconds)
+    origin = {"Origin": url}
+    sims: list[asyncio.Task] = []
+
+    async def simulate(c: str, asks: asyncio.Queue, done: asyncio.Event) -> None:
+        """The student's editor: each move's values sent on its live channel, the result timed."""
+        assert simulating is not None
+        async with websockets.connect(live_url, additional_headers={"Cookie": c, **origin}, max_size=2**26) as ws:
+            first = True
+
+            async def reader() -> None:
+                while True:
+                    m = json.loads(await ws.recv())
+                    at = time.perf_counter()
+                    if m.get("type") == "result" and isinstance(m.get("id"), int) and m["id"] in sent_at:
+                        simulating.latencies.append((at - sent_at[m["id"]]) * 1000)
+                        simulating.results += 1
+                    elif m.get("type") == "error":
+                        simulating.errors += 1
+                        simulating.last_error = str(m.get("detail"))[:300]
+
+            task = asyncio.create_task(reader())
+            try:
+                while not done.is_set():
+                    try:
+                        i = await asyncio.wait_for(asks.get(), 1)
+                    except TimeoutError:
+                        continue
+                    message: dict = {
+                        "type": "simulate",
+                        "id": i,
+                        "parameters": {"k": float(i)},
+                        "series": ["M.p", "K.q"],
+                    }
+                    if first:
+                        message["model"], first = fixture_model(), False
+                    await ws.send(json.dumps(message))
+                await asyncio.sleep(2.0)  # the last answers
+            finally:
+                task.cancel()
 
     async def student(c: str, ready: asyncio.Event, done: asyncio.Event) -> None:
+        asks: asyncio.Queue = asyncio.Queue()
+        if simulating is not None:
+            sims.append(asyncio.create_task(simulate(c, asks, done)))
         async with websockets.connect(ws_url, additional_headers={"Cookie": c}, max_size=2**24) as ws:
             ready.set()
             while not done.is_set():
@@ -81,10 +144,11 @@ async def run(url: str, cookies: list[str], class_id: str, rate: float, seconds:
                     if i in sent_at:
                         latencies.append((at - sent_at[i]) * 1000)
                         received[0] += 1
+                        asks.put_nowait(i)
                     if i == moves - 1:
-                        return
+                        break
                 elif m["type"] == "end":
-                    return
+                    break
 
     async with websockets.connect(ws_url, additional_headers={"Cookie": cookies[0]}, max_size=2**24) as lead:
         await lead.send(json.dumps({"type": "open", "model": fixture_model(), "name": "oscillator"}))
@@ -103,6 +167,8 @@ async def run(url: str, cookies: list[str], class_id: str, rate: float, seconds:
         except TimeoutError:
             pass
         done.set()
+        if sims:
+            await asyncio.wait(sims, timeout=15)
         await lead.send(json.dumps({"type": "end"}))
         for t in tasks:
             t.cancel()
@@ -114,18 +180,27 @@ def percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, max(0, round(q * (len(ordered) - 1))))]
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--students", type=int, default=30)
-    parser.add_argument("--rate", type=float, default=10.0, help="slider moves a second")
-    parser.add_argument("--seconds", type=float, default=10.0)
-    parser.add_argument("--workers", type=int, default=1, help="server processes (the broker then spans them)")
-    args = parser.parse_args()
+def server_cpu(pid: int) -> float:
+    """CPU seconds of the server's process and its children (the workers) so far."""
+    proc = psutil.Process(pid)
+    total = 0.0
+    for p in [proc, *proc.children(recursive=True)]:
+        try:
+            times = p.cpu_times()
+            total += times.user + times.system
+        except psutil.NoSuchProcess:
+            pass
+    return total
 
+
+def session(args: argparse.Namespace, memo: str | None) -> dict:
+    """One server, one class, one run of the moves; memo ``on``/``off`` (None: the default)."""
     with tempfile.TemporaryDirectory(prefix="follow-bench-") as tmp:
         data = Path(tmp) / "data"
         add_teacher(data)
         env = {"BONDSTUDIO_AUTH": "on", "BONDSTUDIO_VIEWER": "0", "BONDSTUDIO_WORKERS": str(args.workers)}
+        if memo == "off":
+            env["BONDSTUDIO_SIMULATION_MEMO_MB"] = "0"
         with ServerProcess(data, env=env) as server:
             teacher = httpx.Client(base_url=server.url, timeout=30)
             post(teacher, "/api/auth/login", {"email": "teacher@bench.test", "password": PASSWORD})
@@ -141,28 +216,84 @@ def main() -> int:
                 }
                 post(s, "/api/classes/join", body)
                 cookies.append(cookie(s))
-            load_before = os.getloadavg()
-            latencies, received, expected = asyncio.run(run(server.url, cookies, klass["id"], args.rate, args.seconds))
-            load_after = os.getloadavg()
+            simulating = Simulating() if args.simulate else None
+            assert server.proc is not None
+            load_before, cpu_before = os.getloadavg(), server_cpu(server.proc.pid)
+            latencies, received, expected = asyncio.run(
+                run(server.url, cookies, klass["id"], args.rate, args.seconds, simulating)
+            )
+            load_after, cpu_after = os.getloadavg(), server_cpu(server.proc.pid)
+    return {
+        "latencies": latencies,
+        "received": received,
+        "expected": expected,
+        "simulating": simulating,
+        "cpu": cpu_after - cpu_before,
+        "load": (load_before, load_after),
+    }
 
+
+def report(args: argparse.Namespace, memo: str | None, out: dict) -> bool:
+    latencies, received, expected = out["latencies"], out["received"], out["expected"]
     if not latencies:
         print("no move was delivered")
-        return 1
+        return False
+    moves = int(args.rate * args.seconds)
     p50, p95, worst = percentile(latencies, 0.5), percentile(latencies, 0.95), max(latencies)
+    memo_text = f", simulation memo {memo}" if memo else ""
     print(
         f"follow the teacher: {args.students} students, slider moves at {args.rate:g}/s for {args.seconds:g} s,"
-        f" loopback, {args.workers} server process(es)"
+        f" loopback, {args.workers} server process(es){memo_text}"
     )
     print(f"  delivered {received} of {expected} moves ({100 * received / expected:.1f}%; latest-wins may skip one)")
     print(
         f"  latency p50 {p50:.1f} ms, p95 {p95:.1f} ms, max {worst:.1f} ms, mean {statistics.fmean(latencies):.1f} ms;"
         f" target p95 <= {TARGET_MS:.0f} ms: {'met' if p95 <= TARGET_MS else 'NOT met'}"
     )
+    simulating: Simulating | None = out["simulating"]
+    if simulating is not None:
+        if simulating.latencies:
+            s50, s95 = percentile(simulating.latencies, 0.5), percentile(simulating.latencies, 0.95)
+            print(
+                f"  move to simulated result: p50 {s50:.1f} ms, p95 {s95:.1f} ms;"
+                f" {simulating.results} results of {expected} asked (the live channel's latest-wins skips),"
+                f" {simulating.errors} errors"
+            )
+        else:
+            print(f"  no simulated result arrived ({simulating.errors} errors)")
+        if simulating.errors:
+            print(f"  the last error: {simulating.last_error}")
+    per_result = ""
+    if simulating is not None and simulating.results:
+        per_result = f", {1000 * out['cpu'] / simulating.results:.2f} ms per result delivered"
+    print(f"  server CPU {out['cpu']:.2f} s in all, {1000 * out['cpu'] / moves:.1f} ms per teacher move{per_result}")
+    (b1, b5, b15), (a1, a5, a15) = out["load"]
     print(
-        f"  load average before {load_before[0]:.2f} {load_before[1]:.2f} {load_before[2]:.2f},"
-        f" after {load_after[0]:.2f} {load_after[1]:.2f} {load_after[2]:.2f} ({os.cpu_count()} cores)"
+        f"  load average before {b1:.2f} {b5:.2f} {b15:.2f}, after {a1:.2f} {a5:.2f} {a15:.2f} ({os.cpu_count()} cores)"
     )
-    return 0 if p95 <= TARGET_MS else 1
+    return p95 <= TARGET_MS
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--students", type=int, default=30)
+    parser.add_argument("--rate", type=float, default=10.0, help="slider moves a second")
+    parser.add_argument("--seconds", type=float, default=10.0)
+    parser.add_argument("--workers", type=int, default=1, help="server processes (the broker then spans them)")
+    parser.add_argument("--simulate", action="store_true", help="each student also simulates each move")
+    parser.add_argument("--memo", choices=["on", "off", "both"], default=None, help="the simulation memo (both)")
+    args = parser.parse_args()
+    memos: list[str | None] = [None]
+    if args.simulate or args.memo:
+        memos = ["on", "off"] if args.memo in (None, "both") else [args.memo]
+    met, cpu = True, {}
+    for memo in memos:
+        out = session(args, memo)
+        met = report(args, memo, out) and met
+        cpu[memo] = out["cpu"]
+    if len(cpu) == 2 and cpu["on"] > 0:
+        print(f"server CPU with the memo off / on: {cpu['off'] / cpu['on']:.1f}x")
+    return 0 if met else 1
 
 
 if __name__ == "__main__":
