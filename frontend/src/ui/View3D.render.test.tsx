@@ -1,13 +1,16 @@
 // @vitest-environment jsdom
-import { cleanup, fireEvent, render, screen } from "@testing-library/react";
+import { act, cleanup, fireEvent, render, screen } from "@testing-library/react";
 import { readFileSync } from "node:fs";
 import { join } from "node:path";
-import { afterEach, describe, expect, it } from "vitest";
+import { afterEach, describe, expect, it, vi } from "vitest";
 import { readDocument } from "../core/convert";
 import { EditorStore } from "../core/store";
 import { View3D } from "./View3D";
 
-afterEach(cleanup);
+afterEach(() => {
+  cleanup();
+  vi.unstubAllGlobals();
+});
 
 const finger = readDocument(JSON.parse(readFileSync(join(__dirname, "../../../models/two_link_finger.json"), "utf8")));
 
@@ -52,5 +55,22 @@ describe("View3D in the editor", () => {
     enlarge();
     expect(view.dataset.enlarged).toBe("false");
     expect(screen.getByTestId("view3d-frame")).toBe(frame);
+  });
+
+  it("loads no viewer page when the server has no 3D view, and says so", async () => {
+    const problem = { code: "viewer-off", message: "the 3D view is not running in this server", hint: "start the server without BONDSTUDIO_VIEWER=0" };
+    vi.stubGlobal(
+      "fetch",
+      vi.fn(async () => new Response(JSON.stringify({ detail: [problem] }), { status: 503, headers: { "Content-Type": "application/json" } })),
+    );
+    const store = editor();
+    render(<View3D store={store} />);
+    expect(screen.getByTestId("view3d-frame")).toBeTruthy();
+    await act(async () => {
+      store.set({ result: { t: [0, 1], series: {}, columns: [], stats: {} } as never });
+      await new Promise((r) => setTimeout(r, 20));
+    });
+    expect(screen.queryByTestId("view3d-frame")).toBeNull(); // no page answering the error's JSON into the frame
+    expect(screen.getByTestId("view3d").textContent).toContain("the 3D view is not running in this server");
   });
 });

@@ -1,5 +1,5 @@
 import { memo, useEffect, useRef, useState, type RefObject } from "react";
-import { api } from "../api/client";
+import { api, ApiError } from "../api/client";
 import type { SimulationResult, ViewerState } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -60,6 +60,9 @@ export const View3D = memo(function View3D({ store, panel = "minimized" }: { sto
   const frame = useRef<HTMLIFrameElement>(null);
   const [state, setState] = useState<ViewerState | null>(null);
   const [error, setError] = useState<string | null>(null);
+  // A server started with BONDSTUDIO_VIEWER=0 has no 3D view: say so, and load no page (its
+  // /viser/ would answer the error's JSON into the frame).
+  const [viewerOff, setViewerOff] = useState(false);
 
   // Show every new result: one request at a time, the newest result next (a slider drag makes many).
   const sending = useRef(false);
@@ -80,7 +83,10 @@ export const View3D = memo(function View3D({ store, panel = "minimized" }: { sto
             setError(null);
             store.set({ viewerSeries: s.series });
           },
-          (e) => setError((e as Error).message),
+          (e) => {
+            setError((e as Error).message);
+            if (e instanceof ApiError && e.problems.some((p) => p.code === "viewer-off")) setViewerOff(true);
+          },
         )
         .finally(() => {
           sending.current = false;
@@ -154,7 +160,7 @@ export const View3D = memo(function View3D({ store, panel = "minimized" }: { sto
         </header>
         {open && error && <p className="bs-error">{error}</p>}
         {open && !result && <p className="bs-muted">Run the model to see its links move.</p>}
-        {open && <iframe ref={frame} title="3D view" data-testid="view3d-frame" src={viewerUrl(session, panel)} />}
+        {open && !viewerOff && <iframe ref={frame} title="3D view" data-testid="view3d-frame" src={viewerUrl(session, panel)} />}
       </section>
       {big && <EnlargedBackdrop frame={frame} onClose={() => setEnlarged(false)} />}
     </>
