@@ -115,6 +115,8 @@ test("two students' sliders and step player follow the teacher's", async ({ brow
     await expect(s.page.getByTestId("follow-teacher")).toHaveText("Grace Hopper");
     await expect(s.page.getByTestId("doc-name")).toContainText(await teacher.getByTestId("doc-name").innerText());
     expect(await editorState<boolean>(s.page, "(s) => s.readOnly")).toBe(true);
+    // one read-only badge: the follow banner's (Share's "Read-only · Make a copy" is hidden)
+    await expect(s.page.getByTestId("read-only")).toHaveCount(0);
   }
 
   // The teacher pulls a slider: both students' sliders follow, to the same position.
@@ -151,6 +153,7 @@ test("two students' sliders and step player follow the teacher's", async ({ brow
   // Ann leaves; the teacher moves on; Ann follows again and gets the latest state.
   await ann.getByTestId("follow-leave").click();
   await expect(ann.getByTestId("follow-banner")).toHaveCount(0);
+  await expect(ann.getByTestId("read-only")).toHaveCount(1); // (the model stays, read-only: Share's badge again)
   await slider.fill("100");
   await teacher.getByTestId("step-next").click();
   const latest = await sliderPosition(teacher, "JA");

@@ -1,6 +1,6 @@
 import { memo, useEffect, useState, useSyncExternalStore } from "react";
 import { request } from "../api/client";
-import { FollowChannel, followUrl, Throttle, type ChannelStatus, type FollowMessage, type FollowTeacher } from "../api/follow";
+import { FollowChannel, followUrl, Throttle, type ChannelStatus, type FollowMessage, type FollowTeacher, type LeadMessage } from "../api/follow";
 import { liveModelKey, numericParameters } from "../api/live";
 import type { EngineSync } from "../api/sync";
 import type { SchoolClass } from "../api/wire";
@@ -75,6 +75,11 @@ export class FollowController {
     let modelKey = liveModelKey(lastDoc);
     let values = JSON.stringify(numericParameters(lastDoc));
     let time = store.getState().cursorTime;
+    // A send that goes out clears the error shown (the last one the server answered, or why
+    // the channel closed): it is about an earlier message.
+    const send = (m: LeadMessage): void => {
+      if (channel.send(m) && this.state.mode === "lead" && this.state.error) this.patch({ error: undefined });
+    };
     const channel = new FollowChannel(followUrl(classId), {
       message: (m) => {
         if (m.type === "taken-over") this.patch({ error: "this class's live session is led from another window now" });
@@ -84,20 +89,20 @@ export class FollowController {
       opened: () => {
         // (again after a reconnection: the state as it is now)
         const s = store.getState();
-        channel.send({ type: "open", model: s.doc, name: s.doc.name, ...(s.saved ? { model_id: s.saved.id } : {}) });
-        channel.send({ type: "parameters", values: numericParameters(s.doc) });
-        channel.send({ type: "step", step: stepLink.shown });
-        if (s.cursorTime !== null) channel.send({ type: "time", t: s.cursorTime });
+        send({ type: "open", model: s.doc, name: s.doc.name, ...(s.saved ? { model_id: s.saved.id } : {}) });
+        send({ type: "parameters", values: numericParameters(s.doc) });
+        send({ type: "step", step: stepLink.shown });
+        if (s.cursorTime !== null) send({ type: "time", t: s.cursorTime });
       },
     });
     this.channel = channel;
     const open = new Throttle<null>(OPEN_MS, () => {
       const s = store.getState();
-      channel.send({ type: "open", model: s.doc, name: s.doc.name, ...(s.saved ? { model_id: s.saved.id } : {}) });
+      send({ type: "open", model: s.doc, name: s.doc.name, ...(s.saved ? { model_id: s.saved.id } : {}) });
     });
-    const parameters = new Throttle<Record<string, number>>(MOVE_MS, (v) => channel.send({ type: "parameters", values: v }));
-    const times = new Throttle<number>(MOVE_MS, (t) => channel.send({ type: "time", t }));
-    const steps = new Throttle<number>(MOVE_MS, (step) => channel.send({ type: "step", step }));
+    const parameters = new Throttle<Record<string, number>>(MOVE_MS, (v) => send({ type: "parameters", values: v }));
+    const times = new Throttle<number>(MOVE_MS, (t) => send({ type: "time", t }));
+    const steps = new Throttle<number>(MOVE_MS, (step) => send({ type: "step", step }));
     const unsubscribe = store.subscribe(() => {
       const s = store.getState();
       if (s.doc !== lastDoc) {
@@ -218,7 +223,8 @@ export class FollowController {
 /** The editor's one live session (leading or following). */
 export const following = new FollowController();
 
-function useFollowing(): FollowState {
+/** The live session's state, for components that show differently while following. */
+export function useFollowing(): FollowState {
   return useSyncExternalStore(following.subscribe, following.getState);
 }
 

@@ -16,6 +16,7 @@ import {
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 import { useEscape } from "../hooks/useEscape";
+import { useFollowing } from "./Follow";
 import "./classroom.css";
 
 /** Whether the page was opened from a share link (then no kept draft is restored over it). */
@@ -182,6 +183,8 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
   // `parameters` only so that the tuned count follows a slider pull.
   const { readOnly, name } = useEditorSelector(store, (s) => ({ readOnly: !!s.readOnly, name: s.doc.name, parameters: s.doc.parameters }));
   const tuned = store.tuned;
+  // While following the teacher the follow banner is the one read-only badge (it has Take a private copy).
+  const followingTeacher = useFollowing().mode === "follow";
   const [link, setLink] = useState<{ url: string; kind: string } | null>(null);
   const [links, setLinks] = useState<{ modelId: string; revision?: number } | null>(null);
   const [copied, setCopied] = useState(false);
@@ -252,7 +255,7 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
 
   return (
     <>
-      {readOnly && (
+      {readOnly && !followingTeacher && (
         <span className="bs-readonly" data-testid="read-only" title="A shared model: its parameters can be tuned (nothing is saved); Make a copy to edit it">
           Read-only
           {tuned.length > 0 && (

@@ -128,4 +128,24 @@ describe("following the teacher", () => {
     controller.leave();
     expect(ws.sent[ws.sent.length - 1]).toEqual({ type: "end" });
   });
+
+  it("the teacher bar's error clears on the next message that goes out", () => {
+    vi.useFakeTimers();
+    const { store, controller } = setup();
+    store.load(model(), {});
+    controller.lead("c1", "Dynamics");
+    const ws = FakeSocket.made[0];
+    ws.open();
+    ws.receive({ type: "error", detail: [{ code: "too-many", message: "more than 80 messages a second" }] });
+    expect(controller.getState()).toMatchObject({ mode: "lead", error: "more than 80 messages a second" });
+    vi.advanceTimersByTime(MOVE_MS); // (not by itself: only a send clears it)
+    expect(controller.getState()).toMatchObject({ error: "more than 80 messages a second" });
+    store.apply("Set k", (d) => ({ ...d, parameters: { ...d.parameters, k: { ...d.parameters.k, value: 3 } } }));
+    vi.advanceTimersByTime(MOVE_MS);
+    expect(ws.sent[ws.sent.length - 1]).toEqual({ type: "parameters", values: { k: 3, c: 2 } });
+    const state = controller.getState();
+    expect(state.mode).toBe("lead");
+    expect(state.mode === "lead" ? state.error : "?").toBeUndefined();
+    controller.leave();
+  });
 });
