@@ -220,6 +220,15 @@ def test_students_cannot_assign_renew_or_see_the_dashboard(server, teacher):
     body = {"model_id": exercise["model_id"], "kind": "exercise", "title": "not mine"}
     r = other.send("POST", f"/api/classes/{theirs['id']}/assignments", body)
     assert r.status_code == 404 and r.json()["detail"][0]["code"] == "not-found"
+    # a model of the first teacher's in the trash: still the plain not-found to the other teacher
+    # (not model-deleted, which would tell them the id exists); its owner is told it is deleted
+    binned = teacher.send("POST", "/api/models", {"model": tube(), "name": "binned"}).json()["id"]
+    assert teacher.send("DELETE", f"/api/models/{binned}").status_code == 200
+    body_binned = {"model_id": binned, "kind": "model", "title": "gone"}
+    r = other.send("POST", f"/api/classes/{theirs['id']}/assignments", body_binned)
+    assert r.status_code == 404 and r.json()["detail"][0]["code"] == "not-found", r.text
+    r = teacher.send("POST", f"/api/classes/{cid}/assignments", body_binned)
+    assert r.status_code == 404 and r.json()["detail"][0]["code"] == "model-deleted", r.text
     assert student.send("GET", f"/api/models/{exercise['model_id']}").status_code == 200
     assert student.send("PUT", f"/api/models/{exercise['model_id']}", {"model": tube()}).status_code == 403
 

@@ -182,7 +182,10 @@ def create_assignment(class_id: str, body: AssignmentCreate, user: CurrentUserDe
     assigned model is readable by every student of the class)."""
     tables, store = services.store.tables, services.store
     cl.class_for(tables, class_id, user, teacher="assign models")
-    require_write(tables, store.get(body.model_id), user)  # an assigned model is readable by the class
+    # Who may write it first (a stranger learns nothing, not even that it is in the trash), then
+    # whether it is in the trash (its owner is told so).
+    require_write(tables, store.get(body.model_id, include_deleted=True), user)  # readable by the class once assigned
+    store.get(body.model_id)
     revision = cl.model_revision(store, body.model_id, body.revision)
     a = cl.assign(tables, class_id, user, model_id=body.model_id, revision=revision, kind=body.kind, title=body.title)
     services.broker.publish(_topic(class_id), {"type": "assignment", "assignment_id": a.id})
