@@ -249,3 +249,44 @@ def test_the_budget_caps_a_teachers_messages():
     assert [bucket.take() for _ in range(3)] == [True, True, False]
     now[0] = 0.1  # one more token a tenth of a second later
     assert [bucket.take() for _ in range(2)] == [True, False]
+
+
+def test_a_change_heard_before_the_snapshot_waits_for_the_live_it_follows():
+    """A student's connection hears the session's topic and its own reply topic: the teacher's
+    next move may come before the snapshot answering the student's sync (two topics, no order
+    between them; seen across worker processes). The student still gets ``live`` first, then the
+    state, then the move; nothing newer is dropped by the older ``live``."""
+    from bondstudio.accounts.following import Follow
+
+    async def main():
+        follow = Follow(sync_grace=5)
+        follow._heard({"type": "open", "model": {"name": "new"}, "seq": 21})  # the move, heard first
+        batch = asyncio.create_task(follow.batch())
+        await asyncio.sleep(0.05)
+        assert not batch.done()  # held until the snapshot
+        follow._heard(
+            {
+                "type": "snapshot",
+                "messages": [
+                    {"type": "live", "teacher": {"name": "T"}, "seq": 10},
+                    {"type": "open", "model": {"name": "old"}, "seq": 11},
+                    {"type": "step", "step": 3, "seq": 12},
+                ],
+            }
+        )
+        return await asyncio.wait_for(batch, 5)
+
+    got = asyncio.run(main())
+    assert [(m["type"], m["seq"]) for m in got] == [("live", 10), ("open", 21)]  # the old open's step went with it
+    assert got[1]["model"] == {"name": "new"}
+
+
+def test_with_nobody_leading_a_student_waits_the_grace_only():
+    from bondstudio.accounts.following import Follow
+
+    async def main():
+        follow = Follow(sync_grace=0.05)
+        follow._heard({"type": "live", "teacher": {"name": "T"}, "seq": 5})  # the teacher goes live later
+        return await asyncio.wait_for(follow.batch(), 5)
+
+    assert [m["type"] for m in asyncio.run(main())] == ["live"]

@@ -30,6 +30,7 @@ time and step, and 4 models: 64 at most while a slider is dragged as the 3D view
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import secrets
 import threading
 import time
@@ -50,6 +51,9 @@ OF_THE_MODEL = ("parameters", "step", "time")
 #: What a teacher's connection may send in a second, on average, and at once.
 MESSAGES_PER_SECOND = 80.0
 BURST = 160
+#: Seconds a student's connection waits for the leading connection's snapshot before it sends
+#: what it has (with nobody leading, no snapshot ever comes).
+SYNC_GRACE = 1.0
 
 
 class FollowRefused(Exception):
@@ -117,10 +121,12 @@ class Latest:
             return False
         if seq <= self._floor or seq <= self._seen.get(kind, 0):
             return False
-        if kind in ("live", "end"):
-            self._waiting.clear()
-            self._seen.clear()
-            self._floor = seq - 1
+        if kind in ("live", "end"):  # a fresh start: forget what is older (not what is newer,
+            # which a student's connection may have heard before the snapshot carrying this)
+            for stale in [k for k, m in self._waiting.items() if m.get("seq", 0) < seq]:
+                del self._waiting[stale]
+            self._seen = {k: v for k, v in self._seen.items() if v >= seq}
+            self._floor = max(self._floor, seq - 1)
         elif kind == "open":
             for stale in OF_THE_MODEL:
                 self._waiting.pop(stale, None)
@@ -132,12 +138,12 @@ class Latest:
         return True
 
     def messages(self) -> list[dict[str, Any]]:
-        """What it holds, oldest first."""
-        return list(self._waiting.values())
+        """What it holds, oldest (lowest ``seq``) first."""
+        return sorted(self._waiting.values(), key=lambda m: m.get("seq", 0))
 
     def take(self) -> list[dict[str, Any]]:
         """What it holds, oldest first, and forget it (what was seen still counts)."""
-        out = list(self._waiting.values())
+        out = self.messages()
         self._waiting.clear()
         return out
 
@@ -207,13 +213,17 @@ class Follow:
     """A student's connection: see :meth:`Relay.follow`. Iterate with ``async for`` to get the
     messages to send, latest-wins per kind (each batch is what came since the last one)."""
 
-    def __init__(self) -> None:
+    def __init__(self, sync_grace: float | None = None) -> None:
         self.pending = Latest()
         self._wake = asyncio.Event()
+        #: Set when the leading connection's snapshot came (or there is none to wait for).
+        self._synced = asyncio.Event()
+        self._sync_grace = SYNC_GRACE if sync_grace is None else sync_grace
 
     def _heard(self, message: dict[str, Any]) -> None:
         kind = message.get("type")
         if kind == "snapshot":
+            self._synced.set()
             for m in message.get("messages", ()):
                 if isinstance(m, dict):
                     self.pending.add(m)
@@ -225,7 +235,14 @@ class Follow:
             self._wake.set()
 
     async def batch(self) -> list[dict[str, Any]]:
-        """The messages waiting, oldest first (waits until there is one)."""
+        """The messages waiting, oldest first (waits until there is one). The first batch waits
+        for the snapshot (at most ``SYNC_GRACE`` seconds: with no teacher live none comes): a
+        change heard before it, on the session's own topic, must not reach the student ahead
+        of the ``live`` it follows (the two topics' messages may come in either order)."""
+        if not self._synced.is_set():
+            with contextlib.suppress(TimeoutError):
+                await asyncio.wait_for(self._synced.wait(), self._sync_grace)
+            self._synced.set()
         while not self.pending:
             self._wake.clear()
             await self._wake.wait()
