@@ -266,3 +266,31 @@ def test_the_memo_is_sized_by_its_setting_and_0_turns_it_off():
     with pytest.raises(ValueError, match="SIMULATION_MEMO_MB"):
         Settings.from_env({"BONDSTUDIO_SIMULATION_MEMO_MB": "-1"})
     assert not SimulationMemo(0).enabled and SimulationMemo(64_000_000).enabled
+
+
+def test_students_live_channels_asking_the_same_move_are_one_computation(client, counted):
+    """As thirty students' editors do after a teacher's move: each live channel sends the model,
+    then the teacher's values; each distinct move is computed once, whatever the channels."""
+    calls, gate = counted
+    gate.clear()  # the first computation waits until the three requests are in its flight
+    memo = simulation_memo(services_of(client))
+    ask = {"type": "simulate", "model": fixture_model(), "parameters": {"F0": 2.5}, "series": ["K.q"]}
+    with (
+        client.websocket_connect("/api/live") as a,
+        client.websocket_connect("/api/live") as b,
+        client.websocket_connect("/api/live") as c,
+    ):
+        for i, ws in enumerate((a, b, c)):
+            ws.send_json({**ask, "id": i})
+        wait_waiters(memo, 3)
+        gate.set()
+        answers = [ws.receive_json() for ws in (a, b, c)]
+        assert [m["type"] for m in answers] == ["result"] * 3, answers
+        assert answers[0]["series"] == answers[1]["series"] == answers[2]["series"]
+        assert len(calls) == 1
+        b.send_json({"type": "simulate", "id": 9, "parameters": {"F0": 4.0}, "series": ["K.q"]})
+        other = b.receive_json()
+        assert other["type"] == "result" and other["series"]["K.q"] != answers[0]["series"]["K.q"]
+        assert len(calls) == 2
+    reference = plain(client, doc_of(fixture_model()), opts(parameters={"F0": 2.5}))
+    np.testing.assert_allclose(answers[0]["series"]["K.q"], reference.series["K.q"], rtol=1e-9, atol=1e-12)
