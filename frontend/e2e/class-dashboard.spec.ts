@@ -7,64 +7,23 @@
  * student stuck on that bond with the checker's reason, then done once it is mended.
  */
 import { expect, test, type BrowserContext, type Page } from "@playwright/test";
-import { spawn, spawnSync, type ChildProcess } from "node:child_process";
-import { mkdtempSync, rmSync } from "node:fs";
-import { createServer } from "node:net";
-import { tmpdir } from "node:os";
-import { join } from "node:path";
 import { editorState, keepScreenshot, openLibrary, waitForAnalysis } from "./helpers";
+import { startAccountsServer, type AccountsServer } from "./accountsServer";
 
 const EMAIL = "ada@example.org";
 const PASSWORD = "correct horse battery";
-const BIN = "../.venv/bin/bondstudio";
 const MODEL = "string_tube_unlike";
 const WRONG = "b3";
 
-let server: ChildProcess | undefined;
-let data = "";
+let server: AccountsServer | undefined;
 let url = "";
 
-async function freePort(): Promise<number> {
-  return new Promise((resolve, reject) => {
-    const s = createServer();
-    s.once("error", reject);
-    s.listen(0, "127.0.0.1", () => {
-      const port = (s.address() as { port: number }).port;
-      s.close(() => resolve(port));
-    });
-  });
-}
-
 test.beforeAll(async () => {
-  data = mkdtempSync(join(tmpdir(), "bondstudio-e2e-classes-"));
-  const env = { ...process.env, BONDSTUDIO_DATABASE_URL: "", BONDSTUDIO_LOG_LEVEL: "warning" };
-  const add = spawnSync(BIN, ["users", "--data", data, "add", "--role", "teacher", "--name", "Ada Lovelace", EMAIL, "--password-stdin"], {
-    input: PASSWORD + "\n",
-    env,
-    encoding: "utf8",
-  });
-  expect(add.status, add.stderr).toBe(0);
-  const port = await freePort();
-  url = `http://127.0.0.1:${port}`;
-  server = spawn(BIN, ["serve", "--port", String(port), "--data", data], {
-    env: { ...env, BONDSTUDIO_AUTH: "on", BONDSTUDIO_FRONTEND: join(process.cwd(), "dist"), BONDSTUDIO_VIEWER: "0" },
-    stdio: "ignore",
-  });
-  for (let i = 0; i < 600; i++) {
-    try {
-      if ((await fetch(`${url}/api/health`)).ok) return;
-    } catch {
-      // not up yet
-    }
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error("the server with accounts on did not start");
+  server = await startAccountsServer("classes", [{ email: EMAIL, password: PASSWORD, role: "teacher", name: "Ada Lovelace" }]);
+  url = server.url;
 });
 
-test.afterAll(() => {
-  server?.kill("SIGTERM");
-  if (data) rmSync(data, { recursive: true, force: true });
-});
+test.afterAll(() => server?.stop());
 
 /**
  * Every request of the context carries its session's CSRF token (as the editor's client.ts sends

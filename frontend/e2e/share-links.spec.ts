@@ -1,10 +1,6 @@
 import { expect, test, type Browser, type BrowserContext, type Page } from "@playwright/test";
-import { spawn, spawnSync, type ChildProcess } from "node:child_process";
-import { mkdtempSync } from "node:fs";
-import { createServer } from "node:net";
-import { tmpdir } from "node:os";
-import { join } from "node:path";
 import { editorState, openLibrary, waitForAnalysis } from "./helpers";
+import { startAccountsServer, type AccountsServer } from "./accountsServer";
 
 /**
  * Share links as capabilities, with accounts on: a server of this spec's own (BONDSTUDIO_AUTH=on,
@@ -14,50 +10,18 @@ import { editorState, openLibrary, waitForAnalysis } from "./helpers";
  */
 
 const PASSWORD = "correct horse battery staple";
-const BONDSTUDIO = "../.venv/bin/bondstudio";
-let server: ChildProcess | null = null;
+let server: AccountsServer | undefined;
 let base = "";
 
-function freePort(): Promise<number> {
-  return new Promise((resolve, reject) => {
-    const s = createServer();
-    s.listen(0, "127.0.0.1", () => {
-      const address = s.address();
-      s.close(() => (typeof address === "object" && address ? resolve(address.port) : reject(new Error("no port"))));
-    });
-  });
-}
-
 test.beforeAll(async () => {
-  const data = mkdtempSync(join(tmpdir(), "bondstudio-e2e-shares-"));
-  const env = { ...process.env, BONDSTUDIO_DATA: data, BONDSTUDIO_LOG_LEVEL: "warning" };
-  for (const [email, role] of [
-    ["teacher@example.org", "teacher"],
-    ["ann@example.org", "student"],
-  ]) {
-    const made = spawnSync(BONDSTUDIO, ["users", "add", "--role", role, "--password-stdin", email], { env, input: PASSWORD + "\n", encoding: "utf8" });
-    if (made.status !== 0) throw new Error(`users add ${email}: ${made.stderr}`);
-  }
-  const port = await freePort();
-  base = `http://127.0.0.1:${port}`;
-  server = spawn(BONDSTUDIO, ["serve", "--port", String(port), "--data", data], {
-    env: { ...env, BONDSTUDIO_AUTH: "on", BONDSTUDIO_FRONTEND: join(process.cwd(), "dist") },
-    stdio: "ignore",
-  });
-  for (let i = 0; i < 600; i++) {
-    try {
-      if ((await fetch(`${base}/api/health`)).ok) return;
-    } catch {
-      /* not up yet */
-    }
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error("the server with accounts on did not come up");
+  server = await startAccountsServer("shares", [
+    { email: "teacher@example.org", password: PASSWORD, role: "teacher" },
+    { email: "ann@example.org", password: PASSWORD, role: "student" },
+  ]);
+  base = server.url;
 });
 
-test.afterAll(() => {
-  server?.kill("SIGTERM");
-});
+test.afterAll(() => server?.stop());
 
 /** A browser signed in as `email` (the session and CSRF cookies set by POST /api/auth/login). */
 async function signedIn(browser: Browser, email: string): Promise<{ context: BrowserContext; page: Page }> {
