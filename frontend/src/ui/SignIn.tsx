@@ -47,12 +47,14 @@ export function SignInPage({ onSignedIn }: { onSignedIn: (me: Me) => void }) {
   const [error, setError] = useState<string | null>(null);
   const [busy, setBusy] = useState(false);
   const [joining, setJoining] = useState(false);
+  const [joinError, setJoinError] = useState<string | null>(null);
   const joined = async () => {
     // Joining with a code made the student's account and signed it in: ask who that is.
+    setJoinError(null);
     try {
       onSignedIn(await authApi.me());
     } catch (err) {
-      setError(signInError(err));
+      setJoinError(signInError(err));
     }
   };
   const submit = async (e: FormEvent) => {
@@ -112,7 +114,12 @@ export function SignInPage({ onSignedIn }: { onSignedIn: (me: Me) => void }) {
       </form>
       {joining && (
         <div className="bs-signin bs-signin-join">
-          <JoinClassForm signedOut onJoined={() => void joined()} onError={setError} />
+          <JoinClassForm signedOut onJoined={() => void joined()} onError={setJoinError} />
+          {joinError && (
+            <div className="bs-signin-error" role="alert" data-testid="join-error">
+              {joinError}
+            </div>
+          )}
         </div>
       )}
     </div>

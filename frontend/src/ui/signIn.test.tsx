@@ -150,7 +150,7 @@ describe("the sign-in gate", () => {
       fireEvent.submit(screen.getByTestId("join-form"));
     };
     fill("WRONG999");
-    expect((await screen.findByTestId("sign-in-error")).textContent).toContain("no class has this join code");
+    expect((await screen.findByTestId("join-error")).textContent).toContain("no class has this join code");
     expect(screen.queryByTestId("editor")).toBeNull();
     fill("ABCD2345");
     await screen.findByTestId("editor");
