@@ -11,7 +11,7 @@ import pytest
 from engine_helpers import FIXTURES, MODELS, bond, el, model, paper_data, rc
 
 import bondstudio as bs
-from bondstudio.model import FORMAT, VERSION, json_schema
+from bondstudio.model import FORMAT, VERSION, json_schema, parse_document
 from bondstudio.model.migrations import MIGRATIONS, migrate
 
 V0 = FIXTURES / "model_v0_rc.json"
@@ -43,6 +43,20 @@ def test_v0_to_v1_step_on_the_v0_fixture():
     ]
     assert all("source" not in b and "target" not in b for b in new["bonds"])
     assert new["layout"] == old["layout"] and new["elements"] == old["elements"]
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [("bonds", None), ("bonds", "b1"), ("bonds", [None, 3]), ("parameters", None), ("parameters", [1, 2])],
+)
+def test_a_v0_document_of_the_wrong_shape_is_a_model_error_naming_the_field(field, value):
+    """A document with no version is read as version 0; its bonds or parameters of another shape
+    than a list or a map are left for validation to name (they crashed the v0 step: a 500)."""
+    old = json.loads(V0.read_text())
+    old[field] = value
+    with pytest.raises(bs.ModelError) as caught:
+        parse_document(old)
+    assert any((d.field or "").startswith(field) for d in caught.value.diagnostics), caught.value.diagnostics
 
 
 def test_v0_fixture_migrates_through_every_step_to_the_current_version():

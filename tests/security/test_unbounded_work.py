@@ -178,8 +178,8 @@ def rhs_calls(monkeypatch):
     calls = [0]
     make = running._CancellableSystem.make
 
-    def counting_make(self, parameters, deadline=float("inf")):
-        rhs, point = make(self, parameters, deadline)
+    def counting_make(self, parameters, deadline=float("inf"), **options):
+        rhs, point = make(self, parameters, deadline, **options)
 
         def counted(t, x):
             calls[0] += 1

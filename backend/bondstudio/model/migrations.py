@@ -58,20 +58,28 @@ def _v0_to_v1(doc: dict[str, Any]) -> dict[str, Any]:
     out = {k: v for k, v in doc.items() if k not in ("parameters", "bonds", "version")}
     out["format"] = FORMAT
     out["version"] = 1
-    out["parameters"] = {
-        name: value if isinstance(value, dict) else {"value": value}
-        for name, value in doc.get("parameters", {}).items()
-    }
-    bonds = []
-    for bond in doc.get("bonds", []):
-        bond = dict(bond)
-        if "source" in bond:
-            bond["from"] = bond.pop("source")
-        if "target" in bond:
-            bond["to"] = bond.pop("target")
-        bonds.append(bond)
+    # Only what has the old shape is rewritten: anything else (bonds: null, a parameter list) is
+    # left as it is, for validation to name the field.
+    parameters = doc.get("parameters", {})
+    out["parameters"] = (
+        {name: value if isinstance(value, dict) else {"value": value} for name, value in parameters.items()}
+        if isinstance(parameters, dict)
+        else parameters
+    )
+    bonds = doc.get("bonds", [])
+    if isinstance(bonds, list):
+        bonds = [_v0_bond(b) if isinstance(b, dict) else b for b in bonds]
     out["bonds"] = bonds
     return out
+
+
+def _v0_bond(bond: dict[str, Any]) -> dict[str, Any]:
+    bond = dict(bond)
+    if "source" in bond:
+        bond["from"] = bond.pop("source")
+    if "target" in bond:
+        bond["to"] = bond.pop("target")
+    return bond
 
 
 def _v1_to_v2(doc: dict[str, Any]) -> dict[str, Any]:

@@ -55,9 +55,12 @@ def migrate(tables: Tables, feature: str, steps: Sequence[Sequence[str]]) -> int
     one transaction with the record of it. The version reached; a database at a later version
     than ``steps`` knows is refused (a newer program wrote it)."""
     with tables.transaction() as tx:
+        if tables.dialect == "postgresql":
+            # Processes starting at once migrate one after the other, the table of versions
+            # included: PostgreSQL's CREATE TABLE IF NOT EXISTS is not safe against itself (two
+            # at once: a unique violation on pg_type). SQLite's BEGIN IMMEDIATE already serialises.
+            tx.one("SELECT pg_advisory_xact_lock(hashtext(?))", ("bondstudio_features",))
         tx.execute(FEATURES_TABLE)
-        if tables.dialect == "postgresql":  # two processes starting at once migrate one after the other
-            tx.one("SELECT pg_advisory_xact_lock(hashtext(?))", ("bondstudio_features:" + feature,))
         row = tx.one("SELECT version FROM bondstudio_features WHERE feature = ?", (feature,))
         version = int(row["version"]) if row else 0
         if version > len(steps):

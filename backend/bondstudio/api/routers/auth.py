@@ -64,6 +64,7 @@ def login(body: LoginRequest, request: Request, response: Response, services: Se
             400,
             "accounts-off",
             "this server has no accounts: everyone is the one local user",
+            field="auth",
             hint="BONDSTUDIO_AUTH=on",
         )
     address = client_address(request)
