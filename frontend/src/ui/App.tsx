@@ -32,7 +32,7 @@ import { TourButton } from "./Tour";
 import { Signals } from "./Signals";
 import { stopWork } from "./StopButton";
 import { ToolbarActions } from "./ToolbarActions";
-import { AccountMenu } from "./SignIn";
+import { AccountMenu, useAccount } from "./SignIn";
 import { Splitter } from "./Splitter";
 import { usePanelSizes } from "../hooks/usePanelSizes";
 import type { PanelSizes } from "../core/panelSizes";
@@ -109,6 +109,7 @@ const PINNED_ACTIONS = ["open", "save"];
 const GIVING_WAY = [...EDIT_ACTIONS, ...DOCUMENT_ACTIONS.filter((id) => !PINNED_ACTIONS.includes(id))];
 
 export function App({ store }: { store: EditorStore }) {
+  const account = useAccount();
   const state = useEditorSelector(store, (s) => ({
     doc: s.doc,
     message: s.message,
@@ -290,7 +291,8 @@ export function App({ store }: { store: EditorStore }) {
         />
         <Share store={store} sync={sync} />
         <FollowBar store={store} sync={sync} />
-        <ClassesButton store={store} sync={sync} />
+        {/* Classes need accounts (students sign in to join): not on a one-person server. */}
+        {account?.me.auth && <ClassesButton store={store} sync={sync} />}
         <TourButton store={store} sync={sync} />
         <PresenterToggle />
         <span className="bs-sep" />
