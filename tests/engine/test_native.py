@@ -395,7 +395,8 @@ def test_the_api_runs_the_native_code_on_a_slider_path(tmp_path, monkeypatch):
 def test_lsoda_differences_its_own_jacobian_on_a_small_native_system(doc, monkeypatch):
     """A small system with the native RHS: LSODA's own finite differences instead of the analytic
     Jacobian; the same trajectories (to the tolerances) and events as the Python code's run with
-    the analytic Jacobian, and the stats say so."""
+    the analytic Jacobian, and the stats say so (off by default: see NATIVE_DIFFERENCES_MAX_STATES)."""
+    monkeypatch.setattr(simulating, "NATIVE_DIFFERENCES_MAX_STATES", 16)
     monkeypatch.setattr(lsoda, "INTERVALS", False)
     monkeypatch.setattr(native, "ENABLED", False)
     python = bs.simulate(doc, rtol=1e-9, atol=1e-12)

@@ -501,11 +501,13 @@ def _attempt(compiled, p, deadline, system, integrator, t_eval, x0, rtol, atol, 
     return _run(rhs, None, system, integrator, t_eval, x0, rtol, atol, step, stops, jac)
 
 
-#: LSODA with the native right-hand side differences its own Jacobian on systems of at most
+#: LSODA with the native right-hand side may difference its own Jacobian on systems of at most
 #: this many states: n calls of machine code cost less than the analytic Jacobian's Python (the
-#: string tube's slider path 1.18x -> 1.09x the hand-written RHS at load 17; the finger, 44
-#: states, alike either way with LSODA, so larger systems keep the analytic one). 0: never.
-NATIVE_DIFFERENCES_MAX_STATES = 16
+#: string tube's slider path 1.18x -> 1.09x the hand-written RHS at load 17). Off (0): its steps
+#: then differ from the Python code's, so the same request would answer other last digits once
+#: the topology's compile finished (a Reset after slider pulls did not give back the plot it
+#: started from); with the analytic Jacobian both take the very same steps.
+NATIVE_DIFFERENCES_MAX_STATES = 0
 
 
 def _jacobian(integrator: Integrator, compiled, p, rhs, modes: list[float] | None = None) -> Jacobian | None:
