@@ -73,6 +73,9 @@ class Server:
                 "BONDSTUDIO_MODELS": str(ROOT / "models"),
                 "BONDSTUDIO_FRONTEND": data + "-no-frontend",
                 "BONDSTUDIO_MAX_QUEUE": "256",
+                # every request its own run: the simulation memo would answer repeats from memory
+                # and measure that instead of the workers' simulations
+                "BONDSTUDIO_SIMULATION_MEMO_MB": "0",
                 **env,
             },
             stdout=subprocess.DEVNULL,
