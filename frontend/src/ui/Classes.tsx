@@ -9,6 +9,7 @@ import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
 import { useEscape } from "../hooks/useEscape";
 import { Dashboard } from "./Dashboard";
+import { Dialog } from "./Dialog";
 import { FollowButton, GoLiveButton } from "./Follow";
 import "./classes.css";
 
@@ -103,14 +104,7 @@ export function ClassesDialog({
   };
 
   return (
-    <div className="bs-modal-back" onClick={onClose}>
-      <div className="bs-modal bs-classes" role="dialog" aria-label="Classes" data-testid="classes-dialog" onClick={(e) => e.stopPropagation()}>
-        <header>
-          <h2>Classes</h2>
-          <button type="button" onClick={onClose} aria-label="Close">
-            ✕
-          </button>
-        </header>
+    <Dialog label="Classes" title="Classes" className="bs-classes" testId="classes-dialog" onClose={onClose}>
         {error && (
           <p className="bs-error" data-testid="classes-error">
             {error}
@@ -148,8 +142,7 @@ export function ClassesDialog({
             />
           ))}
         </ul>
-      </div>
-    </div>
+    </Dialog>
   );
 }
 

@@ -2,6 +2,7 @@ import { useEffect, useState } from "react";
 import { classesApi, dashboardSocketUrl, type DashboardMessage } from "../api/classes";
 import type { ClassDashboard, ExerciseProgress, StudentProgress } from "../api/wire";
 import { useEscape } from "../hooks/useEscape";
+import { Dialog } from "./Dialog";
 import "./classes.css";
 
 type Live = "connecting" | "live" | "offline";
@@ -63,25 +64,28 @@ export function Dashboard({ classId, name, onClose }: { classId: string; name: s
   }, [classId]);
 
   return (
-    <div className="bs-modal-back" onClick={onClose}>
-      <div className="bs-modal bs-dashboard" role="dialog" aria-label={`Dashboard of ${name}`} data-testid="dashboard" data-changes={changes} onClick={(e) => e.stopPropagation()}>
-        <header>
-          <h2>
-            Dashboard: <span data-testid="dashboard-class">{name}</span>
-          </h2>
+    <Dialog
+      label={`Dashboard of ${name}`}
+      title={
+        <>
+          Dashboard: <span data-testid="dashboard-class">{name}</span>
+        </>
+      }
+      className="bs-dashboard"
+      testId="dashboard"
+      data={{ changes }}
+      aside={
           <span className={`bs-live ${live}`} data-testid="dashboard-live" data-state={live} title={live === "live" ? "Updates as students check" : "Reconnecting…"}>
             {live === "live" ? "● live" : live === "connecting" ? "connecting…" : "offline, reconnecting…"}
           </span>
-          <button type="button" onClick={onClose} aria-label="Close">
-            ✕
-          </button>
-        </header>
+      }
+      onClose={onClose}
+    >
         {error && <p className="bs-error">{error}</p>}
         {board && board.exercises.length === 0 && <p className="bs-muted">No exercise assigned to this class yet.</p>}
         {board && board.exercises.length > 0 && board.students === 0 && <p className="bs-muted">No student has joined yet: give them the join code.</p>}
         {board && board.exercises.length > 0 && <DashboardTable board={board} />}
-      </div>
-    </div>
+    </Dialog>
   );
 }
 

@@ -18,6 +18,7 @@ import { useEditorSelector } from "../hooks/useEditor";
 import { useEscape } from "../hooks/useEscape";
 import { useFollowing } from "./Follow";
 import "./classroom.css";
+import { Dialog } from "./Dialog";
 
 /** Whether the page was opened from a share link (then no kept draft is restored over it). */
 export function openedFromShareLink(): boolean {
@@ -99,14 +100,7 @@ function ShareLinksDialog({ store, modelId, revision, onClose }: { store: Editor
 
   const url = made ? linkOf(made.token) : "";
   return (
-    <div className="bs-modal-back" onClick={onClose}>
-      <div className="bs-modal bs-share" role="dialog" aria-label="Share" data-testid="share-dialog" onClick={(e) => e.stopPropagation()}>
-        <header>
-          <h2>Share</h2>
-          <button type="button" onClick={onClose} aria-label="Close">
-            ✕
-          </button>
-        </header>
+    <Dialog label="Share" title="Share" className="bs-share" testId="share-dialog" onClose={onClose}>
         <p>
           A share link opens this model read-only for whoever has it, signed in or not{revision ? ` (revision ${revision})` : " (always its latest revision)"}. You can
           revoke it at any time; "Take a copy" there saves a model of their own.
@@ -169,8 +163,7 @@ function ShareLinksDialog({ store, modelId, revision, onClose }: { store: Editor
             ))}
           </ul>
         )}
-      </div>
-    </div>
+    </Dialog>
   );
 }
 

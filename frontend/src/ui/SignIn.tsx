@@ -14,6 +14,7 @@ import { ApiError, onSignedOut } from "../api/client";
 import { useEscape } from "../hooks/useEscape";
 import { browserName, sessionTimes } from "../core/sessions";
 import { JoinClassForm } from "./Classes";
+import { Dialog } from "./Dialog";
 import "./signIn.css";
 
 interface Account {
@@ -172,14 +173,7 @@ function SessionsDialog({ onClose }: { onClose: () => void }) {
     }
   };
   return (
-    <div className="bs-modal-back" onClick={onClose}>
-      <div className="bs-modal" role="dialog" aria-label="Sessions" data-testid="sessions-dialog" onClick={(e) => e.stopPropagation()}>
-        <header>
-          <h2>Sessions</h2>
-          <button type="button" onClick={onClose} aria-label="Close">
-            ✕
-          </button>
-        </header>
+    <Dialog label="Sessions" title="Sessions" testId="sessions-dialog" onClose={onClose}>
         <p className="bs-muted">Each browser signed in to your account. Revoke one you do not recognise, or one left signed in elsewhere.</p>
         {error && <p className="bs-error">{error}</p>}
         {sessions === null && !error && <p className="bs-muted">Loading…</p>}
@@ -202,8 +196,7 @@ function SessionsDialog({ onClose }: { onClose: () => void }) {
             </li>
           ))}
         </ul>
-      </div>
-    </div>
+    </Dialog>
   );
 }
 
