@@ -57,7 +57,11 @@ def test_a_study_of_runaways_is_stopped_after_its_first_runs(settings, oscillato
 
 def test_a_study_past_its_total_budget_is_stopped(settings, oscillator):
     with TestClient(create_app(settings.with_(study_budget=0.5, study_workers=2, max_study_runs=400))) as client:
-        r = client.post("/api/studies", json=_study(oscillator, 400))  # healthy runs, but 400 of them
+        # healthy runs, but 400 of them and each 100 times the fixture's span: on a quiet machine
+        # with a warm pool 400 runs of the fixture itself (2 s) came back within 0.5 s
+        long = copy.deepcopy(oscillator)
+        long["simulation"]["t_end"] = 200.0
+        r = client.post("/api/studies", json=_study(long, 400))
         assert r.status_code == 202, r.text
         body = _finished(client, r.json()["id"])
     assert body["status"] == "failed", body
