@@ -350,3 +350,76 @@ def test_the_sparse_form_counts_its_calls_and_keeps_the_time_budget():
 def test_small_models_keep_the_straight_line_code():
     doc = bs.load_document(Path(MODELS) / "string_tube_unlike.json")
     assert analyze(doc).compiled.fast_rhs is None
+
+
+def _straight_line_compiled(compiled) -> set[str]:
+    """Which of the straight-line code's lazily made parts a compiled system holds."""
+    return {"source", "_make", "_full_make"} & set(vars(compiled))
+
+
+def test_a_large_run_on_the_sparse_form_never_compiles_the_straight_line_code_and_keeps_its_trajectory(monkeypatch):
+    """The straight-line code is compiled on first use: a large model's analysis and its runs on
+    the sparse form leave it out, and the run is the very one made with it compiled beforehand."""
+    doc = bs.parse_document(chain_document(60))
+    clear_cache()
+    lazy = bs.simulate(doc, t_end=2.0)
+    compiled = analyze(doc).compiled
+    assert lazy.stats["rhs"] == "sparse" and compiled.fast_rhs is not None
+    assert _straight_line_compiled(compiled) == set()
+    real = compiler.compile_system
+
+    def eager(system):  # (the straight-line code and its point compiled at once, as before)
+        out = real(system)
+        assert out.source and out._make and out._full_make
+        return out
+
+    monkeypatch.setattr("bondstudio.pipeline.analysis.compile_system", eager)
+    clear_cache()
+    before = bs.simulate(doc, t_end=2.0)
+    assert _straight_line_compiled(analyze(doc).compiled) == {"source", "_make", "_full_make"}
+    clear_cache()
+    assert before.stats["rhs"] == "sparse" and lazy.series.keys() == before.series.keys()
+    for key in lazy.series:
+        assert np.array_equal(lazy.series[key], before.series[key]), key
+
+
+def _chain_on_a_stop(n: int) -> bs.ModelDocument:
+    data = chain_document(n)
+    data["elements"].append({"id": "wall", "type": "Stop", "parameters": {"lower": -0.01, "restitution": 0.5}})
+    data["bonds"].append({"id": "bw", "from": "v0", "to": "wall"})
+    return bs.parse_document(data)
+
+
+def test_the_point_beside_the_sparse_form_is_the_straight_line_codes_and_reads_its_stop_inputs():
+    """``point`` made with the sparse ``rhs`` (compiled on its first call) gives every value the
+    straight-line code's ``point`` gives, with each Stop's effort read from the sparse ``rhs``'s
+    inputs as the stepping loop sets them; a run of the model hits its stop."""
+    doc = _chain_on_a_stop(40)
+    a = analyze(doc, use_cache=False)
+    compiled = a.compiled
+    p = _parameters(doc, a.system)
+    fast, fast_point = compiled.make(p)
+    assert compiled.inputs and compiled.fast_rhs is not None and getattr(fast, "form", None) == "sparse"
+    assert _straight_line_compiled(compiled) == set()
+    plain, plain_point = compiled.make(p, fast=False)
+    assert getattr(plain, "form", None) is None and "_make" in vars(compiled)
+    rng = np.random.default_rng(3)
+    for t in (0.0, 0.4, 1.3):
+        x = rng.normal(scale=0.05, size=len(a.system.states))
+        fast.inputs[:] = plain.inputs[:] = rng.normal(size=len(compiled.inputs)).tolist()
+        assert np.array_equal(np.asarray(fast_point(t, x)), np.asarray(plain_point(t, x)))
+        np.testing.assert_allclose(np.asarray(fast(t, x)), np.asarray(plain(t, x)), rtol=1e-12, atol=1e-12)
+    r = bs.simulate(doc, parameters={"F0": -5.0}, t_end=1.0)
+    assert r.stats["rhs"] == "sparse" and any(e["kind"] == "impact" for e in r.stats["events"])
+
+
+def test_where_the_sparse_form_cannot_be_made_the_straight_line_code_is_compiled_then():
+    doc = bs.parse_document(chain_document(50))
+    a = analyze(doc, use_cache=False)
+    assert _straight_line_compiled(a.compiled) == set()
+    p = tuple({"m": 0.0, "b": 0.5, "k": 100.0, "F0": 1.0}[n] for n in a.system.parameters)
+    rhs, point = a.compiled.make(p)  # (1/m is not a number: no sparse form)
+    assert getattr(rhs, "form", None) is None and "_make" in vars(a.compiled)
+    assert "def point" not in a.compiled.source and "_full_make" not in vars(a.compiled)
+    with pytest.raises(ZeroDivisionError):
+        point(0.0, np.ones(100))

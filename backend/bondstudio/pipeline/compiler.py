@@ -116,11 +116,13 @@ def _solve_newton_matrix(block: Callable, n: int, guess: list[float]):
 
 @dataclass
 class CompiledSystem:
+    """A system's right-hand sides, each printed and compiled on its first use: the straight-line
+    code (``source``) too, which a large system's runs on the sparse form never call (printing
+    and compiling it was a quarter of analysing a 10,000-bond chain)."""
+
     system: EquationSystem
-    source: str
     #: Keys whose values ``point`` returns, in order.
     value_keys: list[str]
-    _make: Callable = field(repr=False)
     _vector: Callable | None = field(default=None, repr=False)
     _vector_source: str | None = field(default=None, repr=False)
 
@@ -130,6 +132,31 @@ class CompiledSystem:
     @property
     def n_states(self) -> int:
         return len(self.system.states)
+
+    @cached_property
+    def source(self) -> str:
+        """The printed source of the straight-line code's maker (``point`` left out: see
+        ``_full_make``)."""
+        return _scalar_source(self.system, _Slots(self.system), point=False)
+
+    @cached_property
+    def _make(self) -> Callable[..., Any]:
+        """``(parameters, clock, deadline) -> (rhs, point)``: the straight-line code, compiled on
+        first use, with a ``point`` compiled on its first call (see ``_lazy_point``)."""
+        plain = _compiled_make(self.source, "<bondstudio rhs>", self.system)
+
+        def make(parameters: tuple[float, ...], clock: Callable[[], float], deadline: float):
+            rhs, _ = plain(parameters, clock, deadline)
+            return rhs, _lazy_point(self, parameters, clock, deadline, getattr(rhs, "inputs", None))
+
+        return make
+
+    @cached_property
+    def _full_make(self) -> Callable[..., Any]:
+        """The maker of the straight-line code with ``point`` (every assignment again: 60% of
+        compiling a 10,000-bond chain, whose runs never call it: results are evaluated by the
+        array code), compiled on the first call of a ``point``."""
+        return _compiled_make(_scalar_source(self.system, _Slots(self.system)), "<bondstudio rhs>", self.system)
 
     @cached_property
     def inputs(self) -> list[str]:
@@ -186,10 +213,15 @@ class CompiledSystem:
         always the straight-line code; both give the same rates). With ``compiled``, on a system
         without the sparse form, ``rhs`` is the native code's when it is ready (see
         ``make_switched``; relations evaluated as written)."""
-        rhs, point = self._make(parameters, time.perf_counter, deadline)
         if fast and self.fast_rhs is not None:
-            rhs = self.fast_rhs(parameters, deadline, getattr(rhs, "inputs", None)) or rhs
-        elif compiled and fast and self.switching is None and (code := native.get(self)) is not None:
+            # (the straight-line code is not compiled for it: only where the sparse form cannot
+            # be made, below, or ``point``'s, on its first call)
+            fast_rhs = self.fast_rhs(parameters, deadline, [0.0] * len(self.inputs) if self.inputs else None)
+            if fast_rhs is not None:
+                return fast_rhs, _lazy_point(self, parameters, time.perf_counter, deadline, fast_rhs.inputs)
+            return self._make(parameters, time.perf_counter, deadline)
+        rhs, point = self._make(parameters, time.perf_counter, deadline)
+        if compiled and fast and self.switching is None and (code := native.get(self)) is not None:
             rhs, _ = code.make(parameters, time.perf_counter, deadline, None, TimeBudgetExceeded)
         return rhs, point
 
@@ -397,42 +429,33 @@ def _compiled_make(source: str, filename: str, system: EquationSystem | None = N
 
 
 def compile_system(system: EquationSystem) -> CompiledSystem:
-    """Emit and compile the right-hand side of an equation system.
-
-    ``point`` (every variable at one instant) is compiled on its first call, not here: it is
-    every assignment again, and printing and compiling it was 60% of compiling a 10,000-bond
-    chain, whose runs never call it (results are evaluated by the array code)."""
-    source = _scalar_source(system, _Slots(system), point=False)
-    make = _with_lazy_point(_compiled_make(source, "<bondstudio rhs>", system), system)
-    return CompiledSystem(system, source, _value_keys(system), make)
+    """The compiled system of an equation system: each of its right-hand sides is printed and
+    compiled on first use (see ``CompiledSystem``)."""
+    return CompiledSystem(system, _value_keys(system))
 
 
-def _with_lazy_point(make: Callable[..., Any], system: EquationSystem) -> Callable[..., Any]:
-    """``make`` (whose ``point`` is None) returning a ``point`` that compiles, on its first call,
-    the source with ``point`` (once per system) and reads the stepping loop's inputs from the
-    ``rhs`` beside it."""
-    full: list[Callable[..., Any]] = []
+def _lazy_point(
+    compiled: CompiledSystem,
+    parameters: tuple[float, ...],
+    clock: Callable[[], float],
+    deadline: float,
+    inputs: list[float] | None,
+) -> Callable[[float, Any], list[float]]:
+    """``point`` bound to the parameters: it compiles, on its first call, the straight-line code
+    with ``point`` (once per system), and reads the stepping loop's inputs (each Stop's effort)
+    from ``inputs``, the list the ``rhs`` made with it reads them from."""
+    own: list[Any] = []  # (the point made, its inputs)
 
-    def with_point(parameters: tuple[float, ...], clock: Callable[[], float], deadline: float):
-        rhs, _ = make(parameters, clock, deadline)
-        own: list[Any] = []  # (the point made, its inputs)
-        inputs = getattr(rhs, "inputs", None)
+    def point(t, x):
+        if not own:
+            rhs_with_point, point_made = compiled._full_make(parameters, clock, deadline)  # noqa: SLF001
+            own[:] = [point_made, getattr(rhs_with_point, "inputs", None)]
+        made, made_inputs = own
+        if inputs is not None and made_inputs is not None:
+            made_inputs[:] = inputs  # (each Stop's effort, as the stepping loop set it)
+        return made(t, x)
 
-        def point(t, x):
-            if not own:
-                if not full:
-                    source = _scalar_source(system, _Slots(system))
-                    full.append(_compiled_make(source, "<bondstudio rhs>", system))
-                rhs_with_point, point_made = full[0](parameters, clock, deadline)
-                own[:] = [point_made, getattr(rhs_with_point, "inputs", None)]
-            made, made_inputs = own
-            if inputs is not None and made_inputs is not None:
-                made_inputs[:] = inputs  # (each Stop's effort, as the stepping loop set it)
-            return made(t, x)
-
-        return rhs, point
-
-    return with_point
+    return point
 
 
 def _defined(namespace: dict[str, object], name: str) -> Callable[..., Any]:
