@@ -25,6 +25,8 @@ from bondstudio.store.base import SavedModel
 from bondstudio.store.tables import Tables, migrate
 
 FEATURE = "shares"
+#: The broker's topic of revoked links (``{"share": ID}``): sockets a link's holder opened close.
+SHARES_ENDED = "shares-ended"
 
 #: Migrations of the ``shares`` table (``store.tables.migrate``): append, never edit.
 STEPS: list[list[str]] = [
@@ -235,6 +237,7 @@ __all__ = [
     "FEATURE",
     "MAX_EXPIRY_DAYS",
     "MAX_OPEN_SHARES",
+    "SHARES_ENDED",
     "STEPS",
     "Share",
     "clock",

@@ -26,7 +26,7 @@ from bondstudio.accounts.sessions import purge_sessions
 from bondstudio.accounts.shares import migrate_shares
 from bondstudio.accounts.users import migrate_accounts
 from bondstudio.api import errors
-from bondstudio.api.deps import Services, ServicesDep, get_user
+from bondstudio.api.deps import Services, ServicesDep, get_user, pass_signed_in_or_shared
 from bondstudio.api.http import BodyLimit, HostGuard, SecurityHeaders, StrictJSONRoute
 from bondstudio.api.schemas import Health
 from bondstudio.api.session_sockets import SessionSockets
@@ -76,7 +76,7 @@ def _routers() -> list:
         viewer,
     )
 
-    return [  # each behind the sign-in gate (see create_app)
+    return [  # each behind the sign-in gate (the compute routers' also takes a share link: see create_app)
         elements.router,
         library.router,
         analyze.router,
@@ -98,6 +98,24 @@ def _routers() -> list:
         follow.router,
         shares.router,
         users.router,
+    ]
+
+
+def _compute_routers() -> list:
+    """Of :func:`_routers`, the stateless compute routers a share link's holder may use signed
+    out, besides a signed-in user (``api/share_pass.py``): what the editor needs to show a
+    shared model read-only, run it and move its sliders. None of them reads or writes the store."""
+    from bondstudio.api.routers import analyze, elements, linearize, live, modules, power, runs, simulate
+
+    return [
+        elements.router,
+        analyze.router,
+        simulate.router,
+        live.router,
+        power.router,
+        modules.router,
+        linearize.router,
+        runs.router,
     ]
 
 
@@ -196,10 +214,11 @@ def create_app(settings: Settings | None = None, *, viewer_process: bool = False
     # The sign-in gate: with accounts on (BONDSTUDIO_AUTH) every route and socket of these
     # routers needs a signed-in user (401 not-signed-in; a socket is closed with 1008), and a
     # POST/PUT/PATCH/DELETE the session's CSRF token (403 csrf): see api/auth_guard.py.
-    # /api/health and the open routers' routes are reachable by anyone.
-    gate = [Depends(get_user)]
+    # /api/health and the open routers' routes are reachable by anyone. The compute routers
+    # also let through a holder of a share link who is not signed in (api/share_pass.py).
+    gate, share_gate, compute = [Depends(get_user)], [Depends(pass_signed_in_or_shared)], _compute_routers()
     for router in _routers():
-        app.include_router(router, dependencies=gate)
+        app.include_router(router, dependencies=share_gate if router in compute else gate)
     for router in _open_routers():
         app.include_router(router)
 

@@ -15,6 +15,7 @@ from starlette.requests import HTTPConnection
 from bondstudio.accounts.identity import LOCAL, User
 from bondstudio.accounts.sessions import Session
 from bondstudio.api.auth_guard import client_address, current_session, signed_in_session
+from bondstudio.api.share_pass import signed_in_or_share_holder
 from bondstudio.services.container import Services
 from bondstudio.services.jobs import StudyManager
 from bondstudio.services.problems import ApiError, Problem
@@ -76,6 +77,16 @@ async def get_user(conn: HTTPConnection) -> User:
         return LOCAL
     session = await run_in_threadpool(signed_in_session, conn)
     return session.user
+
+
+async def pass_signed_in_or_shared(conn: HTTPConnection) -> None:
+    """The gate of the stateless compute routers: with accounts on, a signed-in user (as
+    :func:`get_user`, CSRF check included) or, for a holder of a share link who is not signed
+    in, the link's token (``X-BondStudio-Share``; see ``api/share_pass.py``); 401
+    ``not-signed-in`` with neither. Nothing with accounts off."""
+    if not conn.app.state.services.settings.auth_enabled:
+        return
+    await run_in_threadpool(signed_in_or_share_holder, conn)
 
 
 async def get_session(conn: HTTPConnection) -> Session | None:

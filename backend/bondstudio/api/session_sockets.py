@@ -1,4 +1,5 @@
-"""Open WebSockets of a session that ends are closed (code 1008, with a reason), with accounts on.
+"""Open WebSockets of a session that ends are closed (code 1008, with a reason), with accounts on;
+so are those a share link's holder opened signed out (``api/share_pass.py``) when the link ends.
 
 A socket's session is checked when it connects (the gate); this middleware keeps checking it
 while the socket is open, for every socket of the app in one place (``/api/live``, the class
@@ -15,6 +16,11 @@ sockets, study/fit/Monte Carlo progress, ``/viser``): a session that ends closes
 The close goes to the browser first; the route's handler then sees its socket closed (its
 sends are dropped, its next receive is the disconnect) and is cancelled if it has not returned
 within :data:`GRACE_S` seconds (a handler waiting on something else than its socket).
+
+A socket a share link's holder opened signed out (the subprotocol ``bondstudio.share.<token>``)
+is watched the same way: closed at once when the link is revoked (published on
+:data:`~bondstudio.accounts.shares.SHARES_ENDED`), else at the next look-up of the link
+(expired, its model deleted). Its accept names the subprotocol ``bondstudio.share``.
 """
 
 from __future__ import annotations
@@ -22,14 +28,18 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import logging
+from collections.abc import Coroutine
 from typing import Any
 
 from starlette.requests import HTTPConnection
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from bondstudio.accounts.sessions import SESSION_COOKIE, SESSIONS_ENDED, Lifetimes, Session, session_for_token
+from bondstudio.accounts.shares import SHARES_ENDED
 from bondstudio.api.auth_guard import current_session
+from bondstudio.api.share_pass import SHARE_PROTOCOL, offers_share_protocol, open_shared_model, share_token
 from bondstudio.services.container import Services
+from bondstudio.services.problems import ApiError
 
 log = logging.getLogger(__name__)
 
@@ -61,12 +71,22 @@ class SessionSockets:
         token = conn.cookies.get(SESSION_COOKIE)
         # the gate's own look-up, done here once (kept on the connection's state for the gate)
         session = await asyncio.to_thread(current_session, conn) if token else None
-        if token is None or session is None:  # nobody signed in: the gate refuses it, or a public socket
-            await self.app(scope, receive, send)
+        answer_share = offers_share_protocol(conn)
+        if token is not None and session is not None:
+            await self._guarded(scope, receive, send, self._watch(token, session), answer_share=answer_share)
             return
-        await self._guarded(scope, receive, send, token, session)
+        shared = share_token(conn)
+        if shared is not None:  # a share link's holder, signed out: the gate checks the link
+            await self._guarded(scope, receive, send, self._watch_share(shared), answer_share=answer_share)
+            return
+        await self.app(scope, receive, send)  # nobody signed in: the gate refuses it, or a public socket
 
-    async def _guarded(self, scope: Scope, receive: Receive, send: Send, token: str, session: Session) -> None:
+    async def _guarded(
+        self, scope: Scope, receive: Receive, send: Send, watch: Coroutine[Any, Any, str], *, answer_share: bool = False
+    ) -> None:
+        """Run the socket's handler until it returns, or until ``watch`` returns (the close's
+        reason). ``answer_share``: the handler's accept names :data:`SHARE_PROTOCOL` (a browser
+        that offered subprotocols fails a socket whose accept names none)."""
         state = {"closed_by_app": False, "closed_by_us": False}
 
         async def guarded_send(message: Message) -> None:
@@ -74,10 +94,12 @@ class SessionSockets:
                 return  # the socket is closed: what the handler still sends goes nowhere
             if message["type"] == "websocket.close":
                 state["closed_by_app"] = True
+            if answer_share and message["type"] == "websocket.accept" and not message.get("subprotocol"):
+                message = {**message, "subprotocol": SHARE_PROTOCOL}
             await send(message)
 
         app_task = asyncio.ensure_future(self.app(scope, receive, guarded_send))
-        watch_task = asyncio.ensure_future(self._watch(token, session))
+        watch_task = asyncio.ensure_future(watch)
         try:
             await asyncio.wait({app_task, watch_task}, return_when=asyncio.FIRST_COMPLETED)
             if not app_task.done() and watch_task.exception() is not None:  # (the store did not answer)
@@ -119,6 +141,29 @@ class SessionSockets:
                 alive = await asyncio.to_thread(session_for_token, services.store.tables, token, lifetimes=lifetimes)
                 if alive is None:
                     return "the session ended (signed out, revoked or expired)"
+
+    async def _watch_share(self, token: str) -> str:
+        """Returns (the close's reason) when the share link ``token`` opens nothing any more:
+        at once when its revocation is published on :data:`~bondstudio.accounts.shares.SHARES_ENDED`,
+        else at the next look-up (expired, its model deleted)."""
+        services = self.services
+        loop = asyncio.get_running_loop()
+        async with services.broker.subscribe(SHARES_ENDED) as inbox:
+            share_id = None
+            next_check = loop.time()  # (the first look-up at once: it finds the link's id)
+            while True:
+                try:
+                    message = await asyncio.wait_for(inbox.get(), max(0.0, next_check - loop.time()))
+                except TimeoutError:
+                    message = None
+                if message is not None and message.get("share") != share_id:
+                    continue  # another link's end
+                next_check = loop.time() + self.recheck_s
+                try:
+                    share, _ = await asyncio.to_thread(open_shared_model, services.store, token)
+                except ApiError as exc:
+                    return f"{exc.problems[0].code}: {exc.problems[0].message}"[:120]
+                share_id = share.id
 
 
 __all__ = ["GRACE_S", "RECHECK_S", "SessionSockets"]

@@ -30,6 +30,10 @@ if TYPE_CHECKING:  # (started in the app's lifespan; importing them here would s
 #: Models one client address may open by share link a minute (a class behind one NAT opening
 #: a link together is 30; a token of 256 bits is not guessed, this bounds the work).
 SHARED_READS_PER_MINUTE = 120
+#: Requests one client address may make a minute on a share link's pass, signed out (analysis,
+#: runs, a live channel opened: ``api/share_pass.py``); a slider drag on the live channel is
+#: one request for the whole channel.
+SHARED_RUNS_PER_MINUTE = 120
 
 
 @dataclass
@@ -48,6 +52,8 @@ class Services:
     login_rate_client: ClientRate = field(init=False)
     #: Models opened by share link per client address (:data:`SHARED_READS_PER_MINUTE`).
     shared_reads: ClientRate = field(init=False)
+    #: Requests on a share link's pass per client address (:data:`SHARED_RUNS_PER_MINUTE`).
+    shared_runs: ClientRate = field(init=False)
     #: ``/viser`` sockets per client address and in all.
     viewer_sockets: SocketCap = field(init=False)
     #: The 3D view (viser), while the app runs; None when it is off (``BONDSTUDIO_VIEWER=0``).
@@ -81,6 +87,7 @@ class Services:
             code="too-many-logins",
         )
         self.shared_reads = ClientRate(SHARED_READS_PER_MINUTE, "shared models opened", "SHARED_READS_PER_MINUTE")
+        self.shared_runs = ClientRate(SHARED_RUNS_PER_MINUTE, "requests on a share link", "SHARED_RUNS_PER_MINUTE")
         self.viewer_sockets = SocketCap(s.max_viewer_sockets_per_client, s.max_viewer_sockets_total)
         self.broker = open_broker(s)  # (a broker across processes connects on first use)
         configure_cache(s.analysis_cache_mb)  # (the engine's caches are the process's)

@@ -14,13 +14,13 @@ from typing import Annotated
 from fastapi import APIRouter, Depends, Path, Request, status
 
 from bondstudio.accounts import shares
-from bondstudio.api.deps import CurrentUserDep, StoreDep, allow_shared_read
+from bondstudio.api.deps import CurrentUserDep, ServicesDep, StoreDep, allow_shared_read
 from bondstudio.api.errors import ERROR_RESPONSES, ErrorBody
 from bondstudio.api.http import StrictJSONRoute
 from bondstudio.api.routers.models import model_out, writable
 from bondstudio.api.schemas import SavedModelOut
 from bondstudio.api.schemas_shares import ShareCreate, ShareInfo, ShareOut
-from bondstudio.store import NotFound
+from bondstudio.api.share_pass import open_shared_model
 
 _ERRORS: dict[int | str, dict] = {
     **{k: ERROR_RESPONSES[k] for k in (404, 409, 422)},
@@ -71,10 +71,13 @@ def list_shares(model_id: str, store: StoreDep, user: CurrentUserDep) -> list[di
 
 
 @router.delete("/{model_id}/shares/{share_id}", response_model=ShareInfo, summary="Revoke a share link")
-def revoke_share(model_id: str, share_id: str, store: StoreDep, user: CurrentUserDep) -> dict:
-    """The link stops working at once (opening it is 404 ``share-link-gone``). The model's owner only."""
+def revoke_share(model_id: str, share_id: str, store: StoreDep, services: ServicesDep, user: CurrentUserDep) -> dict:
+    """The link stops working at once (opening it is 404 ``share-link-gone``, and so is any
+    request on its pass; sockets opened with it close). The model's owner only."""
     writable(store, model_id, user, include_deleted=True)
-    return _info(shares.revoke_share(store.tables, model_id, share_id))
+    share = shares.revoke_share(store.tables, model_id, share_id)
+    services.broker.publish(shares.SHARES_ENDED, {"share": share.id})
+    return _info(share)
 
 
 @public_router.get(
@@ -94,11 +97,5 @@ def revoke_share(model_id: str, share_id: str, store: StoreDep, user: CurrentUse
 def open_shared(token: Token, store: StoreDep) -> dict:
     """The model a share link opens, read-only: its latest revision, or the one the link is pinned
     to. Needs no account. A revoked or expired link is 404 ``share-link-gone`` saying which."""
-    share = shares.open_share(store.tables, token)
-    try:
-        model = store.get(share.model_id, include_deleted=True)
-    except NotFound:  # purged from the trash (the link goes with it; a race at most)
-        raise shares.gone("the shared model was deleted by its owner") from None
-    if model.deleted_at:
-        raise shares.gone("the shared model was deleted by its owner")
+    share, model = open_shared_model(store, token)
     return model_out(model, store.revision(model.id, share.revision), opened=True)
