@@ -233,6 +233,18 @@ def test_the_live_channel_on_a_pass_runs_and_closes_when_the_link_is_revoked(ser
             return status.response.status_code
         return None
 
+    async def signed_in_offering_the_pass() -> str | None:
+        cookie = "; ".join(f"{k}={v}" for k, v in teacher.http.cookies.items())
+        protocols = [SHARE_PROTOCOL, f"{SHARE_PROTOCOL}.{new_link(teacher)['token']}"]
+        async with websockets.connect(
+            live_url(server), origin=server.url, subprotocols=protocols, additional_headers={"Cookie": cookie}
+        ) as ws:
+            await ws.send(json.dumps({"type": "ping"}))
+            assert json.loads(await asyncio.wait_for(ws.recv(), WAIT_S))["type"] == "pong"
+            return ws.subprotocol
+
+    # a signed-in editor that opened a link offers it too: its session lets it in, the accept names it
+    assert asyncio.run(signed_in_offering_the_pass()) == SHARE_PROTOCOL
     # a revoked link, and no link at all, open no channel
     assert asyncio.run(refused([SHARE_PROTOCOL, f"{SHARE_PROTOCOL}.{link['token']}"])) in (403, 1008)
     assert asyncio.run(refused([SHARE_PROTOCOL])) in (403, 1008)

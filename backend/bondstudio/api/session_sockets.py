@@ -20,7 +20,7 @@ within :data:`GRACE_S` seconds (a handler waiting on something else than its soc
 A socket a share link's holder opened signed out (the subprotocol ``bondstudio.share.<token>``)
 is watched the same way: closed at once when the link is revoked (published on
 :data:`~bondstudio.accounts.shares.SHARES_ENDED`), else at the next look-up of the link
-(expired, its model deleted). Its accept names the subprotocol ``bondstudio.share``.
+(expired, its model deleted).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from bondstudio.accounts.sessions import SESSION_COOKIE, SESSIONS_ENDED, Lifetimes, Session, session_for_token
 from bondstudio.accounts.shares import SHARES_ENDED
 from bondstudio.api.auth_guard import current_session
-from bondstudio.api.share_pass import SHARE_PROTOCOL, offers_share_protocol, open_shared_model, share_token
+from bondstudio.api.share_pass import open_shared_model, share_token
 from bondstudio.services.container import Services
 from bondstudio.services.problems import ApiError
 
@@ -71,22 +71,17 @@ class SessionSockets:
         token = conn.cookies.get(SESSION_COOKIE)
         # the gate's own look-up, done here once (kept on the connection's state for the gate)
         session = await asyncio.to_thread(current_session, conn) if token else None
-        answer_share = offers_share_protocol(conn)
         if token is not None and session is not None:
-            await self._guarded(scope, receive, send, self._watch(token, session), answer_share=answer_share)
+            await self._guarded(scope, receive, send, self._watch(token, session))
             return
         shared = share_token(conn)
         if shared is not None:  # a share link's holder, signed out: the gate checks the link
-            await self._guarded(scope, receive, send, self._watch_share(shared), answer_share=answer_share)
+            await self._guarded(scope, receive, send, self._watch_share(shared))
             return
         await self.app(scope, receive, send)  # nobody signed in: the gate refuses it, or a public socket
 
-    async def _guarded(
-        self, scope: Scope, receive: Receive, send: Send, watch: Coroutine[Any, Any, str], *, answer_share: bool = False
-    ) -> None:
-        """Run the socket's handler until it returns, or until ``watch`` returns (the close's
-        reason). ``answer_share``: the handler's accept names :data:`SHARE_PROTOCOL` (a browser
-        that offered subprotocols fails a socket whose accept names none)."""
+    async def _guarded(self, scope: Scope, receive: Receive, send: Send, watch: Coroutine[Any, Any, str]) -> None:
+        """Run the socket's handler until it returns, or until ``watch`` returns (the close's reason)."""
         state = {"closed_by_app": False, "closed_by_us": False}
 
         async def guarded_send(message: Message) -> None:
@@ -94,8 +89,6 @@ class SessionSockets:
                 return  # the socket is closed: what the handler still sends goes nowhere
             if message["type"] == "websocket.close":
                 state["closed_by_app"] = True
-            if answer_share and message["type"] == "websocket.accept" and not message.get("subprotocol"):
-                message = {**message, "subprotocol": SHARE_PROTOCOL}
             await send(message)
 
         app_task = asyncio.ensure_future(self.app(scope, receive, guarded_send))

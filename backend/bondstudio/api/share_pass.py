@@ -5,7 +5,7 @@ its causality, the equations, runs and sliders), with accounts on.
 The editor sends the token of the link it opened (``#shared=<token>``) in the header
 :data:`SHARE_HEADER`; a browser's WebSocket cannot send headers, so the live channel offers the
 subprotocols :data:`SHARE_PROTOCOL` and ``bondstudio.share.<token>``, and the server answers with
-:data:`SHARE_PROTOCOL` alone (the token is never echoed; ``api/session_sockets.py``).
+:data:`SHARE_PROTOCOL` alone (the token is never echoed; ``api/routers/live.py``).
 
 The pass is taken only by the gate of the compute routers (``create_app``): the element library,
 analysis and validation, simulation, the power view, linearisation, a module's inner view,

@@ -20,7 +20,9 @@ One simulation runs at a time per connection. Requests that arrive while one run
 queued: only the newest waits, and those it replaced are listed in the next answer's
 ``skipped``. So a fast drag never piles up work and the last position is always answered.
 ``{"type": "ping"}`` is answered with ``{"type": "pong"}``. A browser page of another origin
-is refused (close code 1008).
+is refused (close code 1008). A share link's holder who is not signed in opens it with the
+subprotocols ``bondstudio.share`` and ``bondstudio.share.<token>`` (``api/share_pass.py``); the
+accept names ``bondstudio.share``.
 
 ``{"type": "stop", "id": 8}`` stops the run in flight (the editor's Stop button) and drops the
 request waiting, if any. It is answered at once with
@@ -47,6 +49,7 @@ from bondstudio.api.errors import ApiError, Problem, loads_strict, problems_from
 from bondstudio.api.http import same_origin
 from bondstudio.api.schemas import ModelIn, Number, SimulationSettings
 from bondstudio.api.schemas_linearize import LinearizeOptions
+from bondstudio.api.share_pass import SHARE_PROTOCOL, offers_share_protocol
 from bondstudio.core import budget
 from bondstudio.core.budget import Deadline
 from bondstudio.model import ModelDocument
@@ -168,7 +171,9 @@ async def live(ws: WebSocket, services: ServicesDep) -> None:
     if not same_origin(ws):
         await ws.close(code=1008, reason="cross-origin WebSocket refused")
         return
-    await ws.accept()
+    # a share link's holder offers the subprotocol (api/share_pass.py): a browser fails a socket
+    # whose accept names none of those it offered
+    await ws.accept(subprotocol=SHARE_PROTOCOL if offers_share_protocol(ws) else None)
     session = _Session(services)
     limit = services.settings.max_document_bytes
 
