@@ -14,20 +14,16 @@ except the teachers-only actions a student tries in their own class (403 ``teach
 ``role_in_class`` and ``model_reachable_through_class`` are what the other parts call (owned
 models: a student reads a model assigned to their class; following the teacher).
 
-Guessing join codes: ``JoinGuard`` counts the wrong codes per client address; once an address has
-used its allowance it is refused (429) before its code is even looked at, so that a right guess
-cannot be told from a wrong one until the allowance is back.
+Guessing join codes: the wrong codes are counted per client address (``services.join_codes``, in
+the store for every worker: ``services/shared_limits.py``); once an address has used its
+allowance it is refused (429) before its code is even looked at, so that a right guess cannot be
+told from a wrong one until the allowance is back.
 """
 
 from __future__ import annotations
 
-import math
 import secrets
-import threading
-import time
 import uuid
-from collections import OrderedDict
-from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from typing import Any, Literal
 
@@ -380,51 +376,6 @@ def unassign(tables: Tables, assignment_id: str, user: User) -> None:
         tx.execute("DELETE FROM assignments WHERE id = ?", (a.id,))
 
 
-class JoinGuard:
-    """Wrong join codes per client address: ``allowance`` of them, back at ``allowance`` a minute.
-    ``check`` refuses an address that has none left (before its code is looked at); ``failed``
-    spends one."""
-
-    def __init__(self, allowance: int = 10, clock: Callable[[], float] = time.monotonic, max_clients: int = 10_000):
-        self.allowance = float(allowance)
-        self.rate = allowance / 60.0
-        self.clock = clock
-        self.max_clients = max_clients
-        self._buckets: OrderedDict[str, tuple[float, float]] = OrderedDict()
-        self._lock = threading.Lock()
-
-    def _tokens(self, client: str, now: float) -> float:
-        tokens, at = self._buckets.pop(client, (self.allowance, now))
-        return min(self.allowance, tokens + (now - at) * self.rate)
-
-    def check(self, client: str) -> None:
-        with self._lock:
-            now = self.clock()
-            tokens = self._tokens(client, now)
-            self._buckets[client] = (tokens, now)
-        if tokens < 1:
-            wait = max(1, math.ceil((1 - tokens) / self.rate))
-            raise ApiError(
-                429,
-                [
-                    {
-                        "code": "too-many-join-codes",
-                        "field": "code",
-                        "message": f"too many wrong join codes from this address: at most {int(self.allowance)} a minute",
-                        "hint": f"wait {wait} s, then type the code your teacher gave",
-                    }
-                ],
-                headers={"Retry-After": str(wait)},
-            )
-
-    def failed(self, client: str) -> None:
-        with self._lock:
-            now = self.clock()
-            self._buckets[client] = (max(0.0, self._tokens(client, now) - 1), now)
-            while len(self._buckets) > self.max_clients:
-                self._buckets.popitem(last=False)
-
-
 def model_revision(store: ModelStore, model_id: str, revision: int | None) -> int:
     """The revision number to assign: ``revision`` when the model has it, else its latest (the
     store's 404 naming ``model_id`` or ``revision`` otherwise; a model in the trash is refused)."""
@@ -436,7 +387,6 @@ __all__ = [
     "Assignment",
     "AssignmentKind",
     "ClassRole",
-    "JoinGuard",
     "Member",
     "SchoolClass",
     "assign",

@@ -1,5 +1,5 @@
 """What one running app holds: settings, store, model library, the 3D view, the study manager
-and the shared limits (simulation slots, save rates, viewer sockets).
+and the limits (simulation slots, save, sign-in, join-code and share-link rates, viewer sockets).
 
 Made once by ``create_app`` (the 3D view and the study manager are started in its lifespan) and
 kept on ``app.state.services``; routes reach every part of it through the dependencies in
@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 from bondstudio.pipeline.analysis import configure_cache
 from bondstudio.services.broker import Broker, open_broker
 from bondstudio.services.limits import ClientRate
+from bondstudio.services.shared_limits import SharedRate, migrate_rates
 from bondstudio.services.workers import several_workers
 from bondstudio.settings import Settings
 from bondstudio.store import ModelStore
@@ -30,6 +31,8 @@ if TYPE_CHECKING:  # (started in the app's lifespan; importing them here would s
 #: Models one client address may open by share link a minute (a class behind one NAT opening
 #: a link together is 30; a token of 256 bits is not guessed, this bounds the work).
 SHARED_READS_PER_MINUTE = 120
+#: Wrong join codes one client address may try a minute (a code is 8 of 31 characters).
+JOIN_CODES_PER_MINUTE = 10
 #: Requests one client address may make a minute on a share link's pass, signed out (analysis,
 #: runs, a live channel opened: ``api/share_pass.py``); a slider drag on the live channel is
 #: one request for the whole channel.
@@ -47,10 +50,14 @@ class Services:
     simulation_slots: threading.BoundedSemaphore = field(init=False)
     #: Saves per client address (``BONDSTUDIO_SAVES_PER_MINUTE``).
     save_rate: ClientRate = field(init=False)
-    #: Sign-in attempts per e-mail and per client address (``BONDSTUDIO_LOGINS_PER_MINUTE``).
-    login_rate_email: ClientRate = field(init=False)
-    login_rate_client: ClientRate = field(init=False)
-    #: Models opened by share link per client address (:data:`SHARED_READS_PER_MINUTE`).
+    #: Sign-in attempts per e-mail and per client address (``BONDSTUDIO_LOGINS_PER_MINUTE``) and
+    #: wrong join codes per client address (:data:`JOIN_CODES_PER_MINUTE`): counted in the
+    #: store, for every worker together (``services/shared_limits.py``).
+    login_rate_email: SharedRate = field(init=False)
+    login_rate_client: SharedRate = field(init=False)
+    join_codes: SharedRate = field(init=False)
+    #: Models opened by share link per client address (:data:`SHARED_READS_PER_MINUTE`), per
+    #: process (it bounds work, not guessing: see ``services/workers.py``).
     shared_reads: ClientRate = field(init=False)
     #: Requests on a share link's pass per client address (:data:`SHARED_RUNS_PER_MINUTE`).
     shared_runs: ClientRate = field(init=False)
@@ -73,18 +80,34 @@ class Services:
         s = self.settings
         self.simulation_slots = threading.BoundedSemaphore(s.max_simulations)
         self.save_rate = ClientRate(s.saves_per_minute, "saves", "BONDSTUDIO_SAVES_PER_MINUTE")
-        self.login_rate_email = ClientRate(
+        tables = self.store.tables
+        migrate_rates(tables)
+        self.login_rate_email = SharedRate(
+            tables,
+            "login-email",
             s.logins_per_minute,
             "sign-in attempts",
             "BONDSTUDIO_LOGINS_PER_MINUTE",
             code="too-many-logins",
             source="for this e-mail",
         )
-        self.login_rate_client = ClientRate(
+        self.login_rate_client = SharedRate(
+            tables,
+            "login-client",
             s.client_logins_per_minute,
             "sign-in attempts",
             "BONDSTUDIO_CLIENT_LOGINS_PER_MINUTE",
             code="too-many-logins",
+        )
+        self.join_codes = SharedRate(
+            tables,
+            "join-code",
+            JOIN_CODES_PER_MINUTE,
+            "wrong join codes",
+            "JOIN_CODES_PER_MINUTE",
+            code="too-many-join-codes",
+            field="code",
+            hint="wait {wait} s, then type the code your teacher gave",
         )
         self.shared_reads = ClientRate(SHARED_READS_PER_MINUTE, "shared models opened", "SHARED_READS_PER_MINUTE")
         self.shared_runs = ClientRate(SHARED_RUNS_PER_MINUTE, "requests on a share link", "SHARED_RUNS_PER_MINUTE")

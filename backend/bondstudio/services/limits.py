@@ -1,5 +1,6 @@
 """Per-client limits: a token bucket per client address, for saves (``BONDSTUDIO_SAVES_PER_MINUTE``)
-and sign-in attempts (per address and per e-mail: ``BONDSTUDIO_LOGINS_PER_MINUTE``).
+and share-link reads, kept in this process's memory. (Sign-in attempts and wrong join codes are
+counted in the store instead, so that they hold for every worker: ``shared_limits.py``.)
 
 Unlimited, one client saved 8,000 models (800 MB) in a minute. Each client address has a bucket
 of ``per_minute`` tokens that refills at ``per_minute`` a minute; a save takes one, and a save
@@ -15,6 +16,7 @@ import threading
 import time
 from collections import OrderedDict
 from collections.abc import Callable
+from typing import Protocol
 
 from bondstudio.services.problems import ApiError
 
@@ -43,6 +45,8 @@ class ClientRate:
         #: The refusal's code, and what a bucket is of in its message ("from this address", "for this e-mail").
         self.code = code
         self.source = source
+        self.field: str = "body"
+        self.hint: str | None = None
         self._buckets: OrderedDict[str, tuple[float, float]] = OrderedDict()  # client -> (tokens, at)
         self._lock = threading.Lock()
 
@@ -58,20 +62,35 @@ class ClientRate:
                 return
             self._buckets[client] = (tokens, now)
         wait = max(1, math.ceil((1 - tokens) / self.rate))
-        raise ApiError(429, [_problem(self, wait)], headers={"Retry-After": str(wait)})
+        raise ApiError(429, [refusal(self, wait)], headers={"Retry-After": str(wait)})
 
     def _forget_oldest(self) -> None:
         while len(self._buckets) > MAX_CLIENTS:
             self._buckets.popitem(last=False)
 
 
-def _problem(rate: ClientRate, wait: int) -> dict:
+class Rate(Protocol):
+    """What a refusal names of a limit (``ClientRate``, ``shared_limits.SharedRate``)."""
+
+    capacity: float
+    what: str
+    setting: str
+    code: str
+    source: str
+    field: str
+    hint: str | None
+
+
+def refusal(rate: Rate, wait: int) -> dict:
+    """The 429's problem: what is limited, at most how many a minute, and how long to wait (a
+    limit may name its own ``field`` and ``hint``)."""
+    hint = rate.hint or "wait {wait} s and try again (whoever runs the server can raise {setting})"
     return {
         "code": rate.code,
-        "field": "body",
+        "field": rate.field,
         "message": f"too many {rate.what} {rate.source}: at most {int(rate.capacity)} a minute",
-        "hint": f"wait {wait} s and try again (whoever runs the server can raise {rate.setting})",
+        "hint": hint.format(wait=wait, setting=rate.setting),
     }
 
 
-__all__ = ["ClientRate"]
+__all__ = ["ClientRate", "Rate", "refusal"]

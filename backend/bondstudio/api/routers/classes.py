@@ -7,7 +7,8 @@ The rules are ``accounts/classes.py``'s; this file maps them to routes. ``POST
 /api/classes/join`` sits outside the sign-in gate (``join_router``): signed in, it joins (the
 session's CSRF token required as on every other change); not signed in, it makes a student
 account from the e-mail, name and password given, signs it in and joins. A wrong code spends
-one of the address's allowance of wrong codes (``JoinGuard``).
+one of the address's allowance of wrong codes (``services.join_codes``, counted in the store for
+every worker: ``services/shared_limits.py``).
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from bondstudio.accounts.sessions import Lifetimes, set_session_cookies, start_s
 from bondstudio.accounts.submissions import assigned_document, grade, save_submission
 from bondstudio.accounts.users import create_user
 from bondstudio.api.auth_guard import check_csrf, client_address, current_session, request_is_https
-from bondstudio.api.deps import CurrentUserDep, Services, ServicesDep
+from bondstudio.api.deps import CurrentUserDep, ServicesDep
 from bondstudio.api.errors import HEAVY_RESPONSES, ErrorBody
 from bondstudio.api.http import StrictJSONRoute, same_origin
 from bondstudio.api.schemas_classes import (
@@ -65,14 +66,6 @@ def _responses(*codes: int) -> dict[int | str, dict[str, Any]]:
 
 router = APIRouter(tags=["classes"], route_class=StrictJSONRoute, responses=_responses(401, 403, 404, 422))
 join_router = APIRouter(tags=["classes"], route_class=StrictJSONRoute)
-
-
-def _guard(services: Services) -> cl.JoinGuard:
-    guard = getattr(services, "_join_guard", None)
-    if guard is None:
-        guard = cl.JoinGuard()
-        object.__setattr__(services, "_join_guard", guard)
-    return guard
 
 
 def _topic(class_id: str) -> str:
@@ -114,8 +107,7 @@ def join_class(body: JoinRequest, request: Request, response: Response, services
     A wrong code is a 404 ``bad-join-code``; too many from one address a 429 (``Retry-After``),
     answered before the code is looked at."""
     tables = services.store.tables
-    guard, client = _guard(services), client_address(request)
-    guard.check(client)
+    client = client_address(request)
     user: User | None = LOCAL if not services.settings.auth_enabled else None
     if user is None:
         session = current_session(request)
@@ -130,15 +122,22 @@ def join_class(body: JoinRequest, request: Request, response: Response, services
             field="email",
             hint="POST /api/auth/login, or send email, name and password with the code",
         )
-    with tables.transaction() as tx:
-        known = tx.one(
-            "SELECT id FROM classes WHERE join_code = ? AND archived_at IS NULL", (cl.normal_code(body.code),)
-        )
+    # One wrong code of the address's allowance, spent before the code is looked up (guesses sent
+    # at once cannot all pass before one is counted) and given back when the code is right.
+    services.join_codes.take(client)
+    try:
+        with tables.transaction() as tx:
+            known = tx.one(
+                "SELECT id FROM classes WHERE join_code = ? AND archived_at IS NULL", (cl.normal_code(body.code),)
+            )
+    except BaseException:
+        services.join_codes.give_back(client)
+        raise
     if known is None:
-        guard.failed(client)
         raise ApiError.one(
             404, "bad-join-code", "no class has this join code", field="code", hint="check the code with your teacher"
         )
+    services.join_codes.give_back(client)
     if user is None:
         assert body.email and body.password
         user = create_user(tables, body.email, body.name or "", body.password, "student")
