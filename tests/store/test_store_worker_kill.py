@@ -41,6 +41,24 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _worker_pids(parent: int) -> list[int]:
+    """The uvicorn worker processes of the server ``parent`` (spawned children)."""
+    pids = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            stat = (entry / "stat").read_text()
+            cmdline = (entry / "cmdline").read_bytes()
+        except OSError:  # gone meanwhile
+            continue
+        ppid = int(stat.rsplit(")", 1)[1].split()[1])
+        if ppid == parent and b"spawn_main" in cmdline:
+            pids.append(int(entry.name))
+    assert len(pids) == 2, f"worker processes of {parent}: {pids}"
+    return sorted(pids)
+
+
 def _model() -> dict:
     return json.loads((ROOT / "tests" / "api" / "fixtures" / "oscillator.json").read_text())
 
@@ -119,8 +137,8 @@ def test_kill_9_of_a_worker_during_a_burst_of_saves_loses_no_acknowledged_save(s
             if len(per_worker) >= 2 and min(per_worker.values()) >= BEFORE:
                 break
             time.sleep(0.01)
-        victim = max(per_worker, key=lambda w: per_worker[w])
-        os.kill(int(victim), signal.SIGKILL)
+        # (the header names a worker by a random id, not its pid: kill one of the worker processes)
+        os.kill(_worker_pids(server.pid)[0], signal.SIGKILL)
         at_kill = len(acked)
         while len(acked) < at_kill + AFTER:  # the burst goes on through the other worker
             assert time.monotonic() < deadline, f"acknowledged after the kill: {len(acked) - at_kill}"
@@ -138,7 +156,7 @@ def test_kill_9_of_a_worker_during_a_burst_of_saves_loses_no_acknowledged_save(s
             server.wait()
         log.close()
     assert not errors, errors[:5]
-    assert any(a[3] == victim for a in acked)
+    # (the victim had acknowledged saves: both workers had BEFORE of them when it was killed)
     store = open_store(store_url)
     try:
         assert store.check() == "ok"
