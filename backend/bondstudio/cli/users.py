@@ -10,6 +10,12 @@ of the machine in ``ps``), or read as one line from standard input with ``--pass
     bondstudio users passwd EMAIL [--password-stdin]   # also ends the account's sessions
     bondstudio users revoke EMAIL                      # ends every session of the account
     bondstudio users disable EMAIL [--enable]
+
+Ending sessions is also published to the running servers (the message the API publishes,
+``accounts.sessions.announce_ended``), so that the account's open sockets close at once: through
+PostgreSQL when the store is PostgreSQL, through the relay of a running ``serve --workers N``
+on SQLite (``services.broker.publish_from_outside``). With no broker to reach (one ``serve``
+on SQLite) the servers find the sessions ended at their next check, within 5 s.
 """
 
 from __future__ import annotations
@@ -21,7 +27,7 @@ from collections.abc import Callable
 from typing import Any
 
 from bondstudio.accounts.identity import ROLES
-from bondstudio.accounts.sessions import revoke_user_sessions
+from bondstudio.accounts.sessions import announce_ended, revoke_user_sessions
 from bondstudio.accounts.users import (
     Account,
     create_user,
@@ -31,6 +37,7 @@ from bondstudio.accounts.users import (
     migrate_accounts,
     set_password,
 )
+from bondstudio.services.broker import publish_from_outside
 from bondstudio.services.problems import ApiError
 from bondstudio.settings import Settings
 from bondstudio.store import open_store
@@ -77,17 +84,41 @@ def cmd_list(tables: Tables, args: argparse.Namespace) -> int:
     return 0
 
 
+class _Servers:
+    """The running servers' broker, as :func:`announce_ended` publishes to it (one message)."""
+
+    def __init__(self, settings: Settings):
+        self.settings = settings
+        #: Where the message went ("PostgreSQL", "the relay"), or None.
+        self.reached: str | None = None
+
+    def publish(self, topic: str, message: dict[str, Any]) -> int:
+        self.reached = publish_from_outside(self.settings, topic, message)
+        return 0
+
+
+def _end_sessions(tables: Tables, args: argparse.Namespace, account: Account, reason: str) -> str:
+    """End every session of ``account`` and tell the running servers; what to print."""
+    ended = revoke_user_sessions(tables, account.id)
+    servers = _Servers(args.settings)
+    announce_ended(servers, reason, user_id=account.id)
+    if servers.reached:
+        return f"{ended} session(s) ended; its open sockets were told through {servers.reached}"
+    return f"{ended} session(s) ended; its open sockets close within 5 s (no broker to reach)"
+
+
 def cmd_passwd(tables: Tables, args: argparse.Namespace) -> int:
     account = _account(tables, args.email)
     set_password(tables, account.id, _password(args))
-    ended = revoke_user_sessions(tables, account.id)
-    print(f"new password for {account.email}; {ended} session(s) ended")
+    print(f"new password for {account.email}; " + _end_sessions(tables, args, account, "the password was changed"))
     return 0
 
 
 def cmd_revoke(tables: Tables, args: argparse.Namespace) -> int:
     account = _account(tables, args.email)
-    print(f"{revoke_user_sessions(tables, account.id)} session(s) of {account.email} ended")
+    print(
+        f"{account.email}: " + _end_sessions(tables, args, account, "the account's sessions were ended on the server")
+    )
     return 0
 
 
@@ -97,13 +128,14 @@ def cmd_disable(tables: Tables, args: argparse.Namespace) -> int:
     if args.enable:
         print(f"{account.email} may sign in again")
     else:
-        print(f"{account.email} disabled; {revoke_user_sessions(tables, account.id)} session(s) ended")
+        print(f"{account.email} disabled; " + _end_sessions(tables, args, account, "the account was disabled"))
     return 0
 
 
 def run(args: argparse.Namespace) -> int:
     settings = Settings.from_env().with_(data_dir=args.data)
     store = open_store(settings.store_url)
+    args.settings = settings
     try:
         migrate_accounts(store.tables)
         return args.users_func(store.tables, args)

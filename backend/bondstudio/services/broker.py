@@ -19,6 +19,12 @@ messages reach every process's subscribers in the order it published them; a rem
 whose server goes away keeps its subscribers and reconnects (messages published meanwhile wait,
 the oldest dropped past ``OUTBOX_SIZE``; ``lost`` counts them).
 
+A process that is not a server (``bondstudio users revoke``) reaches the servers' broker with
+:func:`publish_from_outside`: PostgreSQL's when the store is PostgreSQL, else the relay of a
+running ``serve --workers N``, whose address ``serve`` writes beside the SQLite file
+(:func:`relay_pointer`). A single ``serve`` on SQLite has no broker across processes: then
+nothing is reachable, and the servers notice what changed in the database at their next check.
+
     async with broker.subscribe("follow:" + class_id) as inbox:
         async for message in inbox:
             ...
@@ -26,7 +32,8 @@ the oldest dropped past ``OUTBOX_SIZE``; ``lost`` counts them).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from bondstudio.services.broker_base import INBOX_SIZE, OUTBOX_SIZE, Broker, Inbox, RemoteBroker, log
 
@@ -65,7 +72,56 @@ def relay_for_workers(settings: Settings) -> RunningRelay | None:
         return None  # the workers use the store's LISTEN/NOTIFY
     from bondstudio.services.broker_relay import start_relay
 
-    return start_relay()
+    relay = start_relay()
+    pointer = relay_pointer(settings.store_url)
+    if pointer is not None:
+        try:
+            relay.advertise(pointer)
+        except OSError as exc:  # a read-only folder: the CLI's messages wait for the next check
+            log.warning("could not write the relay's address to %s (%s)", pointer, exc)
+    return relay
+
+
+def relay_pointer(store_url: str) -> Path | None:
+    """Where ``serve`` writes its relay's address for other processes of its user: beside the
+    SQLite file (``<file>.broker``); None for another store."""
+    if not store_url.startswith("sqlite:///"):
+        return None
+    from bondstudio.store.sqlite import path_from_url
+
+    path = path_from_url(store_url)
+    return path.with_name(path.name + ".broker")
+
+
+def publish_from_outside(settings: Settings, topic: str, message: dict[str, Any], timeout: float = 3.0) -> str | None:
+    """Publish one message to the running servers' broker from a process that is not one of
+    them (the CLI): ``BONDSTUDIO_BROKER`` when set, else PostgreSQL's when the store is
+    PostgreSQL, else the relay :func:`relay_pointer` names. Which one it reached (for a
+    message), or None when none answered within ``timeout`` seconds."""
+    url = settings.broker_url or ""
+    if not url and settings.store_url.startswith(("postgresql://", "postgres://")):
+        url = settings.store_url
+    if not url:
+        pointer = relay_pointer(settings.store_url)
+        try:
+            url = pointer.read_text().strip() if pointer is not None else ""
+        except OSError:  # no server with several workers runs on this database
+            return None
+    try:
+        if url.startswith(("postgresql://", "postgres://")):
+            from bondstudio.services.broker_postgres import notify_once
+
+            notify_once(url, topic, message, timeout)
+            return "PostgreSQL"
+        if url.startswith("unix:"):
+            from bondstudio.services.broker_relay import publish_once
+
+            publish_once(url.removeprefix("unix:"), topic, message, timeout)
+            return "the relay"
+    except (OSError, ValueError) as exc:  # a relay gone (its server killed), a database away
+        log.info("could not publish %s from outside the servers: %s", topic, exc)
+        return None
+    return None
 
 
 def broker_at(url: str, inbox_size: int = INBOX_SIZE) -> Broker:
@@ -91,5 +147,7 @@ __all__ = [
     "RemoteBroker",
     "broker_at",
     "open_broker",
+    "publish_from_outside",
     "relay_for_workers",
+    "relay_pointer",
 ]

@@ -98,6 +98,11 @@ class Broker:
         """Nothing to release in one process (a broker across processes closes its connection)."""
 
 
+def envelope(topic: str, message: dict[str, Any], origin: str, seq: int) -> str:
+    """A message as it travels between processes (see :class:`RemoteBroker`)."""
+    return json.dumps({"t": topic, "o": origin, "s": seq, "m": message}, separators=(",", ":"))
+
+
 #: Messages a remote broker keeps while its server is away; past it the oldest are dropped.
 OUTBOX_SIZE = 10_000
 #: Seconds ``subscribe`` waits for the server to confirm it listens (then it goes on, listening
@@ -147,7 +152,7 @@ class RemoteBroker(Broker):
     def publish(self, topic: str, message: dict[str, Any]) -> int:
         """Send ``message`` to ``topic``'s subscribers here (at once) and in the other processes;
         how many there were in this process (the others' are not counted)."""
-        payload = json.dumps({"t": topic, "o": self.origin, "s": next(self._seq), "m": message}, separators=(",", ":"))
+        payload = envelope(topic, message, self.origin, next(self._seq))
         count = super().publish(topic, message)
         loop = self._start()
         try:
@@ -335,4 +340,4 @@ def _resolve(future: concurrent.futures.Future[None]) -> None:
         pass
 
 
-__all__ = ["INBOX_SIZE", "OUTBOX_SIZE", "Broker", "Inbox", "RemoteBroker", "log"]
+__all__ = ["INBOX_SIZE", "OUTBOX_SIZE", "Broker", "Inbox", "RemoteBroker", "envelope", "log"]

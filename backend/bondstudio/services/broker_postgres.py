@@ -18,13 +18,14 @@ import asyncio
 import hashlib
 import json
 import time
+import uuid
 from contextlib import aclosing
 from typing import Any
 
 import psycopg
 from psycopg import sql
 
-from bondstudio.services.broker_base import INBOX_SIZE, OUTBOX_SIZE, RemoteBroker, log
+from bondstudio.services.broker_base import INBOX_SIZE, OUTBOX_SIZE, RemoteBroker, envelope, log
 
 #: Bytes of a NOTIFY payload PostgreSQL takes (8000) less a margin: longer ones go by reference.
 PAYLOAD_LIMIT = 7_900
@@ -180,4 +181,18 @@ class PostgresBroker(RemoteBroker):
                 await cur.executemany("SELECT pg_notify(%s, %s)", notes)
 
 
-__all__ = ["PAYLOAD_LIMIT", "PostgresBroker", "channel_of"]
+def notify_once(url: str, topic: str, message: dict[str, Any], timeout: float = 5.0) -> None:
+    """Publish one message to every process listening on ``url``'s database, from a process
+    that is not one of them (the CLI): one connection, one NOTIFY, closed. Raises when the
+    server does not answer (ConnectionError); a message longer than a NOTIFY holds is refused (ValueError)."""
+    payload = envelope(topic, message, uuid.uuid4().hex, 1)
+    if len(payload.encode()) > PAYLOAD_LIMIT:
+        raise ValueError(f"a message of {len(payload.encode())} bytes is longer than one NOTIFY")
+    try:
+        with psycopg.connect(url, autocommit=True, connect_timeout=max(1, round(timeout))) as conn:
+            conn.execute("SELECT pg_notify(%s, %s)", (channel_of(topic), payload))
+    except psycopg.Error as exc:
+        raise ConnectionError(f"PostgreSQL: {exc}") from exc
+
+
+__all__ = ["PAYLOAD_LIMIT", "PostgresBroker", "channel_of", "notify_once"]

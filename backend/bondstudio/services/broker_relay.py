@@ -20,16 +20,19 @@ subscribed to the topic, in the order it read them. A client whose socket is ful
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import os
 import shutil
+import socket
 import tempfile
 import threading
+import uuid
 from collections import defaultdict
 from pathlib import Path
 from typing import Any
 
-from bondstudio.services.broker_base import INBOX_SIZE, OUTBOX_SIZE, RemoteBroker, log
+from bondstudio.services.broker_base import INBOX_SIZE, OUTBOX_SIZE, RemoteBroker, envelope, log
 
 #: Longest frame (a message with a whole model document in it fits).
 FRAME_LIMIT = 64 * 1024 * 1024
@@ -113,6 +116,18 @@ class RunningRelay:
 
     def __init__(self, folder: Path, relay: Relay, loop: asyncio.AbstractEventLoop, thread: threading.Thread):
         self.folder, self.relay, self._loop, self._thread = folder, relay, loop, thread
+        #: The file :meth:`advertise` wrote (removed by :meth:`stop`).
+        self.pointer: Path | None = None
+
+    def advertise(self, pointer: Path) -> None:
+        """Write :attr:`url` to ``pointer`` (mode 0600), so that a process of the same user that
+        is not a worker (the CLI) can publish through this relay (:func:`publish_once`)."""
+        tmp = pointer.with_name(pointer.name + f".{os.getpid()}.tmp")
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+        with os.fdopen(fd, "w") as f:
+            f.write(self.url + "\n")
+        os.replace(tmp, pointer)
+        self.pointer = pointer
 
     @property
     def url(self) -> str:
@@ -125,6 +140,10 @@ class RunningRelay:
         asyncio.run_coroutine_threadsafe(self.relay.start(), self._loop).result(timeout=5)
 
     def stop(self) -> None:
+        if self.pointer is not None:  # (unless another server has written its own since)
+            with contextlib.suppress(OSError):
+                if self.pointer.read_text().strip() == self.url:
+                    self.pointer.unlink()
         if self._thread.is_alive():
             asyncio.run_coroutine_threadsafe(self.relay.stop(), self._loop).result(timeout=5)
             self._loop.call_soon_threadsafe(self._loop.stop)
@@ -235,4 +254,23 @@ class RelayBroker(RemoteBroker):
             await writer.drain()
 
 
-__all__ = ["Relay", "RelayBroker", "RunningRelay", "start_relay"]
+def publish_once(path: str, topic: str, message: dict[str, Any], timeout: float = 5.0) -> None:
+    """Publish one message through the relay on ``path`` from a process that is not one of its
+    clients (the CLI): connect, send it, wait until the relay has passed it on (its answer to a
+    ``k`` frame), close. Raises OSError when no relay answers within ``timeout`` seconds."""
+    payload = envelope(topic, message, uuid.uuid4().hex, 1)
+    with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as s:
+        s.settimeout(timeout)
+        s.connect(path)
+        s.sendall(_frame("p", topic, payload) + _frame("k", "", 1))
+        answer = b""
+        while b"\n" not in answer:
+            chunk = s.recv(4096)
+            if not chunk:
+                raise ConnectionError("the relay closed the connection")
+            answer += chunk
+    if json.loads(answer.split(b"\n", 1)[0]) != ["ok", 1]:
+        raise ConnectionError("the relay did not confirm the message")
+
+
+__all__ = ["Relay", "RelayBroker", "RunningRelay", "publish_once", "start_relay"]

@@ -41,10 +41,37 @@ runs in flight (``run``)    per process, each registered where it runs; a stop r
 analysis caches             per process, on purpose: a miss costs one analysis, and sharing
                             compiled systems between processes would cost more than it saves.
 simulation slots and queue  per process: that is the point, N workers run N times as many.
-save and sign-in rates      per process: a client may make up to N times
-                            ``BONDSTUDIO_SAVES_PER_MINUTE`` saves (and sign-in attempts) a
-                            minute, as many as there are workers its connections reach; the
-                            storage quota is checked in the store and holds for all.
+sign-in and join rates      **moved**: sign-in attempts (per e-mail and per address) and wrong
+                            join codes (per address) are counted in the store
+                            (``bondstudio_rates``, ``shared_limits.py``), so that N workers
+                            allow what one does: kept per process, an attacker whose
+                            connections reached every worker had N times the password guesses
+                            per e-mail and per address, and N times the join-code guesses. One
+                            statement per attempt (an upsert that decides and spends together:
+                            two workers counting at once cannot both take the last one), each
+                            process deleting full buckets' rows at most once a minute; the same
+                            429, message and ``Retry-After`` as before. A join code's attempt is
+                            reserved before the code is looked up (guesses sent at once cannot
+                            all pass first) and given back when it was right. With one worker
+                            the count is in the store as well (one code path).
+save and share-read rates   per process, on purpose: a client may make up to N times
+                            ``BONDSTUDIO_SAVES_PER_MINUTE`` saves, and open N times 120 models by
+                            share link, a minute, as many as there are workers its connections
+                            reach. Both bound load, not guessing (a share token is 256 random
+                            bits; the storage quota, ``BONDSTUDIO_MAX_STORE_BYTES``, is checked
+                            in the store and holds for all), and a count in the store is one
+                            more committed write per request: on SQLite (synchronous=FULL) a
+                            take alone cost 2.3 ms and a share read with it 2.5x one without
+                            (``bench/shared_limits_bench.py``, load 12).
+ended sessions              over the broker (``accounts.sessions.announce_ended``), to every
+                            worker's sockets; ``bondstudio users revoke/disable/passwd`` (another
+                            process) publishes the same message through PostgreSQL or, on
+                            SQLite, through the relay ``serve`` advertises beside the database
+                            file (``broker.publish_from_outside``). One ``serve`` on SQLite has no
+                            broker across processes: its sockets find out at their next check
+                            (every 5 s).
+``X-BondStudio-Worker``     a random id per process (``api/workers.py``), not the pid: enough to
+                            tell workers apart and pin a connection, nothing about the machine.
 ==========================  ==================================================================
 """
 
