@@ -3,7 +3,9 @@
 Each fast path is compared with the plain code it replaced, kept here: the variables a tree
 reads (a loop by hand against ``walk``), aliases followed (``renamed`` against ``substitute``),
 an element type's parameter (an index against the linear search), ``point`` compiled on its
-first call (against the source that has it from the start), and, with all the plain versions
+first call (against the source that has it from the start), renaming and reading in one walk,
+a law's text resolved once for every element, a bond's sign without a product, the order
+without strongly connected blocks where nothing loops, and, with all the plain versions
 put back at once, the whole analysis of every library model and of chains: the same causality,
 steps, states, assignments, order and LaTeX equations.
 """
@@ -54,10 +56,32 @@ def plain_given_by_default(self: ElementType):
     return tuple(tuple(o) for o in choices.values()), tuple(defaults)
 
 
+def plain_renamed_reading(node: ex.Node, names) -> tuple[ex.Node, set[str]]:
+    out = plain_renamed(node, names)
+    return out, plain_variables(out)
+
+
+def plain_signed(inward: bool, value: ex.Node) -> ex.Node:
+    """``laws._signed`` as the laws wrote it: the product by the sign."""
+    return ex.mul(ex.num(1.0 if inward else -1.0), value)
+
+
 def with_plain_paths(m: pytest.MonkeyPatch) -> None:
     """Every fast path of the analysis replaced by the plain code it replaced."""
+    from bondstudio.pipeline import equations, laws
+
     m.setattr(ex, "variables", plain_variables)
     m.setattr(ex, "renamed", plain_renamed)
+    m.setattr(ex, "renamed_reading", plain_renamed_reading)
+    m.setattr(laws, "_signed", plain_signed)
+    m.setattr(equations, "_acyclic", lambda keys, deps: None)  # (every order by the blocks)
+    resolve = equations._Builder.resolve
+
+    def resolve_afresh(self, *args, **kwargs):  # (no tree resolved once for several laws)
+        self.resolved.clear()
+        return resolve(self, *args, **kwargs)
+
+    m.setattr(equations._Builder, "resolve", resolve_afresh)
     m.setattr(ElementType, "parameter", plain_parameter)
     m.setattr(ElementType, "given_by_default", property(plain_given_by_default))
     for name, category in (("is_junction", "junction"), ("is_two_port", "two-port"), ("is_module", "module")):
@@ -270,3 +294,69 @@ def test_the_order_is_that_of_the_plain_ordering(name, doc):
     # (reversed too: another order of the same assignments, so the sorting is exercised)
     for trees in (assignments, dict(reversed(list(assignments.items())))):
         assert equations._order(trees, deps) == plain_order(trees, deps)
+
+
+def random_tree(rng: np.random.Generator, names: list[str], depth: int = 0) -> ex.Node:
+    """A resolved tree of sums, negations, products, quotients and functions over ``names``."""
+    if depth > 3 or rng.random() < 0.3:
+        return ex.Var(str(rng.choice(names))) if rng.random() < 0.8 else ex.num(float(rng.integers(-2, 3)))
+    op = str(rng.choice(["sum", "neg", "*", "/", "sin", "max"]))
+    arity = {"sum": int(rng.integers(2, 4)), "neg": 1, "sin": 1}.get(op, 2)
+    return ex.Op(op, tuple(random_tree(rng, names, depth + 1) for _ in range(arity)))
+
+
+def test_renamed_reading_is_renamed_then_its_variables():
+    rng = np.random.default_rng(11)
+    names = [f"v{i}" for i in range(6)]
+    changed = 0
+    for _ in range(400):
+        tree = random_tree(rng, names)
+        alias = {k: str(rng.choice(names)) for k in names if rng.random() < 0.4}
+        got, reads = ex.renamed_reading(tree, alias)
+        want = plain_renamed(tree, alias)
+        assert got == want and reads == plain_variables(want)
+        changed += got != tree
+    assert changed > 100
+    # a product by 0 built as written folds once rebuilt: the variable it held is read no more
+    tree = ex.Op("sum", (ex.Op("*", (ex.ZERO, ex.Var("a"))), ex.Var("c")))
+    got, reads = ex.renamed_reading(tree, {"a": "b"})
+    assert got == ex.Var("c") and reads == {"c"}
+
+
+@pytest.mark.parametrize("name,doc", DOCUMENTS, ids=[n for n, _ in DOCUMENTS])
+def test_the_order_without_blocks_is_the_order_by_blocks(name, doc):
+    """``_order`` sorts the assignments one by one where none reads itself (``_acyclic``): the
+    order by strongly connected blocks; where one does, by the blocks."""
+    from bondstudio.pipeline import equations
+
+    a = analyze(doc, use_cache=False)
+    assert a.system is not None
+    assignments = a.system.assignments
+    deps = {k: {v for v in plain_variables(t) if v in assignments} for k, t in assignments.items()}
+    for trees in (assignments, dict(reversed(list(assignments.items())))):
+        acyclic = equations._acyclic(list(trees), deps)
+        assert (acyclic is None) == bool(a.system.loops)
+        if acyclic is not None:
+            assert acyclic == equations._order_blocks(trees, deps)
+
+
+def test_a_law_text_met_again_is_resolved_once_but_not_where_it_reads_its_elements_own():
+    """The memo of resolved laws: the 2,000 dampers' ``b`` is one resolved tree; a flow law that
+    reads its own ``e`` is resolved per element (each its own bond's effort)."""
+    from bondstudio.pipeline import equations
+
+    a = analyze(bs.parse_document(chain_document(5)), use_cache=False)
+    assert a.causal is not None
+    builder = equations._Builder(a.causal)
+    dampers = [e for e in a.causal.graph.elements.values() if e.spec.type == "R"]
+    trees = [builder.law(e, "resistance") for e in dampers]
+    assert all(t is trees[0] for t in trees) and trees[0] == ex.Var("par:b")
+    data = chain_document(3)
+    for element in data["elements"]:
+        if element["type"] == "R":
+            element["parameters"] = {"flow_law": "e/b"}
+    a = analyze(bs.parse_document(data), use_cache=False)
+    assert a.causal is not None
+    builder = equations._Builder(a.causal)
+    laws = [builder.law(e, "flow_law") for e in a.causal.graph.elements.values() if e.spec.type == "R"]
+    assert len({ex.to_python(t, str) for t in laws}) == 3  # (each reads its own bond's effort)

@@ -450,6 +450,46 @@ def renamed(node: Node, names: Mapping[str, str]) -> Node:
     return substitute(node, lambda n: Var(names[n.key]) if isinstance(n, Var) and n.key in names else None)
 
 
+class _Folded(Exception):
+    """A rebuilt operator folded (or a kind of node ``renamed_reading`` does not walk)."""
+
+
+def renamed_reading(node: Node, names: Mapping[str, str]) -> tuple[Node, set[str]]:
+    """``renamed(node, names)`` and the keys of the variables it reads (``variables`` of it), in
+    one walk: the equations rename and then read the 14,000 assignments of a 10,000-bond chain.
+    Where a rebuilt operator folds (it could drop a variable), the result is read again."""
+    reads: set[str] = set()
+    try:
+        return _renamed_reading(node, names, reads), reads
+    except _Folded:
+        out = renamed(node, names)
+        return out, variables(out)
+
+
+def _renamed_reading(node: Node, names: Mapping[str, str], reads: set[str]) -> Node:
+    kind = type(node)
+    if kind is Var:
+        key: str = node.key  # pyright: ignore[reportAttributeAccessIssue]  (a Var by its type)
+        new = names.get(key)
+        if new is None:
+            reads.add(key)
+            return node
+        reads.add(new)
+        return Var(new)
+    if kind is Op:
+        old_args: tuple[Node, ...] = node.args  # pyright: ignore[reportAttributeAccessIssue]  (an Op by its type)
+        args = tuple([_renamed_reading(a, names, reads) for a in old_args])
+        if args == old_args:
+            return node
+        out = make(node.op, *args)  # pyright: ignore[reportAttributeAccessIssue]
+        if type(out) is not Op or out.args != args:  # pyright: ignore[reportAttributeAccessIssue]
+            raise _Folded
+        return out
+    if kind is Num or kind is Name or kind is Ref:
+        return node
+    raise _Folded
+
+
 def substitute(node: Node, replace: Callable[[Node], Node | None]) -> Node:
     """Rebuild the tree bottom-up, with ``replace(leaf)`` standing for each leaf it maps (not None).
 

@@ -159,6 +159,12 @@ class _Builder:
         self.rates: dict[str, str] = {}  # state key -> rate key
         #: Parameters that follow measured data, with their expanded expressions (see ``follow``).
         self.following: dict[str, Node] = {}
+        #: Resolved trees by (id of the parsed tree, what it may read, its element's own
+        #: variables): the parse of a text is one tree (``expressions.parse`` caches it), and
+        #: the 10,000 laws of a 10,000-bond chain are a few texts. Kept only for a tree that
+        #: read none of its element's own variables and raised no problem, with the parsed tree
+        #: itself (so that its id cannot be another's).
+        self.resolved: dict[tuple[int, frozenset[str], tuple[str, ...]], tuple[Node, Node]] = {}
 
     def assign(self, key: str, tree: Node, origin: str) -> None:
         if key in self.assignments:
@@ -176,10 +182,15 @@ class _Builder:
     ) -> Node:
         """Resolve the Names and Refs of a parsed tree to variables, or report what is unknown."""
         g = self.g
-        locals_ = set()
         spec = element.spec.parameter(field_name.rsplit(".", 1)[-1]) if element is not None else None
-        if spec is not None:
-            locals_ = set(spec.variables)
+        own_variables = spec.variables if spec is not None else ()
+        memo = (id(node), allow, own_variables)
+        hit = self.resolved.get(memo)
+        if hit is not None and hit[0] is node:
+            return hit[1]
+        locals_ = set(own_variables)
+        problems = len(self.problems)
+        read_own: list[bool] = []  # (whether the tree read one of its element's own variables)
 
         def fail(msg: str, pos: int, hint: str | None = None) -> None:
             who = f"element {element.id}, " if element else ""
@@ -197,6 +208,7 @@ class _Builder:
             if isinstance(n, ex.Name):
                 name = n.name
                 if name in locals_ and element is not None:
+                    read_own.append(True)
                     return self.element_variable(element, name)
                 if name == "t" and "all" in allow:
                     return Var("t")
@@ -242,7 +254,10 @@ class _Builder:
                 return resolved
             return None
 
-        return ex.substitute(node, replace)
+        out = ex.substitute(node, replace)
+        if not read_own and len(self.problems) == problems:
+            self.resolved[memo] = (node, out)
+        return out
 
     def element_variable(self, el: GraphElement, name: str) -> Node:
         """A one-port's own variable named in its law: its effort, its flow (signed positive
@@ -479,6 +494,47 @@ def _aliases(assignments: dict[str, Node]) -> dict[str, str]:
 
 def _order(assignments: dict[str, Node], deps: dict[str, set[str]]) -> list[str | Loop]:
     """Assignments in dependency order; strongly connected blocks become Loops."""
+    acyclic = _acyclic(list(assignments), deps)
+    if acyclic is not None:
+        return list(acyclic)
+    return _order_blocks(assignments, deps)
+
+
+def _acyclic(keys: list[str], deps: dict[str, set[str]]) -> list[str] | None:
+    """``_order_blocks``'s order where no assignment reads itself, through others or directly
+    (every block is one assignment), found without the blocks: each assignment is its own block,
+    taken in the same turn (a 10,000-bond chain's 14,000 assignments, a third of the cost of
+    ordering them). None where there is a loop."""
+    index = {k: i for i, k in enumerate(keys)}
+    n = len(keys)
+    indeg = [0] * n
+    succ: list[list[int]] = [[] for _ in range(n)]
+    for i, k in enumerate(keys):
+        ds = deps[k]
+        if k in ds:
+            return None
+        for d in ds:
+            j = index.get(d)
+            if j is not None:
+                succ[j].append(i)
+                indeg[i] += 1
+    ready = [i for i in range(n - 1, -1, -1) if indeg[i] == 0]
+    out: list[str] = []
+    while ready:
+        checkpoint()
+        i = ready.pop()
+        out.append(keys[i])
+        after = succ[i]
+        for nxt in sorted(after, reverse=True) if len(after) > 1 else after:
+            indeg[nxt] -= 1
+            if indeg[nxt] == 0:
+                ready.append(nxt)
+    return out if len(out) == n else None
+
+
+def _order_blocks(assignments: dict[str, Node], deps: dict[str, set[str]]) -> list[str | Loop]:
+    """``_order`` by the strongly connected blocks of the assignments: a block of several
+    members, or of one that reads itself, is a Loop."""
     keys = list(assignments)
     index = {k: i for i, k in enumerate(keys)}
     rows, cols = [], []
@@ -616,11 +672,11 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     alias = _aliases(b.assignments)
     _check_alias_cycles(b, alias)
     assignments = {}
+    reads: dict[str, set[str]] = {}
     for key, tree in b.assignments.items():
         if key in alias:
             continue
-        assignments[key] = ex.renamed(tree, alias)
-    reads = {k: ex.variables(t) for k, t in assignments.items()}
+        assignments[key], reads[key] = ex.renamed_reading(tree, alias)
     deps = {k: {v for v in vs if v in assignments} for k, vs in reads.items()}
     order = _order(assignments, deps)
     read = {v for vs in reads.values() for v in vs if v.startswith(DATA)} if g.doc.datasets else set()

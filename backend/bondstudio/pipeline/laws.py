@@ -240,10 +240,19 @@ def _sign(a: Attachment) -> Node:
     return num(1.0 if a.inward else -1.0)
 
 
+def _signed(inward: bool, value: Node) -> Node:
+    """``mul(_sign(a), value)`` for an attachment ``a`` that is ``inward`` or not: a variable is
+    itself or its negation without the product's checks (the 18,000 signs of a 10,000-bond
+    chain's laws)."""
+    if type(value) is Var:
+        return value if inward else ex.Op("neg", (value,))  # (what mul by 1 or -1 builds: neg(value))
+    return mul(num(1.0 if inward else -1.0), value)
+
+
 def own(el: GraphElement, var: Variable) -> Node:
     """A one-port's own effort or flow (the flow signed positive into it)."""
     a = el.bond
-    return _E(a.bond) if var == "e" else mul(_sign(a), _F(a.bond))
+    return _E(a.bond) if var == "e" else _signed(a.inward, _F(a.bond))
 
 
 def _set_own(b: Equations, el: GraphElement, var: Variable, value: Node) -> None:
@@ -251,7 +260,7 @@ def _set_own(b: Equations, el: GraphElement, var: Variable, value: Node) -> None
     if var == "e":
         b.assign("e:" + a.bond, value, el.id)
     else:
-        b.assign("f:" + a.bond, mul(_sign(a), value), el.id)
+        b.assign("f:" + a.bond, _signed(a.inward, value), el.id)
 
 
 def _other(var: Variable) -> Variable:
@@ -372,24 +381,21 @@ def _resistor(b: Equations, el: GraphElement) -> None:
     """R: given flow it returns effort (resistance causality), given effort it returns flow."""
     bond = el.bond.bond
     s = _sign(el.bond)
+    flow = _signed(el.bond.inward, _F(bond))  # (mul(s, _F(bond)))
     i = el.index
     if b.causal.resistors.get(el.id) == "resistance":  # given flow, returns effort
         if "flow_law" in el.laws:
-            tree = invert(
-                b, el, b.law(el, "flow_law"), "e", _E(bond), mul(s, _F(bond)), f"elements[{i}].parameters.flow_law"
-            )
+            tree = invert(b, el, b.law(el, "flow_law"), "e", _E(bond), flow, f"elements[{i}].parameters.flow_law")
             if tree is not None:
                 b.assign("e:" + bond, tree, el.id)
             return
         if "effort_law" in el.laws:
             b.assign("e:" + bond, b.law(el, "effort_law"), el.id)
         else:
-            b.assign("e:" + bond, mul(b.law(el, "resistance"), mul(s, _F(bond))), el.id)
+            b.assign("e:" + bond, mul(b.law(el, "resistance"), flow), el.id)
     else:  # given effort, returns flow
         if "effort_law" in el.laws:
-            tree = invert(
-                b, el, b.law(el, "effort_law"), "f", mul(s, _F(bond)), _E(bond), f"elements[{i}].parameters.effort_law"
-            )
+            tree = invert(b, el, b.law(el, "effort_law"), "f", flow, _E(bond), f"elements[{i}].parameters.effort_law")
             if tree is not None:
                 b.assign("f:" + bond, mul(s, tree), el.id)
             return
@@ -503,8 +509,8 @@ def _junction_equations(common: Variable) -> Build:
         for a in atts:
             if a is not strong:
                 b.assign(f"{common}:" + a.bond, shared(strong.bond), el.id)
-        sk = 1.0 if strong.inward else -1.0
-        terms = [mul(num(-sk * (1.0 if a.inward else -1.0)), summed(a.bond)) for a in atts if a is not strong]
+        # each the product of -1, the strong bond's sign and its own (mul(num(...), summed(a.bond)))
+        terms = [_signed(a.inward != strong.inward, summed(a.bond)) for a in atts if a is not strong]
         b.assign(f"{_other(common)}:" + strong.bond, add(*terms), el.id)
 
     return equations
