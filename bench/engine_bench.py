@@ -292,6 +292,44 @@ def finger(repeat: int = 3) -> None:
                     f"{s['njev']:4d} Jacobians)"
                 )
             print("  ".join(line) + f"   ratio {best['before'] / best['after']:5.2f}")
+    finger_radau(doc)
+
+
+def finger_radau(doc, repeat: int = 5) -> None:
+    """Radau on the finger (analytic Jacobian, 2 s, default max_step): scipy's class as it is (the
+    issue's 162 ms), with its LU factors and solves straight into LAPACK, and with the lean step
+    (``solving/radau.py``), each on the Python right-hand side and on the native one; CPU time,
+    best of ``repeat`` interleaved. Target (issue #17): the lean step at least 2x scipy's class."""
+    from bondstudio.solving import radau
+
+    a = analyze(doc)
+    saved = (radau.DIRECT, radau.LEAN, native.ENABLED, native.BACKGROUND)
+    native.ENABLED, native.BACKGROUND = True, False
+    code = native.wait(a.compiled)  # (compiled or loaded now: nothing compiles while measuring)
+    kinds = {"scipy": (False, False), "direct": (True, False), "lean": (True, True)}
+    best: dict[tuple[str, str], float] = {}
+    stats: dict[tuple[str, str], dict] = {}
+    try:
+        for _ in range(repeat):
+            for rhs in ("python", "native") if code is not None else ("python",):
+                native.ENABLED = rhs == "native"
+                for kind, (radau.DIRECT, radau.LEAN) in kinds.items():
+                    t0 = time.process_time()
+                    r = bs.simulate(doc, method="Radau", analysis=a)
+                    best[rhs, kind] = min(best.get((rhs, kind), math.inf), time.process_time() - t0)
+                    stats[rhs, kind] = r.stats
+                    assert r.stats["rhs"] == rhs, r.stats["rhs"]
+    finally:
+        radau.DIRECT, radau.LEAN, native.ENABLED, native.BACKGROUND = saved
+    print(f"   Radau, CPU, best of {repeat} interleaved (load {os.getloadavg()[0]:.1f}), the same counts in each:")
+    for rhs, kind in best:
+        s = stats[rhs, kind]
+        print(
+            f"   {rhs:6s} RHS, {kind:6s} {best[rhs, kind] * 1e3:7.1f} ms  {s['nfev']} calls, {s['njev']} Jacobians, "
+            f"{s['nlu']} LU   scipy's class / this: {best['python', 'scipy'] / best[rhs, kind]:4.2f}x"
+        )
+    if ("native", "lean") in best:
+        print(f"   native RHS: scipy's class / the lean step {best['native', 'scipy'] / best['native', 'lean']:4.2f}x")
 
 
 def with_and_without_jacobian(doc, method: str, repeat: int, **settings) -> tuple[dict, dict]:
