@@ -20,6 +20,7 @@ import bondstudio as bs
 from bondstudio.core import budget
 from bondstudio.pipeline import native
 from bondstudio.pipeline.analysis import clear_cache
+from bondstudio.pipeline.compiler import TimeBudgetExceeded
 from bondstudio.solving import events, radau
 from tests.engine.engine_helpers import MODELS, paper
 from tests.engine.test_events import ball
@@ -100,6 +101,36 @@ def test_a_model_that_turns_nan_fails_where_scipys_radau_does():
     plain = steps(scipy.integrate.Radau, fun, [1.0, 0.0], 1.0)
     assert fast[-1][5] == "failed" and "step size" in fast[-1][6]
     assert_same_steps(fast, plain)
+
+
+def test_a_native_function_is_called_without_its_wrapper_and_its_deadline_checked():
+    """``fun.native``: its function called with its arguments, not ``fun``; past its deadline a
+    step raises ``TimeBudgetExceeded`` (checked once per Newton iteration and step)."""
+    calls = np.zeros(1, dtype=np.int64)
+    p, m = np.array([3.0]), np.zeros(1)
+    passed = [False]
+
+    def rates(t, x, p, m, c):
+        c[0] += 1
+        return (-p[0] * x[0] + np.sin(t), x[0])
+
+    def fun(t, x):  # (what the loop is given; the solver's first call goes through it)
+        fun.wrapped += 1
+        return rates(t, x, p, m, calls)
+
+    fun.wrapped = 0
+    fun.native = (rates, (p, m, calls), lambda: passed[0])
+    solver = radau.Radau(fun, 0.0, np.array([1.0, 0.0]), 10.0)
+    first, nfev = fun.wrapped, solver.nfev  # (the start's calls, through scipy's wrappers and fun)
+    for _ in range(5):
+        solver.step()
+    assert fun.wrapped == first == calls[0] - (solver.nfev - nfev)  # (the steps' calls direct, counted)
+    assert solver.nfev - nfev >= 20
+    plain = steps(scipy.integrate.Radau, lambda t, x: rates(t, x, p, m, np.zeros(1, dtype=np.int64)), [1.0, 0.0], 10)
+    assert solver.t == plain[4][0] and np.array_equal(solver.y, plain[4][1])
+    passed[0] = True
+    with pytest.raises(TimeBudgetExceeded):
+        solver.step()
 
 
 def test_the_matrices_are_scipys_to_the_bit():
