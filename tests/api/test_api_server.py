@@ -68,6 +68,34 @@ def test_bondstudio_serve_starts_the_whole_app(tmp_path):
     assert f"http://127.0.0.1:{port}" in out  # the address is printed
 
 
+def test_the_apps_own_log_lines_are_written_at_info(tmp_path):
+    """``BONDSTUDIO_LOG_LEVEL=info`` writes the app's own loggers (``bondstudio.*``: sign-ins,
+    workers, the 3D view) beside uvicorn's, each naming its logger; before, none of them came out
+    (no handler: Python's last resort writes warnings only)."""
+    port = free_port()
+    exe = Path(sys.executable).with_name("bondstudio")
+    proc = subprocess.Popen(
+        [str(exe), "serve", "--port", str(port), "--data", str(tmp_path / "data")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        env={"PATH": "/usr/bin:/bin", "BONDSTUDIO_LOG_LEVEL": "info", "BONDSTUDIO_FRONTEND": str(tmp_path / "none")},
+    )
+    try:
+        url = f"http://127.0.0.1:{port}"
+        for _ in range(600):
+            try:
+                if httpx.get(url + "/api/health", timeout=1).status_code == 200:
+                    break
+            except httpx.HTTPError:
+                time.sleep(0.05)
+        assert httpx.get(url + "/api/health").json()["ok"]
+    finally:
+        proc.terminate()
+        out, _ = proc.communicate(timeout=10)
+    assert "bondstudio.viewer: 3D viewer (viser) on 127.0.0.1:" in out, out
+
+
 def test_runaway_simulation_is_stopped_while_others_are_served(tmp_path):
     runaway = {
         "model": fixture_model(),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import copy
 import os
 import shutil
 import signal
@@ -45,7 +46,8 @@ def serve(
     options: dict = {
         "host": host,
         "port": port,
-        "log_level": os.environ.get("BONDSTUDIO_LOG_LEVEL", "info"),
+        "log_level": log_level(),
+        "log_config": log_config(),
         "ws_per_message_deflate": settings.ws_compression,
         "timeout_graceful_shutdown": 5,
     }
@@ -200,9 +202,36 @@ def serve_viewer(socket_path: str) -> None:
     uvicorn.run(
         create_app(settings, viewer_process=True),
         uds=socket_path,
-        log_level=os.environ.get("BONDSTUDIO_LOG_LEVEL", "info"),
+        log_level=log_level(),
+        log_config=log_config(),
         timeout_graceful_shutdown=5,
     )
+
+
+def log_level() -> str:
+    """The level of the server's log (``BONDSTUDIO_LOG_LEVEL``: debug, info, warning, error)."""
+    return os.environ.get("BONDSTUDIO_LOG_LEVEL", "info").strip().lower() or "info"
+
+
+def log_config() -> dict:
+    """uvicorn's logging set-up with the app's own loggers (``bondstudio.*``: sign-ins, workers,
+    studies, the 3D view) written beside uvicorn's, each line naming its logger. Without it only
+    their warnings reached stderr (Python's last-resort handler): an "info" sign-in line was lost.
+    Every worker applies it as it starts (uvicorn hands it to each)."""
+    from uvicorn.config import LOGGING_CONFIG
+
+    config = copy.deepcopy(LOGGING_CONFIG)
+    config["formatters"]["bondstudio"] = {
+        "()": "uvicorn.logging.DefaultFormatter",
+        "fmt": "%(levelprefix)s %(name)s: %(message)s",
+    }
+    config["handlers"]["bondstudio"] = {
+        "formatter": "bondstudio",
+        "class": "logging.StreamHandler",
+        "stream": "ext://sys.stderr",
+    }
+    config["loggers"]["bondstudio"] = {"handlers": ["bondstudio"], "level": log_level().upper(), "propagate": False}
+    return config
 
 
 def worker_app():
