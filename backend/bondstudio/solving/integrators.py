@@ -72,7 +72,7 @@ INTEGRATORS: dict[str, Integrator] = {
         Integrator(
             "Radau",
             "implicit Runge-Kutta of order 5, for stiff models",
-            radau.Radau,  # (scipy's, its dense LU factors and solves straight into LAPACK: solving/radau.py)
+            radau.Radau,  # (scipy's, its dense steps leaner and straight into LAPACK: solving/radau.py)
             stiff=True,
             jacobian=True,
             sparsity=True,
