@@ -82,6 +82,8 @@ def with_plain_paths(m: pytest.MonkeyPatch) -> None:
         return resolve(self, *args, **kwargs)
 
     m.setattr(equations._Builder, "resolve", resolve_afresh)
+    # (each junction's common variable found again by ``reference``, not kept from its laws)
+    m.setattr(equations._Builder, "strong_bonds", property(lambda self: {}, lambda self, value: None), raising=False)
     m.setattr(ElementType, "parameter", plain_parameter)
     m.setattr(ElementType, "given_by_default", property(plain_given_by_default))
     for name, category in (("is_junction", "junction"), ("is_two_port", "two-port"), ("is_module", "module")):

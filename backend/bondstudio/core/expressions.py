@@ -478,9 +478,26 @@ def _renamed_reading(node: Node, names: Mapping[str, str], reads: set[str]) -> N
         return Var(new)
     if kind is Op:
         old_args: tuple[Node, ...] = node.args  # pyright: ignore[reportAttributeAccessIssue]  (an Op by its type)
-        args = tuple([_renamed_reading(a, names, reads) for a in old_args])
-        if args == old_args:
+        new_args: list[Node] = []
+        changed = False  # (an argument not the one it was: renamed, so unequal to it too)
+        for a in old_args:
+            if type(a) is Var:  # (most arguments: read here rather than in a call of their own)
+                key = a.key  # pyright: ignore[reportAttributeAccessIssue]
+                new = names.get(key)
+                if new is None:
+                    reads.add(key)
+                else:
+                    reads.add(new)
+                    a = Var(new)
+                    changed = True
+            else:
+                b = _renamed_reading(a, names, reads)
+                if b is not a:
+                    a, changed = b, True
+            new_args.append(a)
+        if not changed:
             return node
+        args = tuple(new_args)
         out = make(node.op, *args)  # pyright: ignore[reportAttributeAccessIssue]
         if type(out) is not Op or out.args != args:  # pyright: ignore[reportAttributeAccessIssue]
             raise _Folded

@@ -139,6 +139,11 @@ class EquationSystem:
         return _latex(self)
 
 
+#: What a law may read: everything, or only parameters (see ``_Builder.resolve``).
+_ALL = frozenset({"all"})
+_PARAMETERS = frozenset({"par"})
+
+
 def _E(bond: str) -> Var:
     return Var("e:" + bond)
 
@@ -165,6 +170,7 @@ class _Builder:
         #: read none of its element's own variables and raised no problem, with the parsed tree
         #: itself (so that its id cannot be another's).
         self.resolved: dict[tuple[int, frozenset[str], tuple[str, ...]], tuple[Node, Node]] = {}
+        self.strong_bonds: dict[str, str] = {}  # junction -> its strong bond (laws.Equations)
 
     def assign(self, key: str, tree: Node, origin: str) -> None:
         if key in self.assignments:
@@ -298,14 +304,14 @@ class _Builder:
         return Var("x:" + el.id)
 
     def law(self, el: GraphElement, name: str) -> Node:
-        i = el.index
         spec = el.spec.parameter(name)
-        allow = (
-            frozenset({"all"})
-            if (el.spec.modulated or (spec is not None and spec.kind == "law"))
-            else frozenset({"par"})
-        )
-        return self.resolve(el.laws[name], f"elements[{i}].parameters.{name}", el, allow)
+        allow = _ALL if (el.spec.modulated or (spec is not None and spec.kind == "law")) else _PARAMETERS
+        node = el.laws[name]
+        # (``resolve``'s memo, looked up before its field's name is written)
+        hit = self.resolved.get((id(node), allow, spec.variables if spec is not None else ()))
+        if hit is not None and hit[0] is node:
+            return hit[1]
+        return self.resolve(node, f"elements[{el.index}].parameters.{name}", el, allow)
 
     # -- elements ----------------------------------------------------------------------------
     def build(self) -> None:
@@ -700,9 +706,14 @@ def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
     for el in g.elements.values():
         common = ELEMENT_LAWS[el.spec.type].common
         if common is not None and len(el.attachments) >= 3:  # a junction
-            ref = b.reference(el.id, common)
-            assert isinstance(ref, Var)  # (a junction's common variable is always defined)
-            key = alias.get(ref.key, ref.key)
+            strong = b.strong_bonds.get(el.id)  # (what ``reference`` finds, found by its laws)
+            if strong is not None:
+                common_key = f"{common}:{strong}"
+            else:
+                ref = b.reference(el.id, common)
+                assert isinstance(ref, Var)  # (a junction's common variable is always defined)
+                common_key = ref.key
+            key = alias.get(common_key, common_key)
             if key in assignments:
                 display_junctions[key] = el.id
                 display[key] = ex.latex_name(el.doc.label) if el.doc.label else (ex.latex_subscripted(common, el.id))

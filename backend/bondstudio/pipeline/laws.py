@@ -79,6 +79,8 @@ class Equations(Protocol):
     problems: list[Diagnostic]
     #: The graph (a Stop checks the element it is bonded to).
     g: Graph
+    #: Each junction's strong bond (the one bringing its common variable), as its laws found it.
+    strong_bonds: dict[str, str]
 
     @property
     def causal(self) -> Causal: ...
@@ -503,12 +505,17 @@ def _junction_equations(common: Variable) -> Build:
     other variable of the strong bond balances theirs (the sum of powers is zero)."""
     shared, summed = (_E, _F) if common == "e" else (_F, _E)
 
+    brings_effort, prefix = common == "e", f"{common}:"
+
     def equations(b: Equations, el: GraphElement) -> None:
         atts = el.attachments
-        strong = next(a for a in atts if b.causal.receives_effort(el.id, a) == (common == "e"))
+        receives_effort = b.causal.receives_effort
+        strong = next(a for a in atts if receives_effort(el.id, a) == brings_effort)
+        b.strong_bonds[el.id] = strong.bond
+        value = shared(strong.bond)  # (one tree for every bond that shares it)
         for a in atts:
             if a is not strong:
-                b.assign(f"{common}:" + a.bond, shared(strong.bond), el.id)
+                b.assign(prefix + a.bond, value, el.id)
         # each the product of -1, the strong bond's sign and its own (mul(num(...), summed(a.bond)))
         terms = [_signed(a.inward != strong.inward, summed(a.bond)) for a in atts if a is not strong]
         b.assign(f"{_other(common)}:" + strong.bond, add(*terms), el.id)
