@@ -8,7 +8,8 @@ so compare the ratios, not the absolute figures).
    (targets: 80 states under 50 ms; 10,000 bonds under 0.5 s), and the cache's bytes after ten.
 3. Re-simulation after a parameter change (cached analysis, no re-derivation), and the slider
    path with LSODA called directly (``bondstudio.solving.lsoda``: the native right-hand side of
-   ``pipeline/native.py``, the Python code one step per call and in whole output intervals) and
+   ``pipeline/native.py`` with its step test and output notes, and with the loop's Python step
+   test, the Python code one step per call and in whole output intervals) and
    with scipy's LSODA class, each against the hand-written ``solve_ivp`` RHS (target: the native
    row at most 0.6x; the script exits 1 when it is missed), after the native code's compile cost.
 4. The two-link finger of Figs. 6-7 (vector bond graphs, stiff compliant joints), 2 s: analysis,
@@ -216,10 +217,10 @@ def slider_path(doc, repeat: int) -> bool:
         f"loaded from the disk cache {warm.seconds * 1e3:.0f} ms"
     )
     ks = iter(np.linspace(5e4, 2e5, repeat * 5))
-    modes = ("native", "steps", "intervals", "plain")
+    modes = ("native", "native-quiet", "steps", "intervals", "plain")
     times: dict[str, list[float]] = {"hand": [], **{m: [] for m in modes}}
     integration: dict[str, list[float]] = {m: [] for m in modes}
-    saved = (lsoda.DIRECT, lsoda.INTERVALS, native.ENABLED)
+    saved = (lsoda.DIRECT, lsoda.INTERVALS, lsoda.NATIVE_NOTING, native.ENABLED)
     integrate, spent = simulating.integrate, [0.0]
 
     def timed(*args, **kwargs):  # (the stepping loop's own CPU time)
@@ -237,20 +238,22 @@ def slider_path(doc, repeat: int) -> bool:
             times["hand"].append(time.process_time() - t0)
             for mode in modes:
                 lsoda.DIRECT, lsoda.INTERVALS = mode != "plain", mode == "intervals"
-                native.ENABLED, spent[0] = mode == "native", 0.0
+                lsoda.NATIVE_NOTING = mode == "native"  # (native-quiet: the loop's Python quiet)
+                native.ENABLED, spent[0] = mode.startswith("native"), 0.0
                 t0 = time.process_time()
                 r = bs.simulate(doc, parameters={"Ks1": float(next(ks))})
                 times[mode].append(time.process_time() - t0)
                 integration[mode].append(spent[0])
-                assert r.stats["rhs"] == ("native" if mode == "native" else "python"), r.stats["rhs"]
+                assert r.stats["rhs"] == ("native" if mode.startswith("native") else "python"), r.stats["rhs"]
     finally:
-        (lsoda.DIRECT, lsoda.INTERVALS, native.ENABLED), simulating.integrate = saved, integrate
+        (lsoda.DIRECT, lsoda.INTERVALS, lsoda.NATIVE_NOTING, native.ENABLED), simulating.integrate = saved, integrate
     h = statistics.median(times["hand"])
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"   slider path, CPU time, median of {repeat} interleaved (load average {load}):")
     print(f"   hand-written RHS, solve_ivp        {h * 1e3:7.2f} ms")
     for mode, label in (
         ("native", "LSODA, native RHS"),
+        ("native-quiet", "native, Python step test"),
         ("steps", "LSODA, Python RHS"),
         ("intervals", "LSODA, Python, intervals"),
         ("plain", "scipy's LSODA class"),

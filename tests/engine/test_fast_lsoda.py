@@ -186,7 +186,7 @@ def test_the_outputs_filled_after_the_run_are_the_dense_outputs_values():
 
     t_eval = np.linspace(0.0, 10.0, 1001)
     solver = lsoda.DirectLSODA(fun, 0.0, np.array([1.0, 0.0]), 10.0, rtol=1e-10, atol=1e-12)
-    later, y, expected, reached, orders = lsoda.Outputs(), np.zeros((2, 1001)), np.zeros((2, 1001)), 0, set()
+    later, y, expected, reached, orders = lsoda.Outputs(2, 1001), np.zeros((2, 1001)), np.zeros((2, 1001)), 0, set()
     while solver.status == "running":
         solver.step()
         stop = int(np.searchsorted(t_eval, solver.t, side="right"))

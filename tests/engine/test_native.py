@@ -10,16 +10,18 @@ from __future__ import annotations
 import json
 import math
 import sys
+import threading
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import bondstudio as bs
+from bondstudio.core import budget
 from bondstudio.core import expressions as ex
 from bondstudio.pipeline import compiler, native
 from bondstudio.pipeline.analysis import analyze, clear_cache
-from bondstudio.solving import lsoda
+from bondstudio.solving import events, lsoda
 from bondstudio.solving import simulate as simulating
 from tests.engine.engine_helpers import bond, el, model, paper
 from tests.engine.test_events import ball, rc_step, rubbing_mass
@@ -260,6 +262,84 @@ def test_the_native_rhs_checks_the_array_it_is_given():
     assert rhs(0.2, [0.1, 0.3, 0.5, 0.7, 0.9, 1.1]) == rhs(0.2, np.array([0.1, 0.3, 0.5, 0.7, 0.9, 1.1]))
     with pytest.raises(ValueError, match="6 values"):
         rhs(0.2, np.zeros(5))
+
+
+def run_noted_and_not(doc, monkeypatch, **options) -> tuple[bs.Result, bs.Result]:
+    """The native code's runs with the loop's Python ``quiet`` and with the native step test
+    and output notes (``DirectLSODA.steps_noting``), and a check that each took its path."""
+    assert compilable(doc)
+    monkeypatch.setattr(lsoda, "INTERVALS", False)
+    noted = [0]
+    steps_noting = lsoda.DirectLSODA.steps_noting
+
+    def counted(self, *args):
+        noted[0] += 1
+        return steps_noting(self, *args)
+
+    monkeypatch.setattr(lsoda.DirectLSODA, "steps_noting", counted)
+    out = []
+    for on in (False, True):
+        monkeypatch.setattr(lsoda, "NATIVE_NOTING", on)
+        before = noted[0]
+        out.append(bs.simulate(doc, method="LSODA", **options))
+        assert (noted[0] > before) == on
+        assert out[-1].stats["rhs"] == "native"
+    return out[0], out[1]
+
+
+def assert_identical(a: bs.Result, b: bs.Result) -> None:
+    """Every series equal to the last digit, the same events and counts."""
+    np.testing.assert_array_equal(b.t, a.t)
+    assert b.series.keys() == a.series.keys()
+    for key, series in a.series.items():
+        np.testing.assert_array_equal(b.series[key], series, err_msg=key)
+    assert b.stats["events"] == a.stats["events"]
+    for key in ("nfev", "nfev_scipy", "njev", "nlu", "event_count", "partial", "stopped_at"):
+        assert b.stats[key] == a.stats[key], key
+
+
+@pytest.mark.parametrize("points", [2, 41, 401, 3001])
+def test_the_native_step_test_and_output_notes_give_the_python_loops_digits(points, monkeypatch):
+    """The string tube (held relations, five switches) with each step tested and its output times
+    noted by the native code (its store of histories grown from 64 rows as 3,001 output times pass)
+    against the loop's Python ``quiet``: the very same steps and outputs, to the last digit."""
+    python, noted = run_noted_and_not(paper("string_tube_unlike"), monkeypatch, points=points)
+    assert noted.stats["event_count"] >= 5
+    assert_identical(python, noted)
+
+
+def test_the_native_output_notes_of_a_system_without_relations(monkeypatch):
+    """A chain of cells (no held relation: the native test only notes the output times)."""
+    python, noted = run_noted_and_not(bs.parse_document(chain_document(6)), monkeypatch, t_end=2.0)
+    assert noted.stats["event_count"] == 0
+    assert_identical(python, noted)
+
+
+def test_a_run_stopped_mid_way_gives_the_same_partial_result_with_the_native_notes(monkeypatch):
+    """The work stopped at the string tube's first switch after t = 0.5 (where it stops does
+    not depend on the machine): the same partial result, the output times noted up to there."""
+    flip = events._flip  # noqa: SLF001
+    cancel = threading.Event()
+
+    def flip_then_stop(held, k, t, out, recent, t_end):
+        chatters = flip(held, k, t, out, recent, t_end)
+        if t > 0.5:
+            cancel.set()
+        return chatters
+
+    monkeypatch.setattr(events, "_flip", flip_then_stop)
+    doc = paper("string_tube_unlike")
+    results = []
+    for on in (False, True):
+        cancel.clear()
+        monkeypatch.setattr(lsoda, "NATIVE_NOTING", on)
+        with budget.working_within(budget.Deadline(cancel=cancel)):
+            results.append(bs.simulate(doc))
+    python, noted = results
+    assert python.stats["rhs"] == noted.stats["rhs"] == "native"
+    assert python.stats["partial"] is True and 0.5 < python.stats["stopped_at"] < 1.5
+    assert 1 < len(python.t) < 401
+    assert_identical(python, noted)
 
 
 def test_a_time_budget_stops_the_native_code():

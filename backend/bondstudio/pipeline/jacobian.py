@@ -24,6 +24,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -52,6 +53,14 @@ class JacobianCode:
     @property
     def nnz(self) -> int:
         return len(self.rows)
+
+    @cached_property
+    def structure(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Where the values go: the csc matrix's column pointers and row indices, and the flat
+        positions in a dense n x n array (made once per topology, not at every run)."""
+        indptr = np.zeros(self.n + 1, dtype=np.int32)
+        np.add.at(indptr, self.cols + 1, 1)
+        return np.cumsum(indptr).astype(np.int32), self.rows.astype(np.int32), self.rows * self.n + self.cols
 
 
 class Jacobian:
@@ -83,11 +92,7 @@ class Jacobian:
         code = self.code = self._code()
         if code is None:
             return
-        indptr = np.zeros(self.n + 1, dtype=np.int32)
-        np.add.at(indptr, code.cols + 1, 1)
-        self._indptr = np.cumsum(indptr).astype(np.int32)
-        self._indices = code.rows.astype(np.int32)
-        self._flat = code.rows * self.n + code.cols
+        self._indptr, self._indices, self._flat = code.structure
         self._evaluate = self._bind(code)
 
     def __call__(self, t: float, x: np.ndarray) -> Any:

@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib.util
+import math
 import os
 import re
 import sys
@@ -250,6 +251,35 @@ def _fn_clip(x, lo, hi):
 @njit(cache=_CACHE)
 def _fn_where(c, a, b):
     return a if c else b
+
+
+@njit(cache=_CACHE)
+def _note(t, rwork, iwork, times, store, book):
+    # a quiet step's output bookkeeping (bondstudio.solving.lsoda.Outputs): book holds the output
+    # times reached, the rows of store used and the time reached; a step that passed output times
+    # keeps its Nordsieck history (rwork's head) in the next row of store, with its time, the span
+    # of output times and the orders used and to be used (iwork[13], iwork[14])
+    book[2] = t
+    reached = int(book[0])
+    m = times.shape[0]
+    if reached >= m or times[reached] > t:
+        return 1
+    row = int(book[1])
+    if row >= store.shape[0]:
+        return 2
+    stop = reached + 1  # (bisect_right: the times before reached are passed already)
+    while stop < m and times[stop] <= t:
+        stop += 1
+    store[row, 0] = t
+    store[row, 1] = reached
+    store[row, 2] = stop
+    store[row, 3] = iwork[13]
+    store[row, 4] = iwork[14]
+    for i in range(store.shape[1] - 5):
+        store[row, 5 + i] = rwork[i]
+    book[0] = stop
+    book[1] = row + 1
+    return 1
 """
 
 #: The function names the helpers define (every ``_fn_`` name the printer may emit must be one).
@@ -282,6 +312,9 @@ class Native:
     rates: Callable[..., tuple[float, ...]]
     surfaces: Callable[..., tuple[float, ...]] | None
     flipped: Callable[..., bool] | None
+    #: ``quiet(t, x, p, m, rwork, iwork, times, store, book)``: the flip test and the output
+    #: bookkeeping of a step, in one call (``bondstudio.solving.lsoda.DirectLSODA.steps_noting``)
+    quiet: Callable[..., int]
     n_states: int
     n_relations: int
     #: Seconds spent printing, compiling (or loading from the disk cache) and first calling it.
@@ -325,7 +358,11 @@ class Native:
         rhs.form = "native"  # pyright: ignore[reportFunctionMemberAccess] (what a result's stats say ran)
         #: what LSODA stepped directly calls instead of ``rhs``: (function, its extra arguments,
         #: the deadline check it makes after every step in place of the one in ``rhs``)
-        rhs.native = (rates, (p, m, calls), lambda: clock() > deadline)  # pyright: ignore[reportFunctionMemberAccess]
+        # (no deadline, no cancel flag: nothing to check after each step)
+        over = None if isinstance(deadline, float) and deadline == math.inf else lambda: clock() > deadline
+        rhs.native = (rates, (p, m, calls), over)  # pyright: ignore[reportFunctionMemberAccess]
+        #: the stepping loop's test of a step and its output bookkeeping, as ``(function, p, m)``
+        rhs.quiet = (self.quiet, p, m)  # pyright: ignore[reportFunctionMemberAccess]
         if self.surfaces is None or self.flipped is None or modes is None:
             return rhs, None
         surface_code = self.surfaces
@@ -364,16 +401,26 @@ def module_text(
     surfaces: list[str] | None = None,
     flipped: list[str] | None = None,
 ) -> str:
-    """The module of a system's native code: the helpers, ``rates`` and (for a system with held
-    relations) ``surfaces`` and ``flipped`` (whether any held relation's truth is not its mode,
-    ``Held.any_flipped``); each given as the lines of its body (reading ``_x``, ``_p``, ``_m``, printed by the compiler
+    """The module of a system's native code: the helpers, ``rates``, (for a system with held
+    relations) ``surfaces``, and ``quiet``, the test of a step with its output bookkeeping, which
+    holds ``flipped`` (whether any held relation's truth is not its mode, ``Held.any_flipped``);
+    each given as the lines of its body (reading ``_x``, ``_p``, ``_m``, printed by the compiler
     from the checked trees) ending in its return. Raises NotCompilable for a function the helpers
     do not have."""
     lines = [_HELPERS.replace("_CACHE", "CACHE"), "", "@njit(cache=CACHE)", "def rates(t, _x, _p, _m, _c):"]
     lines += ["    _c[0] += 1", *rates]
+    quiet = ["    return _note(t, rwork, iwork, times, store, book)"]
     if surfaces is not None and flipped is not None:
         lines += ["", "", "@njit(cache=CACHE)", "def surfaces(t, _x, _p, _m):", *surfaces]
-        lines += ["", "", "@njit(cache=CACHE)", "def flipped(t, _x, _p, _m):", *flipped]
+        # (the flip test printed once, in quiet: a function calling another compiles the other's
+        # code again inside it, which doubled the compile; ``flipped`` is quiet with nothing to note)
+        *body, last = flipped
+        if not last.startswith("    return "):
+            raise NotCompilable("the flip test does not end in its return")
+        quiet = [*body, f"    if {last.removeprefix('    return ')}:", "        return 0", *quiet]
+    # a step the stepping loop has nothing to do at but note (bondstudio.solving.lsoda.steps_noting):
+    # 1 when no held relation flipped (its output times noted), 0 when one did, 2 when the store is full
+    lines += ["", "", "@njit(cache=CACHE)", "def quiet(t, _x, _p, _m, rwork, iwork, times, store, book):", *quiet]
     text = "\n".join(lines) + "\n"
     for name in set(re.findall(r"\b_fn_(\w+)\(", text)):
         if name not in _FUNCTIONS:
@@ -449,18 +496,33 @@ def build(compiled: System) -> Native:
     return Native(*entries, n, k, time.perf_counter() - start, cached, text)
 
 
-def _entries(namespace: dict[str, Any], compiled: System) -> tuple[Any, Any, Any]:
-    """``rates``, ``surfaces`` and ``flipped`` of the module, compiled (or loaded) for the arrays
-    the stepping loop gives them."""
+def _entries(namespace: dict[str, Any], compiled: System) -> tuple[Any, Any, Any, Any]:
+    """``rates``, ``surfaces``, ``flipped`` and ``quiet`` of the module, compiled (or loaded) for
+    the arrays the stepping loop gives them (``quiet``: LSODA's work arrays, float64 and int32,
+    the output times, the store and its book, every one C-contiguous)."""
     n, k = len(compiled.system.states), len(compiled.switching.relations) if compiled.switching else 0
     x = np.zeros(n)
     p = np.zeros(len(compiled.system.parameters))
     m = np.zeros(max(k, 1))
     calls = np.zeros(1, dtype=np.int64)
     rates = _entry(namespace["rates"], (0.0, x, p, m, calls))
+    work = (np.zeros(1), np.zeros(1, dtype=np.int32), np.zeros(1), np.zeros((1, 1)), np.zeros(3))
+    quiet = _entry(namespace["quiet"], (0.0, x, p, m, *work))
     if not k:
-        return rates, None, None
-    return rates, _entry(namespace["surfaces"], (0.0, x, p, m)), _entry(namespace["flipped"], (0.0, x, p, m))
+        return rates, None, None, quiet
+    return rates, _entry(namespace["surfaces"], (0.0, x, p, m)), _flip_test(quiet), quiet
+
+
+def _flip_test(quiet: Callable[..., int]) -> Callable[..., bool]:
+    """``flipped(t, x, p, m)``: whether any held relation's truth is not its mode, by ``quiet``
+    with no output time to note (the loop's Python ``quiet`` calls it: interval mode, or
+    ``NATIVE_NOTING`` off)."""
+    rwork, iwork, times, store = np.zeros(1), np.zeros(1, dtype=np.int32), np.zeros(0), np.zeros((1, 1))
+
+    def flipped(t: float, x: np.ndarray, p: np.ndarray, m: np.ndarray) -> bool:
+        return not quiet(t, x, p, m, rwork, iwork, times, store, np.zeros(3))
+
+    return flipped
 
 
 def _entry(function: Any, args: tuple[Any, ...]) -> Callable[..., Any]:

@@ -222,10 +222,13 @@ def integrate(
         field = slide.field if slide is not None else watched or rhs
         return stops.fun(field) if stops is not None else field
 
-    times, later = t_eval.tolist(), Outputs()
+    times, later = t_eval.tolist(), Outputs(n, m)
     surfaces, any_flipped = (held.surfaces, held.any_flipped) if held is not None else (None, None)
     # the native code's test of every relation at once (``bondstudio.pipeline.native``)
     flipped, (p_args, m_args) = getattr(surfaces, "flipped", (None, (None, None)))
+    # and its test of a step with the output bookkeeping, in one call: (function, p, m)
+    noting = getattr(rhs, "quiet", None) if lsoda.NATIVE_NOTING and (held is None or flipped is not None) else None
+    noted_times = np.ascontiguousarray(t_eval, dtype=float)
 
     def quiet(t: float, x: np.ndarray) -> bool:
         """Whether the loop has nothing to do at a step but note it: no relation flipped (no slide,
@@ -247,6 +250,17 @@ def integrate(
 
     def quiet_until(t: float, x: np.ndarray) -> bool:
         return quiet(t, x) and t < redo_to
+
+    def noted(solver: DirectLSODA) -> str | None:
+        """The steps ``quiet`` would pass, tested and noted by the native code (its book says
+        how far the output times and the time reached go: set from ``out`` and read back)."""
+        assert noting is not None
+        book = later.book
+        book[0], book[2] = out.reached, out.t
+        try:
+            return solver.steps_noting(noting[0], noting[1], noting[2], noted_times, later)
+        finally:
+            out.reached, out.t = int(book[0]), float(book[2])
 
     def intervals(solver: DirectLSODA) -> bool:
         """Interval mode: whole output intervals in one call of the routine each, as long as
@@ -304,7 +318,10 @@ def integrate(
                 message = None
                 if flag is None or solver.t < redo_to or not intervals(solver):
                     # (the steps quiet() passes, then one to look at; up to redo_to in interval mode)
-                    message = solver.steps_while(quiet if flag is None else quiet_until)
+                    if noting is not None and flag is None:
+                        message = noted(solver)
+                    else:
+                        message = solver.steps_while(quiet if flag is None else quiet_until)
             else:
                 message = solver.step()
             if solver.status == "failed":

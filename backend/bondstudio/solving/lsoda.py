@@ -19,6 +19,12 @@ scipy does not have it in the shape used here, and the registry then keeps scipy
 
 A Jacobian ``jac(t, x)`` (a dense n x n array) may be given: LSODA then uses it instead of
 finite differences (``jt`` 1).
+
+With the native right-hand side (``bondstudio.pipeline.native``), :meth:`DirectLSODA.steps_noting`
+has its compiled ``quiet`` test each step (the held relations' flips) and note the output times
+it passed (the step's Nordsieck history kept in a row of :class:`Outputs`' preallocated store), in
+one call of machine code: between two steps only the routine's call and the deadline check are
+Python. The output times are evaluated when the run ends, as before, so the digits are the same.
 """
 
 from __future__ import annotations
@@ -202,6 +208,55 @@ class DirectLSODA(OdeSolver):
             self.y = x.copy()
             self.njev = self.nlu = int(iwork[_NJE])
 
+    def steps_noting(
+        self, quiet: Callable[..., int], p: np.ndarray, m: np.ndarray, times: np.ndarray, outputs: Outputs
+    ) -> str | None:
+        """:meth:`steps_while` with the native code's test of a step (``bondstudio.pipeline.native``:
+        ``quiet(t, x, p, m, rwork, iwork, times, store, book)``, the held relations' flip test and
+        the output bookkeeping of :class:`Outputs` in one call of machine code): the same steps,
+        the loop seeing the same last one, with no Python between them but the routine's call and
+        the deadline check. ``times`` (the output times) and ``outputs``' arrays are C-contiguous
+        float64, as the code was compiled for."""
+        if self.status != "running" or self.t == self.t_bound:
+            return self.step()
+        routine, fun, jac, jt, rtol, atol = _lsoda, self._fun, self._jac, self._jt, self.rtol, self.atol
+        rwork, iwork, doubles, ints, args, over = (
+            self._rwork,
+            self._iwork,
+            self._doubles,
+            self._ints,
+            self._args,
+            self._over,
+        )
+        store, book = outputs.store, outputs.book
+        t_bound, x, t, istate = self.t_bound, self._x, self.t, self._istate
+        t_old = t
+        try:
+            while True:
+                x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
+                    fun, x, t, t_bound, rtol, atol, 5, istate, rwork, iwork, jac, jt, args, 1, (), doubles, ints
+                )
+                if over is not None and over():
+                    raise TimeBudgetExceeded()
+                if istate < 0:
+                    self.status = "failed"
+                    return f"LSODA: {_MESSAGES.get(int(istate), f'istate {int(istate)}')}"
+                istate, t_old, t = 2, t, t_new
+                if t >= t_bound:
+                    self.status = "finished"
+                    return None
+                kind = quiet(t, x, p, m, rwork, iwork, times, store, book)
+                if kind == 2:  # (the store is full: grown, and the step noted again)
+                    outputs.grow()
+                    store = outputs.store
+                    kind = quiet(t, x, p, m, rwork, iwork, times, store, book)
+                if not kind:
+                    return None
+        finally:
+            self._istate, self._x, self.t_old, self.t = istate, x, t_old, float(t)
+            self.y = x.copy()
+            self.njev = self.nlu = int(iwork[_NJE])
+
     def interval(self, tout: float, flag: list[int]) -> bool:
         """Every step up to ``tout`` (not past ``t_bound``) in one call of the routine (``itask``
         4: to ``tout``, never past ``tcrit``, the routine's own steps with no Python between
@@ -279,42 +334,66 @@ class Outputs:
     """Output times a run's quiet steps passed, filled after the run in one evaluation of the
     steps' Nordsieck histories instead of one interpolant per output time.
 
-    ``add`` keeps a copy of the work arrays after a step (where its history is) for the output
-    times ``t_eval[start:stop]``; ``write`` evaluates every one of them as
-    :meth:`DirectLSODA.dense_output` does and puts the states into those columns of ``y``."""
+    ``add`` keeps the head of the work arrays after a step (where its history is) for the output
+    times ``t_eval[start:stop]``, one row of ``store`` per step: its time, ``start``, ``stop``, the
+    order it used and the one to be used next, then ``rwork[: 20 + 13 n]``. The native code
+    (``bondstudio.pipeline.native``, ``quiet``) fills the same rows itself, ``book`` saying how
+    far: ``[output times reached, rows used, time reached]``. ``write`` evaluates every one of them
+    as :meth:`DirectLSODA.dense_output` does and puts the states into those columns of ``y``."""
 
-    def __init__(self) -> None:
-        self.spans: list[tuple[int, int, float, np.ndarray, np.ndarray]] = []
+    def __init__(self, n: int, times: int) -> None:
+        self.width = 20 + _HISTORY_COLUMNS * n  # (rwork's head: the rest holds LSODA's n x n matrices)
+        self.times = times
+        # (rows for the first steps, grown by doubling: a step passes one output time or more, so
+        # there are at most as many rows as output times, but a run stopped early needs few)
+        self.store = np.empty((min(times, 64), 5 + self.width))
+        self.book = np.zeros(3)
+
+    @property
+    def rows(self) -> int:
+        return int(self.book[1])
+
+    def grow(self) -> None:
+        """Room for twice as many rows (at most one per output time)."""
+        rows = len(self.store)
+        store = np.empty((max(rows + 1, min(2 * rows, self.times)), self.store.shape[1]))
+        store[: len(self.store)] = self.store
+        self.store = store
 
     def add(self, solver: DirectLSODA, t: float, start: int, stop: int) -> None:
         """The output times ``start:stop`` of the step of ``solver`` that ended at ``t``."""
-        # only the history's part of the work array: the rest holds LSODA's n x n matrices (32 MB at
-        # 2,000 states), which a copy per step would drag along
-        history = solver._rwork[: 20 + _HISTORY_COLUMNS * solver.n]  # noqa: SLF001
-        self.spans.append((start, stop, t, history.copy(), solver._iwork.copy()))  # noqa: SLF001
+        row = int(self.book[1])
+        if row >= len(self.store):
+            self.grow()
+        iwork = solver._iwork  # noqa: SLF001
+        kept = self.store[row]
+        kept[:5] = (t, start, stop, iwork[_ORDER_USED], iwork[_ORDER_NEXT])
+        kept[5:] = solver._rwork[: self.width]  # noqa: SLF001
+        self.book[1] = row + 1
 
     def write(self, y: np.ndarray, t_eval: np.ndarray) -> None:
-        if not self.spans:
+        rows = int(self.book[1])
+        if not rows:
             return
         n = y.shape[0]
-        starts = np.array([s[0] for s in self.spans])
-        counts = np.array([s[1] for s in self.spans]) - starts
-        step = np.repeat(np.arange(len(self.spans)), counts)
+        kept = self.store[:rows]
+        starts = kept[:, 1].astype(int)
+        counts = kept[:, 2].astype(int) - starts
+        step = np.repeat(np.arange(rows), counts)
         columns = starts[step] + np.arange(len(step)) - np.repeat(np.cumsum(counts) - counts, counts)
-        t_step = np.array([s[2] for s in self.spans])
-        ints = np.array([s[4][_ORDER_USED : _ORDER_NEXT + 1] for s in self.spans])
-        order, order_next = ints[:, 0].astype(int), ints[:, 1].astype(int)
+        t_step = kept[:, 0]
+        order, order_next = kept[:, 3].astype(int), kept[:, 4].astype(int)
         width = int(order.max()) + 1
-        reals = np.array([s[3][: 20 + width * n] for s in self.spans])
+        reals = kept[:, 5 : 5 + 20 + width * n]
         h, h_used = reals[:, _H_NEXT], reals[:, _H_USED]
-        yh = reals[:, 20:].reshape(len(self.spans), width, n)  # (step, power, state)
+        yh = reals[:, 20:].reshape(rows, width, n)  # (step, power, state)
         j = np.arange(width)
         yh[j[None, :] > order[:, None]] = 0.0  # (beyond each step's order: not its history)
         drop = np.flatnonzero(order_next < order)  # (the last column rescaled, as dense_output does)
         yh[drop, order[drop]] *= ((h[drop] / h_used[drop]) ** order[drop])[:, None]
         u = (t_eval[columns] - t_step[step]) / h[step]
         y[:, columns] = np.einsum("kjn,kj->nk", yh[step], u[:, None] ** j)
-        self.spans.clear()
+        self.book[1] = 0
 
 
 class Nordsieck(DenseOutput):
@@ -365,6 +444,11 @@ DIRECT = True
 #: 1.7 calls a step) than the Python it saves between steps (a call of the routine and the
 #: surfaces once a step, about 3 us), and the intervals it redoes; ``bench/engine_bench.py`` 3.
 INTERVALS = False
+#: Whether the stepping loop has the native code (``bondstudio.pipeline.native``, ``quiet``) test
+#: each step and note its output times, in one call of machine code per step
+#: (:meth:`DirectLSODA.steps_noting`), where the right-hand side is native; False: the loop's
+#: Python ``quiet`` (the same steps and the same digits: tested; ``bench/engine_bench.py`` 3).
+NATIVE_NOTING = True
 
 
 def lsoda(
@@ -376,4 +460,4 @@ def lsoda(
     return LSODA(fun, t0, y0, t_bound, **options)
 
 
-__all__ = ["AVAILABLE", "DIRECT", "INTERVALS", "DirectLSODA", "Nordsieck", "Outputs", "lsoda"]
+__all__ = ["AVAILABLE", "DIRECT", "INTERVALS", "NATIVE_NOTING", "DirectLSODA", "Nordsieck", "Outputs", "lsoda"]

@@ -401,7 +401,7 @@ def simulate(
         raise SimulationError([_arithmetic(f"arithmetic error while evaluating the outputs: {exc}")]) from None
     values_at.update(_stop_efforts(compiled, t_eval, inputs))
     # a variable that is just a parameter (an Se of effort "V") is aliased to it: give it a series
-    values_at.update({"par:" + n: np.full_like(t_eval, v) for n, v in values.items()})
+    values_at.update({"par:" + n: np.full(len(t_eval), v) for n, v in values.items()})  # (float v: float64)
     few = _few_steps_warning(nfev, points, step) if system.states and stopped_at is None else None
     notes += [few] if few else []
     result = build_result(
