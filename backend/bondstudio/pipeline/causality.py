@@ -172,12 +172,12 @@ class _Assigner:
     # -- propagation ------------------------------------------------------------------------
     def propagate(self, queue: list[str], step: CausalStep) -> None:
         """Apply, at both ends of each newly stroked bond, the causality rule of the element there."""
+        bonds, elements, rules = self.g.bonds, self.g.elements, self.rules
         while queue:
             checkpoint()  # (a deadline of the analysis budget, see bondstudio.core.budget)
-            bond_id = queue.pop()
-            bond = self.g.bonds[bond_id]
-            for el_id in (bond.from_, bond.to):
-                self.rules[el_id](self, self.g.elements[el_id], step, queue)
+            bond = bonds[queue.pop()]
+            rules[bond.from_](self, elements[bond.from_], step, queue)
+            rules[bond.to](self, elements[bond.to], step, queue)
 
     # -- one choice = one step --------------------------------------------------------------
     def choose(self, rule: Rule, el: GraphElement | None, a: Attachment, receives: bool, reason: str) -> bool:

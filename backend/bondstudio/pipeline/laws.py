@@ -190,9 +190,15 @@ def _junction(strong: bool) -> Propagate:
 
     def propagate(s: Strokes, el: GraphElement, step: Any, queue: list[str]) -> None:
         atts = el.attachments
-        vals = [s.receives(a) for a in atts]
-        hits = [a for a, v in zip(atts, vals) if v is strong]
-        open_ = [a for a, v in zip(atts, vals) if v is None]
+        receives = s.receives
+        hits: list[Attachment] = []
+        open_: list[Attachment] = []
+        for a in atts:  # (one pass: each junction is visited for every stroke reaching it)
+            v = receives(a)
+            if v is None:
+                open_.append(a)
+            elif v is strong:
+                hits.append(a)
         if len(hits) > 1:
             raise CausalConflict(s.conflict_at(el.id, hits[-1].bond))
         if len(hits) == 1:
