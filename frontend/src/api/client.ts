@@ -7,6 +7,7 @@ import type { ModelDocument } from "../core/document";
 import type { InnerGraph } from "../core/innerView";
 import type { ElementType } from "../core/library";
 import { runNotesOf } from "../core/events";
+import { parseShareFragment } from "../core/share";
 import { stoppedAtOf } from "../core/stopping";
 import type { Analysis, LibraryEntry, Problem, RevisionInfo, SavedModel, SavedModelInfo, SimulateAnswer, SimulateOptions, SimulationResult, ViewerState } from "./wire";
 
@@ -38,14 +39,40 @@ export function csrfToken(cookies: string = typeof document === "undefined" ? ""
   return undefined;
 }
 
-/** The headers of one request: JSON when it has a body, the CSRF token when it changes something. */
-export function requestHeaders(method: string, hasBody: boolean, cookies?: string): Record<string, string> {
+/**
+ * The header carrying the token of the share link this page was opened from (backend
+ * api/share_pass.py): with accounts on it lets someone not signed in analyse and run the shared
+ * model (the compute routes only; nothing is saved). A signed-in session needs none of it.
+ */
+export const SHARE_HEADER = "X-BondStudio-Share";
+/** The live channel's subprotocol for the same (a browser's WebSocket cannot send headers). */
+export const SHARE_PROTOCOL = "bondstudio.share";
+
+/** The token of the share link in the page's address (`#shared=<token>`), if it has one. */
+export function shareToken(hash: string = typeof window === "undefined" ? "" : window.location.hash): string | undefined {
+  const target = parseShareFragment(hash);
+  return target?.kind === "shared" ? target.token : undefined;
+}
+
+/** The live channel's subprotocols: with a share link's token, the pass; else none. */
+export function shareProtocols(hash?: string): string[] {
+  const token = shareToken(hash);
+  return token ? [SHARE_PROTOCOL, `${SHARE_PROTOCOL}.${token}`] : [];
+}
+
+/**
+ * The headers of one request: JSON when it has a body, the CSRF token when it changes something,
+ * and the share link's token while the page is a share link's (taking a copy clears the address).
+ */
+export function requestHeaders(method: string, hasBody: boolean, cookies?: string, hash?: string): Record<string, string> {
   const headers: Record<string, string> = {};
   if (hasBody) headers["Content-Type"] = "application/json";
   if (UNSAFE_METHODS.has(method.toUpperCase())) {
     const token = csrfToken(cookies);
     if (token) headers[CSRF_HEADER] = token;
   }
+  const share = shareToken(hash);
+  if (share) headers[SHARE_HEADER] = share;
   return headers;
 }
 

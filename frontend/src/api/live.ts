@@ -6,7 +6,7 @@
 
 import type { ModelDocument } from "../core/document";
 import type { SimulateOptions, SimulationResult } from "./wire";
-import { problemsOf, ApiError, simulationResult } from "./client";
+import { problemsOf, ApiError, shareProtocols, simulationResult } from "./client";
 import type { LiveChannel } from "./sync";
 
 /** The document without its numeric parameter values: equal keys mean "send parameters only". */
@@ -55,7 +55,9 @@ export class LiveSocket implements LiveChannel {
   private connect(): Promise<WebSocket> {
     if (this.ready) return this.ready;
     this.ready = new Promise((resolve, reject) => {
-      const ws = new WebSocket(this.url);
+      // A share link's holder not signed in offers the link's pass (api/share_pass.py on the server).
+      const protocols = shareProtocols();
+      const ws = protocols.length > 0 ? new WebSocket(this.url, protocols) : new WebSocket(this.url);
       ws.onopen = () => {
         this.ws = ws;
         resolve(ws);

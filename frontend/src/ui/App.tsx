@@ -291,8 +291,8 @@ export function App({ store }: { store: EditorStore }) {
         />
         <Share store={store} sync={sync} />
         <FollowBar store={store} sync={sync} />
-        {/* Classes need accounts (students sign in to join): not on a one-person server. */}
-        {account?.me.auth && <ClassesButton store={store} sync={sync} />}
+        {/* Classes need accounts (students sign in to join): not on a one-person server, nor signed out on a share link. */}
+        {account?.me.auth && account.me.user && <ClassesButton store={store} sync={sync} />}
         <TourButton store={store} sync={sync} />
         <PresenterToggle />
         <span className="bs-sep" />

@@ -19,6 +19,8 @@ import { useEscape } from "../hooks/useEscape";
 import { useFollowing } from "./Follow";
 import "./classroom.css";
 import { Dialog } from "./Dialog";
+import { useAccount } from "./SignIn";
+import { SignInToCopy } from "./SignInToCopy";
 
 /** Whether the page was opened from a share link (then no kept draft is restored over it). */
 export function openedFromShareLink(): boolean {
@@ -183,6 +185,10 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
   const [copied, setCopied] = useState(false);
   // Opened from a link the server made (#shared=): "Take a copy" saves a model of one's own.
   const [fromLink, setFromLink] = useState(false);
+  // Someone not signed in looks at a share link (its token lets them run it): a copy needs an account.
+  const account = useAccount();
+  const signedOut = !!account?.me.auth && !account.me.user;
+  const [askSignIn, setAskSignIn] = useState(false);
 
   useEffect(() => {
     const open = () => {
@@ -221,6 +227,10 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
 
   /** Of a model opened from a server's link: save it as a new model of one's own, and edit that. */
   const takeCopy = async () => {
+    if (signedOut) {
+      setAskSignIn(true);
+      return;
+    }
     const { doc } = store.getState();
     try {
       const m = await api.createModel(doc);
@@ -232,8 +242,7 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
       store.notify(`Saved your own copy of ${name}: edit it, then Save`);
     } catch (e) {
       if (e instanceof ApiError && e.status === 401) {
-        makeCopy();
-        store.notify(`Your copy of ${name} is a draft in this browser: sign in, then Save, to keep it`);
+        setAskSignIn(true); // (the session ended meanwhile)
       } else {
         store.notify(`could not take a copy: ${(e as Error).message}`, "error");
       }
@@ -275,6 +284,7 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
       <button type="button" data-testid="share" title="A link that opens this model, ready to run" onClick={() => void share()}>
         Share
       </button>
+      {askSignIn && <SignInToCopy store={store} onClose={() => setAskSignIn(false)} />}
       {links && <ShareLinksDialog store={store} modelId={links.modelId} revision={links.revision} onClose={() => setLinks(null)} />}
       {link && (
         <div className="bs-modal-back" onClick={() => setLink(null)}>

@@ -10,7 +10,7 @@
 
 import { createContext, useCallback, useContext, useEffect, useMemo, useRef, useState, type FormEvent, type ReactNode } from "react";
 import { authApi, retryAfterSeconds, type Me, type SessionInfo } from "../api/auth";
-import { ApiError, onSignedOut } from "../api/client";
+import { ApiError, onSignedOut, shareToken } from "../api/client";
 import { useEscape } from "../hooks/useEscape";
 import { browserName, sessionTimes } from "../core/sessions";
 import { JoinClassForm } from "./Classes";
@@ -20,6 +20,8 @@ import "./signIn.css";
 interface Account {
   me: Me;
   signOut: () => Promise<void>;
+  /** Show the sign-in page (someone looking at a share link signed out). */
+  signIn: () => void;
 }
 
 const AccountContext = createContext<Account | null>(null);
@@ -42,7 +44,7 @@ export function signInError(error: unknown): string {
   return "The server cannot be reached. Check the connection and try again.";
 }
 
-export function SignInPage({ onSignedIn }: { onSignedIn: (me: Me) => void }) {
+export function SignInPage({ onSignedIn, onBack }: { onSignedIn: (me: Me) => void; onBack?: () => void }) {
   const [email, setEmail] = useState("");
   const [password, setPassword] = useState("");
   const [error, setError] = useState<string | null>(null);
@@ -112,6 +114,11 @@ export function SignInPage({ onSignedIn }: { onSignedIn: (me: Me) => void }) {
             New student? Join a class with its code
           </button>
         )}
+        {onBack && (
+          <button type="button" className="bs-link" data-testid="sign-in-back" onClick={onBack}>
+            Back to the shared model
+          </button>
+        )}
       </form>
       {joining && (
         <div className="bs-signin bs-signin-join">
@@ -127,9 +134,14 @@ export function SignInPage({ onSignedIn }: { onSignedIn: (me: Me) => void }) {
   );
 }
 
-/** The editor, behind the sign-in page when the server has accounts on. */
+/**
+ * The editor, behind the sign-in page when the server has accounts on; but a page opened from a
+ * share link (`#shared=`) shows its model read-only to someone not signed in too (the link's
+ * token lets them analyse and run it: api/client.ts), with Sign in on the toolbar.
+ */
 export function SignInGate({ children }: { children: ReactNode }) {
   const [me, setMe] = useState<Me | undefined>(undefined);
+  const [signingIn, setSigningIn] = useState(false);
   useEffect(() => {
     let live = true;
     authApi.me().then(
@@ -150,9 +162,17 @@ export function SignInGate({ children }: { children: ReactNode }) {
       setMe({ auth: true, user: null, csrf: null });
     }
   }, []);
-  const account = useMemo(() => (me ? { me, signOut } : null), [me, signOut]);
+  const signIn = useCallback(() => setSigningIn(true), []);
+  const signedIn = useCallback((m: Me) => {
+    setSigningIn(false);
+    setMe(m);
+  }, []);
+  const account = useMemo(() => (me ? { me, signOut, signIn } : null), [me, signOut, signIn]);
   if (me === undefined) return null; // (one request; the editor appears when it answers)
-  if (me.auth && !me.user) return <SignInPage onSignedIn={setMe} />;
+  if (me.auth && !me.user) {
+    const holdsLink = shareToken() !== undefined;
+    if (signingIn || !holdsLink) return <SignInPage onSignedIn={signedIn} onBack={holdsLink ? () => setSigningIn(false) : undefined} />;
+  }
   return <AccountContext.Provider value={account}>{children}</AccountContext.Provider>;
 }
 
@@ -216,6 +236,14 @@ export function AccountMenu() {
     return () => document.removeEventListener("pointerdown", away, true);
   }, [open, close]);
   const user = account?.me.auth ? account.me.user : null;
+  if (account?.me.auth && !user) {
+    // Looking at a share link signed out: signing in lets one take a copy of one's own.
+    return (
+      <button type="button" className="bs-account-button" data-testid="account-sign-in" onClick={account.signIn}>
+        Sign in
+      </button>
+    );
+  }
   if (!account || !user) return null;
   return (
     <span className="bs-account" ref={host}>

@@ -1,0 +1,115 @@
+import { expect, test, type Browser, type BrowserContext, type Page } from "@playwright/test";
+import { editorState, openLibrary, waitForAnalysis } from "./helpers";
+import { startAccountsServer, type AccountsServer } from "./accountsServer";
+
+/**
+ * A share link for someone with no account (#19), on a server with accounts on: the teacher
+ * saves a model and makes a link; a fresh browser that never signed in opens it and sees the
+ * model read-only, with no sign-in page: the bond graph with its causal strokes, the equations
+ * and a plot; a slider pull re-plots over the live channel (the link's token is its pass:
+ * backend api/share_pass.py). Save saves nothing, Take a copy says a copy needs an account, and
+ * the server holds no model of theirs.
+ */
+
+const PASSWORD = "correct horse battery staple";
+let server: AccountsServer | undefined;
+let base = "";
+
+test.beforeAll(async () => {
+  server = await startAccountsServer("share-signed-out", [{ email: "teacher@example.org", password: PASSWORD, role: "teacher" }]);
+  base = server.url;
+});
+
+test.afterAll(() => server?.stop());
+
+async function signedIn(browser: Browser, email: string): Promise<{ context: BrowserContext; page: Page }> {
+  const context = await browser.newContext({ baseURL: base, viewport: { width: 1600, height: 1000 } });
+  const r = await context.request.post("/api/auth/login", { data: { email, password: PASSWORD } });
+  expect(r.status()).toBe(200);
+  return { context, page: await context.newPage() };
+}
+
+test("a signed-out browser opens a share link read-only: graph, equations, a plot, a slider; it cannot save", async ({ browser }) => {
+  test.setTimeout(600_000); // two browsers and a server of its own on a busy machine
+  const teacher = await signedIn(browser, "teacher@example.org");
+  const t = teacher.page;
+  await t.goto("/");
+  await expect(t.getByTestId("palette-Se")).toBeVisible();
+  await openLibrary(t, "string_tube_like");
+  await t.getByTestId("action-save").click();
+  await expect(t.getByTestId("message")).toContainText("Saved");
+  await t.getByTestId("share").click();
+  const dialog = t.getByTestId("share-dialog");
+  await dialog.getByTestId("share-make-link").click();
+  const url = await dialog.getByTestId("share-url").inputValue();
+  expect(url).toMatch(/#shared=[A-Za-z0-9_-]{43}$/);
+  const name = await editorState<string>(t, "(s) => s.doc.name");
+
+  // A fresh browser, never signed in.
+  const context = await browser.newContext({ baseURL: base, viewport: { width: 1600, height: 1000 } });
+  const page = await context.newPage();
+  expect((await (await context.request.get("/api/auth/me")).json()).user).toBeNull();
+  const sockets: string[] = [];
+  page.on("websocket", (ws) => sockets.push(ws.url()));
+  await page.goto(url);
+  await expect(page.getByTestId("sign-in")).toHaveCount(0);
+  await expect(page.getByTestId("read-only")).toBeVisible();
+  await expect(page.getByTestId("account-sign-in")).toBeVisible();
+  await waitForAnalysis(page);
+  expect(await editorState<string>(page, "(s) => s.doc.name")).toBe(name);
+
+  // The bond graph with its causality, and the equations.
+  const bonds = await editorState<number>(page, "(s) => s.doc.bonds.length");
+  expect(bonds).toBeGreaterThan(5);
+  expect(await editorState<number>(page, "(s) => Object.keys(s.analysis.causality).length")).toBe(bonds);
+  expect(await editorState<boolean>(page, "(s) => s.analysis.ok")).toBe(true);
+  await expect(page.getByTestId(`bond-${await editorState<string>(page, "(s) => s.doc.bonds[0].id")}`)).toBeVisible();
+  await expect(page.getByTestId("equations").locator(".katex").first()).toBeVisible();
+
+  // It runs by itself: a plot.
+  await expect(page.getByTestId("plots")).toHaveAttribute("data-status", "ok");
+  const chart = page.getByTestId("chart-0");
+  await expect(chart.locator("canvas").first()).toBeVisible();
+  const before = await chart.getAttribute("data-checksum");
+  expect(before).toBeTruthy();
+
+  // A slider pull re-plots, over the live channel.
+  const tau0 = await editorState<number>(page, "(s) => s.doc.parameters.tau0.value");
+  const slider = page.getByTestId("slider-tau0");
+  await slider.scrollIntoViewIfNeeded();
+  const box = (await slider.boundingBox())!;
+  await page.mouse.move(box.x + box.width * 0.25, box.y + box.height / 2);
+  await page.mouse.down();
+  for (let i = 1; i <= 8; i++) {
+    await page.mouse.move(box.x + box.width * (0.25 + i * 0.05), box.y + box.height / 2);
+    await page.waitForTimeout(30);
+  }
+  await page.mouse.up();
+  expect(await editorState<number>(page, "(s) => s.doc.parameters.tau0.value")).not.toBe(tau0);
+  await expect(chart).not.toHaveAttribute("data-checksum", before!, { timeout: 30_000 });
+  expect(sockets.some((u) => u.endsWith("/api/live"))).toBe(true);
+  const live = await page.evaluate(() => {
+    const sync = (window as unknown as { bondstudio: { sync: { live: { counts: { model: number; parameters: number } } | null } } }).bondstudio.sync;
+    return sync.live ? sync.live.counts : null;
+  });
+  expect(live).not.toBeNull();
+  expect(live!.model + live!.parameters).toBeGreaterThan(0);
+
+  // It cannot save: no Save button, Ctrl+S says so, Take a copy says a copy needs an account, the server agrees.
+  await expect(page.getByTestId("action-save")).toBeHidden();
+  await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur()); // (off the slider)
+  await page.keyboard.press("Control+s");
+  await expect(page.getByTestId("message")).toContainText("read-only");
+  await page.getByTestId("take-copy").click();
+  await expect(page.getByTestId("copy-needs-sign-in")).toContainText("sign in first");
+  await expect(page.getByTestId("copy-download")).toBeVisible();
+  await page.getByTestId("copy-needs-sign-in").getByRole("button", { name: "Close" }).click();
+  await expect(page.getByTestId("read-only")).toBeVisible();
+  const token = new URL(url).hash.replace("#shared=", "");
+  const write = await context.request.post("/api/models", { data: { model: {}, name: "by a link" }, headers: { "X-BondStudio-Share": token } });
+  expect(write.status()).toBe(401);
+  const theirs = (await (await teacher.context.request.get("/api/models")).json()) as { name: string }[];
+  expect(theirs.map((m) => m.name)).toEqual([name]);
+  await context.close();
+  await teacher.context.close();
+});
