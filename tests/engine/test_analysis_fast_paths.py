@@ -362,3 +362,22 @@ def test_a_law_text_met_again_is_resolved_once_but_not_where_it_reads_its_elemen
     builder = equations._Builder(a.causal)
     laws = [builder.law(e, "flow_law") for e in a.causal.graph.elements.values() if e.spec.type == "R"]
     assert len({ex.to_python(t, str) for t in laws}) == 3  # (each reads its own bond's effort)
+
+
+def plain_needs_flattening(doc: bs.ModelDocument) -> bool:
+    """``flatten.needs_flattening`` as it was: the module types built for each element."""
+    from bondstudio.pipeline.flatten import module_types
+
+    return (
+        any(b.dimension > 1 for b in doc.bonds)
+        or any(el.type == "module" or el.type in module_types() for el in doc.elements)
+        or any(isinstance(v, list) for el in doc.elements for v in el.parameters.values())
+    )
+
+
+def test_needs_flattening_is_the_plain_test():
+    from bondstudio.pipeline.flatten import needs_flattening
+
+    answers = [needs_flattening(doc) for _, doc in DOCUMENTS]
+    assert answers == [plain_needs_flattening(doc) for _, doc in DOCUMENTS]
+    assert any(answers) and not all(answers)  # (the finger's modules; the chains have none)
