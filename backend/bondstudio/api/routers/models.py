@@ -63,15 +63,14 @@ SaveAllowed = Depends(allow_save)
 RevisionNumber = Annotated[int, Path(ge=1, le=MAX_REVISION, description="A revision number (the first is 1).")]
 
 
-def model_out(model: SavedModel, rev: Revision, *, opened: bool = False) -> dict:
-    """A saved model with one revision's document: as it was saved (the answer to a save), or
-    ``opened`` under the model's name (a rename adds no revision, so every revision opens under
-    the name the model has now)."""
+def model_out(model: SavedModel, rev: Revision) -> dict:
+    """A saved model with one revision's document, under the model's name: a rename adds no
+    revision, so every revision opens under the name the model has now, and the answer to a save
+    (``POST``, ``PUT``) names its document as ``GET`` then does, also when the request's ``name``
+    is not the document's own."""
     # Stored documents are migrated on the way out, so an old revision opens as the current version.
     assert rev.document is not None  # only listings leave it out; create, save and revision() carry it
-    document = _opened(rev.document)
-    if opened:
-        document = document.model_copy(update={"name": model.name})
+    document = _opened(rev.document).model_copy(update={"name": model.name})
     return {**asdict(model), "opened_revision": rev.number, "message": rev.message, "document": document}
 
 
@@ -182,7 +181,7 @@ def create_model(body: CreateModel, store: StoreDep, settings: SettingsDep, user
 def open_model(model_id: str, store: StoreDep, user: CurrentUserDep) -> dict:
     """The latest revision of a saved model (404 when it is unknown or in the trash, or not the user's to read)."""
     model = readable(store, model_id, user)
-    return model_out(model, store.revision(model_id), opened=True)
+    return model_out(model, store.revision(model_id))
 
 
 @router.put(
@@ -241,4 +240,4 @@ def list_revisions(model_id: str, store: StoreDep, user: CurrentUserDep) -> list
 def open_revision(model_id: str, number: RevisionNumber, store: StoreDep, user: CurrentUserDep) -> dict:
     """Any revision of a saved model, by number (also of a model in the trash)."""
     model = readable(store, model_id, user, include_deleted=True)
-    return model_out(model, store.revision(model_id, number), opened=True)
+    return model_out(model, store.revision(model_id, number))

@@ -98,4 +98,4 @@ def open_shared(token: Token, store: StoreDep) -> dict:
     """The model a share link opens, read-only: its latest revision, or the one the link is pinned
     to. Needs no account. A revoked or expired link is 404 ``share-link-gone`` saying which."""
     share, model = open_shared_model(store, token)
-    return model_out(model, store.revision(model.id, share.revision), opened=True)
+    return model_out(model, store.revision(model.id, share.revision))
