@@ -381,3 +381,13 @@ def test_needs_flattening_is_the_plain_test():
     answers = [needs_flattening(doc) for _, doc in DOCUMENTS]
     assert answers == [plain_needs_flattening(doc) for _, doc in DOCUMENTS]
     assert any(answers) and not all(answers)  # (the finger's modules; the chains have none)
+
+
+def test_a_signed_tree_is_the_product_by_its_sign():
+    from bondstudio.pipeline import laws
+
+    rng = np.random.default_rng(5)
+    trees = [random_tree(rng, ["a", "b"]) for _ in range(300)] + [ex.Var("a"), ex.num(2.0), ex.neg(ex.Var("a"))]
+    for tree in trees:
+        for inward in (True, False):
+            assert laws._signed(inward, tree) == plain_signed(inward, tree)

@@ -254,7 +254,9 @@ def _signed(inward: bool, value: Node) -> Node:
     chain's laws)."""
     if type(value) is Var:
         return value if inward else ex.Op("neg", (value,))  # (what mul by 1 or -1 builds: neg(value))
-    return mul(num(1.0 if inward else -1.0), value)
+    if isinstance(value, ex.Num):
+        return mul(num(1.0 if inward else -1.0), value)
+    return value if inward else ex.neg(value)  # (mul by 1 is the tree, by -1 its neg)
 
 
 def own(el: GraphElement, var: Variable) -> Node:
