@@ -8,8 +8,11 @@ compared to a tolerance scaled by the run's own rtol and atol."""
 
 from __future__ import annotations
 
+import gc
 import math
+import sys
 import threading
+import weakref
 from pathlib import Path
 
 import numpy as np
@@ -354,3 +357,46 @@ def test_the_watch_raises_its_flag_on_the_wrong_side_near_the_surface_and_on_nan
     assert raised(0.3, 1.0, floor=0.3)  # within the floor
     assert not raised(-5.0, -1.0) and not raised(5.0, -1.0) and not raised(0.0, -1.0)  # not held
     assert raised(math.nan, 1.0)
+
+
+def test_the_work_arrays_are_freed_after_a_run(monkeypatch):
+    """scipy 1.17's wrapper of the routine keeps a reference to ``rwork`` and ``iwork`` at every
+    call that returns: the direct stepper gives them back, so a run's work arrays are freed with
+    its solvers (they were kept for ever: 433 kB a run of a 200-state chain), whichever way it
+    stepped (one step per call, the quiet steps in a row, whole output intervals)."""
+    made: list[weakref.ref] = []
+    init = lsoda.DirectLSODA.__init__
+
+    def kept(self, *args, **kwargs):
+        init(self, *args, **kwargs)
+        made.extend((weakref.ref(self._rwork), weakref.ref(self._iwork)))  # noqa: SLF001
+
+    monkeypatch.setattr(lsoda.DirectLSODA, "__init__", kept)
+    monkeypatch.setattr(lsoda, "DIRECT", True)
+    for intervals in (False, True):
+        monkeypatch.setattr(lsoda, "INTERVALS", intervals)
+        result = bs.simulate(paper("string_tube_unlike"), method="LSODA")
+        assert result.stats["event_count"] >= 5  # (a solver afresh at each switch)
+    solver = lsoda.DirectLSODA(lambda t, x: -x, 0.0, np.ones(2), 1.0, rtol=1e-8, atol=1e-10)
+    while solver.status == "running":
+        solver.step()
+    del solver
+    gc.collect()
+    assert len(made) > 10
+    assert all(ref() is None for ref in made)
+
+
+def test_the_references_given_back_are_only_those_the_routine_kept():
+    """A work array's count of references is the same after any number of steps, and never
+    below what its holders hold (an array also held elsewhere keeps that reference)."""
+    if not lsoda.LEAKS:
+        pytest.skip("this scipy's routine keeps no reference")
+    solver = lsoda.DirectLSODA(lambda t, x: -x, 0.0, np.ones(2), 5.0, rtol=1e-8, atol=1e-10)
+    also = [solver._rwork, solver._iwork]  # noqa: SLF001
+    before = (sys.getrefcount(also[0]), sys.getrefcount(also[1]))
+    for _ in range(5):
+        solver.step()
+    solver.steps_while(lambda t, x: t < 1.0)
+    assert solver.interval(2.0, [0])
+    assert (sys.getrefcount(also[0]), sys.getrefcount(also[1])) == before
+    np.testing.assert_allclose(solver.y, np.exp(-solver.t) * np.ones(2), rtol=1e-6)

@@ -29,6 +29,9 @@ Python. The output times are evaluated when the run ends, as before, so the digi
 
 from __future__ import annotations
 
+import ctypes
+import sys
+import sysconfig
 from collections.abc import Callable
 from typing import Any
 
@@ -135,25 +138,31 @@ class DirectLSODA(OdeSolver):
         if t == self.t_bound:
             self.t_old, self.status = t, "finished"
             return None
-        x, t_new, istate = _lsoda(  # pyright: ignore[reportOptionalCall]
-            self._fun,
-            self._x,
-            t,
-            self.t_bound,
-            self.rtol,
-            self.atol,
-            5,
-            self._istate,
-            self._rwork,
-            self._iwork,
-            self._jac,
-            self._jt,
-            self._args,
-            1,
-            (),
-            self._doubles,
-            self._ints,
-        )
+        rwork, iwork = self._rwork, self._iwork
+        held_r, held_i = _held(rwork), _held(iwork)
+        try:
+            x, t_new, istate = _lsoda(  # pyright: ignore[reportOptionalCall]
+                self._fun,
+                self._x,
+                t,
+                self.t_bound,
+                self.rtol,
+                self.atol,
+                5,
+                self._istate,
+                rwork,
+                iwork,
+                self._jac,
+                self._jt,
+                self._args,
+                1,
+                (),
+                self._doubles,
+                self._ints,
+            )
+        finally:  # (raised: nothing kept)
+            _release(rwork, held_r, 1)
+            _release(iwork, held_i, 1)
         if self._over is not None and self._over():
             raise TimeBudgetExceeded()
         if istate < 0:
@@ -187,11 +196,13 @@ class DirectLSODA(OdeSolver):
         )
         t_bound, x, t, istate = self.t_bound, self._x, self.t, self._istate
         t_old = t
+        held_r, held_i, calls = _held(rwork), _held(iwork), 0
         try:
             while True:
                 x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
                     fun, x, t, t_bound, rtol, atol, 5, istate, rwork, iwork, jac, jt, args, 1, (), doubles, ints
                 )
+                calls += 1
                 if over is not None and over():
                     raise TimeBudgetExceeded()
                 if istate < 0:
@@ -207,6 +218,8 @@ class DirectLSODA(OdeSolver):
             self._istate, self._x, self.t_old, self.t = istate, x, t_old, t
             self.y = x.copy()
             self.njev = self.nlu = int(iwork[_NJE])
+            _release(rwork, held_r, calls)
+            _release(iwork, held_i, calls)
 
     def steps_noting(
         self, quiet: Callable[..., int], p: np.ndarray, m: np.ndarray, times: np.ndarray, outputs: Outputs
@@ -231,11 +244,13 @@ class DirectLSODA(OdeSolver):
         store, book = outputs.store, outputs.book
         t_bound, x, t, istate = self.t_bound, self._x, self.t, self._istate
         t_old = t
+        held_r, held_i, calls = _held(rwork), _held(iwork), 0
         try:
             while True:
                 x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
                     fun, x, t, t_bound, rtol, atol, 5, istate, rwork, iwork, jac, jt, args, 1, (), doubles, ints
                 )
+                calls += 1
                 if over is not None and over():
                     raise TimeBudgetExceeded()
                 if istate < 0:
@@ -256,6 +271,8 @@ class DirectLSODA(OdeSolver):
             self._istate, self._x, self.t_old, self.t = istate, x, t_old, float(t)
             self.y = x.copy()
             self.njev = self.nlu = int(iwork[_NJE])
+            _release(rwork, held_r, calls)
+            _release(iwork, held_i, calls)
 
     def interval(self, tout: float, flag: list[int]) -> bool:
         """Every step up to ``tout`` (not past ``t_bound``) in one call of the routine (``itask``
@@ -281,14 +298,21 @@ class DirectLSODA(OdeSolver):
         routine, fun, jac, jt, rtol, atol = _lsoda, self._fun, self._jac, self._jt, self.rtol, self.atol
         args = self._args
         t_new, istate = self.t, self._istate
-        if istate == 1:  # (the first step as step() takes it: its size is chosen from the span to tout)
-            x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
-                fun, x, t_new, t_bound, rtol, atol, 5, 1, rwork, iwork, jac, jt, args, 1, (), doubles, ints
-            )
-        if istate > 0 and t_new < tout:
-            x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
-                fun, x, t_new, tout, rtol, atol, 4, istate, rwork, iwork, jac, jt, args, 1, (), doubles, ints
-            )
+        held_r, held_i, calls = _held(rwork), _held(iwork), 0
+        try:
+            if istate == 1:  # (the first step as step() takes it: its size is chosen from the span to tout)
+                x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
+                    fun, x, t_new, t_bound, rtol, atol, 5, 1, rwork, iwork, jac, jt, args, 1, (), doubles, ints
+                )
+                calls += 1
+            if istate > 0 and t_new < tout:
+                x, t_new, istate = routine(  # pyright: ignore[reportOptionalCall]
+                    fun, x, t_new, tout, rtol, atol, 4, istate, rwork, iwork, jac, jt, args, 1, (), doubles, ints
+                )
+                calls += 1
+        finally:
+            _release(rwork, held_r, calls)
+            _release(iwork, held_i, calls)
         if self._over is not None and self._over():
             raise TimeBudgetExceeded()
         if istate < 0 or flag[0]:
@@ -417,6 +441,85 @@ class Nordsieck(DenseOutput):
 
     def _call_impl(self, t: np.ndarray) -> np.ndarray:
         return self(t)
+
+
+def _held(array: np.ndarray) -> int:
+    """The references to ``array`` (counted as :func:`_release` counts them)."""
+    return sys.getrefcount(array)
+
+
+_decref = ctypes.pythonapi.Py_DecRef
+_decref.argtypes, _decref.restype = [ctypes.py_object], None
+#: Whether an object's reference count is the machine word at its address (CPython's default
+#: builds; not a free-threaded one, nor one that traces references).
+_COUNT_AT_ADDRESS = (
+    sys.implementation.name == "cpython"
+    and not hasattr(sys, "getobjects")
+    and not sysconfig.get_config_var("Py_GIL_DISABLED")
+)
+
+
+def _release(array: np.ndarray, held: int, calls: int) -> None:
+    """The references the routine kept to a work array in ``calls`` calls that returned, dropped.
+
+    scipy 1.17's wrapper of the routine takes a reference to ``rwork`` and ``iwork`` at every call
+    and gives it back only when the call raises: the work arrays of every LSODA run were never
+    freed (433 kB a run of a 200-state chain, 32 MB at 2,000 states). Where this scipy does so
+    (:data:`LEAKS`, measured at import), the references beyond ``held`` (the count before the
+    calls, taken in the same frame), and never more than one a call, are given back."""
+    if not LEAKS:
+        return
+    extra = min(sys.getrefcount(array) - held, calls)
+    if extra <= 0:
+        return
+    if _COUNT_AT_ADDRESS:  # (one write for them all: a Py_DecRef through ctypes costs 0.6 us)
+        ctypes.c_ssize_t.from_address(id(array)).value -= extra  # (a count above `held`: no borrow)
+    else:  # pragma: no cover (another build of Python)
+        for _ in range(extra):
+            _decref(array)
+
+
+def _leaks() -> bool:
+    """Whether a call of this scipy's routine that returns keeps one reference to each of its work
+    arrays (one step of dx/dt = -x, counted; checked once at import)."""
+    if _lsoda is None:  # pragma: no cover
+        return False
+    try:
+        solver = DirectLSODA(lambda t, x: -x, 0.0, np.ones(1), 1.0, rtol=1e-6, atol=1e-9)
+        rwork, iwork = solver._rwork, solver._iwork  # noqa: SLF001
+        before = (sys.getrefcount(rwork), sys.getrefcount(iwork))
+        _lsoda(  # pyright: ignore[reportOptionalCall]
+            solver._fun,
+            solver._x,
+            0.0,
+            1.0,
+            1e-6,
+            1e-9,
+            5,
+            1,
+            rwork,
+            iwork,
+            None,
+            2,
+            (),
+            1,
+            (),
+            solver._doubles,
+            solver._ints,  # noqa: SLF001
+        )
+        after = (sys.getrefcount(rwork), sys.getrefcount(iwork))
+    except Exception:  # pragma: no cover (a private routine whose arguments changed)  # noqa: BLE001
+        return False
+    if after != (before[0] + 1, before[1] + 1):
+        return False
+    _decref(rwork)  # (this check's own)
+    _decref(iwork)
+    return True
+
+
+#: Whether this scipy's routine keeps a reference to its work arrays at every call (given back
+#: by :func:`_release`).
+LEAKS = _leaks()
 
 
 def _works() -> bool:
