@@ -271,3 +271,30 @@ def test_guessing_join_codes_is_refused_before_the_code_is_read(tmp_path):
         # the right code is refused too while the allowance is spent: a guess tells nothing
         body = {"code": klass["join_code"], "email": "g@example.org", "password": PASSWORD}
         assert guesser.send("POST", "/api/classes/join", body).status_code == 429
+
+
+def test_strokes_on_bonds_the_model_has_not_are_refused_naming_them_and_nothing_is_saved(server, teacher):
+    # The editor sends exactly the assigned revision's bonds: strokes on others mean another model
+    # is open, so the whole submission is refused, naming them (never saved with them, nor graded on fewer).
+    klass = new_class(teacher, "Strokes")
+    exercise = new_exercise(teacher, klass)
+    student, _ = join_new_student(server, klass["join_code"], "many@example.org", "Many")
+    right = scap_strokes()
+    junk = {f"x{i:05d}": "to" for i in range(100_000 - len(right))}  # (100,000 in all, as many as may be sent)
+    path = f"/api/assignments/{exercise['id']}/submissions"
+    r = student.send("POST", path, {"strokes": {**right, **junk}, "seconds": 5})
+    assert r.status_code == 422, r.text
+    problem = r.json()["detail"][0]
+    assert problem["code"] == "unknown-bond" and problem["field"] == "strokes.x00000"
+    assert problem["bonds"] == [f"x{i:05d}" for i in range(50)]
+    assert f"no bonds x00000, x00001, x00002, x00003, x00004 and {len(junk) - 5} more" in problem["message"]
+    r = student.send("POST", path, {"strokes": {**right, "b999": None}, "seconds": 5})
+    assert r.status_code == 422 and r.json()["detail"][0]["message"] == "the model has no bond b999"
+    board = teacher.send("GET", f"/api/classes/{klass['id']}/dashboard").json()
+    row = board["exercises"][0]["students"][0]
+    assert row["status"] == "not-started" and row["attempts"] == 0
+    # the model's own bonds: graded and saved
+    r = student.send("POST", path, {"strokes": right, "seconds": 6})
+    assert r.status_code == 201 and r.json()["result"]["done"] is True
+    row = teacher.send("GET", f"/api/classes/{klass['id']}/dashboard").json()["exercises"][0]["students"][0]
+    assert row["status"] == "done" and row["attempts"] == 1

@@ -31,6 +31,8 @@ from bondstudio.store.tables import Tables
 
 #: Longest attempt counted (a tab left open over a weekend is not "3 days on b3").
 MAX_SECONDS = 24 * 3600.0
+#: Unknown bonds a refused submission lists in its problem's ``bonds`` (of up to 100,000 sent).
+MAX_NAMED_BONDS = 50
 
 
 @dataclass(frozen=True)
@@ -68,12 +70,16 @@ def grade(
     bonds = {b.id for b in doc.bonds}
     unknown = sorted(b for b in strokes if b not in bonds)
     if unknown:
+        # Refused, not dropped: the editor sends exactly the bonds of the assigned revision it
+        # opened, so a stroke on another bond means it has another model open (nothing is saved).
+        named = ", ".join(unknown[:5]) + (f" and {len(unknown) - 5} more" if len(unknown) > 5 else "")
         raise ApiError.one(
             422,
             "unknown-bond",
-            f"the model has no bond {unknown[0]}",
+            f"the model has no bond {named}" if len(unknown) == 1 else f"the model has no bonds {named}",
             field=f"strokes.{unknown[0]}",
-            hint="strokes name the bonds of the assigned model",
+            bonds=unknown[:MAX_NAMED_BONDS],
+            hint="strokes name the bonds of the assigned model: open the assignment again",
         )
     with analysis_budget(budget_seconds):
         analysis_of(doc)
