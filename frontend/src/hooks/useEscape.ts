@@ -1,21 +1,36 @@
 /**
- * Escape closes what is on top: a dialog (Open…, Revisions, the Tour, Share) listens in the
- * capture phase and stops the key there, so the editor's own Escape (clear the selection, back
- * out of a module) does not also run underneath it.
+ * Escape closes what is on top: of the dialogs, menus and steps inside a dialog (renaming a saved
+ * model in Open…) that listen for it, the one that started listening last. One listener, in the
+ * capture phase, calls only that one and stops the key there, so neither what lies under it (the
+ * dialog around a rename) nor the editor's own Escape (clear the selection, back out of a module)
+ * also runs. A step inside a dialog is on top because it opens after the dialog did.
  */
 
-import { useEffect } from "react";
+import { useEffect, useRef } from "react";
 
-/** Call `onClose` on Escape while the calling component is mounted. */
+/** The listening components' latest callbacks, bottom first. */
+const stack: { current: () => void }[] = [];
+
+function onKey(e: KeyboardEvent): void {
+  const top = stack.at(-1);
+  if (e.key !== "Escape" || !top) return;
+  e.stopPropagation();
+  e.preventDefault();
+  top.current();
+}
+
+/** Call `onClose` on Escape while the calling component is mounted and nothing opened since listens for it. */
 export function useEscape(onClose: () => void): void {
+  const latest = useRef(onClose);
   useEffect(() => {
-    const onKey = (e: KeyboardEvent) => {
-      if (e.key !== "Escape") return;
-      e.stopPropagation();
-      e.preventDefault();
-      onClose();
+    latest.current = onClose;
+  });
+  useEffect(() => {
+    stack.push(latest);
+    if (stack.length === 1) window.addEventListener("keydown", onKey, true);
+    return () => {
+      stack.splice(stack.lastIndexOf(latest), 1);
+      if (stack.length === 0) window.removeEventListener("keydown", onKey, true);
     };
-    window.addEventListener("keydown", onKey, true);
-    return () => window.removeEventListener("keydown", onKey, true);
-  }, [onClose]);
+  }, []);
 }

@@ -11,6 +11,7 @@ import type { EditorStore } from "../core/store";
 import { ActionButton } from "./ActionButton";
 import { BottomTabs } from "./BottomTabs";
 import { Diagnostics } from "./Diagnostics";
+import { Dialog } from "./Dialog";
 import { downloadDocument, newDocument, RevisionsDialog, saveToServer, uploadDocument } from "./Documents";
 import { OpenDialog } from "./OpenDialog";
 import { Equations } from "./Equations";
@@ -47,50 +48,37 @@ function isTyping(target: EventTarget | null): boolean {
 }
 
 function HelpOverlay({ onClose, paletteKeyList }: { onClose: () => void; paletteKeyList: [string, string][] }) {
-  useEffect(() => {
-    const onKey = (e: KeyboardEvent) => e.key === "Escape" && onClose();
-    window.addEventListener("keydown", onKey);
-    return () => window.removeEventListener("keydown", onKey);
-  }, [onClose]);
   return (
-    <div className="bs-modal-back" onClick={onClose}>
-      <div className="bs-modal bs-help" role="dialog" aria-label="Keyboard shortcuts" data-testid="help" onClick={(e) => e.stopPropagation()}>
-        <header>
-          <h2>Keyboard shortcuts</h2>
-          <button type="button" onClick={onClose} aria-label="Close">
-            ✕
-          </button>
-        </header>
-        <table>
-          <tbody>
-            {ACTIONS.filter((a) => a.keys.length > 0).map((a) => (
-              <tr key={a.id}>
-                <td>{a.keys.map(describeKey).join(" or ")}</td>
-                <td>{a.label}</td>
-              </tr>
-            ))}
-            {paletteKeyList.map(([type, key]) => (
-              <tr key={type}>
-                <td>{key.toUpperCase()}</td>
-                <td>Place {type} (then click the canvas)</td>
-              </tr>
-            ))}
-            <tr>
-              <td>Drag from an element's dot</td>
-              <td>Draw a bond (power flows the way you drag)</td>
+    <Dialog label="Keyboard shortcuts" title="Keyboard shortcuts" className="bs-help" testId="help" onClose={onClose}>
+      <table>
+        <tbody>
+          {ACTIONS.filter((a) => a.keys.length > 0).map((a) => (
+            <tr key={a.id}>
+              <td>{a.keys.map(describeKey).join(" or ")}</td>
+              <td>{a.label}</td>
             </tr>
-            <tr>
-              <td>Shift+drag on the canvas</td>
-              <td>Select an area; Ctrl/Shift+click adds to the selection</td>
+          ))}
+          {paletteKeyList.map(([type, key]) => (
+            <tr key={type}>
+              <td>{key.toUpperCase()}</td>
+              <td>Place {type} (then click the canvas)</td>
             </tr>
-            <tr>
-              <td>Wheel, drag on empty canvas</td>
-              <td>Zoom, pan</td>
-            </tr>
-          </tbody>
-        </table>
-      </div>
-    </div>
+          ))}
+          <tr>
+            <td>Drag from an element's dot</td>
+            <td>Draw a bond (power flows the way you drag)</td>
+          </tr>
+          <tr>
+            <td>Shift+drag on the canvas</td>
+            <td>Select an area; Ctrl/Shift+click adds to the selection</td>
+          </tr>
+          <tr>
+            <td>Wheel, drag on empty canvas</td>
+            <td>Zoom, pan</td>
+          </tr>
+        </tbody>
+      </table>
+    </Dialog>
   );
 }
 

@@ -7,7 +7,6 @@ import { readDocument } from "../core/convert";
 import { setExercise } from "../core/exercise";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
-import { useEscape } from "../hooks/useEscape";
 import { Dashboard } from "./Dashboard";
 import { Dialog } from "./Dialog";
 import { FollowButton, GoLiveButton } from "./Follow";
@@ -59,7 +58,6 @@ export function ClassesDialog({
   onClose: () => void;
   onDashboard: (c: SchoolClass) => void;
 }) {
-  useEscape(onClose);
   const [me, setMe] = useState<Me | null>(null);
   const [classes, setClasses] = useState<SchoolClass[] | null>(null);
   const [assignments, setAssignments] = useState<Map<string, Assignment[]>>(new Map());
@@ -105,43 +103,43 @@ export function ClassesDialog({
 
   return (
     <Dialog label="Classes" title="Classes" className="bs-classes" testId="classes-dialog" onClose={onClose}>
-        {error && (
-          <p className="bs-error" data-testid="classes-error">
-            {error}
-          </p>
-        )}
-        {me === null && <p className="bs-muted">Loading…</p>}
-        {me !== null && !teaches && (
-          <JoinClassForm
-            signedOut={signedOut}
-            onJoined={(c) => {
-              setError(null);
-              store.notify(`You joined ${c.name}`);
-              void reload();
-            }}
+      {error && (
+        <p className="bs-error" data-testid="classes-error">
+          {error}
+        </p>
+      )}
+      {me === null && <p className="bs-muted">Loading…</p>}
+      {me !== null && !teaches && (
+        <JoinClassForm
+          signedOut={signedOut}
+          onJoined={(c) => {
+            setError(null);
+            store.notify(`You joined ${c.name}`);
+            void reload();
+          }}
+          onError={setError}
+        />
+      )}
+      {teaches && <NewClassForm onCreated={() => void reload()} onError={setError} />}
+      {classes !== null && classes.length === 0 && !signedOut && (
+        <p className="bs-muted" data-testid="no-classes">
+          {teaches ? "No class yet: create one, then give its students the join code." : "You are in no class yet: type the code your teacher gave."}
+        </p>
+      )}
+      <ul className="bs-class-list">
+        {(classes ?? []).map((c) => (
+          <ClassCard
+            key={c.id}
+            store={store}
+            klass={c}
+            assignments={assignments.get(c.id) ?? []}
+            onChanged={() => void reload()}
             onError={setError}
+            onOpen={(a) => void openAssignment(a)}
+            onDashboard={() => onDashboard(c)}
           />
-        )}
-        {teaches && <NewClassForm onCreated={() => void reload()} onError={setError} />}
-        {classes !== null && classes.length === 0 && !signedOut && (
-          <p className="bs-muted" data-testid="no-classes">
-            {teaches ? "No class yet: create one, then give its students the join code." : "You are in no class yet: type the code your teacher gave."}
-          </p>
-        )}
-        <ul className="bs-class-list">
-          {(classes ?? []).map((c) => (
-            <ClassCard
-              key={c.id}
-              store={store}
-              klass={c}
-              assignments={assignments.get(c.id) ?? []}
-              onChanged={() => void reload()}
-              onError={setError}
-              onOpen={(a) => void openAssignment(a)}
-              onDashboard={() => onDashboard(c)}
-            />
-          ))}
-        </ul>
+        ))}
+      </ul>
     </Dialog>
   );
 }

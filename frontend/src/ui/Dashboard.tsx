@@ -1,7 +1,6 @@
 import { useEffect, useState } from "react";
 import { classesApi, dashboardSocketUrl, type DashboardMessage } from "../api/classes";
 import type { ClassDashboard, ExerciseProgress, StudentProgress } from "../api/wire";
-import { useEscape } from "../hooks/useEscape";
 import { Dialog } from "./Dialog";
 import "./classes.css";
 
@@ -15,7 +14,6 @@ type Live = "connecting" | "live" | "offline";
  * title and reason is shown as text.
  */
 export function Dashboard({ classId, name, onClose }: { classId: string; name: string; onClose: () => void }) {
-  useEscape(onClose);
   const [board, setBoard] = useState<ClassDashboard | null>(null);
   const [live, setLive] = useState<Live>("connecting");
   const [error, setError] = useState<string | null>(null);
@@ -75,16 +73,16 @@ export function Dashboard({ classId, name, onClose }: { classId: string; name: s
       testId="dashboard"
       data={{ changes }}
       aside={
-          <span className={`bs-live ${live}`} data-testid="dashboard-live" data-state={live} title={live === "live" ? "Updates as students check" : "Reconnecting…"}>
-            {live === "live" ? "● live" : live === "connecting" ? "connecting…" : "offline, reconnecting…"}
-          </span>
+        <span className={`bs-live ${live}`} data-testid="dashboard-live" data-state={live} title={live === "live" ? "Updates as students check" : "Reconnecting…"}>
+          {live === "live" ? "● live" : live === "connecting" ? "connecting…" : "offline, reconnecting…"}
+        </span>
       }
       onClose={onClose}
     >
-        {error && <p className="bs-error">{error}</p>}
-        {board && board.exercises.length === 0 && <p className="bs-muted">No exercise assigned to this class yet.</p>}
-        {board && board.exercises.length > 0 && board.students === 0 && <p className="bs-muted">No student has joined yet: give them the join code.</p>}
-        {board && board.exercises.length > 0 && <DashboardTable board={board} />}
+      {error && <p className="bs-error">{error}</p>}
+      {board && board.exercises.length === 0 && <p className="bs-muted">No exercise assigned to this class yet.</p>}
+      {board && board.exercises.length > 0 && board.students === 0 && <p className="bs-muted">No student has joined yet: give them the join code.</p>}
+      {board && board.exercises.length > 0 && <DashboardTable board={board} />}
     </Dialog>
   );
 }

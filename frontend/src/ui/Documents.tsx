@@ -10,7 +10,7 @@ import { DocumentError, parseDocument, readDocument, serializeDocument } from ".
 import { emptyDocument } from "../core/document";
 import type { EditorStore } from "../core/store";
 import { useEditor } from "../hooks/useEditor";
-import { useEscape } from "../hooks/useEscape";
+import { Dialog } from "./Dialog";
 
 /** Ask before throwing away unsaved changes. */
 export function mayDiscard(store: EditorStore): boolean {
@@ -71,39 +71,30 @@ export function newDocument(store: EditorStore): void {
 export function RevisionsDialog({ store, onClose }: { store: EditorStore; onClose: () => void }) {
   const { saved } = useEditor(store);
   const [revs, setRevs] = useState<RevisionInfo[] | null>(null);
-  useEscape(onClose);
   useEffect(() => {
     if (saved) api.revisions(saved.id).then(setRevs, (e) => store.notify((e as Error).message, "error"));
   }, [saved, store]);
   return (
-    <div className="bs-modal-back" onClick={onClose}>
-      <div className="bs-modal" role="dialog" aria-label="Revisions" data-testid="revisions-dialog" onClick={(e) => e.stopPropagation()}>
-        <header>
-          <h2>Revisions</h2>
-          <button type="button" onClick={onClose} aria-label="Close">
-            ✕
-          </button>
-        </header>
-        {!saved && <p>This model is not saved on the server yet.</p>}
-        <ul className="bs-list">
-          {revs?.map((r) => (
-            <li key={r.number}>
-              <button
-                type="button"
-                data-testid={`revision-${r.number}`}
-                onClick={() => {
-                  if (!saved || !mayDiscard(store)) return;
-                  onClose();
-                  void openSaved(store, saved.id, r.number);
-                }}
-              >
-                <b>revision {r.number}</b> <span className="bs-muted">{new Date(r.created_at).toLocaleString()} · {r.size} bytes {r.message}</span>
-              </button>
-            </li>
-          ))}
-        </ul>
-      </div>
-    </div>
+    <Dialog label="Revisions" title="Revisions" testId="revisions-dialog" onClose={onClose}>
+      {!saved && <p>This model is not saved on the server yet.</p>}
+      <ul className="bs-list">
+        {revs?.map((r) => (
+          <li key={r.number}>
+            <button
+              type="button"
+              data-testid={`revision-${r.number}`}
+              onClick={() => {
+                if (!saved || !mayDiscard(store)) return;
+                onClose();
+                void openSaved(store, saved.id, r.number);
+              }}
+            >
+              <b>revision {r.number}</b> <span className="bs-muted">{new Date(r.created_at).toLocaleString()} · {r.size} bytes {r.message}</span>
+            </button>
+          </li>
+        ))}
+      </ul>
+    </Dialog>
   );
 }
 

@@ -1,8 +1,9 @@
 /**
  * The Open dialog (Open…): a search field (focused as the dialog opens), your saved models first,
  * then the model library, each with a small picture of its graph. A saved model is renamed and
- * moved to the trash from its row (asked first, with Undo after). A library model opened here
- * runs at once, as a share link does.
+ * moved to the trash from its row (asked first, with Undo after); Escape cancels the rename or
+ * the question, a second Escape closes the dialog. A library model opened here runs at once, as
+ * a share link does.
  *
  * The list's order and the search are core/openDialog.ts; the pictures core/thumbnail.ts. Every
  * model text is rendered as React text.
@@ -16,6 +17,7 @@ import { serializeDocument } from "../core/convert";
 import { openEntries, type OpenEntry } from "../core/openDialog";
 import type { EditorStore } from "../core/store";
 import { useEscape } from "../hooks/useEscape";
+import { Dialog } from "./Dialog";
 import { mayDiscard, openLibraryModel, openSaved } from "./Documents";
 import { Thumbnail } from "./Thumbnail";
 import "./openDialog.css";
@@ -32,8 +34,10 @@ function followRename(store: EditorStore, id: string, name: string): void {
   if (clean) store.set({ baseline: serializeDocument(store.getState().doc) });
 }
 
+/** The new name of a saved model, in its row; Escape cancels the rename (the dialog stays open). */
 function RenameForm({ model, onDone, onCancel }: { model: SavedModelInfo; onDone: (name: string) => Promise<void>; onCancel: () => void }) {
   const [name, setName] = useState(model.name);
+  useEscape(onCancel);
   const submit = (e: FormEvent) => {
     e.preventDefault();
     void onDone(name);
@@ -59,6 +63,22 @@ function RenameForm({ model, onDone, onCancel }: { model: SavedModelInfo; onDone
   );
 }
 
+/** "Move to the trash?" in a saved model's row; Escape cancels it (the dialog stays open). */
+function DeleteQuestion({ model, onDelete, onCancel }: { model: SavedModelInfo; onDelete: () => Promise<void>; onCancel: () => void }) {
+  useEscape(onCancel);
+  return (
+    <span className="bs-open-inline" role="group" aria-label={`Move ${model.name} to the trash?`}>
+      <span>Move to the trash?</span>
+      <button type="button" className="bs-danger" data-testid={`confirm-delete-${model.id}`} autoFocus onClick={() => void onDelete()}>
+        Move to trash
+      </button>
+      <button type="button" onClick={onCancel}>
+        Cancel
+      </button>
+    </span>
+  );
+}
+
 function SavedRow({
   model,
   mode,
@@ -75,6 +95,15 @@ function SavedRow({
   onDelete: () => Promise<void>;
 }) {
   const here = mode?.id === model.id ? mode.mode : null;
+  // As a rename or the question closes (its field gone, the focus with it), the focus goes back
+  // to the row's button that opened it; not when another row's rename has just taken it.
+  const tools = useRef<HTMLSpanElement>(null);
+  const was = useRef(here);
+  useEffect(() => {
+    const lost = document.activeElement === null || document.activeElement === document.body;
+    if (here === null && was.current !== null && lost) tools.current?.querySelector<HTMLElement>(`[data-testid="${was.current}-${model.id}"]`)?.focus();
+    was.current = here;
+  }, [here, model.id]);
   return (
     <li className="bs-open-row" data-testid="open-entry" data-kind="saved" data-name={model.name}>
       <button type="button" className="bs-open-pick" data-testid={`saved-${model.id}`} onClick={onPick}>
@@ -87,19 +116,9 @@ function SavedRow({
         </span>
       </button>
       {here === "rename" && <RenameForm model={model} onDone={onRename} onCancel={() => setMode(null)} />}
-      {here === "delete" && (
-        <span className="bs-open-inline" role="group" aria-label={`Move ${model.name} to the trash?`}>
-          <span>Move to the trash?</span>
-          <button type="button" className="bs-danger" data-testid={`confirm-delete-${model.id}`} autoFocus onClick={() => void onDelete()}>
-            Move to trash
-          </button>
-          <button type="button" onClick={() => setMode(null)}>
-            Cancel
-          </button>
-        </span>
-      )}
+      {here === "delete" && <DeleteQuestion model={model} onDelete={onDelete} onCancel={() => setMode(null)} />}
       {here === null && (
-        <span className="bs-open-tools">
+        <span className="bs-open-tools" ref={tools}>
           <button type="button" data-testid={`rename-${model.id}`} title={`Rename ${model.name}`} onClick={() => setMode({ id: model.id, mode: "rename" })}>
             Rename
           </button>
@@ -149,9 +168,6 @@ export function OpenDialog({ store, sync, onClose }: { store: EditorStore; sync?
   const [query, setQuery] = useState("");
   const [mode, setMode] = useState<RowMode>(null);
   const [trashed, setTrashed] = useState<SavedModelInfo | null>(null);
-  const search = useRef<HTMLInputElement>(null);
-  useEscape(onClose);
-  useEffect(() => search.current?.focus(), []);
 
   const pick = async (f: () => Promise<void>) => {
     if (!mayDiscard(store)) return;
@@ -193,62 +209,54 @@ export function OpenDialog({ store, sync, onClose }: { store: EditorStore; sync?
   const mine = entries.filter((e): e is Extract<OpenEntry, { kind: "saved" }> => e.kind === "saved");
   const shipped = entries.filter((e): e is Extract<OpenEntry, { kind: "library" }> => e.kind === "library");
   return (
-    <div className="bs-modal-back" onClick={onClose}>
-      <div className="bs-modal bs-open" role="dialog" aria-label="Open a model" data-testid="open-dialog" onClick={(e) => e.stopPropagation()}>
-        <header>
-          <h2>Open a model</h2>
-          <button type="button" onClick={onClose} aria-label="Close">
-            ✕
+    <Dialog label="Open a model" title="Open a model" className="bs-open" testId="open-dialog" onClose={onClose}>
+      <input
+        autoFocus
+        type="search"
+        className="bs-open-search"
+        placeholder="Search by name or description"
+        aria-label="Search the models"
+        data-testid="open-search"
+        value={query}
+        onChange={(e) => setQuery(e.target.value)}
+      />
+      {error && <p className="bs-error">{error}</p>}
+      {trashed && (
+        <p className="bs-open-undo" role="status" data-testid="open-trashed">
+          <span>
+            Moved <b>{trashed.name}</b> to the trash.
+          </span>
+          <button type="button" data-testid="open-undo-delete" onClick={() => void restore(trashed)}>
+            Undo
           </button>
-        </header>
-        <input
-          ref={search}
-          type="search"
-          className="bs-open-search"
-          placeholder="Search by name or description"
-          aria-label="Search the models"
-          data-testid="open-search"
-          value={query}
-          onChange={(e) => setQuery(e.target.value)}
-        />
-        {error && <p className="bs-error">{error}</p>}
-        {trashed && (
-          <p className="bs-open-undo" role="status" data-testid="open-trashed">
-            <span>
-              Moved <b>{trashed.name}</b> to the trash.
-            </span>
-            <button type="button" data-testid="open-undo-delete" onClick={() => void restore(trashed)}>
-              Undo
-            </button>
-          </p>
-        )}
-        <h3>Your models</h3>
-        <ul className="bs-open-list" data-testid="open-saved">
-          {saved === null && <li className="bs-muted">Loading…</li>}
-          {saved?.length === 0 && <li className="bs-muted">Nothing saved yet: Save keeps the model on this server.</li>}
-          {saved && saved.length > 0 && mine.length === 0 && <li className="bs-muted">None of your models matches.</li>}
-          {mine.map(({ key, model }) => (
-            <SavedRow
-              key={key}
-              model={model}
-              mode={mode}
-              setMode={setMode}
-              onPick={() => void pick(() => openSaved(store, model.id))}
-              onRename={(name) => rename(model, name)}
-              onDelete={() => remove(model)}
-            />
-          ))}
-        </ul>
-        <h3>Library</h3>
-        <ul className="bs-open-list" data-testid="open-library">
-          {library === null && <li className="bs-muted">Loading…</li>}
-          {library?.length === 0 && <li className="bs-muted">The library is empty.</li>}
-          {library && library.length > 0 && shipped.length === 0 && <li className="bs-muted">No library model matches.</li>}
-          {shipped.map(({ key, model }) => (
-            <LibraryRow key={key} model={model} onPick={() => void pick(() => openLibraryModel(store, model.name, sync))} />
-          ))}
-        </ul>
-      </div>
-    </div>
+        </p>
+      )}
+      <h3>Your models</h3>
+      <ul className="bs-open-list" data-testid="open-saved">
+        {saved === null && <li className="bs-muted">Loading…</li>}
+        {saved?.length === 0 && <li className="bs-muted">Nothing saved yet: Save keeps the model on this server.</li>}
+        {saved && saved.length > 0 && mine.length === 0 && <li className="bs-muted">None of your models matches.</li>}
+        {mine.map(({ key, model }) => (
+          <SavedRow
+            key={key}
+            model={model}
+            mode={mode}
+            setMode={setMode}
+            onPick={() => void pick(() => openSaved(store, model.id))}
+            onRename={(name) => rename(model, name)}
+            onDelete={() => remove(model)}
+          />
+        ))}
+      </ul>
+      <h3>Library</h3>
+      <ul className="bs-open-list" data-testid="open-library">
+        {library === null && <li className="bs-muted">Loading…</li>}
+        {library?.length === 0 && <li className="bs-muted">The library is empty.</li>}
+        {library && library.length > 0 && shipped.length === 0 && <li className="bs-muted">No library model matches.</li>}
+        {shipped.map(({ key, model }) => (
+          <LibraryRow key={key} model={model} onPick={() => void pick(() => openLibraryModel(store, model.name, sync))} />
+        ))}
+      </ul>
+    </Dialog>
   );
 }

@@ -15,7 +15,6 @@ import {
 } from "../core/share";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
-import { useEscape } from "../hooks/useEscape";
 import { useFollowing } from "./Follow";
 import "./classroom.css";
 import { Dialog } from "./Dialog";
@@ -52,6 +51,44 @@ function linkOf(token: string): string {
   return `${window.location.origin}${window.location.pathname}${shareFragment({ kind: "shared", token })}`;
 }
 
+/** Copy a link to the clipboard ("Copied" once it is there). */
+function CopyLinkButton({ store, url, primary = false }: { store: EditorStore; url: string; primary?: boolean }) {
+  const [copied, setCopied] = useState(false);
+  const copy = () => {
+    navigator.clipboard?.writeText(url).then(
+      () => setCopied(true),
+      () => store.notify("the browser refused the clipboard: select the link and copy it", "error"),
+    );
+  };
+  return (
+    <button type="button" className={primary ? "bs-primary" : undefined} data-testid="share-copy" onClick={copy}>
+      {copied ? "Copied" : "Copy link"}
+    </button>
+  );
+}
+
+/**
+ * A link to the model as it is (by server id, or the whole document in the fragment), to copy.
+ * Escape, the shade or Close closes it.
+ */
+function LinkDialog({ store, link, onClose }: { store: EditorStore; link: { url: string; kind: string }; onClose: () => void }) {
+  return (
+    <Dialog label="Share" title="Share" className="bs-share" testId="share-dialog" onClose={onClose}>
+      <p>
+        {link.kind === "model"
+          ? "This link opens the saved model from this server, with its parameters and plots, ready to run."
+          : "This link carries the whole model (parameters and plots included): it opens on any BondStudio server, nothing is stored."}{" "}
+        It opens read-only; "Make a copy" there to edit.
+      </p>
+      <input className="bs-share-url" readOnly value={link.url} data-testid="share-url" data-kind={link.kind} onFocus={(e) => e.target.select()} />
+      <div className="bs-share-actions">
+        <CopyLinkButton store={store} url={link.url} primary />
+        <span className="bs-muted">{link.url.length} characters</span>
+      </div>
+    </Dialog>
+  );
+}
+
 /**
  * With accounts on, a saved model is shared by links the server makes: read-only, revocable,
  * expiring after the days chosen or never. The token of a new link is shown once, here; the
@@ -61,9 +98,7 @@ function ShareLinksDialog({ store, modelId, revision, onClose }: { store: Editor
   const [expiry, setExpiry] = useState<number | null>(null);
   const [made, setMade] = useState<ShareOut | null>(null);
   const [links, setLinks] = useState<ShareInfo[] | null>(null);
-  const [copied, setCopied] = useState(false);
   const [busy, setBusy] = useState(false);
-  useEscape(onClose);
 
   const refresh = useCallback(async () => {
     try {
@@ -80,7 +115,6 @@ function ShareLinksDialog({ store, modelId, revision, onClose }: { store: Editor
     setBusy(true);
     try {
       setMade(await sharesApi.create(modelId, { revision, expiresInDays: expiry }));
-      setCopied(false);
       await refresh();
     } catch (e) {
       store.notify(`could not make a share link: ${(e as Error).message}`, "error");
@@ -103,68 +137,58 @@ function ShareLinksDialog({ store, modelId, revision, onClose }: { store: Editor
   const url = made ? linkOf(made.token) : "";
   return (
     <Dialog label="Share" title="Share" className="bs-share" testId="share-dialog" onClose={onClose}>
-        <p>
-          A share link opens this model read-only for whoever has it, signed in or not{revision ? ` (revision ${revision})` : " (always its latest revision)"}. You can
-          revoke it at any time; "Take a copy" there saves a model of their own.
-        </p>
-        <div className="bs-share-actions">
-          <label>
-            The link{" "}
-            <select data-testid="share-expiry" value={expiry ?? ""} onChange={(e) => setExpiry(e.target.value ? Number(e.target.value) : null)}>
-              {EXPIRY_CHOICES.map((days) => (
-                <option key={days ?? "never"} value={days ?? ""}>
-                  {expiryLabel(days)}
-                </option>
-              ))}
-            </select>
-          </label>
-          <button type="button" className="bs-primary" data-testid="share-make-link" disabled={busy} onClick={() => void make()}>
-            Make a link
-          </button>
-        </div>
-        {made && (
-          <>
-            <p className="bs-muted">Copy it now: it is shown only this once (the server keeps no copy of it).</p>
-            <input className="bs-share-url" readOnly value={url} data-testid="share-url" data-kind="shared" onFocus={(e) => e.target.select()} />
-            <div className="bs-share-actions">
-              <button
-                type="button"
-                data-testid="share-copy"
-                onClick={() => {
-                  navigator.clipboard?.writeText(url).then(
-                    () => setCopied(true),
-                    () => store.notify("the browser refused the clipboard: select the link and copy it", "error"),
-                  );
-                }}
-              >
-                {copied ? "Copied" : "Copy link"}
-              </button>
-            </div>
-          </>
-        )}
-        <h3>Links of this model</h3>
-        {links === null ? (
-          <p className="bs-muted">Loading…</p>
-        ) : links.length === 0 ? (
-          <p className="bs-muted" data-testid="share-links-none">
-            None yet.
-          </p>
-        ) : (
-          <ul className="bs-share-links" data-testid="share-links">
-            {links.map((l) => (
-              <li key={l.id} data-testid="share-link-row" data-state={l.state}>
-                <span>
-                  {l.revision ? `revision ${l.revision}` : "latest"}, made {l.created_at.slice(0, 16).replace("T", " ")}: {shareLinkState(l)}
-                </span>{" "}
-                {l.state === "open" && (
-                  <button type="button" data-testid="share-revoke" onClick={() => void revoke(l.id)}>
-                    Revoke
-                  </button>
-                )}
-              </li>
+      <p>
+        A share link opens this model read-only for whoever has it, signed in or not{revision ? ` (revision ${revision})` : " (always its latest revision)"}. You can
+        revoke it at any time; "Take a copy" there saves a model of their own.
+      </p>
+      <div className="bs-share-actions">
+        <label>
+          The link{" "}
+          <select data-testid="share-expiry" value={expiry ?? ""} onChange={(e) => setExpiry(e.target.value ? Number(e.target.value) : null)}>
+            {EXPIRY_CHOICES.map((days) => (
+              <option key={days ?? "never"} value={days ?? ""}>
+                {expiryLabel(days)}
+              </option>
             ))}
-          </ul>
-        )}
+          </select>
+        </label>
+        <button type="button" className="bs-primary" data-testid="share-make-link" disabled={busy} onClick={() => void make()}>
+          Make a link
+        </button>
+      </div>
+      {made && (
+        <>
+          <p className="bs-muted">Copy it now: it is shown only this once (the server keeps no copy of it).</p>
+          <input className="bs-share-url" readOnly value={url} data-testid="share-url" data-kind="shared" onFocus={(e) => e.target.select()} />
+          <div className="bs-share-actions">
+            {/* A new link, a new button: "Copied" is of the link shown. */}
+            <CopyLinkButton key={made.id} store={store} url={url} />
+          </div>
+        </>
+      )}
+      <h3>Links of this model</h3>
+      {links === null ? (
+        <p className="bs-muted">Loading…</p>
+      ) : links.length === 0 ? (
+        <p className="bs-muted" data-testid="share-links-none">
+          None yet.
+        </p>
+      ) : (
+        <ul className="bs-share-links" data-testid="share-links">
+          {links.map((l) => (
+            <li key={l.id} data-testid="share-link-row" data-state={l.state}>
+              <span>
+                {l.revision ? `revision ${l.revision}` : "latest"}, made {l.created_at.slice(0, 16).replace("T", " ")}: {shareLinkState(l)}
+              </span>{" "}
+              {l.state === "open" && (
+                <button type="button" data-testid="share-revoke" onClick={() => void revoke(l.id)}>
+                  Revoke
+                </button>
+              )}
+            </li>
+          ))}
+        </ul>
+      )}
     </Dialog>
   );
 }
@@ -182,7 +206,6 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
   const followingTeacher = useFollowing().mode === "follow";
   const [link, setLink] = useState<{ url: string; kind: string } | null>(null);
   const [links, setLinks] = useState<{ modelId: string; revision?: number } | null>(null);
-  const [copied, setCopied] = useState(false);
   // Opened from a link the server made (#shared=): "Take a copy" saves a model of one's own.
   const [fromLink, setFromLink] = useState(false);
   // Someone not signed in looks at a share link (its token lets them run it): a copy needs an account.
@@ -212,7 +235,6 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
       store.notify(`this model is too large to travel in a link (${t.length} characters); save it, then share`, "error");
       return;
     }
-    setCopied(false);
     setLink({ url: `${window.location.origin}${window.location.pathname}${shareFragment(t)}`, kind: t.kind });
   };
 
@@ -286,41 +308,7 @@ export const Share = memo(function Share({ store, sync }: { store: EditorStore; 
       </button>
       {askSignIn && <SignInToCopy store={store} onClose={() => setAskSignIn(false)} />}
       {links && <ShareLinksDialog store={store} modelId={links.modelId} revision={links.revision} onClose={() => setLinks(null)} />}
-      {link && (
-        <div className="bs-modal-back" onClick={() => setLink(null)}>
-          <div className="bs-modal bs-share" role="dialog" aria-label="Share" data-testid="share-dialog" onClick={(e) => e.stopPropagation()}>
-            <header>
-              <h2>Share</h2>
-              <button type="button" onClick={() => setLink(null)} aria-label="Close">
-                ✕
-              </button>
-            </header>
-            <p>
-              {link.kind === "model"
-                ? "This link opens the saved model from this server, with its parameters and plots, ready to run."
-                : "This link carries the whole model (parameters and plots included): it opens on any BondStudio server, nothing is stored."}{" "}
-              It opens read-only; "Make a copy" there to edit.
-            </p>
-            <input className="bs-share-url" readOnly value={link.url} data-testid="share-url" data-kind={link.kind} onFocus={(e) => e.target.select()} />
-            <div className="bs-share-actions">
-              <button
-                type="button"
-                className="bs-primary"
-                data-testid="share-copy"
-                onClick={() => {
-                  navigator.clipboard?.writeText(link.url).then(
-                    () => setCopied(true),
-                    () => store.notify("the browser refused the clipboard: select the link and copy it", "error"),
-                  );
-                }}
-              >
-                {copied ? "Copied" : "Copy link"}
-              </button>
-              <span className="bs-muted">{link.url.length} characters</span>
-            </div>
-          </div>
-        </div>
-      )}
+      {link && <LinkDialog store={store} link={link} onClose={() => setLink(null)} />}
     </>
   );
 });

@@ -11,7 +11,6 @@
 import { createContext, useCallback, useContext, useEffect, useMemo, useRef, useState, type FormEvent, type ReactNode } from "react";
 import { authApi, retryAfterSeconds, type Me, type SessionInfo } from "../api/auth";
 import { ApiError, onSignedOut, shareToken } from "../api/client";
-import { useEscape } from "../hooks/useEscape";
 import { browserName, sessionTimes } from "../core/sessions";
 import { JoinClassForm } from "./Classes";
 import { Dialog } from "./Dialog";
@@ -177,7 +176,6 @@ export function SignInGate({ children }: { children: ReactNode }) {
 }
 
 function SessionsDialog({ onClose }: { onClose: () => void }) {
-  useEscape(onClose);
   const [sessions, setSessions] = useState<SessionInfo[] | null>(null);
   const [error, setError] = useState<string | null>(null);
   const load = useCallback(() => {
@@ -194,28 +192,28 @@ function SessionsDialog({ onClose }: { onClose: () => void }) {
   };
   return (
     <Dialog label="Sessions" title="Sessions" testId="sessions-dialog" onClose={onClose}>
-        <p className="bs-muted">Each browser signed in to your account. Revoke one you do not recognise, or one left signed in elsewhere.</p>
-        {error && <p className="bs-error">{error}</p>}
-        {sessions === null && !error && <p className="bs-muted">Loading…</p>}
-        <ul className="bs-sessions">
-          {sessions?.map((s) => (
-            <li key={s.id} data-testid="session-row" data-current={s.current ? "true" : "false"}>
-              <span title={s.user_agent}>
-                <strong>{browserName(s.user_agent)}</strong>
-                {s.current && <span className="bs-session-current">This browser</span>}
-                <br />
-                <span className="bs-muted">
-                  {s.address} · {sessionTimes(s.created_at, s.last_seen_at)}
-                </span>
+      <p className="bs-muted">Each browser signed in to your account. Revoke one you do not recognise, or one left signed in elsewhere.</p>
+      {error && <p className="bs-error">{error}</p>}
+      {sessions === null && !error && <p className="bs-muted">Loading…</p>}
+      <ul className="bs-sessions">
+        {sessions?.map((s) => (
+          <li key={s.id} data-testid="session-row" data-current={s.current ? "true" : "false"}>
+            <span title={s.user_agent}>
+              <strong>{browserName(s.user_agent)}</strong>
+              {s.current && <span className="bs-session-current">This browser</span>}
+              <br />
+              <span className="bs-muted">
+                {s.address} · {sessionTimes(s.created_at, s.last_seen_at)}
               </span>
-              {!s.current && (
-                <button type="button" data-testid="session-revoke" onClick={() => void revoke(s.id)}>
-                  Revoke
-                </button>
-              )}
-            </li>
-          ))}
-        </ul>
+            </span>
+            {!s.current && (
+              <button type="button" data-testid="session-revoke" onClick={() => void revoke(s.id)}>
+                Revoke
+              </button>
+            )}
+          </li>
+        ))}
+      </ul>
     </Dialog>
   );
 }

@@ -6,7 +6,7 @@ import { figuresOf } from "../core/classroom";
 import type { ModelDocument } from "../core/document";
 import type { EditorStore } from "../core/store";
 import { openLibraryModel } from "./Documents";
-import { useEscape } from "../hooks/useEscape";
+import { Dialog } from "./Dialog";
 import "./classroom.css";
 
 /**
@@ -19,7 +19,6 @@ export const Tour = memo(function Tour({ store, sync, onClose }: { store: Editor
   const [at, setAt] = useState(0);
   const [doc, setDoc] = useState<ModelDocument | null>(null);
   const [error, setError] = useState<string | null>(null);
-  useEscape(onClose);
   useEffect(() => {
     api.library().then(setEntries, (e) => setError((e as Error).message));
   }, []);
@@ -45,56 +44,48 @@ export const Tour = memo(function Tour({ store, sync, onClose }: { store: Editor
   };
   const figures = doc ? figuresOf(doc) : [];
   return (
-    <div className="bs-modal-back" onClick={onClose}>
-      <div className="bs-modal bs-tour" role="dialog" aria-label="Tour of the library" data-testid="tour" data-model={entry?.name} onClick={(e) => e.stopPropagation()}>
-        <header>
-          <h2>Tour of the library</h2>
-          <button type="button" onClick={onClose} aria-label="Close">
-            ✕
-          </button>
-        </header>
-        {error && <p className="bs-error">{error}</p>}
-        {!entries && !error && <p className="bs-muted">Loading…</p>}
-        {entry && (
-          <>
-            <h3 data-testid="tour-title">
-              {at + 1}. {entry.title}
-            </h3>
-            <p data-testid="tour-description">{entry.description}</p>
-            <p className="bs-muted">
-              {entry.elements} elements, {entry.bonds} bonds, {entry.parameters} parameters.
-            </p>
-            {figures.length > 0 && (
-              <>
-                <p>Reproduces, from the paper:</p>
-                <ul className="bs-tour-figures" data-testid="tour-figures">
-                  {figures.map((f) => (
-                    <li key={f.figure} data-testid="tour-figure" data-figure={f.figure}>
-                      <b>{f.figure}</b>: {f.plots.join(", ")}
-                    </li>
-                  ))}
-                </ul>
-              </>
-            )}
-            <div className="bs-tour-nav">
-              <button type="button" data-testid="tour-prev" disabled={at === 0} onClick={() => setAt(at - 1)}>
-                ◀ Previous
-              </button>
-              <button type="button" data-testid="tour-next" disabled={at >= entries!.length - 1} onClick={() => setAt(at + 1)}>
-                Next ▶
-              </button>
-              <span className="bs-muted">
-                {at + 1} of {entries!.length}
-              </span>
-              <span className="bs-spacer" />
-              <button type="button" className="bs-primary" data-testid="tour-open" onClick={() => void open()}>
-                Open and run
-              </button>
-            </div>
-          </>
-        )}
-      </div>
-    </div>
+    <Dialog label="Tour of the library" title="Tour of the library" className="bs-tour" testId="tour" data={{ model: entry?.name }} onClose={onClose}>
+      {error && <p className="bs-error">{error}</p>}
+      {!entries && !error && <p className="bs-muted">Loading…</p>}
+      {entry && (
+        <>
+          <h3 data-testid="tour-title">
+            {at + 1}. {entry.title}
+          </h3>
+          <p data-testid="tour-description">{entry.description}</p>
+          <p className="bs-muted">
+            {entry.elements} elements, {entry.bonds} bonds, {entry.parameters} parameters.
+          </p>
+          {figures.length > 0 && (
+            <>
+              <p>Reproduces, from the paper:</p>
+              <ul className="bs-tour-figures" data-testid="tour-figures">
+                {figures.map((f) => (
+                  <li key={f.figure} data-testid="tour-figure" data-figure={f.figure}>
+                    <b>{f.figure}</b>: {f.plots.join(", ")}
+                  </li>
+                ))}
+              </ul>
+            </>
+          )}
+          <div className="bs-tour-nav">
+            <button type="button" data-testid="tour-prev" disabled={at === 0} onClick={() => setAt(at - 1)}>
+              ◀ Previous
+            </button>
+            <button type="button" data-testid="tour-next" disabled={at >= entries!.length - 1} onClick={() => setAt(at + 1)}>
+              Next ▶
+            </button>
+            <span className="bs-muted">
+              {at + 1} of {entries!.length}
+            </span>
+            <span className="bs-spacer" />
+            <button type="button" className="bs-primary" data-testid="tour-open" onClick={() => void open()}>
+              Open and run
+            </button>
+          </div>
+        </>
+      )}
+    </Dialog>
   );
 });
 
