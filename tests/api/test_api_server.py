@@ -39,61 +39,59 @@ def test_binds_loopback_only_by_default(tmp_path):
         assert httpx.get(server.url + "/api/health").json()["ok"] is True
 
 
-def test_bondstudio_serve_starts_the_whole_app(tmp_path):
-    port = free_port()
-    exe = Path(sys.executable).with_name("bondstudio")
-    data = tmp_path / "data"
-    proc = subprocess.Popen(
-        [str(exe), "serve", "--port", str(port), "--data", str(data)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        env={"PATH": "/usr/bin:/bin", "BONDSTUDIO_LOG_LEVEL": "warning", "BONDSTUDIO_FRONTEND": str(tmp_path / "none")},
-    )
-    try:
-        url = f"http://127.0.0.1:{port}"
-        for _ in range(300):
+class BondstudioServe:
+    """``bondstudio serve`` as a user starts it, on a free port, with a bare environment; its
+    printed output is ``out`` once the block ends."""
+
+    def __init__(self, tmp_path: Path, log_level: str):
+        self.port = free_port()
+        self.url = f"http://127.0.0.1:{self.port}"
+        self.data = tmp_path / "data"
+        self.out = ""
+        self._env = {
+            "PATH": "/usr/bin:/bin",
+            "BONDSTUDIO_LOG_LEVEL": log_level,
+            "BONDSTUDIO_FRONTEND": str(tmp_path / "none"),
+        }
+
+    def __enter__(self) -> BondstudioServe:
+        exe = Path(sys.executable).with_name("bondstudio")
+        self.proc = subprocess.Popen(
+            [str(exe), "serve", "--port", str(self.port), "--data", str(self.data)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            env=self._env,
+        )
+        for _ in range(600):
             try:
-                if httpx.get(url + "/api/health", timeout=1).status_code == 200:
+                if httpx.get(self.url + "/api/health", timeout=1).status_code == 200:
                     break
             except httpx.HTTPError:
                 time.sleep(0.05)
-        health = httpx.get(url + "/api/health").json()
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        self.proc.terminate()
+        self.out, _ = self.proc.communicate(timeout=10)
+
+
+def test_bondstudio_serve_starts_the_whole_app(tmp_path):
+    with BondstudioServe(tmp_path, "warning") as server:
+        health = httpx.get(server.url + "/api/health").json()
         assert health["ok"] and health["library"] >= 1  # the repository's models/ by default
-        assert "string_tube_unlike" in httpx.get(url + "/").text
-        assert (data / "bondstudio.sqlite").exists()
-    finally:
-        proc.terminate()
-        out, _ = proc.communicate(timeout=10)
-    assert f"http://127.0.0.1:{port}" in out  # the address is printed
+        assert "string_tube_unlike" in httpx.get(server.url + "/").text
+        assert (server.data / "bondstudio.sqlite").exists()
+    assert server.url in server.out  # the address is printed
 
 
 def test_the_apps_own_log_lines_are_written_at_info(tmp_path):
     """``BONDSTUDIO_LOG_LEVEL=info`` writes the app's own loggers (``bondstudio.*``: sign-ins,
     workers, the 3D view) beside uvicorn's, each naming its logger; before, none of them came out
     (no handler: Python's last resort writes warnings only)."""
-    port = free_port()
-    exe = Path(sys.executable).with_name("bondstudio")
-    proc = subprocess.Popen(
-        [str(exe), "serve", "--port", str(port), "--data", str(tmp_path / "data")],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        env={"PATH": "/usr/bin:/bin", "BONDSTUDIO_LOG_LEVEL": "info", "BONDSTUDIO_FRONTEND": str(tmp_path / "none")},
-    )
-    try:
-        url = f"http://127.0.0.1:{port}"
-        for _ in range(600):
-            try:
-                if httpx.get(url + "/api/health", timeout=1).status_code == 200:
-                    break
-            except httpx.HTTPError:
-                time.sleep(0.05)
-        assert httpx.get(url + "/api/health").json()["ok"]
-    finally:
-        proc.terminate()
-        out, _ = proc.communicate(timeout=10)
-    assert "bondstudio.viewer: 3D viewer (viser) on 127.0.0.1:" in out, out
+    with BondstudioServe(tmp_path, "info") as server:
+        assert httpx.get(server.url + "/api/health").json()["ok"]
+    assert "bondstudio.viewer: 3D viewer (viser) on 127.0.0.1:" in server.out, server.out
 
 
 def test_runaway_simulation_is_stopped_while_others_are_served(tmp_path):

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import copy
 import json
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -271,3 +272,21 @@ def resistive_network():
         parameters={"V": 2.0, "R1": 1.0, "R2": 2.0, "R3": 6.0},
         outputs={"i": "J1.f"},
     )
+
+
+def cancel_at_first_switch_after(monkeypatch, t_after: float) -> threading.Event:
+    """A cancel flag that the stepping loop raises at the first switch after ``t_after``, so a
+    run stops at a point that does not depend on the machine's speed (clear it before each run)."""
+    from bondstudio.solving import events
+
+    flip = events._flip  # noqa: SLF001
+    cancel = threading.Event()
+
+    def flip_then_stop(held, k, t, out, recent, t_end):
+        chatters = flip(held, k, t, out, recent, t_end)
+        if t > t_after:
+            cancel.set()
+        return chatters
+
+    monkeypatch.setattr(events, "_flip", flip_then_stop)
+    return cancel

@@ -11,7 +11,6 @@ from __future__ import annotations
 import gc
 import math
 import sys
-import threading
 import weakref
 from pathlib import Path
 
@@ -22,9 +21,9 @@ from scipy.integrate import LSODA
 import bondstudio as bs
 from bondstudio.core import budget
 from bondstudio.pipeline.switching import HELD, Relation
-from bondstudio.solving import events, lsoda
+from bondstudio.solving import lsoda
 from bondstudio.solving.events import SLIDING, Held
-from tests.engine.engine_helpers import paper
+from tests.engine.engine_helpers import cancel_at_first_switch_after, paper
 from tests.engine.test_events import ball, ball_closed_form, rc_step, rubbing_mass
 from tests.engine.test_impacts import ball as stop_ball
 
@@ -130,16 +129,7 @@ def test_a_run_stopped_mid_way_gives_the_same_partial_result_with_both_steppers(
     so where it stops does not depend on the machine: both results are partial, up to the
     switch, with the same series so far (the direct stepper's output times are filled from its
     steps' histories when the run ends, stopped or not)."""
-    flip = events._flip  # noqa: SLF001
-    cancel = threading.Event()
-
-    def flip_then_stop(held, k, t, out, recent, t_end):
-        chatters = flip(held, k, t, out, recent, t_end)
-        if t > 0.5:
-            cancel.set()
-        return chatters
-
-    monkeypatch.setattr(events, "_flip", flip_then_stop)
+    cancel = cancel_at_first_switch_after(monkeypatch, 0.5)
     monkeypatch.setattr(lsoda, "INTERVALS", intervals)  # (the switch is found in a redone interval)
     results = []
     for direct in (False, True):

@@ -10,7 +10,6 @@ from __future__ import annotations
 import json
 import math
 import sys
-import threading
 from pathlib import Path
 
 import numpy as np
@@ -21,9 +20,9 @@ from bondstudio.core import budget
 from bondstudio.core import expressions as ex
 from bondstudio.pipeline import compiler, native
 from bondstudio.pipeline.analysis import analyze, clear_cache
-from bondstudio.solving import events, lsoda
+from bondstudio.solving import lsoda
 from bondstudio.solving import simulate as simulating
-from tests.engine.engine_helpers import bond, el, model, paper
+from tests.engine.engine_helpers import bond, cancel_at_first_switch_after, el, model, paper
 from tests.engine.test_events import ball, rc_step, rubbing_mass
 from tests.engine.test_fast_lsoda import MODELS, assert_same
 from tests.engine.test_impacts import ball as stop_ball
@@ -318,16 +317,7 @@ def test_the_native_output_notes_of_a_system_without_relations(monkeypatch):
 def test_a_run_stopped_mid_way_gives_the_same_partial_result_with_the_native_notes(monkeypatch):
     """The work stopped at the string tube's first switch after t = 0.5 (where it stops does
     not depend on the machine): the same partial result, the output times noted up to there."""
-    flip = events._flip  # noqa: SLF001
-    cancel = threading.Event()
-
-    def flip_then_stop(held, k, t, out, recent, t_end):
-        chatters = flip(held, k, t, out, recent, t_end)
-        if t > 0.5:
-            cancel.set()
-        return chatters
-
-    monkeypatch.setattr(events, "_flip", flip_then_stop)
+    cancel = cancel_at_first_switch_after(monkeypatch, 0.5)
     doc = paper("string_tube_unlike")
     results = []
     for on in (False, True):

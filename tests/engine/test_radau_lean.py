@@ -9,8 +9,6 @@ and the sparse chain against scipy's class with the Python code: ``test_radau_di
 
 from __future__ import annotations
 
-import threading
-
 import numpy as np
 import pytest
 import scipy.integrate
@@ -21,8 +19,8 @@ from bondstudio.core import budget
 from bondstudio.pipeline import native
 from bondstudio.pipeline.analysis import clear_cache
 from bondstudio.pipeline.compiler import TimeBudgetExceeded
-from bondstudio.solving import events, radau
-from tests.engine.engine_helpers import MODELS, paper
+from bondstudio.solving import radau
+from tests.engine.engine_helpers import MODELS, cancel_at_first_switch_after, paper
 from tests.engine.test_events import ball
 
 
@@ -224,16 +222,7 @@ def test_a_switched_ball_is_never_stepped_over(native_code, monkeypatch):
 
 def test_a_run_stopped_mid_way_stops_where_scipys_does(native_code, monkeypatch):
     """The work cancelled at the ball's first switch after t = 0.5: the same partial result."""
-    flip = events._flip
-    cancel = threading.Event()
-
-    def flip_then_stop(held, k, t, out, recent, t_end):
-        chatters = flip(held, k, t, out, recent, t_end)
-        if t > 0.5:
-            cancel.set()
-        return chatters
-
-    monkeypatch.setattr(events, "_flip", flip_then_stop)
+    cancel = cancel_at_first_switch_after(monkeypatch, 0.5)
     doc = ball(t_end=1.5, points=301)
     out = []
     for fast in (True, False):
