@@ -1,22 +1,32 @@
 import { expect, test, type Browser, type BrowserContext, type Page } from "@playwright/test";
-import { editorState, openLibrary, waitForAnalysis } from "./helpers";
+import { editorState, keepScreenshot, openLibrary, waitForAnalysis } from "./helpers";
 import { startAccountsServer, type AccountsServer } from "./accountsServer";
 
 /**
  * A share link for someone with no account (#19), on a server with accounts on: the teacher
  * saves a model and makes a link; a fresh browser that never signed in opens it and sees the
  * model read-only, with no sign-in page: the bond graph with its causal strokes, the equations
- * and a plot; a slider pull re-plots over the live channel (the link's token is its pass:
- * backend api/share_pass.py). Save saves nothing, Take a copy says a copy needs an account, and
+ * and a plot; the 3D view of its scene; a slider pull re-plots over the live channel (the link's
+ * token is its pass: backend api/share_pass.py; the 3D view's iframe and socket get it in a cookie,
+ * never in an address). Save saves nothing, Take a copy says a copy needs an account, and
  * the server holds no model of theirs.
  */
+
+// WebGL in headless Chromium for the 3D view: software rendering through SwiftShader (as view3d.spec.ts).
+test.use({
+  launchOptions: {
+    executablePath: process.env.CHROMIUM_PATH ?? "/usr/bin/chromium",
+    args: ["--no-sandbox", "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run",
+      "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--ignore-gpu-blocklist"],
+  },
+});
 
 const PASSWORD = "correct horse battery staple";
 let server: AccountsServer | undefined;
 let base = "";
 
 test.beforeAll(async () => {
-  server = await startAccountsServer("share-signed-out", [{ email: "teacher@example.org", password: PASSWORD, role: "teacher" }]);
+  server = await startAccountsServer("share-signed-out", [{ email: "teacher@example.org", password: PASSWORD, role: "teacher" }], { viewer: true });
   base = server.url;
 });
 
@@ -51,6 +61,8 @@ test("a signed-out browser opens a share link read-only: graph, equations, a plo
   expect((await (await context.request.get("/api/auth/me")).json()).user).toBeNull();
   const sockets: string[] = [];
   page.on("websocket", (ws) => sockets.push(ws.url()));
+  const addresses: string[] = [];
+  page.on("request", (r) => addresses.push(r.url()));
   await page.goto(url);
   await expect(page.getByTestId("sign-in")).toHaveCount(0);
   await expect(page.getByTestId("read-only")).toBeVisible();
@@ -72,6 +84,17 @@ test("a signed-out browser opens a share link read-only: graph, equations, a plo
   await expect(chart.locator("canvas").first()).toBeVisible();
   const before = await chart.getAttribute("data-checksum");
   expect(before).toBeTruthy();
+
+  // The 3D view of its scene: no error in the pane; viser's page connects on the pass and shows the run.
+  const view = page.getByTestId("view3d");
+  await expect(view).toBeVisible();
+  const frame = page.frameLocator('[data-testid="view3d-frame"]');
+  await frame.getByText("Connected").click({ timeout: 60_000 }); // (its panel comes folded: opened, then folded again)
+  await expect(frame.getByText(/thetaA = /)).toBeVisible({ timeout: 60_000 });
+  await frame.getByText("Connected").click();
+  await expect(page.getByTestId("view3d-play")).toBeVisible();
+  await expect(view.locator(".bs-error")).toHaveCount(0);
+  expect(sockets.some((u) => new URL(u).pathname === "/viser")).toBe(true);
 
   // A slider pull re-plots, over the live channel.
   const tau0 = await editorState<number>(page, "(s) => s.doc.parameters.tau0.value");
@@ -106,6 +129,16 @@ test("a signed-out browser opens a share link read-only: graph, equations, a plo
   await page.getByTestId("copy-needs-sign-in").getByRole("button", { name: "Close" }).click();
   await expect(page.getByTestId("read-only")).toBeVisible();
   const token = new URL(url).hash.replace("#shared=", "");
+  // the 3D view still shows the run, and the pass was in no address the browser asked for (so in no
+  // access log): only the link's own read, GET /api/shared/<token>, names it
+  await expect(view.locator(".bs-error")).toHaveCount(0);
+  expect(addresses.filter((a) => new URL(a).pathname.startsWith("/viser")).length).toBeGreaterThan(3);
+  const named = [...addresses, ...sockets].filter((a) => a.includes(token));
+  expect(named.length).toBeGreaterThan(0);
+  expect(named.filter((a) => new URL(a).pathname !== `/api/shared/${token}`)).toEqual([]);
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.waitForTimeout(2500); // (let WebGL draw at the new size)
+  await keepScreenshot(page, "share-signed-out-3d.png");
   const write = await context.request.post("/api/models", { data: { model: {}, name: "by a link" }, headers: { "X-BondStudio-Share": token } });
   expect(write.status()).toBe(401);
   const theirs = (await (await teacher.context.request.get("/api/models")).json()) as { name: string }[];

@@ -42,6 +42,19 @@ COMPUTE_ROUTES = {
     ("POST", "/api/modules/inner"),
     ("POST", "/api/runs/{run}/stop"),
 }
+#: The 3D view's routes, which a pass opens too (here the 3D view is off: 503 ``viewer-off``, or
+#: the page's redirect); tests/accounts/test_share_pass_viewer.py runs them with it on.
+VIEWER_ROUTES = {
+    ("GET", "/viser"),
+    ("GET", "/viser/{path:path}"),
+    ("POST", "/api/viewer/{session}/result"),
+    ("POST", "/api/viewer/{session}/mode"),
+    ("POST", "/api/viewer/{session}/time"),
+    ("POST", "/api/viewer/{session}/playback"),
+    ("GET", "/api/viewer/{session}"),
+    ("GET", "/api/viewer/{session}/events"),
+    ("GET", "/api/viewer/{session}/export"),
+}
 #: Long enough for a socket's close on a loaded machine (revocation is published at once).
 WAIT_S = 30
 
@@ -158,7 +171,7 @@ def gated_routes(tmp_path_factory) -> list[tuple[str, str]]:
 
 
 def test_a_pass_opens_the_compute_routes_only_and_never_writes(server, teacher, gated_routes):
-    assert COMPUTE_ROUTES <= set(gated_routes) and ("POST", "/api/models") in gated_routes
+    assert COMPUTE_ROUTES | VIEWER_ROUTES <= set(gated_routes) and ("POST", "/api/models") in gated_routes
     link = new_link(teacher)
     passed, wrong = set(), []
     with httpx.Client(base_url=server.url, timeout=60, headers={SHARE_HEADER: link["token"]}) as holder:
@@ -167,6 +180,8 @@ def test_a_pass_opens_the_compute_routes_only_and_never_writes(server, teacher, 
             if r.status_code == 401 and codes(r) == ["not-signed-in"]:
                 continue
             passed.add((method, path))
+            if (method, path) in VIEWER_ROUTES and (r.status_code < 500 or codes(r) == ["viewer-off"]):
+                continue
             if (method, path) not in COMPUTE_ROUTES or r.status_code >= 500:
                 wrong.append((method, path, r.status_code, codes(r)))
         # a write with the pass: refused, nothing saved
@@ -175,7 +190,7 @@ def test_a_pass_opens_the_compute_routes_only_and_never_writes(server, teacher, 
         r = holder.put(f"/api/models/{teacher.model_id}", json={"model": fixture_model()})  # type: ignore[attr-defined]
         assert r.status_code == 401
     assert not wrong, wrong
-    assert passed == COMPUTE_ROUTES
+    assert passed == COMPUTE_ROUTES | VIEWER_ROUTES
     mine = teacher.send("GET", "/api/models").json()
     assert [m["name"] for m in mine if m["name"] == "by a link"] == []
     assert teacher.send("GET", f"/api/models/{teacher.model_id}").json()["revision"] == 1  # type: ignore[attr-defined]

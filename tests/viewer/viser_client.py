@@ -57,8 +57,10 @@ class ViserTestClient:
         subprotocol: str | None = SUBPROTOCOL,
         model: str | None = None,
         panel: str | None = None,
+        headers: dict[str, str] | None = None,
     ):
         self.url = url
+        self.headers = headers  # sent with the handshake (Origin, Cookie)
         self.session = session
         self.model = model
         self.panel = panel
@@ -97,7 +99,9 @@ class ViserTestClient:
     async def _main(self) -> None:
         protocols = [self.subprotocol] if self.subprotocol else None
         try:
-            async with websockets.connect(self.url, subprotocols=protocols, max_size=None) as ws:
+            async with websockets.connect(
+                self.url, subprotocols=protocols, max_size=None, additional_headers=self.headers
+            ) as ws:
                 self._loop, self._ws = asyncio.get_running_loop(), ws
                 self.accepted_subprotocol = ws.subprotocol
                 # viser counts a client as connected at its first camera message (as a page sends)
@@ -127,6 +131,8 @@ class ViserTestClient:
                         await self._handle(ws, m)
         except websockets.ConnectionClosed as exc:
             self.close_code = exc.rcvd.code if exc.rcvd else None
+        except websockets.InvalidStatus as exc:  # refused before it opened (an HTTP status)
+            self.close_code = exc.response.status_code
         finally:
             self._ready.set()
 

@@ -105,7 +105,7 @@ def _compute_routers() -> list:
     """Of :func:`_routers`, the stateless compute routers a share link's holder may use signed
     out, besides a signed-in user (``api/share_pass.py``): what the editor needs to show a
     shared model read-only, run it and move its sliders. None of them reads or writes the store."""
-    from bondstudio.api.routers import analyze, elements, linearize, live, modules, power, runs, simulate
+    from bondstudio.api.routers import analyze, elements, linearize, live, modules, power, runs, simulate, viewer
 
     return [
         elements.router,
@@ -116,6 +116,7 @@ def _compute_routers() -> list:
         modules.router,
         linearize.router,
         runs.router,
+        viewer.router,  # the 3D view's page, socket and sessions (per-client caps as everyone's)
     ]
 
 

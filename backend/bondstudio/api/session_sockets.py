@@ -17,8 +17,8 @@ The close goes to the browser first; the route's handler then sees its socket cl
 sends are dropped, its next receive is the disconnect) and is cancelled if it has not returned
 within :data:`GRACE_S` seconds (a handler waiting on something else than its socket).
 
-A socket a share link's holder opened signed out (the subprotocol ``bondstudio.share.<token>``)
-is watched the same way: closed at once when the link is revoked (published on
+A socket a share link's holder opened signed out (the subprotocol ``bondstudio.share.<token>``,
+or on ``/viser`` the 3D view's cookie ``bondstudio_share``) is watched the same way: closed at once when the link is revoked (published on
 :data:`~bondstudio.accounts.shares.SHARES_ENDED`), else at the next look-up of the link
 (expired, its model deleted).
 """

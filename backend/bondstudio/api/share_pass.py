@@ -7,9 +7,19 @@ The editor sends the token of the link it opened (``#shared=<token>``) in the he
 subprotocols :data:`SHARE_PROTOCOL` and ``bondstudio.share.<token>``, and the server answers with
 :data:`SHARE_PROTOCOL` alone (the token is never echoed; ``api/routers/live.py``).
 
+The 3D view's page (``/viser/``, in the editor's iframe), its files, its socket (viser's own
+client, which offers only viser's subprotocol), the playback's event stream and the export links
+cannot send a header either: for them the editor sets the cookie :data:`SHARE_COOKIE` (paths
+``/viser`` and ``/api/viewer``, ``SameSite=Strict``) before it shows the pane. The cookie is
+read only on those paths, and only by a GET, a HEAD or a socket (whose Origin the 3D view's
+socket checks): a request that changes something (a result shown, a scrub) still needs the
+header, so the cookie never acts on its own for another site. Neither carrier puts the token in
+a URL, so no access log holds it.
+
 The pass is taken only by the gate of the compute routers (``create_app``): the element library,
 analysis and validation, simulation, the power view, linearisation, a module's inner view,
-stopping one's own run and the live channel. They read and write nothing of the store but the
+stopping one's own run, the live channel and the 3D view (its sessions and sockets held to the
+same caps per client address as everyone's: ``viewer/limits.py``). They read and write nothing of the store but the
 link itself; every other route still needs a session (401 ``not-signed-in``), so a pass never
 saves, lists, opens another model or reaches a class. Each request with a pass
 
@@ -39,20 +49,36 @@ from bondstudio.store.base import SavedModel
 
 #: The header carrying the token of the share link the editor opened.
 SHARE_HEADER = "X-BondStudio-Share"
+#: The cookie carrying the token to the 3D view's page, files, socket, event stream and exports
+#: (see the module): set by the editor, read by :func:`share_token` on those paths alone.
+SHARE_COOKIE = "bondstudio_share"
+#: The paths the cookie is read on (as ``api/viewer_forward.py`` sends to the viewer process).
+VIEWER_PATHS = ("/viser/", "/api/viewer/")
 #: The WebSocket subprotocol the server answers a socket opened with a share link; the browser
 #: offers it beside ``bondstudio.share.<token>``.
 SHARE_PROTOCOL = "bondstudio.share"
 
 
+def _viewer_path(path: str) -> bool:
+    return path == "/viser" or path.startswith(VIEWER_PATHS)
+
+
 def share_token(conn: HTTPConnection) -> str | None:
-    """The share link's token this request carries (its header, or a socket's subprotocol)."""
+    """The share link's token this request carries: its header, or a socket's subprotocol; on
+    the 3D view's paths, for a GET, a HEAD or a socket, else :data:`SHARE_COOKIE`."""
     if conn.scope["type"] == "websocket":
         for offered in (conn.headers.get("sec-websocket-protocol") or "").split(","):
             name = offered.strip()
             if name.startswith(SHARE_PROTOCOL + "."):
                 return name[len(SHARE_PROTOCOL) + 1 :] or None
-        return None
-    return (conn.headers.get(SHARE_HEADER) or "").strip() or None
+    else:
+        header = (conn.headers.get(SHARE_HEADER) or "").strip()
+        if header:
+            return header
+    safe = conn.scope["type"] == "websocket" or conn.scope.get("method") in ("GET", "HEAD")
+    if safe and _viewer_path(conn.scope["path"]):
+        return (conn.cookies.get(SHARE_COOKIE) or "").strip() or None
+    return None
 
 
 def offers_share_protocol(conn: HTTPConnection) -> bool:
@@ -110,8 +136,10 @@ def signed_in_or_share_holder(conn: HTTPConnection) -> Session | shares.Share:
 
 
 __all__ = [
+    "SHARE_COOKIE",
     "SHARE_HEADER",
     "SHARE_PROTOCOL",
+    "VIEWER_PATHS",
     "offers_share_protocol",
     "open_shared_model",
     "share_token",

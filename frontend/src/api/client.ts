@@ -54,6 +54,32 @@ export function shareToken(hash: string = typeof window === "undefined" ? "" : w
   return target?.kind === "shared" ? target.token : undefined;
 }
 
+/**
+ * The cookie carrying the same token to the 3D view (backend api/share_pass.py SHARE_COOKIE): its
+ * page in the pane's iframe, that page's files and socket, the playback's event stream and the
+ * export links send no header. Scoped to those paths and SameSite=Strict; the server reads it only
+ * there, and only for a GET or a socket (what changes something still sends the header). Not in
+ * a URL, so no access log holds the token.
+ */
+export const SHARE_COOKIE = "bondstudio_share";
+/** The paths the 3D view's cookie is sent to. */
+export const VIEWER_PASS_PATHS = ["/viser", "/api/viewer"] as const;
+
+/** The `document.cookie` assignments giving the 3D view the share link's token, or (no token) taking it back. */
+export function viewerPassCookies(token: string | undefined, secure: boolean): string[] {
+  return VIEWER_PASS_PATHS.map((path) =>
+    token
+      ? `${SHARE_COOKIE}=${token}; Path=${path}; SameSite=Strict${secure ? "; Secure" : ""}`
+      : `${SHARE_COOKIE}=; Path=${path}; Max-Age=0; SameSite=Strict${secure ? "; Secure" : ""}`,
+  );
+}
+
+/** Give this page's 3D view the pass of the share link it was opened from (or none): before its iframe loads. */
+export function passShareToViewer(): void {
+  if (typeof document === "undefined") return;
+  for (const cookie of viewerPassCookies(shareToken(), window.location.protocol === "https:")) document.cookie = cookie;
+}
+
 /** The live channel's subprotocols: with a share link's token, the pass; else none. */
 export function shareProtocols(hash?: string): string[] {
   const token = shareToken(hash);

@@ -1,5 +1,5 @@
 import { memo, useEffect, useRef, useState, type RefObject } from "react";
-import { api, ApiError } from "../api/client";
+import { api, ApiError, passShareToViewer } from "../api/client";
 import type { SimulationResult, ViewerState } from "../api/wire";
 import type { EditorStore } from "../core/store";
 import { useEditorSelector } from "../hooks/useEditor";
@@ -54,7 +54,12 @@ export const View3D = memo(function View3D({ store, panel = "minimized" }: { sto
     cursorTime: s.cursorTime,
     cursorSource: s.cursorSource,
   }));
-  const [session] = useState(() => viewerSession());
+  const [session] = useState(() => {
+    // a share link's holder signed out: the page, socket and streams of the 3D view carry its pass
+    // in a cookie (they send no header), set before the iframe first asks for its page
+    passShareToViewer();
+    return viewerSession();
+  });
   const [open, setOpen] = useState(true);
   const [enlarged, setEnlarged] = useState(false);
   const frame = useRef<HTMLIFrameElement>(null);

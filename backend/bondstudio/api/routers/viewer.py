@@ -23,6 +23,11 @@ reachable through the app's one origin and port:
   ``BONDSTUDIO_MAX_VIEWER_SOCKETS_TOTAL`` in all, a socket is accepted and closed at once with
   1013 (try again later): each holds three file descriptors (``bondstudio.viewer.limits``).
 
+With accounts on, a share link's holder who is not signed in may use all of it, within the same
+caps (``api/share_pass.py``): the editor's requests carry the link's token in a header, and the
+page, its files, its socket, the event stream and the exports (which send none) in the cookie
+``bondstudio_share`` the editor sets; nothing here reads or writes the store.
+
 The editor's API (``session`` is an id of up to 64 letters, digits, ``-`` or ``_`` the editor
 makes up per tab, at random: the editor's ``tab-`` and 32 hex digits):
 
