@@ -393,7 +393,12 @@ class _Builder:
         """Define every ``d:KEY`` that an assignment reads, by forward-mode differentiation."""
         if "derivative" not in self.causal.storage.values():
             return  # (only a storage element in derivative causality reads a rate: laws.py, d:x:ID)
-        pending = [k for tree in list(self.assignments.values()) for k in ex.variables(tree) if k.startswith("d:")]
+        # (each tree's by name: a set's order is the hash seed's, and so would the new keys' be)
+        pending = [
+            k
+            for tree in list(self.assignments.values())
+            for k in sorted(v for v in ex.variables(tree) if v.startswith("d:"))
+        ]
         while pending:
             checkpoint()  # (a deadline of the analysis budget, see bondstudio.core.budget)
             dkey = pending.pop()
@@ -511,31 +516,7 @@ def _acyclic(keys: list[str], deps: dict[str, set[str]]) -> list[str] | None:
     (every block is one assignment), found without the blocks: each assignment is its own block,
     taken in the same turn (a 10,000-bond chain's 14,000 assignments, a third of the cost of
     ordering them). None where there is a loop."""
-    index = {k: i for i, k in enumerate(keys)}
-    n = len(keys)
-    indeg = [0] * n
-    succ: list[list[int]] = [[] for _ in range(n)]
-    for i, k in enumerate(keys):
-        ds = deps[k]
-        if k in ds:
-            return None
-        for d in ds:
-            j = index.get(d)
-            if j is not None:
-                succ[j].append(i)
-                indeg[i] += 1
-    ready = [i for i in range(n - 1, -1, -1) if indeg[i] == 0]
-    out: list[str] = []
-    while ready:
-        checkpoint()
-        i = ready.pop()
-        out.append(keys[i])
-        after = succ[i]
-        for nxt in sorted(after, reverse=True) if len(after) > 1 else after:
-            indeg[nxt] -= 1
-            if indeg[nxt] == 0:
-                ready.append(nxt)
-    return out if len(out) == n else None
+    return _acyclic_order(keys, deps)
 
 
 def _order_blocks(assignments: dict[str, Node], deps: dict[str, set[str]]) -> list[str | Loop]:
@@ -589,13 +570,19 @@ def _order_blocks(assignments: dict[str, Node], deps: dict[str, set[str]]) -> li
 
 
 def _tear(keys: list[str], deps: dict[str, set[str]], assignments: dict[str, Node], index: int) -> Loop:
-    """Choose tear variables that make the block acyclic, and the order of the rest."""
+    """Choose tear variables that make the block acyclic, and the order of the rest.
+
+    Every walk here goes by the members' positions in ``keys`` (the assignments' order) or by
+    their names, never by a set's: a set of strings iterates in an order that Python's hash
+    seed decides, so two processes (two workers) would order a loop, print its source and
+    key the native code's disk cache differently."""
     inside = set(keys)
     tears: list[str] = []
-    remaining = set(keys)
+    remaining = list(keys)
     while True:
-        sub = {k: deps[k] & remaining for k in remaining}
-        order = _acyclic_order(sub)
+        left = set(remaining)
+        sub = {k: deps[k] & left for k in remaining}
+        order = _acyclic_order(remaining, sub)
         if order is not None:
             break
         # pick the member read by most others in the block and reading most of it
@@ -605,27 +592,43 @@ def _tear(keys: list[str], deps: dict[str, set[str]], assignments: dict[str, Nod
                 readers[d] += 1
         best = max(sorted(remaining), key=lambda k: (readers[k] * max(1, len(sub[k])), k.startswith("e:")))
         tears.append(best)
-        remaining.discard(best)
+        remaining.remove(best)
     linear = all(ex.is_affine(assignments[k], inside) for k in keys)
     return Loop(index, tears, order, linear)
 
 
-def _acyclic_order(sub: dict[str, set[str]]) -> list[str] | None:
-    indeg = {k: len(ds) for k, ds in sub.items()}
-    users = defaultdict(list)
-    for k, ds in sub.items():
+def _acyclic_order(keys: list[str], deps: dict[str, set[str]]) -> list[str] | None:
+    """``keys`` with each after those of them it reads (``deps``), or None where some read each
+    other in a circle (or one itself). The walk goes by position in ``keys``, never by a set's
+    order, which Python's hash seed decides: of the keys ready at once, the earliest first, and
+    the keys a key frees before the older ones (a stack). So every process (every worker) gives
+    the same order, the same printed source and the same native code's cache entry
+    (``tests/engine/test_hash_seed.py``)."""
+    index = {k: i for i, k in enumerate(keys)}
+    n = len(keys)
+    indeg = [0] * n
+    succ: list[list[int]] = [[] for _ in range(n)]
+    for i, k in enumerate(keys):
+        ds = deps[k]
+        if k in ds:
+            return None
         for d in ds:
-            users[d].append(k)
-    ready = sorted(k for k, n in indeg.items() if n == 0)
-    out = []
+            j = index.get(d)
+            if j is not None:
+                succ[j].append(i)
+                indeg[i] += 1
+    ready = [i for i in range(n - 1, -1, -1) if indeg[i] == 0]
+    out: list[str] = []
     while ready:
-        k = ready.pop()
-        out.append(k)
-        for u in users[k]:
-            indeg[u] -= 1
-            if indeg[u] == 0:
-                ready.append(u)
-    return out if len(out) == len(sub) else None
+        checkpoint()
+        i = ready.pop()
+        out.append(keys[i])
+        after = succ[i]
+        for nxt in sorted(after, reverse=True) if len(after) > 1 else after:
+            indeg[nxt] -= 1
+            if indeg[nxt] == 0:
+                ready.append(nxt)
+    return out if len(out) == n else None
 
 
 def derive_equations(causal: CausalGraph, work: bool = False) -> EquationSystem:
@@ -797,7 +800,7 @@ def _check_output_cycles(b: _Builder) -> None:
 
 def _check_parameter_cycles(trees: dict[str, Node]) -> None:
     deps = {k: {v[4:] for v in ex.variables(t)} for k, t in trees.items()}
-    if _acyclic_order({k: d & set(trees) for k, d in deps.items()}) is None:
+    if _acyclic_order(list(deps), {k: d & set(trees) for k, d in deps.items()}) is None:
         cyclic = sorted(k for k, d in deps.items() if d)
         raise ModelError(
             [
@@ -816,7 +819,7 @@ def parameter_order(system: EquationSystem) -> list[str]:
     deps = {
         k: {v[4:] for v in ex.variables(t)} & set(system.parameter_trees) for k, t in system.parameter_trees.items()
     }
-    order = _acyclic_order(deps)
+    order = _acyclic_order(list(deps), deps)
     assert order is not None
     return order
 
