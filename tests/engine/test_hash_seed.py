@@ -2,8 +2,10 @@
 
 A set of strings iterates in an order that ``PYTHONHASHSEED`` decides (random per process by
 default), so a walk over one that decides an order made two workers (``serve --workers N``) or
-two servers order a torn loop differently: another printed source (so the native code's disk
-cache, keyed by it, missed), other ``value_keys``, another Jacobian's source. Each model here is
+two servers order a torn loop differently: another printed source, other ``value_keys``,
+another Jacobian's source (the native code, whose disk cache is keyed by its source, refuses a
+model with a loop, so that cache was not hit; a short run's values were the same: a loop's
+members in another dependency order compute the same numbers). Each model here is
 derived in child processes under several seeds, and everything the derivation gives is compared,
 with a short run's values bit for bit. The models: the library's finger (its stops are held
 relations) and models with algebraic loops: the finger without its joints' compliance (its

@@ -574,8 +574,8 @@ def _tear(keys: list[str], deps: dict[str, set[str]], assignments: dict[str, Nod
 
     Every walk here goes by the members' positions in ``keys`` (the assignments' order) or by
     their names, never by a set's: a set of strings iterates in an order that Python's hash
-    seed decides, so two processes (two workers) would order a loop, print its source and
-    key the native code's disk cache differently."""
+    seed decides, so two processes (two workers) would order a loop, and print its source and
+    its ``value_keys``, differently."""
     inside = set(keys)
     tears: list[str] = []
     remaining = list(keys)
@@ -602,8 +602,7 @@ def _acyclic_order(keys: list[str], deps: dict[str, set[str]]) -> list[str] | No
     other in a circle (or one itself). The walk goes by position in ``keys``, never by a set's
     order, which Python's hash seed decides: of the keys ready at once, the earliest first, and
     the keys a key frees before the older ones (a stack). So every process (every worker) gives
-    the same order, the same printed source and the same native code's cache entry
-    (``tests/engine/test_hash_seed.py``)."""
+    the same order and the same printed source (``tests/engine/test_hash_seed.py``)."""
     index = {k: i for i, k in enumerate(keys)}
     n = len(keys)
     indeg = [0] * n
