@@ -29,6 +29,8 @@ variable                        meaning (default)
                                 address (its last entry); never trusted otherwise (0)
 ``BONDSTUDIO_SESSION_IDLE_HOURS``  hours a session may go unused before it ends (12)
 ``BONDSTUDIO_SESSION_DAYS``     days a session lasts at most, used or not (14)
+``BONDSTUDIO_SESSION_RECHECK_S``  seconds between an open socket's looks at its session, which
+                                close it when the session ended unannounced (expired; 5)
 ``BONDSTUDIO_LOGINS_PER_MINUTE``  sign-in attempts per e-mail per minute, in bursts of as many;
                                 more get 429 ``too-many-logins`` (10)
 ``BONDSTUDIO_CLIENT_LOGINS_PER_MINUTE``  sign-in attempts per client address per minute (60:
@@ -159,6 +161,9 @@ class Settings:
     #: A session ends after this long unused, and this long after sign-in in any case.
     session_idle_hours: float = 12.0
     session_days: float = 14.0
+    #: Seconds between an open socket's looks at its session (``api/session_sockets.py``): an
+    #: ended session announced on the broker closes its sockets at once, else at the next look.
+    session_recheck_s: float = 5.0
     #: Sign-in attempts per minute per e-mail and per client address (each Argon2 check costs
     #: 64 MiB and about 0.1 s of a core: unbounded, a loop of wrong passwords is a slow DoS).
     logins_per_minute: int = 10
@@ -253,6 +258,7 @@ class Settings:
             "TRUST_PROXY": ("trust_proxy", _flag),
             "SESSION_IDLE_HOURS": ("session_idle_hours", float),
             "SESSION_DAYS": ("session_days", float),
+            "SESSION_RECHECK_S": ("session_recheck_s", float),
             "LOGINS_PER_MINUTE": ("logins_per_minute", int),
             "CLIENT_LOGINS_PER_MINUTE": ("client_logins_per_minute", int),
             "PORT": ("port", int),

@@ -45,7 +45,17 @@ def server(request, tmp_path):
     for email in ("ann@example.org", "bob@example.org", "cy@example.org"):
         assert _cli(data, env, "add", email, password=PASSWORD).returncode == 0
     srv = ServerProcess(
-        data, env={**env, "BONDSTUDIO_AUTH": "on", "BONDSTUDIO_WORKERS": "2", "BONDSTUDIO_VIEWER": "0"}
+        data,
+        env={
+            **env,
+            "BONDSTUDIO_AUTH": "on",
+            "BONDSTUDIO_WORKERS": "2",
+            "BONDSTUDIO_VIEWER": "0",
+            # (no look at the session within the wait: only the broker's message can close the
+            # sockets in time; at the default 5 s a look falling between the CLI's write and its
+            # message closed one with the look's reason on a loaded machine)
+            "BONDSTUDIO_SESSION_RECHECK_S": str(10 * WAIT_S),
+        },
     ).start(timeout=180)
     srv.env_for_cli, srv.kind = env, request.param
     yield srv

@@ -23,10 +23,11 @@ def test_environment_overrides(tmp_path):
             "BONDSTUDIO_MAX_POINTS": "7",
             "BONDSTUDIO_TIME_BUDGET": "0.5",
             "BONDSTUDIO_PORT": "9000",
+            "BONDSTUDIO_SESSION_RECHECK_S": "2.5",
         }
     )
     assert s.data_dir == tmp_path and s.models_dir == Path("/m")
-    assert (s.max_points, s.time_budget, s.port) == (7, 0.5, 9000)
+    assert (s.max_points, s.time_budget, s.port, s.session_recheck_s) == (7, 0.5, 9000, 2.5)
     assert s.store_url == f"sqlite:///{tmp_path / 'bondstudio.sqlite'}"
     assert Settings.from_env({"BONDSTUDIO_DATABASE_URL": "sqlite:////x.db"}).store_url == "sqlite:////x.db"
 

@@ -188,7 +188,7 @@ def create_app(settings: Settings | None = None, *, viewer_process: bool = False
     if settings.viewer_socket:  # several workers: the 3D view is the viewer process's
         app.add_middleware(ViewerForward, socket_path=settings.viewer_socket)
     if settings.auth_enabled:  # an ended session's open sockets close (outside ViewerForward: /viser too)
-        app.add_middleware(SessionSockets, services=services)
+        app.add_middleware(SessionSockets, services=services, recheck_s=settings.session_recheck_s)
     app.add_middleware(BodyLimit, max_bytes=settings.max_document_bytes)
     app.add_middleware(HostGuard, allowed_hosts=settings.allowed_hosts)
     app.add_middleware(SecurityHeaders)  # outermost: the guards' refusals carry the headers too

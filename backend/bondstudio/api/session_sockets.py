@@ -9,8 +9,8 @@ sockets, study/fit/Monte Carlo progress, ``/viser``): a session that ends closes
   (sign-out, Revoke in the Sessions dialog, an admin disabling the account: the API publishes
   with :func:`~bondstudio.accounts.sessions.announce_ended`; with the cross-process broker
   every worker's sockets hear it);
-- else within :data:`RECHECK_S` seconds, by looking the session up again (one read-only query
-  per open socket every few seconds): the CLI (``bondstudio users revoke/disable/passwd``, in
+- else within ``recheck_s`` seconds (``BONDSTUDIO_SESSION_RECHECK_S``, 5), by looking the
+  session up again (one read-only query per open socket every few seconds): the CLI (``bondstudio users revoke/disable/passwd``, in
   another process, perhaps without the broker), idle or absolute expiry.
 
 The close goes to the browser first; the route's handler then sees its socket closed (its
@@ -43,8 +43,6 @@ from bondstudio.services.problems import ApiError
 
 log = logging.getLogger(__name__)
 
-#: Seconds between two look-ups of an open socket's session.
-RECHECK_S = 5.0
 #: Seconds a route's handler has, after its socket was closed, to return before it is cancelled.
 GRACE_S = 1.0
 
@@ -58,7 +56,7 @@ def _names(message: dict[str, Any], session: Session) -> bool:
 class SessionSockets:
     """ASGI middleware: closes the open WebSockets of ended sessions (see the module)."""
 
-    def __init__(self, app: ASGIApp, services: Services, recheck_s: float = RECHECK_S):
+    def __init__(self, app: ASGIApp, services: Services, recheck_s: float):
         self.app = app
         self.services = services
         self.recheck_s = recheck_s
@@ -159,4 +157,4 @@ class SessionSockets:
                 share_id = share.id
 
 
-__all__ = ["GRACE_S", "RECHECK_S", "SessionSockets"]
+__all__ = ["GRACE_S", "SessionSockets"]
