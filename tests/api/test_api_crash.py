@@ -98,7 +98,9 @@ def test_kills_at_random_moments_under_concurrent_saves_lose_nothing_acknowledge
             i = 0
             while not stop.is_set():
                 i += 1
-                doc = dict(big, name=f"round {round_} worker {worker} save {i}")
+                # (each save told apart by its description: a save's answer names its document
+                # as the model is named, whatever name the document itself has)
+                doc = dict(big, description=f"{big['description']} round {round_} worker {worker} save {i}")
                 try:
                     r = client.put(f"{server.url}/api/models/{mid}", json={"model": doc})
                 except httpx.HTTPError:
