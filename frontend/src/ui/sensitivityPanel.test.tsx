@@ -108,6 +108,8 @@ describe("SensitivityPanel", () => {
     expect(rows[2].textContent).toContain("__proto__");
     expect(screen.getByTestId("sens-notes").textContent).toContain(MARKUP);
     expect(document.querySelector("img, iframe")).toBeNull();
+    // (the chart is made in an effect after the answer is shown: on a busy machine, later)
+    await waitFor(() => expect(charts.length).toBeGreaterThan(0));
     const chart = charts[charts.length - 1];
     expect(chart.opts.series.slice(1).map((s) => s.label)).toEqual(["__proto__", "hasOwnProperty", "isPrototypeOf"]);
     expect(chart.data[1]).toEqual([null, 1, -1]);
