@@ -180,6 +180,15 @@ from test_api_power_study import study_body  # noqa: E402
 LONG = [{"parameter": "KP", "start": 1.0, "stop": 50.0, "count": 200}]
 
 
+def long_study() -> dict:
+    """A study still running when the next request arrives: 200 runs, each 10 times the model's
+    2 s (all 200 runs of 2 s came back before a stop sent at once, once the integrators got
+    faster)."""
+    body = study_body(LONG, points=201)
+    body["settings"]["t_end"] = 20.0
+    return body
+
+
 def _wait(client: httpx.Client, url: str, timeout: float = 240) -> dict:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -238,7 +247,7 @@ def test_a_study_started_on_one_worker_is_polled_and_followed_on_the_other(serve
 
 
 def test_a_study_started_on_one_worker_is_stopped_on_the_other(workers):
-    r = workers[0].post("/api/studies", json=study_body(LONG, points=201))
+    r = workers[0].post("/api/studies", json=long_study())
     assert r.status_code == 202, r.text
     study = r.json()
     owner, other = _other(workers, r)
@@ -253,11 +262,11 @@ def test_a_study_started_on_one_worker_is_stopped_on_the_other(workers):
 def test_a_client_limit_holds_across_the_workers(workers):
     """BONDSTUDIO_CLIENT_STUDIES (2) counts the client's studies on every worker."""
     a, b = workers
-    first = a.post("/api/studies", json=study_body(LONG, points=201))
-    second = a.post("/api/studies", json=study_body(LONG, points=201))
+    first = a.post("/api/studies", json=long_study())
+    second = a.post("/api/studies", json=long_study())
     assert first.status_code == second.status_code == 202
     try:
-        third = b.post("/api/studies", json=study_body(LONG, points=201))
+        third = b.post("/api/studies", json=long_study())
         assert third.status_code == 429 and third.json()["detail"][0]["code"] == "client-limit", third.text
     finally:
         for s in (first, second):
