@@ -72,3 +72,20 @@ class Browser:
 def filled(path: str) -> str:
     """A route's path with every parameter given a value ("x", or 1 for a number)."""
     return re.sub(r"\{[^}]+\}", "x", path).replace("/revisions/x", "/revisions/1")
+
+
+def teacher_with_model(url: str, email: str, model: dict, name: str) -> Browser:
+    """``email`` signed in, with ``model`` saved as ``name`` (its id as ``model_id``)."""
+    browser = Browser(url)
+    assert browser.login(email).status_code == 200
+    made = browser.send("POST", "/api/models", json={"model": model, "name": name})
+    assert made.status_code == 201, made.text
+    browser.model_id = made.json()["id"]  # type: ignore[attr-defined]
+    return browser
+
+
+def new_link(teacher: Browser) -> dict:
+    """A new share link of the teacher's model (its token included: shown once)."""
+    r = teacher.send("POST", f"/api/models/{teacher.model_id}/shares", json={})  # type: ignore[attr-defined]
+    assert r.status_code == 201, r.text
+    return r.json()

@@ -16,7 +16,17 @@ import httpx
 import numpy as np
 import pytest
 import websockets
-from auth_helpers import API_TESTS, OPEN_ROUTES, PASSWORD, Browser, auth_server, cli_users, filled
+from auth_helpers import (
+    API_TESTS,
+    OPEN_ROUTES,
+    PASSWORD,
+    Browser,
+    auth_server,
+    cli_users,
+    filled,
+    new_link,
+    teacher_with_model,
+)
 from fastapi.routing import APIRoute, iter_route_contexts
 from scipy.integrate import solve_ivp
 
@@ -69,19 +79,9 @@ def server(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def teacher(server):
-    browser = Browser(server.url)
-    assert browser.login("tess@example.org").status_code == 200
-    made = browser.send("POST", "/api/models", json={"model": fixture_model(), "name": "oscillator"})
-    assert made.status_code == 201, made.text
-    browser.model_id = made.json()["id"]  # type: ignore[attr-defined]
+    browser = teacher_with_model(server.url, "tess@example.org", fixture_model(), "oscillator")
     yield browser
     browser.close()
-
-
-def new_link(teacher: Browser) -> dict:
-    r = teacher.send("POST", f"/api/models/{teacher.model_id}/shares", json={})  # type: ignore[attr-defined]
-    assert r.status_code == 201, r.text
-    return r.json()
 
 
 def revoke(teacher: Browser, link: dict) -> None:

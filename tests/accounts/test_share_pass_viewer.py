@@ -13,7 +13,7 @@ import uuid
 
 import httpx
 import pytest
-from auth_helpers import API_TESTS, PASSWORD, Browser, auth_server, cli_users
+from auth_helpers import API_TESTS, PASSWORD, auth_server, cli_users, new_link, teacher_with_model
 
 from bondstudio.api.share_pass import SHARE_COOKIE, SHARE_HEADER
 from bondstudio.settings import REPO_ROOT
@@ -44,19 +44,9 @@ def server(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def teacher(server):
-    browser = Browser(server.url)
-    assert browser.login("tess@example.org").status_code == 200
-    made = browser.send("POST", "/api/models", json={"model": json.loads(MODEL.read_text()), "name": "string tube"})
-    assert made.status_code == 201, made.text
-    browser.model_id = made.json()["id"]  # type: ignore[attr-defined]
+    browser = teacher_with_model(server.url, "tess@example.org", json.loads(MODEL.read_text()), "string tube")
     yield browser
     browser.close()
-
-
-def new_link(teacher: Browser) -> dict:
-    r = teacher.send("POST", f"/api/models/{teacher.model_id}/shares", json={})  # type: ignore[attr-defined]
-    assert r.status_code == 201, r.text
-    return r.json()
 
 
 def codes(r: httpx.Response) -> list[str]:
