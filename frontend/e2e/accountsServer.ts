@@ -4,6 +4,7 @@
  * `bondstudio users add`, on a fresh data folder removed again by `stop()`; it serves the built
  * editor (dist/) on a free port of 127.0.0.1, without the 3D view unless asked.
  */
+import { expect, type Browser, type BrowserContext, type Page } from "@playwright/test";
 import { spawn, spawnSync, type ChildProcess } from "node:child_process";
 import { mkdtempSync, rmSync } from "node:fs";
 import { createServer } from "node:net";
@@ -64,4 +65,12 @@ export async function startAccountsServer(name: string, accounts: Account[], opt
   }
   stop();
   throw new Error("the server with accounts on did not start");
+}
+
+/** A browser of `base` signed in as `email` (the session and CSRF cookies set by POST /api/auth/login). */
+export async function signedIn(browser: Browser, base: string, email: string, password: string): Promise<{ context: BrowserContext; page: Page }> {
+  const context = await browser.newContext({ baseURL: base, viewport: { width: 1600, height: 1000 } });
+  const r = await context.request.post("/api/auth/login", { data: { email, password } });
+  expect(r.status()).toBe(200);
+  return { context, page: await context.newPage() };
 }

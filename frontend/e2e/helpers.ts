@@ -90,3 +90,17 @@ export async function drawTwoEffortsOnAJunction(page: Page): Promise<void> {
   await drawBond(page, "Se2", "j0_1");
   await drawBond(page, "j0_1", "C1");
 }
+
+/** Drag a slider (by its test id) from a quarter of its width to about two thirds, in 8 moves. */
+export async function dragSlider(page: Page, testid: string): Promise<void> {
+  const slider = page.getByTestId(testid);
+  await slider.scrollIntoViewIfNeeded();
+  const box = (await slider.boundingBox())!;
+  await page.mouse.move(box.x + box.width * 0.25, box.y + box.height / 2);
+  await page.mouse.down();
+  for (let i = 1; i <= 8; i++) {
+    await page.mouse.move(box.x + box.width * (0.25 + i * 0.05), box.y + box.height / 2);
+    await page.waitForTimeout(30);
+  }
+  await page.mouse.up();
+}

@@ -1,6 +1,6 @@
 import { expect, test } from "@playwright/test";
 import os from "node:os";
-import { editorState, keepScreenshot, openFresh, openLibrary } from "./helpers";
+import { dragSlider, editorState, keepScreenshot, openFresh, openLibrary } from "./helpers";
 
 test("open the library model: its figure plots by default, a slider pull re-plots live and is one undo step", async ({ page }) => {
   await openFresh(page);
@@ -35,16 +35,7 @@ test("open the library model: its figure plots by default, a slider pull re-plot
   await expect(page.getByTestId("time-cursor")).toContainText(/t = 0\.9|t = 1\.0/);
 
   // Drag the finger-torque slider to the right.
-  const slider = page.getByTestId("slider-tau0");
-  await slider.scrollIntoViewIfNeeded();
-  const box = (await slider.boundingBox())!;
-  await page.mouse.move(box.x + box.width * 0.25, box.y + box.height / 2);
-  await page.mouse.down();
-  for (let i = 1; i <= 8; i++) {
-    await page.mouse.move(box.x + box.width * (0.25 + i * 0.05), box.y + box.height / 2);
-    await page.waitForTimeout(30);
-  }
-  await page.mouse.up();
+  await dragSlider(page, "slider-tau0");
   await expect(tensions).not.toHaveAttribute("data-checksum", before!);
   const pulled = await editorState<number>(page, "(s) => s.doc.parameters.tau0.value");
   expect(pulled).toBeGreaterThan(tau0);

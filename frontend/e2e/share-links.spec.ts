@@ -1,6 +1,6 @@
-import { expect, test, type Browser, type BrowserContext, type Page } from "@playwright/test";
+import { expect, test } from "@playwright/test";
 import { editorState, openLibrary, waitForAnalysis } from "./helpers";
-import { startAccountsServer, type AccountsServer } from "./accountsServer";
+import { signedIn, startAccountsServer, type AccountsServer } from "./accountsServer";
 
 /**
  * Share links as capabilities, with accounts on: a server of this spec's own (BONDSTUDIO_AUTH=on,
@@ -23,18 +23,10 @@ test.beforeAll(async () => {
 
 test.afterAll(() => server?.stop());
 
-/** A browser signed in as `email` (the session and CSRF cookies set by POST /api/auth/login). */
-async function signedIn(browser: Browser, email: string): Promise<{ context: BrowserContext; page: Page }> {
-  const context = await browser.newContext({ baseURL: base, viewport: { width: 1600, height: 1000 } });
-  const r = await context.request.post("/api/auth/login", { data: { email, password: PASSWORD } });
-  expect(r.status()).toBe(200);
-  const page = await context.newPage();
-  return { context, page };
-}
 
 test("a link the server makes opens read-only for another account, a copy is hers, a revoked link opens nothing", async ({ browser }) => {
   test.setTimeout(600_000); // two browsers and a server of its own on a busy machine
-  const teacher = await signedIn(browser, "teacher@example.org");
+  const teacher = await signedIn(browser, base, "teacher@example.org", PASSWORD);
   const t = teacher.page;
   await t.goto("/");
   await expect(t.getByTestId("palette-Se")).toBeVisible();
@@ -54,7 +46,7 @@ test("a link the server makes opens read-only for another account, a copy is her
   await expect(dialog.getByTestId("share-link-row")).toContainText("open until");
 
   // Ann is not the owner: the model's id opens nothing for her, the link does (read-only).
-  const ann = await signedIn(browser, "ann@example.org");
+  const ann = await signedIn(browser, base, "ann@example.org", PASSWORD);
   expect((await ann.context.request.get(`/api/models/${id}`)).status()).toBe(404);
   const a = ann.page;
   await a.goto(url);

@@ -1,6 +1,6 @@
-import { expect, test, type Browser, type BrowserContext, type Page } from "@playwright/test";
-import { editorState, keepScreenshot, openLibrary, waitForAnalysis } from "./helpers";
-import { startAccountsServer, type AccountsServer } from "./accountsServer";
+import { expect, test } from "@playwright/test";
+import { dragSlider, editorState, keepScreenshot, openLibrary, waitForAnalysis } from "./helpers";
+import { signedIn, startAccountsServer, type AccountsServer } from "./accountsServer";
 
 /**
  * A share link for someone with no account (#19), on a server with accounts on: the teacher
@@ -32,16 +32,10 @@ test.beforeAll(async () => {
 
 test.afterAll(() => server?.stop());
 
-async function signedIn(browser: Browser, email: string): Promise<{ context: BrowserContext; page: Page }> {
-  const context = await browser.newContext({ baseURL: base, viewport: { width: 1600, height: 1000 } });
-  const r = await context.request.post("/api/auth/login", { data: { email, password: PASSWORD } });
-  expect(r.status()).toBe(200);
-  return { context, page: await context.newPage() };
-}
 
 test("a signed-out browser opens a share link read-only: graph, equations, a plot, a slider; it cannot save", async ({ browser }) => {
   test.setTimeout(600_000); // two browsers and a server of its own on a busy machine
-  const teacher = await signedIn(browser, "teacher@example.org");
+  const teacher = await signedIn(browser, base, "teacher@example.org", PASSWORD);
   const t = teacher.page;
   await t.goto("/");
   await expect(t.getByTestId("palette-Se")).toBeVisible();
@@ -98,16 +92,7 @@ test("a signed-out browser opens a share link read-only: graph, equations, a plo
 
   // A slider pull re-plots, over the live channel.
   const tau0 = await editorState<number>(page, "(s) => s.doc.parameters.tau0.value");
-  const slider = page.getByTestId("slider-tau0");
-  await slider.scrollIntoViewIfNeeded();
-  const box = (await slider.boundingBox())!;
-  await page.mouse.move(box.x + box.width * 0.25, box.y + box.height / 2);
-  await page.mouse.down();
-  for (let i = 1; i <= 8; i++) {
-    await page.mouse.move(box.x + box.width * (0.25 + i * 0.05), box.y + box.height / 2);
-    await page.waitForTimeout(30);
-  }
-  await page.mouse.up();
+  await dragSlider(page, "slider-tau0");
   expect(await editorState<number>(page, "(s) => s.doc.parameters.tau0.value")).not.toBe(tau0);
   await expect(chart).not.toHaveAttribute("data-checksum", before!, { timeout: 30_000 });
   expect(sockets.some((u) => u.endsWith("/api/live"))).toBe(true);
