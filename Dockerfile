@@ -20,7 +20,10 @@ WORKDIR /app
 COPY README.md /app/README.md
 COPY backend/ /app/backend/
 # the study extra: dask[distributed], for the app and the Dask scheduler and workers of docker-compose.yml
-RUN pip install --disable-pip-version-check "/app/backend[study]"
+# (gcc builds the C library of LSODA stepped from C, backend/setup.py, and leaves with its cache)
+RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends gcc libc6-dev \
+    && pip install --disable-pip-version-check "/app/backend[study]" \
+    && apt-get purge -y -qq gcc libc6-dev && apt-get autoremove -y -qq && rm -rf /var/lib/apt/lists/*
 COPY models/ /app/models/
 COPY --from=frontend /src/frontend/dist/ /app/frontend/dist/
 RUN useradd --system --uid 10001 --home-dir /data bondstudio && mkdir -p /data && chown bondstudio /data

@@ -31,7 +31,8 @@ $(BIN)/python:
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "BondStudio needs Python 3.11 or later (set PYTHON=...)")'
 	$(PYTHON) -m venv $(VENV)
 
-$(BACKEND_STAMP): backend/pyproject.toml | $(BIN)/python
+# (setup.py builds the C library of LSODA stepped from C: a change to its sources installs again)
+$(BACKEND_STAMP): backend/pyproject.toml backend/setup.py $(wildcard backend/bondstudio/solving/clsoda/*.[ch]) | $(BIN)/python
 	$(BIN)/python -m pip install --disable-pip-version-check -q -e 'backend[test]'
 	@touch $@
 

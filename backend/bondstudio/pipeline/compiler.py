@@ -546,7 +546,7 @@ def _native_source(compiled: CompiledSystem) -> str:
     body = _body(system, slot, _needed(system, rates, trees), "    ", assignments=trees)
     rate_lines = [*reads, *body, f"    return ({', '.join(base(r) for r in rates)},)"]
     if switching is None:
-        return native.module_text(rate_lines, None)
+        return native.module_text(rate_lines, None, None, (len(system.states), len(system.parameters), 0))
     relations = switching.relations
     values = [ex.to_python(ex.sub(r.lhs, r.rhs), slot) for r in relations]
     keys = _needed(system, sorted(switching.reads), trees)
@@ -564,6 +564,7 @@ def _native_source(compiled: CompiledSystem) -> str:
         rate_lines,
         [*surface_body, f"    return ({', '.join(g)},)"],
         [*surface_body, f"    return {' or '.join(flips)}"],
+        (len(system.states), len(system.parameters), len(relations)),
     )
 
 

@@ -88,10 +88,15 @@ MAX_ASSIGNMENTS = 1500
 #: The helpers the printed code calls, with Python's ``math`` semantics (errors raised, not NaN).
 _HELPERS = """
 import math
-from numba import njit
+from numba import carray, cfunc, njit, types
 
 _INF = math.inf
 _NAN = math.nan
+_D = types.CPointer(types.float64)
+# the C entry points (bondstudio.solving.clsoda): rates_c(t, x, dx/dt, p, m, calls, failed) and
+# flipped_c(t, x, p, m), called through pointers by the loop that steps LSODA from C
+_RATES_C = types.void(types.float64, _D, _D, _D, _D, types.CPointer(types.int64), types.CPointer(types.int32))
+_FLIPPED_C = types.int32(types.float64, _D, _D, _D)
 
 
 @njit(cache=_CACHE)
@@ -315,6 +320,10 @@ class Native:
     #: ``quiet(t, x, p, m, rwork, iwork, times, store, book)``: the flip test and the output
     #: bookkeeping of a step, in one call (``bondstudio.solving.lsoda.DirectLSODA.steps_noting``)
     quiet: Callable[..., int]
+    #: The C entry points (numba cfuncs; ``.address`` is what the C loop calls) of the rates and,
+    #: with held relations, of the flip test (``bondstudio.solving.clsoda``)
+    rates_c: Any
+    flipped_c: Any | None
     n_states: int
     n_relations: int
     #: Seconds spent printing, compiling (or loading from the disk cache) and first calling it.
@@ -363,6 +372,12 @@ class Native:
         rhs.native = (rates, (p, m, calls), over)  # pyright: ignore[reportFunctionMemberAccess]
         #: the stepping loop's test of a step and its output bookkeeping, as ``(function, p, m)``
         rhs.quiet = (self.quiet, p, m)  # pyright: ignore[reportFunctionMemberAccess]
+        #: what LSODA stepped from C calls (``bondstudio.solving.clsoda``): the addresses of the
+        #: rates and of the flip test (0: none, no held relations to test), their arrays and the
+        #: arrays' addresses
+        flips = self.flipped_c.address if self.flipped_c is not None and modes is not None else 0
+        arrays = (p.ctypes.data, m.ctypes.data, calls.ctypes.data)
+        rhs.native_c = (self.rates_c.address, flips, p, m, calls, arrays)  # pyright: ignore[reportFunctionMemberAccess]
         if self.surfaces is None or self.flipped is None or modes is None:
             return rhs, None
         surface_code = self.surfaces
@@ -400,16 +415,30 @@ def module_text(
     rates: list[str],
     surfaces: list[str] | None = None,
     flipped: list[str] | None = None,
+    sizes: tuple[int, int, int] = (0, 0, 0),
 ) -> str:
     """The module of a system's native code: the helpers, ``rates``, (for a system with held
     relations) ``surfaces``, and ``quiet``, the test of a step with its output bookkeeping, which
     holds ``flipped`` (whether any held relation's truth is not its mode, ``Held.any_flipped``);
     each given as the lines of its body (reading ``_x``, ``_p``, ``_m``, printed by the compiler
-    from the checked trees) ending in its return. Raises NotCompilable for a function the helpers
-    do not have."""
+    from the checked trees) ending in its return. Then the C entry points of the loop that steps
+    LSODA from C (``bondstudio.solving.clsoda``): ``rates_c`` and (with held relations)
+    ``flipped_c``, for ``sizes`` (states, parameters, modes) values in their arrays. Raises
+    NotCompilable for a function the helpers do not have."""
     lines = [_HELPERS.replace("_CACHE", "CACHE"), "", "@njit(cache=CACHE)", "def rates(t, _x, _p, _m, _c):"]
     lines += ["    _c[0] += 1", *rates]
     quiet = ["    return _note(t, rwork, iwork, times, store, book)"]
+    n, n_p, n_m = sizes
+    arrays = [
+        f"    _x = carray(x_, ({n},))",
+        f"    _p = carray(p_, ({n_p},))",
+        f"    _m = carray(m_, ({max(n_m, 1)},))",
+    ]
+    # a law that fails cannot raise through C: the entry says so, and the loop leaves the routine
+    c_entries = ["", "", "@cfunc(_RATES_C, cache=CACHE)", "def rates_c(t, x_, dx_, p_, m_, c_, failed_):", *arrays]
+    c_entries += ["    _c = carray(c_, (1,))", "    try:", "        _r = rates(t, _x, _p, _m, _c)"]
+    c_entries += ["    except Exception:", "        failed_[0] = 1", "        return"]
+    c_entries += [f"    dx_[{i}] = _r[{i}]" for i in range(n)]
     if surfaces is not None and flipped is not None:
         lines += ["", "", "@njit(cache=CACHE)", "def surfaces(t, _x, _p, _m):", *surfaces]
         # (the flip test printed once, in quiet: a function calling another compiles the other's
@@ -417,10 +446,17 @@ def module_text(
         *body, last = flipped
         if not last.startswith("    return "):
             raise NotCompilable("the flip test does not end in its return")
-        quiet = [*body, f"    if {last.removeprefix('    return ')}:", "        return 0", *quiet]
+        test = last.removeprefix("    return ")
+        quiet = [*body, f"    if {test}:", "        return 0", *quiet]
+        # (flipped_c holds it once more: the C loop's test, 1 flipped, 0 quiet, -1 failed)
+        c_entries += ["", "", "@cfunc(_FLIPPED_C, cache=CACHE)", "def flipped_c(t, x_, p_, m_):", *arrays, "    try:"]
+        c_entries += [f"    {line}" for line in body]
+        c_entries += [f"        if {test}:", "            return 1", "    except Exception:", "        return -1"]
+        c_entries += ["    return 0"]
     # a step the stepping loop has nothing to do at but note (bondstudio.solving.lsoda.steps_noting):
     # 1 when no held relation flipped (its output times noted), 0 when one did, 2 when the store is full
     lines += ["", "", "@njit(cache=CACHE)", "def quiet(t, _x, _p, _m, rwork, iwork, times, store, book):", *quiet]
+    lines += c_entries
     text = "\n".join(lines) + "\n"
     for name in set(re.findall(r"\b_fn_(\w+)\(", text)):
         if name not in _FUNCTIONS:
@@ -496,10 +532,11 @@ def build(compiled: System) -> Native:
     return Native(*entries, n, k, time.perf_counter() - start, cached, text)
 
 
-def _entries(namespace: dict[str, Any], compiled: System) -> tuple[Any, Any, Any, Any]:
+def _entries(namespace: dict[str, Any], compiled: System) -> tuple[Any, Any, Any, Any, Any, Any]:
     """``rates``, ``surfaces``, ``flipped`` and ``quiet`` of the module, compiled (or loaded) for
     the arrays the stepping loop gives them (``quiet``: LSODA's work arrays, float64 and int32,
-    the output times, the store and its book, every one C-contiguous)."""
+    the output times, the store and its book, every one C-contiguous), then the C entry points
+    ``rates_c`` and ``flipped_c`` (compiled, or loaded, when the module ran)."""
     n, k = len(compiled.system.states), len(compiled.switching.relations) if compiled.switching else 0
     x = np.zeros(n)
     p = np.zeros(len(compiled.system.parameters))
@@ -508,9 +545,10 @@ def _entries(namespace: dict[str, Any], compiled: System) -> tuple[Any, Any, Any
     rates = _entry(namespace["rates"], (0.0, x, p, m, calls))
     work = (np.zeros(1), np.zeros(1, dtype=np.int32), np.zeros(1), np.zeros((1, 1)), np.zeros(3))
     quiet = _entry(namespace["quiet"], (0.0, x, p, m, *work))
+    rates_c, flipped_c = namespace["rates_c"], namespace.get("flipped_c")
     if not k:
-        return rates, None, None, quiet
-    return rates, _entry(namespace["surfaces"], (0.0, x, p, m)), _flip_test(quiet), quiet
+        return rates, None, None, quiet, rates_c, None
+    return rates, _entry(namespace["surfaces"], (0.0, x, p, m)), _flip_test(quiet), quiet, rates_c, flipped_c
 
 
 def _flip_test(quiet: Callable[..., int]) -> Callable[..., bool]:

@@ -39,6 +39,7 @@ import numpy as np
 from scipy.integrate import LSODA, DenseOutput, OdeSolver
 
 from bondstudio.pipeline.compiler import TimeBudgetExceeded
+from bondstudio.solving import clsoda
 
 try:  # (the compiled routine behind scipy's LSODA; private, so checked below before use)
     from scipy.integrate._odepack import lsoda as _lsoda  # pyright: ignore[reportMissingImports]
@@ -119,6 +120,9 @@ class DirectLSODA(OdeSolver):
         self._istate = 1  # (1: the first call; 2 after it)
         self._saved: tuple[np.ndarray, ...] | None = None  # (interval(): the arrays as before its call)
         self.njev = self.nlu = 0
+        # the native code's C entry points: its steps_noting then runs in the C loop
+        entries = getattr(fun, "native_c", None)
+        self._c = _CLoop(self, entries, jac) if entries is not None and COMPILED and clsoda.AVAILABLE else None
 
     @property
     def nfev(self) -> int:  # pyright: ignore[reportIncompatibleVariableOverride]
@@ -232,6 +236,8 @@ class DirectLSODA(OdeSolver):
         float64, as the code was compiled for."""
         if self.status != "running" or self.t == self.t_bound:
             return self.step()
+        if self._c is not None:
+            return self._c.steps(quiet, times, outputs)
         routine, fun, jac, jt, rtol, atol = _lsoda, self._fun, self._jac, self._jt, self.rtol, self.atol
         rwork, iwork, doubles, ints, args, over = (
             self._rwork,
@@ -342,6 +348,120 @@ class DirectLSODA(OdeSolver):
         if iwork[_ORDER_NEXT] < order:
             yh[:, -1] *= (h / rwork[_H_USED]) ** order
         return Nordsieck(self.t_old, self.t, h, yh)
+
+
+class _CLoop:
+    """:meth:`DirectLSODA.steps_noting` in the C loop (``bondstudio.solving.clsoda``): the same
+    steps from the same work arrays, each tested by the native flip test and noted in C, the
+    routine calling the native rates through their address. Python runs only between calls of
+    the loop, which returns every ``_STEPS`` steps or ``_SECONDS`` for the deadline check.
+
+    ``entries`` is ``rhs.native_c`` (``bondstudio.pipeline.native``): the rates' and the flip
+    test's addresses and their arrays. A Jacobian ``jac(t, x)`` of the solver's is called from C
+    through a ctypes callback (it takes the GIL back), its array copied into the routine's."""
+
+    def __init__(self, solver: DirectLSODA, entries: tuple[Any, ...], jac: Callable[..., Any] | None) -> None:
+        self.solver = solver
+        rates, flipped, self.p, self.m, self.calls, addresses = entries
+        n = solver.n
+        atol = np.atleast_1d(np.asarray(solver.atol, dtype=float))
+        # (the loop's small arrays in one of each kind: an address costs a microsecond to read)
+        # reals: the last step's end and start (t, t_old), where a call failed (t, then x), atol
+        self.reals = reals = np.zeros(3 + n + atol.size)
+        self.clock, self.failed_at, self.atol = reals[:2], reals[2 : 3 + n], reals[3 + n :]
+        self.atol[:] = atol
+        self.ints = np.zeros(2, dtype=np.int32)  # (istate, the steps taken)
+        real, whole = reals.ctypes.data, self.ints.ctypes.data
+        self.error: BaseException | None = None
+        self.callback: Any = None
+        jacobian = None
+        if jac is not None and solver._jt == 1:  # noqa: SLF001
+            self.callback = clsoda.JACOBIAN(self._jacobian(jac, n))
+            jacobian = ctypes.cast(self.callback, ctypes.c_void_p).value
+        self.head = (rates, *addresses, flipped or None, jacobian, n)
+        itol = 2 if atol.size > 1 else 1
+        self.rest = (solver.t_bound, solver.rtol, real + 8 * (3 + n), itol, whole)
+        rwork, iwork = solver._rwork, solver._iwork  # noqa: SLF001
+        self.rest += (rwork.ctypes.data, rwork.size, iwork.ctypes.data, iwork.size, solver._jt)  # noqa: SLF001
+        self.rest += (solver._doubles.ctypes.data, solver._ints.ctypes.data)  # noqa: SLF001
+        self.tail = (real + 16, whole + 4)  # (failed_at, steps taken)
+
+    def _jacobian(self, jac: Callable[..., Any], n: int) -> Callable[..., int]:
+        state, size, memmove = np.empty(n), 8 * n, ctypes.memmove
+        address = state.ctypes.data
+
+        def called(t: float, x: int, pd: int, rows: int) -> int:
+            try:
+                memmove(address, x, size)
+                value = np.asarray(jac(t, state.copy()), dtype=float)
+                if value.shape != (n, n) or rows != n:
+                    raise ValueError(f"the Jacobian has shape {value.shape}, not {(n, n)}")
+                memmove(pd, np.asfortranarray(value).ctypes.data, size * n)  # (column-major, as the routine's)
+                return 0
+            except BaseException as error:  # noqa: BLE001 (raised again once the loop is left)
+                self.error = error
+                return 1
+
+        return called
+
+    def steps(self, quiet: Callable[..., int], times: np.ndarray, outputs: Outputs) -> str | None:
+        solver = self.solver
+        over, clock, ints = solver._over, self.clock, self.ints  # noqa: SLF001
+        clock[0] = clock[1] = solver.t
+        ints[0] = solver._istate  # noqa: SLF001
+        x = solver._x  # noqa: SLF001
+        book = outputs.book
+        middle = (x.ctypes.data, self.reals.ctypes.data, self.reals.ctypes.data + 8, *self.rest)
+        middle += (times.ctypes.data, times.size)
+        store = outputs.store
+        # (one step first, then the deadline and the cancel flag, as through the binding: a stop
+        # raised between two calls lands after the same step either way)
+        held = (store.ctypes.data, store.shape[0], store.shape[1], book.ctypes.data)
+        limit = 1 if over is not None else _STEPS
+        try:
+            while True:
+                code = clsoda.steps(*self.head, *middle, *held, limit, _SECONDS, *self.tail)
+                if over is not None and over():
+                    raise TimeBudgetExceeded()
+                if code == clsoda.BUDGET or code == clsoda.FULL:  # (the last step tested and noted here)
+                    limit = _STEPS
+                    kind = quiet(clock[0], x, self.p, self.m, solver._rwork, solver._iwork, times, store, book)  # noqa: SLF001
+                    if kind == 2:  # (the store is full: grown, and the step noted again)
+                        outputs.grow()
+                        store = outputs.store
+                        kind = quiet(clock[0], x, self.p, self.m, solver._rwork, solver._iwork, times, store, book)  # noqa: SLF001
+                        held = (store.ctypes.data, store.shape[0], store.shape[1], book.ctypes.data)
+                    if not kind:
+                        return None
+                    continue
+                if code == clsoda.FINISHED:
+                    solver.status = "finished"
+                    return None
+                if code == clsoda.FLIPPED:
+                    return None
+                if code == clsoda.FAILED:
+                    solver.status = "failed"
+                    return f"LSODA: {_MESSAGES.get(int(ints[0]), f'istate {int(ints[0])}')}"
+                self._raise(code, quiet, times, outputs)
+        finally:
+            solver._istate, solver.t_old, solver.t = int(ints[0]), float(clock[1]), float(clock[0])  # noqa: SLF001
+            solver.y = x.copy()
+            solver.njev = solver.nlu = int(solver._iwork[_NJE])  # noqa: SLF001
+
+    def _raise(self, code: int, quiet: Callable[..., int], times: np.ndarray, outputs: Outputs) -> None:
+        """A call that failed in the loop, made again in Python, where it raises what it raised
+        in the machine code (a division by zero, a domain error), as with scipy's binding."""
+        t, x = float(self.failed_at[0]), self.failed_at[1:].copy()
+        if code == clsoda.JACOBIAN_FAILED and self.error is not None:
+            error, self.error = self.error, None
+            raise error
+        if code == clsoda.RATES_FAILED:
+            rates, args, _over = self.solver._fun, self.solver._args, None  # noqa: SLF001
+            rates(t, x, *args)
+        elif code == clsoda.FLIP_FAILED:
+            solver = self.solver
+            quiet(t, x, self.p, self.m, solver._rwork, solver._iwork, times[:0], outputs.store, np.zeros(3))  # noqa: SLF001
+        raise RuntimeError(f"the native code failed in the C loop (code {code}) at t = {t!r} but not in Python")
 
 
 def _dropping_arguments(jac: Callable[[float, np.ndarray], Any]) -> Callable[..., Any]:
@@ -552,6 +672,12 @@ INTERVALS = False
 #: (:meth:`DirectLSODA.steps_noting`), where the right-hand side is native; False: the loop's
 #: Python ``quiet`` (the same steps and the same digits: tested; ``bench/engine_bench.py`` 3).
 NATIVE_NOTING = True
+#: Whether :meth:`DirectLSODA.steps_noting` runs in the C loop (``bondstudio.solving.clsoda``)
+#: where the library is built and the right-hand side native (False: through scipy's binding,
+#: the same steps; tested, ``bench/engine_bench.py`` 3).
+COMPILED = True
+#: The C loop comes back to Python for the deadline check after this many steps or seconds.
+_STEPS, _SECONDS = 1 << 20, 0.005
 
 
 def lsoda(
@@ -563,4 +689,14 @@ def lsoda(
     return LSODA(fun, t0, y0, t_bound, **options)
 
 
-__all__ = ["AVAILABLE", "DIRECT", "INTERVALS", "NATIVE_NOTING", "DirectLSODA", "Nordsieck", "Outputs", "lsoda"]
+__all__ = [
+    "AVAILABLE",
+    "COMPILED",
+    "DIRECT",
+    "INTERVALS",
+    "NATIVE_NOTING",
+    "DirectLSODA",
+    "Nordsieck",
+    "Outputs",
+    "lsoda",
+]
