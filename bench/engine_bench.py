@@ -8,10 +8,11 @@ so compare the ratios, not the absolute figures).
    (targets: 80 states under 50 ms; 10,000 bonds under 0.5 s), and the cache's bytes after ten.
 3. Re-simulation after a parameter change (cached analysis, no re-derivation), and the slider
    path with LSODA called directly (``bondstudio.solving.lsoda``: the native right-hand side of
-   ``pipeline/native.py`` with its step test and output notes, and with the loop's Python step
-   test, the Python code one step per call and in whole output intervals) and
-   with scipy's LSODA class, each against the hand-written ``solve_ivp`` RHS (target: the native
-   row at most 0.6x; the script exits 1 when it is missed), after the native code's compile cost.
+   ``pipeline/native.py`` stepped from C by ``bondstudio.solving.clsoda``, then through scipy's
+   binding with its step test and output notes, and with the loop's Python step test, the
+   Python code one step per call and in whole output intervals) and with scipy's LSODA class,
+   each against the hand-written ``solve_ivp`` RHS (target: the native row at most 0.6x; the
+   script exits 1 when it is missed), after the native code's compile cost.
 4. The two-link finger of Figs. 6-7 (vector bond graphs, stiff compliant joints), 2 s: analysis,
    and per integrator the time and right-hand-side calls with finite-difference Jacobians
    (before) and the analytic one (after, ``pipeline/jacobian.py``), with and without a step limit.
@@ -212,15 +213,19 @@ def slider_path(doc, repeat: int) -> bool:
             else:
                 os.environ["BONDSTUDIO_NATIVE_CACHE"] = saved_env
     compiled._native = warm  # noqa: SLF001 (the code just built: no background compile while measuring)
+    from bondstudio.solving import clsoda
+
+    if not clsoda.AVAILABLE:  # (the first row then steps through the binding, as the second)
+        print(f"   LSODA from C is not here: {clsoda.REASON}")
     print(
         f"   native RHS, once per topology: compiled {cold.seconds * 1e3:.0f} ms (numba's import included), "
         f"loaded from the disk cache {warm.seconds * 1e3:.0f} ms"
     )
-    ks = iter(np.linspace(5e4, 2e5, repeat * 5))
-    modes = ("native", "native-quiet", "steps", "intervals", "plain")
+    ks = iter(np.linspace(5e4, 2e5, repeat * 6))
+    modes = ("native", "native-binding", "native-quiet", "steps", "intervals", "plain")
     times: dict[str, list[float]] = {"hand": [], **{m: [] for m in modes}}
     integration: dict[str, list[float]] = {m: [] for m in modes}
-    saved = (lsoda.DIRECT, lsoda.INTERVALS, lsoda.NATIVE_NOTING, native.ENABLED)
+    saved = (lsoda.DIRECT, lsoda.INTERVALS, lsoda.NATIVE_NOTING, lsoda.COMPILED, native.ENABLED)
     integrate, spent = simulating.integrate, [0.0]
 
     def timed(*args, **kwargs):  # (the stepping loop's own CPU time)
@@ -238,7 +243,8 @@ def slider_path(doc, repeat: int) -> bool:
             times["hand"].append(time.process_time() - t0)
             for mode in modes:
                 lsoda.DIRECT, lsoda.INTERVALS = mode != "plain", mode == "intervals"
-                lsoda.NATIVE_NOTING = mode == "native"  # (native-quiet: the loop's Python quiet)
+                # (native-binding: through scipy's binding; native-quiet: the loop's Python quiet)
+                lsoda.NATIVE_NOTING, lsoda.COMPILED = mode in ("native", "native-binding"), mode == "native"
                 native.ENABLED, spent[0] = mode.startswith("native"), 0.0
                 t0 = time.process_time()
                 r = bs.simulate(doc, parameters={"Ks1": float(next(ks))})
@@ -246,13 +252,15 @@ def slider_path(doc, repeat: int) -> bool:
                 integration[mode].append(spent[0])
                 assert r.stats["rhs"] == ("native" if mode.startswith("native") else "python"), r.stats["rhs"]
     finally:
-        (lsoda.DIRECT, lsoda.INTERVALS, lsoda.NATIVE_NOTING, native.ENABLED), simulating.integrate = saved, integrate
+        (lsoda.DIRECT, lsoda.INTERVALS, lsoda.NATIVE_NOTING, lsoda.COMPILED, native.ENABLED) = saved
+        simulating.integrate = integrate
     h = statistics.median(times["hand"])
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"   slider path, CPU time, median of {repeat} interleaved (load average {load}):")
     print(f"   hand-written RHS, solve_ivp        {h * 1e3:7.2f} ms")
     for mode, label in (
-        ("native", "LSODA, native RHS"),
+        ("native", "LSODA from C, native"),
+        ("native-binding", "scipy's binding, native"),
         ("native-quiet", "native, Python step test"),
         ("steps", "LSODA, Python RHS"),
         ("intervals", "LSODA, Python, intervals"),

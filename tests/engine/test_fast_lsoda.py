@@ -21,7 +21,7 @@ from scipy.integrate import LSODA
 import bondstudio as bs
 from bondstudio.core import budget
 from bondstudio.pipeline.switching import HELD, Relation
-from bondstudio.solving import lsoda
+from bondstudio.solving import clsoda, lsoda
 from bondstudio.solving.events import SLIDING, Held
 from tests.engine.engine_helpers import cancel_at_first_switch_after, paper
 from tests.engine.test_events import ball, ball_closed_form, rc_step, rubbing_mass
@@ -192,6 +192,41 @@ def test_the_outputs_filled_after_the_run_are_the_dense_outputs_values():
     assert reached == 1001 and len(orders) >= 3
     np.testing.assert_allclose(y, expected, rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(y[0], expected[0], atol=0)  # (the same formula: to rounding)
+
+
+def test_the_outputs_written_in_c_are_numpys_to_rounding(monkeypatch):
+    """``Outputs.write`` in C (``clsoda.write_outputs``: the same formula in loops) against the
+    numpy evaluation, on a run of steps of every order LSODA used and with orders dropping (the
+    last column rescaled), over 3,001 output times (the store grown from 64 rows)."""
+
+    def fun(t, x):
+        return [x[1], -x[0] - 0.1 * x[1] + math.cos(3 * t), -50.0 * (x[2] - math.sin(t))]
+
+    t_eval = np.linspace(0.0, 10.0, 3001)
+    solver = lsoda.DirectLSODA(fun, 0.0, np.array([1.0, 0.0, 0.0]), 10.0, rtol=1e-10, atol=1e-12)
+    later, reached, orders, drops = lsoda.Outputs(3, 3001), 0, set(), 0
+    while solver.status == "running":
+        solver.step()
+        stop = int(np.searchsorted(t_eval, solver.t, side="right"))
+        if stop > reached:
+            later.add(solver, solver.t, reached, stop)
+            reached = stop
+        orders.add(int(solver._iwork[13]))  # noqa: SLF001
+        drops += int(solver._iwork[14] < solver._iwork[13])  # noqa: SLF001
+    assert reached == 3001 and len(orders) >= 3 and drops > 0
+    assert clsoda.AVAILABLE, clsoda.REASON
+    rows = later.rows
+    book, store = later.book.copy(), later.store.copy()  # (numpy's evaluation rescales the store in place)
+    written = {}
+    for compiled in (False, True):
+        monkeypatch.setattr(lsoda, "COMPILED_OUTPUTS", compiled)
+        later.book[:], later.store[:] = book, store
+        y = np.full((3, 3001), np.nan)
+        later.write(y, t_eval)
+        assert later.rows == 0
+        written[compiled] = y
+    assert rows > 64
+    np.testing.assert_allclose(written[True], written[False], rtol=4 * np.finfo(float).eps, atol=1e-300)
 
 
 def test_the_compiled_flip_test_agrees_with_the_relations_own():

@@ -160,6 +160,40 @@ def test_the_sparse_form_holds_the_same_numbers():
     np.testing.assert_array_equal(m.toarray(), dense(0.1, x))
 
 
+@pytest.mark.parametrize("name", ["string_tube_unlike", "two_link_finger", "nonlinear", "chain document 20"])
+def test_into_writes_a_call_s_numbers_column_by_column(name):
+    """``Jacobian.into`` (LSODA stepped from C writes the routine's matrix with it) gives the
+    numbers a call gives, column by column, zero off the pattern, and counts its evaluations."""
+    _, compiled, p, x0 = bound(DOCS[name])
+    rhs, _ = compiled.make(p)
+    jac = make_jacobian(compiled, p, rhs, sparse=False)
+    assert jac is not None
+    rng = np.random.default_rng(11)
+    n = len(x0)
+    for k in range(3):
+        x = near(x0, rng)
+        out = np.zeros(n * n)
+        jac.into(0.1 * k, x, out)
+        np.testing.assert_array_equal(out.reshape((n, n), order="F"), jac(0.1 * k, x))
+    assert jac.calls == 6 and jac.fallbacks == 0
+
+
+def test_into_falls_back_to_differences_where_a_call_does():
+    doc = model(
+        [el("J", "1"), el("M", "I", inertance=1.0, initial=1.0), el("K", "C", effort_law="sqrt(q)", initial=0.0)],
+        [bond("b1", "J", "M"), bond("b2", "J", "K")],
+    )
+    _, compiled, p, x0 = bound(doc)
+    rhs, _ = compiled.make(p)
+    jac = make_jacobian(compiled, p, rhs, sparse=False)
+    assert jac is not None
+    out = np.zeros(4)
+    jac.into(0.0, x0, out)
+    assert jac.fallbacks == 1
+    np.testing.assert_array_equal(out.reshape((2, 2), order="F"), jac(0.0, x0))
+    assert jac.fallbacks == 2
+
+
 def test_a_law_without_a_derivative_at_the_point_falls_back_to_differences():
     """sqrt(q) at q = 0: the derivative 0.5/sqrt(q) divides by zero there, so that evaluation is
     forward differences of the right-hand side (and counted as such)."""

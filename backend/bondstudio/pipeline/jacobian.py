@@ -93,6 +93,7 @@ class Jacobian:
         if code is None:
             return
         self._indptr, self._indices, self._flat = code.structure
+        self._flat_columns = code.cols * self.n + code.rows  # (the same entries, column by column)
         self._evaluate = self._bind(code)
 
     def __call__(self, t: float, x: np.ndarray) -> Any:
@@ -116,6 +117,27 @@ class Jacobian:
         out = np.zeros(n * n)
         out[self._flat] = data
         return out.reshape(n, n)
+
+    def into(self, t: float, x: np.ndarray, out: np.ndarray) -> None:
+        """The dense Jacobian at ``(t, x)`` written into ``out`` (n * n values, column by column:
+        LSODA's layout), which the caller has zeroed: the values a call gives, without the
+        arrays a call makes (LSODA stepped from C, ``bondstudio.solving.lsoda``)."""
+        if self.sparse:
+            out[:] = np.asarray(self(t, x).todense()).ravel(order="F")
+            return
+        self.calls += 1
+        if not self._made:
+            self._make()
+        if self._evaluate is not None:
+            try:
+                data = np.array(self._evaluate(t, x), dtype=float)
+                if np.all(np.isfinite(data)):
+                    out[self._flat_columns] = data
+                    return
+            except (ArithmeticError, ValueError, np.linalg.LinAlgError):
+                pass
+        self.fallbacks += 1
+        out[:] = self._differences(t, x).ravel(order="F")
 
     def _differences(self, t: float, x: np.ndarray) -> Any:
         """Forward differences of the right-hand side, column by column (no derivative here)."""

@@ -81,6 +81,11 @@ MIN_RUNS = 3
 #: Topologies compiled in one process at most: numba never frees machine code (about 6.5 MB of
 #: memory each, measured on a small model, kept when the analysis cache lets the system go).
 MAX_TOPOLOGIES = 32
+#: Whether ``quiet`` (a step's flip test and output notes, for the stepping loop through scipy's
+#: binding) is compiled with the rest. ``bondstudio.solving.lsoda`` turns it off where LSODA is
+#: stepped from C, which tests and notes steps itself: ``quiet`` is then compiled only if used
+#: (about half a second of LLVM less per topology).
+EAGER_QUIET = True
 #: Systems of more assignments than this keep the Python code (LLVM's time grows faster than
 #: the code: minutes for thousands of lines; such systems mostly take the sparse form anyway).
 MAX_ASSIGNMENTS = 1500
@@ -521,7 +526,7 @@ def build(compiled: System) -> Native:
         sys.modules[name] = module  # (numba's disk cache finds the module by its name while loading)
         try:
             spec.loader.exec_module(module)  # (printed from checked trees, as the Python code)
-            entries = _entries(vars(module), compiled)
+            entries = _entries(vars(module), compiled, module)
         finally:  # (not kept there: a module per topology would never be freed)
             sys.modules.pop(name, None)
     else:
@@ -532,7 +537,7 @@ def build(compiled: System) -> Native:
     return Native(*entries, n, k, time.perf_counter() - start, cached, text)
 
 
-def _entries(namespace: dict[str, Any], compiled: System) -> tuple[Any, Any, Any, Any, Any, Any]:
+def _entries(namespace: dict[str, Any], compiled: System, module: Any = None) -> tuple[Any, Any, Any, Any, Any, Any]:
     """``rates``, ``surfaces``, ``flipped`` and ``quiet`` of the module, compiled (or loaded) for
     the arrays the stepping loop gives them (``quiet``: LSODA's work arrays, float64 and int32,
     the output times, the store and its book, every one C-contiguous), then the C entry points
@@ -544,11 +549,37 @@ def _entries(namespace: dict[str, Any], compiled: System) -> tuple[Any, Any, Any
     calls = np.zeros(1, dtype=np.int64)
     rates = _entry(namespace["rates"], (0.0, x, p, m, calls))
     work = (np.zeros(1), np.zeros(1, dtype=np.int32), np.zeros(1), np.zeros((1, 1)), np.zeros(3))
-    quiet = _entry(namespace["quiet"], (0.0, x, p, m, *work))
+    types = (0.0, x, p, m, *work)
+    quiet = _entry(namespace["quiet"], types) if EAGER_QUIET else _Lazy(namespace["quiet"], types, module)
     rates_c, flipped_c = namespace["rates_c"], namespace.get("flipped_c")
     if not k:
         return rates, None, None, quiet, rates_c, None
     return rates, _entry(namespace["surfaces"], (0.0, x, p, m)), _flip_test(quiet), quiet, rates_c, flipped_c
+
+
+class _Lazy:
+    """A numba function's compiled wrapper, compiled (or loaded from the disk cache, its module
+    put back in ``sys.modules`` meanwhile, where numba looks for it) on its first call."""
+
+    def __init__(self, function: Any, args: tuple[Any, ...], module: Any) -> None:
+        self._function, self._args, self._module, self._entry = function, args, module, None
+        self._lock = threading.Lock()
+
+    def __call__(self, *args: Any) -> Any:
+        entry = self._entry
+        if entry is None:
+            with self._lock:
+                if self._entry is None:
+                    name = getattr(self._module, "__name__", None)
+                    if name is not None:
+                        sys.modules[name] = self._module
+                    try:
+                        self._entry = _entry(self._function, self._args)
+                    finally:
+                        if name is not None:
+                            sys.modules.pop(name, None)
+                entry = self._entry
+        return entry(*args)
 
 
 def _flip_test(quiet: Callable[..., int]) -> Callable[..., bool]:

@@ -38,8 +38,12 @@ from typing import Any
 import numpy as np
 from scipy.integrate import LSODA, DenseOutput, OdeSolver
 
+from bondstudio.pipeline import native
 from bondstudio.pipeline.compiler import TimeBudgetExceeded
 from bondstudio.solving import clsoda
+
+# (the C loop tests and notes the steps itself: the native code's own test is compiled if used)
+native.EAGER_QUIET = not clsoda.AVAILABLE
 
 try:  # (the compiled routine behind scipy's LSODA; private, so checked below before use)
     from scipy.integrate._odepack import lsoda as _lsoda  # pyright: ignore[reportMissingImports]
@@ -106,16 +110,21 @@ class DirectLSODA(OdeSolver):
         self.atol = float(atol) if isinstance(atol, (int, float)) else np.asarray(atol, dtype=float)
         self._jt = 1 if jac is not None else 2  # a given full Jacobian, or finite differences
         size = max(20 + (_MAX_ORDER_ADAMS + 4) * n, 22 + (_MAX_ORDER_BDF + 4) * n + n * n)
-        self._rwork = rwork = np.zeros(size)
+        # the work arrays and the routine's own state between calls (its common block, packed),
+        # each kind in one block, then room for the C loop's own values (``_CLoop``): it reads
+        # every array's address, a microsecond each, at every solver (one per switch)
+        self._reals = np.zeros(size + 240 + _CLoop.reals(n))
+        self._whole = np.zeros(20 + n + 48 + _CLoop.INTS, dtype=np.int32)
+        self._rwork = rwork = self._reals[:size]
         rwork[0] = self.t_bound  # tcrit: itask 5 never steps past it
         rwork[4] = 0.0 if first_step is None else float(first_step)  # (0: LSODA chooses)
         rwork[5] = 0.0 if not np.isfinite(max_step) else float(max_step)  # (0: no limit)
         rwork[6] = float(min_step)
-        self._iwork = iwork = np.zeros(20 + n, dtype=np.int32)
+        self._iwork = iwork = self._whole[: 20 + n]
         iwork[5] = 500  # steps per call at most (one is taken per call)
         iwork[7], iwork[8] = _MAX_ORDER_ADAMS, _MAX_ORDER_BDF
-        self._doubles = np.zeros(240)  # the routine's own state between calls
-        self._ints = np.zeros(48, dtype=np.int32)
+        self._doubles = self._reals[size : size + 240]
+        self._ints = self._whole[20 + n : 20 + n + 48]
         self._x = y  # (the array the routine advances in place)
         self._istate = 1  # (1: the first call; 2 after it)
         self._saved: tuple[np.ndarray, ...] | None = None  # (interval(): the arrays as before its call)
@@ -360,39 +369,62 @@ class _CLoop:
     test's addresses and their arrays. A Jacobian ``jac(t, x)`` of the solver's is called from C
     through a ctypes callback (it takes the GIL back), its array copied into the routine's."""
 
+    #: The C loop's int32 values after the solver's own: istate, the steps taken.
+    INTS = 2
+
+    @staticmethod
+    def reals(n: int) -> int:
+        """The C loop's float64 values after the solver's own: the last step's end and start
+        (t, t_old), where a call failed (t, then x), and the absolute tolerances (n at most)."""
+        return 3 + 2 * n
+
     def __init__(self, solver: DirectLSODA, entries: tuple[Any, ...], jac: Callable[..., Any] | None) -> None:
         self.solver = solver
         rates, flipped, self.p, self.m, self.calls, addresses = entries
         n = solver.n
         atol = np.atleast_1d(np.asarray(solver.atol, dtype=float))
-        # (the loop's small arrays in one of each kind: an address costs a microsecond to read)
-        # reals: the last step's end and start (t, t_old), where a call failed (t, then x), atol
-        self.reals = reals = np.zeros(3 + n + atol.size)
-        self.clock, self.failed_at, self.atol = reals[:2], reals[2 : 3 + n], reals[3 + n :]
+        if atol.size not in (1, n):
+            raise ValueError(f"atol has {atol.size} values for {n} states")
+        reals, whole, size = solver._reals, solver._whole, solver._rwork.size + 240  # noqa: SLF001
+        real, integer = reals.ctypes.data, whole.ctypes.data
+        self.clock, self.failed_at = reals[size : size + 2], reals[size + 2 : size + 3 + n]
+        self.atol = reals[size + 3 + n : size + 3 + n + atol.size]
         self.atol[:] = atol
-        self.ints = np.zeros(2, dtype=np.int32)  # (istate, the steps taken)
-        real, whole = reals.ctypes.data, self.ints.ctypes.data
+        at = integer + 4 * (20 + n + 48)  # (istate, then the steps taken)
+        self.ints = whole[20 + n + 48 :]
         self.error: BaseException | None = None
         self.callback: Any = None
         jacobian = None
         if jac is not None and solver._jt == 1:  # noqa: SLF001
             self.callback = clsoda.JACOBIAN(self._jacobian(jac, n))
             jacobian = ctypes.cast(self.callback, ctypes.c_void_p).value
-        self.head = (rates, *addresses, flipped or None, jacobian, n)
+        self.flipped = flipped or None
+        self.head = (rates, *addresses, self.flipped, jacobian, n)
+        rwork, iwork, doubles, ints = real, integer, real + 8 * solver._rwork.size, integer + 4 * (20 + n)  # noqa: SLF001
+        # (the arrays of a step's test: p, m, then LSODA's work arrays)
+        self.arrays = (addresses[0], addresses[1], rwork, iwork)
         itol = 2 if atol.size > 1 else 1
-        self.rest = (solver.t_bound, solver.rtol, real + 8 * (3 + n), itol, whole)
-        rwork, iwork = solver._rwork, solver._iwork  # noqa: SLF001
-        self.rest += (rwork.ctypes.data, rwork.size, iwork.ctypes.data, iwork.size, solver._jt)  # noqa: SLF001
-        self.rest += (solver._doubles.ctypes.data, solver._ints.ctypes.data)  # noqa: SLF001
-        self.tail = (real + 16, whole + 4)  # (failed_at, steps taken)
+        self.rest = (solver.t_bound, solver.rtol, real + 8 * (size + 3 + n), itol, at)
+        self.rest += (rwork, solver._rwork.size, iwork, solver._iwork.size, solver._jt, doubles, ints)  # noqa: SLF001
+        self.clocks = (real + 8 * size, real + 8 * (size + 1))  # (t, t_old)
+        self.tail = (real + 8 * (size + 2), at + 4)  # (failed_at, steps taken)
+        self.x: tuple[np.ndarray | None, int] = (None, 0)  # (the state array and its address)
 
     def _jacobian(self, jac: Callable[..., Any], n: int) -> Callable[..., int]:
         state, size, memmove = np.empty(n), 8 * n, ctypes.memmove
         address = state.ctypes.data
+        into = getattr(jac, "into", None)  # (the analytic Jacobian writes into the routine's matrix)
+        views: dict[int, np.ndarray] = {}  # (the matrix by its address: the same at every call)
 
         def called(t: float, x: int, pd: int, rows: int) -> int:
             try:
                 memmove(address, x, size)
+                if into is not None and rows == n:
+                    view = views.get(pd)
+                    if view is None:
+                        view = views[pd] = np.ctypeslib.as_array((ctypes.c_double * (n * n)).from_address(pd))
+                    into(t, state, view)
+                    return 0
                 value = np.asarray(jac(t, state.copy()), dtype=float)
                 if value.shape != (n, n) or rows != n:
                     raise ValueError(f"the Jacobian has shape {value.shape}, not {(n, n)}")
@@ -410,13 +442,12 @@ class _CLoop:
         clock[0] = clock[1] = solver.t
         ints[0] = solver._istate  # noqa: SLF001
         x = solver._x  # noqa: SLF001
-        book = outputs.book
-        middle = (x.ctypes.data, self.reals.ctypes.data, self.reals.ctypes.data + 8, *self.rest)
-        middle += (times.ctypes.data, times.size)
-        store = outputs.store
+        if self.x[0] is not x:  # (the routine advances one array in place: its address once)
+            self.x = (x, x.ctypes.data)
+        middle = (self.x[1], *self.clocks, *self.rest, *outputs.addresses(times))
         # (one step first, then the deadline and the cancel flag, as through the binding: a stop
         # raised between two calls lands after the same step either way)
-        held = (store.ctypes.data, store.shape[0], store.shape[1], book.ctypes.data)
+        held = outputs.held
         limit = 1 if over is not None else _STEPS
         try:
             while True:
@@ -425,12 +456,13 @@ class _CLoop:
                     raise TimeBudgetExceeded()
                 if code == clsoda.BUDGET or code == clsoda.FULL:  # (the last step tested and noted here)
                     limit = _STEPS
-                    kind = quiet(clock[0], x, self.p, self.m, solver._rwork, solver._iwork, times, store, book)  # noqa: SLF001
+                    kind = clsoda.quiet(self.flipped, clock[0], middle[0], *self.arrays, *middle[-2:], *held)
                     if kind == 2:  # (the store is full: grown, and the step noted again)
                         outputs.grow()
-                        store = outputs.store
-                        kind = quiet(clock[0], x, self.p, self.m, solver._rwork, solver._iwork, times, store, book)  # noqa: SLF001
-                        held = (store.ctypes.data, store.shape[0], store.shape[1], book.ctypes.data)
+                        held = outputs.held
+                        kind = clsoda.quiet(self.flipped, clock[0], middle[0], *self.arrays, *middle[-2:], *held)
+                    if kind < 0:
+                        self._raise(clsoda.FLIP_FAILED, quiet, times, outputs, (clock[0], x))
                     if not kind:
                         return None
                     continue
@@ -448,10 +480,18 @@ class _CLoop:
             solver.y = x.copy()
             solver.njev = solver.nlu = int(solver._iwork[_NJE])  # noqa: SLF001
 
-    def _raise(self, code: int, quiet: Callable[..., int], times: np.ndarray, outputs: Outputs) -> None:
-        """A call that failed in the loop, made again in Python, where it raises what it raised
-        in the machine code (a division by zero, a domain error), as with scipy's binding."""
-        t, x = float(self.failed_at[0]), self.failed_at[1:].copy()
+    def _raise(
+        self,
+        code: int,
+        quiet: Callable[..., int],
+        times: np.ndarray,
+        outputs: Outputs,
+        at: tuple[float, np.ndarray] | None = None,
+    ) -> None:
+        """A call that failed in the loop (at ``failed_at``, or ``at``), made again in Python,
+        where it raises what it raised in the machine code (a division by zero, a domain
+        error), as with scipy's binding."""
+        t, x = (float(self.failed_at[0]), self.failed_at[1:].copy()) if at is None else (at[0], at[1].copy())
         if code == clsoda.JACOBIAN_FAILED and self.error is not None:
             error, self.error = self.error, None
             raise error
@@ -492,6 +532,23 @@ class Outputs:
         # there are at most as many rows as output times, but a run stopped early needs few)
         self.store = np.empty((min(times, 64), 5 + self.width))
         self.book = np.zeros(3)
+        self._held: tuple[int, int, int, int] | None = None
+        self._times: tuple[np.ndarray | None, int, int] = (None, 0, 0)
+
+    @property
+    def held(self) -> tuple[int, int, int, int]:
+        """The store's address, rows and columns and the book's address, as the C loop takes them
+        (read once, and again when the store grows)."""
+        if self._held is None:
+            store = self.store
+            self._held = (store.ctypes.data, store.shape[0], store.shape[1], self.book.ctypes.data)
+        return self._held
+
+    def addresses(self, times: np.ndarray) -> tuple[int, int]:
+        """The output times' address and count, as the C loop takes them (read once per array)."""
+        if self._times[0] is not times:
+            self._times = (times, times.ctypes.data, times.size)
+        return self._times[1], self._times[2]
 
     @property
     def rows(self) -> int:
@@ -502,7 +559,7 @@ class Outputs:
         rows = len(self.store)
         store = np.empty((max(rows + 1, min(2 * rows, self.times)), self.store.shape[1]))
         store[: len(self.store)] = self.store
-        self.store = store
+        self.store, self._held = store, None
 
     def add(self, solver: DirectLSODA, t: float, start: int, stop: int) -> None:
         """The output times ``start:stop`` of the step of ``solver`` that ended at ``t``."""
@@ -518,6 +575,10 @@ class Outputs:
     def write(self, y: np.ndarray, t_eval: np.ndarray) -> None:
         rows = int(self.book[1])
         if not rows:
+            return
+        if COMPILED_OUTPUTS and clsoda.AVAILABLE and y.dtype == np.float64 and y.flags.c_contiguous:
+            clsoda.write_outputs(self.store, rows, np.ascontiguousarray(t_eval, dtype=float), y)
+            self.book[1] = 0
             return
         n = y.shape[0]
         kept = self.store[:rows]
@@ -676,6 +737,9 @@ NATIVE_NOTING = True
 #: where the library is built and the right-hand side native (False: through scipy's binding,
 #: the same steps; tested, ``bench/engine_bench.py`` 3).
 COMPILED = True
+#: Whether :meth:`Outputs.write` evaluates the histories in C (``clsoda.write_outputs``, the
+#: same formula in loops: the same values to rounding, tested) where the library is built.
+COMPILED_OUTPUTS = True
 #: The C loop comes back to Python for the deadline check after this many steps or seconds.
 _STEPS, _SECONDS = 1 << 20, 0.005
 
@@ -692,6 +756,7 @@ def lsoda(
 __all__ = [
     "AVAILABLE",
     "COMPILED",
+    "COMPILED_OUTPUTS",
     "DIRECT",
     "INTERVALS",
     "NATIVE_NOTING",

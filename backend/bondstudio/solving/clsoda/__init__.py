@@ -23,6 +23,8 @@ import importlib.machinery
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 #: What :func:`steps` returns (``driver.c``'s ``BS_*``).
 BUDGET, FINISHED, FLIPPED, FULL = 0, 1, 2, 3
 FAILED, RATES_FAILED, FLIP_FAILED, JACOBIAN_FAILED = -1, -2, -3, -4
@@ -75,14 +77,19 @@ def _load() -> tuple[Any, str | None]:
             return None, "scipy's LAPACK pointers were not found"
         entry = library.bs_lsoda_steps
         entry.argtypes, entry.restype = _ARGUMENTS, _I32
+        writer = library.bs_write_outputs
+        writer.argtypes, writer.restype = [_P, _I32, _I32, _I32, _P, _P, _I32], None
+        test = library.bs_quiet
+        test.argtypes, test.restype = [_P, _F64, _P, _P, _P, _P, _P, _P, _I32, _P, _I32, _I32, _P], _I32
     except Exception as error:  # noqa: BLE001 (any failure to load: the binding's path instead)
         return None, f"the C library did not load: {error}"
-    return entry, None
+    return (entry, writer, test), None
 
 
-_ENTRY, REASON = _load()
+_ENTRIES, REASON = _load()
 #: Whether the library is here and loaded.
-AVAILABLE = _ENTRY is not None
+AVAILABLE = _ENTRIES is not None
+_ENTRY, _WRITER, _QUIET = _ENTRIES if _ENTRIES is not None else (None, None, None)
 
 
 def steps(*arguments: Any) -> int:
@@ -91,6 +98,28 @@ def steps(*arguments: Any) -> int:
     and a Jacobian given from Python takes the GIL back for its call."""
     assert _ENTRY is not None
     return int(_ENTRY(*arguments))
+
+
+def quiet(*arguments: Any) -> int:
+    """``bs_quiet`` of ``driver.c``: a step's flip test and output notes, as the native code's
+    ``quiet`` (1 quiet and noted, 0 flipped, 2 the store full, -1 the flip test failed)."""
+    assert _QUIET is not None
+    return int(_QUIET(*arguments))
+
+
+def write_outputs(store: np.ndarray, rows: int, t_eval: np.ndarray, y: np.ndarray) -> None:
+    """``bs_write_outputs`` of ``driver.c``: the output times of the first ``rows`` rows of
+    ``store`` (:class:`bondstudio.solving.lsoda.Outputs`'), each from its step's Nordsieck
+    history, into the columns of ``y`` (n x m), as ``Outputs.write`` does with numpy. Every
+    array C-contiguous float64; the store's rows as wide as ``20 + 13 n`` and more."""
+    assert _WRITER is not None
+    n, m = y.shape
+    for array in (store, t_eval, y):
+        if array.dtype != np.float64 or not array.flags.c_contiguous:
+            raise ValueError("the outputs' arrays must be C-contiguous float64")
+    if store.shape[1] < 5 + 20 + 13 * n or rows > store.shape[0] or t_eval.size < m:
+        raise ValueError("the store does not hold the histories of these states")
+    _WRITER(store.ctypes.data, rows, store.shape[1], n, t_eval.ctypes.data, y.ctypes.data, m)
 
 
 __all__ = [
@@ -105,5 +134,7 @@ __all__ = [
     "JACOBIAN_FAILED",
     "RATES_FAILED",
     "REASON",
+    "quiet",
     "steps",
+    "write_outputs",
 ]

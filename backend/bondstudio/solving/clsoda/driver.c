@@ -15,6 +15,7 @@
  * time and state of the failed call, and the Python side evaluates the law there once more to
  * raise the very exception the Python code would. */
 
+#include <math.h>
 #include <setjmp.h>
 #include <stdint.h>
 #include <string.h>
@@ -139,6 +140,18 @@ static int note(double t, const double* rwork, const int32_t* iwork, const doubl
     return 0;
 }
 
+/* A step's test and notes, as native.py's quiet: 1 quiet (its output times noted), 0 a held
+ * relation flipped (not noted), 2 the store is full (not noted), -1 the flip test failed. */
+int32_t bs_quiet(bs_flipped_t flipped, double t, double* y, double* p, double* m, const double* rwork,
+                 const int32_t* iwork, const double* times, int32_t ntimes, double* store, int32_t rows, int32_t cols,
+                 double* book) {
+    if (flipped) {
+        int32_t kind = flipped(t, y, p, m);
+        if (kind) return kind < 0 ? -1 : 0;
+    }
+    return note(t, rwork, iwork, times, ntimes, store, rows, cols, book) ? 2 : 1;
+}
+
 static double seconds(void) {
     struct timespec now;
     clock_gettime(CLOCK_MONOTONIC, &now);
@@ -218,4 +231,35 @@ int32_t bs_lsoda_steps(bs_rates_t rates, double* p, double* m, int64_t* calls, b
     pack_lsoda_state(&S, state_doubles, state_ints);
     *steps = taken;
     return code;
+}
+
+/* The output times of a run's noted steps, each evaluated from its step's Nordsieck history, as
+ * bondstudio.solving.lsoda.Outputs.write does with numpy: x(s) = sum over j <= order of
+ * yh[j] ((s - t) / h)^j, the last column rescaled to the step size of the others where the
+ * order is to drop. y holds n rows of m columns (C order); each row of store fills the columns of
+ * its span of output times. */
+void bs_write_outputs(const double* store, int32_t rows, int32_t cols, int32_t n, const double* t_eval, double* y,
+                      int32_t m) {
+    for (int k = 0; k < rows; k++) {
+        const double* kept = store + (size_t)k * (size_t)cols;
+        const double* reals = kept + 5; /* (rwork's head: h used last at 10, h next at 11, the history at 20) */
+        const double* yh = reals + 20;  /* (yh[j n + i]: the j-th scaled derivative of state i) */
+        int start = (int)kept[1], stop = (int)kept[2], order = (int)kept[3], order_next = (int)kept[4];
+        double t = kept[0], h = reals[11];
+        double last = order_next < order ? pow(h / reals[10], (double)order) : 1.0;
+        double powers[13]; /* (u^j, j <= order <= 12: LSODA's Adams orders at most) */
+        if (order < 0 || order > 12) continue;
+        for (int c = start; c < stop && c < m; c++) {
+            double u = (t_eval[c] - t) / h;
+            for (int j = 0; j <= order; j++) powers[j] = pow(u, (double)j);
+            for (int i = 0; i < n; i++) {
+                double sum = 0.0;
+                for (int j = 0; j <= order; j++) {
+                    double coefficient = yh[(size_t)j * (size_t)n + (size_t)i];
+                    sum += (j == order ? coefficient * last : coefficient) * powers[j];
+                }
+                y[(size_t)i * (size_t)m + (size_t)c] = sum;
+            }
+        }
+    }
 }
