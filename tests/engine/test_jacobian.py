@@ -178,22 +178,6 @@ def test_into_writes_a_call_s_numbers_column_by_column(name):
     assert jac.calls == 6 and jac.fallbacks == 0
 
 
-def test_into_falls_back_to_differences_where_a_call_does():
-    doc = model(
-        [el("J", "1"), el("M", "I", inertance=1.0, initial=1.0), el("K", "C", effort_law="sqrt(q)", initial=0.0)],
-        [bond("b1", "J", "M"), bond("b2", "J", "K")],
-    )
-    _, compiled, p, x0 = bound(doc)
-    rhs, _ = compiled.make(p)
-    jac = make_jacobian(compiled, p, rhs, sparse=False)
-    assert jac is not None
-    out = np.zeros(4)
-    jac.into(0.0, x0, out)
-    assert jac.fallbacks == 1
-    np.testing.assert_array_equal(out.reshape((2, 2), order="F"), jac(0.0, x0))
-    assert jac.fallbacks == 2
-
-
 def test_a_law_without_a_derivative_at_the_point_falls_back_to_differences():
     """sqrt(q) at q = 0: the derivative 0.5/sqrt(q) divides by zero there, so that evaluation is
     forward differences of the right-hand side (and counted as such)."""
@@ -210,6 +194,11 @@ def test_a_law_without_a_derivative_at_the_point_falls_back_to_differences():
     x = np.array([1.0, 0.25]) if compiled.system.states[0].kind == "p" else np.array([0.25, 1.0])
     close(jac(0.0, x), central(rhs, 0.0, x))
     assert jac.fallbacks == 1
+    # Jacobian.into (LSODA stepped from C) falls back where a call does, to the same numbers
+    out = np.zeros(4)
+    jac.into(0.0, x0, out)
+    assert jac.fallbacks == 2
+    np.testing.assert_array_equal(out.reshape((2, 2), order="F"), a)
 
 
 def bridge():
