@@ -366,8 +366,9 @@ class _CLoop:
     the loop, which returns every ``_STEPS`` steps or ``_SECONDS`` for the deadline check.
 
     ``entries`` is ``rhs.native_c`` (``bondstudio.pipeline.native``): the rates' and the flip
-    test's addresses and their arrays. A Jacobian ``jac(t, x)`` of the solver's is called from C
-    through a ctypes callback (it takes the GIL back), its array copied into the routine's."""
+    test's addresses, their arrays and the arrays' addresses. A Jacobian of the solver's is called
+    from C through a ctypes callback (which takes the GIL back): the analytic one writes straight
+    into the routine's matrix (``Jacobian.into``), any other ``jac(t, x)`` has its array copied in."""
 
     #: The C loop's int32 values after the solver's own: istate, the steps taken.
     INTS = 2
@@ -445,9 +446,9 @@ class _CLoop:
         if self.x[0] is not x:  # (the routine advances one array in place: its address once)
             self.x = (x, x.ctypes.data)
         middle = (self.x[1], *self.clocks, *self.rest, *outputs.addresses(times))
+        held = outputs.held
         # (one step first, then the deadline and the cancel flag, as through the binding: a stop
         # raised between two calls lands after the same step either way)
-        held = outputs.held
         limit = 1 if over is not None else _STEPS
         try:
             while True:
@@ -495,11 +496,10 @@ class _CLoop:
         if code == clsoda.JACOBIAN_FAILED and self.error is not None:
             error, self.error = self.error, None
             raise error
+        solver = self.solver
         if code == clsoda.RATES_FAILED:
-            rates, args, _over = self.solver._fun, self.solver._args, None  # noqa: SLF001
-            rates(t, x, *args)
+            solver._fun(t, x, *solver._args)  # noqa: SLF001 (the native rates, with their arrays)
         elif code == clsoda.FLIP_FAILED:
-            solver = self.solver
             quiet(t, x, self.p, self.m, solver._rwork, solver._iwork, times[:0], outputs.store, np.zeros(3))  # noqa: SLF001
         raise RuntimeError(f"the native code failed in the C loop (code {code}) at t = {t!r} but not in Python")
 

@@ -63,7 +63,7 @@ def _capsule_pointer(capsule: Any) -> int:
 
 
 def _load() -> tuple[Any, str | None]:
-    """The library's entry point, or None and why not."""
+    """The library's entry points (the loop, the output writer, the step test), or None and why not."""
     path = _library_path()
     if path is None:
         return None, "the C library was not built (no C compiler when the package was installed)"
