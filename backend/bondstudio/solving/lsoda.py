@@ -429,7 +429,10 @@ class _CLoop:
                 value = np.asarray(jac(t, state.copy()), dtype=float)
                 if value.shape != (n, n) or rows != n:
                     raise ValueError(f"the Jacobian has shape {value.shape}, not {(n, n)}")
-                memmove(pd, np.asfortranarray(value).ctypes.data, size * n)  # (column-major, as the routine's)
+                # (column-major, as the routine's; held while copied: memmove releases the GIL, and
+                # another thread would be handed the memory of an array freed before the copy)
+                columns = np.asfortranarray(value)
+                memmove(pd, columns.ctypes.data, size * n)
                 return 0
             except BaseException as error:  # noqa: BLE001 (raised again once the loop is left)
                 self.error = error
