@@ -197,7 +197,7 @@ def test_the_c_loop_coming_back_every_few_steps_gives_the_same_digits(steps, mon
 
 
 @stepping
-def test_a_c_loop_without_a_deadline_check_between_steps_gives_the_same_digits(monkeypatch, loop):
+def test_the_c_loop_on_a_budget_of_no_seconds_gives_the_same_digits(monkeypatch, loop):
     """The C loop's budget of seconds 0: it looks at the clock every 16 steps, and comes back."""
     monkeypatch.setattr(lsoda, "_SECONDS", 0.0)
     binding, c = run_both(paper("string_tube_unlike"), monkeypatch, loop)
@@ -245,12 +245,14 @@ def test_lsodas_own_differences_in_the_c_loop(monkeypatch, loop):
     assert loop and not any(call.jacobian for call in loop)
 
 
-def stepped_directly(monkeypatch, loop: Loop, jac_of, raises: type[BaseException] | None = None) -> list[tuple]:
+def stepped_directly(
+    monkeypatch, loop: Loop, jac_of, raises: type[BaseException] | None = None, atol: float | np.ndarray = 1e-10
+) -> list[tuple]:
     """The string tube's native code (its relations not held: no switches) stepped directly by
     ``DirectLSODA.steps_noting`` to 2 s through the binding, then in the C loop, with the
     Jacobian ``jac_of(analytic)`` (``analytic``: the string tube's own); ``raises``: what it is
-    to raise out of ``steps_noting``. Each way's end: the solver's time, step, state and counts,
-    the output rows noted and the C loop's calls."""
+    to raise out of ``steps_noting``; ``atol``: one, or one per state. Each way's end: the
+    solver's time, step, state and counts, the output rows noted and the C loop's calls."""
     doc = paper("string_tube_unlike")
     compiled = analyze(doc).compiled
     system = compiled.system
@@ -268,7 +270,7 @@ def stepped_directly(monkeypatch, loop: Loop, jac_of, raises: type[BaseException
         modes = native.Modes([-1.0] * len(compiled.switching.relations))
         rhs, _ = code.make(p, time.perf_counter, math.inf, modes, TimeBudgetExceeded)
         jac = jac_of(make_jacobian(compiled, p, rhs, False, modes))
-        solver = lsoda.DirectLSODA(rhs, 0.0, x0, 2.0, rtol=1e-8, atol=1e-10, jac=jac)
+        solver = lsoda.DirectLSODA(rhs, 0.0, x0, 2.0, rtol=1e-8, atol=atol, jac=jac)
         quiet, p_array, m_array = rhs.quiet
         outputs = lsoda.Outputs(len(x0), len(times))
         try:
@@ -314,6 +316,18 @@ def test_the_analytic_jacobian_written_in_place_steps_directly_the_same(monkeypa
     copied = stepped_directly(monkeypatch, loop, lambda analytic: lambda t, x: analytic(t, x))
     assert direct[1][:-1] == direct[0][:-1] == copied[1][:-1] == copied[0][:-1]
     assert direct[0][4] > 0 and direct[1][-1] == [clsoda.FINISHED]
+
+
+@stepping
+def test_an_absolute_tolerance_per_state_steps_directly_the_same(monkeypatch, loop):
+    """``atol`` an array (the routine's itol 2, read from the C loop's own copy): the same steps
+    both ways, and not the steps of one atol for all."""
+    atol = np.array([1e-10, 1e-9, 1e-10, 1e-11, 1e-8, 1e-10])
+    each = stepped_directly(monkeypatch, loop, lambda analytic: analytic, atol=atol)
+    one = stepped_directly(monkeypatch, loop, lambda analytic: analytic)
+    assert each[1][:-1] == each[0][:-1]
+    assert each[0][3] != one[0][3]  # (other steps: another count of calls)
+    assert each[1][-1] == [clsoda.FINISHED]
 
 
 class Failing(Exception):
@@ -375,14 +389,16 @@ def test_a_jacobian_that_raises_raises_the_same_out_of_the_c_loop(error, written
         pytest.param("V*max(0.0, sqrt(1 - t) - 0.5)", 1.5, ValueError, clsoda.FLIP_FAILED, id="domain error in max"),
     ],
 )
-def test_a_failing_law_fails_the_run_as_through_the_binding(effort, t_end, raised, code, monkeypatch, loop):
-    """The C loop leaves the routine (RATES_FAILED) or the steps (FLIP_FAILED) and the call is
-    made again in Python: the same exception (a held run's failure makes ``simulate`` run the
-    laws as written, in Python, which fail too), the same error and diagnostics as through the
-    binding."""
+@pytest.mark.parametrize("steps", [lsoda._STEPS, 1], ids=["stepping on", "back every step"])  # noqa: SLF001
+def test_a_failing_law_fails_the_run_as_through_the_binding(effort, t_end, raised, code, steps, monkeypatch, loop):
+    """The C loop leaves the routine (RATES_FAILED) or the steps (FLIP_FAILED; or, back after
+    every step, the step's test in C fails where the loop hands it back) and the call is made
+    again in Python: the same exception (a held run's failure makes ``simulate`` run the laws as
+    written, in Python, which fail too), the same error and diagnostics as through the binding."""
     doc = rc(effort, t_end)
     assert compilable(doc)
     monkeypatch.setattr(lsoda, "INTERVALS", False)
+    monkeypatch.setattr(lsoda, "_STEPS", steps)
     failures = []
     for on in (False, True):
         monkeypatch.setattr(lsoda, "COMPILED", on)
@@ -391,8 +407,31 @@ def test_a_failing_law_fails_the_run_as_through_the_binding(effort, t_end, raise
     assert failures[1] == failures[0]
     assert failures[0][0][0] is raised  # (the first failure: the native code's, in C)
     assert "'code': 'arithmetic'" in failures[0][-1][1]
-    assert loop.codes[-1] == code
+    if steps == 1 and code == clsoda.FLIP_FAILED:  # (the failed test was the loop's, after BUDGET)
+        assert loop.codes[-1] == clsoda.BUDGET
+    else:
+        assert loop.codes[-1] == code
     assert all(c >= 0 for c in loop.codes[:-1])
+
+
+@stepping
+def test_the_routine_failing_fails_the_run_as_through_the_binding(monkeypatch, loop):
+    """Tolerances the routine cannot meet (istate -2: excess accuracy requested, the state still
+    about 0): FAILED from the C loop, the same diagnostics (the time it stopped at, the
+    routine's message) as through the binding."""
+    doc = rc("V*sin(3*t)")
+    monkeypatch.setattr(lsoda, "INTERVALS", False)
+    diagnostics = []
+    for on in (False, True):
+        monkeypatch.setattr(lsoda, "COMPILED", on)
+        loop.clear()
+        with pytest.raises(bs.SimulationError) as info:
+            bs.simulate(doc, method="LSODA", rtol=1e-15, atol=1e-300)
+        diagnostics.append([d.to_dict() for d in info.value.diagnostics])
+    assert diagnostics[1] == diagnostics[0]
+    assert diagnostics[0][0]["code"] == "integration-failed"
+    assert "excess accuracy requested" in diagnostics[0][0]["message"]
+    assert loop.codes == [clsoda.FAILED]
 
 
 # 6. Stopped: cancelled, or past the time budget
