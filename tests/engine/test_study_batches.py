@@ -114,7 +114,8 @@ def test_batches_finished_out_of_order_put_each_value_at_its_point(doc):
         values = run_study(study_of(doc), executor, lambda done, total: seen.append((done, total))).values
     finally:
         executor.shutdown()
-    assert executor.finished_first[:4] == [6, 4, 2, 0]  # 12 points, 2 a batch, 4 in flight: reversed
+    # 12 points, 2 a batch (every 6th point: 0 and 6, 1 and 7 ...), 4 in flight: reversed
+    assert executor.finished_first[:4] == [3, 2, 1, 0]
     assert np.array_equal(values, one_by_one(doc))
     assert seen[-1] == (12, 12) and [d for d, _ in seen] == sorted(d for d, _ in seen)
 
@@ -134,8 +135,25 @@ def test_a_stopped_study_keeps_the_points_that_ran_and_no_others_fail(doc):
     executor = _Tracked(FourAtOnce())
     result = run_study(study_of(doc), executor, lambda done, total: executor.cancel())
     expected = one_by_one(doc)
-    assert np.array_equal(result.values[:8], expected[:8])  # the 4 batches handed out before the stop
-    assert np.isnan(result.values[8:]).all() and result.failures == []
+    ran = [0, 1, 2, 3, 6, 7, 8, 9]  # the 4 batches handed out before the stop: 0 and 6, 1 and 7 ...
+    assert np.array_equal(result.values[ran], expected[ran])
+    assert np.isnan(np.delete(result.values, ran)).all() and result.failures == []
+
+
+def test_each_batch_takes_every_so_many_points_of_the_grid(doc):
+    """Batches of points spread over the grid (not neighbours), each point in exactly one."""
+    handed: list[list[int]] = []
+
+    class Recording(SerialExecutor):
+        workers = 2
+
+        def submit(self, fn, /, *args, **kwargs):
+            handed.append(list(args[5]))  # run_batch's indices
+            return super().submit(fn, *args, **kwargs)
+
+    values = run_study(study_of(doc), Recording()).values
+    assert handed == [[0, 4, 8], [1, 5, 9], [2, 6, 10], [3, 7, 11]]  # 12 points, 3 a batch (2 workers)
+    assert np.array_equal(values, one_by_one(doc))
 
 
 def test_a_run_that_fails_on_a_worker_is_that_runs_failure_not_its_batchs(doc, pool):

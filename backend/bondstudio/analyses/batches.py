@@ -11,8 +11,9 @@ vectors; it sends back one :class:`BatchOutcome`: the indices it ran, their valu
 array (only what the study keeps: a measure's number, Monte Carlo's output series) and each
 failed run's own problem.
 
-A batch is about ``n / (2 workers)`` runs (at most :data:`MAX_BATCH`), and it hands back what it
-ran after :data:`SLICE` seconds: the rest is sent again, so progress still moves, a stopped study
+A batch is about ``n / (2 workers)`` runs (at most :data:`MAX_BATCH`), every so many points of the
+grid rather than neighbouring ones, so that each batch costs about the same where the runs' cost
+changes along the grid; it hands back what it ran after :data:`SLICE` seconds: the rest is sent again, so progress still moves, a stopped study
 stops within about that time plus one run, and a run past the time budget does not make the
 batch's other runs wait behind it. At most ``workers + 1`` batches are in flight, so a stop
 finds the others not yet started. Results are placed by index: the values are the same, to the
@@ -212,8 +213,11 @@ def run_batches(
     matrix = np.array([[float(p[n]) for n in names] for p in points], dtype=float).reshape(total, len(names))
     key = document_key(doc_json)
     workers = workers_of(executor)
-    size = batch_size(total, workers)
-    pending: deque[list[int]] = deque(list(range(a, min(a + size, total))) for a in range(0, total, size))
+    count = math.ceil(total / batch_size(total, workers))
+    # batch k holds the points k, k + count, k + 2 count ...: along a grid a run's cost changes (a
+    # stiffer spring takes more steps), and batches of neighbouring points left the worker with
+    # the dear end of it running alone at the end (40 string-tube runs: 0.60x -> see batches' doc)
+    pending: deque[list[int]] = deque(list(range(k, total, count)) for k in range(count))
     inflight: dict[Future, list[int]] = {}
     done = 0
     stopped = False
