@@ -454,6 +454,36 @@ def test_the_api_runs_the_native_code_on_a_slider_path(tmp_path, monkeypatch):
             np.testing.assert_allclose(body["series"]["thetaP"], plain["thetaP"], rtol=0, atol=1e-7)
 
 
+def test_the_api_compiles_the_analytic_jacobian_once_not_once_per_request(tmp_path, monkeypatch):
+    """Each request runs on a cancellable system around the cached compiled one: the analytic
+    Jacobians compiled for the system are found there, not compiled again for every slider pull
+    (they were: 2.7 ms of a 6.7 ms run)."""
+    from fastapi.testclient import TestClient
+
+    from bondstudio.api import create_app
+    from bondstudio.pipeline import jacobian
+    from bondstudio.settings import Settings
+
+    compiles = []
+    compile_jacobian = jacobian._compile  # noqa: SLF001
+    monkeypatch.setattr(jacobian, "_compile", lambda *a: compiles.append(a[1]) or compile_jacobian(*a))
+    document = json.loads((REPO / "models" / "string_tube_unlike.json").read_text())
+    document["name"] = "the Jacobian compiled once"  # (not the topology of another test's cached analysis)
+    document["elements"][0]["label"] = "a label of this test's own"
+    settings = Settings(
+        data_dir=tmp_path / "data",
+        models_dir=REPO / "models",
+        frontend_dir=tmp_path / "no-frontend",
+        allowed_hosts=("testserver",),
+    )
+    with TestClient(create_app(settings)) as client:
+        for ks in (9e4, 1.0e5, 1.1e5, 1.2e5):
+            r = client.post("/api/simulate", json={"model": document, "parameters": {"Ks1": ks}, "series": ["thetaP"]})
+            assert r.status_code == 200, r.text
+            assert r.json()["stats"]["jacobian"] == "analytic"
+    assert compiles == [True]  # (the switched laws' Jacobian, once)
+
+
 @pytest.mark.parametrize(
     "doc",
     [

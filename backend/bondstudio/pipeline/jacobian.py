@@ -35,8 +35,16 @@ from bondstudio.pipeline.compiler import CompiledSystem, _body, _compiled_make, 
 from bondstudio.pipeline.equations import Loop
 from bondstudio.pipeline.switching import mode_key
 
-#: The variants a compiled system's Jacobians are cached under (in the system's own dict).
+#: The variants a compiled system's Jacobians are cached under (in the system's own dict; a
+#: wrapper of a system shares the system's dict under this key, see ``shared_cache``).
 _CACHE_KEY = "_bondstudio_jacobians"
+
+
+def shared_cache(wrapper: Any, compiled: Any) -> None:
+    """Have ``wrapper`` (an object standing for ``compiled``, forwarding its attributes) find
+    the Jacobians compiled for ``compiled`` and keep those it compiles there: without it each
+    wrapper compiled them again (a request's cancellable system did, every slider pull)."""
+    vars(wrapper)[_CACHE_KEY] = vars(compiled).setdefault(_CACHE_KEY, {})
 
 
 @dataclass

@@ -40,6 +40,7 @@ from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.core.expressions import ExpressionError
 from bondstudio.model import ModelDocument
 from bondstudio.model.settings import SETTINGS, SimulationSettings
+from bondstudio.pipeline import jacobian
 from bondstudio.pipeline.analysis import Analysis, analyze
 from bondstudio.services.container import Services
 from bondstudio.services.problems import ApiError, Problem, problems_from_diagnostics
@@ -275,6 +276,7 @@ class _CancellableSystem:
     def __init__(self, compiled: Any, cancel: threading.Event):
         self._compiled = compiled
         self._cancel = cancel
+        jacobian.shared_cache(self, compiled)  # (the system's analytic Jacobians, not made again)
 
     def make(self, parameters: tuple[float, ...], deadline: float = math.inf, **options: Any):
         return self._compiled.make(parameters, Deadline.until(float(deadline), self._cancel), **options)
