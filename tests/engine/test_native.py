@@ -424,22 +424,27 @@ def test_a_division_by_zero_fails_the_run_as_in_python(monkeypatch):
     assert compilable(doc)
 
 
-def test_the_api_runs_the_native_code_on_a_slider_path(tmp_path, monkeypatch):
-    """POST /api/simulate (the heavy-work pool, the cancellable system around the compiled one)
-    of the string tube with Ks1 changed: the native code runs, with the engine's Python answer."""
+def api_client(tmp_path):
+    """A test client of the app on the library models, its data in ``tmp_path``."""
     from fastapi.testclient import TestClient
 
     from bondstudio.api import create_app
     from bondstudio.settings import Settings
 
-    document = (REPO / "models" / "string_tube_unlike.json").read_text()
     settings = Settings(
         data_dir=tmp_path / "data",
         models_dir=REPO / "models",
         frontend_dir=tmp_path / "no-frontend",
         allowed_hosts=("testserver",),
     )
-    with TestClient(create_app(settings)) as client:
+    return TestClient(create_app(settings))
+
+
+def test_the_api_runs_the_native_code_on_a_slider_path(tmp_path, monkeypatch):
+    """POST /api/simulate (the heavy-work pool, the cancellable system around the compiled one)
+    of the string tube with Ks1 changed: the native code runs, with the engine's Python answer."""
+    document = (REPO / "models" / "string_tube_unlike.json").read_text()
+    with api_client(tmp_path) as client:
         for ks in (9e4, 1.1e5):
             r = client.post(
                 "/api/simulate", json={"model": json.loads(document), "parameters": {"Ks1": ks}, "series": ["thetaP"]}
@@ -458,11 +463,7 @@ def test_the_api_compiles_the_analytic_jacobian_once_not_once_per_request(tmp_pa
     """Each request runs on a cancellable system around the cached compiled one: the analytic
     Jacobians compiled for the system are found there, not compiled again for every slider pull
     (they were: 2.7 ms of a 6.7 ms run)."""
-    from fastapi.testclient import TestClient
-
-    from bondstudio.api import create_app
     from bondstudio.pipeline import jacobian
-    from bondstudio.settings import Settings
 
     compiles = []
     compile_jacobian = jacobian._compile  # noqa: SLF001
@@ -470,13 +471,7 @@ def test_the_api_compiles_the_analytic_jacobian_once_not_once_per_request(tmp_pa
     document = json.loads((REPO / "models" / "string_tube_unlike.json").read_text())
     document["name"] = "the Jacobian compiled once"  # (not the topology of another test's cached analysis)
     document["elements"][0]["label"] = "a label of this test's own"
-    settings = Settings(
-        data_dir=tmp_path / "data",
-        models_dir=REPO / "models",
-        frontend_dir=tmp_path / "no-frontend",
-        allowed_hosts=("testserver",),
-    )
-    with TestClient(create_app(settings)) as client:
+    with api_client(tmp_path) as client:
         for ks in (9e4, 1.0e5, 1.1e5, 1.2e5):
             r = client.post("/api/simulate", json={"model": document, "parameters": {"Ks1": ks}, "series": ["thetaP"]})
             assert r.status_code == 200, r.text
