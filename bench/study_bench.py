@@ -29,32 +29,54 @@ loops started from this session got 0.13 + 0.13 cores, the same two each in a se
 session of their own (``os.setsid`` as the pool's initializer): each worker then gets the share of
 the cores any session gets, as each process would get a core of its own on a machine that is not
 shared, and that pool's wall-clock ratio is the one the code has there. Both pools are started and
-warmed before anything is timed (their start is printed apart, once per server); the parent's CPU
-per study (sending the batches, reading the results back) is in the "CPU here" column.
+warmed before anything is timed, as a server's pool is after its first study of the string tube:
+each worker, and this process for the runs one after another, has the topology's native code
+loaded (``native.wait``; without it the first second or so of runs take the Python code while numba
+compiles beside them, in whichever path comes first). A first study on a new pool is printed apart,
+once per server and topology; the parent's CPU per study (sending the batches, reading the results
+back) is in the "CPU here" column.
+
+Each ratio is the median over the rounds of a path's time over the reference's in the same round
+(the host's speed changes from one second to the next). Beside the study, in the same rounds, the
+host's floor: the CPU of each worker's half of the study as a plain Python loop, spun twice here
+and once in each of the two workers: what two processes get of the host at that moment (on
+2026-12-25, from 0.54x to 0.95x within the hour, the same loop on two cores at once taking up to
+1.7 times as long on one core as on the other).
 
 Run: .venv/bin/python bench/study_bench.py [rounds [dask_runs]]   (dask_runs 0: no Dask)
 """
 
 from __future__ import annotations
 
+import functools
 import logging
-import multiprocessing
 import os
 import statistics
 import sys
 import time
 from collections.abc import Callable
-from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+from concurrent.futures import Executor, as_completed
 
 import numpy as np
 
 import bondstudio as bs
+from bondstudio.analyses.batches import worker_pool
 from bondstudio.analyses.study import Axis, Measure, SerialExecutor, Study, run_point, run_study
+from bondstudio.pipeline import native
 from bondstudio.pipeline.analysis import analyze
 from bondstudio.settings import REPO_ROOT
 
 TARGETS = {40: 0.6, 200: 0.55}
 MEASURE = Measure("peak", "F1")
+MODEL = REPO_ROOT / "models" / "string_tube_unlike.json"
+
+
+def warm(own_session: bool = False) -> None:
+    """This process as a server's worker is after its first study of the string tube: the
+    topology analysed and its native code loaded (``own_session``: in a session of its own)."""
+    if own_session:
+        os.setsid()
+    native.wait(analyze(bs.load_document(MODEL)).compiled)
 
 
 def study_of(doc, runs: int) -> Study:
@@ -106,10 +128,15 @@ def cpu_seconds(pid: int) -> float:
 
 
 def compare(
-    paths: dict[str, Callable[[Study], np.ndarray]], study: Study, rounds: int, workers: list[int] = ()
-) -> tuple[dict[str, float], dict[str, tuple[float, float]]]:
-    """Median seconds of each path over alternating rounds (every path's values checked equal),
-    and the median CPU seconds each path used: this process's, and the busiest worker's."""
+    paths: dict[str, Callable[[Study], np.ndarray]],
+    study: Study,
+    rounds: int,
+    workers: list[int] = (),
+    unchecked: frozenset[str] = frozenset(),
+) -> tuple[dict[str, list[float]], dict[str, tuple[float, float]]]:
+    """Each path's seconds in each of the alternating rounds (every path's values checked equal,
+    but those ``unchecked``), and the median CPU seconds each path used: this process's, and the
+    busiest worker's."""
     times: dict[str, list[float]] = {name: [] for name in paths}
     cpu: dict[str, list[tuple[float, float]]] = {name: [] for name in paths}
     reference = None
@@ -121,29 +148,53 @@ def compare(
             busiest = max((cpu_seconds(p) - b for p, b in zip(workers, before, strict=True)), default=0.0)
             times[name].append(seconds)
             cpu[name].append((own, busiest))
+            if name in unchecked:
+                continue
             if reference is None:
                 reference = values
             elif not np.array_equal(values, reference):
                 raise AssertionError(f"{name}: values differ from the first path's")
-    median = {name: statistics.median(ts) for name, ts in times.items()}
     cpu_median = {
         name: (statistics.median(c[0] for c in cs), statistics.median(c[1] for c in cs)) for name, cs in cpu.items()
     }
-    return median, cpu_median
+    return times, cpu_median
+
+
+def ratio(times: dict[str, list[float]], name: str, base: str) -> float:
+    """The median over the rounds of ``name``'s time over ``base``'s in the same round (the host's
+    speed changes from one second to the next: a round's paths ran within a second of each other)."""
+    return statistics.median(t / b for t, b in zip(times[name], times[base], strict=True))
+
+
+def spin(n: int) -> np.ndarray:
+    """``n`` turns of a Python loop: CPU and nothing else (the floor's work)."""
+    total = 0
+    for i in range(n):
+        total += i
+    return np.array([float(total)])
+
+
+def turns_like(seconds: float) -> int:
+    """The turns of :func:`spin` that take about ``seconds`` here."""
+    start = time.perf_counter()
+    spin(100_000)
+    return max(1, int(100_000 * seconds / (time.perf_counter() - start)))
 
 
 def main(rounds: int = 3, dask_runs: int = 100) -> int:
-    doc = bs.load_document(REPO_ROOT / "models" / "string_tube_unlike.json")
-    ctx = multiprocessing.get_context("forkserver")
-    ctx.set_forkserver_preload(["bondstudio.analyses.study", "bondstudio.analyses.montecarlo"])
+    doc = bs.load_document(MODEL)
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} ({os.cpu_count()} cores)")
     start = time.perf_counter()
-    pool = ProcessPoolExecutor(max_workers=2, mp_context=ctx)
-    run_study(study_of(doc, 4), pool)  # the pool warm, as the server keeps it
+    first = worker_pool(2)
+    run_study(study_of(doc, 40), first)  # a new pool's first study: workers started, the topology compiled
     cold = time.perf_counter() - start
+    first.shutdown()
+    warm()
+    pool = worker_pool(2, warm)  # warm, as the server keeps it
     # the same pool with each worker in a session of its own (see the module docstring)
-    own = ProcessPoolExecutor(max_workers=2, mp_context=ctx, initializer=os.setsid)
-    run_study(study_of(doc, 4), own)
+    own = worker_pool(2, functools.partial(warm, own_session=True))
+    for executor in (pool, own):
+        run_study(study_of(doc, 4), executor)  # (every worker started)
     ok = True
     try:
         paths: dict[str, Callable[[Study], np.ndarray]] = {
@@ -154,33 +205,58 @@ def main(rounds: int = 3, dask_runs: int = 100) -> int:
             "2 processes, one task per run (before)": lambda s: per_run_tasks(s, pool),
         }
         workers = [*pool._processes, *own._processes]
+        base = "one after another (simulate)"
         for runs, target in TARGETS.items():
-            median, cpu = compare(paths, study_of(doc, runs), rounds, workers)
-            base = median["one after another (simulate)"]
-            base_cpu = cpu["one after another (simulate)"][0]
-            print(f"\n{runs} runs (median of {rounds} rounds; every path's values equal to the float):")
-            print(f"  {'':40s} {'wall':>8s}  {'ratio':>5s}  {'runs/s':>6s}   CPU here / busiest worker")
-            for name, t in median.items():
+            study = study_of(doc, runs)
+            one_after_another(study)
+            turns = turns_like(timed(lambda study=study: one_after_another(study))[0] / 2)
+            floor = {  # the same CPU as each worker's half of the study, and nothing else
+                "floor: spun here twice": lambda s, n=turns: spin(n) + spin(n),
+                "floor: spun once in each own-session worker": lambda s, n=turns: sum(
+                    f.result() for f in [own.submit(spin, n) for _ in range(2)]
+                ),
+            }
+            times, cpu = compare({**paths, **floor}, study, rounds, workers, unchecked=frozenset(floor))
+            base_cpu = cpu[base][0]
+            print(
+                f"\n{runs} runs (median of {rounds} rounds, each ratio against the reference in its own round; "
+                "every path's values equal to the float):"
+            )
+            print(f"  {'':44s} {'wall':>8s}  {'ratio':>5s}  {'runs/s':>6s}   CPU here / busiest worker")
+            for name, ts in times.items():
                 here, worker = cpu[name]
+                t = statistics.median(ts)
+                reference = "floor: spun here twice" if name in floor else base
                 print(
-                    f"  {name:40s} {t * 1e3:6.0f} ms  {t / base:5.2f}x  {runs / t:6.0f}   "
+                    f"  {name:44s} {t * 1e3:6.0f} ms  {ratio(times, name, reference):5.2f}x  "
+                    f"{runs / t if name not in floor else float('nan'):6.0f}   "
                     f"{here * 1e3:6.0f} / {worker * 1e3:6.0f} ms"
                 )
             # judged on the workers in sessions of their own: in this session two workers share
             # the one share of the cores the session gets (see the module docstring)
-            ratio = median["2 processes, batches, own sessions"] / base
-            met = ratio <= target
+            got = ratio(times, "2 processes, batches, own sessions", base)
+            met = got <= target
             ok &= met
             print(
-                f"  target: 2 processes <= {target}x one after another: {ratio:.2f}x with the workers in sessions of "
+                f"  target: 2 processes <= {target}x one after another: {got:.2f}x with the workers in sessions of "
                 f"their own, {'met' if met else 'MISSED'} (in this session: "
-                f"{median['2 processes, batches'] / base:.2f}x, the session's share of the cores)"
+                f"{ratio(times, '2 processes, batches', base):.2f}x, the session's share of the cores)"
+            )
+            # What two processes get of this host right now: two fixed halves of plain CPU, no
+            # study (the host's two cores are not always two cores' worth; claims can beat it
+            # where one core runs slower than the other, fixed halves cannot).
+            print(
+                f"  the host's floor (two fixed halves of the same CPU spun, no study): "
+                f"{ratio(times, 'floor: spun once in each own-session worker', 'floor: spun here twice'):.2f}x"
             )
             # On an idle machine the study takes about its busiest worker's CPU time: the ratio
             # it would have where nothing else competes for the cores (see the module docstring).
             worker = cpu["2 processes, batches"][1]
             print(f"  busiest worker's CPU / one after another's CPU: {worker / base_cpu:.2f}x")
-        print(f"the pool's start (2 forkserver processes, first 4 runs): {cold * 1e3:.0f} ms, once per server")
+        print(
+            f"a new pool's first study (2 forkserver processes started, 40 runs, the topology compiled "
+            f"in each): {cold * 1e3:.0f} ms, once per server and topology"
+        )
     finally:
         pool.shutdown()
         own.shutdown()
@@ -198,8 +274,9 @@ def main(rounds: int = 3, dask_runs: int = 100) -> int:
         for n in (1, 2, 4):
             cluster, client, executor = dask_cluster(n)
             try:
-                run_study(study_of(doc, 4 * n), executor)  # workers warm
-                median, _ = compare(
+                client.run(warm)  # every worker warm
+                run_study(study_of(doc, 4 * n), executor)
+                times, _ = compare(
                     {"one after another": one_after_another, "dask": lambda s, e=executor: run_study(s, e).values},
                     study,
                     rounds,
@@ -207,9 +284,10 @@ def main(rounds: int = 3, dask_runs: int = 100) -> int:
             finally:
                 client.close()
                 cluster.close()
-            t, base = median["dask"], median["one after another"]
+            t = statistics.median(times["dask"])
             print(
-                f"  {n} worker(s): {t * 1e3:6.0f} ms, {dask_runs / t:5.0f} runs/s, {t / base:5.2f}x one after another"
+                f"  {n} worker(s): {t * 1e3:6.0f} ms, {dask_runs / t:5.0f} runs/s, "
+                f"{ratio(times, 'dask', 'one after another'):5.2f}x one after another"
             )
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0 if ok else 1

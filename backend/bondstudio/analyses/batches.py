@@ -11,13 +11,20 @@ vectors; it sends back one :class:`BatchOutcome`: the indices it ran, their valu
 array (only what the study keeps: a measure's number, Monte Carlo's output series) and each
 failed run's own problem.
 
-A batch is about ``n / (2 workers)`` runs (at most :data:`MAX_BATCH`), every so many points of the
-grid rather than neighbouring ones, so that each batch costs about the same where the runs' cost
-changes along the grid; it hands back what it ran after :data:`SLICE` seconds: the rest is sent again, so progress still moves, a stopped study
-stops within about that time plus one run, and a run past the time budget does not make the
-batch's other runs wait behind it. At most ``workers + 1`` batches are in flight, so a stop
-finds the others not yet started. Results are placed by index: the values are the same, to the
-float, whichever executor ran them and in whatever order.
+A batch is about ``n / workers`` runs (at most :data:`MAX_BATCH`): one batch per worker, every so
+many points of the grid rather than neighbouring ones, so that the workers' batches cost about the
+same where the runs' cost changes along the grid. Each batch more is a round trip through the
+pool, and on a machine whose cores the workers keep busy the caller's part of it (reading a result,
+sending the next batch) takes its time from a worker: two batches per worker made a 40-run
+string-tube study 0.65x the runs one after another, one per worker 0.56x. A batch hands back what
+it ran after :data:`SLICE` seconds: the rest is sent again, so progress still moves, a stopped
+study stops within about that time plus one run, and a run past the time budget does not make the
+batch's other runs wait behind it. At most ``workers + 1`` batches are in flight, so a stop finds
+the others not yet started. On a pool of :func:`worker_pool` the workers do not keep fixed
+shares: each is sent the whole study once and claims its runs one at a time
+(:mod:`bondstudio.analyses.claims`), so a fast worker does not wait for a slow one; a stop closes
+the claims and the workers stop after the run they are on. Results are placed by index: the values
+are the same, to the float, whichever executor ran them and in whatever order.
 """
 
 from __future__ import annotations
@@ -25,16 +32,20 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import multiprocessing
 import time
 from collections import OrderedDict, deque
 from collections.abc import Callable, Sequence
-from concurrent.futures import FIRST_COMPLETED, CancelledError, Executor, Future, wait
+from concurrent.futures import FIRST_COMPLETED, CancelledError, Executor, Future, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
 
+from bondstudio.analyses import claims
+from bondstudio.analyses.claims import Claims, Ticket
 from bondstudio.model.document import ModelDocument
+from bondstudio.pipeline import native
 from bondstudio.pipeline.analysis import Analysis, analyze
 
 #: Seconds a batch runs before it hands back what it ran (the rest is sent again).
@@ -43,8 +54,15 @@ SLICE = 0.5
 MAX_BATCH = 64
 #: Seconds between looks at the batches in flight when none has come back (a cancelled one).
 WAKE = 0.25
+#: The same on a claiming pool, where a look also finds a stopped study (whose claims it closes).
+CLAIMS_WAKE = 0.05
 #: Documents a worker keeps parsed, the most recent ones.
 KEPT_DOCUMENTS = 8
+#: What the fork server of a pool (:func:`worker_pool`) imports once, so that each worker starts
+#: with it: the engine, and numba, which compiles each topology's native code. Imported in each
+#: worker during its first batch instead, numba's import (about half a second) held the GIL beside
+#: the batch's runs. A module that is not installed is skipped.
+WORKER_PRELOAD = ("bondstudio.analyses.study", "bondstudio.analyses.montecarlo", "numba")
 
 
 class RunKind(Protocol):
@@ -79,6 +97,8 @@ class BatchOutcome:
     failures: list[tuple[int, list[dict[str, Any]]]] = field(default_factory=list)
     #: The runs it did not reach within its slice (sent again).
     rest: list[int] = field(default_factory=list)
+    #: A batch of claims that ended with its slice while runs were left to claim (sent again).
+    more: bool = False
     #: The output times of the first run that kept them.
     t: np.ndarray | None = None
 
@@ -126,25 +146,46 @@ def run_batch(
     rows: np.ndarray,
     indices: list[int],
     slice_seconds: float | None = None,
+    ticket: Ticket | None = None,
 ) -> BatchOutcome:
     """Run the batch's runs (row ``k`` of ``rows`` gives run ``indices[k]`` its parameters
     ``names``) until all ran or ``slice_seconds`` (:data:`SLICE`) have passed (top-level, for
-    pools and Dask)."""
+    pools and Dask). With a ``ticket`` the rows are the whole study's and the batch runs the
+    positions it claims, one at a time, until none is left (on a pool of :func:`worker_pool`)."""
     slice_seconds = SLICE if slice_seconds is None else slice_seconds
     out = BatchOutcome()
+
+    def next_position(k: int) -> int | None:
+        if ticket is not None:
+            return claims.take(ticket)
+        return k if k < len(indices) else None
+
     try:
         doc, analysis = _prepared(key, doc_json, kind.energy)
     except Exception as exc:  # every run would fail alike: each is reported so
         problem = kind.problem(exc)
-        out.ran, out.codes = list(indices), [_code(problem)] * len(indices)
-        out.failures = [(i, problem) for i in indices]
+        while (position := next_position(len(out.ran))) is not None:
+            out.ran.append(indices[position])
+        out.codes = [_code(problem)] * len(out.ran)
+        out.failures = [(i, problem) for i in out.ran]
         return out
+    if len(indices) > 1 and analysis.compiled is not None:
+        # a batch is many runs of one topology: its native code is compiled (in the background)
+        # from the first run on, not from its third as for a slider's runs
+        native.start(analysis.compiled)
     start = time.perf_counter()
     values: list[np.ndarray] = []
-    for k, i in enumerate(indices):
-        if k and time.perf_counter() - start > slice_seconds:
-            out.rest = list(indices[k:])
+    while True:
+        if out.ran and time.perf_counter() - start > slice_seconds:
+            if ticket is None:
+                out.rest = list(indices[len(out.ran) :])
+            else:
+                out.more = claims.remaining(ticket)
             break
+        k = next_position(len(out.ran))
+        if k is None:
+            break
+        i = indices[k]
         parameters = dict(zip(names, rows[k].tolist(), strict=True))
         try:
             value, t = kind.run(doc, analysis, parameters)
@@ -171,6 +212,28 @@ def _code(problem: list[dict[str, Any]]) -> str:
 # -- on the caller -----------------------------------------------------------------------------
 
 
+class WorkerPool(ProcessPoolExecutor):
+    """A process pool whose workers claim a study's runs one at a time (:attr:`claims`)."""
+
+    def __init__(self, workers: int, initializer: Callable[[], object] | None = None):
+        ctx = multiprocessing.get_context("forkserver")
+        ctx.set_forkserver_preload(list(WORKER_PRELOAD))
+        self.claims = Claims(ctx)
+        super().__init__(
+            max_workers=workers,
+            mp_context=ctx,
+            initializer=claims.attach,
+            initargs=(self.claims.lock, self.claims.cells, initializer),
+        )
+
+
+def worker_pool(workers: int, initializer: Callable[[], object] | None = None) -> WorkerPool:
+    """A pool of ``workers`` processes for batches (``initializer``: run in each as it starts).
+    They start from a fork server, a clean process with :data:`WORKER_PRELOAD` imported, not from
+    a fork of the caller (a threaded server)."""
+    return WorkerPool(workers, initializer)
+
+
 def workers_of(executor: Executor) -> int:
     """How many runs the executor runs at once (a study's ``workers``, a process pool's
     processes, a Dask cluster's threads; 1 when it does not say)."""
@@ -187,8 +250,8 @@ def workers_of(executor: Executor) -> int:
 
 
 def batch_size(runs: int, workers: int) -> int:
-    """Runs per batch: two batches per worker, at most :data:`MAX_BATCH`."""
-    return max(1, min(MAX_BATCH, math.ceil(runs / (2 * workers))))
+    """Runs per batch: one batch per worker, at most :data:`MAX_BATCH`."""
+    return max(1, min(MAX_BATCH, math.ceil(runs / workers)))
 
 
 def run_batches(
@@ -213,10 +276,18 @@ def run_batches(
     matrix = np.array([[float(p[n]) for n in names] for p in points], dtype=float).reshape(total, len(names))
     key = document_key(doc_json)
     workers = workers_of(executor)
+    pool_claims = getattr(executor, "claims", None)
+    if isinstance(pool_claims, Claims) and (ticket := pool_claims.open(total)) is not None:
+        try:
+            return _run_claimed(
+                kind, (key, doc_json, names, matrix), executor, workers, (pool_claims, ticket), progress
+            )
+        finally:
+            pool_claims.close(ticket)  # (already, after a stop)
     count = math.ceil(total / batch_size(total, workers))
     # batch k holds the points k, k + count, k + 2 count ...: along a grid a run's cost changes (a
     # stiffer spring takes more steps), and batches of neighbouring points left the worker with
-    # the dear end of it running alone at the end (40 string-tube runs: 0.60x -> see batches' doc)
+    # the dear end of it running alone at the end
     pending: deque[list[int]] = deque(list(range(k, total, count)) for k in range(count))
     inflight: dict[Future, list[int]] = {}
     done = 0
@@ -251,6 +322,66 @@ def run_batches(
                     pending.appendleft(outcome.rest)
             if progress:
                 progress(done, total)
+    return got
+
+
+def _run_claimed(
+    kind: RunKind,
+    study: tuple[str, dict[str, Any], list[str], np.ndarray],
+    executor: Executor,
+    workers: int,
+    claimed: tuple[Claims, Ticket],
+    progress: Callable[[int, int], None] | None,
+) -> Collected:
+    """``run_batches`` on a pool whose workers claim the runs: a batch of the whole study per
+    worker, each sent again while its slice ends with runs left to claim. An executor that says it
+    was ``cancelled`` (a stopped study's) has the claims closed: the workers stop after their run."""
+    got = Collected()
+    pool_claims, ticket = claimed
+    indices = list(range(ticket.total))
+    inflight: set[Future] = set()
+    done = 0
+    stopped = False
+    lost: list[dict[str, Any]] | None = None
+
+    def send() -> None:
+        inflight.add(executor.submit(run_batch, kind, *study, indices, None, ticket))
+
+    def stop() -> None:
+        nonlocal stopped
+        stopped = True
+        pool_claims.close(ticket)
+
+    for _ in range(workers):
+        send()
+    while inflight:
+        finished, _ = wait(list(inflight), timeout=CLAIMS_WAKE, return_when=FIRST_COMPLETED)
+        finished |= {f for f in inflight if f.cancelled()}
+        if not stopped and getattr(executor, "cancelled", False) is True:
+            stop()
+        for future in finished:
+            inflight.discard(future)
+            if future.cancelled():
+                stop()
+                continue
+            try:
+                outcome: BatchOutcome = future.result()
+            except CancelledError:
+                stop()
+                continue
+            except Exception as exc:  # a worker lost: the runs it had claimed fail (below)
+                lost = kind.problem(exc)
+            else:
+                done += _merge(got, outcome)
+                if outcome.more and not stopped:
+                    send()
+            if progress:
+                progress(done, ticket.total)
+    if lost is not None:  # the runs claimed by the batch that was lost: neither value nor failure
+        missing = [i for i in indices if i not in got.values and i not in got.failures]
+        got.failures.update((i, lost) for i in missing)
+        if missing and progress:
+            progress(done + len(missing), ticket.total)
     return got
 
 
@@ -304,5 +435,7 @@ __all__ = [
     "outcomes",
     "run_batch",
     "run_batches",
+    "WorkerPool",
+    "worker_pool",
     "workers_of",
 ]

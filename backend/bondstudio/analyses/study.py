@@ -15,13 +15,13 @@ from __future__ import annotations
 import itertools
 import os
 from collections.abc import Callable
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor
 from dataclasses import dataclass, field
 from typing import Any, Literal, get_args
 
 import numpy as np
 
-from bondstudio.analyses.batches import run_batches
+from bondstudio.analyses.batches import run_batches, worker_pool
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.pipeline.analysis import Analysis
@@ -274,7 +274,7 @@ class SerialExecutor(Executor):
 
 def default_executor(workers: int | None = None) -> Executor:
     """A process pool over this machine's cores."""
-    return ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1)
+    return worker_pool(workers or os.cpu_count() or 1)
 
 
 def dask_executor(address: str | None = None) -> Executor:

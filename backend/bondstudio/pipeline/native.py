@@ -659,12 +659,18 @@ def _attempt(compiled: System) -> Native | Failed:
         return Failed(f"{type(exc).__name__}: {exc}")
 
 
+def start(compiled: System) -> Native | None:
+    """``get``, with the compile started now whatever ``MIN_RUNS`` (for callers that know many runs
+    of this topology follow, a study's batch): the native code when it is ready, else None."""
+    if getattr(compiled, _ATTRIBUTE, None) is None:
+        setattr(compiled, _RUNS, max(getattr(compiled, _RUNS, 0), MIN_RUNS - 1))
+    return get(compiled)
+
+
 def wait(compiled: System, timeout: float | None = None) -> Native | None:
     """The native code of a compiled system, compiled now if it was not (whatever ``MIN_RUNS``),
     waiting for its compile if one is under way."""
-    if getattr(compiled, _ATTRIBUTE, None) is None:
-        setattr(compiled, _RUNS, max(getattr(compiled, _RUNS, 0), MIN_RUNS - 1))
-    get(compiled)
+    start(compiled)
     state = getattr(compiled, _ATTRIBUTE, None)
     if isinstance(state, Future):
         state.result(timeout)
@@ -691,4 +697,6 @@ __all__ = [
     "available",
     "build",
     "get",
+    "start",
+    "wait",
 ]

@@ -20,7 +20,6 @@ when it has used its budget, or when its pace says it would. Finished studies ar
 from __future__ import annotations
 
 import logging
-import multiprocessing
 import threading
 import time
 from collections import OrderedDict
@@ -29,7 +28,8 @@ from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
-from bondstudio.analyses.batches import first_problem, outcomes, workers_of
+from bondstudio.analyses.batches import first_problem, outcomes, worker_pool, workers_of
+from bondstudio.analyses.claims import Claims
 from bondstudio.analyses.study import dask_executor, run_study
 from bondstudio.services.background import BackgroundJob, forget_old
 from bondstudio.services.problems import ApiError, Problem
@@ -66,6 +66,11 @@ class _Tracked(Executor):
     def workers(self) -> int:
         """How many runs the pool runs at once (the batches are sized by it)."""
         return workers_of(self.pool)
+
+    @property
+    def claims(self) -> Claims | None:
+        """The pool's claims (:mod:`bondstudio.analyses.claims`), where its workers claim runs."""
+        return getattr(self.pool, "claims", None)
 
     def submit(self, fn, /, *args, **kwargs) -> Future:
         with self._lock:
@@ -189,11 +194,7 @@ class StudyManager:
                         "BONDSTUDIO_DASK_SCHEDULER is set but dask[distributed] is not installed"
                     ) from None
             elif self._pool is None:
-                # forkserver: workers start from a clean process, not a fork of this threaded
-                # server, and with the engine already imported.
-                ctx = multiprocessing.get_context("forkserver")
-                ctx.set_forkserver_preload(["bondstudio.analyses.study", "bondstudio.analyses.montecarlo"])
-                self._pool = ProcessPoolExecutor(max_workers=self.settings.study_workers, mp_context=ctx)
+                self._pool = worker_pool(self.settings.study_workers)
             return self._pool
 
     def _reset_pool(self, broken: Executor) -> None:
