@@ -46,7 +46,7 @@ from bondstudio.analyses import claims
 from bondstudio.analyses.claims import Claims, Ticket
 from bondstudio.model.document import ModelDocument
 from bondstudio.pipeline import native
-from bondstudio.pipeline.analysis import Analysis, analyze
+from bondstudio.pipeline.analysis import Analysis, analyze, topology_key
 
 #: Seconds a batch runs before it hands back what it ran (the rest is sent again).
 SLICE = 0.5
@@ -112,36 +112,40 @@ class Collected:
     t: np.ndarray | None = None
 
 
-def document_key(doc_json: dict[str, Any]) -> str:
-    """The key a worker keeps a document under: the hash of its JSON text."""
-    text = json.dumps(doc_json, sort_keys=True, separators=(",", ":"), allow_nan=False)
-    return hashlib.sha256(text.encode()).hexdigest()
+def document_text(doc_json: dict[str, Any]) -> tuple[str, str]:
+    """The document as a batch carries it: the key a worker keeps it under (the hash of its text)
+    and its JSON text. A string costs next to nothing to pickle, where the document's dict took
+    a quarter of a millisecond for every batch, on the way to the workers' first runs."""
+    text = json.dumps(doc_json, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest(), text
 
 
 # -- on the worker -----------------------------------------------------------------------------
 
-#: key -> the parsed document (this process's own; its analysis is in the analysis cache, which
-#: bounds what it keeps: a batch looks it up once for all its runs).
-_KEPT: OrderedDict[str, ModelDocument] = OrderedDict()
+#: key -> the parsed document and its topology key (this process's own; its analysis is in the
+#: analysis cache, which bounds what it keeps: a batch looks it up once for all its runs).
+_KEPT: OrderedDict[str, tuple[ModelDocument, str]] = OrderedDict()
 
 
-def _prepared(key: str, doc_json: dict[str, Any], energy: bool) -> tuple[ModelDocument, Analysis]:
+def _prepared(key: str, doc_text: str, energy: bool) -> tuple[ModelDocument, Analysis]:
     """The document of this key, parsed once per process, and its (cached) analysis."""
     from bondstudio.model.load import parse_document
 
-    doc = _KEPT.get(key)
-    if doc is None:
-        doc = _KEPT[key] = parse_document(doc_json)
+    kept = _KEPT.get(key)
+    if kept is None:
+        doc = parse_document(json.loads(doc_text))
+        kept = _KEPT[key] = (doc, topology_key(doc))
         while len(_KEPT) > KEPT_DOCUMENTS:
             _KEPT.popitem(last=False)
     _KEPT.move_to_end(key)
-    return doc, analyze(doc, energy=energy)
+    doc, topology = kept
+    return doc, analyze(doc, energy=energy, topology=topology)
 
 
 def run_batch(
     kind: RunKind,
     key: str,
-    doc_json: dict[str, Any],
+    doc_text: str,
     names: list[str],
     rows: np.ndarray,
     indices: list[int],
@@ -161,7 +165,7 @@ def run_batch(
         return k if k < len(indices) else None
 
     try:
-        doc, analysis = _prepared(key, doc_json, kind.energy)
+        doc, analysis = _prepared(key, doc_text, kind.energy)
     except Exception as exc:  # every run would fail alike: each is reported so
         problem = kind.problem(exc)
         while (position := next_position(len(out.ran))) is not None:
@@ -274,14 +278,12 @@ def run_batches(
     if any(list(p) != names for p in points):
         raise ValueError("every point of a study sets the same parameters")
     matrix = np.array([[float(p[n]) for n in names] for p in points], dtype=float).reshape(total, len(names))
-    key = document_key(doc_json)
+    key, text = document_text(doc_json)
     workers = workers_of(executor)
     pool_claims = getattr(executor, "claims", None)
     if isinstance(pool_claims, Claims) and (ticket := pool_claims.open(total)) is not None:
         try:
-            return _run_claimed(
-                kind, (key, doc_json, names, matrix), executor, workers, (pool_claims, ticket), progress
-            )
+            return _run_claimed(kind, (key, text, names, matrix), executor, workers, (pool_claims, ticket), progress)
         finally:
             pool_claims.close(ticket)  # (already, after a stop)
     count = math.ceil(total / batch_size(total, workers))
@@ -295,7 +297,7 @@ def run_batches(
     while pending or inflight:
         while pending and not stopped and len(inflight) < workers + 1:
             indices = pending.popleft()
-            future = executor.submit(run_batch, kind, key, doc_json, names, matrix[indices], indices)
+            future = executor.submit(run_batch, kind, key, text, names, matrix[indices], indices)
             inflight[future] = indices
         if not inflight:
             break
@@ -327,7 +329,7 @@ def run_batches(
 
 def _run_claimed(
     kind: RunKind,
-    study: tuple[str, dict[str, Any], list[str], np.ndarray],
+    study: tuple[str, str, list[str], np.ndarray],
     executor: Executor,
     workers: int,
     claimed: tuple[Claims, Ticket],
@@ -430,7 +432,7 @@ __all__ = [
     "Collected",
     "RunKind",
     "batch_size",
-    "document_key",
+    "document_text",
     "first_problem",
     "outcomes",
     "run_batch",

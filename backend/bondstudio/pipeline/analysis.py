@@ -196,15 +196,16 @@ def _digest(dataset: Dataset) -> str:
     return h.hexdigest()
 
 
-def analyze(doc: ModelDocument, use_cache: bool = True, energy: bool = False) -> Analysis:
+def analyze(doc: ModelDocument, use_cache: bool = True, energy: bool = False, topology: str | None = None) -> Analysis:
     """Validate the graph, assign causality, derive and compile the equations (cached).
 
     With ``energy``, the energies through sources, resistors and NCTFs are integrated as states
-    (see ``derive_equations``): a separate, cached system.
+    (see ``derive_equations``): a separate, cached system. ``topology``: the document's
+    ``topology_key`` where the caller keeps it (half a millisecond of model dump a call).
     """
     # the cyclic collector is held off meanwhile: a third of a large analysis went into it
     with collector_paused():
-        key = topology_key(doc) + ("+energy" if energy else "")
+        key = (topology or topology_key(doc)) + ("+energy" if energy else "")
         if use_cache:
             hit = _CACHE.get(key)
             if hit is not None:
