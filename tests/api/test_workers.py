@@ -345,7 +345,10 @@ def test_a_run_in_flight_on_one_worker_is_stopped_from_the_other(workers):
     out: dict = {}
 
     def simulate() -> None:
-        out["response"] = a.post("/api/simulate", json=long_body(run))
+        try:
+            out["response"] = a.post("/api/simulate", json=long_body(run))
+        except BaseException as exc:  # (the assertion below says what it was)
+            out["error"] = repr(exc)
 
     thread = threading.Thread(target=simulate)
     thread.start()
@@ -354,9 +357,11 @@ def test_a_run_in_flight_on_one_worker_is_stopped_from_the_other(workers):
         stop = b.post(f"/api/runs/{run}/stop")
         if stop.status_code == 202 or time.monotonic() > deadline:
             break
-    assert stop.status_code == 202, stop.text
+        time.sleep(0.01)  # (not a busy loop beside the run's worker on a loaded machine)
+    assert stop.status_code == 202, (stop.text, out)
     thread.join(60)
     assert not thread.is_alive(), "the stopped run never answered"
+    assert "response" in out, out
     body = out["response"].json()
     assert out["response"].status_code == 200 and body["partial"] is True, body
     # an id no worker has in flight: the same 404 from either
