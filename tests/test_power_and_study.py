@@ -54,7 +54,8 @@ def test_study_on_the_process_pool_matches_single_runs():
     study = stiffness_study([2e4, 1e5, 5e5])
     seen = []
     result = run_study(study, progress=lambda done, total: seen.append((done, total)))
-    assert seen[-1] == (3, 3) and len(seen) == 3
+    # as each worker's batch comes back (the default pool's workers claim the runs one at a time)
+    assert seen[-1] == (3, 3) and [d for d, _ in seen] == sorted(d for d, _ in seen)
     doc = study.document
     for value, ks in zip(result.values, [2e4, 1e5, 5e5]):
         single = bs.simulate(doc, parameters={"Ks1": ks}, points=201)

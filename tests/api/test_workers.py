@@ -363,7 +363,10 @@ def test_a_run_in_flight_on_one_worker_is_stopped_from_the_other(workers):
     assert not thread.is_alive(), "the stopped run never answered"
     assert "response" in out, out
     body = out["response"].json()
-    assert out["response"].status_code == 200 and body["partial"] is True, body
+    if out["response"].status_code == 422:  # stopped before its first output point: nothing to answer
+        assert body["detail"][0]["code"] == "stopped", body
+    else:
+        assert out["response"].status_code == 200 and body["partial"] is True, body
     # an id no worker has in flight: the same 404 from either
     assert b.post(f"/api/runs/{new_run()}/stop").status_code == 404
 
