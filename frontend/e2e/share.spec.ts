@@ -45,8 +45,11 @@ test("a share link carrying the document opens the same model, with its changed 
   await expect(other.getByTestId("read-only")).toBeVisible();
   const theirs = await editorState<{ doc: unknown; series: Series }>(other, "(s) => ({ doc: s.doc, series: s.result.series })");
   expect(theirs.doc).toEqual(mine.doc);
-  expect(Object.keys(theirs.series).sort()).toEqual(Object.keys(mine.series).sort());
-  for (const name of ["thetaA", "thetaP", "F1"]) expect(theirs.series[name]).toEqual(mine.series[name]);
+  // The same result: every series both have. Which of them a page holds depends on its last run
+  // (a run after an edit, or a slider's, answers only what is plotted and what the 3D view reads).
+  const shared = Object.keys(mine.series).filter((name) => name in theirs.series);
+  expect(shared).toEqual(expect.arrayContaining(["thetaA", "thetaP", "omegaA", "omegaP", "F1"]));
+  for (const name of shared) expect(theirs.series[name]).toEqual(mine.series[name]);
   await expect(other.locator('[data-testid^="chart-"]')).toHaveCount(2);
   await keepScreenshot(other, "shared.png");
 
