@@ -28,7 +28,9 @@ const SYNC_KEY = "bondstudio-time";
 const MIN_FILL_HEIGHT = 80;
 
 /** An axis tick: short, and exponent form for very small or large values (uPlot rounds 1e-5 to 0). */
-export function tick(v: number): string {
+export function tick(v: number | null | undefined): string {
+  // (a log axis hands uPlot's unlabelled splits over as null)
+  if (v === null || v === undefined || !Number.isFinite(v)) return "";
   if (v === 0) return "0";
   const a = Math.abs(v);
   if (a >= 1e-2 && a < 1e5) return String(Number(v.toPrecision(3)));

@@ -32,6 +32,7 @@ vi.mock("uplot", () => ({
 }));
 import { emptyDocument, type ModelDocument } from "../core/document";
 import { EditorStore } from "../core/store";
+import { tick } from "./Plots";
 import { PowerView } from "./PowerView";
 import { StudyPanel } from "./StudyPanel";
 
@@ -91,6 +92,13 @@ describe("PowerView", () => {
     const rows = [...screen.getByTestId("power-table").querySelectorAll("tbody tr")].map((r) => r.getAttribute("data-role"));
     expect(rows).toEqual(["input", "stored", "dissipated"]);
     expect(screen.getByTestId("power-row-C1").textContent).toContain("0 → 0.5");
+  });
+});
+
+describe("axis ticks", () => {
+  it("leave the splits a log axis does not label (null) blank instead of failing the chart", () => {
+    // a study over a log-spaced parameter drew no chart: uPlot's log axis passes null splits
+    expect([null, 1e4, undefined, Number.NaN, 0, 2.5e-7].map(tick)).toEqual(["", "10000", "", "", "0", "2.5e-7"]);
   });
 });
 
