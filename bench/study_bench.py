@@ -60,7 +60,7 @@ from concurrent.futures import Executor, as_completed
 import numpy as np
 
 import bondstudio as bs
-from bondstudio.analyses.batches import worker_pool
+from bondstudio.analyses.batches import WorkerPool
 from bondstudio.analyses.study import Axis, Measure, SerialExecutor, Study, run_point, run_study
 from bondstudio.pipeline import native
 from bondstudio.pipeline.analysis import analyze
@@ -185,14 +185,14 @@ def main(rounds: int = 3, dask_runs: int = 100) -> int:
     doc = bs.load_document(MODEL)
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())} ({os.cpu_count()} cores)")
     start = time.perf_counter()
-    first = worker_pool(2)
+    first = WorkerPool(2)
     run_study(study_of(doc, 40), first)  # a new pool's first study: workers started, the topology compiled
     cold = time.perf_counter() - start
     first.shutdown()
     warm()
-    pool = worker_pool(2, warm)  # warm, as the server keeps it
+    pool = WorkerPool(2, warm)  # warm, as the server keeps it
     # the same pool with each worker in a session of its own (see the module docstring)
-    own = worker_pool(2, functools.partial(warm, own_session=True))
+    own = WorkerPool(2, functools.partial(warm, own_session=True))
     for executor in (pool, own):
         run_study(study_of(doc, 4), executor)  # (every worker started)
     ok = True

@@ -49,7 +49,7 @@ def one_by_one(doc, values=KS) -> np.ndarray:
 @pytest.fixture(scope="module")
 def pool():
     """The server's pool of two workers (they claim the runs)."""
-    with batches.worker_pool(2) as executor:
+    with batches.WorkerPool(2) as executor:
         yield executor
 
 

@@ -20,7 +20,7 @@ string-tube study 0.65x the runs one after another, one per worker 0.56x. A batc
 it ran after :data:`SLICE` seconds: the rest is sent again, so progress still moves, a stopped
 study stops within about that time plus one run, and a run past the time budget does not make the
 batch's other runs wait behind it. At most ``workers + 1`` batches are in flight, so a stop finds
-the others not yet started. On a pool of :func:`worker_pool` the workers do not keep fixed
+the others not yet started. On a :class:`WorkerPool` the workers do not keep fixed
 shares: each is sent the whole study once and claims its runs one at a time
 (:mod:`bondstudio.analyses.claims`), so a fast worker does not wait for a slow one; a stop closes
 the claims and the workers stop after the run they are on. Results are placed by index: the values
@@ -58,7 +58,7 @@ WAKE = 0.25
 CLAIMS_WAKE = 0.05
 #: Documents a worker keeps parsed, the most recent ones.
 KEPT_DOCUMENTS = 8
-#: What the fork server of a pool (:func:`worker_pool`) imports once, so that each worker starts
+#: What the fork server of a pool (:class:`WorkerPool`) imports once, so that each worker starts
 #: with it: the engine, and numba, which compiles each topology's native code. Imported in each
 #: worker during its first batch instead, numba's import (about half a second) held the GIL beside
 #: the batch's runs. A module that is not installed is skipped.
@@ -155,7 +155,7 @@ def run_batch(
     """Run the batch's runs (row ``k`` of ``rows`` gives run ``indices[k]`` its parameters
     ``names``) until all ran or ``slice_seconds`` (:data:`SLICE`) have passed (top-level, for
     pools and Dask). With a ``ticket`` the rows are the whole study's and the batch runs the
-    positions it claims, one at a time, until none is left (on a pool of :func:`worker_pool`)."""
+    positions it claims, one at a time, until none is left (on a :class:`WorkerPool`)."""
     slice_seconds = SLICE if slice_seconds is None else slice_seconds
     out = BatchOutcome()
 
@@ -217,7 +217,10 @@ def _code(problem: list[dict[str, Any]]) -> str:
 
 
 class WorkerPool(ProcessPoolExecutor):
-    """A process pool whose workers claim a study's runs one at a time (:attr:`claims`)."""
+    """A pool of ``workers`` processes for batches, whose workers claim a study's runs one at a
+    time (:attr:`claims`; ``initializer``: run in each as it starts). They start from a fork
+    server, a clean process with :data:`WORKER_PRELOAD` imported, not from a fork of the caller
+    (a threaded server)."""
 
     def __init__(self, workers: int, initializer: Callable[[], object] | None = None):
         ctx = multiprocessing.get_context("forkserver")
@@ -229,13 +232,6 @@ class WorkerPool(ProcessPoolExecutor):
             initializer=claims.attach,
             initargs=(self.claims.lock, self.claims.cells, initializer),
         )
-
-
-def worker_pool(workers: int, initializer: Callable[[], object] | None = None) -> WorkerPool:
-    """A pool of ``workers`` processes for batches (``initializer``: run in each as it starts).
-    They start from a fork server, a clean process with :data:`WORKER_PRELOAD` imported, not from
-    a fork of the caller (a threaded server)."""
-    return WorkerPool(workers, initializer)
 
 
 def workers_of(executor: Executor) -> int:
@@ -438,6 +434,5 @@ __all__ = [
     "run_batch",
     "run_batches",
     "WorkerPool",
-    "worker_pool",
     "workers_of",
 ]

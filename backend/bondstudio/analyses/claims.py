@@ -12,7 +12,7 @@ With claims each worker of the pool is sent the whole study once and takes its n
 from a counter in shared memory, under one lock of the pool's: the workers finish within a run of
 each other, and nothing goes through the caller until they do.
 
-A pool (:func:`bondstudio.analyses.batches.worker_pool`) has :data:`SLOTS` counters. A study opens
+A pool (:class:`bondstudio.analyses.batches.WorkerPool`) has :data:`SLOTS` counters. A study opens
 one (:meth:`Claims.open`: a :class:`Ticket` of the slot and its generation) and its batches claim
 from it; closing the ticket (the study done or stopped) makes every claim on it fail at once, so a
 worker on a batch of a stopped study stops after the run it is on, and one still on a batch of a

@@ -21,7 +21,7 @@ from typing import Any, Literal, get_args
 
 import numpy as np
 
-from bondstudio.analyses.batches import run_batches, worker_pool
+from bondstudio.analyses.batches import WorkerPool, run_batches
 from bondstudio.core.diagnostics import Diagnostic, ModelError
 from bondstudio.model.document import ModelDocument
 from bondstudio.pipeline.analysis import Analysis
@@ -274,7 +274,7 @@ class SerialExecutor(Executor):
 
 def default_executor(workers: int | None = None) -> Executor:
     """A process pool over this machine's cores."""
-    return worker_pool(workers or os.cpu_count() or 1)
+    return WorkerPool(workers or os.cpu_count() or 1)
 
 
 def dask_executor(address: str | None = None) -> Executor:

@@ -28,7 +28,7 @@ from concurrent.futures import Executor, Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Protocol
 
-from bondstudio.analyses.batches import first_problem, outcomes, worker_pool, workers_of
+from bondstudio.analyses.batches import WorkerPool, first_problem, outcomes, workers_of
 from bondstudio.analyses.claims import Claims
 from bondstudio.analyses.study import dask_executor, run_study
 from bondstudio.services.background import BackgroundJob, forget_old
@@ -194,7 +194,7 @@ class StudyManager:
                         "BONDSTUDIO_DASK_SCHEDULER is set but dask[distributed] is not installed"
                     ) from None
             elif self._pool is None:
-                self._pool = worker_pool(self.settings.study_workers)
+                self._pool = WorkerPool(self.settings.study_workers)
             return self._pool
 
     def _reset_pool(self, broken: Executor) -> None:

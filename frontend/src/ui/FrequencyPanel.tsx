@@ -37,7 +37,7 @@ import "./frequency.css";
 const BODE_SYNC = "bondstudio-bode";
 
 /** An axis tick's text; uPlot leaves out some ticks of a log axis as null. */
-const ticks = (_u: uPlot, splits: (number | null)[]) => splits.map((v) => (v === null || v === undefined || !Number.isFinite(v) ? "" : tick(v)));
+const ticks = (_u: uPlot, splits: (number | null)[]) => splits.map(tick);
 
 type Status = "idle" | "pending" | "ok" | "error";
 
